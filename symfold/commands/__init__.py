@@ -1,0 +1,1 @@
+"""Sub-commands of the ``symfold`` CLI, discovered by :mod:`symfold.cli`."""

@@ -1,0 +1,45 @@
+"""Errors raised for bad input and failed solves; each names the field or station at fault."""
+from __future__ import annotations
+
+
+class SymfoldError(Exception):
+    """Base class of every error symfold raises on purpose."""
+
+
+class SpecError(SymfoldError, ValueError):
+    """A malformed, incomplete or inconsistent input specification; names the field."""
+
+    def __init__(self, field: str, message: str):
+        self.field = field
+        super().__init__(f"{field}: {message}")
+
+
+class GeometryError(SymfoldError, ValueError):
+    """Input geometry that admits no folded state; names the arclength station at fault."""
+
+    def __init__(self, message: str, station: float | None = None, field: str | None = None):
+        self.station = station
+        self.field = field
+        where = []
+        if field:
+            where.append(field)
+        if station is not None:
+            where.append(f"at s = {station:.6g}")
+        prefix = (" ".join(where) + ": ") if where else ""
+        super().__init__(prefix + message)
+
+
+class SolverError(SymfoldError, RuntimeError):
+    """IPOPT (or another solver) did not converge; carries its status and what to try."""
+
+    def __init__(self, message: str, status: str, iterations: int | None = None, hint: str | None = None):
+        self.status = status
+        self.iterations = iterations
+        self.hint = hint
+        text = f"{message} (solver status: {status}"
+        if iterations is not None:
+            text += f", {iterations} iterations"
+        text += ")"
+        if hint:
+            text += f". Try: {hint}"
+        super().__init__(text)

@@ -1,0 +1,12 @@
+"""Progress bars on standard error (so ``--json`` output on standard output stays clean)."""
+from __future__ import annotations
+
+import sys
+
+from tqdm import tqdm
+
+
+def progress(iterable=None, *, total=None, desc=None, enabled=True):
+    """A tqdm bar on stderr; silent when ``enabled`` is false or stderr is not wanted."""
+    return tqdm(iterable, total=total, desc=desc, file=sys.stderr, disable=not enabled,
+                leave=False, dynamic_ncols=True)

@@ -1,0 +1,41 @@
+"""The shared collocation layer reaches its theoretical order on an ODE with a known solution."""
+import casadi as ca
+import numpy as np
+import pytest
+
+from symfold.collocation import Mesh, coefficients
+
+
+def solve_oscillator(mesh: Mesh) -> float:
+    """x'' = -x, x(0) = 0, x'(0) = 1 on [0, length]; returns the largest error at the mesh points."""
+    n, d = mesh.intervals, mesh.degree
+    x_nodes = ca.SX.sym("xn", 2, n + 1)
+    x_colloc = ca.SX.sym("xc", 2, n * d)
+    f = ca.vertcat(x_colloc[1, :], -x_colloc[0, :])
+    g = ca.vertcat(mesh.defects(x_nodes, x_colloc, f), x_nodes[0, 0], x_nodes[1, 0] - 1)
+    w = ca.vertcat(ca.vec(x_nodes), ca.vec(x_colloc))
+    solve = ca.rootfinder("r", "newton", ca.Function("g", [w], [g]))
+    sol = np.array(solve(np.zeros(w.shape[0]))).ravel()
+    x = sol[: 2 * (n + 1)].reshape(n + 1, 2)[:, 0]
+    return float(np.max(np.abs(x - np.sin(mesh.nodes))))
+
+
+@pytest.mark.parametrize("scheme, degree, order", [("legendre", 2, 4), ("legendre", 3, 6), ("radau", 2, 3), ("radau", 3, 5)])
+def test_observed_order(scheme, degree, order):
+    errors = [solve_oscillator(Mesh(n, degree, scheme, length=3.0)) for n in (8, 16, 32)]
+    observed = np.log2(errors[-2] / errors[-1])
+    assert abs(observed - order) < 0.3, (errors, observed)
+
+
+def test_quadrature_exact_for_polynomials():
+    mesh = Mesh(4, 3, "legendre", length=2.0)
+    s = mesh.collocation_stations.ravel()
+    value = float(mesh.integral(ca.DM(s[None, :] ** 5)))
+    assert value == pytest.approx(2.0**6 / 6, rel=1e-12)
+
+
+def test_bad_arguments():
+    with pytest.raises(ValueError, match="scheme"):
+        coefficients(3, "chebyshev")
+    with pytest.raises(ValueError, match="intervals"):
+        Mesh(1)

@@ -1,0 +1,29 @@
+"""Frenet–Serret integration reproduces a helix (constant κ, τ) to integration tolerance."""
+import numpy as np
+import pytest
+
+from symfold.errors import GeometryError
+from symfold.frenet import integrate_frenet
+
+
+def test_helix():
+    a, c = 2.0, 0.5
+    kappa, tau = a / (a * a + c * c), c / (a * a + c * c)
+    s = np.linspace(0, 10, 201)
+    curve = integrate_frenet(s, lambda _: kappa, lambda _: tau)
+    # the helix has constant pitch: the tangent makes a fixed angle with the Darboux axis
+    axis = tau * curve.tangent + kappa * curve.binormal
+    assert np.allclose(axis, axis[0], atol=1e-9)
+    # its points lie on a cylinder of radius a about that axis
+    axis0 = axis[0] / np.linalg.norm(axis[0])
+    centre = curve.position[0] + a * curve.normal[0]
+    radial = curve.position - centre
+    radial -= np.outer(radial @ axis0, axis0)
+    assert np.allclose(np.linalg.norm(radial, axis=1), a, atol=1e-8)
+    assert np.allclose(np.linalg.norm(curve.tangent, axis=1), 1, atol=1e-10)
+
+
+def test_bad_samples():
+    s = np.linspace(0, 1, 5)
+    with pytest.raises(GeometryError, match="curvature is not finite at s = 0.5"):
+        integrate_frenet(s, [1, 1, np.nan, 1, 1], np.zeros(5))
