@@ -25,5 +25,5 @@ def test_helix():
 
 def test_bad_samples():
     s = np.linspace(0, 1, 5)
-    with pytest.raises(GeometryError, match="curvature is not finite at s = 0.5"):
+    with pytest.raises(GeometryError, match="curvature at s = 0.5: curvature is not finite"):
         integrate_frenet(s, [1, 1, np.nan, 1, 1], np.zeros(5))
