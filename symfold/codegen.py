@@ -11,6 +11,7 @@ import hashlib
 import importlib
 import json
 import pkgutil
+import textwrap
 from pathlib import Path
 
 HEADER = '''"""{title}
@@ -110,6 +111,12 @@ def _printer_class():
         def _print_Pi(self, expr):
             return "ca.pi"
 
+        def _print_Infinity(self, expr):
+            return "ca.inf"
+
+        def _print_NegativeInfinity(self, expr):
+            return "-ca.inf"
+
         def _print_Piecewise(self, expr):
             *cases, (last_value, last_cond) = expr.args
             out = self._print(last_value)
@@ -201,10 +208,14 @@ def render_function(fn) -> tuple[str, dict]:
             out_lines.append(f"    {label} = ca.reshape(ca.vertcat(\n        {joined}), {rows}, {cols})")
         signature_outputs.append([label, rows, cols])
 
-    in_names = ", ".join(_python_name(label) for label, _ in fn.inputs)
-    out_names = ", ".join(_python_name(label) for label, _ in fn.outputs)
-    in_quoted = ", ".join(f'"{label}"' for label, _ in fn.inputs)
-    out_quoted = ", ".join(f'"{label}"' for label, _ in fn.outputs)
+    def listing(items):
+        wrapped = textwrap.wrap(", ".join(items), width=88, break_long_words=False, break_on_hyphens=False)
+        return "[" + "\n         ".join(wrapped) + "]"
+
+    in_names = listing(_python_name(label) for label, _ in fn.inputs)
+    out_names = listing(_python_name(label) for label, _ in fn.outputs)
+    in_quoted = listing(f'"{label}"' for label, _ in fn.inputs)
+    out_quoted = listing(f'"{label}"' for label, _ in fn.outputs)
     text = "\n".join(
         [
             "@functools.lru_cache(maxsize=None)",
@@ -213,8 +224,13 @@ def render_function(fn) -> tuple[str, dict]:
             *input_lines,
             *body,
             *out_lines,
-            f'    return ca.Function("{fn.name}", [{in_names}], [{out_names}],',
-            f"                       [{in_quoted}], [{out_quoted}])",
+            "    return ca.Function(",
+            f'        "{fn.name}",',
+            f"        {in_names},",
+            f"        {out_names},",
+            f"        {in_quoted},",
+            f"        {out_quoted},",
+            "    )",
             "",
         ]
     )
@@ -268,7 +284,7 @@ def generate_all() -> dict[str, str]:
         signatures = {}
         for fn in module.functions():
             text, signature = render_function(fn)
-            parts.append("\n" + text)
+            parts.append("\n\n" + text)
             signatures[fn.name] = signature
         text = "".join(parts)
         counts = _operation_counts(text)

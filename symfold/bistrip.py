@@ -1,0 +1,523 @@
+"""Bistrip model of a curved-crease origami at large deformation (Section 4, Appendix B, eq:bvp).
+
+The crease is one rod made of two anisotropic Kirchhoff rods (the strips) that share its centreline.
+Its state x = (κ, κ′, τ, m12, m22, N1, N2, N3) obeys the first-order system derived in
+``derivations/bistrip.py`` (emitted as ``generated.bistrip.bistrip_rhs``). The two-point boundary-value
+problem uses the paper's end conditions: κa = κb, κ′a = −κ′b, τa = ±τb, the global moments M1, M2
+vanish at the start (this fixes m12, m22 there, eq:globalmoment) and the internal force at the start is
+the applied force N0 in the crease's Frenet frame. It is transcribed by direct collocation
+(``symfold.collocation.Mesh``, arclength scaled to [0, 1] so one NLP serves every length) and solved
+by IPOPT as a feasibility problem with the bound κ ≥ max|κgi| + margin. The crease is rebuilt by
+integrating the Frenet–Serret equations; the strips are narrow developable surfaces from the
+geometry pipeline, tested for mutual intersection.
+"""
+from __future__ import annotations
+
+import dataclasses
+import time
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from symfold.collocation import Mesh
+from symfold.errors import GeometryError, SolverError, SpecError
+from symfold.generated import bistrip as generated_bistrip
+from symfold.results import SolverInfo, to_json
+
+STATE_NAMES = ("curvature", "curvature_derivative", "torsion", "m12", "m22", "N1", "N2", "N3")
+TORSION_ENDS = {"same": 1.0, "opposite": -1.0}
+SUCCESS = ("Solve_Succeeded", "Solved_To_Acceptable_Level", "Feasible_Point_Found")
+
+
+@dataclass(frozen=True)
+class BistripParameters:
+    """Geometry and stiffness of the bistrip (Appendix B); the paper leaves all but EI = GJ = 1 open."""
+
+    length: float = 3.0
+    geodesic_curvatures: tuple = (1.0, -1.0)  # κg1, κg2 (frozen, constant along the crease)
+    bending_stiffness: tuple = (1.0, 1.0)  # E1 I11, E2 I21
+    torsional_stiffness: tuple = (1.0, 1.0)  # G1 J1, G2 J2
+    crease_stiffness: float = 1.0  # K of the rotational spring
+    crease_rest_angle: float = -1.5707963267948966  # θ0 (rest value of α1 − α2)
+    rest_curvatures: tuple = (0.0, 0.0)  # ω10, ω20
+    strip_width: float = 0.3  # generator length of the narrow developable strips
+    curvature_margin: float = 1e-3  # κ ≥ max|κgi| + margin
+
+    def __post_init__(self):
+        def pair(name):
+            value = getattr(self, name)
+            try:
+                value = tuple(float(v) for v in value)
+            except TypeError:
+                raise SpecError(name, f"must be a pair of numbers, got {value!r}") from None
+            if len(value) != 2 or not all(np.isfinite(value)):
+                raise SpecError(name, f"must be two finite numbers, got {value!r}")
+            object.__setattr__(self, name, value)
+            return value
+
+        g = pair("geodesic_curvatures")
+        for name in ("bending_stiffness", "torsional_stiffness"):
+            if min(pair(name)) <= 0:
+                raise SpecError(name, f"stiffnesses must be positive, got {getattr(self, name)}")
+        pair("rest_curvatures")
+        for name in ("length", "strip_width", "curvature_margin"):
+            value = float(getattr(self, name))
+            if not (np.isfinite(value) and value > 0):
+                raise SpecError(name, f"must be positive and finite, got {getattr(self, name)!r}")
+            object.__setattr__(self, name, value)
+        for name in ("crease_stiffness", "crease_rest_angle"):
+            value = float(getattr(self, name))
+            if not np.isfinite(value):
+                raise SpecError(name, f"must be finite, got {getattr(self, name)!r}")
+            object.__setattr__(self, name, value)
+        if abs(g[0] - g[1]) < 1e-12:
+            raise SpecError("geodesic_curvatures",
+                            "equal geodesic curvatures give alpha1 = alpha2 at every station, where the "
+                            "bistrip system is singular (it divides by sin(alpha2 - alpha1))")
+
+    @property
+    def vector(self) -> np.ndarray:
+        """The generated functions' ``parameters`` input (order of derivations.bistrip.PARAMETERS)."""
+        return np.array([*self.bending_stiffness, *self.torsional_stiffness, self.crease_stiffness,
+                         self.crease_rest_angle, *self.rest_curvatures], dtype=float)
+
+    @property
+    def geodesic(self) -> np.ndarray:
+        """The generated functions' ``geodesic`` input: κg1, κg2 and their (zero) derivatives."""
+        return np.array([*self.geodesic_curvatures, 0.0, 0.0, 0.0, 0.0])
+
+    @property
+    def minimum_curvature(self) -> float:
+        return max(abs(g) for g in self.geodesic_curvatures) + self.curvature_margin
+
+    def to_dict(self):
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+
+
+@dataclass(frozen=True)
+class BistripResult:
+    """A solved bistrip: fields at the mesh nodes, the rebuilt crease, the strips' intersection test."""
+
+    s: np.ndarray
+    curvature: np.ndarray
+    curvature_derivative: np.ndarray
+    torsion: np.ndarray
+    m12: np.ndarray
+    m22: np.ndarray
+    force: np.ndarray  # (n, 3) N in the crease frame
+    global_moment: np.ndarray  # (n, 3) M in the crease frame
+    alpha: np.ndarray  # (n, 2)
+    crease_xyz: np.ndarray  # (n, 3)
+    surfaces_intersect: bool
+    applied_force: tuple
+    torsion_ends: str
+    parameters: BistripParameters
+    solver: SolverInfo
+    report: dict = field(default_factory=dict)
+    strips: tuple = ()  # (left, right) vertex arrays (n, m, 3); not serialised
+
+    def to_dict(self):
+        out = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "strips"}
+        return out
+
+    def to_json(self, indent=2) -> str:
+        return to_json(self, indent=indent)
+
+
+# --------------------------------------------------------------------------------------------
+# numeric wrappers of the generated functions
+# --------------------------------------------------------------------------------------------
+@lru_cache(maxsize=None)
+def _mapped(name: str, count: int):
+    return getattr(generated_bistrip, name)().map(count)
+
+
+def rhs(states, parameters: BistripParameters) -> np.ndarray:
+    """x′ at each column of ``states`` (8, m) (the derived eq:bvp)."""
+    states = np.atleast_2d(np.asarray(states, dtype=float))
+    m = states.shape[1]
+    return np.array(_mapped("bistrip_rhs", m)(states, np.tile(parameters.vector[:, None], m),
+                                              np.tile(parameters.geodesic[:, None], m)))
+
+
+def global_moment(states, parameters: BistripParameters) -> np.ndarray:
+    """(M1, M2, M3) at each column of ``states`` (eq:globalmoment), shape (3, m)."""
+    states = np.atleast_2d(np.asarray(states, dtype=float))
+    m = states.shape[1]
+    return np.array(_mapped("bistrip_global_moment", m)(states, np.tile(parameters.vector[:, None], m),
+                                                        np.tile(parameters.geodesic[:, None], m)))
+
+
+def frame_angles(states, parameters: BistripParameters) -> np.ndarray:
+    """α1, α2 at each column of ``states`` (eq:framerela), shape (2, m)."""
+    states = np.atleast_2d(np.asarray(states, dtype=float))
+    m = states.shape[1]
+    alpha, _ = _mapped("bistrip_alpha", m)(states, np.tile(parameters.geodesic[:, None], m))
+    return np.array(alpha)
+
+
+def boundary_residual(xa, xb, applied_force, torsion_sign, parameters: BistripParameters) -> np.ndarray:
+    """The eight end conditions of eq:bvp as residuals (numpy)."""
+    M = global_moment(np.asarray(xa)[:, None], parameters)[:, 0]
+    return np.array([xa[0] - xb[0], xa[1] + xb[1], xa[2] - torsion_sign * xb[2],
+                     M[0], M[1], xa[5] - applied_force[0], xa[6] - applied_force[1], xa[7] - applied_force[2]])
+
+
+# --------------------------------------------------------------------------------------------
+# initial guesses
+# --------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class InitialGuess:
+    """A smooth starting shape: κ = κ0 + κ1 cos(π s/L), τ = τ0 + τ1 cos(π s/L) + τ2 cos(2π s/L)."""
+
+    curvature: float | None = None  # κ0; default: the uniform unloaded state
+    curvature_amplitude: float = 0.0
+    torsion: float = 0.0
+    torsion_amplitude: float = 0.0
+    torsion_second: float = 0.0
+
+    def states(self, stations, parameters: BistripParameters, applied_force) -> np.ndarray:
+        stations = np.asarray(stations, dtype=float)
+        L = parameters.length
+        k0 = uniform_state_curvature(parameters) if self.curvature is None else float(self.curvature)
+        phase = np.pi * stations / L
+        kappa = k0 + self.curvature_amplitude * np.cos(phase)
+        kappa_p = -self.curvature_amplitude * np.pi / L * np.sin(phase)
+        tau = self.torsion + self.torsion_amplitude * np.cos(phase) + self.torsion_second * np.cos(2 * phase)
+        bad = np.flatnonzero(kappa <= parameters.minimum_curvature - parameters.curvature_margin)
+        if bad.size:
+            raise GeometryError(
+                f"initial curvature {kappa[bad[0]]:.6g} is not above the largest |geodesic curvature| "
+                f"{parameters.minimum_curvature - parameters.curvature_margin:.6g}",
+                station=float(stations[bad[0]]), field="initial_guess.curvature")
+        x = np.zeros((8, stations.size))
+        x[0], x[1], x[2] = kappa, kappa_p, tau
+        x[5:8] = np.asarray(applied_force, dtype=float)[:, None]
+        # multipliers from vanishing M1, M2 along the guess (linear in m12, m22)
+        x[3:5] = _multipliers_for_zero_moment(x, parameters)
+        return x
+
+
+def _multipliers_for_zero_moment(x, parameters):
+    """m12, m22 making M1 = M2 = 0 for the given κ, κ′, τ (M is affine in m12, m22)."""
+    base = x.copy()
+    base[3:5] = 0.0
+    M0 = global_moment(base, parameters)[:2]
+    columns = []
+    for j in (3, 4):
+        unit = base.copy()
+        unit[j] = 1.0
+        columns.append(global_moment(unit, parameters)[:2] - M0)
+    out = np.zeros((2, x.shape[1]))
+    for i in range(x.shape[1]):
+        A = np.column_stack([columns[0][:, i], columns[1][:, i]])
+        out[:, i] = np.linalg.solve(A, -M0[:, i])
+    return out
+
+
+def uniform_state_curvature(parameters: BistripParameters) -> float:
+    """κ of the unloaded uniform state (N = 0, τ = 0, κ constant) of the derived system, by bisection."""
+    lo = parameters.minimum_curvature
+    hi = 50.0 * lo + 10.0
+
+    def residual(k):
+        x = np.zeros((8, 1))
+        x[0] = k
+        x[3:5] = _multipliers_for_zero_moment(x, parameters)
+        return rhs(x, parameters)[1, 0]  # κ″ must vanish
+
+    a, b = residual(lo), residual(hi)
+    if not (np.isfinite(a) and np.isfinite(b)) or a * b > 0:
+        return 1.2 * lo
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        r = residual(mid)
+        if r * a > 0:
+            lo, a = mid, r
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+# --------------------------------------------------------------------------------------------
+# the collocation NLP
+# --------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class _Transcription:
+    mesh: Mesh
+    solver: object
+    nx: int
+    n_nodes: int
+    n_colloc: int
+    n_constraints: int
+
+
+@lru_cache(maxsize=16)
+def _transcription(intervals: int, degree: int, scheme: str, objective_weight: float) -> _Transcription:
+    """Collocation NLP on s/L ∈ [0, 1]; parameters: L, stiffnesses, geodesic data, N0, torsion sign."""
+    nx = 8
+    mesh = Mesh(intervals=intervals, degree=degree, scheme=scheme, length=1.0)
+    n_nodes, n_colloc = intervals + 1, intervals * degree
+    w = ca.SX.sym("w", nx * (n_nodes + n_colloc))
+    Xn = ca.reshape(w[: nx * n_nodes], nx, n_nodes)
+    Xc = ca.reshape(w[nx * n_nodes:], nx, n_colloc)
+    length = ca.SX.sym("length")
+    params = ca.SX.sym("parameters", 8)
+    geodesic = ca.SX.sym("geodesic", 6)
+    force0 = ca.SX.sym("force0", 3)
+    sign = ca.SX.sym("torsion_sign")
+    p = ca.vertcat(length, params, geodesic, force0, sign)
+    f = generated_bistrip.bistrip_rhs().map(n_colloc)
+    F = length * f(Xc, ca.repmat(params, 1, n_colloc), ca.repmat(geodesic, 1, n_colloc))
+    defects = mesh.defects(Xn, Xc, F)
+    xa, xb = Xn[:, 0], Xn[:, -1]
+    Ma = generated_bistrip.bistrip_global_moment()(xa, params, geodesic)
+    bc = ca.vertcat(xa[0] - xb[0], xa[1] + xb[1], xa[2] - sign * xb[2], Ma[0], Ma[1], xa[5:8] - force0)
+    g = ca.vertcat(defects, bc)
+    # a small regularisation selects the smoothest of nearby solutions (zero weight: pure feasibility)
+    objective = objective_weight * mesh.integral(F[1, :] ** 2 / length ** 2) if objective_weight else ca.SX(0)
+    nlp = {"x": w, "p": p, "f": objective, "g": g}
+    options = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.max_iter": 300,
+               "ipopt.tol": 1e-10, "ipopt.acceptable_tol": 1e-7, "ipopt.mu_strategy": "adaptive"}
+    solver = ca.nlpsol("bistrip", "ipopt", nlp, options)
+    return _Transcription(mesh, solver, nx, n_nodes, n_colloc, int(g.shape[0]))
+
+
+def _stations(mesh: Mesh, length: float):
+    return mesh.nodes * length, mesh.collocation_stations.reshape(-1) * length
+
+
+def solve_bistrip(applied_force, torsion_ends: str = "same", parameters: BistripParameters | None = None,
+                  nodes: int = 40, degree: int = 3, scheme: str = "legendre",
+                  initial_guess: InitialGuess | np.ndarray | None = None, objective_weight: float = 0.0,
+                  build_strips: bool = True) -> BistripResult:
+    """Solve the bistrip BVP (eq:bvp) with N(0) = N0 in the crease frame, by collocation + IPOPT."""
+    parameters = parameters or BistripParameters()
+    applied_force = _check_force(applied_force)
+    if torsion_ends not in TORSION_ENDS:
+        raise SpecError("torsion_ends", f"must be 'same' or 'opposite', got {torsion_ends!r}")
+    if not (isinstance(nodes, (int, np.integer)) and nodes >= 4):
+        raise SpecError("nodes", f"must be an integer >= 4, got {nodes!r}")
+    tr = _transcription(int(nodes), int(degree), scheme, float(objective_weight))
+    L = parameters.length
+    s_nodes, s_colloc = _stations(tr.mesh, L)
+    if isinstance(initial_guess, np.ndarray):
+        guess = np.asarray(initial_guess, dtype=float)
+        if guess.shape != (8, tr.n_nodes + tr.n_colloc):
+            raise SpecError("initial_guess", f"must have shape (8, {tr.n_nodes + tr.n_colloc}), got {guess.shape}")
+        xn, xc = guess[:, : tr.n_nodes], guess[:, tr.n_nodes:]
+    else:
+        guess_shape = initial_guess or InitialGuess()
+        xn = guess_shape.states(s_nodes, parameters, applied_force)
+        xc = guess_shape.states(s_colloc, parameters, applied_force)
+    w0 = np.concatenate([xn.ravel(order="F"), xc.ravel(order="F")])
+    lbw = np.full((tr.nx, tr.n_nodes + tr.n_colloc), -np.inf)
+    lbw[0] = parameters.minimum_curvature
+    p = np.concatenate([[L], parameters.vector, parameters.geodesic, applied_force,
+                        [TORSION_ENDS[torsion_ends]]])
+    start = time.perf_counter()
+    sol = tr.solver(x0=w0, p=p, lbx=_flatten_bounds(lbw, tr), ubx=np.inf, lbg=0.0, ubg=0.0)
+    wall = time.perf_counter() - start
+    stats = tr.solver.stats()
+    status = stats.get("return_status", "unknown")
+    iterations = int(stats.get("iter_count", -1))
+    if status not in SUCCESS:
+        raise SolverError("the bistrip boundary-value problem did not converge", status=status,
+                          iterations=iterations,
+                          hint="another initial guess (--guess-torsion, --guess-curvature), more --nodes, "
+                               "or a smaller force")
+    w = np.array(sol["x"]).ravel()
+    Xn = w[: tr.nx * tr.n_nodes].reshape(tr.n_nodes, tr.nx).T
+    Xc = w[tr.nx * tr.n_nodes:].reshape(tr.n_colloc, tr.nx).T
+    info = SolverInfo(status=status, success=True, iterations=iterations, wall_time_s=wall, nodes=int(nodes),
+                      extra={"method": f"collocation ({scheme}, degree {degree}) + IPOPT",
+                             "constraint_violation": float(np.max(np.abs(np.array(sol["g"])))),
+                             "solution_vector": None})
+    info = dataclasses.replace(info, extra={k: v for k, v in info.extra.items() if v is not None})
+    return assemble_result(s_nodes, Xn, applied_force, torsion_ends, parameters, info, build_strips,
+                           dense=lambda st: tr.mesh.interpolate(Xn, Xc, np.asarray(st) / L))
+
+
+def _flatten_bounds(lb, tr):
+    return np.concatenate([lb[:, : tr.n_nodes].ravel(order="F"), lb[:, tr.n_nodes:].ravel(order="F")])
+
+
+def _check_force(applied_force):
+    try:
+        force = np.array([float(v) for v in applied_force], dtype=float)
+    except (TypeError, ValueError):
+        raise SpecError("force", f"must be three numbers N1,N2,N3, got {applied_force!r}") from None
+    if force.shape != (3,) or not np.all(np.isfinite(force)):
+        raise SpecError("force", f"must be three finite numbers N1,N2,N3, got {applied_force!r}")
+    return force
+
+
+def check_admissible(s, X, parameters: BistripParameters):
+    """Raise GeometryError at the first station with κ ≤ |κgi| or α1 ≈ α2 (singular system)."""
+    kappa = X[0]
+    for i, g in enumerate(parameters.geodesic_curvatures):
+        bad = np.flatnonzero(kappa <= abs(g))
+        if bad.size:
+            raise GeometryError(f"geodesic curvature |kappa_g{i + 1}| = {abs(g):.6g} is above the crease "
+                                f"curvature {kappa[bad[0]]:.6g}", station=float(s[bad[0]]), field="curvature")
+    alpha = frame_angles(X, parameters)
+    gap = np.abs(np.sin(alpha[1] - alpha[0]))
+    bad = np.flatnonzero(gap < 1e-8)
+    if bad.size:
+        raise GeometryError("alpha1 = alpha2: the bistrip system is singular (it divides by sin(alpha2 - alpha1))",
+                            station=float(s[bad[0]]), field="geodesic_curvatures")
+    return alpha
+
+
+def assemble_result(s, X, applied_force, torsion_ends, parameters, info, build_strips=True, dense=None):
+    """Package a solved state X (8, n) at stations s: rebuild the crease and the strips."""
+    from symfold.frenet import integrate_frenet
+
+    alpha = check_admissible(s, X, parameters)
+    M = global_moment(X, parameters).T
+    if dense is None:
+        kappa_fn, tau_fn = X[0], X[2]
+    else:
+        def kappa_fn(si):
+            return float(dense(np.atleast_1d(si))[0, 0])
+
+        def tau_fn(si):
+            return float(dense(np.atleast_1d(si))[2, 0])
+    curve = integrate_frenet(s, kappa_fn, tau_fn)
+    report = {
+        "global_moment_start": M[0].tolist(),
+        "global_moment_end": M[-1].tolist(),
+        "torsion_range": [float(X[2].min()), float(X[2].max())],
+        "torsion_changes_sign": bool(X[2].min() < 0 < X[2].max()),
+        "curvature_range": [float(X[0].min()), float(X[0].max())],
+        "min_curvature_margin": float(X[0].min() - max(abs(g) for g in parameters.geodesic_curvatures)),
+        "projected_inflections": projected_inflections(curve.position),
+    }
+    surfaces_intersect, strips = False, ()
+    if build_strips:
+        surfaces_intersect, strips, strip_report = build_and_test_strips(curve, X, alpha, parameters)
+        report.update(strip_report)
+    return BistripResult(
+        s=np.asarray(s), curvature=X[0].copy(), curvature_derivative=X[1].copy(), torsion=X[2].copy(),
+        m12=X[3].copy(), m22=X[4].copy(), force=X[5:8].T.copy(), global_moment=M, alpha=alpha.T,
+        crease_xyz=curve.position, surfaces_intersect=bool(surfaces_intersect),
+        applied_force=tuple(float(v) for v in applied_force), torsion_ends=torsion_ends,
+        parameters=parameters, solver=info, report=report, strips=strips)
+
+
+# --------------------------------------------------------------------------------------------
+# shape features: S-shape (inflection of the projected crease)
+# --------------------------------------------------------------------------------------------
+def projected_inflections(points) -> int:
+    """Sign changes of the curvature of the crease projected on its best-fit plane (an S-shape has ≥ 1)."""
+    points = np.asarray(points, dtype=float)
+    centred = points - points.mean(axis=0)
+    _, _, vt = np.linalg.svd(centred, full_matrices=False)
+    xy = centred @ vt[:2].T
+    d1 = np.gradient(xy, axis=0)
+    d2 = np.gradient(d1, axis=0)
+    cross = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
+    speed = np.linalg.norm(d1, axis=1) ** 3
+    curvature = cross / np.maximum(speed, 1e-300)
+    scale = np.max(np.abs(curvature))
+    interior = curvature[2:-2]
+    significant = interior[np.abs(interior) > 1e-3 * scale]
+    return int(np.count_nonzero(np.diff(np.sign(significant)) != 0))
+
+
+# --------------------------------------------------------------------------------------------
+# strips and their intersection
+# --------------------------------------------------------------------------------------------
+def build_and_test_strips(curve, X, alpha, parameters):
+    """The two strips as narrow developable surfaces (symfold.fold.fold_flank); do they intersect?"""
+    from symfold import fold as fold_module
+    from symfold.curves import Arc
+
+    crease = fold_module.Crease.from_frenet(curve, X[1])
+    frame = np.stack([curve.normal, curve.binormal, curve.tangent], axis=1)  # rows D1, D2, D3
+    flanks = []
+    chosen = []
+    for index, side in enumerate(("left", "right")):
+        interface = Arc(curvature=parameters.geodesic_curvatures[index], length=parameters.length)
+        # the strip's surface normal d_i2 = −sin αi D1 + cos αi D2 (eq:framerela)
+        d2 = (-np.sin(alpha[index])[:, None] * frame[:, 0] + np.cos(alpha[index])[:, None] * frame[:, 1])
+        best = None
+        for sigma in (1, -1):
+            delta = -sigma if side == "left" else sigma
+            try:
+                flank = fold_module.fold_flank(crease, interface, None, side, sigma, delta,
+                                               points_per_generator=6, generator_length=parameters.strip_width)
+            except GeometryError:
+                continue
+            off_plane = float(np.max(np.abs(np.einsum("ij,ij->i", flank.generator, d2))))
+            if best is None or off_plane < best[0]:
+                best = (off_plane, flank, sigma, delta)
+        if best is None:
+            raise GeometryError(f"no admissible {side} strip for the solved crease", field="strip")
+        flanks.append(best[1])
+        chosen.append({"side": side, "sigma": best[2], "delta": best[3],
+                       "generator_off_tangent_plane": best[0]})
+    hit = flanks_intersect(flanks[0].vertices, flanks[1].vertices)
+    return hit, (flanks[0].vertices, flanks[1].vertices), {"strips": chosen}
+
+
+def _triangles(vertices):
+    """Triangles of a structured (n, m, 3) grid: two per quad; also the (i, j) index of each quad."""
+    n, m, _ = vertices.shape
+    i, j = np.meshgrid(np.arange(n - 1), np.arange(m - 1), indexing="ij")
+    i, j = i.ravel(), j.ravel()
+    a, b, c, d = vertices[i, j], vertices[i + 1, j], vertices[i + 1, j + 1], vertices[i, j + 1]
+    tris = np.concatenate([np.stack([a, b, c], 1), np.stack([a, c, d], 1)])
+    rows = np.concatenate([i, i])
+    cols = np.concatenate([j, j])
+    return tris, rows, cols
+
+
+def _segment_hits_triangle(p0, p1, tri, eps=1e-12):
+    """Möller–Trumbore for many segments against many triangles (broadcast); boolean array."""
+    v0, v1, v2 = tri[..., 0, :], tri[..., 1, :], tri[..., 2, :]
+    e1, e2 = v1 - v0, v2 - v0
+    direction = p1 - p0
+    h = np.cross(direction, e2)
+    a = np.einsum("...k,...k->...", e1, h)
+    ok = np.abs(a) > eps
+    f = np.where(ok, 1.0 / np.where(ok, a, 1.0), 0.0)
+    svec = p0 - v0
+    u = f * np.einsum("...k,...k->...", svec, h)
+    q = np.cross(svec, e1)
+    v = f * np.einsum("...k,...k->...", direction, q)
+    t = f * np.einsum("...k,...k->...", e2, q)
+    return ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (t >= 0) & (t <= 1)
+
+
+def flanks_intersect(left, right, crease_band: int = 1) -> bool:
+    """True if the two strips (n, m, 3) cross anywhere away from the shared crease.
+
+    Edges of each strip's triangles are tested against the other strip's triangles (a proper
+    triangle–triangle intersection always has an edge of one triangle crossing the other). Triangles
+    touching the crease row (j < crease_band) at nearby stations are skipped: there the strips meet
+    by construction.
+    """
+    tl, il, jl = _triangles(left)
+    tr_, ir, jr = _triangles(right)
+    # coarse rejection with bounding boxes
+    lo_l, hi_l = tl.min(axis=1), tl.max(axis=1)
+    lo_r, hi_r = tr_.min(axis=1), tr_.max(axis=1)
+    for start in range(0, tl.shape[0], 512):
+        sl = slice(start, start + 512)
+        overlap = np.all((lo_l[sl, None, :] <= hi_r[None, :, :]) & (lo_r[None, :, :] <= hi_l[sl, None, :]), axis=2)
+        near_crease = (jl[sl, None] < crease_band) & (jr[None, :] < crease_band) & \
+            (np.abs(il[sl, None] - ir[None, :]) <= 1)
+        candidates = np.argwhere(overlap & ~near_crease)
+        if candidates.size == 0:
+            continue
+        A = tl[sl][candidates[:, 0]]
+        B = tr_[candidates[:, 1]]
+        for k in range(3):
+            if np.any(_segment_hits_triangle(A[:, k], A[:, (k + 1) % 3], B)):
+                return True
+            if np.any(_segment_hits_triangle(B[:, k], B[:, (k + 1) % 3], A)):
+                return True
+    return False

@@ -1,0 +1,429 @@
+"""Euler buckling of the degenerate curved-crease origami as energy minimisation (Section 3.2, eq:eP1, eq:eP2).
+
+The crease of two mirror-image reference arcs (geodesic curvature κg, arc angle θ, length θ/κg) is a
+space curve with curvature κ = sqrt(κg² + κn²). Its Sadowsky energy E = ∫ D ω (1 + t²)² κn² ds (both
+flanks, t = cot β the generator field) is minimised over the crease shape subject to
+
+* the Frenet–Serret kinematics of position and frame (eq:frenet), with the torsion tied to the normal
+  curvature and the generator field, τ = κg κn'/κ² − t κn (derivations/mechanics.py, regular form);
+* pinned ends free to rotate: r(0) = 0 with the reference frame at s = 0 (this removes the rigid
+  motions) and the end-to-end distance |r(L)| = c0 − δy, c0 = 2 sin(θ/2)/κg the reference chord;
+* the mode: ``overlaid`` (torsion free), ``symmetric`` (τ ≡ 0, planar crease), ``circular``
+  (κn constant, τ = t = 0).
+
+Regular unknowns: the signed normal curvature κn is a state (κn' = q a control) and the generator field
+t = cot β a control, so the energy density is a polynomial and nothing is 0/0 at the flat state κn = 0;
+the torsion is eliminated (overlaid) or the generator relation t κn = κg κn'/κ² is a constraint
+(symmetric). Direct collocation on :class:`symfold.collocation.Mesh`, IPOPT with the exact Hessian.
+
+Units inside the NLP: D ω = κg = 1, so energies are in D ω κg and the shortening in 1/κg. The
+critical load P = c π D ω κg² is lim δy→0 dE/dδy, which is the multiplier λ of the shortening
+constraint; E(δy) = P δy + O(δy²) and λ(δy) = P + O(δy), so 2E/δy − λ = P + O(δy²) removes the
+leading bias (checked by a second solve at half the shortening).
+"""
+from __future__ import annotations
+
+import functools
+import math
+import time
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from symfold.collocation import SCHEMES, Mesh
+from symfold.errors import SolverError, SpecError
+from symfold.results import SolverInfo, jsonable, to_json
+
+MODES = ("overlaid", "symmetric", "circular")
+STATE_SIZE = 13  # r (3), t (3), n (3), b (3), κn
+DEFAULT_NODES = 40
+DEFAULT_SHORTENING = 1e-3
+
+
+def _generated():
+    from symfold.generated import mechanics as generated_mechanics
+
+    return generated_mechanics
+
+
+def _validate(mode, arc_angle_deg, nodes, degree, scheme):
+    if mode not in MODES:
+        raise SpecError("mode", f"must be one of {', '.join(MODES)}, got {mode!r}")
+    try:
+        angle = float(arc_angle_deg)
+    except (TypeError, ValueError):
+        raise SpecError("arc_angle", f"must be a number of degrees, got {arc_angle_deg!r}") from None
+    if not (math.isfinite(angle) and 0.0 < angle < 360.0):
+        raise SpecError("arc_angle", f"must lie strictly between 0 and 360 degrees, got {arc_angle_deg!r}")
+    if isinstance(nodes, bool) or not isinstance(nodes, (int, np.integer)) or not (4 <= nodes <= 5000):
+        raise SpecError("nodes", f"must be an integer number of mesh intervals from 4 to 5000, got {nodes!r}")
+    if isinstance(degree, bool) or not isinstance(degree, (int, np.integer)) or not (1 <= degree <= 9):
+        raise SpecError("degree", f"must be an integer collocation degree from 1 to 9, got {degree!r}")
+    if scheme not in SCHEMES:
+        raise SpecError("scheme", f"must be one of {', '.join(SCHEMES)}, got {scheme!r}")
+    return angle
+
+
+def reference_chord(arc_angle_deg: float) -> float:
+    """Chord 2 sin(θ/2)/κg of the reference arc (κg = 1)."""
+    return 2.0 * math.sin(math.radians(arc_angle_deg) / 2.0)
+
+
+@dataclass(frozen=True)
+class CreaseNLP:
+    """The finite-shortening energy-minimisation NLP of one mode (no small-deformation simplification)."""
+
+    mode: str
+    arc_angle_deg: float
+    mesh: Mesh
+    w: ca.SX
+    shortening: ca.SX
+    energy: ca.SX
+    g: ca.SX
+    lbg: np.ndarray
+    ubg: np.ndarray
+    lbw: np.ndarray
+    ubw: np.ndarray
+    shortening_constraint_index: int
+    controls: tuple = ()
+    layout: dict = field(default_factory=dict, repr=False)
+
+    # ------------------------------------------------------------------ unpacking
+    def _split(self, w):
+        w = np.asarray(w, dtype=float).ravel()
+        N, d, nu = self.mesh.intervals, self.mesh.degree, len(self.controls)
+        a = STATE_SIZE * (N + 1)
+        b = a + STATE_SIZE * N * d
+        x_nodes = w[:a].reshape(N + 1, STATE_SIZE).T
+        x_colloc = w[a:b].reshape(N * d, STATE_SIZE).T
+        u = w[b:].reshape(N * d, nu).T if nu else np.zeros((0, N * d))
+        return x_nodes, x_colloc, u
+
+    def _pack(self, x_nodes, x_colloc, u):
+        parts = [np.asarray(x_nodes).T.ravel(), np.asarray(x_colloc).T.ravel()]
+        if len(self.controls):
+            parts.append(np.asarray(u).T.ravel())
+        return np.concatenate(parts)
+
+    def decode(self, w) -> dict:
+        """Crease fields at the collocation stations (and the states at the mesh points) from ``w``."""
+        x_nodes, x_colloc, u = self._split(w)
+        s = self.mesh.collocation_stations.ravel()
+        kn = x_colloc[12]
+        q = u[0] if "normal_curvature_derivative" in self.controls else np.zeros_like(kn)
+        t = u[1] if "generator_cot_beta" in self.controls else np.zeros_like(kn)
+        if self.mode == "overlaid":
+            kappa, tau = _curvature_torsion_numeric(kn, q, t)
+        else:
+            kappa = np.sqrt(1.0 + kn**2)
+            tau = np.zeros_like(kn)
+        return {
+            "s": s,
+            "normal_curvature": kn,
+            "normal_curvature_derivative": q,
+            "torsion": tau,
+            "generator_cot_beta": t,
+            "curvature": kappa,
+            "crease_xyz": x_colloc[0:3].T.copy(),
+            "s_nodes": self.mesh.nodes,
+            "crease_xyz_nodes": x_nodes[0:3].T.copy(),
+            "normal_curvature_nodes": x_nodes[12].copy(),
+            "frame_nodes": x_nodes[3:12].T.reshape(-1, 3, 3).copy(),
+        }
+
+    # ------------------------------------------------------------------ initial guess
+    def initial_guess(self, shortening: float) -> np.ndarray:
+        """A buckled guess of this mode whose end shortening is close to ``shortening``."""
+        shortening = float(shortening)
+        if not (math.isfinite(shortening) and 0.0 < shortening < reference_chord(self.arc_angle_deg)):
+            raise SpecError("shortening", f"must lie between 0 and the reference chord, got {shortening!r}")
+        amplitude = 0.5 * math.sqrt(shortening)
+        w = None
+        for _ in range(3):
+            w, achieved = self._guess_with_amplitude(amplitude)
+            if achieved <= 0:
+                break
+            ratio = shortening / achieved
+            amplitude *= math.sqrt(ratio)
+            if abs(ratio - 1.0) < 2e-2:
+                break
+        return w
+
+    def _guess_with_amplitude(self, amplitude):
+        mesh = self.mesh
+        L = mesh.length
+        s_nodes = mesh.nodes
+        s_colloc = mesh.collocation_stations.ravel()
+
+        def profile(s):
+            x = np.pi * s / L
+            if self.mode == "overlaid":
+                return amplitude * np.sin(x), amplitude * np.pi / L * np.cos(x), np.zeros_like(s)
+            if self.mode == "symmetric":
+                kn = amplitude * (1.0 + 0.5 * np.sin(x) ** 2)
+                q = amplitude * 0.5 * np.pi / L * np.sin(2 * x)
+                return kn, q, q / ((1.0 + kn**2) * kn)
+            return amplitude * np.ones_like(s), np.zeros_like(s), np.zeros_like(s)
+
+        # classical Runge–Kutta through every mesh and collocation station (2 substeps between stations)
+        stations = np.unique(np.concatenate([s_nodes, s_colloc]))
+        substeps = 2
+        fine = np.concatenate([np.linspace(a, b, 2 * substeps + 1)[:-1] for a, b in zip(stations[:-1], stations[1:])]
+                              + [stations[-1:]])
+        kn_f, q_f, t_f = profile(fine)
+        kappa_f = np.sqrt(1.0 + kn_f**2)
+        tau_f = (q_f - t_f * kn_f * (1.0 + kn_f**2)) / (1.0 + kn_f**2) if self.mode == "overlaid" else 0.0 * kn_f
+
+        def rhs(i, y):
+            k, w = kappa_f[i], tau_f[i]
+            return np.concatenate([y[3:6], k * y[6:9], -k * y[3:6] + w * y[9:12], -w * y[6:9]])
+
+        y = np.array([0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1], dtype=float)
+        frames = {float(stations[0]): y.copy()}
+        index = 0
+        for b in stations[1:]:
+            for _ in range(substeps):
+                h = fine[index + 2] - fine[index]
+                k1 = rhs(index, y)
+                k2 = rhs(index + 1, y + h / 2 * k1)
+                k3 = rhs(index + 1, y + h / 2 * k2)
+                k4 = rhs(index + 2, y + h * k3)
+                y = y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+                index += 2
+            frames[float(b)] = y.copy()
+
+        def states(s):
+            kn, q, t = profile(s)
+            geo = np.stack([frames[float(si)] for si in s], axis=1)
+            return np.vstack([geo, kn[None, :]]), q, t
+
+        x_nodes, _, _ = states(s_nodes)
+        x_colloc, q, t = states(s_colloc)
+        u = []
+        if "normal_curvature_derivative" in self.controls:
+            u.append(q)
+        if "generator_cot_beta" in self.controls:
+            u.append(t)
+        u = np.vstack(u) if u else np.zeros((0, s_colloc.size))
+        end = x_nodes[0:3, -1]
+        achieved = reference_chord(self.arc_angle_deg) - float(np.linalg.norm(end))
+        return self._pack(x_nodes, x_colloc, u), achieved
+
+
+def _curvature_torsion_numeric(kn, q, t):
+    fn = _generated().crease_curvature_torsion()
+    kappa, tau = fn(1.0, ca.DM(kn).T, ca.DM(q).T, ca.DM(t).T)
+    return np.asarray(kappa).ravel(), np.asarray(tau).ravel()
+
+
+def build_crease_nlp(mode, arc_angle_deg=180.0, nodes=DEFAULT_NODES, degree=3, scheme="legendre") -> CreaseNLP:
+    """Transcribe the buckling problem of ``mode`` by direct collocation (``nodes`` mesh intervals)."""
+    angle = _validate(mode, arc_angle_deg, nodes, degree, scheme)
+    gen = _generated()
+    length = math.radians(angle)  # κg = 1
+    mesh = Mesh(intervals=int(nodes), degree=int(degree), scheme=scheme, length=length)
+    N, d = mesh.intervals, mesh.degree
+    controls = {"overlaid": ("normal_curvature_derivative", "generator_cot_beta"),
+                "symmetric": ("normal_curvature_derivative", "generator_cot_beta"),
+                "circular": ()}[mode]
+    nu = len(controls)
+
+    X_nodes = ca.SX.sym("x_nodes", STATE_SIZE, N + 1)
+    X_colloc = ca.SX.sym("x_colloc", STATE_SIZE, N * d)
+    U = ca.SX.sym("u", nu, N * d) if nu else ca.SX(0, N * d)
+    shortening = ca.SX.sym("shortening")
+
+    # per-point right-hand side, energy density and path constraint, mapped over the collocation points
+    x = ca.SX.sym("x", STATE_SIZE)
+    u = ca.SX.sym("u", nu) if nu else ca.SX(0, 1)
+    kn = x[12]
+    density_fn = gen.crease_energy_density()
+    frenet_fn = gen.crease_frenet_rhs()
+    if mode == "overlaid":
+        q, t = u[0], u[1]
+        kappa, tau = gen.crease_curvature_torsion()(1.0, kn, q, t)
+        path = ca.SX(0, 1)
+    elif mode == "symmetric":
+        q, t = u[0], u[1]
+        kappa, _ = gen.crease_curvature_torsion()(1.0, kn, q, t)
+        tau = ca.SX(0)
+        path = gen.generator_field_residual()(1.0, kn, q, 0.0, t)
+    else:
+        q, t = ca.SX(0), ca.SX(0)
+        kappa, _ = gen.crease_curvature_torsion()(1.0, kn, 0.0, 0.0)
+        tau = ca.SX(0)
+        path = ca.SX(0, 1)
+    rhs = ca.vertcat(frenet_fn(x[0:12], kappa, tau), q)
+    point = ca.Function("crease_point", [x, u], [rhs, density_fn(kn, t, 1.0, 1.0), path])
+    mapped = point.map(N * d)
+    F, density, path_values = mapped(X_colloc, U)
+
+    defects = mesh.defects(X_nodes, X_colloc, F)
+    energy = mesh.integral(density)
+    end = X_nodes[0:3, N]
+    chord = reference_chord(angle)
+    shortening_row = ca.sqrt(ca.sumsqr(end)) - (chord - shortening)
+
+    g_parts = [defects]
+    if path_values.numel():
+        g_parts.append(ca.vec(path_values))
+    g_parts.append(shortening_row)
+    g = ca.vertcat(*g_parts)
+    ng = g.shape[0]
+
+    w = ca.vertcat(ca.vec(X_nodes), ca.vec(X_colloc), ca.vec(U))
+    nw = w.shape[0]
+    lbw = -np.inf * np.ones(nw)
+    ubw = np.inf * np.ones(nw)
+    start = np.array([0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1], dtype=float)
+    lbw[:12] = start
+    ubw[:12] = start
+    layout = {"nodes": (0, STATE_SIZE * (N + 1)),
+              "colloc": (STATE_SIZE * (N + 1), STATE_SIZE * (N + 1 + N * d)),
+              "controls": (STATE_SIZE * (N + 1 + N * d), nw)}
+    return CreaseNLP(mode=mode, arc_angle_deg=angle, mesh=mesh, w=w, shortening=shortening,
+                     energy=energy, g=g, lbg=np.zeros(ng), ubg=np.zeros(ng), lbw=lbw, ubw=ubw,
+                     shortening_constraint_index=ng - 1, controls=controls, layout=layout)
+
+
+# ---------------------------------------------------------------------- solving
+IPOPT_OPTIONS = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.tol": 1e-12,
+                 "ipopt.max_iter": 200}
+
+
+@functools.lru_cache(maxsize=32)
+def _cached_problem(mode, arc_angle_deg, nodes, degree, scheme):
+    nlp = build_crease_nlp(mode, arc_angle_deg, nodes, degree, scheme)
+    solver = ca.nlpsol(f"buckling_{mode}", "ipopt", {"x": nlp.w, "p": nlp.shortening, "f": nlp.energy, "g": nlp.g},
+                       {"expand": True, **IPOPT_OPTIONS})
+    return nlp, solver
+
+
+@dataclass(frozen=True)
+class ShorteningSolve:
+    """One solve at a prescribed shortening: energy, multiplier, and the decoded crease."""
+
+    shortening: float
+    energy: float
+    multiplier: float
+    status: str
+    iterations: int
+    constraint_violation: float
+    w: np.ndarray = field(repr=False)
+
+
+def solve_shortening(nlp: CreaseNLP, solver, shortening: float, w0=None) -> ShorteningSolve:
+    """Minimise the energy at one end shortening; raise SolverError unless IPOPT converged."""
+    w0 = nlp.initial_guess(shortening) if w0 is None else w0
+    result = solver(x0=w0, p=shortening, lbx=nlp.lbw, ubx=nlp.ubw, lbg=nlp.lbg, ubg=nlp.ubg)
+    stats = solver.stats()
+    status = str(stats.get("return_status", "unknown"))
+    iterations = int(stats.get("iter_count", -1))
+    w = np.asarray(result["x"]).ravel()
+    g = np.asarray(result["g"]).ravel()
+    violation = float(np.max(np.abs(g - nlp.lbg))) if g.size else 0.0
+    if not stats.get("success", False) or violation > 1e-8:
+        raise SolverError(f"IPOPT did not converge for the {nlp.mode} mode at shortening {shortening:g} "
+                          f"(max constraint violation {violation:.2e})", status=status, iterations=iterations,
+                          hint="more nodes (--nodes), a smaller shortening, or another scheme/degree")
+    return ShorteningSolve(shortening=float(shortening), energy=float(result["f"]),
+                           multiplier=float(np.asarray(result["lam_g"]).ravel()[nlp.shortening_constraint_index]),
+                           status=status, iterations=iterations, constraint_violation=violation, w=w)
+
+
+def load_estimate(solve: ShorteningSolve) -> float:
+    """P ≈ 2E/δy − λ: E = Pδy + O(δy²) and λ = dE/dδy = P + O(δy) cancel the first-order bias."""
+    return 2.0 * solve.energy / solve.shortening - solve.multiplier
+
+
+@dataclass(frozen=True)
+class BucklingResult:
+    """Critical load P = c π D ω κg² of one mode, the crease at buckling and how the solve went."""
+
+    mode: str
+    arc_angle_deg: float
+    load_coefficient: float
+    s: np.ndarray
+    normal_curvature: np.ndarray
+    torsion: np.ndarray
+    generator_cot_beta: np.ndarray
+    curvature: np.ndarray
+    crease_xyz: np.ndarray
+    shortening: float
+    energy_ratio_coefficient: float
+    multiplier_coefficient: float
+    solver: SolverInfo
+
+    def to_dict(self):
+        return {f: getattr(self, f) for f in self.__dataclass_fields__}
+
+    def to_json(self, indent: int | None = 2) -> str:
+        return to_json(self, indent=indent)
+
+
+def _order(scheme, degree):
+    return 2 * degree if scheme == "legendre" else 2 * degree - 1
+
+
+def _check_mode_shape(nlp: CreaseNLP, decoded: dict):
+    """Reject solutions that are not a buckled crease of the requested mode."""
+    kn = decoded["normal_curvature"]
+    amplitude = float(np.max(np.abs(kn)))
+    if not np.all(np.isfinite(kn)) or amplitude <= 0:
+        raise SolverError(f"the {nlp.mode} solve returned no buckled crease", status="invalid_mode_shape",
+                          hint="a smaller shortening or more nodes")
+    if nlp.mode == "overlaid" and float(np.max(np.abs(decoded["torsion"]))) < 1e-3 * amplitude:
+        raise SolverError("the overlaid solve converged to a torsion-free (planar) crease", status="invalid_mode_shape",
+                          hint="another initial guess or more nodes")
+    if nlp.mode == "circular" and float(np.ptp(kn)) > 1e-8 * amplitude:
+        raise SolverError("the circular solve has a non-constant normal curvature", status="invalid_mode_shape")
+
+
+def critical_load(mode, arc_angle_deg=180.0, nodes=DEFAULT_NODES, degree=3, scheme="legendre",
+                  shortening=DEFAULT_SHORTENING, estimate_error=True) -> BucklingResult:
+    """Critical load coefficient c (P = c π D ω κg²) of ``mode`` (eq:eP1, eq:eP2): lim δy→0 dE/dδy.
+
+    Solves at ``shortening`` and at half of it (the bias of 2E/δy − λ is O(δy²)); with
+    ``estimate_error`` also on a mesh of half the intervals, for the discretisation error of c.
+    """
+    angle = _validate(mode, arc_angle_deg, nodes, degree, scheme)
+    shortening = float(shortening)
+    if not (math.isfinite(shortening) and 0.0 < shortening <= 0.05 * reference_chord(angle)):
+        raise SpecError("shortening", f"must be positive and at most 5% of the reference chord, got {shortening!r}")
+    start = time.perf_counter()
+    nlp, solver = _cached_problem(mode, angle, int(nodes), int(degree), scheme)
+    first = solve_shortening(nlp, solver, shortening)
+    half = solve_shortening(nlp, solver, shortening / 2.0, w0=None)
+    iterations = first.iterations + half.iterations
+    c_first = load_estimate(first) / math.pi
+    c_half = load_estimate(half) / math.pi
+    # 2E/δy − λ = P + O(δy²): extrapolate the two shortenings in δy²
+    c = (4.0 * c_half - c_first) / 3.0
+    shortening_bias = abs(c_half - c_first) / 3.0
+    discretisation = None
+    coarse_c = None
+    if estimate_error and nodes >= 8:
+        coarse_nlp, coarse_solver = _cached_problem(mode, angle, int(nodes) // 2, int(degree), scheme)
+        coarse = solve_shortening(coarse_nlp, coarse_solver, shortening / 2.0)
+        iterations += coarse.iterations
+        coarse_c = load_estimate(coarse) / math.pi
+        p = _order(scheme, degree)
+        discretisation = abs(c_half - coarse_c) / (2.0 ** p - 1.0)
+    decoded = nlp.decode(first.w)
+    _check_mode_shape(nlp, decoded)
+    wall = time.perf_counter() - start
+    extra = {"degree": int(degree), "scheme": scheme, "mesh_intervals": int(nodes),
+             "shortening_bias_estimate": shortening_bias,
+             "discretisation_error_estimate": discretisation,
+             "coarse_mesh_load_coefficient": coarse_c,
+             "constraint_violation": max(first.constraint_violation, half.constraint_violation),
+             "load_coefficient_at_shortening": c_first, "load_coefficient_at_half_shortening": c_half}
+    info = SolverInfo(status=first.status, success=True, iterations=iterations, wall_time_s=wall,
+                      nodes=int(nodes), extra=extra)
+    return BucklingResult(mode=mode, arc_angle_deg=angle, load_coefficient=c, s=decoded["s"],
+                          normal_curvature=decoded["normal_curvature"], torsion=decoded["torsion"],
+                          generator_cot_beta=decoded["generator_cot_beta"], curvature=decoded["curvature"],
+                          crease_xyz=decoded["crease_xyz"], shortening=shortening,
+                          energy_ratio_coefficient=first.energy / shortening / math.pi,
+                          multiplier_coefficient=first.multiplier / math.pi, solver=info)

@@ -1,0 +1,633 @@
+"""Curves of the reference plane (interfaces R1, R2 and outer boundaries R̄1, R̄2) and the deformed crease.
+
+Every planar curve is parameterised by arclength s ∈ [0, length] and gives its point, unit tangent,
+signed geodesic curvature κg = N̂·(R'×R'') with N̂ = e3, the derivative dκg/ds, and the ray
+intersection of eq:udomain. Sampled curves are smooth scipy splines reparameterised by arclength
+(Gauss–Legendre quadrature for the arclength, Newton's method for its inverse). The deformed crease
+r(s) is built either from sampled points (eq:basis, eq:torsion) or from curvature and torsion
+(eq:frenet, through ``symfold.frenet.integrate_frenet``).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.interpolate import CubicSpline, make_interp_spline, make_splprep
+
+from symfold.errors import GeometryError
+
+__all__ = [
+    "PlanarCurve", "Arc", "Segment", "Offset", "Sampled",
+    "crease_from_points", "crease_from_curvature_torsion",
+]
+
+_GAUSS_NODES, _GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(12)
+
+
+def _cross2(a, b):
+    """z-component of the cross product of 2D vectors (rows)."""
+    return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+
+
+def _left_normal(tangent):
+    """N̂ × T: the tangent rotated by +90° (the side of the left strip)."""
+    return np.stack([-tangent[..., 1], tangent[..., 0]], axis=-1)
+
+
+def _as_stations(s):
+    return np.atleast_1d(np.asarray(s, dtype=float))
+
+
+class PlanarCurve:
+    """An arclength-parameterised curve R(s), s ∈ [0, length], in the reference plane (z = 0)."""
+
+    length: float
+
+    def point(self, s) -> np.ndarray:
+        """R(s) as an (n, 2) array."""
+        raise NotImplementedError
+
+    def tangent(self, s) -> np.ndarray:
+        """Unit tangent T = R'(s) as an (n, 2) array."""
+        raise NotImplementedError
+
+    def curvature(self, s) -> np.ndarray:
+        """Signed geodesic curvature κg = N̂·(R'×R'') (positive when turning left)."""
+        raise NotImplementedError
+
+    def curvature_derivative(self, s) -> np.ndarray:
+        """dκg/ds."""
+        raise NotImplementedError
+
+    def curvature_second_derivative(self, s) -> np.ndarray:
+        """d²κg/ds² (β' of eq:threshold needs α'', hence κg'')."""
+        raise NotImplementedError
+
+    def normal(self, s) -> np.ndarray:
+        """Left unit normal N̂ × T (the left strip lies on this side of its interface)."""
+        return _left_normal(self.tangent(s))
+
+    def _polyline_segments(self) -> int:
+        """Number of chords for the coarse ray search: enough that each chord turns < 0.02 rad."""
+        probe = np.linspace(0.0, self.length, 1025)
+        turning = float(np.trapezoid(np.abs(self.curvature(probe)), probe))
+        return int(min(20000, max(256, math.ceil(turning / 0.02))))
+
+    def intersect_rays(self, origins, directions):
+        """Smallest u > 0 with origin + u·direction = R(s̃), for each ray (eq:udomain).
+
+        Returns ``(u, s_tilde)``, each (n,), NaN where the ray misses the curve. ``u`` is measured in
+        units of |direction| (pass unit directions to get lengths). A coarse search over chords of
+        the curve finds the first crossing; Newton's method on (u, s̃) then solves the exact equation.
+        """
+        origins, directions = self._check_rays(origins, directions)
+        return self._generic_intersect(origins, directions)
+
+    # -- shared machinery -------------------------------------------------------------------------
+    @staticmethod
+    def _check_rays(origins, directions):
+        origins = np.atleast_2d(np.asarray(origins, dtype=float))
+        directions = np.atleast_2d(np.asarray(directions, dtype=float))
+        if origins.shape[-1] != 2 or directions.shape[-1] != 2:
+            raise GeometryError("ray origins and directions must be (n, 2) arrays", field="rays")
+        origins, directions = np.broadcast_arrays(origins, directions)
+        return origins, directions
+
+    def _generic_intersect(self, origins, directions):
+        n = origins.shape[0]
+        u_out = np.full(n, np.nan)
+        s_out = np.full(n, np.nan)
+        if n == 0:
+            return u_out, s_out
+        segments = self._polyline_segments()
+        s_nodes = np.linspace(0.0, self.length, segments + 1)
+        nodes = self.point(s_nodes)
+        start, edge = nodes[:-1], np.diff(nodes, axis=0)
+        scale = max(self.length, float(np.max(np.abs(nodes))), 1e-300)
+        chunk = max(1, int(2_000_000 // segments))
+        for lo in range(0, n, chunk):
+            o = origins[lo:lo + chunk, None, :]
+            d = directions[lo:lo + chunk, None, :]
+            denom = _cross2(d, edge[None])
+            rel = start[None] - o
+            with np.errstate(divide="ignore", invalid="ignore"):
+                u = _cross2(rel, edge[None]) / denom
+                lam = _cross2(rel, d) / denom
+            dnorm = np.linalg.norm(d, axis=-1)
+            ok = (np.abs(denom) > 1e-300) & (lam >= -1e-12) & (lam <= 1 + 1e-12) & (u * dnorm > 1e-12 * scale)
+            u = np.where(ok, u, np.inf)
+            j = np.argmin(u, axis=1)
+            u_best = u[np.arange(u.shape[0]), j]
+            hit = np.isfinite(u_best)
+            lam_best = np.clip(lam[np.arange(u.shape[0]), j], 0.0, 1.0)
+            s_guess = s_nodes[j] + lam_best * (s_nodes[j + 1] - s_nodes[j])
+            u_new, s_new = self._newton_rays(origins[lo:lo + chunk][hit], directions[lo:lo + chunk][hit],
+                                             u_best[hit], s_guess[hit], scale)
+            idx = np.arange(lo, lo + u.shape[0])[hit]
+            u_out[idx], s_out[idx] = u_new, s_new
+        return u_out, s_out
+
+    def _newton_rays(self, o, d, u, s, scale):
+        """Solve o + u d − R(s) = 0 for (u, s) from a close guess; keeps s in [0, length]."""
+        u = u.copy()
+        s = s.copy()
+        for _ in range(30):
+            residual = o + u[:, None] * d - self.point(s)
+            t = self.tangent(s)
+            det = _cross2(d, -t)  # Jacobian [d, −T]
+            safe = np.abs(det) > 1e-14
+            du = np.where(safe, _cross2(-residual, -t) / np.where(safe, det, 1.0), 0.0)
+            ds = np.where(safe, _cross2(d, -residual) / np.where(safe, det, 1.0), 0.0)
+            u += du
+            s = np.clip(s + ds, 0.0, self.length)
+            if np.all(np.abs(du) + np.abs(ds) < 1e-14 * scale):
+                break
+        residual = np.linalg.norm(o + u[:, None] * d - self.point(s), axis=1)
+        bad = (residual > 1e-9 * scale) | (u <= 0)
+        u[bad] = np.nan
+        s[bad] = np.nan
+        return u, s
+
+
+class Arc(PlanarCurve):
+    """A circular arc of signed curvature κg (κg = 0: a straight segment) from ``start`` at ``heading``."""
+
+    def __init__(self, curvature: float, length: float, start=(0.0, 0.0), heading: float = 0.0):
+        self.kappa = float(curvature)
+        self.length = float(length)
+        self.start = np.asarray(start, dtype=float).reshape(2)
+        self.heading = float(heading)
+        if not (math.isfinite(self.kappa) and math.isfinite(self.length) and math.isfinite(self.heading)
+                and np.all(np.isfinite(self.start))):
+            raise GeometryError("arc parameters must be finite numbers", field="arc")
+        if self.length <= 0:
+            raise GeometryError(f"arc length must be positive, got {self.length}", field="length")
+
+    def __repr__(self):
+        return f"Arc(curvature={self.kappa}, length={self.length}, start={tuple(self.start)}, heading={self.heading})"
+
+    def point(self, s):
+        s = _as_stations(s)
+        half = 0.5 * self.kappa * s
+        chord = s * np.sinc(half / np.pi)  # s·sin(κs/2)/(κs/2), exact also for κ = 0
+        angle = self.heading + half
+        return self.start + chord[:, None] * np.stack([np.cos(angle), np.sin(angle)], axis=-1)
+
+    def tangent(self, s):
+        angle = self.heading + self.kappa * _as_stations(s)
+        return np.stack([np.cos(angle), np.sin(angle)], axis=-1)
+
+    def curvature(self, s):
+        return np.full(_as_stations(s).shape, self.kappa)
+
+    def curvature_derivative(self, s):
+        return np.zeros(_as_stations(s).shape)
+
+    def curvature_second_derivative(self, s):
+        return np.zeros(_as_stations(s).shape)
+
+    def intersect_rays(self, origins, directions):
+        """Closed-form ray–circle (or ray–line) intersection, the first one with 0 ≤ s̃ ≤ length."""
+        origins, directions = self._check_rays(origins, directions)
+        if abs(self.kappa) * self.length < 1e-3:
+            return self._generic_intersect(origins, directions)
+        radius = 1.0 / abs(self.kappa)
+        centre = self.start + self.normal(0.0)[0] / self.kappa
+        rel = origins - centre
+        a = np.einsum("ij,ij->i", directions, directions)
+        b = np.einsum("ij,ij->i", directions, rel)
+        c = np.einsum("ij,ij->i", rel, rel) - radius ** 2
+        disc = b * b - a * c
+        root = np.sqrt(np.where(disc >= 0, disc, np.nan))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            # numerically stable pair of roots
+            q = -(b + np.copysign(root, b))
+            candidates = np.stack([q / a, c / q], axis=1)
+        v0 = self.start - centre
+        best_u = np.full(origins.shape[0], np.nan)
+        best_s = np.full(origins.shape[0], np.nan)
+        tol = 1e-10 * self.length
+        for k in range(2):
+            u = candidates[:, k]
+            p = origins + u[:, None] * directions - centre
+            swept = np.arctan2(_cross2(v0, p), np.einsum("j,ij->i", v0, p))
+            if self.kappa < 0:
+                swept = -swept
+            swept = np.mod(swept, 2 * np.pi)
+            # points just before the start map to ~2π: treat them as s slightly negative
+            swept = np.where(swept > 2 * np.pi - tol / radius, swept - 2 * np.pi, swept)
+            s = swept * radius
+            dnorm = np.sqrt(a)
+            ok = np.isfinite(u) & (u * dnorm > 1e-12 * self.length) & (s >= -tol) & (s <= self.length + tol)
+            better = ok & ~(best_u <= u)
+            best_u = np.where(better, u, best_u)
+            best_s = np.where(better, np.clip(s, 0.0, self.length), best_s)
+        return best_u, best_s
+
+
+class Segment(Arc):
+    """A straight segment of the given length from ``start`` at ``heading``."""
+
+    def __init__(self, length: float, start=(0.0, 0.0), heading: float = 0.0):
+        super().__init__(0.0, length, start, heading)
+
+    def __repr__(self):
+        return f"Segment(length={self.length}, start={tuple(self.start)}, heading={self.heading})"
+
+    def intersect_rays(self, origins, directions):
+        """Closed-form ray–segment intersection."""
+        origins, directions = self._check_rays(origins, directions)
+        t0 = self.tangent(0.0)[0]
+        rel = self.start - origins
+        denom = _cross2(directions, np.broadcast_to(t0, directions.shape))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            u = _cross2(rel, np.broadcast_to(t0, rel.shape)) / denom
+            s = _cross2(rel, directions) / denom
+        tol = 1e-10 * self.length
+        ok = (np.abs(denom) > 1e-14) & (u * np.linalg.norm(directions, axis=1) > 1e-12 * self.length) \
+            & (s >= -tol) & (s <= self.length + tol)
+        return np.where(ok, u, np.nan), np.where(ok, np.clip(s, 0.0, self.length), np.nan)
+
+
+class _ArclengthSpline:
+    """A parametric scipy spline P(t) in d dimensions with its arclength σ(t) and the inverse t(σ)."""
+
+    def __init__(self, points, smoothing: float = 0.0, degree: int = 5, field: str = "points"):
+        points = np.asarray(points, dtype=float)
+        if points.ndim != 2 or points.shape[0] < 4:
+            raise GeometryError("need at least 4 sampled points as an (k, d) array", field=field)
+        if not np.all(np.isfinite(points)):
+            bad = int(np.flatnonzero(~np.all(np.isfinite(points), axis=1))[0])
+            raise GeometryError(f"sampled point {bad} is not finite", field=field)
+        chords = np.linalg.norm(np.diff(points, axis=0), axis=1)
+        scale = float(np.max(chords)) if chords.size else 0.0
+        if np.any(chords <= 1e-12 * max(scale, 1e-300)):
+            bad = int(np.flatnonzero(chords <= 1e-12 * max(scale, 1e-300))[0])
+            raise GeometryError(f"sampled points {bad} and {bad + 1} coincide", field=field)
+        degree = int(degree)
+        if points.shape[0] <= degree:
+            degree = 3
+        t = np.concatenate([[0.0], np.cumsum(chords)])
+        if smoothing and smoothing > 0:
+            spline, t = make_splprep(points.T, u=t, k=degree, s=float(smoothing))
+            self._spline = spline
+        else:
+            spline = make_interp_spline(t, points, k=degree)
+            self._spline = spline
+        self.degree = degree
+        self.smoothing = float(smoothing or 0.0)
+        self.dim = points.shape[1]
+        self.t_end = float(t[-1])
+        # arclength at the distinct knots by Gauss–Legendre quadrature of |P'(t)|
+        knots = np.unique(np.concatenate([self._spline.t, t]))
+        knots = knots[(knots >= 0.0) & (knots <= self.t_end)]
+        self._knots = knots
+        self._sigma_knots = np.concatenate([[0.0], np.cumsum(self._quad(knots[:-1], knots[1:]))])
+        self.length = float(self._sigma_knots[-1])
+
+    def derivative(self, t, order=0):
+        """d^order P / dt^order at parameters t, as (n, d)."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        if self.smoothing:
+            return np.asarray(self._spline(t, order)).T.reshape(t.size, self.dim)
+        return np.asarray(self._spline(t, order)).reshape(t.size, self.dim)
+
+    def speed(self, t):
+        return np.linalg.norm(self.derivative(t, 1), axis=1)
+
+    def _quad(self, a, b):
+        """∫_a^b |P'(t)| dt for arrays of interval ends (12-point Gauss–Legendre)."""
+        a = np.asarray(a, dtype=float)
+        b = np.asarray(b, dtype=float)
+        half = 0.5 * (b - a)
+        mid = 0.5 * (b + a)
+        x = mid[:, None] + half[:, None] * _GAUSS_NODES[None, :]
+        v = self.speed(x.ravel()).reshape(x.shape)
+        return half * (v @ _GAUSS_WEIGHTS)
+
+    def arclength(self, t):
+        """σ(t): arclength from t = 0."""
+        t = np.clip(np.atleast_1d(np.asarray(t, dtype=float)), 0.0, self.t_end)
+        j = np.clip(np.searchsorted(self._knots, t, side="right") - 1, 0, self._knots.size - 2)
+        return self._sigma_knots[j] + self._quad(self._knots[j], t)
+
+    def parameter(self, sigma):
+        """t(σ): the inverse of the arclength, by Newton's method from the knot-table interpolant."""
+        sigma = np.clip(np.atleast_1d(np.asarray(sigma, dtype=float)), 0.0, self.length)
+        t = np.interp(sigma, self._sigma_knots, self._knots)
+        for _ in range(50):
+            step = (self.arclength(t) - sigma) / np.maximum(self.speed(t), 1e-300)
+            t = np.clip(t - step, 0.0, self.t_end)
+            if np.all(np.abs(step) < 1e-15 * max(self.t_end, 1.0)):
+                break
+        return t
+
+    def arclength_derivatives(self, sigma):
+        """Position and d/dσ, d²/dσ² ... expressed through P', P'', P''' at t(σ)."""
+        t = self.parameter(sigma)
+        return t, self.derivative(t, 0), self.derivative(t, 1), self.derivative(t, 2), self.derivative(t, 3)
+
+
+class Sampled(PlanarCurve):
+    """A planar curve through (or, with ``smoothing`` > 0, near) sampled points, reparameterised by arclength.
+
+    A quintic scipy B-spline (cubic for fewer than six points) in the chord-length parameter is
+    fitted with ``make_interp_spline`` (interpolating) or ``make_splprep`` (smoothing, where
+    ``smoothing`` bounds the sum of squared residuals); its arclength is integrated by Gauss–Legendre
+    quadrature and inverted by Newton's method.
+    """
+
+    def __init__(self, points, smoothing: float = 0.0, degree: int = 5):
+        points = np.asarray(points, dtype=float)
+        if points.ndim != 2 or points.shape[1] != 2:
+            raise GeometryError("sampled planar points must be an (k, 2) array", field="points")
+        self._spline = _ArclengthSpline(points, smoothing=smoothing, degree=degree)
+        self.length = self._spline.length
+        self.points = points
+
+    def __repr__(self):
+        return f"Sampled({self.points.shape[0]} points, length={self.length:.6g})"
+
+    def _derivs(self, s):
+        t = self._spline.parameter(_as_stations(s))
+        return [self._spline.derivative(t, k) for k in range(4)]
+
+    def point(self, s):
+        return self._derivs(s)[0]
+
+    def tangent(self, s):
+        d1 = self._spline.derivative(self._spline.parameter(_as_stations(s)), 1)
+        return d1 / np.linalg.norm(d1, axis=1)[:, None]
+
+    def curvature(self, s):
+        _, d1, d2, _ = self._derivs(s)
+        return _cross2(d1, d2) / np.linalg.norm(d1, axis=1) ** 3
+
+    def curvature_derivative(self, s):
+        _, d1, d2, d3 = self._derivs(s)
+        speed = np.linalg.norm(d1, axis=1)
+        cross12 = _cross2(d1, d2)
+        dkappa_dt = _cross2(d1, d3) / speed ** 3 - 3.0 * cross12 * np.einsum("ij,ij->i", d1, d2) / speed ** 5
+        return dkappa_dt / speed
+
+    def curvature_second_derivative(self, s):
+        t = self._spline.parameter(_as_stations(s))
+        d1, d2, d3, d4 = (self._spline.derivative(t, k) for k in (1, 2, 3, 4))
+        v = np.linalg.norm(d1, axis=1)
+        dot12 = np.einsum("ij,ij->i", d1, d2)
+        v_t = dot12 / v
+        v_tt = (np.einsum("ij,ij->i", d2, d2) + np.einsum("ij,ij->i", d1, d3)) / v - dot12 ** 2 / v ** 3
+        c, c_t = _cross2(d1, d2), _cross2(d1, d3)
+        c_tt = _cross2(d1, d4) + _cross2(d2, d3)
+        kappa_t = c_t / v ** 3 - 3.0 * c * v_t / v ** 4
+        kappa_tt = c_tt / v ** 3 - 6.0 * c_t * v_t / v ** 4 - 3.0 * c * v_tt / v ** 4 + 12.0 * c * v_t ** 2 / v ** 5
+        return kappa_tt / v ** 2 - kappa_t * v_t / v ** 3
+
+
+class Offset(PlanarCurve):
+    """The parallel curve R(σ) + d·N̂×T at distance ``distance`` (positive to the left), by its own arclength.
+
+    Its arclength is ∫(1 − d κg) dσ and its curvature κg/(1 − d κg); an offset reaching or passing a
+    centre of curvature (d κg ≥ 1) has a cusp and is rejected with the station at fault.
+    """
+
+    def __init__(self, base: PlanarCurve, distance: float, probe_points: int = 4097):
+        self.base = base
+        self.distance = float(distance)
+        if not math.isfinite(self.distance):
+            raise GeometryError("offset distance must be finite", field="distance")
+        probe = np.linspace(0.0, base.length, probe_points)
+        stretch = 1.0 - self.distance * base.curvature(probe)
+        if np.any(stretch <= 1e-9):
+            bad = int(np.argmin(stretch))
+            radius = 1.0 / abs(float(base.curvature(probe[bad])[0]))
+            raise GeometryError(
+                f"offset distance {self.distance:g} reaches the centre of curvature of the base curve "
+                f"(radius of curvature {radius:.6g}); the parallel curve would have a cusp",
+                station=float(probe[bad]), field="distance")
+        self._uniform = isinstance(base, Arc)
+        if self._uniform:
+            self.length = base.length * float(stretch[0])
+        else:
+            # arclength table of the offset against the base parameter, by Gauss–Legendre per interval
+            half = 0.5 * np.diff(probe)
+            mid = 0.5 * (probe[1:] + probe[:-1])
+            x = mid[:, None] + half[:, None] * _GAUSS_NODES[None, :]
+            w = 1.0 - self.distance * base.curvature(x.ravel()).reshape(x.shape)
+            self._probe = probe
+            self._table = np.concatenate([[0.0], np.cumsum(half * (w @ _GAUSS_WEIGHTS))])
+            self.length = float(self._table[-1])
+
+    def __repr__(self):
+        return f"Offset({self.base!r}, distance={self.distance})"
+
+    def _own_arclength(self, sb):
+        """Arclength of the offset up to base station sb."""
+        j = np.clip(np.searchsorted(self._probe, sb, side="right") - 1, 0, self._probe.size - 2)
+        a = self._probe[j]
+        half = 0.5 * (sb - a)
+        x = (0.5 * (sb + a))[:, None] + half[:, None] * _GAUSS_NODES[None, :]
+        w = 1.0 - self.distance * self.base.curvature(x.ravel()).reshape(x.shape)
+        return self._table[j] + half * (w @ _GAUSS_WEIGHTS)
+
+    def base_station(self, s):
+        """The base curve's arclength at the offset's own arclength s."""
+        s = np.clip(_as_stations(s), 0.0, self.length)
+        if self._uniform:
+            return s * (self.base.length / self.length)
+        sb = np.interp(s, self._table, self._probe)
+        for _ in range(50):
+            step = (self._own_arclength(sb) - s) / (1.0 - self.distance * self.base.curvature(sb))
+            sb = np.clip(sb - step, 0.0, self.base.length)
+            if np.all(np.abs(step) < 1e-15 * max(self.base.length, 1.0)):
+                break
+        return sb
+
+    def point(self, s):
+        sb = self.base_station(s)
+        return self.base.point(sb) + self.distance * self.base.normal(sb)
+
+    def tangent(self, s):
+        return self.base.tangent(self.base_station(s))
+
+    def curvature(self, s):
+        k = self.base.curvature(self.base_station(s))
+        return k / (1.0 - self.distance * k)
+
+    def curvature_derivative(self, s):
+        sb = self.base_station(s)
+        k = self.base.curvature(sb)
+        return self.base.curvature_derivative(sb) / (1.0 - self.distance * k) ** 3
+
+    def curvature_second_derivative(self, s):
+        sb = self.base_station(s)
+        k = self.base.curvature(sb)
+        stretch = 1.0 - self.distance * k
+        return (self.base.curvature_second_derivative(sb) / stretch ** 4
+                + 3.0 * self.distance * self.base.curvature_derivative(sb) ** 2 / stretch ** 5)
+
+    def intersect_rays(self, origins, directions):
+        """Closed form for the offset of an arc (itself an arc); the general search otherwise."""
+        if isinstance(self.base, Arc):
+            base = self.base
+            stretch = 1.0 - self.distance * base.kappa
+            start = self.point(0.0)[0]
+            arc = (Segment(self.length, start, base.heading) if base.kappa == 0
+                   else Arc(base.kappa / stretch, self.length, start, base.heading))
+            return arc.intersect_rays(origins, directions)
+        origins, directions = self._check_rays(origins, directions)
+        return self._generic_intersect(origins, directions)
+
+
+# --------------------------------------------------------------------------------------------------
+# The deformed crease r(s)
+# --------------------------------------------------------------------------------------------------
+
+def _crease_class():
+    from symfold.fold import Crease
+
+    return Crease
+
+
+def _check_inflection(s, curvature, length, tolerance, field):
+    """GeometryError at the first station where κ ≈ 0 (the Frenet frame is undefined there)."""
+    threshold = tolerance / length
+    low = curvature <= threshold
+    if np.any(low):
+        bad = int(np.argmax(low))
+        raise GeometryError(
+            f"the crease has an inflection (curvature {curvature[bad]:.3g} ≈ 0): the Frenet frame "
+            f"(eq:basis) is undefined there, so the generators cannot be built", station=float(s[bad]), field=field)
+
+
+def crease_from_points(points, stations: int = 200, smoothing: float = 0.0, degree: int = 5,
+                       inflection_tolerance: float = 1e-6):
+    """The crease r(s) through sampled 3D points: spline → arclength → Frenet frame, κ, κ', τ (eq:basis, eq:torsion).
+
+    ``inflection_tolerance`` is the smallest admissible κ·length; below it (or where the binormal
+    flips between neighbouring stations) a GeometryError names the station.
+    """
+    points = np.asarray(points, dtype=float)
+    if points.ndim != 2 or points.shape[1] != 3:
+        raise GeometryError("crease points must be an (k, 3) array", field="points")
+    stations = int(stations)
+    if stations < 3:
+        raise GeometryError("need at least 3 stations", field="stations")
+    spline = _ArclengthSpline(points, smoothing=smoothing, degree=degree)
+    length = spline.length
+    # dense check for an inflection between stations, then the stations themselves
+    dense = np.linspace(0.0, length, max(4 * stations, 2001))
+    s = np.linspace(0.0, length, stations)
+    for grid in (dense, s):
+        t, _, d1, d2, d3 = spline.arclength_derivatives(grid)
+        speed = np.linalg.norm(d1, axis=1)
+        c = np.cross(d1, d2)
+        cnorm = np.linalg.norm(c, axis=1)
+        curvature = cnorm / speed ** 3
+        _check_inflection(grid, curvature, length, inflection_tolerance, "crease.points")
+        binormal = c / cnorm[:, None]
+        flips = np.einsum("ij,ij->i", binormal[1:], binormal[:-1]) < 0
+        if np.any(flips):
+            bad = int(np.argmax(flips))
+            raise GeometryError(
+                "the crease has an inflection (the binormal flips sign): the Frenet frame (eq:basis) is "
+                "undefined there", station=float(0.5 * (grid[bad] + grid[bad + 1])), field="crease.points")
+    position = spline.derivative(t, 0)
+    tangent = d1 / speed[:, None]
+    normal = np.cross(binormal, tangent)
+    torsion = np.einsum("ij,ij->i", c, d3) / cnorm ** 2  # = −b'·n (eq:torsion)
+    dspeed = np.einsum("ij,ij->i", d1, d2) / speed
+    dcnorm = np.einsum("ij,ij->i", c, np.cross(d1, d3)) / cnorm
+    curvature_derivative = (dcnorm / speed ** 3 - 3.0 * cnorm * dspeed / speed ** 4) / speed
+    Crease = _crease_class()
+    return Crease(s=s, position=position, tangent=tangent, normal=normal, binormal=binormal,
+                  curvature=curvature, curvature_derivative=curvature_derivative, torsion=torsion)
+
+
+def _differentiate(function, s, length):
+    """d/ds of a callable: complex step when it accepts complex input, else 4th-order central differences."""
+    h = 1e-30 * max(length, 1.0)
+    try:
+        with np.errstate(all="ignore"):
+            value = np.asarray(function(s + 1j * h))
+        if np.iscomplexobj(value) and value.shape == s.shape and np.all(np.isfinite(value)):
+            return value.imag / h
+    except (TypeError, ValueError):  # a callable without complex support: fall back to differences
+        pass
+    e = 1e-3 * length / max(s.size, 1)
+
+    def f(x):
+        return _vectorised(function, x)
+
+    return (-f(s + 2 * e) + 8 * f(s + e) - 8 * f(s - e) + f(s - 2 * e)) / (12 * e)
+
+
+def _vectorised(function, s):
+    values = np.asarray(function(s), dtype=float)
+    if values.shape != s.shape:
+        values = np.array([float(function(x)) for x in s])
+    return values
+
+
+def crease_from_curvature_torsion(curvature, torsion, length: float, stations: int = 200,
+                                  curvature_derivative=None, arclength=None,
+                                  inflection_tolerance: float = 1e-6, frame0=None):
+    """The crease r(s) from κ(s) and τ(s), integrated by the Frenet–Serret equations (eq:frenet).
+
+    ``curvature``/``torsion`` are callables of s or samples at ``arclength`` (default: uniform on
+    [0, length]); samples are interpolated by cubic splines. κ' is taken from ``curvature_derivative``
+    when given, else by complex-step differentiation of a callable or from the spline of the samples.
+    """
+    length = float(length)
+    if not (math.isfinite(length) and length > 0):
+        raise GeometryError(f"crease length must be a positive finite number, got {length}", field="crease.length")
+    stations = int(stations)
+    if stations < 3:
+        raise GeometryError("need at least 3 stations", field="stations")
+    s = np.linspace(0.0, length, stations)
+
+    def as_callable(values, name):
+        if callable(values):
+            return values, None
+        values = np.asarray(values, dtype=float)
+        grid = np.linspace(0.0, length, values.size) if arclength is None else np.asarray(arclength, dtype=float)
+        if values.ndim != 1 or values.size < 2 or grid.shape != values.shape:
+            raise GeometryError(f"{name} samples must be a 1D array matching the arclength samples", field=f"crease.{name}")
+        if not np.all(np.isfinite(values)):
+            bad = int(np.flatnonzero(~np.isfinite(values))[0])
+            raise GeometryError(f"{name} is not finite", station=float(grid[bad]), field=f"crease.{name}")
+        if not np.all(np.diff(grid) > 0) or abs(grid[0]) > 1e-12 * length or abs(grid[-1] - length) > 1e-9 * length:
+            raise GeometryError("arclength samples must increase from 0 to the crease length", field="crease.arclength")
+        spline = CubicSpline(grid, values)
+        return spline, spline
+
+    kappa, kappa_spline = as_callable(curvature, "curvature")
+    tau, _ = as_callable(torsion, "torsion")
+    for name, function in (("curvature", kappa), ("torsion", tau)):
+        values = _vectorised(function, s)
+        if not np.all(np.isfinite(values)):
+            bad = int(np.flatnonzero(~np.isfinite(values))[0])
+            raise GeometryError(f"{name} is not finite", station=float(s[bad]), field=f"crease.{name}")
+    kappa_values = _vectorised(kappa, s)
+    dense = np.linspace(0.0, length, max(4 * stations, 2001))
+    _check_inflection(dense, _vectorised(kappa, dense), length, inflection_tolerance, "crease.curvature")
+    _check_inflection(s, kappa_values, length, inflection_tolerance, "crease.curvature")
+
+    from symfold.frenet import integrate_frenet
+
+    curve = integrate_frenet(s, lambda x: float(np.asarray(kappa(x))), lambda x: float(np.asarray(tau(x))),
+                             frame0=frame0)
+    if curvature_derivative is not None:
+        if callable(curvature_derivative):
+            dkappa = _vectorised(curvature_derivative, s)
+        else:
+            dkappa = np.asarray(curvature_derivative, dtype=float)
+            if dkappa.shape != s.shape:
+                raise GeometryError("curvature_derivative samples must match the stations",
+                                    field="crease.curvature_derivative")
+    elif kappa_spline is not None:
+        dkappa = kappa_spline(s, 1)
+    else:
+        dkappa = _differentiate(kappa, s, length)
+    Crease = _crease_class()
+    return Crease.from_frenet(curve, np.asarray(dkappa, dtype=float))

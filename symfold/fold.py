@@ -1,0 +1,466 @@
+"""Fold two reference strips onto a 3D crease: the four configurations of a curved-crease origami.
+
+Each flank is the ruled surface D(s, u) = r(s) + u g(s) (eq:developable_surface_left/right) with the
+generator g = l1 t + l2 n + l3 b from the generated geometry functions (eq:l1l2l3, derived in
+derivations/geometry.py), evaluated for all stations at once. The same vertices in the reference
+plane are R(s) + u Rot(±β) T(s) (eq:udomain: + on the left, − on the right). The admissible domain
+cuts each generator at min(ū, ũ): ū where it reaches the outer boundary (or an end of the strip),
+ũ where neighbouring generators would cross (eq:threshold).
+"""
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from symfold.errors import GeometryError, SpecError
+from symfold.results import to_json
+
+__all__ = ["Crease", "Branch", "ALL_BRANCHES", "Flank", "FoldedOrigami", "fold_flank", "fold", "fold_all",
+           "SIDES", "orientation_of_side", "admissible_branch_signs"]
+
+SIDES = ("left", "right")
+
+#: Relative margin below which κ − |κg| counts as κ = |κg|: α = 0 or π and the generator is undefined.
+CURVATURE_MARGIN = 1e-10
+
+
+def orientation_of_side(side: str) -> int:
+    """ω = +1 on the left (N_L = D_s × D_u), −1 on the right (N_R = D_u × D_s)."""
+    if side not in SIDES:
+        raise SpecError("side", f"must be 'left' or 'right', got {side!r}")
+    return 1 if side == "left" else -1
+
+
+def admissible_branch_signs(side: str) -> tuple[tuple[int, int], ...]:
+    """The (σ, δ) pairs of a side: σδ = −ω, i.e. σδ < 0 on the left and σδ > 0 on the right (eq:sign)."""
+    omega = orientation_of_side(side)
+    return tuple((sigma, -omega * sigma) for sigma in (1, -1))
+
+
+# ------------------------------------------------------------------------------------------ crease
+@dataclass(frozen=True, eq=False)
+class Crease:
+    """The deformed crease r(s) sampled at stations s, with its Frenet frame (eq:basis, eq:frenet).
+
+    ``curvature_second_derivative`` (κ'') and ``torsion_derivative`` (τ') enter only β' of the crossing
+    threshold (eq:threshold); when not given they are differentiated from the samples.
+    """
+
+    s: np.ndarray
+    position: np.ndarray
+    tangent: np.ndarray
+    normal: np.ndarray
+    binormal: np.ndarray
+    curvature: np.ndarray
+    curvature_derivative: np.ndarray
+    torsion: np.ndarray
+    curvature_second_derivative: np.ndarray | None = None
+    torsion_derivative: np.ndarray | None = None
+
+    def __post_init__(self):
+        s = np.asarray(self.s, dtype=float)
+        if s.ndim != 1 or s.size < 3 or not np.all(np.diff(s) > 0):
+            raise GeometryError("crease stations must be an increasing sequence of at least 3 values", field="crease.s")
+        n = s.size
+        for name in ("position", "tangent", "normal", "binormal"):
+            value = np.asarray(getattr(self, name), dtype=float)
+            if value.shape != (n, 3):
+                raise GeometryError(f"{name} must have shape ({n}, 3), got {value.shape}", field=f"crease.{name}")
+            object.__setattr__(self, name, value)
+        for name in ("curvature", "curvature_derivative", "torsion", "curvature_second_derivative", "torsion_derivative"):
+            value = getattr(self, name)
+            if value is None:
+                continue
+            value = np.asarray(value, dtype=float)
+            if value.shape != (n,):
+                raise GeometryError(f"{name} must have shape ({n},), got {value.shape}", field=f"crease.{name}")
+            object.__setattr__(self, name, value)
+        object.__setattr__(self, "s", s)
+        for name in ("position", "tangent", "normal", "binormal", "curvature", "curvature_derivative", "torsion"):
+            value = getattr(self, name)
+            bad = ~np.all(np.isfinite(value.reshape(n, -1)), axis=1)
+            if np.any(bad):
+                raise GeometryError(f"{name} is not finite", station=float(s[np.argmax(bad)]), field=f"crease.{name}")
+
+    @classmethod
+    def from_frenet(cls, curve, curvature_derivative, curvature_second_derivative=None, torsion_derivative=None) -> "Crease":
+        """A crease from an integrated :class:`symfold.frenet.FrenetCurve` and κ' at its stations."""
+        return cls(s=curve.s, position=curve.position, tangent=curve.tangent, normal=curve.normal,
+                   binormal=curve.binormal, curvature=curve.curvature,
+                   curvature_derivative=np.asarray(curvature_derivative, dtype=float), torsion=curve.torsion,
+                   curvature_second_derivative=curvature_second_derivative, torsion_derivative=torsion_derivative)
+
+    @property
+    def length(self) -> float:
+        return float(self.s[-1] - self.s[0])
+
+    def second_derivatives(self) -> tuple[np.ndarray, np.ndarray]:
+        """(κ'', τ'): the given samples, else second-order finite differences of κ' and τ."""
+        kpp = self.curvature_second_derivative
+        if kpp is None:
+            kpp = np.gradient(self.curvature_derivative, self.s, edge_order=2)
+        tp = self.torsion_derivative
+        if tp is None:
+            tp = np.gradient(self.torsion, self.s, edge_order=2)
+        return kpp, tp
+
+
+# ------------------------------------------------------------------------------------------ branches
+@dataclass(frozen=True)
+class Branch:
+    """A configuration (σL, δL, σR, δR) (Fig. 1): σ picks the intrinsic-crease normal, δ the generator sign."""
+
+    sigma_left: int
+    delta_left: int
+    sigma_right: int
+    delta_right: int
+
+    def __post_init__(self):
+        for name in ("sigma_left", "delta_left", "sigma_right", "delta_right"):
+            if getattr(self, name) not in (1, -1):
+                raise SpecError(f"branch.{name}", f"must be +1 or -1, got {getattr(self, name)!r}")
+        if (self.sigma_left, self.delta_left) not in admissible_branch_signs("left"):
+            raise SpecError("branch", f"left flank needs σL·δL < 0 (eq:sign), got ({self.sigma_left:+d}, {self.delta_left:+d})")
+        if (self.sigma_right, self.delta_right) not in admissible_branch_signs("right"):
+            raise SpecError("branch", f"right flank needs σR·δR > 0 (eq:sign), got ({self.sigma_right:+d}, {self.delta_right:+d})")
+
+    @property
+    def name(self) -> str:
+        """Folder-safe name, e.g. ``sL+1_dL-1_sR+1_dR+1``."""
+        return (f"sL{self.sigma_left:+d}_dL{self.delta_left:+d}_"
+                f"sR{self.sigma_right:+d}_dR{self.delta_right:+d}")
+
+    @property
+    def signs(self) -> tuple[int, int, int, int]:
+        return (self.sigma_left, self.delta_left, self.sigma_right, self.delta_right)
+
+    @classmethod
+    def from_name(cls, name: str) -> "Branch":
+        """Parse ``sL+1_dL-1_sR+1_dR+1`` (or ``+1,-1,+1,+1``)."""
+        text = name.replace("sL", "").replace("dL", "").replace("sR", "").replace("dR", "").replace("_", ",")
+        try:
+            values = [int(v) for v in text.split(",") if v.strip()]
+        except ValueError as error:
+            raise SpecError("branch", f"cannot read {name!r} as (σL, δL, σR, δR)") from error
+        if len(values) != 4:
+            raise SpecError("branch", f"cannot read {name!r} as (σL, δL, σR, δR)")
+        return cls(*values)
+
+    def to_json(self):
+        return {"name": self.name, "sigma_left": self.sigma_left, "delta_left": self.delta_left,
+                "sigma_right": self.sigma_right, "delta_right": self.delta_right}
+
+
+#: The four configurations in the order of Fig. 1(b).
+ALL_BRANCHES: tuple[Branch, ...] = tuple(
+    Branch(sl, dl, sr, dr) for (sl, dl) in admissible_branch_signs("left") for (sr, dr) in admissible_branch_signs("right")
+)
+
+
+# ------------------------------------------------------------------------------------------ flanks
+@dataclass(frozen=True, eq=False)
+class Flank:
+    """One developable flank D(s, u) = r(s) + u g(s), u ∈ [0, length_used(s)] (eq:developable_surface)."""
+
+    side: str
+    sigma: int
+    delta: int
+    s: np.ndarray
+    generator: np.ndarray  # (n, 3) unit
+    beta: np.ndarray
+    geodesic_curvature: np.ndarray
+    generator_length: np.ndarray  # ū (eq:udomain)
+    crossing_threshold: np.ndarray  # ũ (eq:threshold), inf where generators cross outside
+    length_used: np.ndarray  # min(ū, ũ)
+    vertices: np.ndarray  # (n, m, 3)
+    flat_vertices: np.ndarray  # (n, m, 2)
+    report: dict
+    alpha: np.ndarray = field(default=None)
+    beta_prime: np.ndarray = field(default=None)
+    normal_curvature: np.ndarray = field(default=None)
+    cot_beta: np.ndarray = field(default=None)
+    surface_normal: np.ndarray = field(default=None)  # (n, 3) N at the crease, cos α b + σ sin α n (eq:normal)
+    flat_generator: np.ndarray = field(default=None)  # (n, 2) Rot(±β) T (eq:udomain)
+
+    def triangles(self) -> np.ndarray:
+        """(k, 3) vertex indices into ``vertices.reshape(-1, 3)``, wound so the normal is the flank's N
+        (counter-clockwise in the reference plane for both sides)."""
+        return _grid_triangles(self.vertices.shape[0], self.vertices.shape[1], self.side)
+
+    def to_json(self):
+        return {"side": self.side, "sigma": self.sigma, "delta": self.delta, "report": self.report,
+                "stations": int(self.s.size), "points_per_generator": int(self.vertices.shape[1])}
+
+
+@functools.lru_cache(maxsize=32)
+def _grid_triangles(n: int, m: int, side: str) -> np.ndarray:
+    i, j = np.meshgrid(np.arange(n - 1), np.arange(m - 1), indexing="ij")
+    a = (i * m + j).ravel()
+    b = ((i + 1) * m + j).ravel()
+    c = ((i + 1) * m + j + 1).ravel()
+    d = (i * m + j + 1).ravel()
+    if side == "left":  # D_s × D_u = N_L
+        tris = np.concatenate([np.stack([a, b, c], 1), np.stack([a, c, d], 1)])
+    else:  # D_u × D_s = N_R
+        tris = np.concatenate([np.stack([a, c, b], 1), np.stack([a, d, c], 1)])
+    tris.setflags(write=False)
+    return tris
+
+
+@dataclass(frozen=True, eq=False)
+class FoldedOrigami:
+    """A configuration: the crease, the branch and its two flanks (Fig. 1(b))."""
+
+    branch: Branch
+    crease: Crease
+    left: Flank
+    right: Flank
+    report: dict
+
+    def to_json(self):
+        return {"branch": self.branch.to_json(), "report": self.report}
+
+
+# ------------------------------------------------------------------------------------------ numerics
+@functools.lru_cache(maxsize=64)
+def _mapped_station_geometry(n: int):
+    from symfold.generated import geometry as generated_geometry
+
+    return generated_geometry.flank_station_geometry().map(n)
+
+
+_STATION_OUTPUTS = ("alpha", "alpha_prime", "l1", "l2", "l3", "beta", "cot_beta", "normal_curvature",
+                    "beta_prime", "threshold_denominator", "crossing_threshold")
+
+
+def station_geometry(crease: Crease, geodesic_curvature, geodesic_curvature_derivative,
+                     geodesic_curvature_second_derivative, sigma: int, delta: int) -> dict:
+    """All generated per-station quantities for one flank, evaluated for every station in one call."""
+    n = crease.s.size
+    kpp, tp = crease.second_derivatives()
+    row = lambda v: np.broadcast_to(np.asarray(v, dtype=float), (n,)).reshape(1, n)  # noqa: E731
+    outputs = _mapped_station_geometry(n)(
+        row(crease.curvature), row(crease.curvature_derivative), row(kpp), row(crease.torsion), row(tp),
+        row(geodesic_curvature), row(geodesic_curvature_derivative), row(geodesic_curvature_second_derivative),
+        row(sigma), row(delta))
+    return {name: value.full().ravel() for name, value in zip(_STATION_OUTPUTS, outputs)}
+
+
+def _curve_second_derivative(curve, s, first):
+    method = getattr(curve, "curvature_second_derivative", None)
+    if method is not None:
+        return np.asarray(method(s), dtype=float)
+    return np.gradient(first, s, edge_order=2)
+
+
+def _ray_segment(origins, directions, a, b):
+    """u > 0 where origin + u·direction meets the segment [a, b]; NaN elsewhere."""
+    edge = b - a
+    rel = a[None, :] - origins
+    denom = directions[:, 0] * edge[1] - directions[:, 1] * edge[0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = (rel[:, 0] * edge[1] - rel[:, 1] * edge[0]) / denom
+        lam = (rel[:, 0] * directions[:, 1] - rel[:, 1] * directions[:, 0]) / denom
+    scale = max(float(np.linalg.norm(edge)), 1e-300)
+    ok = (np.abs(denom) > 1e-14) & (lam >= -1e-12) & (lam <= 1 + 1e-12) & (u > 1e-9 * scale)
+    return np.where(ok, u, np.nan)
+
+
+def _check_curvature_margin(crease, kappa_g, side):
+    margin = crease.curvature - np.abs(kappa_g)
+    tolerance = CURVATURE_MARGIN * np.maximum(crease.curvature, 1.0)
+    bad = margin <= tolerance
+    if np.any(bad):
+        i = int(np.argmax(bad))
+        raise GeometryError(
+            f"the crease curvature κ = {crease.curvature[i]:.6g} does not exceed the {side} strip's |κg| = "
+            f"{abs(kappa_g[i]):.6g}: the crease must be more curved in space than in the reference plane "
+            f"(κ > |κg|, eq:alpha)", station=float(crease.s[i]), field=f"{side}_interface")
+    return margin
+
+
+def fold_flank(crease: Crease, interface, outer, side: str, sigma: int, delta: int, points_per_generator: int = 40,
+               generator_length=None) -> Flank:
+    """Build one flank (eq:developable_surface_left/right) and its admissible domain (eq:udomain, eq:threshold).
+
+    ``interface`` is R1 (left) or R2 (right); ``outer`` the outer boundary R̄1 or R̄2, or None when
+    ``generator_length`` (float or (n,) array) prescribes ū directly.
+    """
+    omega = orientation_of_side(side)
+    if (sigma, delta) not in admissible_branch_signs(side):
+        rule = "σδ < 0" if side == "left" else "σδ > 0"
+        raise SpecError("branch", f"({sigma:+d}, {delta:+d}) is not a {side} branch: the {side} flank needs {rule} (eq:sign)")
+    m = int(points_per_generator)
+    if m < 2:
+        raise SpecError("points_per_generator", f"need at least 2 points per generator, got {m}")
+    s = crease.s
+    n = s.size
+    length = float(interface.length)
+    if not np.isclose(length, crease.length, rtol=1e-6, atol=1e-12):
+        raise GeometryError(f"the {side} interface has length {length:.9g} but the crease has length "
+                            f"{crease.length:.9g}; they must be equal (isometry)", field=f"{side}_interface")
+    stations = np.clip(s - s[0], 0.0, length)
+    kappa_g = np.asarray(interface.curvature(stations), dtype=float)
+    kappa_g_prime = np.asarray(interface.curvature_derivative(stations), dtype=float)
+    kappa_g_second = _curve_second_derivative(interface, stations, kappa_g_prime)
+    for name, value in (("geodesic curvature", kappa_g), ("geodesic curvature derivative", kappa_g_prime)):
+        if not np.all(np.isfinite(value)):
+            raise GeometryError(f"{name} is not finite", station=float(s[np.argmax(~np.isfinite(value))]),
+                                field=f"{side}_interface")
+    margin = _check_curvature_margin(crease, kappa_g, side)
+
+    values = station_geometry(crease, kappa_g, kappa_g_prime, kappa_g_second, sigma, delta)
+    ls = np.stack([values["l1"], values["l2"], values["l3"]], axis=1)
+    generator = ls[:, 0:1] * crease.tangent + ls[:, 1:2] * crease.normal + ls[:, 2:3] * crease.binormal
+    beta = values["beta"]
+    bad = ~np.all(np.isfinite(generator), axis=1) | ~np.isfinite(beta)
+    if np.any(bad):
+        raise GeometryError("the generator is not finite (check κ, κ', τ and the strip's κg there)",
+                            station=float(s[np.argmax(bad)]), field=f"{side}_interface")
+    alpha = values["alpha"]
+    surface_normal = (np.cos(alpha)[:, None] * crease.binormal
+                      + (sigma * np.sin(alpha))[:, None] * crease.normal)
+
+    origins = np.asarray(interface.point(stations), dtype=float)
+    tangent2d = np.asarray(interface.tangent(stations), dtype=float)
+    c, sn = np.cos(beta), omega * np.sin(beta)  # Rot(ωβ): + on the left, − on the right
+    flat_generator = np.stack([c * tangent2d[:, 0] - sn * tangent2d[:, 1], sn * tangent2d[:, 0] + c * tangent2d[:, 1]], 1)
+
+    cut = {}
+    if generator_length is not None:
+        reach = np.broadcast_to(np.asarray(generator_length, dtype=float), (n,)).copy()
+        if not np.all(np.isfinite(reach)) or np.any(reach < 0):
+            raise SpecError("generator_length", "must be finite and non-negative")
+        cut["outer_boundary"] = "prescribed generator length"
+        s_tilde = np.full(n, np.nan)
+        ends = np.zeros(n, dtype=bool)
+    else:
+        if outer is None:
+            raise SpecError(f"{side}_outer", "an outer boundary or a generator length is required")
+        reach, s_tilde = outer.intersect_rays(origins, flat_generator)
+        reach = np.asarray(reach, dtype=float)
+        if not np.any(np.isfinite(reach)):
+            raise GeometryError(f"no generator of the {side} flank reaches the outer boundary (eq:udomain): check that "
+                                f"it lies on the {side} side of the interface", field=f"{side}_outer")
+        # the strip also ends at the segments joining the ends of interface and outer boundary
+        start_cap = _ray_segment(origins, flat_generator, origins[0], np.asarray(outer.point(0.0))[0])
+        end_cap = _ray_segment(origins, flat_generator, origins[-1], np.asarray(outer.point(outer.length))[0])
+        caps = np.fmin(start_cap, end_cap)
+        # the first and last generators start on an end of the strip: length 0 if they point out of it
+        for index, cap_end, inward in ((0, np.asarray(outer.point(0.0))[0], tangent2d[0]),
+                                       (n - 1, np.asarray(outer.point(outer.length))[0], -tangent2d[-1])):
+            edge = cap_end - origins[index]
+            side_of_strip = edge[0] * inward[1] - edge[1] * inward[0]
+            side_of_ray = edge[0] * flat_generator[index, 1] - edge[1] * flat_generator[index, 0]
+            if side_of_ray * side_of_strip < 0:
+                caps[index] = 0.0
+        ends = np.isfinite(caps) & ~(reach <= caps)
+        reach = np.where(ends, caps, reach)
+        missing = ~np.isfinite(reach)
+        if np.any(missing):
+            raise GeometryError(f"the generator of the {side} flank leaves the strip through neither the outer "
+                                f"boundary nor an end of the strip (eq:udomain)", station=float(s[np.argmax(missing)]),
+                                field=f"{side}_outer")
+        cut["outer_boundary"] = "eq:udomain"
+    threshold = values["crossing_threshold"]
+    threshold = np.where(np.isnan(threshold), np.inf, threshold)
+    crossing = threshold < reach
+    length_used = np.minimum(reach, threshold)
+
+    u = length_used[:, None] * np.linspace(0.0, 1.0, m)[None, :]
+    vertices = crease.position[:, None, :] + u[:, :, None] * generator[:, None, :]
+    flat_vertices = origins[:, None, :] + u[:, :, None] * flat_generator[:, None, :]
+
+    crossing_stations = s[crossing]
+    report = {
+        "side": side, "sigma": int(sigma), "delta": int(delta),
+        "min_curvature_margin": float(np.min(margin)),
+        "min_curvature_margin_station": float(s[int(np.argmin(margin))]),
+        "generators_cross_inside_strip": bool(np.any(crossing)),
+        "crossing_station_count": int(np.count_nonzero(crossing)),
+        "crossing_stations": [float(v) for v in crossing_stations],
+        "crossing_station_ranges": _ranges(s, crossing),
+        "cut_by_outer_boundary": int(np.count_nonzero(~crossing & ~ends)),
+        "cut_by_strip_ends": int(np.count_nonzero(~crossing & ends)),
+        "cut_by_crossing_threshold": int(np.count_nonzero(crossing)),
+        "domain": cut["outer_boundary"],
+        "area_fraction_kept": float(_strip_area(s, length_used, values) / max(_strip_area(s, reach, values), 1e-300)),
+        "min_generator_length": float(np.min(length_used)),
+        "max_generator_length": float(np.max(length_used)),
+    }
+    return Flank(side=side, sigma=int(sigma), delta=int(delta), s=s, generator=generator, beta=beta,
+                 geodesic_curvature=kappa_g, generator_length=reach, crossing_threshold=threshold,
+                 length_used=length_used, vertices=vertices, flat_vertices=flat_vertices, report=report,
+                 alpha=alpha, beta_prime=values["beta_prime"], normal_curvature=values["normal_curvature"],
+                 cot_beta=values["cot_beta"], surface_normal=surface_normal, flat_generator=flat_generator)
+
+
+def _ranges(s, mask):
+    """Contiguous station ranges [s_start, s_end] where mask holds."""
+    out = []
+    if not np.any(mask):
+        return out
+    edges = np.diff(np.concatenate([[0], mask.astype(int), [0]]))
+    for a, b in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1):
+        out.append([float(s[a]), float(s[b])])
+    return out
+
+
+def _strip_area(s, lengths, values):
+    """Area of the flat flank for generator lengths L(s): ∫ ∫_0^L |sin β − u (ωκg + β')| du ds."""
+    sin_beta = np.sin(values["beta"])
+    denominator = np.nan_to_num(values["threshold_denominator"], nan=0.0, posinf=0.0, neginf=0.0)
+    lengths = np.where(np.isfinite(lengths), lengths, 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        fold_over = np.where(denominator > 0, sin_beta / denominator, np.inf)
+    below = np.minimum(lengths, fold_over)
+    beyond = np.where(lengths > fold_over, lengths - np.where(np.isfinite(fold_over), fold_over, 0.0), 0.0)
+    density = sin_beta * below - 0.5 * denominator * below**2 + 0.5 * np.maximum(denominator, 0.0) * beyond**2
+    return float(np.trapezoid(density, s))
+
+
+def _pair_report(crease, left, right):
+    kg_sum = left.geodesic_curvature - right.geodesic_curvature
+    return {
+        "left": left.report, "right": right.report,
+        "min_curvature_margin": min(left.report["min_curvature_margin"], right.report["min_curvature_margin"]),
+        "crease_gaussian_curvature_min": float(np.min(kg_sum)),
+        "crease_gaussian_curvature_max": float(np.max(kg_sum)),
+        "stations": int(crease.s.size), "points_per_generator": int(left.vertices.shape[1]),
+    }
+
+
+def fold(crease: Crease, left_interface, left_outer, right_interface, right_outer, branch: Branch,
+         points_per_generator: int = 40) -> FoldedOrigami:
+    """One configuration (σL, δL, σR, δR) of the two-strip origami on the crease (Section 2.3)."""
+    left = fold_flank(crease, left_interface, left_outer, "left", branch.sigma_left, branch.delta_left, points_per_generator)
+    right = fold_flank(crease, right_interface, right_outer, "right", branch.sigma_right, branch.delta_right,
+                       points_per_generator)
+    report = {"branch": branch.name, **_pair_report(crease, left, right)}
+    return FoldedOrigami(branch=branch, crease=crease, left=left, right=right, report=report)
+
+
+def fold_all(crease: Crease, left_interface, left_outer, right_interface, right_outer, branches=ALL_BRANCHES,
+             points_per_generator: int = 40) -> tuple[FoldedOrigami, ...]:
+    """Several configurations at once, building each distinct flank only once (two per side for all four)."""
+    branches = tuple(branches)
+    lefts, rights = {}, {}
+    out = []
+    for branch in branches:
+        key_l = (branch.sigma_left, branch.delta_left)
+        key_r = (branch.sigma_right, branch.delta_right)
+        if key_l not in lefts:
+            lefts[key_l] = fold_flank(crease, left_interface, left_outer, "left", *key_l, points_per_generator)
+        if key_r not in rights:
+            rights[key_r] = fold_flank(crease, right_interface, right_outer, "right", *key_r, points_per_generator)
+        left, right = lefts[key_l], rights[key_r]
+        report = {"branch": branch.name, **_pair_report(crease, left, right)}
+        out.append(FoldedOrigami(branch=branch, crease=crease, left=left, right=right, report=report))
+    return tuple(out)
+
+
+def report_json(origami: FoldedOrigami) -> str:
+    """The configuration's report as JSON text."""
+    return to_json(origami.report)

@@ -1,0 +1,335 @@
+"""Load–shortening paths of the degenerate curved-crease origami far beyond buckling (Sec. 3.2, Fig. 5a).
+
+The finite-shortening energy-minimisation NLP of :mod:`symfold.buckling` (no small-deformation
+simplification) is traced in the end shortening δy by :mod:`symfold.continuation`: each step is
+warm-started (primal and dual), the load is the generalised force conjugate to δy,
+P = dE/dδy = λᵀ ∂g/∂δy (the multiplier of the shortening constraint), reported as the coefficient
+c of P = c·π·D·ω·κg² (D ω = κg = 1 inside the NLP), and checked against the finite difference of
+the energy along the path. Each point carries its stability (inertia of the reduced Hessian, within
+the mode's own configuration space), and the folded origami along the path is rebuilt through the
+geometry pipeline (:mod:`symfold.fold`) with its admissible-domain check (generators crossing inside
+a strip, κ < |κg|); the first step where the check fails is reported.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from symfold.continuation import Continuation, ContinuationResult, ParametricNLP
+from symfold.errors import GeometryError, SolverError, SpecError, SymfoldError
+from symfold.results import SolverInfo, jsonable
+
+PATH_MODES = ("overlaid", "symmetric")
+# the branches (σL, δL, σR, δR) of the two planar modes of the degenerate origami (Fig. symmetric)
+MODE_BRANCHES = {"symmetric": (+1, -1, -1, -1), "overlaid": (+1, -1, +1, +1)}
+DEFAULT_PANEL_WIDTH = 1.0 / 3.0  # ω κg of the paper's specimen (Sec. 3.2)
+
+
+@dataclass(frozen=True)
+class PathPointResult:
+    """One equilibrium of the origami: δy, c, energy, stability, crease shape and admissibility."""
+
+    shortening: float
+    load_coefficient: float
+    energy: float
+    stable: bool
+    morse_index: int
+    iterations: int
+    corrector: str
+    crease: dict
+    admissible: bool | None = None
+    admissibility: dict = field(default_factory=dict)
+
+    def to_dict(self) -> dict:
+        return {k: getattr(self, k) for k in self.__dataclass_fields__}
+
+
+@dataclass(frozen=True)
+class LoadPath:
+    """The traced load–shortening path of one mode, loading and optionally unloading."""
+
+    mode: str
+    arc_angle_deg: float
+    nodes: int
+    points: tuple  # loading branch, increasing δy
+    unloading: tuple  # unloading branch (empty if not traced)
+    bifurcations: tuple
+    limit_points: tuple
+    critical_load_coefficient: float  # lim δy→0 of c (polynomial extrapolation of the path)
+    energy_slope_at_zero: float  # dE/dδy at δy → 0, divided by π
+    energy_check: dict  # max |ΔE/Δδy − c̄·π| along the path
+    loading_unloading_difference: float | None
+    first_inadmissible_step: int | None
+    first_inadmissible_shortening: float | None
+    solver: SolverInfo
+
+    @property
+    def shortening(self) -> np.ndarray:
+        return np.array([p.shortening for p in self.points])
+
+    @property
+    def load_coefficient(self) -> np.ndarray:
+        return np.array([p.load_coefficient for p in self.points])
+
+    @property
+    def energy(self) -> np.ndarray:
+        return np.array([p.energy for p in self.points])
+
+    @property
+    def stable(self) -> np.ndarray:
+        return np.array([p.stable for p in self.points])
+
+    def to_dict(self) -> dict:
+        return {k: getattr(self, k) for k in self.__dataclass_fields__}
+
+    def to_json(self, indent: int | None = 2) -> str:
+        from symfold.results import to_json
+
+        return to_json(self, indent=indent)
+
+
+def parametric_problem(crease_nlp) -> ParametricNLP:
+    """The CreaseNLP as a ParametricNLP in δy; loads come out as c = P/π."""
+    lbg = np.asarray(crease_nlp.lbg, dtype=float).ravel()
+    ubg = np.asarray(crease_nlp.ubg, dtype=float).ravel()
+    if not np.allclose(lbg, ubg):
+        raise SpecError("CreaseNLP.lbg", "the path tracer needs equality constraints only (lbg == ubg)")
+    lbw = None if crease_nlp.lbw is None else np.asarray(crease_nlp.lbw, dtype=float)
+    ubw = None if crease_nlp.ubw is None else np.asarray(crease_nlp.ubw, dtype=float)
+    return ParametricNLP(w=crease_nlp.w, parameter=crease_nlp.shortening, energy=crease_nlp.energy,
+                         g=crease_nlp.g, lbg=lbg, ubg=ubg, lbw=lbw, ubw=ubw, load_scale=1.0 / math.pi)
+
+
+def _crease_shape(crease_nlp, w) -> dict:
+    decoded = crease_nlp.decode(np.asarray(w))
+    keys = ("s", "normal_curvature", "torsion", "generator_cot_beta", "curvature", "crease_xyz")
+    return {k: np.asarray(decoded[k]) for k in keys if k in decoded}
+
+
+def admissibility(crease: dict, mode: str, arc_angle_deg: float, panel_width: float = DEFAULT_PANEL_WIDTH,
+                  stations: int = 121, points_per_generator: int = 8):
+    """Fold the flanks on the crease (geometry pipeline) and check the admissible domain.
+
+    Returns (admissible, report, folded). Not admissible: κ < |κg| somewhere, or generators that
+    would cross inside a strip (crossing threshold ũ shorter than the generator ū, eq:threshold).
+    """
+    from symfold import curves, fold as fold_module
+
+    s = np.asarray(crease["s"], dtype=float)
+    length = float(s[-1])
+    report = {}
+    curvature = np.asarray(crease["curvature"], dtype=float)
+    report["min_curvature_excess"] = float(np.min(curvature - 1.0))  # κ − |κg| with κg = 1
+    try:
+        built = curves.crease_from_curvature_torsion(curvature, np.asarray(crease["torsion"], dtype=float), length,
+                                                     stations=stations, arclength=s)
+        left_interface = curves.Arc(1.0, length)
+        right_interface = curves.Arc(-1.0, length)
+        left_outer = curves.Offset(left_interface, panel_width)
+        right_outer = curves.Offset(right_interface, -panel_width)
+        branch = fold_module.Branch(*MODE_BRANCHES[mode])
+        folded = fold_module.fold(built, left_interface, left_outer, right_interface, right_outer, branch,
+                                  points_per_generator=points_per_generator)
+    except GeometryError as error:
+        report["error"] = str(error)
+        report["station"] = error.station
+        return False, report, None
+    crossing = {}
+    for flank in (folded.left, folded.right):
+        reach = np.asarray(flank.generator_length, dtype=float)
+        threshold = np.asarray(flank.crossing_threshold, dtype=float)
+        bad = np.flatnonzero(threshold < reach * (1 - 1e-9))
+        crossing[flank.side] = {"stations": int(bad.size),
+                                "first_station": float(flank.s[bad[0]]) if bad.size else None,
+                                "min_threshold_over_length": float(np.min(threshold / reach))}
+    report["crossing"] = crossing
+    ok = report["min_curvature_excess"] >= -1e-9 and all(v["stations"] == 0 for v in crossing.values())
+    return bool(ok), report, folded
+
+
+def _points(crease_nlp, result: ContinuationResult, mode, arc_angle_deg, geometry: bool, panel_width,
+            progress=None) -> list:
+    out = []
+    for k, p in enumerate(result.points):
+        crease = _crease_shape(crease_nlp, p.w)
+        admissible, report = None, {}
+        if geometry:
+            try:
+                admissible, report, _ = admissibility(crease, mode, arc_angle_deg, panel_width)
+            except ImportError as error:  # the geometry pipeline is not installed
+                report = {"error": f"geometry pipeline unavailable: {error}"}
+        out.append(PathPointResult(shortening=p.parameter, load_coefficient=p.load, energy=p.energy,
+                                   stable=p.stable, morse_index=p.morse_index, iterations=p.iterations,
+                                   corrector=p.corrector, crease=crease, admissible=admissible,
+                                   admissibility=report))
+        if progress is not None:
+            progress(1)
+    return out
+
+
+def extrapolate_to_zero(shortening, values, count: int = 6, degree: int = 2) -> float:
+    """Value at δy = 0 of the least-squares polynomial through the first ``count`` points."""
+    shortening = np.asarray(shortening)[:count]
+    values = np.asarray(values)[:count]
+    return float(np.polyval(np.polyfit(shortening, values, min(degree, len(shortening) - 1)), 0.0))
+
+
+def energy_check(shortening, energy, load_coefficient) -> dict:
+    """Compare the finite difference of the energy along the path with the multiplier load."""
+    shortening, energy, load = map(np.asarray, (shortening, energy, load_coefficient))
+    if shortening.size < 2:
+        return {"max_abs_difference": None, "max_rel_difference": None}
+    slope = np.diff(energy) / np.diff(shortening) / math.pi
+    mean_load = 0.5 * (load[1:] + load[:-1])
+    diff = np.abs(slope - mean_load)
+    return {"max_abs_difference": float(np.max(diff)),
+            "max_rel_difference": float(np.max(diff / np.maximum(np.abs(mean_load), 1e-300)))}
+
+
+def _interpolated_difference(loading, unloading) -> float | None:
+    """Max |c_unload − c_load| over the stable loading points inside the unloading range."""
+    if not unloading:
+        return None
+    d_u = np.array([p.shortening for p in unloading])
+    c_u = np.array([p.load_coefficient for p in unloading])
+    order = np.argsort(d_u)
+    d_u, c_u = d_u[order], c_u[order]
+    diffs = [abs(np.interp(p.shortening, d_u, c_u) - p.load_coefficient) for p in loading
+             if p.stable and d_u[0] <= p.shortening <= d_u[-1]]
+    return float(max(diffs)) if diffs else None
+
+
+def build_continuation(mode: str, arc_angle_deg: float = 180.0, nodes: int | None = None, **nlp_options):
+    """The CreaseNLP of ``mode`` and its Continuation."""
+    from symfold import buckling
+
+    if mode not in PATH_MODES:
+        raise SpecError("mode", f"must be one of {PATH_MODES}, got {mode!r}")
+    kwargs = dict(nlp_options)
+    if nodes is not None:
+        kwargs["nodes"] = nodes
+    crease_nlp = buckling.build_crease_nlp(mode, arc_angle_deg=arc_angle_deg, **kwargs)
+    return crease_nlp, Continuation(parametric_problem(crease_nlp))
+
+
+def trace_path(mode: str, max_shortening: float = 0.5, steps: int = 100, *, arc_angle_deg: float = 180.0,
+               nodes: int | None = None, unload: bool = False, start_shortening: float | None = None,
+               corrector: str = "ipopt", warm_start: bool = True, geometry: bool = True,
+               panel_width: float = DEFAULT_PANEL_WIDTH, show_progress: bool = False,
+               prepared=None, **nlp_options) -> LoadPath:
+    """Trace c(δy) of ``mode`` from near buckling up to ``max_shortening`` (and back with ``unload``)."""
+    from symfold.progress import progress as progress_bar
+
+    if mode not in PATH_MODES:
+        raise SpecError("mode", f"must be one of {PATH_MODES}, got {mode!r}")
+    if not (isinstance(max_shortening, (int, float)) and math.isfinite(max_shortening) and max_shortening > 0):
+        raise SpecError("max_shortening", f"must be a positive number (units 1/κg), got {max_shortening!r}")
+    if not (isinstance(steps, (int, np.integer)) and 2 <= steps <= 100000):
+        raise SpecError("steps", f"must be an integer from 2 to 100000, got {steps!r}")
+    if not (math.isfinite(panel_width) and panel_width > 0):
+        raise SpecError("panel_width", f"must be positive, got {panel_width!r}")
+    begin = time.perf_counter()
+    crease_nlp, continuation = prepared if prepared is not None else build_continuation(
+        mode, arc_angle_deg, nodes, **nlp_options)
+    step = max_shortening / steps
+    start_at = start_shortening if start_shortening is not None else min(0.25 * step, 1e-3)
+    if not (0 < start_at < max_shortening):
+        raise SpecError("start_shortening", f"must lie in (0, max_shortening), got {start_at!r}")
+    total = steps * (2 if unload else 1) + 2
+    bar = progress_bar(total=total, desc=f"path {mode}", enabled=show_progress)
+    try:
+        start = continuation.start(start_at, crease_nlp.initial_guess(start_at))
+        # first steps small, to resolve the δy → 0 limit of the load, then uniform ones
+        first = continuation.trace(start, steps=6, parameter_step=start_at, corrector=corrector,
+                                   warm_start=warm_start, parameter_stop=(0.0, max_shortening))
+        head = first.points[-1]
+        loading = continuation.trace(head, steps=int(1.5 * steps) + 10, parameter_step=step, corrector=corrector,
+                                     warm_start=warm_start, parameter_stop=(0.0, max_shortening),
+                                     progress=lambda k: bar.update(1))
+        if loading.stop_reason != "parameter_bound":
+            raise SolverError(f"continuation of the {mode} path stopped at δy = {loading.points[-1].parameter:.6g}",
+                              status=loading.stop_reason, hint="more nodes, more steps, or a smaller max_shortening")
+        points = list(first.points) + list(loading.points[1:])
+        unloading_points = []
+        if unload:
+            last = loading.points[-1]
+            reversed_start = dataclasses.replace(last, tangent=-last.tangent)
+            back = continuation.trace(reversed_start, steps=int(1.5 * steps) + 10, parameter_step=step,
+                                      corrector=corrector, warm_start=warm_start,
+                                      parameter_stop=(start_at, max_shortening), progress=lambda k: bar.update(1))
+            unloading_points = list(back.points)
+        from symfold.continuation import detect_special_points
+
+        special = detect_special_points(points)
+        load_pts = _points(crease_nlp, ContinuationResult(tuple(points), (), loading.solver), mode, arc_angle_deg,
+                           geometry, panel_width)
+        unload_pts = (_points(crease_nlp, ContinuationResult(tuple(unloading_points), (), loading.solver), mode,
+                              arc_angle_deg, geometry, panel_width) if unloading_points else [])
+    finally:
+        bar.close()
+    d = np.array([p.shortening for p in load_pts])
+    c = np.array([p.load_coefficient for p in load_pts])
+    e = np.array([p.energy for p in load_pts])
+    critical = extrapolate_to_zero(d, c, count=7, degree=2)
+    head = slice(0, 7)
+    energy_fit = np.polyfit(d[head], e[head], 3)
+    first_bad = next((k for k, p in enumerate(load_pts) if p.admissible is False), None)
+    iterations = sum(p.iterations for p in load_pts + unload_pts)
+    info = SolverInfo(status="ok", success=True, iterations=iterations, wall_time_s=time.perf_counter() - begin,
+                      nodes=continuation.n,
+                      extra={"steps": len(load_pts) - 1 + max(len(unload_pts) - 1, 0), "corrector": corrector,
+                             "warm_start": warm_start, **continuation.counters})
+    return LoadPath(
+        mode=mode, arc_angle_deg=float(arc_angle_deg), nodes=int(crease_nlp.mesh.intervals),
+        points=tuple(load_pts), unloading=tuple(unload_pts),
+        bifurcations=tuple(s.to_dict() for s in special if s.kind == "bifurcation"),
+        limit_points=tuple(s.to_dict() for s in special if s.kind in ("limit_point", "load_limit_point")),
+        critical_load_coefficient=critical, energy_slope_at_zero=float(energy_fit[2] / math.pi),
+        energy_check=energy_check(d, e, c),
+        loading_unloading_difference=_interpolated_difference(load_pts, unload_pts),
+        first_inadmissible_step=first_bad,
+        first_inadmissible_shortening=None if first_bad is None else float(load_pts[first_bad].shortening),
+        solver=info)
+
+
+def plot_paths(paths, filename, critical_loads: dict | None = None):
+    """Load coefficient against shortening for each mode, loading and unloading (Fig. 5a analog)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    colours = {"overlaid": "tab:blue", "symmetric": "tab:orange"}
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    for path in paths:
+        colour = colours.get(path.mode, None)
+        d, c, stable = path.shortening, path.load_coefficient, path.stable
+        ax.plot(d, np.where(stable, c, np.nan), "-", color=colour, label=f"{path.mode}: loading (stable)")
+        if not np.all(stable):
+            ax.plot(d, np.where(stable, np.nan, c), ":", color=colour, label=f"{path.mode}: unstable")
+        if path.unloading:
+            du = np.array([p.shortening for p in path.unloading])
+            cu = np.array([p.load_coefficient for p in path.unloading])
+            ax.plot(du, cu, "--", color=colour, lw=1, label=f"{path.mode}: unloading")
+        if path.first_inadmissible_shortening is not None:
+            ax.axvline(path.first_inadmissible_shortening, color=colour, lw=0.8, ls="-.",
+                       label=f"{path.mode}: generators cross")
+        for special in path.limit_points + path.bifurcations:
+            ax.plot(special["parameter"], special["load"], "kx")
+        critical = (critical_loads or {}).get(path.mode)
+        if critical is not None:
+            ax.plot([0.0], [critical], marker="^", color="red", ms=9, ls="none")
+    if critical_loads:
+        ax.plot([], [], marker="^", color="red", ls="none", label="critical load (symfold buckle)")
+    ax.set_xlabel(r"end shortening $\delta y$ [$1/\kappa_g$]")
+    ax.set_ylabel(r"load coefficient $c$,  $P = c\,\pi D\omega\kappa_g^2$")
+    ax.set_xlim(left=0.0)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(filename, dpi=150)
+    plt.close(fig)
