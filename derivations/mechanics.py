@@ -156,6 +156,293 @@ def regular_form():
             "curvature": curvature_of_normal_curvature()}
 
 
+# ---------------------------------------------------------------- step 4: f and g (eq:eFG)
+def _curve_functions():
+    s = arclength
+    kappa = sp.Function("kappa", positive=True)(s)
+    tau = sp.Function("tau", real=True)(s)
+    return s, kappa, tau
+
+
+def _to_station(expr, s, kappa, tau):
+    pairs = [(sp.Derivative(kappa, (s, 3)), sp.Symbol("curvature_third_derivative", real=True)),
+             (sp.Derivative(kappa, (s, 2)), curvature_second_derivative),
+             (sp.Derivative(kappa, s), curvature_derivative), (sp.Derivative(tau, s), torsion_derivative),
+             (kappa, curvature), (tau, torsion)]
+    for old, new in pairs:
+        expr = expr.subs(old, new)
+    return expr
+
+
+@functools.lru_cache(maxsize=None)
+def fg(mode):
+    """f = ∂κ ε − (∂κ′ ε)′ and g = ∂τ ε (eq:eFG) in station symbols, for the mode's ε."""
+    eps = sadowsky_density(mode)
+    s, kappa, tau = _curve_functions()
+    d_kappa = sp.diff(eps, curvature)
+    d_kappa_prime = sp.diff(eps, curvature_derivative)
+    along = {curvature: kappa, curvature_derivative: sp.Derivative(kappa, s), torsion: tau}
+    f = d_kappa - sp.diff(d_kappa_prime.subs(along), s)
+    f = _to_station(f, s, kappa, tau)
+    g = sp.diff(eps, torsion)
+    return {"f": f, "g": g, "d_kappa_prime": d_kappa_prime}
+
+
+# ---------------------------------------------------------------- step 5: the first variation (Appendix A)
+def _euler_operator(integrand, u, s, order):
+    """Σ_k (−d/ds)^k ∂I/∂u^(k): the variational derivative of ∫ I ds with respect to u(s)."""
+    symbols = [sp.Symbol(f"_u{k}") for k in range(order + 1)]
+    replaced = integrand
+    for k in range(order, -1, -1):
+        replaced = replaced.subs(sp.diff(u, s, k) if k else u, symbols[k])
+    partials = [sp.diff(replaced, symbols[k]) for k in range(order + 1)]
+    back = {symbols[k]: (sp.diff(u, s, k) if k else u) for k in range(order + 1)}
+    partials = [p.subs(back) for p in partials]
+    euler = sum((-1) ** k * sp.diff(partials[k], s, k) for k in range(order + 1))
+    boundary = 0
+    for k in range(1, order + 1):
+        for j in range(k):
+            boundary += (-1) ** j * sp.diff(partials[k], s, j) * sp.diff(u, s, k - 1 - j)
+    return sp.expand(euler), sp.expand(boundary)
+
+
+@functools.lru_cache(maxsize=None)
+def variation():
+    """First variation of E = ∫ ε(κ, κ', τ) ds over inextensible δr = a t + (a'/κ) n + c b (Appendix A).
+
+    Returns the Euler–Lagrange expressions (coefficients of a and c), the boundary form, and the
+    variations δκ, δτ, all in generic functions κ, τ, ε_κ, ε_κ', ε_τ, f, g of arclength.
+    """
+    s, kappa, tau = _curve_functions()
+    a = sp.Function("a", real=True)(s)
+    c = sp.Function("c", real=True)(s)
+    b = sp.diff(a, s) / kappa  # inextensibility t·δr' = a' − κ b = 0
+    D = lambda vec: geometry.frame_derivative(vec, s, kappa, tau)  # noqa: E731
+    v = sp.Matrix([a, b, c])
+    v1 = D(v)  # δr' = δt
+    assert sp.simplify(v1[0]) == 0
+    v2 = D(v1)  # δr''
+    normal = geometry.NORMAL
+    binormal = geometry.BINORMAL
+    d_kappa = sp.expand(v2.dot(normal))  # κ² = r''·r'' ⇒ δκ = n·δr''
+    d_normal = (v2 - d_kappa * normal) / kappa  # δr'' = δκ n + κ δn
+    d_binormal = geometry.cross(v1, normal) + geometry.cross(geometry.TANGENT, d_normal)
+    normal_prime = geometry.frenet_matrix(kappa, tau).T * normal  # n' = −κ t + τ b
+    d_tau = sp.expand(D(d_normal).dot(binormal) + normal_prime.dot(d_binormal))  # τ = n'·b
+    e_k = sp.Function("epsilon_kappa", real=True)(s)
+    e_kp = sp.Function("epsilon_kappa_prime", real=True)(s)
+    e_t = sp.Function("epsilon_tau", real=True)(s)
+    integrand = e_k * d_kappa + e_kp * sp.diff(d_kappa, s) + e_t * d_tau
+    euler_a, boundary_a = _euler_operator(integrand, a, s, 4)
+    euler_c, boundary_c = _euler_operator(integrand, c, s, 4)
+    f = sp.Function("f", real=True)(s)
+    g = sp.Function("g", real=True)(s)
+    in_fg = {e_k: f + sp.diff(e_kp, s), e_t: g}
+    return {
+        "s": s, "kappa": kappa, "tau": tau, "a": a, "c": c, "f": f, "g": g,
+        "epsilon_kappa": e_k, "epsilon_kappa_prime": e_kp, "epsilon_tau": e_t,
+        "delta_kappa": d_kappa, "delta_tau": d_tau, "integrand": sp.expand(integrand),
+        "euler_a": sp.expand(euler_a.subs(in_fg).doit()), "euler_c": sp.expand(euler_c.subs(in_fg).doit()),
+        "boundary": sp.expand((boundary_a + boundary_c).subs(in_fg).doit()),
+        "boundary_raw": boundary_a + boundary_c, "euler_a_raw": euler_a, "euler_c_raw": euler_c,
+    }
+
+
+def printed_euler_lagrange():
+    """The printed f_gc, g_gc (eq:eEL) in the generic functions of :func:`variation`."""
+    v = variation()
+    s, k, t, f, g = v["s"], v["kappa"], v["tau"], v["f"], v["g"]
+    d = lambda e, n=1: sp.diff(e, s, n)  # noqa: E731
+    f_gc = (f * d(k) + 2 * k * d(f) + d((-f * t**2 - f * k**2 + d(f, 2)) / k) + g * d(t) + 2 * t * d(g)
+            + d((2 * t * d(d(g) / k) + d(g) / k * d(t)) / k))
+    g_gc = d(g) / k * t**2 - d(g * k) - d(d(g) / k, 2) + f * d(t) + 2 * t * d(f)
+    return sp.expand(f_gc), sp.expand(g_gc)
+
+
+@functools.lru_cache(maxsize=None)
+def natural_boundary_conditions():
+    """Coefficients of the free end data (δr'' and δr' components) in the boundary form at pinned
+    ends δr = 0 (a = a' = c = 0), and the conditions they impose (eq:eBC)."""
+    v = variation()
+    s, a, c = v["s"], v["a"], v["c"]
+    boundary = v["boundary"]
+    pinned = {sp.diff(a, s): 0, a: 0, c: 0}
+    data = [sp.diff(a, s, 3), sp.diff(a, s, 2), sp.diff(c, s, 2), sp.diff(c, s)]
+    names = [sp.Symbol(f"_d{i}") for i in range(len(data))]
+    expr = boundary
+    for old, new in zip(data, names):
+        expr = expr.subs(old, new)
+    expr = expr.subs(pinned)
+    coefficients = [sp.expand(sp.diff(expr, n)) for n in names]
+    remainder = sp.expand(expr - sum(cf * n for cf, n in zip(coefficients, names)))
+    return {"data": data, "coefficients": coefficients, "remainder": remainder}
+
+
+@functools.lru_cache(maxsize=None)
+def end_force():
+    """Internal force (t, n, b components): the boundary form evaluated on a rigid translation δr = e,
+    e' = 0 (Noether), i.e. a = e·t, c = e·b with every derivative reduced by the Frenet formulas."""
+    v = variation()
+    s, a, c, kappa, tau = v["s"], v["a"], v["c"], v["kappa"], v["tau"]
+    frenet_t = geometry.frenet_matrix(kappa, tau).T
+    components = sp.symbols("_e_t _e_n _e_b")
+
+    def derivatives(row, order):
+        rows = [sp.Matrix([row])]
+        for _ in range(order):
+            last = rows[-1]
+            rows.append(last.diff(s) - last * frenet_t)  # (r·E)' = r'·E + r·E', E' = −Fᵀ E for e' = 0
+        return [(r * sp.Matrix(components))[0] for r in rows]
+
+    a_values = derivatives([1, 0, 0], 4)
+    c_values = derivatives([0, 0, 1], 4)
+    expr = v["boundary"]
+    for k in range(4, -1, -1):
+        expr = expr.subs(sp.diff(a, s, k) if k else a, a_values[k])
+        expr = expr.subs(sp.diff(c, s, k) if k else c, c_values[k])
+    expr = sp.expand(expr)
+    return tuple(sp.expand(sp.diff(expr, e)) for e in components)
+
+
+# ---------------------------------------------------------------- step 6: small deformation
+amplitude = sp.Symbol("amplitude", positive=True)
+
+
+def _small_fields():
+    s = arclength
+    k = sp.Function("k", positive=True)(s)  # κn = A k(s)
+    t = sp.Function("t", real=True)(s)  # generator field, O(1)
+    return s, k, t
+
+
+@functools.lru_cache(maxsize=None)
+def small_deformation_fg(mode):
+    """Leading orders of f (A⁰) and g (A¹) for κn = A k(s), t = O(1), A → 0 (eq:efg_simple, eq:efg_simple2)."""
+    s, k, t = _small_fields()
+    kg = geodesic_curvature
+    kn = amplitude * k
+    kappa = sp.sqrt(kg**2 + kn**2)
+    if mode == "overlaid":
+        tau = kg * sp.diff(kn, s) / kappa**2 - t * kn  # regular form: t is an independent field
+    else:  # symmetric: planar crease; t = κg κn'/(κ² κn) is implied by κn
+        tau = sp.Integer(0)
+    values = fg(mode)
+    along = {sp.Symbol("curvature_third_derivative", real=True): sp.diff(kappa, s, 3),
+             curvature_second_derivative: sp.diff(kappa, s, 2), curvature_derivative: sp.diff(kappa, s),
+             torsion_derivative: sp.diff(tau, s), curvature: kappa, torsion: tau}
+    f = values["f"].xreplace(along)
+    g = values["g"].xreplace(along)
+    f_lead = sp.limit(sp.simplify(f), amplitude, 0)
+    g_lead = sp.limit(sp.simplify(g / amplitude), amplitude, 0)
+    if mode == "symmetric":
+        # write the leading order through t = k'/(κg k) (eq:beta at τ = 0, κ = κg)
+        f_lead = f_lead.subs(sp.diff(k, s, 2), sp.diff(kg * t * k, s)).subs(sp.diff(k, s), kg * t * k)
+    return {"f": sp.expand(sp.simplify(f_lead)), "g": sp.expand(sp.simplify(g_lead))}
+
+
+def printed_small_fg(mode):
+    """The printed f, g/A (eq:efg_simple overlaid, eq:efg_simple2 symmetric) in k, t, with κ = κg at A⁰."""
+    s, k, t = _small_fields()
+    kg, kappa, Dw = geodesic_curvature, geodesic_curvature, bending_stiffness * panel_width
+    tp = sp.diff(t, s)
+    if mode == "overlaid":
+        f = Dw * (-4 * kg * t * (t + sp.diff(k, s) / k) * (1 + t**2) + 2 * kappa * (1 + t**2) ** 2
+                  - 4 * (1 + 3 * t**2) * tp)
+        g = -4 * Dw * t * (1 + t**2) * k
+    else:
+        f = Dw * (-8 * kg * t**2 * (1 + t**2) + 2 * kappa * (1 + t**2) ** 2 - 4 * kg * (1 + 3 * t**2) * tp)
+        g = sp.Integer(0)
+    return sp.expand(f), sp.expand(g)
+
+
+@functools.lru_cache(maxsize=None)
+def small_deformation_euler_lagrange():
+    """Leading orders of f_gc (A⁰) and g_gc (A¹) with f = F = O(1), g = A G, τ = A w, κ² = κg² + A²k² (eq:EL_simple)."""
+    v = variation()
+    s, kappa, tau, f, g = v["s"], v["kappa"], v["tau"], v["f"], v["g"]
+    k = sp.Function("k", positive=True)(s)
+    w = sp.Function("w", real=True)(s)
+    G = sp.Function("G", real=True)(s)
+    F = sp.Function("F", real=True)(s)
+    kg = geodesic_curvature
+    sub = {kappa: sp.sqrt(kg**2 + amplitude**2 * k**2), tau: amplitude * w, g: amplitude * G, f: F}
+    f_gc = (-v["euler_a"]).subs(sub).doit()
+    g_gc = v["euler_c"].subs(sub).doit()
+    f_lead = sp.expand(sp.simplify(sp.limit(f_gc, amplitude, 0)))
+    g_lead = sp.expand(sp.simplify(sp.limit(g_gc / amplitude, amplitude, 0)))
+    printed_f = kg * sp.diff(F, s) + sp.diff(F, s, 3) / kg
+    printed_g = -kg * sp.diff(G, s) - sp.diff(G, s, 3) / kg + F * sp.diff(w, s) + 2 * w * sp.diff(F, s)
+    return {"f_gc": f_lead, "g_gc": g_lead, "printed_f_gc": sp.expand(printed_f),
+            "printed_g_gc": sp.expand(printed_g), "F": F, "G": G, "w": w, "k": k}
+
+
+def chord_lever_arm(s=arclength, theta=arc_angle, kg=geodesic_curvature):
+    """Distance of the reference arc point r0(s) from its chord, (cos(κg s − θ/2) − cos(θ/2))/κg."""
+    r0 = sp.Matrix([sp.sin(kg * s), 1 - sp.cos(kg * s)]) / kg  # r0(0) = 0, r0' = (cos κg s, sin κg s)
+    end = r0.subs(s, theta / kg)
+    chord = 2 * sp.sin(theta / 2) / kg
+    assert sp.simplify(end.dot(end) - chord**2) == 0
+    direction = end / chord
+    distance = r0[0] * direction[1] - r0[1] * direction[0]  # the arc lies on the side away from its centre
+    expected = (sp.cos(kg * s - theta / 2) - sp.cos(theta / 2)) / kg
+    assert sp.simplify(sp.expand_trig(distance - expected)) == 0
+    return expected
+
+
+@functools.lru_cache(maxsize=None)
+def symmetric_reduced_equation():
+    """Reduced symmetric-mode equation (eq:em2_simple, derived): κg f' + f‴/κg = 0 (eq:EL_simple, τ = g = 0)
+    with f = 0 at both pinned ends (eq:eBC) gives f = P × lever arm; f is the leading order of eq:efg_simple2."""
+    s = arclength
+    kg, theta = geodesic_curvature, arc_angle
+    F = sp.Function("F")
+    solution = sp.dsolve(kg * F(s).diff(s) + F(s).diff(s, 3) / kg, F(s)).rhs
+    constants = sorted(solution.free_symbols - {s, kg}, key=str)
+    solved = sp.solve([solution.subs(s, 0), solution.subs(s, theta / kg)], constants[:2], dict=True)[0]
+    moment = sp.simplify(solution.subs(solved))
+    lever = chord_lever_arm()
+    ratio = moment / lever
+    scale = sp.simplify(ratio.subs(s, theta / (2 * kg)))  # value at the midpoint ...
+    for point in ((sp.Rational(3, 10), sp.Rational(17, 10), sp.Rational(5, 4)), (sp.Rational(9, 10), 3, sp.Rational(2, 3))):
+        values = {s: point[0], theta: point[1], kg: point[2]}
+        assert abs(sp.N((ratio - scale).subs(values).subs({c: 1 for c in constants}), 30)) < 1e-25  # ... everywhere
+    # the end force of a planar crease (τ = g = 0, ∂κ'ε = 0 at the end, κ = κg) carrying the moment P × lever
+    v = variation()
+    force = []
+    for component in end_force():
+        x = component.subs({v["g"]: 0, v["tau"]: 0, v["epsilon_kappa_prime"]: 0}).doit()
+        x = x.subs(v["f"], load * lever.subs(arclength, v["s"])).doit().subs(v["kappa"], kg).doit()
+        force.append(sp.simplify(x))
+    magnitude_squared = sp.simplify(sp.trigsimp(sum(x**2 for x in force)))
+    s_, k, t = _small_fields()
+    Dw = bending_stiffness * panel_width
+    f_lead = small_deformation_fg("symmetric")["f"]
+    residual = sp.expand(f_lead / (2 * Dw * kg) - load * lever / (2 * Dw * kg))
+    printed = (1 - 2 * t**2 - 3 * t**4 - 2 / kg * (1 + 3 * t**2) * sp.diff(t, s)
+               - sp.Symbol("alpha_printed") * sp.cos(s * kg))
+    return {"moment": moment, "lever": lever, "force": force, "force_magnitude_squared": magnitude_squared,
+            "equation": residual, "printed": printed, "t": t}
+
+
+@functools.lru_cache(maxsize=None)
+def circular_crease():
+    """κn constant, τ = t = 0: the crease stays a circle of curvature κ; P = lim δE/δy (eq:eP2 remark)."""
+    kg, theta, kn = geodesic_curvature, arc_angle, normal_curvature_positive
+    length = theta / kg
+    kappa = curvature_of_normal_curvature(kn)
+
+    def chord(c):
+        return 2 * sp.sin(c * length / 2) / c
+
+    energy = regular_form()["density"].subs({generator_cot_beta: 0, normal_curvature: kn}) * length
+    shortening = chord(kg) - chord(kappa)
+    x = sp.Symbol("x", positive=True)  # x = κn²
+    ratio = (energy / shortening).subs(kn, sp.sqrt(x))
+    P = sp.limit(ratio, x, 0)
+    coefficient = sp.simplify(P / (sp.pi * bending_stiffness * panel_width * kg**2))
+    return {"load": sp.simplify(P), "load_coefficient": coefficient}
+
+
 # ---------------------------------------------------------------- kinematics for the solver
 @functools.lru_cache(maxsize=None)
 def frenet_kinematics():
@@ -172,11 +459,48 @@ def frenet_kinematics():
     return state, rhs
 
 
+@functools.lru_cache(maxsize=None)
+def symmetric_reduced_rhs():
+    """t' of the derived reduced symmetric-mode equation with D ω = κg = 1 and P = c π (eq:em2_simple)."""
+    s_, k, t = _small_fields()
+    Dw = bending_stiffness * panel_width
+    f_lead = small_deformation_fg("symmetric")["f"]
+    equation = f_lead - load * chord_lever_arm()  # f = P × lever arm, f = 0 at the pinned ends
+    tp = sp.Symbol("generator_cot_beta_derivative", real=True)
+    equation = equation.subs(sp.diff(t, s_), tp).subs(t, generator_cot_beta)
+    solved = sp.solve(equation, tp)
+    assert len(solved) == 1, solved
+    c = sp.Symbol("load_coefficient", real=True)
+    units = {bending_stiffness: 1, panel_width: 1, geodesic_curvature: 1, load: c * sp.pi}
+    return sp.simplify(solved[0].subs(units))
+
+
 def functions() -> list[SymbolicFunction]:
     """The mechanics functions emitted into generated/mechanics.py."""
     regular = regular_form()
     state, rhs = frenet_kinematics()
+    c = sp.Symbol("load_coefficient", real=True)
+    unit = {geodesic_curvature: 1}
     return [
+        SymbolicFunction(
+            name="circular_load_coefficient",
+            inputs=(("arc_angle", arc_angle),),
+            outputs=(("load_coefficient", circular_crease()["load_coefficient"]),),
+            doc="c = P/(π D ω κg²) of the circular crease (κn constant) for arc angle θ (eq:eP2 remark).",
+        ),
+        SymbolicFunction(
+            name="symmetric_reduced_rhs",
+            inputs=(("arclength", arclength), ("generator_cot_beta", generator_cot_beta),
+                    ("load_coefficient", c), ("arc_angle", arc_angle)),
+            outputs=(("generator_cot_beta_derivative", symmetric_reduced_rhs()),),
+            doc="t' of the reduced symmetric-mode equation (eq:em2_simple as derived), D ω = κg = 1, P = c π.",
+        ),
+        SymbolicFunction(
+            name="chord_lever_arm",
+            inputs=(("arclength", arclength), ("arc_angle", arc_angle)),
+            outputs=(("lever_arm", chord_lever_arm().subs(unit)),),
+            doc="Distance of the reference arc from its chord, κg = 1: the moment arm of the end load.",
+        ),
         SymbolicFunction(
             name="crease_energy_density",
             inputs=(("normal_curvature", normal_curvature), ("generator_cot_beta", generator_cot_beta),

@@ -9,7 +9,6 @@ import functools
 import casadi as ca
 
 
-
 @functools.lru_cache(maxsize=None)
 def bistrip_rhs() -> ca.Function:
     """Derived first-order bistrip system x' = f(x) (eq:bvp, eq:momentequilibrium); x = (kappa, kappa', tau, m12, m22, N1, N2, N3)."""

@@ -9,7 +9,6 @@ import functools
 import casadi as ca
 
 
-
 @functools.lru_cache(maxsize=None)
 def flank_generator() -> ca.Function:
     """α, α', generator coefficients l1 l2 l3, β, cot β, κn of a flank at one station (eq:alpha, eq:l1l2l3, eq:beta)."""

@@ -1,13 +1,62 @@
 """Mechanics of the degenerate curved-crease origami: Sadowsky energy, Euler–Lagrange equations, buckling (Section 3, Appendix A).
 
 Generated from derivations/mechanics.py by `symfold regenerate` — do not edit.
-Derivation sha256: 260e8ebe01c2528bbb651effa4583b4aeb0758161727587f662de3305751ba64
+Derivation sha256: d7dfdf112afaa49b4e2ed64c28bf92b3df23e73e101f23ff2f11f1a9a38c7d0d
 """
 # fmt: off
 import functools
 
 import casadi as ca
 
+
+@functools.lru_cache(maxsize=None)
+def circular_load_coefficient() -> ca.Function:
+    """c = P/(π D ω κg²) of the circular crease (κn constant) for arc angle θ (eq:eP2 remark)."""
+    arc_angle = ca.SX.sym("arc_angle")
+    w0 = (0.5)*arc_angle
+    load_coefficient = ca.SX(-2*arc_angle/(ca.pi*(arc_angle*ca.cos(w0) - 2*ca.sin(w0))))
+    return ca.Function(
+        "circular_load_coefficient",
+        [arc_angle],
+        [load_coefficient],
+        ["arc_angle"],
+        ["load_coefficient"],
+    )
+
+
+@functools.lru_cache(maxsize=None)
+def symmetric_reduced_rhs() -> ca.Function:
+    """t' of the reduced symmetric-mode equation (eq:em2_simple as derived), D ω = κg = 1, P = c π."""
+    arclength = ca.SX.sym("arclength")
+    generator_cot_beta = ca.SX.sym("generator_cot_beta")
+    load_coefficient = ca.SX.sym("load_coefficient")
+    arc_angle = ca.SX.sym("arc_angle")
+    w0 = generator_cot_beta**2
+    w1 = (0.5)*arc_angle
+    generator_cot_beta_derivative = ca.SX((0.25)*(-6*generator_cot_beta**4 + ca.pi*load_coefficient*ca.cos(w1) - ca.pi*load_coefficient*ca.cos(arclength - w1) - 4*w0 + 2)/(3*w0 + 1))
+    return ca.Function(
+        "symmetric_reduced_rhs",
+        [arclength, generator_cot_beta, load_coefficient, arc_angle],
+        [generator_cot_beta_derivative],
+        ["arclength", "generator_cot_beta", "load_coefficient", "arc_angle"],
+        ["generator_cot_beta_derivative"],
+    )
+
+
+@functools.lru_cache(maxsize=None)
+def chord_lever_arm() -> ca.Function:
+    """Distance of the reference arc from its chord, κg = 1: the moment arm of the end load."""
+    arclength = ca.SX.sym("arclength")
+    arc_angle = ca.SX.sym("arc_angle")
+    w0 = (0.5)*arc_angle
+    lever_arm = ca.SX(-ca.cos(w0) + ca.cos(arclength - w0))
+    return ca.Function(
+        "chord_lever_arm",
+        [arclength, arc_angle],
+        [lever_arm],
+        ["arclength", "arc_angle"],
+        ["lever_arm"],
+    )
 
 
 @functools.lru_cache(maxsize=None)

@@ -366,8 +366,17 @@ def _order(scheme, degree):
     return 2 * degree if scheme == "legendre" else 2 * degree - 1
 
 
-def _check_mode_shape(nlp: CreaseNLP, decoded: dict):
+def _check_mode_shape(nlp: CreaseNLP, decoded: dict, solve: "ShorteningSolve | None" = None):
     """Reject solutions that are not a buckled crease of the requested mode."""
+    if solve is not None:
+        ratio = solve.energy / solve.shortening
+        # E = Pδy + O(δy²) and λ = P + O(δy): a physical branch has E/δy ≈ λ > 0; a spurious
+        # zero-energy mode of the discretisation (κn vanishing at every quadrature point) has neither
+        if not (ratio > 1e-6 and abs(solve.multiplier - ratio) <= 0.05 * ratio):
+            raise SolverError(f"the {nlp.mode} solve converged to a non-physical state (E/δy = {ratio:.3g}, "
+                              f"multiplier {solve.multiplier:.3g})", status="invalid_mode_shape",
+                              hint="the Gauss-Legendre scheme (Radau quadrature misses the end value of the "
+                                   "normal curvature), more nodes, or a smaller shortening")
     kn = decoded["normal_curvature"]
     amplitude = float(np.max(np.abs(kn)))
     if not np.all(np.isfinite(kn)) or amplitude <= 0:
@@ -406,12 +415,14 @@ def critical_load(mode, arc_angle_deg=180.0, nodes=DEFAULT_NODES, degree=3, sche
     if estimate_error and nodes >= 8:
         coarse_nlp, coarse_solver = _cached_problem(mode, angle, int(nodes) // 2, int(degree), scheme)
         coarse = solve_shortening(coarse_nlp, coarse_solver, shortening / 2.0)
+        _check_mode_shape(coarse_nlp, coarse_nlp.decode(coarse.w), coarse)
         iterations += coarse.iterations
         coarse_c = load_estimate(coarse) / math.pi
         p = _order(scheme, degree)
         discretisation = abs(c_half - coarse_c) / (2.0 ** p - 1.0)
     decoded = nlp.decode(first.w)
-    _check_mode_shape(nlp, decoded)
+    _check_mode_shape(nlp, decoded, first)
+    _check_mode_shape(nlp, nlp.decode(half.w), half)
     wall = time.perf_counter() - start
     extra = {"degree": int(degree), "scheme": scheme, "mesh_intervals": int(nodes),
              "shortening_bias_estimate": shortening_bias,

@@ -23,7 +23,6 @@ Derivation sha256: {digest}
 import functools
 
 import casadi as ca
-
 '''
 
 INIT_TEXT = '''"""CasADi functions emitted from derivations/ by `symfold regenerate` — do not edit.

@@ -216,7 +216,9 @@ class Continuation:
         self._warm = ca.nlpsol("continuation_warm", "ipopt", nlp, warm)
         self._kkt_linsol = None
         self._kkt_pattern = None
-        self.counters = {"ipopt_solves": 0, "ipopt_iterations": 0, "newton_iterations": 0, "factorisations": 0}
+        self._chord = None
+        self.counters = {"ipopt_solves": 0, "ipopt_iterations": 0, "newton_iterations": 0,
+                         "lu_factorisations": 0, "inertia_factorisations": 0}
 
     # -- evaluation helpers -------------------------------------------------------------------
     def pack(self, w, multipliers, parameter) -> np.ndarray:
@@ -286,7 +288,7 @@ class Continuation:
             self._kkt_linsol = ca.Linsol("reduced_inertia", "ldl", dm.sparsity())
             self._kkt_linsol.sfact(dm)
         self._kkt_linsol.nfact(dm)
-        self.counters["factorisations"] += 1
+        self.counters["inertia_factorisations"] += 1
         return int(self._kkt_linsol.neig(dm))
 
     def reduced_hessian(self, z) -> np.ndarray:
@@ -364,22 +366,60 @@ class Continuation:
         return z, iterations
 
     def newton(self, z_predicted, t):
-        """Newton on F(z) = 0, ⟨z − z_pred, t⟩ = 0 (the pseudo-arclength corrector)."""
+        """Chord-Newton on F(z) = 0, ⟨z − z_pred, t_ref⟩ = 0 (the pseudo-arclength corrector).
+
+        The bordered matrix [J(z_ref); (M t_ref)ᵀ] and its sparse LU are reused from step to step
+        while the iteration contracts fast; the hyperplane uses the same t_ref, which is a valid
+        transversal section of the path for moderate steps. A slow contraction refactors at the
+        current iterate (plain Newton from there on).
+        """
         z = z_predicted.copy()
-        row = sparse.csr_matrix(self.metric_vector(t, z_predicted)[None, :])
+        cache = self._chord
+        stale = cache is None or not cache.get("valid", False)
+        if not stale:
+            # the frozen section must stay transversal to the path: refactor when the tangent turned
+            row_norm = np.sqrt(max(cache["row"] @ cache["t"], 1e-300))
+            stale = abs(cache["row"] @ t) / row_norm < 0.9
+        if stale:
+            cache = self._factor_chord(z, t)
+        refactored = cache["z"] is z
+        previous_norm = None
         for iteration in range(1, self.max_newton_iterations + 1):
             f = self.residual(z)
-            arc = row @ (z - z_predicted)
-            rhs = -np.concatenate([f, arc])
-            matrix = sparse.vstack([self.jacobian(z), row]).tocsc()
-            dz = self._solve(matrix, rhs)
+            arc = cache["row"] @ (z - z_predicted)
+            dz = cache["lu"].solve(-np.concatenate([f, [arc]]))
             self.counters["newton_iterations"] += 1
-            if dz is None:
+            if not np.all(np.isfinite(dz)):
                 return None, iteration
             z = z + dz
-            if np.max(np.abs(self.residual(z))) < self.newton_tolerance and np.max(np.abs(dz)) < 1e-6 * (1 + np.max(np.abs(z))):
+            norm = float(np.max(np.abs(dz)))
+            if np.max(np.abs(self.residual(z))) < self.newton_tolerance and norm < 1e-6 * (1 + np.max(np.abs(z))):
                 return z, iteration
+            if previous_norm is not None and norm > 0.25 * previous_norm:
+                if refactored and norm > previous_norm:
+                    break  # diverging even with a fresh Jacobian
+                cache = self._factor_chord(z, t)
+                refactored = True
+            previous_norm = norm
+        # failed: the cached factorisation is stale for the next attempt
+        if self._chord is not None:
+            self._chord["valid"] = False
         return None, self.max_newton_iterations
+
+    def _factor_chord(self, z, t):
+        row = self.metric_vector(t, z)
+        matrix = sparse.vstack([self.jacobian(z), sparse.csr_matrix(row[None, :])]).tocsc()
+        try:
+            lu = sparse_linalg.splu(matrix)
+        except RuntimeError:
+            lu = None
+        self.counters["lu_factorisations"] += 1
+        if lu is None:
+            self._chord = None
+            raise SolverError("singular bordered Jacobian in the continuation corrector", status="singular_jacobian",
+                              hint="the path is degenerate here (rigid-body mode or a singular point)")
+        self._chord = {"lu": lu, "row": row, "t": t.copy(), "z": z, "valid": True}
+        return self._chord
 
     def _bounds_ok(self, z) -> bool:
         w = z[: self.n]
@@ -411,13 +451,15 @@ class Continuation:
     def trace(self, start: PathPoint, *, steps: int, parameter_step: float | None = None,
               arclength_step: float | None = None, max_arclength_step: float | None = None,
               parameter_stop: tuple | None = None, corrector: str = "ipopt", warm_start: bool = True,
-              fold_threshold: float = 0.1, progress=None) -> ContinuationResult:
+              fold_threshold: float = 0.1, exact_tangent: bool = False, progress=None) -> ContinuationResult:
         """Follow the path from ``start`` for at most ``steps`` steps.
 
         ``parameter_step``: aim each step at this change of p (arclength = Δp/|dp/ds|, capped by
         ``max_arclength_step``); otherwise a fixed ``arclength_step``. The path stops when p leaves
         ``parameter_stop = (low, high)``; the last point is then corrected onto the bound.
         ``warm_start=False`` solves every IPOPT step cold from the predicted w (the baseline).
+        ``exact_tangent``: the tangent from the bordered Jacobian at every point (one more sparse
+        factorisation per step) instead of the secant through the last two points.
         """
         if corrector not in CORRECTORS:
             raise SpecError("corrector", f"must be one of {CORRECTORS}, got {corrector!r}")
@@ -472,7 +514,12 @@ class Continuation:
                 continue
             failures = 0
             jac = self.jacobian(new_z)
-            new_t = self.tangent(new_z, previous=t, jac=jac)
+            if exact_tangent:
+                new_t = self.tangent(new_z, previous=t, jac=jac)
+            else:
+                # secant direction: no extra factorisation; orientation follows the path
+                chord = new_z - z
+                new_t = chord / np.sqrt(max(self.inner(chord, chord, z), 1e-300))
             arclength = points[-1].arclength + np.sqrt(max(self.inner(new_z - z, new_z - z, z), 0.0))
             points.append(self.point(new_z, arclength, new_t, iterations, used, jac))
             z, t = new_z, new_t
@@ -537,32 +584,35 @@ def _quadratic_extremum(x, y):
 
 
 def detect_special_points(points) -> list:
-    """Limit points (sign change of dp/ds), load limit points (of dP/ds) and bifurcations."""
+    """Limit points of p and of the load (extrema along the path) and bifurcations.
+
+    A limit point of p is an interior extremum of p(s) (dp/ds changes sign), located by the
+    parabola through the three points around it; likewise for the load. A bifurcation is a change
+    of the Morse index away from any limit point of p.
+    """
     out = []
     s = np.array([p.arclength for p in points])
     par = np.array([p.parameter for p in points])
     load = np.array([p.load for p in points])
-    slope_p = np.array([p.parameter_slope for p in points])
     index = np.array([p.morse_index for p in points])
+    fold_at = set()
+    for k in range(1, len(points) - 1):
+        window = slice(k - 1, k + 2)
+        for kind, values in (("limit_point", par), ("load_limit_point", load)):
+            if (values[k] - values[k - 1]) * (values[k + 1] - values[k]) < 0:
+                xe = _quadratic_extremum(s[window], values[window])
+                if xe is None or not (s[k - 1] <= xe[0] <= s[k + 1]):
+                    xe = (s[k], values[k])
+                sk = float(xe[0])
+                other = load if kind == "limit_point" else par
+                pk, lk = (float(xe[1]), float(np.interp(sk, s[window], other[window]))) if kind == "limit_point" \
+                    else (float(np.interp(sk, s[window], other[window])), float(xe[1]))
+                out.append(SpecialPoint(kind, k, sk, pk, lk, int(index[k - 1]), int(index[k + 1])))
+                if kind == "limit_point":
+                    fold_at.update((k - 1, k))
     for k in range(len(points) - 1):
-        window = slice(max(k - 1, 0), min(k + 3, len(points)))
-        fold = slope_p[k] * slope_p[k + 1] < 0
-        if fold:
-            lo = max(0, min(k - 0, len(points) - 3))
-            pick = [j for j in (k - 1, k, k + 1, k + 2) if 0 <= j < len(points)]
-            pick = sorted(pick, key=lambda j: abs(j - k - 0.5))[:3]
-            xe = _quadratic_extremum(s[pick], par[pick])
-            sk = float(xe[0]) if xe is not None else 0.5 * (s[k] + s[k + 1])
-            pk = float(xe[1]) if xe is not None else 0.5 * (par[k] + par[k + 1])
-            lk = float(np.interp(sk, s[window], load[window]))
-            out.append(SpecialPoint("limit_point", k, sk, pk, lk, int(index[k]), int(index[k + 1])))
-        if k >= 1 and (load[k] - load[k - 1]) * (load[k + 1] - load[k]) < 0:
-            xe = _quadratic_extremum(s[k - 1:k + 2], load[k - 1:k + 2])
-            sk, lk = (float(xe[0]), float(xe[1])) if xe is not None else (s[k], load[k])
-            pk = float(np.interp(sk, s[k - 1:k + 2], par[k - 1:k + 2]))
-            out.append(SpecialPoint("load_limit_point", k, sk, pk, lk, int(index[k - 1]), int(index[k + 1])))
-        if index[k] != index[k + 1] and not fold:
+        if index[k] != index[k + 1] and k not in fold_at:
             sk = 0.5 * (s[k] + s[k + 1])
             out.append(SpecialPoint("bifurcation", k, float(sk), float(0.5 * (par[k] + par[k + 1])),
                                     float(0.5 * (load[k] + load[k + 1])), int(index[k]), int(index[k + 1])))
-    return out
+    return sorted(out, key=lambda sp: sp.arclength)

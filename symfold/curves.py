@@ -10,9 +10,10 @@ r(s) is built either from sampled points (eq:basis, eq:torsion) or from curvatur
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
-from scipy.interpolate import CubicSpline, make_interp_spline, make_splprep
+from scipy.interpolate import CubicHermiteSpline, CubicSpline, make_interp_spline, make_splprep
 
 from symfold.errors import GeometryError
 
@@ -164,7 +165,7 @@ class Arc(PlanarCurve):
             raise GeometryError(f"arc length must be positive, got {self.length}", field="length")
 
     def __repr__(self):
-        return f"Arc(curvature={self.kappa}, length={self.length}, start={tuple(self.start)}, heading={self.heading})"
+        return f"Arc(curvature={self.kappa:g}, length={self.length:g}, start=({self.start[0]:g}, {self.start[1]:g}), heading={self.heading:g})"
 
     def point(self, s):
         s = _as_stations(s)
@@ -232,7 +233,7 @@ class Segment(Arc):
         super().__init__(0.0, length, start, heading)
 
     def __repr__(self):
-        return f"Segment(length={self.length}, start={tuple(self.start)}, heading={self.heading})"
+        return f"Segment(length={self.length:g}, start=({self.start[0]:g}, {self.start[1]:g}), heading={self.heading:g})"
 
     def intersect_rays(self, origins, directions):
         """Closed-form ray–segment intersection."""
@@ -284,6 +285,12 @@ class _ArclengthSpline:
         self._knots = knots
         self._sigma_knots = np.concatenate([[0.0], np.cumsum(self._quad(knots[:-1], knots[1:]))])
         self.length = float(self._sigma_knots[-1])
+        # t(σ) as a cubic Hermite interpolant (dt/dσ = 1/|P'|) on 8 sub-points per knot interval: the
+        # starting guess of the Newton polish in parameter()
+        sub = np.linspace(0.0, 1.0, 9)[:-1]
+        t_dense = np.concatenate([(knots[:-1, None] + sub[None, :] * np.diff(knots)[:, None]).ravel(), knots[-1:]])
+        sigma_dense = self.arclength(t_dense)
+        self._inverse = CubicHermiteSpline(sigma_dense, t_dense, 1.0 / self.speed(t_dense))
 
     def derivative(self, t, order=0):
         """d^order P / dt^order at parameters t, as (n, d)."""
@@ -314,11 +321,11 @@ class _ArclengthSpline:
     def parameter(self, sigma):
         """t(σ): the inverse of the arclength, by Newton's method from the knot-table interpolant."""
         sigma = np.clip(np.atleast_1d(np.asarray(sigma, dtype=float)), 0.0, self.length)
-        t = np.interp(sigma, self._sigma_knots, self._knots)
-        for _ in range(50):
+        t = np.clip(self._inverse(sigma), 0.0, self.t_end)
+        for _ in range(20):
             step = (self.arclength(t) - sigma) / np.maximum(self.speed(t), 1e-300)
             t = np.clip(t - step, 0.0, self.t_end)
-            if np.all(np.abs(step) < 1e-15 * max(self.t_end, 1.0)):
+            if np.all(np.abs(step) < 1e-13 * self.t_end):
                 break
         return t
 
@@ -417,6 +424,8 @@ class Offset(PlanarCurve):
             self._probe = probe
             self._table = np.concatenate([[0.0], np.cumsum(half * (w @ _GAUSS_WEIGHTS))])
             self.length = float(self._table[-1])
+            # base station of the offset's own arclength: cubic Hermite with d s_base/ds = 1/(1 − dκ)
+            self._inverse = CubicHermiteSpline(self._table, probe, 1.0 / stretch)
 
     def __repr__(self):
         return f"Offset({self.base!r}, distance={self.distance})"
@@ -435,13 +444,7 @@ class Offset(PlanarCurve):
         s = np.clip(_as_stations(s), 0.0, self.length)
         if self._uniform:
             return s * (self.base.length / self.length)
-        sb = np.interp(s, self._table, self._probe)
-        for _ in range(50):
-            step = (self._own_arclength(sb) - s) / (1.0 - self.distance * self.base.curvature(sb))
-            sb = np.clip(sb - step, 0.0, self.base.length)
-            if np.all(np.abs(step) < 1e-15 * max(self.base.length, 1.0)):
-                break
-        return sb
+        return np.clip(self._inverse(s), 0.0, self.base.length)
 
     def point(self, s):
         sb = self.base_station(s)
@@ -492,18 +495,62 @@ def _crease_class():
 def _check_inflection(s, curvature, length, tolerance, field):
     """GeometryError at the first station where κ ≈ 0 (the Frenet frame is undefined there)."""
     threshold = tolerance / length
-    low = curvature <= threshold
+    low = ~(curvature > threshold)
     if np.any(low):
         bad = int(np.argmax(low))
+        station = float(s[bad])
+        if bad > 0 and np.isfinite(curvature[bad]):  # where κ crosses the threshold, linearly interpolated
+            k0, k1 = curvature[bad - 1] - threshold, curvature[bad] - threshold
+            station = float(s[bad - 1] + k0 / (k0 - k1) * (s[bad] - s[bad - 1])) if k0 != k1 else station
         raise GeometryError(
-            f"the crease has an inflection (curvature {curvature[bad]:.3g} ≈ 0): the Frenet frame "
-            f"(eq:basis) is undefined there, so the generators cannot be built", station=float(s[bad]), field=field)
+            f"the crease has an inflection (curvature reaches {min(float(curvature[bad]), threshold):.3g}, "
+            f"κ ≈ 0 or below): the Frenet frame (eq:basis) is undefined there, so the generators cannot be built",
+            station=station, field=field)
+
+
+def _spline_crease_quantities(spline, sigma):
+    """Position, Frenet frame, κ, κ', τ of a 3D arclength spline at arclengths σ (eq:basis, eq:torsion)."""
+    t, _, d1, d2, d3 = spline.arclength_derivatives(sigma)
+    speed = np.linalg.norm(d1, axis=1)
+    c = np.cross(d1, d2)
+    cnorm = np.linalg.norm(c, axis=1)
+    curvature = cnorm / speed ** 3
+    with np.errstate(invalid="ignore", divide="ignore"):
+        binormal = c / cnorm[:, None]
+        torsion = np.einsum("ij,ij->i", c, d3) / cnorm ** 2  # = −b'·n (eq:torsion)
+        dspeed = np.einsum("ij,ij->i", d1, d2) / speed
+        dcnorm = np.einsum("ij,ij->i", c, np.cross(d1, d3)) / cnorm
+    curvature_derivative = (dcnorm / speed ** 3 - 3.0 * cnorm * dspeed / speed ** 4) / speed
+    tangent = d1 / speed[:, None]
+    return {"position": spline.derivative(t, 0), "tangent": tangent, "binormal": binormal,
+            "normal": np.cross(binormal, tangent), "curvature": curvature,
+            "curvature_derivative": curvature_derivative, "torsion": torsion}
+
+
+def _station_derivative(function, s, length):
+    """d/ds of function(σ) at stations s by second-order differences with a small step (one-sided at the ends)."""
+    h = 1e-4 * length
+    inner = (s - h >= 0.0) & (s + h <= length)
+    out = np.empty_like(s)
+    out[inner] = (function(s[inner] + h) - function(s[inner] - h)) / (2 * h)
+    low = ~inner & (s - h < 0.0)
+    high = ~inner & ~low
+    if np.any(low):
+        x = s[low]
+        out[low] = (-3 * function(x) + 4 * function(x + h) - function(x + 2 * h)) / (2 * h)
+    if np.any(high):
+        x = s[high]
+        out[high] = (3 * function(x) - 4 * function(x - h) + function(x - 2 * h)) / (2 * h)
+    return out
 
 
 def crease_from_points(points, stations: int = 200, smoothing: float = 0.0, degree: int = 5,
                        inflection_tolerance: float = 1e-6):
     """The crease r(s) through sampled 3D points: spline → arclength → Frenet frame, κ, κ', τ (eq:basis, eq:torsion).
 
+    A quintic scipy spline (``make_interp_spline``; ``make_splprep`` when ``smoothing`` > 0) is
+    reparameterised by arclength (Gauss–Legendre quadrature, Newton inversion). κ'' and τ' (needed by
+    β' in eq:threshold) are differences of the spline's exact κ' and τ with a step of 1e-4·length.
     ``inflection_tolerance`` is the smallest admissible κ·length; below it (or where the binormal
     flips between neighbouring stations) a GeometryError names the station.
     """
@@ -519,40 +566,33 @@ def crease_from_points(points, stations: int = 200, smoothing: float = 0.0, degr
     dense = np.linspace(0.0, length, max(4 * stations, 2001))
     s = np.linspace(0.0, length, stations)
     for grid in (dense, s):
-        t, _, d1, d2, d3 = spline.arclength_derivatives(grid)
-        speed = np.linalg.norm(d1, axis=1)
-        c = np.cross(d1, d2)
-        cnorm = np.linalg.norm(c, axis=1)
-        curvature = cnorm / speed ** 3
-        _check_inflection(grid, curvature, length, inflection_tolerance, "crease.points")
-        binormal = c / cnorm[:, None]
-        flips = np.einsum("ij,ij->i", binormal[1:], binormal[:-1]) < 0
+        q = _spline_crease_quantities(spline, grid)
+        _check_inflection(grid, q["curvature"], length, inflection_tolerance, "crease.points")
+        flips = np.einsum("ij,ij->i", q["binormal"][1:], q["binormal"][:-1]) < 0
         if np.any(flips):
             bad = int(np.argmax(flips))
             raise GeometryError(
                 "the crease has an inflection (the binormal flips sign): the Frenet frame (eq:basis) is "
                 "undefined there", station=float(0.5 * (grid[bad] + grid[bad + 1])), field="crease.points")
-    position = spline.derivative(t, 0)
-    tangent = d1 / speed[:, None]
-    normal = np.cross(binormal, tangent)
-    torsion = np.einsum("ij,ij->i", c, d3) / cnorm ** 2  # = −b'·n (eq:torsion)
-    dspeed = np.einsum("ij,ij->i", d1, d2) / speed
-    dcnorm = np.einsum("ij,ij->i", c, np.cross(d1, d3)) / cnorm
-    curvature_derivative = (dcnorm / speed ** 3 - 3.0 * cnorm * dspeed / speed ** 4) / speed
+    curvature_second = _station_derivative(
+        lambda x: _spline_crease_quantities(spline, x)["curvature_derivative"], s, length)
+    torsion_derivative = _station_derivative(lambda x: _spline_crease_quantities(spline, x)["torsion"], s, length)
     Crease = _crease_class()
-    return Crease(s=s, position=position, tangent=tangent, normal=normal, binormal=binormal,
-                  curvature=curvature, curvature_derivative=curvature_derivative, torsion=torsion)
+    return Crease(s=s, position=q["position"], tangent=q["tangent"], normal=q["normal"], binormal=q["binormal"],
+                  curvature=q["curvature"], curvature_derivative=q["curvature_derivative"], torsion=q["torsion"],
+                  curvature_second_derivative=curvature_second, torsion_derivative=torsion_derivative)
 
 
 def _differentiate(function, s, length):
     """d/ds of a callable: complex step when it accepts complex input, else 4th-order central differences."""
     h = 1e-30 * max(length, 1.0)
     try:
-        with np.errstate(all="ignore"):
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("error", np.exceptions.ComplexWarning)  # a callable that drops the imaginary part
             value = np.asarray(function(s + 1j * h))
         if np.iscomplexobj(value) and value.shape == s.shape and np.all(np.isfinite(value)):
             return value.imag / h
-    except (TypeError, ValueError):  # a callable without complex support: fall back to differences
+    except (TypeError, ValueError, np.exceptions.ComplexWarning):  # no complex support: use differences
         pass
     e = 1e-3 * length / max(s.size, 1)
 
@@ -602,7 +642,7 @@ def crease_from_curvature_torsion(curvature, torsion, length: float, stations: i
         return spline, spline
 
     kappa, kappa_spline = as_callable(curvature, "curvature")
-    tau, _ = as_callable(torsion, "torsion")
+    tau, tau_spline = as_callable(torsion, "torsion")
     for name, function in (("curvature", kappa), ("torsion", tau)):
         values = _vectorised(function, s)
         if not np.all(np.isfinite(values)):
@@ -615,19 +655,25 @@ def crease_from_curvature_torsion(curvature, torsion, length: float, stations: i
 
     from symfold.frenet import integrate_frenet
 
-    curve = integrate_frenet(s, lambda x: float(np.asarray(kappa(x))), lambda x: float(np.asarray(tau(x))),
-                             frame0=frame0)
+    curve = integrate_frenet(s, lambda x: float(np.asarray(kappa(x)).reshape(-1)[0]),
+                             lambda x: float(np.asarray(tau(x)).reshape(-1)[0]), frame0=frame0)
     if curvature_derivative is not None:
         if callable(curvature_derivative):
             dkappa = _vectorised(curvature_derivative, s)
+            d2kappa = _differentiate(curvature_derivative, s, length)
         else:
             dkappa = np.asarray(curvature_derivative, dtype=float)
             if dkappa.shape != s.shape:
                 raise GeometryError("curvature_derivative samples must match the stations",
                                     field="crease.curvature_derivative")
+            d2kappa = None  # differentiated from the samples by the fold
     elif kappa_spline is not None:
-        dkappa = kappa_spline(s, 1)
+        dkappa, d2kappa = kappa_spline(s, 1), kappa_spline(s, 2)
     else:
         dkappa = _differentiate(kappa, s, length)
+        d2kappa = _differentiate(lambda x: _differentiate(kappa, np.atleast_1d(x), length), s, length)
+    dtau = tau_spline(s, 1) if tau_spline is not None else _differentiate(tau, s, length)
     Crease = _crease_class()
-    return Crease.from_frenet(curve, np.asarray(dkappa, dtype=float))
+    return Crease.from_frenet(curve, np.asarray(dkappa, dtype=float),
+                              curvature_second_derivative=None if d2kappa is None else np.asarray(d2kappa, dtype=float),
+                              torsion_derivative=np.asarray(dtau, dtype=float))

@@ -38,15 +38,23 @@ class SheetMesh:
     right_shape: tuple
 
 
-def _flank_arrays(flank):
+def _flank_arrays(flank, offset=0):
+    """Vertices, flat vertices and faces of one flank; generators of zero length collapse onto the crease."""
     vertices = np.asarray(flank.vertices, dtype=float)
     flat = np.asarray(flank.flat_vertices, dtype=float)
     faces = np.asarray(flank.triangles(), dtype=np.int64).reshape(-1, 3)
-    return vertices, flat, faces
+    n, m = vertices.shape[:2]
+    index = np.arange(n * m).reshape(n, m)
+    scale = max(float(np.ptp(flat.reshape(-1, 2), axis=0).max()), 1e-300)
+    collapsed = np.asarray(flank.length_used, dtype=float) <= 1e-12 * scale
+    index[collapsed, :] = index[collapsed, :1]  # every point of a zero-length generator is its crease point
+    faces = index.ravel()[faces]
+    return vertices, flat, faces + offset
 
 
 def _orient(flat, faces):
     """Faces counter-clockwise in the reference plane; degenerate (zero-area) faces dropped."""
+    faces = faces[(faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) & (faces[:, 0] != faces[:, 2])]
     a, b, c = flat[faces[:, 0]], flat[faces[:, 1]], flat[faces[:, 2]]
     area = 0.5 * ((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]))
     scale = max(float(np.ptp(flat, axis=0).max()) if flat.size else 1.0, 1e-300)
@@ -60,12 +68,12 @@ def _orient(flat, faces):
 def sheet_mesh(origami) -> SheetMesh:
     """Concatenate the left and right flanks (crease vertices duplicated: R1(s) ≠ R2(s) in the plane)."""
     lv, lf, lt = _flank_arrays(origami.left)
-    rv, rf, rt = _flank_arrays(origami.right)
     n_left = lv.shape[0] * lv.shape[1]
+    rv, rf, rt = _flank_arrays(origami.right, offset=n_left)
     folded = np.concatenate([lv.reshape(-1, 3), rv.reshape(-1, 3)])
     flat = np.concatenate([lf.reshape(-1, 2), rf.reshape(-1, 2)])
     left_faces = _orient(flat, lt)
-    right_faces = _orient(flat, rt + n_left)
+    right_faces = _orient(flat, rt)
     faces = np.concatenate([left_faces, right_faces])
     side = np.concatenate([np.zeros(len(left_faces), dtype=np.int8), np.ones(len(right_faces), dtype=np.int8)])
     return SheetMesh(folded, flat, faces, side, lv.shape[:2], rv.shape[:2])
@@ -90,12 +98,14 @@ def merged_mesh(origami):
     if gap > 1e-9 * scale:
         raise ValueError(f"the flanks do not share the crease (gap {gap:.3g}); the first generator point must be r(s)")
     total = mesh.folded.shape[0]
-    keep = np.ones(total, dtype=bool)
-    keep[right_crease] = False
-    new_id = np.cumsum(keep) - 1
-    new_id[right_crease] = left_crease  # left crease ids are unchanged (they precede every removed vertex)
-    faces = new_id[mesh.faces]
-    return mesh.folded[keep], faces, left_crease
+    alias = np.arange(total)
+    alias[right_crease] = left_crease  # the right flank's crease points are the left flank's
+    faces = alias[mesh.faces]
+    used = np.zeros(total, dtype=bool)
+    used[faces.ravel()] = True
+    used[left_crease] = True
+    new_id = np.cumsum(used) - 1  # drop points no face uses (collapsed zero-length generators)
+    return mesh.folded[used], new_id[faces], new_id[left_crease]
 
 
 # --------------------------------------------------------------------------------------------------
@@ -150,55 +160,47 @@ def _face_normals(vertices, faces):
     return normal / np.maximum(np.linalg.norm(normal, axis=1), 1e-300)[:, None]
 
 
-def _edges(faces):
-    """Unique undirected edges, the faces on each, and each face's directed traversal of it."""
+def _edges(faces, vertex_count):
+    """Unique undirected edges; for each, how many faces use it and the first two of them (directed)."""
     directed = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
     owner = np.tile(np.arange(len(faces)), 3)
-    key = np.sort(directed, axis=1)
-    edges, inverse = np.unique(key, axis=0, return_inverse=True)
-    inverse = inverse.ravel()
-    return edges, inverse, directed, owner
+    key = np.minimum(directed[:, 0], directed[:, 1]) * vertex_count + np.maximum(directed[:, 0], directed[:, 1])
+    order = np.argsort(key, kind="stable")
+    unique_keys, start, count = np.unique(key[order], return_index=True, return_counts=True)
+    edges = np.stack([unique_keys // vertex_count, unique_keys % vertex_count], axis=1)
+    first = order[start]
+    second = order[np.minimum(start + 1, len(order) - 1)]
+    return edges, count, directed, owner, first, second
 
 
-def crease_fold_angles(vertices, faces, edge_pairs):
-    """Signed fold angle (degrees; FOLD sign: valley > 0, mountain < 0) across interior edges.
+def crease_fold_angles(vertices, faces, a, b, f1, f2):
+    """Signed fold angles (degrees; FOLD sign: valley > 0, mountain < 0) across the edges a→b between faces f1, f2.
 
-    The angle is the rotation of the second face's normal from the first's about the edge, as seen
-    from the side of the sheet that faces +z in the reference plane (faces counter-clockwise there).
-    ``edge_pairs`` is a list of (edge (a, b) traversed a→b by face f1, face f1, face f2).
+    The angle is the rotation from the normal of f1 to that of f2 about the edge a→b as f1 traverses
+    it, seen from the side of the sheet that faces +z in the reference plane (faces counter-clockwise
+    there); it is symmetric in the two faces.
     """
     normals = _face_normals(vertices, faces)
-    out = np.zeros(len(edge_pairs))
-    for k, (a, b, f1, f2) in enumerate(edge_pairs):
-        e = vertices[b] - vertices[a]
-        e /= max(np.linalg.norm(e), 1e-300)
-        n1, n2 = normals[f1], normals[f2]
-        out[k] = math.degrees(math.atan2(float(np.dot(np.cross(n2, n1), e)), float(np.dot(n1, n2))))
-    return out
+    e = vertices[b] - vertices[a]
+    e /= np.maximum(np.linalg.norm(e, axis=1), 1e-300)[:, None]
+    n1, n2 = normals[f1], normals[f2]
+    return np.degrees(np.arctan2(np.einsum("ij,ij->i", np.cross(n2, n1), e), np.einsum("ij,ij->i", n1, n2)))
 
 
 def fold_document(origami, length_unit: str = "mm") -> dict:
     """The FOLD v1.1 document of the folded sheet (one connected mesh, crease edges M/V, boundary B, rest F)."""
     vertices, faces, crease_ids = merged_mesh(origami)
-    edges, inverse, directed, owner = _edges(faces)
-    count = np.bincount(inverse, minlength=len(edges))
+    edges, count, directed, owner, first, second = _edges(faces, len(vertices))
     is_crease_vertex = np.zeros(len(vertices), dtype=bool)
     is_crease_vertex[crease_ids] = True
     assignment = np.where(count == 1, "B", "F").astype(object)
     fold_angle = np.zeros(len(edges))
-    crease_edge = is_crease_vertex[edges[:, 0]] & is_crease_vertex[edges[:, 1]] & (count == 2)
-    pairs, which = [], []
-    for e in np.flatnonzero(crease_edge):
-        rows = np.flatnonzero(inverse == e)
-        # the angle is symmetric in the two faces: either may come first
-        first, second = rows[0], rows[1]
-        pairs.append((int(directed[first, 0]), int(directed[first, 1]), int(owner[first]), int(owner[second])))
-        which.append(e)
-    if pairs:
-        angles = crease_fold_angles(vertices, faces, pairs)
-        for e, angle in zip(which, angles):
-            fold_angle[e] = angle
-            assignment[e] = "V" if angle > 0 else ("M" if angle < 0 else "F")
+    crease_edge = np.flatnonzero(is_crease_vertex[edges[:, 0]] & is_crease_vertex[edges[:, 1]] & (count == 2))
+    if crease_edge.size:
+        f1, f2 = first[crease_edge], second[crease_edge]
+        angles = crease_fold_angles(vertices, faces, directed[f1, 0], directed[f1, 1], owner[f1], owner[f2])
+        fold_angle[crease_edge] = angles
+        assignment[crease_edge] = np.where(angles > 0, "V", np.where(angles < 0, "M", "F"))
     b = origami.branch
     return {
         "file_spec": 1.1,
@@ -322,10 +324,24 @@ def _subsample(grid, max_rows=70, max_cols=12):
 
 
 def _draw_origami(ax, origami, elev, azim, limits):
+    from matplotlib.colors import LightSource, to_rgb
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    quads, colours = [], []
+    light = LightSource(azdeg=225, altdeg=45)
     for flank, colour in ((origami.left, "#4c9be8"), (origami.right, "#f5a742")):
         grid = _subsample(np.asarray(flank.vertices, dtype=float))
-        ax.plot_surface(grid[..., 0], grid[..., 1], grid[..., 2], color=colour, alpha=0.85, linewidth=0.2,
-                        edgecolor="#333333", shade=True)
+        q = np.stack([grid[:-1, :-1], grid[1:, :-1], grid[1:, 1:], grid[:-1, 1:]], axis=2).reshape(-1, 4, 3)
+        normal = np.cross(q[:, 2] - q[:, 0], q[:, 3] - q[:, 1])
+        normal /= np.maximum(np.linalg.norm(normal, axis=1), 1e-300)[:, None]
+        shade = light.shade_normals(normal, fraction=0.8) if len(normal) else np.zeros(0)
+        base = np.asarray(to_rgb(colour))
+        quads.append(q)
+        colours.append(np.clip(base[None, :] * (0.45 + 0.55 * np.abs(shade))[:, None], 0, 1))
+    # one collection for both flanks, so matplotlib depth-sorts their faces together
+    collection = Poly3DCollection(np.concatenate(quads), facecolors=np.concatenate(colours), edgecolors="#33333340",
+                                  linewidths=0.2)
+    ax.add_collection3d(collection)
     r = origami.crease.position
     ax.plot(r[:, 0], r[:, 1], r[:, 2], color="k", linewidth=1.5)
     ax.view_init(elev=elev, azim=azim)

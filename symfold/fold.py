@@ -18,7 +18,7 @@ from symfold.errors import GeometryError, SpecError
 from symfold.results import to_json
 
 __all__ = ["Crease", "Branch", "ALL_BRANCHES", "Flank", "FoldedOrigami", "fold_flank", "fold", "fold_all",
-           "SIDES", "orientation_of_side", "admissible_branch_signs"]
+           "SIDES", "orientation_of_side", "admissible_branch_signs", "side_data", "station_geometry"]
 
 SIDES = ("left", "right")
 
@@ -226,9 +226,15 @@ class FoldedOrigami:
 # ------------------------------------------------------------------------------------------ numerics
 @functools.lru_cache(maxsize=64)
 def _mapped_station_geometry(n: int):
+    """flank_station_geometry mapped over n stations as one SX function: (10, n) inputs → (11, n) outputs."""
+    import casadi as ca
+
     from symfold.generated import geometry as generated_geometry
 
-    return generated_geometry.flank_station_geometry().map(n)
+    single = generated_geometry.flank_station_geometry()
+    inputs = ca.SX.sym("stations", single.n_in(), n)
+    outputs = single.map(n)(*ca.vertsplit(inputs))
+    return ca.Function("flank_station_geometry_stations", [inputs], [ca.vertcat(*outputs)])
 
 
 _STATION_OUTPUTS = ("alpha", "alpha_prime", "l1", "l2", "l3", "beta", "cot_beta", "normal_curvature",
@@ -237,15 +243,27 @@ _STATION_OUTPUTS = ("alpha", "alpha_prime", "l1", "l2", "l3", "beta", "cot_beta"
 
 def station_geometry(crease: Crease, geodesic_curvature, geodesic_curvature_derivative,
                      geodesic_curvature_second_derivative, sigma: int, delta: int) -> dict:
-    """All generated per-station quantities for one flank, evaluated for every station in one call."""
+    """All generated per-station quantities for one flank (flank_station_geometry), every station in one call."""
+    return station_geometry_batch(crease, [(geodesic_curvature, geodesic_curvature_derivative,
+                                            geodesic_curvature_second_derivative, sigma, delta)])[0]
+
+
+def station_geometry_batch(crease: Crease, flanks) -> list[dict]:
+    """flank_station_geometry for several flanks of the same crease in one CasADi call.
+
+    ``flanks`` is a list of (κg, κg', κg'', σ, δ) with arrays at the crease stations.
+    """
     n = crease.s.size
+    k = len(flanks)
     kpp, tp = crease.second_derivatives()
-    row = lambda v: np.broadcast_to(np.asarray(v, dtype=float), (n,)).reshape(1, n)  # noqa: E731
-    outputs = _mapped_station_geometry(n)(
-        row(crease.curvature), row(crease.curvature_derivative), row(kpp), row(crease.torsion), row(tp),
-        row(geodesic_curvature), row(geodesic_curvature_derivative), row(geodesic_curvature_second_derivative),
-        row(sigma), row(delta))
-    return {name: value.full().ravel() for name, value in zip(_STATION_OUTPUTS, outputs)}
+    inputs = np.empty((10, k * n))
+    for j, (kg, kgp, kgpp, sigma, delta) in enumerate(flanks):
+        block = inputs[:, j * n:(j + 1) * n]
+        for row, value in enumerate((crease.curvature, crease.curvature_derivative, kpp, crease.torsion, tp,
+                                     kg, kgp, kgpp, sigma, delta)):
+            block[row] = value
+    outputs = _mapped_station_geometry(k * n)(inputs).full()
+    return [dict(zip(_STATION_OUTPUTS, outputs[:, j * n:(j + 1) * n])) for j in range(k)]
 
 
 def _curve_second_derivative(curve, s, first):
@@ -268,6 +286,47 @@ def _ray_segment(origins, directions, a, b):
     return np.where(ok, u, np.nan)
 
 
+def _recrossing(interface, origins, directions):
+    """u where the generator from R(s_i) meets its own interface again (NaN where it does not).
+
+    Searched on the polyline through the stations R(s_j) (skipping the two chords at R(s_i)), then
+    refined by Newton's method on R(s̃) = R(s_i) + u d_i for the rays that hit (usually none).
+    """
+    n = origins.shape[0]
+    start, edge = origins[:-1], np.diff(origins, axis=0)  # chords j = 0..n-2
+    rel = start[None, :, :] - origins[:, None, :]
+    d = directions[:, None, :]
+    denom = d[..., 0] * edge[None, :, 1] - d[..., 1] * edge[None, :, 0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = (rel[..., 0] * edge[None, :, 1] - rel[..., 1] * edge[None, :, 0]) / denom
+        lam = (rel[..., 0] * d[..., 1] - rel[..., 1] * d[..., 0]) / denom
+    rows = np.arange(n)[:, None]
+    cols = np.arange(n - 1)[None, :]
+    adjacent = (cols == rows) | (cols == rows - 1)
+    ok = (np.abs(denom) > 1e-300) & (lam >= 0.0) & (lam <= 1.0) & (u > 0.0) & ~adjacent
+    u = np.where(ok, u, np.inf)
+    j = np.argmin(u, axis=1)
+    best = u[np.arange(n), j]
+    out = np.full(n, np.nan)
+    hit = np.isfinite(best)
+    if np.any(hit):
+        stations = np.linspace(0.0, float(interface.length), n)
+        s_tilde = stations[j[hit]] + np.clip(lam[np.arange(n)[hit], j[hit]], 0, 1) * (stations[1] - stations[0])
+        u_hit = best[hit]
+        o, dd = origins[hit], directions[hit]
+        for _ in range(20):  # Newton on o + u d − R(s̃) = 0
+            residual = o + u_hit[:, None] * dd - np.asarray(interface.point(s_tilde))
+            t = np.asarray(interface.tangent(s_tilde))
+            det = -(dd[:, 0] * t[:, 1] - dd[:, 1] * t[:, 0])
+            du = -(residual[:, 0] * -t[:, 1] - residual[:, 1] * -t[:, 0]) / det
+            ds = -(dd[:, 0] * residual[:, 1] - dd[:, 1] * residual[:, 0]) / det
+            u_hit, s_tilde = u_hit + du, np.clip(s_tilde + ds, 0.0, float(interface.length))
+            if np.all(np.abs(du) + np.abs(ds) < 1e-13 * float(interface.length)):
+                break
+        out[hit] = np.where(u_hit > 0, u_hit, np.nan)
+    return out
+
+
 def _check_curvature_margin(crease, kappa_g, side):
     margin = crease.curvature - np.abs(kappa_g)
     tolerance = CURVATURE_MARGIN * np.maximum(crease.curvature, 1.0)
@@ -281,22 +340,23 @@ def _check_curvature_margin(crease, kappa_g, side):
     return margin
 
 
-def fold_flank(crease: Crease, interface, outer, side: str, sigma: int, delta: int, points_per_generator: int = 40,
-               generator_length=None) -> Flank:
-    """Build one flank (eq:developable_surface_left/right) and its admissible domain (eq:udomain, eq:threshold).
+@dataclass(frozen=True, eq=False)
+class SideData:
+    """What one side's interface gives at the crease stations (shared by both branches of that side)."""
 
-    ``interface`` is R1 (left) or R2 (right); ``outer`` the outer boundary R̄1 or R̄2, or None when
-    ``generator_length`` (float or (n,) array) prescribes ū directly.
-    """
-    omega = orientation_of_side(side)
-    if (sigma, delta) not in admissible_branch_signs(side):
-        rule = "σδ < 0" if side == "left" else "σδ > 0"
-        raise SpecError("branch", f"({sigma:+d}, {delta:+d}) is not a {side} branch: the {side} flank needs {rule} (eq:sign)")
-    m = int(points_per_generator)
-    if m < 2:
-        raise SpecError("points_per_generator", f"need at least 2 points per generator, got {m}")
+    side: str
+    geodesic_curvature: np.ndarray
+    geodesic_curvature_derivative: np.ndarray
+    geodesic_curvature_second_derivative: np.ndarray
+    origins: np.ndarray  # R(s), (n, 2)
+    tangent: np.ndarray  # T(s), (n, 2)
+    curvature_margin: np.ndarray  # κ − |κg|
+
+
+def side_data(crease: Crease, interface, side: str) -> SideData:
+    """κg, κg', κg'', R(s), T(s) of the interface at the crease stations; checks lengths and κ > |κg|."""
+    orientation_of_side(side)
     s = crease.s
-    n = s.size
     length = float(interface.length)
     if not np.isclose(length, crease.length, rtol=1e-6, atol=1e-12):
         raise GeometryError(f"the {side} interface has length {length:.9g} but the crease has length "
@@ -310,52 +370,70 @@ def fold_flank(crease: Crease, interface, outer, side: str, sigma: int, delta: i
             raise GeometryError(f"{name} is not finite", station=float(s[np.argmax(~np.isfinite(value))]),
                                 field=f"{side}_interface")
     margin = _check_curvature_margin(crease, kappa_g, side)
+    origins = np.asarray(interface.point(stations), dtype=float)
+    tangent = np.asarray(interface.tangent(stations), dtype=float)
+    return SideData(side, kappa_g, kappa_g_prime, kappa_g_second, origins, tangent, margin)
 
-    values = station_geometry(crease, kappa_g, kappa_g_prime, kappa_g_second, sigma, delta)
-    ls = np.stack([values["l1"], values["l2"], values["l3"]], axis=1)
-    generator = ls[:, 0:1] * crease.tangent + ls[:, 1:2] * crease.normal + ls[:, 2:3] * crease.binormal
+
+def _check_branch(side, sigma, delta, points_per_generator):
+    if (sigma, delta) not in admissible_branch_signs(side):
+        rule = "σδ < 0" if side == "left" else "σδ > 0"
+        raise SpecError("branch", f"({sigma:+d}, {delta:+d}) is not a {side} branch: the {side} flank needs {rule} (eq:sign)")
+    if int(points_per_generator) < 2:
+        raise SpecError("points_per_generator", f"need at least 2 points per generator, got {points_per_generator}")
+
+
+def flank_directions(crease: Crease, data: SideData, values: dict, sigma: int):
+    """g = l1 t + l2 n + l3 b (eq:generator), the flank normal at the crease, and Rot(ωβ)T (eq:udomain)."""
+    omega = orientation_of_side(data.side)
+    l1, l2, l3 = values["l1"], values["l2"], values["l3"]
+    generator = l1[:, None] * crease.tangent + l2[:, None] * crease.normal + l3[:, None] * crease.binormal
     beta = values["beta"]
     bad = ~np.all(np.isfinite(generator), axis=1) | ~np.isfinite(beta)
     if np.any(bad):
         raise GeometryError("the generator is not finite (check κ, κ', τ and the strip's κg there)",
-                            station=float(s[np.argmax(bad)]), field=f"{side}_interface")
+                            station=float(crease.s[np.argmax(bad)]), field=f"{data.side}_interface")
     alpha = values["alpha"]
-    surface_normal = (np.cos(alpha)[:, None] * crease.binormal
-                      + (sigma * np.sin(alpha))[:, None] * crease.normal)
-
-    origins = np.asarray(interface.point(stations), dtype=float)
-    tangent2d = np.asarray(interface.tangent(stations), dtype=float)
+    surface_normal = np.cos(alpha)[:, None] * crease.binormal + (sigma * np.sin(alpha))[:, None] * crease.normal
     c, sn = np.cos(beta), omega * np.sin(beta)  # Rot(ωβ): + on the left, − on the right
-    flat_generator = np.stack([c * tangent2d[:, 0] - sn * tangent2d[:, 1], sn * tangent2d[:, 0] + c * tangent2d[:, 1]], 1)
+    t = data.tangent
+    flat_generator = np.stack([c * t[:, 0] - sn * t[:, 1], sn * t[:, 0] + c * t[:, 1]], axis=1)
+    return generator, surface_normal, flat_generator
 
-    cut = {}
+
+def admissible_domain(crease: Crease, data: SideData, outer, flat_generator, values: dict, generator_length=None,
+                      interface=None):
+    """(ū, ũ, min(ū, ũ), how each generator was cut): eq:udomain with the strip's end segments, eq:threshold."""
+    side, s, n = data.side, crease.s, crease.s.size
+    origins = data.origins
     if generator_length is not None:
         reach = np.broadcast_to(np.asarray(generator_length, dtype=float), (n,)).copy()
         if not np.all(np.isfinite(reach)) or np.any(reach < 0):
             raise SpecError("generator_length", "must be finite and non-negative")
-        cut["outer_boundary"] = "prescribed generator length"
-        s_tilde = np.full(n, np.nan)
         ends = np.zeros(n, dtype=bool)
+        how = "prescribed generator length"
     else:
         if outer is None:
             raise SpecError(f"{side}_outer", "an outer boundary or a generator length is required")
-        reach, s_tilde = outer.intersect_rays(origins, flat_generator)
+        reach, _ = outer.intersect_rays(origins, flat_generator)
         reach = np.asarray(reach, dtype=float)
         if not np.any(np.isfinite(reach)):
             raise GeometryError(f"no generator of the {side} flank reaches the outer boundary (eq:udomain): check that "
                                 f"it lies on the {side} side of the interface", field=f"{side}_outer")
         # the strip also ends at the segments joining the ends of interface and outer boundary
-        start_cap = _ray_segment(origins, flat_generator, origins[0], np.asarray(outer.point(0.0))[0])
-        end_cap = _ray_segment(origins, flat_generator, origins[-1], np.asarray(outer.point(outer.length))[0])
-        caps = np.fmin(start_cap, end_cap)
+        outer_start = np.asarray(outer.point(0.0), dtype=float)[0]
+        outer_end = np.asarray(outer.point(outer.length), dtype=float)[0]
+        caps = np.fmin(_ray_segment(origins, flat_generator, origins[0], outer_start),
+                       _ray_segment(origins, flat_generator, origins[-1], outer_end))
         # the first and last generators start on an end of the strip: length 0 if they point out of it
-        for index, cap_end, inward in ((0, np.asarray(outer.point(0.0))[0], tangent2d[0]),
-                                       (n - 1, np.asarray(outer.point(outer.length))[0], -tangent2d[-1])):
+        for index, cap_end, inward in ((0, outer_start, data.tangent[0]), (n - 1, outer_end, -data.tangent[-1])):
             edge = cap_end - origins[index]
             side_of_strip = edge[0] * inward[1] - edge[1] * inward[0]
             side_of_ray = edge[0] * flat_generator[index, 1] - edge[1] * flat_generator[index, 0]
             if side_of_ray * side_of_strip < 0:
                 caps[index] = 0.0
+        if interface is not None:  # a strongly curved interface can bound the strip a second time
+            caps = np.fmin(caps, _recrossing(interface, origins, flat_generator))
         ends = np.isfinite(caps) & ~(reach <= caps)
         reach = np.where(ends, caps, reach)
         missing = ~np.isfinite(reach)
@@ -363,38 +441,67 @@ def fold_flank(crease: Crease, interface, outer, side: str, sigma: int, delta: i
             raise GeometryError(f"the generator of the {side} flank leaves the strip through neither the outer "
                                 f"boundary nor an end of the strip (eq:udomain)", station=float(s[np.argmax(missing)]),
                                 field=f"{side}_outer")
-        cut["outer_boundary"] = "eq:udomain"
+        how = "outer boundary (eq:udomain) and the strip's end segments"
     threshold = values["crossing_threshold"]
     threshold = np.where(np.isnan(threshold), np.inf, threshold)
     crossing = threshold < reach
     length_used = np.minimum(reach, threshold)
-
-    u = length_used[:, None] * np.linspace(0.0, 1.0, m)[None, :]
-    vertices = crease.position[:, None, :] + u[:, :, None] * generator[:, None, :]
-    flat_vertices = origins[:, None, :] + u[:, :, None] * flat_generator[:, None, :]
-
-    crossing_stations = s[crossing]
     report = {
-        "side": side, "sigma": int(sigma), "delta": int(delta),
-        "min_curvature_margin": float(np.min(margin)),
-        "min_curvature_margin_station": float(s[int(np.argmin(margin))]),
+        "min_curvature_margin": float(np.min(data.curvature_margin)),
+        "min_curvature_margin_station": float(s[int(np.argmin(data.curvature_margin))]),
         "generators_cross_inside_strip": bool(np.any(crossing)),
         "crossing_station_count": int(np.count_nonzero(crossing)),
-        "crossing_stations": [float(v) for v in crossing_stations],
+        "crossing_stations": [float(v) for v in s[crossing]],
         "crossing_station_ranges": _ranges(s, crossing),
+        "domain": how,
         "cut_by_outer_boundary": int(np.count_nonzero(~crossing & ~ends)),
-        "cut_by_strip_ends": int(np.count_nonzero(~crossing & ends)),
+        "cut_by_strip_ends": int(np.count_nonzero(~crossing & ends)),  # end segments or the interface itself
         "cut_by_crossing_threshold": int(np.count_nonzero(crossing)),
-        "domain": cut["outer_boundary"],
         "area_fraction_kept": float(_strip_area(s, length_used, values) / max(_strip_area(s, reach, values), 1e-300)),
         "min_generator_length": float(np.min(length_used)),
         "max_generator_length": float(np.max(length_used)),
     }
-    return Flank(side=side, sigma=int(sigma), delta=int(delta), s=s, generator=generator, beta=beta,
-                 geodesic_curvature=kappa_g, generator_length=reach, crossing_threshold=threshold,
-                 length_used=length_used, vertices=vertices, flat_vertices=flat_vertices, report=report,
-                 alpha=alpha, beta_prime=values["beta_prime"], normal_curvature=values["normal_curvature"],
-                 cot_beta=values["cot_beta"], surface_normal=surface_normal, flat_generator=flat_generator)
+    return reach, threshold, length_used, report
+
+
+def assemble_vertices(crease: Crease, data: SideData, generator, flat_generator, length_used, points_per_generator):
+    """Folded vertices r(s_i) + u_ij g(s_i) and flat vertices R(s_i) + u_ij Rot(±β)T(s_i), u_ij ∈ [0, length_used_i]."""
+    u = length_used[:, None] * np.linspace(0.0, 1.0, int(points_per_generator))[None, :]
+    vertices = np.einsum("ij,ik->ijk", u, generator)
+    vertices += crease.position[:, None, :]
+    flat_vertices = np.einsum("ij,ik->ijk", u, flat_generator)
+    flat_vertices += data.origins[:, None, :]
+    return vertices, flat_vertices
+
+
+def _build_flank(crease, data, outer, sigma, delta, values, points_per_generator, generator_length=None,
+                 interface=None) -> Flank:
+    generator, surface_normal, flat_generator = flank_directions(crease, data, values, sigma)
+    reach, threshold, length_used, domain = admissible_domain(crease, data, outer, flat_generator, values,
+                                                              generator_length, interface)
+    vertices, flat_vertices = assemble_vertices(crease, data, generator, flat_generator, length_used,
+                                                points_per_generator)
+    report = {"side": data.side, "sigma": int(sigma), "delta": int(delta), **domain}
+    return Flank(side=data.side, sigma=int(sigma), delta=int(delta), s=crease.s, generator=generator,
+                 beta=values["beta"], geodesic_curvature=data.geodesic_curvature, generator_length=reach,
+                 crossing_threshold=threshold, length_used=length_used, vertices=vertices,
+                 flat_vertices=flat_vertices, report=report, alpha=values["alpha"], beta_prime=values["beta_prime"],
+                 normal_curvature=values["normal_curvature"], cot_beta=values["cot_beta"],
+                 surface_normal=surface_normal, flat_generator=flat_generator)
+
+
+def fold_flank(crease: Crease, interface, outer, side: str, sigma: int, delta: int, points_per_generator: int = 40,
+               generator_length=None) -> Flank:
+    """Build one flank (eq:developable_surface_left/right) and its admissible domain (eq:udomain, eq:threshold).
+
+    ``interface`` is R1 (left) or R2 (right); ``outer`` the outer boundary R̄1 or R̄2, or None when
+    ``generator_length`` (float or (n,) array) prescribes ū directly.
+    """
+    _check_branch(side, sigma, delta, points_per_generator)
+    data = side_data(crease, interface, side)
+    values = station_geometry(crease, data.geodesic_curvature, data.geodesic_curvature_derivative,
+                              data.geodesic_curvature_second_derivative, sigma, delta)
+    return _build_flank(crease, data, outer, sigma, delta, values, points_per_generator, generator_length, interface)
 
 
 def _ranges(s, mask):
@@ -421,13 +528,14 @@ def _strip_area(s, lengths, values):
     return float(np.trapezoid(density, s))
 
 
-def _pair_report(crease, left, right):
-    kg_sum = left.geodesic_curvature - right.geodesic_curvature
+def _pair_report(crease, branch, left, right):
+    jump = left.geodesic_curvature - right.geodesic_curvature
     return {
+        "branch": branch.name,
         "left": left.report, "right": right.report,
         "min_curvature_margin": min(left.report["min_curvature_margin"], right.report["min_curvature_margin"]),
-        "crease_gaussian_curvature_min": float(np.min(kg_sum)),
-        "crease_gaussian_curvature_max": float(np.max(kg_sum)),
+        "crease_gaussian_curvature_min": float(np.min(jump)),  # κgL − κgR (Section 2.3, step 1)
+        "crease_gaussian_curvature_max": float(np.max(jump)),
         "stations": int(crease.s.size), "points_per_generator": int(left.vertices.shape[1]),
     }
 
@@ -435,29 +543,36 @@ def _pair_report(crease, left, right):
 def fold(crease: Crease, left_interface, left_outer, right_interface, right_outer, branch: Branch,
          points_per_generator: int = 40) -> FoldedOrigami:
     """One configuration (σL, δL, σR, δR) of the two-strip origami on the crease (Section 2.3)."""
-    left = fold_flank(crease, left_interface, left_outer, "left", branch.sigma_left, branch.delta_left, points_per_generator)
-    right = fold_flank(crease, right_interface, right_outer, "right", branch.sigma_right, branch.delta_right,
-                       points_per_generator)
-    report = {"branch": branch.name, **_pair_report(crease, left, right)}
-    return FoldedOrigami(branch=branch, crease=crease, left=left, right=right, report=report)
+    return fold_all(crease, left_interface, left_outer, right_interface, right_outer, (branch,), points_per_generator)[0]
 
 
 def fold_all(crease: Crease, left_interface, left_outer, right_interface, right_outer, branches=ALL_BRANCHES,
              points_per_generator: int = 40) -> tuple[FoldedOrigami, ...]:
-    """Several configurations at once, building each distinct flank only once (two per side for all four)."""
+    """Several configurations at once: each distinct flank is built once, all in one generated-function call."""
     branches = tuple(branches)
-    lefts, rights = {}, {}
+    if not branches:
+        raise SpecError("branches", "at least one branch is required")
+    sides = {"left": side_data(crease, left_interface, "left"), "right": side_data(crease, right_interface, "right")}
+    outers = {"left": left_outer, "right": right_outer}
+    interfaces = {"left": left_interface, "right": right_interface}
+    keys = []
+    for branch in branches:
+        for key in (("left", branch.sigma_left, branch.delta_left), ("right", branch.sigma_right, branch.delta_right)):
+            _check_branch(*key, points_per_generator)
+            if key not in keys:
+                keys.append(key)
+    batch = station_geometry_batch(crease, [
+        (sides[side].geodesic_curvature, sides[side].geodesic_curvature_derivative,
+         sides[side].geodesic_curvature_second_derivative, sigma, delta) for side, sigma, delta in keys])
+    flanks = {key: _build_flank(crease, sides[key[0]], outers[key[0]], key[1], key[2], values, points_per_generator,
+                                interface=interfaces[key[0]])
+              for key, values in zip(keys, batch)}
     out = []
     for branch in branches:
-        key_l = (branch.sigma_left, branch.delta_left)
-        key_r = (branch.sigma_right, branch.delta_right)
-        if key_l not in lefts:
-            lefts[key_l] = fold_flank(crease, left_interface, left_outer, "left", *key_l, points_per_generator)
-        if key_r not in rights:
-            rights[key_r] = fold_flank(crease, right_interface, right_outer, "right", *key_r, points_per_generator)
-        left, right = lefts[key_l], rights[key_r]
-        report = {"branch": branch.name, **_pair_report(crease, left, right)}
-        out.append(FoldedOrigami(branch=branch, crease=crease, left=left, right=right, report=report))
+        left = flanks[("left", branch.sigma_left, branch.delta_left)]
+        right = flanks[("right", branch.sigma_right, branch.delta_right)]
+        out.append(FoldedOrigami(branch=branch, crease=crease, left=left, right=right,
+                                 report=_pair_report(crease, branch, left, right)))
     return tuple(out)
 
 

@@ -27,6 +27,7 @@ PATH_MODES = ("overlaid", "symmetric")
 # the branches (σL, δL, σR, δR) of the two planar modes of the degenerate origami (Fig. symmetric)
 MODE_BRANCHES = {"symmetric": (+1, -1, -1, -1), "overlaid": (+1, -1, +1, +1)}
 DEFAULT_PANEL_WIDTH = 1.0 / 3.0  # ω κg of the paper's specimen (Sec. 3.2)
+DEFAULT_NODES = 12  # mesh intervals: c converges at order 6, ~1e-7 relative at 10 intervals (docs/path.md)
 
 
 @dataclass(frozen=True)
@@ -203,7 +204,7 @@ def _interpolated_difference(loading, unloading) -> float | None:
     return float(max(diffs)) if diffs else None
 
 
-def build_continuation(mode: str, arc_angle_deg: float = 180.0, nodes: int | None = None, **nlp_options):
+def build_continuation(mode: str, arc_angle_deg: float = 180.0, nodes: int | None = DEFAULT_NODES, **nlp_options):
     """The CreaseNLP of ``mode`` and its Continuation."""
     from symfold import buckling
 
@@ -217,7 +218,7 @@ def build_continuation(mode: str, arc_angle_deg: float = 180.0, nodes: int | Non
 
 
 def trace_path(mode: str, max_shortening: float = 0.5, steps: int = 100, *, arc_angle_deg: float = 180.0,
-               nodes: int | None = None, unload: bool = False, start_shortening: float | None = None,
+               nodes: int | None = DEFAULT_NODES, unload: bool = False, start_shortening: float | None = None,
                corrector: str = "ipopt", warm_start: bool = True, geometry: bool = True,
                panel_width: float = DEFAULT_PANEL_WIDTH, show_progress: bool = False,
                prepared=None, **nlp_options) -> LoadPath:

@@ -29,7 +29,7 @@ LENGTH_UNITS_MM = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}
 
 DEFAULT_STATIONS = 200
 DEFAULT_POINTS_PER_GENERATOR = 40
-DEFAULT_LENGTH_TOLERANCE = 1e-3
+DEFAULT_LENGTH_TOLERANCE = 1e-6
 
 
 # --------------------------------------------------------------------------------------------------
@@ -55,7 +55,8 @@ _FUNCTIONS: dict[str, tuple[Callable, Callable]] = {
     "log": (np.log, lambda u: 1.0 / u),
     "log10": (np.log10, lambda u: 1.0 / (u * math.log(10.0))),
     "sqrt": (np.sqrt, _d_sqrt),
-    "abs": (np.abs, np.sign),
+    # abs keeps an imaginary perturbation (u·sign(Re u)) so complex-step differentiation stays exact
+    "abs": (lambda u: u * np.sign(u.real) if np.iscomplexobj(u) else np.abs(u), lambda u: np.sign(np.real(u))),
 }
 _FUNCTIONS["asin"] = _FUNCTIONS["arcsin"]
 _FUNCTIONS["acos"] = _FUNCTIONS["arccos"]
@@ -146,7 +147,8 @@ class Expression:
 
     def evaluate(self, s, derivative: bool = False):
         """Values (and d/ds if asked) at stations s; SpecError naming the station if not finite."""
-        s = np.atleast_1d(np.asarray(s, dtype=float))
+        s = np.atleast_1d(np.asarray(s))
+        s = s if np.iscomplexobj(s) else s.astype(float)  # complex input: complex-step differentiation
         with np.errstate(all="ignore"):
             value, slope = self._eval(self._tree, s)
         for name, array in (("value", value), ("derivative", slope)) if derivative else (("value", value),):
@@ -348,6 +350,42 @@ def _planar_curve(table, where, side, base_dir, default_length, interface=None) 
     return _geometry(where, lambda: Segment(length, start, heading))
 
 
+class _MatchedLength(PlanarCurve):
+    """An interface whose length differs from the crease's within ``length_tolerance``, cut (or held) to it.
+
+    Stations beyond the interface's own end are evaluated at its end point (an error of at most the
+    tolerated length difference).
+    """
+
+    def __init__(self, base: PlanarCurve, length: float):
+        self.base = base
+        self.length = float(length)
+
+    def __repr__(self):
+        return repr(self.base)
+
+    def _s(self, s):
+        return np.clip(np.atleast_1d(np.asarray(s, dtype=float)), 0.0, self.base.length)
+
+    def point(self, s):
+        return self.base.point(self._s(s))
+
+    def tangent(self, s):
+        return self.base.tangent(self._s(s))
+
+    def curvature(self, s):
+        return self.base.curvature(self._s(s))
+
+    def curvature_derivative(self, s):
+        return self.base.curvature_derivative(self._s(s))
+
+    def curvature_second_derivative(self, s):
+        return self.base.curvature_second_derivative(self._s(s))
+
+    def intersect_rays(self, origins, directions):
+        return self.base.intersect_rays(origins, directions)
+
+
 # --------------------------------------------------------------------------------------------------
 # The crease
 # --------------------------------------------------------------------------------------------------
@@ -538,6 +576,8 @@ def parse_spec(data: dict, base_dir: Path | None = None, source: str | None = No
                             f"{crease_length:.6g} by {mismatch:.3g} (more than length_tolerance = {tolerance:g} "
                             f"relative): the interface must map isometrically onto the crease")
         outer = _planar_curve(strip["outer"], f"{side}.outer", side, base_dir, crease_length, interface=interface)
+        if interface.length != crease_length:
+            interface = _MatchedLength(interface, crease_length)
         curves[side] = (interface, outer)
     return FoldSpec(title=title, length_unit=unit, left_interface=curves["left"][0], left_outer=curves["left"][1],
                     right_interface=curves["right"][0], right_outer=curves["right"][1], branches=branches,

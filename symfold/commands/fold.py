@@ -1,7 +1,7 @@
 """``symfold fold``: fold two reference strips onto a 3D crease and write every configuration (Section 2)."""
 from __future__ import annotations
 
-import json
+import contextlib
 import math
 import os
 import shutil
@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from symfold.errors import SpecError
+from symfold.errors import GeometryError, SpecError
 from symfold.results import jsonable, to_json
 
 NAME = "fold"
@@ -133,16 +133,21 @@ def _branch_report(origami, spec) -> dict:
 
 def fold_spec(spec, show_progress: bool = False) -> FoldResults:
     """Build every branch of a ``FoldSpec`` (no files): the crease, each FoldedOrigami and its report."""
-    from symfold.fold import fold
+    from symfold.fold import fold_all
     from symfold.progress import progress
 
+    if isinstance(spec, (str, os.PathLike)):
+        from symfold.spec import load_spec
+
+        spec = load_spec(spec)
     start = time.perf_counter()
     crease = spec.crease()
-    results = []
-    for branch in progress(spec.branches, desc="fold", enabled=show_progress):
-        origami = fold(crease, spec.left_interface, spec.left_outer, spec.right_interface, spec.right_outer,
-                       branch, points_per_generator=spec.points_per_generator)
-        results.append(BranchResult(origami=origami, report=_branch_report(origami, spec)))
+    with _spec_fields():
+        origamis = fold_all(crease, spec.left_interface, spec.left_outer, spec.right_interface, spec.right_outer,
+                            spec.branches, points_per_generator=spec.points_per_generator)
+    fold_time = time.perf_counter() - start
+    results = [BranchResult(origami=origami, report=_branch_report(origami, spec))
+               for origami in progress(origamis, desc="fold", enabled=show_progress)]
     wall = time.perf_counter() - start
     report = {
         "spec": spec.to_dict(),
@@ -152,9 +157,27 @@ def fold_spec(spec, show_progress: bool = False) -> FoldResults:
             "torsion": {"min": float(np.min(crease.torsion)), "max": float(np.max(crease.torsion))},
         },
         "branches": {r.name: r.report for r in results},
+        "fold_time_s": fold_time,
         "wall_time_s": wall,
     }
     return FoldResults(spec=spec, crease=crease, branches=tuple(results), wall_time_s=wall, report=report)
+
+
+@contextlib.contextmanager
+def _spec_fields():
+    """Re-raise the fold's GeometryError with the spec's field names (left_outer -> left.outer)."""
+    try:
+        yield
+    except GeometryError as error:
+        names = {"left_interface": "left.interface", "left_outer": "left.outer",
+                 "right_interface": "right.interface", "right_outer": "right.outer"}
+        if error.field in names:
+            text = str(error)
+            prefix = error.field + (f" at s = {error.station:.6g}" if error.station is not None else "") + ": "
+            if text.startswith(prefix):
+                text = text[len(prefix):]
+            raise GeometryError(text, station=error.station, field=names[error.field]) from None
+        raise
 
 
 def fold_file(path, **overrides) -> FoldResults:
@@ -172,6 +195,9 @@ def write_results(results: FoldResults, out: Path, figure: bool = True) -> list[
     parent = out.parent if str(out.parent) else Path(".")
     parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=".symfold-fold-", dir=parent))
+    umask = os.umask(0)
+    os.umask(umask)
+    staging.chmod(0o777 & ~umask)  # mkdtemp makes it private; the result is an ordinary folder
     written = []
     try:
         unit = results.spec.length_unit
@@ -393,7 +419,9 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
         lines.append(f"| {_tuple(degenerate[name].report['signs'])} | {mode['symmetric_residual']:.1e} | "
                      f"{mode['overlaid_residual']:.1e} | {mode['mode']} | {paper} |")
     lines += ["", "The computed identification " + ("agrees with" if agree else "**differs from**") +
-              " the caption of Fig. 3."]
+              " the caption of Fig. 3" + ("." if agree else
+              ": the caption's two lists are swapped (derivations/ERRATA.md, Geometry 1: with κgR = −κgL, "
+              "αR = π − αL, so the mirror image needs σR = σL).")]
     return {"title": "Geometry: the four configurations (Section 2, Figs. 1 and 3)",
             "markdown": "\n".join(lines), "files": files,
             "general_case": {name: r.report for name, r in zip([b.name for b in general.branches], general.branches)},

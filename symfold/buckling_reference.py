@@ -1,0 +1,86 @@
+"""Independent cross-check of the symmetric buckling mode: the reduced BVP (eq:em2_simple, as derived) by scipy.
+
+With D ω = κg = 1 the derived reduced equation of the planar (symmetric) mode is
+
+    1 − 2t² − 3t⁴ − 2(1 + 3t²) t' = (P/2) (cos(s − θ/2) − cos(θ/2)),   t(0) = t(θ) = 0,
+
+a first-order equation for the generator field t with the load P = c π as eigenvalue (its right-hand
+side is emitted to generated/mechanics.py). The crease then has κn ∝ exp(∫ t ds), and the load also
+follows from energy over shortening, E/δy = ∫ (1 + t²)² κn² ds / ∫ lever · κn²/2 ds, which checks the
+eigenvalue against the energy route.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+from scipy.integrate import cumulative_trapezoid, solve_bvp
+
+from symfold.errors import SolverError, SpecError
+from symfold.results import to_json
+
+
+def _generated():
+    from symfold.generated import mechanics as generated_mechanics
+
+    return generated_mechanics
+
+
+@dataclass(frozen=True)
+class ReducedSymmetricResult:
+    """Load coefficient of the symmetric mode from the reduced BVP, by eigenvalue and by E/δy."""
+
+    arc_angle_deg: float
+    load_coefficient: float
+    energy_ratio_coefficient: float
+    s: np.ndarray
+    generator_cot_beta: np.ndarray
+    normal_curvature_shape: np.ndarray
+    status: int
+    message: str
+    mesh_points: int
+    wall_time_s: float
+
+    def to_json(self, indent: int | None = 2) -> str:
+        return to_json(self, indent=indent)
+
+
+def solve_reduced_symmetric(arc_angle_deg=180.0, tol=1e-10, initial_mesh=60) -> ReducedSymmetricResult:
+    """Solve the reduced symmetric-mode BVP with scipy.integrate.solve_bvp (eq:em2_simple, derived)."""
+    angle = float(arc_angle_deg)
+    if not (math.isfinite(angle) and 0.0 < angle < 360.0):
+        raise SpecError("arc_angle", f"must lie strictly between 0 and 360 degrees, got {arc_angle_deg!r}")
+    theta = math.radians(angle)
+    rhs_fn = _generated().symmetric_reduced_rhs()
+    lever_fn = _generated().chord_lever_arm()
+    circular = float(_generated().circular_load_coefficient()(theta))
+    start = time.perf_counter()
+
+    def rhs(s, y, p):
+        out = rhs_fn(ca.DM(s).T, ca.DM(y[0]).T, p[0], theta)
+        return np.asarray(out).reshape(1, -1)
+
+    def bc(ya, yb, p):
+        return np.array([ya[0], yb[0]])
+
+    s0 = np.linspace(0.0, theta, initial_mesh)
+    y0 = np.zeros((1, s0.size))
+    sol = solve_bvp(rhs, bc, s0, y0, p=[circular], tol=tol, max_nodes=200000)
+    wall = time.perf_counter() - start
+    if sol.status != 0:
+        raise SolverError("solve_bvp did not converge for the reduced symmetric-mode equation", status=str(sol.status),
+                          hint="a looser tol or a finer initial mesh")
+    s = np.linspace(0.0, theta, 4001)
+    t = sol.sol(s)[0]
+    log_kn = cumulative_trapezoid(t, s, initial=0.0)
+    kn2 = np.exp(2.0 * (log_kn - log_kn.max()))
+    lever = np.asarray(lever_fn(ca.DM(s).T, theta)).ravel()
+    energy = np.trapezoid((1.0 + t**2) ** 2 * kn2, s)
+    shortening = np.trapezoid(lever * kn2 / 2.0, s)
+    return ReducedSymmetricResult(arc_angle_deg=angle, load_coefficient=float(sol.p[0]),
+                                  energy_ratio_coefficient=float(energy / shortening / math.pi), s=s,
+                                  generator_cot_beta=t, normal_curvature_shape=np.sqrt(kn2), status=int(sol.status),
+                                  message=str(sol.message), mesh_points=int(sol.x.size), wall_time_s=wall)

@@ -1,0 +1,180 @@
+"""``symfold buckle``: the Euler buckling load of the degenerate curved-crease origami (Section 3.2)."""
+from __future__ import annotations
+
+import json
+import math
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
+NAME = "buckle"
+ORDER = 30
+HELP = "critical Euler buckling load c (P = c pi D omega kg^2) of the two-arc origami, by collocation + IPOPT"
+DESCRIPTION = """\
+Critical load of the degenerate curved-crease origami made of two mirror-image arcs (geodesic
+curvature kg, arc angle --arc-angle, default the paper's semicircle) compressed between its pinned
+ends. The crease's Sadowsky energy is minimised at a prescribed small end shortening dy subject to the
+Frenet-Serret kinematics (direct collocation, IPOPT with exact Hessian); the load is lim dE/ddy.
+
+Modes: overlaid (torsion free, the crease may leave its plane), symmetric (planar crease, torsion 0),
+circular (normal curvature constant; closed form 2 theta / (pi (2 sin(theta/2) - theta cos(theta/2)))).
+
+Prints the load coefficient c with its estimated discretisation error; --json adds the crease at
+buckling (s, normal_curvature, torsion, generator_cot_beta) and the solver report. --plot writes a
+PNG of the crease shape (normal curvature and torsion along the crease).
+"""
+
+
+def add_arguments(parser):
+    parser.add_argument("--mode", default="overlaid", help="overlaid | symmetric | circular (default overlaid)")
+    parser.add_argument("--arc-angle", type=float, default=180.0, help="arc angle of the reference arcs, degrees, in (0, 360) (default 180)")
+    parser.add_argument("--nodes", type=int, default=None, help="number of collocation mesh intervals (default 40)")
+    parser.add_argument("--degree", type=int, default=3, help="collocation degree (default 3)")
+    parser.add_argument("--scheme", default="legendre", help="legendre | radau (default legendre)")
+    parser.add_argument("--plot", type=Path, default=None, help="write the crease shape at buckling to this PNG")
+
+
+def _write_atomically(path: Path, writer):
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(suffix=path.suffix, dir=path.parent)
+    os.close(fd)
+    try:
+        writer(Path(tmp))
+        shutil.move(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+def plot_shapes(results, path: Path):
+    """PNG of κn(s)/max|κn| and τ(s)/max|κn| for each result (the paper's Fig. 5b analog)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    def draw(target):
+        fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+        for r in results:
+            scale = float(max(abs(r.normal_curvature).max(), 1e-300))
+            s = r.s / (math.radians(r.arc_angle_deg))
+            axes[0].plot(s, r.normal_curvature / scale, label=f"{r.mode} (c = {r.load_coefficient:.4f})")
+            axes[1].plot(s, r.torsion / scale, label=r.mode)
+        axes[0].set_title("normal curvature κn / max|κn|")
+        axes[1].set_title("torsion τ / max|κn|")
+        for ax in axes:
+            ax.set_xlabel("s / (arc length)")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=8)
+        fig.suptitle(f"crease at buckling, arc angle {results[0].arc_angle_deg:g}°")
+        fig.tight_layout()
+        fig.savefig(target, dpi=120, format="png")
+        plt.close(fig)
+
+    _write_atomically(path, draw)
+
+
+def run(args) -> int:
+    from symfold import buckling
+    from symfold.errors import SpecError
+
+    nodes = buckling.DEFAULT_NODES if args.nodes is None else args.nodes
+    if args.mode not in buckling.MODES:
+        raise SpecError("--mode", f"must be one of {', '.join(buckling.MODES)}, got {args.mode!r}")
+    try:
+        result = buckling.critical_load(args.mode, args.arc_angle, nodes=nodes, degree=args.degree, scheme=args.scheme)
+    except SpecError as error:
+        raise SpecError(f"--{error.field.replace('_', '-')}", str(error).split(": ", 1)[-1]) from None
+    if args.plot is not None:
+        plot_shapes([result], args.plot)
+    if args.json:
+        print(result.to_json())
+    else:
+        err = result.solver.extra.get("discretisation_error_estimate")
+        err_text = f" ± {err:.1e} (discretisation)" if err is not None else ""
+        print(f"{result.mode} mode, arc angle {result.arc_angle_deg:g}°: P = c π D ω κg² with c = "
+              f"{result.load_coefficient:.6f}{err_text}")
+        print(f"  IPOPT {result.solver.status}, {result.solver.iterations} iterations, "
+              f"{result.solver.wall_time_s:.2f} s, {nodes} intervals of degree {args.degree} ({args.scheme})")
+        if args.plot is not None:
+            print(f"  crease shape written to {args.plot}")
+    return 0
+
+
+# ---------------------------------------------------------------------- reproduction
+PAPER = {"overlaid": 0.809, "symmetric": 0.974, "circular": 1.0}
+
+
+def reproduce_section(outdir: Path, show_progress: bool) -> dict:
+    """Critical loads of the three modes for the semicircle and c against arc angle (eq:eP1, eq:eP2)."""
+    from symfold import buckling
+    from symfold.buckling_reference import solve_reduced_symmetric
+    from symfold.progress import progress
+
+    outdir = Path(outdir)
+    folder = outdir / "buckling"
+    folder.mkdir(parents=True, exist_ok=True)
+    semicircle = {}
+    for mode in progress(buckling.MODES, desc="buckling: semicircle", enabled=show_progress):
+        semicircle[mode] = buckling.critical_load(mode, 180.0, nodes=24)
+    reference = solve_reduced_symmetric(180.0, tol=1e-9)
+    plot_shapes([semicircle["overlaid"], semicircle["symmetric"]], folder / "crease_shapes.png")
+    angles = [60, 90, 120, 150, 180, 210, 240, 270, 300]
+    table = {mode: [] for mode in buckling.MODES}
+    for angle in progress(angles, desc="buckling: arc angles", enabled=show_progress):
+        for mode in buckling.MODES:
+            r = buckling.critical_load(mode, float(angle), nodes=16, estimate_error=True)
+            table[mode].append((r.load_coefficient, r.solver.extra["discretisation_error_estimate"]))
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    def draw(target):
+        fig, ax = plt.subplots(figsize=(6, 4))
+        for mode in buckling.MODES:
+            ax.plot(angles, [c for c, _ in table[mode]], marker="o", label=mode)
+        ax.set_yscale("log")
+        ax.set_xlabel("arc angle θ (degrees)")
+        ax.set_ylabel("c = P / (π D ω κg²)")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(target, dpi=120, format="png")
+        plt.close(fig)
+
+    _write_atomically(folder / "load_vs_arc_angle.png", draw)
+    data = {"semicircle": {m: json.loads(r.to_json()) for m, r in semicircle.items()},
+            "reduced_symmetric_bvp": {"load_coefficient": reference.load_coefficient,
+                                      "energy_ratio_coefficient": reference.energy_ratio_coefficient},
+            "arc_angles_deg": angles,
+            "load_coefficient_vs_arc_angle": {m: [c for c, _ in v] for m, v in table.items()},
+            "error_estimate_vs_arc_angle": {m: [e for _, e in v] for m, v in table.items()}}
+    _write_atomically(folder / "buckling.json", lambda p: p.write_text(json.dumps(data, indent=2) + "\n"))
+
+    lines = ["Critical load P = c π D ω κg² of the semicircular two-arc origami (collocation + IPOPT, "
+             "24 intervals of degree 3, Gauss–Legendre; shortening 10⁻³/κg extrapolated to 0):", "",
+             "| mode | c (symfold) | est. error | paper | difference |", "|---|---|---|---|---|"]
+    for mode in buckling.MODES:
+        r = semicircle[mode]
+        err = r.solver.extra["discretisation_error_estimate"]
+        bias = r.solver.extra["shortening_bias_estimate"]
+        bar = max(err or 0.0, bias)
+        lines.append(f"| {mode} | {r.load_coefficient:.6f} | {bar:.1e} | {PAPER[mode]} | "
+                     f"{r.load_coefficient - PAPER[mode]:+.4f} |")
+    lines += ["", f"Independent check of the symmetric mode: the derived reduced BVP (eq:em2_simple with the "
+              f"moment arm of the end load) by scipy solve_bvp gives c = {reference.load_coefficient:.6f} "
+              f"(E/δy route {reference.energy_ratio_coefficient:.6f}).",
+              "The overlaid value differs from the paper's 0.809 by more than the error bar; see derivations/ERRATA.md.",
+              "", "Load coefficient against arc angle (16 intervals):", "",
+              "| θ (°) | " + " | ".join(buckling.MODES) + " |", "|---|" + "---|" * len(buckling.MODES)]
+    for i, angle in enumerate(angles):
+        lines.append(f"| {angle} | " + " | ".join(f"{table[m][i][0]:.5f}" for m in buckling.MODES) + " |")
+    lines += ["", "Figures: `buckling/crease_shapes.png` (κn and τ at buckling, Fig. 5b analog), "
+              "`buckling/load_vs_arc_angle.png`; data `buckling/buckling.json`."]
+    return {"title": "Euler buckling of the degenerate origami (Section 3.2)", "markdown": "\n".join(lines),
+            "files": ["buckling/crease_shapes.png", "buckling/load_vs_arc_angle.png", "buckling/buckling.json"],
+            "load_coefficients": {m: r.load_coefficient for m, r in semicircle.items()}}
