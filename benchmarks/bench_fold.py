@@ -10,6 +10,7 @@ Run: python benchmarks/bench_fold.py [--repeats N]
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import time
 
@@ -58,6 +59,7 @@ def median_ms(function, repeats):
         start = time.perf_counter()
         function()
         times.append(time.perf_counter() - start)
+    median_ms.fastest = 1e3 * min(times)
     return 1e3 * statistics.median(times)
 
 
@@ -92,11 +94,13 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=30)
     args = parser.parse_args()
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"fold benchmark: {STATIONS} stations x {POINTS} points per generator, 4 configurations, "
-          f"median of {args.repeats} after warm-up\n")
+          f"median of {args.repeats} after warm-up (1-min load average {load:.2f}, {os.cpu_count()} cpus)\n")
     for make in (case_arcs, case_sampled):
         title, crease, strips = make()
         total = median_ms(lambda: fold.fold_all(crease, *strips, fold.ALL_BRANCHES, POINTS), args.repeats)
+        fastest = median_ms.fastest
         naive = median_ms(lambda: [fold.fold(crease, *strips, b, POINTS) for b in fold.ALL_BRANCHES], args.repeats)
         parts = breakdown(crease, strips, args.repeats)
         print(f"## {title}")
@@ -105,7 +109,7 @@ def main():
             print(f"{name:52s} {ms:9.2f} {ms / total:7.1%}")
         print(f"{'sum of parts':52s} {sum(parts.values()):9.2f}")
         print(f"{'fold_all: all four configurations':52s} {total:9.2f}   target {TARGET_MS:.0f} ms: "
-              f"{'met' if total < TARGET_MS else 'MISSED'} (ratio {total / TARGET_MS:.2f})")
+              f"{'met' if total < TARGET_MS else 'MISSED'} (ratio {total / TARGET_MS:.2f}; fastest run {fastest:.2f} ms)")
         print(f"{'4 x fold (one configuration at a time)':52s} {naive:9.2f}   ratio to fold_all {naive / total:.2f}\n")
 
 

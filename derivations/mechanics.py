@@ -425,6 +425,63 @@ def symmetric_reduced_equation():
 
 
 @functools.lru_cache(maxsize=None)
+def second_order_shortening():
+    """Small-amplitude kinematics of the crease (κg = 1): κn = A k, τ = A w, κ = sqrt(1 + A²k²).
+
+    The frame expansion t = t0 + A ζ e3 + A² t2, n = n0 + A ζ' e3 + A² n2 (in-plane second order
+    t2 = −(ζ²/2) t0 + φ2 n0, n2 = −(φ2 + ζζ') t0 − (ζ'²/2) n0) satisfies the Frenet–Serret equations and
+    orthonormality to O(A²) exactly when ζ'' + ζ = w and φ2' = k²/2 + (ζ² − ζ'²)/2 (zero initial data:
+    the frame at s = 0 is the reference one). The end-to-end distance then shortens by
+    δy = A² [∫ ((ζ²/2) u·t0 + lever (k² + ζ² − ζ'²)/2) ds − Z²/(2 c0)], Z = ∫ ζ ds,
+    u the chord direction, lever = u·t0(s) − u·t0(L) (= :func:`chord_lever_arm`), c0 = 2 sin(θ/2).
+    Returns the residuals of every step (all must vanish) and the shortening density.
+    """
+    s, theta, A = arclength, arc_angle, amplitude
+    k = sp.Function("k", real=True)(s)
+    w = sp.Function("w", real=True)(s)
+    zeta = sp.Function("zeta", real=True)(s)
+    phi = sp.Function("phi2", real=True)(s)
+    t0 = sp.Matrix([sp.cos(s), sp.sin(s), 0])
+    n0 = sp.Matrix([-sp.sin(s), sp.cos(s), 0])
+    e3 = sp.Matrix([0, 0, 1])
+    zp = sp.diff(zeta, s)
+    t = t0 + A * zeta * e3 + A**2 * (-(zeta**2) / 2 * t0 + phi * n0)
+    n = n0 + A * zp * e3 + A**2 * (-(phi + zeta * zp) * t0 - zp**2 / 2 * n0)
+    b = t.cross(n)
+    kappa = 1 + A**2 * k**2 / 2  # sqrt(1 + A²k²) to O(A²)
+    tau = A * w
+    rules = {sp.diff(zeta, s, 2): w - zeta, sp.diff(phi, s): k**2 / 2 + (zeta**2 - zp**2) / 2}
+
+    def order2(expr):
+        expr = sp.expand(expr.subs(rules).doit().subs(rules))
+        return sp.trigsimp(sp.expand(sp.series(expr, A, 0, 3).removeO()))
+
+    frenet = [order2(x) for x in (sp.diff(t, s) - kappa * n)] + \
+             [order2(x) for x in (sp.diff(n, s) + kappa * t - tau * b)]
+    orthonormal = [order2(t.dot(t) - 1), order2(n.dot(n) - 1), order2(t.dot(n))]
+    # chord: u·∫t2 by parts, ∫ φ2 u·n0 = −∫ φ2' lever (φ2(0) = 0, (u·t0)' = u·n0)
+    u = sp.Matrix([sp.cos(theta / 2), sp.sin(theta / 2), 0])
+    c0 = 2 * sp.sin(theta / 2)
+    chord_end = sp.Matrix([sp.sin(theta), 1 - sp.cos(theta), 0])  # ∫0^θ t0 ds
+    lever = sp.expand_trig(u.dot(t0) - u.dot(t0).subs(s, theta))
+    by_parts = sp.simplify(sp.diff(phi * (u.dot(t0) - u.dot(t0).subs(s, theta)), s)
+                           - (sp.diff(phi, s) * lever + phi * u.dot(n0)))
+    density = (zeta**2 / 2) * u.dot(t0) + lever * (k**2 + zeta**2 - zp**2) / 2
+    return {"frenet_residuals": frenet, "orthonormality_residuals": orthonormal,
+            "chord_residual": sp.simplify(chord_end - c0 * u), "by_parts_residual": by_parts,
+            "lever_residual": sp.simplify(sp.expand_trig(lever - chord_lever_arm().subs(geodesic_curvature, 1))),
+            "density": density, "chord": c0, "k": k, "w": w, "zeta": zeta}
+
+
+def _shortening_density_symbols():
+    d = second_order_shortening()
+    s = arclength
+    zeta_prime = sp.Symbol("zeta_prime", real=True)
+    expr = d["density"].subs(sp.diff(d["zeta"], s), zeta_prime)
+    return expr.subs({d["zeta"]: sp.Symbol("zeta", real=True), d["k"]: sp.Symbol("shape", real=True)})
+
+
+@functools.lru_cache(maxsize=None)
 def circular_crease():
     """κn constant, τ = t = 0: the crease stays a circle of curvature κ; P = lim δE/δy (eq:eP2 remark)."""
     kg, theta, kn = geodesic_curvature, arc_angle, normal_curvature_positive
@@ -494,6 +551,13 @@ def functions() -> list[SymbolicFunction]:
                     ("load_coefficient", c), ("arc_angle", arc_angle)),
             outputs=(("generator_cot_beta_derivative", symmetric_reduced_rhs()),),
             doc="t' of the reduced symmetric-mode equation (eq:em2_simple as derived), D ω = κg = 1, P = c π.",
+        ),
+        SymbolicFunction(
+            name="second_order_shortening_density",
+            inputs=(("arclength", arclength), ("arc_angle", arc_angle), ("shape", sp.Symbol("shape", real=True)),
+                    ("zeta", sp.Symbol("zeta", real=True)), ("zeta_prime", sp.Symbol("zeta_prime", real=True))),
+            outputs=(("density", _shortening_density_symbols()),),
+            doc="Integrand of δy/A² for κn = A k, τ = A w, ζ'' + ζ = w (κg = 1), without the −Z²/(2c0) term.",
         ),
         SymbolicFunction(
             name="chord_lever_arm",

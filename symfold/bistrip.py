@@ -217,6 +217,7 @@ def _multipliers_for_zero_moment(x, parameters):
     return out
 
 
+@lru_cache(maxsize=64)
 def uniform_state_curvature(parameters: BistripParameters) -> float:
     """κ of the unloaded uniform state (N = 0, τ = 0, κ constant) of the derived system, by bisection."""
     lo = parameters.minimum_curvature
@@ -255,7 +256,8 @@ class _Transcription:
 
 
 @lru_cache(maxsize=16)
-def _transcription(intervals: int, degree: int, scheme: str, objective_weight: float) -> _Transcription:
+def _transcription(intervals: int, degree: int, scheme: str, objective_weight: float,
+                   max_iterations: int = 300) -> _Transcription:
     """Collocation NLP on s/L ∈ [0, 1]; parameters: L, stiffnesses, geodesic data, N0, torsion sign."""
     nx = 8
     mesh = Mesh(intervals=intervals, degree=degree, scheme=scheme, length=1.0)
@@ -279,7 +281,7 @@ def _transcription(intervals: int, degree: int, scheme: str, objective_weight: f
     # a small regularisation selects the smoothest of nearby solutions (zero weight: pure feasibility)
     objective = objective_weight * mesh.integral(F[1, :] ** 2 / length ** 2) if objective_weight else ca.SX(0)
     nlp = {"x": w, "p": p, "f": objective, "g": g}
-    options = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.max_iter": 300,
+    options = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.max_iter": int(max_iterations),
                "ipopt.tol": 1e-10, "ipopt.acceptable_tol": 1e-7, "ipopt.mu_strategy": "adaptive"}
     solver = ca.nlpsol("bistrip", "ipopt", nlp, options)
     return _Transcription(mesh, solver, nx, n_nodes, n_colloc, int(g.shape[0]))
@@ -292,7 +294,7 @@ def _stations(mesh: Mesh, length: float):
 def solve_bistrip(applied_force, torsion_ends: str = "same", parameters: BistripParameters | None = None,
                   nodes: int = 40, degree: int = 3, scheme: str = "legendre",
                   initial_guess: InitialGuess | np.ndarray | None = None, objective_weight: float = 0.0,
-                  build_strips: bool = True) -> BistripResult:
+                  build_strips: bool = True, max_iterations: int = 300) -> BistripResult:
     """Solve the bistrip BVP (eq:bvp) with N(0) = N0 in the crease frame, by collocation + IPOPT."""
     parameters = parameters or BistripParameters()
     applied_force = _check_force(applied_force)
@@ -300,7 +302,7 @@ def solve_bistrip(applied_force, torsion_ends: str = "same", parameters: Bistrip
         raise SpecError("torsion_ends", f"must be 'same' or 'opposite', got {torsion_ends!r}")
     if not (isinstance(nodes, (int, np.integer)) and nodes >= 4):
         raise SpecError("nodes", f"must be an integer >= 4, got {nodes!r}")
-    tr = _transcription(int(nodes), int(degree), scheme, float(objective_weight))
+    tr = _transcription(int(nodes), int(degree), scheme, float(objective_weight), int(max_iterations))
     L = parameters.length
     s_nodes, s_colloc = _stations(tr.mesh, L)
     if isinstance(initial_guess, np.ndarray):
@@ -378,14 +380,18 @@ def assemble_result(s, X, applied_force, torsion_ends, parameters, info, build_s
     alpha = check_admissible(s, X, parameters)
     M = global_moment(X, parameters).T
     if dense is None:
-        kappa_fn, tau_fn = X[0], X[2]
-    else:
-        def kappa_fn(si):
-            return float(dense(np.atleast_1d(si))[0, 0])
-
-        def tau_fn(si):
-            return float(dense(np.atleast_1d(si))[2, 0])
-    curve = integrate_frenet(s, kappa_fn, tau_fn)
+        curve = integrate_frenet(s, X[0], X[2])
+    else:  # integrate on a finer grid sampled from the solution's own interpolant
+        refine = 8
+        fine = np.linspace(s[0], s[-1], refine * (s.size - 1) + 1)
+        values = dense(fine)
+        fine_curve = integrate_frenet(fine, values[0], values[2])
+        pick = np.arange(0, fine.size, refine)
+        curve = dataclasses.replace(
+            fine_curve, s=fine[pick], position=fine_curve.position[pick], tangent=fine_curve.tangent[pick],
+            normal=fine_curve.normal[pick], binormal=fine_curve.binormal[pick],
+            curvature=fine_curve.curvature[pick], torsion=fine_curve.torsion[pick])
+        curve = dataclasses.replace(curve, s=np.asarray(s, dtype=float))
     report = {
         "global_moment_start": M[0].tolist(),
         "global_moment_end": M[-1].tolist(),

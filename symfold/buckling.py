@@ -217,22 +217,25 @@ def _curvature_torsion_numeric(kn, q, t):
     return np.asarray(kappa).ravel(), np.asarray(tau).ravel()
 
 
-def build_crease_nlp(mode, arc_angle_deg=180.0, nodes=DEFAULT_NODES, degree=3, scheme="legendre") -> CreaseNLP:
-    """Transcribe the buckling problem of ``mode`` by direct collocation (``nodes`` mesh intervals)."""
-    angle = _validate(mode, arc_angle_deg, nodes, degree, scheme)
+CONTROLS = {"overlaid": ("normal_curvature_derivative", "generator_cot_beta"),
+            "symmetric": ("normal_curvature_derivative", "generator_cot_beta"),
+            "circular": ()}
+
+
+@functools.lru_cache(maxsize=64)
+def _transcription(mode, nodes, degree, scheme):
+    """Collocation transcription on the unit interval σ = s/L with the arc angle θ = κg L a parameter."""
     gen = _generated()
-    length = math.radians(angle)  # κg = 1
-    mesh = Mesh(intervals=int(nodes), degree=int(degree), scheme=scheme, length=length)
-    N, d = mesh.intervals, mesh.degree
-    controls = {"overlaid": ("normal_curvature_derivative", "generator_cot_beta"),
-                "symmetric": ("normal_curvature_derivative", "generator_cot_beta"),
-                "circular": ()}[mode]
+    unit = Mesh(intervals=int(nodes), degree=int(degree), scheme=scheme, length=1.0)
+    N, d = unit.intervals, unit.degree
+    controls = CONTROLS[mode]
     nu = len(controls)
 
     X_nodes = ca.SX.sym("x_nodes", STATE_SIZE, N + 1)
     X_colloc = ca.SX.sym("x_colloc", STATE_SIZE, N * d)
     U = ca.SX.sym("u", nu, N * d) if nu else ca.SX(0, N * d)
     shortening = ca.SX.sym("shortening")
+    theta = ca.SX.sym("arc_angle")  # radians; the arc length is θ/κg with κg = 1
 
     # per-point right-hand side, energy density and path constraint, mapped over the collocation points
     x = ca.SX.sym("x", STATE_SIZE)
@@ -256,13 +259,12 @@ def build_crease_nlp(mode, arc_angle_deg=180.0, nodes=DEFAULT_NODES, degree=3, s
         path = ca.SX(0, 1)
     rhs = ca.vertcat(frenet_fn(x[0:12], kappa, tau), q)
     point = ca.Function("crease_point", [x, u], [rhs, density_fn(kn, t, 1.0, 1.0), path])
-    mapped = point.map(N * d)
-    F, density, path_values = mapped(X_colloc, U)
+    F, density, path_values = point.map(N * d)(X_colloc, U)
 
-    defects = mesh.defects(X_nodes, X_colloc, F)
-    energy = mesh.integral(density)
+    defects = unit.defects(X_nodes, X_colloc, theta * F)  # dx/dσ = θ dx/ds
+    energy = theta * unit.integral(density)
     end = X_nodes[0:3, N]
-    chord = reference_chord(angle)
+    chord = 2.0 * ca.sin(theta / 2.0)
     shortening_row = ca.sqrt(ca.sumsqr(end)) - (chord - shortening)
 
     g_parts = [defects]
@@ -270,8 +272,6 @@ def build_crease_nlp(mode, arc_angle_deg=180.0, nodes=DEFAULT_NODES, degree=3, s
         g_parts.append(ca.vec(path_values))
     g_parts.append(shortening_row)
     g = ca.vertcat(*g_parts)
-    ng = g.shape[0]
-
     w = ca.vertcat(ca.vec(X_nodes), ca.vec(X_colloc), ca.vec(U))
     nw = w.shape[0]
     lbw = -np.inf * np.ones(nw)
@@ -282,9 +282,22 @@ def build_crease_nlp(mode, arc_angle_deg=180.0, nodes=DEFAULT_NODES, degree=3, s
     layout = {"nodes": (0, STATE_SIZE * (N + 1)),
               "colloc": (STATE_SIZE * (N + 1), STATE_SIZE * (N + 1 + N * d)),
               "controls": (STATE_SIZE * (N + 1 + N * d), nw)}
-    return CreaseNLP(mode=mode, arc_angle_deg=angle, mesh=mesh, w=w, shortening=shortening,
-                     energy=energy, g=g, lbg=np.zeros(ng), ubg=np.zeros(ng), lbw=lbw, ubw=ubw,
-                     shortening_constraint_index=ng - 1, controls=controls, layout=layout)
+    return {"w": w, "shortening": shortening, "theta": theta, "energy": energy, "g": g, "lbw": lbw,
+            "ubw": ubw, "controls": controls, "layout": layout}
+
+
+def build_crease_nlp(mode, arc_angle_deg=180.0, nodes=DEFAULT_NODES, degree=3, scheme="legendre") -> CreaseNLP:
+    """Transcribe the buckling problem of ``mode`` by direct collocation (``nodes`` mesh intervals)."""
+    angle = _validate(mode, arc_angle_deg, nodes, degree, scheme)
+    tr = _transcription(mode, int(nodes), int(degree), scheme)
+    theta = math.radians(angle)
+    energy, g = ca.substitute([tr["energy"], tr["g"]], [tr["theta"]], [ca.SX(theta)])
+    mesh = Mesh(intervals=int(nodes), degree=int(degree), scheme=scheme, length=theta)
+    ng = g.shape[0]
+    return CreaseNLP(mode=mode, arc_angle_deg=angle, mesh=mesh, w=tr["w"], shortening=tr["shortening"],
+                     energy=energy, g=g, lbg=np.zeros(ng), ubg=np.zeros(ng), lbw=tr["lbw"].copy(),
+                     ubw=tr["ubw"].copy(), shortening_constraint_index=ng - 1, controls=tr["controls"],
+                     layout=dict(tr["layout"]))
 
 
 # ---------------------------------------------------------------------- solving
@@ -293,11 +306,44 @@ IPOPT_OPTIONS = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
 
 
 @functools.lru_cache(maxsize=32)
+def _parametric_solver(mode, nodes, degree, scheme):
+    """One IPOPT solver per mode and mesh, with parameters p = (shortening, arc angle in radians)."""
+    tr = _transcription(mode, nodes, degree, scheme)
+    return ca.nlpsol(f"buckling_{mode}", "ipopt",
+                     {"x": tr["w"], "p": ca.vertcat(tr["shortening"], tr["theta"]), "f": tr["energy"], "g": tr["g"]},
+                     {"expand": True, **IPOPT_OPTIONS})
+
+
+class _AngleSolver:
+    """The parametric solver seen as a solver of one arc angle's CreaseNLP (p = shortening)."""
+
+    def __init__(self, solver, theta):
+        self._solver, self._theta = solver, theta
+
+    def __call__(self, **kwargs):
+        kwargs["p"] = ca.vertcat(kwargs["p"], self._theta)
+        return self._solver(**kwargs)
+
+    def stats(self):
+        return self._solver.stats()
+
+
+@functools.lru_cache(maxsize=128)
 def _cached_problem(mode, arc_angle_deg, nodes, degree, scheme):
-    nlp = build_crease_nlp(mode, arc_angle_deg, nodes, degree, scheme)
-    solver = ca.nlpsol(f"buckling_{mode}", "ipopt", {"x": nlp.w, "p": nlp.shortening, "f": nlp.energy, "g": nlp.g},
-                       {"expand": True, **IPOPT_OPTIONS})
-    return nlp, solver
+    nlp = _light_nlp(mode, arc_angle_deg, nodes, degree, scheme)
+    return nlp, _AngleSolver(_parametric_solver(mode, nodes, degree, scheme), math.radians(arc_angle_deg))
+
+
+def _light_nlp(mode, arc_angle_deg, nodes, degree, scheme) -> CreaseNLP:
+    """A CreaseNLP for decoding and initial guesses, sharing the parametric transcription's symbols."""
+    angle = _validate(mode, arc_angle_deg, nodes, degree, scheme)
+    tr = _transcription(mode, int(nodes), int(degree), scheme)
+    ng = tr["g"].shape[0]
+    mesh = Mesh(intervals=int(nodes), degree=int(degree), scheme=scheme, length=math.radians(angle))
+    return CreaseNLP(mode=mode, arc_angle_deg=angle, mesh=mesh, w=tr["w"], shortening=tr["shortening"],
+                     energy=tr["energy"], g=tr["g"], lbg=np.zeros(ng), ubg=np.zeros(ng), lbw=tr["lbw"],
+                     ubw=tr["ubw"], shortening_constraint_index=ng - 1, controls=tr["controls"],
+                     layout=dict(tr["layout"]))
 
 
 @dataclass(frozen=True)

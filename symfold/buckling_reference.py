@@ -84,3 +84,65 @@ def solve_reduced_symmetric(arc_angle_deg=180.0, tol=1e-10, initial_mesh=60) -> 
                                   energy_ratio_coefficient=float(energy / shortening / math.pi), s=s,
                                   generator_cot_beta=t, normal_curvature_shape=np.sqrt(kn2), status=int(sol.status),
                                   message=str(sol.message), mesh_points=int(sol.x.size), wall_time_s=wall)
+
+
+# ---------------------------------------------------------------------- trial-shape check (any mode)
+@dataclass(frozen=True)
+class TrialShapeResult:
+    """E/δy of a prescribed crease shape at small amplitude: an upper bound of the critical load."""
+
+    arc_angle_deg: float
+    load_coefficient_upper_bound: float
+    ratios: tuple
+    amplitudes: tuple
+    wall_time_s: float
+
+    def to_json(self, indent: int | None = 2) -> str:
+        return to_json(self, indent=indent)
+
+
+def trial_shape_load(shape, generator, arc_angle_deg=180.0, amplitudes=(0.02, 0.01)) -> TrialShapeResult:
+    """E/δy of the crease κn = A·shape(s), t = generator(s), extrapolated to A → 0 (A², A⁴ terms).
+
+    ``shape`` and ``generator`` are callables of arclength (κg = 1) returning value and, with
+    ``nu=1``, derivative (e.g. scipy CubicSpline). The torsion is τ = κg κn'/κ² − t κn (overlaid
+    kinematics); ``generator=None`` is the planar crease (τ = 0, t = κg κn'/(κ² κn), the symmetric
+    and circular modes). The crease is integrated
+    by the shared Frenet–Serret integrator (adaptive DOP853), the energy by adaptive quadrature; the
+    shortening is c0 − |r(L)|. Every admissible shape gives E/δy ≥ P (the minimum over shapes), so this is
+    an independent upper bound of the load the optimisation finds.
+    """
+    from scipy.integrate import simpson
+
+    from symfold.frenet import integrate_frenet
+
+    angle = float(arc_angle_deg)
+    theta = math.radians(angle)
+    gen = _generated()
+    ct = gen.crease_curvature_torsion()
+    density = gen.crease_energy_density()
+    chord = 2.0 * math.sin(theta / 2.0)
+    start = time.perf_counter()
+    ratios = []
+    stations = np.linspace(0.0, theta, 8001)
+    shape_values = np.asarray(shape(stations), dtype=float)
+    shape_slope = np.asarray(shape(stations, 1), dtype=float)
+    for A in amplitudes:
+        kn, q = A * shape_values, A * shape_slope
+        if generator is None:
+            kappa = np.sqrt(1.0 + kn**2)
+            tau = np.zeros_like(kn)
+            t = q / (kappa**2 * kn)
+        else:
+            t = np.asarray(generator(stations), dtype=float)
+            kappa, tau = (np.asarray(x).ravel() for x in ct(1.0, ca.DM(kn).T, ca.DM(q).T, ca.DM(t).T))
+        curve = integrate_frenet(stations, kappa, tau, rtol=1e-11, atol=1e-14)
+        shortening = chord - float(np.linalg.norm(curve.position[-1]))
+        values = np.asarray(density(ca.DM(kn).T, ca.DM(t).T, 1.0, 1.0)).ravel()
+        energy = simpson(values, x=stations)
+        ratios.append(float(energy / shortening / math.pi))
+    a1, a2 = amplitudes[0] ** 2, amplitudes[1] ** 2
+    extrapolated = (a1 * ratios[1] - a2 * ratios[0]) / (a1 - a2)  # R(A) = P + c A² + O(A⁴)
+    return TrialShapeResult(arc_angle_deg=angle, load_coefficient_upper_bound=float(extrapolated),
+                            ratios=tuple(ratios), amplitudes=tuple(amplitudes),
+                            wall_time_s=time.perf_counter() - start)

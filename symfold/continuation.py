@@ -164,7 +164,10 @@ def _to_scipy(matrix: ca.DM) -> sparse.csc_matrix:
 DEFAULT_IPOPT = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
                  "ipopt.tol": 1e-10, "ipopt.max_iter": 500}
 WARM_IPOPT = {"ipopt.warm_start_init_point": "yes", "ipopt.warm_start_bound_push": 1e-9,
-              "ipopt.warm_start_mult_bound_push": 1e-9, "ipopt.mu_init": 1e-9}
+              "ipopt.warm_start_mult_bound_push": 1e-9, "ipopt.mu_init": 1e-9,
+              # a warm start that wanders is abandoned early for the Newton corrector
+              "ipopt.max_iter": 30}
+WARM_STARTS = ("primal-dual", "primal", "none")
 
 
 class Continuation:
@@ -450,17 +453,24 @@ class Continuation:
     # -- the path -----------------------------------------------------------------------------
     def trace(self, start: PathPoint, *, steps: int, parameter_step: float | None = None,
               arclength_step: float | None = None, max_arclength_step: float | None = None,
-              parameter_stop: tuple | None = None, corrector: str = "ipopt", warm_start: bool = True,
+              parameter_stop: tuple | None = None, corrector: str = "ipopt", warm_start: str = "primal-dual",
+              cold_guess=None,
               fold_threshold: float = 0.1, exact_tangent: bool = False, progress=None) -> ContinuationResult:
         """Follow the path from ``start`` for at most ``steps`` steps.
 
         ``parameter_step``: aim each step at this change of p (arclength = Δp/|dp/ds|, capped by
         ``max_arclength_step``); otherwise a fixed ``arclength_step``. The path stops when p leaves
         ``parameter_stop = (low, high)``; the last point is then corrected onto the bound.
-        ``warm_start=False`` solves every IPOPT step cold from the predicted w (the baseline).
+        ``warm_start``: "primal-dual" (IPOPT from the predicted w and λ), "primal" (from the
+        predicted w, IPOPT estimating λ) or "none" (from ``cold_guess(p)``, the no-warm-start
+        baseline; the Newton fallback is then disabled).
         ``exact_tangent``: the tangent from the bordered Jacobian at every point (one more sparse
         factorisation per step) instead of the secant through the last two points.
         """
+        if warm_start not in WARM_STARTS:
+            raise SpecError("warm_start", f"must be one of {WARM_STARTS}, got {warm_start!r}")
+        if warm_start == "none" and cold_guess is None:
+            raise SpecError("cold_guess", "warm_start='none' needs cold_guess(p), the initial guess at each step")
         if corrector not in CORRECTORS:
             raise SpecError("corrector", f"must be one of {CORRECTORS}, got {corrector!r}")
         if not (isinstance(steps, (int, np.integer)) and steps >= 1):
@@ -496,15 +506,21 @@ class Continuation:
             if corrector == "ipopt" and not near_fold and points[-1].stable:
                 try:
                     w_pred, lam_pred, p_pred = self.unpack(z_pred)
-                    new_z, iterations = self.solve_at(p_pred, w_pred, lam_pred if warm_start else None, warm=warm_start)
+                    if warm_start == "primal-dual":
+                        new_z, iterations = self.solve_at(p_pred, w_pred, lam_pred, warm=True)
+                    elif warm_start == "primal":
+                        new_z, iterations = self.solve_at(p_pred, w_pred, None, warm=False)
+                    else:
+                        new_z, iterations = self.solve_at(p_pred, cold_guess(p_pred), None, warm=False)
                     # IPOPT must stay on this branch: reject a jump away from the prediction
-                    if self.inner(new_z - z_pred, new_z - z_pred, z) > (0.5 * ds) ** 2 + 1e-14:
+                    if warm_start != "none" and self.inner(new_z - z_pred, new_z - z_pred, z) > (0.5 * ds) ** 2 + 1e-14:
                         new_z = None
                 except SolverError:
                     new_z = None
                 used = "ipopt"
-            if new_z is None:
-                new_z, iterations = self.newton(z_pred, t)
+            if new_z is None and not (corrector == "ipopt" and warm_start == "none"):
+                new_z, newton_iterations = self.newton(z_pred, t)
+                iterations += newton_iterations
                 used = "newton"
             if new_z is None or not self._bounds_ok(new_z):
                 failures += 1
@@ -556,7 +572,8 @@ class Continuation:
         return lam
 
     def trivial_branch_bifurcation(self, w, parameter, load_low, load_high, tolerance=1e-10):
-        """Smallest load in [low, high] where the trivial state loses stability (Morse index 0 → ≥ 1)."""
+        """Smallest load in [low, high] where the trivial state loses stability (Morse index 0 → ≥ 1), by
+        bisection on the sparse inertia (for reduced Hessians without zero modes)."""
         def index(load):
             lam = self.trivial_branch_multipliers(w, parameter, load)
             return self.morse_index(self.pack(w, lam, parameter))
@@ -572,6 +589,42 @@ class Continuation:
             else:
                 high = mid
         return 0.5 * (low + high)
+
+    def trivial_branch_critical_loads(self, w, parameter, count: int = 3, zero_tolerance: float = 1e-9):
+        """The loads at which the trivial state w (an equilibrium for every load) loses stability.
+
+        On the trivial branch λ(P) is affine in P, so the reduced Hessian is R0 + P R1 (Z fixed, A does not
+        depend on λ). Modes on which both vanish (degrees of freedom without stiffness at the trivial
+        state, e.g. a generator field where κn = 0) are projected out; the rest is the symmetric-definite
+        eigenproblem R1 v = −μ R0 v with R0 = L Lᵀ, and the critical loads are P = 1/μ for μ > 0, the
+        linearised (Euler) buckling loads of the discretisation. Dense; for small meshes.
+        """
+        from scipy.linalg import cholesky, eigh, null_space, solve_triangular
+
+        lam0 = self.trivial_branch_multipliers(w, parameter, 0.0)
+        lam1 = self.trivial_branch_multipliers(w, parameter, 1.0) - lam0
+        n = self.n
+        jac0 = self.jacobian(self.pack(w, lam0, parameter)).toarray()
+        jac1 = self.jacobian(self.pack(w, lam0 + lam1, parameter)).toarray()
+        basis = null_space(jac0[n:n + self.m, :n])
+        r0 = basis.T @ jac0[:n, :n] @ basis
+        r1 = basis.T @ (jac1[:n, :n] - jac0[:n, :n]) @ basis
+        r0, r1 = 0.5 * (r0 + r0.T), 0.5 * (r1 + r1.T)
+        scale = max(np.abs(r0).max(), np.abs(r1).max(), 1e-300)
+        stacked = np.vstack([r0, r1]) / scale
+        u, sv, vt = np.linalg.svd(stacked, full_matrices=True)
+        rank = int(np.sum(sv > zero_tolerance))
+        keep = vt[:rank].T  # orthogonal complement of the common null space
+        k0, k1 = keep.T @ r0 @ keep, keep.T @ r1 @ keep
+        try:
+            chol = cholesky(k0, lower=True)
+        except np.linalg.LinAlgError:
+            raise SolverError("the trivial state is not stable at zero load", status="unstable_at_zero_load") from None
+        middle = solve_triangular(chol, solve_triangular(chol, k1, lower=True).T, lower=True)
+        mu = eigh(0.5 * (middle + middle.T), eigvals_only=True)
+        negative = np.sort(-mu[mu < 0])[::-1]  # R0 + P R1 singular at P = 1/(−μ)
+        loads = np.sort(1.0 / negative)[:count] * self.problem.load_scale
+        return loads, {"null_space_dimension": int(basis.shape[1]), "zero_modes": int(basis.shape[1] - rank)}
 
 
 def _quadratic_extremum(x, y):

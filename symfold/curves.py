@@ -23,6 +23,7 @@ __all__ = [
 ]
 
 _GAUSS_NODES, _GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(12)
+_GAUSS6_NODES, _GAUSS6_WEIGHTS = np.polynomial.legendre.leggauss(6)  # for the short intervals of offset tables
 
 
 def _cross2(a, b):
@@ -68,11 +69,14 @@ class PlanarCurve:
         """Left unit normal N̂ × T (the left strip lies on this side of its interface)."""
         return _left_normal(self.tangent(s))
 
+    def _point_and_tangent(self, s):
+        return self.point(s), self.tangent(s)
+
     def _polyline_segments(self) -> int:
-        """Number of chords for the coarse ray search: enough that each chord turns < 0.02 rad."""
+        """Number of chords for the coarse ray search: enough that each chord turns < 0.04 rad."""
         probe = np.linspace(0.0, self.length, 1025)
         turning = float(np.trapezoid(np.abs(self.curvature(probe)), probe))
-        return int(min(20000, max(256, math.ceil(turning / 0.02))))
+        return int(min(20000, max(64, math.ceil(turning / 0.04))))
 
     def intersect_rays(self, origins, directions):
         """Smallest u > 0 with origin + u·direction = R(s̃), for each ray (eq:udomain).
@@ -100,9 +104,13 @@ class PlanarCurve:
         s_out = np.full(n, np.nan)
         if n == 0:
             return u_out, s_out
-        segments = self._polyline_segments()
-        s_nodes = np.linspace(0.0, self.length, segments + 1)
-        nodes = self.point(s_nodes)
+        polyline = self.__dict__.get("_polyline_cache")
+        if polyline is None:  # the chords depend only on the curve: build them once
+            segments = self._polyline_segments()
+            s_nodes = np.linspace(0.0, self.length, segments + 1)
+            polyline = (segments, s_nodes, self.point(s_nodes))
+            self.__dict__["_polyline_cache"] = polyline
+        segments, s_nodes, nodes = polyline
         start, edge = nodes[:-1], np.diff(nodes, axis=0)
         scale = max(self.length, float(np.max(np.abs(nodes))), 1e-300)
         chunk = max(1, int(2_000_000 // segments))
@@ -132,16 +140,16 @@ class PlanarCurve:
         """Solve o + u d − R(s) = 0 for (u, s) from a close guess; keeps s in [0, length]."""
         u = u.copy()
         s = s.copy()
-        for _ in range(30):
-            residual = o + u[:, None] * d - self.point(s)
-            t = self.tangent(s)
+        for _ in range(12):
+            p, t = self._point_and_tangent(s)
+            residual = o + u[:, None] * d - p
             det = _cross2(d, -t)  # Jacobian [d, −T]
             safe = np.abs(det) > 1e-14
             du = np.where(safe, _cross2(-residual, -t) / np.where(safe, det, 1.0), 0.0)
             ds = np.where(safe, _cross2(d, -residual) / np.where(safe, det, 1.0), 0.0)
             u += du
             s = np.clip(s + ds, 0.0, self.length)
-            if np.all(np.abs(du) + np.abs(ds) < 1e-14 * scale):
+            if np.all(np.abs(du) + np.abs(ds) < 1e-12 * scale):
                 break
         residual = np.linalg.norm(o + u[:, None] * d - self.point(s), axis=1)
         bad = (residual > 1e-9 * scale) | (u <= 0)
@@ -355,16 +363,52 @@ class Sampled(PlanarCurve):
     def __repr__(self):
         return f"Sampled({self.points.shape[0]} points, length={self.length:.6g})"
 
+    def _parameter(self, s):
+        """t(s), remembered for the last few station arrays (point, tangent, κg, κg', κg'' share them)."""
+        s = _as_stations(s)
+        key = (s.size, s.tobytes())
+        cache = self.__dict__.setdefault("_parameter_cache", {})
+        t = cache.get(key)
+        if t is None:
+            t = self._spline.parameter(s)
+            if len(cache) >= 8:
+                cache.pop(next(iter(cache)))
+            cache[key] = t
+        return t
+
     def _derivs(self, s):
-        t = self._spline.parameter(_as_stations(s))
+        t = self._parameter(s)
         return [self._spline.derivative(t, k) for k in range(4)]
 
     def point(self, s):
-        return self._derivs(s)[0]
+        return self._spline.derivative(self._parameter(s), 0)
 
     def tangent(self, s):
-        d1 = self._spline.derivative(self._spline.parameter(_as_stations(s)), 1)
+        d1 = self._spline.derivative(self._parameter(s), 1)
         return d1 / np.linalg.norm(d1, axis=1)[:, None]
+
+    def _newton_rays(self, o, d, u, s, scale):
+        """As PlanarCurve._newton_rays, iterating on the spline parameter t (no arclength inversion per step)."""
+        spline = self._spline
+        u = u.copy()
+        t = spline.parameter(s) if s.size else s.copy()
+        for _ in range(12):
+            residual = o + u[:, None] * d - spline.derivative(t, 0)
+            dp = spline.derivative(t, 1)
+            det = _cross2(d, -dp)  # Jacobian [d, −P'(t)]
+            safe = np.abs(det) > 1e-14 * np.linalg.norm(dp, axis=1)
+            du = np.where(safe, _cross2(-residual, -dp) / np.where(safe, det, 1.0), 0.0)
+            dt = np.where(safe, _cross2(d, -residual) / np.where(safe, det, 1.0), 0.0)
+            u += du
+            t = np.clip(t + dt, 0.0, spline.t_end)
+            if np.all(np.abs(du) + np.abs(dt) < 1e-12 * scale):
+                break
+        residual = np.linalg.norm(o + u[:, None] * d - spline.derivative(t, 0), axis=1)
+        s_new = spline.arclength(t) if t.size else t
+        bad = (residual > 1e-9 * scale) | (u <= 0)
+        u[bad] = np.nan
+        s_new[bad] = np.nan
+        return u, s_new
 
     def curvature(self, s):
         _, d1, d2, _ = self._derivs(s)
@@ -378,7 +422,7 @@ class Sampled(PlanarCurve):
         return dkappa_dt / speed
 
     def curvature_second_derivative(self, s):
-        t = self._spline.parameter(_as_stations(s))
+        t = self._parameter(s)
         d1, d2, d3, d4 = (self._spline.derivative(t, k) for k in (1, 2, 3, 4))
         v = np.linalg.norm(d1, axis=1)
         dot12 = np.einsum("ij,ij->i", d1, d2)
@@ -398,7 +442,7 @@ class Offset(PlanarCurve):
     centre of curvature (d κg ≥ 1) has a cusp and is rejected with the station at fault.
     """
 
-    def __init__(self, base: PlanarCurve, distance: float, probe_points: int = 4097):
+    def __init__(self, base: PlanarCurve, distance: float, probe_points: int = 2049):
         self.base = base
         self.distance = float(distance)
         if not math.isfinite(self.distance):
@@ -419,10 +463,10 @@ class Offset(PlanarCurve):
             # arclength table of the offset against the base parameter, by Gauss–Legendre per interval
             half = 0.5 * np.diff(probe)
             mid = 0.5 * (probe[1:] + probe[:-1])
-            x = mid[:, None] + half[:, None] * _GAUSS_NODES[None, :]
+            x = mid[:, None] + half[:, None] * _GAUSS6_NODES[None, :]
             w = 1.0 - self.distance * base.curvature(x.ravel()).reshape(x.shape)
             self._probe = probe
-            self._table = np.concatenate([[0.0], np.cumsum(half * (w @ _GAUSS_WEIGHTS))])
+            self._table = np.concatenate([[0.0], np.cumsum(half * (w @ _GAUSS6_WEIGHTS))])
             self.length = float(self._table[-1])
             # base station of the offset's own arclength: cubic Hermite with d s_base/ds = 1/(1 − dκ)
             self._inverse = CubicHermiteSpline(self._table, probe, 1.0 / stretch)
@@ -435,9 +479,9 @@ class Offset(PlanarCurve):
         j = np.clip(np.searchsorted(self._probe, sb, side="right") - 1, 0, self._probe.size - 2)
         a = self._probe[j]
         half = 0.5 * (sb - a)
-        x = (0.5 * (sb + a))[:, None] + half[:, None] * _GAUSS_NODES[None, :]
+        x = (0.5 * (sb + a))[:, None] + half[:, None] * _GAUSS6_NODES[None, :]
         w = 1.0 - self.distance * self.base.curvature(x.ravel()).reshape(x.shape)
-        return self._table[j] + half * (w @ _GAUSS_WEIGHTS)
+        return self._table[j] + half * (w @ _GAUSS6_WEIGHTS)
 
     def base_station(self, s):
         """The base curve's arclength at the offset's own arclength s."""

@@ -18,7 +18,7 @@ import numpy as np
 
 __all__ = [
     "SheetMesh", "sheet_mesh", "merged_mesh", "write_obj", "write_folded_obj", "write_flat_obj",
-    "fold_document", "write_fold", "write_flat_svg", "plot_configurations", "plot_degenerate",
+    "fold_arrays", "fold_document", "write_fold", "write_flat_svg", "plot_configurations", "plot_degenerate",
     "edge_length_error", "crease_fold_angles",
 ]
 
@@ -118,8 +118,8 @@ def write_obj(path, vertices, faces, comment: str = "") -> None:
     if vertices.shape[1] == 2:
         vertices = np.column_stack([vertices, np.zeros(len(vertices))])
     lines = [f"# {line}" for line in comment.splitlines()] if comment else []
-    lines += [f"v {x:.12g} {y:.12g} {z:.12g}" for x, y, z in vertices]
-    lines += [f"f {a + 1} {b + 1} {c + 1}" for a, b, c in np.asarray(faces, dtype=np.int64)]
+    lines += list(map("v {:.12g} {:.12g} {:.12g}".format, *vertices.T.tolist()))
+    lines += list(map("f {} {} {}".format, *(np.asarray(faces, dtype=np.int64) + 1).T.tolist()))
     Path(path).write_text("\n".join(lines) + "\n")
 
 
@@ -187,8 +187,8 @@ def crease_fold_angles(vertices, faces, a, b, f1, f2):
     return np.degrees(np.arctan2(np.einsum("ij,ij->i", np.cross(n2, n1), e), np.einsum("ij,ij->i", n1, n2)))
 
 
-def fold_document(origami, length_unit: str = "mm") -> dict:
-    """The FOLD v1.1 document of the folded sheet (one connected mesh, crease edges M/V, boundary B, rest F)."""
+def fold_arrays(origami) -> dict:
+    """The merged sheet as arrays: vertices, faces, edges, their assignment (M/V/B/F) and fold angles, crease ids."""
     vertices, faces, crease_ids = merged_mesh(origami)
     edges, count, directed, owner, first, second = _edges(faces, len(vertices))
     is_crease_vertex = np.zeros(len(vertices), dtype=bool)
@@ -201,6 +201,15 @@ def fold_document(origami, length_unit: str = "mm") -> dict:
         angles = crease_fold_angles(vertices, faces, directed[f1, 0], directed[f1, 1], owner[f1], owner[f2])
         fold_angle[crease_edge] = angles
         assignment[crease_edge] = np.where(angles > 0, "V", np.where(angles < 0, "M", "F"))
+    return {"vertices": vertices, "faces": faces, "edges": edges, "assignment": assignment,
+            "fold_angle": fold_angle, "crease_vertices": crease_ids}
+
+
+def fold_document(origami, length_unit: str = "mm") -> dict:
+    """The FOLD v1.1 document of the folded sheet (one connected mesh, crease edges M/V, boundary B, rest F)."""
+    arrays = fold_arrays(origami)
+    vertices, faces, edges = arrays["vertices"], arrays["faces"], arrays["edges"]
+    assignment, fold_angle, crease_ids = arrays["assignment"], arrays["fold_angle"], arrays["crease_vertices"]
     b = origami.branch
     return {
         "file_spec": 1.1,
@@ -226,7 +235,10 @@ def fold_document(origami, length_unit: str = "mm") -> dict:
 
 def write_fold(origami, path, length_unit: str = "mm") -> dict:
     document = fold_document(origami, length_unit)
-    Path(path).write_text(json.dumps(document, indent=1) + "\n")
+    # one top-level key per line; each value by the C encoder (an indented dump is ~10x slower)
+    body = ",\n".join(f" {json.dumps(key)}: {json.dumps(value, separators=(',', ':'))}"
+                      for key, value in document.items())
+    Path(path).write_text("{\n" + body + "\n}\n")
     return document
 
 
@@ -259,14 +271,11 @@ def write_flat_svg(origami, path, length_unit: str = "mm", max_generators: int =
     def xy(p):
         return f"{p[0] - lo[0]:.4f},{hi[1] - p[1]:.4f}"  # SVG y points down
 
-    document = fold_document(origami, length_unit)
-    angles = np.asarray(document["edges_foldAngle"])
-    assignment = document["edges_assignment"]
-    crease_ids = document["symfold:crease_vertices"]
-    sense = {}
-    for (a, b), kind in zip(document["edges_vertices"], assignment):
-        if kind in ("M", "V"):
-            sense[(min(a, b), max(a, b))] = kind
+    arrays = fold_arrays(origami)
+    angles = arrays["fold_angle"]
+    crease_ids = arrays["crease_vertices"].tolist()
+    folds = np.flatnonzero(np.isin(arrays["assignment"], ["M", "V"]))
+    sense = {(int(a), int(b)): kind for (a, b), kind in zip(arrays["edges"][folds], arrays["assignment"][folds])}
     n = len(crease_ids)
     parts = [
         '<?xml version="1.0" encoding="UTF-8"?>',

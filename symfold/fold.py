@@ -133,6 +133,12 @@ class Branch:
                 f"sR{self.sigma_right:+d}_dR{self.delta_right:+d}")
 
     @property
+    def degenerate_mode(self) -> str:
+        """For symmetric strips (κgR = −κgL) on a planar crease: 'symmetric' (D_R − r = (I − 2b⊗b)(D_L − r))
+        when σR = σL, 'overlaid' (D_R = D_L) when σR = −σL (derived; Fig. 3's caption prints them swapped)."""
+        return "symmetric" if self.sigma_right == self.sigma_left else "overlaid"
+
+    @property
     def signs(self) -> tuple[int, int, int, int]:
         return (self.sigma_left, self.delta_left, self.sigma_right, self.delta_right)
 
@@ -286,44 +292,33 @@ def _ray_segment(origins, directions, a, b):
     return np.where(ok, u, np.nan)
 
 
-def _recrossing(interface, origins, directions):
+#: Rays re-crossing their own interface start this far (relative to its length) along the generator,
+#: so the ray search does not return the origin itself.
+RECROSSING_OFFSET = 1e-6
+
+
+def _recrossing(interface, origins, tangents, directions, beta, omega):
     """u where the generator from R(s_i) meets its own interface again (NaN where it does not).
 
-    Searched on the polyline through the stations R(s_j) (skipping the two chords at R(s_i)), then
-    refined by Newton's method on R(s̃) = R(s_i) + u d_i for the rays that hit (usually none).
+    A chord R(s_i)R(s̃) along the generator needs, by the mean value theorem, a tangent of the
+    interface parallel to it: the heading must reach θ_i + ωβ_i (mod π) somewhere. Only those rays are
+    searched (``interface.intersect_rays``, from a point just off the interface).
     """
-    n = origins.shape[0]
-    start, edge = origins[:-1], np.diff(origins, axis=0)  # chords j = 0..n-2
-    rel = start[None, :, :] - origins[:, None, :]
-    d = directions[:, None, :]
-    denom = d[..., 0] * edge[None, :, 1] - d[..., 1] * edge[None, :, 0]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        u = (rel[..., 0] * edge[None, :, 1] - rel[..., 1] * edge[None, :, 0]) / denom
-        lam = (rel[..., 0] * d[..., 1] - rel[..., 1] * d[..., 0]) / denom
-    rows = np.arange(n)[:, None]
-    cols = np.arange(n - 1)[None, :]
-    adjacent = (cols == rows) | (cols == rows - 1)
-    ok = (np.abs(denom) > 1e-300) & (lam >= 0.0) & (lam <= 1.0) & (u > 0.0) & ~adjacent
-    u = np.where(ok, u, np.inf)
-    j = np.argmin(u, axis=1)
-    best = u[np.arange(n), j]
-    out = np.full(n, np.nan)
-    hit = np.isfinite(best)
-    if np.any(hit):
-        stations = np.linspace(0.0, float(interface.length), n)
-        s_tilde = stations[j[hit]] + np.clip(lam[np.arange(n)[hit], j[hit]], 0, 1) * (stations[1] - stations[0])
-        u_hit = best[hit]
-        o, dd = origins[hit], directions[hit]
-        for _ in range(20):  # Newton on o + u d − R(s̃) = 0
-            residual = o + u_hit[:, None] * dd - np.asarray(interface.point(s_tilde))
-            t = np.asarray(interface.tangent(s_tilde))
-            det = -(dd[:, 0] * t[:, 1] - dd[:, 1] * t[:, 0])
-            du = -(residual[:, 0] * -t[:, 1] - residual[:, 1] * -t[:, 0]) / det
-            ds = -(dd[:, 0] * residual[:, 1] - dd[:, 1] * residual[:, 0]) / det
-            u_hit, s_tilde = u_hit + du, np.clip(s_tilde + ds, 0.0, float(interface.length))
-            if np.all(np.abs(du) + np.abs(ds) < 1e-13 * float(interface.length)):
-                break
-        out[hit] = np.where(u_hit > 0, u_hit, np.nan)
+    heading = np.unwrap(np.arctan2(tangents[:, 1], tangents[:, 0]))
+    target = omega * beta
+    candidate = np.zeros(heading.size, dtype=bool)
+    ahead = (np.minimum.accumulate(heading[::-1])[::-1], np.maximum.accumulate(heading[::-1])[::-1])
+    behind = (np.minimum.accumulate(heading), np.maximum.accumulate(heading))
+    for low, high in (ahead, behind):  # heading ranges over [s_i, L] and [0, s_i]
+        low, high = low - heading, high - heading
+        k = np.ceil((low - target) / np.pi)
+        candidate |= target + k * np.pi <= high + 1e-12
+    out = np.full(origins.shape[0], np.nan)
+    if np.any(candidate):
+        offset = RECROSSING_OFFSET * float(interface.length)
+        o, d = origins[candidate], directions[candidate]
+        again, _ = interface.intersect_rays(o + offset * d, d)
+        out[candidate] = np.asarray(again, dtype=float) + offset
     return out
 
 
@@ -433,7 +428,8 @@ def admissible_domain(crease: Crease, data: SideData, outer, flat_generator, val
             if side_of_ray * side_of_strip < 0:
                 caps[index] = 0.0
         if interface is not None:  # a strongly curved interface can bound the strip a second time
-            caps = np.fmin(caps, _recrossing(interface, origins, flat_generator))
+            caps = np.fmin(caps, _recrossing(interface, origins, data.tangent, flat_generator, values["beta"],
+                                             orientation_of_side(side)))
         ends = np.isfinite(caps) & ~(reach <= caps)
         reach = np.where(ends, caps, reach)
         missing = ~np.isfinite(reach)

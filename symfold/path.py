@@ -24,8 +24,12 @@ from symfold.errors import GeometryError, SolverError, SpecError, SymfoldError
 from symfold.results import SolverInfo, jsonable
 
 PATH_MODES = ("overlaid", "symmetric")
-# the branches (σL, δL, σR, δR) of the two planar modes of the degenerate origami (Fig. symmetric)
-MODE_BRANCHES = {"symmetric": (+1, -1, -1, -1), "overlaid": (+1, -1, +1, +1)}
+# The branches (σL, δL, σR, δR) of the two modes, chosen by the modes' definitions (Sec. 2.4) with
+# the left flank's κn equal to the NLP's κn: overlaid D_R = D_L (κn,R = −κn,L), symmetric
+# D_R − r = (I − 2 b⊗b)(D_L − r) (κn,R = κn,L); tests/test_path.py checks both properties on the
+# folded flanks. (With the strips set up here, the sign labels are the reverse of the caption of
+# the paper's Fig. 3.)
+MODE_BRANCHES = {"overlaid": (+1, -1, -1, -1), "symmetric": (+1, -1, +1, +1)}
 DEFAULT_PANEL_WIDTH = 1.0 / 3.0  # ω κg of the paper's specimen (Sec. 3.2)
 DEFAULT_NODES = 12  # mesh intervals: c converges at order 6, ~1e-7 relative at 10 intervals (docs/path.md)
 
@@ -108,11 +112,17 @@ def parametric_problem(crease_nlp) -> ParametricNLP:
 def _crease_shape(crease_nlp, w) -> dict:
     decoded = crease_nlp.decode(np.asarray(w))
     keys = ("s", "normal_curvature", "torsion", "generator_cot_beta", "curvature", "crease_xyz")
-    return {k: np.asarray(decoded[k]) for k in keys if k in decoded}
+    out = {k: np.asarray(decoded[k]) for k in keys if k in decoded}
+    if "normal_curvature_derivative" in decoded:
+        # κ' = κn κn' / κ from κ² = κg² + κn² (κg constant), exact at the collocation stations
+        out["curvature_derivative"] = (np.asarray(decoded["normal_curvature"])
+                                       * np.asarray(decoded["normal_curvature_derivative"]) / out["curvature"])
+    out["length"] = float(crease_nlp.mesh.length)
+    return out
 
 
 def admissibility(crease: dict, mode: str, arc_angle_deg: float, panel_width: float = DEFAULT_PANEL_WIDTH,
-                  stations: int = 121, points_per_generator: int = 8):
+                  stations: int = 61, points_per_generator: int = 4):
     """Fold the flanks on the crease (geometry pipeline) and check the admissible domain.
 
     Returns (admissible, report, folded). Not admissible: κ < |κg| somewhere, or generators that
@@ -121,13 +131,26 @@ def admissibility(crease: dict, mode: str, arc_angle_deg: float, panel_width: fl
     from symfold import curves, fold as fold_module
 
     s = np.asarray(crease["s"], dtype=float)
-    length = float(s[-1])
     report = {}
     curvature = np.asarray(crease["curvature"], dtype=float)
     report["min_curvature_excess"] = float(np.min(curvature - 1.0))  # κ − |κg| with κg = 1
+    # The pinned ends carry κn = 0, i.e. κ = |κg| exactly, where the fold construction (which needs
+    # κ > |κg|, eq:alpha) is singular: the flanks are built on the crease between the first and the
+    # last collocation station (a margin of about a tenth of a mesh interval at each end).
+    grid = s - s[0]
+    length = float(grid[-1])
+    kappa = curvature
+    torsion = np.asarray(crease["torsion"], dtype=float)
+    report["end_margin"] = float(s[0])
+    derivative = None
+    if "curvature_derivative" in crease:
+        # the NLP's exact κ' (differentiating the κ samples instead is unstable where κn → 0)
+        from scipy.interpolate import CubicSpline
+
+        derivative = CubicSpline(grid, np.asarray(crease["curvature_derivative"], dtype=float))
     try:
-        built = curves.crease_from_curvature_torsion(curvature, np.asarray(crease["torsion"], dtype=float), length,
-                                                     stations=stations, arclength=s)
+        built = curves.crease_from_curvature_torsion(kappa, torsion, length, stations=stations, arclength=grid,
+                                                     curvature_derivative=derivative)
         left_interface = curves.Arc(1.0, length)
         right_interface = curves.Arc(-1.0, length)
         left_outer = curves.Offset(left_interface, panel_width)
@@ -153,22 +176,42 @@ def admissibility(crease: dict, mode: str, arc_angle_deg: float, panel_width: fl
 
 
 def _points(crease_nlp, result: ContinuationResult, mode, arc_angle_deg, geometry: bool, panel_width,
-            progress=None) -> list:
-    out = []
-    for k, p in enumerate(result.points):
-        crease = _crease_shape(crease_nlp, p.w)
-        admissible, report = None, {}
-        if geometry:
+            geometry_every: int = 1) -> list:
+    """Path points with crease shapes; the fold and its admissible-domain check every
+    ``geometry_every`` points, and at every point between the last admissible and the first
+    inadmissible checked one (so the first failing step is exact)."""
+    raw = list(result.points)
+    creases = [_crease_shape(crease_nlp, p.w) for p in raw]
+    checks = {}
+
+    def check(k):
+        if k not in checks:
             try:
-                admissible, report, _ = admissibility(crease, mode, arc_angle_deg, panel_width)
+                ok, report, _ = admissibility(creases[k], mode, arc_angle_deg, panel_width)
             except ImportError as error:  # the geometry pipeline is not installed
-                report = {"error": f"geometry pipeline unavailable: {error}"}
+                ok, report = None, {"error": f"geometry pipeline unavailable: {error}"}
+            checks[k] = (ok, report)
+        return checks[k][0]
+
+    if geometry and raw:
+        every = max(1, int(geometry_every))
+        sampled = sorted(set(range(0, len(raw), every)) | {len(raw) - 1})
+        previous = 0
+        refined = False
+        for k in sampled:
+            if check(k) is False and not refined:
+                refined = True
+                for j in range(previous + 1, k):
+                    if check(j) is False:
+                        break
+            previous = k
+    out = []
+    for k, p in enumerate(raw):
+        ok, report = checks.get(k, (None, {}))
         out.append(PathPointResult(shortening=p.parameter, load_coefficient=p.load, energy=p.energy,
                                    stable=p.stable, morse_index=p.morse_index, iterations=p.iterations,
-                                   corrector=p.corrector, crease=crease, admissible=admissible,
+                                   corrector=p.corrector, crease=creases[k], admissible=ok,
                                    admissibility=report))
-        if progress is not None:
-            progress(1)
     return out
 
 
@@ -219,8 +262,8 @@ def build_continuation(mode: str, arc_angle_deg: float = 180.0, nodes: int | Non
 
 def trace_path(mode: str, max_shortening: float = 0.5, steps: int = 100, *, arc_angle_deg: float = 180.0,
                nodes: int | None = DEFAULT_NODES, unload: bool = False, start_shortening: float | None = None,
-               corrector: str = "ipopt", warm_start: bool = True, geometry: bool = True,
-               panel_width: float = DEFAULT_PANEL_WIDTH, show_progress: bool = False,
+               corrector: str = "ipopt", warm_start: str = "primal-dual", geometry: bool = True,
+               panel_width: float = DEFAULT_PANEL_WIDTH, geometry_every: int = 1, show_progress: bool = False,
                prepared=None, **nlp_options) -> LoadPath:
     """Trace c(δy) of ``mode`` from near buckling up to ``max_shortening`` (and back with ``unload``)."""
     from symfold.progress import progress as progress_bar
@@ -246,10 +289,10 @@ def trace_path(mode: str, max_shortening: float = 0.5, steps: int = 100, *, arc_
         start = continuation.start(start_at, crease_nlp.initial_guess(start_at))
         # first steps small, to resolve the δy → 0 limit of the load, then uniform ones
         first = continuation.trace(start, steps=6, parameter_step=start_at, corrector=corrector,
-                                   warm_start=warm_start, parameter_stop=(0.0, max_shortening))
+                                   warm_start=warm_start, cold_guess=crease_nlp.initial_guess, parameter_stop=(0.0, max_shortening))
         head = first.points[-1]
         loading = continuation.trace(head, steps=int(1.5 * steps) + 10, parameter_step=step, corrector=corrector,
-                                     warm_start=warm_start, parameter_stop=(0.0, max_shortening),
+                                     warm_start=warm_start, cold_guess=crease_nlp.initial_guess, parameter_stop=(0.0, max_shortening),
                                      progress=lambda k: bar.update(1))
         if loading.stop_reason != "parameter_bound":
             raise SolverError(f"continuation of the {mode} path stopped at δy = {loading.points[-1].parameter:.6g}",
@@ -260,16 +303,16 @@ def trace_path(mode: str, max_shortening: float = 0.5, steps: int = 100, *, arc_
             last = loading.points[-1]
             reversed_start = dataclasses.replace(last, tangent=-last.tangent)
             back = continuation.trace(reversed_start, steps=int(1.5 * steps) + 10, parameter_step=step,
-                                      corrector=corrector, warm_start=warm_start,
+                                      corrector=corrector, warm_start=warm_start, cold_guess=crease_nlp.initial_guess,
                                       parameter_stop=(start_at, max_shortening), progress=lambda k: bar.update(1))
             unloading_points = list(back.points)
         from symfold.continuation import detect_special_points
 
         special = detect_special_points(points)
         load_pts = _points(crease_nlp, ContinuationResult(tuple(points), (), loading.solver), mode, arc_angle_deg,
-                           geometry, panel_width)
+                           geometry, panel_width, geometry_every)
         unload_pts = (_points(crease_nlp, ContinuationResult(tuple(unloading_points), (), loading.solver), mode,
-                              arc_angle_deg, geometry, panel_width) if unloading_points else [])
+                              arc_angle_deg, False, panel_width) if unloading_points else [])
     finally:
         bar.close()
     d = np.array([p.shortening for p in load_pts])
@@ -328,7 +371,7 @@ def plot_paths(paths, filename, critical_loads: dict | None = None):
         ax.plot([], [], marker="^", color="red", ls="none", label="critical load (symfold buckle)")
     ax.set_xlabel(r"end shortening $\delta y$ [$1/\kappa_g$]")
     ax.set_ylabel(r"load coefficient $c$,  $P = c\,\pi D\omega\kappa_g^2$")
-    ax.set_xlim(left=0.0)
+    ax.set_xlim(left=-0.02 * max(float(np.max(p.shortening)) for p in paths))
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()

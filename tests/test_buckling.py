@@ -168,3 +168,27 @@ def test_overlaid_differs_from_the_paper():
     values, _ = _study("overlaid", 3, "legendre", [16, 32])
     error_bar = abs(values[1] - values[0]) + 1e-7  # + shortening bias bound
     assert abs(values[1] - 0.809) > 100 * error_bar  # 0.80596, not 0.809 (ERRATA.md)
+
+
+@pytest.mark.slow
+def test_trial_shape_upper_bound():
+    """The collocation optimum re-integrated independently (adaptive RK, Simpson) is a trial crease whose
+    E/δy bounds the load from above; it must agree with the collocation load."""
+    import warnings
+
+    from scipy.interpolate import CubicSpline
+
+    from symfold.buckling_reference import trial_shape_load
+
+    for mode, generator in (("overlaid", True), ("symmetric", False)):
+        r = buckling.critical_load(mode, 180.0, nodes=32, estimate_error=False)
+        amp = np.abs(r.normal_curvature).max()
+        shape = CubicSpline(r.s, r.normal_curvature / amp)
+        gen = CubicSpline(r.s, r.generator_cot_beta) if generator else None
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            bound = trial_shape_load(shape, gen, 180.0).load_coefficient_upper_bound
+        assert bound >= r.load_coefficient - 1e-8
+        assert bound - r.load_coefficient < 1e-6
+        if mode == "overlaid":
+            assert bound < 0.809 - 1e-3  # the paper's eq:eP1 value is not the minimum

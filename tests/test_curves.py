@@ -218,6 +218,36 @@ def test_intersect_rays_against_circle_line_intersections(kind):
     assert np.allclose(origins[good] + u[good, None] * directions[good], curve.point(s[good]), atol=tol * 10)
 
 
+@pytest.mark.parametrize("kind", ["arc", "sampled"])
+def test_intersect_rays_from_outside_take_the_nearer_crossing(kind):
+    """Rays from outside a circle cross it twice (or miss it): the smaller positive u is returned."""
+    radius = 2.0
+    if kind == "arc":
+        curve = Arc(1 / radius, radius * 1.5 * math.pi, start=(radius, 0.0), heading=math.pi / 2)
+    else:
+        theta = np.linspace(0, 1.5 * math.pi, 80)
+        curve = Sampled(np.c_[radius * np.cos(theta), radius * np.sin(theta)])
+    phi = RNG.uniform(0, 2 * math.pi, 400)
+    origins = 3.5 * np.c_[np.cos(phi), np.sin(phi)]
+    aim = RNG.uniform(-1.0, 1.0, (400, 2))  # towards points near the centre, some missing the circle
+    directions = aim - origins
+    u, s = curve.intersect_rays(origins, directions)
+    expected = _circle_line(origins, directions, np.zeros(2), radius)
+    # distance of each ray's line from the centre: skip near-grazing rays (|distance − radius| < 1e-3)
+    distance = np.abs(_cross_z(directions, -origins)) / np.linalg.norm(directions, axis=1)
+    hit = origins + np.nan_to_num(expected)[:, None] * directions
+    angle = np.mod(np.arctan2(hit[:, 1], hit[:, 0]), 2 * math.pi)
+    clear = (np.abs(distance - radius) > 1e-3) & ((angle < 1.5 * math.pi - 1e-6) & (angle > 1e-6) | np.isnan(expected))
+    first_on_arc = np.isfinite(expected) & (angle <= 1.5 * math.pi)
+    assert np.count_nonzero(clear & first_on_arc) > 100
+    assert np.allclose(u[clear & first_on_arc], expected[clear & first_on_arc], atol=1e-8)
+    assert np.all(np.isnan(u[clear & np.isnan(expected)]))
+
+
+def _cross_z(a, b):
+    return a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+
+
 def test_intersect_rays_misses_parallel_and_backward_rays():
     seg = Segment(2.0, start=(0.0, 1.0))
     u, s = seg.intersect_rays([[0.5, 0.0], [0.5, 0.0], [0.5, 0.0], [3.0, 0.0], [0.5, 2.0]],
@@ -287,7 +317,6 @@ def test_crease_from_points_inflection_names_the_station():
     points = np.c_[x, np.sin(x), np.zeros_like(x)]  # planar S-curve: κ = 0 at x = π
     with pytest.raises(GeometryError, match=r"crease.points at s = .*inflection") as info:
         crease_from_points(points, stations=50)
-    arclength_to_pi = 0.0
     from scipy.integrate import quad
 
     arclength_to_pi = quad(lambda v: math.sqrt(1 + math.cos(v) ** 2), 0.5, math.pi)[0]

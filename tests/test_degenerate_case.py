@@ -62,6 +62,7 @@ def test_branches_give_symmetric_and_overlaid_modes(planar):
         assert min(symmetric, overlaid) < 1e-12
         assert max(symmetric, overlaid) > 1e-2  # exactly one of the two relations holds
         modes[signs] = "symmetric" if symmetric < overlaid else "overlaid"
+        assert configuration.branch.degenerate_mode == modes[signs]
     symmetric = {s for s, mode in modes.items() if mode == "symmetric"}
     overlaid = {s for s, mode in modes.items() if mode == "overlaid"}
     assert symmetric == {(1, -1, 1, 1), (-1, 1, -1, -1)}  # σR = σL

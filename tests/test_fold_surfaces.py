@@ -257,10 +257,32 @@ def test_generators_recrossing_a_strongly_curved_interface_stop_on_it():
     outer = curves.Offset(interface, 0.95)
     crease = curves.crease_from_curvature_torsion(lambda s: 1.2 + 0.5 * s, lambda s: 0.8 - 0.9 * s, 2.0, stations=200)
     flank = fold.fold_flank(crease, interface, outer, "left", -1, 1, points_per_generator=6)
-    exact, _ = interface.intersect_rays(flank.flat_vertices[:, 0] + 1e-9 * flank.flat_generator, flank.flat_generator)
-    recross = np.isfinite(exact) & np.isclose(flank.length_used, exact + 1e-9, rtol=1e-8)
+    origins = flank.flat_vertices[:, 0]
+    exact, _ = interface.intersect_rays(origins + 1e-9 * flank.flat_generator, flank.flat_generator)
+    recross = np.isfinite(exact) & np.isclose(flank.generator_length, exact + 1e-9, rtol=1e-8)
     assert recross.sum() > 10
     centre = np.array([0.0, 1.0 / 0.9])
-    tips = flank.flat_vertices[recross, -1]
-    assert np.allclose(np.linalg.norm(tips - centre, axis=1), 1.0 / 0.9, atol=1e-9)
-    assert flank.report["cut_by_strip_ends"] >= recross.sum()
+    ends = origins[recross] + flank.generator_length[recross, None] * flank.flat_generator[recross]
+    assert np.allclose(np.linalg.norm(ends - centre, axis=1), 1.0 / 0.9, atol=1e-9)
+    # the outer boundary (radius 1/0.9 − 0.95 about the same centre) is not reached by those generators
+    assert np.all(np.linalg.norm(ends - centre, axis=1) > 1.0 / 0.9 - 0.95 + 0.1)
+
+
+def test_beta_prime_from_sampled_derivatives_converges_to_exact():
+    """Without κ'' and τ' (and κg'') the crease and curve samples are differentiated (2nd order)."""
+    import dataclasses
+
+    interface = curves.Arc(0.7, 2.0)
+    outer = curves.Offset(interface, 0.2)
+    differences = []
+    for stations in (101, 201):
+        crease = crease_at(stations, 2.0)
+        exact = dataclasses.replace(crease, curvature_second_derivative=-0.3 * 1.3**2 * np.sin(1.3 * crease.s),
+                                    torsion_derivative=-0.3 + 0.2 * crease.s)
+        bare = dataclasses.replace(crease, curvature_second_derivative=None, torsion_derivative=None)
+        sampled = fold.fold_flank(bare, interface, outer, "left", 1, -1, points_per_generator=3)
+        reference = fold.fold_flank(exact, interface, outer, "left", 1, -1, points_per_generator=3)
+        differences.append(np.max(np.abs(sampled.beta_prime - reference.beta_prime)))
+        assert np.allclose(sampled.generator, reference.generator)  # g needs no second derivatives
+    assert differences[-1] < 1e-3
+    assert abs(np.log2(differences[0] / differences[1]) - 2.0) < 0.3

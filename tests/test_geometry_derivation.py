@@ -392,6 +392,13 @@ def test_degenerate_case_modes_by_branch():
         assert classify(branch, point) == (True, False)
 
 
+def test_degenerate_case_modes_symbolically():
+    for branch in FIG1_BRANCHES:
+        g_l, g_r = degenerate_generators(*branch)
+        relation = MIRROR * g_l if branch[2] == branch[0] else g_l
+        assert sp.simplify(g_r - relation) == sp.zeros(3, 1)
+
+
 def test_degenerate_case_normals_follow_section3():
     """Section 3: overlaid n0+ = −n0−, symmetric n0+·n = n0−·n (consistent with σR = ∓σL above)."""
     data = random_stations(10, np.random.default_rng(SEED + 14))

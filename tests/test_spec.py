@@ -155,7 +155,6 @@ def test_sampled_interface_inline_and_csv(tmp_path):
     assert np.allclose(spec.left_interface.curvature(np.linspace(0, 10, 11)), 0.2, atol=1e-5)
     csv = tmp_path / "left.csv"
     csv.write_text("x,y\n# a comment\n" + "\n".join(f"{x},{y}" for x, y in points))
-    (tmp_path / "spec.toml").write_text("")
     data = spec_with("left.interface", {"type": "sampled", "file": "left.csv"})
     spec = parse_spec(data, base_dir=tmp_path)
     assert spec.left_interface.length == pytest.approx(10.0, rel=1e-6)

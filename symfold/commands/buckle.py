@@ -104,7 +104,25 @@ def run(args) -> int:
 
 
 # ---------------------------------------------------------------------- reproduction
+SWEEP_NODES = 32
 PAPER = {"overlaid": 0.809, "symmetric": 0.974, "circular": 1.0}
+
+
+def _overlaid_upper_bound(result) -> float:
+    """E/δy of the solved overlaid crease re-integrated independently (an upper bound of the load)."""
+    import warnings
+
+    import numpy as np
+    from scipy.interpolate import CubicSpline
+
+    from symfold.buckling_reference import trial_shape_load
+
+    amp = float(np.abs(result.normal_curvature).max())
+    shape = CubicSpline(result.s, result.normal_curvature / amp)
+    generator = CubicSpline(result.s, result.generator_cot_beta)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return trial_shape_load(shape, generator, result.arc_angle_deg).load_coefficient_upper_bound
 
 
 def reproduce_section(outdir: Path, show_progress: bool) -> dict:
@@ -120,13 +138,15 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     for mode in progress(buckling.MODES, desc="buckling: semicircle", enabled=show_progress):
         semicircle[mode] = buckling.critical_load(mode, 180.0, nodes=24)
     reference = solve_reduced_symmetric(180.0, tol=1e-9)
+    bound = _overlaid_upper_bound(semicircle["overlaid"])
     plot_shapes([semicircle["overlaid"], semicircle["symmetric"]], folder / "crease_shapes.png")
     angles = [60, 90, 120, 150, 180, 210, 240, 270, 300]
     table = {mode: [] for mode in buckling.MODES}
     for angle in progress(angles, desc="buckling: arc angles", enabled=show_progress):
         for mode in buckling.MODES:
-            r = buckling.critical_load(mode, float(angle), nodes=16, estimate_error=True)
-            table[mode].append((r.load_coefficient, r.solver.extra["discretisation_error_estimate"]))
+            r = buckling.critical_load(mode, float(angle), nodes=SWEEP_NODES, estimate_error=True)
+            table[mode].append((r.load_coefficient, max(r.solver.extra["discretisation_error_estimate"],
+                                                             r.solver.extra["shortening_bias_estimate"])))
 
     import matplotlib
 
@@ -148,6 +168,7 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
 
     _write_atomically(folder / "load_vs_arc_angle.png", draw)
     data = {"semicircle": {m: json.loads(r.to_json()) for m, r in semicircle.items()},
+            "overlaid_trial_shape_upper_bound": bound,
             "reduced_symmetric_bvp": {"load_coefficient": reference.load_coefficient,
                                       "energy_ratio_coefficient": reference.energy_ratio_coefficient},
             "arc_angles_deg": angles,
@@ -168,8 +189,15 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     lines += ["", f"Independent check of the symmetric mode: the derived reduced BVP (eq:em2_simple with the "
               f"moment arm of the end load) by scipy solve_bvp gives c = {reference.load_coefficient:.6f} "
               f"(E/δy route {reference.energy_ratio_coefficient:.6f}).",
-              "The overlaid value differs from the paper's 0.809 by more than the error bar; see derivations/ERRATA.md.",
-              "", "Load coefficient against arc angle (16 intervals):", "",
+              f"Independent check of the overlaid mode: its optimal crease, splined and re-integrated with the "
+              f"adaptive Frenet–Serret integrator, has E/δy = {bound:.7f} π D ω κg² (an upper bound of the load, "
+              f"extrapolated to zero amplitude).",
+              f"The overlaid value differs from the paper's 0.809 by {semicircle['overlaid'].load_coefficient - 0.809:+.4f}, "
+              "far more than the error bar, and an admissible crease with E/δy below 0.809 exists; see "
+              "derivations/ERRATA.md (Mechanics 5). The symmetric value reproduces 0.974 only with the corrected "
+              "eq:em2_simple (Mechanics 3).",
+              "", f"Load coefficient against arc angle ({SWEEP_NODES} intervals; largest estimated error "
+              f"{max(e for v in table.values() for _, e in v):.1e}):", "",
               "| θ (°) | " + " | ".join(buckling.MODES) + " |", "|---|" + "---|" * len(buckling.MODES)]
     for i, angle in enumerate(angles):
         lines.append(f"| {angle} | " + " | ".join(f"{table[m][i][0]:.5f}" for m in buckling.MODES) + " |")

@@ -100,10 +100,9 @@ def _branch_report(origami, spec) -> dict:
     from symfold import export
 
     mesh = export.sheet_mesh(origami)
-    document = export.fold_document(origami, spec.length_unit)
-    assignments = document["edges_assignment"]
-    angles = np.asarray(document["edges_foldAngle"])
-    crease_angles = np.array([a for a, k in zip(angles, assignments) if k in ("M", "V")])
+    arrays = export.fold_arrays(origami)
+    assignments = arrays["assignment"].tolist()
+    crease_angles = arrays["fold_angle"][np.isin(arrays["assignment"], ["M", "V"])]
     flat_edges = np.concatenate([mesh.faces[:, [0, 1]], mesh.faces[:, [1, 2]], mesh.faces[:, [2, 0]]])
     flat_length = np.linalg.norm(mesh.flat[flat_edges[:, 0]] - mesh.flat[flat_edges[:, 1]], axis=1)
     isometry = export.edge_length_error(mesh)
@@ -116,8 +115,8 @@ def _branch_report(origami, spec) -> dict:
         "mesh": {
             "vertices": int(mesh.folded.shape[0]),
             "faces": int(mesh.faces.shape[0]),
-            "fold_vertices": len(document["vertices_coords"]),
-            "fold_edges": len(document["edges_vertices"]),
+            "fold_vertices": int(len(arrays["vertices"])),
+            "fold_edges": int(len(arrays["edges"])),
             "crease_edges": {"mountain": assignments.count("M"), "valley": assignments.count("V")},
             "crease_fold_angle_deg": {
                 "min": float(crease_angles.min()) if crease_angles.size else None,
@@ -308,8 +307,9 @@ def degenerate_case_spec():
 
 # The reproduction cases (the paper prints no dimensions for Figs. 1 and 3; these are ours).
 GENERAL_CASE = {
-    "title": "four configurations of a helical crease on two strips (Fig. 1b analogue)",
-    "crease": {"type": "curvature_torsion", "length": 6.0, "curvature": 1.0, "torsion": 0.35},
+    "title": "four configurations of one crease on two strips of unequal geodesic curvature (Fig. 1b analogue)",
+    "crease": {"type": "curvature_torsion", "length": 6.0, "curvature": "1 + 0.2*sin(s)",
+               "torsion": "0.35 + 0.1*cos(s/2)"},
     "left": {"interface": {"type": "arc", "curvature": 0.5},
              "outer": {"type": "offset", "distance": 0.5}},
     "right": {"interface": {"type": "arc", "curvature": -0.3, "start": [0.0, -0.2]},
@@ -385,16 +385,22 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     lines = ["The paper prints no dimensions for Figs. 1 and 3; the cases below are ours (crease length, "
              "curvatures in units of one length). Figures: `geometry/four_configurations.png` (Fig. 1b analogue), "
              "`geometry/degenerate_case.png` (Fig. 3 analogue).", "",
-             f"**General case** — {GENERAL_CASE['title']}: helix κ = 1, τ = 0.35, length 6; left interface κg = 0.5, "
-             "right interface κg = −0.3, strips 0.5 wide.", "",
-             "| branch (σL, δL, σR, δR) | min(κ − |κg|) left | min(κ − |κg|) right | max edge-length error | crease M/V edges |",
-             "|---|---|---|---|---|"]
+             f"**General case** — {GENERAL_CASE['title']}: crease κ = 1 + 0.2 sin s, τ = 0.35 + 0.1 cos(s/2), "
+             "length 6; left interface an arc κg = 0.5, right interface an arc κg = −0.3, strips 0.5 wide. "
+             "Admissibility per side: min(κ − |κg|) (must be > 0), generators cut where neighbours would "
+             "cross inside the strip (ũ < ū, eq:threshold) and at the strip's straight ends.", "",
+             "| branch (σL, δL, σR, δR) | min(κ − |κg|) L / R | cut by ũ L / R | cut at ends L / R "
+             "| area kept L / R | max edge-length error | crease M/V edges |",
+             "|---|---|---|---|---|---|---|"]
     for result in general.branches:
         r = result.report
         fold_report = r["fold"]
-        left_margin = _find(fold_report, "left", "min_curvature_margin")
-        right_margin = _find(fold_report, "right", "min_curvature_margin")
-        lines.append(f"| {_tuple(r['signs'])} | {_fmt(left_margin)} | {_fmt(right_margin)} | "
+        def pair(key, fmt=_fmt):
+            return f"{fmt(_find(fold_report, 'left', key))} / {fmt(_find(fold_report, 'right', key))}"
+
+        lines.append(f"| {_tuple(r['signs'])} | {pair('min_curvature_margin')} | "
+                     f"{pair('cut_by_crossing_threshold')} | {pair('cut_by_strip_ends')} | "
+                     f"{pair('area_fraction_kept', lambda v: '—' if v is None else f'{v:.3f}')} | "
                      f"{r['isometry']['max_edge_length_error']:.2e} | "
                      f"{r['mesh']['crease_edges']['mountain']}/{r['mesh']['crease_edges']['valley']} |")
     lines += ["", "Isometry of the triangulated flanks (edge lengths folded vs flat) as stations and generator "

@@ -1,0 +1,267 @@
+"""``symfold bistrip``: large deformations of the crease by the bistrip model (Section 4, Appendix B, Fig. 6)."""
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+NAME = "bistrip"
+ORDER = 40
+HELP = "large-deformation shape of the crease by the bistrip rod model (modes 1-6 of Fig. 6, or any load)"
+DESCRIPTION = """\
+Solve the bistrip boundary-value problem (eq:bvp) for the crease of a curved-crease origami modelled
+as two anisotropic Kirchhoff rods (the strips) sharing the crease: state (kappa, kappa', tau, m12, m22,
+N1, N2, N3) with the right-hand side derived symbolically from Appendix B, end conditions
+kappa_a = kappa_b, kappa'_a = -kappa'_b, tau_a = +-tau_b, M1 = M2 = 0 at the start, and the applied force
+N0 = (N1, N2, N3) at the start in the crease's Frenet frame (n, b, t). Direct collocation + IPOPT.
+
+  symfold bistrip --mode 3 --plot mode3.png --json
+  symfold bistrip --force 0.1,0.01,0 --torsion-ends same --length 15 --geodesic-curvatures 0.3,-0.3
+
+--mode N uses the documented preset of Fig. 6's mode N (force, end condition, parameters, initial
+guess); any option given explicitly overrides the preset. The crease is rebuilt from kappa, tau by the
+Frenet-Serret equations, the two strips are narrow developable surfaces (generator length
+--strip-width) and their mutual intersection is tested (surfaces_intersect). --check-scipy also
+solves the same equations with scipy's solve_bvp and reports the difference. Output: a summary (or
+JSON with s, curvature, curvature_derivative, torsion, m12, m22, crease_xyz, surfaces_intersect,
+parameters and solver status/iterations/wall time); --plot writes a PNG.
+"""
+
+
+def _floats(text, count, name):
+    from symfold.errors import SpecError
+
+    try:
+        values = tuple(float(v) for v in str(text).split(","))
+    except ValueError:
+        raise SpecError(name, f"must be {count} comma-separated numbers, got {text!r}") from None
+    if len(values) not in (count if isinstance(count, tuple) else (count,)):
+        raise SpecError(name, f"must be {count} comma-separated numbers, got {text!r}")
+    return values
+
+
+def add_arguments(parser):
+    parser.add_argument("--mode", type=int, default=None, help="preset of Fig. 6: 1..6")
+    parser.add_argument("--force", default=None, help="applied force N0 = N1,N2,N3 in the crease frame (n, b, t)")
+    parser.add_argument("--torsion-ends", default=None, choices=("same", "opposite"),
+                        help="tau_a = tau_b (same) or tau_a = -tau_b (opposite)")
+    parser.add_argument("--length", type=float, default=None, help="crease length")
+    parser.add_argument("--geodesic-curvatures", default=None, help="kg1,kg2 of the two strips (constant)")
+    parser.add_argument("--stiffness", default=None,
+                        help="EI,GJ (both strips) or EI1,EI2,GJ1,GJ2 (default 1,1)")
+    parser.add_argument("--crease-stiffness", type=float, default=None, help="K of the crease's rotational spring")
+    parser.add_argument("--rest-angle", type=float, default=None, help="theta0: rest value of alpha1 - alpha2 (rad)")
+    parser.add_argument("--strip-width", type=float, default=None, help="generator length of the narrow strips")
+    parser.add_argument("--nodes", type=int, default=None, help="collocation intervals (default 40)")
+    parser.add_argument("--degree", type=int, default=3, help="collocation degree (default 3)")
+    parser.add_argument("--guess-curvature", type=float, default=None, help="initial guess: mean curvature")
+    parser.add_argument("--guess-torsion", type=float, default=None, help="initial guess: mean torsion")
+    parser.add_argument("--guess-torsion-amplitude", type=float, default=None,
+                        help="initial guess: amplitude of tau1 cos(pi s/L)")
+    parser.add_argument("--check-scipy", action="store_true", help="also solve with scipy solve_bvp and compare")
+    parser.add_argument("--plot", type=Path, default=None, help="write the crease, strips and fields to this PNG")
+
+
+def configure(args):
+    """(force, torsion_ends, parameters, guess, nodes) from a preset and the explicit options."""
+    import dataclasses
+
+    from symfold import bistrip
+    from symfold.errors import SpecError
+
+    if args.mode is not None:
+        if args.mode not in bistrip.MODES:
+            raise SpecError("mode", f"must be one of {sorted(bistrip.MODES)}, got {args.mode}")
+        preset = bistrip.MODES[args.mode]
+        force, ends, parameters, guess = preset.force, preset.torsion_ends, preset.parameters, preset.guess
+    else:
+        if args.force is None:
+            raise SpecError("force", "give --mode N or --force N1,N2,N3")
+        force, ends, parameters, guess = None, "same", bistrip.BistripParameters(), bistrip.InitialGuess()
+    if args.force is not None:
+        force = _floats(args.force, 3, "force")
+    if args.torsion_ends is not None:
+        ends = args.torsion_ends
+    changes = {}
+    if args.length is not None:
+        changes["length"] = args.length
+    if args.geodesic_curvatures is not None:
+        changes["geodesic_curvatures"] = _floats(args.geodesic_curvatures, 2, "geodesic_curvatures")
+    if args.stiffness is not None:
+        values = _floats(args.stiffness, (2, 4), "stiffness")
+        if len(values) == 2:
+            values = (values[0], values[0], values[1], values[1])
+        changes["bending_stiffness"], changes["torsional_stiffness"] = values[:2], values[2:]
+    for option, name in (("crease_stiffness", "crease_stiffness"), ("rest_angle", "crease_rest_angle"),
+                         ("strip_width", "strip_width")):
+        if getattr(args, option) is not None:
+            changes[name] = getattr(args, option)
+    if changes:
+        parameters = dataclasses.replace(parameters, **changes)
+    guess_changes = {}
+    for option, name in (("guess_curvature", "curvature"), ("guess_torsion", "torsion"),
+                         ("guess_torsion_amplitude", "torsion_amplitude")):
+        if getattr(args, option) is not None:
+            guess_changes[name] = getattr(args, option)
+    if guess_changes:
+        guess = dataclasses.replace(guess, **guess_changes)
+    return force, ends, parameters, guess
+
+
+def _write_atomically(path: Path, writer):
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(suffix=path.suffix, dir=path.parent)
+    os.close(fd)
+    try:
+        writer(Path(tmp))
+        shutil.move(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+def _draw_mode(fig, grid_spec, result, title):
+    """Crease + strips in 3D (top) and κ, τ along s (bottom)."""
+    ax = fig.add_subplot(grid_spec[0], projection="3d")
+    xyz = result.crease_xyz
+    for vertices, colour in zip(result.strips, ("tab:orange", "tab:green")):
+        ax.plot_surface(vertices[..., 0], vertices[..., 1], vertices[..., 2], color=colour, alpha=0.45,
+                        linewidth=0, shade=False)
+    ax.plot(xyz[:, 0], xyz[:, 1], xyz[:, 2], color="tab:blue", lw=2)
+    span = np.ptp(np.concatenate([xyz] + [v.reshape(-1, 3) for v in result.strips]), axis=0).max() / 2
+    centre = xyz.mean(axis=0)
+    for setter, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre):
+        setter(c - span, c + span)
+    ax.set_axis_off()
+    flag = " — surfaces intersect" if result.surfaces_intersect else ""
+    ax.set_title(f"{title}\nN0 = {tuple(result.applied_force)}, τ ends {result.torsion_ends}{flag}", fontsize=8)
+    ax2 = fig.add_subplot(grid_spec[1])
+    ax2.plot(result.s, result.curvature, label="κ")
+    ax2.plot(result.s, result.torsion, label="τ")
+    ax2.axhline(0, color="0.7", lw=0.5)
+    ax2.set_xlabel("s", fontsize=8)
+    ax2.tick_params(labelsize=7)
+    ax2.legend(fontsize=7)
+
+
+def plot_results(results, titles, path: Path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.gridspec import GridSpec
+
+    def draw(target):
+        columns = min(3, len(results))
+        rows = (len(results) + columns - 1) // columns
+        fig = plt.figure(figsize=(4.2 * columns, 5.2 * rows))
+        grid = GridSpec(2 * rows, columns, height_ratios=[2.2, 1] * rows, figure=fig)
+        for index, (result, title) in enumerate(zip(results, titles)):
+            r, c = divmod(index, columns)
+            _draw_mode(fig, (grid[2 * r, c], grid[2 * r + 1, c]), result, title)
+        fig.tight_layout()
+        fig.savefig(target, dpi=110, format="png")
+        plt.close(fig)
+
+    _write_atomically(path, draw)
+
+
+def _summary(result):
+    rep = result.report
+    return {
+        "torsion_range": rep["torsion_range"], "torsion_changes_sign": rep["torsion_changes_sign"],
+        "curvature_range": rep["curvature_range"], "projected_inflections": rep["projected_inflections"],
+        "surfaces_intersect": result.surfaces_intersect, "global_moment_end": rep["global_moment_end"],
+    }
+
+
+def run(args) -> int:
+    from symfold import bistrip
+
+    force, ends, parameters, guess = configure(args)
+    nodes = args.nodes or 40
+    result = bistrip.solve_bistrip(force, ends, parameters, nodes=nodes, degree=args.degree, initial_guess=guess)
+    comparison = None
+    if args.check_scipy:
+        reference = bistrip.solve_bistrip_scipy(force, ends, parameters, initial_guess=guess, stations=result.s)
+        comparison = bistrip.compare(result, reference)
+    if args.plot:
+        title = f"mode {args.mode}" if args.mode is not None else "bistrip"
+        plot_results([result], [title], args.plot)
+    if args.json:
+        payload = json.loads(result.to_json())
+        if comparison is not None:
+            payload["scipy_comparison"] = comparison
+        print(json.dumps(payload, indent=2))
+        return 0
+    info = result.solver
+    print(f"bistrip: N0 = {result.applied_force}, torsion ends {ends}, length {parameters.length:.6g}, "
+          f"kg = {parameters.geodesic_curvatures}")
+    print(f"  solver: {info.status}, {info.iterations} iterations, {info.wall_time_s:.3f} s, {info.nodes} intervals")
+    for key, value in _summary(result).items():
+        print(f"  {key}: {value}")
+    if comparison is not None:
+        print(f"  scipy solve_bvp: max |dκ| = {comparison['max_curvature_difference']:.3g}, "
+              f"max |dτ| = {comparison['max_torsion_difference']:.3g}")
+    if args.plot:
+        print(f"  wrote {args.plot}")
+    return 0
+
+
+def reproduce_section(outdir: Path, show_progress: bool) -> dict:
+    """Modes 1-6 of Fig. 6 with the documented presets; one PNG; features vs the paper's description."""
+    from symfold import bistrip
+    from symfold.progress import progress
+
+    start = time.perf_counter()
+    results, rows, data = [], [], {}
+    for number in progress(sorted(bistrip.MODES), desc="bistrip modes", enabled=show_progress):
+        preset = bistrip.MODES[number]
+        result = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters,
+                                       initial_guess=preset.guess)
+        features = bistrip.mode_features(result)
+        met = bistrip.feature_check(number, features)
+        results.append(result)
+        rows.append(f"| {number} | {preset.force} | {preset.torsion_ends} | {preset.paper_feature} | "
+                    f"{features['torsion_min']:.3g} .. {features['torsion_max']:.3g} | "
+                    f"{features['projected_inflections']} | {'yes' if result.surfaces_intersect else 'no'} | "
+                    f"{'reproduced' if met else 'NOT reproduced'} | {result.solver.iterations} / "
+                    f"{result.solver.wall_time_s:.2f} s |")
+        data[f"mode{number}"] = {"features": features, "reproduced": met, "solver": result.solver.to_dict()}
+    comparison = {}
+    for number in (1, 2):
+        preset = bistrip.MODES[number]
+        reference = bistrip.solve_bistrip_scipy(preset.force, preset.torsion_ends, preset.parameters,
+                                                initial_guess=preset.guess, stations=results[number - 1].s)
+        comparison[f"mode{number}"] = bistrip.compare(results[number - 1], reference)
+    outdir = Path(outdir)
+    plot_results(results, [f"mode {n}" for n in sorted(bistrip.MODES)], outdir / "bistrip_modes.png")
+    lines = [
+        "Bistrip model (Section 4, Appendix B): the right-hand side is derived symbolically (derivations/bistrip.py; "
+        "the printed eq:creasemomentprojection has the crease spring's sign reversed and needs equal strip "
+        "stiffnesses, see derivations/ERRATA.md). Presets (crease length, geodesic curvatures, K, theta0, guesses "
+        "are not given by the paper) are documented in docs/bistrip.md.",
+        "",
+        "| mode | N0 | tau ends | paper's feature | tau range | projected inflections | surfaces intersect | "
+        "feature | IPOPT iterations / time |",
+        "|---|---|---|---|---|---|---|---|---|",
+        *rows,
+        "",
+        "Cross-check with scipy solve_bvp on the same generated equations: " + ", ".join(
+            f"mode {k[-1]}: max |dκ| = {v['max_curvature_difference']:.2g}, max |dτ| = {v['max_torsion_difference']:.2g}"
+            for k, v in comparison.items()) + ".",
+        "",
+        "![bistrip modes](bistrip_modes.png)",
+    ]
+    return {"title": "Bistrip model: large-deformation modes (Fig. 6)", "markdown": "\n".join(lines),
+            "files": ["bistrip_modes.png"], "modes": data, "scipy_comparison": comparison,
+            "compute_seconds": round(time.perf_counter() - start, 2)}
+
+
+
