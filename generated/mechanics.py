@@ -1,7 +1,7 @@
 """Mechanics of the degenerate curved-crease origami: Sadowsky energy, Euler–Lagrange equations, buckling (Section 3, Appendix A).
 
 Generated from derivations/mechanics.py by `symfold regenerate` — do not edit.
-Derivation sha256: d7dfdf112afaa49b4e2ed64c28bf92b3df23e73e101f23ff2f11f1a9a38c7d0d
+Derivation sha256: b153155cf6a0dd2e2db24beefd099dbb0ffb6cdba0d7958d20498125e9b0338a
 """
 # fmt: off
 import functools
@@ -40,6 +40,30 @@ def symmetric_reduced_rhs() -> ca.Function:
         [generator_cot_beta_derivative],
         ["arclength", "generator_cot_beta", "load_coefficient", "arc_angle"],
         ["generator_cot_beta_derivative"],
+    )
+
+
+@functools.lru_cache(maxsize=None)
+def second_order_shortening_density() -> ca.Function:
+    """Integrand of δy/A² for κn = A k, τ = A w, ζ'' + ζ = w (κg = 1), without the −Z²/(2c0) term."""
+    arclength = ca.SX.sym("arclength")
+    arc_angle = ca.SX.sym("arc_angle")
+    shape = ca.SX.sym("shape")
+    zeta = ca.SX.sym("zeta")
+    zeta_prime = ca.SX.sym("zeta_prime")
+    w0 = zeta**2
+    w1 = ca.sin(arclength)
+    w2 = (0.5)*arc_angle
+    w3 = ca.sin(w2)
+    w4 = ca.cos(arclength)
+    w5 = ca.cos(w2)
+    density = ca.SX((0.5)*w0*(w1*w3 + w4*w5) + (0.5)*(shape**2 + w0 - zeta_prime**2)*(w1*w3 - w3*ca.sin(arc_angle) + w4*w5 - w5*ca.cos(arc_angle)))
+    return ca.Function(
+        "second_order_shortening_density",
+        [arclength, arc_angle, shape, zeta, zeta_prime],
+        [density],
+        ["arclength", "arc_angle", "shape", "zeta", "zeta_prime"],
+        ["density"],
     )
 
 

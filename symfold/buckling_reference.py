@@ -146,3 +146,108 @@ def trial_shape_load(shape, generator, arc_angle_deg=180.0, amplitudes=(0.02, 0.
     return TrialShapeResult(arc_angle_deg=angle, load_coefficient_upper_bound=float(extrapolated),
                             ratios=tuple(ratios), amplitudes=tuple(amplitudes),
                             wall_time_s=time.perf_counter() - start)
+
+
+# ---------------------------------------------------------------------- linearised overlaid problem
+@dataclass(frozen=True)
+class LinearisedResult:
+    """Critical load from the small-amplitude (second-variation) eigenproblem on a uniform grid."""
+
+    arc_angle_deg: float
+    load_coefficient: float
+    grid_points: tuple
+    values: tuple
+    generator_coefficients: tuple
+    s: np.ndarray
+    normal_curvature_shape: np.ndarray
+    generator_cot_beta: np.ndarray
+    wall_time_s: float
+
+    def to_json(self, indent: int | None = 2) -> str:
+        return to_json(self, indent=indent)
+
+
+def _linearised_matrices(theta, points):
+    """Grid operators of the small-amplitude problem (second-order finite differences, trapezoid rule)."""
+    s = np.linspace(0.0, theta, points)
+    h = s[1] - s[0]
+    weights = np.full(points, h)
+    weights[[0, -1]] = h / 2
+    derivative = np.zeros((points, points))
+    for i in range(1, points - 1):
+        derivative[i, i - 1], derivative[i, i + 1] = -0.5 / h, 0.5 / h
+    derivative[0, :3] = np.array([-1.5, 2.0, -0.5]) / h
+    derivative[-1, -3:] = np.array([0.5, -2.0, 1.5]) / h
+    cumulative = np.zeros((points, points))  # (T f)_i = ∫0^s_i f by the trapezoid rule
+    for i in range(1, points):
+        cumulative[i, :i + 1] = h
+        cumulative[i, 0] = cumulative[i, i] = h / 2
+    sin, cos = np.sin(s), np.cos(s)
+    # ζ'' + ζ = w, ζ(0) = ζ'(0) = 0: ζ = sin s ∫cos σ w − cos s ∫sin σ w, ζ' = cos s ∫cos σ w + sin s ∫sin σ w
+    zeta = sin[:, None] * cumulative * cos[None, :] - cos[:, None] * cumulative * sin[None, :]
+    zeta_prime = cos[:, None] * cumulative * cos[None, :] + sin[:, None] * cumulative * sin[None, :]
+    density = _generated().second_order_shortening_density()
+    row = ca.DM(s).T
+
+    def coefficient(shape, z, zp):
+        return np.asarray(density(row, theta, shape, z, zp)).ravel()
+
+    return {"s": s, "weights": weights, "derivative": derivative, "zeta": zeta, "zeta_prime": zeta_prime,
+            "a_zeta": coefficient(0.0, 1.0, 0.0), "a_shape": coefficient(1.0, 0.0, 0.0),
+            "a_zeta_prime": coefficient(0.0, 0.0, 1.0)}
+
+
+def _linearised_load(ops, theta, generator_values):
+    """min over κn shapes of E/δy for a given generator field t(s): a generalised symmetric eigenproblem."""
+    from scipy.linalg import eigh
+
+    W = ops["weights"]
+    G = ops["derivative"] - np.diag(generator_values)  # w = k' − t k (κg = 1, leading order)
+    A = ops["zeta"] @ G
+    B = ops["zeta_prime"] @ G
+    Z = W @ A
+    chord = 2.0 * math.sin(theta / 2.0)
+    Q = (A.T @ ((W * ops["a_zeta"])[:, None] * A) + np.diag(W * ops["a_shape"])
+         + B.T @ ((W * ops["a_zeta_prime"])[:, None] * B) - np.outer(Z, Z) / (2.0 * chord))
+    Q = 0.5 * (Q + Q.T)
+    E = np.diag(W * (1.0 + generator_values**2) ** 2)
+    values, vectors = eigh(Q, E)
+    mu = values[-1]
+    return 1.0 / (math.pi * mu), vectors[:, -1]
+
+
+def linearised_overlaid(arc_angle_deg=180.0, grids=(401, 801), generator_terms=3) -> LinearisedResult:
+    """Overlaid critical load from the second variation: for a generator field t(s) (odd Legendre
+    polynomials about the midpoint, coefficients optimised by scipy), the best κn shape solves
+    Q k = μ E k with E = ∫(1 + t²)² k², Q = δy/A² (derived in second_order_shortening); P = 1/μ_max.
+    Second-order grid operators; the two grids are Richardson-extrapolated (error O(h²))."""
+    from scipy.optimize import minimize
+
+    angle = float(arc_angle_deg)
+    if not (math.isfinite(angle) and 0.0 < angle < 360.0):
+        raise SpecError("arc_angle", f"must lie strictly between 0 and 360 degrees, got {arc_angle_deg!r}")
+    theta = math.radians(angle)
+    start = time.perf_counter()
+    values, coefficients = [], np.zeros(generator_terms)
+    ops = None
+    for points in grids:
+        ops = _linearised_matrices(theta, points)
+        x = 2.0 * ops["s"] / theta - 1.0
+        basis = np.stack([np.polynomial.legendre.Legendre.basis(2 * j + 1)(x) for j in range(generator_terms)], axis=1)
+
+        def objective(b):
+            return _linearised_load(ops, theta, basis @ b)[0]
+
+        best = minimize(objective, coefficients, method="BFGS", options={"gtol": 1e-10})
+        coefficients = best.x
+        values.append(float(best.fun))
+    h2 = [(theta / (n - 1)) ** 2 for n in grids]
+    extrapolated = (h2[0] * values[1] - h2[1] * values[0]) / (h2[0] - h2[1])
+    x = 2.0 * ops["s"] / theta - 1.0
+    basis = np.stack([np.polynomial.legendre.Legendre.basis(2 * j + 1)(x) for j in range(generator_terms)], axis=1)
+    _, shape = _linearised_load(ops, theta, basis @ coefficients)
+    shape = shape / shape[np.argmax(np.abs(shape))]
+    return LinearisedResult(arc_angle_deg=angle, load_coefficient=float(extrapolated), grid_points=tuple(grids),
+                            values=tuple(values), generator_coefficients=tuple(float(c) for c in coefficients),
+                            s=ops["s"], normal_curvature_shape=shape, generator_cot_beta=basis @ coefficients,
+                            wall_time_s=time.perf_counter() - start)

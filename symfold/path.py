@@ -235,14 +235,20 @@ def energy_check(shortening, energy, load_coefficient) -> dict:
 
 
 def _interpolated_difference(loading, unloading) -> float | None:
-    """Max |c_unload − c_load| over the stable loading points inside the unloading range."""
-    if not unloading:
+    """Max |c_unload − c_load| over the stable loading points inside the unloading range (the
+    unloading branch interpolated by a cubic spline, error O(Δδy⁴))."""
+    from scipy.interpolate import CubicSpline
+
+    if len(unloading) < 4:
         return None
     d_u = np.array([p.shortening for p in unloading])
     c_u = np.array([p.load_coefficient for p in unloading])
     order = np.argsort(d_u)
     d_u, c_u = d_u[order], c_u[order]
-    diffs = [abs(np.interp(p.shortening, d_u, c_u) - p.load_coefficient) for p in loading
+    if np.any(np.diff(d_u) <= 0):  # unloading through a limit point: compare nothing rather than guess
+        return None
+    spline = CubicSpline(d_u, c_u)
+    diffs = [abs(float(spline(p.shortening)) - p.load_coefficient) for p in loading
              if p.stable and d_u[0] <= p.shortening <= d_u[-1]]
     return float(max(diffs)) if diffs else None
 

@@ -218,3 +218,11 @@ def test_result_json_round_trip(elastica_path):
     assert {"parameter", "load", "energy", "stable", "morse_index"} <= set(data["points"][0])
     assert data["solver"]["status"] == "parameter_bound"
     assert detect_special_points(elastica_path.points) == list(elastica_path.special_points)
+
+
+def test_linearised_buckling_loads_of_the_trivial_state(elastica):
+    # the eigenproblem on the trivial branch gives the Euler loads n² P_E of the same discretisation
+    continuation, guess = elastica
+    loads, info = continuation.trivial_branch_critical_loads(guess(0.0), 0.0, count=3)
+    assert np.allclose(loads / np.pi**2, [1.0, 4.0, 9.0], rtol=2e-6), loads / np.pi**2
+    assert info["zero_modes"] == 0

@@ -226,3 +226,15 @@ def test_files_and_toml_errors(tmp_path):
     data = spec_with("left.interface", {"type": "sampled", "file": "three.csv", "points": [[0, 0]] * 4})
     with pytest.raises(SpecError, match="exactly one of 'points'"):
         parse_spec(data, base_dir=tmp_path)
+
+
+def test_sampled_example_data_regenerates(tmp_path, monkeypatch):
+    """The CSV files of sampled_crease.toml are what examples/make_sampled_example.py writes."""
+    import runpy
+
+    monkeypatch.chdir(tmp_path)
+    runpy.run_path(str(EXAMPLES / "make_sampled_example.py"), run_name="__main__")
+    for name in ("sampled_crease_points.csv", "sampled_left_interface.csv"):
+        fresh = np.loadtxt(tmp_path / name, delimiter=",", skiprows=1)
+        shipped = np.loadtxt(EXAMPLES / name, delimiter=",", skiprows=1)
+        assert np.allclose(fresh, shipped, rtol=0, atol=1e-9), name

@@ -1,0 +1,155 @@
+"""Load–shortening paths of the degenerate origami (symfold.path) and the `symfold path` command.
+
+Evidence asked for by the large-deformation issue: the δy → 0 limit of the path is the critical load
+of `symfold buckle` (to 3 digits, in fact to about 1e-7), the load converges under mesh refinement at
+the collocation order, the multiplier load equals the energy slope, and loading and unloading agree
+where the path is stable.
+"""
+import json
+
+import numpy as np
+import pytest
+
+from symfold import buckling
+from symfold.cli import main
+from symfold.path import (MODE_BRANCHES, admissibility, build_continuation, energy_check, extrapolate_to_zero,
+                          trace_path, _crease_shape)
+
+
+@pytest.fixture(scope="module")
+def short_paths():
+    return {mode: trace_path(mode, 0.3, 12, unload=True, geometry=False) for mode in ("overlaid", "symmetric")}
+
+
+@pytest.fixture(scope="module")
+def buckle_loads():
+    return {mode: buckling.critical_load(mode, nodes=24).load_coefficient for mode in ("overlaid", "symmetric")}
+
+
+@pytest.mark.parametrize("mode", ["overlaid", "symmetric"])
+def test_small_shortening_limit_is_the_buckling_load(short_paths, buckle_loads, mode):
+    path = short_paths[mode]
+    # 3 significant digits asked; the two routes (different meshes, extrapolations) agree far better
+    assert path.critical_load_coefficient == pytest.approx(buckle_loads[mode], rel=5e-4)
+    assert path.critical_load_coefficient == pytest.approx(buckle_loads[mode], abs=1e-6)
+    # the slope of the energy along the path at δy → 0 gives the same load
+    assert path.energy_slope_at_zero == pytest.approx(buckle_loads[mode], abs=1e-6)
+
+
+@pytest.mark.parametrize("mode", ["overlaid", "symmetric"])
+def test_multiplier_load_is_the_energy_slope(short_paths, mode):
+    path = short_paths[mode]
+    # ΔE/Δδy is the mean load over the step up to O(Δδy² c''): Δδy = 0.025, c'' small
+    assert path.energy_check["max_rel_difference"] < 1e-5
+    d, e, c = path.shortening, path.energy, path.load_coefficient
+    # higher order: the energy gained equals the integral of the load (cubic spline quadrature)
+    from scipy.interpolate import CubicSpline
+
+    work = CubicSpline(d, c * np.pi).antiderivative()
+    assert np.max(np.abs((work(d[-1]) - work(d[0])) - (e[-1] - e[0]))) < 1e-7
+
+
+@pytest.mark.parametrize("mode", ["overlaid", "symmetric"])
+def test_loading_and_unloading_agree_where_stable(short_paths, mode):
+    path = short_paths[mode]
+    assert np.all(path.stable)
+    assert all(p.stable for p in path.unloading)
+    assert len(path.unloading) >= 12
+    assert path.unloading[-1].shortening == pytest.approx(path.points[0].shortening, abs=1e-12)
+    assert path.loading_unloading_difference < 1e-6
+    assert not path.limit_points and not path.bifurcations
+    # the load grows with the shortening beyond buckling in both modes
+    assert np.all(np.diff(path.load_coefficient) > 0)
+
+
+def test_extrapolation_and_energy_check_helpers():
+    d = np.linspace(0.001, 0.007, 7)
+    assert extrapolate_to_zero(d, 2.0 + 3.0 * d - d**2, count=7) == pytest.approx(2.0, abs=1e-12)
+    check = energy_check(d, np.pi * (2.0 * d), np.full(7, 2.0))
+    assert check["max_abs_difference"] == pytest.approx(0.0, abs=1e-12)
+
+
+def _load_at(mode, nodes, degree, shortening):
+    nlp, continuation = build_continuation(mode, nodes=nodes, degree=degree)
+    return continuation.start(shortening, nlp.initial_guess(shortening)).load
+
+
+@pytest.mark.parametrize("shortening", [0.2, 0.6])
+def test_mesh_convergence_symmetric(shortening):
+    # Gauss–Legendre of degree 2: order 4 (measured 3.93–3.99 at δy = 0.2 and 0.6)
+    values = np.array([_load_at("symmetric", n, 2, shortening) for n in (4, 8, 16)])
+    differences = np.abs(np.diff(values))
+    order = np.log2(differences[0] / differences[1])
+    assert abs(order - 4.0) < 0.15, (values, order)
+
+
+@pytest.mark.slow
+def test_mesh_convergence_overlaid():
+    # degree 3 (order 6): measured 6.7 (δy = 0.2) and 7.4 (δy = 0.6) on 6→12→24 intervals, still
+    # pre-asymptotic (faster than 6); the loads agree to 1e-8 at 24 intervals
+    values = np.array([_load_at("overlaid", n, 3, 0.6) for n in (6, 12, 24)])
+    differences = np.abs(np.diff(values))
+    order = np.log2(differences[0] / differences[1])
+    assert 5.7 < order < 8.5, (values, order)
+    assert differences[-1] < 1e-6
+
+
+@pytest.mark.parametrize("mode", ["overlaid", "symmetric"])
+def test_branch_of_each_mode_matches_its_definition(mode):
+    # overlaid: D_R = D_L; symmetric: D_R − r = (I − 2 b⊗b)(D_L − r)  (Sec. 2.4)
+    nlp, continuation = build_continuation(mode)
+    point = continuation.start(0.3, nlp.initial_guess(0.3))
+    crease = _crease_shape(nlp, point.w)
+    ok, report, folded = admissibility(crease, mode, 180.0)
+    assert folded is not None, report
+    left = folded.left.vertices - folded.crease.position[:, None, :]
+    right = folded.right.vertices - folded.crease.position[:, None, :]
+    if mode == "overlaid":
+        assert np.max(np.abs(left - right)) < 1e-9
+    else:
+        b = folded.crease.binormal
+        mirrored = left - 2.0 * np.einsum("nmk,nk->nm", left, b)[:, :, None] * b[:, None, :]
+        assert np.max(np.abs(mirrored - right)) < 1e-9
+    assert folded.branch.signs == MODE_BRANCHES[mode]
+    # the NLP's generator field is the flank's cot β in the interior of the crease
+    s = folded.left.s
+    t_nlp = np.interp(s, crease["s"] - crease["s"][0], crease["generator_cot_beta"])
+    interior = (s > 0.1 * s[-1]) & (s < 0.9 * s[-1])
+    assert np.max(np.abs(folded.left.cot_beta[interior] - t_nlp[interior])) < 2e-2
+
+
+def test_symmetric_mode_is_admissible_along_the_path():
+    path = trace_path("symmetric", 0.5, 10, geometry=True)
+    assert path.first_inadmissible_step is None
+    assert all(p.admissible for p in path.points)
+    assert all(p.admissibility["min_curvature_excess"] > 0 for p in path.points)
+
+
+def test_cli_json_and_plot(tmp_path, capsys):
+    plot = tmp_path / "path.png"
+    code = main(["path", "--mode", "symmetric", "--max-shortening", "0.1", "--steps", "4", "--unload",
+                 "--json", "--quiet", "--plot", str(plot)])
+    assert code == 0
+    data = json.loads(capsys.readouterr().out)
+    assert plot.exists() and plot.stat().st_size > 1000
+    assert data["mode"] == "symmetric"
+    first = data["points"][0]
+    assert {"shortening", "load_coefficient", "energy", "stable", "crease"} <= set(first)
+    assert {"s", "normal_curvature", "torsion", "generator_cot_beta", "crease_xyz"} <= set(first["crease"])
+    assert data["points"][-1]["shortening"] == pytest.approx(0.1)
+    assert data["unloading"] and "limit_points" in data and "bifurcations" in data
+    assert data["solver"]["success"] is True
+
+
+@pytest.mark.parametrize("argv, field", [
+    (["--max-shortening", "-1"], "--max-shortening"),
+    (["--steps", "1"], "--steps"),
+    (["--mode", "circular"], "--mode"),
+    (["--plot", "out.svg"], "--plot"),
+    (["--corrector", "secant"], "--corrector"),
+])
+def test_cli_bad_input(tmp_path, capsys, argv, field):
+    code = main(["path", "--json", "--quiet"] + [str(tmp_path / a) if a.endswith(".svg") else a for a in argv])
+    assert code == 2
+    assert json.loads(capsys.readouterr().out)["field"] == field
+    assert not list(tmp_path.iterdir())  # nothing half-written
