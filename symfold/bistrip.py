@@ -35,14 +35,14 @@ SUCCESS = ("Solve_Succeeded", "Solved_To_Acceptable_Level", "Feasible_Point_Foun
 class BistripParameters:
     """Geometry and stiffness of the bistrip (Appendix B); the paper leaves all but EI = GJ = 1 open."""
 
-    length: float = 3.0
-    geodesic_curvatures: tuple = (1.0, -1.0)  # κg1, κg2 (frozen, constant along the crease)
+    length: float = 7.9  # about a semicircle of the unloaded crease (κ ≈ 0.398 for these defaults)
+    geodesic_curvatures: tuple = (0.3, -0.3)  # κg1, κg2 (frozen, constant along the crease)
     bending_stiffness: tuple = (1.0, 1.0)  # E1 I11, E2 I21
     torsional_stiffness: tuple = (1.0, 1.0)  # G1 J1, G2 J2
     crease_stiffness: float = 1.0  # K of the rotational spring
     crease_rest_angle: float = -1.5707963267948966  # θ0 (rest value of α1 − α2)
     rest_curvatures: tuple = (0.0, 0.0)  # ω10, ω20
-    strip_width: float = 0.3  # generator length of the narrow developable strips
+    strip_width: float = 1.25  # generator length of the narrow developable strips
     curvature_margin: float = 1e-3  # κ ≥ max|κgi| + margin
 
     def __post_init__(self):
@@ -121,6 +121,13 @@ class BistripResult:
     def to_dict(self):
         out = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "strips"}
         return out
+
+    def states_at(self, stations) -> np.ndarray:
+        """The state (8, m) at other stations (cubic spline through the nodes), e.g. to start a finer mesh."""
+        from scipy.interpolate import CubicSpline
+
+        X = np.vstack([self.curvature, self.curvature_derivative, self.torsion, self.m12, self.m22, self.force.T])
+        return CubicSpline(self.s, X, axis=1)(np.asarray(stations, dtype=float))
 
     def to_json(self, indent=2) -> str:
         return to_json(self, indent=indent)
@@ -305,7 +312,9 @@ def solve_bistrip(applied_force, torsion_ends: str = "same", parameters: Bistrip
     tr = _transcription(int(nodes), int(degree), scheme, float(objective_weight), int(max_iterations))
     L = parameters.length
     s_nodes, s_colloc = _stations(tr.mesh, L)
-    if isinstance(initial_guess, np.ndarray):
+    if isinstance(initial_guess, BistripResult):  # continuation from another solution (e.g. a coarser mesh)
+        xn, xc = initial_guess.states_at(s_nodes), initial_guess.states_at(s_colloc)
+    elif isinstance(initial_guess, np.ndarray):
         guess = np.asarray(initial_guess, dtype=float)
         if guess.shape != (8, tr.n_nodes + tr.n_colloc):
             raise SpecError("initial_guess", f"must have shape (8, {tr.n_nodes + tr.n_colloc}), got {guess.shape}")
@@ -588,3 +597,82 @@ def solve_bistrip_scipy(applied_force, torsion_ends: str = "same", parameters: B
                                                     "max_rms_residual": float(np.max(sol.rms_residuals))})
     return assemble_result(s, X, applied_force, torsion_ends, parameters, info, build_strips,
                            dense=lambda st: sol.sol(np.asarray(st)))
+
+
+def compare(result: BistripResult, reference: BistripResult) -> dict:
+    """Max differences of κ, τ, m12, m22 between two solutions at the first one's stations."""
+    X = reference.states_at(result.s) if not np.array_equal(reference.s, result.s) else np.vstack(
+        [reference.curvature, reference.curvature_derivative, reference.torsion, reference.m12, reference.m22,
+         reference.force.T])
+    return {
+        "max_curvature_difference": float(np.max(np.abs(X[0] - result.curvature))),
+        "max_torsion_difference": float(np.max(np.abs(X[2] - result.torsion))),
+        "max_multiplier_difference": float(max(np.max(np.abs(X[3] - result.m12)), np.max(np.abs(X[4] - result.m22)))),
+        "reference_method": reference.solver.extra.get("method", ""),
+        "reference_wall_time_s": reference.solver.wall_time_s,
+        "wall_time_s": result.solver.wall_time_s,
+    }
+
+
+# --------------------------------------------------------------------------------------------
+# the six modes of Fig. 6: the paper's forces and end conditions; the rest are documented choices
+# --------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class ModePreset:
+    """One mode of Fig. 6: the paper's N0 and end condition, and the (undocumented in the paper) rest."""
+
+    number: int
+    force: tuple
+    torsion_ends: str
+    paper_feature: str
+    parameters: BistripParameters
+    guess: InitialGuess
+
+
+def mode_features(result: BistripResult) -> dict:
+    """The qualitative features Fig. 6 names: torsion sign, S-shape, intersection, size of the deformation."""
+    kappa, tau = result.curvature, result.torsion
+    reference = uniform_state_curvature(result.parameters)
+    scale = max(abs(reference), 1e-12)
+    return {
+        "torsion_min": float(tau.min()), "torsion_max": float(tau.max()),
+        "max_abs_torsion_over_curvature": float(np.max(np.abs(tau)) / scale),
+        "torsion_changes_sign": bool(tau.min() < -1e-6 * scale and tau.max() > 1e-6 * scale),
+        "torsion_free": bool(np.max(np.abs(tau)) < 1e-6 * scale),
+        "projected_inflections": int(result.report["projected_inflections"]),
+        "s_shaped": bool(result.report["projected_inflections"] >= 1),
+        "surfaces_intersect": bool(result.surfaces_intersect),
+        "max_relative_curvature_change": float(np.max(np.abs(kappa - reference)) / scale),
+        "small_deformation": bool(np.max(np.abs(kappa - reference)) / scale < 0.1),
+    }
+
+
+#: The features of Fig. 6's text, per mode, as predicates on mode_features().
+PAPER_FEATURES = {
+    1: ("small deformation, non-zero torsion", lambda f: f["small_deformation"] and not f["torsion_free"]),
+    2: ("small deformation, zero torsion", lambda f: f["small_deformation"] and f["torsion_free"]),
+    3: ("tau_a = tau_b, S-shaped", lambda f: f["s_shaped"]),
+    4: ("tau_a = tau_b, S-shaped", lambda f: f["s_shaped"]),
+    5: ("torsion-free, surfaces intersect", lambda f: f["torsion_free"] and f["surfaces_intersect"]),
+    6: ("tau_a = -tau_b, torsion changes sign", lambda f: f["torsion_changes_sign"]),
+}
+
+
+def feature_check(number: int, features: dict) -> bool:
+    """Whether the solved mode shows the feature the paper names for it."""
+    return bool(PAPER_FEATURES[number][1](features))
+
+
+BASE = BistripParameters()
+
+MODES = {
+    1: ModePreset(1, (-0.05, 0.0, 0.0), "same", PAPER_FEATURES[1][0], BASE, InitialGuess()),
+    2: ModePreset(2, (-0.08, 0.0, 0.0), "same", PAPER_FEATURES[2][0], BASE, InitialGuess()),
+    3: ModePreset(3, (0.1, 0.01, 0.0), "same", PAPER_FEATURES[3][0], BASE, InitialGuess()),
+    4: ModePreset(4, (-0.12, -0.01, -0.02), "same", PAPER_FEATURES[4][0], BASE, InitialGuess()),
+    5: ModePreset(5, (0.08, 0.0, 0.0), "same", PAPER_FEATURES[5][0], BASE, InitialGuess()),
+    6: ModePreset(6, (0.23, 0.0, 0.02), "opposite", PAPER_FEATURES[6][0], BASE, InitialGuess()),
+}
+
+#: Modes whose feature these presets do not reproduce, with the reason (reported, tested as xfail).
+NOT_REPRODUCED: dict = {}

@@ -173,47 +173,49 @@ def _linearised_matrices(theta, points):
     h = s[1] - s[0]
     weights = np.full(points, h)
     weights[[0, -1]] = h / 2
-    derivative = np.zeros((points, points))
-    for i in range(1, points - 1):
-        derivative[i, i - 1], derivative[i, i + 1] = -0.5 / h, 0.5 / h
-    derivative[0, :3] = np.array([-1.5, 2.0, -0.5]) / h
-    derivative[-1, -3:] = np.array([0.5, -2.0, 1.5]) / h
     cumulative = np.zeros((points, points))  # (T f)_i = ∫0^s_i f by the trapezoid rule
     for i in range(1, points):
         cumulative[i, :i + 1] = h
         cumulative[i, 0] = cumulative[i, i] = h / 2
     sin, cos = np.sin(s), np.cos(s)
-    # ζ'' + ζ = w, ζ(0) = ζ'(0) = 0: ζ = sin s ∫cos σ w − cos s ∫sin σ w, ζ' = cos s ∫cos σ w + sin s ∫sin σ w
-    zeta = sin[:, None] * cumulative * cos[None, :] - cos[:, None] * cumulative * sin[None, :]
-    zeta_prime = cos[:, None] * cumulative * cos[None, :] + sin[:, None] * cumulative * sin[None, :]
+    # ζ'' + ζ = w = k' − t k, ζ(0) = ζ'(0) = 0, by variation of constants with k' integrated by parts
+    # (no differentiation of k, so no grid-scale null space):
+    #   ζ  = −sin s k(0) + ∫0^s cos(s−σ) k dσ − ∫0^s sin(s−σ) t k dσ
+    #   ζ' = k(s) − cos s k(0) − ∫0^s sin(s−σ) k dσ − ∫0^s cos(s−σ) t k dσ
+    sin_kernel = sin[:, None] * cumulative * cos[None, :] - cos[:, None] * cumulative * sin[None, :]
+    cos_kernel = cos[:, None] * cumulative * cos[None, :] + sin[:, None] * cumulative * sin[None, :]
+    first = np.zeros((points, points))
+    first[:, 0] = 1.0
+    zeta_k = -sin[:, None] * first + cos_kernel
+    zeta_prime_k = np.eye(points) - cos[:, None] * first - sin_kernel
     density = _generated().second_order_shortening_density()
     row = ca.DM(s).T
 
     def coefficient(shape, z, zp):
         return np.asarray(density(row, theta, shape, z, zp)).ravel()
 
-    return {"s": s, "weights": weights, "derivative": derivative, "zeta": zeta, "zeta_prime": zeta_prime,
+    return {"s": s, "weights": weights, "zeta_k": zeta_k, "zeta_tk": -sin_kernel, "zeta_prime_k": zeta_prime_k,
+            "zeta_prime_tk": -cos_kernel,
             "a_zeta": coefficient(0.0, 1.0, 0.0), "a_shape": coefficient(1.0, 0.0, 0.0),
             "a_zeta_prime": coefficient(0.0, 0.0, 1.0)}
 
 
 def _linearised_load(ops, theta, generator_values):
     """min over κn shapes of E/δy for a given generator field t(s): a generalised symmetric eigenproblem."""
-    from scipy.linalg import eigh
+    from scipy.sparse.linalg import eigsh
 
     W = ops["weights"]
-    G = ops["derivative"] - np.diag(generator_values)  # w = k' − t k (κg = 1, leading order)
-    A = ops["zeta"] @ G
-    B = ops["zeta_prime"] @ G
+    A = ops["zeta_k"] + ops["zeta_tk"] * generator_values[None, :]  # ζ = A k (w = k' − t k, κg = 1)
+    B = ops["zeta_prime_k"] + ops["zeta_prime_tk"] * generator_values[None, :]  # ζ' = B k
     Z = W @ A
     chord = 2.0 * math.sin(theta / 2.0)
     Q = (A.T @ ((W * ops["a_zeta"])[:, None] * A) + np.diag(W * ops["a_shape"])
          + B.T @ ((W * ops["a_zeta_prime"])[:, None] * B) - np.outer(Z, Z) / (2.0 * chord))
     Q = 0.5 * (Q + Q.T)
-    E = np.diag(W * (1.0 + generator_values**2) ** 2)
-    values, vectors = eigh(Q, E)
-    mu = values[-1]
-    return 1.0 / (math.pi * mu), vectors[:, -1]
+    scale = 1.0 / np.sqrt(W * (1.0 + generator_values**2) ** 2)  # E is diagonal: E^(-1/2) Q E^(-1/2)
+    S = scale[:, None] * Q * scale[None, :]
+    values, vectors = eigsh(S, k=1, which="LA", tol=1e-14, v0=np.ones(S.shape[0]))
+    return 1.0 / (math.pi * values[-1]), scale * vectors[:, -1]
 
 
 def linearised_overlaid(arc_angle_deg=180.0, grids=(401, 801), generator_terms=3) -> LinearisedResult:
@@ -238,7 +240,7 @@ def linearised_overlaid(arc_angle_deg=180.0, grids=(401, 801), generator_terms=3
         def objective(b):
             return _linearised_load(ops, theta, basis @ b)[0]
 
-        best = minimize(objective, coefficients, method="BFGS", options={"gtol": 1e-10})
+        best = minimize(objective, coefficients, method="BFGS", options={"gtol": 1e-7, "eps": 1e-6})
         coefficients = best.x
         values.append(float(best.fun))
     h2 = [(theta / (n - 1)) ** 2 for n in grids]

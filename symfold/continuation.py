@@ -28,7 +28,7 @@ without one is a bifurcation; a sign change of dP/ds is a limit point of the loa
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
@@ -310,7 +310,7 @@ class Continuation:
         jac = self.jacobian(z) if jac is None else jac
         size = self.n + self.m + 1
         if previous is None:
-            # the column of the parameter, eliminated: J_z t_z = −J_p (try dp = 1), else load direction
+            # normalise on the parameter component first (⟨t, e_p⟩ = 1); fall back to the load below
             guess = np.zeros(size)
             guess[-1] = 1.0
         else:
@@ -323,7 +323,6 @@ class Continuation:
         if t is None or not np.all(np.isfinite(t)):
             # parameter fixed is singular (e.g. a vertical branch): orient along the load instead
             guess = np.zeros(size)
-            _, lam, _ = self.unpack(z)
             w, _, p = self.unpack(z)
             guess[self.n: self.n + self.m] = np.array(self._g_parameter(w, p)).ravel()
             row = self.metric_vector(guess, z)
@@ -368,23 +367,24 @@ class Continuation:
         z = self.pack(np.array(sol["x"]).ravel(), np.array(sol["lam_g"]).ravel(), parameter)
         return z, iterations
 
-    def newton(self, z_predicted, t):
+    def newton(self, z_predicted, t, fix_parameter: bool = False):
         """Chord-Newton on F(z) = 0, ⟨z − z_pred, t_ref⟩ = 0 (the pseudo-arclength corrector).
 
         The bordered matrix [J(z_ref); (M t_ref)ᵀ] and its sparse LU are reused from step to step
         while the iteration contracts fast; the hyperplane uses the same t_ref, which is a valid
         transversal section of the path for moderate steps. A slow contraction refactors at the
-        current iterate (plain Newton from there on).
+        current iterate (plain Newton from there on). ``fix_parameter``: the section p = p_pred
+        instead (to land exactly on a prescribed parameter value).
         """
         z = z_predicted.copy()
         cache = self._chord
-        stale = cache is None or not cache.get("valid", False)
-        if not stale:
+        stale = cache is None or not cache.get("valid", False) or cache.get("fixed", False) != fix_parameter
+        if not stale and not fix_parameter:
             # the frozen section must stay transversal to the path: refactor when the tangent turned
             row_norm = np.sqrt(max(cache["row"] @ cache["t"], 1e-300))
             stale = abs(cache["row"] @ t) / row_norm < 0.9
         if stale:
-            cache = self._factor_chord(z, t)
+            cache = self._factor_chord(z, t, fix_parameter)
         refactored = cache["z"] is z
         previous_norm = None
         for iteration in range(1, self.max_newton_iterations + 1):
@@ -401,7 +401,7 @@ class Continuation:
             if previous_norm is not None and norm > 0.25 * previous_norm:
                 if refactored and norm > previous_norm:
                     break  # diverging even with a fresh Jacobian
-                cache = self._factor_chord(z, t)
+                cache = self._factor_chord(z, t, fix_parameter)
                 refactored = True
             previous_norm = norm
         # failed: the cached factorisation is stale for the next attempt
@@ -409,8 +409,12 @@ class Continuation:
             self._chord["valid"] = False
         return None, self.max_newton_iterations
 
-    def _factor_chord(self, z, t):
-        row = self.metric_vector(t, z)
+    def _factor_chord(self, z, t, fix_parameter: bool = False):
+        if fix_parameter:
+            row = np.zeros_like(t)
+            row[-1] = 1.0
+        else:
+            row = self.metric_vector(t, z)
         matrix = sparse.vstack([self.jacobian(z), sparse.csr_matrix(row[None, :])]).tocsc()
         try:
             lu = sparse_linalg.splu(matrix)
@@ -421,7 +425,7 @@ class Continuation:
             self._chord = None
             raise SolverError("singular bordered Jacobian in the continuation corrector", status="singular_jacobian",
                               hint="the path is degenerate here (rigid-body mode or a singular point)")
-        self._chord = {"lu": lu, "row": row, "t": t.copy(), "z": z, "valid": True}
+        self._chord = {"lu": lu, "row": row, "t": t.copy(), "z": z, "valid": True, "fixed": fix_parameter}
         return self._chord
 
     def _bounds_ok(self, z) -> bool:
@@ -494,9 +498,11 @@ class Continuation:
                 ds = min(arclength_step, cap)
             ds *= 0.5 ** failures
             z_pred = z + ds * t
+            clamped = False
             if parameter_stop is not None:
                 low, high = parameter_stop
                 if not (low - 1e-12 <= z_pred[-1] <= high + 1e-12) and abs(t[-1]) > 1e-3:
+                    clamped = True
                     bound = high if z_pred[-1] > high else low
                     fraction = (bound - z[-1]) / (z_pred[-1] - z[-1])
                     z_pred = z + fraction * ds * t
@@ -519,7 +525,7 @@ class Continuation:
                     new_z = None
                 used = "ipopt"
             if new_z is None and not (corrector == "ipopt" and warm_start == "none"):
-                new_z, newton_iterations = self.newton(z_pred, t)
+                new_z, newton_iterations = self.newton(z_pred, t, fix_parameter=clamped)
                 iterations += newton_iterations
                 used = "newton"
             if new_z is None or not self._bounds_ok(new_z):

@@ -20,15 +20,15 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from symfold.continuation import Continuation, ContinuationResult, ParametricNLP
-from symfold.errors import GeometryError, SolverError, SpecError, SymfoldError
-from symfold.results import SolverInfo, jsonable
+from symfold.errors import GeometryError, SolverError, SpecError
+from symfold.results import SolverInfo
 
 PATH_MODES = ("overlaid", "symmetric")
 # The branches (σL, δL, σR, δR) of the two modes, chosen by the modes' definitions (Sec. 2.4) with
 # the left flank's κn equal to the NLP's κn: overlaid D_R = D_L (κn,R = −κn,L), symmetric
 # D_R − r = (I − 2 b⊗b)(D_L − r) (κn,R = κn,L); tests/test_path.py checks both properties on the
-# folded flanks. (With the strips set up here, the sign labels are the reverse of the caption of
-# the paper's Fig. 3.)
+# folded flanks. The caption of the paper's Fig. 3 prints the two lists the other way round
+# (derivations/ERRATA.md, Geometry 1).
 MODE_BRANCHES = {"overlaid": (+1, -1, -1, -1), "symmetric": (+1, -1, +1, +1)}
 DEFAULT_PANEL_WIDTH = 1.0 / 3.0  # ω κg of the paper's specimen (Sec. 3.2)
 DEFAULT_NODES = 12  # mesh intervals: c converges at order 6, ~1e-7 relative at 10 intervals (docs/path.md)
@@ -70,6 +70,7 @@ class LoadPath:
     loading_unloading_difference: float | None
     first_inadmissible_step: int | None
     first_inadmissible_shortening: float | None
+    first_inadmissible_step_away_from_ends: int | None
     solver: SolverInfo
 
     @property
@@ -118,6 +119,10 @@ def _crease_shape(crease_nlp, w) -> dict:
         out["curvature_derivative"] = (np.asarray(decoded["normal_curvature"])
                                        * np.asarray(decoded["normal_curvature_derivative"]) / out["curvature"])
     out["length"] = float(crease_nlp.mesh.length)
+    # the first and last mesh interval, where κn → 0 at the pinned ends and the generator field
+    # (cot β = (τ − σα')/(κ sin α), 0/0 at κn = 0) is weakly determined: crossings there are
+    # reported separately (admissibility()["admissible_away_from_ends"])
+    out["end_zone"] = float(crease_nlp.mesh.h)
     return out
 
 
@@ -163,20 +168,27 @@ def admissibility(crease: dict, mode: str, arc_angle_deg: float, panel_width: fl
         report["station"] = error.station
         return False, report, None
     crossing = {}
+    end_zone = float(crease.get("end_zone", 0.0))  # arclength from each pinned end (original stations)
     for flank in (folded.left, folded.right):
         reach = np.asarray(flank.generator_length, dtype=float)
         threshold = np.asarray(flank.crossing_threshold, dtype=float)
+        original = np.asarray(flank.s, dtype=float) + s[0]
         bad = np.flatnonzero(threshold < reach * (1 - 1e-9))
-        crossing[flank.side] = {"stations": int(bad.size),
-                                "first_station": float(flank.s[bad[0]]) if bad.size else None,
+        interior = bad[(original[bad] > end_zone) & (original[bad] < s[-1] + s[0] - end_zone)]
+        crossing[flank.side] = {"stations": int(bad.size), "interior_stations": int(interior.size),
+                                "first_station": float(original[bad[0]]) if bad.size else None,
                                 "min_threshold_over_length": float(np.min(threshold / reach))}
     report["crossing"] = crossing
-    ok = report["min_curvature_excess"] >= -1e-9 and all(v["stations"] == 0 for v in crossing.values())
+    report["end_zone"] = end_zone
+    curvature_ok = report["min_curvature_excess"] >= -1e-9
+    ok = curvature_ok and all(v["stations"] == 0 for v in crossing.values())
+    report["admissible_away_from_ends"] = bool(curvature_ok and all(v["interior_stations"] == 0
+                                                                     for v in crossing.values()))
     return bool(ok), report, folded
 
 
 def _points(crease_nlp, result: ContinuationResult, mode, arc_angle_deg, geometry: bool, panel_width,
-            geometry_every: int = 1) -> list:
+            geometry_every: int = 1, show_progress: bool = False) -> list:
     """Path points with crease shapes; the fold and its admissible-domain check every
     ``geometry_every`` points, and at every point between the last admissible and the first
     inadmissible checked one (so the first failing step is exact)."""
@@ -194,11 +206,13 @@ def _points(crease_nlp, result: ContinuationResult, mode, arc_angle_deg, geometr
         return checks[k][0]
 
     if geometry and raw:
+        from symfold.progress import progress as progress_bar
+
         every = max(1, int(geometry_every))
         sampled = sorted(set(range(0, len(raw), every)) | {len(raw) - 1})
         previous = 0
         refined = False
-        for k in sampled:
+        for k in progress_bar(sampled, desc=f"fold check {mode}", enabled=show_progress):
             if check(k) is False and not refined:
                 refined = True
                 for j in range(previous + 1, k):
@@ -282,6 +296,12 @@ def trace_path(mode: str, max_shortening: float = 0.5, steps: int = 100, *, arc_
         raise SpecError("steps", f"must be an integer from 2 to 100000, got {steps!r}")
     if not (math.isfinite(panel_width) and panel_width > 0):
         raise SpecError("panel_width", f"must be positive, got {panel_width!r}")
+    from symfold.buckling import reference_chord
+
+    chord = reference_chord(float(arc_angle_deg)) if 0 < float(arc_angle_deg) < 360 else None
+    if chord is not None and max_shortening >= chord:
+        raise SpecError("max_shortening", f"must be below the reference chord 2 sin(θ/2)/κg = {chord:.6g} "
+                        f"(the ends would meet), got {max_shortening!r}")
     begin = time.perf_counter()
     crease_nlp, continuation = prepared if prepared is not None else build_continuation(
         mode, arc_angle_deg, nodes, **nlp_options)
@@ -291,36 +311,41 @@ def trace_path(mode: str, max_shortening: float = 0.5, steps: int = 100, *, arc_
         raise SpecError("start_shortening", f"must lie in (0, max_shortening), got {start_at!r}")
     total = steps * (2 if unload else 1) + 2
     bar = progress_bar(total=total, desc=f"path {mode}", enabled=show_progress)
+    common = dict(corrector=corrector, warm_start=warm_start, cold_guess=crease_nlp.initial_guess)
     try:
         start = continuation.start(start_at, crease_nlp.initial_guess(start_at))
         # first steps small, to resolve the δy → 0 limit of the load, then uniform ones
-        first = continuation.trace(start, steps=6, parameter_step=start_at, corrector=corrector,
-                                   warm_start=warm_start, cold_guess=crease_nlp.initial_guess, parameter_stop=(0.0, max_shortening))
-        head = first.points[-1]
-        loading = continuation.trace(head, steps=int(1.5 * steps) + 10, parameter_step=step, corrector=corrector,
-                                     warm_start=warm_start, cold_guess=crease_nlp.initial_guess, parameter_stop=(0.0, max_shortening),
-                                     progress=lambda k: bar.update(1))
-        if loading.stop_reason != "parameter_bound":
-            raise SolverError(f"continuation of the {mode} path stopped at δy = {loading.points[-1].parameter:.6g}",
-                              status=loading.stop_reason, hint="more nodes, more steps, or a smaller max_shortening")
-        points = list(first.points) + list(loading.points[1:])
+        first = continuation.trace(start, steps=6, parameter_step=start_at, parameter_stop=(0.0, max_shortening),
+                                   **common)
+        points = list(first.points)
+        if first.stop_reason != "parameter_bound":
+            loading = continuation.trace(first.points[-1], steps=int(1.5 * steps) + 10, parameter_step=step,
+                                         parameter_stop=(0.0, max_shortening), progress=lambda k: bar.update(1),
+                                         **common)
+            points += list(loading.points[1:])
+            if loading.stop_reason != "parameter_bound":
+                raise SolverError(f"continuation of the {mode} path stopped at δy = {points[-1].parameter:.6g}",
+                                  status=loading.stop_reason, hint="more nodes, more steps, or a smaller max_shortening")
         unloading_points = []
         if unload:
-            last = loading.points[-1]
+            last = points[-1]
             reversed_start = dataclasses.replace(last, tangent=-last.tangent)
             back = continuation.trace(reversed_start, steps=int(1.5 * steps) + 10, parameter_step=step,
-                                      corrector=corrector, warm_start=warm_start, cold_guess=crease_nlp.initial_guess,
-                                      parameter_stop=(start_at, max_shortening), progress=lambda k: bar.update(1))
+                                      parameter_stop=(start_at, max_shortening), progress=lambda k: bar.update(1),
+                                      **common)
+            if back.stop_reason != "parameter_bound":
+                raise SolverError(f"unloading of the {mode} path stopped at δy = {back.points[-1].parameter:.6g}",
+                                  status=back.stop_reason, hint="more nodes or more steps")
             unloading_points = list(back.points)
-        from symfold.continuation import detect_special_points
-
-        special = detect_special_points(points)
-        load_pts = _points(crease_nlp, ContinuationResult(tuple(points), (), loading.solver), mode, arc_angle_deg,
-                           geometry, panel_width, geometry_every)
-        unload_pts = (_points(crease_nlp, ContinuationResult(tuple(unloading_points), (), loading.solver), mode,
-                              arc_angle_deg, False, panel_width) if unloading_points else [])
     finally:
         bar.close()
+    from symfold.continuation import detect_special_points
+
+    special = detect_special_points(points)
+    load_pts = _points(crease_nlp, ContinuationResult(tuple(points), (), None), mode, arc_angle_deg,
+                       geometry, panel_width, geometry_every, show_progress)
+    unload_pts = (_points(crease_nlp, ContinuationResult(tuple(unloading_points), (), None), mode,
+                          arc_angle_deg, False, panel_width) if unloading_points else [])
     d = np.array([p.shortening for p in load_pts])
     c = np.array([p.load_coefficient for p in load_pts])
     e = np.array([p.energy for p in load_pts])
@@ -330,18 +355,25 @@ def trace_path(mode: str, max_shortening: float = 0.5, steps: int = 100, *, arc_
     first_bad = next((k for k, p in enumerate(load_pts) if p.admissible is False), None)
     iterations = sum(p.iterations for p in load_pts + unload_pts)
     info = SolverInfo(status="ok", success=True, iterations=iterations, wall_time_s=time.perf_counter() - begin,
-                      nodes=continuation.n,
-                      extra={"steps": len(load_pts) - 1 + max(len(unload_pts) - 1, 0), "corrector": corrector,
+                      nodes=int(crease_nlp.mesh.intervals),
+                      extra={"variables": continuation.n, "constraints": continuation.m,"steps": len(load_pts) - 1 + max(len(unload_pts) - 1, 0), "corrector": corrector,
                              "warm_start": warm_start, **continuation.counters})
     return LoadPath(
         mode=mode, arc_angle_deg=float(arc_angle_deg), nodes=int(crease_nlp.mesh.intervals),
         points=tuple(load_pts), unloading=tuple(unload_pts),
-        bifurcations=tuple(s.to_dict() for s in special if s.kind == "bifurcation"),
+        # the buckled branch leaves the trivial (flat, δy = 0) branch at the critical load: the end
+        # point of the path, located by extrapolating c(δy) to δy = 0
+        bifurcations=({"kind": "bifurcation_from_trivial_branch", "parameter": 0.0, "load": critical,
+                       "method": "quadratic extrapolation of c(δy) over the first 7 points to δy = 0"},)
+        + tuple(s.to_dict() for s in special if s.kind == "bifurcation"),
         limit_points=tuple(s.to_dict() for s in special if s.kind in ("limit_point", "load_limit_point")),
         critical_load_coefficient=critical, energy_slope_at_zero=float(energy_fit[2] / math.pi),
         energy_check=energy_check(d, e, c),
         loading_unloading_difference=_interpolated_difference(load_pts, unload_pts),
         first_inadmissible_step=first_bad,
+        first_inadmissible_step_away_from_ends=next(
+            (k for k, p in enumerate(load_pts)
+             if p.admissible is False and not p.admissibility.get("admissible_away_from_ends", False)), None),
         first_inadmissible_shortening=None if first_bad is None else float(load_pts[first_bad].shortening),
         solver=info)
 
@@ -364,11 +396,14 @@ def plot_paths(paths, filename, critical_loads: dict | None = None):
         if path.unloading:
             du = np.array([p.shortening for p in path.unloading])
             cu = np.array([p.load_coefficient for p in path.unloading])
-            ax.plot(du, cu, "--", color=colour, lw=1, label=f"{path.mode}: unloading")
-        if path.first_inadmissible_shortening is not None:
-            ax.axvline(path.first_inadmissible_shortening, color=colour, lw=0.8, ls="-.",
-                       label=f"{path.mode}: generators cross")
-        for special in path.limit_points + path.bifurcations:
+            ax.plot(du, cu, "o", color=colour, ms=3.5, mfc="none", markevery=max(1, len(du) // 20),
+                    label=f"{path.mode}: unloading")
+        away = path.first_inadmissible_step_away_from_ends
+        if away is not None:
+            ax.axvline(path.points[away].shortening, color=colour, lw=0.8, ls="-.",
+                       label=f"{path.mode}: generators cross inside a strip")
+        for special in path.limit_points + tuple(b for b in path.bifurcations
+                                                 if b["kind"] != "bifurcation_from_trivial_branch"):
             ax.plot(special["parameter"], special["load"], "kx")
         critical = (critical_loads or {}).get(path.mode)
         if critical is not None:

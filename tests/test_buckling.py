@@ -192,3 +192,15 @@ def test_trial_shape_upper_bound():
         assert bound - r.load_coefficient < 1e-6
         if mode == "overlaid":
             assert bound < 0.809 - 1e-3  # the paper's eq:eP1 value is not the minimum
+
+
+@pytest.mark.slow
+def test_linearised_second_variation_overlaid():
+    """Independent minimiser of the overlaid mode: second-variation eigenproblem on a uniform grid
+    (integral operators, O(h²), Richardson) with the generator field optimised by BFGS."""
+    from symfold.buckling_reference import linearised_overlaid
+
+    lin = linearised_overlaid(180.0, grids=(101, 201), generator_terms=2)
+    nlp = buckling.critical_load("overlaid", 180.0, nodes=32)
+    assert lin.load_coefficient == pytest.approx(nlp.load_coefficient, abs=2e-6)
+    assert lin.load_coefficient < 0.809 - 2e-3

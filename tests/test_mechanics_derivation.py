@@ -185,3 +185,22 @@ def test_generated_functions_match_sympy():
             for g_val, e_val in zip(got, expected):
                 np.testing.assert_allclose(np.asarray(g_val, dtype=float).ravel(order="F"),
                                            np.array(e_val.tolist(), dtype=float).ravel(order="F"), rtol=1e-10, atol=1e-12)
+
+
+def test_second_order_shortening_kinematics():
+    d = M.second_order_shortening()
+    assert all(sp.simplify(r) == 0 for r in d["frenet_residuals"])
+    assert all(sp.simplify(r) == 0 for r in d["orthonormality_residuals"])
+    assert d["chord_residual"] == sp.zeros(3, 1)
+    assert d["by_parts_residual"] == 0 and d["lever_residual"] == 0
+    # the density is a diagonal quadratic form in (k, ζ, ζ') (the eigenproblem assembles it that way)
+    density = M._shortening_density_symbols()
+    k, z, zp = sp.symbols("shape zeta zeta_prime", real=True)
+    poly = sp.Poly(sp.expand(density), k, z, zp)
+    assert all(sum(m) == 2 and max(m) == 2 for m in poly.monoms())
+    # circular crease: ζ = 0, constant k: δy/A² = ∫ lever k²/2 and E/δy gives the closed form
+    theta = sp.Symbol("th", positive=True)
+    integral = sp.integrate(density.subs({z: 0, zp: 0, k: 1}).subs(M.arc_angle, theta), (M.arclength, 0, theta))
+    c = theta / integral / sp.pi  # E = θ k²
+    closed = M.circular_crease()["load_coefficient"].subs({M.arc_angle: theta, M.geodesic_curvature: 1})
+    assert sp.simplify(c - closed) == 0

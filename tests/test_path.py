@@ -57,7 +57,10 @@ def test_loading_and_unloading_agree_where_stable(short_paths, mode):
     assert len(path.unloading) >= 12
     assert path.unloading[-1].shortening == pytest.approx(path.points[0].shortening, abs=1e-12)
     assert path.loading_unloading_difference < 1e-6
-    assert not path.limit_points and not path.bifurcations
+    assert not path.limit_points
+    # the only bifurcation is the one from the flat state, at the critical load
+    assert [b["kind"] for b in path.bifurcations] == ["bifurcation_from_trivial_branch"]
+    assert path.bifurcations[0]["load"] == path.critical_load_coefficient
     # the load grows with the shortening beyond buckling in both modes
     assert np.all(np.diff(path.load_coefficient) > 0)
 
@@ -143,6 +146,8 @@ def test_cli_json_and_plot(tmp_path, capsys):
 
 @pytest.mark.parametrize("argv, field", [
     (["--max-shortening", "-1"], "--max-shortening"),
+    (["--max-shortening", "2.5"], "--max-shortening"),  # beyond the chord of the semicircle
+    (["--arc-angle", "400"], "--arc-angle"),
     (["--steps", "1"], "--steps"),
     (["--mode", "circular"], "--mode"),
     (["--plot", "out.svg"], "--plot"),

@@ -105,7 +105,16 @@ def run(args) -> int:
 
 # ---------------------------------------------------------------------- reproduction
 SWEEP_NODES = 32
-PAPER = {"overlaid": 0.809, "symmetric": 0.974, "circular": 1.0}
+
+
+def paper_values() -> dict:
+    """The paper's printed load coefficients, quoted in docs/paper_values.json (never in the library)."""
+    path = Path(__file__).resolve().parents[2] / "docs" / "paper_values.json"
+    try:
+        data = json.loads(path.read_text())["buckling"]
+        return {mode: float(data[mode]) for mode in ("overlaid", "symmetric", "circular")}
+    except (OSError, KeyError, ValueError):
+        return {}
 
 
 def _overlaid_upper_bound(result) -> float:
@@ -169,6 +178,7 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     _write_atomically(folder / "load_vs_arc_angle.png", draw)
     data = {"semicircle": {m: json.loads(r.to_json()) for m, r in semicircle.items()},
             "overlaid_trial_shape_upper_bound": bound,
+
             "reduced_symmetric_bvp": {"load_coefficient": reference.load_coefficient,
                                       "energy_ratio_coefficient": reference.energy_ratio_coefficient},
             "arc_angles_deg": angles,
@@ -176,6 +186,7 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
             "error_estimate_vs_arc_angle": {m: [e for _, e in v] for m, v in table.items()}}
     _write_atomically(folder / "buckling.json", lambda p: p.write_text(json.dumps(data, indent=2) + "\n"))
 
+    paper = paper_values()
     lines = ["Critical load P = c π D ω κg² of the semicircular two-arc origami (collocation + IPOPT, "
              "24 intervals of degree 3, Gauss–Legendre; shortening 10⁻³/κg extrapolated to 0):", "",
              "| mode | c (symfold) | est. error | paper | difference |", "|---|---|---|---|---|"]
@@ -184,18 +195,20 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
         err = r.solver.extra["discretisation_error_estimate"]
         bias = r.solver.extra["shortening_bias_estimate"]
         bar = max(err or 0.0, bias)
-        lines.append(f"| {mode} | {r.load_coefficient:.6f} | {bar:.1e} | {PAPER[mode]} | "
-                     f"{r.load_coefficient - PAPER[mode]:+.4f} |")
+        quoted = paper.get(mode)
+        lines.append(f"| {mode} | {r.load_coefficient:.6f} | {bar:.1e} | {quoted if quoted is not None else 'n/a'} | "
+                     + (f"{r.load_coefficient - quoted:+.4f} |" if quoted is not None else "n/a |"))
     lines += ["", f"Independent check of the symmetric mode: the derived reduced BVP (eq:em2_simple with the "
               f"moment arm of the end load) by scipy solve_bvp gives c = {reference.load_coefficient:.6f} "
               f"(E/δy route {reference.energy_ratio_coefficient:.6f}).",
               f"Independent check of the overlaid mode: its optimal crease, splined and re-integrated with the "
               f"adaptive Frenet–Serret integrator, has E/δy = {bound:.7f} π D ω κg² (an upper bound of the load, "
-              f"extrapolated to zero amplitude).",
-              f"The overlaid value differs from the paper's 0.809 by {semicircle['overlaid'].load_coefficient - 0.809:+.4f}, "
-              "far more than the error bar, and an admissible crease with E/δy below 0.809 exists; see "
-              "derivations/ERRATA.md (Mechanics 5). The symmetric value reproduces 0.974 only with the corrected "
-              "eq:em2_simple (Mechanics 3).",
+              f"extrapolated to zero amplitude); the second-variation eigenproblem "
+              f"(symfold.buckling_reference.linearised_overlaid) is a further independent check, run in the slow tests "
+              f"(docs/buckling.md).",
+              "The overlaid value differs from the paper's eq:eP1 value by far more than the error bar, and an "
+              "admissible crease with E/δy below it exists; see derivations/ERRATA.md (Mechanics 5). The symmetric "
+              "value reproduces eq:eP2 only with the corrected eq:em2_simple (Mechanics 3).",
               "", f"Load coefficient against arc angle ({SWEEP_NODES} intervals; largest estimated error "
               f"{max(e for v in table.values() for _, e in v):.1e}):", "",
               "| θ (°) | " + " | ".join(buckling.MODES) + " |", "|---|" + "---|" * len(buckling.MODES)]

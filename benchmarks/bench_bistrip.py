@@ -1,0 +1,109 @@
+"""Bistrip modes 1-6: solve time and robustness, collocation + IPOPT vs scipy solve_bvp, in one run.
+
+For each mode preset, both methods solve the same generated equations with the same end conditions,
+from the preset's initial guess (timed, median of repeats) and from a common set of initial guesses
+(how often each converges, and to a solution satisfying the end conditions). The NLP is built once
+per mesh (its build time is reported separately); solve_bvp gets the analytic Jacobian of the same
+right-hand side. Tolerances: IPOPT tol 1e-10 on the scaled NLP, solve_bvp tol 1e-8 (its residual
+tolerance); the two solutions are compared (max |dκ|, |dτ|).
+
+    python benchmarks/bench_bistrip.py [--repeats 3]
+"""
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import numpy as np
+
+from symfold import bistrip
+from symfold.errors import SymfoldError
+
+
+def guesses(parameters):
+    k = bistrip.uniform_state_curvature(parameters)
+    return [bistrip.InitialGuess(), bistrip.InitialGuess(torsion=0.5 * k), bistrip.InitialGuess(torsion=-0.5 * k),
+            bistrip.InitialGuess(torsion_amplitude=0.5 * k), bistrip.InitialGuess(torsion_second=0.5 * k),
+            bistrip.InitialGuess(curvature=1.5 * k), bistrip.InitialGuess(curvature=2 * k, torsion=0.5 * k),
+            bistrip.InitialGuess(curvature=2 * k, torsion_amplitude=0.5 * k)]
+
+
+def timed(function, repeats):
+    times, result = [], None
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = function()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times), result
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--nodes", type=int, default=40)
+    args = parser.parse_args(argv)
+
+    start = time.perf_counter()
+    bistrip._transcription(args.nodes, 3, "legendre", 0.0, 300)
+    build = time.perf_counter() - start
+    print(f"NLP build (once per mesh, {args.nodes} intervals, degree 3): {build:.2f} s\n")
+    header = (f"{'mode':>4} | {'IPOPT solve s':>13} | {'iters':>5} | {'solve_bvp s':>11} | {'ratio':>6} | "
+              f"{'max|dκ|':>8} | {'max|dτ|':>8} | {'IPOPT conv.':>11} | {'bvp conv.':>9}")
+    print(header)
+    print("-" * len(header))
+    rows = []
+    for number, preset in sorted(bistrip.MODES.items()):
+        def ipopt():
+            return bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=args.nodes,
+                                         initial_guess=preset.guess, build_strips=False)
+
+        def scipy_solve():
+            return bistrip.solve_bistrip_scipy(preset.force, preset.torsion_ends, preset.parameters,
+                                               nodes=args.nodes, initial_guess=preset.guess)
+
+        try:
+            t_ipopt, r_ipopt = timed(ipopt, args.repeats)
+            t_solver = r_ipopt.solver.wall_time_s
+        except SymfoldError as error:
+            t_ipopt, r_ipopt, t_solver = float("nan"), None, float("nan")
+            print(f"  mode {number}: IPOPT failed: {error}")
+        try:
+            t_scipy, r_scipy = timed(scipy_solve, args.repeats)
+        except SymfoldError as error:
+            t_scipy, r_scipy = float("nan"), None
+            print(f"  mode {number}: solve_bvp failed: {error}")
+        if r_ipopt is not None and r_scipy is not None:
+            diff = bistrip.compare(r_ipopt, bistrip.solve_bistrip_scipy(
+                preset.force, preset.torsion_ends, preset.parameters, nodes=args.nodes,
+                initial_guess=preset.guess, stations=r_ipopt.s))
+            dk, dt = diff["max_curvature_difference"], diff["max_torsion_difference"]
+        else:
+            dk = dt = float("nan")
+        ok_ipopt = ok_scipy = 0
+        pool = guesses(preset.parameters)
+        for guess in pool:
+            try:
+                bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=args.nodes,
+                                      initial_guess=guess, build_strips=False)
+                ok_ipopt += 1
+            except SymfoldError:
+                pass
+            try:
+                bistrip.solve_bistrip_scipy(preset.force, preset.torsion_ends, preset.parameters, nodes=args.nodes,
+                                            initial_guess=guess)
+                ok_scipy += 1
+            except SymfoldError:
+                pass
+        ratio = t_scipy / t_ipopt if t_ipopt == t_ipopt and t_ipopt > 0 else float("nan")
+        print(f"{number:>4} | {t_ipopt:>13.3f} | {r_ipopt.solver.iterations if r_ipopt else -1:>5} | "
+              f"{t_scipy:>11.3f} | {ratio:>6.2f} | {dk:>8.1e} | {dt:>8.1e} | "
+              f"{ok_ipopt:>5}/{len(pool):<5} | {ok_scipy:>4}/{len(pool):<4}", flush=True)
+        rows.append((number, t_ipopt, t_solver, t_scipy, ratio))
+    print("\nIPOPT solve s = whole solve_bistrip call without strips (guess, IPOPT, crease rebuild); "
+          "ratio = solve_bvp time / IPOPT time.")
+    return rows
+
+
+if __name__ == "__main__":
+    main()

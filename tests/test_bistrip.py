@@ -1,0 +1,174 @@
+"""Bistrip solver: end conditions, mesh convergence, agreement with solve_bvp, modes of Fig. 6, bad input."""
+import json
+
+import numpy as np
+import pytest
+
+from symfold import bistrip
+from symfold.cli import main
+from symfold.errors import GeometryError, SolverError, SpecError
+
+SMALL = bistrip.MODES[2]
+
+
+@pytest.fixture(scope="module")
+def mode_results():
+    out = {}
+    for number, preset in bistrip.MODES.items():
+        out[number] = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters,
+                                            initial_guess=preset.guess)
+    return out
+
+
+# ---- the intersection test itself ---------------------------------------------------------
+def _grid(origin, a, b, n=6, m=4):
+    u = np.linspace(0, 1, n)[:, None, None]
+    v = np.linspace(0, 1, m)[None, :, None]
+    return np.asarray(origin) + u * np.asarray(a) + v * np.asarray(b)
+
+
+def test_intersection_of_crossing_strips():
+    left = _grid([0, 0, 0], [4, 0, 0], [0, 1, 0])  # strip in z = 0
+    right = _grid([2, 0.5, -1], [0, 0.1, 0], [0, 0, 2])  # a strip piercing it
+    assert bistrip.flanks_intersect(left, right)
+
+
+def test_no_intersection_for_a_plain_fold_or_separated_strips():
+    crease_row = [4, 0, 0]
+    left = _grid([0, 0, 0], crease_row, [0, 1, 0])
+    right = _grid([0, 0, 0], crease_row, [0, 0.3, 1])  # shares the crease row j = 0, folded by ~73 degrees
+    assert not bistrip.flanks_intersect(left, right)
+    far = _grid([0, 0, 5], crease_row, [0, 1, 0])
+    assert not bistrip.flanks_intersect(left, far)
+
+
+# ---- end conditions and the equations ------------------------------------------------------
+def test_end_conditions_hold(mode_results):
+    for number, result in mode_results.items():
+        preset = bistrip.MODES[number]
+        X = np.vstack([result.curvature, result.curvature_derivative, result.torsion, result.m12, result.m22,
+                       result.force.T])
+        residual = bistrip.boundary_residual(X[:, 0], X[:, -1], preset.force,
+                                             bistrip.TORSION_ENDS[preset.torsion_ends], preset.parameters)
+        assert np.max(np.abs(residual)) < 1e-8, number
+        assert result.report["global_moment_start"][:2] == pytest.approx([0, 0], abs=1e-8)
+        assert result.curvature.min() > max(abs(g) for g in preset.parameters.geodesic_curvatures)
+        # the crease rebuilt by Frenet-Serret has unit speed: consecutive points closer than the arclength step
+        steps = np.linalg.norm(np.diff(result.crease_xyz, axis=0), axis=1)
+        assert np.all(steps <= np.diff(result.s) + 1e-9)
+
+
+def test_force_is_constant_in_space(mode_results):
+    """N' = 0 (eq:N&Mvector): N resolved back in space is the same vector along the crease."""
+    from symfold.frenet import integrate_frenet
+
+    result = mode_results[3]
+    curve = integrate_frenet(result.s, result.curvature, result.torsion)
+    frame = np.stack([curve.normal, curve.binormal, curve.tangent], axis=1)
+    spatial = np.einsum("ij,ijk->ik", result.force, frame)
+    assert np.max(np.abs(spatial - spatial[0])) < 1e-4
+
+
+def test_mesh_convergence_order():
+    """Gauss-Legendre collocation of degree 3 converges with order 2d = 6 at the mesh points."""
+    preset = SMALL
+    station = preset.parameters.length / 2
+    values = {}
+    for intervals in (5, 10, 20, 80):
+        r = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=intervals,
+                                  initial_guess=preset.guess, build_strips=False)
+        values[intervals] = np.array([r.curvature[0], np.interp(station, r.s, r.curvature), r.m12[0]])
+    errors = [np.max(np.abs(values[n] - values[80])) for n in (5, 10, 20)]
+    orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    assert np.all(orders > 5.0), orders
+    assert errors[-1] < 1e-7
+
+
+def test_agrees_with_solve_bvp_modes_1_and_2(mode_results):
+    for number in (1, 2):
+        preset = bistrip.MODES[number]
+        reference = bistrip.solve_bistrip_scipy(preset.force, preset.torsion_ends, preset.parameters,
+                                                initial_guess=preset.guess, stations=mode_results[number].s,
+                                                tol=1e-9)
+        difference = bistrip.compare(mode_results[number], reference)
+        assert difference["max_curvature_difference"] < 1e-6, number
+        assert difference["max_torsion_difference"] < 1e-6, number
+
+
+def test_unequal_stiffnesses_solve_and_agree_with_solve_bvp():
+    import dataclasses
+
+    parameters = dataclasses.replace(SMALL.parameters, bending_stiffness=(1.0, 1.5), torsional_stiffness=(1.0, 0.7))
+    result = bistrip.solve_bistrip(SMALL.force, SMALL.torsion_ends, parameters, build_strips=False)
+    reference = bistrip.solve_bistrip_scipy(SMALL.force, SMALL.torsion_ends, parameters, stations=result.s, tol=1e-9)
+    difference = bistrip.compare(result, reference)
+    assert difference["max_curvature_difference"] < 1e-6
+    assert difference["max_torsion_difference"] < 1e-6
+
+
+# ---- the modes of Fig. 6 -------------------------------------------------------------------
+@pytest.mark.parametrize("number", sorted(bistrip.MODES))
+def test_mode_shows_the_papers_feature(mode_results, number):
+    features = bistrip.mode_features(mode_results[number])
+    if number in bistrip.NOT_REPRODUCED:
+        pytest.xfail(bistrip.NOT_REPRODUCED[number])
+    assert bistrip.feature_check(number, features), features
+
+
+def test_result_json_has_the_promised_fields(mode_results):
+    payload = json.loads(mode_results[2].to_json())
+    for key in ("s", "curvature", "curvature_derivative", "torsion", "m12", "m22", "crease_xyz",
+                "surfaces_intersect", "parameters", "solver"):
+        assert key in payload
+    assert payload["solver"]["status"] in bistrip.SUCCESS
+    assert len(payload["crease_xyz"]) == len(payload["s"])
+    assert isinstance(payload["surfaces_intersect"], bool)
+
+
+# ---- bad input and failure -----------------------------------------------------------------
+def test_equal_geodesic_curvatures_are_singular():
+    with pytest.raises(SpecError, match="alpha1 = alpha2"):
+        bistrip.BistripParameters(geodesic_curvatures=(0.3, 0.3))
+
+
+def test_initial_curvature_below_geodesic_curvature_names_the_station():
+    guess = bistrip.InitialGuess(curvature=0.35, curvature_amplitude=0.1)
+    with pytest.raises(GeometryError, match=r"initial_guess.curvature at s = .*above the largest"):
+        bistrip.solve_bistrip(SMALL.force, "same", SMALL.parameters, initial_guess=guess)
+
+
+def test_admissibility_check_names_the_station():
+    parameters = SMALL.parameters
+    X = np.zeros((8, 3))
+    X[0] = [0.5, 0.2, 0.5]
+    with pytest.raises(GeometryError, match=r"at s = 1: .*above the crease curvature"):
+        bistrip.check_admissible(np.array([0.0, 1.0, 2.0]), X, parameters)
+
+
+def test_ipopt_failure_carries_status():
+    with pytest.raises(SolverError) as info:
+        bistrip.solve_bistrip(bistrip.MODES[4].force, "same", SMALL.parameters, max_iterations=1,
+                              initial_guess=bistrip.InitialGuess(torsion=0.2))
+    assert info.value.status == "Maximum_Iterations_Exceeded"
+
+
+def test_bad_force_and_end_condition():
+    with pytest.raises(SpecError, match="force"):
+        bistrip.solve_bistrip((0.1, 0.0), "same", SMALL.parameters)
+    with pytest.raises(SpecError, match="torsion_ends"):
+        bistrip.solve_bistrip((0.1, 0.0, 0.0), "both", SMALL.parameters)
+
+
+# ---- command line --------------------------------------------------------------------------
+def test_cli_mode_json(capsys):
+    assert main(["bistrip", "--mode", "2", "--json"]) == 0
+    payload = json.loads(capsys.readouterr().out)
+    assert payload["solver"]["status"] in bistrip.SUCCESS
+    assert payload["torsion_ends"] == SMALL.torsion_ends
+
+
+def test_cli_errors_are_clear(capsys):
+    assert main(["bistrip", "--force", "0.1,0", "--json"]) == 2
+    assert "force" in json.loads(capsys.readouterr().out)["message"]
+    assert main(["bistrip", "--force", "0.1,0,0", "--geodesic-curvatures", "0.3,0.3"]) == 2
+    assert "alpha1 = alpha2" in capsys.readouterr().err
