@@ -38,7 +38,7 @@ from symfold.results import SolverInfo, jsonable, to_json
 MODES = ("overlaid", "symmetric", "circular")
 STATE_SIZE = 13  # r (3), t (3), n (3), b (3), κn
 DEFAULT_NODES = 40
-DEFAULT_SHORTENING = 1e-3
+DEFAULT_RELATIVE_SHORTENING = 5e-4  # δy / reference chord (δy = 1e-3/κg for the semicircle)
 
 
 def _generated():
@@ -436,14 +436,19 @@ def _check_mode_shape(nlp: CreaseNLP, decoded: dict, solve: "ShorteningSolve | N
 
 
 def critical_load(mode, arc_angle_deg=180.0, nodes=DEFAULT_NODES, degree=3, scheme="legendre",
-                  shortening=DEFAULT_SHORTENING, estimate_error=True) -> BucklingResult:
+                  shortening=None, estimate_error=True) -> BucklingResult:
     """Critical load coefficient c (P = c π D ω κg²) of ``mode`` (eq:eP1, eq:eP2): lim δy→0 dE/dδy.
 
-    Solves at ``shortening`` and at half of it (the bias of 2E/δy − λ is O(δy²)); with
+    Solves at ``shortening`` (default 5·10⁻⁴ of the reference chord) and at half of it (the bias of 2E/δy − λ is O(δy²)); with
     ``estimate_error`` also on a mesh of half the intervals, for the discretisation error of c.
     """
     angle = _validate(mode, arc_angle_deg, nodes, degree, scheme)
-    shortening = float(shortening)
+    if shortening is None:
+        shortening = DEFAULT_RELATIVE_SHORTENING * reference_chord(angle)
+    try:
+        shortening = float(shortening)
+    except (TypeError, ValueError):
+        raise SpecError("shortening", f"must be a number (units 1/κg), got {shortening!r}") from None
     if not (math.isfinite(shortening) and 0.0 < shortening <= 0.05 * reference_chord(angle)):
         raise SpecError("shortening", f"must be positive and at most 5% of the reference chord, got {shortening!r}")
     start = time.perf_counter()
