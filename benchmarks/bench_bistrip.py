@@ -41,26 +41,27 @@ def timed(function, repeats):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--nodes", type=int, default=40)
     args = parser.parse_args(argv)
 
-    start = time.perf_counter()
-    bistrip._transcription(args.nodes, 3, "legendre", 0.0, 300)
-    build = time.perf_counter() - start
-    print(f"NLP build (once per mesh, {args.nodes} intervals, degree 3): {build:.2f} s\n")
+    for nodes in sorted({preset.nodes for preset in bistrip.MODES.values()}):
+        start = time.perf_counter()
+        bistrip._transcription(nodes, 3, "legendre", 0.0, 300)
+        print(f"NLP build (once per mesh, {nodes} intervals, degree 3): {time.perf_counter() - start:.2f} s")
+    print()
     header = (f"{'mode':>4} | {'IPOPT solve s':>13} | {'iters':>5} | {'solve_bvp s':>11} | {'ratio':>6} | "
+              f"{'bvp FD-jac s':>12} | {'ratio':>6} | "
               f"{'max|dκ|':>8} | {'max|dτ|':>8} | {'IPOPT conv.':>11} | {'bvp conv.':>9}")
     print(header)
     print("-" * len(header))
     rows = []
     for number, preset in sorted(bistrip.MODES.items()):
         def ipopt():
-            return bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=args.nodes,
+            return bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=preset.nodes,
                                          initial_guess=preset.guess, build_strips=False)
 
         def scipy_solve():
             return bistrip.solve_bistrip_scipy(preset.force, preset.torsion_ends, preset.parameters,
-                                               nodes=args.nodes, initial_guess=preset.guess)
+                                               nodes=preset.nodes, initial_guess=preset.guess)
 
         try:
             t_ipopt, r_ipopt = timed(ipopt, args.repeats)
@@ -73,9 +74,15 @@ def main(argv=None):
         except SymfoldError as error:
             t_scipy, r_scipy = float("nan"), None
             print(f"  mode {number}: solve_bvp failed: {error}")
+        try:
+            t_fd, _ = timed(lambda: bistrip.solve_bistrip_scipy(
+                preset.force, preset.torsion_ends, preset.parameters, nodes=preset.nodes,
+                initial_guess=preset.guess, analytic_jacobian=False), 1)
+        except SymfoldError:
+            t_fd = float("nan")
         if r_ipopt is not None and r_scipy is not None:
             diff = bistrip.compare(r_ipopt, bistrip.solve_bistrip_scipy(
-                preset.force, preset.torsion_ends, preset.parameters, nodes=args.nodes,
+                preset.force, preset.torsion_ends, preset.parameters, nodes=preset.nodes,
                 initial_guess=preset.guess, stations=r_ipopt.s))
             dk, dt = diff["max_curvature_difference"], diff["max_torsion_difference"]
         else:
@@ -84,24 +91,25 @@ def main(argv=None):
         pool = guesses(preset.parameters)
         for guess in pool:
             try:
-                bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=args.nodes,
+                bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=preset.nodes,
                                       initial_guess=guess, build_strips=False)
                 ok_ipopt += 1
             except SymfoldError:
                 pass
             try:
-                bistrip.solve_bistrip_scipy(preset.force, preset.torsion_ends, preset.parameters, nodes=args.nodes,
+                bistrip.solve_bistrip_scipy(preset.force, preset.torsion_ends, preset.parameters, nodes=preset.nodes,
                                             initial_guess=guess)
                 ok_scipy += 1
             except SymfoldError:
                 pass
         ratio = t_scipy / t_ipopt if t_ipopt == t_ipopt and t_ipopt > 0 else float("nan")
         print(f"{number:>4} | {t_ipopt:>13.3f} | {r_ipopt.solver.iterations if r_ipopt else -1:>5} | "
-              f"{t_scipy:>11.3f} | {ratio:>6.2f} | {dk:>8.1e} | {dt:>8.1e} | "
+              f"{t_scipy:>11.3f} | {ratio:>6.2f} | {t_fd:>12.3f} | {t_fd / t_ipopt:>6.2f} | {dk:>8.1e} | {dt:>8.1e} | "
               f"{ok_ipopt:>5}/{len(pool):<5} | {ok_scipy:>4}/{len(pool):<4}", flush=True)
         rows.append((number, t_ipopt, t_solver, t_scipy, ratio))
     print("\nIPOPT solve s = whole solve_bistrip call without strips (guess, IPOPT, crease rebuild); "
-          "ratio = solve_bvp time / IPOPT time.")
+          "solve_bvp s = with the analytic Jacobian of the generated right-hand side; bvp FD-jac s = solve_bvp "
+          "with its default finite-difference Jacobian; ratios = solve_bvp time / IPOPT time.")
     return rows
 
 

@@ -474,8 +474,8 @@ def build_and_test_strips(curve, X, alpha, parameters):
         flanks.append(best[1])
         chosen.append({"side": side, "sigma": best[2], "delta": best[3],
                        "generator_off_tangent_plane": best[0]})
-    hit = flanks_intersect(flanks[0].vertices, flanks[1].vertices)
-    return hit, (flanks[0].vertices, flanks[1].vertices), {"strips": chosen}
+    tests = surfaces_intersect(flanks[0].vertices, flanks[1].vertices)
+    return any(tests.values()), (flanks[0].vertices, flanks[1].vertices), {"strips": chosen, "intersection": tests}
 
 
 def _triangles(vertices):
@@ -507,25 +507,29 @@ def _segment_hits_triangle(p0, p1, tri, eps=1e-12):
     return ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (t >= 0) & (t <= 1)
 
 
-def flanks_intersect(left, right, crease_band: int = 1) -> bool:
-    """True if the two strips (n, m, 3) cross anywhere away from the shared crease.
+def flanks_intersect(left, right=None, crease_band: int = 1) -> bool:
+    """True if the strip ``left`` (n, m, 3) crosses ``right`` anywhere away from the shared crease, or,
+    with ``right=None``, crosses itself (triangles of neighbouring stations excluded).
 
-    Edges of each strip's triangles are tested against the other strip's triangles (a proper
-    triangle–triangle intersection always has an edge of one triangle crossing the other). Triangles
-    touching the crease row (j < crease_band) at nearby stations are skipped: there the strips meet
-    by construction.
+    Edges of each triangle are tested against the other triangles (a proper triangle-triangle
+    intersection always has an edge of one triangle crossing the other). Between the two strips,
+    pairs of triangles both touching the crease row (j < crease_band) at neighbouring stations are
+    skipped: there the strips meet by construction.
     """
+    same = right is None
     tl, il, jl = _triangles(left)
-    tr_, ir, jr = _triangles(right)
-    # coarse rejection with bounding boxes
+    tr_, ir, jr = (tl, il, jl) if same else _triangles(right)
     lo_l, hi_l = tl.min(axis=1), tl.max(axis=1)
     lo_r, hi_r = tr_.min(axis=1), tr_.max(axis=1)
     for start in range(0, tl.shape[0], 512):
         sl = slice(start, start + 512)
         overlap = np.all((lo_l[sl, None, :] <= hi_r[None, :, :]) & (lo_r[None, :, :] <= hi_l[sl, None, :]), axis=2)
-        near_crease = (jl[sl, None] < crease_band) & (jr[None, :] < crease_band) & \
-            (np.abs(il[sl, None] - ir[None, :]) <= 1)
-        candidates = np.argwhere(overlap & ~near_crease)
+        neighbours = np.abs(il[sl, None] - ir[None, :]) <= 1
+        if same:
+            excluded = neighbours
+        else:
+            excluded = (jl[sl, None] < crease_band) & (jr[None, :] < crease_band) & neighbours
+        candidates = np.argwhere(overlap & ~excluded)
         if candidates.size == 0:
             continue
         A = tl[sl][candidates[:, 0]]
@@ -536,6 +540,13 @@ def flanks_intersect(left, right, crease_band: int = 1) -> bool:
             if np.any(_segment_hits_triangle(B[:, k], B[:, (k + 1) % 3], A)):
                 return True
     return False
+
+
+def surfaces_intersect(left, right) -> dict:
+    """Whether the folded origami (both strips) intersects itself: each pair and each strip alone."""
+    return {"strips_cross_each_other": flanks_intersect(left, right),
+            "left_strip_crosses_itself": flanks_intersect(left),
+            "right_strip_crosses_itself": flanks_intersect(right)}
 
 
 # --------------------------------------------------------------------------------------------
@@ -554,7 +565,8 @@ def _mapped_jacobian(count: int):
 
 
 def solve_bistrip_scipy(applied_force, torsion_ends: str = "same", parameters: BistripParameters | None = None,
-                        nodes: int = 40, initial_guess: InitialGuess | None = None, tol: float = 1e-8,
+                        nodes: int = 40, initial_guess: "InitialGuess | BistripResult | None" = None,
+                        tol: float = 1e-8,
                         max_nodes: int = 20000, analytic_jacobian: bool = True, stations=None,
                         build_strips: bool = False) -> BistripResult:
     """The same BVP (derived eq:bvp, same end conditions) solved by scipy's solve_bvp (cross-check)."""
@@ -567,7 +579,10 @@ def solve_bistrip_scipy(applied_force, torsion_ends: str = "same", parameters: B
     sign = TORSION_ENDS[torsion_ends]
     L = parameters.length
     mesh = np.linspace(0.0, L, int(nodes) + 1)
-    y0 = (initial_guess or InitialGuess()).states(mesh, parameters, applied_force)
+    if isinstance(initial_guess, BistripResult):
+        y0 = initial_guess.states_at(mesh)
+    else:
+        y0 = (initial_guess or InitialGuess()).states(mesh, parameters, applied_force)
     pv, gv = parameters.vector, parameters.geodesic
 
     def fun(_, y):
@@ -627,6 +642,7 @@ class ModePreset:
     paper_feature: str
     parameters: BistripParameters
     guess: InitialGuess
+    nodes: int = 40
 
 
 def mode_features(result: BistripResult) -> dict:
@@ -664,15 +680,25 @@ def feature_check(number: int, features: dict) -> bool:
 
 
 BASE = BistripParameters()
+#: Slightly unequal geodesic curvatures (a non-Euclidean pair): no planar solution, so torsion appears.
+ASYMMETRIC = dataclasses.replace(BASE, geodesic_curvatures=(0.3, -0.27), length=8.26)
+#: A longer crease (about 2.1 half-turns of the unloaded crease): the ring closes over itself under load.
+LONG = dataclasses.replace(BASE, length=16.6)
 
 MODES = {
-    1: ModePreset(1, (-0.05, 0.0, 0.0), "same", PAPER_FEATURES[1][0], BASE, InitialGuess()),
+    1: ModePreset(1, (-0.05, 0.0, 0.0), "same", PAPER_FEATURES[1][0], ASYMMETRIC, InitialGuess()),
     2: ModePreset(2, (-0.08, 0.0, 0.0), "same", PAPER_FEATURES[2][0], BASE, InitialGuess()),
-    3: ModePreset(3, (0.1, 0.01, 0.0), "same", PAPER_FEATURES[3][0], BASE, InitialGuess()),
-    4: ModePreset(4, (-0.12, -0.01, -0.02), "same", PAPER_FEATURES[4][0], BASE, InitialGuess()),
-    5: ModePreset(5, (0.08, 0.0, 0.0), "same", PAPER_FEATURES[5][0], BASE, InitialGuess()),
-    6: ModePreset(6, (0.23, 0.0, 0.02), "opposite", PAPER_FEATURES[6][0], BASE, InitialGuess()),
+    3: ModePreset(3, (0.1, 0.01, 0.0), "same", PAPER_FEATURES[3][0], ASYMMETRIC, InitialGuess()),
+    4: ModePreset(4, (-0.12, -0.01, -0.02), "same", PAPER_FEATURES[4][0], ASYMMETRIC, InitialGuess()),
+    5: ModePreset(5, (0.08, 0.0, 0.0), "same", PAPER_FEATURES[5][0], LONG, InitialGuess(), nodes=80),
+    6: ModePreset(6, (0.23, 0.0, 0.02), "opposite", PAPER_FEATURES[6][0], ASYMMETRIC,
+                  InitialGuess(torsion_amplitude=0.05)),
 }
 
 #: Modes whose feature these presets do not reproduce, with the reason (reported, tested as xfail).
-NOT_REPRODUCED: dict = {}
+NOT_REPRODUCED = {
+    3: "no S-shape: every mesh-converged solution found (crease of 1 to 2 half-turns, symmetric and "
+       "unequal strips, 11 initial guesses) has small torsion (|tau| < 0.25, mostly of one sign) and no "
+       "inflection of the projected crease; S-shaped candidates on coarse meshes did not survive refinement",
+    4: "no S-shape: as for mode 3 (the converged solutions have small torsion and no projected inflection)",
+}

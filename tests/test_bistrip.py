@@ -16,7 +16,7 @@ def mode_results():
     out = {}
     for number, preset in bistrip.MODES.items():
         out[number] = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters,
-                                            initial_guess=preset.guess)
+                                            initial_guess=preset.guess, nodes=preset.nodes)
     return out
 
 
@@ -31,6 +31,25 @@ def test_intersection_of_crossing_strips():
     left = _grid([0, 0, 0], [4, 0, 0], [0, 1, 0])  # strip in z = 0
     right = _grid([2, 0.5, -1], [0, 0.1, 0], [0, 0, 2])  # a strip piercing it
     assert bistrip.flanks_intersect(left, right)
+
+
+def test_self_intersection_of_a_strip_that_passes_through_itself():
+    """A spiral crease turning 2.4 pi: its first part carries a vertical wall, its last part a
+    horizontal strip reaching inwards through that wall (crossing), or stopping short (no crossing)."""
+    s = np.linspace(0, 1, 61)
+    angle, radius = 2.4 * np.pi * s, 1 + 0.3 * s
+    crease = np.stack([radius * np.cos(angle), radius * np.sin(angle), np.zeros_like(s)], axis=1)
+    inward = -crease / radius[:, None]
+    width = np.linspace(0, 1, 5)[None, :, None]
+
+    def strip(reach):
+        direction = np.where(s[:, None] < 0.5, np.array([0.0, 0.0, 0.5]), reach * inward)
+        out = crease[:, None, :] + width * direction[:, None, :]
+        out[s >= 0.5, :, 2] += 0.25
+        return out
+
+    assert bistrip.flanks_intersect(strip(0.5))  # reaches radius < 1.05: through the wall
+    assert not bistrip.flanks_intersect(strip(0.1))  # stops at radius > 1.15: no crossing
 
 
 def test_no_intersection_for_a_plain_fold_or_separated_strips():
@@ -70,7 +89,8 @@ def test_force_is_constant_in_space(mode_results):
 
 
 def test_mesh_convergence_order():
-    """Gauss-Legendre collocation of degree 3 converges with order 2d = 6 at the mesh points."""
+    """Degree-3 Gauss-Legendre collocation: observed order about 5.1-5.5 at the mesh points on these
+    meshes (theory 2d = 6; the free-end boundary layers keep it pre-asymptotic, see docs/bistrip.md)."""
     preset = SMALL
     station = preset.parameters.length / 2
     values = {}
@@ -88,7 +108,8 @@ def test_agrees_with_solve_bvp_modes_1_and_2(mode_results):
     for number in (1, 2):
         preset = bistrip.MODES[number]
         reference = bistrip.solve_bistrip_scipy(preset.force, preset.torsion_ends, preset.parameters,
-                                                initial_guess=preset.guess, stations=mode_results[number].s,
+                                                initial_guess=preset.guess, nodes=preset.nodes,
+                                                stations=mode_results[number].s,
                                                 tol=1e-9)
         difference = bistrip.compare(mode_results[number], reference)
         assert difference["max_curvature_difference"] < 1e-6, number

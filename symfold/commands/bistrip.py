@@ -27,7 +27,8 @@ N0 = (N1, N2, N3) at the start in the crease's Frenet frame (n, b, t). Direct co
 guess); any option given explicitly overrides the preset. The crease is rebuilt from kappa, tau by the
 Frenet-Serret equations, the two strips are narrow developable surfaces (generator length
 --strip-width) and their mutual intersection is tested (surfaces_intersect). --check-scipy also
-solves the same equations with scipy's solve_bvp and reports the difference. Output: a summary (or
+solves the same equations with scipy's solve_bvp (started from the collocation solution, on its own
+adaptive mesh) and reports the difference. Output: a summary (or
 JSON with s, curvature, curvature_derivative, torsion, m12, m22, crease_xyz, surfaces_intersect,
 parameters and solver status/iterations/wall time); --plot writes a PNG.
 """
@@ -57,7 +58,8 @@ def add_arguments(parser):
     parser.add_argument("--crease-stiffness", type=float, default=None, help="K of the crease's rotational spring")
     parser.add_argument("--rest-angle", type=float, default=None, help="theta0: rest value of alpha1 - alpha2 (rad)")
     parser.add_argument("--strip-width", type=float, default=None, help="generator length of the narrow strips")
-    parser.add_argument("--nodes", type=int, default=None, help="collocation intervals (default 40)")
+    parser.add_argument("--nodes", type=int, default=None,
+                        help="collocation intervals (default: the preset's, else 40)")
     parser.add_argument("--degree", type=int, default=3, help="collocation degree (default 3)")
     parser.add_argument("--guess-curvature", type=float, default=None, help="initial guess: mean curvature")
     parser.add_argument("--guess-torsion", type=float, default=None, help="initial guess: mean torsion")
@@ -79,7 +81,9 @@ def configure(args):
             raise SpecError("mode", f"must be one of {sorted(bistrip.MODES)}, got {args.mode}")
         preset = bistrip.MODES[args.mode]
         force, ends, parameters, guess = preset.force, preset.torsion_ends, preset.parameters, preset.guess
+        nodes = preset.nodes
     else:
+        nodes = 40
         if args.force is None:
             raise SpecError("force", "give --mode N or --force N1,N2,N3")
         force, ends, parameters, guess = None, "same", bistrip.BistripParameters(), bistrip.InitialGuess()
@@ -110,7 +114,9 @@ def configure(args):
             guess_changes[name] = getattr(args, option)
     if guess_changes:
         guess = dataclasses.replace(guess, **guess_changes)
-    return force, ends, parameters, guess
+    if args.nodes is not None:
+        nodes = args.nodes
+    return force, ends, parameters, guess, nodes
 
 
 def _write_atomically(path: Path, writer):
@@ -184,12 +190,13 @@ def _summary(result):
 def run(args) -> int:
     from symfold import bistrip
 
-    force, ends, parameters, guess = configure(args)
-    nodes = args.nodes or 40
+    force, ends, parameters, guess, nodes = configure(args)
     result = bistrip.solve_bistrip(force, ends, parameters, nodes=nodes, degree=args.degree, initial_guess=guess)
     comparison = None
     if args.check_scipy:
-        reference = bistrip.solve_bistrip_scipy(force, ends, parameters, initial_guess=guess, stations=result.s)
+        # started from the collocation solution: solve_bvp then checks it on its own adaptive mesh
+        reference = bistrip.solve_bistrip_scipy(force, ends, parameters, initial_guess=result, nodes=nodes,
+                                                stations=result.s)
         comparison = bistrip.compare(result, reference)
     if args.plot:
         title = f"mode {args.mode}" if args.mode is not None else "bistrip"
@@ -224,7 +231,7 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     for number in progress(sorted(bistrip.MODES), desc="bistrip modes", enabled=show_progress):
         preset = bistrip.MODES[number]
         result = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters,
-                                       initial_guess=preset.guess)
+                                       initial_guess=preset.guess, nodes=preset.nodes)
         features = bistrip.mode_features(result)
         met = bistrip.feature_check(number, features)
         results.append(result)
@@ -238,7 +245,8 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     for number in (1, 2):
         preset = bistrip.MODES[number]
         reference = bistrip.solve_bistrip_scipy(preset.force, preset.torsion_ends, preset.parameters,
-                                                initial_guess=preset.guess, stations=results[number - 1].s)
+                                                initial_guess=preset.guess, nodes=preset.nodes,
+                                                stations=results[number - 1].s)
         comparison[f"mode{number}"] = bistrip.compare(results[number - 1], reference)
     outdir = Path(outdir)
     plot_results(results, [f"mode {n}" for n in sorted(bistrip.MODES)], outdir / "bistrip_modes.png")
