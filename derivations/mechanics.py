@@ -520,7 +520,6 @@ def frenet_kinematics():
 def symmetric_reduced_rhs():
     """t' of the derived reduced symmetric-mode equation with D ω = κg = 1 and P = c π (eq:em2_simple)."""
     s_, k, t = _small_fields()
-    Dw = bending_stiffness * panel_width
     f_lead = small_deformation_fg("symmetric")["f"]
     equation = f_lead - load * chord_lever_arm()  # f = P × lever arm, f = 0 at the pinned ends
     tp = sp.Symbol("generator_cot_beta_derivative", real=True)

@@ -1,7 +1,7 @@
 """Mechanics of the degenerate curved-crease origami: Sadowsky energy, Euler–Lagrange equations, buckling (Section 3, Appendix A).
 
 Generated from derivations/mechanics.py by `symfold regenerate` — do not edit.
-Derivation sha256: b153155cf6a0dd2e2db24beefd099dbb0ffb6cdba0d7958d20498125e9b0338a
+Derivation sha256: ffad3f7e0de17cece24139be96a7bb56f2625c37a95b6746b80ebe934f098170
 """
 # fmt: off
 import functools

@@ -33,7 +33,7 @@ import numpy as np
 
 from symfold.collocation import SCHEMES, Mesh
 from symfold.errors import SolverError, SpecError
-from symfold.results import SolverInfo, jsonable, to_json
+from symfold.results import SolverInfo, to_json
 
 MODES = ("overlaid", "symmetric", "circular")
 STATE_SIZE = 13  # r (3), t (3), n (3), b (3), κn

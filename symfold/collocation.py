@@ -115,8 +115,7 @@ class Mesh:
 
     def integral(self, values_colloc):
         """Quadrature of a running quantity given at the collocation points (1, N·d) or (m, N·d)."""
-        d, h, B = self.degree, self.h, self.B
-        weights = np.tile(B[1:], self.intervals) * h
+        weights = np.tile(self.B[1:], self.intervals) * self.h
         return ca.mtimes(values_colloc, ca.DM(weights))
 
     def interpolate(self, values_nodes, values_colloc, stations):

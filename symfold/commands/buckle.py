@@ -3,10 +3,9 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import shutil
-import tempfile
 from pathlib import Path
+
+from symfold.atomic import write_atomically
 
 NAME = "buckle"
 ORDER = 30
@@ -35,17 +34,6 @@ def add_arguments(parser):
     parser.add_argument("--plot", type=Path, default=None, help="write the crease shape at buckling to this PNG")
 
 
-def _write_atomically(path: Path, writer):
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(suffix=path.suffix, dir=path.parent)
-    os.close(fd)
-    try:
-        writer(Path(tmp))
-        shutil.move(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
 
 
 def plot_shapes(results, path: Path):
@@ -73,7 +61,7 @@ def plot_shapes(results, path: Path):
         fig.savefig(target, dpi=120, format="png")
         plt.close(fig)
 
-    _write_atomically(path, draw)
+    write_atomically(path, draw)
 
 
 def run(args) -> int:
@@ -175,7 +163,7 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
         fig.savefig(target, dpi=120, format="png")
         plt.close(fig)
 
-    _write_atomically(folder / "load_vs_arc_angle.png", draw)
+    write_atomically(folder / "load_vs_arc_angle.png", draw)
     data = {"semicircle": {m: json.loads(r.to_json()) for m, r in semicircle.items()},
             "overlaid_trial_shape_upper_bound": bound,
 
@@ -184,7 +172,7 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
             "arc_angles_deg": angles,
             "load_coefficient_vs_arc_angle": {m: [c for c, _ in v] for m, v in table.items()},
             "error_estimate_vs_arc_angle": {m: [e for _, e in v] for m, v in table.items()}}
-    _write_atomically(folder / "buckling.json", lambda p: p.write_text(json.dumps(data, indent=2) + "\n"))
+    write_atomically(folder / "buckling.json", lambda p: p.write_text(json.dumps(data, indent=2) + "\n"))
 
     paper = paper_values()
     lines = ["Critical load P = c π D ω κg² of the semicircular two-arc origami (collocation + IPOPT, "

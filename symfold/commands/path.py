@@ -3,10 +3,9 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import shutil
-import tempfile
 from pathlib import Path
+
+from symfold.atomic import write_atomically
 
 NAME = "path"
 ORDER = 40
@@ -46,19 +45,6 @@ def add_arguments(parser):
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
-def _write_atomically(path: Path, writer):
-    """Write through a temporary file in the target folder, moved into place only on success."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(suffix=path.suffix, dir=path.parent)
-    os.close(fd)
-    try:
-        writer(Path(tmp))
-        os.chmod(tmp, 0o644)
-        shutil.move(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
 
 
 def buckling_loads(modes, arc_angle_deg, nodes=None) -> dict:
@@ -128,7 +114,7 @@ def run(args) -> int:
         raise SpecError(f"--{error.field.replace('_', '-')}", str(error).split(": ", 1)[-1]) from None
     if args.plot is not None:
         marks = buckling_loads([args.mode], args.arc_angle)
-        _write_atomically(args.plot, lambda target: path_module.plot_paths([result], target, marks))
+        write_atomically(args.plot, lambda target: path_module.plot_paths([result], target, marks))
     if args.json:
         print(json.dumps(summary(result), indent=2))
         return 0
@@ -194,10 +180,10 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
         paths[mode] = path_module.trace_path(mode, max_shortening, steps, unload=True, geometry=True,
                                              geometry_every=5, show_progress=show_progress)
     marks = buckling_loads(path_module.PATH_MODES, 180.0, nodes=24)
-    _write_atomically(folder / "load_shortening.png",
+    write_atomically(folder / "load_shortening.png",
                       lambda target: path_module.plot_paths(list(paths.values()), target, marks))
     data = {mode: summary(p) for mode, p in paths.items()}
-    _write_atomically(folder / "path.json", lambda target: target.write_text(json.dumps(data) + "\n"))
+    write_atomically(folder / "path.json", lambda target: target.write_text(json.dumps(data) + "\n"))
 
     lines = [f"Load–shortening paths P = c π D ω κg² against δy (units 1/κg) of the semicircular two-arc origami, "
              f"traced by pseudo-arclength continuation of the finite-shortening NLP ({paths['overlaid'].nodes} "
