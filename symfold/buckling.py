@@ -301,8 +301,11 @@ def build_crease_nlp(mode, arc_angle_deg=180.0, nodes=DEFAULT_NODES, degree=3, s
 
 
 # ---------------------------------------------------------------------- solving
+# MUMPS's default matrix scaling makes the KKT factorisation of fine meshes (>~150 intervals) fail
+# (IPOPT then reports Infeasible_Problem_Detected / Restoration_Failed, or stops early at a wrong
+# point); unscaled, the same meshes converge in ~12 iterations (tests/test_buckling.py, fine meshes).
 IPOPT_OPTIONS = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.tol": 1e-12,
-                 "ipopt.max_iter": 200}
+                 "ipopt.max_iter": 200, "ipopt.mumps_scaling": 0}
 
 
 @functools.lru_cache(maxsize=32)

@@ -204,3 +204,13 @@ def test_linearised_second_variation_overlaid():
     nlp = buckling.critical_load("overlaid", 180.0, nodes=32)
     assert lin.load_coefficient == pytest.approx(nlp.load_coefficient, abs=2e-6)
     assert lin.load_coefficient < 0.809 - 2e-3
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("mode, angle, fine", [("symmetric", 120.0, 160), ("overlaid", 180.0, 200)])
+def test_fine_meshes_converge_to_the_coarse_value(mode, angle, fine):
+    """Fine meshes once failed in the KKT factorisation (or stopped at a wrong point); they must agree
+    with the 40-interval value to well within its discretisation error (order 6: < 1e-8 at 40)."""
+    coarse = buckling.critical_load(mode, angle, nodes=40, estimate_error=False).load_coefficient
+    refined = buckling.critical_load(mode, angle, nodes=fine, estimate_error=False).load_coefficient
+    assert refined == pytest.approx(coarse, abs=1e-6)
