@@ -1,11 +1,19 @@
-"""Bistrip modes 1-6: solve time and robustness, collocation + IPOPT vs scipy solve_bvp, in one run.
+"""Bistrip modes 1-6: solve time, accuracy and robustness, collocation (Newton / IPOPT) vs scipy solve_bvp.
 
-For each mode preset, both methods solve the same generated equations with the same end conditions,
-from the preset's initial guess (timed, median of repeats) and from a common set of initial guesses
-(how often each converges, and to a solution satisfying the end conditions). The NLP is built once
-per mesh (its build time is reported separately); solve_bvp gets the analytic Jacobian of the same
-right-hand side. Tolerances: IPOPT tol 1e-10 on the scaled NLP, solve_bvp tol 1e-8 (its residual
-tolerance); the two solutions are compared (max |dκ|, |dτ|).
+For each mode preset the three solvers work on the same generated equations with the same end
+conditions and the same initial guess:
+
+* collocation + Newton (the default path of ``solve_bistrip``; Gauss-Legendre degree 5 on the
+  preset's mesh; stops at max|collocation residual| <= 1e-10),
+* collocation + IPOPT (same equations and mesh as a constrained NLP, IPOPT tol 1e-10),
+* scipy ``solve_bvp`` with the analytic Jacobian of the same right-hand side, tol 1e-8 (and once
+  with its default finite-difference Jacobian), started on max(40, preset) uniform nodes.
+
+"Accuracy" is each solution's max |dκ|, |dτ| against a reference: collocation + Newton on a mesh
+4 times finer. Times are medians of ``--repeats`` warm runs (setup done before, reported
+separately): "solve" is the solver alone (guess, Newton/IPOPT or solve_bvp iterations), "call" adds
+the post-processing of solve_bistrip (Frenet-Serret rebuild of the crease, no strips). Robustness:
+how many of 8 common initial guesses converge (auto = Newton, then IPOPT if Newton fails).
 
     python benchmarks/bench_bistrip.py [--repeats 3]
 """
@@ -30,12 +38,28 @@ def guesses(parameters):
 
 
 def timed(function, repeats):
-    times, result = [], None
+    """Median wall time of the whole call and of the solver alone (result.solver.wall_time_s)."""
+    calls, solves, result = [], [], None
     for _ in range(repeats):
         start = time.perf_counter()
         result = function()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times), result
+        calls.append(time.perf_counter() - start)
+        solves.append(result.solver.wall_time_s)
+    return statistics.median(solves), statistics.median(calls), result
+
+
+def error(result, reference):
+    if result is None:
+        return float("nan")
+    X = reference.states_at(result.s)
+    return float(max(np.max(np.abs(X[0] - result.curvature)), np.max(np.abs(X[2] - result.torsion))))
+
+
+def attempt(function, repeats):
+    try:
+        return timed(function, repeats)
+    except SymfoldError:
+        return float("nan"), float("nan"), None
 
 
 def main(argv=None):
@@ -43,73 +67,68 @@ def main(argv=None):
     parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args(argv)
 
-    for nodes in sorted({preset.nodes for preset in bistrip.MODES.values()}):
+    print("Setup (once per mesh; cached for the process):")
+    for nodes, degree in sorted({(preset.nodes, preset.degree) for preset in bistrip.MODES.values()}):
         start = time.perf_counter()
-        bistrip._transcription(nodes, 3, "legendre", 0.0, 300)
-        print(f"NLP build (once per mesh, {nodes} intervals, degree 3): {time.perf_counter() - start:.2f} s")
+        bistrip._newton_system(nodes, degree, "legendre")
+        t_newton = time.perf_counter() - start
+        start = time.perf_counter()
+        bistrip._transcription(nodes, degree, "legendre", 0.0, 300)
+        t_ipopt = time.perf_counter() - start
+        print(f"  {nodes:>3} intervals, degree {degree}: Newton system + sparse Jacobian {t_newton:.2f} s, "
+              f"IPOPT nlpsol (additionally) {t_ipopt:.2f} s")
     print()
-    header = (f"{'mode':>4} | {'IPOPT solve s':>13} | {'iters':>5} | {'solve_bvp s':>11} | {'ratio':>6} | "
-              f"{'bvp FD-jac s':>12} | {'ratio':>6} | "
-              f"{'max|dκ|':>8} | {'max|dτ|':>8} | {'IPOPT conv.':>11} | {'bvp conv.':>9}")
+    header = (f"{'mode':>4} | {'Newton solve':>12} | {'call':>6} | {'it':>3} | {'error':>7} | "
+              f"{'IPOPT solve':>11} | {'error':>7} | {'bvp solve':>9} | {'error':>7} | {'bvp/Newton':>10} | "
+              f"{'bvp/IPOPT':>9} | {'bvp FD':>7} | {'conv. auto/bvp':>14}")
     print(header)
     print("-" * len(header))
     rows = []
     for number, preset in sorted(bistrip.MODES.items()):
-        def ipopt():
-            return bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=preset.nodes,
-                                         initial_guess=preset.guess, build_strips=False)
+        common = dict(torsion_ends=preset.torsion_ends, parameters=preset.parameters)
 
-        def scipy_solve():
-            return bistrip.solve_bistrip_scipy(preset.force, preset.torsion_ends, preset.parameters,
-                                               nodes=preset.nodes, initial_guess=preset.guess)
+        def collocation(method, guess=preset.guess, nodes=preset.nodes):
+            return bistrip.solve_bistrip(preset.force, nodes=nodes, degree=preset.degree, initial_guess=guess,
+                                         build_strips=False, method=method, **common)
 
-        try:
-            t_ipopt, r_ipopt = timed(ipopt, args.repeats)
-            t_solver = r_ipopt.solver.wall_time_s
-        except SymfoldError as error:
-            t_ipopt, r_ipopt, t_solver = float("nan"), None, float("nan")
-            print(f"  mode {number}: IPOPT failed: {error}")
-        try:
-            t_scipy, r_scipy = timed(scipy_solve, args.repeats)
-        except SymfoldError as error:
-            t_scipy, r_scipy = float("nan"), None
-            print(f"  mode {number}: solve_bvp failed: {error}")
-        try:
-            t_fd, _ = timed(lambda: bistrip.solve_bistrip_scipy(
-                preset.force, preset.torsion_ends, preset.parameters, nodes=preset.nodes,
-                initial_guess=preset.guess, analytic_jacobian=False), 1)
-        except SymfoldError:
-            t_fd = float("nan")
-        if r_ipopt is not None and r_scipy is not None:
-            diff = bistrip.compare(r_ipopt, bistrip.solve_bistrip_scipy(
-                preset.force, preset.torsion_ends, preset.parameters, nodes=preset.nodes,
-                initial_guess=preset.guess, stations=r_ipopt.s))
-            dk, dt = diff["max_curvature_difference"], diff["max_torsion_difference"]
-        else:
-            dk = dt = float("nan")
-        ok_ipopt = ok_scipy = 0
+        def scipy_solve(guess=preset.guess, analytic=True, stations=None):
+            return bistrip.solve_bistrip_scipy(preset.force, nodes=max(40, preset.nodes), initial_guess=guess,
+                                               tol=1e-8, analytic_jacobian=analytic, stations=stations, **common)
+
+        reference = collocation("auto", nodes=4 * preset.nodes)
+        for warm in (lambda: collocation("newton"), lambda: collocation("ipopt"), scipy_solve):
+            try:
+                warm()
+            except SymfoldError:
+                pass
+        t_newton, c_newton, r_newton = attempt(lambda: collocation("newton"), args.repeats)
+        t_ipopt, _, r_ipopt = attempt(lambda: collocation("ipopt"), args.repeats)
+        # solve_bvp's own C1 interpolant evaluated at the reference's mesh points (no resampling error)
+        t_bvp, _, r_bvp = attempt(lambda: scipy_solve(stations=reference.s), args.repeats)
+        t_fd, _, _ = attempt(lambda: scipy_solve(analytic=False), 1)
+        ok_auto = ok_bvp = 0
         pool = guesses(preset.parameters)
         for guess in pool:
             try:
-                bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=preset.nodes,
-                                      initial_guess=guess, build_strips=False)
-                ok_ipopt += 1
+                collocation("auto", guess=guess)
+                ok_auto += 1
             except SymfoldError:
                 pass
             try:
-                bistrip.solve_bistrip_scipy(preset.force, preset.torsion_ends, preset.parameters, nodes=preset.nodes,
-                                            initial_guess=guess)
-                ok_scipy += 1
+                scipy_solve(guess=guess)
+                ok_bvp += 1
             except SymfoldError:
                 pass
-        ratio = t_scipy / t_ipopt if t_ipopt == t_ipopt and t_ipopt > 0 else float("nan")
-        print(f"{number:>4} | {t_ipopt:>13.3f} | {r_ipopt.solver.iterations if r_ipopt else -1:>5} | "
-              f"{t_scipy:>11.3f} | {ratio:>6.2f} | {t_fd:>12.3f} | {t_fd / t_ipopt:>6.2f} | {dk:>8.1e} | {dt:>8.1e} | "
-              f"{ok_ipopt:>5}/{len(pool):<5} | {ok_scipy:>4}/{len(pool):<4}", flush=True)
-        rows.append((number, t_ipopt, t_solver, t_scipy, ratio))
-    print("\nIPOPT solve s = whole solve_bistrip call without strips (guess, IPOPT, crease rebuild); "
-          "solve_bvp s = with the analytic Jacobian of the generated right-hand side; bvp FD-jac s = solve_bvp "
-          "with its default finite-difference Jacobian; ratios = solve_bvp time / IPOPT time.")
+        it = r_newton.solver.iterations if r_newton else -1
+        print(f"{number:>4} | {t_newton:>10.4f} s | {c_newton:>6.3f} | {it:>3} | {error(r_newton, reference):>7.1e} | "
+              f"{t_ipopt:>9.4f} s | {error(r_ipopt, reference):>7.1e} | {t_bvp:>7.4f} s | "
+              f"{error(r_bvp, reference):>7.1e} | {t_bvp / t_newton:>10.1f} | {t_bvp / t_ipopt:>9.1f} | "
+              f"{t_fd:>7.3f} | {ok_auto:>6}/{len(pool)} {ok_bvp:>2}/{len(pool)}", flush=True)
+        rows.append({"mode": number, "newton_s": t_newton, "newton_call_s": c_newton, "ipopt_s": t_ipopt,
+                     "solve_bvp_s": t_bvp, "ratio_newton": t_bvp / t_newton, "ratio_ipopt": t_bvp / t_ipopt})
+    print("\nintervals / degree per mode: "
+          + ", ".join(f"{n}: {p.nodes}/{p.degree}" for n, p in sorted(bistrip.MODES.items()))
+          + ". nan = that solver did not converge from the preset's guess.")
     return rows
 
 

@@ -6,8 +6,9 @@ Its state x = (κ, κ′, τ, m12, m22, N1, N2, N3) obeys the first-order system
 problem uses the paper's end conditions: κa = κb, κ′a = −κ′b, τa = ±τb, the global moments M1, M2
 vanish at the start (this fixes m12, m22 there, eq:globalmoment) and the internal force at the start is
 the applied force N0 in the crease's Frenet frame. It is transcribed by direct collocation
-(``symfold.collocation.Mesh``, arclength scaled to [0, 1] so one NLP serves every length) and solved
-by IPOPT as a feasibility problem with the bound κ ≥ max|κgi| + margin. The crease is rebuilt by
+(``symfold.collocation.Mesh``, arclength scaled to [0, 1] so one set of equations serves every length)
+and solved by damped Newton on the square collocation system (κ kept above max|κgi| + margin), or by
+IPOPT on the same equations as a constrained NLP when Newton fails. The crease is rebuilt by
 integrating the Frenet–Serret equations; the strips are narrow developable surfaces from the
 geometry pipeline, tested for mutual intersection.
 """
@@ -253,19 +254,23 @@ def uniform_state_curvature(parameters: BistripParameters) -> float:
 # the collocation NLP
 # --------------------------------------------------------------------------------------------
 @dataclass(frozen=True)
-class _Transcription:
+class _Equations:
+    """The collocation equations g(w; p) = 0 on s/L ∈ [0, 1] (symbolic, built once per mesh)."""
+
     mesh: Mesh
-    solver: object
+    w: object
+    p: object
+    g: object
+    F: object
+    length: object
     nx: int
     n_nodes: int
     n_colloc: int
-    n_constraints: int
 
 
 @lru_cache(maxsize=16)
-def _transcription(intervals: int, degree: int, scheme: str, objective_weight: float,
-                   max_iterations: int = 300) -> _Transcription:
-    """Collocation NLP on s/L ∈ [0, 1]; parameters: L, stiffnesses, geodesic data, N0, torsion sign."""
+def _equations(intervals: int, degree: int, scheme: str) -> _Equations:
+    """Collocation of eq:bvp; p = (L, stiffnesses, geodesic data, N0, torsion sign) are NLP parameters."""
     nx = 8
     mesh = Mesh(intervals=intervals, degree=degree, scheme=scheme, length=1.0)
     n_nodes, n_colloc = intervals + 1, intervals * degree
@@ -285,13 +290,126 @@ def _transcription(intervals: int, degree: int, scheme: str, objective_weight: f
     Ma = generated_bistrip.bistrip_global_moment()(xa, params, geodesic)
     bc = ca.vertcat(xa[0] - xb[0], xa[1] + xb[1], xa[2] - sign * xb[2], Ma[0], Ma[1], xa[5:8] - force0)
     g = ca.vertcat(defects, bc)
+    return _Equations(mesh, w, p, g, F, length, nx, n_nodes, n_colloc)
+
+
+@dataclass(frozen=True)
+class _Transcription:
+    mesh: Mesh
+    solver: object
+    nx: int
+    n_nodes: int
+    n_colloc: int
+    n_constraints: int
+
+
+@lru_cache(maxsize=16)
+def _transcription(intervals: int, degree: int, scheme: str, objective_weight: float,
+                   max_iterations: int = 300) -> _Transcription:
+    """IPOPT on the collocation NLP (built once per mesh and options; loads and lengths are parameters)."""
+    eq = _equations(intervals, degree, scheme)
     # a small regularisation selects the smoothest of nearby solutions (zero weight: pure feasibility)
-    objective = objective_weight * mesh.integral(F[1, :] ** 2 / length ** 2) if objective_weight else ca.SX(0)
-    nlp = {"x": w, "p": p, "f": objective, "g": g}
+    objective = (objective_weight * eq.mesh.integral(eq.F[1, :] ** 2 / eq.length ** 2) if objective_weight
+                 else ca.SX(0))
+    nlp = {"x": eq.w, "p": eq.p, "f": objective, "g": eq.g}
     options = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.max_iter": int(max_iterations),
                "ipopt.tol": 1e-10, "ipopt.acceptable_tol": 1e-7, "ipopt.mu_strategy": "adaptive"}
     solver = ca.nlpsol("bistrip", "ipopt", nlp, options)
-    return _Transcription(mesh, solver, nx, n_nodes, n_colloc, int(g.shape[0]))
+    return _Transcription(eq.mesh, solver, eq.nx, eq.n_nodes, eq.n_colloc, int(eq.g.shape[0]))
+
+
+@dataclass(frozen=True)
+class _NewtonSystem:
+    mesh: Mesh
+    residual: object  # ca.Function (w, p) -> g
+    residual_and_jacobian: object  # ca.Function (w, p) -> (g, dg/dw)
+    jacobian_indices: np.ndarray  # CCS row indices of dg/dw
+    jacobian_pointers: np.ndarray  # CCS column pointers
+    nx: int
+    n_nodes: int
+    n_colloc: int
+
+
+@lru_cache(maxsize=16)
+def _newton_system(intervals: int, degree: int, scheme: str) -> _NewtonSystem:
+    """The square collocation system and its sparse Jacobian as SX Functions (built once per mesh)."""
+    eq = _equations(intervals, degree, scheme)
+    if eq.g.shape[0] != eq.w.shape[0]:  # pragma: no cover - the transcription is square by construction
+        raise SolverError("the collocation system is not square", status="not_square")
+    jacobian = ca.jacobian(eq.g, eq.w)
+    pattern = jacobian.sparsity()
+    colind, row = pattern.get_ccs()
+    residual = ca.Function("bistrip_collocation_residual", [eq.w, eq.p], [eq.g])
+    # the Jacobian's nonzeros as one dense column (CCS order): cheap to hand to scipy's sparse LU
+    both = ca.Function("bistrip_collocation_newton", [eq.w, eq.p], [eq.g, ca.vertcat(*jacobian.nonzeros())])
+    return _NewtonSystem(eq.mesh, residual, both, np.asarray(row), np.asarray(colind), eq.nx, eq.n_nodes,
+                         eq.n_colloc)
+
+
+def _damped_newton(system: _NewtonSystem, w0, p, lower, tol=1e-10, max_iterations=60):
+    """Newton's method on g(w) = 0 with a backtracking line search on |g| that keeps w ≥ lower.
+
+    Returns (w, iterations, status); status "Solve_Succeeded" when max|g| ≤ tol.
+    """
+    from scipy.sparse import csc_matrix
+    from scipy.sparse.linalg import splu
+
+    n = w0.size
+    finite_lower = np.isfinite(lower)
+
+    # evaluate through CasADi's buffer interface: inputs and outputs are numpy arrays, no DM copies
+    arg_w, arg_p = np.zeros(n), np.ascontiguousarray(p, dtype=float)
+    out_g, out_nz = np.zeros(n), np.zeros(system.jacobian_indices.size)
+    buffer, trigger = system.residual_and_jacobian.buffer()
+    buffer.set_arg(0, memoryview(arg_w))
+    buffer.set_arg(1, memoryview(arg_p))
+    buffer.set_res(0, memoryview(out_g))
+    buffer.set_res(1, memoryview(out_nz))
+
+    def evaluate(w):
+        arg_w[:] = w
+        trigger()
+        return out_g.copy(), out_nz.copy()
+
+    w = np.array(w0, dtype=float)
+    g, nonzeros = evaluate(w)
+    norm = float(np.linalg.norm(g))
+    for iteration in range(max_iterations + 1):
+        if not np.isfinite(norm):
+            return w, iteration, "Invalid_Number_Detected"
+        if np.max(np.abs(g)) <= tol:
+            return w, iteration, "Solve_Succeeded"
+        if iteration == max_iterations:
+            break
+        matrix = csc_matrix((nonzeros, system.jacobian_indices, system.jacobian_pointers), shape=(n, n))
+        try:
+            with np.errstate(all="ignore"):
+                # natural column order: the collocation Jacobian is nearly block-banded (little fill-in)
+                step = splu(matrix, permc_spec="NATURAL").solve(-g)
+        except RuntimeError:
+            return w, iteration, "Singular_Jacobian"
+        if not np.all(np.isfinite(step)):
+            return w, iteration, "Singular_Jacobian"
+        t = 1.0
+        # the largest step keeping the bounded states (κ) inside κ ≥ lower (fraction to the boundary)
+        moving_down = finite_lower & (step < 0)
+        if np.any(moving_down):
+            room = (w[moving_down] - lower[moving_down]) / -step[moving_down]
+            t = min(1.0, 0.99 * float(np.min(room)))
+        while t > 1e-6:
+            trial = w + t * step
+            trial_g, trial_nonzeros = evaluate(trial)
+            trial_norm = float(np.linalg.norm(trial_g))
+            if np.isfinite(trial_norm) and trial_norm <= (1.0 - 1e-4 * t) * norm:
+                break
+            t *= 0.5
+        else:
+            return w, iteration, "Line_Search_Failed"
+        w, g, nonzeros, norm = trial, trial_g, trial_nonzeros, trial_norm
+    return w, max_iterations, "Maximum_Iterations_Exceeded"
+
+
+METHODS = ("auto", "newton", "ipopt")
 
 
 def _stations(mesh: Mesh, length: float):
@@ -299,56 +417,101 @@ def _stations(mesh: Mesh, length: float):
 
 
 def solve_bistrip(applied_force, torsion_ends: str = "same", parameters: BistripParameters | None = None,
-                  nodes: int = 40, degree: int = 3, scheme: str = "legendre",
+                  nodes: int = 40, degree: int = 5, scheme: str = "legendre",
                   initial_guess: InitialGuess | np.ndarray | None = None, objective_weight: float = 0.0,
-                  build_strips: bool = True, max_iterations: int = 300) -> BistripResult:
-    """Solve the bistrip BVP (eq:bvp) with N(0) = N0 in the crease frame, by collocation + IPOPT."""
+                  build_strips: bool = True, max_iterations: int = 300, method: str = "auto",
+                  tol: float = 1e-10) -> BistripResult:
+    """Solve the bistrip BVP (eq:bvp) with N(0) = N0 in the crease frame, by collocation.
+
+    ``method``: "newton" (damped Newton on the square collocation system, κ kept above its bound),
+    "ipopt" (the same equations as a constrained NLP), "auto" (Newton, then IPOPT from the same guess
+    if Newton does not converge). Both stop at max|collocation residual| ≤ ``tol`` (IPOPT: its tol).
+    """
     parameters = parameters or BistripParameters()
     applied_force = _check_force(applied_force)
     if torsion_ends not in TORSION_ENDS:
         raise SpecError("torsion_ends", f"must be 'same' or 'opposite', got {torsion_ends!r}")
     if not (isinstance(nodes, (int, np.integer)) and nodes >= 4):
         raise SpecError("nodes", f"must be an integer >= 4, got {nodes!r}")
-    tr = _transcription(int(nodes), int(degree), scheme, float(objective_weight), int(max_iterations))
+    if method not in METHODS:
+        raise SpecError("method", f"must be one of {', '.join(METHODS)}, got {method!r}")
+    if not (np.isfinite(tol) and tol > 0):
+        raise SpecError("tol", f"must be positive, got {tol!r}")
+    if objective_weight and method == "newton":
+        raise SpecError("method", "a regularised objective (objective_weight > 0) needs method 'ipopt'")
+    if objective_weight:
+        method = "ipopt"
+    eq = _equations(int(nodes), int(degree), scheme)
+    mesh = eq.mesh
     L = parameters.length
-    s_nodes, s_colloc = _stations(tr.mesh, L)
+    s_nodes, s_colloc = _stations(mesh, L)
     if isinstance(initial_guess, BistripResult):  # continuation from another solution (e.g. a coarser mesh)
         xn, xc = initial_guess.states_at(s_nodes), initial_guess.states_at(s_colloc)
     elif isinstance(initial_guess, np.ndarray):
         guess = np.asarray(initial_guess, dtype=float)
-        if guess.shape != (8, tr.n_nodes + tr.n_colloc):
-            raise SpecError("initial_guess", f"must have shape (8, {tr.n_nodes + tr.n_colloc}), got {guess.shape}")
-        xn, xc = guess[:, : tr.n_nodes], guess[:, tr.n_nodes:]
+        if guess.shape != (8, eq.n_nodes + eq.n_colloc):
+            raise SpecError("initial_guess", f"must have shape (8, {eq.n_nodes + eq.n_colloc}), got {guess.shape}")
+        xn, xc = guess[:, : eq.n_nodes], guess[:, eq.n_nodes:]
     else:
         guess_shape = initial_guess or InitialGuess()
         xn = guess_shape.states(s_nodes, parameters, applied_force)
         xc = guess_shape.states(s_colloc, parameters, applied_force)
     w0 = np.concatenate([xn.ravel(order="F"), xc.ravel(order="F")])
-    lbw = np.full((tr.nx, tr.n_nodes + tr.n_colloc), -np.inf)
+    lbw = np.full((eq.nx, eq.n_nodes + eq.n_colloc), -np.inf)
     lbw[0] = parameters.minimum_curvature
+    lower = _flatten_bounds(lbw, eq)
     p = np.concatenate([[L], parameters.vector, parameters.geodesic, applied_force,
                         [TORSION_ENDS[torsion_ends]]])
+    attempts = []
+    setup = time.perf_counter()
+    system = _newton_system(int(nodes), int(degree), scheme) if method in ("auto", "newton") else None
+    setup = time.perf_counter() - setup  # building the SX functions: once per mesh, cached, not solve time
     start = time.perf_counter()
-    sol = tr.solver(x0=w0, p=p, lbx=_flatten_bounds(lbw, tr), ubx=np.inf, lbg=0.0, ubg=0.0)
+    w = None
+    if method in ("auto", "newton"):
+        w_try, iterations, status = _damped_newton(system, w0, p, lower, tol=tol,
+                                                    max_iterations=min(int(max_iterations), 60))
+        attempts.append({"method": "newton", "status": status, "iterations": iterations,
+                         "wall_time_s": time.perf_counter() - start})
+        if status in SUCCESS:
+            w, used = w_try, "Newton"
+    if w is None and method in ("auto", "ipopt"):
+        t_build = time.perf_counter()
+        tr = _transcription(int(nodes), int(degree), scheme, float(objective_weight), int(max_iterations))
+        t0 = time.perf_counter()
+        setup += t0 - t_build
+        start += t0 - t_build
+        sol = tr.solver(x0=w0, p=p, lbx=lower, ubx=np.inf, lbg=0.0, ubg=0.0)
+        stats = tr.solver.stats()
+        status = stats.get("return_status", "unknown")
+        iterations = int(stats.get("iter_count", -1))
+        attempts.append({"method": "ipopt", "status": status, "iterations": iterations,
+                         "wall_time_s": time.perf_counter() - t0})
+        if status in SUCCESS:
+            w, used = np.array(sol["x"]).ravel(), "IPOPT"
     wall = time.perf_counter() - start
-    stats = tr.solver.stats()
-    status = stats.get("return_status", "unknown")
-    iterations = int(stats.get("iter_count", -1))
-    if status not in SUCCESS:
-        raise SolverError("the bistrip boundary-value problem did not converge", status=status,
-                          iterations=iterations,
+    if w is None:
+        raise SolverError("the bistrip boundary-value problem did not converge ("
+                          + "; ".join(f"{a['method']}: {a['status']}" for a in attempts) + ")",
+                          status=attempts[-1]["status"], iterations=attempts[-1]["iterations"],
                           hint="another initial guess (--guess-torsion, --guess-curvature), more --nodes, "
                                "or a smaller force")
-    w = np.array(sol["x"]).ravel()
-    Xn = w[: tr.nx * tr.n_nodes].reshape(tr.n_nodes, tr.nx).T
-    Xc = w[tr.nx * tr.n_nodes:].reshape(tr.n_colloc, tr.nx).T
-    info = SolverInfo(status=status, success=True, iterations=iterations, wall_time_s=wall, nodes=int(nodes),
-                      extra={"method": f"collocation ({scheme}, degree {degree}) + IPOPT",
-                             "constraint_violation": float(np.max(np.abs(np.array(sol["g"])))),
-                             "solution_vector": None})
-    info = dataclasses.replace(info, extra={k: v for k, v in info.extra.items() if v is not None})
+    residual = np.asarray(_newton_residual(int(nodes), int(degree), scheme)(w, p)).ravel()
+    Xn = w[: eq.nx * eq.n_nodes].reshape(eq.n_nodes, eq.nx).T
+    Xc = w[eq.nx * eq.n_nodes:].reshape(eq.n_colloc, eq.nx).T
+    info = SolverInfo(status=attempts[-1]["status"], success=True, iterations=attempts[-1]["iterations"],
+                      wall_time_s=wall, nodes=int(nodes),
+                      extra={"method": f"collocation ({scheme}, degree {degree}) + {used}",
+                             "constraint_violation": float(np.max(np.abs(residual))),
+                             "attempts": attempts, "tol": tol, "setup_time_s": setup})
     return assemble_result(s_nodes, Xn, applied_force, torsion_ends, parameters, info, build_strips,
-                           dense=lambda st: tr.mesh.interpolate(Xn, Xc, np.asarray(st) / L))
+                           dense=lambda st: mesh.interpolate(Xn, Xc, np.asarray(st) / L))
+
+
+@lru_cache(maxsize=16)
+def _newton_residual(intervals: int, degree: int, scheme: str):
+    eq = _equations(intervals, degree, scheme)
+    return ca.Function("bistrip_collocation_residual", [eq.w, eq.p], [eq.g])
 
 
 def _flatten_bounds(lb, tr):
@@ -390,11 +553,13 @@ def assemble_result(s, X, applied_force, torsion_ends, parameters, info, build_s
     M = global_moment(X, parameters).T
     if dense is None:
         curve = integrate_frenet(s, X[0], X[2])
+        shape_points = curve.position
     else:  # integrate on a finer grid sampled from the solution's own interpolant
         refine = 8
         fine = np.linspace(s[0], s[-1], refine * (s.size - 1) + 1)
         values = dense(fine)
         fine_curve = integrate_frenet(fine, values[0], values[2])
+        shape_points = fine_curve.position  # the shape test uses the finely sampled crease
         pick = np.arange(0, fine.size, refine)
         curve = dataclasses.replace(
             fine_curve, s=fine[pick], position=fine_curve.position[pick], tangent=fine_curve.tangent[pick],
@@ -408,7 +573,7 @@ def assemble_result(s, X, applied_force, torsion_ends, parameters, info, build_s
         "torsion_changes_sign": bool(X[2].min() < 0 < X[2].max()),
         "curvature_range": [float(X[0].min()), float(X[0].max())],
         "min_curvature_margin": float(X[0].min() - max(abs(g) for g in parameters.geodesic_curvatures)),
-        "projected_inflections": projected_inflections(curve.position),
+        "projected_inflections": projected_inflections(shape_points),
     }
     surfaces_intersect, strips = False, ()
     if build_strips:
@@ -425,21 +590,30 @@ def assemble_result(s, X, applied_force, torsion_ends, parameters, info, build_s
 # --------------------------------------------------------------------------------------------
 # shape features: S-shape (inflection of the projected crease)
 # --------------------------------------------------------------------------------------------
-def projected_inflections(points) -> int:
-    """Sign changes of the curvature of the crease projected on its best-fit plane (an S-shape has ≥ 1)."""
+def projected_inflections(points, minimum_turning: float = 0.1) -> int:
+    """Inflections of the crease projected on its best-fit plane (an S-shape has exactly one).
+
+    The projection's tangent angle θ is split into lobes of one turning direction; lobes turning by
+    less than ``minimum_turning`` (rad) are ignored (wiggles at the free ends, round-off), and the
+    inflections are the sign changes between the remaining lobes.
+    """
     points = np.asarray(points, dtype=float)
     centred = points - points.mean(axis=0)
     _, _, vt = np.linalg.svd(centred, full_matrices=False)
     xy = centred @ vt[:2].T
-    d1 = np.gradient(xy, axis=0)
-    d2 = np.gradient(d1, axis=0)
-    cross = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
-    speed = np.linalg.norm(d1, axis=1) ** 3
-    curvature = cross / np.maximum(speed, 1e-300)
-    scale = np.max(np.abs(curvature))
-    interior = curvature[2:-2]
-    significant = interior[np.abs(interior) > 1e-3 * scale]
-    return int(np.count_nonzero(np.diff(np.sign(significant)) != 0))
+    step = np.diff(xy, axis=0)
+    theta = np.unwrap(np.arctan2(step[:, 1], step[:, 0]))
+    turning = np.diff(theta)
+    if turning.size == 0:
+        return 0
+    signs = np.sign(turning)
+    lobes, start = [], 0
+    for i in range(1, turning.size + 1):
+        if i == turning.size or signs[i] != signs[start]:
+            lobes.append(float(np.sum(turning[start:i])))
+            start = i
+    kept = [np.sign(v) for v in lobes if abs(v) >= minimum_turning]
+    return int(np.count_nonzero(np.diff(kept) != 0)) if len(kept) > 1 else 0
 
 
 # --------------------------------------------------------------------------------------------
@@ -643,6 +817,7 @@ class ModePreset:
     parameters: BistripParameters
     guess: InitialGuess
     nodes: int = 40
+    degree: int = 5
 
 
 def mode_features(result: BistripResult) -> dict:
@@ -685,20 +860,23 @@ ASYMMETRIC = dataclasses.replace(BASE, geodesic_curvatures=(0.3, -0.27), length=
 #: A longer crease (about 2.1 half-turns of the unloaded crease): the ring closes over itself under load.
 LONG = dataclasses.replace(BASE, length=16.6)
 
+#: Collocation meshes (degree 5, order 10 at the mesh points) chosen by the convergence study in
+#: docs/bistrip.md: each mode's κ, τ within about 1e-9 of a 4x finer mesh, i.e. at least as accurate
+#: as solve_bvp at tol 1e-8. Modes 4-6 vary faster near the ends and need finer meshes.
 MODES = {
-    1: ModePreset(1, (-0.05, 0.0, 0.0), "same", PAPER_FEATURES[1][0], ASYMMETRIC, InitialGuess()),
-    2: ModePreset(2, (-0.08, 0.0, 0.0), "same", PAPER_FEATURES[2][0], BASE, InitialGuess()),
-    3: ModePreset(3, (0.1, 0.01, 0.0), "same", PAPER_FEATURES[3][0], ASYMMETRIC, InitialGuess()),
-    4: ModePreset(4, (-0.12, -0.01, -0.02), "same", PAPER_FEATURES[4][0], ASYMMETRIC, InitialGuess()),
+    1: ModePreset(1, (-0.05, 0.0, 0.0), "same", PAPER_FEATURES[1][0], ASYMMETRIC, InitialGuess(), nodes=12),
+    2: ModePreset(2, (-0.08, 0.0, 0.0), "same", PAPER_FEATURES[2][0], BASE, InitialGuess(), nodes=12),
+    3: ModePreset(3, (0.1, 0.01, 0.0), "same", PAPER_FEATURES[3][0], ASYMMETRIC, InitialGuess(), nodes=12),
+    4: ModePreset(4, (-0.12, -0.01, -0.02), "same", PAPER_FEATURES[4][0], ASYMMETRIC, InitialGuess(), nodes=40),
     5: ModePreset(5, (0.08, 0.0, 0.0), "same", PAPER_FEATURES[5][0], LONG, InitialGuess(), nodes=80),
     6: ModePreset(6, (0.23, 0.0, 0.02), "opposite", PAPER_FEATURES[6][0], ASYMMETRIC,
-                  InitialGuess(torsion_amplitude=0.05)),
+                  InitialGuess(torsion_amplitude=0.05), nodes=40),
 }
 
 #: Modes whose feature these presets do not reproduce, with the reason (reported, tested as xfail).
 NOT_REPRODUCED = {
-    3: "no S-shape: every mesh-converged solution found (crease of 1 to 2 half-turns, symmetric and "
-       "unequal strips, 11 initial guesses) has small torsion (|tau| < 0.25, mostly of one sign) and no "
-       "inflection of the projected crease; S-shaped candidates on coarse meshes did not survive refinement",
-    4: "no S-shape: as for mode 3 (the converged solutions have small torsion and no projected inflection)",
+    3: "no S-shape: in scans of crease length (3-14), geodesic curvatures, K, theta0 and up to 11 initial "
+       "guesses, no mesh-converged solution has exactly one projected inflection (lobes turning > 0.1 rad); "
+       "the converged solutions are C-shaped or tightly coiled (|tau| up to 3.5, several inflections)",
+    4: "no S-shape: as for mode 3 (same scans with N0 = (-0.12, -0.01, -0.02))",
 }

@@ -16,7 +16,7 @@ def mode_results():
     out = {}
     for number, preset in bistrip.MODES.items():
         out[number] = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters,
-                                            initial_guess=preset.guess, nodes=preset.nodes)
+                                            initial_guess=preset.guess, nodes=preset.nodes, degree=preset.degree)
     return out
 
 
@@ -61,6 +61,19 @@ def test_no_intersection_for_a_plain_fold_or_separated_strips():
     assert not bistrip.flanks_intersect(left, far)
 
 
+def test_projected_inflections_counts_an_s_but_not_a_c_or_end_wiggles():
+    s = np.linspace(0, 1, 401)
+
+    def curve(tangent_angle):
+        xy = np.cumsum(np.stack([np.cos(tangent_angle), np.sin(tangent_angle)], 1), 0) / s.size
+        return np.column_stack([xy, 0.01 * s])
+
+    assert bistrip.projected_inflections(curve(np.where(s < 0.5, 2 * np.pi * s, 2 * np.pi * (1 - s)))) == 1
+    assert bistrip.projected_inflections(curve(np.pi * s)) == 0
+    # a C whose first 2 % turn back by 0.02 rad: not an inflection of the shape
+    assert bistrip.projected_inflections(curve(np.pi * s - 0.03 * np.exp(-((s / 0.02) ** 2)))) == 0
+
+
 # ---- end conditions and the equations ------------------------------------------------------
 def test_end_conditions_hold(mode_results):
     for number, result in mode_results.items():
@@ -96,12 +109,50 @@ def test_mesh_convergence_order():
     values = {}
     for intervals in (5, 10, 20, 80):
         r = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=intervals,
-                                  initial_guess=preset.guess, build_strips=False)
+                                  degree=3, initial_guess=preset.guess, build_strips=False)
         values[intervals] = np.array([r.curvature[0], np.interp(station, r.s, r.curvature), r.m12[0]])
     errors = [np.max(np.abs(values[n] - values[80])) for n in (5, 10, 20)]
     orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
     assert np.all(orders > 5.0), orders
     assert errors[-1] < 1e-7
+
+
+def test_mesh_convergence_order_degree_5():
+    """Degree-5 Gauss-Legendre (the presets' scheme): observed order about 7.7-8.1 on 4, 6, 8 intervals
+    (theory 2d = 10 at the mesh points, pre-asymptotic); below ~3e-10 the error is at the floor set by
+    the conditioning of the system (residual 1e-13), which is why 12 intervals suffice for modes 1-3."""
+    preset = SMALL
+    values = {}
+    for intervals in (4, 6, 8, 64):
+        r = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=intervals, degree=5,
+                                  initial_guess=preset.guess, build_strips=False, tol=1e-12)
+        values[intervals] = np.array([r.curvature[0], r.m12[0], r.m22[0]])
+    errors = np.array([np.max(np.abs(values[n] - values[64])) for n in (4, 6, 8)])
+    orders = np.log(errors[:-1] / errors[1:]) / np.log(np.array([6 / 4, 8 / 6]))
+    assert np.all(orders > 7.0) and np.all(orders < 11.0), orders
+    assert errors[-1] < 1e-8
+
+
+def test_newton_and_ipopt_find_the_same_solution():
+    """The two solvers of the same collocation equations agree (Newton is the default path)."""
+    preset = bistrip.MODES[1]
+    common = dict(nodes=preset.nodes, degree=preset.degree, initial_guess=preset.guess, build_strips=False)
+    newton = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, method="newton", **common)
+    ipopt = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, method="ipopt", **common)
+    assert "Newton" in newton.solver.extra["method"] and "IPOPT" in ipopt.solver.extra["method"]
+    difference = bistrip.compare(newton, ipopt)
+    assert difference["max_curvature_difference"] < 1e-8
+    assert difference["max_torsion_difference"] < 1e-8
+    assert newton.solver.extra["constraint_violation"] <= 1e-10
+
+
+def test_newton_failure_carries_status_and_bad_method_is_named():
+    with pytest.raises(SolverError) as info:
+        bistrip.solve_bistrip(bistrip.MODES[4].force, "same", SMALL.parameters, max_iterations=1, method="newton",
+                              initial_guess=bistrip.InitialGuess(torsion=0.2))
+    assert info.value.status == "Maximum_Iterations_Exceeded"
+    with pytest.raises(SpecError, match="method"):
+        bistrip.solve_bistrip(SMALL.force, "same", SMALL.parameters, method="bisection")
 
 
 def test_agrees_with_solve_bvp_modes_1_and_2(mode_results):
@@ -168,7 +219,7 @@ def test_admissibility_check_names_the_station():
 
 def test_ipopt_failure_carries_status():
     with pytest.raises(SolverError) as info:
-        bistrip.solve_bistrip(bistrip.MODES[4].force, "same", SMALL.parameters, max_iterations=1,
+        bistrip.solve_bistrip(bistrip.MODES[4].force, "same", SMALL.parameters, max_iterations=1, method="ipopt",
                               initial_guess=bistrip.InitialGuess(torsion=0.2))
     assert info.value.status == "Maximum_Iterations_Exceeded"
 

@@ -18,7 +18,9 @@ Solve the bistrip boundary-value problem (eq:bvp) for the crease of a curved-cre
 as two anisotropic Kirchhoff rods (the strips) sharing the crease: state (kappa, kappa', tau, m12, m22,
 N1, N2, N3) with the right-hand side derived symbolically from Appendix B, end conditions
 kappa_a = kappa_b, kappa'_a = -kappa'_b, tau_a = +-tau_b, M1 = M2 = 0 at the start, and the applied force
-N0 = (N1, N2, N3) at the start in the crease's Frenet frame (n, b, t). Direct collocation + IPOPT.
+N0 = (N1, N2, N3) at the start in the crease's Frenet frame (n, b, t). Direct collocation (Gauss-Legendre,
+degree 5 by default), solved by damped Newton on the square collocation system with kappa kept above
+max|kappa_g|; if Newton fails, by IPOPT on the same equations as a constrained NLP (--method).
 
   symfold bistrip --mode 3 --plot mode3.png --json
   symfold bistrip --force 0.1,0.01,0 --torsion-ends same --length 15 --geodesic-curvatures 0.3,-0.3
@@ -60,7 +62,11 @@ def add_arguments(parser):
     parser.add_argument("--strip-width", type=float, default=None, help="generator length of the narrow strips")
     parser.add_argument("--nodes", type=int, default=None,
                         help="collocation intervals (default: the preset's, else 40)")
-    parser.add_argument("--degree", type=int, default=3, help="collocation degree (default 3)")
+    parser.add_argument("--degree", type=int, default=None,
+                        help="collocation degree (Gauss-Legendre; default: the preset's, else 5)")
+    parser.add_argument("--method", choices=("auto", "newton", "ipopt"), default="auto",
+                        help="Newton on the collocation equations, IPOPT on the same equations as a "
+                             "constrained NLP, or auto: Newton, then IPOPT if Newton fails (default)")
     parser.add_argument("--guess-curvature", type=float, default=None, help="initial guess: mean curvature")
     parser.add_argument("--guess-torsion", type=float, default=None, help="initial guess: mean torsion")
     parser.add_argument("--guess-torsion-amplitude", type=float, default=None,
@@ -191,7 +197,11 @@ def run(args) -> int:
     from symfold import bistrip
 
     force, ends, parameters, guess, nodes = configure(args)
-    result = bistrip.solve_bistrip(force, ends, parameters, nodes=nodes, degree=args.degree, initial_guess=guess)
+    degree = args.degree
+    if degree is None:
+        degree = bistrip.MODES[args.mode].degree if args.mode in bistrip.MODES else 5
+    result = bistrip.solve_bistrip(force, ends, parameters, nodes=nodes, degree=degree, initial_guess=guess,
+                                   method=args.method)
     comparison = None
     if args.check_scipy:
         # started from the collocation solution: solve_bvp then checks it on its own adaptive mesh
@@ -210,7 +220,8 @@ def run(args) -> int:
     info = result.solver
     print(f"bistrip: N0 = {result.applied_force}, torsion ends {ends}, length {parameters.length:.6g}, "
           f"kg = {parameters.geodesic_curvatures}")
-    print(f"  solver: {info.status}, {info.iterations} iterations, {info.wall_time_s:.3f} s, {info.nodes} intervals")
+    print(f"  solver: {info.extra.get('method', '')}: {info.status}, {info.iterations} iterations, "
+          f"{info.wall_time_s:.3f} s, {info.nodes} intervals")
     for key, value in _summary(result).items():
         print(f"  {key}: {value}")
     if comparison is not None:
@@ -231,22 +242,23 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     for number in progress(sorted(bistrip.MODES), desc="bistrip modes", enabled=show_progress):
         preset = bistrip.MODES[number]
         result = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters,
-                                       initial_guess=preset.guess, nodes=preset.nodes)
+                                       initial_guess=preset.guess, nodes=preset.nodes, degree=preset.degree)
         features = bistrip.mode_features(result)
         met = bistrip.feature_check(number, features)
         results.append(result)
         rows.append(f"| {number} | {preset.force} | {preset.torsion_ends} | {preset.paper_feature} | "
                     f"{features['torsion_min']:.3g} .. {features['torsion_max']:.3g} | "
                     f"{features['projected_inflections']} | {'yes' if result.surfaces_intersect else 'no'} | "
-                    f"{'reproduced' if met else 'NOT reproduced'} | {result.solver.iterations} / "
+                    f"{'reproduced' if met else 'NOT reproduced'} | "
+                    f"{result.solver.extra.get('method', '').split(' + ')[-1]}, {result.solver.iterations} it., "
                     f"{result.solver.wall_time_s:.2f} s |")
         data[f"mode{number}"] = {"features": features, "reproduced": met, "solver": result.solver.to_dict()}
     comparison = {}
     for number in (1, 2):
         preset = bistrip.MODES[number]
         reference = bistrip.solve_bistrip_scipy(preset.force, preset.torsion_ends, preset.parameters,
-                                                initial_guess=preset.guess, nodes=preset.nodes,
-                                                stations=results[number - 1].s)
+                                                initial_guess=preset.guess, nodes=max(preset.nodes, 40),
+                                                stations=results[number - 1].s, tol=1e-9)
         comparison[f"mode{number}"] = bistrip.compare(results[number - 1], reference)
     outdir = Path(outdir)
     plot_results(results, [f"mode {n}" for n in sorted(bistrip.MODES)], outdir / "bistrip_modes.png")
@@ -257,7 +269,7 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
         "are not given by the paper) are documented in docs/bistrip.md.",
         "",
         "| mode | N0 | tau ends | paper's feature | tau range | projected inflections | surfaces intersect | "
-        "feature | IPOPT iterations / time |",
+        "feature | solver, iterations, time |",
         "|---|---|---|---|---|---|---|---|---|",
         *rows,
         "",
