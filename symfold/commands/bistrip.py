@@ -2,11 +2,10 @@
 from __future__ import annotations
 
 import json
-import os
-import shutil
-import tempfile
 import time
 from pathlib import Path
+
+from symfold.atomic import write_atomically
 
 import numpy as np
 
@@ -125,17 +124,6 @@ def configure(args):
     return force, ends, parameters, guess, nodes
 
 
-def _write_atomically(path: Path, writer):
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(suffix=path.suffix, dir=path.parent)
-    os.close(fd)
-    try:
-        writer(Path(tmp))
-        shutil.move(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
 
 
 def _draw_mode(fig, grid_spec, result, title):
@@ -181,7 +169,7 @@ def plot_results(results, titles, path: Path):
         fig.savefig(target, dpi=110, format="png")
         plt.close(fig)
 
-    _write_atomically(path, draw)
+    write_atomically(path, draw)
 
 
 def _summary(result):
@@ -261,7 +249,7 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
                                                 stations=results[number - 1].s, tol=1e-9)
         comparison[f"mode{number}"] = bistrip.compare(results[number - 1], reference)
     outdir = Path(outdir)
-    plot_results(results, [f"mode {n}" for n in sorted(bistrip.MODES)], outdir / "bistrip_modes.png")
+    plot_results(results, [f"mode {n}" for n in sorted(bistrip.MODES)], outdir / "bistrip" / "bistrip_modes.png")
     lines = [
         "Bistrip model (Section 4, Appendix B): the right-hand side is derived symbolically (derivations/bistrip.py; "
         "the printed eq:creasemomentprojection has the crease spring's sign reversed and needs equal strip "
@@ -277,10 +265,10 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
             f"mode {k[-1]}: max |dκ| = {v['max_curvature_difference']:.2g}, max |dτ| = {v['max_torsion_difference']:.2g}"
             for k, v in comparison.items()) + ".",
         "",
-        "![bistrip modes](bistrip_modes.png)",
+        "Figure: `bistrip/bistrip_modes.png` (the six modes of Fig. 6: crease, strips, κ(s) and τ(s)).",
     ]
     return {"title": "Bistrip model: large-deformation modes (Fig. 6)", "markdown": "\n".join(lines),
-            "files": ["bistrip_modes.png"], "modes": data, "scipy_comparison": comparison,
+            "files": ["bistrip/bistrip_modes.png"], "modes": data, "scipy_comparison": comparison,
             "compute_seconds": round(time.perf_counter() - start, 2)}
 
 
