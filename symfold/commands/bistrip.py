@@ -138,6 +138,8 @@ def _draw_mode(fig, grid_spec, result, title):
     centre = xyz.mean(axis=0)
     for setter, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre):
         setter(c - span, c + span)
+    ax.set_box_aspect((1, 1, 1), zoom=1.45)  # equal scales; fill the panel
+    ax.view_init(elev=28, azim=-60)
     ax.set_axis_off()
     flag = " — surfaces intersect" if result.surfaces_intersect else ""
     ax.set_title(f"{title}\nN0 = {tuple(result.applied_force)}, τ ends {result.torsion_ends}{flag}", fontsize=8)
