@@ -831,7 +831,7 @@ def mode_features(result: BistripResult) -> dict:
         "torsion_changes_sign": bool(tau.min() < -1e-6 * scale and tau.max() > 1e-6 * scale),
         "torsion_free": bool(np.max(np.abs(tau)) < 1e-6 * scale),
         "projected_inflections": int(result.report["projected_inflections"]),
-        "s_shaped": bool(result.report["projected_inflections"] >= 1),
+        "s_shaped": bool(result.report["projected_inflections"] == 1),  # an S: exactly one inflection
         "surfaces_intersect": bool(result.surfaces_intersect),
         "max_relative_curvature_change": float(np.max(np.abs(kappa - reference)) / scale),
         "small_deformation": bool(np.max(np.abs(kappa - reference)) / scale < 0.1),
@@ -863,20 +863,28 @@ LONG = dataclasses.replace(BASE, length=16.6)
 #: Collocation meshes (degree 5, order 10 at the mesh points) chosen by the convergence study in
 #: docs/bistrip.md: each mode's κ, τ within about 1e-9 of a 4x finer mesh, i.e. at least as accurate
 #: as solve_bvp at tol 1e-8. Modes 4-6 vary faster near the ends and need finer meshes.
+#: Modes 3 and 4 (S-shapes) need a softer crease spring with a positive rest angle: found by a scan
+#: over length, κg, K, θ0 and initial guesses (docs/bistrip.md). With K = 1, θ0 = −π/2 every
+#: mesh-converged solution found was C-shaped or coiled; continuation from these sets towards those
+#: values loses the single inflection.
+S_SHAPE_MODE3 = dataclasses.replace(BASE, length=8.733431266, geodesic_curvatures=(0.3109943908, -0.2743455588),
+                                    crease_stiffness=0.4811352373, crease_rest_angle=0.7285256409)
+S_SHAPE_MODE4 = dataclasses.replace(BASE, length=9.248093331, geodesic_curvatures=(0.2870903931, -0.2511442750),
+                                    crease_stiffness=0.3210210157, crease_rest_angle=2.865976522)
+
 MODES = {
     1: ModePreset(1, (-0.05, 0.0, 0.0), "same", PAPER_FEATURES[1][0], ASYMMETRIC, InitialGuess(), nodes=12),
     2: ModePreset(2, (-0.08, 0.0, 0.0), "same", PAPER_FEATURES[2][0], BASE, InitialGuess(), nodes=12),
-    3: ModePreset(3, (0.1, 0.01, 0.0), "same", PAPER_FEATURES[3][0], ASYMMETRIC, InitialGuess(), nodes=12),
-    4: ModePreset(4, (-0.12, -0.01, -0.02), "same", PAPER_FEATURES[4][0], ASYMMETRIC, InitialGuess(), nodes=40),
+    3: ModePreset(3, (0.1, 0.01, 0.0), "same", PAPER_FEATURES[3][0], S_SHAPE_MODE3,
+                  InitialGuess(curvature=1.0224658398 * uniform_state_curvature(S_SHAPE_MODE3),
+                               curvature_amplitude=-0.1319414959, torsion=0.2053533200), nodes=48),
+    4: ModePreset(4, (-0.12, -0.01, -0.02), "same", PAPER_FEATURES[4][0], S_SHAPE_MODE4,
+                  InitialGuess(curvature=0.9 * uniform_state_curvature(S_SHAPE_MODE4), curvature_amplitude=-0.15,
+                               torsion=-0.2, torsion_amplitude=-0.3), nodes=48),
     5: ModePreset(5, (0.08, 0.0, 0.0), "same", PAPER_FEATURES[5][0], LONG, InitialGuess(), nodes=80),
     6: ModePreset(6, (0.23, 0.0, 0.02), "opposite", PAPER_FEATURES[6][0], ASYMMETRIC,
                   InitialGuess(torsion_amplitude=0.05), nodes=40),
 }
 
 #: Modes whose feature these presets do not reproduce, with the reason (reported, tested as xfail).
-NOT_REPRODUCED = {
-    3: "no S-shape: in scans of crease length (3-14), geodesic curvatures, K, theta0 and up to 11 initial "
-       "guesses, no mesh-converged solution has exactly one projected inflection (lobes turning > 0.1 rad); "
-       "the converged solutions are C-shaped or tightly coiled (|tau| up to 3.5, several inflections)",
-    4: "no S-shape: as for mode 3 (same scans with N0 = (-0.12, -0.01, -0.02))",
-}
+NOT_REPRODUCED: dict = {}

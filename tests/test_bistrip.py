@@ -244,3 +244,20 @@ def test_cli_errors_are_clear(capsys):
     assert "force" in json.loads(capsys.readouterr().out)["message"]
     assert main(["bistrip", "--force", "0.1,0,0", "--geodesic-curvatures", "0.3,0.3"]) == 2
     assert "alpha1 = alpha2" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("number", [3, 4])
+def test_s_shapes_are_mesh_converged(number):
+    """Modes 3 and 4 keep exactly one projected inflection, and the same crease, on a mesh twice as fine."""
+    preset = bistrip.MODES[number]
+    results = [bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=n,
+                                     degree=preset.degree, initial_guess=preset.guess)
+               for n in (preset.nodes // 2, preset.nodes)]
+    assert [bistrip.mode_features(r)["projected_inflections"] for r in results] == [1, 1]
+    coarse, fine = results
+    # the coarse mesh points are every other fine mesh point: compare there, no interpolation
+    assert np.allclose(fine.s[::2], coarse.s)
+    difference = max(np.max(np.abs(getattr(coarse, name) - getattr(fine, name)[::2])) for name in ("curvature", "torsion"))
+    assert difference < 1e-7  # measured ~1e-9 (degree 5); the order-8 study bounds the coarse error
+    assert fine.torsion.min() < 0 < fine.torsion.max()
