@@ -877,7 +877,7 @@ MODES = {
     2: ModePreset(2, (-0.08, 0.0, 0.0), "same", PAPER_FEATURES[2][0], BASE, InitialGuess(), nodes=12),
     3: ModePreset(3, (0.1, 0.01, 0.0), "same", PAPER_FEATURES[3][0], S_SHAPE_MODE3,
                   InitialGuess(curvature=1.0224658398 * uniform_state_curvature(S_SHAPE_MODE3),
-                               curvature_amplitude=-0.1319414959, torsion=0.2053533200), nodes=48),
+                               curvature_amplitude=-0.1319414959, torsion=0.2053533200), nodes=24),
     4: ModePreset(4, (-0.12, -0.01, -0.02), "same", PAPER_FEATURES[4][0], S_SHAPE_MODE4,
                   InitialGuess(curvature=0.9 * uniform_state_curvature(S_SHAPE_MODE4), curvature_amplitude=-0.15,
                                torsion=-0.2, torsion_amplitude=-0.3), nodes=48),

@@ -253,7 +253,7 @@ def test_s_shapes_are_mesh_converged(number):
     preset = bistrip.MODES[number]
     results = [bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=n,
                                      degree=preset.degree, initial_guess=preset.guess)
-               for n in (preset.nodes // 2, preset.nodes)]
+               for n in (preset.nodes, 2 * preset.nodes)]
     assert [bistrip.mode_features(r)["projected_inflections"] for r in results] == [1, 1]
     coarse, fine = results
     # the coarse mesh points are every other fine mesh point: compare there, no interpolation
