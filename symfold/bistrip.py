@@ -7,8 +7,8 @@ problem uses the paper's end conditions: κa = κb, κ′a = −κ′b, τa = ±
 vanish at the start (this fixes m12, m22 there, eq:globalmoment) and the internal force at the start is
 the applied force N0 in the crease's Frenet frame. It is transcribed by direct collocation
 (``symfold.collocation.Mesh``, arclength scaled to [0, 1] so one set of equations serves every length)
-and solved by damped Newton on the square collocation system (κ kept above max|κgi| + margin), or by
-IPOPT on the same equations as a constrained NLP when Newton fails. The crease is rebuilt by
+and solved by IPOPT as a constrained NLP (κ ≥ max|κgi| + margin as bounds, zero objective); damped
+Newton on the same square system is the second solver (``method="newton"``, or "auto" as a fallback). The crease is rebuilt by
 integrating the Frenet–Serret equations; the strips are narrow developable surfaces from the
 geometry pipeline, tested for mutual intersection.
 """
@@ -303,17 +303,48 @@ class _Transcription:
     n_constraints: int
 
 
+HESSIANS = ("zero", "exact")
+
+#: IPOPT settings for the square collocation system (measured in docs/bistrip.md, "Why these settings"):
+#: * ``max_soc = 0``: second-order corrections, computed where the Jacobian is nearly singular (far
+#:   guesses), were cut by the fraction-to-boundary rule to steps of ~1e-7 and sent IPOPT into
+#:   restoration (mode 4 failed from its preset guess; converges in 10 iterations without them);
+#: * ``theta_max_fact = 1``: with a zero objective the filter accepts a step that raises the constraint
+#:   violation whenever the barrier term decreases; capping the violation at max(1, θ0) stops the
+#:   drift (modes 3 and 6 failed without it);
+#: * ``mumps_scaling = 0``: MUMPS's default scaling degraded the factorisation (as for buckling.py).
+IPOPT_OPTIONS = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.tol": 1e-10,
+                 "ipopt.acceptable_tol": 1e-7, "ipopt.mu_strategy": "monotone", "ipopt.mu_init": 0.1,
+                 "ipopt.max_soc": 0, "ipopt.theta_max_fact": 1.0, "ipopt.mumps_scaling": 0}
+
+
+def _zero_hessian(eq: _Equations) -> ca.Function:
+    """A structurally empty Lagrangian Hessian for the zero-objective collocation NLP.
+
+    The NLP is square (as many equations as unknowns) with a zero objective, so IPOPT's primal step
+    solves J dw = −g whatever the Hessian block of its KKT matrix; at a solution with inactive bounds
+    the multipliers of J^T λ = z vanish, so the exact Hessian Σ λi ∇²gi is zero there as well. Leaving
+    it out halves the cost of an iteration (docs/bistrip.md) and changes no iterate's primal part.
+    """
+    n = int(eq.w.shape[0])
+    lam_f, lam_g = ca.SX.sym("lam_f"), ca.SX.sym("lam_g", int(eq.g.shape[0]))
+    return ca.Function("nlp_hess_l", [eq.w, eq.p, lam_f, lam_g], [ca.SX(n, n)],
+                       ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])
+
+
 @lru_cache(maxsize=16)
 def _transcription(intervals: int, degree: int, scheme: str, objective_weight: float,
-                   max_iterations: int = 300) -> _Transcription:
+                   max_iterations: int = 300, hessian: str = "zero", tol: float = 1e-10) -> _Transcription:
     """IPOPT on the collocation NLP (built once per mesh and options; loads and lengths are parameters)."""
     eq = _equations(intervals, degree, scheme)
     # a small regularisation selects the smoothest of nearby solutions (zero weight: pure feasibility)
     objective = (objective_weight * eq.mesh.integral(eq.F[1, :] ** 2 / eq.length ** 2) if objective_weight
                  else ca.SX(0))
     nlp = {"x": eq.w, "p": eq.p, "f": objective, "g": eq.g}
-    options = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.max_iter": int(max_iterations),
-               "ipopt.tol": 1e-10, "ipopt.acceptable_tol": 1e-7, "ipopt.mu_strategy": "adaptive"}
+    options = dict(IPOPT_OPTIONS, **{"ipopt.max_iter": int(max_iterations), "ipopt.tol": float(tol),
+                                     "ipopt.acceptable_tol": max(float(tol), 1e-7)})
+    if hessian == "zero" and not objective_weight:
+        options["hess_lag"] = _zero_hessian(eq)
     solver = ca.nlpsol("bistrip", "ipopt", nlp, options)
     return _Transcription(eq.mesh, solver, eq.nx, eq.n_nodes, eq.n_colloc, int(eq.g.shape[0]))
 
@@ -409,7 +440,7 @@ def _damped_newton(system: _NewtonSystem, w0, p, lower, tol=1e-10, max_iteration
     return w, max_iterations, "Maximum_Iterations_Exceeded"
 
 
-METHODS = ("auto", "newton", "ipopt")
+METHODS = ("ipopt", "newton", "auto")
 
 
 def _stations(mesh: Mesh, length: float):
@@ -419,13 +450,15 @@ def _stations(mesh: Mesh, length: float):
 def solve_bistrip(applied_force, torsion_ends: str = "same", parameters: BistripParameters | None = None,
                   nodes: int = 40, degree: int = 5, scheme: str = "legendre",
                   initial_guess: InitialGuess | np.ndarray | None = None, objective_weight: float = 0.0,
-                  build_strips: bool = True, max_iterations: int = 300, method: str = "auto",
-                  tol: float = 1e-10) -> BistripResult:
+                  build_strips: bool = True, max_iterations: int = 300, method: str = "ipopt",
+                  tol: float = 1e-10, hessian: str = "zero") -> BistripResult:
     """Solve the bistrip BVP (eq:bvp) with N(0) = N0 in the crease frame, by collocation.
 
-    ``method``: "newton" (damped Newton on the square collocation system, κ kept above its bound),
-    "ipopt" (the same equations as a constrained NLP), "auto" (Newton, then IPOPT from the same guess
-    if Newton does not converge). Both stop at max|collocation residual| ≤ ``tol`` (IPOPT: its tol).
+    ``method``: "ipopt" (default: the collocation equations as a constrained NLP, κ ≥ max|κgi| +
+    margin as bounds), "newton" (damped Newton on the same square system, κ kept above its bound),
+    "auto" (IPOPT, then Newton from the same guess if IPOPT does not converge). Both stop at
+    max|collocation residual| ≤ ``tol`` (IPOPT: its tol). ``hessian``: "zero" (see _zero_hessian) or
+    "exact" (CasADi's exact Lagrangian Hessian; always used with ``objective_weight`` > 0).
     """
     parameters = parameters or BistripParameters()
     applied_force = _check_force(applied_force)
@@ -435,12 +468,16 @@ def solve_bistrip(applied_force, torsion_ends: str = "same", parameters: Bistrip
         raise SpecError("nodes", f"must be an integer >= 4, got {nodes!r}")
     if method not in METHODS:
         raise SpecError("method", f"must be one of {', '.join(METHODS)}, got {method!r}")
+    if hessian not in HESSIANS:
+        raise SpecError("hessian", f"must be one of {', '.join(HESSIANS)}, got {hessian!r}")
     if not (np.isfinite(tol) and tol > 0):
         raise SpecError("tol", f"must be positive, got {tol!r}")
+    if not (isinstance(max_iterations, (int, np.integer)) and max_iterations >= 1):
+        raise SpecError("max_iterations", f"must be a positive integer, got {max_iterations!r}")
     if objective_weight and method == "newton":
         raise SpecError("method", "a regularised objective (objective_weight > 0) needs method 'ipopt'")
     if objective_weight:
-        method = "ipopt"
+        method, hessian = "ipopt", "exact"
     eq = _equations(int(nodes), int(degree), scheme)
     mesh = eq.mesh
     L = parameters.length
@@ -462,34 +499,32 @@ def solve_bistrip(applied_force, torsion_ends: str = "same", parameters: Bistrip
     lower = _flatten_bounds(lbw, eq)
     p = np.concatenate([[L], parameters.vector, parameters.geodesic, applied_force,
                         [TORSION_ENDS[torsion_ends]]])
-    attempts = []
-    setup = time.perf_counter()
-    system = _newton_system(int(nodes), int(degree), scheme) if method in ("auto", "newton") else None
-    setup = time.perf_counter() - setup  # building the SX functions: once per mesh, cached, not solve time
-    start = time.perf_counter()
-    w = None
-    if method in ("auto", "newton"):
-        w_try, iterations, status = _damped_newton(system, w0, p, lower, tol=tol,
-                                                    max_iterations=min(int(max_iterations), 60))
-        attempts.append({"method": "newton", "status": status, "iterations": iterations,
-                         "wall_time_s": time.perf_counter() - start})
-        if status in SUCCESS:
-            w, used = w_try, "Newton"
-    if w is None and method in ("auto", "ipopt"):
+    order = {"ipopt": ("ipopt",), "newton": ("newton",), "auto": ("ipopt", "newton")}[method]
+    attempts, setup, wall, w, used = [], 0.0, 0.0, None, ""
+    for attempt in order:
         t_build = time.perf_counter()
-        tr = _transcription(int(nodes), int(degree), scheme, float(objective_weight), int(max_iterations))
-        t0 = time.perf_counter()
-        setup += t0 - t_build
-        start += t0 - t_build
-        sol = tr.solver(x0=w0, p=p, lbx=lower, ubx=np.inf, lbg=0.0, ubg=0.0)
-        stats = tr.solver.stats()
-        status = stats.get("return_status", "unknown")
-        iterations = int(stats.get("iter_count", -1))
-        attempts.append({"method": "ipopt", "status": status, "iterations": iterations,
-                         "wall_time_s": time.perf_counter() - t0})
+        if attempt == "ipopt":  # SX functions and the nlpsol are built once per mesh and cached
+            tr = _transcription(int(nodes), int(degree), scheme, float(objective_weight), int(max_iterations),
+                                hessian, float(tol))
+        else:
+            system = _newton_system(int(nodes), int(degree), scheme)
+        start = time.perf_counter()
+        setup += start - t_build
+        if attempt == "ipopt":
+            sol = tr.solver(x0=w0, p=p, lbx=lower, ubx=np.inf, lbg=0.0, ubg=0.0)
+            stats = tr.solver.stats()
+            status = stats.get("return_status", "unknown")
+            iterations = int(stats.get("iter_count", -1))
+            w_try = np.array(sol["x"]).ravel()
+        else:
+            w_try, iterations, status = _damped_newton(system, w0, p, lower, tol=tol,
+                                                        max_iterations=min(int(max_iterations), 60))
+        elapsed = time.perf_counter() - start
+        wall += elapsed
+        attempts.append({"method": attempt, "status": status, "iterations": iterations, "wall_time_s": elapsed})
         if status in SUCCESS:
-            w, used = np.array(sol["x"]).ravel(), "IPOPT"
-    wall = time.perf_counter() - start
+            w, used = w_try, {"ipopt": f"IPOPT ({hessian} Hessian)", "newton": "Newton"}[attempt]
+            break
     if w is None:
         raise SolverError("the bistrip boundary-value problem did not converge ("
                           + "; ".join(f"{a['method']}: {a['status']}" for a in attempts) + ")",
@@ -497,12 +532,16 @@ def solve_bistrip(applied_force, torsion_ends: str = "same", parameters: Bistrip
                           hint="another initial guess (--guess-torsion, --guess-curvature), more --nodes, "
                                "or a smaller force")
     residual = np.asarray(_newton_residual(int(nodes), int(degree), scheme)(w, p)).ravel()
+    violation = float(np.max(np.abs(residual)))
+    if not violation <= max(100 * tol, 1e-7):  # IPOPT's acceptable level at most; never a loose shape
+        raise SolverError(f"the solver reported {attempts[-1]['status']} but the collocation residual is "
+                          f"{violation:.3g}", status="residual_too_large", iterations=attempts[-1]["iterations"])
     Xn = w[: eq.nx * eq.n_nodes].reshape(eq.n_nodes, eq.nx).T
     Xc = w[eq.nx * eq.n_nodes:].reshape(eq.n_colloc, eq.nx).T
     info = SolverInfo(status=attempts[-1]["status"], success=True, iterations=attempts[-1]["iterations"],
                       wall_time_s=wall, nodes=int(nodes),
                       extra={"method": f"collocation ({scheme}, degree {degree}) + {used}",
-                             "constraint_violation": float(np.max(np.abs(residual))),
+                             "constraint_violation": violation,
                              "attempts": attempts, "tol": tol, "setup_time_s": setup})
     return assemble_result(s_nodes, Xn, applied_force, torsion_ends, parameters, info, build_strips,
                            dense=lambda st: mesh.interpolate(Xn, Xc, np.asarray(st) / L))

@@ -133,17 +133,58 @@ def test_mesh_convergence_order_degree_5():
     assert errors[-1] < 1e-8
 
 
-def test_newton_and_ipopt_find_the_same_solution():
-    """The two solvers of the same collocation equations agree (Newton is the default path)."""
-    preset = bistrip.MODES[1]
+def test_every_preset_is_solved_by_ipopt_from_its_guess(mode_results):
+    """The default path is IPOPT on the constrained NLP, with no fallback, for all six modes of Fig. 6."""
+    for number, result in mode_results.items():
+        assert "IPOPT" in result.solver.extra["method"], number
+        assert [a["method"] for a in result.solver.extra["attempts"]] == ["ipopt"], number
+        assert result.solver.status == "Solve_Succeeded", number
+        assert result.solver.extra["constraint_violation"] <= 1e-9, number
+
+
+@pytest.mark.parametrize("number", [1, 4, 6])
+def test_newton_and_ipopt_find_the_same_solution(mode_results, number):
+    """The two solvers of the same collocation equations agree (IPOPT is the default path); mode 4
+    is the far-guess case that needs IPOPT without second-order corrections."""
+    preset = bistrip.MODES[number]
     common = dict(nodes=preset.nodes, degree=preset.degree, initial_guess=preset.guess, build_strips=False)
     newton = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, method="newton", **common)
-    ipopt = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, method="ipopt", **common)
-    assert "Newton" in newton.solver.extra["method"] and "IPOPT" in ipopt.solver.extra["method"]
+    ipopt = mode_results[number]
+    assert "Newton" in newton.solver.extra["method"]
     difference = bistrip.compare(newton, ipopt)
     assert difference["max_curvature_difference"] < 1e-8
     assert difference["max_torsion_difference"] < 1e-8
     assert newton.solver.extra["constraint_violation"] <= 1e-10
+
+
+def test_zero_and_exact_hessian_give_the_same_iterates():
+    """The square zero-objective NLP's primal steps do not depend on the Hessian block: IPOPT with the
+    structurally empty Hessian and with CasADi's exact one take the same number of iterations to the
+    same solution (modes 3 and 6: 9 and 10 iterations from their guesses)."""
+    for number in (3, 6):
+        preset = bistrip.MODES[number]
+        common = dict(nodes=preset.nodes, degree=preset.degree, initial_guess=preset.guess, build_strips=False)
+        zero, exact = (bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, hessian=h,
+                                             **common) for h in ("zero", "exact"))
+        assert "zero Hessian" in zero.solver.extra["method"] and "exact Hessian" in exact.solver.extra["method"]
+        assert zero.solver.iterations == exact.solver.iterations, number
+        difference = bistrip.compare(zero, exact)
+        assert difference["max_curvature_difference"] < 1e-9, number
+        assert difference["max_torsion_difference"] < 1e-9, number
+
+
+def test_auto_falls_back_to_newton_after_an_ipopt_failure():
+    """From a guess twice as curved as the unloaded ring (one of the benchmark's pool), IPOPT does not
+    converge on mode 3's problem and damped Newton does (15 iterations): "auto" returns Newton's."""
+    preset = bistrip.MODES[3]
+    k = bistrip.uniform_state_curvature(preset.parameters)
+    guess = bistrip.InitialGuess(curvature=2 * k, torsion=0.5 * k)
+    result = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=preset.nodes,
+                                   initial_guess=guess, build_strips=False, method="auto", max_iterations=40)
+    attempts = result.solver.extra["attempts"]
+    assert [a["method"] for a in attempts] == ["ipopt", "newton"]
+    assert attempts[0]["status"] == "Maximum_Iterations_Exceeded"
+    assert "Newton" in result.solver.extra["method"]
 
 
 def test_newton_failure_carries_status_and_bad_method_is_named():
@@ -153,6 +194,8 @@ def test_newton_failure_carries_status_and_bad_method_is_named():
     assert info.value.status == "Maximum_Iterations_Exceeded"
     with pytest.raises(SpecError, match="method"):
         bistrip.solve_bistrip(SMALL.force, "same", SMALL.parameters, method="bisection")
+    with pytest.raises(SpecError, match="hessian"):
+        bistrip.solve_bistrip(SMALL.force, "same", SMALL.parameters, hessian="bfgs")
 
 
 def test_agrees_with_solve_bvp_modes_1_and_2(mode_results):

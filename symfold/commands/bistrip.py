@@ -18,8 +18,9 @@ as two anisotropic Kirchhoff rods (the strips) sharing the crease: state (kappa,
 N1, N2, N3) with the right-hand side derived symbolically from Appendix B, end conditions
 kappa_a = kappa_b, kappa'_a = -kappa'_b, tau_a = +-tau_b, M1 = M2 = 0 at the start, and the applied force
 N0 = (N1, N2, N3) at the start in the crease's Frenet frame (n, b, t). Direct collocation (Gauss-Legendre,
-degree 5 by default), solved by damped Newton on the square collocation system with kappa kept above
-max|kappa_g|; if Newton fails, by IPOPT on the same equations as a constrained NLP (--method).
+degree 5 by default), solved by IPOPT as a constrained NLP with kappa >= max|kappa_g| + margin as
+bounds; --method newton solves the same square system by damped Newton instead, --method auto tries
+IPOPT, then Newton. A solver that does not converge exits 2 naming its status.
 
   symfold bistrip --mode 3 --plot mode3.png --json
   symfold bistrip --force 0.1,0.01,0 --torsion-ends same --length 15 --geodesic-curvatures 0.3,-0.3
@@ -63,9 +64,12 @@ def add_arguments(parser):
                         help="collocation intervals (default: the preset's, else 40)")
     parser.add_argument("--degree", type=int, default=None,
                         help="collocation degree (Gauss-Legendre; default: the preset's, else 5)")
-    parser.add_argument("--method", choices=("auto", "newton", "ipopt"), default="auto",
-                        help="Newton on the collocation equations, IPOPT on the same equations as a "
-                             "constrained NLP, or auto: Newton, then IPOPT if Newton fails (default)")
+    parser.add_argument("--method", choices=("ipopt", "newton", "auto"), default="ipopt",
+                        help="ipopt: the collocation equations as a constrained NLP (default); newton: "
+                             "damped Newton on the same equations; auto: IPOPT, then Newton if IPOPT fails")
+    parser.add_argument("--exact-hessian", action="store_true",
+                        help="give IPOPT CasADi's exact Lagrangian Hessian instead of the zero block the "
+                             "square zero-objective NLP allows (same iterates, slower; docs/bistrip.md)")
     parser.add_argument("--guess-curvature", type=float, default=None, help="initial guess: mean curvature")
     parser.add_argument("--guess-torsion", type=float, default=None, help="initial guess: mean torsion")
     parser.add_argument("--guess-torsion-amplitude", type=float, default=None,
@@ -191,7 +195,8 @@ def run(args) -> int:
     if degree is None:
         degree = bistrip.MODES[args.mode].degree if args.mode in bistrip.MODES else 5
     result = bistrip.solve_bistrip(force, ends, parameters, nodes=nodes, degree=degree, initial_guess=guess,
-                                   method=args.method)
+                                   method=args.method,
+                                   hessian="exact" if args.exact_hessian else "zero")
     comparison = None
     if args.check_scipy:
         # started from the collocation solution: solve_bvp then checks it on its own adaptive mesh
