@@ -118,17 +118,24 @@ class BistripResult:
     solver: SolverInfo
     report: dict = field(default_factory=dict)
     strips: tuple = ()  # (left, right) vertex arrays (n, m, 3); not serialised
+    interpolant: object = None  # the solver's own dense output: stations -> (8, m); not serialised
 
     def to_dict(self):
-        out = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "strips"}
+        out = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)
+               if f.name not in ("strips", "interpolant")}
         return out
 
     def states_at(self, stations) -> np.ndarray:
-        """The state (8, m) at other stations (cubic spline through the nodes), e.g. to start a finer mesh."""
+        """The state (8, m) at other stations, e.g. to start a finer mesh: the solver's own dense
+        output (the collocation polynomial, or solve_bvp's C1 spline) when there is one, else a cubic
+        spline through the mesh points."""
+        stations = np.asarray(stations, dtype=float)
+        if self.interpolant is not None:
+            return np.asarray(self.interpolant(stations), dtype=float)
         from scipy.interpolate import CubicSpline
 
         X = np.vstack([self.curvature, self.curvature_derivative, self.torsion, self.m12, self.m22, self.force.T])
-        return CubicSpline(self.s, X, axis=1)(np.asarray(stations, dtype=float))
+        return CubicSpline(self.s, X, axis=1)(stations)
 
     def to_json(self, indent=2) -> str:
         return to_json(self, indent=indent)
@@ -623,7 +630,7 @@ def assemble_result(s, X, applied_force, torsion_ends, parameters, info, build_s
         m12=X[3].copy(), m22=X[4].copy(), force=X[5:8].T.copy(), global_moment=M, alpha=alpha.T,
         crease_xyz=curve.position, surfaces_intersect=bool(surfaces_intersect),
         applied_force=tuple(float(v) for v in applied_force), torsion_ends=torsion_ends,
-        parameters=parameters, solver=info, report=report, strips=strips)
+        parameters=parameters, solver=info, report=report, strips=strips, interpolant=dense)
 
 
 # --------------------------------------------------------------------------------------------

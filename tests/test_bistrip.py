@@ -304,3 +304,21 @@ def test_s_shapes_are_mesh_converged(number):
     difference = max(np.max(np.abs(getattr(coarse, name) - getattr(fine, name)[::2])) for name in ("curvature", "torsion"))
     assert difference < 1e-7  # measured ~1e-9 (degree 5); the order-8 study bounds the coarse error
     assert fine.torsion.min() < 0 < fine.torsion.max()
+
+
+def test_dense_output_is_the_collocation_polynomial(mode_results):
+    """states_at evaluates the solver's own interpolant: it reproduces the mesh-point values and,
+    between them, converges to a finer mesh's solution (interior error O(h^6) at degree 5 versus
+    O(h^10) at the mesh points, docs/bistrip.md); it is not serialised."""
+    preset = bistrip.MODES[2]
+    coarse = mode_results[2]
+    X = coarse.states_at(coarse.s)
+    assert np.max(np.abs(X[0] - coarse.curvature)) < 1e-12 and np.max(np.abs(X[2] - coarse.torsion)) < 1e-12
+    fine = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=4 * preset.nodes,
+                                 degree=preset.degree, initial_guess=coarse, build_strips=False)
+    middle = 0.5 * (coarse.s[1:] + coarse.s[:-1])
+    interior = np.max(np.abs(coarse.states_at(middle)[0] - fine.states_at(middle)[0]))
+    at_nodes = np.max(np.abs(coarse.curvature - fine.states_at(coarse.s)[0]))
+    assert interior < 1e-6  # measured 4e-8 on 12 intervals
+    assert at_nodes < interior  # the mesh points are superconvergent
+    assert "interpolant" not in json.loads(coarse.to_json())
