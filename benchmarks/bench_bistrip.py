@@ -70,14 +70,14 @@ def main(argv=None):
     args = parser.parse_args(argv)
 
     print("Setup (once per mesh; cached for the process):")
-    for nodes, degree in sorted({(preset.nodes, preset.degree) for preset in bistrip.MODES.values()}):
+    for nodes, degree, grading in sorted({(p.nodes, p.degree, p.grading) for p in bistrip.MODES.values()}):
         start = time.perf_counter()
-        bistrip._transcription(nodes, degree, "legendre", 0.0, 300, "zero", 1e-10)
+        bistrip._transcription(nodes, degree, "legendre", 0.0, 300, "zero", 1e-10, grading)
         t_ipopt = time.perf_counter() - start
         start = time.perf_counter()
-        bistrip._newton_system(nodes, degree, "legendre")
+        bistrip._newton_system(nodes, degree, "legendre", grading)
         t_newton = time.perf_counter() - start
-        print(f"  {nodes:>3} intervals, degree {degree}: IPOPT nlpsol {t_ipopt:.2f} s, "
+        print(f"  {nodes:>3} intervals, degree {degree}, grading {grading}: IPOPT nlpsol {t_ipopt:.2f} s, "
               f"Newton system + sparse Jacobian (additionally) {t_newton:.2f} s")
     print()
     header = (f"{'mode':>4} | {'IPOPT solve':>11} | {'call':>6} | {'it':>3} | {'error':>7} | {'exact H':>8} | "
@@ -90,8 +90,9 @@ def main(argv=None):
         common = dict(torsion_ends=preset.torsion_ends, parameters=preset.parameters)
 
         def collocation(method, guess=preset.guess, nodes=preset.nodes, hessian="zero"):
-            return bistrip.solve_bistrip(preset.force, nodes=nodes, degree=preset.degree, initial_guess=guess,
-                                         build_strips=False, method=method, hessian=hessian, **common)
+            return bistrip.solve_bistrip(preset.force, nodes=nodes, degree=preset.degree, grading=preset.grading,
+                                         initial_guess=guess, build_strips=False, method=method, hessian=hessian,
+                                         **common)
 
         def scipy_solve(guess=preset.guess, analytic=True, stations=None):
             return bistrip.solve_bistrip_scipy(preset.force, nodes=max(40, preset.nodes), initial_guess=guess,
@@ -139,8 +140,8 @@ def main(argv=None):
                      "solve_bvp_fd_s": t_fd, "ratio_bvp_over_ipopt": t_bvp / t_ipopt,
                      "ratio_bvp_over_newton": t_bvp / t_newton, "error_ipopt": error(r_ipopt, reference),
                      "error_solve_bvp": error(r_bvp, reference), "converged_of_8": converged})
-    print("\nintervals / degree per mode: "
-          + ", ".join(f"{n}: {p.nodes}/{p.degree}" for n, p in sorted(bistrip.MODES.items()))
+    print("\nintervals / degree / grading per mode: "
+          + ", ".join(f"{n}: {p.nodes}/{p.degree}/{p.grading}" for n, p in sorted(bistrip.MODES.items()))
           + ". nan = that solver did not converge from the preset's guess.")
     if args.json:
         import json

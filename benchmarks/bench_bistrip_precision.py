@@ -2,7 +2,8 @@
 
 ``bench_bistrip.py`` compares the solvers at one setting each (the presets' meshes, solve_bvp at
 tol 1e-8), where the two reach similar but not equal accuracy. This script compares them at equal
-accuracy instead: collocation on a range of meshes (Gauss-Legendre degree 5, IPOPT tol 1e-10, so
+accuracy instead: collocation on a range of meshes (Gauss-Legendre degree 5 graded as the preset's
+mesh, IPOPT tol 1e-10, so
 the error is the discretisation's) and solve_bvp over a range of tolerances, each point's error being
 max |dκ|, |dτ| over 401 uniform stations against collocation on a mesh 4 times finer than the
 preset's, every solution evaluated by its own dense output (the collocation polynomial, which is
@@ -26,8 +27,8 @@ import numpy as np
 from symfold import bistrip
 from symfold.errors import SymfoldError
 
-MESHES = {1: (6, 8, 10, 12, 16), 2: (6, 8, 10, 12, 16), 3: (16, 20, 24, 32), 4: (32, 40, 48, 64),
-          5: (40, 48, 56, 64, 80), 6: (24, 32, 40, 48)}
+MESHES = {1: (6, 8, 10, 12, 16), 2: (6, 8, 10, 12, 16), 3: (12, 16, 20, 24, 32), 4: (12, 16, 24, 32),
+          5: (16, 20, 24, 32, 40), 6: (16, 20, 24, 32, 40)}
 TOLERANCES = (1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10)
 
 
@@ -73,13 +74,13 @@ def main(argv=None):
         preset = bistrip.MODES[number]
         common = dict(torsion_ends=preset.torsion_ends, parameters=preset.parameters, initial_guess=preset.guess)
         reference = bistrip.solve_bistrip(preset.force, nodes=4 * preset.nodes, degree=preset.degree,
-                                          build_strips=False, method="auto", **common)
+                                          grading=preset.grading, build_strips=False, method="auto", **common)
         rows = {"ipopt": [], "newton": [], "solve_bvp": []}
         for nodes in MESHES[number]:
             for method in ("ipopt", "newton"):
                 def solve(nodes=nodes, method=method):
                     return bistrip.solve_bistrip(preset.force, nodes=nodes, degree=preset.degree, method=method,
-                                                 build_strips=False, **common)
+                                                 grading=preset.grading, build_strips=False, **common)
                 try:
                     solve()  # warm: builds and caches the mesh's functions
                     t, result = median_time(solve, args.repeats)

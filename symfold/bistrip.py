@@ -276,10 +276,10 @@ class _Equations:
 
 
 @lru_cache(maxsize=16)
-def _equations(intervals: int, degree: int, scheme: str) -> _Equations:
+def _equations(intervals: int, degree: int, scheme: str, grading: float = 0.0) -> _Equations:
     """Collocation of eq:bvp; p = (L, stiffnesses, geodesic data, N0, torsion sign) are NLP parameters."""
     nx = 8
-    mesh = Mesh(intervals=intervals, degree=degree, scheme=scheme, length=1.0)
+    mesh = Mesh(intervals=intervals, degree=degree, scheme=scheme, length=1.0, grading=grading)
     n_nodes, n_colloc = intervals + 1, intervals * degree
     w = ca.SX.sym("w", nx * (n_nodes + n_colloc))
     Xn = ca.reshape(w[: nx * n_nodes], nx, n_nodes)
@@ -341,9 +341,10 @@ def _zero_hessian(eq: _Equations) -> ca.Function:
 
 @lru_cache(maxsize=16)
 def _transcription(intervals: int, degree: int, scheme: str, objective_weight: float,
-                   max_iterations: int = 300, hessian: str = "zero", tol: float = 1e-10) -> _Transcription:
+                   max_iterations: int = 300, hessian: str = "zero", tol: float = 1e-10,
+                   grading: float = 0.0) -> _Transcription:
     """IPOPT on the collocation NLP (built once per mesh and options; loads and lengths are parameters)."""
-    eq = _equations(intervals, degree, scheme)
+    eq = _equations(intervals, degree, scheme, grading)
     # a small regularisation selects the smoothest of nearby solutions (zero weight: pure feasibility)
     objective = (objective_weight * eq.mesh.integral(eq.F[1, :] ** 2 / eq.length ** 2) if objective_weight
                  else ca.SX(0))
@@ -369,9 +370,9 @@ class _NewtonSystem:
 
 
 @lru_cache(maxsize=16)
-def _newton_system(intervals: int, degree: int, scheme: str) -> _NewtonSystem:
+def _newton_system(intervals: int, degree: int, scheme: str, grading: float = 0.0) -> _NewtonSystem:
     """The square collocation system and its sparse Jacobian as SX Functions (built once per mesh)."""
-    eq = _equations(intervals, degree, scheme)
+    eq = _equations(intervals, degree, scheme, grading)
     if eq.g.shape[0] != eq.w.shape[0]:  # pragma: no cover - the transcription is square by construction
         raise SolverError("the collocation system is not square", status="not_square")
     jacobian = ca.jacobian(eq.g, eq.w)
@@ -458,7 +459,7 @@ def solve_bistrip(applied_force, torsion_ends: str = "same", parameters: Bistrip
                   nodes: int = 40, degree: int = 5, scheme: str = "legendre",
                   initial_guess: InitialGuess | np.ndarray | None = None, objective_weight: float = 0.0,
                   build_strips: bool = True, max_iterations: int = 300, method: str = "ipopt",
-                  tol: float = 1e-10, hessian: str = "zero") -> BistripResult:
+                  tol: float = 1e-10, hessian: str = "zero", grading: float = 0.0) -> BistripResult:
     """Solve the bistrip BVP (eq:bvp) with N(0) = N0 in the crease frame, by collocation.
 
     ``method``: "ipopt" (default: the collocation equations as a constrained NLP, κ ≥ max|κgi| +
@@ -466,6 +467,7 @@ def solve_bistrip(applied_force, torsion_ends: str = "same", parameters: Bistrip
     "auto" (IPOPT, then Newton from the same guess if IPOPT does not converge). Both stop at
     max|collocation residual| ≤ ``tol`` (IPOPT: its tol). ``hessian``: "zero" (see _zero_hessian) or
     "exact" (CasADi's exact Lagrangian Hessian; always used with ``objective_weight`` > 0).
+    ``grading`` ∈ [0, 1) clusters the mesh points towards both ends (``Mesh.grading``).
     """
     parameters = parameters or BistripParameters()
     applied_force = _check_force(applied_force)
@@ -485,7 +487,10 @@ def solve_bistrip(applied_force, torsion_ends: str = "same", parameters: Bistrip
         raise SpecError("method", "a regularised objective (objective_weight > 0) needs method 'ipopt'")
     if objective_weight:
         method, hessian = "ipopt", "exact"
-    eq = _equations(int(nodes), int(degree), scheme)
+    if not (isinstance(grading, (int, float, np.floating)) and np.isfinite(grading) and 0.0 <= grading < 1.0):
+        raise SpecError("grading", f"must be a number in [0, 1), got {grading!r}")
+    grading = float(grading)
+    eq = _equations(int(nodes), int(degree), scheme, grading)
     mesh = eq.mesh
     L = parameters.length
     s_nodes, s_colloc = _stations(mesh, L)
@@ -512,9 +517,9 @@ def solve_bistrip(applied_force, torsion_ends: str = "same", parameters: Bistrip
         t_build = time.perf_counter()
         if attempt == "ipopt":  # SX functions and the nlpsol are built once per mesh and cached
             tr = _transcription(int(nodes), int(degree), scheme, float(objective_weight), int(max_iterations),
-                                hessian, float(tol))
+                                hessian, float(tol), grading)
         else:
-            system = _newton_system(int(nodes), int(degree), scheme)
+            system = _newton_system(int(nodes), int(degree), scheme, grading)
         start = time.perf_counter()
         setup += start - t_build
         if attempt == "ipopt":
@@ -538,7 +543,7 @@ def solve_bistrip(applied_force, torsion_ends: str = "same", parameters: Bistrip
                           status=attempts[-1]["status"], iterations=attempts[-1]["iterations"],
                           hint="another initial guess (--guess-torsion, --guess-curvature), more --nodes, "
                                "or a smaller force")
-    residual = np.asarray(_newton_residual(int(nodes), int(degree), scheme)(w, p)).ravel()
+    residual = np.asarray(_newton_residual(int(nodes), int(degree), scheme, grading)(w, p)).ravel()
     violation = float(np.max(np.abs(residual)))
     if not violation <= max(100 * tol, 1e-7):  # IPOPT's acceptable level at most; never a loose shape
         raise SolverError(f"the solver reported {attempts[-1]['status']} but the collocation residual is "
@@ -555,8 +560,8 @@ def solve_bistrip(applied_force, torsion_ends: str = "same", parameters: Bistrip
 
 
 @lru_cache(maxsize=16)
-def _newton_residual(intervals: int, degree: int, scheme: str):
-    eq = _equations(intervals, degree, scheme)
+def _newton_residual(intervals: int, degree: int, scheme: str, grading: float = 0.0):
+    eq = _equations(intervals, degree, scheme, grading)
     return ca.Function("bistrip_collocation_residual", [eq.w, eq.p], [eq.g])
 
 
@@ -601,8 +606,9 @@ def assemble_result(s, X, applied_force, torsion_ends, parameters, info, build_s
         curve = integrate_frenet(s, X[0], X[2])
         shape_points = curve.position
     else:  # integrate on a finer grid sampled from the solution's own interpolant
-        refine = 8
-        fine = np.linspace(s[0], s[-1], refine * (s.size - 1) + 1)
+        refine = 8  # every interval [s_k, s_k+1] in 8 equal parts: the mesh points are every 8th point
+        s = np.asarray(s, dtype=float)
+        fine = np.append((s[:-1, None] + np.diff(s)[:, None] * np.arange(refine)[None, :] / refine).ravel(), s[-1])
         values = dense(fine)
         fine_curve = integrate_frenet(fine, values[0], values[2])
         shape_points = fine_curve.position  # the shape test uses the finely sampled crease
@@ -623,7 +629,16 @@ def assemble_result(s, X, applied_force, torsion_ends, parameters, info, build_s
     }
     surfaces_intersect, strips = False, ()
     if build_strips:
-        surfaces_intersect, strips, strip_report = build_and_test_strips(curve, X, alpha, parameters)
+        strip_curve, strip_X, strip_alpha = curve, X, alpha
+        if dense is not None:
+            # strips on a uniform grid 4x finer than the mesh, sampled from the solution's own
+            # interpolant: the intersection test then does not depend on how the mesh is graded
+            strip_s = np.linspace(float(s[0]), float(s[-1]), 4 * (len(s) - 1) + 1)
+            strip_X = np.asarray(dense(strip_s), dtype=float)
+            strip_alpha = check_admissible(strip_s, strip_X, parameters)
+            strip_curve = integrate_frenet(strip_s, strip_X[0], strip_X[2])
+        surfaces_intersect, strips, strip_report = build_and_test_strips(strip_curve, strip_X, strip_alpha,
+                                                                         parameters)
         report.update(strip_report)
     return BistripResult(
         s=np.asarray(s), curvature=X[0].copy(), curvature_derivative=X[1].copy(), torsion=X[2].copy(),
@@ -864,6 +879,7 @@ class ModePreset:
     guess: InitialGuess
     nodes: int = 40
     degree: int = 5
+    grading: float = 0.0  # Mesh.grading: mesh points clustered towards the free ends' layers
 
 
 def mode_features(result: BistripResult) -> dict:
@@ -907,8 +923,9 @@ ASYMMETRIC = dataclasses.replace(BASE, geodesic_curvatures=(0.3, -0.27), length=
 LONG = dataclasses.replace(BASE, length=16.6)
 
 #: Collocation meshes (degree 5, order 10 at the mesh points) chosen by the convergence study in
-#: docs/bistrip.md: each mode's κ, τ within about 1e-9 of a 4x finer mesh, i.e. at least as accurate
-#: as solve_bvp at tol 1e-8. Modes 4-6 vary faster near the ends and need finer meshes.
+#: docs/bistrip.md: each mode's κ, τ within about 1e-9 of a 4x finer mesh at the mesh points and
+#: 1e-7 between them. The modes vary fastest near the free ends: meshes graded towards both ends
+#: (grading 0.5-0.7) reach that with half the intervals a uniform mesh needs for modes 4 and 5.
 #: Modes 3 and 4 (S-shapes) need a softer crease spring with a positive rest angle: found by a scan
 #: over length, κg, K, θ0 and initial guesses (docs/bistrip.md). With K = 1, θ0 = −π/2 every
 #: mesh-converged solution found was C-shaped or coiled; continuation from these sets towards those
@@ -919,17 +936,18 @@ S_SHAPE_MODE4 = dataclasses.replace(BASE, length=9.248093331, geodesic_curvature
                                     crease_stiffness=0.3210210157, crease_rest_angle=2.865976522)
 
 MODES = {
-    1: ModePreset(1, (-0.05, 0.0, 0.0), "same", PAPER_FEATURES[1][0], ASYMMETRIC, InitialGuess(), nodes=12),
-    2: ModePreset(2, (-0.08, 0.0, 0.0), "same", PAPER_FEATURES[2][0], BASE, InitialGuess(), nodes=12),
+    1: ModePreset(1, (-0.05, 0.0, 0.0), "same", PAPER_FEATURES[1][0], ASYMMETRIC, InitialGuess(), nodes=12,
+                  grading=0.5),
+    2: ModePreset(2, (-0.08, 0.0, 0.0), "same", PAPER_FEATURES[2][0], BASE, InitialGuess(), nodes=12, grading=0.5),
     3: ModePreset(3, (0.1, 0.01, 0.0), "same", PAPER_FEATURES[3][0], S_SHAPE_MODE3,
                   InitialGuess(curvature=1.0224658398 * uniform_state_curvature(S_SHAPE_MODE3),
-                               curvature_amplitude=-0.1319414959, torsion=0.2053533200), nodes=24),
+                               curvature_amplitude=-0.1319414959, torsion=0.2053533200), nodes=24, grading=0.5),
     4: ModePreset(4, (-0.12, -0.01, -0.02), "same", PAPER_FEATURES[4][0], S_SHAPE_MODE4,
                   InitialGuess(curvature=0.9 * uniform_state_curvature(S_SHAPE_MODE4), curvature_amplitude=-0.15,
-                               torsion=-0.2, torsion_amplitude=-0.3), nodes=48),
-    5: ModePreset(5, (0.08, 0.0, 0.0), "same", PAPER_FEATURES[5][0], LONG, InitialGuess(), nodes=80),
+                               torsion=-0.2, torsion_amplitude=-0.3), nodes=24, grading=0.5),
+    5: ModePreset(5, (0.08, 0.0, 0.0), "same", PAPER_FEATURES[5][0], LONG, InitialGuess(), nodes=40, grading=0.7),
     6: ModePreset(6, (0.23, 0.0, 0.02), "opposite", PAPER_FEATURES[6][0], ASYMMETRIC,
-                  InitialGuess(torsion_amplitude=0.05), nodes=40),
+                  InitialGuess(torsion_amplitude=0.05), nodes=40, grading=0.7),
 }
 
 #: Modes whose feature these presets do not reproduce, with the reason (reported, tested as xfail).

@@ -1,6 +1,8 @@
-"""Direct collocation on a uniform arclength mesh, shared by every boundary-value solver.
+"""Direct collocation on an arclength mesh, shared by every boundary-value solver.
 
-A mesh of ``intervals`` equal intervals on ``[0, length]``; in each, a Lagrange polynomial of
+A mesh of ``intervals`` intervals on ``[0, length]`` — equal, or graded towards both ends by
+``grading`` g ∈ [0, 1): mesh point k at u_k = (1 − g) k/N + g (1 − cos(π k/N))/2 of the length,
+which clusters points in end layers (g → 1: Chebyshev–Lobatto spacing); in each, a Lagrange polynomial of
 ``degree`` through the interval's start point and ``degree`` collocation points (Gauss–Legendre
 or Gauss–Radau). State continuity, the ODE at the collocation points and the quadrature of a
 running cost are expressed with the coefficient matrices of :func:`coefficients`. Gauss–Legendre
@@ -50,12 +52,15 @@ class Mesh:
     degree: int = 3
     scheme: str = "legendre"
     length: float = 1.0
+    grading: float = 0.0
 
     def __post_init__(self):
         if not (isinstance(self.intervals, (int, np.integer)) and self.intervals >= 2):
             raise ValueError(f"intervals must be an integer >= 2, got {self.intervals!r}")
         if not (np.isfinite(self.length) and self.length > 0):
             raise ValueError(f"length must be positive and finite, got {self.length!r}")
+        if not (np.isfinite(self.grading) and 0.0 <= self.grading < 1.0):
+            raise ValueError(f"grading must be in [0, 1), got {self.grading!r}")
         coefficients(self.degree, self.scheme)  # validates degree and scheme
 
     @cached_property
@@ -80,17 +85,29 @@ class Mesh:
 
     @property
     def h(self) -> float:
+        """The interval width of a uniform mesh (graded meshes: see ``widths``)."""
+        if self.grading:
+            raise ValueError("a graded mesh has no single interval width: use Mesh.widths")
         return self.length / self.intervals
 
-    @property
+    @cached_property
     def nodes(self) -> np.ndarray:
         """Mesh points s_0 = 0, ..., s_N = length."""
-        return np.linspace(0.0, self.length, self.intervals + 1)
+        u = np.linspace(0.0, 1.0, self.intervals + 1)
+        if self.grading:
+            u = (1.0 - self.grading) * u + self.grading * 0.5 * (1.0 - np.cos(np.pi * u))
+            u[0], u[-1] = 0.0, 1.0
+        return self.length * u
+
+    @cached_property
+    def widths(self) -> np.ndarray:
+        """Interval widths s_{k+1} − s_k, shape (intervals,)."""
+        return np.diff(self.nodes)
 
     @property
     def collocation_stations(self) -> np.ndarray:
         """Arclength of every collocation point, shape (intervals, degree)."""
-        return self.nodes[:-1, None] + self.h * self.tau[None, 1:]
+        return self.nodes[:-1, None] + self.widths[:, None] * self.tau[None, 1:]
 
     def defects(self, x_nodes, x_colloc, f_colloc):
         """Collocation and continuity equations (== 0).
@@ -99,9 +116,10 @@ class Mesh:
         point j of interval k; ``f_colloc`` the ODE right-hand side there (same shape).
         Returns a column of length nx·N·(d+1).
         """
-        d, h, C, D = self.degree, self.h, self.C, self.D
+        d, C, D = self.degree, self.C, self.D
         out = []
         for k in range(self.intervals):
+            h = float(self.widths[k])
             points = [x_nodes[:, k]] + [x_colloc[:, k * d + j] for j in range(d)]
             end = D[0] * points[0]
             for j in range(1, d + 1):
@@ -115,7 +133,7 @@ class Mesh:
 
     def integral(self, values_colloc):
         """Quadrature of a running quantity given at the collocation points (1, N·d) or (m, N·d)."""
-        weights = np.tile(self.B[1:], self.intervals) * self.h
+        weights = (self.B[1:][None, :] * self.widths[:, None]).reshape(-1)
         return ca.mtimes(values_colloc, ca.DM(weights))
 
     def interpolate(self, values_nodes, values_colloc, stations):
@@ -124,8 +142,8 @@ class Mesh:
         values_colloc = np.atleast_2d(values_colloc)
         stations = np.asarray(stations, dtype=float)
         d, tau = self.degree, self.tau
-        k = np.clip((stations / self.h).astype(int), 0, self.intervals - 1)
-        local = stations / self.h - k
+        k = np.clip(np.searchsorted(self.nodes, stations, side="right") - 1, 0, self.intervals - 1)
+        local = (stations - self.nodes[k]) / self.widths[k]
         out = np.zeros((values_nodes.shape[0], stations.size))
         for j in range(d + 1):
             basis = np.ones_like(local)

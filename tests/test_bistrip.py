@@ -16,7 +16,8 @@ def mode_results():
     out = {}
     for number, preset in bistrip.MODES.items():
         out[number] = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters,
-                                            initial_guess=preset.guess, nodes=preset.nodes, degree=preset.degree)
+                                            initial_guess=preset.guess, nodes=preset.nodes, degree=preset.degree,
+                                            grading=preset.grading)
     return out
 
 
@@ -147,7 +148,8 @@ def test_newton_and_ipopt_find_the_same_solution(mode_results, number):
     """The two solvers of the same collocation equations agree (IPOPT is the default path); mode 4
     is the far-guess case that needs IPOPT without second-order corrections."""
     preset = bistrip.MODES[number]
-    common = dict(nodes=preset.nodes, degree=preset.degree, initial_guess=preset.guess, build_strips=False)
+    common = dict(nodes=preset.nodes, degree=preset.degree, grading=preset.grading, initial_guess=preset.guess,
+                  build_strips=False)
     newton = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, method="newton", **common)
     ipopt = mode_results[number]
     assert "Newton" in newton.solver.extra["method"]
@@ -157,30 +159,33 @@ def test_newton_and_ipopt_find_the_same_solution(mode_results, number):
     assert newton.solver.extra["constraint_violation"] <= 1e-10
 
 
-def test_zero_and_exact_hessian_give_the_same_iterates():
-    """The square zero-objective NLP's primal steps do not depend on the Hessian block: IPOPT with the
-    structurally empty Hessian and with CasADi's exact one take the same number of iterations to the
-    same solution (modes 3 and 6: 9 and 10 iterations from their guesses)."""
+def test_zero_and_exact_hessian_reach_the_same_solution():
+    """The square zero-objective NLP's primal step from a given iterate does not depend on the Hessian
+    block; the duals, and through them IPOPT's barrier updates, do. With the structurally empty Hessian
+    and with CasADi's exact one IPOPT reaches the same solution in about as many iterations (modes 3
+    and 6 from their guesses: 10 / 10 and 9 / 10)."""
     for number in (3, 6):
         preset = bistrip.MODES[number]
-        common = dict(nodes=preset.nodes, degree=preset.degree, initial_guess=preset.guess, build_strips=False)
+        common = dict(nodes=preset.nodes, degree=preset.degree, grading=preset.grading, initial_guess=preset.guess,
+                  build_strips=False)
         zero, exact = (bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, hessian=h,
                                              **common) for h in ("zero", "exact"))
         assert "zero Hessian" in zero.solver.extra["method"] and "exact Hessian" in exact.solver.extra["method"]
-        assert zero.solver.iterations == exact.solver.iterations, number
+        assert abs(zero.solver.iterations - exact.solver.iterations) <= 2, number
         difference = bistrip.compare(zero, exact)
         assert difference["max_curvature_difference"] < 1e-9, number
         assert difference["max_torsion_difference"] < 1e-9, number
 
 
 def test_auto_falls_back_to_newton_after_an_ipopt_failure():
-    """From a guess twice as curved as the unloaded ring (one of the benchmark's pool), IPOPT does not
-    converge on mode 3's problem and damped Newton does (15 iterations): "auto" returns Newton's."""
+    """From a guess with negative mean torsion (one of the benchmark's pool), IPOPT does not converge
+    on mode 3's problem within 40 iterations and damped Newton does (9 iterations): "auto" returns
+    Newton's."""
     preset = bistrip.MODES[3]
     k = bistrip.uniform_state_curvature(preset.parameters)
-    guess = bistrip.InitialGuess(curvature=2 * k, torsion=0.5 * k)
+    guess = bistrip.InitialGuess(torsion=-0.5 * k)
     result = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=preset.nodes,
-                                   initial_guess=guess, build_strips=False, method="auto", max_iterations=40)
+                                   grading=preset.grading, initial_guess=guess, build_strips=False, method="auto", max_iterations=40)
     attempts = result.solver.extra["attempts"]
     assert [a["method"] for a in attempts] == ["ipopt", "newton"]
     assert attempts[0]["status"] == "Maximum_Iterations_Exceeded"
@@ -295,7 +300,7 @@ def test_s_shapes_are_mesh_converged(number):
     """Modes 3 and 4 keep exactly one projected inflection, and the same crease, on a mesh twice as fine."""
     preset = bistrip.MODES[number]
     results = [bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=n,
-                                     degree=preset.degree, initial_guess=preset.guess)
+                                     degree=preset.degree, grading=preset.grading, initial_guess=preset.guess)
                for n in (preset.nodes, 2 * preset.nodes)]
     assert [bistrip.mode_features(r)["projected_inflections"] for r in results] == [1, 1]
     coarse, fine = results
@@ -315,7 +320,8 @@ def test_dense_output_is_the_collocation_polynomial(mode_results):
     X = coarse.states_at(coarse.s)
     assert np.max(np.abs(X[0] - coarse.curvature)) < 1e-12 and np.max(np.abs(X[2] - coarse.torsion)) < 1e-12
     fine = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=4 * preset.nodes,
-                                 degree=preset.degree, initial_guess=coarse, build_strips=False)
+                                 degree=preset.degree, grading=preset.grading, initial_guess=coarse,
+                                 build_strips=False)
     middle = 0.5 * (coarse.s[1:] + coarse.s[:-1])
     interior = np.max(np.abs(coarse.states_at(middle)[0] - fine.states_at(middle)[0]))
     at_nodes = np.max(np.abs(coarse.curvature - fine.states_at(coarse.s)[0]))

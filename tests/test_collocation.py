@@ -39,3 +39,25 @@ def test_bad_arguments():
         coefficients(3, "chebyshev")
     with pytest.raises(ValueError, match="intervals"):
         Mesh(1)
+
+
+def test_graded_mesh_keeps_the_order_and_clusters_points_at_the_ends():
+    """A graded mesh is a smooth map of the uniform one: nested under refinement, same observed order
+    (Gauss-Legendre degree 3: 6), intervals shortest at the ends; quadrature and the interpolant
+    use the per-interval widths."""
+    graded = [Mesh(n, 3, "legendre", length=3.0, grading=0.7) for n in (8, 16, 32)]
+    assert np.allclose(graded[1].nodes[::2], graded[0].nodes)
+    widths = graded[0].widths
+    assert widths.sum() == pytest.approx(3.0) and widths[0] < widths[len(widths) // 2] and widths[0] == pytest.approx(widths[-1])
+    errors = [solve_oscillator(mesh) for mesh in graded]
+    assert abs(np.log2(errors[-2] / errors[-1]) - 6) < 0.3, errors
+    mesh = graded[0]
+    s = mesh.collocation_stations.ravel()
+    assert float(mesh.integral(ca.DM(s[None, :] ** 5))) == pytest.approx(3.0**6 / 6, rel=1e-12)
+    cubic = lambda x: 1 + x - 2 * x**3  # noqa: E731 - degree 3 is reproduced exactly by the interpolant
+    stations = np.linspace(0, 3.0, 37)
+    assert np.allclose(mesh.interpolate(cubic(mesh.nodes), cubic(s), stations)[0], cubic(stations), atol=1e-12)
+    with pytest.raises(ValueError, match="graded"):
+        mesh.h
+    with pytest.raises(ValueError, match="grading"):
+        Mesh(8, 3, grading=1.0)

@@ -64,6 +64,9 @@ def add_arguments(parser):
                         help="collocation intervals (default: the preset's, else 40)")
     parser.add_argument("--degree", type=int, default=None,
                         help="collocation degree (Gauss-Legendre; default: the preset's, else 5)")
+    parser.add_argument("--grading", type=float, default=None,
+                        help="cluster the mesh points towards both ends, 0 (uniform) to <1 "
+                             "(default: the preset's, else 0)")
     parser.add_argument("--method", choices=("ipopt", "newton", "auto"), default="ipopt",
                         help="ipopt: the collocation equations as a constrained NLP (default); newton: "
                              "damped Newton on the same equations; auto: IPOPT, then Newton if IPOPT fails")
@@ -194,8 +197,11 @@ def run(args) -> int:
     degree = args.degree
     if degree is None:
         degree = bistrip.MODES[args.mode].degree if args.mode in bistrip.MODES else 5
+    grading = args.grading
+    if grading is None:
+        grading = bistrip.MODES[args.mode].grading if args.mode in bistrip.MODES else 0.0
     result = bistrip.solve_bistrip(force, ends, parameters, nodes=nodes, degree=degree, initial_guess=guess,
-                                   method=args.method,
+                                   method=args.method, grading=grading,
                                    hessian="exact" if args.exact_hessian else "zero")
     comparison = None
     if args.check_scipy:
@@ -237,7 +243,8 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     for number in progress(sorted(bistrip.MODES), desc="bistrip modes", enabled=show_progress):
         preset = bistrip.MODES[number]
         result = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters,
-                                       initial_guess=preset.guess, nodes=preset.nodes, degree=preset.degree)
+                                       initial_guess=preset.guess, nodes=preset.nodes, degree=preset.degree,
+                                       grading=preset.grading)
         features = bistrip.mode_features(result)
         met = bistrip.feature_check(number, features)
         results.append(result)
