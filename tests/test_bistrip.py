@@ -201,6 +201,8 @@ def test_newton_failure_carries_status_and_bad_method_is_named():
         bistrip.solve_bistrip(SMALL.force, "same", SMALL.parameters, method="bisection")
     with pytest.raises(SpecError, match="hessian"):
         bistrip.solve_bistrip(SMALL.force, "same", SMALL.parameters, hessian="bfgs")
+    with pytest.raises(SpecError, match="grading"):
+        bistrip.solve_bistrip(SMALL.force, "same", SMALL.parameters, grading=1.0)
 
 
 def test_agrees_with_solve_bvp_modes_1_and_2(mode_results):
