@@ -140,7 +140,9 @@ def _draw_mode(fig, grid_spec, result, title):
     for vertices, colour in zip(result.strips, ("tab:orange", "tab:green")):
         ax.plot_surface(vertices[..., 0], vertices[..., 1], vertices[..., 2], color=colour, alpha=0.45,
                         linewidth=0, shade=False)
-    ax.plot(xyz[:, 0], xyz[:, 1], xyz[:, 2], color="tab:blue", lw=2)
+    # the strips' crease row (j = 0) samples the crease 4x finer than the mesh points
+    line = result.strips[0][:, 0, :] if result.strips else xyz
+    ax.plot(line[:, 0], line[:, 1], line[:, 2], color="tab:blue", lw=2)
     span = np.ptp(np.concatenate([xyz] + [v.reshape(-1, 3) for v in result.strips]), axis=0).max() / 2
     centre = xyz.mean(axis=0)
     for setter, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre):
@@ -151,8 +153,10 @@ def _draw_mode(fig, grid_spec, result, title):
     flag = " — surfaces intersect" if result.surfaces_intersect else ""
     ax.set_title(f"{title}\nN0 = {tuple(result.applied_force)}, τ ends {result.torsion_ends}{flag}", fontsize=8)
     ax2 = fig.add_subplot(grid_spec[1])
-    ax2.plot(result.s, result.curvature, label="κ")
-    ax2.plot(result.s, result.torsion, label="τ")
+    stations = np.linspace(result.s[0], result.s[-1], 8 * (result.s.size - 1) + 1)
+    fields = result.states_at(stations)  # the solver's own interpolant between the mesh points
+    ax2.plot(stations, fields[0], label="κ")
+    ax2.plot(stations, fields[2], label="τ")
     ax2.axhline(0, color="0.7", lw=0.5)
     ax2.set_xlabel("s", fontsize=8)
     ax2.tick_params(labelsize=7)
