@@ -19,11 +19,10 @@ from __future__ import annotations
 
 import argparse
 import json
-import statistics
-import time
 
 import numpy as np
 
+from bench_bistrip import timed  # this folder is on sys.path when the script is run
 from symfold import bistrip
 from symfold.errors import SymfoldError
 
@@ -38,14 +37,6 @@ def error(result, reference, count=401):
     stations = np.linspace(0.0, reference.s[-1], count)
     X, Y = reference.states_at(stations), result.states_at(stations)
     return float(max(np.max(np.abs(X[0] - Y[0])), np.max(np.abs(X[2] - Y[2]))))
-
-
-def median_time(function, repeats):
-    times, result = [], None
-    for _ in range(repeats):
-        result = function()
-        times.append(result.solver.wall_time_s)
-    return statistics.median(times), result
 
 
 def at_equal_error(target, points):
@@ -83,7 +74,7 @@ def main(argv=None):
                                                  grading=preset.grading, build_strips=False, **common)
                 try:
                     solve()  # warm: builds and caches the mesh's functions
-                    t, result = median_time(solve, args.repeats)
+                    t, _, result = timed(solve, args.repeats)
                     rows[method].append({"intervals": nodes, "error": error(result, reference), "time_s": t,
                                          "iterations": result.solver.iterations})
                 except SymfoldError as failure:
@@ -93,7 +84,7 @@ def main(argv=None):
                 return bistrip.solve_bistrip_scipy(preset.force, nodes=max(40, preset.nodes), tol=tol, **common)
             try:
                 solve_scipy()
-                t, result = median_time(solve_scipy, args.repeats)
+                t, _, result = timed(solve_scipy, args.repeats)
                 rows["solve_bvp"].append({"tol": tol, "error": error(result, reference), "time_s": t,
                                           "mesh_points": result.solver.nodes})
             except SymfoldError as failure:
