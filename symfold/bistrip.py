@@ -493,24 +493,8 @@ def solve_bistrip(applied_force, torsion_ends: str = "same", parameters: Bistrip
     eq = _equations(int(nodes), int(degree), scheme, grading)
     mesh = eq.mesh
     L = parameters.length
-    s_nodes, s_colloc = _stations(mesh, L)
-    if isinstance(initial_guess, BistripResult):  # continuation from another solution (e.g. a coarser mesh)
-        xn, xc = initial_guess.states_at(s_nodes), initial_guess.states_at(s_colloc)
-    elif isinstance(initial_guess, np.ndarray):
-        guess = np.asarray(initial_guess, dtype=float)
-        if guess.shape != (8, eq.n_nodes + eq.n_colloc):
-            raise SpecError("initial_guess", f"must have shape (8, {eq.n_nodes + eq.n_colloc}), got {guess.shape}")
-        xn, xc = guess[:, : eq.n_nodes], guess[:, eq.n_nodes:]
-    else:
-        guess_shape = initial_guess or InitialGuess()
-        xn = guess_shape.states(s_nodes, parameters, applied_force)
-        xc = guess_shape.states(s_colloc, parameters, applied_force)
-    w0 = np.concatenate([xn.ravel(order="F"), xc.ravel(order="F")])
-    lbw = np.full((eq.nx, eq.n_nodes + eq.n_colloc), -np.inf)
-    lbw[0] = parameters.minimum_curvature
-    lower = _flatten_bounds(lbw, eq)
-    p = np.concatenate([[L], parameters.vector, parameters.geodesic, applied_force,
-                        [TORSION_ENDS[torsion_ends]]])
+    s_nodes, _ = _stations(mesh, L)
+    w0, lower, p = _nlp_inputs(eq, applied_force, torsion_ends, parameters, initial_guess)
     order = {"ipopt": ("ipopt",), "newton": ("newton",), "auto": ("ipopt", "newton")}[method]
     attempts, setup, wall, w, used = [], 0.0, 0.0, None, ""
     for attempt in order:
@@ -557,6 +541,30 @@ def solve_bistrip(applied_force, torsion_ends: str = "same", parameters: Bistrip
                              "attempts": attempts, "tol": tol, "setup_time_s": setup})
     return assemble_result(s_nodes, Xn, applied_force, torsion_ends, parameters, info, build_strips,
                            dense=lambda st: mesh.interpolate(Xn, Xc, np.asarray(st) / L))
+
+
+def _nlp_inputs(eq: _Equations, applied_force, torsion_ends, parameters: BistripParameters, initial_guess):
+    """The initial point w0, the lower bounds (κ ≥ max|κgi| + margin) and the parameter vector p of the
+    collocation NLP on the mesh of ``eq``."""
+    s_nodes, s_colloc = _stations(eq.mesh, parameters.length)
+    if isinstance(initial_guess, BistripResult):  # continuation from another solution (e.g. a coarser mesh)
+        xn, xc = initial_guess.states_at(s_nodes), initial_guess.states_at(s_colloc)
+    elif isinstance(initial_guess, np.ndarray):
+        guess = np.asarray(initial_guess, dtype=float)
+        if guess.shape != (8, eq.n_nodes + eq.n_colloc):
+            raise SpecError("initial_guess", f"must have shape (8, {eq.n_nodes + eq.n_colloc}), got {guess.shape}")
+        xn, xc = guess[:, : eq.n_nodes], guess[:, eq.n_nodes:]
+    else:
+        guess_shape = initial_guess or InitialGuess()
+        xn = guess_shape.states(s_nodes, parameters, applied_force)
+        xc = guess_shape.states(s_colloc, parameters, applied_force)
+    w0 = np.concatenate([xn.ravel(order="F"), xc.ravel(order="F")])
+    lbw = np.full((eq.nx, eq.n_nodes + eq.n_colloc), -np.inf)
+    lbw[0] = parameters.minimum_curvature
+    lower = _flatten_bounds(lbw, eq)
+    p = np.concatenate([[parameters.length], parameters.vector, parameters.geodesic, applied_force,
+                        [TORSION_ENDS[torsion_ends]]])
+    return w0, lower, p
 
 
 @lru_cache(maxsize=16)
