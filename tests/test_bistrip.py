@@ -330,3 +330,29 @@ def test_dense_output_is_the_collocation_polynomial(mode_results):
     assert interior < 1e-6  # measured 4e-8 on 12 intervals
     assert at_nodes < interior  # the mesh points are superconvergent
     assert "interpolant" not in json.loads(coarse.to_json())
+
+
+def _intersection_at(result, stations):
+    """The segment-triangle verdicts for the strips of ``result`` rebuilt on ``stations`` uniform stations."""
+    from symfold.frenet import integrate_frenet
+
+    s = np.linspace(0.0, result.parameters.length, stations)
+    X = result.states_at(s)
+    alpha = bistrip.check_admissible(s, X, result.parameters)
+    _, _, report = bistrip.build_and_test_strips(integrate_frenet(s, X[0], X[2]), X, alpha, result.parameters)
+    return report["intersection"]
+
+
+@pytest.mark.slow
+def test_intersection_verdict_and_strip_sampling(mode_results):
+    """docs/bistrip.md's sampling study: on the default 97 strip stations modes 3 and 4 report a strip
+    crossing itself, on 385 neither does (the hits sit where the strips are cut at the crossing
+    threshold ũ < width); mode 5's strips cross themselves at both samplings."""
+    for number in (3, 4):
+        coarse = _intersection_at(mode_results[number], 97)
+        fine = _intersection_at(mode_results[number], 385)
+        assert any(coarse.values()) and not any(fine.values())
+        assert any(mode_results[number].report["intersection"].values())  # the default is the 97-station one
+    for stations in (97, 385):
+        verdict = _intersection_at(mode_results[5], stations)
+        assert verdict["left_strip_crosses_itself"] and verdict["right_strip_crosses_itself"]
