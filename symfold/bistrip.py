@@ -717,7 +717,13 @@ def build_and_test_strips(curve, X, alpha, parameters):
         flanks.append(best[1])
         chosen.append({"side": side, "sigma": best[2], "delta": best[3],
                        "generator_off_tangent_plane": best[0]})
-    tests = surfaces_intersect(flanks[0].vertices, flanks[1].vertices)
+    # where a strip is cut at its generators' crossing threshold it ends on its edge of regression;
+    # contacts there within one strip width of arclength are the two sheets touching, not crossing
+    edges = [(flank.s, flank.length_used < parameters.strip_width * (1.0 - 1e-9), parameters.strip_width)
+             for flank in flanks]
+    for entry, (_, cut, _) in zip(chosen, edges):
+        entry["stations_cut_at_crossing_threshold"] = int(np.count_nonzero(cut))
+    tests = surfaces_intersect(flanks[0].vertices, flanks[1].vertices, *edges)
     return any(tests.values()), (flanks[0].vertices, flanks[1].vertices), {"strips": chosen, "intersection": tests}
 
 
@@ -750,7 +756,7 @@ def _segment_hits_triangle(p0, p1, tri, eps=1e-12):
     return ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (t >= 0) & (t <= 1)
 
 
-def flanks_intersect(left, right=None, crease_band: int = 1) -> bool:
+def flanks_intersect(left, right=None, crease_band: int = 1, regression_edge=None) -> bool:
     """True if the strip ``left`` (n, m, 3) crosses ``right`` anywhere away from the shared crease, or,
     with ``right=None``, crosses itself (triangles of neighbouring stations excluded).
 
@@ -758,10 +764,22 @@ def flanks_intersect(left, right=None, crease_band: int = 1) -> bool:
     intersection always has an edge of one triangle crossing the other). Between the two strips,
     pairs of triangles both touching the crease row (j < crease_band) at neighbouring stations are
     skipped: there the strips meet by construction.
+
+    ``regression_edge`` = (s, cut, window), self-test only: s (n,) the stations' arclength, cut (n,)
+    True where the strip is cut at its generators' crossing threshold ũ < width (eq:threshold), and
+    an arclength window. Pairs of outer-row triangles at cut stations closer than ``window`` are then
+    skipped. There the strip ends on its edge of regression: neighbouring generators meet, the two
+    sheets only touch, and the polygonal strip reports spurious crossings (docs/bistrip.md).
     """
     same = right is None
     tl, il, jl = _triangles(left)
     tr_, ir, jr = (tl, il, jl) if same else _triangles(right)
+    at_edge = None
+    if same and regression_edge is not None:
+        stations, cut, window = regression_edge
+        stations, cut = np.asarray(stations, dtype=float), np.asarray(cut, dtype=bool)
+        # a quad (i, j) spans stations i, i+1; it touches the cut edge if it is in the outer row there
+        at_edge = (jl == left.shape[1] - 2) & (cut[il] | cut[il + 1])
     lo_l, hi_l = tl.min(axis=1), tl.max(axis=1)
     lo_r, hi_r = tr_.min(axis=1), tr_.max(axis=1)
     for start in range(0, tl.shape[0], 512):
@@ -770,6 +788,9 @@ def flanks_intersect(left, right=None, crease_band: int = 1) -> bool:
         neighbours = np.abs(il[sl, None] - ir[None, :]) <= 1
         if same:
             excluded = neighbours
+            if at_edge is not None:
+                close = np.abs(stations[il[sl], None] - stations[None, ir]) < window
+                excluded = excluded | (at_edge[sl, None] & at_edge[None, :] & close)
         else:
             excluded = (jl[sl, None] < crease_band) & (jr[None, :] < crease_band) & neighbours
         candidates = np.argwhere(overlap & ~excluded)
@@ -785,11 +806,12 @@ def flanks_intersect(left, right=None, crease_band: int = 1) -> bool:
     return False
 
 
-def surfaces_intersect(left, right) -> dict:
-    """Whether the folded origami (both strips) intersects itself: each pair and each strip alone."""
+def surfaces_intersect(left, right, left_edge=None, right_edge=None) -> dict:
+    """Whether the folded origami (both strips) intersects itself: each pair and each strip alone.
+    ``left_edge``, ``right_edge``: each strip's ``regression_edge`` for :func:`flanks_intersect`."""
     return {"strips_cross_each_other": flanks_intersect(left, right),
-            "left_strip_crosses_itself": flanks_intersect(left),
-            "right_strip_crosses_itself": flanks_intersect(right)}
+            "left_strip_crosses_itself": flanks_intersect(left, regression_edge=left_edge),
+            "right_strip_crosses_itself": flanks_intersect(right, regression_edge=right_edge)}
 
 
 # --------------------------------------------------------------------------------------------

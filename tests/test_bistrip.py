@@ -34,23 +34,25 @@ def test_intersection_of_crossing_strips():
     assert bistrip.flanks_intersect(left, right)
 
 
-def test_self_intersection_of_a_strip_that_passes_through_itself():
+def _spiral_strip(reach):
     """A spiral crease turning 2.4 pi: its first part carries a vertical wall, its last part a
-    horizontal strip reaching inwards through that wall (crossing), or stopping short (no crossing)."""
+    horizontal strip reaching inwards by ``reach``. Returns (vertices, crease arclength)."""
     s = np.linspace(0, 1, 61)
     angle, radius = 2.4 * np.pi * s, 1 + 0.3 * s
     crease = np.stack([radius * np.cos(angle), radius * np.sin(angle), np.zeros_like(s)], axis=1)
     inward = -crease / radius[:, None]
     width = np.linspace(0, 1, 5)[None, :, None]
+    direction = np.where(s[:, None] < 0.5, np.array([0.0, 0.0, 0.5]), reach * inward)
+    out = crease[:, None, :] + width * direction[:, None, :]
+    out[s >= 0.5, :, 2] += 0.25
+    arclength = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(crease, axis=0), axis=1))])
+    return out, arclength
 
-    def strip(reach):
-        direction = np.where(s[:, None] < 0.5, np.array([0.0, 0.0, 0.5]), reach * inward)
-        out = crease[:, None, :] + width * direction[:, None, :]
-        out[s >= 0.5, :, 2] += 0.25
-        return out
 
-    assert bistrip.flanks_intersect(strip(0.5))  # reaches radius < 1.05: through the wall
-    assert not bistrip.flanks_intersect(strip(0.1))  # stops at radius > 1.15: no crossing
+def test_self_intersection_of_a_strip_that_passes_through_itself():
+    """The spiral's inner strip reaching through the wall (crossing), or stopping short (no crossing)."""
+    assert bistrip.flanks_intersect(_spiral_strip(0.5)[0])  # reaches radius < 1.05: through the wall
+    assert not bistrip.flanks_intersect(_spiral_strip(0.1)[0])  # stops at radius > 1.15: no crossing
 
 
 def test_no_intersection_for_a_plain_fold_or_separated_strips():
@@ -332,27 +334,38 @@ def test_dense_output_is_the_collocation_polynomial(mode_results):
     assert "interpolant" not in json.loads(coarse.to_json())
 
 
-def _intersection_at(result, stations):
-    """The segment-triangle verdicts for the strips of ``result`` rebuilt on ``stations`` uniform stations."""
+def _strips_at(result, stations):
+    """The strips of ``result`` rebuilt on ``stations`` uniform stations: (verdicts, (left, right))."""
     from symfold.frenet import integrate_frenet
 
     s = np.linspace(0.0, result.parameters.length, stations)
     X = result.states_at(s)
     alpha = bistrip.check_admissible(s, X, result.parameters)
-    _, _, report = bistrip.build_and_test_strips(integrate_frenet(s, X[0], X[2]), X, alpha, result.parameters)
-    return report["intersection"]
+    _, strips, report = bistrip.build_and_test_strips(integrate_frenet(s, X[0], X[2]), X, alpha, result.parameters)
+    return report["intersection"], strips
 
 
 @pytest.mark.slow
-def test_intersection_verdict_and_strip_sampling(mode_results):
-    """docs/bistrip.md's sampling study: on the default 97 strip stations modes 3 and 4 report a strip
-    crossing itself, on 385 neither does (the hits sit where the strips are cut at the crossing
-    threshold ũ < width); mode 5's strips cross themselves at both samplings."""
+def test_intersection_verdict_does_not_depend_on_strip_sampling(mode_results):
+    """docs/bistrip.md's sampling study. Modes 3 and 4: no crossing on 97 or 385 strip stations; on 97
+    the plain self-test (no edge-of-regression exclusion) reports one, the polygonal artefact where a
+    strip is cut at its crossing threshold. Mode 5: both strips cross themselves on 97 and 385,
+    between parts of the crease about 15 apart in arclength (the loop's two ends)."""
     for number in (3, 4):
-        coarse = _intersection_at(mode_results[number], 97)
-        fine = _intersection_at(mode_results[number], 385)
-        assert any(coarse.values()) and not any(fine.values())
-        assert any(mode_results[number].report["intersection"].values())  # the default is the 97-station one
+        for stations in (97, 385):
+            verdict, _ = _strips_at(mode_results[number], stations)
+            assert not any(verdict.values()), (number, stations, verdict)
+        _, (left, right) = _strips_at(mode_results[number], 97)
+        assert bistrip.flanks_intersect(left) or bistrip.flanks_intersect(right)
+        assert not mode_results[number].surfaces_intersect
     for stations in (97, 385):
-        verdict = _intersection_at(mode_results[5], stations)
+        verdict, _ = _strips_at(mode_results[5], stations)
         assert verdict["left_strip_crosses_itself"] and verdict["right_strip_crosses_itself"]
+
+
+def test_edge_of_regression_exclusion_keeps_distant_crossings():
+    """The exclusion skips only outer-row contacts within the window: the spiral strip that reaches
+    through its own wall (parts half the crease apart) still crosses when every station is cut."""
+    strip, arclength = _spiral_strip(0.5)
+    everywhere = np.ones(arclength.size, dtype=bool)
+    assert bistrip.flanks_intersect(strip, regression_edge=(arclength, everywhere, 0.5))

@@ -287,9 +287,9 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
         "",
         "Figure: `bistrip/bistrip_modes.png` (the six modes of Fig. 6: crease, strips, κ(s) and τ(s)).",
         "",
-        "Surfaces intersect: tested on strips sampled at 4× the mesh. For modes 3 and 4 the verdict depends "
-        "on that sampling (the hits lie next to where the strips are cut at the generators' crossing "
-        "threshold); mode 5's does not (sampling study in docs/bistrip.md).",
+        "Surfaces intersect: segment-triangle tests on strips sampled at 4× the mesh. Contacts on a strip's "
+        "edge of regression, where it is cut at the generators' crossing threshold, are not counted as "
+        "crossings (sampling study in docs/bistrip.md).",
     ]
     return {"title": "Bistrip model: large-deformation modes (Fig. 6)", "markdown": "\n".join(lines),
             "files": ["bistrip/bistrip_modes.png"], "modes": data, "scipy_comparison": comparison,
