@@ -6,14 +6,15 @@ For each mode preset (its mesh and initial guess, the settings ``solve_bistrip``
   0-iteration call (problem set-up inside IPOPT, first evaluations), "first" the extra cost of the
   first iteration (MUMPS's symbolic analysis of the KKT matrix and its first factorisation), and
   "per it." (full − 1-iteration) / (k − 1);
-* the share of the converged call spent in CasADi's function evaluations (``t_wall_nlp_*`` stats);
-* the linear algebra alone, at the solution: MUMPS (CasADi ``Linsol``) factorising and solving the
-  2n × 2n KKT matrix [[0, Jᵀ], [J, 0]] that IPOPT factorises each iteration, MUMPS on the n × n
-  Jacobian J, and scipy's sparse LU of J (what each Newton iteration does);
+* the share of the converged call spent in CasADi's function evaluations (``t_wall_nlp_*`` stats),
+  and the share IPOPT's own timing statistics give to solving its 2n × 2n KKT system with MUMPS
+  (``StdAugSystemSolverMultiSolve`` over ``OverallAlgorithm``);
+* scipy's sparse LU of the n × n Jacobian J and one solve, at the solution (what each Newton
+  iteration factorises);
 * damped Newton on the same square system: time and iterations.
 
 Medians of ``--repeats`` warm runs. The point of the table: the IPOPT route's floor on this problem
-is MUMPS's cost for the KKT matrix, several times the LU of J that Newton needs.
+is solving the KKT system with MUMPS, several times the LU of J that Newton needs.
 
     python benchmarks/profile_bistrip_ipopt.py [--modes 1,2,3,4,5,6] [--repeats 9] [--json FILE]
 """
@@ -41,6 +42,7 @@ def kkt_share(eq, w0, lower, p):
     options = dict(bistrip.IPOPT_OPTIONS, **{"ipopt.print_level": 3, "ipopt.print_timing_statistics": "yes",
                                               "hess_lag": bistrip._zero_hessian(eq)})
     solver = ca.nlpsol("bistrip_timed", "ipopt", {"x": eq.w, "p": eq.p, "f": 0, "g": eq.g}, options)
+
     def captured():
         sys.stdout.flush()
         saved = os.dup(1)
@@ -81,8 +83,9 @@ def profile_mode(number, repeats):
         solver = bistrip._transcription(nodes, degree, "legendre", 0.0, max_iterations, "zero", 1e-10,
                                         grading).solver
         run = lambda: solver(x0=w0, p=p, lbx=lower, ubx=np.inf, lbg=0.0, ubg=0.0)  # noqa: E731
-        solution = run()  # warm
-        return median_time(run, repeats), solver.stats(), np.asarray(solution["x"]).ravel()
+        elapsed = median_time(run, repeats)
+        solution = run()  # the same deterministic solve once more, for its point and statistics
+        return elapsed, solver.stats(), np.asarray(solution["x"]).ravel()
 
     t0, _, _ = ipopt(0)
     t1, _, _ = ipopt(1)
@@ -90,7 +93,6 @@ def profile_mode(number, repeats):
     iterations = int(stats["iter_count"])
     evaluations = sum(v for k, v in stats.items() if k.startswith("t_wall_nlp_"))
     system = bistrip._newton_system(nodes, degree, "legendre", grading)
-    bistrip._damped_newton(system, w0, p, lower)  # warm
     t_newton = median_time(lambda: bistrip._damped_newton(system, w0, p, lower), repeats)
     _, newton_iterations, newton_status = bistrip._damped_newton(system, w0, p, lower)
     t_lu, nonzeros = jacobian_lu(eq, w, p, repeats)
