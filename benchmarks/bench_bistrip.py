@@ -27,6 +27,7 @@ import time
 import numpy as np
 
 from symfold import bistrip
+from symfold.bistrip import transcription
 from symfold.errors import SymfoldError
 
 
@@ -72,10 +73,10 @@ def main(argv=None):
     print("Setup (once per mesh; cached for the process):")
     for nodes, degree, grading in sorted({(p.nodes, p.degree, p.grading) for p in bistrip.MODES.values()}):
         start = time.perf_counter()
-        bistrip._transcription(nodes, degree, "legendre", 0.0, 300, "zero", 1e-10, grading)
+        transcription._transcription(nodes, degree, "legendre", 0.0, 300, "zero", 1e-10, grading)
         t_ipopt = time.perf_counter() - start
         start = time.perf_counter()
-        bistrip._newton_system(nodes, degree, "legendre", grading)
+        transcription._newton_system(nodes, degree, "legendre", grading)
         t_newton = time.perf_counter() - start
         print(f"  {nodes:>3} intervals, degree {degree}, grading {grading}: IPOPT nlpsol {t_ipopt:.2f} s, "
               f"Newton system + sparse Jacobian (additionally) {t_newton:.2f} s")

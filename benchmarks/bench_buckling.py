@@ -16,8 +16,8 @@ import time
 
 import casadi as ca
 
-from symfold import buckling
-from symfold.buckling_reference import solve_reduced_symmetric
+from symfold.mechanics import buckling
+from symfold.mechanics.buckling_reference import solve_reduced_symmetric
 
 NODES = 8  # mesh intervals of degree 3 (Gauss–Legendre): error < 1e-6 in c (tests/test_buckling.py study)
 REPEATS = 7

@@ -16,7 +16,7 @@ import time
 
 import numpy as np
 
-from symfold import curves, fold
+from symfold.geometry import curves, fold
 
 STATIONS = 400
 POINTS = 40

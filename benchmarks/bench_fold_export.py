@@ -12,10 +12,10 @@ import tempfile
 import time
 from pathlib import Path
 
-from symfold import export
-from symfold.commands.fold import fold_spec, write_results
-from symfold.fold import fold_all
-from symfold.spec import load_spec
+from symfold.geometry import export
+from symfold.geometry.pipeline import fold_spec, write_results
+from symfold.geometry.fold import fold_all
+from symfold.geometry.spec import load_spec
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 

@@ -21,7 +21,7 @@ os.environ.setdefault("MKL_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
 
-from symfold.path import _crease_shape, admissibility, build_continuation  # noqa: E402
+from symfold.mechanics.path import _crease_shape, admissibility, build_continuation  # noqa: E402
 
 VARIANTS = (("ipopt, primal-dual warm start", "ipopt", "primal-dual"),
             ("ipopt, primal warm start", "ipopt", "primal"),

@@ -33,14 +33,15 @@ from scipy.sparse.linalg import splu
 
 from bench_fold_export import timed as median_time  # warm-up, then the median; this folder is on sys.path
 from symfold import bistrip
+from symfold.bistrip import transcription
 
 
 def kkt_share(eq, w0, lower, p):
     """The share of one solve's wall time that IPOPT's own timing statistics give to solving the
     augmented (KKT) system: MUMPS's analysis, factorisations and back-solves. The report is printed
     by IPOPT to the process's standard output, captured here and parsed."""
-    options = dict(bistrip.IPOPT_OPTIONS, **{"ipopt.print_level": 3, "ipopt.print_timing_statistics": "yes",
-                                              "hess_lag": bistrip._zero_hessian(eq)})
+    options = dict(transcription.IPOPT_OPTIONS, **{"ipopt.print_level": 3, "ipopt.print_timing_statistics": "yes",
+                                              "hess_lag": transcription._zero_hessian(eq)})
     solver = ca.nlpsol("bistrip_timed", "ipopt", {"x": eq.w, "p": eq.p, "f": 0, "g": eq.g}, options)
 
     def captured():
@@ -75,12 +76,12 @@ def jacobian_lu(eq, w, p, repeats):
 def profile_mode(number, repeats):
     preset = bistrip.MODES[number]
     nodes, degree, grading = preset.nodes, preset.degree, preset.grading
-    eq = bistrip._equations(nodes, degree, "legendre", grading)
-    w0, lower, p = bistrip._nlp_inputs(eq, np.asarray(preset.force, dtype=float), preset.torsion_ends,
+    eq = transcription._equations(nodes, degree, "legendre", grading)
+    w0, lower, p = transcription._nlp_inputs(eq, np.asarray(preset.force, dtype=float), preset.torsion_ends,
                                        preset.parameters, preset.guess)
 
     def ipopt(max_iterations):
-        solver = bistrip._transcription(nodes, degree, "legendre", 0.0, max_iterations, "zero", 1e-10,
+        solver = transcription._transcription(nodes, degree, "legendre", 0.0, max_iterations, "zero", 1e-10,
                                         grading).solver
         run = lambda: solver(x0=w0, p=p, lbx=lower, ubx=np.inf, lbg=0.0, ubg=0.0)  # noqa: E731
         elapsed = median_time(run, repeats)
@@ -92,9 +93,9 @@ def profile_mode(number, repeats):
     t_full, stats, w = ipopt(300)
     iterations = int(stats["iter_count"])
     evaluations = sum(v for k, v in stats.items() if k.startswith("t_wall_nlp_"))
-    system = bistrip._newton_system(nodes, degree, "legendre", grading)
-    t_newton = median_time(lambda: bistrip._damped_newton(system, w0, p, lower), repeats)
-    _, newton_iterations, newton_status = bistrip._damped_newton(system, w0, p, lower)
+    system = transcription._newton_system(nodes, degree, "legendre", grading)
+    t_newton = median_time(lambda: transcription._damped_newton(system, w0, p, lower), repeats)
+    _, newton_iterations, newton_status = transcription._damped_newton(system, w0, p, lower)
     t_lu, nonzeros = jacobian_lu(eq, w, p, repeats)
     return {"mode": number, "intervals": nodes, "variables": int(w.size),
             "jacobian_nonzeros": nonzeros, "ipopt_status": stats["return_status"],

@@ -7,7 +7,7 @@ curvature κg(s) = κ(s)/2 − 0.005 (so κ > |κg| everywhere). Both are sample
 import numpy as np
 from scipy.integrate import cumulative_simpson
 
-from symfold.frenet import integrate_frenet
+from symfold.geometry.frenet import integrate_frenet
 
 L = 120.0
 s = np.linspace(0.0, L, 2001)

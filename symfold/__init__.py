@@ -3,18 +3,64 @@
 SymPy derives the equations (``derivations/``), ``symfold regenerate`` emits them as CasADi
 functions (``generated/``), and the numerics here build folded shapes and solve boundary-value
 problems by direct collocation with IPOPT. Nothing here imports SymPy at run time.
+
+One entry point per capability (each imported on first use, so ``import symfold`` is cheap):
+
+=====================  =====================================================================
+``load_spec``          read and validate a TOML fold spec (``FoldSpec``)
+``fold_spec``          fold every branch of a spec (``FoldResults``); ``write_results`` writes files
+``critical_load``      Euler buckling load of the two-arc origami (``BucklingResult``)
+``trace_path``         load–shortening path beyond buckling (``LoadPath``)
+``solve_bistrip``      bistrip large-deformation BVP at a load (``BistripResult``)
+``bistrip_mode``       one of the six presets of Fig. 6, solved
+``reproduce``          every figure and table of the paper into a folder
+``regenerate``         emit ``generated/`` from ``derivations/`` (needs SymPy)
+=====================  =====================================================================
 """
+from __future__ import annotations
+
+import importlib
+
 __version__ = "0.1.0"
+
+#: public name -> "module:attribute" (imported on first access)
+_ENTRY_POINTS = {
+    "load_spec": "symfold.geometry.spec:load_spec",
+    "parse_spec": "symfold.geometry.spec:parse_spec",
+    "FoldSpec": "symfold.geometry.spec:FoldSpec",
+    "fold_spec": "symfold.geometry.pipeline:fold_spec",
+    "fold_file": "symfold.geometry.pipeline:fold_file",
+    "write_results": "symfold.geometry.pipeline:write_results",
+    "FoldResults": "symfold.geometry.pipeline:FoldResults",
+    "critical_load": "symfold.mechanics.buckling:critical_load",
+    "BucklingResult": "symfold.mechanics.buckling:BucklingResult",
+    "trace_path": "symfold.mechanics.path:trace_path",
+    "LoadPath": "symfold.mechanics.path:LoadPath",
+    "solve_bistrip": "symfold.bistrip.transcription:solve_bistrip",
+    "bistrip_mode": "symfold.bistrip.presets:solve_mode",
+    "BistripParameters": "symfold.bistrip.model:BistripParameters",
+    "BistripResult": "symfold.bistrip.model:BistripResult",
+    "reproduce": "symfold.reproduce:reproduce",
+    "regenerate": "symfold.codegen:regenerate",
+    "SolverInfo": "symfold.results:SolverInfo",
+    "SymfoldError": "symfold.errors:SymfoldError",
+    "SpecError": "symfold.errors:SpecError",
+    "GeometryError": "symfold.errors:GeometryError",
+    "SolverError": "symfold.errors:SolverError",
+}
+
+__all__ = sorted(_ENTRY_POINTS) + ["__version__"]
 
 
 def __getattr__(name):
-    """Lazy top-level API: ``symfold.fold_spec``, ``symfold.load_spec`` (imports their modules on first use)."""
-    if name in ("fold_spec", "fold_file", "write_results"):
-        from symfold.commands import fold as _fold_command
+    target = _ENTRY_POINTS.get(name)
+    if target is None:
+        raise AttributeError(f"module 'symfold' has no attribute {name!r}")
+    module, attribute = target.split(":")
+    value = getattr(importlib.import_module(module), attribute)
+    globals()[name] = value
+    return value
 
-        return getattr(_fold_command, name)
-    if name in ("load_spec", "parse_spec"):
-        from symfold import spec as _spec
 
-        return getattr(_spec, name)
-    raise AttributeError(f"module 'symfold' has no attribute {name!r}")
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

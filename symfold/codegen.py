@@ -346,3 +346,9 @@ def write_all(directory: Path | None = None, files: dict[str, str] | None = None
             path.unlink()
             changed.append(path.name)
     return sorted(changed)
+
+
+def regenerate(check_only: bool = False, directory: Path | None = None) -> list[str]:
+    """Regenerate ``generated/`` (returns the files changed), or with ``check_only`` compare (the differences)."""
+    files = generate_all()
+    return check(directory, files) if check_only else write_all(directory, files)

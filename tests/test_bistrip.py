@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from symfold import bistrip
+from symfold.bistrip import model, presets, strips, transcription
 from symfold.cli import main
 from symfold.errors import GeometryError, SolverError, SpecError
 
@@ -31,7 +32,7 @@ def _grid(origin, a, b, n=6, m=4):
 def test_intersection_of_crossing_strips():
     left = _grid([0, 0, 0], [4, 0, 0], [0, 1, 0])  # strip in z = 0
     right = _grid([2, 0.5, -1], [0, 0.1, 0], [0, 0, 2])  # a strip piercing it
-    assert bistrip.flanks_intersect(left, right)
+    assert strips.flanks_intersect(left, right)
 
 
 def _spiral_strip(reach):
@@ -51,17 +52,17 @@ def _spiral_strip(reach):
 
 def test_self_intersection_of_a_strip_that_passes_through_itself():
     """The spiral's inner strip reaching through the wall (crossing), or stopping short (no crossing)."""
-    assert bistrip.flanks_intersect(_spiral_strip(0.5)[0])  # reaches radius < 1.05: through the wall
-    assert not bistrip.flanks_intersect(_spiral_strip(0.1)[0])  # stops at radius > 1.15: no crossing
+    assert strips.flanks_intersect(_spiral_strip(0.5)[0])  # reaches radius < 1.05: through the wall
+    assert not strips.flanks_intersect(_spiral_strip(0.1)[0])  # stops at radius > 1.15: no crossing
 
 
 def test_no_intersection_for_a_plain_fold_or_separated_strips():
     crease_row = [4, 0, 0]
     left = _grid([0, 0, 0], crease_row, [0, 1, 0])
     right = _grid([0, 0, 0], crease_row, [0, 0.3, 1])  # shares the crease row j = 0, folded by ~73 degrees
-    assert not bistrip.flanks_intersect(left, right)
+    assert not strips.flanks_intersect(left, right)
     far = _grid([0, 0, 5], crease_row, [0, 1, 0])
-    assert not bistrip.flanks_intersect(left, far)
+    assert not strips.flanks_intersect(left, far)
 
 
 def test_projected_inflections_counts_an_s_but_not_a_c_or_end_wiggles():
@@ -71,10 +72,10 @@ def test_projected_inflections_counts_an_s_but_not_a_c_or_end_wiggles():
         xy = np.cumsum(np.stack([np.cos(tangent_angle), np.sin(tangent_angle)], 1), 0) / s.size
         return np.column_stack([xy, 0.01 * s])
 
-    assert bistrip.projected_inflections(curve(np.where(s < 0.5, 2 * np.pi * s, 2 * np.pi * (1 - s)))) == 1
-    assert bistrip.projected_inflections(curve(np.pi * s)) == 0
+    assert strips.projected_inflections(curve(np.where(s < 0.5, 2 * np.pi * s, 2 * np.pi * (1 - s)))) == 1
+    assert strips.projected_inflections(curve(np.pi * s)) == 0
     # a C whose first 2 % turn back by 0.02 rad: not an inflection of the shape
-    assert bistrip.projected_inflections(curve(np.pi * s - 0.03 * np.exp(-((s / 0.02) ** 2)))) == 0
+    assert strips.projected_inflections(curve(np.pi * s - 0.03 * np.exp(-((s / 0.02) ** 2)))) == 0
 
 
 # ---- end conditions and the equations ------------------------------------------------------
@@ -83,7 +84,7 @@ def test_end_conditions_hold(mode_results):
         preset = bistrip.MODES[number]
         X = np.vstack([result.curvature, result.curvature_derivative, result.torsion, result.m12, result.m22,
                        result.force.T])
-        residual = bistrip.boundary_residual(X[:, 0], X[:, -1], preset.force,
+        residual = model.boundary_residual(X[:, 0], X[:, -1], preset.force,
                                              bistrip.TORSION_ENDS[preset.torsion_ends], preset.parameters)
         assert np.max(np.abs(residual)) < 1e-8, number
         assert result.report["global_moment_start"][:2] == pytest.approx([0, 0], abs=1e-8)
@@ -95,7 +96,7 @@ def test_end_conditions_hold(mode_results):
 
 def test_force_is_constant_in_space(mode_results):
     """N' = 0 (eq:N&Mvector): N resolved back in space is the same vector along the crease."""
-    from symfold.frenet import integrate_frenet
+    from symfold.geometry.frenet import integrate_frenet
 
     result = mode_results[3]
     curve = integrate_frenet(result.s, result.curvature, result.torsion)
@@ -234,8 +235,8 @@ def test_unequal_stiffnesses_solve_and_agree_with_solve_bvp():
 @pytest.mark.parametrize("number", sorted(bistrip.MODES))
 def test_mode_shows_the_papers_feature(mode_results, number):
     features = bistrip.mode_features(mode_results[number])
-    if number in bistrip.NOT_REPRODUCED:
-        pytest.xfail(bistrip.NOT_REPRODUCED[number])
+    if number in presets.NOT_REPRODUCED:
+        pytest.xfail(presets.NOT_REPRODUCED[number])
     assert bistrip.feature_check(number, features), features
 
 
@@ -244,7 +245,7 @@ def test_result_json_has_the_promised_fields(mode_results):
     for key in ("s", "curvature", "curvature_derivative", "torsion", "m12", "m22", "crease_xyz",
                 "surfaces_intersect", "parameters", "solver"):
         assert key in payload
-    assert payload["solver"]["status"] in bistrip.SUCCESS
+    assert payload["solver"]["status"] in model.SUCCESS
     assert len(payload["crease_xyz"]) == len(payload["s"])
     assert isinstance(payload["surfaces_intersect"], bool)
 
@@ -266,7 +267,7 @@ def test_admissibility_check_names_the_station():
     X = np.zeros((8, 3))
     X[0] = [0.5, 0.2, 0.5]
     with pytest.raises(GeometryError, match=r"at s = 1: .*above the crease curvature"):
-        bistrip.check_admissible(np.array([0.0, 1.0, 2.0]), X, parameters)
+        transcription.check_admissible(np.array([0.0, 1.0, 2.0]), X, parameters)
 
 
 def test_ipopt_failure_carries_status():
@@ -287,7 +288,7 @@ def test_bad_force_and_end_condition():
 def test_cli_mode_json(capsys):
     assert main(["bistrip", "--mode", "2", "--json"]) == 0
     payload = json.loads(capsys.readouterr().out)
-    assert payload["solver"]["status"] in bistrip.SUCCESS
+    assert payload["solver"]["status"] in model.SUCCESS
     assert payload["torsion_ends"] == SMALL.torsion_ends
 
 
@@ -336,13 +337,13 @@ def test_dense_output_is_the_collocation_polynomial(mode_results):
 
 def _strips_at(result, stations):
     """The strips of ``result`` rebuilt on ``stations`` uniform stations: (verdicts, (left, right))."""
-    from symfold.frenet import integrate_frenet
+    from symfold.geometry.frenet import integrate_frenet
 
     s = np.linspace(0.0, result.parameters.length, stations)
     X = result.states_at(s)
-    alpha = bistrip.check_admissible(s, X, result.parameters)
-    _, strips, report = bistrip.build_and_test_strips(integrate_frenet(s, X[0], X[2]), X, alpha, result.parameters)
-    return report["intersection"], strips
+    alpha = transcription.check_admissible(s, X, result.parameters)
+    _, built, report = strips.build_and_test_strips(integrate_frenet(s, X[0], X[2]), X, alpha, result.parameters)
+    return report["intersection"], built
 
 
 @pytest.mark.slow
@@ -356,7 +357,7 @@ def test_intersection_verdict_does_not_depend_on_strip_sampling(mode_results):
             verdict, _ = _strips_at(mode_results[number], stations)
             assert not any(verdict.values()), (number, stations, verdict)
         _, (left, right) = _strips_at(mode_results[number], 97)
-        assert bistrip.flanks_intersect(left) or bistrip.flanks_intersect(right)
+        assert strips.flanks_intersect(left) or strips.flanks_intersect(right)
         assert not mode_results[number].surfaces_intersect
     for stations in (97, 385):
         verdict, _ = _strips_at(mode_results[5], stations)
@@ -368,4 +369,4 @@ def test_edge_of_regression_exclusion_keeps_distant_crossings():
     through its own wall (parts half the crease apart) still crosses when every station is cut."""
     strip, arclength = _spiral_strip(0.5)
     everywhere = np.ones(arclength.size, dtype=bool)
-    assert bistrip.flanks_intersect(strip, regression_edge=(arclength, everywhere, 0.5))
+    assert strips.flanks_intersect(strip, regression_edge=(arclength, everywhere, 0.5))

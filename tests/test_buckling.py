@@ -6,8 +6,8 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from symfold import buckling
-from symfold.buckling_reference import solve_reduced_symmetric
+from symfold.mechanics import buckling
+from symfold.mechanics.buckling_reference import solve_reduced_symmetric
 from symfold.errors import SolverError, SpecError
 
 
@@ -178,7 +178,7 @@ def test_trial_shape_upper_bound():
 
     from scipy.interpolate import CubicSpline
 
-    from symfold.buckling_reference import trial_shape_load
+    from symfold.mechanics.buckling_reference import trial_shape_load
 
     for mode, generator in (("overlaid", True), ("symmetric", False)):
         r = buckling.critical_load(mode, 180.0, nodes=32, estimate_error=False)
@@ -198,7 +198,7 @@ def test_trial_shape_upper_bound():
 def test_linearised_second_variation_overlaid():
     """Independent minimiser of the overlaid mode: second-variation eigenproblem on a uniform grid
     (integral operators, O(h²), Richardson) with the generator field optimised by BFGS."""
-    from symfold.buckling_reference import linearised_overlaid
+    from symfold.mechanics.buckling_reference import linearised_overlaid
 
     lin = linearised_overlaid(180.0, grids=(101, 201), generator_terms=2)
     nlp = buckling.critical_load("overlaid", 180.0, nodes=32)

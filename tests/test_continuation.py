@@ -13,8 +13,8 @@ import pytest
 from scipy.optimize import brentq
 from scipy.special import ellipe, ellipk
 
-from symfold.collocation import Mesh
-from symfold.continuation import Continuation, ParametricNLP, detect_special_points
+from symfold.mechanics.collocation import Mesh
+from symfold.mechanics.continuation import Continuation, ParametricNLP, detect_special_points
 from symfold.errors import SpecError
 
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from symfold.curves import (Arc, Offset, PlanarCurve, Sampled, Segment, crease_from_curvature_torsion,
+from symfold.geometry.curves import (Arc, Offset, PlanarCurve, Sampled, Segment, crease_from_curvature_torsion,
                             crease_from_points)
 from symfold.errors import GeometryError
 

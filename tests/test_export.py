@@ -7,9 +7,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from symfold import export
-from symfold.commands.fold import degenerate_case_spec, fold_spec, general_case_spec, isometry_study
-from symfold.spec import parse_spec
+from symfold.geometry import export
+from symfold.geometry.pipeline import fold_spec
+from symfold.reproduce.geometry import degenerate_case_spec, general_case_spec, isometry_study
+from symfold.geometry.spec import parse_spec
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
@@ -192,7 +193,7 @@ def test_flat_svg_is_true_scale_and_well_formed(general, tmp_path):
 
 def test_degenerate_case_modes_and_figures(tmp_path):
     """Symmetric arcs on a planar crease: two branches mirror, two overlay (computed, Section 2.4)."""
-    from symfold.commands.fold import degenerate_mode
+    from symfold.geometry.pipeline import degenerate_mode
 
     results = fold_spec(degenerate_case_spec())
     modes = {r.origami.branch.signs: degenerate_mode(r.origami) for r in results.branches}

@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from symfold import export
+from symfold.geometry import export
 from symfold.cli import main
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
@@ -168,7 +168,7 @@ def test_python_api_matches_the_files(tmp_path):
 
 @pytest.mark.slow
 def test_reproduce_section(tmp_path):
-    from symfold.commands.fold import reproduce_section
+    from symfold.reproduce.geometry import reproduce_section
 
     section = reproduce_section(tmp_path, show_progress=False)
     for name in section["files"]:

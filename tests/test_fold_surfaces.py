@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from symfold import curves, fold
+from symfold.geometry import curves, fold
 from symfold.errors import GeometryError, SpecError
 
 LENGTH = 2.0

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from symfold.errors import GeometryError
-from symfold.frenet import integrate_frenet
+from symfold.geometry.frenet import integrate_frenet
 
 
 def test_helix():

@@ -10,7 +10,7 @@ import pytest
 import sympy as sp
 
 from symfold.derivations import geometry as geo
-from symfold.frenet import integrate_frenet
+from symfold.geometry.frenet import integrate_frenet
 
 SEED = 20261213
 LEFT, RIGHT = 1, -1  # the flank orientation ω: N_L = D_s × D_u, N_R = D_u × D_s

@@ -12,7 +12,7 @@ ROOT = Path(symfold.__file__).resolve().parents[1]
 
 def test_numerics_do_not_import_sympy():
     modules = [f"symfold.{m.name}" for m in pkgutil.iter_modules(symfold.__path__) if m.name != "codegen"]
-    modules += [f"symfold.commands.{m.name}" for m in pkgutil.iter_modules([str(ROOT / "symfold" / "commands")])]
+    modules += [f"symfold.cli.commands.{m.name}" for m in pkgutil.iter_modules([str(ROOT / "symfold" / "commands")])]
     modules += [f"symfold.generated.{p.stem}" for p in (ROOT / "generated").glob("*.py")]
     code = ("import importlib, sys\n"
             f"for name in {modules!r}: importlib.import_module(name)\n"

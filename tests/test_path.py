@@ -1,4 +1,4 @@
-"""Load–shortening paths of the degenerate origami (symfold.path) and the `symfold path` command.
+"""Load–shortening paths of the degenerate origami (symfold.mechanics.path) and the `symfold path` command.
 
 Evidence asked for by the large-deformation issue: the δy → 0 limit of the path is the critical load
 of `symfold buckle` (to 3 digits, in fact to about 1e-7), the load converges under mesh refinement at
@@ -10,9 +10,9 @@ import json
 import numpy as np
 import pytest
 
-from symfold import buckling
+from symfold.mechanics import buckling
 from symfold.cli import main
-from symfold.path import (MODE_BRANCHES, admissibility, build_continuation, energy_check, extrapolate_to_zero,
+from symfold.mechanics.path import (MODE_BRANCHES, admissibility, build_continuation, energy_check, extrapolate_to_zero,
                           trace_path, _crease_shape)
 
 

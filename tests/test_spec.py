@@ -6,10 +6,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from symfold.curves import Arc, Offset, Sampled
+from symfold.geometry.curves import Arc, Offset, Sampled
 from symfold.errors import GeometryError, SpecError
-from symfold.fold import ALL_BRANCHES
-from symfold.spec import Expression, load_spec, parse_spec
+from symfold.geometry.fold import ALL_BRANCHES
+from symfold.geometry.spec import Expression, load_spec, parse_spec
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 RNG = np.random.default_rng(7)

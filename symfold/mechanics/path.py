@@ -1,13 +1,13 @@
 """Load–shortening paths of the degenerate curved-crease origami far beyond buckling (Sec. 3.2, Fig. 5a).
 
-The finite-shortening energy-minimisation NLP of :mod:`symfold.buckling` (no small-deformation
-simplification) is traced in the end shortening δy by :mod:`symfold.continuation`: each step is
+The finite-shortening energy-minimisation NLP of :mod:`symfold.mechanics.buckling` (no small-deformation
+simplification) is traced in the end shortening δy by :mod:`symfold.mechanics.continuation`: each step is
 warm-started (primal and dual), the load is the generalised force conjugate to δy,
 P = dE/dδy = λᵀ ∂g/∂δy (the multiplier of the shortening constraint), reported as the coefficient
 c of P = c·π·D·ω·κg² (D ω = κg = 1 inside the NLP), and checked against the finite difference of
 the energy along the path. Each point carries its stability (inertia of the reduced Hessian, within
 the mode's own configuration space), and the folded origami along the path is rebuilt through the
-geometry pipeline (:mod:`symfold.fold`) with its admissible-domain check (generators crossing inside
+geometry pipeline (:mod:`symfold.geometry.fold`) with its admissible-domain check (generators crossing inside
 a strip, κ < |κg|); the first step where the check fails is reported.
 """
 from __future__ import annotations
@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from symfold.continuation import Continuation, ContinuationResult, ParametricNLP
+from symfold.mechanics.continuation import Continuation, ContinuationResult, ParametricNLP
 from symfold.errors import GeometryError, SolverError, SpecError
 from symfold.results import SolverInfo
 
@@ -133,7 +133,7 @@ def admissibility(crease: dict, mode: str, arc_angle_deg: float, panel_width: fl
     Returns (admissible, report, folded). Not admissible: κ < |κg| somewhere, or generators that
     would cross inside a strip (crossing threshold ũ shorter than the generator ū, eq:threshold).
     """
-    from symfold import curves, fold as fold_module
+    from symfold.geometry import curves, fold as fold_module
 
     s = np.asarray(crease["s"], dtype=float)
     report = {}
@@ -269,7 +269,7 @@ def _interpolated_difference(loading, unloading) -> float | None:
 
 def build_continuation(mode: str, arc_angle_deg: float = 180.0, nodes: int | None = DEFAULT_NODES, **nlp_options):
     """The CreaseNLP of ``mode`` and its Continuation."""
-    from symfold import buckling
+    from symfold.mechanics import buckling
 
     if mode not in PATH_MODES:
         raise SpecError("mode", f"must be one of {PATH_MODES}, got {mode!r}")
@@ -296,7 +296,7 @@ def trace_path(mode: str, max_shortening: float = 0.5, steps: int = 100, *, arc_
         raise SpecError("steps", f"must be an integer from 2 to 100000, got {steps!r}")
     if not (math.isfinite(panel_width) and panel_width > 0):
         raise SpecError("panel_width", f"must be positive, got {panel_width!r}")
-    from symfold.buckling import reference_chord
+    from symfold.mechanics.buckling import reference_chord
 
     chord = reference_chord(float(arc_angle_deg)) if 0 < float(arc_angle_deg) < 360 else None
     if chord is not None and max_shortening >= chord:
@@ -339,7 +339,7 @@ def trace_path(mode: str, max_shortening: float = 0.5, steps: int = 100, *, arc_
             unloading_points = list(back.points)
     finally:
         bar.close()
-    from symfold.continuation import detect_special_points
+    from symfold.mechanics.continuation import detect_special_points
 
     special = detect_special_points(points)
     load_pts = _points(crease_nlp, ContinuationResult(tuple(points), (), None), mode, arc_angle_deg,
@@ -378,43 +378,3 @@ def trace_path(mode: str, max_shortening: float = 0.5, steps: int = 100, *, arc_
         solver=info)
 
 
-def plot_paths(paths, filename, critical_loads: dict | None = None):
-    """Load coefficient against shortening for each mode, loading and unloading (Fig. 5a analog)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    colours = {"overlaid": "tab:blue", "symmetric": "tab:orange"}
-    fig, ax = plt.subplots(figsize=(6.4, 4.4))
-    for path in paths:
-        colour = colours.get(path.mode, None)
-        d, c, stable = path.shortening, path.load_coefficient, path.stable
-        ax.plot(d, np.where(stable, c, np.nan), "-", color=colour, label=f"{path.mode}: loading (stable)")
-        if not np.all(stable):
-            ax.plot(d, np.where(stable, np.nan, c), ":", color=colour, label=f"{path.mode}: unstable")
-        if path.unloading:
-            du = np.array([p.shortening for p in path.unloading])
-            cu = np.array([p.load_coefficient for p in path.unloading])
-            ax.plot(du, cu, "o", color=colour, ms=3.5, mfc="none", markevery=max(1, len(du) // 20),
-                    label=f"{path.mode}: unloading")
-        away = path.first_inadmissible_step_away_from_ends
-        if away is not None:
-            ax.axvline(path.points[away].shortening, color=colour, lw=0.8, ls="-.",
-                       label=f"{path.mode}: generators cross inside a strip")
-        for special in path.limit_points + tuple(b for b in path.bifurcations
-                                                 if b["kind"] != "bifurcation_from_trivial_branch"):
-            ax.plot(special["parameter"], special["load"], "kx")
-        critical = (critical_loads or {}).get(path.mode)
-        if critical is not None:
-            ax.plot([0.0], [critical], marker="^", color="red", ms=9, ls="none")
-    if critical_loads:
-        ax.plot([], [], marker="^", color="red", ls="none", label="critical load (symfold buckle)")
-    ax.set_xlabel(r"end shortening $\delta y$ [$1/\kappa_g$]")
-    ax.set_ylabel(r"load coefficient $c$,  $P = c\,\pi D\omega\kappa_g^2$")
-    ax.set_xlim(left=-0.02 * max(float(np.max(p.shortening)) for p in paths))
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(filename, dpi=150)
-    plt.close(fig)

@@ -86,7 +86,7 @@ class Crease:
 
     @classmethod
     def from_frenet(cls, curve, curvature_derivative, curvature_second_derivative=None, torsion_derivative=None) -> "Crease":
-        """A crease from an integrated :class:`symfold.frenet.FrenetCurve` and κ' at its stations."""
+        """A crease from an integrated :class:`symfold.geometry.frenet.FrenetCurve` and κ' at its stations."""
         return cls(s=curve.s, position=curve.position, tangent=curve.tangent, normal=curve.normal,
                    binormal=curve.binormal, curvature=curve.curvature,
                    curvature_derivative=np.asarray(curvature_derivative, dtype=float), torsion=curve.torsion,

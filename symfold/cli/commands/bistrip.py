@@ -2,12 +2,7 @@
 from __future__ import annotations
 
 import json
-import time
 from pathlib import Path
-
-from symfold.atomic import write_atomically
-
-import numpy as np
 
 NAME = "bistrip"
 ORDER = 40
@@ -133,60 +128,6 @@ def configure(args):
     return force, ends, parameters, guess, nodes
 
 
-
-
-def _draw_mode(fig, grid_spec, result, title):
-    """Crease + strips in 3D (top) and κ, τ along s (bottom)."""
-    ax = fig.add_subplot(grid_spec[0], projection="3d")
-    xyz = result.crease_xyz
-    for vertices, colour in zip(result.strips, ("tab:orange", "tab:green")):
-        ax.plot_surface(vertices[..., 0], vertices[..., 1], vertices[..., 2], color=colour, alpha=0.45,
-                        linewidth=0, shade=False)
-    # the strips' crease row (j = 0) samples the crease 4x finer than the mesh points
-    line = result.strips[0][:, 0, :] if result.strips else xyz
-    ax.plot(line[:, 0], line[:, 1], line[:, 2], color="tab:blue", lw=2)
-    span = np.ptp(np.concatenate([xyz] + [v.reshape(-1, 3) for v in result.strips]), axis=0).max() / 2
-    centre = xyz.mean(axis=0)
-    for setter, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre):
-        setter(c - span, c + span)
-    ax.set_box_aspect((1, 1, 1), zoom=1.45)  # equal scales; fill the panel
-    ax.view_init(elev=28, azim=-60)
-    ax.set_axis_off()
-    flag = " — surfaces intersect" if result.surfaces_intersect else ""
-    ax.set_title(f"{title}\nN0 = {tuple(result.applied_force)}, τ ends {result.torsion_ends}{flag}", fontsize=8)
-    ax2 = fig.add_subplot(grid_spec[1])
-    stations = np.linspace(result.s[0], result.s[-1], 8 * (result.s.size - 1) + 1)
-    fields = result.states_at(stations)  # the solver's own interpolant between the mesh points
-    ax2.plot(stations, fields[0], label="κ")
-    ax2.plot(stations, fields[2], label="τ")
-    ax2.axhline(0, color="0.7", lw=0.5)
-    ax2.set_xlabel("s", fontsize=8)
-    ax2.tick_params(labelsize=7)
-    ax2.legend(fontsize=7)
-
-
-def plot_results(results, titles, path: Path):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.gridspec import GridSpec
-
-    def draw(target):
-        columns = min(3, len(results))
-        rows = (len(results) + columns - 1) // columns
-        fig = plt.figure(figsize=(4.2 * columns, 5.2 * rows))
-        grid = GridSpec(2 * rows, columns, height_ratios=[2.2, 1] * rows, figure=fig)
-        for index, (result, title) in enumerate(zip(results, titles)):
-            r, c = divmod(index, columns)
-            _draw_mode(fig, (grid[2 * r, c], grid[2 * r + 1, c]), result, title)
-        fig.tight_layout()
-        fig.savefig(target, dpi=110, format="png")
-        plt.close(fig)
-
-    write_atomically(path, draw)
-
-
 def _summary(result):
     rep = result.report
     return {
@@ -216,6 +157,8 @@ def run(args) -> int:
                                                 stations=result.s)
         comparison = bistrip.compare(result, reference)
     if args.plot:
+        from symfold.bistrip.plots import plot_results
+
         title = f"mode {args.mode}" if args.mode is not None else "bistrip"
         plot_results([result], [title], args.plot)
     if args.json:
@@ -237,63 +180,3 @@ def run(args) -> int:
     if args.plot:
         print(f"  wrote {args.plot}")
     return 0
-
-
-def reproduce_section(outdir: Path, show_progress: bool) -> dict:
-    """Modes 1-6 of Fig. 6 with the documented presets; one PNG; features vs the paper's description."""
-    from symfold import bistrip
-    from symfold.progress import progress
-
-    start = time.perf_counter()
-    results, rows, data = [], [], {}
-    for number in progress(sorted(bistrip.MODES), desc="bistrip modes", enabled=show_progress):
-        preset = bistrip.MODES[number]
-        result = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters,
-                                       initial_guess=preset.guess, nodes=preset.nodes, degree=preset.degree,
-                                       grading=preset.grading)
-        features = bistrip.mode_features(result)
-        met = bistrip.feature_check(number, features)
-        results.append(result)
-        rows.append(f"| {number} | {preset.force} | {preset.torsion_ends} | {preset.paper_feature} | "
-                    f"{features['torsion_min']:.3g} .. {features['torsion_max']:.3g} | "
-                    f"{features['projected_inflections']} | {'yes' if result.surfaces_intersect else 'no'} | "
-                    f"{'reproduced' if met else 'NOT reproduced'} | "
-                    f"{result.solver.extra.get('method', '').split(' + ')[-1]}, {result.solver.iterations} it., "
-                    f"{result.solver.wall_time_s:.2f} s |")
-        data[f"mode{number}"] = {"features": features, "reproduced": met, "solver": result.solver.to_dict()}
-    comparison = {}
-    for number in (1, 2):
-        preset = bistrip.MODES[number]
-        reference = bistrip.solve_bistrip_scipy(preset.force, preset.torsion_ends, preset.parameters,
-                                                initial_guess=preset.guess, nodes=max(preset.nodes, 40),
-                                                stations=results[number - 1].s, tol=1e-9)
-        comparison[f"mode{number}"] = bistrip.compare(results[number - 1], reference)
-    outdir = Path(outdir)
-    plot_results(results, [f"mode {n}" for n in sorted(bistrip.MODES)], outdir / "bistrip" / "bistrip_modes.png")
-    lines = [
-        "Bistrip model (Section 4, Appendix B): the right-hand side is derived symbolically (derivations/bistrip.py; "
-        "the printed eq:creasemomentprojection has the crease spring's sign reversed and needs equal strip "
-        "stiffnesses, see derivations/ERRATA.md). Presets (crease length, geodesic curvatures, K, theta0, guesses "
-        "are not given by the paper) are documented in docs/bistrip.md.",
-        "",
-        "| mode | N0 | tau ends | paper's feature | tau range | projected inflections | surfaces intersect | "
-        "feature | solver, iterations, time |",
-        "|---|---|---|---|---|---|---|---|---|",
-        *rows,
-        "",
-        "Cross-check with scipy solve_bvp on the same generated equations: " + ", ".join(
-            f"mode {k[-1]}: max |dκ| = {v['max_curvature_difference']:.2g}, max |dτ| = {v['max_torsion_difference']:.2g}"
-            for k, v in comparison.items()) + ".",
-        "",
-        "Figure: `bistrip/bistrip_modes.png` (the six modes of Fig. 6: crease, strips, κ(s) and τ(s)).",
-        "",
-        "Surfaces intersect: segment-triangle tests on strips sampled at 4× the mesh. Contacts on a strip's "
-        "edge of regression, where it is cut at the generators' crossing threshold, are not counted as "
-        "crossings (sampling study in docs/bistrip.md).",
-    ]
-    return {"title": "Bistrip model: large-deformation modes (Fig. 6)", "markdown": "\n".join(lines),
-            "files": ["bistrip/bistrip_modes.png"], "modes": data, "scipy_comparison": comparison,
-            "compute_seconds": round(time.perf_counter() - start, 2)}
-
-
-

@@ -1,97 +1,15 @@
-"""``symfold buckle``: the Euler buckling load of the degenerate curved-crease origami (Section 3.2)."""
+"""Reproduction section: Euler buckling loads of the degenerate origami (Section 3.2, eq:eP1, eq:eP2)."""
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 
 from symfold.atomic import write_atomically
+from symfold.mechanics.plots import plot_shapes
 
-NAME = "buckle"
-ORDER = 30
-HELP = "critical Euler buckling load c (P = c pi D omega kg^2) of the two-arc origami, by collocation + IPOPT"
-DESCRIPTION = """\
-Critical load of the degenerate curved-crease origami made of two mirror-image arcs (geodesic
-curvature kg, arc angle --arc-angle, default the paper's semicircle) compressed between its pinned
-ends. The crease's Sadowsky energy is minimised at a prescribed small end shortening dy subject to the
-Frenet-Serret kinematics (direct collocation, IPOPT with exact Hessian); the load is lim dE/ddy.
-
-Modes: overlaid (torsion free, the crease may leave its plane), symmetric (planar crease, torsion 0),
-circular (normal curvature constant; closed form 2 theta / (pi (2 sin(theta/2) - theta cos(theta/2)))).
-
-Prints the load coefficient c with its estimated discretisation error; --json adds the crease at
-buckling (s, normal_curvature, torsion, generator_cot_beta) and the solver report. --plot writes a
-PNG of the crease shape (normal curvature and torsion along the crease).
-"""
+NAME = "buckling"
 
 
-def add_arguments(parser):
-    parser.add_argument("--mode", default="overlaid", help="overlaid | symmetric | circular (default overlaid)")
-    parser.add_argument("--arc-angle", type=float, default=180.0, help="arc angle of the reference arcs, degrees, in (0, 360) (default 180)")
-    parser.add_argument("--nodes", type=int, default=None, help="number of collocation mesh intervals (default 40)")
-    parser.add_argument("--degree", type=int, default=3, help="collocation degree (default 3)")
-    parser.add_argument("--scheme", default="legendre", help="legendre | radau (default legendre)")
-    parser.add_argument("--plot", type=Path, default=None, help="write the crease shape at buckling to this PNG")
-
-
-
-
-def plot_shapes(results, path: Path):
-    """PNG of κn(s)/max|κn| and τ(s)/max|κn| for each result (the paper's Fig. 5b analog)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    def draw(target):
-        fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
-        for r in results:
-            scale = float(max(abs(r.normal_curvature).max(), 1e-300))
-            s = r.s / (math.radians(r.arc_angle_deg))
-            axes[0].plot(s, r.normal_curvature / scale, label=f"{r.mode} (c = {r.load_coefficient:.4f})")
-            axes[1].plot(s, r.torsion / scale, label=r.mode)
-        axes[0].set_title("normal curvature κn / max|κn|")
-        axes[1].set_title("torsion τ / max|κn|")
-        for ax in axes:
-            ax.set_xlabel("s / (arc length)")
-            ax.grid(alpha=0.3)
-            ax.legend(fontsize=8)
-        fig.suptitle(f"crease at buckling, arc angle {results[0].arc_angle_deg:g}°")
-        fig.tight_layout()
-        fig.savefig(target, dpi=120, format="png")
-        plt.close(fig)
-
-    write_atomically(path, draw)
-
-
-def run(args) -> int:
-    from symfold import buckling
-    from symfold.errors import SpecError
-
-    nodes = buckling.DEFAULT_NODES if args.nodes is None else args.nodes
-    if args.mode not in buckling.MODES:
-        raise SpecError("--mode", f"must be one of {', '.join(buckling.MODES)}, got {args.mode!r}")
-    try:
-        result = buckling.critical_load(args.mode, args.arc_angle, nodes=nodes, degree=args.degree, scheme=args.scheme)
-    except SpecError as error:
-        raise SpecError(f"--{error.field.replace('_', '-')}", str(error).split(": ", 1)[-1]) from None
-    if args.plot is not None:
-        plot_shapes([result], args.plot)
-    if args.json:
-        print(result.to_json())
-    else:
-        err = result.solver.extra.get("discretisation_error_estimate")
-        err_text = f" ± {err:.1e} (discretisation)" if err is not None else ""
-        print(f"{result.mode} mode, arc angle {result.arc_angle_deg:g}°: P = c π D ω κg² with c = "
-              f"{result.load_coefficient:.6f}{err_text}")
-        print(f"  IPOPT {result.solver.status}, {result.solver.iterations} iterations, "
-              f"{result.solver.wall_time_s:.2f} s, {nodes} intervals of degree {args.degree} ({args.scheme})")
-        if args.plot is not None:
-            print(f"  crease shape written to {args.plot}")
-    return 0
-
-
-# ---------------------------------------------------------------------- reproduction
 SWEEP_NODES = 32
 
 
@@ -112,7 +30,7 @@ def _overlaid_upper_bound(result) -> float:
     import numpy as np
     from scipy.interpolate import CubicSpline
 
-    from symfold.buckling_reference import trial_shape_load
+    from symfold.mechanics.buckling_reference import trial_shape_load
 
     amp = float(np.abs(result.normal_curvature).max())
     shape = CubicSpline(result.s, result.normal_curvature / amp)
@@ -124,8 +42,8 @@ def _overlaid_upper_bound(result) -> float:
 
 def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     """Critical loads of the three modes for the semicircle and c against arc angle (eq:eP1, eq:eP2)."""
-    from symfold import buckling
-    from symfold.buckling_reference import solve_reduced_symmetric
+    from symfold.mechanics import buckling
+    from symfold.mechanics.buckling_reference import solve_reduced_symmetric
     from symfold.progress import progress
 
     outdir = Path(outdir)
@@ -192,7 +110,7 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
               f"Independent check of the overlaid mode: its optimal crease, splined and re-integrated with the "
               f"adaptive Frenet–Serret integrator, has E/δy = {bound:.7f} π D ω κg² (an upper bound of the load, "
               f"extrapolated to zero amplitude); the second-variation eigenproblem "
-              f"(symfold.buckling_reference.linearised_overlaid) is a further independent check, run in the slow tests "
+              f"(symfold.mechanics.buckling_reference.linearised_overlaid) is a further independent check, run in the slow tests "
               f"(docs/buckling.md).",
               "The overlaid value differs from the paper's eq:eP1 value by far more than the error bar, and an "
               "admissible crease with E/δy below it exists; see derivations/ERRATA.md (Mechanics 5). The symmetric "
@@ -207,3 +125,4 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     return {"title": "Euler buckling of the degenerate origami (Section 3.2)", "markdown": "\n".join(lines),
             "files": ["buckling/crease_shapes.png", "buckling/load_vs_arc_angle.png", "buckling/buckling.json"],
             "load_coefficients": {m: r.load_coefficient for m, r in semicircle.items()}}
+

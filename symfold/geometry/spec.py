@@ -18,7 +18,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from symfold.curves import (Arc, Offset, PlanarCurve, Sampled, Segment, crease_from_curvature_torsion,
+from symfold.geometry.curves import (Arc, Offset, PlanarCurve, Sampled, Segment, crease_from_curvature_torsion,
                             crease_from_points)
 from symfold.errors import GeometryError, SpecError
 
@@ -507,7 +507,7 @@ class FoldSpec:
 
 def parse_branches(value, name="branches"):
     """Branches from names (``Branch.name``), 4-lists [σL, δL, σR, δR], or ["all"]."""
-    from symfold.fold import ALL_BRANCHES
+    from symfold.geometry.fold import ALL_BRANCHES
 
     if not isinstance(value, list) or not value:
         raise SpecError(name, "must be a non-empty list of branch names, [σL, δL, σR, δR] lists, or [\"all\"]")
@@ -545,7 +545,7 @@ _TOP_KEYS = {"title", "length_unit", "length_tolerance", "branches", "crease", "
 
 def parse_spec(data: dict, base_dir: Path | None = None, source: str | None = None) -> FoldSpec:
     """Validate a spec given as a mapping (as TOML parses it); ``base_dir`` resolves CSV paths."""
-    from symfold.fold import ALL_BRANCHES
+    from symfold.geometry.fold import ALL_BRANCHES
 
     _check_keys(data, _TOP_KEYS, {"crease", "left", "right"}, "")
     title = _string(data, "title", "", default="curved-crease origami")

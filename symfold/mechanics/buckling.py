@@ -14,7 +14,7 @@ flanks, t = cot β the generator field) is minimised over the crease shape subje
 Regular unknowns: the signed normal curvature κn is a state (κn' = q a control) and the generator field
 t = cot β a control, so the energy density is a polynomial and nothing is 0/0 at the flat state κn = 0;
 the torsion is eliminated (overlaid) or the generator relation t κn = κg κn'/κ² is a constraint
-(symmetric). Direct collocation on :class:`symfold.collocation.Mesh`, IPOPT with the exact Hessian.
+(symmetric). Direct collocation on :class:`symfold.mechanics.collocation.Mesh`, IPOPT with the exact Hessian.
 
 Units inside the NLP: D ω = κg = 1, so energies are in D ω κg and the shortening in 1/κg. The
 critical load P = c π D ω κg² is lim δy→0 dE/dδy, which is the multiplier λ of the shortening
@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from symfold.collocation import SCHEMES, Mesh
+from symfold.mechanics.collocation import SCHEMES, Mesh
 from symfold.errors import SolverError, SpecError
 from symfold.results import SolverInfo, to_json
 
@@ -492,3 +492,18 @@ def critical_load(mode, arc_angle_deg=180.0, nodes=DEFAULT_NODES, degree=3, sche
                           crease_xyz=decoded["crease_xyz"], shortening=shortening,
                           energy_ratio_coefficient=first.energy / shortening / math.pi,
                           multiplier_coefficient=first.multiplier / math.pi, solver=info)
+
+
+def critical_loads(modes, arc_angle_deg: float = 180.0, nodes: int | None = None) -> dict:
+    """{mode: c} of :func:`critical_load` for several modes, leaving out any mode whose solve fails
+    (for marks on a plot, where one failed mode must not sink the figure)."""
+    from symfold.errors import SymfoldError
+
+    out = {}
+    options = {} if nodes is None else {"nodes": nodes}
+    for mode in modes:
+        try:
+            out[mode] = float(critical_load(mode, arc_angle_deg, **options).load_coefficient)
+        except SymfoldError:
+            continue
+    return out

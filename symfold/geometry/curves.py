@@ -5,7 +5,7 @@ signed geodesic curvature κg = N̂·(R'×R'') with N̂ = e3, the derivative dκ
 intersection of eq:udomain. Sampled curves are smooth scipy splines reparameterised by arclength
 (Gauss–Legendre quadrature for the arclength, Newton's method for its inverse). The deformed crease
 r(s) is built either from sampled points (eq:basis, eq:torsion) or from curvature and torsion
-(eq:frenet, through ``symfold.frenet.integrate_frenet``).
+(eq:frenet, through ``symfold.geometry.frenet.integrate_frenet``).
 """
 from __future__ import annotations
 
@@ -531,7 +531,7 @@ class Offset(PlanarCurve):
 # --------------------------------------------------------------------------------------------------
 
 def _crease_class():
-    from symfold.fold import Crease
+    from symfold.geometry.fold import Crease
 
     return Crease
 
@@ -697,7 +697,7 @@ def crease_from_curvature_torsion(curvature, torsion, length: float, stations: i
     _check_inflection(dense, _vectorised(kappa, dense), length, inflection_tolerance, "crease.curvature")
     _check_inflection(s, kappa_values, length, inflection_tolerance, "crease.curvature")
 
-    from symfold.frenet import integrate_frenet
+    from symfold.geometry.frenet import integrate_frenet
 
     curve = integrate_frenet(s, lambda x: float(np.asarray(kappa(x)).reshape(-1)[0]),
                              lambda x: float(np.asarray(tau(x)).reshape(-1)[0]), frame0=frame0)

@@ -114,7 +114,7 @@ def trial_shape_load(shape, generator, arc_angle_deg=180.0, amplitudes=(0.02, 0.
     """
     from scipy.integrate import simpson
 
-    from symfold.frenet import integrate_frenet
+    from symfold.geometry.frenet import integrate_frenet
 
     angle = float(arc_angle_deg)
     theta = math.radians(angle)

@@ -1,0 +1,96 @@
+"""Independent method: scipy ``solve_bvp`` on the same generated bistrip equations (cross-check)."""
+from __future__ import annotations
+
+import time
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from symfold.bistrip.guess import InitialGuess
+from symfold.bistrip.model import (TORSION_ENDS, BistripParameters, BistripResult, boundary_residual, rhs)
+from symfold.bistrip.transcription import _check_force, assemble_result
+from symfold.errors import SolverError, SpecError
+from symfold.generated import bistrip as generated_bistrip
+from symfold.results import SolverInfo
+
+
+# --------------------------------------------------------------------------------------------
+# independent method: scipy solve_bvp on the same generated equations
+# --------------------------------------------------------------------------------------------
+@lru_cache(maxsize=None)
+def _rhs_jacobian():
+    f = generated_bistrip.bistrip_rhs()
+    x, p, g = ca.SX.sym("x", 8), ca.SX.sym("p", 8), ca.SX.sym("g", 6)
+    return ca.Function("bistrip_rhs_jacobian", [x, p, g], [ca.jacobian(f(x, p, g), x)])
+
+
+@lru_cache(maxsize=64)
+def _mapped_jacobian(count: int):
+    return _rhs_jacobian().map(count)
+
+
+def solve_bistrip_scipy(applied_force, torsion_ends: str = "same", parameters: BistripParameters | None = None,
+                        nodes: int = 40, initial_guess: "InitialGuess | BistripResult | None" = None,
+                        tol: float = 1e-8,
+                        max_nodes: int = 20000, analytic_jacobian: bool = True, stations=None,
+                        build_strips: bool = False) -> BistripResult:
+    """The same BVP (derived eq:bvp, same end conditions) solved by scipy's solve_bvp (cross-check)."""
+    from scipy.integrate import solve_bvp
+
+    parameters = parameters or BistripParameters()
+    applied_force = _check_force(applied_force)
+    if torsion_ends not in TORSION_ENDS:
+        raise SpecError("torsion_ends", f"must be 'same' or 'opposite', got {torsion_ends!r}")
+    sign = TORSION_ENDS[torsion_ends]
+    L = parameters.length
+    mesh = np.linspace(0.0, L, int(nodes) + 1)
+    if isinstance(initial_guess, BistripResult):
+        y0 = initial_guess.states_at(mesh)
+    else:
+        y0 = (initial_guess or InitialGuess()).states(mesh, parameters, applied_force)
+    pv, gv = parameters.vector, parameters.geodesic
+
+    def fun(_, y):
+        return rhs(y, parameters)
+
+    def jac(_, y):
+        m = y.shape[1]
+        J = np.array(_mapped_jacobian(m)(y, np.tile(pv[:, None], m), np.tile(gv[:, None], m)))
+        return J.reshape(8, m, 8).transpose(0, 2, 1)  # (8, 8·m) column blocks -> (8, 8, m)
+
+    def bc(ya, yb):
+        return boundary_residual(ya, yb, applied_force, sign, parameters)
+
+    start = time.perf_counter()
+    with np.errstate(all="ignore"):
+        sol = solve_bvp(fun, bc, mesh, y0, fun_jac=jac if analytic_jacobian else None, tol=tol,
+                        max_nodes=max_nodes)
+    wall = time.perf_counter() - start
+    status = {0: "converged", 1: "max_nodes_exceeded", 2: "singular_jacobian", 3: "bc_tolerance_not_met"}.get(
+        sol.status, str(sol.status))
+    if not sol.success:
+        raise SolverError(f"solve_bvp did not converge: {sol.message}", status=status, iterations=int(sol.niter))
+    s = np.linspace(0.0, L, int(nodes) + 1) if stations is None else np.asarray(stations, dtype=float)
+    X = sol.sol(s)
+    info = SolverInfo(status=status, success=True, iterations=int(sol.niter), wall_time_s=wall,
+                      nodes=int(sol.x.size), extra={"method": "scipy solve_bvp", "tol": tol,
+                                                    "max_rms_residual": float(np.max(sol.rms_residuals))})
+    return assemble_result(s, X, applied_force, torsion_ends, parameters, info, build_strips,
+                           dense=lambda st: sol.sol(np.asarray(st)))
+
+
+def compare(result: BistripResult, reference: BistripResult) -> dict:
+    """Max differences of κ, τ, m12, m22 between two solutions at the first one's stations."""
+    X = reference.states_at(result.s) if not np.array_equal(reference.s, result.s) else np.vstack(
+        [reference.curvature, reference.curvature_derivative, reference.torsion, reference.m12, reference.m22,
+         reference.force.T])
+    return {
+        "max_curvature_difference": float(np.max(np.abs(X[0] - result.curvature))),
+        "max_torsion_difference": float(np.max(np.abs(X[2] - result.torsion))),
+        "max_multiplier_difference": float(max(np.max(np.abs(X[3] - result.m12)), np.max(np.abs(X[4] - result.m22)))),
+        "reference_method": reference.solver.extra.get("method", ""),
+        "reference_wall_time_s": reference.solver.wall_time_s,
+        "wall_time_s": result.solver.wall_time_s,
+    }
+

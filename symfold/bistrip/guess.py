@@ -1,0 +1,90 @@
+"""Initial guesses of the bistrip BVP: smooth shapes around the unloaded uniform state."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from symfold.bistrip.model import BistripParameters, global_moment, rhs
+from symfold.errors import GeometryError
+
+
+# --------------------------------------------------------------------------------------------
+# initial guesses
+# --------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class InitialGuess:
+    """A smooth starting shape: κ = κ0 + κ1 cos(π s/L), τ = τ0 + τ1 cos(π s/L) + τ2 cos(2π s/L)."""
+
+    curvature: float | None = None  # κ0; default: curvature_factor × the uniform unloaded state's κ
+    curvature_amplitude: float = 0.0
+    torsion: float = 0.0
+    torsion_amplitude: float = 0.0
+    torsion_second: float = 0.0
+    curvature_factor: float = 1.0  # used when curvature is None
+
+    def states(self, stations, parameters: BistripParameters, applied_force) -> np.ndarray:
+        stations = np.asarray(stations, dtype=float)
+        L = parameters.length
+        k0 = (self.curvature_factor * uniform_state_curvature(parameters) if self.curvature is None
+              else float(self.curvature))
+        phase = np.pi * stations / L
+        kappa = k0 + self.curvature_amplitude * np.cos(phase)
+        kappa_p = -self.curvature_amplitude * np.pi / L * np.sin(phase)
+        tau = self.torsion + self.torsion_amplitude * np.cos(phase) + self.torsion_second * np.cos(2 * phase)
+        bad = np.flatnonzero(kappa <= parameters.minimum_curvature - parameters.curvature_margin)
+        if bad.size:
+            raise GeometryError(
+                f"initial curvature {kappa[bad[0]]:.6g} is not above the largest |geodesic curvature| "
+                f"{parameters.minimum_curvature - parameters.curvature_margin:.6g}",
+                station=float(stations[bad[0]]), field="initial_guess.curvature")
+        x = np.zeros((8, stations.size))
+        x[0], x[1], x[2] = kappa, kappa_p, tau
+        x[5:8] = np.asarray(applied_force, dtype=float)[:, None]
+        # multipliers from vanishing M1, M2 along the guess (linear in m12, m22)
+        x[3:5] = _multipliers_for_zero_moment(x, parameters)
+        return x
+
+
+def _multipliers_for_zero_moment(x, parameters):
+    """m12, m22 making M1 = M2 = 0 for the given κ, κ′, τ (M is affine in m12, m22)."""
+    base = x.copy()
+    base[3:5] = 0.0
+    M0 = global_moment(base, parameters)[:2]
+    columns = []
+    for j in (3, 4):
+        unit = base.copy()
+        unit[j] = 1.0
+        columns.append(global_moment(unit, parameters)[:2] - M0)
+    out = np.zeros((2, x.shape[1]))
+    for i in range(x.shape[1]):
+        A = np.column_stack([columns[0][:, i], columns[1][:, i]])
+        out[:, i] = np.linalg.solve(A, -M0[:, i])
+    return out
+
+
+@lru_cache(maxsize=64)
+def uniform_state_curvature(parameters: BistripParameters) -> float:
+    """κ of the unloaded uniform state (N = 0, τ = 0, κ constant) of the derived system, by bisection."""
+    lo = parameters.minimum_curvature
+    hi = 50.0 * lo + 10.0
+
+    def residual(k):
+        x = np.zeros((8, 1))
+        x[0] = k
+        x[3:5] = _multipliers_for_zero_moment(x, parameters)
+        return rhs(x, parameters)[1, 0]  # κ″ must vanish
+
+    a, b = residual(lo), residual(hi)
+    if not (np.isfinite(a) and np.isfinite(b)) or a * b > 0:
+        return 1.2 * lo
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        r = residual(mid)
+        if r * a > 0:
+            lo, a = mid, r
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+

@@ -1,0 +1,180 @@
+"""The bistrip model of a curved-crease origami (Section 4, Appendix B, eq:bvp): parameters, state, results.
+
+The crease is one rod made of two anisotropic Kirchhoff rods (the strips) that share its centreline.
+Its state x = (κ, κ′, τ, m12, m22, N1, N2, N3) obeys the first-order system derived in
+``derivations/bistrip.py`` (emitted as ``generated.bistrip.bistrip_rhs``); this module wraps the
+generated functions for numpy and holds the parameter and result types.
+"""
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+
+from symfold.errors import SpecError
+from symfold.generated import bistrip as generated_bistrip
+from symfold.results import SolverInfo, to_json
+
+
+STATE_NAMES = ("curvature", "curvature_derivative", "torsion", "m12", "m22", "N1", "N2", "N3")
+
+
+TORSION_ENDS = {"same": 1.0, "opposite": -1.0}
+
+
+SUCCESS = ("Solve_Succeeded", "Solved_To_Acceptable_Level", "Feasible_Point_Found")
+
+
+@dataclass(frozen=True)
+class BistripParameters:
+    """Geometry and stiffness of the bistrip (Appendix B); the paper leaves all but EI = GJ = 1 open."""
+
+    length: float = 7.9  # about a semicircle of the unloaded crease (κ ≈ 0.398 for these defaults)
+    geodesic_curvatures: tuple = (0.3, -0.3)  # κg1, κg2 (frozen, constant along the crease)
+    bending_stiffness: tuple = (1.0, 1.0)  # E1 I11, E2 I21
+    torsional_stiffness: tuple = (1.0, 1.0)  # G1 J1, G2 J2
+    crease_stiffness: float = 1.0  # K of the rotational spring
+    crease_rest_angle: float = -1.5707963267948966  # θ0 (rest value of α1 − α2)
+    rest_curvatures: tuple = (0.0, 0.0)  # ω10, ω20
+    strip_width: float = 1.25  # generator length of the narrow developable strips
+    curvature_margin: float = 1e-3  # κ ≥ max|κgi| + margin
+
+    def __post_init__(self):
+        def pair(name):
+            value = getattr(self, name)
+            try:
+                value = tuple(float(v) for v in value)
+            except TypeError:
+                raise SpecError(name, f"must be a pair of numbers, got {value!r}") from None
+            if len(value) != 2 or not all(np.isfinite(value)):
+                raise SpecError(name, f"must be two finite numbers, got {value!r}")
+            object.__setattr__(self, name, value)
+            return value
+
+        g = pair("geodesic_curvatures")
+        for name in ("bending_stiffness", "torsional_stiffness"):
+            if min(pair(name)) <= 0:
+                raise SpecError(name, f"stiffnesses must be positive, got {getattr(self, name)}")
+        pair("rest_curvatures")
+        for name in ("length", "strip_width", "curvature_margin"):
+            value = float(getattr(self, name))
+            if not (np.isfinite(value) and value > 0):
+                raise SpecError(name, f"must be positive and finite, got {getattr(self, name)!r}")
+            object.__setattr__(self, name, value)
+        for name in ("crease_stiffness", "crease_rest_angle"):
+            value = float(getattr(self, name))
+            if not np.isfinite(value):
+                raise SpecError(name, f"must be finite, got {getattr(self, name)!r}")
+            object.__setattr__(self, name, value)
+        if abs(g[0] - g[1]) < 1e-12:
+            raise SpecError("geodesic_curvatures",
+                            "equal geodesic curvatures give alpha1 = alpha2 at every station, where the "
+                            "bistrip system is singular (it divides by sin(alpha2 - alpha1))")
+
+    @property
+    def vector(self) -> np.ndarray:
+        """The generated functions' ``parameters`` input (order of derivations.bistrip.PARAMETERS)."""
+        return np.array([*self.bending_stiffness, *self.torsional_stiffness, self.crease_stiffness,
+                         self.crease_rest_angle, *self.rest_curvatures], dtype=float)
+
+    @property
+    def geodesic(self) -> np.ndarray:
+        """The generated functions' ``geodesic`` input: κg1, κg2 and their (zero) derivatives."""
+        return np.array([*self.geodesic_curvatures, 0.0, 0.0, 0.0, 0.0])
+
+    @property
+    def minimum_curvature(self) -> float:
+        return max(abs(g) for g in self.geodesic_curvatures) + self.curvature_margin
+
+    def to_dict(self):
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+
+
+@dataclass(frozen=True)
+class BistripResult:
+    """A solved bistrip: fields at the mesh nodes, the rebuilt crease, the strips' intersection test."""
+
+    s: np.ndarray
+    curvature: np.ndarray
+    curvature_derivative: np.ndarray
+    torsion: np.ndarray
+    m12: np.ndarray
+    m22: np.ndarray
+    force: np.ndarray  # (n, 3) N in the crease frame
+    global_moment: np.ndarray  # (n, 3) M in the crease frame
+    alpha: np.ndarray  # (n, 2)
+    crease_xyz: np.ndarray  # (n, 3)
+    surfaces_intersect: bool
+    applied_force: tuple
+    torsion_ends: str
+    parameters: BistripParameters
+    solver: SolverInfo
+    report: dict = field(default_factory=dict)
+    strips: tuple = ()  # (left, right) vertex arrays (n, m, 3); not serialised
+    interpolant: object = None  # the solver's own dense output: stations -> (8, m); not serialised
+
+    def to_dict(self):
+        out = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)
+               if f.name not in ("strips", "interpolant")}
+        return out
+
+    def states_at(self, stations) -> np.ndarray:
+        """The state (8, m) at other stations, e.g. to start a finer mesh: the solver's own dense
+        output (the collocation polynomial, or solve_bvp's C1 spline) when there is one, else a cubic
+        spline through the mesh points."""
+        stations = np.asarray(stations, dtype=float)
+        if self.interpolant is not None:
+            return np.asarray(self.interpolant(stations), dtype=float)
+        from scipy.interpolate import CubicSpline
+
+        X = np.vstack([self.curvature, self.curvature_derivative, self.torsion, self.m12, self.m22, self.force.T])
+        return CubicSpline(self.s, X, axis=1)(stations)
+
+    def to_json(self, indent=2) -> str:
+        return to_json(self, indent=indent)
+
+
+# --------------------------------------------------------------------------------------------
+# numeric wrappers of the generated functions
+# --------------------------------------------------------------------------------------------
+@lru_cache(maxsize=None)
+def _mapped(name: str, count: int):
+    return getattr(generated_bistrip, name)().map(count)
+
+
+def rhs(states, parameters: BistripParameters) -> np.ndarray:
+    """x′ at each column of ``states`` (8, m) (the derived eq:bvp)."""
+    states = np.atleast_2d(np.asarray(states, dtype=float))
+    m = states.shape[1]
+    return np.array(_mapped("bistrip_rhs", m)(states, np.tile(parameters.vector[:, None], m),
+                                              np.tile(parameters.geodesic[:, None], m)))
+
+
+def global_moment(states, parameters: BistripParameters) -> np.ndarray:
+    """(M1, M2, M3) at each column of ``states`` (eq:globalmoment), shape (3, m)."""
+    states = np.atleast_2d(np.asarray(states, dtype=float))
+    m = states.shape[1]
+    return np.array(_mapped("bistrip_global_moment", m)(states, np.tile(parameters.vector[:, None], m),
+                                                        np.tile(parameters.geodesic[:, None], m)))
+
+
+def frame_angles(states, parameters: BistripParameters) -> np.ndarray:
+    """α1, α2 at each column of ``states`` (eq:framerela), shape (2, m)."""
+    states = np.atleast_2d(np.asarray(states, dtype=float))
+    m = states.shape[1]
+    alpha, _ = _mapped("bistrip_alpha", m)(states, np.tile(parameters.geodesic[:, None], m))
+    return np.array(alpha)
+
+
+def boundary_residual(xa, xb, applied_force, torsion_sign, parameters: BistripParameters) -> np.ndarray:
+    """The eight end conditions of eq:bvp as residuals (numpy)."""
+    M = global_moment(np.asarray(xa)[:, None], parameters)[:, 0]
+    return np.array([xa[0] - xb[0], xa[1] + xb[1], xa[2] - torsion_sign * xb[2],
+                     M[0], M[1], xa[5] - applied_force[0], xa[6] - applied_force[1], xa[7] - applied_force[2]])
+
+
+# --------------------------------------------------------------------------------------------
+# the collocation NLP
+# --------------------------------------------------------------------------------------------

@@ -1,0 +1,127 @@
+"""The six modes of Fig. 6: the paper's forces and end conditions; the rest are documented choices.
+
+Nothing is solved at import: a preset's initial guess holds its curvature relative to the
+unloaded uniform state (``InitialGuess.curvature_factor``), computed when the guess is used.
+"""
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from symfold.bistrip.guess import InitialGuess, uniform_state_curvature
+from symfold.bistrip.model import BistripParameters, BistripResult
+
+
+# --------------------------------------------------------------------------------------------
+# the six modes of Fig. 6: the paper's forces and end conditions; the rest are documented choices
+# --------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class ModePreset:
+    """One mode of Fig. 6: the paper's N0 and end condition, and the (undocumented in the paper) rest."""
+
+    number: int
+    force: tuple
+    torsion_ends: str
+    paper_feature: str
+    parameters: BistripParameters
+    guess: InitialGuess
+    nodes: int = 40
+    degree: int = 5
+    grading: float = 0.0  # Mesh.grading: mesh points clustered towards the free ends' layers
+
+
+def mode_features(result: BistripResult) -> dict:
+    """The qualitative features Fig. 6 names: torsion sign, S-shape, intersection, size of the deformation."""
+    kappa, tau = result.curvature, result.torsion
+    reference = uniform_state_curvature(result.parameters)
+    scale = max(abs(reference), 1e-12)
+    return {
+        "torsion_min": float(tau.min()), "torsion_max": float(tau.max()),
+        "max_abs_torsion_over_curvature": float(np.max(np.abs(tau)) / scale),
+        "torsion_changes_sign": bool(tau.min() < -1e-6 * scale and tau.max() > 1e-6 * scale),
+        "torsion_free": bool(np.max(np.abs(tau)) < 1e-6 * scale),
+        "projected_inflections": int(result.report["projected_inflections"]),
+        "s_shaped": bool(result.report["projected_inflections"] == 1),  # an S: exactly one inflection
+        "surfaces_intersect": bool(result.surfaces_intersect),
+        "max_relative_curvature_change": float(np.max(np.abs(kappa - reference)) / scale),
+        "small_deformation": bool(np.max(np.abs(kappa - reference)) / scale < 0.1),
+    }
+
+
+#: The features of Fig. 6's text, per mode, as predicates on mode_features().
+PAPER_FEATURES = {
+    1: ("small deformation, non-zero torsion", lambda f: f["small_deformation"] and not f["torsion_free"]),
+    2: ("small deformation, zero torsion", lambda f: f["small_deformation"] and f["torsion_free"]),
+    3: ("tau_a = tau_b, S-shaped", lambda f: f["s_shaped"]),
+    4: ("tau_a = tau_b, S-shaped", lambda f: f["s_shaped"]),
+    5: ("torsion-free, surfaces intersect", lambda f: f["torsion_free"] and f["surfaces_intersect"]),
+    6: ("tau_a = -tau_b, torsion changes sign", lambda f: f["torsion_changes_sign"]),
+}
+
+
+def feature_check(number: int, features: dict) -> bool:
+    """Whether the solved mode shows the feature the paper names for it."""
+    return bool(PAPER_FEATURES[number][1](features))
+
+
+BASE = BistripParameters()
+
+
+#: Slightly unequal geodesic curvatures (a non-Euclidean pair): no planar solution, so torsion appears.
+ASYMMETRIC = dataclasses.replace(BASE, geodesic_curvatures=(0.3, -0.27), length=8.26)
+
+
+#: A longer crease (about 2.1 half-turns of the unloaded crease): the ring closes over itself under load.
+LONG = dataclasses.replace(BASE, length=16.6)
+
+
+#: Collocation meshes (degree 5, order 10 at the mesh points) chosen by the convergence study in
+#: docs/bistrip.md: each mode's κ, τ within about 1e-9 of a 4x finer mesh at the mesh points and
+#: 1e-7 between them. The modes vary fastest near the free ends: meshes graded towards both ends
+#: (grading 0.5-0.7) reach that with half the intervals a uniform mesh needs for modes 4 and 5.
+#: Modes 3 and 4 (S-shapes) need a softer crease spring with a positive rest angle: found by a scan
+#: over length, κg, K, θ0 and initial guesses (docs/bistrip.md). With K = 1, θ0 = −π/2 every
+#: mesh-converged solution found was C-shaped or coiled; continuation from these sets towards those
+#: values loses the single inflection.
+S_SHAPE_MODE3 = dataclasses.replace(BASE, length=8.733431266, geodesic_curvatures=(0.3109943908, -0.2743455588),
+                                    crease_stiffness=0.4811352373, crease_rest_angle=0.7285256409)
+
+
+S_SHAPE_MODE4 = dataclasses.replace(BASE, length=9.248093331, geodesic_curvatures=(0.2870903931, -0.2511442750),
+                                    crease_stiffness=0.3210210157, crease_rest_angle=2.865976522)
+
+
+MODES = {
+    1: ModePreset(1, (-0.05, 0.0, 0.0), "same", PAPER_FEATURES[1][0], ASYMMETRIC, InitialGuess(), nodes=12,
+                  grading=0.5),
+    2: ModePreset(2, (-0.08, 0.0, 0.0), "same", PAPER_FEATURES[2][0], BASE, InitialGuess(), nodes=12, grading=0.5),
+    3: ModePreset(3, (0.1, 0.01, 0.0), "same", PAPER_FEATURES[3][0], S_SHAPE_MODE3,
+                  InitialGuess(curvature_factor=1.0224658398,
+                               curvature_amplitude=-0.1319414959, torsion=0.2053533200), nodes=24, grading=0.5),
+    4: ModePreset(4, (-0.12, -0.01, -0.02), "same", PAPER_FEATURES[4][0], S_SHAPE_MODE4,
+                  InitialGuess(curvature_factor=0.9, curvature_amplitude=-0.15,
+                               torsion=-0.2, torsion_amplitude=-0.3), nodes=24, grading=0.5),
+    5: ModePreset(5, (0.08, 0.0, 0.0), "same", PAPER_FEATURES[5][0], LONG, InitialGuess(), nodes=40, grading=0.7),
+    6: ModePreset(6, (0.23, 0.0, 0.02), "opposite", PAPER_FEATURES[6][0], ASYMMETRIC,
+                  InitialGuess(torsion_amplitude=0.05), nodes=40, grading=0.7),
+}
+
+
+#: Modes whose feature these presets do not reproduce, with the reason (reported, tested as xfail).
+NOT_REPRODUCED: dict = {}
+
+
+
+def solve_mode(number: int, **options) -> BistripResult:
+    """Solve the preset of Fig. 6's mode ``number`` (1–6); ``options`` override ``solve_bistrip``'s arguments."""
+    from symfold.bistrip.transcription import solve_bistrip
+    from symfold.errors import SpecError
+
+    if number not in MODES:
+        raise SpecError("mode", f"must be one of {sorted(MODES)}, got {number!r}")
+    preset = MODES[number]
+    arguments = {"initial_guess": preset.guess, "nodes": preset.nodes, "degree": preset.degree,
+                 "grading": preset.grading, **options}
+    return solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, **arguments)

@@ -1,0 +1,1 @@
+"""One module per ``symfold`` sub-command: argparse adapters over the library (no numerics here)."""

@@ -1,0 +1,73 @@
+"""``symfold fold``: fold two reference strips onto a 3D crease and write every configuration (Section 2)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+from symfold.errors import SpecError
+
+NAME = "fold"
+ORDER = 10
+HELP = "fold two reference strips onto a crease: OBJ, SVG, FOLD and PNG of each configuration"
+DESCRIPTION = """\
+Read a TOML spec (docs/spec.md: the interface curves R1, R2 and outer boundaries of the two reference
+strips, the deformed crease r(s) as sampled points or curvature and torsion, the branches and the mesh)
+and build each branch (sigma_L, delta_L, sigma_R, delta_R) of the folded origami (paper, Section 2).
+
+For every branch a folder named after the branch is written into --out with
+  folded.obj   the two flanks in 3D (left flank then right flank)
+  flat.obj     the same vertices in the reference plane z = 0, same order and faces (cutting pattern)
+  flat.svg     the cutting pattern at true scale in millimetres: outlines, crease (red mountain,
+               blue valley), generators
+  folded.fold  FOLD v1.1 JSON of the folded sheet, crease edges assigned M or V with fold angles
+  report.json  admissibility (min kappa - |kappa_g| per side), crossing generators, how the domain
+               was cut, isometry error of the mesh
+plus configurations.png (all built branches from one viewpoint) in --out.
+
+Everything is written to a temporary folder first and moved into place only when all of it
+succeeded: a bad spec or an impossible fold leaves no partial output. Exit code 2 on bad input.
+Example:  symfold fold examples/helical_crease.toml --out folded/
+"""
+
+
+def add_arguments(parser):
+    parser.add_argument("spec", type=Path, help="the TOML spec file")
+    parser.add_argument("--out", type=Path, required=True, help="output folder (created if missing)")
+    parser.add_argument("--branch", action="append", default=None, metavar="NAME",
+                        help="build only this branch (repeatable; a Branch name such as the folder names, or 'all')")
+    parser.add_argument("--stations", type=int, default=None, metavar="N",
+                        help="crease stations (overrides mesh.stations)")
+    parser.add_argument("--points-per-generator", type=int, default=None, metavar="M",
+                        help="points along each generator (overrides mesh.points_per_generator)")
+    parser.add_argument("--no-figure", action="store_true", help="skip the PNG (faster)")
+
+
+
+
+def run(args) -> int:
+    from symfold.geometry.pipeline import fold_spec, write_results
+    from symfold.geometry.spec import load_spec
+    from symfold.results import to_json
+
+    if args.stations is not None and args.stations < 3:
+        raise SpecError("--stations", f"must be at least 3, got {args.stations}")
+    if args.points_per_generator is not None and args.points_per_generator < 2:
+        raise SpecError("--points-per-generator", f"must be at least 2, got {args.points_per_generator}")
+    spec = load_spec(args.spec)
+    try:
+        spec = spec.with_mesh(args.stations, args.points_per_generator, args.branch)
+    except SpecError as error:
+        if error.field.startswith("branches"):
+            raise SpecError("--branch", str(error).split(": ", 1)[-1]) from None
+        raise
+    results = fold_spec(spec, show_progress=not args.json)
+    written = write_results(results, args.out, figure=not args.no_figure)
+    if args.json:
+        print(to_json({**results.report, "files": [str(p) for p in written]}))
+    else:
+        for result in results.branches:
+            r = result.report
+            print(f"{result.name}: {r['mesh']['faces']} faces, isometry error "
+                  f"{r['isometry']['max_edge_length_error']:.2e}, crease M/V edges "
+                  f"{r['mesh']['crease_edges']['mountain']}/{r['mesh']['crease_edges']['valley']}")
+        print(f"wrote {len(written)} files into {args.out}")
+    return 0

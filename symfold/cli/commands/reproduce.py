@@ -1,0 +1,36 @@
+"""``symfold reproduce``: the main job — every figure and table of the paper that symfold computes."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from symfold.reproduce import SECTIONS
+
+NAME = "reproduce"
+ORDER = 1
+HELP = "reproduce the paper's figures and tables into reproduction/ with a summary.md"
+DESCRIPTION = f"""\
+Run every reproduction section (one per capability) and write the figures (PNG), data (JSON) and a
+summary.md that compares each computed value with the paper. Sections, in order:
+  {', '.join(SECTIONS)}
+"""
+
+
+def add_arguments(parser):
+    parser.add_argument("--out", type=Path, default=Path("reproduction"), help="output folder (default: reproduction/)")
+    parser.add_argument("--only", action="append", default=None, metavar="SECTION", choices=SECTIONS,
+                        help=f"run only this section (repeatable): {', '.join(SECTIONS)}")
+    parser.add_argument("--quiet", action="store_true", help="no progress bars")
+
+
+def run(args) -> int:
+    from symfold.reproduce import reproduce
+
+    verbose = not args.quiet and not args.json
+    summary = reproduce(args.out, only=args.only, show_progress=not args.quiet,
+                        log=(lambda line: print(line, flush=True)) if verbose else None)
+    if args.json:
+        print(json.dumps(summary, indent=2, default=str))
+    else:
+        print(f"wrote {Path(args.out) / 'summary.md'}")
+    return 0

@@ -1,1 +1,0 @@
-"""Sub-commands of the ``symfold`` CLI, discovered by :mod:`symfold.cli`."""

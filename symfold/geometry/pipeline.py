@@ -1,0 +1,223 @@
+"""Fold a spec: every branch of a two-strip origami, its mesh report, and the files a user keeps (Section 2).
+
+``fold_spec`` builds the crease and each configuration (σL, δL, σR, δR) of a ``FoldSpec``;
+``write_results`` writes the branch folders (OBJ, SVG, FOLD, report) and the PNG atomically.
+"""
+from __future__ import annotations
+
+import contextlib
+import os
+import shutil
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from symfold.errors import GeometryError, SpecError
+from symfold.results import jsonable, to_json
+
+
+FILES = ("folded.obj", "flat.obj", "flat.svg", "folded.fold", "report.json")
+
+
+FIGURE = "configurations.png"
+
+
+@dataclass(frozen=True)
+class BranchResult:
+    """One folded configuration with its mesh diagnostics."""
+
+    origami: object  # symfold.geometry.fold.FoldedOrigami
+    report: dict
+
+    @property
+    def name(self) -> str:
+        return self.origami.branch.name
+
+    def to_dict(self):
+        return self.report
+
+
+@dataclass(frozen=True)
+class FoldResults:
+    """Every branch built from one spec (the Python counterpart of ``symfold fold``)."""
+
+    spec: object  # symfold.geometry.spec.FoldSpec
+    crease: object  # symfold.geometry.fold.Crease
+    branches: tuple  # of BranchResult, in the spec's order
+    wall_time_s: float
+    report: dict = field(default_factory=dict)
+
+    def __getitem__(self, name: str) -> BranchResult:
+        for result in self.branches:
+            if result.name == name:
+                return result
+        raise KeyError(name)
+
+    def to_dict(self):
+        return self.report
+
+    def to_json(self) -> str:
+        return to_json(self.report)
+
+
+def _branch_report(origami, spec) -> dict:
+    from symfold.geometry import export
+
+    mesh = export.sheet_mesh(origami)
+    arrays = export.fold_arrays(origami)
+    assignments = arrays["assignment"].tolist()
+    crease_angles = arrays["fold_angle"][np.isin(arrays["assignment"], ["M", "V"])]
+    flat_edges = np.concatenate([mesh.faces[:, [0, 1]], mesh.faces[:, [1, 2]], mesh.faces[:, [2, 0]]])
+    flat_length = np.linalg.norm(mesh.flat[flat_edges[:, 0]] - mesh.flat[flat_edges[:, 1]], axis=1)
+    isometry = export.edge_length_error(mesh)
+    b = origami.branch
+    return {
+        "branch": b.name,
+        "signs": {"sigma_left": b.sigma_left, "delta_left": b.delta_left,
+                  "sigma_right": b.sigma_right, "delta_right": b.delta_right},
+        "fold": jsonable(origami.report),
+        "mesh": {
+            "vertices": int(mesh.folded.shape[0]),
+            "faces": int(mesh.faces.shape[0]),
+            "fold_vertices": int(len(arrays["vertices"])),
+            "fold_edges": int(len(arrays["edges"])),
+            "crease_edges": {"mountain": assignments.count("M"), "valley": assignments.count("V")},
+            "crease_fold_angle_deg": {
+                "min": float(crease_angles.min()) if crease_angles.size else None,
+                "max": float(crease_angles.max()) if crease_angles.size else None},
+        },
+        "isometry": {
+            "max_edge_length_error": isometry,
+            "max_relative_edge_length_error": float(isometry / max(flat_length.max(), 1e-300)),
+            "note": "|folded − flat| edge lengths of the triangulation (chords); shrinks as O(h^3) with the mesh",
+        },
+    }
+
+
+def fold_spec(spec, show_progress: bool = False) -> FoldResults:
+    """Build every branch of a ``FoldSpec`` (no files): the crease, each FoldedOrigami and its report."""
+    from symfold.geometry.fold import fold_all
+    from symfold.progress import progress
+
+    if isinstance(spec, (str, os.PathLike)):
+        from symfold.geometry.spec import load_spec
+
+        spec = load_spec(spec)
+    start = time.perf_counter()
+    crease = spec.crease()
+    with _spec_fields():
+        origamis = fold_all(crease, spec.left_interface, spec.left_outer, spec.right_interface, spec.right_outer,
+                            spec.branches, points_per_generator=spec.points_per_generator)
+    fold_time = time.perf_counter() - start
+    results = [BranchResult(origami=origami, report=_branch_report(origami, spec))
+               for origami in progress(origamis, desc="fold", enabled=show_progress)]
+    wall = time.perf_counter() - start
+    report = {
+        "spec": spec.to_dict(),
+        "crease": {
+            "length": float(crease.s[-1]), "stations": int(crease.s.size),
+            "curvature": {"min": float(np.min(crease.curvature)), "max": float(np.max(crease.curvature))},
+            "torsion": {"min": float(np.min(crease.torsion)), "max": float(np.max(crease.torsion))},
+        },
+        "branches": {r.name: r.report for r in results},
+        "fold_time_s": fold_time,
+        "wall_time_s": wall,
+    }
+    return FoldResults(spec=spec, crease=crease, branches=tuple(results), wall_time_s=wall, report=report)
+
+
+@contextlib.contextmanager
+def _spec_fields():
+    """Re-raise the fold's GeometryError with the spec's field names (left_outer -> left.outer)."""
+    try:
+        yield
+    except GeometryError as error:
+        names = {"left_interface": "left.interface", "left_outer": "left.outer",
+                 "right_interface": "right.interface", "right_outer": "right.outer"}
+        if error.field in names:
+            text = str(error)
+            prefix = error.field + (f" at s = {error.station:.6g}" if error.station is not None else "") + ": "
+            if text.startswith(prefix):
+                text = text[len(prefix):]
+            raise GeometryError(text, station=error.station, field=names[error.field]) from None
+        raise
+
+
+def fold_file(path, **overrides) -> FoldResults:
+    """``fold_spec(load_spec(path))`` with optional stations / points_per_generator / branches overrides."""
+    from symfold.geometry.spec import load_spec
+
+    return fold_spec(load_spec(path).with_mesh(**overrides))
+
+
+def write_results(results: FoldResults, out: Path, figure: bool = True) -> list[Path]:
+    """Write every branch folder (and the PNG) atomically: into a temporary folder, then moved into ``out``."""
+    from symfold.geometry import export
+
+    out = Path(out)
+    parent = out.parent if str(out.parent) else Path(".")
+    parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=".symfold-fold-", dir=parent))
+    umask = os.umask(0)
+    os.umask(umask)
+    staging.chmod(0o777 & ~umask)  # mkdtemp makes it private; the result is an ordinary folder
+    written = []
+    try:
+        unit = results.spec.length_unit
+        for result in results.branches:
+            folder = staging / result.name
+            folder.mkdir()
+            export.write_folded_obj(result.origami, folder / "folded.obj")
+            export.write_flat_obj(result.origami, folder / "flat.obj")
+            export.write_flat_svg(result.origami, folder / "flat.svg", unit)
+            export.write_fold(result.origami, folder / "folded.fold", unit)
+            (folder / "report.json").write_text(to_json(result.report) + "\n")
+        if figure:
+            export.plot_configurations([r.origami for r in results.branches], staging / FIGURE,
+                                       title=results.spec.title)
+        # everything exists: move into place
+        if not out.exists():
+            os.replace(staging, out)
+            staging = None
+        else:
+            if not out.is_dir():
+                raise SpecError("--out", f"{out} exists and is not a folder")
+            for item in sorted(staging.iterdir()):
+                target = out / item.name
+                if target.is_dir():
+                    shutil.rmtree(target)
+                elif target.exists():
+                    target.unlink()
+                os.replace(item, target)
+        for result in results.branches:
+            written += [out / result.name / name for name in FILES]
+        if figure:
+            written.append(out / FIGURE)
+        return written
+    finally:
+        if staging is not None and staging.exists():
+            shutil.rmtree(staging, ignore_errors=True)
+
+
+def degenerate_mode(origami, tolerance: float = 1e-8) -> dict:
+    """Classify a configuration: symmetric D_R − r = (I − 2b⊗b)(D_L − r), overlaid D_R = D_L, or neither."""
+    left = np.asarray(origami.left.vertices, dtype=float)
+    right = np.asarray(origami.right.vertices, dtype=float)
+    r = np.asarray(origami.crease.position, dtype=float)
+    b = np.asarray(origami.crease.binormal, dtype=float)
+    scale = max(float(np.ptp(np.concatenate([left.reshape(-1, 3), right.reshape(-1, 3)]), axis=0).max()), 1e-300)
+    if left.shape == right.shape:
+        dl, dr = left - r[:, None, :], right - r[:, None, :]
+    else:  # compare the unit generators
+        dl = np.asarray(origami.left.generator, dtype=float)[:, None, :]
+        dr = np.asarray(origami.right.generator, dtype=float)[:, None, :]
+        scale = 1.0
+    mirrored = dl - 2.0 * np.einsum("ijk,ik->ij", dl, b)[..., None] * b[:, None, :]
+    symmetric = float(np.max(np.linalg.norm(dr - mirrored, axis=-1))) / scale
+    overlaid = float(np.max(np.linalg.norm(dr - dl, axis=-1))) / scale
+    mode = "symmetric" if symmetric < tolerance else ("overlaid" if overlaid < tolerance else "neither")
+    return {"mode": mode, "symmetric_residual": symmetric, "overlaid_residual": overlaid}
+

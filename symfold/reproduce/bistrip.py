@@ -1,0 +1,67 @@
+"""Reproduction section: the bistrip modes 1–6 of Fig. 6 (Section 4)."""
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+from symfold.bistrip.plots import plot_results
+
+NAME = "bistrip"
+
+
+def reproduce_section(outdir: Path, show_progress: bool) -> dict:
+    """Modes 1-6 of Fig. 6 with the documented presets; one PNG; features vs the paper's description."""
+    from symfold import bistrip
+    from symfold.progress import progress
+
+    start = time.perf_counter()
+    results, rows, data = [], [], {}
+    for number in progress(sorted(bistrip.MODES), desc="bistrip modes", enabled=show_progress):
+        preset = bistrip.MODES[number]
+        result = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters,
+                                       initial_guess=preset.guess, nodes=preset.nodes, degree=preset.degree,
+                                       grading=preset.grading)
+        features = bistrip.mode_features(result)
+        met = bistrip.feature_check(number, features)
+        results.append(result)
+        rows.append(f"| {number} | {preset.force} | {preset.torsion_ends} | {preset.paper_feature} | "
+                    f"{features['torsion_min']:.3g} .. {features['torsion_max']:.3g} | "
+                    f"{features['projected_inflections']} | {'yes' if result.surfaces_intersect else 'no'} | "
+                    f"{'reproduced' if met else 'NOT reproduced'} | "
+                    f"{result.solver.extra.get('method', '').split(' + ')[-1]}, {result.solver.iterations} it., "
+                    f"{result.solver.wall_time_s:.2f} s |")
+        data[f"mode{number}"] = {"features": features, "reproduced": met, "solver": result.solver.to_dict()}
+    comparison = {}
+    for number in (1, 2):
+        preset = bistrip.MODES[number]
+        reference = bistrip.solve_bistrip_scipy(preset.force, preset.torsion_ends, preset.parameters,
+                                                initial_guess=preset.guess, nodes=max(preset.nodes, 40),
+                                                stations=results[number - 1].s, tol=1e-9)
+        comparison[f"mode{number}"] = bistrip.compare(results[number - 1], reference)
+    outdir = Path(outdir)
+    plot_results(results, [f"mode {n}" for n in sorted(bistrip.MODES)], outdir / "bistrip" / "bistrip_modes.png")
+    lines = [
+        "Bistrip model (Section 4, Appendix B): the right-hand side is derived symbolically (derivations/bistrip.py; "
+        "the printed eq:creasemomentprojection has the crease spring's sign reversed and needs equal strip "
+        "stiffnesses, see derivations/ERRATA.md). Presets (crease length, geodesic curvatures, K, theta0, guesses "
+        "are not given by the paper) are documented in docs/bistrip.md.",
+        "",
+        "| mode | N0 | tau ends | paper's feature | tau range | projected inflections | surfaces intersect | "
+        "feature | solver, iterations, time |",
+        "|---|---|---|---|---|---|---|---|---|",
+        *rows,
+        "",
+        "Cross-check with scipy solve_bvp on the same generated equations: " + ", ".join(
+            f"mode {k[-1]}: max |dκ| = {v['max_curvature_difference']:.2g}, max |dτ| = {v['max_torsion_difference']:.2g}"
+            for k, v in comparison.items()) + ".",
+        "",
+        "Figure: `bistrip/bistrip_modes.png` (the six modes of Fig. 6: crease, strips, κ(s) and τ(s)).",
+        "",
+        "Surfaces intersect: segment-triangle tests on strips sampled at 4× the mesh. Contacts on a strip's "
+        "edge of regression, where it is cut at the generators' crossing threshold, are not counted as "
+        "crossings (sampling study in docs/bistrip.md).",
+    ]
+    return {"title": "Bistrip model: large-deformation modes (Fig. 6)", "markdown": "\n".join(lines),
+            "files": ["bistrip/bistrip_modes.png"], "modes": data, "scipy_comparison": comparison,
+            "compute_seconds": round(time.perf_counter() - start, 2)}
+
