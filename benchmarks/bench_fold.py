@@ -17,6 +17,7 @@ import time
 import numpy as np
 
 from symfold.geometry import curves, fold
+from symfold.geometry import crease as crease_module
 
 STATIONS = 400
 POINTS = 40
@@ -26,7 +27,7 @@ TARGET_MS = 50.0
 def case_arcs():
     length = 2.0
     left, right = curves.Arc(0.8, length), curves.Arc(-0.6, length)
-    crease = curves.crease_from_curvature_torsion(lambda s: 1.5 + 0.3 * np.sin(s), lambda s: 0.3 + 0.2 * s,
+    crease = crease_module.crease_from_curvature_torsion(lambda s: 1.5 + 0.3 * np.sin(s), lambda s: 0.3 + 0.2 * s,
                                                   length, stations=STATIONS)
     return "arcs + offsets (closed-form rays)", crease, (left, curves.Offset(left, 0.3), right, curves.Offset(right, -0.3))
 
@@ -47,7 +48,7 @@ def case_sampled():
         s = np.linspace(0.0, c.length, 60)
         return curves.Sampled(c.point(s) + d * c.normal(s))
 
-    crease = curves.crease_from_curvature_torsion(lambda s: 1.6 + 0.3 * np.sin(1.3 * s),
+    crease = crease_module.crease_from_curvature_torsion(lambda s: 1.6 + 0.3 * np.sin(1.3 * s),
                                                   lambda s: 0.4 - 0.3 * s + 0.1 * s**2, left.length, stations=STATIONS)
     return "sampled splines (generic rays)", crease, (left, outer(left, 0.25), right, outer(right, -0.25))
 

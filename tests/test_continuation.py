@@ -14,6 +14,7 @@ from scipy.optimize import brentq
 from scipy.special import ellipe, ellipk
 
 from symfold.mechanics.collocation import Mesh
+from symfold.mechanics import stability
 from symfold.mechanics.continuation import Continuation, ParametricNLP, detect_special_points
 from symfold.errors import SpecError
 
@@ -129,7 +130,7 @@ def test_unbuckled_state_is_unstable_above_the_euler_load(elastica):
     straight = guess(0.0)
     indices = []
     for ratio in (0.5, 1.5, 4.5, 9.5):
-        multipliers = continuation.trivial_branch_multipliers(straight, 0.0, ratio * np.pi**2)
+        multipliers = stability.trivial_branch_multipliers(continuation, straight, 0.0, ratio * np.pi**2)
         z = continuation.pack(straight, multipliers, 0.0)
         index = continuation.morse_index(z)
         dense = int(np.sum(np.linalg.eigvalsh(continuation.reduced_hessian(z)) < 0))
@@ -137,7 +138,7 @@ def test_unbuckled_state_is_unstable_above_the_euler_load(elastica):
         indices.append(index)
     # the n-th Euler load is n² P_E: 0, 1, 2, 3 unstable modes
     assert indices == [0, 1, 2, 3]
-    critical = continuation.trivial_branch_bifurcation(straight, 0.0, 0.5 * np.pi**2, 2 * np.pi**2)
+    critical = stability.trivial_branch_bifurcation(continuation, straight, 0.0, 0.5 * np.pi**2, 2 * np.pi**2)
     assert critical / np.pi**2 == pytest.approx(1.0, abs=1e-4)
 
 
@@ -223,6 +224,6 @@ def test_result_json_round_trip(elastica_path):
 def test_linearised_buckling_loads_of_the_trivial_state(elastica):
     # the eigenproblem on the trivial branch gives the Euler loads n² P_E of the same discretisation
     continuation, guess = elastica
-    loads, info = continuation.trivial_branch_critical_loads(guess(0.0), 0.0, count=3)
+    loads, info = stability.trivial_branch_critical_loads(continuation, guess(0.0), 0.0, count=3)
     assert np.allclose(loads / np.pi**2, [1.0, 4.0, 9.0], rtol=2e-6), loads / np.pi**2
     assert info["zero_modes"] == 0

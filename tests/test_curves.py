@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from symfold.geometry.curves import (Arc, Offset, PlanarCurve, Sampled, Segment, crease_from_curvature_torsion,
-                            crease_from_points)
+from symfold.geometry.crease import crease_from_curvature_torsion, crease_from_points
+from symfold.geometry.curves import Arc, Offset, PlanarCurve, Sampled, Segment
 from symfold.errors import GeometryError
 
 RNG = np.random.default_rng(20261213)

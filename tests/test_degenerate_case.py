@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from symfold.geometry import curves, fold
+from symfold.geometry import crease as crease_module
 
 GEODESIC_CURVATURE = 0.8
 LENGTH = 2.0
@@ -18,7 +19,7 @@ FIG3_PRINTED_OVERLAID = {(1, -1, 1, 1), (-1, 1, -1, -1)}
 def build(torsion=0.0, stations=161):
     left = curves.Arc(GEODESIC_CURVATURE, LENGTH)
     right = curves.Arc(-GEODESIC_CURVATURE, LENGTH)  # the mirror image of the left interface
-    crease = curves.crease_from_curvature_torsion(lambda s: 1.3 + 0.25 * s + 0.1 * np.sin(3 * s),
+    crease = crease_module.crease_from_curvature_torsion(lambda s: 1.3 + 0.25 * s + 0.1 * np.sin(3 * s),
                                                   lambda s: torsion + 0.0 * s, LENGTH, stations=stations)
     configurations = fold.fold_all(crease, left, curves.Offset(left, WIDTH), right, curves.Offset(right, -WIDTH),
                                    points_per_generator=15)

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from symfold.geometry import curves, fold
+from symfold.geometry import crease as crease_module
 from symfold.errors import GeometryError, SpecError
 
 LENGTH = 2.0
@@ -50,7 +51,7 @@ def strips():
 
 
 def crease_at(stations, length):
-    return curves.crease_from_curvature_torsion(curvature, torsion, length, stations=stations)
+    return crease_module.crease_from_curvature_torsion(curvature, torsion, length, stations=stations)
 
 
 def flank_errors(flank: fold.Flank, s):
@@ -174,7 +175,7 @@ def test_crossing_threshold_cuts_wide_strips():
     interface = curves.Arc(0.9, 2.0)
     outer = curves.Offset(interface, 0.95)
     right = curves.Arc(-0.2, 2.0)
-    crease = curves.crease_from_curvature_torsion(lambda s: 1.2 + 0.5 * s, lambda s: 0.8 - 0.9 * s, 2.0, stations=200)
+    crease = crease_module.crease_from_curvature_torsion(lambda s: 1.2 + 0.5 * s, lambda s: 0.8 - 0.9 * s, 2.0, stations=200)
     cut_somewhere = False
     for sigma, delta in fold.admissible_branch_signs("left"):
         flank = fold.fold_flank(crease, interface, outer, "left", sigma, delta, points_per_generator=10)
@@ -213,7 +214,7 @@ def test_admissible_domain_reaches_the_outer_boundary(strips):
 # ------------------------------------------------------------------ bad input
 def test_crease_less_curved_than_strip_names_the_station():
     interface = curves.Arc(1.0, 2.0)
-    crease = curves.crease_from_curvature_torsion(lambda s: 1.5 - 0.6 * s, lambda s: 0.1, 2.0, stations=101)
+    crease = crease_module.crease_from_curvature_torsion(lambda s: 1.5 - 0.6 * s, lambda s: 0.1, 2.0, stations=101)
     with pytest.raises(GeometryError) as error:
         fold.fold_flank(crease, interface, curves.Offset(interface, 0.2), "left", 1, -1)
     assert error.value.station is not None and abs(error.value.station - 0.84) < 0.03
@@ -222,7 +223,7 @@ def test_crease_less_curved_than_strip_names_the_station():
 
 def test_outer_boundary_no_generator_reaches():
     interface = curves.Arc(0.5, 2.0)
-    crease = curves.crease_from_curvature_torsion(lambda s: 1.5, lambda s: 0.2, 2.0, stations=50)
+    crease = crease_module.crease_from_curvature_torsion(lambda s: 1.5, lambda s: 0.2, 2.0, stations=50)
     wrong_side = curves.Offset(interface, -0.3)  # lies on the right of a left interface
     with pytest.raises(GeometryError) as error:
         fold.fold_flank(crease, interface, wrong_side, "left", 1, -1)
@@ -231,7 +232,7 @@ def test_outer_boundary_no_generator_reaches():
 
 def test_interface_and_crease_lengths_must_agree():
     interface = curves.Arc(0.5, 2.5)
-    crease = curves.crease_from_curvature_torsion(lambda s: 1.5, lambda s: 0.2, 2.0, stations=50)
+    crease = crease_module.crease_from_curvature_torsion(lambda s: 1.5, lambda s: 0.2, 2.0, stations=50)
     with pytest.raises(GeometryError, match="length"):
         fold.fold_flank(crease, interface, curves.Offset(interface, 0.3), "left", 1, -1)
 
@@ -242,7 +243,7 @@ def test_inadmissible_branches_are_rejected():
     with pytest.raises(SpecError):
         fold.Branch(1, -1, 1, -1)
     interface = curves.Arc(0.5, 2.0)
-    crease = curves.crease_from_curvature_torsion(lambda s: 1.5, lambda s: 0.2, 2.0, stations=50)
+    crease = crease_module.crease_from_curvature_torsion(lambda s: 1.5, lambda s: 0.2, 2.0, stations=50)
     with pytest.raises(SpecError):
         fold.fold_flank(crease, interface, curves.Offset(interface, 0.3), "left", 1, 1)
     assert [b.name for b in fold.ALL_BRANCHES] == [
@@ -255,7 +256,7 @@ def test_generators_recrossing_a_strongly_curved_interface_stop_on_it():
     """A generator can leave the strip through its own interface again (a tightly curved arc): cut there."""
     interface = curves.Arc(0.9, 2.0)
     outer = curves.Offset(interface, 0.95)
-    crease = curves.crease_from_curvature_torsion(lambda s: 1.2 + 0.5 * s, lambda s: 0.8 - 0.9 * s, 2.0, stations=200)
+    crease = crease_module.crease_from_curvature_torsion(lambda s: 1.2 + 0.5 * s, lambda s: 0.8 - 0.9 * s, 2.0, stations=200)
     flank = fold.fold_flank(crease, interface, outer, "left", -1, 1, points_per_generator=6)
     origins = flank.flat_vertices[:, 0]
     exact, _ = interface.intersect_rays(origins + 1e-9 * flank.flat_generator, flank.flat_generator)

@@ -41,9 +41,10 @@ def projected_inflections(points, minimum_turning: float = 0.1) -> int:
 def build_and_test_strips(curve, X, alpha, parameters):
     """The two strips as narrow developable surfaces (symfold.geometry.fold.fold_flank); do they intersect?"""
     from symfold.geometry import fold as fold_module
+    from symfold.geometry.crease import Crease
     from symfold.geometry.curves import Arc
 
-    crease = fold_module.Crease.from_frenet(curve, X[1])
+    crease = Crease.from_frenet(curve, X[1])
     frame = np.stack([curve.normal, curve.binormal, curve.tangent], axis=1)  # rows D1, D2, D3
     flanks = []
     chosen = []

@@ -3,7 +3,8 @@
 A command module defines ``NAME``, ``HELP`` (one line), ``DESCRIPTION`` (the --help text),
 ``add_arguments(parser)`` and ``run(args) -> int``, and optionally ``OPTION_FIELDS`` ({library
 field: option}) for errors whose field is not simply the option's name. Every command gets
-``--json``. Errors a user can cause exit with code 2 and name the option at fault.
+``--json``. Errors a user can cause (bad options included) exit with code 2 and name the option at
+fault; with ``--json`` they are also printed as a JSON object on standard output.
 """
 from __future__ import annotations
 
@@ -11,9 +12,26 @@ import argparse
 import importlib
 import json
 import pkgutil
+import re
 import sys
 
-from symfold.errors import SymfoldError
+from symfold.errors import SpecError, SymfoldError
+
+#: a value that argparse would take for an option because it starts with "-": -5, -0.2,3,1, -inf, -1e-3
+_NEGATIVE_VALUE = re.compile(r"^-(\d|\.\d|inf|nan)", re.IGNORECASE)
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are SpecErrors naming the option (not a usage message and exit)."""
+
+    def error(self, message):
+        match = re.match(r"argument ([^:]+): (.*)", message, flags=re.S)
+        if match:
+            raise SpecError(match.group(1).split("/")[-1], match.group(2))
+        match = re.match(r"the following arguments are required: (.*)", message)
+        if match:
+            raise SpecError(match.group(1).split(",")[0].strip(), "missing required option")
+        raise SpecError(self.prog.split()[-1], message)
 
 
 def command_modules():
@@ -31,7 +49,7 @@ def command_modules():
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="symfold",
         description="Geometry and mechanics of non-Euclidean curved-crease origami "
         "(SymPy derivations -> CasADi functions -> collocation + IPOPT).",
@@ -39,7 +57,7 @@ def build_parser() -> argparse.ArgumentParser:
     from symfold import __version__
 
     parser.add_argument("--version", action="version", version=f"symfold {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for module in command_modules():
         p = sub.add_parser(module.NAME, help=module.HELP, description=getattr(module, "DESCRIPTION", module.HELP),
                            formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -49,12 +67,29 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _join_negative_values(argv: list[str], parser: argparse.ArgumentParser) -> list[str]:
+    """``--force -5,3,1`` -> ``--force=-5,3,1``: a value starting with "-" is not taken for an option."""
+    takes_value = set()
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for sub in action.choices.values():
+                takes_value |= {o for a in sub._actions if a.nargs != 0 for o in a.option_strings}
+    out, k = [], 0
+    while k < len(argv):
+        token = argv[k]
+        if token in takes_value and k + 1 < len(argv) and _NEGATIVE_VALUE.match(argv[k + 1]):
+            out.append(f"{token}={argv[k + 1]}")
+            k += 2
+            continue
+        out.append(token)
+        k += 1
+    return out
+
+
 def _as_option(error: SymfoldError, module, parser) -> SymfoldError:
     """The error with its field renamed to the command-line option it came from (``nodes`` -> ``--nodes``)."""
-    from symfold.errors import SpecError
-
     field = getattr(error, "field", None)
-    if not isinstance(error, SpecError) or not field or field.startswith("-"):
+    if not isinstance(error, SpecError) or not field or field.startswith("-") or parser is None:
         return error
     options = dict(getattr(module, "OPTION_FIELDS", {}))
     for action in parser._actions:  # the sub-command's own options, by destination
@@ -70,23 +105,32 @@ def _as_option(error: SymfoldError, module, parser) -> SymfoldError:
     return SpecError(option, message)
 
 
+def _report(error: SymfoldError, command: str, as_json: bool) -> None:
+    if as_json:
+        payload = {"error": type(error).__name__, "message": str(error)}
+        for key in ("field", "station", "status", "iterations"):
+            if getattr(error, key, None) is not None:
+                payload[key] = getattr(error, key)
+        print(json.dumps(payload, indent=2))
+    print(f"symfold {command}: error: {error}", file=sys.stderr)
+
+
 def main(argv=None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    argv = _join_negative_values(list(sys.argv[1:] if argv is None else argv), parser)
+    try:
+        args = parser.parse_args(argv)
+    except SpecError as error:
+        command = next((a for a in argv if not a.startswith("-")), "")
+        _report(error, command or "", "--json" in argv)
+        return 2
     if not getattr(args, "_module", None):
         parser.print_help()
         return 2
     try:
         return int(args._module.run(args) or 0)
     except SymfoldError as raised:
-        error = _as_option(raised, args._module, args._parser)
-        if getattr(args, "json", False):
-            payload = {"error": type(error).__name__, "message": str(error)}
-            for key in ("field", "station", "status", "iterations"):
-                if getattr(error, key, None) is not None:
-                    payload[key] = getattr(error, key)
-            print(json.dumps(payload, indent=2))
-        print(f"symfold {args.command}: error: {error}", file=sys.stderr)
+        _report(_as_option(raised, args._module, args._parser), args.command, getattr(args, "json", False))
         return 2
 
 

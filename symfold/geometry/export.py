@@ -16,14 +16,14 @@ from xml.sax.saxutils import escape
 
 import numpy as np
 
+from symfold.units import FOLD_UNITS, LENGTH_UNITS_MM
+
 __all__ = [
     "SheetMesh", "sheet_mesh", "merged_mesh", "write_obj", "write_folded_obj", "write_flat_obj",
     "fold_arrays", "fold_document", "write_fold", "write_flat_svg", "plot_configurations", "plot_degenerate",
     "edge_length_error", "crease_fold_angles",
 ]
 
-#: millimetres per length unit (the SVG is drawn at true scale in millimetres)
-_MM = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}
 
 
 @dataclass(frozen=True)
@@ -219,7 +219,7 @@ def fold_document(origami, length_unit: str = "mm") -> dict:
         "frame_title": f"folded configuration {b.name}",
         "frame_classes": ["foldedForm"],
         "frame_attributes": ["3D", "manifold", "orientable"],
-        "frame_unit": length_unit if length_unit in ("mm", "cm", "m", "in") else "unit",
+        "frame_unit": length_unit if length_unit in FOLD_UNITS else "unit",
         "vertices_coords": np.round(vertices, 12).tolist(),
         "faces_vertices": faces.tolist(),
         "edges_vertices": edges.tolist(),
@@ -257,9 +257,9 @@ def write_flat_svg(origami, path, length_unit: str = "mm", max_generators: int =
     The crease is drawn red where it is a mountain fold and blue where it is a valley fold (as seen
     from the drawn side); generators are thin grey lines (every k-th station).
     """
-    if length_unit not in _MM:
+    if length_unit not in LENGTH_UNITS_MM:
         raise ValueError(f"unknown length unit {length_unit!r}")
-    scale = _MM[length_unit]
+    scale = LENGTH_UNITS_MM[length_unit]
     left = np.asarray(origami.left.flat_vertices, dtype=float) * scale
     right = np.asarray(origami.right.flat_vertices, dtype=float) * scale
     everything = np.concatenate([left.reshape(-1, 2), right.reshape(-1, 2)])

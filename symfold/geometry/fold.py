@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from symfold.errors import GeometryError, SpecError
+from symfold.geometry.crease import Crease
 from symfold.results import to_json
 
 __all__ = ["Crease", "Branch", "ALL_BRANCHES", "Flank", "FoldedOrigami", "fold_flank", "fold", "fold_all",
@@ -37,74 +38,6 @@ def admissible_branch_signs(side: str) -> tuple[tuple[int, int], ...]:
     """The (σ, δ) pairs of a side: σδ = −ω, i.e. σδ < 0 on the left and σδ > 0 on the right (eq:sign)."""
     omega = orientation_of_side(side)
     return tuple((sigma, -omega * sigma) for sigma in (1, -1))
-
-
-# ------------------------------------------------------------------------------------------ crease
-@dataclass(frozen=True, eq=False)
-class Crease:
-    """The deformed crease r(s) sampled at stations s, with its Frenet frame (eq:basis, eq:frenet).
-
-    ``curvature_second_derivative`` (κ'') and ``torsion_derivative`` (τ') enter only β' of the crossing
-    threshold (eq:threshold); when not given they are differentiated from the samples.
-    """
-
-    s: np.ndarray
-    position: np.ndarray
-    tangent: np.ndarray
-    normal: np.ndarray
-    binormal: np.ndarray
-    curvature: np.ndarray
-    curvature_derivative: np.ndarray
-    torsion: np.ndarray
-    curvature_second_derivative: np.ndarray | None = None
-    torsion_derivative: np.ndarray | None = None
-
-    def __post_init__(self):
-        s = np.asarray(self.s, dtype=float)
-        if s.ndim != 1 or s.size < 3 or not np.all(np.diff(s) > 0):
-            raise GeometryError("crease stations must be an increasing sequence of at least 3 values", field="crease.s")
-        n = s.size
-        for name in ("position", "tangent", "normal", "binormal"):
-            value = np.asarray(getattr(self, name), dtype=float)
-            if value.shape != (n, 3):
-                raise GeometryError(f"{name} must have shape ({n}, 3), got {value.shape}", field=f"crease.{name}")
-            object.__setattr__(self, name, value)
-        for name in ("curvature", "curvature_derivative", "torsion", "curvature_second_derivative", "torsion_derivative"):
-            value = getattr(self, name)
-            if value is None:
-                continue
-            value = np.asarray(value, dtype=float)
-            if value.shape != (n,):
-                raise GeometryError(f"{name} must have shape ({n},), got {value.shape}", field=f"crease.{name}")
-            object.__setattr__(self, name, value)
-        object.__setattr__(self, "s", s)
-        for name in ("position", "tangent", "normal", "binormal", "curvature", "curvature_derivative", "torsion"):
-            value = getattr(self, name)
-            bad = ~np.all(np.isfinite(value.reshape(n, -1)), axis=1)
-            if np.any(bad):
-                raise GeometryError(f"{name} is not finite", station=float(s[np.argmax(bad)]), field=f"crease.{name}")
-
-    @classmethod
-    def from_frenet(cls, curve, curvature_derivative, curvature_second_derivative=None, torsion_derivative=None) -> "Crease":
-        """A crease from an integrated :class:`symfold.geometry.frenet.FrenetCurve` and κ' at its stations."""
-        return cls(s=curve.s, position=curve.position, tangent=curve.tangent, normal=curve.normal,
-                   binormal=curve.binormal, curvature=curve.curvature,
-                   curvature_derivative=np.asarray(curvature_derivative, dtype=float), torsion=curve.torsion,
-                   curvature_second_derivative=curvature_second_derivative, torsion_derivative=torsion_derivative)
-
-    @property
-    def length(self) -> float:
-        return float(self.s[-1] - self.s[0])
-
-    def second_derivatives(self) -> tuple[np.ndarray, np.ndarray]:
-        """(κ'', τ'): the given samples, else second-order finite differences of κ' and τ."""
-        kpp = self.curvature_second_derivative
-        if kpp is None:
-            kpp = np.gradient(self.curvature_derivative, self.s, edge_order=2)
-        tp = self.torsion_derivative
-        if tp is None:
-            tp = np.gradient(self.torsion, self.s, edge_order=2)
-        return kpp, tp
 
 
 # ------------------------------------------------------------------------------------------ branches

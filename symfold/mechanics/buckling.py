@@ -32,6 +32,7 @@ import casadi as ca
 import numpy as np
 
 from symfold.mechanics.collocation import SCHEMES, Mesh
+from symfold import validate
 from symfold.errors import SolverError, SpecError
 from symfold.results import SolverInfo, to_json
 
@@ -48,20 +49,12 @@ def _generated():
 
 
 def _validate(mode, arc_angle_deg, nodes, degree, scheme):
-    if mode not in MODES:
-        raise SpecError("mode", f"must be one of {', '.join(MODES)}, got {mode!r}")
-    try:
-        angle = float(arc_angle_deg)
-    except (TypeError, ValueError):
-        raise SpecError("arc_angle", f"must be a number of degrees, got {arc_angle_deg!r}") from None
-    if not (math.isfinite(angle) and 0.0 < angle < 360.0):
-        raise SpecError("arc_angle", f"must lie strictly between 0 and 360 degrees, got {arc_angle_deg!r}")
-    if isinstance(nodes, bool) or not isinstance(nodes, (int, np.integer)) or not (4 <= nodes <= 5000):
-        raise SpecError("nodes", f"must be an integer number of mesh intervals from 4 to 5000, got {nodes!r}")
-    if isinstance(degree, bool) or not isinstance(degree, (int, np.integer)) or not (1 <= degree <= 9):
-        raise SpecError("degree", f"must be an integer collocation degree from 1 to 9, got {degree!r}")
-    if scheme not in SCHEMES:
-        raise SpecError("scheme", f"must be one of {', '.join(SCHEMES)}, got {scheme!r}")
+    """The checked arc angle (degrees); SpecError naming the first bad argument."""
+    validate.choice(mode, "mode", MODES)
+    angle = validate.arc_angle(arc_angle_deg)
+    validate.integer(nodes, "nodes", low=4, high=5000, what="an integer number of mesh intervals")
+    validate.integer(degree, "degree", low=1, high=9, what="an integer collocation degree")
+    validate.choice(scheme, "scheme", SCHEMES)
     return angle
 
 

@@ -19,7 +19,8 @@ import casadi as ca
 import numpy as np
 from scipy.integrate import cumulative_trapezoid, solve_bvp
 
-from symfold.errors import SolverError, SpecError
+from symfold import validate
+from symfold.errors import SolverError
 from symfold.results import to_json
 
 
@@ -50,9 +51,7 @@ class ReducedSymmetricResult:
 
 def solve_reduced_symmetric(arc_angle_deg=180.0, tol=1e-10, initial_mesh=60) -> ReducedSymmetricResult:
     """Solve the reduced symmetric-mode BVP with scipy.integrate.solve_bvp (eq:em2_simple, derived)."""
-    angle = float(arc_angle_deg)
-    if not (math.isfinite(angle) and 0.0 < angle < 360.0):
-        raise SpecError("arc_angle", f"must lie strictly between 0 and 360 degrees, got {arc_angle_deg!r}")
+    angle = validate.arc_angle(arc_angle_deg)
     theta = math.radians(angle)
     rhs_fn = _generated().symmetric_reduced_rhs()
     lever_fn = _generated().chord_lever_arm()
@@ -225,9 +224,7 @@ def linearised_overlaid(arc_angle_deg=180.0, grids=(401, 801), generator_terms=3
     Second-order grid operators; the two grids are Richardson-extrapolated (error O(h²))."""
     from scipy.optimize import minimize
 
-    angle = float(arc_angle_deg)
-    if not (math.isfinite(angle) and 0.0 < angle < 360.0):
-        raise SpecError("arc_angle", f"must lie strictly between 0 and 360 degrees, got {arc_angle_deg!r}")
+    angle = validate.arc_angle(arc_angle_deg)
     theta = math.radians(angle)
     start = time.perf_counter()
     values, coefficients = [], np.zeros(generator_terms)

@@ -1,14 +1,6 @@
-"""Pseudo-arclength continuation of a parametric NLP, with stability and special-point detection.
+"""Pseudo-arclength continuation of a parametric NLP (``symfold.mechanics.kkt``), with stability.
 
-The problem is ``min_w E(w)  s.t.  g(w, p) = 0`` (equality constraints, bounds inactive) with a
-scalar parameter ``p`` (for the origami: the end shortening δy). Its equilibria are the zeros of
-the first-order (KKT) system
-
-    F(w, λ, p) = [ ∇_w E(w) + J_w(w, p)ᵀ λ ;  g(w, p) − lbg ] = 0,
-
-a curve in ``z = (w, λ, p)``. The generalised force conjugate to ``p`` is, by the envelope theorem,
-``P = dE*/dp = λᵀ ∂g/∂p`` (independent of how each constraint row is signed; λ is IPOPT's
-multiplier of ``L = E + λᵀ g``). The curve is followed by a tangent predictor and either
+The solution curve of ``F(w, λ, p) = 0`` is followed by a tangent predictor and either
 
 * ``corrector="ipopt"``: IPOPT at the predicted ``p`` with a primal-dual warm start (the predicted
   ``w`` and ``λ``), which costs a few iterations per step where the path is stable and monotone
@@ -17,13 +9,8 @@ multiplier of ``L = E + λᵀ g``). The curve is followed by a tangent predictor
 * ``corrector="newton"``: Newton's method on ``F = 0`` bordered by the pseudo-arclength equation
   ``⟨z − z_pred, t⟩ = 0``, which passes limit points of ``p`` and follows unstable branches.
 
-Stability of an equilibrium is the inertia of the reduced Hessian ``Zᵀ ∇²_ww L Z`` (Z a basis of
-the null space of the constraint Jacobian ``A = ∂g/∂w``): by the inertia theorem for saddle-point
-matrices its number of negative eigenvalues (the Morse index) equals the number of negative
-eigenvalues of ``[[H, Aᵀ], [A, −εI]]`` minus the number of constraints, for small ε > 0, which a
-sparse LDLᵀ factorisation gives without forming Z. A change of the Morse index along the path
-together with a sign change of dp/ds is a limit point (fold) of ``p``; a change of the Morse index
-without one is a bifurcation; a sign change of dP/ds is a limit point of the load.
+Every point carries its Morse index (``KKTSystem.morse_index``); special points along the path
+(limit points, bifurcations) are located by ``symfold.mechanics.stability``.
 """
 from __future__ import annotations
 
@@ -36,39 +23,14 @@ import scipy.sparse as sparse
 import scipy.sparse.linalg as sparse_linalg
 
 from symfold.errors import SolverError, SpecError
-from symfold.results import SolverInfo, jsonable
+from symfold.mechanics.kkt import KKTSystem, ParametricNLP
+from symfold.mechanics.stability import SpecialPoint, detect_special_points
+from symfold.results import SolverInfo
+
+__all__ = ["CORRECTORS", "Continuation", "ContinuationResult", "ParametricNLP", "PathPoint", "SpecialPoint",
+           "WARM_STARTS", "detect_special_points"]
 
 CORRECTORS = ("ipopt", "newton")
-
-
-@dataclass(frozen=True)
-class ParametricNLP:
-    """``min_w energy(w) s.t. lbg <= g(w, parameter) <= ubg, lbw <= w <= ubw`` with lbg == ubg."""
-
-    w: ca.SX
-    parameter: ca.SX
-    energy: ca.SX
-    g: ca.SX
-    lbg: np.ndarray
-    ubg: np.ndarray
-    lbw: np.ndarray | None = None
-    ubw: np.ndarray | None = None
-    load_scale: float = 1.0  # reported load = load_scale · λᵀ ∂g/∂p
-
-    def __post_init__(self):
-        n, m = self.w.shape[0], self.g.shape[0]
-        if self.parameter.shape != (1, 1) or not self.parameter.is_symbolic():
-            raise SpecError("parameter", "must be one scalar CasADi symbol")
-        for name, size in (("lbg", m), ("ubg", m)):
-            value = np.asarray(getattr(self, name), dtype=float).ravel()
-            if value.size != size:
-                raise SpecError(name, f"has {value.size} entries, the constraints have {size}")
-        if not np.allclose(np.asarray(self.lbg, float), np.asarray(self.ubg, float)):
-            raise SpecError("lbg", "continuation supports equality constraints only (lbg == ubg)")
-        for name in ("lbw", "ubw"):
-            value = getattr(self, name)
-            if value is not None and np.asarray(value).ravel().size != n:
-                raise SpecError(name, f"has {np.asarray(value).size} entries, w has {n}")
 
 
 @dataclass(frozen=True)
@@ -100,22 +62,6 @@ class PathPoint:
         if with_state:
             out["w"] = self.w
         return out
-
-
-@dataclass(frozen=True)
-class SpecialPoint:
-    """A limit point of the parameter or of the load, or a bifurcation, between two path points."""
-
-    kind: str  # "limit_point" | "load_limit_point" | "bifurcation"
-    after_index: int  # between points[after_index] and points[after_index + 1]
-    arclength: float
-    parameter: float
-    load: float
-    morse_index_before: int
-    morse_index_after: int
-
-    def to_dict(self) -> dict:
-        return jsonable({k: getattr(self, k) for k in self.__dataclass_fields__})
 
 
 @dataclass(frozen=True)
@@ -154,13 +100,6 @@ class ContinuationResult:
         return to_json(self, indent=indent)
 
 
-def _to_scipy(matrix: ca.DM) -> sparse.csc_matrix:
-    """A CasADi sparse DM as a SciPy CSC matrix (no densification)."""
-    sp = matrix.sparsity()
-    colind, row = sp.get_ccs()
-    return sparse.csc_matrix((np.array(matrix.nonzeros()), np.array(row), np.array(colind)), shape=matrix.shape)
-
-
 DEFAULT_IPOPT = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
                  "ipopt.tol": 1e-10, "ipopt.max_iter": 500}
 WARM_IPOPT = {"ipopt.warm_start_init_point": "yes", "ipopt.warm_start_bound_push": 1e-9,
@@ -170,180 +109,24 @@ WARM_IPOPT = {"ipopt.warm_start_init_point": "yes", "ipopt.warm_start_bound_push
 WARM_STARTS = ("primal-dual", "primal", "none")
 
 
-class Continuation:
-    """Pseudo-arclength continuation, stability and special points for a :class:`ParametricNLP`."""
+class Continuation(KKTSystem):
+    """Pseudo-arclength continuation of a :class:`ParametricNLP`: IPOPT and Newton correctors, stability."""
 
     def __init__(self, problem: ParametricNLP, *, ipopt_options: dict | None = None,
                  state_weight: float = 1.0, load_weight: float | None = None, parameter_weight: float = 1.0,
                  newton_tolerance: float = 1e-9, max_newton_iterations: int = 15,
                  inertia_regularisation: float = 1e-9):
-        self.problem = problem
-        w, p, g = problem.w, problem.parameter, problem.g
-        n = w.shape[0]
-        lbw = -np.inf * np.ones(n) if problem.lbw is None else np.asarray(problem.lbw, float).ravel().copy()
-        ubw = np.inf * np.ones(n) if problem.ubw is None else np.asarray(problem.ubw, float).ravel().copy()
-        # variables fixed by equal bounds become equality constraints (appended to g), so that IPOPT
-        # and the Newton corrector see the same constraints and the same multipliers
-        fixed = np.flatnonzero(np.isfinite(lbw) & (lbw == ubw))
-        self.fixed_variables = fixed
-        if fixed.size:
-            g = ca.vertcat(g, w[fixed.tolist()])
-            lbg_all = np.concatenate([np.asarray(problem.lbg, float).ravel(), lbw[fixed]])
-            lbw[fixed], ubw[fixed] = -np.inf, np.inf
-        else:
-            lbg_all = np.asarray(problem.lbg, float).ravel()
-        self.n, self.m = n, g.shape[0]
-        self.lbg = lbg_all
-        self.lbw = lbw if np.any(np.isfinite(lbw)) else None
-        self.ubw = ubw if np.any(np.isfinite(ubw)) else None
-        lam = ca.SX.sym("multiplier", self.m)
-        lagrangian = problem.energy + ca.dot(lam, g)
-        gradient = ca.gradient(lagrangian, w)
-        residual = ca.vertcat(gradient, g - self.lbg)
-        z = ca.vertcat(w, lam, p)
-        self._residual = ca.Function("kkt_residual", [z], [residual])
-        self._jacobian = ca.Function("kkt_jacobian", [z], [ca.jacobian(residual, z)])
-        self._energy = ca.Function("energy", [w], [problem.energy])
-        self._g_parameter = ca.Function("g_parameter", [w, p], [ca.jacobian(g, p)])
+        super().__init__(problem, state_weight=state_weight, load_weight=load_weight,
+                         parameter_weight=parameter_weight, inertia_regularisation=inertia_regularisation)
         self.newton_tolerance = newton_tolerance
         self.max_newton_iterations = max_newton_iterations
-        self.inertia_regularisation = inertia_regularisation
-        # load_weight None: 1/P² of the first start point, so that the load enters in relative terms
-        self._weights = (state_weight / max(self.n, 1), load_weight, parameter_weight)
-        nlp = {"x": w, "p": p, "f": problem.energy, "g": g}
         options = dict(DEFAULT_IPOPT)
         options.update(ipopt_options or {})
-        self._cold = ca.nlpsol("continuation_cold", "ipopt", nlp, options)
+        self._cold = ca.nlpsol("continuation_cold", "ipopt", self._nlp, options)
         warm = dict(options)
         warm.update(WARM_IPOPT)
-        self._warm = ca.nlpsol("continuation_warm", "ipopt", nlp, warm)
-        self._kkt_linsol = None
-        self._kkt_pattern = None
+        self._warm = ca.nlpsol("continuation_warm", "ipopt", self._nlp, warm)
         self._chord = None
-        self.counters = {"ipopt_solves": 0, "ipopt_iterations": 0, "newton_iterations": 0,
-                         "lu_factorisations": 0, "inertia_factorisations": 0}
-
-    # -- evaluation helpers -------------------------------------------------------------------
-    def pack(self, w, multipliers, parameter) -> np.ndarray:
-        return np.concatenate([np.ravel(w), np.ravel(multipliers), [float(parameter)]])
-
-    def unpack(self, z):
-        return z[: self.n], z[self.n: self.n + self.m], float(z[-1])
-
-    def residual(self, z) -> np.ndarray:
-        return np.array(self._residual(z)).ravel()
-
-    def jacobian(self, z) -> sparse.csc_matrix:
-        return _to_scipy(self._jacobian(z))
-
-    def load(self, z) -> float:
-        """P = dE*/dp = λᵀ ∂g/∂p (envelope theorem), times ``load_scale``."""
-        w, lam, p = self.unpack(z)
-        gp = np.array(self._g_parameter(w, p)).ravel()
-        return float(self.problem.load_scale * gp @ lam)
-
-    def inner(self, a, b, z) -> float:
-        """The continuation metric: states, the load functional λᵀ ∂g/∂p, and the parameter."""
-        ws, wl, wp = self._metric_weights()
-        w, _, p = self.unpack(z)
-        gp = np.array(self._g_parameter(w, p)).ravel()
-        n, m = self.n, self.m
-        return float(ws * a[:n] @ b[:n] + wl * (gp @ a[n:n + m]) * (gp @ b[n:n + m]) + wp * a[-1] * b[-1])
-
-    def _metric_weights(self):
-        ws, wl, wp = self._weights
-        return ws, (1.0 if wl is None else wl), wp
-
-    def metric_vector(self, t, z) -> np.ndarray:
-        """The row M t such that ⟨x, t⟩ = (M t) · x."""
-        ws, wl, wp = self._metric_weights()
-        w, _, p = self.unpack(z)
-        gp = np.array(self._g_parameter(w, p)).ravel()
-        n, m = self.n, self.m
-        out = np.zeros_like(t)
-        out[:n] = ws * t[:n]
-        out[n:n + m] = wl * (gp @ t[n:n + m]) * gp
-        out[-1] = wp * t[-1]
-        return out
-
-    # -- stability ----------------------------------------------------------------------------
-    def morse_index(self, z, jac: sparse.csc_matrix | None = None) -> int:
-        """Negative eigenvalues of the reduced Hessian Zᵀ H Z.
-
-        Eliminating the multipliers of the regularised KKT matrix ``[[H, Aᵀ], [A, −εI]]`` (pivots
-        −ε) leaves ``H + AᵀA/ε``, whose inertia equals that of Zᵀ H Z once 1/ε dominates H on the
-        range of Aᵀ; a sparse LDLᵀ of it counts the negative pivots.
-        """
-        jac = self.jacobian(z) if jac is None else jac
-        n, m = self.n, self.m
-        hessian = jac[:n, :n]
-        constraint_jacobian = jac[n:n + m, :n]
-        h_scale = max(1.0, float(abs(hessian).max()) if hessian.nnz else 1.0)
-        a_scale = max(1e-300, float(abs(constraint_jacobian).max()) if constraint_jacobian.nnz else 1.0)
-        penalty = h_scale / (self.inertia_regularisation * a_scale ** 2)
-        matrix = sparse.csc_matrix(0.5 * (hessian + hessian.T) + penalty * (constraint_jacobian.T @ constraint_jacobian))
-        matrix.sum_duplicates()
-        matrix.sort_indices()
-        dm = ca.DM(ca.Sparsity(n, n, matrix.indptr.tolist(), matrix.indices.tolist()), matrix.data.tolist())
-        pattern = (matrix.indptr.tobytes(), matrix.indices.tobytes())
-        if self._kkt_linsol is None or self._kkt_pattern != pattern:
-            self._kkt_pattern = pattern
-            self._kkt_linsol = ca.Linsol("reduced_inertia", "ldl", dm.sparsity())
-            self._kkt_linsol.sfact(dm)
-        self._kkt_linsol.nfact(dm)
-        self.counters["inertia_factorisations"] += 1
-        return int(self._kkt_linsol.neig(dm))
-
-    def reduced_hessian(self, z) -> np.ndarray:
-        """The dense reduced Hessian Zᵀ H Z (orthonormal null-space basis; small problems only)."""
-        from scipy.linalg import null_space
-
-        jac = self.jacobian(z).toarray()
-        hessian = jac[: self.n, : self.n]
-        constraint_jacobian = jac[self.n: self.n + self.m, : self.n]
-        basis = null_space(constraint_jacobian)
-        return basis.T @ hessian @ basis
-
-    # -- tangent ------------------------------------------------------------------------------
-    def tangent(self, z, previous: np.ndarray | None = None, jac=None) -> np.ndarray:
-        """Unit tangent of the solution curve at z, oriented along ``previous`` (or +p)."""
-        jac = self.jacobian(z) if jac is None else jac
-        size = self.n + self.m + 1
-        if previous is None:
-            # normalise on the parameter component first (⟨t, e_p⟩ = 1); fall back to the load below
-            guess = np.zeros(size)
-            guess[-1] = 1.0
-        else:
-            guess = previous
-        row = self.metric_vector(guess, z)
-        bordered = sparse.vstack([jac, sparse.csr_matrix(row[None, :])]).tocsc()
-        rhs = np.zeros(size)
-        rhs[-1] = 1.0
-        t = self._solve(bordered, rhs)
-        if t is None or not np.all(np.isfinite(t)):
-            # parameter fixed is singular (e.g. a vertical branch): orient along the load instead
-            guess = np.zeros(size)
-            w, _, p = self.unpack(z)
-            guess[self.n: self.n + self.m] = np.array(self._g_parameter(w, p)).ravel()
-            row = self.metric_vector(guess, z)
-            bordered = sparse.vstack([jac, sparse.csr_matrix(row[None, :])]).tocsc()
-            t = self._solve(bordered, rhs)
-            if t is None:
-                raise SolverError("tangent of the path is undefined (singular bordered Jacobian)", status="singular_tangent",
-                                  hint="the KKT system is degenerate here: fix the rigid-body modes or move off the singular point")
-        t = t / np.sqrt(max(self.inner(t, t, z), 1e-300))
-        if previous is not None and self.inner(t, previous, z) < 0:
-            t = -t
-        return t
-
-    @staticmethod
-    def _solve(matrix, rhs):
-        try:
-            lu = sparse_linalg.splu(matrix.tocsc())
-        except RuntimeError:
-            return None
-        x = lu.solve(rhs)
-        return x if np.all(np.isfinite(x)) else None
 
     # -- correctors ---------------------------------------------------------------------------
     def solve_at(self, parameter: float, w0, multipliers0=None, warm: bool = True):
@@ -561,117 +344,3 @@ class Continuation:
                                                "warm_start": warm_start})
         return ContinuationResult(points=tuple(points), special_points=tuple(detect_special_points(points)),
                                   solver=info, stop_reason=stop_reason)
-
-    # -- the trivial branch -------------------------------------------------------------------
-    def trivial_branch_multipliers(self, w, parameter, load) -> np.ndarray:
-        """λ on a trivial state for a given load: J_wᵀ λ = −∇E with λᵀ ∂g/∂p = load (least norm)."""
-        z = self.pack(w, np.zeros(self.m), parameter)
-        jac = self.jacobian(z).toarray()
-        constraint_jacobian = jac[self.n: self.n + self.m, : self.n]
-        gradient = self.residual(z)[: self.n]
-        gp = np.array(self._g_parameter(w, parameter)).ravel()
-        system = np.vstack([constraint_jacobian.T, gp[None, :]])
-        rhs = np.concatenate([-gradient, [load / self.problem.load_scale]])
-        lam, *_ = np.linalg.lstsq(system, rhs, rcond=None)
-        if np.max(np.abs(system @ lam - rhs)) > 1e-8 * (1 + abs(load)):
-            raise SolverError("the given state is not an equilibrium for any load", status="not_an_equilibrium")
-        return lam
-
-    def trivial_branch_bifurcation(self, w, parameter, load_low, load_high, tolerance=1e-10):
-        """Smallest load in [low, high] where the trivial state loses stability (Morse index 0 → ≥ 1), by
-        bisection on the sparse inertia (for reduced Hessians without zero modes)."""
-        def index(load):
-            lam = self.trivial_branch_multipliers(w, parameter, load)
-            return self.morse_index(self.pack(w, lam, parameter))
-        if index(load_low) != 0:
-            raise SolverError(f"the trivial state is already unstable at load {load_low}", status="unstable_at_low")
-        if index(load_high) == 0:
-            return None
-        low, high = float(load_low), float(load_high)
-        while high - low > tolerance * max(1.0, abs(high)):
-            mid = 0.5 * (low + high)
-            if index(mid) == 0:
-                low = mid
-            else:
-                high = mid
-        return 0.5 * (low + high)
-
-    def trivial_branch_critical_loads(self, w, parameter, count: int = 3, zero_tolerance: float = 1e-9):
-        """The loads at which the trivial state w (an equilibrium for every load) loses stability.
-
-        On the trivial branch λ(P) is affine in P, so the reduced Hessian is R0 + P R1 (Z fixed, A does not
-        depend on λ). Modes on which both vanish (degrees of freedom without stiffness at the trivial
-        state, e.g. a generator field where κn = 0) are projected out; the rest is the symmetric-definite
-        eigenproblem R1 v = −μ R0 v with R0 = L Lᵀ, and the critical loads are P = 1/μ for μ > 0, the
-        linearised (Euler) buckling loads of the discretisation. Dense; for small meshes.
-        """
-        from scipy.linalg import cholesky, eigh, null_space, solve_triangular
-
-        lam0 = self.trivial_branch_multipliers(w, parameter, 0.0)
-        lam1 = self.trivial_branch_multipliers(w, parameter, 1.0) - lam0
-        n = self.n
-        jac0 = self.jacobian(self.pack(w, lam0, parameter)).toarray()
-        jac1 = self.jacobian(self.pack(w, lam0 + lam1, parameter)).toarray()
-        basis = null_space(jac0[n:n + self.m, :n])
-        r0 = basis.T @ jac0[:n, :n] @ basis
-        r1 = basis.T @ (jac1[:n, :n] - jac0[:n, :n]) @ basis
-        r0, r1 = 0.5 * (r0 + r0.T), 0.5 * (r1 + r1.T)
-        scale = max(np.abs(r0).max(), np.abs(r1).max(), 1e-300)
-        stacked = np.vstack([r0, r1]) / scale
-        u, sv, vt = np.linalg.svd(stacked, full_matrices=True)
-        rank = int(np.sum(sv > zero_tolerance))
-        keep = vt[:rank].T  # orthogonal complement of the common null space
-        k0, k1 = keep.T @ r0 @ keep, keep.T @ r1 @ keep
-        try:
-            chol = cholesky(k0, lower=True)
-        except np.linalg.LinAlgError:
-            raise SolverError("the trivial state is not stable at zero load", status="unstable_at_zero_load") from None
-        middle = solve_triangular(chol, solve_triangular(chol, k1, lower=True).T, lower=True)
-        mu = eigh(0.5 * (middle + middle.T), eigvals_only=True)
-        negative = np.sort(-mu[mu < 0])[::-1]  # R0 + P R1 singular at P = 1/(−μ)
-        loads = np.sort(1.0 / negative)[:count] * self.problem.load_scale
-        return loads, {"null_space_dimension": int(basis.shape[1]), "zero_modes": int(basis.shape[1] - rank)}
-
-
-def _quadratic_extremum(x, y):
-    """Abscissa and value of the extremum of the parabola through three points."""
-    a, b, c = np.polyfit(x, y, 2)
-    if a == 0:
-        return None
-    xe = -b / (2 * a)
-    return xe, np.polyval([a, b, c], xe)
-
-
-def detect_special_points(points) -> list:
-    """Limit points of p and of the load (extrema along the path) and bifurcations.
-
-    A limit point of p is an interior extremum of p(s) (dp/ds changes sign), located by the
-    parabola through the three points around it; likewise for the load. A bifurcation is a change
-    of the Morse index away from any limit point of p.
-    """
-    out = []
-    s = np.array([p.arclength for p in points])
-    par = np.array([p.parameter for p in points])
-    load = np.array([p.load for p in points])
-    index = np.array([p.morse_index for p in points])
-    fold_at = set()
-    for k in range(1, len(points) - 1):
-        window = slice(k - 1, k + 2)
-        for kind, values in (("limit_point", par), ("load_limit_point", load)):
-            if (values[k] - values[k - 1]) * (values[k + 1] - values[k]) < 0:
-                xe = _quadratic_extremum(s[window], values[window])
-                if xe is None or not (s[k - 1] <= xe[0] <= s[k + 1]):
-                    xe = (s[k], values[k])
-                sk = float(xe[0])
-                other = load if kind == "limit_point" else par
-                pk, lk = (float(xe[1]), float(np.interp(sk, s[window], other[window]))) if kind == "limit_point" \
-                    else (float(np.interp(sk, s[window], other[window])), float(xe[1]))
-                out.append(SpecialPoint(kind, k, sk, pk, lk, int(index[k - 1]), int(index[k + 1])))
-                if kind == "limit_point":
-                    fold_at.update((k - 1, k))
-    for k in range(len(points) - 1):
-        if index[k] != index[k + 1] and k not in fold_at:
-            sk = 0.5 * (s[k] + s[k + 1])
-            out.append(SpecialPoint("bifurcation", k, float(sk), float(0.5 * (par[k] + par[k + 1])),
-                                    float(0.5 * (load[k] + load[k + 1])), int(index[k]), int(index[k + 1])))
-    return sorted(out, key=lambda sp: sp.arclength)

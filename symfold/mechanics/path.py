@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from symfold.mechanics.continuation import Continuation, ContinuationResult, ParametricNLP
+from symfold import validate
 from symfold.errors import GeometryError, SolverError, SpecError
 from symfold.results import SolverInfo
 
@@ -134,6 +135,7 @@ def admissibility(crease: dict, mode: str, arc_angle_deg: float, panel_width: fl
     would cross inside a strip (crossing threshold ũ shorter than the generator ū, eq:threshold).
     """
     from symfold.geometry import curves, fold as fold_module
+    from symfold.geometry import crease as crease_module
 
     s = np.asarray(crease["s"], dtype=float)
     report = {}
@@ -154,7 +156,7 @@ def admissibility(crease: dict, mode: str, arc_angle_deg: float, panel_width: fl
 
         derivative = CubicSpline(grid, np.asarray(crease["curvature_derivative"], dtype=float))
     try:
-        built = curves.crease_from_curvature_torsion(kappa, torsion, length, stations=stations, arclength=grid,
+        built = crease_module.crease_from_curvature_torsion(kappa, torsion, length, stations=stations, arclength=grid,
                                                      curvature_derivative=derivative)
         left_interface = curves.Arc(1.0, length)
         right_interface = curves.Arc(-1.0, length)
@@ -271,8 +273,7 @@ def build_continuation(mode: str, arc_angle_deg: float = 180.0, nodes: int | Non
     """The CreaseNLP of ``mode`` and its Continuation."""
     from symfold.mechanics import buckling
 
-    if mode not in PATH_MODES:
-        raise SpecError("mode", f"must be one of {PATH_MODES}, got {mode!r}")
+    validate.choice(mode, "mode", PATH_MODES)
     kwargs = dict(nlp_options)
     if nodes is not None:
         kwargs["nodes"] = nodes
@@ -288,18 +289,16 @@ def trace_path(mode: str, max_shortening: float = 0.5, steps: int = 100, *, arc_
     """Trace c(δy) of ``mode`` from near buckling up to ``max_shortening`` (and back with ``unload``)."""
     from symfold.progress import progress as progress_bar
 
-    if mode not in PATH_MODES:
-        raise SpecError("mode", f"must be one of {PATH_MODES}, got {mode!r}")
-    if not (isinstance(max_shortening, (int, float)) and math.isfinite(max_shortening) and max_shortening > 0):
-        raise SpecError("max_shortening", f"must be a positive number (units 1/κg), got {max_shortening!r}")
-    if not (isinstance(steps, (int, np.integer)) and 2 <= steps <= 100000):
-        raise SpecError("steps", f"must be an integer from 2 to 100000, got {steps!r}")
-    if not (math.isfinite(panel_width) and panel_width > 0):
-        raise SpecError("panel_width", f"must be positive, got {panel_width!r}")
+    validate.choice(mode, "mode", PATH_MODES)
+    max_shortening = validate.number(max_shortening, "max_shortening", positive=True, unit="(units 1/κg)")
+    validate.integer(steps, "steps", low=2, high=100000)
+    validate.choice(corrector, "corrector", ("ipopt", "newton"))
+    validate.number(panel_width, "panel_width", positive=True)
+    arc_angle_deg = validate.arc_angle(arc_angle_deg)
     from symfold.mechanics.buckling import reference_chord
 
-    chord = reference_chord(float(arc_angle_deg)) if 0 < float(arc_angle_deg) < 360 else None
-    if chord is not None and max_shortening >= chord:
+    chord = reference_chord(arc_angle_deg)
+    if max_shortening >= chord:
         raise SpecError("max_shortening", f"must be below the reference chord 2 sin(θ/2)/κg = {chord:.6g} "
                         f"(the ends would meet), got {max_shortening!r}")
     begin = time.perf_counter()

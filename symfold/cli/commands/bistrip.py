@@ -4,6 +4,9 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from symfold import validate
+from symfold.cli.options import check_png
+
 NAME = "bistrip"
 ORDER = 40
 HELP = "large-deformation shape of the crease by the bistrip rod model (modes 1-6 of Fig. 6, or any load)"
@@ -31,20 +34,9 @@ parameters and solver status/iterations/wall time); --plot writes a PNG.
 """
 
 
-def _floats(text, count, name):
-    from symfold.errors import SpecError
-
-    try:
-        values = tuple(float(v) for v in str(text).split(","))
-    except ValueError:
-        raise SpecError(name, f"must be {count} comma-separated numbers, got {text!r}") from None
-    if len(values) not in (count if isinstance(count, tuple) else (count,)):
-        raise SpecError(name, f"must be {count} comma-separated numbers, got {text!r}")
-    return values
-
-
 def add_arguments(parser):
-    parser.add_argument("--mode", type=int, default=None, help="preset of Fig. 6: 1..6")
+    parser.add_argument("--mode", type=int, default=None, choices=range(1, 7), metavar="N",
+                        help="the preset of Fig. 6's mode N, 1 to 6")
     parser.add_argument("--force", default=None, help="applied force N0 = N1,N2,N3 in the crease frame (n, b, t)")
     parser.add_argument("--torsion-ends", default=None, choices=("same", "opposite"),
                         help="tau_a = tau_b (same) or tau_a = -tau_b (opposite)")
@@ -78,35 +70,40 @@ def add_arguments(parser):
     parser.add_argument("--plot", type=Path, default=None, help="write the crease, strips and fields to this PNG")
 
 
+#: library fields whose option has another name (errors name the option)
+OPTION_FIELDS = {"crease_rest_angle": "--rest-angle", "bending_stiffness": "--stiffness",
+                 "torsional_stiffness": "--stiffness", "applied_force": "--force",
+                 "initial_guess.curvature": "--guess-curvature", "initial_guess": "--guess-curvature"}
+
+
 def configure(args):
-    """(force, torsion_ends, parameters, guess, nodes) from a preset and the explicit options."""
+    """(force, torsion ends, parameters, solve options) from a preset and the explicit options."""
     import dataclasses
 
     from symfold import bistrip
     from symfold.errors import SpecError
 
     if args.mode is not None:
-        if args.mode not in bistrip.MODES:
-            raise SpecError("mode", f"must be one of {sorted(bistrip.MODES)}, got {args.mode}")
         preset = bistrip.MODES[args.mode]
-        force, ends, parameters, guess = preset.force, preset.torsion_ends, preset.parameters, preset.guess
-        nodes = preset.nodes
+        force, ends, parameters = preset.force, preset.torsion_ends, preset.parameters
+        options = {"initial_guess": preset.guess, "nodes": preset.nodes, "degree": preset.degree,
+                   "grading": preset.grading}
     else:
-        nodes = 40
         if args.force is None:
-            raise SpecError("force", "give --mode N or --force N1,N2,N3")
-        force, ends, parameters, guess = None, "same", bistrip.BistripParameters(), bistrip.InitialGuess()
+            raise SpecError("--force", "give --mode N or --force N1,N2,N3")
+        force, ends, parameters = None, "same", bistrip.BistripParameters()
+        options = {"initial_guess": bistrip.InitialGuess(), "nodes": 40, "degree": 5, "grading": 0.0}
     if args.force is not None:
-        force = _floats(args.force, 3, "force")
+        force = validate.numbers(args.force, "--force", 3)
     if args.torsion_ends is not None:
         ends = args.torsion_ends
     changes = {}
     if args.length is not None:
         changes["length"] = args.length
     if args.geodesic_curvatures is not None:
-        changes["geodesic_curvatures"] = _floats(args.geodesic_curvatures, 2, "geodesic_curvatures")
+        changes["geodesic_curvatures"] = validate.numbers(args.geodesic_curvatures, "--geodesic-curvatures", 2)
     if args.stiffness is not None:
-        values = _floats(args.stiffness, (2, 4), "stiffness")
+        values = validate.numbers(args.stiffness, "--stiffness", (2, 4))
         if len(values) == 2:
             values = (values[0], values[0], values[1], values[1])
         changes["bending_stiffness"], changes["torsional_stiffness"] = values[:2], values[2:]
@@ -116,64 +113,49 @@ def configure(args):
             changes[name] = getattr(args, option)
     if changes:
         parameters = dataclasses.replace(parameters, **changes)
-    guess_changes = {}
-    for option, name in (("guess_curvature", "curvature"), ("guess_torsion", "torsion"),
-                         ("guess_torsion_amplitude", "torsion_amplitude")):
-        if getattr(args, option) is not None:
-            guess_changes[name] = getattr(args, option)
+    guess_changes = {name: getattr(args, option) for option, name in
+                     (("guess_curvature", "curvature"), ("guess_torsion", "torsion"),
+                      ("guess_torsion_amplitude", "torsion_amplitude")) if getattr(args, option) is not None}
     if guess_changes:
-        guess = dataclasses.replace(guess, **guess_changes)
-    if args.nodes is not None:
-        nodes = args.nodes
-    return force, ends, parameters, guess, nodes
-
-
-def _summary(result):
-    rep = result.report
-    return {
-        "torsion_range": rep["torsion_range"], "torsion_changes_sign": rep["torsion_changes_sign"],
-        "curvature_range": rep["curvature_range"], "projected_inflections": rep["projected_inflections"],
-        "surfaces_intersect": result.surfaces_intersect, "global_moment_end": rep["global_moment_end"],
-    }
+        options["initial_guess"] = dataclasses.replace(options["initial_guess"], **guess_changes)
+    for name in ("nodes", "degree", "grading"):
+        if getattr(args, name) is not None:
+            options[name] = getattr(args, name)
+    return force, ends, parameters, options
 
 
 def run(args) -> int:
     from symfold import bistrip
 
-    force, ends, parameters, guess, nodes = configure(args)
-    degree = args.degree
-    if degree is None:
-        degree = bistrip.MODES[args.mode].degree if args.mode in bistrip.MODES else 5
-    grading = args.grading
-    if grading is None:
-        grading = bistrip.MODES[args.mode].grading if args.mode in bistrip.MODES else 0.0
-    result = bistrip.solve_bistrip(force, ends, parameters, nodes=nodes, degree=degree, initial_guess=guess,
-                                   method=args.method, grading=grading,
-                                   hessian="exact" if args.exact_hessian else "zero")
+    check_png(args.plot, "--plot")
+    force, ends, parameters, options = configure(args)
+    result = bistrip.solve_bistrip(force, ends, parameters, method=args.method,
+                                   hessian="exact" if args.exact_hessian else "zero", **options)
     comparison = None
     if args.check_scipy:
         # started from the collocation solution: solve_bvp then checks it on its own adaptive mesh
-        reference = bistrip.solve_bistrip_scipy(force, ends, parameters, initial_guess=result, nodes=nodes,
-                                                stations=result.s)
+        reference = bistrip.solve_bistrip_scipy(force, ends, parameters, initial_guess=result,
+                                                nodes=options["nodes"], stations=result.s)
         comparison = bistrip.compare(result, reference)
     if args.plot:
         from symfold.bistrip.plots import plot_results
 
-        title = f"mode {args.mode}" if args.mode is not None else "bistrip"
-        plot_results([result], [title], args.plot)
+        plot_results([result], [f"mode {args.mode}" if args.mode is not None else "bistrip"], args.plot)
     if args.json:
         payload = json.loads(result.to_json())
         if comparison is not None:
             payload["scipy_comparison"] = comparison
         print(json.dumps(payload, indent=2))
         return 0
-    info = result.solver
+    info, report = result.solver, result.report
     print(f"bistrip: N0 = {result.applied_force}, torsion ends {ends}, length {parameters.length:.6g}, "
           f"kg = {parameters.geodesic_curvatures}")
     print(f"  solver: {info.extra.get('method', '')}: {info.status}, {info.iterations} iterations, "
           f"{info.wall_time_s:.3f} s, {info.nodes} intervals")
-    for key, value in _summary(result).items():
-        print(f"  {key}: {value}")
+    for key in ("torsion_range", "torsion_changes_sign", "curvature_range", "projected_inflections",
+                "global_moment_end"):
+        print(f"  {key}: {report[key]}")
+    print(f"  surfaces_intersect: {result.surfaces_intersect}")
     if comparison is not None:
         print(f"  scipy solve_bvp: max |dκ| = {comparison['max_curvature_difference']:.3g}, "
               f"max |dτ| = {comparison['max_torsion_difference']:.3g}")

@@ -3,6 +3,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from symfold.cli.options import check_png
+
 
 NAME = "buckle"
 ORDER = 30
@@ -23,22 +25,22 @@ PNG of the crease shape (normal curvature and torsion along the crease).
 
 
 def add_arguments(parser):
-    parser.add_argument("--mode", default="overlaid", help="overlaid | symmetric | circular (default overlaid)")
+    parser.add_argument("--mode", default="overlaid", choices=("overlaid", "symmetric", "circular"),
+                        help="the buckling mode (default overlaid)")
     parser.add_argument("--arc-angle", type=float, default=180.0, help="arc angle of the reference arcs, degrees, in (0, 360) (default 180)")
     parser.add_argument("--nodes", type=int, default=None, help="number of collocation mesh intervals (default 40)")
     parser.add_argument("--degree", type=int, default=3, help="collocation degree (default 3)")
-    parser.add_argument("--scheme", default="legendre", help="legendre | radau (default legendre)")
+    parser.add_argument("--scheme", default="legendre", choices=("legendre", "radau"),
+                        help="collocation points (default legendre)")
     parser.add_argument("--plot", type=Path, default=None, help="write the crease shape at buckling to this PNG")
 
 
 def run(args) -> int:
-    from symfold.errors import SpecError
     from symfold.mechanics import buckling
     from symfold.mechanics.plots import plot_shapes
 
+    check_png(args.plot, "--plot")
     nodes = buckling.DEFAULT_NODES if args.nodes is None else args.nodes
-    if args.mode not in buckling.MODES:
-        raise SpecError("--mode", f"must be one of {', '.join(buckling.MODES)}, got {args.mode!r}")
     result = buckling.critical_load(args.mode, args.arc_angle, nodes=nodes, degree=args.degree, scheme=args.scheme)
     if args.plot is not None:
         plot_shapes([result], args.plot)

@@ -2,10 +2,10 @@
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 
 from symfold.atomic import write_atomically
+from symfold.cli.options import check_png
 
 NAME = "path"
 ORDER = 40
@@ -31,14 +31,15 @@ energy, stable, the crease shape) with the detected bifurcations and limit point
 
 
 def add_arguments(parser):
-    parser.add_argument("--mode", default="overlaid", help="overlaid | symmetric (default overlaid)")
+    parser.add_argument("--mode", default="overlaid", choices=("overlaid", "symmetric"), help="the buckling mode (default overlaid)")
     parser.add_argument("--max-shortening", type=float, default=0.5,
                         help="largest end shortening dy, units 1/kg (default 0.5)")
     parser.add_argument("--steps", type=int, default=100, help="continuation steps up to --max-shortening (default 100)")
     parser.add_argument("--unload", action="store_true", help="also trace the path back (unloading)")
     parser.add_argument("--arc-angle", type=float, default=180.0, help="arc angle of the reference arcs, degrees (default 180)")
     parser.add_argument("--nodes", type=int, default=None, help="collocation mesh intervals (default 12; c converges at order 6)")
-    parser.add_argument("--corrector", default="ipopt", help="ipopt (warm-started, default) | newton (pseudo-arclength Newton)")
+    parser.add_argument("--corrector", default="ipopt", choices=("ipopt", "newton"),
+                        help="ipopt (warm-started, default) or newton (pseudo-arclength Newton)")
     parser.add_argument("--panel-width", type=float, default=None, help="strip width omega kg for the fold check (default 1/3)")
     parser.add_argument("--no-geometry", action="store_true", help="skip the fold and admissible-domain check along the path")
     parser.add_argument("--plot", type=Path, default=None, help="write the load-shortening path to this PNG")
@@ -46,22 +47,12 @@ def add_arguments(parser):
 
 
 def run(args) -> int:
-    from symfold.errors import SpecError
     from symfold.mechanics import path as path_module
     from symfold.mechanics.buckling import critical_loads
     from symfold.mechanics.plots import plot_paths
     from symfold.results import jsonable
 
-    if args.mode not in path_module.PATH_MODES:
-        raise SpecError("--mode", f"must be one of {', '.join(path_module.PATH_MODES)}, got {args.mode!r}")
-    if args.corrector not in ("ipopt", "newton"):
-        raise SpecError("--corrector", f"must be ipopt or newton, got {args.corrector!r}")
-    if not (math.isfinite(args.max_shortening) and args.max_shortening > 0):
-        raise SpecError("--max-shortening", f"must be a positive number (units 1/kg), got {args.max_shortening!r}")
-    if not (2 <= args.steps <= 100000):
-        raise SpecError("--steps", f"must be an integer from 2 to 100000, got {args.steps!r}")
-    if args.plot is not None and args.plot.suffix.lower() != ".png":
-        raise SpecError("--plot", f"must name a .png file, got {str(args.plot)!r}")
+    check_png(args.plot, "--plot")
     options = {}
     if args.nodes is not None:
         options["nodes"] = args.nodes

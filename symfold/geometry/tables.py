@@ -1,0 +1,148 @@
+"""Readers of TOML tables (as ``tomllib`` parses them): each checks one field and names it in its SpecError."""
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from symfold import validate
+from symfold.errors import GeometryError, SpecError
+
+__all__ = ["check_keys", "number", "integer", "string", "array", "read_csv", "points", "with_field"]
+
+
+def field_name(where: str, key: str) -> str:
+    """The dotted name of ``key`` inside the table at ``where`` (``left.outer`` + ``distance``)."""
+    return f"{where}.{key}" if where else key
+
+
+def check_keys(table: dict, allowed: set[str], required: set[str], where: str):
+    """The table has only ``allowed`` keys and every ``required`` one."""
+    if not isinstance(table, dict):
+        raise SpecError(where, f"must be a table, got {type(table).__name__}")
+    for key in table:
+        if key not in allowed:
+            raise SpecError(f"{where}.{key}" if where else key,
+                            f"unknown key (allowed here: {', '.join(sorted(allowed))})")
+    for key in sorted(required):
+        if key not in table:
+            raise SpecError(f"{where}.{key}" if where else key, "missing required field")
+
+
+def number(table, key, where, default=None, positive=False, nonnegative=False):
+    """A finite number at ``table[key]`` (``default`` if absent; required when the default is None)."""
+    name = field_name(where, key)
+    if key not in table:
+        if default is None:
+            raise SpecError(name, "missing required field")
+        return default
+    value = table[key]
+    if not isinstance(value, (int, float)):
+        raise SpecError(name, f"must be a number, got {type(value).__name__} {value!r}")
+    return validate.number(value, name, positive=positive, nonnegative=nonnegative)
+
+
+def integer(table, key, where, default, minimum):
+    """An integer of at least ``minimum`` at ``table[key]`` (``default`` if absent)."""
+    name = field_name(where, key)
+    if key not in table:
+        return default
+    return validate.integer(table[key], name, low=minimum)
+
+
+def string(table, key, where, choices=None, default=None):
+    name = field_name(where, key)
+    if key not in table:
+        if default is None:
+            raise SpecError(name, "missing required field")
+        return default
+    value = table[key]
+    if not isinstance(value, str):
+        raise SpecError(name, f"must be a string, got {type(value).__name__} {value!r}")
+    if choices is not None and value not in choices:
+        raise SpecError(name, f"must be one of {', '.join(repr(c) for c in choices)}, got {value!r}")
+    return value
+
+
+def array(value, name, columns=None, min_rows=2):
+    """A finite float array from a TOML list (of numbers, or of rows of ``columns`` numbers)."""
+    if not isinstance(value, list):
+        raise SpecError(name, f"must be a list, got {type(value).__name__}")
+    for i, row in enumerate(value):
+        items = row if columns is not None else [row]
+        if columns is not None and (not isinstance(row, list) or len(row) != columns):
+            raise SpecError(f"{name}[{i}]", f"must be a list of {columns} numbers, got {row!r}")
+        for item in items:
+            if isinstance(item, bool) or not isinstance(item, (int, float)):
+                raise SpecError(f"{name}[{i}]", f"must contain numbers only, got {item!r}")
+            if not math.isfinite(float(item)):
+                raise SpecError(f"{name}[{i}]", f"must be finite, got {item}")
+    array = np.asarray(value, dtype=float)
+    if array.shape[0] < min_rows:
+        raise SpecError(name, f"needs at least {min_rows} entries, got {array.shape[0]}")
+    return array
+
+
+def read_csv(path: Path, columns: int, name: str) -> np.ndarray:
+    """Rows of ``columns`` numbers from a CSV file (a non-numeric first line is a header; # comments)."""
+    if not path.is_file():
+        raise SpecError(name, f"file not found: {path}")
+    rows = []
+    with path.open(newline="") as handle:
+        for number, row in enumerate(csv.reader(handle), start=1):
+            cells = [c.strip() for c in row]
+            if not cells or all(not c for c in cells) or cells[0].startswith("#"):
+                continue
+            try:
+                values = [float(c) for c in cells if c]
+            except ValueError:
+                if not rows:
+                    continue  # header line
+                raise SpecError(name, f"{path.name} line {number}: not a number in {row!r}") from None
+            if len(values) != columns:
+                raise SpecError(name, f"{path.name} line {number}: expected {columns} columns, got {len(values)}")
+            if not all(math.isfinite(v) for v in values):
+                raise SpecError(name, f"{path.name} line {number}: non-finite number")
+            rows.append(values)
+    if len(rows) < 4:
+        raise SpecError(name, f"{path.name}: needs at least 4 points, got {len(rows)}")
+    return np.asarray(rows, dtype=float)
+
+
+def points(table, where, columns, base_dir):
+    has_points, has_file = "points" in table, "file" in table
+    if has_points == has_file:
+        raise SpecError(f"{where}.points", "give exactly one of 'points' (inline list) or 'file' (CSV path)")
+    if has_points:
+        return array(table["points"], f"{where}.points", columns=columns, min_rows=4), f"{where}.points"
+    file = string(table, "file", where)
+    path = Path(file)
+    if not path.is_absolute():
+        path = (base_dir or Path.cwd()) / path
+    return read_csv(path, columns, f"{where}.file"), f"{where}.file"
+
+
+def with_field(where: str, build: Callable):
+    """Run a curve constructor, re-raising its GeometryError with the spec's field path."""
+    try:
+        return build()
+    except GeometryError as error:
+        text = str(error)
+        prefix = []
+        if error.field:
+            prefix.append(error.field)
+        if error.station is not None:
+            prefix.append(f"at s = {error.station:.6g}")
+        if prefix and text.startswith(" ".join(prefix) + ": "):
+            text = text[len(" ".join(prefix)) + 2:]
+        sub = error.field
+        if sub and "." in sub:
+            field_name = sub
+        elif not sub or sub in ("arc", "rays") or where.endswith("." + sub):
+            field_name = where
+        else:
+            field_name = f"{where}.{sub}"
+        raise GeometryError(text, station=error.station, field=field_name) from None

@@ -1,0 +1,88 @@
+"""One validator per kind of option or field: each returns the checked value or raises SpecError naming the field.
+
+Shared by the TOML specs, the Python API and (through the command line's option mapping) the CLI, so
+that the same kind of value is refused with the same words everywhere.
+"""
+from __future__ import annotations
+
+import math
+
+from symfold.errors import SpecError
+
+
+def number(value, field: str, *, positive: bool = False, nonnegative: bool = False, low: float | None = None,
+           high: float | None = None, unit: str = "") -> float:
+    """A finite real number (not a bool), optionally positive, non-negative or within [low, high]."""
+    suffix = f" {unit}" if unit else ""
+    if isinstance(value, bool):
+        raise SpecError(field, f"must be a number{suffix}, got {value!r}")
+    try:
+        result = float(value)
+    except (TypeError, ValueError, OverflowError):
+        raise SpecError(field, f"must be a number{suffix}, got {type(value).__name__} {value!r}") from None
+    if not math.isfinite(result):
+        raise SpecError(field, f"must be a finite number{suffix}, got {value!r}")
+    if positive and result <= 0:
+        raise SpecError(field, f"must be positive, got {result:g}")
+    if nonnegative and result < 0:
+        raise SpecError(field, f"must not be negative, got {result:g}")
+    if low is not None and result < low:
+        raise SpecError(field, f"must be at least {low:g}{suffix}, got {result:g}")
+    if high is not None and result > high:
+        raise SpecError(field, f"must be at most {high:g}{suffix}, got {result:g}")
+    return result
+
+
+def integer(value, field: str, *, low: int | None = None, high: int | None = None, what: str = "an integer") -> int:
+    """An integer (not a bool, not a float) within [low, high]."""
+    if isinstance(value, bool) or not hasattr(value, "__index__"):
+        raise SpecError(field, f"must be {what}, got {type(value).__name__} {value!r}")
+    result = int(value)
+    if low is not None and high is not None and not low <= result <= high:
+        raise SpecError(field, f"must be {what} from {low} to {high}, got {result}")
+    if low is not None and result < low:
+        raise SpecError(field, f"must be at least {low}, got {result}")
+    if high is not None and result > high:
+        raise SpecError(field, f"must be at most {high}, got {result}")
+    return result
+
+
+def choice(value, field: str, choices) -> str:
+    """One of the given strings."""
+    choices = tuple(choices)
+    if value not in choices:
+        raise SpecError(field, f"must be one of {', '.join(map(str, choices))}, got {value!r}")
+    return value
+
+
+def numbers(value, field: str, count) -> tuple:
+    """``count`` finite numbers (``count`` an int or a tuple of allowed counts) from "a,b,c" or a sequence."""
+    counts = count if isinstance(count, tuple) else (count,)
+    wanted = " or ".join(str(c) for c in counts)
+    if isinstance(value, str):
+        parts = [part.strip() for part in value.split(",")]
+    else:
+        try:
+            parts = list(value)
+        except TypeError:
+            raise SpecError(field, f"must be {wanted} numbers, got {value!r}") from None
+    if len(parts) not in counts:
+        raise SpecError(field, f"must be {wanted} comma-separated numbers, got {value!r}")
+    out = []
+    for part in parts:
+        try:
+            number_value = float(part)
+        except (TypeError, ValueError, OverflowError):
+            raise SpecError(field, f"must be {wanted} comma-separated numbers, got {value!r}") from None
+        if not math.isfinite(number_value):
+            raise SpecError(field, f"must be finite numbers, got {value!r}")
+        out.append(number_value)
+    return tuple(out)
+
+
+def arc_angle(value, field: str = "arc_angle") -> float:
+    """The arc angle of the reference arcs, in degrees, strictly between 0 and 360."""
+    angle = number(value, field, unit="degrees")
+    if not 0.0 < angle < 360.0:
+        raise SpecError(field, f"must lie strictly between 0 and 360 degrees, got {angle:g}")
+    return angle
