@@ -26,7 +26,7 @@ from functools import lru_cache
 
 import sympy as sp
 
-from ._base import SymbolicFunction
+from ._base import Domain, SymbolicFunction
 
 s = sp.Symbol("s", real=True)
 
@@ -43,6 +43,9 @@ PARAMETERS = sp.Matrix([EI1, EI2, GJ1, GJ2, K, theta0, omega10, omega20])
 PARAMETER_NAMES = ("bending_stiffness_1", "bending_stiffness_2", "torsional_stiffness_1",
                    "torsional_stiffness_2", "crease_stiffness", "crease_rest_angle",
                    "rest_curvature_1", "rest_curvature_2")
+GEODESIC_NAMES = ("geodesic_curvature_1", "geodesic_curvature_2", "geodesic_curvature_derivative_1",
+                  "geodesic_curvature_derivative_2", "geodesic_curvature_second_derivative_1",
+                  "geodesic_curvature_second_derivative_2")
 
 kg1, kg2, kg1p, kg2p, kg1pp, kg2pp = sp.symbols("kg1 kg2 kg1_p kg2_p kg1_pp kg2_pp", real=True)
 GEODESIC = sp.Matrix([kg1, kg2, kg1p, kg2p, kg1pp, kg2pp])
@@ -282,7 +285,23 @@ def global_moment():
     return global_moment_components().applyfunc(_eliminate_alpha)
 
 
+#: Where the bistrip functions make sense: κ above both |κgi| (the frames exist), κg1 ≠ κg2.
+DOMAIN = Domain(ranges={curvature: (1.2, 2.0), kg1: (0.2, 0.9), kg2: (-0.9, -0.2), kg1p: (-0.1, 0.1),
+                        kg2p: (-0.1, 0.1), kg1pp: (-0.1, 0.1), kg2pp: (-0.1, 0.1), N1: (-0.2, 0.2),
+                        N2: (-0.2, 0.2), N3: (-0.2, 0.2), EI1: (0.5, 2.0), EI2: (0.5, 2.0), GJ1: (0.5, 2.0),
+                        GJ2: (0.5, 2.0), K: (0.0, 1.0)})
+ELEMENTS = {"state": STATE_NAMES, "parameters": PARAMETER_NAMES, "geodesic": GEODESIC_NAMES,
+            "state_derivative": STATE_NAMES,  # entry i is the derivative of state entry i
+            "global_moment": ("M1", "M2", "M3"), "alpha": ("alpha_1", "alpha_2"),
+            "alpha_derivative": ("alpha_derivative_1", "alpha_derivative_2")}
+
+
+def _elements(*labels):
+    return {label: ELEMENTS[label] for label in labels}
+
+
 def functions():
+    """The bistrip functions emitted into generated/bistrip.py."""
     rhs = right_hand_side()
     M = global_moment()
     sub = alpha_substitution()
@@ -293,12 +312,14 @@ def functions():
             outputs=(("state_derivative", rhs),),
             doc="Derived first-order bistrip system x' = f(x) (eq:bvp, eq:momentequilibrium); "
                 "x = (kappa, kappa', tau, m12, m22, N1, N2, N3).",
+            elements=_elements("state", "parameters", "geodesic", "state_derivative"), domain=DOMAIN,
         ),
         SymbolicFunction(
             name="bistrip_global_moment",
             inputs=(("state", STATE), ("parameters", PARAMETERS), ("geodesic", GEODESIC)),
             outputs=(("global_moment", M),),
             doc="Global moment (M1, M2, M3) in the crease frame (eq:globalmoment).",
+            elements=_elements("state", "parameters", "geodesic", "global_moment"), domain=DOMAIN,
         ),
         SymbolicFunction(
             name="bistrip_alpha",
@@ -306,5 +327,6 @@ def functions():
             outputs=(("alpha", sp.Matrix([sub[alpha1], sub[alpha2]])),
                      ("alpha_derivative", sp.Matrix([sub[alpha1p], sub[alpha2p]]))),
             doc="Frame angles alpha_i = arccos(kappa_gi/kappa) and their derivatives (eq:framerela).",
+            elements=_elements("state", "geodesic", "alpha", "alpha_derivative"), domain=DOMAIN,
         ),
     ]

@@ -21,7 +21,7 @@ import functools
 
 import sympy as sp
 
-from ._base import SymbolicFunction
+from ._base import Domain, SymbolicFunction
 
 # ---------------------------------------------------------------- named per-station symbols
 arclength = sp.Symbol("arclength", real=True)
@@ -397,6 +397,11 @@ GENERATOR_OUTPUTS = ("alpha", "alpha_prime", "l1", "l2", "l3", "beta", "cot_beta
 STATION_OUTPUTS = GENERATOR_OUTPUTS + ("beta_prime", "threshold_denominator", "crossing_threshold")
 
 
+#: Where the station functions make sense: κ > |κg| (a flank exists), any branch signs ±1.
+STATION_DOMAIN = Domain(ranges={curvature: (0.5, 3.0)}, choices={sigma: (1, -1), delta: (1, -1)},
+                        conditions=(curvature > 1.05 * sp.Abs(geodesic_curvature),))
+
+
 def functions() -> list[SymbolicFunction]:
     """The geometry functions emitted into generated/geometry.py."""
     values = station_expressions()
@@ -406,11 +411,13 @@ def functions() -> list[SymbolicFunction]:
             inputs=GENERATOR_INPUTS,
             outputs=tuple((name, values[name]) for name in GENERATOR_OUTPUTS),
             doc="α, α', generator coefficients l1 l2 l3, β, cot β, κn of a flank at one station (eq:alpha, eq:l1l2l3, eq:beta).",
+            domain=STATION_DOMAIN,
         ),
         SymbolicFunction(
             name="flank_station_geometry",
             inputs=STATION_INPUTS,
             outputs=tuple((name, values[name]) for name in STATION_OUTPUTS),
             doc="flank_generator plus β', ωκg + β' and the crossing threshold ũ at one station (eq:beta, eq:threshold).",
+            domain=STATION_DOMAIN,
         ),
     ]

@@ -25,7 +25,7 @@ import functools
 import sympy as sp
 
 from . import geometry
-from ._base import SymbolicFunction
+from ._base import Domain, SymbolicFunction
 
 # ---------------------------------------------------------------- named symbols
 arclength = sp.Symbol("arclength", real=True)
@@ -46,7 +46,8 @@ arc_angle = sp.Symbol("arc_angle", positive=True)  # θ = κg × reference arc l
 load = sp.Symbol("load", real=True)  # P
 
 MODES = ("overlaid", "symmetric")
-LEFT_BRANCH = (1, -1)  # (σ_L, δ_L); the other admissible left branch is the mirror image (eq:sign)
+LEFT_BRANCH = (1, -1)  # (σ_L, δ_L) of the energy below; the other admissible left branch is its mirror image
+LEFT_BRANCHES = ((1, -1), (-1, 1))  # admissible (σ_L, δ_L) (eq:sign, left flank)
 RIGHT_BRANCHES = ((1, 1), (-1, -1))  # admissible (σ_R, δ_R) (eq:sign, right flank)
 
 
@@ -90,23 +91,30 @@ def _is_zero(expr, samples=4):
 
 
 @functools.lru_cache(maxsize=None)
-def mode_branches():
-    """{mode: (left branch, right branch)}: overlaid ⇔ g_R = g_L and N_R = −N_L; symmetric ⇔ g_R is the
-    mirror image of g_L in the osculating plane (τ = 0) (Section 2.4)."""
-    left = flank_fields(LEFT_BRANCH, "left")
+def degenerate_mode_table():
+    """{mode: every branch (σL, δL, σR, δR) of that mode}: overlaid ⇔ g_R = g_L (one surface, N_R = −N_L);
+    symmetric ⇔ g_R is the mirror image of g_L in the osculating plane (τ = 0) (Section 2.4)."""
     mirror = sp.diag(1, 1, -1)
+    table = {mode: [] for mode in MODES}
+    for left_branch in LEFT_BRANCHES:
+        left = flank_fields(left_branch, "left")
+        for branch in RIGHT_BRANCHES:
+            right = flank_fields(branch, "right")
+            # the right flank's normal is N_R = D_u × D_s = −(t × g)/|t × g| (eq:n0 with the right orientation)
+            if all(_is_zero(x) for x in (right["generator"] - left["generator"])):
+                table["overlaid"].append((*left_branch, *branch))
+            if all(_is_zero(x.subs(torsion, 0)) for x in (right["generator"] - mirror * left["generator"])):
+                table["symmetric"].append((*left_branch, *branch))
+    assert all(len(branches) == 2 for branches in table.values()), table
+    return {mode: tuple(branches) for mode, branches in table.items()}
+
+
+def mode_branches():
+    """{mode: (left branch, right branch)} with the left branch (σL, δL) = LEFT_BRANCH (Section 2.4)."""
     out = {}
-    for branch in RIGHT_BRANCHES:
-        right = flank_fields(branch, "right")
-        # the right flank's normal is N_R = D_u × D_s = −(t × g)/|t × g| (eq:n0 with the right orientation)
-        same_surface = all(_is_zero(x) for x in (right["generator"] - left["generator"]))
-        mirrored = all(_is_zero(x.subs(torsion, 0))
-                       for x in (right["generator"] - mirror * left["generator"]))
-        if same_surface:
-            out["overlaid"] = (LEFT_BRANCH, branch)
-        if mirrored:
-            out["symmetric"] = (LEFT_BRANCH, branch)
-    assert set(out) == set(MODES), out
+    for mode, branches in degenerate_mode_table().items():
+        (branch,) = [b for b in branches if b[:2] == LEFT_BRANCH]
+        out[mode] = (branch[:2], branch[2:])
     return out
 
 
@@ -531,6 +539,20 @@ def symmetric_reduced_rhs():
     return sp.simplify(solved[0].subs(units))
 
 
+#: Names of the 12 entries of the Cartesian position and Frenet frame (r, t, n, b), in order.
+FRENET_STATE = tuple(f"{vector}_{axis}" for vector in ("position", "tangent", "normal", "binormal")
+                     for axis in ("x", "y", "z"))
+
+
+def constants() -> dict:
+    """Tables emitted beside the functions of generated/mechanics.py: {NAME: (value, one-line doc)}."""
+    table = degenerate_mode_table()
+    return {"DEGENERATE_MODE_BRANCHES": (
+        {mode: table[mode] for mode in MODES},
+        "Branches (σL, δL, σR, δR) of the degenerate case's two modes, derived (Section 2.4; ERRATA Geometry 1)."),
+    }
+
+
 def functions() -> list[SymbolicFunction]:
     """The mechanics functions emitted into generated/mechanics.py."""
     regular = regular_form()
@@ -543,6 +565,7 @@ def functions() -> list[SymbolicFunction]:
             inputs=(("arc_angle", arc_angle),),
             outputs=(("load_coefficient", circular_crease()["load_coefficient"]),),
             doc="c = P/(π D ω κg²) of the circular crease (κn constant) for arc angle θ (eq:eP2 remark).",
+            domain=Domain(ranges={arc_angle: (0.05, 6.2)}),
         ),
         SymbolicFunction(
             name="symmetric_reduced_rhs",
@@ -592,5 +615,6 @@ def functions() -> list[SymbolicFunction]:
             inputs=(("state", state), ("curvature", curvature), ("torsion", torsion)),
             outputs=(("derivative", rhs),),
             doc="Arclength derivative of position and Frenet frame (r, t, n, b) (eq:frenet).",
+            elements={"state": FRENET_STATE, "derivative": FRENET_STATE},  # entry i: d/ds of state entry i
         ),
     ]

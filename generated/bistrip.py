@@ -1,7 +1,7 @@
 """Bistrip model: two anisotropic Kirchhoff rods sharing the crease (Appendix B, eq:n&mbalance to eq:momentequilibrium).
 
 Generated from derivations/bistrip.py by `symfold regenerate` — do not edit.
-Derivation sha256: 03ecfd64de8a452a1840555d6a9729c6732f20cad5e91c6c4550061086b0ff19
+Derivation sha256: 4e8fefce555e55ebc37c4aebf61a4ede54a5a1bfa339d450764f607c9ac2133c (over derivations/_base.py, derivations/bistrip.py, symfold/codegen.py)
 """
 # fmt: off
 import functools
@@ -9,6 +9,35 @@ import functools
 import casadi as ca
 
 
+#: Every function's inputs and outputs, in order, as (name, number of entries).
+SIGNATURES = {
+    'bistrip_rhs': {
+        'inputs': (('state', 8), ('parameters', 8), ('geodesic', 6)),
+        'outputs': (('state_derivative', 8),),
+    },
+    'bistrip_global_moment': {
+        'inputs': (('state', 8), ('parameters', 8), ('geodesic', 6)),
+        'outputs': (('global_moment', 3),),
+    },
+    'bistrip_alpha': {
+        'inputs': (('state', 8), ('geodesic', 6)),
+        'outputs': (('alpha', 2), ('alpha_derivative', 2)),
+    },
+}
+
+#: The names of the entries of each vector input and output, in order (index vectors by these).
+ELEMENTS = {
+    'state': ('curvature', 'curvature_derivative', 'torsion', 'm12', 'm22', 'N1', 'N2', 'N3'),
+    'parameters': ('bending_stiffness_1', 'bending_stiffness_2', 'torsional_stiffness_1', 'torsional_stiffness_2', 'crease_stiffness', 'crease_rest_angle', 'rest_curvature_1', 'rest_curvature_2'),
+    'geodesic': ('geodesic_curvature_1', 'geodesic_curvature_2', 'geodesic_curvature_derivative_1', 'geodesic_curvature_derivative_2', 'geodesic_curvature_second_derivative_1', 'geodesic_curvature_second_derivative_2'),
+    'state_derivative': ('curvature', 'curvature_derivative', 'torsion', 'm12', 'm22', 'N1', 'N2', 'N3'),
+    'global_moment': ('M1', 'M2', 'M3'),
+    'alpha': ('alpha_1', 'alpha_2'),
+    'alpha_derivative': ('alpha_derivative_1', 'alpha_derivative_2'),
+}
+
+
+# 460 CasADi SX operations
 @functools.lru_cache(maxsize=None)
 def bistrip_rhs() -> ca.Function:
     """Derived first-order bistrip system x' = f(x) (eq:bvp, eq:momentequilibrium); x = (kappa, kappa', tau, m12, m22, N1, N2, N3)."""
@@ -120,6 +149,7 @@ def bistrip_rhs() -> ca.Function:
     )
 
 
+# 65 CasADi SX operations
 @functools.lru_cache(maxsize=None)
 def bistrip_global_moment() -> ca.Function:
     """Global moment (M1, M2, M3) in the crease frame (eq:globalmoment)."""
@@ -147,6 +177,7 @@ def bistrip_global_moment() -> ca.Function:
     )
 
 
+# 34 CasADi SX operations
 @functools.lru_cache(maxsize=None)
 def bistrip_alpha() -> ca.Function:
     """Frame angles alpha_i = arccos(kappa_gi/kappa) and their derivatives (eq:framerela)."""

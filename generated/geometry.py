@@ -1,7 +1,7 @@
 """Geometry of a two-strip curved-crease origami in the Frenet frame of its crease (Section 2).
 
 Generated from derivations/geometry.py by `symfold regenerate` — do not edit.
-Derivation sha256: defb5a9c31ff0f44b4e0db297bcf46ba847a3d24359ad67f5aff6723ac57e81e
+Derivation sha256: eb4836b064edaed2722a23ce3c57ce2f619d116f1a47d406f253808f721411e7 (over derivations/_base.py, derivations/geometry.py, symfold/codegen.py)
 """
 # fmt: off
 import functools
@@ -9,6 +9,25 @@ import functools
 import casadi as ca
 
 
+#: Every function's inputs and outputs, in order, as (name, number of entries).
+SIGNATURES = {
+    'flank_generator': {
+        'inputs': (('curvature', 1), ('curvature_derivative', 1), ('torsion', 1), ('geodesic_curvature', 1), ('geodesic_curvature_derivative', 1), ('sigma', 1), ('delta', 1)),
+        'outputs': (('alpha', 1), ('alpha_prime', 1), ('l1', 1), ('l2', 1), ('l3', 1), ('beta', 1), ('cot_beta', 1), ('normal_curvature', 1)),
+    },
+    'flank_station_geometry': {
+        'inputs': (('curvature', 1), ('curvature_derivative', 1), ('curvature_second_derivative', 1), ('torsion', 1), ('torsion_derivative', 1), ('geodesic_curvature', 1), ('geodesic_curvature_derivative', 1), ('geodesic_curvature_second_derivative', 1), ('sigma', 1), ('delta', 1)),
+        'outputs': (('alpha', 1), ('alpha_prime', 1), ('l1', 1), ('l2', 1), ('l3', 1), ('beta', 1), ('cot_beta', 1), ('normal_curvature', 1), ('beta_prime', 1), ('threshold_denominator', 1), ('crossing_threshold', 1)),
+    },
+}
+
+#: The names of the entries of each vector input and output, in order (index vectors by these).
+ELEMENTS = {
+
+}
+
+
+# 60 CasADi SX operations
 @functools.lru_cache(maxsize=None)
 def flank_generator() -> ca.Function:
     """α, α', generator coefficients l1 l2 l3, β, cot β, κn of a flank at one station (eq:alpha, eq:l1l2l3, eq:beta)."""
@@ -52,6 +71,7 @@ def flank_generator() -> ca.Function:
     )
 
 
+# 127 CasADi SX operations
 @functools.lru_cache(maxsize=None)
 def flank_station_geometry() -> ca.Function:
     """flank_generator plus β', ωκg + β' and the crossing threshold ũ at one station (eq:beta, eq:threshold)."""

@@ -1,7 +1,7 @@
 """Mechanics of the degenerate curved-crease origami: Sadowsky energy, Euler–Lagrange equations, buckling (Section 3, Appendix A).
 
 Generated from derivations/mechanics.py by `symfold regenerate` — do not edit.
-Derivation sha256: ffad3f7e0de17cece24139be96a7bb56f2625c37a95b6746b80ebe934f098170
+Derivation sha256: 011d10a693b81e3231d8bd209476bc42aa13ee1344b1ae611a2273b8589cac68 (over derivations/_base.py, derivations/geometry.py, derivations/mechanics.py, symfold/codegen.py)
 """
 # fmt: off
 import functools
@@ -9,6 +9,56 @@ import functools
 import casadi as ca
 
 
+#: Every function's inputs and outputs, in order, as (name, number of entries).
+SIGNATURES = {
+    'circular_load_coefficient': {
+        'inputs': (('arc_angle', 1),),
+        'outputs': (('load_coefficient', 1),),
+    },
+    'symmetric_reduced_rhs': {
+        'inputs': (('arclength', 1), ('generator_cot_beta', 1), ('load_coefficient', 1), ('arc_angle', 1)),
+        'outputs': (('generator_cot_beta_derivative', 1),),
+    },
+    'second_order_shortening_density': {
+        'inputs': (('arclength', 1), ('arc_angle', 1), ('shape', 1), ('zeta', 1), ('zeta_prime', 1)),
+        'outputs': (('density', 1),),
+    },
+    'chord_lever_arm': {
+        'inputs': (('arclength', 1), ('arc_angle', 1)),
+        'outputs': (('lever_arm', 1),),
+    },
+    'crease_energy_density': {
+        'inputs': (('normal_curvature', 1), ('generator_cot_beta', 1), ('bending_stiffness', 1), ('panel_width', 1)),
+        'outputs': (('energy_density', 1),),
+    },
+    'crease_curvature_torsion': {
+        'inputs': (('geodesic_curvature', 1), ('normal_curvature', 1), ('normal_curvature_derivative', 1), ('generator_cot_beta', 1)),
+        'outputs': (('curvature', 1), ('torsion', 1)),
+    },
+    'generator_field_residual': {
+        'inputs': (('geodesic_curvature', 1), ('normal_curvature', 1), ('normal_curvature_derivative', 1), ('torsion', 1), ('generator_cot_beta', 1)),
+        'outputs': (('residual', 1),),
+    },
+    'crease_frenet_rhs': {
+        'inputs': (('state', 12), ('curvature', 1), ('torsion', 1)),
+        'outputs': (('derivative', 12),),
+    },
+}
+
+#: The names of the entries of each vector input and output, in order (index vectors by these).
+ELEMENTS = {
+    'state': ('position_x', 'position_y', 'position_z', 'tangent_x', 'tangent_y', 'tangent_z', 'normal_x', 'normal_y', 'normal_z', 'binormal_x', 'binormal_y', 'binormal_z'),
+    'derivative': ('position_x', 'position_y', 'position_z', 'tangent_x', 'tangent_y', 'tangent_z', 'normal_x', 'normal_y', 'normal_z', 'binormal_x', 'binormal_y', 'binormal_z'),
+}
+
+#: Branches (σL, δL, σR, δR) of the degenerate case's two modes, derived (Section 2.4; ERRATA Geometry 1).
+DEGENERATE_MODE_BRANCHES = {
+    'overlaid': ((1, -1, -1, -1), (-1, 1, 1, 1)),
+    'symmetric': ((1, -1, 1, 1), (-1, 1, -1, -1)),
+}
+
+
+# 14 CasADi SX operations
 @functools.lru_cache(maxsize=None)
 def circular_load_coefficient() -> ca.Function:
     """c = P/(π D ω κg²) of the circular crease (κn constant) for arc angle θ (eq:eP2 remark)."""
@@ -24,6 +74,7 @@ def circular_load_coefficient() -> ca.Function:
     )
 
 
+# 34 CasADi SX operations
 @functools.lru_cache(maxsize=None)
 def symmetric_reduced_rhs() -> ca.Function:
     """t' of the reduced symmetric-mode equation (eq:em2_simple as derived), D ω = κg = 1, P = c π."""
@@ -43,6 +94,7 @@ def symmetric_reduced_rhs() -> ca.Function:
     )
 
 
+# 34 CasADi SX operations
 @functools.lru_cache(maxsize=None)
 def second_order_shortening_density() -> ca.Function:
     """Integrand of δy/A² for κn = A k, τ = A w, ζ'' + ζ = w (κg = 1), without the −Z²/(2c0) term."""
@@ -67,6 +119,7 @@ def second_order_shortening_density() -> ca.Function:
     )
 
 
+# 9 CasADi SX operations
 @functools.lru_cache(maxsize=None)
 def chord_lever_arm() -> ca.Function:
     """Distance of the reference arc from its chord, κg = 1: the moment arm of the end load."""
@@ -83,6 +136,7 @@ def chord_lever_arm() -> ca.Function:
     )
 
 
+# 13 CasADi SX operations
 @functools.lru_cache(maxsize=None)
 def crease_energy_density() -> ca.Function:
     """Sadowsky line energy of both flanks, D ω (1 + t²)² κn², in the regular unknowns κn, t (Section 3.1)."""
@@ -100,6 +154,7 @@ def crease_energy_density() -> ca.Function:
     )
 
 
+# 19 CasADi SX operations
 @functools.lru_cache(maxsize=None)
 def crease_curvature_torsion() -> ca.Function:
     """κ = sqrt(κg² + κn²) and the torsion τ = κg κn'/κ² − t κn tied to the generator field (eq:alpha, eq:beta)."""
@@ -121,6 +176,7 @@ def crease_curvature_torsion() -> ca.Function:
     )
 
 
+# 24 CasADi SX operations
 @functools.lru_cache(maxsize=None)
 def generator_field_residual() -> ca.Function:
     """t κn − (κg κn'/κ² − τ), zero on the left flank's generator field (eq:beta, regular form)."""
@@ -145,6 +201,7 @@ def generator_field_residual() -> ca.Function:
     )
 
 
+# 41 CasADi SX operations
 @functools.lru_cache(maxsize=None)
 def crease_frenet_rhs() -> ca.Function:
     """Arclength derivative of position and Frenet frame (r, t, n, b) (eq:frenet)."""

@@ -17,13 +17,15 @@ from pathlib import Path
 HEADER = '''"""{title}
 
 Generated from derivations/{module}.py by `symfold regenerate` — do not edit.
-Derivation sha256: {digest}
+Derivation sha256: {digest} (over {hashed})
 """
 # fmt: off
 import functools
 
 import casadi as ca
 '''
+
+IMPORTS = "import functools\n\nimport casadi as ca\n"
 
 INIT_TEXT = '''"""CasADi functions emitted from derivations/ by `symfold regenerate` — do not edit.
 
@@ -237,6 +239,57 @@ def render_function(fn) -> tuple[str, dict]:
     return text, signature
 
 
+def _operation_count(name: str, text: str) -> int:
+    """CasADi SX instructions of one rendered function (executes our own emitted text)."""
+    namespace: dict = {}
+    exec(compile(IMPORTS + text, f"<generated {name}>", "exec"), namespace)  # noqa: S102 - our own emitted text
+    return int(namespace[name]().n_instructions())
+
+
+def _literal(value, indent: int = 0) -> str:
+    """A Python literal of nested dicts/tuples of str, int, float, one key per line at the top level."""
+    if isinstance(value, dict):
+        pad = " " * (indent + 4)
+        items = [f"{pad}{key!r}: {_literal(item, indent + 4)}," for key, item in value.items()]
+        return "{\n" + "\n".join(items) + "\n" + " " * indent + "}"
+    if isinstance(value, (tuple, list)):
+        inner = ", ".join(_literal(item, indent) for item in value)
+        return f"({inner},)" if len(value) == 1 else f"({inner})"
+    if isinstance(value, (str, int, float, bool)) or value is None:
+        return repr(value)
+    raise TypeError(f"cannot emit {value!r} as a constant")
+
+
+def _names_block(functions, constants: dict) -> str:
+    """Module constants: every function's inputs/outputs with their sizes, the vectors' element names,
+    and the derivation's own constants."""
+    signatures, elements = {}, {}
+    for fn in functions:
+        def shape(value):
+            import sympy as sp
+
+            return value.shape[0] * value.shape[1] if isinstance(value, sp.MatrixBase) else 1
+
+        signatures[fn.name] = {"inputs": tuple((label, shape(v)) for label, v in fn.inputs),
+                               "outputs": tuple((label, shape(v)) for label, v in fn.outputs)}
+        for label, names in fn.elements.items():
+            names = tuple(names)
+            if elements.get(label, names) != names:
+                raise ValueError(f"vector {label!r} has two different element lists in one derivation")
+            elements[label] = names
+    lines = ["", "",
+             "#: Every function's inputs and outputs, in order, as (name, number of entries).",
+             f"SIGNATURES = {_literal(signatures)}",
+             "",
+             "#: The names of the entries of each vector input and output, in order (index vectors by these).",
+             f"ELEMENTS = {_literal(elements)}"]
+    for name, value in constants.items():
+        if not name.isidentifier() or not name.isupper():
+            raise ValueError(f"derivation constant {name!r} must be an UPPER_CASE identifier")
+        lines += ["", f"#: {value[1]}", f"{name} = {_literal(value[0])}"]
+    return "\n".join(lines) + "\n"
+
+
 def derivation_modules() -> list[str]:
     """Names of the derivation modules that define ``functions()`` (sorted)."""
     import symfold.derivations as package
@@ -251,18 +304,47 @@ def derivation_modules() -> list[str]:
     return sorted(names)
 
 
-def _derivation_digest(module) -> str:
-    return hashlib.sha256(Path(module.__file__).read_bytes()).hexdigest()
+def _derivation_imports(path: Path) -> set[str]:
+    """Names of the derivation modules a derivation file imports (``from . import x``, ``from .x import``)."""
+    import ast
+
+    names = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom):
+            if node.level == 1 and node.module:
+                names.add(node.module.split(".")[0])
+            elif node.level == 1:
+                names.update(alias.name for alias in node.names)
+            elif node.module and node.module.startswith("symfold.derivations."):
+                names.add(node.module.split(".")[2])
+    return names
 
 
-def _operation_counts(text: str) -> dict:
-    namespace: dict = {}
-    exec(compile(text, "<generated>", "exec"), namespace)  # noqa: S102 - our own emitted text
-    counts = {}
-    for name, value in namespace.items():
-        if callable(value) and hasattr(value, "cache_info"):
-            counts[name] = int(value().n_instructions())
-    return counts
+def hashed_files(module) -> list[Path]:
+    """What a generated module depends on: its derivation, the derivations it imports (transitively),
+    ``_base.py`` and this code generator."""
+    folder = Path(module.__file__).resolve().parent
+    todo, seen = [Path(module.__file__).resolve().stem], set()
+    while todo:
+        name = todo.pop()
+        if name in seen or not (folder / f"{name}.py").exists():
+            continue
+        seen.add(name)
+        todo.extend(_derivation_imports(folder / f"{name}.py"))
+    seen.add("_base")
+    files = [folder / f"{name}.py" for name in sorted(seen)]
+    return files + [Path(__file__).resolve()]
+
+
+def _derivation_digest(module) -> tuple[str, list[str]]:
+    """sha256 over the files of :func:`hashed_files` (names and contents), and their names."""
+    digest = hashlib.sha256()
+    names = []
+    for path in hashed_files(module):
+        label = "symfold/codegen.py" if path == Path(__file__).resolve() else f"derivations/{path.name}"
+        names.append(label)
+        digest.update(label.encode() + b"\0" + path.read_bytes() + b"\0")
+    return digest.hexdigest(), names
 
 
 def generate_all() -> dict[str, str]:
@@ -277,20 +359,21 @@ def generate_all() -> dict[str, str]:
     }
     for name in derivation_modules():
         module = importlib.import_module(f"symfold.derivations.{name}")
-        digest = _derivation_digest(module)
+        digest, hashed = _derivation_digest(module)
         title = (module.__doc__ or name).strip().splitlines()[0]
-        parts = [HEADER.format(title=title, module=name, digest=digest)]
+        functions = module.functions()
+        constants = module.constants() if hasattr(module, "constants") else {}
+        parts = [HEADER.format(title=title, module=name, digest=digest, hashed=", ".join(hashed)),
+                 _names_block(functions, constants)]
         signatures = {}
-        for fn in module.functions():
+        for fn in functions:
             text, signature = render_function(fn)
-            parts.append("\n\n" + text)
+            signature["n_instructions"] = _operation_count(fn.name, text)
+            parts.append(f"\n\n# {signature['n_instructions']} CasADi SX operations\n" + text)
             signatures[fn.name] = signature
-        text = "".join(parts)
-        counts = _operation_counts(text)
-        for fname, signature in signatures.items():
-            signature["n_instructions"] = counts[fname]
-        files[f"{name}.py"] = text
-        manifest["modules"][name] = {"derivation": f"derivations/{name}.py", "sha256": digest, "functions": signatures}
+        files[f"{name}.py"] = "".join(parts)
+        manifest["modules"][name] = {"derivation": f"derivations/{name}.py", "sha256": digest,
+                                     "hashed_files": hashed, "functions": signatures}
     files["MANIFEST.json"] = json.dumps(manifest, indent=2, sort_keys=True) + "\n"
     return files
 

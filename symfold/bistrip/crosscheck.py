@@ -8,7 +8,8 @@ import casadi as ca
 import numpy as np
 
 from symfold.bistrip.guess import InitialGuess
-from symfold.bistrip.model import (TORSION_ENDS, BistripParameters, BistripResult, boundary_residual, rhs)
+from symfold.bistrip.model import (CURVATURE, MULTIPLIERS, TORSION, TORSION_ENDS, BistripParameters, BistripResult,
+                                   boundary_residual, rhs)
 from symfold.bistrip.transcription import _check_force, assemble_result
 from symfold.errors import SolverError, SpecError
 from symfold.generated import bistrip as generated_bistrip
@@ -82,13 +83,12 @@ def solve_bistrip_scipy(applied_force, torsion_ends: str = "same", parameters: B
 
 def compare(result: BistripResult, reference: BistripResult) -> dict:
     """Max differences of κ, τ, m12, m22 between two solutions at the first one's stations."""
-    X = reference.states_at(result.s) if not np.array_equal(reference.s, result.s) else np.vstack(
-        [reference.curvature, reference.curvature_derivative, reference.torsion, reference.m12, reference.m22,
-         reference.force.T])
+    X = reference.states() if np.array_equal(reference.s, result.s) else reference.states_at(result.s)
     return {
-        "max_curvature_difference": float(np.max(np.abs(X[0] - result.curvature))),
-        "max_torsion_difference": float(np.max(np.abs(X[2] - result.torsion))),
-        "max_multiplier_difference": float(max(np.max(np.abs(X[3] - result.m12)), np.max(np.abs(X[4] - result.m22)))),
+        "max_curvature_difference": float(np.max(np.abs(X[CURVATURE] - result.curvature))),
+        "max_torsion_difference": float(np.max(np.abs(X[TORSION] - result.torsion))),
+        "max_multiplier_difference": float(max(np.max(np.abs(X[MULTIPLIERS[0]] - result.m12)),
+                                               np.max(np.abs(X[MULTIPLIERS[1]] - result.m22)))),
         "reference_method": reference.solver.extra.get("method", ""),
         "reference_wall_time_s": reference.solver.wall_time_s,
         "wall_time_s": result.solver.wall_time_s,

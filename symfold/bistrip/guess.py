@@ -6,7 +6,8 @@ from functools import lru_cache
 
 import numpy as np
 
-from symfold.bistrip.model import BistripParameters, global_moment, rhs
+from symfold.bistrip.model import (CURVATURE, CURVATURE_DERIVATIVE, FORCE, MULTIPLIERS, TORSION, BistripParameters,
+                                   global_moment, rhs)
 from symfold.errors import GeometryError
 
 
@@ -40,20 +41,20 @@ class InitialGuess:
                 f"{parameters.minimum_curvature - parameters.curvature_margin:.6g}",
                 station=float(stations[bad[0]]), field="initial_guess.curvature")
         x = np.zeros((8, stations.size))
-        x[0], x[1], x[2] = kappa, kappa_p, tau
-        x[5:8] = np.asarray(applied_force, dtype=float)[:, None]
+        x[CURVATURE], x[CURVATURE_DERIVATIVE], x[TORSION] = kappa, kappa_p, tau
+        x[FORCE] = np.asarray(applied_force, dtype=float)[:, None]
         # multipliers from vanishing M1, M2 along the guess (linear in m12, m22)
-        x[3:5] = _multipliers_for_zero_moment(x, parameters)
+        x[MULTIPLIERS] = _multipliers_for_zero_moment(x, parameters)
         return x
 
 
 def _multipliers_for_zero_moment(x, parameters):
     """m12, m22 making M1 = M2 = 0 for the given κ, κ′, τ (M is affine in m12, m22)."""
     base = x.copy()
-    base[3:5] = 0.0
+    base[MULTIPLIERS] = 0.0
     M0 = global_moment(base, parameters)[:2]
     columns = []
-    for j in (3, 4):
+    for j in MULTIPLIERS:
         unit = base.copy()
         unit[j] = 1.0
         columns.append(global_moment(unit, parameters)[:2] - M0)
@@ -72,9 +73,9 @@ def uniform_state_curvature(parameters: BistripParameters) -> float:
 
     def residual(k):
         x = np.zeros((8, 1))
-        x[0] = k
-        x[3:5] = _multipliers_for_zero_moment(x, parameters)
-        return rhs(x, parameters)[1, 0]  # κ″ must vanish
+        x[CURVATURE] = k
+        x[MULTIPLIERS] = _multipliers_for_zero_moment(x, parameters)
+        return rhs(x, parameters)[CURVATURE_DERIVATIVE, 0]  # κ″ must vanish
 
     a, b = residual(lo), residual(hi)
     if not (np.isfinite(a) and np.isfinite(b)) or a * b > 0:

@@ -18,7 +18,14 @@ from symfold.generated import bistrip as generated_bistrip
 from symfold.results import SolverInfo, to_json
 
 
-STATE_NAMES = ("curvature", "curvature_derivative", "torsion", "m12", "m22", "N1", "N2", "N3")
+#: The state x of eq:bvp, entry by entry as generated/bistrip.py names it; index states through these.
+STATE_NAMES = generated_bistrip.ELEMENTS["state"]
+_INDEX = {name: k for k, name in enumerate(STATE_NAMES)}
+CURVATURE = _INDEX["curvature"]
+CURVATURE_DERIVATIVE = _INDEX["curvature_derivative"]
+TORSION = _INDEX["torsion"]
+MULTIPLIERS = [_INDEX["m12"], _INDEX["m22"]]  # Lagrange multipliers of κ cos αi = κgi (eq:localmoment)
+FORCE = [_INDEX["N1"], _INDEX["N2"], _INDEX["N3"]]  # N in the crease frame (D1, D2, D3)
 
 
 TORSION_ENDS = {"same": 1.0, "opposite": -1.0}
@@ -75,14 +82,20 @@ class BistripParameters:
 
     @property
     def vector(self) -> np.ndarray:
-        """The generated functions' ``parameters`` input (order of derivations.bistrip.PARAMETERS)."""
-        return np.array([*self.bending_stiffness, *self.torsional_stiffness, self.crease_stiffness,
-                         self.crease_rest_angle, *self.rest_curvatures], dtype=float)
+        """The generated functions' ``parameters`` input, entry by entry by its generated names."""
+        values = {"bending_stiffness_1": self.bending_stiffness[0], "bending_stiffness_2": self.bending_stiffness[1],
+                  "torsional_stiffness_1": self.torsional_stiffness[0],
+                  "torsional_stiffness_2": self.torsional_stiffness[1], "crease_stiffness": self.crease_stiffness,
+                  "crease_rest_angle": self.crease_rest_angle, "rest_curvature_1": self.rest_curvatures[0],
+                  "rest_curvature_2": self.rest_curvatures[1]}
+        return np.array([values[name] for name in generated_bistrip.ELEMENTS["parameters"]], dtype=float)
 
     @property
     def geodesic(self) -> np.ndarray:
-        """The generated functions' ``geodesic`` input: κg1, κg2 and their (zero) derivatives."""
-        return np.array([*self.geodesic_curvatures, 0.0, 0.0, 0.0, 0.0])
+        """The generated functions' ``geodesic`` input: κg1, κg2 (constant, so their derivatives vanish)."""
+        values = {"geodesic_curvature_1": self.geodesic_curvatures[0],
+                  "geodesic_curvature_2": self.geodesic_curvatures[1]}
+        return np.array([values.get(name, 0.0) for name in generated_bistrip.ELEMENTS["geodesic"]], dtype=float)
 
     @property
     def minimum_curvature(self) -> float:
@@ -120,6 +133,13 @@ class BistripResult:
                if f.name not in ("strips", "interpolant")}
         return out
 
+    def states(self) -> np.ndarray:
+        """The state x (8, n) at the stations ``s``, entries in STATE_NAMES order."""
+        fields = {"curvature": self.curvature, "curvature_derivative": self.curvature_derivative,
+                  "torsion": self.torsion, "m12": self.m12, "m22": self.m22,
+                  "N1": self.force[:, 0], "N2": self.force[:, 1], "N3": self.force[:, 2]}
+        return np.vstack([fields[name] for name in STATE_NAMES])
+
     def states_at(self, stations) -> np.ndarray:
         """The state (8, m) at other stations, e.g. to start a finer mesh: the solver's own dense
         output (the collocation polynomial, or solve_bvp's C1 spline) when there is one, else a cubic
@@ -129,8 +149,7 @@ class BistripResult:
             return np.asarray(self.interpolant(stations), dtype=float)
         from scipy.interpolate import CubicSpline
 
-        X = np.vstack([self.curvature, self.curvature_derivative, self.torsion, self.m12, self.m22, self.force.T])
-        return CubicSpline(self.s, X, axis=1)(stations)
+        return CubicSpline(self.s, self.states(), axis=1)(stations)
 
     def to_json(self, indent=2) -> str:
         return to_json(self, indent=indent)
@@ -171,8 +190,10 @@ def frame_angles(states, parameters: BistripParameters) -> np.ndarray:
 def boundary_residual(xa, xb, applied_force, torsion_sign, parameters: BistripParameters) -> np.ndarray:
     """The eight end conditions of eq:bvp as residuals (numpy)."""
     M = global_moment(np.asarray(xa)[:, None], parameters)[:, 0]
-    return np.array([xa[0] - xb[0], xa[1] + xb[1], xa[2] - torsion_sign * xb[2],
-                     M[0], M[1], xa[5] - applied_force[0], xa[6] - applied_force[1], xa[7] - applied_force[2]])
+    xa, xb = np.asarray(xa), np.asarray(xb)
+    return np.concatenate([[xa[CURVATURE] - xb[CURVATURE], xa[CURVATURE_DERIVATIVE] + xb[CURVATURE_DERIVATIVE],
+                            xa[TORSION] - torsion_sign * xb[TORSION], M[0], M[1]],
+                           xa[FORCE] - np.asarray(applied_force, dtype=float)])
 
 
 # --------------------------------------------------------------------------------------------

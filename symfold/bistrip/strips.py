@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from symfold.bistrip.model import CURVATURE_DERIVATIVE
 from symfold.errors import GeometryError
 
 
@@ -44,7 +45,7 @@ def build_and_test_strips(curve, X, alpha, parameters):
     from symfold.geometry.crease import Crease
     from symfold.geometry.curves import Arc
 
-    crease = Crease.from_frenet(curve, X[1])
+    crease = Crease.from_frenet(curve, X[CURVATURE_DERIVATIVE])
     frame = np.stack([curve.normal, curve.binormal, curve.tangent], axis=1)  # rows D1, D2, D3
     flanks = []
     chosen = []

@@ -21,8 +21,8 @@ import casadi as ca
 import numpy as np
 
 from symfold.bistrip.guess import InitialGuess
-from symfold.bistrip.model import (SUCCESS, TORSION_ENDS, BistripParameters, BistripResult, frame_angles,
-                                   global_moment)
+from symfold.bistrip.model import (CURVATURE, CURVATURE_DERIVATIVE, FORCE, MULTIPLIERS, SUCCESS, TORSION,
+                                   TORSION_ENDS, BistripParameters, BistripResult, frame_angles, global_moment)
 from symfold.bistrip.strips import build_and_test_strips, projected_inflections
 from symfold.errors import GeometryError, SolverError, SpecError
 from symfold.generated import bistrip as generated_bistrip
@@ -65,7 +65,8 @@ def _equations(intervals: int, degree: int, scheme: str, grading: float = 0.0) -
     defects = mesh.defects(Xn, Xc, F)
     xa, xb = Xn[:, 0], Xn[:, -1]
     Ma = generated_bistrip.bistrip_global_moment()(xa, params, geodesic)
-    bc = ca.vertcat(xa[0] - xb[0], xa[1] + xb[1], xa[2] - sign * xb[2], Ma[0], Ma[1], xa[5:8] - force0)
+    bc = ca.vertcat(xa[CURVATURE] - xb[CURVATURE], xa[CURVATURE_DERIVATIVE] + xb[CURVATURE_DERIVATIVE],
+                    xa[TORSION] - sign * xb[TORSION], Ma[0], Ma[1], xa[FORCE] - force0)
     g = ca.vertcat(defects, bc)
     return _Equations(mesh, w, p, g, F, length, nx, n_nodes, n_colloc)
 
@@ -118,7 +119,7 @@ def _transcription(intervals: int, degree: int, scheme: str, objective_weight: f
     """IPOPT on the collocation NLP (built once per mesh and options; loads and lengths are parameters)."""
     eq = _equations(intervals, degree, scheme, grading)
     # a small regularisation selects the smoothest of nearby solutions (zero weight: pure feasibility)
-    objective = (objective_weight * eq.mesh.integral(eq.F[1, :] ** 2 / eq.length ** 2) if objective_weight
+    objective = (objective_weight * eq.mesh.integral(eq.F[CURVATURE_DERIVATIVE, :] ** 2 / eq.length ** 2) if objective_weight
                  else ca.SX(0))
     nlp = {"x": eq.w, "p": eq.p, "f": objective, "g": eq.g}
     options = dict(IPOPT_OPTIONS, **{"ipopt.max_iter": int(max_iterations), "ipopt.tol": float(tol),
@@ -332,7 +333,7 @@ def _nlp_inputs(eq: _Equations, applied_force, torsion_ends, parameters: Bistrip
         xc = guess_shape.states(s_colloc, parameters, applied_force)
     w0 = np.concatenate([xn.ravel(order="F"), xc.ravel(order="F")])
     lbw = np.full((eq.nx, eq.n_nodes + eq.n_colloc), -np.inf)
-    lbw[0] = parameters.minimum_curvature
+    lbw[CURVATURE] = parameters.minimum_curvature
     lower = _flatten_bounds(lbw, eq)
     p = np.concatenate([[parameters.length], parameters.vector, parameters.geodesic, applied_force,
                         [TORSION_ENDS[torsion_ends]]])
@@ -361,7 +362,7 @@ def _check_force(applied_force):
 
 def check_admissible(s, X, parameters: BistripParameters):
     """Raise GeometryError at the first station with κ ≤ |κgi| or α1 ≈ α2 (singular system)."""
-    kappa = X[0]
+    kappa = X[CURVATURE]
     for i, g in enumerate(parameters.geodesic_curvatures):
         bad = np.flatnonzero(kappa <= abs(g))
         if bad.size:
@@ -383,14 +384,14 @@ def assemble_result(s, X, applied_force, torsion_ends, parameters, info, build_s
     alpha = check_admissible(s, X, parameters)
     M = global_moment(X, parameters).T
     if dense is None:
-        curve = integrate_frenet(s, X[0], X[2])
+        curve = integrate_frenet(s, X[CURVATURE], X[TORSION])
         shape_points = curve.position
     else:  # integrate on a finer grid sampled from the solution's own interpolant
         refine = 8  # every interval [s_k, s_k+1] in 8 equal parts: the mesh points are every 8th point
         s = np.asarray(s, dtype=float)
         fine = np.append((s[:-1, None] + np.diff(s)[:, None] * np.arange(refine)[None, :] / refine).ravel(), s[-1])
         values = dense(fine)
-        fine_curve = integrate_frenet(fine, values[0], values[2])
+        fine_curve = integrate_frenet(fine, values[CURVATURE], values[TORSION])
         shape_points = fine_curve.position  # the shape test uses the finely sampled crease
         pick = np.arange(0, fine.size, refine)
         curve = dataclasses.replace(
@@ -401,10 +402,10 @@ def assemble_result(s, X, applied_force, torsion_ends, parameters, info, build_s
     report = {
         "global_moment_start": M[0].tolist(),
         "global_moment_end": M[-1].tolist(),
-        "torsion_range": [float(X[2].min()), float(X[2].max())],
-        "torsion_changes_sign": bool(X[2].min() < 0 < X[2].max()),
-        "curvature_range": [float(X[0].min()), float(X[0].max())],
-        "min_curvature_margin": float(X[0].min() - max(abs(g) for g in parameters.geodesic_curvatures)),
+        "torsion_range": [float(X[TORSION].min()), float(X[TORSION].max())],
+        "torsion_changes_sign": bool(X[TORSION].min() < 0 < X[TORSION].max()),
+        "curvature_range": [float(X[CURVATURE].min()), float(X[CURVATURE].max())],
+        "min_curvature_margin": float(X[CURVATURE].min() - max(abs(g) for g in parameters.geodesic_curvatures)),
         "projected_inflections": projected_inflections(shape_points),
     }
     surfaces_intersect, strips = False, ()
@@ -416,13 +417,14 @@ def assemble_result(s, X, applied_force, torsion_ends, parameters, info, build_s
             strip_s = np.linspace(float(s[0]), float(s[-1]), 4 * (len(s) - 1) + 1)
             strip_X = np.asarray(dense(strip_s), dtype=float)
             strip_alpha = check_admissible(strip_s, strip_X, parameters)
-            strip_curve = integrate_frenet(strip_s, strip_X[0], strip_X[2])
+            strip_curve = integrate_frenet(strip_s, strip_X[CURVATURE], strip_X[TORSION])
         surfaces_intersect, strips, strip_report = build_and_test_strips(strip_curve, strip_X, strip_alpha,
                                                                          parameters)
         report.update(strip_report)
     return BistripResult(
-        s=np.asarray(s), curvature=X[0].copy(), curvature_derivative=X[1].copy(), torsion=X[2].copy(),
-        m12=X[3].copy(), m22=X[4].copy(), force=X[5:8].T.copy(), global_moment=M, alpha=alpha.T,
+        s=np.asarray(s), curvature=X[CURVATURE].copy(), curvature_derivative=X[CURVATURE_DERIVATIVE].copy(),
+        torsion=X[TORSION].copy(), m12=X[MULTIPLIERS[0]].copy(), m22=X[MULTIPLIERS[1]].copy(),
+        force=X[FORCE].T.copy(), global_moment=M, alpha=alpha.T,
         crease_xyz=curve.position, surfaces_intersect=bool(surfaces_intersect),
         applied_force=tuple(float(v) for v in applied_force), torsion_ends=torsion_ends,
         parameters=parameters, solver=info, report=report, strips=strips, interpolant=dense)

@@ -68,8 +68,11 @@ class Branch:
     @property
     def degenerate_mode(self) -> str:
         """For symmetric strips (κgR = −κgL) on a planar crease: 'symmetric' (D_R − r = (I − 2b⊗b)(D_L − r))
-        when σR = σL, 'overlaid' (D_R = D_L) when σR = −σL (derived; Fig. 3's caption prints them swapped)."""
-        return "symmetric" if self.sigma_right == self.sigma_left else "overlaid"
+        or 'overlaid' (D_R = D_L), from the derived table (generated/mechanics.py, DEGENERATE_MODE_BRANCHES;
+        Fig. 3's caption prints them swapped)."""
+        from symfold.generated.mechanics import DEGENERATE_MODE_BRANCHES
+
+        return next(mode for mode, branches in DEGENERATE_MODE_BRANCHES.items() if self.signs in branches)
 
     @property
     def signs(self) -> tuple[int, int, int, int]:
@@ -176,8 +179,12 @@ def _mapped_station_geometry(n: int):
     return ca.Function("flank_station_geometry_stations", [inputs], [ca.vertcat(*outputs)])
 
 
-_STATION_OUTPUTS = ("alpha", "alpha_prime", "l1", "l2", "l3", "beta", "cot_beta", "normal_curvature",
-                    "beta_prime", "threshold_denominator", "crossing_threshold")
+def _station_signature():
+    """(input names, output names) of the generated flank_station_geometry, in order."""
+    from symfold.generated import geometry as generated_geometry
+
+    signature = generated_geometry.SIGNATURES["flank_station_geometry"]
+    return tuple(name for name, _ in signature["inputs"]), tuple(name for name, _ in signature["outputs"])
 
 
 def station_geometry(crease: Crease, geodesic_curvature, geodesic_curvature_derivative,
@@ -195,14 +202,16 @@ def station_geometry_batch(crease: Crease, flanks) -> list[dict]:
     n = crease.s.size
     k = len(flanks)
     kpp, tp = crease.second_derivatives()
-    inputs = np.empty((10, k * n))
+    input_names, output_names = _station_signature()
+    inputs = np.empty((len(input_names), k * n))
     for j, (kg, kgp, kgpp, sigma, delta) in enumerate(flanks):
-        block = inputs[:, j * n:(j + 1) * n]
-        for row, value in enumerate((crease.curvature, crease.curvature_derivative, kpp, crease.torsion, tp,
-                                     kg, kgp, kgpp, sigma, delta)):
-            block[row] = value
+        values = {"curvature": crease.curvature, "curvature_derivative": crease.curvature_derivative,
+                  "curvature_second_derivative": kpp, "torsion": crease.torsion, "torsion_derivative": tp,
+                  "geodesic_curvature": kg, "geodesic_curvature_derivative": kgp,
+                  "geodesic_curvature_second_derivative": kgpp, "sigma": sigma, "delta": delta}
+        inputs[:, j * n:(j + 1) * n] = [np.broadcast_to(values[name], (n,)) for name in input_names]
     outputs = _mapped_station_geometry(k * n)(inputs).full()
-    return [dict(zip(_STATION_OUTPUTS, outputs[:, j * n:(j + 1) * n])) for j in range(k)]
+    return [dict(zip(output_names, outputs[:, j * n:(j + 1) * n])) for j in range(k)]
 
 
 def _curve_second_derivative(curve, s, first):

@@ -1,7 +1,10 @@
 """Space curves from curvature and torsion: integration of the Frenet–Serret equations (eq:frenet).
 
 Shared by the fold builder (a crease given as κ(s), τ(s)), the buckling and bistrip solvers
-(reconstructing the crease from the solved κ, τ) and the path tracer.
+(reconstructing the crease from the solved κ, τ, and initial guesses) and the path tracer. Two
+methods: ``adaptive`` (scipy's DOP853 to a tolerance, the reference) and ``exponential`` (fixed
+substeps, each an exact rotation of the frame for κ, τ frozen at the substep's midpoint: second
+order, exact for helices, and vectorised, for initial guesses and dense re-sampling).
 """
 from __future__ import annotations
 
@@ -39,11 +42,17 @@ def _as_function(s, values, name):
     return CubicSpline(s, values)
 
 
-def integrate_frenet(s, curvature, torsion, position0=(0.0, 0.0, 0.0), frame0=None, rtol=1e-11, atol=1e-12) -> FrenetCurve:
+METHODS = ("adaptive", "exponential")
+
+
+def integrate_frenet(s, curvature, torsion, position0=(0.0, 0.0, 0.0), frame0=None, rtol=1e-11, atol=1e-12,
+                     method: str = "adaptive", substeps: int = 4) -> FrenetCurve:
     """Integrate r' = t, t' = κ n, n' = −κ t + τ b, b' = −τ n (eq:frenet) over stations ``s``.
 
     ``curvature`` and ``torsion`` are callables of s or samples at ``s`` (interpolated by a cubic
     spline). ``frame0`` is the 3×3 matrix whose rows are t, n, b at s[0] (default: the identity).
+    ``method``: "adaptive" (DOP853 to ``rtol``, ``atol``) or "exponential" (``substeps`` exact
+    rotations per station interval, see :func:`_exponential`).
     """
     s = np.asarray(s, dtype=float)
     if s.ndim != 1 or s.size < 2 or not np.all(np.diff(s) > 0):
@@ -53,6 +62,11 @@ def integrate_frenet(s, curvature, torsion, position0=(0.0, 0.0, 0.0), frame0=No
     frame0 = np.eye(3) if frame0 is None else np.asarray(frame0, dtype=float)
     if frame0.shape != (3, 3) or not np.allclose(frame0 @ frame0.T, np.eye(3), atol=1e-9):
         raise GeometryError("frame0 must be a 3x3 orthonormal matrix (rows t, n, b)", field="frame0")
+
+    if method not in METHODS:
+        raise GeometryError(f"method must be one of {', '.join(METHODS)}, got {method!r}", field="method")
+    if method == "exponential":
+        return _exponential(s, kappa, tau, np.asarray(position0, dtype=float), frame0, int(substeps))
 
     def rhs(si, y):
         t, n, b = y[3:6], y[6:9], y[9:12]
@@ -73,3 +87,53 @@ def integrate_frenet(s, curvature, torsion, position0=(0.0, 0.0, 0.0), frame0=No
         curvature=np.array([float(kappa(si)) for si in s]),
         torsion=np.array([float(tau(si)) for si in s]),
     )
+
+
+def _cumulative_products(matrices: np.ndarray) -> np.ndarray:
+    """P_k = M_k M_(k−1) … M_0 for a stack of 3×3 matrices, by a parallel prefix scan (log2 n batched products)."""
+    out = matrices.copy()
+    shift = 1
+    while shift < len(out):
+        out[shift:] = np.einsum("kij,kjl->kil", out[shift:], out[:-shift])
+        shift *= 2
+    return out
+
+
+def _exponential(s, kappa, tau, position0, frame0, substeps) -> FrenetCurve:
+    """Frenet–Serret by exact rotations: on each substep of width h the frame F (rows t, n, b) obeys F' = A F
+    with A = [[0, κ, 0], [−κ, 0, τ], [0, −τ, 0]] frozen at the midpoint, so F(s + h) = exp(hA) F(s) and
+    r(s + h) = r(s) + e1ᵀ (∫0^h exp(σA) dσ) F(s), both in closed form (Rodrigues)."""
+    if substeps < 1:
+        raise GeometryError(f"substeps must be at least 1, got {substeps}", field="substeps")
+    fraction = (np.arange(substeps) + 0.5) / substeps
+    h = np.repeat(np.diff(s) / substeps, substeps)
+    middle = (s[:-1, None] + np.diff(s)[:, None] * fraction[None, :]).ravel()
+    k = np.asarray(kappa(middle), dtype=float).reshape(-1)
+    w = np.asarray(tau(middle), dtype=float).reshape(-1)
+    if not (np.all(np.isfinite(k)) and np.all(np.isfinite(w))):
+        bad = int(np.flatnonzero(~(np.isfinite(k) & np.isfinite(w)))[0])
+        raise GeometryError("curvature or torsion is not finite", station=float(middle[bad]), field="curvature")
+    A = np.zeros((k.size, 3, 3))
+    A[:, 0, 1], A[:, 1, 0], A[:, 1, 2], A[:, 2, 1] = k, -k, w, -w
+    theta = np.sqrt(k * k + w * w)  # |A| as a rotation rate
+    x = h * theta
+    small = x < 1e-4
+    safe = np.where(small, 1.0, theta)
+    # exp(hA) = I + sin(x)/θ A + (1 − cos x)/θ² A², ∫0^h exp(σA) dσ = h I + (1 − cos x)/θ² A + (x − sin x)/θ³ A²
+    a1 = np.where(small, h * (1 - x * x / 6), np.sin(x) / safe)
+    a2 = np.where(small, h * h * (0.5 - x * x / 24), (1 - np.cos(x)) / safe**2)
+    b2 = np.where(small, h**3 * (1 / 6 - x * x / 120), (x - np.sin(x)) / safe**3)
+    A2 = np.einsum("kij,kjl->kil", A, A)
+    eye = np.eye(3)[None]
+    step = eye + a1[:, None, None] * A + a2[:, None, None] * A2
+    integral = h[:, None, None] * eye + a2[:, None, None] * A + b2[:, None, None] * A2
+    products = _cumulative_products(step)  # F_(j+1) = products[j] F_0
+    before = np.concatenate([eye, products[:-1]])  # F_j = before[j] F_0
+    advance = np.einsum("kj,kjl->kl", integral[:, 0, :], before) @ frame0  # e1ᵀ G_j F_j
+    positions = position0[None, :] + np.concatenate([np.zeros((1, 3)), np.cumsum(advance, axis=0)])
+    frames = np.concatenate([eye, products]) @ frame0
+    pick = np.arange(0, k.size + 1, substeps)
+    frames, positions = frames[pick], positions[pick]
+    return FrenetCurve(s=s, position=positions, tangent=frames[:, 0], normal=frames[:, 1], binormal=frames[:, 2],
+                       curvature=np.asarray(kappa(s), dtype=float).reshape(-1),
+                       torsion=np.asarray(tau(s), dtype=float).reshape(-1))

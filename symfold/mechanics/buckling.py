@@ -31,21 +31,27 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from symfold.mechanics.collocation import SCHEMES, Mesh
 from symfold import validate
 from symfold.errors import SolverError, SpecError
+from symfold.generated import mechanics as generated_mechanics
+from symfold.geometry.frenet import integrate_frenet
+from symfold.mechanics.collocation import SCHEMES, Mesh
 from symfold.results import SolverInfo, to_json
 
 MODES = ("overlaid", "symmetric", "circular")
-STATE_SIZE = 13  # r (3), t (3), n (3), b (3), κn
+#: The crease's position and Frenet frame, entry by entry as generated/mechanics.py names them
+#: (crease_frenet_rhs), then the signed normal curvature κn: the NLP's state at each station.
+FRENET_STATE = generated_mechanics.ELEMENTS["state"]
+STATE = FRENET_STATE + ("normal_curvature",)
+STATE_SIZE = len(STATE)
+FRENET = slice(0, len(FRENET_STATE))  # the state entries crease_frenet_rhs integrates
+POSITION = slice(STATE.index("position_x"), STATE.index("position_z") + 1)
+FRAME = slice(STATE.index("tangent_x"), STATE.index("binormal_z") + 1)
+NORMAL_CURVATURE = STATE.index("normal_curvature")
+#: r(0) = 0 with the reference frame (t, n, b) = (e1, e2, e3) at s = 0: removes the rigid motions.
+START = np.array([1.0 if name in ("tangent_x", "normal_y", "binormal_z") else 0.0 for name in FRENET_STATE])
 DEFAULT_NODES = 40
 DEFAULT_RELATIVE_SHORTENING = 5e-4  # δy / reference chord (δy = 1e-3/κg for the semicircle)
-
-
-def _generated():
-    from symfold.generated import mechanics as generated_mechanics
-
-    return generated_mechanics
 
 
 def _validate(mode, arc_angle_deg, nodes, degree, scheme):
@@ -103,7 +109,7 @@ class CreaseNLP:
         """Crease fields at the collocation stations (and the states at the mesh points) from ``w``."""
         x_nodes, x_colloc, u = self._split(w)
         s = self.mesh.collocation_stations.ravel()
-        kn = x_colloc[12]
+        kn = x_colloc[NORMAL_CURVATURE]
         q = u[0] if "normal_curvature_derivative" in self.controls else np.zeros_like(kn)
         t = u[1] if "generator_cot_beta" in self.controls else np.zeros_like(kn)
         if self.mode == "overlaid":
@@ -118,11 +124,11 @@ class CreaseNLP:
             "torsion": tau,
             "generator_cot_beta": t,
             "curvature": kappa,
-            "crease_xyz": x_colloc[0:3].T.copy(),
+            "crease_xyz": x_colloc[POSITION].T.copy(),
             "s_nodes": self.mesh.nodes,
-            "crease_xyz_nodes": x_nodes[0:3].T.copy(),
-            "normal_curvature_nodes": x_nodes[12].copy(),
-            "frame_nodes": x_nodes[3:12].T.reshape(-1, 3, 3).copy(),
+            "crease_xyz_nodes": x_nodes[POSITION].T.copy(),
+            "normal_curvature_nodes": x_nodes[NORMAL_CURVATURE].copy(),
+            "frame_nodes": x_nodes[FRAME].T.reshape(-1, 3, 3).copy(),
         }
 
     # ------------------------------------------------------------------ initial guess
@@ -159,36 +165,27 @@ class CreaseNLP:
                 return kn, q, q / ((1.0 + kn**2) * kn)
             return amplitude * np.ones_like(s), np.zeros_like(s), np.zeros_like(s)
 
-        # classical Runge–Kutta through every mesh and collocation station (2 substeps between stations)
+        # the crease of the profile (κ, τ from the generated kinematics) through every mesh and
+        # collocation station, by the shared Frenet–Serret integrator
         stations = np.unique(np.concatenate([s_nodes, s_colloc]))
-        substeps = 2
-        fine = np.concatenate([np.linspace(a, b, 2 * substeps + 1)[:-1] for a, b in zip(stations[:-1], stations[1:])]
-                              + [stations[-1:]])
-        kn_f, q_f, t_f = profile(fine)
-        kappa_f = np.sqrt(1.0 + kn_f**2)
-        tau_f = (q_f - t_f * kn_f * (1.0 + kn_f**2)) / (1.0 + kn_f**2) if self.mode == "overlaid" else 0.0 * kn_f
 
-        def rhs(i, y):
-            k, w = kappa_f[i], tau_f[i]
-            return np.concatenate([y[3:6], k * y[6:9], -k * y[3:6] + w * y[9:12], -w * y[6:9]])
+        def curvature_torsion(s):
+            kn, q, t = profile(np.asarray(s, dtype=float))
+            if self.mode != "overlaid":
+                q, t = np.zeros_like(kn), np.zeros_like(kn)
+            kappa, tau = _curvature_torsion_numeric(kn, q, t)
+            return kappa, (tau if self.mode == "overlaid" else np.zeros_like(kn))
 
-        y = np.array([0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1], dtype=float)
-        frames = {float(stations[0]): y.copy()}
-        index = 0
-        for b in stations[1:]:
-            for _ in range(substeps):
-                h = fine[index + 2] - fine[index]
-                k1 = rhs(index, y)
-                k2 = rhs(index + 1, y + h / 2 * k1)
-                k3 = rhs(index + 1, y + h / 2 * k2)
-                k4 = rhs(index + 2, y + h * k3)
-                y = y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-                index += 2
-            frames[float(b)] = y.copy()
+        curve = integrate_frenet(stations, lambda s: curvature_torsion(s)[0], lambda s: curvature_torsion(s)[1],
+                                 method="exponential", substeps=2)
+        columns = {f"{vector}_{axis}": getattr(curve, vector)[:, k] for k, axis in enumerate("xyz")
+                   for vector in ("position", "tangent", "normal", "binormal")}
+        geometry = np.stack([columns[name] for name in FRENET_STATE], axis=1)
+        row = {float(si): k for k, si in enumerate(stations)}
 
         def states(s):
             kn, q, t = profile(s)
-            geo = np.stack([frames[float(si)] for si in s], axis=1)
+            geo = geometry[[row[float(si)] for si in s]].T
             return np.vstack([geo, kn[None, :]]), q, t
 
         x_nodes, _, _ = states(s_nodes)
@@ -199,13 +196,13 @@ class CreaseNLP:
         if "generator_cot_beta" in self.controls:
             u.append(t)
         u = np.vstack(u) if u else np.zeros((0, s_colloc.size))
-        end = x_nodes[0:3, -1]
+        end = x_nodes[POSITION, -1]
         achieved = reference_chord(self.arc_angle_deg) - float(np.linalg.norm(end))
         return self._pack(x_nodes, x_colloc, u), achieved
 
 
 def _curvature_torsion_numeric(kn, q, t):
-    fn = _generated().crease_curvature_torsion()
+    fn = generated_mechanics.crease_curvature_torsion()
     kappa, tau = fn(1.0, ca.DM(kn).T, ca.DM(q).T, ca.DM(t).T)
     return np.asarray(kappa).ravel(), np.asarray(tau).ravel()
 
@@ -218,7 +215,7 @@ CONTROLS = {"overlaid": ("normal_curvature_derivative", "generator_cot_beta"),
 @functools.lru_cache(maxsize=64)
 def _transcription(mode, nodes, degree, scheme):
     """Collocation transcription on the unit interval σ = s/L with the arc angle θ = κg L a parameter."""
-    gen = _generated()
+    gen = generated_mechanics
     unit = Mesh(intervals=int(nodes), degree=int(degree), scheme=scheme, length=1.0)
     N, d = unit.intervals, unit.degree
     controls = CONTROLS[mode]
@@ -233,7 +230,7 @@ def _transcription(mode, nodes, degree, scheme):
     # per-point right-hand side, energy density and path constraint, mapped over the collocation points
     x = ca.SX.sym("x", STATE_SIZE)
     u = ca.SX.sym("u", nu) if nu else ca.SX(0, 1)
-    kn = x[12]
+    kn = x[NORMAL_CURVATURE]
     density_fn = gen.crease_energy_density()
     frenet_fn = gen.crease_frenet_rhs()
     if mode == "overlaid":
@@ -250,13 +247,13 @@ def _transcription(mode, nodes, degree, scheme):
         kappa, _ = gen.crease_curvature_torsion()(1.0, kn, 0.0, 0.0)
         tau = ca.SX(0)
         path = ca.SX(0, 1)
-    rhs = ca.vertcat(frenet_fn(x[0:12], kappa, tau), q)
+    rhs = ca.vertcat(frenet_fn(x[FRENET], kappa, tau), q)
     point = ca.Function("crease_point", [x, u], [rhs, density_fn(kn, t, 1.0, 1.0), path])
     F, density, path_values = point.map(N * d)(X_colloc, U)
 
     defects = unit.defects(X_nodes, X_colloc, theta * F)  # dx/dσ = θ dx/ds
     energy = theta * unit.integral(density)
-    end = X_nodes[0:3, N]
+    end = X_nodes[POSITION, N]
     chord = 2.0 * ca.sin(theta / 2.0)
     shortening_row = ca.sqrt(ca.sumsqr(end)) - (chord - shortening)
 
@@ -269,9 +266,8 @@ def _transcription(mode, nodes, degree, scheme):
     nw = w.shape[0]
     lbw = -np.inf * np.ones(nw)
     ubw = np.inf * np.ones(nw)
-    start = np.array([0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1], dtype=float)
-    lbw[:12] = start
-    ubw[:12] = start
+    lbw[FRENET] = START  # the first mesh point's position and frame (w starts with X_nodes[:, 0])
+    ubw[FRENET] = START
     layout = {"nodes": (0, STATE_SIZE * (N + 1)),
               "colloc": (STATE_SIZE * (N + 1), STATE_SIZE * (N + 1 + N * d)),
               "controls": (STATE_SIZE * (N + 1 + N * d), nw)}

@@ -20,14 +20,9 @@ import numpy as np
 from scipy.integrate import cumulative_trapezoid, solve_bvp
 
 from symfold import validate
+from symfold.generated import mechanics as generated_mechanics
 from symfold.errors import SolverError
 from symfold.results import to_json
-
-
-def _generated():
-    from symfold.generated import mechanics as generated_mechanics
-
-    return generated_mechanics
 
 
 @dataclass(frozen=True)
@@ -53,9 +48,9 @@ def solve_reduced_symmetric(arc_angle_deg=180.0, tol=1e-10, initial_mesh=60) -> 
     """Solve the reduced symmetric-mode BVP with scipy.integrate.solve_bvp (eq:em2_simple, derived)."""
     angle = validate.arc_angle(arc_angle_deg)
     theta = math.radians(angle)
-    rhs_fn = _generated().symmetric_reduced_rhs()
-    lever_fn = _generated().chord_lever_arm()
-    circular = float(_generated().circular_load_coefficient()(theta))
+    rhs_fn = generated_mechanics.symmetric_reduced_rhs()
+    lever_fn = generated_mechanics.chord_lever_arm()
+    circular = float(generated_mechanics.circular_load_coefficient()(theta))
     start = time.perf_counter()
 
     def rhs(s, y, p):
@@ -117,7 +112,7 @@ def trial_shape_load(shape, generator, arc_angle_deg=180.0, amplitudes=(0.02, 0.
 
     angle = float(arc_angle_deg)
     theta = math.radians(angle)
-    gen = _generated()
+    gen = generated_mechanics
     ct = gen.crease_curvature_torsion()
     density = gen.crease_energy_density()
     chord = 2.0 * math.sin(theta / 2.0)
@@ -187,7 +182,7 @@ def _linearised_matrices(theta, points):
     first[:, 0] = 1.0
     zeta_k = -sin[:, None] * first + cos_kernel
     zeta_prime_k = np.eye(points) - cos[:, None] * first - sin_kernel
-    density = _generated().second_order_shortening_density()
+    density = generated_mechanics.second_order_shortening_density()
     row = ca.DM(s).T
 
     def coefficient(shape, z, zp):

@@ -21,16 +21,16 @@ import numpy as np
 
 from symfold.mechanics.continuation import Continuation, ContinuationResult, ParametricNLP
 from symfold import validate
+from symfold.generated import mechanics as generated_mechanics
 from symfold.errors import GeometryError, SolverError, SpecError
 from symfold.results import SolverInfo
 
 PATH_MODES = ("overlaid", "symmetric")
-# The branches (σL, δL, σR, δR) of the two modes, chosen by the modes' definitions (Sec. 2.4) with
-# the left flank's κn equal to the NLP's κn: overlaid D_R = D_L (κn,R = −κn,L), symmetric
-# D_R − r = (I − 2 b⊗b)(D_L − r) (κn,R = κn,L); tests/test_path.py checks both properties on the
-# folded flanks. The caption of the paper's Fig. 3 prints the two lists the other way round
-# (derivations/ERRATA.md, Geometry 1).
-MODE_BRANCHES = {"overlaid": (+1, -1, -1, -1), "symmetric": (+1, -1, +1, +1)}
+#: The branch (σL, δL, σR, δR) of each mode whose left flank has σL = +1, so that its κn = σL κ sin α
+#: is the NLP's κn: from the derived table of the modes (generated/mechanics.py; Sec. 2.4, ERRATA
+#: Geometry 1); tests/test_path.py checks D_R = D_L (overlaid) and the mirror relation (symmetric).
+MODE_BRANCHES = {mode: next(b for b in branches if b[0] == 1)
+                 for mode, branches in generated_mechanics.DEGENERATE_MODE_BRANCHES.items()}
 DEFAULT_PANEL_WIDTH = 1.0 / 3.0  # ω κg of the paper's specimen (Sec. 3.2)
 DEFAULT_NODES = 12  # mesh intervals: c converges at order 6, ~1e-7 relative at 10 intervals (docs/path.md)
 

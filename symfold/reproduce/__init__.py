@@ -17,6 +17,16 @@ from symfold.errors import SpecError
 SECTIONS = ("geometry", "buckling", "path", "bistrip")
 
 
+def paper_values(section: str) -> dict:
+    """The paper's printed values for one section, quoted in docs/paper_values.json (never typed into the
+    library); empty when the file is not there (an installed wheel without the docs)."""
+    path = Path(__file__).resolve().parents[2] / "docs" / "paper_values.json"
+    try:
+        return dict(json.loads(path.read_text())[section])
+    except (OSError, KeyError, ValueError, TypeError):
+        return {}
+
+
 def section_module(name: str):
     """The module of one section (imported on first use)."""
     if name not in SECTIONS:

@@ -5,22 +5,13 @@ import json
 from pathlib import Path
 
 from symfold.atomic import write_atomically
+from symfold.reproduce import paper_values
 from symfold.mechanics.plots import plot_shapes
 
 NAME = "buckling"
 
 
 SWEEP_NODES = 32
-
-
-def paper_values() -> dict:
-    """The paper's printed load coefficients, quoted in docs/paper_values.json (never in the library)."""
-    path = Path(__file__).resolve().parents[2] / "docs" / "paper_values.json"
-    try:
-        data = json.loads(path.read_text())["buckling"]
-        return {mode: float(data[mode]) for mode in ("overlaid", "symmetric", "circular")}
-    except (OSError, KeyError, ValueError):
-        return {}
 
 
 def _overlaid_upper_bound(result) -> float:
@@ -92,7 +83,8 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
             "error_estimate_vs_arc_angle": {m: [e for _, e in v] for m, v in table.items()}}
     write_atomically(folder / "buckling.json", lambda p: p.write_text(json.dumps(data, indent=2) + "\n"))
 
-    paper = paper_values()
+    quoted = paper_values("buckling")
+    paper = {mode: float(quoted[mode]) for mode in buckling.MODES if mode in quoted}
     lines = ["Critical load P = c π D ω κg² of the semicircular two-arc origami (collocation + IPOPT, "
              "24 intervals of degree 3, Gauss–Legendre; shortening 10⁻³/κg extrapolated to 0):", "",
              "| mode | c (symfold) | est. error | paper | difference |", "|---|---|---|---|---|"]

@@ -5,6 +5,7 @@ import math
 from pathlib import Path
 
 from symfold.geometry.pipeline import degenerate_mode, fold_spec
+from symfold.reproduce import paper_values
 
 NAME = "geometry"
 
@@ -94,8 +95,9 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     steps.update()
     steps.close()
 
-    paper_symmetric = {(1, -1, -1, -1), (-1, 1, 1, 1)}
-    paper_overlaid = {(1, -1, 1, 1), (-1, 1, -1, -1)}
+    caption = paper_values("geometry").get("fig3_caption", {})
+    paper_symmetric = {tuple(b) for b in caption.get("symmetric", ())}
+    paper_overlaid = {tuple(b) for b in caption.get("overlaid", ())}
 
     def signs(name):
         s = degenerate[name].report["signs"]
