@@ -21,8 +21,8 @@ import argparse
 import json
 
 import numpy as np
-
 from bench_bistrip import timed  # this folder is on sys.path when the script is run
+
 from symfold import bistrip
 from symfold.errors import SymfoldError
 

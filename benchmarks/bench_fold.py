@@ -16,8 +16,8 @@ import time
 
 import numpy as np
 
-from symfold.geometry import curves, fold
 from symfold.geometry import crease as crease_module
+from symfold.geometry import curves, fold
 
 STATIONS = 400
 POINTS = 40
@@ -29,7 +29,8 @@ def case_arcs():
     left, right = curves.Arc(0.8, length), curves.Arc(-0.6, length)
     crease = crease_module.crease_from_curvature_torsion(lambda s: 1.5 + 0.3 * np.sin(s), lambda s: 0.3 + 0.2 * s,
                                                   length, stations=STATIONS)
-    return "arcs + offsets (closed-form rays)", crease, (left, curves.Offset(left, 0.3), right, curves.Offset(right, -0.3))
+    return "arcs + offsets (closed-form rays)", crease, (left, curves.Offset(left, 0.3), right, curves.Offset(right,
+                                                                                                              -0.3))
 
 
 def case_sampled():
@@ -77,7 +78,8 @@ def breakdown(crease, strips, repeats):
     domains = [fold.admissible_domain(crease, sides[k[0]], outers[k[0]], d[2], v, interface=interfaces[k[0]])
                for k, v, d in zip(keys, values, directions)]
     parts = {
-        "interface evaluation (κg, κg', R, T; 2 sides)": lambda: [fold.side_data(crease, interfaces[s], s) for s in fold.SIDES],
+        "interface evaluation (κg, κg', R, T; 2 sides)": lambda: [fold.side_data(crease, interfaces[s],
+                                                                                 s) for s in fold.SIDES],
         "generated-function evaluation (4 flanks, 1 call)": lambda: fold.station_geometry_batch(crease, batch_args),
         "generators g, normals, Rot(±β)T (4 flanks)": lambda: [fold.flank_directions(crease, sides[k[0]], v, k[1])
                                                            for k, v in zip(keys, values)],
@@ -110,7 +112,8 @@ def main():
             print(f"{name:52s} {ms:9.2f} {ms / total:7.1%}")
         print(f"{'sum of parts':52s} {sum(parts.values()):9.2f}")
         print(f"{'fold_all: all four configurations':52s} {total:9.2f}   target {TARGET_MS:.0f} ms: "
-              f"{'met' if total < TARGET_MS else 'MISSED'} (ratio {total / TARGET_MS:.2f}; fastest run {fastest:.2f} ms)")
+              f"{'met' if total < TARGET_MS else 'MISSED'} (ratio {total / TARGET_MS:.2f}; "
+              f"fastest run {fastest:.2f} ms)")
         print(f"{'4 x fold (one configuration at a time)':52s} {naive:9.2f}   ratio to fold_all {naive / total:.2f}\n")
 
 

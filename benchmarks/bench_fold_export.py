@@ -13,8 +13,8 @@ import time
 from pathlib import Path
 
 from symfold.geometry import export
-from symfold.geometry.pipeline import fold_spec, write_results
 from symfold.geometry.fold import fold_all
+from symfold.geometry.pipeline import fold_spec, write_results
 from symfold.geometry.spec import load_spec
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"

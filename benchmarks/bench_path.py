@@ -61,7 +61,8 @@ def run(nodes: int, steps: int, max_shortening: float):
         geometry_begin = time.perf_counter()
         for point in reference.points[:: max(1, len(reference.points) // 10)]:
             admissibility(_crease_shape(nlp, point.w), mode, 180.0)
-        per_fold = (time.perf_counter() - geometry_begin) / len(reference.points[:: max(1, len(reference.points) // 10)])
+        per_fold = (time.perf_counter() - geometry_begin) / len(reference.points[:: max(1,
+                                                                                        len(reference.points) // 10)])
         rows[-1]["fold_check_s"] = per_fold
     return rows
 
@@ -91,7 +92,8 @@ def main():
     newton = sum(r["wall"] for r in rows if r["variant"].startswith("newton"))
     baseline = sum(cold.values())
     print(f"total for both modes: warm IPOPT {default:.2f} s, Newton {newton:.2f} s, cold IPOPT {baseline:.2f} s "
-          f"(target < 10 s); speed-up over cold: {baseline / default:.1f}x (IPOPT warm), {baseline / newton:.1f}x (Newton)")
+          f"(target < 10 s); speed-up over cold: {baseline / default:.1f}x (IPOPT warm), "
+          f"{baseline / newton:.1f}x (Newton)")
 
 
 if __name__ == "__main__":

@@ -29,9 +29,9 @@ import tempfile
 
 import casadi as ca
 import numpy as np
+from bench_fold_export import timed as median_time  # warm-up, then the median; this folder is on sys.path
 from scipy.sparse.linalg import splu
 
-from bench_fold_export import timed as median_time  # warm-up, then the median; this folder is on sys.path
 from symfold import bistrip
 from symfold.bistrip import transcription
 

@@ -12,7 +12,8 @@ class Domain:
     """Where a function's inputs make sense, for sampling test points (the generated-code contract test).
 
     Each input symbol is drawn uniformly from ``ranges[symbol]`` (default ``DEFAULT_RANGE``) or from
-    ``choices[symbol]`` (symbols declared positive: ``POSITIVE_RANGE``); a point is kept when every relation in ``conditions`` holds.
+    ``choices[symbol]`` (symbols declared positive: ``POSITIVE_RANGE``); a point is kept when every
+    relation in ``conditions`` holds.
     """
 
     ranges: dict = field(default_factory=dict)

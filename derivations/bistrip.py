@@ -22,7 +22,7 @@ Derivation steps (each a module-level function, checked in tests/test_bistrip_de
 """
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 
 import sympy as sp
 
@@ -168,7 +168,7 @@ def crease_moment_projection():
 
 
 # --- 5. the constraint kappa cos(alpha_i) = kappa_gi ----------------------------------------
-@lru_cache(maxsize=None)
+@cache
 def constraint_derivatives():
     """alpha_i' and alpha_i'' from d/ds and d2/ds2 of kappa cos(alpha_i) - kappa_gi = 0."""
     out = {}
@@ -202,7 +202,7 @@ def alpha_of(kappa_value, geodesic_curvature):
 UNKNOWNS = (curvature_pp, torsion_p, m12_p, m22_p)
 
 
-@lru_cache(maxsize=None)
+@cache
 def balance_equations():
     """The four equations linear in (kappa'', tau', m12', m22'), in alpha symbols."""
     m1, m2 = local_moments()
@@ -215,7 +215,7 @@ def balance_equations():
     return equations
 
 
-@lru_cache(maxsize=None)
+@cache
 def highest_derivatives():
     """Solve the linear system for (kappa'', tau', m12', m22') (eq:momentequilibrium, derived).
 
@@ -248,7 +248,7 @@ def force_derivatives():
     return [solved[N1p], solved[N2p], solved[N3p]]
 
 
-@lru_cache(maxsize=None)
+@cache
 def alpha_substitution():
     """alpha_i, alpha_i' as functions of the state and the geodesic curvatures."""
     d = constraint_derivatives()
@@ -265,7 +265,7 @@ def _eliminate_alpha(expr):
     return expr.subs({alpha1: sub[alpha1], alpha2: sub[alpha2]})
 
 
-@lru_cache(maxsize=None)
+@cache
 def right_hand_side_in_alpha():
     """x' for x = (kappa, kappa', tau, m12, m22, N1, N2, N3), still in alpha_i, alpha_i' symbols."""
     solved, _, _, _ = highest_derivatives()
@@ -273,13 +273,13 @@ def right_hand_side_in_alpha():
                       solved[m22_p], *force_derivatives()])
 
 
-@lru_cache(maxsize=None)
+@cache
 def right_hand_side():
     """x' as a function of the state, parameters and geodesic curvatures (eq:bvp)."""
     return right_hand_side_in_alpha().applyfunc(_eliminate_alpha)
 
 
-@lru_cache(maxsize=None)
+@cache
 def global_moment():
     """(M1, M2, M3) as functions of the state (eq:globalmoment), for the end conditions."""
     return global_moment_components().applyfunc(_eliminate_alpha)

@@ -85,7 +85,7 @@ def _functions_of_arclength():
 
 
 # ---------------------------------------------------------------- step 2: developability
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def developability_condition():
     """(t × g)·g' in the Frenet frame, with l_i, κ, τ functions of arclength (eq:developability)."""
     s, kappa, tau, ls = _functions_of_arclength()
@@ -101,7 +101,7 @@ def frenet_to_symbols(expr, s, kappa, tau, extra=()):
 
 
 # ---------------------------------------------------------------- steps 3–4: generator coefficients
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def derived_generator():
     """Solve developability + intrinsic-crease normal + unit norm for (l1, l2, l3) (eq:l1l2l3).
 
@@ -142,7 +142,8 @@ def derived_generator():
     root = sp.Symbol("generator_root_value", positive=True)
     root_value = generator_root(curvature, torsion, alpha, alpha_prime, sigma)
     candidate = curvature * sp.sin(alpha) / root
-    assert sp.simplify(reduce_signs(sp.expand(rho_squared_value * root_value**2)) - (curvature * sp.sin(alpha)) ** 2) == 0
+    product = reduce_signs(sp.expand(rho_squared_value * root_value**2))
+    assert sp.simplify(product - (curvature * sp.sin(alpha)) ** 2) == 0
     ls = tuple(reduce_signs(sp.expand(expr.subs(rho_sym, candidate))) for expr in (l1_of, l2_of, l3_of))
     normal = intrinsic_normal.subs(replacements)
     return {"l": ls, "rho": candidate, "normal": normal, "root": root, "root_value": root_value}
@@ -159,7 +160,7 @@ def generator_root(curvature_, torsion_, alpha_, alpha_prime_, sigma_):
     return sp.sqrt((torsion_ - sigma_ * alpha_prime_) ** 2 + curvature_**2 * sp.sin(alpha_) ** 2)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def sign_rule():
     """δ as a function of (σ, ω) from matching the derived generator to the printed family (eq:sign)."""
     data = derived_generator()
@@ -169,7 +170,7 @@ def sign_rule():
     return reduce_signs(sp.expand(solutions[0]))  # −σω
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _generator_in_sigma_delta():
     """Derived (l1, l2, l3) with the orientation written through the branch: ω = −σδ (W kept as a symbol)."""
     omega_of_branch = reduce_signs(sp.solve(sp.Eq(delta, sign_rule()), orientation)[0])
@@ -196,7 +197,7 @@ def generator_coefficients(curvature_, torsion_, alpha_, alpha_prime_, sigma_, d
     return tuple(_substitute(_with_root(expr), mapping) for expr in ls)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _cot_beta():
     ls, omega = _generator_in_sigma_delta()
     rho = derived_generator()["rho"].xreplace({orientation: omega})
@@ -210,7 +211,7 @@ def generator_cot_beta(curvature_, torsion_, alpha_, alpha_prime_, sigma_, delta
     return _substitute(_cot_beta(), mapping)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _beta_expression():
     """β = arccos(l1) written as atan2(sin β, cos β) with sin β = sqrt(l2² + l3²) ≥ 0 (eq:beta)."""
     ls, omega = _generator_in_sigma_delta()
@@ -227,7 +228,7 @@ def generator_angle(curvature_, torsion_, alpha_, alpha_prime_, sigma_, delta_):
     return _substitute(_beta_expression(), mapping)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _normal_curvature():
     normal = derived_generator()["normal"]
     return sp.simplify(curvature * normal.dot(NORMAL))
@@ -279,7 +280,7 @@ def _station_functions():
     return s, kappa, tau, kappa_g, replacements
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _alpha_derivatives():
     """(α', α'') in station symbols, by differentiating α(s) = arccos(κg(s)/κ(s))."""
     s, kappa, tau, kappa_g, replacements = _station_functions()
@@ -289,7 +290,7 @@ def _alpha_derivatives():
     return sp.simplify(first.subs(replacements)), second.subs(replacements)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _beta_prime():
     """β' = d/ds β(s) with β from eq:beta along the crease, in station symbols."""
     s, kappa, tau, kappa_g, replacements = _station_functions()
@@ -310,7 +311,7 @@ def rotation(angle_cos, angle_sin):
 QUARTER_TURN = sp.Matrix([[0, -1], [1, 0]])  # Q = −e1⊗e2 + e2⊗e1, R' = Q R
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def derived_threshold():
     """Envelope of the flat generators R(s) + u Rot(ωβ(s)) T(s): u = ũ (eq:intersection, eq:threshold).
 
@@ -355,7 +356,7 @@ def crossing_threshold(geodesic_curvature_, beta_, beta_prime_, orientation_):
 
 
 # ---------------------------------------------------------------- per-station expressions for codegen
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def station_expressions():
     """Everything fold.py needs at one station, in the named station symbols (eq:alpha … eq:threshold)."""
     a = alpha_of(curvature, geodesic_curvature)
@@ -410,14 +411,16 @@ def functions() -> list[SymbolicFunction]:
             name="flank_generator",
             inputs=GENERATOR_INPUTS,
             outputs=tuple((name, values[name]) for name in GENERATOR_OUTPUTS),
-            doc="α, α', generator coefficients l1 l2 l3, β, cot β, κn of a flank at one station (eq:alpha, eq:l1l2l3, eq:beta).",
+            doc="α, α', generator coefficients l1 l2 l3, β, cot β, κn of a flank at one station "
+                "(eq:alpha, eq:l1l2l3, eq:beta).",
             domain=STATION_DOMAIN,
         ),
         SymbolicFunction(
             name="flank_station_geometry",
             inputs=STATION_INPUTS,
             outputs=tuple((name, values[name]) for name in STATION_OUTPUTS),
-            doc="flank_generator plus β', ωκg + β' and the crossing threshold ũ at one station (eq:beta, eq:threshold).",
+            doc="flank_generator plus β', ωκg + β' and the crossing threshold ũ at one station "
+                "(eq:beta, eq:threshold).",
             domain=STATION_DOMAIN,
         ),
     ]

@@ -1,4 +1,4 @@
-"""Mechanics of the degenerate curved-crease origami: Sadowsky energy, Euler–Lagrange equations, buckling (Section 3, Appendix A).
+"""Mechanics of the degenerate curved-crease origami: Sadowsky energy, Euler–Lagrange equations, buckling (Section 3).
 
 Derivation chain (each step is a module-level function, checked in tests/test_mechanics_derivation.py):
 
@@ -90,7 +90,7 @@ def _is_zero(expr, samples=4):
     return True
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def degenerate_mode_table():
     """{mode: every branch (σL, δL, σR, δR) of that mode}: overlaid ⇔ g_R = g_L (one surface, N_R = −N_L);
     symmetric ⇔ g_R is the mirror image of g_L in the osculating plane (τ = 0) (Section 2.4)."""
@@ -119,7 +119,7 @@ def mode_branches():
 
 
 # ---------------------------------------------------------------- step 2: Sadowsky energy
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def sadowsky_density(mode):
     """ε = Σ± ½ D ω (1 + t±²)² κn±² in (κ, κ', τ, κg) for the given mode (Section 3.1)."""
     left_branch, right_branch = mode_branches()[mode]
@@ -144,7 +144,7 @@ def curvature_of_normal_curvature(kn=normal_curvature, kg=geodesic_curvature):
     return sp.sqrt(kg**2 + kn**2)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def regular_form():
     """Left-flank t in (κn, κn', τ), the torsion it implies, and ε in (κn, t) (regular unknowns)."""
     kn = normal_curvature_positive
@@ -182,7 +182,7 @@ def _to_station(expr, s, kappa, tau):
     return expr
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def fg(mode):
     """f = ∂κ ε − (∂κ′ ε)′ and g = ∂τ ε (eq:eFG) in station symbols, for the mode's ε."""
     eps = sadowsky_density(mode)
@@ -214,7 +214,7 @@ def _euler_operator(integrand, u, s, order):
     return sp.expand(euler), sp.expand(boundary)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def variation():
     """First variation of E = ∫ ε(κ, κ', τ) ds over inextensible δr = a t + (a'/κ) n + c b (Appendix A).
 
@@ -267,7 +267,7 @@ def printed_euler_lagrange():
     return sp.expand(f_gc), sp.expand(g_gc)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def natural_boundary_conditions():
     """Coefficients of the free end data (δr'' and δr' components) in the boundary form at pinned
     ends δr = 0 (a = a' = c = 0), and the conditions they impose (eq:eBC)."""
@@ -286,7 +286,7 @@ def natural_boundary_conditions():
     return {"data": data, "coefficients": coefficients, "remainder": remainder}
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def end_force():
     """Internal force (t, n, b components): the boundary form evaluated on a rigid translation δr = e,
     e' = 0 (Noether), i.e. a = e·t, c = e·b with every derivative reduced by the Frenet formulas."""
@@ -323,7 +323,7 @@ def _small_fields():
     return s, k, t
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def small_deformation_fg(mode):
     """Leading orders of f (A⁰) and g (A¹) for κn = A k(s), t = O(1), A → 0 (eq:efg_simple, eq:efg_simple2)."""
     s, k, t = _small_fields()
@@ -363,7 +363,7 @@ def printed_small_fg(mode):
     return sp.expand(f), sp.expand(g)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def small_deformation_euler_lagrange():
     """Leading orders of f_gc (A⁰) and g_gc (A¹) with f = F = O(1), g = A G, τ = A w, κ² = κg² + A²k² (eq:EL_simple)."""
     v = variation()
@@ -397,7 +397,7 @@ def chord_lever_arm(s=arclength, theta=arc_angle, kg=geodesic_curvature):
     return expected
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def symmetric_reduced_equation():
     """Reduced symmetric-mode equation (eq:em2_simple, derived): κg f' + f‴/κg = 0 (eq:EL_simple, τ = g = 0)
     with f = 0 at both pinned ends (eq:eBC) gives f = P × lever arm; f is the leading order of eq:efg_simple2."""
@@ -411,7 +411,8 @@ def symmetric_reduced_equation():
     lever = chord_lever_arm()
     ratio = moment / lever
     scale = sp.simplify(ratio.subs(s, theta / (2 * kg)))  # value at the midpoint ...
-    for point in ((sp.Rational(3, 10), sp.Rational(17, 10), sp.Rational(5, 4)), (sp.Rational(9, 10), 3, sp.Rational(2, 3))):
+    for point in ((sp.Rational(3, 10), sp.Rational(17, 10), sp.Rational(5, 4)), (sp.Rational(9, 10), 3, sp.Rational(2,
+                                                                                                                    3))):
         values = {s: point[0], theta: point[1], kg: point[2]}
         assert abs(sp.N((ratio - scale).subs(values).subs({c: 1 for c in constants}), 30)) < 1e-25  # ... everywhere
     # the end force of a planar crease (τ = g = 0, ∂κ'ε = 0 at the end, κ = κg) carrying the moment P × lever
@@ -432,7 +433,7 @@ def symmetric_reduced_equation():
             "equation": residual, "printed": printed, "t": t}
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def second_order_shortening():
     """Small-amplitude kinematics of the crease (κg = 1): κn = A k, τ = A w, κ = sqrt(1 + A²k²).
 
@@ -489,7 +490,7 @@ def _shortening_density_symbols():
     return expr.subs({d["zeta"]: sp.Symbol("zeta", real=True), d["k"]: sp.Symbol("shape", real=True)})
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def circular_crease():
     """κn constant, τ = t = 0: the crease stays a circle of curvature κ; P = lim δE/δy (eq:eP2 remark)."""
     kg, theta, kn = geodesic_curvature, arc_angle, normal_curvature_positive
@@ -509,7 +510,7 @@ def circular_crease():
 
 
 # ---------------------------------------------------------------- kinematics for the solver
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def frenet_kinematics():
     """(r, t, n, b)' = (t, κ n, −κ t + τ b, −τ n) for 12 Cartesian components (eq:frenet)."""
     r = sp.Matrix(sp.symbols("r0:3", real=True))
@@ -524,7 +525,7 @@ def frenet_kinematics():
     return state, rhs
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def symmetric_reduced_rhs():
     """t' of the derived reduced symmetric-mode equation with D ω = κg = 1 and P = c π (eq:em2_simple)."""
     s_, k, t = _small_fields()
@@ -600,7 +601,8 @@ def functions() -> list[SymbolicFunction]:
                     ("normal_curvature_derivative", normal_curvature_derivative),
                     ("generator_cot_beta", generator_cot_beta)),
             outputs=(("curvature", regular["curvature"]), ("torsion", regular["torsion"])),
-            doc="κ = sqrt(κg² + κn²) and the torsion τ = κg κn'/κ² − t κn tied to the generator field (eq:alpha, eq:beta).",
+            doc="κ = sqrt(κg² + κn²) and the torsion τ = κg κn'/κ² − t κn tied to the generator field "
+                "(eq:alpha, eq:beta).",
         ),
         SymbolicFunction(
             name="generator_field_residual",

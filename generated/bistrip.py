@@ -1,7 +1,7 @@
 """Bistrip model: two anisotropic Kirchhoff rods sharing the crease (Appendix B, eq:n&mbalance to eq:momentequilibrium).
 
 Generated from derivations/bistrip.py by `symfold regenerate` — do not edit.
-Derivation sha256: 4e8fefce555e55ebc37c4aebf61a4ede54a5a1bfa339d450764f607c9ac2133c (over derivations/_base.py, derivations/bistrip.py, symfold/codegen.py)
+Derivation sha256: 3aa599e68be031ed730d89c350c80ee9bb5e4d5cd8275eb875e451382082c111 (over derivations/_base.py, derivations/bistrip.py, symfold/codegen.py)
 """
 # fmt: off
 import functools

@@ -1,7 +1,7 @@
 """Geometry of a two-strip curved-crease origami in the Frenet frame of its crease (Section 2).
 
 Generated from derivations/geometry.py by `symfold regenerate` — do not edit.
-Derivation sha256: eb4836b064edaed2722a23ce3c57ce2f619d116f1a47d406f253808f721411e7 (over derivations/_base.py, derivations/geometry.py, symfold/codegen.py)
+Derivation sha256: dcfb1b5303dc09580b0fd55fea24fed61a3d35606a1ef8d2f05b8b814999cfb0 (over derivations/_base.py, derivations/geometry.py, symfold/codegen.py)
 """
 # fmt: off
 import functools

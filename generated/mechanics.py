@@ -1,7 +1,7 @@
-"""Mechanics of the degenerate curved-crease origami: Sadowsky energy, Euler–Lagrange equations, buckling (Section 3, Appendix A).
+"""Mechanics of the degenerate curved-crease origami: Sadowsky energy, Euler–Lagrange equations, buckling (Section 3).
 
 Generated from derivations/mechanics.py by `symfold regenerate` — do not edit.
-Derivation sha256: 011d10a693b81e3231d8bd209476bc42aa13ee1344b1ae611a2273b8589cac68 (over derivations/_base.py, derivations/geometry.py, derivations/mechanics.py, symfold/codegen.py)
+Derivation sha256: 821653362c0885c7e43926982de1e9fddf37f60e148e27fb370674a3a6728525 (over derivations/_base.py, derivations/geometry.py, derivations/mechanics.py, symfold/codegen.py)
 """
 # fmt: off
 import functools

@@ -1,4 +1,10 @@
-"""Helpers for result objects: small frozen dataclasses with ``.to_json()``."""
+"""The result protocol: small frozen dataclasses with ``to_dict()`` and ``to_json()``, solver facts in ``SolverInfo``.
+
+Every result of a symfold computation subclasses :class:`Result`: ``to_dict()`` gives its fields
+(numpy arrays and nested results as they are; fields marked ``serialise=False`` in their metadata,
+such as interpolants or raw NLP vectors, left out) and ``to_json()`` the JSON text of that dict.
+Every solved result carries a :class:`SolverInfo` (status, iterations, wall time, size).
+"""
 from __future__ import annotations
 
 import dataclasses
@@ -31,11 +37,27 @@ def jsonable(value):
 
 
 def to_json(value, indent: int | None = 2) -> str:
+    """JSON text of any result, dict or array (non-finite numbers become null)."""
     return json.dumps(jsonable(value), indent=indent)
 
 
+def internal(**kwargs):
+    """A dataclass field left out of ``to_dict()``/``to_json()`` (interpolants, raw NLP vectors, meshes)."""
+    return dataclasses.field(metadata={"serialise": False}, **kwargs)
+
+
+class Result:
+    """Mixin of every result dataclass: ``to_dict()`` and ``to_json()``."""
+
+    def to_dict(self) -> dict:
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.metadata.get("serialise", True)}
+
+    def to_json(self, indent: int | None = 2) -> str:
+        return to_json(self.to_dict(), indent=indent)
+
+
 @dataclasses.dataclass(frozen=True)
-class SolverInfo:
+class SolverInfo(Result):
     """How a numerical solve went: status, iterations, wall time, size."""
 
     status: str

@@ -188,7 +188,8 @@ def test_auto_falls_back_to_newton_after_an_ipopt_failure():
     k = bistrip.uniform_state_curvature(preset.parameters)
     guess = bistrip.InitialGuess(torsion=-0.5 * k)
     result = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=preset.nodes,
-                                   grading=preset.grading, initial_guess=guess, build_strips=False, method="auto", max_iterations=40)
+                                   grading=preset.grading, initial_guess=guess, build_strips=False, method="auto",
+                                   max_iterations=40)
     attempts = result.solver.extra["attempts"]
     assert [a["method"] for a in attempts] == ["ipopt", "newton"]
     assert attempts[0]["status"] == "Maximum_Iterations_Exceeded"
@@ -311,7 +312,8 @@ def test_s_shapes_are_mesh_converged(number):
     coarse, fine = results
     # the coarse mesh points are every other fine mesh point: compare there, no interpolation
     assert np.allclose(fine.s[::2], coarse.s)
-    difference = max(np.max(np.abs(getattr(coarse, name) - getattr(fine, name)[::2])) for name in ("curvature", "torsion"))
+    difference = max(np.max(np.abs(getattr(coarse, name) - getattr(fine, name)[::2])) for name in ("curvature",
+                                                                                                   "torsion"))
     assert difference < 1e-7  # measured ~1e-9 (degree 5); the order-8 study bounds the coarse error
     assert fine.torsion.min() < 0 < fine.torsion.max()
 

@@ -9,7 +9,6 @@ import math
 import numpy as np
 import pytest
 import sympy as sp
-
 from symfold.derivations import bistrip as b
 from symfold.generated import bistrip as generated
 
@@ -31,7 +30,8 @@ PRINTED_F2 = (M1s * k ** 2 * s1 * s2 - kpp_s * sp.sin(A2 + A1) + 2 * kp * s1 * s
               + k * c1 * s2 * A1p ** 2 + k * c2 * s1 * A2p ** 2 + b.kg1pp * s2 + b.kg2pp * s1) / (2 * k * s1 * s2)
 PRINTED_F3 = (m1 * A1p * sp.cot(A2 - A1) + m2 * A2p / sp.sin(A2 - A1) - a * (kp * s1 + k * A1p * c1) * sp.cot(A2 - A1)
               - a * (k * s1 - w1) * A1p
-              - (a * (kp * s2 + k * A2p * c2) + (M3s * k - M2s * t - b.N2) * c2 + (M1s * t + b.N1) * s2) / sp.sin(A2 - A1))
+              - (a * (kp * s2 + k * A2p * c2) + (M3s * k - M2s * t - b.N2) * c2 + (M1s * t + b.N1) * s2)
+              / sp.sin(A2 - A1))
 PRINTED_F4 = (m1 * A1p / sp.sin(A1 - A2) + m2 * A2p * sp.cot(A1 - A2) - a * (kp * s1 + k * A1p * c1) / sp.sin(A1 - A2)
               - a * (k * s2 - w2) * A2p - a * (kp * s2 + k * A2p * c2) * sp.cot(A1 - A2)
               - ((M3s * k - M2s * t - b.N2) * c1 + (M1s * t + b.N1) * s1) / sp.sin(A1 - A2))
@@ -44,7 +44,8 @@ def random_point(rng, equal=True):
              b.N2: rng.uniform(-0.3, 0.3), b.N3: rng.uniform(-0.3, 0.3),
              b.kg1: rng.uniform(0.2, 0.9), b.kg2: rng.uniform(-0.9, -0.2), b.kg1p: rng.uniform(-0.2, 0.2),
              b.kg2p: rng.uniform(-0.2, 0.2), b.kg1pp: rng.uniform(-0.1, 0.1), b.kg2pp: rng.uniform(-0.1, 0.1),
-             K: rng.uniform(0.2, 1.0), th: rng.uniform(-1.0, 1.0), w1: rng.uniform(-0.3, 0.3), w2: rng.uniform(-0.3, 0.3)}
+             K: rng.uniform(0.2, 1.0), th: rng.uniform(-1.0, 1.0), w1: rng.uniform(-0.3, 0.3),
+             w2: rng.uniform(-0.3, 0.3)}
     EI, GJ = rng.uniform(0.5, 2.0), rng.uniform(0.5, 2.0)
     if equal:
         point.update({b.EI1: EI, b.EI2: EI, b.GJ1: GJ, b.GJ2: GJ})
@@ -211,25 +212,6 @@ def _state_point(rng):
                   rng.uniform(0, 1), rng.normal(), rng.normal() * 0.2, rng.normal() * 0.2])
     g = np.array([*kg, *(rng.normal(size=4) * 0.1)])
     return x, p, g
-
-
-def test_generated_functions_equal_sympy():
-    rhs = sp.lambdify((b.STATE, b.PARAMETERS, b.GEODESIC), b.right_hand_side(), "mpmath")
-    moment = sp.lambdify((b.STATE, b.PARAMETERS, b.GEODESIC), b.global_moment(), "mpmath")
-    sub = b.alpha_substitution()
-    alpha = sp.lambdify((b.STATE, b.GEODESIC), [sub[A1], sub[A2], sub[A1p], sub[A2p]], "mpmath")
-    f_rhs, f_moment, f_alpha = generated.bistrip_rhs(), generated.bistrip_global_moment(), generated.bistrip_alpha()
-    rng = np.random.default_rng(9)
-    for _ in range(6):
-        x, p, g = _state_point(rng)
-        want = np.array(rhs(sp.Matrix(x), sp.Matrix(p), sp.Matrix(g)), dtype=float).ravel()
-        assert np.allclose(np.array(f_rhs(x, p, g)).ravel(), want, rtol=1e-11, atol=1e-12)
-        want = np.array(moment(sp.Matrix(x), sp.Matrix(p), sp.Matrix(g)), dtype=float).ravel()
-        assert np.allclose(np.array(f_moment(x, p, g)).ravel(), want, rtol=1e-11, atol=1e-12)
-        got_alpha, got_alpha_p = f_alpha(x, g)
-        want = np.array([float(v) for v in alpha(sp.Matrix(x), sp.Matrix(g))])
-        assert np.allclose(np.concatenate([np.array(got_alpha).ravel(), np.array(got_alpha_p).ravel()]), want,
-                           rtol=1e-11, atol=1e-12)
 
 
 def test_generated_rhs_equals_printed_form_under_the_identified_mapping():

@@ -6,9 +6,9 @@ import casadi as ca
 import numpy as np
 import pytest
 
+from symfold.errors import SolverError, SpecError
 from symfold.mechanics import buckling
 from symfold.mechanics.buckling_reference import solve_reduced_symmetric
-from symfold.errors import SolverError, SpecError
 
 
 def closed_form_circular(theta_deg):

@@ -20,7 +20,8 @@ def solve_oscillator(mesh: Mesh) -> float:
     return float(np.max(np.abs(x - np.sin(mesh.nodes))))
 
 
-@pytest.mark.parametrize("scheme, degree, order", [("legendre", 2, 4), ("legendre", 3, 6), ("radau", 2, 3), ("radau", 3, 5)])
+@pytest.mark.parametrize("scheme, degree, order", [("legendre", 2, 4), ("legendre", 3, 6), ("radau", 2, 3), ("radau",
+                                                                                                             3, 5)])
 def test_observed_order(scheme, degree, order):
     errors = [solve_oscillator(Mesh(n, degree, scheme, length=3.0)) for n in (8, 16, 32)]
     observed = np.log2(errors[-2] / errors[-1])
@@ -48,7 +49,8 @@ def test_graded_mesh_keeps_the_order_and_clusters_points_at_the_ends():
     graded = [Mesh(n, 3, "legendre", length=3.0, grading=0.7) for n in (8, 16, 32)]
     assert np.allclose(graded[1].nodes[::2], graded[0].nodes)
     widths = graded[0].widths
-    assert widths.sum() == pytest.approx(3.0) and widths[0] < widths[len(widths) // 2] and widths[0] == pytest.approx(widths[-1])
+    assert widths.sum() == pytest.approx(3.0) and widths[0] < widths[len(widths) // 2]
+    assert widths[0] == pytest.approx(widths[-1])
     errors = [solve_oscillator(mesh) for mesh in graded]
     assert abs(np.log2(errors[-2] / errors[-1]) - 6) < 0.3, errors
     mesh = graded[0]
@@ -58,6 +60,6 @@ def test_graded_mesh_keeps_the_order_and_clusters_points_at_the_ends():
     stations = np.linspace(0, 3.0, 37)
     assert np.allclose(mesh.interpolate(cubic(mesh.nodes), cubic(s), stations)[0], cubic(stations), atol=1e-12)
     with pytest.raises(ValueError, match="graded"):
-        mesh.h
+        _ = mesh.h
     with pytest.raises(ValueError, match="grading"):
         Mesh(8, 3, grading=1.0)

@@ -13,10 +13,10 @@ import pytest
 from scipy.optimize import brentq
 from scipy.special import ellipe, ellipk
 
-from symfold.mechanics.collocation import Mesh
-from symfold.mechanics import stability
-from symfold.mechanics.continuation import Continuation, ParametricNLP, detect_special_points
 from symfold.errors import SpecError
+from symfold.mechanics import stability
+from symfold.mechanics.collocation import Mesh
+from symfold.mechanics.continuation import Continuation, ParametricNLP, detect_special_points
 
 
 def elastica_problem(intervals, degree=3, scheme="legendre"):

@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
+from symfold.errors import GeometryError
 from symfold.geometry.crease import crease_from_curvature_torsion, crease_from_points
 from symfold.geometry.curves import Arc, Offset, PlanarCurve, Sampled, Segment
-from symfold.errors import GeometryError
 
 RNG = np.random.default_rng(20261213)
 
@@ -102,7 +102,7 @@ def _parabola_arclength(x):
 def _parabola_closed_form(s_values, x0=-1.0):
     """Point, curvature and dκ/ds of y = x²/2 at arclength s from x0."""
     arclength = _parabola_arclength
-    xs = np.array([brentq(lambda x: arclength(x) - arclength(x0) - s, x0 - 1, 10, xtol=1e-15)
+    xs = np.array([brentq(lambda x, s=s: arclength(x) - arclength(x0) - s, x0 - 1, 10, xtol=1e-15)
                    for s in s_values])
     return np.c_[xs, xs ** 2 / 2], (1 + xs ** 2) ** -1.5, -3 * xs / (1 + xs ** 2) ** 3
 
@@ -179,7 +179,8 @@ def _circle_line(origins, directions, centre, radius):
         rel = o - centre
         a, b, c = d @ d, d @ rel, rel @ rel - radius ** 2
         disc = b * b - a * c
-        roots = sorted(r for r in ((-b - math.sqrt(disc)) / a, (-b + math.sqrt(disc)) / a) if r > 0) if disc >= 0 else []
+        roots = sorted(r for r in ((-b - math.sqrt(disc)) / a,
+                                   (-b + math.sqrt(disc)) / a) if r > 0) if disc >= 0 else []
         out.append(roots[0] if roots else np.nan)
     return np.array(out)
 

@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from symfold.geometry import curves, fold
 from symfold.geometry import crease as crease_module
+from symfold.geometry import curves, fold
 
 GEODESIC_CURVATURE = 0.8
 LENGTH = 2.0

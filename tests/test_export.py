@@ -9,8 +9,8 @@ import pytest
 
 from symfold.geometry import export
 from symfold.geometry.pipeline import fold_spec
-from symfold.reproduce.geometry import degenerate_case_spec, general_case_spec, isometry_study
 from symfold.geometry.spec import parse_spec
+from symfold.reproduce.geometry import degenerate_case_spec, general_case_spec, isometry_study
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 

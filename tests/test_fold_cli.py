@@ -5,8 +5,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from symfold.geometry import export
 from symfold.cli import main
+from symfold.geometry import export
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 FILES = ("folded.obj", "flat.obj", "flat.svg", "folded.fold", "report.json")

@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from symfold.geometry import curves, fold
-from symfold.geometry import crease as crease_module
 from symfold.errors import GeometryError, SpecError
+from symfold.geometry import crease as crease_module
+from symfold.geometry import curves, fold
 
 LENGTH = 2.0
 POINTS_PER_GENERATOR = 12
@@ -175,7 +175,8 @@ def test_crossing_threshold_cuts_wide_strips():
     interface = curves.Arc(0.9, 2.0)
     outer = curves.Offset(interface, 0.95)
     right = curves.Arc(-0.2, 2.0)
-    crease = crease_module.crease_from_curvature_torsion(lambda s: 1.2 + 0.5 * s, lambda s: 0.8 - 0.9 * s, 2.0, stations=200)
+    crease = crease_module.crease_from_curvature_torsion(lambda s: 1.2 + 0.5 * s, lambda s: 0.8 - 0.9 * s, 2.0,
+                                                         stations=200)
     cut_somewhere = False
     for sigma, delta in fold.admissible_branch_signs("left"):
         flank = fold.fold_flank(crease, interface, outer, "left", sigma, delta, points_per_generator=10)
@@ -189,9 +190,10 @@ def test_crossing_threshold_cuts_wide_strips():
             assert flank.report["area_fraction_kept"] < 1.0
             # the flat map R + u Rot(β)T folds over beyond ũ: its Jacobian sin β − u(κg + β') changes sign
             i = int(np.flatnonzero(crossing)[0])
-            jacobian = np.sin(flank.beta[i]) - flank.generator_length[i] * (flank.geodesic_curvature[i] + flank.beta_prime[i])
+            rate = flank.geodesic_curvature[i] + flank.beta_prime[i]
+            jacobian = np.sin(flank.beta[i]) - flank.generator_length[i] * rate
             assert jacobian < 0
-            assert np.sin(flank.beta[i]) - flank.length_used[i] * (flank.geodesic_curvature[i] + flank.beta_prime[i]) >= -1e-9
+            assert np.sin(flank.beta[i]) - flank.length_used[i] * rate >= -1e-9
     assert cut_somewhere
     del right
 
@@ -256,7 +258,8 @@ def test_generators_recrossing_a_strongly_curved_interface_stop_on_it():
     """A generator can leave the strip through its own interface again (a tightly curved arc): cut there."""
     interface = curves.Arc(0.9, 2.0)
     outer = curves.Offset(interface, 0.95)
-    crease = crease_module.crease_from_curvature_torsion(lambda s: 1.2 + 0.5 * s, lambda s: 0.8 - 0.9 * s, 2.0, stations=200)
+    crease = crease_module.crease_from_curvature_torsion(lambda s: 1.2 + 0.5 * s, lambda s: 0.8 - 0.9 * s, 2.0,
+                                                         stations=200)
     flank = fold.fold_flank(crease, interface, outer, "left", -1, 1, points_per_generator=6)
     origins = flank.flat_vertices[:, 0]
     exact, _ = interface.intersect_rays(origins + 1e-9 * flank.flat_generator, flank.flat_generator)

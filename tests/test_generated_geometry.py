@@ -1,10 +1,7 @@
-"""Every function of generated/geometry.py equals its SymPy expression at seeded random points."""
+"""Properties of the generated geometry functions beyond the contract test (test_generated_contract.py)."""
 from __future__ import annotations
 
 import numpy as np
-import pytest
-import sympy as sp
-
 from symfold.derivations import geometry as geo
 from symfold.generated import geometry as generated_geometry
 
@@ -15,7 +12,7 @@ BRANCH_SIGNS = ((1, -1), (-1, 1), (1, 1), (-1, -1))
 def random_inputs(symbols, count, rng):
     values = {}
     k = rng.uniform(0.5, 3.0, count)
-    for name, symbol in symbols:
+    for name, _ in symbols:
         if name == "curvature":
             values[name] = k
         elif name == "geodesic_curvature":
@@ -25,31 +22,6 @@ def random_inputs(symbols, count, rng):
         else:
             values[name] = rng.uniform(-1.5, 1.5, count)
     return values
-
-
-@pytest.mark.parametrize("function", geo.functions(), ids=lambda f: f.name)
-def test_generated_function_equals_sympy(function):
-    rng = np.random.default_rng(SEED)
-    compiled = getattr(generated_geometry, function.name)()
-    assert compiled.name_in() == [name for name, _ in function.inputs]
-    assert compiled.name_out() == [name for name, _ in function.outputs]
-    symbols = [symbol for _, symbol in function.inputs]
-    count = 200
-    checked = 0
-    for sigma, delta in BRANCH_SIGNS:
-        values = random_inputs(function.inputs, count, rng)
-        values["sigma"] = np.full(count, float(sigma))
-        values["delta"] = np.full(count, float(delta))
-        args = [values[name] for name, _ in function.inputs]
-        mapped = compiled.map(count)
-        generated = [np.asarray(out.full()).ravel() for out in mapped(*[a[None, :] for a in args])]
-        for (name, expr), got in zip(function.outputs, generated):
-            expected = np.broadcast_to(np.asarray(sp.lambdify(symbols, expr, "numpy")(*args), dtype=float), (count,))
-            finite = np.isfinite(expected)
-            assert np.array_equal(finite, np.isfinite(got)), name
-            assert np.allclose(got[finite], expected[finite], rtol=1e-11, atol=1e-12), name
-            checked += 1
-    assert checked == 4 * len(function.outputs)
 
 
 def test_threshold_is_infinite_exactly_where_generators_cross_outside():

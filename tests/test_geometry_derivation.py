@@ -8,8 +8,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import sympy as sp
-
 from symfold.derivations import geometry as geo
+
 from symfold.geometry.frenet import integrate_frenet
 
 SEED = 20261213
@@ -149,7 +149,8 @@ def test_printed_n0_is_t_cross_g_over_its_norm():
     rng = np.random.default_rng(SEED + 2)
     for values in rng.normal(size=(20, 3)):
         sub = dict(zip((l1, l2, l3), values))
-        assert np.allclose(np.array(derived.subs(sub), dtype=float), np.array(printed_n0(l1, l2, l3).subs(sub), dtype=float))
+        assert np.allclose(np.array(derived.subs(sub), dtype=float), np.array(printed_n0(l1, l2, l3).subs(sub),
+                                                                              dtype=float))
 
 
 @pytest.mark.parametrize("omega", [LEFT, RIGHT])
@@ -219,7 +220,8 @@ def test_beta_and_cot_beta():
             assert np.allclose(evaluate(b, data), evaluate(printed_beta(*args, sig, dl), data), atol=1e-12)
             cot = geo.generator_cot_beta(*args, sig, dl)
             assert np.allclose(evaluate(cot, data), evaluate(l1 / sp.sqrt(l2**2 + l3**2), data), atol=1e-12)
-            assert sp.simplify(cot - dl * (geo.torsion - sig * geo.alpha_prime) / (geo.curvature * sp.sin(geo.alpha))) == 0
+            printed = dl * (geo.torsion - sig * geo.alpha_prime) / (geo.curvature * sp.sin(geo.alpha))
+            assert sp.simplify(cot - printed) == 0
 
 
 def test_normal_curvature_is_signed():

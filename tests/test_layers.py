@@ -11,8 +11,9 @@ ROOT = Path(symfold.__file__).resolve().parents[1]
 
 
 def test_numerics_do_not_import_sympy():
-    modules = [f"symfold.{m.name}" for m in pkgutil.iter_modules(symfold.__path__) if m.name != "codegen"]
-    modules += [f"symfold.cli.commands.{m.name}" for m in pkgutil.iter_modules([str(ROOT / "symfold" / "commands")])]
+    modules = [m.name for m in pkgutil.walk_packages(symfold.__path__, "symfold.")
+               if m.name != "symfold.codegen" and not m.name.startswith("symfold.derivations")]
+    assert {"symfold.bistrip.transcription", "symfold.cli.commands.fold", "symfold.reproduce.path"} <= set(modules)
     modules += [f"symfold.generated.{p.stem}" for p in (ROOT / "generated").glob("*.py")]
     code = ("import importlib, sys\n"
             f"for name in {modules!r}: importlib.import_module(name)\n"
@@ -34,3 +35,35 @@ def test_derivations_import_only_sympy_and_the_standard_library():
                 names = [node.module or ""]
             for name in names:
                 assert name.split(".")[0] not in forbidden, f"{path.name} imports {name}"
+
+
+def test_each_layer_imports_only_the_layers_below():
+    """Foundation < geometry < mechanics < bistrip < reproduce < cli (architecture in README.md)."""
+    order = ["foundation", "geometry", "mechanics", "bistrip", "fem", "reproduce", "cli"]
+
+    def layer(module):
+        parts = module.split(".")
+        return parts[1] if len(parts) >= 2 and parts[1] in order else "foundation"
+
+    for path in (ROOT / "symfold").rglob("*.py"):
+        module = ".".join(path.relative_to(ROOT).with_suffix("").parts).removesuffix(".__init__")
+        own = order.index(layer(module)) if layer(module) in order else 0
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("symfold."):
+                target = node.module
+            elif isinstance(node, ast.Import):
+                target = next((a.name for a in node.names if a.name.startswith("symfold.")), None)
+            else:
+                continue
+            if target is None or target.startswith(("symfold.generated", "symfold.derivations")):
+                continue
+            assert order.index(layer(target)) <= own, f"{module} imports {target} from a layer above it"
+
+
+def test_public_api_resolves_and_import_is_cheap():
+    """Every name in symfold.__all__ resolves; ``import symfold`` alone loads neither CasADi nor SciPy."""
+    for name in symfold.__all__:
+        assert getattr(symfold, name) is not None, name
+    out = subprocess.run([sys.executable, "-c", "import sys, symfold; print(sorted(m for m in ('casadi', 'scipy', "
+                          "'matplotlib', 'sympy') if m in sys.modules))"], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"

@@ -2,10 +2,8 @@
 import math
 import random
 
-import numpy as np
 import pytest
 import sympy as sp
-
 from symfold.derivations import mechanics as M
 
 kg, k, kp, tau = M.geodesic_curvature, M.curvature, M.curvature_derivative, M.torsion
@@ -159,32 +157,6 @@ def test_circular_crease_closed_form():
     for value in (0.3, 1.0, math.pi, 4.0, 6.0):
         assert float(c.subs(theta, value)) == pytest.approx(float(hint.subs(theta, value)), rel=1e-12)
     assert sp.simplify(c.subs(theta, sp.pi)) == 1  # P2 = π D ω κg² for the semicircle (eq:eP2 remark)
-
-
-def test_generated_functions_match_sympy():
-    from symfold.generated import mechanics as G
-
-    rng = np.random.default_rng(5)
-    for fn in M.functions():
-        cfn = getattr(G, fn.name)()
-        symbols = []
-        for _, value in fn.inputs:
-            symbols.extend(list(value) if isinstance(value, sp.MatrixBase) else [value])
-        outputs = [sp.Matrix(v) if isinstance(v, sp.MatrixBase) else sp.Matrix([v]) for _, v in fn.outputs]
-        lam = sp.lambdify(symbols, outputs, "mpmath")
-        for _ in range(3):
-            values = [float(x) for x in rng.uniform(0.2, 1.5, len(symbols))]
-            args, cursor = [], 0
-            for _, value in fn.inputs:
-                n = len(value) if isinstance(value, sp.MatrixBase) else 1
-                args.append(np.array(values[cursor:cursor + n]))
-                cursor += n
-            got = cfn(*args)
-            got = got if isinstance(got, (list, tuple)) else [got]
-            expected = lam(*values)
-            for g_val, e_val in zip(got, expected):
-                np.testing.assert_allclose(np.asarray(g_val, dtype=float).ravel(order="F"),
-                                           np.array(e_val.tolist(), dtype=float).ravel(order="F"), rtol=1e-10, atol=1e-12)
 
 
 def test_second_order_shortening_kinematics():

@@ -10,10 +10,17 @@ import json
 import numpy as np
 import pytest
 
-from symfold.mechanics import buckling
 from symfold.cli import main
-from symfold.mechanics.path import (MODE_BRANCHES, admissibility, build_continuation, energy_check, extrapolate_to_zero,
-                          trace_path, _crease_shape)
+from symfold.mechanics import buckling
+from symfold.mechanics.path import (
+    MODE_BRANCHES,
+    _crease_shape,
+    admissibility,
+    build_continuation,
+    energy_check,
+    extrapolate_to_zero,
+    trace_path,
+)
 
 
 @pytest.fixture(scope="module")

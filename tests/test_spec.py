@@ -6,8 +6,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from symfold.geometry.curves import Arc, Offset, Sampled
 from symfold.errors import GeometryError, SpecError
+from symfold.geometry.curves import Arc, Offset, Sampled
 from symfold.geometry.fold import ALL_BRANCHES
 from symfold.geometry.spec import Expression, load_spec, parse_spec
 

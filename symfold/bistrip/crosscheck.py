@@ -2,14 +2,22 @@
 from __future__ import annotations
 
 import time
-from functools import lru_cache
+from functools import cache, lru_cache
 
 import casadi as ca
 import numpy as np
 
 from symfold.bistrip.guess import InitialGuess
-from symfold.bistrip.model import (CURVATURE, MULTIPLIERS, TORSION, TORSION_ENDS, BistripParameters, BistripResult,
-                                   boundary_residual, rhs)
+from symfold.bistrip.model import (
+    CURVATURE,
+    MULTIPLIERS,
+    TORSION,
+    TORSION_ENDS,
+    BistripParameters,
+    BistripResult,
+    boundary_residual,
+    rhs,
+)
 from symfold.bistrip.transcription import _check_force, assemble_result
 from symfold.errors import SolverError, SpecError
 from symfold.generated import bistrip as generated_bistrip
@@ -19,7 +27,7 @@ from symfold.results import SolverInfo
 # --------------------------------------------------------------------------------------------
 # independent method: scipy solve_bvp on the same generated equations
 # --------------------------------------------------------------------------------------------
-@lru_cache(maxsize=None)
+@cache
 def _rhs_jacobian():
     f = generated_bistrip.bistrip_rhs()
     x, p, g = ca.SX.sym("x", 8), ca.SX.sym("p", 8), ca.SX.sym("g", 6)
@@ -32,7 +40,7 @@ def _mapped_jacobian(count: int):
 
 
 def solve_bistrip_scipy(applied_force, torsion_ends: str = "same", parameters: BistripParameters | None = None,
-                        nodes: int = 40, initial_guess: "InitialGuess | BistripResult | None" = None,
+                        nodes: int = 40, initial_guess: InitialGuess | BistripResult | None = None,
                         tol: float = 1e-8,
                         max_nodes: int = 20000, analytic_jacobian: bool = True, stations=None,
                         build_strips: bool = False) -> BistripResult:

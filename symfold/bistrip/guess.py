@@ -6,8 +6,16 @@ from functools import lru_cache
 
 import numpy as np
 
-from symfold.bistrip.model import (CURVATURE, CURVATURE_DERIVATIVE, FORCE, MULTIPLIERS, TORSION, BistripParameters,
-                                   global_moment, rhs)
+from symfold.bistrip.model import (
+    CURVATURE,
+    CURVATURE_DERIVATIVE,
+    FORCE,
+    MULTIPLIERS,
+    TORSION,
+    BistripParameters,
+    global_moment,
+    rhs,
+)
 from symfold.errors import GeometryError
 
 

@@ -7,16 +7,14 @@ generated functions for numpy and holds the parameter and result types.
 """
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 
 from symfold.errors import SpecError
 from symfold.generated import bistrip as generated_bistrip
-from symfold.results import SolverInfo, to_json
-
+from symfold.results import Result, SolverInfo, internal
 
 #: The state x of eq:bvp, entry by entry as generated/bistrip.py names it; index states through these.
 STATE_NAMES = generated_bistrip.ELEMENTS["state"]
@@ -35,7 +33,7 @@ SUCCESS = ("Solve_Succeeded", "Solved_To_Acceptable_Level", "Feasible_Point_Foun
 
 
 @dataclass(frozen=True)
-class BistripParameters:
+class BistripParameters(Result):
     """Geometry and stiffness of the bistrip (Appendix B); the paper leaves all but EI = GJ = 1 open."""
 
     length: float = 7.9  # about a semicircle of the unloaded crease (κ ≈ 0.398 for these defaults)
@@ -101,12 +99,10 @@ class BistripParameters:
     def minimum_curvature(self) -> float:
         return max(abs(g) for g in self.geodesic_curvatures) + self.curvature_margin
 
-    def to_dict(self):
-        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
 
 
 @dataclass(frozen=True)
-class BistripResult:
+class BistripResult(Result):
     """A solved bistrip: fields at the mesh nodes, the rebuilt crease, the strips' intersection test."""
 
     s: np.ndarray
@@ -125,13 +121,8 @@ class BistripResult:
     parameters: BistripParameters
     solver: SolverInfo
     report: dict = field(default_factory=dict)
-    strips: tuple = ()  # (left, right) vertex arrays (n, m, 3); not serialised
-    interpolant: object = None  # the solver's own dense output: stations -> (8, m); not serialised
-
-    def to_dict(self):
-        out = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)
-               if f.name not in ("strips", "interpolant")}
-        return out
+    strips: tuple = internal(default=())  # (left, right) vertex arrays (n, m, 3)
+    interpolant: object = internal(default=None)  # the solver's own dense output: stations -> (8, m)
 
     def states(self) -> np.ndarray:
         """The state x (8, n) at the stations ``s``, entries in STATE_NAMES order."""
@@ -151,14 +142,11 @@ class BistripResult:
 
         return CubicSpline(self.s, self.states(), axis=1)(stations)
 
-    def to_json(self, indent=2) -> str:
-        return to_json(self, indent=indent)
-
 
 # --------------------------------------------------------------------------------------------
 # numeric wrappers of the generated functions
 # --------------------------------------------------------------------------------------------
-@lru_cache(maxsize=None)
+@cache
 def _mapped(name: str, count: int):
     return getattr(generated_bistrip, name)().map(count)
 

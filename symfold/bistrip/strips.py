@@ -80,15 +80,13 @@ def build_and_test_strips(curve, X, alpha, parameters):
 
 
 def _triangles(vertices):
-    """Triangles of a structured (n, m, 3) grid: two per quad; also the (i, j) index of each quad."""
+    """Triangles of a structured (n, m, 3) grid (``symfold.geometry.fold.grid_triangles``) as vertex
+    coordinates, with the (i, j) index of each triangle's quad."""
+    from symfold.geometry.fold import grid_triangles
+
     n, m, _ = vertices.shape
-    i, j = np.meshgrid(np.arange(n - 1), np.arange(m - 1), indexing="ij")
-    i, j = i.ravel(), j.ravel()
-    a, b, c, d = vertices[i, j], vertices[i + 1, j], vertices[i + 1, j + 1], vertices[i, j + 1]
-    tris = np.concatenate([np.stack([a, b, c], 1), np.stack([a, c, d], 1)])
-    rows = np.concatenate([i, i])
-    cols = np.concatenate([j, j])
-    return tris, rows, cols
+    indices = grid_triangles(n, m)
+    return vertices.reshape(-1, 3)[indices], indices[:, 0] // m, indices[:, 0] % m
 
 
 def _segment_hits_triangle(p0, p1, tri, eps=1e-12):

@@ -21,8 +21,19 @@ import casadi as ca
 import numpy as np
 
 from symfold.bistrip.guess import InitialGuess
-from symfold.bistrip.model import (CURVATURE, CURVATURE_DERIVATIVE, FORCE, MULTIPLIERS, SUCCESS, TORSION,
-                                   TORSION_ENDS, BistripParameters, BistripResult, frame_angles, global_moment)
+from symfold.bistrip.model import (
+    CURVATURE,
+    CURVATURE_DERIVATIVE,
+    FORCE,
+    MULTIPLIERS,
+    SUCCESS,
+    TORSION,
+    TORSION_ENDS,
+    BistripParameters,
+    BistripResult,
+    frame_angles,
+    global_moment,
+)
 from symfold.bistrip.strips import build_and_test_strips, projected_inflections
 from symfold.errors import GeometryError, SolverError, SpecError
 from symfold.generated import bistrip as generated_bistrip
@@ -119,7 +130,8 @@ def _transcription(intervals: int, degree: int, scheme: str, objective_weight: f
     """IPOPT on the collocation NLP (built once per mesh and options; loads and lengths are parameters)."""
     eq = _equations(intervals, degree, scheme, grading)
     # a small regularisation selects the smoothest of nearby solutions (zero weight: pure feasibility)
-    objective = (objective_weight * eq.mesh.integral(eq.F[CURVATURE_DERIVATIVE, :] ** 2 / eq.length ** 2) if objective_weight
+    curvature_slope = eq.F[CURVATURE_DERIVATIVE, :] / eq.length  # κ″ at the collocation points
+    objective = (objective_weight * eq.mesh.integral(curvature_slope ** 2) if objective_weight
                  else ca.SX(0))
     nlp = {"x": eq.w, "p": eq.p, "f": objective, "g": eq.g}
     options = dict(IPOPT_OPTIONS, **{"ipopt.max_iter": int(max_iterations), "ipopt.tol": float(tol),

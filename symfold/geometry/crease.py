@@ -50,7 +50,8 @@ class Crease:
             if value.shape != (n, 3):
                 raise GeometryError(f"{name} must have shape ({n}, 3), got {value.shape}", field=f"crease.{name}")
             object.__setattr__(self, name, value)
-        for name in ("curvature", "curvature_derivative", "torsion", "curvature_second_derivative", "torsion_derivative"):
+        for name in ("curvature", "curvature_derivative", "torsion", "curvature_second_derivative",
+                     "torsion_derivative"):
             value = getattr(self, name)
             if value is None:
                 continue
@@ -66,7 +67,8 @@ class Crease:
                 raise GeometryError(f"{name} is not finite", station=float(s[np.argmax(bad)]), field=f"crease.{name}")
 
     @classmethod
-    def from_frenet(cls, curve, curvature_derivative, curvature_second_derivative=None, torsion_derivative=None) -> "Crease":
+    def from_frenet(cls, curve, curvature_derivative, curvature_second_derivative=None,
+                    torsion_derivative=None) -> Crease:
         """A crease from an integrated :class:`symfold.geometry.frenet.FrenetCurve` and κ' at its stations."""
         return cls(s=curve.s, position=curve.position, tangent=curve.tangent, normal=curve.normal,
                    binormal=curve.binormal, curvature=curve.curvature,
@@ -227,7 +229,8 @@ def crease_from_curvature_torsion(curvature, torsion, length: float, stations: i
         values = np.asarray(values, dtype=float)
         grid = np.linspace(0.0, length, values.size) if arclength is None else np.asarray(arclength, dtype=float)
         if values.ndim != 1 or values.size < 2 or grid.shape != values.shape:
-            raise GeometryError(f"{name} samples must be a 1D array matching the arclength samples", field=f"crease.{name}")
+            raise GeometryError(f"{name} samples must be a 1D array matching the arclength samples",
+                                field=f"crease.{name}")
         if not np.all(np.isfinite(values)):
             bad = int(np.flatnonzero(~np.isfinite(values))[0])
             raise GeometryError(f"{name} is not finite", station=float(grid[bad]), field=f"crease.{name}")

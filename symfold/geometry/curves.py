@@ -169,7 +169,8 @@ class Arc(PlanarCurve):
             raise GeometryError(f"arc length must be positive, got {self.length}", field="length")
 
     def __repr__(self):
-        return f"Arc(curvature={self.kappa:g}, length={self.length:g}, start=({self.start[0]:g}, {self.start[1]:g}), heading={self.heading:g})"
+        return (f"Arc(curvature={self.kappa:g}, length={self.length:g}, start=({self.start[0]:g}, "
+                f"{self.start[1]:g}), heading={self.heading:g})")
 
     def point(self, s):
         s = _as_stations(s)
@@ -237,7 +238,8 @@ class Segment(Arc):
         super().__init__(0.0, length, start, heading)
 
     def __repr__(self):
-        return f"Segment(length={self.length:g}, start=({self.start[0]:g}, {self.start[1]:g}), heading={self.heading:g})"
+        return (f"Segment(length={self.length:g}, start=({self.start[0]:g}, {self.start[1]:g}), "
+                f"heading={self.heading:g})")
 
     def intersect_rays(self, origins, directions):
         """Closed-form ray–segment intersection."""

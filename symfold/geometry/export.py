@@ -282,7 +282,9 @@ def write_flat_svg(origami, path, length_unit: str = "mm", max_generators: int =
         f'<svg xmlns="http://www.w3.org/2000/svg" version="1.1" width="{width:.4f}mm" height="{height:.4f}mm" '
         f'viewBox="0 0 {width:.4f} {height:.4f}">',
         f"<title>{escape('cutting pattern, branch ' + origami.branch.name)}</title>",
-        f"<desc>{escape(f'True scale: 1 user unit = 1 mm (spec length unit: {length_unit}, 1 {length_unit} = {scale:g} mm). Cut along the black outlines; fold along the crease (red: mountain, blue: valley, seen from this side); grey lines are the generators.')}</desc>",
+        "<desc>" + escape(f"True scale: 1 user unit = 1 mm (spec length unit: {length_unit}, 1 {length_unit} = "
+                          f"{scale:g} mm). Cut along the black outlines; fold along the crease (red: mountain, "
+                          "blue: valley, seen from this side); grey lines are the generators.") + "</desc>",
     ]
     for name, grid in (("left", left), ("right", right)):
         n_st, m = grid.shape[:2]
@@ -294,7 +296,7 @@ def write_flat_svg(origami, path, length_unit: str = "mm", max_generators: int =
         for i in range(0, n_st, step):
             lines.append(f'<line x1="{grid[i, 0, 0] - lo[0]:.4f}" y1="{hi[1] - grid[i, 0, 1]:.4f}" '
                          f'x2="{grid[i, -1, 0] - lo[0]:.4f}" y2="{hi[1] - grid[i, -1, 1]:.4f}"/>')
-        parts.append('<g id="%s-generators" stroke="#888888" stroke-width="0.15">' % name + "".join(lines) + "</g>")
+        parts.append(f'<g id="{name}-generators" stroke="#888888" stroke-width="0.15">' + "".join(lines) + "</g>")
         # crease, coloured by mountain / valley
         runs, current, kind_prev = [], [0], None
         for i in range(n - 1):
@@ -314,7 +316,8 @@ def write_flat_svg(origami, path, length_unit: str = "mm", max_generators: int =
         parts.append("</g>")
     bar = 10.0
     parts.append(f'<g id="scale-bar"><line x1="2" y1="{height - 3:.4f}" x2="{2 + bar}" y2="{height - 3:.4f}" '
-                 f'stroke="black" stroke-width="0.4"/><text x="2" y="{height - 4.5:.4f}" font-size="3">10 mm</text></g>')
+                 f'stroke="black" stroke-width="0.4"/>'
+                 f'<text x="2" y="{height - 4.5:.4f}" font-size="3">10 mm</text></g>')
     parts.append(f'<!-- crease fold angles (degrees): min {angles.min() if angles.size else 0:.3f}, '
                  f'max {angles.max() if angles.size else 0:.3f} -->')
     parts.append("</svg>")

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import ast
 import math
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 
@@ -86,7 +86,8 @@ class Expression:
         elif isinstance(node, ast.Call):
             if not isinstance(node.func, ast.Name) or node.func.id not in _FUNCTIONS:
                 name = node.func.id if isinstance(node.func, ast.Name) else ast.unparse(node.func)
-                raise SpecError(self.field, f"function {name!r} is not allowed (allowed: {', '.join(sorted(_FUNCTIONS))})")
+                raise SpecError(self.field,
+                                f"function {name!r} is not allowed (allowed: {', '.join(sorted(_FUNCTIONS))})")
             if node.keywords or len(node.args) != 1:
                 raise SpecError(self.field, f"{node.func.id}() takes exactly one argument")
             self._check(node.args[0])

@@ -55,9 +55,12 @@ class Branch:
             if getattr(self, name) not in (1, -1):
                 raise SpecError(f"branch.{name}", f"must be +1 or -1, got {getattr(self, name)!r}")
         if (self.sigma_left, self.delta_left) not in admissible_branch_signs("left"):
-            raise SpecError("branch", f"left flank needs σL·δL < 0 (eq:sign), got ({self.sigma_left:+d}, {self.delta_left:+d})")
+            raise SpecError("branch",
+                            f"left flank needs σL·δL < 0 (eq:sign), got ({self.sigma_left:+d}, {self.delta_left:+d})")
         if (self.sigma_right, self.delta_right) not in admissible_branch_signs("right"):
-            raise SpecError("branch", f"right flank needs σR·δR > 0 (eq:sign), got ({self.sigma_right:+d}, {self.delta_right:+d})")
+            raise SpecError("branch",
+                            f"right flank needs σR·δR > 0 (eq:sign), got "
+                            f"({self.sigma_right:+d}, {self.delta_right:+d})")
 
     @property
     def name(self) -> str:
@@ -79,7 +82,7 @@ class Branch:
         return (self.sigma_left, self.delta_left, self.sigma_right, self.delta_right)
 
     @classmethod
-    def from_name(cls, name: str) -> "Branch":
+    def from_name(cls, name: str) -> Branch:
         """Parse ``sL+1_dL-1_sR+1_dR+1`` (or ``+1,-1,+1,+1``)."""
         text = name.replace("sL", "").replace("dL", "").replace("sR", "").replace("dR", "").replace("_", ",")
         try:
@@ -90,14 +93,18 @@ class Branch:
             raise SpecError("branch", f"cannot read {name!r} as (σL, δL, σR, δR)")
         return cls(*values)
 
-    def to_json(self):
+    def to_dict(self) -> dict:
         return {"name": self.name, "sigma_left": self.sigma_left, "delta_left": self.delta_left,
                 "sigma_right": self.sigma_right, "delta_right": self.delta_right}
+
+    def to_json(self, indent: int | None = 2) -> str:
+        return to_json(self.to_dict(), indent=indent)
 
 
 #: The four configurations in the order of Fig. 1(b).
 ALL_BRANCHES: tuple[Branch, ...] = tuple(
-    Branch(sl, dl, sr, dr) for (sl, dl) in admissible_branch_signs("left") for (sr, dr) in admissible_branch_signs("right")
+    Branch(sl, dl, sr, dr) for (sl, dl) in admissible_branch_signs("left") for (sr,
+                                                                                dr) in admissible_branch_signs("right")
 )
 
 
@@ -129,15 +136,22 @@ class Flank:
     def triangles(self) -> np.ndarray:
         """(k, 3) vertex indices into ``vertices.reshape(-1, 3)``, wound so the normal is the flank's N
         (counter-clockwise in the reference plane for both sides)."""
-        return _grid_triangles(self.vertices.shape[0], self.vertices.shape[1], self.side)
+        return grid_triangles(self.vertices.shape[0], self.vertices.shape[1], self.side)
 
-    def to_json(self):
+    def to_dict(self) -> dict:
+        """The flank's report and size (the arrays stay in the object: they are the mesh)."""
         return {"side": self.side, "sigma": self.sigma, "delta": self.delta, "report": self.report,
                 "stations": int(self.s.size), "points_per_generator": int(self.vertices.shape[1])}
 
+    def to_json(self, indent: int | None = 2) -> str:
+        return to_json(self.to_dict(), indent=indent)
+
 
 @functools.lru_cache(maxsize=32)
-def _grid_triangles(n: int, m: int, side: str) -> np.ndarray:
+def grid_triangles(n: int, m: int, side: str = "left") -> np.ndarray:
+    """Triangles (k, 3) of an (n, m) grid of vertices (row-major indices), two per quad (i, j); the
+    first vertex of both is i·m + j. Wound so that the normal is the flank's: D_s × D_u on the left,
+    D_u × D_s on the right."""
     i, j = np.meshgrid(np.arange(n - 1), np.arange(m - 1), indexing="ij")
     a = (i * m + j).ravel()
     b = ((i + 1) * m + j).ravel()
@@ -161,8 +175,11 @@ class FoldedOrigami:
     right: Flank
     report: dict
 
-    def to_json(self):
-        return {"branch": self.branch.to_json(), "report": self.report}
+    def to_dict(self) -> dict:
+        return {"branch": self.branch.to_dict(), "report": self.report}
+
+    def to_json(self, indent: int | None = 2) -> str:
+        return to_json(self.to_dict(), indent=indent)
 
 
 # ------------------------------------------------------------------------------------------ numerics
@@ -315,7 +332,8 @@ def side_data(crease: Crease, interface, side: str) -> SideData:
 def _check_branch(side, sigma, delta, points_per_generator):
     if (sigma, delta) not in admissible_branch_signs(side):
         rule = "σδ < 0" if side == "left" else "σδ > 0"
-        raise SpecError("branch", f"({sigma:+d}, {delta:+d}) is not a {side} branch: the {side} flank needs {rule} (eq:sign)")
+        raise SpecError("branch",
+                        f"({sigma:+d}, {delta:+d}) is not a {side} branch: the {side} flank needs {rule} (eq:sign)")
     if int(points_per_generator) < 2:
         raise SpecError("points_per_generator", f"need at least 2 points per generator, got {points_per_generator}")
 
@@ -481,7 +499,8 @@ def _pair_report(crease, branch, left, right):
 def fold(crease: Crease, left_interface, left_outer, right_interface, right_outer, branch: Branch,
          points_per_generator: int = 40) -> FoldedOrigami:
     """One configuration (σL, δL, σR, δR) of the two-strip origami on the crease (Section 2.3)."""
-    return fold_all(crease, left_interface, left_outer, right_interface, right_outer, (branch,), points_per_generator)[0]
+    return fold_all(crease, left_interface, left_outer, right_interface, right_outer, (branch,),
+                    points_per_generator)[0]
 
 
 def fold_all(crease: Crease, left_interface, left_outer, right_interface, right_outer, branches=ALL_BRANCHES,

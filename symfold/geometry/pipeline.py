@@ -16,8 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from symfold.errors import GeometryError, SpecError
-from symfold.results import jsonable, to_json
-
+from symfold.results import Result, internal, jsonable, to_json
 
 FILES = ("folded.obj", "flat.obj", "flat.svg", "folded.fold", "report.json")
 
@@ -26,23 +25,23 @@ FIGURE = "configurations.png"
 
 
 @dataclass(frozen=True)
-class BranchResult:
-    """One folded configuration with its mesh diagnostics."""
+class BranchResult(Result):
+    """One folded configuration with its mesh diagnostics (``to_dict()`` is the branch's report)."""
 
-    origami: object  # symfold.geometry.fold.FoldedOrigami
-    report: dict
+    origami: object = internal()  # symfold.geometry.fold.FoldedOrigami
+    report: dict = field(default_factory=dict)
 
     @property
     def name(self) -> str:
         return self.origami.branch.name
 
-    def to_dict(self):
+    def to_dict(self) -> dict:
         return self.report
 
 
 @dataclass(frozen=True)
-class FoldResults:
-    """Every branch built from one spec (the Python counterpart of ``symfold fold``)."""
+class FoldResults(Result):
+    """Every branch built from one spec (the Python counterpart of ``symfold fold``); ``to_dict()`` is its report."""
 
     spec: object  # symfold.geometry.spec.FoldSpec
     crease: object  # symfold.geometry.fold.Crease
@@ -56,11 +55,8 @@ class FoldResults:
                 return result
         raise KeyError(name)
 
-    def to_dict(self):
+    def to_dict(self) -> dict:
         return self.report
-
-    def to_json(self) -> str:
-        return to_json(self.report)
 
 
 def _branch_report(origami, spec) -> dict:

@@ -10,9 +10,10 @@ from __future__ import annotations
 
 import math
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
@@ -21,10 +22,10 @@ if sys.version_info >= (3, 11):
 else:  # Python 3.10
     import tomli as tomllib
 
-from symfold.geometry.crease import crease_from_curvature_torsion, crease_from_points
-from symfold.geometry.curves import Arc, Offset, PlanarCurve, Sampled, Segment
 from symfold.errors import SpecError
 from symfold.geometry import tables
+from symfold.geometry.crease import crease_from_curvature_torsion, crease_from_points
+from symfold.geometry.curves import Arc, Offset, PlanarCurve, Sampled, Segment
 from symfold.geometry.expressions import Expression
 from symfold.units import LENGTH_UNITS_MM
 
@@ -126,7 +127,8 @@ def _function_of_s(value, name, length, arclength):
         if not math.isfinite(float(value)):
             raise SpecError(name, f"must be finite, got {value}")
         constant = float(value)
-        return (lambda s: np.full(np.shape(np.atleast_1d(s)), constant)), (lambda s: np.zeros(np.shape(np.atleast_1d(s))))
+        return (lambda s: np.full(np.shape(np.atleast_1d(s)),
+                                  constant)), (lambda s: np.zeros(np.shape(np.atleast_1d(s))))
     if isinstance(value, str):
         expression = Expression(value, name)
         return expression, expression.derivative
@@ -205,7 +207,7 @@ class FoldSpec:
         return self.build_crease(int(stations or self.stations))
 
     def with_mesh(self, stations: int | None = None, points_per_generator: int | None = None,
-                  branches=None) -> "FoldSpec":
+                  branches=None) -> FoldSpec:
         """A copy with another resolution or set of branches (command-line overrides)."""
         from dataclasses import replace
 

@@ -36,7 +36,7 @@ from symfold.errors import SolverError, SpecError
 from symfold.generated import mechanics as generated_mechanics
 from symfold.geometry.frenet import integrate_frenet
 from symfold.mechanics.collocation import SCHEMES, Mesh
-from symfold.results import SolverInfo, to_json
+from symfold.results import Result, SolverInfo
 
 MODES = ("overlaid", "symmetric", "circular")
 #: The crease's position and Frenet frame, entry by entry as generated/mechanics.py names them
@@ -376,7 +376,7 @@ def load_estimate(solve: ShorteningSolve) -> float:
 
 
 @dataclass(frozen=True)
-class BucklingResult:
+class BucklingResult(Result):
     """Critical load P = c π D ω κg² of one mode, the crease at buckling and how the solve went."""
 
     mode: str
@@ -393,18 +393,12 @@ class BucklingResult:
     multiplier_coefficient: float
     solver: SolverInfo
 
-    def to_dict(self):
-        return {f: getattr(self, f) for f in self.__dataclass_fields__}
-
-    def to_json(self, indent: int | None = 2) -> str:
-        return to_json(self, indent=indent)
-
 
 def _order(scheme, degree):
     return 2 * degree if scheme == "legendre" else 2 * degree - 1
 
 
-def _check_mode_shape(nlp: CreaseNLP, decoded: dict, solve: "ShorteningSolve | None" = None):
+def _check_mode_shape(nlp: CreaseNLP, decoded: dict, solve: ShorteningSolve | None = None):
     """Reject solutions that are not a buckled crease of the requested mode."""
     if solve is not None:
         ratio = solve.energy / solve.shortening
@@ -431,7 +425,8 @@ def critical_load(mode, arc_angle_deg=180.0, nodes=DEFAULT_NODES, degree=3, sche
                   shortening=None, estimate_error=True) -> BucklingResult:
     """Critical load coefficient c (P = c π D ω κg²) of ``mode`` (eq:eP1, eq:eP2): lim δy→0 dE/dδy.
 
-    Solves at ``shortening`` (default 5·10⁻⁴ of the reference chord) and at half of it (the bias of 2E/δy − λ is O(δy²)); with
+    Solves at ``shortening`` (default 5·10⁻⁴ of the reference chord) and at half of it (the bias of
+    2E/δy − λ is O(δy²)); with
     ``estimate_error`` also on a mesh of half the intervals, for the discretisation error of c.
     """
     angle = _validate(mode, arc_angle_deg, nodes, degree, scheme)

@@ -20,13 +20,13 @@ import numpy as np
 from scipy.integrate import cumulative_trapezoid, solve_bvp
 
 from symfold import validate
-from symfold.generated import mechanics as generated_mechanics
 from symfold.errors import SolverError
-from symfold.results import to_json
+from symfold.generated import mechanics as generated_mechanics
+from symfold.results import Result, SolverInfo
 
 
 @dataclass(frozen=True)
-class ReducedSymmetricResult:
+class ReducedSymmetricResult(Result):
     """Load coefficient of the symmetric mode from the reduced BVP, by eigenvalue and by E/δy."""
 
     arc_angle_deg: float
@@ -35,13 +35,8 @@ class ReducedSymmetricResult:
     s: np.ndarray
     generator_cot_beta: np.ndarray
     normal_curvature_shape: np.ndarray
-    status: int
-    message: str
-    mesh_points: int
-    wall_time_s: float
+    solver: SolverInfo
 
-    def to_json(self, indent: int | None = 2) -> str:
-        return to_json(self, indent=indent)
 
 
 def solve_reduced_symmetric(arc_angle_deg=180.0, tol=1e-10, initial_mesh=60) -> ReducedSymmetricResult:
@@ -76,13 +71,15 @@ def solve_reduced_symmetric(arc_angle_deg=180.0, tol=1e-10, initial_mesh=60) -> 
     shortening = np.trapezoid(lever * kn2 / 2.0, s)
     return ReducedSymmetricResult(arc_angle_deg=angle, load_coefficient=float(sol.p[0]),
                                   energy_ratio_coefficient=float(energy / shortening / math.pi), s=s,
-                                  generator_cot_beta=t, normal_curvature_shape=np.sqrt(kn2), status=int(sol.status),
-                                  message=str(sol.message), mesh_points=int(sol.x.size), wall_time_s=wall)
+                                  generator_cot_beta=t, normal_curvature_shape=np.sqrt(kn2),
+                                  solver=SolverInfo(status=str(sol.message), success=True, iterations=int(sol.niter),
+                                                    wall_time_s=wall, nodes=int(sol.x.size),
+                                                    extra={"method": "scipy solve_bvp", "tol": tol}))
 
 
 # ---------------------------------------------------------------------- trial-shape check (any mode)
 @dataclass(frozen=True)
-class TrialShapeResult:
+class TrialShapeResult(Result):
     """E/δy of a prescribed crease shape at small amplitude: an upper bound of the critical load."""
 
     arc_angle_deg: float
@@ -91,8 +88,6 @@ class TrialShapeResult:
     amplitudes: tuple
     wall_time_s: float
 
-    def to_json(self, indent: int | None = 2) -> str:
-        return to_json(self, indent=indent)
 
 
 def trial_shape_load(shape, generator, arc_angle_deg=180.0, amplitudes=(0.02, 0.01)) -> TrialShapeResult:
@@ -144,7 +139,7 @@ def trial_shape_load(shape, generator, arc_angle_deg=180.0, amplitudes=(0.02, 0.
 
 # ---------------------------------------------------------------------- linearised overlaid problem
 @dataclass(frozen=True)
-class LinearisedResult:
+class LinearisedResult(Result):
     """Critical load from the small-amplitude (second-variation) eigenproblem on a uniform grid."""
 
     arc_angle_deg: float
@@ -157,8 +152,6 @@ class LinearisedResult:
     generator_cot_beta: np.ndarray
     wall_time_s: float
 
-    def to_json(self, indent: int | None = 2) -> str:
-        return to_json(self, indent=indent)
 
 
 def _linearised_matrices(theta, points):
@@ -229,7 +222,7 @@ def linearised_overlaid(arc_angle_deg=180.0, grids=(401, 801), generator_terms=3
         x = 2.0 * ops["s"] / theta - 1.0
         basis = np.stack([np.polynomial.legendre.Legendre.basis(2 * j + 1)(x) for j in range(generator_terms)], axis=1)
 
-        def objective(b):
+        def objective(b, ops=ops, basis=basis):
             return _linearised_load(ops, theta, basis @ b)[0]
 
         best = minimize(objective, coefficients, method="BFGS", options={"gtol": 1e-7, "eps": 1e-6})

@@ -25,7 +25,7 @@ import scipy.sparse.linalg as sparse_linalg
 from symfold.errors import SolverError, SpecError
 from symfold.mechanics.kkt import KKTSystem, ParametricNLP
 from symfold.mechanics.stability import SpecialPoint, detect_special_points
-from symfold.results import SolverInfo
+from symfold.results import Result, SolverInfo, internal
 
 __all__ = ["CORRECTORS", "Continuation", "ContinuationResult", "ParametricNLP", "PathPoint", "SpecialPoint",
            "WARM_STARTS", "detect_special_points"]
@@ -34,20 +34,20 @@ CORRECTORS = ("ipopt", "newton")
 
 
 @dataclass(frozen=True)
-class PathPoint:
+class PathPoint(Result):
     """One equilibrium on the path: parameter, load, energy, stability, and the solver's effort."""
 
     arclength: float
     parameter: float
     load: float
     energy: float
-    w: np.ndarray
-    multipliers: np.ndarray
-    tangent: np.ndarray  # unit tangent (dw, dλ, dp)/ds in the continuation metric
-    morse_index: int  # negative eigenvalues of the reduced Hessian
-    stable: bool
-    iterations: int
-    corrector: str
+    w: np.ndarray = internal()
+    multipliers: np.ndarray = internal()
+    tangent: np.ndarray = internal()  # unit tangent (dw, dλ, dp)/ds in the continuation metric
+    morse_index: int = 0  # negative eigenvalues of the reduced Hessian
+    stable: bool = True
+    iterations: int = 0
+    corrector: str = ""
 
     @property
     def parameter_slope(self) -> float:
@@ -55,17 +55,14 @@ class PathPoint:
         return float(self.tangent[-1])
 
     def to_dict(self, with_state: bool = False) -> dict:
-        out = {"arclength": self.arclength, "parameter": self.parameter, "load": self.load,
-               "energy": self.energy, "morse_index": self.morse_index, "stable": self.stable,
-               "parameter_slope": self.parameter_slope, "iterations": self.iterations,
-               "corrector": self.corrector}
+        out = {**super().to_dict(), "parameter_slope": self.parameter_slope}
         if with_state:
             out["w"] = self.w
         return out
 
 
 @dataclass(frozen=True)
-class ContinuationResult:
+class ContinuationResult(Result):
     """A traced path: its points, detected special points and how the solver did."""
 
     points: tuple
@@ -88,16 +85,6 @@ class ContinuationResult:
     @property
     def stable(self) -> np.ndarray:
         return np.array([p.stable for p in self.points])
-
-    def to_dict(self) -> dict:
-        return {"points": [p.to_dict() for p in self.points],
-                "special_points": [s.to_dict() for s in self.special_points],
-                "solver": self.solver, "stop_reason": self.stop_reason}
-
-    def to_json(self, indent: int | None = 2) -> str:
-        from symfold.results import to_json
-
-        return to_json(self, indent=indent)
 
 
 DEFAULT_IPOPT = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
@@ -145,7 +132,8 @@ class Continuation(KKTSystem):
         self.counters["ipopt_solves"] += 1
         self.counters["ipopt_iterations"] += iterations
         if not stats.get("success", False):
-            raise SolverError(f"IPOPT failed at parameter {parameter:.6g}", status=stats.get("return_status", "unknown"),
+            raise SolverError(f"IPOPT failed at parameter {parameter:.6g}",
+                              status=stats.get("return_status", "unknown"),
                               iterations=iterations, hint="a smaller continuation step or a better initial guess")
         z = self.pack(np.array(sol["x"]).ravel(), np.array(sol["lam_g"]).ravel(), parameter)
         return z, iterations

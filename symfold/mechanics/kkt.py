@@ -169,7 +169,8 @@ class KKTSystem:
         h_scale = max(1.0, float(abs(hessian).max()) if hessian.nnz else 1.0)
         a_scale = max(1e-300, float(abs(constraint_jacobian).max()) if constraint_jacobian.nnz else 1.0)
         penalty = h_scale / (self.inertia_regularisation * a_scale ** 2)
-        matrix = sparse.csc_matrix(0.5 * (hessian + hessian.T) + penalty * (constraint_jacobian.T @ constraint_jacobian))
+        penalised = 0.5 * (hessian + hessian.T) + penalty * (constraint_jacobian.T @ constraint_jacobian)
+        matrix = sparse.csc_matrix(penalised)
         matrix.sum_duplicates()
         matrix.sort_indices()
         dm = ca.DM(ca.Sparsity(n, n, matrix.indptr.tolist(), matrix.indices.tolist()), matrix.data.tolist())
@@ -217,8 +218,9 @@ class KKTSystem:
             bordered = sparse.vstack([jac, sparse.csr_matrix(row[None, :])]).tocsc()
             t = self._solve(bordered, rhs)
             if t is None:
-                raise SolverError("tangent of the path is undefined (singular bordered Jacobian)", status="singular_tangent",
-                                  hint="the KKT system is degenerate here: fix the rigid-body modes or move off the singular point")
+                raise SolverError("tangent of the path is undefined (singular bordered Jacobian)",
+                                  status="singular_tangent", hint="the KKT system is degenerate here: fix the "
+                                  "rigid-body modes or move off the singular point")
         t = t / np.sqrt(max(self.inner(t, t, z), 1e-300))
         if previous is not None and self.inner(t, previous, z) < 0:
             t = -t

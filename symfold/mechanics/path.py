@@ -19,11 +19,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from symfold.mechanics.continuation import Continuation, ContinuationResult, ParametricNLP
 from symfold import validate
-from symfold.generated import mechanics as generated_mechanics
 from symfold.errors import GeometryError, SolverError, SpecError
-from symfold.results import SolverInfo
+from symfold.generated import mechanics as generated_mechanics
+from symfold.mechanics.continuation import Continuation, ContinuationResult, ParametricNLP
+from symfold.results import Result, SolverInfo
 
 PATH_MODES = ("overlaid", "symmetric")
 #: The branch (σL, δL, σR, δR) of each mode whose left flank has σL = +1, so that its κn = σL κ sin α
@@ -36,7 +36,7 @@ DEFAULT_NODES = 12  # mesh intervals: c converges at order 6, ~1e-7 relative at 
 
 
 @dataclass(frozen=True)
-class PathPointResult:
+class PathPointResult(Result):
     """One equilibrium of the origami: δy, c, energy, stability, crease shape and admissibility."""
 
     shortening: float
@@ -50,12 +50,9 @@ class PathPointResult:
     admissible: bool | None = None
     admissibility: dict = field(default_factory=dict)
 
-    def to_dict(self) -> dict:
-        return {k: getattr(self, k) for k in self.__dataclass_fields__}
-
 
 @dataclass(frozen=True)
-class LoadPath:
+class LoadPath(Result):
     """The traced load–shortening path of one mode, loading and optionally unloading."""
 
     mode: str
@@ -89,14 +86,6 @@ class LoadPath:
     @property
     def stable(self) -> np.ndarray:
         return np.array([p.stable for p in self.points])
-
-    def to_dict(self) -> dict:
-        return {k: getattr(self, k) for k in self.__dataclass_fields__}
-
-    def to_json(self, indent: int | None = 2) -> str:
-        from symfold.results import to_json
-
-        return to_json(self, indent=indent)
 
 
 def parametric_problem(crease_nlp) -> ParametricNLP:
@@ -134,8 +123,9 @@ def admissibility(crease: dict, mode: str, arc_angle_deg: float, panel_width: fl
     Returns (admissible, report, folded). Not admissible: κ < |κg| somewhere, or generators that
     would cross inside a strip (crossing threshold ũ shorter than the generator ū, eq:threshold).
     """
-    from symfold.geometry import curves, fold as fold_module
     from symfold.geometry import crease as crease_module
+    from symfold.geometry import curves
+    from symfold.geometry import fold as fold_module
 
     s = np.asarray(crease["s"], dtype=float)
     report = {}
@@ -324,7 +314,8 @@ def trace_path(mode: str, max_shortening: float = 0.5, steps: int = 100, *, arc_
             points += list(loading.points[1:])
             if loading.stop_reason != "parameter_bound":
                 raise SolverError(f"continuation of the {mode} path stopped at δy = {points[-1].parameter:.6g}",
-                                  status=loading.stop_reason, hint="more nodes, more steps, or a smaller max_shortening")
+                                  status=loading.stop_reason,
+                                  hint="more nodes, more steps, or a smaller max_shortening")
         unloading_points = []
         if unload:
             last = points[-1]
@@ -355,7 +346,8 @@ def trace_path(mode: str, max_shortening: float = 0.5, steps: int = 100, *, arc_
     iterations = sum(p.iterations for p in load_pts + unload_pts)
     info = SolverInfo(status="ok", success=True, iterations=iterations, wall_time_s=time.perf_counter() - begin,
                       nodes=int(crease_nlp.mesh.intervals),
-                      extra={"variables": continuation.n, "constraints": continuation.m,"steps": len(load_pts) - 1 + max(len(unload_pts) - 1, 0), "corrector": corrector,
+                      extra={"variables": continuation.n, "constraints": continuation.m,
+                             "steps": len(load_pts) - 1 + max(len(unload_pts) - 1, 0), "corrector": corrector,
                              "warm_start": warm_start, **continuation.counters})
     return LoadPath(
         mode=mode, arc_angle_deg=float(arc_angle_deg), nodes=int(crease_nlp.mesh.intervals),

@@ -12,11 +12,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from symfold.errors import SolverError
-from symfold.results import jsonable
+from symfold.results import Result
 
 
 @dataclass(frozen=True)
-class SpecialPoint:
+class SpecialPoint(Result):
     """A limit point of the parameter or of the load, or a bifurcation, between two path points."""
 
     kind: str  # "limit_point" | "load_limit_point" | "bifurcation"
@@ -26,9 +26,6 @@ class SpecialPoint:
     load: float
     morse_index_before: int
     morse_index_after: int
-
-    def to_dict(self) -> dict:
-        return jsonable({k: getattr(self, k) for k in self.__dataclass_fields__})
 
 
 def trivial_branch_multipliers(system, w, parameter, load) -> np.ndarray:

@@ -52,7 +52,8 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
         *rows,
         "",
         "Cross-check with scipy solve_bvp on the same generated equations: " + ", ".join(
-            f"mode {k[-1]}: max |dκ| = {v['max_curvature_difference']:.2g}, max |dτ| = {v['max_torsion_difference']:.2g}"
+            f"mode {k[-1]}: max |dκ| = {v['max_curvature_difference']:.2g}, "
+            f"max |dτ| = {v['max_torsion_difference']:.2g}"
             for k, v in comparison.items()) + ".",
         "",
         "Figure: `bistrip/bistrip_modes.png` (the six modes of Fig. 6: crease, strips, κ(s) and τ(s)).",

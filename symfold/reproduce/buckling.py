@@ -5,8 +5,8 @@ import json
 from pathlib import Path
 
 from symfold.atomic import write_atomically
-from symfold.reproduce import paper_values
 from symfold.mechanics.plots import plot_shapes
+from symfold.reproduce import paper_values
 
 NAME = "buckling"
 
@@ -102,7 +102,8 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
               f"Independent check of the overlaid mode: its optimal crease, splined and re-integrated with the "
               f"adaptive Frenet–Serret integrator, has E/δy = {bound:.7f} π D ω κg² (an upper bound of the load, "
               f"extrapolated to zero amplitude); the second-variation eigenproblem "
-              f"(symfold.mechanics.buckling_reference.linearised_overlaid) is a further independent check, run in the slow tests "
+              f"(symfold.mechanics.buckling_reference.linearised_overlaid) is a further independent check, "
+              f"run in the slow tests "
               f"(docs/buckling.md).",
               "The overlaid value differs from the paper's eq:eP1 value by far more than the error bar, and an "
               "admissible crease with E/δy below it exists; see derivations/ERRATA.md (Mechanics 5). The symmetric "

@@ -116,7 +116,8 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     for result in general.branches:
         r = result.report
         fold_report = r["fold"]
-        def pair(key, fmt=_fmt):
+
+        def pair(key, fmt=_fmt, fold_report=fold_report):
             return f"{fmt(_find(fold_report, 'left', key))} / {fmt(_find(fold_report, 'right', key))}"
 
         lines.append(f"| {_tuple(r['signs'])} | {pair('min_curvature_margin')} | "
@@ -136,7 +137,8 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
               "reference arcs κgL = −κgR = 0.5. Each branch is classified by computing the residuals of "
               "D_R − r = (I − 2b⊗b)(D_L − r) (symmetric) and D_R = D_L (overlaid) over every mesh vertex "
               "(relative to the mesh size):", "",
-              "| branch (σL, δL, σR, δR) | symmetric residual | overlaid residual | computed mode | paper (Fig. 3 caption) |",
+              "| branch (σL, δL, σR, δR) | symmetric residual | overlaid residual | computed mode "
+              "| paper (Fig. 3 caption) |",
               "|---|---|---|---|---|"]
     agree = True
     for name, mode in modes.items():

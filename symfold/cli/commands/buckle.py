@@ -5,7 +5,6 @@ from pathlib import Path
 
 from symfold.cli.options import check_png
 
-
 NAME = "buckle"
 ORDER = 30
 HELP = "critical Euler buckling load c (P = c pi D omega kg^2) of the two-arc origami, by collocation + IPOPT"
@@ -27,7 +26,8 @@ PNG of the crease shape (normal curvature and torsion along the crease).
 def add_arguments(parser):
     parser.add_argument("--mode", default="overlaid", choices=("overlaid", "symmetric", "circular"),
                         help="the buckling mode (default overlaid)")
-    parser.add_argument("--arc-angle", type=float, default=180.0, help="arc angle of the reference arcs, degrees, in (0, 360) (default 180)")
+    parser.add_argument("--arc-angle", type=float, default=180.0,
+                        help="arc angle of the reference arcs, degrees, in (0, 360) (default 180)")
     parser.add_argument("--nodes", type=int, default=None, help="number of collocation mesh intervals (default 40)")
     parser.add_argument("--degree", type=int, default=3, help="collocation degree (default 3)")
     parser.add_argument("--scheme", default="legendre", choices=("legendre", "radau"),

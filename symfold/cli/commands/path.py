@@ -31,17 +31,23 @@ energy, stable, the crease shape) with the detected bifurcations and limit point
 
 
 def add_arguments(parser):
-    parser.add_argument("--mode", default="overlaid", choices=("overlaid", "symmetric"), help="the buckling mode (default overlaid)")
+    parser.add_argument("--mode", default="overlaid", choices=("overlaid", "symmetric"),
+                        help="the buckling mode (default overlaid)")
     parser.add_argument("--max-shortening", type=float, default=0.5,
                         help="largest end shortening dy, units 1/kg (default 0.5)")
-    parser.add_argument("--steps", type=int, default=100, help="continuation steps up to --max-shortening (default 100)")
+    parser.add_argument("--steps", type=int, default=100,
+                        help="continuation steps up to --max-shortening (default 100)")
     parser.add_argument("--unload", action="store_true", help="also trace the path back (unloading)")
-    parser.add_argument("--arc-angle", type=float, default=180.0, help="arc angle of the reference arcs, degrees (default 180)")
-    parser.add_argument("--nodes", type=int, default=None, help="collocation mesh intervals (default 12; c converges at order 6)")
+    parser.add_argument("--arc-angle", type=float, default=180.0,
+                        help="arc angle of the reference arcs, degrees (default 180)")
+    parser.add_argument("--nodes", type=int, default=None,
+                        help="collocation mesh intervals (default 12; c converges at order 6)")
     parser.add_argument("--corrector", default="ipopt", choices=("ipopt", "newton"),
                         help="ipopt (warm-started, default) or newton (pseudo-arclength Newton)")
-    parser.add_argument("--panel-width", type=float, default=None, help="strip width omega kg for the fold check (default 1/3)")
-    parser.add_argument("--no-geometry", action="store_true", help="skip the fold and admissible-domain check along the path")
+    parser.add_argument("--panel-width", type=float, default=None,
+                        help="strip width omega kg for the fold check (default 1/3)")
+    parser.add_argument("--no-geometry", action="store_true",
+                        help="skip the fold and admissible-domain check along the path")
     parser.add_argument("--plot", type=Path, default=None, help="write the load-shortening path to this PNG")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 

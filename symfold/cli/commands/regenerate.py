@@ -20,7 +20,8 @@ generated/ differs from what the derivations give now (the test suite runs the s
 
 def add_arguments(parser):
     parser.add_argument("--check", action="store_true", help="compare instead of writing; exit 1 with a diff if stale")
-    parser.add_argument("--out", type=Path, default=None, help="folder to write or check (default: the installed generated/)")
+    parser.add_argument("--out", type=Path, default=None,
+                        help="folder to write or check (default: the installed generated/)")
 
 
 def run(args) -> int:
