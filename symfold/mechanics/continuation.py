@@ -72,19 +72,19 @@ class ContinuationResult(Result):
 
     @property
     def parameter(self) -> np.ndarray:
-        return np.array([p.parameter for p in self.points])
+        return self.column("parameter")
 
     @property
     def load(self) -> np.ndarray:
-        return np.array([p.load for p in self.points])
+        return self.column("load")
 
     @property
     def energy(self) -> np.ndarray:
-        return np.array([p.energy for p in self.points])
+        return self.column("energy")
 
     @property
     def stable(self) -> np.ndarray:
-        return np.array([p.stable for p in self.points])
+        return self.column("stable")
 
 
 DEFAULT_IPOPT = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",

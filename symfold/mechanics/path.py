@@ -73,19 +73,19 @@ class LoadPath(Result):
 
     @property
     def shortening(self) -> np.ndarray:
-        return np.array([p.shortening for p in self.points])
+        return self.column("shortening")
 
     @property
     def load_coefficient(self) -> np.ndarray:
-        return np.array([p.load_coefficient for p in self.points])
+        return self.column("load_coefficient")
 
     @property
     def energy(self) -> np.ndarray:
-        return np.array([p.energy for p in self.points])
+        return self.column("energy")
 
     @property
     def stable(self) -> np.ndarray:
-        return np.array([p.stable for p in self.points])
+        return self.column("stable")
 
 
 def parametric_problem(crease_nlp) -> ParametricNLP:
