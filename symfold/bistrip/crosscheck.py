@@ -7,6 +7,7 @@ from functools import cache, lru_cache
 import casadi as ca
 import numpy as np
 
+from symfold.bistrip.assemble import assemble_result
 from symfold.bistrip.guess import InitialGuess
 from symfold.bistrip.model import (
     CURVATURE,
@@ -18,8 +19,8 @@ from symfold.bistrip.model import (
     boundary_residual,
     rhs,
 )
-from symfold.bistrip.transcription import _check_force, assemble_result
-from symfold.errors import SolverError, SpecError
+from symfold.bistrip.problem import BistripProblem
+from symfold.errors import SolverError
 from symfold.generated import bistrip as generated_bistrip
 from symfold.results import SolverInfo
 
@@ -44,13 +45,11 @@ def solve_bistrip_scipy(applied_force, torsion_ends: str = "same", parameters: B
                         tol: float = 1e-8,
                         max_nodes: int = 20000, analytic_jacobian: bool = True, stations=None,
                         build_strips: bool = False) -> BistripResult:
-    """The same BVP (derived eq:bvp, same end conditions) solved by scipy's solve_bvp (cross-check)."""
+    """The same BVP (derived eq:bvp, the paper's end conditions) solved by scipy's solve_bvp (cross-check)."""
     from scipy.integrate import solve_bvp
 
-    parameters = parameters or BistripParameters()
-    applied_force = _check_force(applied_force)
-    if torsion_ends not in TORSION_ENDS:
-        raise SpecError("torsion_ends", f"must be 'same' or 'opposite', got {torsion_ends!r}")
+    problem = BistripProblem.build(applied_force, torsion_ends, parameters)
+    parameters, applied_force = problem.parameters, np.asarray(problem.applied_force)
     sign = TORSION_ENDS[torsion_ends]
     L = parameters.length
     mesh = np.linspace(0.0, L, int(nodes) + 1)
@@ -85,8 +84,7 @@ def solve_bistrip_scipy(applied_force, torsion_ends: str = "same", parameters: B
     info = SolverInfo(status=status, success=True, iterations=int(sol.niter), wall_time_s=wall,
                       nodes=int(sol.x.size), extra={"method": "scipy solve_bvp", "tol": tol,
                                                     "max_rms_residual": float(np.max(sol.rms_residuals))})
-    return assemble_result(s, X, applied_force, torsion_ends, parameters, info, build_strips,
-                           dense=lambda st: sol.sol(np.asarray(st)))
+    return assemble_result(s, X, problem, info, build_strips, dense=lambda st: sol.sol(np.asarray(st)))
 
 
 def compare(result: BistripResult, reference: BistripResult) -> dict:

@@ -123,6 +123,17 @@ class BistripResult(Result):
     report: dict = field(default_factory=dict)
     strips: tuple = internal(default=())  # (left, right) vertex arrays (n, m, 3)
     interpolant: object = internal(default=None)  # the solver's own dense output: stations -> (8, m)
+    ends: str = "paper"  # the end conditions: "paper" (eq:bvp), "pinned" or "clamped"
+    control: str = "force"  # "force" (paper: N0), "load" (axial force P) or "shortening" (end shortening d)
+    end_moments: np.ndarray = None  # (2, 3) resultant moment M at s = 0 and s = L, fixed frame
+    force_fixed: np.ndarray = None  # (3,) the constant contact force N in the fixed frame
+    end_to_end: np.ndarray = None  # (3,) r(L) - r(0), fixed frame
+    load: float | None = None  # pinned/clamped: the axial compressive force P (tension < 0)
+    shortening: float | None = None  # pinned/clamped: the end shortening d against the unloaded chord
+    end_displacement: float = 0.0  # the work-conjugate of the load (paper: along N0; else the shortening)
+    energy: float = 0.0  # stored energy: the rods' bending and twisting and the crease spring, int W ds
+    frame_interpolant: object = internal(default=None)  # pinned/clamped: stations -> frame and position (12, m)
+    problem: object = internal(default=None)  # the BistripProblem that was solved
 
     def states(self) -> np.ndarray:
         """The state x (8, n) at the stations ``s``, entries in STATE_NAMES order."""
@@ -141,6 +152,19 @@ class BistripResult(Result):
         from scipy.interpolate import CubicSpline
 
         return CubicSpline(self.s, self.states(), axis=1)(stations)
+
+    def frames_at(self, stations) -> np.ndarray:
+        """The frame (D1, D2, D3) and position r (12, m) in the fixed frame at ``stations``: the
+        collocation's own kinematics for pinned and clamped ends, else the Frenet-Serret rebuild."""
+        stations = np.asarray(stations, dtype=float)
+        if self.frame_interpolant is not None:
+            return np.asarray(self.frame_interpolant(stations), dtype=float)
+        from symfold.bistrip.ends import frame_guess
+
+        fine = np.union1d(np.linspace(self.s[0], self.s[-1], 8 * (self.s.size - 1) + 1), stations)
+        X = self.states_at(fine)
+        frames = frame_guess(fine, X[CURVATURE], X[TORSION])
+        return frames[:, np.searchsorted(fine, stations)]
 
 
 # --------------------------------------------------------------------------------------------

@@ -125,3 +125,48 @@ def solve_mode(number: int, **options) -> BistripResult:
     arguments = {"initial_guess": preset.guess, "nodes": preset.nodes, "degree": preset.degree,
                  "grading": preset.grading, **options}
     return solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, **arguments)
+
+
+def configure(mode=None, force=None, torsion_ends=None, parameter_changes=None, guess_changes=None,
+              mesh_changes=None, ends: str = "paper"):
+    """(force, torsion ends, parameters, solve options) from a preset (``mode``) and explicit overrides.
+
+    Without a preset: the default parameters and uniform guess on 40 uniform intervals for the paper's
+    ends, 24 intervals graded 0.5 for pinned and clamped ends. ``parameter_changes`` may give "stiffness"
+    as (EI, GJ) or (EI1, EI2, GJ1, GJ2); entries that are None are not changes.
+    """
+    from symfold.errors import SpecError
+
+    if mode is not None:
+        if mode not in MODES:
+            raise SpecError("mode", f"must be one of {sorted(MODES)}, got {mode!r}")
+        preset = MODES[mode]
+        force_value = preset.force if ends == "paper" else None
+        torsion, parameters = preset.torsion_ends, preset.parameters
+        options = {"initial_guess": preset.guess, "nodes": preset.nodes, "degree": preset.degree,
+                   "grading": preset.grading}
+    else:
+        if force is None and ends == "paper":
+            raise SpecError("force", "give --mode N or --force N1,N2,N3 (or --ends pinned/clamped with --load or "
+                                     "--shortening)")
+        force_value, torsion, parameters = None, "same", BistripParameters()
+        mesh = (40, 0.0) if ends == "paper" else (24, 0.5)
+        options = {"initial_guess": InitialGuess(), "nodes": mesh[0], "degree": 5, "grading": mesh[1]}
+    if force is not None:
+        force_value = force
+    if torsion_ends is not None:
+        torsion = torsion_ends
+    changes = {k: v for k, v in (parameter_changes or {}).items() if v is not None}
+    stiffness = changes.pop("stiffness", None)
+    if stiffness is not None:
+        values = tuple(stiffness)
+        if len(values) == 2:
+            values = (values[0], values[0], values[1], values[1])
+        changes["bending_stiffness"], changes["torsional_stiffness"] = values[:2], values[2:]
+    if changes:
+        parameters = dataclasses.replace(parameters, **changes)
+    guesses = {k: v for k, v in (guess_changes or {}).items() if v is not None}
+    if guesses:
+        options["initial_guess"] = dataclasses.replace(options["initial_guess"], **guesses)
+    options.update({k: v for k, v in (mesh_changes or {}).items() if v is not None})
+    return force_value, torsion, parameters, options

@@ -12,7 +12,6 @@ geometry pipeline, tested for mutual intersection (``symfold.bistrip.strips``).
 """
 from __future__ import annotations
 
-import dataclasses
 import time
 from dataclasses import dataclass
 from functools import lru_cache
@@ -20,24 +19,23 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
+from symfold import validate
+from symfold.bistrip.assemble import CollocationPolynomial, assemble_result, check_admissible, collocation_frames
+from symfold.bistrip.ends import END_DATA_SIZE, FRAME_SIZE, PAPER, STATE_SIZE, EndConditions
+from symfold.bistrip.ends import conditions as end_conditions
 from symfold.bistrip.guess import InitialGuess
 from symfold.bistrip.model import (
     CURVATURE,
     CURVATURE_DERIVATIVE,
-    FORCE,
-    MULTIPLIERS,
     SUCCESS,
-    TORSION,
-    TORSION_ENDS,
     BistripParameters,
     BistripResult,
-    frame_angles,
-    global_moment,
 )
-from symfold.bistrip.strips import build_and_test_strips, projected_inflections
-from symfold.errors import GeometryError, SolverError, SpecError
+from symfold.bistrip.problem import BistripProblem
+from symfold.errors import SolverError, SpecError
 from symfold.generated import bistrip as generated_bistrip
-from symfold.mechanics.collocation import Mesh
+from symfold.generated import bistrip_ends as generated_ends
+from symfold.mechanics.collocation import SCHEMES, Mesh
 from symfold.results import SolverInfo
 
 
@@ -56,10 +54,13 @@ class _Equations:
     n_colloc: int
 
 
-@lru_cache(maxsize=16)
-def _equations(intervals: int, degree: int, scheme: str, grading: float = 0.0) -> _Equations:
-    """Collocation of eq:bvp; p = (L, stiffnesses, geodesic data, N0, torsion sign) are NLP parameters."""
-    nx = 8
+@lru_cache(maxsize=32)
+def _equations(intervals: int, degree: int, scheme: str, grading: float = 0.0,
+               ends: EndConditions = PAPER) -> _Equations:
+    """Collocation of eq:bvp with the given end conditions (``symfold.bistrip.ends``); p = (L, stiffnesses,
+    geodesic data, N0, torsion sign, end data) are NLP parameters. Pinned and clamped ends carry the
+    fixed-frame kinematics (frame and position, 12 more states) along the crease."""
+    nx = ends.state_size
     mesh = Mesh(intervals=intervals, degree=degree, scheme=scheme, length=1.0, grading=grading)
     n_nodes, n_colloc = intervals + 1, intervals * degree
     w = ca.SX.sym("w", nx * (n_nodes + n_colloc))
@@ -70,17 +71,17 @@ def _equations(intervals: int, degree: int, scheme: str, grading: float = 0.0) -
     geodesic = ca.SX.sym("geodesic", 6)
     force0 = ca.SX.sym("force0", 3)
     sign = ca.SX.sym("torsion_sign")
-    p = ca.vertcat(length, params, geodesic, force0, sign)
+    data = ca.SX.sym("end_data", END_DATA_SIZE)
+    p = ca.vertcat(length, params, geodesic, force0, sign, data)
     f = generated_bistrip.bistrip_rhs().map(n_colloc)
-    F = length * f(Xc, ca.repmat(params, 1, n_colloc), ca.repmat(geodesic, 1, n_colloc))
+    F = length * f(Xc[:STATE_SIZE, :], ca.repmat(params, 1, n_colloc), ca.repmat(geodesic, 1, n_colloc))
+    if nx > STATE_SIZE:
+        kinematics = generated_ends.bistrip_frame_rhs().map(n_colloc)
+        F = ca.vertcat(F, length * kinematics(Xc[:STATE_SIZE, :], Xc[STATE_SIZE:, :]))
     defects = mesh.defects(Xn, Xc, F)
-    xa, xb = Xn[:, 0], Xn[:, -1]
-    Ma = generated_bistrip.bistrip_global_moment()(xa, params, geodesic)
-    bc = ca.vertcat(xa[CURVATURE] - xb[CURVATURE], xa[CURVATURE_DERIVATIVE] + xb[CURVATURE_DERIVATIVE],
-                    xa[TORSION] - sign * xb[TORSION], Ma[0], Ma[1], xa[FORCE] - force0)
+    bc = end_conditions(ends, Xn[:, 0], Xn[:, -1], params, geodesic, force0, sign, data)
     g = ca.vertcat(defects, bc)
     return _Equations(mesh, w, p, g, F, length, nx, n_nodes, n_colloc)
-
 
 
 @dataclass(frozen=True)
@@ -126,9 +127,9 @@ def _zero_hessian(eq: _Equations) -> ca.Function:
 @lru_cache(maxsize=16)
 def _transcription(intervals: int, degree: int, scheme: str, objective_weight: float,
                    max_iterations: int = 300, hessian: str = "zero", tol: float = 1e-10,
-                   grading: float = 0.0) -> _Transcription:
+                   grading: float = 0.0, ends: EndConditions = PAPER) -> _Transcription:
     """IPOPT on the collocation NLP (built once per mesh and options; loads and lengths are parameters)."""
-    eq = _equations(intervals, degree, scheme, grading)
+    eq = _equations(intervals, degree, scheme, grading, ends)
     # a small regularisation selects the smoothest of nearby solutions (zero weight: pure feasibility)
     curvature_slope = eq.F[CURVATURE_DERIVATIVE, :] / eq.length  # κ″ at the collocation points
     objective = (objective_weight * eq.mesh.integral(curvature_slope ** 2) if objective_weight
@@ -152,12 +153,14 @@ class _NewtonSystem:
     nx: int
     n_nodes: int
     n_colloc: int
+    parameter_derivative: object = None  # ca.Function (w, p, dp) -> (dg/dp) dp, for continuation in the load
 
 
 @lru_cache(maxsize=16)
-def _newton_system(intervals: int, degree: int, scheme: str, grading: float = 0.0) -> _NewtonSystem:
+def _newton_system(intervals: int, degree: int, scheme: str, grading: float = 0.0,
+                   ends: EndConditions = PAPER) -> _NewtonSystem:
     """The square collocation system and its sparse Jacobian as SX Functions (built once per mesh)."""
-    eq = _equations(intervals, degree, scheme, grading)
+    eq = _equations(intervals, degree, scheme, grading, ends)
     if eq.g.shape[0] != eq.w.shape[0]:  # pragma: no cover - the transcription is square by construction
         raise SolverError("the collocation system is not square", status="not_square")
     jacobian = ca.jacobian(eq.g, eq.w)
@@ -166,8 +169,11 @@ def _newton_system(intervals: int, degree: int, scheme: str, grading: float = 0.
     residual = ca.Function("bistrip_collocation_residual", [eq.w, eq.p], [eq.g])
     # the Jacobian's nonzeros as one dense column (CCS order): cheap to hand to scipy's sparse LU
     both = ca.Function("bistrip_collocation_newton", [eq.w, eq.p], [eq.g, ca.vertcat(*jacobian.nonzeros())])
+    direction = ca.SX.sym("dp", eq.p.shape[0])
+    along = ca.Function("bistrip_collocation_load_derivative", [eq.w, eq.p, direction],
+                        [ca.jtimes(eq.g, eq.p, direction)])
     return _NewtonSystem(eq.mesh, residual, both, np.asarray(row), np.asarray(colind), eq.nx, eq.n_nodes,
-                         eq.n_colloc)
+                         eq.n_colloc, along)
 
 
 def _damped_newton(system: _NewtonSystem, w0, p, lower, tol=1e-10, max_iterations=60):
@@ -240,13 +246,18 @@ def _stations(mesh: Mesh, length: float):
     return mesh.nodes * length, mesh.collocation_stations.reshape(-1) * length
 
 
-def solve_bistrip(applied_force, torsion_ends: str = "same", parameters: BistripParameters | None = None,
+def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: BistripParameters | None = None,
                   nodes: int = 40, degree: int = 5, scheme: str = "legendre",
                   initial_guess: InitialGuess | np.ndarray | None = None, objective_weight: float = 0.0,
                   build_strips: bool = True, max_iterations: int = 300, method: str = "ipopt",
-                  tol: float = 1e-10, hessian: str = "zero", grading: float = 0.0) -> BistripResult:
-    """Solve the bistrip BVP (eq:bvp) with N(0) = N0 in the crease frame, by collocation.
+                  tol: float = 1e-10, hessian: str = "zero", grading: float = 0.0, ends: str = "paper",
+                  load: float | None = None, shortening: float | None = None) -> BistripResult:
+    """Solve the bistrip BVP (eq:bvp) by collocation on one mesh.
 
+    ``ends``: "paper" (eq:bvp: N(0) = ``applied_force`` N0 in the crease frame, τa = ±τb by
+    ``torsion_ends``), "pinned" (ball joints: zero resultant moment at both ends, free fold angle, the
+    force along the chord) or "clamped" (both end frames held at the unloaded state's); pinned and
+    clamped ends take a compressive ``load`` P or an end ``shortening`` d (``symfold.bistrip.ends``).
     ``method``: "ipopt" (default: the collocation equations as a constrained NLP, κ ≥ max|κgi| +
     margin as bounds), "newton" (damped Newton on the same square system, κ kept above its bound),
     "auto" (IPOPT, then Newton from the same guess if IPOPT does not converge). Both stop at
@@ -254,12 +265,17 @@ def solve_bistrip(applied_force, torsion_ends: str = "same", parameters: Bistrip
     "exact" (CasADi's exact Lagrangian Hessian; always used with ``objective_weight`` > 0).
     ``grading`` ∈ [0, 1) clusters the mesh points towards both ends (``Mesh.grading``).
     """
-    parameters = parameters or BistripParameters()
-    applied_force = _check_force(applied_force)
-    if torsion_ends not in TORSION_ENDS:
-        raise SpecError("torsion_ends", f"must be 'same' or 'opposite', got {torsion_ends!r}")
+    problem = BistripProblem.build(applied_force, torsion_ends, parameters, ends, load, shortening)
+    options = solve_options(nodes, degree, scheme, method, hessian, tol, max_iterations, objective_weight, grading)
+    return solve_problem(problem, initial_guess=initial_guess, build_strips=build_strips, **options)
+
+
+def solve_options(nodes=40, degree=5, scheme="legendre", method="ipopt", hessian="zero", tol=1e-10,
+                  max_iterations=300, objective_weight=0.0, grading=0.0) -> dict:
+    """The checked mesh and solver options of :func:`solve_problem`."""
     if not (isinstance(nodes, (int, np.integer)) and nodes >= 4):
         raise SpecError("nodes", f"must be an integer >= 4, got {nodes!r}")
+    validate.choice(scheme, "scheme", SCHEMES)
     if method not in METHODS:
         raise SpecError("method", f"must be one of {', '.join(METHODS)}, got {method!r}")
     if hessian not in HESSIANS:
@@ -274,21 +290,24 @@ def solve_bistrip(applied_force, torsion_ends: str = "same", parameters: Bistrip
         method, hessian = "ipopt", "exact"
     if not (isinstance(grading, (int, float, np.floating)) and np.isfinite(grading) and 0.0 <= grading < 1.0):
         raise SpecError("grading", f"must be a number in [0, 1), got {grading!r}")
-    grading = float(grading)
-    eq = _equations(int(nodes), int(degree), scheme, grading)
-    mesh = eq.mesh
-    L = parameters.length
-    s_nodes, _ = _stations(mesh, L)
-    w0, lower, p = _nlp_inputs(eq, applied_force, torsion_ends, parameters, initial_guess)
+    return {"nodes": int(nodes), "degree": int(degree), "scheme": scheme, "method": method, "hessian": hessian,
+            "tol": float(tol), "max_iterations": int(max_iterations), "objective_weight": float(objective_weight),
+            "grading": float(grading)}
+
+
+def solve_problem(problem: BistripProblem, *, nodes, degree, scheme, method, hessian, tol, max_iterations,
+                  objective_weight, grading, initial_guess=None, build_strips=True) -> BistripResult:
+    """Solve a :class:`BistripProblem` on one collocation mesh from ``initial_guess`` (checked options)."""
+    mesh = Mesh(intervals=nodes, degree=degree, scheme=scheme, length=1.0, grading=grading)
+    w0, lower, p, ends = _nlp_inputs(mesh, problem, initial_guess)
     order = {"ipopt": ("ipopt",), "newton": ("newton",), "auto": ("ipopt", "newton")}[method]
     attempts, setup, wall, w, used = [], 0.0, 0.0, None, ""
     for attempt in order:
         t_build = time.perf_counter()
         if attempt == "ipopt":  # SX functions and the nlpsol are built once per mesh and cached
-            tr = _transcription(int(nodes), int(degree), scheme, float(objective_weight), int(max_iterations),
-                                hessian, float(tol), grading)
+            tr = _transcription(nodes, degree, scheme, objective_weight, max_iterations, hessian, tol, grading, ends)
         else:
-            system = _newton_system(int(nodes), int(degree), scheme, grading)
+            system = _newton_system(nodes, degree, scheme, grading, ends)
         start = time.perf_counter()
         setup += start - t_build
         if attempt == "ipopt":
@@ -299,7 +318,7 @@ def solve_bistrip(applied_force, torsion_ends: str = "same", parameters: Bistrip
             w_try = np.array(sol["x"]).ravel()
         else:
             w_try, iterations, status = _damped_newton(system, w0, p, lower, tol=tol,
-                                                        max_iterations=min(int(max_iterations), 60))
+                                                        max_iterations=min(max_iterations, 60))
         elapsed = time.perf_counter() - start
         wall += elapsed
         attempts.append({"method": attempt, "status": status, "iterations": iterations, "wall_time_s": elapsed})
@@ -307,137 +326,76 @@ def solve_bistrip(applied_force, torsion_ends: str = "same", parameters: Bistrip
             w, used = w_try, {"ipopt": f"IPOPT ({hessian} Hessian)", "newton": "Newton"}[attempt]
             break
     if w is None:
-        raise SolverError("the bistrip boundary-value problem did not converge ("
-                          + "; ".join(f"{a['method']}: {a['status']}" for a in attempts) + ")",
-                          status=attempts[-1]["status"], iterations=attempts[-1]["iterations"],
-                          hint="another initial guess (--guess-torsion, --guess-curvature), more --nodes, "
-                               "or a smaller force")
-    residual = np.asarray(_newton_residual(int(nodes), int(degree), scheme, grading)(w, p)).ravel()
+        error = SolverError("the bistrip boundary-value problem did not converge ("
+                            + "; ".join(f"{a['method']}: {a['status']}" for a in attempts) + ")",
+                            status=attempts[-1]["status"], iterations=attempts[-1]["iterations"],
+                            hint="another initial guess (--guess-torsion, --guess-curvature), more --nodes, "
+                                 "or a smaller force")
+        error.attempts = attempts
+        raise error
+    residual = np.asarray(_newton_residual(nodes, degree, scheme, grading, ends)(w, p)).ravel()
     violation = float(np.max(np.abs(residual)))
     if not violation <= max(100 * tol, 1e-7):  # IPOPT's acceptable level at most; never a loose shape
         raise SolverError(f"the solver reported {attempts[-1]['status']} but the collocation residual is "
                           f"{violation:.3g}", status="residual_too_large", iterations=attempts[-1]["iterations"])
-    Xn = w[: eq.nx * eq.n_nodes].reshape(eq.n_nodes, eq.nx).T
-    Xc = w[eq.nx * eq.n_nodes:].reshape(eq.n_colloc, eq.nx).T
     info = SolverInfo(status=attempts[-1]["status"], success=True, iterations=attempts[-1]["iterations"],
-                      wall_time_s=wall, nodes=int(nodes),
+                      wall_time_s=wall, nodes=nodes,
                       extra={"method": f"collocation ({scheme}, degree {degree}) + {used}",
-                             "constraint_violation": violation,
+                             "constraint_violation": violation, "end_conditions": ends.kind,
                              "attempts": attempts, "tol": tol, "setup_time_s": setup})
-    return assemble_result(s_nodes, Xn, applied_force, torsion_ends, parameters, info, build_strips,
-                           dense=lambda st: mesh.interpolate(Xn, Xc, np.asarray(st) / L))
+    return result_from_vector(w, mesh, problem, info, build_strips)
 
 
-def _nlp_inputs(eq: _Equations, applied_force, torsion_ends, parameters: BistripParameters, initial_guess):
-    """The initial point w0, the lower bounds (κ ≥ max|κgi| + margin) and the parameter vector p of the
-    collocation NLP on the mesh of ``eq``."""
-    s_nodes, s_colloc = _stations(eq.mesh, parameters.length)
-    if isinstance(initial_guess, BistripResult):  # continuation from another solution (e.g. a coarser mesh)
-        xn, xc = initial_guess.states_at(s_nodes), initial_guess.states_at(s_colloc)
-    elif isinstance(initial_guess, np.ndarray):
+def result_from_vector(w, mesh: Mesh, problem: BistripProblem, info: SolverInfo, build_strips=True,
+                       field_tolerance: float = 0.0, light: bool = False) -> BistripResult:
+    """The result of a collocation vector w (node values, then collocation values) on ``mesh``."""
+    nx = STATE_SIZE if problem.ends == "paper" else STATE_SIZE + FRAME_SIZE
+    n_nodes, n_colloc = mesh.intervals + 1, mesh.intervals * mesh.degree
+    Xn = w[: nx * n_nodes].reshape(n_nodes, nx).T
+    Xc = w[nx * n_nodes:].reshape(n_colloc, nx).T
+    L = problem.parameters.length
+    dense = CollocationPolynomial(mesh, Xn, Xc, L)
+    frame_dense = None
+    if nx > STATE_SIZE:
+        frames = Xn[STATE_SIZE:]
+        frame_dense = CollocationPolynomial(mesh, Xn, Xc, L, rows=slice(STATE_SIZE, nx))
+    else:  # the frames by the same collocation, for the end quantities in the fixed frame
+        frames = collocation_frames(mesh, Xc, L)
+    return assemble_result(mesh.nodes * L, Xn, problem, info, build_strips, dense=dense, frames=frames,
+                           frame_dense=frame_dense, field_tolerance=field_tolerance, light=light)
+
+
+def _nlp_inputs(mesh: Mesh, problem: BistripProblem, initial_guess):
+    """The initial point w0, the lower bounds (κ ≥ max|κgi| + margin), the parameter vector p and the end
+    conditions of the collocation NLP on ``mesh``."""
+    n_nodes, n_colloc = mesh.intervals + 1, mesh.intervals * mesh.degree
+    s_nodes, s_colloc = _stations(mesh, problem.parameters.length)
+    if isinstance(initial_guess, np.ndarray):
         guess = np.asarray(initial_guess, dtype=float)
-        if guess.shape != (8, eq.n_nodes + eq.n_colloc):
-            raise SpecError("initial_guess", f"must have shape (8, {eq.n_nodes + eq.n_colloc}), got {guess.shape}")
-        xn, xc = guess[:, : eq.n_nodes], guess[:, eq.n_nodes:]
+        if guess.ndim != 2 or guess.shape[1] != n_nodes + n_colloc:
+            raise SpecError("initial_guess", f"must have shape (8 or 20, {n_nodes + n_colloc}), got {guess.shape}")
+        xn, xc = guess[:, :n_nodes], guess[:, n_nodes:]
     else:
-        guess_shape = initial_guess or InitialGuess()
-        xn = guess_shape.states(s_nodes, parameters, applied_force)
-        xc = guess_shape.states(s_colloc, parameters, applied_force)
+        both = problem.guess_states(np.concatenate([s_nodes, s_colloc]), initial_guess)
+        xn, xc = both[:, :n_nodes], both[:, n_nodes:]
+    nx = STATE_SIZE if problem.ends == "paper" else STATE_SIZE + FRAME_SIZE
+    if xn.shape[0] != nx:
+        raise SpecError("initial_guess", f"has {xn.shape[0]} state entries, {problem.ends} ends need {nx}")
+    ends = problem.end_conditions(xn[:STATE_SIZE], xn[STATE_SIZE:] if nx > STATE_SIZE else None)
     w0 = np.concatenate([xn.ravel(order="F"), xc.ravel(order="F")])
-    lbw = np.full((eq.nx, eq.n_nodes + eq.n_colloc), -np.inf)
-    lbw[CURVATURE] = parameters.minimum_curvature
-    lower = _flatten_bounds(lbw, eq)
-    p = np.concatenate([[parameters.length], parameters.vector, parameters.geodesic, applied_force,
-                        [TORSION_ENDS[torsion_ends]]])
-    return w0, lower, p
+    lbw = np.full((nx, n_nodes + n_colloc), -np.inf)
+    lbw[CURVATURE] = problem.parameters.minimum_curvature
+    lower = np.concatenate([lbw[:, :n_nodes].ravel(order="F"), lbw[:, n_nodes:].ravel(order="F")])
+    return w0, lower, problem.parameter_vector(), ends
 
 
 @lru_cache(maxsize=16)
-def _newton_residual(intervals: int, degree: int, scheme: str, grading: float = 0.0):
-    eq = _equations(intervals, degree, scheme, grading)
+def _newton_residual(intervals: int, degree: int, scheme: str, grading: float = 0.0, ends: EndConditions = PAPER):
+    eq = _equations(intervals, degree, scheme, grading, ends)
     return ca.Function("bistrip_collocation_residual", [eq.w, eq.p], [eq.g])
 
 
-def _flatten_bounds(lb, tr):
-    return np.concatenate([lb[:, : tr.n_nodes].ravel(order="F"), lb[:, tr.n_nodes:].ravel(order="F")])
+# kept for callers that still import them from here
+__all__ = ["METHODS", "assemble_result", "check_admissible", "solve_bistrip", "solve_problem"]
 
-
-def _check_force(applied_force):
-    try:
-        force = np.array([float(v) for v in applied_force], dtype=float)
-    except (TypeError, ValueError):
-        raise SpecError("force", f"must be three numbers N1,N2,N3, got {applied_force!r}") from None
-    if force.shape != (3,) or not np.all(np.isfinite(force)):
-        raise SpecError("force", f"must be three finite numbers N1,N2,N3, got {applied_force!r}")
-    return force
-
-
-def check_admissible(s, X, parameters: BistripParameters):
-    """Raise GeometryError at the first station with κ ≤ |κgi| or α1 ≈ α2 (singular system)."""
-    kappa = X[CURVATURE]
-    for i, g in enumerate(parameters.geodesic_curvatures):
-        bad = np.flatnonzero(kappa <= abs(g))
-        if bad.size:
-            raise GeometryError(f"geodesic curvature |kappa_g{i + 1}| = {abs(g):.6g} is above the crease "
-                                f"curvature {kappa[bad[0]]:.6g}", station=float(s[bad[0]]), field="curvature")
-    alpha = frame_angles(X, parameters)
-    gap = np.abs(np.sin(alpha[1] - alpha[0]))
-    bad = np.flatnonzero(gap < 1e-8)
-    if bad.size:
-        raise GeometryError("alpha1 = alpha2: the bistrip system is singular (it divides by sin(alpha2 - alpha1))",
-                            station=float(s[bad[0]]), field="geodesic_curvatures")
-    return alpha
-
-
-def assemble_result(s, X, applied_force, torsion_ends, parameters, info, build_strips=True, dense=None):
-    """Package a solved state X (8, n) at stations s: rebuild the crease and the strips."""
-    from symfold.geometry.frenet import integrate_frenet
-
-    alpha = check_admissible(s, X, parameters)
-    M = global_moment(X, parameters).T
-    if dense is None:
-        curve = integrate_frenet(s, X[CURVATURE], X[TORSION])
-        shape_points = curve.position
-    else:  # integrate on a finer grid sampled from the solution's own interpolant
-        refine = 8  # every interval [s_k, s_k+1] in 8 equal parts: the mesh points are every 8th point
-        s = np.asarray(s, dtype=float)
-        fine = np.append((s[:-1, None] + np.diff(s)[:, None] * np.arange(refine)[None, :] / refine).ravel(), s[-1])
-        values = dense(fine)
-        fine_curve = integrate_frenet(fine, values[CURVATURE], values[TORSION])
-        shape_points = fine_curve.position  # the shape test uses the finely sampled crease
-        pick = np.arange(0, fine.size, refine)
-        curve = dataclasses.replace(
-            fine_curve, s=fine[pick], position=fine_curve.position[pick], tangent=fine_curve.tangent[pick],
-            normal=fine_curve.normal[pick], binormal=fine_curve.binormal[pick],
-            curvature=fine_curve.curvature[pick], torsion=fine_curve.torsion[pick])
-        curve = dataclasses.replace(curve, s=np.asarray(s, dtype=float))
-    report = {
-        "global_moment_start": M[0].tolist(),
-        "global_moment_end": M[-1].tolist(),
-        "torsion_range": [float(X[TORSION].min()), float(X[TORSION].max())],
-        "torsion_changes_sign": bool(X[TORSION].min() < 0 < X[TORSION].max()),
-        "curvature_range": [float(X[CURVATURE].min()), float(X[CURVATURE].max())],
-        "min_curvature_margin": float(X[CURVATURE].min() - max(abs(g) for g in parameters.geodesic_curvatures)),
-        "projected_inflections": projected_inflections(shape_points),
-    }
-    surfaces_intersect, strips = False, ()
-    if build_strips:
-        strip_curve, strip_X, strip_alpha = curve, X, alpha
-        if dense is not None:
-            # strips on a uniform grid 4x finer than the mesh, sampled from the solution's own
-            # interpolant: the intersection test then does not depend on how the mesh is graded
-            strip_s = np.linspace(float(s[0]), float(s[-1]), 4 * (len(s) - 1) + 1)
-            strip_X = np.asarray(dense(strip_s), dtype=float)
-            strip_alpha = check_admissible(strip_s, strip_X, parameters)
-            strip_curve = integrate_frenet(strip_s, strip_X[CURVATURE], strip_X[TORSION])
-        surfaces_intersect, strips, strip_report = build_and_test_strips(strip_curve, strip_X, strip_alpha,
-                                                                         parameters)
-        report.update(strip_report)
-    return BistripResult(
-        s=np.asarray(s), curvature=X[CURVATURE].copy(), curvature_derivative=X[CURVATURE_DERIVATIVE].copy(),
-        torsion=X[TORSION].copy(), m12=X[MULTIPLIERS[0]].copy(), m22=X[MULTIPLIERS[1]].copy(),
-        force=X[FORCE].T.copy(), global_moment=M, alpha=alpha.T,
-        crease_xyz=curve.position, surfaces_intersect=bool(surfaces_intersect),
-        applied_force=tuple(float(v) for v in applied_force), torsion_ends=torsion_ends,
-        parameters=parameters, solver=info, report=report, strips=strips, interpolant=dense)
 

@@ -13,24 +13,33 @@ HELP = "large-deformation shape of the crease by the bistrip rod model (modes 1-
 DESCRIPTION = """\
 Solve the bistrip boundary-value problem (eq:bvp) for the crease of a curved-crease origami modelled
 as two anisotropic Kirchhoff rods (the strips) sharing the crease: state (kappa, kappa', tau, m12, m22,
-N1, N2, N3) with the right-hand side derived symbolically from Appendix B, end conditions
-kappa_a = kappa_b, kappa'_a = -kappa'_b, tau_a = +-tau_b, M1 = M2 = 0 at the start, and the applied force
-N0 = (N1, N2, N3) at the start in the crease's Frenet frame (n, b, t). Direct collocation (Gauss-Legendre,
-degree 5 by default), solved by IPOPT as a constrained NLP with kappa >= max|kappa_g| + margin as
-bounds; --method newton solves the same square system by damped Newton instead, --method auto tries
-IPOPT, then Newton. A solver that does not converge exits 2 naming its status.
+N1, N2, N3) with the right-hand side derived symbolically from Appendix B. Direct collocation
+(Gauss-Legendre, degree 5 by default), solved by IPOPT as a constrained NLP with kappa >= max|kappa_g| +
+margin as bounds; --method newton solves the same square system by damped Newton, auto tries IPOPT, then
+Newton.
+
+End conditions (--ends):
+  paper    the paper's (eq:bvp): kappa_a = kappa_b, kappa'_a = -kappa'_b, tau_a = +-tau_b (--torsion-ends),
+           M1 = M2 = 0 at the start and the force N0 = --force N1,N2,N3 at the start in the crease frame (n, b, t).
+           They leave a twisting couple at s = 0 and a couple at s = L (printed).
+  pinned   ball joints at both ends: zero resultant moment at both ends, free fold angle, the force along the
+           chord; --load P (compression > 0, tension < 0) or --shortening D (end shortening against the
+           unloaded chord; passes limit points of the load).
+  clamped  both ends held in the unloaded state's frames, the far end sliding along the unloaded chord;
+           --load P or --shortening D.
+Every result reports force_fixed (N in the fixed frame: the crease frame at s = 0) and end_moments (M at
+s = 0 and s = L in the fixed frame).
 
   symfold bistrip --mode 3 --plot mode3.png --json
   symfold bistrip --force 0.1,0.01,0 --torsion-ends same --length 15 --geodesic-curvatures 0.3,-0.3
+  symfold bistrip --ends pinned --load 0.5 --json
 
 --mode N uses the documented preset of Fig. 6's mode N (force, end condition, parameters, initial
 guess); any option given explicitly overrides the preset. The crease is rebuilt from kappa, tau by the
 Frenet-Serret equations, the two strips are narrow developable surfaces (generator length
 --strip-width) and their mutual intersection is tested (surfaces_intersect). --check-scipy also
-solves the same equations with scipy's solve_bvp (started from the collocation solution, on its own
-adaptive mesh) and reports the difference. Output: a summary (or
-JSON with s, curvature, curvature_derivative, torsion, m12, m22, crease_xyz, surfaces_intersect,
-parameters and solver status/iterations/wall time); --plot writes a PNG.
+solves the same equations with scipy's solve_bvp (paper ends; started from the collocation solution) and
+reports the difference.
 """
 
 
@@ -66,6 +75,12 @@ def add_arguments(parser):
     parser.add_argument("--guess-torsion", type=float, default=None, help="initial guess: mean torsion")
     parser.add_argument("--guess-torsion-amplitude", type=float, default=None,
                         help="initial guess: amplitude of tau1 cos(pi s/L)")
+    parser.add_argument("--ends", choices=("paper", "pinned", "clamped"), default=None,
+                        help="end conditions: the paper's (default), pinned (ball joints) or clamped (see above)")
+    parser.add_argument("--load", type=float, default=None,
+                        help="pinned/clamped: axial force P along the chord or axis (compression > 0)")
+    parser.add_argument("--shortening", type=float, default=None,
+                        help="pinned/clamped: end shortening D against the unloaded chord (displacement control)")
     parser.add_argument("--check-scipy", action="store_true", help="also solve with scipy solve_bvp and compare")
     parser.add_argument("--plot", type=Path, default=None, help="write the crease, strips and fields to this PNG")
 
@@ -78,61 +93,33 @@ OPTION_FIELDS = {"crease_rest_angle": "--rest-angle", "bending_stiffness": "--st
 
 def configure(args):
     """(force, torsion ends, parameters, solve options) from a preset and the explicit options."""
-    import dataclasses
+    from symfold.bistrip.presets import configure as from_options
 
-    from symfold import bistrip
-    from symfold.errors import SpecError
-
-    if args.mode is not None:
-        preset = bistrip.MODES[args.mode]
-        force, ends, parameters = preset.force, preset.torsion_ends, preset.parameters
-        options = {"initial_guess": preset.guess, "nodes": preset.nodes, "degree": preset.degree,
-                   "grading": preset.grading}
-    else:
-        if args.force is None:
-            raise SpecError("--force", "give --mode N or --force N1,N2,N3")
-        force, ends, parameters = None, "same", bistrip.BistripParameters()
-        options = {"initial_guess": bistrip.InitialGuess(), "nodes": 40, "degree": 5, "grading": 0.0}
-    if args.force is not None:
-        force = validate.numbers(args.force, "--force", 3)
-    if args.torsion_ends is not None:
-        ends = args.torsion_ends
-    changes = {}
-    if args.length is not None:
-        changes["length"] = args.length
-    if args.geodesic_curvatures is not None:
-        changes["geodesic_curvatures"] = validate.numbers(args.geodesic_curvatures, "--geodesic-curvatures", 2)
-    if args.stiffness is not None:
-        values = validate.numbers(args.stiffness, "--stiffness", (2, 4))
-        if len(values) == 2:
-            values = (values[0], values[0], values[1], values[1])
-        changes["bending_stiffness"], changes["torsional_stiffness"] = values[:2], values[2:]
-    for option, name in (("crease_stiffness", "crease_stiffness"), ("rest_angle", "crease_rest_angle"),
-                         ("strip_width", "strip_width")):
-        if getattr(args, option) is not None:
-            changes[name] = getattr(args, option)
-    if changes:
-        parameters = dataclasses.replace(parameters, **changes)
-    guess_changes = {name: getattr(args, option) for option, name in
-                     (("guess_curvature", "curvature"), ("guess_torsion", "torsion"),
-                      ("guess_torsion_amplitude", "torsion_amplitude")) if getattr(args, option) is not None}
-    if guess_changes:
-        options["initial_guess"] = dataclasses.replace(options["initial_guess"], **guess_changes)
-    for name in ("nodes", "degree", "grading"):
-        if getattr(args, name) is not None:
-            options[name] = getattr(args, name)
-    return force, ends, parameters, options
+    stiffness = None if args.stiffness is None else validate.numbers(args.stiffness, "--stiffness", (2, 4))
+    parameter_changes = {"length": args.length, "crease_stiffness": args.crease_stiffness,
+                         "crease_rest_angle": args.rest_angle, "strip_width": args.strip_width,
+                         "geodesic_curvatures": None if args.geodesic_curvatures is None else
+                         validate.numbers(args.geodesic_curvatures, "--geodesic-curvatures", 2), "stiffness": stiffness}
+    guess_changes = {"curvature": args.guess_curvature, "torsion": args.guess_torsion,
+                     "torsion_amplitude": args.guess_torsion_amplitude}
+    mesh_changes = {"nodes": args.nodes, "degree": args.degree, "grading": args.grading}
+    force = None if args.force is None else validate.numbers(args.force, "--force", 3)
+    return from_options(args.mode, force, args.torsion_ends, parameter_changes, guess_changes, mesh_changes,
+                        args.ends or "paper")
 
 
 def run(args) -> int:
     from symfold import bistrip
+    from symfold.bistrip.summary import result_lines
 
     check_png(args.plot, "--plot")
     force, ends, parameters, options = configure(args)
+    end_kind = args.ends or "paper"
     result = bistrip.solve_bistrip(force, ends, parameters, method=args.method,
-                                   hessian="exact" if args.exact_hessian else "zero", **options)
+                                   hessian="exact" if args.exact_hessian else "zero", ends=end_kind, load=args.load,
+                                   shortening=args.shortening, **options)
     comparison = None
-    if args.check_scipy:
+    if args.check_scipy and end_kind == "paper":
         # started from the collocation solution: solve_bvp then checks it on its own adaptive mesh
         reference = bistrip.solve_bistrip_scipy(force, ends, parameters, initial_guess=result,
                                                 nodes=options["nodes"], stations=result.s)
@@ -147,18 +134,7 @@ def run(args) -> int:
             payload["scipy_comparison"] = comparison
         print(json.dumps(payload, indent=2))
         return 0
-    info, report = result.solver, result.report
-    print(f"bistrip: N0 = {result.applied_force}, torsion ends {ends}, length {parameters.length:.6g}, "
-          f"kg = {parameters.geodesic_curvatures}")
-    print(f"  solver: {info.extra.get('method', '')}: {info.status}, {info.iterations} iterations, "
-          f"{info.wall_time_s:.3f} s, {info.nodes} intervals")
-    for key in ("torsion_range", "torsion_changes_sign", "curvature_range", "projected_inflections",
-                "global_moment_end"):
-        print(f"  {key}: {report[key]}")
-    print(f"  surfaces_intersect: {result.surfaces_intersect}")
-    if comparison is not None:
-        print(f"  scipy solve_bvp: max |dκ| = {comparison['max_curvature_difference']:.3g}, "
-              f"max |dτ| = {comparison['max_torsion_difference']:.3g}")
+    print("\n".join(result_lines(result, comparison)))
     if args.plot:
         print(f"  wrote {args.plot}")
     return 0

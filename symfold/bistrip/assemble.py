@@ -1,0 +1,260 @@
+"""A solved bistrip state packaged as a result: dense output, crease rebuild, fixed-frame end quantities, strips.
+
+Whatever solved the BVP (collocation by IPOPT or Newton, scipy's solve_bvp, a continuation step),
+:func:`assemble_result` turns its state into a :class:`~symfold.bistrip.model.BistripResult`: the
+crease rebuilt by Frenet–Serret integration of the dense output, the resultant force and moments in
+the fixed frame (the crease frame at s = 0: x = t(0), y = n(0), z = b(0)), the stored energy, the
+strips and their intersection test.
+"""
+from __future__ import annotations
+
+import dataclasses
+from functools import lru_cache
+
+import numpy as np
+
+from symfold.bistrip.ends import BINORMAL as BINORMAL_ROWS
+from symfold.bistrip.ends import (
+    FRAME_AT_START,
+    FRAME_SIZE,
+    NORMAL,
+    POSITION,
+    STATE_SIZE,
+    TANGENT,
+    end_quantities,
+    energy_density,
+)
+from symfold.bistrip.ends import reference as unloaded_reference
+from symfold.bistrip.model import (
+    CURVATURE,
+    CURVATURE_DERIVATIVE,
+    FORCE,
+    MULTIPLIERS,
+    TORSION,
+    BistripParameters,
+    BistripResult,
+    frame_angles,
+    global_moment,
+)
+from symfold.bistrip.strips import build_and_test_strips, projected_inflections
+from symfold.errors import GeometryError
+
+
+class CollocationPolynomial:
+    """The collocation solution between the mesh points: the piecewise polynomial through the mesh and
+    collocation values (``Mesh.interpolate``), on arclength s ∈ [0, L]; ``rows`` selects state entries."""
+
+    def __init__(self, mesh, Xn, Xc, length: float, rows=slice(0, STATE_SIZE)):
+        self.mesh, self.Xn, self.Xc, self.length, self.rows = mesh, Xn[rows], Xc[rows], float(length), rows
+
+    def __call__(self, stations):
+        return self.mesh.interpolate(self.Xn, self.Xc, np.asarray(stations, dtype=float) / self.length)
+
+    def derivative(self, stations):
+        """d/ds of the collocation polynomial at ``stations`` (the Lagrange basis differentiated exactly)."""
+        mesh, stations = self.mesh, np.asarray(stations, dtype=float) / self.length
+        tau, d = mesh.tau, mesh.degree
+        k = np.clip(np.searchsorted(mesh.nodes, stations, side="right") - 1, 0, mesh.intervals - 1)
+        local = (stations - mesh.nodes[k]) / mesh.widths[k]
+        out = np.zeros((self.Xn.shape[0], stations.size))
+        for j in range(d + 1):
+            basis = np.poly1d([1.0])
+            for r in range(d + 1):
+                if r != j:
+                    basis *= np.poly1d([1.0, -tau[r]]) / (tau[j] - tau[r])
+            slope = np.polyder(basis)(local) / (mesh.widths[k] * self.length)
+            column = self.Xn[:, k] if j == 0 else self.Xc[:, k * d + j - 1]
+            out += column * slope
+        return out
+
+
+@lru_cache(maxsize=16)
+def _frame_system(mesh):
+    """The collocation of the (linear) frame kinematics along given κ, τ: A(κ, τ) y = b for the frames y on
+    ``mesh`` with the frame at s = 0 fixed; returns a function (κ, τ at the collocation points, L) -> (A, b)."""
+    import casadi as ca
+
+    from symfold.generated import bistrip_ends as generated_ends
+
+    n_nodes, n_colloc = mesh.intervals + 1, mesh.intervals * mesh.degree
+    Yn, Yc = ca.SX.sym("Yn", FRAME_SIZE, n_nodes), ca.SX.sym("Yc", FRAME_SIZE, n_colloc)
+    y = ca.vertcat(ca.vec(Yn), ca.vec(Yc))
+    kappa_tau = ca.SX.sym("kappa_tau", 2, n_colloc)
+    length = ca.SX.sym("length")
+    x = ca.vertcat(kappa_tau[0, :], ca.SX.zeros(1, n_colloc), kappa_tau[1, :], ca.SX.zeros(5, n_colloc))
+    F = length * generated_ends.bistrip_frame_rhs().map(n_colloc)(x, Yc)
+    g = ca.vertcat(mesh.defects(Yn, Yc, F), Yn[:, 0] - ca.DM(FRAME_AT_START))
+    A = ca.jacobian(g, y)
+    b = -ca.substitute(g, y, ca.DM.zeros(y.shape[0]))
+    colind, row = A.sparsity().get_ccs()
+    function = ca.Function("bistrip_frames_linear", [kappa_tau, length], [ca.vertcat(*A.nonzeros()), b])
+    return function, np.asarray(row), np.asarray(colind), int(y.shape[0]), n_nodes
+
+
+def collocation_frames(mesh, Xc, length: float) -> np.ndarray:
+    """Frames and positions (12, nodes) from κ, τ at the collocation points by the same Gauss collocation
+    as the pinned and clamped transcriptions (superconvergent at the mesh points), the fixed frame at s = 0."""
+    from scipy.sparse import csc_matrix
+    from scipy.sparse.linalg import spsolve
+
+    function, row, colind, size, n_nodes = _frame_system(mesh)
+    nonzeros, b = function(np.asarray(Xc)[[CURVATURE, TORSION]], float(length))
+    A = csc_matrix((np.array(nonzeros).ravel(), row, colind), shape=(size, size))
+    y = spsolve(A, np.array(b).ravel())
+    return y[: FRAME_SIZE * n_nodes].reshape(n_nodes, FRAME_SIZE).T
+
+
+def check_admissible(s, X, parameters: BistripParameters):
+    """Raise GeometryError at the first station with κ ≤ |κgi| or α1 ≈ α2 (singular system)."""
+    kappa = X[CURVATURE]
+    for i, g in enumerate(parameters.geodesic_curvatures):
+        bad = np.flatnonzero(kappa <= abs(g))
+        if bad.size:
+            raise GeometryError(f"geodesic curvature |kappa_g{i + 1}| = {abs(g):.6g} is above the crease "
+                                f"curvature {kappa[bad[0]]:.6g}", station=float(s[bad[0]]), field="curvature")
+    alpha = frame_angles(X, parameters)
+    gap = np.abs(np.sin(alpha[1] - alpha[0]))
+    bad = np.flatnonzero(gap < 1e-8)
+    if bad.size:
+        raise GeometryError("alpha1 = alpha2: the bistrip system is singular (it divides by sin(alpha2 - alpha1))",
+                            station=float(s[bad[0]]), field="geodesic_curvatures")
+    return alpha
+
+
+def stored_energy(dense, s, parameters: BistripParameters, points: int = 8) -> float:
+    """∫ W ds of a dense output over [s0, sN], Gauss–Legendre with ``points`` nodes per mesh interval."""
+    nodes, weights = np.polynomial.legendre.leggauss(points)
+    s = np.asarray(s, dtype=float)
+    half = 0.5 * np.diff(s)
+    stations = (0.5 * (s[:-1] + s[1:])[:, None] + half[:, None] * nodes[None, :]).ravel()
+    values = energy_density(np.asarray(dense(stations), dtype=float), parameters)
+    return float(np.sum(values.reshape(-1, points) * weights[None, :] * half[:, None]))
+
+
+def _curve_from_frames(s, X, frames):
+    from symfold.geometry.frenet import FrenetCurve
+
+    return FrenetCurve(s=np.asarray(s, dtype=float), position=frames[POSITION].T.copy(),
+                       tangent=frames[TANGENT].T.copy(), normal=frames[NORMAL].T.copy(),
+                       binormal=frames[BINORMAL_ROWS].T.copy(),
+                       curvature=X[CURVATURE].copy(), torsion=X[TORSION].copy())
+
+
+def _fine_stations(s, refine=8):
+    s = np.asarray(s, dtype=float)
+    return np.append((s[:-1, None] + np.diff(s)[:, None] * np.arange(refine)[None, :] / refine).ravel(), s[-1])
+
+
+def _fixed_frame(problem, X, frames, curve):
+    """Force, moments at both ends and the chord in the fixed frame; frames (12, n) or the rebuilt curve."""
+    if frames is None:  # the rebuilt crease's frames: (D1, D2, D3) = (n, b, t)
+        frames = np.zeros((FRAME_SIZE, X.shape[1]))
+        frames[NORMAL], frames[BINORMAL_ROWS] = curve.normal.T, curve.binormal.T
+        frames[TANGENT], frames[POSITION] = curve.tangent.T, (curve.position - curve.position[0]).T
+    ends = X[:, [0, -1]]
+    force, moment, chord = end_quantities(ends, frames[:, [0, -1]], problem.parameters)
+    return force[:, 0], moment.T, frames[POSITION, -1] - frames[POSITION, 0], chord[:, -1]
+
+
+def _load_and_shortening(problem, force_fixed, end_to_end):
+    """(axial load P, shortening d, work-conjugate end displacement) of a solution."""
+    ref = unloaded_reference(problem.parameters)
+    chord_length = float(np.linalg.norm(end_to_end))
+    if problem.ends == "pinned":
+        load = -float(force_fixed @ end_to_end) / chord_length
+        shortening = ref.chord_length - chord_length
+        return load, shortening, shortening
+    if problem.ends == "clamped":
+        return -float(force_fixed @ ref.axis), ref.chord_length - float(end_to_end @ ref.axis), \
+            ref.chord_length - float(end_to_end @ ref.axis)
+    # the paper's ends: N0 is a dead load in the fixed frame (the crease frame at s = 0); the work of the
+    # end forces (−N0 at s = 0, N0 at s = L) is N0 · (c − c_u), so the conjugate displacement is along N0
+    size = float(np.linalg.norm(force_fixed))
+    unloaded = ref.frame_at_end[9:12]
+    displacement = float(force_fixed @ (end_to_end - unloaded)) / size if size > 0 else 0.0
+    return None, None, displacement
+
+
+def assemble_result(s, X, problem, info, build_strips=True, dense=None, frames=None, frame_dense=None,
+                    field_tolerance: float = 0.0, light: bool = False) -> BistripResult:
+    """Package a solved state X (8 or 20, n) at stations s: rebuild the crease, the end quantities and the strips.
+
+    ``frames``: the fixed-frame kinematics (12, n) carried by pinned and clamped solutions; otherwise the
+    frames of the rebuilt crease are used. ``field_tolerance``: the accuracy of κ, τ, below which the
+    torsion counts as zero (for the sign flags of the report).
+    """
+    from symfold.geometry.frenet import integrate_frenet
+
+    parameters = problem.parameters
+    X = np.asarray(X, dtype=float)[:STATE_SIZE]
+    alpha = check_admissible(s, X, parameters)
+    M = global_moment(X, parameters).T
+    if light and frames is not None:  # a path point: the crease from the collocation's own kinematics
+        curve = _curve_from_frames(s, X, frames)
+        shape_points = curve.position
+    elif dense is None:
+        curve = integrate_frenet(s, X[CURVATURE], X[TORSION])
+        shape_points = curve.position
+    else:  # integrate on a finer grid sampled from the solution's own interpolant
+        refine = 8  # every interval [s_k, s_k+1] in 8 equal parts: the mesh points are every 8th point
+        s = np.asarray(s, dtype=float)
+        fine = _fine_stations(s, refine)
+        values = dense(fine)
+        fine_curve = integrate_frenet(fine, values[CURVATURE], values[TORSION])
+        shape_points = fine_curve.position  # the shape test uses the finely sampled crease
+        pick = np.arange(0, fine.size, refine)
+        curve = dataclasses.replace(
+            fine_curve, s=fine[pick], position=fine_curve.position[pick], tangent=fine_curve.tangent[pick],
+            normal=fine_curve.normal[pick], binormal=fine_curve.binormal[pick],
+            curvature=fine_curve.curvature[pick], torsion=fine_curve.torsion[pick])
+        curve = dataclasses.replace(curve, s=np.asarray(s, dtype=float))
+    force_fixed, end_moments, end_to_end, chord_frenet = _fixed_frame(problem, X, frames, curve)
+    load, shortening, displacement = _load_and_shortening(problem, force_fixed, end_to_end)
+    tau = X[TORSION]
+    tolerance = max(float(field_tolerance), 1e-12 * max(1.0, float(np.max(np.abs(X[CURVATURE])))))
+    report = {
+        "global_moment_start": M[0].tolist(),
+        "global_moment_end": M[-1].tolist(),
+        "torsion_range": [float(tau.min()), float(tau.max())],
+        "torsion_tolerance": tolerance,
+        "torsion_changes_sign": bool(tau.min() < -tolerance and tau.max() > tolerance),
+        "torsion_free": bool(np.max(np.abs(tau)) <= tolerance),
+        "curvature_range": [float(X[CURVATURE].min()), float(X[CURVATURE].max())],
+        "min_curvature_margin": float(X[CURVATURE].min() - max(abs(g) for g in parameters.geodesic_curvatures)),
+        "projected_inflections": None if light else projected_inflections(shape_points),
+        "chord_frenet_end": chord_frenet.tolist(),
+    }
+    if problem.ends == "paper":
+        report["implied_end_couples"] = {
+            "start_twisting_couple": float(M[0, 2]),
+            "start_moment_magnitude": float(np.linalg.norm(end_moments[0])),
+            "end_moment_magnitude": float(np.linalg.norm(end_moments[1])),
+            "note": "M1 = M2 = 0 at s = 0 leaves a twisting couple M3 about the tangent there; the far end carries "
+                    "M(L) = M(0) - (r(L) - r(0)) x N; neither is applied by a pinned rig",
+        }
+    surfaces_intersect, strips = False, ()
+    if build_strips and not light:
+        strip_curve, strip_X, strip_alpha = curve, X, alpha
+        if dense is not None:
+            # strips on a uniform grid 4x finer than the mesh, sampled from the solution's own
+            # interpolant: the intersection test then does not depend on how the mesh is graded
+            strip_s = np.linspace(float(s[0]), float(s[-1]), 4 * (len(s) - 1) + 1)
+            strip_X = np.asarray(dense(strip_s), dtype=float)
+            strip_alpha = check_admissible(strip_s, strip_X, parameters)
+            strip_curve = integrate_frenet(strip_s, strip_X[CURVATURE], strip_X[TORSION])
+        surfaces_intersect, strips, strip_report = build_and_test_strips(strip_curve, strip_X, strip_alpha,
+                                                                         parameters)
+        report.update(strip_report)
+    energy = stored_energy(dense, s, parameters) if dense is not None else float(
+        np.trapezoid(energy_density(X, parameters), s) if hasattr(np, "trapezoid") else
+        np.trapz(energy_density(X, parameters), s))
+    return BistripResult(
+        s=np.asarray(s), curvature=X[CURVATURE].copy(), curvature_derivative=X[CURVATURE_DERIVATIVE].copy(),
+        torsion=X[TORSION].copy(), m12=X[MULTIPLIERS[0]].copy(), m22=X[MULTIPLIERS[1]].copy(),
+        force=X[FORCE].T.copy(), global_moment=M, alpha=alpha.T,
+        crease_xyz=curve.position, surfaces_intersect=bool(surfaces_intersect),
+        applied_force=tuple(float(v) for v in problem.applied_force), torsion_ends=problem.torsion_ends,
+        parameters=parameters, solver=info, report=report, strips=strips, interpolant=dense,
+        ends=problem.ends, control=problem.control if problem.ends != "paper" else "force",
+        end_moments=end_moments, force_fixed=force_fixed, end_to_end=end_to_end, load=load, shortening=shortening,
+        end_displacement=displacement, energy=energy, frame_interpolant=frame_dense, problem=problem)

@@ -1,0 +1,136 @@
+"""What a bistrip solve is asked: parameters, end conditions and the load, and the NLP inputs they make.
+
+A :class:`BistripProblem` is the data of one boundary-value problem: the bistrip's parameters, the
+end conditions (``paper``: the applied force N0 in the crease frame and the torsion condition;
+``pinned``/``clamped``: an axial load P or an end shortening d) and nothing about the mesh. Its
+``scaled(λ)`` is the same problem at the load factor λ (λ N0, λ P or λ d), which is how paths and
+the continuation from zero walk the load.
+"""
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from symfold import validate
+from symfold.bistrip.ends import (
+    ENDS,
+    STATE_SIZE,
+    EndConditions,
+    frame_guess,
+    frenet_components,
+    moment_axes_for,
+    reference,
+)
+from symfold.bistrip.guess import InitialGuess
+from symfold.bistrip.model import CURVATURE, FORCE, TORSION, TORSION_ENDS, BistripParameters, BistripResult
+from symfold.errors import SpecError
+
+
+def check_force(applied_force) -> np.ndarray:
+    try:
+        force = np.array([float(v) for v in applied_force], dtype=float)
+    except (TypeError, ValueError):
+        raise SpecError("force", f"must be three numbers N1,N2,N3, got {applied_force!r}") from None
+    if force.shape != (3,) or not np.all(np.isfinite(force)):
+        raise SpecError("force", f"must be three finite numbers N1,N2,N3, got {applied_force!r}")
+    return force
+
+
+@dataclass(frozen=True)
+class BistripProblem:
+    """One bistrip BVP without its mesh (hashable)."""
+
+    parameters: BistripParameters
+    ends: str = "paper"
+    applied_force: tuple = (0.0, 0.0, 0.0)  # paper: N0 in the crease frame at s = 0
+    torsion_ends: str = "same"  # paper: τa = τb or τa = −τb
+    control: str = "load"  # pinned/clamped: "load" (axial force P, compression > 0) or "shortening" (d)
+    value: float = 0.0  # P or d
+
+    @classmethod
+    def build(cls, applied_force=None, torsion_ends="same", parameters=None, ends="paper", load=None,
+              shortening=None) -> BistripProblem:
+        """Check the combination of arguments a user gave and make the problem."""
+        parameters = parameters or BistripParameters()
+        validate.choice(ends, "ends", ENDS)
+        if ends == "paper":
+            if applied_force is None:
+                raise SpecError("force", "the paper's end conditions need the applied force N0 = N1,N2,N3")
+            for name, value in (("load", load), ("shortening", shortening)):
+                if value is not None:
+                    raise SpecError(name, "applies to pinned or clamped ends only (the paper's ends take a force "
+                                          "N0 in the crease frame)")
+            validate.choice(torsion_ends, "torsion_ends", tuple(TORSION_ENDS))
+            return cls(parameters, "paper", tuple(check_force(applied_force)), torsion_ends)
+        if applied_force is not None:
+            raise SpecError("force", f"{ends} ends are loaded along the chord: give a load P (compression > 0) "
+                                     "or a shortening d, not a force in the crease frame")
+        if (load is None) == (shortening is None):
+            raise SpecError("load", f"{ends} ends need exactly one of a load P (force control) or a "
+                                    "shortening d (displacement control)")
+        control = "load" if load is not None else "shortening"
+        value = validate.number(load if load is not None else shortening, control)
+        reference(parameters)  # refuses a crease whose unloaded chord vanishes
+        return cls(parameters, ends, (0.0, 0.0, 0.0), "same", control, value)
+
+    # -- the load ----------------------------------------------------------------------------
+    def scaled(self, factor: float) -> BistripProblem:
+        """The same problem at load factor ``factor`` (λ N0, λ P or λ d)."""
+        return dataclasses.replace(self, applied_force=tuple(factor * np.asarray(self.applied_force)),
+                                   value=float(factor * self.value))
+
+    @property
+    def load_size(self) -> float:
+        return float(np.linalg.norm(self.applied_force)) if self.ends == "paper" else abs(self.value)
+
+    def describe(self) -> str:
+        if self.ends == "paper":
+            force = ", ".join(f"{float(v) + 0.0:.6g}" for v in self.applied_force)
+            return f"N0 = ({force}), torsion ends {self.torsion_ends}"
+        what = "load P" if self.control == "load" else "shortening d"
+        return f"{self.ends} ends, {what} = {self.value:.6g}"
+
+    # -- the NLP inputs -----------------------------------------------------------------------
+    def end_conditions(self, guess_states=None, guess_frames=None) -> EndConditions:
+        """The (hashable) end-condition spec; pinned ends pick the moment components at s = L from the guess."""
+        if self.ends == "paper":
+            return EndConditions()
+        if self.ends == "pinned":
+            axes = (1, 2)
+            if guess_frames is not None:
+                chord = frenet_components(guess_frames[9:12, -1:], guess_frames[:, -1:]).ravel()
+                axes = moment_axes_for(chord)
+            return EndConditions("pinned", self.control, axes)
+        return EndConditions("clamped", self.control)
+
+    def parameter_vector(self) -> np.ndarray:
+        from symfold.bistrip.ends import END_DATA_SIZE
+
+        sign = TORSION_ENDS[self.torsion_ends]
+        data = (np.zeros(END_DATA_SIZE) if self.ends == "paper"
+                else reference(self.parameters).end_data(self.control, self.value, self.ends))
+        return np.concatenate([[self.parameters.length], self.parameters.vector, self.parameters.geodesic,
+                               np.asarray(self.applied_force, dtype=float), [sign], data])
+
+    def guess_states(self, stations, initial_guess) -> np.ndarray:
+        """The initial guess (8 or 20, m) at ``stations``: a shape, a solution, or an array."""
+        stations = np.asarray(stations, dtype=float)
+        if isinstance(initial_guess, BistripResult):
+            X = initial_guess.states_at(stations)
+            frames = initial_guess.frames_at(stations) if self.ends != "paper" else None
+        else:
+            shape = initial_guess or InitialGuess()
+            X = shape.states(stations, self.parameters, self.applied_force)
+            frames = None
+        if self.ends == "paper":
+            return X
+        if frames is None:
+            frames = frame_guess(stations, X[CURVATURE], X[TORSION])
+            ref = reference(self.parameters)
+            if self.control == "load":
+                axis = ref.axis
+                force_fixed = -self.value * axis  # N = −P e: compression pushes the far end back
+                X[FORCE] = frenet_components(np.repeat(force_fixed[:, None], stations.size, axis=1), frames)
+        return np.vstack([X[:STATE_SIZE], frames])

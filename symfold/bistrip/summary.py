@@ -1,0 +1,64 @@
+"""Plain-text summaries of bistrip results and paths (what ``symfold bistrip`` prints without --json)."""
+from __future__ import annotations
+
+import numpy as np
+
+
+def _vector(values) -> str:
+    return "(" + ", ".join(f"{float(v):+.6g}" for v in np.asarray(values, dtype=float)) + ")"
+
+
+def result_lines(result, comparison: dict | None = None) -> list[str]:
+    """The summary of one solution: load, solver, shape, end moments and force in the fixed frame."""
+    info, report, parameters = result.solver, result.report, result.parameters
+    if result.ends == "paper":
+        head = f"bistrip: N0 = {result.applied_force} (crease frame at s = 0), torsion ends {result.torsion_ends}"
+    else:
+        head = (f"bistrip: {result.ends} ends, {result.control} control: load P = {result.load:.6g}, "
+                f"shortening d = {result.shortening:.6g}")
+    lines = [f"{head}, length {parameters.length:.6g}, kg = {parameters.geodesic_curvatures}",
+             f"  solver: {info.extra.get('method', '')}: {info.status}, {info.iterations} iterations, "
+             f"{info.wall_time_s:.3f} s, {info.nodes} intervals"]
+    for leg in info.extra.get("legs", []):
+        lines.append(f"    leg {leg['from']} -> {leg['to']}: {leg['stop_reason']}, {leg['steps']} steps")
+    for key in ("torsion_range", "torsion_changes_sign", "curvature_range", "projected_inflections"):
+        if report.get(key) is not None:
+            lines.append(f"  {key}: {report[key]}")
+    lines.append(f"  force_fixed (N in the fixed frame x = t(0), y = n(0), z = b(0)): {_vector(result.force_fixed)}")
+    lines.append(f"  end_moments (resultant M, fixed frame): s = 0: {_vector(result.end_moments[0])}, "
+                 f"s = L: {_vector(result.end_moments[1])}")
+    if result.ends == "paper":
+        couples = report["implied_end_couples"]
+        lines.append(f"  the paper's end conditions imply end couples: at s = 0 a twisting couple M3 = "
+                     f"{couples['start_twisting_couple']:+.6g} about the tangent (M1 = M2 = 0 there), at s = L "
+                     f"|M(L)| = {couples['end_moment_magnitude']:.6g} (M(L) = M(0) - (r(L) - r(0)) x N); a pinned "
+                     "rig applies neither (use --ends pinned)")
+    lines.append(f"  end_to_end: {_vector(result.end_to_end)}, end displacement {result.end_displacement:+.6g}, "
+                 f"stored energy {result.energy:.6g}")
+    lines.append(f"  surfaces_intersect: {result.surfaces_intersect}")
+    if comparison is not None:
+        lines.append(f"  scipy solve_bvp: max |dκ| = {comparison['max_curvature_difference']:.3g}, "
+                     f"max |dτ| = {comparison['max_torsion_difference']:.3g}")
+    return lines
+
+
+def path_lines(path) -> list[str]:
+    """The summary of a force-displacement path."""
+    load = "λ N0" if path.ends == "paper" else ("λ P" if path.control == "load" else "λ d")
+    lines = [f"bistrip path: {path.ends} ends, load {load} for λ in [0, {path.max_load_factor:g}]: "
+             f"{path.stop_reason}, {len(path.points)} points, {path.solver.wall_time_s:.2f} s",
+             f"  start: {path.start.get('kind')} ({path.start.get('from', path.start.get('reason', ''))})"]
+    for point in path.points[:: max(1, len(path.points) // 10)]:
+        stable = "-" if point.stable is None else ("stable" if point.stable else f"unstable ({point.morse_index})")
+        lines.append(f"    λ = {point.load_factor:8.4f}  load {point.load:+.6g}  displacement "
+                     f"{point.end_displacement:+.6g}  energy {point.energy:.6g}  {stable}")
+    for special in path.special_points:
+        lines.append(f"  {special['kind']} at λ = {special['load_factor']:.6g} (load {special['load']:+.6g})")
+    if path.loading_unloading_difference is not None:
+        lines.append(f"  loading and unloading agree to {path.loading_unloading_difference:.2g} (max |Δw|)")
+    if path.direct_comparison.get("max_curvature_difference") is not None:
+        lines.append(f"  path end against the direct solve: max |Δκ| = "
+                     f"{path.direct_comparison['max_curvature_difference']:.2g}")
+    if path.stability_note:
+        lines.append(f"  note: {path.stability_note}")
+    return lines
