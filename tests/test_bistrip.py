@@ -199,7 +199,7 @@ def test_auto_falls_back_to_newton_after_an_ipopt_failure():
 def test_newton_failure_carries_status_and_bad_method_is_named():
     with pytest.raises(SolverError) as info:
         bistrip.solve_bistrip(bistrip.MODES[4].force, "same", SMALL.parameters, max_iterations=1, method="newton",
-                              initial_guess=bistrip.InitialGuess(torsion=0.2))
+                              initial_guess=bistrip.InitialGuess(torsion=0.2), continuation="never")
     assert info.value.status == "Maximum_Iterations_Exceeded"
     with pytest.raises(SpecError, match="method"):
         bistrip.solve_bistrip(SMALL.force, "same", SMALL.parameters, method="bisection")
@@ -274,7 +274,7 @@ def test_admissibility_check_names_the_station():
 def test_ipopt_failure_carries_status():
     with pytest.raises(SolverError) as info:
         bistrip.solve_bistrip(bistrip.MODES[4].force, "same", SMALL.parameters, max_iterations=1, method="ipopt",
-                              initial_guess=bistrip.InitialGuess(torsion=0.2))
+                              initial_guess=bistrip.InitialGuess(torsion=0.2), continuation="never")
     assert info.value.status == "Maximum_Iterations_Exceeded"
 
 

@@ -96,7 +96,7 @@ def test_the_paper_ends_are_singular_at_zero_load():
     """The counter-example the previous test must distinguish: the paper's conditions at the unloaded uniform
     state (a one-parameter family of unloaded equilibria passes through it)."""
     result = bistrip.solve_bistrip((0.0, 0.0, 0.0), "same", nodes=8, grading=0.5, build_strips=False,
-                                   method="newton")
+                                   continuation="never", method="newton")
     _, J = _jacobian(result, 8, 0.5)
     smallest, largest = _extreme_singular_values(J)
     assert smallest / largest < 1e-12

@@ -1,9 +1,12 @@
 """The bistrip model (Section 4, Appendix B): the crease as two anisotropic Kirchhoff rods.
 
 Modules, bottom to top: ``model`` (parameters, the generated right-hand side, results), ``guess``
-(initial shapes), ``transcription`` (collocation, IPOPT and Newton), ``strips`` (the strips as
-developable surfaces and their intersection test), ``crosscheck`` (scipy ``solve_bvp``),
-``presets`` (the six modes of Fig. 6) and ``plots``.
+(initial shapes), ``ends`` (paper, pinned and clamped end conditions), ``problem`` (what is solved),
+``assemble`` (a solved state as a result), ``transcription`` (collocation, IPOPT and Newton), ``fatrop``
+(the same equations in stage form), ``strips`` (the strips as developable surfaces and their
+intersection test), ``crosscheck`` (scipy ``solve_bvp``), ``continuation`` / ``unloaded`` / ``reach``
+(the load factor from zero), ``stability`` (the energy's second variation), ``path`` and ``path_plots``
+(force-displacement paths), ``presets`` (the six modes of Fig. 6), ``plots`` and ``summary``.
 """
 from symfold.bistrip.crosscheck import compare, solve_bistrip_scipy
 from symfold.bistrip.guess import InitialGuess, uniform_state_curvature
@@ -11,6 +14,13 @@ from symfold.bistrip.model import STATE_NAMES, TORSION_ENDS, BistripParameters, 
 from symfold.bistrip.presets import MODES, PAPER_FEATURES, ModePreset, feature_check, mode_features
 from symfold.bistrip.transcription import METHODS, solve_bistrip
 
+
+def trace_bistrip_path(*args, **kwargs):
+    """Force-displacement path of the bistrip (``symfold.bistrip.path.trace_bistrip_path``)."""
+    from symfold.bistrip.path import trace_bistrip_path as trace
+
+    return trace(*args, **kwargs)
+
 __all__ = ["BistripParameters", "BistripResult", "InitialGuess", "MODES", "METHODS", "ModePreset",
            "PAPER_FEATURES", "STATE_NAMES", "TORSION_ENDS", "compare", "feature_check", "mode_features",
-           "solve_bistrip", "solve_bistrip_scipy", "uniform_state_curvature"]
+           "solve_bistrip", "solve_bistrip_scipy", "trace_bistrip_path", "uniform_state_curvature"]

@@ -87,7 +87,12 @@ def uniform_state_curvature(parameters: BistripParameters) -> float:
 
     a, b = residual(lo), residual(hi)
     if not (np.isfinite(a) and np.isfinite(b)) or a * b > 0:
-        return 1.2 * lo
+        from symfold.errors import SpecError
+
+        raise SpecError("crease_stiffness", "the unloaded uniform state (the crease spring balancing the strips' "
+                                            f"bending) has no curvature in [{lo:.6g}, {hi:.6g}]: above the largest "
+                                            "|geodesic curvature| + margin it needs a stiffer crease spring or a "
+                                            "rest angle further from zero")
     for _ in range(80):
         mid = 0.5 * (lo + hi)
         r = residual(mid)

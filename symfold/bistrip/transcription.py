@@ -239,7 +239,8 @@ def _damped_newton(system: _NewtonSystem, w0, p, lower, tol=1e-10, max_iteration
     return w, max_iterations, "Maximum_Iterations_Exceeded"
 
 
-METHODS = ("ipopt", "newton", "auto")
+METHODS = ("ipopt", "newton", "auto", "fatrop")
+CONTINUATION = ("auto", "never", "always")
 
 
 def _stations(mesh: Mesh, length: float):
@@ -251,7 +252,8 @@ def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: Bi
                   initial_guess: InitialGuess | np.ndarray | None = None, objective_weight: float = 0.0,
                   build_strips: bool = True, max_iterations: int = 300, method: str = "ipopt",
                   tol: float = 1e-10, hessian: str = "zero", grading: float = 0.0, ends: str = "paper",
-                  load: float | None = None, shortening: float | None = None) -> BistripResult:
+                  load: float | None = None, shortening: float | None = None,
+                  continuation: str = "auto") -> BistripResult:
     """Solve the bistrip BVP (eq:bvp) by collocation on one mesh.
 
     ``ends``: "paper" (eq:bvp: N(0) = ``applied_force`` N0 in the crease frame, τa = ±τb by
@@ -260,14 +262,31 @@ def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: Bi
     clamped ends take a compressive ``load`` P or an end ``shortening`` d (``symfold.bistrip.ends``).
     ``method``: "ipopt" (default: the collocation equations as a constrained NLP, κ ≥ max|κgi| +
     margin as bounds), "newton" (damped Newton on the same square system, κ kept above its bound),
-    "auto" (IPOPT, then Newton from the same guess if IPOPT does not converge). Both stop at
-    max|collocation residual| ≤ ``tol`` (IPOPT: its tol). ``hessian``: "zero" (see _zero_hessian) or
+    "auto" (IPOPT, then Newton from the same guess if IPOPT does not converge), "fatrop" (CasADi's
+    structure-exploiting interior-point solver on the same equations in stage order,
+    ``symfold.bistrip.fatrop``). All stop at max|collocation residual| ≤ ``tol`` (IPOPT, fatrop: their
+    tol). ``hessian``: "zero" (see _zero_hessian) or
     "exact" (CasADi's exact Lagrangian Hessian; always used with ``objective_weight`` > 0).
     ``grading`` ∈ [0, 1) clusters the mesh points towards both ends (``Mesh.grading``).
+    ``continuation``: "auto" (when the direct solve from the initial guess fails, continue in the load from
+    zero, ``symfold.bistrip.continuation``), "never" or "always" (skip the direct solve).
     """
     problem = BistripProblem.build(applied_force, torsion_ends, parameters, ends, load, shortening)
     options = solve_options(nodes, degree, scheme, method, hessian, tol, max_iterations, objective_weight, grading)
-    return solve_problem(problem, initial_guess=initial_guess, build_strips=build_strips, **options)
+    validate.choice(continuation, "continuation", CONTINUATION)
+    if continuation == "always":
+        from symfold.bistrip.reach import solve_by_continuation
+
+        return solve_by_continuation(problem, build_strips=build_strips, **options)
+    try:
+        return solve_problem(problem, initial_guess=initial_guess, build_strips=build_strips, **options)
+    except SolverError as failure:
+        if continuation == "never":
+            raise
+        from symfold.bistrip.reach import solve_by_continuation
+
+        return solve_by_continuation(problem, build_strips=build_strips,
+                                     direct_attempts=getattr(failure, "attempts", ()), **options)
 
 
 def solve_options(nodes=40, degree=5, scheme="legendre", method="ipopt", hessian="zero", tol=1e-10,
@@ -300,12 +319,16 @@ def solve_problem(problem: BistripProblem, *, nodes, degree, scheme, method, hes
     """Solve a :class:`BistripProblem` on one collocation mesh from ``initial_guess`` (checked options)."""
     mesh = Mesh(intervals=nodes, degree=degree, scheme=scheme, length=1.0, grading=grading)
     w0, lower, p, ends = _nlp_inputs(mesh, problem, initial_guess)
-    order = {"ipopt": ("ipopt",), "newton": ("newton",), "auto": ("ipopt", "newton")}[method]
+    order = {"ipopt": ("ipopt",), "newton": ("newton",), "auto": ("ipopt", "newton"), "fatrop": ("fatrop",)}[method]
     attempts, setup, wall, w, used = [], 0.0, 0.0, None, ""
     for attempt in order:
         t_build = time.perf_counter()
         if attempt == "ipopt":  # SX functions and the nlpsol are built once per mesh and cached
             tr = _transcription(nodes, degree, scheme, objective_weight, max_iterations, hessian, tol, grading, ends)
+        elif attempt == "fatrop":
+            from symfold.bistrip.fatrop import solve_stage, stage_nlp
+
+            staged = stage_nlp(nodes, degree, scheme, grading, ends, max_iterations, tol)
         else:
             system = _newton_system(nodes, degree, scheme, grading, ends)
         start = time.perf_counter()
@@ -316,6 +339,9 @@ def solve_problem(problem: BistripProblem, *, nodes, degree, scheme, method, hes
             status = stats.get("return_status", "unknown")
             iterations = int(stats.get("iter_count", -1))
             w_try = np.array(sol["x"]).ravel()
+        elif attempt == "fatrop":
+            w_try, iterations, status = solve_stage(staged, w0, p, lower, nodes, degree)
+            status = "Solve_Succeeded" if staged.solver.stats().get("success") else f"fatrop_{status}"
         else:
             w_try, iterations, status = _damped_newton(system, w0, p, lower, tol=tol,
                                                         max_iterations=min(max_iterations, 60))
@@ -323,7 +349,7 @@ def solve_problem(problem: BistripProblem, *, nodes, degree, scheme, method, hes
         wall += elapsed
         attempts.append({"method": attempt, "status": status, "iterations": iterations, "wall_time_s": elapsed})
         if status in SUCCESS:
-            w, used = w_try, {"ipopt": f"IPOPT ({hessian} Hessian)", "newton": "Newton"}[attempt]
+            w, used = w_try, {"ipopt": f"IPOPT ({hessian} Hessian)", "newton": "Newton", "fatrop": "fatrop"}[attempt]
             break
     if w is None:
         error = SolverError("the bistrip boundary-value problem did not converge ("
@@ -336,8 +362,11 @@ def solve_problem(problem: BistripProblem, *, nodes, degree, scheme, method, hes
     residual = np.asarray(_newton_residual(nodes, degree, scheme, grading, ends)(w, p)).ravel()
     violation = float(np.max(np.abs(residual)))
     if not violation <= max(100 * tol, 1e-7):  # IPOPT's acceptable level at most; never a loose shape
-        raise SolverError(f"the solver reported {attempts[-1]['status']} but the collocation residual is "
-                          f"{violation:.3g}", status="residual_too_large", iterations=attempts[-1]["iterations"])
+        error = SolverError(f"the solver reported {attempts[-1]['status']} but the collocation residual is "
+                            f"{violation:.3g}", status="residual_too_large", iterations=attempts[-1]["iterations"])
+        error.attempts = attempts + [{"method": "check", "status": f"residual {violation:.3g}", "iterations": 0,
+                                      "wall_time_s": 0.0}]
+        raise error
     info = SolverInfo(status=attempts[-1]["status"], success=True, iterations=attempts[-1]["iterations"],
                       wall_time_s=wall, nodes=nodes,
                       extra={"method": f"collocation ({scheme}, degree {degree}) + {used}",

@@ -4,6 +4,8 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
+import numpy as np
+
 from symfold.bistrip.plots import plot_results
 
 NAME = "bistrip"
@@ -39,7 +41,17 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
                                                 stations=results[number - 1].s, tol=1e-9)
         comparison[f"mode{number}"] = bistrip.compare(results[number - 1], reference)
     outdir = Path(outdir)
-    plot_results(results, [f"mode {n}" for n in sorted(bistrip.MODES)], outdir / "bistrip" / "bistrip_modes.png")
+    paths, path_rows, pinned_end = _paths(show_progress)
+    data["paths"] = path_rows
+    plot_results(results + [pinned_end], [f"mode {n}" for n in sorted(bistrip.MODES)]
+                 + ["pinned ends, d = 0.9 chord (degenerate pair)"], outdir / "bistrip" / "bistrip_modes.png")
+    from symfold.bistrip.path_plots import plot_path_panels
+
+    plot_path_panels([([paths["pinned"]], ["pinned ends, kg = (0.3, -0.3), displacement control"]),
+                      ([paths[n] for n in (1, 2, 5)], [f"mode {n} from zero load" for n in (1, 2, 5)])],
+                     ["pinned compression of the degenerate pair: stable solid, unstable dashed",
+                      "the paper's end conditions, lambda N0 from zero (stability undefined: dotted)"],
+                     outdir / "bistrip" / "bistrip_force_displacement.png")
     lines = [
         "Bistrip model (Section 4, Appendix B): the right-hand side is derived symbolically (derivations/bistrip.py; "
         "the printed eq:creasemomentprojection has the crease spring's sign reversed and needs equal strip "
@@ -56,13 +68,52 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
             f"max |dτ| = {v['max_torsion_difference']:.2g}"
             for k, v in comparison.items()) + ".",
         "",
-        "Figure: `bistrip/bistrip_modes.png` (the six modes of Fig. 6: crease, strips, κ(s) and τ(s)).",
+        "Figure: `bistrip/bistrip_modes.png` (the six modes of Fig. 6: crease, strips, κ(s) and τ(s); and the "
+        "degenerate pair under pinned compression at d = 0.9 of its chord).",
+        "",
+        "Force-displacement (`bistrip/bistrip_force_displacement.png`): " + "; ".join(
+            f"{row['label']}: {row['stop']} in {row['points']} points, end load {row['end_load']:.4g}"
+            + (f", stable throughout: {row['stable']}" if row["stable"] is not None else "")
+            for row in path_rows) + ".",
         "",
         "Surfaces intersect: segment-triangle tests on strips sampled at 4× the mesh. Contacts on a strip's "
         "edge of regression, where it is cut at the generators' crossing threshold, are not counted as "
         "crossings (sampling study in docs/bistrip.md).",
     ]
     return {"title": "Bistrip model: large-deformation modes (Fig. 6)", "markdown": "\n".join(lines),
-            "files": ["bistrip/bistrip_modes.png"], "modes": data, "scipy_comparison": comparison,
+            "files": ["bistrip/bistrip_modes.png", "bistrip/bistrip_force_displacement.png"], "modes": data,
+            "scipy_comparison": comparison,
             "compute_seconds": round(time.perf_counter() - start, 2)}
 
+
+
+def _paths(show_progress: bool):
+    """The pinned compression path of the degenerate pair and modes 1, 2, 5 traced from zero load."""
+    from symfold import bistrip
+    from symfold.bistrip.ends import reference
+    from symfold.bistrip.path import trace_bistrip_path
+    from symfold.bistrip.problem import BistripProblem
+    from symfold.progress import progress
+
+    parameters = bistrip.BistripParameters()
+    chord = reference(parameters).chord_length
+    pinned = BistripProblem.build(None, parameters=parameters, ends="pinned", shortening=0.9 * chord)
+    cases = {"pinned": (pinned, {"nodes": 24, "grading": 0.5}, "pinned, degenerate pair")}
+    for number in (1, 2, 5):
+        preset = bistrip.MODES[number]
+        cases[number] = (BistripProblem.build(preset.force, preset.torsion_ends, preset.parameters),
+                         {"nodes": preset.nodes, "grading": preset.grading}, f"mode {number}")
+    paths, rows = {}, []
+    for key in progress(list(cases), desc="bistrip paths", enabled=show_progress):
+        problem, mesh, label = cases[key]
+        path = trace_bistrip_path(problem, steps=40 if key == "pinned" else 20, compare_direct=False, **mesh)
+        paths[key] = path
+        stable = None if problem.ends == "paper" else bool(all(p.stable for p in path.points))
+        rows.append({"label": label, "stop": path.stop_reason, "points": len(path.points),
+                     "end_load": float(path.points[-1].load), "stable": stable,
+                     "special_points": list(path.special_points)})
+    last = paths["pinned"].points[-1]
+    end = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=0.9 * chord, nodes=24,
+                                grading=0.5)
+    rows[0]["direct_solve_curvature_difference"] = float(np.max(np.abs(end.curvature - last.curvature)))
+    return paths, rows, end

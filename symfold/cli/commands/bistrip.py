@@ -30,9 +30,27 @@ End conditions (--ends):
 Every result reports force_fixed (N in the fixed frame: the crease frame at s = 0) and end_moments (M at
 s = 0 and s = L in the fixed frame).
 
+When the direct solve from the default guess fails, the load is reached by continuation from zero load
+(pseudo-arclength in the load factor, --continuation auto). Which equilibrium is returned when several
+exist: the direct solve's (Newton/IPOPT from the unloaded uniform shape); failing that, the first one met
+at the load on the branch that leaves the unloaded state (for the paper's ends: where the bifurcation
+equation holds on the family of unloaded equilibria nearest the uniform state); the branch points met are
+listed under solver.legs. A load that cannot be reached exits 2 naming the load fraction reached and why
+(the crease curvature reaching |kappa_g| at station s, a limit point, the solver status).
+
   symfold bistrip --mode 3 --plot mode3.png --json
   symfold bistrip --force 0.1,0.01,0 --torsion-ends same --length 15 --geodesic-curvatures 0.3,-0.3
   symfold bistrip --ends pinned --load 0.5 --json
+  symfold bistrip --ends pinned --shortening 4 --path --steps 80 --plot path.png --json
+
+--path traces the force-displacement path lambda * load for lambda from 0 to --max-load-factor in about
+--steps steps: JSON points with load_factor, force, load, end_displacement (the work-conjugate of the
+load), end_to_end, energy, stable, morse_index and the crease fields; limit points and bifurcations are
+listed (--switch-branch follows the branch at the first bifurcation; --unload traces back to zero). For
+pinned and clamped ends stability is the Morse index of the second variation of the potential (rods'
+bending and twisting, crease spring, minus the load's work) on the constraint tangent space; the paper's
+end conditions derive from no potential, so stable is null for them. --plot writes force against
+displacement (stable solid, unstable dashed, special points marked).
 
 --mode N uses the documented preset of Fig. 6's mode N (force, end condition, parameters, initial
 guess); any option given explicitly overrides the preset. The crease is rebuilt from kappa, tau by the
@@ -63,11 +81,13 @@ def add_arguments(parser):
     parser.add_argument("--grading", type=float, default=None,
                         help="cluster the mesh points towards both ends, 0 (uniform) to <1 "
                              "(default: the preset's, else 0)")
-    parser.add_argument("--method", choices=("ipopt", "newton", "auto"), default="ipopt",
+    parser.add_argument("--method", "--solver", dest="method", choices=("ipopt", "newton", "auto", "fatrop"),
+                        default="ipopt",
                         help="ipopt: the collocation equations as a constrained NLP (default; converges "
                              "from more initial guesses); newton: damped Newton on the same equations "
                              "(1.2-2.8x faster than IPOPT on the Fig. 6 presets, same solution); auto: IPOPT, "
-                             "then Newton if IPOPT fails")
+                             "then Newton if IPOPT fails; fatrop: CasADi's stage-structured interior-point "
+                             "solver (3-4x slower than IPOPT here, fails on modes 3, 4, 6: docs/bistrip.md)")
     parser.add_argument("--exact-hessian", action="store_true",
                         help="give IPOPT CasADi's exact Lagrangian Hessian instead of the zero block the "
                              "square zero-objective NLP allows (same iterates, slower; docs/bistrip.md)")
@@ -81,6 +101,15 @@ def add_arguments(parser):
                         help="pinned/clamped: axial force P along the chord or axis (compression > 0)")
     parser.add_argument("--shortening", type=float, default=None,
                         help="pinned/clamped: end shortening D against the unloaded chord (displacement control)")
+    parser.add_argument("--continuation", choices=("auto", "never", "always"), default="auto",
+                        help="continue from zero load when the direct solve fails (auto), never, or always")
+    parser.add_argument("--path", action="store_true", help="trace the force-displacement path from zero load")
+    parser.add_argument("--steps", type=int, default=50, help="--path: about this many steps (default 50)")
+    parser.add_argument("--max-load-factor", type=float, default=1.0,
+                        help="--path: the largest load factor lambda (default 1: the given load)")
+    parser.add_argument("--unload", action="store_true", help="--path: also trace back to zero load and compare")
+    parser.add_argument("--switch-branch", action="store_true",
+                        help="--path: follow the branch that crosses at the first bifurcation")
     parser.add_argument("--check-scipy", action="store_true", help="also solve with scipy solve_bvp and compare")
     parser.add_argument("--plot", type=Path, default=None, help="write the crease, strips and fields to this PNG")
 
@@ -115,9 +144,11 @@ def run(args) -> int:
     check_png(args.plot, "--plot")
     force, ends, parameters, options = configure(args)
     end_kind = args.ends or "paper"
+    if args.path:
+        return _run_path(args, force, ends, parameters, options, end_kind)
     result = bistrip.solve_bistrip(force, ends, parameters, method=args.method,
                                    hessian="exact" if args.exact_hessian else "zero", ends=end_kind, load=args.load,
-                                   shortening=args.shortening, **options)
+                                   shortening=args.shortening, continuation=args.continuation, **options)
     comparison = None
     if args.check_scipy and end_kind == "paper":
         # started from the collocation solution: solve_bvp then checks it on its own adaptive mesh
@@ -135,6 +166,31 @@ def run(args) -> int:
         print(json.dumps(payload, indent=2))
         return 0
     print("\n".join(result_lines(result, comparison)))
+    if args.plot:
+        print(f"  wrote {args.plot}")
+    return 0
+
+
+def _run_path(args, force, ends, parameters, options, end_kind) -> int:
+    from symfold.bistrip.path import trace_bistrip_path
+    from symfold.bistrip.problem import BistripProblem
+    from symfold.bistrip.summary import path_lines
+    from symfold.progress import progress
+
+    problem = BistripProblem.build(force, ends, parameters, end_kind, args.load, args.shortening)
+    mesh = {name: options[name] for name in ("nodes", "degree", "grading")}
+    with progress(total=args.steps, desc="bistrip path", enabled=not args.json) as bar:
+        path = trace_bistrip_path(problem, steps=args.steps, max_load_factor=args.max_load_factor,
+                                  unload=args.unload, switch_branch=args.switch_branch,
+                                  progress=lambda k: bar.update(1), **mesh)
+    if args.plot:
+        from symfold.bistrip.path_plots import plot_path
+
+        plot_path(path, args.plot)
+    if args.json:
+        print(path.to_json())
+        return 0
+    print("\n".join(path_lines(path)))
     if args.plot:
         print(f"  wrote {args.plot}")
     return 0

@@ -1,0 +1,189 @@
+"""The bistrip collocation system as a curve in the load factor λ, and how to follow it.
+
+A :class:`LoadCurve` is G(w, λ) = 0 for the load moving from ``start`` to ``problem`` (by default
+``problem.scaled(λ)``: λ N0, λ P or λ d) on one mesh, handed to
+``symfold.mechanics.arclength.PseudoArclength``. :func:`follow` walks the curve to a target λ, passing
+limit points of λ and recording limit points and branch points. How the curve leaves the unloaded
+state is ``symfold.bistrip.unloaded``; reaching a given load from zero, ``symfold.bistrip.reach``.
+"""
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sparse
+
+from symfold.bistrip.model import CURVATURE, BistripResult
+from symfold.bistrip.problem import BistripProblem
+from symfold.errors import SolverError
+from symfold.mechanics.arclength import CurvePoint, PseudoArclength
+from symfold.mechanics.collocation import Mesh
+from symfold.results import SolverInfo
+
+#: |dλ/dσ| below which the unloaded state's curve is taken to be a family of unloaded equilibria
+FAMILY_SLOPE = 1e-4
+
+
+@dataclass
+class Event:
+    """Something met along the curve: a limit point of λ, a branch point, a bound, the target."""
+
+    kind: str  # "limit_point" | "branch_point" | "unloaded_branch_point" | "reached" | ...
+    parameter: float
+    arclength: float
+    index: int = -1  # the path point after which it happened
+    detail: dict = field(default_factory=dict)
+
+    def to_dict(self) -> dict:
+        return {"kind": self.kind, "load_factor": float(self.parameter), "arclength": float(self.arclength),
+                "after_point": int(self.index), **self.detail}
+
+
+class LoadCurve:
+    """G(w, λ) = 0: the collocation equations on one mesh for the load moving from ``start`` (λ = 0, default:
+    the unloaded problem) to ``problem`` (λ = 1) along a straight line in load space."""
+
+    def __init__(self, problem: BistripProblem, *, nodes: int, degree: int = 5, scheme: str = "legendre",
+                 grading: float = 0.0, tol: float = 1e-10, guess=None, start: BistripProblem | None = None,
+                 ends=None):
+        from symfold.bistrip.transcription import _newton_system, _nlp_inputs
+
+        self.problem = problem
+        self.start = start if start is not None else problem.scaled(0.0)
+        self.mesh = Mesh(intervals=nodes, degree=degree, scheme=scheme, length=1.0, grading=grading)
+        self.options = {"nodes": nodes, "degree": degree, "scheme": scheme, "grading": grading}
+        w0, lower, p0, chosen = _nlp_inputs(self.mesh, self.start, guess)
+        self.ends = ends if ends is not None else chosen
+        self.guess = w0
+        self.lower = lower
+        self.system = _newton_system(nodes, degree, scheme, grading, self.ends)
+        self.p0 = p0
+        self.p1 = problem.parameter_vector() - p0
+        self.n = w0.size
+        self.arclength = PseudoArclength(self.evaluate, self.n, lower=lower, tol=tol, residual=self.residual)
+
+    def problem_at(self, factor: float) -> BistripProblem:
+        """The problem at λ on this curve (the load interpolated between ``start`` and ``problem``)."""
+        force = ((1.0 - factor) * np.asarray(self.start.applied_force)
+                 + factor * np.asarray(self.problem.applied_force))
+        value = (1.0 - factor) * self.start.value + factor * self.problem.value
+        return dataclasses.replace(self.problem, applied_force=tuple(float(v) for v in force), value=float(value))
+
+    def parameters_at(self, factor: float) -> np.ndarray:
+        return self.p0 + factor * self.p1
+
+    def residual(self, w, factor):
+        return np.array(self.system.residual(w, self.parameters_at(factor))).ravel()
+
+    def evaluate(self, w, factor):
+        p = self.parameters_at(factor)
+        g, nonzeros = self.system.residual_and_jacobian(w, p)
+        jacobian = sparse.csc_matrix((np.array(nonzeros).ravel(), self.system.jacobian_indices,
+                                      self.system.jacobian_pointers), shape=(self.n, self.n))
+        along = np.array(self.system.parameter_derivative(w, p, self.p1)).ravel()
+        return np.array(g).ravel(), jacobian, along
+
+    def result(self, point: CurvePoint, build_strips: bool = False, info: SolverInfo | None = None,
+               light: bool = False) -> BistripResult:
+        from symfold.bistrip.transcription import result_from_vector
+
+        info = info or SolverInfo(status="continuation", success=True, iterations=point.iterations,
+                                  wall_time_s=0.0, nodes=self.mesh.intervals)
+        return result_from_vector(point.w, self.mesh, self.problem_at(point.parameter), info, build_strips,
+                                  light=light)
+
+    def curvature_margin(self, w):
+        """(min κ − (max|κgi| + margin), the arclength station where it is smallest)."""
+        nx = self.system.nx
+        n_nodes = self.mesh.intervals + 1
+        kappa_nodes = w[: nx * n_nodes].reshape(n_nodes, nx)[:, CURVATURE]
+        kappa_colloc = w[nx * n_nodes:].reshape(-1, nx)[:, CURVATURE]
+        stations = np.concatenate([self.mesh.nodes, self.mesh.collocation_stations.ravel()])
+        values = np.concatenate([kappa_nodes, kappa_colloc])
+        k = int(np.argmin(values))
+        parameters = self.problem.parameters
+        return float(values[k] - parameters.minimum_curvature), float(stations[k] * parameters.length)
+
+
+def _unloaded(curve: LoadCurve) -> CurvePoint:
+    """The unloaded uniform state, solved at λ = 0 by Newton from the uniform guess."""
+    arclength = curve.arclength
+    corrected = arclength.correct(curve.guess, 0.0, np.eye(curve.n + 1)[-1], fix_parameter=True)
+    if corrected is None:
+        raise SolverError("the unloaded uniform state does not solve the collocation equations at zero load",
+                          status="unloaded_state_failed")
+    w, _, iterations = corrected
+    return w, iterations
+
+
+@dataclass
+class Walk:
+    """Points along the curve from a start, what was met, and why the walk stopped."""
+
+    points: list
+    events: list
+    stop_reason: str
+    detail: dict = field(default_factory=dict)
+
+
+def follow(curve: LoadCurve, start: CurvePoint, *, target: float, parameter_step: float, max_steps: int = 400,
+           min_step: float = 1e-7, stop_below: float | None = None, locate: bool = True, progress=None) -> Walk:
+    """Walk the curve from ``start`` until λ reaches ``target`` (landing exactly), passing limit points.
+
+    Each step aims at a change of λ of ``parameter_step`` (arclength Δλ/|dλ/dσ|, capped at 4 Δλ in the
+    metric); failed corrections halve the step. Stops: "reached", "turned_back" (λ crossed
+    ``stop_below`` after a limit point), "curvature_bound" (κ at |κg| + margin), "corrector_failed",
+    "max_steps". Limit points (sign change of dλ/dσ) and branch points (sign change of the branch test,
+    located by bisection when ``locate``) are recorded as events.
+    """
+    arclength = curve.arclength
+    points, events = [start], []
+    point = start
+    direction = np.sign(target - start.parameter) or 1.0
+    cap = 4.0 * abs(parameter_step)
+    scale = 1.0
+    reason, detail = "max_steps", {}
+    for _ in range(max_steps):
+        slope = abs(point.tangent[-1]) * np.sqrt(arclength.weights[1])
+        ds = min(abs(parameter_step) / max(slope, 1e-12), cap) * scale
+        new = arclength.step(point, ds)
+        if new is None:
+            margin, station = curve.curvature_margin(point.w + ds * point.tangent[:-1])
+            scale *= 0.5
+            if ds * 0.5 < min_step:
+                margin_now, station_now = curve.curvature_margin(point.w)
+                if margin < 0 or margin_now < 1e-3 * curve.problem.parameters.minimum_curvature:
+                    reason, detail = "curvature_bound", {"station": station, "margin": margin_now}
+                else:
+                    reason = "corrector_failed"
+                break
+            continue
+        scale = min(1.0, scale * 2.0) if new.iterations <= 3 else scale
+        index = len(points) - 1
+        if np.sign(new.tangent[-1]) != np.sign(point.tangent[-1]):
+            events.append(Event("limit_point", max(point.parameter, new.parameter, key=lambda v: direction * v),
+                                new.arclength, index))
+        if new.branch_test != point.branch_test and point.branch_test != 0 and new.branch_test != 0:
+            low, high = arclength.locate_branch_point(point, new) if locate else (point, new)
+            events.append(Event("branch_point", 0.5 * (low.parameter + high.parameter),
+                                0.5 * (low.arclength + high.arclength), index,
+                                detail={"bracket": (low, high)}))
+        crossed = (new.parameter - target) * (point.parameter - target) <= 0
+        if crossed:
+            landed = arclength.land(new if abs(new.parameter - target) < abs(point.parameter - target) else point,
+                                    target)
+            if landed is not None:
+                points.append(landed)
+                reason = "reached"
+                break
+        points.append(new)
+        if progress is not None:
+            progress(len(points) - 1)
+        if stop_below is not None and direction * (new.parameter - stop_below) < 0:
+            reason = "turned_back"
+            break
+        point = new
+    return Walk(points, events, reason, detail)
+
+

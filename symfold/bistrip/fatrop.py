@@ -1,0 +1,156 @@
+"""The bistrip collocation NLP in optimal-control (stage) form for CasADi's ``fatrop`` solver.
+
+fatrop exploits the stage structure of an optimal-control problem with a Riccati-based linear solver;
+CasADi detects the structure (``structure_detection="auto"``) when the variables are ordered stage by
+stage, [x0, u0, x1, u1, …, xN] (here u_k are the collocation-point values of interval k), and the
+constraints of stage k are the gap-closing equations x_{k+1} = D·(x_k, u_k) first, then the stage's
+collocation equations and its end conditions. Conditions that couple the two ends (the paper's κa = κb,
+κ′a = −κ′b, τa = ±τb) are not of this form; they become end conditions on three more states c = (κ(0),
+κ′(0), τ(0)) carried unchanged along the crease (c′ = 0). The equations are those of
+``symfold.bistrip.transcription`` (same generated right-hand side, same end conditions, same mesh), so
+a fatrop solution maps onto the collocation vector of the other solvers.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from symfold.bistrip.ends import END_DATA_SIZE, FRAME_SIZE, STATE_SIZE, EndConditions
+from symfold.bistrip.ends import conditions as end_conditions
+from symfold.bistrip.model import CURVATURE, CURVATURE_DERIVATIVE, FORCE, TORSION
+from symfold.generated import bistrip as generated_bistrip
+from symfold.generated import bistrip_ends as generated_ends
+from symfold.mechanics.collocation import Mesh
+
+COPIED = (CURVATURE, CURVATURE_DERIVATIVE, TORSION)  # the start values the paper's far-end conditions need
+
+#: fatrop's own options for the square feasibility problem (measured: docs/bistrip.md, "Solvers")
+FATROP_OPTIONS = {"tol": 1e-10, "max_iter": 300, "print_level": 0}
+
+
+@dataclass(frozen=True)
+class _StageNLP:
+    solver: object
+    to_collocation: np.ndarray  # v[to_collocation[i]] is entry i of the transcription's w
+    nv: int
+    ng: int
+    nx: int  # states per stage (8 or 20, plus 3 copies for the paper's ends)
+
+
+@lru_cache(maxsize=8)
+def stage_nlp(intervals: int, degree: int, scheme: str, grading: float, ends: EndConditions,
+              max_iterations: int = 300, tol: float = 1e-10) -> _StageNLP:
+    """The collocation equations in stage order and a fatrop ``nlpsol`` on them (built once per mesh)."""
+    mesh = Mesh(intervals=intervals, degree=degree, scheme=scheme, length=1.0, grading=grading)
+    base = ends.state_size
+    extra = len(COPIED) if ends.kind == "paper" else 0
+    nx, d = base + extra, degree
+    length = ca.SX.sym("length")
+    params, geodesic = ca.SX.sym("parameters", 8), ca.SX.sym("geodesic", 6)
+    force0, sign, data = ca.SX.sym("force0", 3), ca.SX.sym("torsion_sign"), ca.SX.sym("end_data", END_DATA_SIZE)
+    p = ca.vertcat(length, params, geodesic, force0, sign, data)
+    states = [ca.SX.sym(f"x{k}", nx) for k in range(intervals + 1)]
+    colloc = [ca.SX.sym(f"u{k}", nx, d) for k in range(intervals)]
+    rhs = generated_bistrip.bistrip_rhs()
+    kinematics = generated_ends.bistrip_frame_rhs()
+    variables, constraints = [], []
+    for k in range(intervals):
+        variables += [states[k], ca.vec(colloc[k])]
+        h = float(mesh.widths[k])
+        points = [states[k]] + [colloc[k][:, j] for j in range(d)]
+        end = mesh.D[0] * points[0]
+        equations = []
+        for j in range(1, d + 1):
+            x = points[j]
+            f = length * rhs(x[:STATE_SIZE], params, geodesic)
+            if base > STATE_SIZE:
+                f = ca.vertcat(f, length * kinematics(x[:STATE_SIZE], x[STATE_SIZE:base]))
+            if extra:
+                f = ca.vertcat(f, ca.SX.zeros(extra))
+            slope = sum((mesh.C[r, j] * points[r] for r in range(d + 1)), ca.SX.zeros(nx))
+            equations.append(slope - h * f)
+            end = end + mesh.D[j] * points[j]
+        constraints.append(states[k + 1] - end)  # gap-closing, as fatrop wants it: x_{k+1} - F(x_k, u_k)
+        constraints += equations
+        if k == 0:
+            constraints += _start_conditions(ends, states[0], params, geodesic, force0, sign, data, extra)
+    variables.append(states[-1])
+    constraints += _end_conditions(ends, states[0], states[-1], params, geodesic, force0, sign, data, extra)
+    v, g = ca.vertcat(*variables), ca.vertcat(*constraints)
+    ng = int(g.shape[0])
+    options = {"structure_detection": "auto", "equality": [True] * ng, "print_time": False,
+               "fatrop": dict(FATROP_OPTIONS, max_iter=int(max_iterations), tol=float(tol))}
+    # a square feasibility problem: zero objective, the Hessian of the Lagrangian is not needed near a solution
+    solver = ca.nlpsol("bistrip_fatrop", "fatrop", {"x": v, "p": p, "f": ca.SX(0), "g": g}, options)
+    return _StageNLP(solver, _permutation(intervals, d, base, extra), int(v.shape[0]), ng, nx)
+
+
+def _split(ends, xa, xb, params, geodesic, force0, sign, data, extra):
+    full = end_conditions(ends, xa[: ends.state_size], xb[: ends.state_size], params, geodesic, force0, sign, data)
+    if ends.kind != "paper":
+        n_start = FRAME_SIZE + 3 + 1  # gauge (12), M(0) (3), H(0)
+        return list(ca.vertsplit(full))[:n_start], list(ca.vertsplit(full))[n_start:]
+    return None, None
+
+
+def _start_conditions(ends, xa, params, geodesic, force0, sign, data, extra):
+    if ends.kind == "paper":
+        Ma = generated_bistrip.bistrip_global_moment()(xa[:STATE_SIZE], params, geodesic)
+        copies = [xa[STATE_SIZE + i] - xa[index] for i, index in enumerate(COPIED)]
+        return copies + [Ma[0], Ma[1], xa[FORCE] - force0]
+    start, _ = _split(ends, xa, xa, params, geodesic, force0, sign, data, extra)
+    return start
+
+
+def _end_conditions(ends, xa, xb, params, geodesic, force0, sign, data, extra):
+    if ends.kind == "paper":
+        c = [xb[STATE_SIZE + i] for i in range(extra)]
+        return [c[0] - xb[CURVATURE], c[1] + xb[CURVATURE_DERIVATIVE], c[2] - sign * xb[TORSION]]
+    # the start block of ``conditions`` depends on xa only; evaluate the far-end block with xb (xa unused there)
+    _, final = _split(ends, xb, xb, params, geodesic, force0, sign, data, extra)
+    return final
+
+
+def _permutation(intervals, d, base, extra):
+    """Index map: transcription w (nodes then collocation points, ``base`` states each) -> stage vector v."""
+    nx = base + extra
+    n_nodes = intervals + 1
+    out = np.zeros(base * (n_nodes + intervals * d), dtype=int)
+    stage = nx * (1 + d)
+    for k in range(n_nodes):
+        for i in range(base):
+            out[k * base + i] = k * stage + i
+    for k in range(intervals):
+        for j in range(d):
+            for i in range(base):
+                out[base * n_nodes + (k * d + j) * base + i] = k * stage + nx + j * nx + i
+    return out
+
+
+def to_stage_vector(nlp: _StageNLP, w, intervals, degree, extra_values_from=None) -> np.ndarray:
+    """A transcription vector w as fatrop's stage vector (the copies c set to the start values)."""
+    v = np.zeros(nlp.nv)
+    v[nlp.to_collocation] = w
+    extra = nlp.nx - (w.size // ((intervals + 1) + intervals * degree))
+    if extra:
+        start = w[: nlp.nx - extra]
+        stage = nlp.nx * (1 + degree)
+        for k in range(intervals + 1):
+            for j in range(1 + (degree if k < intervals else 0)):
+                offset = k * stage + j * nlp.nx
+                v[offset + nlp.nx - extra: offset + nlp.nx] = start[list(COPIED)]
+    return v
+
+
+def solve_stage(nlp: _StageNLP, w0, p, lower, intervals, degree):
+    """fatrop from the transcription's initial point; returns (w, iterations, status)."""
+    v0 = to_stage_vector(nlp, w0, intervals, degree)
+    lbv = np.full(nlp.nv, -np.inf)
+    lbv[nlp.to_collocation] = lower
+    solution = nlp.solver(x0=v0, p=p, lbx=lbv, ubx=np.inf, lbg=0.0, ubg=0.0)
+    stats = nlp.solver.stats()
+    v = np.array(solution["x"]).ravel()
+    return v[nlp.to_collocation], int(stats.get("iter_count", -1)), str(stats.get("return_status", "unknown"))

@@ -1,0 +1,252 @@
+"""Force–displacement paths of the bistrip: the load factor λ walked from zero by pseudo-arclength continuation.
+
+A path follows the solutions of ``problem.scaled(λ)`` (λ N0 for the paper's ends, λ P or λ d for pinned
+and clamped ends) for λ from 0 to ``max_load_factor``, through limit points of λ. Each point carries the
+load, its work-conjugate end displacement, the end-to-end vector, the stored energy, the crease fields and
+(pinned, clamped) its stability: the Morse index of the second variation of the potential on the
+constraint tangent space (``symfold.bistrip.stability``). Limit points (dλ/dσ changes sign) and branch
+points (det [G_w G_λ; tᵀ] changes sign) are listed; ``switch_branch`` follows the branch that crosses at
+the first branch point. With the paper's end conditions the unloaded state is singular
+(``symfold.bistrip.continuation``): a load that its bifurcation equation admits leaves it at the uniform
+state; otherwise the path is the branch through the solution at λ = 1 (reached by ``reach``), traced down
+to where it ends and up to ``max_load_factor``.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from symfold.bistrip.continuation import Event, LoadCurve, follow
+from symfold.bistrip.model import BistripParameters
+from symfold.bistrip.problem import BistripProblem
+from symfold.bistrip.reach import Unreachable, reach
+from symfold.bistrip.stability import stability as point_stability
+from symfold.bistrip.unloaded import leave_unloaded_state
+from symfold.errors import SolverError, SpecError
+from symfold.mechanics.arclength import CurvePoint
+from symfold.results import Result, SolverInfo, internal
+
+
+@dataclass(frozen=True)
+class BistripPathPoint(Result):
+    """One equilibrium on a bistrip path."""
+
+    load_factor: float
+    force: tuple  # the paper's ends: λ N0 (crease frame at s = 0); pinned/clamped: (P,) the axial load
+    load: float  # the load along its direction: λ|N0|, or P
+    end_displacement: float  # work-conjugate of the load (the change of the end-to-end vector along the force)
+    end_to_end: np.ndarray  # r(L) - r(0), fixed frame
+    energy: float  # stored energy ∫ W ds
+    stable: bool | None
+    morse_index: int | None
+    arclength: float
+    s: np.ndarray
+    curvature: np.ndarray
+    torsion: np.ndarray
+    curvature_derivative: np.ndarray
+    end_moments: np.ndarray
+    force_fixed: np.ndarray
+    w: np.ndarray = internal(default=None)
+    tangent: np.ndarray = internal(default=None)
+
+
+@dataclass(frozen=True)
+class BistripPath(Result):
+    """A traced force–displacement path."""
+
+    ends: str
+    control: str
+    applied_force: tuple
+    torsion_ends: str
+    value: float
+    parameters: BistripParameters
+    max_load_factor: float
+    points: tuple
+    special_points: tuple  # dicts: kind, load_factor, load, end_displacement, after_point
+    start: dict
+    stop_reason: str
+    solver: SolverInfo
+    unloading: tuple = ()
+    loading_unloading_difference: float | None = None
+    switched_branch: tuple = ()
+    direct_comparison: dict = field(default_factory=dict)
+    stability_note: str = ""
+
+    @property
+    def load(self) -> np.ndarray:
+        return self.column("load")
+
+    @property
+    def end_displacement(self) -> np.ndarray:
+        return self.column("end_displacement")
+
+    @property
+    def stable(self) -> np.ndarray:
+        return self.column("stable")
+
+
+def _point(curve: LoadCurve, point: CurvePoint, mesh_options: dict, with_stability: bool) -> BistripPathPoint:
+    result = curve.result(point, light=True)
+    problem = result.problem
+    if problem.ends == "paper":
+        force = tuple(float(v) for v in problem.applied_force)
+        load = float(np.linalg.norm(force)) * (1.0 if point.parameter >= 0 else -1.0)
+    else:
+        force, load = (float(problem.value),), float(result.load)
+    verdict = point_stability(result, **mesh_options) if with_stability else {"stable": None, "morse_index": None}
+    return BistripPathPoint(
+        load_factor=float(point.parameter), force=force, load=load, end_displacement=float(result.end_displacement),
+        end_to_end=result.end_to_end, energy=float(result.energy), stable=verdict["stable"],
+        morse_index=verdict["morse_index"], arclength=float(point.arclength), s=result.s, curvature=result.curvature,
+        torsion=result.torsion, curvature_derivative=result.curvature_derivative, end_moments=result.end_moments,
+        force_fixed=result.force_fixed, w=point.w, tangent=point.tangent)
+
+
+def _special(events, points) -> list:
+    out = []
+    for event in events:
+        if event.kind not in ("limit_point", "branch_point"):
+            continue
+        k = min(max(event.index, 0), len(points) - 1)
+        neighbour = points[min(k + 1, len(points) - 1)]
+        out.append({"kind": "bifurcation" if event.kind == "branch_point" else "limit_point",
+                    "load_factor": float(event.parameter), "after_point": int(k),
+                    "load": float(0.5 * (points[k].load + neighbour.load)),
+                    "end_displacement": float(0.5 * (points[k].end_displacement + neighbour.end_displacement)),
+                    "morse_index_before": points[k].morse_index, "morse_index_after": neighbour.morse_index})
+    return out
+
+
+def trace_bistrip_path(problem: BistripProblem, *, steps: int = 50, max_load_factor: float = 1.0, nodes: int = 24,
+                       degree: int = 5, scheme: str = "legendre", grading: float = 0.5, unload: bool = False,
+                       switch_branch: bool = False, with_stability: bool = True, compare_direct: bool = True,
+                       progress=None) -> BistripPath:
+    """The path λ ↦ solution of ``problem.scaled(λ)`` for λ from 0 to ``max_load_factor`` in about ``steps`` steps."""
+    from symfold import validate
+
+    steps = validate.integer(steps, "steps", low=1, high=100000)
+    max_load_factor = validate.number(max_load_factor, "max_load_factor", positive=True)
+    begin = time.perf_counter()
+    mesh_options = {"nodes": nodes, "degree": degree, "scheme": scheme, "grading": grading}
+    target = problem.scaled(max_load_factor)
+    curve = LoadCurve(target, **mesh_options)
+    parameter_step = 1.0 / steps  # λ on this curve is the fraction of max_load_factor
+    first, start_info = None, {}
+    try:
+        start = leave_unloaded_state(curve)
+        first = start.point
+        start_info = {"kind": start.kind, "from": "the unloaded uniform state" if start.kind == "regular" else
+                      "a branch point on the family of unloaded equilibria", **start.detail}
+    except SolverError as failure:
+        start_info = {"kind": "not_from_zero", "reason": str(failure)}
+    if first is not None:
+        walk = follow(curve, first, target=1.0, parameter_step=parameter_step, max_steps=4 * steps + 20,
+                      stop_below=-parameter_step, progress=progress)
+        crossing = [start.branch_point] if start_info["kind"] == "branch_point" else []
+        points_raw = crossing + walk.points
+        events, stop = walk.events, walk.stop_reason
+    else:
+        # the branch through the solution at λ = 1 (max_load_factor), reached via the admitted part of the load
+        point, reached_curve, legs = reach(problem.scaled(1.0), **mesh_options)
+        through = CurvePoint(point.w, 1.0 / max_load_factor, np.zeros(curve.n + 1))
+        tangent, test = curve.arclength.tangent(through.w, through.parameter)
+        down = follow(curve, CurvePoint(through.w, through.parameter, -tangent, 0.0, 0, -test), target=0.0,
+                      parameter_step=parameter_step, max_steps=4 * steps + 20)
+        start_info.update({"kind": "branch_through_the_load", "from": f"{down.stop_reason} at load fraction "
+                           f"{down.points[-1].parameter * max_load_factor:.4g}",
+                           "legs": [leg.summary() for leg in legs]})
+        lowest = down.points[-1]
+        up = follow(curve, CurvePoint(lowest.w, lowest.parameter, -lowest.tangent, 0.0, 0, -lowest.branch_test),
+                    target=1.0, parameter_step=parameter_step, max_steps=8 * steps + 40, progress=progress)
+        points_raw, events, stop = up.points, up.events, up.stop_reason
+    points = [_point(curve, p, mesh_options, with_stability and problem.ends != "paper") for p in points_raw]
+    points = [_rescale(p, max_load_factor) for p in points]
+    special = _special(events, points)
+    for item in special:
+        item["load_factor"] *= max_load_factor
+    unloading, difference = (), None
+    if unload and len(points_raw) > 1:
+        unloading, difference = _unload(curve, points_raw, parameter_step, mesh_options, with_stability and
+                                        problem.ends != "paper", max_load_factor)
+    switched = ()
+    if switch_branch:
+        switched = _switch(curve, events, parameter_step, steps, mesh_options, with_stability and
+                           problem.ends != "paper", max_load_factor)
+    comparison = _compare_direct(problem, points_raw, curve, max_load_factor, mesh_options) if compare_direct else {}
+    counters = curve.arclength.counters
+    info = SolverInfo(status=stop, success=stop == "reached", iterations=counters["newton_iterations"],
+                      wall_time_s=time.perf_counter() - begin, nodes=nodes,
+                      extra={"method": f"collocation (degree {degree}) + pseudo-arclength continuation in the load "
+                                       "factor", **counters, "steps": len(points) - 1})
+    note = ("" if problem.ends != "paper" else "the paper's end conditions derive from no potential: stability "
+            "(the second variation of an energy) is not defined; branch points are still detected")
+    return BistripPath(ends=problem.ends, control=problem.control if problem.ends != "paper" else "force",
+                       applied_force=tuple(problem.applied_force), torsion_ends=problem.torsion_ends,
+                       value=problem.value, parameters=problem.parameters, max_load_factor=float(max_load_factor),
+                       points=tuple(points), special_points=tuple(special), start=start_info, stop_reason=stop,
+                       solver=info, unloading=tuple(unloading), loading_unloading_difference=difference,
+                       switched_branch=tuple(switched), direct_comparison=comparison, stability_note=note)
+
+
+def _rescale(point: BistripPathPoint, factor: float) -> BistripPathPoint:
+    import dataclasses
+
+    return dataclasses.replace(point, load_factor=point.load_factor * factor)
+
+
+def _unload(curve, points_raw, parameter_step, mesh_options, with_stability, factor):
+    """Trace back from the last point to λ = 0 and compare with the loading path at its own load factors."""
+    last = points_raw[-1]
+    back = follow(curve, CurvePoint(last.w, last.parameter, -last.tangent, 0.0, 0, -last.branch_test), target=0.0,
+                  parameter_step=parameter_step, max_steps=4 * len(points_raw) + 20)
+    unloading = [_rescale(_point(curve, p, mesh_options, with_stability), factor) for p in back.points]
+    # compare: land the unloading curve on each loading point's λ from the nearest unloading point (same
+    # branch, same discrete system), then the states must agree to the corrector's tolerance
+    difference = 0.0
+    for p in points_raw[1:-1]:
+        nearest = min(back.points, key=lambda q: abs(q.parameter - p.parameter) + abs(
+            float(np.linalg.norm(q.w - p.w))) / np.sqrt(p.w.size))
+        landed = curve.arclength.land(nearest, p.parameter)
+        if landed is None:
+            continue
+        difference = max(difference, float(np.max(np.abs(landed.w - p.w))))
+    return unloading, difference
+
+
+def _switch(curve, events, parameter_step, steps, mesh_options, with_stability, factor):
+    branch = next((e for e in events if e.kind == "branch_point" and "bracket" in e.detail), None)
+    if branch is None:
+        return ()
+    low, high = branch.detail["bracket"]
+    switched = curve.arclength.switch_branch(low, high, 2 * parameter_step, prefer_parameter_sign=1.0)
+    walk = follow(curve, switched, target=1.0, parameter_step=parameter_step, max_steps=2 * steps)
+    return [_rescale(_point(curve, p, mesh_options, with_stability), factor) for p in walk.points]
+
+
+def _compare_direct(problem, points_raw, curve, factor, mesh_options) -> dict:
+    """The path's end against the direct solve of the same load (λ = max_load_factor), when both exist."""
+    from symfold.bistrip.transcription import solve_options, solve_problem
+    from symfold.errors import SymfoldError
+
+    last = points_raw[-1]
+    if abs(last.parameter - 1.0) > 1e-9:
+        return {"note": "the path did not reach max_load_factor"}
+    try:
+        direct = solve_problem(problem.scaled(factor), build_strips=False, **solve_options(**mesh_options))
+    except SymfoldError as failure:
+        return {"note": f"the direct solve from the default guess fails ({failure.__class__.__name__})"}
+    end = curve.result(last)
+    return {"max_curvature_difference": float(np.max(np.abs(end.curvature - direct.curvature))),
+            "max_torsion_difference": float(np.max(np.abs(end.torsion - direct.torsion))),
+            "direct_status": direct.solver.status}
+
+
+def check_path_problem(problem: BistripProblem):
+    if problem.load_size == 0:
+        raise SpecError("force" if problem.ends == "paper" else problem.control,
+                        "a path needs a non-zero load to scale")
+
+
+__all__ = ["BistripPath", "BistripPathPoint", "Event", "Unreachable", "check_path_problem", "trace_bistrip_path"]

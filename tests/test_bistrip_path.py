@@ -1,0 +1,200 @@
+"""Bistrip at any load (issue 11): continuation from zero load, force-displacement paths, stability.
+
+Paths are traced on the same collocation equations as the direct solve (pseudo-arclength in the load
+factor); stability is the Morse index of the second variation of the potential on the constraint
+tangent space for pinned and clamped ends. Evidence: the path's end equals the direct solve; loading and
+unloading agree; the rod BVP's solutions are stationary points of the energy NLP; the presets of Fig. 6
+reached from zero load (or the documented branch instead); seeded random loads solved or diagnosed.
+"""
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+
+from symfold import bistrip
+from symfold.bistrip.path import trace_bistrip_path
+from symfold.bistrip.problem import BistripProblem
+from symfold.bistrip.reach import Unreachable
+from symfold.bistrip.stability import stability
+from symfold.cli import main
+from symfold.errors import SpecError
+
+MESH = {"nodes": 12, "grading": 0.5}
+#: the reasons a load that cannot be reached is refused with (symfold.bistrip.reach)
+REASONS = ("curvature reaches", "limit point", "no zero", "corrector failed", "no arrival", "could not step",
+           "admits no part")
+
+
+@pytest.fixture(scope="module")
+def pinned_path():
+    problem = BistripProblem.build(None, ends="pinned", shortening=2.0)
+    return trace_bistrip_path(problem, steps=20, unload=True, **MESH)
+
+
+def test_pinned_path_fields_end_and_unloading(pinned_path):
+    path = pinned_path
+    assert path.stop_reason == "reached" and path.start["kind"] == "regular"
+    points = path.points
+    assert points[0].load_factor == 0 and points[-1].load_factor == pytest.approx(1.0, abs=1e-12)
+    assert points[-1].end_displacement == pytest.approx(2.0, abs=1e-9)  # displacement control: d itself
+    # the path's end is the direct solve of the same load (same collocation equations)
+    assert path.direct_comparison["max_curvature_difference"] < 1e-9
+    # loading and unloading land on the same states at the loading path's load factors
+    assert path.loading_unloading_difference is not None and path.loading_unloading_difference < 1e-8
+    assert len(path.unloading) > 3 and path.unloading[-1].load_factor == pytest.approx(0.0, abs=1e-12)
+    # the load rises with the shortening and every state is stable (the planar arch of the degenerate pair)
+    loads = path.load
+    assert np.all(np.diff(loads) > 0) and all(p.stable for p in points)
+    payload = json.loads(path.to_json())
+    for key in ("load_factor", "force", "load", "end_displacement", "end_to_end", "energy", "stable", "morse_index",
+                "curvature", "torsion"):
+        assert key in payload["points"][0]
+
+
+def test_stability_of_the_unloaded_state_and_its_consistency_with_the_rod_bvp():
+    """The uniform state minimises ∫W ds (stable); a rod-BVP solution is a stationary point of the energy NLP on
+    the same mesh (a second discretisation: polishing moves it by the discretisation error only)."""
+    for ends in ("pinned", "clamped"):
+        unloaded = bistrip.solve_bistrip(None, ends=ends, load=0.0, build_strips=False, **MESH)
+        verdict = stability(unloaded, **MESH)
+        assert verdict["stable"] and verdict["morse_index"] == 0
+        loaded = bistrip.solve_bistrip(None, ends=ends, load=0.3, build_strips=False, **MESH)
+        verdict = stability(loaded, **MESH)
+        assert verdict["stationarity_residual"] < 1e-10
+        assert verdict["polish_step"] < 1e-6
+    paper = bistrip.presets.solve_mode(2, build_strips=False)
+    assert stability(paper, nodes=12, grading=0.5)["stable"] is None
+
+
+def test_load_control_of_a_tension_path_and_the_plot(tmp_path):
+    problem = BistripProblem.build(None, ends="clamped", load=-0.5)
+    path = trace_bistrip_path(problem, steps=8, **MESH)
+    assert path.stop_reason == "reached"
+    assert path.points[-1].load == pytest.approx(-0.5, abs=1e-9)
+    assert path.points[-1].end_displacement < 0  # tension lengthens the chord
+    from symfold.bistrip.path_plots import plot_path
+
+    target = tmp_path / "path.png"
+    plot_path(path, target)
+    assert target.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_a_load_beyond_reach_is_diagnosed(capsys):
+    """A load of the random set that neither the direct solve nor the continuation from zero reaches: the error
+    names the load fraction reached and why, and the command line exits 2 with it."""
+    with pytest.raises(Unreachable) as info:
+        bistrip.solve_bistrip((-0.186, -0.07, -0.036), "same", nodes=16, grading=0.5, build_strips=False)
+    message = str(info.value)
+    assert "the direct solve failed" in message and "load fraction" in message
+    assert any(reason in message for reason in REASONS)
+    assert main(["bistrip", "--force", "-0.186,-0.07,-0.036", "--nodes", "16", "--grading", "0.5", "--json"]) == 2
+    assert "load fraction" in json.loads(capsys.readouterr().out)["message"]
+
+
+# ---- Fig. 6 from zero load ---------------------------------------------------------------------------
+@pytest.mark.slow
+@pytest.mark.parametrize("number", [1, 2, 5])
+def test_fig6_presets_reached_from_zero(number):
+    """Modes 1 (regular start), 2 and 5 (branch points on the family of unloaded equilibria) are reached by
+    continuation from zero load with the paper's N0: the path's end is the preset's solution."""
+    preset = bistrip.MODES[number]
+    problem = BistripProblem.build(preset.force, preset.torsion_ends, preset.parameters)
+    path = trace_bistrip_path(problem, steps=20, nodes=preset.nodes, grading=preset.grading, compare_direct=False)
+    assert path.stop_reason == "reached", path.start
+    direct = bistrip.presets.solve_mode(number, build_strips=False)
+    assert np.max(np.abs(path.points[-1].curvature - direct.curvature)) < 1e-9
+    assert path.points[-1].stable is None  # the paper's ends: no potential
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("number", [3, 4])
+def test_fig6_s_shapes_lie_off_the_branch_from_zero(number):
+    """Modes 3 and 4: the branch through the unloaded state turns back at a limit point at about 1.3 % of the
+    paper's N0 (docs/bistrip.md); the S-shaped presets lie on other branches."""
+    preset = bistrip.MODES[number]
+    problem = BistripProblem.build(preset.force, preset.torsion_ends, preset.parameters)
+    path = trace_bistrip_path(problem, steps=20, nodes=preset.nodes, grading=preset.grading, compare_direct=False)
+    assert path.stop_reason == "turned_back"
+    limits = [s["load_factor"] for s in path.special_points if s["kind"] == "limit_point"]
+    assert limits and 0.005 < limits[0] < 0.03
+
+
+# ---- any load: seeded random loads ---------------------------------------------------------------------
+
+
+@pytest.mark.slow
+def test_random_loads_are_solved_or_diagnosed():
+    """40 seeded loads in |N1| <= 0.25, |N2|, |N3| <= 0.075 (default parameters, both torsion conditions,
+    12 graded intervals): every load is refused with the load fraction reached and a named reason, or solved;
+    a solution is kept as genuine when it persists on a mesh twice as fine and satisfies the balance law
+    M(L) - M(0) = -c x N there. Measured (docs/bistrip.md, "Any load"): 9 solved on 12 intervals, of which 5
+    persist on 24 and 48 intervals; the 4 others have sharp end layers the coarse mesh does not resolve."""
+    from symfold.errors import SymfoldError
+
+    rng = np.random.default_rng(11)
+    loads = np.column_stack([rng.uniform(-0.25, 0.25, 40), rng.uniform(-0.075, 0.075, 40),
+                             rng.uniform(-0.075, 0.075, 40)])
+    genuine, unresolved, diagnosed = 0, 0, 0
+    for k, force in enumerate(loads):
+        ends = "same" if k % 2 == 0 else "opposite"
+        try:
+            result = bistrip.solve_bistrip(force, ends, nodes=12, grading=0.5, build_strips=False)
+        except Unreachable as failure:
+            assert "load fraction" in str(failure) or "on the leg" in str(failure), str(failure)
+            assert any(reason in str(failure) for reason in REASONS), str(failure)
+            diagnosed += 1
+            continue
+        try:
+            finer = bistrip.solve_bistrip(force, ends, nodes=24, grading=0.5, build_strips=False,
+                                          initial_guess=result, method="auto", continuation="never")
+        except SymfoldError:
+            unresolved += 1
+            continue
+        if np.max(np.abs(finer.states_at(result.s)[0] - result.curvature)) > 1e-3:
+            unresolved += 1
+            continue
+        gap = finer.end_moments[1] - finer.end_moments[0] + np.cross(finer.end_to_end, finer.force_fixed)
+        assert np.max(np.abs(gap)) < 1e-7
+        genuine += 1
+    assert genuine + unresolved + diagnosed == 40
+    assert genuine >= 4, (genuine, unresolved, diagnosed)
+
+
+# ---- input and the command line --------------------------------------------------------------------
+def test_path_options_are_checked():
+    problem = BistripProblem.build(None, ends="pinned", load=0.1)
+    with pytest.raises(SpecError, match="steps"):
+        trace_bistrip_path(problem, steps=0, **MESH)
+    with pytest.raises(SpecError, match="max_load_factor"):
+        trace_bistrip_path(problem, steps=4, max_load_factor=-1.0, **MESH)
+    with pytest.raises(SpecError, match="method"):
+        bistrip.solve_bistrip(None, ends="pinned", load=0.1, method="simplex")
+    with pytest.raises(SpecError, match="continuation"):
+        bistrip.solve_bistrip(None, ends="pinned", load=0.1, continuation="sometimes")
+
+
+def test_cli_path_json_and_plot(capsys, tmp_path):
+    png = tmp_path / "p.png"
+    assert main(["bistrip", "--ends", "pinned", "--shortening", "0.5", "--path", "--steps", "5", "--nodes", "8",
+                 "--grading", "0.5", "--plot", str(png), "--json"]) == 0
+    payload = json.loads(capsys.readouterr().out)
+    assert payload["stop_reason"] == "reached" and len(payload["points"]) >= 6
+    assert png.exists()
+    assert main(["bistrip", "--ends", "pinned", "--load", "0.2", "--path", "--steps", "4", "--nodes", "8"]) == 0
+    assert "bistrip path" in capsys.readouterr().out
+
+
+def test_fatrop_solves_a_preset_and_is_named():
+    result = bistrip.presets.solve_mode(2, method="fatrop", build_strips=False, continuation="never")
+    assert "fatrop" in result.solver.extra["method"]
+    direct = bistrip.presets.solve_mode(2, build_strips=False)
+    assert np.max(np.abs(result.curvature - direct.curvature)) < 1e-9
+
+
+def test_equal_stiffness_parameters_are_not_changed_by_paths():
+    """A path does not mutate the problem it was given (frozen dataclasses end to end)."""
+    problem = BistripProblem.build(None, ends="pinned", load=0.1)
+    before = dataclasses.asdict(problem)
+    trace_bistrip_path(problem, steps=2, **MESH)
+    assert dataclasses.asdict(problem) == before
