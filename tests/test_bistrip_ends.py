@@ -278,3 +278,36 @@ def test_cli_pinned_json_and_summary(capsys):
     assert "end_moments" in text and "force_fixed" in text and "twisting couple" in text
     assert main(["bistrip", "--ends", "clamped", "--json"]) == 2
     assert "--load" in json.loads(capsys.readouterr().out)["message"]
+
+
+# ---- the degenerate pair under pinned compression, beside the Sadowsky ribbon ------------------------
+def _knee(parameters, steps=40, nodes=16):
+    """The pinned path to 0.95 of the chord: (path, knee load at the smallest tangent stiffness dP/dd, P(d = 0.1 l0))."""
+    from symfold.bistrip.path import trace_bistrip_path
+
+    chord = end_module.reference(parameters).chord_length
+    problem = BistripProblem.build(None, parameters=parameters, ends="pinned", shortening=0.95 * chord)
+    path = trace_bistrip_path(problem, steps=steps, nodes=nodes, grading=0.5, compare_direct=False)
+    P, d = path.load, path.end_displacement
+    slope = np.diff(P) / np.diff(d)
+    return path, 0.5 * (P[1:] + P[:-1])[np.argmin(slope)], float(np.interp(0.1 * chord, d, P))
+
+
+@pytest.mark.slow
+def test_degenerate_pair_under_pinned_compression():
+    """κg1 = −κg2, identical strips, pinned, displacement control to 0.95 of the unloaded chord: the planar path has
+    no limit point and no bifurcation and stays stable, so there is no critical load in Euler's sense; its knee
+    (smallest dP/dd) is at P ≈ 0.864 = 3.05 π EI κg² (docs/bistrip.md). For the Sadowsky comparison's geometry (the
+    flat semicircle's length π/κg) and a vanishing crease spring (K = 0.01: almost flat at rest) the knee moves to
+    c = 1.04 and P(d = 0.1 l0) to c = 0.84: they bracket the symmetric Sadowsky mode's c = 0.974 of symfold buckle."""
+    from symfold.mechanics.buckling import critical_load
+
+    path, knee, _ = _knee(bistrip.BistripParameters())
+    assert path.stop_reason == "reached" and not path.special_points and all(path.stable)
+    assert 0.85 < knee < 0.88
+    unit = np.pi * 1.0 * 0.3 ** 2  # π EI κg² (EI of one strip ↔ D ω of one flank)
+    flat = dataclasses.replace(bistrip.BistripParameters(), length=np.pi / 0.3, crease_stiffness=0.01)
+    path, knee, early = _knee(flat)
+    assert not path.special_points and all(path.stable)
+    sadowsky = critical_load("symmetric").load_coefficient
+    assert early / unit < sadowsky < knee / unit, (early / unit, sadowsky, knee / unit)
