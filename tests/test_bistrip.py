@@ -113,7 +113,7 @@ def test_mesh_convergence_order():
     values = {}
     for intervals in (5, 10, 20, 80):
         r = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=intervals,
-                                  degree=3, initial_guess=preset.guess, build_strips=False)
+                                  degree=3, initial_guess=preset.guess, build_strips=False, field_error=False)
         values[intervals] = np.array([r.curvature[0], np.interp(station, r.s, r.curvature), r.m12[0]])
     errors = [np.max(np.abs(values[n] - values[80])) for n in (5, 10, 20)]
     orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
@@ -129,7 +129,8 @@ def test_mesh_convergence_order_degree_5():
     values = {}
     for intervals in (4, 6, 8, 64):
         r = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=intervals, degree=5,
-                                  initial_guess=preset.guess, build_strips=False, tol=1e-12)
+                                  initial_guess=preset.guess, build_strips=False, solver_tol=1e-12,
+                                  field_error=False)
         values[intervals] = np.array([r.curvature[0], r.m12[0], r.m22[0]])
     errors = np.array([np.max(np.abs(values[n] - values[64])) for n in (4, 6, 8)])
     orders = np.log(errors[:-1] / errors[1:]) / np.log(np.array([6 / 4, 8 / 6]))
@@ -152,7 +153,7 @@ def test_newton_and_ipopt_find_the_same_solution(mode_results, number):
     is the far-guess case that needs IPOPT without second-order corrections."""
     preset = bistrip.MODES[number]
     common = dict(nodes=preset.nodes, degree=preset.degree, grading=preset.grading, initial_guess=preset.guess,
-                  build_strips=False)
+                  build_strips=False, field_error=False)
     newton = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, method="newton", **common)
     ipopt = mode_results[number]
     assert "Newton" in newton.solver.extra["method"]
@@ -170,7 +171,7 @@ def test_zero_and_exact_hessian_reach_the_same_solution():
     for number in (3, 6):
         preset = bistrip.MODES[number]
         common = dict(nodes=preset.nodes, degree=preset.degree, grading=preset.grading, initial_guess=preset.guess,
-                  build_strips=False)
+                  build_strips=False, field_error=False)
         zero, exact = (bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, hessian=h,
                                              **common) for h in ("zero", "exact"))
         assert "zero Hessian" in zero.solver.extra["method"] and "exact Hessian" in exact.solver.extra["method"]
@@ -225,7 +226,7 @@ def test_unequal_stiffnesses_solve_and_agree_with_solve_bvp():
     import dataclasses
 
     parameters = dataclasses.replace(SMALL.parameters, bending_stiffness=(1.0, 1.5), torsional_stiffness=(1.0, 0.7))
-    result = bistrip.solve_bistrip(SMALL.force, SMALL.torsion_ends, parameters, build_strips=False)
+    result = bistrip.solve_bistrip(SMALL.force, SMALL.torsion_ends, parameters, build_strips=False, field_error=False)
     reference = bistrip.solve_bistrip_scipy(SMALL.force, SMALL.torsion_ends, parameters, stations=result.s, tol=1e-9)
     difference = bistrip.compare(result, reference)
     assert difference["max_curvature_difference"] < 1e-6
@@ -328,7 +329,7 @@ def test_dense_output_is_the_collocation_polynomial(mode_results):
     assert np.max(np.abs(X[0] - coarse.curvature)) < 1e-12 and np.max(np.abs(X[2] - coarse.torsion)) < 1e-12
     fine = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=4 * preset.nodes,
                                  degree=preset.degree, grading=preset.grading, initial_guess=coarse,
-                                 build_strips=False)
+                                 build_strips=False, field_error=False)
     middle = 0.5 * (coarse.s[1:] + coarse.s[:-1])
     interior = np.max(np.abs(coarse.states_at(middle)[0] - fine.states_at(middle)[0]))
     at_nodes = np.max(np.abs(coarse.curvature - fine.states_at(coarse.s)[0]))

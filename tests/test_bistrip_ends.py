@@ -243,7 +243,7 @@ def test_mesh_convergence_pinned_and_clamped(ends):
     values = {}
     for intervals in (4, 8, 16, 32, 64):
         r = bistrip.solve_bistrip(None, parameters=GENERIC, ends=ends, load=0.3, nodes=intervals, degree=3,
-                                  build_strips=False, tol=1e-12)
+                                  build_strips=False, solver_tol=1e-12, field_error=False)
         values[intervals] = np.array([r.shortening, r.curvature[0], np.linalg.norm(r.end_moments[0])])
     errors = np.array([np.max(np.abs(values[n] - values[64])) for n in (4, 8, 16, 32)])
     orders = np.log2(errors[:-1] / errors[1:])
@@ -282,7 +282,7 @@ def test_cli_pinned_json_and_summary(capsys):
 
 # ---- the degenerate pair under pinned compression, beside the Sadowsky ribbon ------------------------
 def _knee(parameters, steps=40, nodes=16):
-    """The pinned path to 0.95 of the chord: (path, knee load at the smallest tangent stiffness dP/dd, P(d = 0.1 l0))."""
+    """The pinned path to 0.95 of the chord: (path, knee load at the smallest dP/dd, P at d = 0.1 l0)."""
     from symfold.bistrip.path import trace_bistrip_path
 
     chord = end_module.reference(parameters).chord_length

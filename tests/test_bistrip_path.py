@@ -126,10 +126,10 @@ def test_fig6_s_shapes_lie_off_the_branch_from_zero(number):
 @pytest.mark.slow
 def test_random_loads_are_solved_or_diagnosed():
     """40 seeded loads in |N1| <= 0.25, |N2|, |N3| <= 0.075 (default parameters, both torsion conditions,
-    12 graded intervals): every load is refused with the load fraction reached and a named reason, or solved;
-    a solution is kept as genuine when it persists on a mesh twice as fine and satisfies the balance law
-    M(L) - M(0) = -c x N there. Measured (docs/bistrip.md, "Any load"): 9 solved on 12 intervals, of which 5
-    persist on 24 and 48 intervals; the 4 others have sharp end layers the coarse mesh does not resolve."""
+    12 graded intervals): every load is refused with the load fraction reached and a named reason, or refused as
+    not mesh-converged (a 12-interval solution that does not persist on 24 intervals), or solved; a returned
+    solution persists on the finer mesh and satisfies the balance law M(L) - M(0) = -c x N there. Measured
+    (docs/bistrip.md, "Any load"): 9 converge on 12 intervals, 5 of them persist on 24 and 48 intervals."""
     from symfold.errors import SymfoldError
 
     rng = np.random.default_rng(11)
@@ -145,15 +145,14 @@ def test_random_loads_are_solved_or_diagnosed():
             assert any(reason in str(failure) for reason in REASONS), str(failure)
             diagnosed += 1
             continue
-        try:
-            finer = bistrip.solve_bistrip(force, ends, nodes=24, grading=0.5, build_strips=False,
-                                          initial_guess=result, method="auto", continuation="never")
-        except SymfoldError:
+        except SymfoldError as failure:  # a 12-interval "solution" that does not persist on 24 intervals
+            assert failure.status == "not_mesh_converged", str(failure)
             unresolved += 1
             continue
-        if np.max(np.abs(finer.states_at(result.s)[0] - result.curvature)) > 1e-3:
-            unresolved += 1
-            continue
+        # returned: it persists on 24 intervals (its field_error came from there) and the balance law holds
+        assert result.field_error is not None and result.field_error < 1e-3
+        finer = bistrip.solve_bistrip(force, ends, nodes=24, grading=0.5, build_strips=False, initial_guess=result,
+                                      method="newton", continuation="never", field_error=False)
         gap = finer.end_moments[1] - finer.end_moments[0] + np.cross(finer.end_to_end, finer.force_fixed)
         assert np.max(np.abs(gap)) < 1e-7
         genuine += 1

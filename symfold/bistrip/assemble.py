@@ -121,6 +121,16 @@ def check_admissible(s, X, parameters: BistripParameters):
     return alpha
 
 
+def torsion_flags(tau, field_tolerance, curvature) -> dict:
+    """Whether τ changes sign or vanishes, counting values within the field accuracy as zero (at least
+    1e-12 of the curvature's scale: round-off)."""
+    tau = np.asarray(tau, dtype=float)
+    tolerance = max(float(field_tolerance or 0.0), 1e-12 * max(1.0, float(np.max(np.abs(curvature)))))
+    return {"torsion_tolerance": tolerance,
+            "torsion_changes_sign": bool(tau.min() < -tolerance and tau.max() > tolerance),
+            "torsion_free": bool(np.max(np.abs(tau)) <= tolerance)}
+
+
 def stored_energy(dense, s, parameters: BistripParameters, points: int = 8) -> float:
     """∫ W ds of a dense output over [s0, sN], Gauss–Legendre with ``points`` nodes per mesh interval."""
     nodes, weights = np.polynomial.legendre.leggauss(points)
@@ -211,14 +221,11 @@ def assemble_result(s, X, problem, info, build_strips=True, dense=None, frames=N
     force_fixed, end_moments, end_to_end, chord_frenet = _fixed_frame(problem, X, frames, curve)
     load, shortening, displacement = _load_and_shortening(problem, force_fixed, end_to_end)
     tau = X[TORSION]
-    tolerance = max(float(field_tolerance), 1e-12 * max(1.0, float(np.max(np.abs(X[CURVATURE])))))
     report = {
         "global_moment_start": M[0].tolist(),
         "global_moment_end": M[-1].tolist(),
         "torsion_range": [float(tau.min()), float(tau.max())],
-        "torsion_tolerance": tolerance,
-        "torsion_changes_sign": bool(tau.min() < -tolerance and tau.max() > tolerance),
-        "torsion_free": bool(np.max(np.abs(tau)) <= tolerance),
+        **torsion_flags(tau, field_tolerance, X[CURVATURE]),
         "curvature_range": [float(X[CURVATURE].min()), float(X[CURVATURE].max())],
         "min_curvature_margin": float(X[CURVATURE].min() - max(abs(g) for g in parameters.geodesic_curvatures)),
         "projected_inflections": None if light else projected_inflections(shape_points),

@@ -134,6 +134,8 @@ class BistripResult(Result):
     energy: float = 0.0  # stored energy: the rods' bending and twisting and the crease spring, int W ds
     frame_interpolant: object = internal(default=None)  # pinned/clamped: stations -> frame and position (12, m)
     problem: object = internal(default=None)  # the BistripProblem that was solved
+    field_error: float | None = None  # bound on max|Δκ|, |Δτ| over the crease (symfold.bistrip.accuracy)
+    field_error_detail: dict = field(default_factory=dict)  # how it was estimated
 
     def states(self) -> np.ndarray:
         """The state x (8, n) at the stations ``s``, entries in STATE_NAMES order."""

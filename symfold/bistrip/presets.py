@@ -40,8 +40,10 @@ def mode_features(result: BistripResult) -> dict:
     return {
         "torsion_min": float(tau.min()), "torsion_max": float(tau.max()),
         "max_abs_torsion_over_curvature": float(np.max(np.abs(tau)) / scale),
-        "torsion_changes_sign": bool(tau.min() < -1e-6 * scale and tau.max() > 1e-6 * scale),
-        "torsion_free": bool(np.max(np.abs(tau)) < 1e-6 * scale),
+        # within the solution's own accuracy (field_error, else round-off) τ counts as zero
+        "torsion_changes_sign": bool(result.report.get("torsion_changes_sign",
+                                                       tau.min() < -1e-6 * scale and tau.max() > 1e-6 * scale)),
+        "torsion_free": bool(result.report.get("torsion_free", np.max(np.abs(tau)) < 1e-6 * scale)),
         "projected_inflections": int(result.report["projected_inflections"]),
         "s_shaped": bool(result.report["projected_inflections"] == 1),  # an S: exactly one inflection
         "surfaces_intersect": bool(result.surfaces_intersect),

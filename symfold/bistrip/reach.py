@@ -133,7 +133,8 @@ def reach(problem: BistripProblem, *, nodes: int, degree: int = 5, scheme: str =
 
 
 def solve_by_continuation(problem: BistripProblem, *, nodes: int, degree: int, scheme: str, grading: float,
-                          tol: float = 1e-10, build_strips: bool = True, direct_attempts=(), **_) -> BistripResult:
+                          solver_tol: float = 1e-10, build_strips: bool = True, direct_attempts=(),
+                          **_) -> BistripResult:
     """The load reached by continuation from zero (``reach``), as a result whose solver info lists the legs."""
 
     from symfold.bistrip.transcription import _newton_residual, result_from_vector
@@ -153,7 +154,8 @@ def solve_by_continuation(problem: BistripProblem, *, nodes: int, degree: int, s
                       wall_time_s=time.perf_counter() - begin, nodes=nodes,
                       extra={"method": f"collocation ({scheme}, degree {degree}) + continuation from zero load "
                                        f"(pseudo-arclength, {len(legs)} leg{'s' if len(legs) > 1 else ''})",
+                             "degree": degree, "grading": grading,
                              "route": "continuation", "constraint_violation": float(np.max(np.abs(residual))),
                              "end_conditions": curve.ends.kind, "attempts": list(direct_attempts),
-                             "legs": [leg.summary() for leg in legs], "tol": tol})
+                             "legs": [leg.summary() for leg in legs], "solver_tol": solver_tol})
     return result_from_vector(point.w, curve.mesh, problem, info, build_strips)

@@ -35,6 +35,11 @@ def result_lines(result, comparison: dict | None = None) -> list[str]:
                      "rig applies neither (use --ends pinned)")
     lines.append(f"  end_to_end: {_vector(result.end_to_end)}, end displacement {result.end_displacement:+.6g}, "
                  f"stored energy {result.energy:.6g}")
+    if result.field_error is not None:
+        accuracy = result.report.get("accuracy")
+        met = "" if accuracy is None else (f" (tol {accuracy['tol']:g} met)" if accuracy["met"] else
+                                           f" (tol {accuracy['tol']:g} NOT met: {accuracy['reason']})")
+        lines.append(f"  field_error (bound on max|Δκ|, |Δτ|): {result.field_error:.2g}{met}")
     lines.append(f"  surfaces_intersect: {result.surfaces_intersect}")
     if comparison is not None:
         lines.append(f"  scipy solve_bvp: max |dκ| = {comparison['max_curvature_difference']:.3g}, "

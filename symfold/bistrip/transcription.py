@@ -12,6 +12,7 @@ geometry pipeline, tested for mutual intersection (``symfold.bistrip.strips``).
 """
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass
 from functools import lru_cache
@@ -176,7 +177,7 @@ def _newton_system(intervals: int, degree: int, scheme: str, grading: float = 0.
                          eq.n_colloc, along)
 
 
-def _damped_newton(system: _NewtonSystem, w0, p, lower, tol=1e-10, max_iterations=60):
+def _damped_newton(system: _NewtonSystem, w0, p, lower, tol=1e-10, max_iterations=60, min_iterations=0):
     """Newton's method on g(w) = 0 with a backtracking line search on |g| that keeps w ≥ lower.
 
     Returns (w, iterations, status); status "Solve_Succeeded" when max|g| ≤ tol.
@@ -207,7 +208,7 @@ def _damped_newton(system: _NewtonSystem, w0, p, lower, tol=1e-10, max_iteration
     for iteration in range(max_iterations + 1):
         if not np.isfinite(norm):
             return w, iteration, "Invalid_Number_Detected"
-        if np.max(np.abs(g)) <= tol:
+        if np.max(np.abs(g)) <= tol and iteration >= min_iterations:
             return w, iteration, "Solve_Succeeded"
         if iteration == max_iterations:
             break
@@ -248,59 +249,87 @@ def _stations(mesh: Mesh, length: float):
 
 
 def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: BistripParameters | None = None,
-                  nodes: int = 40, degree: int = 5, scheme: str = "legendre",
+                  nodes: int | None = None, degree: int = 5, scheme: str = "legendre",
                   initial_guess: InitialGuess | np.ndarray | None = None, objective_weight: float = 0.0,
                   build_strips: bool = True, max_iterations: int = 300, method: str = "ipopt",
-                  tol: float = 1e-10, hessian: str = "zero", grading: float = 0.0, ends: str = "paper",
+                  tol: float | None = None, hessian: str = "zero", grading: float = 0.0, ends: str = "paper",
                   load: float | None = None, shortening: float | None = None,
-                  continuation: str = "auto") -> BistripResult:
-    """Solve the bistrip BVP (eq:bvp) by collocation on one mesh.
+                  continuation: str = "auto", solver_tol: float = 1e-10, field_error: bool = True) -> BistripResult:
+    """Solve the bistrip BVP (eq:bvp) by collocation.
 
     ``ends``: "paper" (eq:bvp: N(0) = ``applied_force`` N0 in the crease frame, τa = ±τb by
     ``torsion_ends``), "pinned" (ball joints: zero resultant moment at both ends, free fold angle, the
     force along the chord) or "clamped" (both end frames held at the unloaded state's); pinned and
     clamped ends take a compressive ``load`` P or an end ``shortening`` d (``symfold.bistrip.ends``).
+    ``tol``: the accuracy wanted for κ(s) and τ(s) in the max-norm; the mesh is then chosen by doubling
+    from ``nodes`` (default 8) intervals until the field-error bound is below it
+    (``symfold.bistrip.accuracy``). Without ``tol`` the mesh is ``nodes`` (default 40) intervals and the
+    result still carries its ``field_error`` bound (one refinement; ``field_error=False`` skips it).
     ``method``: "ipopt" (default: the collocation equations as a constrained NLP, κ ≥ max|κgi| +
     margin as bounds), "newton" (damped Newton on the same square system, κ kept above its bound),
     "auto" (IPOPT, then Newton from the same guess if IPOPT does not converge), "fatrop" (CasADi's
     structure-exploiting interior-point solver on the same equations in stage order,
-    ``symfold.bistrip.fatrop``). All stop at max|collocation residual| ≤ ``tol`` (IPOPT, fatrop: their
-    tol). ``hessian``: "zero" (see _zero_hessian) or
+    ``symfold.bistrip.fatrop``). All stop at max|collocation residual| ≤ ``solver_tol`` (IPOPT, fatrop:
+    their tol). ``hessian``: "zero" (see _zero_hessian) or
     "exact" (CasADi's exact Lagrangian Hessian; always used with ``objective_weight`` > 0).
     ``grading`` ∈ [0, 1) clusters the mesh points towards both ends (``Mesh.grading``).
     ``continuation``: "auto" (when the direct solve from the initial guess fails, continue in the load from
-    zero, ``symfold.bistrip.continuation``), "never" or "always" (skip the direct solve).
+    zero, ``symfold.bistrip.reach``), "never" or "always" (skip the direct solve).
     """
+    from symfold.bistrip import accuracy
+
     problem = BistripProblem.build(applied_force, torsion_ends, parameters, ends, load, shortening)
-    options = solve_options(nodes, degree, scheme, method, hessian, tol, max_iterations, objective_weight, grading)
+    if tol is not None:
+        tol = validate.number(tol, "tol", positive=True)
+        solver_tol = min(solver_tol, max(1e-12, 1e-2 * tol))
+    adaptive_start = 8 if nodes is None else nodes
+    options = solve_options(40 if nodes is None else nodes, degree, scheme, method, hessian, solver_tol,
+                            max_iterations, objective_weight, grading)
     validate.choice(continuation, "continuation", CONTINUATION)
-    if continuation == "always":
-        from symfold.bistrip.reach import solve_by_continuation
 
-        return solve_by_continuation(problem, build_strips=build_strips, **options)
-    try:
-        return solve_problem(problem, initial_guess=initial_guess, build_strips=build_strips, **options)
-    except SolverError as failure:
-        if continuation == "never":
-            raise
-        from symfold.bistrip.reach import solve_by_continuation
+    def direct(problem, options, guess, strips=False):
+        if continuation == "always":
+            from symfold.bistrip.reach import solve_by_continuation
 
-        return solve_by_continuation(problem, build_strips=build_strips,
-                                     direct_attempts=getattr(failure, "attempts", ()), **options)
+            return solve_by_continuation(problem, build_strips=strips, **options)
+        try:
+            return solve_problem(problem, initial_guess=guess, build_strips=strips, **options)
+        except SolverError as failure:
+            if continuation == "never":
+                raise
+            from symfold.bistrip.reach import solve_by_continuation
+
+            return solve_by_continuation(problem, build_strips=strips,
+                                         direct_attempts=getattr(failure, "attempts", ()), **options)
+
+    if tol is not None:
+        validate.integer(adaptive_start, "nodes", low=4, high=accuracy.MAX_INTERVALS)
+        return accuracy.solve_to_tolerance(problem, tol, options, initial_guess, build_strips, adaptive_start, direct)
+    result = direct(problem, options, initial_guess, build_strips)
+    return accuracy.with_field_error(result, options, build_strips) if field_error else result
 
 
-def solve_options(nodes=40, degree=5, scheme="legendre", method="ipopt", hessian="zero", tol=1e-10,
+def solve_options(nodes=40, degree=5, scheme="legendre", method="ipopt", hessian="zero", solver_tol=1e-10,
                   max_iterations=300, objective_weight=0.0, grading=0.0) -> dict:
     """The checked mesh and solver options of :func:`solve_problem`."""
-    if not (isinstance(nodes, (int, np.integer)) and nodes >= 4):
+    from symfold.bistrip.accuracy import MAX_INTERVALS
+
+    if not (isinstance(nodes, (int, np.integer)) and not isinstance(nodes, bool) and nodes >= 4):
         raise SpecError("nodes", f"must be an integer >= 4, got {nodes!r}")
+    if nodes > MAX_INTERVALS:
+        raise SpecError("nodes", f"at most {MAX_INTERVALS} intervals: building the collocation functions grows "
+                                 f"faster than the mesh (320 intervals take 12-18 s); ask for an accuracy with "
+                                 f"--tol instead, or a higher --degree; got {nodes}")
+    if not (isinstance(degree, (int, np.integer)) and not isinstance(degree, bool) and 1 <= degree <= 9):
+        raise SpecError("degree", f"must be an integer from 1 to 9 (Gauss-Legendre or Radau collocation points "
+                                  f"of that degree), got {degree!r}")
     validate.choice(scheme, "scheme", SCHEMES)
     if method not in METHODS:
         raise SpecError("method", f"must be one of {', '.join(METHODS)}, got {method!r}")
     if hessian not in HESSIANS:
         raise SpecError("hessian", f"must be one of {', '.join(HESSIANS)}, got {hessian!r}")
-    if not (np.isfinite(tol) and tol > 0):
-        raise SpecError("tol", f"must be positive, got {tol!r}")
+    if not (np.isfinite(solver_tol) and solver_tol > 0):
+        raise SpecError("solver_tol", f"must be positive, got {solver_tol!r}")
     if not (isinstance(max_iterations, (int, np.integer)) and max_iterations >= 1):
         raise SpecError("max_iterations", f"must be a positive integer, got {max_iterations!r}")
     if objective_weight and method == "newton":
@@ -310,13 +339,47 @@ def solve_options(nodes=40, degree=5, scheme="legendre", method="ipopt", hessian
     if not (isinstance(grading, (int, float, np.floating)) and np.isfinite(grading) and 0.0 <= grading < 1.0):
         raise SpecError("grading", f"must be a number in [0, 1), got {grading!r}")
     return {"nodes": int(nodes), "degree": int(degree), "scheme": scheme, "method": method, "hessian": hessian,
-            "tol": float(tol), "max_iterations": int(max_iterations), "objective_weight": float(objective_weight),
+            "solver_tol": float(solver_tol), "max_iterations": int(max_iterations),
+            "objective_weight": float(objective_weight),
             "grading": float(grading)}
 
 
-def solve_problem(problem: BistripProblem, *, nodes, degree, scheme, method, hessian, tol, max_iterations,
-                  objective_weight, grading, initial_guess=None, build_strips=True) -> BistripResult:
-    """Solve a :class:`BistripProblem` on one collocation mesh from ``initial_guess`` (checked options)."""
+def solve_problem(problem: BistripProblem, *, nodes, degree, scheme, method, hessian, solver_tol, max_iterations,
+                  objective_weight, grading, initial_guess=None, build_strips=True, coarse_retry=True,
+                  min_newton_iterations=0) -> BistripResult:
+    """Solve a :class:`BistripProblem` on one collocation mesh from ``initial_guess`` (checked options).
+
+    An acceptable (not optimal) IPOPT stop is kept only when the collocation residual meets the limit
+    (max(100 solver_tol, 1e-7)); otherwise Newton polishes from it. When every attempt fails on a mesh of
+    32 or more intervals, the problem is solved on a quarter of the intervals and Newton refines that
+    solution to this mesh (``coarse_retry``).
+    """
+    try:
+        return _solve_on_mesh(problem, nodes, degree, scheme, method, hessian, solver_tol, max_iterations,
+                              objective_weight, grading, initial_guess, build_strips, min_newton_iterations)
+    except SolverError as failure:
+        if not coarse_retry or nodes < 32:
+            raise
+        coarse_nodes = max(8, nodes // 4)
+        options = {"nodes": coarse_nodes, "degree": degree, "scheme": scheme, "method": method, "hessian": hessian,
+                   "solver_tol": solver_tol, "max_iterations": max_iterations,
+                   "objective_weight": objective_weight, "grading": grading}
+        try:
+            coarse = solve_problem(problem, initial_guess=initial_guess, build_strips=False, **options)
+            result = _solve_on_mesh(problem, nodes, degree, scheme, "newton", hessian, solver_tol, max_iterations,
+                                    objective_weight, grading, coarse, build_strips)
+        except SolverError:
+            raise failure from None
+        attempts = list(getattr(failure, "attempts", [])) + [
+            {"method": f"{coarse_nodes} intervals, then newton", "status": result.solver.status,
+             "iterations": result.solver.iterations, "wall_time_s": result.solver.wall_time_s}]
+        method_text = result.solver.extra["method"] + f" from a {coarse_nodes}-interval solution"
+        return dataclasses.replace(result, solver=dataclasses.replace(
+            result.solver, extra={**result.solver.extra, "attempts": attempts, "method": method_text}))
+
+
+def _solve_on_mesh(problem, nodes, degree, scheme, method, hessian, tol, max_iterations, objective_weight, grading,
+                   initial_guess, build_strips, min_newton_iterations=0) -> BistripResult:
     mesh = Mesh(intervals=nodes, degree=degree, scheme=scheme, length=1.0, grading=grading)
     w0, lower, p, ends = _nlp_inputs(mesh, problem, initial_guess)
     order = {"ipopt": ("ipopt",), "newton": ("newton",), "auto": ("ipopt", "newton"), "fatrop": ("fatrop",)}[method]
@@ -344,10 +407,25 @@ def solve_problem(problem: BistripProblem, *, nodes, degree, scheme, method, hes
             status = "Solve_Succeeded" if staged.solver.stats().get("success") else f"fatrop_{status}"
         else:
             w_try, iterations, status = _damped_newton(system, w0, p, lower, tol=tol,
-                                                        max_iterations=min(max_iterations, 60))
+                                                        max_iterations=min(max_iterations, 60),
+                                                        min_iterations=min_newton_iterations)
         elapsed = time.perf_counter() - start
         wall += elapsed
         attempts.append({"method": attempt, "status": status, "iterations": iterations, "wall_time_s": elapsed})
+        if status in SUCCESS and status != "Solve_Succeeded" and attempt != "newton":
+            # an acceptable or feasible stop is not an optimal one: Newton polishes it (at least two steps:
+            # on fine meshes the system is ill-conditioned, and a residual of 1e-11 left errors of 7e-7 in κ
+            # on 320 intervals of mode 6); kept only if Newton then meets the result's own tolerance
+            start = time.perf_counter()
+            polish = _newton_system(nodes, degree, scheme, grading, ends)
+            w_try, iterations, status = _damped_newton(polish, w_try, p, lower, tol=tol, max_iterations=30,
+                                                       min_iterations=2)
+            elapsed = time.perf_counter() - start
+            wall += elapsed
+            attempts.append({"method": "newton polish", "status": status, "iterations": iterations,
+                             "wall_time_s": elapsed})
+            if status == "Solve_Succeeded":
+                attempt = "newton"
         if status in SUCCESS:
             w, used = w_try, {"ipopt": f"IPOPT ({hessian} Hessian)", "newton": "Newton", "fatrop": "fatrop"}[attempt]
             break
@@ -369,9 +447,9 @@ def solve_problem(problem: BistripProblem, *, nodes, degree, scheme, method, hes
         raise error
     info = SolverInfo(status=attempts[-1]["status"], success=True, iterations=attempts[-1]["iterations"],
                       wall_time_s=wall, nodes=nodes,
-                      extra={"method": f"collocation ({scheme}, degree {degree}) + {used}",
-                             "constraint_violation": violation, "end_conditions": ends.kind,
-                             "attempts": attempts, "tol": tol, "setup_time_s": setup})
+                      extra={"method": f"collocation ({scheme}, degree {degree}) + {used}", "degree": degree,
+                             "grading": grading, "constraint_violation": violation, "end_conditions": ends.kind,
+                             "attempts": attempts, "solver_tol": tol, "setup_time_s": setup})
     return result_from_vector(w, mesh, problem, info, build_strips)
 
 

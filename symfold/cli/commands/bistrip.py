@@ -78,16 +78,18 @@ def add_arguments(parser):
                         help="collocation intervals (default: the preset's, else 40)")
     parser.add_argument("--degree", type=int, default=None,
                         help="collocation degree (Gauss-Legendre; default: the preset's, else 5)")
+    parser.add_argument("--tol", type=float, default=None,
+                        help="accuracy of kappa(s), tau(s) (max-norm): the mesh is doubled from 8 (or --nodes) "
+                             "intervals until the field_error bound meets it; below the round-off floor (about "
+                             "1e-10) the result says so")
     parser.add_argument("--grading", type=float, default=None,
                         help="cluster the mesh points towards both ends, 0 (uniform) to <1 "
                              "(default: the preset's, else 0)")
     parser.add_argument("--method", "--solver", dest="method", choices=("ipopt", "newton", "auto", "fatrop"),
                         default="ipopt",
-                        help="ipopt: the collocation equations as a constrained NLP (default; converges "
-                             "from more initial guesses); newton: damped Newton on the same equations "
-                             "(1.2-2.8x faster than IPOPT on the Fig. 6 presets, same solution); auto: IPOPT, "
-                             "then Newton if IPOPT fails; fatrop: CasADi's stage-structured interior-point "
-                             "solver (3-4x slower than IPOPT here, fails on modes 3, 4, 6: docs/bistrip.md)")
+                        help="ipopt: the collocation equations as a constrained NLP (default, most robust); newton: "
+                             "damped Newton on them (1.2-2.8x faster on the presets); auto: IPOPT, then Newton; "
+                             "fatrop: CasADi's stage-structured solver (slower here, fails on modes 3, 4, 6)")
     parser.add_argument("--exact-hessian", action="store_true",
                         help="give IPOPT CasADi's exact Lagrangian Hessian instead of the zero block the "
                              "square zero-objective NLP allows (same iterates, slower; docs/bistrip.md)")
@@ -148,7 +150,8 @@ def run(args) -> int:
         return _run_path(args, force, ends, parameters, options, end_kind)
     result = bistrip.solve_bistrip(force, ends, parameters, method=args.method,
                                    hessian="exact" if args.exact_hessian else "zero", ends=end_kind, load=args.load,
-                                   shortening=args.shortening, continuation=args.continuation, **options)
+                                   shortening=args.shortening, continuation=args.continuation, tol=args.tol,
+                                   **options)
     comparison = None
     if args.check_scipy and end_kind == "paper":
         # started from the collocation solution: solve_bvp then checks it on its own adaptive mesh
