@@ -43,3 +43,11 @@ class SolverError(SymfoldError, RuntimeError):
         if hint:
             text += f". Try: {hint}"
         super().__init__(text)
+
+
+class OutputError(SymfoldError, OSError):
+    """An output that cannot be written (a bad target, a full disk, a read-only folder); names the option."""
+
+    def __init__(self, field: str, message: str):
+        self.field = field
+        super().__init__(f"{field}: {message}")

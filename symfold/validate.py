@@ -18,8 +18,14 @@ def number(value, field: str, *, positive: bool = False, nonnegative: bool = Fal
         raise SpecError(field, f"must be a number{suffix}, got {value!r}")
     try:
         result = float(value)
-    except (TypeError, ValueError, OverflowError):
-        raise SpecError(field, f"must be a number{suffix}, got {type(value).__name__} {value!r}") from None
+    except OverflowError:
+        digits = int(value.bit_length() * math.log10(2)) + 1 if isinstance(value, int) else None
+        what = f"an integer of about {digits} digits" if digits else "a huge number"
+        raise SpecError(field, f"is too large for a floating-point number (at most about 1.8e308), "
+                               f"got {what}") from None
+    except (TypeError, ValueError):
+        shown = repr(value) if len(repr(value)) <= 60 else repr(value)[:57] + "..."
+        raise SpecError(field, f"must be a number{suffix}, got {type(value).__name__} {shown}") from None
     if not math.isfinite(result):
         raise SpecError(field, f"must be a finite number{suffix}, got {value!r}")
     if positive and result <= 0:

@@ -43,7 +43,7 @@ def write_spec(folder, curvature="0.5", left_interface_extra="", left_outer='typ
 
 
 def leftovers(folder):
-    return sorted(p.name for p in folder.iterdir() if p.name.startswith(".symfold-fold-"))
+    return sorted(p.name for p in folder.iterdir() if p.name.startswith(".symfold-"))
 
 
 @pytest.mark.parametrize("example, branches", [
@@ -123,11 +123,11 @@ def test_malformed_toml_and_missing_file(tmp_path, capsys):
     assert main(["fold", str(tmp_path / "none.toml"), "--out", str(tmp_path / "out")]) == 2
     assert "spec: file not found" in capsys.readouterr().err
     assert main(["fold", str(write_spec(tmp_path)), "--out", str(tmp_path / "out"), "--stations", "2"]) == 2
-    assert "--stations: must be at least 3" in capsys.readouterr().err
+    assert "--stations: must be an integer from 3 to" in capsys.readouterr().err
     assert not (tmp_path / "out").exists() and leftovers(tmp_path) == []
 
 
-def test_failure_while_writing_leaves_nothing(tmp_path, monkeypatch):
+def test_failure_while_writing_leaves_nothing(tmp_path, monkeypatch, capsys):
     calls = []
     original = export.write_fold
 
@@ -139,14 +139,13 @@ def test_failure_while_writing_leaves_nothing(tmp_path, monkeypatch):
 
     monkeypatch.setattr(export, "write_fold", failing)
     out = tmp_path / "out"
-    with pytest.raises(OSError, match="disk full"):
-        main(["fold", str(write_spec(tmp_path)), "--out", str(out), "--no-figure"])
+    assert main(["fold", str(write_spec(tmp_path)), "--out", str(out), "--no-figure"]) == 2
+    assert "--out: cannot write" in capsys.readouterr().err  # an error naming the option, not a traceback
     assert len(calls) == 2 and not out.exists() and leftovers(tmp_path) == []
     out.mkdir()
     (out / "old.txt").write_text("old")
     calls.clear()
-    with pytest.raises(OSError):
-        main(["fold", str(write_spec(tmp_path)), "--out", str(out), "--no-figure"])
+    assert main(["fold", str(write_spec(tmp_path)), "--out", str(out), "--no-figure"]) == 2
     assert sorted(p.name for p in out.iterdir()) == ["old.txt"] and leftovers(tmp_path) == []
 
 

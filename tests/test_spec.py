@@ -202,8 +202,8 @@ def test_geometry_errors_name_the_field_and_station():
     with pytest.raises(GeometryError, match=r"^crease.curvature at s = 1.5708.*inflection"):
         parse_spec(spec_with("crease.curvature", "cos(s)"))
     data = spec_with("crease", {"type": "points", "points": [[0, 0, 0], [1, 0, 0], [2, 0, 0], [3, 0, 0], [4, 0, 0]]})
-    with pytest.raises(GeometryError, match=r"^crease.points at s = 0: .*inflection"):
-        parse_spec(data)
+    with pytest.raises(GeometryError, match=r"^crease.points: the crease is straight .* everywhere"):
+        parse_spec(data)  # a straight line: no Frenet frame anywhere (not an inflection at one station)
     data = spec_with("crease", {"type": "points", "points": [[0, 0, 0], [1, 0, 0], [1, 0, 0], [3, 1, 0], [4, 0, 2]]})
     with pytest.raises(GeometryError, match=r"^crease.points: sampled points 1 and 2 coincide"):
         parse_spec(data)
@@ -221,7 +221,7 @@ def test_files_and_toml_errors(tmp_path):
         parse_spec(data, base_dir=tmp_path)
     (tmp_path / "three.csv").write_text("1,2,3\n4,5,6\n7,8,9\n1,1,1\n")
     data = spec_with("left.interface", {"type": "sampled", "file": "three.csv"})
-    with pytest.raises(SpecError, match=r"^left.interface.file: three.csv line 1: expected 2 columns, got 3"):
+    with pytest.raises(SpecError, match=r"^left.interface.file: three.csv line 1: expected 2 numbers, got 3"):
         parse_spec(data, base_dir=tmp_path)
     data = spec_with("left.interface", {"type": "sampled", "file": "three.csv", "points": [[0, 0]] * 4})
     with pytest.raises(SpecError, match="exactly one of 'points'"):

@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
+import os
 import pkgutil
 import re
 import sys
@@ -115,6 +116,23 @@ def _report(error: SymfoldError, command: str, as_json: bool) -> None:
     print(f"symfold {command}: error: {error}", file=sys.stderr)
 
 
+def _save_traceback(command: str):
+    """Write the current exception's traceback to a file in the temporary folder; its path (or a note)."""
+    import tempfile
+    import time
+    import traceback
+
+    try:
+        fd, name = tempfile.mkstemp(prefix=f"symfold-{command}-crash-{time.strftime('%Y%m%d-%H%M%S')}-",
+                                    suffix=".txt")
+        with os.fdopen(fd, "w") as handle:
+            handle.write(f"symfold {' '.join(sys.argv[1:])}\n\n")
+            traceback.print_exc(file=handle)
+        return name
+    except OSError:
+        return "(could not be saved)"
+
+
 def main(argv=None) -> int:
     parser = build_parser()
     argv = _join_negative_values(list(sys.argv[1:] if argv is None else argv), parser)
@@ -132,6 +150,20 @@ def main(argv=None) -> int:
     except SymfoldError as raised:
         _report(_as_option(raised, args._module, args._parser), args.command, getattr(args, "json", False))
         return 2
+    except KeyboardInterrupt:
+        print(f"symfold {args.command}: interrupted (nothing was published half-written)", file=sys.stderr)
+        return 130
+    except BrokenPipeError:  # the output was piped into a program that stopped reading
+        sys.stderr.close()
+        return 1
+    except Exception as error:  # noqa: BLE001 - the top-level guard: a one-line message, never a raw traceback
+        saved = _save_traceback(args.command)
+        print(f"symfold {args.command}: internal error: {type(error).__name__}: {str(error)[:300]} "
+              f"(this is a bug in symfold; the traceback is in {saved})", file=sys.stderr)
+        if getattr(args, "json", False):
+            print(json.dumps({"error": "InternalError", "type": type(error).__name__, "message": str(error)[:300],
+                              "traceback_file": str(saved)}, indent=2))
+        return 1
 
 
 if __name__ == "__main__":

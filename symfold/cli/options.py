@@ -3,10 +3,16 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from symfold.atomic import check_output
 from symfold.errors import SpecError
 
 
 def check_png(path: Path | None, option: str) -> None:
-    """A figure path must name a .png file (or be absent)."""
-    if path is not None and Path(path).suffix.lower() != ".png":
+    """A figure path must name a .png file that can be written (or be absent); checked before any work."""
+    if path is None:
+        return
+    if Path(path).is_dir():
+        raise SpecError(option, f"{path} is a folder; give a file name ending in .png")
+    if Path(path).suffix.lower() != ".png":
         raise SpecError(option, f"must name a .png file, got {str(path)!r}")
+    check_output(path, option)

@@ -90,10 +90,51 @@ class Crease:
         return kpp, tp
 
 
+#: Limits on what a crease may do over its length (checked before any integration):
+#: at most this many full turns of its tangent, and of its binormal about the tangent ...
+MAX_TURNS = 100
+#: ... and at most this angle (rad) of either between neighbouring stations, so that the stations
+#: (and the triangulated flanks built on them) resolve the crease.
+MAX_TURNING_PER_STATION = 0.5
+#: The most stations a crease may have (memory and time of the fold grow with them).
+MAX_STATIONS = 20000
+
+
+def check_resolution(s, curvature, torsion, stations: int, curvature_field: str = "crease.curvature",
+                     torsion_field: str = "crease.torsion"):
+    """Refuse a crease that turns or twists too much in all, or too much between stations (GeometryError)."""
+    turning = float(np.trapezoid(np.abs(curvature), s))
+    twisting = float(np.trapezoid(np.abs(torsion), s))
+    for field, angle, what in ((curvature_field, turning, "turns (∫|κ| ds)"),
+                               (torsion_field, twisting, "twists (∫|τ| ds)")):
+        if not angle <= 2 * math.pi * MAX_TURNS:
+            raise GeometryError(f"the crease {what} by {angle:.4g} rad ({angle / (2 * math.pi):.4g} full turns); at "
+                                f"most {MAX_TURNS} turns can be folded and meshed", field=field)
+    needed = int(math.ceil(max(turning, twisting) / MAX_TURNING_PER_STATION)) + 1
+    if stations < needed:
+        raise GeometryError(f"{stations} stations cannot resolve a crease that turns by {max(turning, twisting):.4g} "
+                            f"rad: at most {MAX_TURNING_PER_STATION} rad between stations needs at least {needed} "
+                            "stations", field="mesh.stations")
+
+
+def check_stations(stations) -> int:
+    """The number of crease stations, 3 to MAX_STATIONS."""
+    stations = int(stations)
+    if not 3 <= stations <= MAX_STATIONS:
+        raise GeometryError(f"the crease needs from 3 to {MAX_STATIONS} stations (time and memory of the fold grow "
+                            f"with them), got {stations}", field="mesh.stations")
+    return stations
+
+
 def _check_inflection(s, curvature, length, tolerance, field):
     """GeometryError at the first station where κ ≈ 0 (the Frenet frame is undefined there)."""
     threshold = tolerance / length
     low = ~(curvature > threshold)
+    if np.all(low) and np.all(np.isfinite(curvature)):
+        raise GeometryError(
+            f"the crease is straight to within κ·length < {tolerance:g} everywhere (length {length:.6g}, largest "
+            f"curvature {float(np.max(curvature)):.6g}): it is too short or too flat for a Frenet frame (eq:basis)",
+            field=field)
     if np.any(low):
         bad = int(np.argmax(low))
         station = float(s[bad])
@@ -101,8 +142,9 @@ def _check_inflection(s, curvature, length, tolerance, field):
             k0, k1 = curvature[bad - 1] - threshold, curvature[bad] - threshold
             station = float(s[bad - 1] + k0 / (k0 - k1) * (s[bad] - s[bad - 1])) if k0 != k1 else station
         raise GeometryError(
-            f"the crease has an inflection (curvature reaches {min(float(curvature[bad]), threshold):.3g}, "
-            f"κ ≈ 0 or below): the Frenet frame (eq:basis) is undefined there, so the generators cannot be built",
+            f"the crease has an inflection (curvature reaches {min(float(curvature[bad]), threshold):.3g}, below "
+            f"{tolerance:g}/length = {threshold:.3g}): the Frenet frame (eq:basis) is undefined there, so the "
+            "generators cannot be built",
             station=station, field=field)
 
 
@@ -155,9 +197,7 @@ def crease_from_points(points, stations: int = 200, smoothing: float = 0.0, degr
     points = np.asarray(points, dtype=float)
     if points.ndim != 2 or points.shape[1] != 3:
         raise GeometryError("crease points must be an (k, 3) array", field="points")
-    stations = int(stations)
-    if stations < 3:
-        raise GeometryError("need at least 3 stations", field="stations")
+    stations = check_stations(stations)
     spline = _ArclengthSpline(points, smoothing=smoothing, degree=degree)
     length = spline.length
     # dense check for an inflection between stations, then the stations themselves
@@ -166,6 +206,8 @@ def crease_from_points(points, stations: int = 200, smoothing: float = 0.0, degr
     for grid in (dense, s):
         q = _spline_crease_quantities(spline, grid)
         _check_inflection(grid, q["curvature"], length, inflection_tolerance, "crease.points")
+        if grid is dense:
+            check_resolution(grid, q["curvature"], q["torsion"], stations, "crease.points", "crease.points")
         flips = np.einsum("ij,ij->i", q["binormal"][1:], q["binormal"][:-1]) < 0
         if np.any(flips):
             bad = int(np.argmax(flips))
@@ -218,9 +260,7 @@ def crease_from_curvature_torsion(curvature, torsion, length: float, stations: i
     length = float(length)
     if not (math.isfinite(length) and length > 0):
         raise GeometryError(f"crease length must be a positive finite number, got {length}", field="crease.length")
-    stations = int(stations)
-    if stations < 3:
-        raise GeometryError("need at least 3 stations", field="stations")
+    stations = check_stations(stations)
     s = np.linspace(0.0, length, stations)
 
     def as_callable(values, name):
@@ -248,7 +288,9 @@ def crease_from_curvature_torsion(curvature, torsion, length: float, stations: i
             raise GeometryError(f"{name} is not finite", station=float(s[bad]), field=f"crease.{name}")
     kappa_values = _vectorised(kappa, s)
     dense = np.linspace(0.0, length, max(4 * stations, 2001))
-    _check_inflection(dense, _vectorised(kappa, dense), length, inflection_tolerance, "crease.curvature")
+    dense_kappa = _vectorised(kappa, dense)
+    check_resolution(dense, dense_kappa, _vectorised(tau, dense), stations)
+    _check_inflection(dense, dense_kappa, length, inflection_tolerance, "crease.curvature")
     _check_inflection(s, kappa_values, length, inflection_tolerance, "crease.curvature")
 
     curve = integrate_frenet(s, lambda x: float(np.asarray(kappa(x)).reshape(-1)[0]),

@@ -43,7 +43,19 @@ _FUNCTIONS["asin"] = _FUNCTIONS["arcsin"]
 _FUNCTIONS["acos"] = _FUNCTIONS["arccos"]
 _FUNCTIONS["atan"] = _FUNCTIONS["arctan"]
 _CONSTANTS = {"pi": math.pi, "e": math.e}
-_MAX_EXPRESSION = 2000
+_MAX_EXPRESSION = 2000  # characters
+_MAX_DEPTH = 50  # nesting of operations and calls (evaluation recurses this deep)
+
+
+def _depth(root) -> int:
+    """Nesting depth of an expression tree (iteratively: a deep tree must not exhaust the stack)."""
+    deepest, todo = 0, [(root, 1)]
+    while todo:
+        node, level = todo.pop()
+        deepest = max(deepest, level)
+        todo.extend((child, level + 1) for child in ast.iter_child_nodes(node)
+                    if not isinstance(child, (ast.operator, ast.unaryop, ast.expr_context)))
+    return deepest
 
 
 class Expression:
@@ -58,11 +70,18 @@ class Expression:
         self.field = field
         self.variable = variable
         if len(text) > _MAX_EXPRESSION:
-            raise SpecError(field, f"expression longer than {_MAX_EXPRESSION} characters")
+            raise SpecError(field, f"expression of {len(text)} characters; at most {_MAX_EXPRESSION}")
+        shown = text if len(text) <= 60 else text[:57] + "..."
         try:
             tree = ast.parse(text.strip(), mode="eval")
         except SyntaxError as error:
-            raise SpecError(field, f"cannot parse expression {text!r}: {error.msg}") from None
+            raise SpecError(field, f"cannot parse expression {shown!r}: {error.msg}") from None
+        except (RecursionError, MemoryError, ValueError):
+            raise SpecError(field, f"expression {shown!r} nests too deeply to parse") from None
+        depth = _depth(tree.body)
+        if depth > _MAX_DEPTH:
+            raise SpecError(field, f"expression {shown!r} nests {depth} operations deep; at most {_MAX_DEPTH} "
+                                   "(write it with fewer nested terms)")
         self._check(tree.body)
         self._tree = tree.body
 
@@ -70,6 +89,12 @@ class Expression:
         if isinstance(node, ast.Constant):
             if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
                 raise SpecError(self.field, f"only numbers are allowed as constants, got {node.value!r}")
+            try:
+                if not math.isfinite(float(node.value)):
+                    raise OverflowError
+            except OverflowError:
+                raise SpecError(self.field, "a number in the expression is too large for a floating-point "
+                                            "number (at most about 1.8e308)") from None
         elif isinstance(node, ast.Name):
             if node.id != self.variable and node.id not in _CONSTANTS:
                 raise SpecError(self.field, f"unknown name {node.id!r} (allowed: {self.variable}, pi, e and "

@@ -287,10 +287,13 @@ def _check_curvature_margin(crease, kappa_g, side):
     bad = margin <= tolerance
     if np.any(bad):
         i = int(np.argmax(bad))
+        excess = (f"κ − |κg| = {margin[i]:.3g}, not above the margin {tolerance[i]:.3g} "
+                  f"(= {CURVATURE_MARGIN:g}·max(κ, 1)) that keeps α = arccos(κg/κ) away from 0 and π" if margin[i] > 0
+                  else f"κ − |κg| = {margin[i]:.3g}")
         raise GeometryError(
-            f"the crease curvature κ = {crease.curvature[i]:.6g} does not exceed the {side} strip's |κg| = "
-            f"{abs(kappa_g[i]):.6g}: the crease must be more curved in space than in the reference plane "
-            f"(κ > |κg|, eq:alpha)", station=float(crease.s[i]), field=f"{side}_interface")
+            f"the crease curvature κ = {crease.curvature[i]:.9g} does not exceed the {side} strip's |κg| = "
+            f"{abs(kappa_g[i]):.9g} ({excess}): the crease must be more curved in space than in the reference "
+            "plane (κ > |κg|, eq:alpha)", station=float(crease.s[i]), field=f"{side}_interface")
     return margin
 
 
@@ -370,9 +373,13 @@ def admissible_domain(crease: Crease, data: SideData, outer, flat_generator, val
     else:
         if outer is None:
             raise SpecError(f"{side}_outer", "an outer boundary or a generator length is required")
+        from symfold.geometry.curves import Offset
+
         reach, _ = outer.intersect_rays(origins, flat_generator)
         reach = np.asarray(reach, dtype=float)
-        if not np.any(np.isfinite(reach)):
+        # an offset of the interface lies on the strip's side by construction: its generators may all leave
+        # through the strip's ends; any other outer boundary that no generator reaches is on the wrong side
+        if not np.any(np.isfinite(reach)) and not isinstance(outer, Offset):
             raise GeometryError(f"no generator of the {side} flank reaches the outer boundary (eq:udomain): check that "
                                 f"it lies on the {side} side of the interface", field=f"{side}_outer")
         # the strip also ends at the segments joining the ends of interface and outer boundary

@@ -8,14 +8,14 @@ from __future__ import annotations
 import contextlib
 import os
 import shutil
-import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from symfold.errors import GeometryError, SpecError
+from symfold.atomic import publish_folder, staging_folder
+from symfold.errors import GeometryError, OutputError
 from symfold.results import Result, internal, jsonable, to_json
 
 FILES = ("folded.obj", "flat.obj", "flat.svg", "folded.fold", "report.json")
@@ -150,16 +150,12 @@ def fold_file(path, **overrides) -> FoldResults:
 
 
 def write_results(results: FoldResults, out: Path, figure: bool = True) -> list[Path]:
-    """Write every branch folder (and the PNG) atomically: into a temporary folder, then moved into ``out``."""
+    """Write every branch folder (and the PNG) into ``out``: built beside it, then swapped in at once, so
+    that ``out`` holds either its old content or the new result, whatever happens (symfold.atomic)."""
     from symfold.geometry import export
 
     out = Path(out)
-    parent = out.parent if str(out.parent) else Path(".")
-    parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=".symfold-fold-", dir=parent))
-    umask = os.umask(0)
-    os.umask(umask)
-    staging.chmod(0o777 & ~umask)  # mkdtemp makes it private; the result is an ordinary folder
+    staging = staging_folder(out)
     written = []
     try:
         unit = results.spec.length_unit
@@ -174,25 +170,15 @@ def write_results(results: FoldResults, out: Path, figure: bool = True) -> list[
         if figure:
             export.plot_configurations([r.origami for r in results.branches], staging / FIGURE,
                                        title=results.spec.title)
-        # everything exists: move into place
-        if not out.exists():
-            os.replace(staging, out)
-            staging = None
-        else:
-            if not out.is_dir():
-                raise SpecError("--out", f"{out} exists and is not a folder")
-            for item in sorted(staging.iterdir()):
-                target = out / item.name
-                if target.is_dir():
-                    shutil.rmtree(target)
-                elif target.exists():
-                    target.unlink()
-                os.replace(item, target)
+        publish_folder(staging, out)  # everything exists: swap it into place (merged with out's other items)
+        staging = None
         for result in results.branches:
             written += [out / result.name / name for name in FILES]
         if figure:
             written.append(out / FIGURE)
         return written
+    except OSError as error:
+        raise OutputError("--out", f"cannot write {out}: {error.strerror or error}") from None
     finally:
         if staging is not None and staging.exists():
             shutil.rmtree(staging, ignore_errors=True)

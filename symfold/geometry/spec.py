@@ -22,6 +22,7 @@ if sys.version_info >= (3, 11):
 else:  # Python 3.10
     import tomli as tomllib
 
+from symfold import validate
 from symfold.errors import SpecError
 from symfold.geometry import tables
 from symfold.geometry.crease import crease_from_curvature_torsion, crease_from_points
@@ -32,6 +33,11 @@ from symfold.units import LENGTH_UNITS_MM
 __all__ = ["FoldSpec", "Expression", "load_spec", "parse_spec", "LENGTH_UNITS_MM"]
 
 DEFAULT_STATIONS = 200
+#: Mesh limits, so that a fold finishes in reasonable time and memory: points along each generator,
+#: and vertices per flank (stations × points per generator; the OBJ/FOLD files grow with it).
+MAX_POINTS_PER_GENERATOR = 1000
+MAX_FLANK_VERTICES = 1_000_000
+MAX_TITLE = 200  # characters: the title is printed on the figures
 DEFAULT_POINTS_PER_GENERATOR = 40
 DEFAULT_LENGTH_TOLERANCE = 1e-6
 
@@ -212,14 +218,10 @@ class FoldSpec:
         from dataclasses import replace
 
         changes = {}
-        if stations is not None:
-            if int(stations) < 3:
-                raise SpecError("mesh.stations", f"must be at least 3, got {stations}")
-            changes["stations"] = int(stations)
-        if points_per_generator is not None:
-            if int(points_per_generator) < 2:
-                raise SpecError("mesh.points_per_generator", f"must be at least 2, got {points_per_generator}")
-            changes["points_per_generator"] = int(points_per_generator)
+        if stations is not None or points_per_generator is not None:
+            changes["stations"], changes["points_per_generator"] = check_mesh(
+                self.stations if stations is None else stations,
+                self.points_per_generator if points_per_generator is None else points_per_generator)
         if branches:
             changes["branches"] = parse_branches(list(branches), "branches")
         return replace(self, **changes)
@@ -233,6 +235,19 @@ class FoldSpec:
             "left_interface": repr(self.left_interface), "left_outer": repr(self.left_outer),
             "right_interface": repr(self.right_interface), "right_outer": repr(self.right_outer),
         }
+
+
+def check_mesh(stations, points_per_generator) -> tuple[int, int]:
+    """Stations and points per generator within the mesh limits (SpecError naming mesh.* otherwise)."""
+    from symfold.geometry.crease import MAX_STATIONS
+
+    stations = validate.integer(stations, "mesh.stations", low=3, high=MAX_STATIONS)
+    points = validate.integer(points_per_generator, "mesh.points_per_generator", low=2, high=MAX_POINTS_PER_GENERATOR)
+    if stations * points > MAX_FLANK_VERTICES:
+        raise SpecError("mesh.stations", f"{stations} stations × {points} points per generator = {stations * points} "
+                        f"vertices per flank; at most {MAX_FLANK_VERTICES} (time, memory and file sizes grow with "
+                        "them)")
+    return stations, points
 
 
 def parse_branches(value, name="branches"):
@@ -279,12 +294,15 @@ def parse_spec(data: dict, base_dir: Path | None = None, source: str | None = No
 
     tables.check_keys(data, _TOP_KEYS, {"crease", "left", "right"}, "")
     title = tables.string(data, "title", "", default="curved-crease origami")
+    if len(title) > MAX_TITLE:
+        raise SpecError("title", f"{len(title)} characters; at most {MAX_TITLE} (it is printed on the figures)")
     unit = tables.string(data, "length_unit", "", choices=tuple(LENGTH_UNITS_MM), default="mm")
     tolerance = tables.number(data, "length_tolerance", "", default=DEFAULT_LENGTH_TOLERANCE, positive=True)
     mesh = data.get("mesh", {})
     tables.check_keys(mesh, {"stations", "points_per_generator"}, set(), "mesh")
-    stations = tables.integer(mesh, "stations", "mesh", DEFAULT_STATIONS, 3)
-    points_per_generator = tables.integer(mesh, "points_per_generator", "mesh", DEFAULT_POINTS_PER_GENERATOR, 2)
+    stations, points_per_generator = check_mesh(
+        tables.integer(mesh, "stations", "mesh", DEFAULT_STATIONS, 3),
+        tables.integer(mesh, "points_per_generator", "mesh", DEFAULT_POINTS_PER_GENERATOR, 2))
     branches = parse_branches(data["branches"], "branches") if "branches" in data else tuple(ALL_BRANCHES)
 
     build_crease = _crease_builder(data["crease"], base_dir)
@@ -315,15 +333,31 @@ def parse_spec(data: dict, base_dir: Path | None = None, source: str | None = No
                     crease_length=crease_length, source=source, build_crease=build_crease)
 
 
+#: Largest spec file read (bytes); inline point lists included.
+MAX_SPEC_BYTES = 20_000_000
+
+
+def read_toml(path, field: str = "spec") -> dict:
+    """The table of a TOML file, or a SpecError saying why it cannot be read (missing, a folder, not UTF-8,
+    not TOML, too large)."""
+    path = Path(path)
+    if not path.exists():
+        raise SpecError(field, f"file not found: {path}")
+    if not path.is_file():
+        raise SpecError(field, f"{path} is not a regular file")
+    if path.stat().st_size > MAX_SPEC_BYTES:
+        raise SpecError(field, f"{path.name} has {path.stat().st_size} bytes; at most {MAX_SPEC_BYTES} are read")
+    try:
+        return tomllib.loads(path.read_bytes().decode("utf-8-sig"))
+    except UnicodeDecodeError as error:
+        raise SpecError(field, f"{path.name} is not UTF-8 text (byte {error.start})") from None
+    except tomllib.TOMLDecodeError as error:
+        raise SpecError(field, f"{path.name} is not valid TOML: {error}") from None
+    except (ValueError, RecursionError, MemoryError) as error:  # e.g. an integer of more than 4300 digits
+        raise SpecError(field, f"{path.name} cannot be read as TOML: {str(error)[:200]}") from None
+
+
 def load_spec(path) -> FoldSpec:
     """Read and validate a TOML spec file (CSV paths inside are relative to the spec's folder)."""
     path = Path(path)
-    if not path.is_file():
-        raise SpecError("spec", f"file not found: {path}")
-    try:
-        data = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as error:
-        raise SpecError("spec", f"{path.name} is not valid TOML: {error}") from None
-    except UnicodeDecodeError as error:
-        raise SpecError("spec", f"{path.name} is not UTF-8 text: {error}") from None
-    return parse_spec(data, base_dir=path.parent, source=str(path))
+    return parse_spec(read_toml(path), base_dir=path.parent, source=str(path))

@@ -78,38 +78,86 @@ def array(value, name, columns=None, min_rows=2):
         for item in items:
             if isinstance(item, bool) or not isinstance(item, (int, float)):
                 raise SpecError(f"{name}[{i}]", f"must contain numbers only, got {item!r}")
-            if not math.isfinite(float(item)):
-                raise SpecError(f"{name}[{i}]", f"must be finite, got {item}")
+            validate.number(item, f"{name}[{i}]")
+    if len(value) > MAX_CSV_POINTS:
+        raise SpecError(name, f"{len(value)} entries; at most {MAX_CSV_POINTS}")
     array = np.asarray(value, dtype=float)
     if array.shape[0] < min_rows:
         raise SpecError(name, f"needs at least {min_rows} entries, got {array.shape[0]}")
     return array
 
 
+#: Largest CSV of points read (bytes): far more points than any crease needs.
+MAX_CSV_BYTES = 20_000_000
+MAX_CSV_POINTS = 100_000
+
+
+def _delimiter(line: str) -> str | None:
+    """The separator of a data line: semicolon (then commas may be decimal commas), comma, tab, or None for
+    runs of spaces."""
+    for separator in (";", ",", "\t"):
+        if separator in line:
+            return separator
+    return None
+
+
 def read_csv(path: Path, columns: int, name: str) -> np.ndarray:
-    """Rows of ``columns`` numbers from a CSV file (a non-numeric first line is a header; # comments)."""
-    if not path.is_file():
+    """Rows of ``columns`` numbers from a text file of points, one per line, separated by commas (or
+    semicolons, tabs, spaces); an optional first line of column names; ``#`` comments and blank lines."""
+    path = Path(path)
+    if not path.exists():
         raise SpecError(name, f"file not found: {path}")
-    rows = []
-    with path.open(newline="") as handle:
-        for number, row in enumerate(csv.reader(handle), start=1):
-            cells = [c.strip() for c in row]
-            if not cells or all(not c for c in cells) or cells[0].startswith("#"):
+    if path.is_dir():
+        raise SpecError(name, f"{path} is a folder, not a file of points")
+    if not path.is_file():
+        raise SpecError(name, f"{path} is not a regular file (a device or a pipe?)")
+    size = path.stat().st_size
+    if size > MAX_CSV_BYTES:
+        raise SpecError(name, f"{path.name} has {size} bytes; at most {MAX_CSV_BYTES} are read")
+    raw = path.read_bytes()
+    if b"\0" in raw:
+        raise SpecError(name, f"{path.name} is not text (it holds NUL bytes: binary, or UTF-16?); save it as UTF-8 "
+                              "text with one point per line")
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as error:
+        raise SpecError(name, f"{path.name} is not UTF-8 text (byte {error.start}); save it as UTF-8") from None
+    rows, header_seen = [], False
+    for number, line in enumerate(text.splitlines(), start=1):
+        stripped = line.strip()
+        if not stripped or stripped.startswith("#"):
+            continue
+        separator = _delimiter(stripped)
+        cells = [c.strip() for c in (next(csv.reader([stripped], delimiter=separator)) if separator
+                                     else stripped.split())]
+        cells = [c for c in cells if c]
+        try:
+            values = [float(c) for c in cells]
+        except ValueError:
+            if not rows and not header_seen:
+                header_seen = True  # a first line of column names
                 continue
-            try:
-                values = [float(c) for c in cells if c]
-            except ValueError:
-                if not rows:
-                    continue  # header line
-                raise SpecError(name, f"{path.name} line {number}: not a number in {row!r}") from None
-            if len(values) != columns:
-                raise SpecError(name, f"{path.name} line {number}: expected {columns} columns, got {len(values)}")
-            if not all(math.isfinite(v) for v in values):
-                raise SpecError(name, f"{path.name} line {number}: non-finite number")
-            rows.append(values)
+            bad = next(c for c in cells if not _is_number(c))
+            hint = " (decimal commas are not read: use a decimal point)" if separator == ";" and "," in bad else ""
+            raise SpecError(name, f"{path.name} line {number}: {bad!r} is not a number{hint}") from None
+        if len(values) != columns:
+            raise SpecError(name, f"{path.name} line {number}: expected {columns} numbers, got {len(values)}")
+        if not all(math.isfinite(v) for v in values):
+            raise SpecError(name, f"{path.name} line {number}: a number is not finite")
+        rows.append(values)
+        if len(rows) > MAX_CSV_POINTS:
+            raise SpecError(name, f"{path.name}: more than {MAX_CSV_POINTS} points")
     if len(rows) < 4:
-        raise SpecError(name, f"{path.name}: needs at least 4 points, got {len(rows)}")
+        raise SpecError(name, f"{path.name}: needs at least 4 points of {columns} numbers, found {len(rows)}")
     return np.asarray(rows, dtype=float)
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def points(table, where, columns, base_dir):

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from symfold.atomic import check_output
 from symfold.errors import SpecError
 
 NAME = "fold"
@@ -48,17 +49,17 @@ def run(args) -> int:
     from symfold.geometry.spec import load_spec
     from symfold.results import to_json
 
-    if args.stations is not None and args.stations < 3:
-        raise SpecError("--stations", f"must be at least 3, got {args.stations}")
-    if args.points_per_generator is not None and args.points_per_generator < 2:
-        raise SpecError("--points-per-generator", f"must be at least 2, got {args.points_per_generator}")
+    check_output(args.out, "--out", folder=True)  # before any work
     spec = load_spec(args.spec)
     try:
         spec = spec.with_mesh(args.stations, args.points_per_generator, args.branch)
-    except SpecError as error:
-        if error.field.startswith("branches"):
-            raise SpecError("--branch", str(error).split(": ", 1)[-1]) from None
-        raise
+    except SpecError as error:  # the command-line overrides are at fault, not the spec file
+        options = {"branches": "--branch", "mesh.stations": "--stations",
+                   "mesh.points_per_generator": "--points-per-generator"}
+        option = next((o for f, o in options.items() if error.field.startswith(f)), None)
+        if option is None:
+            raise
+        raise SpecError(option, str(error).split(": ", 1)[-1]) from None
     results = fold_spec(spec, show_progress=not args.json)
     written = write_results(results, args.out, figure=not args.no_figure)
     if args.json:
