@@ -12,7 +12,6 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from symfold.errors import GeometryError
 from symfold.geometry.curves import _ArclengthSpline
@@ -276,6 +275,8 @@ def crease_from_curvature_torsion(curvature, torsion, length: float, stations: i
             raise GeometryError(f"{name} is not finite", station=float(grid[bad]), field=f"crease.{name}")
         if not np.all(np.diff(grid) > 0) or abs(grid[0]) > 1e-12 * length or abs(grid[-1] - length) > 1e-9 * length:
             raise GeometryError("arclength samples must increase from 0 to the crease length", field="crease.arclength")
+        from scipy.interpolate import CubicSpline  # imported when needed: 0.5 s
+
         spline = CubicSpline(grid, values)
         return spline, spline
 

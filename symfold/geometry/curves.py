@@ -12,7 +12,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.interpolate import CubicHermiteSpline, make_interp_spline, make_splprep
 
 from symfold.errors import GeometryError
 
@@ -275,6 +274,9 @@ class _ArclengthSpline:
         if points.shape[0] <= degree:
             degree = 3
         t = np.concatenate([[0.0], np.cumsum(chords)])
+        # scipy.interpolate is imported here, when a sampled curve is used: it takes about 0.5 s
+        from scipy.interpolate import CubicHermiteSpline, make_interp_spline, make_splprep
+
         if smoothing and smoothing > 0:
             spline, t = make_splprep(points.T, u=t, k=degree, s=float(smoothing))
             self._spline = spline
@@ -467,6 +469,8 @@ class Offset(PlanarCurve):
             self._table = np.concatenate([[0.0], np.cumsum(half * (w @ _GAUSS6_WEIGHTS))])
             self.length = float(self._table[-1])
             # base station of the offset's own arclength: cubic Hermite with d s_base/ds = 1/(1 − dκ)
+            from scipy.interpolate import CubicHermiteSpline
+
             self._inverse = CubicHermiteSpline(self._table, probe, 1.0 / stretch)
 
     def __repr__(self):

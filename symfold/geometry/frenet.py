@@ -11,8 +11,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
-from scipy.interpolate import CubicSpline
 
 from symfold.errors import GeometryError
 
@@ -39,6 +37,8 @@ def _as_function(s, values, name):
     if not np.all(np.isfinite(values)):
         bad = int(np.flatnonzero(~np.isfinite(values))[0])
         raise GeometryError(f"{name} is not finite", station=float(s[bad]), field=name)
+    from scipy.interpolate import CubicSpline  # imported when needed: 0.5 s
+
     return CubicSpline(s, values)
 
 
@@ -72,6 +72,8 @@ def integrate_frenet(s, curvature, torsion, position0=(0.0, 0.0, 0.0), frame0=No
         t, n, b = y[3:6], y[6:9], y[9:12]
         k, w = float(kappa(si)), float(tau(si))
         return np.concatenate([t, k * n, -k * t + w * b, -w * n])
+
+    from scipy.integrate import solve_ivp
 
     y0 = np.concatenate([np.asarray(position0, dtype=float), frame0.ravel()])
     sol = solve_ivp(rhs, (s[0], s[-1]), y0, t_eval=s, method="DOP853", rtol=rtol, atol=atol)
