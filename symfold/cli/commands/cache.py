@@ -1,0 +1,58 @@
+"""``symfold cache``: the user cache of compiled NLPs (info, build, clear)."""
+from __future__ import annotations
+
+import json
+
+NAME = "cache"
+ORDER = 90
+HELP = "show, build or clear the cache of compiled NLPs that makes later runs start faster"
+DESCRIPTION = """\
+symfold builds a CasADi NLP (its derivatives) for every problem and mesh it solves. Those NLPs can be
+generated as C and compiled once into a user cache, from which later runs load them in milliseconds.
+
+  symfold cache info     the cache folder, its entries (problem, mesh, compiled or not, size)
+  symfold cache build    compile every NLP that earlier runs on this machine recorded (needs a C
+                         compiler; seconds to minutes per NLP; shows progress)
+  symfold cache clear    delete the entries
+
+Without a compiler, or with SYMFOLD_CACHE=off, every run builds its NLPs in memory (the results are
+the same). SYMFOLD_CACHE_DIR chooses the folder; SYMFOLD_CACHE_COMPILE=1 compiles during a run.
+"""
+
+
+def add_arguments(parser):
+    parser.add_argument("action", choices=("info", "build", "clear"), help="what to do (see above)")
+
+
+def run(args) -> int:
+    from symfold import cache
+    from symfold.errors import SpecError
+    from symfold.progress import progress
+
+    if args.action == "info":
+        data = cache.info()
+        if args.json:
+            print(json.dumps(data, indent=2, default=str))
+            return 0
+        print(f"cache folder {data['folder']} ({'on' if data['enabled'] else 'off'}; compiler: "
+              f"{data['compiler'] or 'none'}): {len(data['entries'])} NLPs recorded, {data['compiled']} compiled, "
+              f"{data['bytes'] / 1e6:.1f} MB")
+        for entry in data["entries"]:
+            state = "compiled" if entry["compiled"] else "recorded"
+            stale = "" if entry["current"] else " (stale: the code changed)"
+            print(f"  {entry['name']} {entry['key']}: {state}{stale}")
+        return 0
+    if args.action == "clear":
+        removed = cache.clear()
+        print(json.dumps({"removed": removed}) if args.json else f"removed {removed} files from {cache.cache_dir()}")
+        return 0
+    if cache.compiler() is None:
+        raise SpecError("action", "no C compiler found (install gcc or set CC); runs still work without the cache")
+    done = cache.build_recorded(progress=lambda items: progress(items, desc="compiling NLPs", enabled=not args.json))
+    if args.json:
+        print(json.dumps(done, indent=2, default=str))
+    else:
+        for item in done:
+            print(f"compiled {item['name']} {item['key']} in {item['seconds']:.1f} s")
+        print(f"{len(done)} NLPs compiled into {cache.cache_dir()}")
+    return 0

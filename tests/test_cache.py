@@ -1,0 +1,74 @@
+"""The cache of compiled NLPs: an NLP built in memory is recorded, compiled once, loaded by later calls with
+the same solution; a changed key is a different entry; without a cache everything still works."""
+from __future__ import annotations
+
+import json
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from symfold import cache
+from symfold.cli import main
+
+OPTIONS = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.tol": 1e-12}
+
+
+def small_problem(scale: float = 1.0):
+    """A parametric Rosenbrock NLP with one equality constraint (fast to compile)."""
+    x, p = ca.SX.sym("x", 2), ca.SX.sym("p")
+    return {"x": x, "p": p, "f": (1 - x[0]) ** 2 + 100 * scale * (x[1] - x[0] ** 2) ** 2,
+            "g": x[0] + x[1] - p}
+
+
+def solve(solver, p=1.5):
+    result = solver(x0=[0.5, 0.5], p=p, lbg=0, ubg=0)
+    return np.array(result["x"]).ravel(), solver.stats()["return_status"]
+
+
+@pytest.fixture
+def folder(tmp_path, monkeypatch):
+    monkeypatch.setenv("SYMFOLD_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.delenv("SYMFOLD_CACHE", raising=False)
+    monkeypatch.delenv("SYMFOLD_CACHE_COMPILE", raising=False)
+    return tmp_path / "cache"
+
+
+def test_records_then_compiles_then_loads(folder):
+    key = {"scale": 1.0}
+    first = cache.nlpsol("toy", lambda: small_problem(1.0), OPTIONS, key)
+    x_memory, status = solve(first)
+    assert status == "Solve_Succeeded"
+    (entry,) = cache.entries()
+    assert entry["name"] == "toy" and not entry["compiled"] and entry["current"]
+    if cache.compiler() is None:
+        pytest.skip("no C compiler: the cache records but cannot compile")
+    library = cache.compile_solver(first, "toy", key)
+    assert library.exists() and cache.entries()[0]["compiled"]
+    loaded = cache.nlpsol("toy", lambda: pytest.fail("a cached NLP must not be rebuilt"), OPTIONS, key)
+    x_loaded, status = solve(loaded)
+    assert status == "Solve_Succeeded"
+    assert np.allclose(x_loaded, x_memory, atol=1e-10)
+    # another key is another entry, built in memory
+    other = cache.nlpsol("toy", lambda: small_problem(2.0), OPTIONS, {"scale": 2.0})
+    assert solve(other)[1] == "Solve_Succeeded" and len(cache.entries()) == 2
+    assert cache.clear() >= 3 and cache.entries() == []
+
+
+def test_off_and_unwritable_caches_still_solve(folder, monkeypatch):
+    monkeypatch.setenv("SYMFOLD_CACHE", "off")
+    assert solve(cache.nlpsol("toy", small_problem, OPTIONS, {}))[1] == "Solve_Succeeded"
+    assert not folder.exists()
+    monkeypatch.setenv("SYMFOLD_CACHE", "on")
+    folder.parent.mkdir(exist_ok=True)
+    folder.write_text("a file where the cache folder should be")
+    assert solve(cache.nlpsol("toy", small_problem, OPTIONS, {}))[1] == "Solve_Succeeded"
+
+
+def test_cache_command(folder, capsys):
+    cache.nlpsol("toy", small_problem, OPTIONS, {"scale": 1.0})
+    assert main(["cache", "info", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["folder"] == str(folder) and len(data["entries"]) == 1
+    assert main(["cache", "clear"]) == 0
+    assert "removed" in capsys.readouterr().out
