@@ -294,8 +294,7 @@ def crease_from_curvature_torsion(curvature, torsion, length: float, stations: i
     _check_inflection(dense, dense_kappa, length, inflection_tolerance, "crease.curvature")
     _check_inflection(s, kappa_values, length, inflection_tolerance, "crease.curvature")
 
-    curve = integrate_frenet(s, lambda x: float(np.asarray(kappa(x)).reshape(-1)[0]),
-                             lambda x: float(np.asarray(tau(x)).reshape(-1)[0]), frame0=frame0)
+    curve = integrate_frenet(s, kappa, tau, frame0=frame0)  # vectorised κ, τ: without SciPy (frenet "auto")
     if curvature_derivative is not None:
         if callable(curvature_derivative):
             dkappa = _vectorised(curvature_derivative, s)

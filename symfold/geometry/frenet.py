@@ -1,10 +1,16 @@
 """Space curves from curvature and torsion: integration of the Frenet–Serret equations (eq:frenet).
 
 Shared by the fold builder (a crease given as κ(s), τ(s)), the buckling and bistrip solvers
-(reconstructing the crease from the solved κ, τ, and initial guesses) and the path tracer. Two
-methods: ``adaptive`` (scipy's DOP853 to a tolerance, the reference) and ``exponential`` (fixed
-substeps, each an exact rotation of the frame for κ, τ frozen at the substep's midpoint: second
-order, exact for helices, and vectorised, for initial guesses and dense re-sampling).
+(reconstructing the crease from the solved κ, τ, and initial guesses) and the path tracer. Methods:
+
+* ``exponential``: fixed substeps, each an exact rotation of the frame for κ, τ frozen at the
+  substep's midpoint (second order, exact for helices, vectorised);
+* ``extrapolated``: the exponential method on 1, 2 and 4 substeps per interval combined by Richardson
+  extrapolation (the method is symmetric, so its error expands in even powers of the step: sixth
+  order), the substeps doubled until the difference of the last two extrapolations is below the
+  tolerance; vectorised and without SciPy (so ``symfold fold`` does not import it);
+* ``adaptive``: SciPy's DOP853 to a tolerance (for callables that accept only scalars);
+* ``auto`` (the default): ``extrapolated`` when κ and τ can be evaluated on arrays, else ``adaptive``.
 """
 from __future__ import annotations
 
@@ -42,17 +48,27 @@ def _as_function(s, values, name):
     return CubicSpline(s, values)
 
 
-METHODS = ("adaptive", "exponential")
+METHODS = ("auto", "extrapolated", "adaptive", "exponential")
+
+
+def _vectorised(function, s) -> bool:
+    """Whether a callable evaluates element-wise on an array of stations."""
+    try:
+        with np.errstate(all="ignore"):
+            values = np.asarray(function(s[:3]), dtype=float)
+    except (TypeError, ValueError):
+        return False
+    return values.shape == (3,)
 
 
 def integrate_frenet(s, curvature, torsion, position0=(0.0, 0.0, 0.0), frame0=None, rtol=1e-11, atol=1e-12,
-                     method: str = "adaptive", substeps: int = 4) -> FrenetCurve:
+                     method: str = "auto", substeps: int = 4) -> FrenetCurve:
     """Integrate r' = t, t' = κ n, n' = −κ t + τ b, b' = −τ n (eq:frenet) over stations ``s``.
 
     ``curvature`` and ``torsion`` are callables of s or samples at ``s`` (interpolated by a cubic
     spline). ``frame0`` is the 3×3 matrix whose rows are t, n, b at s[0] (default: the identity).
-    ``method``: "adaptive" (DOP853 to ``rtol``, ``atol``) or "exponential" (``substeps`` exact
-    rotations per station interval, see :func:`_exponential`).
+    ``method``: see the module's docstring; ``rtol``, ``atol`` are the tolerances of "extrapolated" and
+    "adaptive" (positions relative to the length of the curve), ``substeps`` those of "exponential".
     """
     s = np.asarray(s, dtype=float)
     if s.ndim != 1 or s.size < 2 or not np.all(np.diff(s) > 0):
@@ -65,8 +81,12 @@ def integrate_frenet(s, curvature, torsion, position0=(0.0, 0.0, 0.0), frame0=No
 
     if method not in METHODS:
         raise GeometryError(f"method must be one of {', '.join(METHODS)}, got {method!r}", field="method")
+    if method == "auto":
+        method = "extrapolated" if _vectorised(kappa, s) and _vectorised(tau, s) else "adaptive"
     if method == "exponential":
         return _exponential(s, kappa, tau, np.asarray(position0, dtype=float), frame0, int(substeps))
+    if method == "extrapolated":
+        return _extrapolated(s, kappa, tau, np.asarray(position0, dtype=float), frame0, rtol, atol)
 
     def rhs(si, y):
         t, n, b = y[3:6], y[6:9], y[9:12]
@@ -139,3 +159,27 @@ def _exponential(s, kappa, tau, position0, frame0, substeps) -> FrenetCurve:
     return FrenetCurve(s=s, position=positions, tangent=frames[:, 0], normal=frames[:, 1], binormal=frames[:, 2],
                        curvature=np.asarray(kappa(s), dtype=float).reshape(-1),
                        torsion=np.asarray(tau(s), dtype=float).reshape(-1))
+
+
+_FIELDS = ("position", "tangent", "normal", "binormal")
+
+
+def _extrapolated(s, kappa, tau, position0, frame0, rtol, atol, max_substeps=256) -> FrenetCurve:
+    """Richardson extrapolation of :func:`_exponential` on 1, 2, 4 (then 2, 4, 8, …) substeps per interval."""
+    scale = max(float(s[-1] - s[0]), float(np.max(np.abs(position0))), 1e-300)
+    runs = [_exponential(s, kappa, tau, position0, frame0, n) for n in (1, 2)]
+    substeps, previous = 2, None
+    while True:
+        substeps *= 2
+        runs.append(_exponential(s, kappa, tau, position0, frame0, substeps))
+        a, b, c = runs[-3:]
+        fourth = {f: (4 * getattr(c, f) - getattr(b, f)) / 3 for f in _FIELDS}  # h² eliminated
+        sixth = {f: (16 * fourth[f] - (4 * getattr(b, f) - getattr(a, f)) / 3) / 15 for f in _FIELDS}  # and h⁴
+        error = max(float(np.max(np.abs(sixth["position"] - fourth["position"]))) / scale,
+                    max(float(np.max(np.abs(sixth[f] - fourth[f]))) for f in _FIELDS[1:]))
+        if error <= max(rtol, atol) or substeps >= max_substeps or (previous is not None and error >= previous):
+            break
+        previous = error
+    if not np.all(np.isfinite(sixth["position"])):
+        raise GeometryError("Frenet–Serret integration produced non-finite values", field="curvature")
+    return FrenetCurve(s=s, curvature=c.curvature, torsion=c.torsion, **sixth)
