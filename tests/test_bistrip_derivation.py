@@ -9,6 +9,7 @@ import math
 import numpy as np
 import pytest
 import sympy as sp
+
 from symfold.derivations import bistrip as b
 from symfold.generated import bistrip as generated
 

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import numpy as np
+
 from symfold.derivations import geometry as geo
 from symfold.generated import geometry as generated_geometry
 

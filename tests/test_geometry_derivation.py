@@ -8,8 +8,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import sympy as sp
-from symfold.derivations import geometry as geo
 
+from symfold.derivations import geometry as geo
 from symfold.geometry.frenet import integrate_frenet
 
 SEED = 20261213

@@ -4,6 +4,7 @@ import random
 
 import pytest
 import sympy as sp
+
 from symfold.derivations import mechanics as M
 
 kg, k, kp, tau = M.geodesic_curvature, M.curvature, M.curvature_derivative, M.torsion
