@@ -130,9 +130,7 @@ def _function_of_s(value, name, length, arclength):
     if isinstance(value, bool):
         raise SpecError(name, f"must be a number, an expression of s or a list of samples, got {value!r}")
     if isinstance(value, (int, float)):
-        if not math.isfinite(float(value)):
-            raise SpecError(name, f"must be finite, got {value}")
-        constant = float(value)
+        constant = validate.number(value, name)
         return (lambda s: np.full(np.shape(np.atleast_1d(s)),
                                   constant)), (lambda s: np.zeros(np.shape(np.atleast_1d(s))))
     if isinstance(value, str):
