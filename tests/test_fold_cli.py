@@ -86,7 +86,7 @@ BAD = {
     "curvature below geodesic curvature": (dict(curvature="0.15"), "left.interface at s = 0: the crease curvature"),
     "inflection": (dict(curvature='"cos(s/2)"'), "crease.curvature at s = 3.14159: the crease has an inflection"),
     "length mismatch": (dict(left_interface_extra="length = 8.0"), "left.interface.length: interface length 8"),
-    "non-finite number": (dict(curvature="nan"), "crease.curvature: must be finite"),
+    "non-finite number": (dict(curvature="nan"), "crease.curvature: must be a finite number"),
     "non-finite expression": (dict(curvature='"0.5 + 1/(s - 4)"'), "crease.curvature: '0.5 + 1/(s - 4)' is not finite"),
     "unreachable outer boundary": (
         dict(left_outer='type = "segment"\nlength = 10.0\nstart = [0.0, -3.0]'),
