@@ -12,7 +12,8 @@ ROOT = Path(symfold.__file__).resolve().parents[1]
 
 def test_numerics_do_not_import_sympy():
     modules = [m.name for m in pkgutil.walk_packages(symfold.__path__, "symfold.")
-               if m.name != "symfold.codegen" and not m.name.startswith("symfold.derivations")]
+               if m.name != "symfold.codegen" and not m.name.startswith("symfold.derivations")
+               and not m.name.endswith(".__main__")]
     assert {"symfold.bistrip.transcription", "symfold.cli.commands.fold", "symfold.reproduce.path"} <= set(modules)
     modules += [f"symfold.generated.{p.stem}" for p in (ROOT / "generated").glob("*.py")]
     code = ("import importlib, sys\n"

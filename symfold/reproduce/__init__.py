@@ -14,7 +14,7 @@ from pathlib import Path
 from symfold.errors import SpecError
 
 #: The sections, in the order they run and appear in the summary.
-SECTIONS = ("geometry", "buckling", "path", "bistrip")
+SECTIONS = ("geometry", "buckling", "path", "bistrip", "fem")
 
 
 def paper_values(section: str) -> dict:

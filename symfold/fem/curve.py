@@ -1,0 +1,104 @@
+"""The crease arc of a shell model from a curve file in the fold spec's interface format (docs/spec.md).
+
+A curve file is a TOML table of one interface — ``type = "arc"``, ``curvature`` (κg, signed),
+``length``, optional ``start`` and ``heading_deg`` (the position does not matter here) — either at the
+top level or as ``[interface]``; or a whole fold spec, whose ``[left.interface]`` is taken (its
+length defaults to the crease's, its ``[left.outer]`` offset distance is the strip width) and whose
+``[right.interface]`` must be its mirror image. Only
+``arc`` interfaces can be meshed as the degenerate origami; anything else is refused by name.
+"""
+from __future__ import annotations
+
+import math
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+from symfold.errors import SpecError
+from symfold.results import Result
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+ARC_KEYS = {"type", "curvature", "length", "start", "heading_deg"}
+
+
+@dataclass(frozen=True)
+class CreaseArc(Result):
+    """A circular crease of radius 1/|κg| and arc angle L |κg|."""
+
+    radius: float
+    arc_angle_deg: float
+    length: float
+    curvature: float
+    source: str
+    width: float | None = None  # a fold spec's left.outer offset distance, the strip's width
+
+def _number(table, key, where):
+    value = table.get(key)
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise SpecError(f"{where}.{key}", f"must be a finite number, got {value!r}")
+    return float(value)
+
+
+def arc_from_table(table: dict, where: str = "curve", default_length: float | None = None) -> CreaseArc:
+    """Validate one interface table and return its arc."""
+    if not isinstance(table, dict):
+        raise SpecError(where, f"must be a table, got {type(table).__name__}")
+    kind = table.get("type")
+    if kind != "arc":
+        raise SpecError(f"{where}.type", f"the shell model meshes circular creases only (type = \"arc\"), "
+                                         f"got {kind!r}; general curves are not supported by `symfold fem`")
+    unknown = sorted(set(table) - ARC_KEYS)
+    if unknown:
+        raise SpecError(f"{where}.{unknown[0]}", f"unknown key (an arc has {', '.join(sorted(ARC_KEYS))})")
+    curvature = _number(table, "curvature", where)
+    if curvature == 0.0:
+        raise SpecError(f"{where}.curvature", "must be nonzero: a straight crease has no geodesic curvature")
+    if "length" in table:
+        length = _number(table, "length", where)
+    elif default_length is not None:
+        length = float(default_length)
+    else:
+        raise SpecError(f"{where}.length", "is required (the arc's length along the crease)")
+    if length <= 0:
+        raise SpecError(f"{where}.length", f"must be positive, got {length!r}")
+    angle = math.degrees(length * abs(curvature))
+    if not 0.0 < angle < 360.0:
+        raise SpecError(f"{where}.length", f"length × |curvature| must be an arc angle below 360°, got {angle:.6g}°")
+    return CreaseArc(radius=1.0 / abs(curvature), arc_angle_deg=angle, length=length, curvature=curvature,
+                     source=where)
+
+
+def load_curve(path) -> CreaseArc:
+    """Read a curve file (see the module docstring)."""
+    path = Path(path)
+    if not path.is_file():
+        raise SpecError("--curve", f"file not found: {path}")
+    try:
+        data = tomllib.loads(path.read_text())
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as error:
+        raise SpecError("--curve", f"{path.name} is not valid TOML: {error}") from None
+    if "left" in data:
+        left = data["left"].get("interface") if isinstance(data["left"], dict) else None
+        crease = data.get("crease", {})
+        default = crease.get("length") if isinstance(crease, dict) else None
+        arc = arc_from_table(left, "left.interface", default_length=default)
+        right = data.get("right", {}).get("interface") if isinstance(data.get("right"), dict) else None
+        if right is not None:
+            mirror = arc_from_table(right, "right.interface", default_length=arc.length)
+            if not math.isclose(mirror.curvature, -arc.curvature, rel_tol=1e-9) or \
+                    not math.isclose(mirror.length, arc.length, rel_tol=1e-9):
+                raise SpecError("right.interface.curvature", "the degenerate origami needs the right interface to "
+                                                             "mirror the left one (curvature −κg, same length)")
+        outer = data["left"].get("outer")
+        if isinstance(outer, dict) and outer.get("type") == "offset":
+            from dataclasses import replace
+
+            arc = replace(arc, width=_number(outer, "distance", "left.outer"))
+        return arc
+    if "interface" in data:
+        return arc_from_table(data["interface"], "interface")
+    return arc_from_table(data, "curve")

@@ -1,0 +1,43 @@
+"""The reduced (Sadowsky) models the shell results are compared with: ``symfold buckle`` and ``symfold path``.
+
+The only place symfold.fem reaches the mechanics layer.
+"""
+from __future__ import annotations
+
+import functools
+
+REDUCED_MODES = ("overlaid", "symmetric")
+
+
+def _mechanics():
+    from symfold.mechanics import buckling, path  # the reduced models
+
+    return buckling, path
+
+
+@functools.lru_cache(maxsize=64)
+def critical_load_coefficient(mode: str, arc_angle_deg: float) -> float:
+    """c of P = c π D ω κg² from ``symfold buckle`` (eq:eP1, eq:eP2) for the overlaid or symmetric mode."""
+    buckling, _ = _mechanics()
+    return float(buckling.critical_load(mode, float(arc_angle_deg)).load_coefficient)
+
+
+def critical_load_coefficients(arc_angle_deg: float) -> dict:
+    """Both modes' reduced critical loads (an entry is missing if its solve fails)."""
+    from symfold.errors import SymfoldError
+
+    out = {}
+    for mode in REDUCED_MODES:
+        try:
+            out[mode] = critical_load_coefficient(mode, float(arc_angle_deg))
+        except SymfoldError:
+            continue
+    return out
+
+
+def load_path(mode: str, arc_angle_deg: float, max_shortening: float, steps: int, show_progress: bool = False):
+    """The reduced model's load–shortening path (``symfold path --mode MODE``): (δy κg, c) arrays."""
+    _, path = _mechanics()
+    result = path.trace_path(mode, max_shortening, steps, arc_angle_deg=float(arc_angle_deg), geometry=False,
+                             show_progress=show_progress)
+    return result.shortening, result.load_coefficient, result.critical_load_coefficient
