@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from symfold.cli import main
-from symfold.geometry import export
+from symfold.geometry import export, pattern
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 FILES = ("folded.obj", "flat.obj", "flat.svg", "folded.fold", "report.json")
@@ -61,10 +61,16 @@ def test_examples_fold(example, branches, tmp_path, capsys):
         for name in FILES:
             assert (folder / name).stat().st_size > 0, (folder, name)
         branch = json.loads((folder / "report.json").read_text())
-        assert branch["branch"] == folder.name and branch["mesh"]["vertices"] == 2 * 40 * 6
+        obj_vertices = sum(line.startswith("v ") for line in (folder / "folded.obj").read_text().splitlines())
+        assert branch["branch"] == folder.name and branch["mesh"]["vertices"] == obj_vertices <= 2 * 40 * 6
         assert branch["fold"]["min_curvature_margin"] > 0
         fold = json.loads((folder / "folded.fold").read_text())
         assert fold["edges_assignment"].count("M") + fold["edges_assignment"].count("V") == 39
+        assert fold["file_spec"] == 1.2 and "F" not in fold["edges_assignment"]
+        # the SVG states the report's fold angle
+        svg = (folder / "flat.svg").read_text()
+        low, high = branch["mesh"]["crease_fold_angle_deg"]["min"], branch["mesh"]["crease_fold_angle_deg"]["max"]
+        assert pattern.fold_angle_text(low, high) in svg
     assert report["crease"]["stations"] == 40
     assert leftovers(tmp_path) == []
 
@@ -80,6 +86,34 @@ def test_branch_option_and_existing_folder(tmp_path, capsys):
     code = main(["fold", str(spec), "--out", str(out), "--branch", "sL+1_dL+1_sR+1_dR+1"])
     assert code == 2
     assert "--branch: unknown branch 'sL+1_dL+1_sR+1_dR+1'" in capsys.readouterr().err
+
+
+def test_pdf_glue_tabs_and_tick_spacing(tmp_path, capsys):
+    out = tmp_path / "out"
+    code = main(["fold", str(EXAMPLES / "degenerate_arcs.toml"), "--out", str(out), "--stations", "40",
+                 "--points-per-generator", "6", "--no-figure", "--pdf", "--glue-tabs", "--tick-spacing", "20",
+                 "--branch", "sL+1_dL-1_sR-1_dR-1", "--json"])
+    assert code == 0
+    report = json.loads(capsys.readouterr().out)
+    folder = out / "sL+1_dL-1_sR-1_dR-1"
+    assert (folder / "flat.pdf").read_bytes().startswith(b"%PDF") and str(folder / "flat.pdf") in report["files"]
+    svg = (folder / "flat.svg").read_text()
+    assert svg.count('class="tab"') >= 5 and "every 20 mm of crease arclength, numbered 0–6" in svg
+    branch = report["branches"]["sL+1_dL-1_sR-1_dR-1"]["mesh"]
+    assert branch["coincident_flanks"] and branch["face_orders"] > 0
+    assert main(["fold", str(EXAMPLES / "degenerate_arcs.toml"), "--out", str(tmp_path / "one"), "--stations", "20",
+                 "--no-figure", "--pdf", "--paper", "none"]) == 0
+
+
+@pytest.mark.parametrize("option, value, message", [
+    ("--paper", "B5", "--paper: must be one of A4, A3, letter, got 'B5'"),
+    ("--tick-spacing", "-3", "--tick-spacing: must be positive"),
+    ("--tick-spacing", "nan", "--tick-spacing: must be a finite number")])
+def test_bad_pattern_options_are_named(option, value, message, tmp_path, capsys):
+    out = tmp_path / "out"
+    code = main(["fold", str(write_spec(tmp_path)), "--out", str(out), "--no-figure", "--pdf", option, value])
+    assert code == 2 and message in capsys.readouterr().err
+    assert not out.exists() and leftovers(tmp_path) == []
 
 
 BAD = {
@@ -161,7 +195,10 @@ def test_python_api_matches_the_files(tmp_path):
     vertices = np.array([[float(v) for v in line.split()[1:]]
                          for line in (tmp_path / "api" / first.name / "folded.obj").read_text().splitlines()
                          if line.startswith("v ")])
-    assert np.allclose(vertices[:30 * 4], first.origami.left.vertices.reshape(-1, 3), atol=1e-9)
+    left = first.origami.left
+    kept = np.ones(left.vertices.shape[:2], dtype=bool)
+    kept[left.length_used == 0, 1:] = False  # a zero-length generator keeps its crease point only
+    assert np.allclose(vertices[:kept.sum()], left.vertices[kept], atol=1e-9)
     assert json.loads(results.to_json())["branches"][first.name]["branch"] == first.name
 
 

@@ -1,55 +1,100 @@
-"""Writers for folded shapes: OBJ meshes (folded and flat), the SVG cutting pattern, FOLD files and PNG figures.
+"""Meshes of a folded shape and the files made of them: OBJ (folded and flat) and FOLD 1.2.
 
 The two flanks of a ``FoldedOrigami`` are triangulated ruled surfaces D(s, u) = r(s) + u g(s)
 (eq:developable_surface) sampled at the crease stations and along each generator. ``folded.obj`` and
 ``flat.obj`` list the same vertices in the same order (left flank, then right flank) with the same
-faces, so the isometry of the fold can be checked edge by edge. The FOLD file merges the two
-flanks along the crease into one connected sheet whose crease edges are mountain or valley folds.
+faces, so the isometry of the fold can be checked edge by edge; a generator of zero length (cut at a
+strip's end) contributes its crease point only, so no vertex goes unused. The FOLD file merges the
+two flanks along the crease into one connected sheet: crease edges are mountain or valley folds,
+triangulation edges are FOLD 1.2 join edges (``J``) carrying their true dihedral angle.
+
+The cutting pattern (SVG, PDF) is in ``symfold.geometry.pattern``, the PNG figures in
+``symfold.geometry.figures``; their functions are also reachable from here.
 """
 from __future__ import annotations
 
 import json
-import math
+import weakref
 from dataclasses import dataclass
 from pathlib import Path
-from xml.sax.saxutils import escape
 
 import numpy as np
 
-from symfold.units import FOLD_UNITS, LENGTH_UNITS_MM
+from symfold.units import FOLD_UNITS
 
 __all__ = [
     "SheetMesh", "sheet_mesh", "merged_mesh", "write_obj", "write_folded_obj", "write_flat_obj",
-    "fold_arrays", "fold_document", "write_fold", "write_flat_svg", "plot_configurations", "plot_degenerate",
-    "edge_length_error", "crease_fold_angles",
+    "fold_arrays", "fold_document", "write_fold", "edge_length_error", "crease_fold_angles",
+    "crease_fold_angle_range", "coincident_flanks", "overlaid_fold_sign",
 ]
+# write_flat_svg, write_flat_pdf (symfold.geometry.pattern), plot_configurations, plot_degenerate
+# (symfold.geometry.figures) are also reachable from here, imported on first use
 
+_ELSEWHERE = {"write_flat_svg": "pattern", "write_flat_pdf": "pattern", "cutting_pattern": "pattern",
+              "plot_configurations": "figures", "plot_degenerate": "figures"}
+
+
+def __getattr__(name):
+    if name in _ELSEWHERE:
+        import importlib
+
+        return getattr(importlib.import_module(f"symfold.geometry.{_ELSEWHERE[name]}"), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+#: Meshes and FOLD arrays per origami (built once, whichever file asks first; dropped with the origami).
+_CACHE: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _cached(origami, key, build):
+    """``build(origami)`` once per origami; its arrays are made read-only (they are shared)."""
+    entry = _CACHE.setdefault(origami, {})
+    if key not in entry:
+        value = build(origami)
+        parts = value.values() if isinstance(value, dict) else (
+            vars(value).values() if hasattr(value, "__dict__") else value)
+        for part in parts:
+            if isinstance(part, np.ndarray):
+                part.setflags(write=False)
+        entry[key] = value
+    return entry[key]
 
 
 @dataclass(frozen=True)
 class SheetMesh:
-    """The two flanks as one triangle mesh with duplicated crease vertices (left first, then right)."""
+    """The two flanks as one triangle mesh, crease vertices duplicated (left flank first, then right).
+
+    Only vertices that a face uses are kept; ``station`` and ``parameter`` give each vertex's crease
+    station i and its (s, u) on the ruled surface, ``crease_left``/``crease_right`` the vertex of each
+    station's crease point on either flank (−1 if no face uses it).
+    """
 
     folded: np.ndarray  # (V, 3)
     flat: np.ndarray  # (V, 2) reference-plane coordinates of the same vertices
     faces: np.ndarray  # (F, 3), counter-clockwise in the reference plane (seen from +z)
     side: np.ndarray  # (F,) 0 for faces of the left flank, 1 for the right flank
-    left_shape: tuple  # (n, m) grid of the left flank's vertices
+    left_shape: tuple  # (n, m) grid of the left flank's generator points
     right_shape: tuple
+    station: np.ndarray  # (V,) crease station of each vertex
+    parameter: np.ndarray  # (V, 2) (s, u) of each vertex: D = r(s) + u g(s)
+    crease_left: np.ndarray  # (n,) vertex ids of r(s_i) on the left flank
+    crease_right: np.ndarray  # (n,)
 
 
-def _flank_arrays(flank, offset=0):
-    """Vertices, flat vertices and faces of one flank; generators of zero length collapse onto the crease."""
-    vertices = np.asarray(flank.vertices, dtype=float)
-    flat = np.asarray(flank.flat_vertices, dtype=float)
-    faces = np.asarray(flank.triangles(), dtype=np.int64).reshape(-1, 3)
-    n, m = vertices.shape[:2]
+def _flank_grid(flank):
+    """Vertices, flat vertices, (s, u) and faces of one flank's full grid; zero-length generators collapse."""
+    vertices = np.asarray(flank.vertices, dtype=float).reshape(-1, 3)
+    flat = np.asarray(flank.flat_vertices, dtype=float).reshape(-1, 2)
+    n, m = flank.vertices.shape[:2]
+    length = np.asarray(flank.length_used, dtype=float)
+    u = length[:, None] * np.linspace(0.0, 1.0, m)[None, :]
+    parameter = np.stack([np.repeat(np.asarray(flank.s, dtype=float), m), u.ravel()], axis=1)
     index = np.arange(n * m).reshape(n, m)
-    scale = max(float(np.ptp(flat.reshape(-1, 2), axis=0).max()), 1e-300)
-    collapsed = np.asarray(flank.length_used, dtype=float) <= 1e-12 * scale
+    scale = max(float(np.ptp(flat, axis=0).max()), 1e-300)
+    collapsed = length <= 1e-12 * scale
     index[collapsed, :] = index[collapsed, :1]  # every point of a zero-length generator is its crease point
-    faces = index.ravel()[faces]
-    return vertices, flat, faces + offset
+    faces = index.ravel()[np.asarray(flank.triangles(), dtype=np.int64).reshape(-1, 3)]
+    return vertices, flat, parameter, faces
 
 
 def _orient(flat, faces):
@@ -65,47 +110,58 @@ def _orient(flat, faces):
     return faces
 
 
+def _build_sheet(origami) -> SheetMesh:
+    lv, lf, lp, lt = _flank_grid(origami.left)
+    rv, rf, rp, rt = _flank_grid(origami.right)
+    (n, m), (n_right, m_right) = origami.left.vertices.shape[:2], origami.right.vertices.shape[:2]
+    offset = len(lv)
+    folded, flat, parameter = np.concatenate([lv, rv]), np.concatenate([lf, rf]), np.concatenate([lp, rp])
+    station = np.concatenate([np.repeat(np.arange(n), m), np.repeat(np.arange(n_right), m_right)])
+    left_faces, right_faces = _orient(flat, lt), _orient(flat, rt + offset)
+    faces = np.concatenate([left_faces, right_faces])
+    used = np.zeros(len(folded), dtype=bool)
+    used[faces.ravel()] = True
+    new_id = np.where(used, np.cumsum(used) - 1, -1)
+    crease_left, crease_right = new_id[np.arange(n) * m], new_id[offset + np.arange(n_right) * m_right]
+    side = np.concatenate([np.zeros(len(left_faces), dtype=np.int8), np.ones(len(right_faces), dtype=np.int8)])
+    return SheetMesh(folded[used], flat[used], new_id[faces], side, (n, m), (n_right, m_right), station[used],
+                     parameter[used], crease_left, crease_right)
+
+
 def sheet_mesh(origami) -> SheetMesh:
     """Concatenate the left and right flanks (crease vertices duplicated: R1(s) ≠ R2(s) in the plane)."""
-    lv, lf, lt = _flank_arrays(origami.left)
-    n_left = lv.shape[0] * lv.shape[1]
-    rv, rf, rt = _flank_arrays(origami.right, offset=n_left)
-    folded = np.concatenate([lv.reshape(-1, 3), rv.reshape(-1, 3)])
-    flat = np.concatenate([lf.reshape(-1, 2), rf.reshape(-1, 2)])
-    left_faces = _orient(flat, lt)
-    right_faces = _orient(flat, rt)
-    faces = np.concatenate([left_faces, right_faces])
-    side = np.concatenate([np.zeros(len(left_faces), dtype=np.int8), np.ones(len(right_faces), dtype=np.int8)])
-    return SheetMesh(folded, flat, faces, side, lv.shape[:2], rv.shape[:2])
+    return _cached(origami, "sheet", _build_sheet)
+
+
+def _build_merged(origami):
+    mesh = sheet_mesh(origami)
+    if mesh.left_shape[0] != mesh.right_shape[0]:
+        raise ValueError("left and right flanks must share the crease stations")
+    both = (mesh.crease_left >= 0) & (mesh.crease_right >= 0)
+    gap = np.linalg.norm(mesh.folded[mesh.crease_left[both]] - mesh.folded[mesh.crease_right[both]], axis=1)
+    scale = max(float(np.ptp(mesh.folded, axis=0).max()), 1e-300)
+    if gap.size and gap.max() > 1e-9 * scale:
+        raise ValueError(f"the flanks do not share the crease (gap {gap.max():.3g}); the first generator point "
+                         "must be r(s)")
+    alias = np.arange(len(mesh.folded))
+    alias[mesh.crease_right[both]] = mesh.crease_left[both]  # the right flank's crease points are the left's
+    faces = alias[mesh.faces]
+    used = np.zeros(len(alias), dtype=bool)
+    used[faces.ravel()] = True
+    new_id = np.where(used, np.cumsum(used) - 1, -1)
+    crease = np.where(mesh.crease_left >= 0, mesh.crease_left, mesh.crease_right)
+    crease_stations = np.flatnonzero(crease >= 0)
+    return mesh.folded[used], new_id[faces], new_id[alias[crease[crease_stations]]], crease_stations
 
 
 def merged_mesh(origami):
     """One connected folded sheet: the right flank's crease vertices are the left flank's.
 
-    Returns ``(vertices (V, 3), faces (F, 3), crease_vertex_ids (n,))`` with the crease vertices in
-    station order.
+    Returns ``(vertices (V, 3), faces (F, 3), crease_vertex_ids (k,))``, the crease vertices in station
+    order (faces in the order of ``sheet_mesh``; every vertex is used by a face).
     """
-    mesh = sheet_mesh(origami)
-    n, m = mesh.left_shape
-    n_right, m_right = mesh.right_shape
-    if n_right != n:
-        raise ValueError("left and right flanks must share the crease stations")
-    n_left = n * m
-    left_crease = np.arange(n) * m
-    right_crease = n_left + np.arange(n) * m_right
-    gap = np.max(np.linalg.norm(mesh.folded[left_crease] - mesh.folded[right_crease], axis=1))
-    scale = max(float(np.ptp(mesh.folded, axis=0).max()), 1e-300)
-    if gap > 1e-9 * scale:
-        raise ValueError(f"the flanks do not share the crease (gap {gap:.3g}); the first generator point must be r(s)")
-    total = mesh.folded.shape[0]
-    alias = np.arange(total)
-    alias[right_crease] = left_crease  # the right flank's crease points are the left flank's
-    faces = alias[mesh.faces]
-    used = np.zeros(total, dtype=bool)
-    used[faces.ravel()] = True
-    used[left_crease] = True
-    new_id = np.cumsum(used) - 1  # drop points no face uses (collapsed zero-length generators)
-    return mesh.folded[used], new_id[faces], new_id[left_crease]
+    vertices, faces, crease, _ = _cached(origami, "merged", _build_merged)
+    return vertices, faces, crease
 
 
 # --------------------------------------------------------------------------------------------------
@@ -127,7 +183,8 @@ def _header(origami, what):
     b = origami.branch
     return (f"symfold {what}: branch {b.name} (sigma_L={b.sigma_left:+d}, delta_L={b.delta_left:+d}, "
             f"sigma_R={b.sigma_right:+d}, delta_R={b.delta_right:+d})\n"
-            "vertices: left flank then right flank, station-major, crease point first on each generator")
+            "vertices: left flank then right flank, station-major, crease point first on each generator;\n"
+            "a generator of zero length (cut at a strip's end) has its crease point only")
 
 
 def write_folded_obj(origami, path) -> None:
@@ -178,7 +235,7 @@ def crease_fold_angles(vertices, faces, a, b, f1, f2):
 
     The angle is the rotation from the normal of f1 to that of f2 about the edge a→b as f1 traverses
     it, seen from the side of the sheet that faces +z in the reference plane (faces counter-clockwise
-    there); it is symmetric in the two faces.
+    there); it is symmetric in the two faces. Used for every interior edge: crease and facet joins.
     """
     normals = _face_normals(vertices, faces)
     e = vertices[b] - vertices[a]
@@ -187,50 +244,141 @@ def crease_fold_angles(vertices, faces, a, b, f1, f2):
     return np.degrees(np.arctan2(np.einsum("ij,ij->i", np.cross(n2, n1), e), np.einsum("ij,ij->i", n1, n2)))
 
 
-def fold_arrays(origami) -> dict:
-    """The merged sheet as arrays: vertices, faces, edges, their assignment (M/V/B/F) and fold angles, crease ids."""
-    vertices, faces, crease_ids = merged_mesh(origami)
+def coincident_flanks(origami, tolerance: float = 1e-9) -> bool:
+    """Whether the two flanks are one surface, D_R = D_L as ruled surfaces (the overlaid mode, Section 2.4)."""
+    gap = np.max(np.linalg.norm(np.asarray(origami.left.generator) - np.asarray(origami.right.generator), axis=1))
+    return bool(gap < tolerance)
+
+
+def overlaid_fold_sign(origami) -> int:
+    """+1 (valley, +180°) or −1 (mountain, −180°): the crease of coincident flanks, by symfold's convention.
+
+    Where the flanks coincide the dihedral is 180° and the geometry does not say which strip lies on
+    which side. symfold takes the limit κgL + κgR → 0⁻ of the neighbouring non-degenerate folds, whose
+    crease angle tends to σL · 180° (measured in ``tests/test_export.py``): valley for σL = +1 (the
+    strips' printed sides face each other), mountain for σL = −1 (the mirror image).
+    """
+    return 1 if origami.branch.sigma_left > 0 else -1
+
+
+def _separated(p, q, tolerance):
+    """For triangle pairs p, q (k, 3, 2): True where an edge normal of either separates them (no area overlap)."""
+    separated = np.zeros(len(p), dtype=bool)
+    for tri in (p, q):
+        for i in range(3):
+            edge = tri[:, (i + 1) % 3] - tri[:, i]
+            axis = np.stack([-edge[:, 1], edge[:, 0]], axis=1)
+            axis /= np.maximum(np.linalg.norm(axis, axis=1), 1e-300)[:, None]
+            pp, qq = np.einsum("kvj,kj->kv", p, axis), np.einsum("kvj,kj->kv", q, axis)
+            separated |= (pp.max(axis=1) <= qq.min(axis=1) + tolerance) | (qq.max(axis=1) <= pp.min(axis=1) + tolerance)
+    return separated
+
+
+def _overlapping_faces(mesh: SheetMesh):
+    """(left face, right face) pairs of coincident flanks that overlap with positive area.
+
+    Both flanks are the same ruled surface, so two faces overlap in space exactly where their (s, u)
+    triangles overlap; faces are compared within one station interval.
+    """
+    tri = mesh.parameter[mesh.faces]  # (F, 3, 2) in (s, u)
+    strip = mesh.station[mesh.faces].min(axis=1)
+    u_low, u_high = tri[..., 1].min(axis=1), tri[..., 1].max(axis=1)
+    tolerance = 1e-9 * max(float(np.ptp(mesh.parameter, axis=0).max()), 1e-300)
+    left, right = np.flatnonzero(mesh.side == 0), np.flatnonzero(mesh.side == 1)
+    pairs = []
+    for i in np.intersect1d(strip[left], strip[right]):
+        a, b = left[strip[left] == i], right[strip[right] == i]
+        hit = ((u_low[a][:, None] < u_high[b][None, :] - tolerance)
+               & (u_low[b][None, :] < u_high[a][:, None] - tolerance))
+        ia, ib = np.nonzero(hit)
+        pairs.append(np.stack([a[ia], b[ib]], axis=1))
+    pairs = np.concatenate(pairs) if pairs else np.zeros((0, 2), dtype=np.int64)
+    keep = ~_separated(tri[pairs[:, 0]], tri[pairs[:, 1]], tolerance)
+    return pairs[keep]
+
+
+def _build_fold_arrays(origami) -> dict:
+    vertices, faces, crease_ids, crease_stations = _cached(origami, "merged", _build_merged)
     edges, count, directed, owner, first, second = _edges(faces, len(vertices))
-    is_crease_vertex = np.zeros(len(vertices), dtype=bool)
-    is_crease_vertex[crease_ids] = True
-    assignment = np.where(count == 1, "B", "F").astype(object)
+    consecutive = (np.diff(crease_stations) == 1)
+    crease_keys = (np.minimum(crease_ids[:-1], crease_ids[1:]) * len(vertices)
+                   + np.maximum(crease_ids[:-1], crease_ids[1:]))[consecutive]
+    interior = count == 2
+    is_crease = np.isin(edges[:, 0] * len(vertices) + edges[:, 1], crease_keys) & interior
     fold_angle = np.zeros(len(edges))
-    crease_edge = np.flatnonzero(is_crease_vertex[edges[:, 0]] & is_crease_vertex[edges[:, 1]] & (count == 2))
-    if crease_edge.size:
-        f1, f2 = first[crease_edge], second[crease_edge]
-        angles = crease_fold_angles(vertices, faces, directed[f1, 0], directed[f1, 1], owner[f1], owner[f2])
-        fold_angle[crease_edge] = angles
-        assignment[crease_edge] = np.where(angles > 0, "V", np.where(angles < 0, "M", "F"))
+    f1, f2 = first[interior], second[interior]
+    fold_angle[interior] = crease_fold_angles(vertices, faces, directed[f1, 0], directed[f1, 1], owner[f1], owner[f2])
+    overlaid = coincident_flanks(origami)
+    if overlaid:  # the dihedral is ±180° up to round-off: the layer order is a convention
+        fold_angle[is_crease] = 180.0 * overlaid_fold_sign(origami)
+    assignment = np.full(len(edges), "J", dtype=object)
+    assignment[count == 1] = "B"
+    assignment[is_crease] = np.where(fold_angle[is_crease] > 0, "V", np.where(fold_angle[is_crease] < 0, "M", "F"))
+    face_orders = np.zeros((0, 3), dtype=np.int64)
+    if overlaid:
+        # [f, g, s]: f lies on the side of g's normal (s = +1) or opposite it (s = −1); valley: the normals
+        # of the coincident faces point into each other, so the left face lies on the right face's side
+        pairs = _overlapping_faces(sheet_mesh(origami))
+        face_orders = np.column_stack([pairs, np.full(len(pairs), overlaid_fold_sign(origami))])
     return {"vertices": vertices, "faces": faces, "edges": edges, "assignment": assignment,
-            "fold_angle": fold_angle, "crease_vertices": crease_ids}
+            "fold_angle": fold_angle, "crease_vertices": crease_ids, "crease_stations": crease_stations,
+            "crease_edges": np.flatnonzero(is_crease), "face_orders": face_orders, "coincident_flanks": overlaid}
+
+
+def fold_arrays(origami) -> dict:
+    """The merged sheet as arrays: vertices, faces, edges, assignment (M/V/B/J), fold angles, crease ids, faceOrders."""
+    return _cached(origami, "fold", _build_fold_arrays)
+
+
+def crease_fold_angle_range(origami):
+    """(min, max) of the crease edges' fold angles in degrees (valley > 0), or (None, None) without crease edges."""
+    arrays = fold_arrays(origami)
+    angles = arrays["fold_angle"][arrays["crease_edges"]]
+    return (float(angles.min()), float(angles.max())) if angles.size else (None, None)
 
 
 def fold_document(origami, length_unit: str = "mm") -> dict:
-    """The FOLD v1.1 document of the folded sheet (one connected mesh, crease edges M/V, boundary B, rest F)."""
+    """The FOLD 1.2 document of the folded sheet.
+
+    One connected mesh; crease edges ``M``/``V`` with their fold angle, boundary ``B``, triangulation
+    edges ``J`` (join: "edges that are present only for modeling purposes", FOLD 1.2, ``edges_assignment``)
+    with their true dihedral angle, so a simulator that keeps J-joined faces as one face sees the
+    developable flanks' curvature; ``faceOrders`` for coincident faces (the overlaid mode).
+    """
     arrays = fold_arrays(origami)
-    vertices, faces, edges = arrays["vertices"], arrays["faces"], arrays["edges"]
-    assignment, fold_angle, crease_ids = arrays["assignment"], arrays["fold_angle"], arrays["crease_vertices"]
     b = origami.branch
-    return {
-        "file_spec": 1.1,
+    attributes = ["3D", "manifold", "orientable", "joins", "noCuts", "convexFaces"]
+    if len(arrays["face_orders"]):
+        attributes.append("selfTouching")
+    document = {
+        "file_spec": 1.2,
         "file_creator": "symfold",
         "file_classes": ["singleModel"],
         "file_title": f"curved-crease origami, branch {b.name}",
         "frame_title": f"folded configuration {b.name}",
         "frame_classes": ["foldedForm"],
-        "frame_attributes": ["3D", "manifold", "orientable"],
+        "frame_attributes": attributes,
         "frame_unit": length_unit if length_unit in FOLD_UNITS else "unit",
-        "vertices_coords": np.round(vertices, 12).tolist(),
-        "faces_vertices": faces.tolist(),
-        "edges_vertices": edges.tolist(),
-        "edges_assignment": assignment.tolist(),
-        "edges_foldAngle": np.round(fold_angle, 9).tolist(),
+        "vertices_coords": np.round(arrays["vertices"], 12).tolist(),
+        "faces_vertices": arrays["faces"].tolist(),
+        "edges_vertices": arrays["edges"].tolist(),
+        "edges_assignment": arrays["assignment"].tolist(),
+        "edges_foldAngle": np.round(arrays["fold_angle"], 9).tolist(),
+    }
+    if len(arrays["face_orders"]):
+        document["faceOrders"] = arrays["face_orders"].tolist()
+    document.update({
         "symfold:branch": {"sigma_left": b.sigma_left, "delta_left": b.delta_left,
                            "sigma_right": b.sigma_right, "delta_right": b.delta_right},
-        "symfold:crease_vertices": crease_ids.tolist(),
+        "symfold:crease_vertices": arrays["crease_vertices"].tolist(),
         "symfold:fold_angle_convention": "degrees; valley > 0, mountain < 0, seen from the +z side of the "
-                                         "reference plane (the printed side of flat.svg)",
-    }
+                                         "reference plane (the printed side of flat.svg); J edges carry the "
+                                         "dihedral of their two triangles",
+    })
+    if arrays["coincident_flanks"]:
+        document["symfold:layer_order"] = ("the flanks coincide (overlaid mode): crease at sigma_L * 180 deg, the "
+                                           "limit of kgL + kgR -> 0 from below; faceOrders follow it")
+    return document
 
 
 def write_fold(origami, path, length_unit: str = "mm") -> dict:
@@ -240,196 +388,3 @@ def write_fold(origami, path, length_unit: str = "mm") -> dict:
                       for key, value in document.items())
     Path(path).write_text("{\n" + body + "\n}\n")
     return document
-
-
-# --------------------------------------------------------------------------------------------------
-# SVG cutting pattern
-# --------------------------------------------------------------------------------------------------
-
-def _outline(flat_grid):
-    """The boundary of a flank's flat domain: crease, last generator, far ends (reversed), first generator."""
-    return np.concatenate([flat_grid[:, 0], flat_grid[-1, 1:], flat_grid[-2::-1, -1], flat_grid[0, -2:0:-1]])
-
-
-def write_flat_svg(origami, path, length_unit: str = "mm", max_generators: int = 60) -> None:
-    """flat.svg: the cutting pattern at true scale (millimetres): outlines, crease and generators.
-
-    The crease is drawn red where it is a mountain fold and blue where it is a valley fold (as seen
-    from the drawn side); generators are thin grey lines (every k-th station).
-    """
-    if length_unit not in LENGTH_UNITS_MM:
-        raise ValueError(f"unknown length unit {length_unit!r}")
-    scale = LENGTH_UNITS_MM[length_unit]
-    left = np.asarray(origami.left.flat_vertices, dtype=float) * scale
-    right = np.asarray(origami.right.flat_vertices, dtype=float) * scale
-    everything = np.concatenate([left.reshape(-1, 2), right.reshape(-1, 2)])
-    margin = 10.0
-    lo = everything.min(axis=0) - margin
-    hi = everything.max(axis=0) + margin
-    width, height = hi - lo
-
-    def xy(p):
-        return f"{p[0] - lo[0]:.4f},{hi[1] - p[1]:.4f}"  # SVG y points down
-
-    arrays = fold_arrays(origami)
-    angles = arrays["fold_angle"]
-    crease_ids = arrays["crease_vertices"].tolist()
-    folds = np.flatnonzero(np.isin(arrays["assignment"], ["M", "V"]))
-    sense = {(int(a), int(b)): kind for (a, b), kind in zip(arrays["edges"][folds], arrays["assignment"][folds])}
-    n = len(crease_ids)
-    parts = [
-        '<?xml version="1.0" encoding="UTF-8"?>',
-        f'<svg xmlns="http://www.w3.org/2000/svg" version="1.1" width="{width:.4f}mm" height="{height:.4f}mm" '
-        f'viewBox="0 0 {width:.4f} {height:.4f}">',
-        f"<title>{escape('cutting pattern, branch ' + origami.branch.name)}</title>",
-        "<desc>" + escape(f"True scale: 1 user unit = 1 mm (spec length unit: {length_unit}, 1 {length_unit} = "
-                          f"{scale:g} mm). Cut along the black outlines; fold along the crease (red: mountain, "
-                          "blue: valley, seen from this side); grey lines are the generators.") + "</desc>",
-    ]
-    for name, grid in (("left", left), ("right", right)):
-        n_st, m = grid.shape[:2]
-        parts.append(f'<g id="{name}-strip">')
-        outline = " ".join(xy(p) for p in _outline(grid))
-        parts.append(f'<polygon id="{name}-outline" points="{outline}" fill="none" stroke="black" stroke-width="0.3"/>')
-        step = max(1, int(math.ceil(n_st / max_generators)))
-        lines = []
-        for i in range(0, n_st, step):
-            lines.append(f'<line x1="{grid[i, 0, 0] - lo[0]:.4f}" y1="{hi[1] - grid[i, 0, 1]:.4f}" '
-                         f'x2="{grid[i, -1, 0] - lo[0]:.4f}" y2="{hi[1] - grid[i, -1, 1]:.4f}"/>')
-        parts.append(f'<g id="{name}-generators" stroke="#888888" stroke-width="0.15">' + "".join(lines) + "</g>")
-        # crease, coloured by mountain / valley
-        runs, current, kind_prev = [], [0], None
-        for i in range(n - 1):
-            kind = sense.get((min(crease_ids[i], crease_ids[i + 1]), max(crease_ids[i], crease_ids[i + 1])), "F")
-            if kind_prev is not None and kind != kind_prev:
-                runs.append((kind_prev, current))
-                current = [i]
-            current.append(i + 1)
-            kind_prev = kind
-        if kind_prev is not None:
-            runs.append((kind_prev, current))
-        for kind, stations in runs:
-            colour = {"M": "#d62728", "V": "#1f77b4"}.get(kind, "#000000")
-            points = " ".join(xy(grid[i, 0]) for i in stations)
-            parts.append(f'<polyline class="crease crease-{kind}" points="{points}" fill="none" '
-                         f'stroke="{colour}" stroke-width="0.5"/>')
-        parts.append("</g>")
-    bar = 10.0
-    parts.append(f'<g id="scale-bar"><line x1="2" y1="{height - 3:.4f}" x2="{2 + bar}" y2="{height - 3:.4f}" '
-                 f'stroke="black" stroke-width="0.4"/>'
-                 f'<text x="2" y="{height - 4.5:.4f}" font-size="3">10 mm</text></g>')
-    parts.append(f'<!-- crease fold angles (degrees): min {angles.min() if angles.size else 0:.3f}, '
-                 f'max {angles.max() if angles.size else 0:.3f} -->')
-    parts.append("</svg>")
-    Path(path).write_text("\n".join(parts) + "\n")
-
-
-# --------------------------------------------------------------------------------------------------
-# PNG figures
-# --------------------------------------------------------------------------------------------------
-
-def _subsample(grid, max_rows=70, max_cols=12):
-    n, m = grid.shape[:2]
-    rows = np.unique(np.linspace(0, n - 1, min(n, max_rows)).round().astype(int))
-    cols = np.unique(np.linspace(0, m - 1, min(m, max_cols)).round().astype(int))
-    return grid[np.ix_(rows, cols)]
-
-
-def _draw_origami(ax, origami, elev, azim, limits):
-    from matplotlib.colors import LightSource, to_rgb
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
-
-    quads, colours = [], []
-    light = LightSource(azdeg=225, altdeg=45)
-    for flank, colour in ((origami.left, "#4c9be8"), (origami.right, "#f5a742")):
-        grid = _subsample(np.asarray(flank.vertices, dtype=float))
-        q = np.stack([grid[:-1, :-1], grid[1:, :-1], grid[1:, 1:], grid[:-1, 1:]], axis=2).reshape(-1, 4, 3)
-        normal = np.cross(q[:, 2] - q[:, 0], q[:, 3] - q[:, 1])
-        normal /= np.maximum(np.linalg.norm(normal, axis=1), 1e-300)[:, None]
-        shade = light.shade_normals(normal, fraction=0.8) if len(normal) else np.zeros(0)
-        base = np.asarray(to_rgb(colour))
-        quads.append(q)
-        colours.append(np.clip(base[None, :] * (0.45 + 0.55 * np.abs(shade))[:, None], 0, 1))
-    # one collection for both flanks, so matplotlib depth-sorts their faces together
-    collection = Poly3DCollection(np.concatenate(quads), facecolors=np.concatenate(colours), edgecolors="#33333340",
-                                  linewidths=0.2)
-    ax.add_collection3d(collection)
-    r = origami.crease.position
-    ax.plot(r[:, 0], r[:, 1], r[:, 2], color="k", linewidth=1.5)
-    ax.view_init(elev=elev, azim=azim)
-    (x0, x1), (y0, y1), (z0, z1) = limits
-    ax.set_xlim(x0, x1)
-    ax.set_ylim(y0, y1)
-    ax.set_zlim(z0, z1)
-    ax.set_box_aspect((x1 - x0, y1 - y0, z1 - z0))
-    ax.set_xticks([])
-    ax.set_yticks([])
-    ax.set_zticks([])
-
-
-def _common_limits(origamis):
-    points = np.concatenate([np.asarray(f.vertices, dtype=float).reshape(-1, 3)
-                             for o in origamis for f in (o.left, o.right)])
-    lo, hi = points.min(axis=0), points.max(axis=0)
-    pad = 0.05 * float(np.max(hi - lo))
-    half = 0.5 * np.maximum(hi - lo, 1e-9) + pad
-    centre = 0.5 * (lo + hi)
-    return [(centre[k] - half[k], centre[k] + half[k]) for k in range(3)]
-
-
-def _signs(branch):
-    return (f"({branch.sigma_left:+d}, {branch.delta_left:+d}, {branch.sigma_right:+d}, {branch.delta_right:+d})")
-
-
-def plot_configurations(origamis, path, title: str = "", elev: float = 25.0, azim: float = -60.0) -> None:
-    """The configurations (Fig. 1b analogue) side by side, from one viewpoint with common, equal-aspect axes."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    origamis = list(origamis)
-    count = len(origamis)
-    cols = 2 if count == 4 else count
-    rows = int(math.ceil(count / cols))
-    fig = plt.figure(figsize=(5.0 * cols, 4.6 * rows))
-    limits = _common_limits(origamis)
-    for k, origami in enumerate(origamis):
-        ax = fig.add_subplot(rows, cols, k + 1, projection="3d")
-        _draw_origami(ax, origami, elev, azim, limits)
-        ax.set_title(r"$(\sigma_L, \delta_L, \sigma_R, \delta_R) = $" + _signs(origami.branch), fontsize=10)
-    fig.suptitle(title or "the configurations of one crease (left flank blue, right flank orange)", fontsize=11)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-
-
-def plot_degenerate(curves, symmetric, overlaid, path, elev: float = 25.0, azim: float = -60.0) -> None:
-    """Fig. 3 analogue: (a) the reference strips, (b) a symmetric-mode and (c) an overlaid-mode configuration.
-
-    ``curves`` is ((left_interface, left_outer), (right_interface, right_outer)) of PlanarCurves.
-    """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig = plt.figure(figsize=(15, 4.8))
-    ax = fig.add_subplot(1, 3, 1)
-    for (interface, outer), colour, name in zip(curves, ("#4c9be8", "#f5a742"), ("left", "right")):
-        p = interface.point(np.linspace(0, interface.length, 200))
-        q = outer.point(np.linspace(0, outer.length, 200))
-        polygon = np.concatenate([p, q[::-1]])
-        ax.fill(polygon[:, 0], polygon[:, 1], color=colour, alpha=0.5, label=f"{name} strip")
-        ax.plot(p[:, 0], p[:, 1], color="k", linewidth=1.5)
-    ax.set_aspect("equal")
-    ax.set_title("(a) reference strips (interfaces in black)")
-    ax.legend(loc="best", fontsize=8)
-    limits = _common_limits([symmetric, overlaid])
-    for k, (origami, label) in enumerate(((symmetric, "(b) symmetric mode"), (overlaid, "(c) overlaid mode"))):
-        ax = fig.add_subplot(1, 3, k + 2, projection="3d")
-        _draw_origami(ax, origami, elev, azim, limits)
-        ax.set_title(f"{label}: " + _signs(origami.branch), fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)

@@ -65,7 +65,8 @@ def _branch_report(origami, spec) -> dict:
     mesh = export.sheet_mesh(origami)
     arrays = export.fold_arrays(origami)
     assignments = arrays["assignment"].tolist()
-    crease_angles = arrays["fold_angle"][np.isin(arrays["assignment"], ["M", "V"])]
+    low, high = export.crease_fold_angle_range(origami)
+    joins = arrays["fold_angle"][arrays["assignment"] == "J"]
     flat_edges = np.concatenate([mesh.faces[:, [0, 1]], mesh.faces[:, [1, 2]], mesh.faces[:, [2, 0]]])
     flat_length = np.linalg.norm(mesh.flat[flat_edges[:, 0]] - mesh.flat[flat_edges[:, 1]], axis=1)
     isometry = export.edge_length_error(mesh)
@@ -81,9 +82,11 @@ def _branch_report(origami, spec) -> dict:
             "fold_vertices": int(len(arrays["vertices"])),
             "fold_edges": int(len(arrays["edges"])),
             "crease_edges": {"mountain": assignments.count("M"), "valley": assignments.count("V")},
-            "crease_fold_angle_deg": {
-                "min": float(crease_angles.min()) if crease_angles.size else None,
-                "max": float(crease_angles.max()) if crease_angles.size else None},
+            "crease_fold_angle_deg": {"min": low, "max": high},
+            "join_edges": int(joins.size),
+            "join_fold_angle_max_deg": float(np.abs(joins).max()) if joins.size else 0.0,
+            "coincident_flanks": bool(arrays["coincident_flanks"]),
+            "face_orders": int(len(arrays["face_orders"])),
         },
         "isometry": {
             "max_edge_length_error": isometry,
@@ -149,31 +152,49 @@ def fold_file(path, **overrides) -> FoldResults:
     return fold_spec(load_spec(path).with_mesh(**overrides))
 
 
-def write_results(results: FoldResults, out: Path, figure: bool = True) -> list[Path]:
+def write_results(results: FoldResults, out: Path, figure: bool = True, pdf: bool = False, paper: str | None = "A4",
+                  glue_tabs: bool = False, tick_spacing: float | None = None) -> list[Path]:
     """Write every branch folder (and the PNG) into ``out``: built beside it, then swapped in at once, so
-    that ``out`` holds either its old content or the new result, whatever happens (symfold.atomic)."""
-    from symfold.geometry import export
+    that ``out`` holds either its old content or the new result, whatever happens (symfold.atomic).
 
+    ``pdf`` adds ``flat.pdf`` per branch (the cutting pattern at true scale, tiled onto ``paper`` pages,
+    or one page of its own size for ``paper=None``); ``glue_tabs`` adds glue tabs to the right piece;
+    ``tick_spacing`` (spec unit) sets the registration ticks' spacing.
+    """
+    from symfold import validate
+    from symfold.geometry import export, figures, pattern
+
+    if paper is not None:
+        paper = validate.choice(paper, "paper", tuple(pattern.PAPER_SIZES_MM))
+    if tick_spacing is not None:
+        tick_spacing = validate.number(tick_spacing, "tick_spacing", positive=True)
     out = Path(out)
     staging = staging_folder(out)
     written = []
+    names = FILES + (("flat.pdf",) if pdf else ())
     try:
-        unit = results.spec.length_unit
+        spec = results.spec
+        unit = spec.length_unit
         for result in results.branches:
             folder = staging / result.name
             folder.mkdir()
             export.write_folded_obj(result.origami, folder / "folded.obj")
             export.write_flat_obj(result.origami, folder / "flat.obj")
-            export.write_flat_svg(result.origami, folder / "flat.svg", unit)
+            pattern.write_flat_svg(result.origami, folder / "flat.svg", unit, title=spec.title,
+                                   tick_spacing=tick_spacing, glue_tabs=glue_tabs)
+            if pdf:
+                pattern.write_flat_pdf(result.origami, folder / "flat.pdf", unit, paper=paper, title=spec.title,
+                                       tick_spacing=tick_spacing, glue_tabs=glue_tabs)
             export.write_fold(result.origami, folder / "folded.fold", unit)
             (folder / "report.json").write_text(to_json(result.report) + "\n")
         if figure:
-            export.plot_configurations([r.origami for r in results.branches], staging / FIGURE,
-                                       title=results.spec.title)
+            strips = ((spec.left_interface, spec.left_outer), (spec.right_interface, spec.right_outer))
+            figures.plot_configurations([r.origami for r in results.branches], staging / FIGURE, title=spec.title,
+                                        unit=unit, strips=strips)
         publish_folder(staging, out)  # everything exists: swap it into place (merged with out's other items)
         staging = None
         for result in results.branches:
-            written += [out / result.name / name for name in FILES]
+            written += [out / result.name / name for name in names]
         if figure:
             written.append(out / FIGURE)
         return written

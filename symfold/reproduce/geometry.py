@@ -27,6 +27,7 @@ def degenerate_case_spec():
 # The reproduction cases (the paper prints no dimensions for Figs. 1 and 3; these are ours).
 GENERAL_CASE = {
     "title": "four configurations of one crease on two strips of unequal geodesic curvature (Fig. 1b analogue)",
+    "length_unit": "cm",
     "crease": {"type": "curvature_torsion", "length": 6.0, "curvature": "1 + 0.2*sin(s)",
                "torsion": "0.35 + 0.1*cos(s/2)"},
     "left": {"interface": {"type": "arc", "curvature": 0.5},
@@ -39,6 +40,7 @@ GENERAL_CASE = {
 
 DEGENERATE_CASE = {
     "title": "degenerate case: symmetric arcs, planar crease (Fig. 3 analogue)",
+    "length_unit": "cm",
     "crease": {"type": "curvature_torsion", "length": 3.0, "curvature": 0.8, "torsion": 0.0},
     "left": {"interface": {"type": "arc", "curvature": 0.5},
              "outer": {"type": "offset", "distance": 0.6}},
@@ -69,7 +71,7 @@ def isometry_study(spec, branch, levels=(25, 50, 100, 200)):
 
 def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     """Fig. 1b and Fig. 3 analogues, admissibility, isometry convergence and the degenerate-mode table."""
-    from symfold.geometry import export
+    from symfold.geometry import figures
     from symfold.progress import progress
 
     folder = Path(outdir) / "geometry"
@@ -77,8 +79,11 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     steps = progress(total=4, desc="geometry", enabled=show_progress)
     general = fold_spec(general_case_spec())
     steps.update()
-    export.plot_configurations([r.origami for r in general.branches], folder / "four_configurations.png",
-                               title=GENERAL_CASE["title"])
+    spec = general.spec
+    strips = ((spec.left_interface, spec.left_outer), (spec.right_interface, spec.right_outer))
+    figures.plot_configurations([r.origami for r in general.branches], folder / "four_configurations.png",
+                                title="four configurations of one crease (Fig. 1 analogue)", unit=spec.length_unit,
+                                strips=strips)
     steps.update()
     degenerate = fold_spec(degenerate_case_spec())
     modes = {r.name: degenerate_mode(r.origami) for r in degenerate.branches}
@@ -87,8 +92,8 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     files = ["geometry/four_configurations.png"]
     if symmetric is not None and overlaid is not None:
         spec = degenerate.spec
-        export.plot_degenerate(((spec.left_interface, spec.left_outer), (spec.right_interface, spec.right_outer)),
-                               symmetric, overlaid, folder / "degenerate_case.png")
+        figures.plot_degenerate(((spec.left_interface, spec.left_outer), (spec.right_interface, spec.right_outer)),
+                                symmetric, overlaid, folder / "degenerate_case.png", unit=spec.length_unit)
         files.append("geometry/degenerate_case.png")
     steps.update()
     study = isometry_study(general.spec, general.branches[0].origami.branch)
@@ -103,8 +108,8 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
         s = degenerate[name].report["signs"]
         return (s["sigma_left"], s["delta_left"], s["sigma_right"], s["delta_right"])
 
-    lines = ["The paper prints no dimensions for Figs. 1 and 3; the cases below are ours (crease length, "
-             "curvatures in units of one length). Figures: `geometry/four_configurations.png` (Fig. 1b analogue), "
+    lines = ["The paper prints no dimensions for Figs. 1 and 3; the cases below are ours (lengths in cm, "
+             "curvatures in 1/cm). Figures: `geometry/four_configurations.png` (Fig. 1b analogue), "
              "`geometry/degenerate_case.png` (Fig. 3 analogue).", "",
              f"**General case** — {GENERAL_CASE['title']}: crease κ = 1 + 0.2 sin s, τ = 0.35 + 0.1 cos(s/2), "
              "length 6; left interface an arc κg = 0.5, right interface an arc κg = −0.3, strips 0.5 wide. "

@@ -17,16 +17,24 @@ and build each branch (sigma_L, delta_L, sigma_R, delta_R) of the folded origami
 For every branch a folder named after the branch is written into --out with
   folded.obj   the two flanks in 3D (left flank then right flank)
   flat.obj     the same vertices in the reference plane z = 0, same order and faces (cutting pattern)
-  flat.svg     the cutting pattern at true scale in millimetres: outlines, crease (red mountain,
-               blue valley), generators
-  folded.fold  FOLD v1.1 JSON of the folded sheet, crease edges assigned M or V with fold angles
+  flat.svg     the cutting pattern at true scale in millimetres: title and legend, the two pieces
+               (cut outlines, crease red mountain / blue valley, generators, strip labels), numbered
+               registration ticks at equal crease arclength on both interfaces (glue tick k to tick
+               k), a 10 mm scale bar; --glue-tabs adds tabs to the right piece
+  flat.pdf     with --pdf: the same pattern at true scale, tiled onto --paper pages (A4, A3,
+               letter; 'none': one page of the pattern's size) with 10 mm overlaps, corner marks
+               and a 50 mm check bar on every page (print at 100 %)
+  folded.fold  FOLD 1.2 JSON of the folded sheet: crease edges M or V with fold angles,
+               triangulation edges J (join) with their true dihedral angles, boundary B;
+               faceOrders for coincident faces (the overlaid mode)
   report.json  admissibility (min kappa - |kappa_g| per side), crossing generators, how the domain
                was cut, isometry error of the mesh
 plus configurations.png (all built branches from one viewpoint) in --out.
 
 Everything is written to a temporary folder first and moved into place only when all of it
 succeeded: a bad spec or an impossible fold leaves no partial output. Exit code 2 on bad input.
-Example:  symfold fold examples/helical_crease.toml --out folded/
+Examples: symfold fold examples/helical_crease.toml --out folded/
+          symfold fold examples/degenerate_arcs.toml --out folded/ --pdf --paper A4 --glue-tabs
 """
 
 
@@ -40,8 +48,12 @@ def add_arguments(parser):
     parser.add_argument("--points-per-generator", type=int, default=None, metavar="M",
                         help="points along each generator (overrides mesh.points_per_generator)")
     parser.add_argument("--no-figure", action="store_true", help="skip the PNG (faster)")
-
-
+    parser.add_argument("--pdf", action="store_true", help="also write flat.pdf, the cutting pattern tiled on pages")
+    parser.add_argument("--paper", default="A4", metavar="SIZE",
+                        help="page size of flat.pdf: A4 (default), A3, letter, or none (one page of the pattern)")
+    parser.add_argument("--glue-tabs", action="store_true", help="add glue tabs to the right piece of the pattern")
+    parser.add_argument("--tick-spacing", type=float, default=None, metavar="LENGTH",
+                        help="registration ticks every LENGTH of crease arclength (spec unit; default: ~15 ticks)")
 
 
 def run(args) -> int:
@@ -61,7 +73,9 @@ def run(args) -> int:
             raise
         raise SpecError(option, str(error).split(": ", 1)[-1]) from None
     results = fold_spec(spec, show_progress=not args.json)
-    written = write_results(results, args.out, figure=not args.no_figure)
+    paper = None if str(args.paper).lower() == "none" else args.paper
+    written = write_results(results, args.out, figure=not args.no_figure, pdf=args.pdf, paper=paper,
+                            glue_tabs=args.glue_tabs, tick_spacing=args.tick_spacing)
     if args.json:
         print(to_json({**results.report, "files": [str(p) for p in written]}))
     else:
