@@ -126,6 +126,32 @@ def view_along_normal(points, prefer_up=(0.0, 0.0, 1.0)) -> tuple[float, float]:
     return elev, azim
 
 
+def grid_quads(grid, max_rows: int = 70, max_cols: int = 12):
+    """Quadrilaterals (k, 4, 3) and unit normals (k, 3) of an (n, m, 3) grid of surface points, subsampled."""
+    grid = np.asarray(grid, dtype=float)
+    n, m = grid.shape[:2]
+    rows = np.unique(np.linspace(0, n - 1, min(n, max_rows)).round().astype(int))
+    cols = np.unique(np.linspace(0, m - 1, min(m, max_cols)).round().astype(int))
+    grid = grid[np.ix_(rows, cols)]
+    quads = np.stack([grid[:-1, :-1], grid[1:, :-1], grid[1:, 1:], grid[:-1, 1:]], axis=2).reshape(-1, 4, 3)
+    normal = np.cross(quads[:, 2] - quads[:, 0], quads[:, 3] - quads[:, 1])
+    normal /= np.maximum(np.linalg.norm(normal, axis=1), 1e-300)[:, None]
+    return quads, normal
+
+
+def plane_frame(points):
+    """(centre, rows p1, p2, n): the principal axes of the best-fit plane of ``points`` and its normal (right-handed).
+
+    Coordinates (x − centre) @ frame.T put the plane's two in-plane principal directions on the first
+    two axes and its normal on the third.
+    """
+    points = np.asarray(points, dtype=float).reshape(-1, 3)
+    centre = points.mean(axis=0)
+    _, _, vt = np.linalg.svd(points - centre, full_matrices=False)
+    frame = np.array([vt[0], vt[1], np.cross(vt[0], vt[1])])
+    return centre, frame
+
+
 def shade(normals, colour, light=(-0.45, -0.35, 0.82), ambient: float = 0.5):
     """Face colours (k, 3): ``colour`` lit by a directional light, two-sided (|n·l|)."""
     from matplotlib.colors import to_rgb

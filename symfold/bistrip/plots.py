@@ -1,61 +1,90 @@
-"""Figures of bistrip solutions: crease and strips in 3D, κ(s) and τ(s) (PNG via matplotlib)."""
+"""Figures of bistrip solutions: crease and strips in 3D, κ(s) and τ(s) (PNG, in the style of ``symfold.plotting``).
+
+Each mode is seen along the normal of its crease's best-fit plane, the plane on which the S-shape is
+measured (``symfold.bistrip.strips.projected_inflections``), so an S-shaped crease looks like an S.
+"""
 from __future__ import annotations
 
 from pathlib import Path
 
 import numpy as np
 
-from symfold.atomic import write_atomically
+from symfold import plotting
 
 
-def _draw_mode(fig, grid_spec, result, title):
-    """Crease + strips in 3D (top) and κ, τ along s (bottom)."""
-    ax = fig.add_subplot(grid_spec[0], projection="3d")
-    xyz = result.crease_xyz
-    for vertices, colour in zip(result.strips, ("tab:orange", "tab:green")):
-        ax.plot_surface(vertices[..., 0], vertices[..., 1], vertices[..., 2], color=colour, alpha=0.45,
-                        linewidth=0, shade=False)
+def _crease_line(result):
     # the strips' crease row (j = 0) samples the crease 4x finer than the mesh points
-    line = result.strips[0][:, 0, :] if result.strips else xyz
-    ax.plot(line[:, 0], line[:, 1], line[:, 2], color="tab:blue", lw=2)
-    span = np.ptp(np.concatenate([xyz] + [v.reshape(-1, 3) for v in result.strips]), axis=0).max() / 2
-    centre = xyz.mean(axis=0)
-    for setter, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre):
-        setter(c - span, c + span)
-    ax.set_box_aspect((1, 1, 1), zoom=1.45)  # equal scales; fill the panel
-    ax.view_init(elev=28, azim=-60)
-    ax.set_axis_off()
-    flag = " — surfaces intersect" if result.surfaces_intersect else ""
-    ax.set_title(f"{title}\nN0 = {tuple(result.applied_force)}, τ ends {result.torsion_ends}{flag}", fontsize=8)
-    ax2 = fig.add_subplot(grid_spec[1])
+    return result.strips[0][:, 0, :] if result.strips else np.asarray(result.crease_xyz, dtype=float)
+
+
+def _draw_shape(ax, result, title):
+    """Crease + strips in 3D, equal scales, in the frame of the crease's best-fit plane, seen mostly along its normal.
+
+    Axes: p1, p2 the in-plane principal directions, n the normal (the S-shape test's projection plane).
+    """
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    line = _crease_line(result)
+    centre, frame = plotting.plane_frame(line)
+
+    def local(points):
+        return (np.asarray(points, dtype=float) - centre) @ frame.T
+
+    strips = [local(v) for v in result.strips]
+    line = local(line)
+    quads, colours = [], []
+    for vertices, key in zip(strips, ("left", "right")):
+        q, normal = plotting.grid_quads(vertices, max_rows=90, max_cols=6)
+        quads.append(q)
+        colours.append(plotting.shade(normal, plotting.COLOURS[key]))
+    if quads:
+        ax.add_collection3d(Poly3DCollection(np.concatenate(quads), facecolors=np.concatenate(colours),
+                                             edgecolors=(0.2, 0.2, 0.2, 0.12), linewidths=0.1))
+    ax.plot(line[:, 0], line[:, 1], line[:, 2], color=plotting.COLOURS["crease"], lw=1.8, zorder=10)
+    ax.scatter(*line[0], color=plotting.COLOURS["crease"], s=14, zorder=11)  # s = 0 (end a)
+    ax.view_init(elev=60, azim=-75)  # 30° off the plane's normal: the S reads as an S, the depth stays visible
+    points = np.concatenate([line] + [v.reshape(-1, 3) for v in strips])
+    plotting.equal_axes_3d(ax, plotting.cube_limits(points), ticks=4, zoom=1.05, labels=("p1", "p2", "n"))
+    flag = " — the strips intersect" if result.surfaces_intersect else ""
+    force = ", ".join(f"{v:g}" for v in result.applied_force)
+    g1, g2 = result.parameters.geodesic_curvatures
+    ax.set_title(f"{title}{flag}\nN0 = ({force}), τ ends {result.torsion_ends}, κg = ({g1:.3g}, {g2:.3g})",
+                 fontsize=9)
+
+
+def _draw_fields(ax, result):
+    """κ(s) and τ(s) from the solver's own interpolant between the mesh points."""
     stations = np.linspace(result.s[0], result.s[-1], 8 * (result.s.size - 1) + 1)
-    fields = result.states_at(stations)  # the solver's own interpolant between the mesh points
-    ax2.plot(stations, fields[0], label="κ")
-    ax2.plot(stations, fields[2], label="τ")
-    ax2.axhline(0, color="0.7", lw=0.5)
-    ax2.set_xlabel("s", fontsize=8)
-    ax2.tick_params(labelsize=7)
-    ax2.legend(fontsize=7)
+    fields = result.states_at(stations)
+    ax.plot(stations, fields[0], color=plotting.COLOURS["curvature"], label="curvature κ")
+    ax.plot(stations, fields[2], color=plotting.COLOURS["torsion"], label="torsion τ")
+    ax.axhline(0, color="0.6", lw=0.6)
+    ax.set_xlim(stations[0], stations[-1])
+    ax.set_xlabel("arclength s")
+    ax.set_ylabel("κ, τ [1/length]")
+    ax.legend(loc="best", fontsize=8, ncol=2)
+
+
+def _strip_handles():
+    return plotting.flank_handles(left="strip 1 (geodesic curvature κg1)", right="strip 2 (κg2)",
+                                  crease="crease (dot: s = 0)")
 
 
 def plot_results(results, titles, path: Path):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.gridspec import GridSpec
-
-    def draw(target):
-        columns = min(3, len(results))
-        rows = (len(results) + columns - 1) // columns
-        fig = plt.figure(figsize=(4.2 * columns, 5.2 * rows))
-        grid = GridSpec(2 * rows, columns, height_ratios=[2.2, 1] * rows, figure=fig)
+    """One panel per solution (3D shape above, κ and τ below); three columns at most."""
+    results, titles = list(results), list(titles)
+    columns = min(3, len(results))
+    rows = (len(results) + columns - 1) // columns
+    width = 4.4 * columns if columns > 1 else 6.0
+    height = 5.6 * rows + 1.1 if columns > 1 else 7.6
+    with plotting.figure(path, width, height, layout=None) as fig:
+        outer = fig.add_gridspec(rows, columns, left=0.08 if columns > 1 else 0.13, right=0.98,
+                                 top=1 - 0.95 / height, bottom=1.0 / height, wspace=0.3, hspace=0.22)
         for index, (result, title) in enumerate(zip(results, titles)):
             r, c = divmod(index, columns)
-            _draw_mode(fig, (grid[2 * r, c], grid[2 * r + 1, c]), result, title)
-        fig.tight_layout()
-        fig.savefig(target, dpi=110, format="png")
-        plt.close(fig)
-
-    write_atomically(path, draw)
-
+            cell = outer[r, c].subgridspec(2, 1, height_ratios=[2.3, 1.0], hspace=0.08)
+            _draw_shape(fig.add_subplot(cell[0], projection="3d"), result, title)
+            _draw_fields(fig.add_subplot(cell[1]), result)
+        fig.legend(handles=_strip_handles(), loc="lower center", ncol=3, frameon=False)
+        fig.suptitle("bistrip model: p1, p2 span the best-fit plane of each crease, n is its normal\n"
+                     "(lengths in the model's unit, EI = GJ = 1)", fontsize=10.5 if columns > 1 else 9.5)

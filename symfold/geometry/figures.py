@@ -19,21 +19,11 @@ __all__ = ["plot_configurations", "plot_degenerate", "draw_origami", "draw_refer
 OVERLAID_OFFSET = 0.025
 
 
-def _subsample(grid, max_rows=70, max_cols=12):
-    n, m = grid.shape[:2]
-    rows = np.unique(np.linspace(0, n - 1, min(n, max_rows)).round().astype(int))
-    cols = np.unique(np.linspace(0, m - 1, min(m, max_cols)).round().astype(int))
-    return grid[np.ix_(rows, cols)]
-
-
 def _quads(flank, shift=None):
-    grid = _subsample(np.asarray(flank.vertices, dtype=float))
+    grid = np.asarray(flank.vertices, dtype=float)
     if shift is not None:
-        grid = grid + _subsample(np.repeat(shift[:, None, :], flank.vertices.shape[1], axis=1))
-    q = np.stack([grid[:-1, :-1], grid[1:, :-1], grid[1:, 1:], grid[:-1, 1:]], axis=2).reshape(-1, 4, 3)
-    normal = np.cross(q[:, 2] - q[:, 0], q[:, 3] - q[:, 1])
-    normal /= np.maximum(np.linalg.norm(normal, axis=1), 1e-300)[:, None]
-    return q, normal
+        grid = grid + shift[:, None, :]
+    return plotting.grid_quads(grid)
 
 
 def _extent(origamis):

@@ -1,4 +1,9 @@
-"""Figures of the buckling and path results (PNG via matplotlib)."""
+"""Figures of the buckling and path results (PNG, in the style of ``symfold.plotting``).
+
+``plot_shapes``: the crease at buckling (Fig. 5b analogue); ``plot_load_vs_arc_angle``: c against the arc
+angle with the paper's values at 180° and the circular closed form; ``plot_paths``: load against
+shortening, loading and unloading, with the critical loads (Fig. 5a analogue).
+"""
 from __future__ import annotations
 
 import math
@@ -6,76 +11,123 @@ from pathlib import Path
 
 import numpy as np
 
-from symfold.atomic import write_atomically
+from symfold import plotting
+
+MODE_LABELS = {"overlaid": "overlaid (mode 1)", "symmetric": "symmetric (mode 2)", "circular": "circular crease"}
 
 
 def plot_shapes(results, path: Path):
-    """PNG of κn(s)/max|κn| and τ(s)/max|κn| for each result (the paper's Fig. 5b analog)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    def draw(target):
-        fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+    """κn(s)/max|κn| and τ(s)/max|κn| of each buckled crease (the paper's Fig. 5b analogue)."""
+    angle = results[0].arc_angle_deg
+    with plotting.figure(path, 9.0, 3.7) as fig:
+        axes = fig.subplots(1, 2, sharex=True)
         for r in results:
             scale = float(max(abs(r.normal_curvature).max(), 1e-300))
-            s = r.s / (math.radians(r.arc_angle_deg))
-            axes[0].plot(s, r.normal_curvature / scale, label=f"{r.mode} (c = {r.load_coefficient:.4f})")
-            axes[1].plot(s, r.torsion / scale, label=r.mode)
-        axes[0].set_title("normal curvature κn / max|κn|")
-        axes[1].set_title("torsion τ / max|κn|")
+            s = r.s / math.radians(r.arc_angle_deg)  # the arc length is θ/κg with κg = 1
+            colour = plotting.mode_colour(r.mode)
+            label = f"{MODE_LABELS.get(r.mode, r.mode)}, c = {r.load_coefficient:.4f}"
+            axes[0].plot(s, r.normal_curvature / scale, color=colour, label=label)
+            axes[1].plot(s, r.torsion / scale, color=colour, label=label)
+        axes[0].set_ylabel(r"normal curvature $\kappa_n\,/\,\max|\kappa_n|$")
+        axes[1].set_ylabel(r"torsion $\tau\,/\,\max|\kappa_n|$")
+        axes[0].set_title("(a) normal curvature of the crease")
+        axes[1].set_title("(b) torsion of the crease")
         for ax in axes:
-            ax.set_xlabel("s / (arc length)")
-            ax.grid(alpha=0.3)
-            ax.legend(fontsize=8)
-        fig.suptitle(f"crease at buckling, arc angle {results[0].arc_angle_deg:g}°")
-        fig.tight_layout()
-        fig.savefig(target, dpi=120, format="png")
-        plt.close(fig)
-
-    write_atomically(path, draw)
+            ax.set_xlabel("arclength s / L")
+            ax.set_xlim(0, 1)
+            ax.axhline(0, color="0.6", lw=0.6)
+        axes[1].legend(loc="best")
+        fig.suptitle(f"crease at buckling (eigenmodes, arc angle {angle:g}°, amplitude normalised)")
 
 
+def plot_load_vs_arc_angle(angles, coefficients: dict, path: Path, paper: dict | None = None):
+    """c = P/(π D ω κg²) against the arc angle θ for each mode (log scale, plain ticks).
 
-def plot_paths(paths, filename, critical_loads: dict | None = None):
-    """Load coefficient against shortening for each mode, loading and unloading (Fig. 5a analog)."""
-    import matplotlib
+    ``coefficients`` maps a mode to its c at ``angles``; ``paper`` maps a mode to the paper's printed c at
+    θ = 180° (eq:eP1, eq:eP2, the remark after eq:eP2), marked as open diamonds; the circular crease's
+    closed form (derived, ``generated.mechanics.circular_load_coefficient``) is drawn as a line.
+    """
+    from symfold.generated import mechanics as generated_mechanics
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    closed_form = generated_mechanics.circular_load_coefficient()
+    theta = np.linspace(min(angles), max(angles), 200)
+    circular = np.array([float(closed_form(math.radians(t))) for t in theta])
+    with plotting.figure(path, 6.8, 4.6) as fig:
+        ax = fig.subplots()
+        ax.plot(theta, circular, color=plotting.mode_colour("circular"), lw=1.0, ls="--",
+                label="circular crease, closed form")
+        for mode, values in coefficients.items():
+            marker = "s" if mode == "circular" else "o"
+            ax.plot(angles, values, marker=marker, ms=5, color=plotting.mode_colour(mode),
+                    lw=1.4 if mode != "circular" else 0, label=f"{MODE_LABELS.get(mode, mode)} (symfold)")
+        for k, value in enumerate((paper or {}).values()):
+            ax.plot([180.0], [value], **plotting.paper_marker(label="paper, θ = 180° (eq:eP1, eq:eP2)"
+                                                              if k == 0 else None))
+        if paper and 180 in list(angles):  # zoom on θ = 180°: symfold beside the paper's printed values
+            inset = ax.inset_axes((0.075, 0.06, 0.25, 0.28))
+            k = list(angles).index(180)
+            for x, (mode, values) in enumerate(coefficients.items()):
+                inset.plot([x], [values[k]], marker="s" if mode == "circular" else "o", ms=6, ls="none",
+                           color=plotting.mode_colour(mode))
+                if mode in paper:
+                    inset.plot([x], [paper[mode]], **plotting.paper_marker())
+                    inset.annotate(f"{values[k]:.4f} / {paper[mode]:g}", (x, max(values[k], paper[mode])),
+                                   xytext=(0, 6), textcoords="offset points", ha="center", fontsize=7)
+            inset.set_xticks(range(len(coefficients)), [m[:4] + "." for m in coefficients], fontsize=7)
+            inset.set_xlim(-0.6, len(coefficients) - 0.4)
+            inset.set_ylim(0.78, 1.06)
+            inset.tick_params(labelsize=7)
+            inset.set_title("θ = 180°: symfold / paper", fontsize=7.5)
+        ax.set_yscale("log")
+        low, high = min(min(v) for v in coefficients.values()), max(max(v) for v in coefficients.values())
+        plotting.plain_log_axis(ax.yaxis, [t for t in (0.3, 0.4, 0.5, 0.6, 0.8, 1, 1.5, 2, 3, 4, 6, 8, 10)
+                                           if 0.9 * low <= t <= 1.1 * high])
+        ax.set_xticks(angles)
+        ax.set_xlabel("arc angle θ of the reference arcs [°]")
+        ax.set_ylabel(r"load coefficient $c = P\,/\,(\pi D\omega\kappa_g^2)$")
+        ax.set_title("critical load of the degenerate origami against its arc angle")
+        ax.legend(loc="upper right")
 
-    colours = {"overlaid": "tab:blue", "symmetric": "tab:orange"}
-    fig, ax = plt.subplots(figsize=(6.4, 4.4))
-    for path in paths:
-        colour = colours.get(path.mode, None)
-        d, c, stable = path.shortening, path.load_coefficient, path.stable
-        ax.plot(d, np.where(stable, c, np.nan), "-", color=colour, label=f"{path.mode}: loading (stable)")
-        if not np.all(stable):
-            ax.plot(d, np.where(stable, np.nan, c), ":", color=colour, label=f"{path.mode}: unstable")
-        if path.unloading:
-            du = np.array([p.shortening for p in path.unloading])
-            cu = np.array([p.load_coefficient for p in path.unloading])
-            ax.plot(du, cu, "o", color=colour, ms=3.5, mfc="none", markevery=max(1, len(du) // 20),
-                    label=f"{path.mode}: unloading")
-        away = path.first_inadmissible_step_away_from_ends
-        if away is not None:
-            ax.axvline(path.points[away].shortening, color=colour, lw=0.8, ls="-.",
-                       label=f"{path.mode}: generators cross inside a strip")
-        for special in path.limit_points + tuple(b for b in path.bifurcations
-                                                 if b["kind"] != "bifurcation_from_trivial_branch"):
-            ax.plot(special["parameter"], special["load"], "kx")
-        critical = (critical_loads or {}).get(path.mode)
-        if critical is not None:
-            ax.plot([0.0], [critical], marker="^", color="red", ms=9, ls="none")
-    if critical_loads:
-        ax.plot([], [], marker="^", color="red", ls="none", label="critical load (symfold buckle)")
-    ax.set_xlabel(r"end shortening $\delta y$ [$1/\kappa_g$]")
-    ax.set_ylabel(r"load coefficient $c$,  $P = c\,\pi D\omega\kappa_g^2$")
-    ax.set_xlim(left=-0.02 * max(float(np.max(p.shortening)) for p in paths))
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(filename, dpi=150)
-    plt.close(fig)
 
+def plot_paths(paths, filename, critical_loads: dict | None = None, paper: dict | None = None):
+    """Load coefficient against end shortening for each mode, loading and unloading (Fig. 5a analogue).
+
+    ``critical_loads``: symfold's critical c per mode (red triangles, as the paper's predicted loads);
+    ``paper``: the paper's printed c per mode (open diamonds at δy = 0).
+    """
+    with plotting.figure(filename, 7.0, 4.8) as fig:
+        ax = fig.subplots()
+        for path in paths:
+            colour = plotting.mode_colour(path.mode)
+            d, c, stable = path.shortening, path.load_coefficient, path.stable
+            name = MODE_LABELS.get(path.mode, path.mode)
+            ax.plot(d, np.where(stable, c, np.nan), "-", color=colour, label=f"{name}: loading, stable")
+            if not np.all(stable):
+                ax.plot(d, np.where(stable, np.nan, c), ":", color=colour, label=f"{name}: loading, unstable")
+            if path.unloading:
+                du = np.array([p.shortening for p in path.unloading])
+                cu = np.array([p.load_coefficient for p in path.unloading])
+                ax.plot(du, cu, "o", color=colour, ms=4, mfc="white", mew=1.1, markevery=max(1, len(du) // 12),
+                        label=f"{name}: unloading")
+            away = path.first_inadmissible_step_away_from_ends
+            if away is not None:
+                ax.axvline(path.points[away].shortening, color=colour, lw=0.8, ls="-.",
+                           label=f"{name}: generators cross inside a strip")
+            for special in path.limit_points + tuple(b for b in path.bifurcations
+                                                     if b["kind"] != "bifurcation_from_trivial_branch"):
+                ax.plot(special["parameter"], special["load"], "kx", ms=7)
+        modes = [p.mode for p in paths]
+        marks = {m: v for m, v in (critical_loads or {}).items() if m in modes and v is not None}
+        if marks:
+            ax.plot([0.0] * len(marks), list(marks.values()), marker="^", color=plotting.COLOURS["symfold"], ms=9,
+                    ls="none", label="critical load, symfold buckle")
+        quoted = {m: v for m, v in (paper or {}).items() if m in modes}
+        if quoted:
+            ax.plot([0.0] * len(quoted), list(quoted.values()), **plotting.paper_marker(
+                ms=9, label="critical load printed in the paper"))
+        ax.set_xlabel(r"end shortening $\delta y$ [$1/\kappa_g$]")
+        ax.set_ylabel(r"load coefficient $c = P\,/\,(\pi D\omega\kappa_g^2)$")
+        span = max(float(np.max(p.shortening)) for p in paths)
+        ax.set_xlim(-0.03 * span, 1.03 * span)
+        ax.set_title(f"load–shortening paths beyond buckling (arc angle {paths[0].arc_angle_deg:g}°)")
+        ax.legend(loc="lower right", fontsize=8)

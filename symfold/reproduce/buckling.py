@@ -5,7 +5,7 @@ import json
 from pathlib import Path
 
 from symfold.atomic import write_atomically
-from symfold.mechanics.plots import plot_shapes
+from symfold.mechanics.plots import plot_load_vs_arc_angle, plot_shapes
 from symfold.reproduce import paper_values
 
 NAME = "buckling"
@@ -54,25 +54,10 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
             table[mode].append((r.load_coefficient, max(r.solver.extra["discretisation_error_estimate"],
                                                              r.solver.extra["shortening_bias_estimate"])))
 
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    def draw(target):
-        fig, ax = plt.subplots(figsize=(6, 4))
-        for mode in buckling.MODES:
-            ax.plot(angles, [c for c, _ in table[mode]], marker="o", label=mode)
-        ax.set_yscale("log")
-        ax.set_xlabel("arc angle θ (degrees)")
-        ax.set_ylabel("c = P / (π D ω κg²)")
-        ax.grid(alpha=0.3, which="both")
-        ax.legend()
-        fig.tight_layout()
-        fig.savefig(target, dpi=120, format="png")
-        plt.close(fig)
-
-    write_atomically(folder / "load_vs_arc_angle.png", draw)
+    quoted = paper_values("buckling")
+    paper = {mode: float(quoted[mode]) for mode in buckling.MODES if mode in quoted}
+    plot_load_vs_arc_angle(angles, {mode: [c for c, _ in table[mode]] for mode in buckling.MODES},
+                           folder / "load_vs_arc_angle.png", paper=paper)
     data = {"semicircle": {m: json.loads(r.to_json()) for m, r in semicircle.items()},
             "overlaid_trial_shape_upper_bound": bound,
 
@@ -83,8 +68,6 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
             "error_estimate_vs_arc_angle": {m: [e for _, e in v] for m, v in table.items()}}
     write_atomically(folder / "buckling.json", lambda p: p.write_text(json.dumps(data, indent=2) + "\n"))
 
-    quoted = paper_values("buckling")
-    paper = {mode: float(quoted[mode]) for mode in buckling.MODES if mode in quoted}
     lines = ["Critical load P = c π D ω κg² of the semicircular two-arc origami (collocation + IPOPT, "
              "24 intervals of degree 3, Gauss–Legendre; shortening 10⁻³/κg extrapolated to 0):", "",
              "| mode | c (symfold) | est. error | paper | difference |", "|---|---|---|---|---|"]
@@ -114,7 +97,8 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     for i, angle in enumerate(angles):
         lines.append(f"| {angle} | " + " | ".join(f"{table[m][i][0]:.5f}" for m in buckling.MODES) + " |")
     lines += ["", "Figures: `buckling/crease_shapes.png` (κn and τ at buckling, Fig. 5b analog), "
-              "`buckling/load_vs_arc_angle.png`; data `buckling/buckling.json`."]
+              "`buckling/load_vs_arc_angle.png` (c against θ, the paper's values at 180° marked); "
+              "data `buckling/buckling.json`."]
     return {"title": "Euler buckling of the degenerate origami (Section 3.2)", "markdown": "\n".join(lines),
             "files": ["buckling/crease_shapes.png", "buckling/load_vs_arc_angle.png", "buckling/buckling.json"],
             "load_coefficients": {m: r.load_coefficient for m, r in semicircle.items()}}

@@ -9,6 +9,7 @@ import numpy as np
 from symfold.atomic import write_atomically
 from symfold.mechanics.buckling import critical_loads
 from symfold.mechanics.plots import plot_paths
+from symfold.reproduce import paper_values
 from symfold.results import jsonable
 
 NAME = "path"
@@ -27,8 +28,9 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
         paths[mode] = path_module.trace_path(mode, max_shortening, steps, unload=True, geometry=True,
                                              geometry_every=5, show_progress=show_progress)
     marks = critical_loads(path_module.PATH_MODES, 180.0, nodes=24)
-    write_atomically(folder / "load_shortening.png",
-                      lambda target: plot_paths(list(paths.values()), target, marks))
+    quoted = paper_values("buckling")
+    paper = {mode: float(quoted[mode]) for mode in path_module.PATH_MODES if mode in quoted}
+    plot_paths(list(paths.values()), folder / "load_shortening.png", marks, paper=paper)
     data = {mode: jsonable(p.to_dict()) for mode, p in paths.items()}
     write_atomically(folder / "path.json", lambda target: target.write_text(json.dumps(data) + "\n"))
 
@@ -65,7 +67,8 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
               "field cot β is 0/0; those crossings change with the mesh (not converged) and are reported separately. "
               "Where the check is made (every 5th step, refined before the first failure) the crease never has "
               "κ < |κg|.",
-              "", "Figure: `path/load_shortening.png`; data `path/path.json`."]
+              "", "Figure: `path/load_shortening.png` (symfold's critical loads as red triangles, the paper's "
+              "printed eq:eP1, eq:eP2 values as open diamonds); data `path/path.json`."]
     return {"title": "Load–shortening paths beyond buckling (Section 3.2, Fig. 5a)", "markdown": "\n".join(lines),
             "files": ["path/load_shortening.png", "path/path.json"],
             "critical_load_coefficients": {m: p.critical_load_coefficient for m, p in paths.items()},
