@@ -13,6 +13,8 @@ The cutting pattern (SVG, PDF) is in ``symfold.geometry.pattern``, the PNG figur
 """
 from __future__ import annotations
 
+import contextlib
+import gc
 import json
 import weakref
 from dataclasses import dataclass
@@ -337,20 +339,14 @@ def crease_fold_angle_range(origami):
     return (float(angles.min()), float(angles.max())) if angles.size else (None, None)
 
 
-def fold_document(origami, length_unit: str = "mm") -> dict:
-    """The FOLD 1.2 document of the folded sheet.
-
-    One connected mesh; crease edges ``M``/``V`` with their fold angle, boundary ``B``, triangulation
-    edges ``J`` (join: "edges that are present only for modeling purposes", FOLD 1.2, ``edges_assignment``)
-    with their true dihedral angle, so a simulator that keeps J-joined faces as one face sees the
-    developable flanks' curvature; ``faceOrders`` for coincident faces (the overlaid mode).
-    """
+def _fold_fields(origami, length_unit: str) -> dict:
+    """The FOLD 1.2 fields, the large ones as numpy arrays (see ``fold_document``)."""
     arrays = fold_arrays(origami)
     b = origami.branch
     attributes = ["3D", "manifold", "orientable", "joins", "noCuts", "convexFaces"]
     if len(arrays["face_orders"]):
         attributes.append("selfTouching")
-    document = {
+    fields = {
         "file_spec": 1.2,
         "file_creator": "symfold",
         "file_classes": ["singleModel"],
@@ -359,32 +355,59 @@ def fold_document(origami, length_unit: str = "mm") -> dict:
         "frame_classes": ["foldedForm"],
         "frame_attributes": attributes,
         "frame_unit": length_unit if length_unit in FOLD_UNITS else "unit",
-        "vertices_coords": np.round(arrays["vertices"], 12).tolist(),
-        "faces_vertices": arrays["faces"].tolist(),
-        "edges_vertices": arrays["edges"].tolist(),
-        "edges_assignment": arrays["assignment"].tolist(),
-        "edges_foldAngle": np.round(arrays["fold_angle"], 9).tolist(),
+        "vertices_coords": np.round(arrays["vertices"], 12),
+        "faces_vertices": arrays["faces"],
+        "edges_vertices": arrays["edges"],
+        "edges_assignment": arrays["assignment"],
+        "edges_foldAngle": np.round(arrays["fold_angle"], 9),
     }
     if len(arrays["face_orders"]):
-        document["faceOrders"] = arrays["face_orders"].tolist()
-    document.update({
+        fields["faceOrders"] = arrays["face_orders"]
+    fields.update({
         "symfold:branch": {"sigma_left": b.sigma_left, "delta_left": b.delta_left,
                            "sigma_right": b.sigma_right, "delta_right": b.delta_right},
-        "symfold:crease_vertices": arrays["crease_vertices"].tolist(),
+        "symfold:crease_vertices": arrays["crease_vertices"],
         "symfold:fold_angle_convention": "degrees; valley > 0, mountain < 0, seen from the +z side of the "
                                          "reference plane (the printed side of flat.svg); J edges carry the "
                                          "dihedral of their two triangles",
     })
     if arrays["coincident_flanks"]:
-        document["symfold:layer_order"] = ("the flanks coincide (overlaid mode): crease at sigma_L * 180 deg, the "
-                                           "limit of kgL + kgR -> 0 from below; faceOrders follow it")
-    return document
+        fields["symfold:layer_order"] = ("the flanks coincide (overlaid mode): crease at sigma_L * 180 deg, the "
+                                         "limit of kgL + kgR -> 0 from below; faceOrders follow it")
+    return fields
+
+
+@contextlib.contextmanager
+def _collector_paused():
+    """Pause the cyclic garbage collector: ``tolist()`` of a mesh makes ~10⁵ small lists, and the collector
+    would rescan them over and over (measured: 2–4× slower FOLD writing)."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
+
+
+def fold_document(origami, length_unit: str = "mm") -> dict:
+    """The FOLD 1.2 document of the folded sheet (as JSON-ready Python values).
+
+    One connected mesh; crease edges ``M``/``V`` with their fold angle, boundary ``B``, triangulation
+    edges ``J`` (join: "edges that are present only for modeling purposes", FOLD 1.2, ``edges_assignment``)
+    with their true dihedral angle, so a simulator that keeps J-joined faces as one face sees the
+    developable flanks' curvature; ``faceOrders`` for coincident faces (the overlaid mode).
+    """
+    with _collector_paused():
+        return {key: value.tolist() if isinstance(value, np.ndarray) else value
+                for key, value in _fold_fields(origami, length_unit).items()}
 
 
 def write_fold(origami, path, length_unit: str = "mm") -> dict:
+    """folded.fold: the FOLD 1.2 document, one top-level key per line (each value by the C encoder)."""
     document = fold_document(origami, length_unit)
-    # one top-level key per line; each value by the C encoder (an indented dump is ~10x slower)
-    body = ",\n".join(f" {json.dumps(key)}: {json.dumps(value, separators=(',', ':'))}"
-                      for key, value in document.items())
+    with _collector_paused():
+        body = ",\n".join(f" {json.dumps(key)}: {json.dumps(value, separators=(',', ':'))}"
+                          for key, value in document.items())
     Path(path).write_text("{\n" + body + "\n}\n")
     return document
