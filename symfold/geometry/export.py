@@ -26,7 +26,7 @@ from symfold.units import FOLD_UNITS
 
 __all__ = [
     "SheetMesh", "sheet_mesh", "merged_mesh", "write_obj", "write_folded_obj", "write_flat_obj",
-    "fold_arrays", "fold_document", "write_fold", "edge_length_error", "crease_fold_angles",
+    "fold_arrays", "fold_document", "write_fold", "edge_length_error", "face_edge_lengths", "crease_fold_angles",
     "crease_fold_angle_range", "coincident_flanks", "overlaid_fold_sign",
 ]
 # write_flat_svg, write_flat_pdf (symfold.geometry.pattern), plot_configurations, plot_degenerate
@@ -201,12 +201,18 @@ def write_flat_obj(origami, path) -> None:
     write_obj(path, mesh.flat, mesh.faces, _header(origami, "reference (flat) configuration, z = 0"))
 
 
-def edge_length_error(mesh: SheetMesh) -> float:
-    """Largest |edge length folded − edge length flat| over all face edges (the isometry error)."""
+def face_edge_lengths(mesh: SheetMesh):
+    """(folded, flat) lengths of every face's three sides, (3F,) each (interior edges appear twice)."""
     edges = np.concatenate([mesh.faces[:, [0, 1]], mesh.faces[:, [1, 2]], mesh.faces[:, [2, 0]]])
-    folded = np.linalg.norm(mesh.folded[edges[:, 0]] - mesh.folded[edges[:, 1]], axis=1)
-    flat = np.linalg.norm(mesh.flat[edges[:, 0]] - mesh.flat[edges[:, 1]], axis=1)
-    return float(np.max(np.abs(folded - flat))) if len(edges) else 0.0
+    folded = np.sqrt(np.sum((mesh.folded[edges[:, 0]] - mesh.folded[edges[:, 1]]) ** 2, axis=1))
+    flat = np.sqrt(np.sum((mesh.flat[edges[:, 0]] - mesh.flat[edges[:, 1]]) ** 2, axis=1))
+    return folded, flat
+
+
+def edge_length_error(mesh: SheetMesh, lengths=None) -> float:
+    """Largest |edge length folded − edge length flat| over all face edges (the isometry error)."""
+    folded, flat = face_edge_lengths(mesh) if lengths is None else lengths
+    return float(np.max(np.abs(folded - flat))) if len(folded) else 0.0
 
 
 # --------------------------------------------------------------------------------------------------

@@ -193,19 +193,24 @@ def cutting_pattern(origami, length_unit: str = "mm", title: str = "", tick_spac
         # registration ticks at equal arclength, into the piece, numbered
         p, t = interface_points(flank, tick_s)
         inward = _inward(flank, t)
-        room = np.interp(tick_s, flank.s, flank.length_used) * scale
+        room = np.interp(tick_s, flank.s, flank.length_used * np.sin(flank.beta)) * scale
         tick_length = np.minimum(3.0, 0.4 * np.maximum(room, 1e-9))
         for number, (point, normal, size) in enumerate(zip(p * scale, inward, tick_length)):
             items.append(Shape(np.stack([point, point + size * normal]), "tick", INK["tick"], 0.25))
             where = point + (size + 0.45 * text_size + 0.6) * normal
             items.append(Label(float(where[0]), float(where[1] - 0.35 * text_size), str(number), text_size,
                                "tick-label", "middle"))
-        # the strip's label along the interface, half way across the strip at mid-length
-        s_mid = 0.5 * length
+        # the strip's label along the interface, where the strip is widest in its middle 60 %: beyond the
+        # tick numbers if there is room, else just outside the piece's outer edge
+        middle = (flank.s >= 0.2 * length) & (flank.s <= 0.8 * length)
+        s_mid = float(flank.s[middle][np.argmax(flank.length_used[middle])]) if np.any(middle) else 0.5 * length
         point, tangent = interface_points(flank, [s_mid])
-        room = float(np.interp(s_mid, flank.s, flank.length_used)) * scale
-        size = float(np.clip(0.25 * room, 1.5, 4.0))
-        where = point[0] * scale + 0.68 * room * _inward(flank, tangent)[0]  # beyond the tick numbers
+        room = float(np.interp(s_mid, flank.s, flank.length_used * np.sin(flank.beta))) * scale  # ⟂ width
+        zone = float(np.max(tick_length)) + text_size + 1.0  # the ticks and their numbers
+        size = float(np.clip((room - zone - 0.5) / 1.2, 1.5, 4.0))
+        offset = zone + 0.6 * size if room >= zone + 1.2 * size + 0.5 else room + 0.6 * 3.0 + 1.5
+        size = size if room >= zone + 1.2 * size + 0.5 else 3.0
+        where = point[0] * scale + offset * _inward(flank, tangent)[0]
         angle = math.degrees(math.atan2(tangent[0, 1], tangent[0, 0]))
         angle = angle - 180.0 if angle > 90.0 else angle + 180.0 if angle < -90.0 else angle  # never upside down
         name = "left strip (R1)" if side == "left" else "right strip (R2)"
@@ -253,49 +258,46 @@ def _outline_of(items):
     return next(item.points for item in items if isinstance(item, Shape) and item.kind == "cut")
 
 
-def _distance_and_overlap(a, b):
-    """Least distance between the vertices of polygon ``b`` and the edges of ``a`` (both ways), and whether
-    either polygon has a vertex inside the other."""
-    def to_edges(points, polygon):
-        start, end = polygon, np.roll(polygon, -1, axis=0)
-        edge = end - start
-        t = np.clip(np.einsum("pkj,kj->pk", points[:, None, :] - start[None], edge) /
-                    np.maximum(np.einsum("kj,kj->k", edge, edge), 1e-300), 0.0, 1.0)
-        closest = start[None] + t[..., None] * edge[None]
-        return float(np.min(np.linalg.norm(points[:, None, :] - closest, axis=2)))
+def _densified(polygon, spacing):
+    """The closed polygon's boundary sampled every ``spacing`` mm or closer."""
+    closed = np.concatenate([polygon, polygon[:1]])
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(closed, axis=0), axis=1))])
+    s = np.linspace(0.0, arc[-1], max(int(math.ceil(arc[-1] / spacing)) + 1, len(closed)))
+    return np.stack([np.interp(s, arc, closed[:, 0]), np.interp(s, arc, closed[:, 1])], axis=1)
 
-    def inside(points, polygon):
-        x, y = points[:, 0][:, None], points[:, 1][:, None]
-        x0, y0 = polygon[:, 0][None], polygon[:, 1][None]
-        x1, y1 = np.roll(polygon[:, 0], -1)[None], np.roll(polygon[:, 1], -1)[None]
-        crosses = ((y0 > y) != (y1 > y)) & (x < x0 + (y - y0) * (x1 - x0) / np.where(y1 == y0, 1e-300, y1 - y0))
-        return bool(np.any(np.count_nonzero(crosses, axis=1) % 2 == 1))
 
-    a, b = a[:: max(1, len(a) // 400)], b[:: max(1, len(b) // 400)]
-    return min(to_edges(a, b), to_edges(b, a)), inside(a, b) or inside(b, a)
+def _inside(point, polygon) -> bool:
+    x, y = point
+    x0, y0 = polygon[:, 0], polygon[:, 1]
+    x1, y1 = np.roll(x0, -1), np.roll(y0, -1)
+    crosses = ((y0 > y) != (y1 > y)) & (x < x0 + (y - y0) * (x1 - x0) / np.where(y1 == y0, 1e-300, y1 - y0))
+    return bool(np.count_nonzero(crosses) % 2)
 
 
 def _separate(groups, gap: float):
     """Move the right piece (and its tabs) away from the left one until they are ``gap`` mm apart; the move (mm).
 
     The spec may place the strips so that they touch or overlap in the plane (both interfaces often
-    start at the origin); a maker needs them apart. Moving a piece keeps it at true scale.
+    start at the origin); a maker needs them apart. Moving a piece keeps it at true scale. The
+    boundaries are sampled every gap/4, so their least sampled distance is within gap/8 of the true one.
     """
+    from scipy.spatial import cKDTree
+
     left = _outline_of(groups["left-strip"])
     right = [_outline_of(groups["right-strip"])] + [item.points for item in groups.get("glue-tabs", ())
                                                      if isinstance(item, Shape) and item.kind == "tab"]
+    tree = cKDTree(_densified(left, gap / 4))
+    right_points = np.concatenate([_densified(polygon, gap / 4) for polygon in right])
     direction = right[0].mean(axis=0) - left.mean(axis=0)
     direction = direction / np.linalg.norm(direction) if np.linalg.norm(direction) > 0 else np.array([0.0, -1.0])
     size = float(np.ptp(np.concatenate([left] + right), axis=0).max())
     shift = np.zeros(2)
-    for _ in range(60):
-        clear = True
-        for polygon in right:
-            distance, overlap = _distance_and_overlap(left, polygon + shift)
-            clear &= distance >= gap and not overlap
-        if clear:
+    for _ in range(200):
+        distance = float(tree.query(right_points + shift)[0].min())
+        nested = _inside(right[0][0] + shift, left) or any(_inside(left[0], polygon + shift) for polygon in right)
+        if distance >= gap and not nested:
             break
-        shift = shift + direction * max(gap, 0.05 * size)
+        shift = shift + direction * max(0.5 * (gap - distance), 0.02 * size, 0.5)
     if np.any(shift):
         for key in ("right-strip", "glue-tabs"):
             if key in groups:

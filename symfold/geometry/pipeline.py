@@ -67,9 +67,9 @@ def _branch_report(origami, spec) -> dict:
     assignments = arrays["assignment"].tolist()
     low, high = export.crease_fold_angle_range(origami)
     joins = arrays["fold_angle"][arrays["assignment"] == "J"]
-    flat_edges = np.concatenate([mesh.faces[:, [0, 1]], mesh.faces[:, [1, 2]], mesh.faces[:, [2, 0]]])
-    flat_length = np.linalg.norm(mesh.flat[flat_edges[:, 0]] - mesh.flat[flat_edges[:, 1]], axis=1)
-    isometry = export.edge_length_error(mesh)
+    lengths = export.face_edge_lengths(mesh)
+    flat_length = lengths[1]
+    isometry = export.edge_length_error(mesh, lengths)
     b = origami.branch
     return {
         "branch": b.name,
