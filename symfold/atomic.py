@@ -60,7 +60,7 @@ def check_output(path, field: str, folder: bool = False) -> Path:
         raise OutputError(field, f"{path} exists and is not a folder")
     if not folder and path.is_dir():
         raise OutputError(field, f"{path} is a folder; give a file name")
-    existing = _nearest_existing(path.parent if not path.exists() else path)
+    existing = _nearest_existing(path if path.is_dir() else path.parent)  # an existing file is overwritten
     if not existing.is_dir():
         raise OutputError(field, f"{existing} is a file, so {path} cannot be created")
     if not os.access(existing, os.W_OK | os.X_OK):

@@ -47,6 +47,9 @@ def test_plain_log_ticks_and_atomic_figure(tmp_path):
     with pytest.raises(RuntimeError), plotting.figure(tmp_path / "g.png", 4, 3):
         raise RuntimeError("drawing failed")
     assert not (tmp_path / "g.png").exists() and sorted(p.name for p in tmp_path.iterdir()) == ["f.png"]
+    with plotting.figure(path, 2, 2) as fig:  # an existing PNG is replaced
+        fig.subplots().plot([0, 1], [1, 0])
+    assert _png(path, 290, 290)[:2] == (300, 300)
 
 
 def test_fold_figures(tmp_path):
