@@ -54,7 +54,7 @@ def _cached(origami, key, build):
     if key not in entry:
         value = build(origami)
         parts = value.values() if isinstance(value, dict) else (
-            vars(value).values() if hasattr(value, "__dict__") else value)
+            vars(value).values() if hasattr(value, "__dict__") else value if isinstance(value, tuple) else ())
         for part in parts:
             if isinstance(part, np.ndarray):
                 part.setflags(write=False)
@@ -170,14 +170,18 @@ def merged_mesh(origami):
 # OBJ
 # --------------------------------------------------------------------------------------------------
 
-def write_obj(path, vertices, faces, comment: str = "") -> None:
-    """A Wavefront OBJ: ``v x y z`` lines then 1-based ``f i j k`` lines."""
+def _face_lines(faces) -> str:
+    return "\n".join(map("f {} {} {}".format, *(np.asarray(faces, dtype=np.int64) + 1).T.tolist()))
+
+
+def write_obj(path, vertices, faces, comment: str = "", face_lines: str | None = None) -> None:
+    """A Wavefront OBJ: ``v x y z`` lines then 1-based ``f i j k`` lines (``face_lines``: those lines, preformatted)."""
     vertices = np.asarray(vertices, dtype=float)
     if vertices.shape[1] == 2:
         vertices = np.column_stack([vertices, np.zeros(len(vertices))])
     lines = [f"# {line}" for line in comment.splitlines()] if comment else []
     lines += list(map("v {:.12g} {:.12g} {:.12g}".format, *vertices.T.tolist()))
-    lines += list(map("f {} {} {}".format, *(np.asarray(faces, dtype=np.int64) + 1).T.tolist()))
+    lines.append(_face_lines(faces) if face_lines is None else face_lines)
     Path(path).write_text("\n".join(lines) + "\n")
 
 
@@ -192,13 +196,15 @@ def _header(origami, what):
 def write_folded_obj(origami, path) -> None:
     """folded.obj: the 3D flanks D_L, D_R (eq:developable_surface_left, eq:developable_surface_right)."""
     mesh = sheet_mesh(origami)
-    write_obj(path, mesh.folded, mesh.faces, _header(origami, "folded configuration"))
+    write_obj(path, mesh.folded, mesh.faces, _header(origami, "folded configuration"),
+              _cached(origami, "obj_faces", lambda o: _face_lines(sheet_mesh(o).faces)))
 
 
 def write_flat_obj(origami, path) -> None:
     """flat.obj: the same vertices in the reference plane (z = 0), same order and faces (the cutting pattern)."""
     mesh = sheet_mesh(origami)
-    write_obj(path, mesh.flat, mesh.faces, _header(origami, "reference (flat) configuration, z = 0"))
+    write_obj(path, mesh.flat, mesh.faces, _header(origami, "reference (flat) configuration, z = 0"),
+              _cached(origami, "obj_faces", lambda o: _face_lines(sheet_mesh(o).faces)))
 
 
 def face_edge_lengths(mesh: SheetMesh):
