@@ -87,9 +87,11 @@ def _mode_note(origami):
     return "" if mode == "neither" else f" — {mode} mode"
 
 
-def _overlaid_note(limits):
+def _overlaid_note(limits, unit=""):
     size = max(hi - lo for lo, hi in limits)
-    return f"coincident flanks: the right one drawn offset by {OVERLAID_OFFSET * size:.2g} along the left's normal"
+    suffix = f" {unit}" if unit else ""
+    return (f"coincident flanks: the right one drawn offset by {OVERLAID_OFFSET * size:.2g}{suffix} "
+            "along the left's normal")
 
 
 def plot_configurations(origamis, path, title: str = "", elev: float = 25.0, azim: float = -60.0, unit: str = "",
@@ -128,7 +130,7 @@ def plot_configurations(origamis, path, title: str = "", elev: float = 25.0, azi
         if coincide_any:
             from matplotlib.patches import Patch
 
-            handles.append(Patch(facecolor="none", edgecolor="none", label=_overlaid_note(limits)))
+            handles.append(Patch(facecolor="none", edgecolor="none", label=_overlaid_note(limits, unit)))
         fig.legend(handles=handles, loc="lower center", ncol=len(handles), frameon=False)
         fig.suptitle((title or "configurations of one crease") + " — one viewpoint, common axes")
 
@@ -195,6 +197,6 @@ def plot_degenerate(curves, symmetric, overlaid, path, elev: float = 25.0, azim:
         for a in side_axes:
             a.set_ylim(low, high)
         handles = plotting.flank_handles()
-        handles.append(Patch(facecolor="none", edgecolor="none", label=_overlaid_note(limits)))
+        handles.append(Patch(facecolor="none", edgecolor="none", label=_overlaid_note(limits, unit)))
         fig.legend(handles=handles, loc="outside lower center", ncol=len(handles), frameon=False)
         fig.suptitle("degenerate case: symmetric reference arcs on a planar crease (Fig. 3 analogue)")
