@@ -21,26 +21,46 @@ SCHEMES = ("legendre", "radau")
 
 def coefficients(degree: int, scheme: str = "legendre"):
     """Collocation points ``tau`` (with 0 prepended) and matrices ``C`` (derivative), ``D``
-    (end-point extrapolation) and ``B`` (quadrature weights) on the unit interval."""
+    (end-point extrapolation) and ``B`` (quadrature weights) on the unit interval.
+
+    Barycentric Lagrange formulas: ``C[j, r] = l_j'(tau_r)`` from the barycentric weights, with each
+    column summing to zero exactly (the derivative of a constant); ``D_j = l_j(1)`` in the second
+    (normalised) barycentric form, which sums to one; ``B_j = ∫ l_j`` by a Gauss rule exact for the
+    degree. Products of ``numpy.poly1d`` factors and their derivatives lose accuracy with the degree
+    (3e-10 in ``C`` at degree 9), enough to let the buckling NLP shorten the crease for free by
+    5e-9 (docs/buckling.md); these formulas are accurate to ~1e-14 up to degree 9.
+    """
     if scheme not in SCHEMES:
         raise ValueError(f"scheme must be one of {SCHEMES}, got {scheme!r}")
     if not (isinstance(degree, (int, np.integer)) and 1 <= degree <= 9):
         raise ValueError(f"degree must be an integer from 1 to 9, got {degree!r}")
-    tau = np.append(0.0, ca.collocation_points(int(degree), scheme))
     d = int(degree)
-    C = np.zeros((d + 1, d + 1))
-    D = np.zeros(d + 1)
-    B = np.zeros(d + 1)
-    for j in range(d + 1):
-        basis = np.poly1d([1.0])
-        for r in range(d + 1):
-            if r != j:
-                basis *= np.poly1d([1.0, -tau[r]]) / (tau[j] - tau[r])
-        D[j] = basis(1.0)
-        derivative = np.polyder(basis)
-        for r in range(d + 1):
-            C[j, r] = derivative(tau[r])
-        B[j] = np.polyint(basis)(1.0)
+    tau = np.append(0.0, np.sort(np.asarray(ca.collocation_points(d, scheme), dtype=float)))
+    n = d + 1
+    difference = tau[:, None] - tau[None, :]
+    np.fill_diagonal(difference, 1.0)
+    weights = 1.0 / np.prod(difference, axis=1)  # barycentric weights w_j = 1/Π_{k≠j}(τ_j − τ_k)
+    derivative = np.zeros((n, n))  # derivative[i, j] = l_j'(τ_i)
+    for i in range(n):
+        others = np.arange(n) != i
+        derivative[i, others] = weights[others] / weights[i] / (tau[i] - tau[others])
+        derivative[i, i] = -np.sum(derivative[i, others])
+    C = derivative.T
+    at_end = np.isclose(tau, 1.0, rtol=0.0, atol=1e-14)
+    if np.any(at_end):
+        D = at_end.astype(float)
+    else:
+        ratio = weights / (1.0 - tau)
+        D = ratio / np.sum(ratio)
+    nodes, quadrature = np.polynomial.legendre.leggauss(n + 1)
+    nodes, quadrature = 0.5 * (nodes + 1.0), 0.5 * quadrature
+    gap = nodes[:, None] - tau[None, :]
+    hit = np.abs(gap) < 1e-14
+    ratio = weights[None, :] / np.where(hit, 1.0, gap)
+    basis = ratio / np.sum(ratio, axis=1, keepdims=True)
+    rows = np.any(hit, axis=1)
+    basis[rows] = hit[rows].astype(float)  # a quadrature node on a collocation point: l_j there is δ_ij
+    B = quadrature @ basis
     return tau, C, D, B
 
 
@@ -135,6 +155,44 @@ class Mesh:
         """Quadrature of a running quantity given at the collocation points (1, N·d) or (m, N·d)."""
         weights = (self.B[1:][None, :] * self.widths[:, None]).reshape(-1)
         return ca.mtimes(values_colloc, ca.DM(weights))
+
+    def solve_linear(self, matrices, start, forcing=None):
+        """The collocation solution of the linear ODE x' = A(s) x + f(s), x(0) = ``start`` (numpy).
+
+        ``matrices`` is (N·d, n, n): A at every collocation point (column order of ``defects``);
+        ``forcing`` (n, N·d) or None. Each interval's collocation equations are one linear solve
+        (all intervals at once), then the interval maps are chained. Returns ``(x_nodes, x_colloc)``
+        of shapes (n, N+1) and (n, N·d), which satisfy ``defects`` to round-off.
+        """
+        matrices = np.asarray(matrices, dtype=float)
+        N, d = self.intervals, self.degree
+        n = matrices.shape[-1]
+        if matrices.shape != (N * d, n, n):
+            raise ValueError(f"matrices must have shape {(N * d, n, n)}, got {matrices.shape}")
+        start = np.asarray(start, dtype=float).reshape(n)
+        forcing = np.zeros((n, N * d)) if forcing is None else np.asarray(forcing, dtype=float).reshape(n, N * d)
+        C, D, h = self.C, self.D, self.widths
+        A = matrices.reshape(N, d, n, n)
+        eye = np.eye(n)
+        system = np.zeros((N, d, n, d, n))  # row block j (stage equation), column block r (stage value)
+        for j in range(d):
+            for r in range(d):
+                system[:, j, :, r, :] = C[r + 1, j + 1] * eye
+            system[:, j, :, j, :] -= h[:, None, None] * A[:, j]
+        right = np.zeros((N, d, n, n + 1))
+        for j in range(d):
+            right[:, j, :, :n] = -C[0, j + 1] * eye
+            right[:, j, :, n] = h[:, None] * forcing[:, np.arange(N) * d + j].T
+        solved = np.linalg.solve(system.reshape(N, d * n, d * n), right.reshape(N, d * n, n + 1))
+        solved = solved.reshape(N, d, n, n + 1)  # stage value j = solved[:, j, :, :n] x_k + solved[:, j, :, n]
+        transfer = D[0] * eye + np.einsum("j,kjab->kab", D[1:], solved[..., :n])
+        offset = np.einsum("j,kja->ka", D[1:], solved[..., n])
+        x_nodes = np.zeros((n, N + 1))
+        x_nodes[:, 0] = start
+        for k in range(N):
+            x_nodes[:, k + 1] = transfer[k] @ x_nodes[:, k] + offset[k]
+        stages = np.einsum("kjab,bk->kja", solved[..., :n], x_nodes[:, :-1]) + solved[..., n]
+        return x_nodes, stages.reshape(N * d, n).T
 
     def interpolate(self, values_nodes, values_colloc, stations):
         """Evaluate the piecewise collocation polynomial (numpy arrays) at ``stations``."""
