@@ -596,23 +596,6 @@ def functions() -> list[SymbolicFunction]:
             doc="Sadowsky line energy of both flanks, D ω (1 + t²)² κn², in the regular unknowns κn, t (Section 3.1).",
         ),
         SymbolicFunction(
-            name="crease_curvature_torsion",
-            inputs=(("geodesic_curvature", geodesic_curvature), ("normal_curvature", normal_curvature),
-                    ("normal_curvature_derivative", normal_curvature_derivative),
-                    ("generator_cot_beta", generator_cot_beta)),
-            outputs=(("curvature", regular["curvature"]), ("torsion", regular["torsion"])),
-            doc="κ = sqrt(κg² + κn²) and the torsion τ = κg κn'/κ² − t κn tied to the generator field "
-                "(eq:alpha, eq:beta).",
-        ),
-        SymbolicFunction(
-            name="generator_field_residual",
-            inputs=(("geodesic_curvature", geodesic_curvature), ("normal_curvature", normal_curvature),
-                    ("normal_curvature_derivative", normal_curvature_derivative),
-                    ("torsion", torsion), ("generator_cot_beta", generator_cot_beta)),
-            outputs=(("residual", regular["constraint"]),),
-            doc="t κn − (κg κn'/κ² − τ), zero on the left flank's generator field (eq:beta, regular form).",
-        ),
-        SymbolicFunction(
             name="crease_frenet_rhs",
             inputs=(("state", state), ("curvature", curvature), ("torsion", torsion)),
             outputs=(("derivative", rhs),),

@@ -1,7 +1,7 @@
 """Mechanics of the degenerate curved-crease origami: Sadowsky energy, Euler–Lagrange equations, buckling (Section 3).
 
 Generated from derivations/mechanics.py by `symfold regenerate` — do not edit.
-Derivation sha256: 821653362c0885c7e43926982de1e9fddf37f60e148e27fb370674a3a6728525 (over derivations/_base.py, derivations/geometry.py, derivations/mechanics.py, symfold/codegen.py)
+Derivation sha256: 2e1f48669b5867868f1c7ef71ddcc374cef81d0da56b586b1da4c001f4afa5d7 (over derivations/_base.py, derivations/geometry.py, derivations/mechanics.py, symfold/codegen.py)
 """
 # fmt: off
 import functools
@@ -30,14 +30,6 @@ SIGNATURES = {
     'crease_energy_density': {
         'inputs': (('normal_curvature', 1), ('generator_cot_beta', 1), ('bending_stiffness', 1), ('panel_width', 1)),
         'outputs': (('energy_density', 1),),
-    },
-    'crease_curvature_torsion': {
-        'inputs': (('geodesic_curvature', 1), ('normal_curvature', 1), ('normal_curvature_derivative', 1), ('generator_cot_beta', 1)),
-        'outputs': (('curvature', 1), ('torsion', 1)),
-    },
-    'generator_field_residual': {
-        'inputs': (('geodesic_curvature', 1), ('normal_curvature', 1), ('normal_curvature_derivative', 1), ('torsion', 1), ('generator_cot_beta', 1)),
-        'outputs': (('residual', 1),),
     },
     'crease_frenet_rhs': {
         'inputs': (('state', 12), ('curvature', 1), ('torsion', 1)),
@@ -151,53 +143,6 @@ def crease_energy_density() -> ca.Function:
         [energy_density],
         ["normal_curvature", "generator_cot_beta", "bending_stiffness", "panel_width"],
         ["energy_density"],
-    )
-
-
-# 19 CasADi SX operations
-@functools.lru_cache(maxsize=None)
-def crease_curvature_torsion() -> ca.Function:
-    """κ = sqrt(κg² + κn²) and the torsion τ = κg κn'/κ² − t κn tied to the generator field (eq:alpha, eq:beta)."""
-    geodesic_curvature = ca.SX.sym("geodesic_curvature")
-    normal_curvature = ca.SX.sym("normal_curvature")
-    normal_curvature_derivative = ca.SX.sym("normal_curvature_derivative")
-    generator_cot_beta = ca.SX.sym("generator_cot_beta")
-    w0 = geodesic_curvature**2
-    w1 = normal_curvature**2 + w0
-    curvature = ca.SX(ca.sqrt(w1))
-    torsion = ca.SX((-generator_cot_beta*normal_curvature**3 - generator_cot_beta*normal_curvature*w0 + geodesic_curvature*normal_curvature_derivative)/w1)
-    return ca.Function(
-        "crease_curvature_torsion",
-        [geodesic_curvature, normal_curvature, normal_curvature_derivative, generator_cot_beta],
-        [curvature, torsion],
-        ["geodesic_curvature", "normal_curvature", "normal_curvature_derivative",
-         "generator_cot_beta"],
-        ["curvature", "torsion"],
-    )
-
-
-# 24 CasADi SX operations
-@functools.lru_cache(maxsize=None)
-def generator_field_residual() -> ca.Function:
-    """t κn − (κg κn'/κ² − τ), zero on the left flank's generator field (eq:beta, regular form)."""
-    geodesic_curvature = ca.SX.sym("geodesic_curvature")
-    normal_curvature = ca.SX.sym("normal_curvature")
-    normal_curvature_derivative = ca.SX.sym("normal_curvature_derivative")
-    torsion = ca.SX.sym("torsion")
-    generator_cot_beta = ca.SX.sym("generator_cot_beta")
-    w0 = geodesic_curvature**2
-    w1 = normal_curvature**2
-    w2 = 1/(w0 + w1)
-    w3 = w0*w2
-    residual = ca.SX(generator_cot_beta*normal_curvature**3*w2 + generator_cot_beta*normal_curvature*w3 - geodesic_curvature*normal_curvature_derivative*w2 + torsion*(w1*w2 + w3))
-    return ca.Function(
-        "generator_field_residual",
-        [geodesic_curvature, normal_curvature, normal_curvature_derivative, torsion,
-         generator_cot_beta],
-        [residual],
-        ["geodesic_curvature", "normal_curvature", "normal_curvature_derivative", "torsion",
-         "generator_cot_beta"],
-        ["residual"],
     )
 
 
