@@ -1,50 +1,126 @@
-"""The buckling solver: closed form, reduced BVP, multiplier vs energy, convergence, bad input."""
+"""The buckling solver: honest error bounds across the documented options, closed forms, reduced BVP, bad input."""
 import json
 import math
 
 import casadi as ca
 import numpy as np
 import pytest
+from symfold.generated import mechanics as generated_mechanics
 
+from symfold.cli import main
 from symfold.errors import SolverError, SpecError
-from symfold.mechanics import buckling
+from symfold.mechanics import buckling, crease_nlp
 from symfold.mechanics.buckling_reference import solve_reduced_symmetric
+from symfold.mechanics.reference_curve import arc_curve
 
 
 def closed_form_circular(theta_deg):
-    th = math.radians(theta_deg)
-    return 2 * th / (math.pi * (2 * math.sin(th / 2) - th * math.cos(th / 2)))
+    """The derived closed form (generated from derivations/mechanics.py), any arc angle."""
+    return float(generated_mechanics.circular_load_coefficient()(math.radians(theta_deg)))
 
 
-@pytest.mark.parametrize("angle", [60.0, 180.0, 300.0])
-def test_circular_mode_matches_closed_form(angle):
-    r = buckling.critical_load("circular", angle, nodes=16)
-    err = max(r.solver.extra["discretisation_error_estimate"], r.solver.extra["shortening_bias_estimate"])
-    assert abs(r.load_coefficient - closed_form_circular(angle)) < 10 * err + 1e-8
-    assert np.ptp(r.normal_curvature) < 1e-8 * np.abs(r.normal_curvature).max()
+@pytest.fixture(scope="module")
+def references():
+    """Converged references for the sweep, computed here: degree 5, tol 1e-10, with their own bounds."""
+    cache = {}
+
+    def get(mode, angle):
+        if mode == "circular":
+            return closed_form_circular(angle), 0.0
+        if (mode, angle) not in cache:
+            r = buckling.critical_load(mode, angle, degree=5, tol=1e-10)
+            cache[mode, angle] = (r.load_coefficient, r.load_coefficient_error)
+        return cache[mode, angle]
+
+    return get
+
+
+def _check_run(capsys, references, mode, nodes, degree, angle):
+    argv = ["buckle", "--mode", mode, "--arc-angle", str(angle), "--degree", str(degree), "--json"]
+    if nodes is not None:
+        argv += ["--nodes", str(nodes)]
+    assert main(argv) == 0, capsys.readouterr()
+    data = json.loads(capsys.readouterr().out)
+    reference, reference_bound = references(mode, angle)
+    error = abs(data["load_coefficient"] - reference)
+    assert error <= data["load_coefficient_error"] + reference_bound, (mode, nodes, degree, angle, error, data)
+    return data
+
+
+# mode × mesh × degree × arc angle: exit 0 and |c − c_ref| ≤ the reported bound (the issue's measured failures:
+# degree 7-9, the 128/150-interval meshes, 3° and 5° arcs)
+FAST_SWEEP = [("overlaid", None, 3, 180.0), ("overlaid", 4, 3, 180.0), ("overlaid", 4, 2, 180.0),
+              ("overlaid", 4, 7, 180.0), ("symmetric", None, 8, 180.0), ("overlaid", None, 3, 3.0),
+              ("overlaid", None, 3, 5.0), ("symmetric", 4, 3, 3.0), ("circular", None, 3, 3.0),
+              ("circular", 8, 1, 180.0), ("symmetric", None, 3, 358.0)]
+
+
+@pytest.mark.parametrize("mode, nodes, degree, angle", FAST_SWEEP)
+def test_reported_bound_holds(capsys, references, mode, nodes, degree, angle):
+    _check_run(capsys, references, mode, nodes, degree, angle)
+
+
+SLOW_SWEEP = [("overlaid", 4, 9, 180.0), ("symmetric", 4, 8, 180.0), ("overlaid", 8, 7, 358.0),
+              ("overlaid", 13, 5, 90.0), ("symmetric", 13, 5, 3.0), ("overlaid", 16, 2, 270.0),
+              ("symmetric", 4, 1, 60.0), ("circular", 32, 5, 300.0), ("overlaid", 128, 3, 180.0)]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("mode, nodes, degree, angle", SLOW_SWEEP)
+def test_reported_bound_holds_sweep(capsys, references, mode, nodes, degree, angle):
+    _check_run(capsys, references, mode, nodes, degree, angle)
+
+
+def test_tight_tolerance_circular():
+    r = buckling.critical_load("circular", 180.0, tol=1e-9)
+    assert r.tolerance_met and r.load_coefficient_error <= 1e-9
+    assert abs(r.load_coefficient - 1.0) <= r.load_coefficient_error
+    # and the default tolerance picks a small mesh (c to 1e-6 needs 8 intervals of degree 3)
+    default = buckling.critical_load("circular", 180.0)
+    assert default.solver.extra["mesh_intervals"] <= 8 and default.load_coefficient_error <= 1e-6
+    assert abs(default.load_coefficient - 1.0) <= default.load_coefficient_error
+
+
+def test_error_budget_and_mesh_study_are_reported():
+    r = buckling.critical_load("overlaid", 180.0)
+    budget = r.error_budget
+    assert r.load_coefficient_error == pytest.approx(budget["discretisation"] + budget["shortening"]
+                                                     + budget["solver"], rel=1e-12)
+    assert r.tolerance == buckling.DEFAULT_TOLERANCE and r.tolerance_met
+    meshes = [m["intervals"] for m in r.mesh_study]
+    assert meshes == sorted(meshes) and meshes[-1] == r.solver.extra["mesh_intervals"] <= 8
+    assert budget["discretisation_estimate"]["observed_order"] > 5.0  # three meshes confirm order ~6
+    data = json.loads(r.to_json())
+    assert data["load_coefficient_error"] == r.load_coefficient_error
+
+
+def test_flat_arcs_tend_to_euler_columns():
+    # Θ → 0: the overlaid crease is a pinned strut of bending stiffness 2 D ω (P L²/(D ω) → 2π²), the
+    # symmetric one tends to the circular crease (24, the limit of the closed form)
+    overlaid = buckling.critical_load("overlaid", 0.5)
+    symmetric = buckling.critical_load("symmetric", 0.5)
+    assert overlaid.normalised_load == pytest.approx(2 * math.pi**2, rel=1e-4)
+    assert symmetric.normalised_load == pytest.approx(24.0, rel=1e-4)
+    assert closed_form_circular(0.5) * math.pi * math.radians(0.5) ** 2 == pytest.approx(24.0, rel=1e-4)
 
 
 @pytest.mark.parametrize("angle", [120.0, 180.0])
 def test_symmetric_mode_matches_reduced_bvp(angle):
-    r = buckling.critical_load("symmetric", angle, nodes=16)
+    r = buckling.critical_load("symmetric", angle, tol=1e-8)
     ref = solve_reduced_symmetric(angle, tol=1e-9)
-    # the collocation error estimate at 16 intervals is ~1e-8; solve_bvp tolerance 1e-9
-    assert r.load_coefficient == pytest.approx(ref.load_coefficient, abs=1e-6)
+    assert abs(r.load_coefficient - ref.load_coefficient) <= r.load_coefficient_error + 1e-8
     assert ref.energy_ratio_coefficient == pytest.approx(ref.load_coefficient, abs=1e-6)
     assert np.all(r.torsion == 0)
 
 
 def test_multiplier_equals_energy_derivative():
-    nlp, solver = buckling._cached_problem("overlaid", 180.0, 12, 3, "legendre")
-    d = 1e-3
-    a = buckling.solve_shortening(nlp, solver, d)
-    b = buckling.solve_shortening(nlp, solver, d * 1.01)
-    c = buckling.solve_shortening(nlp, solver, d * 0.99)
-    slope = (b.energy - c.energy) / (0.02 * d)  # dE/dδy by central difference
+    nlp = crease_nlp.build_problem("overlaid", arc_curve(180.0), 12)
+    d = 3e-4
+    a, b, c = (crease_nlp.solve_shortening(nlp, d * f) for f in (1.0, 1.01, 0.99))
+    slope = (b.energy - c.energy) / (0.02 * d)  # dẼ/dδ̃ by central difference
     assert a.multiplier == pytest.approx(slope, rel=1e-6)
-    # and E/δy, λ differ by O(δy) while 2E/δy − λ removes it
-    assert abs(a.multiplier - a.energy / d) < 1e-3 * a.multiplier
-    assert abs(buckling.load_estimate(a) - buckling.load_estimate(c)) < 1e-7
+    assert abs(a.multiplier - a.energy / d) < 1e-3 * a.multiplier  # E/δ and λ differ by O(δ)
+    assert a.multiplier_error < 1e-12 * a.multiplier  # one KKT Newton step hardly moves the load
 
 
 def test_modes_order_and_shapes_at_semicircle():
@@ -53,10 +129,9 @@ def test_modes_order_and_shapes_at_semicircle():
     ov = res["overlaid"]
     assert np.abs(ov.torsion).max() > 0.5 * np.abs(ov.normal_curvature).max()  # a twisted crease
     # symmetric under s -> L - s: κn even, τ odd
-    n = ov.s.size
     assert np.allclose(ov.normal_curvature, ov.normal_curvature[::-1], atol=1e-6 * np.abs(ov.normal_curvature).max())
     assert np.allclose(ov.torsion, -ov.torsion[::-1], atol=1e-6 * np.abs(ov.torsion).max())
-    assert n == 16 * 3
+    assert ov.s.size == 16 * 3
 
 
 def test_interface_for_continuation():
@@ -64,19 +139,20 @@ def test_interface_for_continuation():
     assert isinstance(nlp.w, ca.SX) and isinstance(nlp.shortening, ca.SX)
     assert nlp.g.shape[0] == nlp.lbg.size == nlp.ubg.size
     assert nlp.w.shape[0] == nlp.lbw.size == nlp.ubw.size
-    w0 = nlp.initial_guess(1e-3)
+    w0 = nlp.initial_guess(3e-4)
     decoded = nlp.decode(w0)
     for key in ("s", "normal_curvature", "torsion", "generator_cot_beta", "curvature", "crease_xyz"):
         assert key in decoded
-    g = ca.Function("g", [nlp.w, nlp.shortening], [nlp.g])(w0, 1e-3)
-    assert abs(float(g[nlp.shortening_constraint_index])) < 2e-5  # the guess nearly meets the shortening
+    g = np.asarray(ca.Function("g", [nlp.w, nlp.shortening], [nlp.g])(w0, 3e-4)).ravel()
+    assert abs(g[nlp.shortening_constraint_index]) < 3e-6  # the guess nearly meets the shortening
+    assert np.max(np.abs(g[:nlp.shortening_constraint_index])) < 1e-12  # and the collocation equations exactly
 
 
 def test_json_result():
     r = buckling.critical_load("symmetric", 150.0, nodes=8)
     data = json.loads(r.to_json())
-    for key in ("mode", "arc_angle_deg", "load_coefficient", "s", "normal_curvature", "torsion",
-                "generator_cot_beta", "solver"):
+    for key in ("mode", "arc_angle_deg", "load_coefficient", "load_coefficient_error", "load", "error_budget",
+                "mesh_study", "curve", "s", "normal_curvature", "torsion", "generator_cot_beta", "solver"):
         assert key in data
     for key in ("status", "iterations", "wall_time_s", "nodes", "discretisation_error_estimate"):
         assert key in data["solver"]
@@ -87,7 +163,9 @@ def test_json_result():
     ({"arc_angle_deg": -10.0}, "arc_angle"), ({"arc_angle_deg": "wide"}, "arc_angle"),
     ({"arc_angle_deg": float("nan")}, "arc_angle"),
     ({"nodes": 1}, "nodes"), ({"nodes": 2.5}, "nodes"), ({"nodes": True}, "nodes"), ({"nodes": -4}, "nodes"),
-    ({"degree": 0}, "degree"), ({"scheme": "euler"}, "scheme"), ({"shortening": -1e-3}, "shortening"),
+    ({"nodes": 2001}, "nodes"), ({"degree": 0}, "degree"), ({"degree": 10}, "degree"),
+    ({"scheme": "euler"}, "scheme"), ({"scheme": "radau"}, "scheme"), ({"shortening": -1e-3}, "shortening"),
+    ({"tol": 0.0}, "tol"), ({"tol": 1e-14}, "tol"), ({"tol": "tight"}, "tol"),
 ])
 def test_bad_input_names_the_field(kwargs, field):
     with pytest.raises(SpecError) as info:
@@ -104,22 +182,37 @@ def test_bad_mode():
 def test_ipopt_failure_raises_solver_error():
     nlp = buckling.build_crease_nlp("overlaid", 180.0, nodes=8)
     solver = ca.nlpsol("s", "ipopt", {"x": nlp.w, "p": nlp.shortening, "f": nlp.energy, "g": nlp.g},
-                       {"expand": True, **buckling.IPOPT_OPTIONS, "ipopt.max_iter": 1})
+                       {"expand": True, **crease_nlp.IPOPT_OPTIONS, "ipopt.max_iter": 1})
+
+    class OneParameter:  # the substituted NLP has the shortening as its only parameter
+        def __call__(self, **kwargs):
+            kwargs["p"] = kwargs["p"][:1]
+            return solver(**kwargs)
+
+        def stats(self):
+            return solver.stats()
+
+        def name(self):
+            return "one_iteration"
+
+        def get_function(self, name):
+            return solver.get_function(name)
+
     with pytest.raises(SolverError) as info:
-        buckling.solve_shortening(nlp, solver, 1e-3)
+        crease_nlp.solve_shortening(nlp, 3e-4, solver=OneParameter(), retry=False)
     assert info.value.status == "Maximum_Iterations_Exceeded"
     assert info.value.hint
 
 
-def test_spurious_radau_mode_is_rejected():
+def test_spurious_radau_mode_is_detected():
+    # the overlaid mode on Radau points finds a zero-energy state: the mode-shape check refuses it
+    # (critical_load refuses the combination up front, test_bad_input_names_the_field)
     with pytest.raises(SolverError) as info:
-        buckling.critical_load("overlaid", 180.0, nodes=8, scheme="radau", estimate_error=False)
+        buckling._load_at_shortenings("overlaid", arc_curve(180.0), 8, 3, "radau", 6e-4, 0.03, 1e-6)
     assert info.value.status == "invalid_mode_shape"
 
 
 def test_cli(tmp_path, capsys):
-    from symfold.cli import main
-
     png = tmp_path / "shapes.png"
     assert main(["buckle", "--mode", "symmetric", "--nodes", "8", "--plot", str(png), "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
@@ -129,13 +222,17 @@ def test_cli(tmp_path, capsys):
     assert main(["buckle", "--nodes", "0", "--json"]) == 2
     err = json.loads(capsys.readouterr().out)
     assert err["field"] == "--nodes"
+    assert main(["buckle", "--tol", "-1", "--json"]) == 2
+    assert json.loads(capsys.readouterr().out)["field"] == "--tol"
+    assert main(["buckle", "--mode", "circular"]) == 0
+    text = capsys.readouterr().out
+    assert "c = 1" in text and "±" in text and "bound = discretisation" in text
 
 
-def _study(mode, degree, scheme, meshes, shortening=1e-3):
-    values = []
-    for n in meshes:
-        nlp, solver = buckling._cached_problem(mode, 180.0, n, degree, scheme)
-        values.append(buckling.load_estimate(buckling.solve_shortening(nlp, solver, shortening)) / math.pi)
+def _study(mode, degree, meshes, shortening=3e-4):
+    curve = arc_curve(180.0)
+    values = [buckling._load_at_mesh(mode, curve, n, degree, "legendre", shortening, 1 / math.pi**3, 1e-9).coefficient
+              for n in meshes]
     diffs = np.abs(np.diff(values))
     return np.array(values), np.log2(diffs[:-1] / diffs[1:])
 
@@ -143,31 +240,27 @@ def _study(mode, degree, scheme, meshes, shortening=1e-3):
 @pytest.mark.slow
 @pytest.mark.parametrize("mode", buckling.MODES)
 def test_mesh_convergence_order_legendre3(mode):
-    # Gauss–Legendre of degree 3 has order 2d = 6; the same shortening on every mesh, so the O(δy²)
-    # bias cancels in the differences
-    values, orders = _study(mode, 3, "legendre", [4, 8, 16, 32])
+    # Gauss–Legendre of degree 3 has order 2d = 6; the same shortening on every mesh
+    values, orders = _study(mode, 3, [4, 8, 16, 32])
     if mode == "overlaid":
-        # observed 7.0 then 6.6 (6.8, 6.6 from 5 intervals): not yet cleanly asymptotic where κn → 0 at
-        # the pinned ends and t is weakly determined; asserted within [5.5, 7.5]
+        # observed 7.0 then 6.6: not yet cleanly asymptotic where κn → 0 at the pinned ends and t is weakly
+        # determined; asserted within [5.5, 7.5]
         assert np.all((orders > 5.5) & (orders < 7.5)), orders
     else:
         assert np.all(np.abs(orders - 6.0) < 0.3), orders
-    paper = {"overlaid": 0.809, "symmetric": 0.974, "circular": 1.0}[mode]
-    error_bar = abs(values[-1] - values[-2])
-    print(mode, values[-1], error_bar, paper)
 
 
 @pytest.mark.slow
 def test_mesh_convergence_order_legendre2_symmetric():
-    values, orders = _study("symmetric", 2, "legendre", [8, 16, 32, 64])
+    values, orders = _study("symmetric", 2, [8, 16, 32, 64])
     assert np.all(np.abs(orders - 4.0) < 0.3), orders
 
 
 @pytest.mark.slow
 def test_overlaid_differs_from_the_paper():
-    values, _ = _study("overlaid", 3, "legendre", [16, 32])
-    error_bar = abs(values[1] - values[0]) + 1e-7  # + shortening bias bound
-    assert abs(values[1] - 0.809) > 100 * error_bar  # 0.80596, not 0.809 (ERRATA.md)
+    r = buckling.critical_load("overlaid", 180.0, tol=1e-9)
+    assert r.tolerance_met
+    assert abs(r.load_coefficient - 0.809) > 1e5 * r.load_coefficient_error  # 0.8059592, not 0.809 (ERRATA.md)
 
 
 @pytest.mark.slow
@@ -201,16 +294,6 @@ def test_linearised_second_variation_overlaid():
     from symfold.mechanics.buckling_reference import linearised_overlaid
 
     lin = linearised_overlaid(180.0, grids=(101, 201), generator_terms=2)
-    nlp = buckling.critical_load("overlaid", 180.0, nodes=32)
+    nlp = buckling.critical_load("overlaid", 180.0, tol=1e-8)
     assert lin.load_coefficient == pytest.approx(nlp.load_coefficient, abs=2e-6)
     assert lin.load_coefficient < 0.809 - 2e-3
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("mode, angle, fine", [("symmetric", 120.0, 160), ("overlaid", 180.0, 200)])
-def test_fine_meshes_converge_to_the_coarse_value(mode, angle, fine):
-    """Fine meshes once failed in the KKT factorisation (or stopped at a wrong point); they must agree
-    with the 40-interval value to well within its discretisation error (order 6: < 1e-8 at 40)."""
-    coarse = buckling.critical_load(mode, angle, nodes=40, estimate_error=False).load_coefficient
-    refined = buckling.critical_load(mode, angle, nodes=fine, estimate_error=False).load_coefficient
-    assert refined == pytest.approx(coarse, abs=1e-6)

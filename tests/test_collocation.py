@@ -63,3 +63,29 @@ def test_graded_mesh_keeps_the_order_and_clusters_points_at_the_ends():
         _ = mesh.h
     with pytest.raises(ValueError, match="grading"):
         Mesh(8, 3, grading=1.0)
+
+
+@pytest.mark.parametrize("scheme", ["legendre", "radau"])
+@pytest.mark.parametrize("degree", range(1, 10))
+def test_coefficients_are_exact_to_round_off(scheme, degree):
+    # C differentiates, D extrapolates and B integrates polynomials of the degree exactly, to ~1e-14 (products of
+    # numpy.poly1d factors were off by 3e-10 at degree 9, which let the buckling NLP shorten the crease for free)
+    tau, C, D, B = coefficients(degree, scheme)
+    for power in range(degree + 1):
+        values = tau**power
+        assert np.max(np.abs(C.T @ values - power * tau ** max(power - 1, 0) * (power > 0))) < 2e-13
+        assert abs(D @ values - 1.0) < 1e-14
+        assert abs(B @ values - 1.0 / (power + 1)) < 1e-14
+    assert np.max(np.abs(C.sum(axis=0))) < 1e-13  # the derivative of a constant
+
+
+def test_solve_linear_satisfies_the_collocation_equations():
+    mesh = Mesh(6, 3, length=2.0)
+    points = mesh.collocation_stations.ravel()
+    matrices = np.stack([np.array([[0.0, 1.0], [-1.0 - 0.3 * s, 0.0]]) for s in points])
+    forcing = np.vstack([np.zeros_like(points), np.cos(points)])
+    x_nodes, x_colloc = mesh.solve_linear(matrices, [0.5, -0.2], forcing)
+    rhs = np.einsum("kab,bk->ak", matrices, x_colloc) + forcing
+    residual = mesh.defects(ca.DM(x_nodes), ca.DM(x_colloc), ca.DM(rhs))
+    assert np.max(np.abs(np.asarray(residual))) < 1e-13
+    assert np.allclose(x_nodes[:, 0], [0.5, -0.2])

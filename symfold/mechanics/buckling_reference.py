@@ -21,6 +21,7 @@ from scipy.integrate import cumulative_trapezoid, solve_bvp
 
 from symfold import validate
 from symfold.errors import SolverError
+from symfold.generated import degenerate_crease as generated_kinematics
 from symfold.generated import mechanics as generated_mechanics
 from symfold.results import Result, SolverInfo
 
@@ -108,7 +109,7 @@ def trial_shape_load(shape, generator, arc_angle_deg=180.0, amplitudes=(0.02, 0.
     angle = float(arc_angle_deg)
     theta = math.radians(angle)
     gen = generated_mechanics
-    ct = gen.crease_curvature_torsion()
+    ct = generated_kinematics.crease_curvature_torsion()
     density = gen.crease_energy_density()
     chord = 2.0 * math.sin(theta / 2.0)
     start = time.perf_counter()
@@ -124,7 +125,7 @@ def trial_shape_load(shape, generator, arc_angle_deg=180.0, amplitudes=(0.02, 0.
             t = q / (kappa**2 * kn)
         else:
             t = np.asarray(generator(stations), dtype=float)
-            kappa, tau = (np.asarray(x).ravel() for x in ct(1.0, ca.DM(kn).T, ca.DM(q).T, ca.DM(t).T))
+            kappa, _, tau = (np.asarray(x).ravel() for x in ct(1.0, 0.0, ca.DM(kn).T, ca.DM(q).T, ca.DM(t).T))
         curve = integrate_frenet(stations, kappa, tau, rtol=1e-11, atol=1e-14)
         shortening = chord - float(np.linalg.norm(curve.position[-1]))
         values = np.asarray(density(ca.DM(kn).T, ca.DM(t).T, 1.0, 1.0)).ravel()

@@ -1,4 +1,4 @@
-"""``symfold buckle``: the Euler buckling load of the degenerate curved-crease origami (Section 3.2)."""
+"""``symfold buckle``: the Euler buckling load of a degenerate curved-crease origami (Section 3.2)."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -7,19 +7,30 @@ from symfold.cli.options import check_png
 
 NAME = "buckle"
 ORDER = 30
-HELP = "critical Euler buckling load c (P = c pi D omega kg^2) of the two-arc origami, by collocation + IPOPT"
+HELP = "critical Euler buckling load of the degenerate origami (two arcs, or any curve), to a tolerance"
 DESCRIPTION = """\
-Critical load of the degenerate curved-crease origami made of two mirror-image arcs (geodesic
-curvature kg, arc angle --arc-angle, default the paper's semicircle) compressed between its pinned
-ends. The crease's Sadowsky energy is minimised at a prescribed small end shortening dy subject to the
-Frenet-Serret kinematics (direct collocation, IPOPT with exact Hessian); the load is lim dE/ddy.
+Critical load of the degenerate curved-crease origami: two mirror-image strips stitched along a curve
+and compressed between the pinned ends of the crease. By default the strips are the paper's two arcs
+(geodesic curvature kg, arc angle --arc-angle, the semicircle); --curve CURVE.toml takes any planar
+curve of one-signed curvature ([curve] type = "arc", "sampled" points inline or from CSV, or
+"curvature" = kg(s) and length; docs/buckling.md). The crease's Sadowsky energy is minimised at a
+prescribed small end shortening dy subject to the Frenet-Serret kinematics (direct collocation,
+IPOPT with exact Hessian); the load is lim dE/ddy.
 
 Modes: overlaid (torsion free, the crease may leave its plane), symmetric (planar crease, torsion 0),
-circular (normal curvature constant; closed form 2 theta / (pi (2 sin(theta/2) - theta cos(theta/2)))).
+circular (normal curvature constant, arcs only; closed form
+2 theta / (pi (2 sin(theta/2) - theta cos(theta/2)))).
 
-Prints the load coefficient c with its estimated discretisation error; --json adds the crease at
-buckling (s, normal_curvature, torsion, generator_cot_beta) and the solver report. --plot writes a
-PNG of the crease shape (normal curvature and torsion along the crease).
+Accuracy: the mesh is refined (doubling from 4 intervals) until the error bound on c is below --tol
+(default 1e-6; absolute for |c| <= 1, relative above). The printed +- is that bound: discretisation
+(grid convergence index of the last meshes), the dy -> 0 extrapolation and the solver's stopping
+error. --nodes N fixes the mesh instead (the bound then uses N/2 and N/4). If round-off stops the
+refinement above --tol, the output says so and gives the floor reached.
+
+Prints c = P/(pi D omega kg^2) (for a general curve kg is its mean geodesic curvature, total turning /
+length) and P/(D omega) in the curve's length unit; --json adds the error budget, the mesh study,
+the crease at buckling (s, normal_curvature, torsion, generator_cot_beta) and the solver report.
+--plot writes a PNG of the crease shape (normal curvature and torsion along the crease).
 """
 
 
@@ -27,11 +38,16 @@ def add_arguments(parser):
     parser.add_argument("--mode", default="overlaid", choices=("overlaid", "symmetric", "circular"),
                         help="the buckling mode (default overlaid)")
     parser.add_argument("--arc-angle", type=float, default=180.0,
-                        help="arc angle of the reference arcs, degrees, in (0, 360) (default 180)")
-    parser.add_argument("--nodes", type=int, default=None, help="number of collocation mesh intervals (default 40)")
-    parser.add_argument("--degree", type=int, default=3, help="collocation degree (default 3)")
+                        help="arc angle of the reference arcs, degrees, 3 to 358 tested (default 180)")
+    parser.add_argument("--curve", type=Path, default=None,
+                        help="CURVE.toml: any reference curve instead of the two arcs (docs/buckling.md)")
+    parser.add_argument("--tol", type=float, default=None,
+                        help="tolerance on c for the adaptive mesh (default 1e-6)")
+    parser.add_argument("--nodes", type=int, default=None,
+                        help="fix the number of collocation mesh intervals, 4 to 2000 (default: adaptive)")
+    parser.add_argument("--degree", type=int, default=3, help="collocation degree, 1 to 9 (default 3)")
     parser.add_argument("--scheme", default="legendre", choices=("legendre", "radau"),
-                        help="collocation points (default legendre)")
+                        help="collocation points (default legendre; radau fails for the overlaid mode)")
     parser.add_argument("--plot", type=Path, default=None, help="write the crease shape at buckling to this PNG")
 
 
@@ -40,19 +56,38 @@ def run(args) -> int:
     from symfold.mechanics.plots import plot_shapes
 
     check_png(args.plot, "--plot")
-    nodes = buckling.DEFAULT_NODES if args.nodes is None else args.nodes
-    result = buckling.critical_load(args.mode, args.arc_angle, nodes=nodes, degree=args.degree, scheme=args.scheme)
+    result = buckling.critical_load(args.mode, args.arc_angle, nodes=args.nodes, degree=args.degree,
+                                    scheme=args.scheme, tol=args.tol, curve=args.curve)
     if args.plot is not None:
         plot_shapes([result], args.plot)
     if args.json:
         print(result.to_json())
-    else:
-        err = result.solver.extra.get("discretisation_error_estimate")
-        err_text = f" ± {err:.1e} (discretisation)" if err is not None else ""
-        print(f"{result.mode} mode, arc angle {result.arc_angle_deg:g}°: P = c π D ω κg² with c = "
-              f"{result.load_coefficient:.6f}{err_text}")
-        print(f"  IPOPT {result.solver.status}, {result.solver.iterations} iterations, "
-              f"{result.solver.wall_time_s:.2f} s, {nodes} intervals of degree {args.degree} ({args.scheme})")
-        if args.plot is not None:
-            print(f"  crease shape written to {args.plot}")
+        return 0
+    curve = result.curve
+    unit = curve["length_unit"]
+    where = (f"arc angle {result.arc_angle_deg:g}°" if args.curve is None else
+             f"curve {curve['title'] or args.curve} ({curve['kind']}, length {curve['length']:.6g} {unit}, "
+             f"turning {curve['turning_angle_deg']:.4g}°)")
+    bar = result.load_coefficient_error
+    bar_text = f" ± {bar:.1e}" if bar is not None else " (error not estimated)"
+    print(f"{result.mode} mode, {where}: P = c π D ω κg² with c = {result.load_coefficient:.9g}{bar_text}")
+    if not curve["is_arc"]:
+        print(f"  (κg is the mean geodesic curvature {curve['mean_geodesic_curvature']:.6g} per {unit})")
+    if unit != "1/κg":
+        load_bar = f" ± {result.load_error:.2e}" if result.load_error is not None else ""
+        print(f"  P/(D ω) = {result.load:.9g}{load_bar} per {unit}², P L²/(D ω) = {result.normalised_load:.9g}")
+    budget = result.error_budget
+    if bar is not None:
+        print(f"  bound = discretisation {budget['discretisation']:.1e} + shortening {budget['shortening']:.1e} "
+              f"+ solver {budget['solver']:.1e}")
+    if result.tolerance_met is False:
+        floor = budget.get("round_off_floor")
+        reason = (f"round-off sets a floor of about {floor:.1e}" if floor is not None else
+                  "the finest mesh allowed was reached" if args.nodes is None else "the mesh is fixed by --nodes")
+        print(f"  NOTE: the bound is above the requested tolerance {result.tolerance:g}: {reason}")
+    meshes = result.solver.extra["meshes"]
+    print(f"  IPOPT {result.solver.status}, {result.solver.iterations} iterations, {result.solver.wall_time_s:.2f} s; "
+          f"meshes {', '.join(map(str, meshes))} intervals of degree {args.degree} ({args.scheme})")
+    if args.plot is not None:
+        print(f"  crease shape written to {args.plot}")
     return 0

@@ -1,0 +1,473 @@
+"""The finite-shortening energy-minimisation NLP of the degenerate crease (Section 3), by direct collocation.
+
+The crease of a degenerate origami on a reference curve of geodesic curvature κg(s) (two circular
+arcs in the paper; any curve here, :mod:`symfold.mechanics.reference_curve`) is a space curve with
+curvature κ = sqrt(κg² + κn²). Its Sadowsky energy E = ∫ D ω (1 + t²)² κn² ds (both flanks, t = cot β
+the generator field) is minimised over the crease shape subject to
+
+* the Frenet–Serret kinematics of position and frame (eq:frenet), the torsion tied to the normal
+  curvature and the generator field, τ = (κg κn' − κn κg')/κ² − t κn (derivations/degenerate_crease.py);
+* pinned ends free to rotate: r(0) = 0 with the reference frame at s = 0 (this removes the rigid
+  motions) and the end-to-end distance |r(L)| = c0 − δy, c0 the chord of the flat curve;
+* the mode: ``overlaid`` (torsion free), ``symmetric`` (τ ≡ 0, planar crease), ``circular``
+  (κn constant, τ = t = 0; arcs only).
+
+Regular unknowns: κn is a state (κn' = q a control) and t a control, so the energy density is a
+polynomial and nothing is 0/0 at the flat state κn = 0. The NLP is dimensionless — arclength σ = s/L,
+lengths in units of L, κ̃ = L κ, δ̃ = δy/L, Ẽ = E L/(D ω) — so that arcs from 3° to 358° and curves in
+any unit are equally well scaled. κ̃g(σ) and κ̃g'(σ) at the collocation points and the chord are
+parameters: one IPOPT solver per mode and mesh serves every curve and shortening.
+
+The chord c0 in the shortening constraint is the one of the *discrete* flat state (the collocation
+solution with κn = 0, :func:`flat_state`): the flat crease is then exactly feasible at δy = 0, and
+the discretisation error of the flat curve's chord (which an exact c0 would divide by δy) stays out
+of the load.
+"""
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from symfold import validate
+from symfold.errors import SolverError, SpecError
+from symfold.generated import degenerate_crease as generated_kinematics
+from symfold.generated import mechanics as generated_mechanics
+from symfold.mechanics.collocation import SCHEMES, Mesh
+
+MODES = ("overlaid", "symmetric", "circular")
+#: The crease's position and Frenet frame, entry by entry as generated/mechanics.py names them
+#: (crease_frenet_rhs), then the signed normal curvature κn: the NLP's state at each station.
+FRENET_STATE = generated_mechanics.ELEMENTS["state"]
+STATE = FRENET_STATE + ("normal_curvature",)
+STATE_SIZE = len(STATE)
+FRENET = slice(0, len(FRENET_STATE))
+POSITION = slice(STATE.index("position_x"), STATE.index("position_z") + 1)
+FRAME = slice(STATE.index("tangent_x"), STATE.index("binormal_z") + 1)
+NORMAL_CURVATURE = STATE.index("normal_curvature")
+#: r(0) = 0 with the reference frame (t, n, b) = (e1, e2, e3) at s = 0: removes the rigid motions.
+START = np.array([1.0 if name in ("tangent_x", "normal_y", "binormal_z") else 0.0 for name in FRENET_STATE])
+CONTROLS = {"overlaid": ("normal_curvature_derivative", "generator_cot_beta"),
+            "symmetric": ("normal_curvature_derivative", "generator_cot_beta"),
+            "circular": ()}
+MAX_NODES = 2000
+
+
+def validate_mesh(nodes, degree, scheme):
+    validate.integer(nodes, "nodes", low=4, high=MAX_NODES, what="an integer number of mesh intervals")
+    validate.integer(degree, "degree", low=1, high=9, what="an integer collocation degree")
+    validate.choice(scheme, "scheme", SCHEMES)
+
+
+# ---------------------------------------------------------------------- the transcription
+@functools.lru_cache(maxsize=64)
+def _transcription(mode, nodes, degree, scheme):
+    """Collocation on σ ∈ [0, 1]; parameters p = (δ̃, chord c̃0, κ̃g at the N·d points, κ̃g' there)."""
+    unit = Mesh(intervals=int(nodes), degree=int(degree), scheme=scheme, length=1.0)
+    N, d = unit.intervals, unit.degree
+    points = N * d
+    controls = CONTROLS[mode]
+    nu = len(controls)
+    X_nodes = ca.SX.sym("x_nodes", STATE_SIZE, N + 1)
+    X_colloc = ca.SX.sym("x_colloc", STATE_SIZE, points)
+    U = ca.SX.sym("u", nu, points) if nu else ca.SX(0, points)
+    shortening = ca.SX.sym("shortening")
+    chord = ca.SX.sym("chord")
+    KG = ca.SX.sym("geodesic_curvature", 1, points)
+    KGP = ca.SX.sym("geodesic_curvature_derivative", 1, points)
+
+    x = ca.SX.sym("x", STATE_SIZE)
+    u = ca.SX.sym("u", nu) if nu else ca.SX(0, 1)
+    kg, kgp, scale = ca.SX.sym("kg"), ca.SX.sym("kgp"), ca.SX.sym("scale")
+    kn = x[NORMAL_CURVATURE]
+    kinematics = generated_kinematics.crease_curvature_torsion()
+    generator_scale = _generator_scale(mode, unit)
+    if mode == "overlaid":
+        q, t = u[0], u[1] / scale
+        kappa, _, tau = kinematics(kg, kgp, kn, q, t)
+        path = ca.SX(0, 1)
+    elif mode == "symmetric":
+        q, t = u[0], u[1] / scale
+        kappa = kinematics(kg, kgp, kn, q, t)[0]
+        tau = ca.SX(0)
+        path = generated_kinematics.generator_field_residual()(kg, kgp, kn, q, 0.0, t)
+    else:
+        q, t = ca.SX(0), ca.SX(0)
+        kappa = kinematics(kg, 0.0, kn, 0.0, 0.0)[0]
+        tau = ca.SX(0)
+        path = ca.SX(0, 1)
+    rhs = ca.vertcat(generated_mechanics.crease_frenet_rhs()(x[FRENET], kappa, tau), q)
+    density = generated_mechanics.crease_energy_density()(kn, t, 1.0, 1.0)
+    point = ca.Function("crease_point", [x, u, kg, kgp, scale], [rhs, density, path])
+    F, densities, path_values = point.map(points)(X_colloc, U, KG, KGP, ca.DM(generator_scale).T)
+
+    g_parts = [unit.defects(X_nodes, X_colloc, F)]
+    if path_values.numel():
+        g_parts.append(ca.vec(path_values))
+    end = X_nodes[POSITION, N]
+    g_parts.append(ca.sqrt(ca.sumsqr(end)) - (chord - shortening))
+    g = ca.vertcat(*g_parts)
+    w = ca.vertcat(ca.vec(X_nodes), ca.vec(X_colloc), ca.vec(U))
+    nw = w.shape[0]
+    lbw, ubw = -np.inf * np.ones(nw), np.inf * np.ones(nw)
+    lbw[FRENET] = ubw[FRENET] = START  # the first mesh point's position and frame (w starts with X_nodes[:, 0])
+    return {"w": w, "shortening": shortening, "p": ca.vertcat(shortening, chord, KG.T, KGP.T),
+            "curve_parameters": ca.vertcat(chord, KG.T, KGP.T), "energy": unit.integral(densities), "g": g,
+            "lbw": lbw, "ubw": ubw, "controls": controls, "unit": unit, "generator_scale": generator_scale}
+
+
+def _generator_scale(mode, unit: Mesh) -> np.ndarray:
+    """The NLP's generator control is t·ŝ(σ): ŝ = sin(πσ) for the overlaid mode, whose κn vanishes at the pinned
+    ends. There t acts only through t κn (torsion) and (1 + t²)² κn² (energy), so without the scale its KKT
+    entries fall like κn² towards the ends and fine meshes (≥ 400 intervals) become too ill-conditioned for
+    IPOPT's inertia test. A fixed diagonal change of variable: the problem and its solution are unchanged."""
+    sigma = unit.collocation_stations.ravel()
+    return np.sin(np.pi * sigma) if mode == "overlaid" else np.ones_like(sigma)
+
+
+@functools.lru_cache(maxsize=16)
+def _frenet_matrix():
+    """A(κ, τ) of the linear Frenet–Serret system x' = A x (the Jacobian of the generated right-hand side)."""
+    state = ca.SX.sym("state", len(FRENET_STATE))
+    kappa, tau = ca.SX.sym("kappa"), ca.SX.sym("tau")
+    rhs = generated_mechanics.crease_frenet_rhs()(state, kappa, tau)
+    return ca.Function("frenet_matrix", [kappa, tau], [ca.densify(ca.jacobian(rhs, state))])
+
+
+def flat_state(unit: Mesh, kappa, tau=None):
+    """The collocation solution of the Frenet–Serret equations with curvature ``kappa`` and torsion ``tau``
+    at the collocation points (numpy; the frame at σ = 0 is the reference one): (x_nodes, x_colloc) (12 rows)."""
+    kappa = np.asarray(kappa, dtype=float).ravel()
+    tau = np.zeros_like(kappa) if tau is None else np.asarray(tau, dtype=float).ravel()
+    matrices = np.asarray(_frenet_matrix().map(kappa.size)(kappa[None, :], tau[None, :]))
+    n = len(FRENET_STATE)
+    matrices = matrices.reshape(n, kappa.size, n).transpose(1, 0, 2)  # CasADi stacks the mapped outputs sideways
+    return unit.solve_linear(matrices, START)
+
+
+# ---------------------------------------------------------------------- the problem of one curve
+@dataclass(frozen=True)
+class CreaseNLP:
+    """The dimensionless finite-shortening NLP of one mode on one reference curve and mesh.
+
+    ``w``, ``shortening`` (δ̃ = δy/L), ``energy`` (Ẽ = E L/(D ω)) and ``g`` are CasADi SX with the curve's
+    data substituted; ``parameters`` are the curve data (chord, κ̃g, κ̃g') for the parametric solver.
+    Physical values: s = L σ, δy = L δ̃, E = D ω Ẽ/L, P/(D ω) = (dẼ/dδ̃)/L².
+    """
+
+    mode: str
+    curve: object  # ReferenceCurve
+    mesh: Mesh  # physical mesh on [0, L]
+    unit: Mesh  # the same mesh on [0, 1]
+    w: ca.SX
+    shortening: ca.SX
+    energy: ca.SX
+    g: ca.SX
+    lbg: np.ndarray
+    ubg: np.ndarray
+    lbw: np.ndarray
+    ubw: np.ndarray
+    shortening_constraint_index: int
+    parameters: np.ndarray
+    geodesic_curvature: np.ndarray  # κ̃g at the collocation points
+    geodesic_curvature_derivative: np.ndarray
+    flat_chord: float  # c̃0 of the discrete flat state
+    generator_scale: np.ndarray = field(repr=False, default=None)  # the generator control is t·ŝ
+    controls: tuple = ()
+
+    @property
+    def length(self) -> float:
+        return float(self.curve.length)
+
+    # ------------------------------------------------------------------ unpacking
+    def _split(self, w):
+        w = np.asarray(w, dtype=float).ravel()
+        N, d, nu = self.unit.intervals, self.unit.degree, len(self.controls)
+        a = STATE_SIZE * (N + 1)
+        b = a + STATE_SIZE * N * d
+        return (w[:a].reshape(N + 1, STATE_SIZE).T, w[a:b].reshape(N * d, STATE_SIZE).T,
+                w[b:].reshape(N * d, nu).T if nu else np.zeros((0, N * d)))
+
+    def _pack(self, x_nodes, x_colloc, u):
+        parts = [np.asarray(x_nodes).T.ravel(), np.asarray(x_colloc).T.ravel()]
+        if len(self.controls):
+            parts.append(np.asarray(u).T.ravel())
+        return np.concatenate(parts)
+
+    def fields(self, kn, q, t):
+        """(κ̃, κ̃', τ̃) at the collocation points from κ̃n, κ̃n', t (dimensionless, generated kinematics)."""
+        kinematics = generated_kinematics.crease_curvature_torsion()
+        kgp = self.geodesic_curvature_derivative if self.mode != "circular" else np.zeros_like(kn)
+        kappa, kappa_prime, tau = (np.asarray(v).ravel() for v in kinematics(
+            ca.DM(self.geodesic_curvature).T, ca.DM(kgp).T, ca.DM(kn).T, ca.DM(q).T, ca.DM(t).T))
+        if self.mode != "overlaid":
+            tau = np.zeros_like(tau)
+        return kappa, kappa_prime, tau
+
+    def decode(self, w) -> dict:
+        """Crease fields at the collocation stations, in the curve's length unit, from ``w``."""
+        x_nodes, x_colloc, u = self._split(w)
+        L = self.length
+        kn = x_colloc[NORMAL_CURVATURE]
+        q = u[0] if self.controls else np.zeros_like(kn)
+        t = u[1] / self.generator_scale if self.controls else np.zeros_like(kn)
+        kappa, kappa_prime, tau = self.fields(kn, q, t)
+        return {"s": L * self.unit.collocation_stations.ravel(), "normal_curvature": kn / L,
+                "normal_curvature_derivative": q / L**2, "torsion": tau / L, "generator_cot_beta": t,
+                "curvature": kappa / L, "curvature_derivative": kappa_prime / L**2,
+                "geodesic_curvature": self.geodesic_curvature / L, "crease_xyz": L * x_colloc[POSITION].T,
+                "s_nodes": L * self.unit.nodes, "crease_xyz_nodes": L * x_nodes[POSITION].T,
+                "normal_curvature_nodes": x_nodes[NORMAL_CURVATURE] / L,
+                "frame_nodes": x_nodes[FRAME].T.reshape(-1, 3, 3).copy()}
+
+    def end_shortening(self, w) -> float:
+        """δ̃ achieved by ``w``: flat chord − |r̃(1)|."""
+        x_nodes, _, _ = self._split(w)
+        return self.flat_chord - float(np.linalg.norm(x_nodes[POSITION, -1]))
+
+    # ------------------------------------------------------------------ initial guess
+    def initial_guess(self, shortening: float, scale: float = 1.0) -> np.ndarray:
+        """A buckled crease of this mode, exactly on the collocation equations, shortened by about δ̃
+        (``scale`` < 1: the same shape with a smaller amplitude, a second starting point)."""
+        shortening = float(shortening)
+        if not (math.isfinite(shortening) and 0.0 < shortening < self.flat_chord):
+            raise SpecError("shortening", f"must lie between 0 and the chord, got {shortening!r} (units of L)")
+        amplitude = math.sqrt(shortening) * (2.0 if self.mode == "circular" else 1.0)
+        w, achieved = self._guess(amplitude)
+        for _ in range(3):
+            if not achieved > 0 or abs(shortening / achieved - 1.0) < 1e-2:
+                break
+            amplitude *= math.sqrt(shortening / achieved)
+            w, achieved = self._guess(amplitude)
+        return w if scale == 1.0 else self._guess(scale * amplitude)[0]
+
+    def rescaled(self, w, factor: float) -> np.ndarray:
+        """The crease of ``w`` with κn, κn' scaled by ``factor`` (t kept), its frame re-integrated: the guess at
+        a shortening about factor² times that of ``w``, exactly on the collocation equations."""
+        x_nodes, x_colloc, u = self._split(w)
+        kn0 = x_nodes[NORMAL_CURVATURE, 0] * factor
+        q = u[0] * factor if self.controls else np.zeros(x_colloc.shape[1])
+        t = u[1] / self.generator_scale if self.controls else np.zeros_like(q)
+        if not self.controls:  # circular: κn constant
+            kn_nodes, kn_colloc = x_nodes[NORMAL_CURVATURE:] * factor, x_colloc[NORMAL_CURVATURE:] * factor
+        else:
+            kn_nodes, kn_colloc = self.unit.solve_linear(np.zeros((q.size, 1, 1)), [kn0], q[None, :])
+        if self.mode == "symmetric":  # keep the planarity condition
+            kn = kn_colloc[0]
+            t = (self.geodesic_curvature * q - kn * self.geodesic_curvature_derivative) / (
+                (self.geodesic_curvature**2 + kn**2) * kn)
+        kappa, _, tau = self.fields(kn_colloc[0], q, t)
+        frenet_nodes, frenet_colloc = flat_state(self.unit, kappa, tau)
+        u_new = np.vstack([q, t * self.generator_scale]) if self.controls else np.zeros((0, q.size))
+        return self._pack(np.vstack([frenet_nodes, kn_nodes]), np.vstack([frenet_colloc, kn_colloc]), u_new)
+
+    def _guess(self, amplitude):
+        sigma = self.unit.collocation_stations.ravel()
+        x = np.pi * sigma
+        if self.mode == "overlaid":  # κn vanishes at the pinned ends, t = 0
+            q = amplitude * np.pi * np.cos(x)
+            start = 0.0
+        elif self.mode == "symmetric":
+            q = amplitude * 0.5 * np.pi * np.sin(2 * x)
+            start = amplitude
+        else:
+            q = np.zeros_like(sigma)
+            start = amplitude
+        points = sigma.size
+        kn_nodes, kn_colloc = self.unit.solve_linear(np.zeros((points, 1, 1)), [start], q[None, :])
+        kn = kn_colloc[0]
+        if self.mode == "symmetric":  # t from the planarity condition t κn = (κg κn' − κn κg')/κ²
+            kappa2 = self.geodesic_curvature**2 + kn**2
+            t = (self.geodesic_curvature * q - kn * self.geodesic_curvature_derivative) / (kappa2 * kn)
+        else:
+            t = np.zeros_like(kn)
+        kappa, _, tau = self.fields(kn, q, t)
+        frenet_nodes, frenet_colloc = flat_state(self.unit, kappa, tau)
+        x_nodes = np.vstack([frenet_nodes, kn_nodes])
+        x_colloc = np.vstack([frenet_colloc, kn_colloc])
+        u = np.vstack([q, t * self.generator_scale]) if self.controls else np.zeros((0, points))
+        w = self._pack(x_nodes, x_colloc, u)
+        return w, self.end_shortening(w)
+
+
+def build_problem(mode, curve, nodes, degree=3, scheme="legendre") -> CreaseNLP:
+    """The CreaseNLP of ``mode`` on ``curve`` (a ReferenceCurve) with ``nodes`` ≥ 2 intervals of ``degree``."""
+    validate.choice(mode, "mode", MODES)
+    validate.integer(nodes, "nodes", low=2, high=MAX_NODES, what="an integer number of mesh intervals")
+    if mode == "circular" and not curve.is_arc:
+        raise SpecError("mode", "the circular mode (κn constant) exists only on a circular arc")
+    tr = _transcription(mode, int(nodes), int(degree), scheme)
+    unit = tr["unit"]
+    kg, kgp = curve.dimensionless(unit.collocation_stations.ravel())
+    flat_nodes, _ = flat_state(unit, kg)
+    flat_chord = float(np.linalg.norm(flat_nodes[POSITION, -1]))
+    parameters = np.concatenate([[flat_chord], kg, kgp])
+    energy, g = ca.substitute([tr["energy"], tr["g"]], [tr["curve_parameters"]], [ca.DM(parameters)])
+    ng = g.shape[0]
+    return CreaseNLP(mode=mode, curve=curve, mesh=Mesh(intervals=int(nodes), degree=int(degree), scheme=scheme,
+                                                       length=curve.length),
+                     unit=unit, w=tr["w"], shortening=tr["shortening"], energy=energy, g=g, lbg=np.zeros(ng),
+                     ubg=np.zeros(ng), lbw=tr["lbw"].copy(), ubw=tr["ubw"].copy(), shortening_constraint_index=ng - 1,
+                     parameters=parameters, geodesic_curvature=kg, geodesic_curvature_derivative=kgp,
+                     flat_chord=flat_chord, generator_scale=tr["generator_scale"], controls=tr["controls"])
+
+
+# ---------------------------------------------------------------------- solving
+# MUMPS's default matrix scaling made the KKT factorisation of fine meshes (>~150 intervals) fail
+# (Infeasible_Problem_Detected, Restoration_Failed, or an early stop at a wrong point); unscaled, the
+# same meshes converge. The retry ladder of solve_shortening tries the other scaling if a solve stalls.
+IPOPT_OPTIONS = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.tol": 1e-12,
+                 "ipopt.max_iter": 300, "ipopt.mumps_scaling": 0}
+RETRY_OPTIONS = ({}, {"ipopt.mumps_scaling": 77}, {"ipopt.nlp_scaling_method": "none", "ipopt.mu_strategy": "adaptive"})
+
+
+@functools.lru_cache(maxsize=48)
+def parametric_solver(mode, nodes, degree, scheme, variant=0):
+    """One IPOPT solver per mode, mesh and option variant (RETRY_OPTIONS), parameters p = (δ̃, curve data)."""
+    tr = _transcription(mode, nodes, degree, scheme)
+    return ca.nlpsol(f"crease_{mode}_{nodes}_{degree}_{variant}", "ipopt",
+                     {"x": tr["w"], "p": tr["p"], "f": tr["energy"], "g": tr["g"]},
+                     {"expand": True, **IPOPT_OPTIONS, **RETRY_OPTIONS[variant]})
+
+
+@dataclass(frozen=True)
+class ShorteningSolve:
+    """One solve at a prescribed shortening δ̃ (dimensionless): energy, multiplier, residuals, the crease."""
+
+    shortening: float
+    energy: float  # Ẽ corrected to first order for the constraint violation left, Ẽ(w) + λᵀ g(w)
+    multiplier: float  # λ of the shortening constraint: dẼ/dδ̃
+    status: str
+    iterations: int
+    constraint_violation: float
+    energy_error: float  # |λᵀ g(w)|: the size of that correction
+    dual_infeasibility: float  # IPOPT's final ‖∇E + Jᵀλ‖∞ (unscaled)
+    multiplier_error: float  # |δλ| of one KKT Newton step at the end point: the multiplier's stopping error
+    attempts: int
+    w: np.ndarray = field(repr=False)
+    multipliers: np.ndarray = field(repr=False, default=None)
+
+
+def _run(nlp: CreaseNLP, solver, shortening, w0, lam0=None):
+    args = {"x0": w0, "p": np.concatenate([[shortening], nlp.parameters]), "lbx": nlp.lbw, "ubx": nlp.ubw,
+            "lbg": nlp.lbg, "ubg": nlp.ubg}
+    if lam0 is not None:
+        args["lam_g0"] = lam0
+    result = solver(**args)
+    stats = solver.stats()
+    w = np.asarray(result["x"]).ravel()
+    g = np.asarray(result["g"]).ravel()
+    lam = np.asarray(result["lam_g"]).ravel()
+    violation = float(np.max(np.abs(g - nlp.lbg))) if g.size else 0.0
+    multiplier_error = _multiplier_step(nlp, solver, args["p"], w, lam, g)
+    history = stats.get("iterations") or {}
+    dual = float(history["inf_du"][-1]) if history.get("inf_du") else float("nan")
+    # E(w) + λᵀ g(w): the energy of the exactly feasible neighbour to first order (CasADi's λ: ∇E = −Jᵀλ)
+    correction = float(lam @ (g - nlp.lbg))
+    return {"w": w, "lam": lam, "energy": float(result["f"]) + correction,
+            "status": str(stats.get("return_status", "unknown")), "success": bool(stats.get("success", False)),
+            "iterations": int(stats.get("iter_count", -1)), "violation": violation, "energy_error": abs(correction),
+            "dual_infeasibility": dual, "multiplier_error": multiplier_error}
+
+
+def _multiplier_step(nlp: CreaseNLP, solver, p, w, lam, g) -> float:
+    """|δλ| of the shortening multiplier in one Newton step on the KKT system at IPOPT's end point
+    (the first-order error its stopping tolerance leaves in the load); NaN if the KKT matrix is singular."""
+    import scipy.sparse as sparse
+    import scipy.sparse.linalg as sparse_linalg
+
+    try:
+        functions = _kkt_functions(solver)
+        hessian = functions["hess"](w, p, 1.0, lam)
+        gradient = np.asarray(functions["grad"](w, p, 1.0, lam)[2]).ravel()
+        jacobian = functions["jac"](w, p)[1]
+    except RuntimeError:  # a solver without these functions (or of another parameter layout)
+        return float("nan")
+    free = np.flatnonzero(~(np.isfinite(nlp.lbw) & (nlp.lbw == nlp.ubw)))
+
+    def to_scipy(matrix):
+        sp = matrix.sparsity()
+        colind, row = sp.get_ccs()
+        return sparse.csc_matrix((np.array(matrix.nonzeros()), np.array(row), np.array(colind)), shape=matrix.shape)
+
+    H = to_scipy(hessian)
+    H = (H + sparse.triu(H, 1).T)[free][:, free]
+    J = to_scipy(jacobian)[:, free]
+    kkt = sparse.bmat([[H, J.T], [J, None]], format="csc")
+    rhs = -np.concatenate([gradient[free], g - nlp.lbg])
+    try:
+        step = sparse_linalg.splu(kkt).solve(rhs)
+    except RuntimeError:
+        return float("nan")
+    return abs(float(step[free.size + nlp.shortening_constraint_index]))
+
+
+_KKT_FUNCTIONS = {}
+
+
+def _kkt_functions(solver):
+    key = solver.name()
+    if key not in _KKT_FUNCTIONS:
+        _KKT_FUNCTIONS[key] = {"hess": solver.get_function("nlp_hess_l"), "grad": solver.get_function("nlp_grad"),
+                               "jac": solver.get_function("nlp_jac_g")}
+    return _KKT_FUNCTIONS[key]
+
+
+def solve_shortening(nlp: CreaseNLP, shortening: float, w0=None, *, solver=None, multiplier_tolerance: float = 0.0,
+                     lam0=None, retry: bool = True) -> ShorteningSolve:
+    """Minimise Ẽ at one shortening δ̃; accept IPOPT's result or retry, else raise SolverError.
+
+    Accepted: Solve_Succeeded; Solved_To_Acceptable_Level when the constraint violation is below 1e-8
+    and the multiplier of the shortening (the load) moves by at most ``multiplier_tolerance`` in one
+    Newton step on the KKT system. Otherwise (``retry``) the solve is retried from its own end point,
+    from the generic guess, with MUMPS's scaling on, with IPOPT's own NLP scaling off, and from a guess
+    of half the amplitude, before failing with the last IPOPT status.
+    """
+    key = (nlp.mode, nlp.unit.intervals, nlp.unit.degree, nlp.unit.scheme)
+    last, attempts = None, 0
+    # (solver variant, start): the given guess, IPOPT's own end point, the generic guess (if a guess was
+    # given), MUMPS scaling on, IPOPT's NLP scaling off, a guess of half the amplitude
+    plan = [(0, "given"), (0, "last"), (0, "cold"), (1, "given"), (2, "cold"), (0, "small")]
+    if w0 is None:
+        plan.remove((0, "cold"))
+    if solver is not None:
+        plan = [("given", "given")] + plan
+    if not retry:
+        plan = plan[:1]
+    guesses = {"given": w0}
+    for variant, start in plan:
+        chosen = solver if variant == "given" else parametric_solver(*key, variant)
+        if start == "last":
+            if last is None or "w" not in last:
+                continue
+            guess = last["w"]
+        else:
+            if guesses.get(start) is None:
+                guesses[start] = nlp.initial_guess(shortening, scale=0.5 if start == "small" else 1.0)
+            guess = guesses[start]
+        attempts += 1
+        try:
+            run = _run(nlp, chosen, shortening, guess, lam0 if start == "given" else None)
+        except RuntimeError as error:  # CasADi evaluation errors (NaN in a guess)
+            last = {"status": f"evaluation_error: {error}".splitlines()[0][:120], "iterations": -1,
+                    "violation": float("nan"), "w": guess}
+            continue
+        ok = run["success"] and run["status"] != "Solved_To_Acceptable_Level"
+        acceptable = run["status"] == "Solved_To_Acceptable_Level" and run["violation"] < 1e-8 \
+            and run["multiplier_error"] <= multiplier_tolerance
+        if ok or acceptable:
+            return ShorteningSolve(shortening=float(shortening), energy=run["energy"],
+                                   multiplier=float(run["lam"][nlp.shortening_constraint_index]),
+                                   status=run["status"], iterations=run["iterations"],
+                                   constraint_violation=run["violation"], energy_error=run["energy_error"],
+                                   dual_infeasibility=run["dual_infeasibility"],
+                                   multiplier_error=run["multiplier_error"], attempts=attempts, w=run["w"],
+                                   multipliers=run["lam"])
+        last = run
+    raise SolverError(f"IPOPT did not converge for the {nlp.mode} mode at shortening {shortening:.3g} (units of the "
+                      f"curve length) after {attempts} attempts (max constraint violation {last['violation']:.2e})",
+                      status=last["status"], iterations=last["iterations"],
+                      hint="another mesh (--nodes), degree or a looser --tol")
