@@ -30,15 +30,17 @@ def short_paths():
 
 @pytest.fixture(scope="module")
 def buckle_loads():
-    return {mode: buckling.critical_load(mode, nodes=24).load_coefficient for mode in ("overlaid", "symmetric")}
+    return {mode: buckling.critical_load(mode, tol=1e-9).load_coefficient for mode in ("overlaid", "symmetric")}
 
 
 @pytest.mark.parametrize("mode", ["overlaid", "symmetric"])
 def test_small_shortening_limit_is_the_buckling_load(short_paths, buckle_loads, mode):
     path = short_paths[mode]
-    # 3 significant digits asked; the two routes (different meshes, extrapolations) agree far better
+    # 3 significant digits asked; the two routes (different meshes, extrapolations) agree far better,
+    # within the path's own bound on its δy → 0 limit
     assert path.critical_load_coefficient == pytest.approx(buckle_loads[mode], rel=5e-4)
-    assert path.critical_load_coefficient == pytest.approx(buckle_loads[mode], abs=1e-6)
+    assert abs(path.critical_load_coefficient - buckle_loads[mode]) <= path.critical_load_coefficient_error + 1e-9
+    assert path.critical_load_coefficient_error < 1e-6
     # the slope of the energy along the path at δy → 0 gives the same load
     assert path.energy_slope_at_zero == pytest.approx(buckle_loads[mode], abs=1e-6)
 
@@ -81,7 +83,8 @@ def test_extrapolation_and_energy_check_helpers():
 
 def _load_at(mode, nodes, degree, shortening):
     nlp, continuation = build_continuation(mode, nodes=nodes, degree=degree)
-    return continuation.start(shortening, nlp.initial_guess(shortening)).load
+    relative = shortening / nlp.length  # the NLP's shortening is in units of the crease length
+    return continuation.start(relative, nlp.initial_guess(relative)).load
 
 
 @pytest.mark.parametrize("shortening", [0.2, 0.6])
@@ -108,7 +111,7 @@ def test_mesh_convergence_overlaid():
 def test_branch_of_each_mode_matches_its_definition(mode):
     # overlaid: D_R = D_L; symmetric: D_R − r = (I − 2 b⊗b)(D_L − r)  (Sec. 2.4)
     nlp, continuation = build_continuation(mode)
-    point = continuation.start(0.3, nlp.initial_guess(0.3))
+    point = continuation.start(0.3 / nlp.length, nlp.initial_guess(0.3 / nlp.length))
     crease = _crease_shape(nlp, point.w)
     ok, report, folded = admissibility(crease, mode, 180.0)
     assert folded is not None, report
@@ -165,3 +168,40 @@ def test_cli_bad_input(tmp_path, capsys, argv, field):
     assert code == 2
     assert json.loads(capsys.readouterr().out)["field"] == field
     assert not list(tmp_path.iterdir())  # nothing half-written
+
+
+def test_steps_are_honoured_and_extra_points_are_marked(short_paths):
+    path = short_paths["symmetric"]  # 12 steps to δy = 0.3
+    steps = [p for p in path.points if p.kind == "step"]
+    assert len(steps) == path.steps == 12
+    assert [p.shortening for p in steps] == pytest.approx([0.025 * k for k in range(1, 13)], abs=1e-12)
+    near = [p for p in path.points if p.kind == "near_buckling"]
+    assert len(near) == 7 and all(p.shortening < 0.025 for p in near)  # for the δy → 0 limit only
+
+
+def test_every_load_has_a_bound_that_holds(short_paths):
+    for mode, path in short_paths.items():
+        assert path.tolerance_met and path.max_load_coefficient_error <= 1e-6
+        errors = [p.load_coefficient_error for p in path.points]
+        assert all(e is not None and 0 < e <= 1e-6 for e in errors)
+        # independent check at δy = 0.3: the load on a 4× finer mesh lies within the bound
+        fine = _load_at(mode, 48, 3, 0.3)
+        assert abs(fine - path.points[-1].load_coefficient) <= path.points[-1].load_coefficient_error
+        # the load in the curve's units: P/(D ω) = c π κg² (κg = 1)
+        assert path.points[-1].load == pytest.approx(path.points[-1].load_coefficient * np.pi, rel=1e-12)
+
+
+def test_tolerance_refines_the_mesh():
+    path = trace_path("symmetric", 0.6, 3, tol=1e-9, geometry=False)
+    meshes = [m["intervals"] for m in path.mesh_study]
+    assert meshes[0] == 12 and len(meshes) >= 2 and path.nodes == meshes[-1]
+    assert path.tolerance_met and path.max_load_coefficient_error <= 1e-9
+
+
+def test_text_output_explains_the_end_intervals_first(capsys):
+    assert main(["path", "--mode", "overlaid", "--max-shortening", "0.1", "--steps", "3", "--quiet"]) == 0
+    text = capsys.readouterr().out
+    assert "3 steps of Δδy = 0.0333" in text and "plus 7 points near δy → 0" in text
+    admissible = [line for line in text.splitlines() if "admissible" in line or "end intervals" in line]
+    assert admissible and "away from the pinned ends" in admissible[0]
+    assert "fails at step 0" not in text

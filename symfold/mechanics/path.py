@@ -1,14 +1,17 @@
 """Load–shortening paths of the degenerate curved-crease origami far beyond buckling (Sec. 3.2, Fig. 5a).
 
-The finite-shortening energy-minimisation NLP of :mod:`symfold.mechanics.buckling` (no small-deformation
-simplification) is traced in the end shortening δy by :mod:`symfold.mechanics.continuation`: each step is
-warm-started (primal and dual), the load is the generalised force conjugate to δy,
-P = dE/dδy = λᵀ ∂g/∂δy (the multiplier of the shortening constraint), reported as the coefficient
-c of P = c·π·D·ω·κg² (D ω = κg = 1 inside the NLP), and checked against the finite difference of
-the energy along the path. Each point carries its stability (inertia of the reduced Hessian, within
-the mode's own configuration space), and the folded origami along the path is rebuilt through the
-geometry pipeline (:mod:`symfold.geometry.fold`) with its admissible-domain check (generators crossing inside
-a strip, κ < |κg|); the first step where the check fails is reported.
+The finite-shortening energy-minimisation NLP of :mod:`symfold.mechanics.crease_nlp` (no small-deformation
+simplification; the paper's two arcs or any reference curve) is traced in the end shortening δy by
+:mod:`symfold.mechanics.continuation`: each step is warm-started (primal and dual), the load is the
+generalised force conjugate to δy, P = dE/dδy = λᵀ ∂g/∂δy (the multiplier of the shortening
+constraint), reported as the coefficient c = P/(π D ω κ̄g²) (κ̄g the mean geodesic curvature, κg for an
+arc) and as P/(D ω), and checked against the finite difference of the energy along the path. The
+loading branch lands exactly on the requested steps δy_k = k·max/steps (plus a few points close to
+δy = 0 for the buckling limit, marked ``kind = "near_buckling"``). Each point carries its stability
+(inertia of the reduced Hessian within the mode's own configuration space), an error bound on its load
+(:mod:`symfold.mechanics.path_accuracy`; the mesh is refined until the bound is below ``tol``), and the
+folded origami rebuilt through the geometry pipeline (:mod:`symfold.geometry.fold`) with its
+admissible-domain check (generators crossing inside a strip, κ < |κg|).
 """
 from __future__ import annotations
 
@@ -22,6 +25,7 @@ import numpy as np
 from symfold import validate
 from symfold.errors import GeometryError, SolverError, SpecError
 from symfold.generated import mechanics as generated_mechanics
+from symfold.mechanics import path_accuracy
 from symfold.mechanics.continuation import Continuation, ContinuationResult, ParametricNLP
 from symfold.results import Result, SolverInfo
 
@@ -31,21 +35,26 @@ PATH_MODES = ("overlaid", "symmetric")
 #: Geometry 1); tests/test_path.py checks D_R = D_L (overlaid) and the mirror relation (symmetric).
 MODE_BRANCHES = {mode: next(b for b in branches if b[0] == 1)
                  for mode, branches in generated_mechanics.DEGENERATE_MODE_BRANCHES.items()}
-DEFAULT_PANEL_WIDTH = 1.0 / 3.0  # ω κg of the paper's specimen (Sec. 3.2)
-DEFAULT_NODES = 12  # mesh intervals: c converges at order 6, ~1e-7 relative at 10 intervals (docs/path.md)
+DEFAULT_PANEL_WIDTH = 1.0 / 3.0  # ω κ̄g of the paper's specimen (Sec. 3.2)
+DEFAULT_NODES = 12  # the first mesh: meets 1e-6 on the semicircle paths to δy = 1.8/κg (docs/path.md)
+MAX_NODES = 384
+NEAR_BUCKLING_POINTS = 7  # points at δ0, 2δ0, ..., 7δ0 for the δy → 0 limit
 
 
 @dataclass(frozen=True)
 class PathPointResult(Result):
-    """One equilibrium of the origami: δy, c, energy, stability, crease shape and admissibility."""
+    """One equilibrium of the origami: δy, c (with its bound), energy, stability, crease, admissibility."""
 
     shortening: float
     load_coefficient: float
-    energy: float
+    load_coefficient_error: float | None
+    load: float  # P/(D ω), 1/(length unit)²
+    energy: float  # E/(D ω), 1/(length unit)
     stable: bool
     morse_index: int
     iterations: int
     corrector: str
+    kind: str  # "step" (k·max/steps) or "near_buckling"
     crease: dict
     admissible: bool | None = None
     admissibility: dict = field(default_factory=dict)
@@ -58,17 +67,24 @@ class LoadPath(Result):
     mode: str
     arc_angle_deg: float
     nodes: int
+    curve: dict
+    steps: int
     points: tuple  # loading branch, increasing δy
     unloading: tuple  # unloading branch (empty if not traced)
     bifurcations: tuple
     limit_points: tuple
     critical_load_coefficient: float  # lim δy→0 of c (polynomial extrapolation of the path)
-    energy_slope_at_zero: float  # dE/dδy at δy → 0, divided by π
-    energy_check: dict  # max |ΔE/Δδy − c̄·π| along the path
+    critical_load_coefficient_error: float | None
+    energy_slope_at_zero: float  # dE/dδy at δy → 0, as a load coefficient
+    energy_check: dict  # max |ΔE/Δδy − c̄| along the path
     loading_unloading_difference: float | None
     first_inadmissible_step: int | None
     first_inadmissible_shortening: float | None
     first_inadmissible_step_away_from_ends: int | None
+    tolerance: float | None
+    tolerance_met: bool | None
+    max_load_coefficient_error: float | None
+    mesh_study: tuple
     solver: SolverInfo
 
     @property
@@ -88,70 +104,71 @@ class LoadPath(Result):
         return self.column("stable")
 
 
+def _scale(crease_nlp) -> float:
+    """c = P̃/(π Θ²): the load coefficient of the dimensionless load P̃ = dẼ/dδ̃."""
+    return 1.0 / (math.pi * crease_nlp.curve.turning_angle**2)
+
+
 def parametric_problem(crease_nlp) -> ParametricNLP:
-    """The CreaseNLP as a ParametricNLP in δy; loads come out as c = P/π."""
+    """The (dimensionless) CreaseNLP as a ParametricNLP in δ̃ = δy/L; loads come out as c."""
     lbg = np.asarray(crease_nlp.lbg, dtype=float).ravel()
     ubg = np.asarray(crease_nlp.ubg, dtype=float).ravel()
     if not np.allclose(lbg, ubg):
         raise SpecError("CreaseNLP.lbg", "the path tracer needs equality constraints only (lbg == ubg)")
-    lbw = None if crease_nlp.lbw is None else np.asarray(crease_nlp.lbw, dtype=float)
-    ubw = None if crease_nlp.ubw is None else np.asarray(crease_nlp.ubw, dtype=float)
     return ParametricNLP(w=crease_nlp.w, parameter=crease_nlp.shortening, energy=crease_nlp.energy,
-                         g=crease_nlp.g, lbg=lbg, ubg=ubg, lbw=lbw, ubw=ubw, load_scale=1.0 / math.pi)
+                         g=crease_nlp.g, lbg=lbg, ubg=ubg, lbw=np.asarray(crease_nlp.lbw, dtype=float),
+                         ubw=np.asarray(crease_nlp.ubw, dtype=float), load_scale=_scale(crease_nlp))
 
 
 def _crease_shape(crease_nlp, w) -> dict:
     decoded = crease_nlp.decode(np.asarray(w))
-    keys = ("s", "normal_curvature", "torsion", "generator_cot_beta", "curvature", "crease_xyz")
-    out = {k: np.asarray(decoded[k]) for k in keys if k in decoded}
-    if "normal_curvature_derivative" in decoded:
-        # κ' = κn κn' / κ from κ² = κg² + κn² (κg constant), exact at the collocation stations
-        out["curvature_derivative"] = (np.asarray(decoded["normal_curvature"])
-                                       * np.asarray(decoded["normal_curvature_derivative"]) / out["curvature"])
+    keys = ("s", "normal_curvature", "torsion", "generator_cot_beta", "curvature", "curvature_derivative",
+            "geodesic_curvature", "crease_xyz")
+    out = {k: np.asarray(decoded[k]) for k in keys}
     out["length"] = float(crease_nlp.mesh.length)
     # the first and last mesh interval, where κn → 0 at the pinned ends and the generator field
     # (cot β = (τ − σα')/(κ sin α), 0/0 at κn = 0) is weakly determined: crossings there are
     # reported separately (admissibility()["admissible_away_from_ends"])
-    out["end_zone"] = float(crease_nlp.mesh.h)
+    out["end_zone"] = float(crease_nlp.mesh.widths[0])
     return out
 
 
-def admissibility(crease: dict, mode: str, arc_angle_deg: float, panel_width: float = DEFAULT_PANEL_WIDTH,
+def admissibility(crease: dict, mode: str, curve=180.0, panel_width: float = DEFAULT_PANEL_WIDTH,
                   stations: int = 61, points_per_generator: int = 4):
     """Fold the flanks on the crease (geometry pipeline) and check the admissible domain.
 
-    Returns (admissible, report, folded). Not admissible: κ < |κg| somewhere, or generators that
+    ``curve`` is the ReferenceCurve (or an arc angle in degrees: arcs of κg = 1); ``panel_width`` is
+    ω κ̄g. Returns (admissible, report, folded). Not admissible: κ < |κg| somewhere, or generators that
     would cross inside a strip (crossing threshold ũ shorter than the generator ū, eq:threshold).
     """
+    from scipy.interpolate import CubicSpline
+
     from symfold.geometry import crease as crease_module
     from symfold.geometry import curves
     from symfold.geometry import fold as fold_module
+    from symfold.mechanics.reference_curve import ReferenceCurve, arc_curve
 
+    curve = curve if isinstance(curve, ReferenceCurve) else arc_curve(curve)
     s = np.asarray(crease["s"], dtype=float)
     report = {}
-    curvature = np.asarray(crease["curvature"], dtype=float)
-    report["min_curvature_excess"] = float(np.min(curvature - 1.0))  # κ − |κg| with κg = 1
-    # The pinned ends carry κn = 0, i.e. κ = |κg| exactly, where the fold construction (which needs
-    # κ > |κg|, eq:alpha) is singular: the flanks are built on the crease between the first and the
-    # last collocation station (a margin of about a tenth of a mesh interval at each end).
+    kappa = np.asarray(crease["curvature"], dtype=float)
+    geodesic = np.asarray(crease.get("geodesic_curvature", np.ones_like(kappa)), dtype=float)
+    report["min_curvature_excess"] = float(np.min(kappa - np.abs(geodesic)))  # κ − |κg|
+    # The pinned ends of the overlaid mode carry κn = 0, i.e. κ = |κg| exactly, where the fold construction
+    # (which needs κ > |κg|, eq:alpha) is singular: the flanks are built on the crease between the first and
+    # the last collocation station (a margin of about a tenth of a mesh interval at each end).
     grid = s - s[0]
-    length = float(grid[-1])
-    kappa = curvature
     torsion = np.asarray(crease["torsion"], dtype=float)
     report["end_margin"] = float(s[0])
-    derivative = None
-    if "curvature_derivative" in crease:
-        # the NLP's exact κ' (differentiating the κ samples instead is unstable where κn → 0)
-        from scipy.interpolate import CubicSpline
-
-        derivative = CubicSpline(grid, np.asarray(crease["curvature_derivative"], dtype=float))
+    # the NLP's exact κ' (differentiating the κ samples instead is unstable where κn → 0)
+    derivative = CubicSpline(grid, np.asarray(crease["curvature_derivative"], dtype=float))
+    width = panel_width / curve.mean_geodesic_curvature
     try:
-        built = crease_module.crease_from_curvature_torsion(kappa, torsion, length, stations=stations, arclength=grid,
-                                                     curvature_derivative=derivative)
-        left_interface = curves.Arc(1.0, length)
-        right_interface = curves.Arc(-1.0, length)
-        left_outer = curves.Offset(left_interface, panel_width)
-        right_outer = curves.Offset(right_interface, -panel_width)
+        built = crease_module.crease_from_curvature_torsion(kappa, torsion, float(grid[-1]), stations=stations,
+                                                            arclength=grid, curvature_derivative=derivative)
+        left_interface, right_interface = _interfaces(curve, s[0], s[-1])
+        left_outer = curves.Offset(left_interface, width)
+        right_outer = curves.Offset(right_interface, -width)
         branch = fold_module.Branch(*MODE_BRANCHES[mode])
         folded = fold_module.fold(built, left_interface, left_outer, right_interface, right_outer, branch,
                                   points_per_generator=points_per_generator)
@@ -179,9 +196,22 @@ def admissibility(crease: dict, mode: str, arc_angle_deg: float, panel_width: fl
     return bool(ok), report, folded
 
 
-def _points(crease_nlp, result: ContinuationResult, mode, arc_angle_deg, geometry: bool, panel_width,
+def _interfaces(curve, a, b):
+    """Left interface (the reference curve) and right interface (its mirror image) on [a, b], from s = 0."""
+    from symfold.geometry import curves
+
+    if curve.is_arc:  # where the arcs lie in the plane does not matter for the fold
+        kg = curve.mean_geodesic_curvature
+        return curves.Arc(kg, b - a), curves.Arc(-kg, b - a)
+    from symfold.mechanics.intrinsic_curve import MirrorCurve, Window
+
+    left = Window(curve.planar, a, b)
+    return left, MirrorCurve(left)
+
+
+def _points(crease_nlp, result: ContinuationResult, kinds, errors, mode, curve, geometry: bool, panel_width,
             geometry_every: int = 1, show_progress: bool = False) -> list:
-    """Path points with crease shapes; the fold and its admissible-domain check every
+    """Path points in the curve's units with crease shapes; the fold and its admissible-domain check every
     ``geometry_every`` points, and at every point between the last admissible and the first
     inadmissible checked one (so the first failing step is exact)."""
     raw = list(result.points)
@@ -190,10 +220,7 @@ def _points(crease_nlp, result: ContinuationResult, mode, arc_angle_deg, geometr
 
     def check(k):
         if k not in checks:
-            try:
-                ok, report, _ = admissibility(creases[k], mode, arc_angle_deg, panel_width)
-            except ImportError as error:  # the geometry pipeline is not installed
-                ok, report = None, {"error": f"geometry pipeline unavailable: {error}"}
+            ok, report, _ = admissibility(creases[k], mode, curve, panel_width)
             checks[k] = (ok, report)
         return checks[k][0]
 
@@ -211,12 +238,15 @@ def _points(crease_nlp, result: ContinuationResult, mode, arc_angle_deg, geometr
                     if check(j) is False:
                         break
             previous = k
+    L = crease_nlp.length
+    to_load = 1.0 / (_scale(crease_nlp) * L**2)
     out = []
     for k, p in enumerate(raw):
         ok, report = checks.get(k, (None, {}))
-        out.append(PathPointResult(shortening=p.parameter, load_coefficient=p.load, energy=p.energy,
+        out.append(PathPointResult(shortening=p.parameter * L, load_coefficient=p.load,
+                                   load_coefficient_error=errors[k], load=p.load * to_load, energy=p.energy / L,
                                    stable=p.stable, morse_index=p.morse_index, iterations=p.iterations,
-                                   corrector=p.corrector, crease=creases[k], admissible=ok,
+                                   corrector=p.corrector, kind=kinds[k], crease=creases[k], admissible=ok,
                                    admissibility=report))
     return out
 
@@ -228,12 +258,13 @@ def extrapolate_to_zero(shortening, values, count: int = 6, degree: int = 2) -> 
     return float(np.polyval(np.polyfit(shortening, values, min(degree, len(shortening) - 1)), 0.0))
 
 
-def energy_check(shortening, energy, load_coefficient) -> dict:
-    """Compare the finite difference of the energy along the path with the multiplier load."""
+def energy_check(shortening, energy, load_coefficient, normalisation: float = math.pi) -> dict:
+    """Compare the finite difference of the energy along the path with the multiplier load
+    (ΔE/Δδy/normalisation against the mean c of the step; normalisation π κ̄g², π for κg = 1)."""
     shortening, energy, load = map(np.asarray, (shortening, energy, load_coefficient))
     if shortening.size < 2:
         return {"max_abs_difference": None, "max_rel_difference": None}
-    slope = np.diff(energy) / np.diff(shortening) / math.pi
+    slope = np.diff(energy) / np.diff(shortening) / normalisation
     mean_load = 0.5 * (load[1:] + load[:-1])
     diff = np.abs(slope - mean_load)
     return {"max_abs_difference": float(np.max(diff)),
@@ -259,113 +290,188 @@ def _interpolated_difference(loading, unloading) -> float | None:
     return float(max(diffs)) if diffs else None
 
 
-def build_continuation(mode: str, arc_angle_deg: float = 180.0, nodes: int | None = DEFAULT_NODES, **nlp_options):
-    """The CreaseNLP of ``mode`` and its Continuation."""
+def build_continuation(mode: str, arc_angle_deg: float = 180.0, nodes: int | None = DEFAULT_NODES, curve=None,
+                       **nlp_options):
+    """The CreaseNLP of ``mode`` (on ``curve``, default the arcs of ``arc_angle_deg``) and its Continuation."""
     from symfold.mechanics import buckling
 
     validate.choice(mode, "mode", PATH_MODES)
-    kwargs = dict(nlp_options)
-    if nodes is not None:
-        kwargs["nodes"] = nodes
-    crease_nlp = buckling.build_crease_nlp(mode, arc_angle_deg=arc_angle_deg, **kwargs)
-    return crease_nlp, Continuation(parametric_problem(crease_nlp))
+    crease_nlp = buckling.build_crease_nlp(mode, arc_angle_deg, nodes=DEFAULT_NODES if nodes is None else nodes,
+                                           curve=curve, **nlp_options)
+    # MUMPS unscaled, as for the buckling solves (its default scaling fails on fine meshes)
+    return crease_nlp, Continuation(parametric_problem(crease_nlp), ipopt_options={"ipopt.mumps_scaling": 0})
 
 
-def trace_path(mode: str, max_shortening: float = 0.5, steps: int = 100, *, arc_angle_deg: float = 180.0,
-               nodes: int | None = DEFAULT_NODES, unload: bool = False, start_shortening: float | None = None,
-               corrector: str = "ipopt", warm_start: str = "primal-dual", geometry: bool = True,
-               panel_width: float = DEFAULT_PANEL_WIDTH, geometry_every: int = 1, show_progress: bool = False,
-               prepared=None, **nlp_options) -> LoadPath:
-    """Trace c(δy) of ``mode`` from near buckling up to ``max_shortening`` (and back with ``unload``)."""
+def _advance(continuation, point, target, common, progress=None):
+    """Continue from ``point`` to the shortening ``target`` exactly (the step overshoots and is clamped)."""
+    current = point
+    for _ in range(30):
+        gap = target - current.parameter
+        stop = (0.0, target) if gap > 0 else (target, np.inf)
+        traced = continuation.trace(current, steps=4, parameter_step=1.5 * abs(gap), parameter_stop=stop, **common)
+        current = traced.points[-1]
+        if traced.stop_reason == "parameter_bound" and abs(current.parameter - target) <= 1e-12 * max(1.0, target):
+            if progress is not None:
+                progress(1)
+            return current
+        if traced.stop_reason not in ("steps", "parameter_bound"):
+            break
+    raise SolverError(f"continuation could not reach the shortening {target:.6g} (units of the curve length)",
+                      status="continuation_stalled", hint="more steps, more nodes, or a smaller max_shortening")
+
+
+def _trace(crease_nlp, continuation, targets, unload_targets, start_at, corrector, warm_start, bar):
+    from symfold.mechanics.crease_nlp import solve_shortening
+
+    common = dict(corrector=corrector, warm_start=warm_start, cold_guess=crease_nlp.initial_guess)
+    # the first point by the buckling solver (its retries), then the continuation's own solver from there
+    start = continuation.start(start_at, solve_shortening(crease_nlp, start_at).w)
+    points = [start]
+    for target in targets:
+        points.append(_advance(continuation, points[-1], target, common, bar.update))
+    unloading = []
+    if unload_targets:
+        last = points[-1]
+        unloading = [dataclasses.replace(last, tangent=-last.tangent)]
+        for target in unload_targets:
+            unloading.append(_advance(continuation, unloading[-1], target, common, bar.update))
+    return points, unloading
+
+
+def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100, *, arc_angle_deg: float = 180.0,
+               nodes: int | None = None, curve=None, tol: float | None = None, estimate_error: bool = True,
+               unload: bool = False, start_shortening: float | None = None, corrector: str = "ipopt",
+               warm_start: str = "primal-dual", geometry: bool = True, panel_width: float = DEFAULT_PANEL_WIDTH,
+               geometry_every: int = 1, show_progress: bool = False, prepared=None, **nlp_options) -> LoadPath:
+    """Trace c(δy) of ``mode`` from near buckling to ``max_shortening`` (curve length unit; default a quarter of
+    the chord) in exactly ``steps`` steps (and back with ``unload``), each load with an error bound.
+
+    ``nodes`` None: the mesh doubles from 12 intervals until every point's bound is below ``tol`` (default
+    1e-6, absolute for |c| ≤ 1, relative above); an integer fixes it. ``curve``: a ReferenceCurve or a
+    CURVE.toml path (default: the arcs of ``arc_angle_deg``, units κg = 1).
+    """
+    from symfold.mechanics.buckling import DEFAULT_TOLERANCE, ORDER_CAP, _curve_of, scheme_order
     from symfold.progress import progress as progress_bar
 
     validate.choice(mode, "mode", PATH_MODES)
-    max_shortening = validate.number(max_shortening, "max_shortening", positive=True, unit="(units 1/κg)")
+    curve = prepared[0].curve if prepared is not None else _curve_of(curve, arc_angle_deg)
     validate.integer(steps, "steps", low=2, high=100000)
     validate.choice(corrector, "corrector", ("ipopt", "newton"))
     validate.number(panel_width, "panel_width", positive=True)
-    arc_angle_deg = validate.arc_angle(arc_angle_deg)
-    from symfold.mechanics.buckling import reference_chord
-
-    chord = reference_chord(arc_angle_deg)
-    if max_shortening >= chord:
-        raise SpecError("max_shortening", f"must be below the reference chord 2 sin(θ/2)/κg = {chord:.6g} "
-                        f"(the ends would meet), got {max_shortening!r}")
+    tol = DEFAULT_TOLERANCE if tol is None else validate.number(tol, "tol", positive=True)
+    if nodes is not None:
+        validate.integer(nodes, "nodes", low=4, high=2000, what="an integer number of mesh intervals")
+    if max_shortening is None:
+        max_shortening = 0.25 * curve.chord
+    max_shortening = validate.number(max_shortening, "max_shortening", positive=True, unit=f"({curve.length_unit})")
+    if max_shortening >= curve.chord:
+        raise SpecError("max_shortening", f"must be below the chord of the reference curve, {curve.chord:.6g} "
+                        f"{curve.length_unit} (the ends would meet), got {max_shortening!r}")
     begin = time.perf_counter()
-    crease_nlp, continuation = prepared if prepared is not None else build_continuation(
-        mode, arc_angle_deg, nodes, **nlp_options)
+    L = curve.length
     step = max_shortening / steps
-    start_at = start_shortening if start_shortening is not None else min(0.25 * step, 1e-3)
+    start_at = start_shortening if start_shortening is not None else min(0.25 * step, 5e-4 * curve.chord)
     if not (0 < start_at < max_shortening):
         raise SpecError("start_shortening", f"must lie in (0, max_shortening), got {start_at!r}")
-    total = steps * (2 if unload else 1) + 2
-    bar = progress_bar(total=total, desc=f"path {mode}", enabled=show_progress)
-    common = dict(corrector=corrector, warm_start=warm_start, cold_guess=crease_nlp.initial_guess)
-    try:
-        start = continuation.start(start_at, crease_nlp.initial_guess(start_at))
-        # first steps small, to resolve the δy → 0 limit of the load, then uniform ones
-        first = continuation.trace(start, steps=6, parameter_step=start_at, parameter_stop=(0.0, max_shortening),
-                                   **common)
-        points = list(first.points)
-        if first.stop_reason != "parameter_bound":
-            loading = continuation.trace(first.points[-1], steps=int(1.5 * steps) + 10, parameter_step=step,
-                                         parameter_stop=(0.0, max_shortening), progress=lambda k: bar.update(1),
-                                         **common)
-            points += list(loading.points[1:])
-            if loading.stop_reason != "parameter_bound":
-                raise SolverError(f"continuation of the {mode} path stopped at δy = {points[-1].parameter:.6g}",
-                                  status=loading.stop_reason,
-                                  hint="more nodes, more steps, or a smaller max_shortening")
-        unloading_points = []
-        if unload:
-            last = points[-1]
-            reversed_start = dataclasses.replace(last, tangent=-last.tangent)
-            back = continuation.trace(reversed_start, steps=int(1.5 * steps) + 10, parameter_step=step,
-                                      parameter_stop=(start_at, max_shortening), progress=lambda k: bar.update(1),
-                                      **common)
-            if back.stop_reason != "parameter_bound":
-                raise SolverError(f"unloading of the {mode} path stopped at δy = {back.points[-1].parameter:.6g}",
-                                  status=back.stop_reason, hint="more nodes or more steps")
-            unloading_points = list(back.points)
-    finally:
-        bar.close()
+    uniform = [k * step for k in range(1, steps + 1)]
+    near = [j * start_at for j in range(2, NEAR_BUCKLING_POINTS + 1)]
+    targets = sorted(uniform + [d for d in near if min(abs(d - u) for u in uniform) > 1e-9 * max_shortening])
+    kinds = ["near_buckling"] + ["step" if any(abs(d - u) <= 1e-9 * max_shortening for u in uniform)
+                                 else "near_buckling" for d in targets]
+    unload_targets = [d for d in reversed([start_at] + targets[:-1])] if unload else []
+    fixed = prepared is not None or nodes is not None
+    intervals = prepared[0].unit.intervals if prepared is not None else (nodes or DEFAULT_NODES)
+    mesh_study = []
+    while True:
+        crease_nlp, continuation = prepared if (prepared is not None and not mesh_study) else build_continuation(
+            mode, nodes=intervals, curve=curve, **nlp_options)
+        total = len(targets) + len(unload_targets)
+        bar = progress_bar(total=total, desc=f"path {mode} ({intervals} intervals)", enabled=show_progress)
+        try:
+            points, unloading = _trace(crease_nlp, continuation, [d / L for d in targets],
+                                       [d / L for d in unload_targets], start_at / L, corrector, warm_start, bar)
+        finally:
+            bar.close()
+        points, solver_errors = path_accuracy.polish(continuation, points)
+        unloading, unload_solver = path_accuracy.polish(continuation, unloading)
+        fine = [p.load for p in points]
+        errors = [None] * len(points)
+        if estimate_error:
+            order = min(scheme_order(crease_nlp.unit.scheme, crease_nlp.unit.degree), ORDER_CAP)
+            coarse = path_accuracy.coarse_loads(mode, curve, max(2, intervals // 2), crease_nlp.unit.degree,
+                                                crease_nlp.unit.scheme, [p.parameter for p in points],
+                                                _scale(crease_nlp))
+            errors = path_accuracy.combine(path_accuracy.discretisation_errors(fine, coarse, order), solver_errors)
+        known = [e for e in errors if e is not None]
+        worst = max(known) if known else None
+        ok = bool(known) and len(known) == len(errors) and all(
+            e <= tol * max(1.0, abs(c)) for e, c in zip(errors, fine))
+        mesh_study.append({"intervals": intervals, "max_load_coefficient_error": worst,
+                           "load_coefficient_at_max_shortening": fine[-1]})
+        if fixed or not estimate_error or ok or 2 * intervals > MAX_NODES:
+            break
+        intervals *= 2
+    unload_errors = []
+    for p in unloading:
+        match = [e for q, e in zip(points, errors) if abs(q.parameter - p.parameter) <= 1e-12]
+        unload_errors.append(match[0] if match else None)
+    return _path_result(mode, curve, crease_nlp, continuation, points, unloading, kinds, errors, unload_errors,
+                        tol if estimate_error else None, ok if estimate_error else None, worst, mesh_study,
+                        geometry, panel_width, geometry_every, show_progress, corrector, warm_start, steps, begin)
+
+
+def _path_result(mode, curve, crease_nlp, continuation, points, unloading, kinds, errors, unload_errors, tol, ok,
+                 worst, mesh_study, geometry, panel_width, geometry_every, show_progress, corrector, warm_start,
+                 steps, begin) -> LoadPath:
     from symfold.mechanics.continuation import detect_special_points
 
+    L = curve.length
     special = detect_special_points(points)
-    load_pts = _points(crease_nlp, ContinuationResult(tuple(points), (), None), mode, arc_angle_deg,
+    load_pts = _points(crease_nlp, ContinuationResult(tuple(points), (), None), kinds, errors, mode, curve,
                        geometry, panel_width, geometry_every, show_progress)
-    unload_pts = (_points(crease_nlp, ContinuationResult(tuple(unloading_points), (), None), mode,
-                          arc_angle_deg, False, panel_width) if unloading_points else [])
-    d = np.array([p.shortening for p in load_pts])
-    c = np.array([p.load_coefficient for p in load_pts])
-    e = np.array([p.energy for p in load_pts])
-    critical = extrapolate_to_zero(d, c, count=7, degree=2)
-    head = slice(0, 7)
+    unload_pts = (_points(crease_nlp, ContinuationResult(tuple(unloading), (), None), ["step"] * len(unloading),
+                          unload_errors, mode, curve, False, panel_width) if unloading else [])
+    d = np.array([p.parameter for p in points])  # dimensionless δ̃, Ẽ
+    c = np.array([p.load for p in points])
+    e = np.array([p.energy for p in points])
+    head = slice(0, NEAR_BUCKLING_POINTS)
+    critical = extrapolate_to_zero(d, c, count=NEAR_BUCKLING_POINTS, degree=2)
+    point_error = max((x for x in errors[head] if x is not None), default=None)
+    extrapolation = path_accuracy.extrapolation_error(d, c, NEAR_BUCKLING_POINTS)
+    critical_error = None if point_error is None else point_error + extrapolation
     energy_fit = np.polyfit(d[head], e[head], 3)
+    scale = _scale(crease_nlp)
     first_bad = next((k for k, p in enumerate(load_pts) if p.admissible is False), None)
     iterations = sum(p.iterations for p in load_pts + unload_pts)
     info = SolverInfo(status="ok", success=True, iterations=iterations, wall_time_s=time.perf_counter() - begin,
-                      nodes=int(crease_nlp.mesh.intervals),
+                      nodes=int(crease_nlp.unit.intervals),
                       extra={"variables": continuation.n, "constraints": continuation.m,
                              "steps": len(load_pts) - 1 + max(len(unload_pts) - 1, 0), "corrector": corrector,
                              "warm_start": warm_start, **continuation.counters})
+
+    def special_dict(sp):
+        out = sp.to_dict()
+        out["parameter"] = float(out["parameter"]) * L  # δy in the curve's unit
+        return out
+
     return LoadPath(
-        mode=mode, arc_angle_deg=float(arc_angle_deg), nodes=int(crease_nlp.mesh.intervals),
-        points=tuple(load_pts), unloading=tuple(unload_pts),
+        mode=mode, arc_angle_deg=curve.arc_angle_deg, nodes=int(crease_nlp.unit.intervals), curve=curve.describe(),
+        steps=int(steps), points=tuple(load_pts), unloading=tuple(unload_pts),
         # the buckled branch leaves the trivial (flat, δy = 0) branch at the critical load: the end
         # point of the path, located by extrapolating c(δy) to δy = 0
         bifurcations=({"kind": "bifurcation_from_trivial_branch", "parameter": 0.0, "load": critical,
-                       "method": "quadratic extrapolation of c(δy) over the first 7 points to δy = 0"},)
-        + tuple(s.to_dict() for s in special if s.kind == "bifurcation"),
-        limit_points=tuple(s.to_dict() for s in special if s.kind in ("limit_point", "load_limit_point")),
-        critical_load_coefficient=critical, energy_slope_at_zero=float(energy_fit[2] / math.pi),
-        energy_check=energy_check(d, e, c),
+                       "method": f"quadratic extrapolation of c(δy) over the first {NEAR_BUCKLING_POINTS} points "
+                                 "to δy = 0"},)
+        + tuple(special_dict(s) for s in special if s.kind == "bifurcation"),
+        limit_points=tuple(special_dict(s) for s in special if s.kind in ("limit_point", "load_limit_point")),
+        critical_load_coefficient=critical, critical_load_coefficient_error=critical_error,
+        energy_slope_at_zero=float(scale * energy_fit[2]),
+        energy_check=energy_check(d, e, c, normalisation=1.0 / scale),
         loading_unloading_difference=_interpolated_difference(load_pts, unload_pts),
         first_inadmissible_step=first_bad,
         first_inadmissible_step_away_from_ends=next(
             (k for k, p in enumerate(load_pts)
              if p.admissible is False and not p.admissibility.get("admissible_away_from_ends", False)), None),
         first_inadmissible_shortening=None if first_bad is None else float(load_pts[first_bad].shortening),
+        tolerance=tol, tolerance_met=ok, max_load_coefficient_error=worst, mesh_study=tuple(mesh_study),
         solver=info)
-
-

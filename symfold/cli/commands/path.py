@@ -11,37 +11,51 @@ NAME = "path"
 ORDER = 40
 HELP = "trace the load-shortening path P(dy) of a buckling mode by pseudo-arclength continuation"
 DESCRIPTION = """\
-Trace the load P against the end shortening dy of the two-arc origami far beyond the small-
+Trace the load P against the end shortening dy of the degenerate origami (the paper's two arcs, or
+any reference curve with --curve CURVE.toml, as for `symfold buckle`) far beyond the small-
 deformation limit: the finite-shortening energy-minimisation NLP of `symfold buckle` (no small-
 deformation simplification) is continued in dy by pseudo-arclength continuation, each step
 warm-started (primal and dual) from the predicted point; Newton's method on the KKT system takes over
-near limit points of dy and on unstable branches. Shortening is in units of 1/kg, the load is the
-coefficient c of P = c pi D omega kg^2 (the multiplier of the shortening constraint, checked against
-the finite difference of the energy along the path).
+near limit points of dy and on unstable branches. Shortening is in the curve's length unit (1/kg
+for the arcs), the load is the coefficient c of P = c pi D omega kg^2 (kg the mean geodesic curvature
+of a general curve) and P/(D omega); it is the multiplier of the shortening constraint, checked
+against the finite difference of the energy along the path.
+
+Steps: the loading branch lands exactly on dy = k * max/steps, k = 1..steps, and adds a few points
+close to dy = 0 (kind "near_buckling" in the JSON) from which the critical load is extrapolated.
+
+Accuracy: every point's load has an error bound (the same problem on the mesh of half the intervals
+at that shortening, and the corrector's remaining error); the mesh doubles from 12 intervals until
+every bound is below --tol (default 1e-6). --nodes N fixes the mesh.
 
 Each point is classified stable or unstable by the inertia of the reduced Hessian (within the mode's
 own configuration space), limit points and bifurcations are detected along the path, and the folded
 origami is rebuilt on the crease at each point to check its admissible domain (generators crossing
-inside a strip, kappa < |kg|); the first failing step is reported.
+inside a strip, kappa < |kg|).
 
 --unload traces the path back from --max-shortening; --plot writes the path as a PNG with the
 critical loads of `symfold buckle` marked; --json prints every point (shortening, load_coefficient,
-energy, stable, the crease shape) with the detected bifurcations and limit points.
+load_coefficient_error, energy, stable, kind, the crease shape) with bifurcations and limit points.
 """
 
 
 def add_arguments(parser):
     parser.add_argument("--mode", default="overlaid", choices=("overlaid", "symmetric"),
                         help="the buckling mode (default overlaid)")
-    parser.add_argument("--max-shortening", type=float, default=0.5,
-                        help="largest end shortening dy, units 1/kg (default 0.5)")
+    parser.add_argument("--max-shortening", type=float, default=None,
+                        help="largest end shortening dy, curve length unit (default a quarter of the chord: "
+                             "0.5/kg for the semicircle)")
     parser.add_argument("--steps", type=int, default=100,
-                        help="continuation steps up to --max-shortening (default 100)")
+                        help="uniform continuation steps up to --max-shortening (default 100)")
     parser.add_argument("--unload", action="store_true", help="also trace the path back (unloading)")
     parser.add_argument("--arc-angle", type=float, default=180.0,
                         help="arc angle of the reference arcs, degrees (default 180)")
+    parser.add_argument("--curve", type=Path, default=None,
+                        help="CURVE.toml: any reference curve instead of the two arcs (docs/buckling.md)")
+    parser.add_argument("--tol", type=float, default=None,
+                        help="tolerance on the load coefficient at every point (default 1e-6)")
     parser.add_argument("--nodes", type=int, default=None,
-                        help="collocation mesh intervals (default 12; c converges at order 6)")
+                        help="fix the collocation mesh intervals, 4 to 2000 (default: adaptive from 12)")
     parser.add_argument("--corrector", default="ipopt", choices=("ipopt", "newton"),
                         help="ipopt (warm-started, default) or newton (pseudo-arclength Newton)")
     parser.add_argument("--panel-width", type=float, default=None,
@@ -60,52 +74,80 @@ def run(args) -> int:
 
     check_png(args.plot, "--plot")
     options = {}
-    if args.nodes is not None:
-        options["nodes"] = args.nodes
     if args.panel_width is not None:
         options["panel_width"] = args.panel_width
     result = path_module.trace_path(args.mode, args.max_shortening, args.steps, arc_angle_deg=args.arc_angle,
-                                    unload=args.unload, corrector=args.corrector, geometry=not args.no_geometry,
+                                    curve=args.curve, tol=args.tol, nodes=args.nodes, unload=args.unload,
+                                    corrector=args.corrector, geometry=not args.no_geometry,
                                     show_progress=not args.quiet, **options)
     if args.plot is not None:
-        marks = critical_loads([args.mode], args.arc_angle)
+        marks = critical_loads([args.mode], args.arc_angle, curve=args.curve)
         write_atomically(args.plot, lambda target: plot_paths([result], target, marks))
     if args.json:
         print(json.dumps(jsonable(result.to_dict()), indent=2))
         return 0
-    print(f"{result.mode} mode, arc angle {result.arc_angle_deg:g}°, {result.nodes} intervals: "
-          f"{len(result.points) - 1} steps to δy = {result.points[-1].shortening:.4g}/κg")
-    print(f"  c(δy → 0) = {result.critical_load_coefficient:.6f}   (energy slope: {result.energy_slope_at_zero:.6f})")
-    print(f"  c(δy = {result.points[-1].shortening:.4g}) = {result.points[-1].load_coefficient:.6f}, "
-          f"{'stable' if result.points[-1].stable else 'unstable'}")
-    check = result.energy_check
-    print(f"  multiplier load vs energy finite difference: max rel. difference {check['max_rel_difference']:.1e}")
-    if result.unloading:
-        diff = result.loading_unloading_difference
-        print(f"  unloading: {len(result.unloading) - 1} steps, max |c_unload − c_load| on the stable path "
-              f"{diff:.1e}" if diff is not None else "  unloading: no overlap with the stable loading path")
-    along = result.limit_points + tuple(b for b in result.bifurcations
-                                        if b["kind"] != "bifurcation_from_trivial_branch")
-    for special in along:
-        print(f"  {special['kind']} at δy = {special['parameter']:.5g}, c = {special['load']:.5g} "
-              f"(Morse index {special['morse_index_before']} → {special['morse_index_after']})")
-    if not along:
-        print("  no limit point or bifurcation along the traced path (beyond the one from the flat state at δy = 0)")
-    if not args.no_geometry:
-        if result.first_inadmissible_step is None:
-            print("  admissible domain: satisfied at every checked step")
-        else:
-            report = result.points[result.first_inadmissible_step].admissibility
-            print(f"  admissible domain first fails at step {result.first_inadmissible_step} "
-                  f"(δy = {result.first_inadmissible_shortening:.4g}): {_describe(report)}")
-            away = result.first_inadmissible_step_away_from_ends
-            print("  away from the end intervals (where κn → 0 and cot β is 0/0): "
-                  + ("admissible at every checked step" if away is None else
-                     f"first fails at step {away} (δy = {result.points[away].shortening:.4g})"))
-    print(f"  {result.solver.iterations} solver iterations, {result.solver.wall_time_s:.2f} s")
+    for line in summary(result, geometry=not args.no_geometry):
+        print(line)
     if args.plot is not None:
         print(f"  path written to {args.plot}")
     return 0
+
+
+def summary(result, geometry: bool = True) -> list:
+    """The text report of a LoadPath."""
+    unit = result.curve["length_unit"]
+    near = sum(p.kind == "near_buckling" for p in result.points)
+    last = result.points[-1]
+    where = f"arc angle {result.arc_angle_deg:g}°" if result.curve["is_arc"] else \
+        f"curve {result.curve['title'] or result.curve['source']}"
+    bound = result.max_load_coefficient_error
+    lines = [f"{result.mode} mode, {where}, {result.nodes} intervals: {result.steps} steps of Δδy = "
+             f"{last.shortening / result.steps:.4g} to δy = {last.shortening:.4g} ({unit}), plus {near} points "
+             f"near δy → 0 for the buckling limit",
+             f"  c(δy → 0) = {result.critical_load_coefficient:.7f}"
+             + (f" ± {result.critical_load_coefficient_error:.1e}" if result.critical_load_coefficient_error else "")
+             + f"   (energy slope: {result.energy_slope_at_zero:.7f})",
+             f"  c(δy = {last.shortening:.4g}) = {last.load_coefficient:.7f}, "
+             f"{'stable' if last.stable else 'unstable'}"]
+    if bound is not None:
+        status = "within" if result.tolerance_met else "ABOVE"
+        meshes = ", ".join(str(m["intervals"]) for m in result.mesh_study)
+        lines.append(f"  largest error bound on c along the path {bound:.1e}, {status} the tolerance "
+                     f"{result.tolerance:g} (meshes {meshes})")
+    check = result.energy_check
+    lines.append("  multiplier load vs energy finite difference: max rel. difference "
+                 f"{check['max_rel_difference']:.1e}")
+    if result.unloading:
+        diff = result.loading_unloading_difference
+        lines.append(f"  unloading: {len(result.unloading) - 1} steps, max |c_unload − c_load| on the stable path "
+                     f"{diff:.1e}" if diff is not None else "  unloading: no overlap with the stable loading path")
+    along = result.limit_points + tuple(b for b in result.bifurcations
+                                        if b["kind"] != "bifurcation_from_trivial_branch")
+    for special in along:
+        lines.append(f"  {special['kind']} at δy = {special['parameter']:.5g}, c = {special['load']:.5g} "
+                     f"(Morse index {special['morse_index_before']} → {special['morse_index_after']})")
+    if not along:
+        lines.append("  no limit point or bifurcation along the traced path (beyond the one from the flat state at "
+                     "δy = 0)")
+    if geometry:
+        lines += _admissibility_lines(result)
+    lines.append(f"  {result.solver.iterations} solver iterations, {result.solver.wall_time_s:.2f} s")
+    return lines
+
+
+def _admissibility_lines(result) -> list:
+    """The fold check: first away from the pinned ends, then what happens in the end intervals (and why)."""
+    away = result.first_inadmissible_step_away_from_ends
+    first = result.first_inadmissible_step
+    lines = ["  admissible domain away from the pinned ends (all but the first and last mesh interval): "
+             + ("satisfied at every checked point" if away is None else
+                f"first fails at point {away} (δy = {result.points[away].shortening:.4g}): "
+                f"{_describe(result.points[away].admissibility)}")]
+    if first is not None and first != away:
+        lines.append(f"  within the end intervals, where κn → 0 at the pinned ends and cot β is 0/0 (not mesh-"
+                     f"converged, docs/path.md): generators cross from point {first} (δy = "
+                     f"{result.first_inadmissible_shortening:.4g}): {_describe(result.points[first].admissibility)}")
+    return lines
 
 
 def _describe(report: dict) -> str:
