@@ -56,7 +56,7 @@ DEFAULT_TOLERANCE = 1e-6  # on c (absolute for |c| ≤ 1, relative above)
 MAX_NODES = crease_nlp.MAX_NODES
 #: the first shortening, δy/L, for a semicircle-like curve and tol = 1e-6 (scaled by Θ² for flat curves)
 START_SHORTENING = 1e-3
-SAFETY_VERIFIED, SAFETY_UNVERIFIED = 1.25, 3.0
+SAFETY_VERIFIED = 1.25
 ORDER_CAP = 6  # the highest order of convergence the error estimate trusts (docs/buckling.md)
 
 
@@ -193,13 +193,17 @@ def _discretisation(loads, order, target=-1):
             observed = math.log(first / second) / math.log(ratio)
     info["observed_order"] = observed
     # the order is at most ORDER_CAP: the overlaid mode converges at only 7-9 for degrees 4-6, not 2d (its
-    # generator field is weakly determined at the pinned ends), and an order observed from very coarse
-    # meshes (2, 4, 8 intervals) can exceed the asymptotic one
+    # generator field is weakly determined at the pinned ends). Roache's Fs = 1.25 needs the observed order to
+    # confirm the asymptotic range (within [p/2, 3p/2]); otherwise the difference itself is the estimate (as for
+    # order 1): convergence can be non-monotone before the asymptotic range (a 2:1 ellipse, overlaid:
+    # c_16 − c_32 = 3.8e-7 while c_32 is 5.3e-8 from the converged value)
     capped = min(order, ORDER_CAP)
-    if observed is not None and 0.5 * capped <= observed:
+    verified = observed is not None and 0.5 * capped <= observed <= 1.5 * capped
+    if verified:
         used, safety = min(capped, observed), SAFETY_VERIFIED
     else:
-        used, safety = (capped if observed is None else max(1.0, min(capped, observed))), SAFETY_UNVERIFIED
+        used, safety = 1.0, 1.0
+    info["order_verified"] = verified
     growth = ratio**used
     info.update({"order_used": used, "safety_factor": safety, "mesh": (fine if target == -1 else coarse).intervals,
                  "method": "grid convergence index Fs |c_N − c_M|/((N/M)^p − 1)"})

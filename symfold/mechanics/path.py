@@ -36,7 +36,7 @@ PATH_MODES = ("overlaid", "symmetric")
 MODE_BRANCHES = {mode: next(b for b in branches if b[0] == 1)
                  for mode, branches in generated_mechanics.DEGENERATE_MODE_BRANCHES.items()}
 DEFAULT_PANEL_WIDTH = 1.0 / 3.0  # ω κ̄g of the paper's specimen (Sec. 3.2)
-DEFAULT_NODES = 12  # the first mesh: meets 1e-6 on the semicircle paths to δy = 1.8/κg (docs/path.md)
+DEFAULT_NODES = 16  # the first mesh (compared with 8 and 4 intervals): meets 1e-6 on the semicircle paths
 MAX_NODES = 384
 NEAR_BUCKLING_POINTS = 7  # points at δ0, 2δ0, ..., 7δ0 for the δy → 0 limit
 
@@ -346,7 +346,7 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
     """Trace c(δy) of ``mode`` from near buckling to ``max_shortening`` (curve length unit; default a quarter of
     the chord) in exactly ``steps`` steps (and back with ``unload``), each load with an error bound.
 
-    ``nodes`` None: the mesh doubles from 12 intervals until every point's bound is below ``tol`` (default
+    ``nodes`` None: the mesh doubles from 16 intervals until every point's bound is below ``tol`` (default
     1e-6, absolute for |c| ≤ 1, relative above); an integer fixes it. ``curve``: a ReferenceCurve or a
     CURVE.toml path (default: the arcs of ``arc_angle_deg``, units κg = 1).
     """
@@ -398,10 +398,11 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
         errors = [None] * len(points)
         if estimate_error:
             order = min(scheme_order(crease_nlp.unit.scheme, crease_nlp.unit.degree), ORDER_CAP)
-            coarse = path_accuracy.coarse_loads(mode, curve, max(2, intervals // 2), crease_nlp.unit.degree,
-                                                crease_nlp.unit.scheme, [p.parameter for p in points],
-                                                _scale(crease_nlp))
-            errors = path_accuracy.combine(path_accuracy.discretisation_errors(fine, coarse, order), solver_errors)
+            coarse, coarser = (path_accuracy.coarse_loads(mode, curve, max(2, intervals // k), crease_nlp.unit.degree,
+                                                          crease_nlp.unit.scheme, [p.parameter for p in points],
+                                                          _scale(crease_nlp)) for k in (2, 4))
+            errors = path_accuracy.combine(path_accuracy.discretisation_errors(fine, coarse, coarser, order),
+                                           solver_errors)
         known = [e for e in errors if e is not None]
         worst = max(known) if known else None
         ok = bool(known) and len(known) == len(errors) and all(

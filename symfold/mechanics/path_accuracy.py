@@ -2,10 +2,11 @@
 
 Each point's load carries one bound, ``load_coefficient_error``, the sum of
 
-* the discretisation error: the same problem solved on the mesh of half the intervals at exactly the
-  point's shortening (IPOPT, warm-started from the previous point on that mesh), turned into a grid
-  convergence index 3 |c_N − c_{N/2}|/(2^p − 1), p the scheme's order capped at
-  :data:`symfold.mechanics.buckling.ORDER_CAP` (two meshes: Roache's safety factor 3);
+* the discretisation error: the same problem solved on the meshes of half and a quarter of the
+  intervals at exactly the point's shortening (IPOPT, warm-started from the previous point on that
+  mesh), turned into a grid convergence index 1.25 |c_N − c_{N/2}|/(2^p − 1) where the three loads
+  confirm an order p near the scheme's (capped at :data:`symfold.mechanics.buckling.ORDER_CAP`), else
+  |c_N − c_{N/2}| itself;
 * the solver's stopping error: each point is polished by Newton steps on the KKT system at its
   shortening (δz = −K⁻¹F); the load change of the last step, load_scale · (∂g/∂p)ᵀ δλ, is the
   first-order error left.
@@ -77,10 +78,24 @@ def coarse_loads(mode, curve, intervals, degree, scheme, shortenings, scale) -> 
     return out
 
 
-def discretisation_errors(fine, coarse, order_used) -> list:
-    """Grid convergence index of each point from its fine and half-mesh loads (two meshes: Fs = 3)."""
-    factor = 3.0 / (2.0**order_used - 1.0)
-    return [None if c is None else factor * abs(f - c) for f, c in zip(fine, coarse)]
+def discretisation_errors(fine, coarse, coarser, order) -> list:
+    """Grid convergence index of each point from its loads on N, N/2 and N/4 intervals (as for buckling):
+    Fs = 1.25 and the observed order (at most ``order``) where it lies in [order/2, 3 order/2], else the
+    difference |c_N − c_{N/2}| itself (non-monotone or pre-asymptotic convergence)."""
+    out = []
+    for f, c, cc in zip(fine, coarse, coarser):
+        if c is None:
+            out.append(None)
+            continue
+        difference = abs(f - c)
+        observed = None
+        if cc is not None and difference > 0 and abs(c - cc) > 0:
+            observed = math.log2(abs(c - cc) / difference)
+        if observed is not None and 0.5 * order <= observed <= 1.5 * order:
+            out.append(1.25 * difference / (2.0 ** min(order, observed) - 1.0))
+        else:
+            out.append(difference)
+    return out
 
 
 def combine(discretisation, solver) -> list:

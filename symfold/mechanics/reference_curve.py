@@ -121,16 +121,20 @@ def _check_curvature(values, stations, where):
         raise GeometryError("κg = 0 everywhere: a straight strip has no curved crease to buckle", station=0.0,
                             field=where)
     small = np.abs(values) <= ZERO_CURVATURE * scale
+    sign = np.sign(np.where(small, 0.0, values))
+    signed = np.flatnonzero(sign != 0)
+    changes = signed[1:][sign[signed[1:]] != sign[signed[:-1]]]
+    if changes.size:
+        k = int(changes[0])
+        before = int(signed[np.searchsorted(signed, k) - 1])
+        raise GeometryError(f"inflection: κg changes sign between s = {stations[before]:.6g} and s = {stations[k]:.6g} "
+                            "(the degenerate origami needs a curve turning one way)", station=float(stations[k]),
+                            field=where)
     if np.any(small):
         raise GeometryError(f"κg = 0 (|κg| ≤ {ZERO_CURVATURE:g} of its largest value {scale:.4g}): the reference "
                             "curve must turn one way everywhere", station=float(stations[np.argmax(small)]),
                             field=where)
-    sign = np.sign(values)
-    if np.any(sign != sign[0]):
-        k = int(np.argmax(sign != sign[0]))
-        raise GeometryError(f"inflection: κg changes sign between s = {stations[k - 1]:.6g} and s = {stations[k]:.6g} "
-                            "(the degenerate origami needs a curve turning one way)", station=float(stations[k]),
-                            field=where)
+    sign = sign[signed]
     return int(sign[0])
 
 
