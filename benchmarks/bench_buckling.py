@@ -1,66 +1,89 @@
-"""Time to the critical load coefficient c at 4 significant digits, per mode, beside scipy solve_bvp.
+"""Time to the critical load coefficient c against the requested tolerance, per mode, beside scipy solve_bvp.
 
-Run: python benchmarks/bench_buckling.py
+Run: python benchmarks/bench_buckling.py [--json FILE]
 
-For each mode: the transcription + IPOPT set-up ("build", code generation of the SX functions and
-their derivatives, done once per mode and mesh) and the solve that gives c (one IPOPT solve at the
-shortening 1e-3 with c = (2E/δy − λ)/π, plus the initial guess), median of repeats. The baseline is
-the independent reduced BVP of the symmetric mode by scipy solve_bvp at a tolerance giving 4 digits.
-The 4-digit check compares with a fine-mesh value computed in the same run.
+For each mode and tolerance 1e-4 ... 1e-10: ``critical_load(mode, tol=...)`` on the semicircle, cold (every
+CasADi transcription, solver and KKT function built afresh) and warm (built once, the second call),
+median of repeats; the meshes the adaptive refinement used, the reported bound on c and the true error
+|c − c_ref| against the closed form (circular) or a converged reference computed here (degree 5,
+tol 1e-11). The baseline is the independent reduced BVP of the symmetric mode by scipy solve_bvp at
+tol 1e-6 (4 digits) as in the earlier benchmark; the old fixed default of 40 intervals (with its
+20-interval error estimate) is timed as well.
 """
 from __future__ import annotations
 
+import argparse
+import json
 import math
 import statistics
 import time
 
-import casadi as ca
+from symfold.generated import mechanics as generated_mechanics
 
-from symfold.mechanics import buckling
+from symfold.mechanics import buckling, crease_nlp
 from symfold.mechanics.buckling_reference import solve_reduced_symmetric
 
-NODES = 8  # mesh intervals of degree 3 (Gauss–Legendre): error < 1e-6 in c (tests/test_buckling.py study)
-REPEATS = 7
+TOLERANCES = (1e-4, 1e-6, 1e-8, 1e-9, 1e-10)
+REPEATS = 3
 
 
-def build(mode):
-    nlp = buckling.build_crease_nlp(mode, 180.0, nodes=NODES)
-    solver = ca.nlpsol(f"bench_{mode}", "ipopt", {"x": nlp.w, "p": nlp.shortening, "f": nlp.energy, "g": nlp.g},
-                       {"expand": True, **buckling.IPOPT_OPTIONS})
-    return nlp, solver
+def clear_caches():
+    crease_nlp._transcription.cache_clear()
+    crease_nlp.parametric_solver.cache_clear()
+    crease_nlp._KKT_FUNCTIONS.clear()
 
 
-def solve(nlp, solver):
-    result = buckling.solve_shortening(nlp, solver, 1e-3)
-    return buckling.load_estimate(result) / math.pi
-
-
-def timed(fn, repeats=REPEATS):
+def timed(fn, repeats=REPEATS, cold=False):
     times, value = [], None
     for _ in range(repeats):
+        if cold:
+            clear_caches()
         start = time.perf_counter()
         value = fn()
         times.append(time.perf_counter() - start)
     return statistics.median(times), value
 
 
+def reference(mode):
+    if mode == "circular":
+        return float(generated_mechanics.circular_load_coefficient()(math.pi))
+    return buckling.critical_load(mode, 180.0, degree=5, tol=1e-11).load_coefficient
+
+
 def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--json", default=None, help="also write the rows to this JSON file")
+    args = parser.parse_args()
+    bvp_time, bvp = timed(lambda: solve_reduced_symmetric(180.0, tol=1e-6, initial_mesh=20))
     rows = []
-    reference_bvp_time, bvp = timed(lambda: solve_reduced_symmetric(180.0, tol=1e-6, initial_mesh=20), repeats=3)
     for mode in buckling.MODES:
-        build_time, (nlp, solver) = timed(lambda: build(mode), repeats=3)
-        solve_time, c = timed(lambda: solve(nlp, solver))
-        fine = buckling.critical_load(mode, 180.0, nodes=32, estimate_error=False).load_coefficient
-        digits_ok = f"{c:.4g}" == f"{fine:.4g}"
-        rows.append((mode, c, fine, digits_ok, build_time, solve_time))
-    print(f"critical load coefficient c, semicircle, {NODES} intervals of degree 3 (Gauss–Legendre), one core")
-    print(f"{'mode':<10} {'c':>10} {'c (32 int.)':>12} {'4 digits':>8} {'build s':>8} {'solve s':>8} "
-          f"{'solve/bvp':>9} {'(build+solve)/bvp':>17}")
-    for mode, c, fine, ok, b, s in rows:
-        print(f"{mode:<10} {c:10.6f} {fine:12.6f} {str(ok):>8} {b:8.3f} {s:8.3f} {s / reference_bvp_time:9.2f} "
-              f"{(b + s) / reference_bvp_time:17.2f}")
-    print(f"{'solve_bvp':<10} {bvp.load_coefficient:10.6f} {'':>12} {'':>8} {'':>8} {reference_bvp_time:8.3f} "
-          f"{1.0:9.2f} {'':>17}   (symmetric mode, reduced BVP, tol 1e-6, {bvp.mesh_points} points)")
+        ref = reference(mode)
+        for tol in TOLERANCES:
+            cold, result = timed(lambda: buckling.critical_load(mode, 180.0, tol=tol), cold=True)
+            warm, _ = timed(lambda: buckling.critical_load(mode, 180.0, tol=tol))
+            rows.append({"mode": mode, "tol": tol, "meshes": result.solver.extra["meshes"],
+                         "c": result.load_coefficient, "bound": result.load_coefficient_error,
+                         "error": abs(result.load_coefficient - ref), "met": result.tolerance_met,
+                         "cold_s": cold, "warm_s": warm})
+        old, result = timed(lambda: buckling.critical_load(mode, 180.0, nodes=40), cold=True)
+        rows.append({"mode": mode, "tol": None, "meshes": result.solver.extra["meshes"], "c": result.load_coefficient,
+                     "bound": result.load_coefficient_error, "error": abs(result.load_coefficient - ref),
+                     "met": result.tolerance_met, "cold_s": old, "warm_s": None})
+    print("critical load coefficient c of the semicircle against the requested tolerance (degree 3, Gauss-Legendre)")
+    header = (f"{'mode':<10} {'tol':>7} {'meshes':<22} {'c':>14} {'bound':>8} {'|c-ref|':>8} {'met':>5} "
+              f"{'cold s':>7} {'warm s':>7} {'cold/bvp':>8}")
+    print(header)
+    print("-" * len(header))
+    for r in rows:
+        tol = "--nodes 40" if r["tol"] is None else f"{r['tol']:.0e}"
+        warm = "" if r["warm_s"] is None else f"{r['warm_s']:7.3f}"
+        print(f"{r['mode']:<10} {tol:>7} {','.join(map(str, r['meshes'])):<22} {r['c']:14.11f} {r['bound']:8.1e} "
+              f"{r['error']:8.1e} {str(r['met']):>5} {r['cold_s']:7.3f} {warm:>7} {r['cold_s'] / bvp_time:8.2f}")
+    print(f"{'solve_bvp':<10} {'1e-06':>7} {'reduced symmetric BVP':<22} {bvp.load_coefficient:14.11f} "
+          f"{'':>8} {'':>8} {'':>5} {bvp_time:7.3f} {'':>7} {1.0:8.2f}")
+    if args.json:
+        with open(args.json, "w") as handle:
+            json.dump({"rows": rows, "solve_bvp_s": bvp_time}, handle, indent=2)
 
 
 if __name__ == "__main__":

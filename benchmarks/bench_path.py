@@ -1,6 +1,6 @@
 """Benchmark: 100 continuation steps of each mode's load–shortening path, warm starts against cold starts.
 
-    python benchmarks/bench_path.py [--nodes 12] [--steps 100] [--max-shortening 0.5]
+    python benchmarks/bench_path.py [--nodes 16] [--steps 100] [--max-shortening 0.5]
 
 Rows per mode: IPOPT warm-started primal-dual from the predicted point (the default corrector),
 IPOPT warm-started primal only (IPOPT estimates the multipliers), the pseudo-arclength chord-Newton
@@ -21,7 +21,7 @@ os.environ.setdefault("MKL_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
 
-from symfold.mechanics.path import _crease_shape, admissibility, build_continuation  # noqa: E402
+from symfold.mechanics.path import _crease_shape, admissibility, build_continuation, trace_path  # noqa: E402
 
 VARIANTS = (("ipopt, primal-dual warm start", "ipopt", "primal-dual"),
             ("ipopt, primal warm start", "ipopt", "primal"),
@@ -31,11 +31,11 @@ VARIANTS = (("ipopt, primal-dual warm start", "ipopt", "primal-dual"),
 
 def run(nodes: int, steps: int, max_shortening: float):
     rows = []
-    step = max_shortening / steps
     for mode in ("overlaid", "symmetric"):
         begin = time.perf_counter()
         nlp, continuation = build_continuation(mode, nodes=nodes)
         build = time.perf_counter() - begin
+        step = max_shortening / steps / nlp.length  # the NLP's shortening is in units of the crease length
         start = continuation.start(0.5 * step, nlp.initial_guess(0.5 * step))
         reference = None
         for label, corrector, warm in VARIANTS:
@@ -44,7 +44,7 @@ def run(nodes: int, steps: int, max_shortening: float):
             begin = time.perf_counter()
             path = continuation.trace(start, steps=steps + 5, parameter_step=step, corrector=corrector,
                                       warm_start=warm, cold_guess=nlp.initial_guess,
-                                      parameter_stop=(0.0, max_shortening))
+                                      parameter_stop=(0.0, max_shortening / nlp.length))
             wall = time.perf_counter() - begin
             if reference is None:
                 reference = path
@@ -69,7 +69,7 @@ def run(nodes: int, steps: int, max_shortening: float):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--nodes", type=int, default=12)
+    parser.add_argument("--nodes", type=int, default=16)
     parser.add_argument("--steps", type=int, default=100)
     parser.add_argument("--max-shortening", type=float, default=0.5)
     args = parser.parse_args()
@@ -94,6 +94,19 @@ def main():
     print(f"total for both modes: warm IPOPT {default:.2f} s, Newton {newton:.2f} s, cold IPOPT {baseline:.2f} s "
           f"(target < 10 s); speed-up over cold: {baseline / default:.1f}x (IPOPT warm), "
           f"{baseline / newton:.1f}x (Newton)")
+    print()
+    print("trace_path (NLP build, polishing and error bounds included, no fold check): default tol 1e-6 against "
+          "a fixed mesh without error estimation")
+    for mode in ("overlaid", "symmetric"):
+        begin = time.perf_counter()
+        bounded = trace_path(mode, args.max_shortening, args.steps, geometry=False)
+        with_bounds = time.perf_counter() - begin
+        begin = time.perf_counter()
+        trace_path(mode, args.max_shortening, args.steps, nodes=bounded.nodes, estimate_error=False, geometry=False)
+        without = time.perf_counter() - begin
+        print(f"{mode:<10} tol 1e-6: {with_bounds:6.2f} s on {bounded.nodes} intervals (largest bound "
+              f"{bounded.max_load_coefficient_error:.1e}); same mesh without bounds {without:6.2f} s "
+              f"(ratio {with_bounds / without:.2f})")
 
 
 if __name__ == "__main__":

@@ -194,7 +194,7 @@ def test_every_load_has_a_bound_that_holds(short_paths):
 def test_tolerance_refines_the_mesh():
     path = trace_path("symmetric", 0.6, 3, tol=1e-9, geometry=False)
     meshes = [m["intervals"] for m in path.mesh_study]
-    assert meshes[0] == 16 and len(meshes) >= 2 and path.nodes == meshes[-1]
+    assert meshes[0] == 20 and len(meshes) >= 2 and path.nodes == meshes[-1]
     assert path.tolerance_met and path.max_load_coefficient_error <= 1e-9
 
 

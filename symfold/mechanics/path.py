@@ -36,7 +36,7 @@ PATH_MODES = ("overlaid", "symmetric")
 MODE_BRANCHES = {mode: next(b for b in branches if b[0] == 1)
                  for mode, branches in generated_mechanics.DEGENERATE_MODE_BRANCHES.items()}
 DEFAULT_PANEL_WIDTH = 1.0 / 3.0  # ω κ̄g of the paper's specimen (Sec. 3.2)
-DEFAULT_NODES = 16  # the first mesh (compared with 8 and 4 intervals): meets 1e-6 on the semicircle paths
+DEFAULT_NODES = 20  # the first mesh (compared with 10 and 5 intervals): meets 1e-6 on the semicircle paths
 MAX_NODES = 384
 NEAR_BUCKLING_POINTS = 7  # points at δ0, 2δ0, ..., 7δ0 for the δy → 0 limit
 
@@ -298,8 +298,10 @@ def build_continuation(mode: str, arc_angle_deg: float = 180.0, nodes: int | Non
     validate.choice(mode, "mode", PATH_MODES)
     crease_nlp = buckling.build_crease_nlp(mode, arc_angle_deg, nodes=DEFAULT_NODES if nodes is None else nodes,
                                            curve=curve, **nlp_options)
-    # MUMPS unscaled, as for the buckling solves (its default scaling fails on fine meshes)
-    return crease_nlp, Continuation(parametric_problem(crease_nlp), ipopt_options={"ipopt.mumps_scaling": 0})
+    # MUMPS unscaled, as for the buckling solves (its default scaling fails on fine meshes); the parameter is
+    # δy/L, so its metric weight L² keeps the continuation's steps (and its limit-point test) in δy
+    return crease_nlp, Continuation(parametric_problem(crease_nlp), ipopt_options={"ipopt.mumps_scaling": 0},
+                                    parameter_weight=crease_nlp.length**2)
 
 
 def _advance(continuation, point, target, common, progress=None):
@@ -308,7 +310,9 @@ def _advance(continuation, point, target, common, progress=None):
     for _ in range(30):
         gap = target - current.parameter
         stop = (0.0, target) if gap > 0 else (target, np.inf)
-        traced = continuation.trace(current, steps=4, parameter_step=1.5 * abs(gap), parameter_stop=stop, **common)
+        # trace's parameter_step is measured in the metric (weight L² on δ̃): the step in δy
+        step = 1.5 * abs(gap) * math.sqrt(continuation._weights[2])
+        traced = continuation.trace(current, steps=4, parameter_step=step, parameter_stop=stop, **common)
         current = traced.points[-1]
         if traced.stop_reason == "parameter_bound" and abs(current.parameter - target) <= 1e-12 * max(1.0, target):
             if progress is not None:
@@ -346,7 +350,7 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
     """Trace c(δy) of ``mode`` from near buckling to ``max_shortening`` (curve length unit; default a quarter of
     the chord) in exactly ``steps`` steps (and back with ``unload``), each load with an error bound.
 
-    ``nodes`` None: the mesh doubles from 16 intervals until every point's bound is below ``tol`` (default
+    ``nodes`` None: the mesh doubles from 20 intervals until every point's bound is below ``tol`` (default
     1e-6, absolute for |c| ≤ 1, relative above); an integer fixes it. ``curve``: a ReferenceCurve or a
     CURVE.toml path (default: the arcs of ``arc_angle_deg``, units κg = 1).
     """

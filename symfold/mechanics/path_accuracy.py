@@ -7,9 +7,9 @@ Each point's load carries one bound, ``load_coefficient_error``, the sum of
   mesh), turned into a grid convergence index 1.25 |c_N − c_{N/2}|/(2^p − 1) where the three loads
   confirm an order p near the scheme's (capped at :data:`symfold.mechanics.buckling.ORDER_CAP`), else
   |c_N − c_{N/2}| itself;
-* the solver's stopping error: each point is polished by Newton steps on the KKT system at its
-  shortening (δz = −K⁻¹F); the load change of the last step, load_scale · (∂g/∂p)ᵀ δλ, is the
-  first-order error left.
+* the solver's stopping error: each point is polished by two chord-Newton steps on the KKT system at
+  its shortening (δz = −K⁻¹F); the load change of the second, load_scale · (∂g/∂p)ᵀ δλ, is the error
+  left.
 
 No shortening extrapolation enters: the load at a point is the multiplier at that shortening.
 """
@@ -23,35 +23,30 @@ import scipy.sparse.linalg as sparse_linalg
 from symfold.errors import SolverError
 
 
-def polish(continuation, points, steps: int = 3):
-    """Newton steps on the KKT system at fixed shortening at each point (the continuation's correctors stop at
-    ~1e-9); returns the polished points and, per point, the load change of the last step (its remaining
-    first-order error; None where the KKT matrix is singular, e.g. at a bifurcation)."""
+def polish(continuation, points):
+    """Two chord-Newton steps on the KKT system at fixed shortening at each point (one factorisation; the
+    continuation's correctors stop at ~1e-9): the first corrects the point, the load change of the second
+    is the error left. Returns the polished points and those changes (None where the KKT matrix is
+    singular, e.g. at a bifurcation: the point is then left as it was)."""
     import dataclasses
 
     out, errors = [], []
     n, m = continuation.n, continuation.m
     for point in points:
         z = continuation.pack(point.w, point.multipliers, point.parameter)
-        change = None
-        for _ in range(steps):
-            try:
-                step = sparse_linalg.splu(continuation.jacobian(z)[:, : n + m].tocsc()).solve(
-                    -continuation.residual(z))
-            except RuntimeError:
-                change = None
-                break
-            w = z[:n]
-            gp = continuation.parameter_jacobian(w, point.parameter)
-            change = abs(float(continuation.problem.load_scale * gp @ step[n:n + m]))
-            z = z.copy()
-            z[: n + m] += step
-            if change < 1e-14 * max(1.0, abs(point.load)):
-                break
-        if change is None:
+        try:
+            lu = sparse_linalg.splu(continuation.jacobian(z)[:, : n + m].tocsc())
+        except RuntimeError:
             out.append(point)
             errors.append(None)
             continue
+        change = None
+        for _ in range(2):
+            step = lu.solve(-continuation.residual(z))
+            gp = continuation.parameter_jacobian(z[:n], point.parameter)
+            change = abs(float(continuation.problem.load_scale * gp @ step[n:n + m]))
+            z = z.copy()
+            z[: n + m] += step
         w, lam, _ = continuation.unpack(z)
         out.append(dataclasses.replace(point, w=w, multipliers=lam, load=continuation.load(z),
                                        energy=float(continuation._energy(w))))

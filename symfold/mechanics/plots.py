@@ -89,6 +89,23 @@ def plot_load_vs_arc_angle(angles, coefficients: dict, path: Path, paper: dict |
         ax.legend(loc="upper right")
 
 
+
+def plot_ellipse_family(ratios, coefficients: dict, path: Path):
+    """c = P/(π D ω κ̄g²) of half ellipses against their aspect ratio b/a, with the error bounds as bars.
+
+    ``coefficients`` maps a mode to its (c, bound) pairs at ``ratios``; κ̄g = π/L, the mean geodesic
+    curvature (b/a = 1 is the paper's semicircle)."""
+    with plotting.figure(path, 6.8, 4.6) as fig:
+        ax = fig.subplots()
+        for mode, values in coefficients.items():
+            ax.errorbar(ratios, [c for c, _ in values], yerr=[e for _, e in values], marker="o", ms=5, capsize=3,
+                        color=plotting.mode_colour(mode), label=f"{MODE_LABELS.get(mode, mode)} (symfold)")
+        ax.axvline(1.0, color="0.6", lw=0.6, ls=":")
+        ax.set_xlabel("aspect ratio b/a of the half ellipse x = a cos φ, y = b sin φ (chord 2a)")
+        ax.set_ylabel(r"load coefficient $c = P\,/\,(\pi D\omega\bar\kappa_g^2)$, $\bar\kappa_g = \pi/L$")
+        ax.set_title("critical load of two strips cut along a half ellipse")
+        ax.legend(loc="best")
+
 def plot_paths(paths, filename, critical_loads: dict | None = None, paper: dict | None = None):
     """Load coefficient against end shortening for each mode, loading and unloading (Fig. 5a analogue).
 

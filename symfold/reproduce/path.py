@@ -27,7 +27,7 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     for mode in path_module.PATH_MODES:
         paths[mode] = path_module.trace_path(mode, max_shortening, steps, unload=True, geometry=True,
                                              geometry_every=5, show_progress=show_progress)
-    marks = critical_loads(path_module.PATH_MODES, 180.0, nodes=24)
+    marks = critical_loads(path_module.PATH_MODES, 180.0)
     quoted = paper_values("buckling")
     paper = {mode: float(quoted[mode]) for mode in path_module.PATH_MODES if mode in quoted}
     plot_paths(list(paths.values()), folder / "load_shortening.png", marks, paper=paper)
@@ -36,7 +36,9 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
 
     lines = [f"Load–shortening paths P = c π D ω κg² against δy (units 1/κg) of the semicircular two-arc origami, "
              f"traced by pseudo-arclength continuation of the finite-shortening NLP ({paths['overlaid'].nodes} "
-             f"intervals of degree 3), {steps} steps to δy = {max_shortening}, loading and unloading. "
+             f"intervals of degree 3, chosen so that every load's error bound is below 1e-6: largest "
+             f"{max(p.max_load_coefficient_error for p in paths.values()):.1e}), {steps} steps to δy = "
+             f"{max_shortening}, loading and unloading. "
              "The paper's Fig. 5a shows finite-element curves only (no printed values), so the comparison is with "
              "the critical loads of the buckling section.", "",
              "| mode | c(δy→0) from the path | `symfold buckle` | c at δy = 0.25 | c at δy = 0.5 | stable | "

@@ -25,7 +25,7 @@ Steps: the loading branch lands exactly on dy = k * max/steps, k = 1..steps, and
 close to dy = 0 (kind "near_buckling" in the JSON) from which the critical load is extrapolated.
 
 Accuracy: every point's load has an error bound (the same problem on the mesh of half the intervals
-at that shortening, and the corrector's remaining error); the mesh doubles from 16 intervals until
+at that shortening, and the corrector's remaining error); the mesh doubles from 20 intervals until
 every bound is below --tol (default 1e-6). --nodes N fixes the mesh.
 
 Each point is classified stable or unstable by the inertia of the reduced Hessian (within the mode's
@@ -55,7 +55,7 @@ def add_arguments(parser):
     parser.add_argument("--tol", type=float, default=None,
                         help="tolerance on the load coefficient at every point (default 1e-6)")
     parser.add_argument("--nodes", type=int, default=None,
-                        help="fix the collocation mesh intervals, 4 to 2000 (default: adaptive from 16)")
+                        help="fix the collocation mesh intervals, 4 to 2000 (default: adaptive from 20)")
     parser.add_argument("--corrector", default="ipopt", choices=("ipopt", "newton"),
                         help="ipopt (warm-started, default) or newton (pseudo-arclength Newton)")
     parser.add_argument("--panel-width", type=float, default=None,
