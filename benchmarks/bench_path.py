@@ -35,8 +35,10 @@ def run(nodes: int, steps: int, max_shortening: float):
         begin = time.perf_counter()
         nlp, continuation = build_continuation(mode, nodes=nodes)
         build = time.perf_counter() - begin
-        step = max_shortening / steps / nlp.length  # the NLP's shortening is in units of the crease length
-        start = continuation.start(0.5 * step, nlp.initial_guess(0.5 * step))
+        # the NLP's shortening is δy/L; the continuation metric weighs it by L², so parameter_step is in δy
+        step = max_shortening / steps
+        first = 0.5 * step / nlp.length
+        start = continuation.start(first, nlp.initial_guess(first))
         reference = None
         for label, corrector, warm in VARIANTS:
             continuation.counters = {k: 0 for k in continuation.counters}

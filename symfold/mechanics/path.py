@@ -299,9 +299,10 @@ def build_continuation(mode: str, arc_angle_deg: float = 180.0, nodes: int | Non
     crease_nlp = buckling.build_crease_nlp(mode, arc_angle_deg, nodes=DEFAULT_NODES if nodes is None else nodes,
                                            curve=curve, **nlp_options)
     # MUMPS unscaled, as for the buckling solves (its default scaling fails on fine meshes); the parameter is
-    # δy/L, so its metric weight L² keeps the continuation's steps (and its limit-point test) in δy
+    # δy/L, so its metric weight L² keeps the continuation's steps in δy; the state weight 0.1 keeps the
+    # dimensionless state (κ̃n' = L² κn') from making the first steps look like a limit point (|dp/ds| < 0.1)
     return crease_nlp, Continuation(parametric_problem(crease_nlp), ipopt_options={"ipopt.mumps_scaling": 0},
-                                    parameter_weight=crease_nlp.length**2)
+                                    parameter_weight=crease_nlp.length**2, state_weight=0.1)
 
 
 def _advance(continuation, point, target, common, progress=None):
