@@ -23,7 +23,7 @@ def plot_shapes(results, path: Path):
         axes = fig.subplots(1, 2, sharex=True)
         for r in results:
             scale = float(max(abs(r.normal_curvature).max(), 1e-300))
-            s = r.s / math.radians(r.arc_angle_deg)  # the arc length is θ/κg with κg = 1
+            s = r.s / r.curve["length"]  # the curve's length L (θ/κg for the arcs)
             colour = plotting.mode_colour(r.mode)
             label = f"{MODE_LABELS.get(r.mode, r.mode)}, c = {r.load_coefficient:.4f}"
             axes[0].plot(s, r.normal_curvature / scale, color=colour, label=label)
@@ -37,7 +37,8 @@ def plot_shapes(results, path: Path):
             ax.set_xlim(0, 1)
             ax.axhline(0, color="0.6", lw=0.6)
         axes[1].legend(loc="best")
-        fig.suptitle(f"crease at buckling (eigenmodes, arc angle {angle:g}°, amplitude normalised)")
+        where = f"arc angle {angle:g}°" if results[0].curve["is_arc"] else f"turning {angle:.4g}°"
+        fig.suptitle(f"crease at buckling (eigenmodes, {where}, amplitude normalised)")
 
 
 def plot_load_vs_arc_angle(angles, coefficients: dict, path: Path, paper: dict | None = None):
@@ -142,7 +143,8 @@ def plot_paths(paths, filename, critical_loads: dict | None = None, paper: dict 
         if quoted:
             ax.plot([0.0] * len(quoted), list(quoted.values()), **plotting.paper_marker(
                 ms=9, label="critical load printed in the paper"))
-        ax.set_xlabel(r"end shortening $\delta y$ [$1/\kappa_g$]")
+        unit = paths[0].curve["length_unit"] if paths else "1/κg"
+        ax.set_xlabel(r"end shortening $\delta y$ [$1/\kappa_g$]" if unit == "1/κg" else f"end shortening δy [{unit}]")
         ax.set_ylabel(r"load coefficient $c = P\,/\,(\pi D\omega\kappa_g^2)$")
         span = max(float(np.max(p.shortening)) for p in paths)
         ax.set_xlim(-0.03 * span, 1.03 * span)
