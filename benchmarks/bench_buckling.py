@@ -19,7 +19,6 @@ import statistics
 import time
 
 from symfold.generated import mechanics as generated_mechanics
-
 from symfold.mechanics import buckling, crease_nlp
 from symfold.mechanics.buckling_reference import solve_reduced_symmetric
 

@@ -5,10 +5,10 @@ import math
 import casadi as ca
 import numpy as np
 import pytest
-from symfold.generated import mechanics as generated_mechanics
 
 from symfold.cli import main
 from symfold.errors import SolverError, SpecError
+from symfold.generated import mechanics as generated_mechanics
 from symfold.mechanics import buckling, crease_nlp
 from symfold.mechanics.buckling_reference import solve_reduced_symmetric
 from symfold.mechanics.reference_curve import arc_curve

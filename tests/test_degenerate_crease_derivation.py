@@ -3,6 +3,7 @@ import math
 
 import pytest
 import sympy as sp
+
 from symfold.derivations import degenerate_crease as D
 from symfold.derivations import geometry as G
 from symfold.derivations import mechanics as M

@@ -88,8 +88,6 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
             "error_bound_vs_arc_angle": {m: [e for _, e in v] for m, v in table.items()}}
     write_atomically(folder / "buckling.json", lambda p: p.write_text(json.dumps(data, indent=2) + "\n"))
 
-    quoted = paper_values("buckling")
-    paper = {mode: float(quoted[mode]) for mode in buckling.MODES if mode in quoted}
     lines = ["Critical load P = c π D ω κg² of the semicircular two-arc origami (collocation + IPOPT, Gauss–Legendre "
              "degree 3, meshes doubled until the error bound is below 1e-9; shortenings δy, δy/2, δy/4 "
              "extrapolated to 0):", "",
