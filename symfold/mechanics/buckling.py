@@ -174,17 +174,23 @@ def _check_mode_shape(nlp: CreaseNLP, solve: ShorteningSolve):
 
 
 def _discretisation(loads, order, target=-1):
-    """Grid convergence index of ``loads[target]`` (the finest, −1, or the coarsest, 0) from the meshes of a
-    doubling sequence (sorted by intervals): Fs |c_N − c_M|/((N/M)^p − 1) for the finest,
-    Fs |c_M − c_N| (N/M)^p/((N/M)^p − 1) for the coarsest."""
+    """Grid convergence index of ``loads[target]`` from the meshes of a doubling sequence (sorted by
+    intervals): Fs |c_N − c_M|/((N/M)^p − 1) for the finest (target −1); for the coarsest (target 0) its
+    distance to the finest plus the finest's bound (no assumption on how the coarse mesh converges)."""
     if len(loads) < 2:
         return None, {"method": "not estimated (one mesh)"}
-    fine, coarse = (loads[-1], loads[-2]) if target == -1 else (loads[1], loads[0])
+    if target == 0:
+        finest, info = _discretisation(loads, order, -1)
+        distance = abs(loads[0].coefficient - loads[-1].coefficient)
+        info.update({"mesh": loads[0].intervals, "distance_to_finest": distance,
+                     "method": "|c_N − c_4N| + the grid convergence index of c_4N"})
+        return distance + finest, info
+    fine, coarse = loads[-1], loads[-2]
     ratio = fine.intervals / coarse.intervals
     difference = abs(fine.coefficient - coarse.coefficient)
     info = {"difference": difference, "ratio": ratio, "scheme_order": order}
     observed = None
-    three = loads[-3:] if target == -1 else loads[:3]
+    three = loads[-3:]
     if len(loads) >= 3 and three[0].intervals * ratio == three[1].intervals:
         first, second = abs(three[1].coefficient - three[0].coefficient), abs(three[2].coefficient -
                                                                               three[1].coefficient)
@@ -205,9 +211,9 @@ def _discretisation(loads, order, target=-1):
         used, safety = 1.0, 1.0
     info["order_verified"] = verified
     growth = ratio**used
-    info.update({"order_used": used, "safety_factor": safety, "mesh": (fine if target == -1 else coarse).intervals,
+    info.update({"order_used": used, "safety_factor": safety, "mesh": fine.intervals,
                  "method": "grid convergence index Fs |c_N − c_M|/((N/M)^p − 1)"})
-    return safety * difference * (1.0 if target == -1 else growth) / (growth - 1.0), info
+    return safety * difference / (growth - 1.0), info
 
 
 def _tune_shortening(loads, relative, solve_at, absolute_tol, curve_chord, rounds=4):
