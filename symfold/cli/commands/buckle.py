@@ -21,11 +21,12 @@ Modes: overlaid (torsion free, the crease may leave its plane), symmetric (plana
 circular (normal curvature constant, arcs only; closed form
 2 theta / (pi (2 sin(theta/2) - theta cos(theta/2)))).
 
-Accuracy: the mesh is refined (doubling from 4 intervals) until the error bound on c is below --tol
-(default 1e-6; absolute for |c| <= 1, relative above). The printed +- is that bound: discretisation
-(grid convergence index of the last meshes), the dy -> 0 extrapolation and the solver's stopping
-error. --nodes N fixes the mesh instead (the bound then uses N/2 and N/4). If round-off stops the
-refinement above --tol, the output says so and gives the floor reached.
+Accuracy: the mesh is refined (doubling from 2 intervals) until the error bound on c is below --tol
+(default 1e-6, i.e. 8 intervals for the semicircle; absolute for |c| <= 1, relative above; 1e-12 to
+0.1). The printed +- is that bound: discretisation (grid convergence index of the last three meshes),
+the dy -> 0 extrapolation and the solver's stopping error. --nodes N fixes the mesh instead (the bound
+then uses N/2 and N/4, or 2N and 4N below 16). If round-off stops the refinement above --tol, the
+output says so and gives the floor reached.
 
 Prints c = P/(pi D omega kg^2) (for a general curve kg is its mean geodesic curvature, total turning /
 length) and P/(D omega) in the curve's length unit; --json adds the error budget, the mesh study,
@@ -38,7 +39,8 @@ def add_arguments(parser):
     parser.add_argument("--mode", default="overlaid", choices=("overlaid", "symmetric", "circular"),
                         help="the buckling mode (default overlaid)")
     parser.add_argument("--arc-angle", type=float, default=180.0,
-                        help="arc angle of the reference arcs, degrees, 3 to 358 tested (default 180)")
+                        help="arc angle of the reference arcs, degrees, in (0, 360); 0.1 to 359.99 tested "
+                             "(default 180)")
     parser.add_argument("--curve", type=Path, default=None,
                         help="CURVE.toml: any reference curve instead of the two arcs (docs/buckling.md)")
     parser.add_argument("--tol", type=float, default=None,
