@@ -1,24 +1,22 @@
 """Euler buckling of the degenerate curved-crease origami, to a requested accuracy (Section 3.2, eq:eP1, eq:eP2).
 
 The critical load is lim δy→0 dE/dδy of the finite-shortening NLP of :mod:`symfold.mechanics.crease_nlp`
-(any reference curve; the paper's two arcs by default). With E = P δy + a δy² + b δy³ and the multiplier
-λ = dE/dδy, the combination Q = 2E/δy − λ = P − b δy² has no first-order bias; Q at δy and δy/2,
-extrapolated in δy², gives P to O(δy³).
+(any reference curve; the paper's two arcs by default). The multiplier of the shortening constraint is
+λ = dE/dδy = P + α δy + β δy² + O(δy³): 2λ(δy/2) − λ(δy) = P − β δy²/2, and the same at δy/2, δy/4,
+extrapolated once more in δy², gives P to O(δy³). (E/δy is not used: its round-off grows like 1/δy.)
 
 Accuracy. ``critical_load`` returns the load with one error bound, ``load_coefficient_error``, the sum of
 
-* the discretisation error: the grid convergence index of the last meshes (meshes double from a coarse
-  start until the bound meets ``tol``): Fs |c_N − c_{N/2}|/(2^p − 1) with Fs = 1.25 and p the smaller of
-  the scheme's order and the observed one when three meshes agree on an order, Fs = 3 and the scheme's
-  order otherwise (Roache's safety factors);
-* the shortening extrapolation: |Q(δy/2) − Q(δy)|/3, the size of the removed δy² term (the remaining
-  error is O(δy³)); δy is reduced until this is below a tenth of ``tol``;
-* the solver: the energy change implied by the constraint violation left at IPOPT's stop (|λᵀg|),
-  propagated to c, plus three times the inconsistency of the two routes to P (energy and multiplier at
-  both shortenings must fit one quadratic; their misfit measures round-off and stopping errors).
+* the discretisation error: the grid convergence index of the finest of the last three meshes (meshes
+  double from a coarse start until the bound meets ``tol``): 1.25 |c_N − c_{N/2}|/(2^p − 1) when the
+  three meshes confirm an order p near the scheme's (capped at ORDER_CAP), else |c_N − c_{N/2}|;
+* the shortening extrapolation: the removed δy² term (the remaining error is O(δy³)); δy is reduced
+  until it is below 5 % of ``tol``;
+* the solver: the multipliers' change in one Newton step on the KKT system at IPOPT's end point,
+  propagated to c (the first-order error of IPOPT's stopping tolerance).
 
-If refinement stops improving (differences at the level of the round-off estimate) before ``tol`` is
-met, the result says so (``tolerance_met`` false) and reports the floor reached.
+If refinement stops improving (differences at the level of the solver part) before ``tol`` is met, the
+result says so (``tolerance_met`` false) and reports the floor reached.
 Loads: P/(D ω) in the curve's length unit and the coefficient c = P/(π D ω κ̄g²), κ̄g = Θ/L the mean
 geodesic curvature (for an arc, the paper's c of P = c π D ω κg²).
 """
