@@ -297,3 +297,14 @@ def test_linearised_second_variation_overlaid():
     nlp = buckling.critical_load("overlaid", 180.0, tol=1e-8)
     assert lin.load_coefficient == pytest.approx(nlp.load_coefficient, abs=2e-6)
     assert lin.load_coefficient < 0.809 - 2e-3
+
+
+@pytest.mark.slow
+def test_round_off_floor_is_reported(references):
+    # 1e-12 on the overlaid semicircle is below what round-off allows: refinement stops, says so, and the
+    # bound (the floor included) still covers the error
+    r = buckling.critical_load("overlaid", 180.0, tol=1e-12)
+    assert r.tolerance_met is False and r.error_budget["round_off_floor"] is not None
+    assert r.load_coefficient_error >= r.error_budget["round_off_floor"] > 1e-12
+    reference, reference_bound = references("overlaid", 180.0)
+    assert abs(r.load_coefficient - reference) <= r.load_coefficient_error + reference_bound
