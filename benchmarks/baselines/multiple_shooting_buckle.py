@@ -17,6 +17,7 @@ import time
 
 import casadi as ca
 
+from symfold.generated import degenerate_crease as kinematics
 from symfold.generated import mechanics as generated
 
 
@@ -30,7 +31,7 @@ def main():
     h = theta / N
     x = ca.SX.sym("x", 13)  # r, t, n, b, κn
     u = ca.SX.sym("u", 2)  # κn', t = cot β
-    kappa, tau = generated.crease_curvature_torsion()(1.0, x[12], u[0], u[1])
+    kappa, _, tau = kinematics.crease_curvature_torsion()(1.0, 0.0, x[12], u[0], u[1])  # κg = 1, κg' = 0
     xdot = ca.vertcat(generated.crease_frenet_rhs()(x[:12], kappa, tau), u[0])
     f = ca.Function("f", [x, u], [xdot, generated.crease_energy_density()(x[12], u[1], 1.0, 1.0)])
     k1, e1 = f(x, u)
