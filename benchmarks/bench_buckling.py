@@ -18,7 +18,7 @@ import math
 import statistics
 import time
 
-from symfold.generated import mechanics as generated_mechanics
+from symfold.generated import small_deformation as generated_small_deformation
 from symfold.mechanics import buckling, crease_nlp
 from symfold.mechanics.buckling_reference import solve_reduced_symmetric
 
@@ -45,7 +45,7 @@ def timed(fn, repeats=REPEATS, cold=False):
 
 def reference(mode):
     if mode == "circular":
-        return float(generated_mechanics.circular_load_coefficient()(math.pi))
+        return float(generated_small_deformation.circular_load_coefficient()(math.pi))
     return buckling.critical_load(mode, 180.0, degree=5, tol=1e-11).load_coefficient
 
 

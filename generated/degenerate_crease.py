@@ -1,7 +1,7 @@
 """Kinematics of the degenerate origami on any reference curve: varying geodesic curvature κg(s) (Sec. 2.4, 3.1).
 
 Generated from derivations/degenerate_crease.py by `symfold regenerate` — do not edit.
-Derivation sha256: 4b2358f9c0ace786d932230374e429c8748fe43495631d05af06369e34001dd9 (over derivations/_base.py, derivations/degenerate_crease.py, derivations/geometry.py, derivations/mechanics.py, symfold/codegen.py)
+Derivation sha256: 2b079dd49f2fd2af381c7e4f82f4ece79fdbde7508c71d1af29cbe2569926612 (over derivations/_base.py, derivations/degenerate_crease.py, derivations/geometry.py, derivations/mechanics.py, symfold/codegen.py)
 """
 # fmt: off
 import functools

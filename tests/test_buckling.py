@@ -8,7 +8,7 @@ import pytest
 
 from symfold.cli import main
 from symfold.errors import SolverError, SpecError
-from symfold.generated import mechanics as generated_mechanics
+from symfold.generated import small_deformation as generated_small_deformation
 from symfold.mechanics import buckling, crease_nlp
 from symfold.mechanics.buckling_reference import solve_reduced_symmetric
 from symfold.mechanics.reference_curve import arc_curve
@@ -16,7 +16,7 @@ from symfold.mechanics.reference_curve import arc_curve
 
 def closed_form_circular(theta_deg):
     """The derived closed form (generated from derivations/mechanics.py), any arc angle."""
-    return float(generated_mechanics.circular_load_coefficient()(math.radians(theta_deg)))
+    return float(generated_small_deformation.circular_load_coefficient()(math.radians(theta_deg)))
 
 
 @pytest.fixture(scope="module")

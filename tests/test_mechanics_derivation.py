@@ -6,6 +6,7 @@ import pytest
 import sympy as sp
 
 from symfold.derivations import mechanics as M
+from symfold.derivations import small_deformation as S
 
 kg, k, kp, tau = M.geodesic_curvature, M.curvature, M.curvature_derivative, M.torsion
 Dw = M.bending_stiffness * M.panel_width
@@ -112,14 +113,14 @@ def test_natural_boundary_conditions_are_eBC():
 
 @pytest.mark.parametrize("mode", ["overlaid", "symmetric"])
 def test_small_deformation_f_g(mode):
-    derived = M.small_deformation_fg(mode)
-    printed_f, printed_g = M.printed_small_fg(mode)
+    derived = S.small_deformation_fg(mode)
+    printed_f, printed_g = S.printed_small_fg(mode)
     assert sp.simplify(derived["g"] - printed_g) == 0
     difference = sp.simplify(derived["f"] - printed_f)
     # the printed form is the derived one in units κg = 1 ...
     assert sp.simplify(difference.subs(kg, 1)) == 0
     # ... and differs otherwise (the κg factor is misplaced): numeric counterexample at κg = 2
-    s, kk, t = M._small_fields()
+    s, kk, t = S._small_fields()
     sample = difference.subs(kg, 2).subs(sp.Derivative(t, s), sp.Rational(1, 3)).subs(
         sp.Derivative(kk, s), sp.Rational(1, 2)).subs({t: sp.Rational(1, 4), kk: 1, M.bending_stiffness: 1,
                                                       M.panel_width: 1})
@@ -127,13 +128,13 @@ def test_small_deformation_f_g(mode):
 
 
 def test_small_deformation_euler_lagrange_is_eq_EL_simple():
-    d = M.small_deformation_euler_lagrange()
+    d = S.small_deformation_euler_lagrange()
     assert sp.simplify(d["f_gc"] - d["printed_f_gc"]) == 0
     assert sp.simplify(d["g_gc"] - d["printed_g_gc"]) == 0
 
 
 def test_reduced_symmetric_equation_and_the_load():
-    e = M.symmetric_reduced_equation()
+    e = S.symmetric_reduced_equation()
     assert sp.simplify(e["force_magnitude_squared"] - M.load**2) == 0  # f = P × lever arm: |F| = P
     s, t = M.arclength, e["t"]
     # the derived form for the semicircle: right-hand side (P/(2 D ω κg²)) sin(κg s)
@@ -151,7 +152,7 @@ def test_reduced_symmetric_equation_and_the_load():
 
 
 def test_circular_crease_closed_form():
-    c = M.circular_crease()["load_coefficient"]
+    c = S.circular_crease()["load_coefficient"]
     theta = M.arc_angle
     hint = 2 * theta / (sp.pi * (2 * sp.sin(theta / 2) - theta * sp.cos(theta / 2)))
     assert sp.simplify(c - hint) == 0
@@ -161,13 +162,13 @@ def test_circular_crease_closed_form():
 
 
 def test_second_order_shortening_kinematics():
-    d = M.second_order_shortening()
+    d = S.second_order_shortening()
     assert all(sp.simplify(r) == 0 for r in d["frenet_residuals"])
     assert all(sp.simplify(r) == 0 for r in d["orthonormality_residuals"])
     assert d["chord_residual"] == sp.zeros(3, 1)
     assert d["by_parts_residual"] == 0 and d["lever_residual"] == 0
     # the density is a diagonal quadratic form in (k, ζ, ζ') (the eigenproblem assembles it that way)
-    density = M._shortening_density_symbols()
+    density = S._shortening_density_symbols()
     k, z, zp = sp.symbols("shape zeta zeta_prime", real=True)
     poly = sp.Poly(sp.expand(density), k, z, zp)
     assert all(sum(m) == 2 and max(m) == 2 for m in poly.monoms())
@@ -175,5 +176,5 @@ def test_second_order_shortening_kinematics():
     theta = sp.Symbol("th", positive=True)
     integral = sp.integrate(density.subs({z: 0, zp: 0, k: 1}).subs(M.arc_angle, theta), (M.arclength, 0, theta))
     c = theta / integral / sp.pi  # E = θ k²
-    closed = M.circular_crease()["load_coefficient"].subs({M.arc_angle: theta, M.geodesic_curvature: 1})
+    closed = S.circular_crease()["load_coefficient"].subs({M.arc_angle: theta, M.geodesic_curvature: 1})
     assert sp.simplify(c - closed) == 0

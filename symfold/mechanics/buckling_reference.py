@@ -23,6 +23,7 @@ from symfold import validate
 from symfold.errors import SolverError
 from symfold.generated import degenerate_crease as generated_kinematics
 from symfold.generated import mechanics as generated_mechanics
+from symfold.generated import small_deformation as generated_small_deformation
 from symfold.results import Result, SolverInfo
 
 
@@ -44,9 +45,9 @@ def solve_reduced_symmetric(arc_angle_deg=180.0, tol=1e-10, initial_mesh=60) -> 
     """Solve the reduced symmetric-mode BVP with scipy.integrate.solve_bvp (eq:em2_simple, derived)."""
     angle = validate.arc_angle(arc_angle_deg)
     theta = math.radians(angle)
-    rhs_fn = generated_mechanics.symmetric_reduced_rhs()
-    lever_fn = generated_mechanics.chord_lever_arm()
-    circular = float(generated_mechanics.circular_load_coefficient()(theta))
+    rhs_fn = generated_small_deformation.symmetric_reduced_rhs()
+    lever_fn = generated_small_deformation.chord_lever_arm()
+    circular = float(generated_small_deformation.circular_load_coefficient()(theta))
     start = time.perf_counter()
 
     def rhs(s, y, p):
@@ -176,7 +177,7 @@ def _linearised_matrices(theta, points):
     first[:, 0] = 1.0
     zeta_k = -sin[:, None] * first + cos_kernel
     zeta_prime_k = np.eye(points) - cos[:, None] * first - sin_kernel
-    density = generated_mechanics.second_order_shortening_density()
+    density = generated_small_deformation.second_order_shortening_density()
     row = ca.DM(s).T
 
     def coefficient(shape, z, zp):

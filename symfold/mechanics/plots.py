@@ -46,11 +46,11 @@ def plot_load_vs_arc_angle(angles, coefficients: dict, path: Path, paper: dict |
 
     ``coefficients`` maps a mode to its c at ``angles``; ``paper`` maps a mode to the paper's printed c at
     θ = 180° (eq:eP1, eq:eP2, the remark after eq:eP2), marked as open diamonds; the circular crease's
-    closed form (derived, ``generated.mechanics.circular_load_coefficient``) is drawn as a line.
+    closed form (derived, ``generated.small_deformation.circular_load_coefficient``) is drawn as a line.
     """
-    from symfold.generated import mechanics as generated_mechanics
+    from symfold.generated import small_deformation as generated_small_deformation
 
-    closed_form = generated_mechanics.circular_load_coefficient()
+    closed_form = generated_small_deformation.circular_load_coefficient()
     theta = np.linspace(min(angles), max(angles), 200)
     circular = np.array([float(closed_form(math.radians(t))) for t in theta])
     with plotting.figure(path, 6.8, 4.6) as fig:
