@@ -58,17 +58,33 @@ def _generated_digest() -> str:
                                      sort_keys=True).encode()).hexdigest()
 
 
-def digest(name: str, key: dict) -> str:
-    """The cache key of an NLP: its name and key, the generated code, CasADi's version, the platform."""
+def _source_digest(builder: str | None) -> str | None:
+    """sha256 of the module that builds the NLP (its transcription is part of what is compiled)."""
+    if not builder:
+        return None
+    import importlib.util
+
+    spec = importlib.util.find_spec(builder.split(":")[0])
+    if spec is None or not spec.origin:
+        return None
+    return hashlib.sha256(Path(spec.origin).read_bytes()).hexdigest()
+
+
+def digest(name: str, key: dict, builder: str | None = None) -> str:
+    """The cache key of an NLP: its name and key, the module that transcribes it, the generated code,
+    symfold's and CasADi's versions, the platform."""
     import casadi
 
+    from symfold import __version__
+
     payload = {"name": name, "key": key, "generated": _generated_digest(), "casadi": casadi.__version__,
-               "platform": platform.machine(), "system": platform.system(), "cflags": CFLAGS}
+               "symfold": __version__, "source": _source_digest(builder), "platform": platform.machine(),
+               "system": platform.system(), "cflags": CFLAGS}
     return hashlib.sha256(json.dumps(payload, sort_keys=True, default=str).encode()).hexdigest()[:20]
 
 
-def _paths(name: str, key: dict):
-    stem = f"{name}-{digest(name, key)}"
+def _paths(name: str, key: dict, builder: str | None = None):
+    stem = f"{name}-{digest(name, key, builder)}"
     folder = cache_dir()
     return folder / f"{stem}.so", folder / f"{stem}.json"
 
@@ -83,7 +99,7 @@ def nlpsol(name: str, build, options: dict, key: dict, solver: str = "ipopt", bu
 
     if not enabled():
         return ca.nlpsol(name, solver, build(), options)
-    library, meta = _paths(name, key)
+    library, meta = _paths(name, key, builder)
     if library.exists():
         try:
             return ca.nlpsol(name, solver, str(library), _library_options(options))
@@ -92,7 +108,7 @@ def nlpsol(name: str, build, options: dict, key: dict, solver: str = "ipopt", bu
     built = ca.nlpsol(name, solver, build(), options)
     if os.environ.get("SYMFOLD_CACHE_COMPILE", "0") == "1" and compiler():
         try:
-            compile_solver(built, name, key)
+            compile_solver(built, name, key, builder)
         except (OSError, RuntimeError, subprocess.SubprocessError):
             pass  # a failed compilation leaves the in-memory solver, which is correct
     else:
@@ -130,17 +146,17 @@ def build_recorded(progress=None) -> list[dict]:
         module, function = entry["builder"].split(":")
         solver = getattr(importlib.import_module(module), function)(**entry["key"])
         start = time.perf_counter()
-        compile_solver(solver, entry["name"], entry["key"])
+        compile_solver(solver, entry["name"], entry["key"], entry["builder"])
         done.append({"name": entry["name"], "key": entry["key"], "seconds": time.perf_counter() - start})
     return done
 
 
-def compile_solver(solver, name: str, key: dict) -> Path:
+def compile_solver(solver, name: str, key: dict, builder: str | None = None) -> Path:
     """Generate the NLP functions of ``solver`` as C, compile them into the cache (atomically); the library."""
     cc = compiler()
     if cc is None:
         raise OSError("no C compiler found (set CC)")
-    library, meta = _paths(name, key)
+    library, meta = _paths(name, key, builder)
     library.parent.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     with tempfile.TemporaryDirectory(dir=library.parent, prefix=".build-") as work:
@@ -155,7 +171,7 @@ def compile_solver(solver, name: str, key: dict) -> Path:
         subprocess.run([cc, *CFLAGS, str(source), "-o", str(target)], check=True, capture_output=True,
                        timeout=COMPILE_TIMEOUT_S)
         os.replace(target, library)
-    _record(meta, name, key, library, compiled=True, seconds=time.perf_counter() - start)
+    _record(meta, name, key, library, compiled=True, seconds=time.perf_counter() - start, builder=builder)
     return library
 
 
@@ -173,7 +189,7 @@ def entries() -> list[dict]:
         library = folder / data.get("library", "")
         data["compiled"] = library.is_file()
         data["bytes"] = library.stat().st_size if library.is_file() else 0
-        data["current"] = meta.stem == f"{data['name']}-{digest(data['name'], data['key'])}"
+        data["current"] = meta.stem == f"{data['name']}-{digest(data['name'], data['key'], data.get('builder'))}"
         out.append(data)
     return out
 

@@ -72,3 +72,20 @@ def test_cache_command(folder, capsys):
     assert data["folder"] == str(folder) and len(data["entries"]) == 1
     assert main(["cache", "clear"]) == 0
     assert "removed" in capsys.readouterr().out
+
+
+@pytest.mark.slow
+def test_a_compiled_buckling_nlp_gives_the_same_load(folder, monkeypatch):
+    """The buckling solver through the cache: recorded on a cold run, compiled by `symfold cache build`,
+    loaded on the next run with the same critical load to the last digits."""
+    if cache.compiler() is None:
+        pytest.skip("no C compiler")
+    from symfold.mechanics import buckling, crease_nlp
+
+    cold = buckling.critical_load("circular", nodes=4)
+    assert any(e["name"].startswith("crease_circular_4") for e in cache.entries())
+    assert main(["cache", "build", "--json"]) == 0
+    crease_nlp.parametric_solver.cache_clear()  # a new process would start without the in-memory solver
+    warm = buckling.critical_load("circular", nodes=4)
+    assert all(e["compiled"] for e in cache.entries() if e["name"].startswith("crease_circular_4"))
+    assert warm.load_coefficient == pytest.approx(cold.load_coefficient, rel=1e-12, abs=1e-13)

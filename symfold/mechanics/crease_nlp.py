@@ -324,13 +324,30 @@ IPOPT_OPTIONS = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
 RETRY_OPTIONS = ({}, {"ipopt.mumps_scaling": 77}, {"ipopt.nlp_scaling_method": "none", "ipopt.mu_strategy": "adaptive"})
 
 
+def _nlp(mode, nodes, degree, scheme) -> dict:
+    tr = _transcription(mode, nodes, degree, scheme)
+    return {"x": tr["w"], "p": tr["p"], "f": tr["energy"], "g": tr["g"]}
+
+
+def _solver_options(variant: int) -> dict:
+    return {"expand": True, **IPOPT_OPTIONS, **RETRY_OPTIONS[variant]}
+
+
+def in_memory_solver(mode, nodes, degree, scheme, variant=0):
+    """The IPOPT solver built in memory (what ``symfold cache build`` compiles)."""
+    return ca.nlpsol(f"crease_{mode}_{nodes}_{degree}_{variant}", "ipopt", _nlp(mode, nodes, degree, scheme),
+                     _solver_options(variant))
+
+
 @functools.lru_cache(maxsize=48)
 def parametric_solver(mode, nodes, degree, scheme, variant=0):
-    """One IPOPT solver per mode, mesh and option variant (RETRY_OPTIONS), parameters p = (δ̃, curve data)."""
-    tr = _transcription(mode, nodes, degree, scheme)
-    return ca.nlpsol(f"crease_{mode}_{nodes}_{degree}_{variant}", "ipopt",
-                     {"x": tr["w"], "p": tr["p"], "f": tr["energy"], "g": tr["g"]},
-                     {"expand": True, **IPOPT_OPTIONS, **RETRY_OPTIONS[variant]})
+    """One IPOPT solver per mode, mesh and option variant (RETRY_OPTIONS), parameters p = (δ̃, curve data);
+    from the NLP cache's compiled library when there is one (symfold.cache)."""
+    from symfold import cache
+
+    key = {"mode": mode, "nodes": int(nodes), "degree": int(degree), "scheme": scheme, "variant": int(variant)}
+    return cache.nlpsol(f"crease_{mode}_{nodes}_{degree}_{variant}", lambda: _nlp(mode, nodes, degree, scheme),
+                        _solver_options(variant), key, builder="symfold.mechanics.crease_nlp:in_memory_solver")
 
 
 @dataclass(frozen=True)
