@@ -219,6 +219,7 @@ class CreaseNLP:
                 "normal_curvature_derivative": q / L**2, "torsion": tau / L, "generator_cot_beta": t,
                 "curvature": kappa / L, "curvature_derivative": kappa_prime / L**2,
                 "geodesic_curvature": self.geodesic_curvature / L, "crease_xyz": L * x_colloc[POSITION].T,
+                "frame": x_colloc[FRAME].T.reshape(-1, 3, 3).copy(),  # rows t, n, b at each collocation station
                 "s_nodes": L * self.unit.nodes, "crease_xyz_nodes": L * x_nodes[POSITION].T,
                 "normal_curvature_nodes": x_nodes[NORMAL_CURVATURE] / L,
                 "frame_nodes": x_nodes[FRAME].T.reshape(-1, 3, 3).copy()}

@@ -123,7 +123,7 @@ def parametric_problem(crease_nlp) -> ParametricNLP:
 def _crease_shape(crease_nlp, w) -> dict:
     decoded = crease_nlp.decode(np.asarray(w))
     keys = ("s", "normal_curvature", "torsion", "generator_cot_beta", "curvature", "curvature_derivative",
-            "geodesic_curvature", "crease_xyz")
+            "geodesic_curvature", "crease_xyz", "frame")
     out = {k: np.asarray(decoded[k]) for k in keys}
     out["length"] = float(crease_nlp.mesh.length)
     # the first and last mesh interval, where κn → 0 at the pinned ends and the generator field
@@ -134,18 +134,16 @@ def _crease_shape(crease_nlp, w) -> dict:
 
 
 def admissibility(crease: dict, mode: str, curve=180.0, panel_width: float = DEFAULT_PANEL_WIDTH,
-                  stations: int = 61, points_per_generator: int = 4):
+                  points_per_generator: int = 4):
     """Fold the flanks on the crease (geometry pipeline) and check the admissible domain.
 
     ``curve`` is the ReferenceCurve (or an arc angle in degrees: arcs of κg = 1); ``panel_width`` is
     ω κ̄g. Returns (admissible, report, folded). Not admissible: κ < |κg| somewhere, or generators that
     would cross inside a strip (crossing threshold ũ shorter than the generator ū, eq:threshold).
     """
-    from scipy.interpolate import CubicSpline
-
-    from symfold.geometry import crease as crease_module
     from symfold.geometry import curves
     from symfold.geometry import fold as fold_module
+    from symfold.geometry.crease import Crease
     from symfold.mechanics.reference_curve import ReferenceCurve, arc_curve
 
     curve = curve if isinstance(curve, ReferenceCurve) else arc_curve(curve)
@@ -154,18 +152,19 @@ def admissibility(crease: dict, mode: str, curve=180.0, panel_width: float = DEF
     kappa = np.asarray(crease["curvature"], dtype=float)
     geodesic = np.asarray(crease.get("geodesic_curvature", np.ones_like(kappa)), dtype=float)
     report["min_curvature_excess"] = float(np.min(kappa - np.abs(geodesic)))  # κ − |κg|
-    # The pinned ends of the overlaid mode carry κn = 0, i.e. κ = |κg| exactly, where the fold construction
-    # (which needs κ > |κg|, eq:alpha) is singular: the flanks are built on the crease between the first and
-    # the last collocation station (a margin of about a tenth of a mesh interval at each end).
-    grid = s - s[0]
-    torsion = np.asarray(crease["torsion"], dtype=float)
+    # The crease is the NLP's own: position, Frenet frame, κ, κ' and τ at the collocation stations (the
+    # collocation polynomials' values; nothing is re-integrated). The pinned ends of the overlaid mode
+    # carry κn = 0, i.e. κ = |κg| exactly, where the fold construction (which needs κ > |κg|, eq:alpha)
+    # is singular: the collocation stations lie strictly inside the crease (a margin of about a tenth of
+    # a mesh interval at each end).
     report["end_margin"] = float(s[0])
-    # the NLP's exact κ' (differentiating the κ samples instead is unstable where κn → 0)
-    derivative = CubicSpline(grid, np.asarray(crease["curvature_derivative"], dtype=float))
     width = panel_width / curve.mean_geodesic_curvature
     try:
-        built = crease_module.crease_from_curvature_torsion(kappa, torsion, float(grid[-1]), stations=stations,
-                                                            arclength=grid, curvature_derivative=derivative)
+        frame = np.asarray(crease["frame"], dtype=float)
+        built = Crease(s=s - s[0], position=np.asarray(crease["crease_xyz"], dtype=float), tangent=frame[:, 0],
+                       normal=frame[:, 1], binormal=frame[:, 2], curvature=kappa,
+                       curvature_derivative=np.asarray(crease["curvature_derivative"], dtype=float),
+                       torsion=np.asarray(crease["torsion"], dtype=float))
         left_interface, right_interface = _interfaces(curve, s[0], s[-1])
         left_outer = curves.Offset(left_interface, width)
         right_outer = curves.Offset(right_interface, -width)
