@@ -34,26 +34,54 @@ def section_module(name: str):
     return importlib.import_module(f"symfold.reproduce.{name}")
 
 
-def reproduce(out="reproduction", only=None, show_progress: bool = True, log=None) -> dict:
+def _run_section(name: str, out: str, show_progress: bool) -> dict:
+    """One section, timed (a top-level function, so that a worker process can run it)."""
+    module = section_module(name)
+    start = time.perf_counter()
+    section = module.reproduce_section(Path(out), show_progress=show_progress)
+    section["seconds"] = round(time.perf_counter() - start, 2)
+    section.setdefault("name", module.NAME)
+    return section
+
+
+def reproduce(out="reproduction", only=None, show_progress: bool = True, log=None, jobs: int | None = None) -> dict:
     """Run the sections (all, or those named in ``only``) into ``out``; returns {name: section result}.
 
-    ``log``, if given, is called with a line of text before and after each section.
+    ``jobs`` sections run at once in worker processes (default: one per core, at most 2; 1 runs them
+    one after another in this process). ``log``, if given, is called with a line of text as each
+    section starts and ends.
     """
+    import os
+
     chosen = list(SECTIONS) if not only else list(dict.fromkeys(only))
-    modules = [section_module(name) for name in chosen]  # every name is checked before any work
+    for name in chosen:
+        section_module(name)  # every name is checked before any work
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    results = []
-    for module in modules:
-        start = time.perf_counter()
-        if log:
-            log(f"[reproduce] {module.NAME} ...")
-        section = module.reproduce_section(out, show_progress=show_progress)
-        section["seconds"] = round(time.perf_counter() - start, 2)
-        section.setdefault("name", module.NAME)
-        results.append(section)
-        if log:
-            log(f"[reproduce] {module.NAME} done in {section['seconds']} s")
+    jobs = min(2, os.cpu_count() or 1) if jobs is None else max(1, int(jobs))
+    jobs = min(jobs, len(chosen))
+    by_name = {}
+    if jobs == 1:
+        for name in chosen:
+            if log:
+                log(f"[reproduce] {name} ...")
+            by_name[name] = _run_section(name, str(out), show_progress)
+            if log:
+                log(f"[reproduce] {name} done in {by_name[name]['seconds']} s")
+    else:
+        from concurrent.futures import ProcessPoolExecutor, as_completed
+
+        # the sections are independent (each writes its own folder); their progress bars would
+        # interleave on one terminal, so the workers run quietly and each section's end is logged
+        with ProcessPoolExecutor(max_workers=jobs) as pool:
+            futures = {pool.submit(_run_section, name, str(out), False): name for name in chosen}
+            if log:
+                log(f"[reproduce] {', '.join(chosen)} on {jobs} processes ...")
+            for future in as_completed(futures):
+                by_name[futures[future]] = future.result()
+                if log:
+                    log(f"[reproduce] {futures[future]} done in {by_name[futures[future]]['seconds']} s")
+    results = [by_name[name] for name in chosen]
     lines = ["# symfold reproduction", "",
              "Every number below is computed by this run; the paper's values are quoted beside them.", ""]
     for section in results:

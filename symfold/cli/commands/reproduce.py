@@ -20,6 +20,9 @@ def add_arguments(parser):
     parser.add_argument("--out", type=Path, default=Path("reproduction"), help="output folder (default: reproduction/)")
     parser.add_argument("--only", action="append", default=None, metavar="SECTION", choices=SECTIONS,
                         help=f"run only this section (repeatable): {', '.join(SECTIONS)}")
+    parser.add_argument("--jobs", type=int, default=None, metavar="N",
+                        help="sections run at once in worker processes (default: one per core, at most 2; "
+                             "1: one after another, with progress bars)")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
 
 
@@ -27,7 +30,11 @@ def run(args) -> int:
     from symfold.reproduce import reproduce
 
     verbose = not args.quiet and not args.json
-    summary = reproduce(args.out, only=args.only, show_progress=not args.quiet,
+    if args.jobs is not None and args.jobs < 1:
+        from symfold.errors import SpecError
+
+        raise SpecError("--jobs", f"must be at least 1, got {args.jobs}")
+    summary = reproduce(args.out, only=args.only, show_progress=not args.quiet, jobs=args.jobs,
                         log=(lambda line: print(line, flush=True)) if verbose else None)
     if args.json:
         print(json.dumps(summary, indent=2, default=str))
