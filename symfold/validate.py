@@ -92,3 +92,12 @@ def arc_angle(value, field: str = "arc_angle") -> float:
     if not 0.0 < angle < 360.0:
         raise SpecError(field, f"must lie strictly between 0 and 360 degrees, got {angle:g}")
     return angle
+
+
+def tolerance(value, field: str = "tol", low: float = 1e-12, high: float = 0.1) -> float:
+    """A requested accuracy: positive, and within what double precision and the solvers can deliver."""
+    result = number(value, field, positive=True)
+    if not low <= result <= high:
+        raise SpecError(field, f"must lie between {low:g} and {high:g} (below {low:g} round-off dominates), "
+                               f"got {result:g}")
+    return result

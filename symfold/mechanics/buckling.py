@@ -255,9 +255,7 @@ def critical_load(mode="overlaid", arc_angle_deg=180.0, nodes=None, degree=3, sc
     validate.choice(scheme, "scheme", crease_nlp.SCHEMES)
     if nodes is not None:
         validate.integer(nodes, "nodes", low=4, high=MAX_NODES, what="an integer number of mesh intervals")
-    tol = DEFAULT_TOLERANCE if tol is None else validate.number(tol, "tol", positive=True)
-    if tol < 1e-12 or tol > 1e-1:
-        raise SpecError("tol", f"must lie between 1e-12 and 0.1, got {tol:g}")
+    tol = DEFAULT_TOLERANCE if tol is None else validate.tolerance(tol)
     if mode == "circular" and not curve.is_arc:
         raise SpecError("mode", "the circular mode (κn constant) exists only on a circular arc")
     if mode == "overlaid" and scheme == "radau":

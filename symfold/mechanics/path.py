@@ -35,6 +35,8 @@ PATH_MODES = ("overlaid", "symmetric")
 #: Geometry 1); tests/test_path.py checks D_R = D_L (overlaid) and the mirror relation (symmetric).
 MODE_BRANCHES = {mode: next(b for b in branches if b[0] == 1)
                  for mode, branches in generated_mechanics.DEGENERATE_MODE_BRANCHES.items()}
+#: The most continuation steps a path takes (each is an NLP solve and its error bound, about 50-80 ms).
+MAX_STEPS = 2000
 DEFAULT_PANEL_WIDTH = 1.0 / 3.0  # ω κ̄g of the paper's specimen (Sec. 3.2)
 DEFAULT_NODES = 20  # the first mesh (compared with 10 and 5 intervals): meets 1e-6 on the semicircle paths
 MAX_NODES = 384
@@ -359,10 +361,16 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
 
     validate.choice(mode, "mode", PATH_MODES)
     curve = prepared[0].curve if prepared is not None else _curve_of(curve, arc_angle_deg)
-    validate.integer(steps, "steps", low=2, high=100000)
+    validate.integer(steps, "steps", low=2, high=MAX_STEPS)
     validate.choice(corrector, "corrector", ("ipopt", "newton"))
     validate.number(panel_width, "panel_width", positive=True)
-    tol = DEFAULT_TOLERANCE if tol is None else validate.number(tol, "tol", positive=True)
+    if geometry:
+        reach = panel_width / curve.mean_geodesic_curvature * float(np.max(curve.curvature(np.linspace(
+            0.0, curve.length, 401))))
+        if reach >= 1.0:
+            raise SpecError("panel_width", f"a strip {panel_width:g}/κ̄g wide reaches past the centre of curvature "
+                                           "of its interface (width × max κg must be below 1): no strip to fold")
+    tol = DEFAULT_TOLERANCE if tol is None else validate.tolerance(tol)
     if nodes is not None:
         validate.integer(nodes, "nodes", low=4, high=2000, what="an integer number of mesh intervals")
     if max_shortening is None:
