@@ -160,7 +160,12 @@ CLI_CASES = [
     ["fold", "{spec}", "--out", "o", "--branch", "nonsense"], ["fold", "{spec}"], ["nonsense-command"],
     ["reproduce", "--only", "foo", "--out", "o"], ["buckle", "--mode", "helical"], ["buckle", "--arc-angle", "-inf"],
     ["buckle", "--arc-angle", "nan"], ["buckle", "--plot", "{dir}"], ["buckle", "--plot", "x.svg"],
-    ["path", "--steps", "1"], ["path", "--max-shortening", "-0.5"], ["bistrip"], ["bistrip", "--mode", "9"],
+    ["buckle", "--nodes", "5000"], ["buckle", "--nodes", "999999999"], ["buckle", "--degree", "0"],
+    ["buckle", "--degree", "15"], ["buckle", "--tol", "0"], ["buckle", "--tol", "1e-300"], ["buckle", "--tol", "nan"],
+    ["buckle", "--scheme", "radau"], ["buckle", "--curve", "missing.toml"], ["buckle", "--curve", "{spec}"],
+    ["path", "--steps", "1"], ["path", "--steps", "100000"], ["path", "--max-shortening", "-0.5"],
+    ["path", "--max-shortening", "1e308"], ["path", "--panel-width", "1e308"], ["path", "--panel-width", "0"],
+    ["path", "--nodes", "5000"], ["path", "--tol", "1e-300"], ["bistrip"], ["bistrip", "--mode", "9"],
     ["bistrip", "--force", "1,2"], ["bistrip", "--force", "nan,0,0"], ["bistrip", "--force", "-5,3"],
 ]
 
