@@ -82,6 +82,7 @@ def test_a_compiled_buckling_nlp_gives_the_same_load(folder, monkeypatch):
         pytest.skip("no C compiler")
     from symfold.mechanics import buckling, crease_nlp
 
+    crease_nlp.parametric_solver.cache_clear()  # as in a new process: no solver built yet
     cold = buckling.critical_load("circular", nodes=4)
     assert any(e["name"].startswith("crease_circular_4") for e in cache.entries())
     assert main(["cache", "build", "--json"]) == 0
