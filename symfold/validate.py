@@ -18,8 +18,14 @@ def number(value, field: str, *, positive: bool = False, nonnegative: bool = Fal
         raise SpecError(field, f"must be a number{suffix}, got {value!r}")
     try:
         result = float(value)
-    except (TypeError, ValueError, OverflowError):
-        raise SpecError(field, f"must be a number{suffix}, got {type(value).__name__} {value!r}") from None
+    except OverflowError:
+        digits = int(value.bit_length() * math.log10(2)) + 1 if isinstance(value, int) else None
+        what = f"an integer of about {digits} digits" if digits else "a huge number"
+        raise SpecError(field, f"is too large for a floating-point number (at most about 1.8e308), "
+                               f"got {what}") from None
+    except (TypeError, ValueError):
+        shown = repr(value) if len(repr(value)) <= 60 else repr(value)[:57] + "..."
+        raise SpecError(field, f"must be a number{suffix}, got {type(value).__name__} {shown}") from None
     if not math.isfinite(result):
         raise SpecError(field, f"must be a finite number{suffix}, got {value!r}")
     if positive and result <= 0:
@@ -86,3 +92,12 @@ def arc_angle(value, field: str = "arc_angle") -> float:
     if not 0.0 < angle < 360.0:
         raise SpecError(field, f"must lie strictly between 0 and 360 degrees, got {angle:g}")
     return angle
+
+
+def tolerance(value, field: str = "tol", low: float = 1e-12, high: float = 0.1) -> float:
+    """A requested accuracy: positive, and within what double precision and the solvers can deliver."""
+    result = number(value, field, positive=True)
+    if not low <= result <= high:
+        raise SpecError(field, f"must lie between {low:g} and {high:g} (below {low:g} round-off dominates), "
+                               f"got {result:g}")
+    return result

@@ -9,6 +9,7 @@ import numpy as np
 from symfold.atomic import write_atomically
 from symfold.mechanics.buckling import critical_loads
 from symfold.mechanics.plots import plot_paths
+from symfold.reproduce import paper_values
 from symfold.results import jsonable
 
 NAME = "path"
@@ -26,15 +27,18 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     for mode in path_module.PATH_MODES:
         paths[mode] = path_module.trace_path(mode, max_shortening, steps, unload=True, geometry=True,
                                              geometry_every=5, show_progress=show_progress)
-    marks = critical_loads(path_module.PATH_MODES, 180.0, nodes=24)
-    write_atomically(folder / "load_shortening.png",
-                      lambda target: plot_paths(list(paths.values()), target, marks))
+    marks = critical_loads(path_module.PATH_MODES, 180.0)
+    quoted = paper_values("buckling")
+    paper = {mode: float(quoted[mode]) for mode in path_module.PATH_MODES if mode in quoted}
+    plot_paths(list(paths.values()), folder / "load_shortening.png", marks, paper=paper)
     data = {mode: jsonable(p.to_dict()) for mode, p in paths.items()}
     write_atomically(folder / "path.json", lambda target: target.write_text(json.dumps(data) + "\n"))
 
     lines = [f"Load–shortening paths P = c π D ω κg² against δy (units 1/κg) of the semicircular two-arc origami, "
              f"traced by pseudo-arclength continuation of the finite-shortening NLP ({paths['overlaid'].nodes} "
-             f"intervals of degree 3), {steps} steps to δy = {max_shortening}, loading and unloading. "
+             f"intervals of degree 3, chosen so that every load's error bound is below 1e-6: largest "
+             f"{max(p.max_load_coefficient_error for p in paths.values()):.1e}), {steps} steps to δy = "
+             f"{max_shortening}, loading and unloading. "
              "The paper's Fig. 5a shows finite-element curves only (no printed values), so the comparison is with "
              "the critical loads of the buckling section.", "",
              "| mode | c(δy→0) from the path | `symfold buckle` | c at δy = 0.25 | c at δy = 0.5 | stable | "
@@ -65,7 +69,8 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
               "field cot β is 0/0; those crossings change with the mesh (not converged) and are reported separately. "
               "Where the check is made (every 5th step, refined before the first failure) the crease never has "
               "κ < |κg|.",
-              "", "Figure: `path/load_shortening.png`; data `path/path.json`."]
+              "", "Figure: `path/load_shortening.png` (symfold's critical loads as red triangles, the paper's "
+              "printed eq:eP1, eq:eP2 values as open diamonds); data `path/path.json`."]
     return {"title": "Load–shortening paths beyond buckling (Section 3.2, Fig. 5a)", "markdown": "\n".join(lines),
             "files": ["path/load_shortening.png", "path/path.json"],
             "critical_load_coefficients": {m: p.critical_load_coefficient for m, p in paths.items()},

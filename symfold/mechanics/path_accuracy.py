@@ -1,0 +1,106 @@
+"""Error bounds of a traced load–shortening path, point by point (the accuracy issue, for ``symfold path``).
+
+Each point's load carries one bound, ``load_coefficient_error``, the sum of
+
+* the discretisation error: the same problem solved on the meshes of half and a quarter of the
+  intervals at exactly the point's shortening (IPOPT, warm-started from the previous point on that
+  mesh), turned into a grid convergence index 1.25 |c_N − c_{N/2}|/(2^p − 1) where the three loads
+  confirm an order p near the scheme's (capped at :data:`symfold.mechanics.buckling.ORDER_CAP`), else
+  |c_N − c_{N/2}| itself;
+* the solver's stopping error: each point is polished by two chord-Newton steps on the KKT system at
+  its shortening (δz = −K⁻¹F); the load change of the second, load_scale · (∂g/∂p)ᵀ δλ, is the error
+  left.
+
+No shortening extrapolation enters: the load at a point is the multiplier at that shortening.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import scipy.sparse.linalg as sparse_linalg
+
+from symfold.errors import SolverError
+
+
+def polish(continuation, points):
+    """Two chord-Newton steps on the KKT system at fixed shortening at each point (one factorisation; the
+    continuation's correctors stop at ~1e-9): the first corrects the point, the load change of the second
+    is the error left. Returns the polished points and those changes (None where the KKT matrix is
+    singular, e.g. at a bifurcation: the point is then left as it was)."""
+    import dataclasses
+
+    out, errors = [], []
+    n, m = continuation.n, continuation.m
+    for point in points:
+        z = continuation.pack(point.w, point.multipliers, point.parameter)
+        try:
+            lu = sparse_linalg.splu(continuation.jacobian(z)[:, : n + m].tocsc())
+        except RuntimeError:
+            out.append(point)
+            errors.append(None)
+            continue
+        change = None
+        for _ in range(2):
+            step = lu.solve(-continuation.residual(z))
+            gp = continuation.parameter_jacobian(z[:n], point.parameter)
+            change = abs(float(continuation.problem.load_scale * gp @ step[n:n + m]))
+            z = z.copy()
+            z[: n + m] += step
+        w, lam, _ = continuation.unpack(z)
+        out.append(dataclasses.replace(point, w=w, multipliers=lam, load=continuation.load(z),
+                                       energy=float(continuation._energy(w))))
+        errors.append(change)
+    return out, errors
+
+
+def coarse_loads(mode, curve, intervals, degree, scheme, shortenings, scale) -> list:
+    """Load coefficients on ``intervals`` at the given dimensionless shortenings (in order), each solve
+    warm-started from the previous one; None where a solve fails."""
+    from symfold.mechanics.crease_nlp import build_problem, solve_shortening
+
+    nlp = build_problem(mode, curve, intervals, degree, scheme)
+    out, w = [], None
+    for shortening in shortenings:
+        try:
+            solve = solve_shortening(nlp, float(shortening), w0=w)
+        except SolverError:
+            out.append(None)
+            w = None
+            continue
+        w = solve.w
+        out.append(scale * solve.multiplier)
+    return out
+
+
+def discretisation_errors(fine, coarse, coarser, order) -> list:
+    """Grid convergence index of each point from its loads on N, N/2 and N/4 intervals (as for buckling):
+    Fs = 1.25 and the observed order (at most ``order``) where it lies in [order/2, 3 order/2], else the
+    difference |c_N − c_{N/2}| itself (non-monotone or pre-asymptotic convergence)."""
+    out = []
+    for f, c, cc in zip(fine, coarse, coarser):
+        if c is None:
+            out.append(None)
+            continue
+        difference = abs(f - c)
+        observed = None
+        if cc is not None and difference > 0 and abs(c - cc) > 0:
+            observed = math.log2(abs(c - cc) / difference)
+        if observed is not None and 0.5 * order <= observed <= 1.5 * order:
+            out.append(1.25 * difference / (2.0 ** min(order, observed) - 1.0))
+        else:
+            out.append(difference)
+    return out
+
+
+def combine(discretisation, solver) -> list:
+    """The bound of each point: discretisation + solver (None if either is unknown)."""
+    return [None if (d is None or s is None) else d + s for d, s in zip(discretisation, solver)]
+
+
+def extrapolation_error(shortening, load, count=7) -> float:
+    """|quadratic − cubic| fit at δy = 0 over the first ``count`` points: the error of c(δy → 0)."""
+    x, y = np.asarray(shortening)[:count], np.asarray(load)[:count]
+    if x.size < 5:
+        return math.nan
+    return float(abs(np.polyval(np.polyfit(x, y, 2), 0.0) - np.polyval(np.polyfit(x, y, 3), 0.0)))
