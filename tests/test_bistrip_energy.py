@@ -14,6 +14,7 @@ import casadi as ca
 import numpy as np
 import pytest
 import sympy as sp
+
 from symfold.derivations import bistrip as b
 from symfold.derivations import bistrip_energy as e
 from symfold.generated import bistrip as generated
