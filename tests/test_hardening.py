@@ -167,6 +167,16 @@ CLI_CASES = [
     ["path", "--max-shortening", "1e308"], ["path", "--panel-width", "1e308"], ["path", "--panel-width", "0"],
     ["path", "--nodes", "5000"], ["path", "--tol", "1e-300"], ["bistrip"], ["bistrip", "--mode", "9"],
     ["bistrip", "--force", "1,2"], ["bistrip", "--force", "nan,0,0"], ["bistrip", "--force", "-5,3"],
+    *(["bistrip", "--mode", "2", *option] for option in (
+        ["--degree", "0"], ["--degree", "15"], ["--degree", "100"], ["--nodes", "3"], ["--nodes", "100000"],
+        ["--stiffness", "1e308,1e-308"], ["--stiffness", "0,1"], ["--stiffness", "nan,1"], ["--length", "1e-300"],
+        ["--length", "1e308"], ["--length", "-1"], ["--geodesic-curvatures", "0,0"],
+        ["--geodesic-curvatures", "1e308,-1e308"], ["--crease-stiffness", "inf"], ["--rest-angle", "nan"],
+        ["--strip-width", "-1"], ["--tol", "0"], ["--tol", "nan"], ["--grading", "1"], ["--grading", "nan"],
+        ["--guess-curvature", "nan"], ["--guess-torsion", "inf"], ["--guess-torsion-amplitude", "1e300"],
+        ["--ends", "pinned", "--load", "nan"], ["--ends", "pinned", "--load", "1", "--shortening", "1"],
+        ["--path", "--steps", "0"], ["--path", "--steps", "1000000"], ["--path", "--max-load-factor", "nan"],
+        ["--path", "--max-load-factor", "-1"], ["--force", "1e308,0,0"], ["--plot", "x.txt"])),
 ]
 
 

@@ -29,6 +29,11 @@ FORCE = [_INDEX["N1"], _INDEX["N2"], _INDEX["N3"]]  # N in the crease frame (D1,
 TORSION_ENDS = {"same": 1.0, "opposite": -1.0}
 
 
+#: the largest ratio between two of the strips' stiffnesses the solvers accept (conditioning of the system)
+STIFFNESS_RATIO = 1e6
+#: the shortest and longest crease accepted, in units of 1/max|kappa_g| (the strips' own length scale)
+LENGTH_RANGE = (1e-3, 1e3)
+
 SUCCESS = ("Solve_Succeeded", "Solved_To_Acceptable_Level", "Feasible_Point_Found")
 
 
@@ -62,6 +67,12 @@ class BistripParameters(Result):
         for name in ("bending_stiffness", "torsional_stiffness"):
             if min(pair(name)) <= 0:
                 raise SpecError(name, f"stiffnesses must be positive, got {getattr(self, name)}")
+        stiffnesses = self.bending_stiffness + self.torsional_stiffness
+        if max(stiffnesses) > STIFFNESS_RATIO * min(stiffnesses):
+            raise SpecError("bending_stiffness",
+                            f"the four stiffnesses (EI1, EI2, GJ1, GJ2) = {stiffnesses} must lie within a factor "
+                            f"{STIFFNESS_RATIO:g} of each other: beyond it the collocation system is singular to "
+                            "working precision")
         pair("rest_curvatures")
         for name in ("length", "strip_width", "curvature_margin"):
             value = float(getattr(self, name))
@@ -73,6 +84,10 @@ class BistripParameters(Result):
             if not np.isfinite(value):
                 raise SpecError(name, f"must be finite, got {getattr(self, name)!r}")
             object.__setattr__(self, name, value)
+        scale = max(abs(v) for v in g)
+        if scale > 0 and not LENGTH_RANGE[0] <= self.length * scale <= LENGTH_RANGE[1]:
+            raise SpecError("length", f"must lie between {LENGTH_RANGE[0]:g} and {LENGTH_RANGE[1]:g} times "
+                                      f"1/max|kappa_g| = {1 / scale:g}, got {self.length:g}")
         if abs(g[0] - g[1]) < 1e-12:
             raise SpecError("geodesic_curvatures",
                             "equal geodesic curvatures give alpha1 = alpha2 at every station, where the "

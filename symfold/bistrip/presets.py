@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from symfold import validate
 from symfold.bistrip.guess import InitialGuess, uniform_state_curvature
 from symfold.bistrip.model import BistripParameters, BistripResult
 
@@ -167,7 +168,8 @@ def configure(mode=None, force=None, torsion_ends=None, parameter_changes=None, 
         changes["bending_stiffness"], changes["torsional_stiffness"] = values[:2], values[2:]
     if changes:
         parameters = dataclasses.replace(parameters, **changes)
-    guesses = {k: v for k, v in (guess_changes or {}).items() if v is not None}
+    guesses = {k: validate.number(v, f"initial_guess.{k}", low=-1e6, high=1e6)
+               for k, v in (guess_changes or {}).items() if v is not None}
     if guesses:
         options["initial_guess"] = dataclasses.replace(options["initial_guess"], **guesses)
     options.update({k: v for k, v in (mesh_changes or {}).items() if v is not None})

@@ -118,8 +118,9 @@ def add_arguments(parser):
 
 #: library fields whose option has another name (errors name the option)
 OPTION_FIELDS = {"crease_rest_angle": "--rest-angle", "bending_stiffness": "--stiffness",
-                 "torsional_stiffness": "--stiffness", "applied_force": "--force",
-                 "initial_guess.curvature": "--guess-curvature", "initial_guess": "--guess-curvature"}
+                 "torsional_stiffness": "--stiffness", "applied_force": "--force", "initial_guess": "--guess-curvature",
+                 **{f"initial_guess.{k}": f"--guess-{k.replace('_', '-')}"
+                    for k in ("curvature", "torsion", "torsion_amplitude")}}
 
 
 def configure(args):
