@@ -79,7 +79,8 @@ def test_tolerance_below_the_round_off_floor_is_reported():
                                    tol=1e-14, build_strips=False)
     accuracy = result.report["accuracy"]
     assert not accuracy["met"] and "round-off floor" in accuracy["reason"]
-    assert 1e-12 < result.field_error < 1e-8  # measured 2e-10: the floor of the discrete system
+    # measured 2.7e-13 (differences 1.8e-8, 3.2e-10, 5.0e-12, 1.4e-13, 2.3e-13, 1.1e-12 on 8 ... 256 intervals)
+    assert 1e-14 < result.field_error < 1e-10
 
 
 @pytest.mark.slow

@@ -8,7 +8,7 @@ sequence beyond the first few meshes; degree 5 converges at order 6 between mesh
 e(N) ≤ e(2N) + |u_N − u_2N| ≤ e(N)/2 + |u_N − u_2N|, so e(N) ≤ 2 |u_N − u_2N|: the bound reported for
 the solution on N intervals. ``solve_to_tolerance`` doubles the mesh from a coarse start until the
 bound is below ``tol``; when the differences stop falling (the round-off floor of the system, about
-1e-10 here) before reaching ``tol`` it says so and reports the floor.
+1e-13 for mode 2, reached at 64 intervals) before reaching ``tol`` it says so and reports the floor.
 """
 from __future__ import annotations
 

@@ -81,7 +81,7 @@ def add_arguments(parser):
     parser.add_argument("--tol", type=float, default=None,
                         help="accuracy of kappa(s), tau(s) (max-norm): the mesh is doubled from 8 (or --nodes) "
                              "intervals until the field_error bound meets it; below the round-off floor (about "
-                             "1e-10) the result says so")
+                             "1e-13) the result says so")
     parser.add_argument("--grading", type=float, default=None,
                         help="cluster the mesh points towards both ends, 0 (uniform) to <1 "
                              "(default: the preset's, else 0)")
