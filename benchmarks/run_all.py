@@ -30,6 +30,7 @@ BENCHMARKS = {
     "bench_bistrip": ["--json", "{out}/bench_bistrip.json"],
     "bench_bistrip_precision": [],
     "profile_bistrip_ipopt": [],
+    "bench_bistrip_path": ["--json", "{out}/bench_bistrip_path.json"],
     "bench_startup": ["--json", "{out}/bench_startup.json"],
 }
 

@@ -126,7 +126,7 @@ def view_along_normal(points, prefer_up=(0.0, 0.0, 1.0)) -> tuple[float, float]:
     return elev, azim
 
 
-def grid_quads(grid, max_rows: int = 70, max_cols: int = 12):
+def grid_quads(grid, max_rows: int = 48, max_cols: int = 9):
     """Quadrilaterals (k, 4, 3) and unit normals (k, 3) of an (n, m, 3) grid of surface points, subsampled."""
     grid = np.asarray(grid, dtype=float)
     n, m = grid.shape[:2]

@@ -274,6 +274,16 @@ def _inside(point, polygon) -> bool:
     return bool(np.count_nonzero(crosses) % 2)
 
 
+def _least_distance(a, b, chunk: int = 1024) -> float:
+    """min |a_i - b_j| over two point sets, in row blocks (no k-d tree: importing one costs more than this)."""
+    best = np.inf
+    for start in range(0, len(a), chunk):
+        block = a[start:start + chunk]
+        squared = (np.sum(block * block, axis=1)[:, None] - 2.0 * block @ b.T + np.sum(b * b, axis=1)[None, :])
+        best = min(best, float(squared.min()))
+    return float(np.sqrt(max(best, 0.0)))
+
+
 def _separate(groups, gap: float):
     """Move the right piece (and its tabs) away from the left one until they are ``gap`` mm apart; the move (mm).
 
@@ -281,19 +291,17 @@ def _separate(groups, gap: float):
     start at the origin); a maker needs them apart. Moving a piece keeps it at true scale. The
     boundaries are sampled every gap/4, so their least sampled distance is within gap/8 of the true one.
     """
-    from scipy.spatial import cKDTree
-
     left = _outline_of(groups["left-strip"])
     right = [_outline_of(groups["right-strip"])] + [item.points for item in groups.get("glue-tabs", ())
                                                      if isinstance(item, Shape) and item.kind == "tab"]
-    tree = cKDTree(_densified(left, gap / 4))
+    left_points = _densified(left, gap / 4)
     right_points = np.concatenate([_densified(polygon, gap / 4) for polygon in right])
     direction = right[0].mean(axis=0) - left.mean(axis=0)
     direction = direction / np.linalg.norm(direction) if np.linalg.norm(direction) > 0 else np.array([0.0, -1.0])
     size = float(np.ptp(np.concatenate([left] + right), axis=0).max())
     shift = np.zeros(2)
     for _ in range(200):
-        distance = float(tree.query(right_points + shift)[0].min())
+        distance = _least_distance(left_points, right_points + shift)
         nested = _inside(right[0][0] + shift, left) or any(_inside(left[0], polygon + shift) for polygon in right)
         if distance >= gap and not nested:
             break
