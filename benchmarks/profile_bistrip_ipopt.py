@@ -34,6 +34,8 @@ from scipy.sparse.linalg import splu
 
 from symfold import bistrip
 from symfold.bistrip import transcription
+from symfold.bistrip.problem import BistripProblem
+from symfold.mechanics.collocation import Mesh
 
 
 def kkt_share(eq, w0, lower, p):
@@ -77,8 +79,9 @@ def profile_mode(number, repeats):
     preset = bistrip.MODES[number]
     nodes, degree, grading = preset.nodes, preset.degree, preset.grading
     eq = transcription._equations(nodes, degree, "legendre", grading)
-    w0, lower, p = transcription._nlp_inputs(eq, np.asarray(preset.force, dtype=float), preset.torsion_ends,
-                                       preset.parameters, preset.guess)
+    problem = BistripProblem.build(preset.force, preset.torsion_ends, preset.parameters)
+    mesh = Mesh(intervals=nodes, degree=degree, scheme="legendre", length=1.0, grading=grading)
+    w0, lower, p, _ = transcription._nlp_inputs(mesh, problem, preset.guess)
 
     def ipopt(max_iterations):
         solver = transcription._transcription(nodes, degree, "legendre", 0.0, max_iterations, "zero", 1e-10,

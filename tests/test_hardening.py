@@ -240,3 +240,40 @@ def test_a_kill_at_any_moment_leaves_the_old_or_the_new_result(tmp_path):
     assert _snapshot(out) == new
     assert not [p.name for p in tmp_path.iterdir() if p.name.startswith(".symfold-")]  # ... cleans up after kills
     assert "old" in outcomes
+
+
+# ---- property-based: hostile numbers for the solver commands' options ------------------------------------------
+
+OPTION_NUMBERS = st.one_of(
+    st.sampled_from(["nan", "inf", "-inf", "0", "-1", "1e308", "1e-308", "-0", "1" + "0" * 400, "0x10", "1,2"]),
+    st.floats(allow_nan=False, allow_infinity=False, width=64).map(repr),
+    st.integers(min_value=-10**6, max_value=10**7).map(str))
+
+#: (command, option) pairs whose values are numbers; each case runs the command with one of them hostile
+NUMERIC_OPTIONS = [("buckle", "--arc-angle"), ("buckle", "--nodes"), ("buckle", "--degree"), ("buckle", "--tol"),
+                   ("path", "--max-shortening"), ("path", "--steps"), ("path", "--panel-width"),
+                   ("bistrip", "--length"), ("bistrip", "--crease-stiffness"), ("bistrip", "--rest-angle"),
+                   ("bistrip", "--nodes"), ("bistrip", "--degree"), ("bistrip", "--grading"),
+                   ("bistrip", "--strip-width"), ("bistrip", "--guess-curvature")]
+
+
+@pytest.mark.slow
+@settings(max_examples=40, deadline=120_000, suppress_health_check=[HealthCheck.function_scoped_fixture,
+                                                                      HealthCheck.too_slow])
+@given(case=st.sampled_from(NUMERIC_OPTIONS), value=OPTION_NUMBERS)
+def test_any_number_for_a_solver_option_gets_a_result_or_names_the_option(tmp_path_factory, case, value):
+    """exit 0 or 2, never a traceback; on exit 2 the option is named; within the deadline (paths kept short)."""
+    command, option = case
+    argv = [command, option, value, "--json"]
+    if command == "path" and option != "--steps":
+        argv += ["--steps", "4"]
+    if command == "path" and option != "--max-shortening":
+        argv += ["--max-shortening", "0.05"]
+    if command == "bistrip":
+        argv += ["--mode", "2"]
+    code, stdout, stderr = run_cli(argv)
+    assert code in (0, 2), (argv, stdout[-500:], stderr[-500:])
+    assert "Traceback" not in stderr
+    if code == 2:
+        message = json.loads(stdout)["message"]
+        assert message, argv

@@ -12,6 +12,7 @@ a fatrop solution maps onto the collocation vector of the other solvers.
 """
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -145,12 +146,72 @@ def to_stage_vector(nlp: _StageNLP, w, intervals, degree, extra_values_from=None
     return v
 
 
-def solve_stage(nlp: _StageNLP, w0, p, lower, intervals, degree):
-    """fatrop from the transcription's initial point; returns (w, iterations, status)."""
+#: wall-time limit of one fatrop solve (s). fatrop has no time limit of its own, and on some far loads its
+#: line search loops without end after NaN trial points (measured: a load of the random set ran > 30 min)
+DEADLINE = 60.0
+
+
+def solve_stage(nlp: _StageNLP, w0, p, lower, intervals, degree, deadline: float | None = None):
+    """fatrop from the transcription's initial point; returns (w, iterations, status), status
+    "Solve_Succeeded" or "fatrop_<fatrop's status>".
+
+    Where the platform can fork, the solve runs in a child process killed after ``deadline`` seconds
+    (default ``DEADLINE``), which then returns status "fatrop_Wall_Time_Exceeded" with the initial point.
+    """
     v0 = to_stage_vector(nlp, w0, intervals, degree)
     lbv = np.full(nlp.nv, -np.inf)
     lbv[nlp.to_collocation] = lower
-    solution = nlp.solver(x0=v0, p=p, lbx=lbv, ubx=np.inf, lbg=0.0, ubg=0.0)
-    stats = nlp.solver.stats()
-    v = np.array(solution["x"]).ravel()
-    return v[nlp.to_collocation], int(stats.get("iter_count", -1)), str(stats.get("return_status", "unknown"))
+
+    def solve():
+        solution = nlp.solver(x0=v0, p=p, lbx=lbv, ubx=np.inf, lbg=0.0, ubg=0.0)
+        stats = nlp.solver.stats()
+        status = "Solve_Succeeded" if stats.get("success") else f"fatrop_{stats.get('return_status', 'unknown')}"
+        return np.array(solution["x"]).ravel(), int(stats.get("iter_count", -1)), status
+
+    outcome = _with_deadline(solve, DEADLINE if deadline is None else float(deadline))
+    if outcome is None:
+        return w0, -1, "fatrop_Wall_Time_Exceeded"
+    v, iterations, status = outcome
+    return v[nlp.to_collocation], iterations, status
+
+
+def _with_deadline(function, seconds: float):
+    """``function()`` in a forked child, its pickled result read back; None if it outlives ``seconds``.
+
+    Without fork (Windows) it runs in this process, unguarded."""
+    import os
+    import pickle
+    import select
+    import signal
+
+    if not hasattr(os, "fork"):
+        return function()
+    read, write = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # the child: solve, send the result, leave without running the parent's exit handlers
+        os.close(read)
+        try:
+            payload = pickle.dumps(("ok", function()))
+        except BaseException as error:  # noqa: BLE001 - re-raised in the parent
+            payload = pickle.dumps(("error", repr(error)))
+        with os.fdopen(write, "wb") as pipe:
+            pipe.write(payload)
+        os._exit(0)
+    os.close(write)
+    chunks, end = [], time.monotonic() + seconds
+    with os.fdopen(read, "rb") as pipe:
+        while True:
+            remaining = end - time.monotonic()
+            if remaining <= 0 or not select.select([pipe], [], [], remaining)[0]:
+                os.kill(pid, signal.SIGKILL)
+                os.waitpid(pid, 0)
+                return None
+            chunk = os.read(pipe.fileno(), 1 << 20)
+            if not chunk:
+                break
+            chunks.append(chunk)
+    os.waitpid(pid, 0)
+    kind, value = pickle.loads(b"".join(chunks))
+    if kind == "error":
+        raise RuntimeError(f"fatrop failed: {value}")
+    return value

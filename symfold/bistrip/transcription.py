@@ -404,7 +404,6 @@ def _solve_on_mesh(problem, nodes, degree, scheme, method, hessian, tol, max_ite
             w_try = np.array(sol["x"]).ravel()
         elif attempt == "fatrop":
             w_try, iterations, status = solve_stage(staged, w0, p, lower, nodes, degree)
-            status = "Solve_Succeeded" if staged.solver.stats().get("success") else f"fatrop_{status}"
         else:
             w_try, iterations, status = _damped_newton(system, w0, p, lower, tol=tol,
                                                         max_iterations=min(max_iterations, 60),

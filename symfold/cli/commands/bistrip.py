@@ -89,7 +89,7 @@ def add_arguments(parser):
                         default="ipopt",
                         help="ipopt: the collocation equations as a constrained NLP (default, most robust); newton: "
                              "damped Newton on them (1.2-2.8x faster on the presets); auto: IPOPT, then Newton; "
-                             "fatrop: CasADi's stage-structured solver (slower here, fails on modes 3, 4, 6)")
+                             "fatrop: CasADi's stage-structured solver (slower, fails on modes 3, 4, 6; 60 s limit)")
     parser.add_argument("--exact-hessian", action="store_true",
                         help="give IPOPT CasADi's exact Lagrangian Hessian instead of the zero block the "
                              "square zero-objective NLP allows (same iterates, slower; docs/bistrip.md)")
