@@ -31,7 +31,7 @@ BENCHMARKS = {
     "bench_buckling": [],
     "bench_path": [],
     "bench_bistrip": ["--json", "{out}/bench_bistrip.json"],
-    "bench_bistrip_precision": [],
+    "bench_bistrip_precision": ["--modes", "1,2,3,4,5,6", "--plot", "docs/bistrip_work_precision.png"],
     "profile_bistrip_ipopt": [],
     "bench_bistrip_path": ["--json", "{out}/bench_bistrip_path.json"],
     "bench_startup": ["--warm", "--json", "{out}/bench_startup.json"],

@@ -124,7 +124,7 @@ def plot_configurations(origamis, path, title: str = "", elev: float = 25.0, azi
             ax = fig.add_subplot(grid[r, c + extra], projection="3d")
             coincide_any |= draw_origami(ax, origami, limits, unit, elev, azim)
             label = f"(b{k + 1}) " if strips is not None else ""
-            ax.set_title(label + r"$(\sigma_L, \delta_L, \sigma_R, \delta_R)$ = " + _signs(origami.branch)
+            ax.set_title(label + "(σL, δL, σR, δR) = " + _signs(origami.branch)
                          + _mode_note(origami), fontsize=9.5)
         handles = plotting.flank_handles()
         if coincide_any:
