@@ -88,7 +88,7 @@ def add_arguments(parser):
     parser.add_argument("--method", "--solver", dest="method", choices=("ipopt", "newton", "auto", "fatrop"),
                         default="ipopt",
                         help="ipopt: the collocation equations as a constrained NLP (default, most robust); newton: "
-                             "damped Newton on them (1.2-2.8x faster on the presets); auto: IPOPT, then Newton; "
+                             "damped Newton on them (1.1-2.7x faster on the presets); auto: IPOPT, then Newton; "
                              "fatrop: CasADi's stage-structured solver (slower, fails on modes 3, 4, 6; 60 s limit)")
     parser.add_argument("--exact-hessian", action="store_true",
                         help="give IPOPT CasADi's exact Lagrangian Hessian instead of the zero block the "
