@@ -86,11 +86,17 @@ def numbers(value, field: str, count) -> tuple:
     return tuple(out)
 
 
+#: the arc angles (degrees) the buckling solvers are verified for (tests/test_buckling.py sweeps the ends)
+ARC_ANGLE_RANGE = (0.1, 359.99)
+
+
 def arc_angle(value, field: str = "arc_angle") -> float:
-    """The arc angle of the reference arcs, in degrees, strictly between 0 and 360."""
+    """The arc angle of the reference arcs, in degrees, within ``ARC_ANGLE_RANGE``."""
     angle = number(value, field, unit="degrees")
-    if not 0.0 < angle < 360.0:
-        raise SpecError(field, f"must lie strictly between 0 and 360 degrees, got {angle:g}")
+    low, high = ARC_ANGLE_RANGE
+    if not low <= angle <= high:
+        raise SpecError(field, f"must lie between {low:g} and {high:g} degrees (below, the load c ~ 24/(pi theta^2) "
+                               f"loses its precision; at 360 the arcs close), got {angle:g}")
     return angle
 
 
