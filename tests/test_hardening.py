@@ -258,8 +258,8 @@ NUMERIC_OPTIONS = [("buckle", "--arc-angle"), ("buckle", "--nodes"), ("buckle", 
 
 
 @pytest.mark.slow
-@settings(max_examples=40, deadline=120_000, derandomize=True, suppress_health_check=[HealthCheck.function_scoped_fixture,
-                                                                      HealthCheck.too_slow])
+@settings(max_examples=40, deadline=120_000, derandomize=True,
+          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 @given(case=st.sampled_from(NUMERIC_OPTIONS), value=OPTION_NUMBERS)
 def test_any_number_for_a_solver_option_gets_a_result_or_names_the_option(tmp_path_factory, case, value):
     """exit 0 or 2, never a traceback; on exit 2 the option is named; within the deadline (paths kept short)."""
