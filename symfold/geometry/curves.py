@@ -15,7 +15,7 @@ import numpy as np
 
 from symfold.errors import GeometryError
 
-__all__ = ["PlanarCurve", "Arc", "Segment", "Offset", "Sampled"]
+__all__ = ["PlanarCurve", "Arc", "Segment", "Offset", "Sampled", "Window"]
 
 _GAUSS_NODES, _GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(12)
 _GAUSS6_NODES, _GAUSS6_WEIGHTS = np.polynomial.legendre.leggauss(6)  # for the short intervals of offset tables
@@ -526,3 +526,31 @@ class Offset(PlanarCurve):
             return arc.intersect_rays(origins, directions)
         origins, directions = self._check_rays(origins, directions)
         return self._generic_intersect(origins, directions)
+
+
+class Window(PlanarCurve):
+    """The part [a, b] of a planar curve, re-parameterised from 0 (the span of a crease's flanks)."""
+
+    def __init__(self, base, a: float, b: float):
+        self.base, self.start, self.length = base, float(a), float(b - a)
+
+    def __repr__(self):
+        return f"Window({self.base!r}, {self.start:g}, {self.start + self.length:g})"
+
+    def _s(self, s):
+        return np.clip(np.atleast_1d(np.asarray(s, dtype=float)) + self.start, 0.0, self.base.length)
+
+    def point(self, s):
+        return self.base.point(self._s(s))
+
+    def tangent(self, s):
+        return self.base.tangent(self._s(s))
+
+    def curvature(self, s):
+        return self.base.curvature(self._s(s))
+
+    def curvature_derivative(self, s):
+        return self.base.curvature_derivative(self._s(s))
+
+    def curvature_second_derivative(self, s):
+        return self.base.curvature_second_derivative(self._s(s))

@@ -26,7 +26,7 @@ from symfold import validate
 from symfold.errors import SpecError
 from symfold.geometry import tables
 from symfold.geometry.crease import crease_from_curvature_torsion, crease_from_points
-from symfold.geometry.curves import Arc, Offset, PlanarCurve, Sampled, Segment
+from symfold.geometry.curves import Arc, Offset, PlanarCurve, Sampled, Segment, Window
 from symfold.geometry.expressions import Expression
 from symfold.units import LENGTH_UNITS_MM
 
@@ -85,7 +85,7 @@ def _planar_curve(table, where, side, base_dir, default_length, interface=None) 
     return tables.with_field(where, lambda: Segment(length, start, heading))
 
 
-class _MatchedLength(PlanarCurve):
+class _MatchedLength(Window):
     """An interface whose length differs from the crease's within ``length_tolerance``, cut (or held) to it.
 
     Stations beyond the interface's own end are evaluated at its end point (an error of at most the
@@ -93,29 +93,10 @@ class _MatchedLength(PlanarCurve):
     """
 
     def __init__(self, base: PlanarCurve, length: float):
-        self.base = base
-        self.length = float(length)
+        super().__init__(base, 0.0, length)
 
     def __repr__(self):
         return repr(self.base)
-
-    def _s(self, s):
-        return np.clip(np.atleast_1d(np.asarray(s, dtype=float)), 0.0, self.base.length)
-
-    def point(self, s):
-        return self.base.point(self._s(s))
-
-    def tangent(self, s):
-        return self.base.tangent(self._s(s))
-
-    def curvature(self, s):
-        return self.base.curvature(self._s(s))
-
-    def curvature_derivative(self, s):
-        return self.base.curvature_derivative(self._s(s))
-
-    def curvature_second_derivative(self, s):
-        return self.base.curvature_second_derivative(self._s(s))
 
     def intersect_rays(self, origins, directions):
         return self.base.intersect_rays(origins, directions)

@@ -11,7 +11,7 @@ from collections.abc import Callable
 import numpy as np
 
 from symfold.errors import GeometryError
-from symfold.geometry.curves import PlanarCurve
+from symfold.geometry.curves import PlanarCurve, Window
 
 __all__ = ["EllipseArc", "IntrinsicCurve", "MirrorCurve", "Window"]
 
@@ -88,34 +88,6 @@ class MirrorCurve(PlanarCurve):
 
     def curvature_second_derivative(self, s):
         return -np.asarray(self.base.curvature_second_derivative(s))
-
-
-class Window(PlanarCurve):
-    """The part [a, b] of a planar curve, re-parameterised from 0 (the span of a crease's flanks)."""
-
-    def __init__(self, base, a: float, b: float):
-        self.base, self.start, self.length = base, float(a), float(b - a)
-
-    def __repr__(self):
-        return f"Window({self.base!r}, {self.start:g}, {self.start + self.length:g})"
-
-    def _s(self, s):
-        return np.clip(np.atleast_1d(np.asarray(s, dtype=float)) + self.start, 0.0, self.base.length)
-
-    def point(self, s):
-        return self.base.point(self._s(s))
-
-    def tangent(self, s):
-        return self.base.tangent(self._s(s))
-
-    def curvature(self, s):
-        return self.base.curvature(self._s(s))
-
-    def curvature_derivative(self, s):
-        return self.base.curvature_derivative(self._s(s))
-
-    def curvature_second_derivative(self, s):
-        return self.base.curvature_second_derivative(self._s(s))
 
 
 class EllipseArc(PlanarCurve):
