@@ -7,7 +7,9 @@ Baselines: a plain CasADi multiple-shooting script for the overlaid buckling loa
 (benchmarks/baselines/multiple_shooting_buckle.py; its c is printed beside symfold's), and the same
 path without the fold check (``--no-geometry``). With ``--warm`` the NLP cache (``symfold cache``) is
 filled first (``SYMFOLD_CACHE_COMPILE=1`` on one extra run, which compiles) and the commands are timed
-again against it; without it every run uses an empty cache folder (cold).
+again against it; without it every run uses an empty cache folder (cold). Python bytecode is written
+beforehand (``compileall``), as ``pip install`` does, and ``PYTHONDONTWRITEBYTECODE`` is cleared for the
+children, so no timed run compiles Python source.
 """
 from __future__ import annotations
 
@@ -70,6 +72,10 @@ def main():
     out = Path(tempfile.mkdtemp(prefix="symfold-bench-"))
     cache = out / "cache"
     env = dict(os.environ, SYMFOLD_CACHE_DIR=str(cache), PYTHONHASHSEED="0")
+    # as installed: pip writes every module's bytecode at install time, so no run compiles Python source
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    sources = [str(ROOT / folder) for folder in ("symfold", "generated", "benchmarks")]
+    subprocess.run([sys.executable, "-m", "compileall", "-q", *sources], env=env, check=True)
     rows = {}
     chosen = {name: argv for name, argv in commands(out).items()
               if not args.only or any(name.startswith(word) for word in args.only)}

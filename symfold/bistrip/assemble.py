@@ -68,40 +68,42 @@ class CollocationPolynomial:
         return out
 
 
-@lru_cache(maxsize=16)
-def _frame_system(mesh):
-    """The collocation of the (linear) frame kinematics along given κ, τ: A(κ, τ) y = b for the frames y on
-    ``mesh`` with the frame at s = 0 fixed; returns a function (κ, τ at the collocation points, L) -> (A, b)."""
+@lru_cache(maxsize=1)
+def _frame_matrix():
+    """A(state) with D_j′ = Ω × D_j, r′ = D3 written frame′ = A frame (the generated kinematics are linear in
+    the frame, so A is their Jacobian; it depends on κ and τ only)."""
     import casadi as ca
 
     from symfold.generated import bistrip_ends as generated_ends
 
-    n_nodes, n_colloc = mesh.intervals + 1, mesh.intervals * mesh.degree
-    Yn, Yc = ca.SX.sym("Yn", FRAME_SIZE, n_nodes), ca.SX.sym("Yc", FRAME_SIZE, n_colloc)
-    y = ca.vertcat(ca.vec(Yn), ca.vec(Yc))
-    kappa_tau = ca.SX.sym("kappa_tau", 2, n_colloc)
-    length = ca.SX.sym("length")
-    x = ca.vertcat(kappa_tau[0, :], ca.SX.zeros(1, n_colloc), kappa_tau[1, :], ca.SX.zeros(5, n_colloc))
-    F = length * generated_ends.bistrip_frame_rhs().map(n_colloc)(x, Yc)
-    g = ca.vertcat(mesh.defects(Yn, Yc, F), Yn[:, 0] - ca.DM(FRAME_AT_START))
-    A = ca.jacobian(g, y)
-    b = -ca.substitute(g, y, ca.DM.zeros(y.shape[0]))
-    colind, row = A.sparsity().get_ccs()
-    function = ca.Function("bistrip_frames_linear", [kappa_tau, length], [ca.vertcat(*A.nonzeros()), b])
-    return function, np.asarray(row), np.asarray(colind), int(y.shape[0]), n_nodes
+    state, frame = ca.SX.sym("state", STATE_SIZE), ca.SX.sym("frame", FRAME_SIZE)
+    matrix = ca.jacobian(generated_ends.bistrip_frame_rhs()(state, frame), frame)
+    assert not ca.depends_on(matrix, frame)
+    return ca.Function("bistrip_frame_matrix", [state], [matrix])
 
 
 def collocation_frames(mesh, Xc, length: float) -> np.ndarray:
     """Frames and positions (12, nodes) from κ, τ at the collocation points by the same Gauss collocation
-    as the pinned and clamped transcriptions (superconvergent at the mesh points), the fixed frame at s = 0."""
-    from scipy.sparse import csc_matrix
-    from scipy.sparse.linalg import spsolve
+    as the pinned and clamped transcriptions (superconvergent at the mesh points), the fixed frame at s = 0.
 
-    function, row, colind, size, n_nodes = _frame_system(mesh)
-    nonzeros, b = function(np.asarray(Xc)[[CURVATURE, TORSION]], float(length))
-    A = csc_matrix((np.array(nonzeros).ravel(), row, colind), shape=(size, size))
-    y = spsolve(A, np.array(b).ravel())
-    return y[: FRAME_SIZE * n_nodes].reshape(n_nodes, FRAME_SIZE).T
+    The frame kinematics are linear, so each interval's collocation equations are solved at once and the
+    interval maps chained (``Mesh.solve_linear``); on a mesh of unit length the right-hand side is L·A."""
+    Xc = np.asarray(Xc, dtype=float)
+    states = np.zeros((STATE_SIZE, Xc.shape[1]))
+    states[[CURVATURE, TORSION]] = Xc[[CURVATURE, TORSION]]
+    blocks = np.asarray(_frame_matrix().map(Xc.shape[1])(states))  # (12, 12·points), one block per point
+    matrices = float(length) * blocks.reshape(FRAME_SIZE, Xc.shape[1], FRAME_SIZE).transpose(1, 0, 2)
+    nodes, _ = mesh.solve_linear(matrices, FRAME_AT_START)
+    return nodes
+
+
+def _field(dense, row: int):
+    """One state of the collocation polynomial as a function of s (scalars or arrays), for integrate_frenet:
+    the crease is rebuilt from the solution's own interpolant (no spline of its samples)."""
+    def value(stations):
+        out = np.asarray(dense(np.atleast_1d(np.asarray(stations, dtype=float))), dtype=float)[row]
+        return out if np.ndim(stations) else float(out[0])
+    return value
 
 
 def check_admissible(s, X, parameters: BistripParameters):
@@ -209,8 +211,7 @@ def assemble_result(s, X, problem, info, build_strips=True, dense=None, frames=N
         refine = 8  # every interval [s_k, s_k+1] in 8 equal parts: the mesh points are every 8th point
         s = np.asarray(s, dtype=float)
         fine = _fine_stations(s, refine)
-        values = dense(fine)
-        fine_curve = integrate_frenet(fine, values[CURVATURE], values[TORSION])
+        fine_curve = integrate_frenet(fine, _field(dense, CURVATURE), _field(dense, TORSION))
         shape_points = fine_curve.position  # the shape test uses the finely sampled crease
         pick = np.arange(0, fine.size, refine)
         curve = dataclasses.replace(
@@ -248,7 +249,7 @@ def assemble_result(s, X, problem, info, build_strips=True, dense=None, frames=N
             strip_s = np.linspace(float(s[0]), float(s[-1]), 4 * (len(s) - 1) + 1)
             strip_X = np.asarray(dense(strip_s), dtype=float)
             strip_alpha = check_admissible(strip_s, strip_X, parameters)
-            strip_curve = integrate_frenet(strip_s, strip_X[CURVATURE], strip_X[TORSION])
+            strip_curve = integrate_frenet(strip_s, _field(dense, CURVATURE), _field(dense, TORSION))
         surfaces_intersect, strips, strip_report = build_and_test_strips(strip_curve, strip_X, strip_alpha,
                                                                          parameters)
         report.update(strip_report)

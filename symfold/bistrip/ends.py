@@ -114,7 +114,10 @@ def reference(parameters: BistripParameters) -> Reference:
 
     kappa = uniform_state_curvature(parameters)
     s = np.linspace(0.0, parameters.length, 3)
-    curve = integrate_frenet(s, np.full(3, kappa), np.zeros(3), method="exponential", substeps=1)
+    def uniform(value):  # κ, τ constant: exact on one substep per interval (helix), no spline of samples
+        return lambda stations: np.full(np.shape(stations), value) if np.ndim(stations) else value
+
+    curve = integrate_frenet(s, uniform(kappa), uniform(0.0), method="exponential", substeps=1)
     frame = np.zeros(FRAME_SIZE)
     frame[NORMAL], frame[BINORMAL] = curve.normal[-1], curve.binormal[-1]
     frame[TANGENT], frame[POSITION] = curve.tangent[-1], curve.position[-1]

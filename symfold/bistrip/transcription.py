@@ -25,6 +25,7 @@ from symfold.bistrip.assemble import CollocationPolynomial, assemble_result, che
 from symfold.bistrip.ends import END_DATA_SIZE, FRAME_SIZE, PAPER, STATE_SIZE, EndConditions
 from symfold.bistrip.ends import conditions as end_conditions
 from symfold.bistrip.guess import InitialGuess
+from symfold.bistrip.jacobian import CollocationJacobian
 from symfold.bistrip.model import (
     CURVATURE,
     CURVATURE_DERIVATIVE,
@@ -139,6 +140,13 @@ def _transcription(intervals: int, degree: int, scheme: str, objective_weight: f
     options = dict(IPOPT_OPTIONS, **{"ipopt.max_iter": int(max_iterations), "ipopt.tol": float(tol),
                                      "ipopt.acceptable_tol": max(float(tol), 1e-7)})
     if hessian == "zero" and not objective_weight:
+        # the feasibility NLP over a call of the residual function, with the constraint Jacobian from
+        # per-point blocks (symfold.bistrip.jacobian): the symbolic Jacobian of the whole mesh that nlpsol
+        # forms for an SX problem took 0.9 s of the 1.0 s set-up at 40 intervals (now 0.2 s)
+        residual = ca.Function("bistrip_collocation_residual", [eq.w, eq.p], [eq.g])
+        w, p = ca.MX.sym("x", eq.w.shape[0]), ca.MX.sym("p", eq.p.shape[0])
+        nlp = {"x": w, "p": p, "f": ca.MX(0), "g": residual(w, p)}
+        options["jac_g"] = CollocationJacobian(eq.mesh, eq.nx, ends).function(residual)
         options["hess_lag"] = _zero_hessian(eq)
     solver = ca.nlpsol("bistrip", "ipopt", nlp, options)
     return _Transcription(eq.mesh, solver, eq.nx, eq.n_nodes, eq.n_colloc, int(eq.g.shape[0]))
@@ -148,7 +156,7 @@ def _transcription(intervals: int, degree: int, scheme: str, objective_weight: f
 class _NewtonSystem:
     mesh: Mesh
     residual: object  # ca.Function (w, p) -> g
-    residual_and_jacobian: object  # ca.Function (w, p) -> (g, dg/dw)
+    residual_and_jacobian: object  # (w, p) -> (g, nonzeros of dg/dw), numpy
     jacobian_indices: np.ndarray  # CCS row indices of dg/dw
     jacobian_pointers: np.ndarray  # CCS column pointers
     nx: int
@@ -160,21 +168,41 @@ class _NewtonSystem:
 @lru_cache(maxsize=16)
 def _newton_system(intervals: int, degree: int, scheme: str, grading: float = 0.0,
                    ends: EndConditions = PAPER) -> _NewtonSystem:
-    """The square collocation system and its sparse Jacobian as SX Functions (built once per mesh)."""
+    """The square collocation system (an SX Function) and its sparse Jacobian assembled from per-point blocks
+    (``symfold.bistrip.jacobian``), built once per mesh."""
     eq = _equations(intervals, degree, scheme, grading, ends)
     if eq.g.shape[0] != eq.w.shape[0]:  # pragma: no cover - the transcription is square by construction
         raise SolverError("the collocation system is not square", status="not_square")
-    jacobian = ca.jacobian(eq.g, eq.w)
-    pattern = jacobian.sparsity()
-    colind, row = pattern.get_ccs()
     residual = ca.Function("bistrip_collocation_residual", [eq.w, eq.p], [eq.g])
-    # the Jacobian's nonzeros as one dense column (CCS order): cheap to hand to scipy's sparse LU
-    both = ca.Function("bistrip_collocation_newton", [eq.w, eq.p], [eq.g, ca.vertcat(*jacobian.nonzeros())])
-    direction = ca.SX.sym("dp", eq.p.shape[0])
-    along = ca.Function("bistrip_collocation_load_derivative", [eq.w, eq.p, direction],
-                        [ca.jtimes(eq.g, eq.p, direction)])
-    return _NewtonSystem(eq.mesh, residual, both, np.asarray(row), np.asarray(colind), eq.nx, eq.n_nodes,
-                         eq.n_colloc, along)
+    jacobian = CollocationJacobian(eq.mesh, eq.nx, ends)  # block assembly: no symbolic Jacobian of the mesh
+    along = _LoadDerivative(eq)
+    return _NewtonSystem(eq.mesh, residual, _ResidualAndJacobian(residual, jacobian), jacobian.indices,
+                         jacobian.pointers, eq.nx, eq.n_nodes, eq.n_colloc, along)
+
+
+class _LoadDerivative:
+    """(w, p, dp) -> (dg/dp) dp, built on first use (only continuation needs it; 0.16 s at 80 intervals)."""
+
+    def __init__(self, eq: _Equations):
+        self._eq, self._function = eq, None
+
+    def __call__(self, w, p, direction):
+        if self._function is None:
+            eq = self._eq
+            dp = ca.SX.sym("dp", eq.p.shape[0])
+            self._function = ca.Function("bistrip_collocation_load_derivative", [eq.w, eq.p, dp],
+                                         [ca.jtimes(eq.g, eq.p, dp)])
+        return self._function(w, p, direction)
+
+
+class _ResidualAndJacobian:
+    """(w, p) -> (g, the nonzeros of dg/dw in compressed-column order), as numpy arrays."""
+
+    def __init__(self, residual: ca.Function, jacobian: CollocationJacobian):
+        self.residual, self.jacobian = residual, jacobian
+
+    def __call__(self, w, p):
+        return np.asarray(self.residual(w, p)).ravel(), self.jacobian(w, p)
 
 
 def _damped_newton(system: _NewtonSystem, w0, p, lower, tol=1e-10, max_iterations=60, min_iterations=0):
@@ -188,22 +216,11 @@ def _damped_newton(system: _NewtonSystem, w0, p, lower, tol=1e-10, max_iteration
     n = w0.size
     finite_lower = np.isfinite(lower)
 
-    # evaluate through CasADi's buffer interface: inputs and outputs are numpy arrays, no DM copies
-    arg_w, arg_p = np.zeros(n), np.ascontiguousarray(p, dtype=float)
-    out_g, out_nz = np.zeros(n), np.zeros(system.jacobian_indices.size)
-    buffer, trigger = system.residual_and_jacobian.buffer()
-    buffer.set_arg(0, memoryview(arg_w))
-    buffer.set_arg(1, memoryview(arg_p))
-    buffer.set_res(0, memoryview(out_g))
-    buffer.set_res(1, memoryview(out_nz))
-
-    def evaluate(w):
-        arg_w[:] = w
-        trigger()
-        return out_g.copy(), out_nz.copy()
+    def residual(w):
+        return np.asarray(system.residual(w, p)).ravel()
 
     w = np.array(w0, dtype=float)
-    g, nonzeros = evaluate(w)
+    g = residual(w)
     norm = float(np.linalg.norm(g))
     for iteration in range(max_iterations + 1):
         if not np.isfinite(norm):
@@ -212,6 +229,7 @@ def _damped_newton(system: _NewtonSystem, w0, p, lower, tol=1e-10, max_iteration
             return w, iteration, "Solve_Succeeded"
         if iteration == max_iterations:
             break
+        nonzeros = system.residual_and_jacobian.jacobian(w, p)
         matrix = csc_matrix((nonzeros, system.jacobian_indices, system.jacobian_pointers), shape=(n, n))
         try:
             with np.errstate(all="ignore"):
@@ -229,14 +247,14 @@ def _damped_newton(system: _NewtonSystem, w0, p, lower, tol=1e-10, max_iteration
             t = min(1.0, 0.99 * float(np.min(room)))
         while t > 1e-6:
             trial = w + t * step
-            trial_g, trial_nonzeros = evaluate(trial)
+            trial_g = residual(trial)
             trial_norm = float(np.linalg.norm(trial_g))
             if np.isfinite(trial_norm) and trial_norm <= (1.0 - 1e-4 * t) * norm:
                 break
             t *= 0.5
         else:
             return w, iteration, "Line_Search_Failed"
-        w, g, nonzeros, norm = trial, trial_g, trial_nonzeros, trial_norm
+        w, g, norm = trial, trial_g, trial_norm
     return w, max_iterations, "Maximum_Iterations_Exceeded"
 
 

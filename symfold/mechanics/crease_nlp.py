@@ -393,34 +393,47 @@ def _run(nlp: CreaseNLP, solver, shortening, w0, lam0=None):
 
 def _multiplier_step(nlp: CreaseNLP, solver, p, w, lam, g) -> float:
     """|δλ| of the shortening multiplier in one Newton step on the KKT system at IPOPT's end point
-    (the first-order error its stopping tolerance leaves in the load); NaN if the KKT matrix is singular."""
-    import scipy.sparse as sparse
-    import scipy.sparse.linalg as sparse_linalg
+    (the first-order error its stopping tolerance leaves in the load); NaN if the KKT matrix is singular.
 
+    The system is assembled by CasADi; see ``_solve_sparse`` for its factorisation."""
     try:
         functions = _kkt_functions(solver)
-        hessian = functions["hess"](w, p, 1.0, lam)
+        hessian = ca.triu2symm(functions["hess"](w, p, 1.0, lam))  # IPOPT's Hessian: the upper triangle
         gradient = np.asarray(functions["grad"](w, p, 1.0, lam)[2]).ravel()
         jacobian = functions["jac"](w, p)[1]
     except RuntimeError:  # a solver without these functions (or of another parameter layout)
         return float("nan")
-    free = np.flatnonzero(~(np.isfinite(nlp.lbw) & (nlp.lbw == nlp.ubw)))
-
-    def to_scipy(matrix):
-        sp = matrix.sparsity()
-        colind, row = sp.get_ccs()
-        return sparse.csc_matrix((np.array(matrix.nonzeros()), np.array(row), np.array(colind)), shape=matrix.shape)
-
-    H = to_scipy(hessian)
-    H = (H + sparse.triu(H, 1).T)[free][:, free]
-    J = to_scipy(jacobian)[:, free]
-    kkt = sparse.bmat([[H, J.T], [J, None]], format="csc")
+    free = [int(k) for k in np.flatnonzero(~(np.isfinite(nlp.lbw) & (nlp.lbw == nlp.ubw)))]
+    H = hessian[free, free]
+    J = jacobian[:, free]
+    kkt = ca.blockcat([[H, J.T], [J, ca.DM(J.size1(), J.size1())]])
     rhs = -np.concatenate([gradient[free], g - nlp.lbg])
     try:
-        step = sparse_linalg.splu(kkt).solve(rhs)
-    except RuntimeError:
+        step = _solve_sparse(kkt, rhs)
+    except RuntimeError:  # the factorisation failed (singular KKT matrix)
         return float("nan")
-    return abs(float(step[free.size + nlp.shortening_constraint_index]))
+    if not np.all(np.isfinite(step)):
+        return float("nan")
+    return abs(float(step[len(free) + nlp.shortening_constraint_index]))
+
+
+#: KKT systems up to this order are factorised by CasADi's CSparse LU, which saves importing SciPy (~0.2 s of
+#: a cold process); CSparse orders no columns, so larger systems go to SciPy's SuperLU (COLAMD). Measured per
+#: factorisation, CSparse vs SuperLU: 442 unknowns 3.1 vs 3.7 ms, 882 (the default tolerance's finest mesh)
+#: 20 vs 6 ms, 1762 unknowns 143 vs 13 ms, 3522 unknowns 1.15 s vs 0.04 s.
+CSPARSE_LIMIT = 1000
+
+
+def _solve_sparse(matrix: ca.DM, rhs: np.ndarray) -> np.ndarray:
+    """x with matrix x = rhs (square, sparse); RuntimeError if the matrix is singular."""
+    if matrix.size1() <= CSPARSE_LIMIT:
+        return np.asarray(ca.solve(matrix, ca.DM(rhs), "csparse")).ravel()
+    import scipy.sparse as sparse
+    import scipy.sparse.linalg as sparse_linalg
+
+    colind, row = matrix.sparsity().get_ccs()
+    csc = sparse.csc_matrix((np.array(matrix.nonzeros()), np.array(row), np.array(colind)), shape=matrix.shape)
+    return sparse_linalg.splu(csc).solve(rhs)
 
 
 _KKT_FUNCTIONS = {}

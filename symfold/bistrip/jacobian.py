@@ -1,0 +1,140 @@
+"""The bistrip collocation Jacobian assembled from its blocks, without a symbolic Jacobian of the whole mesh.
+
+The collocation equations of ``symfold.mechanics.collocation.Mesh.defects`` are linear in the states
+except through the right-hand side at each collocation point, and the end conditions touch only the
+states at s = 0 and s = L. So dg/dw is a constant pattern (the collocation coefficients C, D and the
+continuity identities), one nx × nx block −h ∂F/∂x per collocation point, and one block of the end
+conditions. The two small Jacobians are SX functions of one point (built in milliseconds whatever the
+mesh), mapped over the points; the blocks are scattered into a fixed compressed-column pattern. For 80
+intervals of degree 5 this replaces a 1.1 s symbolic Jacobian of the 3,848 equations (tests compare
+the two to round-off).
+"""
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+from symfold.bistrip.ends import END_DATA_SIZE, STATE_SIZE, EndConditions
+from symfold.bistrip.ends import conditions as end_conditions
+from symfold.generated import bistrip as generated_bistrip
+from symfold.generated import bistrip_ends as generated_ends
+
+#: the layout of the NLP parameter vector p (symfold.bistrip.transcription._equations)
+_P_SIZES = {"length": 1, "parameters": 8, "geodesic": 6, "force0": 3, "torsion_sign": 1, "end_data": END_DATA_SIZE}
+
+
+def _parameter_symbols():
+    parts = {name: ca.SX.sym(name, size) for name, size in _P_SIZES.items()}
+    return ca.vertcat(*parts.values()), parts
+
+
+class CollocationJacobian:
+    """(w, p) -> the nonzeros of dg/dw in the compressed-column pattern (``indices``, ``pointers``)."""
+
+    def __init__(self, mesh, nx: int, ends: EndConditions):
+        N, d = mesh.intervals, mesh.degree
+        self.nx, self.n_nodes, self.n_colloc = nx, N + 1, N * d
+        self.size = nx * (self.n_nodes + self.n_colloc)
+        self._point = self._point_jacobian(nx).map(self.n_colloc)
+        self._ends, n_bc = self._end_jacobian(nx, ends)
+        if self.size != nx * N * (d + 1) + n_bc:  # pragma: no cover - the transcription is square
+            raise ValueError("the collocation system is not square")
+        self._scale = -np.repeat(mesh.widths, d)  # −h_k for every collocation point
+        rows, cols, self._constant = self._pattern(mesh, nx, n_bc)
+        keys = cols * self.size + rows  # compressed-column order: by column, then row
+        unique = np.unique(keys)
+        self._position = np.searchsorted(unique, keys)
+        self.indices = (unique % self.size).astype(np.int64)
+        self.pointers = np.searchsorted(unique // self.size, np.arange(self.size + 1)).astype(np.int64)
+        self.nonzeros = unique.size
+
+    @staticmethod
+    def _point_jacobian(nx: int) -> ca.Function:
+        """∂F/∂x at one collocation point, F = L·(bistrip right-hand side[, frame kinematics])."""
+        x = ca.SX.sym("x", nx)
+        p, part = _parameter_symbols()
+        F = part["length"] * generated_bistrip.bistrip_rhs()(x[:STATE_SIZE], part["parameters"], part["geodesic"])
+        if nx > STATE_SIZE:
+            F = ca.vertcat(F, part["length"] * generated_ends.bistrip_frame_rhs()(x[:STATE_SIZE], x[STATE_SIZE:]))
+        return ca.Function("bistrip_point_jacobian", [x, p], [ca.densify(ca.jacobian(F, x))])
+
+    @staticmethod
+    def _end_jacobian(nx: int, ends: EndConditions):
+        """∂(end conditions)/∂(x(0), x(L)) as one dense block."""
+        start, end = ca.SX.sym("start", nx), ca.SX.sym("end", nx)
+        p, part = _parameter_symbols()
+        bc = end_conditions(ends, start, end, part["parameters"], part["geodesic"], part["force0"],
+                            part["torsion_sign"], part["end_data"])
+        jacobian = ca.densify(ca.jacobian(bc, ca.vertcat(start, end)))
+        return ca.Function("bistrip_end_jacobian", [start, end, p], [jacobian]), int(bc.shape[0])
+
+    def _pattern(self, mesh, nx: int, n_bc: int):
+        """COO rows and columns of every entry (constant part, point blocks, end block) and the constants."""
+        N, d, C, D = mesh.intervals, mesh.degree, mesh.C, mesh.D
+        eye = np.arange(nx)
+        k = np.arange(N)
+
+        def node(index):  # columns of the states at mesh points ``index``, shape (len, nx)
+            return index[:, None] * nx + eye
+
+        def colloc(index, j):  # columns of the states at collocation point j of intervals ``index``
+            return nx * self.n_nodes + (index[:, None] * d + j) * nx + eye
+
+        def row(index, j):  # rows of equation j (0..d-1 collocation, d continuity) of intervals ``index``
+            return (index[:, None] * (d + 1) + j) * nx + eye
+
+        rows, cols, values = [], [], []
+
+        def add(r, c, value):
+            rows.append(r.ravel())
+            cols.append(c.ravel())
+            values.append(np.full(r.size, float(value)))
+
+        for j in range(1, d + 1):  # slope of the collocation polynomial at point j
+            add(row(k, j - 1), node(k), C[0, j])
+            for r in range(1, d + 1):
+                add(row(k, j - 1), colloc(k, r - 1), C[r, j])
+        add(row(k, d), node(k), D[0])  # continuity: the polynomial's end value equals the next node
+        for r in range(1, d + 1):
+            add(row(k, d), colloc(k, r - 1), D[r])
+        add(row(k, d), node(k + 1), -1.0)
+        constant = np.concatenate(values)
+        # one nx × nx block per collocation point q = k·d + j, in the column-major order of the mapped
+        # function's output (nx, nx·points): entry (a, b) of block q at (q, b, a)
+        q_rows = np.concatenate([row(k, j) for j in range(d)], axis=1).reshape(N * d, nx)
+        q_cols = np.concatenate([colloc(k, j) for j in range(d)], axis=1).reshape(N * d, nx)
+        rows.append(np.repeat(q_rows[:, None, :], nx, axis=1).ravel())
+        cols.append(np.repeat(q_cols[:, :, None], nx, axis=2).ravel())
+        # the end conditions' block (n_bc, 2 nx), column-major: (state at 0 then at L, condition)
+        bc_rows = nx * N * (d + 1) + np.arange(n_bc)
+        bc_cols = np.concatenate([node(np.array([0])).ravel(), node(np.array([N])).ravel()])
+        rows.append(np.tile(bc_rows, bc_cols.size))
+        cols.append(np.repeat(bc_cols, n_bc))
+        return np.concatenate(rows), np.concatenate(cols), constant
+
+    def __call__(self, w, p) -> np.ndarray:
+        w, p = np.asarray(w, dtype=float).ravel(), np.asarray(p, dtype=float).ravel()
+        nx, n_nodes = self.nx, self.n_nodes
+        colloc = w[nx * n_nodes:].reshape(self.n_colloc, nx).T
+        blocks = np.asarray(self._point(colloc, p)) * np.repeat(self._scale, nx)[None, :]
+        end = np.asarray(self._ends(w[:nx], w[nx * (n_nodes - 1): nx * n_nodes], p))
+        data = np.concatenate([self._constant, blocks.ravel(order="F"), end.ravel(order="F")])
+        return np.bincount(self._position, weights=data, minlength=self.nonzeros)
+
+    def function(self, residual: ca.Function) -> ca.Function:
+        """(w, p) -> (g, dg/dw) as one CasADi Function (IPOPT's ``jac_g``): the same blocks, scattered by a
+        constant sparse matrix, so no symbolic Jacobian of the whole mesh is formed."""
+        nx, n_nodes = self.nx, self.n_nodes
+        w, p = ca.MX.sym("x", self.size), ca.MX.sym("p", residual.size1_in(1))
+        colloc = ca.reshape(w[nx * n_nodes:], nx, self.n_colloc)
+        scale = ca.DM(np.repeat(np.repeat(self._scale, nx)[None, :], nx, axis=0))
+        blocks = self._point(colloc, p) * scale
+        end = self._ends(w[:nx], w[nx * (n_nodes - 1): nx * n_nodes], p)
+        data = ca.vertcat(ca.DM(self._constant), ca.vec(blocks), ca.vec(end))
+        count = self._position.size
+        scatter = ca.DM(ca.Sparsity.triplet(self.nonzeros, count, self._position.tolist(), list(range(count))),
+                        1.0)
+        pattern = ca.Sparsity(self.size, self.size, self.pointers.tolist(), self.indices.tolist())
+        jacobian = ca.MX(pattern, ca.mtimes(scatter, data))
+        return ca.Function("bistrip_collocation_jac_g", [w, p], [residual(w, p), jacobian], ["x", "p"],
+                           ["g", "jac_g_x"])

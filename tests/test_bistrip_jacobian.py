@@ -1,0 +1,56 @@
+"""The bistrip collocation Jacobian assembled from per-point blocks equals CasADi's symbolic Jacobian."""
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+import pytest
+import scipy.sparse as sparse
+
+from symfold.bistrip import transcription
+from symfold.bistrip.ends import EndConditions
+from symfold.bistrip.jacobian import CollocationJacobian
+
+ENDS = [EndConditions(), EndConditions("pinned", "load"), EndConditions("pinned", "shortening"),
+        EndConditions("clamped", "load"), EndConditions("clamped", "shortening")]
+
+
+def _random_point(eq, rng):
+    """A state with κ well above |κg| and parameters of the right signs (so every entry is finite)."""
+    w = rng.standard_normal(eq.w.shape[0])
+    w[0::eq.nx] = 1.0 + 0.1 * rng.random(w[0::eq.nx].size)
+    p = rng.standard_normal(eq.p.shape[0])
+    p[0] = 7.9  # length
+    p[1:9] = 0.5 + rng.random(8)  # stiffnesses, crease spring, rest values
+    p[9:15] = 0.2 * rng.standard_normal(6)  # geodesic data
+    return w, p
+
+
+@pytest.mark.parametrize("ends", ENDS, ids=lambda e: f"{e.kind}-{e.control}")
+@pytest.mark.parametrize("mesh", [(6, 5, 0.5), (5, 3, 0.0)], ids=["6x5-graded", "5x3"])
+def test_block_jacobian_equals_the_symbolic_one(ends, mesh):
+    intervals, degree, grading = mesh
+    eq = transcription._equations(intervals, degree, "legendre", grading, ends)
+    symbolic = ca.Function("jacobian", [eq.w, eq.p], [ca.jacobian(eq.g, eq.w)])
+    w, p = _random_point(eq, np.random.default_rng(intervals * 10 + degree))
+    reference = np.array(ca.densify(symbolic(w, p)))
+    blocks = CollocationJacobian(eq.mesh, eq.nx, ends)
+    assembled = sparse.csc_matrix((blocks(w, p), blocks.indices, blocks.pointers), shape=reference.shape).toarray()
+    scale = np.max(np.abs(reference))
+    assert np.max(np.abs(assembled - reference)) <= 1e-14 * scale
+    # the same blocks as one CasADi Function (IPOPT's jac_g) give the same matrix and the residual
+    residual = ca.Function("residual", [eq.w, eq.p], [eq.g])
+    g, jacobian = blocks.function(residual)(w, p)
+    assert np.max(np.abs(np.array(ca.densify(jacobian)) - reference)) <= 1e-14 * scale
+    assert np.array_equal(np.array(g), np.array(residual(w, p)))
+
+
+def test_a_wrong_block_is_seen():
+    """The comparison can fail: dropping the end conditions' block changes the matrix."""
+    eq = transcription._equations(4, 3, "legendre", 0.0, EndConditions())
+    w, p = _random_point(eq, np.random.default_rng(0))
+    blocks = CollocationJacobian(eq.mesh, eq.nx, EndConditions())
+    reference = np.array(ca.densify(ca.Function("j", [eq.w, eq.p], [ca.jacobian(eq.g, eq.w)])(w, p)))
+    blocks._ends = ca.Function("zero", [ca.SX.sym("a", eq.nx), ca.SX.sym("b", eq.nx), ca.SX.sym("p", eq.p.shape[0])],
+                               [ca.SX.zeros(eq.nx, 2 * eq.nx)])
+    assembled = sparse.csc_matrix((blocks(w, p), blocks.indices, blocks.pointers), shape=reference.shape).toarray()
+    assert np.max(np.abs(assembled - reference)) > 1e-3
