@@ -49,7 +49,9 @@ def from_anchor(force, ends, anchor_result) -> dict:
     target = BistripProblem.build(force, ends)
     curve = LoadCurve(target, nodes=MESH["nodes"], grading=MESH["grading"], start=BistripProblem.build(ANCHOR, ends),
                       guess=anchor_result)
-    corrected = curve.arclength.correct(curve.guess, 0.0, np.eye(curve.n + 1)[-1], fix_parameter=True)
+    unit = np.zeros(curve.n + 1)
+    unit[-1] = 1.0
+    corrected = curve.arclength.correct(curve.guess, 0.0, unit, fix_parameter=True)
     if corrected is None:
         return {"stop": "anchor_not_a_solution", "load_fraction": 0.0}
     w = corrected[0]

@@ -34,6 +34,7 @@ BENCHMARKS = {
     "bench_bistrip_precision": ["--modes", "1,2,3,4,5,6", "--plot", "docs/bistrip_work_precision.png"],
     "profile_bistrip_ipopt": [],
     "bench_bistrip_path": ["--json", "{out}/bench_bistrip_path.json"],
+    "bistrip_random_diagnosis": ["--json", "{out}/bistrip_random_diagnosis.json"],
     "bench_startup": ["--warm", "--json", "{out}/bench_startup.json"],
 }
 
@@ -53,6 +54,10 @@ def main():
     record = {"date": time.strftime("%Y-%m-%d %H:%M:%S %Z"), "machine": platform.machine(),
               "cores": os.cpu_count(), "load_average_before": os.getloadavg(), "python": platform.python_version(),
               "casadi": casadi.__version__, "symfold": symfold.__version__, "scripts": {}}
+    # as installed (pip writes bytecode at install time): no timed process compiles Python source
+    os.environ.pop("PYTHONDONTWRITEBYTECODE", None)
+    subprocess.run([sys.executable, "-m", "compileall", "-q"] + [str(HERE.parent / d) for d in
+                                                                ("symfold", "generated", "benchmarks")], check=True)
     previous = args.out / "run.json"
     if args.only and previous.exists():  # a partial re-run keeps the other scripts' records
         record["scripts"] = json.loads(previous.read_text()).get("scripts", {})

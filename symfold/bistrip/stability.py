@@ -29,7 +29,6 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 import scipy.sparse as sparse
-import scipy.sparse.linalg as sparse_linalg
 
 from symfold.bistrip.ends import FRAME_AT_START, FRAME_SIZE, POSITION, STATE_SIZE, reference
 from symfold.bistrip.model import CURVATURE, CURVATURE_DERIVATIVE, TORSION, BistripResult
@@ -37,6 +36,7 @@ from symfold.generated import bistrip_ends as generated_ends
 from symfold.generated import bistrip_energy as generated_energy
 from symfold.mechanics.collocation import Mesh
 from symfold.mechanics.kkt import KKTSystem, ParametricNLP
+from symfold.mechanics.sparse_lu import BandedLU
 
 NY = 1 + FRAME_SIZE  # κ and the frame with the position
 NU = 2  # κ′ and τ (controls: a state κ′ would add a zero-energy mode of the mesh-point values, see below)
@@ -146,37 +146,18 @@ def stability(result: BistripResult, *, nodes: int, degree: int = 5, scheme: str
         if norm < 1e-11 and _ > 0:
             break
         jac = sparse.csc_matrix(system.jacobian(z)[:size, :size])
-        if order is None:
-            order = _banded_order(jac)
-        try:
-            step = _solve_in_order(jac, -residual, order)
+        try:  # banded order: 3.5x faster than COLAMD here (4,012 rows at 24 intervals: 15 ms against 52 ms)
+            factor = BandedLU(jac, order)
         except RuntimeError:
             break
+        order = factor.order
+        step = factor.solve(-residual)
         z[:size] += step
     final = float(np.max(np.abs(system.residual(z))))
     index = system.morse_index(z)
     moved = float(np.max(np.abs(z[:system.n] - w)))
     return {"stable": bool(index == 0), "morse_index": int(index), "stationarity_residual_mapped": initial,
             "stationarity_residual": final, "polish_step": moved}
-
-
-def _banded_order(matrix) -> np.ndarray:
-    """A reverse Cuthill–McKee ordering of the KKT matrix's symmetric pattern: the collocation couples only
-    neighbouring stations, so the reordered matrix is banded (SuperLU in this order, natural column order,
-    factorises the 4,012-row KKT matrix of 24 intervals in 15 ms against 52 ms with COLAMD)."""
-    from scipy.sparse.csgraph import reverse_cuthill_mckee
-
-    pattern = (abs(matrix) + abs(matrix.T)).tocsr()
-    return np.asarray(reverse_cuthill_mckee(pattern, symmetric_mode=True))
-
-
-def _solve_in_order(matrix, rhs, order) -> np.ndarray:
-    reordered = matrix[order][:, order].tocsc()
-    # threshold pivoting (as SuperLU's default): a pivot is kept unless 10 times smaller than the column's
-    factor = sparse_linalg.splu(reordered, permc_spec="NATURAL", diag_pivot_thresh=0.1)
-    out = np.empty_like(rhs)
-    out[order] = factor.solve(rhs[order])
-    return out
 
 
 __all__ = ["STATE_SIZE", "energy_nlp", "energy_point", "stability"]

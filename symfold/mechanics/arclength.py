@@ -65,8 +65,9 @@ class PseudoArclength:
     """Continuation of G(w, λ) = 0 given ``evaluate(w, λ) -> (G, G_w (sparse), G_λ)``."""
 
     def __init__(self, evaluate, n: int, *, lower=None, tol: float = 1e-10, max_newton: int = 12,
-                 parameter_weight: float = 1.0, residual=None):
+                 parameter_weight: float = 1.0, residual=None, column_order: str = "COLAMD"):
         self.evaluate = evaluate
+        self.column_order = column_order  # SuperLU's permc_spec for the bordered matrix
         self.residual = residual if residual is not None else (lambda w, parameter: evaluate(w, parameter)[0])
         self.n = int(n)
         self.lower = None if lower is None else np.asarray(lower, dtype=float)
@@ -96,7 +97,7 @@ class PseudoArclength:
                                 sparse.csr_matrix(np.asarray(row)[None, :])], format="csc")
         self.counters["factorisations"] += 1
         try:
-            return sparse_linalg.splu(matrix)
+            return sparse_linalg.splu(matrix, permc_spec=self.column_order)
         except RuntimeError:
             return None
 

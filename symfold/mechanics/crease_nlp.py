@@ -425,8 +425,11 @@ CSPARSE_LIMIT = 1000
 
 
 def _solve_sparse(matrix: ca.DM, rhs: np.ndarray) -> np.ndarray:
-    """x with matrix x = rhs (square, sparse); RuntimeError if the matrix is singular."""
-    if matrix.size1() <= CSPARSE_LIMIT:
+    """x with matrix x = rhs (square, sparse); RuntimeError if the matrix is singular. SuperLU once SciPy is
+    imported anyway (it is faster from 442 unknowns on), else CSparse up to ``CSPARSE_LIMIT`` unknowns."""
+    import sys
+
+    if matrix.size1() <= CSPARSE_LIMIT and "scipy.sparse.linalg" not in sys.modules:
         return np.asarray(ca.solve(matrix, ca.DM(rhs), "csparse")).ravel()
     import scipy.sparse as sparse
     import scipy.sparse.linalg as sparse_linalg

@@ -15,6 +15,9 @@ from symfold.errors import SpecError
 
 #: The sections, in the order they run and appear in the summary.
 SECTIONS = ("geometry", "buckling", "path", "bistrip", "fem")
+#: The order in which worker processes start them: longest first, so the two workers finish together
+#: (one process each, this machine: bistrip 16 s, path 14 s, buckling 13 s, fem 9 s, geometry 2 s)
+START_ORDER = ("bistrip", "path", "buckling", "fem", "geometry")
 
 
 def paper_values(section: str) -> dict:
@@ -74,7 +77,8 @@ def reproduce(out="reproduction", only=None, show_progress: bool = True, log=Non
         # the sections are independent (each writes its own folder); their progress bars would
         # interleave on one terminal, so the workers run quietly and each section's end is logged
         with ProcessPoolExecutor(max_workers=jobs) as pool:
-            futures = {pool.submit(_run_section, name, str(out), False): name for name in chosen}
+            start = sorted(chosen, key=START_ORDER.index)
+            futures = {pool.submit(_run_section, name, str(out), False): name for name in start}
             if log:
                 log(f"[reproduce] {', '.join(chosen)} on {jobs} processes ...")
             for future in as_completed(futures):

@@ -1,0 +1,39 @@
+"""BandedLU: the reordered factorisation solves the original system and keeps the determinant's sign."""
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sparse
+
+from symfold.mechanics.arclength import determinant_sign
+from symfold.mechanics.sparse_lu import BandedLU
+
+
+def _scrambled_band(n, seed):
+    rng = np.random.default_rng(seed)
+    band = sparse.diags([rng.standard_normal(n - abs(k)) for k in range(-3, 4)], list(range(-3, 4)), format="csc")
+    band = band + sparse.diags(np.full(n, 4.0))
+    perm = rng.permutation(n)
+    return band[perm][:, rng.permutation(n)].tocsc()  # a band hidden by row and column permutations
+
+
+def test_solves_the_original_system_both_ways():
+    matrix = _scrambled_band(300, 0)
+    rhs = np.random.default_rng(1).standard_normal(300)
+    factor = BandedLU(matrix)
+    assert np.max(np.abs(matrix @ factor.solve(rhs) - rhs)) < 1e-10
+    assert np.max(np.abs(matrix.T @ factor.solve(rhs, trans="T") - rhs)) < 1e-10
+
+
+def test_determinant_sign_is_kept():
+    for seed in range(6):
+        matrix = _scrambled_band(40, seed)
+        assert determinant_sign(BandedLU(matrix)) == int(np.sign(np.linalg.det(matrix.toarray())))
+
+
+def test_a_singular_matrix_raises():
+    matrix = sparse.csc_matrix(np.array([[1.0, 2.0], [2.0, 4.0]]))
+    try:
+        BandedLU(matrix)
+    except RuntimeError:
+        return
+    raise AssertionError("a singular matrix was factorised")
