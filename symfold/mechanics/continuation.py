@@ -20,10 +20,10 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 import scipy.sparse as sparse
+import scipy.sparse.linalg as sparse_linalg
 
 from symfold.errors import SolverError, SpecError
 from symfold.mechanics.kkt import KKTSystem, ParametricNLP
-from symfold.mechanics.sparse_lu import BandedLU
 from symfold.mechanics.stability import SpecialPoint, detect_special_points
 from symfold.results import Result, SolverInfo, internal
 
@@ -188,7 +188,7 @@ class Continuation(KKTSystem):
             row = self.metric_vector(t, z)
         matrix = sparse.vstack([self.jacobian(z), sparse.csr_matrix(row[None, :])]).tocsc()
         try:
-            lu = BandedLU(matrix)
+            lu = sparse_linalg.splu(matrix)
         except RuntimeError:
             lu = None
         self.counters["lu_factorisations"] += 1

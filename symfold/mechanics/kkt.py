@@ -22,9 +22,9 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 import scipy.sparse as sparse
+import scipy.sparse.linalg as sparse_linalg
 
 from symfold.errors import SolverError, SpecError
-from symfold.mechanics.sparse_lu import BandedLU
 
 
 @dataclass(frozen=True)
@@ -229,7 +229,7 @@ class KKTSystem:
     @staticmethod
     def _solve(matrix, rhs):
         try:
-            lu = BandedLU(matrix)
+            lu = sparse_linalg.splu(matrix.tocsc())
         except RuntimeError:
             return None
         x = lu.solve(rhs)

@@ -18,9 +18,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import scipy.sparse.linalg as sparse_linalg
 
 from symfold.errors import SolverError
-from symfold.mechanics.sparse_lu import BandedLU
 
 
 def polish(continuation, points):
@@ -35,7 +35,7 @@ def polish(continuation, points):
     for point in points:
         z = continuation.pack(point.w, point.multipliers, point.parameter)
         try:
-            lu = BandedLU(continuation.jacobian(z)[:, : n + m])
+            lu = sparse_linalg.splu(continuation.jacobian(z)[:, : n + m].tocsc())
         except RuntimeError:
             out.append(point)
             errors.append(None)

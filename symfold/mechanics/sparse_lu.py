@@ -1,10 +1,12 @@
-"""Sparse LU of the collocation and KKT matrices in a bandwidth-reducing order.
+"""Sparse LU of a collocation KKT matrix in a bandwidth-reducing order.
 
-The collocation couples only neighbouring stations, so after a reverse Cuthill–McKee ordering of the
-matrix's symmetric pattern the matrix is banded, and SuperLU in that order (natural column order,
-partial pivoting) factorises it with less fill than with its default COLAMD ordering of the original
-matrix: measured 2–3.5x faster on the path and stability KKT systems of 1,100–4,000 unknowns (same
-residuals). Determinant signs are unchanged (a symmetric permutation P A Pᵀ has A's determinant).
+Where the collocation couples only neighbouring stations (the bistrip's energy NLP for stability), the
+matrix is banded after a reverse Cuthill–McKee ordering of its symmetric pattern, and SuperLU in that
+order (natural column order, partial pivoting) factorises it with less fill than with its default
+COLAMD ordering: the 4,012-row stability KKT matrix of 24 intervals in 15 ms against 52 ms. Matrices
+with rows that couple everything (the buckling path's bordered KKT systems: the continuation's dense
+arclength row and the NLP's global variables) keep COLAMD, which fills them three times less (132k
+against 397k factor entries, measured). Determinant signs are unchanged: P A Pᵀ has A's determinant.
 """
 from __future__ import annotations
 
