@@ -37,6 +37,8 @@ def test_block_jacobian_equals_the_symbolic_one(ends, mesh):
     assembled = sparse.csc_matrix((blocks(w, p), blocks.indices, blocks.pointers), shape=reference.shape).toarray()
     scale = np.max(np.abs(reference))
     assert np.max(np.abs(assembled - reference)) <= 1e-14 * scale
+    # the same structural pattern (so IPOPT's KKT matrix, and MUMPS's pivoting, are those of the SX problem)
+    assert blocks.nonzeros == symbolic.sparsity_out(0).nnz()
     # the same blocks as one CasADi Function (IPOPT's jac_g) give the same matrix and the residual
     residual = ca.Function("residual", [eq.w, eq.p], [eq.g])
     g, jacobian = blocks.function(residual)(w, p)
@@ -50,7 +52,7 @@ def test_a_wrong_block_is_seen():
     w, p = _random_point(eq, np.random.default_rng(0))
     blocks = CollocationJacobian(eq.mesh, eq.nx, EndConditions())
     reference = np.array(ca.densify(ca.Function("j", [eq.w, eq.p], [ca.jacobian(eq.g, eq.w)])(w, p)))
-    blocks._ends = ca.Function("zero", [ca.SX.sym("a", eq.nx), ca.SX.sym("b", eq.nx), ca.SX.sym("p", eq.p.shape[0])],
-                               [ca.SX.zeros(eq.nx, 2 * eq.nx)])
+    pattern = blocks._ends.sparsity_out(0)
+    blocks._ends = lambda start, end, p: ca.DM(pattern, 0.0)  # the end conditions' block zeroed
     assembled = sparse.csc_matrix((blocks(w, p), blocks.indices, blocks.pointers), shape=reference.shape).toarray()
     assert np.max(np.abs(assembled - reference)) > 1e-3

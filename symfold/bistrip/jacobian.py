@@ -35,8 +35,14 @@ class CollocationJacobian:
         N, d = mesh.intervals, mesh.degree
         self.nx, self.n_nodes, self.n_colloc = nx, N + 1, N * d
         self.size = nx * (self.n_nodes + self.n_colloc)
-        self._point = self._point_jacobian(nx).map(self.n_colloc)
+        point = self._point_jacobian(nx)
+        self._point = point.map(self.n_colloc)
         self._ends, n_bc = self._end_jacobian(nx, ends)
+        # the blocks' structural nonzeros (as CasADi's Jacobian of the whole mesh has them), column-major
+        point_rows, point_cols = point.sparsity_out(0).get_triplet()
+        end_rows, end_cols = self._ends.sparsity_out(0).get_triplet()
+        self._block = (np.asarray(point_rows), np.asarray(point_cols))
+        self._end_block = (np.asarray(end_rows), np.asarray(end_cols))
         if self.size != nx * N * (d + 1) + n_bc:  # pragma: no cover - the transcription is square
             raise ValueError("the collocation system is not square")
         self._scale = -np.repeat(mesh.widths, d)  # −h_k for every collocation point
@@ -56,7 +62,7 @@ class CollocationJacobian:
         F = part["length"] * generated_bistrip.bistrip_rhs()(x[:STATE_SIZE], part["parameters"], part["geodesic"])
         if nx > STATE_SIZE:
             F = ca.vertcat(F, part["length"] * generated_ends.bistrip_frame_rhs()(x[:STATE_SIZE], x[STATE_SIZE:]))
-        return ca.Function("bistrip_point_jacobian", [x, p], [ca.densify(ca.jacobian(F, x))])
+        return ca.Function("bistrip_point_jacobian", [x, p], [ca.jacobian(F, x)])
 
     @staticmethod
     def _end_jacobian(nx: int, ends: EndConditions):
@@ -65,7 +71,7 @@ class CollocationJacobian:
         p, part = _parameter_symbols()
         bc = end_conditions(ends, start, end, part["parameters"], part["geodesic"], part["force0"],
                             part["torsion_sign"], part["end_data"])
-        jacobian = ca.densify(ca.jacobian(bc, ca.vertcat(start, end)))
+        jacobian = ca.jacobian(bc, ca.vertcat(start, end))
         return ca.Function("bistrip_end_jacobian", [start, end, p], [jacobian]), int(bc.shape[0])
 
     def _pattern(self, mesh, nx: int, n_bc: int):
@@ -99,26 +105,29 @@ class CollocationJacobian:
             add(row(k, d), colloc(k, r - 1), D[r])
         add(row(k, d), node(k + 1), -1.0)
         constant = np.concatenate(values)
-        # one nx × nx block per collocation point q = k·d + j, in the column-major order of the mapped
-        # function's output (nx, nx·points): entry (a, b) of block q at (q, b, a)
+        # one block per collocation point q = k·d + j: its structural nonzeros (a, b), in the order of the
+        # mapped function's output (nx, nx·points), i.e. point by point, each in column-major order
         q_rows = np.concatenate([row(k, j) for j in range(d)], axis=1).reshape(N * d, nx)
         q_cols = np.concatenate([colloc(k, j) for j in range(d)], axis=1).reshape(N * d, nx)
-        rows.append(np.repeat(q_rows[:, None, :], nx, axis=1).ravel())
-        cols.append(np.repeat(q_cols[:, :, None], nx, axis=2).ravel())
-        # the end conditions' block (n_bc, 2 nx), column-major: (state at 0 then at L, condition)
+        a, b = self._block
+        rows.append(q_rows[:, a].ravel())
+        cols.append(q_cols[:, b].ravel())
+        # the end conditions' block (n_bc, 2 nx): structural nonzeros, column-major
         bc_rows = nx * N * (d + 1) + np.arange(n_bc)
         bc_cols = np.concatenate([node(np.array([0])).ravel(), node(np.array([N])).ravel()])
-        rows.append(np.tile(bc_rows, bc_cols.size))
-        cols.append(np.repeat(bc_cols, n_bc))
+        a, b = self._end_block
+        rows.append(bc_rows[a])
+        cols.append(bc_cols[b])
         return np.concatenate(rows), np.concatenate(cols), constant
 
     def __call__(self, w, p) -> np.ndarray:
         w, p = np.asarray(w, dtype=float).ravel(), np.asarray(p, dtype=float).ravel()
         nx, n_nodes = self.nx, self.n_nodes
         colloc = w[nx * n_nodes:].reshape(self.n_colloc, nx).T
-        blocks = np.asarray(self._point(colloc, p)) * np.repeat(self._scale, nx)[None, :]
-        end = np.asarray(self._ends(w[:nx], w[nx * (n_nodes - 1): nx * n_nodes], p))
-        data = np.concatenate([self._constant, blocks.ravel(order="F"), end.ravel(order="F")])
+        blocks = self._point(colloc, p).nonzeros()  # point by point, each block's nonzeros column-major
+        scale = np.repeat(self._scale, self._block[0].size)
+        end = self._ends(w[:nx], w[nx * (n_nodes - 1): nx * n_nodes], p).nonzeros()
+        data = np.concatenate([self._constant, scale * np.asarray(blocks), np.asarray(end)])
         return np.bincount(self._position, weights=data, minlength=self.nonzeros)
 
     def function(self, residual: ca.Function) -> ca.Function:
@@ -127,10 +136,10 @@ class CollocationJacobian:
         nx, n_nodes = self.nx, self.n_nodes
         w, p = ca.MX.sym("x", self.size), ca.MX.sym("p", residual.size1_in(1))
         colloc = ca.reshape(w[nx * n_nodes:], nx, self.n_colloc)
-        scale = ca.DM(np.repeat(np.repeat(self._scale, nx)[None, :], nx, axis=0))
-        blocks = self._point(colloc, p) * scale
-        end = self._ends(w[:nx], w[nx * (n_nodes - 1): nx * n_nodes], p)
-        data = ca.vertcat(ca.DM(self._constant), ca.vec(blocks), ca.vec(end))
+        scale = ca.DM(np.repeat(self._scale, self._block[0].size))
+        blocks = self._point(colloc, p).nz[:] * scale
+        end = self._ends(w[:nx], w[nx * (n_nodes - 1): nx * n_nodes], p).nz[:]
+        data = ca.vertcat(ca.DM(self._constant), blocks, end)
         count = self._position.size
         scatter = ca.DM(ca.Sparsity.triplet(self.nonzeros, count, self._position.tolist(), list(range(count))),
                         1.0)
