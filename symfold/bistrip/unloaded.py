@@ -35,9 +35,12 @@ class Start:
     branch_point: CurvePoint | None = None  # the family member where the loaded branch crosses (λ = 0)
 
 
-#: SuperLU's column order for the bordered collocation matrices: natural (block-banded, one border row and
-#: column at the end; 3-4x faster than COLAMD, as in ``symfold.bistrip.continuation``)
-ORDER = "NATURAL"
+#: SuperLU's column order for the bordered matrices at the singular unloaded state: COLAMD. In natural
+#: order the left null vectors and inverse iteration of these nearly singular matrices were not accurate
+#: enough to leave the family (the branch turned back at load fractions ~1e-8 for 30 of the 40 random
+#: loads, where COLAMD leaves it); the regular continuation steps use natural order
+#: (``symfold.bistrip.continuation``)
+ORDER = "COLAMD"
 
 def left_null_vector(curve: LoadCurve, w, factor: float, right: np.ndarray) -> np.ndarray:
     """ψ with ψᵀ G_w = 0 at a point where G_w has the one-dimensional null space spanned by ``right`` (φ):
