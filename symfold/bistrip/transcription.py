@@ -127,6 +127,15 @@ def _zero_hessian(eq: _Equations) -> ca.Function:
 
 
 @lru_cache(maxsize=16)
+def _residual_and_blocks(intervals: int, degree: int, scheme: str, grading: float = 0.0,
+                         ends: EndConditions = PAPER) -> tuple:
+    """The collocation residual g(w; p) as an SX Function and its block-assembled Jacobian (once per mesh)."""
+    eq = _equations(intervals, degree, scheme, grading, ends)
+    return (ca.Function("bistrip_collocation_residual", [eq.w, eq.p], [eq.g]),
+            CollocationJacobian(eq.mesh, eq.nx, ends))
+
+
+@lru_cache(maxsize=16)
 def _transcription(intervals: int, degree: int, scheme: str, objective_weight: float,
                    max_iterations: int = 300, hessian: str = "zero", tol: float = 1e-10,
                    grading: float = 0.0, ends: EndConditions = PAPER) -> _Transcription:
@@ -142,11 +151,11 @@ def _transcription(intervals: int, degree: int, scheme: str, objective_weight: f
     if hessian == "zero" and not objective_weight:
         # the feasibility NLP over a call of the residual function, with the constraint Jacobian from
         # per-point blocks (symfold.bistrip.jacobian): the symbolic Jacobian of the whole mesh that nlpsol
-        # forms for an SX problem took 0.9 s of the 1.0 s set-up at 40 intervals (now 0.2 s)
-        residual = ca.Function("bistrip_collocation_residual", [eq.w, eq.p], [eq.g])
+        # forms for an SX problem took most of the set-up (0.97 s at 40 intervals, now 0.43 s)
+        residual, jacobian = _residual_and_blocks(intervals, degree, scheme, grading, ends)
         w, p = ca.MX.sym("x", eq.w.shape[0]), ca.MX.sym("p", eq.p.shape[0])
         nlp = {"x": w, "p": p, "f": ca.MX(0), "g": residual(w, p)}
-        options["jac_g"] = CollocationJacobian(eq.mesh, eq.nx, ends).function(residual)
+        options["jac_g"] = jacobian.function(residual)
         options["hess_lag"] = _zero_hessian(eq)
     solver = ca.nlpsol("bistrip", "ipopt", nlp, options)
     return _Transcription(eq.mesh, solver, eq.nx, eq.n_nodes, eq.n_colloc, int(eq.g.shape[0]))
@@ -162,7 +171,8 @@ class _NewtonSystem:
     nx: int
     n_nodes: int
     n_colloc: int
-    parameter_derivative: object = None  # ca.Function (w, p, dp) -> (dg/dp) dp, for continuation in the load
+    parameter_derivative: object = None  # (w, p, dp) -> (dg/dp) dp, for continuation in the load
+    jacobian: CollocationJacobian | None = None  # (w, p) -> the nonzeros of dg/dw alone
 
 
 @lru_cache(maxsize=16)
@@ -173,11 +183,9 @@ def _newton_system(intervals: int, degree: int, scheme: str, grading: float = 0.
     eq = _equations(intervals, degree, scheme, grading, ends)
     if eq.g.shape[0] != eq.w.shape[0]:  # pragma: no cover - the transcription is square by construction
         raise SolverError("the collocation system is not square", status="not_square")
-    residual = ca.Function("bistrip_collocation_residual", [eq.w, eq.p], [eq.g])
-    jacobian = CollocationJacobian(eq.mesh, eq.nx, ends)  # block assembly: no symbolic Jacobian of the mesh
-    along = _LoadDerivative(eq)
+    residual, jacobian = _residual_and_blocks(intervals, degree, scheme, grading, ends)
     return _NewtonSystem(eq.mesh, residual, _ResidualAndJacobian(residual, jacobian), jacobian.indices,
-                         jacobian.pointers, eq.nx, eq.n_nodes, eq.n_colloc, along)
+                         jacobian.pointers, eq.nx, eq.n_nodes, eq.n_colloc, _LoadDerivative(eq), jacobian)
 
 
 class _LoadDerivative:
@@ -229,7 +237,7 @@ def _damped_newton(system: _NewtonSystem, w0, p, lower, tol=1e-10, max_iteration
             return w, iteration, "Solve_Succeeded"
         if iteration == max_iterations:
             break
-        nonzeros = system.residual_and_jacobian.jacobian(w, p)
+        nonzeros = system.jacobian(w, p)
         matrix = csc_matrix((nonzeros, system.jacobian_indices, system.jacobian_pointers), shape=(n, n))
         try:
             with np.errstate(all="ignore"):

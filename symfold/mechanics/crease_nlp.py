@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import functools
 import math
+import sys
 from dataclasses import dataclass, field
 
 import casadi as ca
@@ -427,8 +428,6 @@ CSPARSE_LIMIT = 1000
 def _solve_sparse(matrix: ca.DM, rhs: np.ndarray) -> np.ndarray:
     """x with matrix x = rhs (square, sparse); RuntimeError if the matrix is singular. SuperLU once SciPy is
     imported anyway (it is faster from 442 unknowns on), else CSparse up to ``CSPARSE_LIMIT`` unknowns."""
-    import sys
-
     if matrix.size1() <= CSPARSE_LIMIT and "scipy.sparse.linalg" not in sys.modules:
         return np.asarray(ca.solve(matrix, ca.DM(rhs), "csparse")).ravel()
     import scipy.sparse as sparse
