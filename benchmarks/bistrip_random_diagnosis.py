@@ -29,9 +29,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_bistrip_path import MESH, random_loads  # noqa: E402
 
 from symfold import bistrip  # noqa: E402
-from symfold.bistrip.continuation import LoadCurve, follow  # noqa: E402
+from symfold.bistrip.continuation import LoadCurve, _unloaded, follow  # noqa: E402
 from symfold.bistrip.problem import BistripProblem  # noqa: E402
-from symfold.errors import SymfoldError  # noqa: E402
+from symfold.errors import SolverError, SymfoldError  # noqa: E402
 from symfold.mechanics.arclength import CurvePoint  # noqa: E402
 
 ANCHOR = (-0.08, 0.0, 0.0)
@@ -49,12 +49,10 @@ def from_anchor(force, ends, anchor_result) -> dict:
     target = BistripProblem.build(force, ends)
     curve = LoadCurve(target, nodes=MESH["nodes"], grading=MESH["grading"], start=BistripProblem.build(ANCHOR, ends),
                       guess=anchor_result)
-    unit = np.zeros(curve.n + 1)
-    unit[-1] = 1.0
-    corrected = curve.arclength.correct(curve.guess, 0.0, unit, fix_parameter=True)
-    if corrected is None:
+    try:
+        w, _ = _unloaded(curve)  # the curve's start (here the anchor's load) corrected at λ = 0
+    except SolverError:
         return {"stop": "anchor_not_a_solution", "load_fraction": 0.0}
-    w = corrected[0]
     tangent, test = curve.arclength.tangent(w, 0.0)
     tangent = tangent if tangent[-1] > 0 else -tangent
     walk = follow(curve, CurvePoint(w, 0.0, tangent, 0.0, 0, test), target=1.0, parameter_step=0.05,

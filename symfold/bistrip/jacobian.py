@@ -19,12 +19,13 @@ from symfold.bistrip.ends import conditions as end_conditions
 from symfold.generated import bistrip as generated_bistrip
 from symfold.generated import bistrip_ends as generated_ends
 
-#: the layout of the NLP parameter vector p (symfold.bistrip.transcription._equations)
-_P_SIZES = {"length": 1, "parameters": 8, "geodesic": 6, "force0": 3, "torsion_sign": 1, "end_data": END_DATA_SIZE}
+#: the layout of the collocation NLP's parameter vector p (``symfold.bistrip.transcription._equations``)
+P_SIZES = {"length": 1, "parameters": 8, "geodesic": 6, "force0": 3, "torsion_sign": 1, "end_data": END_DATA_SIZE}
 
 
-def _parameter_symbols():
-    parts = {name: ca.SX.sym(name, size) for name, size in _P_SIZES.items()}
+def parameter_symbols():
+    """p = (L, stiffnesses and crease data, geodesic data, N0, torsion sign, end data) and its named parts."""
+    parts = {name: ca.SX.sym(name, size) for name, size in P_SIZES.items()}
     return ca.vertcat(*parts.values()), parts
 
 
@@ -58,7 +59,7 @@ class CollocationJacobian:
     def _point_jacobian(nx: int) -> ca.Function:
         """∂F/∂x at one collocation point, F = L·(bistrip right-hand side[, frame kinematics])."""
         x = ca.SX.sym("x", nx)
-        p, part = _parameter_symbols()
+        p, part = parameter_symbols()
         F = part["length"] * generated_bistrip.bistrip_rhs()(x[:STATE_SIZE], part["parameters"], part["geodesic"])
         if nx > STATE_SIZE:
             F = ca.vertcat(F, part["length"] * generated_ends.bistrip_frame_rhs()(x[:STATE_SIZE], x[STATE_SIZE:]))
@@ -68,7 +69,7 @@ class CollocationJacobian:
     def _end_jacobian(nx: int, ends: EndConditions):
         """∂(end conditions)/∂(x(0), x(L)) as one dense block."""
         start, end = ca.SX.sym("start", nx), ca.SX.sym("end", nx)
-        p, part = _parameter_symbols()
+        p, part = parameter_symbols()
         bc = end_conditions(ends, start, end, part["parameters"], part["geodesic"], part["force0"],
                             part["torsion_sign"], part["end_data"])
         jacobian = ca.jacobian(bc, ca.vertcat(start, end))

@@ -22,10 +22,10 @@ import numpy as np
 
 from symfold import validate
 from symfold.bistrip.assemble import CollocationPolynomial, assemble_result, check_admissible, collocation_frames
-from symfold.bistrip.ends import END_DATA_SIZE, FRAME_SIZE, PAPER, STATE_SIZE, EndConditions
+from symfold.bistrip.ends import FRAME_SIZE, PAPER, STATE_SIZE, EndConditions
 from symfold.bistrip.ends import conditions as end_conditions
 from symfold.bistrip.guess import InitialGuess
-from symfold.bistrip.jacobian import CollocationJacobian
+from symfold.bistrip.jacobian import CollocationJacobian, parameter_symbols
 from symfold.bistrip.model import (
     CURVATURE,
     CURVATURE_DERIVATIVE,
@@ -68,13 +68,9 @@ def _equations(intervals: int, degree: int, scheme: str, grading: float = 0.0,
     w = ca.SX.sym("w", nx * (n_nodes + n_colloc))
     Xn = ca.reshape(w[: nx * n_nodes], nx, n_nodes)
     Xc = ca.reshape(w[nx * n_nodes:], nx, n_colloc)
-    length = ca.SX.sym("length")
-    params = ca.SX.sym("parameters", 8)
-    geodesic = ca.SX.sym("geodesic", 6)
-    force0 = ca.SX.sym("force0", 3)
-    sign = ca.SX.sym("torsion_sign")
-    data = ca.SX.sym("end_data", END_DATA_SIZE)
-    p = ca.vertcat(length, params, geodesic, force0, sign, data)
+    p, part = parameter_symbols()
+    length, params, geodesic, force0 = part["length"], part["parameters"], part["geodesic"], part["force0"]
+    sign, data = part["torsion_sign"], part["end_data"]
     f = generated_bistrip.bistrip_rhs().map(n_colloc)
     F = length * f(Xc[:STATE_SIZE, :], ca.repmat(params, 1, n_colloc), ca.repmat(geodesic, 1, n_colloc))
     if nx > STATE_SIZE:

@@ -35,13 +35,6 @@ class Start:
     branch_point: CurvePoint | None = None  # the family member where the loaded branch crosses (λ = 0)
 
 
-#: SuperLU's column order for the bordered matrices at the singular unloaded state: COLAMD. In natural
-#: order the left null vectors and inverse iteration of these nearly singular matrices were not accurate
-#: enough to leave the family (the branch turned back at load fractions ~1e-8 for 30 of the 40 random
-#: loads, where COLAMD leaves it); the regular continuation steps use natural order
-#: (``symfold.bistrip.continuation``)
-ORDER = "COLAMD"
-
 def left_null_vector(curve: LoadCurve, w, factor: float, right: np.ndarray) -> np.ndarray:
     """ψ with ψᵀ G_w = 0 at a point where G_w has the one-dimensional null space spanned by ``right`` (φ):
     the transposed bordered system [G_w b; φᵀ 0]ᵀ (ψ, μ) = (0, 1), regular for b outside the range of G_w
@@ -55,7 +48,9 @@ def left_null_vector(curve: LoadCurve, w, factor: float, right: np.ndarray) -> n
                               sparse.csr_matrix(np.append(right, 0.0)[None, :])], format="csc")
     rhs = np.zeros(curve.n + 1)
     rhs[-1] = 1.0
-    psi = sparse_linalg.splu(bordered.T.tocsc(), permc_spec=ORDER).solve(rhs)[:-1]
+    # SuperLU's default COLAMD order: in natural order these nearly singular factorisations were not accurate
+    # enough to leave the family (branches turned back at load fractions ~1e-8 on most of the random loads)
+    psi = sparse_linalg.splu(bordered.T.tocsc()).solve(rhs)[:-1]
     return psi / np.linalg.norm(psi)
 
 
@@ -79,7 +74,7 @@ def near_null_space(curve: LoadCurve, point: CurvePoint, relative: float = 1e-6,
                                   sparse.hstack([sparse.csr_matrix(rights.T), sparse.csr_matrix((k, k))])],
                                  format="csc")
         try:
-            lu = sparse_linalg.splu(bordered, permc_spec=ORDER)
+            lu = sparse_linalg.splu(bordered)
         except RuntimeError:
             break
         x, y = rng.standard_normal(curve.n + k), rng.standard_normal(curve.n + k)
@@ -125,7 +120,7 @@ def family_branch_direction(curve: LoadCurve, point: CurvePoint, null=None):
     _, jacobian, along = curve.evaluate(point.w, point.parameter)
     bordered = sparse.vstack([sparse.hstack([jacobian, sparse.csc_matrix(lefts)]),
                               sparse.hstack([sparse.csr_matrix(rights.T), sparse.csr_matrix((k, k))])], format="csc")
-    solution = sparse_linalg.splu(bordered, permc_spec=ORDER).solve(np.append(-along, np.zeros(k)))
+    solution = sparse_linalg.splu(bordered).solve(np.append(-along, np.zeros(k)))
     return np.append(solution[:-k], 1.0)
 
 
