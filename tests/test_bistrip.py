@@ -56,6 +56,22 @@ def test_self_intersection_of_a_strip_that_passes_through_itself():
     assert not strips.flanks_intersect(_spiral_strip(0.1)[0])  # stops at radius > 1.15: no crossing
 
 
+def test_sweep_and_prune_finds_exactly_the_overlapping_boxes():
+    """strips._overlapping_boxes against all pairs, for boxes of very different sizes and a flat axis,
+    in chunks smaller than the answer."""
+    rng = np.random.default_rng(3)
+    lo_a, lo_b = rng.uniform(0, 10, (300, 3)), rng.uniform(0, 10, (250, 3))
+    lo_a[:, 2] = lo_b[:, 2] = 1.0  # every box at one height: that axis separates nothing
+    hi_a = lo_a + rng.uniform(0, 1.5, (300, 3)) * np.array([1, 1, 0])
+    hi_b = lo_b + rng.exponential(0.4, (250, 3)) * np.array([1, 1, 0])
+    brute = {(int(i), int(j)) for i, j in np.argwhere(np.all((lo_a[:, None] <= hi_b[None]) &
+                                                              (lo_b[None] <= hi_a[:, None]), axis=2))}
+    for chunk in (1, 97, 1 << 21):
+        found = [(int(i), int(j)) for a, b in strips._overlapping_boxes(lo_a, hi_a, lo_b, hi_b, chunk=chunk)
+                 for i, j in zip(a, b)]
+        assert len(found) == len(set(found)) and set(found) == brute and len(brute) > 300
+
+
 def test_no_intersection_for_a_plain_fold_or_separated_strips():
     crease_row = [4, 0, 0]
     left = _grid([0, 0, 0], crease_row, [0, 1, 0])

@@ -90,6 +90,18 @@ def test_width_study_extrapolates_to_the_reduced_model():
         assert abs(study.difference[kind]) < 3e-3, (kind, study.extrapolation[kind], study.reduced[kind])
 
 
+def test_width_study_reuses_a_run_it_is_given():
+    """A buckle() result at one of the widths is taken as that width's run (reproduce passes the specimen's),
+    and gives the same c as a fresh run at that width."""
+    given = buckle(180.0, width=1 / 6, mesh=(2, 32), compare=False)
+    study = width_sweep(widths=(1 / 6, 1 / 12), mesh=(2, 32), compare=False, computed=(given,))
+    assert study.results[0] is given and study.results[1] is not given
+    assert study.wall_times_s[0] == given.solver.extra["ccx_wall_time_s"]
+    fresh = buckle(180.0, width=1 / 6, mesh=(2, 32), compare=True)  # another reference load, the same modes
+    for kind in ("overlaid", "symmetric"):
+        assert abs(fresh.lowest(kind).load_coefficient - study.load_coefficients[kind][0]) < 1e-8
+
+
 @pytest.mark.slow
 def test_nonlinear_path_rises_beside_the_reduced_path():
     from symfold.fem.path import trace_path

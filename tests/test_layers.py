@@ -68,3 +68,28 @@ def test_public_api_resolves_and_import_is_cheap():
     out = subprocess.run([sys.executable, "-c", "import sys, symfold; print(sorted(m for m in ('casadi', 'scipy', "
                           "'matplotlib', 'sympy') if m in sys.modules))"], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_results_become_json_with_non_finite_numbers_as_null():
+    """jsonable: whole arrays converted at once, NaN and ±inf (arrays, numpy and Python scalars) become null."""
+    import json
+    from dataclasses import dataclass
+
+    import numpy as np
+
+    from symfold.results import Result, jsonable
+
+    @dataclass(frozen=True)
+    class Point(Result):
+        load: float
+        shape: np.ndarray
+
+    value = {1: np.array([1.5, np.nan, -np.inf]), "ints": np.arange(3, dtype=np.int32), "flag": np.bool_(True),
+             "count": np.int64(7), "single": np.float32(0.5), "mixed": [np.inf, 2, True, None, "x"],
+             "points": (Point(load=np.float64(np.nan), shape=np.ones((2, 2))),), "flags": np.array([True, False])}
+    converted = jsonable(value)
+    assert converted == {"1": [1.5, None, None], "ints": [0, 1, 2], "flag": True, "count": 7, "single": 0.5,
+                         "mixed": [None, 2, True, None, "x"], "points": [{"load": None, "shape": [[1.0, 1.0]] * 2}],
+                         "flags": [True, False]}
+    assert type(converted["count"]) is int and type(converted["flag"]) is bool
+    json.dumps(converted, allow_nan=False)

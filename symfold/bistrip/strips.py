@@ -106,6 +106,34 @@ def _segment_hits_triangle(p0, p1, tri, eps=1e-12):
     return ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (t >= 0) & (t <= 1)
 
 
+def _overlapping_boxes(lo_a, hi_a, lo_b, hi_b, chunk: int = 1 << 21):
+    """Index pairs (a, b) of overlapping axis-aligned boxes, in chunks of at most ~``chunk`` pairs.
+
+    Sweep and prune: the b boxes sorted by their lower corner along the axis that separates them best;
+    box a can only meet those whose lower corner lies in [lo_a − widest b box, hi_a] there, and the
+    pairs of those windows are then tested on all three axes."""
+    extent = np.maximum(hi_b - lo_b, 0.0).max(axis=0)
+    spread = np.ptp(np.concatenate([lo_a, lo_b]), axis=0)
+    axis = int(np.argmax(spread / np.maximum(extent, 1e-300)))
+    order = np.argsort(lo_b[:, axis], kind="stable")
+    lower = lo_b[order, axis]
+    first = np.searchsorted(lower, lo_a[:, axis] - extent[axis], side="left")
+    count = np.searchsorted(lower, hi_a[:, axis], side="right") - first
+    bounds = np.concatenate([[0], np.cumsum(count)])
+    begin = 0
+    while begin < len(count):
+        end = int(np.searchsorted(bounds, bounds[begin] + chunk, side="right")) - 1
+        end = min(max(end, begin + 1), len(count))
+        n = count[begin:end]
+        a = np.repeat(np.arange(begin, end), n)
+        offset = np.arange(a.size) - np.repeat(bounds[begin:end] - bounds[begin], n)
+        b = order[np.repeat(first[begin:end], n) + offset]
+        hit = np.all((lo_a[a] <= hi_b[b]) & (lo_b[b] <= hi_a[a]), axis=1)
+        if np.any(hit):
+            yield a[hit], b[hit]
+        begin = end
+
+
 def flanks_intersect(left, right=None, crease_band: int = 1, regression_edge=None) -> bool:
     """True if the strip ``left`` (n, m, 3) crosses ``right`` anywhere away from the shared crease, or,
     with ``right=None``, crosses itself (triangles of neighbouring stations excluded).
@@ -132,22 +160,19 @@ def flanks_intersect(left, right=None, crease_band: int = 1, regression_edge=Non
         at_edge = (jl == left.shape[1] - 2) & (cut[il] | cut[il + 1])
     lo_l, hi_l = tl.min(axis=1), tl.max(axis=1)
     lo_r, hi_r = tr_.min(axis=1), tr_.max(axis=1)
-    for start in range(0, tl.shape[0], 512):
-        sl = slice(start, start + 512)
-        overlap = np.all((lo_l[sl, None, :] <= hi_r[None, :, :]) & (lo_r[None, :, :] <= hi_l[sl, None, :]), axis=2)
-        neighbours = np.abs(il[sl, None] - ir[None, :]) <= 1
+    for a, b in _overlapping_boxes(lo_l, hi_l, lo_r, hi_r):
+        neighbours = np.abs(il[a] - ir[b]) <= 1
         if same:
             excluded = neighbours
             if at_edge is not None:
-                close = np.abs(stations[il[sl], None] - stations[None, ir]) < window
-                excluded = excluded | (at_edge[sl, None] & at_edge[None, :] & close)
+                close = np.abs(stations[il[a]] - stations[ir[b]]) < window
+                excluded = excluded | (at_edge[a] & at_edge[b] & close)
         else:
-            excluded = (jl[sl, None] < crease_band) & (jr[None, :] < crease_band) & neighbours
-        candidates = np.argwhere(overlap & ~excluded)
-        if candidates.size == 0:
+            excluded = (jl[a] < crease_band) & (jr[b] < crease_band) & neighbours
+        keep = ~excluded
+        if not np.any(keep):
             continue
-        A = tl[sl][candidates[:, 0]]
-        B = tr_[candidates[:, 1]]
+        A, B = tl[a[keep]], tr_[b[keep]]
         for k in range(3):
             if np.any(_segment_hits_triangle(A[:, k], A[:, (k + 1) % 3], B)):
                 return True

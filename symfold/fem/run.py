@@ -58,8 +58,9 @@ def tail(text: str, lines: int = 15) -> str:
 
 
 def default_threads() -> int:
-    """At most 2 threads (the runs are small; the machine is shared)."""
-    return max(1, min(2, os.cpu_count() or 1))
+    """One thread: on 2 cores ccx's threaded solver gains under 10 % alone and runs 6x slower when another
+    process holds a core (its threads wait on each other; docs/fem.md, Run times)."""
+    return 1
 
 
 def run_ccx(deck_text: str, timeout_s: float = DEFAULT_TIMEOUT_S, threads: int | None = None,

@@ -139,16 +139,24 @@ class WidthSweep(Result):
 
 def width_sweep(widths=SWEEP_WIDTHS, arc_angle_deg: float = 180.0, thickness_ratio: float = DEFAULT_THICKNESS_RATIO,
                 mesh=None, elements: str = DEFAULT_ELEMENTS, poisson: float = 0.0, radius: float = 1.0,
-                compare: bool = True, show_progress: bool = False, **options) -> WidthSweep:
-    """Shell buckling loads from ω κg = 1/3 down to 1/48 and their extrapolation to ω → 0."""
+                compare: bool = True, show_progress: bool = False, computed=(), **options) -> WidthSweep:
+    """Shell buckling loads from ω κg = 1/3 down to 1/48 and their extrapolation to ω → 0.
+
+    ``computed``: results of :func:`buckle` (same ``options``) already at hand; a width whose run one of
+    them is (same arc, radius, width, thickness, elements, mesh, ν) is not run again."""
     widths = tuple(float(w) for w in widths)
     mesh = default_mesh(arc_angle_deg) if mesh is None else tuple(mesh)
     values = {k: [] for k in KINDS}
     times, results = [], []
     for w in progress(widths, desc="fem: width sweep", enabled=show_progress):
         width = w * radius
-        result = buckle(arc_angle_deg, radius=radius, width=width, thickness=thickness_ratio * width, mesh=mesh,
-                        elements=elements, poisson=poisson, compare=False, **options)
+        wanted = (float(arc_angle_deg), float(radius), width, thickness_ratio * width, float(poisson))
+        result = next((r for r in computed if r.curve is None and r.elements == elements and
+                       tuple(r.mesh) == mesh and np.allclose((r.arc_angle_deg, r.radius, r.width, r.thickness,
+                                                              r.poisson), wanted, rtol=1e-12, atol=0.0)), None)
+        if result is None:
+            result = buckle(arc_angle_deg, radius=radius, width=width, thickness=thickness_ratio * width,
+                            mesh=mesh, elements=elements, poisson=poisson, compare=False, **options)
         for kind in KINDS:
             mode = result.lowest(kind)
             values[kind].append(float("nan") if mode is None else mode.load_coefficient)

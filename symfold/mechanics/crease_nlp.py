@@ -370,7 +370,7 @@ class ShorteningSolve:
     multipliers: np.ndarray = field(repr=False, default=None)
 
 
-def _run(nlp: CreaseNLP, solver, shortening, w0, lam0=None):
+def _run(nlp: CreaseNLP, solver, shortening, w0, lam0=None, estimate_error: bool = True):
     args = {"x0": w0, "p": np.concatenate([[shortening], nlp.parameters]), "lbx": nlp.lbw, "ubx": nlp.ubw,
             "lbg": nlp.lbg, "ubg": nlp.ubg}
     if lam0 is not None:
@@ -381,7 +381,7 @@ def _run(nlp: CreaseNLP, solver, shortening, w0, lam0=None):
     g = np.asarray(result["g"]).ravel()
     lam = np.asarray(result["lam_g"]).ravel()
     violation = float(np.max(np.abs(g - nlp.lbg))) if g.size else 0.0
-    multiplier_error = _multiplier_step(nlp, solver, args["p"], w, lam, g)
+    multiplier_error = _multiplier_step(nlp, solver, args["p"], w, lam, g) if estimate_error else float("nan")
     history = stats.get("iterations") or {}
     dual = float(history["inf_du"][-1]) if history.get("inf_du") else float("nan")
     # E(w) + λᵀ g(w): the energy of the exactly feasible neighbour to first order (CasADi's λ: ∇E = −Jᵀλ)
@@ -450,7 +450,7 @@ def _kkt_functions(solver):
 
 
 def solve_shortening(nlp: CreaseNLP, shortening: float, w0=None, *, solver=None, multiplier_tolerance: float = 0.0,
-                     lam0=None, retry: bool = True) -> ShorteningSolve:
+                     lam0=None, retry: bool = True, estimate_error: bool = True) -> ShorteningSolve:
     """Minimise Ẽ at one shortening δ̃; accept IPOPT's result or retry, else raise SolverError.
 
     Accepted: Solve_Succeeded; Solved_To_Acceptable_Level when the constraint violation is below 1e-8
@@ -458,6 +458,9 @@ def solve_shortening(nlp: CreaseNLP, shortening: float, w0=None, *, solver=None,
     Newton step on the KKT system. Otherwise (``retry``) the solve is retried from its own end point,
     from the generic guess, with MUMPS's scaling on, with IPOPT's own NLP scaling off, and from a guess
     of half the amplitude, before failing with the last IPOPT status.
+
+    ``estimate_error`` False skips the KKT Newton step (``multiplier_error`` NaN) unless a
+    ``multiplier_tolerance`` needs it to accept a Solved_To_Acceptable_Level result.
     """
     key = (nlp.mode, nlp.unit.intervals, nlp.unit.degree, nlp.unit.scheme)
     last, attempts = None, 0
@@ -483,7 +486,8 @@ def solve_shortening(nlp: CreaseNLP, shortening: float, w0=None, *, solver=None,
             guess = guesses[start]
         attempts += 1
         try:
-            run = _run(nlp, chosen, shortening, guess, lam0 if start == "given" else None)
+            run = _run(nlp, chosen, shortening, guess, lam0 if start == "given" else None,
+                       estimate_error=estimate_error or multiplier_tolerance > 0)
         except RuntimeError as error:  # CasADi evaluation errors (NaN in a guess)
             last = {"status": f"evaluation_error: {error}".splitlines()[0][:120], "iterations": -1,
                     "violation": float("nan"), "w": guess}

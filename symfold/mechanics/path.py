@@ -331,7 +331,7 @@ def _trace(crease_nlp, continuation, targets, unload_targets, start_at, correcto
 
     common = dict(corrector=corrector, warm_start=warm_start, cold_guess=crease_nlp.initial_guess)
     # the first point by the buckling solver (its retries), then the continuation's own solver from there
-    start = continuation.start(start_at, solve_shortening(crease_nlp, start_at).w)
+    start = continuation.start(start_at, solve_shortening(crease_nlp, start_at, estimate_error=False).w)
     points = [start]
     for target in targets:
         points.append(_advance(continuation, points[-1], target, common, bar.update))

@@ -63,7 +63,7 @@ def coarse_loads(mode, curve, intervals, degree, scheme, shortenings, scale) -> 
     out, w = [], None
     for shortening in shortenings:
         try:
-            solve = solve_shortening(nlp, float(shortening), w0=w)
+            solve = solve_shortening(nlp, float(shortening), w0=w, estimate_error=False)  # the load only
         except SolverError:
             out.append(None)
             w = None

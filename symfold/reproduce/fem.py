@@ -33,7 +33,7 @@ def reproduce_section(outdir, show_progress: bool) -> dict:
     plate = plate_buckling(mesh=(16, 16))
     modes = buckle(180.0)
     plots.plot_modes(modes, folder / "modes.png")
-    sweep = width_sweep(show_progress=show_progress)
+    sweep = width_sweep(show_progress=show_progress, computed=(modes,))  # its first width is the specimen
     plots.plot_width_sweep(sweep, folder / "width_sweep.png")
     data = {"plate": plate.to_dict(), "modes": modes.to_dict(), "width_sweep": sweep.to_dict()}
     from symfold.results import jsonable

@@ -24,7 +24,7 @@ the crease ends pinned (one fixed, one sliding along the chord) and compressed a
 
 D = E h^3/(12 (1 - nu^2)). Linear buckling lets the sheet bend anticlastically, so at nu > 0 its
 loads scale nearer E h^3/12 than D: compare with the reduced model at nu = 0 (the default); see
-docs/fem.md. Runs take seconds (buckling) to minutes (paths) on 2 threads; errors name the option.
+docs/fem.md. Runs take seconds (buckling) to minutes (paths) on one thread; errors name the option.
 """
 
 
@@ -51,7 +51,7 @@ def _geometry(p):
                    "(NL even; default 4 and 20 per radian of arc)")
     p.add_argument("--no-compare", action="store_true", help="skip the reduced model")
     p.add_argument("--timeout", type=float, default=900.0, help="seconds allowed per ccx run (default 900)")
-    p.add_argument("--threads", type=int, default=None, help="ccx threads (default 2)")
+    p.add_argument("--threads", type=int, default=None, help="ccx threads (default 1: more gain under 10 %% on small runs and lose much when another process shares the cores)")
     p.add_argument("--plot", type=Path, default=None, help="write a PNG figure here")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
