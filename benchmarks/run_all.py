@@ -35,6 +35,7 @@ BENCHMARKS = {
     "profile_bistrip_ipopt": [],
     "bench_bistrip_path": ["--json", "{out}/bench_bistrip_path.json"],
     "bistrip_random_diagnosis": ["--json", "{out}/bistrip_random_diagnosis.json"],
+    "bench_fem_threads": ["--json", "{out}/bench_fem_threads.json"],
     "bench_startup": ["--warm", "--json", "{out}/bench_startup.json"],
 }
 

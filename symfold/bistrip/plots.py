@@ -76,10 +76,11 @@ def plot_results(results, titles, path: Path):
     columns = min(3, len(results))
     rows = (len(results) + columns - 1) // columns
     width = 4.4 * columns if columns > 1 else 6.0
-    height = 5.6 * rows + 1.1 if columns > 1 else 7.6
+    height = 5.6 * rows + 1.5 if columns > 1 else 8.0
     with plotting.figure(path, width, height, layout=None) as fig:
-        outer = fig.add_gridspec(rows, columns, left=0.08 if columns > 1 else 0.13, right=0.98,
-                                 top=1 - 0.95 / height, bottom=1.0 / height, wspace=0.3, hspace=0.22)
+        # 1.35 in above the panels: the two-line figure title, then each panel's two-line title
+        outer = fig.add_gridspec(rows, columns, left=0.08 if columns > 1 else 0.13, right=0.96,
+                                 top=1 - 1.35 / height, bottom=1.0 / height, wspace=0.3, hspace=0.22)
         for index, (result, title) in enumerate(zip(results, titles)):
             r, c = divmod(index, columns)
             cell = outer[r, c].subgridspec(2, 1, height_ratios=[2.3, 1.0], hspace=0.08)
@@ -87,4 +88,5 @@ def plot_results(results, titles, path: Path):
             _draw_fields(fig.add_subplot(cell[1]), result)
         fig.legend(handles=_strip_handles(), loc="lower center", ncol=3, frameon=False)
         fig.suptitle("bistrip model: p1, p2 span the best-fit plane of each crease, n is its normal\n"
-                     "(lengths in the model's unit, EI = GJ = 1)", fontsize=10.5 if columns > 1 else 9.5)
+                     "(lengths in the model's unit, EI = GJ = 1)", fontsize=10.5 if columns > 1 else 9.5,
+                     y=1 - 0.12 / height, va="top")
