@@ -70,7 +70,7 @@ def main():
                 row[f"{'busy' if busy else 'alone'}_{threads}"] = statistics.median(times)
         rows.append(row)
         print(f"measured {case}", flush=True)
-    print("\nccx wall time, s (median of %d); ratio = 2 threads / 1 thread\n" % args.repeats)
+    print(f"\nccx wall time, s (median of {args.repeats}); ratio = 2 threads / 1 thread\n")
     print("| case | alone, 1 thread | alone, 2 threads | ratio | beside a busy core, 1 | busy, 2 | ratio |")
     print("|---|---|---|---|---|---|---|")
     for r in rows:

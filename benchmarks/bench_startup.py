@@ -24,7 +24,7 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-SYMFOLD = [sys.executable, "-m", "symfold.cli.main"]
+SYMFOLD = [sys.executable, "-m", "symfold.cli"]
 
 
 def commands(out: Path) -> dict:

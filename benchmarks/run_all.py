@@ -96,7 +96,7 @@ def reproduce(out: Path, figures: Path) -> dict:
     shutil.rmtree(target, ignore_errors=True)
     print("== symfold reproduce", flush=True)
     start = time.perf_counter()
-    done = subprocess.run([sys.executable, "-m", "symfold.cli.main", "reproduce", "--out", str(target)],
+    done = subprocess.run([sys.executable, "-m", "symfold.cli", "reproduce", "--out", str(target)],
                           capture_output=True, text=True, cwd=HERE.parent)
     seconds = time.perf_counter() - start
     (out / "reproduce.txt").write_text(done.stdout + done.stderr)

@@ -5,6 +5,18 @@ from __future__ import annotations
 class SymfoldError(Exception):
     """Base class of every error symfold raises on purpose."""
 
+    def __reduce__(self):
+        # rebuilt from its text and attributes (field, station, status, ...), not by calling __init__ again:
+        # an error raised in a worker or forked process reaches the parent as itself
+        return _rebuild, (type(self), str(self), dict(self.__dict__))
+
+
+def _rebuild(cls, text: str, state: dict):
+    error = cls.__new__(cls)
+    Exception.__init__(error, text)
+    error.__dict__.update(state)
+    return error
+
 
 class SpecError(SymfoldError, ValueError):
     """A malformed, incomplete or inconsistent input specification; names the field."""

@@ -6,7 +6,13 @@ import sys
 from tqdm import tqdm
 
 
+class _Bar(tqdm):
+    """tqdm without its monitor thread (a process with no other thread can fork: symfold.forked)."""
+
+    monitor_interval = 0
+
+
 def progress(iterable=None, *, total=None, desc=None, enabled=True):
     """A tqdm bar on stderr; silent when ``enabled`` is false or stderr is not wanted."""
-    return tqdm(iterable, total=total, desc=desc, file=sys.stderr, disable=not enabled,
+    return _Bar(iterable, total=total, desc=desc, file=sys.stderr, disable=not enabled,
                 leave=False, dynamic_ncols=True)

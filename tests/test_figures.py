@@ -103,6 +103,6 @@ def test_bistrip_figures(tmp_path):
     result = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, initial_guess=preset.guess,
                                    nodes=preset.nodes, degree=preset.degree, grading=preset.grading)
     plot_results([result], ["mode 1"], tmp_path / "one.png")
-    assert _png(tmp_path / "one.png", 880, 1100)[:2] == (1140, 900)  # the single-mode plot: 6 × 7.6 inches
+    assert _png(tmp_path / "one.png", 880, 1100)[:2] == (1200, 900)  # the single-mode plot: 6 × 8 inches
     plot_results([result] * 4, [f"mode {k}" for k in range(4)], tmp_path / "four.png")
     _png(tmp_path / "four.png", 1900, 1700)

@@ -196,7 +196,7 @@ def test_bad_command_lines_are_refused_with_the_option_named(tmp_path, monkeypat
 
 
 def _fold_in_subprocess(spec, out):
-    return subprocess.Popen([sys.executable, "-m", "symfold.cli.main", "fold", str(spec), "--out", str(out)],
+    return subprocess.Popen([sys.executable, "-m", "symfold.cli", "fold", str(spec), "--out", str(out)],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
 
@@ -214,7 +214,7 @@ def test_a_kill_at_any_moment_leaves_the_old_or_the_new_result(tmp_path):
     changed["crease"]["torsion"] = 0.35
     new_spec.write_text(to_toml(changed))
     out = tmp_path / "out"
-    assert subprocess.run([sys.executable, "-m", "symfold.cli.main", "fold", str(old_spec), "--out", str(out)],
+    assert subprocess.run([sys.executable, "-m", "symfold.cli", "fold", str(old_spec), "--out", str(out)],
                           capture_output=True).returncode == 0
     (out / "mine.txt").write_text("a file of the user's, kept by every run")
     old = _snapshot(out)
@@ -233,7 +233,7 @@ def test_a_kill_at_any_moment_leaves_the_old_or_the_new_result(tmp_path):
         assert now in (old, new), f"kill at {fraction:.2f} of the run left a mixed folder"
         outcomes.add("new" if now == new else "old")
         if now == new:  # start each kill from the old content again
-            assert subprocess.run([sys.executable, "-m", "symfold.cli.main", "fold", str(old_spec), "--out",
+            assert subprocess.run([sys.executable, "-m", "symfold.cli", "fold", str(old_spec), "--out",
                                    str(out)], capture_output=True).returncode == 0
             assert _snapshot(out) == old
     assert _fold_in_subprocess(new_spec, out).wait() == 0  # a clean run afterwards ...

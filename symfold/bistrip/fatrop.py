@@ -12,7 +12,6 @@ a fatrop solution maps onto the collocation vector of the other solvers.
 """
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -176,42 +175,17 @@ def solve_stage(nlp: _StageNLP, w0, p, lower, intervals, degree, deadline: float
 
 
 def _with_deadline(function, seconds: float):
-    """``function()`` in a forked child, its pickled result read back; None if it outlives ``seconds``.
+    """``function()`` in a forked child (symfold.forked), None if it outlives ``seconds``.
 
     Without fork (Windows) it runs in this process, unguarded."""
-    import os
-    import pickle
-    import select
-    import signal
+    from symfold import forked
 
-    if not hasattr(os, "fork"):
-        return function()
-    read, write = os.pipe()
-    pid = os.fork()
-    if pid == 0:  # the child: solve, send the result, leave without running the parent's exit handlers
-        os.close(read)
-        try:
-            payload = pickle.dumps(("ok", function()))
-        except BaseException as error:  # noqa: BLE001 - re-raised in the parent
-            payload = pickle.dumps(("error", repr(error)))
-        with os.fdopen(write, "wb") as pipe:
-            pipe.write(payload)
-        os._exit(0)
-    os.close(write)
-    chunks, end = [], time.monotonic() + seconds
-    with os.fdopen(read, "rb") as pipe:
-        while True:
-            remaining = end - time.monotonic()
-            if remaining <= 0 or not select.select([pipe], [], [], remaining)[0]:
-                os.kill(pid, signal.SIGKILL)
-                os.waitpid(pid, 0)
-                return None
-            chunk = os.read(pipe.fileno(), 1 << 20)
-            if not chunk:
-                break
-            chunks.append(chunk)
-    os.waitpid(pid, 0)
-    kind, value = pickle.loads(b"".join(chunks))
-    if kind == "error":
-        raise RuntimeError(f"fatrop failed: {value}")
-    return value
+    job = forked.start(function, fork=forked.can_fork(parallel=False))
+    try:
+        return job.result(timeout=seconds)
+    except TimeoutError:
+        return None
+    except Exception as error:
+        if not job.forked:
+            raise
+        raise RuntimeError(f"fatrop failed: {error!r}") from None

@@ -168,13 +168,20 @@ def write_results(results: FoldResults, out: Path, figure: bool = True, pdf: boo
         paper = validate.choice(paper, "paper", tuple(pattern.PAPER_SIZES_MM))
     if tick_spacing is not None:
         tick_spacing = validate.number(tick_spacing, "tick_spacing", positive=True)
+    from symfold import forked
+
     out = Path(out)
     staging = staging_folder(out)
     written = []
     names = FILES + (("flat.pdf",) if pdf else ())
+    drawing = None
     try:
         spec = results.spec
         unit = spec.length_unit
+        if figure:  # the PNG (matplotlib's import and the 3D drawing) on another core while the files are written
+            strips = ((spec.left_interface, spec.left_outer), (spec.right_interface, spec.right_outer))
+            drawing = forked.start(lambda: figures.plot_configurations(
+                [r.origami for r in results.branches], staging / FIGURE, title=spec.title, unit=unit, strips=strips))
         for result in results.branches:
             folder = staging / result.name
             folder.mkdir()
@@ -187,10 +194,9 @@ def write_results(results: FoldResults, out: Path, figure: bool = True, pdf: boo
                                        tick_spacing=tick_spacing, glue_tabs=glue_tabs)
             export.write_fold(result.origami, folder / "folded.fold", unit)
             (folder / "report.json").write_text(to_json(result.report) + "\n")
-        if figure:
-            strips = ((spec.left_interface, spec.left_outer), (spec.right_interface, spec.right_outer))
-            figures.plot_configurations([r.origami for r in results.branches], staging / FIGURE, title=spec.title,
-                                        unit=unit, strips=strips)
+        if drawing is not None:
+            job, drawing = drawing, None
+            job.result()
         publish_folder(staging, out)  # everything exists: swap it into place (merged with out's other items)
         staging = None
         for result in results.branches:
@@ -201,6 +207,8 @@ def write_results(results: FoldResults, out: Path, figure: bool = True, pdf: boo
     except OSError as error:
         raise OutputError("--out", f"cannot write {out}: {error.strerror or error}") from None
     finally:
+        if drawing is not None:  # the files failed: the figure is not wanted
+            drawing.cancel()
         if staging is not None and staging.exists():
             shutil.rmtree(staging, ignore_errors=True)
 

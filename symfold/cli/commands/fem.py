@@ -51,7 +51,9 @@ def _geometry(p):
                    "(NL even; default 4 and 20 per radian of arc)")
     p.add_argument("--no-compare", action="store_true", help="skip the reduced model")
     p.add_argument("--timeout", type=float, default=900.0, help="seconds allowed per ccx run (default 900)")
-    p.add_argument("--threads", type=int, default=None, help="ccx threads (default 1: more gain under 10 %% on small runs and lose much when another process shares the cores)")
+    p.add_argument("--threads", type=int, default=None,
+                   help="ccx threads (default 1: more gain under 10 %% alone and run much slower beside another "
+                        "process)")
     p.add_argument("--plot", type=Path, default=None, help="write a PNG figure here")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
