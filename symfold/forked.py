@@ -1,8 +1,9 @@
 """Work in a forked child process: a second core for an independent job, or a deadline for one that may hang.
 
-``job = start(function)`` forks where the platform can (POSIX, more than one core, no other thread in
-this process, ``SYMFOLD_FORK`` not ``off``) and runs ``function()`` in the child; ``job.result()``
-waits for it and returns its (pickled) return value or re-raises its exception. Elsewhere the job
+``job = start(function)`` forks where that is safe (Linux: macOS's system libraries do not survive a
+fork; more than one core; no other thread in this process; ``SYMFOLD_FORK`` not ``off``) and runs
+``function()`` in the child; ``job.result()`` waits for it and returns its (pickled) return value or
+re-raises its exception. Elsewhere the job
 runs in this process when its result is asked for, so a caller never depends on forking. The child
 leaves with ``os._exit`` (no exit handlers, no ``finally`` of the parent's stack) and is killed with
 its parent on Linux, so an interrupted command leaves no process behind.
@@ -13,6 +14,7 @@ import os
 import pickle
 import select
 import signal
+import sys
 import threading
 import time
 
@@ -20,8 +22,8 @@ import time
 def can_fork(parallel: bool = True) -> bool:
     """True where :func:`start` forks (see the module docstring); ``parallel`` False drops the
     second-core condition (a child for its deadline, not for speed)."""
-    return (hasattr(os, "fork") and (not parallel or (os.cpu_count() or 1) > 1)
-            and threading.active_count() == 1
+    return (hasattr(os, "fork") and sys.platform.startswith("linux")
+            and (not parallel or (os.cpu_count() or 1) > 1) and threading.active_count() == 1
             and os.environ.get("SYMFOLD_FORK", "on").lower() not in ("off", "0", "no", "false"))
 
 

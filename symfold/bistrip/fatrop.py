@@ -154,8 +154,9 @@ def solve_stage(nlp: _StageNLP, w0, p, lower, intervals, degree, deadline: float
     """fatrop from the transcription's initial point; returns (w, iterations, status), status
     "Solve_Succeeded" or "fatrop_<fatrop's status>".
 
-    Where the platform can fork, the solve runs in a child process killed after ``deadline`` seconds
-    (default ``DEADLINE``), which then returns status "fatrop_Wall_Time_Exceeded" with the initial point.
+    Where symfold.forked can fork (Linux), the solve runs in a child process killed after ``deadline``
+    seconds (default ``DEADLINE``), which then returns status "fatrop_Wall_Time_Exceeded" with the initial
+    point.
     """
     v0 = to_stage_vector(nlp, w0, intervals, degree)
     lbv = np.full(nlp.nv, -np.inf)
@@ -177,7 +178,7 @@ def solve_stage(nlp: _StageNLP, w0, p, lower, intervals, degree, deadline: float
 def _with_deadline(function, seconds: float):
     """``function()`` in a forked child (symfold.forked), None if it outlives ``seconds``.
 
-    Without fork (Windows) it runs in this process, unguarded."""
+    Where symfold.forked does not fork (not Linux, other threads running) it runs here, unguarded."""
     from symfold import forked
 
     job = forked.start(function, fork=forked.can_fork(parallel=False))
