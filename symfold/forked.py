@@ -19,6 +19,10 @@ import threading
 import time
 
 
+class ChildLost(RuntimeError):
+    """The child process ended without sending a result (killed, or crashed in native code)."""
+
+
 def can_fork(parallel: bool = True) -> bool:
     """True where :func:`start` forks (see the module docstring); ``parallel`` False drops the
     second-core condition (a child for its deadline, not for speed)."""
@@ -101,7 +105,7 @@ class Job:
         finally:
             self._close()
         if not chunks:
-            raise RuntimeError("the child process ended without a result")
+            raise ChildLost("the child process ended without a result")
         kind, value = pickle.loads(b"".join(chunks))
         if kind == "error":
             raise value
@@ -131,4 +135,4 @@ def start(function, fork: bool | None = None) -> Job:
     return Job(function, fork)
 
 
-__all__ = ["Job", "can_fork", "start"]
+__all__ = ["ChildLost", "Job", "can_fork", "start"]

@@ -79,6 +79,27 @@ def test_no_fork_while_another_thread_runs():
     assert forked.can_fork(parallel=False) == (os.environ.get("SYMFOLD_FORK", "on") != "off")
 
 
+def test_a_child_that_dies_is_reported_and_the_figure_drawn_here(tmp_path, monkeypatch):
+    """A child killed (or crashed in native code) sends nothing: ChildLost; fold then draws the PNG itself."""
+    import signal
+
+    from symfold.geometry import figures, pipeline
+
+    with pytest.raises(forked.ChildLost):
+        forked.start(lambda: os.kill(os.getpid(), signal.SIGKILL), fork=True).result()
+    original = figures.plot_configurations
+    parent = os.getpid()
+
+    def crash_in_child(*args, **kwargs):
+        if os.getpid() != parent:
+            os.kill(os.getpid(), signal.SIGKILL)
+        original(*args, **kwargs)
+
+    monkeypatch.setattr(figures, "plot_configurations", crash_in_child)
+    written = pipeline.write_results(pipeline.fold_spec(pipeline_spec()), tmp_path / "out")
+    assert (tmp_path / "out" / pipeline.FIGURE).stat().st_size > 10_000 and len(written) == 4 * 5 + 1
+
+
 def test_a_failing_figure_leaves_no_output(tmp_path, monkeypatch):
     """fold's PNG is drawn in a child (a second core) while the files are written: its failure is the
     command's failure, and --out is left as it was."""

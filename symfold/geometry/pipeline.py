@@ -180,8 +180,11 @@ def write_results(results: FoldResults, out: Path, figure: bool = True, pdf: boo
         unit = spec.length_unit
         if figure:  # the PNG (matplotlib's import and the 3D drawing) on another core while the files are written
             strips = ((spec.left_interface, spec.left_outer), (spec.right_interface, spec.right_outer))
-            drawing = forked.start(lambda: figures.plot_configurations(
-                [r.origami for r in results.branches], staging / FIGURE, title=spec.title, unit=unit, strips=strips))
+            def draw():
+                figures.plot_configurations([r.origami for r in results.branches], staging / FIGURE,
+                                            title=spec.title, unit=unit, strips=strips)
+
+            drawing = forked.start(draw)
         for result in results.branches:
             folder = staging / result.name
             folder.mkdir()
@@ -196,7 +199,10 @@ def write_results(results: FoldResults, out: Path, figure: bool = True, pdf: boo
             (folder / "report.json").write_text(to_json(result.report) + "\n")
         if drawing is not None:
             job, drawing = drawing, None
-            job.result()
+            try:
+                job.result()
+            except forked.ChildLost:  # the child died without a word (native code): draw here instead
+                draw()
         publish_folder(staging, out)  # everything exists: swap it into place (merged with out's other items)
         staging = None
         for result in results.branches:
