@@ -21,21 +21,15 @@ from symfold.fem.plate import plate_buckling
 from symfold.fem.run import find_ccx
 from symfold.fem.study import width_sweep
 
-
-def _ccx_seconds(case: str, threads: int) -> float:
-    """ccx's own wall time of one case (all runs of it, summed)."""
-    if case == "plate 16 x 16 S8R":
-        return plate_buckling(mesh=(16, 16), threads=threads).wall_time_s
-    if case == "specimen modes 4 x 64":
-        return buckle(180.0, compare=False, threads=threads).solver.extra["ccx_wall_time_s"]
-    if case == "width study, 5 widths, 4 x 64":
-        return sum(width_sweep(compare=False, threads=threads).wall_times_s)
-    if case == "specimen modes 8 x 256":
-        return buckle(180.0, compare=False, mesh=(8, 256), threads=threads).solver.extra["ccx_wall_time_s"]
-    raise ValueError(case)
-
-
-CASES = ("plate 16 x 16 S8R", "specimen modes 4 x 64", "width study, 5 widths, 4 x 64", "specimen modes 8 x 256")
+#: case -> ccx's own wall time of all its runs, given the thread count
+CASES = {
+    "plate 16 x 16 S8R": lambda threads: plate_buckling(mesh=(16, 16), threads=threads).wall_time_s,
+    "specimen modes 4 x 64": lambda threads: buckle(180.0, compare=False,
+                                                    threads=threads).solver.extra["ccx_wall_time_s"],
+    "width study, 5 widths, 4 x 64": lambda threads: sum(width_sweep(compare=False, threads=threads).wall_times_s),
+    "specimen modes 8 x 256": lambda threads: buckle(180.0, compare=False, mesh=(8, 256),
+                                                     threads=threads).solver.extra["ccx_wall_time_s"],
+}
 
 
 @contextlib.contextmanager
@@ -61,12 +55,12 @@ def main():
         print("ccx is not installed: nothing to measure")
         return
     rows = []
-    for case in CASES:
+    for case, ccx_seconds in CASES.items():
         row = {"case": case}
         for busy in (False, True):
             for threads in (1, 2):
                 with _busy_core(busy):
-                    times = [_ccx_seconds(case, threads) for _ in range(args.repeats)]
+                    times = [ccx_seconds(threads) for _ in range(args.repeats)]
                 row[f"{'busy' if busy else 'alone'}_{threads}"] = statistics.median(times)
         rows.append(row)
         print(f"measured {case}", flush=True)

@@ -3,11 +3,14 @@ and runs in this process where forking is not possible or not wanted."""
 import os
 import threading
 import time
+from pathlib import Path
 
 import pytest
 
 from symfold import forked
 from symfold.errors import OutputError, SolverError
+
+HELICAL = Path(__file__).resolve().parents[1] / "examples" / "helical_crease.toml"
 
 pytestmark = pytest.mark.skipif(not hasattr(os, "fork"), reason="no fork on this platform")
 
@@ -96,7 +99,7 @@ def test_a_child_that_dies_is_reported_and_the_figure_drawn_here(tmp_path, monke
         original(*args, **kwargs)
 
     monkeypatch.setattr(figures, "plot_configurations", crash_in_child)
-    written = pipeline.write_results(pipeline.fold_spec(pipeline_spec()), tmp_path / "out")
+    written = pipeline.write_results(pipeline.fold_spec(HELICAL), tmp_path / "out")
     assert (tmp_path / "out" / pipeline.FIGURE).stat().st_size > 10_000 and len(written) == 4 * 5 + 1
 
 
@@ -105,7 +108,7 @@ def test_a_failing_figure_leaves_no_output(tmp_path, monkeypatch):
     command's failure, and --out is left as it was."""
     from symfold.geometry import figures, pipeline
 
-    results = pipeline.fold_spec(pipeline_spec())
+    results = pipeline.fold_spec(HELICAL)
 
     def broken(*args, **kwargs):
         raise OSError(28, "No space left on device")
@@ -116,8 +119,3 @@ def test_a_failing_figure_leaves_no_output(tmp_path, monkeypatch):
         pipeline.write_results(results, out)
     assert not out.exists() and not [p for p in tmp_path.iterdir() if p.name.startswith(".symfold-")]
 
-
-def pipeline_spec():
-    from pathlib import Path
-
-    return Path(__file__).resolve().parents[1] / "examples" / "helical_crease.toml"

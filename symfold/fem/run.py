@@ -21,6 +21,9 @@ from symfold.errors import SolverError
 
 JOB = "symfold"
 DEFAULT_TIMEOUT_S = 900.0
+#: ccx threads: on 2 cores two gain 6-16 % alone and run 3-9x slower while another process holds a core
+#: (benchmarks/bench_fem_threads.py; docs/fem.md, Run times)
+DEFAULT_THREADS = 1
 INSTALL_HINT = "install CalculiX, e.g. `apt-get install calculix-ccx`, so that `ccx` is on PATH"
 
 
@@ -57,12 +60,6 @@ def tail(text: str, lines: int = 15) -> str:
     return "\n".join(kept[-lines:])
 
 
-def default_threads() -> int:
-    """One thread: on 2 cores ccx's threaded solver gains under 10 % alone and runs 6x slower when another
-    process holds a core (its threads wait on each other; docs/fem.md, Run times)."""
-    return 1
-
-
 def run_ccx(deck_text: str, timeout_s: float = DEFAULT_TIMEOUT_S, threads: int | None = None,
             on_line=None) -> CcxOutput:
     """Run ccx on ``deck_text`` in a temporary folder; SolverError if it fails, times out or errs.
@@ -70,7 +67,7 @@ def run_ccx(deck_text: str, timeout_s: float = DEFAULT_TIMEOUT_S, threads: int |
     ``on_line`` (optional) is called with every line ccx prints, as it prints it (progress bars).
     """
     executable = require_ccx()
-    threads = default_threads() if threads is None else max(1, int(threads))
+    threads = DEFAULT_THREADS if threads is None else max(1, int(threads))
     env = dict(os.environ)
     env.update({"OMP_NUM_THREADS": str(threads), "CCX_NPROC_EQUATION_SOLVER": str(threads),
                 "CCX_NPROC_STIFFNESS": str(threads), "CCX_NPROC_RESULTS": str(threads)})
