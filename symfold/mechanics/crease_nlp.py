@@ -396,57 +396,79 @@ def _multiplier_step(nlp: CreaseNLP, solver, p, w, lam, g) -> float:
     """|δλ| of the shortening multiplier in one Newton step on the KKT system at IPOPT's end point
     (the first-order error its stopping tolerance leaves in the load); NaN if the KKT matrix is singular.
 
-    The system is assembled by CasADi; see ``_solve_sparse`` for its factorisation."""
+    The system is assembled by one CasADi function per solver and set of free variables
+    (``_KKT_ASSEMBLY``); see ``_solve_sparse`` for its factorisation."""
+    free = np.flatnonzero(~(np.isfinite(nlp.lbw) & (nlp.lbw == nlp.ubw)))
     try:
-        functions = _kkt_functions(solver)
-        hessian = ca.triu2symm(functions["hess"](w, p, 1.0, lam))  # IPOPT's Hessian: the upper triangle
-        gradient = np.asarray(functions["grad"](w, p, 1.0, lam)[2]).ravel()
-        jacobian = functions["jac"](w, p)[1]
+        assembly = _kkt_assembly(solver, free)
+        kkt, gradient = assembly.function(w, p, lam)
     except RuntimeError:  # a solver without these functions (or of another parameter layout)
         return float("nan")
-    free = [int(k) for k in np.flatnonzero(~(np.isfinite(nlp.lbw) & (nlp.lbw == nlp.ubw)))]
-    H = hessian[free, free]
-    J = jacobian[:, free]
-    kkt = ca.blockcat([[H, J.T], [J, ca.DM(J.size1(), J.size1())]])
-    rhs = -np.concatenate([gradient[free], g - nlp.lbg])
+    rhs = -np.concatenate([np.asarray(gradient).ravel(), g - nlp.lbg])
     try:
-        step = _solve_sparse(kkt, rhs)
+        step = _solve_sparse(assembly, np.array(kkt.nonzeros()), rhs, nlp.mode)
     except RuntimeError:  # the factorisation failed (singular KKT matrix)
         return float("nan")
     if not np.all(np.isfinite(step)):
         return float("nan")
-    return abs(float(step[len(free) + nlp.shortening_constraint_index]))
+    return abs(float(step[free.size + nlp.shortening_constraint_index]))
 
 
-#: KKT systems up to this order are factorised by CasADi's CSparse LU, which saves importing SciPy (~0.2 s of
-#: a cold process); CSparse orders no columns, so larger systems go to SciPy's SuperLU (COLAMD). Measured per
-#: factorisation, CSparse vs SuperLU: 442 unknowns 3.1 vs 3.7 ms, 882 (the default tolerance's finest mesh)
-#: 20 vs 6 ms, 1762 unknowns 143 vs 13 ms, 3522 unknowns 1.15 s vs 0.04 s.
+#: KKT systems up to this order are factorised by CasADi's CSparse LU when SciPy is not imported yet, which
+#: saves importing it (~0.2 s of a cold process); CSparse orders no columns, so larger systems (and all, once
+#: SciPy is loaded) go to SciPy's SuperLU (symfold.mechanics.sparse_lu.factorise). Measured per factorisation
+#: of the overlaid mode, CSparse vs SuperLU COLAMD vs SuperLU banded: 1762 unknowns 103 vs 10.5 vs 3.3 ms,
+#: 3522 unknowns 0.81 s vs 27 vs 9 ms.
 CSPARSE_LIMIT = 1000
 
 
-def _solve_sparse(matrix: ca.DM, rhs: np.ndarray) -> np.ndarray:
-    """x with matrix x = rhs (square, sparse); RuntimeError if the matrix is singular. SuperLU once SciPy is
-    imported anyway (it is faster from 442 unknowns on), else CSparse up to ``CSPARSE_LIMIT`` unknowns."""
-    if matrix.size1() <= CSPARSE_LIMIT and "scipy.sparse.linalg" not in sys.modules:
-        return np.asarray(ca.solve(matrix, ca.DM(rhs), "csparse")).ravel()
+@dataclass(frozen=True)
+class _KKTAssembly:
+    """The KKT matrix [[H, Jᵀ], [J, 0]] on the free variables and the Lagrangian's gradient as one CasADi
+    function of (w, p, λ), with the matrix's fixed pattern (CSC) beside it."""
+
+    function: ca.Function
+    sparsity: ca.Sparsity
+    indptr: np.ndarray
+    indices: np.ndarray
+
+
+_KKT_ASSEMBLY = {}
+
+
+def _kkt_assembly(solver, free: np.ndarray) -> _KKTAssembly:
+    key = (solver.name(), free.tobytes())
+    if key not in _KKT_ASSEMBLY:
+        hess, grad, jac = (solver.get_function(name) for name in ("nlp_hess_l", "nlp_grad", "nlp_jac_g"))
+        w = ca.MX.sym("w", hess.size1_in(0))
+        p = ca.MX.sym("p", hess.size1_in(1))
+        lam = ca.MX.sym("lam", hess.size1_in(3))
+        rows = free.tolist()
+        hessian = ca.triu2symm(hess(w, p, 1.0, lam))[rows, rows]  # IPOPT's Hessian: the upper triangle
+        jacobian = jac(w, p)[1][:, rows]
+        m = jacobian.size1()
+        kkt = ca.blockcat([[hessian, jacobian.T], [jacobian, ca.MX(m, m)]])
+        gradient = grad(w, p, 1.0, lam)[2][rows]
+        function = ca.Function("crease_kkt", [w, p, lam], [kkt, gradient])
+        sparsity = function.sparsity_out(0)
+        colind, row = sparsity.get_ccs()
+        _KKT_ASSEMBLY[key] = _KKTAssembly(function, sparsity, np.asarray(colind), np.asarray(row))
+    return _KKT_ASSEMBLY[key]
+
+
+def _solve_sparse(assembly: _KKTAssembly, values: np.ndarray, rhs: np.ndarray, mode: str) -> np.ndarray:
+    """x with K x = rhs for the KKT matrix of ``assembly`` with nonzeros ``values``; RuntimeError if singular.
+    SuperLU once SciPy is imported anyway (in the order faster for ``mode``, symfold.mechanics.sparse_lu), else
+    CSparse up to ``CSPARSE_LIMIT`` unknowns."""
+    size = assembly.sparsity.size1()
+    if size <= CSPARSE_LIMIT and "scipy.sparse.linalg" not in sys.modules:
+        return np.asarray(ca.solve(ca.DM(assembly.sparsity, values), ca.DM(rhs), "csparse")).ravel()
     import scipy.sparse as sparse
-    import scipy.sparse.linalg as sparse_linalg
 
-    colind, row = matrix.sparsity().get_ccs()
-    csc = sparse.csc_matrix((np.array(matrix.nonzeros()), np.array(row), np.array(colind)), shape=matrix.shape)
-    return sparse_linalg.splu(csc).solve(rhs)
+    from symfold.mechanics.sparse_lu import BANDED_MODES, factorise
 
-
-_KKT_FUNCTIONS = {}
-
-
-def _kkt_functions(solver):
-    key = solver.name()
-    if key not in _KKT_FUNCTIONS:
-        _KKT_FUNCTIONS[key] = {"hess": solver.get_function("nlp_hess_l"), "grad": solver.get_function("nlp_grad"),
-                               "jac": solver.get_function("nlp_jac_g")}
-    return _KKT_FUNCTIONS[key]
+    matrix = sparse.csc_matrix((values, assembly.indices, assembly.indptr), shape=(size, size))
+    return factorise(matrix, banded=mode in BANDED_MODES).solve(rhs)
 
 
 def solve_shortening(nlp: CreaseNLP, shortening: float, w0=None, *, solver=None, multiplier_tolerance: float = 0.0,

@@ -404,8 +404,8 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
                                        [d / L for d in unload_targets], start_at / L, corrector, warm_start, bar)
         finally:
             bar.close()
-        points, solver_errors = path_accuracy.polish(continuation, points)
-        unloading, unload_solver = path_accuracy.polish(continuation, unloading)
+        points, solver_errors = path_accuracy.polish(continuation, points, mode)
+        unloading, unload_solver = path_accuracy.polish(continuation, unloading, mode)
         fine = [p.load for p in points]
         errors = [None] * len(points)
         if estimate_error:

@@ -18,16 +18,17 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import scipy.sparse.linalg as sparse_linalg
 
 from symfold.errors import SolverError
+from symfold.mechanics.sparse_lu import BANDED_MODES, factorise
 
 
-def polish(continuation, points):
+def polish(continuation, points, mode: str):
     """Two chord-Newton steps on the KKT system at fixed shortening at each point (one factorisation; the
     continuation's correctors stop at ~1e-9): the first corrects the point, the load change of the second
     is the error left. Returns the polished points and those changes (None where the KKT matrix is
-    singular, e.g. at a bifurcation: the point is then left as it was)."""
+    singular, e.g. at a bifurcation: the point is then left as it was). ``mode`` chooses the faster
+    factorisation order (symfold.mechanics.sparse_lu)."""
     import dataclasses
 
     out, errors = [], []
@@ -35,7 +36,7 @@ def polish(continuation, points):
     for point in points:
         z = continuation.pack(point.w, point.multipliers, point.parameter)
         try:
-            lu = sparse_linalg.splu(continuation.jacobian(z)[:, : n + m].tocsc())
+            lu = factorise(continuation.jacobian(z)[:, : n + m].tocsc(), banded=mode in BANDED_MODES)
         except RuntimeError:
             out.append(point)
             errors.append(None)

@@ -7,18 +7,45 @@ COLAMD ordering: the 4,012-row stability KKT matrix of 24 intervals in 15 ms aga
 with rows that couple everything (the buckling path's bordered KKT systems: the continuation's dense
 arclength row and the NLP's global variables) keep COLAMD, which fills them three times less (132k
 against 397k factor entries, measured). Determinant signs are unchanged: P A Pᵀ has A's determinant.
+
+The crease NLP's own KKT matrices (:func:`factorise`) are banded too, and which order is faster depends on
+the mode, not on the fill (measured per factorisation, COLAMD against banded, 32 intervals of degree 3 on
+the semicircle, the 60° arcs and a 2:1 half ellipse alike): overlaid 26 against 9.5 ms, circular 5.9
+against 4.4 ms, symmetric 11 against 42 ms although the banded factors hold 14 % fewer entries (its τ ≡ 0
+leaves columns whose partial pivoting scatters SuperLU's supernodes); the same on the paths' polishing
+steps (overlaid 11.5 against 5.9 ms, symmetric 5.4 against 14.8 ms).
 """
 from __future__ import annotations
 
 import numpy as np
 
+#: Orders already computed, by sparsity pattern (a solver factorises matrices of one pattern many times).
+_ORDERS: dict = {}
+_MAX_ORDERS = 64
+
 
 def banded_order(matrix) -> np.ndarray:
-    """A reverse Cuthill–McKee permutation of the symmetric pattern of ``matrix`` (square, sparse)."""
+    """A reverse Cuthill–McKee permutation of the symmetric pattern of ``matrix`` (square, sparse CSC),
+    remembered by pattern."""
+    from hashlib import blake2b
+
+    import scipy.sparse as sparse
     from scipy.sparse.csgraph import reverse_cuthill_mckee
 
-    pattern = (abs(matrix) + abs(matrix.T)).tocsr()
-    return np.asarray(reverse_cuthill_mckee(pattern, symmetric_mode=True))
+    matrix = sparse.csc_matrix(matrix, copy=True)
+    matrix.has_sorted_indices = False  # (the flag of a sliced matrix can be stale): sort for the key
+    matrix.sort_indices()
+    stored = matrix.indices[: matrix.indptr[-1]]  # (an array may hold room beyond its last column)
+    key = (matrix.shape, blake2b(np.asarray(matrix.indptr, np.int64).tobytes()
+                                 + np.asarray(stored, np.int64).tobytes(), digest_size=16).digest())
+    order = _ORDERS.get(key)
+    if order is None:
+        pattern = (abs(matrix) + abs(matrix.T)).tocsr()
+        order = np.asarray(reverse_cuthill_mckee(pattern, symmetric_mode=True))
+        if len(_ORDERS) >= _MAX_ORDERS:
+            _ORDERS.clear()
+        _ORDERS[key] = order
+    return order
 
 
 class BandedLU:
@@ -51,3 +78,17 @@ class BandedLU:
     @property
     def perm_c(self):
         return self.factor.perm_c
+
+
+def factorise(matrix, banded: bool):
+    """An LU factorisation of ``matrix`` with ``solve(rhs)``: :class:`BandedLU` if ``banded``, else SuperLU in
+    its COLAMD order. RuntimeError if the matrix is singular."""
+    if banded:
+        return BandedLU(matrix)
+    import scipy.sparse.linalg as sparse_linalg
+
+    return sparse_linalg.splu(matrix)
+
+
+#: The modes whose KKT matrices factorise faster in the banded order (see the module's docstring).
+BANDED_MODES = ("overlaid", "circular")
