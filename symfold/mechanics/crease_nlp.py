@@ -165,8 +165,6 @@ class CreaseNLP:
     unit: Mesh  # the same mesh on [0, 1]
     w: ca.SX
     shortening: ca.SX
-    energy: ca.SX
-    g: ca.SX
     lbg: np.ndarray
     ubg: np.ndarray
     lbw: np.ndarray
@@ -178,10 +176,28 @@ class CreaseNLP:
     flat_chord: float  # c̃0 of the discrete flat state
     generator_scale: np.ndarray = field(repr=False, default=None)  # the generator control is t·ŝ
     controls: tuple = ()
+    transcription: dict = field(repr=False, default=None)  # the mesh's parametric SX (energy, g, curve parameters)
 
     @property
     def length(self) -> float:
         return float(self.curve.length)
+
+    @functools.cached_property
+    def _substituted(self):
+        # the parametric solver takes the curve data as parameters; only the path's KKT system needs the SX
+        # with them substituted, so it is formed on first use (saves ~2 ms per mesh in the buckling loads)
+        tr = self.transcription
+        return ca.substitute([tr["energy"], tr["g"]], [tr["curve_parameters"]], [ca.DM(self.parameters)])
+
+    @property
+    def energy(self) -> ca.SX:
+        """Ẽ(w) with this curve's data substituted."""
+        return self._substituted[0]
+
+    @property
+    def g(self) -> ca.SX:
+        """The constraints g(w, δ̃) with this curve's data substituted (the shortening's last)."""
+        return self._substituted[1]
 
     # ------------------------------------------------------------------ unpacking
     def _split(self, w):
@@ -307,14 +323,14 @@ def build_problem(mode, curve, nodes, degree=3, scheme="legendre") -> CreaseNLP:
     flat_nodes, _ = flat_state(unit, kg)
     flat_chord = float(np.linalg.norm(flat_nodes[POSITION, -1]))
     parameters = np.concatenate([[flat_chord], kg, kgp])
-    energy, g = ca.substitute([tr["energy"], tr["g"]], [tr["curve_parameters"]], [ca.DM(parameters)])
-    ng = g.shape[0]
+    ng = tr["g"].shape[0]
     return CreaseNLP(mode=mode, curve=curve, mesh=Mesh(intervals=int(nodes), degree=int(degree), scheme=scheme,
                                                        length=curve.length),
-                     unit=unit, w=tr["w"], shortening=tr["shortening"], energy=energy, g=g, lbg=np.zeros(ng),
+                     unit=unit, w=tr["w"], shortening=tr["shortening"], lbg=np.zeros(ng),
                      ubg=np.zeros(ng), lbw=tr["lbw"].copy(), ubw=tr["ubw"].copy(), shortening_constraint_index=ng - 1,
                      parameters=parameters, geodesic_curvature=kg, geodesic_curvature_derivative=kgp,
-                     flat_chord=flat_chord, generator_scale=tr["generator_scale"], controls=tr["controls"])
+                     flat_chord=flat_chord, generator_scale=tr["generator_scale"], controls=tr["controls"],
+                     transcription=tr)
 
 
 # ---------------------------------------------------------------------- solving
