@@ -64,3 +64,13 @@ def test_determinant_sign_matches_dense_determinants():
     for _ in range(20):
         matrix = rng.standard_normal((7, 7))
         assert determinant_sign(splu(sparse.csc_matrix(matrix))) == np.sign(np.linalg.det(matrix))
+
+
+def test_permutation_parity_is_the_sign_of_the_permutation_matrix():
+    import itertools
+
+    from symfold.mechanics.arclength import _permutation_parity
+
+    for perm in itertools.permutations(range(5)):
+        assert _permutation_parity(perm) == round(np.linalg.det(np.eye(5)[list(perm)]))
+    assert _permutation_parity([]) == 1

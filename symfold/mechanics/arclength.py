@@ -38,20 +38,18 @@ class CurvePoint:
 
 
 def _permutation_parity(perm) -> int:
+    """+1 for an even permutation, −1 for an odd one: (−1)^(n − number of cycles), the cycles being the
+    connected components of the graph i → perm[i]."""
+    import scipy.sparse as sparse
+    from scipy.sparse.csgraph import connected_components
+
     perm = np.asarray(perm)
-    seen = np.zeros(perm.size, dtype=bool)
-    parity = 1
-    for start in range(perm.size):
-        if seen[start]:
-            continue
-        length, k = 0, start
-        while not seen[k]:
-            seen[k] = True
-            k = perm[k]
-            length += 1
-        if length % 2 == 0:
-            parity = -parity
-    return parity
+    n = perm.size
+    if n == 0:
+        return 1
+    graph = sparse.csr_matrix((np.ones(n), perm, np.arange(n + 1)), shape=(n, n))
+    cycles, _ = connected_components(graph, directed=True, connection="weak")
+    return -1 if (n - cycles) % 2 else 1
 
 
 def determinant_sign(lu) -> int:
