@@ -308,3 +308,20 @@ def test_round_off_floor_is_reported(references):
     assert r.load_coefficient_error >= r.error_budget["round_off_floor"] > 1e-12
     reference, reference_bound = references("overlaid", 180.0)
     assert abs(r.load_coefficient - reference) <= r.load_coefficient_error + reference_bound
+
+
+@pytest.mark.parametrize("mode", buckling.MODES)
+def test_a_crease_transferred_to_a_finer_mesh_is_on_its_collocation_equations(mode):
+    curve = arc_curve(150.0)
+    coarse, fine = (crease_nlp.build_problem(mode, curve, n) for n in (16, 32))
+    solved = {n: crease_nlp.solve_shortening(nlp, 1e-3) for n, nlp in ((16, coarse), (32, fine))}
+    guess = fine.transferred(coarse, solved[16].w)
+    g = np.asarray(ca.Function("g", [fine.w, fine.shortening], [fine.g])(guess, 1e-3)).ravel()
+    assert np.max(np.abs(g[:fine.shortening_constraint_index])) < 1e-12  # exactly on the fine mesh's equations
+    # far nearer the fine solution than the generic guess (measured: 0.13x overlaid, 5e-5x symmetric,
+    # 3e-7x circular), and IPOPT needs no more iterations from it
+    generic = fine.initial_guess(1e-3)
+    assert np.max(np.abs(guess - solved[32].w)) < 0.2 * np.max(np.abs(generic - solved[32].w))
+    warm = crease_nlp.solve_shortening(fine, 1e-3, w0=guess)
+    assert warm.iterations <= solved[32].iterations
+    assert abs(warm.multiplier - solved[32].multiplier) < 1e-9 * abs(solved[32].multiplier)

@@ -89,3 +89,11 @@ def test_solve_linear_satisfies_the_collocation_equations():
     residual = mesh.defects(ca.DM(x_nodes), ca.DM(x_colloc), ca.DM(rhs))
     assert np.max(np.abs(np.asarray(residual))) < 1e-13
     assert np.allclose(x_nodes[:, 0], [0.5, -0.2])
+
+
+def test_interpolate_controls_is_exact_for_polynomials_of_degree_below_d():
+    mesh = Mesh(5, 4, length=1.5, grading=0.3)
+    stations = np.linspace(0.0, 1.5, 37)
+    for power in range(4):  # degree d − 1 = 3 at most: exact
+        values = mesh.collocation_stations.ravel() ** power
+        assert np.allclose(mesh.interpolate_controls(values, stations)[0], stations ** power, atol=1e-12)

@@ -115,24 +115,35 @@ class _MeshLoad:
         return self.solves[0]
 
 
-def _load_at_mesh(mode, curve, nodes, degree, scheme, shortening, scale, tolerance) -> _MeshLoad:
+#: The coarsest mesh (intervals) whose crease starts the next finer mesh's first solve.
+TRANSFER_FROM = 8
+
+
+def _load_at_mesh(mode, curve, nodes, degree, scheme, shortening, scale, tolerance, coarser=None) -> _MeshLoad:
     """The load on one mesh from the multipliers at δ̃, δ̃/2, δ̃/4, extrapolated twice; bias and solver parts.
+    ``coarser``: the load on another mesh at the same shortenings, whose crease starts the first solve.
 
     IPOPT's convergence can hinge on the exact shortening (a 3° arc at degree 9 fails at δ̃ = 1.66667e-5 and
     converges at 1.666e-5 and 1.67e-5): if a solve fails, the three shortenings are moved by a few percent."""
     for attempt, factor in enumerate((1.0, 0.93, 1.07)):
         try:
-            return _load_at_shortenings(mode, curve, nodes, degree, scheme, shortening * factor, scale, tolerance)
+            return _load_at_shortenings(mode, curve, nodes, degree, scheme, shortening * factor, scale, tolerance,
+                                        coarser if attempt == 0 else None)
         except SolverError:
             if attempt == 2:
                 raise
 
 
-def _load_at_shortenings(mode, curve, nodes, degree, scheme, shortening, scale, tolerance) -> _MeshLoad:
+def _load_at_shortenings(mode, curve, nodes, degree, scheme, shortening, scale, tolerance, coarser=None) -> _MeshLoad:
     nlp = build_problem(mode, curve, nodes, degree, scheme)
     solves = []
+    # the first solve starts from the coarser mesh's crease once that has TRANSFER_FROM intervals (2-4 IPOPT
+    # iterations instead of 4-10 from the generic guess; the cruder creases of 2 and 4 intervals are worse
+    # starts than the generic guess), the next two from the previous one at half the shortening
+    first = nlp.transferred(coarser.nlp, coarser.first.w) \
+        if coarser is not None and coarser.intervals >= TRANSFER_FROM else None
     for k in range(3):
-        guess = nlp.rescaled(solves[-1].w, math.sqrt(0.5)) if solves else None  # half the shortening
+        guess = nlp.rescaled(solves[-1].w, math.sqrt(0.5)) if solves else first
         solve = solve_shortening(nlp, shortening / 2**k, w0=guess, multiplier_tolerance=0.01 * tolerance / scale)
         _check_mode_shape(nlp, solve)
         solves.append(solve)
@@ -301,8 +312,8 @@ def critical_load(mode="overlaid", arc_angle_deg=180.0, nodes=None, degree=3, sc
                       for n in (first_nodes // 4, first_nodes // 2)]
             loads = coarse + loads
         elif estimate_error:  # N < 16: N/4 would be below 4 intervals, far from asymptotic; 2N and 4N instead
-            loads += [_load_at_mesh(mode, curve, n, degree, scheme, relative, scale, tol)
-                      for n in (2 * first_nodes, 4 * first_nodes)]
+            for n in (2 * first_nodes, 4 * first_nodes):
+                loads.append(_load_at_mesh(mode, curve, n, degree, scheme, relative, scale, tol, loads[-1]))
             target = 0
     else:
         while True:
@@ -322,7 +333,8 @@ def critical_load(mode="overlaid", arc_angle_deg=180.0, nodes=None, degree=3, sc
                         break
             if 2 * loads[-1].intervals > MAX_NODES:
                 break
-            loads.append(_load_at_mesh(mode, curve, 2 * loads[-1].intervals, degree, scheme, relative, scale, tol))
+            loads.append(_load_at_mesh(mode, curve, 2 * loads[-1].intervals, degree, scheme, relative, scale, tol,
+                                       loads[-1]))
     head = loads[target]
     discretisation, disc_info = _discretisation(loads, order, target) if (nodes is None or estimate_error) else \
         (None, {"method": "not estimated (estimate_error=False)"})

@@ -194,6 +194,23 @@ class Mesh:
         stages = np.einsum("kjab,bk->kja", solved[..., :n], x_nodes[:, :-1]) + solved[..., n]
         return x_nodes, stages.reshape(N * d, n).T
 
+    def interpolate_controls(self, values_colloc, stations):
+        """Evaluate the piecewise polynomial of degree d − 1 through each interval's collocation values (a
+        control's: it has no node values) at ``stations``."""
+        values_colloc = np.atleast_2d(values_colloc)
+        stations = np.asarray(stations, dtype=float)
+        d, tau = self.degree, self.tau[1:]
+        k = np.clip(np.searchsorted(self.nodes, stations, side="right") - 1, 0, self.intervals - 1)
+        local = (stations - self.nodes[k]) / self.widths[k]
+        out = np.zeros((values_colloc.shape[0], stations.size))
+        for j in range(d):
+            basis = np.ones_like(local)
+            for r in range(d):
+                if r != j:
+                    basis *= (local - tau[r]) / (tau[j] - tau[r])
+            out += values_colloc[:, k * d + j] * basis
+        return out
+
     def interpolate(self, values_nodes, values_colloc, stations):
         """Evaluate the piecewise collocation polynomial (numpy arrays) at ``stations``."""
         values_nodes = np.atleast_2d(values_nodes)

@@ -266,11 +266,30 @@ class CreaseNLP:
         """The crease of ``w`` with κn, κn' scaled by ``factor`` (t kept), its frame re-integrated: the guess at
         a shortening about factor² times that of ``w``, exactly on the collocation equations."""
         x_nodes, x_colloc, u = self._split(w)
-        kn0 = x_nodes[NORMAL_CURVATURE, 0] * factor
-        q = u[0] * factor if self.controls else np.zeros(x_colloc.shape[1])
-        t = u[1] / self.generator_scale if self.controls else np.zeros_like(q)
         if not self.controls:  # circular: κn constant
-            kn_nodes, kn_colloc = x_nodes[NORMAL_CURVATURE:] * factor, x_colloc[NORMAL_CURVATURE:] * factor
+            return self._integrated(constant=(x_nodes[NORMAL_CURVATURE:] * factor,
+                                              x_colloc[NORMAL_CURVATURE:] * factor))
+        return self._integrated(x_nodes[NORMAL_CURVATURE, 0] * factor, u[0] * factor, u[1] / self.generator_scale)
+
+    def transferred(self, source: CreaseNLP, w) -> np.ndarray:
+        """The crease of ``w``, a solution of the same mode on ``source``'s mesh (the curve of this problem),
+        on this mesh: κn(0), κn' and t interpolated from ``source``'s collocation polynomials and the rest
+        integrated, exactly on this mesh's collocation equations (the guess for a finer mesh)."""
+        x_nodes, _, u = source._split(w)
+        kn0 = float(x_nodes[NORMAL_CURVATURE, 0])
+        if not self.controls:  # circular: κn constant
+            return self._integrated(constant=(np.full((1, self.unit.intervals + 1), kn0),
+                                              np.full((1, self.unit.collocation_stations.size), kn0)))
+        stations = self.unit.collocation_stations.ravel()
+        q, t = source.unit.interpolate_controls(np.vstack([u[0], u[1] / source.generator_scale]), stations)
+        return self._integrated(kn0, q, t)
+
+    def _integrated(self, kn0=None, q=None, t=None, constant=None) -> np.ndarray:
+        """w from κn(0), κn' and t at the collocation points, κn and the frame integrated; for the circular
+        mode (no controls) from ``constant``, κn at the nodes and at the collocation points."""
+        if constant is not None:
+            kn_nodes, kn_colloc = constant
+            q = t = np.zeros(kn_colloc.shape[1])
         else:
             kn_nodes, kn_colloc = self.unit.solve_linear(np.zeros((q.size, 1, 1)), [kn0], q[None, :])
         if self.mode == "symmetric":  # keep the planarity condition
