@@ -58,13 +58,6 @@ class ParametricNLP:
 
 
 
-def _to_scipy(matrix: ca.DM) -> sparse.csc_matrix:
-    """A CasADi sparse DM as a SciPy CSC matrix (no densification)."""
-    sp = matrix.sparsity()
-    colind, row = sp.get_ccs()
-    return sparse.csc_matrix((np.array(matrix.nonzeros()), np.array(row), np.array(colind)), shape=matrix.shape)
-
-
 class KKTSystem:
     """F(w, λ, p) = 0 of a :class:`ParametricNLP`: residual, sparse Jacobian, load, metric, tangent, inertia."""
 
@@ -95,7 +88,11 @@ class KKTSystem:
         residual = ca.vertcat(gradient, g - self.lbg)
         z = ca.vertcat(w, lam, p)
         self._residual = ca.Function("kkt_residual", [z], [residual])
-        self._jacobian = ca.Function("kkt_jacobian", [z], [ca.jacobian(residual, z)])
+        jacobian = ca.jacobian(residual, z)
+        # the Jacobian's nonzeros as a dense vector (SciPy reads it without a Python list) and its fixed pattern
+        self._jacobian = ca.Function("kkt_jacobian_nonzeros", [z], [jacobian.nz[:]])
+        colind, row = jacobian.sparsity().get_ccs()
+        self._jacobian_pattern = (np.asarray(row, dtype=np.int32), np.asarray(colind, dtype=np.int32), jacobian.shape)
         self._energy = ca.Function("energy", [w], [problem.energy])
         self._g_parameter = ca.Function("g_parameter", [w, p], [ca.jacobian(g, p)])
         self.inertia_regularisation = inertia_regularisation
@@ -118,7 +115,9 @@ class KKTSystem:
         return np.array(self._residual(z)).ravel()
 
     def jacobian(self, z) -> sparse.csc_matrix:
-        return _to_scipy(self._jacobian(z))
+        row, colind, shape = self._jacobian_pattern
+        # (copies of the pattern: a caller's in-place SciPy operation must not change the cached one)
+        return sparse.csc_matrix((self._jacobian(z).full().ravel(), row.copy(), colind.copy()), shape=shape)
 
     def parameter_jacobian(self, w, parameter) -> np.ndarray:
         """∂g/∂p at (w, p), one entry per constraint."""
