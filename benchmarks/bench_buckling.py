@@ -19,7 +19,7 @@ import statistics
 import time
 
 from symfold.generated import small_deformation as generated_small_deformation
-from symfold.mechanics import buckling, crease_nlp
+from symfold.mechanics import buckling, crease_nlp, sparse_lu
 from symfold.mechanics.buckling_reference import solve_reduced_symmetric
 
 TOLERANCES = (1e-4, 1e-6, 1e-8, 1e-9, 1e-10)
@@ -29,7 +29,8 @@ REPEATS = 3
 def clear_caches():
     crease_nlp._transcription.cache_clear()
     crease_nlp.parametric_solver.cache_clear()
-    crease_nlp._KKT_FUNCTIONS.clear()
+    crease_nlp._KKT_ASSEMBLY.clear()
+    sparse_lu._ORDERS.clear()
 
 
 def timed(fn, repeats=REPEATS, cold=False):

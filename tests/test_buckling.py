@@ -325,3 +325,15 @@ def test_a_crease_transferred_to_a_finer_mesh_is_on_its_collocation_equations(mo
     warm = crease_nlp.solve_shortening(fine, 1e-3, w0=guess)
     assert warm.iterations <= solved[32].iterations
     assert abs(warm.multiplier - solved[32].multiplier) < 1e-9 * abs(solved[32].multiplier)
+
+
+@pytest.mark.parametrize("mode", buckling.MODES)
+def test_tolerance_1e_10_is_met_on_the_semicircle(mode):
+    # the mesh sequence's warm starts must not push a load onto its round-off floor: at 1e-10 each mode's
+    # bound is met on 32 intervals (benchmarks/bench_buckling.py); the circular mode's exact c is 1
+    result = buckling.critical_load(mode, 180.0, tol=1e-10)
+    assert result.tolerance_met
+    assert result.load_coefficient_error <= 1e-10
+    assert result.error_budget["discretisation_estimate"]["mesh"] <= 32
+    if mode == "circular":
+        assert abs(result.load_coefficient - 1.0) <= result.load_coefficient_error

@@ -139,9 +139,11 @@ def _load_at_shortenings(mode, curve, nodes, degree, scheme, shortening, scale, 
     solves = []
     # the first solve starts from the coarser mesh's crease once that has TRANSFER_FROM intervals (2-4 IPOPT
     # iterations instead of 4-10 from the generic guess; the cruder creases of 2 and 4 intervals are worse
-    # starts than the generic guess), the next two from the previous one at half the shortening
+    # starts than the generic guess), the next two from the previous one at half the shortening. Not for the
+    # circular mode: its generic guess is already exact in shape (2 iterations either way), and a transferred
+    # start moved its multiplier by 6e-11, enough to miss tol = 1e-10 (benchmarks/bench_buckling.py)
     first = nlp.transferred(coarser.nlp, coarser.first.w) \
-        if coarser is not None and coarser.intervals >= TRANSFER_FROM else None
+        if coarser is not None and coarser.intervals >= TRANSFER_FROM and nlp.controls else None
     for k in range(3):
         guess = nlp.rescaled(solves[-1].w, math.sqrt(0.5)) if solves else first
         solve = solve_shortening(nlp, shortening / 2**k, w0=guess, multiplier_tolerance=0.01 * tolerance / scale)
