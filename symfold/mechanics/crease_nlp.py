@@ -452,8 +452,8 @@ def _multiplier_step(nlp: CreaseNLP, solver, p, w, lam, g) -> float:
 #: KKT systems up to this order are factorised by CasADi's CSparse LU when SciPy is not imported yet, which
 #: saves importing it (~0.2 s of a cold process); CSparse orders no columns, so larger systems (and all, once
 #: SciPy is loaded) go to SciPy's SuperLU (symfold.mechanics.sparse_lu.factorise). Measured per factorisation
-#: of the overlaid mode, CSparse vs SuperLU COLAMD vs SuperLU banded: 1762 unknowns 103 vs 10.5 vs 3.3 ms,
-#: 3522 unknowns 0.81 s vs 27 vs 9 ms.
+#: of the overlaid mode, CSparse vs SuperLU COLAMD (vs SuperLU banded): 442 unknowns 3.1 vs 3.7 ms, 882 (the
+#: default tolerance's finest mesh) 20 vs 6 ms, 1762 unknowns 103 vs 10.5 vs 3.3 ms, 3522 0.81 s vs 27 vs 9 ms.
 CSPARSE_LIMIT = 1000
 
 
