@@ -60,6 +60,6 @@ def test_order_is_remembered_by_pattern_only():
 def test_factorise_agrees_in_both_orders():
     matrix = _scrambled_band(250, 5)
     rhs = np.random.default_rng(6).standard_normal(250)
-    banded, colamd = factorise(matrix, banded=True).solve(rhs), factorise(matrix, banded=False).solve(rhs)
+    banded, colamd = factorise(matrix, "overlaid").solve(rhs), factorise(matrix, "symmetric").solve(rhs)
     assert np.max(np.abs(matrix @ banded - rhs)) < 1e-10
     assert np.max(np.abs(banded - colamd)) < 1e-10 * max(1.0, float(np.max(np.abs(banded))))

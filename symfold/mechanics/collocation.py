@@ -194,37 +194,32 @@ class Mesh:
         stages = np.einsum("kjab,bk->kja", solved[..., :n], x_nodes[:, :-1]) + solved[..., n]
         return x_nodes, stages.reshape(N * d, n).T
 
+    def _lagrange(self, stations, points, column):
+        """Σ_j column(k, j) ℓ_j(local) at ``stations``: in each station's interval k, the Lagrange polynomial
+        through the local ``points`` (column(k, j) the values at point j, one row per component)."""
+        stations = np.asarray(stations, dtype=float)
+        k = np.clip(np.searchsorted(self.nodes, stations, side="right") - 1, 0, self.intervals - 1)
+        local = (stations - self.nodes[k]) / self.widths[k]
+        out = 0.0
+        for j in range(len(points)):
+            basis = np.ones_like(local)
+            for r in range(len(points)):
+                if r != j:
+                    basis *= (local - points[r]) / (points[j] - points[r])
+            out = out + column(k, j) * basis
+        return np.atleast_2d(out)
+
     def interpolate_controls(self, values_colloc, stations):
         """Evaluate the piecewise polynomial of degree d − 1 through each interval's collocation values (a
         control's: it has no node values) at ``stations``."""
         values_colloc = np.atleast_2d(values_colloc)
-        stations = np.asarray(stations, dtype=float)
-        d, tau = self.degree, self.tau[1:]
-        k = np.clip(np.searchsorted(self.nodes, stations, side="right") - 1, 0, self.intervals - 1)
-        local = (stations - self.nodes[k]) / self.widths[k]
-        out = np.zeros((values_colloc.shape[0], stations.size))
-        for j in range(d):
-            basis = np.ones_like(local)
-            for r in range(d):
-                if r != j:
-                    basis *= (local - tau[r]) / (tau[j] - tau[r])
-            out += values_colloc[:, k * d + j] * basis
-        return out
+        d = self.degree
+        return self._lagrange(stations, self.tau[1:], lambda k, j: values_colloc[:, k * d + j])
 
     def interpolate(self, values_nodes, values_colloc, stations):
         """Evaluate the piecewise collocation polynomial (numpy arrays) at ``stations``."""
         values_nodes = np.atleast_2d(values_nodes)
         values_colloc = np.atleast_2d(values_colloc)
-        stations = np.asarray(stations, dtype=float)
-        d, tau = self.degree, self.tau
-        k = np.clip(np.searchsorted(self.nodes, stations, side="right") - 1, 0, self.intervals - 1)
-        local = (stations - self.nodes[k]) / self.widths[k]
-        out = np.zeros((values_nodes.shape[0], stations.size))
-        for j in range(d + 1):
-            basis = np.ones_like(local)
-            for r in range(d + 1):
-                if r != j:
-                    basis *= (local - tau[r]) / (tau[j] - tau[r])
-            column = values_nodes[:, k] if j == 0 else values_colloc[:, k * d + j - 1]
-            out += column * basis
-        return out
+        d = self.degree
+        return self._lagrange(stations, self.tau, lambda k, j: values_nodes[:, k] if j == 0
+                              else values_colloc[:, k * d + j - 1])

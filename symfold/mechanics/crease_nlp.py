@@ -500,10 +500,10 @@ def _solve_sparse(assembly: _KKTAssembly, values: np.ndarray, rhs: np.ndarray, m
         return np.asarray(ca.solve(ca.DM(assembly.sparsity, values), ca.DM(rhs), "csparse")).ravel()
     import scipy.sparse as sparse
 
-    from symfold.mechanics.sparse_lu import BANDED_MODES, factorise
+    from symfold.mechanics.sparse_lu import factorise
 
     matrix = sparse.csc_matrix((values, assembly.indices, assembly.indptr), shape=(size, size))
-    return factorise(matrix, banded=mode in BANDED_MODES).solve(rhs)
+    return factorise(matrix, mode).solve(rhs)
 
 
 def solve_shortening(nlp: CreaseNLP, shortening: float, w0=None, *, solver=None, multiplier_tolerance: float = 0.0,

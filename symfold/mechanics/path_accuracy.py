@@ -20,7 +20,7 @@ import math
 import numpy as np
 
 from symfold.errors import SolverError
-from symfold.mechanics.sparse_lu import BANDED_MODES, factorise
+from symfold.mechanics.sparse_lu import factorise
 
 
 def polish(continuation, points, mode: str):
@@ -36,7 +36,7 @@ def polish(continuation, points, mode: str):
     for point in points:
         z = continuation.pack(point.w, point.multipliers, point.parameter)
         try:
-            lu = factorise(continuation.jacobian(z)[:, : n + m].tocsc(), banded=mode in BANDED_MODES)
+            lu = factorise(continuation.jacobian(z)[:, : n + m].tocsc(), mode)
         except RuntimeError:
             out.append(point)
             errors.append(None)

@@ -80,15 +80,15 @@ class BandedLU:
         return self.factor.perm_c
 
 
-def factorise(matrix, banded: bool):
-    """An LU factorisation of ``matrix`` with ``solve(rhs)``: :class:`BandedLU` if ``banded``, else SuperLU in
-    its COLAMD order. RuntimeError if the matrix is singular."""
-    if banded:
+#: The modes whose KKT matrices factorise faster in the banded order (see the module's docstring).
+BANDED_MODES = ("overlaid", "circular")
+
+
+def factorise(matrix, mode: str):
+    """An LU factorisation of a crease-NLP KKT ``matrix`` of ``mode`` with ``solve(rhs)``, in the order faster
+    for that mode: :class:`BandedLU` for ``BANDED_MODES``, else SuperLU's COLAMD. RuntimeError if singular."""
+    if mode in BANDED_MODES:
         return BandedLU(matrix)
     import scipy.sparse.linalg as sparse_linalg
 
     return sparse_linalg.splu(matrix)
-
-
-#: The modes whose KKT matrices factorise faster in the banded order (see the module's docstring).
-BANDED_MODES = ("overlaid", "circular")
