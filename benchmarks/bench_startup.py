@@ -6,8 +6,9 @@ Each row is the median wall time of ``--repeats`` fresh processes (imports, set-
 Baselines: a plain CasADi multiple-shooting script for the overlaid buckling load at 200 intervals
 (benchmarks/baselines/multiple_shooting_buckle.py; its c is printed beside symfold's), and the same
 path without the fold check (``--no-geometry``). With ``--warm`` the NLP cache (``symfold cache``) is
-filled first (``SYMFOLD_CACHE_COMPILE=1`` on one extra run, which compiles) and the commands are timed
-again against it; without it every run uses an empty cache folder (cold). Python bytecode is written
+filled first (``SYMFOLD_CACHE_COMPILE=1`` on one extra run, which compiles; for ``reproduce`` that run
+compiles every NLP of the sections, minutes of a C compiler) and the commands are timed again against it;
+without it every run uses an empty cache folder (cold). Python bytecode is written
 beforehand (``compileall``), as ``pip install`` does, and ``PYTHONDONTWRITEBYTECODE`` is cleared for the
 children, so no timed run compiles Python source.
 """
@@ -54,6 +55,12 @@ def run(argv, env, repeats):
     return statistics.median(times), min(times), output
 
 
+def _compiled(cache: Path) -> dict:
+    """How many NLP libraries the cache holds so far, and their size."""
+    libraries = list(cache.glob("*.so")) if cache.is_dir() else []
+    return {"count": len(libraries), "megabytes": round(sum(p.stat().st_size for p in libraries) / 1e6, 1)}
+
+
 def load_coefficient(text):
     try:
         data = json.loads(text.strip().splitlines()[-1] if text.strip().startswith("{\"load") else text)
@@ -86,10 +93,11 @@ def main():
     if args.warm:
         warm_env = dict(env, SYMFOLD_CACHE_COMPILE="1")
         for name, argv in chosen.items():
-            if name.startswith(("buckle", "bistrip", "path")):
+            if name.startswith(("buckle", "bistrip", "path", "reproduce")):  # (fold builds no NLP)
                 start = time.perf_counter()
                 subprocess.run(argv, capture_output=True, env=warm_env, cwd=ROOT)
                 rows[name]["compile_run_s"] = time.perf_counter() - start
+                rows[name]["compiled_nlps"] = _compiled(cache)
                 median, fastest, _ = run(argv, env, args.repeats)
                 rows[name].update(warm_median_s=median, warm_fastest_s=fastest)
                 print(f"{name:42s} {median:7.3f} s warm (compiling run {rows[name]['compile_run_s']:.1f} s)")

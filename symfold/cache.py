@@ -189,24 +189,39 @@ def entries() -> list[dict]:
         library = folder / data.get("library", "")
         data["compiled"] = library.is_file()
         data["bytes"] = library.stat().st_size if library.is_file() else 0
+        data["digest"] = meta.stem[len(data["name"]) + 1:]
         data["current"] = meta.stem == f"{data['name']}-{digest(data['name'], data['key'], data.get('builder'))}"
         out.append(data)
     return out
 
 
 def info() -> dict:
-    """The cache folder, its size and entries."""
+    """The cache folder, its size and entries; ``stale``/``stale_bytes``: the entries of other code (an earlier
+    symfold, other generated equations or another CasADi), which this installation never loads."""
     items = entries()
+    stale = [e for e in items if not e["current"]]
     return {"folder": str(cache_dir()), "enabled": enabled(), "compiler": compiler(),
             "entries": items, "compiled": sum(1 for e in items if e["compiled"]),
-            "bytes": sum(e["bytes"] for e in items)}
+            "bytes": sum(e["bytes"] for e in items), "stale": len(stale),
+            "stale_bytes": sum(e["bytes"] for e in stale)}
 
 
-def clear() -> int:
-    """Delete the cache folder's entries; the number of files removed."""
+def clear(stale_only: bool = False) -> int:
+    """Delete the cache folder's entries (``stale_only``: those of other code, see :func:`info`); the number
+    of files removed."""
     folder = cache_dir()
     if not folder.is_dir():
         return 0
+    if stale_only:
+        removed = 0
+        for entry in entries():
+            if not entry["current"]:
+                stem = f"{entry['name']}-{entry['digest']}"
+                for path in (folder / f"{stem}.json", folder / entry.get("library", f"{stem}.so")):
+                    if path.is_file():
+                        path.unlink(missing_ok=True)
+                        removed += 1
+        return removed
     removed = 0
     for path in list(folder.iterdir()):
         if path.suffix in (".so", ".json", ".tmp") or path.name.startswith(".build-"):

@@ -90,3 +90,26 @@ def test_a_compiled_buckling_nlp_gives_the_same_load(folder, monkeypatch):
     warm = buckling.critical_load("circular", nodes=4)
     assert all(e["compiled"] for e in cache.entries() if e["name"].startswith("crease_circular_4"))
     assert warm.load_coefficient == pytest.approx(cold.load_coefficient, rel=1e-12, abs=1e-13)
+
+
+def test_stale_entries_are_summarised_and_cleared_alone(folder, monkeypatch, capsys):
+    """Entries of other code (here: another generated-code digest) are counted, listed only with --all, and
+    `clear --stale` removes them and nothing else."""
+    cache.nlpsol("toy", small_problem, OPTIONS, {"scale": 1.0})
+    monkeypatch.setattr(cache, "_generated_digest", lambda: "other equations")
+    cache.nlpsol("toy", small_problem, OPTIONS, {"scale": 1.0})  # recorded under the other digest
+    monkeypatch.undo()
+    monkeypatch.setenv("SYMFOLD_CACHE_DIR", str(folder))
+    data = cache.info()
+    assert len(data["entries"]) == 2 and data["stale"] == 1
+    assert main(["cache", "info"]) == 0
+    out = capsys.readouterr().out
+    assert "1 NLPs of this code recorded" in out and "1 stale entries" in out and "(stale" not in out
+    assert main(["cache", "info", "--all"]) == 0
+    assert "(stale: other code)" in capsys.readouterr().out
+    assert main(["cache", "clear", "--stale", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out) == {"removed": 1}
+    (left,) = cache.entries()
+    assert left["current"]
+    assert main(["cache", "info", "--stale"]) == 2  # --stale belongs to clear
+    assert "--stale" in capsys.readouterr().err

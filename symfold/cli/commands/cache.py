@@ -10,10 +10,12 @@ DESCRIPTION = """\
 symfold builds a CasADi NLP (its derivatives) for every problem and mesh it solves. Those NLPs can be
 generated as C and compiled once into a user cache, from which later runs load them in milliseconds.
 
-  symfold cache info     the cache folder, its entries (problem, mesh, compiled or not, size)
+  symfold cache info     the cache folder, its entries of this installation's code (problem, mesh,
+                         compiled or not) and how many stale ones other code left (--all lists them)
   symfold cache build    compile every NLP that earlier runs on this machine recorded (needs a C
                          compiler; seconds to minutes per NLP; shows progress)
-  symfold cache clear    delete the entries
+  symfold cache clear    delete the entries (--stale: only those of other code: an earlier symfold,
+                         other generated equations or another CasADi, which this one never loads)
 
 Without a compiler, or with SYMFOLD_CACHE=off, every run builds its NLPs in memory (the results are
 the same). SYMFOLD_CACHE_DIR chooses the folder; SYMFOLD_CACHE_COMPILE=1 compiles during a run.
@@ -22,6 +24,8 @@ the same). SYMFOLD_CACHE_DIR chooses the folder; SYMFOLD_CACHE_COMPILE=1 compile
 
 def add_arguments(parser):
     parser.add_argument("action", choices=("info", "build", "clear"), help="what to do (see above)")
+    parser.add_argument("--stale", action="store_true", help="clear: remove only the stale entries")
+    parser.add_argument("--all", action="store_true", help="info: list the stale entries too")
 
 
 def run(args) -> int:
@@ -29,21 +33,31 @@ def run(args) -> int:
     from symfold.errors import SpecError
     from symfold.progress import progress
 
+    if args.stale and args.action != "clear":
+        raise SpecError("stale", "--stale belongs to `symfold cache clear` (info lists stale entries with --all)")
+    if args.all and args.action != "info":
+        raise SpecError("all", "--all belongs to `symfold cache info`")
     if args.action == "info":
         data = cache.info()
         if args.json:
             print(json.dumps(data, indent=2, default=str))
             return 0
+        current = [e for e in data["entries"] if e["current"]]
         print(f"cache folder {data['folder']} ({'on' if data['enabled'] else 'off'}; compiler: "
-              f"{data['compiler'] or 'none'}): {len(data['entries'])} NLPs recorded, {data['compiled']} compiled, "
-              f"{data['bytes'] / 1e6:.1f} MB")
-        for entry in data["entries"]:
+              f"{data['compiler'] or 'none'}): {len(current)} NLPs of this code recorded, "
+              f"{sum(1 for e in current if e['compiled'])} compiled, "
+              f"{sum(e['bytes'] for e in current) / 1e6:.1f} MB")
+        for entry in data["entries"] if args.all else current:
             state = "compiled" if entry["compiled"] else "recorded"
-            stale = "" if entry["current"] else " (stale: the code changed)"
+            stale = "" if entry["current"] else " (stale: other code)"
             print(f"  {entry['name']} {entry['key']}: {state}{stale}")
+        if data["stale"]:
+            print(f"{data['stale']} stale entries of other code ({data['stale_bytes'] / 1e6:.1f} MB; never loaded "
+                  f"by this installation): `symfold cache clear --stale` removes them"
+                  + ("" if args.all else ", `symfold cache info --all` lists them"))
         return 0
     if args.action == "clear":
-        removed = cache.clear()
+        removed = cache.clear(stale_only=args.stale)
         print(json.dumps({"removed": removed}) if args.json else f"removed {removed} files from {cache.cache_dir()}")
         return 0
     if cache.compiler() is None:
