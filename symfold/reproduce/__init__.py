@@ -16,7 +16,8 @@ from symfold.errors import SpecError
 #: The sections, in the order they run and appear in the summary.
 SECTIONS = ("geometry", "buckling", "path", "bistrip", "fem")
 #: The order in which worker processes start them: longest first, so the two workers finish together
-#: (one process each, this machine: bistrip 16 s, path 14 s, buckling 13 s, fem 9 s, geometry 2 s)
+#: (section times in their workers on a 2-core machine: bistrip 12 s, path 9 s, buckling 8 s, fem 6 s,
+#: geometry 1.2 s; bistrip + fem against the other three is the best split of the five)
 START_ORDER = ("bistrip", "path", "buckling", "fem", "geometry")
 
 
