@@ -189,7 +189,7 @@ def entries() -> list[dict]:
         library = folder / data.get("library", "")
         data["compiled"] = library.is_file()
         data["bytes"] = library.stat().st_size if library.is_file() else 0
-        data["digest"] = meta.stem[len(data["name"]) + 1:]
+        data["files"] = [meta.name] + ([library.name] if library.is_file() else [])
         data["current"] = meta.stem == f"{data['name']}-{digest(data['name'], data['key'], data.get('builder'))}"
         out.append(data)
     return out
@@ -213,21 +213,13 @@ def clear(stale_only: bool = False) -> int:
     if not folder.is_dir():
         return 0
     if stale_only:
-        removed = 0
-        for entry in entries():
-            if not entry["current"]:
-                stem = f"{entry['name']}-{entry['digest']}"
-                for path in (folder / f"{stem}.json", folder / entry.get("library", f"{stem}.so")):
-                    if path.is_file():
-                        path.unlink(missing_ok=True)
-                        removed += 1
-        return removed
-    removed = 0
-    for path in list(folder.iterdir()):
-        if path.suffix in (".so", ".json", ".tmp") or path.name.startswith(".build-"):
-            if path.is_dir():
-                shutil.rmtree(path, ignore_errors=True)
-            else:
-                path.unlink(missing_ok=True)
-            removed += 1
-    return removed
+        doomed = [folder / name for entry in entries() if not entry["current"] for name in entry["files"]]
+    else:
+        doomed = [path for path in folder.iterdir()
+                  if path.suffix in (".so", ".json", ".tmp") or path.name.startswith(".build-")]
+    for path in doomed:
+        if path.is_dir():
+            shutil.rmtree(path, ignore_errors=True)
+        else:
+            path.unlink(missing_ok=True)
+    return len(doomed)

@@ -45,6 +45,7 @@ class SolverError(SymfoldError, RuntimeError):
     """IPOPT (or another solver) did not converge; carries its status and what to try."""
 
     def __init__(self, message: str, status: str, iterations: int | None = None, hint: str | None = None):
+        self.message = message  # without the status and hint (for a message that wraps this one)
         self.status = status
         self.iterations = iterations
         self.hint = hint

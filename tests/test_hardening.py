@@ -176,8 +176,49 @@ CLI_CASES = [
         ["--guess-curvature", "nan"], ["--guess-torsion", "inf"], ["--guess-torsion-amplitude", "1e300"],
         ["--ends", "pinned", "--load", "nan"], ["--ends", "pinned", "--load", "1", "--shortening", "1"],
         ["--path", "--steps", "0"], ["--path", "--steps", "1000000"], ["--path", "--max-load-factor", "nan"],
-        ["--path", "--max-load-factor", "-1"], ["--force", "1e308,0,0"], ["--plot", "x.txt"])),
+        ["--path", "--max-load-factor", "-1"], ["--force", "1e308,0,0"], ["--plot", "x.txt"],
+        ["--path", "--max-load-factor", "1e300"])),
+    ["bistrip", "--ends", "pinned", "--load", "1e300"],
 ]
+
+
+@pytest.mark.parametrize("argv, field", [
+    (["bistrip", "--mode", "2", "--force", "1e308,0,0"], "--force"),
+    (["bistrip", "--mode", "2", "--force", "1e6,0,0"], "--force"),
+    (["bistrip", "--ends", "clamped", "--load", "-1e300"], "--load"),
+    (["bistrip", "--mode", "2", "--path", "--max-load-factor", "1e300"], "--max-load-factor"),
+])
+def test_huge_bistrip_loads_are_refused_before_any_arithmetic_overflows(argv, field):
+    """A load far beyond the strips' bending scale is refused up front naming its option, not after IPOPT
+    and the continuation met infinities (no floating-point warning on the way)."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # an overflow warning would turn the refusal into an internal error
+        code, stdout, stderr = run_cli(argv + ["--json"])
+    assert code == 2, stderr
+    payload = json.loads(stdout)
+    assert payload["field"] == field and "bending scale" in payload["message"]
+
+
+def test_a_wrapped_solver_failure_names_its_status_once(monkeypatch):
+    """When leaving the unloaded state fails, the continuation's error quotes that failure's message and carries
+    its status once (it said "(solver status: X) (solver status: X)")."""
+    from symfold import bistrip
+    from symfold.bistrip import reach as reach_module
+    from symfold.bistrip.problem import BistripProblem
+    from symfold.errors import SolverError
+
+    def fail(*args, **kwargs):
+        raise SolverError("could not step onto the branch", status="branch_switch_failed")
+
+    monkeypatch.setattr(reach_module, "leave_unloaded_state", fail)
+    preset = bistrip.MODES[2]
+    problem = BistripProblem.build(preset.force, preset.torsion_ends, preset.parameters)
+    with pytest.raises(reach_module.Unreachable) as caught:
+        reach_module.reach(problem, nodes=12, grading=0.5)
+    assert "could not step onto the branch" in str(caught.value)
+    assert str(caught.value).count("solver status") == 1 and caught.value.status == "branch_switch_failed"
 
 
 @pytest.mark.parametrize("argv", CLI_CASES, ids=lambda a: " ".join(a))

@@ -99,7 +99,7 @@ def solve_to_tolerance(problem, tol: float, options: dict, initial_guess=None, b
             fine = refine(current, options)
         except SymfoldError as failure:
             raise SolverError(f"the refinement from {options['nodes']} to {2 * options['nodes']} intervals does not "
-                              f"solve: the solution is not mesh-converged ({failure})",
+                              f"solve: the solution is not mesh-converged ({getattr(failure, 'message', failure)})",
                               status=getattr(failure, "status", "refinement_failed")) from None
         difference = field_difference(current, fine)
         history.append({"intervals": options["nodes"], "difference": difference})

@@ -20,7 +20,7 @@ import numpy as np
 
 from symfold.bistrip.continuation import Event, LoadCurve, follow
 from symfold.bistrip.model import BistripParameters
-from symfold.bistrip.problem import BistripProblem
+from symfold.bistrip.problem import BistripProblem, check_load_size
 from symfold.bistrip.reach import Unreachable, reach
 from symfold.bistrip.stability import stability as point_stability
 from symfold.bistrip.unloaded import leave_unloaded_state
@@ -131,6 +131,7 @@ def trace_bistrip_path(problem: BistripProblem, *, steps: int = 50, max_load_fac
     begin = time.perf_counter()
     mesh_options = {"nodes": nodes, "degree": degree, "scheme": scheme, "grading": grading}
     target = problem.scaled(max_load_factor)
+    check_load_size(target, "max_load_factor")
     curve = LoadCurve(target, **mesh_options)
     parameter_step = 1.0 / steps  # λ on this curve is the fraction of max_load_factor
     first, start_info = None, {}

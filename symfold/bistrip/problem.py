@@ -9,6 +9,7 @@ the continuation from zero walk the load.
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -38,6 +39,27 @@ def check_force(applied_force) -> np.ndarray:
     return force
 
 
+#: The largest load accepted, in units of the strips' bending scale min(EI)/L² (the Euler load of the default
+#: crease is about 0.15 of it): elastic strips fail long before, and far beyond it the equations overflow.
+MAX_LOAD_RATIO = 1e6
+
+
+def check_load_size(problem, field: str) -> None:
+    """SpecError naming ``field`` if the problem's load (|N0|, or |P| under load control) exceeds MAX_LOAD_RATIO
+    times the bending scale min(EI)/L²."""
+    parameters = problem.parameters
+    scale = min(parameters.bending_stiffness) / parameters.length**2
+    if problem.ends != "paper" and problem.control != "load":
+        return  # a shortening is bounded by the chord
+    size = math.hypot(*problem.applied_force) if problem.ends == "paper" else abs(problem.value)  # (no overflow)
+    if size > MAX_LOAD_RATIO * scale:
+        ratio = size / scale
+        times = f"{ratio:.3g} times" if math.isfinite(ratio) else "more than 1e308 times"
+        raise SpecError(field, f"a load of magnitude {size:.3g} is {times} the strips' bending scale "
+                               f"min(EI)/L² = {scale:.3g}; at most {MAX_LOAD_RATIO:g} times it is accepted (elastic "
+                               "strips fail long before; beyond it the equations overflow)")
+
+
 @dataclass(frozen=True)
 class BistripProblem:
     """One bistrip BVP without its mesh (hashable)."""
@@ -63,7 +85,9 @@ class BistripProblem:
                     raise SpecError(name, "applies to pinned or clamped ends only (the paper's ends take a force "
                                           "N0 in the crease frame)")
             validate.choice(torsion_ends, "torsion_ends", tuple(TORSION_ENDS))
-            return cls(parameters, "paper", tuple(check_force(applied_force)), torsion_ends)
+            problem = cls(parameters, "paper", tuple(check_force(applied_force)), torsion_ends)
+            check_load_size(problem, "force")
+            return problem
         if applied_force is not None:
             raise SpecError("force", f"{ends} ends are loaded along the chord: give a load P (compression > 0) "
                                      "or a shortening d, not a force in the crease frame")
@@ -73,7 +97,9 @@ class BistripProblem:
         control = "load" if load is not None else "shortening"
         value = validate.number(load if load is not None else shortening, control)
         reference(parameters)  # refuses a crease whose unloaded chord vanishes
-        return cls(parameters, ends, (0.0, 0.0, 0.0), "same", control, value)
+        problem = cls(parameters, ends, (0.0, 0.0, 0.0), "same", control, value)
+        check_load_size(problem, control)
+        return problem
 
     # -- the load ----------------------------------------------------------------------------
     def scaled(self, factor: float) -> BistripProblem:

@@ -82,7 +82,7 @@ def _walk_legs(plan, nodes, degree, scheme, grading, parameter_step, max_steps, 
             try:
                 start = leave_unloaded_state(leg_curve, sign=1.0)
             except SolverError as failure:
-                walk = Walk([unloaded_state(leg_curve)], [], failure.status, {"reason": str(failure)})
+                walk = Walk([unloaded_state(leg_curve)], [], failure.status, {"reason": failure.message})
                 legs.append(Leg(leg_curve, None, walk))
                 return legs, None
             first_point = start.point

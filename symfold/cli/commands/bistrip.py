@@ -64,7 +64,9 @@ reports the difference.
 def add_arguments(parser):
     parser.add_argument("--mode", type=int, default=None, choices=range(1, 7), metavar="N",
                         help="the preset of Fig. 6's mode N, 1 to 6")
-    parser.add_argument("--force", default=None, help="applied force N0 = N1,N2,N3 in the crease frame (n, b, t)")
+    parser.add_argument("--force", default=None,
+                        help="applied force N0 = N1,N2,N3 in the crease frame (n, b, t); |N0| at most 1e6 "
+                             "min(EI)/L^2")
     parser.add_argument("--torsion-ends", default=None, choices=("same", "opposite"),
                         help="tau_a = tau_b (same) or tau_a = -tau_b (opposite)")
     parser.add_argument("--length", type=float, default=None, help="crease length")
@@ -100,7 +102,8 @@ def add_arguments(parser):
     parser.add_argument("--ends", choices=("paper", "pinned", "clamped"), default=None,
                         help="end conditions: the paper's (default), pinned (ball joints) or clamped (see above)")
     parser.add_argument("--load", type=float, default=None,
-                        help="pinned/clamped: axial force P along the chord or axis (compression > 0)")
+                        help="pinned/clamped: axial force P along the chord or axis (compression > 0); |P| at most "
+                             "1e6 min(EI)/L^2")
     parser.add_argument("--shortening", type=float, default=None,
                         help="pinned/clamped: end shortening D against the unloaded chord (displacement control)")
     parser.add_argument("--continuation", choices=("auto", "never", "always"), default="auto",
