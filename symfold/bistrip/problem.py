@@ -47,11 +47,10 @@ MAX_LOAD_RATIO = 1e6
 def check_load_size(problem, field: str) -> None:
     """SpecError naming ``field`` if the problem's load (|N0|, or |P| under load control) exceeds MAX_LOAD_RATIO
     times the bending scale min(EI)/L²."""
-    parameters = problem.parameters
-    scale = min(parameters.bending_stiffness) / parameters.length**2
     if problem.ends != "paper" and problem.control != "load":
         return  # a shortening is bounded by the chord
-    size = math.hypot(*problem.applied_force) if problem.ends == "paper" else abs(problem.value)  # (no overflow)
+    scale = min(problem.parameters.bending_stiffness) / problem.parameters.length**2
+    size = problem.load_size
     if size > MAX_LOAD_RATIO * scale:
         ratio = size / scale
         times = f"{ratio:.3g} times" if math.isfinite(ratio) else "more than 1e308 times"
@@ -109,7 +108,8 @@ class BistripProblem:
 
     @property
     def load_size(self) -> float:
-        return float(np.linalg.norm(self.applied_force)) if self.ends == "paper" else abs(self.value)
+        """|N0| (the paper's ends) or |P| / |d|; hypot: no overflow warning for a huge force."""
+        return math.hypot(*self.applied_force) if self.ends == "paper" else abs(self.value)
 
     def describe(self) -> str:
         if self.ends == "paper":
