@@ -30,6 +30,7 @@ BENCHMARKS = {
     "bench_fold_export": ["--json", "{out}/bench_fold_export.json"],
     "bench_buckling": [],
     "bench_path": [],
+    "bench_ipopt_order": ["--json", "{out}/bench_ipopt_order.json"],
     "bench_bistrip": ["--json", "{out}/bench_bistrip.json"],
     "bench_bistrip_precision": ["--modes", "1,2,3,4,5,6", "--plot", "docs/bistrip_work_precision.png"],
     "profile_bistrip_ipopt": [],

@@ -215,3 +215,22 @@ def test_reproduce_section(tmp_path):
     assert sorted(modes) == ["overlaid", "overlaid", "symmetric", "symmetric"]
     orders = [row["observed_order"] for row in section["isometry_convergence"][1:]]
     assert abs(orders[-1] - 3.0) < 0.2
+
+
+def test_reproduce_runs_one_worker_per_usable_core(monkeypatch):
+    """The default --jobs: the cores this process may run on (its affinity), else all; at least one."""
+    import os
+
+    from symfold.reproduce import usable_cores
+
+    monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {0, 3, 5}, raising=False)
+    assert usable_cores() == 3
+
+    def unknown(pid):
+        raise OSError("no affinity here")
+
+    monkeypatch.setattr(os, "sched_getaffinity", unknown, raising=False)
+    monkeypatch.setattr(os, "cpu_count", lambda: 4)
+    assert usable_cores() == 4
+    monkeypatch.setattr(os, "cpu_count", lambda: None)
+    assert usable_cores() == 1

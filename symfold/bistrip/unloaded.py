@@ -49,8 +49,10 @@ def left_null_vector(curve: LoadCurve, w, factor: float, right: np.ndarray) -> n
     rhs = np.zeros(curve.n + 1)
     rhs[-1] = 1.0
     # SuperLU's default COLAMD order: in natural order these nearly singular factorisations were not accurate
-    # enough to leave the family (branches turned back at load fractions ~1e-8 on most of the random loads)
-    psi = sparse_linalg.splu(bordered.T.tocsc()).solve(rhs)[:-1]
+    # enough to leave the family (branches turned back at load fractions ~1e-8 on most of the random loads).
+    # The matrix itself is factorised and solved transposed: COLAMD puts its dense column b last, where the
+    # transposed matrix's dense row filled the factors (40 intervals: 60k against 397k entries, 4 against 55 ms)
+    psi = sparse_linalg.splu(bordered).solve(rhs, trans="T")[:-1]
     return psi / np.linalg.norm(psi)
 
 

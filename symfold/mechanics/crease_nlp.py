@@ -356,8 +356,14 @@ def build_problem(mode, curve, nodes, degree=3, scheme="legendre") -> CreaseNLP:
 # MUMPS's default matrix scaling made the KKT factorisation of fine meshes (>~150 intervals) fail
 # (Infeasible_Problem_Detected, Restoration_Failed, or an early stop at a wrong point); unscaled, the
 # same meshes converge. The retry ladder of solve_shortening tries the other scaling if a solve stalls.
+#: MUMPS in the approximate minimum degree order (mumps_pivot_order 0) rather than its automatic choice: the
+#: same iterates (multipliers within 1e-12), each solve 1.1-1.7x faster for the overlaid mode on 8-128
+#: intervals and 1.6-2x for every mode on 128, as fast otherwise (2 IPOPT iterations from the buckling
+#: solver's warm starts, where MUMPS's analysis and factorisations are most of the time;
+#: benchmarks/bench_ipopt_order.py)
+MUMPS_ORDER = {"ipopt.mumps_pivot_order": 0}
 IPOPT_OPTIONS = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.tol": 1e-12,
-                 "ipopt.max_iter": 300, "ipopt.mumps_scaling": 0}
+                 "ipopt.max_iter": 300, "ipopt.mumps_scaling": 0, **MUMPS_ORDER}
 RETRY_OPTIONS = ({}, {"ipopt.mumps_scaling": 77}, {"ipopt.nlp_scaling_method": "none", "ipopt.mu_strategy": "adaptive"})
 
 

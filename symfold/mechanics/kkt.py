@@ -101,6 +101,7 @@ class KKTSystem:
         self._nlp = {"x": w, "p": p, "f": problem.energy, "g": g}
         self._kkt_linsol = None
         self._kkt_pattern = None
+        self._kkt_sparsity = None
         self.counters = {"ipopt_solves": 0, "ipopt_iterations": 0, "newton_iterations": 0,
                          "lu_factorisations": 0, "inertia_factorisations": 0}
 
@@ -172,12 +173,15 @@ class KKTSystem:
         matrix = sparse.csc_matrix(penalised)
         matrix.sum_duplicates()
         matrix.sort_indices()
-        dm = ca.DM(ca.Sparsity(n, n, matrix.indptr.tolist(), matrix.indices.tolist()), matrix.data.tolist())
+        # the pattern repeats along a path: its Sparsity and symbolic factorisation are made once (a new
+        # Sparsity from lists each time cost 1.5 of the 10 ms of a 2,126-row call)
         pattern = (matrix.indptr.tobytes(), matrix.indices.tobytes())
         if self._kkt_linsol is None or self._kkt_pattern != pattern:
             self._kkt_pattern = pattern
-            self._kkt_linsol = ca.Linsol("reduced_inertia", "ldl", dm.sparsity())
-            self._kkt_linsol.sfact(dm)
+            self._kkt_sparsity = ca.Sparsity(n, n, matrix.indptr.tolist(), matrix.indices.tolist())
+            self._kkt_linsol = ca.Linsol("reduced_inertia", "ldl", self._kkt_sparsity)
+            self._kkt_linsol.sfact(ca.DM(self._kkt_sparsity, matrix.data.tolist()))
+        dm = ca.DM(self._kkt_sparsity, matrix.data.tolist())
         self._kkt_linsol.nfact(dm)
         self.counters["inertia_factorisations"] += 1
         return int(self._kkt_linsol.neig(dm))

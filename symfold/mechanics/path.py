@@ -295,14 +295,17 @@ def build_continuation(mode: str, arc_angle_deg: float = 180.0, nodes: int | Non
                        **nlp_options):
     """The CreaseNLP of ``mode`` (on ``curve``, default the arcs of ``arc_angle_deg``) and its Continuation."""
     from symfold.mechanics import buckling
+    from symfold.mechanics.crease_nlp import MUMPS_ORDER
 
     validate.choice(mode, "mode", PATH_MODES)
     crease_nlp = buckling.build_crease_nlp(mode, arc_angle_deg, nodes=DEFAULT_NODES if nodes is None else nodes,
                                            curve=curve, **nlp_options)
-    # MUMPS unscaled, as for the buckling solves (its default scaling fails on fine meshes); the parameter is
-    # δy/L, so its metric weight L² keeps the continuation's steps in δy; the state weight 0.1 keeps the
-    # dimensionless state (κ̃n' = L² κn') from making the first steps look like a limit point (|dp/ds| < 0.1)
-    return crease_nlp, Continuation(parametric_problem(crease_nlp), ipopt_options={"ipopt.mumps_scaling": 0},
+    # MUMPS unscaled and in AMD order, as for the buckling solves (its default scaling fails on fine meshes;
+    # the order is faster); the parameter is δy/L, so its metric weight L² keeps the continuation's steps in
+    # δy; the state weight 0.1 keeps the dimensionless state (κ̃n' = L² κn') from making the first steps look
+    # like a limit point (|dp/ds| < 0.1)
+    return crease_nlp, Continuation(parametric_problem(crease_nlp),
+                                    ipopt_options={"ipopt.mumps_scaling": 0, **MUMPS_ORDER},
                                     parameter_weight=crease_nlp.length**2, state_weight=0.1)
 
 

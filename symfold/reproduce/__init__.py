@@ -38,6 +38,16 @@ def section_module(name: str):
     return importlib.import_module(f"symfold.reproduce.{name}")
 
 
+def usable_cores() -> int:
+    """The cores this process may run on (its CPU affinity where the platform reports it, else all)."""
+    import os
+
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
+        return max(1, os.cpu_count() or 1)
+
+
 def _run_section(name: str, out: str, show_progress: bool) -> dict:
     """One section, timed (a top-level function, so that a worker process can run it)."""
     module = section_module(name)
@@ -51,18 +61,16 @@ def _run_section(name: str, out: str, show_progress: bool) -> dict:
 def reproduce(out="reproduction", only=None, show_progress: bool = True, log=None, jobs: int | None = None) -> dict:
     """Run the sections (all, or those named in ``only``) into ``out``; returns {name: section result}.
 
-    ``jobs`` sections run at once in worker processes (default: one per core, at most 2; 1 runs them
-    one after another in this process). ``log``, if given, is called with a line of text as each
-    section starts and ends.
+    ``jobs`` sections run at once in worker processes (default: one per core this process may use, at
+    most one per section; 1 runs them one after another in this process). ``log``, if given, is called
+    with a line of text as each section starts and ends.
     """
-    import os
-
     chosen = list(SECTIONS) if not only else list(dict.fromkeys(only))
     for name in chosen:
         section_module(name)  # every name is checked before any work
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    jobs = min(2, os.cpu_count() or 1) if jobs is None else max(1, int(jobs))
+    jobs = usable_cores() if jobs is None else max(1, int(jobs))
     jobs = min(jobs, len(chosen))
     by_name = {}
     if jobs == 1:

@@ -21,8 +21,8 @@ def add_arguments(parser):
     parser.add_argument("--only", action="append", default=None, metavar="SECTION", choices=SECTIONS,
                         help=f"run only this section (repeatable): {', '.join(SECTIONS)}")
     parser.add_argument("--jobs", type=int, default=None, metavar="N",
-                        help="sections run at once in worker processes (default: one per core, at most 2; "
-                             "1: one after another, with progress bars)")
+                        help="sections run at once in worker processes (default: one per usable core, at most one "
+                             "per section; 1: one after another, with progress bars)")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
 
 
