@@ -97,3 +97,38 @@ def test_interpolate_controls_is_exact_for_polynomials_of_degree_below_d():
     for power in range(4):  # degree d − 1 = 3 at most: exact
         values = mesh.collocation_stations.ravel() ** power
         assert np.allclose(mesh.interpolate_controls(values, stations)[0], stations ** power, atol=1e-12)
+
+
+def _stage_by_stage_defects(mesh: Mesh, x_nodes, x_colloc, f_colloc):
+    """The collocation equations written out stage by stage (the definition the products must reproduce)."""
+    d, C, D = mesh.degree, mesh.C, mesh.D
+    out = []
+    for k in range(mesh.intervals):
+        points = [x_nodes[:, k]] + [x_colloc[:, k * d + j] for j in range(d)]
+        end = float(D[0]) * points[0]
+        for j in range(1, d + 1):
+            slope = float(C[0, j]) * points[0]
+            for r in range(1, d + 1):
+                slope = slope + float(C[r, j]) * points[r]
+            out.append(slope - float(mesh.widths[k]) * f_colloc[:, k * d + j - 1])
+            end = end + float(D[j]) * points[j]
+        out.append(end - x_nodes[:, k + 1])
+    return ca.vertcat(*out)
+
+
+@pytest.mark.parametrize("scheme", ["legendre", "radau"])
+@pytest.mark.parametrize("degree", [1, 2, 3, 5])
+def test_defects_equal_the_stage_by_stage_equations(scheme, degree):
+    """Mesh.defects (one product per interval) gives bit-identical values and the same Jacobian pattern
+    and values as the stage-by-stage sums, on a graded mesh (Radau's D has exact zeros)."""
+    mesh = Mesh(7, degree, scheme, length=2.5, grading=0.6)
+    nx = 4
+    x_nodes, x_colloc = ca.SX.sym("xn", nx, 8), ca.SX.sym("xc", nx, 7 * degree)
+    f = ca.SX.sym("f", nx, 7 * degree)
+    w = ca.vertcat(ca.vec(x_nodes), ca.vec(x_colloc), ca.vec(f))
+    ours, reference = mesh.defects(x_nodes, x_colloc, f), _stage_by_stage_defects(mesh, x_nodes, x_colloc, f)
+    assert ca.jacobian(ours, w).sparsity() == ca.jacobian(reference, w).sparsity()
+    evaluate = ca.Function("both", [w], [ours, reference, ca.jacobian(ours, w), ca.jacobian(reference, w)])
+    point = np.random.default_rng(degree).standard_normal(w.shape[0])
+    values = [np.array(v.full()) for v in evaluate(point)]
+    assert np.array_equal(values[0], values[1]) and np.array_equal(values[2], values[3])
