@@ -470,3 +470,40 @@ def test_flat_pdf_pages_and_true_scale(tmp_path):
 def test_page_layout_rejects_unknown_paper():
     with pytest.raises(ValueError, match="unknown paper size 'B5'"):
         pattern.page_layout(300, 300, "B5")
+
+
+def _polygon_distance(a, b):
+    """The exact least distance between two disjoint closed polygons (vertices against edges, both ways)."""
+    def vertices_to_edges(points, polygon):
+        start, end = polygon, np.roll(polygon, -1, axis=0)
+        edge = end - start
+        t = np.clip(np.einsum("pij,ij->pi", points[:, None, :] - start[None], edge) / np.sum(edge**2, axis=1), 0, 1)
+        nearest = start[None] + t[..., None] * edge[None]
+        return float(np.sqrt(np.min(np.sum((points[:, None, :] - nearest) ** 2, axis=2))))
+    return min(vertices_to_edges(a, b), vertices_to_edges(b, a))
+
+
+def test_separating_long_pieces_keeps_the_gap_with_bounded_sampling(monkeypatch):
+    """Two overlapping 30 m strips: moved apart by at least the gap less its sampling tolerance (gap/4), while
+    the pairwise distance test never sees more than MAX_BOUNDARY_SAMPLES points a piece (at gap/4 = 2 mm
+    these would be 30,000; the fuzz test found a spec that took minutes and gigabytes there)."""
+    s = np.linspace(0.0, 30_000.0, 1201)
+    bend = 40.0 * np.sin(s / 3000.0)
+    left = np.concatenate([np.stack([s, bend], axis=1), np.stack([s[::-1], bend[::-1] + 20.0], axis=1)])
+    right = left + np.array([5.0, 10.0])  # overlapping the left piece along its whole length
+    groups = {"left-strip": [pattern.Shape(left, "cut", "#000", 0.3, closed=True)],
+              "right-strip": [pattern.Shape(right, "cut", "#000", 0.3, closed=True)]}
+    sizes = []
+    least = pattern._least_distance
+
+    def recorded(a, b, *args):
+        sizes.append((len(a), len(b)))
+        return least(a, b, *args)
+
+    monkeypatch.setattr(pattern, "_least_distance", recorded)
+    gap = 8.0
+    shift = pattern._separate(groups, gap=gap)
+    moved = groups["right-strip"][0].points
+    assert np.allclose(moved, right + shift)
+    assert _polygon_distance(left, moved) >= gap - gap / 4
+    assert sizes and max(max(pair) for pair in sizes) <= pattern.MAX_BOUNDARY_SAMPLES + 1

@@ -158,6 +158,7 @@ CLI_CASES = [
     ["fold", "{spec}", "--out", "o", "--stations", "999999999"], ["fold", "{spec}", "--out", "o",
                                                                   "--points-per-generator", "0"],
     ["fold", "{spec}", "--out", "o", "--branch", "nonsense"], ["fold", "{spec}"], ["nonsense-command"],
+    ["fold", "{spec}", "--out", "o", "--tick-spacing", "1e-9"], ["fold", "{spec}", "--out", "o", "--tick-spacing", "0"],
     ["reproduce", "--only", "foo", "--out", "o"], ["buckle", "--mode", "helical"], ["buckle", "--arc-angle", "-inf"],
     ["buckle", "--arc-angle", "nan"], ["buckle", "--plot", "{dir}"], ["buckle", "--plot", "x.svg"],
     ["buckle", "--nodes", "5000"], ["buckle", "--nodes", "999999999"], ["buckle", "--degree", "0"],

@@ -25,6 +25,12 @@ __all__ = ["Shape", "Label", "CuttingPattern", "cutting_pattern", "interface_poi
 #: Paper sizes (width, height) in mm, portrait.
 PAPER_SIZES_MM = {"A4": (210.0, 297.0), "A3": (297.0, 420.0), "letter": (215.9, 279.4)}
 
+#: Registration ticks per piece at most (one per millimetre of a metre-long crease): a smaller spacing is refused.
+MAX_TICKS = 2000
+#: Boundary samples per piece at most in the separation test, which compares every pair of samples: at a
+#: 2 mm spacing alone a 30 m strip took minutes and gigabytes there.
+MAX_BOUNDARY_SAMPLES = 2000
+
 INK = {"cut": "#000000", "M": "#d62728", "V": "#1f77b4", "F": "#000000", "generator": "#9a9a9a",
        "tick": "#000000", "tab": "#6a6a6a", "text": "#000000"}
 
@@ -170,6 +176,8 @@ def cutting_pattern(origami, length_unit: str = "mm", title: str = "", tick_spac
     step = float(tick_spacing) if tick_spacing else _nice_step(length * scale / 15.0) / scale
     if not step > 0:
         raise ValueError("tick_spacing must be positive")
+    if length / step > MAX_TICKS:
+        raise ValueError(f"tick_spacing {step:g} puts {length / step:.3g} ticks on the crease (at most {MAX_TICKS})")
     tick_s = np.arange(0.0, length * (1 + 1e-12) + 1e-12, step)
     low, high = export.crease_fold_angle_range(origami)
     runs_kinds = set()
@@ -258,11 +266,16 @@ def _outline_of(items):
     return next(item.points for item in items if isinstance(item, Shape) and item.kind == "cut")
 
 
+def _perimeter(polygon) -> float:
+    return float(np.sum(np.linalg.norm(np.diff(np.concatenate([polygon, polygon[:1]]), axis=0), axis=1)))
+
+
 def _densified(polygon, spacing):
-    """The closed polygon's boundary sampled every ``spacing`` mm or closer."""
+    """The closed polygon's boundary sampled every ``spacing`` mm or closer (at least as many samples as it
+    has vertices, up to MAX_BOUNDARY_SAMPLES)."""
     closed = np.concatenate([polygon, polygon[:1]])
     arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(closed, axis=0), axis=1))])
-    s = np.linspace(0.0, arc[-1], max(int(math.ceil(arc[-1] / spacing)) + 1, len(closed)))
+    s = np.linspace(0.0, arc[-1], max(int(math.ceil(arc[-1] / spacing)) + 1, min(len(closed), MAX_BOUNDARY_SAMPLES)))
     return np.stack([np.interp(s, arc, closed[:, 0]), np.interp(s, arc, closed[:, 1])], axis=1)
 
 
@@ -289,13 +302,17 @@ def _separate(groups, gap: float):
 
     The spec may place the strips so that they touch or overlap in the plane (both interfaces often
     start at the origin); a maker needs them apart. Moving a piece keeps it at true scale. The
-    boundaries are sampled every gap/4, so their least sampled distance is within gap/8 of the true one.
+    boundaries are sampled every gap/4, so their least sampled distance is within gap/8 of the true one;
+    a piece too long for MAX_BOUNDARY_SAMPLES at that spacing is sampled more coarsely, and the pieces are
+    then moved apart by the coarser spacing's excess more, so that the guarantee stays.
     """
     left = _outline_of(groups["left-strip"])
     right = [_outline_of(groups["right-strip"])] + [item.points for item in groups.get("glue-tabs", ())
                                                      if isinstance(item, Shape) and item.kind == "tab"]
-    left_points = _densified(left, gap / 4)
-    right_points = np.concatenate([_densified(polygon, gap / 4) for polygon in right])
+    spacing = max(gap / 4, max(_perimeter(left), _perimeter(right[0])) / MAX_BOUNDARY_SAMPLES)
+    required = gap + (spacing - gap / 4)
+    left_points = _densified(left, spacing)
+    right_points = np.concatenate([_densified(polygon, spacing) for polygon in right])
     direction = right[0].mean(axis=0) - left.mean(axis=0)
     direction = direction / np.linalg.norm(direction) if np.linalg.norm(direction) > 0 else np.array([0.0, -1.0])
     size = float(np.ptp(np.concatenate([left] + right), axis=0).max())
@@ -303,9 +320,9 @@ def _separate(groups, gap: float):
     for _ in range(200):
         distance = _least_distance(left_points, right_points + shift)
         nested = _inside(right[0][0] + shift, left) or any(_inside(left[0], polygon + shift) for polygon in right)
-        if distance >= gap and not nested:
+        if distance >= required and not nested:
             break
-        shift = shift + direction * max(0.5 * (gap - distance), 0.02 * size, 0.5)
+        shift = shift + direction * max(0.5 * (required - distance), 0.02 * size, 0.5)
     if np.any(shift):
         for key in ("right-strip", "glue-tabs"):
             if key in groups:

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from symfold.atomic import publish_folder, staging_folder
-from symfold.errors import GeometryError, OutputError
+from symfold.errors import GeometryError, OutputError, SpecError
 from symfold.results import Result, internal, jsonable, to_json
 
 FILES = ("folded.obj", "flat.obj", "flat.svg", "folded.fold", "report.json")
@@ -168,6 +168,12 @@ def write_results(results: FoldResults, out: Path, figure: bool = True, pdf: boo
         paper = validate.choice(paper, "paper", tuple(pattern.PAPER_SIZES_MM))
     if tick_spacing is not None:
         tick_spacing = validate.number(tick_spacing, "tick_spacing", positive=True)
+        longest = max((float(r.origami.left.s[-1]) for r in results.branches), default=0.0)
+        if longest / tick_spacing > pattern.MAX_TICKS:
+            unit = results.spec.length_unit
+            raise SpecError("tick_spacing", f"{tick_spacing:g} {unit} puts {longest / tick_spacing:.3g} ticks on "
+                                            f"a crease {longest:g} {unit} long; at most {pattern.MAX_TICKS} (a "
+                                            f"spacing of at least {longest / pattern.MAX_TICKS:.3g} {unit})")
     from symfold import forked
 
     out = Path(out)
