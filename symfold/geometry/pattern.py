@@ -25,7 +25,7 @@ __all__ = ["Shape", "Label", "CuttingPattern", "cutting_pattern", "interface_poi
 #: Paper sizes (width, height) in mm, portrait.
 PAPER_SIZES_MM = {"A4": (210.0, 297.0), "A3": (297.0, 420.0), "letter": (215.9, 279.4)}
 
-#: Registration ticks per piece at most (one per millimetre of a metre-long crease): a smaller spacing is refused.
+#: Registration ticks per piece at most (one every half millimetre of a metre-long crease); more are refused.
 MAX_TICKS = 2000
 #: Boundary samples per piece at most in the separation test, which compares every pair of samples: at a
 #: 2 mm spacing alone a 30 m strip took minutes and gigabytes there.
@@ -176,8 +176,7 @@ def cutting_pattern(origami, length_unit: str = "mm", title: str = "", tick_spac
     step = float(tick_spacing) if tick_spacing else _nice_step(length * scale / 15.0) / scale
     if not step > 0:
         raise ValueError("tick_spacing must be positive")
-    if length / step > MAX_TICKS:
-        raise ValueError(f"tick_spacing {step:g} puts {length / step:.3g} ticks on the crease (at most {MAX_TICKS})")
+    check_tick_spacing(length, step, length_unit)
     tick_s = np.arange(0.0, length * (1 + 1e-12) + 1e-12, step)
     low, high = export.crease_fold_angle_range(origami)
     runs_kinds = set()
@@ -255,6 +254,13 @@ def cutting_pattern(origami, length_unit: str = "mm", title: str = "", tick_spac
     return CuttingPattern(width=width, height=height, groups=groups, title=entries[0][1],
                           tick_arclengths=tick_s, tick_spacing_mm=step * scale, fold_angle_range=(low, high),
                           unit=length_unit)
+
+
+def check_tick_spacing(length: float, spacing: float, unit: str = "") -> None:
+    """ValueError unless ``spacing`` puts at most MAX_TICKS registration ticks on a crease ``length`` long."""
+    if length / spacing > MAX_TICKS:
+        raise ValueError(f"{spacing:g} {unit} puts {length / spacing:.3g} ticks on a crease {length:g} {unit} long; "
+                         f"at most {MAX_TICKS} (a spacing of at least {length / MAX_TICKS:.3g} {unit})")
 
 
 def _text_width(text: str, size: float) -> float:

@@ -169,11 +169,10 @@ def write_results(results: FoldResults, out: Path, figure: bool = True, pdf: boo
     if tick_spacing is not None:
         tick_spacing = validate.number(tick_spacing, "tick_spacing", positive=True)
         longest = max((float(r.origami.left.s[-1]) for r in results.branches), default=0.0)
-        if longest / tick_spacing > pattern.MAX_TICKS:
-            unit = results.spec.length_unit
-            raise SpecError("tick_spacing", f"{tick_spacing:g} {unit} puts {longest / tick_spacing:.3g} ticks on "
-                                            f"a crease {longest:g} {unit} long; at most {pattern.MAX_TICKS} (a "
-                                            f"spacing of at least {longest / pattern.MAX_TICKS:.3g} {unit})")
+        try:  # before anything is written
+            pattern.check_tick_spacing(longest, tick_spacing, results.spec.length_unit)
+        except ValueError as error:
+            raise SpecError("tick_spacing", str(error)) from None
     from symfold import forked
 
     out = Path(out)

@@ -357,8 +357,8 @@ def build_problem(mode, curve, nodes, degree=3, scheme="legendre") -> CreaseNLP:
 # (Infeasible_Problem_Detected, Restoration_Failed, or an early stop at a wrong point); unscaled, the
 # same meshes converge. The retry ladder of solve_shortening tries the other scaling if a solve stalls.
 #: MUMPS in the approximate minimum degree order (mumps_pivot_order 0) rather than its automatic choice: the
-#: same iterates (multipliers within 1e-12), each solve 1.1-1.7x faster for the overlaid mode on 8-128
-#: intervals and 1.6-2x for every mode on 128, as fast otherwise (2 IPOPT iterations from the buckling
+#: same iterates (multipliers within 1e-12), each solve 1.1-1.4x faster for the overlaid mode on 8-64
+#: intervals and 1.7-2x for every mode on 128, as fast otherwise (2 IPOPT iterations from the buckling
 #: solver's warm starts, where MUMPS's analysis and factorisations are most of the time;
 #: benchmarks/bench_ipopt_order.py)
 MUMPS_ORDER = {"ipopt.mumps_pivot_order": 0}

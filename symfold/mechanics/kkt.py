@@ -176,12 +176,14 @@ class KKTSystem:
         # the pattern repeats along a path: its Sparsity and symbolic factorisation are made once (a new
         # Sparsity from lists each time cost 1.5 of the 10 ms of a 2,126-row call)
         pattern = (matrix.indptr.tobytes(), matrix.indices.tobytes())
-        if self._kkt_linsol is None or self._kkt_pattern != pattern:
+        new_pattern = self._kkt_linsol is None or self._kkt_pattern != pattern
+        if new_pattern:
             self._kkt_pattern = pattern
             self._kkt_sparsity = ca.Sparsity(n, n, matrix.indptr.tolist(), matrix.indices.tolist())
             self._kkt_linsol = ca.Linsol("reduced_inertia", "ldl", self._kkt_sparsity)
-            self._kkt_linsol.sfact(ca.DM(self._kkt_sparsity, matrix.data.tolist()))
         dm = ca.DM(self._kkt_sparsity, matrix.data.tolist())
+        if new_pattern:
+            self._kkt_linsol.sfact(dm)
         self._kkt_linsol.nfact(dm)
         self.counters["inertia_factorisations"] += 1
         return int(self._kkt_linsol.neig(dm))
