@@ -272,15 +272,20 @@ def _outline_of(items):
     return next(item.points for item in items if isinstance(item, Shape) and item.kind == "cut")
 
 
+def _closed_arclength(polygon):
+    """The polygon closed on its first vertex and the arclength at each of its vertices."""
+    closed = np.concatenate([polygon, polygon[:1]])
+    return closed, np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(closed, axis=0), axis=1))])
+
+
 def _perimeter(polygon) -> float:
-    return float(np.sum(np.linalg.norm(np.diff(np.concatenate([polygon, polygon[:1]]), axis=0), axis=1)))
+    return float(_closed_arclength(polygon)[1][-1])
 
 
 def _densified(polygon, spacing):
     """The closed polygon's boundary sampled every ``spacing`` mm or closer (at least as many samples as it
     has vertices, up to MAX_BOUNDARY_SAMPLES)."""
-    closed = np.concatenate([polygon, polygon[:1]])
-    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(closed, axis=0), axis=1))])
+    closed, arc = _closed_arclength(polygon)
     s = np.linspace(0.0, arc[-1], max(int(math.ceil(arc[-1] / spacing)) + 1, min(len(closed), MAX_BOUNDARY_SAMPLES)))
     return np.stack([np.interp(s, arc, closed[:, 0]), np.interp(s, arc, closed[:, 1])], axis=1)
 

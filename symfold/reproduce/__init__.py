@@ -15,9 +15,9 @@ from symfold.errors import SpecError
 
 #: The sections, in the order they run and appear in the summary.
 SECTIONS = ("geometry", "buckling", "path", "bistrip", "fem")
-#: The order in which worker processes start them: longest first, so the two workers finish together
-#: (section times in their workers on a 2-core machine: bistrip 12 s, path 9 s, buckling 8 s, fem 6 s,
-#: geometry 1.2 s; bistrip + fem against the other three is the best split of the five)
+#: The order in which worker processes start them: longest first, so that the workers finish close together
+#: (section times in their workers on a 2-core machine: bistrip 10 s, path 8.6 s, buckling 7.6 s, fem 5.9 s,
+#: geometry 1.2 s; two workers split them bistrip + fem + geometry against path + buckling, the best split)
 START_ORDER = ("bistrip", "path", "buckling", "fem", "geometry")
 
 
