@@ -6,7 +6,9 @@ The two flanks of a ``FoldedOrigami`` are triangulated ruled surfaces D(s, u) = 
 faces, so the isometry of the fold can be checked edge by edge; a generator of zero length (cut at a
 strip's end) contributes its crease point only, so no vertex goes unused. The FOLD file merges the
 two flanks along the crease into one connected sheet: crease edges are mountain or valley folds,
-triangulation edges are FOLD 1.2 join edges (``J``) carrying their true dihedral angle.
+triangulation edges are FOLD 1.2 join edges (``J``) carrying their true dihedral angle. The
+``origami-simulator`` flavour (``origami_simulator.fold``) is the same sheet with those edges as ``F``,
+the one assignment of theirs that Origami Simulator knows.
 
 The cutting pattern (SVG, PDF) is in ``symfold.geometry.pattern``, the PNG figures in
 ``symfold.geometry.figures``; their functions are also reachable from here.
@@ -27,7 +29,9 @@ from symfold.units import FOLD_UNITS
 __all__ = [
     "SheetMesh", "sheet_mesh", "merged_mesh", "write_obj", "write_folded_obj", "write_flat_obj",
     "fold_arrays", "fold_document", "write_fold", "edge_length_error", "face_edge_lengths", "crease_fold_angles",
-    "crease_fold_angle_range", "coincident_flanks", "overlaid_fold_sign",
+    "crease_fold_angle_range", "coincident_flanks", "overlaid_fold_sign", "FOLD_FLAVORS",
+    "ORIGAMI_SIMULATOR_ASSIGNMENTS", "ORIGAMI_SIMULATOR_MAX_VERTICES", "check_fold_flavor",
+    "origami_simulator_document", "write_flavored_fold",
 ]
 # write_flat_svg, write_flat_pdf (symfold.geometry.pattern), plot_configurations, plot_degenerate
 # (symfold.geometry.figures) are also reachable from here, imported on first use
@@ -415,11 +419,68 @@ def fold_document(origami, length_unit: str = "mm") -> dict:
                 for key, value in _fold_fields(origami, length_unit).items()}
 
 
-def write_fold(origami, path, length_unit: str = "mm") -> dict:
-    """folded.fold: the FOLD 1.2 document, one top-level key per line (each value by the C encoder)."""
-    document = fold_document(origami, length_unit)
+def _write_document(document: dict, path) -> dict:
+    """A FOLD document as JSON, one top-level key per line (each value by the C encoder)."""
     with _collector_paused():
         body = ",\n".join(f" {json.dumps(key)}: {json.dumps(value, separators=(',', ':'))}"
                           for key, value in document.items())
     Path(path).write_text("{\n" + body + "\n}\n")
     return document
+
+
+def write_fold(origami, path, length_unit: str = "mm") -> dict:
+    """folded.fold: the FOLD 1.2 document, one top-level key per line."""
+    return _write_document(fold_document(origami, length_unit), path)
+
+
+# --------------------------------------------------------------------------------------------------
+# FOLD flavours for clients that predate FOLD 1.2
+# --------------------------------------------------------------------------------------------------
+
+#: The FOLD files a fold can add beside folded.fold: flavour name -> file name.
+FOLD_FLAVORS = {"origami-simulator": "origami_simulator.fold"}
+#: The edge assignments Origami Simulator knows (its line table in js/model.js has these keys only).
+ORIGAMI_SIMULATOR_ASSIGNMENTS = ("U", "V", "M", "B", "F", "C")
+#: Origami Simulator indexes vertices with 16-bit integers (Uint16Array in js/model.js).
+ORIGAMI_SIMULATOR_MAX_VERTICES = 65535
+
+
+def check_fold_flavor(origami, flavor: str) -> None:
+    """Raise ``ValueError`` if the origami cannot be written in ``flavor`` (its client's own limits)."""
+    if flavor not in FOLD_FLAVORS:
+        raise ValueError(f"unknown FOLD flavour {flavor!r}; known: {', '.join(FOLD_FLAVORS)}")
+    count = len(fold_arrays(origami)["vertices"])
+    if count > ORIGAMI_SIMULATOR_MAX_VERTICES:
+        raise ValueError(f"branch {origami.branch.name} has {count} vertices; Origami Simulator indexes "
+                         f"vertices with 16 bits (at most {ORIGAMI_SIMULATOR_MAX_VERTICES}): lower the "
+                         "stations or points per generator")
+
+
+def origami_simulator_document(origami, length_unit: str = "mm") -> dict:
+    """The folded sheet for Origami Simulator: ``fold_document`` with every join edge ``J`` written as ``F``.
+
+    The app's edge tables know U, V, M, B, F, C only (a ``J`` edge stops its loader); an ``F`` edge with a
+    fold angle becomes one of its crease constraints aiming at fold percent × that angle, so the
+    triangulation edges keep their true dihedrals, as the ``J`` edges of folded.fold do. Vertices, faces,
+    edges and fold angles are those of ``fold_document``; FOLD 1.2 would want ``F`` edges at 0°, so this
+    file is for the app, folded.fold for everything else.
+    """
+    check_fold_flavor(origami, "origami-simulator")
+    fields = _fold_fields(origami, length_unit)
+    assignment = fields["edges_assignment"].copy()
+    assignment[assignment == "J"] = "F"
+    fields["edges_assignment"] = assignment
+    fields["frame_attributes"] = [name for name in fields["frame_attributes"] if name != "joins"]
+    fields["file_title"] += " (for Origami Simulator)"
+    fields["symfold:fold_angle_convention"] = (
+        "degrees; valley > 0, mountain < 0, seen from the +z side of the reference plane (the printed side of "
+        "flat.svg); F edges are folded.fold's J (triangulation) edges and carry the dihedral of their two "
+        "triangles")
+    with _collector_paused():
+        return {key: value.tolist() if isinstance(value, np.ndarray) else value for key, value in fields.items()}
+
+
+def write_flavored_fold(origami, path, flavor: str, length_unit: str = "mm") -> dict:
+    """The FOLD file of one flavour (``FOLD_FLAVORS``), e.g. origami_simulator.fold."""
+    check_fold_flavor(origami, flavor)
+    return _write_document(origami_simulator_document(origami, length_unit), path)

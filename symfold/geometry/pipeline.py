@@ -153,13 +153,14 @@ def fold_file(path, **overrides) -> FoldResults:
 
 
 def write_results(results: FoldResults, out: Path, figure: bool = True, pdf: bool = False, paper: str | None = "A4",
-                  glue_tabs: bool = False, tick_spacing: float | None = None) -> list[Path]:
+                  glue_tabs: bool = False, tick_spacing: float | None = None, fold_flavors=()) -> list[Path]:
     """Write every branch folder (and the PNG) into ``out``: built beside it, then swapped in at once, so
     that ``out`` holds either its old content or the new result, whatever happens (symfold.atomic).
 
     ``pdf`` adds ``flat.pdf`` per branch (the cutting pattern at true scale, tiled onto ``paper`` pages,
     or one page of its own size for ``paper=None``); ``glue_tabs`` adds glue tabs to the right piece;
-    ``tick_spacing`` (spec unit) sets the registration ticks' spacing.
+    ``tick_spacing`` (spec unit) sets the registration ticks' spacing; each of ``fold_flavors``
+    (``export.FOLD_FLAVORS``: "origami-simulator") adds its FOLD file beside folded.fold.
     """
     from symfold import validate
     from symfold.geometry import export, figures, pattern
@@ -173,12 +174,19 @@ def write_results(results: FoldResults, out: Path, figure: bool = True, pdf: boo
             pattern.check_tick_spacing(longest, tick_spacing, results.spec.length_unit)
         except ValueError as error:
             raise SpecError("tick_spacing", str(error)) from None
+    flavors = tuple(dict.fromkeys(validate.choice(f, "fold_flavor", export.FOLD_FLAVORS) for f in fold_flavors))
+    for flavor in flavors:  # the client's limits, before anything is written
+        for result in results.branches:
+            try:
+                export.check_fold_flavor(result.origami, flavor)
+            except ValueError as error:
+                raise SpecError("fold_flavor", f"{flavor}: {error}") from None
     from symfold import forked
 
     out = Path(out)
     staging = staging_folder(out)
     written = []
-    names = FILES + (("flat.pdf",) if pdf else ())
+    names = FILES + (("flat.pdf",) if pdf else ()) + tuple(export.FOLD_FLAVORS[f] for f in flavors)
     drawing = None
     try:
         spec = results.spec
@@ -201,6 +209,8 @@ def write_results(results: FoldResults, out: Path, figure: bool = True, pdf: boo
                 pattern.write_flat_pdf(result.origami, folder / "flat.pdf", unit, paper=paper, title=spec.title,
                                        tick_spacing=tick_spacing, glue_tabs=glue_tabs)
             export.write_fold(result.origami, folder / "folded.fold", unit)
+            for flavor in flavors:
+                export.write_flavored_fold(result.origami, folder / export.FOLD_FLAVORS[flavor], flavor, unit)
             (folder / "report.json").write_text(to_json(result.report) + "\n")
         if drawing is not None:
             job, drawing = drawing, None

@@ -27,6 +27,11 @@ For every branch a folder named after the branch is written into --out with
   folded.fold  FOLD 1.2 JSON of the folded sheet: crease edges M or V with fold angles,
                triangulation edges J (join) with their true dihedral angles, boundary B;
                faceOrders for coincident faces (the overlaid mode)
+  origami_simulator.fold
+               with --fold-flavor origami-simulator: the same sheet for Origami Simulator,
+               which predates FOLD 1.2's J edges: triangulation edges F with their dihedral
+               angles, crease M/V, boundary B (same vertices, faces and fold angles);
+               open it there with File > Import (docs/geometry.md)
   report.json  admissibility (min kappa - |kappa_g| per side), crossing generators, how the domain
                was cut, isometry error of the mesh
 plus configurations.png (all built branches from one viewpoint) in --out.
@@ -35,6 +40,7 @@ Everything is written to a temporary folder first and moved into place only when
 succeeded: a bad spec or an impossible fold leaves no partial output. Exit code 2 on bad input.
 Examples: symfold fold examples/helical_crease.toml --out folded/
           symfold fold examples/degenerate_arcs.toml --out folded/ --pdf --paper A4 --glue-tabs
+          symfold fold examples/helical_crease.toml --out folded/ --fold-flavor origami-simulator
 """
 
 
@@ -54,6 +60,9 @@ def add_arguments(parser):
     parser.add_argument("--glue-tabs", action="store_true", help="add glue tabs to the right piece of the pattern")
     parser.add_argument("--tick-spacing", type=float, default=None, metavar="LENGTH",
                         help="registration ticks every LENGTH of crease arclength (spec unit; default: ~15 ticks)")
+    parser.add_argument("--fold-flavor", action="append", default=[], metavar="NAME", choices=("origami-simulator",),
+                        help="also write the FOLD file of this client: origami-simulator (origami_simulator.fold, "
+                             "triangulation edges F instead of J; at most 65535 vertices)")
 
 
 def run(args) -> int:
@@ -74,8 +83,14 @@ def run(args) -> int:
         raise SpecError(option, str(error).split(": ", 1)[-1]) from None
     results = fold_spec(spec, show_progress=not args.json)
     paper = None if str(args.paper).lower() == "none" else args.paper
-    written = write_results(results, args.out, figure=not args.no_figure, pdf=args.pdf, paper=paper,
-                            glue_tabs=args.glue_tabs, tick_spacing=args.tick_spacing)
+    try:
+        written = write_results(results, args.out, figure=not args.no_figure, pdf=args.pdf, paper=paper,
+                                glue_tabs=args.glue_tabs, tick_spacing=args.tick_spacing,
+                                fold_flavors=args.fold_flavor)
+    except SpecError as error:
+        if error.field != "fold_flavor":
+            raise
+        raise SpecError("--fold-flavor", str(error).split(": ", 1)[-1]) from None
     if args.json:
         print(to_json({**results.report, "files": [str(p) for p in written]}))
     else:
