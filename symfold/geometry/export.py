@@ -414,9 +414,13 @@ def fold_document(origami, length_unit: str = "mm") -> dict:
     with their true dihedral angle, so a simulator that keeps J-joined faces as one face sees the
     developable flanks' curvature; ``faceOrders`` for coincident faces (the overlaid mode).
     """
+    return _json_values(_fold_fields(origami, length_unit))
+
+
+def _json_values(fields: dict) -> dict:
+    """The fields with numpy arrays as (nested) lists."""
     with _collector_paused():
-        return {key: value.tolist() if isinstance(value, np.ndarray) else value
-                for key, value in _fold_fields(origami, length_unit).items()}
+        return {key: value.tolist() if isinstance(value, np.ndarray) else value for key, value in fields.items()}
 
 
 def _write_document(document: dict, path) -> dict:
@@ -450,7 +454,7 @@ def check_fold_flavor(origami, flavor: str) -> None:
     if flavor not in FOLD_FLAVORS:
         raise ValueError(f"unknown FOLD flavour {flavor!r}; known: {', '.join(FOLD_FLAVORS)}")
     count = len(fold_arrays(origami)["vertices"])
-    if count > ORIGAMI_SIMULATOR_MAX_VERTICES:
+    if flavor == "origami-simulator" and count > ORIGAMI_SIMULATOR_MAX_VERTICES:
         raise ValueError(f"branch {origami.branch.name} has {count} vertices; Origami Simulator indexes "
                          f"vertices with 16 bits (at most {ORIGAMI_SIMULATOR_MAX_VERTICES}): lower the "
                          "stations or points per generator")
@@ -476,11 +480,14 @@ def origami_simulator_document(origami, length_unit: str = "mm") -> dict:
         "degrees; valley > 0, mountain < 0, seen from the +z side of the reference plane (the printed side of "
         "flat.svg); F edges are folded.fold's J (triangulation) edges and carry the dihedral of their two "
         "triangles")
-    with _collector_paused():
-        return {key: value.tolist() if isinstance(value, np.ndarray) else value for key, value in fields.items()}
+    return _json_values(fields)
+
+
+#: Each flavour's document builder (origami, length_unit) -> dict.
+_FLAVOR_DOCUMENTS = {"origami-simulator": origami_simulator_document}
 
 
 def write_flavored_fold(origami, path, flavor: str, length_unit: str = "mm") -> dict:
     """The FOLD file of one flavour (``FOLD_FLAVORS``), e.g. origami_simulator.fold."""
     check_fold_flavor(origami, flavor)
-    return _write_document(origami_simulator_document(origami, length_unit), path)
+    return _write_document(_FLAVOR_DOCUMENTS[flavor](origami, length_unit), path)
