@@ -473,6 +473,9 @@ def origami_simulator_document(origami, length_unit: str = "mm") -> dict:
     fields = _fold_fields(origami, length_unit)
     assignment = fields["edges_assignment"].copy()
     assignment[assignment == "J"] = "F"
+    unknown = set(assignment.tolist()) - set(ORIGAMI_SIMULATOR_ASSIGNMENTS)
+    if unknown:  # the app's loader would stop at the first of them
+        raise ValueError(f"edge assignments {sorted(unknown)} are unknown to Origami Simulator")
     fields["edges_assignment"] = assignment
     fields["frame_attributes"] = [name for name in fields["frame_attributes"] if name != "joins"]
     fields["file_title"] += " (for Origami Simulator)"
