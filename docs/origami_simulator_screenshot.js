@@ -70,7 +70,8 @@ async function main() {
     runs: [],
   };
   for (const percent of (loaded ? percents : [])) {
-    // the app's own "Current Fold Percent" box (its change handler sets the solver's target and the sliders)
+    // the app's own fold percent box (#currentFoldPercent, in its animation setup; its change handler sets
+    // the solver's target, every fold percent slider and the label under the model)
     await page.evaluate((p) => $("#currentFoldPercent").val(p).change(), Number(percent));
     const started = Date.now();
     const samples = [];
