@@ -119,7 +119,7 @@ class _MeshLoad:
 TRANSFER_FROM = 8
 
 
-def _load_at_mesh(mode, curve, nodes, degree, scheme, shortening, scale, tolerance, coarser=None) -> _MeshLoad:
+def _load_at_mesh(mode, curve, nodes, degree, scheme, shortening, scale, tolerance, coarser=None, width=0.0) -> _MeshLoad:
     """The load on one mesh from the multipliers at δ̃, δ̃/2, δ̃/4, extrapolated twice; bias and solver parts.
     ``coarser``: the load on another mesh at the same shortenings, whose crease starts the first solve.
 
@@ -128,14 +128,15 @@ def _load_at_mesh(mode, curve, nodes, degree, scheme, shortening, scale, toleran
     for attempt, factor in enumerate((1.0, 0.93, 1.07)):
         try:
             return _load_at_shortenings(mode, curve, nodes, degree, scheme, shortening * factor, scale, tolerance,
-                                        coarser if attempt == 0 else None)
+                                        coarser if attempt == 0 else None, width)
         except SolverError:
             if attempt == 2:
                 raise
 
 
-def _load_at_shortenings(mode, curve, nodes, degree, scheme, shortening, scale, tolerance, coarser=None) -> _MeshLoad:
-    nlp = build_problem(mode, curve, nodes, degree, scheme)
+def _load_at_shortenings(mode, curve, nodes, degree, scheme, shortening, scale, tolerance, coarser=None,
+                         width=0.0) -> _MeshLoad:
+    nlp = build_problem(mode, curve, nodes, degree, scheme, width)
     solves = []
     # the first solve starts from the coarser mesh's crease once that has TRANSFER_FROM intervals (2-4 IPOPT
     # iterations instead of 4-10 from the generic guess; the cruder creases of 2 and 4 intervals are worse
@@ -148,6 +149,7 @@ def _load_at_shortenings(mode, curve, nodes, degree, scheme, shortening, scale, 
         guess = nlp.rescaled(solves[-1].w, math.sqrt(0.5)) if solves else first
         solve = solve_shortening(nlp, shortening / 2**k, w0=guess, multiplier_tolerance=0.01 * tolerance / scale)
         _check_mode_shape(nlp, solve)
+        _check_admissible(nlp, solve)
         solves.append(solve)
     # λ = P + αδ + βδ² + O(δ³): 2λ(δ/2) − λ(δ) = P − βδ²/2, and once more in δ²
     lam = [x.multiplier for x in solves]
@@ -182,6 +184,24 @@ def _check_mode_shape(nlp: CreaseNLP, solve: ShorteningSolve):
                           hint="another initial guess or more nodes")
     if nlp.mode == "circular" and float(np.ptp(kn)) > 1e-8 * amplitude:
         raise SolverError("the circular solve has a non-constant normal curvature", status="invalid_mode_shape")
+
+
+def _check_admissible(nlp: CreaseNLP, solve: ShorteningSolve):
+    """A finite width the flank cannot carry is refused naming the station: its ruling misses the far edge
+    (Q < 0) or meets its neighbours inside the flank (a ≥ 1) (derivations/finite_width.py, eq:threshold); also
+    within the guards where the NLP's density is continued rather than exact (Q < 0.01, a > 0.9)."""
+    check = nlp.admissibility(solve.w)
+    if not check:
+        return
+    guards = crease_nlp.generated_width
+    for name, bad, what in (("far_edge_discriminant", check["far_edge_discriminant"] < guards.DISCRIMINANT_GUARD,
+                             "the ruling (nearly) misses the far edge"),
+                            ("crossing_ratio", check["crossing_ratio"] > guards.CROSSING_GUARD,
+                             "neighbouring rulings (nearly) meet inside the flank")):
+        if np.any(bad):
+            index = int(np.flatnonzero(bad)[0])
+            raise SpecError("width", f"{nlp.width:g} is more than the {nlp.mode} flank can carry: at the station "
+                                     f"s = {check['s'][index]:.6g} {what} ({name} = {check[name][index]:.4g})")
 
 
 def _discretisation(loads, order, target=-1):
@@ -252,18 +272,36 @@ def _curve_of(curve, arc_angle_deg):
     return load_curve(curve)
 
 
+def validate_width(width, curve) -> float:
+    """W ≥ 0 in the curve's length unit; refused (naming the station) where W κg ≥ 1: the flank would reach the
+    centre of curvature, where its rulings meet (the flat-state crossing ratio a = W κg)."""
+    width = validate.number(width, "width", low=0.0, unit="(curve length unit)")
+    if width > 0.0:
+        stations = np.linspace(0.0, curve.length, 401)
+        kg, _ = curve.dimensionless(stations / curve.length)
+        reach = width / curve.length * np.abs(np.asarray(kg))
+        if np.max(reach) >= 1.0:
+            index = int(np.argmax(reach))
+            raise SpecError("width", f"{width:g} reaches the centre of curvature at the station s = "
+                                     f"{stations[index]:.6g} (W κg = {reach[index]:.4g} ≥ 1: the rulings meet there)")
+    return float(width)
+
+
 def critical_load(mode="overlaid", arc_angle_deg=180.0, nodes=None, degree=3, scheme="legendre", shortening=None,
-                  estimate_error=True, tol=None, curve=None) -> BucklingResult:
+                  estimate_error=True, tol=None, curve=None, width=0.0) -> BucklingResult:
     """Critical load of ``mode`` (eq:eP1, eq:eP2) with an error bound, on ``curve`` (a ReferenceCurve or a
     CURVE.toml path; default: two arcs of arc angle ``arc_angle_deg``, units κg = 1).
 
     ``nodes`` None: meshes double from a coarse start until the bound on c is below ``tol`` (default
     1e-6, absolute for |c| ≤ 1, relative above); an integer fixes the mesh (its error estimated from
     the halved mesh when ``estimate_error``). ``shortening`` δy (curve length unit) fixes the
-    shortening; by default it is chosen so that its extrapolation error is below tol/10.
+    shortening; by default it is chosen so that its extrapolation error is below tol/10. ``width`` W > 0 (curve
+    length unit; for the default arcs a multiple of the radius 1/κg) solves the finite-width energy of flanks of
+    that width instead of the narrow (Sadowsky) limit; c is then P/(π D W κ̄g²).
     """
     validate.choice(mode, "mode", MODES)
     curve = _curve_of(curve, arc_angle_deg)
+    width = validate_width(width, curve)
     validate.integer(degree, "degree", low=1, high=9, what="an integer collocation degree")
     validate.choice(scheme, "scheme", crease_nlp.SCHEMES)
     if nodes is not None:
@@ -289,33 +327,36 @@ def critical_load(mode="overlaid", arc_angle_deg=180.0, nodes=None, degree=3, sc
             * min(1.0, (tol / 1e-6) ** 0.25)
     first_nodes = int(nodes) if nodes is not None else start_intervals(int(degree))
 
+    def load_at_mesh(*args):
+        return _load_at_mesh(*args, width=width)
+
     def absolute_tol(c):
         return tol * max(1.0, abs(c))
 
     if nodes is None:  # a start mesh too coarse to hold the mode (e.g. 2 intervals) is skipped
         while True:
             try:
-                loads = [_load_at_mesh(mode, curve, first_nodes, degree, scheme, relative, scale, tol)]
+                loads = [load_at_mesh(mode, curve, first_nodes, degree, scheme, relative, scale, tol)]
                 break
             except SolverError:
                 if 4 * first_nodes > MAX_NODES or first_nodes >= 32:
                     raise
                 first_nodes *= 2
     else:
-        loads = [_load_at_mesh(mode, curve, first_nodes, degree, scheme, relative, scale, tol)]
+        loads = [load_at_mesh(mode, curve, first_nodes, degree, scheme, relative, scale, tol)]
     if not fixed_shortening:
-        relative = _tune_shortening(loads, relative, lambda d: _load_at_mesh(mode, curve, first_nodes, degree, scheme,
+        relative = _tune_shortening(loads, relative, lambda d: load_at_mesh(mode, curve, first_nodes, degree, scheme,
                                                                              d, scale, tol), absolute_tol,
                                     curve.chord / curve.length)
     floor, target = None, -1
     if nodes is not None:
         if estimate_error and first_nodes >= 16:  # the two coarser meshes N/2, N/4
-            coarse = [_load_at_mesh(mode, curve, n, degree, scheme, relative, scale, tol)
+            coarse = [load_at_mesh(mode, curve, n, degree, scheme, relative, scale, tol)
                       for n in (first_nodes // 4, first_nodes // 2)]
             loads = coarse + loads
         elif estimate_error:  # N < 16: N/4 would be below 4 intervals, far from asymptotic; 2N and 4N instead
             for n in (2 * first_nodes, 4 * first_nodes):
-                loads.append(_load_at_mesh(mode, curve, n, degree, scheme, relative, scale, tol, loads[-1]))
+                loads.append(load_at_mesh(mode, curve, n, degree, scheme, relative, scale, tol, loads[-1]))
             target = 0
     else:
         while True:
@@ -335,7 +376,7 @@ def critical_load(mode="overlaid", arc_angle_deg=180.0, nodes=None, degree=3, sc
                         break
             if 2 * loads[-1].intervals > MAX_NODES:
                 break
-            loads.append(_load_at_mesh(mode, curve, 2 * loads[-1].intervals, degree, scheme, relative, scale, tol,
+            loads.append(load_at_mesh(mode, curve, 2 * loads[-1].intervals, degree, scheme, relative, scale, tol,
                                        loads[-1]))
     head = loads[target]
     discretisation, disc_info = _discretisation(loads, order, target) if (nodes is None or estimate_error) else \

@@ -36,6 +36,7 @@ import numpy as np
 from symfold import validate
 from symfold.errors import SolverError, SpecError
 from symfold.generated import degenerate_crease as generated_kinematics
+from symfold.generated import finite_width as generated_width
 from symfold.generated import mechanics as generated_mechanics
 from symfold.mechanics.collocation import SCHEMES, Mesh
 
@@ -55,6 +56,21 @@ CONTROLS = {"overlaid": ("normal_curvature_derivative", "generator_cot_beta"),
             "symmetric": ("normal_curvature_derivative", "generator_cot_beta"),
             "circular": ()}
 MAX_NODES = 2000
+#: The bending energy of the flanks: the narrow-strip (Sadowsky) limit, or flanks of finite width W
+#: integrated exactly across (derivations/finite_width.py). With a width the generator field t is a state too
+#: (its derivative t' enters the energy), with t' a third control and the control t tied to it.
+ENERGIES = ("sadowsky", "finite_width")
+WIDTH_STATE = STATE + ("generator_cot_beta",)
+GENERATOR = WIDTH_STATE.index("generator_cot_beta")
+
+
+def energy_of(width) -> str:
+    """The energy model of a strip width: ``sadowsky`` for 0 (the narrow limit), ``finite_width`` above."""
+    return "sadowsky" if float(width) == 0.0 else "finite_width"
+
+
+def state_size(energy: str) -> int:
+    return len(WIDTH_STATE) if energy == "finite_width" else STATE_SIZE
 
 
 def validate_mesh(nodes, degree, scheme):
@@ -65,22 +81,26 @@ def validate_mesh(nodes, degree, scheme):
 
 # ---------------------------------------------------------------------- the transcription
 @functools.lru_cache(maxsize=64)
-def _transcription(mode, nodes, degree, scheme):
-    """Collocation on σ ∈ [0, 1]; parameters p = (δ̃, chord c̃0, κ̃g at the N·d points, κ̃g' there)."""
+def _transcription(mode, nodes, degree, scheme, energy="sadowsky"):
+    """Collocation on σ ∈ [0, 1]; parameters p = (δ̃, chord c̃0, κ̃g at the N·d points, κ̃g' there) and, for the
+    ``finite_width`` energy, the strip width W̃ = W/L last."""
     unit = Mesh(intervals=int(nodes), degree=int(degree), scheme=scheme, length=1.0)
     N, d = unit.intervals, unit.degree
     points = N * d
-    controls = CONTROLS[mode]
+    wide = energy == "finite_width"
+    controls = CONTROLS[mode] + (("generator_cot_beta_derivative",) if wide and CONTROLS[mode] else ())
     nu = len(controls)
-    X_nodes = ca.SX.sym("x_nodes", STATE_SIZE, N + 1)
-    X_colloc = ca.SX.sym("x_colloc", STATE_SIZE, points)
+    size = state_size(energy)
+    X_nodes = ca.SX.sym("x_nodes", size, N + 1)
+    X_colloc = ca.SX.sym("x_colloc", size, points)
     U = ca.SX.sym("u", nu, points) if nu else ca.SX(0, points)
     shortening = ca.SX.sym("shortening")
     chord = ca.SX.sym("chord")
     KG = ca.SX.sym("geodesic_curvature", 1, points)
     KGP = ca.SX.sym("geodesic_curvature_derivative", 1, points)
+    width = ca.SX.sym("strip_width") if wide else ca.SX(0, 1)
 
-    x = ca.SX.sym("x", STATE_SIZE)
+    x = ca.SX.sym("x", size)
     u = ca.SX.sym("u", nu) if nu else ca.SX(0, 1)
     kg, kgp, scale = ca.SX.sym("kg"), ca.SX.sym("kgp"), ca.SX.sym("scale")
     kn = x[NORMAL_CURVATURE]
@@ -101,9 +121,18 @@ def _transcription(mode, nodes, degree, scheme):
         tau = ca.SX(0)
         path = ca.SX(0, 1)
     rhs = ca.vertcat(generated_mechanics.crease_frenet_rhs()(x[FRENET], kappa, tau), q)
-    density = generated_mechanics.crease_energy_density()(kn, t, 1.0, 1.0)
-    point = ca.Function("crease_point", [x, u, kg, kgp, scale], [rhs, density, path])
-    F, densities, path_values = point.map(points)(X_colloc, U, KG, KGP, ca.DM(generator_scale).T)
+    if not wide:
+        density = generated_mechanics.crease_energy_density()(kn, t, 1.0, 1.0)
+    elif nu:  # t is the state x[GENERATOR], t' the last control, the generator control tied to the state; the
+        # density per unit width (Ẽ = E L/(D W), as the narrow limit's Ẽ = E L/(D ω))
+        rhs = ca.vertcat(rhs, u[2])
+        path = ca.vertcat(path, u[1] - scale * x[GENERATOR])
+        density = generated_width.finite_width_energy_density()(kn, x[GENERATOR], u[2], kg, width, 1.0) / width
+    else:  # circular: t = t' = 0, the state t stays 0
+        rhs = ca.vertcat(rhs, 0.0)
+        density = generated_width.finite_width_energy_density()(kn, 0.0, 0.0, kg, width, 1.0) / width
+    point = ca.Function("crease_point", [x, u, kg, kgp, scale, width], [rhs, density, path])
+    F, densities, path_values = point.map(points)(X_colloc, U, KG, KGP, ca.DM(generator_scale).T, width)
 
     g_parts = [unit.defects(X_nodes, X_colloc, F)]
     if path_values.numel():
@@ -115,9 +144,14 @@ def _transcription(mode, nodes, degree, scheme):
     nw = w.shape[0]
     lbw, ubw = -np.inf * np.ones(nw), np.inf * np.ones(nw)
     lbw[FRENET] = ubw[FRENET] = START  # the first mesh point's position and frame (w starts with X_nodes[:, 0])
-    return {"w": w, "shortening": shortening, "p": ca.vertcat(shortening, chord, KG.T, KGP.T),
-            "curve_parameters": ca.vertcat(chord, KG.T, KGP.T), "energy": unit.integral(densities), "g": g,
-            "lbw": lbw, "ubw": ubw, "controls": controls, "unit": unit, "generator_scale": generator_scale}
+    if wide:  # the strip's ends are rulings perpendicular to the crease (radial ends, as the shell's): t = 0 there
+        for node in (0, N):
+            lbw[node * size + GENERATOR] = ubw[node * size + GENERATOR] = 0.0
+    curve_parameters = ca.vertcat(chord, KG.T, KGP.T, width)
+    return {"w": w, "shortening": shortening, "p": ca.vertcat(shortening, curve_parameters),
+            "curve_parameters": curve_parameters, "energy": unit.integral(densities), "g": g,
+            "lbw": lbw, "ubw": ubw, "controls": controls, "unit": unit, "generator_scale": generator_scale,
+            "energy_model": energy}
 
 
 def _generator_scale(mode, unit: Mesh) -> np.ndarray:
@@ -155,8 +189,9 @@ class CreaseNLP:
     """The dimensionless finite-shortening NLP of one mode on one reference curve and mesh.
 
     ``w``, ``shortening`` (δ̃ = δy/L), ``energy`` (Ẽ = E L/(D ω)) and ``g`` are CasADi SX with the curve's
-    data substituted; ``parameters`` are the curve data (chord, κ̃g, κ̃g') for the parametric solver.
-    Physical values: s = L σ, δy = L δ̃, E = D ω Ẽ/L, P/(D ω) = (dẼ/dδ̃)/L².
+    data substituted; ``parameters`` are the curve data (chord, κ̃g, κ̃g', and W/L for a strip width W > 0)
+    for the parametric solver. Physical values: s = L σ, δy = L δ̃, E = D ω Ẽ/L, P/(D ω) = (dẼ/dδ̃)/L²
+    (ω = W when W > 0; ω scaled out in the narrow limit W = 0).
     """
 
     mode: str
@@ -177,10 +212,21 @@ class CreaseNLP:
     generator_scale: np.ndarray = field(repr=False, default=None)  # the generator control is t·ŝ
     controls: tuple = ()
     transcription: dict = field(repr=False, default=None)  # the mesh's parametric SX (energy, g, curve parameters)
+    width: float = 0.0  # strip width W in the curve's length unit (0: the narrow limit)
 
     @property
     def length(self) -> float:
         return float(self.curve.length)
+
+    @property
+    def energy_model(self) -> str:
+        """``sadowsky`` (W = 0) or ``finite_width``."""
+        return energy_of(self.width)
+
+    @property
+    def solver_key(self) -> tuple:
+        """(mode, intervals, degree, scheme, energy model): what selects this problem's :func:`parametric_solver`."""
+        return (self.mode, self.unit.intervals, self.unit.degree, self.unit.scheme, self.energy_model)
 
     @functools.cached_property
     def _substituted(self):
@@ -203,16 +249,50 @@ class CreaseNLP:
     def _split(self, w):
         w = np.asarray(w, dtype=float).ravel()
         N, d, nu = self.unit.intervals, self.unit.degree, len(self.controls)
-        a = STATE_SIZE * (N + 1)
-        b = a + STATE_SIZE * N * d
-        return (w[:a].reshape(N + 1, STATE_SIZE).T, w[a:b].reshape(N * d, STATE_SIZE).T,
+        size = state_size(self.energy_model)
+        a = size * (N + 1)
+        b = a + size * N * d
+        return (w[:a].reshape(N + 1, size).T, w[a:b].reshape(N * d, size).T,
                 w[b:].reshape(N * d, nu).T if nu else np.zeros((0, N * d)))
 
     def _pack(self, x_nodes, x_colloc, u):
+        if self.energy_model == "finite_width" and np.shape(x_nodes)[0] == STATE_SIZE:
+            x_nodes, x_colloc, u = self._with_generator_state(x_nodes, x_colloc, u)
         parts = [np.asarray(x_nodes).T.ravel(), np.asarray(x_colloc).T.ravel()]
         if len(self.controls):
             parts.append(np.asarray(u).T.ravel())
         return np.concatenate(parts)
+
+    def _with_generator_state(self, x_nodes, x_colloc, u):
+        """The finite-width layout from the narrow one: t' by differencing the control t at the collocation
+        points, the state t integrated from it (exactly on the collocation equations), the control t tied to it."""
+        points = self.unit.collocation_stations.size
+        if not len(self.controls):
+            return (np.vstack([x_nodes, np.zeros((1, x_nodes.shape[1]))]),
+                    np.vstack([x_colloc, np.zeros((1, points))]), u)
+        t = np.asarray(u[1]) / self.generator_scale
+        sigma = self.unit.collocation_stations.ravel()
+        rate = np.gradient(t, sigma) if points > 1 else np.zeros(points)
+        t_nodes, t_colloc = self.unit.solve_linear(np.zeros((points, 1, 1)), [t[0] - rate[0] * sigma[0]],
+                                                   rate[None, :])
+        u = np.vstack([u[0], t_colloc[0] * self.generator_scale, rate])
+        t_nodes[0, [0, -1]] = 0.0  # the ends' rulings (the bounds)
+        return np.vstack([x_nodes, t_nodes]), np.vstack([x_colloc, t_colloc]), u
+
+    def admissibility(self, w) -> dict:
+        """Q (≥ 0: each ruling reaches the far edge) and a (< 1: the rulings do not meet inside the flank) at
+        the collocation stations (derivations/finite_width.py); empty for the narrow limit."""
+        if self.energy_model != "finite_width":
+            return {}
+        x_nodes, x_colloc, u = self._split(w)
+        points = self.unit.collocation_stations.size
+        t = x_colloc[GENERATOR]
+        rate = u[2] if len(self.controls) else np.zeros(points)
+        width = self.width / self.length
+        discriminant, ratio = (np.asarray(v).ravel() for v in generated_width.finite_width_admissibility()(
+            ca.DM(t).T, ca.DM(rate).T, ca.DM(self.geodesic_curvature).T, width))
+        return {"s": self.length * self.unit.collocation_stations.ravel(), "far_edge_discriminant": discriminant,
+                "crossing_ratio": ratio}
 
     def fields(self, kn, q, t):
         """(κ̃, κ̃', τ̃) at the collocation points from κ̃n, κ̃n', t (dimensionless, generated kinematics)."""
@@ -232,7 +312,9 @@ class CreaseNLP:
         q = u[0] if self.controls else np.zeros_like(kn)
         t = u[1] / self.generator_scale if self.controls else np.zeros_like(kn)
         kappa, kappa_prime, tau = self.fields(kn, q, t)
+        rate = u[2] if self.energy_model == "finite_width" and self.controls else np.zeros_like(kn)
         return {"s": L * self.unit.collocation_stations.ravel(), "normal_curvature": kn / L,
+                "generator_cot_beta_derivative": rate / L,
                 "normal_curvature_derivative": q / L**2, "torsion": tau / L, "generator_cot_beta": t,
                 "curvature": kappa / L, "curvature_derivative": kappa_prime / L**2,
                 "geodesic_curvature": self.geodesic_curvature / L, "crease_xyz": L * x_colloc[POSITION].T,
@@ -330,18 +412,20 @@ class CreaseNLP:
         return w, self.end_shortening(w)
 
 
-def build_problem(mode, curve, nodes, degree=3, scheme="legendre") -> CreaseNLP:
-    """The CreaseNLP of ``mode`` on ``curve`` (a ReferenceCurve) with ``nodes`` ≥ 2 intervals of ``degree``."""
+def build_problem(mode, curve, nodes, degree=3, scheme="legendre", width=0.0) -> CreaseNLP:
+    """The CreaseNLP of ``mode`` on ``curve`` (a ReferenceCurve) with ``nodes`` ≥ 2 intervals of ``degree``;
+    ``width`` W > 0 (curve length unit) the finite-width energy of flanks of that width."""
     validate.choice(mode, "mode", MODES)
     validate.integer(nodes, "nodes", low=2, high=MAX_NODES, what="an integer number of mesh intervals")
     if mode == "circular" and not curve.is_arc:
         raise SpecError("mode", "the circular mode (κn constant) exists only on a circular arc")
-    tr = _transcription(mode, int(nodes), int(degree), scheme)
+    energy = energy_of(width)
+    tr = _transcription(mode, int(nodes), int(degree), scheme, energy)
     unit = tr["unit"]
     kg, kgp = curve.dimensionless(unit.collocation_stations.ravel())
     flat_nodes, _ = flat_state(unit, kg)
     flat_chord = float(np.linalg.norm(flat_nodes[POSITION, -1]))
-    parameters = np.concatenate([[flat_chord], kg, kgp])
+    parameters = np.concatenate([[flat_chord], kg, kgp] + ([[float(width) / curve.length]] if width else []))
     ng = tr["g"].shape[0]
     return CreaseNLP(mode=mode, curve=curve, mesh=Mesh(intervals=int(nodes), degree=int(degree), scheme=scheme,
                                                        length=curve.length),
@@ -349,7 +433,7 @@ def build_problem(mode, curve, nodes, degree=3, scheme="legendre") -> CreaseNLP:
                      ubg=np.zeros(ng), lbw=tr["lbw"].copy(), ubw=tr["ubw"].copy(), shortening_constraint_index=ng - 1,
                      parameters=parameters, geodesic_curvature=kg, geodesic_curvature_derivative=kgp,
                      flat_chord=flat_chord, generator_scale=tr["generator_scale"], controls=tr["controls"],
-                     transcription=tr)
+                     transcription=tr, width=float(width))
 
 
 # ---------------------------------------------------------------------- solving
@@ -367,8 +451,8 @@ IPOPT_OPTIONS = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
 RETRY_OPTIONS = ({}, {"ipopt.mumps_scaling": 77}, {"ipopt.nlp_scaling_method": "none", "ipopt.mu_strategy": "adaptive"})
 
 
-def _nlp(mode, nodes, degree, scheme) -> dict:
-    tr = _transcription(mode, nodes, degree, scheme)
+def _nlp(mode, nodes, degree, scheme, energy="sadowsky") -> dict:
+    tr = _transcription(mode, nodes, degree, scheme, energy)
     return {"x": tr["w"], "p": tr["p"], "f": tr["energy"], "g": tr["g"]}
 
 
@@ -376,20 +460,27 @@ def _solver_options(variant: int) -> dict:
     return {"expand": True, **IPOPT_OPTIONS, **RETRY_OPTIONS[variant]}
 
 
-def in_memory_solver(mode, nodes, degree, scheme, variant=0):
+def _solver_name(mode, nodes, degree, variant, energy):
+    return f"crease_{mode}{'_width' if energy == 'finite_width' else ''}_{nodes}_{degree}_{variant}"
+
+
+def in_memory_solver(mode, nodes, degree, scheme, variant=0, energy="sadowsky"):
     """The IPOPT solver built in memory (what ``symfold cache build`` compiles)."""
-    return ca.nlpsol(f"crease_{mode}_{nodes}_{degree}_{variant}", "ipopt", _nlp(mode, nodes, degree, scheme),
-                     _solver_options(variant))
+    return ca.nlpsol(_solver_name(mode, nodes, degree, variant, energy), "ipopt",
+                     _nlp(mode, nodes, degree, scheme, energy), _solver_options(variant))
 
 
 @functools.lru_cache(maxsize=48)
-def parametric_solver(mode, nodes, degree, scheme, variant=0):
-    """One IPOPT solver per mode, mesh and option variant (RETRY_OPTIONS), parameters p = (δ̃, curve data);
-    from the NLP cache's compiled library when there is one (symfold.cache)."""
+def parametric_solver(mode, nodes, degree, scheme, variant=0, energy="sadowsky"):
+    """One IPOPT solver per mode, mesh, energy model and option variant (RETRY_OPTIONS), parameters
+    p = (δ̃, curve data); from the NLP cache's compiled library when there is one (symfold.cache)."""
     from symfold import cache
 
     key = {"mode": mode, "nodes": int(nodes), "degree": int(degree), "scheme": scheme, "variant": int(variant)}
-    return cache.nlpsol(f"crease_{mode}_{nodes}_{degree}_{variant}", lambda: _nlp(mode, nodes, degree, scheme),
+    if energy != "sadowsky":
+        key["energy"] = energy
+    return cache.nlpsol(_solver_name(mode, nodes, degree, variant, energy),
+                        lambda: _nlp(mode, nodes, degree, scheme, energy),
                         _solver_options(variant), key, builder="symfold.mechanics.crease_nlp:in_memory_solver")
 
 
@@ -525,7 +616,7 @@ def solve_shortening(nlp: CreaseNLP, shortening: float, w0=None, *, solver=None,
     ``estimate_error`` False skips the KKT Newton step (``multiplier_error`` NaN) unless a
     ``multiplier_tolerance`` needs it to accept a Solved_To_Acceptable_Level result.
     """
-    key = (nlp.mode, nlp.unit.intervals, nlp.unit.degree, nlp.unit.scheme)
+    key = nlp.solver_key
     last, attempts = None, 0
     # (solver variant, start): the given guess, IPOPT's own end point, the generic guess (if a guess was
     # given), MUMPS scaling on, IPOPT's NLP scaling off, a guess of half the amplitude
@@ -538,7 +629,7 @@ def solve_shortening(nlp: CreaseNLP, shortening: float, w0=None, *, solver=None,
         plan = plan[:1]
     guesses = {"given": w0}
     for variant, start in plan:
-        chosen = solver if variant == "given" else parametric_solver(*key, variant)
+        chosen = solver if variant == "given" else parametric_solver(*key[:4], variant, energy=key[4])
         if start == "last":
             if last is None or "w" not in last:
                 continue
