@@ -23,8 +23,8 @@ circle (exact for arcs), and the strip's end lines are the rulings through the e
    a = v_max (ω κg + β')/sin β < 1 (the rulings do not meet inside the flank): the Wunderlich logarithm.
 4. ``flank_sides``: for the four admissible branches (σ, δ) (eq:sign) ω κg of the flank is +κg: every
    flank's rulings converge towards the centre of curvature, i.e. the flank lies on the concave side, as
-   the shell model's strips do; in both modes the right flank has the left flank's t, so the two flanks
-   carry the same energy and ε = 2 ε_flank.
+   the shell model's strips do; in both modes the right flank has the left flank's t (the overlaid mode's
+   right branch for any τ, the symmetric mode's at τ = 0), so the two flanks carry the same energy: ε = 2 ε_flank.
 5. ``narrow_limit``: ε/W → D (1 + t²)² κn² (the Sadowsky density of mechanics.regular_form at ω = W) and
    ε = ε_Sadowsky (1 + ½ W (κg (1 + 2t²) − t') + O(W²)).
 """
@@ -54,7 +54,7 @@ SERIES_BELOW = sp.Rational(1, 10000)
 #: The NLP's continuation outside the admissible domain (its iterates may step there; solutions are refused there):
 #: beyond a = CROSSING_GUARD, −log(1 − a) continues linearly, below Q = DISCRIMINANT_GUARD, Q continues as
 #: Q0 exp((Q − Q0)/Q0); both C¹ and finite everywhere, exact inside.
-CROSSING_GUARD = sp.Rational(9, 10)
+CROSSING_GUARD = sp.Rational(99, 100)
 DISCRIMINANT_GUARD = sp.Rational(1, 100)
 
 
@@ -205,21 +205,19 @@ def energy_density():
 @functools.cache
 def flank_sides():
     """{(side, σ, δ): ω κg_side} for the four admissible branches (eq:sign), κg_L = κg, κg_R = −κg; and
-    {mode: t_R − t_L} of both modes (symmetric at τ = 0)."""
+    {(σR, δR): (t_R − t_L, the same at τ = 0)} for the left branch LEFT_BRANCH (the overlaid mode's right branch
+    makes the first zero, the symmetric mode's the second: derivations/mechanics.py's mode table)."""
     sides = {}
     for side, branches, kg_side in (("left", mechanics.LEFT_BRANCHES, geodesic_curvature),
                                     ("right", mechanics.RIGHT_BRANCHES, -geodesic_curvature)):
         for sigma_, delta_ in branches:
             omega = geometry.orientation_of_branch(sigma_, delta_)
             sides[(side, sigma_, delta_)] = sp.simplify(geometry.threshold_denominator(kg_side, 0, omega))
+    left = mechanics.flank_fields(mechanics.LEFT_BRANCH, "left", kg=geodesic_curvature)["t"]
     differences = {}
-    for mode, (left_branch, right_branch) in mechanics.mode_branches().items():
-        left = mechanics.flank_fields(left_branch, "left", kg=geodesic_curvature)["t"]
-        right = mechanics.flank_fields(right_branch, "right", kg=geodesic_curvature)["t"]
-        difference = right - left
-        if mode == "symmetric":
-            difference = difference.subs(mechanics.torsion, 0)
-        differences[mode] = sp.simplify(difference)
+    for branch in mechanics.RIGHT_BRANCHES:
+        difference = mechanics.flank_fields(branch, "right", kg=geodesic_curvature)["t"] - left
+        differences[branch] = (sp.simplify(difference), sp.simplify(difference.subs(mechanics.torsion, 0)))
     return {"sides": sides, "right_minus_left_t": differences}
 
 

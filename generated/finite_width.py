@@ -1,7 +1,7 @@
 """Bending energy of flanks of finite width attached to the crease, integrated exactly across the flank (Sec. 2–3).
 
 Generated from derivations/finite_width.py by `symfold regenerate` — do not edit.
-Derivation sha256: 475ea99663eff85ac11eff0d6a695dad09724911c92710c756be606d59213328 (over derivations/_base.py, derivations/finite_width.py, derivations/geometry.py, derivations/mechanics.py, symfold/codegen.py)
+Derivation sha256: 45bd2516bc1f4f9daa8be3064b031f40c0b0c3714f583437c9b0a7f272ca6b19 (over derivations/_base.py, derivations/finite_width.py, derivations/geometry.py, derivations/mechanics.py, symfold/codegen.py)
 """
 # fmt: off
 import functools
@@ -27,13 +27,13 @@ ELEMENTS = {
 }
 
 #: Crossing ratio a beyond which the NLP's density continues −log(1 − a) linearly (solutions beyond it are refused).
-CROSSING_GUARD = 0.9
+CROSSING_GUARD = 0.99
 
 #: Far-edge discriminant Q below which the NLP's density continues Q exponentially (solutions below it are refused).
 DISCRIMINANT_GUARD = 0.01
 
 
-# 117 CasADi SX operations
+# 116 CasADi SX operations
 @functools.lru_cache(maxsize=None)
 def finite_width_energy_density() -> ca.Function:
     """Bending energy per crease length of both developable flanks of width W, integrated exactly across the flank: D κn² (1 + t²)² W (2 − w)/(1 + sqrt(Q)) (−log(1 − a)/a), w = W κg (Sections 2–3)."""
@@ -60,7 +60,7 @@ def finite_width_energy_density() -> ca.Function:
     w14 = 1/(w5 + 1)
     w15 = strip_width*ca.fabs(w1*w10)
     w16 = 1/(w7 + 1)
-    energy_density = ca.SX(bending_stiffness*normal_curvature**2*strip_width*w2*w3**2*w9*ca.if_else(ca.if_else(w6, (w14*w15 < 0.0001), (w15*w16 < 0.0001)), (0.25)*strip_width**3*w11**3*w2**3/w8**3 + (0.3333333333333333)*strip_width**2*w11**2*w2**2/w8**2 + (0.5)*w13 + 1, w8*ca.if_else(ca.if_else(w6, (w12*w14 <= 0.9), (w12*w16 <= 0.9)), -ca.log(1 - w13), 10*w13 - 9 + ca.log(10))/(strip_width*w11*w2)))
+    energy_density = ca.SX(bending_stiffness*normal_curvature**2*strip_width*w2*w3**2*w9*ca.if_else(ca.if_else(w6, (w14*w15 < 0.0001), (w15*w16 < 0.0001)), (0.25)*strip_width**3*w11**3*w2**3/w8**3 + (0.3333333333333333)*strip_width**2*w11**2*w2**2/w8**2 + (0.5)*w13 + 1, w8*ca.if_else(ca.if_else(w6, (w12*w14 <= 0.99), (w12*w16 <= 0.99)), -ca.log(1 - w13), 100*w13 - 99 + ca.log(100))/(strip_width*w11*w2)))
     return ca.Function(
         "finite_width_energy_density",
         [normal_curvature, generator_cot_beta, generator_cot_beta_derivative, geodesic_curvature,

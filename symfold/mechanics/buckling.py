@@ -99,6 +99,8 @@ class BucklingResult(Result):
     energy_ratio_coefficient: float
     multiplier_coefficient: float
     solver: SolverInfo
+    width: float = 0.0  # strip width W (curve length unit; for arcs a multiple of 1/κg): 0 the narrow limit
+    energy: str = "sadowsky"  # the flanks' energy: "sadowsky" (W = 0) or "finite_width"
 
 
 @dataclass(frozen=True)
@@ -119,7 +121,8 @@ class _MeshLoad:
 TRANSFER_FROM = 8
 
 
-def _load_at_mesh(mode, curve, nodes, degree, scheme, shortening, scale, tolerance, coarser=None, width=0.0) -> _MeshLoad:
+def _load_at_mesh(mode, curve, nodes, degree, scheme, shortening, scale, tolerance, coarser=None,
+                  width=0.0) -> _MeshLoad:
     """The load on one mesh from the multipliers at δ̃, δ̃/2, δ̃/4, extrapolated twice; bias and solver parts.
     ``coarser``: the load on another mesh at the same shortenings, whose crease starts the first solve.
 
@@ -417,7 +420,7 @@ def _result(mode, curve, head, loads, bound, tol, met, budget, scale, wall) -> B
         torsion=decoded["torsion"], generator_cot_beta=decoded["generator_cot_beta"], curvature=decoded["curvature"],
         crease_xyz=decoded["crease_xyz"], shortening=first.shortening * L,
         energy_ratio_coefficient=scale * first.energy / first.shortening,
-        multiplier_coefficient=scale * first.multiplier, solver=info)
+        multiplier_coefficient=scale * first.multiplier, solver=info, width=nlp.width, energy=nlp.energy_model)
 
 
 def build_crease_nlp(mode, arc_angle_deg=180.0, nodes=12, degree=3, scheme="legendre", curve=None) -> CreaseNLP:

@@ -137,6 +137,16 @@ def _transcription(mode, nodes, degree, scheme, energy="sadowsky"):
     g_parts = [unit.defects(X_nodes, X_colloc, F)]
     if path_values.numel():
         g_parts.append(ca.vec(path_values))
+    bounds = []  # (index in g, count, lower, upper) of inequality rows
+    if wide and mode == "overlaid":
+        # where κn → 0 (the pinned ends) the energy does not see the rulings, so nothing else keeps neighbouring
+        # rulings apart: a ≤ CROSSING_GUARD and Q ≥ DISCRIMINANT_GUARD as inequalities at every collocation point
+        admissible = generated_width.finite_width_admissibility().map(points)
+        discriminant, ratio = admissible(X_colloc[GENERATOR, :], U[2, :], KG, width)
+        start = sum(part.numel() for part in g_parts)
+        g_parts += [ca.vec(ratio), ca.vec(discriminant)]
+        bounds += [(start, points, -np.inf, generated_width.CROSSING_GUARD),
+                   (start + points, points, generated_width.DISCRIMINANT_GUARD, np.inf)]
     end = X_nodes[POSITION, N]
     g_parts.append(ca.sqrt(ca.sumsqr(end)) - (chord - shortening))
     g = ca.vertcat(*g_parts)
@@ -145,13 +155,13 @@ def _transcription(mode, nodes, degree, scheme, energy="sadowsky"):
     lbw, ubw = -np.inf * np.ones(nw), np.inf * np.ones(nw)
     lbw[FRENET] = ubw[FRENET] = START  # the first mesh point's position and frame (w starts with X_nodes[:, 0])
     if wide:  # the strip's ends are rulings perpendicular to the crease (radial ends, as the shell's): t = 0 there
-        for node in (0, N):
+        for node in ((0, N) if nu else (0,)):  # circular: t' = 0, so t(0) = 0 is all
             lbw[node * size + GENERATOR] = ubw[node * size + GENERATOR] = 0.0
     curve_parameters = ca.vertcat(chord, KG.T, KGP.T, width)
     return {"w": w, "shortening": shortening, "p": ca.vertcat(shortening, curve_parameters),
             "curve_parameters": curve_parameters, "energy": unit.integral(densities), "g": g,
             "lbw": lbw, "ubw": ubw, "controls": controls, "unit": unit, "generator_scale": generator_scale,
-            "energy_model": energy}
+            "energy_model": energy, "inequalities": tuple(bounds)}
 
 
 def _generator_scale(mode, unit: Mesh) -> np.ndarray:
@@ -427,10 +437,13 @@ def build_problem(mode, curve, nodes, degree=3, scheme="legendre", width=0.0) ->
     flat_chord = float(np.linalg.norm(flat_nodes[POSITION, -1]))
     parameters = np.concatenate([[flat_chord], kg, kgp] + ([[float(width) / curve.length]] if width else []))
     ng = tr["g"].shape[0]
+    lbg, ubg = np.zeros(ng), np.zeros(ng)
+    for start, count, lower, upper in tr["inequalities"]:
+        lbg[start:start + count], ubg[start:start + count] = lower, upper
     return CreaseNLP(mode=mode, curve=curve, mesh=Mesh(intervals=int(nodes), degree=int(degree), scheme=scheme,
                                                        length=curve.length),
-                     unit=unit, w=tr["w"], shortening=tr["shortening"], lbg=np.zeros(ng),
-                     ubg=np.zeros(ng), lbw=tr["lbw"].copy(), ubw=tr["ubw"].copy(), shortening_constraint_index=ng - 1,
+                     unit=unit, w=tr["w"], shortening=tr["shortening"], lbg=lbg,
+                     ubg=ubg, lbw=tr["lbw"].copy(), ubw=tr["ubw"].copy(), shortening_constraint_index=ng - 1,
                      parameters=parameters, geodesic_curvature=kg, geodesic_curvature_derivative=kgp,
                      flat_chord=flat_chord, generator_scale=tr["generator_scale"], controls=tr["controls"],
                      transcription=tr, width=float(width))
@@ -512,19 +525,21 @@ def _run(nlp: CreaseNLP, solver, shortening, w0, lam0=None, estimate_error: bool
     w = np.asarray(result["x"]).ravel()
     g = np.asarray(result["g"]).ravel()
     lam = np.asarray(result["lam_g"]).ravel()
-    violation = float(np.max(np.abs(g - nlp.lbg))) if g.size else 0.0
-    multiplier_error = _multiplier_step(nlp, solver, args["p"], w, lam, g) if estimate_error else float("nan")
+    residual = g - np.clip(g, nlp.lbg, nlp.ubg)  # inequality rows (finite widths) count only when violated
+    violation = float(np.max(np.abs(residual))) if g.size else 0.0
+    multiplier_error = _multiplier_step(nlp, solver, args["p"], w, lam, residual) if estimate_error \
+        else float("nan")
     history = stats.get("iterations") or {}
     dual = float(history["inf_du"][-1]) if history.get("inf_du") else float("nan")
     # E(w) + λᵀ g(w): the energy of the exactly feasible neighbour to first order (CasADi's λ: ∇E = −Jᵀλ)
-    correction = float(lam @ (g - nlp.lbg))
+    correction = float(lam @ residual)
     return {"w": w, "lam": lam, "energy": float(result["f"]) + correction,
             "status": str(stats.get("return_status", "unknown")), "success": bool(stats.get("success", False)),
             "iterations": int(stats.get("iter_count", -1)), "violation": violation, "energy_error": abs(correction),
             "dual_infeasibility": dual, "multiplier_error": multiplier_error}
 
 
-def _multiplier_step(nlp: CreaseNLP, solver, p, w, lam, g) -> float:
+def _multiplier_step(nlp: CreaseNLP, solver, p, w, lam, residual) -> float:
     """|δλ| of the shortening multiplier in one Newton step on the KKT system at IPOPT's end point
     (the first-order error its stopping tolerance leaves in the load); NaN if the KKT matrix is singular.
 
@@ -536,7 +551,10 @@ def _multiplier_step(nlp: CreaseNLP, solver, p, w, lam, g) -> float:
         kkt, gradient = assembly.function(w, p, lam)
     except RuntimeError:  # a solver without these functions (or of another parameter layout)
         return float("nan")
-    rhs = -np.concatenate([np.asarray(gradient).ravel(), g - nlp.lbg])
+    rhs = -np.concatenate([np.asarray(gradient).ravel(), residual])
+    inequality = nlp.lbg != nlp.ubg
+    if np.any(inequality):  # finite widths: the Newton step on the active set (inactive inequality rows dropped)
+        return _active_set_step(nlp, assembly, kkt, rhs, free.size, w, p, inequality)
     try:
         step = _solve_sparse(assembly, np.array(kkt.nonzeros()), rhs, nlp.mode)
     except RuntimeError:  # the factorisation failed (singular KKT matrix)
@@ -544,6 +562,26 @@ def _multiplier_step(nlp: CreaseNLP, solver, p, w, lam, g) -> float:
     if not np.all(np.isfinite(step)):
         return float("nan")
     return abs(float(step[free.size + nlp.shortening_constraint_index]))
+
+
+def _active_set_step(nlp: CreaseNLP, assembly, kkt, rhs, free_count, w, p, inequality) -> float:
+    """|δλ| of the shortening multiplier from the KKT system restricted to the free variables, the equality
+    rows and the inequality rows at a bound (within 1e-9); NaN if that system is singular."""
+    import scipy.sparse as sparse
+    import scipy.sparse.linalg as sparse_linalg
+
+    g = np.asarray(ca.Function("g", [nlp.transcription["w"], nlp.transcription["p"]],
+                               [nlp.transcription["g"]])(w, p)).ravel()
+    active = ~inequality | (np.abs(g - nlp.lbg) <= 1e-9) | (np.abs(g - nlp.ubg) <= 1e-9)
+    keep = np.concatenate([np.arange(free_count), free_count + np.flatnonzero(active)])
+    size = assembly.sparsity.size1()
+    matrix = sparse.csc_matrix((np.array(kkt.nonzeros()), assembly.indices, assembly.indptr), shape=(size, size))
+    with np.errstate(all="ignore"):
+        step = sparse_linalg.spsolve(matrix[keep][:, keep].tocsc(), rhs[keep])
+    if not np.all(np.isfinite(step)):
+        return float("nan")
+    position = int(np.flatnonzero(keep == free_count + nlp.shortening_constraint_index)[0])
+    return abs(float(step[position]))
 
 
 #: KKT systems up to this order are factorised by CasADi's CSparse LU when SciPy is not imported yet, which

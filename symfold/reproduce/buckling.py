@@ -5,6 +5,7 @@ import json
 from pathlib import Path
 
 from symfold.atomic import write_atomically
+from symfold.mechanics.finite_width_study import plot_width_comparison, width_comparison
 from symfold.mechanics.plots import plot_ellipse_family, plot_load_vs_arc_angle, plot_shapes
 from symfold.reproduce import paper_values
 
@@ -47,6 +48,14 @@ def _ellipse_family(show_progress: bool) -> dict:
     return out
 
 
+def _width_comparison(show_progress: bool):
+    """The finite-width model at the stored shell sweep's widths (docs/buckling.md, "Against the shell")."""
+    from symfold.progress import progress
+
+    with progress(total=10, desc="buckling: finite widths", enabled=show_progress) as bar:
+        return width_comparison(progress=bar.update)
+
+
 def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     """Critical loads of the three modes for the semicircle and c against arc angle (eq:eP1, eq:eP2)."""
     from symfold.mechanics import buckling
@@ -69,6 +78,8 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
             r = buckling.critical_load(mode, float(angle))
             table[mode].append((r.load_coefficient, r.load_coefficient_error))
     ellipses = _ellipse_family(show_progress)
+    widths = _width_comparison(show_progress)
+    plot_width_comparison(widths, folder / "finite_width.png")
 
     quoted = paper_values("buckling")
     paper = {mode: float(quoted[mode]) for mode in buckling.MODES if mode in quoted}
@@ -85,7 +96,8 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
             "load_coefficient_vs_ellipse_ratio": {m: [c for c, _ in v] for m, v in ellipses.items()},
             "error_bound_vs_ellipse_ratio": {m: [e for _, e in v] for m, v in ellipses.items()},
             "load_coefficient_vs_arc_angle": {m: [c for c, _ in v] for m, v in table.items()},
-            "error_bound_vs_arc_angle": {m: [e for _, e in v] for m, v in table.items()}}
+            "error_bound_vs_arc_angle": {m: [e for _, e in v] for m, v in table.items()},
+            "finite_width": widths.to_dict()}
     write_atomically(folder / "buckling.json", lambda p: p.write_text(json.dumps(data, indent=2) + "\n"))
 
     lines = ["Critical load P = c π D ω κg² of the semicircular two-arc origami (collocation + IPOPT, Gauss–Legendre "
@@ -121,11 +133,19 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
               "| b/a | overlaid | symmetric |", "|---|---|---|"]
     for i, ratio in enumerate(ELLIPSE_RATIOS):
         lines.append(f"| {ratio:g} | {ellipses['overlaid'][i][0]:.6f} | {ellipses['symmetric'][i][0]:.6f} |")
+    lines += ["", "Finite-width flanks (`symfold buckle --width W`) beside the stored shell width sweep (S8R, ν = 0; "
+              "docs/buckling.md):", "",
+              "| ω κg | overlaid shell | overlaid model | symmetric shell | symmetric model |", "|---|---|---|---|---|"]
+    for i, width in enumerate(widths.widths):
+        cells = [f"{widths.shell['load_coefficient'][m][i]:.6f} | {widths.load_coefficient[m][i]:.6f} "
+                 f"({100 * widths.relative_difference[m][i]:+.2f} %)" for m in ("overlaid", "symmetric")]
+        lines.append(f"| 1/{round(1 / width)} | " + " | ".join(cells) + " |")
     lines += ["", "Figures: `buckling/crease_shapes.png` (κn and τ at buckling, Fig. 5b analog), "
               "`buckling/load_vs_arc_angle.png` (c against θ, the paper's values at 180° marked), "
-              "`buckling/ellipse_family.png`; data `buckling/buckling.json`."]
+              "`buckling/ellipse_family.png`, `buckling/finite_width.png`; data `buckling/buckling.json`."]
     return {"title": "Euler buckling of the degenerate origami (Section 3.2)", "markdown": "\n".join(lines),
             "files": ["buckling/crease_shapes.png", "buckling/load_vs_arc_angle.png", "buckling/ellipse_family.png",
+                      "buckling/finite_width.png",
                       "buckling/buckling.json"],
             "load_coefficients": {m: r.load_coefficient for m, r in semicircle.items()}}
 

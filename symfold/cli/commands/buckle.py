@@ -32,6 +32,13 @@ Prints c = P/(pi D omega kg^2) (for a general curve kg is its mean geodesic curv
 length) and P/(D omega) in the curve's length unit; --json adds the error budget, the mesh study,
 the crease at buckling (s, normal_curvature, torsion, generator_cot_beta) and the solver report.
 --plot writes a PNG of the crease shape (normal curvature and torsion along the crease).
+
+--width W: flanks of width W (perpendicular to the crease in the flat sheet, on its concave side, as the
+shell model's strips; for the default arcs a multiple of the radius 1/kg, for --curve in the curve's
+length unit) instead of the narrow limit W -> 0: the bending energy of developable flanks integrated
+exactly across the width (the Wunderlich logarithm), the rulings' ends perpendicular to the crease.
+c is then P/(pi D W kg^2). A width whose rulings would meet inside the flank is refused naming the
+station. The JSON gains width and energy ("sadowsky" or "finite_width").
 """
 
 
@@ -51,6 +58,9 @@ def add_arguments(parser):
     parser.add_argument("--scheme", default="legendre", choices=("legendre", "radau"),
                         help="collocation points (default legendre; radau fails for the overlaid mode)")
     parser.add_argument("--plot", type=Path, default=None, help="write the crease shape at buckling to this PNG")
+    parser.add_argument("--width", type=float, default=0.0,
+                        help="strip width W (arcs: a multiple of the radius; --curve: its length unit); default 0, "
+                             "the narrow (Sadowsky) limit")
 
 
 def run(args) -> int:
@@ -59,7 +69,7 @@ def run(args) -> int:
 
     check_png(args.plot, "--plot")
     result = buckling.critical_load(args.mode, args.arc_angle, nodes=args.nodes, degree=args.degree,
-                                    scheme=args.scheme, tol=args.tol, curve=args.curve)
+                                    scheme=args.scheme, tol=args.tol, curve=args.curve, width=args.width)
     if args.plot is not None:
         plot_shapes([result], args.plot)
     if args.json:
@@ -72,7 +82,8 @@ def run(args) -> int:
              f"turning {curve['turning_angle_deg']:.4g}°)")
     bar = result.load_coefficient_error
     bar_text = f" ± {bar:.1e}" if bar is not None else " (error not estimated)"
-    print(f"{result.mode} mode, {where}: P = c π D ω κg² with c = {result.load_coefficient:.9g}{bar_text}")
+    strip = f", width {result.width:g} (finite-width flanks)" if result.width else ""
+    print(f"{result.mode} mode, {where}{strip}: P = c π D ω κg² with c = {result.load_coefficient:.9g}{bar_text}")
     if not curve["is_arc"]:
         print(f"  (κg is the mean geodesic curvature {curve['mean_geodesic_curvature']:.6g} per {unit})")
     if unit != "1/κg":

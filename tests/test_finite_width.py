@@ -1,0 +1,126 @@
+"""Finite-width flanks (derivations/finite_width.py) and the buckling load at a strip width (symfold buckle --width)."""
+import json
+import math
+import subprocess
+import sys
+
+import mpmath
+import numpy as np
+import pytest
+import sympy as sp
+
+from symfold.derivations import finite_width as F
+from symfold.derivations import geometry as G
+from symfold.errors import SpecError
+from symfold.generated import finite_width as generated
+from symfold.generated import mechanics as generated_mechanics
+from symfold.mechanics import buckling
+
+t, tp, kg, W = F.generator_cot_beta, F.generator_cot_beta_derivative, F.geodesic_curvature, F.strip_width
+kn, v, beta, beta_prime = F.normal_curvature, F.ruling_distance, F.beta, F.beta_prime
+
+
+def test_area_element_vanishes_at_the_geometry_threshold():
+    # J = sin β − v (κg + β') (left flank), zero at ũ = sin β/(ωκg + β') of derivations/geometry.py (eq:threshold)
+    jacobian = F.development(1)["jacobian"]
+    assert sp.simplify(jacobian - (sp.sin(beta) - v * (kg + beta_prime))) == 0
+    threshold = G.derived_threshold().subs({G.orientation: 1, G.geodesic_curvature: kg, G.beta: beta,
+                                            G.beta_prime: beta_prime})
+    assert sp.simplify(jacobian.subs(v, threshold)) == 0
+    # κ1 = κn/(sin β J): κn (1 + t²) at the crease (the Sadowsky curvature), 1/(1 − v/ũ) across
+    kappa1 = F.principal_curvature()
+    assert sp.simplify(kappa1 - kn / (sp.sin(beta) * jacobian)) == 0
+
+
+def test_narrow_limit_and_first_order_coefficient():
+    limit = F.narrow_limit()
+    assert sp.simplify(limit["limit"] - limit["sadowsky_over_width"]) == 0
+    assert sp.simplify(limit["sadowsky_over_width"] - F.bending_stiffness * kn**2 * (1 + t**2) ** 2) == 0
+    assert sp.simplify(limit["first_order"] - (kg * (1 + 2 * t**2) - tp) / 2) == 0
+    assert sp.simplify(F.first_order_coefficient() - limit["first_order"]) == 0
+
+
+def test_every_flank_lies_on_the_concave_side_and_both_flanks_share_the_rulings():
+    sides = F.flank_sides()
+    assert len(sides["sides"]) == 4 and all(sp.simplify(value - kg) == 0 for value in sides["sides"].values())
+    branches = generated_mechanics.DEGENERATE_MODE_BRANCHES
+    (overlaid,) = [b[2:] for b in branches["overlaid"] if b[:2] == (1, -1)]
+    (symmetric,) = [b[2:] for b in branches["symmetric"] if b[:2] == (1, -1)]
+    assert sides["right_minus_left_t"][overlaid][0] == 0  # one surface: the same rulings for any torsion
+    assert sides["right_minus_left_t"][symmetric][1] == 0  # mirror images: the same t at τ = 0
+
+
+@pytest.mark.parametrize("point", [(0.3, 0.1, 1.0, 1 / 3), (-0.4, -0.3, 0.7, 0.2), (0.05, 0.6, 1.3, 0.05)])
+def test_generated_density_is_the_quadrature_across_the_flank(point):
+    # independent: ½ D κ1² J integrated over v ∈ [0, v_max] by mpmath, v_max the ruling's meeting with the offset circle
+    cot, rate, curvature, width = point
+    normal = 0.7
+    b = mpmath.atan2(1, cot)  # β ∈ (0, π)
+    b_prime = -rate / (1 + cot**2)
+    radius = 1 / curvature
+    v_max = radius * mpmath.sin(b) - mpmath.sqrt(radius**2 * mpmath.sin(b) ** 2 - 2 * radius * width + width**2)
+    jacobian = lambda x: mpmath.sin(b) - x * (curvature + b_prime)  # noqa: E731
+    exact = 2 * mpmath.quad(lambda x: 0.5 * (normal / (mpmath.sin(b) * jacobian(x))) ** 2 * jacobian(x), [0, v_max])
+    value = float(generated.finite_width_energy_density()(normal, cot, rate, curvature, width, 1.0))
+    assert value == pytest.approx(float(exact), rel=1e-12)
+    narrow = float(generated_mechanics.crease_energy_density()(normal, cot, 1.0, width))
+    first = float(F.first_order_coefficient().subs({t: cot, tp: rate, kg: curvature}))
+    assert abs(value / narrow - 1 - width * first) < 2 * width**2 * (1 + abs(rate)) ** 2
+
+
+def test_circular_mode_load_is_the_closed_form_times_the_logarithm():
+    # κn constant, t = t' = 0: a = W κg, so ε = ε_Sadowsky (−log(1 − W κg)/(W κg)) and c(W) = c(0) × that factor
+    w = sp.Rational(1, 3)
+    factor = sp.simplify(F.energy_density().subs({t: 0, tp: 0, kg: 1, W: w}) /
+                         (F.bending_stiffness * kn**2 * w))
+    assert sp.simplify(factor - (-sp.log(1 - w) / w)) == 0
+    result = buckling.critical_load("circular", width=1 / 3)
+    assert result.energy == "finite_width" and result.width == pytest.approx(1 / 3)
+    assert abs(result.load_coefficient - float(factor)) <= result.load_coefficient_error + 1e-9
+    assert result.load_coefficient_error < 1e-5
+
+
+@pytest.mark.slow
+def test_small_width_slope_is_the_derived_first_order_coefficient():
+    # envelope theorem: dc/dW at 0 = c0 ∫ ε0 ½ (κg (1 + 2t²) − t') ds / ∫ ε0 ds on the narrow solution
+    narrow = buckling.critical_load("symmetric", tol=1e-9)
+    s, kn_, t_ = narrow.s, narrow.normal_curvature, narrow.generator_cot_beta
+    rate = np.gradient(t_, s)
+    weight = kn_**2 * (1 + t_**2) ** 2
+    slope = narrow.load_coefficient * np.sum(weight * 0.5 * (1 + 2 * t_**2 - rate)) / np.sum(weight)
+    width = 1e-3
+    wide = buckling.critical_load("symmetric", width=width, tol=1e-9)
+    measured = (wide.load_coefficient - narrow.load_coefficient) / width
+    assert measured == pytest.approx(slope, rel=2e-2)
+
+
+def test_a_width_reaching_the_centre_is_refused_naming_the_station():
+    with pytest.raises(SpecError, match="width") as error:
+        buckling.critical_load("overlaid", width=1.0)
+    assert "station s =" in str(error.value)
+    with pytest.raises(SpecError, match="width"):
+        buckling.critical_load("overlaid", width=-0.1)
+
+
+def test_cli_width_json_and_refusal():
+    run = subprocess.run([sys.executable, "-m", "symfold.cli", "buckle", "--mode", "symmetric", "--width", "0.25",
+                          "--json"], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    data = json.loads(run.stdout)
+    assert data["width"] == 0.25 and data["energy"] == "finite_width" and data["load_coefficient_error"] < 1e-5
+    narrow = subprocess.run([sys.executable, "-m", "symfold.cli", "buckle", "--mode", "circular", "--json"],
+                            capture_output=True, text=True)
+    assert json.loads(narrow.stdout)["energy"] == "sadowsky"
+    refused = subprocess.run([sys.executable, "-m", "symfold.cli", "buckle", "--width", "1.5"], capture_output=True,
+                             text=True)
+    assert refused.returncode == 2 and "width" in refused.stderr
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("mode", ["overlaid", "symmetric"])
+def test_mesh_convergence_at_the_papers_width(mode):
+    loads = [buckling.critical_load(mode, width=1 / 3, nodes=n, estimate_error=False).load_coefficient
+             for n in (4, 8, 16, 32)]
+    differences = np.abs(np.diff(loads))
+    assert differences[-1] < 1e-5 * loads[-1]
+    print(mode, loads, [math.log2(differences[i] / differences[i + 1]) for i in range(2) if differences[i + 1] > 0])
