@@ -81,17 +81,19 @@ def test_circular_mode_load_is_the_closed_form_times_the_logarithm():
 
 
 @pytest.mark.slow
-def test_small_width_slope_is_the_derived_first_order_coefficient():
+@pytest.mark.parametrize("mode", ["overlaid", "symmetric"])
+def test_small_width_slope_is_the_derived_first_order_coefficient(mode):
     # envelope theorem: dc/dW at 0 = c0 ∫ ε0 ½ (κg (1 + 2t²) − t') ds / ∫ ε0 ds on the narrow solution
-    narrow = buckling.critical_load("symmetric", tol=1e-9)
+    # (measured: overlaid 0.4381 derived, 0.4383 from c(1e-3); symmetric 0.5113, 0.5116)
+    narrow = buckling.critical_load(mode, tol=1e-9)
     s, kn_, t_ = narrow.s, narrow.normal_curvature, narrow.generator_cot_beta
     rate = np.gradient(t_, s)
     weight = kn_**2 * (1 + t_**2) ** 2
     slope = narrow.load_coefficient * np.sum(weight * 0.5 * (1 + 2 * t_**2 - rate)) / np.sum(weight)
     width = 1e-3
-    wide = buckling.critical_load("symmetric", width=width, tol=1e-9)
+    wide = buckling.critical_load(mode, width=width, tol=1e-9)
     measured = (wide.load_coefficient - narrow.load_coefficient) / width
-    assert measured == pytest.approx(slope, rel=2e-2)
+    assert measured == pytest.approx(slope, rel=3e-3)
 
 
 def test_a_width_reaching_the_centre_is_refused_naming_the_station():
@@ -123,4 +125,6 @@ def test_mesh_convergence_at_the_papers_width(mode):
              for n in (4, 8, 16, 32)]
     differences = np.abs(np.diff(loads))
     assert differences[-1] < 1e-5 * loads[-1]
-    print(mode, loads, [math.log2(differences[i] / differences[i + 1]) for i in range(2) if differences[i + 1] > 0])
+    orders = [math.log2(differences[i] / differences[i + 1]) for i in range(2)]
+    # symmetric: the scheme's order 6; overlaid: the active crossing rows at the ends (not smooth) leave ~3.5
+    assert orders[-1] > (5.0 if mode == "symmetric" else 2.5), orders
