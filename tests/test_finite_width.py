@@ -1,6 +1,7 @@
 """Finite-width flanks (derivations/finite_width.py) and the buckling load at a strip width (symfold buckle --width)."""
 import json
 import math
+import shutil
 import subprocess
 import sys
 
@@ -128,3 +129,14 @@ def test_mesh_convergence_at_the_papers_width(mode):
     orders = [math.log2(differences[i] / differences[i + 1]) for i in range(2)]
     # symmetric: the scheme's order 6; overlaid: the active crossing rows at the ends (not smooth) leave ~3.5
     assert orders[-1] > (5.0 if mode == "symmetric" else 2.5), orders
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(shutil.which("ccx") is None, reason="CalculiX (ccx) is not on PATH")
+def test_overlaid_load_at_a_sixth_is_the_shells():
+    # a small shell run (S8R 2 × 32, ω κg = 1/6, ν = 0): the stored 4 × 64 sweep has 0.884372, the model 0.884958
+    from symfold import fem
+
+    shell = fem.buckle(180.0, width=1 / 6, mesh=(2, 32), compare=False).lowest("overlaid").load_coefficient
+    model = buckling.critical_load("overlaid", width=1 / 6).load_coefficient
+    assert abs(model / shell - 1) < 2e-3
