@@ -140,3 +140,14 @@ def test_overlaid_load_at_a_sixth_is_the_shells():
     shell = fem.buckle(180.0, width=1 / 6, mesh=(2, 32), compare=False).lowest("overlaid").load_coefficient
     model = buckling.critical_load("overlaid", width=1 / 6).load_coefficient
     assert abs(model / shell - 1) < 2e-3
+
+
+def test_path_at_a_width_starts_at_the_finite_width_load():
+    from symfold.mechanics import path
+
+    traced = path.trace_path("symmetric", 0.05, 4, width=1 / 3, nodes=8, geometry=False, estimate_error=False)
+    assert traced.width == pytest.approx(1 / 3) and traced.to_dict()["energy"] == "finite_width"
+    assert traced.critical_load_coefficient == pytest.approx(1.1967412, abs=2e-5)  # symfold buckle --width 1/3
+    assert all(np.diff(traced.load_coefficient) > 0)
+    with pytest.raises(SpecError, match="width"):
+        path.trace_path("overlaid", 0.05, 4, width=1 / 3, nodes=8, geometry=False, estimate_error=False)

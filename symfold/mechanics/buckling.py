@@ -423,10 +423,13 @@ def _result(mode, curve, head, loads, bound, tol, met, budget, scale, wall) -> B
         multiplier_coefficient=scale * first.multiplier, solver=info, width=nlp.width, energy=nlp.energy_model)
 
 
-def build_crease_nlp(mode, arc_angle_deg=180.0, nodes=12, degree=3, scheme="legendre", curve=None) -> CreaseNLP:
-    """The finite-shortening NLP of ``mode`` on ``curve`` (default: the arcs of ``arc_angle_deg``), for continuation."""
+def build_crease_nlp(mode, arc_angle_deg=180.0, nodes=12, degree=3, scheme="legendre", curve=None,
+                     width=0.0) -> CreaseNLP:
+    """The finite-shortening NLP of ``mode`` on ``curve`` (default: the arcs of ``arc_angle_deg``), for continuation;
+    ``width`` W > 0 the finite-width energy."""
     crease_nlp.validate_mesh(nodes, degree, scheme)
-    return build_problem(mode, _curve_of(curve, arc_angle_deg), nodes, degree, scheme)
+    curve = _curve_of(curve, arc_angle_deg)
+    return build_problem(mode, curve, nodes, degree, scheme, validate_width(width, curve))
 
 
 def critical_loads(modes, arc_angle_deg: float = 180.0, nodes: int | None = None, curve=None) -> dict:

@@ -88,6 +88,13 @@ class LoadPath(Result):
     max_load_coefficient_error: float | None
     mesh_study: tuple
     solver: SolverInfo
+    width: float = 0.0  # strip width W of the finite-width energy (0: the narrow limit)
+    energy_model: str = "sadowsky"  # "sadowsky" or "finite_width" (``energy`` in to_dict/JSON)
+
+    def to_dict(self) -> dict:
+        out = super().to_dict()
+        out["energy"] = out.pop("energy_model")
+        return out
 
     @property
     def shortening(self) -> np.ndarray:
@@ -364,6 +371,10 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
 
     validate.choice(mode, "mode", PATH_MODES)
     curve = prepared[0].curve if prepared is not None else _curve_of(curve, arc_angle_deg)
+    if mode == "overlaid" and nlp_options.get("width"):
+        raise SpecError("width", "the overlaid mode's finite-width NLP keeps the rulings at the pinned ends apart by "
+                                 "inequality constraints, which the path tracer (equality constraints only) cannot "
+                                 "follow; use symfold buckle --width for its critical load")
     validate.integer(steps, "steps", low=2, high=MAX_STEPS)
     validate.choice(corrector, "corrector", ("ipopt", "newton"))
     validate.number(panel_width, "panel_width", positive=True)
@@ -415,7 +426,7 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
             order = min(scheme_order(crease_nlp.unit.scheme, crease_nlp.unit.degree), ORDER_CAP)
             coarse, coarser = (path_accuracy.coarse_loads(mode, curve, max(2, intervals // k), crease_nlp.unit.degree,
                                                           crease_nlp.unit.scheme, [p.parameter for p in points],
-                                                          _scale(crease_nlp)) for k in (2, 4))
+                                                          _scale(crease_nlp), crease_nlp.width) for k in (2, 4))
             errors = path_accuracy.combine(path_accuracy.discretisation_errors(fine, coarse, coarser, order),
                                            solver_errors)
         known = [e for e in errors if e is not None]
@@ -490,4 +501,4 @@ def _path_result(mode, curve, crease_nlp, continuation, points, unloading, kinds
              if p.admissible is False and not p.admissibility.get("admissible_away_from_ends", False)), None),
         first_inadmissible_shortening=None if first_bad is None else float(load_pts[first_bad].shortening),
         tolerance=tol, tolerance_met=ok, max_load_coefficient_error=worst, mesh_study=tuple(mesh_study),
-        solver=info)
+        solver=info, width=crease_nlp.width, energy_model=crease_nlp.energy_model)

@@ -55,13 +55,13 @@ def polish(continuation, points, mode: str):
     return out, errors
 
 
-def coarse_loads(mode, curve, intervals, degree, scheme, shortenings, scale) -> list:
+def coarse_loads(mode, curve, intervals, degree, scheme, shortenings, scale, width=0.0) -> list:
     """Load coefficients on ``intervals`` at the given dimensionless shortenings (in order), each solve
     started from the secant through the two previous solutions (from the previous one after a restart;
     ~20 % fewer IPOPT iterations); None where a solve fails."""
     from symfold.mechanics.crease_nlp import build_problem, solve_shortening
 
-    nlp = build_problem(mode, curve, intervals, degree, scheme)
+    nlp = build_problem(mode, curve, intervals, degree, scheme, width)
     out, solved = [], []  # solved: (shortening, w) of the last two solves since the last failure
     for shortening in shortenings:
         shortening = float(shortening)

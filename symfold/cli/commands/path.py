@@ -36,6 +36,11 @@ inside a strip, kappa < |kg|).
 --unload traces the path back from --max-shortening; --plot writes the path as a PNG with the
 critical loads of `symfold buckle` marked; --json prints every point (shortening, load_coefficient,
 load_coefficient_error, energy, stable, kind, the crease shape) with bifurcations and limit points.
+
+--width W: the finite-width energy of flanks of width W (docs/buckling.md, "Finite width"; arcs: a multiple
+of the radius, --curve: its length unit); default 0, the narrow (Sadowsky) limit. The symmetric mode only:
+the overlaid mode's finite-width NLP has inequality constraints the path tracer cannot follow (refused).
+The JSON gains width and energy.
 """
 
 
@@ -58,6 +63,8 @@ def add_arguments(parser):
                         help="fix the collocation mesh intervals, 4 to 2000 (default: adaptive from 20)")
     parser.add_argument("--corrector", default="ipopt", choices=("ipopt", "newton"),
                         help="ipopt (warm-started, default) or newton (pseudo-arclength Newton)")
+    parser.add_argument("--width", type=float, default=0.0,
+                        help="strip width W of the finite-width energy (symmetric mode; default 0, the narrow limit)")
     parser.add_argument("--panel-width", type=float, default=None,
                         help="strip width omega kg for the fold check (default 1/3)")
     parser.add_argument("--no-geometry", action="store_true",
@@ -76,6 +83,8 @@ def run(args) -> int:
     options = {}
     if args.panel_width is not None:
         options["panel_width"] = args.panel_width
+    if args.width:
+        options["width"] = args.width
     result = path_module.trace_path(args.mode, args.max_shortening, args.steps, arc_angle_deg=args.arc_angle,
                                     curve=args.curve, tol=args.tol, nodes=args.nodes, unload=args.unload,
                                     corrector=args.corrector, geometry=not args.no_geometry,
