@@ -189,6 +189,33 @@ def _check_mode_shape(nlp: CreaseNLP, solve: ShorteningSolve):
         raise SolverError("the circular solve has a non-constant normal curvature", status="invalid_mode_shape")
 
 
+#: the looser crossing bound a ≤ CROSSING_CHECK against which the finite-width overlaid load's dependence on the
+#: NLP's bound a ≤ CROSSING_GUARD is measured (docs/buckling.md, "Finite width")
+CROSSING_CHECK = 0.9
+
+
+def _crossing_guard_part(head: _MeshLoad, scale: float) -> float:
+    """The part of the bound from the crossing rows (the finite-width overlaid mode): its load is an infimum
+    approached as the end rulings converge onto the far edge (a → 1), so the bound adds |c(a ≤ 0.99) − c(a ≤ 0.9)|
+    on the finest mesh (the measured approach shrinks: 1.1e-3, 4.7e-4, 1.6e-4 from a ≤ 0.5, 0.7, 0.9 to 0.99 at
+    W κg = 1/3); 0 when the rows are inactive or absent."""
+    import dataclasses
+
+    nlp = head.nlp
+    rows = nlp.transcription["inequalities"] if nlp.transcription else ()
+    if not rows:
+        return 0.0
+    start, count, _, _ = rows[0]
+    upper = nlp.ubg.copy()
+    upper[start:start + count] = CROSSING_CHECK
+    looser = dataclasses.replace(nlp, ubg=upper)
+    lam = []
+    for solve in head.solves:
+        lam.append(solve_shortening(looser, solve.shortening, w0=solve.w, estimate_error=False).multiplier)
+    first, second = 2.0 * lam[1] - lam[0], 2.0 * lam[2] - lam[1]
+    return float(abs(scale * (4.0 * second - first) / 3.0 - head.coefficient))
+
+
 def _check_admissible(nlp: CreaseNLP, solve: ShorteningSolve):
     """A finite width the flank cannot carry is refused naming the station: its ruling misses the far edge
     (Q < 0) or meets its neighbours inside the flank (a ≥ 1) (derivations/finite_width.py, eq:threshold); also
@@ -387,11 +414,12 @@ def critical_load(mode="overlaid", arc_angle_deg=180.0, nodes=None, degree=3, sc
     if floor is not None and discretisation is not None:
         discretisation = max(discretisation, abs(head.coefficient - loads[-2].coefficient))
         disc_info["round_off_floor"] = floor
-    bound = None if discretisation is None else discretisation + head.shortening_bias + head.solver_error
+    crossing = _crossing_guard_part(head, scale)
+    bound = None if discretisation is None else discretisation + head.shortening_bias + head.solver_error + crossing
     met = None if bound is None else bool(bound <= absolute_tol(head.coefficient))
     budget = {"discretisation": discretisation, "shortening": head.shortening_bias, "solver": head.solver_error,
               "discretisation_estimate": disc_info, "shortening_relative_to_length": relative,
-              "round_off_floor": floor}
+              "round_off_floor": floor, "crossing_guard": crossing}
     return _result(mode, curve, head, loads, bound, tol, met, budget, scale, time.perf_counter() - start)
 
 
