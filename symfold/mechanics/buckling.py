@@ -224,9 +224,11 @@ def _check_admissible(nlp: CreaseNLP, solve: ShorteningSolve):
     if not check:
         return
     guards = crease_nlp.generated_width
-    for name, bad, what in (("far_edge_discriminant", check["far_edge_discriminant"] < guards.DISCRIMINANT_GUARD,
+    slack = 1e-6  # the overlaid mode's inequality rows hold the guards to IPOPT's constraint tolerance
+    low_discriminant = check["far_edge_discriminant"] < guards.DISCRIMINANT_GUARD - slack
+    for name, bad, what in (("far_edge_discriminant", low_discriminant,
                              "the ruling (nearly) misses the far edge"),
-                            ("crossing_ratio", check["crossing_ratio"] > guards.CROSSING_GUARD,
+                            ("crossing_ratio", check["crossing_ratio"] > guards.CROSSING_GUARD + slack,
                              "neighbouring rulings (nearly) meet inside the flank")):
         if np.any(bad):
             index = int(np.flatnonzero(bad)[0])
