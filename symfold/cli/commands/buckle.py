@@ -91,11 +91,15 @@ def run(args) -> int:
         print(f"  P/(D ω) = {result.load:.9g}{load_bar} per {unit}², P L²/(D ω) = {result.normalised_load:.9g}")
     budget = result.error_budget
     if bar is not None:
+        crossing = f" + crossing guard {budget['crossing_guard']:.1e}" if budget.get("crossing_guard") else ""
         print(f"  bound = discretisation {budget['discretisation']:.1e} + shortening {budget['shortening']:.1e} "
-              f"+ solver {budget['solver']:.1e}")
+              f"+ solver {budget['solver']:.1e}{crossing}")
     if result.tolerance_met is False:
         floor = budget.get("round_off_floor")
-        reason = (f"round-off sets a floor of about {floor:.1e}" if floor is not None else
+        guard = budget.get("crossing_guard") or 0.0
+        reason = ("the load is an infimum the end rulings approach (the crossing guard part; docs/buckling.md, "
+                  "\"Finite width\")" if guard > result.tolerance * max(1.0, abs(result.load_coefficient)) else
+                  f"round-off sets a floor of about {floor:.1e}" if floor is not None else
                   "the finest mesh allowed was reached" if args.nodes is None else "the mesh is fixed by --nodes")
         print(f"  NOTE: the bound is above the requested tolerance {result.tolerance:g}: {reason}")
     meshes = result.solver.extra["meshes"]
