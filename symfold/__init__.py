@@ -13,6 +13,7 @@ One entry point per capability (each imported on first use, so ``import symfold`
 ``trace_path``         load–shortening path beyond buckling (``LoadPath``)
 ``solve_bistrip``      bistrip large-deformation BVP at a load (``BistripResult``)
 ``bistrip_mode``       one of the six presets of Fig. 6, solved
+``design``             the crease curve whose buckling load meets a goal (``DesignResult``)
 ``reproduce``          every figure and table of the paper into a folder
 ``regenerate``         emit ``generated/`` from ``derivations/`` (needs SymPy)
 =====================  =====================================================================
@@ -40,6 +41,8 @@ _ENTRY_POINTS = {
     "bistrip_mode": "symfold.bistrip.presets:solve_mode",
     "BistripParameters": "symfold.bistrip.model:BistripParameters",
     "BistripResult": "symfold.bistrip.model:BistripResult",
+    "design": "symfold.design.optimise:design",
+    "DesignResult": "symfold.design.optimise:DesignResult",
     "reproduce": "symfold.reproduce:reproduce",
     "regenerate": "symfold.codegen:regenerate",
     "SolverInfo": "symfold.results:SolverInfo",

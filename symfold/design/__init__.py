@@ -1,0 +1,6 @@
+"""Inverse design of the degenerate crease: the reference curve whose Euler buckling load meets a goal.
+
+``goal`` reads GOAL.toml, ``family`` holds the curve families (κg(s) a Bernstein polynomial; one
+coefficient is the arc), ``sensitivity`` the load's gradient from the buckling NLP, ``optimise`` the outer
+problem (:func:`symfold.design.optimise.design`), ``plots`` its figures (docs/design.md).
+"""

@@ -1,0 +1,298 @@
+"""The outer design problem: SLSQP over the curvature coefficients with the loads' exact gradients (docs/design.md).
+
+* target: the design nearest the start, min ½‖(b − b₀)/b̄₀‖² subject to c(b) = c*;
+* max / min: ∓ c(b)/c(b₀);
+
+with the coefficients' bounds, the total turning's (linear) and each [[constraint]]'s c_m(b) ≥ min, ≤ max.
+Every load is evaluated on a fixed mesh and shortening (those the adaptive forward solve chose at the
+start), its three IPOPT solves warm-started from the previous iterate's creases, and its gradient from the
+NLP's sensitivity (:mod:`symfold.design.sensitivity`). The design is then written as a CURVE.toml and its
+loads re-solved forward from that file, adaptively, with their error bars; if the forward solve chose
+another mesh, the design is repeated on that mesh from its optimum (at most twice).
+"""
+from __future__ import annotations
+
+import math
+import sys
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from symfold.design.goal import DesignGoal
+from symfold.design.sensitivity import ModeLoad
+from symfold.errors import GeometryError, SolverError, SpecError
+from symfold.results import Result
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # Python 3.10
+    import tomli as tomllib
+
+ACTIVE = 1e-7  # a bound or constraint within this (relative) of its limit counts as active
+ROUNDS = 3
+#: SLSQP's stopping tolerance on the objective (of order 1) and on the constraints (relative); the target itself
+#: is then checked against goal.tol
+FTOL = 1e-10
+
+
+class _InnerFailure(Exception):
+    def __init__(self, error, b):
+        super().__init__(str(error))
+        self.error, self.b = error, np.array(b)
+
+
+@dataclass(frozen=True)
+class DesignResult(Result):
+    """A design: its curve, the loads re-solved forward from its CURVE.toml, the optimality evidence, the cost."""
+
+    goal: dict
+    mode: str
+    objective: str
+    target: float | None
+    achieved: float  # c of the goal's mode, re-solved forward from the written curve
+    load_coefficient_error: float | None  # that forward solve's bound
+    design_mesh_value: float  # c on the design's fixed mesh and shortening
+    coefficients: np.ndarray  # κg's Bernstein coefficients, per length unit
+    turning_deg: float
+    length: float
+    length_unit: str
+    load: float  # P/(D ω) per length unit², forward
+    constraints: tuple  # ({where, mode, min, max, achieved, load_coefficient_error, met}, ...)
+    optimality: dict  # KKT residual, active bounds and constraints, multipliers
+    history: tuple  # ({iteration, value, objective, coefficients}, ...) per outer iteration
+    outer_iterations: int
+    inner_solves: int
+    inner_iterations: int
+    evaluations: int
+    rounds: tuple  # ({intervals, shortening, iterations}, ...)
+    wall_time_s: float
+    curve_toml: str
+
+
+def _forward(goal: DesignGoal, b, mode):
+    from symfold.mechanics.buckling import critical_load
+    from symfold.mechanics.reference_curve import parse_curve
+
+    text = goal.family.curve_toml(b, goal.title, goal.length_unit)
+    return critical_load(mode, curve=parse_curve(tomllib.loads(text)), tol=goal.tol), text
+
+
+def _evaluator(goal, mode, forward, previous=None) -> ModeLoad:
+    extra = forward.solver.extra
+    load = ModeLoad(mode, goal.family, nodes=int(extra["mesh_intervals"]),
+                    shortening=float(forward.error_budget["shortening_relative_to_length"]), tolerance=goal.tol)
+    if previous is not None:
+        load.solves, load.iterations = previous.solves, previous.iterations
+    return load
+
+
+class _Problem:
+    """The SLSQP functions of one round; every load evaluated through the ModeLoad cache, failures caught."""
+
+    def __init__(self, goal: DesignGoal, loads: dict, reference: float):
+        self.goal, self.loads, self.reference = goal, loads, reference
+        self.scale = float(np.mean(goal.start))
+        self.evaluations = 0
+
+    def load(self, mode, b):
+        try:
+            self.evaluations += 1
+            return self.loads[mode](b)
+        except (SolverError, GeometryError) as error:
+            raise _InnerFailure(error, b) from None
+
+    def objective(self, b):
+        g = self.goal
+        if g.objective == "target":
+            d = (b - g.start) / self.scale
+            return 0.5 * float(d @ d), d / self.scale
+        c, dc = self.load(g.mode, b)
+        sign = -1.0 if g.objective == "max" else 1.0
+        return sign * c / self.reference, sign * dc / self.reference
+
+    def constraints(self):
+        """SLSQP constraint dicts and, beside each, (name, kind, limit) for the report."""
+        g, out, names = self.goal, [], []
+        family = g.family
+
+        def linear(limit, sign):
+            return {"type": "ineq", "fun": lambda b: sign * (family.turning(b) - limit),
+                    "jac": lambda b: sign * family.turning_gradient()}
+
+        if g.family.size > 1:
+            if g.turning_min == g.turning_max:
+                out.append({"type": "eq", "fun": lambda b: family.turning(b) - g.turning_min,
+                            "jac": lambda b: family.turning_gradient()})
+                names.append(("design.turning_deg", "eq", g.turning_min))
+            else:
+                out += [linear(g.turning_min, 1.0), linear(g.turning_max, -1.0)]
+                names += [("design.turning_min_deg", "ineq", g.turning_min),
+                          ("design.turning_max_deg", "ineq", g.turning_max)]
+        if g.objective == "target":
+            out.append({"type": "eq", "fun": lambda b: (self.load(g.mode, b)[0] - g.target) / g.target,
+                        "jac": lambda b: self.load(g.mode, b)[1] / g.target})
+            names.append(("goal.target", "eq", g.target))
+        for bound in g.constraints:
+            for limit, sign, key in ((bound.low, 1.0, "min"), (bound.high, -1.0, "max")):
+                if limit is None:
+                    continue
+                out.append({"type": "ineq",
+                            "fun": lambda b, m=bound.mode, a=limit, s=sign: s * (self.load(m, b)[0] - a),
+                            "jac": lambda b, m=bound.mode, s=sign: s * self.load(m, b)[1]})
+                names.append((f"{bound.where}.{key}", "ineq", limit))
+        return out, names
+
+
+def _solve_round(goal, problem, start, history):
+    from scipy.optimize import minimize
+
+    constraints, names = problem.constraints()
+
+    def record(b):
+        value = problem.load(goal.mode, b)[0]
+        history.append({"iteration": len(history) + 1, "value": value, "objective": problem.objective(b)[0],
+                        "coefficients": (np.asarray(b) / goal.family.length).tolist()})
+
+    result = minimize(lambda b: problem.objective(b)[0], start, jac=lambda b: problem.objective(b)[1],
+                      method="SLSQP", bounds=list(zip(goal.lower, goal.upper)), constraints=constraints,
+                      callback=record, options={"maxiter": goal.max_iterations, "ftol": FTOL})
+    return result, constraints, names
+
+
+def _optimality(goal, problem, b, constraints, names) -> dict:
+    """KKT evidence at b: the least-squares multipliers of the active set and the residual ‖∇f − Jᵀμ‖∞."""
+    gradient = problem.objective(b)[1]
+    rows, labels, signs = [], [], []
+    for k in range(b.size):
+        for limit, sign, which in ((goal.lower[k], 1.0, "lower"), (goal.upper[k], -1.0, "upper")):
+            if abs(b[k] - limit) <= ACTIVE * max(1.0, abs(limit)):
+                e = np.zeros(b.size)
+                e[k] = sign
+                rows.append(e)
+                labels.append(f"coefficient[{k}] {which} bound")
+                signs.append(1.0)
+    values = []
+    for spec, (name, kind, _) in zip(constraints, names):
+        value = float(spec["fun"](b))
+        values.append({"constraint": name, "value": value})
+        if kind == "eq" or abs(value) <= ACTIVE * max(1.0, abs(_)):
+            rows.append(np.asarray(spec["jac"](b), dtype=float))
+            labels.append(name)
+            signs.append(0.0 if kind == "eq" else 1.0)
+    if rows:
+        J = np.array(rows)
+        mu = np.linalg.lstsq(J.T, gradient, rcond=None)[0]
+        residual = float(np.max(np.abs(gradient - J.T @ mu)))
+    else:
+        mu, residual = np.zeros(0), float(np.max(np.abs(gradient)))
+    sign_ok = all(s == 0.0 or m >= -1e-8 for s, m in zip(signs, mu))
+    return {"kkt_residual": residual, "gradient_norm": float(np.max(np.abs(gradient))), "active": labels,
+            "multipliers": [float(m) for m in mu], "multiplier_signs_ok": bool(sign_ok), "constraint_values": values}
+
+
+def _unmet(goal, problem, b, names, constraints) -> str | None:
+    """The first goal field not met at b (target within tol, constraints within tol), or None."""
+    c = problem.load(goal.mode, b)[0]
+    if goal.objective == "target" and abs(c - goal.target) > goal.tol * max(1.0, goal.target):
+        return "goal.target"
+    for spec, (name, kind, limit) in zip(constraints, names):
+        value = float(spec["fun"](b))
+        slack = goal.tol * max(1.0, abs(limit))
+        if (kind == "eq" and abs(value) > slack) or (kind == "ineq" and value < -slack):
+            return name
+    return None
+
+
+def _best_point(goal, problem, b) -> str:
+    """The design b in words, with its loads (``problem`` None: without them)."""
+    a = np.asarray(b) / goal.family.length
+    where = (f"arc angle {math.degrees(b[0]):.6g}°" if goal.family.size == 1 else
+             f"κg coefficients {', '.join(f'{x:.6g}' for x in a)} per {goal.length_unit}, turning "
+             f"{math.degrees(goal.family.turning(b)):.5g}°")
+    if problem is None:
+        return where
+    parts = [f"{goal.mode} c = {problem.load(goal.mode, b)[0]:.7g}"]
+    parts += [f"{c.mode} c = {problem.load(c.mode, b)[0]:.7g}" for c in goal.constraints if c.mode != goal.mode]
+    return f"{where}: {', '.join(parts)}"
+
+
+def design(goal, progress=None) -> DesignResult:
+    """Solve a design goal (a DesignGoal or a GOAL.toml path); SpecError naming the unmet field otherwise."""
+    from symfold.design.goal import DesignGoal, load_goal
+
+    goal = goal if isinstance(goal, DesignGoal) else load_goal(goal)
+    started = time.perf_counter()
+    say = progress or (lambda text: None)
+    modes = [goal.mode] + [c.mode for c in goal.constraints if c.mode != goal.mode]
+    b = goal.start.copy()
+    forward = {mode: _forward(goal, b, mode)[0] for mode in modes}
+    loads = {mode: _evaluator(goal, mode, forward[mode]) for mode in modes}
+    history, rounds, evaluations, outer = [], [], 0, 0
+    for round_index in range(ROUNDS):
+        problem = _Problem(goal, loads, reference=abs(forward[goal.mode].load_coefficient))
+        say(f"round {round_index + 1}: {loads[goal.mode].nodes} intervals, shortening "
+            f"{loads[goal.mode].shortening:.3g} L")
+        try:
+            result, constraints, names = _solve_round(goal, problem, b, history)
+        except _InnerFailure as failure:
+            where = _best_point(goal, None, failure.b)
+            raise SolverError(f"an inner buckling solve failed at a design iterate ({where}): {failure.error}",
+                              status=getattr(failure.error, "status", "inner_failure")) from None
+        evaluations += problem.evaluations
+        outer += int(result.nit)
+        rounds.append({"intervals": loads[goal.mode].nodes, "shortening": loads[goal.mode].shortening,
+                       "iterations": int(result.nit), "status": str(result.message)})
+        b = np.clip(np.asarray(result.x, dtype=float), goal.lower, goal.upper)
+        unmet = _unmet(goal, problem, b, names, constraints)
+        if unmet is not None:
+            best = _closest(goal, problem, b) if unmet == "goal.target" else b
+            raise SpecError(unmet, f"cannot be met by the {goal.family_name} family within its bounds "
+                                   f"(optimiser: {result.message}); the best point found is "
+                                   f"{_best_point(goal, problem, best)}")
+        say(f"  {result.nit} iterations, {goal.mode} c = {problem.load(goal.mode, b)[0]:.9g}; forward re-solve")
+        forward, text = {}, None
+        for mode in modes:
+            forward[mode], curve_text = _forward(goal, b, mode)
+            text = text or curve_text
+        if all(forward[m].solver.extra["mesh_intervals"] == loads[m].nodes for m in modes):
+            break
+        loads = {m: _evaluator(goal, m, forward[m], loads[m]) for m in modes}
+    optimality = _optimality(goal, problem, b, constraints, names)
+    head = forward[goal.mode]
+    report = []
+    for bound in goal.constraints:
+        r = forward[bound.mode]
+        c, err = r.load_coefficient, r.load_coefficient_error or 0.0
+        met = (bound.low is None or c >= bound.low - err - goal.tol) and (bound.high is None or
+                                                                            c <= bound.high + err + goal.tol)
+        report.append({"where": bound.where, "mode": bound.mode, "min": bound.low, "max": bound.high, "achieved": c,
+                       "load_coefficient_error": r.load_coefficient_error, "met": bool(met)})
+    return DesignResult(
+        goal=goal.describe(), mode=goal.mode, objective=goal.objective, target=goal.target,
+        achieved=head.load_coefficient, load_coefficient_error=head.load_coefficient_error,
+        design_mesh_value=float(problem.load(goal.mode, b)[0]), coefficients=b / goal.family.length,
+        turning_deg=math.degrees(goal.family.turning(b)), length=goal.family.length, length_unit=goal.length_unit,
+        load=head.load, constraints=tuple(report), optimality=optimality, history=tuple(history),
+        outer_iterations=outer, inner_solves=sum(x.solves for x in loads.values()),
+        inner_iterations=sum(x.iterations for x in loads.values()), evaluations=evaluations, rounds=tuple(rounds),
+        wall_time_s=time.perf_counter() - started, curve_toml=text)
+
+
+def _closest(goal, problem, b):
+    """The admissible point nearest the target: min ((c − c*)/c*)² over the bounds and other constraints."""
+    from scipy.optimize import minimize
+
+    def misfit(x):
+        c, dc = problem.load(goal.mode, x)
+        r = (c - goal.target) / goal.target
+        return r * r, 2.0 * r * dc / goal.target
+
+    others = [c for c, (name, _, _) in zip(*problem.constraints()) if name != "goal.target"]
+    try:
+        result = minimize(lambda x: misfit(x)[0], b, jac=lambda x: misfit(x)[1], method="SLSQP",
+                          bounds=list(zip(goal.lower, goal.upper)), constraints=others,
+                          options={"maxiter": goal.max_iterations, "ftol": FTOL})
+        return np.clip(result.x, goal.lower, goal.upper)
+    except _InnerFailure:
+        return b

@@ -1,0 +1,49 @@
+"""Figures of a design: the outer iterations' convergence, and the designed curve's geodesic curvature."""
+from __future__ import annotations
+
+import numpy as np
+
+from symfold import plotting
+
+
+def plot_history(result, path):
+    """c of the goal's mode and the objective against the outer iteration."""
+    history = result.history
+    with plotting.figure(path, 8.0, 3.4) as fig:
+        axes = fig.subplots(1, 2)
+        k = [h["iteration"] for h in history]
+        axes[0].plot(k, [h["value"] for h in history], "o-", color=plotting.mode_colour(result.mode))
+        if result.target is not None:
+            axes[0].axhline(result.target, color="0.5", lw=0.8, ls="--", label=f"target {result.target:g}")
+            axes[0].legend(loc="best")
+            misfit = [max(abs(h["value"] - result.target), 1e-17) for h in history]
+            axes[1].semilogy(k, misfit, "o-", color="0.2")
+            axes[1].set_ylabel("|c − target|")
+        else:
+            axes[1].plot(k, [h["objective"] for h in history], "o-", color="0.2")
+            axes[1].set_ylabel("objective")
+        axes[0].set_ylabel(f"{result.mode} load coefficient c")
+        for ax in axes:
+            ax.set_xlabel("outer iteration (all rounds)")
+        fig.suptitle(f"design convergence: {result.outer_iterations} iterations, {result.inner_solves} inner solves")
+
+
+def plot_curvature(result, path):
+    """κg(s) of the design, and its start, on [0, L]."""
+    from symfold.design.family import bernstein
+
+    n = len(result.coefficients) - 1
+    u = np.linspace(0.0, 1.0, 201)
+    values, _ = bernstein(n, u)
+    with plotting.figure(path, 6.0, 3.6) as fig:
+        ax = fig.subplots()
+        start = np.asarray(result.history[0]["coefficients"]) if result.history else None
+        if start is not None:
+            ax.plot(u * result.length, values @ start, color="0.6", ls="--", label="first iterate")
+        ax.plot(u * result.length, values @ np.asarray(result.coefficients), color=plotting.mode_colour(result.mode),
+                label=f"design: {result.mode} c = {result.achieved:.6f}")
+        ax.set_xlabel(f"arclength s ({result.length_unit})")
+        ax.set_ylabel(f"geodesic curvature κg (1/{result.length_unit})")
+        ax.set_ylim(bottom=0)
+        ax.legend(loc="best")
+        ax.set_title(f"designed crease curve, turning {result.turning_deg:.4g}°")
