@@ -31,6 +31,7 @@ BENCHMARKS = {
     "bench_buckling": [],
     "bench_path": [],
     "bench_ipopt_order": ["--json", "{out}/bench_ipopt_order.json"],
+    "bench_design": ["--json", "{out}/bench_design.json"],
     "bench_bistrip": ["--json", "{out}/bench_bistrip.json"],
     "bench_bistrip_precision": ["--modes", "1,2,3,4,5,6", "--plot", "docs/bistrip_work_precision.png"],
     "profile_bistrip_ipopt": [],

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from symfold import validate
 from symfold.design.goal import DesignGoal
 from symfold.design.sensitivity import ModeLoad
 from symfold.errors import GeometryError, SolverError, SpecError
@@ -78,10 +79,11 @@ def _forward(goal: DesignGoal, b, mode):
     return critical_load(mode, curve=parse_curve(tomllib.loads(text)), tol=goal.tol), text
 
 
-def _evaluator(goal, mode, forward, previous=None) -> ModeLoad:
+def _evaluator(goal, mode, forward, method, previous=None) -> ModeLoad:
     extra = forward.solver.extra
     load = ModeLoad(mode, goal.family, nodes=int(extra["mesh_intervals"]),
-                    shortening=float(forward.error_budget["shortening_relative_to_length"]), tolerance=goal.tol)
+                    shortening=float(forward.error_budget["shortening_relative_to_length"]), tolerance=goal.tol,
+                    method=method)
     if previous is not None:
         load.solves, load.iterations = previous.solves, previous.iterations
     return load
@@ -217,17 +219,19 @@ def _best_point(goal, problem, b) -> str:
     return f"{where}: {', '.join(parts)}"
 
 
-def design(goal, progress=None) -> DesignResult:
-    """Solve a design goal (a DesignGoal or a GOAL.toml path); SpecError naming the unmet field otherwise."""
+def design(goal, progress=None, gradient: str = "sensitivity") -> DesignResult:
+    """Solve a design goal (a DesignGoal or a GOAL.toml path); SpecError naming the unmet field otherwise.
+    ``gradient`` "differences" replaces the sensitivity by central differences (the benchmark's baseline)."""
     from symfold.design.goal import DesignGoal, load_goal
 
     goal = goal if isinstance(goal, DesignGoal) else load_goal(goal)
+    validate.choice(gradient, "gradient", ("sensitivity", "differences"))
     started = time.perf_counter()
     say = progress or (lambda text: None)
     modes = [goal.mode] + [c.mode for c in goal.constraints if c.mode != goal.mode]
     b = goal.start.copy()
     forward = {mode: _forward(goal, b, mode)[0] for mode in modes}
-    loads = {mode: _evaluator(goal, mode, forward[mode]) for mode in modes}
+    loads = {mode: _evaluator(goal, mode, forward[mode], gradient) for mode in modes}
     history, rounds, evaluations, outer = [], [], 0, 0
     for round_index in range(ROUNDS):
         problem = _Problem(goal, loads, reference=abs(forward[goal.mode].load_coefficient))
@@ -247,7 +251,8 @@ def design(goal, progress=None) -> DesignResult:
         unmet = _unmet(goal, problem, b, names, constraints)
         if unmet is not None:
             best = _closest(goal, problem, b) if unmet == "goal.target" else b
-            raise SpecError(unmet, f"cannot be met by the {goal.family_name} family within its bounds "
+            limit = next(limit for name, _, limit in names if name == unmet)
+            raise SpecError(unmet, f"{limit:g} cannot be met by the {goal.family_name} family within its bounds "
                                    f"(optimiser: {result.message}); the best point found is "
                                    f"{_best_point(goal, problem, best)}")
         say(f"  {result.nit} iterations, {goal.mode} c = {problem.load(goal.mode, b)[0]:.9g}; forward re-solve")
@@ -257,7 +262,7 @@ def design(goal, progress=None) -> DesignResult:
             text = text or curve_text
         if all(forward[m].solver.extra["mesh_intervals"] == loads[m].nodes for m in modes):
             break
-        loads = {m: _evaluator(goal, m, forward[m], loads[m]) for m in modes}
+        loads = {m: _evaluator(goal, m, forward[m], gradient, loads[m]) for m in modes}
     optimality = _optimality(goal, problem, b, constraints, names)
     head = forward[goal.mode]
     report = []

@@ -25,6 +25,7 @@ from symfold.errors import SolverError
 from symfold.mechanics.crease_nlp import POSITION, build_problem, flat_state, solve_shortening
 
 CHORD_STEP = 1e-6  # central-difference step of the flat chord in the dimensionless coefficients
+DIFFERENCE_STEP = 1e-4  # of the finite-difference gradient (method "differences"), relative to max(1, |b_k|)
 
 
 _SENSITIVITY = {}
@@ -66,6 +67,7 @@ class ModeLoad:
     tolerance: float
     degree: int = 3
     scheme: str = "legendre"
+    method: str = "sensitivity"  # or "differences": central differences of c (the benchmarks' baseline)
     solves: int = 0
     iterations: int = 0
     _warm: list = field(default_factory=list, repr=False)
@@ -108,8 +110,21 @@ class ModeLoad:
         value = scale * combined
         if not gradient:
             return value, None
+        if self.method == "differences":
+            return value, self._differences(b, value)
         dlam = np.array([self._multiplier_gradient(nlp, s, b) for s in solves])
         return value, scale * (weights @ dlam) - 2.0 * value / turning * self.family.turning_gradient()
+
+    def _differences(self, b, value) -> np.ndarray:
+        """dc/db by central differences (step DIFFERENCE_STEP max(1, |b_k|)): 2 n more evaluations."""
+        warm, out = self._warm, np.empty(b.size)
+        for k in range(b.size):
+            step = np.zeros(b.size)
+            step[k] = DIFFERENCE_STEP * max(1.0, abs(b[k]))
+            up, down = (self._evaluate(b + sign * step, False)[0] for sign in (1.0, -1.0))
+            out[k] = (up - down) / (2.0 * step[k])
+        self._warm = warm
+        return out
 
     def _multiplier_gradient(self, nlp, solve, b) -> np.ndarray:
         """dλ/db of one solve: F_pᵀ dz/dδ̃ (module docstring), chained through p(b)."""
