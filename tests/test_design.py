@@ -36,11 +36,12 @@ def test_bernstein_basis_and_expression():
                                      ("overlaid", [2.2])])
 def test_load_gradient_matches_central_differences(mode, b):
     # dc/db from the KKT sensitivity (one solve per shortening) against central differences of c itself on
-    # the same mesh and shortening; h = 1e-3 leaves a truncation error ~1e-9 relative (h = 1e-4 agrees too)
+    # the same mesh and shortening; measured agreement with h = 1e-4: 2e-9 to 7e-9 relative (h = 1e-3: up to 4e-7,
+    # the differences' truncation error)
     b = np.array(b)
     load = ModeLoad(mode, BernsteinFamily(b.size, 150.0), nodes=8, shortening=1e-3, tolerance=1e-6)
     c, gradient = load(b)
-    h = 1e-3
+    h = 1e-4
     for k in range(b.size):
         e = np.zeros(b.size)
         e[k] = h

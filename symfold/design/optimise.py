@@ -153,8 +153,11 @@ def _solve_round(goal, problem, start, history):
 
     def record(b):
         value = problem.load(goal.mode, b)[0]
-        history.append({"iteration": len(history) + 1, "value": value, "objective": problem.objective(b)[0],
+        history.append({"iteration": len(history), "value": value, "objective": problem.objective(b)[0],
                         "coefficients": (np.asarray(b) / goal.family.length).tolist()})
+
+    if not history:  # iteration 0: the start
+        record(start)
 
     result = minimize(lambda b: problem.objective(b)[0], start, jac=lambda b: problem.objective(b)[1],
                       method="SLSQP", bounds=list(zip(goal.lower, goal.upper)), constraints=constraints,

@@ -24,7 +24,8 @@ def plot_history(result, path):
             axes[1].set_ylabel("objective")
         axes[0].set_ylabel(f"{result.mode} load coefficient c")
         for ax in axes:
-            ax.set_xlabel("outer iteration (all rounds)")
+            ax.set_xlabel("outer iteration (all rounds; 0 the start)")
+            ax.xaxis.get_major_locator().set_params(integer=True)
         fig.suptitle(f"design convergence: {result.outer_iterations} iterations, {result.inner_solves} inner solves")
 
 
@@ -39,7 +40,7 @@ def plot_curvature(result, path):
         ax = fig.subplots()
         start = np.asarray(result.history[0]["coefficients"]) if result.history else None
         if start is not None:
-            ax.plot(u * result.length, values @ start, color="0.6", ls="--", label="first iterate")
+            ax.plot(u * result.length, values @ start, color="0.6", ls="--", label="start")
         ax.plot(u * result.length, values @ np.asarray(result.coefficients), color=plotting.mode_colour(result.mode),
                 label=f"design: {result.mode} c = {result.achieved:.6f}")
         ax.set_xlabel(f"arclength s ({result.length_unit})")

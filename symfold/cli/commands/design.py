@@ -1,6 +1,7 @@
 """``symfold design``: the crease curve whose buckling load meets a goal (inverse design, docs/design.md)."""
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 NAME = "design"
@@ -54,7 +55,7 @@ def run(args) -> int:
 
     if args.out is not None:
         check_output(args.out, "--out", folder=True)  # before any work
-    say = None if args.json else (lambda text: print(text, flush=True))
+    say = None if args.json else (lambda text: print(text, file=sys.stderr, flush=True))
     result = design(args.goal, progress=say)
     files = []
     if args.out is not None:
