@@ -3,7 +3,7 @@
 Run: python benchmarks/bench_design.py [--json FILE]
 
 Each goal of examples/design_*.toml (and a four-coefficient target) is designed twice in one process:
-with dc/db from the buckling NLP's KKT sensitivity (symfold.design.sensitivity, one sparse solve per
+with dc/db from the buckling NLP's KKT sensitivity (symfold.inverse.sensitivity, one sparse solve per
 shortening) and with central differences of c (2 n more load evaluations of three IPOPT solves per
 gradient), both by SLSQP on the same fixed meshes, warm-started. Reported: wall time, outer iterations,
 inner IPOPT solves and iterations, the achieved load (forward re-solve) and the two designs' difference.
@@ -16,8 +16,8 @@ import json
 import time
 from pathlib import Path
 
-from symfold.design.goal import load_goal, parse_goal
-from symfold.design.optimise import design
+from symfold.inverse.goal import load_goal, parse_goal
+from symfold.inverse.optimise import design
 
 HERE = Path(__file__).resolve().parent
 EXAMPLES = HERE.parent / "examples"

@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 
 from symfold.cli import main
-from symfold.design.family import BernsteinFamily, bernstein
-from symfold.design.goal import parse_goal
-from symfold.design.sensitivity import ModeLoad
 from symfold.errors import SpecError
+from symfold.inverse.family import BernsteinFamily, bernstein
+from symfold.inverse.goal import parse_goal
+from symfold.inverse.sensitivity import ModeLoad
 from symfold.mechanics import buckling
 from symfold.mechanics.reference_curve import load_curve, parse_curve
 
@@ -73,7 +73,7 @@ def test_arc_target_from_a_start_20_percent_away(tmp_path, capsys):
 
 @pytest.mark.slow
 def test_maximum_load_example_is_a_kkt_point():
-    from symfold.design.optimise import design
+    from symfold.inverse.optimise import design
 
     result = design(EXAMPLES / "design_max_load.toml")
     assert result.turning_deg == pytest.approx(180.0, abs=1e-9)
@@ -134,3 +134,9 @@ def test_a_target_out_of_reach_ends_with_the_best_point(tmp_path, capsys):
     assert "goal.target: 0.5 cannot be met" in message and "arc angle 200°" in message
     assert "Traceback" not in message and not out.exists()
     assert math.isfinite(float(message.split("overlaid c = ")[1].split()[0]))
+
+
+def test_the_python_entry_point_is_the_design_function():
+    import symfold
+
+    assert callable(symfold.design) and symfold.design.__module__ == "symfold.inverse.optimise"

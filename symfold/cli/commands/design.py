@@ -49,8 +49,8 @@ def _summary(result) -> dict:
 
 def run(args) -> int:
     from symfold.atomic import check_output, write_atomically
-    from symfold.design.optimise import design
-    from symfold.design.plots import plot_curvature, plot_history
+    from symfold.inverse.optimise import design
+    from symfold.inverse.plots import plot_curvature, plot_history
     from symfold.results import to_json
 
     if args.out is not None:

@@ -13,9 +13,9 @@ from pathlib import Path
 import numpy as np
 
 from symfold import validate
-from symfold.design.family import BernsteinFamily
 from symfold.errors import SpecError
 from symfold.geometry import tables
+from symfold.inverse.family import BernsteinFamily
 
 if sys.version_info >= (3, 11):
     import tomllib

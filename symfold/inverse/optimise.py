@@ -6,7 +6,7 @@
 with the coefficients' bounds, the total turning's (linear) and each [[constraint]]'s c_m(b) ≥ min, ≤ max.
 Every load is evaluated on a fixed mesh and shortening (those the adaptive forward solve chose at the
 start), its three IPOPT solves warm-started from the previous iterate's creases, and its gradient from the
-NLP's sensitivity (:mod:`symfold.design.sensitivity`). The design is then written as a CURVE.toml and its
+NLP's sensitivity (:mod:`symfold.inverse.sensitivity`). The design is then written as a CURVE.toml and its
 loads re-solved forward from that file, adaptively, with their error bars; if the forward solve chose
 another mesh, the design is repeated on that mesh from its optimum (at most twice).
 """
@@ -20,9 +20,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from symfold import validate
-from symfold.design.goal import DesignGoal
-from symfold.design.sensitivity import ModeLoad
 from symfold.errors import GeometryError, SolverError, SpecError
+from symfold.inverse.goal import DesignGoal
+from symfold.inverse.sensitivity import ModeLoad
 from symfold.results import Result
 
 if sys.version_info >= (3, 11):
@@ -225,7 +225,7 @@ def _best_point(goal, problem, b) -> str:
 def design(goal, progress=None, gradient: str = "sensitivity") -> DesignResult:
     """Solve a design goal (a DesignGoal or a GOAL.toml path); SpecError naming the unmet field otherwise.
     ``gradient`` "differences" replaces the sensitivity by central differences (the benchmark's baseline)."""
-    from symfold.design.goal import DesignGoal, load_goal
+    from symfold.inverse.goal import DesignGoal, load_goal
 
     goal = goal if isinstance(goal, DesignGoal) else load_goal(goal)
     validate.choice(gradient, "gradient", ("sensitivity", "differences"))

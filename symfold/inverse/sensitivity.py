@@ -160,7 +160,7 @@ class ModeLoad:
 
 
 def _basis(family, points):
-    from symfold.design.family import bernstein
+    from symfold.inverse.family import bernstein
 
     return bernstein(family.degree, points)
 

@@ -31,7 +31,7 @@ def plot_history(result, path):
 
 def plot_curvature(result, path):
     """κg(s) of the design, and its start, on [0, L]."""
-    from symfold.design.family import bernstein
+    from symfold.inverse.family import bernstein
 
     n = len(result.coefficients) - 1
     u = np.linspace(0.0, 1.0, 201)
