@@ -140,3 +140,17 @@ def test_the_python_entry_point_is_the_design_function():
     import symfold
 
     assert callable(symfold.design) and symfold.design.__module__ == "symfold.inverse.optimise"
+
+
+def test_circular_target_meets_the_closed_form():
+    # the circular mode's load has a derived closed form c(θ) (generated/small_deformation.py): the designed
+    # arc angle must give the target through it, within the forward solve's bar
+    from symfold.generated import small_deformation
+    from symfold.inverse.optimise import design
+
+    goal = parse_goal({"design": {"family": "arc", "length": 100.0, "arc_angle_deg": 160.0},
+                       "goal": {"mode": "circular", "target": 1.1}})
+    result = design(goal)
+    exact = float(small_deformation.circular_load_coefficient()(math.radians(result.turning_deg)))
+    assert abs(exact - 1.1) <= result.load_coefficient_error + goal.tol
+    assert abs(result.achieved - exact) <= result.load_coefficient_error

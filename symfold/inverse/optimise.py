@@ -217,8 +217,13 @@ def _best_point(goal, problem, b) -> str:
              f"{math.degrees(goal.family.turning(b)):.5g}°")
     if problem is None:
         return where
-    parts = [f"{goal.mode} c = {problem.load(goal.mode, b)[0]:.7g}"]
-    parts += [f"{c.mode} c = {problem.load(c.mode, b)[0]:.7g}" for c in goal.constraints if c.mode != goal.mode]
+    parts = []
+    for mode in [goal.mode] + [c.mode for c in goal.constraints if c.mode != goal.mode]:
+        try:  # re-solved forward (adaptive, from the generic guess), as a design would be
+            r = _forward(goal, b, mode)[0]
+            parts.append(f"{mode} c = {r.load_coefficient:.7g} ± {r.load_coefficient_error:.1e}")
+        except (SolverError, GeometryError) as error:
+            parts.append(f"{mode}: no forward solve ({error})")
     return f"{where}: {', '.join(parts)}"
 
 

@@ -25,6 +25,9 @@ from symfold.errors import SolverError
 from symfold.mechanics.crease_nlp import POSITION, build_problem, flat_state, solve_shortening
 
 CHORD_STEP = 1e-6  # central-difference step of the flat chord in the dimensionless coefficients
+#: an evaluation starts from the previous one's creases if no coefficient moved by more than this fraction of the
+#: largest (else from the generic guess)
+WARM_STEP = 0.1
 DIFFERENCE_STEP = 1e-4  # of the finite-difference gradient (method "differences"), relative to max(1, |b_k|)
 
 
@@ -71,6 +74,7 @@ class ModeLoad:
     solves: int = 0
     iterations: int = 0
     _warm: list = field(default_factory=list, repr=False)
+    _warm_from: np.ndarray = field(default=None, repr=False)
     _cache: dict = field(default_factory=dict, repr=False)
 
     def __call__(self, b, gradient: bool = True):
@@ -86,8 +90,12 @@ class ModeLoad:
         turning = self.family.turning(b)
         scale = 1.0 / (math.pi * turning**2)
         solves = []
+        # warm starts only from a nearby iterate: after a long step a crease of another branch (a higher mode)
+        # could carry over, so the solve starts from the generic guess as the forward solve does
+        near = self._warm_from is not None and self._warm_from.shape == b.shape and \
+            np.max(np.abs(b - self._warm_from)) <= WARM_STEP * np.max(np.abs(self._warm_from))
         for k in range(3):
-            warm = self._warm[k] if len(self._warm) == 3 else None
+            warm = self._warm[k] if len(self._warm) == 3 and near else None
             if warm is None:
                 guess = nlp.rescaled(solves[-1].w, math.sqrt(0.5)) if solves else None
                 lam0 = None
@@ -103,7 +111,7 @@ class ModeLoad:
                                   f"(E/δy = {ratio:.3g}, multiplier {solve.multiplier:.3g})",
                                   status="invalid_mode_shape")
             solves.append(solve)
-        self._warm = [(s.w, s.multipliers) for s in solves]
+        self._warm, self._warm_from = [(s.w, s.multipliers) for s in solves], b.copy()
         lam = np.array([s.multiplier for s in solves])
         weights = np.array([1.0, -6.0, 8.0]) / 3.0
         combined = float(weights @ lam)
@@ -117,13 +125,13 @@ class ModeLoad:
 
     def _differences(self, b, value) -> np.ndarray:
         """dc/db by central differences (step DIFFERENCE_STEP max(1, |b_k|)): 2 n more evaluations."""
-        warm, out = self._warm, np.empty(b.size)
+        warm, start, out = self._warm, self._warm_from, np.empty(b.size)
         for k in range(b.size):
             step = np.zeros(b.size)
             step[k] = DIFFERENCE_STEP * max(1.0, abs(b[k]))
             up, down = (self._evaluate(b + sign * step, False)[0] for sign in (1.0, -1.0))
             out[k] = (up - down) / (2.0 * step[k])
-        self._warm = warm
+        self._warm, self._warm_from = warm, start
         return out
 
     def _multiplier_gradient(self, nlp, solve, b) -> np.ndarray:
