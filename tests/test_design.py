@@ -32,14 +32,17 @@ def test_bernstein_basis_and_expression():
     assert curve.turning_angle == pytest.approx(family.turning(b), rel=1e-10)
 
 
-@pytest.mark.parametrize("mode, b", [("overlaid", [2.5, 3.3, 3.0]), ("symmetric", [2.5, 3.3, 3.0]),
-                                     ("overlaid", [2.2])])
-def test_load_gradient_matches_central_differences(mode, b):
+@pytest.mark.parametrize("mode, b, single", [("overlaid", [2.5, 3.3, 3.0], False),
+                                             ("symmetric", [2.5, 3.3, 3.0], False), ("overlaid", [2.2], False),
+                                             ("overlaid", [2.5, 3.3, 3.0], True)])
+def test_load_gradient_matches_central_differences(mode, b, single):
     # dc/db from the KKT sensitivity (one solve per shortening) against central differences of c itself on
     # the same mesh and shortening; measured agreement with h = 1e-4: 2e-9 to 7e-9 relative (h = 1e-3: up to 4e-7,
     # the differences' truncation error)
     b = np.array(b)
-    load = ModeLoad(mode, BernsteinFamily(b.size, 150.0), nodes=8, shortening=1e-3, tolerance=1e-6)
+    # single: the path's load at δ̃ = 0.04 (one solve), the critical load otherwise (three)
+    load = ModeLoad(mode, BernsteinFamily(b.size, 150.0), nodes=8, shortening=0.04 if single else 1e-3,
+                    tolerance=1e-6, single=single)
     c, gradient = load(b)
     h = 1e-4
     for k in range(b.size):
@@ -47,7 +50,7 @@ def test_load_gradient_matches_central_differences(mode, b):
         e[k] = h
         numeric = (load(b + e, gradient=False)[0] - load(b - e, gradient=False)[0]) / (2 * h)
         assert gradient[k] == pytest.approx(numeric, rel=1e-6), k
-    assert load.solves == 3 * (1 + 2 * b.size)
+    assert load.solves == (1 if single else 3) * (1 + 2 * b.size)
 
 
 def test_arc_target_from_a_start_20_percent_away(tmp_path, capsys):
@@ -154,3 +157,19 @@ def test_circular_target_meets_the_closed_form():
     exact = float(small_deformation.circular_load_coefficient()(math.radians(result.turning_deg)))
     assert abs(exact - 1.1) <= result.load_coefficient_error + goal.tol
     assert abs(result.achieved - exact) <= result.load_coefficient_error
+
+
+@pytest.mark.slow
+def test_path_load_target_agrees_with_symfold_path(tmp_path, capsys):
+    # objective (b): the overlaid load at 6 mm of shortening on the path; the written curve traced by symfold path
+    out = tmp_path / "design"
+    assert main(["design", str(EXAMPLES / "design_path_load.toml"), "--out", str(out), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["shortening"] == 6.0 and abs(report["achieved"] - 0.85) <= report["load_coefficient_error"] + 1e-6
+    from symfold.mechanics.path import trace_path
+
+    path = trace_path("overlaid", 6.0, 12, curve=out / "design.toml", geometry=False)
+    point = path.points[-1]
+    assert point.shortening == pytest.approx(6.0, abs=1e-12)
+    assert abs(point.load_coefficient - report["achieved"]) <= point.load_coefficient_error + report[
+        "load_coefficient_error"]

@@ -28,6 +28,8 @@ OBJECTIVES = ("target", "max", "min")
 MAX_COEFFICIENTS = 12
 #: the total turning stays below 360° (the strips would overlap in the plane)
 MAX_TURNING_DEG = 359.0
+#: the largest end shortening of a path-load goal, as a fraction of the length
+MAX_PATH_SHORTENING = 0.05
 
 
 @dataclass(frozen=True)
@@ -56,6 +58,7 @@ class DesignGoal:
     mode: str
     objective: str
     target: float | None
+    shortening: float | None  # (b): the load coefficient at this end shortening on the mode's path
     tol: float
     constraints: tuple
     max_iterations: int
@@ -63,7 +66,8 @@ class DesignGoal:
     table: dict  # the goal as read (for the report)
 
     def describe(self) -> dict:
-        return {"title": self.title, "family": self.family_name, "coefficients": self.family.size,
+        return {"title": self.title, "family": self.family_name, "shortening": self.shortening,
+                "coefficients": self.family.size,
                 "length": self.family.length, "length_unit": self.length_unit, "mode": self.mode,
                 "objective": self.objective, "target": self.target, "tol": self.tol,
                 "turning_deg": [math.degrees(self.turning_min), math.degrees(self.turning_max)],
@@ -186,7 +190,7 @@ def parse_goal(data: dict, source: str | None = None) -> DesignGoal:
     unit = tables.string(data, "length_unit", "", choices=tuple(LENGTH_UNITS_MM), default="mm")
     name, family, start, lower, upper, turning_min, turning_max = _variables(data["design"], unit)
     goal = data["goal"]
-    tables.check_keys(goal, {"mode", "target", "objective", "tol"}, {"mode"}, "goal")
+    tables.check_keys(goal, {"mode", "target", "objective", "tol", "shortening"}, {"mode"}, "goal")
     mode = tables.string(goal, "mode", "goal", choices=MODES)
     if mode == "circular" and name != "arc":
         raise SpecError("goal.mode", "the circular mode exists only on arcs (family = \"arc\")")
@@ -197,6 +201,14 @@ def parse_goal(data: dict, source: str | None = None) -> DesignGoal:
         raise SpecError("goal.target", f"given with objective = {objective!r} (a target needs objective = "
                                        "\"target\" or none)")
     tol = validate.tolerance(goal.get("tol", 1e-6), "goal.tol", low=1e-10, high=1e-2)
+    shortening = None
+    if "shortening" in goal:  # on the path: the curve's chord is at least ~0.17 L below 360°; 5 % of L is safe
+        shortening = tables.number(goal, "shortening", "goal", positive=True)
+        if mode == "circular":
+            raise SpecError("goal.shortening", "a path load is traced for the overlaid and symmetric modes only")
+        if shortening > MAX_PATH_SHORTENING * family.length:
+            raise SpecError("goal.shortening", f"at most {MAX_PATH_SHORTENING:g} of the length "
+                                               f"({MAX_PATH_SHORTENING * family.length:g}), got {shortening:g}")
     constraints = _constraints(data.get("constraint", []), mode, target)
     if any(c.mode == "circular" for c in constraints) and name != "arc":
         raise SpecError("constraint", "the circular mode exists only on arcs (family = \"arc\")")
@@ -205,7 +217,8 @@ def parse_goal(data: dict, source: str | None = None) -> DesignGoal:
     iterations = tables.integer(solver, "max_iterations", "solver", 50, 1)
     return DesignGoal(title=title, length_unit=unit, family_name=name, family=family, start=start, lower=lower,
                       upper=upper, turning_min=turning_min, turning_max=turning_max, mode=mode, objective=objective,
-                      target=target, tol=tol, constraints=constraints, max_iterations=iterations, source=source,
+                      target=target, shortening=shortening, tol=tol, constraints=constraints,
+                      max_iterations=iterations, source=source,
                       table=data)
 
 

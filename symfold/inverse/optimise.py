@@ -32,6 +32,8 @@ else:  # Python 3.10
 
 ACTIVE = 1e-7  # a bound or constraint within this (relative) of its limit counts as active
 ROUNDS = 3
+#: continuation steps of the forward path solve for a load at a given shortening
+PATH_STEPS = 10
 #: SLSQP's stopping tolerance on the objective (of order 1) and on the constraints (relative); the target itself
 #: is then checked against goal.tol
 FTOL = 1e-10
@@ -49,6 +51,7 @@ class DesignResult(Result):
 
     goal: dict
     mode: str
+    shortening: float | None  # the goal's end shortening (length unit) for a path load, else None
     objective: str
     target: float | None
     achieved: float  # c of the goal's mode, re-solved forward from the written curve
@@ -71,21 +74,45 @@ class DesignResult(Result):
     curve_toml: str
 
 
-def _forward(goal: DesignGoal, b, mode):
+@dataclass(frozen=True)
+class _Forward:
+    """A load re-solved forward (adaptive mesh): c, its bar, P/(D ω), the mesh and shortening it chose."""
+
+    load_coefficient: float
+    load_coefficient_error: float | None
+    load: float
+    intervals: int
+    shortening: float  # δy/L of the solve (the first of the three for a critical load)
+
+
+def _forward(goal: DesignGoal, b, mode, at_shortening=None):
+    """The load of ``mode`` on the curve of b, re-solved from its CURVE.toml: the critical load, or (the goal's
+    ``shortening``) the path's load at that shortening (symfold path, its bar); (_Forward, the TOML text)."""
     from symfold.mechanics.buckling import critical_load
     from symfold.mechanics.reference_curve import parse_curve
 
     text = goal.family.curve_toml(b, goal.title, goal.length_unit)
-    return critical_load(mode, curve=parse_curve(tomllib.loads(text)), tol=goal.tol), text
+    curve = parse_curve(tomllib.loads(text))
+    if at_shortening is None:
+        r = critical_load(mode, curve=curve, tol=goal.tol)
+        return _Forward(r.load_coefficient, r.load_coefficient_error, r.load, int(r.solver.extra["mesh_intervals"]),
+                        float(r.error_budget["shortening_relative_to_length"])), text
+    from symfold.mechanics.path import trace_path
+
+    path = trace_path(mode, at_shortening, PATH_STEPS, curve=curve, tol=goal.tol, geometry=False)
+    point = path.points[-1]
+    if abs(point.shortening - at_shortening) > 1e-9 * curve.length:
+        raise SolverError(f"the {mode} path did not reach the shortening {at_shortening:g}", status="path_short")
+    return _Forward(point.load_coefficient, point.load_coefficient_error, point.load, int(path.nodes),
+                    at_shortening / curve.length), text
 
 
-def _evaluator(goal, mode, forward, method, previous=None) -> ModeLoad:
-    extra = forward.solver.extra
-    load = ModeLoad(mode, goal.family, nodes=int(extra["mesh_intervals"]),
-                    shortening=float(forward.error_budget["shortening_relative_to_length"]), tolerance=goal.tol,
-                    method=method)
+def _evaluator(goal, mode, forward, method, previous=None, on_path=False) -> ModeLoad:
+    load = ModeLoad(mode, goal.family, nodes=forward.intervals, shortening=forward.shortening, tolerance=goal.tol,
+                    method=method, single=on_path)
     if previous is not None:
         load.solves, load.iterations = previous.solves, previous.iterations
+        load.take_warm_start(previous)
     return load
 
 
@@ -220,7 +247,7 @@ def _best_point(goal, problem, b) -> str:
     parts = []
     for mode in [goal.mode] + [c.mode for c in goal.constraints if c.mode != goal.mode]:
         try:  # re-solved forward (adaptive, from the generic guess), as a design would be
-            r = _forward(goal, b, mode)[0]
+            r = _forward(goal, b, mode, goal.shortening if mode == goal.mode else None)[0]
             parts.append(f"{mode} c = {r.load_coefficient:.7g} ± {r.load_coefficient_error:.1e}")
         except (SolverError, GeometryError) as error:
             parts.append(f"{mode}: no forward solve ({error})")
@@ -238,8 +265,11 @@ def design(goal, progress=None, gradient: str = "sensitivity") -> DesignResult:
     say = progress or (lambda text: None)
     modes = [goal.mode] + [c.mode for c in goal.constraints if c.mode != goal.mode]
     b = goal.start.copy()
-    forward = {mode: _forward(goal, b, mode)[0] for mode in modes}
-    loads = {mode: _evaluator(goal, mode, forward[mode], gradient) for mode in modes}
+    def at(mode):  # the goal's own mode at the goal's shortening (objective (b)); constraints: critical loads
+        return goal.shortening if mode == goal.mode else None
+
+    forward = {mode: _forward(goal, b, mode, at(mode))[0] for mode in modes}
+    loads = {mode: _evaluator(goal, mode, forward[mode], gradient, on_path=at(mode) is not None) for mode in modes}
     history, rounds, evaluations, outer = [], [], 0, 0
     for round_index in range(ROUNDS):
         problem = _Problem(goal, loads, reference=abs(forward[goal.mode].load_coefficient))
@@ -266,11 +296,11 @@ def design(goal, progress=None, gradient: str = "sensitivity") -> DesignResult:
         say(f"  {result.nit} iterations, {goal.mode} c = {problem.load(goal.mode, b)[0]:.9g}; forward re-solve")
         forward, text = {}, None
         for mode in modes:
-            forward[mode], curve_text = _forward(goal, b, mode)
+            forward[mode], curve_text = _forward(goal, b, mode, at(mode))
             text = text or curve_text
-        if all(forward[m].solver.extra["mesh_intervals"] == loads[m].nodes for m in modes):
+        if all(forward[m].intervals == loads[m].nodes for m in modes):
             break
-        loads = {m: _evaluator(goal, m, forward[m], gradient, loads[m]) for m in modes}
+        loads = {m: _evaluator(goal, m, forward[m], gradient, loads[m], at(m) is not None) for m in modes}
     optimality = _optimality(goal, problem, b, constraints, names)
     head = forward[goal.mode]
     report = []
@@ -282,7 +312,7 @@ def design(goal, progress=None, gradient: str = "sensitivity") -> DesignResult:
         report.append({"where": bound.where, "mode": bound.mode, "min": bound.low, "max": bound.high, "achieved": c,
                        "load_coefficient_error": r.load_coefficient_error, "met": bool(met)})
     return DesignResult(
-        goal=goal.describe(), mode=goal.mode, objective=goal.objective, target=goal.target,
+        goal=goal.describe(), mode=goal.mode, shortening=goal.shortening, objective=goal.objective, target=goal.target,
         achieved=head.load_coefficient, load_coefficient_error=head.load_coefficient_error,
         design_mesh_value=float(problem.load(goal.mode, b)[0]), coefficients=b / goal.family.length,
         turning_deg=math.degrees(goal.family.turning(b)), length=goal.family.length, length_unit=goal.length_unit,

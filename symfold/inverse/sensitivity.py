@@ -71,6 +71,7 @@ class ModeLoad:
     degree: int = 3
     scheme: str = "legendre"
     method: str = "sensitivity"  # or "differences": central differences of c (the benchmarks' baseline)
+    single: bool = False  # one solve at ``shortening``: the path's load λ(δ̃)/(π Θ²) there, not the critical load
     solves: int = 0
     iterations: int = 0
     _warm: list = field(default_factory=list, repr=False)
@@ -94,8 +95,9 @@ class ModeLoad:
         # could carry over, so the solve starts from the generic guess as the forward solve does
         near = self._warm_from is not None and self._warm_from.shape == b.shape and \
             np.max(np.abs(b - self._warm_from)) <= WARM_STEP * np.max(np.abs(self._warm_from))
-        for k in range(3):
-            warm = self._warm[k] if len(self._warm) == 3 and near else None
+        count = 1 if self.single else 3
+        for k in range(count):
+            warm = self._warm[k] if len(self._warm) == count and near else None
             if warm is None:
                 guess = nlp.rescaled(solves[-1].w, math.sqrt(0.5)) if solves else None
                 lam0 = None
@@ -113,7 +115,7 @@ class ModeLoad:
             solves.append(solve)
         self._warm, self._warm_from = [(s.w, s.multipliers) for s in solves], b.copy()
         lam = np.array([s.multiplier for s in solves])
-        weights = np.array([1.0, -6.0, 8.0]) / 3.0
+        weights = np.array([1.0]) if self.single else np.array([1.0, -6.0, 8.0]) / 3.0
         combined = float(weights @ lam)
         value = scale * combined
         if not gradient:
@@ -122,6 +124,11 @@ class ModeLoad:
             return value, self._differences(b, value)
         dlam = np.array([self._multiplier_gradient(nlp, s, b) for s in solves])
         return value, scale * (weights @ dlam) - 2.0 * value / turning * self.family.turning_gradient()
+
+    def take_warm_start(self, other: ModeLoad):
+        """Start from ``other``'s last creases where they fit this mesh (the same mesh only)."""
+        if other.nodes == self.nodes and other.single == self.single and other.shortening == self.shortening:
+            self._warm, self._warm_from = other._warm, other._warm_from
 
     def _differences(self, b, value) -> np.ndarray:
         """dc/db by central differences (step DIFFERENCE_STEP max(1, |b_k|)): 2 n more evaluations."""

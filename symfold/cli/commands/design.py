@@ -15,7 +15,8 @@ GOAL.toml (docs/design.md; examples/design_*.toml) names
                 of `coefficients` coefficients on `length`, bounded by curvature_min/curvature_max, which
                 also excludes inflections, and the total turning: turning_deg or turning_min/max_deg);
   [goal]        mode (overlaid, symmetric, circular) and target = c, or objective = "max" / "min";
-                tol (default 1e-6) of the loads;
+                shortening = dy (length unit): the load on the mode's path at that end shortening
+                (symfold path) instead of the critical load; tol (default 1e-6) of the loads;
   [[constraint]] mode and min / max of another mode's load coefficient (e.g. symmetric c >= 0.9).
 
 The outer problem is solved by SLSQP over the coefficients with exact gradients of the loads from the
@@ -39,8 +40,9 @@ def add_arguments(parser):
 
 
 def _summary(result) -> dict:
-    keys = ("goal", "mode", "objective", "target", "achieved", "load_coefficient_error", "design_mesh_value",
-            "coefficients", "turning_deg", "length", "length_unit", "load", "constraints", "optimality",
+    keys = ("goal", "mode", "shortening", "objective", "target", "achieved", "load_coefficient_error",
+            "design_mesh_value", "coefficients", "turning_deg", "length", "length_unit", "load", "constraints",
+            "optimality",
             "outer_iterations", "inner_solves", "inner_iterations", "evaluations", "rounds", "wall_time_s")
     out = {key: getattr(result, key) for key in keys}
     out["history"] = result.history
@@ -74,6 +76,8 @@ def run(args) -> int:
         return 0
     bar = result.load_coefficient_error
     goal = f"target {result.target:g}" if result.target is not None else result.objective
+    if result.shortening is not None:
+        goal += f", the path's load at shortening {result.shortening:g} {result.length_unit}"
     print(f"{result.mode} mode, {goal}: c = {result.achieved:.9g} ± {bar:.1e} (re-solved forward from the "
           f"design's curve; {result.design_mesh_value:.9g} on the design mesh)")
     unit = result.length_unit
