@@ -65,6 +65,7 @@ class DesignResult(Result):
     constraints: tuple  # ({where, mode, min, max, achieved, load_coefficient_error, met}, ...)
     optimality: dict  # KKT residual, active bounds and constraints, multipliers
     history: tuple  # ({iteration, value, objective, coefficients}, ...) per outer iteration
+    converged: bool  # every round's outer solver reported success (else see rounds' status)
     outer_iterations: int
     inner_solves: int
     inner_iterations: int
@@ -173,7 +174,7 @@ class _Problem:
         return out, names
 
 
-def _solve_round(goal, problem, start, history):
+def _solve_round(goal, problem, start, history, outer="slsqp"):
     from scipy.optimize import minimize
 
     constraints, names = problem.constraints()
@@ -186,6 +187,12 @@ def _solve_round(goal, problem, start, history):
     if not history:  # iteration 0: the start
         record(start)
 
+    if outer == "ipopt":  # the history then lists the accepted end point of each round only
+        from symfold.inverse import outer_ipopt
+
+        result = outer_ipopt.solve(problem.objective, constraints, start, goal.lower, goal.upper, goal.max_iterations)
+        record(np.clip(result.x, goal.lower, goal.upper))
+        return result, constraints, names
     result = minimize(lambda b: problem.objective(b)[0], start, jac=lambda b: problem.objective(b)[1],
                       method="SLSQP", bounds=list(zip(goal.lower, goal.upper)), constraints=constraints,
                       callback=record, options={"maxiter": goal.max_iterations, "ftol": FTOL})
@@ -254,13 +261,15 @@ def _best_point(goal, problem, b) -> str:
     return f"{where}: {', '.join(parts)}"
 
 
-def design(goal, progress=None, gradient: str = "sensitivity") -> DesignResult:
+def design(goal, progress=None, gradient: str = "sensitivity", outer: str = "slsqp") -> DesignResult:
     """Solve a design goal (a DesignGoal or a GOAL.toml path); SpecError naming the unmet field otherwise.
-    ``gradient`` "differences" replaces the sensitivity by central differences (the benchmark's baseline)."""
+    ``gradient`` "differences" replaces the sensitivity by central differences, ``outer`` "ipopt" SLSQP by
+    IPOPT with an L-BFGS Hessian (both for the benchmarks' comparisons)."""
     from symfold.inverse.goal import DesignGoal, load_goal
 
     goal = goal if isinstance(goal, DesignGoal) else load_goal(goal)
     validate.choice(gradient, "gradient", ("sensitivity", "differences"))
+    validate.choice(outer, "outer", ("slsqp", "ipopt"))
     started = time.perf_counter()
     say = progress or (lambda text: None)
     modes = [goal.mode] + [c.mode for c in goal.constraints if c.mode != goal.mode]
@@ -270,21 +279,22 @@ def design(goal, progress=None, gradient: str = "sensitivity") -> DesignResult:
 
     forward = {mode: _forward(goal, b, mode, at(mode))[0] for mode in modes}
     loads = {mode: _evaluator(goal, mode, forward[mode], gradient, on_path=at(mode) is not None) for mode in modes}
-    history, rounds, evaluations, outer = [], [], 0, 0
+    history, rounds, evaluations, iterations = [], [], 0, 0
     for round_index in range(ROUNDS):
         problem = _Problem(goal, loads, reference=abs(forward[goal.mode].load_coefficient))
         say(f"round {round_index + 1}: {loads[goal.mode].nodes} intervals, shortening "
             f"{loads[goal.mode].shortening:.3g} L")
         try:
-            result, constraints, names = _solve_round(goal, problem, b, history)
+            result, constraints, names = _solve_round(goal, problem, b, history, outer)
         except _InnerFailure as failure:
             where = _best_point(goal, None, failure.b)
             raise SolverError(f"an inner buckling solve failed at a design iterate ({where}): {failure.error}",
                               status=getattr(failure.error, "status", "inner_failure")) from None
         evaluations += problem.evaluations
-        outer += int(result.nit)
+        iterations += int(result.nit)
         rounds.append({"intervals": loads[goal.mode].nodes, "shortening": loads[goal.mode].shortening,
-                       "iterations": int(result.nit), "status": str(result.message)})
+                       "iterations": int(result.nit), "status": str(result.message),
+                       "success": bool(result.success)})
         b = np.clip(np.asarray(result.x, dtype=float), goal.lower, goal.upper)
         unmet = _unmet(goal, problem, b, names, constraints)
         if unmet is not None:
@@ -317,7 +327,8 @@ def design(goal, progress=None, gradient: str = "sensitivity") -> DesignResult:
         design_mesh_value=float(problem.load(goal.mode, b)[0]), coefficients=b / goal.family.length,
         turning_deg=math.degrees(goal.family.turning(b)), length=goal.family.length, length_unit=goal.length_unit,
         load=head.load, constraints=tuple(report), optimality=optimality, history=tuple(history),
-        outer_iterations=outer, inner_solves=sum(x.solves for x in loads.values()),
+        converged=all(r["success"] for r in rounds), outer_iterations=iterations,
+        inner_solves=sum(x.solves for x in loads.values()),
         inner_iterations=sum(x.iterations for x in loads.values()), evaluations=evaluations, rounds=tuple(rounds),
         wall_time_s=time.perf_counter() - started, curve_toml=text)
 

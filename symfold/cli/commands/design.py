@@ -40,7 +40,7 @@ def add_arguments(parser):
 
 
 def _summary(result) -> dict:
-    keys = ("goal", "mode", "shortening", "objective", "target", "achieved", "load_coefficient_error",
+    keys = ("goal", "mode", "shortening", "objective", "target", "achieved", "load_coefficient_error", "converged",
             "design_mesh_value", "coefficients", "turning_deg", "length", "length_unit", "load", "constraints",
             "optimality",
             "outer_iterations", "inner_solves", "inner_iterations", "evaluations", "rounds", "wall_time_s")
@@ -86,6 +86,9 @@ def run(args) -> int:
     for c in result.constraints:
         print(f"  {c['where']}: {c['mode']} c = {c['achieved']:.7g} ± {c['load_coefficient_error']:.1e} "
               f"(min {c['min']}, max {c['max']}): {'met' if c['met'] else 'NOT met'}")
+    if not result.converged:
+        print(f"  NOTE: the outer solver did not report convergence ({result.rounds[-1]['status']}); see the KKT "
+              "residual")
     opt = result.optimality
     print(f"  KKT residual {opt['kkt_residual']:.1e}, active: {', '.join(opt['active']) or 'none'}")
     print(f"  {result.outer_iterations} outer iterations, {result.inner_solves} inner solves "
