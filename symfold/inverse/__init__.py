@@ -2,5 +2,6 @@
 
 ``goal`` reads GOAL.toml, ``family`` holds the curve families (κg(s) a Bernstein polynomial; one
 coefficient is the arc), ``sensitivity`` the load's gradient from the buckling NLP, ``optimise`` the outer
-problem (:func:`symfold.inverse.optimise.design`), ``plots`` its figures (docs/design.md).
+problem (:func:`symfold.inverse.optimise.design`, SLSQP), ``outer_ipopt`` IPOPT as its alternative outer
+solver, ``plots`` its figures (docs/design.md).
 """
