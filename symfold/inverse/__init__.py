@@ -1,0 +1,7 @@
+"""Inverse design of the degenerate crease: the reference curve whose Euler buckling load meets a goal.
+
+``goal`` reads GOAL.toml, ``family`` holds the curve families (κg(s) a Bernstein polynomial; one
+coefficient is the arc), ``sensitivity`` the load's gradient from the buckling NLP, ``optimise`` the outer
+problem (:func:`symfold.inverse.optimise.design`, SLSQP), ``outer_ipopt`` IPOPT as its alternative outer
+solver, ``plots`` its figures (docs/design.md).
+"""
