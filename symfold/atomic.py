@@ -52,14 +52,51 @@ def _nearest_existing(path: Path) -> Path:
     return path
 
 
+#: pseudo file systems whose "files" are the kernel's (writing there is never an output); /dev/shm is a
+#: real temporary file system
+_VIRTUAL_ROOTS = ("/proc", "/sys", "/dev")
+_VIRTUAL_EXCEPTIONS = ("/dev/shm",)
+
+
+def _limits(path: Path) -> tuple[int, int]:
+    """(longest name, longest path) in bytes where ``path`` would be created."""
+    try:
+        where = _nearest_existing(path)
+        return os.pathconf(where, "PC_NAME_MAX"), os.pathconf(where, "PC_PATH_MAX")
+    except (OSError, ValueError):
+        return 255, 4096
+
+
 def check_output(path, field: str, folder: bool = False) -> Path:
-    """Refuse an output target that cannot be written, before any work: a folder where a file is wanted
-    (or a file where a folder is), a parent that is a file, an unwritable or read-only location."""
+    """Refuse an output target that cannot be written, before any work: an empty name, a name or path longer
+    than the file system allows, a dangling symlink, a device or other non-regular file, a place in /proc,
+    /sys or /dev, a folder where a file is wanted (or a file where a folder is), a parent that is a file, an
+    unwritable or read-only location."""
+    if str(path).strip() == "":
+        raise OutputError(field, "must name a file or folder, got an empty string")
     path = Path(path)
+    name_max, path_max = _limits(path)
+    absolute = os.path.abspath(path)
+    if len(os.fsencode(absolute)) >= path_max:
+        raise OutputError(field, f"the path is {len(os.fsencode(absolute))} bytes long, the file system allows "
+                                 f"fewer than {path_max}")
+    long = next((part for part in path.parts if len(os.fsencode(part)) > name_max), None)
+    if long is not None:
+        raise OutputError(field, f"a name of {len(os.fsencode(long))} bytes ({long[:20]}...), the file system "
+                                 f"allows {name_max}")
+    real = os.path.realpath(absolute)
+    for root in _VIRTUAL_ROOTS:
+        if (real == root or real.startswith(root + "/")) and not any(
+                real == keep or real.startswith(keep + "/") for keep in _VIRTUAL_EXCEPTIONS):
+            raise OutputError(field, f"{path} is in {root}, the kernel's pseudo file system, not a place for output")
+    if path.is_symlink() and not path.exists():
+        raise OutputError(field, f"{path} is a symbolic link to nothing ({os.readlink(path)})")
     if folder and path.exists() and not path.is_dir():
         raise OutputError(field, f"{path} exists and is not a folder")
     if not folder and path.is_dir():
         raise OutputError(field, f"{path} is a folder; give a file name")
+    if not folder and path.exists() and not path.is_file():
+        raise OutputError(field, f"{path} exists and is not a regular file (a device or a pipe)")
     existing = _nearest_existing(path if path.is_dir() else path.parent)  # an existing file is overwritten
     if not existing.is_dir():
         raise OutputError(field, f"{existing} is a file, so {path} cannot be created")

@@ -10,15 +10,25 @@ records the ones it built), and ``SYMFOLD_CACHE_COMPILE=1`` compiles during a ru
 or with ``SYMFOLD_CACHE=off``, everything is built in memory as before.
 
 The cache folder is ``$SYMFOLD_CACHE_DIR``, else ``$XDG_CACHE_HOME/symfold``, else ``~/.cache/symfold``.
+
+A compiled entry is a shared library that is loaded into the process, so nothing is loaded unless it
+passes every check first: the record (``.json``) and the library (``.so``) must be regular files (no
+symlinks, folders or devices) below a size limit, the record a JSON object of the expected fields,
+and the library's size and sha256 those recorded when it was compiled. Anything else is ignored with
+one warning line on standard error and the NLP is built in memory. Every file is written through a
+temporary file and renamed into place, so a crash mid-write leaves no half entry.
 """
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
 import platform
 import shutil
+import stat
 import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -27,6 +37,10 @@ from pathlib import Path
 #: evaluates them about as fast (benchmarks/bench_startup.py).
 CFLAGS = ("-fPIC", "-shared", "-O1")
 COMPILE_TIMEOUT_S = 3600
+#: the largest record and library read (the compiled crease NLPs are 0.1-20 MB; a record is under 2 kB)
+MAX_RECORD_BYTES = 1 << 20
+MAX_LIBRARY_BYTES = 1 << 30
+_warned: set[str] = set()
 
 
 def cache_dir() -> Path:
@@ -100,11 +114,15 @@ def nlpsol(name: str, build, options: dict, key: dict, solver: str = "ipopt", bu
     if not enabled():
         return ca.nlpsol(name, solver, build(), options)
     library, meta = _paths(name, key, builder)
-    if library.exists():
-        try:
-            return ca.nlpsol(name, solver, str(library), _library_options(options))
-        except RuntimeError:  # a damaged or foreign library: rebuild in memory
-            library.unlink(missing_ok=True)
+    if _exists(library) or _exists(meta):
+        problem = _library_problem(library, read_record(meta))
+        if problem is None:
+            try:
+                return ca.nlpsol(name, solver, str(library), _library_options(options))
+            except RuntimeError:  # checked, yet refused by CasADi (another build of it): rebuild in memory
+                problem = "CasADi could not load it"
+        if _exists(library):
+            _warn(library, problem)
     built = ca.nlpsol(name, solver, build(), options)
     if os.environ.get("SYMFOLD_CACHE_COMPILE", "0") == "1" and compiler():
         try:
@@ -116,6 +134,85 @@ def nlpsol(name: str, build, options: dict, key: dict, solver: str = "ipopt", bu
     return built
 
 
+def _exists(path: Path) -> bool:
+    return os.path.lexists(path)
+
+
+def _warn(path: Path, problem: str) -> None:
+    """One line on standard error per damaged entry and process."""
+    if str(path) in _warned:
+        return
+    _warned.add(str(path))
+    print(f"symfold: warning: cache entry {path.name} ignored ({problem}); built in memory instead",
+          file=sys.stderr, flush=True)
+
+
+def _regular_file_problem(path: Path, limit: int) -> str | None:
+    """Why ``path`` is not a regular file (no symlink) of at most ``limit`` bytes; None when it is one."""
+    try:
+        info = os.lstat(path)
+    except OSError as error:
+        return f"cannot be read: {error.strerror}"
+    if stat.S_ISLNK(info.st_mode):
+        return "a symbolic link, not a file"
+    if not stat.S_ISREG(info.st_mode):
+        return "not a regular file"
+    if info.st_size > limit:
+        return f"{info.st_size} bytes, more than the limit of {limit}"
+    return None
+
+
+def read_record(meta: Path) -> dict | None:
+    """The record of an entry if it is a regular file below MAX_RECORD_BYTES holding a JSON object with a
+    string name, an object key and a string library name; else None (with one warning line when it exists)."""
+    if not _exists(meta):
+        return None
+    problem = _regular_file_problem(meta, MAX_RECORD_BYTES)
+    data = None
+    if problem is None:
+        try:
+            with open(meta, "rb") as handle:
+                data = json.loads(handle.read(MAX_RECORD_BYTES + 1))
+        except (OSError, ValueError, RecursionError):
+            problem = "not valid JSON"
+    if problem is None and not (isinstance(data, dict) and isinstance(data.get("name"), str)
+                                and isinstance(data.get("key"), dict) and isinstance(data.get("library"), str)
+                                and data["library"] == os.path.basename(data["library"])):
+        problem = "not a record of this cache (a JSON object with name, key and library)"
+    if problem is not None:
+        _warn(meta, problem)
+        return None
+    return data
+
+
+def _library_problem(library: Path, record: dict | None, checksum: bool = True) -> str | None:
+    """Why the compiled ``library`` must not be loaded (None: it may): its record must hold its size and
+    sha256, and the file must be a regular file of that size (and, with ``checksum``, that digest)."""
+    if record is None:
+        return "no valid record"
+    if not _exists(library):
+        return "not compiled"
+    problem = _regular_file_problem(library, MAX_LIBRARY_BYTES)
+    if problem is not None:
+        return problem
+    size, expected = record.get("library_bytes"), record.get("library_sha256")
+    if not isinstance(size, int) or not isinstance(expected, str):
+        return "no checksum recorded"
+    if os.lstat(library).st_size != size:
+        return f"{os.lstat(library).st_size} bytes, {size} recorded (truncated or replaced)"
+    if checksum and _sha256(library) != expected:
+        return "its checksum differs from the recorded one"
+    return None
+
+
+def _sha256(path: Path) -> str:
+    digest_ = hashlib.sha256()
+    with open(path, "rb") as handle:
+        for block in iter(lambda: handle.read(1 << 20), b""):
+            digest_.update(block)
+    return digest_.hexdigest()
+
+
 def _library_options(options: dict) -> dict:
     """Options of an nlpsol built from a compiled library: those that define the functions are in it."""
     return {k: v for k, v in options.items() if k not in ("expand", "hess_lag")}
@@ -123,17 +220,33 @@ def _library_options(options: dict) -> dict:
 
 def _record(meta: Path, name: str, key: dict, library: Path, compiled: bool, seconds: float | None = None,
             builder: str | None = None):
+    tmp = None
     try:
         meta.parent.mkdir(parents=True, exist_ok=True)
-        previous = json.loads(meta.read_text()) if meta.exists() else {}
+        previous = (read_record(meta) if _exists(meta) else None) or {}
         data = {"name": name, "key": key, "library": library.name, "compiled": compiled,
                 "builder": builder or previous.get("builder"), "compile_seconds": seconds,
                 "recorded": time.strftime("%Y-%m-%dT%H:%M:%S")}
-        tmp = meta.with_suffix(".json.tmp")
-        tmp.write_text(json.dumps(data, indent=2, default=str) + "\n")
-        os.replace(tmp, meta)
+        if compiled:
+            data.update(library_bytes=os.lstat(library).st_size, library_sha256=_sha256(library))
+        fd, tmp = tempfile.mkstemp(prefix=f".{meta.name}.", suffix=".tmp", dir=meta.parent)
+        with os.fdopen(fd, "w") as handle:
+            handle.write(json.dumps(data, indent=2, default=str) + "\n")
+        _replace(tmp, meta)
+        tmp = None
     except (OSError, ValueError):
         pass  # the cache is an optimisation: an unwritable cache folder is not an error
+    finally:
+        if tmp is not None:
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
+
+
+def _replace(source, target: Path) -> None:
+    """Rename ``source`` onto ``target``; a folder in the target's place is removed first."""
+    if os.path.isdir(target) and not os.path.islink(target):
+        shutil.rmtree(target, ignore_errors=True)
+    os.replace(source, target)
 
 
 def build_recorded(progress=None) -> list[dict]:
@@ -170,7 +283,8 @@ def compile_solver(solver, name: str, key: dict, builder: str | None = None) -> 
         target = Path(work) / library.name
         subprocess.run([cc, *CFLAGS, str(source), "-o", str(target)], check=True, capture_output=True,
                        timeout=COMPILE_TIMEOUT_S)
-        os.replace(target, library)
+        os.chmod(target, 0o644)
+        _replace(target, library)  # atomic: the library appears complete, its checksum recorded next
     _record(meta, name, key, library, compiled=True, seconds=time.perf_counter() - start, builder=builder)
     return library
 
@@ -182,14 +296,13 @@ def entries() -> list[dict]:
     if not folder.is_dir():
         return out
     for meta in sorted(folder.glob("*.json")):
-        try:
-            data = json.loads(meta.read_text())
-        except (OSError, ValueError):
+        data = read_record(meta)
+        if data is None:
             continue
-        library = folder / data.get("library", "")
-        data["compiled"] = library.is_file()
-        data["bytes"] = library.stat().st_size if library.is_file() else 0
-        data["files"] = [meta.name] + ([library.name] if library.is_file() else [])
+        library = folder / data["library"]
+        data["compiled"] = _library_problem(library, data, checksum=False) is None
+        data["bytes"] = os.lstat(library).st_size if data["compiled"] else 0
+        data["files"] = [meta.name] + ([library.name] if _exists(library) else [])
         data["current"] = meta.stem == f"{data['name']}-{digest(data['name'], data['key'], data.get('builder'))}"
         out.append(data)
     return out
@@ -217,8 +330,9 @@ def clear(stale_only: bool = False) -> int:
     else:
         doomed = [path for path in folder.iterdir()
                   if path.suffix in (".so", ".json", ".tmp") or path.name.startswith(".build-")]
+    doomed = list(dict.fromkeys(doomed))
     for path in doomed:
-        if path.is_dir():
+        if path.is_dir() and not path.is_symlink():
             shutil.rmtree(path, ignore_errors=True)
         else:
             path.unlink(missing_ok=True)

@@ -16,6 +16,7 @@ import pkgutil
 import re
 import sys
 
+from symfold.cli.options import check_outputs
 from symfold.errors import SpecError, SymfoldError
 
 #: a value that argparse would take for an option because it starts with "-": -5, -0.2,3,1, -inf, -1e-3
@@ -146,6 +147,7 @@ def main(argv=None) -> int:
         parser.print_help()
         return 2
     try:
+        check_outputs(args, args._parser)  # every output option, before any work
         return int(args._module.run(args) or 0)
     except SymfoldError as raised:
         _report(_as_option(raised, args._module, args._parser), args.command, getattr(args, "json", False))

@@ -3,14 +3,23 @@
 Each section module defines ``NAME`` and ``reproduce_section(outdir, show_progress) -> dict`` with
 ``title``, ``markdown`` and ``files``; :func:`reproduce` runs the chosen ones in order and writes
 ``summary.md`` and ``summary.json``.
+
+The output is published as ``fold`` publishes (symfold.atomic): every section is written into a staging
+folder beside ``out``, the summary last, and the whole is exchanged with ``out`` in one rename, so that a
+kill at any moment leaves the old or the new result (never a mix); the staging folders of killed runs are
+removed by the next run. Worker processes die with their parent (a parent-death signal on Linux).
 """
 from __future__ import annotations
 
 import importlib
 import json
+import os
+import shutil
+import signal
 import time
 from pathlib import Path
 
+from symfold import atomic
 from symfold.errors import SpecError
 
 #: The sections, in the order they run and appear in the summary.
@@ -48,6 +57,22 @@ def usable_cores() -> int:
         return max(1, os.cpu_count() or 1)
 
 
+_PR_SET_PDEATHSIG = 1
+
+
+def _die_with_parent(parent: int) -> None:
+    """Worker initializer: this process is killed when its parent dies (Linux prctl; elsewhere the pool's own
+    shutdown, when the parent exits normally, ends it)."""
+    import ctypes
+
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+    except (OSError, AttributeError):
+        return
+    if os.getppid() != parent:  # the parent died before the signal was armed
+        os._exit(1)
+
+
 def _run_section(name: str, out: str, show_progress: bool) -> dict:
     """One section, timed (a top-level function, so that a worker process can run it)."""
     module = section_module(name)
@@ -68,8 +93,18 @@ def reproduce(out="reproduction", only=None, show_progress: bool = True, log=Non
     chosen = list(SECTIONS) if not only else list(dict.fromkeys(only))
     for name in chosen:
         section_module(name)  # every name is checked before any work
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = atomic.check_output(out, "--out", folder=True)
+    staging = atomic.staging_folder(out, "--out")
+    try:
+        summary = _reproduce_into(staging, chosen, show_progress, log, jobs)
+        atomic.publish_folder(staging, out, "--out")
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)  # gone already when published
+    return summary
+
+
+def _reproduce_into(out: Path, chosen: list[str], show_progress: bool, log, jobs: int | None) -> dict:
+    """Run the sections into the staging folder ``out``, then write the summary (last)."""
     jobs = usable_cores() if jobs is None else max(1, int(jobs))
     jobs = min(jobs, len(chosen))
     by_name = {}
@@ -85,7 +120,7 @@ def reproduce(out="reproduction", only=None, show_progress: bool = True, log=Non
 
         # the sections are independent (each writes its own folder); their progress bars would
         # interleave on one terminal, so the workers run quietly and each section's end is logged
-        with ProcessPoolExecutor(max_workers=jobs) as pool:
+        with ProcessPoolExecutor(max_workers=jobs, initializer=_die_with_parent, initargs=(os.getpid(),)) as pool:
             start = sorted(chosen, key=START_ORDER.index)
             futures = {pool.submit(_run_section, name, str(out), False): name for name in start}
             if log:
@@ -100,7 +135,7 @@ def reproduce(out="reproduction", only=None, show_progress: bool = True, log=Non
     for section in results:
         lines += [f"## {section['title']}", "", section["markdown"].rstrip(), "",
                   f"_Section time: {section['seconds']} s._", ""]
-    (out / "summary.md").write_text("\n".join(lines))
     summary = {s["name"]: {k: v for k, v in s.items() if k != "markdown"} for s in results}
+    (out / "summary.md").write_text("\n".join(lines))
     (out / "summary.json").write_text(json.dumps(summary, indent=2, default=str) + "\n")
     return summary

@@ -2,10 +2,9 @@
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 from symfold import validate
-from symfold.cli.options import check_png
+from symfold.cli.options import check_png, output_path
 
 NAME = "bistrip"
 ORDER = 40
@@ -116,7 +115,8 @@ def add_arguments(parser):
     parser.add_argument("--switch-branch", action="store_true",
                         help="--path: follow the branch that crosses at the first bifurcation")
     parser.add_argument("--check-scipy", action="store_true", help="also solve with scipy solve_bvp and compare")
-    parser.add_argument("--plot", type=Path, default=None, help="write the crease, strips and fields to this PNG")
+    parser.add_argument("--plot", type=output_path, default=None,
+                        help="write the crease, strips and fields to this PNG")
 
 
 #: library fields whose option has another name (errors name the option)

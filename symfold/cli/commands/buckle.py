@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from symfold.cli.options import check_png
+from symfold.cli.options import check_png, output_path
 
 NAME = "buckle"
 ORDER = 30
@@ -50,7 +50,7 @@ def add_arguments(parser):
     parser.add_argument("--degree", type=int, default=3, help="collocation degree, 1 to 9 (default 3)")
     parser.add_argument("--scheme", default="legendre", choices=("legendre", "radau"),
                         help="collocation points (default legendre; radau fails for the overlaid mode)")
-    parser.add_argument("--plot", type=Path, default=None, help="write the crease shape at buckling to this PNG")
+    parser.add_argument("--plot", type=output_path, default=None, help="write the crease shape at buckling to this PNG")
 
 
 def run(args) -> int:

@@ -5,6 +5,8 @@ import argparse
 import json
 from pathlib import Path
 
+from symfold.cli.options import output_path
+
 NAME = "fem"
 ORDER = 45
 HELP = "shell finite elements (CalculiX ccx): buckling modes, width study and load paths beside the reduced models"
@@ -54,7 +56,7 @@ def _geometry(p):
     p.add_argument("--threads", type=int, default=None,
                    help="ccx threads (default 1: more gain under 10 %% alone and run much slower beside another "
                         "process)")
-    p.add_argument("--plot", type=Path, default=None, help="write a PNG figure here")
+    p.add_argument("--plot", type=output_path, default=None, help="write a PNG figure here")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -72,7 +74,7 @@ def add_arguments(parser):
     b.add_argument("--convergence", action="store_true", help="also refine the mesh twice (observed order)")
     b.add_argument("--width-sweep", action="store_true", help="omega kg = 1/3 ... 1/48 (h/omega kept) and the "
                    "extrapolation omega -> 0 instead of one width")
-    b.add_argument("--deck", type=Path, default=None, help="also write the CalculiX deck (.inp) here")
+    b.add_argument("--deck", type=output_path, default=None, help="also write the CalculiX deck (.inp) here")
     p = sub.add_parser("path", help="nonlinear load-shortening path beside `symfold path`", formatter_class=raw,
                        description="Geometrically nonlinear (*STATIC, NLGEOM) end shortening of the shell origami "
                        "from the\nlowest --mode buckling shape (amplitude --imperfection x h); the load c(dy) "

@@ -4,6 +4,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from symfold.atomic import check_output
+from symfold.cli.options import output_path
 from symfold.errors import SpecError
 
 NAME = "fold"
@@ -40,7 +41,7 @@ Examples: symfold fold examples/helical_crease.toml --out folded/
 
 def add_arguments(parser):
     parser.add_argument("spec", type=Path, help="the TOML spec file")
-    parser.add_argument("--out", type=Path, required=True, help="output folder (created if missing)")
+    parser.add_argument("--out", type=output_path, required=True, help="output folder (created if missing)")
     parser.add_argument("--branch", action="append", default=None, metavar="NAME",
                         help="build only this branch (repeatable; a Branch name such as the folder names, or 'all')")
     parser.add_argument("--stations", type=int, default=None, metavar="N",

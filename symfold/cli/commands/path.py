@@ -5,7 +5,7 @@ import json
 from pathlib import Path
 
 from symfold.atomic import write_atomically
-from symfold.cli.options import check_png
+from symfold.cli.options import check_png, output_path
 
 NAME = "path"
 ORDER = 40
@@ -62,7 +62,7 @@ def add_arguments(parser):
                         help="strip width omega kg for the fold check (default 1/3)")
     parser.add_argument("--no-geometry", action="store_true",
                         help="skip the fold and admissible-domain check along the path")
-    parser.add_argument("--plot", type=Path, default=None, help="write the load-shortening path to this PNG")
+    parser.add_argument("--plot", type=output_path, default=None, help="write the load-shortening path to this PNG")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 

@@ -3,7 +3,8 @@ from __future__ import annotations
 
 import json
 import sys
-from pathlib import Path
+
+from symfold.cli.options import output_path
 
 NAME = "regenerate"
 ORDER = 0
@@ -20,7 +21,7 @@ generated/ differs from what the derivations give now (the test suite runs the s
 
 def add_arguments(parser):
     parser.add_argument("--check", action="store_true", help="compare instead of writing; exit 1 with a diff if stale")
-    parser.add_argument("--out", type=Path, default=None,
+    parser.add_argument("--out", type=output_path, default=None,
                         help="folder to write or check (default: the installed generated/)")
 
 

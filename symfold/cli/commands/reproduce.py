@@ -4,6 +4,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from symfold.cli.options import output_path
 from symfold.reproduce import SECTIONS
 
 NAME = "reproduce"
@@ -17,7 +18,8 @@ summary.md that compares each computed value with the paper. Sections, in order:
 
 
 def add_arguments(parser):
-    parser.add_argument("--out", type=Path, default=Path("reproduction"), help="output folder (default: reproduction/)")
+    parser.add_argument("--out", type=output_path, default=Path("reproduction"),
+                        help="output folder (default: reproduction/)")
     parser.add_argument("--only", action="append", default=None, metavar="SECTION", choices=SECTIONS,
                         help=f"run only this section (repeatable): {', '.join(SECTIONS)}")
     parser.add_argument("--jobs", type=int, default=None, metavar="N",
