@@ -107,3 +107,18 @@ def tolerance(value, field: str = "tol", low: float = 1e-12, high: float = 0.1) 
         raise SpecError(field, f"must lie between {low:g} and {high:g} (below {low:g} round-off dominates), "
                                f"got {result:g}")
     return result
+
+
+#: Poisson's ratio of an isotropic elastic material: -1 < nu < 1/2 (the bulk and shear moduli positive)
+POISSON_RANGE = (-1.0, 0.5)
+
+
+def poisson(value, field: str = "poisson") -> float:
+    """Poisson's ratio, strictly between -1 and 0.5 (at either end D = E h^3/(12 (1 - nu^2)) or the bulk
+    modulus is infinite)."""
+    result = number(value, field)
+    low, high = POISSON_RANGE
+    if not low < result < high:
+        raise SpecError(field, f"must lie strictly between {low:g} and {high:g} (an isotropic elastic material), "
+                               f"got {result:g}")
+    return result

@@ -244,7 +244,7 @@ def test_failing_and_hanging_ccx(tmp_path, monkeypatch):
     assert error.value.status == "ccx_bad_element" and "nonpositive jacobian" in str(error.value)
     _fake_ccx(tmp_path, "sleep 30")
     with pytest.raises(SolverError) as error:
-        run.run_ccx("*HEADING\n", timeout_s=0.5)
+        run.run_ccx("*HEADING\n", timeout_s=1.0)  # the shortest timeout allowed
     assert error.value.status == "timeout"
 
 

@@ -59,6 +59,15 @@ def check_load_size(problem, field: str) -> None:
                                "strips fail long before; beyond it the equations overflow)")
 
 
+def check_shortening(shortening: float, chord: float, length: float, field: str = "shortening") -> None:
+    """An end shortening d the crease can reach: the far end slides along the unloaded chord (length l0), at
+    most the crease length L from the start, so l0 - L < d < L (|d| < L is also needed to shorten by d)."""
+    if not chord - length < shortening < length:
+        raise SpecError(field, f"must lie between l0 - L = {chord - length:.6g} and the crease length L = "
+                               f"{length:.6g} (l0 = {chord:.6g} the unloaded chord): the ends cannot move further "
+                               f"than the crease reaches, got {shortening:.6g}")
+
+
 @dataclass(frozen=True)
 class BistripProblem:
     """One bistrip BVP without its mesh (hashable)."""
@@ -95,7 +104,9 @@ class BistripProblem:
                                     "shortening d (displacement control)")
         control = "load" if load is not None else "shortening"
         value = validate.number(load if load is not None else shortening, control)
-        reference(parameters)  # refuses a crease whose unloaded chord vanishes
+        chord = reference(parameters).chord_length  # refuses a crease whose unloaded chord vanishes
+        if control == "shortening":
+            check_shortening(value, chord, parameters.length)
         problem = cls(parameters, ends, (0.0, 0.0, 0.0), "same", control, value)
         check_load_size(problem, control)
         return problem

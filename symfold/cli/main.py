@@ -15,6 +15,7 @@ import os
 import pkgutil
 import re
 import sys
+from pathlib import Path
 
 from symfold.cli.options import check_outputs
 from symfold.errors import SpecError, SymfoldError
@@ -94,13 +95,18 @@ def _as_option(error: SymfoldError, module, parser) -> SymfoldError:
     if not isinstance(error, SpecError) or not field or field.startswith("-") or parser is None:
         return error
     options = dict(getattr(module, "OPTION_FIELDS", {}))
+    files = set()  # options naming an input file (--curve): a field inside it stays named (curve.length)
     for action in parser._actions:  # the sub-command's own options, by destination
         if action.option_strings:
             options.setdefault(action.dest, action.option_strings[-1])
+            if action.type is Path:
+                files.add(action.option_strings[-1])
     head = field.split(".")[0].split("[")[0]
     option = options.get(field) or options.get(head)
     if option is None:
         return error
+    if option in files and field != head:
+        return error  # a field inside the file (curve.length), named as a fold spec's fields are
     message = str(error)
     if message.startswith(field + ": "):
         message = message[len(field) + 2:]

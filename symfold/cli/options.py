@@ -42,3 +42,28 @@ def check_outputs(args, parser) -> None:
             check_png(value, option)
         else:
             check_output(value, option, folder=kind == "folder")
+
+
+#: --path options of `symfold bistrip` (refused without --path) and the range of --steps (each step is one
+#: or two collocation solves: 0.05-0.5 s at the default mesh)
+BISTRIP_PATH_OPTIONS = {"steps": "--steps", "max_load_factor": "--max-load-factor", "unload": "--unload",
+                        "switch_branch": "--switch-branch"}
+BISTRIP_STEPS_RANGE = (1, 1000)
+
+
+def check_bistrip_options(args) -> None:
+    """The options of `symfold bistrip` that the solvers check only late, checked before any work: the --path
+    options given without --path, --steps and --max-load-factor out of their range."""
+    from symfold import validate
+
+    if not args.path:
+        given = [option for dest, option in BISTRIP_PATH_OPTIONS.items() if getattr(args, dest, None) not in
+                 (None, False)]
+        if given:
+            raise SpecError(given[0], "belongs to --path (the force-displacement path); add --path or leave it out")
+        return
+    if args.steps is not None:
+        validate.integer(args.steps, "--steps", low=BISTRIP_STEPS_RANGE[0], high=BISTRIP_STEPS_RANGE[1],
+                         what="a number of steps")
+    if args.max_load_factor is not None:
+        validate.number(args.max_load_factor, "--max-load-factor", positive=True)

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from symfold import validate as validate_module
 from symfold.atomic import write_atomically
 from symfold.errors import SolverError, SpecError
 from symfold.fem import reduced
@@ -26,7 +27,7 @@ from symfold.fem.deck import write_deck
 from symfold.fem.mesh import ELEMENT_TYPES, origami_mesh
 from symfold.fem.model import buckling_deck
 from symfold.fem.results import buckling_factors, frd_blocks
-from symfold.fem.run import DEFAULT_TIMEOUT_S, run_ccx
+from symfold.fem.run import DEFAULT_TIMEOUT_S, check_run_options, run_ccx
 from symfold.results import Result, SolverInfo, internal
 
 DEFAULT_WIDTH = 1.0 / 3.0  # ω κg of the paper's specimen (Sec. 3.2)
@@ -34,6 +35,12 @@ DEFAULT_THICKNESS_RATIO = 1.0 / 30.0  # h / ω when no thickness is given
 DEFAULT_MODES = 4
 DEFAULT_ELEMENTS = "S8R"  # S4 (C3D8I once expanded) locks in the symmetric mode of thin sheets (docs/fem.md)
 DEFAULT_ACROSS = 4  # elements across a strip (mesh study in docs/fem.md)
+#: the ranges the shell model is run for (the model is scale-free; beyond them ccx's fixed-format deck and its
+#: solver lose digits): radius, Young's modulus, strip width / radius, thickness / width
+RADIUS_RANGE = (1e-6, 1e6)
+YOUNGS_RANGE = (1e-9, 1e15)
+MIN_WIDTH_RATIO = 1e-3
+MIN_THICKNESS_RATIO = 1e-4
 ELEMENTS_PER_RADIAN = 20  # along the crease: the mode varies on the scale of the radius, not the width
 ACCURACY = 1e-7  # *BUCKLE accuracy (ARPACK tolerance); CalculiX's default 0.01 is too loose
 MAX_ATTEMPTS = 4
@@ -104,23 +111,28 @@ def _positive(name, value, upper=None):
     return value
 
 
-def validate(arc_angle_deg, radius, width, thickness, poisson, youngs, elements, mesh, modes):
-    """Checked inputs (SpecError naming the parameter), defaults filled in."""
+def validate(arc_angle_deg, radius, width, thickness, poisson, youngs, elements, mesh, modes, width_field="width"):
+    """Checked inputs (SpecError naming the parameter; ``width_field`` where the width came from), defaults
+    filled in. Ranges: radius within RADIUS_RANGE, width from MIN_WIDTH_RATIO R to below R, thickness from
+    MIN_THICKNESS_RATIO of the width to a quarter of it, Poisson's ratio in (-1, 0.5)."""
     angle = _positive("arc_angle", arc_angle_deg, (360.0, "360 degrees"))
-    radius = _positive("radius", radius)
+    radius = validate_module.number(radius, "radius", low=RADIUS_RANGE[0], high=RADIUS_RANGE[1])
     width = radius * DEFAULT_WIDTH if width is None else width
-    width = _positive("width", width, (radius, f"the radius {radius:g} (the strip would reach the arc's centre)"))
+    width = _positive(width_field, width, (radius, f"the radius {radius:g} (the strip would reach the arc's centre)"))
+    if width < MIN_WIDTH_RATIO * radius:
+        raise SpecError(width_field, f"must be at least {MIN_WIDTH_RATIO:g} x the radius = "
+                                     f"{MIN_WIDTH_RATIO * radius:g} (a narrower shell strip is beyond the reduced "
+                                     f"model's limit), got {width:g}")
     thickness = width * DEFAULT_THICKNESS_RATIO if thickness is None else _positive("thickness", thickness)
     if thickness > width / 4:
         raise SpecError("thickness", f"must be well below the width for a shell model (at most width/4 = "
                                      f"{width / 4:g}), got {thickness:g}")
-    try:
-        poisson = float(poisson)
-    except (TypeError, ValueError):
-        raise SpecError("poisson", f"must be a number, got {poisson!r}") from None
-    if not (0.0 <= poisson < 0.5):
-        raise SpecError("poisson", f"must lie in [0, 0.5), got {poisson!r}")
-    youngs = _positive("youngs", youngs)
+    if thickness < MIN_THICKNESS_RATIO * width:
+        raise SpecError("thickness", f"must be at least {MIN_THICKNESS_RATIO:g} x the width = "
+                                     f"{MIN_THICKNESS_RATIO * width:g} (thinner, ccx's stiffness matrix loses its "
+                                     f"precision), got {thickness:g}")
+    poisson = validate_module.poisson(poisson)
+    youngs = validate_module.number(youngs, "youngs", low=YOUNGS_RANGE[0], high=YOUNGS_RANGE[1])
     if elements not in ELEMENT_TYPES:
         raise SpecError("elements", f"must be one of {', '.join(ELEMENT_TYPES)}, got {elements!r}")
     if mesh is None:
@@ -148,11 +160,14 @@ def buckle(arc_angle_deg: float = 180.0, *, radius: float = 1.0, width: float | 
 
     ``width`` is one strip's width ω (default R/3, the paper's specimen), ``thickness`` h (default ω/30).
     """
+    width_field = "width"
     if curve is not None:
         arc_angle_deg, radius = curve.arc_angle_deg, curve.radius
-        width = curve.width if width is None else width
+        if width is None and curve.width is not None:
+            width, width_field = curve.width, curve.width_field or "width"
+    check_run_options(timeout_s, threads)
     angle, radius, width, thickness, poisson, youngs, (across, along), modes = validate(
-        arc_angle_deg, radius, width, thickness, poisson, youngs, elements, mesh, modes)
+        arc_angle_deg, radius, width, thickness, poisson, youngs, elements, mesh, modes, width_field)
     start = time.perf_counter()
     compared = reduced.critical_load_coefficients(angle) if compare else {}
     D = bending_stiffness(youngs, thickness, poisson)

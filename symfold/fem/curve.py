@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from symfold.errors import SpecError
@@ -23,6 +23,7 @@ else:  # pragma: no cover
     import tomli as tomllib
 
 ARC_KEYS = {"type", "curvature", "length", "start", "heading_deg"}
+MAX_FILE_BYTES = 1 << 20
 
 
 @dataclass(frozen=True)
@@ -35,6 +36,7 @@ class CreaseArc(Result):
     curvature: float
     source: str
     width: float | None = None  # a fold spec's left.outer offset distance, the strip's width
+    width_field: str | None = field(default=None, metadata={"serialise": False})  # where the width came from
 
 def _number(table, key, where):
     value = table.get(key)
@@ -78,9 +80,13 @@ def load_curve(path) -> CreaseArc:
     if not path.is_file():
         raise SpecError("--curve", f"file not found: {path}")
     try:
+        if path.stat().st_size > MAX_FILE_BYTES:
+            raise SpecError("--curve", f"{path.name} is larger than {MAX_FILE_BYTES} bytes")
         data = tomllib.loads(path.read_text())
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as error:
         raise SpecError("--curve", f"{path.name} is not valid TOML: {error}") from None
+    except OSError as error:
+        raise SpecError("--curve", f"cannot read {path}: {error.strerror or error}") from None
     if "left" in data:
         left = data["left"].get("interface") if isinstance(data["left"], dict) else None
         crease = data.get("crease", {})
@@ -97,8 +103,13 @@ def load_curve(path) -> CreaseArc:
         if isinstance(outer, dict) and outer.get("type") == "offset":
             from dataclasses import replace
 
-            arc = replace(arc, width=_number(outer, "distance", "left.outer"))
+            arc = replace(arc, width=_number(outer, "distance", "left.outer"), width_field="left.outer.distance")
         return arc
     if "interface" in data:
         return arc_from_table(data["interface"], "interface")
+    if isinstance(data.get("curve"), dict):  # a CURVE.toml of `symfold buckle --curve` (title, length_unit, [curve])
+        unknown = sorted(set(data) - {"title", "length_unit", "curve"})
+        if unknown:
+            raise SpecError(unknown[0], "unknown key (allowed here: curve, length_unit, title)")
+        return arc_from_table(data["curve"], "curve")
     return arc_from_table(data, "curve")

@@ -17,10 +17,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from symfold import validate
 from symfold.errors import SpecError
-from symfold.fem.buckling import ACCURACY, bending_stiffness, solve_buckling
+from symfold.fem.buckling import (
+    ACCURACY,
+    MIN_THICKNESS_RATIO,
+    RADIUS_RANGE,
+    YOUNGS_RANGE,
+    bending_stiffness,
+    solve_buckling,
+)
 from symfold.fem.deck import Boundary, Deck, ElementBlock, Output, Step
 from symfold.fem.mesh import ELEMENT_TYPES, edge_load_weights, rectangle_mesh
+from symfold.fem.run import check_run_options
 from symfold.results import Result
 
 
@@ -80,9 +89,17 @@ def plate_buckling(length: float = 1.0, width: float = 1.0, thickness: float = 0
                    youngs: float = 1.0, mesh=(16, 16), elements: str = "S8R", hard_support: bool = True,
                    timeout_s: float = 300.0, threads: int | None = None) -> PlateResult:
     """Lowest buckling line load of the simply supported plate by CalculiX, beside k π² D / b²."""
-    for name, value in (("length", length), ("width", width), ("thickness", thickness), ("youngs", youngs)):
-        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-            raise SpecError(name, f"must be a positive number, got {value!r}")
+    low, high = RADIUS_RANGE
+    length = validate.number(length, "length", low=low, high=high)
+    width = validate.number(width, "width", low=low, high=high)
+    if not 1e-2 <= length / width <= 1e2:
+        raise SpecError("width", f"the plate's sides must be within a factor 100 of each other, got "
+                                 f"{length:g} x {width:g}")
+    side = min(length, width)
+    thickness = validate.number(thickness, "thickness", low=MIN_THICKNESS_RATIO * side, high=side / 4)
+    youngs = validate.number(youngs, "youngs", low=YOUNGS_RANGE[0], high=YOUNGS_RANGE[1])
+    poisson = validate.poisson(poisson)
+    check_run_options(timeout_s, threads)
     if elements not in ELEMENT_TYPES:
         raise SpecError("elements", f"must be one of {', '.join(ELEMENT_TYPES)}, got {elements!r}")
     nx, ny = (int(v) for v in mesh)

@@ -17,6 +17,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from symfold import validate
 from symfold.errors import SolverError
 
 JOB = "symfold"
@@ -24,7 +25,22 @@ DEFAULT_TIMEOUT_S = 900.0
 #: ccx threads: on 2 cores two gain 6-16 % alone and run 3-9x slower while another process holds a core
 #: (benchmarks/bench_fem_threads.py; docs/fem.md, Run times)
 DEFAULT_THREADS = 1
+#: the longest run allowed (a week) and the shortest (ccx needs about half a second to start)
+TIMEOUT_RANGE_S = (1.0, 7 * 24 * 3600.0)
 INSTALL_HINT = "install CalculiX, e.g. `apt-get install calculix-ccx`, so that `ccx` is on PATH"
+
+
+def check_run_options(timeout_s, threads) -> tuple[float, int]:
+    """(timeout, threads) checked: a timeout in TIMEOUT_RANGE_S seconds, 1 to the usable cores threads (None:
+    DEFAULT_THREADS); SpecError naming ``timeout`` or ``threads``."""
+    from symfold.reproduce import usable_cores
+
+    low, high = TIMEOUT_RANGE_S
+    timeout_s = validate.number(timeout_s, "timeout", low=low, high=high)
+    if threads is None:
+        return timeout_s, DEFAULT_THREADS
+    return timeout_s, validate.integer(threads, "threads", low=1, high=usable_cores(),
+                                       what="a thread count (at most the cores this process may use)")
 
 
 def find_ccx() -> str | None:
@@ -66,8 +82,8 @@ def run_ccx(deck_text: str, timeout_s: float = DEFAULT_TIMEOUT_S, threads: int |
 
     ``on_line`` (optional) is called with every line ccx prints, as it prints it (progress bars).
     """
+    timeout_s, threads = check_run_options(timeout_s, threads)
     executable = require_ccx()
-    threads = DEFAULT_THREADS if threads is None else max(1, int(threads))
     env = dict(os.environ)
     env.update({"OMP_NUM_THREADS": str(threads), "CCX_NPROC_EQUATION_SOLVER": str(threads),
                 "CCX_NPROC_STIFFNESS": str(threads), "CCX_NPROC_RESULTS": str(threads)})
@@ -97,7 +113,8 @@ def run_ccx(deck_text: str, timeout_s: float = DEFAULT_TIMEOUT_S, threads: int |
             watchdog.cancel()
         log = "".join(lines)
         if expired.is_set():
-            raise SolverError(f"ccx did not finish within {timeout_s:g} s; last output:\n{tail(log)}",
+            saved = save_log(log, "timeout")
+            raise SolverError(f"ccx did not finish within {timeout_s:g} s and was stopped; the full log is in {saved}",
                               status="timeout", hint="a coarser --mesh or a longer --timeout")
         wall = time.perf_counter() - start
         dat = _read(folder / f"{JOB}.dat")
@@ -106,11 +123,37 @@ def run_ccx(deck_text: str, timeout_s: float = DEFAULT_TIMEOUT_S, threads: int |
     errors = [ln.strip() for ln in log.splitlines() if "*ERROR" in ln]
     if process.returncode != 0 or errors or "Job finished" not in log:
         status = _status(log, process.returncode)
-        raise SolverError(f"ccx failed (exit code {process.returncode}); last output:\n{tail(log)}", status=status,
-                          hint=_hint(status))
+        saved = save_log(log, status)
+        raise SolverError(f"ccx failed: {_cause(errors, process.returncode)}; the full log is in {saved}",
+                          status=status, hint=_hint(status))
     match = re.search(r"Version\s+([0-9][0-9.]*[0-9])", log)
     return CcxOutput(dat=dat, frd=frd, log=log, wall_time_s=wall, version=match.group(1) if match else None,
                      threads=threads)
+
+
+def _cause(errors: list[str], code: int) -> str:
+    """One line: ccx's first error message, else how it ended."""
+    if errors:
+        return " ".join(errors[0].split())[:200]
+    if code < 0:
+        try:
+            return f"ccx was killed by {signal.Signals(-code).name}"
+        except ValueError:
+            return f"ccx was killed by signal {-code}"
+    if code != 0:
+        return f"ccx exited with code {code} without an error message"
+    return "ccx stopped before its end (no 'Job finished')"
+
+
+def save_log(log: str, status: str) -> str:
+    """Write a failed run's console log to a file in the temporary folder; its path (or a note)."""
+    try:
+        fd, name = tempfile.mkstemp(prefix=f"symfold-ccx-{status}-", suffix=".log")
+        with os.fdopen(fd, "w") as handle:
+            handle.write(log)
+        return name
+    except OSError:
+        return "(could not be saved)"
 
 
 def _read(path: Path) -> str:

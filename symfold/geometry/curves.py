@@ -21,6 +21,21 @@ _GAUSS_NODES, _GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(12)
 _GAUSS6_NODES, _GAUSS6_WEIGHTS = np.polynomial.legendre.leggauss(6)  # for the short intervals of offset tables
 
 
+#: lengths and coordinates a curve may have, in its own unit: beyond them double precision loses the curve
+#: (a length of 1e300 overflows the squares of the arclength integrals; 1e-300 underflows them)
+LENGTH_RANGE = (1e-9, 1e9)
+
+
+def _check_scale(value: float, field: str, what: str, low: float | None = None, high: float | None = None) -> None:
+    """``value`` (a length, a coordinate) within LENGTH_RANGE (or [low, high]); else a GeometryError naming it."""
+    low = LENGTH_RANGE[0] if low is None else low
+    high = LENGTH_RANGE[1] if high is None else high
+    if not low <= value <= high:
+        bounds = f"be at most {high:g}" if low == 0 else f"lie between {low:g} and {high:g}"
+        raise GeometryError(f"{what} must {bounds} (in the length unit; choose another unit), got {value:.3g}",
+                            field=field)
+
+
 def _cross2(a, b):
     """z-component of the cross product of 2D vectors (rows)."""
     return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
@@ -166,6 +181,9 @@ class Arc(PlanarCurve):
             raise GeometryError("arc parameters must be finite numbers", field="arc")
         if self.length <= 0:
             raise GeometryError(f"arc length must be positive, got {self.length}", field="length")
+        _check_scale(self.length, "length", "the arc's length")
+        _check_scale(abs(self.kappa), "curvature", "|curvature|", low=0.0, high=1.0 / LENGTH_RANGE[0])
+        _check_scale(float(np.max(np.abs(self.start))), "start", "the start's coordinates", low=0.0)
 
     def __repr__(self):
         return (f"Arc(curvature={self.kappa:g}, length={self.length:g}, start=({self.start[0]:g}, "
@@ -265,8 +283,10 @@ class _ArclengthSpline:
         if not np.all(np.isfinite(points)):
             bad = int(np.flatnonzero(~np.all(np.isfinite(points), axis=1))[0])
             raise GeometryError(f"sampled point {bad} is not finite", field=field)
+        _check_scale(float(np.max(np.abs(points))), field, "the sampled points' coordinates", low=0.0)
         chords = np.linalg.norm(np.diff(points, axis=0), axis=1)
         scale = float(np.max(chords)) if chords.size else 0.0
+        _check_scale(scale, field, "the distance between neighbouring sampled points")
         if np.any(chords <= 1e-12 * max(scale, 1e-300)):
             bad = int(np.flatnonzero(chords <= 1e-12 * max(scale, 1e-300))[0])
             raise GeometryError(f"sampled points {bad} and {bad + 1} coincide", field=field)

@@ -114,7 +114,10 @@ def read_csv(path: Path, columns: int, name: str) -> np.ndarray:
     size = path.stat().st_size
     if size > MAX_CSV_BYTES:
         raise SpecError(name, f"{path.name} has {size} bytes; at most {MAX_CSV_BYTES} are read")
-    raw = path.read_bytes()
+    try:
+        raw = path.read_bytes()
+    except OSError as error:
+        raise SpecError(name, f"cannot read {path}: {error.strerror or error}") from None
     if b"\0" in raw:
         raise SpecError(name, f"{path.name} is not text (it holds NUL bytes: binary, or UTF-16?); save it as UTF-8 "
                               "text with one point per line")
@@ -137,9 +140,11 @@ def read_csv(path: Path, columns: int, name: str) -> np.ndarray:
             if not rows and not header_seen:
                 header_seen = True  # a first line of column names
                 continue
-            bad = next(c for c in cells if not _is_number(c))
+            column = next(k for k, c in enumerate(cells, start=1) if not _is_number(c))
+            bad = cells[column - 1]
             hint = " (decimal commas are not read: use a decimal point)" if separator == ";" and "," in bad else ""
-            raise SpecError(name, f"{path.name} line {number}: {bad!r} is not a number{hint}") from None
+            # the file's text is not echoed: the path may name a file the user did not write
+            raise SpecError(name, f"{path.name} line {number}, value {column}: not a number{hint}") from None
         if len(values) != columns:
             raise SpecError(name, f"{path.name} line {number}: expected {columns} numbers, got {len(values)}")
         if not all(math.isfinite(v) for v in values):

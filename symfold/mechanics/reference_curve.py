@@ -38,6 +38,7 @@ ZERO_CURVATURE = 1e-6
 MIN_CHORD = 1e-2
 PROBE_STATIONS = 4001
 CURVE_TYPES = ("arc", "sampled", "curvature")
+MAX_FILE_BYTES = 1 << 20
 
 
 @dataclass(frozen=True)
@@ -235,14 +236,25 @@ def parse_curve(data: dict, base_dir: Path | None = None, source: str | None = N
 
 
 def load_curve(path) -> ReferenceCurve:
-    """Read and validate a CURVE.toml file (CSV paths inside are relative to its folder)."""
+    """Read and validate a CURVE.toml file (CSV paths inside are relative to its folder). Errors name the
+    field: ``curve.length``, a top-level key such as ``title``, or ``curve`` for the file itself."""
     path = Path(path)
     if not path.is_file():
         raise SpecError("curve", f"file not found: {path}")
     try:
+        size = path.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise SpecError("curve", f"{path.name} has {size} bytes; a curve file has at most {MAX_FILE_BYTES}")
         data = tomllib.loads(path.read_text())
+    except OSError as error:
+        raise SpecError("curve", f"cannot read {path}: {error.strerror or error}") from None
     except tomllib.TOMLDecodeError as error:
         raise SpecError("curve", f"{path.name} is not valid TOML: {error}") from None
     except UnicodeDecodeError as error:
         raise SpecError("curve", f"{path.name} is not UTF-8 text: {error}") from None
-    return parse_curve(data, base_dir=path.parent, source=str(path))
+    try:
+        return parse_curve(data, base_dir=path.parent, source=str(path))
+    except (SpecError, GeometryError) as error:
+        if error.field and error.field.split(".")[0] in ("curve", ""):
+            raise
+        raise SpecError("curve", str(error)) from None  # a top-level key (title, length_unit, an unknown one)

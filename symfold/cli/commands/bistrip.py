@@ -4,7 +4,7 @@ from __future__ import annotations
 import json
 
 from symfold import validate
-from symfold.cli.options import check_png, output_path
+from symfold.cli.options import check_bistrip_options, check_png, output_path
 
 NAME = "bistrip"
 ORDER = 40
@@ -108,9 +108,10 @@ def add_arguments(parser):
     parser.add_argument("--continuation", choices=("auto", "never", "always"), default="auto",
                         help="continue from zero load when the direct solve fails (auto), never, or always")
     parser.add_argument("--path", action="store_true", help="trace the force-displacement path from zero load")
-    parser.add_argument("--steps", type=int, default=50, help="--path: about this many steps (default 50)")
-    parser.add_argument("--max-load-factor", type=float, default=1.0,
-                        help="--path: the largest load factor lambda (default 1: the given load)")
+    parser.add_argument("--steps", type=int, default=None,
+                        help="--path: about this many steps, 1 to 1000 (default 50; 0.05-0.5 s a step)")
+    parser.add_argument("--max-load-factor", type=float, default=None,
+                        help="--path: the largest load factor lambda, positive (default 1: the given load)")
     parser.add_argument("--unload", action="store_true", help="--path: also trace back to zero load and compare")
     parser.add_argument("--switch-branch", action="store_true",
                         help="--path: follow the branch that crosses at the first bifurcation")
@@ -148,6 +149,7 @@ def run(args) -> int:
     from symfold.bistrip.summary import result_lines
 
     check_png(args.plot, "--plot")
+    check_bistrip_options(args)
     force, ends, parameters, options = configure(args)
     end_kind = args.ends or "paper"
     if args.path:
@@ -186,8 +188,10 @@ def _run_path(args, force, ends, parameters, options, end_kind) -> int:
 
     problem = BistripProblem.build(force, ends, parameters, end_kind, args.load, args.shortening)
     mesh = {name: options[name] for name in ("nodes", "degree", "grading")}
-    with progress(total=args.steps, desc="bistrip path", enabled=not args.json) as bar:
-        path = trace_bistrip_path(problem, steps=args.steps, max_load_factor=args.max_load_factor,
+    steps = 50 if args.steps is None else args.steps
+    factor = 1.0 if args.max_load_factor is None else args.max_load_factor
+    with progress(total=steps, desc="bistrip path", enabled=not args.json) as bar:
+        path = trace_bistrip_path(problem, steps=steps, max_load_factor=factor,
                                   unload=args.unload, switch_branch=args.switch_branch,
                                   progress=lambda k: bar.update(1), **mesh)
     if args.plot:

@@ -43,19 +43,23 @@ def _geometry(p):
     p.add_argument("--arc-angle", type=float, default=180.0, help="arc angle of the crease, degrees (default 180)")
     p.add_argument("--curve", type=Path, default=None, help="crease arc from a TOML curve (fold-spec interface "
                    "format, type = \"arc\"; or a fold spec's left.interface) instead of --arc-angle/--radius")
-    p.add_argument("--radius", type=float, default=1.0, help="crease radius R = 1/kg (default 1)")
-    p.add_argument("--width", type=float, default=None, help="one strip's width omega (default R/3, the paper's)")
-    p.add_argument("--thickness", type=float, default=None, help="sheet thickness h (default width/30)")
-    p.add_argument("--poisson", type=float, default=0.0, help="Poisson's ratio nu (default 0, see above)")
+    p.add_argument("--radius", type=float, default=1.0, help="crease radius R = 1/kg, 1e-6 to 1e6 (default 1)")
+    p.add_argument("--width", type=float, default=None,
+                   help="one strip's width omega, 0.001 R to below R (default R/3, the paper's)")
+    p.add_argument("--thickness", type=float, default=None,
+                   help="sheet thickness h, 1e-4 to 1/4 of the width (default width/30)")
+    p.add_argument("--poisson", type=float, default=0.0,
+                   help="Poisson's ratio nu, strictly between -1 and 0.5 (default 0, see above)")
     p.add_argument("--youngs", type=float, default=1.0, help="Young's modulus E (default 1; c does not depend on it)")
     p.add_argument("--elements", default="S8R", help="S8R (default) or S4 (locks for thin sheets)")
     p.add_argument("--mesh", type=_pair, default=None, help="NA,NL elements across, along each strip "
                    "(NL even; default 4 and 20 per radian of arc)")
     p.add_argument("--no-compare", action="store_true", help="skip the reduced model")
-    p.add_argument("--timeout", type=float, default=900.0, help="seconds allowed per ccx run (default 900)")
+    p.add_argument("--timeout", type=float, default=900.0,
+                   help="seconds allowed per ccx run, 1 to 604800 (default 900)")
     p.add_argument("--threads", type=int, default=None,
-                   help="ccx threads (default 1: more gain under 10 %% alone and run much slower beside another "
-                        "process)")
+                   help="ccx threads, 1 to the usable cores (default 1: more gain under 10 %% alone and run much "
+                        "slower beside another process)")
     p.add_argument("--plot", type=output_path, default=None, help="write a PNG figure here")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
@@ -94,8 +98,10 @@ def add_arguments(parser):
     q.add_argument("--json", action="store_true", default=argparse.SUPPRESS, help="print the result as JSON")
     q.add_argument("--length", type=float, default=1.0, help="plate length a along the load (default 1)")
     q.add_argument("--width", type=float, default=1.0, help="plate width b (default 1)")
-    q.add_argument("--thickness", type=float, default=0.003, help="thickness h (default 0.003)")
-    q.add_argument("--poisson", type=float, default=0.3, help="Poisson's ratio (default 0.3)")
+    q.add_argument("--thickness", type=float, default=0.003,
+                   help="thickness h, 1e-4 to 1/4 of the shorter side (default 0.003)")
+    q.add_argument("--poisson", type=float, default=0.3,
+                   help="Poisson's ratio, strictly between -1 and 0.5 (default 0.3)")
     q.add_argument("--mesh", type=_pair, default=(16, 16), help="NX,NY elements (default 16,16)")
     q.add_argument("--elements", default="S8R", help="S8R (default) or S4")
     q.add_argument("--soft-support", action="store_true", help="w = 0 only (edges free to twist)")
@@ -112,13 +118,18 @@ def _options(args):
 
 def run(args) -> int:
     from symfold.errors import SpecError
+    from symfold.fem.run import DEFAULT_TIMEOUT_S, check_run_options
 
     try:
+        # before any work (plate has neither option: the defaults)
+        check_run_options(getattr(args, "timeout", DEFAULT_TIMEOUT_S), getattr(args, "threads", None))
         return _run(args, getattr(args, "json", False))
     except SpecError as error:
-        field = error.field if error.field.startswith("--") or "." in error.field else \
-            f"--{error.field.replace('_', '-')}"
-        raise SpecError(field, str(error).split(": ", 1)[-1]) from None
+        if error.field.startswith("--") or "." in error.field:  # an option, or a field of the curve file
+            raise
+        if getattr(args, "curve", None) is not None and error.field in ("title", "length_unit"):
+            raise SpecError("--curve", str(error)) from None
+        raise SpecError(f"--{error.field.replace('_', '-')}", str(error).split(": ", 1)[-1]) from None
 
 
 def _run(args, as_json: bool) -> int:
