@@ -67,3 +67,11 @@ def check_bistrip_options(args) -> None:
                          what="a number of steps")
     if args.max_load_factor is not None:
         validate.number(args.max_load_factor, "--max-load-factor", positive=True)
+
+
+def arc_angle_option(args) -> float:
+    """--arc-angle of `buckle` and `path`: refused beside --curve (the curve file sets the arc), else its value
+    or 180 degrees."""
+    if args.arc_angle is not None and args.curve is not None:
+        raise SpecError("--arc-angle", "does not apply with --curve (the curve file sets the curve); give one of them")
+    return 180.0 if args.arc_angle is None else args.arc_angle

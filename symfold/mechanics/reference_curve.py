@@ -26,6 +26,7 @@ import numpy as np
 
 from symfold import validate
 from symfold.errors import GeometryError, SpecError
+from symfold.geometry.curves import LENGTH_RANGE
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -111,6 +112,17 @@ def arc_curve(arc_angle_deg: float) -> ReferenceCurve:
                           curvature_derivative=lambda s: np.zeros(np.shape(np.atleast_1d(s))))
 
 
+def _turning(values, stations, where) -> float:
+    """The total turning |∫ κg ds| (Simpson on the stations); GeometryError at 360° or more."""
+    from scipy.integrate import simpson
+
+    turning = abs(float(simpson(values, x=stations)))
+    if turning >= 2.0 * math.pi:
+        raise GeometryError(f"the curve turns by {math.degrees(turning):.5g}° ≥ 360°: the strips would overlap "
+                            "in the plane", station=float(stations[-1]), field=where)
+    return turning
+
+
 def _check_curvature(values, stations, where):
     """κg finite and of one sign, nowhere zero; returns the sign (+1 or −1)."""
     bad = ~np.isfinite(values)
@@ -163,12 +175,7 @@ def from_planar(curve, kind: str = "sampled", where: str = "curve", length_unit:
     if chord < MIN_CHORD * length:
         raise GeometryError(f"the ends are {chord:.4g} apart, less than {MIN_CHORD:g} of the length {length:.6g}: "
                             "no chord to compress (a closed or nearly closed curve)", station=length, field=where)
-    from scipy.integrate import simpson
-
-    turning = abs(float(simpson(values, x=stations)))
-    if turning >= 2.0 * math.pi:
-        raise GeometryError(f"the curve turns by {math.degrees(turning):.5g}° ≥ 360°: the strips would overlap "
-                            "in the plane", station=length, field=where)
+    turning = _turning(values, stations, where)
     curvature, derivative = curve.curvature, curve.curvature_derivative
     planar = curve
     if sign < 0:
@@ -185,9 +192,12 @@ def from_planar(curve, kind: str = "sampled", where: str = "curve", length_unit:
 def from_curvature(curvature: Callable, derivative: Callable, length: float, where: str = "curve.curvature",
                    length_unit: str = "", title: str = "", source: str | None = None) -> ReferenceCurve:
     """A ReferenceCurve from κg(s) and κg'(s) on [0, length]: the flat curve is integrated from them."""
-    length = validate.number(length, where.rsplit(".", 1)[0] + ".length", positive=True)
+    low, high = LENGTH_RANGE
+    length = validate.number(length, where.rsplit(".", 1)[0] + ".length", low=low, high=high)
     stations = np.linspace(0.0, length, PROBE_STATIONS)
-    _check_curvature(np.asarray(curvature(stations), dtype=float), stations, where)  # expressions name stations
+    values = np.asarray(curvature(stations), dtype=float)
+    _check_curvature(values, stations, where)  # expressions name stations
+    _turning(values, stations, where)  # refused before the flat curve is integrated (its cost grows with the turns)
     from symfold.mechanics.intrinsic_curve import IntrinsicCurve
 
     return from_planar(IntrinsicCurve(curvature, derivative, length), kind="curvature", where=where,

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from symfold.cli.options import check_png, output_path
+from symfold.cli.options import arc_angle_option, check_png, output_path
 
 NAME = "buckle"
 ORDER = 30
@@ -38,7 +38,7 @@ the crease at buckling (s, normal_curvature, torsion, generator_cot_beta) and th
 def add_arguments(parser):
     parser.add_argument("--mode", default="overlaid", choices=("overlaid", "symmetric", "circular"),
                         help="the buckling mode (default overlaid)")
-    parser.add_argument("--arc-angle", type=float, default=180.0,
+    parser.add_argument("--arc-angle", type=float, default=None,
                         help="arc angle of the reference arcs, degrees, in (0, 360); 0.1 to 359.99 tested "
                              "(default 180)")
     parser.add_argument("--curve", type=Path, default=None,
@@ -58,6 +58,7 @@ def run(args) -> int:
     from symfold.mechanics.plots import plot_shapes
 
     check_png(args.plot, "--plot")
+    args.arc_angle = arc_angle_option(args)
     result = buckling.critical_load(args.mode, args.arc_angle, nodes=args.nodes, degree=args.degree,
                                     scheme=args.scheme, tol=args.tol, curve=args.curve)
     if args.plot is not None:

@@ -5,7 +5,7 @@ import json
 from pathlib import Path
 
 from symfold.atomic import write_atomically
-from symfold.cli.options import check_png, output_path
+from symfold.cli.options import arc_angle_option, check_png, output_path
 
 NAME = "path"
 ORDER = 40
@@ -48,7 +48,7 @@ def add_arguments(parser):
     parser.add_argument("--steps", type=int, default=100,
                         help="uniform continuation steps up to --max-shortening (default 100)")
     parser.add_argument("--unload", action="store_true", help="also trace the path back (unloading)")
-    parser.add_argument("--arc-angle", type=float, default=180.0,
+    parser.add_argument("--arc-angle", type=float, default=None,
                         help="arc angle of the reference arcs, degrees (default 180)")
     parser.add_argument("--curve", type=Path, default=None,
                         help="CURVE.toml: any reference curve instead of the two arcs (docs/buckling.md)")
@@ -73,6 +73,7 @@ def run(args) -> int:
     from symfold.results import jsonable
 
     check_png(args.plot, "--plot")
+    args.arc_angle = arc_angle_option(args)
     options = {}
     if args.panel_width is not None:
         options["panel_width"] = args.panel_width
