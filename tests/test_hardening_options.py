@@ -235,3 +235,36 @@ def test_any_bistrip_path_options_are_refused_by_name_or_accepted(no_path, steps
         assert payload["field"] == "--max-load-factor"
     else:
         assert payload.get("status") == "stub", payload
+
+
+# ---- output paths -----------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("argv, option", [
+    (["fold", "{spec}", "--out", "{dir}/" + "x" * 300], "--out"),
+    (["fold", "{spec}", "--out", "{file}"], "--out"),
+    (["regenerate", "--out", "/proc/zz"], "--out"),
+    (["regenerate", "--out", ""], "--out"),
+    (["buckle", "--plot", "/dev/null"], "--plot"),
+    (["buckle", "--plot", "{dangling}"], "--plot"),
+    (["path", "--plot", "/sys/shape.png"], "--plot"),
+    (["bistrip", "--mode", "2", "--plot", ""], "--plot"),
+    (["fem", "buckle", "--no-compare", "--plot", "/proc/modes.png"], "--plot"),
+    (["fem", "buckle", "--no-compare", "--deck", "{file}/deck.inp"], "--deck"),
+    (["fem", "buckle", "--no-compare", "--deck", "{dir}/" + "d/" * 2500 + "deck.inp"], "--deck"),
+    (["reproduce", "--out", "{dangling}"], "--out"),
+])
+def test_every_output_option_is_refused_up_front(no_ccx, tmp_path, monkeypatch, argv, option):
+    spec = tmp_path / "spec.toml"
+    spec.write_text("title = 'never read'\n")
+    (tmp_path / "a_file").write_text("x")
+    (tmp_path / "dangling.png").symlink_to(tmp_path / "nowhere")
+    monkeypatch.chdir(tmp_path)
+    names = {"spec": spec, "dir": tmp_path, "file": tmp_path / "a_file", "dangling": tmp_path / "dangling.png"}
+    _refused([a.format(**names) for a in argv], option)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a_file", "dangling.png", "spec.toml"]  # nothing written
+
+
+@pytest.mark.parametrize("curvature, length", [("1e300", "1e-300"), ("1e-300", "1e300")])
+def test_fem_curve_numbers_out_of_range_name_the_field(no_ccx, tmp_path, curvature, length):
+    curve = tmp_path / "arc.toml"
+    curve.write_text(f'type = "arc"\ncurvature = {curvature}\nlength = {length}\n')
+    assert "1/R" in _refused(["fem", "buckle", "--curve", str(curve), "--no-compare"], "curve.curvature")

@@ -23,6 +23,7 @@ from symfold.atomic import write_atomically
 from symfold.errors import SolverError, SpecError
 from symfold.fem import reduced
 from symfold.fem.classify import DEFAULT_TOLERANCE, classify
+from symfold.fem.curve import RADIUS_RANGE
 from symfold.fem.deck import write_deck
 from symfold.fem.mesh import ELEMENT_TYPES, origami_mesh
 from symfold.fem.model import buckling_deck
@@ -35,9 +36,8 @@ DEFAULT_THICKNESS_RATIO = 1.0 / 30.0  # h / ω when no thickness is given
 DEFAULT_MODES = 4
 DEFAULT_ELEMENTS = "S8R"  # S4 (C3D8I once expanded) locks in the symmetric mode of thin sheets (docs/fem.md)
 DEFAULT_ACROSS = 4  # elements across a strip (mesh study in docs/fem.md)
-#: the ranges the shell model is run for (the model is scale-free; beyond them ccx's fixed-format deck and its
-#: solver lose digits): radius, Young's modulus, strip width / radius, thickness / width
-RADIUS_RANGE = (1e-6, 1e6)
+#: the ranges the shell model is run for besides the radius (RADIUS_RANGE): Young's modulus, strip width / radius,
+#: thickness / width
 YOUNGS_RANGE = (1e-9, 1e15)
 MIN_WIDTH_RATIO = 1e-3
 MIN_THICKNESS_RATIO = 1e-4

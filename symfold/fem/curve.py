@@ -24,6 +24,9 @@ else:  # pragma: no cover
 
 ARC_KEYS = {"type", "curvature", "length", "start", "heading_deg"}
 MAX_FILE_BYTES = 1 << 20
+#: the radii R = 1/|κg| the shell model is run for (it is scale-free; beyond them ccx's fixed-format deck and
+#: its solver lose digits)
+RADIUS_RANGE = (1e-6, 1e6)
 
 
 @dataclass(frozen=True)
@@ -59,6 +62,10 @@ def arc_from_table(table: dict, where: str = "curve", default_length: float | No
     curvature = _number(table, "curvature", where)
     if curvature == 0.0:
         raise SpecError(f"{where}.curvature", "must be nonzero: a straight crease has no geodesic curvature")
+    low, high = (1.0 / bound for bound in reversed(RADIUS_RANGE))
+    if not low <= abs(curvature) <= high:
+        raise SpecError(f"{where}.curvature", f"|curvature| = 1/R must lie between {low:g} and {high:g} (the radii "
+                                              f"the shell model is run for), got {curvature:g}")
     if "length" in table:
         length = _number(table, "length", where)
     elif default_length is not None:

@@ -14,6 +14,11 @@ DESCRIPTION = f"""\
 Run every reproduction section (one per capability) and write the figures (PNG), data (JSON) and a
 summary.md that compares each computed value with the paper. Sections, in order:
   {', '.join(SECTIONS)}
+
+Everything is written into a staging folder beside --out, the summary last, and swapped in with one
+atomic rename: after a failure or a kill --out holds the old output or the new one, never a mix (folders
+of sections not run this time are kept). The worker processes die with the command; staging folders of
+killed runs are removed by the next run. A bad --out is refused before any section runs (exit 2).
 """
 
 
