@@ -267,7 +267,8 @@ def critical_load(mode="overlaid", arc_angle_deg=180.0, nodes=None, degree=3, sc
     validate.integer(degree, "degree", low=1, high=9, what="an integer collocation degree")
     validate.choice(scheme, "scheme", crease_nlp.SCHEMES)
     if nodes is not None:
-        validate.integer(nodes, "nodes", low=4, high=MAX_NODES, what="an integer number of mesh intervals")
+        crease_nlp.validate_nodes(nodes, int(degree))
+    finest = crease_nlp.max_nodes(int(degree))
     tol = DEFAULT_TOLERANCE if tol is None else validate.tolerance(tol)
     if mode == "circular" and not curve.is_arc:
         raise SpecError("mode", "the circular mode (κn constant) exists only on a circular arc")
@@ -298,7 +299,7 @@ def critical_load(mode="overlaid", arc_angle_deg=180.0, nodes=None, degree=3, sc
                 loads = [_load_at_mesh(mode, curve, first_nodes, degree, scheme, relative, scale, tol)]
                 break
             except SolverError:
-                if 4 * first_nodes > MAX_NODES or first_nodes >= 32:
+                if 4 * first_nodes > finest or first_nodes >= 32:
                     raise
                 first_nodes *= 2
     else:
@@ -333,7 +334,7 @@ def critical_load(mode="overlaid", arc_angle_deg=180.0, nodes=None, degree=3, sc
                     if difference <= 10.0 * noise or stalled:
                         floor = difference + head.solver_error  # refinement no longer pays: round-off
                         break
-            if 2 * loads[-1].intervals > MAX_NODES:
+            if 2 * loads[-1].intervals > finest:
                 break
             loads.append(_load_at_mesh(mode, curve, 2 * loads[-1].intervals, degree, scheme, relative, scale, tol,
                                        loads[-1]))

@@ -54,12 +54,28 @@ START = np.array([1.0 if name in ("tangent_x", "normal_y", "binormal_z") else 0.
 CONTROLS = {"overlaid": ("normal_curvature_derivative", "generator_cot_beta"),
             "symmetric": ("normal_curvature_derivative", "generator_cot_beta"),
             "circular": ()}
-MAX_NODES = 2000
+#: the finest crease meshes: at most MAX_NODES intervals and intervals x degree² at most MAX_WORK, so that a
+#: fixed-mesh `symfold buckle` (that mesh and its halves) takes about 15-20 s of one core and 0.5-0.6 GB at
+#: the limit (measured: 512 x degree 3 15 s and 0.49 GB, 170 x degree 9 55 s and 0.61 GB; 2000 x 3 took 57 s
+#: and 1.5 GB; the cost grows about as intervals x degree²; docs/buckling.md)
+MAX_NODES = 512
+MAX_WORK = 512 * 3**2
+
+
+def max_nodes(degree: int) -> int:
+    """The most mesh intervals allowed at collocation degree ``degree`` (512 up to degree 3, 56 at degree 9)."""
+    return min(MAX_NODES, MAX_WORK // int(degree) ** 2)
+
+
+def validate_nodes(nodes, degree, field: str = "nodes") -> int:
+    """``nodes`` mesh intervals, 4 to max_nodes(degree) (``degree`` already checked)."""
+    return validate.integer(nodes, field, low=4, high=max_nodes(degree),
+                            what=f"an integer number of mesh intervals at degree {degree}")
 
 
 def validate_mesh(nodes, degree, scheme):
-    validate.integer(nodes, "nodes", low=4, high=MAX_NODES, what="an integer number of mesh intervals")
     validate.integer(degree, "degree", low=1, high=9, what="an integer collocation degree")
+    validate_nodes(nodes, degree)
     validate.choice(scheme, "scheme", SCHEMES)
 
 

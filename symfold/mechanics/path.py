@@ -375,7 +375,8 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
                                            "of its interface (width × max κg must be below 1): no strip to fold")
     tol = DEFAULT_TOLERANCE if tol is None else validate.tolerance(tol)
     if nodes is not None:
-        validate.integer(nodes, "nodes", low=4, high=2000, what="an integer number of mesh intervals")
+        validate.integer(nodes, "nodes", low=4, high=MAX_NODES, what="an integer number of mesh intervals (the "
+                                                                       "adaptive mesh's finest)")
     if max_shortening is None:
         max_shortening = 0.25 * curve.chord
     max_shortening = validate.number(max_shortening, "max_shortening", positive=True, unit=f"({curve.length_unit})")
