@@ -237,6 +237,8 @@ def publish_folder(staging, target, field: str = "--out") -> None:
             os.replace(staging, target)  # atomic: the target appears complete
             return
         for item in target.iterdir():  # keep what the new result does not replace, without touching it
+            if item.name.startswith(".symfold-"):
+                continue  # a temporary file of a killed run (write_atomically's): not part of any result
             if not (staging / item.name).exists() and not (staging / item.name).is_symlink():
                 _link_tree(item, staging / item.name)
         if _exchange(staging, target):

@@ -162,3 +162,12 @@ def test_workers_die_with_their_parent(tmp_path):
     assert not out.exists()  # nothing published
     assert _start("new", out, 0.0, "--only", "geometry", "--jobs", "1").wait() == 0
     assert not list(tmp_path.glob(".symfold-*"))  # the killed run's staging removed by the next run
+
+
+def test_a_stray_temporary_file_of_a_killed_run_is_not_kept(tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / ".symfold-a1b2c3.png").write_bytes(b"")  # what a killed write used to leave
+    (out / "mine.txt").write_text("kept")
+    assert _start("new", out, 0.0, "--only", "geometry", "--jobs", "1").wait() == 0
+    assert sorted(p.name for p in out.iterdir()) == ["geometry", "mine.txt", "summary.json", "summary.md"]

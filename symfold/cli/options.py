@@ -44,8 +44,7 @@ def check_outputs(args, parser) -> None:
             check_output(value, option, folder=kind == "folder")
 
 
-#: --path options of `symfold bistrip` (refused without --path) and the range of --steps (each step is one
-#: or two collocation solves: 0.05-0.5 s at the default mesh)
+#: --path options of `symfold bistrip` (refused without --path) and the range of --steps
 BISTRIP_PATH_OPTIONS = {"steps": "--steps", "max_load_factor": "--max-load-factor", "unload": "--unload",
                         "switch_branch": "--switch-branch"}
 BISTRIP_STEPS_RANGE = (1, 1000)

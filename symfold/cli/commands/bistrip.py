@@ -109,7 +109,7 @@ def add_arguments(parser):
                         help="continue from zero load when the direct solve fails (auto), never, or always")
     parser.add_argument("--path", action="store_true", help="trace the force-displacement path from zero load")
     parser.add_argument("--steps", type=int, default=None,
-                        help="--path: about this many steps, 1 to 1000 (default 50; 0.05-0.5 s a step)")
+                        help="--path: about this many steps, 1 to 1000 (default 50)")
     parser.add_argument("--max-load-factor", type=float, default=None,
                         help="--path: the largest load factor lambda, positive (default 1: the given load)")
     parser.add_argument("--unload", action="store_true", help="--path: also trace back to zero load and compare")
