@@ -40,6 +40,9 @@ MAX_STEPS = 2000
 DEFAULT_PANEL_WIDTH = 1.0 / 3.0  # ω κ̄g of the paper's specimen (Sec. 3.2)
 DEFAULT_NODES = 20  # the first mesh (compared with 10 and 5 intervals): meets 1e-6 on the semicircle paths
 MAX_NODES = 384
+#: the finest mesh --nodes may fix: at 96 intervals a 4-step path (with its near-buckling points and error
+#: bounds) took 28 s of one core and 0.41 GB, at 384 more than 67 s and 1.5 GB without finishing (docs/path.md)
+MAX_FIXED_NODES = 96
 NEAR_BUCKLING_POINTS = 7  # points at δ0, 2δ0, ..., 7δ0 for the δy → 0 limit
 
 
@@ -375,8 +378,7 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
                                            "of its interface (width × max κg must be below 1): no strip to fold")
     tol = DEFAULT_TOLERANCE if tol is None else validate.tolerance(tol)
     if nodes is not None:
-        validate.integer(nodes, "nodes", low=4, high=MAX_NODES, what="an integer number of mesh intervals (the "
-                                                                       "adaptive mesh's finest)")
+        validate.integer(nodes, "nodes", low=4, high=MAX_FIXED_NODES, what="an integer number of mesh intervals")
     if max_shortening is None:
         max_shortening = 0.25 * curve.chord
     max_shortening = validate.number(max_shortening, "max_shortening", positive=True, unit=f"({curve.length_unit})")

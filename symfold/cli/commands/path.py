@@ -55,7 +55,8 @@ def add_arguments(parser):
     parser.add_argument("--tol", type=float, default=None,
                         help="tolerance on the load coefficient at every point (default 1e-6)")
     parser.add_argument("--nodes", type=int, default=None,
-                        help="fix the collocation mesh intervals, 4 to 2000 (default: adaptive from 20)")
+                        help="fix the collocation mesh intervals, 4 to 96 (at 96 a 4-step path takes about 30 s "
+                             "of one core and 0.4 GB, more with more --steps; default: adaptive from 20)")
     parser.add_argument("--corrector", default="ipopt", choices=("ipopt", "newton"),
                         help="ipopt (warm-started, default) or newton (pseudo-arclength Newton)")
     parser.add_argument("--panel-width", type=float, default=None,
