@@ -171,3 +171,28 @@ def test_a_stray_temporary_file_of_a_killed_run_is_not_kept(tmp_path):
     (out / "mine.txt").write_text("kept")
     assert _start("new", out, 0.0, "--only", "geometry", "--jobs", "1").wait() == 0
     assert sorted(p.name for p in out.iterdir()) == ["geometry", "mine.txt", "summary.json", "summary.md"]
+
+
+@pytest.mark.slow
+def test_the_geometry_section_killed_at_a_random_moment(tmp_path):
+    """The real (smallest) section: a SIGKILL while it writes leaves the old output, or the complete new one;
+    the next run succeeds and leaves no staging folder (about 3 runs of the section, 15 s each on 2 busy cores)."""
+    out = tmp_path / "out"
+    command = [sys.executable, "-m", "symfold.cli", "reproduce", "--only", "geometry", "--jobs", "1", "--quiet",
+               "--out", str(out)]
+    assert subprocess.run(command, capture_output=True).returncode == 0
+    (out / "mine.txt").write_text("kept")
+    old = _snapshot(out)
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and process.poll() is None and not list(tmp_path.glob(".symfold-stage-*")):
+        time.sleep(0.02)
+    time.sleep(random.Random(30).uniform(0.0, 3.0))
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    if _snapshot(out) != old:  # the run had published: everything its summary lists is there
+        summary = json.loads((out / "summary.json").read_text())
+        assert all((out / name).is_file() for name in summary["geometry"]["files"])
+        assert (out / "mine.txt").read_text() == "kept"
+    assert subprocess.run(command, capture_output=True).returncode == 0
+    assert not list(tmp_path.glob(".symfold-*")) and (out / "mine.txt").exists()
