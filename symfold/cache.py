@@ -143,8 +143,8 @@ def _warn(path: Path, problem: str) -> None:
     if str(path) in _warned:
         return
     _warned.add(str(path))
-    print(f"symfold: warning: cache entry {path.name} ignored ({problem}); built in memory instead",
-          file=sys.stderr, flush=True)
+    print(f"symfold: warning: cache entry {path.name} ignored ({problem}); built in memory instead "
+          "(`symfold cache clear` removes it, `symfold cache build` compiles it again)", file=sys.stderr, flush=True)
 
 
 def _regular_file_problem(path: Path, limit: int) -> str | None:

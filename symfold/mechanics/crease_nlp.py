@@ -55,9 +55,9 @@ CONTROLS = {"overlaid": ("normal_curvature_derivative", "generator_cot_beta"),
             "symmetric": ("normal_curvature_derivative", "generator_cot_beta"),
             "circular": ()}
 #: the finest crease meshes: at most MAX_NODES intervals and intervals x degree² at most MAX_WORK, so that a
-#: fixed-mesh `symfold buckle` (that mesh and its halves) takes about 15-20 s of one core and 0.5-0.6 GB at
-#: the limit (measured: 512 x degree 3 15 s and 0.49 GB, 170 x degree 9 55 s and 0.61 GB; 2000 x 3 took 57 s
-#: and 1.5 GB; the cost grows about as intervals x degree²; docs/buckling.md)
+#: fixed-mesh `symfold buckle` (that mesh and its halves) takes 15-26 s of one core and 0.3-0.5 GB at the
+#: limit (measured: 512 x degree 3 15 s and 0.49 GB, 56 x degree 9 26 s and 0.27 GB, 170 x degree 9 55 s;
+#: 2000 x 3 took 57 s and 1.5 GB; the cost grows about as intervals x degree²; docs/buckling.md)
 MAX_NODES = 512
 MAX_WORK = 512 * 3**2
 

@@ -47,8 +47,8 @@ def add_arguments(parser):
                         help="tolerance on c for the adaptive mesh (default 1e-6)")
     parser.add_argument("--nodes", type=int, default=None,
                         help="fix the number of collocation mesh intervals, 4 to 512 up to degree 3 and to "
-                             "4608/degree^2 above (56 at degree 9); at the limit about 15-20 s of one core and "
-                             "0.5 GB (default: adaptive)")
+                             "4608/degree^2 above (56 at degree 9); at the limit 15-26 s of one core and "
+                             "0.3-0.5 GB (default: adaptive)")
     parser.add_argument("--degree", type=int, default=3, help="collocation degree, 1 to 9 (default 3)")
     parser.add_argument("--scheme", default="legendre", choices=("legendre", "radau"),
                         help="collocation points (default legendre; radau fails for the overlaid mode)")
