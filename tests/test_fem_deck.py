@@ -237,7 +237,10 @@ def test_missing_ccx_is_a_solver_error(monkeypatch):
 
 
 def test_failing_and_hanging_ccx(tmp_path, monkeypatch):
+    import tempfile
+
     monkeypatch.setenv("PATH", f"{tmp_path}{os.pathsep}{os.environ['PATH']}")
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))  # the failed runs' logs are saved here
     _fake_ccx(tmp_path, 'echo "CalculiX Version 2.20"; echo " *ERROR in e_c3d: nonpositive jacobian"; exit 201')
     with pytest.raises(SolverError) as error:
         run.run_ccx("*HEADING\n")
@@ -253,7 +256,7 @@ def test_cli_failure_leaves_no_files(tmp_path):
     fake.mkdir()
     _fake_ccx(fake, 'echo " *ERROR reading *SHELL SECTION"; exit 201')
     out = tmp_path / "out"
-    env = {**os.environ, "PATH": f"{fake}{os.pathsep}{os.environ['PATH']}"}
+    env = {**os.environ, "PATH": f"{fake}{os.pathsep}{os.environ['PATH']}", "TMPDIR": str(tmp_path)}
     proc = subprocess.run([sys.executable, "-m", "symfold.cli", "fem", "buckle", "--no-compare", "--json", "--plot",
                            str(out / "modes.png"), "--deck", str(out / "deck.inp"), "--mesh", "2,8"],
                           check=False, capture_output=True, text=True, env=env)

@@ -149,6 +149,7 @@ def test_fem_curve_reads_buckles_curve_files_and_blames_the_file_for_a_wide_stri
 
 def test_a_failed_ccx_is_one_line_with_its_log_saved(tmp_path, monkeypatch):
     import os
+    import tempfile
 
     from symfold.fem import run
 
@@ -157,13 +158,13 @@ def test_a_failed_ccx_is_one_line_with_its_log_saved(tmp_path, monkeypatch):
                    "kill -9 $$\n")
     ccx.chmod(0o755)
     monkeypatch.setenv("PATH", f"{tmp_path}{os.pathsep}{os.environ['PATH']}")
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))  # where the log is saved
     with pytest.raises(SolverError) as caught:
         run.run_ccx("*HEADING\n")
     message = str(caught.value)
     assert "killed by SIGKILL" in message and "\n" not in message and "banner" not in message
     saved = Path(message.split("the full log is in ")[1].split(" ")[0])
-    assert "banner 8" in saved.read_text()
-    saved.unlink()
+    assert saved.parent == tmp_path and "banner 8" in saved.read_text()
 
 
 FEM_VALUES = st.one_of(st.sampled_from(["0", "-1", "nan", "inf", "1e-300", "1e300", "0.001", "0.5", "1000", "-0.99"]),
