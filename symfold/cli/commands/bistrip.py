@@ -109,7 +109,8 @@ def add_arguments(parser):
                         help="continue from zero load when the direct solve fails (auto), never, or always")
     parser.add_argument("--path", action="store_true", help="trace the force-displacement path from zero load")
     parser.add_argument("--steps", type=int, default=None,
-                        help="--path: about this many steps, 1 to 1000 (default 50)")
+                        help="--path: about this many steps, 1 to 1000 (default 50; about 0.1 s of one core a step "
+                             "on the default pinned mesh: 80 steps took 9.3 s, so 1000 about 2 minutes)")
     parser.add_argument("--max-load-factor", type=float, default=None,
                         help="--path: the largest load factor lambda, positive (default 1: the given load)")
     parser.add_argument("--unload", action="store_true", help="--path: also trace back to zero load and compare")
