@@ -269,3 +269,24 @@ def test_fem_curve_numbers_out_of_range_name_the_field(no_ccx, tmp_path, curvatu
     curve = tmp_path / "arc.toml"
     curve.write_text(f'type = "arc"\ncurvature = {curvature}\nlength = {length}\n')
     assert "1/R" in _refused(["fem", "buckle", "--curve", str(curve), "--no-compare"], "curve.curvature")
+
+
+@pytest.mark.parametrize("fails", [True, False])
+def test_warnings_are_never_the_only_explanation(monkeypatch, fails):
+    """A warning raised on the way to an input error is dropped (the error explains); after a successful run
+    each warning is one line naming the command."""
+    from symfold.cli.commands import cache as cache_command
+
+    def run(args):
+        warnings.warn("overflow encountered in multiply", RuntimeWarning, stacklevel=1)
+        if fails:
+            raise SpecError("action", "refused")
+        return 0
+
+    monkeypatch.setattr(cache_command, "run", run)
+    code, _, stderr = run_cli(["cache", "info"])
+    lines = stderr.strip().splitlines()
+    if fails:
+        assert code == 2 and lines == ["symfold cache: error: action: refused"]
+    else:
+        assert code == 0 and lines == ["symfold cache: warning: RuntimeWarning: overflow encountered in multiply"]

@@ -15,6 +15,7 @@ import os
 import pkgutil
 import re
 import sys
+import warnings
 from pathlib import Path
 
 from symfold.cli.options import check_outputs
@@ -152,6 +153,18 @@ def main(argv=None) -> int:
     if not getattr(args, "_module", None):
         parser.print_help()
         return 2
+    # warnings (NumPy's, SciPy's) are never the only explanation: dropped when an error explains the failure,
+    # printed as one line each after a successful run
+    with warnings.catch_warnings(record=True) as caught:
+        code = _dispatch(args)
+    if code == 0:
+        for line in dict.fromkeys(f"{w.category.__name__}: {w.message}" for w in caught):
+            print(f"symfold {args.command}: warning: {line}", file=sys.stderr)
+    return code
+
+
+def _dispatch(args) -> int:
+    """Run the command; errors reported (exit 2 for a user's, 1 for a bug), never a raw traceback."""
     try:
         check_outputs(args, args._parser)  # every output option, before any work
         return int(args._module.run(args) or 0)
