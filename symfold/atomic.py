@@ -30,6 +30,8 @@ STAGE_PREFIX = ".symfold-stage-"
 BACKUP_PREFIX = ".symfold-old-"
 LEGACY_PREFIX = ".symfold-fold-"  # staging folders of earlier versions (no pid in the name)
 LEGACY_AGE_S = 3600.0
+#: bytes a staging or backup folder's name adds to its target's: the prefix, ".<pid>." and mkdtemp's 8 characters
+STAGING_NAME_EXTRA = 48
 
 
 def _umask() -> int:
@@ -84,6 +86,10 @@ def check_output(path, field: str, folder: bool = False) -> Path:
     if long is not None:
         raise OutputError(field, f"a name of {len(os.fsencode(long))} bytes ({long[:20]}...), the file system "
                                  f"allows {name_max}")
+    room = name_max - STAGING_NAME_EXTRA  # a folder is built beside itself under a longer name
+    if folder and len(os.fsencode(path.name)) > room:
+        raise OutputError(field, f"a folder name of {len(os.fsencode(path.name))} bytes ({path.name[:20]}...); at "
+                                 f"most {room} (its staging folder beside it needs {STAGING_NAME_EXTRA} more)")
     real = os.path.realpath(absolute)
     for root in _VIRTUAL_ROOTS:
         if (real == root or real.startswith(root + "/")) and not any(

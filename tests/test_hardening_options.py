@@ -241,6 +241,7 @@ def test_any_bistrip_path_options_are_refused_by_name_or_accepted(no_path, steps
 # ---- output paths -----------------------------------------------------------------------------------------------
 @pytest.mark.parametrize("argv, option", [
     (["fold", "{spec}", "--out", "{dir}/" + "x" * 300], "--out"),
+    (["fold", "{spec}", "--out", "{dir}/" + "x" * 230], "--out"),  # no room for its staging folder's name
     (["fold", "{spec}", "--out", "{file}"], "--out"),
     (["regenerate", "--out", "/proc/zz"], "--out"),
     (["regenerate", "--out", ""], "--out"),
