@@ -61,11 +61,13 @@ def test_a_curve_file_naming_another_file_never_echoes_its_text(tmp_path):
     assert "line 2, value 1: not a number" in message and "hash-of-a-password" not in message
 
 
-def test_arc_angle_with_a_curve_is_refused(tmp_path):
-    for command in ("buckle", "path"):
-        message = _refused([command, "--curve", str(EXAMPLES / "curve_semicircle_arc.toml"), "--arc-angle", "90"],
-                           "--arc-angle")
-        assert "--curve" in message
+@pytest.mark.parametrize("command, option", [(["buckle"], "--arc-angle"), (["path"], "--arc-angle"),
+                                             (["fem", "buckle"], "--arc-angle"), (["fem", "path"], "--radius")])
+def test_arc_options_with_a_curve_are_refused(command, option):
+    """They were ignored silently: the curve file sets the arc."""
+    value = "90" if option == "--arc-angle" else "3"
+    message = _refused(command + ["--curve", str(EXAMPLES / "curve_semicircle_arc.toml"), option, value], option)
+    assert "--curve" in message
 
 
 CURVE_NUMBERS = st.one_of(st.sampled_from([0, -1, 1e-300, 1e300, 1e308, -1e308, math.inf, math.nan, 10**400]),

@@ -5,7 +5,7 @@ import argparse
 import json
 from pathlib import Path
 
-from symfold.cli.options import output_path
+from symfold.cli.options import arc_angle_option, output_path
 
 NAME = "fem"
 ORDER = 45
@@ -40,10 +40,10 @@ def _pair(text):
 
 def _geometry(p):
     p.add_argument("--json", action="store_true", default=argparse.SUPPRESS, help="print the result as JSON")
-    p.add_argument("--arc-angle", type=float, default=180.0, help="arc angle of the crease, degrees (default 180)")
+    p.add_argument("--arc-angle", type=float, default=None, help="arc angle of the crease, degrees (default 180)")
     p.add_argument("--curve", type=Path, default=None, help="crease arc from a TOML curve (fold-spec interface "
                    "format, type = \"arc\"; or a fold spec's left.interface) instead of --arc-angle/--radius")
-    p.add_argument("--radius", type=float, default=1.0, help="crease radius R = 1/kg, 1e-6 to 1e6 (default 1)")
+    p.add_argument("--radius", type=float, default=None, help="crease radius R = 1/kg, 1e-6 to 1e6 (default 1)")
     p.add_argument("--width", type=float, default=None,
                    help="one strip's width omega, 0.001 R to below R (default R/3, the paper's)")
     p.add_argument("--thickness", type=float, default=None,
@@ -123,6 +123,12 @@ def run(args) -> int:
     try:
         # before any work (plate has neither option: the defaults)
         check_run_options(getattr(args, "timeout", DEFAULT_TIMEOUT_S), getattr(args, "threads", None))
+        if args.fem_command != "plate":
+            args.arc_angle = arc_angle_option(args)
+            if args.radius is not None and args.curve is not None:
+                raise SpecError("--radius", "does not apply with --curve (the curve file sets the radius); give one "
+                                            "of them")
+            args.radius = 1.0 if args.radius is None else args.radius
         return _run(args, getattr(args, "json", False))
     except SpecError as error:
         if error.field.startswith("--") or "." in error.field:  # an option, or a field of the curve file
