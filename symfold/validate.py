@@ -122,3 +122,19 @@ def poisson(value, field: str = "poisson") -> float:
         raise SpecError(field, f"must lie strictly between {low:g} and {high:g} (an isotropic elastic material), "
                                f"got {result:g}")
     return result
+
+
+def usable_cores() -> int:
+    """The cores this process may run on (its CPU affinity where the platform reports it, else all)."""
+    import os
+
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
+        return max(1, os.cpu_count() or 1)
+
+
+def threads(value, field: str = "threads") -> int:
+    """A thread count: 1 to the cores this process may use."""
+    return integer(value, field, low=1, high=usable_cores(), what="a thread count (at most the cores this process "
+                                                                   "may use)")

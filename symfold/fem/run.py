@@ -33,14 +33,9 @@ INSTALL_HINT = "install CalculiX, e.g. `apt-get install calculix-ccx`, so that `
 def check_run_options(timeout_s, threads) -> tuple[float, int]:
     """(timeout, threads) checked: a timeout in TIMEOUT_RANGE_S seconds, 1 to the usable cores threads (None:
     DEFAULT_THREADS); SpecError naming ``timeout`` or ``threads``."""
-    from symfold.reproduce import usable_cores
-
     low, high = TIMEOUT_RANGE_S
     timeout_s = validate.number(timeout_s, "timeout", low=low, high=high)
-    if threads is None:
-        return timeout_s, DEFAULT_THREADS
-    return timeout_s, validate.integer(threads, "threads", low=1, high=usable_cores(),
-                                       what="a thread count (at most the cores this process may use)")
+    return timeout_s, DEFAULT_THREADS if threads is None else validate.threads(threads)
 
 
 def find_ccx() -> str | None:

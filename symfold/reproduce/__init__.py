@@ -21,6 +21,7 @@ from pathlib import Path
 
 from symfold import atomic
 from symfold.errors import SpecError
+from symfold.validate import usable_cores
 
 #: The sections, in the order they run and appear in the summary.
 SECTIONS = ("geometry", "buckling", "path", "bistrip", "fem")
@@ -45,16 +46,6 @@ def section_module(name: str):
     if name not in SECTIONS:
         raise SpecError("only", f"unknown section {name!r} (sections: {', '.join(SECTIONS)})")
     return importlib.import_module(f"symfold.reproduce.{name}")
-
-
-def usable_cores() -> int:
-    """The cores this process may run on (its CPU affinity where the platform reports it, else all)."""
-    import os
-
-    try:
-        return max(1, len(os.sched_getaffinity(0)))
-    except (AttributeError, OSError):
-        return max(1, os.cpu_count() or 1)
 
 
 _PR_SET_PDEATHSIG = 1
