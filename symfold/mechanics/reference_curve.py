@@ -26,6 +26,7 @@ import numpy as np
 
 from symfold import validate
 from symfold.errors import GeometryError, SpecError
+from symfold.geometry.curves import LENGTH_RANGE
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -38,6 +39,7 @@ ZERO_CURVATURE = 1e-6
 MIN_CHORD = 1e-2
 PROBE_STATIONS = 4001
 CURVE_TYPES = ("arc", "sampled", "curvature")
+MAX_FILE_BYTES = 1 << 20
 
 
 @dataclass(frozen=True)
@@ -110,6 +112,17 @@ def arc_curve(arc_angle_deg: float) -> ReferenceCurve:
                           curvature_derivative=lambda s: np.zeros(np.shape(np.atleast_1d(s))))
 
 
+def _turning(values, stations, where) -> float:
+    """The total turning |∫ κg ds| (Simpson on the stations); GeometryError at 360° or more."""
+    from scipy.integrate import simpson
+
+    turning = abs(float(simpson(values, x=stations)))
+    if turning >= 2.0 * math.pi:
+        raise GeometryError(f"the curve turns by {math.degrees(turning):.5g}° ≥ 360°: the strips would overlap "
+                            "in the plane", station=float(stations[-1]), field=where)
+    return turning
+
+
 def _check_curvature(values, stations, where):
     """κg finite and of one sign, nowhere zero; returns the sign (+1 or −1)."""
     bad = ~np.isfinite(values)
@@ -162,12 +175,7 @@ def from_planar(curve, kind: str = "sampled", where: str = "curve", length_unit:
     if chord < MIN_CHORD * length:
         raise GeometryError(f"the ends are {chord:.4g} apart, less than {MIN_CHORD:g} of the length {length:.6g}: "
                             "no chord to compress (a closed or nearly closed curve)", station=length, field=where)
-    from scipy.integrate import simpson
-
-    turning = abs(float(simpson(values, x=stations)))
-    if turning >= 2.0 * math.pi:
-        raise GeometryError(f"the curve turns by {math.degrees(turning):.5g}° ≥ 360°: the strips would overlap "
-                            "in the plane", station=length, field=where)
+    turning = _turning(values, stations, where)
     curvature, derivative = curve.curvature, curve.curvature_derivative
     planar = curve
     if sign < 0:
@@ -184,9 +192,12 @@ def from_planar(curve, kind: str = "sampled", where: str = "curve", length_unit:
 def from_curvature(curvature: Callable, derivative: Callable, length: float, where: str = "curve.curvature",
                    length_unit: str = "", title: str = "", source: str | None = None) -> ReferenceCurve:
     """A ReferenceCurve from κg(s) and κg'(s) on [0, length]: the flat curve is integrated from them."""
-    length = validate.number(length, where.rsplit(".", 1)[0] + ".length", positive=True)
+    low, high = LENGTH_RANGE
+    length = validate.number(length, where.rsplit(".", 1)[0] + ".length", low=low, high=high)
     stations = np.linspace(0.0, length, PROBE_STATIONS)
-    _check_curvature(np.asarray(curvature(stations), dtype=float), stations, where)  # expressions name stations
+    values = np.asarray(curvature(stations), dtype=float)
+    _check_curvature(values, stations, where)  # expressions name stations
+    _turning(values, stations, where)  # refused before the flat curve is integrated (its cost grows with the turns)
     from symfold.mechanics.intrinsic_curve import IntrinsicCurve
 
     return from_planar(IntrinsicCurve(curvature, derivative, length), kind="curvature", where=where,
@@ -235,14 +246,25 @@ def parse_curve(data: dict, base_dir: Path | None = None, source: str | None = N
 
 
 def load_curve(path) -> ReferenceCurve:
-    """Read and validate a CURVE.toml file (CSV paths inside are relative to its folder)."""
+    """Read and validate a CURVE.toml file (CSV paths inside are relative to its folder). Errors name the
+    field: ``curve.length``, a top-level key such as ``title``, or ``curve`` for the file itself."""
     path = Path(path)
     if not path.is_file():
         raise SpecError("curve", f"file not found: {path}")
     try:
+        size = path.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise SpecError("curve", f"{path.name} has {size} bytes; a curve file has at most {MAX_FILE_BYTES}")
         data = tomllib.loads(path.read_text())
+    except OSError as error:
+        raise SpecError("curve", f"cannot read {path}: {error.strerror or error}") from None
     except tomllib.TOMLDecodeError as error:
         raise SpecError("curve", f"{path.name} is not valid TOML: {error}") from None
     except UnicodeDecodeError as error:
         raise SpecError("curve", f"{path.name} is not UTF-8 text: {error}") from None
-    return parse_curve(data, base_dir=path.parent, source=str(path))
+    try:
+        return parse_curve(data, base_dir=path.parent, source=str(path))
+    except (SpecError, GeometryError) as error:
+        if error.field and error.field.split(".")[0] in ("curve", ""):
+            raise
+        raise SpecError("curve", str(error)) from None  # a top-level key (title, length_unit, an unknown one)

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from symfold.cli.options import check_png
+from symfold.cli.options import arc_angle_option, check_png, output_path
 
 NAME = "buckle"
 ORDER = 30
@@ -45,7 +45,7 @@ station. The JSON gains width and energy ("sadowsky" or "finite_width").
 def add_arguments(parser):
     parser.add_argument("--mode", default="overlaid", choices=("overlaid", "symmetric", "circular"),
                         help="the buckling mode (default overlaid)")
-    parser.add_argument("--arc-angle", type=float, default=180.0,
+    parser.add_argument("--arc-angle", type=float, default=None,
                         help="arc angle of the reference arcs, degrees, in (0, 360); 0.1 to 359.99 tested "
                              "(default 180)")
     parser.add_argument("--curve", type=Path, default=None,
@@ -53,11 +53,13 @@ def add_arguments(parser):
     parser.add_argument("--tol", type=float, default=None,
                         help="tolerance on c for the adaptive mesh (default 1e-6)")
     parser.add_argument("--nodes", type=int, default=None,
-                        help="fix the number of collocation mesh intervals, 4 to 2000 (default: adaptive)")
+                        help="fix the number of collocation mesh intervals, 4 to 512 up to degree 3 and to "
+                             "4608/degree^2 above (56 at degree 9); at the limit 15-26 s of one core and "
+                             "0.3-0.5 GB (default: adaptive)")
     parser.add_argument("--degree", type=int, default=3, help="collocation degree, 1 to 9 (default 3)")
     parser.add_argument("--scheme", default="legendre", choices=("legendre", "radau"),
                         help="collocation points (default legendre; radau fails for the overlaid mode)")
-    parser.add_argument("--plot", type=Path, default=None, help="write the crease shape at buckling to this PNG")
+    parser.add_argument("--plot", type=output_path, default=None, help="write the crease shape at buckling to this PNG")
     parser.add_argument("--width", type=float, default=0.0,
                         help="strip width W (arcs: a multiple of the radius; --curve: its length unit); default 0, "
                              "the narrow (Sadowsky) limit")
@@ -68,6 +70,7 @@ def run(args) -> int:
     from symfold.mechanics.plots import plot_shapes
 
     check_png(args.plot, "--plot")
+    args.arc_angle = arc_angle_option(args)
     result = buckling.critical_load(args.mode, args.arc_angle, nodes=args.nodes, degree=args.degree,
                                     scheme=args.scheme, tol=args.tol, curve=args.curve, width=args.width)
     if args.plot is not None:

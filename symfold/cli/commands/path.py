@@ -5,7 +5,7 @@ import json
 from pathlib import Path
 
 from symfold.atomic import write_atomically
-from symfold.cli.options import check_png
+from symfold.cli.options import arc_angle_option, check_png, output_path
 
 NAME = "path"
 ORDER = 40
@@ -53,14 +53,15 @@ def add_arguments(parser):
     parser.add_argument("--steps", type=int, default=100,
                         help="uniform continuation steps up to --max-shortening (default 100)")
     parser.add_argument("--unload", action="store_true", help="also trace the path back (unloading)")
-    parser.add_argument("--arc-angle", type=float, default=180.0,
+    parser.add_argument("--arc-angle", type=float, default=None,
                         help="arc angle of the reference arcs, degrees (default 180)")
     parser.add_argument("--curve", type=Path, default=None,
                         help="CURVE.toml: any reference curve instead of the two arcs (docs/buckling.md)")
     parser.add_argument("--tol", type=float, default=None,
                         help="tolerance on the load coefficient at every point (default 1e-6)")
     parser.add_argument("--nodes", type=int, default=None,
-                        help="fix the collocation mesh intervals, 4 to 2000 (default: adaptive from 20)")
+                        help="fix the collocation mesh intervals, 4 to 96 (at 96 a 4-step path takes about 30 s "
+                             "of one core and 0.4 GB, more with more --steps; default: adaptive from 20)")
     parser.add_argument("--corrector", default="ipopt", choices=("ipopt", "newton"),
                         help="ipopt (warm-started, default) or newton (pseudo-arclength Newton)")
     parser.add_argument("--width", type=float, default=0.0,
@@ -69,7 +70,7 @@ def add_arguments(parser):
                         help="strip width omega kg for the fold check (default 1/3)")
     parser.add_argument("--no-geometry", action="store_true",
                         help="skip the fold and admissible-domain check along the path")
-    parser.add_argument("--plot", type=Path, default=None, help="write the load-shortening path to this PNG")
+    parser.add_argument("--plot", type=output_path, default=None, help="write the load-shortening path to this PNG")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -80,6 +81,7 @@ def run(args) -> int:
     from symfold.results import jsonable
 
     check_png(args.plot, "--plot")
+    args.arc_angle = arc_angle_option(args)
     options = {}
     if args.panel_width is not None:
         options["panel_width"] = args.panel_width

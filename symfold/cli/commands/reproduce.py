@@ -4,6 +4,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from symfold.cli.options import output_path
 from symfold.reproduce import SECTIONS
 
 NAME = "reproduce"
@@ -13,11 +14,17 @@ DESCRIPTION = f"""\
 Run every reproduction section (one per capability) and write the figures (PNG), data (JSON) and a
 summary.md that compares each computed value with the paper. Sections, in order:
   {', '.join(SECTIONS)}
+
+Everything is written into a staging folder beside --out, the summary last, and swapped in with one
+atomic rename: after a failure or a kill --out holds the old output or the new one, never a mix (folders
+of sections not run this time are kept). The worker processes die with the command; staging folders of
+killed runs are removed by the next run. A bad --out is refused before any section runs (exit 2).
 """
 
 
 def add_arguments(parser):
-    parser.add_argument("--out", type=Path, default=Path("reproduction"), help="output folder (default: reproduction/)")
+    parser.add_argument("--out", type=output_path, default=Path("reproduction"),
+                        help="output folder (default: reproduction/)")
     parser.add_argument("--only", action="append", default=None, metavar="SECTION", choices=SECTIONS,
                         help=f"run only this section (repeatable): {', '.join(SECTIONS)}")
     parser.add_argument("--jobs", type=int, default=None, metavar="N",
