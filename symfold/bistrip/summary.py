@@ -67,3 +67,26 @@ def path_lines(path) -> list[str]:
     if path.stability_note:
         lines.append(f"  note: {path.stability_note}")
     return lines
+
+
+def branches_lines(found) -> list[str]:
+    """The summary of ``bistrip_branches``: one line per distinct equilibrium, the default marked."""
+    info = found.solver
+    lines = [f"bistrip branches at {found.load}: {len(found.branches)} distinct equilibria "
+             f"({info.extra['method']}; {info.extra['solves']} solves from {info.extra['starts']} starts, "
+             f"{info.wall_time_s:.1f} s)",
+             "  default (what symfold bistrip returns): "
+             + (f"branch {found.default_index}, reached by the {found.default_route}"
+                if found.default_index is not None else f"none ({found.default_route})")]
+    for branch in found.branches:
+        stability = "" if branch.stable is None else (
+            f", {'stable' if branch.stable else 'unstable'} (Morse index {branch.morse_index})")
+        lines.append(f"  [{branch.index}]{' *' if branch.default else ''} energy {branch.energy:.6g}, kappa in "
+                     f"[{branch.curvature_range[0]:.4g}, {branch.curvature_range[1]:.4g}], tau in "
+                     f"[{branch.torsion_range[0]:+.4g}, {branch.torsion_range[1]:+.4g}]{stability}; found from "
+                     f"{branch.origin}")
+        lines.append(f"      end moments M(0) = {_vector(branch.end_moments[0])}, "
+                     f"M(L) = {_vector(branch.end_moments[1])}, field error {branch.field_error:.2g}")
+    if found.rejected:
+        lines.append(f"  {len(found.rejected)} converged point(s) not mesh-converged (not listed)")
+    return lines

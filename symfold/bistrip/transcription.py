@@ -38,6 +38,7 @@ from symfold.errors import SolverError, SpecError
 from symfold.generated import bistrip as generated_bistrip
 from symfold.generated import bistrip_ends as generated_ends
 from symfold.mechanics.collocation import SCHEMES, Mesh
+from symfold.numerics.deflation import fraction_to_boundary
 from symfold.results import SolverInfo
 
 
@@ -218,7 +219,6 @@ def _damped_newton(system: _NewtonSystem, w0, p, lower, tol=1e-10, max_iteration
     from scipy.sparse.linalg import splu
 
     n = w0.size
-    finite_lower = np.isfinite(lower)
 
     def residual(w):
         return np.asarray(system.residual(w, p)).ravel()
@@ -243,12 +243,8 @@ def _damped_newton(system: _NewtonSystem, w0, p, lower, tol=1e-10, max_iteration
             return w, iteration, "Singular_Jacobian"
         if not np.all(np.isfinite(step)):
             return w, iteration, "Singular_Jacobian"
-        t = 1.0
         # the largest step keeping the bounded states (κ) inside κ ≥ lower (fraction to the boundary)
-        moving_down = finite_lower & (step < 0)
-        if np.any(moving_down):
-            room = (w[moving_down] - lower[moving_down]) / -step[moving_down]
-            t = min(1.0, 0.99 * float(np.min(room)))
+        t = fraction_to_boundary(w, step, lower)
         while t > 1e-6:
             trial = w + t * step
             trial_g = residual(trial)

@@ -52,6 +52,13 @@ bending and twisting, crease spring, minus the load's work) on the constraint ta
 end conditions derive from no potential, so stable is null for them. --plot writes force against
 displacement (stable solid, unstable dashed, special points marked).
 
+--all-branches lists every distinct equilibrium found at the load by deflated Newton on the collocation
+system (from the initial guess, the states of the continuation from zero load and smooth shapes around the
+unloaded state, each solution deflated before the next solve): energy, end moments, curvature and torsion
+ranges, field-error bound and, for pinned and clamped ends, stability. The default solution (the one
+`symfold bistrip` returns without the option) is listed first and marked; mesh artefacts (solutions that do
+not persist on twice the intervals) are counted, not listed.
+
 --mode N uses the documented preset of Fig. 6's mode N (force, end condition, parameters, initial
 guess); any option given explicitly overrides the preset. The crease is rebuilt from kappa, tau by the
 Frenet-Serret equations, the two strips are narrow developable surfaces (generator length
@@ -115,6 +122,8 @@ def add_arguments(parser):
     parser.add_argument("--unload", action="store_true", help="--path: also trace back to zero load and compare")
     parser.add_argument("--switch-branch", action="store_true",
                         help="--path: follow the branch that crosses at the first bifurcation")
+    parser.add_argument("--all-branches", action="store_true",
+                        help="list every distinct equilibrium found at the load (deflated Newton), the default marked")
     parser.add_argument("--check-scipy", action="store_true", help="also solve with scipy solve_bvp and compare")
     parser.add_argument("--plot", type=Path, default=None, help="write the crease, strips and fields to this PNG")
 
@@ -152,6 +161,8 @@ def run(args) -> int:
     end_kind = args.ends or "paper"
     if args.path:
         return _run_path(args, force, ends, parameters, options, end_kind)
+    if args.all_branches:
+        return _run_branches(args, force, ends, parameters, options, end_kind)
     result = bistrip.solve_bistrip(force, ends, parameters, method=args.method,
                                    hessian="exact" if args.exact_hessian else "zero", ends=end_kind, load=args.load,
                                    shortening=args.shortening, continuation=args.continuation, tol=args.tol,
@@ -200,4 +211,20 @@ def _run_path(args, force, ends, parameters, options, end_kind) -> int:
     print("\n".join(path_lines(path)))
     if args.plot:
         print(f"  wrote {args.plot}")
+    return 0
+
+
+def _run_branches(args, force, ends, parameters, options, end_kind) -> int:
+    from symfold.bistrip.branches import bistrip_branches
+    from symfold.bistrip.problem import BistripProblem
+    from symfold.bistrip.summary import branches_lines
+    from symfold.bistrip.transcription import solve_options
+
+    problem = BistripProblem.build(force, ends, parameters, end_kind, args.load, args.shortening)
+    checked = solve_options(options["nodes"], options["degree"], method=args.method, grading=options["grading"])
+    found = bistrip_branches(problem, checked, options["initial_guess"])
+    if args.json:
+        print(found.to_json())
+        return 0
+    print("\n".join(branches_lines(found)))
     return 0
