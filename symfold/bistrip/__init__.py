@@ -6,7 +6,8 @@ Modules, bottom to top: ``model`` (parameters, the generated right-hand side, re
 (the same equations in stage form), ``strips`` (the strips as developable surfaces and their
 intersection test), ``crosscheck`` (scipy ``solve_bvp``), ``continuation`` / ``unloaded`` / ``reach``
 (the load factor from zero), ``stability`` (the energy's second variation), ``path`` and ``path_plots``
-(force-displacement paths), ``presets`` (the six modes of Fig. 6), ``plots`` and ``summary``.
+(force-displacement paths), ``branches`` (every equilibrium at a load, by deflation),
+``presets`` (the six modes of Fig. 6), ``plots`` and ``summary``.
 """
 from symfold.bistrip.crosscheck import compare, solve_bistrip_scipy
 from symfold.bistrip.guess import InitialGuess, uniform_state_curvature
@@ -21,6 +22,14 @@ def trace_bistrip_path(*args, **kwargs):
 
     return trace(*args, **kwargs)
 
+def bistrip_branches(*args, **kwargs):
+    """The distinct equilibria at a load by deflated Newton (``symfold.bistrip.branches.bistrip_branches``)."""
+    from symfold.bistrip.branches import bistrip_branches as branches
+
+    return branches(*args, **kwargs)
+
+
 __all__ = ["BistripParameters", "BistripResult", "InitialGuess", "MODES", "METHODS", "ModePreset",
-           "PAPER_FEATURES", "STATE_NAMES", "TORSION_ENDS", "compare", "feature_check", "mode_features",
+           "PAPER_FEATURES", "STATE_NAMES", "TORSION_ENDS", "bistrip_branches", "compare", "feature_check",
+           "mode_features",
            "solve_bistrip", "solve_bistrip_scipy", "trace_bistrip_path", "uniform_state_curvature"]

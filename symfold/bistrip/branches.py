@@ -6,7 +6,8 @@ the states of the continuation from zero load (the nearest solved loads on the w
 first), and smooth shapes around the unloaded state; every solution found is deflated before the next solve.
 Two solutions are the same when their distance in the L2 norm over s/L ∈ [0, 1] (Gauss weights of the
 collocation points: the same norm on every mesh) is at most 1e-6 of their size. A solution that does not
-persist on twice the intervals (``accuracy.with_field_error``) is a mesh artefact: deflated, but not listed.
+persist on twice the intervals (``accuracy.with_field_error``), or whose field-error bound exceeds
+``MESH_TOLERANCE`` of max|κ| + max|τ|, is a mesh artefact: deflated, but not listed (``rejected``).
 """
 from __future__ import annotations
 
@@ -25,6 +26,9 @@ from symfold.errors import SolverError, SymfoldError
 from symfold.mechanics.collocation import Mesh
 from symfold.numerics.deflation import Deflation, find_solutions
 from symfold.results import Result, SolverInfo, internal
+
+#: a branch whose field-error bound exceeds this fraction of max|κ| + max|τ| is not mesh-converged
+MESH_TOLERANCE = 1e-2
 
 #: smooth starting shapes beside the initial guess: (label, InitialGuess changes)
 SHAPES = (("curvature amplitude +0.15", {"curvature_amplitude": 0.15}),
@@ -108,7 +112,6 @@ def bistrip_branches(problem: BistripProblem, options: dict, initial_guess=None,
     that converges does so in under 20 on the presets); ``continuation_starts``: whether the continuation's
     states are starts; ``shapes``: the smooth shapes tried, (label, changes of the initial guess) pairs.
     """
-    from symfold.bistrip import accuracy
     from symfold.bistrip.stability import stability
     from symfold.bistrip.transcription import _newton_system, _nlp_inputs, result_from_vector, solve_problem
 
@@ -149,11 +152,9 @@ def bistrip_branches(problem: BistripProblem, options: dict, initial_guess=None,
                       extra={"method": "deflated Newton on the collocation system", "degree": options["degree"],
                              "grading": options["grading"], "end_conditions": ends.kind})
     for w, origin in zip(search.solutions, search.origins):
-        result = result_from_vector(w, mesh, problem, info, build_strips=False)
-        try:
-            result = accuracy.with_field_error(result, options, False)
-        except SolverError as failure:
-            rejected.append({"origin": origin, "reason": failure.message})
+        result, reason = _mesh_converged(result_from_vector(w, mesh, problem, info, build_strips=False), options)
+        if reason is not None:
+            rejected.append({"origin": origin, "reason": reason})
             if origin.startswith("default"):
                 route, default_w = f"{route} (not mesh-converged)", None
             continue
@@ -175,6 +176,21 @@ def bistrip_branches(problem: BistripProblem, options: dict, initial_guess=None,
                                 "solves": len(search.attempts)})
     return BistripBranches(problem.describe(), tuple(branches), default_index, route, search.attempts, rejected,
                            summary)
+
+
+def _mesh_converged(result: BistripResult, options: dict):
+    """(the result with its field-error bound, None) or (result, why it is a mesh artefact)."""
+    from symfold.bistrip import accuracy
+
+    try:
+        result = accuracy.with_field_error(result, options, False)
+    except SolverError as failure:
+        return result, failure.message
+    size = float(np.max(np.abs(result.curvature)) + np.max(np.abs(result.torsion)))
+    if result.field_error is None or result.field_error > MESH_TOLERANCE * size:
+        return result, (f"field-error bound {result.field_error} exceeds {MESH_TOLERANCE:g} of max|kappa| + "
+                        f"max|tau| = {size:.4g}")
+    return result, None
 
 
 def _vector(result: BistripResult, mesh: Mesh) -> np.ndarray:
