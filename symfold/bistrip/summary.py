@@ -35,6 +35,12 @@ def result_lines(result, comparison: dict | None = None) -> list[str]:
                      "rig applies neither (use --ends pinned)")
     lines.append(f"  end_to_end: {_vector(result.end_to_end)}, end displacement {result.end_displacement:+.6g}, "
                  f"stored energy {result.energy:.6g}")
+    if "in_plane" in report:
+        finite = report["in_plane"]
+        difference = finite["difference_to_rigid"]
+        lines.append(f"  in-plane stiffness EI_g = {finite['in_plane_stiffness']:.6g}: max |kappa - rigid| = "
+                     f"{difference['curvature']:.3g}, max |tau - rigid| = {difference['torsion']:.3g}, max |m_i2 - "
+                     f"rigid multiplier| = {difference['in_plane_moments']:.3g}")
     if result.field_error is not None:
         accuracy = result.report.get("accuracy")
         met = "" if accuracy is None else (f" (tol {accuracy['tol']:g} met)" if accuracy["met"] else

@@ -141,7 +141,8 @@ def deflated_newton(evaluate, w0, deflation: Deflation, *, tol: float = 1e-10, m
 
     def merit(w, F):
         value, _ = deflation.factors(w)
-        return value * float(np.linalg.norm(F))
+        with np.errstate(over="ignore", invalid="ignore"):  # a diverging trial point: an infinite merit
+            return value * float(np.linalg.norm(F))
 
     current = merit(w, F)
     for iteration in range(max_iterations + 1):

@@ -59,6 +59,12 @@ ranges, field-error bound and, for pinned and clamped ends, stability. The defau
 `symfold bistrip` returns without the option) is listed first and marked; mesh artefacts (solutions that do
 not persist on twice the intervals) are counted, not listed.
 
+--in-plane-stiffness EI_G also solves the model in which each strip's geodesic curvature kappa cos(alpha_i) is
+a field with bending energy EI_g/2 (kappa cos alpha_i - kappa_gi)^2 instead of the rigid constraint (state
+kappa, alpha1, alpha2, the strips' twists, N), from the rigid solution; report.in_plane holds its fields, the
+in-plane moments EI_g (kappa cos alpha_i - kappa_gi) (the rigid m12, m22) and its distance to the rigid
+solution, which falls as 1/EI_g.
+
 --mode N uses the documented preset of Fig. 6's mode N (force, end condition, parameters, initial
 guess); any option given explicitly overrides the preset. The crease is rebuilt from kappa, tau by the
 Frenet-Serret equations, the two strips are narrow developable surfaces (generator length
@@ -122,6 +128,9 @@ def add_arguments(parser):
     parser.add_argument("--unload", action="store_true", help="--path: also trace back to zero load and compare")
     parser.add_argument("--switch-branch", action="store_true",
                         help="--path: follow the branch that crosses at the first bifurcation")
+    parser.add_argument("--in-plane-stiffness", type=float, default=None, metavar="EI_G",
+                        help="also solve with a finite in-plane stiffness EI_g of the strips (default: infinite, the "
+                             "paper's rigid geodesic curvature); reported under report.in_plane (paper ends)")
     parser.add_argument("--all-branches", action="store_true",
                         help="list every distinct equilibrium found at the load (deflated Newton), the default marked")
     parser.add_argument("--check-scipy", action="store_true", help="also solve with scipy solve_bvp and compare")
@@ -159,6 +168,12 @@ def run(args) -> int:
     check_png(args.plot, "--plot")
     force, ends, parameters, options = configure(args)
     end_kind = args.ends or "paper"
+    if args.in_plane_stiffness is not None:  # checked before the rigid solve it starts from
+        from symfold.errors import SpecError
+
+        validate.number(args.in_plane_stiffness, "in_plane_stiffness", positive=True)
+        if end_kind != "paper" or args.path or args.all_branches:
+            raise SpecError("in_plane_stiffness", "applies to a single solve with the paper's end conditions")
     if args.path:
         return _run_path(args, force, ends, parameters, options, end_kind)
     if args.all_branches:
@@ -167,6 +182,10 @@ def run(args) -> int:
                                    hessian="exact" if args.exact_hessian else "zero", ends=end_kind, load=args.load,
                                    shortening=args.shortening, continuation=args.continuation, tol=args.tol,
                                    **options)
+    if args.in_plane_stiffness is not None:
+        from symfold.bistrip.inplane import with_in_plane
+
+        result = with_in_plane(result, args.in_plane_stiffness)
     comparison = None
     if args.check_scipy and end_kind == "paper":
         # started from the collocation solution: solve_bvp then checks it on its own adaptive mesh

@@ -1,0 +1,207 @@
+"""The bistrip with a finite in-plane stiffness EI_g (``derivations/bistrip_inplane.py``), by collocation.
+
+Each strip's geodesic curvature κ cos αi is a field with energy ½ EI_g (κ cos αi − κ̄gi)², κ̄gi the rigid
+model's κgi; the state is x = (κ, α1, α2, ω13, ω23, N) with ωi3 = τ + αi′. The paper's end conditions
+(eq:bvp) carry over: κa = κb, κ′a = −κ′b, τa = ±τb (κ′ and τ are functions of the state), M1 = M2 = 0 at
+s = 0 and N(0) = N0. The equations are collocated on the same ``Mesh`` as the rigid model and solved by
+Newton's method (``symfold.numerics.deflation.deflated_newton`` with nothing deflated). The start is a
+rigid solution (αi = arccos(κgi/κ), ωi3 = τ + αi′) at a large EI_g, which is then lowered to the one asked
+for geometrically, each solve from the last. EI_g = ∞ is the rigid model itself.
+"""
+from __future__ import annotations
+
+import dataclasses
+import time
+from dataclasses import dataclass
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from symfold import validate
+from symfold.bistrip.model import BistripResult
+from symfold.errors import SolverError, SpecError
+from symfold.generated import bistrip as generated_bistrip
+from symfold.generated import bistrip_inplane as generated
+from symfold.mechanics.collocation import Mesh
+from symfold.numerics.deflation import Deflation, deflated_newton
+from symfold.results import Result, SolverInfo
+
+NX = 8
+#: differences below this are round-off (a torsion-free mode's τ): no rate is computed from them
+RATE_FLOOR = 1e-9
+#: p = (L, the rigid model's parameters (8), EI_g1, EI_g2, κ̄g1, κ̄g2, N0 (3), torsion sign)
+P_SIZE = 1 + 8 + 4 + 3 + 1
+#: the in-plane stiffnesses (in units of max EI) at which the rigid solution may start the sequence, tried in
+#: turn: at 1e6 the first Newton solve of mode 3 stalls at a residual of 3e-6 (round-off of the EI_g terms)
+START_RATIOS = (1e5, 1e4, 1e3)
+
+
+@dataclass(frozen=True)
+class InPlaneResult(Result):
+    """A solution of the finite in-plane stiffness model at the mesh points, and its distance to the rigid one."""
+
+    s: np.ndarray
+    curvature: np.ndarray
+    torsion: np.ndarray
+    alpha: np.ndarray  # (n, 2)
+    twist: np.ndarray  # (n, 2): ωi3 = τ + αi′
+    force: np.ndarray  # (n, 3) N in the crease frame
+    global_moment: np.ndarray  # (n, 3)
+    in_plane_moments: np.ndarray  # (n, 2): EI_g (κ cos αi − κ̄gi), the rigid model's m12, m22
+    geodesic_curvatures: np.ndarray  # (n, 2): κ cos αi
+    in_plane_stiffness: float
+    difference_to_rigid: dict  # max |Δκ|, |Δτ|, |Δm_i2| against the rigid solution that started it (None if none)
+    solver: SolverInfo
+
+
+@lru_cache(maxsize=8)
+def _system(intervals: int, degree: int, scheme: str, grading: float):
+    """(residual, residual and sparse Jacobian) of the collocated finite model (SX, once per mesh)."""
+    mesh = Mesh(intervals=intervals, degree=degree, scheme=scheme, length=1.0, grading=grading)
+    n_nodes, n_colloc = intervals + 1, intervals * degree
+    w = ca.SX.sym("w", NX * (n_nodes + n_colloc))
+    p = ca.SX.sym("p", P_SIZE)
+    Xn = ca.reshape(w[: NX * n_nodes], NX, n_nodes)
+    Xc = ca.reshape(w[NX * n_nodes:], NX, n_colloc)
+    length, params, inplane, force0, sign = p[0], p[1:9], p[9:13], p[13:16], p[16]
+    rhs = generated.bistrip_inplane_rhs().map(n_colloc)
+    F = length * rhs(Xc, ca.repmat(params, 1, n_colloc), ca.repmat(inplane, 1, n_colloc))
+    moments = generated.bistrip_inplane_moments()
+    Ma, ka, _, _ = moments(Xn[:, 0], params, inplane)
+    _, kb, _, _ = moments(Xn[:, -1], params, inplane)
+    ends = ca.vertcat(Xn[0, 0] - Xn[0, -1], ka[0] + kb[0], ka[1] - sign * kb[1], Ma[0], Ma[1], Xn[5:8, 0] - force0)
+    g = ca.vertcat(mesh.defects(Xn, Xc, F), ends)
+    jacobian = ca.jacobian(g, w)
+    return mesh, ca.Function("inplane_residual", [w, p], [g]), ca.Function("inplane_jacobian", [w, p], [jacobian])
+
+
+def _parameters(rigid: BistripResult, stiffness: float) -> np.ndarray:
+    parameters = rigid.parameters
+    sign = 1.0 if rigid.torsion_ends == "same" else -1.0
+    return np.concatenate([[parameters.length], parameters.vector, [stiffness, stiffness],
+                           parameters.geodesic_curvatures, np.asarray(rigid.applied_force, dtype=float), [sign]])
+
+
+def rigid_state(rigid: BistripResult, stations, stiffness: float = np.inf) -> np.ndarray:
+    """The finite model's state (8, m) of a rigid solution: κ cos αi = κgi + mi2 / EI_g (so that the in-plane
+    moments are the rigid multipliers), ωi3 = τ + αi′ (the rigid αi′)."""
+    X = rigid.states_at(stations)
+    _, alpha_p = generated_bistrip.bistrip_alpha().map(X.shape[1])(
+        X, np.tile(rigid.parameters.geodesic[:, None], X.shape[1]))
+    geodesic = np.asarray(rigid.parameters.geodesic_curvatures)[:, None] + X[3:5] / stiffness
+    alpha = np.arccos(np.clip(geodesic / X[0], -1.0, 1.0))
+    return np.vstack([X[0], alpha, X[2] + np.array(alpha_p), X[5:8]])
+
+
+def solve_in_plane(rigid: BistripResult, in_plane_stiffness: float, *, nodes: int | None = None, degree: int = 5,
+                   scheme: str = "legendre", grading: float | None = None, tol: float = 1e-10,
+                   steps_per_decade: int = 1) -> InPlaneResult:
+    """The finite in-plane stiffness solution near the rigid solution ``rigid`` (the paper's ends).
+
+    ``in_plane_stiffness`` EI_g (both strips): from the first of START_RATIOS × max EI that converges down
+    to it, ``steps_per_decade`` Newton solves per decade, each from the last. Raises SolverError (with the
+    Newton status and the EI_g reached) when a solve fails.
+    """
+    stiffness = validate.number(in_plane_stiffness, "in_plane_stiffness", positive=True)
+    if rigid.ends != "paper":
+        raise SpecError("in_plane_stiffness", "the finite in-plane stiffness model has the paper's end conditions "
+                                              f"only, not {rigid.ends} ends")
+    nodes = nodes or rigid.solver.nodes
+    grading = rigid.solver.extra.get("grading", 0.0) if grading is None else grading
+    begin = time.perf_counter()
+    mesh, residual, jacobian = _system(int(nodes), int(degree), scheme, float(grading))
+    scale = max(rigid.parameters.bending_stiffness + rigid.parameters.torsional_stiffness)
+    failure = None
+    for start_ratio in START_RATIOS:  # the first solve from the rigid state can be too ill-conditioned
+        start = max(start_ratio * scale, stiffness)
+        try:
+            w, p, iterations, count = _lower(rigid, stiffness, start, mesh, residual, jacobian, tol, steps_per_decade)
+            break
+        except SolverError as error:
+            failure = failure or error
+            if start == stiffness:
+                raise failure from None
+    else:
+        raise failure
+    info = SolverInfo(status="Solve_Succeeded", success=True, iterations=iterations,
+                      wall_time_s=time.perf_counter() - begin, nodes=int(nodes),
+                      extra={"method": f"collocation ({scheme}, degree {degree}) + Newton, EI_g lowered from "
+                                       f"{start:.3g} in {count} solves", "grading": grading})
+    return _result(w, mesh, rigid, stiffness, p, info)
+
+
+def _lower(rigid, stiffness, start, mesh, residual, jacobian, tol, steps_per_decade):
+    """Newton solves from the rigid state at EI_g = ``start`` down to ``stiffness``; (w, p, iterations, solves)."""
+    L = rigid.parameters.length
+    s_nodes, s_colloc = mesh.nodes * L, mesh.collocation_stations.reshape(-1) * L
+    w = np.concatenate([rigid_state(rigid, s_nodes, start).ravel(order="F"),
+                        rigid_state(rigid, s_colloc, start).ravel(order="F")])
+    count = max(1, int(np.ceil(np.log10(start / stiffness) * steps_per_decade)))
+    sequence = np.geomspace(start, stiffness, count + 1) if start > stiffness else np.array([stiffness])
+    iterations = 0
+    for value in sequence:
+        p = _parameters(rigid, float(value))
+
+        def evaluate(v, p=p):
+            return np.asarray(residual(v, p)).ravel(), jacobian(v, p).tocsc()
+
+        for damping in ("none", "merit"):  # full Newton steps, then backtracking on |F|
+            solve = deflated_newton(evaluate, w, Deflation(), tol=tol, max_iterations=40, column_order="NATURAL",
+                                    damping=damping)
+            iterations += solve.iterations
+            if solve.success:
+                break
+        if not solve.success:
+            raise SolverError(f"the finite in-plane stiffness model did not converge at EI_g = {value:.4g} "
+                              f"(on the way from {start:.3g} to {stiffness:.4g}): {solve.status}",
+                              status=solve.status, iterations=solve.iterations,
+                              hint="a larger --in-plane-stiffness, or more --nodes")
+        w = solve.w
+    return w, p, iterations, len(sequence)
+
+
+def _result(w, mesh, rigid, stiffness, p, info) -> InPlaneResult:
+    n_nodes = mesh.intervals + 1
+    X = w[: NX * n_nodes].reshape(n_nodes, NX).T
+    moments = generated.bistrip_inplane_moments().map(n_nodes)
+    M, kinematics, m2, geodesic = (np.array(v) for v in moments(X, np.tile(p[1:9, None], n_nodes),
+                                                                   np.tile(p[9:13, None], n_nodes)))
+    s = mesh.nodes * rigid.parameters.length
+    R = rigid.states_at(s)
+    difference = {"curvature": float(np.max(np.abs(X[0] - R[0]))),
+                  "torsion": float(np.max(np.abs(kinematics[1] - R[2]))),
+                  "in_plane_moments": float(np.max(np.abs(m2 - R[3:5])))}
+    return InPlaneResult(s=s, curvature=X[0], torsion=kinematics[1], alpha=X[1:3].T, twist=X[3:5].T, force=X[5:8].T,
+                         global_moment=M.T, in_plane_moments=m2.T, geodesic_curvatures=geodesic.T,
+                         in_plane_stiffness=float(stiffness), difference_to_rigid=difference, solver=info)
+
+
+def convergence_to_rigid(rigid: BistripResult, ratios=(1e1, 1e2, 1e3, 1e4, 1e5), **options) -> list[dict]:
+    """max |Δκ|, |Δτ|, |Δm_i2| against ``rigid`` for EI_g / max EI in ``ratios``, with the observed rates
+    (−d log Δ / d log EI_g between neighbours; 1 is first order in 1/EI_g)."""
+    scale = max(rigid.parameters.bending_stiffness + rigid.parameters.torsional_stiffness)
+    rows = []
+    for ratio in sorted(ratios, reverse=True):
+        try:
+            result = solve_in_plane(rigid, ratio * scale, **options)
+        except SolverError as failure:
+            rows.append({"ratio": float(ratio), "curvature": None, "torsion": None, "in_plane_moments": None,
+                         "failed": failure.status})
+            continue
+        rows.append({"ratio": float(ratio), **result.difference_to_rigid})
+    rows.reverse()
+    for before, after in zip(rows, rows[1:]):
+        for key in ("curvature", "torsion", "in_plane_moments"):
+            after[f"rate_{key}"] = float(-np.log(after[key] / before[key]) / np.log(after["ratio"] / before["ratio"])) \
+                if (after[key] or 0) > RATE_FLOOR and (before[key] or 0) > RATE_FLOOR else None
+    return rows
+
+
+def with_in_plane(rigid: BistripResult, in_plane_stiffness: float, **options) -> BistripResult:
+    """``rigid`` with its finite in-plane counterpart under ``report["in_plane"]``."""
+    finite = solve_in_plane(rigid, in_plane_stiffness, **options)
+    return dataclasses.replace(rigid, report={**rigid.report, "in_plane": finite.to_dict()})
+
+
+__all__ = ["InPlaneResult", "convergence_to_rigid", "rigid_state", "solve_in_plane", "with_in_plane"]

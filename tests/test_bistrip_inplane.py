@@ -1,0 +1,59 @@
+"""The bistrip with a finite in-plane stiffness (symfold.bistrip.inplane) and its limit, the rigid model."""
+import json
+
+import numpy as np
+import pytest
+
+from symfold.bistrip.inplane import convergence_to_rigid, solve_in_plane
+from symfold.bistrip.presets import solve_mode
+from symfold.cli import main
+from symfold.errors import SpecError
+
+
+@pytest.fixture(scope="module")
+def mode1():
+    return solve_mode(1, field_error=False)
+
+
+def test_the_finite_model_converges_to_the_rigid_one_at_first_order(mode1):
+    """Mode 1 (κg = (0.3, −0.27), torsion ≠ 0): max |Δκ|, |Δτ|, |Δmi2| fall as 1/EI_g, EI_g/EI = 1e2 ... 1e5
+    (observed rates 1.04, 1.005, 1.0005 for κ; the differences are 9.6e-3 ... 8.6e-6, far above the
+    collocation error of either model, 1e-8)."""
+    rows = convergence_to_rigid(mode1, ratios=(1e2, 1e3, 1e4, 1e5))
+    assert [row["ratio"] for row in rows] == [1e2, 1e3, 1e4, 1e5]
+    for key in ("curvature", "torsion", "in_plane_moments"):
+        values = [row[key] for row in rows]
+        assert all(a > b for a, b in zip(values, values[1:])), (key, values)
+        assert abs(rows[-1][f"rate_{key}"] - 1.0) < 0.01, (key, rows[-1])
+        assert abs(rows[-2][f"rate_{key}"] - 1.0) < 0.02, (key, rows[-2])
+    assert 5e-6 < rows[-1]["curvature"] < 2e-5
+
+
+def test_the_finite_solution_balances_and_keeps_the_end_conditions(mode1):
+    finite = solve_in_plane(mode1, 100.0)
+    M = finite.global_moment
+    assert abs(M[0, 0]) < 1e-9 and abs(M[0, 1]) < 1e-9  # M1 = M2 = 0 at s = 0
+    assert np.allclose(finite.force[0], mode1.applied_force, atol=1e-10)
+    assert abs(finite.curvature[0] - finite.curvature[-1]) < 1e-9
+    assert abs(finite.torsion[0] - finite.torsion[-1]) < 1e-9  # torsion ends "same"
+    # N is constant in the fixed frame: |N| is constant along the crease
+    assert np.ptp(np.linalg.norm(finite.force, axis=1)) < 1e-9
+    # the geodesic curvature is a field now: it leaves κg, by about |m_i2| / EI_g
+    deviation = np.max(np.abs(finite.geodesic_curvatures - np.array(mode1.parameters.geodesic_curvatures)))
+    assert 1e-4 < deviation < 2 * np.max(np.abs(mode1.m12)) / 100.0 + 2 * np.max(np.abs(mode1.m22)) / 100.0
+
+
+def test_bad_in_plane_stiffness_is_refused(mode1, capsys):
+    with pytest.raises(SpecError, match="in_plane_stiffness"):
+        solve_in_plane(mode1, -1.0)
+    assert main(["bistrip", "--mode", "1", "--in-plane-stiffness", "0", "--json"]) == 2
+    assert "in-plane-stiffness" in capsys.readouterr().err
+    assert main(["bistrip", "--ends", "pinned", "--load", "0.1", "--in-plane-stiffness", "10"]) == 2
+
+
+def test_cli_reports_the_finite_model(capsys):
+    assert main(["bistrip", "--mode", "2", "--in-plane-stiffness", "1000", "--json"]) == 0
+    finite = json.loads(capsys.readouterr().out)["report"]["in_plane"]
+    assert finite["in_plane_stiffness"] == 1000.0
+    assert 1e-4 < finite["difference_to_rigid"]["curvature"] < 1e-3  # 7.5e-4 (mode 2's row of docs/bistrip.md)
+    assert len(finite["in_plane_moments"]) == len(finite["s"])
