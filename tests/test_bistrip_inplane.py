@@ -57,3 +57,32 @@ def test_cli_reports_the_finite_model(capsys):
     assert finite["in_plane_stiffness"] == 1000.0
     assert 1e-4 < finite["difference_to_rigid"]["curvature"] < 1e-3  # 7.5e-4 (mode 2's row of docs/bistrip.md)
     assert len(finite["in_plane_moments"]) == len(finite["s"])
+
+
+@pytest.mark.slow
+def test_the_finite_model_passes_the_flat_state_where_the_rigid_one_stops():
+    """Load 4 of the seeded random set (docs/bistrip.md, "Any load"; 12 graded intervals): the rigid path from
+    zero load stops where κ reaches |κg| at s = 0 (λ = 0.31). From its last point the finite model
+    (EI_g = 1e3 EI) continues to the full load, and the strips' normal curvature κ sin αi changes sign: they
+    pass through the flat state and bend the other way, with M1 = M2 = 0 and N = N0 still held at s = 0."""
+    from symfold.bistrip.inplane import continue_load
+    from symfold.bistrip.problem import BistripProblem
+    from symfold.bistrip.reach import Unreachable, reach
+
+    rng = np.random.default_rng(11)
+    loads = np.column_stack([rng.uniform(-0.25, 0.25, 40), rng.uniform(-0.075, 0.075, 40),
+                             rng.uniform(-0.075, 0.075, 40)])
+    problem = BistripProblem.build(tuple(loads[4]), "same")
+    with pytest.raises(Unreachable) as stopped:
+        reach(problem, nodes=12, grading=0.5)
+    leg = stopped.value.legs[0]
+    assert leg.walk.stop_reason == "curvature_bound" and 0.2 < leg.walk.points[-1].parameter < 0.4
+    rigid = leg.curve.result(leg.walk.points[-2])
+    assert np.all(np.sin(rigid.alpha) > 0)
+    final, rows, reached = continue_load(solve_in_plane(rigid, 1e3), rigid, loads[4])
+    assert reached == 1.0 and final is not None
+    normal = final.curvature[:, None] * np.sin(final.alpha)
+    assert normal.min() < -0.05 and normal.max() > 0.1
+    assert min(min(r["min_normal_curvature"]) for r in rows) < 0 < rows[0]["min_normal_curvature"][0]
+    assert abs(final.global_moment[0, 0]) < 1e-9 and abs(final.global_moment[0, 1]) < 1e-9
+    assert np.allclose(final.force[0], loads[4], atol=1e-10)

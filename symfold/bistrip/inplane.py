@@ -25,7 +25,7 @@ from symfold.generated import bistrip as generated_bistrip
 from symfold.generated import bistrip_inplane as generated
 from symfold.mechanics.collocation import Mesh
 from symfold.numerics.deflation import Deflation, deflated_newton
-from symfold.results import Result, SolverInfo
+from symfold.results import Result, SolverInfo, internal
 
 NX = 8
 #: differences below this are round-off (a torsion-free mode's τ): no rate is computed from them
@@ -53,6 +53,7 @@ class InPlaneResult(Result):
     in_plane_stiffness: float
     difference_to_rigid: dict  # max |Δκ|, |Δτ|, |Δm_i2| against the rigid solution that started it (None if none)
     solver: SolverInfo
+    vector: np.ndarray = internal(default=None)  # the collocation vector w (continuation restarts from it)
 
 
 @lru_cache(maxsize=8)
@@ -76,11 +77,12 @@ def _system(intervals: int, degree: int, scheme: str, grading: float):
     return mesh, ca.Function("inplane_residual", [w, p], [g]), ca.Function("inplane_jacobian", [w, p], [jacobian])
 
 
-def _parameters(rigid: BistripResult, stiffness: float) -> np.ndarray:
+def _parameters(rigid: BistripResult, stiffness: float, force=None) -> np.ndarray:
     parameters = rigid.parameters
     sign = 1.0 if rigid.torsion_ends == "same" else -1.0
+    force = rigid.applied_force if force is None else force
     return np.concatenate([[parameters.length], parameters.vector, [stiffness, stiffness],
-                           parameters.geodesic_curvatures, np.asarray(rigid.applied_force, dtype=float), [sign]])
+                           parameters.geodesic_curvatures, np.asarray(force, dtype=float), [sign]])
 
 
 def rigid_state(rigid: BistripResult, stations, stiffness: float = np.inf) -> np.ndarray:
@@ -174,7 +176,42 @@ def _result(w, mesh, rigid, stiffness, p, info) -> InPlaneResult:
                   "in_plane_moments": float(np.max(np.abs(m2 - R[3:5])))}
     return InPlaneResult(s=s, curvature=X[0], torsion=kinematics[1], alpha=X[1:3].T, twist=X[3:5].T, force=X[5:8].T,
                          global_moment=M.T, in_plane_moments=m2.T, geodesic_curvatures=geodesic.T,
-                         in_plane_stiffness=float(stiffness), difference_to_rigid=difference, solver=info)
+                         in_plane_stiffness=float(stiffness), difference_to_rigid=difference, solver=info,
+                         vector=np.array(w))
+
+
+def continue_load(start: InPlaneResult, rigid: BistripResult, force, *, steps: int = 20, degree: int = 5,
+                  scheme: str = "legendre", tol: float = 1e-10, min_step: float = 1e-4):
+    """The finite model from ``start`` (solved at ``rigid``'s force) along a straight line to ``force``.
+
+    Natural-parameter continuation: Newton from the last solution, the step halved on failure down to
+    ``min_step``. Returns (the solution at ``force`` or None, the rows {fraction, min κn,1, min κn,2,
+    min |κn,i| over s, max |mi2|} of each solved point, and the fraction reached); κn,i = κ sin αi, whose sign change
+    is the strip passing through the flat state."""
+    grading = rigid.solver.extra.get("grading", 0.0)
+    mesh, residual, jacobian = _system(int(start.solver.nodes), int(degree), scheme, float(grading))
+    begin, end = np.asarray(rigid.applied_force, dtype=float), np.asarray(force, dtype=float)
+    w, fraction, step, rows, p = start.vector, 0.0, 1.0 / steps, [], None
+    while fraction < 1.0 and step >= min_step:
+        trial = min(1.0, fraction + step)
+        p_trial = _parameters(rigid, start.in_plane_stiffness, begin + trial * (end - begin))
+
+        def evaluate(v, p=p_trial):
+            return np.asarray(residual(v, p)).ravel(), jacobian(v, p).tocsc()
+
+        solve = deflated_newton(evaluate, w, Deflation(), tol=tol, max_iterations=25, column_order="NATURAL")
+        if not solve.success:
+            step *= 0.5
+            continue
+        w, fraction, p = solve.w, trial, p_trial
+        point = _result(w, mesh, rigid, start.in_plane_stiffness, p, start.solver)
+        normal = point.curvature[:, None] * np.sin(point.alpha)
+        rows.append({"fraction": float(fraction), "min_normal_curvature": normal.min(axis=0).tolist(),
+                     "max_normal_curvature": normal.max(axis=0).tolist(),
+                     "max_in_plane_moment": float(np.max(np.abs(point.in_plane_moments)))})
+        step = min(2 * step, 1.0 / steps)
+    final = None if fraction < 1.0 else _result(w, mesh, rigid, start.in_plane_stiffness, p, start.solver)
+    return final, rows, fraction
 
 
 def convergence_to_rigid(rigid: BistripResult, ratios=(1e1, 1e2, 1e3, 1e4, 1e5), **options) -> list[dict]:

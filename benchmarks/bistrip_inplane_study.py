@@ -1,0 +1,90 @@
+"""The finite in-plane stiffness bistrip against the rigid one, and through the flat state.
+
+1. Convergence to the rigid model: for Fig. 6's modes 1, 2, 3 (their presets), max |Δκ|, |Δτ| and
+   |Δm_i2| (the in-plane moments EI_g (κ cos αi − κgi) against the rigid multipliers) for
+   EI_g / EI = 1e1 ... 1e5, with the observed rates (``symfold.bistrip.inplane.convergence_to_rigid``).
+2. Two loads of the seeded random set (``bench_bistrip_path.random_loads``) where the rigid continuation
+   from zero load stops at the curvature bound (κ → |κg| at s = 0): the finite model (EI_g = 1e3 EI) is
+   started from the rigid state at the last load fraction reached and continued in the load to the full load,
+   on 12 and 24 graded intervals; the smallest normal curvature κ sin αi (negative: the strips have passed
+   through the flat state) and the largest in-plane moment along the way.
+
+    python benchmarks/bistrip_inplane_study.py
+"""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_bistrip_path import random_loads  # noqa: E402
+
+from symfold.bistrip.inplane import continue_load, convergence_to_rigid, solve_in_plane  # noqa: E402
+from symfold.bistrip.presets import solve_mode  # noqa: E402
+from symfold.bistrip.problem import BistripProblem  # noqa: E402
+from symfold.bistrip.reach import Unreachable, reach  # noqa: E402
+
+OUT = Path(__file__).resolve().parent / "results" / "bistrip_inplane_study.txt"
+
+
+def _format(value):
+    return "–" if value is None else f"{value:.3g}"
+
+
+def convergence(lines):
+    lines.append("## 1. max difference to the rigid model against EI_g / EI (observed rate in brackets)\n")
+    lines.append("| mode | EI_g/EI | Δκ | Δτ | Δm_i2 |")
+    lines.append("|---|---|---|---|---|")
+    for mode in (1, 2, 3):
+        rigid = solve_mode(mode, field_error=False)
+        for row in convergence_to_rigid(rigid, ratios=(1e1, 1e2, 1e3, 1e4, 1e5)):
+            if row.get("failed"):
+                lines.append(f"| {mode} | {row['ratio']:.0e} | no solution reached ({row['failed']}) | | |")
+                continue
+            cells = [f"{_format(row[k])} ({_format(row.get('rate_' + k))})" for k in
+                     ("curvature", "torsion", "in_plane_moments")]
+            lines.append(f"| {mode} | {row['ratio']:.0e} | " + " | ".join(cells) + " |")
+
+
+def flat_crossing(lines, stiffness=1e3):
+    lines.append(f"\n## 2. through the flat state: EI_g = {stiffness:g}, from the rigid path's last point\n")
+    lines.append("| load | ends | intervals | rigid stops at λ | max |m_i2| rigid (last point) | finite reaches λ | "
+                 "min κ sin αi | max |m_i2| finite | κ(0) at the load |")
+    lines.append("|---|---|---|---|---|---|---|---|---|")
+    loads = random_loads(40)
+    for k in (4, 6):
+        force, ends = loads[k]
+        problem = BistripProblem.build(force, ends)
+        for nodes in (12, 24):
+            try:
+                reach(problem, nodes=nodes, grading=0.5)
+                lines.append(f"| {k} | {ends} | {nodes} | reached by the rigid model | | | | | |")
+                continue
+            except Unreachable as failure:
+                leg = failure.legs[0]
+            point = leg.walk.points[-2]
+            rigid = leg.curve.result(point)
+            start = solve_in_plane(rigid, stiffness)
+            final, rows, reached = continue_load(start, rigid, force)
+            fraction = point.parameter + reached * (1.0 - point.parameter)
+            normal = min(min(r["min_normal_curvature"]) for r in rows) if rows else np.nan
+            moment = max(r["max_in_plane_moment"] for r in rows) if rows else np.nan
+            kappa = "–" if final is None else f"{final.curvature[0]:.6g}"
+            lines.append(f"| {k} | {ends} | {nodes} | {point.parameter:.4g} ({leg.walk.stop_reason}) | "
+                         f"{max(np.abs(rigid.m12).max(), np.abs(rigid.m22).max()):.3g} | {fraction:.4g} | "
+                         f"{normal:.3g} | {moment:.3g} | {kappa} |")
+
+
+def main():
+    lines = ["# bistrip with finite in-plane stiffness (benchmarks/bistrip_inplane_study.py)\n"]
+    convergence(lines)
+    flat_crossing(lines)
+    text = "\n".join(lines) + "\n"
+    OUT.write_text(text)
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
