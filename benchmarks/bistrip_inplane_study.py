@@ -5,9 +5,10 @@
    EI_g / EI = 1e1 ... 1e5, with the observed rates (``symfold.bistrip.inplane.convergence_to_rigid``).
 2. Two loads of the seeded random set (``bench_bistrip_path.random_loads``) where the rigid continuation
    from zero load stops at the curvature bound (κ → |κg| at s = 0): the finite model (EI_g = 1e3 EI) is
-   started from the rigid state at the last load fraction reached and continued in the load to the full load,
-   on 12 and 24 graded intervals; the smallest normal curvature κ sin αi (negative: the strips have passed
-   through the flat state) and the largest in-plane moment along the way.
+   started from the rigid state at the last load fraction reached and continued in the load by
+   pseudo-arclength, on 12 and 24 graded intervals: where the normal curvature κ sin αi first changes sign
+   (the strips pass through the flat state), the largest load reached (a limit point when it turns back),
+   the smallest κ sin αi and the largest in-plane moment along the way.
 
     python benchmarks/bistrip_inplane_study.py
 """
@@ -49,10 +50,11 @@ def convergence(lines):
 
 
 def flat_crossing(lines, stiffness=1e3):
-    lines.append(f"\n## 2. through the flat state: EI_g = {stiffness:g}, from the rigid path's last point\n")
-    lines.append("| load | ends | intervals | rigid stops at λ | max |m_i2| rigid (last point) | finite reaches λ | "
-                 "min κ sin αi | max |m_i2| finite | κ(0) at the load |")
-    lines.append("|---|---|---|---|---|---|---|---|---|")
+    lines.append(f"\n## 2. past the rigid model's stop: EI_g = {stiffness:g} EI, pseudo-arclength in the load from "
+                 "the rigid path's last point\n")
+    lines.append("| load | ends | intervals | rigid stops at λ | max abs m_i2, rigid | κ sin αi changes sign at λ | "
+                 "largest λ (limit point) | min κ sin αi | max abs m_i2, finite | stop |")
+    lines.append("|---|---|---|---|---|---|---|---|---|---|")
     loads = random_loads(40)
     for k in (4, 6):
         force, ends = loads[k]
@@ -60,21 +62,20 @@ def flat_crossing(lines, stiffness=1e3):
         for nodes in (12, 24):
             try:
                 reach(problem, nodes=nodes, grading=0.5)
-                lines.append(f"| {k} | {ends} | {nodes} | reached by the rigid model | | | | | |")
+                lines.append(f"| {k} | {ends} | {nodes} | reached by the rigid model | | | | | | |")
                 continue
             except Unreachable as failure:
                 leg = failure.legs[0]
             point = leg.walk.points[-2]
             rigid = leg.curve.result(point)
-            start = solve_in_plane(rigid, stiffness)
-            final, rows, reached = continue_load(start, rigid, force)
-            fraction = point.parameter + reached * (1.0 - point.parameter)
-            normal = min(min(r["min_normal_curvature"]) for r in rows) if rows else np.nan
-            moment = max(r["max_in_plane_moment"] for r in rows) if rows else np.nan
-            kappa = "–" if final is None else f"{final.curvature[0]:.6g}"
+            _, rows, reason = continue_load(solve_in_plane(rigid, stiffness), rigid, force, max_steps=60)
+            lam = np.array([point.parameter + r["fraction"] * (1.0 - point.parameter) for r in rows])
+            normal = np.array([min(r["min_normal_curvature"]) for r in rows])
+            crossing = f"{lam[np.argmax(normal < 0)]:.4g}" if np.any(normal < 0) else "none"
+            moment = max(r["max_in_plane_moment"] for r in rows)
             lines.append(f"| {k} | {ends} | {nodes} | {point.parameter:.4g} ({leg.walk.stop_reason}) | "
-                         f"{max(np.abs(rigid.m12).max(), np.abs(rigid.m22).max()):.3g} | {fraction:.4g} | "
-                         f"{normal:.3g} | {moment:.3g} | {kappa} |")
+                         f"{max(np.abs(rigid.m12).max(), np.abs(rigid.m22).max()):.3g} | {crossing} | "
+                         f"{lam.max():.4g} | {normal.min():.3g} | {moment:.3g} | {reason} |")
 
 
 def main():

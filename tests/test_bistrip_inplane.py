@@ -63,8 +63,9 @@ def test_cli_reports_the_finite_model(capsys):
 def test_the_finite_model_passes_the_flat_state_where_the_rigid_one_stops():
     """Load 4 of the seeded random set (docs/bistrip.md, "Any load"; 12 graded intervals): the rigid path from
     zero load stops where κ reaches |κg| at s = 0 (λ = 0.31). From its last point the finite model
-    (EI_g = 1e3 EI) continues to the full load, and the strips' normal curvature κ sin αi changes sign: they
-    pass through the flat state and bend the other way, with M1 = M2 = 0 and N = N0 still held at s = 0."""
+    (EI_g = 1e3 EI, pseudo-arclength in the load) goes on: the strips' normal curvature κ sin αi at s = 0
+    changes sign (λ ≈ 0.35: they pass through the flat state and bend the other way) with bounded in-plane
+    moments, and the load then has a limit point (λ ≈ 0.41), after which the branch turns back."""
     from symfold.bistrip.inplane import continue_load
     from symfold.bistrip.problem import BistripProblem
     from symfold.bistrip.reach import Unreachable, reach
@@ -79,10 +80,12 @@ def test_the_finite_model_passes_the_flat_state_where_the_rigid_one_stops():
     assert leg.walk.stop_reason == "curvature_bound" and 0.2 < leg.walk.points[-1].parameter < 0.4
     rigid = leg.curve.result(leg.walk.points[-2])
     assert np.all(np.sin(rigid.alpha) > 0)
-    final, rows, reached = continue_load(solve_in_plane(rigid, 1e3), rigid, loads[4])
-    assert reached == 1.0 and final is not None
-    normal = final.curvature[:, None] * np.sin(final.alpha)
-    assert normal.min() < -0.05 and normal.max() > 0.1
-    assert min(min(r["min_normal_curvature"]) for r in rows) < 0 < rows[0]["min_normal_curvature"][0]
-    assert abs(final.global_moment[0, 0]) < 1e-9 and abs(final.global_moment[0, 1]) < 1e-9
-    assert np.allclose(final.force[0], loads[4], atol=1e-10)
+    start = leg.walk.points[-2].parameter
+    final, rows, reason = continue_load(solve_in_plane(rigid, 1e3), rigid, loads[4], max_steps=60)
+    load = np.array([start + r["fraction"] * (1 - start) for r in rows])
+    normal = np.array([min(r["min_normal_curvature"]) for r in rows])
+    assert normal[0] > 0 and normal.min() < -0.05  # through the flat state
+    crossing = load[np.argmax(normal < 0)]
+    assert 0.33 < crossing < 0.38 and 0.40 < load.max() < 0.43  # then a limit point of the load
+    assert reason == "turned_back" and final is None
+    assert max(r["max_in_plane_moment"] for r in rows) < 0.2  # no blow-up at the crossing

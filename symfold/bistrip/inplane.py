@@ -23,6 +23,7 @@ from symfold.bistrip.model import BistripResult
 from symfold.errors import SolverError, SpecError
 from symfold.generated import bistrip as generated_bistrip
 from symfold.generated import bistrip_inplane as generated
+from symfold.mechanics.arclength import CurvePoint, PseudoArclength
 from symfold.mechanics.collocation import Mesh
 from symfold.numerics.deflation import Deflation, deflated_newton
 from symfold.results import Result, SolverInfo, internal
@@ -133,6 +134,11 @@ def solve_in_plane(rigid: BistripResult, in_plane_stiffness: float, *, nodes: in
     return _result(w, mesh, rigid, stiffness, p, info)
 
 
+@lru_cache(maxsize=8)
+def _mapped_moments(count: int):
+    return generated.bistrip_inplane_moments().map(count)
+
+
 def _lower(rigid, stiffness, start, mesh, residual, jacobian, tol, steps_per_decade):
     """Newton solves from the rigid state at EI_g = ``start`` down to ``stiffness``; (w, p, iterations, solves)."""
     L = rigid.parameters.length
@@ -166,7 +172,7 @@ def _lower(rigid, stiffness, start, mesh, residual, jacobian, tol, steps_per_dec
 def _result(w, mesh, rigid, stiffness, p, info) -> InPlaneResult:
     n_nodes = mesh.intervals + 1
     X = w[: NX * n_nodes].reshape(n_nodes, NX).T
-    moments = generated.bistrip_inplane_moments().map(n_nodes)
+    moments = _mapped_moments(n_nodes)
     M, kinematics, m2, geodesic = (np.array(v) for v in moments(X, np.tile(p[1:9, None], n_nodes),
                                                                    np.tile(p[9:13, None], n_nodes)))
     s = mesh.nodes * rigid.parameters.length
@@ -180,38 +186,76 @@ def _result(w, mesh, rigid, stiffness, p, info) -> InPlaneResult:
                          vector=np.array(w))
 
 
-def continue_load(start: InPlaneResult, rigid: BistripResult, force, *, steps: int = 20, degree: int = 5,
-                  scheme: str = "legendre", tol: float = 1e-10, min_step: float = 1e-4):
-    """The finite model from ``start`` (solved at ``rigid``'s force) along a straight line to ``force``.
+def continue_load(start: InPlaneResult, rigid: BistripResult, force, *, parameter_step: float = 0.05,
+                  max_steps: int = 400, degree: int = 5, scheme: str = "legendre", tol: float = 1e-10,
+                  min_step: float = 1e-7):
+    """The finite model from ``start`` (solved at ``rigid``'s force) along a straight line λ to ``force``.
 
-    Natural-parameter continuation: Newton from the last solution, the step halved on failure down to
-    ``min_step``. Returns (the solution at ``force`` or None, the rows {fraction, min κn,1, min κn,2,
-    min |κn,i| over s, max |mi2|} of each solved point, and the fraction reached); κn,i = κ sin αi, whose sign change
-    is the strip passing through the flat state."""
+    Pseudo-arclength continuation (``symfold.mechanics.arclength.PseudoArclength``: tangent predictor,
+    bordered Newton corrector), so limit points of λ are passed, not jumped. Returns (the solution at
+    λ = 1 or None, one row {fraction, min and max κn,i over s, max |mi2|} per point, the stop reason:
+    "reached", "turned_back" (λ fell below its start after a limit point), "corrector_failed" or
+    "max_steps"); κn,i = κ sin αi, whose sign change is the strip passing through the flat state.
+    """
+    import scipy.sparse as sparse
+
     grading = rigid.solver.extra.get("grading", 0.0)
     mesh, residual, jacobian = _system(int(start.solver.nodes), int(degree), scheme, float(grading))
     begin, end = np.asarray(rigid.applied_force, dtype=float), np.asarray(force, dtype=float)
-    w, fraction, step, rows, p = start.vector, 0.0, 1.0 / steps, [], None
-    while fraction < 1.0 and step >= min_step:
-        trial = min(1.0, fraction + step)
-        p_trial = _parameters(rigid, start.in_plane_stiffness, begin + trial * (end - begin))
+    n = start.vector.size
+    along = np.zeros(n)
+    along[-3:] = -(end - begin)  # only N(0) = N0 depends on the load: the last three equations
 
-        def evaluate(v, p=p_trial):
-            return np.asarray(residual(v, p)).ravel(), jacobian(v, p).tocsc()
+    def p_at(factor):
+        return _parameters(rigid, start.in_plane_stiffness, begin + factor * (end - begin))
 
-        solve = deflated_newton(evaluate, w, Deflation(), tol=tol, max_iterations=25, column_order="NATURAL")
-        if not solve.success:
-            step *= 0.5
+    def evaluate(w, factor):
+        p = p_at(factor)
+        return np.asarray(residual(w, p)).ravel(), sparse.csc_matrix(jacobian(w, p)), along
+
+    arclength = PseudoArclength(evaluate, n, tol=tol, column_order="NATURAL",
+                                residual=lambda w, factor: np.asarray(residual(w, p_at(factor))).ravel())
+    tangent, test = arclength.tangent(start.vector, 0.0)
+    if tangent[-1] < 0:
+        tangent = -tangent
+    point = CurvePoint(start.vector, 0.0, tangent, 0.0, 0, test)
+    rows, reason, scale, cap = [], "max_steps", 1.0, 4.0 * parameter_step
+    limit_points = 0
+    for _ in range(max_steps):
+        slope = abs(point.tangent[-1]) * np.sqrt(arclength.weights[1])
+        ds = min(parameter_step / max(slope, 1e-12), cap) * scale
+        new = arclength.step(point, ds)
+        if new is None:
+            scale *= 0.5
+            if ds * 0.5 < min_step:
+                reason = "corrector_failed"
+                break
             continue
-        w, fraction, p = solve.w, trial, p_trial
-        point = _result(w, mesh, rigid, start.in_plane_stiffness, p, start.solver)
-        normal = point.curvature[:, None] * np.sin(point.alpha)
-        rows.append({"fraction": float(fraction), "min_normal_curvature": normal.min(axis=0).tolist(),
-                     "max_normal_curvature": normal.max(axis=0).tolist(),
-                     "max_in_plane_moment": float(np.max(np.abs(point.in_plane_moments)))})
-        step = min(2 * step, 1.0 / steps)
-    final = None if fraction < 1.0 else _result(w, mesh, rigid, start.in_plane_stiffness, p, start.solver)
-    return final, rows, fraction
+        scale = min(1.0, 2.0 * scale)
+        if np.sign(new.tangent[-1]) != np.sign(point.tangent[-1]):
+            limit_points += 1
+        if (new.parameter - 1.0) * (point.parameter - 1.0) <= 0:
+            landed = arclength.land(new, 1.0)
+            if landed is not None:
+                point, reason = landed, "reached"
+                rows.append(_row(point, mesh, rigid, start, p_at))
+                break
+        point = new
+        rows.append(_row(point, mesh, rigid, start, p_at))
+        if point.parameter < 0.0:
+            reason = "turned_back"
+            break
+    final = (_result(point.w, mesh, rigid, start.in_plane_stiffness, p_at(1.0), start.solver)
+             if reason == "reached" else None)
+    return final, rows, reason
+
+
+def _row(point, mesh, rigid, start, p_at) -> dict:
+    state = _result(point.w, mesh, rigid, start.in_plane_stiffness, p_at(point.parameter), start.solver)
+    normal = state.curvature[:, None] * np.sin(state.alpha)
+    return {"fraction": float(point.parameter), "min_normal_curvature": normal.min(axis=0).tolist(),
+            "max_normal_curvature": normal.max(axis=0).tolist(),
+            "max_in_plane_moment": float(np.max(np.abs(state.in_plane_moments)))}
 
 
 def convergence_to_rigid(rigid: BistripResult, ratios=(1e1, 1e2, 1e3, 1e4, 1e5), **options) -> list[dict]:
