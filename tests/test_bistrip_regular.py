@@ -1,0 +1,182 @@
+"""The regular bistrip formulation (fold angle, global moment) against the Appendix-B form where α ∈ (0, π).
+
+Both are SymPy derivations (derivations/bistrip_regular.py, derivations/bistrip.py); they are compared
+at seeded random rational points in 50-digit arithmetic: mirror and non-mirror pairs, unequal
+stiffnesses, rest curvatures, a crease spring, varying geodesic curvatures. The generated code is
+checked to stay finite and continuous through the flat crossing θ = −π of the mirror pair, where the
+Appendix-B form divides by sin α = 0.
+"""
+from __future__ import annotations
+
+import random
+from functools import cache
+
+import mpmath
+import numpy as np
+import pytest
+import sympy as sp
+
+from symfold.derivations import bistrip as b
+from symfold.derivations import bistrip_regular as r
+from symfold.generated import bistrip_regular as generated
+
+DIGITS = 50
+AGREEMENT = mpmath.mpf(10) ** -35
+
+
+def _lambdify(symbols, expr):
+    return sp.lambdify(symbols, expr, modules="mpmath", cse=True)
+
+
+@cache
+def _appendix_functions():
+    """The Appendix-B right-hand side and moments in α symbols, and α_i', α_i'' from the constraint."""
+    symbols = [b.curvature, b.curvature_prime, b.torsion, b.m12, b.m22, b.N1, b.N2, b.N3, *b.PARAMETERS,
+               *b.GEODESIC, b.alpha1, b.alpha2, b.alpha1p, b.alpha2p]
+    derivatives = b.constraint_derivatives()
+    kpp = b.curvature_pp
+    moment = b.global_moment_components()
+    # dM/ds along the Appendix-B flow: chain rule through kappa, alpha_i, m_i2
+    chain = {b.curvature: b.curvature_prime, b.alpha1: b.alpha1p, b.alpha2: b.alpha2p,
+             b.m12: b.m12_p, b.m22: b.m22_p}
+    moment_rate = [sum(sp.diff(moment[j], q) * v for q, v in chain.items()) for j in (0, 1)]
+    rates = [b.m12_p, b.m22_p]
+    return {"symbols": symbols,
+            "rhs": _lambdify(symbols, b.right_hand_side_in_alpha()),
+            "moment": _lambdify(symbols, moment),
+            "alpha_p": _lambdify([b.curvature, b.curvature_prime, *b.GEODESIC, b.alpha1, b.alpha2],
+                                 [derivatives[b.alpha1p], derivatives[b.alpha2p]]),
+            "alpha_pp": _lambdify(symbols + [kpp], [derivatives[b.alpha1pp], derivatives[b.alpha2pp]]),
+            "moment_rate": _lambdify(symbols + rates, moment_rate)}
+
+
+@cache
+def _regular_functions():
+    symbols = [*r.STATE, *r.PARAMETERS, *r.GEODESIC]
+    k = r.kinematics()
+    return {"rhs": _lambdify(symbols, r.right_hand_side()),
+            "kinematics": _lambdify(symbols, [k["curvature"], k["curvature_derivative"], *k["alpha"],
+                                              *k["alpha_derivative"], k["tangential_moment"]]),
+            "multipliers": _lambdify(symbols, list(r.multipliers_of_state()))}
+
+
+def _rational(rng, low, high):
+    return mpmath.mpf(sp.Rational(rng.randint(0, 10 ** 6), 10 ** 6) * (high - low) + low)
+
+
+def _point(rng, mirror):
+    """A seeded rational point of the Appendix-B domain (κ > |κgi|), unequal stiffnesses, rest curvatures."""
+    q = lambda low, high: _rational(rng, low, high)  # noqa: E731
+    g1 = q(0.2, 0.9)
+    g = [g1, -g1 if mirror else q(-0.9, -0.2)]
+    gp = [q(-0.2, 0.2)] * 2 if mirror else [q(-0.2, 0.2), q(-0.2, 0.2)]
+    gpp = [q(-0.1, 0.1)] * 2 if mirror else [q(-0.1, 0.1), q(-0.1, 0.1)]
+    if mirror:
+        gp[1], gpp[1] = -gp[0], -gpp[0]
+    kappa = max(abs(g[0]), abs(g[1])) + q(0.05, 1.0)
+    state = [kappa, q(-0.5, 0.5), q(-0.5, 0.5), q(-1, 1), q(-1, 1), q(-0.3, 0.3), q(-0.3, 0.3), q(-0.3, 0.3)]
+    parameters = [q(0.5, 2.0), q(0.5, 2.0), q(0.5, 2.0), q(0.5, 2.0), q(0.0, 1.0), q(-1.0, 1.0),
+                  q(-0.3, 0.3), q(-0.3, 0.3)]
+    geodesic = [g[0], g[1], gp[0], gp[1], gpp[0], gpp[1]]
+    return state, parameters, geodesic
+
+
+def _compare(point):
+    """(regular, Appendix-B) pairs of every quantity both forms define at one point."""
+    A, R = _appendix_functions(), _regular_functions()
+    state, parameters, geodesic = point
+    kappa, kappa_p = state[0], state[1]
+    alpha = [mpmath.acos(geodesic[i] / kappa) for i in (0, 1)]
+    alpha_p = A["alpha_p"](kappa, kappa_p, *geodesic, *alpha)
+    args = [*state, *parameters, *geodesic, *alpha, *alpha_p]
+    old = [mpmath.mpf(v) for v in A["rhs"](*args)]
+    M = A["moment"](*args)
+    regular_state = [alpha[0] - alpha[1], alpha_p[0] - alpha_p[1], state[2], M[0], M[1], *state[5:]]
+    new = [mpmath.mpf(v) for v in R["rhs"](*regular_state, *parameters, *geodesic)]
+    alpha_pp = A["alpha_pp"](*args, old[1])
+    moment_rate = A["moment_rate"](*args, old[3], old[4])
+    kin = R["kinematics"](*regular_state, *parameters, *geodesic)
+    mult = R["multipliers"](*regular_state, *parameters, *geodesic)
+    return [(new[0], regular_state[1]), (new[1], alpha_pp[0] - alpha_pp[1]), (new[2], old[2]),
+            (new[3], moment_rate[0]), (new[4], moment_rate[1]), *zip(new[5:], old[5:]),
+            (kin[0], kappa), (kin[1], kappa_p), (kin[2], alpha[0]), (kin[3], alpha[1]),
+            (kin[4], alpha_p[0]), (kin[5], alpha_p[1]), (kin[6], M[2]), (mult[0], state[3]), (mult[1], state[4])]
+
+
+@pytest.mark.parametrize("mirror", [False, True], ids=["non-mirror", "mirror"])
+def test_regular_form_equals_appendix_b_where_alpha_in_zero_pi(mirror):
+    rng = random.Random(3501 + mirror)
+    with mpmath.workdps(DIGITS):
+        for _ in range(4):
+            for new, old in _compare(_point(rng, mirror)):
+                assert abs(new - old) <= AGREEMENT * (1 + abs(old)), (new, old)
+
+
+def test_torsion_equations_have_determinant_two_gj1_gj2():
+    _, _, determinant = r.highest_derivatives()
+    assert sp.expand(determinant + 2 * r.GJ1 * r.GJ2) == 0  # order (θ'', τ'); +2 GJ1 GJ2 in (τ', θ'')
+    assert r.multipliers()[2].equals(-sp.sin(r.alpha1 - r.alpha2))
+
+
+def test_normal_curvatures_are_the_constraint_solution():
+    """κ cos αi = κgi, κ sin αi = κni, α1 − α2 = θ at seeded points, both normal curvature signs."""
+    n1, n2 = r.normal_curvatures()
+    f = sp.lambdify([r.fold_angle, r.kg1, r.kg2], [n1, n2])
+    rng = np.random.default_rng(35)
+    signs = set()
+    for _ in range(50):
+        theta, g1, g2 = rng.uniform(-3.1, -0.05), rng.uniform(0.1, 1), rng.uniform(-1, -0.1)
+        k1, k2 = f(theta, g1, g2)
+        assert np.hypot(g1, k1) == pytest.approx(np.hypot(g2, k2), rel=1e-12)
+        difference = np.angle(complex(g1, k1)) - np.angle(complex(g2, k2))
+        assert np.angle(np.exp(1j * (difference - theta))) == pytest.approx(0, abs=1e-12)
+        signs.add((np.sign(k1), np.sign(k2)))
+    assert len(signs) >= 2  # the strips bend either way: normal curvature of both signs
+
+
+def _generated(y, parameters, geodesic):
+    rhs = np.array(generated.bistrip_regular_rhs()(y, parameters, geodesic)).ravel()
+    out = generated.bistrip_regular_kinematics()(y, parameters, geodesic)
+    return rhs, [np.array(o).ravel() for o in out]
+
+
+def test_right_hand_side_is_finite_through_the_flat_crossing():
+    """Mirror pair: θ = −π is the flat state (κn = 0, κ = κg); the right-hand side is smooth there."""
+    parameters = np.array([1.3, 0.8, 1.1, 0.7, 0.6, -1.2, 0.05, -0.02])
+    geodesic = np.array([0.3, -0.3, 0.0, 0.0, 0.0, 0.0])
+    values = []
+    steps = [-1e-3, -1e-6, 0.0, 1e-6, 1e-3]
+    for h in steps:
+        y = np.array([-np.pi + h, 0.07, 0.02, 0.04, -0.03, -0.05, 0.01, 0.02])
+        rhs, (curvatures, alpha, _, _, multipliers) = _generated(y, parameters, geodesic)
+        assert np.all(np.isfinite(rhs)), h
+        values.append(rhs)
+        if h == 0.0:
+            assert curvatures[0] == pytest.approx(0.3, abs=1e-14)  # κ = κg
+            assert curvatures[2:] == pytest.approx([0, 0], abs=1e-14)  # both strips flat
+            # M1 ≠ 0 at the flat crossing: the multipliers m12 + m22 = −M1 / sin α1 are unbounded there
+            assert not np.all(np.isfinite(multipliers)) or np.max(np.abs(multipliers)) > 1e10
+        else:
+            assert np.all(np.isfinite(multipliers))
+    values = np.array(values)
+    # Lipschitz through the crossing: the change over 1e-6 is 1e-3 times the change over 1e-3 (to a slack of 10)
+    assert np.max(np.abs(values[3] - values[1])) <= 10 * 1e-3 * np.max(np.abs(values[4] - values[0])) + 1e-9
+    # and the normal curvatures change sign across it
+    below = _generated(np.array([-np.pi - 1e-3, 0.07, 0.02, 0.04, -0.03, -0.05, 0.01, 0.02]), parameters,
+                       geodesic)[1][0][2:]
+    above = _generated(np.array([-np.pi + 1e-3, 0.07, 0.02, 0.04, -0.03, -0.05, 0.01, 0.02]), parameters,
+                       geodesic)[1][0][2:]
+    assert np.all(np.sign(below) == -np.sign(above))
+
+
+def test_right_hand_side_is_finite_where_one_strip_is_flat():
+    """Non-mirror pair: κn1 = 0 at cos θ = κg2/κg1 (|κg2| < |κg1|), where α1 = 0 and Appendix B divides by zero."""
+    parameters = np.array([1.0, 1.0, 1.0, 1.0, 1.0, -np.pi / 2, 0.0, 0.0])
+    geodesic = np.array([0.3, -0.27, 0.0, 0.0, 0.0, 0.0])
+    theta = -np.arccos(-0.27 / 0.3)
+    for h in (-1e-4, 0.0, 1e-4):
+        y = np.array([theta + h, 0.1, -0.05, 0.02, 0.01, -0.1, 0.0, 0.01])
+        rhs, (curvatures, *_rest) = _generated(y, parameters, geodesic)
+        assert np.all(np.isfinite(rhs))
+        if h == 0.0:
+            assert curvatures[2] == pytest.approx(0, abs=1e-14) and curvatures[0] == pytest.approx(0.3)
