@@ -180,3 +180,62 @@ def test_right_hand_side_is_finite_where_one_strip_is_flat():
         assert np.all(np.isfinite(rhs))
         if h == 0.0:
             assert curvatures[2] == pytest.approx(0, abs=1e-14) and curvatures[0] == pytest.approx(0.3)
+
+
+# ---- the solver's Fig. 6 solutions in regular coordinates ------------------------------------
+@pytest.fixture(scope="module")
+def fig6_solutions():
+    from symfold import bistrip
+
+    out = {}
+    for number in (1, 2, 6):
+        preset = bistrip.MODES[number]
+        out[number] = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters,
+                                            initial_guess=preset.guess, nodes=preset.nodes, degree=preset.degree,
+                                            grading=preset.grading)
+    return out
+
+
+@pytest.mark.parametrize("number", [1, 2, 6])
+def test_fig6_solutions_solve_the_regular_system(fig6_solutions, number):
+    """Mapped to y = (θ, θ′, τ, M1, M2, N), each preset's solution satisfies y′ = f(y) of the regular form
+    (pointwise: the map's derivative along the Appendix-B flow; and the dense output's derivative, to the
+    mesh's accuracy), maps back to itself, and has M1(0) = M2(0) = 0 as plain state entries."""
+    from symfold.bistrip import model, regular
+
+    result = fig6_solutions[number]
+    parameters = result.parameters
+    L = result.s[-1]
+    stations = np.linspace(0.05 * L, 0.95 * L, 37)
+    X = result.states_at(stations)
+    y = regular.regular_state(X, parameters)
+    rhs = regular.regular_rhs(y, parameters)
+    scale = np.max(np.abs(rhs), axis=1, keepdims=True) + 1e-3
+    flow, eps = model.rhs(X, parameters), 1e-5
+    forward, backward = (regular.regular_state(X + sign * eps * flow, parameters) for sign in (1, -1))
+    chain = (forward - backward) / (2 * eps)
+    assert np.max(np.abs(chain - rhs) / scale) < 1e-8  # central differences: eps² ~ 1e-10
+    h = 3e-4 * L
+    central = (regular.regular_state(result.states_at(stations + h), parameters)
+               - regular.regular_state(result.states_at(stations - h), parameters)) / (2 * h)
+    assert np.max(np.abs(central - rhs) / scale) < 1e-4  # the collocation polynomial's derivative error
+    x, kinematics = regular.appendix_state(y, parameters)
+    assert not kinematics.multipliers_blow_up
+    assert np.max(np.abs(x - result.states_at(stations))) < 1e-9
+    start = regular.regular_state(result.states()[:, :1], parameters)
+    assert np.max(np.abs(start[regular.MOMENT])) < 1e-9
+    assert np.all(kinematics.normal_curvature > 0)  # Appendix B's α ∈ (0, π): κn > 0 on both strips
+
+
+def test_multipliers_are_flagged_at_the_flat_crossing():
+    """Mirror pair at θ = −π with M1 ≠ 0: the multipliers blow up and are reported as such, not as numbers."""
+    from symfold.bistrip import regular
+    from symfold.bistrip.model import BistripParameters
+
+    parameters = BistripParameters()
+    y = np.array([[-np.pi + 0.3, -np.pi, -np.pi - 0.3], [0.05] * 3, [0.01] * 3, [0.04] * 3, [-0.02] * 3,
+                  [-0.05] * 3, [0.0] * 3, [0.01] * 3])
+    kinematics = regular.kinematics(y, parameters)
+    assert kinematics.multipliers_blow_up and kinematics.blow_up_stations == (1,)
+    assert np.all(np.isnan(kinematics.multipliers[1])) and np.all(np.isfinite(kinematics.multipliers[[0, 2]]))
+    assert np.all(np.isfinite(regular.regular_rhs(y, parameters)))

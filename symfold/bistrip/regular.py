@@ -1,0 +1,115 @@
+"""The bistrip in regular coordinates y = (θ, θ′, τ, M1, M2, N1, N2, N3) (derivations/bistrip_regular.py).
+
+θ = α1 − α2 is the signed fold angle and (M1, M2) the global moment's normal and binormal components.
+Unlike the Appendix-B state x = (κ, κ′, τ, m12, m22, N), whose equations divide by sin αi and so need
+κ > |κgi|, this system is finite wherever sin θ ≠ 0, including where a strip's normal curvature
+κni = κ sin αi changes sign and, for the mirror pair κg2 = −κg1, at the flat crossing θ = −π. The
+multipliers m12, m22 are recovered from M1, M2 through a 2 × 2 system of determinant −sin θ, so they are
+unbounded where sin θ → 0 unless the moment vanishes there; ``appendix_state`` flags those stations.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+
+import numpy as np
+
+from symfold.bistrip.model import (
+    CURVATURE,
+    CURVATURE_DERIVATIVE,
+    FORCE,
+    MULTIPLIERS,
+    TORSION,
+    BistripParameters,
+    frame_angles,
+    global_moment,
+)
+from symfold.generated import bistrip as generated_bistrip
+from symfold.generated import bistrip_regular as generated_regular
+from symfold.results import Result
+
+#: The regular state, entry by entry as generated/bistrip_regular.py names it.
+REGULAR_STATE_NAMES = generated_regular.ELEMENTS["state"]
+_INDEX = {name: k for k, name in enumerate(REGULAR_STATE_NAMES)}
+FOLD_ANGLE = _INDEX["fold_angle"]
+FOLD_ANGLE_DERIVATIVE = _INDEX["fold_angle_derivative"]
+REGULAR_TORSION = _INDEX["torsion"]
+MOMENT = [_INDEX["M1"], _INDEX["M2"]]
+REGULAR_FORCE = [_INDEX["N1"], _INDEX["N2"], _INDEX["N3"]]
+
+#: |m12|, |m22| above this many times the moment scale max(|M|, EI max|κg|) count as blown up
+MULTIPLIER_BLOWUP = 1e6
+
+
+@cache
+def _mapped(module, name: str, count: int):
+    return getattr(module, name)().map(count)
+
+
+def _inputs(states, parameters: BistripParameters):
+    states = np.atleast_2d(np.asarray(states, dtype=float))
+    m = states.shape[1]
+    return m, (states, np.tile(parameters.vector[:, None], m), np.tile(parameters.geodesic[:, None], m))
+
+
+def regular_rhs(states, parameters: BistripParameters) -> np.ndarray:
+    """y′ at each column of the regular ``states`` (8, m)."""
+    m, args = _inputs(states, parameters)
+    return np.array(_mapped(generated_regular, "bistrip_regular_rhs", m)(*args))
+
+
+def regular_state(states, parameters: BistripParameters) -> np.ndarray:
+    """The regular state y (8, m) of Appendix-B states x (8, m) (where α ∈ (0, π), i.e. κ > |κgi|)."""
+    m, args = _inputs(states, parameters)
+    _, alpha_derivative = _mapped(generated_bistrip, "bistrip_alpha", m)(args[0], args[2])
+    alpha, alpha_derivative = frame_angles(args[0], parameters), np.array(alpha_derivative)
+    M = global_moment(args[0], parameters)
+    y = np.empty_like(args[0])
+    y[FOLD_ANGLE] = alpha[0] - alpha[1]
+    y[FOLD_ANGLE_DERIVATIVE] = alpha_derivative[0] - alpha_derivative[1]
+    y[REGULAR_TORSION] = args[0][TORSION]
+    y[MOMENT] = M[:2]
+    y[REGULAR_FORCE] = args[0][FORCE]
+    return y
+
+
+@dataclass(frozen=True)
+class RegularKinematics(Result):
+    """What the regular state implies at each station (rows of the arrays are stations)."""
+
+    curvature: np.ndarray
+    curvature_derivative: np.ndarray
+    normal_curvature: np.ndarray  # (m, 2) κni = κ sin αi
+    alpha: np.ndarray  # (m, 2) atan2(κni, κgi) in (−π, π]
+    global_moment: np.ndarray  # (m, 3)
+    multipliers: np.ndarray  # (m, 2) m12, m22; NaN where they blow up
+    multipliers_blow_up: bool
+    blow_up_stations: tuple  # indices of the stations where |m| exceeds MULTIPLIER_BLOWUP x the moment scale
+
+
+def kinematics(states, parameters: BistripParameters) -> RegularKinematics:
+    """κ, κ′, κni, αi, M and the multipliers m12, m22 of regular ``states`` (8, m); blown-up multipliers flagged."""
+    m, args = _inputs(states, parameters)
+    curvatures, alpha, _, moment, multipliers = (np.array(v) for v in
+                                                 _mapped(generated_regular, "bistrip_regular_kinematics", m)(*args))
+    bending = max(parameters.bending_stiffness) * max(map(abs, parameters.geodesic_curvatures))
+    scale = max(np.max(np.abs(moment)), bending)
+    bad = ~np.all(np.isfinite(multipliers), axis=0) | (np.max(np.abs(multipliers), axis=0) > MULTIPLIER_BLOWUP * scale)
+    multipliers = np.where(bad[None, :], np.nan, multipliers)
+    return RegularKinematics(curvature=curvatures[0], curvature_derivative=curvatures[1],
+                             normal_curvature=curvatures[2:].T, alpha=alpha.T, global_moment=moment.T,
+                             multipliers=multipliers.T, multipliers_blow_up=bool(bad.any()),
+                             blow_up_stations=tuple(int(i) for i in np.flatnonzero(bad)))
+
+
+def appendix_state(states, parameters: BistripParameters) -> tuple[np.ndarray, RegularKinematics]:
+    """The Appendix-B state x (8, m) of regular ``states``, and the kinematics (multipliers NaN where they blow up)."""
+    k = kinematics(states, parameters)
+    y = np.atleast_2d(np.asarray(states, dtype=float))
+    x = np.empty_like(y)
+    x[CURVATURE] = k.curvature
+    x[CURVATURE_DERIVATIVE] = k.curvature_derivative
+    x[TORSION] = y[REGULAR_TORSION]
+    x[MULTIPLIERS] = k.multipliers.T
+    x[FORCE] = y[REGULAR_FORCE]
+    return x, k
