@@ -35,6 +35,12 @@ def result_lines(result, comparison: dict | None = None) -> list[str]:
                      "rig applies neither (use --ends pinned)")
     lines.append(f"  end_to_end: {_vector(result.end_to_end)}, end displacement {result.end_displacement:+.6g}, "
                  f"stored energy {result.energy:.6g}")
+    if "in_plane" in report:
+        finite = report["in_plane"]
+        difference = finite["difference_to_rigid"]
+        lines.append(f"  in-plane stiffness EI_g = {finite['in_plane_stiffness']:.6g}: max |kappa - rigid| = "
+                     f"{difference['curvature']:.3g}, max |tau - rigid| = {difference['torsion']:.3g}, max |m_i2 - "
+                     f"rigid multiplier| = {difference['in_plane_moments']:.3g}")
     if result.field_error is not None:
         accuracy = result.report.get("accuracy")
         met = "" if accuracy is None else (f" (tol {accuracy['tol']:g} met)" if accuracy["met"] else
@@ -66,4 +72,27 @@ def path_lines(path) -> list[str]:
                      f"{path.direct_comparison['max_curvature_difference']:.2g}")
     if path.stability_note:
         lines.append(f"  note: {path.stability_note}")
+    return lines
+
+
+def branches_lines(found) -> list[str]:
+    """The summary of ``bistrip_branches``: one line per distinct equilibrium, the default marked."""
+    info = found.solver
+    lines = [f"bistrip branches at {found.load}: {len(found.branches)} distinct equilibria "
+             f"({info.extra['method']}; {info.extra['solves']} solves from {info.extra['starts']} starts, "
+             f"{info.wall_time_s:.1f} s)",
+             "  default (what symfold bistrip returns): "
+             + (f"branch {found.default_index}, reached by the {found.default_route}"
+                if found.default_index is not None else f"none ({found.default_route})")]
+    for branch in found.branches:
+        stability = "" if branch.stable is None else (
+            f", {'stable' if branch.stable else 'unstable'} (Morse index {branch.morse_index})")
+        lines.append(f"  [{branch.index}]{' *' if branch.default else ''} energy {branch.energy:.6g}, kappa in "
+                     f"[{branch.curvature_range[0]:.4g}, {branch.curvature_range[1]:.4g}], tau in "
+                     f"[{branch.torsion_range[0]:+.4g}, {branch.torsion_range[1]:+.4g}]{stability}; found from "
+                     f"{branch.origin}")
+        lines.append(f"      end moments M(0) = {_vector(branch.end_moments[0])}, "
+                     f"M(L) = {_vector(branch.end_moments[1])}, field error {branch.field_error:.2g}")
+    if found.rejected:
+        lines.append(f"  {len(found.rejected)} converged point(s) not mesh-converged (not listed)")
     return lines
