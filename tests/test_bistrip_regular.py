@@ -239,3 +239,29 @@ def test_multipliers_are_flagged_at_the_flat_crossing():
     assert kinematics.multipliers_blow_up and kinematics.blow_up_stations == (1,)
     assert np.all(np.isnan(kinematics.multipliers[1])) and np.all(np.isfinite(kinematics.multipliers[[0, 2]]))
     assert np.all(np.isfinite(regular.regular_rhs(y, parameters)))
+
+
+@pytest.mark.parametrize("number", [1, 2, 6])
+def test_regular_collocation_reproduces_fig6(fig6_solutions, number):
+    """Newton on the regular collocation system (paper's ends), from the preset's solution perturbed by 1e-4,
+    converges to a solution within the two discretisations' error bars of the Appendix-B one (κ, τ at the
+    mesh points, against 2 field_error + 1e-9)."""
+    from symfold import bistrip
+    from symfold.bistrip import regular, regular_collocation
+    from symfold.bistrip.problem import BistripProblem
+
+    preset, result = bistrip.MODES[number], fig6_solutions[number]
+    problem = BistripProblem.build(preset.force, preset.torsion_ends, preset.parameters)
+    w = regular_collocation.vector_from_solution(result, preset.nodes, preset.degree, grading=preset.grading)
+    start = w + 1e-4 * np.random.default_rng(number).normal(size=w.size)
+    w_new, norm, iterations, converged = regular_collocation.newton(start, problem.parameter_vector(), preset.nodes,
+                                                                    preset.degree, grading=preset.grading)
+    assert converged and norm <= 1e-10 and iterations <= 6
+    solution = regular_collocation.solution(w_new, problem.parameter_vector(), problem, preset.nodes, preset.degree,
+                                            "legendre", preset.grading, converged, norm, iterations, 1.0)
+    x, kinematics = regular.appendix_state(solution.states, problem.parameters)
+    bound = 2 * result.field_error + 1e-9
+    assert np.max(np.abs(x[0] - result.curvature)) < bound
+    assert np.max(np.abs(x[2] - result.torsion)) < bound
+    assert np.max(np.abs(solution.states[regular.MOMENT, 0])) < 1e-10  # M1(0) = M2(0) = 0
+    assert not kinematics.multipliers_blow_up
