@@ -265,3 +265,34 @@ def test_regular_collocation_reproduces_fig6(fig6_solutions, number):
     assert np.max(np.abs(x[2] - result.torsion)) < bound
     assert np.max(np.abs(solution.states[regular.MOMENT, 0])) < 1e-10  # M1(0) = M2(0) = 0
     assert not kinematics.multipliers_blow_up
+
+
+def test_a_load_beyond_the_flattening_bound_is_reached_through_the_flat_crossing():
+    """Load 3 of the random set (tests/test_bistrip_path.py's seed 11, τa = −τb): the Appendix-B continuation
+    from mode 2 stops at the bound κ = |κg| + margin at load fraction 0.49. In regular coordinates the same
+    straight load line from mode 2 reaches it: θ passes −π (the flat crossing of the mirror pair), both
+    strips' κn change sign, and the solution persists on twice the intervals (κ, τ at the common mesh points)."""
+    from symfold import bistrip
+    from symfold.bistrip import regular, regular_collocation
+    from symfold.bistrip.problem import BistripProblem
+
+    preset = bistrip.MODES[2]
+    start = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, initial_guess=preset.guess,
+                                  nodes=preset.nodes, degree=preset.degree, grading=preset.grading)
+    rng = np.random.default_rng(11)
+    loads = np.column_stack([rng.uniform(-0.25, 0.25, 40), rng.uniform(-0.075, 0.075, 40),
+                             rng.uniform(-0.075, 0.075, 40)])
+    problem = BistripProblem.build(tuple(loads[3]), "opposite", preset.parameters)
+    fields = {}
+    for nodes in (24, 48):
+        w0 = regular_collocation.vector_from_solution(start, nodes, 5, grading=0.5)
+        solution, _ = regular_collocation.continue_load(problem, w0, preset.force, nodes, 5, grading=0.5,
+                                                        min_step=2e-3)
+        assert solution.converged and solution.residual < 1e-10
+        x, kinematics = regular.appendix_state(solution.states, problem.parameters)
+        theta = solution.states[regular.FOLD_ANGLE]
+        assert theta.min() < -np.pi < theta.max()
+        assert np.all(kinematics.normal_curvature.min(axis=0) < -0.1)
+        assert np.all(kinematics.normal_curvature.max(axis=0) > 0.1)
+        fields[nodes] = x
+    assert np.max(np.abs(fields[24][[0, 2]] - fields[48][[0, 2], ::2])) < 1e-9
