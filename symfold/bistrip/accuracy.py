@@ -9,6 +9,11 @@ e(N) ≤ e(2N) + |u_N − u_2N| ≤ e(N)/2 + |u_N − u_2N|, so e(N) ≤ 2 |u_N 
 the solution on N intervals. ``solve_to_tolerance`` doubles the mesh from a coarse start until the
 bound is below ``tol``; when the differences stop falling (the round-off floor of the system, about
 1e-13 for mode 2, reached at 64 intervals) before reaching ``tol`` it says so and reports the floor.
+
+Every result is held to a tolerance: ``DEFAULT_TOL`` unless one is given (the choice is measured in
+benchmarks/bench_bistrip_default_tol.py). ``report["accuracy"]`` says whether it is met, and why not.
+The same refinement bounds the printed end quantities (end-to-end vector, end moments, energy, ...), so
+each is printed to the digits its own bound supports (``format_with_error``).
 """
 from __future__ import annotations
 
@@ -21,6 +26,17 @@ from symfold.errors import SolverError, SymfoldError
 
 #: the largest mesh the solvers build (SX construction grows superlinearly: 320 intervals take 12-18 s)
 MAX_INTERVALS = 640
+#: the max-norm accuracy of κ(s), τ(s) every result meets unless told otherwise (``tol``, ``--tol``), as
+#: ``symfold buckle``'s 1e-6 on c; benchmarks/bench_bistrip_default_tol.py measures its cost
+DEFAULT_TOL = 1e-6
+#: the coarsest mesh of the doubling (``nodes`` unset); a start that fails or does not persist on twice
+#: the intervals is retried once on START_RETRY times the intervals
+START_INTERVALS = 8
+START_RETRY = 4
+#: the mesh of a solve without the estimate (``field_error=False`` and ``nodes`` unset)
+UNCHECKED_INTERVALS = 40
+#: the scalar and vector outputs bounded like the fields (2 |q_N - q_2N|), each printed to its bound
+BOUNDED_QUANTITIES = ("end_to_end", "end_displacement", "energy", "force_fixed", "end_moments")
 
 
 def sample_stations(result: BistripResult, per_interval: int = 8) -> np.ndarray:
@@ -53,13 +69,54 @@ def refine(result: BistripResult, options: dict) -> BistripResult:
     raise last
 
 
-def with_field_error(result: BistripResult, options: dict, build_strips: bool) -> BistripResult:
-    """``result`` with its field-error bound (from one refinement) and the tolerance-aware report flags."""
+def quantity_bounds(coarse: BistripResult, fine: BistripResult, floor: float) -> dict:
+    """2 |q_N − q_2N| (max over components) for each of ``BOUNDED_QUANTITIES`` and the implied end couples,
+    at least ``floor`` (the solver's residual tolerance: the two solutions agree no better than it)."""
+    def bound(a, b):
+        return max(float(floor), 2.0 * float(np.max(np.abs(np.asarray(a, dtype=float) - np.asarray(b, dtype=float)))))
+
+    bounds = {name: bound(getattr(coarse, name), getattr(fine, name)) for name in BOUNDED_QUANTITIES}
+    couples = coarse.report.get("implied_end_couples"), fine.report.get("implied_end_couples")
+    if couples[0] and couples[1]:
+        keys = [k for k in couples[0] if isinstance(couples[0][k], (int, float))]
+        bounds["implied_end_couples"] = bound([couples[0][k] for k in keys], [couples[1][k] for k in keys])
+    return bounds
+
+
+def format_with_error(value: float, error: float | None, sign: bool = False, digits: int = 6) -> str:
+    """``value`` to no more digits than its error bar supports: the last digit is the one of the error's
+    leading digit (0.39812 ± 2.6e-7 → 0.398120, ± 0.014 → 0.40). Without a bar (None, 0, not finite),
+    ``digits`` significant digits; never more than 12."""
+    value = float(value)
+    flag = "+" if sign else ""
+    if not np.isfinite(value):
+        return f"{value:{flag}g}"
+    if error is None or not np.isfinite(error) or error <= 0:
+        return f"{value:{flag}.{digits}g}"
+    scale = max(abs(value), float(error))
+    exponent = int(np.floor(np.log10(float(error))))
+    exponent = max(exponent, int(np.floor(np.log10(scale))) - 11)  # at most 12 significant digits
+    if exponent >= 0:
+        return f"{round(value, -exponent):{flag}.0f}"
+    return f"{value:{flag}.{-exponent}f}"
+
+
+def accuracy_report(tol: float, met: bool, bound: float | None, reason: str, intervals: int) -> dict:
+    """``report["accuracy"]``: the tolerance, whether the bound meets it, the bound and why not."""
+    return {"tol": float(tol), "met": bool(met), "field_error": bound, "reason": reason, "intervals": int(intervals)}
+
+
+def with_field_error(result: BistripResult, options: dict, build_strips: bool, tol: float = DEFAULT_TOL
+                     ) -> BistripResult:
+    """``result`` on its fixed mesh with its field-error bound (from one refinement), the tolerance-aware
+    report flags and ``report["accuracy"]`` against ``tol`` (met or not, the fixed mesh named as the reason)."""
     detail = {"method": "refinement to twice the intervals (Newton from the solution); bound = 2 |u_N - u_2N|",
               "reference_intervals": 2 * options["nodes"]}
     if 2 * options["nodes"] > MAX_INTERVALS:
-        return dataclasses.replace(result, field_error=None, field_error_detail={
-            **detail, "note": f"not estimated: the refinement would exceed {MAX_INTERVALS} intervals"})
+        reason = f"not estimated: the refinement would exceed {MAX_INTERVALS} intervals"
+        return dataclasses.replace(result, field_error=None, field_error_detail={**detail, "note": reason},
+                                   report={**result.report, "accuracy": accuracy_report(
+                                       tol, False, None, reason, options["nodes"])})
     try:
         fine = refine(result, options)
     except SymfoldError as failure:
@@ -70,7 +127,14 @@ def with_field_error(result: BistripResult, options: dict, build_strips: bool) -
                           "not mesh-converged", status="not_mesh_converged",
                           hint="more --nodes, --tol for an adaptive mesh, or a smaller load") from None
     difference = field_difference(result, fine)
-    return _with_bound(result, 2.0 * difference, {**detail, "difference": difference}, build_strips)
+    bound = 2.0 * difference
+    met = bound <= tol
+    reason = "" if met else (f"the fixed mesh of {options['nodes']} intervals (nodes given): its field_error "
+                             f"{bound:.2g} exceeds the tolerance; leave nodes unset, or give tol, to refine")
+    errors = quantity_bounds(result, fine, options["solver_tol"])
+    out = _with_bound(result, bound, {**detail, "difference": difference, "quantity_errors": errors}, build_strips)
+    return dataclasses.replace(out, report={**out.report, "accuracy": accuracy_report(
+        tol, met, bound, reason, options["nodes"])})
 
 
 def _with_bound(result, bound, detail, build_strips):
@@ -82,53 +146,74 @@ def _with_bound(result, bound, detail, build_strips):
 
 
 def solve_to_tolerance(problem, tol: float, options: dict, initial_guess=None, build_strips: bool = True,
-                       start: int = 8, direct=None) -> BistripResult:
+                       start: int = START_INTERVALS, direct=None) -> BistripResult:
     """Double the mesh from ``start`` intervals until the field-error bound is below ``tol``.
 
     ``direct(problem, options, guess)`` solves on one mesh (the direct solve with the continuation
     fallback). Returns the solution on the mesh whose bound first meets ``tol``, or, when the
-    differences stop falling first (the round-off floor), the best one with ``tolerance_met`` False.
+    differences stop falling first (the round-off floor) or the mesh limit is reached, the best one with
+    ``report["accuracy"]["met"]`` False and the reason. A start mesh that does not solve, or whose solution
+    does not persist on twice the intervals (a coarse-mesh artefact), is retried once on ``START_RETRY``
+    times the intervals; the attempt is listed in ``field_error_detail["start_retry"]``.
     """
-    options = dict(options, nodes=int(start))
+    try:
+        return _double(problem, tol, dict(options, nodes=int(start)), initial_guess, build_strips, direct)
+    except SolverError as failure:
+        retry = START_RETRY * int(start)
+        if retry > MAX_INTERVALS // 2:
+            raise
+        first = {"intervals": int(start), "status": getattr(failure, "status", type(failure).__name__),
+                 "message": str(failure)[:300]}
+    result = _double(problem, tol, dict(options, nodes=retry), initial_guess, build_strips, direct)
+    detail = {**result.field_error_detail, "start_retry": first}
+    return dataclasses.replace(result, field_error_detail=detail)
+
+
+def _double(problem, tol, options, initial_guess, build_strips, direct) -> BistripResult:
     current = direct(problem, options, initial_guess)
     history, solutions = [], []
     while True:
         if 2 * options["nodes"] > MAX_INTERVALS:
-            return _finish(current, history, tol, False, f"the mesh limit of {MAX_INTERVALS} intervals", build_strips)
+            if not solutions:
+                return with_field_error(current, options, build_strips, tol)
+            k = min(range(len(history)), key=lambda i: history[i]["difference"])
+            return _finish(*solutions[k], history[: k + 1], tol, False,
+                           f"the mesh limit of {MAX_INTERVALS} intervals", build_strips, full_history=history)
         try:
             fine = refine(current, options)
         except SymfoldError as failure:
             raise SolverError(f"the refinement from {options['nodes']} to {2 * options['nodes']} intervals does not "
                               f"solve: the solution is not mesh-converged ({getattr(failure, 'message', failure)})",
-                              status=getattr(failure, "status", "refinement_failed")) from None
+                              status="not_mesh_converged") from None
         difference = field_difference(current, fine)
         history.append({"intervals": options["nodes"], "difference": difference})
-        solutions.append((current, dict(options)))
+        solutions.append((current, dict(options), fine))
         if 2.0 * difference <= tol:
-            return _finish(current, history, tol, True, "", build_strips, options)
+            return _finish(current, dict(options), fine, history, tol, True, "", build_strips)
         if len(history) >= 3 and history[-1]["difference"] > 0.5 * history[-2]["difference"] \
                 and history[-2]["difference"] > 0.5 * history[-3]["difference"]:
             # the differences stopped falling: return the mesh with the smallest one, its bound the floor
             k = min(range(len(history)), key=lambda i: history[i]["difference"])
-            best, best_options = solutions[k]
-            return _finish(best, history[: k + 1], tol, False,
+            return _finish(*solutions[k], history[: k + 1], tol, False,
                            f"the round-off floor of about {2 * history[k]['difference']:.2g}", build_strips,
-                           best_options, full_history=history)
+                           full_history=history)
         options = dict(options, nodes=2 * options["nodes"])
         current = fine
 
 
-def _finish(result, history, tol, met, reason, build_strips, options=None, full_history=None):
-    bound = 2.0 * history[-1]["difference"] if history else None
+def _finish(result, options, fine, history, tol, met, reason, build_strips, full_history=None):
+    bound = 2.0 * history[-1]["difference"]
     detail = {"method": "mesh doubling until 2 |u_N - u_2N| <= tol", "tol": tol, "tolerance_met": met,
-              "history": full_history or history}
+              "history": full_history or history, "reference_intervals": 2 * options["nodes"]}
     if not met:
         detail["note"] = f"the tolerance {tol:g} is not reached: {reason}"
-    if build_strips and options is not None:  # rebuild with the strips on the chosen mesh
+    if build_strips:  # rebuild with the strips on the chosen mesh
         from symfold.bistrip.transcription import solve_problem
 
-        result = solve_problem(result.problem, initial_guess=result, build_strips=True,
-                               **dict(options, method="newton"))
-    out = _with_bound(result, bound, detail, build_strips) if bound is not None else result
-    return dataclasses.replace(out, report={**out.report, "accuracy": {"tol": tol, "met": met,
-                                                                        "field_error": bound, "reason": reason}})
+        rebuilt = solve_problem(result.problem, initial_guess=result, build_strips=True,
+                                **dict(options, method="newton"))
+        result = dataclasses.replace(rebuilt, solver=result.solver)  # the solve's own record, not the rebuild's
+    detail["quantity_errors"] = quantity_bounds(result, fine, options["solver_tol"])
+    out = _with_bound(result, bound, detail, build_strips)
+    return dataclasses.replace(out, report={**out.report, "accuracy": accuracy_report(
+        tol, met, bound, reason, options["nodes"])})

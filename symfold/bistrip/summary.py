@@ -3,14 +3,34 @@ from __future__ import annotations
 
 import numpy as np
 
+from symfold.bistrip.accuracy import format_with_error
 
-def _vector(values) -> str:
-    return "(" + ", ".join(f"{float(v):+.6g}" for v in np.asarray(values, dtype=float)) + ")"
+
+def _vector(values, error=None) -> str:
+    return "(" + ", ".join(format_with_error(v, error, sign=True) for v in np.asarray(values, dtype=float)) + ")"
+
+
+def _range(values, error) -> str:
+    return "[" + ", ".join(format_with_error(v, error) for v in values) + "]"
+
+
+def accuracy_line(result) -> str:
+    """field_error beside the tolerance, and whether it is met (with the reason when not)."""
+    accuracy = result.report.get("accuracy")
+    bound = "not estimated" if result.field_error is None else f"{result.field_error:.2g}"
+    if accuracy is None:
+        return f"  field_error (bound on max|Δκ|, |Δτ|): {bound}"
+    verdict = "met" if accuracy["met"] else f"NOT met: {accuracy['reason']}"
+    return (f"  field_error (bound on max|Δκ|, |Δτ|): {bound}, tol {accuracy['tol']:g} {verdict} "
+            f"({accuracy['intervals']} intervals)")
 
 
 def result_lines(result, comparison: dict | None = None) -> list[str]:
-    """The summary of one solution: load, solver, shape, end moments and force in the fixed frame."""
+    """The summary of one solution: load, solver, shape, end moments and force in the fixed frame, each
+    value to the digits its bound supports (``field_error_detail["quantity_errors"]``)."""
     info, report, parameters = result.solver, result.report, result.parameters
+    errors = dict(result.field_error_detail.get("quantity_errors", {}))
+    field = result.field_error
     if result.ends == "paper":
         head = f"bistrip: N0 = {result.applied_force} (crease frame at s = 0), torsion ends {result.torsion_ends}"
     else:
@@ -21,25 +41,28 @@ def result_lines(result, comparison: dict | None = None) -> list[str]:
              f"{info.wall_time_s:.3f} s, {info.nodes} intervals"]
     for leg in info.extra.get("legs", []):
         lines.append(f"    leg {leg['from']} -> {leg['to']}: {leg['stop_reason']}, {leg['steps']} steps")
+    lines.append(accuracy_line(result))
     for key in ("torsion_range", "torsion_changes_sign", "curvature_range", "projected_inflections"):
         if report.get(key) is not None:
-            lines.append(f"  {key}: {report[key]}")
-    lines.append(f"  force_fixed (N in the fixed frame x = t(0), y = n(0), z = b(0)): {_vector(result.force_fixed)}")
-    lines.append(f"  end_moments (resultant M, fixed frame): s = 0: {_vector(result.end_moments[0])}, "
-                 f"s = L: {_vector(result.end_moments[1])}")
+            value = report[key]
+            shown = _range(value, field) if key.endswith("_range") and field is not None else value
+            lines.append(f"  {key}: {shown}")
+    lines.append(f"  force_fixed (N in the fixed frame x = t(0), y = n(0), z = b(0)): "
+                 f"{_vector(result.force_fixed, errors.get('force_fixed'))}")
+    moment = errors.get("end_moments")
+    lines.append(f"  end_moments (resultant M, fixed frame): s = 0: {_vector(result.end_moments[0], moment)}, "
+                 f"s = L: {_vector(result.end_moments[1], moment)}")
     if result.ends == "paper":
         couples = report["implied_end_couples"]
+        couple = errors.get("implied_end_couples")
         lines.append(f"  the paper's end conditions imply end couples: at s = 0 a twisting couple M3 = "
-                     f"{couples['start_twisting_couple']:+.6g} about the tangent (M1 = M2 = 0 there), at s = L "
-                     f"|M(L)| = {couples['end_moment_magnitude']:.6g} (M(L) = M(0) - (r(L) - r(0)) x N); a pinned "
-                     "rig applies neither (use --ends pinned)")
-    lines.append(f"  end_to_end: {_vector(result.end_to_end)}, end displacement {result.end_displacement:+.6g}, "
-                 f"stored energy {result.energy:.6g}")
-    if result.field_error is not None:
-        accuracy = result.report.get("accuracy")
-        met = "" if accuracy is None else (f" (tol {accuracy['tol']:g} met)" if accuracy["met"] else
-                                           f" (tol {accuracy['tol']:g} NOT met: {accuracy['reason']})")
-        lines.append(f"  field_error (bound on max|Δκ|, |Δτ|): {result.field_error:.2g}{met}")
+                     f"{format_with_error(couples['start_twisting_couple'], couple, sign=True)} about the tangent "
+                     f"(M1 = M2 = 0 there), at s = L |M(L)| = "
+                     f"{format_with_error(couples['end_moment_magnitude'], couple)} (M(L) = M(0) - (r(L) - r(0)) x N); "
+                     "a pinned rig applies neither (use --ends pinned)")
+    lines.append(f"  end_to_end: {_vector(result.end_to_end, errors.get('end_to_end'))}, end displacement "
+                 f"{format_with_error(result.end_displacement, errors.get('end_displacement'), sign=True)}, "
+                 f"stored energy {format_with_error(result.energy, errors.get('energy'))}")
     lines.append(f"  surfaces_intersect: {result.surfaces_intersect}")
     if comparison is not None:
         lines.append(f"  scipy solve_bvp: max |dκ| = {comparison['max_curvature_difference']:.3g}, "

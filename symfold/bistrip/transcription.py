@@ -283,10 +283,13 @@ def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: Bi
     ``torsion_ends``), "pinned" (ball joints: zero resultant moment at both ends, free fold angle, the
     force along the chord) or "clamped" (both end frames held at the unloaded state's); pinned and
     clamped ends take a compressive ``load`` P or an end ``shortening`` d (``symfold.bistrip.ends``).
-    ``tol``: the accuracy wanted for κ(s) and τ(s) in the max-norm; the mesh is then chosen by doubling
-    from ``nodes`` (default 8) intervals until the field-error bound is below it
-    (``symfold.bistrip.accuracy``). Without ``tol`` the mesh is ``nodes`` (default 40) intervals and the
-    result still carries its ``field_error`` bound (one refinement; ``field_error=False`` skips it).
+    ``tol``: the accuracy wanted for κ(s) and τ(s) in the max-norm, ``accuracy.DEFAULT_TOL`` (1e-6) unless
+    given. With ``nodes`` unset the mesh is doubled from ``accuracy.START_INTERVALS`` (8) intervals until the
+    field-error bound meets it (``symfold.bistrip.accuracy``); with ``tol`` given too the doubling starts
+    from ``nodes``; with ``nodes`` alone the mesh is fixed and ``report["accuracy"]`` says whether its bound
+    meets the tolerance. A tolerance not met (a fixed mesh, the mesh limit, the round-off floor) is
+    reported there with the reason (``met`` False), never silently. ``field_error=False`` skips the
+    estimate: one solve on ``nodes`` (default 40) intervals, no accuracy claimed.
     ``method``: "ipopt" (default: the collocation equations as a constrained NLP, κ ≥ max|κgi| +
     margin as bounds), "newton" (damped Newton on the same square system, κ kept above its bound),
     "auto" (IPOPT, then Newton from the same guess if IPOPT does not converge), "fatrop" (CasADi's
@@ -301,12 +304,12 @@ def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: Bi
     from symfold.bistrip import accuracy
 
     problem = BistripProblem.build(applied_force, torsion_ends, parameters, ends, load, shortening)
-    if tol is not None:
-        tol = validate.number(tol, "tol", positive=True)
-        solver_tol = min(solver_tol, max(1e-12, 1e-2 * tol))
-    adaptive_start = 8 if nodes is None else nodes
-    options = solve_options(40 if nodes is None else nodes, degree, scheme, method, hessian, solver_tol,
-                            max_iterations, objective_weight, grading)
+    adaptive = field_error and (nodes is None or tol is not None)
+    tol = accuracy.DEFAULT_TOL if tol is None else validate.number(tol, "tol", positive=True)
+    solver_tol = min(solver_tol, max(1e-12, 1e-2 * tol))
+    adaptive_start = accuracy.START_INTERVALS if nodes is None else nodes
+    options = solve_options(accuracy.UNCHECKED_INTERVALS if nodes is None else nodes, degree, scheme, method,
+                            hessian, solver_tol, max_iterations, objective_weight, grading)
     validate.choice(continuation, "continuation", CONTINUATION)
 
     def direct(problem, options, guess, strips=False):
@@ -324,11 +327,11 @@ def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: Bi
             return solve_by_continuation(problem, build_strips=strips,
                                          direct_attempts=getattr(failure, "attempts", ()), **options)
 
-    if tol is not None:
+    if adaptive:
         validate.integer(adaptive_start, "nodes", low=4, high=accuracy.MAX_INTERVALS)
         return accuracy.solve_to_tolerance(problem, tol, options, initial_guess, build_strips, adaptive_start, direct)
     result = direct(problem, options, initial_guess, build_strips)
-    return accuracy.with_field_error(result, options, build_strips) if field_error else result
+    return accuracy.with_field_error(result, options, build_strips, tol) if field_error else result
 
 
 def solve_options(nodes=40, degree=5, scheme="legendre", method="ipopt", hessian="zero", solver_tol=1e-10,

@@ -77,13 +77,16 @@ def add_arguments(parser):
     parser.add_argument("--rest-angle", type=float, default=None, help="theta0: rest value of alpha1 - alpha2 (rad)")
     parser.add_argument("--strip-width", type=float, default=None, help="generator length of the narrow strips")
     parser.add_argument("--nodes", type=int, default=None,
-                        help="collocation intervals (default: the preset's, else 40)")
+                        help="collocation intervals: fixes the mesh (its field_error is still checked against "
+                             "--tol), or with --tol the mesh the doubling starts from (default: the preset's, "
+                             "else chosen for the tolerance, doubling from 8)")
     parser.add_argument("--degree", type=int, default=None,
                         help="collocation degree (Gauss-Legendre; default: the preset's, else 5)")
     parser.add_argument("--tol", type=float, default=None,
-                        help="accuracy of kappa(s), tau(s) (max-norm): the mesh is doubled from 8 (or --nodes) "
-                             "intervals until the field_error bound meets it; below the round-off floor (about "
-                             "1e-13) the result says so")
+                        help="accuracy of kappa(s), tau(s) (max-norm; default 1e-06): the mesh is doubled "
+                             "from 8 (or --nodes) intervals until the field_error bound meets it; a "
+                             "tolerance not met (a fixed --nodes or preset mesh, the mesh limit, the round-off floor "
+                             "of about 1e-13) is reported (accuracy.met false, with the reason)")
     parser.add_argument("--grading", type=float, default=None,
                         help="cluster the mesh points towards both ends, 0 (uniform) to <1 "
                              "(default: the preset's, else 0)")
@@ -160,7 +163,7 @@ def run(args) -> int:
     if args.check_scipy and end_kind == "paper":
         # started from the collocation solution: solve_bvp then checks it on its own adaptive mesh
         reference = bistrip.solve_bistrip_scipy(force, ends, parameters, initial_guess=result,
-                                                nodes=options["nodes"], stations=result.s)
+                                                nodes=result.solver.nodes, stations=result.s)
         comparison = bistrip.compare(result, reference)
     if args.plot:
         from symfold.bistrip.plots import plot_results
