@@ -10,6 +10,12 @@ the first branch point. With the paper's end conditions the unloaded state is si
 (``symfold.bistrip.continuation``): a load that its bifurcation equation admits leaves it at the uniform
 state; otherwise the path is the branch through the solution at λ = 1 (reached by ``reach``), traced down
 to where it ends and up to ``max_load_factor``.
+
+Accuracy: every point's field-error bound (``symfold.bistrip.accuracy``: Newton from the point on twice
+the intervals at its load, bound 2 |u_N − u_2N|) is checked against ``tol`` (default
+``accuracy.DEFAULT_TOL``). With ``nodes`` unset the path is traced on ``PATH_START_INTERVALS`` and
+retraced on twice the intervals until every point meets it; ``path.accuracy`` gives the tolerance, the
+worst bound and where, and, when it is not met, why.
 """
 from __future__ import annotations
 
@@ -18,6 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from symfold.bistrip import accuracy as bounds
 from symfold.bistrip.continuation import Event, LoadCurve, follow
 from symfold.bistrip.model import BistripParameters
 from symfold.bistrip.problem import BistripProblem, check_load_size
@@ -26,6 +33,7 @@ from symfold.bistrip.stability import stability as point_stability
 from symfold.bistrip.unloaded import leave_unloaded_state
 from symfold.errors import SolverError, SpecError
 from symfold.mechanics.arclength import CurvePoint
+from symfold.mechanics.collocation import Mesh
 from symfold.results import Result, SolverInfo, internal
 
 
@@ -50,6 +58,7 @@ class BistripPathPoint(Result):
     force_fixed: np.ndarray
     w: np.ndarray = internal(default=None)
     tangent: np.ndarray = internal(default=None)
+    field_error: float | None = None  # bound on max|Δκ|, |Δτ| at this point (None: its refinement failed)
 
 
 @dataclass(frozen=True)
@@ -73,6 +82,7 @@ class BistripPath(Result):
     switched_branch: tuple = ()
     direct_comparison: dict = field(default_factory=dict)
     stability_note: str = ""
+    accuracy: dict = field(default_factory=dict)  # tol, met, worst_field_error, its load factor, meshes, reason
 
     @property
     def load(self) -> np.ndarray:
@@ -119,15 +129,78 @@ def _special(events, points) -> list:
     return out
 
 
-def trace_bistrip_path(problem: BistripProblem, *, steps: int = 50, max_load_factor: float = 1.0, nodes: int = 24,
-                       degree: int = 5, scheme: str = "legendre", grading: float = 0.5, unload: bool = False,
-                       switch_branch: bool = False, with_stability: bool = True, compare_direct: bool = True,
-                       progress=None) -> BistripPath:
-    """The path λ ↦ solution of ``problem.scaled(λ)`` for λ from 0 to ``max_load_factor`` in about ``steps`` steps."""
+#: the first mesh of a path traced for a tolerance (``nodes`` unset); the documented paths' mesh
+PATH_START_INTERVALS = 24
+
+
+def trace_bistrip_path(problem: BistripProblem, *, steps: int = 50, max_load_factor: float = 1.0,
+                       nodes: int | None = None, degree: int = 5, scheme: str = "legendre", grading: float = 0.5,
+                       unload: bool = False, switch_branch: bool = False, with_stability: bool = True,
+                       compare_direct: bool = True, progress=None, tol: float | None = None) -> BistripPath:
+    """The path λ ↦ solution of ``problem.scaled(λ)`` for λ from 0 to ``max_load_factor`` in about ``steps`` steps.
+
+    ``tol`` (default ``accuracy.DEFAULT_TOL``): the field-error bound every point must meet. ``nodes`` unset,
+    or ``tol`` given: the path is retraced on doubled meshes from ``nodes`` (default
+    ``PATH_START_INTERVALS``) until it does; ``nodes`` alone: one mesh, its points checked.
+    """
     from symfold import validate
 
     steps = validate.integer(steps, "steps", low=1, high=100000)
     max_load_factor = validate.number(max_load_factor, "max_load_factor", positive=True)
+    adaptive = nodes is None or tol is not None
+    tol = bounds.DEFAULT_TOL if tol is None else validate.number(tol, "tol", positive=True)
+    nodes = PATH_START_INTERVALS if nodes is None else validate.integer(nodes, "nodes", low=4,
+                                                                          high=bounds.MAX_INTERVALS // 2)
+    begin, meshes = time.perf_counter(), []
+    while True:
+        path = _trace_on_mesh(problem, steps, max_load_factor, nodes, degree, scheme, grading, unload, switch_branch,
+                              with_stability, compare_direct, progress)
+        path, summary = _checked(path, problem, nodes, degree, scheme, grading, tol)
+        meshes.append({"intervals": nodes, "worst_field_error": summary["worst_field_error"],
+                       "unverified_points": summary["unverified_points"]})
+        if summary["met"] or not adaptive or 4 * nodes > bounds.MAX_INTERVALS:
+            break
+        nodes *= 2
+    if not summary["met"]:
+        summary["reason"] = (f"the fixed mesh of {nodes} intervals (nodes given)" if not adaptive else
+                             f"the mesh limit ({nodes} intervals, refined to {2 * nodes})") + ": " + summary["reason"]
+    import dataclasses
+
+    info = dataclasses.replace(path.solver, wall_time_s=time.perf_counter() - begin)
+    return dataclasses.replace(path, solver=info, accuracy={**summary, "meshes": meshes})
+
+
+def _checked(path: BistripPath, problem, nodes, degree, scheme, grading, tol):
+    """The path with each point's field-error bound, and the accuracy summary (worst bound, where, met)."""
+    import dataclasses
+
+    from symfold.bistrip.transcription import result_from_vector, solve_options
+    from symfold.errors import SymfoldError
+
+    options = solve_options(nodes, degree, scheme, "newton", grading=grading)
+    mesh = Mesh(intervals=nodes, degree=degree, scheme=scheme, length=1.0, grading=grading)
+    checked, failed = [], 0
+    for point in path.points:
+        result = result_from_vector(point.w, mesh, problem.scaled(point.load_factor), path.solver,
+                                    build_strips=False, light=True)
+        try:
+            bound = 2.0 * bounds.field_difference(result, bounds.refine(result, options))
+        except SymfoldError:
+            bound, failed = None, failed + 1
+        checked.append(dataclasses.replace(point, field_error=bound))
+    known = [(p.field_error, p.load_factor) for p in checked if p.field_error is not None]
+    worst, where = max(known) if known else (None, None)
+    met = failed == 0 and worst is not None and worst <= tol
+    reason = "" if met else (f"{failed} point(s) do not persist on {2 * nodes} intervals" if failed else
+                             f"the worst field_error {worst:.2g} (at load factor {where:.4g}) exceeds the tolerance")
+    summary = {"tol": float(tol), "met": bool(met), "worst_field_error": worst, "at_load_factor": where,
+               "intervals": int(nodes), "unverified_points": failed, "reason": reason,
+               "checked": "the loading path's points (not the unloading or switched branch)"}
+    return dataclasses.replace(path, points=tuple(checked)), summary
+
+
+def _trace_on_mesh(problem, steps, max_load_factor, nodes, degree, scheme, grading, unload, switch_branch,
+                   with_stability, compare_direct, progress) -> BistripPath:
     begin = time.perf_counter()
     mesh_options = {"nodes": nodes, "degree": degree, "scheme": scheme, "grading": grading}
     target = problem.scaled(max_load_factor)

@@ -87,6 +87,13 @@ def path_lines(path) -> list[str]:
     if path.direct_comparison.get("max_curvature_difference") is not None:
         lines.append(f"  path end against the direct solve: max |Δκ| = "
                      f"{path.direct_comparison['max_curvature_difference']:.2g}")
+    if path.accuracy:
+        accuracy = path.accuracy
+        worst = "not estimated" if accuracy["worst_field_error"] is None else (
+            f"{accuracy['worst_field_error']:.2g} (at λ = {accuracy['at_load_factor']:.4g})")
+        verdict = "met at every point" if accuracy["met"] else f"NOT met: {accuracy['reason']}"
+        lines.append(f"  field_error (bound on max|Δκ|, |Δτ|) worst {worst}, tol {accuracy['tol']:g} {verdict} "
+                     f"({accuracy['intervals']} intervals)")
     if path.stability_note:
         lines.append(f"  note: {path.stability_note}")
     return lines

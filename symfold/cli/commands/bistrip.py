@@ -191,7 +191,7 @@ def _run_path(args, force, ends, parameters, options, end_kind) -> int:
     mesh = {name: options[name] for name in ("nodes", "degree", "grading")}
     with progress(total=args.steps, desc="bistrip path", enabled=not args.json) as bar:
         path = trace_bistrip_path(problem, steps=args.steps, max_load_factor=args.max_load_factor,
-                                  unload=args.unload, switch_branch=args.switch_branch,
+                                  unload=args.unload, switch_branch=args.switch_branch, tol=args.tol,
                                   progress=lambda k: bar.update(1), **mesh)
     if args.plot:
         from symfold.bistrip.path_plots import plot_path
