@@ -2,7 +2,7 @@
 
 Loads (seed 34): pinned and clamped ends under a load P or a shortening d, and the paper's ends under a force
 N0, the default parameters (see ``random_loads``). For each load, ``solve_bistrip`` as a user calls it with
-``tol`` in TOLERANCES (the mesh doubled from 8 intervals until the field-error bound meets tol), and the
+``tol`` in TOLERANCES (the mesh doubled from 8 intervals graded 0.5 until the field-error bound meets tol), and the
 fixed meshes used before a default tolerance existed (40 uniform intervals for the paper's ends, 24 graded
 0.5 for pinned and clamped ends). Columns: the mesh chosen, the bound ``field_error``, the true error (max
 |Δκ|, |Δτ| over 8 stations per interval against the same solution refined to 4 times the intervals), and
@@ -79,7 +79,7 @@ def true_error(result, fine) -> float:
 def configurations(case):
     yield "fixed (before)", dict(OLD_MESH[case["ends"]])
     for tol in TOLERANCES:
-        yield f"tol {tol:g}", {"tol": tol, "grading": OLD_MESH[case["ends"]]["grading"]}
+        yield f"tol {tol:g}", {"tol": tol}  # the default mesh: doubled from 8 intervals, graded 0.5
 
 
 def run_case(case, options):

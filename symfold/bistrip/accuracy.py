@@ -33,6 +33,9 @@ DEFAULT_TOL = 1e-6
 #: the intervals is retried once on START_RETRY times the intervals
 START_INTERVALS = 8
 START_RETRY = 4
+#: the grading of a mesh chosen for the tolerance (``nodes`` and ``grading`` unset): end layers need it; on
+#: arbitrary loads of the paper's ends it halves the intervals needed (benchmarks/bench_bistrip_default_tol.py)
+DEFAULT_GRADING = 0.5
 #: the mesh of a solve without the estimate (``field_error=False`` and ``nodes`` unset)
 UNCHECKED_INTERVALS = 40
 #: the scalar and vector outputs bounded like the fields (2 |q_N - q_2N|), each printed to its bound
@@ -85,7 +88,7 @@ def quantity_bounds(coarse: BistripResult, fine: BistripResult, floor: float) ->
 
 def format_with_error(value: float, error: float | None, sign: bool = False, digits: int = 6) -> str:
     """``value`` to no more digits than its error bar supports: the last digit is the one of the error's
-    leading digit (0.39812 ± 2.6e-7 → 0.398120, ± 0.014 → 0.40). Without a bar (None, 0, not finite),
+    leading digit (0.3981234 ± 2.6e-7 → 0.3981234, ± 0.014 → 0.40). Without a bar (None, 0, not finite),
     ``digits`` significant digits; never more than 12."""
     value = float(value)
     flag = "+" if sign else ""

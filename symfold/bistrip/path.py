@@ -134,9 +134,10 @@ PATH_START_INTERVALS = 24
 
 
 def trace_bistrip_path(problem: BistripProblem, *, steps: int = 50, max_load_factor: float = 1.0,
-                       nodes: int | None = None, degree: int = 5, scheme: str = "legendre", grading: float = 0.5,
-                       unload: bool = False, switch_branch: bool = False, with_stability: bool = True,
-                       compare_direct: bool = True, progress=None, tol: float | None = None) -> BistripPath:
+                       nodes: int | None = None, degree: int = 5, scheme: str = "legendre",
+                       grading: float | None = None, unload: bool = False, switch_branch: bool = False,
+                       with_stability: bool = True, compare_direct: bool = True, progress=None,
+                       tol: float | None = None) -> BistripPath:
     """The path λ ↦ solution of ``problem.scaled(λ)`` for λ from 0 to ``max_load_factor`` in about ``steps`` steps.
 
     ``tol`` (default ``accuracy.DEFAULT_TOL``): the field-error bound every point must meet. ``nodes`` unset,
@@ -148,6 +149,7 @@ def trace_bistrip_path(problem: BistripProblem, *, steps: int = 50, max_load_fac
     steps = validate.integer(steps, "steps", low=1, high=100000)
     max_load_factor = validate.number(max_load_factor, "max_load_factor", positive=True)
     adaptive = nodes is None or tol is not None
+    grading = bounds.DEFAULT_GRADING if grading is None else grading
     tol = bounds.DEFAULT_TOL if tol is None else validate.number(tol, "tol", positive=True)
     nodes = PATH_START_INTERVALS if nodes is None else validate.integer(nodes, "nodes", low=4,
                                                                           high=bounds.MAX_INTERVALS // 2)

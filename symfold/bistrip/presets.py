@@ -135,8 +135,8 @@ def configure(mode=None, force=None, torsion_ends=None, parameter_changes=None, 
     """(force, torsion ends, parameters, solve options) from a preset (``mode``) and explicit overrides.
 
     Without a preset: the default parameters and uniform guess, the mesh chosen for the tolerance
-    (``nodes`` None: doubled from ``accuracy.START_INTERVALS``), uniform for the paper's ends, graded 0.5
-    for pinned and clamped ends. A preset's mesh is part of its definition: it is solved on it and its
+    (``nodes`` and ``grading`` None: doubled from ``accuracy.START_INTERVALS``, graded
+    ``accuracy.DEFAULT_GRADING``). A preset's mesh is part of its definition: it is solved on it and its
     accuracy is checked against the tolerance (all six meet the default). ``parameter_changes`` may give "stiffness"
     as (EI, GJ) or (EI1, EI2, GJ1, GJ2); entries that are None are not changes.
     """
@@ -155,8 +155,7 @@ def configure(mode=None, force=None, torsion_ends=None, parameter_changes=None, 
             raise SpecError("force", "give --mode N or --force N1,N2,N3 (or --ends pinned/clamped with --load or "
                                      "--shortening)")
         force_value, torsion, parameters = None, "same", BistripParameters()
-        options = {"initial_guess": InitialGuess(), "nodes": None, "degree": 5,
-                   "grading": 0.0 if ends == "paper" else 0.5}
+        options = {"initial_guess": InitialGuess(), "nodes": None, "degree": 5, "grading": None}
     if force is not None:
         force_value = force
     if torsion_ends is not None:

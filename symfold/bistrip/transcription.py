@@ -274,7 +274,7 @@ def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: Bi
                   nodes: int | None = None, degree: int = 5, scheme: str = "legendre",
                   initial_guess: InitialGuess | np.ndarray | None = None, objective_weight: float = 0.0,
                   build_strips: bool = True, max_iterations: int = 300, method: str = "ipopt",
-                  tol: float | None = None, hessian: str = "zero", grading: float = 0.0, ends: str = "paper",
+                  tol: float | None = None, hessian: str = "zero", grading: float | None = None, ends: str = "paper",
                   load: float | None = None, shortening: float | None = None,
                   continuation: str = "auto", solver_tol: float = 1e-10, field_error: bool = True) -> BistripResult:
     """Solve the bistrip BVP (eq:bvp) by collocation.
@@ -297,7 +297,8 @@ def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: Bi
     ``symfold.bistrip.fatrop``). All stop at max|collocation residual| ≤ ``solver_tol`` (IPOPT, fatrop:
     their tol). ``hessian``: "zero" (see _zero_hessian) or
     "exact" (CasADi's exact Lagrangian Hessian; always used with ``objective_weight`` > 0).
-    ``grading`` ∈ [0, 1) clusters the mesh points towards both ends (``Mesh.grading``).
+    ``grading`` ∈ [0, 1) clusters the mesh points towards both ends (``Mesh.grading``); unset,
+    ``accuracy.DEFAULT_GRADING`` (0.5) for a mesh chosen for the tolerance, 0 (uniform) for a given ``nodes``.
     ``continuation``: "auto" (when the direct solve from the initial guess fails, continue in the load from
     zero, ``symfold.bistrip.reach``), "never" or "always" (skip the direct solve).
     """
@@ -305,6 +306,8 @@ def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: Bi
 
     problem = BistripProblem.build(applied_force, torsion_ends, parameters, ends, load, shortening)
     adaptive = field_error and (nodes is None or tol is not None)
+    if grading is None:
+        grading = accuracy.DEFAULT_GRADING if nodes is None else 0.0
     tol = accuracy.DEFAULT_TOL if tol is None else validate.number(tol, "tol", positive=True)
     solver_tol = min(solver_tol, max(1e-12, 1e-2 * tol))
     adaptive_start = accuracy.START_INTERVALS if nodes is None else nodes

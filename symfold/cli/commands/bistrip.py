@@ -89,7 +89,7 @@ def add_arguments(parser):
                              "of about 1e-13) is reported (accuracy.met false, with the reason)")
     parser.add_argument("--grading", type=float, default=None,
                         help="cluster the mesh points towards both ends, 0 (uniform) to <1 "
-                             "(default: the preset's, else 0)")
+                             "(default: the preset's, else 0.5 for a mesh chosen for the tolerance, 0 with --nodes)")
     parser.add_argument("--method", "--solver", dest="method", choices=("ipopt", "newton", "auto", "fatrop"),
                         default="ipopt",
                         help="ipopt: the collocation equations as a constrained NLP (default, most robust); newton: "
