@@ -30,6 +30,14 @@ End conditions (--ends):
 Every result reports force_fixed (N in the fixed frame: the crease frame at s = 0) and end_moments (M at
 s = 0 and s = L in the fixed frame).
 
+Accuracy: every result meets --tol (default 1e-6 on kappa(s), tau(s), max-norm) unless it says otherwise.
+The mesh is doubled from 8 intervals graded 0.5 until the field_error bound (2 |u_N - u_2N|, from a Newton
+solve on twice the intervals) meets it; --nodes N alone fixes the mesh and reports whether its bound meets
+the tolerance; a preset keeps its documented mesh (all six meet 1e-6). A tolerance not met is printed and
+given in the JSON (report.accuracy.met false, with the reason). The summary prints each value to the
+digits its own refinement bound supports. Paths check every point and, without --nodes, retrace on
+doubled meshes until every point meets the tolerance (path.accuracy: the worst field_error).
+
 When the direct solve from the default guess fails, the load is reached by continuation from zero load
 (pseudo-arclength in the load factor, --continuation auto). Which equilibrium is returned when several
 exist: the direct solve's (Newton/IPOPT from the unloaded uniform shape); failing that, the first one met
