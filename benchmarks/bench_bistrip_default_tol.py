@@ -6,8 +6,8 @@ N0, the default parameters (see ``random_loads``). For each load, ``solve_bistri
 fixed meshes used before a default tolerance existed (40 uniform intervals for the paper's ends, 24 graded
 0.5 for pinned and clamped ends). Columns: the mesh chosen, the bound ``field_error``, the true error (max
 |Δκ|, |Δτ| over 8 stations per interval against the same solution refined to 4 times the intervals), and
-the wall time of the call (warm: every mesh's functions built beforehand by a first pass; the cold setup
-per mesh is listed once).
+the wall time of the call (warm: every mesh's functions built beforehand by a first pass, whose times,
+setup included, are listed too; a configuration that fails in the first pass is not repeated).
 
     python benchmarks/bench_bistrip_default_tol.py [--loads 8] [--json FILE]
 """
@@ -101,18 +101,19 @@ def main(argv=None) -> int:
     parser.add_argument("--json", default=None)
     args = parser.parse_args(argv)
     cases = random_loads(args.loads)
-    setup = {}
-    for case in cases:  # first pass: builds every mesh's functions (the setup, cached per process)
+    setup, first = {}, {}
+    for k, case in enumerate(cases):  # first pass: builds every mesh's functions (the setup, cached per process)
         for name, options in configurations(case):
-            begin = time.perf_counter()
-            run_case(case, options)
-            setup.setdefault(name, 0.0)
-            setup[name] += time.perf_counter() - begin
+            first[k, name] = run_case(case, options)
+            setup[name] = setup.get(name, 0.0) + first[k, name]["time_s"]
+        print("first pass:", describe(case), {name: round(first[k, name]["time_s"], 2) for name, _ in
+                                              configurations(case)}, flush=True)
     rows = []
-    for case in cases:
+    for k, case in enumerate(cases):  # second pass, warm; a configuration that failed is not repeated
         row = {"load": describe(case)}
         for name, options in configurations(case):
-            row[name] = run_case(case, options)
+            row[name] = first[k, name] if "failed" in first[k, name] else run_case(case, options)
+            row[name]["first_pass_time_s"] = first[k, name]["time_s"]
         rows.append(row)
         print(row["load"], {k: (v.get("intervals"), v.get("field_error"), round(v["time_s"], 3))
                             for k, v in row.items() if k != "load"}, flush=True)

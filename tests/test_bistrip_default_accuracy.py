@@ -67,8 +67,14 @@ def test_default_result_of_an_arbitrary_load_meets_the_default_tolerance(case):
     first = detail["history"][0]["intervals"]
     assert first == START_INTERVALS or (detail["start_retry"]["intervals"] == START_INTERVALS
                                         and first == accuracy.START_RETRY * START_INTERVALS)
-    truth = _true_error(result, _fourfold(result))
+    reference = _fourfold(result)
+    truth = _true_error(result, reference)
     assert truth <= result.field_error, (truth, result.field_error)
+    # the printed end quantities' bounds hold too (against the same reference; 1e-10: the solver tolerance)
+    for name, bound in result.field_error_detail["quantity_errors"].items():
+        if name in accuracy.BOUNDED_QUANTITIES:
+            difference = np.max(np.abs(np.asarray(getattr(result, name)) - np.asarray(getattr(reference, name))))
+            assert difference <= bound + 1e-10, (name, difference, bound)
 
 
 def test_a_fixed_mesh_that_misses_the_tolerance_says_so(capsys):
