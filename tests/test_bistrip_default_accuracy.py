@@ -144,3 +144,5 @@ def test_path_points_each_meet_the_tolerance_after_refinement():
     bounds = [point.field_error for point in path.points]
     assert all(b is not None and b <= DEFAULT_TOL for b in bounds)
     assert report["worst_field_error"] == max(bounds)
+    payload = json.loads(path.to_json())
+    assert payload["accuracy"]["tol"] == DEFAULT_TOL and payload["points"][-1]["field_error"] == bounds[-1]
