@@ -10,6 +10,7 @@ the wall time of the call (warm: every mesh's functions built beforehand by a fi
 setup included, are listed too; a configuration that fails in the first pass is not repeated).
 
     python benchmarks/bench_bistrip_default_tol.py [--loads 8] [--json FILE]
+    python benchmarks/bench_bistrip_default_tol.py --paper [--json FILE]   # PAPER_LOADS, fixed mesh vs default
 """
 from __future__ import annotations
 
@@ -49,6 +50,16 @@ def random_loads(count: int, seed: int = 34) -> list[dict]:
     return out
 
 
+#: the paper's ends under loads the continuation reaches (the random draws above are refused at every mesh):
+#: end layers there decide the mesh (``--paper`` runs these against the fixed mesh and the default only)
+PAPER_LOADS = (((0.1, 0.01, -0.02), "same"), ((-0.1, 0.0, 0.02), "same"), ((-0.05, 0.02, 0.01), "opposite"),
+               ((0.06, -0.015, 0.0), "same"), ((0.1, 0.01, 0.0), "same"))
+
+
+def paper_loads() -> list[dict]:
+    return [{"ends": "paper", "applied_force": force, "torsion_ends": ends} for force, ends in PAPER_LOADS]
+
+
 def describe(case: dict) -> str:
     if case["ends"] == "paper":
         return f"paper {case['torsion_ends']}, N0 = (" + ", ".join(f"{v:+.3f}" for v in case["applied_force"]) + ")"
@@ -76,9 +87,9 @@ def true_error(result, fine) -> float:
     return float(max(np.max(np.abs(a[0] - b[0])), np.max(np.abs(a[2] - b[2]))))
 
 
-def configurations(case):
+def configurations_for(case, tolerances=TOLERANCES):
     yield "fixed (before)", dict(OLD_MESH[case["ends"]])
-    for tol in TOLERANCES:
+    for tol in tolerances:
         yield f"tol {tol:g}", {"tol": tol}  # the default mesh: doubled from 8 intervals, graded 0.5
 
 
@@ -91,16 +102,23 @@ def run_case(case, options):
                 "time_s": time.perf_counter() - begin}
     wall = time.perf_counter() - begin
     accuracy = result.report.get("accuracy", {})
+    fine = reference(result) if 4 * result.solver.nodes <= 640 else None  # the mesh limit
     return {"intervals": result.solver.nodes, "field_error": result.field_error, "met": accuracy.get("met"),
-            "true_error": true_error(result, reference(result)), "time_s": wall}
+            "true_error": float("nan") if fine is None else true_error(result, fine), "time_s": wall}
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--loads", type=int, default=8)
     parser.add_argument("--json", default=None)
+    parser.add_argument("--paper", action="store_true", help="the PAPER_LOADS, fixed mesh against the default")
     args = parser.parse_args(argv)
-    cases = random_loads(args.loads)
+    cases = paper_loads() if args.paper else random_loads(args.loads)
+    tolerances = (DEFAULT_TOL,) if args.paper else TOLERANCES
+
+    def configurations(case):
+        return configurations_for(case, tolerances)
+
     setup, first = {}, {}
     for k, case in enumerate(cases):  # first pass: builds every mesh's functions (the setup, cached per process)
         for name, options in configurations(case):
