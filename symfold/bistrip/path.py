@@ -159,7 +159,8 @@ def trace_bistrip_path(problem: BistripProblem, *, steps: int = 50, max_load_fac
                               with_stability, compare_direct, progress)
         path, summary = _checked(path, problem, nodes, degree, scheme, grading, tol)
         meshes.append({"intervals": nodes, "worst_field_error": summary["worst_field_error"],
-                       "unverified_points": summary["unverified_points"]})
+                       "unverified_points": summary["unverified_points"], "check_time_s": summary["check_time_s"],
+                       "wall_time_s": path.solver.wall_time_s})
         if summary["met"] or not adaptive or 4 * nodes > bounds.MAX_INTERVALS:
             break
         nodes *= 2
@@ -179,6 +180,7 @@ def _checked(path: BistripPath, problem, nodes, degree, scheme, grading, tol):
     from symfold.bistrip.transcription import result_from_vector, solve_options
     from symfold.errors import SymfoldError
 
+    begin = time.perf_counter()
     options = solve_options(nodes, degree, scheme, "newton", grading=grading)
     mesh = Mesh(intervals=nodes, degree=degree, scheme=scheme, length=1.0, grading=grading)
     checked, failed = [], 0
@@ -197,7 +199,8 @@ def _checked(path: BistripPath, problem, nodes, degree, scheme, grading, tol):
                              f"the worst field_error {worst:.2g} (at load factor {where:.4g}) exceeds the tolerance")
     summary = {"tol": float(tol), "met": bool(met), "worst_field_error": worst, "at_load_factor": where,
                "intervals": int(nodes), "unverified_points": failed, "reason": reason,
-               "checked": "the loading path's points (not the unloading or switched branch)"}
+               "checked": "the loading path's points (not the unloading or switched branch)",
+               "check_time_s": time.perf_counter() - begin}
     return dataclasses.replace(path, points=tuple(checked)), summary
 
 
