@@ -132,17 +132,21 @@ def test_help_states_the_library_defaults(capsys):
 
 
 def test_path_points_each_meet_the_tolerance_after_refinement():
-    """A pinned shortening path from 8 intervals misses 1e-6 at its end and is retraced on 16, where every point
-    meets it; the path says the tolerance and its worst bound."""
+    """A pinned shortening path on 8 intervals misses 1e-6 towards its end; those points are refined where they
+    fail (re-solved on 16 or more intervals at their load) and every point then meets it; the path says the
+    tolerance and its worst bound. With the mesh fixed (nodes alone) the same path reports the miss."""
     problem = BistripProblem.build(None, "same", None, "pinned", None, 2.0)
     path = trace_bistrip_path(problem, steps=4, nodes=8, tol=DEFAULT_TOL, compare_direct=False,
                               with_stability=False)
     report = path.accuracy
-    assert report["met"] and report["tol"] == DEFAULT_TOL
-    assert [mesh["intervals"] for mesh in report["meshes"]][0] == 8 and report["meshes"][0]["worst_field_error"] > \
-        DEFAULT_TOL and report["intervals"] == path.solver.nodes == 16
+    assert report["met"] and report["tol"] == DEFAULT_TOL and report["refined_points"] >= 1
+    assert report["finest_intervals"] >= 16 and path.points[-1].intervals >= 16 and path.points[0].intervals == 8
     bounds = [point.field_error for point in path.points]
     assert all(b is not None and b <= DEFAULT_TOL for b in bounds)
     assert report["worst_field_error"] == max(bounds)
+    assert len(path.points[-1].s) == path.points[-1].intervals + 1  # the refined point's own fields
     payload = json.loads(path.to_json())
     assert payload["accuracy"]["tol"] == DEFAULT_TOL and payload["points"][-1]["field_error"] == bounds[-1]
+    fixed = trace_bistrip_path(problem, steps=4, nodes=8, compare_direct=False, with_stability=False)
+    assert not fixed.accuracy["met"] and "fixed mesh of 8 intervals" in fixed.accuracy["reason"]
+    assert fixed.accuracy["worst_field_error"] > DEFAULT_TOL

@@ -13,9 +13,9 @@ to where it ends and up to ``max_load_factor``.
 
 Accuracy: every point's field-error bound (``symfold.bistrip.accuracy``: Newton from the point on twice
 the intervals at its load, bound 2 |u_N − u_2N|) is checked against ``tol`` (default
-``accuracy.DEFAULT_TOL``). With ``nodes`` unset the path is traced on ``PATH_START_INTERVALS`` and
-retraced on twice the intervals until every point meets it; ``path.accuracy`` gives the tolerance, the
-worst bound and where, and, when it is not met, why.
+``accuracy.DEFAULT_TOL``). With ``nodes`` unset the path is traced on ``PATH_START_INTERVALS`` and a
+point that misses it is refined where it fails (doubled meshes at its load); ``path.accuracy`` gives the
+tolerance, the worst bound and where, and, when it is not met, why.
 """
 from __future__ import annotations
 
@@ -59,6 +59,7 @@ class BistripPathPoint(Result):
     w: np.ndarray = internal(default=None)
     tangent: np.ndarray = internal(default=None)
     field_error: float | None = None  # bound on max|Δκ|, |Δτ| at this point (None: its refinement failed)
+    intervals: int | None = None  # the mesh of its fields: the path's, or finer where the point was refined
 
 
 @dataclass(frozen=True)
@@ -140,9 +141,11 @@ def trace_bistrip_path(problem: BistripProblem, *, steps: int = 50, max_load_fac
                        tol: float | None = None) -> BistripPath:
     """The path λ ↦ solution of ``problem.scaled(λ)`` for λ from 0 to ``max_load_factor`` in about ``steps`` steps.
 
-    ``tol`` (default ``accuracy.DEFAULT_TOL``): the field-error bound every point must meet. ``nodes`` unset,
-    or ``tol`` given: the path is retraced on doubled meshes from ``nodes`` (default
-    ``PATH_START_INTERVALS``) until it does; ``nodes`` alone: one mesh, its points checked.
+    ``tol`` (default ``accuracy.DEFAULT_TOL``): the field-error bound every point must meet. The path is traced
+    on ``nodes`` intervals (default ``PATH_START_INTERVALS``). With ``nodes`` unset, or ``tol`` given, a point
+    whose bound misses ``tol`` is refined where it fails: re-solved (Newton at its load) on doubled meshes
+    until its bound meets it, and its fields replaced by the refined solution's (its stability stays the
+    traced mesh's). ``nodes`` alone: the points are checked, not refined.
     """
     from symfold import validate
 
@@ -153,28 +156,28 @@ def trace_bistrip_path(problem: BistripProblem, *, steps: int = 50, max_load_fac
     tol = bounds.DEFAULT_TOL if tol is None else validate.number(tol, "tol", positive=True)
     nodes = PATH_START_INTERVALS if nodes is None else validate.integer(nodes, "nodes", low=4,
                                                                           high=bounds.MAX_INTERVALS // 2)
-    begin, meshes = time.perf_counter(), []
-    while True:
-        path = _trace_on_mesh(problem, steps, max_load_factor, nodes, degree, scheme, grading, unload, switch_branch,
-                              with_stability, compare_direct, progress)
-        path, summary = _checked(path, problem, nodes, degree, scheme, grading, tol)
-        meshes.append({"intervals": nodes, "worst_field_error": summary["worst_field_error"],
-                       "unverified_points": summary["unverified_points"], "check_time_s": summary["check_time_s"],
-                       "wall_time_s": path.solver.wall_time_s})
-        if summary["met"] or not adaptive or 4 * nodes > bounds.MAX_INTERVALS:
-            break
-        nodes *= 2
+    begin = time.perf_counter()
+    path = _trace_on_mesh(problem, steps, max_load_factor, nodes, degree, scheme, grading, unload, switch_branch,
+                          with_stability, compare_direct, progress)
+    traced = path.solver.wall_time_s
+    path, summary = _checked(path, problem, nodes, degree, scheme, grading, tol, adaptive)
     if not summary["met"]:
         summary["reason"] = (f"the fixed mesh of {nodes} intervals (nodes given)" if not adaptive else
-                             f"the mesh limit ({nodes} intervals, refined to {2 * nodes})") + ": " + summary["reason"]
+                             f"the mesh limit of {bounds.MAX_INTERVALS} intervals") + ": " + summary["reason"]
     import dataclasses
 
     info = dataclasses.replace(path.solver, wall_time_s=time.perf_counter() - begin)
-    return dataclasses.replace(path, solver=info, accuracy={**summary, "meshes": meshes})
+    return dataclasses.replace(path, solver=info, accuracy={**summary, "trace_time_s": traced})
 
 
-def _checked(path: BistripPath, problem, nodes, degree, scheme, grading, tol):
-    """The path with each point's field-error bound, and the accuracy summary (worst bound, where, met)."""
+#: the fields of a path point that a refined solution replaces
+REFINED_FIELDS = ("s", "curvature", "torsion", "curvature_derivative", "end_moments", "force_fixed", "end_to_end",
+                  "energy", "end_displacement")
+
+
+def _checked(path: BistripPath, problem, nodes, degree, scheme, grading, tol, refine_points):
+    """The path with each point's field-error bound (refined where it misses ``tol`` when ``refine_points``),
+    and the accuracy summary (worst bound, where, met)."""
     import dataclasses
 
     from symfold.bistrip.transcription import result_from_vector, solve_options
@@ -183,23 +186,36 @@ def _checked(path: BistripPath, problem, nodes, degree, scheme, grading, tol):
     begin = time.perf_counter()
     options = solve_options(nodes, degree, scheme, "newton", grading=grading)
     mesh = Mesh(intervals=nodes, degree=degree, scheme=scheme, length=1.0, grading=grading)
-    checked, failed = [], 0
+    checked, failed, refined = [], 0, 0
     for point in path.points:
-        result = result_from_vector(point.w, mesh, problem.scaled(point.load_factor), path.solver,
-                                    build_strips=False, light=True)
+        current = result_from_vector(point.w, mesh, problem.scaled(point.load_factor), path.solver,
+                                     build_strips=False, light=True)
+        here, bound = dict(options), None
         try:
-            bound = 2.0 * bounds.field_difference(result, bounds.refine(result, options))
+            while True:
+                fine = bounds.refine(current, here)
+                bound = 2.0 * bounds.field_difference(current, fine)
+                if bound <= tol or not refine_points or 4 * here["nodes"] > bounds.MAX_INTERVALS:
+                    break
+                current, here = fine, dict(here, nodes=2 * here["nodes"])
         except SymfoldError:
             bound, failed = None, failed + 1
-        checked.append(dataclasses.replace(point, field_error=bound))
+        changes = {"field_error": bound, "intervals": here["nodes"]}
+        if here["nodes"] != nodes:
+            refined += 1
+            changes.update({name: getattr(current, name) for name in REFINED_FIELDS})
+            if problem.ends != "paper":
+                changes["load"] = float(current.load)
+        checked.append(dataclasses.replace(point, **changes))
     known = [(p.field_error, p.load_factor) for p in checked if p.field_error is not None]
     worst, where = max(known) if known else (None, None)
     met = failed == 0 and worst is not None and worst <= tol
-    reason = "" if met else (f"{failed} point(s) do not persist on {2 * nodes} intervals" if failed else
+    reason = "" if met else (f"{failed} point(s) do not persist on twice their intervals" if failed else
                              f"the worst field_error {worst:.2g} (at load factor {where:.4g}) exceeds the tolerance")
     summary = {"tol": float(tol), "met": bool(met), "worst_field_error": worst, "at_load_factor": where,
-               "intervals": int(nodes), "unverified_points": failed, "reason": reason,
-               "checked": "the loading path's points (not the unloading or switched branch)",
+               "intervals": int(nodes), "refined_points": refined,
+               "finest_intervals": max((p.intervals for p in checked), default=nodes), "unverified_points": failed,
+               "reason": reason, "checked": "the loading path's points (not the unloading or switched branch)",
                "check_time_s": time.perf_counter() - begin}
     return dataclasses.replace(path, points=tuple(checked)), summary
 

@@ -92,8 +92,10 @@ def path_lines(path) -> list[str]:
         worst = "not estimated" if accuracy["worst_field_error"] is None else (
             f"{accuracy['worst_field_error']:.2g} (at λ = {accuracy['at_load_factor']:.4g})")
         verdict = "met at every point" if accuracy["met"] else f"NOT met: {accuracy['reason']}"
+        refined = (f", {accuracy['refined_points']} point(s) refined, up to {accuracy['finest_intervals']} intervals"
+                   if accuracy.get("refined_points") else "")
         lines.append(f"  field_error (bound on max|Δκ|, |Δτ|) worst {worst}, tol {accuracy['tol']:g} {verdict} "
-                     f"({accuracy['intervals']} intervals)")
+                     f"({accuracy['intervals']} intervals{refined})")
     if path.stability_note:
         lines.append(f"  note: {path.stability_note}")
     return lines
