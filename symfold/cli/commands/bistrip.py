@@ -29,6 +29,14 @@ End conditions (--ends):
 Every result reports force_fixed (N in the fixed frame: the crease frame at s = 0) and end_moments (M at
 s = 0 and s = L in the fixed frame).
 
+Accuracy: every result meets --tol (default 1e-6 on kappa(s), tau(s), max-norm) unless it says otherwise.
+The mesh is doubled from 8 intervals graded 0.5 until the field_error bound (2 |u_N - u_2N|, from a Newton
+solve on twice the intervals) meets it; --nodes N alone fixes the mesh and reports whether its bound meets
+the tolerance; a preset keeps its documented mesh (all six meet 1e-6). A tolerance not met is printed and
+given in the JSON (report.accuracy.met false, with the reason). The summary prints each value to the
+digits its own refinement bound supports. Paths check every point and, without --nodes, retrace on
+doubled meshes until every point meets the tolerance (path.accuracy: the worst field_error).
+
 When the direct solve from the default guess fails, the load is reached by continuation from zero load
 (pseudo-arclength in the load factor, --continuation auto). Which equilibrium is returned when several
 exist: the direct solve's (Newton/IPOPT from the unloaded uniform shape); failing that, the first one met
@@ -89,16 +97,19 @@ def add_arguments(parser):
     parser.add_argument("--rest-angle", type=float, default=None, help="theta0: rest value of alpha1 - alpha2 (rad)")
     parser.add_argument("--strip-width", type=float, default=None, help="generator length of the narrow strips")
     parser.add_argument("--nodes", type=int, default=None,
-                        help="collocation intervals (default: the preset's, else 40)")
+                        help="collocation intervals: fixes the mesh (its field_error is still checked against "
+                             "--tol), or with --tol the mesh the doubling starts from (default: the preset's, "
+                             "else chosen for the tolerance, doubling from 8)")
     parser.add_argument("--degree", type=int, default=None,
                         help="collocation degree (Gauss-Legendre; default: the preset's, else 5)")
     parser.add_argument("--tol", type=float, default=None,
-                        help="accuracy of kappa(s), tau(s) (max-norm): the mesh is doubled from 8 (or --nodes) "
-                             "intervals until the field_error bound meets it; below the round-off floor (about "
-                             "1e-13) the result says so")
+                        help="accuracy of kappa(s), tau(s) (max-norm; default 1e-06): the mesh is doubled "
+                             "from 8 (or --nodes) intervals until the field_error bound meets it; a "
+                             "tolerance not met (a fixed --nodes or preset mesh, the mesh limit, the round-off floor "
+                             "of about 1e-13) is reported (accuracy.met false, with the reason)")
     parser.add_argument("--grading", type=float, default=None,
                         help="cluster the mesh points towards both ends, 0 (uniform) to <1 "
-                             "(default: the preset's, else 0)")
+                             "(default: the preset's, else 0.5 for a mesh chosen for the tolerance, 0 with --nodes)")
     parser.add_argument("--method", "--solver", dest="method", choices=("ipopt", "newton", "auto", "fatrop"),
                         default="ipopt",
                         help="ipopt: the collocation equations as a constrained NLP (default, most robust); newton: "
@@ -193,7 +204,7 @@ def run(args) -> int:
     if args.check_scipy and end_kind == "paper":
         # started from the collocation solution: solve_bvp then checks it on its own adaptive mesh
         reference = bistrip.solve_bistrip_scipy(force, ends, parameters, initial_guess=result,
-                                                nodes=options["nodes"], stations=result.s)
+                                                nodes=result.solver.nodes, stations=result.s)
         comparison = bistrip.compare(result, reference)
     if args.plot:
         from symfold.bistrip.plots import plot_results
@@ -223,7 +234,7 @@ def _run_path(args, force, ends, parameters, options, end_kind) -> int:
     factor = 1.0 if args.max_load_factor is None else args.max_load_factor
     with progress(total=steps, desc="bistrip path", enabled=not args.json) as bar:
         path = trace_bistrip_path(problem, steps=steps, max_load_factor=factor,
-                                  unload=args.unload, switch_branch=args.switch_branch,
+                                  unload=args.unload, switch_branch=args.switch_branch, tol=args.tol,
                                   progress=lambda k: bar.update(1), **mesh)
     if args.plot:
         from symfold.bistrip.path_plots import plot_path
