@@ -249,6 +249,10 @@ def _run_path(args, force, ends, parameters, options, end_kind) -> int:
     return 0
 
 
+#: the fixed mesh of --all-branches without --nodes/--grading: paper ends 40 uniform intervals, others 24 graded
+BRANCH_MESH = {True: (40, 0.0), False: (24, 0.5)}
+
+
 def _run_branches(args, force, ends, parameters, options, end_kind) -> int:
     from symfold.bistrip.branches import bistrip_branches
     from symfold.bistrip.problem import BistripProblem
@@ -256,7 +260,11 @@ def _run_branches(args, force, ends, parameters, options, end_kind) -> int:
     from symfold.bistrip.transcription import solve_options
 
     problem = BistripProblem.build(force, ends, parameters, end_kind, args.load, args.shortening)
-    checked = solve_options(options["nodes"], options["degree"], method=args.method, grading=options["grading"])
+    # deflation searches one fixed mesh: without --nodes the one the branches were studied on (docs/bistrip.md)
+    nodes, grading = BRANCH_MESH[end_kind == "paper"]
+    nodes = nodes if options["nodes"] is None else options["nodes"]
+    grading = grading if options["grading"] is None else options["grading"]
+    checked = solve_options(nodes, options["degree"], method=args.method, grading=grading)
     found = bistrip_branches(problem, checked, options["initial_guess"])
     if args.json:
         print(found.to_json())
