@@ -14,6 +14,7 @@ One entry point per capability (each imported on first use, so ``import symfold`
 ``solve_bistrip``      bistrip large-deformation BVP at a load (``BistripResult``)
 ``bistrip_mode``       one of the six presets of Fig. 6, solved
 ``reproduce``          every figure and table of the paper into a folder
+``sweep``              a command over a grid of options, on Dask, resumable (``SweepResult``)
 ``regenerate``         emit ``generated/`` from ``derivations/`` (needs SymPy)
 =====================  =====================================================================
 """
@@ -41,6 +42,7 @@ _ENTRY_POINTS = {
     "BistripParameters": "symfold.bistrip.model:BistripParameters",
     "BistripResult": "symfold.bistrip.model:BistripResult",
     "reproduce": "symfold.reproduce:reproduce",
+    "sweep": "symfold.sweep:",  # the package itself, callable: symfold.sweep(SWEEP.toml, out=DIR)
     "regenerate": "symfold.codegen:regenerate",
     "SolverInfo": "symfold.results:SolverInfo",
     "SymfoldError": "symfold.errors:SymfoldError",
@@ -57,7 +59,8 @@ def __getattr__(name):
     if target is None:
         raise AttributeError(f"module 'symfold' has no attribute {name!r}")
     module, attribute = target.split(":")
-    value = getattr(importlib.import_module(module), attribute)
+    value = importlib.import_module(module)
+    value = getattr(value, attribute) if attribute else value
     globals()[name] = value
     return value
 

@@ -1,0 +1,127 @@
+"""Running a sweep: chains of points that share a mesh, serially or on a Dask cluster, stored as they finish.
+
+Points equal in their target's mesh options (``MESH``) form a group; a group is cut, in the sweep's
+order, into chains of at most ``chain`` points, and a chain runs in one process, one point after the
+other: the NLP solver built (or loaded from the compiled cache) for the first point is reused by the rest
+(the buckling and bistrip solvers are cached per mesh; curve, load and stiffness are parameters). The
+chains, not the number of workers, fix which process solves what after what, and no point's solve starts
+from another's, so the table is the same serially and on any cluster. Each finished point is written to
+the store at once (by the worker when it sees the folder, and again by the client), so a killed sweep
+loses at most the points being solved.
+"""
+from __future__ import annotations
+
+import logging
+import os
+import time
+import traceback
+
+from symfold.errors import SolverError, SymfoldError
+from symfold.sweep import targets
+from symfold.sweep.store import Store
+
+
+def usable_cores() -> int:
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # not Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def chains(spec, points) -> list[list]:
+    """The chains of ``points`` (SweepPoints): grouped by the target's mesh options, at most spec.chain long."""
+    mesh = targets.TARGETS[spec.target].MESH
+    groups: dict = {}
+    for point in points:
+        groups.setdefault(tuple(repr(point.options.get(o)) for o in mesh), []).append(point)
+    out = []
+    for members in groups.values():
+        out += [members[k:k + spec.chain] for k in range(0, len(members), spec.chain)]
+    return sorted(out, key=lambda c: c[0].index)
+
+
+def solve_point(target_name: str, point: dict, base_dir=None) -> dict:
+    """One point's record: its outputs, or its error and solver status (a failing point never raises)."""
+    target = targets.TARGETS[target_name]
+    start = time.perf_counter()
+    record = {"key": point["key"], "index": point["index"], "target": target_name, "inputs": point["options"],
+              "outputs": {name: None for name in target.OUTPUTS},
+              "errors": {e: None for e in target.OUTPUTS.values() if e}, "status": None, "tolerance_met": None,
+              "error": None}
+    try:
+        solved = target.solve(point["options"], base_dir)
+        record.update(outputs=solved["outputs"], errors=solved["errors"], status=solved["status"],
+                      tolerance_met=solved["tolerance_met"])
+    except SymfoldError as error:
+        field = getattr(error, "field", None)
+        record["error"] = f"{type(error).__name__}: {error}" if not field or str(error).startswith(field) \
+            else f"{type(error).__name__}: {field}: {error}"
+        record["status"] = getattr(error, "status", None) if isinstance(error, SolverError) else "input_error"
+    except Exception as error:  # noqa: BLE001 - one bad point is a row with its error, never the end of the sweep
+        record["error"] = f"internal error {type(error).__name__}: {str(error)[:300]} " \
+                          f"({traceback.extract_tb(error.__traceback__)[-1].name})"
+        record["status"] = "internal_error"
+    record["time_s"] = time.perf_counter() - start
+    return record
+
+
+def run_chain(target_name: str, points: list[dict], base_dir=None, store_folder=None) -> list[dict]:
+    """Solve a chain in order in this process; each record stored as soon as it is done (when the store's
+    folder is reachable from here)."""
+    store = Store(store_folder) if store_folder is not None and os.path.isdir(store_folder) else None
+    records = []
+    for point in points:
+        done = store.get(point["key"]) if store is not None else None
+        if done is None:
+            done = solve_point(target_name, point, base_dir)
+            done["computed_by"] = os.getpid()
+            if store is not None:
+                store.put(done)
+        records.append(done)
+    return records
+
+
+def _payload(chain) -> list[dict]:
+    return [{"index": p.index, "key": p.key, "options": p.options} for p in chain]
+
+
+def execute(spec, store: Store, workers: int | None = None, scheduler: str | None = None, progress=None) -> dict:
+    """Solve the points missing from ``store``; {computed, workers, scheduler}. ``workers`` 0: serially in
+    this process; None: a LocalCluster on the usable cores; ``scheduler``: an existing cluster's address."""
+    missing = [p for p in spec.points if store.get(p.key) is None]
+    todo = chains(spec, missing)
+    tick = progress or (lambda n: None)
+    if not todo:
+        return {"computed": 0, "workers": 0, "scheduler": None}
+    store.points.mkdir(parents=True, exist_ok=True)
+    if scheduler is None and workers == 0:
+        for chain in todo:
+            for _ in run_chain(spec.target, _payload(chain), spec.base_dir, str(store.folder)):
+                tick(1)
+        return {"computed": len(missing), "workers": 0, "scheduler": None}
+    from dask.distributed import Client, LocalCluster, as_completed
+
+    cluster = None
+    if scheduler is None:
+        count = min(workers or usable_cores(), len(todo))
+        cluster = LocalCluster(n_workers=count, threads_per_worker=1, processes=True, dashboard_address=None,
+                               silence_logs=logging.ERROR)
+        client = Client(cluster)
+        address = cluster.scheduler_address
+    else:
+        client = Client(scheduler)
+        address = scheduler
+    try:
+        count = len(client.scheduler_info().get("workers", {}))
+        futures = [client.submit(run_chain, spec.target, _payload(chain), spec.base_dir, str(store.folder),
+                                 pure=False) for chain in todo]
+        for future in as_completed(futures):
+            for record in future.result():
+                if store.get(record["key"]) is None:  # a worker without the folder (another machine)
+                    store.put(record)
+                tick(1)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    return {"computed": len(missing), "workers": count, "scheduler": address if cluster is None else "local"}

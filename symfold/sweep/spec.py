@@ -1,0 +1,182 @@
+"""A sweep: one target command, fixed options, and a grid or an explicit list of points (SWEEP.toml).
+
+``target`` names the command (``buckle`` or ``bistrip``); ``[options]`` holds the options every point
+shares; ``[grid]`` gives a list of values per option and the sweep takes every combination (the first
+option varies slowest); ``[[points]]`` lists points explicitly (each merged over ``[options]``), after
+the grid's. Option names are the command's long options (``arc-angle`` or ``arc_angle``). ``chain``
+(default 8) is how many points of one mesh a task solves in order, in one process (docs/sweeps.md).
+"""
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+from symfold.errors import SpecError
+from symfold.results import Result
+from symfold.sweep import targets
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # Python 3.10
+    import tomli as tomllib
+
+MAX_POINTS = 100_000
+MAX_FILE_BYTES = 1 << 20
+DEFAULT_CHAIN = 8
+_TOP_KEYS = {"title", "target", "options", "grid", "points", "chain"}
+
+
+@dataclass(frozen=True)
+class SweepPoint(Result):
+    """One point: its index in the sweep, its options and the key its result is stored under."""
+
+    index: int
+    options: dict
+    key: str
+
+
+@dataclass(frozen=True)
+class SweepSpec(Result):
+    """A validated sweep: the target, its points in order, the swept option names, the chain length."""
+
+    title: str
+    target: str
+    points: tuple
+    swept: tuple  # options that take more than one value
+    chain: int
+    base_dir: str | None = None
+
+
+def _option_name(name, where: str, target) -> str:
+    if not isinstance(name, str):
+        raise SpecError(where, f"option names are strings, got {name!r}")
+    option = name.replace("-", "_")
+    if option not in target.OPTIONS:
+        raise SpecError(where, f"unknown option {name!r} of {target.NAME}; known: "
+                               f"{', '.join(sorted(o.replace('_', '-') for o in target.OPTIONS))}")
+    return option
+
+
+def _value(value, where: str):
+    if isinstance(value, bool) or isinstance(value, (int, float, str)):
+        return value
+    if isinstance(value, dict):  # an inline table (buckle's curve)
+        return json.loads(json.dumps(value))
+    if isinstance(value, list) and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+        return list(value)  # a vector option given as numbers (force = [N1, N2, N3])
+    raise SpecError(where, f"must be a number, string, boolean, list of numbers or table, got {value!r}")
+
+
+def _options(table, where: str, target) -> dict:
+    if not isinstance(table, dict):
+        raise SpecError(where, f"must be a table, got {type(table).__name__}")
+    return {_option_name(k, f"{where}.{k}", target): _value(v, f"{where}.{k}") for k, v in table.items()}
+
+
+def code_version() -> str:
+    """sha256 (20 hex digits) of the installed symfold sources and generated/ (a point's key includes it:
+    a result is never reused by another version of the code)."""
+    if _VERSION:
+        return _VERSION[0]
+    import symfold
+
+    root = Path(symfold.__file__).resolve().parent
+    digest = hashlib.sha256(symfold.__version__.encode())
+    from symfold import generated
+
+    for folder in (root, Path(generated.__file__).resolve().parent):
+        for path in sorted(folder.rglob("*.py")):
+            digest.update(str(path.relative_to(folder)).encode())
+            digest.update(path.read_bytes())
+    _VERSION.append(digest.hexdigest()[:20])
+    return _VERSION[0]
+
+
+_VERSION: list = []
+
+
+def point_key(target: str, options: dict) -> str:
+    """The store key of a point: its target, options (canonical JSON) and the code version."""
+    payload = json.dumps({"target": target, "options": options, "code": code_version()}, sort_keys=True)
+    return hashlib.sha256(payload.encode()).hexdigest()[:24]
+
+
+def parse_sweep(data: dict, base_dir=None) -> SweepSpec:
+    """Validate a sweep given as a mapping (as TOML parses it); errors name the field (``grid.mode``)."""
+    if not isinstance(data, dict):
+        raise SpecError("sweep", "must be a table")
+    unknown = set(data) - _TOP_KEYS
+    if unknown:
+        raise SpecError(sorted(unknown)[0], f"unknown key; a sweep has {', '.join(sorted(_TOP_KEYS))}")
+    if "target" not in data:
+        raise SpecError("target", f"missing required field (one of {', '.join(targets.TARGETS)})")
+    name = data["target"]
+    if name not in targets.TARGETS:
+        raise SpecError("target", f"must be one of {', '.join(targets.TARGETS)}, got {name!r}")
+    target = targets.TARGETS[name]
+    title = data.get("title", f"{name} sweep")
+    if not isinstance(title, str):
+        raise SpecError("title", "must be a string")
+    chain = data.get("chain", DEFAULT_CHAIN)
+    if isinstance(chain, bool) or not isinstance(chain, int) or not 1 <= chain <= 1000:
+        raise SpecError("chain", f"must be an integer from 1 to 1000, got {chain!r}")
+    base = _options(data.get("options", {}), "options", target)
+    combos = []
+    if "grid" in data:
+        grid = data["grid"]
+        if not isinstance(grid, dict) or not grid:
+            raise SpecError("grid", "must be a table of option = [values]")
+        names, values = [], []
+        for key, listed in grid.items():
+            option = _option_name(key, f"grid.{key}", target)
+            if not isinstance(listed, list) or not listed:
+                raise SpecError(f"grid.{key}", "must be a non-empty list of values")
+            names.append(option)
+            values.append([_value(v, f"grid.{key}[{k}]") for k, v in enumerate(listed)])
+        size = 1
+        for listed in values:
+            size *= len(listed)
+        if size > MAX_POINTS:
+            raise SpecError("grid", f"has {size} points; a sweep has at most {MAX_POINTS}")
+        combos += [dict(zip(names, combo)) for combo in itertools.product(*values)]
+    if "points" in data:
+        listed = data["points"]
+        if not isinstance(listed, list) or not listed:
+            raise SpecError("points", "must be a non-empty list of tables ([[points]])")
+        combos += [_options(p, f"points[{k}]", target) for k, p in enumerate(listed)]
+    if not combos:
+        raise SpecError("grid", "a sweep needs [grid] or [[points]]")
+    if len(combos) > MAX_POINTS:
+        raise SpecError("points", f"has {len(combos)} points; a sweep has at most {MAX_POINTS}")
+    points, seen = [], set()
+    for combo in combos:
+        options = {**base, **combo}
+        key = point_key(name, options)
+        if key in seen:
+            continue  # the same point twice is solved and listed once
+        seen.add(key)
+        points.append(SweepPoint(index=len(points), options=options, key=key))
+    swept = tuple(o for o in dict.fromkeys(k for p in points for k in p.options)
+                  if len({json.dumps(p.options.get(o), sort_keys=True) for p in points}) > 1)
+    return SweepSpec(title=title, target=name, points=tuple(points), swept=swept, chain=chain,
+                     base_dir=None if base_dir is None else str(base_dir))
+
+
+def load_sweep(path) -> SweepSpec:
+    """Read and validate SWEEP.toml (paths inside, such as a curve file, are relative to its folder)."""
+    path = Path(path)
+    if not path.is_file():
+        raise SpecError("sweep", f"file not found: {path}")
+    if path.stat().st_size > MAX_FILE_BYTES:
+        raise SpecError("sweep", f"{path.name} is larger than {MAX_FILE_BYTES} bytes")
+    try:
+        data = tomllib.loads(path.read_text())
+    except OSError as error:
+        raise SpecError("sweep", f"cannot read {path}: {error.strerror or error}") from None
+    except tomllib.TOMLDecodeError as error:
+        raise SpecError("sweep", f"{path.name} is not valid TOML: {error}") from None
+    return parse_sweep(data, base_dir=path.resolve().parent)

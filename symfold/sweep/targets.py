@@ -1,0 +1,118 @@
+"""What a sweep can run: one adapter per command (``buckle``, ``bistrip``), from a point's options to one row.
+
+An adapter names its options (the command's long options, as identifiers), its outputs with the output
+that is each one's error bar, the options that fix the mesh (points equal in them share one chain: the
+NLP built for the first point serves the rest, :mod:`symfold.sweep.engine`), and ``solve(options,
+base_dir)``: the library call and {outputs, errors, status}. A library error raises; the engine turns it
+into the point's row.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from symfold import validate
+from symfold.errors import SpecError
+
+#: points of the half ellipse of an ``ellipse_aspect`` curve (a sampled curve: a quintic spline by arclength)
+ELLIPSE_POINTS = 321
+ELLIPSE_SEMI_MAJOR_MM = 50.0
+
+
+def half_ellipse(aspect, points: int = ELLIPSE_POINTS) -> dict:
+    """The CURVE.toml table of the half ellipse x = a cos φ, y = b sin φ, φ ∈ [0, π], b = aspect · a (a = 50 mm)."""
+    aspect = validate.number(aspect, "ellipse_aspect", positive=True)
+    if not 0.05 <= aspect <= 20.0:
+        raise SpecError("ellipse_aspect", f"must be from 0.05 to 20, got {aspect:g}")
+    phi = np.linspace(0.0, math.pi, int(points))
+    a = ELLIPSE_SEMI_MAJOR_MM
+    xy = np.c_[a * np.cos(phi), aspect * a * np.sin(phi)]
+    return {"title": f"half ellipse, aspect {aspect:g}", "length_unit": "mm",
+            "curve": {"type": "sampled", "points": xy.tolist()}}
+
+
+class Buckle:
+    """``symfold buckle``: the critical load c ± its bound (symfold.mechanics.buckling.critical_load)."""
+
+    NAME = "buckle"
+    OPTIONS = {"mode", "arc_angle", "curve", "ellipse_aspect", "tol", "nodes", "degree", "scheme"}
+    OUTPUTS = {"load_coefficient": "load_coefficient_error", "load": "load_error", "normalised_load": None,
+               "iterations": None}
+    MESH = ("mode", "degree", "scheme", "nodes")
+
+    @staticmethod
+    def solve(options: dict, base_dir=None) -> dict:
+        from symfold.mechanics import buckling
+        from symfold.mechanics.reference_curve import load_curve, parse_curve
+
+        curve = options.get("curve")
+        if options.get("ellipse_aspect") is not None:
+            if curve is not None or options.get("arc_angle") is not None:
+                raise SpecError("ellipse_aspect", "gives the curve: leave out curve and arc_angle")
+            curve = parse_curve(half_ellipse(options["ellipse_aspect"]))
+        elif isinstance(curve, dict):
+            curve = parse_curve(curve, base_dir=None if base_dir is None else Path(base_dir))
+        elif curve is not None:
+            path = Path(curve)
+            curve = load_curve(path if path.is_absolute() or base_dir is None else Path(base_dir) / path)
+        if curve is not None and options.get("arc_angle") is not None:
+            raise SpecError("arc_angle", "does not apply with curve (the curve sets the arc); give one of them")
+        result = buckling.critical_load(options.get("mode", "overlaid"), options.get("arc_angle", 180.0),
+                                        nodes=options.get("nodes"), degree=options.get("degree", 3),
+                                        scheme=options.get("scheme", "legendre"), tol=options.get("tol"),
+                                        curve=curve)
+        outputs = {"load_coefficient": result.load_coefficient, "load": result.load,
+                   "normalised_load": result.normalised_load, "iterations": result.solver.iterations}
+        errors = {"load_coefficient_error": result.load_coefficient_error, "load_error": result.load_error}
+        return {"outputs": outputs, "errors": errors, "status": result.solver.status,
+                "tolerance_met": result.tolerance_met}
+
+
+def _numbers(options, name, count):
+    value = options.get(name)
+    return None if value is None else validate.numbers(value, name, count)
+
+
+class Bistrip:
+    """``symfold bistrip`` at one load: the crease's extreme curvature and torsion ± the field-error bound,
+    the end displacement and the energy (symfold.bistrip.solve_bistrip)."""
+
+    NAME = "bistrip"
+    OPTIONS = {"mode", "force", "torsion_ends", "length", "geodesic_curvatures", "stiffness", "crease_stiffness",
+               "rest_angle", "strip_width", "nodes", "degree", "tol", "grading", "method", "guess_curvature",
+               "guess_torsion", "guess_torsion_amplitude", "ends", "load", "shortening", "continuation"}
+    OUTPUTS = {"curvature_max": "field_error", "torsion_max": "field_error", "end_displacement": None,
+               "energy": None, "iterations": None}
+    MESH = ("mode", "ends", "nodes", "degree", "grading", "method", "tol")
+
+    @staticmethod
+    def solve(options: dict, base_dir=None) -> dict:
+        from symfold.bistrip import solve_bistrip
+        from symfold.bistrip.presets import configure
+
+        ends = options.get("ends", "paper")
+        parameter_changes = {"length": options.get("length"), "crease_stiffness": options.get("crease_stiffness"),
+                             "crease_rest_angle": options.get("rest_angle"), "strip_width": options.get("strip_width"),
+                             "geodesic_curvatures": _numbers(options, "geodesic_curvatures", 2),
+                             "stiffness": _numbers(options, "stiffness", (2, 4))}
+        guess_changes = {"curvature": options.get("guess_curvature"), "torsion": options.get("guess_torsion"),
+                         "torsion_amplitude": options.get("guess_torsion_amplitude")}
+        mesh_changes = {k: options.get(k) for k in ("nodes", "degree", "grading")}
+        force, torsion, parameters, solve_options = configure(
+            options.get("mode"), _numbers(options, "force", 3), options.get("torsion_ends"), parameter_changes,
+            guess_changes, mesh_changes, ends)
+        result = solve_bistrip(force, torsion, parameters, method=options.get("method", "ipopt"), ends=ends,
+                               load=options.get("load"), shortening=options.get("shortening"),
+                               continuation=options.get("continuation", "auto"), tol=options.get("tol"),
+                               build_strips=False, **solve_options)
+        outputs = {"curvature_max": float(np.max(result.curvature)),
+                   "torsion_max": float(np.max(np.abs(result.torsion))),
+                   "end_displacement": result.end_displacement, "energy": result.energy,
+                   "iterations": result.solver.iterations}
+        return {"outputs": outputs, "errors": {"field_error": result.field_error}, "status": result.solver.status,
+                "tolerance_met": None}
+
+
+TARGETS = {"buckle": Buckle, "bistrip": Bistrip}
