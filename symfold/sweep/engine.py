@@ -12,6 +12,7 @@ loses at most the points being solved.
 from __future__ import annotations
 
 import logging
+import math
 import os
 import time
 import traceback
@@ -40,6 +41,20 @@ def chains(spec, points) -> list[list]:
     return sorted(out, key=lambda c: c[0].index)
 
 
+#: significant digits of a stored error bar: their last bits depend on the process's history (the same point
+#: solved first in a process or after others: 9.931593812082025e-08 and ...026e-08), the bound's first
+#: digits do not; rounded up, a bound stays a bound
+ERROR_BAR_DIGITS = 4
+
+
+def round_up(value, digits: int = ERROR_BAR_DIGITS):
+    """``value`` rounded up to ``digits`` significant digits (None, 0 and non-finite values as they are)."""
+    if value is None or not math.isfinite(value) or value == 0:
+        return value
+    scale = 10.0 ** (math.floor(math.log10(abs(value))) - digits + 1)
+    return float(f"{math.ceil(abs(value) / scale * (1 - 1e-12)) * scale:.{digits}g}") * math.copysign(1, value)
+
+
 def solve_point(target_name: str, point: dict, base_dir=None) -> dict:
     """One point's record: its outputs, or its error and solver status (a failing point never raises)."""
     target = targets.TARGETS[target_name]
@@ -50,7 +65,7 @@ def solve_point(target_name: str, point: dict, base_dir=None) -> dict:
               "error": None}
     try:
         solved = target.solve(point["options"], base_dir)
-        record.update(outputs=solved["outputs"], errors=solved["errors"], status=solved["status"],
+        record.update(outputs=solved["outputs"], errors={k: round_up(v) for k, v in solved["errors"].items()}, status=solved["status"],
                       tolerance_met=solved["tolerance_met"])
     except SymfoldError as error:
         field = getattr(error, "field", None)
