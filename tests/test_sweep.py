@@ -109,8 +109,8 @@ def test_killed_sweep_resumes_without_recomputing(tmp_path):
 def test_cli_json_help_and_bad_field(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text('target = "buckle"\n[grid]\nwidth = [1.0]\n')
-    run = subprocess.run([sys.executable, "-m", "symfold.cli", "sweep", str(bad), "--out", str(tmp_path / "o"), "--json"],
-                         capture_output=True, text=True)
+    command = [sys.executable, "-m", "symfold.cli", "sweep", str(bad), "--out", str(tmp_path / "o"), "--json"]
+    run = subprocess.run(command, capture_output=True, text=True)
     assert run.returncode == 2 and json.loads(run.stdout)["field"] == "grid.width"
     assert not (tmp_path / "o").exists()
     helped = subprocess.run([sys.executable, "-m", "symfold.cli", "sweep", "--help"], capture_output=True, text=True)

@@ -65,7 +65,8 @@ def solve_point(target_name: str, point: dict, base_dir=None) -> dict:
               "error": None}
     try:
         solved = target.solve(point["options"], base_dir)
-        record.update(outputs=solved["outputs"], errors={k: round_up(v) for k, v in solved["errors"].items()}, status=solved["status"],
+        bars = {k: round_up(v) for k, v in solved["errors"].items()}
+        record.update(outputs=solved["outputs"], errors=bars, status=solved["status"],
                       tolerance_met=solved["tolerance_met"])
     except SymfoldError as error:
         field = getattr(error, "field", None)
