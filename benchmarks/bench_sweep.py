@@ -1,0 +1,130 @@
+"""Sweep throughput: `symfold sweep` against a shell loop of `symfold buckle` and `critical_load` without reuse.
+
+Run: python benchmarks/bench_sweep.py [--aspects N] [--loads N] [--workers 0,1,2] [--json FILE]
+
+Buckling: the half ellipse (semi-axes 50 mm and aspect x 50 mm, examples/sweep_buckle_ellipse.toml) at N
+aspects from 0.5 to 2 x the overlaid and symmetric modes, tol 1e-6, timed four ways in one run:
+  shell     one `symfold buckle --curve FILE --mode M --tol 1e-6 --json` process per point
+  no reuse  critical_load per point in this process, every CasADi transcription, solver and KKT function
+            built afresh for each point (the caches cleared, as bench_buckling.py's cold runs)
+  sweep     run_sweep serially (--workers 0) and on LocalClusters of the given worker counts (the cluster's
+            start-up included); the sweep's loads are checked equal to the no-reuse loop's
+Bistrip: N pinned loads from P = 1/N to 1 (examples/sweep_bistrip_loads.toml), one sweep: time / N.
+The issue's targets are 200 buckling points and 40 loads; the defaults are smaller (a shared machine).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from symfold.mechanics import buckling, crease_nlp, sparse_lu
+from symfold.mechanics.reference_curve import parse_curve
+from symfold.sweep import run_sweep
+from symfold.sweep.targets import half_ellipse
+
+MODES = ("overlaid", "symmetric")
+TOL = 1e-6
+
+
+def clear_caches():
+    crease_nlp._transcription.cache_clear()
+    crease_nlp.parametric_solver.cache_clear()
+    crease_nlp._KKT_ASSEMBLY.clear()
+    sparse_lu._ORDERS.clear()
+
+
+def toml_of(table: dict) -> str:
+    points = ", ".join(f"[{x!r}, {y!r}]" for x, y in table["curve"]["points"])
+    return (f'title = "{table["title"]}"\nlength_unit = "mm"\n[curve]\ntype = "sampled"\n'
+            f"points = [{points}]\n")
+
+
+def buckling_rows(aspects, workers, folder: Path) -> dict:
+    points = [(mode, float(a)) for mode in MODES for a in aspects]
+    out = {"points": len(points)}
+    curves = {}
+    for _, aspect in points:
+        path = folder / f"ellipse_{aspect:g}.toml"
+        path.write_text(toml_of(half_ellipse(aspect)))
+        curves[aspect] = path
+    start, children = time.perf_counter(), _children_cpu()
+    for mode, aspect in points:
+        subprocess.run([sys.executable, "-m", "symfold.cli", "buckle", "--curve", str(curves[aspect]), "--mode", mode,
+                        "--tol", str(TOL), "--json"], check=True, capture_output=True)
+    out["shell_s"], out["shell_cpu_s"] = time.perf_counter() - start, _children_cpu() - children
+    start, cpu = time.perf_counter(), time.process_time()
+    loads = []
+    for mode, aspect in points:
+        clear_caches()
+        loads.append(buckling.critical_load(mode, curve=parse_curve(half_ellipse(aspect)), tol=TOL).load_coefficient)
+    out["no_reuse_s"], out["no_reuse_cpu_s"] = time.perf_counter() - start, time.process_time() - cpu
+    clear_caches()
+    sweep = {"target": "buckle", "options": {"tol": TOL}, "grid": {"mode": list(MODES),
+                                                                    "ellipse_aspect": [float(a) for a in aspects]}}
+    for count in workers:
+        start, cpu = time.perf_counter(), time.process_time()
+        result = run_sweep(sweep, folder / f"sweep_{count}", workers=count, figures=False)
+        out[f"sweep_{count}_s"] = time.perf_counter() - start
+        if count == 0:  # in this process: its CPU time is the sweep's
+            out["sweep_0_cpu_s"] = time.process_time() - cpu
+        swept = [r["outputs"]["load_coefficient"] for r in result.rows]
+        out[f"sweep_{count}_max_difference"] = float(np.max(np.abs(np.array(swept) - np.array(loads))))
+    return out
+
+
+def bistrip_rows(loads: int, folder: Path) -> dict:
+    sweep = {"target": "bistrip", "chain": max(1, loads), "options": {"ends": "pinned"},
+             "grid": {"load": [float(k) / loads for k in range(1, loads + 1)]}}
+    start, cpu = time.perf_counter(), time.process_time()
+    result = run_sweep(sweep, folder / "bistrip", workers=0, figures=False)
+    total, cpu = time.perf_counter() - start, time.process_time() - cpu
+    return {"loads": loads, "total_s": total, "per_load_s": total / loads, "cpu_per_load_s": cpu / loads,
+            "failed": result.failed}
+
+
+def _children_cpu() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--aspects", type=int, default=5)
+    parser.add_argument("--loads", type=int, default=40)
+    parser.add_argument("--workers", default="0,1,2", help="comma-separated worker counts (0: serial)")
+    parser.add_argument("--json", type=Path, default=None)
+    args = parser.parse_args()
+    workers = [int(w) for w in args.workers.split(",")]
+    with tempfile.TemporaryDirectory() as tmp:
+        report = {"buckling": buckling_rows(np.linspace(0.5, 2.0, args.aspects), workers, Path(tmp)),
+                  "bistrip": bistrip_rows(args.loads, Path(tmp))}
+    b = report["buckling"]
+    print(f"buckling sweep, {b['points']} points (ellipse aspect x {len(MODES)} modes, tol {TOL:g}):")
+    print(f"  shell loop of `symfold buckle`   {b['shell_s']:8.2f} s  {b['points'] / b['shell_s']:6.2f} points/s")
+    print(f"  critical_load, no reuse          {b['no_reuse_s']:8.2f} s  {b['points'] / b['no_reuse_s']:6.2f} points/s")
+    for count in workers:
+        t = b[f"sweep_{count}_s"]
+        print(f"  sweep, {'serial' if count == 0 else f'{count} workers':10s}             {t:8.2f} s  "
+              f"{b['points'] / t:6.2f} points/s  x{b['shell_s'] / t:5.1f} shell  x{b['no_reuse_s'] / t:5.1f} no reuse"
+              f"  (max |c - c_no_reuse| {b[f'sweep_{count}_max_difference']:.1e})")
+    if "sweep_0_cpu_s" in b:
+        print(f"  CPU seconds (contention-free): shell {b['shell_cpu_s']:.2f}, no reuse {b['no_reuse_cpu_s']:.2f}, "
+              f"serial sweep {b['sweep_0_cpu_s']:.2f}: x{b['shell_cpu_s'] / b['sweep_0_cpu_s']:.1f} shell, "
+              f"x{b['no_reuse_cpu_s'] / b['sweep_0_cpu_s']:.1f} no reuse")
+    s = report["bistrip"]
+    print(f"bistrip sweep, {s['loads']} pinned loads: {s['total_s']:.2f} s, {s['per_load_s']:.3f} s a load "
+          f"({s['cpu_per_load_s']:.3f} CPU s; {s['failed']} failed)")
+    if args.json:
+        args.json.write_text(json.dumps(report, indent=2))
+
+
+if __name__ == "__main__":
+    main()
