@@ -17,7 +17,7 @@ import os
 import time
 import traceback
 
-from symfold.errors import SolverError, SymfoldError
+from symfold.errors import SolverError, SpecError, SymfoldError
 from symfold.sweep import targets
 from symfold.sweep.store import Store
 
@@ -115,7 +115,11 @@ def execute(spec, store: Store, workers: int | None = None, scheduler: str | Non
             for _ in run_chain(spec.target, _payload(chain), spec.base_dir, str(store.folder)):
                 tick(1)
         return {"computed": len(missing), "workers": 0, "scheduler": None}
-    from dask.distributed import Client, LocalCluster, as_completed
+    try:
+        from dask.distributed import Client, LocalCluster, as_completed
+    except ImportError:
+        raise SpecError("--scheduler" if scheduler else "--workers",
+                        "needs Dask distributed (pip install 'symfold[sweep]'); --workers 0 runs it here") from None
 
     cluster = None
     if scheduler is None:

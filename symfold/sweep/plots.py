@@ -10,6 +10,10 @@ def _number(value):
     return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
+def _text(value) -> str:
+    return value if isinstance(value, str) else json.dumps(value, sort_keys=True)[:40]
+
+
 def plot_sweep(rows: list[dict], swept: tuple, outputs: dict, folder) -> list[str]:
     """Write ``<output>_vs_<option>.png`` into ``folder``; the file names written."""
     from symfold.plotting import figure
@@ -25,7 +29,7 @@ def plot_sweep(rows: list[dict], swept: tuple, outputs: dict, folder) -> list[st
                 continue
             series: dict = {}
             for row in good:
-                label = ", ".join(f"{o} {json.dumps(row['inputs'].get(o))}" for o in others)
+                label = ", ".join(f"{o} {_text(row['inputs'].get(o))}" for o in others)
                 series.setdefault(label, []).append(row)
             name = f"{output}_vs_{option}.png"
 
