@@ -9,7 +9,7 @@ aspects from 0.5 to 2 x the overlaid and symmetric modes, tol 1e-6, timed four w
             built afresh for each point (the caches cleared, as bench_buckling.py's cold runs)
   sweep     run_sweep serially (--workers 0) and on LocalClusters of the given worker counts (the cluster's
             start-up included); the sweep's loads are checked equal to the no-reuse loop's
-Bistrip: N pinned loads from P = 1/N to 1 (examples/sweep_bistrip_loads.toml), one sweep: time / N.
+Bistrip: N pinned loads P = k/N x --max-load (default 0.9), one chain, one sweep: time / N.
 The issue's targets are 200 buckling points and 40 loads; the defaults are smaller (a shared machine).
 """
 from __future__ import annotations
@@ -80,14 +80,16 @@ def buckling_rows(aspects, workers, folder: Path) -> dict:
     return out
 
 
-def bistrip_rows(loads: int, folder: Path) -> dict:
+def bistrip_rows(loads: int, folder: Path, max_load: float) -> dict:
     sweep = {"target": "bistrip", "chain": max(1, loads), "options": {"ends": "pinned"},
-             "grid": {"load": [float(k) / loads for k in range(1, loads + 1)]}}
+             "grid": {"load": [max_load * k / loads for k in range(1, loads + 1)]}}
     start, cpu = time.perf_counter(), time.process_time()
     result = run_sweep(sweep, folder / "bistrip", workers=0, figures=False)
     total, cpu = time.perf_counter() - start, time.process_time() - cpu
-    return {"loads": loads, "total_s": total, "per_load_s": total / loads, "cpu_per_load_s": cpu / loads,
-            "failed": result.failed}
+    slow = sorted(result.rows, key=lambda r: -(r["time_s"] or 0))[:3]
+    return {"loads": loads, "max_load": max_load, "total_s": total, "per_load_s": total / loads,
+            "cpu_per_load_s": cpu / loads, "failed": result.failed,
+            "slowest": [(r["inputs"]["load"], r["time_s"], r["error"]) for r in slow]}
 
 
 def _children_cpu() -> float:
@@ -95,18 +97,7 @@ def _children_cpu() -> float:
     return usage.ru_utime + usage.ru_stime
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--aspects", type=int, default=5)
-    parser.add_argument("--loads", type=int, default=40)
-    parser.add_argument("--workers", default="0,1,2", help="comma-separated worker counts (0: serial)")
-    parser.add_argument("--json", type=Path, default=None)
-    args = parser.parse_args()
-    workers = [int(w) for w in args.workers.split(",")]
-    with tempfile.TemporaryDirectory() as tmp:
-        report = {"buckling": buckling_rows(np.linspace(0.5, 2.0, args.aspects), workers, Path(tmp)),
-                  "bistrip": bistrip_rows(args.loads, Path(tmp))}
-    b = report["buckling"]
+def print_buckling(b: dict, workers) -> None:
     print(f"buckling sweep, {b['points']} points (ellipse aspect x {len(MODES)} modes, tol {TOL:g}):")
     print(f"  shell loop of `symfold buckle`   {b['shell_s']:8.2f} s  {b['points'] / b['shell_s']:6.2f} points/s")
     print(f"  critical_load, no reuse          {b['no_reuse_s']:8.2f} s  {b['points'] / b['no_reuse_s']:6.2f} points/s")
@@ -119,9 +110,28 @@ def main():
         print(f"  CPU seconds (contention-free): shell {b['shell_cpu_s']:.2f}, no reuse {b['no_reuse_cpu_s']:.2f}, "
               f"serial sweep {b['sweep_0_cpu_s']:.2f}: x{b['shell_cpu_s'] / b['sweep_0_cpu_s']:.1f} shell, "
               f"x{b['no_reuse_cpu_s'] / b['sweep_0_cpu_s']:.1f} no reuse")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--aspects", type=int, default=5)
+    parser.add_argument("--loads", type=int, default=40)
+    parser.add_argument("--max-load", type=float, default=0.9,
+                        help="the largest load P (from 0.95 on a load takes 25-27 IPOPT iterations and 3-11 s, "
+                             "measured)")
+    parser.add_argument("--workers", default="0,1,2", help="comma-separated worker counts (0: serial)")
+    parser.add_argument("--json", type=Path, default=None)
+    args = parser.parse_args()
+    workers = [int(w) for w in args.workers.split(",")]
+    with tempfile.TemporaryDirectory() as tmp:
+        report = {"buckling": buckling_rows(np.linspace(0.5, 2.0, args.aspects), workers, Path(tmp))
+                  if args.aspects else None, "bistrip": bistrip_rows(args.loads, Path(tmp), args.max_load)}
+    if report["buckling"]:
+        print_buckling(report["buckling"], workers)
     s = report["bistrip"]
-    print(f"bistrip sweep, {s['loads']} pinned loads: {s['total_s']:.2f} s, {s['per_load_s']:.3f} s a load "
-          f"({s['cpu_per_load_s']:.3f} CPU s; {s['failed']} failed)")
+    print(f"bistrip sweep, {s['loads']} pinned loads to P = {s['max_load']:g}: {s['total_s']:.2f} s, "
+          f"{s['per_load_s']:.3f} s a load "
+          f"({s['cpu_per_load_s']:.3f} CPU s; {s['failed']} failed); slowest {s['slowest']}")
     if args.json:
         args.json.write_text(json.dumps(report, indent=2))
 

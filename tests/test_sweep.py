@@ -115,3 +115,14 @@ def test_cli_json_help_and_bad_field(tmp_path):
     assert not (tmp_path / "o").exists()
     helped = subprocess.run([sys.executable, "-m", "symfold.cli", "sweep", "--help"], capture_output=True, text=True)
     assert helped.returncode == 0 and "--scheduler" in helped.stdout and "Resumable" in helped.stdout
+
+
+def test_bistrip_loads_share_one_chain_and_process(tmp_path):
+    data = {"target": "bistrip", "options": {"ends": "pinned"}, "grid": {"load": [0.2, 0.4]}}
+    result = run_sweep(data, tmp_path, workers=0, figures=False)
+    first, second = result.rows
+    assert first["error"] is None and second["error"] is None
+    assert second["outputs"]["end_displacement"] > first["outputs"]["end_displacement"] > 0
+    assert 0 < first["errors"]["field_error"] < 1e-8
+    records = [json.loads((tmp_path / "points" / f"{r['key']}.json").read_text()) for r in result.rows]
+    assert records[0]["computed_by"] == records[1]["computed_by"] == os.getpid()
