@@ -126,3 +126,14 @@ def test_bistrip_loads_share_one_chain_and_process(tmp_path):
     assert 0 < first["errors"]["field_error"] < 1e-8
     records = [json.loads((tmp_path / "points" / f"{r['key']}.json").read_text()) for r in result.rows]
     assert records[0]["computed_by"] == records[1]["computed_by"] == os.getpid()
+
+
+def test_a_curve_file_content_is_part_of_the_key(tmp_path):
+    curve = tmp_path / "c.toml"
+    curve.write_text('[curve]\ntype = "curvature"\ncurvature = 0.02\nlength = 100.0\n')
+    sweep = tmp_path / "s.toml"
+    sweep.write_text('target = "buckle"\n[grid]\ncurve = ["c.toml"]\nmode = ["overlaid", "symmetric"]\n')
+    before = [p.key for p in symfold.sweep.load_sweep(sweep).points]
+    curve.write_text('[curve]\ntype = "curvature"\ncurvature = 0.02\nlength = 120.0\n')
+    after = [p.key for p in symfold.sweep.load_sweep(sweep).points]
+    assert len(set(before) | set(after)) == 4

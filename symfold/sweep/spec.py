@@ -99,9 +99,21 @@ def code_version() -> str:
 _VERSION: list = []
 
 
-def point_key(target: str, options: dict) -> str:
-    """The store key of a point: its target, options (canonical JSON) and the code version."""
-    payload = json.dumps({"target": target, "options": options, "code": code_version()}, sort_keys=True)
+def _file_digest(value, base_dir) -> str | None:
+    path = Path(value) if base_dir is None or Path(value).is_absolute() else Path(base_dir) / value
+    try:
+        return hashlib.sha256(path.read_bytes()).hexdigest() if path.is_file() else None
+    except OSError:
+        return None
+
+
+def point_key(target: str, options: dict, base_dir=None) -> str:
+    """The store key of a point: its target, options (canonical JSON), the content of the files its options
+    name (a curve file; not the CSV files inside it) and the code version."""
+    files = {name: _file_digest(options[name], base_dir) for name in targets.TARGETS[target].FILE_OPTIONS
+             if isinstance(options.get(name), str)}
+    payload = json.dumps({"target": target, "options": options, "files": files, "code": code_version()},
+                         sort_keys=True)
     return hashlib.sha256(payload.encode()).hexdigest()[:24]
 
 
@@ -155,7 +167,7 @@ def parse_sweep(data: dict, base_dir=None) -> SweepSpec:
     points, seen = [], set()
     for combo in combos:
         options = {**base, **combo}
-        key = point_key(name, options)
+        key = point_key(name, options, base_dir)
         if key in seen:
             continue  # the same point twice is solved and listed once
         seen.add(key)

@@ -1,10 +1,10 @@
 """What a sweep can run: one adapter per command (``buckle``, ``bistrip``), from a point's options to one row.
 
-An adapter names its options (the command's long options, as identifiers), its outputs with the output
-that is each one's error bar, the options that fix the mesh (points equal in them share one chain: the
-NLP built for the first point serves the rest, :mod:`symfold.sweep.engine`), and ``solve(options,
-base_dir)``: the library call and {outputs, errors, status}. A library error raises; the engine turns it
-into the point's row.
+An adapter names its options (the command's long options, as identifiers), those naming a file (whose
+content is part of a point's key), its outputs with the output that is each one's error bar, the options
+that fix the mesh (points equal in them share one chain: the NLP built for the first point serves the
+rest, :mod:`symfold.sweep.engine`), and ``solve(options, base_dir)``: the library call and {outputs,
+errors, status}. A library error raises; the engine turns it into the point's row.
 """
 from __future__ import annotations
 
@@ -41,6 +41,7 @@ class Buckle:
     OUTPUTS = {"load_coefficient": "load_coefficient_error", "load": "load_error", "normalised_load": None,
                "iterations": None}
     MESH = ("mode", "degree", "scheme", "nodes")
+    FILE_OPTIONS = ("curve",)  # a file's content is part of the point's key
 
     @staticmethod
     def solve(options: dict, base_dir=None) -> dict:
@@ -86,6 +87,7 @@ class Bistrip:
     OUTPUTS = {"curvature_max": "field_error", "torsion_max": "field_error", "end_displacement": None,
                "energy": None, "iterations": None}
     MESH = ("mode", "ends", "nodes", "degree", "grading", "method", "tol")
+    FILE_OPTIONS = ()
 
     @staticmethod
     def solve(options: dict, base_dir=None) -> dict:
