@@ -1,6 +1,6 @@
 """A sweep: one target command, fixed options, and a grid or an explicit list of points (SWEEP.toml).
 
-``target`` names the command (``buckle`` or ``bistrip``); ``[options]`` holds the options every point
+``target`` names the command (``buckle``, ``path`` or ``bistrip``); ``[options]`` holds the options every point
 shares; ``[grid]`` gives a list of values per option and the sweep takes every combination (the first
 option varies slowest); ``[[points]]`` lists points explicitly (each merged over ``[options]``), after
 the grid's. Option names are the command's long options (``arc-angle`` or ``arc_angle``). ``chain``

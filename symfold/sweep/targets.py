@@ -1,4 +1,4 @@
-"""What a sweep can run: one adapter per command (``buckle``, ``bistrip``), from a point's options to one row.
+"""What a sweep can run: one adapter per command (``buckle``, ``path``, ``bistrip``), from a point's options to one row.
 
 An adapter names its options (the command's long options, as identifiers), those naming a file (whose
 content is part of a point's key), its outputs with the output that is each one's error bar, the options
@@ -33,6 +33,25 @@ def half_ellipse(aspect, points: int = ELLIPSE_POINTS) -> dict:
             "curve": {"type": "sampled", "points": xy.tolist()}}
 
 
+def reference_curve(options: dict, base_dir=None):
+    """The ReferenceCurve of ``curve`` (a CURVE.toml path or table) or ``ellipse_aspect``; None: the arcs."""
+    from symfold.mechanics.reference_curve import load_curve, parse_curve
+
+    curve = options.get("curve")
+    if options.get("ellipse_aspect") is not None:
+        if curve is not None or options.get("arc_angle") is not None:
+            raise SpecError("ellipse_aspect", "gives the curve: leave out curve and arc_angle")
+        return parse_curve(half_ellipse(options["ellipse_aspect"]))
+    if curve is not None and options.get("arc_angle") is not None:
+        raise SpecError("arc_angle", "does not apply with curve (the curve sets the arc); give one of them")
+    if isinstance(curve, dict):
+        return parse_curve(curve, base_dir=None if base_dir is None else Path(base_dir))
+    if curve is not None:
+        path = Path(curve)
+        return load_curve(path if path.is_absolute() or base_dir is None else Path(base_dir) / path)
+    return None
+
+
 class Buckle:
     """``symfold buckle``: the critical load c ± its bound (symfold.mechanics.buckling.critical_load)."""
 
@@ -46,20 +65,8 @@ class Buckle:
     @staticmethod
     def solve(options: dict, base_dir=None) -> dict:
         from symfold.mechanics import buckling
-        from symfold.mechanics.reference_curve import load_curve, parse_curve
 
-        curve = options.get("curve")
-        if options.get("ellipse_aspect") is not None:
-            if curve is not None or options.get("arc_angle") is not None:
-                raise SpecError("ellipse_aspect", "gives the curve: leave out curve and arc_angle")
-            curve = parse_curve(half_ellipse(options["ellipse_aspect"]))
-        elif isinstance(curve, dict):
-            curve = parse_curve(curve, base_dir=None if base_dir is None else Path(base_dir))
-        elif curve is not None:
-            path = Path(curve)
-            curve = load_curve(path if path.is_absolute() or base_dir is None else Path(base_dir) / path)
-        if curve is not None and options.get("arc_angle") is not None:
-            raise SpecError("arc_angle", "does not apply with curve (the curve sets the arc); give one of them")
+        curve = reference_curve(options, base_dir)
         result = buckling.critical_load(options.get("mode", "overlaid"), options.get("arc_angle", 180.0),
                                         nodes=options.get("nodes"), degree=options.get("degree", 3),
                                         scheme=options.get("scheme", "legendre"), tol=options.get("tol"),
@@ -69,6 +76,38 @@ class Buckle:
         errors = {"load_coefficient_error": result.load_coefficient_error, "load_error": result.load_error}
         return {"outputs": outputs, "errors": errors, "status": result.solver.status,
                 "tolerance_met": result.tolerance_met}
+
+
+class PathTarget:
+    """``symfold path``: the load-shortening path of one mode (symfold.mechanics.path.trace_path), summarised:
+    the critical load c from the path ± its bound, the last point's c ± its bound, limit points, bifurcations,
+    the first inadmissible shortening."""
+
+    NAME = "path"
+    OPTIONS = {"mode", "arc_angle", "curve", "ellipse_aspect", "max_shortening", "steps", "nodes", "tol"}
+    OUTPUTS = {"critical_load_coefficient": "critical_load_coefficient_error",
+               "final_load_coefficient": "final_load_coefficient_error", "final_shortening": None,
+               "limit_points": None, "bifurcations": None, "first_inadmissible_shortening": None}
+    MESH = ("mode", "nodes", "tol", "steps")
+    FILE_OPTIONS = ("curve",)
+
+    @staticmethod
+    def solve(options: dict, base_dir=None) -> dict:
+        from symfold.mechanics.path import trace_path
+
+        curve = reference_curve(options, base_dir)
+        path = trace_path(options.get("mode", "overlaid"), options.get("max_shortening"), options.get("steps", 100),
+                          arc_angle_deg=options.get("arc_angle", 180.0), nodes=options.get("nodes"), curve=curve,
+                          tol=options.get("tol"), geometry=False)
+        last = path.points[-1]
+        outputs = {"critical_load_coefficient": path.critical_load_coefficient,
+                   "final_load_coefficient": last.load_coefficient, "final_shortening": last.shortening,
+                   "limit_points": len(path.limit_points), "bifurcations": len(path.bifurcations),
+                   "first_inadmissible_shortening": path.first_inadmissible_shortening}
+        errors = {"critical_load_coefficient_error": path.critical_load_coefficient_error,
+                  "final_load_coefficient_error": last.load_coefficient_error}
+        return {"outputs": outputs, "errors": errors, "status": path.solver.status,
+                "tolerance_met": path.tolerance_met}
 
 
 def _numbers(options, name, count):
@@ -117,4 +156,4 @@ class Bistrip:
                 "tolerance_met": None}
 
 
-TARGETS = {"buckle": Buckle, "bistrip": Bistrip}
+TARGETS = {"buckle": Buckle, "path": PathTarget, "bistrip": Bistrip}

@@ -8,7 +8,7 @@ from symfold.cli.options import output_path
 
 NAME = "sweep"
 ORDER = 90
-HELP = "run buckle or bistrip over a grid of options (SWEEP.toml): one table, figures, resumable, on Dask"
+HELP = "run buckle, path or bistrip over a grid of options (SWEEP.toml): one table, figures, resumable, on Dask"
 DESCRIPTION = """\
 Solve every point of SWEEP.toml and write into --out:
   results.csv, results.jsonl  one row per point, in the sweep's order: inputs, outputs, their error
@@ -19,7 +19,7 @@ Solve every point of SWEEP.toml and write into --out:
   sweep.json                  the summary; points/<key>.json the store of finished points
 
 SWEEP.toml:
-  target = "buckle"               # or "bistrip"
+  target = "buckle"               # or "path", "bistrip"
   chain = 8                       # points of one mesh solved in order by one process (default 8)
   [options]                       # the options every point shares (the command's long options)
   tol = 1e-6
@@ -30,9 +30,9 @@ SWEEP.toml:
   arc_angle = 90.0
 
 Build once, solve many: points equal in their mesh options (buckle: mode, degree, scheme, nodes;
-bistrip: mode, ends, nodes, degree, grading, method, tol) share a chain, so the NLP built (or loaded from
-the compiled cache) for its first point serves the rest; curve, load and stiffness are the NLP's
-parameters.
+path: mode, nodes, tol, steps; bistrip: mode, ends, nodes, degree, grading, method, tol) share a
+chain, so the NLP built (or loaded from the compiled cache) for its first point serves the rest;
+curve, load and stiffness are the NLP's parameters.
 
 Where: --workers 0 (or --serial) solves in this process; by default a Dask LocalCluster of one worker
 per usable core; --workers N a LocalCluster of N; --scheduler ADDRESS an existing Dask cluster
