@@ -63,7 +63,7 @@ def run_sweep(sweep, out, workers: int | None = None, scheduler: str | None = No
     run = engine.execute(spec, store, workers=workers, scheduler=scheduler, progress=progress)
     rows = []
     for point in spec.points:
-        record = store.get(point.key)
+        record = store.get(point.key) or run.get("lost", {}).get(point.key)
         if record is None:  # written by a worker and then lost: an error row, never a missing one
             record = {"key": point.key, "index": point.index, "inputs": point.options, "outputs": {},
                       "errors": {}, "status": "missing", "error": "the point's record was not stored"}

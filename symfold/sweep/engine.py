@@ -97,6 +97,13 @@ def run_chain(target_name: str, points: list[dict], base_dir=None, store_folder=
     return records
 
 
+def _lost(target_name: str, point, error) -> dict:
+    """The row of a point whose worker died (not stored: a rerun tries it again)."""
+    return {"key": point.key, "index": point.index, "target": target_name, "inputs": point.options,
+            "outputs": {}, "errors": {}, "status": "worker_lost", "tolerance_met": None, "time_s": None,
+            "error": f"the worker solving this point's chain died ({type(error).__name__}: {str(error)[:200]})"}
+
+
 def _payload(chain) -> list[dict]:
     return [{"index": p.index, "key": p.key, "options": p.options} for p in chain]
 
@@ -121,7 +128,7 @@ def execute(spec, store: Store, workers: int | None = None, scheduler: str | Non
         raise SpecError("--scheduler" if scheduler else "--workers",
                         "needs Dask distributed (pip install 'symfold[sweep]'); --workers 0 runs it here") from None
 
-    cluster = None
+    cluster, lost = None, {}
     if scheduler is None:
         count = min(workers or usable_cores(), len(todo))
         cluster = LocalCluster(n_workers=count, threads_per_worker=1, processes=True, dashboard_address=None,
@@ -133,10 +140,18 @@ def execute(spec, store: Store, workers: int | None = None, scheduler: str | Non
         address = scheduler
     try:
         count = len(client.scheduler_info().get("workers", {}))
-        futures = [client.submit(run_chain, spec.target, _payload(chain), spec.base_dir, str(store.folder),
-                                 pure=False) for chain in todo]
+        futures = {client.submit(run_chain, spec.target, _payload(chain), spec.base_dir, str(store.folder),
+                                 pure=False): chain for chain in todo}
         for future in as_completed(futures):
-            for record in future.result():
+            try:
+                records = future.result()
+            except Exception as error:  # noqa: BLE001 - a worker that died (KilledWorker): its points are error rows
+                for point in futures[future]:
+                    if store.get(point.key) is None:
+                        lost[point.key] = _lost(spec.target, point, error)
+                        tick(1)
+                continue
+            for record in records:
                 if store.get(record["key"]) is None:  # a worker without the folder (another machine)
                     store.put(record)
                 tick(1)
@@ -144,4 +159,5 @@ def execute(spec, store: Store, workers: int | None = None, scheduler: str | Non
         client.close()
         if cluster is not None:
             cluster.close()
-    return {"computed": len(missing), "workers": count, "scheduler": address if cluster is None else "local"}
+    return {"computed": len(missing) - len(lost), "workers": count, "lost": lost,
+            "scheduler": address if cluster is None else "local"}
