@@ -146,3 +146,21 @@ def test_path_target_agrees_with_critical_load(tmp_path):
     reference = symfold.critical_load("symmetric", tol=1e-8)
     bar = row["errors"]["critical_load_coefficient_error"] + reference.load_coefficient_error
     assert abs(row["outputs"]["critical_load_coefficient"] - reference.load_coefficient) <= bar
+
+
+@pytest.mark.xdist_group("dask")
+def test_a_chain_whose_worker_fails_gives_error_rows_and_is_retried(tmp_path, monkeypatch):
+    distributed = pytest.importorskip("distributed")
+    from symfold.sweep import engine
+
+    def dies(*args, **kwargs):
+        raise RuntimeError("the worker process died")
+
+    with distributed.LocalCluster(n_workers=1, processes=False, dashboard_address=None) as cluster:
+        monkeypatch.setattr(engine, "run_chain", dies)  # threads in this process: the patch reaches the worker
+        result = run_sweep(CHEAP, tmp_path, scheduler=cluster.scheduler_address, figures=False)
+    assert result.computed == 0 and result.failed == 4
+    assert {r["status"] for r in result.rows} == {"worker_lost"} and "died" in result.rows[0]["error"]
+    monkeypatch.undo()
+    again = run_sweep(CHEAP, tmp_path, workers=0, figures=False)
+    assert again.computed == 4 and again.failed == 0
