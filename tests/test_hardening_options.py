@@ -293,3 +293,36 @@ def test_warnings_are_never_the_only_explanation(monkeypatch, fails):
         assert code == 2 and lines == ["symfold cache: error: action: refused"]
     else:
         assert code == 0 and lines == ["symfold cache: warning: RuntimeWarning: overflow encountered in multiply"]
+
+
+# ---- limits that match cost -------------------------------------------------------------------------------------
+def test_the_adaptive_path_mesh_stops_at_the_nodes_maximum():
+    """--tol refines 20, 40, 80, 96 and stops there (a 4-step path at 96 intervals: about 30 s of one core), where
+    it used to refine to 320 intervals; --nodes refuses a finer mesh than the refinement reaches."""
+    from symfold.mechanics import path
+
+    meshes = [path.DEFAULT_NODES]
+    while path.refined_mesh(meshes[-1]) is not None:
+        meshes.append(path.refined_mesh(meshes[-1]))
+    assert meshes == [20, 40, 80, 96] and path.MAX_NODES == path.MAX_FIXED_NODES == 96
+    _refused(["path", "--nodes", "97"], "--nodes")
+
+
+# ---- a closed standard output -----------------------------------------------------------------------------------
+@pytest.mark.parametrize("argv", [["cache", "info", "--json"], ["bistrip", "--steps", "3", "--json"]],
+                         ids=["succeeds", "fails"])
+def test_a_closed_pipe_ends_quietly(argv):
+    """`symfold ... --json | head -c 1`: the reader gone before the command writes, it exits 141 (128 + SIGPIPE)
+    with nothing on stderr, whether the command succeeded or failed."""
+    import os
+    import subprocess
+    import sys
+
+    read_end, write_end = os.pipe()
+    os.close(read_end)
+    try:
+        done = subprocess.run([sys.executable, "-m", "symfold.cli", *argv], stdout=write_end, stderr=subprocess.PIPE,
+                              text=True, timeout=120, cwd=ROOT)
+    finally:
+        os.close(write_end)
+    assert done.returncode == 141 and done.stderr == "", (done.returncode, done.stderr[-400:])

@@ -4,7 +4,10 @@ A command module defines ``NAME``, ``HELP`` (one line), ``DESCRIPTION`` (the --h
 ``add_arguments(parser)`` and ``run(args) -> int``, and optionally ``OPTION_FIELDS`` ({library
 field: option}) for errors whose field is not simply the option's name. Every command gets
 ``--json``. Errors a user can cause (bad options included) exit with code 2 and name the option at
-fault; with ``--json`` they are also printed as a JSON object on standard output.
+fault; with ``--json`` they are also printed as a JSON object on standard output. When standard output
+is a pipe whose reader has stopped (``symfold buckle --json | head -c 1``), the command ends quietly with
+exit code 141 (128 + SIGPIPE, what a shell reports for a program the signal ended), whether the work
+succeeded or failed: no traceback, no message.
 """
 from __future__ import annotations
 
@@ -141,7 +144,25 @@ def _save_traceback(command: str):
         return "(could not be saved)"
 
 
+#: the exit code of a command whose standard output was closed by its reader (128 + SIGPIPE)
+BROKEN_PIPE_EXIT = 141
+
+
 def main(argv=None) -> int:
+    """Run one command; its exit code (0, 2 for a user's error, 1 for a bug, 130 interrupted, 141 broken pipe)."""
+    try:
+        code = _main(argv)
+        sys.stdout.flush()  # inside the guard: a closed pipe fails here, not at the interpreter's exit
+        return code
+    except BrokenPipeError:
+        # the reader stopped: later writes (and the interpreter's final flush) go nowhere instead of failing
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+        return BROKEN_PIPE_EXIT
+
+
+def _main(argv=None) -> int:
     parser = build_parser()
     argv = _join_negative_values(list(sys.argv[1:] if argv is None else argv), parser)
     try:
@@ -174,9 +195,8 @@ def _dispatch(args) -> int:
     except KeyboardInterrupt:
         print(f"symfold {args.command}: interrupted (nothing was published half-written)", file=sys.stderr)
         return 130
-    except BrokenPipeError:  # the output was piped into a program that stopped reading
-        sys.stderr.close()
-        return 1
+    except BrokenPipeError:  # the output was piped into a program that stopped reading: main() ends quietly
+        raise
     except Exception as error:  # noqa: BLE001 - the top-level guard: a one-line message, never a raw traceback
         saved = _save_traceback(args.command)
         print(f"symfold {args.command}: internal error: {type(error).__name__}: {str(error)[:300]} "

@@ -39,11 +39,18 @@ MODE_BRANCHES = {mode: next(b for b in branches if b[0] == 1)
 MAX_STEPS = 2000
 DEFAULT_PANEL_WIDTH = 1.0 / 3.0  # ω κ̄g of the paper's specimen (Sec. 3.2)
 DEFAULT_NODES = 20  # the first mesh (compared with 10 and 5 intervals): meets 1e-6 on the semicircle paths
-MAX_NODES = 384
-#: the finest mesh --nodes may fix: at 96 intervals a 4-step path (with its near-buckling points and error
-#: bounds) took 28 s of one core and 0.41 GB, at 384 more than 67 s and 1.5 GB without finishing (docs/path.md)
+#: the finest mesh --nodes may fix, and the finest the adaptive refinement (20, 40, 80, 96) reaches: at 96
+#: intervals a 4-step path (with its near-buckling points and error bounds) took 28 s of one core and 0.41 GB,
+#: at 384 more than 67 s and 1.5 GB without finishing (docs/path.md); a --tol not met there is reported as not
+#: met (tolerance_met false), never refined further
 MAX_FIXED_NODES = 96
+MAX_NODES = MAX_FIXED_NODES
 NEAR_BUCKLING_POINTS = 7  # points at δ0, 2δ0, ..., 7δ0 for the δy → 0 limit
+
+
+def refined_mesh(intervals: int) -> int | None:
+    """The adaptive refinement's next mesh: twice the intervals, at most MAX_NODES; None once there."""
+    return None if intervals >= MAX_NODES else min(2 * intervals, MAX_NODES)
 
 
 @dataclass(frozen=True)
@@ -427,9 +434,9 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
             e <= tol * max(1.0, abs(c)) for e, c in zip(errors, fine))
         mesh_study.append({"intervals": intervals, "max_load_coefficient_error": worst,
                            "load_coefficient_at_max_shortening": fine[-1]})
-        if fixed or not estimate_error or ok or 2 * intervals > MAX_NODES:
+        if fixed or not estimate_error or ok or refined_mesh(intervals) is None:
             break
-        intervals *= 2
+        intervals = refined_mesh(intervals)
     unload_errors = []
     for p in unloading:
         match = [e for q, e in zip(points, errors) if abs(q.parameter - p.parameter) <= 1e-12]

@@ -26,7 +26,9 @@ close to dy = 0 (kind "near_buckling" in the JSON) from which the critical load 
 
 Accuracy: every point's load has an error bound (the same problem on the mesh of half the intervals
 at that shortening, and the corrector's remaining error); the mesh doubles from 20 intervals until
-every bound is below --tol (default 1e-6). --nodes N fixes the mesh.
+every bound is below --tol (default 1e-6), at most to 96 intervals (20, 40, 80, 96; at 96 a 4-step
+path takes about 30 s of one core): a tolerance not met there is reported as not met
+(tolerance_met false in the JSON, "ABOVE the tolerance" in the text). --nodes N fixes the mesh.
 
 Each point is classified stable or unstable by the inertia of the reduced Hessian (within the mode's
 own configuration space), limit points and bifurcations are detected along the path, and the folded
