@@ -308,6 +308,42 @@ def test_the_adaptive_path_mesh_stops_at_the_nodes_maximum():
     _refused(["path", "--nodes", "97"], "--nodes")
 
 
+@pytest.mark.parametrize("argv, field", [
+    (["fem", "buckle", "--no-compare", "--mesh", "100,100"], "--mesh"),  # 10000 elements per strip (200000 before)
+    (["fem", "path", "--no-compare", "--mesh", "8,1000"], "--mesh"),
+    (["fem", "plate", "--mesh", "100,100"], "--mesh"),
+])
+def test_fem_meshes_are_bounded_by_their_cost(no_ccx, argv, field):
+    """At most 6000 elements per strip or plate (16 x 256 took 39 s of one core): refused before ccx runs."""
+    assert "at most 6000 elements" in _refused(argv, field)
+
+
+def test_a_fem_mesh_at_the_limit_passes_the_checks(no_ccx):
+    code, stdout, _ = run_cli(["fem", "buckle", "--no-compare", "--mesh", "20,300", "--json"])
+    assert code == 2 and json.loads(stdout).get("status") == "stub", stdout
+
+
+@pytest.mark.parametrize("argv, field, words", [
+    (["--nodes", "641"], "--nodes", "from 4 to 640"), (["--nodes", "3"], "--nodes", "from 4 to 640"),
+    (["--degree", "10"], "--degree", "from 1 to 9"), (["--degree", "0"], "--degree", "from 1 to 9"),
+    (["--nodes", "356", "--degree", "9"], "--nodes", "above 3200"),
+    (["--nodes", "641", "--path"], "--nodes", "from 4 to 640"),
+    (["--mode", "5", "--nodes", "400", "--degree", "9"], "--nodes", "above 3200"),
+])
+def test_bistrip_meshes_are_bounded_by_their_cost(no_path, argv, field, words):
+    """--nodes 4-640, --degree 1-9, intervals x degree at most 3200 (one solve about 45 s of one core)."""
+    assert words in _refused(["bistrip"] + argv, field)
+
+
+def test_bistrip_meshes_at_the_limit_pass_the_checks(no_path):
+    from symfold.cli.options import check_bistrip_mesh
+
+    for nodes, degree in ((640, 5), (355, 9), (None, 9), (640, None), (4, 1)):
+        check_bistrip_mesh(nodes, degree)
+    code, stdout, _ = run_cli(["bistrip", "--mode", "2", "--path", "--nodes", "355", "--degree", "9", "--json"])
+    assert code == 2 and json.loads(stdout).get("status") == "stub", stdout
+
+
 # ---- a closed standard output -----------------------------------------------------------------------------------
 @pytest.mark.parametrize("argv", [["cache", "info", "--json"], ["bistrip", "--steps", "3", "--json"]],
                          ids=["succeeds", "fails"])

@@ -25,7 +25,7 @@ from symfold.fem import reduced
 from symfold.fem.classify import DEFAULT_TOLERANCE, classify
 from symfold.fem.curve import RADIUS_RANGE
 from symfold.fem.deck import write_deck
-from symfold.fem.mesh import ELEMENT_TYPES, origami_mesh
+from symfold.fem.mesh import ELEMENT_TYPES, check_element_count, origami_mesh
 from symfold.fem.model import buckling_deck
 from symfold.fem.results import buckling_factors, frd_blocks
 from symfold.fem.run import DEFAULT_TIMEOUT_S, check_run_options, run_ccx
@@ -141,9 +141,10 @@ def validate(arc_angle_deg, radius, width, thickness, poisson, youngs, elements,
         across, along = (int(v) for v in mesh)
     except (TypeError, ValueError):
         raise SpecError("mesh", f"must be two integers NA,NL (elements across, along), got {mesh!r}") from None
-    if across < 1 or along < 4 or along % 2 or across * along > 200000:
-        raise SpecError("mesh", f"needs NA >= 1 and an even NL >= 4 (the crease apex must be a node), at most "
-                                f"200000 elements per strip, got {across},{along}")
+    if across < 1 or along < 4 or along % 2:
+        raise SpecError("mesh", f"needs NA >= 1 and an even NL >= 4 (the crease apex must be a node), got "
+                                f"{across},{along}")
+    check_element_count(across, along)
     if elements == "S8R" and across < 2:
         raise SpecError("mesh", "S8R needs at least 2 elements across a strip (with one, the reduced-integration "
                                 "bricks have spurious low modes: c = 0.28 and 0.50 at 1 x 16, classified other)")

@@ -17,6 +17,20 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from symfold.errors import SpecError
+
+#: the most shell elements per strip (or plate) a run may mesh: measured (CPU time of one core, wall about 5x on
+#: the shared 2-core machine) `fem buckle --no-compare` with its half-mesh check at 4 x 64, 8 x 128, 16 x 256
+#: elements 1.9, 7.8, 39 s (0.07, 0.27, 1.2 GB), growing as elements^1.15: 6000 is about a minute (docs/fem.md)
+MAX_ELEMENTS = 6000
+
+
+def check_element_count(first: int, second: int) -> None:
+    """A mesh of first x second elements (per strip, or the plate) within MAX_ELEMENTS, refused naming --mesh."""
+    if first * second > MAX_ELEMENTS:
+        raise SpecError("mesh", f"at most {MAX_ELEMENTS} elements per strip or plate (about a minute of one core for a "
+                                f"buckling run; 16 x 256 took 39 s), got {first},{second} = {first * second}")
+
 ELEMENT_TYPES = ("S4", "S8R")
 
 

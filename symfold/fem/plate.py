@@ -28,7 +28,7 @@ from symfold.fem.buckling import (
     solve_buckling,
 )
 from symfold.fem.deck import Boundary, Deck, ElementBlock, Output, Step
-from symfold.fem.mesh import ELEMENT_TYPES, edge_load_weights, rectangle_mesh
+from symfold.fem.mesh import ELEMENT_TYPES, check_element_count, edge_load_weights, rectangle_mesh
 from symfold.fem.run import check_run_options
 from symfold.results import Result
 
@@ -105,6 +105,7 @@ def plate_buckling(length: float = 1.0, width: float = 1.0, thickness: float = 0
     nx, ny = (int(v) for v in mesh)
     if nx < 2 or ny < 2 or ny % 2:
         raise SpecError("mesh", f"needs at least 2 x 2 elements and an even count across (y), got {nx},{ny}")
+    check_element_count(nx, ny)
     D = bending_stiffness(youngs, thickness, poisson)
     k, m = closed_form_coefficient(length, width)
     expected = k * math.pi**2 * D / width**2

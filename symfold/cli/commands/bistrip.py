@@ -76,9 +76,11 @@ def add_arguments(parser):
     parser.add_argument("--rest-angle", type=float, default=None, help="theta0: rest value of alpha1 - alpha2 (rad)")
     parser.add_argument("--strip-width", type=float, default=None, help="generator length of the narrow strips")
     parser.add_argument("--nodes", type=int, default=None,
-                        help="collocation intervals (default: the preset's, else 40)")
+                        help="collocation intervals, 4 to 640 with intervals x degree at most 3200 (640 x 5, "
+                             "355 x 9: one solve about 45 s of one core, 1.3 GB; 320 x 5 took 17 s; --path pays "
+                             "it at every step) (default: the preset's, else 40)")
     parser.add_argument("--degree", type=int, default=None,
-                        help="collocation degree (Gauss-Legendre; default: the preset's, else 5)")
+                        help="collocation degree (Gauss-Legendre), 1 to 9 (default: the preset's, else 5)")
     parser.add_argument("--tol", type=float, default=None,
                         help="accuracy of kappa(s), tau(s) (max-norm): the mesh is doubled from 8 (or --nodes) "
                              "intervals until the field_error bound meets it; below the round-off floor (about "

@@ -53,7 +53,8 @@ def _geometry(p):
     p.add_argument("--youngs", type=float, default=1.0, help="Young's modulus E (default 1; c does not depend on it)")
     p.add_argument("--elements", default="S8R", help="S8R (default) or S4 (locks for thin sheets)")
     p.add_argument("--mesh", type=_pair, default=None, help="NA,NL elements across, along each strip "
-                   "(NL even; default 4 and 20 per radian of arc)")
+                   "(NL even; default 4 and 20 per radian of arc); NA x NL at most 6000 (a buckling run "
+                   "about a minute of one core: 16,256 took 39 s and 1.2 GB; a path run pays it per increment)")
     p.add_argument("--no-compare", action="store_true", help="skip the reduced model")
     p.add_argument("--timeout", type=float, default=900.0,
                    help="seconds allowed per ccx run, 1 to 604800 (default 900)")
@@ -102,7 +103,7 @@ def add_arguments(parser):
                    help="thickness h, 1e-4 to 1/4 of the shorter side (default 0.003)")
     q.add_argument("--poisson", type=float, default=0.3,
                    help="Poisson's ratio, strictly between -1 and 0.5 (default 0.3)")
-    q.add_argument("--mesh", type=_pair, default=(16, 16), help="NX,NY elements (default 16,16)")
+    q.add_argument("--mesh", type=_pair, default=(16, 16), help="NX,NY elements, NX x NY at most 6000 (default 16,16)")
     q.add_argument("--elements", default="S8R", help="S8R (default) or S4")
     q.add_argument("--soft-support", action="store_true", help="w = 0 only (edges free to twist)")
 
