@@ -17,16 +17,10 @@ import os
 import time
 import traceback
 
+from symfold import validate
 from symfold.errors import SolverError, SpecError, SymfoldError
 from symfold.sweep import targets
 from symfold.sweep.store import Store
-
-
-def usable_cores() -> int:
-    try:
-        return max(1, len(os.sched_getaffinity(0)))
-    except AttributeError:  # not Linux
-        return max(1, os.cpu_count() or 1)
 
 
 def chains(spec, points) -> list[list]:
@@ -130,7 +124,7 @@ def execute(spec, store: Store, workers: int | None = None, scheduler: str | Non
 
     cluster, lost = None, {}
     if scheduler is None:
-        count = min(workers or usable_cores(), len(todo))
+        count = min(workers or validate.usable_cores(), len(todo))
         cluster = LocalCluster(n_workers=count, threads_per_worker=1, processes=True, dashboard_address=None,
                                silence_logs=logging.ERROR)
         client = Client(cluster)
