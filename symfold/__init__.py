@@ -15,6 +15,7 @@ One entry point per capability (each imported on first use, so ``import symfold`
 ``bistrip_mode``       one of the six presets of Fig. 6, solved
 ``design``             the crease curve whose buckling load meets a goal (``DesignResult``)
 ``reproduce``          every figure and table of the paper into a folder
+``sweep``              a command over a grid of options, on Dask, resumable (``SweepResult``)
 ``regenerate``         emit ``generated/`` from ``derivations/`` (needs SymPy)
 =====================  =====================================================================
 """
@@ -44,6 +45,7 @@ _ENTRY_POINTS = {
     "design": "symfold.inverse.optimise:design",
     "DesignResult": "symfold.inverse.optimise:DesignResult",
     "reproduce": "symfold.reproduce:reproduce",
+    "sweep": "symfold.sweep:",  # the package itself, callable: symfold.sweep(SWEEP.toml, out=DIR)
     "regenerate": "symfold.codegen:regenerate",
     "SolverInfo": "symfold.results:SolverInfo",
     "SymfoldError": "symfold.errors:SymfoldError",
@@ -60,7 +62,8 @@ def __getattr__(name):
     if target is None:
         raise AttributeError(f"module 'symfold' has no attribute {name!r}")
     module, attribute = target.split(":")
-    value = getattr(importlib.import_module(module), attribute)
+    value = importlib.import_module(module)
+    value = getattr(value, attribute) if attribute else value
     globals()[name] = value
     return value
 

@@ -39,9 +39,10 @@ def test_derivations_import_only_sympy_and_the_standard_library():
 
 
 def test_each_layer_imports_only_the_layers_below():
-    """Foundation < numerics < geometry < mechanics < bistrip < fem < inverse < reproduce < cli
+    """Foundation < numerics < geometry < mechanics < bistrip < fem < inverse < sweep < reproduce < cli
     (docs/architecture.md)."""
-    order = ["foundation", "numerics", "geometry", "mechanics", "bistrip", "fem", "inverse", "reproduce", "cli"]
+    order = ["foundation", "numerics", "geometry", "mechanics", "bistrip", "fem", "inverse", "sweep", "reproduce",
+             "cli"]
 
     def layer(module):
         parts = module.split(".")
