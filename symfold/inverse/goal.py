@@ -222,13 +222,17 @@ def parse_goal(data: dict, source: str | None = None) -> DesignGoal:
                       table=data)
 
 
-def load_goal(path) -> DesignGoal:
-    """Read and check a GOAL.toml file."""
+def read_goal(path) -> dict:
+    """GOAL.toml as a mapping; SpecError("goal") when missing or not TOML."""
     path = Path(path)
     if not path.is_file():
         raise SpecError("goal", f"file not found: {path}")
     try:
-        data = tomllib.loads(path.read_text())
+        return tomllib.loads(path.read_text())
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as error:
         raise SpecError("goal", f"{path.name} is not valid TOML: {error}") from None
-    return parse_goal(data, source=str(path))
+
+
+def load_goal(path) -> DesignGoal:
+    """Read and check a GOAL.toml file."""
+    return parse_goal(read_goal(path), source=str(path))

@@ -264,9 +264,13 @@ def _best_point(goal, problem, b) -> str:
 def design(goal, progress=None, gradient: str = "sensitivity", outer: str = "slsqp") -> DesignResult:
     """Solve a design goal (a DesignGoal or a GOAL.toml path); SpecError naming the unmet field otherwise.
     ``gradient`` "differences" replaces the sensitivity by central differences, ``outer`` "ipopt" SLSQP by
-    IPOPT with an L-BFGS Hessian (both for the benchmarks' comparisons)."""
+    IPOPT with an L-BFGS Hessian (both for the benchmarks' comparisons). A goal with a [shape] table (objective
+    (c)) is solved by :func:`symfold.inverse.shape.design_shape` instead."""
     from symfold.inverse.goal import DesignGoal, load_goal
+    from symfold.inverse.shape import ShapeGoal, design_shape, is_shape_goal
 
+    if isinstance(goal, ShapeGoal) or (not isinstance(goal, DesignGoal) and is_shape_goal(goal)):
+        return design_shape(goal, progress=progress)
     goal = goal if isinstance(goal, DesignGoal) else load_goal(goal)
     validate.choice(gradient, "gradient", ("sensitivity", "differences"))
     validate.choice(outer, "outer", ("slsqp", "ipopt"))

@@ -48,3 +48,40 @@ def plot_curvature(result, path):
         ax.set_ylim(bottom=0)
         ax.legend(loc="best")
         ax.set_title(f"designed crease curve, turning {result.turning_deg:.4g}°")
+
+
+def plot_shape(result, path):
+    """The designed crease (as ``symfold fold`` builds it from the written spec) through the target points, and
+    its κ(s), τ(s) with the interfaces' κg."""
+    import sys
+
+    from symfold.geometry.spec import parse_spec
+    from symfold.inverse.family import bernstein
+
+    if sys.version_info >= (3, 11):
+        import tomllib
+    else:  # Python 3.10
+        import tomli as tomllib
+    crease = parse_spec(tomllib.loads(result.spec_toml)).crease()
+    points = np.asarray(result.goal["points"])
+    unit, u = result.length_unit, np.linspace(0.0, 1.0, 201)
+    with plotting.figure(path, 9.0, 4.0) as fig:
+        ax = fig.add_subplot(1, 2, 1, projection="3d")
+        ax.plot(*crease.position.T, color="0.2", label="designed crease")
+        ax.scatter(*points.T, color="C3", s=18, label="target points")
+        ax.set_xlabel(f"x ({unit})")
+        ax.set_ylabel(f"y ({unit})")
+        ax.set_zlabel(f"z ({unit})")
+        ax.legend(loc="best")
+        ax.set_title(f"RMS distance {result.residual_rms:.2g} {unit}")
+        ax = fig.add_subplot(1, 2, 2)
+        for name, coefficients, colour in (("curvature κ", result.curvature_coefficients, "C0"),
+                                           ("torsion τ", result.torsion_coefficients, "C1")):
+            values, _ = bernstein(len(coefficients) - 1, u)
+            ax.plot(u * result.length, values @ np.asarray(coefficients), color=colour, label=name)
+        for side, value, style in (("left", result.left_curvature, "--"), ("right", result.right_curvature, ":")):
+            ax.axhline(value, color="0.5", ls=style, lw=0.9, label=f"{side} interface κg")
+        ax.set_xlabel(f"arclength s ({unit})")
+        ax.set_ylabel(f"1/{unit}")
+        ax.legend(loc="best", fontsize="small")
+        ax.set_title("the design's κ, τ and κg")

@@ -6,7 +6,8 @@ from pathlib import Path
 
 NAME = "design"
 ORDER = 32
-HELP = "inverse design: the crease curve whose buckling load coefficient meets a target, or is largest/smallest"
+HELP = ("inverse design: the crease curve whose buckling load coefficient meets a target, or is largest/smallest; "
+        "or the folded crease through given 3D points")
 DESCRIPTION = """\
 Design the reference curve of a degenerate curved-crease origami for its Euler buckling load.
 GOAL.toml (docs/design.md; examples/design_*.toml) names
@@ -31,6 +32,19 @@ and the cost (outer iterations, inner solves, time). A goal that cannot be met (
 reach, contradictory constraints, no admissible member) exits 2 naming the field, with the best point
 found; nothing is written then.
 Example: symfold design examples/design_target_arc.toml --out design/
+
+A goal with a [shape] table (objective (c), examples/design_shape.toml) designs instead the folded
+crease through given 3D points: [design] family = "frenet" with κ(s), τ(s) Bernstein polynomials
+(curvature_coefficients, torsion_coefficients, curvature_start, curvature_min > 0: no inflection) and
+the interfaces [design.left]/[design.right] as arcs of curvature kg (bounds curvature_min/max; every
+κ coefficient stays >= |kg| + curvature_margin, so all four configurations exist); [shape] points (or
+file), optional configuration (a branch name), tol (RMS distance), steps (RK4 steps between points).
+The start frame is fixed (r(0) = 0, (t, n, b) = (e1, e2, e3), as symfold fold builds a crease); IPOPT
+minimises the least-squares distance with exact derivatives (CasADi). Writes fold.toml (a spec for
+symfold fold), design.json and shape.png; the distance is re-measured on the crease that symfold fold
+builds from fold.toml. Points too few for the family's coefficients, or out of reach of every
+admissible crease, exit 2 naming shape.points.
+Example: symfold design examples/design_shape.toml --out shape/
 """
 
 
@@ -53,11 +67,14 @@ def run(args) -> int:
     from symfold.atomic import check_output, write_atomically
     from symfold.inverse.optimise import design
     from symfold.inverse.plots import plot_curvature, plot_history
+    from symfold.inverse.shape import is_shape_goal
     from symfold.results import to_json
 
     if args.out is not None:
         check_output(args.out, "--out", folder=True)  # before any work
     say = None if args.json else (lambda text: print(text, file=sys.stderr, flush=True))
+    if is_shape_goal(args.goal):
+        return _run_shape(args, say)
     result = design(args.goal, progress=say)
     files = []
     if args.out is not None:
@@ -93,6 +110,45 @@ def run(args) -> int:
     print(f"  KKT residual {opt['kkt_residual']:.1e}, active: {', '.join(opt['active']) or 'none'}")
     print(f"  {result.outer_iterations} outer iterations, {result.inner_solves} inner solves "
           f"({result.inner_iterations} IPOPT iterations), {result.wall_time_s:.1f} s")
+    if files:
+        print(f"  wrote {', '.join(Path(f).name for f in files)} into {args.out}")
+    return 0
+
+
+_SHAPE_KEYS = ("goal", "objective", "residual_rms", "residual_max", "design_mesh_residual_rms", "mesh_error",
+               "observed_order", "tol", "curvature_coefficients", "torsion_coefficients", "left_curvature",
+               "right_curvature", "arclengths", "configuration", "active", "status", "converged", "iterations",
+               "length", "length_unit", "wall_time_s")
+
+
+def _run_shape(args, say) -> int:
+    """Objective (c): the crease through the goal's points, written as a fold spec."""
+    from symfold.atomic import write_atomically
+    from symfold.inverse.plots import plot_shape
+    from symfold.inverse.shape import design_shape
+    from symfold.results import to_json
+
+    result = design_shape(args.goal, progress=say)
+    summary = {key: getattr(result, key) for key in _SHAPE_KEYS}
+    files = []
+    if args.out is not None:
+        args.out.mkdir(parents=True, exist_ok=True)
+        for name, writer in (("fold.toml", lambda p: p.write_text(result.spec_toml)),
+                             ("design.json", lambda p: p.write_text(to_json(summary) + "\n"))):
+            files.append(str(write_atomically(args.out / name, writer, "--out")))
+        plot_shape(result, args.out / "shape.png")
+        files.append(str(args.out / "shape.png"))
+    if args.json:
+        print(to_json({**summary, "files": files}))
+        return 0
+    unit = result.length_unit
+    print(f"shape: RMS distance {result.residual_rms:.3g} {unit} (max {result.residual_max:.3g}; re-measured on the "
+          f"crease symfold fold builds from the spec; tol {result.tol:g}), design mesh error {result.mesh_error:.1e}")
+    print(f"  κ coefficients {', '.join(f'{a:.6g}' for a in result.curvature_coefficients)}, τ "
+          f"{', '.join(f'{a:.6g}' for a in result.torsion_coefficients)} per {unit}; interfaces κg "
+          f"{result.left_curvature:.6g} (left), {result.right_curvature:.6g} (right)")
+    print(f"  IPOPT {result.status}, {result.iterations} iterations, {result.wall_time_s:.1f} s; active: "
+          f"{', '.join(result.active) or 'none'}")
     if files:
         print(f"  wrote {', '.join(Path(f).name for f in files)} into {args.out}")
     return 0

@@ -1,0 +1,116 @@
+"""Design objective (c), symfold design with a [shape] goal: a helix recovered, the written spec folded, bad goals."""
+import json
+import math
+import sys
+
+import numpy as np
+import pytest
+
+from symfold.cli import main
+from symfold.errors import SpecError
+from symfold.geometry.spec import load_spec
+from symfold.inverse.shape import distances_to_crease, parse_shape_goal
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # Python 3.10
+    import tomli as tomllib
+
+KAPPA, TAU, LENGTH = 0.02, 0.008, 150.0
+
+
+def helix(s):
+    """The helix of curvature KAPPA and torsion TAU from r = 0 with (t, n, b) = (e1, e2, e3), in closed form:
+    t(s) turns about the Darboux axis (τ, 0, κ)/θ at the rate θ = √(κ² + τ²)."""
+    s = np.atleast_1d(s)
+    theta = math.hypot(KAPPA, TAU)
+    axis = np.array([TAU, 0.0, KAPPA]) / theta
+    along = TAU / theta * axis
+    return (np.outer(s, along) + np.outer(np.sin(theta * s) / theta, np.array([1.0, 0, 0]) - along)
+            + np.outer((1 - np.cos(theta * s)) / theta, np.array([0.0, KAPPA / theta, 0.0])))
+
+
+def goal_text(points, coefficients=2, extra=""):
+    rows = ",\n  ".join("[" + ", ".join(f"{x:.15g}" for x in p) + "]" for p in points)
+    return f"""title = "helix"
+length_unit = "mm"
+[design]
+family = "frenet"
+length = {LENGTH}
+curvature_coefficients = {coefficients}
+torsion_coefficients = {coefficients}
+curvature_start = 0.015
+torsion_start = 0.0
+{extra}
+[design.left]
+curvature = 0.01
+[design.right]
+curvature = -0.006
+distance = 18.0
+[shape]
+tol = 1e-4
+points = [
+  {rows}
+]
+"""
+
+
+def test_a_helix_is_recovered_and_its_spec_folds_through_the_points(tmp_path, capsys):
+    # six points of the closed-form helix; the family (κ, τ linear) holds it. The design mesh (RK4, 16 steps a
+    # gap) has a measured error of 1.4e-6 mm, observed order 4.0; κ, τ come back to 2e-8 per mm (1e-6 relative),
+    # so 1e-5 relative is the mesh's bar with a margin of 10. The spec's crease (symfold fold's own integrator,
+    # 200 stations) passes within 2e-5 mm of the points: the tolerance 1e-4 mm holds with a margin of 5.
+    points = helix(np.linspace(0.0, LENGTH, 7)[1:])
+    goal = tmp_path / "goal.toml"
+    goal.write_text(goal_text(points))
+    out = tmp_path / "out"
+    assert main(["design", str(goal), "--out", str(out), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert np.allclose(report["curvature_coefficients"], KAPPA, rtol=1e-5)
+    assert np.allclose(report["torsion_coefficients"], TAU, rtol=1e-5)
+    assert report["left_curvature"] == pytest.approx(0.01) and report["right_curvature"] == pytest.approx(-0.006)
+    assert 3.5 < report["observed_order"] < 4.5 and report["mesh_error"] < 1e-5
+    assert report["residual_rms"] < report["tol"] and report["converged"]
+    assert {p.split("/")[-1].split("\\")[-1] for p in report["files"]} == {"fold.toml", "design.json", "shape.png"}
+    spec = load_spec(out / "fold.toml")  # symfold fold's reader
+    assert np.max(distances_to_crease(spec.crease(), points)) < 1e-4
+    assert main(["fold", str(out / "fold.toml"), "--out", str(tmp_path / "folded"), "--json"]) == 0
+    folded = json.loads(capsys.readouterr().out)
+    assert folded  # the four configurations folded without error
+
+
+def test_distance_to_a_sampled_crease_is_accurate_between_stations():
+    from symfold.geometry.crease import crease_from_curvature_torsion
+
+    crease = crease_from_curvature_torsion(lambda s: np.full(np.shape(s), KAPPA), lambda s: np.full(np.shape(s), TAU),
+                                           LENGTH, 200)
+    on = helix(np.array([25.0, 50.3, 149.9]))
+    assert np.max(distances_to_crease(crease, on)) < 1e-7  # the Hermite interpolant's error, h⁴ κ³/384 ~ 1e-8
+    normal = np.array([0.0, 1.0, 0.0])  # the normal at s = 0: a point 0.5 mm off the start
+    assert distances_to_crease(crease, [0.5 * -normal])[0] == pytest.approx(0.5, rel=1e-9)
+
+
+def test_too_few_points_are_named():
+    data = tomllib.loads(goal_text(helix([50.0, 100.0]), coefficients=3))
+    with pytest.raises(SpecError, match="shape.points.*too few points: 2 point.*at least 3"):
+        parse_shape_goal(data)
+
+
+def test_points_beyond_the_crease_length_exit_2(tmp_path, capsys):
+    goal = tmp_path / "goal.toml"
+    goal.write_text(goal_text([[100.0, 0.0, 0.0], [100.0, 60.0, 0.0]]))
+    assert main(["design", str(goal), "--out", str(tmp_path / "out")]) == 2
+    message = capsys.readouterr().err
+    assert "shape.points" in message and "no crease of the family reaches them" in message and "160" in message
+    assert not (tmp_path / "out").exists()
+
+
+def test_points_no_admissible_crease_reaches_exit_2_with_the_best_point(tmp_path, capsys):
+    # the helix needs κ = 0.02; the family is capped at 0.012, so the best admissible crease misses the points
+    goal = tmp_path / "goal.toml"
+    goal.write_text(goal_text(helix(np.linspace(0.0, LENGTH, 4)[1:]), coefficients=1,
+                              extra="curvature_max = 0.012\ncurvature_start = 0.011").replace(
+        "curvature_start = 0.015\n", "", 1))
+    assert main(["design", str(goal)]) == 2
+    message = capsys.readouterr().err
+    assert "shape.points" in message and "no admissible crease" in message and "RMS distance" in message
