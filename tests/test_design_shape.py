@@ -114,3 +114,16 @@ def test_points_no_admissible_crease_reaches_exit_2_with_the_best_point(tmp_path
     assert main(["design", str(goal)]) == 2
     message = capsys.readouterr().err
     assert "shape.points" in message and "no admissible crease" in message and "RMS distance" in message
+
+
+def test_the_example_starts_from_the_points_discrete_curvature_and_torsion():
+    # examples/design_shape.toml: points of κ = 0.02 − 0.006 u, τ = 0.004 + 0.008 u (u = s/L); the start fitted to
+    # the polyline's discrete κ, τ lies within 5 % (κ) and 0.002 per mm (τ) of the Bernstein coefficients
+    from pathlib import Path
+
+    from symfold.inverse.shape import load_shape_goal
+
+    goal = load_shape_goal(Path(__file__).resolve().parent.parent / "examples" / "design_shape.toml")
+    assert np.allclose(goal.start[:3], [0.02, 0.017, 0.014], rtol=0.05)
+    assert np.allclose(goal.start[3:6], [0.004, 0.008, 0.012], atol=0.002)
+    assert goal.branches and len(goal.points) == 8
