@@ -127,3 +127,21 @@ def test_the_example_starts_from_the_points_discrete_curvature_and_torsion():
     assert np.allclose(goal.start[:3], [0.02, 0.017, 0.014], rtol=0.05)
     assert np.allclose(goal.start[3:6], [0.004, 0.008, 0.012], atol=0.002)
     assert goal.branches and len(goal.points) == 8
+
+
+def test_points_from_a_csv_file_beside_the_goal(tmp_path):
+    from symfold.inverse.shape import load_shape_goal
+
+    points = helix(np.linspace(0.0, LENGTH, 5)[1:])
+    np.savetxt(tmp_path / "points.csv", points, delimiter=",", header="x,y,z", comments="")
+    text = goal_text(points)
+    text = text[:text.index("points = [")] + 'file = "points.csv"\nconfiguration = "sL+1_dL-1_sR+1_dR+1"\n'
+    goal = load_shape_goal(_write(tmp_path / "goal.toml", text))
+    assert np.allclose(goal.points, points) and goal.branches == ["sL+1_dL-1_sR+1_dR+1"]
+    with pytest.raises(SpecError, match="shape.configuration"):
+        load_shape_goal(_write(tmp_path / "bad.toml", text.replace('"sL+1_dL-1_sR+1_dR+1"', '"sideways"')))
+
+
+def _write(path, text):
+    path.write_text(text)
+    return path
