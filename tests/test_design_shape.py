@@ -145,3 +145,17 @@ def test_points_from_a_csv_file_beside_the_goal(tmp_path):
 def _write(path, text):
     path.write_text(text)
     return path
+
+
+def test_an_interface_too_curved_for_the_crease_moves_only_as_far_as_admissibility_needs():
+    # the helix has κ = 0.02; the left interface asks for κg = 0.025 within [0.002, 0.025] and a margin of 0.001:
+    # the crease is unchanged and κg comes out at κ − margin = 0.019 (to the κ coefficient's recovery, 1e-6)
+    from symfold.inverse.shape import design_shape
+
+    text = goal_text(helix(np.linspace(0.0, LENGTH, 4)[1:]), coefficients=1, extra="curvature_margin = 0.001")
+    text = text.replace("[design.left]\ncurvature = 0.01", "[design.left]\ncurvature = 0.025\ncurvature_min = 0.002")
+    data = tomllib.loads(text)
+    result = design_shape(parse_shape_goal(data))
+    assert result.curvature_coefficients[0] == pytest.approx(KAPPA, rel=1e-5)
+    assert result.left_curvature == pytest.approx(result.curvature_coefficients[0] - 0.001, abs=1e-12)
+    assert result.right_curvature == pytest.approx(-0.006) and result.residual_rms < result.tol

@@ -235,10 +235,11 @@ def _nlp(goal: ShapeGoal, steps: int):
     r = ca.horzcat(*_positions(lambda parts: ca.vertcat(*parts), start, kappa, tau, sj, steps)).T
     residual = r - ca.DM(goal.points / goal.length)
     L = goal.length
-    # the interfaces' κg stay at the goal's values unless admissibility needs them to move (a weak pull)
-    pull = 1e-6 * ((left - goal.requested[0] * L) ** 2 + (right - goal.requested[1] * L) ** 2)
-    # in units of the tolerance: IPOPT's barrier (and its first push from the start) sees an O(1) misfit
-    objective = (0.5 * ca.sumsqr(residual) + pull) * (L / goal.tol) ** 2
+    # in units of the tolerance: IPOPT's barrier (and its first push from the start) sees an O(1) misfit; the
+    # interfaces' κg stay at the goal's values unless admissibility needs them to move: a pull that costs 1e-3
+    # of a misfit of tol for a change of κg by 1/L
+    pull = 1e-3 * ((left - goal.requested[0] * L) ** 2 + (right - goal.requested[1] * L) ** 2)
+    objective = 0.5 * ca.sumsqr(residual) * (L / goal.tol) ** 2 + pull
     gaps = [sj[0]] + [sj[j] - sj[j - 1] for j in range(1, m)] + [1 - sj[-1]]
     admissible = [k - side * sign for k in kappa for side in (left, right) for sign in (1, -1)]
     g = ca.vertcat(*gaps, *admissible)
@@ -275,6 +276,21 @@ def _start_arclengths(goal: ShapeGoal) -> np.ndarray:
     """s_j/L from the polyline origin → points in order (a lower bound of the crease's arclength)."""
     chord = np.cumsum(np.linalg.norm(np.diff(np.vstack([np.zeros(3), goal.points]), axis=0), axis=1))
     return np.minimum(chord / goal.length, 1.0)  # the arclength is at least the chord
+
+
+def _interfaces(goal, xs) -> np.ndarray:
+    """The interfaces' κg (dimensionless) nearest the goal's values that the designed κ admits: κg does not enter
+    the distance, so the NLP's κg (a feasible point) is replaced by the goal's value projected onto
+    [curvature_min, curvature_max] ∩ [−(min κ_k − margin), min κ_k − margin] (the solver's value if that is
+    empty, up to the solver's tolerance)."""
+    L, nk, nt = goal.length, goal.curvature_family.size, goal.torsion_family.size
+    reach = (float(np.min(xs[:nk])) - goal.margin * L)
+    out = np.array(xs[nk + nt:nk + nt + 2], dtype=float)
+    for k, requested in enumerate(goal.requested):
+        low, high = max(goal.lower[nk + nt + k] * L, -reach), min(goal.upper[nk + nt + k] * L, reach)
+        if low <= high:
+            out[k] = min(max(requested * L, low), high)
+    return out
 
 
 def _numeric_positions(goal, xs, steps) -> np.ndarray:
@@ -356,6 +372,7 @@ def design_shape(goal, progress=None) -> ShapeDesignResult:
     runs = [_numeric_positions(goal, xs, goal.steps * factor) for factor in (0.5, 1, 2)]
     differences = [float(np.max(np.linalg.norm(a - b, axis=1))) for a, b in ((runs[0], runs[1]), (runs[1], runs[2]))]
     order = math.log2(differences[0] / differences[1]) if min(differences) > 1e-13 * L else None
+    xs[nk + nt:nk + nt + 2] = _interfaces(goal, xs)
     kappa, tau = xs[:nk] / L, xs[nk:nk + nt] / L
     left, right, sj = xs[nk + nt] / L, xs[nk + nt + 1] / L, xs[nk + nt + 2:] * L
     text = spec_toml(goal, xs)
