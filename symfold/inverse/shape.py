@@ -38,6 +38,7 @@ else:  # Python 3.10
 
 MAX_COEFFICIENTS = 8
 MAX_POINTS = 200
+MAX_RK4_STEPS = 2000  # steps × points: the SX expression takes 1-3 s per 100 RK4 steps to build (measured)
 _TOP = {"title", "length_unit", "design", "shape", "solver"}
 _DESIGN = {"family", "length", "curvature_coefficients", "torsion_coefficients", "curvature_start", "torsion_start",
            "curvature_min", "curvature_max", "torsion_min", "torsion_max", "curvature_margin", "left", "right"}
@@ -156,8 +157,9 @@ def parse_shape_goal(data: dict, base_dir: Path | None = None, source: str | Non
     branches = [b.name for b in parse_branches([shape.get("configuration", "all")], "shape.configuration")]
     tol = tables.number(shape, "tol", "shape", positive=True, default=1e-4 * length)
     steps = tables.integer(shape, "steps", "shape", 16, 2)
-    if steps > 400:
-        raise SpecError("shape.steps", f"at most 400, got {steps}")
+    if steps * len(points) > MAX_RK4_STEPS:  # the SX expression grows with the RK4 steps
+        raise SpecError("shape.steps", f"{steps} steps between each of {len(points)} points make "
+                                       f"{steps * len(points)} RK4 steps; at most {MAX_RK4_STEPS}")
     solver = data.get("solver", {})
     tables.check_keys(solver, {"max_iterations"}, set(), "solver")
     iterations = tables.integer(solver, "max_iterations", "solver", 200, 1)
