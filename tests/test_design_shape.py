@@ -159,6 +159,7 @@ def test_an_interface_too_curved_for_the_crease_moves_only_as_far_as_admissibili
     assert result.curvature_coefficients[0] == pytest.approx(KAPPA, rel=1e-5)
     assert result.left_curvature == pytest.approx(result.curvature_coefficients[0] - 0.001, abs=1e-12)
     assert result.right_curvature == pytest.approx(-0.006) and result.residual_rms < result.tol
+    assert "kappa[0] >= |kappa_g left| + margin" in result.active
 
 
 def test_too_many_rk4_steps_are_refused():

@@ -333,13 +333,15 @@ class ShapeDesignResult(Result):
     spec_toml: str
 
 
-def _active(goal, x, g, g_low, names) -> list:
-    out = [names[i] for i in range(len(goal.start)) if min(x[i] - goal.lower[i] * goal.length,
-                                                           goal.upper[i] * goal.length - x[i]) < 1e-7]
-    nk = goal.curvature_family.size
-    out += [f"kappa[{i // 4}] >= |kappa_g {('left', 'right')[(i // 2) % 2]}| + margin"
-            for i, value in enumerate(g[len(goal.points) + 1:]) if value - g_low[len(goal.points) + 1 + i] < 1e-7
-            and i // 4 < nk]
+def _active(goal, xs, names, gap: float = 1e-7) -> list:
+    """The bounds and admissibility constraints within ``gap`` (dimensionless) of equality at the design."""
+    L, nk, nt = goal.length, goal.curvature_family.size, goal.torsion_family.size
+    out = [names[i] for i in range(len(goal.start))
+           if min(xs[i] - goal.lower[i] * L, goal.upper[i] * L - xs[i]) < gap]
+    for k in range(nk):
+        for side, value in zip(("left", "right"), xs[nk + nt:nk + nt + 2]):
+            if xs[k] - abs(value) - goal.margin * L < gap:
+                out.append(f"kappa[{k}] >= |kappa_g {side}| + margin")
     return out
 
 
@@ -397,7 +399,7 @@ def design_shape(goal, progress=None) -> ShapeDesignResult:
         design_mesh_residual_rms=design_rms, mesh_error=differences[1], observed_order=order, tol=goal.tol,
         curvature_coefficients=kappa, torsion_coefficients=tau, left_curvature=float(left),
         right_curvature=float(right), arclengths=sj, configuration=goal.branches,
-        active=_active(goal, xs, np.asarray(solution["g"]).ravel(), g_low, names), status=status,
+        active=_active(goal, xs, names), status=status,
         converged=bool(stats.get("success")), iterations=int(stats.get("iter_count", 0)), length=L,
         length_unit=goal.length_unit, wall_time_s=time.perf_counter() - started, spec_toml=text)
 
