@@ -57,23 +57,24 @@ points = [
 
 def test_a_helix_is_recovered_and_its_spec_folds_through_the_points(tmp_path, capsys):
     # six points of the closed-form helix; the family (κ, τ linear) holds it. The design mesh (RK4, 16 steps a
-    # gap) has a measured error of 1.4e-6 mm, observed order 4.0; κ, τ come back to 2e-8 per mm (1e-6 relative),
-    # so 1e-5 relative is the mesh's bar with a margin of 10. The spec's crease (symfold fold's own integrator,
-    # 200 stations) passes within 2e-5 mm of the points: the tolerance 1e-4 mm holds with a margin of 5.
+    # gap) has a measured error of 1.4e-6 mm, observed order 4.0, i.e. a κ error of about 1.4e-6 / L² ≈ 6e-11 per
+    # mm (3e-9 relative); measured 2e-10 per mm (1e-8 relative), so 1e-6 relative leaves a margin of 100. The
+    # spec's crease (symfold fold's own integrator, 200 stations) passes within 5.7e-7 mm of the points
+    # (measured): 1e-5 mm is the mesh error's bar (1.4e-6) with a margin of 7.
     points = helix(np.linspace(0.0, LENGTH, 7)[1:])
     goal = tmp_path / "goal.toml"
     goal.write_text(goal_text(points))
     out = tmp_path / "out"
     assert main(["design", str(goal), "--out", str(out), "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
-    assert np.allclose(report["curvature_coefficients"], KAPPA, rtol=1e-5)
-    assert np.allclose(report["torsion_coefficients"], TAU, rtol=1e-5)
+    assert np.allclose(report["curvature_coefficients"], KAPPA, rtol=1e-6)
+    assert np.allclose(report["torsion_coefficients"], TAU, rtol=1e-6)
     assert report["left_curvature"] == pytest.approx(0.01) and report["right_curvature"] == pytest.approx(-0.006)
     assert 3.5 < report["observed_order"] < 4.5 and report["mesh_error"] < 1e-5
     assert report["residual_rms"] < report["tol"] and report["converged"]
     assert {p.split("/")[-1].split("\\")[-1] for p in report["files"]} == {"fold.toml", "design.json", "shape.png"}
     spec = load_spec(out / "fold.toml")  # symfold fold's reader
-    assert np.max(distances_to_crease(spec.crease(), points)) < 1e-4
+    assert np.max(distances_to_crease(spec.crease(), points)) < 1e-5
     assert main(["fold", str(out / "fold.toml"), "--out", str(tmp_path / "folded"), "--json"]) == 0
     folded = json.loads(capsys.readouterr().out)
     assert folded  # the four configurations folded without error
