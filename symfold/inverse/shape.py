@@ -5,7 +5,8 @@ The variables are the crease's curvature κ(s) and torsion τ(s), each a Bernste
 (arcs) and the arclengths s_j at which the crease passes the points. The crease starts where ``symfold fold``
 starts it — at the origin with the Frenet frame (t, n, b) = (e1, e2, e3) — so the start frame is fixed, not
 fitted: the points are given in that frame. r(s_j) comes from the Frenet–Serret equations (eq:frenet),
-r' = t, t' = κ n, n' = −κ t + τ b, b' = −τ n, integrated by classical Runge–Kutta (RK4) with ``steps`` steps
+r' = t, t' = κ n, n' = −κ t + τ b, b' = −τ n (the generated ``crease_frenet_rhs`` of derivations/mechanics.py),
+integrated by classical Runge–Kutta (RK4) with ``steps`` steps
 between consecutive points, written as a CasADi SX expression: IPOPT gets the exact gradient and Hessian of
 the least-squares distance ½ Σ |r(s_j) − P_j|² by automatic differentiation.
 
@@ -27,6 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from symfold.errors import SolverError, SpecError
+from symfold.generated import mechanics as generated_mechanics
 from symfold.geometry import tables
 from symfold.inverse.family import BernsteinFamily, bernstein
 from symfold.results import Result
@@ -204,12 +206,14 @@ def _bernstein_sx(coefficients, u):
     return sum(c * math.comb(n, k) * u**k * (1 - u) ** (n - k) for k, c in enumerate(coefficients))
 
 
-def _positions(vertcat, y, kappa, tau, arclengths, steps):
-    """r(s_j) (rows) by RK4 of the Frenet–Serret equations (eq:frenet) from r = 0, F = I, ``steps`` per gap."""
+def _positions(y, kappa, tau, arclengths, steps):
+    """r(s_j) (rows) by RK4 of the Frenet–Serret equations (eq:frenet; the right-hand side generated from
+    derivations/mechanics.py) from the state ``y`` = (r, t, n, b) at s = 0, ``steps`` steps a gap. Symbolic
+    (SX) or numeric (DM) alike."""
+    frenet = generated_mechanics.crease_frenet_rhs()
+
     def rhs(s, y):
-        k, w = _bernstein_sx(kappa, s), _bernstein_sx(tau, s)
-        t, n, b = y[3:6], y[6:9], y[9:12]
-        return vertcat([t, k * n, -k * t + w * b, -w * n])
+        return frenet(y, _bernstein_sx(kappa, s), _bernstein_sx(tau, s))
 
     s, out = 0, []
     for target in arclengths:
@@ -234,7 +238,7 @@ def _nlp(goal: ShapeGoal, steps: int):
     kappa, tau = [x[i] for i in range(nk)], [x[nk + i] for i in range(nt)]
     left, right, sj = x[nk + nt], x[nk + nt + 1], [x[nk + nt + 2 + j] for j in range(m)]
     start = ca.DM([0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1])  # r = 0, (t, n, b) = (e1, e2, e3)
-    r = ca.horzcat(*_positions(lambda parts: ca.vertcat(*parts), start, kappa, tau, sj, steps)).T
+    r = ca.horzcat(*_positions(start, kappa, tau, sj, steps)).T
     residual = r - ca.DM(goal.points / goal.length)
     L = goal.length
     # in units of the tolerance: IPOPT's barrier (and its first push from the start) sees an O(1) misfit; the
@@ -297,11 +301,13 @@ def _interfaces(goal, xs) -> np.ndarray:
 
 def _numeric_positions(goal, xs, steps) -> np.ndarray:
     """r(s_j) (length unit) of the design variables by the same RK4 in floating point, ``steps`` a gap."""
+    import casadi as ca
+
     nk, nt = goal.curvature_family.size, goal.torsion_family.size
-    start = np.array([0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1], dtype=float)
-    rows = _positions(np.concatenate, start, list(xs[:nk]), list(xs[nk:nk + nt]), list(xs[nk + nt + 2:]),
-                      max(int(steps), 1))
-    return np.array(rows) * goal.length
+    start = ca.DM([0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1])
+    rows = _positions(start, [float(v) for v in xs[:nk]], [float(v) for v in xs[nk:nk + nt]],
+                      [float(v) for v in xs[nk + nt + 2:]], max(int(steps), 1))
+    return np.array([np.asarray(row).ravel() for row in rows]) * goal.length
 
 
 @dataclass(frozen=True)
