@@ -167,3 +167,17 @@ def test_too_many_rk4_steps_are_refused():
     data = tomllib.loads(goal_text(helix(np.linspace(0.0, LENGTH, 7)[1:])).replace("tol = 1e-4", "steps = 400"))
     with pytest.raises(SpecError, match="shape.steps.*2400 RK4 steps; at most 2000"):
         parse_shape_goal(data)
+
+
+def test_the_example_meets_its_tolerance_and_recovers_its_crease(capsys):
+    # the points are the crease's to 0.001 mm; the design meets them to 3.0e-4 mm RMS (docs/design.md) and returns
+    # κ, τ within 5e-6 per mm of the coefficients they were made from (measured 3e-6: the rounding's effect)
+    from pathlib import Path
+
+    example = Path(__file__).resolve().parent.parent / "examples" / "design_shape.toml"
+    assert main(["design", str(example), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["residual_rms"] < 1e-3 < report["tol"]
+    assert np.allclose(report["curvature_coefficients"], [0.02, 0.017, 0.014], atol=5e-6)
+    assert np.allclose(report["torsion_coefficients"], [0.004, 0.008, 0.012], atol=5e-6)
+    assert (report["left_curvature"], report["right_curvature"]) == pytest.approx((0.01, -0.006), abs=1e-15)
