@@ -6,9 +6,9 @@ The variables are the crease's curvature κ(s) and torsion τ(s), each a Bernste
 starts it — at the origin with the Frenet frame (t, n, b) = (e1, e2, e3) — so the start frame is fixed, not
 fitted: the points are given in that frame. r(s_j) comes from the Frenet–Serret equations (eq:frenet),
 r' = t, t' = κ n, n' = −κ t + τ b, b' = −τ n (the generated ``crease_frenet_rhs`` of derivations/mechanics.py),
-integrated by classical Runge–Kutta (RK4) with ``steps`` steps
-between consecutive points, written as a CasADi SX expression: IPOPT gets the exact gradient and Hessian of
-the least-squares distance ½ Σ |r(s_j) − P_j|² by automatic differentiation.
+integrated by classical Runge–Kutta (RK4) with ``steps`` steps between consecutive points, written as a
+CasADi SX expression: IPOPT gets the exact gradient and Hessian of the least-squares distance
+½ Σ |r(s_j) − P_j|² by automatic differentiation.
 
 Admissibility is linear in the coefficients (B_k ≥ 0, Σ B_k = 1 bound a polynomial by its coefficients):
 every κ coefficient ≥ ``curvature_min`` > 0 (no inflection) and ≥ |κg| + ``curvature_margin`` of each
