@@ -16,8 +16,10 @@ from symfold.fem.buckling import solve_buckling
 from symfold.fem.plate import plate_buckling, plate_deck
 from symfold.fem.study import mesh_convergence, width_sweep
 
-pytestmark = pytest.mark.skipif(shutil.which("ccx") is None,
-                                reason="CalculiX (ccx) is not on PATH: apt-get install calculix-ccx")
+# one worker runs every CalculiX model, one after another (each takes a core; conftest.py: --dist loadgroup)
+pytestmark = [pytest.mark.skipif(shutil.which("ccx") is None,
+                                 reason="CalculiX (ccx) is not on PATH: apt-get install calculix-ccx"),
+              pytest.mark.xdist_group("ccx")]
 
 
 def test_plate_reproduces_the_closed_form():

@@ -12,7 +12,9 @@ from symfold.errors import OutputError, SolverError
 
 HELICAL = Path(__file__).resolve().parents[1] / "examples" / "helical_crease.toml"
 
-pytestmark = pytest.mark.skipif(not hasattr(os, "fork"), reason="no fork on this platform")
+# the forked children on one worker, one after another (deadlines are measured; conftest.py: --dist loadgroup)
+pytestmark = [pytest.mark.skipif(not hasattr(os, "fork"), reason="no fork on this platform"),
+              pytest.mark.xdist_group("forked")]
 
 
 def test_the_result_comes_from_a_child_process():
