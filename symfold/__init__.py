@@ -4,22 +4,29 @@ SymPy derives the equations (``derivations/``), ``symfold regenerate`` emits the
 functions (``generated/``), and the numerics here build folded shapes and solve boundary-value
 problems by direct collocation with IPOPT. Nothing here imports SymPy at run time.
 
-One entry point per capability (each imported on first use, so ``import symfold`` is cheap):
+One entry point per capability (each imported on first use, so ``import symfold`` is cheap); their
+defaults are the CLI's:
 
 =====================  =====================================================================
-``load_spec``          read and validate a TOML fold spec (``FoldSpec``)
+``load_spec``          read and validate a TOML fold spec (``FoldSpec``); ``parse_spec`` from a dict
 ``fold_spec``          fold every branch of a spec (``FoldResults``); ``write_results`` writes files
+``fold_file``          ``load_spec`` then ``fold_spec`` of a TOML file
 ``critical_load``      Euler buckling load of the two-arc origami (``BucklingResult``)
 ``trace_path``         load–shortening path beyond buckling (``LoadPath``)
 ``solve_bistrip``      bistrip large-deformation BVP at a load (``BistripResult``)
+``trace_bistrip_path`` bistrip force–displacement path, same arguments as ``solve_bistrip``
 ``bistrip_mode``       one of the six presets of Fig. 6, solved
+``fem_buckle``         CalculiX shell buckling modes beside the reduced model (needs ``ccx``)
+``fem_path``           CalculiX nonlinear load–shortening path beside ``trace_path``
+``fem_width_sweep``    CalculiX loads as the strip width goes to zero, extrapolated
 ``reproduce``          every figure and table of the paper into a folder
 ``regenerate``         emit ``generated/`` from ``derivations/`` (needs SymPy)
 =====================  =====================================================================
-"""
-from __future__ import annotations
 
-import importlib
+Results: ``FoldResults``, ``BucklingResult``, ``LoadPath``, ``BistripResult``, ``BistripParameters``,
+``SolverInfo``; errors: ``SymfoldError`` and its kinds ``SpecError``, ``GeometryError``, ``SolverError``.
+"""
+import importlib as _importlib
 
 __version__ = "0.1.0"
 
@@ -37,9 +44,13 @@ _ENTRY_POINTS = {
     "trace_path": "symfold.mechanics.path:trace_path",
     "LoadPath": "symfold.mechanics.path:LoadPath",
     "solve_bistrip": "symfold.bistrip.transcription:solve_bistrip",
+    "trace_bistrip_path": "symfold.bistrip.path:trace_bistrip_path",
     "bistrip_mode": "symfold.bistrip.presets:solve_mode",
     "BistripParameters": "symfold.bistrip.model:BistripParameters",
     "BistripResult": "symfold.bistrip.model:BistripResult",
+    "fem_buckle": "symfold.fem.buckling:buckle",
+    "fem_path": "symfold.fem.path:trace_path",
+    "fem_width_sweep": "symfold.fem.study:width_sweep",
     "reproduce": "symfold.reproduce:reproduce",
     "regenerate": "symfold.codegen:regenerate",
     "SolverInfo": "symfold.results:SolverInfo",
@@ -57,10 +68,10 @@ def __getattr__(name):
     if target is None:
         raise AttributeError(f"module 'symfold' has no attribute {name!r}")
     module, attribute = target.split(":")
-    value = getattr(importlib.import_module(module), attribute)
+    value = getattr(_importlib.import_module(module), attribute)
     globals()[name] = value
     return value
 
 
 def __dir__():
-    return sorted(set(globals()) | set(__all__))
+    return list(__all__)

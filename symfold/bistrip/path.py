@@ -20,7 +20,7 @@ import numpy as np
 
 from symfold.bistrip.continuation import Event, LoadCurve, follow
 from symfold.bistrip.model import BistripParameters
-from symfold.bistrip.problem import BistripProblem, check_load_size
+from symfold.bistrip.problem import BistripProblem, check_load_size, default_mesh
 from symfold.bistrip.reach import Unreachable, reach
 from symfold.bistrip.stability import stability as point_stability
 from symfold.bistrip.unloaded import leave_unloaded_state
@@ -119,11 +119,23 @@ def _special(events, points) -> list:
     return out
 
 
-def trace_bistrip_path(problem: BistripProblem, *, steps: int = 50, max_load_factor: float = 1.0, nodes: int = 24,
-                       degree: int = 5, scheme: str = "legendre", grading: float = 0.5, unload: bool = False,
+def trace_bistrip_path(applied_force=None, torsion_ends: str = "same", parameters: BistripParameters | None = None,
+                       *, ends: str = "paper", load: float | None = None, shortening: float | None = None,
+                       steps: int = 50, max_load_factor: float = 1.0, nodes: int | None = None, degree: int = 5,
+                       scheme: str = "legendre", grading: float | None = None, unload: bool = False,
                        switch_branch: bool = False, with_stability: bool = True, compare_direct: bool = True,
                        progress=None) -> BistripPath:
-    """The path λ ↦ solution of ``problem.scaled(λ)`` for λ from 0 to ``max_load_factor`` in about ``steps`` steps."""
+    """The path λ ↦ solution at λ times the load, for λ from 0 to ``max_load_factor`` in about ``steps`` steps.
+
+    The problem is given as to :func:`symfold.solve_bistrip` (``applied_force``, ``torsion_ends``,
+    ``parameters``, ``ends``, ``load``, ``shortening``), or as a ready ``BistripProblem`` in place of
+    ``applied_force``. The mesh defaults are the solve's and the CLI's (``problem.DEFAULT_MESH``).
+    """
+    if isinstance(applied_force, BistripProblem):
+        problem = applied_force
+    else:
+        problem = BistripProblem.build(applied_force, torsion_ends, parameters, ends, load, shortening)
+    nodes, grading = default_mesh(problem.ends, nodes, grading)
     from symfold import validate
 
     steps = validate.integer(steps, "steps", low=1, high=100000)

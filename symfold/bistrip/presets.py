@@ -134,8 +134,9 @@ def configure(mode=None, force=None, torsion_ends=None, parameter_changes=None, 
               mesh_changes=None, ends: str = "paper"):
     """(force, torsion ends, parameters, solve options) from a preset (``mode``) and explicit overrides.
 
-    Without a preset: the default parameters and uniform guess on 40 uniform intervals for the paper's
-    ends, 24 intervals graded 0.5 for pinned and clamped ends. ``parameter_changes`` may give "stiffness"
+    Without a preset: the default parameters and uniform guess on the solver's default mesh
+    (``problem.DEFAULT_MESH``: 40 uniform intervals for the paper's ends, 24 graded 0.5 for pinned and
+    clamped). ``parameter_changes`` may give "stiffness"
     as (EI, GJ) or (EI1, EI2, GJ1, GJ2); entries that are None are not changes.
     """
     from symfold.errors import SpecError
@@ -153,8 +154,8 @@ def configure(mode=None, force=None, torsion_ends=None, parameter_changes=None, 
             raise SpecError("force", "give --mode N or --force N1,N2,N3 (or --ends pinned/clamped with --load or "
                                      "--shortening)")
         force_value, torsion, parameters = None, "same", BistripParameters()
-        mesh = (40, 0.0) if ends == "paper" else (24, 0.5)
-        options = {"initial_guess": InitialGuess(), "nodes": mesh[0], "degree": 5, "grading": mesh[1]}
+        # the mesh left to the solver's defaults (problem.DEFAULT_MESH; an accuracy --tol starts from 8 intervals)
+        options = {"initial_guess": InitialGuess(), "nodes": None, "degree": 5, "grading": None}
     if force is not None:
         force_value = force
     if torsion_ends is not None:

@@ -39,6 +39,18 @@ def check_force(applied_force) -> np.ndarray:
     return force
 
 
+#: The collocation mesh (intervals, grading) where none is given, for the library and the CLI alike: uniform for
+#: the paper's ends; pinned and clamped ends clustered towards both ends, where their end layers are.
+DEFAULT_MESH = {"paper": (40, 0.0), "pinned": (24, 0.5), "clamped": (24, 0.5)}
+
+
+def default_mesh(ends: str, nodes: int | None = None, grading: float | None = None) -> tuple:
+    """(nodes, grading): the ones given, the others from :data:`DEFAULT_MESH` for these ``ends``."""
+    validate.choice(ends, "ends", ENDS)
+    default_nodes, default_grading = DEFAULT_MESH[ends]
+    return (default_nodes if nodes is None else nodes, default_grading if grading is None else grading)
+
+
 #: The largest load accepted, in units of the strips' bending scale min(EI)/L² (the Euler load of the default
 #: crease is about 0.15 of it): elastic strips fail long before, and far beyond it the equations overflow.
 MAX_LOAD_RATIO = 1e6

@@ -33,7 +33,7 @@ from symfold.bistrip.model import (
     BistripParameters,
     BistripResult,
 )
-from symfold.bistrip.problem import BistripProblem
+from symfold.bistrip.problem import BistripProblem, default_mesh
 from symfold.errors import SolverError, SpecError
 from symfold.generated import bistrip as generated_bistrip
 from symfold.generated import bistrip_ends as generated_ends
@@ -274,7 +274,7 @@ def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: Bi
                   nodes: int | None = None, degree: int = 5, scheme: str = "legendre",
                   initial_guess: InitialGuess | np.ndarray | None = None, objective_weight: float = 0.0,
                   build_strips: bool = True, max_iterations: int = 300, method: str = "ipopt",
-                  tol: float | None = None, hessian: str = "zero", grading: float = 0.0, ends: str = "paper",
+                  tol: float | None = None, hessian: str = "zero", grading: float | None = None, ends: str = "paper",
                   load: float | None = None, shortening: float | None = None,
                   continuation: str = "auto", solver_tol: float = 1e-10, field_error: bool = True) -> BistripResult:
     """Solve the bistrip BVP (eq:bvp) by collocation.
@@ -285,7 +285,8 @@ def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: Bi
     clamped ends take a compressive ``load`` P or an end ``shortening`` d (``symfold.bistrip.ends``).
     ``tol``: the accuracy wanted for κ(s) and τ(s) in the max-norm; the mesh is then chosen by doubling
     from ``nodes`` (default 8) intervals until the field-error bound is below it
-    (``symfold.bistrip.accuracy``). Without ``tol`` the mesh is ``nodes`` (default 40) intervals and the
+    (``symfold.bistrip.accuracy``). Without ``tol`` the mesh is ``nodes`` intervals (default
+    ``problem.DEFAULT_MESH``: 40 for the paper's ends, 24 for pinned and clamped ones, the CLI's too) and the
     result still carries its ``field_error`` bound (one refinement; ``field_error=False`` skips it).
     ``method``: "ipopt" (default: the collocation equations as a constrained NLP, κ ≥ max|κgi| +
     margin as bounds), "newton" (damped Newton on the same square system, κ kept above its bound),
@@ -294,7 +295,8 @@ def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: Bi
     ``symfold.bistrip.fatrop``). All stop at max|collocation residual| ≤ ``solver_tol`` (IPOPT, fatrop:
     their tol). ``hessian``: "zero" (see _zero_hessian) or
     "exact" (CasADi's exact Lagrangian Hessian; always used with ``objective_weight`` > 0).
-    ``grading`` ∈ [0, 1) clusters the mesh points towards both ends (``Mesh.grading``).
+    ``grading`` ∈ [0, 1) clusters the mesh points towards both ends (``Mesh.grading``; default 0 for the
+    paper's ends, 0.5 for pinned and clamped ones).
     ``continuation``: "auto" (when the direct solve from the initial guess fails, continue in the load from
     zero, ``symfold.bistrip.reach``), "never" or "always" (skip the direct solve).
     """
@@ -305,7 +307,8 @@ def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: Bi
         tol = validate.number(tol, "tol", positive=True)
         solver_tol = min(solver_tol, max(1e-12, 1e-2 * tol))
     adaptive_start = 8 if nodes is None else nodes
-    options = solve_options(40 if nodes is None else nodes, degree, scheme, method, hessian, solver_tol,
+    nodes, grading = default_mesh(ends, nodes, grading)
+    options = solve_options(nodes, degree, scheme, method, hessian, solver_tol,
                             max_iterations, objective_weight, grading)
     validate.choice(continuation, "continuation", CONTINUATION)
 

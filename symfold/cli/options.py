@@ -16,3 +16,14 @@ def check_png(path: Path | None, option: str) -> None:
     if Path(path).suffix.lower() != ".png":
         raise SpecError(option, f"must name a .png file, got {str(path)!r}")
     check_output(path, option)
+
+
+def check_html(path: Path | None, option: str = "--html") -> None:
+    """An interactive page's path must name a .html file that can be written (or be absent); checked first."""
+    if path is None:
+        return
+    if Path(path).is_dir():
+        raise SpecError(option, f"{path} is a folder; give a file name ending in .html")
+    if Path(path).suffix.lower() not in (".html", ".htm"):
+        raise SpecError(option, f"must name a .html file, got {str(path)!r}")
+    check_output(path, option)

@@ -5,7 +5,7 @@ import json
 from pathlib import Path
 
 from symfold import validate
-from symfold.cli.options import check_png
+from symfold.cli.options import check_html, check_png
 
 NAME = "bistrip"
 ORDER = 40
@@ -77,7 +77,8 @@ def add_arguments(parser):
     parser.add_argument("--rest-angle", type=float, default=None, help="theta0: rest value of alpha1 - alpha2 (rad)")
     parser.add_argument("--strip-width", type=float, default=None, help="generator length of the narrow strips")
     parser.add_argument("--nodes", type=int, default=None,
-                        help="collocation intervals (default: the preset's, else 40)")
+                        help="collocation intervals (default: the preset's, else 40 for the paper's ends, 24 for "
+                             "pinned and clamped ones)")
     parser.add_argument("--degree", type=int, default=None,
                         help="collocation degree (Gauss-Legendre; default: the preset's, else 5)")
     parser.add_argument("--tol", type=float, default=None,
@@ -86,7 +87,7 @@ def add_arguments(parser):
                              "1e-13) the result says so")
     parser.add_argument("--grading", type=float, default=None,
                         help="cluster the mesh points towards both ends, 0 (uniform) to <1 "
-                             "(default: the preset's, else 0)")
+                             "(default: the preset's, else 0 for the paper's ends, 0.5 for pinned and clamped)")
     parser.add_argument("--method", "--solver", dest="method", choices=("ipopt", "newton", "auto", "fatrop"),
                         default="ipopt",
                         help="ipopt: the collocation equations as a constrained NLP (default, most robust); newton: "
@@ -117,6 +118,10 @@ def add_arguments(parser):
                         help="--path: follow the branch that crosses at the first bifurcation")
     parser.add_argument("--check-scipy", action="store_true", help="also solve with scipy solve_bvp and compare")
     parser.add_argument("--plot", type=Path, default=None, help="write the crease, strips and fields to this PNG")
+    parser.add_argument("--html", type=Path, default=None,
+                        help="write an interactive page here (self-contained; needs plotly): the crease and strips in "
+                             "3D beside kappa(s), tau(s); with --path the force against the displacement and the "
+                             "crease at the point under the pointer")
 
 
 #: library fields whose option has another name (errors name the option)
@@ -148,6 +153,11 @@ def run(args) -> int:
     from symfold.bistrip.summary import result_lines
 
     check_png(args.plot, "--plot")
+    check_html(args.html)
+    if args.html is not None:
+        from symfold import view
+
+        view.require("--html")
     force, ends, parameters, options = configure(args)
     end_kind = args.ends or "paper"
     if args.path:
@@ -160,12 +170,17 @@ def run(args) -> int:
     if args.check_scipy and end_kind == "paper":
         # started from the collocation solution: solve_bvp then checks it on its own adaptive mesh
         reference = bistrip.solve_bistrip_scipy(force, ends, parameters, initial_guess=result,
-                                                nodes=options["nodes"], stations=result.s)
+                                                nodes=result.solver.nodes, stations=result.s)
         comparison = bistrip.compare(result, reference)
     if args.plot:
         from symfold.bistrip.plots import plot_results
 
         plot_results([result], [f"mode {args.mode}" if args.mode is not None else "bistrip"], args.plot)
+    if args.html is not None:
+        from symfold import view
+
+        view.write_page(args.html, view.bistrip_page(result, "symfold bistrip" + (
+            f" --mode {args.mode}" if args.mode is not None else "")))
     if args.json:
         payload = json.loads(result.to_json())
         if comparison is not None:
@@ -194,6 +209,10 @@ def _run_path(args, force, ends, parameters, options, end_kind) -> int:
         from symfold.bistrip.path_plots import plot_path
 
         plot_path(path, args.plot)
+    if args.html is not None:
+        from symfold import view
+
+        view.write_page(args.html, view.path_page(path, "symfold bistrip --path"))
     if args.json:
         print(path.to_json())
         return 0

@@ -46,11 +46,11 @@ def _geometry(p):
     p.add_argument("--thickness", type=float, default=None, help="sheet thickness h (default width/30)")
     p.add_argument("--poisson", type=float, default=0.0, help="Poisson's ratio nu (default 0, see above)")
     p.add_argument("--youngs", type=float, default=1.0, help="Young's modulus E (default 1; c does not depend on it)")
-    p.add_argument("--elements", default="S8R", help="S8R (default) or S4 (locks for thin sheets)")
+    p.add_argument("--elements", default=None, help="S8R (default) or S4 (locks for thin sheets)")
     p.add_argument("--mesh", type=_pair, default=None, help="NA,NL elements across, along each strip "
                    "(NL even; default 4 and 20 per radian of arc)")
     p.add_argument("--no-compare", action="store_true", help="skip the reduced model")
-    p.add_argument("--timeout", type=float, default=900.0, help="seconds allowed per ccx run (default 900)")
+    p.add_argument("--timeout", type=float, default=None, help="seconds allowed per ccx run (default 900)")
     p.add_argument("--threads", type=int, default=None,
                    help="ccx threads (default 1: more gain under 10 %% alone and run much slower beside another "
                         "process)")
@@ -68,7 +68,7 @@ def add_arguments(parser):
                        "mesh as an error\nbar. --convergence refines twice more; --width-sweep runs omega kg = "
                        "1/3 ... 1/48 and\nextrapolates to omega -> 0 (--plot: modes, or c against omega kg).")
     _geometry(b)
-    b.add_argument("--modes", type=int, default=4, help="buckling factors to compute (default 4)")
+    b.add_argument("--modes", type=int, default=None, help="buckling factors to compute (default 4)")
     b.add_argument("--convergence", action="store_true", help="also refine the mesh twice (observed order)")
     b.add_argument("--width-sweep", action="store_true", help="omega kg = 1/3 ... 1/48 (h/omega kept) and the "
                    "extrapolation omega -> 0 instead of one width")
@@ -79,9 +79,9 @@ def add_arguments(parser):
                        "beside\n`symfold path --mode MODE` (reduced model, omega -> 0). --plot draws both.")
     _geometry(p)
     p.add_argument("--mode", default="overlaid", help="overlaid | symmetric: the imperfection's mode")
-    p.add_argument("--max-shortening", type=float, default=0.5, help="end shortening, units 1/kg (default 0.5)")
-    p.add_argument("--increments", type=int, default=50, help="at least this many increments (default 50)")
-    p.add_argument("--imperfection", type=float, default=0.05, help="initial mode amplitude / h (default 0.05)")
+    p.add_argument("--max-shortening", type=float, default=None, help="end shortening, units 1/kg (default 0.5)")
+    p.add_argument("--increments", type=int, default=None, help="at least this many increments (default 50)")
+    p.add_argument("--imperfection", type=float, default=None, help="initial mode amplitude / h (default 0.05)")
     p.add_argument("--extrapolate", action="store_true", help="also run 2 x the imperfection and report "
                    "2 c(xi) - c(2 xi), the perfect sheet")
     p.add_argument("--constraint", default="auto", help="auto (symmetric runs mirror-constrained) | none | mode")
@@ -99,13 +99,18 @@ def add_arguments(parser):
     q.add_argument("--soft-support", action="store_true", help="w = 0 only (edges free to twist)")
 
 
+def _given(**options) -> dict:
+    """The options given on the command line: the others keep the library's defaults (one place defines them)."""
+    return {name: value for name, value in options.items() if value is not None}
+
+
 def _options(args):
     from symfold.fem import load_curve
 
     return {"radius": args.radius, "width": args.width, "thickness": args.thickness, "poisson": args.poisson,
-            "youngs": args.youngs, "elements": args.elements, "mesh": args.mesh, "compare": not args.no_compare,
-            "timeout_s": args.timeout, "threads": args.threads,
-            "curve": load_curve(args.curve) if args.curve is not None else None}
+            "youngs": args.youngs, "mesh": args.mesh, "compare": not args.no_compare, "threads": args.threads,
+            "curve": load_curve(args.curve) if args.curve is not None else None,
+            **_given(elements=args.elements, timeout_s=args.timeout)}
 
 
 def run(args) -> int:
@@ -134,10 +139,10 @@ def _run(args, as_json: bool) -> int:
         return 0
     options = _options(args)
     if args.fem_command == "path":
-        r = trace_path(args.mode, args.arc_angle, max_shortening=args.max_shortening, increments=args.increments,
-                       imperfection=args.imperfection, extrapolate=args.extrapolate, constraint=args.constraint,
-                       show_progress=not args.quiet,
-                       **options)
+        r = trace_path(args.mode, args.arc_angle, extrapolate=args.extrapolate, constraint=args.constraint,
+                       show_progress=not args.quiet, **_given(max_shortening=args.max_shortening,
+                                                              increments=args.increments,
+                                                              imperfection=args.imperfection), **options)
         if args.plot is not None:
             plots.plot_paths([r], args.plot)
         print(r.to_json() if as_json else report.path_text(r))
@@ -156,8 +161,8 @@ def _run(args, as_json: bool) -> int:
             plots.plot_width_sweep(s, args.plot)
         print(s.to_json() if as_json else report.sweep_text(s))
         return 0
-    r = fem.buckle(args.arc_angle, modes=args.modes, deck_path=args.deck, **options)
-    check = study.half_mesh_check(r, timeout_s=args.timeout, threads=args.threads)
+    r = fem.buckle(args.arc_angle, deck_path=args.deck, **_given(modes=args.modes), **options)
+    check = study.half_mesh_check(r, threads=args.threads, **_given(timeout_s=args.timeout))
     meshes = study.refined_meshes(study.half_mesh(r.mesh))
     refined = study.mesh_convergence(r.width, r.thickness, meshes, r.arc_angle_deg,
                                      elements=r.elements, poisson=r.poisson, radius=r.radius,

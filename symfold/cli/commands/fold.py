@@ -29,12 +29,15 @@ For every branch a folder named after the branch is written into --out with
                faceOrders for coincident faces (the overlaid mode)
   report.json  admissibility (min kappa - |kappa_g| per side), crossing generators, how the domain
                was cut, isometry error of the mesh
-plus configurations.png (all built branches from one viewpoint) in --out.
+plus configurations.png (all built branches from one viewpoint) in --out, and with --html view.html:
+one self-contained page (plotly's JavaScript inside; opens offline) to turn every configuration by hand,
+the flanks, crease and generators in 3D above each flat pattern.
 
 Everything is written to a temporary folder first and moved into place only when all of it
 succeeded: a bad spec or an impossible fold leaves no partial output. Exit code 2 on bad input.
 Examples: symfold fold examples/helical_crease.toml --out folded/
           symfold fold examples/degenerate_arcs.toml --out folded/ --pdf --paper A4 --glue-tabs
+          symfold fold examples/helical_crease.toml --out folded/ --html
 """
 
 
@@ -54,6 +57,9 @@ def add_arguments(parser):
     parser.add_argument("--glue-tabs", action="store_true", help="add glue tabs to the right piece of the pattern")
     parser.add_argument("--tick-spacing", type=float, default=None, metavar="LENGTH",
                         help="registration ticks every LENGTH of crease arclength (spec unit; default: ~15 ticks)")
+    parser.add_argument("--html", action="store_true",
+                        help="also write view.html into --out: every configuration and its flat pattern, interactive "
+                             "(needs plotly)")
 
 
 def run(args) -> int:
@@ -62,6 +68,10 @@ def run(args) -> int:
     from symfold.results import to_json
 
     check_output(args.out, "--out", folder=True)  # before any work
+    if args.html:
+        from symfold import view
+
+        view.require("--html")
     spec = load_spec(args.spec)
     try:
         spec = spec.with_mesh(args.stations, args.points_per_generator, args.branch)
@@ -76,6 +86,10 @@ def run(args) -> int:
     paper = None if str(args.paper).lower() == "none" else args.paper
     written = write_results(results, args.out, figure=not args.no_figure, pdf=args.pdf, paper=paper,
                             glue_tabs=args.glue_tabs, tick_spacing=args.tick_spacing)
+    if args.html:
+        page = Path(args.out) / "view.html"
+        view.write_page(page, view.fold_page(results, f"symfold fold {Path(args.spec).name}"))
+        written = [*written, page]
     if args.json:
         print(to_json({**results.report, "files": [str(p) for p in written]}))
     else:

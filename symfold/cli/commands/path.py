@@ -5,7 +5,7 @@ import json
 from pathlib import Path
 
 from symfold.atomic import write_atomically
-from symfold.cli.options import check_png
+from symfold.cli.options import check_html, check_png
 
 NAME = "path"
 ORDER = 40
@@ -63,6 +63,9 @@ def add_arguments(parser):
     parser.add_argument("--no-geometry", action="store_true",
                         help="skip the fold and admissible-domain check along the path")
     parser.add_argument("--plot", type=Path, default=None, help="write the load-shortening path to this PNG")
+    parser.add_argument("--html", type=Path, default=None,
+                        help="write an interactive page here: c against dy, the crease at the point under the pointer "
+                             "(self-contained; needs plotly)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -73,6 +76,11 @@ def run(args) -> int:
     from symfold.results import jsonable
 
     check_png(args.plot, "--plot")
+    check_html(args.html)
+    if args.html is not None:
+        from symfold import view
+
+        view.require("--html")
     options = {}
     if args.panel_width is not None:
         options["panel_width"] = args.panel_width
@@ -83,6 +91,8 @@ def run(args) -> int:
     if args.plot is not None:
         marks = critical_loads([args.mode], args.arc_angle, curve=args.curve)
         write_atomically(args.plot, lambda target: plot_paths([result], target, marks))
+    if args.html is not None:
+        view.write_page(args.html, view.path_page(result, f"symfold path --mode {args.mode}"))
     if args.json:
         print(json.dumps(jsonable(result.to_dict()), indent=2))
         return 0
@@ -90,6 +100,8 @@ def run(args) -> int:
         print(line)
     if args.plot is not None:
         print(f"  path written to {args.plot}")
+    if args.html is not None:
+        print(f"  interactive page written to {args.html}")
     return 0
 
 

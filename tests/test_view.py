@@ -1,0 +1,118 @@
+"""Interactive pages (symfold.view): self-contained HTML for a fold, a bistrip solution and a path; the CLI's
+--html options; and each page loaded by a real browser (headless Chromium) without console messages and
+with a screenshot that is not blank."""
+import json
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import symfold
+from symfold import view
+from symfold.cli import main
+
+pytest.importorskip("plotly", reason="the interactive pages need plotly (the test extra installs it)")
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+#: what a headless browser without a GPU says about WebGL read-backs: performance notes, not the page's errors
+BROWSER_NOTES = ("GL Driver Message (OpenGL, Performance", "willReadFrequently")
+
+
+@pytest.fixture(scope="module")
+def pages():
+    spec = symfold.load_spec(EXAMPLES / "helical_crease.toml").with_mesh(40, None, None)
+    folds = symfold.fold_spec(spec)
+    bistrip = symfold.bistrip_mode(3)
+    path = symfold.trace_path("overlaid", 0.3, 6, nodes=10, estimate_error=False, geometry=False)
+    bistrip_path = symfold.trace_bistrip_path(ends="pinned", shortening=2.0, steps=6, compare_direct=False)
+    return {"fold": (view.fold_page(folds), folds), "bistrip": (view.bistrip_page(bistrip), bistrip),
+            "path": (view.path_page(path), path), "bistrip_path": (view.path_page(bistrip_path), bistrip_path)}
+
+
+@pytest.mark.parametrize("name", ["fold", "bistrip", "path", "bistrip_path"])
+def test_a_page_is_self_contained(pages, name):
+    html, _ = pages[name]
+    assert "Plotly.newPlot" in html and len(html) > 3_000_000, "plotly's bundle is inside the page"
+    assert not re.search(r"<script[^>]+src=", html), "no script is fetched when the page is opened"
+
+
+def test_the_fold_page_shows_every_configuration(pages):
+    html, folds = pages["fold"]
+    for branch in folds.branches:
+        assert html.count(branch.name) >= 2, "a 3D view and a flat pattern for each configuration"
+
+
+@pytest.mark.parametrize("name", ["path", "bistrip_path"])
+def test_a_path_page_carries_each_points_shape(pages, name):
+    html, path = pages[name]
+    shapes = json.loads(re.search(r"var shapes = (\[.*?\]);\n", html, flags=re.S).group(1))
+    assert len(shapes) == len(path.points)
+    first = np.array(shapes[0]).T
+    expected = path.points[0].crease["crease_xyz"] if name == "path" else None
+    if expected is not None:
+        assert np.allclose(first, expected, atol=1e-6)
+    assert all(len(shape) == 3 for shape in shapes)
+
+
+def test_html_options_name_themselves(tmp_path, capsys):
+    assert main(["path", "--html", str(tmp_path / "x.txt")]) == 2
+    assert "--html" in capsys.readouterr().err
+    assert main(["bistrip", "--mode", "3", "--html", str(tmp_path)]) == 2
+    assert "--html" in capsys.readouterr().err
+
+
+def test_fold_writes_its_page_beside_the_files(tmp_path):
+    out = tmp_path / "folded"
+    assert main(["fold", str(EXAMPLES / "helical_crease.toml"), "--out", str(out), "--stations", "40",
+                 "--no-figure", "--html", "--json"]) == 0
+    assert (out / "view.html").stat().st_size > 3_000_000
+
+
+def _browse(page: Path, folder: Path, probe: str = ""):
+    """Console lines and the screenshot (an RGB array) of ``page`` opened by headless Chromium."""
+    import matplotlib.image
+
+    if probe:
+        page.write_text(page.read_text(encoding="utf-8").replace("</body>", f"<script>{probe}</script></body>"),
+                        encoding="utf-8")
+    shot = folder / f"{page.stem}.png"
+    command = [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+               "--disable-background-networking", "--disable-component-update", "--disable-sync",
+               f"--user-data-dir={folder / ('profile-' + page.stem)}", "--enable-logging=stderr", "--v=0",
+               "--enable-unsafe-swiftshader", "--window-size=1200,800", "--virtual-time-budget=4000",
+               f"--screenshot={shot}", page.resolve().as_uri()]
+    run = subprocess.run(command, capture_output=True, text=True, timeout=240, check=False)
+    console = [line for line in run.stderr.splitlines() if ":CONSOLE" in line]
+    assert shot.exists(), f"no screenshot (exit {run.returncode}): {run.stderr[-2000:]}"
+    return console, matplotlib.image.imread(shot)[..., :3]
+
+
+HOVER_PROBE = """window.addEventListener('load', function () { setTimeout(function () {
+  var plot = document.querySelector('.plotly-graph-div');
+  plot.emit('plotly_hover', {points: [{curveNumber: 0, customdata: 3}]});
+  setTimeout(function () { console.log('probe: ' + plot.data[2].name); }, 300);
+}, 500); });"""
+
+
+@pytest.mark.slow  # a browser start and a WebGL render per page: 25-55 s each on a busy two-core machine
+@pytest.mark.xdist_group("browser")  # one browser at a time (conftest.py)
+@pytest.mark.skipif(CHROMIUM is None, reason="Chromium is not installed: apt-get install chromium (as .ci/run does)")
+@pytest.mark.parametrize("name", ["fold", "bistrip", "path"])
+def test_a_browser_shows_the_page_without_errors(pages, name, tmp_path):
+    html, _ = pages[name]
+    page = tmp_path / f"{name}.html"
+    page.write_text(html, encoding="utf-8")
+    console, image = _browse(page, tmp_path, HOVER_PROBE if name == "path" else "")
+    messages = [line for line in console if not any(note in line for note in BROWSER_NOTES)]
+    if name == "path":
+        probe = [line for line in messages if "probe: " in line]
+        assert probe and "crease at point 3" in probe[0], "hovering point 3 draws its crease"
+        messages = [line for line in messages if line not in probe]
+    assert not messages, messages
+    ink = np.any(image < 0.9, axis=-1).mean()
+    assert ink > 0.05, f"only {ink:.1%} of the screenshot is not white"
+    assert np.unique(image.reshape(-1, 3), axis=0).shape[0] > 50, "more than a few colours: the shapes are drawn"
