@@ -136,12 +136,15 @@ def _record(meta: Path, name: str, key: dict, library: Path, compiled: bool, sec
         pass  # the cache is an optimisation: an unwritable cache folder is not an error
 
 
-def build_recorded(progress=None) -> list[dict]:
-    """Compile every recorded, not yet compiled NLP of the current code (``symfold cache build``)."""
+def build_recorded(progress=None, only: str | None = None) -> list[dict]:
+    """Compile every recorded, not yet compiled NLP of the current code (``symfold cache build``); ``only``: just
+    those whose name matches this shell pattern (``fnmatch``, e.g. ``"bistrip*"``)."""
+    import fnmatch
     import importlib
 
     done = []
-    todo = [e for e in entries() if e["current"] and not e["compiled"] and e.get("builder")]
+    todo = [e for e in entries() if e["current"] and not e["compiled"] and e.get("builder")
+            and (only is None or fnmatch.fnmatchcase(e["name"], only))]
     for entry in (progress(todo) if progress else todo):
         module, function = entry["builder"].split(":")
         solver = getattr(importlib.import_module(module), function)(**entry["key"])

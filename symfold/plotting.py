@@ -198,3 +198,45 @@ def paper_marker(**overrides) -> dict:
 def mode_colour(mode: str) -> str:
     """The colour of a buckling/path mode (overlaid, symmetric, circular)."""
     return COLOURS.get(mode, "#444444")
+
+
+def data_points_under(ax, box) -> int:
+    """How many plotted data points (lines' vertices, scatter offsets) of ``ax`` lie inside ``box`` (display
+    coordinates, a matplotlib Bbox): the check that a legend does not hide data."""
+    count = 0
+    for line in ax.get_lines():
+        if not line.get_visible() or line.get_transform() != ax.transData:
+            continue  # axhline/axvline (axes-fraction lines) are guides, not data
+        xy = np.asarray(line.get_xydata(), dtype=float).reshape(-1, 2)
+        xy = xy[np.all(np.isfinite(xy), axis=1)]
+        if len(xy):
+            count += int(box.count_contains(ax.transData.transform(_densify(xy))))
+    for collection in ax.collections:
+        offsets = np.asarray(collection.get_offsets(), dtype=float)
+        if offsets.size:
+            count += int(box.count_contains(collection.get_offset_transform().transform(offsets)))
+    return count
+
+
+def _densify(xy, per_segment: int = 8):
+    """Points along a polyline (its vertices and ``per_segment`` between each pair): a line under a legend counts
+    even where no vertex is."""
+    if len(xy) < 2:
+        return xy
+    t = np.linspace(0.0, 1.0, per_segment, endpoint=False)
+    between = xy[:-1, None, :] + t[None, :, None] * (xy[1:] - xy[:-1])[:, None, :]
+    return np.concatenate([between.reshape(-1, 2), xy[-1:]])
+
+
+def legend_off_data(ax, **options):
+    """A legend placed where it covers no data point: the first of the axes' corners and edges that is free,
+    else outside the axes on the right. Returns the legend."""
+    figure = ax.figure
+    renderer = figure.canvas.get_renderer()
+    for loc in ("upper left", "upper right", "lower right", "lower left", "center left", "center right",
+                "upper center", "lower center"):
+        legend = ax.legend(loc=loc, **options)
+        if data_points_under(ax, legend.get_window_extent(renderer)) == 0:
+            return legend
+        legend.remove()
+    return ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, **options)

@@ -5,13 +5,27 @@ from pathlib import Path
 
 import numpy as np
 
+from symfold import plotting
 from symfold.atomic import write_atomically
 
 _MARKERS = {"limit_point": ("v", "limit point"), "bifurcation": ("o", "bifurcation")}
+#: one marker per path in a panel, so paths that run on top of each other stay told apart
+_POINT_MARKERS = ("o", "s", "^", "D", "v")
+#: the axis labels, with units: loads in EI/L² of the strips (EI = 1 by default), displacements in the length unit
+LOAD_LABEL = {"paper": "load |λ N0| [EI/length²]", "other": "axial load P [EI/length²] (compression > 0)"}
+DISPLACEMENT_LABEL = {"paper": "end displacement along N0 [length] (work-conjugate)",
+                      "other": "end shortening d [length]"}
 
 
-def draw_path(ax, path, label: str = "", colour=None):
-    """Load against its work-conjugate displacement: stable solid, unstable dashed, unknown (paper ends) dotted."""
+def _labels(path) -> tuple:
+    key = "paper" if path.ends == "paper" else "other"
+    return DISPLACEMENT_LABEL[key], LOAD_LABEL[key]
+
+
+def draw_path(ax, path, label: str = "", colour=None, marker: str = "o", family_label: bool = True):
+    """Load against its work-conjugate displacement: stable solid, unstable dashed, unknown (paper ends) dotted;
+    each computed point marked; a path that leaves the unloaded state at a branch point of the family of
+    unloaded equilibria gets that stretch drawn at zero load (grey band) and the branch point marked."""
     displacement = np.array([p.end_displacement for p in path.points])
     load = np.array([p.load for p in path.points])
     stable = [p.stable for p in path.points]
@@ -20,18 +34,40 @@ def draw_path(ax, path, label: str = "", colour=None):
         state = stable[k] if stable[k] == stable[k + 1] else None
         style = {True: "-", False: "--", None: ":"}[state]
         line, = ax.plot(displacement[k:k + 2], load[k:k + 2], style, color=colour if line is None else
-                        line.get_color(), lw=1.6, label=label if k == 0 else None)
+                        line.get_color(), lw=1.6, label=label if k == 0 else None, zorder=3)
+    colour = line.get_color() if line is not None else colour
+    ax.plot(displacement, load, marker, ls="none", ms=3.5, mfc="none", mec=colour, mew=0.9, zorder=4)
+    if path.start.get("kind") == "branch_point" and len(path.points):
+        # the uniform state (displacement 0) to the branch point: the unloaded family, at zero load
+        ax.plot([0.0, displacement[0]], [0.0, 0.0], color="0.55", lw=4.5, alpha=0.45, solid_capstyle="butt",
+                zorder=2, label="along the unloaded family (zero load)" if family_label else None)
+        ax.plot(displacement[0], load[0], "*", color=colour, ms=10, mec="k", mew=0.6, zorder=5,
+                label="branch point: the path leaves the unloaded family" if family_label else None)
     for branch in (path.switched_branch, path.unloading):
         if branch:
-            ax.plot([p.end_displacement for p in branch], [p.load for p in branch], "-.", lw=1.0,
-                    color=line.get_color() if line is not None else colour, alpha=0.6)
+            ax.plot([p.end_displacement for p in branch], [p.load for p in branch], "-.", lw=1.0, color=colour,
+                    alpha=0.6)
     seen = set()
     for special in path.special_points:
-        marker, name = _MARKERS.get(special["kind"], ("x", special["kind"]))
-        ax.plot(special["end_displacement"], special["load"], marker, color="k", ms=6, mfc="none",
+        marker_style, name = _MARKERS.get(special["kind"], ("x", special["kind"]))
+        ax.plot(special["end_displacement"], special["load"], marker_style, color="k", ms=6, mfc="none",
                 label=name if name not in seen else None)
         seen.add(name)
     return line
+
+
+def _draw_panel(ax, paths, labels, title: str) -> None:
+    family = True
+    for index, (path, label) in enumerate(zip(paths, labels)):
+        draw_path(ax, path, label, marker=_POINT_MARKERS[index % len(_POINT_MARKERS)], family_label=family)
+        family = family and path.start.get("kind") != "branch_point"
+    x_label, y_label = _labels(paths[0])
+    ax.set_xlabel(x_label)
+    ax.set_ylabel(y_label)
+    ax.axhline(0, color="0.8", lw=0.6, zorder=1)
+    ax.set_title(title, fontsize=10)
+    if any(label for label in labels) or any(path.special_points for path in paths):
+        plotting.legend_off_data(ax, fontsize=8)
 
 
 def plot_path(path, target: Path, title: str | None = None) -> None:
@@ -47,22 +83,11 @@ def plot_paths(paths, labels, target: Path, title: str = "") -> None:
     import matplotlib.pyplot as plt
 
     def draw(out):
-        fig, ax = plt.subplots(figsize=(6.4, 4.6))
-        for path, label in zip(paths, labels):
-            draw_path(ax, path, label)
-        first = paths[0]
-        load = "axial load P (compression > 0)" if first.ends != "paper" else "load |λ N0| (sign of λ)"
-        displacement = ("end shortening d" if first.ends != "paper" else
-                        "end displacement along N0 (work-conjugate)")
-        ax.set_xlabel(displacement)
-        ax.set_ylabel(load)
-        ax.axhline(0, color="0.8", lw=0.6)
-        ax.set_title(title or "bistrip force-displacement: stable solid, unstable dashed, stability undefined dotted",
-                     fontsize=8)
-        if any(label for label in labels) or any(path.special_points for path in paths):
-            ax.legend(fontsize=7)
+        fig, ax = plt.subplots(figsize=(6.4, 4.8))
+        _draw_panel(ax, paths, labels, title or "bistrip force-displacement: stable solid, unstable dashed, "
+                    "stability undefined dotted")
         fig.tight_layout()
-        fig.savefig(out, dpi=110, format="png")
+        fig.savefig(out, dpi=130, format="png")
         plt.close(fig)
 
     write_atomically(Path(target), draw)
@@ -76,19 +101,11 @@ def plot_path_panels(groups, titles, target: Path) -> None:
     import matplotlib.pyplot as plt
 
     def draw(out):
-        fig, axes = plt.subplots(1, len(groups), figsize=(6.0 * len(groups), 4.6), squeeze=False)
+        fig, axes = plt.subplots(1, len(groups), figsize=(6.4 * len(groups), 5.0), squeeze=False)
         for ax, (paths, labels), title in zip(axes[0], groups, titles):
-            for path, label in zip(paths, labels):
-                draw_path(ax, path, label)
-            first = paths[0]
-            ax.set_xlabel("end shortening d" if first.ends != "paper" else
-                          "end displacement along N0 (work-conjugate)")
-            ax.set_ylabel("axial load P (compression > 0)" if first.ends != "paper" else "load |λ N0|")
-            ax.axhline(0, color="0.8", lw=0.6)
-            ax.set_title(title, fontsize=8)
-            ax.legend(fontsize=7)
+            _draw_panel(ax, paths, labels, title)
         fig.tight_layout()
-        fig.savefig(out, dpi=110, format="png")
+        fig.savefig(out, dpi=130, format="png")
         plt.close(fig)
 
     write_atomically(Path(target), draw)

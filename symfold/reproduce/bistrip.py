@@ -50,7 +50,7 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     plot_path_panels([([paths["pinned"]], ["pinned ends, kg = (0.3, -0.3), displacement control"]),
                       ([paths[n] for n in (1, 2, 5)], [f"mode {n} from zero load" for n in (1, 2, 5)])],
                      ["pinned compression of the degenerate pair: stable solid, unstable dashed",
-                      "the paper's end conditions, lambda N0 from zero (stability undefined: dotted)"],
+                      "the paper's end conditions, λ N0 from zero (stability undefined: dotted)"],
                      outdir / "bistrip" / "bistrip_force_displacement.png")
     lines = [
         "Bistrip model (Section 4, Appendix B): the right-hand side is derived symbolically (derivations/bistrip.py; "
