@@ -232,6 +232,7 @@ def legend_off_data(ax, **options):
     """A legend placed where it covers no data point: the first of the axes' corners and edges that is free,
     else outside the axes on the right. Returns the legend."""
     figure = ax.figure
+    figure.draw_without_rendering()  # the layout settled, so the positions tested are the drawn ones
     renderer = figure.canvas.get_renderer()
     for loc in ("upper left", "upper right", "lower right", "lower left", "center left", "center right",
                 "upper center", "lower center"):

@@ -1,6 +1,7 @@
 """Force–displacement figures of bistrip paths (PNG via matplotlib): stable solid, unstable dashed, special points."""
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -65,7 +66,7 @@ def _draw_panel(ax, paths, labels, title: str) -> None:
     ax.set_xlabel(x_label)
     ax.set_ylabel(y_label)
     ax.axhline(0, color="0.8", lw=0.6, zorder=1)
-    ax.set_title(title, fontsize=10)
+    ax.set_title(textwrap.fill(title, 58), fontsize=10)
     if any(label for label in labels) or any(path.special_points for path in paths):
         plotting.legend_off_data(ax, fontsize=8)
 

@@ -15,6 +15,19 @@ def _triangles(elements: np.ndarray) -> np.ndarray:
     return np.vstack([corners[:, [0, 1, 2]], corners[:, [0, 2, 3]]])
 
 
+def _blend_handle():
+    """The colour where the two half-transparent strips coincide (B drawn over A over white), for the legend."""
+    from matplotlib.colors import to_rgb
+    from matplotlib.patches import Patch
+
+    a, b = np.array(to_rgb(plotting.COLOURS["left"])), np.array(to_rgb(plotting.COLOURS["right"]))
+    under = ALPHA * a + (1 - ALPHA) * np.ones(3)
+    return Patch(facecolor=ALPHA * b + (1 - ALPHA) * under, edgecolor="none", label="both strips, coincident")
+
+
+ALPHA = 0.55  # the strips' opacity: where they coincide both show, blended
+
+
 def plot_modes(result, path, count: int = 4, scale: float = 0.15):
     """The lowest ``count`` modes: both strips displaced by ``scale`` R at the largest displacement."""
     from symfold.fem.mesh import origami_mesh
@@ -30,12 +43,12 @@ def plot_modes(result, path, count: int = 4, scale: float = 0.15):
             for u, colour, offset in ((u_a, plotting.COLOURS["left"], 0), (u_b, plotting.COLOURS["right"], n)):
                 p = xyz[offset:offset + n] + scale * result.radius * u
                 points.append(p)
-                ax.plot_trisurf(p[:, 0], p[:, 1], p[:, 2], triangles=tri_a, color=colour, alpha=0.55, linewidth=0)
-            plotting.equal_axes_3d(ax, plotting.cube_limits(np.concatenate(points)))
+                ax.plot_trisurf(p[:, 0], p[:, 1], p[:, 2], triangles=tri_a, color=colour, alpha=ALPHA, linewidth=0)
+            plotting.equal_axes_3d(ax, plotting.cube_limits(np.concatenate(points)), unit="R")
             reduced = "" if mode.reduced_load_coefficient is None else f"\nreduced {mode.reduced_load_coefficient:.4f}"
             ax.set_title(f"mode {mode.index}: {mode.kind}\nc = {mode.load_coefficient:.4f}{reduced}")
-        fig.legend(handles=plotting.flank_handles("strip A", "strip B", crease=False), loc="lower center",
-                   ncol=2, frameon=False)
+        fig.legend(handles=plotting.flank_handles("strip A", "strip B", crease=False) + [_blend_handle()],
+                   loc="lower center", ncol=3, frameon=False)
         fig.suptitle(f"shell buckling modes, ω κg = {result.width / result.radius:.4g}, θ = {result.arc_angle_deg:g}°, "
                      f"displacements × {scale:g} R")
     return path
@@ -59,8 +72,12 @@ def plot_width_sweep(sweep, path):
                         label=f"{kind}: symfold buckle {sweep.reduced[kind]:.4f}")
         ax.set_xlabel("ω κg (strip width × geodesic curvature)")
         ax.set_ylabel("c = P / (π D ω κg²)")
+        for kind, extrapolation in sweep.extrapolation.items():
+            if extrapolation.get("value") is not None and extrapolation.get("error_estimate") is not None:
+                ax.errorbar([0.0], [extrapolation["value"]], yerr=[extrapolation["error_estimate"]], fmt="none",
+                            ecolor=_colour(kind), capsize=4, lw=1.2)
         ax.set_xlim(left=-0.01)
-        ax.legend(fontsize=8)
+        plotting.legend_off_data(ax, fontsize=8)
         ax.set_title(f"width study, θ = {sweep.arc_angle_deg:g}°, h/ω = {sweep.thickness_ratio:.3g}, "
                      f"ν = {sweep.poisson:g}")
     return path
@@ -85,5 +102,5 @@ def plot_paths(results, path):
         ax.set_ylim(bottom=0.85 * min(floors), top=1.05 * max(float(np.max(r.load_coefficient)) for r in results))
         handles, labels = ax.get_legend_handles_labels()
         unique = dict(zip(labels, handles))
-        ax.legend(unique.values(), unique.keys(), fontsize=8)
+        plotting.legend_off_data(ax, handles=list(unique.values()), labels=list(unique.keys()), fontsize=8)
     return path

@@ -48,5 +48,16 @@ def sweep_text(s) -> str:
     for k in kinds:
         e, red = s.extrapolation[k], s.reduced.get(k)
         lines.append(f"  {k}: c(omega -> 0) = {e['value']:.5f} +- {e['error_estimate']:.1e}"
-                     + ("" if red is None else f"; symfold buckle {red:.5f}, difference {s.difference[k]:+.1e}"))
+                     + ("" if red is None else f"; symfold buckle {red:.5f}, difference {s.difference[k]:+.1e} "
+                        f"({agreement(s.difference[k], e['error_estimate'])})"))
+    if any(e.get("error_method") for e in s.extrapolation.values()):
+        lines.append(f"  (the bar: {next(iter(s.extrapolation.values()))['error_method']})")
     return "\n".join(lines)
+
+
+def agreement(difference, bar) -> str:
+    """Whether a difference lies inside an error bar, said plainly."""
+    if difference is None or not bar:
+        return "no bar"
+    ratio = abs(difference) / bar
+    return "within the bar" if ratio <= 1 else f"outside the bar: {ratio:.1f} times it"

@@ -102,9 +102,18 @@ def mesh_convergence(width: float = 1 / 3, thickness: float | None = None, meshe
                      extrapolated=limit, error_estimate=error, wall_times_s=tuple(times))
 
 
+#: the estimates of c(ω → 0) whose spread is the extrapolation's error bar: (polynomial degree, narrowest widths used)
+EXTRAPOLATION_FITS = ((1, 2), (2, 3), (2, 4), (2, 5), (3, 4), (3, 5))
+
+
 def extrapolate_to_zero_width(widths, values) -> dict:
-    """c0 of c(ω) = c0 + c1 ω + c2 ω² (least squares over the given widths) and of the linear fit
-    through the three narrowest; their difference is the extrapolation's error estimate."""
+    """c0 of c(ω) = c0 + c1 ω + c2 ω² (least squares over all the widths) with an honest error bar.
+
+    The bar is the spread of several estimates of c0, the largest distance of any from the value:
+    polynomial fits of degree 1 to 3 through the narrowest 2 to 5 widths (``EXTRAPOLATION_FITS``, those
+    the widths allow) and Richardson extrapolation of the narrowest three with their observed order
+    p = log2((c3 − c2)/(c2 − c1)) (widths halving). A bar from one pair of fits understated it (issue 31:
+    the symmetric limit sat twice its old bar from ``symfold buckle``)."""
     widths = np.asarray(widths, dtype=float)
     values = np.asarray(values, dtype=float)
     keep = np.isfinite(values)
@@ -115,8 +124,21 @@ def extrapolate_to_zero_width(widths, values) -> dict:
         return {"value": None, "linear": None, "quadratic": None, "error_estimate": None, "slope": None}
     quadratic = np.polyfit(widths, values, 2)
     linear = np.polyfit(widths[:3], values[:3], 1)
-    return {"value": float(quadratic[-1]), "quadratic": float(quadratic[-1]), "linear": float(linear[-1]),
-            "error_estimate": float(abs(quadratic[-1] - linear[-1])), "slope": float(quadratic[-2]),
+    estimates = {f"degree {degree}, narrowest {count}": float(np.polyfit(widths[:count], values[:count], degree)[-1])
+                 for degree, count in EXTRAPOLATION_FITS if count <= widths.size}
+    observed_order = None
+    ratios = widths[1:3] / widths[:2]
+    if np.allclose(ratios, ratios[0]) and (values[2] - values[1]) * (values[1] - values[0]) > 0:
+        observed_order = float(np.log((values[2] - values[1]) / (values[1] - values[0])) / np.log(ratios[0]))
+        if observed_order > 0:
+            factor = ratios[0] ** observed_order
+            estimates["Richardson, observed order"] = float(values[0] - (values[1] - values[0]) / (factor - 1.0))
+    value = float(quadratic[-1])
+    spread = max(abs(v - value) for v in estimates.values())
+    return {"value": value, "quadratic": value, "linear": float(linear[-1]), "error_estimate": float(spread),
+            "error_method": "largest distance of the estimates (polynomial fits of degree 1-3 through the narrowest "
+                            "2-5 widths, Richardson with the observed order) from the value",
+            "estimates": estimates, "observed_order": observed_order, "slope": float(quadratic[-2]),
             "fit": [float(c) for c in quadratic]}
 
 

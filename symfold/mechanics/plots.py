@@ -36,7 +36,7 @@ def plot_shapes(results, path: Path):
             ax.set_xlabel("arclength s / L")
             ax.set_xlim(0, 1)
             ax.axhline(0, color="0.6", lw=0.6)
-        axes[1].legend(loc="best")
+        plotting.legend_off_data(axes[1])
         where = f"arc angle {angle:g}°" if results[0].curve["is_arc"] else f"turning {angle:.4g}°"
         fig.suptitle(f"crease at buckling (eigenmodes, {where}, amplitude normalised)")
 
@@ -60,25 +60,26 @@ def plot_load_vs_arc_angle(angles, coefficients: dict, path: Path, paper: dict |
         for mode, values in coefficients.items():
             marker = "s" if mode == "circular" else "o"
             ax.plot(angles, values, marker=marker, ms=5, color=plotting.mode_colour(mode),
-                    lw=1.4 if mode != "circular" else 0, label=f"{MODE_LABELS.get(mode, mode)} (symfold)")
+                    lw=1.4 if mode != "circular" else 0, label=f"symfold: {MODE_LABELS.get(mode, mode)}")
         for k, value in enumerate((paper or {}).values()):
             ax.plot([180.0], [value], **plotting.paper_marker(label="paper, θ = 180° (eq:eP1, eq:eP2)"
                                                               if k == 0 else None))
         if paper and 180 in list(angles):  # zoom on θ = 180°: symfold beside the paper's printed values
-            inset = ax.inset_axes((0.075, 0.06, 0.25, 0.28))
+            inset = ax.inset_axes((0.08, 0.07, 0.30, 0.34))
             k = list(angles).index(180)
             for x, (mode, values) in enumerate(coefficients.items()):
-                inset.plot([x], [values[k]], marker="s" if mode == "circular" else "o", ms=6, ls="none",
+                # symfold's value (filled, left) and the paper's (open diamond, right) side by side
+                inset.plot([x - 0.17], [values[k]], marker="s" if mode == "circular" else "o", ms=6, ls="none",
                            color=plotting.mode_colour(mode))
                 if mode in paper:
-                    inset.plot([x], [paper[mode]], **plotting.paper_marker())
-                    inset.annotate(f"{values[k]:.4f} / {paper[mode]:g}", (x, max(values[k], paper[mode])),
-                                   xytext=(0, 6), textcoords="offset points", ha="center", fontsize=7)
+                    inset.plot([x + 0.17], [paper[mode]], **plotting.paper_marker(ms=6))
+                    inset.annotate(f"{values[k]:.4f}\n{paper[mode]:g}", (x, min(values[k], paper[mode])),
+                                   xytext=(0, -7), textcoords="offset points", ha="center", va="top", fontsize=7)
             inset.set_xticks(range(len(coefficients)), [m[:4] + "." for m in coefficients], fontsize=7)
             inset.set_xlim(-0.6, len(coefficients) - 0.4)
-            inset.set_ylim(0.78, 1.06)
+            inset.set_ylim(0.66, 1.05)
             inset.tick_params(labelsize=7)
-            inset.set_title("θ = 180°: symfold / paper", fontsize=7.5)
+            inset.set_title("θ = 180°: symfold (filled) / paper (◇)", fontsize=7.5)
         ax.set_yscale("log")
         low, high = min(min(v) for v in coefficients.values()), max(max(v) for v in coefficients.values())
         plotting.plain_log_axis(ax.yaxis, [t for t in (0.3, 0.4, 0.5, 0.6, 0.8, 1, 1.5, 2, 3, 4, 6, 8, 10)
@@ -87,7 +88,7 @@ def plot_load_vs_arc_angle(angles, coefficients: dict, path: Path, paper: dict |
         ax.set_xlabel("arc angle θ of the reference arcs [°]")
         ax.set_ylabel(r"load coefficient $c = P\,/\,(\pi D\omega\kappa_g^2)$")
         ax.set_title("critical load of the degenerate origami against its arc angle")
-        ax.legend(loc="upper right")
+        plotting.legend_off_data(ax, fontsize=8)
 
 
 
@@ -100,12 +101,12 @@ def plot_ellipse_family(ratios, coefficients: dict, path: Path):
         ax = fig.subplots()
         for mode, values in coefficients.items():
             ax.errorbar(ratios, [c for c, _ in values], yerr=[e for _, e in values], marker="o", ms=5, capsize=3,
-                        color=plotting.mode_colour(mode), label=f"{MODE_LABELS.get(mode, mode)} (symfold)")
-        ax.axvline(1.0, color="0.6", lw=0.6, ls=":")
+                        color=plotting.mode_colour(mode), label=f"symfold: {MODE_LABELS.get(mode, mode)}")
+        ax.axvline(1.0, color="0.6", lw=0.6, ls=":", label="b/a = 1: the semicircle (the paper's case)")
         ax.set_xlabel("aspect ratio b/a of the half ellipse x = a cos φ, y = b sin φ (chord 2a)")
         ax.set_ylabel(r"load coefficient $c = P\,/\,(\pi D\omega\bar\kappa_g^2)$, $\bar\kappa_g = \pi/L$")
         ax.set_title("critical load of two strips cut along a half ellipse")
-        ax.legend(loc="best")
+        plotting.legend_off_data(ax, fontsize=8)
 
 def plot_paths(paths, filename, critical_loads: dict | None = None, paper: dict | None = None):
     """Load coefficient against end shortening for each mode, loading and unloading (Fig. 5a analogue).
@@ -149,4 +150,4 @@ def plot_paths(paths, filename, critical_loads: dict | None = None, paper: dict 
         span = max(float(np.max(p.shortening)) for p in paths)
         ax.set_xlim(-0.03 * span, 1.03 * span)
         ax.set_title(f"load–shortening paths beyond buckling (arc angle {paths[0].arc_angle_deg:g}°)")
-        ax.legend(loc="lower right", fontsize=8)
+        plotting.legend_off_data(ax, fontsize=8)

@@ -26,6 +26,7 @@ def reproduce_section(outdir, show_progress: bool) -> dict:
     from symfold.fem import plots
     from symfold.fem.buckling import buckle
     from symfold.fem.plate import plate_buckling
+    from symfold.fem.report import agreement
     from symfold.fem.study import width_sweep
 
     folder = Path(outdir) / "fem"
@@ -58,7 +59,8 @@ def reproduce_section(outdir, show_progress: bool) -> dict:
     for kind, e in sweep.extrapolation.items():
         red = sweep.reduced.get(kind)
         lines.append(f"| ω → 0 ({kind}) | {e['value']:.5f} ± {e['error_estimate']:.1e} | "
-                     + ("" if red is None else f"`symfold buckle` {red:.5f} (difference {sweep.difference[kind]:+.1e})")
+                     + ("" if red is None else f"`symfold buckle` {red:.5f} (difference {sweep.difference[kind]:+.1e}, "
+                        f"{agreement(sweep.difference[kind], e['error_estimate'])})")
                      + " |")
     lines += ["", ("The shell loads at ω κg = 1/3 exceed the reduced model's by the finite-width effect (the width "
               "study's c(ω) − c(0)); the extrapolation to ω → 0 is the like-for-like comparison (docs/fem.md)."),
