@@ -200,6 +200,17 @@ def mode_colour(mode: str) -> str:
     return COLOURS.get(mode, "#444444")
 
 
+def renderer_of(figure):
+    """The figure's renderer (an Agg canvas attached to a bare Figure), its layout settled: the positions
+    measured with it are the ones drawn."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    if not hasattr(figure.canvas, "get_renderer"):
+        FigureCanvasAgg(figure)
+    figure.draw_without_rendering()
+    return figure.canvas.get_renderer()
+
+
 def data_points_under(ax, box) -> int:
     """How many plotted data points (lines' vertices, scatter offsets) of ``ax`` lie inside ``box`` (display
     coordinates, a matplotlib Bbox): the check that a legend does not hide data."""
@@ -232,8 +243,7 @@ def legend_off_data(ax, **options):
     """A legend placed where it covers no data point: the first of the axes' corners and edges that is free,
     else outside the axes on the right. Returns the legend."""
     figure = ax.figure
-    figure.draw_without_rendering()  # the layout settled, so the positions tested are the drawn ones
-    renderer = figure.canvas.get_renderer()
+    renderer = renderer_of(figure)
     for loc in ("upper left", "upper right", "lower right", "lower left", "center left", "center right",
                 "upper center", "lower center"):
         legend = ax.legend(loc=loc, **options)
