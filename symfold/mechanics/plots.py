@@ -65,7 +65,7 @@ def plot_load_vs_arc_angle(angles, coefficients: dict, path: Path, paper: dict |
             ax.plot([180.0], [value], **plotting.paper_marker(label="paper, θ = 180° (eq:eP1, eq:eP2)"
                                                               if k == 0 else None))
         if paper and 180 in list(angles):  # zoom on θ = 180°: symfold beside the paper's printed values
-            inset = ax.inset_axes((0.08, 0.07, 0.30, 0.34))
+            inset = ax.inset_axes((0.065, 0.055, 0.26, 0.25))  # the empty lower left, below the curves
             k = list(angles).index(180)
             for x, (mode, values) in enumerate(coefficients.items()):
                 # symfold's value (filled, left) and the paper's (open diamond, right) side by side
