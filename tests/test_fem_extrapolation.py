@@ -7,7 +7,7 @@ from symfold.fem.study import SWEEP_WIDTHS, extrapolate_to_zero_width
 
 # the shell loads of docs/fem.md's width study (S8R 4 x 64, h/ω = 1/30, ν = 0) and `symfold buckle`'s c
 OVERLAID = (0.973205, 0.884372, 0.843780, 0.824502, 0.815111), 0.805959
-SYMMETRIC = (1.094689, 1.030810, 1.001279, 0.987321, 0.980334), 0.974002
+SYMMETRIC = (1.094689, 1.030810, 1.001279, 0.987322, 0.980332), 0.974002
 
 
 def test_an_exact_quadratic_is_found_and_the_bar_is_the_estimates_spread():
@@ -30,7 +30,7 @@ def test_the_bar_covers_a_non_polynomial_limit():
 
 
 def test_the_shell_sweep_against_the_reduced_model():
-    """Overlaid: the reduced c inside the bar. Symmetric: every estimate (0.97326-0.97362) lies below
+    """Overlaid: the reduced c inside the bar. Symmetric: every estimate (0.97325-0.97362) lies below
     `symfold buckle`'s 0.974002, so the difference (−4.3e-4) stays outside the honest bar and is said so."""
     overlaid = extrapolate_to_zero_width(SWEEP_WIDTHS, OVERLAID[0])
     assert abs(overlaid["value"] - OVERLAID[1]) <= overlaid["error_estimate"] < 5e-4
