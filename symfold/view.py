@@ -23,6 +23,7 @@ from symfold.errors import SpecError
 
 #: colours of the left and right flank (strip 1 and strip 2), the crease and the generators
 LEFT, RIGHT, CREASE, GENERATOR = "#4c72b0", "#dd8452", "#111111", "#555555"
+PATH_COLOURS = {"stable": CREASE, "unstable": "#c44e52"}  # stability undefined: purple
 GENERATORS_SHOWN = 24  # generators drawn per flank
 STATIONS_SHOWN = 60  # crease stations of a surface drawn (a page stays small and quick to turn)
 CAMERA = {"eye": {"x": 1.9, "y": 1.9, "z": 1.3}}  # far enough out that the whole shape is in view
@@ -166,20 +167,20 @@ def _path_data(path) -> dict:
     for p in points:
         shapes.append(integrate_frenet(np.asarray(p.s), np.asarray(p.curvature), np.asarray(p.torsion)).position)
     return {"x": [p.end_displacement for p in points], "y": [p.load for p in points],
-            "stable": [p.stable is not False for p in points], "shapes": shapes,
+            "stable": [p.stable for p in points], "shapes": shapes,
             "x_title": "end displacement along the load (length)", "y_title": "load (EI/length²)"}
 
 
-#: the page's script: the crease trace (index 2) follows the point under the pointer
+#: the page's script: the crease trace (index 3, after stable, unstable, undefined) follows the point under the pointer
 HOVER_SCRIPT = """
 var plot = document.getElementById('{plot_id}');
 var shapes = %s;
 plot.on('plotly_hover', function (event) {
   var point = event.points[0];
-  if (point.curveNumber > 1) { return; }
+  if (point.curveNumber > 2) { return; }
   var shape = shapes[point.customdata];
   Plotly.restyle(plot, {x: [shape[0]], y: [shape[1]], z: [shape[2]],
-                        name: ['crease at point ' + point.customdata]}, [2]);
+                        name: ['crease at point ' + point.customdata]}, [3]);
 });
 """
 
@@ -194,11 +195,12 @@ def path_page(path, title: str = "symfold path") -> str:
                            subplot_titles=["load against displacement (move the pointer over a point)",
                                            "crease at that point"])
     index = np.arange(len(data["x"]))
-    stable = np.array(data["stable"], dtype=bool)
-    for mask, name, dash in ((stable, "stable", "solid"), (~stable, "unstable", "dot")):
+    state = np.array([{True: 1, False: 0, None: -1}[value] for value in data["stable"]])
+    for mask, name, dash in ((state == 1, "stable", "solid"), (state == 0, "unstable", "dot"),
+                             (state == -1, "stability undefined (the paper's ends)", "dash")):
         figure.add_trace(go.Scatter(x=_round(np.array(data["x"])[mask]), y=_round(np.array(data["y"])[mask]),
                                     customdata=index[mask].tolist(), mode="lines+markers", name=name,
-                                    line={"color": CREASE if name == "stable" else "#c44e52", "dash": dash},
+                                    line={"color": PATH_COLOURS.get(name, "#8172b3"), "dash": dash},
                                     marker={"size": 5}), row=1, col=1)
     figure.add_trace(_line3d(go, data["shapes"][0], LEFT, "crease at point 0"), row=1, col=2)
     figure.update_xaxes(title_text=data["x_title"], row=1, col=1)

@@ -94,7 +94,7 @@ def _browse(page: Path, folder: Path, probe: str = ""):
 HOVER_PROBE = """window.addEventListener('load', function () { setTimeout(function () {
   var plot = document.querySelector('.plotly-graph-div');
   plot.emit('plotly_hover', {points: [{curveNumber: 0, customdata: 3}]});
-  setTimeout(function () { console.log('probe: ' + plot.data[2].name); }, 300);
+  setTimeout(function () { console.log('probe: ' + plot.data[3].name); }, 300);
 }, 500); });"""
 
 
