@@ -39,8 +39,8 @@ def test_derivations_import_only_sympy_and_the_standard_library():
 
 
 def test_each_layer_imports_only_the_layers_below():
-    """Foundation < geometry < mechanics < bistrip < reproduce < cli (architecture in README.md)."""
-    order = ["foundation", "geometry", "mechanics", "bistrip", "fem", "reproduce", "cli"]
+    """Foundation < geometry < mechanics < bistrip < fem < view < reproduce < cli (docs/architecture.md)."""
+    order = ["foundation", "geometry", "mechanics", "bistrip", "fem", "view", "reproduce", "cli"]
 
     def layer(module):
         parts = module.split(".")
