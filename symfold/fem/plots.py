@@ -15,14 +15,19 @@ def _triangles(elements: np.ndarray) -> np.ndarray:
     return np.vstack([corners[:, [0, 1, 2]], corners[:, [0, 2, 3]]])
 
 
-def _blend_handle():
-    """The colour where the two half-transparent strips coincide (B drawn over A over white), for the legend."""
+def _blend_handles():
+    """The colours where the two half-transparent strips coincide, for the legend: which one lies on top is
+    matplotlib's drawing order (it varies from panel to panel), so both blends are shown."""
     from matplotlib.colors import to_rgb
     from matplotlib.patches import Patch
 
     a, b = np.array(to_rgb(plotting.COLOURS["left"])), np.array(to_rgb(plotting.COLOURS["right"]))
-    under = ALPHA * a + (1 - ALPHA) * np.ones(3)
-    return Patch(facecolor=ALPHA * b + (1 - ALPHA) * under, edgecolor="none", label="both strips, coincident")
+
+    def over(top, bottom):
+        return ALPHA * top + (1 - ALPHA) * (ALPHA * bottom + (1 - ALPHA) * np.ones(3))
+
+    return [Patch(facecolor=over(b, a), edgecolor="none", label="coincident strips, B drawn over A"),
+            Patch(facecolor=over(a, b), edgecolor="none", label="A drawn over B")]
 
 
 ALPHA = 0.55  # the strips' opacity: where they coincide both show, blended
@@ -47,8 +52,8 @@ def plot_modes(result, path, count: int = 4, scale: float = 0.15):
             plotting.equal_axes_3d(ax, plotting.cube_limits(np.concatenate(points)), unit="R")
             reduced = "" if mode.reduced_load_coefficient is None else f"\nreduced {mode.reduced_load_coefficient:.4f}"
             ax.set_title(f"mode {mode.index}: {mode.kind}\nc = {mode.load_coefficient:.4f}{reduced}")
-        fig.legend(handles=plotting.flank_handles("strip A", "strip B", crease=False) + [_blend_handle()],
-                   loc="lower center", ncol=3, frameon=False)
+        fig.legend(handles=plotting.flank_handles("strip A", "strip B", crease=False) + _blend_handles(),
+                   loc="lower center", ncol=4, frameon=False)
         fig.suptitle(f"shell buckling modes, ω κg = {result.width / result.radius:.4g}, θ = {result.arc_angle_deg:g}°, "
                      f"displacements × {scale:g} R")
     return path
