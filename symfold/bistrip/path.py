@@ -134,19 +134,26 @@ def _special(events, points) -> list:
 PATH_START_INTERVALS = 24
 
 
-def trace_bistrip_path(problem: BistripProblem, *, steps: int = 50, max_load_factor: float = 1.0,
-                       nodes: int | None = None, degree: int = 5, scheme: str = "legendre",
-                       grading: float | None = None, unload: bool = False, switch_branch: bool = False,
-                       with_stability: bool = True, compare_direct: bool = True, progress=None,
-                       tol: float | None = None) -> BistripPath:
-    """The path λ ↦ solution of ``problem.scaled(λ)`` for λ from 0 to ``max_load_factor`` in about ``steps`` steps.
+def trace_bistrip_path(applied_force=None, torsion_ends: str = "same", parameters: BistripParameters | None = None,
+                       *, ends: str = "paper", load: float | None = None, shortening: float | None = None,
+                       steps: int = 50, max_load_factor: float = 1.0, nodes: int | None = None, degree: int = 5,
+                       scheme: str = "legendre", grading: float | None = None, unload: bool = False,
+                       switch_branch: bool = False, with_stability: bool = True, compare_direct: bool = True,
+                       progress=None, tol: float | None = None) -> BistripPath:
+    """The path λ ↦ solution at λ times the load, for λ from 0 to ``max_load_factor`` in about ``steps`` steps.
 
-    ``tol`` (default ``accuracy.DEFAULT_TOL``): the field-error bound every point must meet. The path is traced
-    on ``nodes`` intervals (default ``PATH_START_INTERVALS``). With ``nodes`` unset, or ``tol`` given, a point
-    whose bound misses ``tol`` is refined where it fails: re-solved (Newton at its load) on doubled meshes
-    until its bound meets it, and its fields replaced by the refined solution's (its stability stays the
-    traced mesh's). ``nodes`` alone: the points are checked, not refined.
+    The problem is given as to :func:`symfold.solve_bistrip` (``applied_force``, ``torsion_ends``,
+    ``parameters``, ``ends``, ``load``, ``shortening``), or as a ready ``BistripProblem`` in place of
+    ``applied_force``. ``tol`` (default ``accuracy.DEFAULT_TOL``): the field-error bound every point must meet.
+    The path is traced on ``nodes`` intervals (default ``PATH_START_INTERVALS``). With ``nodes`` unset, or
+    ``tol`` given, a point whose bound misses ``tol`` is refined where it fails: re-solved (Newton at its load)
+    on doubled meshes until its bound meets it, and its fields replaced by the refined solution's (its
+    stability stays the traced mesh's). ``nodes`` alone: the points are checked, not refined.
     """
+    if isinstance(applied_force, BistripProblem):
+        problem = applied_force
+    else:
+        problem = BistripProblem.build(applied_force, torsion_ends, parameters, ends, load, shortening)
     from symfold import validate
 
     steps = validate.integer(steps, "steps", low=1, high=100000)

@@ -104,3 +104,14 @@ def arc_angle_option(args) -> float:
     if args.arc_angle is not None and args.curve is not None:
         raise SpecError("--arc-angle", "does not apply with --curve (the curve file sets the curve); give one of them")
     return 180.0 if args.arc_angle is None else args.arc_angle
+
+
+def check_html(path: Path | None, option: str = "--html") -> None:
+    """An interactive page's path must name a .html file that can be written (or be absent); checked first."""
+    if path is None:
+        return
+    if Path(path).is_dir():
+        raise SpecError(option, f"{path} is a folder; give a file name ending in .html")
+    if Path(path).suffix.lower() not in (".html", ".htm"):
+        raise SpecError(option, f"must name a .html file, got {str(path)!r}")
+    check_output(path, option)

@@ -4,7 +4,7 @@ from __future__ import annotations
 import json
 
 from symfold import validate
-from symfold.cli.options import check_bistrip_options, check_png, output_path
+from symfold.cli.options import check_bistrip_options, check_html, check_png, output_path
 
 NAME = "bistrip"
 ORDER = 40
@@ -150,6 +150,10 @@ def add_arguments(parser):
     parser.add_argument("--check-scipy", action="store_true", help="also solve with scipy solve_bvp and compare")
     parser.add_argument("--plot", type=output_path, default=None,
                         help="write the crease, strips and fields to this PNG")
+    parser.add_argument("--html", type=output_path, default=None,
+                        help="write an interactive page here (self-contained; needs plotly): the crease and strips in "
+                             "3D beside kappa(s), tau(s); with --path the force against the displacement and the "
+                             "crease at the point under the pointer")
 
 
 #: library fields whose option has another name (errors name the option)
@@ -182,6 +186,11 @@ def run(args) -> int:
 
     check_png(args.plot, "--plot")
     check_bistrip_options(args)
+    check_html(args.html)
+    if args.html is not None:
+        from symfold import view
+
+        view.require("--html")
     force, ends, parameters, options = configure(args)
     end_kind = args.ends or "paper"
     if args.in_plane_stiffness is not None:  # checked before the rigid solve it starts from
@@ -212,6 +221,11 @@ def run(args) -> int:
         from symfold.bistrip.plots import plot_results
 
         plot_results([result], [f"mode {args.mode}" if args.mode is not None else "bistrip"], args.plot)
+    if args.html is not None:
+        from symfold import view
+
+        view.write_page(args.html, view.bistrip_page(result, "symfold bistrip" + (
+            f" --mode {args.mode}" if args.mode is not None else "")))
     if args.json:
         payload = json.loads(result.to_json())
         if comparison is not None:
@@ -242,6 +256,10 @@ def _run_path(args, force, ends, parameters, options, end_kind) -> int:
         from symfold.bistrip.path_plots import plot_path
 
         plot_path(path, args.plot)
+    if args.html is not None:
+        from symfold import view
+
+        view.write_page(args.html, view.path_page(path, "symfold bistrip --path"))
     if args.json:
         print(path.to_json())
         return 0
@@ -251,21 +269,15 @@ def _run_path(args, force, ends, parameters, options, end_kind) -> int:
     return 0
 
 
-#: the fixed mesh of --all-branches without --nodes/--grading: paper ends 40 uniform intervals, others 24 graded
-BRANCH_MESH = {True: (40, 0.0), False: (24, 0.5)}
-
-
 def _run_branches(args, force, ends, parameters, options, end_kind) -> int:
     from symfold.bistrip.branches import bistrip_branches
-    from symfold.bistrip.problem import BistripProblem
+    from symfold.bistrip.problem import BistripProblem, default_mesh
     from symfold.bistrip.summary import branches_lines
     from symfold.bistrip.transcription import solve_options
 
     problem = BistripProblem.build(force, ends, parameters, end_kind, args.load, args.shortening)
     # deflation searches one fixed mesh: without --nodes the one the branches were studied on (docs/bistrip.md)
-    nodes, grading = BRANCH_MESH[end_kind == "paper"]
-    nodes = nodes if options["nodes"] is None else options["nodes"]
-    grading = grading if options["grading"] is None else options["grading"]
+    nodes, grading = default_mesh(end_kind, options["nodes"], options["grading"])
     checked = solve_options(nodes, options["degree"], method=args.method, grading=grading)
     found = bistrip_branches(problem, checked, options["initial_guess"])
     if args.json:

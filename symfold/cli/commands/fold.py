@@ -35,13 +35,16 @@ For every branch a folder named after the branch is written into --out with
                open it there with File > Import (docs/geometry.md)
   report.json  admissibility (min kappa - |kappa_g| per side), crossing generators, how the domain
                was cut, isometry error of the mesh
-plus configurations.png (all built branches from one viewpoint) in --out.
+plus configurations.png (all built branches from one viewpoint) in --out, and with --html view.html:
+one self-contained page (plotly's JavaScript inside; opens offline) to turn every configuration by hand,
+the flanks, crease and generators in 3D above each flat pattern.
 
 Everything is written to a temporary folder first and moved into place only when all of it
 succeeded: a bad spec or an impossible fold leaves no partial output. Exit code 2 on bad input.
 Examples: symfold fold examples/helical_crease.toml --out folded/
           symfold fold examples/degenerate_arcs.toml --out folded/ --pdf --paper A4 --glue-tabs
           symfold fold examples/helical_crease.toml --out folded/ --fold-flavor origami-simulator
+          symfold fold examples/helical_crease.toml --out folded/ --html
 """
 
 
@@ -64,6 +67,9 @@ def add_arguments(parser):
     parser.add_argument("--fold-flavor", action="append", default=[], metavar="NAME", choices=("origami-simulator",),
                         help="also write the FOLD file of this client: origami-simulator (origami_simulator.fold, "
                              "triangulation edges F instead of J; at most 65535 vertices)")
+    parser.add_argument("--html", action="store_true",
+                        help="also write view.html into --out: every configuration and its flat pattern, interactive "
+                             "(needs plotly)")
 
 
 def run(args) -> int:
@@ -72,6 +78,10 @@ def run(args) -> int:
     from symfold.results import to_json
 
     check_output(args.out, "--out", folder=True)  # before any work
+    if args.html:
+        from symfold import view
+
+        view.require("--html")
     spec = load_spec(args.spec)
     try:
         spec = spec.with_mesh(args.stations, args.points_per_generator, args.branch)
@@ -92,6 +102,10 @@ def run(args) -> int:
         if error.field != "fold_flavor":
             raise
         raise SpecError("--fold-flavor", str(error).split(": ", 1)[-1]) from None
+    if args.html:
+        page = Path(args.out) / "view.html"
+        view.write_page(page, view.fold_page(results, f"symfold fold {Path(args.spec).name}"))
+        written = [*written, page]
     if args.json:
         print(to_json({**results.report, "files": [str(p) for p in written]}))
     else:

@@ -5,7 +5,7 @@ import json
 from pathlib import Path
 
 from symfold.atomic import write_atomically
-from symfold.cli.options import arc_angle_option, check_png, output_path
+from symfold.cli.options import arc_angle_option, check_html, check_png, output_path
 
 NAME = "path"
 ORDER = 40
@@ -73,6 +73,9 @@ def add_arguments(parser):
     parser.add_argument("--no-geometry", action="store_true",
                         help="skip the fold and admissible-domain check along the path")
     parser.add_argument("--plot", type=output_path, default=None, help="write the load-shortening path to this PNG")
+    parser.add_argument("--html", type=output_path, default=None,
+                        help="write an interactive page here: c against dy, the crease at the point under the pointer "
+                             "(self-contained; needs plotly)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -84,6 +87,11 @@ def run(args) -> int:
 
     check_png(args.plot, "--plot")
     args.arc_angle = arc_angle_option(args)
+    check_html(args.html)
+    if args.html is not None:
+        from symfold import view
+
+        view.require("--html")
     options = {}
     if args.panel_width is not None:
         options["panel_width"] = args.panel_width
@@ -96,6 +104,8 @@ def run(args) -> int:
     if args.plot is not None:
         marks = critical_loads([args.mode], args.arc_angle, curve=args.curve)
         write_atomically(args.plot, lambda target: plot_paths([result], target, marks))
+    if args.html is not None:
+        view.write_page(args.html, view.path_page(result, f"symfold path --mode {args.mode}"))
     if args.json:
         print(json.dumps(jsonable(result.to_dict()), indent=2))
         return 0
@@ -103,6 +113,8 @@ def run(args) -> int:
         print(line)
     if args.plot is not None:
         print(f"  path written to {args.plot}")
+    if args.html is not None:
+        print(f"  interactive page written to {args.html}")
     return 0
 
 
