@@ -5,7 +5,8 @@
 Sections: plate (closed-form check, mesh and thickness), mesh (convergence at ω κg = 1/3, S8R and S4),
 thickness (c against h/ω), poisson (D against E h³/12), sweep (ω κg = 1/3 ... 1/48 and ω → 0),
 anticlastic (the plate form's symmetric load against Sadowsky's), imperfection (the path against the
-imperfection's amplitude), paths (nonlinear runs beside `symfold path`). Prints markdown tables with the ccx wall times.
+imperfection's amplitude), paths (nonlinear runs beside `symfold path`), fields (the modes' curvature
+fields beside the finite-width model). Prints markdown tables with the ccx wall times.
 """
 from __future__ import annotations
 
@@ -169,8 +170,41 @@ def paths():
     return out
 
 
+def fields():
+    """The shell modes' curvature fields beside the finite-width model (docs/buckling.md, "Why")."""
+    from symfold.fem.mode_fields import against_model, mode_fields
+    from symfold.mechanics.buckling import critical_load
+
+    print("| S8R mesh, ω κg, mode | c shell | c model | ∫κ2²/∫(κ1²+κ2²) | κ2² in end bands (area) | width factor "
+          "at end (model) | at apex (model) | κn at end / max (model) | |cot β| at end | far-edge ratio at end | "
+          "layer (s κg) | energy ratio (end part) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    rows, models = [], {}
+    for width, mesh in ((1 / 3, (4, 64)), (1 / 3, (8, 128)), (1 / 12, (4, 64))):
+        result = buckle(180.0, width=width, mesh=mesh, compare=False)
+        done = set()
+        for mode, (xyz, u_a, _) in zip(result.modes, result.shapes):
+            if mode.kind in done or mode.kind not in ("overlaid", "symmetric"):
+                continue
+            done.add(mode.kind)
+            model = models.get((mode.kind, width)) or critical_load(mode.kind, width=width)
+            models[(mode.kind, width)] = model
+            f = mode_fields(xyz, u_a, mode.kind, mode.load_coefficient, 1.0, 180.0, width, result.mesh)
+            g = against_model(f, model)
+            apex = len(f.s) // 2
+            print(f"| {mesh[0]} × {mesh[1]}, 1/{round(1 / width)}, {mode.kind} | {mode.load_coefficient:.5f} | "
+                  f"{model.load_coefficient:.5f} | {f.non_developable_share:.2%} | {f.end_share:.0%} "
+                  f"({f.end_area_share:.0%}) | {f.width_factor[0]:.3f} ({g.model_width_factor[0]:.3f}) | "
+                  f"{f.width_factor[apex]:.3f} ({g.model_width_factor[apex]:.3f}) | {abs(f.normal_curvature[0]):.2f} "
+                  f"({abs(g.model_normal_curvature[0]):.2f}) | {abs(f.cot_beta[0]):.3f} | {f.far_edge_ratio[0]:.3f} | "
+                  f"{g.end_layer:.2f} | {g.energy_ratio:.4f} ({g.energy_ratio_end_part:.2f}) |")
+            rows.append({"width": width, "mesh": mesh, "fields": f, "against_model": g})
+    return rows
+
+
 SECTIONS = {"plate": plate, "mesh": mesh, "thickness": thickness, "poisson": poisson, "sweep": sweep,
-            "anticlastic": anticlastic, "imperfection": imperfection, "paths": paths}
+            "anticlastic": anticlastic, "imperfection": imperfection, "paths": paths,
+            "fields": fields}
 
 
 def main():

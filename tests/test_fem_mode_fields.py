@@ -2,12 +2,13 @@
 end layer of the symmetric mode that the developable finite-width model misses (docs/buckling.md)."""
 import math
 import shutil
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
 from symfold.fem.mesh import origami_mesh
-from symfold.fem.mode_fields import mode_fields
+from symfold.fem.mode_fields import against_model, mode_fields
 
 WIDTH = 1 / 3
 
@@ -29,6 +30,16 @@ def test_a_cone_is_developable_with_the_wunderlich_width_factor():
     # Simpson over 4 intervals: 1.5e-5 relative on this integrand
     assert np.allclose(f.width_factor, -math.log(1 - WIDTH) / WIDTH, rtol=5e-5)
     assert np.allclose(np.abs(f.cot_beta), 0.0, atol=1e-9) and np.allclose(f.normal_curvature, -1.0)
+
+
+def test_a_cone_beside_a_model_with_radial_rulings_agrees():
+    # t = t' = 0: the model's crossing ratio (generated, eq:threshold) is a = w, its width factor −log(1 − w)/w
+    f = _fields(lambda r, phi: 1.0 - r)
+    s = np.linspace(0.0, math.pi, 24)
+    g = against_model(f, SimpleNamespace(s=s, generator_cot_beta=0 * s, normal_curvature=1 + 0 * s))
+    assert np.allclose(g.model_width_factor, -math.log(1 - WIDTH) / WIDTH, rtol=1e-12)
+    assert g.end_layer == 0.0 and g.energy_ratio == pytest.approx(1.0, abs=5e-5)
+    assert np.allclose(g.model_normal_curvature, -1.0)
 
 
 def test_a_twisted_flank_is_not_developable():

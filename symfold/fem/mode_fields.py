@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from symfold.generated import finite_width as generated_finite_width
 from symfold.results import Result
 
 STENCIL = 5  # nodes of each one-dimensional derivative (exact for quartics)
@@ -110,3 +111,39 @@ def mode_fields(xyz, u_a, kind: str, load_coefficient: float, radius: float, arc
                       end_area_share=float(np.sum(area[ends]) / np.sum(area)),
                       s=s, normal_curvature=kn / np.max(np.abs(kn)), cot_beta=cot, width_factor=width_factor,
                       far_edge_ratio=np.sqrt(squared[0] / squared[-1]))
+
+
+@dataclass(frozen=True)
+class FieldsAgainstModel(Result):
+    """A shell mode's fields beside the finite-width model's (`symfold buckle --width`) at the same stations."""
+
+    model_width_factor: np.ndarray  # −log(1 − a)/a, a the model's crossing ratio (eq:threshold)
+    model_normal_curvature: np.ndarray  # the model's κn(s), max |κn| = 1, sign of the shell's
+    model_cot_beta: np.ndarray
+    end_layer: float  # arc length from an end to the first station where the shell's width factor is 95 % of the
+    # model's
+    energy_ratio: float  # Σ κn² F_model / Σ κn² F_shell on the shell's κn: the model's width law against the shell's
+    energy_ratio_end_part: float  # part of that excess from the END_FRACTION bands
+
+
+def against_model(fields: ModeFields, model) -> FieldsAgainstModel:
+    """``fields`` beside ``model`` (a BucklingResult of the same mode, width and arc, units κg = 1).
+
+    t' is the model's t differentiated by finite differences over its stations."""
+    s = fields.s
+    t = np.interp(s, model.s, model.generator_cot_beta)
+    t_prime = np.interp(s, model.s, np.gradient(model.generator_cot_beta, model.s))
+    a = np.array(generated_finite_width.finite_width_admissibility()(t, t_prime, 1.0, fields.width)[1]).ravel()
+    factor = -np.log1p(-a) / a
+    kn = np.interp(s, model.s, model.normal_curvature)
+    kn = kn / np.max(np.abs(kn))
+    kn = kn * np.sign(np.dot(kn, fields.normal_curvature))
+    half = s <= 0.5 * s[-1]
+    end_layer = float(s[half][np.argmax(fields.width_factor[half] >= 0.95 * factor[half])])
+    squared = fields.normal_curvature**2
+    excess = squared * (factor - fields.width_factor)
+    ends = (s < END_FRACTION * s[-1]) | (s > (1 - END_FRACTION) * s[-1])
+    return FieldsAgainstModel(model_width_factor=factor, model_normal_curvature=kn, model_cot_beta=t,
+                              end_layer=end_layer,
+                              energy_ratio=float(np.sum(squared * factor) / np.sum(squared * fields.width_factor)),
+                              energy_ratio_end_part=float(excess[ends].sum() / excess.sum()))
