@@ -176,7 +176,7 @@ def fields():
     from symfold.mechanics.buckling import critical_load
 
     print("| S8R mesh, ω κg, mode | c shell | c model | ∫κ2²/∫(κ1²+κ2²) | κ2² in end bands (area) | width factor "
-          "at end (model) | at apex (model) | κn at end / max (model) | |cot β| at end | far-edge ratio at end | "
+          "at end (model) | at apex (model) | κn at end / max (model) | cot β at end (abs) | far-edge ratio at end | "
           "layer (s κg) | energy ratio (end part) |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     rows, models = [], {}
