@@ -175,9 +175,9 @@ def fields():
     from symfold.fem.mode_fields import against_model, mode_fields
     from symfold.mechanics.buckling import critical_load
 
-    print("| S8R mesh, ω κg, mode | c shell | c model | ∫κ2²/∫(κ1²+κ2²) | κ2² in end bands (area) | width factor "
-          "at end (model) | at apex (model) | κn at end / max (model) | cot β at end (abs) | far-edge ratio at end | "
-          "layer (s κg) | energy ratio (end part) |")
+    print("| S8R mesh, ω κg, mode | c shell | c model | ∫κ2²/∫(κ1²+κ2²) (in end bands) | κ2² in end bands (area) | "
+          "width factor at end (model) | at apex (model) | κn at end / max (model) | cot β at end (abs) | "
+          "far-edge ratio at end | layer (s κg) | energy ratio (end part) |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     rows, models = [], {}
     for width, mesh in ((1 / 3, (4, 64)), (1 / 3, (8, 128)), (1 / 12, (4, 64))):
@@ -193,7 +193,8 @@ def fields():
             g = against_model(f, model)
             apex = len(f.s) // 2
             print(f"| {mesh[0]} × {mesh[1]}, 1/{round(1 / width)}, {mode.kind} | {mode.load_coefficient:.5f} | "
-                  f"{model.load_coefficient:.5f} | {f.non_developable_share:.2%} | {f.end_share:.0%} "
+                  f"{model.load_coefficient:.5f} | {f.non_developable_share:.2%} "
+                  f"({f.end_non_developable_share:.1%}) | {f.end_share:.0%} "
                   f"({f.end_area_share:.0%}) | {f.width_factor[0]:.3f} ({g.model_width_factor[0]:.3f}) | "
                   f"{f.width_factor[apex]:.3f} ({g.model_width_factor[apex]:.3f}) | {abs(f.normal_curvature[0]):.2f} "
                   f"({abs(g.model_normal_curvature[0]):.2f}) | {abs(f.cot_beta[0]):.3f} | {f.far_edge_ratio[0]:.3f} | "

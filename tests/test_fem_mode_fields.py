@@ -71,4 +71,5 @@ def test_the_symmetric_shell_unbends_its_flanks_at_the_free_ends():
     assert max(symmetric.width_factor[0], symmetric.width_factor[-1]) < 0.3
     assert min(abs(symmetric.normal_curvature[0]), abs(symmetric.normal_curvature[-1])) > 0.8
     assert symmetric.end_share > max(0.6, 2.5 * symmetric.end_area_share)  # κ2 sits in the end bands
+    assert symmetric.end_non_developable_share > 3 * symmetric.non_developable_share  # 6.6 % against 1.3 %
     assert max(abs(overlaid.normal_curvature[0]), abs(overlaid.normal_curvature[-1])) < 0.15

@@ -58,6 +58,7 @@ class ModeFields(Result):
     non_developable_share: float  # ∫κ2² / ∫(κ1² + κ2²), |κ2| ≤ |κ1|: 0 for a developable mode
     end_share: float  # part of ∫κ2² within END_FRACTION of the arc length of either end
     end_area_share: float  # part of the area there (what end_share would be if κ2² were uniform)
+    end_non_developable_share: float  # ∫κ2² / ∫(κ1² + κ2²) within the end bands only
     s: np.ndarray  # crease stations (arc length from the first end)
     normal_curvature: np.ndarray  # κn(s) = T·∇∇w·T on the crease, max |κn| = 1
     cot_beta: np.ndarray  # rulings (κ2's direction) at the crease: cot of their angle to the tangent
@@ -109,6 +110,7 @@ def mode_fields(xyz, u_a, kind: str, load_coefficient: float, radius: float, arc
                       non_developable_share=float(np.sum(area * k2**2) / np.sum(area * squared)),
                       end_share=float(np.sum((area * k2**2)[ends]) / np.sum(area * k2**2)),
                       end_area_share=float(np.sum(area[ends]) / np.sum(area)),
+                      end_non_developable_share=float(np.sum((area * k2**2)[ends]) / np.sum((area * squared)[ends])),
                       s=s, normal_curvature=kn / np.max(np.abs(kn)), cot_beta=cot, width_factor=width_factor,
                       far_edge_ratio=np.sqrt(squared[0] / squared[-1]))
 
