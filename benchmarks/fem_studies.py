@@ -170,6 +170,51 @@ def paths():
     return out
 
 
+def straight_end_lines(width: float, mesh=(4, 64)) -> dict:
+    """{kind: c} of the shell at ω κg = ``width`` with both strips' end lines held straight (the model's end
+    line is a ruling): *EQUATION rows w_k = (1 − λ_k) w_crease + λ_k w_far on the end lines' inner nodes."""
+    import dataclasses
+    import math
+
+    from symfold.fem.buckling import bending_stiffness, solve_buckling
+    from symfold.fem.classify import DEFAULT_TOLERANCE, classify
+    from symfold.fem.mesh import origami_mesh
+    from symfold.fem.mode_fields import mode_fields
+    from symfold.fem.model import buckling_deck
+
+    grid = origami_mesh(1.0, 180.0, width, mesh[0], mesh[1], "S8R")
+    thickness, n = width / 30, grid.strip_nodes
+    unit = math.pi * bending_stiffness(1.0, thickness, 0.0) * width
+    xyz = grid.xyz[:n]
+    r, phi = np.hypot(xyz[:, 0], xyz[:, 1]), np.arctan2(xyz[:, 0], xyz[:, 1])
+    rows = []
+    for crease in (grid.crease_a[0], grid.crease_a[-1]):
+        line = np.flatnonzero(np.isclose(phi, phi[crease - 1], atol=1e-9))
+        line = line[np.argsort(-r[line])]
+        for offset in (0, n):  # strip B's crease follows strip A's through the hinge
+            for k in line[1:-1]:
+                lam = (1.0 - r[k]) / width
+                rows.append(((int(k + 1 + offset), 3, 1.0), (int(crease), 3, lam - 1.0),
+                             (int(line[-1] + 1 + offset), 3, -lam)))
+
+    def deck(load):
+        base = buckling_deck(grid, thickness, 1.0, 0.0, load, 4, 1e-7)
+        return dataclasses.replace(base, equations=base.equations + tuple(rows))
+
+    run = solve_buckling(deck, 0.5 * unit)
+    found = {}
+    for k in np.argsort(run.factors):
+        if run.factors[k] > 0:
+            block = run.blocks[k]
+            kind = classify(block.by_node(grid.strip_a_ids()), block.by_node(grid.strip_b_ids()),
+                            DEFAULT_TOLERANCE).kind
+            if kind not in found:
+                u_a = block.by_node(grid.strip_a_ids())
+                found[kind] = mode_fields(grid.xyz, u_a / np.abs(u_a).max(), kind,
+                                          float(run.factors[k] * run.reference_load / unit), 1.0, 180.0, width, mesh)
+    return found
+
+
 def fields():
     """The shell modes' curvature fields beside the finite-width model (docs/buckling.md, "Why")."""
     from symfold.fem.mode_fields import against_model, mode_fields
@@ -200,7 +245,12 @@ def fields():
                   f"({abs(g.model_normal_curvature[0]):.2f}) | {abs(f.cot_beta[0]):.3f} | {f.far_edge_ratio[0]:.3f} | "
                   f"{g.end_layer:.2f} | {g.energy_ratio:.4f} ({g.energy_ratio_end_part:.2f}) |")
             rows.append({"width": width, "mesh": mesh, "fields": f, "against_model": g})
-    return rows
+    held = straight_end_lines(1 / 3)
+    symmetric = held["symmetric"]
+    print(f"\nEnd lines held straight (4 × 64, 1/3): overlaid {held['overlaid'].load_coefficient:.5f}, "
+          f"symmetric {symmetric.load_coefficient:.5f} (width factor at the end {symmetric.width_factor[0]:.3f}, "
+          f"non-developable {symmetric.non_developable_share:.2%}, {symmetric.end_share:.0%} of it in the end bands)")
+    return {"rows": rows, "straight_end_lines": held}
 
 
 SECTIONS = {"plate": plate, "mesh": mesh, "thickness": thickness, "poisson": poisson, "sweep": sweep,
