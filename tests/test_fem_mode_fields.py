@@ -7,6 +7,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
+from symfold.errors import SpecError
 from symfold.fem.mesh import origami_mesh
 from symfold.fem.mode_fields import against_model, mode_fields
 
@@ -73,3 +74,10 @@ def test_the_symmetric_shell_unbends_its_flanks_at_the_free_ends():
     assert symmetric.end_share > max(0.6, 2.5 * symmetric.end_area_share)  # κ2 sits in the end bands
     assert symmetric.end_non_developable_share > 3 * symmetric.non_developable_share  # 6.6 % against 1.3 %
     assert max(abs(overlaid.normal_curvature[0]), abs(overlaid.normal_curvature[-1])) < 0.15
+
+
+def test_a_mesh_that_does_not_match_the_nodes_is_refused():
+    grid = origami_mesh(1.0, 180.0, WIDTH, 4, 64, "S8R")
+    xyz = grid.xyz[: grid.strip_nodes]
+    with pytest.raises(SpecError, match="mesh"):
+        mode_fields(xyz, np.zeros_like(xyz), "test", 1.0, 1.0, 180.0, WIDTH, (4, 50))

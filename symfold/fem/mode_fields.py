@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from symfold.errors import SpecError
 from symfold.generated import finite_width as generated_finite_width
 from symfold.results import Result
 
@@ -80,7 +81,8 @@ def mode_fields(xyz, u_a, kind: str, load_coefficient: float, radius: float, arc
     w = np.full((across + 1, along + 1), np.nan)
     w[np.round(i[corner]).astype(int), np.round(j[corner]).astype(int)] = u[corner, 2]
     if np.isnan(w).any():
-        raise ValueError("the mesh is not the structured annular strip of symfold.fem.mesh")
+        raise SpecError("mesh", f"{across},{along} does not match the nodes: expected the structured annular "
+                                "strip of symfold.fem.mesh")
     radii = np.linspace(radius - width, radius, across + 1)
     angles = np.linspace(-theta / 2, theta / 2, along + 1)
     hess = polar_hessian(w, radii, angles)
