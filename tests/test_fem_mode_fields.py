@@ -68,7 +68,12 @@ def test_the_symmetric_shell_unbends_its_flanks_at_the_free_ends():
     symmetric, overlaid = fields["symmetric"], fields["overlaid"]
     apex = len(symmetric.s) // 2
     assert symmetric.in_plane_share < 1e-12  # a flat sheet's linear mode does not stretch
-    assert symmetric.width_factor[apex] == pytest.approx(1.266, rel=0.03)  # the model's −log(1 − a)/a there
+    from symfold.mechanics.buckling import critical_load
+
+    model = against_model(symmetric, critical_load("symmetric", width=WIDTH, nodes=16, estimate_error=False))
+    assert symmetric.width_factor[apex] == pytest.approx(model.model_width_factor[apex], rel=0.03)  # interior
+    assert model.model_width_factor[0] > 4 * symmetric.width_factor[0]  # 1.154 against 0.17
+    assert model.energy_ratio_end_part > 0.7  # 0.85: the model's extra energy sits at the ends
     assert max(symmetric.width_factor[0], symmetric.width_factor[-1]) < 0.3
     assert min(abs(symmetric.normal_curvature[0]), abs(symmetric.normal_curvature[-1])) > 0.8
     assert symmetric.end_share > max(0.6, 2.5 * symmetric.end_area_share)  # κ2 sits in the end bands
