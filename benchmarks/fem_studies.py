@@ -5,7 +5,8 @@
 Sections: plate (closed-form check, mesh and thickness), mesh (convergence at ω κg = 1/3, S8R and S4),
 thickness (c against h/ω), poisson (D against E h³/12), sweep (ω κg = 1/3 ... 1/48 and ω → 0),
 anticlastic (the plate form's symmetric load against Sadowsky's), imperfection (the path against the
-imperfection's amplitude), paths (nonlinear runs beside `symfold path`). Prints markdown tables with the ccx wall times.
+imperfection's amplitude), paths (nonlinear runs beside `symfold path`), fields (the modes' curvature
+fields beside the finite-width model). Prints markdown tables with the ccx wall times.
 """
 from __future__ import annotations
 
@@ -169,8 +170,92 @@ def paths():
     return out
 
 
+def straight_end_lines(width: float, mesh=(4, 64)) -> dict:
+    """{kind: c} of the shell at ω κg = ``width`` with both strips' end lines held straight (the model's end
+    line is a ruling): *EQUATION rows w_k = (1 − λ_k) w_crease + λ_k w_far on the end lines' inner nodes."""
+    import dataclasses
+    import math
+
+    from symfold.fem.buckling import bending_stiffness, solve_buckling
+    from symfold.fem.classify import DEFAULT_TOLERANCE, classify
+    from symfold.fem.mesh import origami_mesh
+    from symfold.fem.mode_fields import mode_fields
+    from symfold.fem.model import buckling_deck
+
+    grid = origami_mesh(1.0, 180.0, width, mesh[0], mesh[1], "S8R")
+    thickness, n = width / 30, grid.strip_nodes
+    unit = math.pi * bending_stiffness(1.0, thickness, 0.0) * width
+    xyz = grid.xyz[:n]
+    r, phi = np.hypot(xyz[:, 0], xyz[:, 1]), np.arctan2(xyz[:, 0], xyz[:, 1])
+    rows = []
+    for crease in (grid.crease_a[0], grid.crease_a[-1]):
+        line = np.flatnonzero(np.isclose(phi, phi[crease - 1], atol=1e-9))
+        line = line[np.argsort(-r[line])]
+        for offset in (0, n):  # strip B's crease follows strip A's through the hinge
+            for k in line[1:-1]:
+                lam = (1.0 - r[k]) / width
+                rows.append(((int(k + 1 + offset), 3, 1.0), (int(crease), 3, lam - 1.0),
+                             (int(line[-1] + 1 + offset), 3, -lam)))
+
+    def deck(load):
+        base = buckling_deck(grid, thickness, 1.0, 0.0, load, 4, 1e-7)
+        return dataclasses.replace(base, equations=base.equations + tuple(rows))
+
+    run = solve_buckling(deck, 0.5 * unit)
+    found = {}
+    for k in np.argsort(run.factors):
+        if run.factors[k] > 0:
+            block = run.blocks[k]
+            kind = classify(block.by_node(grid.strip_a_ids()), block.by_node(grid.strip_b_ids()),
+                            DEFAULT_TOLERANCE).kind
+            if kind not in found:
+                u_a = block.by_node(grid.strip_a_ids())
+                found[kind] = mode_fields(grid.xyz, u_a / np.abs(u_a).max(), kind,
+                                          float(run.factors[k] * run.reference_load / unit), 1.0, 180.0, width, mesh)
+    return found
+
+
+def fields():
+    """The shell modes' curvature fields beside the finite-width model (docs/buckling.md, "Why")."""
+    from symfold.fem.mode_fields import against_model, mode_fields
+    from symfold.mechanics.buckling import critical_load
+
+    print("| S8R mesh, ω κg, mode | c shell | c model | ∫κ2²/∫(κ1²+κ2²) (in end bands) | κ2² in end bands (area) | "
+          "width factor at end (model) | at apex (model) | κn at end / max (model) | cot β at end (abs) | "
+          "far-edge ratio at end | layer (s κg) | energy ratio (end part) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    rows, models = [], {}
+    for width, mesh in ((1 / 3, (4, 64)), (1 / 3, (8, 128)), (1 / 12, (4, 64))):
+        result = buckle(180.0, width=width, mesh=mesh, compare=False)
+        done = set()
+        for mode, (xyz, u_a, _) in zip(result.modes, result.shapes):
+            if mode.kind in done or mode.kind not in ("overlaid", "symmetric"):
+                continue
+            done.add(mode.kind)
+            model = models.get((mode.kind, width)) or critical_load(mode.kind, width=width)
+            models[(mode.kind, width)] = model
+            f = mode_fields(xyz, u_a, mode.kind, mode.load_coefficient, 1.0, 180.0, width, result.mesh)
+            g = against_model(f, model)
+            apex = len(f.s) // 2
+            print(f"| {mesh[0]} × {mesh[1]}, 1/{round(1 / width)}, {mode.kind} | {mode.load_coefficient:.5f} | "
+                  f"{model.load_coefficient:.5f} | {f.non_developable_share:.2%} "
+                  f"({f.end_non_developable_share:.1%}) | {f.end_share:.0%} "
+                  f"({f.end_area_share:.0%}) | {f.width_factor[0]:.3f} ({g.model_width_factor[0]:.3f}) | "
+                  f"{f.width_factor[apex]:.3f} ({g.model_width_factor[apex]:.3f}) | {abs(f.normal_curvature[0]):.2f} "
+                  f"({abs(g.model_normal_curvature[0]):.2f}) | {abs(f.cot_beta[0]):.3f} | {f.far_edge_ratio[0]:.3f} | "
+                  f"{g.end_layer:.2f} | {g.energy_ratio:.4f} ({g.energy_ratio_end_part:.2f}) |")
+            rows.append({"width": width, "mesh": mesh, "fields": f, "against_model": g})
+    held = straight_end_lines(1 / 3)
+    symmetric = held["symmetric"]
+    print(f"\nEnd lines held straight (4 × 64, 1/3): overlaid {held['overlaid'].load_coefficient:.5f}, "
+          f"symmetric {symmetric.load_coefficient:.5f} (width factor at the end {symmetric.width_factor[0]:.3f}, "
+          f"non-developable {symmetric.non_developable_share:.2%}, {symmetric.end_share:.0%} of it in the end bands)")
+    return {"rows": rows, "straight_end_lines": held}
+
+
 SECTIONS = {"plate": plate, "mesh": mesh, "thickness": thickness, "poisson": poisson, "sweep": sweep,
-            "anticlastic": anticlastic, "imperfection": imperfection, "paths": paths}
+            "anticlastic": anticlastic, "imperfection": imperfection, "paths": paths,
+            "fields": fields}
 
 
 def main():
