@@ -85,7 +85,7 @@ def test_a_compiled_buckling_nlp_gives_the_same_load(folder, monkeypatch):
     crease_nlp.parametric_solver.cache_clear()  # as in a new process: no solver built yet
     cold = buckling.critical_load("circular", nodes=4)
     assert any(e["name"].startswith("crease_circular_4") for e in cache.entries())
-    assert main(["cache", "build", "--json"]) == 0
+    assert main(["cache", "build", "--only", "crease_circular_4*", "--json"]) == 0  # only what this test needs
     crease_nlp.parametric_solver.cache_clear()  # a new process would start without the in-memory solver
     warm = buckling.critical_load("circular", nodes=4)
     assert all(e["compiled"] for e in cache.entries() if e["name"].startswith("crease_circular_4"))

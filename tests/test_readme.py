@@ -82,11 +82,13 @@ def test_fem_commands_default_to_the_library():
 
 
 def test_bistrip_cli_and_library_choose_the_same_mesh(capsys):
-    """The same call from the CLI and from Python: the same intervals (an accuracy request doubles from 8)."""
+    """The same call from the CLI and from Python: the same intervals (the mesh doubles from 8 intervals until the
+    default tolerance is met, with or without --tol)."""
     assert main(["bistrip", "--force", "0.05,0.01,0", "--torsion-ends", "same", "--tol", "1e-6", "--json"]) == 0
     cli = json.loads(capsys.readouterr().out)
     library = symfold.solve_bistrip((0.05, 0.01, 0.0), "same", tol=1e-6)
     assert cli["solver"]["nodes"] == library.solver.nodes
     assert main(["bistrip", "--ends", "pinned", "--shortening", "2", "--json"]) == 0
     cli = json.loads(capsys.readouterr().out)
-    assert cli["solver"]["nodes"] == symfold.solve_bistrip(ends="pinned", shortening=2.0).solver.nodes == 24
+    library = symfold.solve_bistrip(ends="pinned", shortening=2.0)
+    assert cli["solver"]["nodes"] == library.solver.nodes and library.report["accuracy"]["met"]
