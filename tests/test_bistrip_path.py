@@ -125,18 +125,19 @@ def test_fig6_s_shapes_lie_off_the_branch_from_zero(number):
 
 @pytest.mark.slow
 def test_random_loads_are_solved_or_diagnosed():
-    """40 seeded loads in |N1| <= 0.25, |N2|, |N3| <= 0.075 (default parameters, both torsion conditions,
-    12 graded intervals): every load is refused with the load fraction reached and a named reason, or refused as
-    not mesh-converged (a 12-interval solution that does not persist on 24 intervals), or solved; a returned
-    solution persists on the finer mesh and satisfies the balance law M(L) - M(0) = -c x N there. Measured
-    (docs/bistrip.md, "Any load"): 9 converge on 12 intervals, 5 of them persist on 24 and 48 intervals."""
+    """The first 16 of the 40 seeded loads in |N1| <= 0.25, |N2|, |N3| <= 0.075 (default parameters, both torsion
+    conditions, 12 graded intervals): every load is refused with the load fraction reached and a named reason, or
+    refused as not mesh-converged (a 12-interval solution that does not persist on 24 intervals), or solved; a
+    returned solution persists on the finer mesh and satisfies the balance law M(L) - M(0) = -c x N there. The
+    whole set is benchmarks/bistrip_random_diagnosis.py (docs/bistrip.md, "Any load"); each refusal costs about
+    3 s of one core, so the test keeps to 16 (loads 5 and 13 are solved, load 9 is not mesh-converged)."""
     from symfold.errors import SymfoldError
 
     rng = np.random.default_rng(11)
     loads = np.column_stack([rng.uniform(-0.25, 0.25, 40), rng.uniform(-0.075, 0.075, 40),
                              rng.uniform(-0.075, 0.075, 40)])
     genuine, unresolved, diagnosed = 0, 0, 0
-    for k, force in enumerate(loads):
+    for k, force in enumerate(loads[:16]):
         ends = "same" if k % 2 == 0 else "opposite"
         try:
             result = bistrip.solve_bistrip(force, ends, nodes=12, grading=0.5, build_strips=False)
@@ -156,8 +157,8 @@ def test_random_loads_are_solved_or_diagnosed():
         gap = finer.end_moments[1] - finer.end_moments[0] + np.cross(finer.end_to_end, finer.force_fixed)
         assert np.max(np.abs(gap)) < 1e-7
         genuine += 1
-    assert genuine + unresolved + diagnosed == 40
-    assert genuine >= 4, (genuine, unresolved, diagnosed)
+    assert genuine + unresolved + diagnosed == 16
+    assert genuine >= 2 and unresolved >= 1, (genuine, unresolved, diagnosed)
 
 
 # ---- input and the command line --------------------------------------------------------------------

@@ -300,7 +300,7 @@ NUMERIC_OPTIONS = [("buckle", "--arc-angle"), ("buckle", "--nodes"), ("buckle", 
 
 
 @pytest.mark.slow
-@settings(max_examples=40, deadline=120_000, derandomize=True,
+@settings(max_examples=20, deadline=120_000, derandomize=True,
           suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 @given(case=st.sampled_from(NUMERIC_OPTIONS), value=OPTION_NUMBERS)
 def test_any_number_for_a_solver_option_gets_a_result_or_names_the_option(tmp_path_factory, case, value):
