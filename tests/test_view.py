@@ -116,3 +116,41 @@ def test_a_browser_shows_the_page_without_errors(pages, name, tmp_path):
     ink = np.any(image < 0.9, axis=-1).mean()
     assert ink > 0.05, f"only {ink:.1%} of the screenshot is not white"
     assert np.unique(image.reshape(-1, 3), axis=0).shape[0] > 50, "more than a few colours: the shapes are drawn"
+
+
+def _page_data(html: str) -> list:
+    """The traces of a written page (plotly's newPlot data)."""
+    return json.loads(re.search(r"Plotly\.newPlot\(\s*\"[^\"]+\",\s*(\[.*?\]),\s*\{", html, flags=re.S).group(1))
+
+
+@pytest.mark.parametrize("name", ["bistrip", "path", "bistrip_path"])
+def test_view_draws_a_saved_result_as_the_solve_did(pages, name, tmp_path, capsys):
+    html, result = pages[name]
+    saved = tmp_path / f"{name}.json"
+    saved.write_text(result.to_json(), encoding="utf-8")
+    out = tmp_path / f"{name}.html"
+    assert main(["view", str(saved), "--out", str(out), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["kind"] == ("bistrip" if name == "bistrip" else "path")
+    written = _page_data(out.read_text(encoding="utf-8"))
+    original = _page_data(html)
+    assert [t.get("name") for t in written] == [t.get("name") for t in original]
+    for new, old in zip(written, original):
+        if new["type"].startswith("scatter") and new["type"] != "scatter3d":  # κ(s), τ(s), load against displacement
+            assert new["x"] == old["x"] and new["y"] == old["y"]
+    if name == "bistrip":  # the strips rebuilt from the saved mesh fields (25 stations, against the solve's 97
+        # from its interpolant): bounding boxes measured 3.4e-4 of the extent apart, bar 0.5 %
+        for new, old in zip(written[:2], original[:2]):
+            extent = np.ptp(np.array(old["z"] + old["x"]))
+            for axis in "xyz":
+                assert abs(max(new[axis]) - max(old[axis])) < 0.005 * extent
+                assert abs(min(new[axis]) - min(old[axis])) < 0.005 * extent
+
+
+def test_view_refuses_what_it_cannot_draw(tmp_path, capsys):
+    (tmp_path / "x.json").write_text('{"mode": "overlaid"}', encoding="utf-8")
+    assert main(["view", str(tmp_path / "x.json"), "--out", str(tmp_path / "x.html")]) == 2
+    assert "RESULT" in capsys.readouterr().err and not (tmp_path / "x.html").exists()
+    assert main(["view", str(tmp_path / "x.json"), "--out", str(tmp_path / "x.txt")]) == 2
+    assert "--out" in capsys.readouterr().err
+    assert main(["view", str(tmp_path / "none.json"), "--out", str(tmp_path / "y.html")]) == 2
+    assert "no such file" in capsys.readouterr().err
