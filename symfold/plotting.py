@@ -104,7 +104,8 @@ def equal_axes_3d(ax, limits, unit: str = "", ticks: int = 4, labels=("x", "y", 
         axis.set_major_locator(MaxNLocator(count, min_n_ticks=2))
         axis.set_label_text(label + suffix, fontsize=9)
         axis.labelpad = 2
-        axis.set_tick_params(labelsize=8, pad=0)
+        # the z ticks' marks point at their labels: with no pad a tick mark runs into a minus sign
+        axis.set_tick_params(labelsize=8, pad=3 if axis is ax.zaxis else 0)
         axis.pane.set_alpha(0.35)
     ax.grid(True, alpha=0.25)
 

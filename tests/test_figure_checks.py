@@ -114,3 +114,31 @@ def _example(name):
     from pathlib import Path
 
     return Path(__file__).resolve().parent.parent / "examples" / name
+
+
+def test_stacked_sheets_are_not_interleaved(drawn, tmp_path):
+    """degenerate_case.png (c): each coincident sheet drawn as whole runs (one flank's faces per collection,
+    in a fixed order), not one depth-sorted collection that interleaves them into a notched sliver."""
+    from symfold.geometry import figures
+    from symfold.geometry.pipeline import degenerate_mode
+    from symfold.reproduce.geometry import degenerate_case_spec
+
+    degenerate = symfold.fold_spec(degenerate_case_spec().with_mesh(60, None, None))
+    mode = {r.name: degenerate_mode(r.origami)["mode"] for r in degenerate.branches}
+    symmetric, overlaid = (next(r.origami for r in degenerate.branches if mode[r.name] == m)
+                           for m in ("symmetric", "overlaid"))
+    spec = degenerate.spec
+    figures.plot_degenerate(((spec.left_interface, spec.left_outer), (spec.right_interface, spec.right_outer)),
+                            symmetric, overlaid, tmp_path / "degenerate_case.png", unit=spec.length_unit)
+    (figure,) = drawn
+    check(figure)
+    panel = next(ax for ax in figure.axes if ax.get_title().startswith("(c)"))
+    assert not panel.computed_zorder
+    sheets = [c for c in panel.collections if len(c.get_facecolors())]
+    assert len(sheets) >= 2 and len(sheets) % 2 == 0
+    for sheet in sheets:  # blue (left) faces have more blue than red, orange (right) the reverse
+        colours = sheet.get_facecolors()
+        assert len(set(colours[:, 2] > colours[:, 0])) == 1, "one flank per collection"
+    assert len({c.get_zorder() for c in sheets}) == len(sheets), "a fixed drawing order"
+    z_ticks = panel.zaxis.get_major_ticks()
+    assert z_ticks[0].get_pad() >= 2, "a z tick's mark clear of a minus sign"

@@ -33,28 +33,66 @@ def _extent(origamis):
 
 
 def draw_origami(ax, origami, limits, unit: str = "", elev: float = 25.0, azim: float = -60.0) -> bool:
-    """Both flanks of one configuration in a 3D axes (one depth-sorted collection); True if they coincide."""
+    """Both flanks of one configuration in a 3D axes (depth-sorted faces); True if they coincide."""
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
     coincide = coincident_flanks(origami)
-    shift = None
     if coincide:
         size = max(hi - lo for lo, hi in limits)
         normal = np.asarray(origami.left.surface_normal, dtype=float)  # N_L: the left faces' +z side
         shift = (overlaid_fold_sign(origami) * OVERLAID_OFFSET * size) * normal
-    quads, colours = [], []
-    for flank, key, offset in ((origami.left, "left", None), (origami.right, "right", shift)):
-        q, normal = _quads(flank, offset)
-        quads.append(q)
-        colours.append(plotting.shade(normal, plotting.COLOURS[key]))
-    collection = Poly3DCollection(np.concatenate(quads), facecolors=np.concatenate(colours),
-                                  edgecolors=(0.2, 0.2, 0.2, 0.18), linewidths=0.15)
-    ax.add_collection3d(collection)
+        _draw_stacked(ax, origami, shift, _view_direction(elev, azim))
+    else:
+        quads, colours = [], []
+        for flank, key in ((origami.left, "left"), (origami.right, "right")):
+            q, normal = _quads(flank)
+            quads.append(q)
+            colours.append(plotting.shade(normal, plotting.COLOURS[key]))
+        ax.add_collection3d(Poly3DCollection(np.concatenate(quads), facecolors=np.concatenate(colours),
+                                             edgecolors=(0.2, 0.2, 0.2, 0.18), linewidths=0.15))
     r = np.asarray(origami.crease.position, dtype=float)
     ax.plot(r[:, 0], r[:, 1], r[:, 2], color=plotting.COLOURS["crease"], lw=1.8, zorder=10)
     ax.view_init(elev=elev, azim=azim)
     plotting.equal_axes_3d(ax, limits, unit)
     return coincide
+
+
+def _draw_stacked(ax, origami, shift, view) -> None:
+    """Two stacked sheets (the right flank offset by ``shift``, one vector per station) without interleaving.
+
+    One depth-sorted collection interleaves the faces of two sheets this close (a notched sliver), so
+    the stations are cut into runs over which the offset points the same way relative to the viewer;
+    in each run the sheet on the viewer's side is drawn over the other, and the runs far to near.
+    """
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    facing = (shift @ view) > 0
+    cuts = np.flatnonzero(np.diff(facing.astype(int))) + 1
+    starts, stops = np.concatenate([[0], cuts]), np.concatenate([cuts + 1, [facing.size]])  # runs share a row
+    runs = []
+    for start, stop in zip(starts, stops):
+        rows = slice(start, max(stop, start + 2))
+        sheets = []
+        for flank, key, offset in ((origami.left, "left", None), (origami.right, "right", shift[rows])):
+            grid = np.asarray(flank.vertices, dtype=float)[rows]
+            q, normal = plotting.grid_quads(grid if offset is None else grid + offset[:, None, :])
+            sheets.append((q, plotting.shade(normal, plotting.COLOURS[key])))
+        if not facing[start]:
+            sheets = sheets[::-1]  # the left sheet is on the viewer's side here: drawn last
+        runs.append((float(np.mean(sheets[0][0].reshape(-1, 3) @ view)), sheets))
+    ax.computed_zorder = False
+    order = 0
+    for _, sheets in sorted(runs, key=lambda run: run[0]):  # farthest run first
+        for q, colour in sheets:
+            order += 1
+            ax.add_collection3d(Poly3DCollection(q, facecolors=colour, edgecolors=(0.2, 0.2, 0.2, 0.18),
+                                                 linewidths=0.15, zorder=1 + order / (2 * len(runs) + 1)))
+
+
+def _view_direction(elev: float, azim: float) -> np.ndarray:
+    """The unit vector from the scene towards a viewer at elevation ``elev`` and azimuth ``azim`` (degrees)."""
+    e, a = np.radians(elev), np.radians(azim)
+    return np.array([np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e)])
 
 
 def draw_reference_strips(ax, strips, unit: str = "") -> None:
