@@ -142,3 +142,29 @@ def test_stacked_sheets_are_not_interleaved(drawn, tmp_path):
     assert len({c.get_zorder() for c in sheets}) == len(sheets), "a fixed drawing order"
     z_ticks = panel.zaxis.get_major_ticks()
     assert z_ticks[0].get_pad() >= 2, "a z tick's mark clear of a minus sign"
+
+
+def test_the_cutting_patterns_numbers_and_tab_ticks_keep_clear():
+    """flat.svg: no tick number on a corner of its piece's outline; with glue tabs, no tick across a tab."""
+    from matplotlib.path import Path as Polyline
+
+    from symfold.geometry.pattern import Label, Shape, cutting_pattern
+
+    spec = symfold.load_spec(_example("helical_crease.toml")).with_mesh(60, None, None)
+    origami = symfold.fold_spec(spec).branches[0].origami
+    pattern = cutting_pattern(origami, spec.length_unit, glue_tabs=True)
+    for side in ("left-strip", "right-strip"):
+        items = pattern.groups[side]
+        outline = next(s for s in items if isinstance(s, Shape) and s.kind == "cut").points
+        a, b = outline, np.roll(outline, -1, axis=0)  # the outline's segments, closed
+        for label in (i for i in items if isinstance(i, Label) and i.kind == "tick-label"):
+            centre = np.array([label.x, label.y + 0.35 * label.size])
+            along = np.clip(np.einsum("ij,ij->i", centre - a, b - a) / np.maximum(np.sum((b - a) ** 2, 1), 1e-12), 0, 1)
+            nearest = np.min(np.linalg.norm(a + along[:, None] * (b - a) - centre, axis=1))
+            assert nearest > 0.6 * label.size, f"tick number {label.text} of {side} on its outline ({nearest:.2f} mm)"
+    tabs = [Polyline(s.points, closed=True) for s in pattern.groups["glue-tabs"] if s.kind == "tab"]
+    ticks = [s.points for s in pattern.groups["glue-tabs"] if s.kind == "tick"]
+    assert tabs and ticks
+    for tick in ticks:
+        inside = [t.contains_points(np.linspace(tick[0], tick[1], 20)[1:]).any() for t in tabs]
+        assert not any(inside), "a registration tick crosses a glue tab"

@@ -149,7 +149,7 @@ def _tab_polygons(flank, scale, tick_s, width):
     polygons = []
     for a, b in zip(edges[:-1], edges[1:]):
         span = (b - a) * scale
-        gap, slant = min(0.5, 0.1 * span), min(0.6 * width, 0.3 * span)
+        gap, slant = min(1.0, 0.12 * span), min(0.6 * width, 0.3 * span)  # the gap keeps a tick off the tabs
         if span - 2 * (gap + slant) <= 0.5:
             continue
         s_inner = np.linspace(a + (gap + slant) / scale, b - (gap + slant) / scale, 12)
@@ -202,9 +202,15 @@ def cutting_pattern(origami, length_unit: str = "mm", title: str = "", tick_spac
         inward = _inward(flank, t)
         room = np.interp(tick_s, flank.s, flank.length_used * np.sin(flank.beta)) * scale
         tick_length = np.minimum(3.0, 0.4 * np.maximum(room, 1e-9))
-        for number, (point, normal, size) in enumerate(zip(p * scale, inward, tick_length)):
+        for number, (point, normal, size, tangent, s) in enumerate(zip(p * scale, inward, tick_length, t, tick_s)):
             items.append(Shape(np.stack([point, point + size * normal]), "tick", INK["tick"], 0.25))
             where = point + (size + 0.45 * text_size + 0.6) * normal
+            # a number near an end of the piece is moved along the interface, off the end's outline
+            # (by half its width, and by how far the end's generator leans over at the number's distance)
+            lean = (size + 0.45 * text_size + 0.6) / max(abs(math.tan(float(np.interp(s, flank.s, flank.beta)))), 0.2)
+            half = 0.5 * 0.6 * text_size * len(str(number)) + 1.5 + lean
+            into = max(0.0, half - s * scale) - max(0.0, half - (length - s) * scale)
+            where = where + into * np.asarray(tangent) / max(float(np.linalg.norm(tangent)), 1e-12)
             items.append(Label(float(where[0]), float(where[1] - 0.35 * text_size), str(number), text_size,
                                "tick-label", "middle"))
         # the strip's label along the interface, where the strip is widest in its middle 60 %: beyond the
@@ -233,7 +239,9 @@ def cutting_pattern(origami, length_unit: str = "mm", title: str = "", tick_spac
             tabs.append(Shape(polygon, "tab-cut", INK["tab"], 0.3, dash=(1.5, 1.0)))
         p, t = interface_points(origami.right, tick_s)
         outward = -_inward(origami.right, t)
-        tabs += [Shape(np.stack([q, q + tab_width * o]), "tick", INK["tick"], 0.25) for q, o in zip(p * scale, outward)]
+        # short ticks in the gaps between the tabs, below the tabs' tops (not across them)
+        tabs += [Shape(np.stack([q, q + 0.6 * tab_width * o]), "tick", INK["tick"], 0.25)
+                 for q, o in zip(p * scale, outward)]
         groups = {"glue-tabs": tabs, **groups}
     moved = _separate(groups, gap=8.0)
     # layout: the pieces with a margin, the legend above them (as wide as its longest line)
