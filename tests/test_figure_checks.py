@@ -39,6 +39,14 @@ def check(figure) -> None:
         _inside(legend.get_window_extent(renderer), box, "the figure's legend")
     for ax in figure.axes:
         assert ax.lines or ax.collections or ax.patches or ax.images, f"an empty panel: {ax.get_title()!r}"
+        if ax.name == "3d":  # its axis labels (n of bistrip mode 6 was cut by the figure's edge)
+            for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+                if axis.label.get_visible() and axis.label.get_text():
+                    extent = axis.label.get_window_extent(renderer)
+                    _inside(extent, box, f"the 3D axis label {axis.label.get_text()!r}")
+                    for other in figure.axes:  # nor under another 3D panel, drawn over it (fem modes' z)
+                        if other is not ax and other.name == "3d":
+                            assert not other.bbox.overlaps(extent), f"{axis.label.get_text()!r} under another panel"
         if ax.name != "3d":  # (a 3D panel's tick labels are placed by its projection: looked at by eye)
             # the drawn tick labels, axis labels, title and legend of the panel
             _inside(ax.get_tightbbox(renderer), box, f"the panel {ax.get_title()!r} with its labels")
@@ -168,3 +176,14 @@ def test_the_cutting_patterns_numbers_and_tab_ticks_keep_clear():
     for tick in ticks:
         inside = [t.contains_points(np.linspace(tick[0], tick[1], 20)[1:]).any() for t in tabs]
         assert not any(inside), "a registration tick crosses a glue tab"
+
+
+@pytest.mark.skipif(__import__("shutil").which("ccx") is None, reason="CalculiX (ccx) is not installed")
+def test_fem_modes_figure(drawn, tmp_path):
+    from symfold.fem import plots
+    from symfold.fem.buckling import buckle
+
+    plots.plot_modes(buckle(180.0, mesh=(2, 32), modes=4), tmp_path / "modes.png")
+    (figure,) = drawn
+    check(figure)
+    assert all(ax.zaxis.label.get_text() == "z [R]" for ax in figure.axes)

@@ -102,7 +102,7 @@ def plot_results(results, titles, path: Path):
     height = 5.6 * rows + 1.5 if columns > 1 else 8.0
     with plotting.figure(path, width, height, layout=None) as fig:
         # 1.35 in above the panels: the two-line figure title, then each panel's two-line title
-        outer = fig.add_gridspec(rows, columns, left=0.08 if columns > 1 else 0.13, right=0.96,
+        outer = fig.add_gridspec(rows, columns, left=0.08 if columns > 1 else 0.13, right=0.94,
                                  top=1 - 1.35 / height, bottom=1.0 / height, wspace=0.3, hspace=0.22)
         for index, (result, title) in enumerate(zip(results, titles)):
             r, c = divmod(index, columns)

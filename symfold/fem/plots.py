@@ -41,7 +41,10 @@ def plot_modes(result, path, count: int = 4, scale: float = 0.15):
     n = grid.strip_nodes
     tri_a = _triangles(grid.elements_a)
     shown = list(zip(result.modes, result.shapes))[:count]
-    with plotting.figure(path, 3.6 * max(len(shown), 1) + 0.4, 4.9) as fig:
+    with plotting.figure(path, 3.6 * max(len(shown), 1) + 0.4, 4.9, layout=None) as fig:
+        # a fixed layout with room between the panels: each 3D panel's z label lies right of its box, where a
+        # constrained layout put the next panel (which hid it)
+        fig.subplots_adjust(left=0.01, right=0.96, wspace=0.18, top=0.8, bottom=0.1)
         for k, (mode, (xyz, u_a, u_b)) in enumerate(shown):
             ax = fig.add_subplot(1, len(shown), k + 1, projection="3d")
             points = []
