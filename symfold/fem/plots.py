@@ -103,11 +103,21 @@ def plot_paths(results, path):
             if r.reduced:
                 ax.plot(r.reduced["shortening"], r.reduced["load_coefficient"], "--", color=colour, lw=1,
                         label=f"{r.mode}: symfold path (ω → 0)")
+        # the special points at δy = 0: each run's linear buckling load (the same shells) and symfold's
+        # critical load of the reduced model, as on load_shortening.png
+        linear = [r.linear_buckling_load_coefficient for r in results]
+        ax.plot([0.0] * len(linear), linear, marker="s", mfc="none", color="#333333", ms=8, ls="none",
+                label="linear buckling load of the shells (fem buckle)")
+        critical = [r.reduced["critical_load_coefficient"] for r in results if r.reduced]
+        if critical:
+            ax.plot([0.0] * len(critical), critical, marker="^", color=plotting.COLOURS["symfold"], ms=9, ls="none",
+                    label="critical load, symfold buckle (ω → 0)")
         ax.set_xlabel("end shortening δy κg")
         ax.set_ylabel("c = P / (π D ω κg²)")
-        floors = [r.linear_buckling_load_coefficient for r in results]
-        floors += [r.reduced["critical_load_coefficient"] for r in results if r.reduced]
-        ax.set_ylim(bottom=0.85 * min(floors), top=1.05 * max(float(np.max(r.load_coefficient)) for r in results))
+        bottom = 0.85 * min(linear + critical)
+        ax.set_ylim(bottom=bottom, top=1.05 * max(float(np.max(r.load_coefficient)) for r in results))
+        ax.set_title(f"load against end shortening\n(the shells' rise from c = 0 before buckling runs below "
+                     f"c = {bottom:.2f}, off the axis)", fontsize=10)
         handles, labels = ax.get_legend_handles_labels()
         unique = dict(zip(labels, handles))
         plotting.legend_off_data(ax, handles=list(unique.values()), labels=list(unique.keys()), fontsize=8)
