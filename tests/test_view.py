@@ -154,3 +154,12 @@ def test_view_refuses_what_it_cannot_draw(tmp_path, capsys):
     assert "--out" in capsys.readouterr().err
     assert main(["view", str(tmp_path / "none.json"), "--out", str(tmp_path / "y.html")]) == 2
     assert "no such file" in capsys.readouterr().err
+
+
+def test_view_folds_a_spec_into_its_page(tmp_path, capsys):
+    out = tmp_path / "fold.html"
+    assert main(["view", str(EXAMPLES / "helical_crease.toml"), "--out", str(out), "--json", "--title", "helix"]) == 0
+    assert json.loads(capsys.readouterr().out)["kind"] == "fold"
+    html = out.read_text(encoding="utf-8")
+    names = [t["name"] for t in _page_data(html) if t.get("name")]
+    assert "left flank" in names and "right flank" in names and "crease" in names and "helix" in html
