@@ -178,7 +178,8 @@ def test_the_cutting_patterns_numbers_and_tab_ticks_keep_clear():
         assert not any(inside), "a registration tick crosses a glue tab"
 
 
-@pytest.mark.skipif(__import__("shutil").which("ccx") is None, reason="CalculiX (ccx) is not installed")
+@pytest.mark.skipif(__import__("shutil").which("ccx") is None, reason="CalculiX (ccx) is not on PATH")
+@pytest.mark.xdist_group("ccx")  # with the other CalculiX runs, one after another (conftest.py)
 def test_fem_modes_figure(drawn, tmp_path):
     from symfold.fem import plots
     from symfold.fem.buckling import buckle
