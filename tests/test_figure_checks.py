@@ -39,6 +39,14 @@ def check(figure) -> None:
         _inside(legend.get_window_extent(renderer), box, "the figure's legend")
     for ax in figure.axes:
         assert ax.lines or ax.collections or ax.patches or ax.images, f"an empty panel: {ax.get_title()!r}"
+        if ax.name == "3d":  # its axis labels (n of bistrip mode 6 was cut by the figure's edge)
+            for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+                if axis.label.get_visible() and axis.label.get_text():
+                    extent = axis.label.get_window_extent(renderer)
+                    _inside(extent, box, f"the 3D axis label {axis.label.get_text()!r}")
+                    for other in figure.axes:  # nor under another 3D panel, drawn over it (fem modes' z)
+                        if other is not ax and other.name == "3d":
+                            assert not other.bbox.overlaps(extent), f"{axis.label.get_text()!r} under another panel"
         if ax.name != "3d":  # (a 3D panel's tick labels are placed by its projection: looked at by eye)
             # the drawn tick labels, axis labels, title and legend of the panel
             _inside(ax.get_tightbbox(renderer), box, f"the panel {ax.get_title()!r} with its labels")
@@ -114,3 +122,69 @@ def _example(name):
     from pathlib import Path
 
     return Path(__file__).resolve().parent.parent / "examples" / name
+
+
+def test_stacked_sheets_are_not_interleaved(drawn, tmp_path):
+    """degenerate_case.png (c): each coincident sheet drawn as whole runs (one flank's faces per collection,
+    in a fixed order), not one depth-sorted collection that interleaves them into a notched sliver."""
+    from symfold.geometry import figures
+    from symfold.geometry.pipeline import degenerate_mode
+    from symfold.reproduce.geometry import degenerate_case_spec
+
+    degenerate = symfold.fold_spec(degenerate_case_spec().with_mesh(60, None, None))
+    mode = {r.name: degenerate_mode(r.origami)["mode"] for r in degenerate.branches}
+    symmetric, overlaid = (next(r.origami for r in degenerate.branches if mode[r.name] == m)
+                           for m in ("symmetric", "overlaid"))
+    spec = degenerate.spec
+    figures.plot_degenerate(((spec.left_interface, spec.left_outer), (spec.right_interface, spec.right_outer)),
+                            symmetric, overlaid, tmp_path / "degenerate_case.png", unit=spec.length_unit)
+    (figure,) = drawn
+    check(figure)
+    panel = next(ax for ax in figure.axes if ax.get_title().startswith("(c)"))
+    assert not panel.computed_zorder
+    sheets = [c for c in panel.collections if len(c.get_facecolors())]
+    assert len(sheets) >= 2 and len(sheets) % 2 == 0
+    for sheet in sheets:  # blue (left) faces have more blue than red, orange (right) the reverse
+        colours = sheet.get_facecolors()
+        assert len(set(colours[:, 2] > colours[:, 0])) == 1, "one flank per collection"
+    assert len({c.get_zorder() for c in sheets}) == len(sheets), "a fixed drawing order"
+    z_ticks = panel.zaxis.get_major_ticks()
+    assert z_ticks[0].get_pad() >= 2, "a z tick's mark clear of a minus sign"
+
+
+def test_the_cutting_patterns_numbers_and_tab_ticks_keep_clear():
+    """flat.svg: no tick number on a corner of its piece's outline; with glue tabs, no tick across a tab."""
+    from matplotlib.path import Path as Polyline
+
+    from symfold.geometry.pattern import Label, Shape, cutting_pattern
+
+    spec = symfold.load_spec(_example("helical_crease.toml")).with_mesh(60, None, None)
+    origami = symfold.fold_spec(spec).branches[0].origami
+    pattern = cutting_pattern(origami, spec.length_unit, glue_tabs=True)
+    for side in ("left-strip", "right-strip"):
+        items = pattern.groups[side]
+        outline = next(s for s in items if isinstance(s, Shape) and s.kind == "cut").points
+        a, b = outline, np.roll(outline, -1, axis=0)  # the outline's segments, closed
+        for label in (i for i in items if isinstance(i, Label) and i.kind == "tick-label"):
+            centre = np.array([label.x, label.y + 0.35 * label.size])
+            along = np.clip(np.einsum("ij,ij->i", centre - a, b - a) / np.maximum(np.sum((b - a) ** 2, 1), 1e-12), 0, 1)
+            nearest = np.min(np.linalg.norm(a + along[:, None] * (b - a) - centre, axis=1))
+            assert nearest > 0.6 * label.size, f"tick number {label.text} of {side} on its outline ({nearest:.2f} mm)"
+    tabs = [Polyline(s.points, closed=True) for s in pattern.groups["glue-tabs"] if s.kind == "tab"]
+    ticks = [s.points for s in pattern.groups["glue-tabs"] if s.kind == "tick"]
+    assert tabs and ticks
+    for tick in ticks:
+        inside = [t.contains_points(np.linspace(tick[0], tick[1], 20)[1:]).any() for t in tabs]
+        assert not any(inside), "a registration tick crosses a glue tab"
+
+
+@pytest.mark.skipif(__import__("shutil").which("ccx") is None, reason="CalculiX (ccx) is not on PATH")
+@pytest.mark.xdist_group("ccx")  # with the other CalculiX runs, one after another (conftest.py)
+def test_fem_modes_figure(drawn, tmp_path):
+    from symfold.fem import plots
+    from symfold.fem.buckling import buckle
+
+    plots.plot_modes(buckle(180.0, mesh=(2, 32), modes=4), tmp_path / "modes.png")
+    (figure,) = drawn
+    check(figure)
+    assert all(ax.zaxis.label.get_text() == "z [R]" for ax in figure.axes)
