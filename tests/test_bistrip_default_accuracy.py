@@ -137,13 +137,15 @@ def test_path_points_each_meet_the_tolerance_after_refinement():
     tolerance and its worst bound. With the mesh fixed (nodes alone) the same path reports the miss."""
     problem = BistripProblem.build(None, "same", None, "pinned", None, 2.0)
     path = trace_bistrip_path(problem, steps=4, nodes=8, tol=DEFAULT_TOL, compare_direct=False,
-                              with_stability=False)
+                              with_stability=False, unload=True)
     report = path.accuracy
+    assert path.unloading and all(p.field_error is not None and p.field_error <= DEFAULT_TOL for p in path.unloading)
+    assert report["worst_field_error"] >= max(p.field_error for p in path.unloading)
     assert report["met"] and report["tol"] == DEFAULT_TOL and report["refined_points"] >= 1
     assert report["finest_intervals"] >= 16 and path.points[-1].intervals >= 16 and path.points[0].intervals == 8
     bounds = [point.field_error for point in path.points]
     assert all(b is not None and b <= DEFAULT_TOL for b in bounds)
-    assert report["worst_field_error"] == max(bounds)
+    assert report["worst_field_error"] == max(bounds + [p.field_error for p in path.unloading])
     assert len(path.points[-1].s) == path.points[-1].intervals + 1  # the refined point's own fields
     payload = json.loads(path.to_json())
     assert payload["accuracy"]["tol"] == DEFAULT_TOL and payload["points"][-1]["field_error"] == bounds[-1]

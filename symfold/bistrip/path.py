@@ -183,37 +183,23 @@ REFINED_FIELDS = ("s", "curvature", "torsion", "curvature_derivative", "end_mome
 
 
 def _checked(path: BistripPath, problem, nodes, degree, scheme, grading, tol, refine_points):
-    """The path with each point's field-error bound (refined where it misses ``tol`` when ``refine_points``),
-    and the accuracy summary (worst bound, where, met)."""
+    """The path with each point's field-error bound (refined where it misses ``tol`` when ``refine_points``), on
+    the loading path, the unloading path and the switched branch alike, and the accuracy summary (worst bound,
+    where, met)."""
     import dataclasses
 
-    from symfold.bistrip.transcription import result_from_vector, solve_options
-    from symfold.errors import SymfoldError
+    from symfold.bistrip.transcription import solve_options
 
     begin = time.perf_counter()
     options = solve_options(nodes, degree, scheme, "newton", grading=grading)
     mesh = Mesh(intervals=nodes, degree=degree, scheme=scheme, length=1.0, grading=grading)
-    checked, failed, refined = [], 0, 0
-    for point in path.points:
-        current = result_from_vector(point.w, mesh, problem.scaled(point.load_factor), path.solver,
-                                     build_strips=False, light=True)
-        here, bound = dict(options), None
-        try:
-            while True:
-                fine = bounds.refine(current, here)
-                bound = 2.0 * bounds.field_difference(current, fine)
-                if bound <= tol or not refine_points or 4 * here["nodes"] > bounds.MAX_INTERVALS:
-                    break
-                current, here = fine, dict(here, nodes=2 * here["nodes"])
-        except SymfoldError:
-            bound, failed = None, failed + 1
-        changes = {"field_error": bound, "intervals": here["nodes"]}
-        if here["nodes"] != nodes:
-            refined += 1
-            changes.update({name: getattr(current, name) for name in REFINED_FIELDS})
-            if problem.ends != "paper":
-                changes["load"] = float(current.load)
-        checked.append(dataclasses.replace(point, **changes))
+    tally = {"failed": 0, "refined": 0}
+    branches = {name: tuple(_checked_point(point, problem, mesh, path.solver, options, nodes, tol, refine_points,
+                                           tally)
+                            for point in getattr(path, name))
+                for name in ("points", "unloading", "switched_branch")}
+    checked = [p for name in branches for p in branches[name]]
+    failed, refined = tally["failed"], tally["refined"]
     known = [(p.field_error, p.load_factor) for p in checked if p.field_error is not None]
     worst, where = max(known) if known else (None, None)
     met = failed == 0 and worst is not None and worst <= tol
@@ -222,9 +208,40 @@ def _checked(path: BistripPath, problem, nodes, degree, scheme, grading, tol, re
     summary = {"tol": float(tol), "met": bool(met), "worst_field_error": worst, "at_load_factor": where,
                "intervals": int(nodes), "refined_points": refined,
                "finest_intervals": max((p.intervals for p in checked), default=nodes), "unverified_points": failed,
-               "reason": reason, "checked": "the loading path's points (not the unloading or switched branch)",
+               "reason": reason, "checked": "every point: the loading path, the unloading path, the switched branch",
                "check_time_s": time.perf_counter() - begin}
-    return dataclasses.replace(path, points=tuple(checked)), summary
+    return dataclasses.replace(path, **branches), summary
+
+
+def _checked_point(point, problem, mesh, info, options, nodes, tol, refine_points, tally):
+    """One path point with its field-error bound, re-solved on doubled meshes until it meets ``tol`` when
+    ``refine_points`` (its fields then replaced by the refined solution's); ``tally`` counts the refined points
+    and those that do not persist on twice their intervals."""
+    import dataclasses
+
+    from symfold.bistrip.transcription import result_from_vector
+    from symfold.errors import SymfoldError
+
+    current = result_from_vector(point.w, mesh, problem.scaled(point.load_factor), info,
+                                 build_strips=False, light=True)
+    here, bound = dict(options), None
+    try:
+        while True:
+            fine = bounds.refine(current, here)
+            bound = 2.0 * bounds.field_difference(current, fine)
+            if bound <= tol or not refine_points or 4 * here["nodes"] > bounds.MAX_INTERVALS:
+                break
+            current, here = fine, dict(here, nodes=2 * here["nodes"])
+    except SymfoldError:
+        bound = None
+        tally["failed"] += 1
+    changes = {"field_error": bound, "intervals": here["nodes"]}
+    if here["nodes"] != nodes:
+        tally["refined"] += 1
+        changes.update({name: getattr(current, name) for name in REFINED_FIELDS})
+        if problem.ends != "paper":
+            changes["load"] = float(current.load)
+    return dataclasses.replace(point, **changes)
 
 
 def _trace_on_mesh(problem, steps, max_load_factor, nodes, degree, scheme, grading, unload, switch_branch,
