@@ -15,10 +15,10 @@ import pytest
 from symfold import bistrip
 from symfold.bistrip.path import trace_bistrip_path
 from symfold.bistrip.problem import BistripProblem
-from symfold.bistrip.reach import Unreachable
+from symfold.bistrip.reach import Unreachable, reach
 from symfold.bistrip.stability import stability
 from symfold.cli import main
-from symfold.errors import SpecError
+from symfold.errors import SolverError, SpecError
 
 MESH = {"nodes": 12, "grading": 0.5}
 #: the reasons a load that cannot be reached is refused with (symfold.bistrip.reach)
@@ -197,3 +197,31 @@ def test_equal_stiffness_parameters_are_not_changed_by_paths():
     before = dataclasses.asdict(problem)
     trace_bistrip_path(problem, steps=2, **MESH)
     assert dataclasses.asdict(problem) == before
+
+
+def test_mode6_path_that_stays_unloaded_is_refused():
+    """Mode 6 from zero load: the branch entered on the family of unloaded equilibria is a second family
+    (docs/bistrip.md, "Fig. 6 from zero load"), so the walk stays at load factor ~1e-14; the path is refused
+    with a SolverError naming that, not returned as a flat line."""
+    preset = bistrip.MODES[6]
+    problem = BistripProblem.build(preset.force, preset.torsion_ends, preset.parameters)
+    with pytest.raises(SolverError) as raised:
+        trace_bistrip_path(problem, steps=1, nodes=12, grading=preset.grading, with_stability=False,
+                           compare_direct=False)
+    assert raised.value.status == "stayed_on_unloaded_family"
+    assert "did not leave zero load" in raised.value.message and "family of unloaded equilibria" in raised.value.message
+
+
+def test_the_flattening_bound_is_reported_as_the_coordinates_bound():
+    """Load 4 of the seeded random set stops where κ reaches |κg| + margin (12 graded intervals): the refusal
+    names it the bound of Appendix B's coordinates (cause coordinate_bound), the regular formulation as the
+    route that continues, and --in-plane-stiffness for the rigid model's multipliers; the status is kept."""
+    rng = np.random.default_rng(11)
+    loads = np.column_stack([rng.uniform(-0.25, 0.25, 40), rng.uniform(-0.075, 0.075, 40),
+                             rng.uniform(-0.075, 0.075, 40)])
+    with pytest.raises(Unreachable) as stopped:
+        reach(BistripProblem.build(tuple(loads[4]), "same"), nodes=12, grading=0.5)
+    assert stopped.value.status == "curvature_bound"
+    assert stopped.value.legs[0].summary()["cause"] == "coordinate_bound"
+    message = stopped.value.reason
+    assert "regular_collocation" in message and "--in-plane-stiffness" in message and "flatten" not in message

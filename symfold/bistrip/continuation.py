@@ -138,9 +138,10 @@ def follow(curve: LoadCurve, start: CurvePoint, *, target: float, parameter_step
 
     Each step aims at a change of λ of ``parameter_step`` (arclength Δλ/|dλ/dσ|, capped at 4 Δλ in the
     metric); failed corrections halve the step. Stops: "reached", "turned_back" (λ crossed
-    ``stop_below`` after a limit point), "curvature_bound" (κ at |κg| + margin), "corrector_failed",
-    "max_steps". Limit points (sign change of dλ/dσ) and branch points (sign change of the branch test,
-    located by bisection when ``locate``) are recorded as events.
+    ``stop_below`` after a limit point), "curvature_bound" (κ at |κg| + margin: the bound of Appendix B's
+    coordinates, not of the physics, detail cause "coordinate_bound"; ``symfold.bistrip.regular_collocation``
+    continues through it), "corrector_failed", "max_steps". Limit points (sign change of dλ/dσ) and branch
+    points (sign change of the branch test, located by bisection when ``locate``) are recorded as events.
     """
     arclength = curve.arclength
     points, events = [start], []
@@ -159,7 +160,8 @@ def follow(curve: LoadCurve, start: CurvePoint, *, target: float, parameter_step
             if ds * 0.5 < min_step:
                 margin_now, station_now = curve.curvature_margin(point.w)
                 if margin < 0 or margin_now < 1e-3 * curve.problem.parameters.minimum_curvature:
-                    reason, detail = "curvature_bound", {"station": station, "margin": margin_now}
+                    reason, detail = "curvature_bound", {"station": station, "margin": margin_now,
+                                                         "cause": "coordinate_bound"}
                 else:
                     reason = "corrector_failed"
                 break

@@ -246,6 +246,7 @@ def _trace_on_mesh(problem, steps, max_load_factor, nodes, degree, scheme, gradi
     if first is not None:
         walk = follow(curve, first, target=1.0, parameter_step=parameter_step, max_steps=4 * steps + 20,
                       stop_below=-parameter_step, progress=progress)
+        _refuse_if_unloaded(walk, start_info, max_load_factor)
         crossing = [start.branch_point] if start_info["kind"] == "branch_point" else []
         points_raw = crossing + walk.points
         events, stop = walk.events, walk.stop_reason
@@ -290,6 +291,29 @@ def _trace_on_mesh(problem, steps, max_load_factor, nodes, degree, scheme, gradi
                        points=tuple(points), special_points=tuple(special), start=start_info, stop_reason=stop,
                        solver=info, unloading=tuple(unloading), loading_unloading_difference=difference,
                        switched_branch=tuple(switched), direct_comparison=comparison, stability_note=note)
+
+
+#: a path whose load factor never exceeds this fraction of the target load has not left zero load
+UNLOADED_FRACTION = 1e-8
+
+
+def _refuse_if_unloaded(walk, start_info: dict, max_load_factor: float) -> None:
+    """Raise SolverError (status ``stayed_on_unloaded_family``) when the walk's load never left zero: every
+    point's |λ| at most ``UNLOADED_FRACTION`` of the target load. Such a walk follows equilibria of zero load
+    (the family of unloaded equilibria the paper's ends admit, see ``symfold.bistrip.unloaded``), not a path."""
+    largest = max(abs(p.parameter) for p in walk.points)
+    if len(walk.points) < 2 or largest > UNLOADED_FRACTION:
+        return
+    entered = (f"the branch entered at the branch point on the family at offset {start_info['family_offset']:.3g} "
+               "(the first-order bifurcation equation's zero nearest the uniform state)"
+               if start_info.get("kind") == "branch_point" else "the curve through the unloaded uniform state")
+    raise SolverError(
+        f"the path did not leave zero load: {len(walk.points) - 1} steps along {entered} stayed at load factor "
+        f"|lambda| <= {largest * max_load_factor:.2g} (stop: {walk.stop_reason}), i.e. they walked along a family of "
+        "unloaded equilibria and no branch left it on the route tried (the paper's ends kappa'a = -kappa'b admit "
+        "a family of unloaded states; where a second family crosses it, the first-order bifurcation equation "
+        "does not select the loaded branch)", status="stayed_on_unloaded_family",
+        hint="solve the load itself (without --path) or list its equilibria with --all-branches")
 
 
 def _rescale(point: BistripPathPoint, factor: float) -> BistripPathPoint:

@@ -55,8 +55,13 @@ def _diagnosis(leg: Leg, fraction_offset: float = 0.0) -> str:
     if "reason" in walk.detail:
         return f"on the leg {leg.curve.start.describe()} -> {leg.curve.problem.describe()}: {walk.detail['reason']}"
     if walk.stop_reason == "curvature_bound":
-        why = (f"the crease curvature reaches |kappa_g| + margin at s = {walk.detail.get('station', float('nan')):.4g} "
-               "(the strips would flatten: alpha_i -> 0, where the bistrip equations are singular)")
+        station = walk.detail.get("station", float("nan"))
+        why = (f"the crease curvature reaches |kappa_g| + margin at s = {station:.4g}: the bound of Appendix B's "
+               "coordinates (alpha_i = arccos(kappa_g,i / kappa) in (0, pi)), where a strip's normal curvature "
+               "passes zero, not a physical limit; the regular formulation (symfold.bistrip.regular_collocation."
+               "continue_load, the signed fold angle theta) continues through it. Where that crossing is the "
+               "mirror pair's flat state with M1 != 0 the rigid model's multipliers m12 + m22 = -M1 / sin(alpha_1) "
+               "blow up: try --in-plane-stiffness")
     elif walk.stop_reason == "turned_back":
         why = f"the branch turns back at a limit point (load fraction {max(limits, default=reached):.4g})"
     elif walk.stop_reason == "corrector_failed":
