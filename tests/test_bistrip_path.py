@@ -225,3 +225,49 @@ def test_the_flattening_bound_is_reported_as_the_coordinates_bound():
     assert stopped.value.legs[0].summary()["cause"] == "coordinate_bound"
     message = stopped.value.reason
     assert "regular_collocation" in message and "--in-plane-stiffness" in message and "flatten" not in message
+
+
+def test_natural_fold_ends_are_kappa_prime_zero():
+    """θ = α1 − α2 with αi = arccos(κgi/κ): θ′ = κ′ (κg1/sin α1 − κg2/sin α2)/κ², and the bracket is zero only
+    for κg1 = κg2 (which the parameters refuse), so the natural ends θ′(0) = θ′(L) = 0 are κ′ = 0 there
+    (symfold.bistrip.ends)."""
+    import sympy as sp
+
+    s = sp.symbols("s")
+    g1, g2 = sp.symbols("g1 g2", real=True)
+    kappa = sp.Function("kappa", positive=True)(s)
+    theta = sp.acos(g1 / kappa) - sp.acos(g2 / kappa)
+    bracket = sp.simplify(sp.diff(theta, s) / sp.diff(kappa, s))
+    alpha = [sp.acos(g / kappa) for g in (g1, g2)]
+    expected = (g1 / sp.sin(alpha[0]) - g2 / sp.sin(alpha[1])) / kappa ** 2
+    assert sp.simplify(bracket - expected) == 0
+    point = {kappa: sp.Rational(7, 10), g1: sp.Rational(3, 10), g2: sp.Rational(-27, 100)}
+    assert abs(float(bracket.subs(point))) > 0.1 and sp.simplify(bracket.subs(g2, g1)) == 0
+
+
+def test_natural_ends_leave_zero_load_regularly():
+    """With the paper's κa = κb, κ′a = −κ′b the unloaded state lies on a family (the curve through it runs
+    along λ = 0: |dλ/dσ| ~ 1e-12); with natural ends (κ′ = 0 at both ends) it is isolated (|dλ/dσ| ~ 1), and the
+    path from zero reaches the load with κ′ = 0 at both ends."""
+    from symfold.bistrip.continuation import LoadCurve
+    from symfold.bistrip.unloaded import is_singular_start, unloaded_state
+
+    slopes = {}
+    for fold in ("paper", "natural"):
+        curve = LoadCurve(BistripProblem.build((0.0, 0.0, 0.05), fold_ends=fold), degree=5, **MESH)
+        start = unloaded_state(curve)
+        slopes[fold] = (is_singular_start(curve, start), abs(start.tangent[-1]))
+    assert slopes["paper"][0] and slopes["paper"][1] < 1e-8
+    assert not slopes["natural"][0] and slopes["natural"][1] > 0.5
+    path = trace_bistrip_path(BistripProblem.build((-0.08, 0.0, 0.0), fold_ends="natural"), steps=5,
+                              with_stability=False, compare_direct=False, **MESH)
+    assert path.stop_reason == "reached" and path.start["kind"] == "regular" and path.fold_ends == "natural"
+    assert np.max(np.abs(path.points[-1].curvature_derivative[[0, -1]])) < 1e-10
+    assert path.points[-1].load_factor == pytest.approx(1.0)
+
+
+def test_natural_ends_are_refused_where_they_do_not_apply(capsys):
+    with pytest.raises(SpecError, match="fold_ends"):
+        BistripProblem.build(None, ends="pinned", load=0.1, fold_ends="natural")
+    assert main(["bistrip", "--force", "0,0,0.05", "--ends", "natural", "--json"]) == 2
+    assert "--path only" in json.loads(capsys.readouterr().out)["message"]

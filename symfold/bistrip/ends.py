@@ -4,6 +4,10 @@ Conditions against unknowns (docs/bistrip.md, "End conditions"):
 
 * ``paper`` (eq:bvp): the intrinsic state x (8 unknowns per point) with κa = κb, κ′a = −κ′b, τa = ±τb,
   M1 = M2 = 0 at s = 0 and N(0) = N0 in the crease frame: 8 conditions.
+  Natural ends (``fold_ends="natural"``, item 5 of the regular formulation's issue) replace κa = κb,
+  κ′a = −κ′b by θ′(0) = θ′(L) = 0 for the fold angle θ = α1 − α2: with αi = arccos(κgi/κ),
+  θ′ = κ′ (κg1/sin α1 − κg2/sin α2)/κ², and the bracket vanishes only for κg1 = κg2, so θ′ = 0 is κ′ = 0
+  (tests/test_bistrip_path.py checks this in SymPy). They remove the family of unloaded equilibria.
 * ``pinned`` (ball joints, force along the chord): x and the fixed-frame kinematics (frame D1, D2, D3
   and position r: 12 more states, ``derivations/bistrip_ends.py``), 20 unknowns per point. Conditions:
   the frame and position at s = 0 (12: the fixed axes are the crease frame there), M(0) = 0 (3),
@@ -35,6 +39,8 @@ from symfold.generated import bistrip_ends as generated_ends
 from symfold.generated import bistrip_energy as generated_energy
 
 ENDS = ("paper", "pinned", "clamped")
+#: the fold-angle conditions of the paper's ends: eq:bvp's κa = κb, κ′a = −κ′b, or natural ends θ′(0) = θ′(L) = 0
+FOLD_ENDS = ("paper", "natural")
 CONTROLS = ("load", "shortening")
 STATE_SIZE = 8
 FRAME_NAMES = generated_ends.ELEMENTS["frame"]
@@ -66,6 +72,7 @@ class EndConditions:
     kind: str = "paper"
     control: str = "load"  # pinned/clamped: "load" (axial force P) or "shortening" (end shortening d)
     moment_axes: tuple = (1, 2)  # pinned: the Frenet components of M(L) imposed (0, 1, 2 = D1, D2, D3)
+    fold_ends: str = "paper"  # paper ends: "paper" (κa = κb, κ′a = −κ′b) or "natural" (θ′ = 0: κ′a = κ′b = 0)
 
     @property
     def state_size(self) -> int:
@@ -143,8 +150,9 @@ def conditions(ends: EndConditions, xa, xb, params, geodesic, force0, sign, data
 
     Ma = generated_bistrip.bistrip_global_moment()(xa[:STATE_SIZE], params, geodesic)
     if ends.kind == "paper":
-        return ca.vertcat(xa[CURVATURE] - xb[CURVATURE], xa[CURVATURE_DERIVATIVE] + xb[CURVATURE_DERIVATIVE],
-                          xa[TORSION] - sign * xb[TORSION], Ma[0], Ma[1], xa[FORCE] - force0)
+        fold = ((xa[CURVATURE] - xb[CURVATURE], xa[CURVATURE_DERIVATIVE] + xb[CURVATURE_DERIVATIVE])
+                if ends.fold_ends == "paper" else (xa[CURVATURE_DERIVATIVE], xb[CURVATURE_DERIVATIVE]))
+        return ca.vertcat(*fold, xa[TORSION] - sign * xb[TORSION], Ma[0], Ma[1], xa[FORCE] - force0)
     frame_a, frame_b = xa[STATE_SIZE:], xb[STATE_SIZE:]
     gauge = frame_a - ca.DM(FRAME_AT_START)
     force_fixed, _, _ = generated_ends.bistrip_end_quantities()(xb[:STATE_SIZE], params, geodesic, frame_b)

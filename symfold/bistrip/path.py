@@ -84,6 +84,7 @@ class BistripPath(Result):
     direct_comparison: dict = field(default_factory=dict)
     stability_note: str = ""
     accuracy: dict = field(default_factory=dict)  # tol, met, worst_field_error, its load factor, meshes, reason
+    fold_ends: str = "paper"  # the paper's ends: eq:bvp's κa = κb, κ′a = −κ′b, or "natural" (θ′ = 0)
 
     @property
     def load(self) -> np.ndarray:
@@ -290,7 +291,8 @@ def _trace_on_mesh(problem, steps, max_load_factor, nodes, degree, scheme, gradi
                        value=problem.value, parameters=problem.parameters, max_load_factor=float(max_load_factor),
                        points=tuple(points), special_points=tuple(special), start=start_info, stop_reason=stop,
                        solver=info, unloading=tuple(unloading), loading_unloading_difference=difference,
-                       switched_branch=tuple(switched), direct_comparison=comparison, stability_note=note)
+                       switched_branch=tuple(switched), direct_comparison=comparison, stability_note=note,
+                       fold_ends=problem.fold_ends)
 
 
 #: a path whose load factor never exceeds this fraction of the target load has not left zero load

@@ -17,6 +17,7 @@ import numpy as np
 from symfold import validate
 from symfold.bistrip.ends import (
     ENDS,
+    FOLD_ENDS,
     STATE_SIZE,
     EndConditions,
     frame_guess,
@@ -91,13 +92,18 @@ class BistripProblem:
     torsion_ends: str = "same"  # paper: τa = τb or τa = −τb
     control: str = "load"  # pinned/clamped: "load" (axial force P, compression > 0) or "shortening" (d)
     value: float = 0.0  # P or d
+    fold_ends: str = "paper"  # paper ends: eq:bvp's κa = κb, κ′a = −κ′b, or "natural" (θ′ = 0 at both ends)
 
     @classmethod
     def build(cls, applied_force=None, torsion_ends="same", parameters=None, ends="paper", load=None,
-              shortening=None) -> BistripProblem:
+              shortening=None, fold_ends="paper") -> BistripProblem:
         """Check the combination of arguments a user gave and make the problem."""
         parameters = parameters or BistripParameters()
         validate.choice(ends, "ends", ENDS)
+        validate.choice(fold_ends, "fold_ends", FOLD_ENDS)
+        if fold_ends != "paper" and ends != "paper":
+            raise SpecError("fold_ends", f"applies to the paper's ends only ({ends} ends fix the fold angle's "
+                                         "conditions themselves)")
         if ends == "paper":
             if applied_force is None:
                 raise SpecError("force", "the paper's end conditions need the applied force N0 = N1,N2,N3")
@@ -106,7 +112,8 @@ class BistripProblem:
                     raise SpecError(name, "applies to pinned or clamped ends only (the paper's ends take a force "
                                           "N0 in the crease frame)")
             validate.choice(torsion_ends, "torsion_ends", tuple(TORSION_ENDS))
-            problem = cls(parameters, "paper", tuple(check_force(applied_force)), torsion_ends)
+            problem = cls(parameters, "paper", tuple(check_force(applied_force)), torsion_ends,
+                          fold_ends=fold_ends)
             check_load_size(problem, "force")
             return problem
         if applied_force is not None:
@@ -138,7 +145,8 @@ class BistripProblem:
     def describe(self) -> str:
         if self.ends == "paper":
             force = ", ".join(f"{float(v) + 0.0:.6g}" for v in self.applied_force)
-            return f"N0 = ({force}), torsion ends {self.torsion_ends}"
+            natural = ", natural ends (theta' = 0)" if self.fold_ends == "natural" else ""
+            return f"N0 = ({force}), torsion ends {self.torsion_ends}{natural}"
         what = "load P" if self.control == "load" else "shortening d"
         return f"{self.ends} ends, {what} = {self.value:.6g}"
 
@@ -146,7 +154,7 @@ class BistripProblem:
     def end_conditions(self, guess_states=None, guess_frames=None) -> EndConditions:
         """The (hashable) end-condition spec; pinned ends pick the moment components at s = L from the guess."""
         if self.ends == "paper":
-            return EndConditions()
+            return EndConditions(fold_ends=self.fold_ends)
         if self.ends == "pinned":
             axes = (1, 2)
             if guess_frames is not None:

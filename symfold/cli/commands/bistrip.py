@@ -26,6 +26,9 @@ End conditions (--ends):
            unloaded chord; passes limit points of the load).
   clamped  both ends held in the unloaded state's frames, the far end sliding along the unloaded chord;
            --load P or --shortening D.
+  natural  the paper's ends with theta' = 0 (kappa' = 0) at both ends in place of kappa_a = kappa_b,
+           kappa'_a = -kappa'_b: the strips' twisting couples free at the ends; no family of unloaded
+           equilibria, so --path leaves zero load regularly. With --path only.
 Every result reports force_fixed (N in the fixed frame: the crease frame at s = 0) and end_moments (M at
 s = 0 and s = L in the fixed frame).
 
@@ -124,8 +127,9 @@ def add_arguments(parser):
     parser.add_argument("--guess-torsion", type=float, default=None, help="initial guess: mean torsion")
     parser.add_argument("--guess-torsion-amplitude", type=float, default=None,
                         help="initial guess: amplitude of tau1 cos(pi s/L)")
-    parser.add_argument("--ends", choices=("paper", "pinned", "clamped"), default=None,
-                        help="end conditions: the paper's (default), pinned (ball joints) or clamped (see above)")
+    parser.add_argument("--ends", choices=("paper", "pinned", "clamped", "natural"), default=None,
+                        help="end conditions: the paper's (default), pinned (ball joints), clamped, or natural "
+                             "(the paper's with theta' = 0 at both ends; --path only) (see above)")
     parser.add_argument("--load", type=float, default=None,
                         help="pinned/clamped: axial force P along the chord or axis (compression > 0); |P| at most "
                              "1e6 min(EI)/L^2")
@@ -177,7 +181,7 @@ def configure(args):
     mesh_changes = {"nodes": args.nodes, "degree": args.degree, "grading": args.grading}
     force = None if args.force is None else validate.numbers(args.force, "--force", 3)
     return from_options(args.mode, force, args.torsion_ends, parameter_changes, guess_changes, mesh_changes,
-                        args.ends or "paper")
+                        "paper" if args.ends in (None, "natural") else args.ends)
 
 
 def run(args) -> int:
@@ -191,8 +195,13 @@ def run(args) -> int:
         from symfold import view
 
         view.require("--html")
+    if args.ends == "natural" and (not args.path or args.all_branches):
+        from symfold.errors import SpecError
+
+        raise SpecError("ends", "natural ends are traced with --path only (a single solve or --all-branches "
+                                "takes the paper's, pinned or clamped ends)")
     force, ends, parameters, options = configure(args)
-    end_kind = args.ends or "paper"
+    end_kind = "paper" if args.ends in (None, "natural") else args.ends
     if args.in_plane_stiffness is not None:  # checked before the rigid solve it starts from
         from symfold.errors import SpecError
 
@@ -244,7 +253,8 @@ def _run_path(args, force, ends, parameters, options, end_kind) -> int:
     from symfold.bistrip.summary import path_lines
     from symfold.progress import progress
 
-    problem = BistripProblem.build(force, ends, parameters, end_kind, args.load, args.shortening)
+    problem = BistripProblem.build(force, ends, parameters, end_kind, args.load, args.shortening,
+                                   fold_ends="natural" if args.ends == "natural" else "paper")
     mesh = {name: options[name] for name in ("nodes", "degree", "grading")}
     steps = 50 if args.steps is None else args.steps
     factor = 1.0 if args.max_load_factor is None else args.max_load_factor
