@@ -4,10 +4,11 @@ Conditions against unknowns (docs/bistrip.md, "End conditions"):
 
 * ``paper`` (eq:bvp): the intrinsic state x (8 unknowns per point) with κa = κb, κ′a = −κ′b, τa = ±τb,
   M1 = M2 = 0 at s = 0 and N(0) = N0 in the crease frame: 8 conditions.
-  Natural ends (``fold_ends="natural"``, item 5 of the regular formulation's issue) replace κa = κb,
-  κ′a = −κ′b by θ′(0) = θ′(L) = 0 for the fold angle θ = α1 − α2: with αi = arccos(κgi/κ),
-  θ′ = κ′ (κg1/sin α1 − κg2/sin α2)/κ², and the bracket vanishes only for κg1 = κg2, so θ′ = 0 is κ′ = 0
-  (tests/test_bistrip_path.py checks this in SymPy). They remove the family of unloaded equilibria.
+  Natural ends (``fold_ends="natural"``) replace κa = κb, κ′a = −κ′b by θ′(0) = θ′(L) = 0 for the fold
+  angle θ = α1 − α2: with αi = arccos(κgi/κ), θ′ = κ′ (κg1/sin α1 − κg2/sin α2)/κ², and the bracket
+  vanishes only for κg1 = κg2, so θ′ = 0 is κ′ = 0 (tests/test_bistrip_path.py checks this in SymPy).
+  They are not H = ∂W/∂κ′ = 0 (the pinned ends' condition, which involves τ). They remove the family of
+  unloaded equilibria (docs/bistrip.md, "The unloaded family and natural ends").
 * ``pinned`` (ball joints, force along the chord): x and the fixed-frame kinematics (frame D1, D2, D3
   and position r: 12 more states, ``derivations/bistrip_ends.py``), 20 unknowns per point. Conditions:
   the frame and position at s = 0 (12: the fixed axes are the crease frame there), M(0) = 0 (3),
