@@ -233,8 +233,9 @@ def leave_unloaded_state(curve: LoadCurve, sign: float = 1.0, ds: float = 0.02, 
     members = branch_on_family(curve, unloaded, ds=ds)
     if not members:
         raise SolverError("the unloaded state lies on a family of unloaded equilibria (the paper's end "
-                          "conditions at zero load) and the bifurcation equation has no zero on it for this load "
-                          "direction: no branch leaves the family along it", status="no_branch_from_zero_load")
+                          "conditions at zero load, or a nearly singular twist mode) and the bifurcation equation "
+                          "has no zero on it for this load direction: no branch leaves the family along it",
+                          status="no_branch_from_zero_load")
     member = members[0]
     at = CurvePoint(member.point.w, 0.0, np.append(member.point.tangent[:-1], 0.0), 0.0)
     direction = family_branch_direction(curve, at, null if member.offset == 0.0 else None)

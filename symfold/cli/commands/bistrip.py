@@ -27,8 +27,8 @@ End conditions (--ends):
   clamped  both ends held in the unloaded state's frames, the far end sliding along the unloaded chord;
            --load P or --shortening D.
   natural  the paper's ends with theta' = 0 (kappa' = 0) at both ends in place of kappa_a = kappa_b,
-           kappa'_a = -kappa'_b: the strips' twisting couples free at the ends; no family of unloaded
-           equilibria, so --path leaves zero load regularly. With --path only.
+           kappa'_a = -kappa'_b: no family of unloaded equilibria, so --path leaves zero load regularly
+           (docs/bistrip.md, "The unloaded family and natural ends"). With --path only.
 Every result reports force_fixed (N in the fixed frame: the crease frame at s = 0) and end_moments (M at
 s = 0 and s = L in the fixed frame).
 
