@@ -9,7 +9,8 @@ points (det [G_w G_λ; tᵀ] changes sign) are listed; ``switch_branch`` follows
 the first branch point. With the paper's end conditions the unloaded state is singular
 (``symfold.bistrip.continuation``): a load that its bifurcation equation admits leaves it at the uniform
 state; otherwise the path is the branch through the solution at λ = 1 (reached by ``reach``), traced down
-to where it ends and up to ``max_load_factor``.
+to where it ends and up to ``max_load_factor``. A walk whose load never leaves zero (it followed a second
+family of unloaded equilibria, as for Fig. 6's mode 6) is refused: SolverError ``stayed_on_unloaded_family``.
 
 Accuracy: every point's field-error bound (``symfold.bistrip.accuracy``: Newton from the point on twice
 the intervals at its load, bound 2 |u_N − u_2N|) is checked against ``tol`` (default
