@@ -9,7 +9,8 @@ points (det [G_w G_λ; tᵀ] changes sign) are listed; ``switch_branch`` follows
 the first branch point. With the paper's end conditions the unloaded state is singular
 (``symfold.bistrip.continuation``): a load that its bifurcation equation admits leaves it at the uniform
 state; otherwise the path is the branch through the solution at λ = 1 (reached by ``reach``), traced down
-to where it ends and up to ``max_load_factor``.
+to where it ends and up to ``max_load_factor``. A walk whose load never leaves zero (it followed a second
+family of unloaded equilibria, as for Fig. 6's mode 6) is refused: SolverError ``stayed_on_unloaded_family``.
 
 Accuracy: every point's field-error bound (``symfold.bistrip.accuracy``: Newton from the point on twice
 the intervals at its load, bound 2 |u_N − u_2N|) is checked against ``tol`` (default
@@ -84,6 +85,7 @@ class BistripPath(Result):
     direct_comparison: dict = field(default_factory=dict)
     stability_note: str = ""
     accuracy: dict = field(default_factory=dict)  # tol, met, worst_field_error, its load factor, meshes, reason
+    fold_ends: str = "paper"  # the paper's ends: eq:bvp's κa = κb, κ′a = −κ′b, or "natural" (θ′ = 0)
 
     @property
     def load(self) -> np.ndarray:
@@ -263,6 +265,7 @@ def _trace_on_mesh(problem, steps, max_load_factor, nodes, degree, scheme, gradi
     if first is not None:
         walk = follow(curve, first, target=1.0, parameter_step=parameter_step, max_steps=4 * steps + 20,
                       stop_below=-parameter_step, progress=progress)
+        _refuse_if_unloaded(walk, start_info, max_load_factor)
         crossing = [start.branch_point] if start_info["kind"] == "branch_point" else []
         points_raw = crossing + walk.points
         events, stop = walk.events, walk.stop_reason
@@ -306,7 +309,31 @@ def _trace_on_mesh(problem, steps, max_load_factor, nodes, degree, scheme, gradi
                        value=problem.value, parameters=problem.parameters, max_load_factor=float(max_load_factor),
                        points=tuple(points), special_points=tuple(special), start=start_info, stop_reason=stop,
                        solver=info, unloading=tuple(unloading), loading_unloading_difference=difference,
-                       switched_branch=tuple(switched), direct_comparison=comparison, stability_note=note)
+                       switched_branch=tuple(switched), direct_comparison=comparison, stability_note=note,
+                       fold_ends=problem.fold_ends)
+
+
+#: a path whose load factor never exceeds this fraction of the target load has not left zero load
+UNLOADED_FRACTION = 1e-8
+
+
+def _refuse_if_unloaded(walk, start_info: dict, max_load_factor: float) -> None:
+    """Raise SolverError (status ``stayed_on_unloaded_family``) when the walk's load never left zero: every
+    point's |λ| at most ``UNLOADED_FRACTION`` of the target load. Such a walk follows equilibria of zero load
+    (the family of unloaded equilibria the paper's ends admit, see ``symfold.bistrip.unloaded``), not a path."""
+    largest = max(abs(p.parameter) for p in walk.points)
+    if len(walk.points) < 2 or largest > UNLOADED_FRACTION:
+        return
+    entered = (f"the branch entered at the branch point on the family at offset {start_info['family_offset']:.3g} "
+               "(the first-order bifurcation equation's zero nearest the uniform state)"
+               if start_info.get("kind") == "branch_point" else "the curve through the unloaded uniform state")
+    raise SolverError(
+        f"the path did not leave zero load: {len(walk.points) - 1} steps along {entered} stayed at load factor "
+        f"|lambda| <= {largest * max_load_factor:.2g} (stop: {walk.stop_reason}), i.e. they walked along a family of "
+        "unloaded equilibria and no branch left it on the route tried (the paper's ends kappa'a = -kappa'b admit "
+        "a family of unloaded states; where a second family crosses it, the first-order bifurcation equation "
+        "does not select the loaded branch)", status="stayed_on_unloaded_family",
+        hint="solve the load itself (without --path) or list its equilibria with --all-branches")
 
 
 def _rescale(point: BistripPathPoint, factor: float) -> BistripPathPoint:
