@@ -17,6 +17,9 @@ def folder(tmp_path, monkeypatch):
 
 
 def test_info_summarises_and_all_lists(folder, capsys):
+    from symfold.mechanics import crease_nlp
+
+    crease_nlp.parametric_solver.cache_clear()  # as in a new process: solvers this worker built are recorded anew
     for nodes in (4, 5):
         symfold.critical_load("overlaid", nodes=nodes, estimate_error=False)
     assert main(["cache", "info"]) == 0

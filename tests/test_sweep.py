@@ -9,6 +9,7 @@ import time
 import pytest
 
 import symfold
+from symfold.bistrip.accuracy import DEFAULT_TOL
 from symfold.errors import SpecError
 from symfold.sweep import parse_sweep, run_sweep
 from symfold.sweep.engine import round_up
@@ -123,7 +124,7 @@ def test_bistrip_loads_share_one_chain_and_process(tmp_path):
     first, second = result.rows
     assert first["error"] is None and second["error"] is None
     assert second["outputs"]["end_displacement"] > first["outputs"]["end_displacement"] > 0
-    assert 0 < first["errors"]["field_error"] < 1e-8
+    assert 0 < first["errors"]["field_error"] <= DEFAULT_TOL  # the bistrip's default accuracy
     records = [json.loads((tmp_path / "points" / f"{r['key']}.json").read_text()) for r in result.rows]
     assert records[0]["computed_by"] == records[1]["computed_by"] == os.getpid()
 
