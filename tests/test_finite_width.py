@@ -149,5 +149,23 @@ def test_path_at_a_width_starts_at_the_finite_width_load():
     assert traced.width == pytest.approx(1 / 3) and traced.to_dict()["energy"] == "finite_width"
     assert traced.critical_load_coefficient == pytest.approx(1.1967412, abs=2e-5)  # symfold buckle --width 1/3
     assert all(np.diff(traced.load_coefficient) > 0)
-    with pytest.raises(SpecError, match="width"):
-        path.trace_path("overlaid", 0.05, 4, width=1 / 3, nodes=8, geometry=False, estimate_error=False)
+
+
+def test_overlaid_path_at_a_width_follows_the_inequality_problem():
+    # the overlaid mode's crossing rows are continued by active sets: each point is the full (inequality) NLP's
+    # IPOPT solution at its shortening, the path's δy → 0 limit is symfold buckle --width's load (0.979121 at
+    # W κg = 1/3 to its crossing-guard bound 9.8e-5), and every point is a KKT point of the full problem
+    from symfold.mechanics import path
+    from symfold.mechanics.crease_nlp import solve_shortening
+
+    traced = path.trace_path("overlaid", 0.2, 4, width=1 / 3, nodes=8, geometry=False, estimate_error=False)
+    assert traced.to_dict()["energy"] == "finite_width" and traced.active_set["inequality_rows"] > 0
+    assert traced.active_set["least_active_multiplier"] >= 0 and traced.active_set["least_inactive_slack"] >= 0
+    assert [len(s["rows"]) for s in traced.active_set["active_sets"]] == [2]  # the first and last station
+    nlp, _ = path.build_continuation("overlaid", nodes=8, width=1 / 3)
+    scale = 1 / (math.pi * nlp.curve.turning_angle**2)
+    for point in traced.points[-3:]:
+        direct = solve_shortening(nlp, point.shortening / nlp.length, estimate_error=False)
+        assert point.load_coefficient == pytest.approx(scale * direct.multiplier, abs=1e-9)
+    assert traced.critical_load_coefficient == pytest.approx(0.979121, abs=2e-4)
+    assert all(np.diff(traced.load_coefficient) > 0)

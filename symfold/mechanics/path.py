@@ -26,6 +26,7 @@ from symfold import validate
 from symfold.errors import GeometryError, SolverError, SpecError
 from symfold.generated import mechanics as generated_mechanics
 from symfold.mechanics import path_accuracy
+from symfold.mechanics.active_set import ActivePoint, ActiveSetContinuation
 from symfold.mechanics.continuation import Continuation, ContinuationResult, ParametricNLP
 from symfold.results import Result, SolverInfo
 
@@ -100,6 +101,10 @@ class LoadPath(Result):
     solver: SolverInfo
     width: float = 0.0  # strip width W of the finite-width energy (0: the narrow limit)
     energy_model: str = "sadowsky"  # "sadowsky" or "finite_width" (``energy`` in to_dict/JSON)
+    #: the inequality rows' active sets along the path, their switches, the least active multiplier and inactive
+    #: slack (both ≥ 0: every point a KKT point of the full problem) and the crossing guard's largest part; empty
+    #: without inequality rows (symfold.mechanics.active_set)
+    active_set: dict = field(default_factory=dict)
 
     def to_dict(self) -> dict:
         out = super().to_dict()
@@ -310,20 +315,27 @@ def _interpolated_difference(loading, unloading) -> float | None:
 
 def build_continuation(mode: str, arc_angle_deg: float = 180.0, nodes: int | None = DEFAULT_NODES, curve=None,
                        **nlp_options):
-    """The CreaseNLP of ``mode`` (on ``curve``, default the arcs of ``arc_angle_deg``) and its Continuation."""
+    """The CreaseNLP of ``mode`` (on ``curve``, default the arcs of ``arc_angle_deg``) and its Continuation; an
+    ActiveSetContinuation where the NLP has inequality rows (the overlaid mode at a strip width)."""
     from symfold.mechanics import buckling
     from symfold.mechanics.crease_nlp import MUMPS_ORDER
 
     validate.choice(mode, "mode", PATH_MODES)
     crease_nlp = buckling.build_crease_nlp(mode, arc_angle_deg, nodes=DEFAULT_NODES if nodes is None else nodes,
                                            curve=curve, **nlp_options)
+    options = {"ipopt_options": {"ipopt.mumps_scaling": 0, **MUMPS_ORDER},
+               "parameter_weight": crease_nlp.length**2, "state_weight": 0.1}
+    if np.any(np.asarray(crease_nlp.lbg) != np.asarray(crease_nlp.ubg)):
+        # the finite-width overlaid mode's crossing rows: continued by active sets (symfold.mechanics.active_set)
+        return crease_nlp, ActiveSetContinuation(
+            crease_nlp.w, crease_nlp.shortening, crease_nlp.energy, crease_nlp.g, crease_nlp.lbg, crease_nlp.ubg,
+            lbw=np.asarray(crease_nlp.lbw, dtype=float), ubw=np.asarray(crease_nlp.ubw, dtype=float),
+            load_scale=_scale(crease_nlp), continuation_options=options)
     # MUMPS unscaled and in AMD order, as for the buckling solves (its default scaling fails on fine meshes;
     # the order is faster); the parameter is δy/L, so its metric weight L² keeps the continuation's steps in
     # δy; the state weight 0.1 keeps the dimensionless state (κ̃n' = L² κn') from making the first steps look
     # like a limit point (|dp/ds| < 0.1)
-    return crease_nlp, Continuation(parametric_problem(crease_nlp),
-                                    ipopt_options={"ipopt.mumps_scaling": 0, **MUMPS_ORDER},
-                                    parameter_weight=crease_nlp.length**2, state_weight=0.1)
+    return crease_nlp, Continuation(parametric_problem(crease_nlp), **options)
 
 
 def _advance(continuation, point, target, common, progress=None):
@@ -351,7 +363,22 @@ def _trace(crease_nlp, continuation, targets, unload_targets, start_at, correcto
 
     common = dict(corrector=corrector, warm_start=warm_start, cold_guess=crease_nlp.initial_guess)
     # the first point by the buckling solver (its retries), then the continuation's own solver from there
-    start = continuation.start(start_at, solve_shortening(crease_nlp, start_at, estimate_error=False).w)
+    first = solve_shortening(crease_nlp, start_at, estimate_error=False).w
+    if isinstance(continuation, ActiveSetContinuation):
+        def advance(system, point, target):
+            return _advance(system, point, target, common, bar.update)
+
+        points = [continuation.identify(start_at, first)]
+        for target in targets:
+            points.append(continuation.advance(points[-1], target, advance))
+        unloading = []
+        if unload_targets:
+            last = points[-1]
+            unloading = [dataclasses.replace(last, point=dataclasses.replace(last.point, tangent=-last.point.tangent))]
+            for target in unload_targets:
+                unloading.append(continuation.advance(unloading[-1], target, advance))
+        return points, unloading
+    start = continuation.start(start_at, first)
     points = [start]
     for target in targets:
         points.append(_advance(continuation, points[-1], target, common, bar.update))
@@ -362,6 +389,26 @@ def _trace(crease_nlp, continuation, targets, unload_targets, start_at, correcto
         for target in unload_targets:
             unloading.append(_advance(continuation, unloading[-1], target, common, bar.update))
     return points, unloading
+
+
+def _polish(continuation, points, mode):
+    """path_accuracy.polish on each point with its own active set's continuation (ActivePoints: the polished
+    points stay ActivePoints)."""
+    if not isinstance(continuation, ActiveSetContinuation):
+        return path_accuracy.polish(continuation, points, mode)
+    out, errors = list(points), [None] * len(points)
+    for active in dict.fromkeys(item.active for item in points):
+        indices = [k for k, item in enumerate(points) if item.active == active]
+        polished, changes = path_accuracy.polish(continuation.continuation(active),
+                                                 [points[k].point for k in indices], mode)
+        for k, point, change in zip(indices, polished, changes):
+            out[k], errors[k] = ActivePoint(point, active), change
+    return out, errors
+
+
+def _plain(points) -> list:
+    """The PathPoints of a list of PathPoints or ActivePoints."""
+    return [item.point if isinstance(item, ActivePoint) else item for item in points]
 
 
 def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100, *, arc_angle_deg: float = 180.0,
@@ -381,10 +428,6 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
 
     validate.choice(mode, "mode", PATH_MODES)
     curve = prepared[0].curve if prepared is not None else _curve_of(curve, arc_angle_deg)
-    if mode == "overlaid" and nlp_options.get("width"):
-        raise SpecError("width", "the overlaid mode's finite-width NLP keeps the rulings at the pinned ends apart by "
-                                 "inequality constraints, which the path tracer (equality constraints only) cannot "
-                                 "follow; use symfold buckle --width for its critical load")
     validate.integer(steps, "steps", low=2, high=MAX_STEPS)
     validate.choice(corrector, "corrector", ("ipopt", "newton"))
     validate.number(panel_width, "panel_width", positive=True)
@@ -428,8 +471,10 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
                                        [d / L for d in unload_targets], start_at / L, corrector, warm_start, bar)
         finally:
             bar.close()
-        points, solver_errors = path_accuracy.polish(continuation, points, mode)
-        unloading, unload_solver = path_accuracy.polish(continuation, unloading, mode)
+        points, solver_errors = _polish(continuation, points, mode)
+        unloading, unload_solver = _polish(continuation, unloading, mode)
+        active_points = points
+        points, unloading = _plain(points), _plain(unloading)
         fine = [p.load for p in points]
         errors = [None] * len(points)
         if estimate_error:
@@ -448,18 +493,32 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
         if fixed or not estimate_error or ok or refined_mesh(intervals) is None:
             break
         intervals = refined_mesh(intervals)
+    active_set = {}
+    if isinstance(continuation, ActiveSetContinuation):
+        # the crossing rows' bound a ≤ 0.99: each point's load also carries |c(a ≤ 0.99) − c(a ≤ 0.9)| (as
+        # symfold buckle --width's does); refining the mesh does not shrink it, so it enters after the refinement
+        active_set = continuation.report(active_points)
+        if estimate_error:
+            guard = path_accuracy.crossing_guard_errors(crease_nlp, points)
+            errors = [None if e is None else e + g for e, g in zip(errors, guard)]
+            known = [e for e in errors if e is not None]
+            worst = max(known) if known else None
+            ok = bool(known) and len(known) == len(errors) and all(
+                e <= tol * max(1.0, abs(c)) for e, c in zip(errors, fine))
+            active_set["max_crossing_guard"] = max(guard)
     unload_errors = []
     for p in unloading:
         match = [e for q, e in zip(points, errors) if abs(q.parameter - p.parameter) <= 1e-12]
         unload_errors.append(match[0] if match else None)
     return _path_result(mode, curve, crease_nlp, continuation, points, unloading, kinds, errors, unload_errors,
                         tol if estimate_error else None, ok if estimate_error else None, worst, mesh_study,
-                        geometry, panel_width, geometry_every, show_progress, corrector, warm_start, steps, begin)
+                        geometry, panel_width, geometry_every, show_progress, corrector, warm_start, steps, begin,
+                        active_set)
 
 
 def _path_result(mode, curve, crease_nlp, continuation, points, unloading, kinds, errors, unload_errors, tol, ok,
                  worst, mesh_study, geometry, panel_width, geometry_every, show_progress, corrector, warm_start,
-                 steps, begin) -> LoadPath:
+                 steps, begin, active_set=None) -> LoadPath:
     from symfold.mechanics.continuation import detect_special_points
 
     L = curve.length
@@ -484,7 +543,8 @@ def _path_result(mode, curve, crease_nlp, continuation, points, unloading, kinds
                       nodes=int(crease_nlp.unit.intervals),
                       extra={"variables": continuation.n, "constraints": continuation.m,
                              "steps": len(load_pts) - 1 + max(len(unload_pts) - 1, 0), "corrector": corrector,
-                             "warm_start": warm_start, **continuation.counters})
+                             "warm_start": warm_start, **getattr(continuation, "all_counters",
+                                                                 continuation.counters)})
 
     def special_dict(sp):
         out = sp.to_dict()
@@ -511,4 +571,4 @@ def _path_result(mode, curve, crease_nlp, continuation, points, unloading, kinds
              if p.admissible is False and not p.admissibility.get("admissible_away_from_ends", False)), None),
         first_inadmissible_shortening=None if first_bad is None else float(load_pts[first_bad].shortening),
         tolerance=tol, tolerance_met=ok, max_load_coefficient_error=worst, mesh_study=tuple(mesh_study),
-        solver=info, width=crease_nlp.width, energy_model=crease_nlp.energy_model)
+        solver=info, width=crease_nlp.width, energy_model=crease_nlp.energy_model, active_set=active_set or {})

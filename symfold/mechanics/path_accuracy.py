@@ -80,6 +80,24 @@ def coarse_loads(mode, curve, intervals, degree, scheme, shortenings, scale, wid
     return out
 
 
+def crossing_guard_errors(crease_nlp, points) -> list:
+    """|c(a ≤ CROSSING_GUARD) − c(a ≤ CROSSING_CHECK)| at each point's shortening on the point's mesh: the load's
+    dependence on the crossing rows' bound (the finite-width overlaid mode, whose load is an infimum the end
+    rulings approach; docs/buckling.md, "Finite width"), each solve warm-started from the point."""
+    import dataclasses
+
+    from symfold.mechanics.buckling import CROSSING_CHECK
+    from symfold.mechanics.crease_nlp import solve_shortening
+
+    start, count, _, _ = crease_nlp.transcription["inequalities"][0]
+    upper = np.asarray(crease_nlp.ubg, dtype=float).copy()
+    upper[start:start + count] = CROSSING_CHECK
+    looser = dataclasses.replace(crease_nlp, ubg=upper)
+    scale = 1.0 / (math.pi * crease_nlp.curve.turning_angle**2)
+    return [abs(scale * solve_shortening(looser, point.parameter, w0=point.w, estimate_error=False).multiplier
+                - point.load) for point in points]
+
+
 def discretisation_errors(fine, coarse, coarser, order) -> list:
     """Grid convergence index of each point from its loads on N, N/2 and N/4 intervals (as for buckling):
     Fs = 1.25 and the observed order (at most ``order``) where it lies in [order/2, 3 order/2], else the
