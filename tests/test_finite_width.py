@@ -169,3 +169,18 @@ def test_overlaid_path_at_a_width_follows_the_inequality_problem():
         assert point.load_coefficient == pytest.approx(scale * direct.multiplier, abs=1e-9)
     assert traced.critical_load_coefficient == pytest.approx(0.979121, abs=2e-4)
     assert all(np.diff(traced.load_coefficient) > 0)
+
+
+def test_path_cli_at_a_width_both_modes_and_the_fold_checks_strip():
+    run = subprocess.run([sys.executable, "-m", "symfold.cli", "path", "--mode", "overlaid", "--width", "0.25",
+                          "--max-shortening", "0.1", "--steps", "2", "--nodes", "8", "--quiet", "--json"],
+                         capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    data = json.loads(run.stdout)
+    assert data["width"] == 0.25 and data["energy"] == "finite_width" and data["active_set"]["switches"] == []
+    assert data["active_set"]["max_crossing_guard"] > 0 and data["tolerance"] == 1e-6
+    last = data["points"][-1]
+    assert last["admissible"] and last["admissibility"]["finite_width"]["max_crossing_ratio"] < 1
+    refused = subprocess.run([sys.executable, "-m", "symfold.cli", "path", "--mode", "overlaid", "--width", "0.25",
+                              "--panel-width", "0.3", "--steps", "2", "--quiet"], capture_output=True, text=True)
+    assert refused.returncode == 2 and "--panel-width" in refused.stderr and "0.25" in refused.stderr

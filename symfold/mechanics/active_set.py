@@ -275,3 +275,7 @@ class ActiveSetContinuation:
                                     load=float(start.load), iterations=count))
         return ActivePoint(start, changed)
 
+
+def path_points(points) -> list:
+    """The PathPoints of a list of PathPoints or ActivePoints."""
+    return [item.point if isinstance(item, ActivePoint) else item for item in points]

@@ -26,7 +26,7 @@ from symfold import validate
 from symfold.errors import GeometryError, SolverError, SpecError
 from symfold.generated import mechanics as generated_mechanics
 from symfold.mechanics import path_accuracy
-from symfold.mechanics.active_set import ActivePoint, ActiveSetContinuation
+from symfold.mechanics.active_set import ActiveSetContinuation, path_points
 from symfold.mechanics.continuation import Continuation, ContinuationResult, ParametricNLP
 from symfold.results import Result, SolverInfo
 
@@ -209,7 +209,8 @@ def admissibility(crease: dict, mode: str, curve=180.0, panel_width: float = DEF
         interior = bad[(original[bad] > end_zone) & (original[bad] < s[-1] + s[0] - end_zone)]
         crossing[flank.side] = {"stations": int(bad.size), "interior_stations": int(interior.size),
                                 "first_station": float(original[bad[0]]) if bad.size else None,
-                                "min_threshold_over_length": float(np.min(threshold / reach))}
+                                "min_threshold_over_length": float(np.min(threshold[reach > 0] / reach[reach > 0],
+                                                                          initial=np.inf))}
     report["crossing"] = crossing
     report["end_zone"] = end_zone
     curvature_ok = report["min_curvature_excess"] >= -1e-9
@@ -244,6 +245,8 @@ def _points(crease_nlp, result: ContinuationResult, kinds, errors, mode, curve, 
     def check(k):
         if k not in checks:
             ok, report, _ = admissibility(creases[k], mode, curve, panel_width)
+            if crease_nlp.energy_model == "finite_width":
+                ok, report = _finite_width_admissibility(crease_nlp, raw[k].w, report)
             checks[k] = (ok, report)
         return checks[k][0]
 
@@ -272,6 +275,25 @@ def _points(crease_nlp, result: ContinuationResult, kinds, errors, mode, curve, 
                                    corrector=p.corrector, kind=kinds[k], crease=creases[k], admissible=ok,
                                    admissibility=report))
     return out
+
+
+def _finite_width_admissibility(crease_nlp, w, report: dict):
+    """A strip width W > 0: the flank's own check in place of the fold's crossing check — Q ≥ 0 and a < 1 at every
+    collocation station from the NLP's t and t' (derivations/finite_width.py), as symfold buckle --width checks. The
+    fold's β' is a finite difference of κ' and τ, which is ill-conditioned where κn → 0 (the overlaid mode's pinned
+    ends: at s κg = 0.17 of the W κg = 1/3 path it gives β' = 57 against the collocation's 0.42); its crossing
+    count is kept as ``fold_crossing``. The curvature condition κ ≥ |κg| stays."""
+    check = crease_nlp.admissibility(w)
+    discriminant, ratio, s = check["far_edge_discriminant"], check["crossing_ratio"], check["s"]
+    bad = (discriminant < 0) | (ratio >= 1)
+    report = dict(report)
+    report["fold_crossing"] = report.pop("crossing", None)
+    report["finite_width"] = {"min_far_edge_discriminant": float(np.min(discriminant)),
+                              "max_crossing_ratio": float(np.max(ratio)), "stations": int(np.count_nonzero(bad)),
+                              "first_station": float(s[bad][0]) if np.any(bad) else None}
+    ok = "error" not in report and report["min_curvature_excess"] >= -1e-9 and not np.any(bad)
+    report["admissible_away_from_ends"] = bool(ok)
+    return bool(ok), report
 
 
 def extrapolate_to_zero(shortening, values, count: int = 6, degree: int = 2) -> float:
@@ -391,37 +413,18 @@ def _trace(crease_nlp, continuation, targets, unload_targets, start_at, correcto
     return points, unloading
 
 
-def _polish(continuation, points, mode):
-    """path_accuracy.polish on each point with its own active set's continuation (ActivePoints: the polished
-    points stay ActivePoints)."""
-    if not isinstance(continuation, ActiveSetContinuation):
-        return path_accuracy.polish(continuation, points, mode)
-    out, errors = list(points), [None] * len(points)
-    for active in dict.fromkeys(item.active for item in points):
-        indices = [k for k, item in enumerate(points) if item.active == active]
-        polished, changes = path_accuracy.polish(continuation.continuation(active),
-                                                 [points[k].point for k in indices], mode)
-        for k, point, change in zip(indices, polished, changes):
-            out[k], errors[k] = ActivePoint(point, active), change
-    return out, errors
-
-
-def _plain(points) -> list:
-    """The PathPoints of a list of PathPoints or ActivePoints."""
-    return [item.point if isinstance(item, ActivePoint) else item for item in points]
-
-
 def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100, *, arc_angle_deg: float = 180.0,
                nodes: int | None = None, curve=None, tol: float | None = None, estimate_error: bool = True,
                unload: bool = False, start_shortening: float | None = None, corrector: str = "ipopt",
-               warm_start: str = "primal-dual", geometry: bool = True, panel_width: float = DEFAULT_PANEL_WIDTH,
+               warm_start: str = "primal-dual", geometry: bool = True, panel_width: float | None = None,
                geometry_every: int = 1, show_progress: bool = False, prepared=None, **nlp_options) -> LoadPath:
     """Trace c(δy) of ``mode`` from near buckling to ``max_shortening`` (curve length unit; default a quarter of
     the chord) in exactly ``steps`` steps (and back with ``unload``), each load with an error bound.
 
     ``nodes`` None: the mesh doubles from 20 intervals until every point's bound is below ``tol`` (default
     1e-6, absolute for |c| ≤ 1, relative above); an integer fixes it. ``curve``: a ReferenceCurve or a
-    CURVE.toml path (default: the arcs of ``arc_angle_deg``, units κg = 1).
+    CURVE.toml path (default: the arcs of ``arc_angle_deg``, units κg = 1). ``panel_width`` (ω κ̄g of the fold
+    check) defaults to the strip width W κ̄g of a finite-width energy (``width``), else 1/3.
     """
     from symfold.mechanics.buckling import DEFAULT_TOLERANCE, ORDER_CAP, _curve_of, scheme_order
     from symfold.progress import progress as progress_bar
@@ -430,7 +433,14 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
     curve = prepared[0].curve if prepared is not None else _curve_of(curve, arc_angle_deg)
     validate.integer(steps, "steps", low=2, high=MAX_STEPS)
     validate.choice(corrector, "corrector", ("ipopt", "newton"))
+    width = nlp_options.get("width") or 0.0  # checked with the NLP (symfold.mechanics.buckling)
+    strip = width * curve.mean_geodesic_curvature if isinstance(width, (int, float)) and width > 0 else 0.0
+    if panel_width is None:
+        panel_width = strip or DEFAULT_PANEL_WIDTH
     validate.number(panel_width, "panel_width", positive=True)
+    if strip and abs(panel_width - strip) > 1e-12 * strip:
+        raise SpecError("panel_width", f"the fold check's strip is the energy's: with width {nlp_options['width']:g} "
+                                       f"it is W κ̄g = {strip:.6g}, got {panel_width:g} (leave --panel-width out)")
     if geometry:
         reach = panel_width / curve.mean_geodesic_curvature * float(np.max(curve.curvature(np.linspace(
             0.0, curve.length, 401))))
@@ -471,10 +481,10 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
                                        [d / L for d in unload_targets], start_at / L, corrector, warm_start, bar)
         finally:
             bar.close()
-        points, solver_errors = _polish(continuation, points, mode)
-        unloading, unload_solver = _polish(continuation, unloading, mode)
+        points, solver_errors = path_accuracy.polish_path(continuation, points, mode)
+        unloading, unload_solver = path_accuracy.polish_path(continuation, unloading, mode)
         active_points = points
-        points, unloading = _plain(points), _plain(unloading)
+        points, unloading = path_points(points), path_points(unloading)
         fine = [p.load for p in points]
         errors = [None] * len(points)
         if estimate_error:

@@ -20,6 +20,7 @@ import math
 import numpy as np
 
 from symfold.errors import SolverError
+from symfold.mechanics.active_set import ActivePoint, ActiveSetContinuation
 from symfold.mechanics.sparse_lu import factorise
 
 
@@ -52,6 +53,20 @@ def polish(continuation, points, mode: str):
         out.append(dataclasses.replace(point, w=w, multipliers=lam, load=continuation.load(z),
                                        energy=float(continuation._energy(w))))
         errors.append(change)
+    return out, errors
+
+
+def polish_path(continuation, points, mode: str):
+    """:func:`polish` on a traced path: a Continuation's PathPoints, or an ActiveSetContinuation's ActivePoints,
+    each polished by its own active set's continuation (they stay ActivePoints)."""
+    if not isinstance(continuation, ActiveSetContinuation):
+        return polish(continuation, points, mode)
+    out, errors = list(points), [None] * len(points)
+    for active in dict.fromkeys(item.active for item in points):
+        indices = [k for k, item in enumerate(points) if item.active == active]
+        polished, changes = polish(continuation.continuation(active), [points[k].point for k in indices], mode)
+        for k, point, change in zip(indices, polished, changes):
+            out[k], errors[k] = ActivePoint(point, active), change
     return out, errors
 
 

@@ -40,9 +40,13 @@ critical loads of `symfold buckle` marked; --json prints every point (shortening
 load_coefficient_error, energy, stable, kind, the crease shape) with bifurcations and limit points.
 
 --width W: the finite-width energy of flanks of width W (docs/buckling.md, "Finite width"; arcs: a multiple
-of the radius, --curve: its length unit); default 0, the narrow (Sadowsky) limit. The symmetric mode only:
-the overlaid mode's finite-width NLP has inequality constraints the path tracer cannot follow (refused).
-The JSON gains width and energy.
+of the radius, --curve: its length unit); default 0, the narrow (Sadowsky) limit. Both modes: the overlaid
+mode's NLP keeps its end rulings apart by inequality rows, which are continued by active sets (the rows at
+their bound found at the start, every point checked against the full problem, a change of the set located
+and reported); its bounds add the crossing guard's part, as `symfold buckle --width`'s do. The fold check
+then uses the strip's own width (--panel-width must be left out or equal W kg) and the flank's own
+admissibility (rulings meeting inside the flank or missing its far edge). The JSON gains width, energy and,
+for the overlaid mode, active_set.
 """
 
 
@@ -67,9 +71,10 @@ def add_arguments(parser):
     parser.add_argument("--corrector", default="ipopt", choices=("ipopt", "newton"),
                         help="ipopt (warm-started, default) or newton (pseudo-arclength Newton)")
     parser.add_argument("--width", type=float, default=0.0,
-                        help="strip width W of the finite-width energy (symmetric mode; default 0, the narrow limit)")
+                        help="strip width W of the finite-width energy (arcs: a multiple of the radius; default 0, "
+                             "the narrow limit)")
     parser.add_argument("--panel-width", type=float, default=None,
-                        help="strip width omega kg for the fold check (default 1/3)")
+                        help="strip width omega kg for the fold check (default 1/3; with --width, W kg)")
     parser.add_argument("--no-geometry", action="store_true",
                         help="skip the fold and admissible-domain check along the path")
     parser.add_argument("--plot", type=output_path, default=None, help="write the load-shortening path to this PNG")
@@ -81,7 +86,7 @@ def add_arguments(parser):
 
 def run(args) -> int:
     from symfold.mechanics import path as path_module
-    from symfold.mechanics.buckling import critical_loads
+    from symfold.mechanics.buckling import critical_load, critical_loads
     from symfold.mechanics.plots import plot_paths
     from symfold.results import jsonable
 
@@ -102,7 +107,8 @@ def run(args) -> int:
                                     corrector=args.corrector, geometry=not args.no_geometry,
                                     show_progress=not args.quiet, **options)
     if args.plot is not None:
-        marks = critical_loads([args.mode], args.arc_angle, curve=args.curve)
+        marks = critical_loads([args.mode], args.arc_angle, curve=args.curve) if not args.width else \
+            {args.mode: critical_load(args.mode, args.arc_angle, curve=args.curve, width=args.width).load_coefficient}
         write_atomically(args.plot, lambda target: plot_paths([result], target, marks))
     if args.html is not None:
         view.write_page(args.html, view.path_page(result, f"symfold path --mode {args.mode}"))
@@ -126,7 +132,8 @@ def summary(result, geometry: bool = True) -> list:
     where = f"arc angle {result.arc_angle_deg:g}°" if result.curve["is_arc"] else \
         f"curve {result.curve['title'] or result.curve['source']}"
     bound = result.max_load_coefficient_error
-    lines = [f"{result.mode} mode, {where}, {result.nodes} intervals: {result.steps} steps of Δδy = "
+    strip = f", finite-width flanks W = {result.width:g}" if result.width else ""
+    lines = [f"{result.mode} mode, {where}{strip}, {result.nodes} intervals: {result.steps} steps of Δδy = "
              f"{last.shortening / result.steps:.4g} to δy = {last.shortening:.4g} ({unit}), plus {near} points "
              f"near δy → 0 for the buckling limit",
              f"  c(δy → 0) = {result.critical_load_coefficient:.7f}"
@@ -139,6 +146,13 @@ def summary(result, geometry: bool = True) -> list:
         meshes = ", ".join(str(m["intervals"]) for m in result.mesh_study)
         lines.append(f"  largest error bound on c along the path {bound:.1e}, {status} the tolerance "
                      f"{result.tolerance:g} (meshes {meshes})")
+    if result.active_set:
+        active = result.active_set
+        sets = active["active_sets"]
+        guard = active.get("max_crossing_guard")
+        lines.append(f"  inequality rows: {len(sets[0]['rows']) if sets else 0} of {active['inequality_rows']} active "
+                     f"at the start, {len(active['switches'])} change(s) of the active set along the path"
+                     + (f"; crossing guard part of the bound up to {guard:.1e}" if guard is not None else ""))
     check = result.energy_check
     lines.append("  multiplier load vs energy finite difference: max rel. difference "
                  f"{check['max_rel_difference']:.1e}")
@@ -179,7 +193,12 @@ def _describe(report: dict) -> str:
     if "error" in report:
         return report["error"]
     parts = []
-    for side, info in report.get("crossing", {}).items():
+    strip = report.get("finite_width") or {}
+    if strip.get("stations"):
+        parts.append(f"the flank's rulings meet inside it or miss its far edge at {strip['stations']} station(s) from "
+                     f"s = {strip['first_station']:.4g} (max crossing ratio {strip['max_crossing_ratio']:.4g}, min "
+                     f"far-edge discriminant {strip['min_far_edge_discriminant']:.4g})")
+    for side, info in (report.get("crossing") or {}).items():
         if info["stations"]:
             parts.append(f"{side} generators cross inside the strip at {info['stations']} station(s) from "
                          f"s = {info['first_station']:.4g}")
