@@ -184,3 +184,17 @@ def test_path_cli_at_a_width_both_modes_and_the_fold_checks_strip():
     refused = subprocess.run([sys.executable, "-m", "symfold.cli", "path", "--mode", "overlaid", "--width", "0.25",
                               "--panel-width", "0.3", "--steps", "2", "--quiet"], capture_output=True, text=True)
     assert refused.returncode == 2 and "--panel-width" in refused.stderr and "0.25" in refused.stderr
+
+
+@pytest.mark.slow
+def test_overlaid_path_at_a_third_rises_as_the_shells():
+    # the shell's nonlinear path (docs/fem.md, S8R 2 x 32, ξ → 0, ν = 0, ω κg = 1/3): c = 0.99528 at δy κg = 0.1,
+    # 0.02204 above its linear load 0.97325; the narrow model's path has 0.82363 there and rises by 0.01767
+    from symfold.mechanics import path
+
+    traced = path.trace_path("overlaid", 0.1, 2, width=1 / 3, nodes=20, geometry=False)
+    last = traced.points[-1]
+    assert last.load_coefficient_error < 2e-4  # the crossing guard's part (1.0e-4) and the mesh's
+    assert abs(last.load_coefficient / 0.99528 - 1) < 1e-2
+    rise = last.load_coefficient - traced.critical_load_coefficient
+    assert rise / 0.02204 == pytest.approx(1.0, abs=0.02)

@@ -153,6 +153,10 @@ def summary(result, geometry: bool = True) -> list:
         lines.append(f"  inequality rows: {len(sets[0]['rows']) if sets else 0} of {active['inequality_rows']} active "
                      f"at the start, {len(active['switches'])} change(s) of the active set along the path"
                      + (f"; crossing guard part of the bound up to {guard:.1e}" if guard is not None else ""))
+        if guard is not None and result.tolerance is not None and guard > result.tolerance:
+            lines.append("  NOTE: the bound is above the tolerance by its crossing guard part: the load is an infimum "
+                         "the end rulings approach, which a finer mesh does not change (docs/buckling.md, \"Finite "
+                         "width\")")
     check = result.energy_check
     lines.append("  multiplier load vs energy finite difference: max rel. difference "
                  f"{check['max_rel_difference']:.1e}")
