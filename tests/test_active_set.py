@@ -62,7 +62,7 @@ def test_a_start_on_the_bound_is_identified_with_the_row_active():
     assert near.active == () and near.point.load == pytest.approx(_load(2.0 - 1e-7), abs=1e-9)
 
 
-def test_a_failed_step_is_an_error_carrying_its_status():
+def test_a_path_the_solver_cannot_continue_is_an_error_carrying_a_status():
     tracer = _problem()
     start = tracer.identify(0.5, np.array([0.75, -0.25]))
 
@@ -71,4 +71,4 @@ def test_a_failed_step_is_an_error_carrying_its_status():
 
     with pytest.raises(SolverError) as error:
         tracer.advance(start, 2.5, wrong)
-    assert error.value.status == "stalled"
+    assert error.value.status == "active_set_stalled" and "parameter 0.5" in str(error.value)

@@ -32,6 +32,8 @@ MULTIPLIER_TOLERANCE = 1e-10
 MAX_SWITCHES = 50
 #: where a step fails a check, it is retraced in this many pieces before a switch is located in the first failing one
 SUBSTEPS = 8
+#: a piece whose solve fails is halved at most this many times in a row before the path is reported stalled
+MAX_HALVINGS = 3
 
 
 @dataclass(frozen=True)
@@ -71,6 +73,7 @@ class ActiveSetContinuation:
         self._g = ca.Function("active_set_g", [w, parameter], [g])
         self._continuations = {}
         self.switches: list[Switch] = []
+        self.stalled_at = None  # the parameter where the path stalled (status active_set_stalled)
         self.counters = {"active_sets": 0, "switch_solves": 0}
 
     # ------------------------------------------------------------------ one active set
@@ -211,28 +214,53 @@ class ActiveSetContinuation:
         PathPoint at ``target`` exactly), switching the active set where a check fails on the way."""
         current = start
         for _ in range(MAX_SWITCHES):
-            continuation = self.continuation(current.active)
-            try:
-                reached = advance(continuation, current.point, target)
-                found = self.violation(reached, current.active)
-            except SolverError:  # retraced in pieces below
-                found = ()
-            if found is None:
+            reached, found = self._attempt(current, target, advance)
+            if reached is not None and found is None:
                 return ActivePoint(reached, current.active)
             # a long step can fail, or land on another solution of the old set (a row pulling the wrong way): walk
-            # the same way in SUBSTEPS pieces, and locate the switch inside the first piece that fails
+            # the same way in SUBSTEPS pieces (each halved where the solver fails), and locate the switch inside the
+            # first piece whose end fails a check
             begin = current.point.parameter
             for k in range(1, SUBSTEPS + 1):
-                piece = advance(continuation, current.point, begin + k * (target - begin) / SUBSTEPS)
-                found = self.violation(piece, current.active)
+                current, reached, found = self._walk(current, begin + k * (target - begin) / SUBSTEPS, advance)
                 if found is not None:
                     break
-                current = ActivePoint(piece, current.active)
             if found is None:  # every piece holds: the long step had jumped
                 return current
-            current = self._switch(current, piece, found)
+            current = self._switch(current, reached, found)
         raise SolverError(f"the active set changed more than {MAX_SWITCHES} times before parameter {target:.6g}",
                           status="active_set_cycling", hint="smaller steps or another mesh")
+
+    def _attempt(self, current: ActivePoint, goal: float, advance):
+        """(the point at ``goal`` on ``current``'s set and its failed check or None), or (None, None) where the
+        solver does not get there."""
+        try:
+            reached = advance(self.continuation(current.active), current.point, goal)
+        except SolverError:
+            return None, None
+        return reached, self.violation(reached, current.active)
+
+    def _walk(self, current: ActivePoint, goal: float, advance):
+        """Advance ``current`` to ``goal`` on its set, halving the step where the solver fails (at most
+        MAX_HALVINGS times in a row): (the last point that passed its checks, the first that failed them or None,
+        that failed check or None)."""
+        while current.point.parameter != goal:
+            step_goal = goal
+            for _ in range(MAX_HALVINGS):
+                reached, found = self._attempt(current, step_goal, advance)
+                if reached is not None:
+                    break
+                step_goal = current.point.parameter + 0.5 * (step_goal - current.point.parameter)
+            else:
+                self.stalled_at = current.point.parameter
+                raise SolverError(f"the continuation of the active set of {len(current.active)} inequality rows "
+                                  f"stalled at parameter {current.point.parameter:.6g} (no solve of that set, and no "
+                                  f"failed check to switch at, within 1/2^{MAX_HALVINGS} of a step beyond)",
+                                  status="active_set_stalled", hint="smaller steps, another mesh, or a narrower strip")
+            if found is not None:
+                return current, reached, found
+            current = ActivePoint(reached, current.active)
+        return current, None, None
 
     def _switch(self, before: ActivePoint, after, found) -> ActivePoint:
         """Locate the zero of the failed multiplier or slack between ``before`` (where it holds) and ``after`` (a

@@ -11,7 +11,8 @@ loading branch lands exactly on the requested steps δy_k = k·max/steps (plus a
 (inertia of the reduced Hessian within the mode's own configuration space), an error bound on its load
 (:mod:`symfold.mechanics.path_accuracy`; the mesh is refined until the bound is below ``tol``), and the
 folded origami rebuilt through the geometry pipeline (:mod:`symfold.geometry.fold`) with its
-admissible-domain check (generators crossing inside a strip, κ < |κg|).
+admissible-domain check (generators crossing inside a strip, κ < |κg|). An NLP with inequality rows (the
+finite-width overlaid mode's crossing rows) is traced by active sets (:mod:`symfold.mechanics.active_set`).
 """
 from __future__ import annotations
 
@@ -387,18 +388,28 @@ def _trace(crease_nlp, continuation, targets, unload_targets, start_at, correcto
     # the first point by the buckling solver (its retries), then the continuation's own solver from there
     first = solve_shortening(crease_nlp, start_at, estimate_error=False).w
     if isinstance(continuation, ActiveSetContinuation):
-        def advance(system, point, target):
-            return _advance(system, point, target, common, bar.update)
+        def advance(system, point, target):  # (a switch retraces pieces: the bar counts the targets reached)
+            return _advance(system, point, target, common)
 
-        points = [continuation.identify(start_at, first)]
-        for target in targets:
-            points.append(continuation.advance(points[-1], target, advance))
-        unloading = []
-        if unload_targets:
-            last = points[-1]
-            unloading = [dataclasses.replace(last, point=dataclasses.replace(last.point, tangent=-last.point.tangent))]
-            for target in unload_targets:
-                unloading.append(continuation.advance(unloading[-1], target, advance))
+        points, unloading = [continuation.identify(start_at, first)], []
+        try:
+            for target in targets:
+                points.append(continuation.advance(points[-1], target, advance))
+                bar.update(1)
+            if unload_targets:
+                last = points[-1]
+                unloading = [dataclasses.replace(last, point=dataclasses.replace(last.point,
+                                                                                 tangent=-last.point.tangent))]
+                for target in unload_targets:
+                    unloading.append(continuation.advance(unloading[-1], target, advance))
+                    bar.update(1)
+        except SolverError as error:
+            if continuation.stalled_at is None:
+                raise
+            where = continuation.stalled_at * crease_nlp.length
+            unit = crease_nlp.curve.length_unit
+            raise SolverError(f"{error.message}, i.e. at the shortening δy = {where:.6g} ({unit})",
+                              status=error.status, hint=error.hint) from error
         return points, unloading
     start = continuation.start(start_at, first)
     points = [start]

@@ -182,6 +182,11 @@ def _admissibility_lines(result) -> list:
     """The fold check: first away from the pinned ends, then what happens in the end intervals (and why)."""
     away = result.first_inadmissible_step_away_from_ends
     first = result.first_inadmissible_step
+    if result.width:  # the flank's own check at every station (the finite-width energy's rulings)
+        return ["  admissible domain (the flank's rulings at every station, and κ ≥ |κg|): "
+                + ("satisfied at every checked point" if first is None else
+                   f"first fails at point {first} (δy = {result.points[first].shortening:.4g}): "
+                   f"{_describe(result.points[first].admissibility)}")]
     lines = ["  admissible domain away from the pinned ends (all but the first and last mesh interval): "
              + ("satisfied at every checked point" if away is None else
                 f"first fails at point {away} (δy = {result.points[away].shortening:.4g}): "
