@@ -149,5 +149,52 @@ def test_path_at_a_width_starts_at_the_finite_width_load():
     assert traced.width == pytest.approx(1 / 3) and traced.to_dict()["energy"] == "finite_width"
     assert traced.critical_load_coefficient == pytest.approx(1.1967412, abs=2e-5)  # symfold buckle --width 1/3
     assert all(np.diff(traced.load_coefficient) > 0)
-    with pytest.raises(SpecError, match="width"):
-        path.trace_path("overlaid", 0.05, 4, width=1 / 3, nodes=8, geometry=False, estimate_error=False)
+
+
+def test_overlaid_path_at_a_width_follows_the_inequality_problem():
+    # the overlaid mode's crossing rows are continued by active sets: each point is the full (inequality) NLP's
+    # IPOPT solution at its shortening, the path's δy → 0 limit is symfold buckle --width's load (0.979121 at
+    # W κg = 1/3 to its crossing-guard bound 9.8e-5), and every point is a KKT point of the full problem
+    from symfold.mechanics import path
+    from symfold.mechanics.crease_nlp import solve_shortening
+
+    traced = path.trace_path("overlaid", 0.2, 4, width=1 / 3, nodes=8, geometry=False, estimate_error=False)
+    assert traced.to_dict()["energy"] == "finite_width" and traced.active_set["inequality_rows"] > 0
+    assert traced.active_set["least_active_multiplier"] >= 0 and traced.active_set["least_inactive_slack"] >= 0
+    assert [len(s["rows"]) for s in traced.active_set["active_sets"]] == [2]  # the first and last station
+    nlp, _ = path.build_continuation("overlaid", nodes=8, width=1 / 3)
+    scale = 1 / (math.pi * nlp.curve.turning_angle**2)
+    for point in traced.points[-3:]:
+        direct = solve_shortening(nlp, point.shortening / nlp.length, estimate_error=False)
+        assert point.load_coefficient == pytest.approx(scale * direct.multiplier, abs=1e-9)
+    assert traced.critical_load_coefficient == pytest.approx(0.979121, abs=2e-4)
+    assert all(np.diff(traced.load_coefficient) > 0)
+
+
+def test_path_cli_at_a_width_both_modes_and_the_fold_checks_strip():
+    run = subprocess.run([sys.executable, "-m", "symfold.cli", "path", "--mode", "overlaid", "--width", "0.25",
+                          "--max-shortening", "0.1", "--steps", "2", "--nodes", "8", "--quiet", "--json"],
+                         capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    data = json.loads(run.stdout)
+    assert data["width"] == 0.25 and data["energy"] == "finite_width" and data["active_set"]["switches"] == []
+    assert data["active_set"]["max_crossing_guard"] > 0 and data["tolerance"] == 1e-6
+    last = data["points"][-1]
+    assert last["admissible"] and last["admissibility"]["finite_width"]["max_crossing_ratio"] < 1
+    refused = subprocess.run([sys.executable, "-m", "symfold.cli", "path", "--mode", "overlaid", "--width", "0.25",
+                              "--panel-width", "0.3", "--steps", "2", "--quiet"], capture_output=True, text=True)
+    assert refused.returncode == 2 and "--panel-width" in refused.stderr and "0.25" in refused.stderr
+
+
+@pytest.mark.slow
+def test_overlaid_path_at_a_third_rises_as_the_shells():
+    # the shell's nonlinear path (docs/fem.md, S8R 2 x 32, ξ → 0, ν = 0, ω κg = 1/3): c = 0.99528 at δy κg = 0.1,
+    # 0.02204 above its linear load 0.97325; the narrow model's path has 0.82363 there and rises by 0.01767
+    from symfold.mechanics import path
+
+    traced = path.trace_path("overlaid", 0.1, 2, width=1 / 3, nodes=20, geometry=False)
+    last = traced.points[-1]
+    assert last.load_coefficient_error < 2e-4  # the crossing guard's part (1.0e-4) and the mesh's
+    assert abs(last.load_coefficient / 0.99528 - 1) < 1e-2
+    rise = last.load_coefficient - traced.critical_load_coefficient
+    assert rise / 0.02204 == pytest.approx(1.0, abs=0.02)

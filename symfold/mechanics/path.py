@@ -11,7 +11,8 @@ loading branch lands exactly on the requested steps δy_k = k·max/steps (plus a
 (inertia of the reduced Hessian within the mode's own configuration space), an error bound on its load
 (:mod:`symfold.mechanics.path_accuracy`; the mesh is refined until the bound is below ``tol``), and the
 folded origami rebuilt through the geometry pipeline (:mod:`symfold.geometry.fold`) with its
-admissible-domain check (generators crossing inside a strip, κ < |κg|).
+admissible-domain check (generators crossing inside a strip, κ < |κg|). An NLP with inequality rows (the
+finite-width overlaid mode's crossing rows) is traced by active sets (:mod:`symfold.mechanics.active_set`).
 """
 from __future__ import annotations
 
@@ -26,6 +27,7 @@ from symfold import validate
 from symfold.errors import GeometryError, SolverError, SpecError
 from symfold.generated import mechanics as generated_mechanics
 from symfold.mechanics import path_accuracy
+from symfold.mechanics.active_set import ActiveSetContinuation, path_points
 from symfold.mechanics.continuation import Continuation, ContinuationResult, ParametricNLP
 from symfold.results import Result, SolverInfo
 
@@ -100,6 +102,10 @@ class LoadPath(Result):
     solver: SolverInfo
     width: float = 0.0  # strip width W of the finite-width energy (0: the narrow limit)
     energy_model: str = "sadowsky"  # "sadowsky" or "finite_width" (``energy`` in to_dict/JSON)
+    #: the inequality rows' active sets along the path, their switches, the least active multiplier and inactive
+    #: slack (both ≥ 0: every point a KKT point of the full problem) and the crossing guard's largest part; empty
+    #: without inequality rows (symfold.mechanics.active_set)
+    active_set: dict = field(default_factory=dict)
 
     def to_dict(self) -> dict:
         out = super().to_dict()
@@ -204,7 +210,8 @@ def admissibility(crease: dict, mode: str, curve=180.0, panel_width: float = DEF
         interior = bad[(original[bad] > end_zone) & (original[bad] < s[-1] + s[0] - end_zone)]
         crossing[flank.side] = {"stations": int(bad.size), "interior_stations": int(interior.size),
                                 "first_station": float(original[bad[0]]) if bad.size else None,
-                                "min_threshold_over_length": float(np.min(threshold / reach))}
+                                "min_threshold_over_length": float(np.min(threshold[reach > 0] / reach[reach > 0],
+                                                                          initial=np.inf))}
     report["crossing"] = crossing
     report["end_zone"] = end_zone
     curvature_ok = report["min_curvature_excess"] >= -1e-9
@@ -239,6 +246,8 @@ def _points(crease_nlp, result: ContinuationResult, kinds, errors, mode, curve, 
     def check(k):
         if k not in checks:
             ok, report, _ = admissibility(creases[k], mode, curve, panel_width)
+            if crease_nlp.energy_model == "finite_width":
+                ok, report = _finite_width_admissibility(crease_nlp, raw[k].w, report)
             checks[k] = (ok, report)
         return checks[k][0]
 
@@ -267,6 +276,25 @@ def _points(crease_nlp, result: ContinuationResult, kinds, errors, mode, curve, 
                                    corrector=p.corrector, kind=kinds[k], crease=creases[k], admissible=ok,
                                    admissibility=report))
     return out
+
+
+def _finite_width_admissibility(crease_nlp, w, report: dict):
+    """A strip width W > 0: the flank's own check in place of the fold's crossing check — Q ≥ 0 and a < 1 at every
+    collocation station from the NLP's t and t' (derivations/finite_width.py), as symfold buckle --width checks. The
+    fold's β' is a finite difference of κ' and τ, which is ill-conditioned where κn → 0 (the overlaid mode's pinned
+    ends: at s κg = 0.17 of the W κg = 1/3 path it gives β' = 57 against the collocation's 0.42); its crossing
+    count is kept as ``fold_crossing``. The curvature condition κ ≥ |κg| stays."""
+    check = crease_nlp.admissibility(w)
+    discriminant, ratio, s = check["far_edge_discriminant"], check["crossing_ratio"], check["s"]
+    bad = (discriminant < 0) | (ratio >= 1)
+    report = dict(report)
+    report["fold_crossing"] = report.pop("crossing", None)
+    report["finite_width"] = {"min_far_edge_discriminant": float(np.min(discriminant)),
+                              "max_crossing_ratio": float(np.max(ratio)), "stations": int(np.count_nonzero(bad)),
+                              "first_station": float(s[bad][0]) if np.any(bad) else None}
+    ok = "error" not in report and report["min_curvature_excess"] >= -1e-9 and not np.any(bad)
+    report["admissible_away_from_ends"] = bool(ok)
+    return bool(ok), report
 
 
 def extrapolate_to_zero(shortening, values, count: int = 6, degree: int = 2) -> float:
@@ -310,20 +338,27 @@ def _interpolated_difference(loading, unloading) -> float | None:
 
 def build_continuation(mode: str, arc_angle_deg: float = 180.0, nodes: int | None = DEFAULT_NODES, curve=None,
                        **nlp_options):
-    """The CreaseNLP of ``mode`` (on ``curve``, default the arcs of ``arc_angle_deg``) and its Continuation."""
+    """The CreaseNLP of ``mode`` (on ``curve``, default the arcs of ``arc_angle_deg``) and its Continuation; an
+    ActiveSetContinuation where the NLP has inequality rows (the overlaid mode at a strip width)."""
     from symfold.mechanics import buckling
     from symfold.mechanics.crease_nlp import MUMPS_ORDER
 
     validate.choice(mode, "mode", PATH_MODES)
     crease_nlp = buckling.build_crease_nlp(mode, arc_angle_deg, nodes=DEFAULT_NODES if nodes is None else nodes,
                                            curve=curve, **nlp_options)
+    options = {"ipopt_options": {"ipopt.mumps_scaling": 0, **MUMPS_ORDER},
+               "parameter_weight": crease_nlp.length**2, "state_weight": 0.1}
+    if np.any(np.asarray(crease_nlp.lbg) != np.asarray(crease_nlp.ubg)):
+        # the finite-width overlaid mode's crossing rows: continued by active sets (symfold.mechanics.active_set)
+        return crease_nlp, ActiveSetContinuation(
+            crease_nlp.w, crease_nlp.shortening, crease_nlp.energy, crease_nlp.g, crease_nlp.lbg, crease_nlp.ubg,
+            lbw=np.asarray(crease_nlp.lbw, dtype=float), ubw=np.asarray(crease_nlp.ubw, dtype=float),
+            load_scale=_scale(crease_nlp), continuation_options=options)
     # MUMPS unscaled and in AMD order, as for the buckling solves (its default scaling fails on fine meshes;
     # the order is faster); the parameter is δy/L, so its metric weight L² keeps the continuation's steps in
     # δy; the state weight 0.1 keeps the dimensionless state (κ̃n' = L² κn') from making the first steps look
     # like a limit point (|dp/ds| < 0.1)
-    return crease_nlp, Continuation(parametric_problem(crease_nlp),
-                                    ipopt_options={"ipopt.mumps_scaling": 0, **MUMPS_ORDER},
-                                    parameter_weight=crease_nlp.length**2, state_weight=0.1)
+    return crease_nlp, Continuation(parametric_problem(crease_nlp), **options)
 
 
 def _advance(continuation, point, target, common, progress=None):
@@ -351,7 +386,32 @@ def _trace(crease_nlp, continuation, targets, unload_targets, start_at, correcto
 
     common = dict(corrector=corrector, warm_start=warm_start, cold_guess=crease_nlp.initial_guess)
     # the first point by the buckling solver (its retries), then the continuation's own solver from there
-    start = continuation.start(start_at, solve_shortening(crease_nlp, start_at, estimate_error=False).w)
+    first = solve_shortening(crease_nlp, start_at, estimate_error=False).w
+    if isinstance(continuation, ActiveSetContinuation):
+        def advance(system, point, target):  # (a switch retraces pieces: the bar counts the targets reached)
+            return _advance(system, point, target, common)
+
+        points, unloading = [continuation.identify(start_at, first)], []
+        try:
+            for target in targets:
+                points.append(continuation.advance(points[-1], target, advance))
+                bar.update(1)
+            if unload_targets:
+                last = points[-1]
+                unloading = [dataclasses.replace(last, point=dataclasses.replace(last.point,
+                                                                                 tangent=-last.point.tangent))]
+                for target in unload_targets:
+                    unloading.append(continuation.advance(unloading[-1], target, advance))
+                    bar.update(1)
+        except SolverError as error:
+            if continuation.stalled_at is None:
+                raise
+            where = continuation.stalled_at * crease_nlp.length
+            unit = crease_nlp.curve.length_unit
+            raise SolverError(f"{error.message}, i.e. at the shortening δy = {where:.6g} ({unit})",
+                              status=error.status, hint=error.hint) from error
+        return points, unloading
+    start = continuation.start(start_at, first)
     points = [start]
     for target in targets:
         points.append(_advance(continuation, points[-1], target, common, bar.update))
@@ -367,27 +427,31 @@ def _trace(crease_nlp, continuation, targets, unload_targets, start_at, correcto
 def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100, *, arc_angle_deg: float = 180.0,
                nodes: int | None = None, curve=None, tol: float | None = None, estimate_error: bool = True,
                unload: bool = False, start_shortening: float | None = None, corrector: str = "ipopt",
-               warm_start: str = "primal-dual", geometry: bool = True, panel_width: float = DEFAULT_PANEL_WIDTH,
+               warm_start: str = "primal-dual", geometry: bool = True, panel_width: float | None = None,
                geometry_every: int = 1, show_progress: bool = False, prepared=None, **nlp_options) -> LoadPath:
     """Trace c(δy) of ``mode`` from near buckling to ``max_shortening`` (curve length unit; default a quarter of
     the chord) in exactly ``steps`` steps (and back with ``unload``), each load with an error bound.
 
     ``nodes`` None: the mesh doubles from 20 intervals until every point's bound is below ``tol`` (default
     1e-6, absolute for |c| ≤ 1, relative above); an integer fixes it. ``curve``: a ReferenceCurve or a
-    CURVE.toml path (default: the arcs of ``arc_angle_deg``, units κg = 1).
+    CURVE.toml path (default: the arcs of ``arc_angle_deg``, units κg = 1). ``panel_width`` (ω κ̄g of the fold
+    check) defaults to the strip width W κ̄g of a finite-width energy (``width``), else 1/3.
     """
     from symfold.mechanics.buckling import DEFAULT_TOLERANCE, ORDER_CAP, _curve_of, scheme_order
     from symfold.progress import progress as progress_bar
 
     validate.choice(mode, "mode", PATH_MODES)
     curve = prepared[0].curve if prepared is not None else _curve_of(curve, arc_angle_deg)
-    if mode == "overlaid" and nlp_options.get("width"):
-        raise SpecError("width", "the overlaid mode's finite-width NLP keeps the rulings at the pinned ends apart by "
-                                 "inequality constraints, which the path tracer (equality constraints only) cannot "
-                                 "follow; use symfold buckle --width for its critical load")
     validate.integer(steps, "steps", low=2, high=MAX_STEPS)
     validate.choice(corrector, "corrector", ("ipopt", "newton"))
+    width = nlp_options.get("width") or 0.0  # checked with the NLP (symfold.mechanics.buckling)
+    strip = width * curve.mean_geodesic_curvature if isinstance(width, (int, float)) and width > 0 else 0.0
+    if panel_width is None:
+        panel_width = strip or DEFAULT_PANEL_WIDTH
     validate.number(panel_width, "panel_width", positive=True)
+    if strip and abs(panel_width - strip) > 1e-12 * strip:
+        raise SpecError("panel_width", f"the fold check's strip is the energy's: with width {nlp_options['width']:g} "
+                                       f"it is W κ̄g = {strip:.6g}, got {panel_width:g} (leave --panel-width out)")
     if geometry:
         reach = panel_width / curve.mean_geodesic_curvature * float(np.max(curve.curvature(np.linspace(
             0.0, curve.length, 401))))
@@ -428,8 +492,10 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
                                        [d / L for d in unload_targets], start_at / L, corrector, warm_start, bar)
         finally:
             bar.close()
-        points, solver_errors = path_accuracy.polish(continuation, points, mode)
-        unloading, unload_solver = path_accuracy.polish(continuation, unloading, mode)
+        points, solver_errors = path_accuracy.polish_path(continuation, points, mode)
+        unloading, unload_solver = path_accuracy.polish_path(continuation, unloading, mode)
+        active_points = points
+        points, unloading = path_points(points), path_points(unloading)
         fine = [p.load for p in points]
         errors = [None] * len(points)
         if estimate_error:
@@ -448,18 +514,32 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
         if fixed or not estimate_error or ok or refined_mesh(intervals) is None:
             break
         intervals = refined_mesh(intervals)
+    active_set = {}
+    if isinstance(continuation, ActiveSetContinuation):
+        # the crossing rows' bound a ≤ 0.99: each point's load also carries |c(a ≤ 0.99) − c(a ≤ 0.9)| (as
+        # symfold buckle --width's does); refining the mesh does not shrink it, so it enters after the refinement
+        active_set = continuation.report(active_points)
+        if estimate_error:
+            guard = path_accuracy.crossing_guard_errors(crease_nlp, points)
+            errors = [None if e is None else e + g for e, g in zip(errors, guard)]
+            known = [e for e in errors if e is not None]
+            worst = max(known) if known else None
+            ok = bool(known) and len(known) == len(errors) and all(
+                e <= tol * max(1.0, abs(c)) for e, c in zip(errors, fine))
+            active_set["max_crossing_guard"] = max(guard)
     unload_errors = []
     for p in unloading:
         match = [e for q, e in zip(points, errors) if abs(q.parameter - p.parameter) <= 1e-12]
         unload_errors.append(match[0] if match else None)
     return _path_result(mode, curve, crease_nlp, continuation, points, unloading, kinds, errors, unload_errors,
                         tol if estimate_error else None, ok if estimate_error else None, worst, mesh_study,
-                        geometry, panel_width, geometry_every, show_progress, corrector, warm_start, steps, begin)
+                        geometry, panel_width, geometry_every, show_progress, corrector, warm_start, steps, begin,
+                        active_set)
 
 
 def _path_result(mode, curve, crease_nlp, continuation, points, unloading, kinds, errors, unload_errors, tol, ok,
                  worst, mesh_study, geometry, panel_width, geometry_every, show_progress, corrector, warm_start,
-                 steps, begin) -> LoadPath:
+                 steps, begin, active_set=None) -> LoadPath:
     from symfold.mechanics.continuation import detect_special_points
 
     L = curve.length
@@ -484,7 +564,8 @@ def _path_result(mode, curve, crease_nlp, continuation, points, unloading, kinds
                       nodes=int(crease_nlp.unit.intervals),
                       extra={"variables": continuation.n, "constraints": continuation.m,
                              "steps": len(load_pts) - 1 + max(len(unload_pts) - 1, 0), "corrector": corrector,
-                             "warm_start": warm_start, **continuation.counters})
+                             "warm_start": warm_start, **getattr(continuation, "all_counters",
+                                                                 continuation.counters)})
 
     def special_dict(sp):
         out = sp.to_dict()
@@ -511,4 +592,4 @@ def _path_result(mode, curve, crease_nlp, continuation, points, unloading, kinds
              if p.admissible is False and not p.admissibility.get("admissible_away_from_ends", False)), None),
         first_inadmissible_shortening=None if first_bad is None else float(load_pts[first_bad].shortening),
         tolerance=tol, tolerance_met=ok, max_load_coefficient_error=worst, mesh_study=tuple(mesh_study),
-        solver=info, width=crease_nlp.width, energy_model=crease_nlp.energy_model)
+        solver=info, width=crease_nlp.width, energy_model=crease_nlp.energy_model, active_set=active_set or {})

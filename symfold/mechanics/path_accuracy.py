@@ -20,6 +20,7 @@ import math
 import numpy as np
 
 from symfold.errors import SolverError
+from symfold.mechanics.active_set import ActivePoint, ActiveSetContinuation
 from symfold.mechanics.sparse_lu import factorise
 
 
@@ -55,6 +56,20 @@ def polish(continuation, points, mode: str):
     return out, errors
 
 
+def polish_path(continuation, points, mode: str):
+    """:func:`polish` on a traced path: a Continuation's PathPoints, or an ActiveSetContinuation's ActivePoints,
+    each polished by its own active set's continuation (they stay ActivePoints)."""
+    if not isinstance(continuation, ActiveSetContinuation):
+        return polish(continuation, points, mode)
+    out, errors = list(points), [None] * len(points)
+    for active in dict.fromkeys(item.active for item in points):
+        indices = [k for k, item in enumerate(points) if item.active == active]
+        polished, changes = polish(continuation.continuation(active), [points[k].point for k in indices], mode)
+        for k, point, change in zip(indices, polished, changes):
+            out[k], errors[k] = ActivePoint(point, active), change
+    return out, errors
+
+
 def coarse_loads(mode, curve, intervals, degree, scheme, shortenings, scale, width=0.0) -> list:
     """Load coefficients on ``intervals`` at the given dimensionless shortenings (in order), each solve
     started from the secant through the two previous solutions (from the previous one after a restart;
@@ -78,6 +93,24 @@ def coarse_loads(mode, curve, intervals, degree, scheme, shortenings, scale, wid
         solved = (solved + [(shortening, solve.w)])[-2:]
         out.append(scale * solve.multiplier)
     return out
+
+
+def crossing_guard_errors(crease_nlp, points) -> list:
+    """|c(a ≤ CROSSING_GUARD) − c(a ≤ CROSSING_CHECK)| at each point's shortening on the point's mesh: the load's
+    dependence on the crossing rows' bound (the finite-width overlaid mode, whose load is an infimum the end
+    rulings approach; docs/buckling.md, "Finite width"), each solve warm-started from the point."""
+    import dataclasses
+
+    from symfold.mechanics.buckling import CROSSING_CHECK
+    from symfold.mechanics.crease_nlp import solve_shortening
+
+    start, count, _, _ = crease_nlp.transcription["inequalities"][0]
+    upper = np.asarray(crease_nlp.ubg, dtype=float).copy()
+    upper[start:start + count] = CROSSING_CHECK
+    looser = dataclasses.replace(crease_nlp, ubg=upper)
+    scale = 1.0 / (math.pi * crease_nlp.curve.turning_angle**2)
+    return [abs(scale * solve_shortening(looser, point.parameter, w0=point.w, estimate_error=False).multiplier
+                - point.load) for point in points]
 
 
 def discretisation_errors(fine, coarse, coarser, order) -> list:
