@@ -121,24 +121,51 @@ class _MeshLoad:
 TRANSFER_FROM = 8
 
 
+@dataclass
+class ChainStart:
+    """What :func:`critical_load` leaves for the next call of the same mode and mesh options on a nearby curve (the
+    points of a sweep's chain, :mod:`symfold.sweep.engine`): the meshes it solved, its shortening δ̃ and the
+    crease of its first solve on each mesh. Passed as ``chain_start``, the next call starts its refinement at
+    the last mesh / 4 (the three meshes its error estimate needs), from that shortening (or the default if
+    smaller), and each mesh's first solve from that mesh's crease (rescaled to the shortening, integrated on the
+    new curve). The result then depends on the calls before it in the chain, within its error bound."""
+
+    meshes: tuple = ()
+    shortening: float | None = None  # δ̃ = δy/L of the last call
+    creases: dict = field(default_factory=dict)  # intervals -> (δ̃, w) of the first solve on that mesh
+
+    def guess(self, nlp: CreaseNLP, shortening: float):
+        """The crease of the last call on ``nlp``'s mesh, rescaled to ``shortening`` (None if there is none)."""
+        previous = self.creases.get(nlp.unit.intervals)
+        if previous is None or not nlp.controls or previous[1].size != nlp.lbw.size:
+            return None
+        return nlp.rescaled(previous[1], math.sqrt(shortening / previous[0]))
+
+    def record(self, loads, relative: float) -> None:
+        self.meshes, self.shortening = tuple(x.intervals for x in loads), float(relative)
+        self.creases.update({x.intervals: (x.first.shortening, x.first.w) for x in loads})
+
+
 def _load_at_mesh(mode, curve, nodes, degree, scheme, shortening, scale, tolerance, coarser=None,
-                  width=0.0) -> _MeshLoad:
+                  width=0.0, chain_start=None) -> _MeshLoad:
     """The load on one mesh from the multipliers at δ̃, δ̃/2, δ̃/4, extrapolated twice; bias and solver parts.
-    ``coarser``: the load on another mesh at the same shortenings, whose crease starts the first solve.
+    ``coarser``: the load on another mesh at the same shortenings, whose crease starts the first solve;
+    ``chain_start`` (a ChainStart): the previous call's crease on this mesh starts it instead.
 
     IPOPT's convergence can hinge on the exact shortening (a 3° arc at degree 9 fails at δ̃ = 1.66667e-5 and
     converges at 1.666e-5 and 1.67e-5): if a solve fails, the three shortenings are moved by a few percent."""
     for attempt, factor in enumerate((1.0, 0.93, 1.07)):
         try:
             return _load_at_shortenings(mode, curve, nodes, degree, scheme, shortening * factor, scale, tolerance,
-                                        coarser if attempt == 0 else None, width)
+                                        coarser if attempt == 0 else None, width,
+                                        chain_start if attempt == 0 else None)
         except SolverError:
             if attempt == 2:
                 raise
 
 
 def _load_at_shortenings(mode, curve, nodes, degree, scheme, shortening, scale, tolerance, coarser=None,
-                         width=0.0) -> _MeshLoad:
+                         width=0.0, chain_start=None) -> _MeshLoad:
     nlp = build_problem(mode, curve, nodes, degree, scheme, width)
     solves = []
     # the first solve starts from the coarser mesh's crease once that has TRANSFER_FROM intervals (2-4 IPOPT
@@ -146,8 +173,9 @@ def _load_at_shortenings(mode, curve, nodes, degree, scheme, shortening, scale, 
     # starts than the generic guess), the next two from the previous one at half the shortening. Not for the
     # circular mode: its generic guess is already exact in shape (2 iterations either way), and a transferred
     # start moved its multiplier by 6e-11, enough to miss tol = 1e-10 (benchmarks/bench_buckling.py)
-    first = nlp.transferred(coarser.nlp, coarser.first.w) \
-        if coarser is not None and coarser.intervals >= TRANSFER_FROM and nlp.controls else None
+    first = chain_start.guess(nlp, shortening) if chain_start is not None else None
+    if first is None and coarser is not None and coarser.intervals >= TRANSFER_FROM and nlp.controls:
+        first = nlp.transferred(coarser.nlp, coarser.first.w)
     for k in range(3):
         guess = nlp.rescaled(solves[-1].w, math.sqrt(0.5)) if solves else first
         solve = solve_shortening(nlp, shortening / 2**k, w0=guess, multiplier_tolerance=0.01 * tolerance / scale)
@@ -320,7 +348,7 @@ def validate_width(width, curve) -> float:
 
 
 def critical_load(mode="overlaid", arc_angle_deg=180.0, nodes=None, degree=3, scheme="legendre", shortening=None,
-                  estimate_error=True, tol=None, curve=None, width=0.0) -> BucklingResult:
+                  estimate_error=True, tol=None, curve=None, width=0.0, chain_start=None) -> BucklingResult:
     """Critical load of ``mode`` (eq:eP1, eq:eP2) with an error bound, on ``curve`` (a ReferenceCurve or a
     CURVE.toml path; default: two arcs of arc angle ``arc_angle_deg``, units κg = 1).
 
@@ -329,7 +357,8 @@ def critical_load(mode="overlaid", arc_angle_deg=180.0, nodes=None, degree=3, sc
     the halved mesh when ``estimate_error``). ``shortening`` δy (curve length unit) fixes the
     shortening; by default it is chosen so that its extrapolation error is below tol/10. ``width`` W > 0 (curve
     length unit; for the default arcs a multiple of the radius 1/κg) solves the finite-width energy of flanks of
-    that width instead of the narrow (Sadowsky) limit; c is then P/(π D W κ̄g²).
+    that width instead of the narrow (Sadowsky) limit; c is then P/(π D W κ̄g²). ``chain_start`` (a
+    :class:`ChainStart`, updated in place): start from the previous call of a chain (a sweep's reuse).
     """
     validate.choice(mode, "mode", MODES)
     curve = _curve_of(curve, arc_angle_deg)
@@ -359,9 +388,14 @@ def critical_load(mode="overlaid", arc_angle_deg=180.0, nodes=None, degree=3, sc
         relative = START_SHORTENING * min(1.0, curve.turning_angle / math.pi, curve.chord / curve.length) \
             * min(1.0, (tol / 1e-6) ** 0.25)
     first_nodes = int(nodes) if nodes is not None else start_intervals(int(degree))
+    if chain_start is not None and chain_start.meshes and nodes is None and not fixed_shortening:
+        # the previous call's last mesh / 4 (in the doubling sequence) and its shortening
+        while 4 * first_nodes <= chain_start.meshes[-1] // 2 and first_nodes < 32:
+            first_nodes *= 2
+        relative = min(relative, chain_start.shortening)
 
     def load_at_mesh(*args):
-        return _load_at_mesh(*args, width=width)
+        return _load_at_mesh(*args, width=width, chain_start=chain_start)
 
     def absolute_tol(c):
         return tol * max(1.0, abs(c))
@@ -417,7 +451,10 @@ def critical_load(mode="overlaid", arc_angle_deg=180.0, nodes=None, degree=3, sc
     if floor is not None and discretisation is not None:
         discretisation = max(discretisation, abs(head.coefficient - loads[-2].coefficient))
         disc_info["round_off_floor"] = floor
+    if chain_start is not None:
+        chain_start.record(loads, relative)
     crossing = _crossing_guard_part(head, scale)
+
     bound = None if discretisation is None else discretisation + head.shortening_bias + head.solver_error + crossing
     met = None if bound is None else bool(bound <= absolute_tol(head.coefficient))
     budget = {"discretisation": discretisation, "shortening": head.shortening_bias, "solver": head.solver_error,

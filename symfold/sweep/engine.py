@@ -3,9 +3,12 @@
 Points equal in their target's mesh options (``MESH``) form a group; a group is cut, in the sweep's
 order, into chains of at most ``chain`` points, and a chain runs in one process, one point after the
 other: the NLP solver built (or loaded from the compiled cache) for the first point is reused by the rest
-(the buckling and bistrip solvers are cached per mesh; curve, load and stiffness are parameters). The
-chains, not the number of workers, fix which process solves what after what, and no point's solve starts
-from another's, so the table is the same serially and on any cluster. Each finished point is written to
+(the buckling and bistrip solvers are cached per mesh; curve, load and stiffness are parameters), and each
+point starts from the one before it in its chain (``state``, one per chain). The chains are fixed by the
+sweep's points alone, not by the number of workers, so the table is the same serially and on any cluster
+(a resumed run's chains skip the stored points, so a point solved again after a kill may start from another
+point than before: its value then moves within its error bar). Each finished point is written to
+
 the store at once (by the worker when it sees the folder, and again by the client), so a killed sweep
 loses at most the points being solved.
 """
@@ -23,8 +26,9 @@ from symfold.sweep import targets
 from symfold.sweep.store import Store
 
 
-def chains(spec, points) -> list[list]:
-    """The chains of ``points`` (SweepPoints): grouped by the target's mesh options, at most spec.chain long."""
+def chains(spec, points, keep=None) -> list[list]:
+    """The chains of ``points`` (SweepPoints): grouped by the target's mesh options, at most spec.chain long;
+    ``keep`` (a set of keys): only those points of each chain (the chains themselves fixed by ``points``)."""
     mesh = targets.TARGETS[spec.target].MESH
     groups: dict = {}
     for point in points:
@@ -32,6 +36,8 @@ def chains(spec, points) -> list[list]:
     out = []
     for members in groups.values():
         out += [members[k:k + spec.chain] for k in range(0, len(members), spec.chain)]
+    if keep is not None:
+        out = [c for c in ([p for p in chain if p.key in keep] for chain in out) if c]
     return sorted(out, key=lambda c: c[0].index)
 
 
@@ -49,8 +55,9 @@ def round_up(value, digits: int = ERROR_BAR_DIGITS):
     return float(f"{math.ceil(abs(value) / scale * (1 - 1e-12)) * scale:.{digits}g}") * math.copysign(1, value)
 
 
-def solve_point(target_name: str, point: dict, base_dir=None) -> dict:
-    """One point's record: its outputs, or its error and solver status (a failing point never raises)."""
+def solve_point(target_name: str, point: dict, base_dir=None, state: dict | None = None) -> dict:
+    """One point's record: its outputs, or its error and solver status (a failing point never raises).
+    ``state``: what the points before it in its chain left (a target's warm start), updated in place."""
     target = targets.TARGETS[target_name]
     start = time.perf_counter()
     record = {"key": point["key"], "index": point["index"], "target": target_name, "inputs": point["options"],
@@ -58,7 +65,7 @@ def solve_point(target_name: str, point: dict, base_dir=None) -> dict:
               "errors": {e: None for e in target.OUTPUTS.values() if e}, "status": None, "tolerance_met": None,
               "error": None}
     try:
-        solved = target.solve(point["options"], base_dir)
+        solved = target.solve(point["options"], base_dir, state)
         bars = {k: round_up(v) for k, v in solved["errors"].items()}
         record.update(outputs=solved["outputs"], errors=bars, status=solved["status"],
                       tolerance_met=solved["tolerance_met"])
@@ -75,15 +82,17 @@ def solve_point(target_name: str, point: dict, base_dir=None) -> dict:
     return record
 
 
-def run_chain(target_name: str, points: list[dict], base_dir=None, store_folder=None) -> list[dict]:
-    """Solve a chain in order in this process; each record stored as soon as it is done (when the store's
+def run_chain(target_name: str, points: list[dict], base_dir=None, store_folder=None,
+              warm_start: bool = True) -> list[dict]:
+    """Solve a chain in order in this process, each point warm-started from the ones before it (one state per
+    chain, so the chains alone fix every start); each record stored as soon as it is done (when the store's
     folder is reachable from here)."""
     store = Store(store_folder) if store_folder is not None and os.path.isdir(store_folder) else None
-    records = []
+    records, state = [], ({} if warm_start else None)
     for point in points:
         done = store.get(point["key"]) if store is not None else None
         if done is None:
-            done = solve_point(target_name, point, base_dir)
+            done = solve_point(target_name, point, base_dir, state)
             done["computed_by"] = os.getpid()
             if store is not None:
                 store.put(done)
@@ -106,14 +115,15 @@ def execute(spec, store: Store, workers: int | None = None, scheduler: str | Non
     """Solve the points missing from ``store``; {computed, workers, scheduler}. ``workers`` 0: serially in
     this process; None: a LocalCluster on the usable cores; ``scheduler``: an existing cluster's address."""
     missing = [p for p in spec.points if store.get(p.key) is None]
-    todo = chains(spec, missing)
+    todo = chains(spec, spec.points, keep={p.key for p in missing})
+
     tick = progress or (lambda n: None)
     if not todo:
         return {"computed": 0, "workers": 0, "scheduler": None}
     store.points.mkdir(parents=True, exist_ok=True)
     if scheduler is None and workers == 0:
         for chain in todo:
-            for _ in run_chain(spec.target, _payload(chain), spec.base_dir, str(store.folder)):
+            for _ in run_chain(spec.target, _payload(chain), spec.base_dir, str(store.folder), spec.warm_start):
                 tick(1)
         return {"computed": len(missing), "workers": 0, "scheduler": None}
     try:
@@ -135,7 +145,8 @@ def execute(spec, store: Store, workers: int | None = None, scheduler: str | Non
     try:
         count = len(client.scheduler_info().get("workers", {}))
         futures = {client.submit(run_chain, spec.target, _payload(chain), spec.base_dir, str(store.folder),
-                                 pure=False): chain for chain in todo}
+                                 spec.warm_start, pure=False): chain for chain in todo}
+
         for future in as_completed(futures):
             try:
                 records = future.result()

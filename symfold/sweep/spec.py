@@ -4,7 +4,8 @@
 shares; ``[grid]`` gives a list of values per option and the sweep takes every combination (the first
 option varies slowest); ``[[points]]`` lists points explicitly (each merged over ``[options]``), after
 the grid's. Option names are the command's long options (``arc-angle`` or ``arc_angle``). ``chain``
-(default 8) is how many points of one mesh a task solves in order, in one process (docs/sweeps.md).
+(default 8) is how many points of one mesh a task solves in order, in one process (docs/sweeps.md);
+``warm_start`` (default true) starts each point of a chain from the one before it, false solves each alone.
 """
 from __future__ import annotations
 
@@ -27,7 +28,7 @@ else:  # Python 3.10
 MAX_POINTS = 100_000
 MAX_FILE_BYTES = 1 << 20
 DEFAULT_CHAIN = 8
-_TOP_KEYS = {"title", "target", "options", "grid", "points", "chain"}
+_TOP_KEYS = {"title", "target", "options", "grid", "points", "chain", "warm_start"}
 
 
 @dataclass(frozen=True)
@@ -49,6 +50,7 @@ class SweepSpec(Result):
     swept: tuple  # options that take more than one value
     chain: int
     base_dir: str | None = None
+    warm_start: bool = True  # each point of a chain starts from the one before it
 
 
 def _option_name(name, where: str, target) -> str:
@@ -107,13 +109,14 @@ def _file_digest(value, base_dir) -> str | None:
         return None
 
 
-def point_key(target: str, options: dict, base_dir=None) -> str:
+def point_key(target: str, options: dict, base_dir=None, chain: int | None = None) -> str:
     """The store key of a point: its target, options (canonical JSON), the content of the files its options
-    name (a curve file; not the CSV files inside it) and the code version."""
+    name (a curve file; not the CSV files inside it), the code version and, for warm-started points, the
+    chain length ``chain`` (it decides which points start which)."""
     files = {name: _file_digest(options[name], base_dir) for name in targets.TARGETS[target].FILE_OPTIONS
              if isinstance(options.get(name), str)}
-    payload = json.dumps({"target": target, "options": options, "files": files, "code": code_version()},
-                         sort_keys=True)
+    payload = json.dumps({"target": target, "options": options, "files": files, "code": code_version(),
+                          "warm_chain": chain}, sort_keys=True)
     return hashlib.sha256(payload.encode()).hexdigest()[:24]
 
 
@@ -136,6 +139,9 @@ def parse_sweep(data: dict, base_dir=None) -> SweepSpec:
     chain = data.get("chain", DEFAULT_CHAIN)
     if isinstance(chain, bool) or not isinstance(chain, int) or not 1 <= chain <= 1000:
         raise SpecError("chain", f"must be an integer from 1 to 1000, got {chain!r}")
+    warm = data.get("warm_start", True)
+    if not isinstance(warm, bool):
+        raise SpecError("warm_start", f"must be true or false, got {warm!r}")
     base = _options(data.get("options", {}), "options", target)
     combos = []
     if "grid" in data:
@@ -167,7 +173,7 @@ def parse_sweep(data: dict, base_dir=None) -> SweepSpec:
     points, seen = [], set()
     for combo in combos:
         options = {**base, **combo}
-        key = point_key(name, options, base_dir)
+        key = point_key(name, options, base_dir, chain if warm else None)
         if key in seen:
             continue  # the same point twice is solved and listed once
         seen.add(key)
@@ -175,7 +181,8 @@ def parse_sweep(data: dict, base_dir=None) -> SweepSpec:
     swept = tuple(o for o in dict.fromkeys(k for p in points for k in p.options)
                   if len({json.dumps(p.options.get(o), sort_keys=True) for p in points}) > 1)
     return SweepSpec(title=title, target=name, points=tuple(points), swept=swept, chain=chain,
-                     base_dir=None if base_dir is None else str(base_dir))
+                     base_dir=None if base_dir is None else str(base_dir), warm_start=warm)
+
 
 
 def load_sweep(path) -> SweepSpec:

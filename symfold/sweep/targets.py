@@ -63,14 +63,17 @@ class Buckle:
     FILE_OPTIONS = ("curve",)  # a file's content is part of the point's key
 
     @staticmethod
-    def solve(options: dict, base_dir=None) -> dict:
+    def solve(options: dict, base_dir=None, state: dict | None = None) -> dict:
+        """``state``: the chain's :class:`~symfold.mechanics.buckling.ChainStart` (the previous point's meshes,
+        shortening and creases start this one)."""
         from symfold.mechanics import buckling
 
         curve = reference_curve(options, base_dir)
+        start = None if state is None else state.setdefault("chain_start", buckling.ChainStart())
         result = buckling.critical_load(options.get("mode", "overlaid"), options.get("arc_angle", 180.0),
                                         nodes=options.get("nodes"), degree=options.get("degree", 3),
                                         scheme=options.get("scheme", "legendre"), tol=options.get("tol"),
-                                        curve=curve)
+                                        curve=curve, chain_start=start)
         outputs = {"load_coefficient": result.load_coefficient, "load": result.load,
                    "normalised_load": result.normalised_load, "iterations": result.solver.iterations}
         errors = {"load_coefficient_error": result.load_coefficient_error, "load_error": result.load_error}
@@ -92,7 +95,7 @@ class PathTarget:
     FILE_OPTIONS = ("curve",)
 
     @staticmethod
-    def solve(options: dict, base_dir=None) -> dict:
+    def solve(options: dict, base_dir=None, state: dict | None = None) -> dict:
         from symfold.mechanics.path import trace_path
 
         curve = reference_curve(options, base_dir)
@@ -127,11 +130,18 @@ class Bistrip:
                "energy": None, "iterations": None}
     MESH = ("mode", "ends", "nodes", "degree", "grading", "method", "tol")
     FILE_OPTIONS = ()
+    #: the options a warm start may change: a point differing from the previous one in the chain only in these
+    #: starts from its solution (continuation along the branch); otherwise it starts from its own guess
+    NUMBERS = ("force", "length", "geodesic_curvatures", "stiffness", "crease_stiffness", "rest_angle",
+               "strip_width", "load", "shortening")
 
     @staticmethod
-    def solve(options: dict, base_dir=None) -> dict:
+    def solve(options: dict, base_dir=None, state: dict | None = None) -> dict:
+        """``state``: the chain's previous solution, which starts this point when only NUMBERS differ (and the
+        same of load or shortening is given); a start that fails is retried from the point's own guess."""
         from symfold.bistrip import solve_bistrip
         from symfold.bistrip.presets import configure
+        from symfold.errors import SymfoldError
 
         ends = options.get("ends", "paper")
         parameter_changes = {"length": options.get("length"), "crease_stiffness": options.get("crease_stiffness"),
@@ -144,10 +154,23 @@ class Bistrip:
         force, torsion, parameters, solve_options = configure(
             options.get("mode"), _numbers(options, "force", 3), options.get("torsion_ends"), parameter_changes,
             guess_changes, mesh_changes, ends)
-        result = solve_bistrip(force, torsion, parameters, method=options.get("method", "ipopt"), ends=ends,
-                               load=options.get("load"), shortening=options.get("shortening"),
-                               continuation=options.get("continuation", "auto"), tol=options.get("tol"),
-                               build_strips=False, **solve_options)
+        family = repr(sorted((k, v if k not in Bistrip.NUMBERS else v is None) for k, v in options.items()))
+        previous = None if state is None else state.get("bistrip")
+        starts = ([dict(solve_options, initial_guess=previous[1])] if previous and previous[0] == family else []) \
+            + [solve_options]
+        for attempt, chosen in enumerate(starts):
+            try:
+                result = solve_bistrip(force, torsion, parameters, method=options.get("method", "ipopt"), ends=ends,
+                                       load=options.get("load"), shortening=options.get("shortening"),
+                                       continuation=options.get("continuation", "auto"), tol=options.get("tol"),
+                                       build_strips=False, **chosen)
+                break
+            except SymfoldError:
+                if attempt == len(starts) - 1:
+                    raise
+        if state is not None:
+            state["bistrip"] = (family, result)
+
         outputs = {"curvature_max": float(np.max(result.curvature)),
                    "torsion_max": float(np.max(np.abs(result.torsion))),
                    "end_displacement": result.end_displacement, "energy": result.energy,
