@@ -8,8 +8,9 @@ aspects from 0.5 to 2 x the overlaid and symmetric modes, tol 1e-6, timed four w
   no reuse  critical_load per point in this process, every CasADi transcription, solver and KKT function
             built afresh for each point (the caches cleared, as bench_buckling.py's cold runs)
   sweep     run_sweep serially (--workers 0) and on LocalClusters of the given worker counts (the cluster's
-            start-up included); the sweep's loads are checked equal to the no-reuse loop's
-Bistrip: N pinned loads P = k/N x --max-load (default 0.9), one chain, one sweep: time / N.
+            start-up included); the loads are checked against a 64-interval reference and the no-reuse loop
+Bistrip: N pinned loads P = k/N x --max-load (default 0.9), one chain, one sweep: time / N, warm-started
+(each load from the previous solution) and with warm_start = false; loads that differ beyond both bounds listed.
 The issue's targets are 200 buckling points and 40 loads; the defaults are smaller (a shared machine).
 """
 from __future__ import annotations
@@ -32,6 +33,8 @@ from symfold.sweep.targets import half_ellipse
 
 MODES = ("overlaid", "symmetric")
 TOL = 1e-6
+REFERENCE_NODES = 64
+
 
 
 def clear_caches():
@@ -61,11 +64,19 @@ def buckling_rows(aspects, workers, folder: Path) -> dict:
                         "--tol", str(TOL), "--json"], check=True, capture_output=True)
     out["shell_s"], out["shell_cpu_s"] = time.perf_counter() - start, _children_cpu() - children
     start, cpu = time.perf_counter(), time.process_time()
-    loads = []
+    alone = []
     for mode, aspect in points:
         clear_caches()
-        loads.append(buckling.critical_load(mode, curve=parse_curve(half_ellipse(aspect)), tol=TOL).load_coefficient)
+        alone.append(buckling.critical_load(mode, curve=parse_curve(half_ellipse(aspect)), tol=TOL))
     out["no_reuse_s"], out["no_reuse_cpu_s"] = time.perf_counter() - start, time.process_time() - cpu
+    loads = [r.load_coefficient for r in alone]
+    # the fine-mesh reference (64 intervals, its error estimated from 16 and 32) the bounds are checked against
+    reference = [buckling.critical_load(mode, curve=parse_curve(half_ellipse(aspect)), nodes=REFERENCE_NODES,
+                                        tol=1e-8) for mode, aspect in points]
+    out["reference_error_max"] = max(r.load_coefficient_error for r in reference)
+    exact = np.array([r.load_coefficient for r in reference])
+    out["no_reuse_outside_bound"] = int(np.sum(np.abs(np.array(loads) - exact)
+                                               > [r.load_coefficient_error for r in alone]))
     clear_caches()
     sweep = {"target": "buckle", "options": {"tol": TOL}, "grid": {"mode": list(MODES),
                                                                     "ellipse_aspect": [float(a) for a in aspects]}}
@@ -75,21 +86,41 @@ def buckling_rows(aspects, workers, folder: Path) -> dict:
         out[f"sweep_{count}_s"] = time.perf_counter() - start
         if count == 0:  # in this process: its CPU time is the sweep's
             out["sweep_0_cpu_s"] = time.process_time() - cpu
-        swept = [r["outputs"]["load_coefficient"] for r in result.rows]
-        out[f"sweep_{count}_max_difference"] = float(np.max(np.abs(np.array(swept) - np.array(loads))))
+        swept = np.array([r["outputs"]["load_coefficient"] for r in result.rows])
+        bars = np.array([r["errors"]["load_coefficient_error"] for r in result.rows])
+        bars_alone = np.array([r.load_coefficient_error for r in alone])
+        out[f"sweep_{count}_max_difference"] = float(np.max(np.abs(swept - np.array(loads))))
+        out[f"sweep_{count}_beyond_both_bounds"] = int(np.sum(np.abs(swept - np.array(loads)) > bars + bars_alone))
+        out[f"sweep_{count}_outside_bound"] = int(np.sum(np.abs(swept - exact) > bars))
+        out[f"sweep_{count}_max_error"] = float(np.max(np.abs(swept - exact)))
+        if count == workers[0]:
+            out["table"] = [(mode, aspect, c, bar_alone, float(s), float(b), float(e))
+                            for (mode, aspect), c, bar_alone, s, b, e in zip(points, loads, bars_alone, swept,
+                                                                               bars, exact)]
     return out
 
 
 def bistrip_rows(loads: int, folder: Path, max_load: float) -> dict:
-    sweep = {"target": "bistrip", "chain": max(1, loads), "options": {"ends": "pinned"},
-             "grid": {"load": [max_load * k / loads for k in range(1, loads + 1)]}}
-    start, cpu = time.perf_counter(), time.process_time()
-    result = run_sweep(sweep, folder / "bistrip", workers=0, figures=False)
-    total, cpu = time.perf_counter() - start, time.process_time() - cpu
-    slow = sorted(result.rows, key=lambda r: -(r["time_s"] or 0))[:3]
-    return {"loads": loads, "max_load": max_load, "total_s": total, "per_load_s": total / loads,
-            "cpu_per_load_s": cpu / loads, "failed": result.failed,
-            "slowest": [(r["inputs"]["load"], r["time_s"], r["error"]) for r in slow]}
+    """The load sweep warm-started (each load from the previous one's solution) and with warm_start = false."""
+    out = {"loads": loads, "max_load": max_load}
+    rows = {}
+    for warm in (True, False):
+        sweep = {"target": "bistrip", "chain": max(1, loads), "options": {"ends": "pinned"}, "warm_start": warm,
+                 "grid": {"load": [max_load * k / loads for k in range(1, loads + 1)]}}
+        start, cpu = time.perf_counter(), time.process_time()
+        result = run_sweep(sweep, folder / f"bistrip_{warm}", workers=0, figures=False)
+        total, cpu = time.perf_counter() - start, time.process_time() - cpu
+        slow = sorted(result.rows, key=lambda r: -(r["time_s"] or 0))[:3]
+        name = "warm" if warm else "alone"
+        out[name] = {"total_s": total, "per_load_s": total / loads, "cpu_per_load_s": cpu / loads,
+                     "failed": result.failed, "slowest": [(r["inputs"]["load"], r["time_s"], r["error"]) for r in slow]}
+        rows[name] = result.rows
+    differ = [(w["inputs"]["load"], w["outputs"]["curvature_max"], a["outputs"]["curvature_max"])
+              for w, a in zip(rows["warm"], rows["alone"])
+              if abs(w["outputs"]["curvature_max"] - a["outputs"]["curvature_max"])
+              > w["errors"]["field_error"] + a["errors"]["field_error"]]
+    out["beyond_both_bounds"] = differ
+    return out
 
 
 def _children_cpu() -> float:
@@ -105,7 +136,13 @@ def print_buckling(b: dict, workers) -> None:
         t = b[f"sweep_{count}_s"]
         print(f"  sweep, {'serial' if count == 0 else f'{count} workers':10s}             {t:8.2f} s  "
               f"{b['points'] / t:6.2f} points/s  x{b['shell_s'] / t:5.1f} shell  x{b['no_reuse_s'] / t:5.1f} no reuse"
-              f"  (max |c - c_no_reuse| {b[f'sweep_{count}_max_difference']:.1e})")
+              f"  (max |c - c_no_reuse| {b[f'sweep_{count}_max_difference']:.1e}, beyond both bounds "
+              f"{b[f'sweep_{count}_beyond_both_bounds']}; max |c - c_64| {b[f'sweep_{count}_max_error']:.1e}, "
+              f"outside its bound {b[f'sweep_{count}_outside_bound']})")
+    print(f"  no reuse: {b['no_reuse_outside_bound']} of {b['points']} points farther from the 64-interval reference "
+          f"(bound at most {b['reference_error_max']:.1e}) than their bound")
+    for row in b.get("table", []):
+        print("    {} {:.4f}: alone {:.9f} ± {:.1e}, sweep {:.9f} ± {:.1e}, 64 intervals {:.9f}".format(*row))
     if "sweep_0_cpu_s" in b:
         print(f"  CPU seconds (contention-free): shell {b['shell_cpu_s']:.2f}, no reuse {b['no_reuse_cpu_s']:.2f}, "
               f"serial sweep {b['sweep_0_cpu_s']:.2f}: x{b['shell_cpu_s'] / b['sweep_0_cpu_s']:.1f} shell, "
@@ -129,9 +166,13 @@ def main():
     if report["buckling"]:
         print_buckling(report["buckling"], workers)
     s = report["bistrip"]
-    print(f"bistrip sweep, {s['loads']} pinned loads to P = {s['max_load']:g}: {s['total_s']:.2f} s, "
-          f"{s['per_load_s']:.3f} s a load "
-          f"({s['cpu_per_load_s']:.3f} CPU s; {s['failed']} failed); slowest {s['slowest']}")
+    for name in ("warm", "alone"):
+        r = s[name]
+        print(f"bistrip sweep ({name}), {s['loads']} pinned loads to P = {s['max_load']:g}: {r['total_s']:.2f} s, "
+              f"{r['per_load_s']:.3f} s a load ({r['cpu_per_load_s']:.3f} CPU s; {r['failed']} failed); "
+              f"slowest {r['slowest']}")
+    print(f"  loads whose max curvature differs beyond both bounds (load, warm, alone): {s['beyond_both_bounds']}")
+
     if args.json:
         args.json.write_text(json.dumps(report, indent=2))
 

@@ -218,7 +218,7 @@ def test_reproduce_section(tmp_path):
 
 
 def test_reproduce_runs_one_worker_per_usable_core(monkeypatch):
-    """The default --jobs: the cores this process may run on (its affinity), else all; at least one."""
+    """The cores a sweep's or reproduce's workers may use: this process's affinity, else all; at least one."""
     import os
 
     from symfold.reproduce import usable_cores

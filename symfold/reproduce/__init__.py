@@ -7,21 +7,20 @@ Each section module defines ``NAME`` and ``reproduce_section(outdir, show_progre
 The output is published as ``fold`` publishes (symfold.atomic): every section is written into a staging
 folder beside ``out``, the summary last, and the whole is exchanged with ``out`` in one rename, so that a
 kill at any moment leaves the old or the new result (never a mix); the staging folders of killed runs are
-removed by the next run. Worker processes die with their parent (a parent-death signal on Linux).
+removed by the next run. The sections run one after another, or with ``jobs`` > 1 on the sweep engine's local
+Dask cluster, whose worker processes die with their parent (a parent-death signal on Linux).
 """
 from __future__ import annotations
 
 import importlib
 import json
-import os
 import shutil
-import signal
 import time
 from pathlib import Path
 
 from symfold import atomic
 from symfold.errors import SpecError
-from symfold.validate import usable_cores
+from symfold.validate import usable_cores  # noqa: F401  (re-exported: the cores a --jobs may use)
 
 #: The sections, in the order they run and appear in the summary.
 SECTIONS = ("geometry", "buckling", "path", "bistrip", "fem")
@@ -48,38 +47,22 @@ def section_module(name: str):
     return importlib.import_module(f"symfold.reproduce.{name}")
 
 
-_PR_SET_PDEATHSIG = 1
-
-
-def _die_with_parent(parent: int) -> None:
-    """Worker initializer: this process is killed when its parent dies (Linux prctl; elsewhere the pool's own
-    shutdown, when the parent exits normally, ends it)."""
-    import ctypes
-
-    try:
-        ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
-    except (OSError, AttributeError):
-        return
-    if os.getppid() != parent:  # the parent died before the signal was armed
-        os._exit(1)
-
-
-def _run_section(name: str, out: str, show_progress: bool) -> dict:
-    """One section, timed (a top-level function, so that a worker process can run it)."""
-    module = section_module(name)
+def _timed(reproduce_section, name: str, out: str, show_progress: bool) -> dict:
+    """``reproduce_section(out)``, timed (a top-level function, so that an engine worker can run it)."""
     start = time.perf_counter()
-    section = module.reproduce_section(Path(out), show_progress=show_progress)
+    section = reproduce_section(Path(out), show_progress=show_progress)
     section["seconds"] = round(time.perf_counter() - start, 2)
-    section.setdefault("name", module.NAME)
+    section.setdefault("name", name)
     return section
 
 
 def reproduce(out="reproduction", only=None, show_progress: bool = True, log=None, jobs: int | None = None) -> dict:
     """Run the sections (all, or those named in ``only``) into ``out``; returns {name: section result}.
 
-    ``jobs`` sections run at once in worker processes (default: one per core this process may use, at
-    most one per section; 1 runs them one after another in this process). ``log``, if given, is called
-    with a line of text as each section starts and ends.
+    The sections are tasks of the sweep engine (:func:`symfold.sweep.engine.run_tasks`): by default (``jobs``
+    None or 1) one after another in this process; ``jobs`` n > 1 at once on a local Dask cluster of n worker
+    processes (at most one per section), which die with this process. ``log``, if given, is called with a
+    line of text as each section starts and ends.
     """
     chosen = list(SECTIONS) if not only else list(dict.fromkeys(only))
     for name in chosen:
@@ -96,30 +79,34 @@ def reproduce(out="reproduction", only=None, show_progress: bool = True, log=Non
 
 def _reproduce_into(out: Path, chosen: list[str], show_progress: bool, log, jobs: int | None) -> dict:
     """Run the sections into the staging folder ``out``, then write the summary (last)."""
-    jobs = usable_cores() if jobs is None else max(1, int(jobs))
-    jobs = min(jobs, len(chosen))
+    from symfold.sweep.engine import run_tasks
+
+    jobs = min(1 if jobs is None else max(1, int(jobs)), len(chosen))
     by_name = {}
     if jobs == 1:
         for name in chosen:
             if log:
                 log(f"[reproduce] {name} ...")
-            by_name[name] = _run_section(name, str(out), show_progress)
+            module = section_module(name)
+            _, by_name[name], _ = next(run_tasks(_timed, [(module.reproduce_section, module.NAME, str(out),
+                                                           show_progress)]))
             if log:
                 log(f"[reproduce] {name} done in {by_name[name]['seconds']} s")
     else:
-        from concurrent.futures import ProcessPoolExecutor, as_completed
-
-        # the sections are independent (each writes its own folder); their progress bars would
-        # interleave on one terminal, so the workers run quietly and each section's end is logged
-        with ProcessPoolExecutor(max_workers=jobs, initializer=_die_with_parent, initargs=(os.getpid(),)) as pool:
-            start = sorted(chosen, key=START_ORDER.index)
-            futures = {pool.submit(_run_section, name, str(out), False): name for name in start}
+        # the sections are independent (each writes its own folder); their progress bars would interleave on
+        # one terminal, so the workers run quietly and each section's end is logged. The section's function is
+        # sent (not its name), so that the worker runs what this process would
+        start = sorted(chosen, key=START_ORDER.index)
+        tasks = [(section_module(name).reproduce_section, section_module(name).NAME, str(out), False)
+                 for name in start]
+        if log:
+            log(f"[reproduce] {', '.join(chosen)} on {jobs} processes ...")
+        for index, section, error in run_tasks(_timed, tasks, workers=jobs, field="--jobs"):
+            if error is not None:
+                raise error
+            by_name[start[index]] = section
             if log:
-                log(f"[reproduce] {', '.join(chosen)} on {jobs} processes ...")
-            for future in as_completed(futures):
-                by_name[futures[future]] = future.result()
-                if log:
-                    log(f"[reproduce] {futures[future]} done in {by_name[futures[future]]['seconds']} s")
+                log(f"[reproduce] {start[index]} done in {section['seconds']} s")
     results = [by_name[name] for name in chosen]
     lines = ["# symfold reproduction", "",
              "Every number below is computed by this run; the paper's values are quoted beside them.", ""]

@@ -116,53 +116,86 @@ def execute(spec, store: Store, workers: int | None = None, scheduler: str | Non
     this process; None: a LocalCluster on the usable cores; ``scheduler``: an existing cluster's address."""
     missing = [p for p in spec.points if store.get(p.key) is None]
     todo = chains(spec, spec.points, keep={p.key for p in missing})
-
     tick = progress or (lambda n: None)
     if not todo:
         return {"computed": 0, "workers": 0, "scheduler": None}
     store.points.mkdir(parents=True, exist_ok=True)
+    tasks = [(spec.target, _payload(chain), spec.base_dir, str(store.folder), spec.warm_start) for chain in todo]
+    lost, where = {}, {}
+    for index, records, error in run_tasks(run_chain, tasks, workers, scheduler, where):
+        if error is not None:  # a worker that died (KilledWorker): its points are error rows
+            for point in todo[index]:
+                if store.get(point.key) is None:
+                    lost[point.key] = _lost(spec.target, point, error)
+                    tick(1)
+            continue
+        for record in records:
+            if store.get(record["key"]) is None:  # a worker without the folder (another machine)
+                store.put(record)
+            tick(1)
+    return {"computed": len(missing) - len(lost), "workers": where.get("workers", 0), "lost": lost,
+            "scheduler": where.get("scheduler")}
+
+
+def run_tasks(function, tasks: list[tuple], workers: int | None = 0, scheduler: str | None = None,
+              where: dict | None = None, field: str = "--workers"):
+    """Run ``function(*task)`` for each of ``tasks``; yields (index, result, error) as each finishes.
+
+    ``workers`` 0 (and no ``scheduler``): one after another in this process, in order, an exception raised as
+    it is (error always None); otherwise on Dask: a LocalCluster of ``workers`` single-threaded worker
+    processes (None: one per usable core; at most one per task), killed with this process (a parent-death
+    signal), or the cluster at ``scheduler``; a task that raises there yields its error. ``where`` (a dict)
+    receives the number of workers and the scheduler ("local" or the address). The engine of sweeps and of
+    ``symfold reproduce``'s sections."""
+    where = {} if where is None else where
     if scheduler is None and workers == 0:
-        for chain in todo:
-            for _ in run_chain(spec.target, _payload(chain), spec.base_dir, str(store.folder), spec.warm_start):
-                tick(1)
-        return {"computed": len(missing), "workers": 0, "scheduler": None}
+        where.update(workers=0, scheduler=None)
+        for index, task in enumerate(tasks):
+            yield index, function(*task), None
+        return
     try:
         from dask.distributed import Client, LocalCluster, as_completed
     except ImportError:
-        raise SpecError("--scheduler" if scheduler else "--workers",
-                        "needs Dask distributed (pip install 'symfold[sweep]'); --workers 0 runs it here") from None
-
-    cluster, lost = None, {}
+        raise SpecError("--scheduler" if scheduler else field,
+                        "needs Dask distributed (pip install 'symfold[sweep]'); 0 workers run it here") from None
+    cluster = None
     if scheduler is None:
-        count = min(workers or validate.usable_cores(), len(todo))
+        count = min(workers or validate.usable_cores(), len(tasks))
         cluster = LocalCluster(n_workers=count, threads_per_worker=1, processes=True, dashboard_address=None,
                                silence_logs=logging.ERROR)
         client = Client(cluster)
-        address = cluster.scheduler_address
+        client.run(die_with_parent, os.getpid())
     else:
         client = Client(scheduler)
-        address = scheduler
     try:
-        count = len(client.scheduler_info().get("workers", {}))
-        futures = {client.submit(run_chain, spec.target, _payload(chain), spec.base_dir, str(store.folder),
-                                 spec.warm_start, pure=False): chain for chain in todo}
-
+        where.update(workers=len(client.scheduler_info().get("workers", {})),
+                     scheduler="local" if cluster is not None else scheduler)
+        futures = {client.submit(function, *task, pure=False): index for index, task in enumerate(tasks)}
         for future in as_completed(futures):
             try:
-                records = future.result()
-            except Exception as error:  # noqa: BLE001 - a worker that died (KilledWorker): its points are error rows
-                for point in futures[future]:
-                    if store.get(point.key) is None:
-                        lost[point.key] = _lost(spec.target, point, error)
-                        tick(1)
-                continue
-            for record in records:
-                if store.get(record["key"]) is None:  # a worker without the folder (another machine)
-                    store.put(record)
-                tick(1)
+                yield futures[future], future.result(), None
+            except Exception as error:  # noqa: BLE001 - the task's failure (or its worker's death) is the caller's
+                yield futures[future], None, error
     finally:
         client.close()
         if cluster is not None:
             cluster.close()
-    return {"computed": len(missing) - len(lost), "workers": count, "lost": lost,
-            "scheduler": address if cluster is None else "local"}
+
+
+_PR_SET_PDEATHSIG = 1
+
+
+def die_with_parent(parent: int) -> None:
+    """In a worker process: be killed when the process ``parent`` (its parent) dies (Linux prctl; elsewhere the
+    cluster's own shutdown, when the parent exits normally, ends it)."""
+    import ctypes
+    import signal
+
+    if os.getppid() != parent:  # started by another process (a remote nanny): the cluster's shutdown ends it
+        return
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+    except (OSError, AttributeError):
+        return
+    if os.getppid() != parent:  # the parent died before the signal was armed
+        os._exit(1)

@@ -17,7 +17,8 @@ summary.md that compares each computed value with the paper. Sections, in order:
 
 Everything is written into a staging folder beside --out, the summary last, and swapped in with one
 atomic rename: after a failure or a kill --out holds the old output or the new one, never a mix (folders
-of sections not run this time are kept). The worker processes die with the command; staging folders of
+of sections not run this time are kept). With --jobs N the sections are tasks of the engine of `symfold
+sweep` on a local cluster whose worker processes die with the command; staging folders of
 killed runs are removed by the next run. A bad --out is refused before any section runs (exit 2).
 """
 
@@ -28,8 +29,9 @@ def add_arguments(parser):
     parser.add_argument("--only", action="append", default=None, metavar="SECTION", choices=SECTIONS,
                         help=f"run only this section (repeatable): {', '.join(SECTIONS)}")
     parser.add_argument("--jobs", type=int, default=None, metavar="N",
-                        help="sections run at once in worker processes (default: one per usable core, at most one "
-                             "per section; 1: one after another, with progress bars)")
+                        help="sections run at once on the sweep engine's local Dask cluster of N worker processes "
+                             "(at most one per section, quietly); default 1: one after another in this process, "
+                             "with progress bars")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
 
 
