@@ -75,8 +75,9 @@ def buckling_rows(aspects, workers, folder: Path) -> dict:
                                         tol=1e-8) for mode, aspect in points]
     out["reference_error_max"] = max(r.load_coefficient_error for r in reference)
     exact = np.array([r.load_coefficient for r in reference])
+    reference_bars = np.array([r.load_coefficient_error for r in reference])
     out["no_reuse_outside_bound"] = int(np.sum(np.abs(np.array(loads) - exact)
-                                               > [r.load_coefficient_error for r in alone]))
+                                               > np.array([r.load_coefficient_error for r in alone]) + reference_bars))
     clear_caches()
     sweep = {"target": "buckle", "options": {"tol": TOL}, "grid": {"mode": list(MODES),
                                                                     "ellipse_aspect": [float(a) for a in aspects]}}
@@ -91,7 +92,7 @@ def buckling_rows(aspects, workers, folder: Path) -> dict:
         bars_alone = np.array([r.load_coefficient_error for r in alone])
         out[f"sweep_{count}_max_difference"] = float(np.max(np.abs(swept - np.array(loads))))
         out[f"sweep_{count}_beyond_both_bounds"] = int(np.sum(np.abs(swept - np.array(loads)) > bars + bars_alone))
-        out[f"sweep_{count}_outside_bound"] = int(np.sum(np.abs(swept - exact) > bars))
+        out[f"sweep_{count}_outside_bound"] = int(np.sum(np.abs(swept - exact) > bars + reference_bars))
         out[f"sweep_{count}_max_error"] = float(np.max(np.abs(swept - exact)))
         if count == workers[0]:
             out["table"] = [(mode, aspect, c, bar_alone, float(s), float(b), float(e))
@@ -138,9 +139,9 @@ def print_buckling(b: dict, workers) -> None:
               f"{b['points'] / t:6.2f} points/s  x{b['shell_s'] / t:5.1f} shell  x{b['no_reuse_s'] / t:5.1f} no reuse"
               f"  (max |c - c_no_reuse| {b[f'sweep_{count}_max_difference']:.1e}, beyond both bounds "
               f"{b[f'sweep_{count}_beyond_both_bounds']}; max |c - c_64| {b[f'sweep_{count}_max_error']:.1e}, "
-              f"outside its bound {b[f'sweep_{count}_outside_bound']})")
+              f"beyond its and the reference's bounds {b[f'sweep_{count}_outside_bound']})")
     print(f"  no reuse: {b['no_reuse_outside_bound']} of {b['points']} points farther from the 64-interval reference "
-          f"(bound at most {b['reference_error_max']:.1e}) than their bound")
+          f"(bound at most {b['reference_error_max']:.1e}) than their bound and the reference's")
     for row in b.get("table", []):
         print("    {} {:.4f}: alone {:.9f} ± {:.1e}, sweep {:.9f} ± {:.1e}, 64 intervals {:.9f}".format(*row))
     if "sweep_0_cpu_s" in b:

@@ -1,4 +1,5 @@
-"""What a sweep can run: one adapter per command (``buckle``, ``path``, ``bistrip``), from a point's options to one row.
+"""What a sweep can run: one adapter per command (``buckle``, ``path``, ``bistrip``, ``fem``, ``design``), from a
+point's options to one row.
 
 An adapter names its options (the command's long options, as identifiers), those naming a file (whose
 content is part of a point's key), its outputs with the output that is each one's error bar, the options
@@ -179,4 +180,90 @@ class Bistrip:
                 "tolerance_met": None}
 
 
-TARGETS = {"buckle": Buckle, "path": PathTarget, "bistrip": Bistrip}
+def _file(options: dict, name: str, base_dir=None) -> Path:
+    path = Path(options[name])
+    return path if path.is_absolute() or base_dir is None else Path(base_dir) / path
+
+
+class Fem:
+    """``symfold fem buckle``: the shell model's lowest overlaid and symmetric load coefficients beside the
+    reduced model's (symfold.fem.buckle; CalculiX). The shells' c carries no error bar (docs/fem.md)."""
+
+    NAME = "fem"
+    OPTIONS = {"arc_angle", "curve", "radius", "width", "thickness", "poisson", "youngs", "elements", "mesh", "modes",
+               "timeout", "threads", "compare"}
+    OUTPUTS = {"overlaid_load_coefficient": None, "symmetric_load_coefficient": None,
+               "lowest_load_coefficient": None, "reduced_overlaid_load_coefficient": None,
+               "reduced_symmetric_load_coefficient": None, "modes_found": None}
+    MESH = ("elements", "mesh")
+    FILE_OPTIONS = ("curve",)
+
+    @staticmethod
+    def solve(options: dict, base_dir=None, state: dict | None = None) -> dict:
+        from symfold import fem
+
+        curve = fem.load_curve(_file(options, "curve", base_dir)) if options.get("curve") is not None else None
+        mesh = options.get("mesh")
+        if isinstance(mesh, str):
+            mesh = tuple(validate.numbers(mesh, "mesh", 2))
+        given = {k: options[k] for k in ("radius", "width", "thickness", "elements", "modes", "threads")
+                 if options.get(k) is not None}
+        if options.get("timeout") is not None:
+            given["timeout_s"] = options["timeout"]
+        result = fem.buckle(options.get("arc_angle", 180.0), curve=curve, mesh=None if mesh is None else
+                            tuple(int(v) for v in mesh), poisson=options.get("poisson", 0.0),
+                            youngs=options.get("youngs", 1.0), compare=options.get("compare", True), **given)
+
+        def c(mode):
+            return None if mode is None else mode.load_coefficient
+
+        outputs = {"overlaid_load_coefficient": c(result.lowest("overlaid")),
+                   "symmetric_load_coefficient": c(result.lowest("symmetric")),
+                   "lowest_load_coefficient": c(result.modes[0]) if result.modes else None,
+                   "reduced_overlaid_load_coefficient": result.reduced.get("overlaid"),
+                   "reduced_symmetric_load_coefficient": result.reduced.get("symmetric"),
+                   "modes_found": len(result.modes)}
+        return {"outputs": outputs, "errors": {}, "status": result.solver.status,
+                "tolerance_met": result.lowest_certified}
+
+
+class Design:
+    """``symfold design``: a goal's design, the goal's [goal] entries (target, objective, mode, tol) swept over
+    one GOAL.toml (``goal``: a path relative to the sweep file, or the goal's tables inline); the achieved c ± the
+    forward solve's bound, the design's turning and the cost (symfold.inverse.optimise.design)."""
+
+    NAME = "design"
+    OPTIONS = {"goal", "target", "objective", "mode", "tol"}
+    OUTPUTS = {"achieved": "load_coefficient_error", "turning_deg": None, "outer_iterations": None,
+               "inner_solves": None}
+    MESH = ("goal",)
+    FILE_OPTIONS = ("goal",)
+
+    @staticmethod
+    def solve(options: dict, base_dir=None, state: dict | None = None) -> dict:
+        import copy
+
+        from symfold.inverse.goal import parse_goal, read_goal
+        from symfold.inverse.optimise import design
+
+        if options.get("goal") is None:
+            raise SpecError("goal", "a design sweep needs goal (a GOAL.toml path or its tables inline)")
+        goal = options["goal"]
+        data = copy.deepcopy(goal) if isinstance(goal, dict) else read_goal(_file(options, "goal", base_dir))
+        table = data.setdefault("goal", {})
+        if not isinstance(table, dict):
+            raise SpecError("goal.goal", "must be a table")
+        if options.get("target") is not None:
+            table.pop("objective", None)
+        if options.get("objective") is not None:
+            table.pop("target", None)
+        table.update({k: options[k] for k in ("target", "objective", "mode", "tol") if options.get(k) is not None})
+        result = design(parse_goal(data, source=None if isinstance(goal, dict) else str(goal)))
+        outputs = {"achieved": result.achieved, "turning_deg": result.turning_deg,
+                   "outer_iterations": result.outer_iterations, "inner_solves": result.inner_solves}
+        met = result.converged and all(c.get("met", True) for c in result.constraints)
+        return {"outputs": outputs, "errors": {"load_coefficient_error": result.load_coefficient_error},
+                "status": "converged" if result.converged else "not_converged", "tolerance_met": bool(met)}
+
+
+TARGETS = {"buckle": Buckle, "path": PathTarget, "bistrip": Bistrip, "fem": Fem, "design": Design}

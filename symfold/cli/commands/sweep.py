@@ -8,7 +8,8 @@ from symfold.cli.options import output_path
 
 NAME = "sweep"
 ORDER = 90
-HELP = "run buckle, path or bistrip over a grid of options (SWEEP.toml): one table, figures, resumable, on Dask"
+HELP = ("run buckle, path, bistrip, fem or design over a grid of options (SWEEP.toml): one table, figures, "
+        "resumable, on Dask")
 DESCRIPTION = """\
 Solve every point of SWEEP.toml and write into --out:
   results.csv, results.jsonl  one row per point, in the sweep's order: inputs, outputs, their error
@@ -19,8 +20,9 @@ Solve every point of SWEEP.toml and write into --out:
   sweep.json                  the summary; points/<key>.json the store of finished points
 
 SWEEP.toml:
-  target = "buckle"               # or "path", "bistrip"
+  target = "buckle"               # or "path", "bistrip", "fem", "design" (goal = GOAL.toml; target, ...)
   chain = 8                       # points of one mesh solved in order by one process (default 8)
+  warm_start = true               # each point of a chain starts from the one before it (default true)
   [options]                       # the options every point shares (the command's long options)
   tol = 1e-6
   [grid]                          # every combination; the first option varies slowest
@@ -32,7 +34,9 @@ SWEEP.toml:
 Build once, solve many: points equal in their mesh options (buckle: mode, degree, scheme, nodes;
 path: mode, nodes, tol, steps; bistrip: mode, ends, nodes, degree, grading, method, tol) share a
 chain, so the NLP built (or loaded from the compiled cache) for its first point serves the rest;
-curve, load and stiffness are the NLP's parameters.
+curve, load and stiffness are the NLP's parameters. Each point starts from the one before it in its
+chain (buckle: its last meshes, shortening and crease; bistrip: its solution, when only numbers
+differ), within the point's error bar; warm_start = false solves each point alone.
 
 Where: --workers 0 (or --serial) solves in this process; by default a Dask LocalCluster of one worker
 per usable core; --workers N a LocalCluster of N; --scheduler ADDRESS an existing Dask cluster
