@@ -1,6 +1,6 @@
 """Sweep throughput: `symfold sweep` against a shell loop of `symfold buckle` and `critical_load` without reuse.
 
-Run: python benchmarks/bench_sweep.py [--aspects N] [--loads N] [--workers 0,1,2] [--json FILE]
+Run: python benchmarks/bench_sweep.py [--aspects N] [--loads N] [--workers 0,1,2] [--big N] [--json FILE]
 
 Buckling: the half ellipse (semi-axes 50 mm and aspect x 50 mm, examples/sweep_buckle_ellipse.toml) at N
 aspects from 0.5 to 2 x the overlaid and symmetric modes, tol 1e-6, timed four ways in one run:
@@ -101,6 +101,51 @@ def buckling_rows(aspects, workers, folder: Path) -> dict:
     return out
 
 
+def big_sweep(aspects, folder: Path) -> dict:
+    """Only the serial sweep over many points (the issue's 200): its CPU time per point, the first builds
+    amortised; the shell loop and the no-reuse loop are costed per point by the small run."""
+    clear_caches()
+    sweep = {"target": "buckle", "options": {"tol": TOL}, "grid": {"mode": list(MODES),
+                                                                    "ellipse_aspect": [float(a) for a in aspects]}}
+    start, cpu = time.perf_counter(), time.process_time()
+    result = run_sweep(sweep, folder / "big", workers=0, figures=False)
+    wall, cpu = time.perf_counter() - start, time.process_time() - cpu
+    return {"points": len(result.rows), "failed": result.failed, "wall_s": wall, "cpu_s": cpu,
+            "cpu_per_point_s": cpu / len(result.rows),
+            "tolerance_met": sum(bool(r["tolerance_met"]) for r in result.rows)}
+
+
+def profile_reused(points: int = 6) -> dict:
+    """cProfile of ``points`` chained overlaid points near aspect 1 (after one that builds the meshes): the
+    shares of IPOPT's and the CasADi functions' calls, the KKT steps (the bound's solver part), the splines."""
+    import cProfile
+    import pstats
+
+    from symfold.sweep.targets import Buckle
+
+    state = {}
+    Buckle.solve({"mode": "overlaid", "ellipse_aspect": 0.9, "tol": TOL}, state=state)
+    profile, cpu = cProfile.Profile(), time.process_time()
+    profile.enable()
+    for aspect in np.linspace(0.95, 1.2, points):
+        Buckle.solve({"mode": "overlaid", "ellipse_aspect": float(aspect), "tol": TOL}, state=state)
+    profile.disable()
+    cpu = time.process_time() - cpu
+    stats = pstats.Stats(profile).stats  # {(file, line, name): (calls, primitive, tottime, cumtime, callers)}
+
+    def share(name, cumulative=False):
+        return sum(v[3 if cumulative else 2] for k, v in stats.items() if k[2] == name) / profile_total(stats)
+
+    return {"points": points, "cpu_per_point_s": cpu / points,
+            "casadi_calls": share("<built-in method casadi._casadi.Function_call>"),
+            "kkt_steps": share("_multiplier_step", cumulative=True),
+            "splines": share("<built-in method scipy.interpolate._dierckx.evaluate_spline>")}
+
+
+def profile_total(stats) -> float:
+    return sum(v[2] for v in stats.values())
+
+
 def bistrip_rows(loads: int, folder: Path, max_load: float) -> dict:
     """The load sweep warm-started (each load from the previous one's solution) and with warm_start = false."""
     out = {"loads": loads, "max_load": max_load}
@@ -158,24 +203,48 @@ def main():
                         help="the largest load P (from 0.95 on a load takes 25-27 IPOPT iterations and 3-11 s, "
                              "measured)")
     parser.add_argument("--workers", default="0,1,2", help="comma-separated worker counts (0: serial)")
+    parser.add_argument("--profile", action="store_true", help="also profile reused (chained) buckling points")
+    parser.add_argument("--big", type=int, default=0,
+                        help="also the serial sweep alone over this many aspects (2 x points; 100: the issue's 200)")
     parser.add_argument("--json", type=Path, default=None)
     args = parser.parse_args()
     workers = [int(w) for w in args.workers.split(",")]
     with tempfile.TemporaryDirectory() as tmp:
         report = {"buckling": buckling_rows(np.linspace(0.5, 2.0, args.aspects), workers, Path(tmp))
-                  if args.aspects else None, "bistrip": bistrip_rows(args.loads, Path(tmp), args.max_load)}
+                  if args.aspects else None,
+                  "bistrip": bistrip_rows(args.loads, Path(tmp), args.max_load) if args.loads else None}
+        if args.big:
+            report["big"] = big_sweep(np.linspace(0.5, 2.0, args.big), Path(tmp))
+        if args.profile:
+            report["profile"] = profile_reused()
+            f = report["profile"]
+            print(f"profile of {f['points']} reused overlaid points: {f['cpu_per_point_s']:.3f} CPU s a point "
+                  f"(profiled); "
+                  f"CasADi calls (IPOPT, KKT assembly) {f['casadi_calls']:.0%}, KKT steps {f['kkt_steps']:.0%}, "
+                  f"splines {f['splines']:.0%}")
+
     if report["buckling"]:
         print_buckling(report["buckling"], workers)
     s = report["bistrip"]
-    for name in ("warm", "alone"):
+    for name in ("warm", "alone") if s else ():
         r = s[name]
         print(f"bistrip sweep ({name}), {s['loads']} pinned loads to P = {s['max_load']:g}: {r['total_s']:.2f} s, "
               f"{r['per_load_s']:.3f} s a load ({r['cpu_per_load_s']:.3f} CPU s; {r['failed']} failed); "
               f"slowest {r['slowest']}")
-    print(f"  loads whose max curvature differs beyond both bounds (load, warm, alone): {s['beyond_both_bounds']}")
+    if s:
+        print(f"  loads whose max curvature differs beyond both bounds (load, warm, alone): {s['beyond_both_bounds']}")
 
+    if report.get("big"):
+        g, b = report["big"], report["buckling"]
+        print(f"serial sweep alone, {g['points']} points: {g['wall_s']:.1f} s wall, {g['cpu_s']:.1f} s CPU, "
+              f"{g['cpu_per_point_s']:.3f} CPU s a point ({g['failed']} failed, {g['tolerance_met']} met tol)")
+        if b:
+            shell, alone = b["shell_cpu_s"] / b["points"], b["no_reuse_cpu_s"] / b["points"]
+            print(f"  against the small run's CPU per point (shell {shell:.3f} s, no reuse {alone:.3f} s): "
+                  f"x{shell / g['cpu_per_point_s']:.1f} shell, x{alone / g['cpu_per_point_s']:.1f} no reuse")
     if args.json:
         args.json.write_text(json.dumps(report, indent=2))
+
 
 
 if __name__ == "__main__":
