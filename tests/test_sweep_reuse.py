@@ -75,3 +75,13 @@ def test_warm_start_must_be_a_boolean():
     with pytest.raises(SpecError) as raised:
         parse_sweep(dict(CHAINED, warm_start="yes"))
     assert raised.value.field == "warm_start"
+
+
+def test_chains_are_cut_from_all_points_before_the_stored_ones_are_left_out():
+    from symfold.sweep import engine, parse_sweep
+
+    spec = parse_sweep(CHAINED)  # chains of two: (90, 100), (120, 130)
+    stored = {spec.points[0].key, spec.points[2].key}
+    missing = {p.key for p in spec.points} - stored
+    chains = engine.chains(spec, spec.points, keep=missing)
+    assert [[p.options["arc_angle"] for p in chain] for chain in chains] == [[100.0], [130.0]]
