@@ -30,6 +30,7 @@ import numpy as np
 
 from symfold import validate
 from symfold.errors import SolverError, SpecError
+from symfold.generated import buckling_extrapolation as generated_extrapolation
 from symfold.mechanics import crease_nlp
 from symfold.mechanics.crease_nlp import (  # noqa: F401  (the public names of the NLP, re-exported)
     FRAME,
@@ -176,12 +177,22 @@ def _load_at_shortenings(mode, curve, nodes, degree, scheme, shortening, scale, 
     first = chain_start.guess(nlp, shortening) if chain_start is not None else None
     if first is None and coarser is not None and coarser.intervals >= TRANSFER_FROM and nlp.controls:
         first = nlp.transferred(coarser.nlp, coarser.first.w)
-    for k in range(3):
+    # a chain (a sweep) takes the slopes dλ/dδ from the KKT factorisations its error estimate makes anyway and
+    # solves at δ and δ/2 only (narrow strips: the finite width's crossing part re-solves all three)
+    slopes = chain_start is not None and not width
+    for k in range(2 if slopes else 3):
         guess = nlp.rescaled(solves[-1].w, math.sqrt(0.5)) if solves else first
-        solve = solve_shortening(nlp, shortening / 2**k, w0=guess, multiplier_tolerance=0.01 * tolerance / scale)
+        solve = solve_shortening(nlp, shortening / 2**k, w0=guess, multiplier_tolerance=0.01 * tolerance / scale,
+                                 derivative=slopes)
         _check_mode_shape(nlp, solve)
         _check_admissible(nlp, solve)
         solves.append(solve)
+    if slopes and all(x.multiplier_derivative is not None for x in solves):
+        return _hermite_load(nlp, solves, scale)
+    if slopes:  # a KKT matrix that did not factorise: the third shortening after all
+        solves.append(solve_shortening(nlp, shortening / 4, w0=nlp.rescaled(solves[-1].w, math.sqrt(0.5)),
+                                       multiplier_tolerance=0.01 * tolerance / scale))
+        _check_mode_shape(nlp, solves[-1])
     # λ = P + αδ + βδ² + O(δ³): 2λ(δ/2) − λ(δ) = P − βδ²/2, and once more in δ²
     lam = [x.multiplier for x in solves]
     first, second = 2.0 * lam[1] - lam[0], 2.0 * lam[2] - lam[1]
@@ -194,7 +205,23 @@ def _load_at_shortenings(mode, curve, nodes, degree, scheme, shortening, scale, 
                      solver_error=float(solver_error), solves=tuple(solves), nlp=nlp)
 
 
+def _hermite_load(nlp: CreaseNLP, solves, scale: float) -> _MeshLoad:
+    """The load from λ and λ' = dλ/dδ at δ and δ/2 (derivations/buckling_extrapolation.py): the cubic through
+    them gives P to O(δ⁴); the bias is what the cubic term adds to the quadratic through λ(δ), λ(δ/2), λ'(δ/2)."""
+    h = solves[0].shortening
+    values = [solves[0].multiplier, solves[0].multiplier_derivative, solves[1].multiplier,
+              solves[1].multiplier_derivative]
+    load, removed, weights = (np.asarray(v, dtype=float).ravel()
+                              for v in generated_extrapolation.hermite_load()(h, *values))
+    errors = [x.multiplier_error if math.isfinite(x.multiplier_error) else abs(x.multiplier) for x in solves]
+    solver_error = scale * (abs(weights[0]) * errors[0] + abs(weights[1]) * errors[1])
+    return _MeshLoad(intervals=nlp.unit.intervals, coefficient=float(scale * load[0]),
+                     shortening_bias=float(scale * abs(removed[0])), solver_error=float(solver_error),
+                     solves=tuple(solves), nlp=nlp)
+
+
 def _check_mode_shape(nlp: CreaseNLP, solve: ShorteningSolve):
+
     """Reject solutions that are not a buckled crease of the requested mode."""
     ratio = solve.energy / solve.shortening
     # E = Pδy + O(δy²) and λ = P + O(δy): a physical branch has E/δy ≈ λ > 0; a spurious zero-energy

@@ -531,9 +531,12 @@ class ShorteningSolve:
     attempts: int
     w: np.ndarray = field(repr=False)
     multipliers: np.ndarray = field(repr=False, default=None)
+    #: dλ/dδ̃ of the shortening's multiplier (the discrete problem's parametric sensitivity, from the KKT matrix
+    #: of the multiplier's Newton step), when asked for (``derivative``); else None
+    multiplier_derivative: float | None = None
 
 
-def _run(nlp: CreaseNLP, solver, shortening, w0, lam0=None, estimate_error: bool = True):
+def _run(nlp: CreaseNLP, solver, shortening, w0, lam0=None, estimate_error: bool = True, derivative: bool = False):
     args = {"x0": w0, "p": np.concatenate([[shortening], nlp.parameters]), "lbx": nlp.lbw, "ubx": nlp.ubw,
             "lbg": nlp.lbg, "ubg": nlp.ubg}
     if lam0 is not None:
@@ -545,8 +548,8 @@ def _run(nlp: CreaseNLP, solver, shortening, w0, lam0=None, estimate_error: bool
     lam = np.asarray(result["lam_g"]).ravel()
     residual = g - np.clip(g, nlp.lbg, nlp.ubg)  # inequality rows (finite widths) count only when violated
     violation = float(np.max(np.abs(residual))) if g.size else 0.0
-    multiplier_error = _multiplier_step(nlp, solver, args["p"], w, lam, residual) if estimate_error \
-        else float("nan")
+    multiplier_error, slope = _multiplier_step(nlp, solver, args["p"], w, lam, residual, derivative) \
+        if estimate_error or derivative else (float("nan"), None)
     history = stats.get("iterations") or {}
     dual = float(history["inf_du"][-1]) if history.get("inf_du") else float("nan")
     # E(w) + λᵀ g(w): the energy of the exactly feasible neighbour to first order (CasADi's λ: ∇E = −Jᵀλ)
@@ -554,12 +557,14 @@ def _run(nlp: CreaseNLP, solver, shortening, w0, lam0=None, estimate_error: bool
     return {"w": w, "lam": lam, "energy": float(result["f"]) + correction,
             "status": str(stats.get("return_status", "unknown")), "success": bool(stats.get("success", False)),
             "iterations": int(stats.get("iter_count", -1)), "violation": violation, "energy_error": abs(correction),
-            "dual_infeasibility": dual, "multiplier_error": multiplier_error}
+            "dual_infeasibility": dual, "multiplier_error": multiplier_error, "multiplier_derivative": slope}
 
 
-def _multiplier_step(nlp: CreaseNLP, solver, p, w, lam, residual) -> float:
-    """|δλ| of the shortening multiplier in one Newton step on the KKT system at IPOPT's end point
-    (the first-order error its stopping tolerance leaves in the load); NaN if the KKT matrix is singular.
+def _multiplier_step(nlp: CreaseNLP, solver, p, w, lam, residual, derivative: bool = False) -> tuple:
+    """(|δλ|, dλ/dδ̃): |δλ| of the shortening multiplier in one Newton step on the KKT system at IPOPT's end
+    point (the first-order error its stopping tolerance leaves in the load), NaN if the KKT matrix is
+    singular; with ``derivative`` also dλ/dδ̃ from the same factorisation (K [dw; dλ] = [0; −∂g/∂δ̃], the
+    shortening row g = |r̃(1)| − (c̃0 − δ̃) the only one that holds δ̃), else None (and None for finite widths).
 
     The system is assembled by one CasADi function per solver and set of free variables
     (``_KKT_ASSEMBLY``); see ``_solve_sparse`` for its factorisation."""
@@ -568,18 +573,26 @@ def _multiplier_step(nlp: CreaseNLP, solver, p, w, lam, residual) -> float:
         assembly = _kkt_assembly(solver, free)
         kkt, gradient = assembly.function(w, p, lam)
     except RuntimeError:  # a solver without these functions (or of another parameter layout)
-        return float("nan")
+        return float("nan"), None
     rhs = -np.concatenate([np.asarray(gradient).ravel(), residual])
     inequality = nlp.lbg != nlp.ubg
     if np.any(inequality):  # finite widths: the Newton step on the active set (inactive inequality rows dropped)
-        return _active_set_step(nlp, assembly, kkt, rhs, free.size, w, p, inequality)
+        return _active_set_step(nlp, assembly, kkt, rhs, free.size, w, p, inequality), None
+    row = free.size + nlp.shortening_constraint_index
+    if derivative:
+        sensitivity = np.zeros_like(rhs)
+        sensitivity[row] = -1.0
+        rhs = np.column_stack([rhs, sensitivity])
     try:
-        step = _solve_sparse(assembly, np.array(kkt.nonzeros()), rhs, nlp.mode)
+        # the slope enters the load itself: always SuperLU, so that it does not depend on whether this process
+        # has imported SciPy (CSparse and SuperLU differ in the last bits)
+        step = _solve_sparse(assembly, np.array(kkt.nonzeros()), rhs, nlp.mode, superlu=derivative)
     except RuntimeError:  # the factorisation failed (singular KKT matrix)
-        return float("nan")
+        return float("nan"), None
+    step = step.reshape(rhs.shape)
     if not np.all(np.isfinite(step)):
-        return float("nan")
-    return abs(float(step[free.size + nlp.shortening_constraint_index]))
+        return float("nan"), None
+    return abs(float(step[row] if step.ndim == 1 else step[row, 0])), float(step[row, 1]) if derivative else None
 
 
 def _active_set_step(nlp: CreaseNLP, assembly, kkt, rhs, free_count, w, p, inequality) -> float:
@@ -644,12 +657,14 @@ def _kkt_assembly(solver, free: np.ndarray) -> _KKTAssembly:
     return _KKT_ASSEMBLY[key]
 
 
-def _solve_sparse(assembly: _KKTAssembly, values: np.ndarray, rhs: np.ndarray, mode: str) -> np.ndarray:
+def _solve_sparse(assembly: _KKTAssembly, values: np.ndarray, rhs: np.ndarray, mode: str,
+                  superlu: bool = False) -> np.ndarray:
     """x with K x = rhs for the KKT matrix of ``assembly`` with nonzeros ``values``; RuntimeError if singular.
-    SuperLU once SciPy is imported anyway (in the order faster for ``mode``, symfold.mechanics.sparse_lu), else
-    CSparse up to ``CSPARSE_LIMIT`` unknowns."""
+    SuperLU once SciPy is imported anyway or ``superlu`` (in the order faster for ``mode``,
+    symfold.mechanics.sparse_lu), else CSparse up to ``CSPARSE_LIMIT`` unknowns."""
     size = assembly.sparsity.size1()
-    if size <= CSPARSE_LIMIT and "scipy.sparse.linalg" not in sys.modules:
+    if size <= CSPARSE_LIMIT and "scipy.sparse.linalg" not in sys.modules and not superlu:
+
         return np.asarray(ca.solve(ca.DM(assembly.sparsity, values), ca.DM(rhs), "csparse")).ravel()
     import scipy.sparse as sparse
 
@@ -660,7 +675,8 @@ def _solve_sparse(assembly: _KKTAssembly, values: np.ndarray, rhs: np.ndarray, m
 
 
 def solve_shortening(nlp: CreaseNLP, shortening: float, w0=None, *, solver=None, multiplier_tolerance: float = 0.0,
-                     lam0=None, retry: bool = True, estimate_error: bool = True) -> ShorteningSolve:
+                     lam0=None, retry: bool = True, estimate_error: bool = True,
+                     derivative: bool = False) -> ShorteningSolve:
     """Minimise Ẽ at one shortening δ̃; accept IPOPT's result or retry, else raise SolverError.
 
     Accepted: Solve_Succeeded; Solved_To_Acceptable_Level when the constraint violation is below 1e-8
@@ -696,7 +712,7 @@ def solve_shortening(nlp: CreaseNLP, shortening: float, w0=None, *, solver=None,
             guess = guesses[start]
         attempts += 1
         try:
-            run = _run(nlp, chosen, shortening, guess, lam0 if start == "given" else None,
+            run = _run(nlp, chosen, shortening, guess, lam0 if start == "given" else None, derivative=derivative,
                        estimate_error=estimate_error or multiplier_tolerance > 0)
         except RuntimeError as error:  # CasADi evaluation errors (NaN in a guess)
             last = {"status": f"evaluation_error: {error}".splitlines()[0][:120], "iterations": -1,
@@ -712,7 +728,8 @@ def solve_shortening(nlp: CreaseNLP, shortening: float, w0=None, *, solver=None,
                                    constraint_violation=run["violation"], energy_error=run["energy_error"],
                                    dual_infeasibility=run["dual_infeasibility"],
                                    multiplier_error=run["multiplier_error"], attempts=attempts, w=run["w"],
-                                   multipliers=run["lam"])
+                                   multipliers=run["lam"], multiplier_derivative=run["multiplier_derivative"])
+
         last = run
     raise SolverError(f"IPOPT did not converge for the {nlp.mode} mode at shortening {shortening:.3g} (units of the "
                       f"curve length) after {attempts} attempts (max constraint violation {last['violation']:.2e})",
