@@ -92,12 +92,12 @@ def test_killed_sweep_resumes_without_recomputing(tmp_path):
     child = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and child.poll() is None:
-        if len(list((out / "points").glob("*.json"))) >= 2:
+        if len(list((out / "points").glob("[!.]*.json"))) >= 2:
             break
         time.sleep(0.05)
     child.send_signal(signal.SIGKILL)
     child.wait()
-    before = {p.name: p.read_text() for p in (out / "points").glob("*.json")}
+    before = {p.name: p.read_text() for p in (out / "points").glob("[!.]*.json")}
     assert 2 <= len(before) < 6, "the sweep was not killed mid-run"
     rerun = subprocess.run(command[:-1] + ["--json"], capture_output=True, text=True, check=True)
     summary = json.loads(rerun.stdout)

@@ -199,10 +199,15 @@ def _load_at_shortenings(mode, curve, nodes, degree, scheme, shortening, scale, 
     coefficient = scale * (4.0 * second - first) / 3.0
     bias = scale * abs(second - first) / 3.0  # the δ² term removed (the remaining one is O(δ³))
     # the multipliers' stopping errors (a KKT Newton step each) through c = (8λ3 − 6λ2 + λ1)/3
-    errors = [x.multiplier_error if math.isfinite(x.multiplier_error) else abs(x.multiplier) for x in solves]
+    errors = _stopping_errors(solves)
     solver_error = scale * (8.0 * errors[2] + 6.0 * errors[1] + errors[0]) / 3.0
     return _MeshLoad(intervals=int(nodes), coefficient=float(coefficient), shortening_bias=float(bias),
                      solver_error=float(solver_error), solves=tuple(solves), nlp=nlp)
+
+
+def _stopping_errors(solves) -> list:
+    """Each solve's multiplier stopping error (a KKT Newton step), |λ| itself where that step failed."""
+    return [x.multiplier_error if math.isfinite(x.multiplier_error) else abs(x.multiplier) for x in solves]
 
 
 def _hermite_load(nlp: CreaseNLP, solves, scale: float) -> _MeshLoad:
@@ -213,7 +218,7 @@ def _hermite_load(nlp: CreaseNLP, solves, scale: float) -> _MeshLoad:
               solves[1].multiplier_derivative]
     load, removed, weights = (np.asarray(v, dtype=float).ravel()
                               for v in generated_extrapolation.hermite_load()(h, *values))
-    errors = [x.multiplier_error if math.isfinite(x.multiplier_error) else abs(x.multiplier) for x in solves]
+    errors = _stopping_errors(solves)
     solver_error = scale * (abs(weights[0]) * errors[0] + abs(weights[1]) * errors[1])
     return _MeshLoad(intervals=nlp.unit.intervals, coefficient=float(scale * load[0]),
                      shortening_bias=float(scale * abs(removed[0])), solver_error=float(solver_error),
