@@ -1,6 +1,6 @@
 """Sweep throughput: `symfold sweep` against a shell loop of `symfold buckle` and `critical_load` without reuse.
 
-Run: python benchmarks/bench_sweep.py [--aspects N] [--loads N] [--workers 0,1,2] [--json FILE]
+Run: python benchmarks/bench_sweep.py [--aspects N] [--loads N] [--workers 0,1,2] [--big N] [--json FILE]
 
 Buckling: the half ellipse (semi-axes 50 mm and aspect x 50 mm, examples/sweep_buckle_ellipse.toml) at N
 aspects from 0.5 to 2 x the overlaid and symmetric modes, tol 1e-6, timed four ways in one run:
@@ -8,8 +8,9 @@ aspects from 0.5 to 2 x the overlaid and symmetric modes, tol 1e-6, timed four w
   no reuse  critical_load per point in this process, every CasADi transcription, solver and KKT function
             built afresh for each point (the caches cleared, as bench_buckling.py's cold runs)
   sweep     run_sweep serially (--workers 0) and on LocalClusters of the given worker counts (the cluster's
-            start-up included); the sweep's loads are checked equal to the no-reuse loop's
-Bistrip: N pinned loads P = k/N x --max-load (default 0.9), one chain, one sweep: time / N.
+            start-up included); the loads are checked against a 64-interval reference and the no-reuse loop
+Bistrip: N pinned loads P = k/N x --max-load (default 0.9), one chain, one sweep: time / N, warm-started
+(each load from the previous solution) and with warm_start = false; loads that differ beyond both bounds listed.
 The issue's targets are 200 buckling points and 40 loads; the defaults are smaller (a shared machine).
 """
 from __future__ import annotations
@@ -32,6 +33,8 @@ from symfold.sweep.targets import half_ellipse
 
 MODES = ("overlaid", "symmetric")
 TOL = 1e-6
+REFERENCE_NODES = 64
+
 
 
 def clear_caches():
@@ -61,11 +64,20 @@ def buckling_rows(aspects, workers, folder: Path) -> dict:
                         "--tol", str(TOL), "--json"], check=True, capture_output=True)
     out["shell_s"], out["shell_cpu_s"] = time.perf_counter() - start, _children_cpu() - children
     start, cpu = time.perf_counter(), time.process_time()
-    loads = []
+    alone = []
     for mode, aspect in points:
         clear_caches()
-        loads.append(buckling.critical_load(mode, curve=parse_curve(half_ellipse(aspect)), tol=TOL).load_coefficient)
+        alone.append(buckling.critical_load(mode, curve=parse_curve(half_ellipse(aspect)), tol=TOL))
     out["no_reuse_s"], out["no_reuse_cpu_s"] = time.perf_counter() - start, time.process_time() - cpu
+    loads = [r.load_coefficient for r in alone]
+    # the fine-mesh reference (64 intervals, its error estimated from 16 and 32) the bounds are checked against
+    reference = [buckling.critical_load(mode, curve=parse_curve(half_ellipse(aspect)), nodes=REFERENCE_NODES,
+                                        tol=1e-8) for mode, aspect in points]
+    out["reference_error_max"] = max(r.load_coefficient_error for r in reference)
+    exact = np.array([r.load_coefficient for r in reference])
+    reference_bars = np.array([r.load_coefficient_error for r in reference])
+    out["no_reuse_outside_bound"] = int(np.sum(np.abs(np.array(loads) - exact)
+                                               > np.array([r.load_coefficient_error for r in alone]) + reference_bars))
     clear_caches()
     sweep = {"target": "buckle", "options": {"tol": TOL}, "grid": {"mode": list(MODES),
                                                                     "ellipse_aspect": [float(a) for a in aspects]}}
@@ -75,21 +87,86 @@ def buckling_rows(aspects, workers, folder: Path) -> dict:
         out[f"sweep_{count}_s"] = time.perf_counter() - start
         if count == 0:  # in this process: its CPU time is the sweep's
             out["sweep_0_cpu_s"] = time.process_time() - cpu
-        swept = [r["outputs"]["load_coefficient"] for r in result.rows]
-        out[f"sweep_{count}_max_difference"] = float(np.max(np.abs(np.array(swept) - np.array(loads))))
+        swept = np.array([r["outputs"]["load_coefficient"] for r in result.rows])
+        bars = np.array([r["errors"]["load_coefficient_error"] for r in result.rows])
+        bars_alone = np.array([r.load_coefficient_error for r in alone])
+        out[f"sweep_{count}_max_difference"] = float(np.max(np.abs(swept - np.array(loads))))
+        out[f"sweep_{count}_beyond_both_bounds"] = int(np.sum(np.abs(swept - np.array(loads)) > bars + bars_alone))
+        out[f"sweep_{count}_outside_bound"] = int(np.sum(np.abs(swept - exact) > bars + reference_bars))
+        out[f"sweep_{count}_max_error"] = float(np.max(np.abs(swept - exact)))
+        if count == workers[0]:
+            out["table"] = [(mode, aspect, c, bar_alone, float(s), float(b), float(e))
+                            for (mode, aspect), c, bar_alone, s, b, e in zip(points, loads, bars_alone, swept,
+                                                                               bars, exact)]
     return out
 
 
-def bistrip_rows(loads: int, folder: Path, max_load: float) -> dict:
-    sweep = {"target": "bistrip", "chain": max(1, loads), "options": {"ends": "pinned"},
-             "grid": {"load": [max_load * k / loads for k in range(1, loads + 1)]}}
+def big_sweep(aspects, folder: Path) -> dict:
+    """Only the serial sweep over many points (the issue's 200): its CPU time per point, the first builds
+    amortised; the shell loop and the no-reuse loop are costed per point by the small run."""
+    clear_caches()
+    sweep = {"target": "buckle", "options": {"tol": TOL}, "grid": {"mode": list(MODES),
+                                                                    "ellipse_aspect": [float(a) for a in aspects]}}
     start, cpu = time.perf_counter(), time.process_time()
-    result = run_sweep(sweep, folder / "bistrip", workers=0, figures=False)
-    total, cpu = time.perf_counter() - start, time.process_time() - cpu
-    slow = sorted(result.rows, key=lambda r: -(r["time_s"] or 0))[:3]
-    return {"loads": loads, "max_load": max_load, "total_s": total, "per_load_s": total / loads,
-            "cpu_per_load_s": cpu / loads, "failed": result.failed,
-            "slowest": [(r["inputs"]["load"], r["time_s"], r["error"]) for r in slow]}
+    result = run_sweep(sweep, folder / "big", workers=0, figures=False)
+    wall, cpu = time.perf_counter() - start, time.process_time() - cpu
+    return {"points": len(result.rows), "failed": result.failed, "wall_s": wall, "cpu_s": cpu,
+            "cpu_per_point_s": cpu / len(result.rows),
+            "tolerance_met": sum(bool(r["tolerance_met"]) for r in result.rows)}
+
+
+def profile_reused(points: int = 6) -> dict:
+    """cProfile of ``points`` chained overlaid points near aspect 1 (after one that builds the meshes): the
+    shares of IPOPT's and the CasADi functions' calls, the KKT steps (the bound's solver part), the splines."""
+    import cProfile
+    import pstats
+
+    from symfold.sweep.targets import Buckle
+
+    state = {}
+    Buckle.solve({"mode": "overlaid", "ellipse_aspect": 0.9, "tol": TOL}, state=state)
+    profile, cpu = cProfile.Profile(), time.process_time()
+    profile.enable()
+    for aspect in np.linspace(0.95, 1.2, points):
+        Buckle.solve({"mode": "overlaid", "ellipse_aspect": float(aspect), "tol": TOL}, state=state)
+    profile.disable()
+    cpu = time.process_time() - cpu
+    stats = pstats.Stats(profile).stats  # {(file, line, name): (calls, primitive, tottime, cumtime, callers)}
+
+    def share(name, cumulative=False):
+        return sum(v[3 if cumulative else 2] for k, v in stats.items() if k[2] == name) / profile_total(stats)
+
+    return {"points": points, "cpu_per_point_s": cpu / points,
+            "casadi_calls": share("<built-in method casadi._casadi.Function_call>"),
+            "kkt_steps": share("_multiplier_step", cumulative=True),
+            "splines": share("<built-in method scipy.interpolate._dierckx.evaluate_spline>")}
+
+
+def profile_total(stats) -> float:
+    return sum(v[2] for v in stats.values())
+
+
+def bistrip_rows(loads: int, folder: Path, max_load: float) -> dict:
+    """The load sweep warm-started (each load from the previous one's solution) and with warm_start = false."""
+    out = {"loads": loads, "max_load": max_load}
+    rows = {}
+    for warm in (True, False):
+        sweep = {"target": "bistrip", "chain": max(1, loads), "options": {"ends": "pinned"}, "warm_start": warm,
+                 "grid": {"load": [max_load * k / loads for k in range(1, loads + 1)]}}
+        start, cpu = time.perf_counter(), time.process_time()
+        result = run_sweep(sweep, folder / f"bistrip_{warm}", workers=0, figures=False)
+        total, cpu = time.perf_counter() - start, time.process_time() - cpu
+        slow = sorted(result.rows, key=lambda r: -(r["time_s"] or 0))[:3]
+        name = "warm" if warm else "alone"
+        out[name] = {"total_s": total, "per_load_s": total / loads, "cpu_per_load_s": cpu / loads,
+                     "failed": result.failed, "slowest": [(r["inputs"]["load"], r["time_s"], r["error"]) for r in slow]}
+        rows[name] = result.rows
+    differ = [(w["inputs"]["load"], w["outputs"]["curvature_max"], a["outputs"]["curvature_max"])
+              for w, a in zip(rows["warm"], rows["alone"])
+              if abs(w["outputs"]["curvature_max"] - a["outputs"]["curvature_max"])
+              > w["errors"]["field_error"] + a["errors"]["field_error"]]
+    out["beyond_both_bounds"] = differ
+    return out
 
 
 def _children_cpu() -> float:
@@ -105,7 +182,13 @@ def print_buckling(b: dict, workers) -> None:
         t = b[f"sweep_{count}_s"]
         print(f"  sweep, {'serial' if count == 0 else f'{count} workers':10s}             {t:8.2f} s  "
               f"{b['points'] / t:6.2f} points/s  x{b['shell_s'] / t:5.1f} shell  x{b['no_reuse_s'] / t:5.1f} no reuse"
-              f"  (max |c - c_no_reuse| {b[f'sweep_{count}_max_difference']:.1e})")
+              f"  (max |c - c_no_reuse| {b[f'sweep_{count}_max_difference']:.1e}, beyond both bounds "
+              f"{b[f'sweep_{count}_beyond_both_bounds']}; max |c - c_64| {b[f'sweep_{count}_max_error']:.1e}, "
+              f"beyond its and the reference's bounds {b[f'sweep_{count}_outside_bound']})")
+    print(f"  no reuse: {b['no_reuse_outside_bound']} of {b['points']} points farther from the 64-interval reference "
+          f"(bound at most {b['reference_error_max']:.1e}) than their bound and the reference's")
+    for row in b.get("table", []):
+        print("    {} {:.4f}: alone {:.9f} ± {:.1e}, sweep {:.9f} ± {:.1e}, 64 intervals {:.9f}".format(*row))
     if "sweep_0_cpu_s" in b:
         print(f"  CPU seconds (contention-free): shell {b['shell_cpu_s']:.2f}, no reuse {b['no_reuse_cpu_s']:.2f}, "
               f"serial sweep {b['sweep_0_cpu_s']:.2f}: x{b['shell_cpu_s'] / b['sweep_0_cpu_s']:.1f} shell, "
@@ -120,20 +203,48 @@ def main():
                         help="the largest load P (from 0.95 on a load takes 25-27 IPOPT iterations and 3-11 s, "
                              "measured)")
     parser.add_argument("--workers", default="0,1,2", help="comma-separated worker counts (0: serial)")
+    parser.add_argument("--profile", action="store_true", help="also profile reused (chained) buckling points")
+    parser.add_argument("--big", type=int, default=0,
+                        help="also the serial sweep alone over this many aspects (2 x points; 100: the issue's 200)")
     parser.add_argument("--json", type=Path, default=None)
     args = parser.parse_args()
     workers = [int(w) for w in args.workers.split(",")]
     with tempfile.TemporaryDirectory() as tmp:
         report = {"buckling": buckling_rows(np.linspace(0.5, 2.0, args.aspects), workers, Path(tmp))
-                  if args.aspects else None, "bistrip": bistrip_rows(args.loads, Path(tmp), args.max_load)}
+                  if args.aspects else None,
+                  "bistrip": bistrip_rows(args.loads, Path(tmp), args.max_load) if args.loads else None}
+        if args.big:
+            report["big"] = big_sweep(np.linspace(0.5, 2.0, args.big), Path(tmp))
+        if args.profile:
+            report["profile"] = profile_reused()
+            f = report["profile"]
+            print(f"profile of {f['points']} reused overlaid points: {f['cpu_per_point_s']:.3f} CPU s a point "
+                  f"(profiled); "
+                  f"CasADi calls (IPOPT, KKT assembly) {f['casadi_calls']:.0%}, KKT steps {f['kkt_steps']:.0%}, "
+                  f"splines {f['splines']:.0%}")
+
     if report["buckling"]:
         print_buckling(report["buckling"], workers)
     s = report["bistrip"]
-    print(f"bistrip sweep, {s['loads']} pinned loads to P = {s['max_load']:g}: {s['total_s']:.2f} s, "
-          f"{s['per_load_s']:.3f} s a load "
-          f"({s['cpu_per_load_s']:.3f} CPU s; {s['failed']} failed); slowest {s['slowest']}")
+    for name in ("warm", "alone") if s else ():
+        r = s[name]
+        print(f"bistrip sweep ({name}), {s['loads']} pinned loads to P = {s['max_load']:g}: {r['total_s']:.2f} s, "
+              f"{r['per_load_s']:.3f} s a load ({r['cpu_per_load_s']:.3f} CPU s; {r['failed']} failed); "
+              f"slowest {r['slowest']}")
+    if s:
+        print(f"  loads whose max curvature differs beyond both bounds (load, warm, alone): {s['beyond_both_bounds']}")
+
+    if report.get("big"):
+        g, b = report["big"], report["buckling"]
+        print(f"serial sweep alone, {g['points']} points: {g['wall_s']:.1f} s wall, {g['cpu_s']:.1f} s CPU, "
+              f"{g['cpu_per_point_s']:.3f} CPU s a point ({g['failed']} failed, {g['tolerance_met']} met tol)")
+        if b:
+            shell, alone = b["shell_cpu_s"] / b["points"], b["no_reuse_cpu_s"] / b["points"]
+            print(f"  against the small run's CPU per point (shell {shell:.3f} s, no reuse {alone:.3f} s): "
+                  f"x{shell / g['cpu_per_point_s']:.1f} shell, x{alone / g['cpu_per_point_s']:.1f} no reuse")
     if args.json:
         args.json.write_text(json.dumps(report, indent=2))
+
 
 
 if __name__ == "__main__":
