@@ -97,8 +97,8 @@ def profile_mode(number, repeats):
     iterations = int(stats["iter_count"])
     evaluations = sum(v for k, v in stats.items() if k.startswith("t_wall_nlp_"))
     system = transcription._newton_system(nodes, degree, "legendre", grading)
-    t_newton = median_time(lambda: transcription._damped_newton(system, w0, p, lower), repeats)
-    _, newton_iterations, newton_status = transcription._damped_newton(system, w0, p, lower)
+    t_newton = median_time(lambda: transcription.damped_newton(system, w0, p, lower), repeats)
+    _, newton_iterations, newton_status = transcription.damped_newton(system, w0, p, lower)
     t_lu, nonzeros = jacobian_lu(eq, w, p, repeats)
     return {"mode": number, "intervals": nodes, "variables": int(w.size),
             "jacobian_nonzeros": nonzeros, "ipopt_status": stats["return_status"],

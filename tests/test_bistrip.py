@@ -138,8 +138,9 @@ def test_mesh_convergence_order():
 
 
 def test_mesh_convergence_order_degree_5():
-    """Degree-5 Gauss-Legendre (the presets' scheme): observed order about 7.7-8.1 on 4, 6, 8 intervals
-    (theory 2d = 10 at the mesh points, pre-asymptotic); below ~3e-10 the error is at the floor set by
+    """Degree-5 Gauss-Legendre (the presets' scheme): observed order 9.5 and 11.2 on 4, 6, 8 intervals in the
+    regular state (theory 2d = 10 at the mesh points; Appendix B's state, whose polynomials are in κ rather
+    than θ, gave 7.7-8.1, pre-asymptotic); below ~3e-10 the error is at the floor set by
     the conditioning of the system (residual 1e-13), which is why 12 intervals suffice for modes 1-3."""
     preset = SMALL
     values = {}
@@ -150,7 +151,7 @@ def test_mesh_convergence_order_degree_5():
         values[intervals] = np.array([r.curvature[0], r.m12[0], r.m22[0]])
     errors = np.array([np.max(np.abs(values[n] - values[64])) for n in (4, 6, 8)])
     orders = np.log(errors[:-1] / errors[1:]) / np.log(np.array([6 / 4, 8 / 6]))
-    assert np.all(orders > 7.0) and np.all(orders < 11.0), orders
+    assert np.all(orders > 7.0) and np.all(orders < 12.5), orders
     assert errors[-1] < 1e-8
 
 
@@ -199,14 +200,14 @@ def test_zero_and_exact_hessian_reach_the_same_solution():
 
 def test_auto_falls_back_to_newton_after_an_ipopt_failure():
     """From a guess with negative mean torsion (one of the benchmark's pool), IPOPT does not converge
-    on mode 3's problem within 40 iterations and damped Newton does (9 iterations): "auto" returns
+    on mode 4's problem within 20 iterations and damped Newton does (9 iterations): "auto" returns
     Newton's."""
-    preset = bistrip.MODES[3]
-    k = bistrip.uniform_state_curvature(preset.parameters)
+    preset = bistrip.MODES[4]
+    k = bistrip.uniform_state_curvature(bistrip.MODES[3].parameters)
     guess = bistrip.InitialGuess(torsion=-0.5 * k)
     result = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=preset.nodes,
                                    grading=preset.grading, initial_guess=guess, build_strips=False, method="auto",
-                                   max_iterations=40)
+                                   max_iterations=20, field_error=False)
     attempts = result.solver.extra["attempts"]
     assert [a["method"] for a in attempts] == ["ipopt", "newton"]
     assert attempts[0]["status"] == "Maximum_Iterations_Exceeded"

@@ -75,7 +75,7 @@ def test_the_finite_model_passes_the_flat_state_where_the_rigid_one_stops():
                              rng.uniform(-0.075, 0.075, 40)])
     problem = BistripProblem.build(tuple(loads[4]), "same")
     with pytest.raises(Unreachable) as stopped:
-        reach(problem, nodes=12, grading=0.5)
+        reach(problem, nodes=12, grading=0.5, state="appendix")  # the rigid model in Appendix B's state
     leg = stopped.value.legs[0]
     assert leg.walk.stop_reason == "curvature_bound" and 0.2 < leg.walk.points[-1].parameter < 0.4
     rigid = leg.curve.result(leg.walk.points[-2])

@@ -7,31 +7,38 @@ import pytest
 import scipy.sparse as sparse
 
 from symfold.bistrip import transcription
-from symfold.bistrip.ends import EndConditions
-from symfold.bistrip.jacobian import CollocationJacobian
+from symfold.bistrip.ends import END_DATA_NAMES, EndConditions
+from symfold.bistrip.jacobian import P_SIZES, CollocationJacobian
 
-ENDS = [EndConditions(), EndConditions("pinned", "load"), EndConditions("pinned", "shortening"),
-        EndConditions("clamped", "load"), EndConditions("clamped", "shortening")]
+ENDS = [EndConditions(state=state, **kind) for state in ("regular", "appendix")
+        for kind in ({}, {"kind": "pinned", "control": "load"}, {"kind": "pinned", "control": "shortening"},
+                     {"kind": "clamped", "control": "load"}, {"kind": "clamped", "control": "shortening"})]
 
 
-def _random_point(eq, rng):
-    """A state with κ well above |κg| and parameters of the right signs (so every entry is finite)."""
+def _random_point(eq, rng, state="regular"):
+    """A state with κ well above |κg| (Appendix B) or a fold angle θ in (−2, −1) (regular), and parameters of
+    the right signs (so every entry is finite)."""
     w = rng.standard_normal(eq.w.shape[0])
-    w[0::eq.nx] = 1.0 + 0.1 * rng.random(w[0::eq.nx].size)
+    w[0::eq.nx] = (1.0 + 0.1 * rng.random(w[0::eq.nx].size) if state == "appendix"
+                   else -1.0 - rng.random(w[0::eq.nx].size))
     p = rng.standard_normal(eq.p.shape[0])
     p[0] = 7.9  # length
     p[1:9] = 0.5 + rng.random(8)  # stiffnesses, crease spring, rest values
     p[9:15] = 0.2 * rng.standard_normal(6)  # geodesic data
+    p[P_START + END_DATA_NAMES.index("end_curvature")] = 1.0 + rng.random()  # the clamped ends' κu > |κg|
     return w, p
 
 
-@pytest.mark.parametrize("ends", ENDS, ids=lambda e: f"{e.kind}-{e.control}")
+P_START = sum(P_SIZES.values()) - P_SIZES["end_data"]
+
+
+@pytest.mark.parametrize("ends", ENDS, ids=lambda e: f"{e.state}-{e.kind}-{e.control}")
 @pytest.mark.parametrize("mesh", [(6, 5, 0.5), (5, 3, 0.0)], ids=["6x5-graded", "5x3"])
 def test_block_jacobian_equals_the_symbolic_one(ends, mesh):
     intervals, degree, grading = mesh
     eq = transcription._equations(intervals, degree, "legendre", grading, ends)
     symbolic = ca.Function("jacobian", [eq.w, eq.p], [ca.jacobian(eq.g, eq.w)])
-    w, p = _random_point(eq, np.random.default_rng(intervals * 10 + degree))
+    w, p = _random_point(eq, np.random.default_rng(intervals * 10 + degree), ends.state)
     reference = np.array(ca.densify(symbolic(w, p)))
     blocks = CollocationJacobian(eq.mesh, eq.nx, ends)
     assembled = sparse.csc_matrix((blocks(w, p), blocks.indices, blocks.pointers), shape=reference.shape).toarray()

@@ -214,18 +214,19 @@ def test_mode6_path_that_stays_unloaded_is_refused():
 
 
 def test_the_flattening_bound_is_reported_as_the_coordinates_bound():
-    """Load 4 of the seeded random set stops where κ reaches |κg| + margin (12 graded intervals): the refusal
+    """Load 4 of the seeded random set, solved in Appendix B's state (the cross-check), stops where κ reaches
+    |κg| + margin (12 graded intervals): the refusal
     names it the bound of Appendix B's coordinates (cause coordinate_bound), the regular formulation as the
     route that continues, and --in-plane-stiffness for the rigid model's multipliers; the status is kept."""
     rng = np.random.default_rng(11)
     loads = np.column_stack([rng.uniform(-0.25, 0.25, 40), rng.uniform(-0.075, 0.075, 40),
                              rng.uniform(-0.075, 0.075, 40)])
     with pytest.raises(Unreachable) as stopped:
-        reach(BistripProblem.build(tuple(loads[4]), "same"), nodes=12, grading=0.5)
+        reach(BistripProblem.build(tuple(loads[4]), "same"), nodes=12, grading=0.5, state="appendix")
     assert stopped.value.status == "curvature_bound"
     assert stopped.value.legs[0].summary()["cause"] == "coordinate_bound"
     message = stopped.value.reason
-    assert "regular_collocation" in message and "--in-plane-stiffness" in message and "flatten" not in message
+    assert "regular state" in message and "--in-plane-stiffness" in message and "flatten" not in message
 
 
 def test_natural_fold_ends_are_kappa_prime_zero():

@@ -36,6 +36,8 @@ from symfold.bistrip.model import (
     frame_angles,
     global_moment,
 )
+from symfold.bistrip.regular import check_fold_open
+from symfold.bistrip.regular import kinematics as regular_kinematics
 from symfold.bistrip.strips import build_and_test_strips, projected_inflections
 from symfold.errors import GeometryError
 
@@ -157,14 +159,20 @@ def _fine_stations(s, refine=8):
     return np.append((s[:-1, None] + np.diff(s)[:, None] * np.arange(refine)[None, :] / refine).ravel(), s[-1])
 
 
-def _fixed_frame(problem, X, frames, curve):
-    """Force, moments at both ends and the chord in the fixed frame; frames (12, n) or the rebuilt curve."""
+def _fixed_frame(problem, X, frames, curve, moment_ends=None):
+    """Force, moments at both ends and the chord in the fixed frame; frames (12, n) or the rebuilt curve.
+    ``moment_ends``: M (2, 3) on the crease frame at both ends (the regular state's own, where the multipliers
+    of X may be unbounded), resolved on the fixed frame in place of the one from X."""
     if frames is None:  # the rebuilt crease's frames: (D1, D2, D3) = (n, b, t)
         frames = np.zeros((FRAME_SIZE, X.shape[1]))
         frames[NORMAL], frames[BINORMAL_ROWS] = curve.normal.T, curve.binormal.T
         frames[TANGENT], frames[POSITION] = curve.tangent.T, (curve.position - curve.position[0]).T
     ends = X[:, [0, -1]]
     force, moment, chord = end_quantities(ends, frames[:, [0, -1]], problem.parameters)
+    if moment_ends is not None:  # M = M1 D1 + M2 D2 + M3 D3 (eq:globalmoment's components on the frame)
+        at_ends = frames[:, [0, -1]]
+        moment = sum(at_ends[rows] * np.asarray(moment_ends).T[j] for j, rows in
+                     enumerate((NORMAL, BINORMAL_ROWS, TANGENT)))
     return force[:, 0], moment.T, frames[POSITION, -1] - frames[POSITION, 0], chord[:, -1]
 
 
@@ -188,19 +196,27 @@ def _load_and_shortening(problem, force_fixed, end_to_end):
 
 
 def assemble_result(s, X, problem, info, build_strips=True, dense=None, frames=None, frame_dense=None,
-                    field_tolerance: float = 0.0, light: bool = False) -> BistripResult:
+                    field_tolerance: float = 0.0, light: bool = False, regular=None) -> BistripResult:
     """Package a solved state X (8 or 20, n) at stations s: rebuild the crease, the end quantities and the strips.
 
     ``frames``: the fixed-frame kinematics (12, n) carried by pinned and clamped solutions; otherwise the
     frames of the rebuilt crease are used. ``field_tolerance``: the accuracy of κ, τ, below which the
-    torsion counts as zero (for the sign flags of the report).
+    torsion counts as zero (for the sign flags of the report). ``regular``: the regular state's dense output
+    (``symfold.bistrip.regular``) when X was mapped from it: the frame angles αi = atan2(κni, κgi) (each
+    flank's side from the sign of κni, station by station) and M come from it, no κ > |κgi| is required, and
+    the report flags the stations where the multipliers m12, m22 (NaN in X there) blow up.
     """
     from symfold.geometry.frenet import integrate_frenet
 
     parameters = problem.parameters
     X = np.asarray(X, dtype=float)[:STATE_SIZE]
-    alpha = check_admissible(s, X, parameters)
-    M = global_moment(X, parameters).T
+    if regular is None:
+        alpha = check_admissible(s, X, parameters)
+        M = global_moment(X, parameters).T
+    else:
+        kin = regular_kinematics(regular(s)[:STATE_SIZE], parameters)
+        check_fold_open(s, kin)
+        alpha, M = kin.alpha.T, kin.global_moment
     if light and frames is not None:  # a path point: the crease from the collocation's own kinematics
         curve = _curve_from_frames(s, X, frames)
         shape_points = curve.position
@@ -219,7 +235,8 @@ def assemble_result(s, X, problem, info, build_strips=True, dense=None, frames=N
             normal=fine_curve.normal[pick], binormal=fine_curve.binormal[pick],
             curvature=fine_curve.curvature[pick], torsion=fine_curve.torsion[pick])
         curve = dataclasses.replace(curve, s=np.asarray(s, dtype=float))
-    force_fixed, end_moments, end_to_end, chord_frenet = _fixed_frame(problem, X, frames, curve)
+    force_fixed, end_moments, end_to_end, chord_frenet = _fixed_frame(
+        problem, X, frames, curve, None if regular is None else M[[0, -1]])
     load, shortening, displacement = _load_and_shortening(problem, force_fixed, end_to_end)
     tau = X[TORSION]
     report = {
@@ -232,6 +249,8 @@ def assemble_result(s, X, problem, info, build_strips=True, dense=None, frames=N
         "projected_inflections": None if light else projected_inflections(shape_points),
         "chord_frenet_end": chord_frenet.tolist(),
     }
+    if regular is not None:
+        report.update(_regular_report(s, kin))
     if problem.ends == "paper":
         report["implied_end_couples"] = {
             "start_twisting_couple": float(M[0, 2]),
@@ -248,7 +267,8 @@ def assemble_result(s, X, problem, info, build_strips=True, dense=None, frames=N
             # interpolant: the intersection test then does not depend on how the mesh is graded
             strip_s = np.linspace(float(s[0]), float(s[-1]), 4 * (len(s) - 1) + 1)
             strip_X = np.asarray(dense(strip_s), dtype=float)
-            strip_alpha = check_admissible(strip_s, strip_X, parameters)
+            strip_alpha = (check_admissible(strip_s, strip_X, parameters) if regular is None else
+                           regular_kinematics(regular(strip_s)[:STATE_SIZE], parameters).alpha.T)
             strip_curve = integrate_frenet(strip_s, _field(dense, CURVATURE), _field(dense, TORSION))
         surfaces_intersect, strips, strip_report = build_and_test_strips(strip_curve, strip_X, strip_alpha,
                                                                          parameters)
@@ -265,4 +285,15 @@ def assemble_result(s, X, problem, info, build_strips=True, dense=None, frames=N
         parameters=parameters, solver=info, report=report, strips=strips, interpolant=dense,
         ends=problem.ends, control=problem.control if problem.ends != "paper" else "force",
         end_moments=end_moments, force_fixed=force_fixed, end_to_end=end_to_end, load=load, shortening=shortening,
-        end_displacement=displacement, energy=energy, frame_interpolant=frame_dense, problem=problem)
+        end_displacement=displacement, energy=energy, frame_interpolant=frame_dense, problem=problem,
+        regular_interpolant=regular)
+
+
+def _regular_report(s, kin) -> dict:
+    """What the regular state adds to the report: normal curvatures' signs, where the multipliers blow up."""
+    normal = kin.normal_curvature
+    return {"state": "regular",
+            "min_normal_curvature": [float(v) for v in normal.min(axis=0)],
+            "normal_curvature_changes_sign": [bool(normal[:, i].min() < 0 < normal[:, i].max()) for i in range(2)],
+            "multipliers_blow_up": kin.multipliers_blow_up,
+            "multiplier_blow_up_stations": [float(s[i]) for i in kin.blow_up_stations]}

@@ -14,8 +14,10 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sparse
 
+from symfold.bistrip.formulation import REGULAR, STATE_SIZE
 from symfold.bistrip.model import CURVATURE, BistripResult
 from symfold.bistrip.problem import BistripProblem
+from symfold.bistrip.regular import kinematics as regular_kinematics
 from symfold.errors import SolverError
 from symfold.mechanics.arclength import CurvePoint, PseudoArclength
 from symfold.mechanics.collocation import Mesh
@@ -23,6 +25,9 @@ from symfold.results import SolverInfo
 
 #: |dλ/dσ| below which the unloaded state's curve is taken to be a family of unloaded equilibria
 FAMILY_SLOPE = 1e-4
+#: max κ / max|κgi| beyond which a walk that cannot go on is said to stop where the fold closes (κ → ∞ as θ → 0
+#: or −2π; the folds of the random set's solved loads stay below 4, docs/bistrip.md)
+FOLD_CLOSING = 10.0
 
 
 @dataclass
@@ -42,18 +47,19 @@ class Event:
 
 class LoadCurve:
     """G(w, λ) = 0: the collocation equations on one mesh for the load moving from ``start`` (λ = 0, default:
-    the unloaded problem) to ``problem`` (λ = 1) along a straight line in load space."""
+    the unloaded problem) to ``problem`` (λ = 1) along a straight line in load space; in the regular state
+    (default) or, as a cross-check, Appendix B's (``state``, ``symfold.bistrip.formulation``)."""
 
     def __init__(self, problem: BistripProblem, *, nodes: int, degree: int = 5, scheme: str = "legendre",
                  grading: float = 0.0, tol: float = 1e-10, guess=None, start: BistripProblem | None = None,
-                 ends=None):
+                 ends=None, state: str = REGULAR):
         from symfold.bistrip.transcription import _newton_system, _nlp_inputs
 
         self.problem = problem
         self.start = start if start is not None else problem.scaled(0.0)
         self.mesh = Mesh(intervals=nodes, degree=degree, scheme=scheme, length=1.0, grading=grading)
         self.options = {"nodes": nodes, "degree": degree, "scheme": scheme, "grading": grading}
-        w0, lower, p0, chosen = _nlp_inputs(self.mesh, self.start, guess)
+        w0, lower, p0, chosen = _nlp_inputs(self.mesh, self.start, guess, ends.state if ends else state)
         self.ends = ends if ends is not None else chosen
         self.guess = w0
         self.lower = lower
@@ -94,19 +100,34 @@ class LoadCurve:
         info = info or SolverInfo(status="continuation", success=True, iterations=point.iterations,
                                   wall_time_s=0.0, nodes=self.mesh.intervals)
         return result_from_vector(point.w, self.mesh, self.problem_at(point.parameter), info, build_strips,
-                                  light=light)
+                                  light=light, state=self.ends.state)
 
-    def curvature_margin(self, w):
-        """(min κ − (max|κgi| + margin), the arclength station where it is smallest)."""
+    def _states(self, w):
+        """The unknowns (8, points) at the mesh points, then the collocation points, and their stations s."""
         nx = self.system.nx
         n_nodes = self.mesh.intervals + 1
-        kappa_nodes = w[: nx * n_nodes].reshape(n_nodes, nx)[:, CURVATURE]
-        kappa_colloc = w[nx * n_nodes:].reshape(-1, nx)[:, CURVATURE]
+        states = np.hstack([w[: nx * n_nodes].reshape(n_nodes, nx).T, w[nx * n_nodes:].reshape(-1, nx).T])
         stations = np.concatenate([self.mesh.nodes, self.mesh.collocation_stations.ravel()])
-        values = np.concatenate([kappa_nodes, kappa_colloc])
-        k = int(np.argmin(values))
+        return states[:STATE_SIZE], stations * self.problem.parameters.length
+
+    def curvature_margin(self, w):
+        """(min κ − (max|κgi| + margin), the arclength station where it is smallest): Appendix B's bound (none,
+        +inf, for the regular state)."""
+        states, stations = self._states(w)
+        if self.ends.state == REGULAR:
+            return float("inf"), float(stations[0])
+        k = int(np.argmin(states[CURVATURE]))
+        return float(states[CURVATURE, k] - self.problem.parameters.minimum_curvature), float(stations[k])
+
+    def largest_curvature(self, w):
+        """(max κ, its station, max κ / max|κgi|): κ grows without bound where the fold closes (θ → 0 or −2π)."""
+        states, stations = self._states(w)
         parameters = self.problem.parameters
-        return float(values[k] - parameters.minimum_curvature), float(stations[k] * parameters.length)
+        kappa = (regular_kinematics(states, parameters).curvature if self.ends.state == REGULAR
+                 else states[CURVATURE])
+        kappa = np.where(np.isfinite(kappa), kappa, np.inf)
+        k = int(np.argmax(kappa))
+        return float(kappa[k]), float(stations[k]), float(kappa[k] / max(map(abs, parameters.geodesic_curvatures)))
 
 
 def _unloaded(curve: LoadCurve) -> CurvePoint:
@@ -138,9 +159,11 @@ def follow(curve: LoadCurve, start: CurvePoint, *, target: float, parameter_step
 
     Each step aims at a change of λ of ``parameter_step`` (arclength Δλ/|dλ/dσ|, capped at 4 Δλ in the
     metric); failed corrections halve the step. Stops: "reached", "turned_back" (λ crossed
-    ``stop_below`` after a limit point), "curvature_bound" (κ at |κg| + margin: the bound of Appendix B's
-    coordinates, not of the physics, detail cause "coordinate_bound"; ``symfold.bistrip.regular_collocation``
-    continues through it), "corrector_failed", "max_steps". Limit points (sign change of dλ/dσ) and branch
+    ``stop_below`` after a limit point), "fold_closing" (the step that failed has κ above ``FOLD_CLOSING``
+    times max|κgi|: the fold closes, θ → 0 or −2π), "curvature_bound" (Appendix B's state only: κ at
+    |κg| + margin, the bound of its coordinates, not of the physics, detail cause "coordinate_bound"; the
+    regular state, the default, has no such bound), "corrector_failed", "max_steps". Limit points (sign
+    change of dλ/dσ) and branch
     points (sign change of the branch test, located by bisection when ``locate``) are recorded as events.
     """
     arclength = curve.arclength
@@ -159,7 +182,11 @@ def follow(curve: LoadCurve, start: CurvePoint, *, target: float, parameter_step
             scale *= 0.5
             if ds * 0.5 < min_step:
                 margin_now, station_now = curve.curvature_margin(point.w)
-                if margin < 0 or margin_now < 1e-3 * curve.problem.parameters.minimum_curvature:
+                kappa, kappa_station, ratio = curve.largest_curvature(point.w + ds * point.tangent[:-1])
+                if ratio > FOLD_CLOSING:
+                    reason, detail = "fold_closing", {"station": kappa_station, "curvature": kappa,
+                                                      "bound": FOLD_CLOSING, "cause": "fold_closing"}
+                elif margin < 0 or margin_now < 1e-3 * curve.problem.parameters.minimum_curvature:
                     reason, detail = "curvature_bound", {"station": station, "margin": margin_now,
                                                          "cause": "coordinate_bound"}
                 else:

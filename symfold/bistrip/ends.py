@@ -33,7 +33,8 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-from symfold.bistrip.model import CURVATURE, FORCE, BistripParameters
+from symfold.bistrip import formulation
+from symfold.bistrip.model import CURVATURE, CURVATURE_DERIVATIVE, FORCE, BistripParameters
 from symfold.errors import SpecError
 from symfold.generated import bistrip as generated_bistrip
 from symfold.generated import bistrip_ends as generated_ends
@@ -74,6 +75,7 @@ class EndConditions:
     control: str = "load"  # pinned/clamped: "load" (axial force P) or "shortening" (end shortening d)
     moment_axes: tuple = (1, 2)  # pinned: the Frenet components of M(L) imposed (0, 1, 2 = D1, D2, D3)
     fold_ends: str = "paper"  # paper ends: "paper" (κa = κb, κ′a = −κ′b) or "natural" (θ′ = 0: κ′a = κ′b = 0)
+    state: str = formulation.REGULAR  # the collocation's unknowns: the regular y, or Appendix B's x (a cross-check)
 
     @property
     def state_size(self) -> int:
@@ -145,24 +147,51 @@ def reference(parameters: BistripParameters) -> Reference:
 # --------------------------------------------------------------------------------------------
 # the conditions (CasADi)
 # --------------------------------------------------------------------------------------------
-def conditions(ends: EndConditions, xa, xb, params, geodesic, force0, sign, data):
-    """The end conditions as a column of residuals (8 for the paper's ends, 20 with the frame)."""
-    from symfold.bistrip.model import CURVATURE_DERIVATIVE, TORSION
+def paper_start_conditions(ends: EndConditions, xa, params, geodesic, force0):
+    """The paper's conditions at s = 0 alone: M1 = M2 = 0 and N(0) = N0 (5)."""
+    Ma = formulation.global_moment(ends.state, xa, params, geodesic)
+    return [Ma[0], Ma[1], xa[FORCE] - force0]
 
-    Ma = generated_bistrip.bistrip_global_moment()(xa[:STATE_SIZE], params, geodesic)
+
+def paper_fold_conditions(ends: EndConditions, xa, xb, params, geodesic, sign):
+    """The paper's conditions linking the ends: κa = κb, κ′a = −κ′b (or natural θ′a = θ′b = 0), τa = ±τb (3)."""
+    from symfold.bistrip.model import TORSION
+
+    if ends.fold_ends == "natural":
+        fold = [formulation.fold_derivative(ends.state, xa), formulation.fold_derivative(ends.state, xb)]
+    elif ends.state == formulation.REGULAR:
+        # θa = θb, θ′a = −θ′b: κ = κ(θ) with κgi constant, and αi = arccos(κgi/κ) is one-to-one in (0, π), so
+        # wherever Appendix B's coordinates hold these are κa = κb, κ′a = −κ′b; at the mirror pair's flat
+        # crossing κ(θ) = κ(−2π − θ) and κa = κb would admit a second, unrelated root (tests/test_bistrip_regular.py)
+        fold = [xa[formulation.FOLD_ANGLE] - xb[formulation.FOLD_ANGLE],
+                xa[formulation.FOLD_ANGLE_DERIVATIVE] + xb[formulation.FOLD_ANGLE_DERIVATIVE]]
+    else:
+        a = formulation.intrinsic(ends.state, xa, params, geodesic)
+        b = formulation.intrinsic(ends.state, xb, params, geodesic)
+        fold = [a[CURVATURE] - b[CURVATURE], a[CURVATURE_DERIVATIVE] + b[CURVATURE_DERIVATIVE]]
+    return fold + [xa[TORSION] - sign * xb[TORSION]]
+
+
+def conditions(ends: EndConditions, xa, xb, params, geodesic, force0, sign, data):
+    """The end conditions as a column of residuals (8 for the paper's ends, 20 with the frame), in the
+    state ``ends.state`` (``symfold.bistrip.formulation``)."""
     if ends.kind == "paper":
-        fold = ((xa[CURVATURE] - xb[CURVATURE], xa[CURVATURE_DERIVATIVE] + xb[CURVATURE_DERIVATIVE])
-                if ends.fold_ends == "paper" else (xa[CURVATURE_DERIVATIVE], xb[CURVATURE_DERIVATIVE]))
-        return ca.vertcat(*fold, xa[TORSION] - sign * xb[TORSION], Ma[0], Ma[1], xa[FORCE] - force0)
+        start = paper_start_conditions(ends, xa, params, geodesic, force0)
+        fold = paper_fold_conditions(ends, xa, xb, params, geodesic, sign)
+        return ca.vertcat(*fold[:2], fold[2], start[0], start[1], start[2])
+    state = ends.state
+    Ma = formulation.global_moment(state, xa, params, geodesic)
+    ia = formulation.intrinsic(state, xa, params, geodesic)
+    ib = formulation.intrinsic(state, xb, params, geodesic)
     frame_a, frame_b = xa[STATE_SIZE:], xb[STATE_SIZE:]
     gauge = frame_a - ca.DM(FRAME_AT_START)
-    force_fixed, _, _ = generated_ends.bistrip_end_quantities()(xb[:STATE_SIZE], params, geodesic, frame_b)
+    force_fixed, _, _ = generated_ends.bistrip_end_quantities()(ib, params, geodesic, frame_b)
     chord = frame_b[POSITION]  # r(0) = 0
     target = data[_END["target"]]
     if ends.kind == "pinned":
-        _, Ha = generated_energy.bistrip_energy_density()(xa[:STATE_SIZE], params, geodesic)
-        _, Hb = generated_energy.bistrip_energy_density()(xb[:STATE_SIZE], params, geodesic)
-        Mb = generated_bistrip.bistrip_global_moment()(xb[:STATE_SIZE], params, geodesic)
+        _, Ha = generated_energy.bistrip_energy_density()(ia, params, geodesic)
+        _, Hb = generated_energy.bistrip_energy_density()(ib, params, geodesic)
+        Mb = formulation.global_moment(state, xb, params, geodesic)
         length = ca.sqrt(ca.dot(chord, chord))
         control = (ca.dot(force_fixed, chord) + target * length if ends.control == "load" else length - target)
         return ca.vertcat(gauge, Ma, Ha, Hb, *[Mb[k] for k in ends.moment_axes], control)
@@ -172,7 +201,14 @@ def conditions(ends: EndConditions, xa, xb, params, geodesic, force0, sign, data
     rotation = generated_ends.bistrip_clamp_residual()(frame_b, prescribed)
     kappa_end = data[_END["end_curvature"]]
     control = (ca.dot(force_fixed, axis) + target if ends.control == "load" else ca.dot(chord, axis) - target)
-    return ca.vertcat(gauge, xa[CURVATURE] - kappa_end, xb[CURVATURE] - kappa_end, rotation,
+    if state == formulation.REGULAR:  # the unloaded fold angle θu = α1 − α2 at κu (eq:framerela), as above
+        unloaded = ca.vertcat(kappa_end, ca.SX.zeros(STATE_SIZE - 1))
+        alpha_end = generated_bistrip.bistrip_alpha()(unloaded, geodesic)[0]
+        theta_end = alpha_end[0] - alpha_end[1]
+        fold = (xa[formulation.FOLD_ANGLE] - theta_end, xb[formulation.FOLD_ANGLE] - theta_end)
+    else:
+        fold = (ia[CURVATURE] - kappa_end, ib[CURVATURE] - kappa_end)
+    return ca.vertcat(gauge, *fold, rotation,
                       ca.dot(chord, lateral[0]), ca.dot(chord, lateral[1]), control)
 
 

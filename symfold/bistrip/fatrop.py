@@ -6,8 +6,9 @@ stage, [x0, u0, x1, u1, …, xN] (here u_k are the collocation-point values of i
 constraints of stage k are the gap-closing equations x_{k+1} = D·(x_k, u_k) first, then the stage's
 collocation equations and its end conditions. Conditions that couple the two ends (the paper's κa = κb,
 κ′a = −κ′b, τa = ±τb) are not of this form; they become end conditions on three more states c = (κ(0),
-κ′(0), τ(0)) carried unchanged along the crease (c′ = 0). The equations are those of
-``symfold.bistrip.transcription`` (same generated right-hand side, same end conditions, same mesh), so
+κ′(0), τ(0)), or (θ(0), θ′(0), τ(0)) in the regular state, carried unchanged along the crease (c′ = 0).
+The equations are those of ``symfold.bistrip.transcription`` (same generated right-hand side, same end
+conditions, same mesh), so
 a fatrop solution maps onto the collocation vector of the other solvers.
 """
 from __future__ import annotations
@@ -18,14 +19,22 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-from symfold.bistrip.ends import END_DATA_SIZE, FRAME_SIZE, STATE_SIZE, EndConditions
+from symfold.bistrip import formulation
+from symfold.bistrip.ends import (
+    END_DATA_SIZE,
+    FRAME_SIZE,
+    STATE_SIZE,
+    EndConditions,
+    paper_fold_conditions,
+    paper_start_conditions,
+)
 from symfold.bistrip.ends import conditions as end_conditions
-from symfold.bistrip.model import CURVATURE, CURVATURE_DERIVATIVE, FORCE, TORSION
-from symfold.generated import bistrip as generated_bistrip
-from symfold.generated import bistrip_ends as generated_ends
+from symfold.bistrip.model import CURVATURE, CURVATURE_DERIVATIVE, TORSION
 from symfold.mechanics.collocation import Mesh
 
-COPIED = (CURVATURE, CURVATURE_DERIVATIVE, TORSION)  # the start values the paper's far-end conditions need
+#: the start values the paper's far-end conditions need: (κ, κ′, τ) of x or (θ, θ′, τ) of the regular y
+COPIED = (CURVATURE, CURVATURE_DERIVATIVE, TORSION)
+assert COPIED == (formulation.FOLD_ANGLE, formulation.FOLD_ANGLE_DERIVATIVE, formulation.TORSION_ENTRY)
 
 #: fatrop's own options for the square feasibility problem (measured: docs/bistrip.md, "Solvers")
 FATROP_OPTIONS = {"tol": 1e-10, "max_iter": 300, "print_level": 0}
@@ -54,8 +63,6 @@ def stage_nlp(intervals: int, degree: int, scheme: str, grading: float, ends: En
     p = ca.vertcat(length, params, geodesic, force0, sign, data)
     states = [ca.SX.sym(f"x{k}", nx) for k in range(intervals + 1)]
     colloc = [ca.SX.sym(f"u{k}", nx, d) for k in range(intervals)]
-    rhs = generated_bistrip.bistrip_rhs()
-    kinematics = generated_ends.bistrip_frame_rhs()
     variables, constraints = [], []
     for k in range(intervals):
         variables += [states[k], ca.vec(colloc[k])]
@@ -65,9 +72,7 @@ def stage_nlp(intervals: int, degree: int, scheme: str, grading: float, ends: En
         equations = []
         for j in range(1, d + 1):
             x = points[j]
-            f = length * rhs(x[:STATE_SIZE], params, geodesic)
-            if base > STATE_SIZE:
-                f = ca.vertcat(f, length * kinematics(x[:STATE_SIZE], x[STATE_SIZE:base]))
+            f = length * formulation.rhs(ends.state, x[:base], params, geodesic, base - STATE_SIZE)
             if extra:
                 f = ca.vertcat(f, ca.SX.zeros(extra))
             slope = sum((mesh.C[r, j] * points[r] for r in range(d + 1)), ca.SX.zeros(nx))
@@ -98,17 +103,17 @@ def _split(ends, xa, xb, params, geodesic, force0, sign, data, extra):
 
 def _start_conditions(ends, xa, params, geodesic, force0, sign, data, extra):
     if ends.kind == "paper":
-        Ma = generated_bistrip.bistrip_global_moment()(xa[:STATE_SIZE], params, geodesic)
         copies = [xa[STATE_SIZE + i] - xa[index] for i, index in enumerate(COPIED)]
-        return copies + [Ma[0], Ma[1], xa[FORCE] - force0]
+        return copies + paper_start_conditions(ends, xa[:STATE_SIZE], params, geodesic, force0)
     start, _ = _split(ends, xa, xa, params, geodesic, force0, sign, data, extra)
     return start
 
 
 def _end_conditions(ends, xa, xb, params, geodesic, force0, sign, data, extra):
     if ends.kind == "paper":
-        c = [xb[STATE_SIZE + i] for i in range(extra)]
-        return [c[0] - xb[CURVATURE], c[1] + xb[CURVATURE_DERIVATIVE], c[2] - sign * xb[TORSION]]
+        # the start's entries COPIED carried to s = L: the conditions linking the ends, at the last stage alone
+        start = ca.vertcat(*[xb[STATE_SIZE + i] for i in range(extra)], xb[len(COPIED):STATE_SIZE])
+        return paper_fold_conditions(ends, start, xb[:STATE_SIZE], params, geodesic, sign)
     # the start block of ``conditions`` depends on xa only; evaluate the far-end block with xb (xa unused there)
     _, final = _split(ends, xb, xb, params, geodesic, force0, sign, data, extra)
     return final

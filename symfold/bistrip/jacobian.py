@@ -14,10 +14,9 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
+from symfold.bistrip import formulation
 from symfold.bistrip.ends import END_DATA_SIZE, STATE_SIZE, EndConditions
 from symfold.bistrip.ends import conditions as end_conditions
-from symfold.generated import bistrip as generated_bistrip
-from symfold.generated import bistrip_ends as generated_ends
 
 #: the layout of the collocation NLP's parameter vector p (``symfold.bistrip.transcription._equations``)
 P_SIZES = {"length": 1, "parameters": 8, "geodesic": 6, "force0": 3, "torsion_sign": 1, "end_data": END_DATA_SIZE}
@@ -36,7 +35,7 @@ class CollocationJacobian:
         N, d = mesh.intervals, mesh.degree
         self.nx, self.n_nodes, self.n_colloc = nx, N + 1, N * d
         self.size = nx * (self.n_nodes + self.n_colloc)
-        point = self._point_jacobian(nx)
+        point = self._point_jacobian(nx, ends.state)
         self._point = point.map(self.n_colloc)
         self._ends, n_bc = self._end_jacobian(nx, ends)
         # the blocks' structural nonzeros (as CasADi's Jacobian of the whole mesh has them), column-major
@@ -56,13 +55,11 @@ class CollocationJacobian:
         self.nonzeros = unique.size
 
     @staticmethod
-    def _point_jacobian(nx: int) -> ca.Function:
-        """∂F/∂x at one collocation point, F = L·(bistrip right-hand side[, frame kinematics])."""
+    def _point_jacobian(nx: int, state: str) -> ca.Function:
+        """∂F/∂x at one collocation point, F = L·(right-hand side of the state ``state``[, frame kinematics])."""
         x = ca.SX.sym("x", nx)
         p, part = parameter_symbols()
-        F = part["length"] * generated_bistrip.bistrip_rhs()(x[:STATE_SIZE], part["parameters"], part["geodesic"])
-        if nx > STATE_SIZE:
-            F = ca.vertcat(F, part["length"] * generated_ends.bistrip_frame_rhs()(x[:STATE_SIZE], x[STATE_SIZE:]))
+        F = part["length"] * formulation.rhs(state, x, part["parameters"], part["geodesic"], nx - STATE_SIZE)
         return ca.Function("bistrip_point_jacobian", [x, p], [ca.jacobian(F, x)])
 
     @staticmethod

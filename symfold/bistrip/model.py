@@ -151,6 +151,7 @@ class BistripResult(Result):
     problem: object = internal(default=None)  # the BistripProblem that was solved
     field_error: float | None = None  # bound on max|Δκ|, |Δτ| over the crease (symfold.bistrip.accuracy)
     field_error_detail: dict = field(default_factory=dict)  # how it was estimated
+    regular_interpolant: object = internal(default=None)  # solved in the regular state: stations -> y (8 or 20, m)
 
     def states(self) -> np.ndarray:
         """The state x (8, n) at the stations ``s``, entries in STATE_NAMES order."""

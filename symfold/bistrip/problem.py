@@ -27,6 +27,7 @@ from symfold.bistrip.ends import (
 )
 from symfold.bistrip.guess import InitialGuess
 from symfold.bistrip.model import CURVATURE, FORCE, TORSION, TORSION_ENDS, BistripParameters, BistripResult
+from symfold.bistrip.regular import regular_state, regular_states_at
 from symfold.errors import SpecError
 
 
@@ -172,23 +173,30 @@ class BistripProblem:
         return np.concatenate([[self.parameters.length], self.parameters.vector, self.parameters.geodesic,
                                np.asarray(self.applied_force, dtype=float), [sign], data])
 
-    def guess_states(self, stations, initial_guess) -> np.ndarray:
-        """The initial guess (8 or 20, m) at ``stations``: a shape, a solution, or an array."""
+    def guess_states(self, stations, initial_guess, state: str = "appendix") -> np.ndarray:
+        """The initial guess (8 or 20, m) at ``stations`` in ``state`` (Appendix B's x, or the regular y of
+        ``symfold.bistrip.regular``): a shape, a solution, or an array."""
         stations = np.asarray(stations, dtype=float)
+        regular = state == "regular"
         if isinstance(initial_guess, BistripResult):
             X = initial_guess.states_at(stations)
             frames = initial_guess.frames_at(stations) if self.ends != "paper" else None
+            Y = regular_states_at(initial_guess, stations) if regular else None
         else:
             shape = initial_guess or InitialGuess()
             X = shape.states(stations, self.parameters, self.applied_force)
             frames = None
-        if self.ends == "paper":
-            return X
-        if frames is None:
+            Y = regular_state(X, self.parameters) if regular else None
+        if self.ends != "paper" and frames is None:
             frames = frame_guess(stations, X[CURVATURE], X[TORSION])
             ref = reference(self.parameters)
             if self.control == "load":
                 axis = ref.axis
                 force_fixed = -self.value * axis  # N = −P e: compression pushes the far end back
                 X[FORCE] = frenet_components(np.repeat(force_fixed[:, None], stations.size, axis=1), frames)
-        return np.vstack([X[:STATE_SIZE], frames])
+                if regular:
+                    Y[FORCE] = X[FORCE]  # the force entries are the same in both states
+        states = Y if regular else X
+        if self.ends == "paper":
+            return states
+        return np.vstack([states[:STATE_SIZE], frames])

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from symfold.bistrip.continuation import LoadCurve, Walk, follow
+from symfold.bistrip.formulation import REGULAR
 from symfold.bistrip.model import BistripResult
 from symfold.bistrip.problem import BistripProblem
 from symfold.bistrip.unloaded import (
@@ -58,10 +59,13 @@ def _diagnosis(leg: Leg, fraction_offset: float = 0.0) -> str:
         station = walk.detail.get("station", float("nan"))
         why = (f"the crease curvature reaches |kappa_g| + margin at s = {station:.4g}: the bound of Appendix B's "
                "coordinates (alpha_i = arccos(kappa_g,i / kappa) in (0, pi)), where a strip's normal curvature "
-               "passes zero, not a physical limit; the regular formulation (symfold.bistrip.regular_collocation."
-               "continue_load, the signed fold angle theta) continues through it. Where that crossing is the "
+               "passes zero, not a physical limit; the regular state (the solver's default, the signed fold "
+               "angle theta) continues through it. Where that crossing is the "
                "mirror pair's flat state with M1 != 0 the rigid model's multipliers m12 + m22 = -M1 / sin(alpha_1) "
                "blow up: try --in-plane-stiffness")
+    elif walk.stop_reason == "fold_closing":
+        why = (f"the fold closes at s = {walk.detail['station']:.4g} (kappa = {walk.detail['curvature']:.4g}, beyond "
+               f"{walk.detail['bound']:g} max|kappa_g|: theta -> 0 or -2 pi, the strips fold onto each other)")
     elif walk.stop_reason == "turned_back":
         why = f"the branch turns back at a limit point (load fraction {max(limits, default=reached):.4g})"
     elif walk.stop_reason == "corrector_failed":
@@ -101,7 +105,8 @@ def _walk_legs(plan, nodes, degree, scheme, grading, parameter_step, max_steps, 
 
 
 def reach(problem: BistripProblem, *, nodes: int, degree: int = 5, scheme: str = "legendre", grading: float = 0.0,
-          parameter_step: float = 0.05, max_steps: int = 400, progress=None) -> tuple[CurvePoint, LoadCurve, list]:
+          parameter_step: float = 0.05, max_steps: int = 400, progress=None,
+          state: str = REGULAR) -> tuple[CurvePoint, LoadCurve, list]:
     """Continue from the unloaded state to ``problem``'s load; returns (the point at the load, its curve, legs).
 
     Regular unloaded state: λ from 0 to 1 along the load. Singular unloaded state (the paper's ends):
@@ -109,9 +114,10 @@ def reach(problem: BistripProblem, *, nodes: int, degree: int = 5, scheme: str =
     (``symfold.bistrip.unloaded``); if it has no zero on the family, or that branch does not reach the load,
     two legs: the part N0′ of the load that the equation admits at the uniform state (N0 without its
     components along the sensitivities s(0) of the uniform state's null directions), then from N0′ to N0.
-    Raises :class:`Unreachable` naming the load fraction reached and why on every route tried.
+    Raises :class:`Unreachable` naming the load fraction reached and why on every route tried. ``state``: the
+    unknowns, the regular y (default) or Appendix B's x (a cross-check, ``symfold.bistrip.formulation``).
     """
-    options = {"nodes": nodes, "degree": degree, "scheme": scheme, "grading": grading}
+    options = {"nodes": nodes, "degree": degree, "scheme": scheme, "grading": grading, "state": state}
     curve = LoadCurve(problem, **options)
     unloaded = unloaded_state(curve)
     routes = [[(curve, None)]]
@@ -163,4 +169,4 @@ def solve_by_continuation(problem: BistripProblem, *, nodes: int, degree: int, s
                              "route": "continuation", "constraint_violation": float(np.max(np.abs(residual))),
                              "end_conditions": curve.ends.kind, "attempts": list(direct_attempts),
                              "legs": [leg.summary() for leg in legs], "solver_tol": solver_tol})
-    return result_from_vector(point.w, curve.mesh, problem, info, build_strips)
+    return result_from_vector(point.w, curve.mesh, problem, info, build_strips, state=curve.ends.state)

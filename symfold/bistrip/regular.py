@@ -24,6 +24,7 @@ from symfold.bistrip.model import (
     frame_angles,
     global_moment,
 )
+from symfold.errors import GeometryError
 from symfold.generated import bistrip as generated_bistrip
 from symfold.generated import bistrip_regular as generated_regular
 from symfold.results import Result
@@ -36,6 +37,7 @@ FOLD_ANGLE_DERIVATIVE = _INDEX["fold_angle_derivative"]
 REGULAR_TORSION = _INDEX["torsion"]
 MOMENT = [_INDEX["M1"], _INDEX["M2"]]
 REGULAR_FORCE = [_INDEX["N1"], _INDEX["N2"], _INDEX["N3"]]
+STATE_SIZE = len(REGULAR_STATE_NAMES)
 
 #: |m12|, |m22| above this many times the moment scale max(|M|, EI max|κg|) count as blown up
 MULTIPLIER_BLOWUP = 1e6
@@ -113,3 +115,31 @@ def appendix_state(states, parameters: BistripParameters) -> tuple[np.ndarray, R
     x[MULTIPLIERS] = k.multipliers.T
     x[FORCE] = y[REGULAR_FORCE]
     return x, k
+
+
+class AppendixInterpolant:
+    """Stations -> Appendix-B states x (8, m) of a regular dense output (multipliers NaN where they blow up)."""
+
+    def __init__(self, regular, parameters: BistripParameters):
+        self.regular, self.parameters = regular, parameters
+
+    def __call__(self, stations):
+        return appendix_state(self.regular(stations)[:STATE_SIZE], self.parameters)[0]
+
+
+
+def regular_states_at(result, stations) -> np.ndarray:
+    """The regular state y (8, m) of a BistripResult at ``stations``: its own regular dense output when it was
+    solved in the regular state, else mapped from its Appendix-B states (where α ∈ (0, π))."""
+    if getattr(result, "regular_interpolant", None) is not None:
+        return np.asarray(result.regular_interpolant(np.asarray(stations, dtype=float)), dtype=float)[:STATE_SIZE]
+    return regular_state(result.states_at(stations), result.parameters)
+
+
+def check_fold_open(s, k: RegularKinematics) -> None:
+    """GeometryError at the first station where the regular state has no finite crease curvature (the fold
+    closed: sin θ = 0 away from the mirror pair's flat crossing, κ → ∞)."""
+    bad = np.flatnonzero(~np.isfinite(k.curvature))
+    if bad.size:
+        raise GeometryError("the fold closes (sin(theta) = 0 with kappa unbounded): no crease curvature there",
+                            station=float(np.asarray(s)[bad[0]]), field="fold_angle")

@@ -1,51 +1,25 @@
-"""Collocation of the regular bistrip system (y = (θ, θ′, τ, M1, M2, N)) with the paper's ends, solved by Newton.
+"""Newton and load steps on the regular bistrip system (y = (θ, θ′, τ, M1, M2, N)) with the paper's ends.
 
-The same Gauss collocation as ``symfold.bistrip.transcription`` on the right-hand side of
-``generated.bistrip_regular``; the end conditions of eq:bvp in these coordinates are κ(θa) = κ(θb),
-κ′a = −κ′b, τa = ±τb, M1(0) = M2(0) = 0 (now plain state entries) and N(0) = N0. No bound on κ: a strip's
-normal curvature may change sign. A step in the load (``continue_load``) solves the system at λ N0
-from the previous solution, halving the step where Newton fails.
+The collocation system is the solver's own (``symfold.bistrip.transcription.collocation_system`` with the
+end conditions in the regular state, ``symfold.bistrip.formulation``): ends θa = θb, θ′a = −θ′b,
+τa = ±τb, M1(0) = M2(0) = 0 (plain state entries) and N(0) = N0. No bound on κ: a strip's normal
+curvature may change sign. A step in the load (``continue_load``) solves the system at λ N0 from the
+previous solution, halving the step where Newton fails.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
 
-import casadi as ca
 import numpy as np
-import scipy.sparse as sps
-from scipy.sparse.linalg import splu
 
-from symfold.bistrip.jacobian import parameter_symbols
-from symfold.bistrip.regular import FOLD_ANGLE, MOMENT, REGULAR_FORCE, REGULAR_TORSION, kinematics, regular_state
-from symfold.generated import bistrip_regular as generated_regular
+from symfold.bistrip.ends import PAPER
+from symfold.bistrip.jacobian import P_SIZES
+from symfold.bistrip.regular import FOLD_ANGLE, kinematics, regular_states_at
+from symfold.bistrip.transcription import collocation_system, damped_newton
 from symfold.mechanics.collocation import Mesh
 from symfold.results import Result
 
 STATE_SIZE = 8
-
-
-@lru_cache(maxsize=8)
-def _system(intervals: int, degree: int, scheme: str, grading: float):
-    """(mesh, residual Function g(w, p), Jacobian Function dg/dw) of the regular collocation system."""
-    mesh = Mesh(intervals=intervals, degree=degree, scheme=scheme, length=1.0, grading=grading)
-    n_nodes, n_colloc = intervals + 1, intervals * degree
-    w = ca.SX.sym("w", STATE_SIZE * (n_nodes + n_colloc))
-    Xn = ca.reshape(w[: STATE_SIZE * n_nodes], STATE_SIZE, n_nodes)
-    Xc = ca.reshape(w[STATE_SIZE * n_nodes:], STATE_SIZE, n_colloc)
-    p, part = parameter_symbols()
-    length, params, geodesic = part["length"], part["parameters"], part["geodesic"]
-    f = generated_regular.bistrip_regular_rhs().map(n_colloc)
-    F = length * f(Xc, ca.repmat(params, 1, n_colloc), ca.repmat(geodesic, 1, n_colloc))
-    kin = generated_regular.bistrip_regular_kinematics()
-    ka = kin(Xn[:, 0], params, geodesic)[0]
-    kb = kin(Xn[:, -1], params, geodesic)[0]
-    xa, xb = Xn[:, 0], Xn[:, -1]
-    ends = ca.vertcat(ka[0] - kb[0], ka[1] + kb[1], xa[REGULAR_TORSION] - part["torsion_sign"] * xb[REGULAR_TORSION],
-                      xa[MOMENT[0]], xa[MOMENT[1]], xa[REGULAR_FORCE] - part["force0"])
-    g = ca.vertcat(mesh.defects(Xn, Xc, F), ends)
-    return (mesh, ca.Function("bistrip_regular_residual", [w, p], [g]),
-            ca.Function("bistrip_regular_jacobian", [w, p], [ca.jacobian(g, w)]))
 
 
 @dataclass(frozen=True)
@@ -64,44 +38,25 @@ class RegularSolution(Result):
 
 def stations(intervals: int, degree: int, scheme: str, grading: float, length: float):
     """Mesh points and collocation stations (in that order) of the regular system's unknowns."""
-    mesh = _system(intervals, degree, scheme, grading)[0]
+    mesh = Mesh(intervals=intervals, degree=degree, scheme=scheme, length=1.0, grading=grading)
     return np.concatenate([mesh.nodes, mesh.collocation_stations.reshape(-1)]) * length
 
 
 def vector_from_solution(result, intervals: int, degree: int, scheme: str = "legendre", grading: float = 0.0):
-    """The regular unknowns w of an Appendix-B ``BistripResult`` (its dense output mapped to y)."""
-    s = stations(intervals, degree, scheme, grading, result.parameters.length)
-    y = regular_state(result.states_at(s), result.parameters)
+    """The regular unknowns w of a ``BistripResult`` (its regular dense output, or its Appendix-B one mapped to y)."""
+    y = regular_states_at(result, stations(intervals, degree, scheme, grading, result.parameters.length))
     n_nodes = intervals + 1
     return np.concatenate([y[:, :n_nodes].ravel(order="F"), y[:, n_nodes:].ravel(order="F")])
 
 
 def newton(w0, p, intervals, degree, scheme="legendre", grading=0.0, tol=1e-10, max_iterations=30):
     """Damped Newton on the regular collocation system; returns (w, max|g|, iterations, converged)."""
-    _, residual, jacobian = _system(intervals, degree, scheme, grading)
-    w = np.asarray(w0, dtype=float).copy()
-    g = np.asarray(residual(w, p)).ravel()
-    norm = np.max(np.abs(g))
-    for iteration in range(1, max_iterations + 1):
-        if norm <= tol:
-            return w, norm, iteration - 1, True
-        J = sps.csc_matrix(jacobian(w, p).sparse())
-        try:
-            step = splu(J).solve(-g)
-        except RuntimeError:  # singular Jacobian
-            return w, norm, iteration, False
-        t = 1.0
-        while t > 1e-4:
-            trial = w + t * step
-            g_trial = np.asarray(residual(trial, p)).ravel()
-            n_trial = np.max(np.abs(g_trial))
-            if np.isfinite(n_trial) and n_trial < (1 - 1e-4 * t) * norm:
-                break
-            t /= 2
-        else:
-            return w, norm, iteration, False
-        w, g, norm = trial, g_trial, n_trial
-    return w, norm, max_iterations, norm <= tol
+    system = collocation_system(intervals, degree, scheme, grading, PAPER)
+    w0 = np.asarray(w0, dtype=float)
+    w, iterations, status = damped_newton(system, w0, p, np.full(w0.size, -np.inf), tol=tol,
+                                          max_iterations=max_iterations)
+    norm = float(np.max(np.abs(np.asarray(system.residual(w, p)).ravel())))
+    return w, norm, iterations, status == "Solve_Succeeded"
 
 
 def solution(w, p, problem, intervals, degree, scheme, grading, converged, norm, iterations, factor) -> RegularSolution:
@@ -123,7 +78,8 @@ def continue_load(problem, w_start, force_start, intervals, degree, scheme="lege
 
     Returns (RegularSolution at the last λ reached, list of the λ reached)."""
     p0 = problem.parameter_vector()
-    force_slice = slice(1 + 8 + 6, 1 + 8 + 6 + 3)
+    first = P_SIZES["length"] + P_SIZES["parameters"] + P_SIZES["geodesic"]
+    force_slice = slice(first, first + P_SIZES["force0"])
     start, end = np.asarray(force_start, dtype=float), p0[force_slice].copy()
     factor, w, reached = 0.0, np.asarray(w_start, dtype=float), [0.0]
     norm, iterations = 0.0, 0

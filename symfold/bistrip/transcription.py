@@ -21,22 +21,21 @@ import casadi as ca
 import numpy as np
 
 from symfold import validate
+from symfold.bistrip import formulation
 from symfold.bistrip.assemble import CollocationPolynomial, assemble_result, check_admissible, collocation_frames
 from symfold.bistrip.ends import FRAME_SIZE, PAPER, STATE_SIZE, EndConditions
 from symfold.bistrip.ends import conditions as end_conditions
 from symfold.bistrip.guess import InitialGuess
 from symfold.bistrip.jacobian import CollocationJacobian, parameter_symbols
 from symfold.bistrip.model import (
-    CURVATURE,
     CURVATURE_DERIVATIVE,
     SUCCESS,
     BistripParameters,
     BistripResult,
 )
 from symfold.bistrip.problem import BistripProblem
+from symfold.bistrip.regular import AppendixInterpolant, appendix_state
 from symfold.errors import SolverError, SpecError
-from symfold.generated import bistrip as generated_bistrip
-from symfold.generated import bistrip_ends as generated_ends
 from symfold.mechanics.collocation import SCHEMES, Mesh
 from symfold.numerics.deflation import fraction_to_boundary
 from symfold.results import SolverInfo
@@ -60,7 +59,8 @@ class _Equations:
 @lru_cache(maxsize=32)
 def _equations(intervals: int, degree: int, scheme: str, grading: float = 0.0,
                ends: EndConditions = PAPER) -> _Equations:
-    """Collocation of eq:bvp with the given end conditions (``symfold.bistrip.ends``); p = (L, stiffnesses,
+    """Collocation of eq:bvp with the given end conditions (``symfold.bistrip.ends``) in their state
+    (``ends.state``: the regular y or Appendix B's x, ``symfold.bistrip.formulation``); p = (L, stiffnesses,
     geodesic data, N0, torsion sign, end data) are NLP parameters. Pinned and clamped ends carry the
     fixed-frame kinematics (frame and position, 12 more states) along the crease."""
     nx = ends.state_size
@@ -72,11 +72,8 @@ def _equations(intervals: int, degree: int, scheme: str, grading: float = 0.0,
     p, part = parameter_symbols()
     length, params, geodesic, force0 = part["length"], part["parameters"], part["geodesic"], part["force0"]
     sign, data = part["torsion_sign"], part["end_data"]
-    f = generated_bistrip.bistrip_rhs().map(n_colloc)
-    F = length * f(Xc[:STATE_SIZE, :], ca.repmat(params, 1, n_colloc), ca.repmat(geodesic, 1, n_colloc))
-    if nx > STATE_SIZE:
-        kinematics = generated_ends.bistrip_frame_rhs().map(n_colloc)
-        F = ca.vertcat(F, length * kinematics(Xc[:STATE_SIZE, :], Xc[STATE_SIZE:, :]))
+    f = formulation.mapped_rhs(ends.state, nx, n_colloc)
+    F = length * f(Xc, ca.repmat(params, 1, n_colloc), ca.repmat(geodesic, 1, n_colloc))
     defects = mesh.defects(Xn, Xc, F)
     bc = end_conditions(ends, Xn[:, 0], Xn[:, -1], params, geodesic, force0, sign, data)
     g = ca.vertcat(defects, bc)
@@ -210,7 +207,14 @@ class _ResidualAndJacobian:
         return np.asarray(self.residual(w, p)).ravel(), self.jacobian(w, p)
 
 
-def _damped_newton(system: _NewtonSystem, w0, p, lower, tol=1e-10, max_iterations=60, min_iterations=0):
+def collocation_system(intervals: int, degree: int, scheme: str = "legendre", grading: float = 0.0,
+                       ends: EndConditions = PAPER) -> _NewtonSystem:
+    """The square collocation system g(w; p) = 0 of these end conditions (and their state) with its sparse
+    Jacobian, built once per mesh: what damped Newton, the load continuation and deflation solve."""
+    return _newton_system(intervals, degree, scheme, float(grading), ends)
+
+
+def damped_newton(system: _NewtonSystem, w0, p, lower, tol=1e-10, max_iterations=60, min_iterations=0):
     """Newton's method on g(w) = 0 with a backtracking line search on |g| that keeps w ≥ lower.
 
     Returns (w, iterations, status); status "Solve_Succeeded" when max|g| ≤ tol.
@@ -370,17 +374,19 @@ def solve_options(nodes=40, degree=5, scheme="legendre", method="ipopt", hessian
 
 def solve_problem(problem: BistripProblem, *, nodes, degree, scheme, method, hessian, solver_tol, max_iterations,
                   objective_weight, grading, initial_guess=None, build_strips=True, coarse_retry=True,
-                  min_newton_iterations=0) -> BistripResult:
+                  min_newton_iterations=0, state: str = formulation.REGULAR) -> BistripResult:
     """Solve a :class:`BistripProblem` on one collocation mesh from ``initial_guess`` (checked options).
 
     An acceptable (not optimal) IPOPT stop is kept only when the collocation residual meets the limit
     (max(100 solver_tol, 1e-7)); otherwise Newton polishes from it. When every attempt fails on a mesh of
     32 or more intervals, the problem is solved on a quarter of the intervals and Newton refines that
-    solution to this mesh (``coarse_retry``).
+    solution to this mesh (``coarse_retry``). ``state``: the unknowns, the regular y (default) or Appendix B's
+    x (``symfold.bistrip.formulation``; kept as a cross-check of the regular solver).
     """
+    formulation.check_state(state)
     try:
         return _solve_on_mesh(problem, nodes, degree, scheme, method, hessian, solver_tol, max_iterations,
-                              objective_weight, grading, initial_guess, build_strips, min_newton_iterations)
+                              objective_weight, grading, initial_guess, build_strips, min_newton_iterations, state)
     except SolverError as failure:
         if not coarse_retry or nodes < 32:
             raise
@@ -389,9 +395,9 @@ def solve_problem(problem: BistripProblem, *, nodes, degree, scheme, method, hes
                    "solver_tol": solver_tol, "max_iterations": max_iterations,
                    "objective_weight": objective_weight, "grading": grading}
         try:
-            coarse = solve_problem(problem, initial_guess=initial_guess, build_strips=False, **options)
+            coarse = solve_problem(problem, initial_guess=initial_guess, build_strips=False, state=state, **options)
             result = _solve_on_mesh(problem, nodes, degree, scheme, "newton", hessian, solver_tol, max_iterations,
-                                    objective_weight, grading, coarse, build_strips)
+                                    objective_weight, grading, coarse, build_strips, state=state)
         except SolverError:
             raise failure from None
         attempts = list(getattr(failure, "attempts", [])) + [
@@ -403,9 +409,9 @@ def solve_problem(problem: BistripProblem, *, nodes, degree, scheme, method, hes
 
 
 def _solve_on_mesh(problem, nodes, degree, scheme, method, hessian, tol, max_iterations, objective_weight, grading,
-                   initial_guess, build_strips, min_newton_iterations=0) -> BistripResult:
+                   initial_guess, build_strips, min_newton_iterations=0, state=formulation.REGULAR) -> BistripResult:
     mesh = Mesh(intervals=nodes, degree=degree, scheme=scheme, length=1.0, grading=grading)
-    w0, lower, p, ends = _nlp_inputs(mesh, problem, initial_guess)
+    w0, lower, p, ends = _nlp_inputs(mesh, problem, initial_guess, state)
     order = {"ipopt": ("ipopt",), "newton": ("newton",), "auto": ("ipopt", "newton"), "fatrop": ("fatrop",)}[method]
     attempts, setup, wall, w, used = [], 0.0, 0.0, None, ""
     for attempt in order:
@@ -429,7 +435,7 @@ def _solve_on_mesh(problem, nodes, degree, scheme, method, hessian, tol, max_ite
         elif attempt == "fatrop":
             w_try, iterations, status = solve_stage(staged, w0, p, lower, nodes, degree)
         else:
-            w_try, iterations, status = _damped_newton(system, w0, p, lower, tol=tol,
+            w_try, iterations, status = damped_newton(system, w0, p, lower, tol=tol,
                                                         max_iterations=min(max_iterations, 60),
                                                         min_iterations=min_newton_iterations)
         elapsed = time.perf_counter() - start
@@ -441,7 +447,7 @@ def _solve_on_mesh(problem, nodes, degree, scheme, method, hessian, tol, max_ite
             # on 320 intervals of mode 6); kept only if Newton then meets the result's own tolerance
             start = time.perf_counter()
             polish = _newton_system(nodes, degree, scheme, grading, ends)
-            w_try, iterations, status = _damped_newton(polish, w_try, p, lower, tol=tol, max_iterations=30,
+            w_try, iterations, status = damped_newton(polish, w_try, p, lower, tol=tol, max_iterations=30,
                                                        min_iterations=2)
             elapsed = time.perf_counter() - start
             wall += elapsed
@@ -472,19 +478,28 @@ def _solve_on_mesh(problem, nodes, degree, scheme, method, hessian, tol, max_ite
                       wall_time_s=wall, nodes=nodes,
                       extra={"method": f"collocation ({scheme}, degree {degree}) + {used}", "degree": degree,
                              "grading": grading, "constraint_violation": violation, "end_conditions": ends.kind,
+                             "state": ends.state,
                              "attempts": attempts, "solver_tol": tol, "setup_time_s": setup})
-    return result_from_vector(w, mesh, problem, info, build_strips)
+    return result_from_vector(w, mesh, problem, info, build_strips, state=ends.state)
 
 
 def result_from_vector(w, mesh: Mesh, problem: BistripProblem, info: SolverInfo, build_strips=True,
-                       field_tolerance: float = 0.0, light: bool = False) -> BistripResult:
-    """The result of a collocation vector w (node values, then collocation values) on ``mesh``."""
+                       field_tolerance: float = 0.0, light: bool = False,
+                       state: str = formulation.REGULAR) -> BistripResult:
+    """The result of a collocation vector w (node values, then collocation values, in ``state``) on ``mesh``."""
     nx = STATE_SIZE if problem.ends == "paper" else STATE_SIZE + FRAME_SIZE
     n_nodes, n_colloc = mesh.intervals + 1, mesh.intervals * mesh.degree
     Xn = w[: nx * n_nodes].reshape(n_nodes, nx).T
     Xc = w[nx * n_nodes:].reshape(n_colloc, nx).T
     L = problem.parameters.length
-    dense = CollocationPolynomial(mesh, Xn, Xc, L)
+    regular = None
+    if state == formulation.REGULAR:  # κ, τ, m12, m22 from y; the strips' sides from the regular state
+        regular = CollocationPolynomial(mesh, Xn, Xc, L)
+        Xn = np.vstack([appendix_state(Xn[:STATE_SIZE], problem.parameters)[0], Xn[STATE_SIZE:]])
+        Xc = np.vstack([appendix_state(Xc[:STATE_SIZE], problem.parameters)[0], Xc[STATE_SIZE:]])
+        dense = AppendixInterpolant(regular, problem.parameters)
+    else:
+        dense = CollocationPolynomial(mesh, Xn, Xc, L)
     frame_dense = None
     if nx > STATE_SIZE:
         frames = Xn[STATE_SIZE:]
@@ -492,29 +507,29 @@ def result_from_vector(w, mesh: Mesh, problem: BistripProblem, info: SolverInfo,
     else:  # the frames by the same collocation, for the end quantities in the fixed frame
         frames = collocation_frames(mesh, Xc, L)
     return assemble_result(mesh.nodes * L, Xn, problem, info, build_strips, dense=dense, frames=frames,
-                           frame_dense=frame_dense, field_tolerance=field_tolerance, light=light)
+                           frame_dense=frame_dense, field_tolerance=field_tolerance, light=light, regular=regular)
 
 
-def _nlp_inputs(mesh: Mesh, problem: BistripProblem, initial_guess):
-    """The initial point w0, the lower bounds (κ ≥ max|κgi| + margin), the parameter vector p and the end
-    conditions of the collocation NLP on ``mesh``."""
+def _nlp_inputs(mesh: Mesh, problem: BistripProblem, initial_guess, state: str = formulation.REGULAR):
+    """The initial point w0, the lower bounds (Appendix B: κ ≥ max|κgi| + margin; none for the regular
+    state), the parameter vector p and the end conditions of the collocation NLP on ``mesh``."""
     n_nodes, n_colloc = mesh.intervals + 1, mesh.intervals * mesh.degree
     s_nodes, s_colloc = _stations(mesh, problem.parameters.length)
-    if isinstance(initial_guess, np.ndarray):
+    if isinstance(initial_guess, np.ndarray):  # in the state of the transcription
         guess = np.asarray(initial_guess, dtype=float)
         if guess.ndim != 2 or guess.shape[1] != n_nodes + n_colloc:
             raise SpecError("initial_guess", f"must have shape (8 or 20, {n_nodes + n_colloc}), got {guess.shape}")
         xn, xc = guess[:, :n_nodes], guess[:, n_nodes:]
     else:
-        both = problem.guess_states(np.concatenate([s_nodes, s_colloc]), initial_guess)
+        both = problem.guess_states(np.concatenate([s_nodes, s_colloc]), initial_guess, state)
         xn, xc = both[:, :n_nodes], both[:, n_nodes:]
     nx = STATE_SIZE if problem.ends == "paper" else STATE_SIZE + FRAME_SIZE
     if xn.shape[0] != nx:
         raise SpecError("initial_guess", f"has {xn.shape[0]} state entries, {problem.ends} ends need {nx}")
-    ends = problem.end_conditions(xn[:STATE_SIZE], xn[STATE_SIZE:] if nx > STATE_SIZE else None)
+    ends = dataclasses.replace(problem.end_conditions(xn[:STATE_SIZE], xn[STATE_SIZE:] if nx > STATE_SIZE else None),
+                               state=state)
     w0 = np.concatenate([xn.ravel(order="F"), xc.ravel(order="F")])
-    lbw = np.full((nx, n_nodes + n_colloc), -np.inf)
-    lbw[CURVATURE] = problem.parameters.minimum_curvature
+    lbw = formulation.lower_bounds(state, problem.parameters, nx, n_nodes + n_colloc)
     lower = np.concatenate([lbw[:, :n_nodes].ravel(order="F"), lbw[:, n_nodes:].ravel(order="F")])
     return w0, lower, problem.parameter_vector(), ends
 

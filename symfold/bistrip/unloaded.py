@@ -243,7 +243,8 @@ def leave_unloaded_state(curve: LoadCurve, sign: float = 1.0, ds: float = 0.02, 
     if np.sign(switched.tangent[-1]) != np.sign(sign):
         switched = CurvePoint(switched.w, switched.parameter, -switched.tangent, switched.arclength,
                               switched.iterations, -switched.branch_test, switched.info)
-    detail = {"family_offset": member.offset, "curvature_at_start": float(member.point.w[0]),
-              "other_branch_points": [{"family_offset": m.offset, "curvature_at_start": float(m.point.w[0])}
+    # the first unknown at s = 0: θ(0) in the regular state (κ(0) in Appendix B's)
+    detail = {"family_offset": member.offset, "first_state_at_start": float(member.point.w[0]),
+              "other_branch_points": [{"family_offset": m.offset, "first_state_at_start": float(m.point.w[0])}
                                       for m in members[1:]]}
     return Start(switched, unloaded, "branch_point", detail, at)
