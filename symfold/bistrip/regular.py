@@ -12,6 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import cache
 
+import casadi as ca
 import numpy as np
 
 from symfold.bistrip.model import (
@@ -118,14 +119,33 @@ def appendix_state(states, parameters: BistripParameters) -> tuple[np.ndarray, R
 
 
 class AppendixInterpolant:
-    """Stations -> Appendix-B states x (8, m) of a regular dense output (multipliers NaN where they blow up)."""
+    """Stations -> Appendix-B states x (8, m) of a regular dense output (multipliers NaN where they blow up);
+    ``derivative`` is x′ = (∂x/∂y) y′ by the chain rule through ``bistrip_regular_kinematics``."""
 
     def __init__(self, regular, parameters: BistripParameters):
         self.regular, self.parameters = regular, parameters
+        self.mesh = getattr(regular, "mesh", None)
 
     def __call__(self, stations):
         return appendix_state(self.regular(stations)[:STATE_SIZE], self.parameters)[0]
 
+    def derivative(self, stations):
+        stations = np.asarray(stations, dtype=float)
+        y, slope = self.regular(stations)[:STATE_SIZE], self.regular.derivative(stations)[:STATE_SIZE]
+        m, args = _inputs(y, self.parameters)
+        blocks = np.array(_appendix_jacobian().map(m)(*args)).reshape(STATE_SIZE, m, STATE_SIZE)
+        out = np.einsum("imj,jm->im", blocks, slope)
+        x = self(stations)
+        return np.where(np.isfinite(x), out, np.nan)
+
+
+@cache
+def _appendix_jacobian():
+    """∂x/∂y of the map from the regular state to Appendix B's (κ, κ′ and the multipliers from the kinematics)."""
+    y, params, geodesic = ca.SX.sym("y", STATE_SIZE), ca.SX.sym("parameters", 8), ca.SX.sym("geodesic", 6)
+    curvatures, _, _, _, multipliers = generated_regular.bistrip_regular_kinematics()(y, params, geodesic)
+    x = ca.vertcat(curvatures[0], curvatures[1], y[REGULAR_TORSION], multipliers, y[REGULAR_FORCE[0]:])
+    return ca.Function("bistrip_appendix_jacobian", [y, params, geodesic], [ca.jacobian(x, y)])
 
 
 def regular_states_at(result, stations) -> np.ndarray:
