@@ -1,24 +1,24 @@
-"""Why the random loads of the bistrip fail: every route tried on each load of the seeded set, and where it stopped.
+"""The seeded random loads of the bistrip in the regular state: which are solved, and why the others end.
 
 The set is ``bench_bistrip_path.random_loads`` (40 loads, seed 11, |N1| <= 0.25, |N2|, |N3| <= 0.075, default
-parameters, torsion ends alternating, 24 graded intervals). For each load:
+parameters, torsion ends alternating). For each load:
 
-1. ``solve_bistrip`` as a user calls it (IPOPT from the default guess, then continuation from zero load:
-   the branch leaving the unloaded family where the bifurcation equation holds, else the admitted part N0'
-   of the load and then N0' -> N0); the reason it gives when it fails;
-2. for the loads that fail: continuation along the straight load line from a regular loaded anchor, the
-   paper's mode 2 (N0 = (-0.08, 0, 0), default parameters, tau = 0 so both torsion conditions hold),
-   which avoids the singular unloaded state altogether; where that walk stops and the smallest crease
-   curvature margin on its last point.
+1. ``solve_bistrip`` as a user calls it (default mesh chosen for the default tolerance 1e-6: direct solve
+   from the default guess, then continuation from zero load, then the accuracy refinement); solved means a
+   result whose field-error bound meets the tolerance. For a solution: the route, the flat crossings
+   (sin theta = 0) and whether the rigid model's multipliers blow up there (M1 != 0);
+2. the reason a load ends otherwise (``Unreachable.status``: ``turned_back`` a limit point, ``fold_closing``,
+   ``moment_singularity``, ...; ``not_mesh_converged``), and a second route: continuation along the straight
+   load line from a regular loaded anchor, the paper's mode 2 (N0 = (-0.08, 0, 0), tau = 0 so both torsion
+   conditions hold), on 24 graded intervals; where that walk stops.
 
-    python benchmarks/bistrip_random_diagnosis.py [--json FILE]
+    python benchmarks/bistrip_random_diagnosis.py [--count 40] [--json FILE]
 """
 from __future__ import annotations
 
 import argparse
 import collections
 import json
-import re
 import sys
 import time
 from pathlib import Path
@@ -29,74 +29,79 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_bistrip_path import MESH, random_loads  # noqa: E402
 
 from symfold import bistrip  # noqa: E402
-from symfold.bistrip.continuation import LoadCurve, _unloaded, follow  # noqa: E402
+from symfold.bistrip.continuation import LoadCurve, follow  # noqa: E402
 from symfold.bistrip.problem import BistripProblem  # noqa: E402
 from symfold.errors import SolverError, SymfoldError  # noqa: E402
 from symfold.mechanics.arclength import CurvePoint  # noqa: E402
 
 ANCHOR = (-0.08, 0.0, 0.0)
-STATUS_WORDS = {"curvature reaches": "flattening (kappa -> |kappa_g| + margin)",
-                "turns back at a limit point": "limit point, branch turns back",
-                "bifurcation equation has no zero": "no branch leaves the unloaded family",
-                "not mesh-converged": "not mesh-converged (coarse-mesh artefact)"}
-
-
-def _reasons(text: str) -> list[str]:
-    return [label for words, label in STATUS_WORDS.items() if words in text] or ["other"]
 
 
 def from_anchor(force, ends, anchor_result) -> dict:
+    """The straight load line from mode 2's solution to the load (the second route)."""
     target = BistripProblem.build(force, ends)
     curve = LoadCurve(target, nodes=MESH["nodes"], grading=MESH["grading"], start=BistripProblem.build(ANCHOR, ends),
                       guess=anchor_result)
-    try:
-        w, _ = _unloaded(curve)  # the curve's start (here the anchor's load) corrected at λ = 0
-    except SolverError:
+    corrected = curve.arclength.correct(curve.guess, 0.0, np.append(np.zeros(curve.n), 1.0), fix_parameter=True)
+    if corrected is None:
         return {"stop": "anchor_not_a_solution", "load_fraction": 0.0}
+    w = corrected[0]
     tangent, test = curve.arclength.tangent(w, 0.0)
     tangent = tangent if tangent[-1] > 0 else -tangent
     walk = follow(curve, CurvePoint(w, 0.0, tangent, 0.0, 0, test), target=1.0, parameter_step=0.05,
                   max_steps=400, stop_below=0.0)
-    last = walk.points[-1]
-    margin, station = curve.curvature_margin(last.w)
-    return {"stop": walk.stop_reason, "load_fraction": float(last.parameter), "curvature_margin": margin,
-            "station": station, "limit_points": [e.parameter for e in walk.events if e.kind == "limit_point"]}
+    return {"stop": walk.stop_reason, "load_fraction": float(walk.points[-1].parameter), **walk.detail,
+            "limit_points": [e.parameter for e in walk.events if e.kind == "limit_point"]}
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--count", type=int, default=40)
     parser.add_argument("--json", type=Path, default=None)
     args = parser.parse_args(argv)
     anchors = {ends: bistrip.solve_bistrip(ANCHOR, ends, build_strips=False, field_error=False, **MESH)
                for ends in ("same", "opposite")}
     rows = []
-    for k, (force, ends) in enumerate(random_loads(40)):
+    for k, (force, ends) in enumerate(random_loads(40)[: args.count]):
         start = time.perf_counter()
         row = {"load": k, "force": [round(float(v), 6) for v in force], "torsion_ends": ends}
         try:
-            result = bistrip.solve_bistrip(force, ends, build_strips=False, **MESH)
-            row.update(solved=True, minimum_curvature=float(np.min(result.curvature)))
+            result = bistrip.solve_bistrip(force, ends, build_strips=False)
+            accuracy = result.report.get("accuracy", {})
+            row.update(outcome="solved" if accuracy.get("met") else "not_mesh_converged",
+                       field_error=result.field_error, intervals=result.solver.nodes,
+                       route=result.solver.extra.get("route", "direct"),
+                       flat_crossings=len(result.report.get("flat_crossings", [])),
+                       multipliers_blow_up=bool(result.report.get("multipliers_blow_up")),
+                       normal_curvature_changes_sign=result.report.get("normal_curvature_changes_sign"),
+                       max_curvature=float(np.max(result.curvature)))
         except SymfoldError as failure:
-            text = str(failure)
-            fractions = [float(v) for v in re.findall(r"load fraction ([0-9.eE+-]+) reached", text)]
-            row.update(solved=False, reasons=_reasons(text), load_fraction_reached=max(fractions, default=0.0))
-            row["from_anchor"] = from_anchor(force, ends, anchors[ends])
+            row.update(outcome=getattr(failure, "status", "error") or "error", message=str(failure)[:600])
+        if row["outcome"] != "solved":
+            try:
+                row["second_route"] = from_anchor(force, ends, anchors[ends])
+            except SolverError as failure:
+                row["second_route"] = {"stop": failure.status}
         row["seconds"] = time.perf_counter() - start
         rows.append(row)
-        print(k, np.round(force, 3), ends, "solved" if row["solved"] else
-              f"{'; '.join(row['reasons'])} | from mode 2: {row['from_anchor']['stop']} at "
-              f"{row['from_anchor']['load_fraction']:.3f}", flush=True)
-    failed = [r for r in rows if not r["solved"]]
-    print(f"\nsolved {len(rows) - len(failed)} / {len(rows)}")
-    print("\n| reason given by solve_bistrip (a load may name several routes) | loads |\n|---|---|")
-    for reason, count in collections.Counter(x for r in failed for x in r["reasons"]).most_common():
-        print(f"| {reason} | {count} |")
-    print("\n| continuation from mode 2's solution | loads | load fraction reached (median) |\n|---|---|---|")
-    by_stop = collections.defaultdict(list)
-    for r in failed:
-        by_stop[r["from_anchor"]["stop"]].append(r["from_anchor"]["load_fraction"])
-    for stop, fractions in sorted(by_stop.items()):
-        print(f"| {stop} | {len(fractions)} | {np.median(fractions):.3f} |")
+        second = row.get("second_route", {})
+        print(k, np.round(force, 3), ends, row["outcome"], second.get("stop", ""),
+              f"{second.get('load_fraction', float('nan')):.3f}" if second else "", f"{row['seconds']:.1f} s",
+              flush=True)
+    solved = [r for r in rows if r["outcome"] == "solved"]
+    print(f"\nsolved {len(solved)} / {len(rows)} (through a flat crossing: "
+          f"{sum(r['flat_crossings'] > 0 for r in solved)}, multipliers blow up there: "
+          f"{sum(r['multipliers_blow_up'] for r in solved)}; by continuation from zero: "
+          f"{sum(r['route'] == 'continuation' for r in solved)})")
+    print("\n| outcome of solve_bistrip | loads | second route (from mode 2) stopped by |\n|---|---|---|")
+    groups = collections.defaultdict(list)
+    for r in rows:
+        if r["outcome"] != "solved":
+            groups[r["outcome"]].append(r["second_route"]["stop"])
+    for outcome, stops in sorted(groups.items()):
+        counted = ", ".join(f"{stop} ({n})" for stop, n in collections.Counter(stops).items())
+        print(f"| {outcome} | {len(stops)} | {counted} |")
+    print(f"\ntime per load: median {np.median([r['seconds'] for r in rows]):.2f} s")
     if args.json:
         args.json.write_text(json.dumps(rows, indent=2) + "\n")
 

@@ -23,7 +23,7 @@ from symfold.errors import SolverError, SpecError
 MESH = {"nodes": 12, "grading": 0.5}
 #: the reasons a load that cannot be reached is refused with (symfold.bistrip.reach)
 REASONS = ("curvature reaches", "limit point", "no zero", "corrector failed", "no arrival", "could not step",
-           "admits no part")
+           "admits no part", "the fold closes", "flat crossing")
 
 
 @pytest.fixture(scope="module")
@@ -81,14 +81,15 @@ def test_load_control_of_a_tension_path_and_the_plot(tmp_path):
 
 
 def test_a_load_beyond_reach_is_diagnosed(capsys):
-    """A load of the random set that neither the direct solve nor the continuation from zero reaches: the error
-    names the load fraction reached and why, and the command line exits 2 with it."""
+    """A load that neither the direct solve nor the continuation from zero reaches (N0 = (0, 0.4, 0), 12 graded
+    intervals; the random set's load 0, refused here before the regular state, is now solved): the error names
+    the load fraction reached and why, and the command line exits 2 with it."""
     with pytest.raises(Unreachable) as info:
-        bistrip.solve_bistrip((-0.186, -0.07, -0.036), "same", nodes=16, grading=0.5, build_strips=False)
+        bistrip.solve_bistrip((0.0, 0.4, 0.0), "same", nodes=12, grading=0.5, build_strips=False)
     message = str(info.value)
     assert "the direct solve failed" in message and "load fraction" in message
     assert any(reason in message for reason in REASONS)
-    assert main(["bistrip", "--force", "-0.186,-0.07,-0.036", "--nodes", "16", "--grading", "0.5", "--json"]) == 2
+    assert main(["bistrip", "--force", "0,0.4,0", "--nodes", "12", "--grading", "0.5", "--json"]) == 2
     assert "load fraction" in json.loads(capsys.readouterr().out)["message"]
 
 

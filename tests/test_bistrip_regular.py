@@ -296,3 +296,104 @@ def test_a_load_beyond_the_flattening_bound_is_reached_through_the_flat_crossing
         assert np.all(kinematics.normal_curvature.max(axis=0) > 0.1)
         fields[nodes] = x
     assert np.max(np.abs(fields[24][[0, 2]] - fields[48][[0, 2], ::2])) < 1e-9
+
+
+# ---- the solver in the regular state ------------------------------------------------------------------
+@pytest.mark.parametrize("number", [1, 2, 3, 4, 5, 6])
+def test_the_regular_solver_reproduces_fig6_against_appendix_b(number):
+    """Each preset solved in the regular state (the solver's default) and, as the cross-check, in Appendix B's
+    state on the same mesh from the same guess: the same solution, κ, τ and m12, m22 at the mesh points within
+    the two discretisations' error bars (2 field_error + 1e-9; measured differences 1e-14 to 1.1e-8)."""
+    from symfold import bistrip
+    from symfold.bistrip.problem import BistripProblem
+    from symfold.bistrip.transcription import solve_options, solve_problem
+
+    preset = bistrip.MODES[number]
+    problem = BistripProblem.build(preset.force, preset.torsion_ends, preset.parameters)
+    options = solve_options(preset.nodes, preset.degree, grading=preset.grading)
+    regular = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, initial_guess=preset.guess,
+                                    nodes=preset.nodes, degree=preset.degree, grading=preset.grading,
+                                    build_strips=False)
+    appendix = solve_problem(problem, initial_guess=preset.guess, build_strips=False, state="appendix", **options)
+    assert regular.solver.extra["state"] == "regular" and appendix.solver.extra["state"] == "appendix"
+    assert regular.report["accuracy"]["met"]
+    bound = 2 * regular.field_error + 1e-9
+    for name in ("curvature", "torsion", "m12", "m22"):
+        assert np.max(np.abs(getattr(regular, name) - getattr(appendix, name))) < 10 * bound, name
+    assert np.max(np.abs(regular.curvature - appendix.curvature)) < bound
+    assert np.all(np.sin(regular.alpha) > 0) and not regular.report["multipliers_blow_up"]
+    assert regular.report["flat_crossings"] == []
+
+
+def _flat_crossing_solution(nodes):
+    """Load 2 of the seeded random set (N0 = (0.0507, -0.0231, 0.0662), τa = τb), which Appendix B's state does not
+    reach (its walk stops at κ = |κg| + margin): solved directly in the regular state."""
+    import sys
+    from pathlib import Path
+
+    from symfold import bistrip
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    from bench_bistrip_path import random_loads
+
+    force, ends = random_loads(3)[2]
+    return bistrip.solve_bistrip(force, ends, nodes=nodes, grading=0.5, build_strips=False, field_error=False,
+                                 continuation="never")
+
+
+def test_a_solution_through_the_flat_crossing_satisfies_the_balance_laws():
+    """Load 2 of the random set: θ passes −π twice (both strips' κn change sign), the solution persists on twice
+    the intervals (κ, τ at the common mesh points within 1e-8), the multipliers are flagged as blowing up at the
+    two crossings (M1 ≠ 0 there), and the rods' balance laws hold from the state alone (written in numpy, the
+    derivatives of the dense output by finite differences): N′ + Ω×N = 0, M′ + Ω×M + D3×N = 0 with
+    M = (M1, M2, Σ GJi (τ + αi′)), κ, κni and αi′ from the derived kinematics of y, αi = atan2(κni, κgi),
+    and the crease projection with its spring away from the crossings (where the multipliers are finite)."""
+    from symfold.bistrip import regular
+
+    result, finer = _flat_crossing_solution(24), _flat_crossing_solution(48)
+    assert np.max(np.abs(result.curvature - finer.curvature[::2])) < 1e-8
+    assert np.max(np.abs(result.torsion - finer.torsion[::2])) < 1e-8
+    crossings = result.report["flat_crossings"]
+    assert len(crossings) == 2 and all(c["multipliers_blow_up"] and abs(c["M1"]) > 1e-4 for c in crossings)
+    assert result.report["multipliers_blow_up"] and result.report["normal_curvature_changes_sign"] == [True, True]
+    P, dense = result.parameters, result.regular_interpolant
+    h = 1e-5 * P.length
+
+    def fields(stations):
+        """y, κ, αi = atan2(κni, κgi) and αi′ (the derived kinematics of y) at ``stations``."""
+        y = dense(stations)
+        m = y.shape[1]
+        curvatures, _, alpha_p, _, _ = (np.array(v) for v in generated.bistrip_regular_kinematics().map(m)(
+            y, np.tile(P.vector[:, None], m), np.tile(P.geodesic[:, None], m)))
+        alpha = np.arctan2(curvatures[2:], np.array(P.geodesic_curvatures)[:, None])
+        return y, curvatures[0], alpha, alpha_p
+
+    def derivative(f, stations):
+        return (-f(stations + 2 * h) + 8 * f(stations + h) - 8 * f(stations - h) + f(stations - 2 * h)) / (12 * h)
+
+    def moment(stations):  # M = (M1, M2, M3), M3 = Σ GJi (τ + αi′) (eq:globalmoment)
+        y, _, _, alpha_p = fields(stations)
+        return np.vstack([y[3], y[4], sum(GJ * (y[2] + alpha_p[i]) for i, GJ in enumerate(P.torsional_stiffness))])
+
+    def twist_difference(stations):  # GJ1 (τ + α1′) − GJ2 (τ + α2′)
+        y, _, _, alpha_p = fields(stations)
+        return P.torsional_stiffness[0] * (y[2] + alpha_p[0]) - P.torsional_stiffness[1] * (y[2] + alpha_p[1])
+
+    s = dense.mesh.collocation_stations.ravel() * P.length
+    s = s[(s > 3 * h) & (s < P.length - 3 * h)]
+    y, kappa, alpha, _ = fields(s)
+    tau, N, M = y[2], y[5:8], moment(s)
+    omega = np.vstack([np.zeros_like(kappa), kappa, tau])
+    force_balance = derivative(lambda v: dense(v)[5:8], s) + np.cross(omega.T, N.T).T
+    moment_balance = derivative(moment, s) + np.cross(omega.T, M.T).T + np.vstack([-N[1], N[0], 0 * N[0]])
+    assert np.max(np.abs(force_balance)) < 1e-9
+    assert np.max(np.abs(moment_balance)) < 1e-6
+    # the crease projection (eq:creasemomentprojection) where the multipliers are finite (|sin θ| > 0.2); the
+    # spring acts on the continuous fold angle θ = α1 − α2 (the state), not on atan2's angles mod 2π
+    x, _ = regular.appendix_state(y, P)
+    away = np.abs(np.sin(y[0])) > 0.2
+    differences = [EI * (kappa * np.sin(a) - rest) * np.cos(a) - m2 * np.sin(a) for EI, rest, m2, a in
+                   zip(P.bending_stiffness, P.rest_curvatures, (x[3], x[4]), alpha)]
+    crease = (derivative(twist_difference, s) - kappa * (differences[0] - differences[1])
+              - 2 * P.crease_stiffness * (y[0] - P.crease_rest_angle))
+    assert away.sum() > s.size // 2 and np.max(np.abs(crease[away])) < 1e-6

@@ -36,7 +36,7 @@ from symfold.bistrip.model import (
     frame_angles,
     global_moment,
 )
-from symfold.bistrip.regular import check_fold_open
+from symfold.bistrip.regular import check_fold_open, flat_crossings
 from symfold.bistrip.regular import kinematics as regular_kinematics
 from symfold.bistrip.strips import build_and_test_strips, projected_inflections
 from symfold.errors import GeometryError
@@ -250,7 +250,7 @@ def assemble_result(s, X, problem, info, build_strips=True, dense=None, frames=N
         "chord_frenet_end": chord_frenet.tolist(),
     }
     if regular is not None:
-        report.update(_regular_report(s, kin))
+        report.update(_regular_report(s, kin, flat_crossings(regular, s, parameters)))
     if problem.ends == "paper":
         report["implied_end_couples"] = {
             "start_twisting_couple": float(M[0, 2]),
@@ -289,11 +289,15 @@ def assemble_result(s, X, problem, info, build_strips=True, dense=None, frames=N
         regular_interpolant=regular)
 
 
-def _regular_report(s, kin) -> dict:
-    """What the regular state adds to the report: normal curvatures' signs, where the multipliers blow up."""
+def _regular_report(s, kin, crossings) -> dict:
+    """What the regular state adds to the report: normal curvatures' signs, the flat crossings (sin θ = 0) and
+    where the multipliers m12, m22 blow up (a crossing with M1 ≠ 0, or a mesh point where they are NaN)."""
     normal = kin.normal_curvature
+    stations = sorted({float(s[i]) for i in kin.blow_up_stations}
+                      | {c["station"] for c in crossings if c["multipliers_blow_up"]})
     return {"state": "regular",
             "min_normal_curvature": [float(v) for v in normal.min(axis=0)],
             "normal_curvature_changes_sign": [bool(normal[:, i].min() < 0 < normal[:, i].max()) for i in range(2)],
-            "multipliers_blow_up": kin.multipliers_blow_up,
-            "multiplier_blow_up_stations": [float(s[i]) for i in kin.blow_up_stations]}
+            "flat_crossings": crossings,
+            "multipliers_blow_up": bool(stations),
+            "multiplier_blow_up_stations": stations}

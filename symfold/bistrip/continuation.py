@@ -28,6 +28,9 @@ FAMILY_SLOPE = 1e-4
 #: max κ / max|κgi| beyond which a walk that cannot go on is said to stop where the fold closes (κ → ∞ as θ → 0
 #: or −2π; the folds of the random set's solved loads stay below 4, docs/bistrip.md)
 FOLD_CLOSING = 10.0
+#: |sin θ| below which a walk that cannot go on, with M1 ≠ 0 there, is said to stop at the rigid model's moment
+#: singularity (the flat crossing of the mirror pair, where m12 + m22 = −M1 / sin α1)
+FLAT_CROSSING = 0.05
 
 
 @dataclass
@@ -119,6 +122,16 @@ class LoadCurve:
         k = int(np.argmin(states[CURVATURE]))
         return float(states[CURVATURE, k] - self.problem.parameters.minimum_curvature), float(stations[k])
 
+    def nearest_flat_crossing(self, w):
+        """Regular state: (min |sin θ|, its station, M1 there): how near a station is to sin θ = 0, where the rigid
+        model's multipliers m12, m22 blow up unless M1 = 0 (None for Appendix B's state)."""
+        if self.ends.state != REGULAR:
+            return None
+        states, stations = self._states(w)
+        sine = np.abs(np.sin(states[0]))
+        k = int(np.argmin(sine))
+        return float(sine[k]), float(stations[k]), float(states[3, k])
+
     def largest_curvature(self, w):
         """(max κ, its station, max κ / max|κgi|): κ grows without bound where the fold closes (θ → 0 or −2π)."""
         states, stations = self._states(w)
@@ -128,6 +141,17 @@ class LoadCurve:
         kappa = np.where(np.isfinite(kappa), kappa, np.inf)
         k = int(np.argmax(kappa))
         return float(kappa[k]), float(stations[k]), float(kappa[k] / max(map(abs, parameters.geodesic_curvatures)))
+
+
+def _moment_singularity(curve: LoadCurve, w) -> bool:
+    """The last point has a station within FLAT_CROSSING of sin θ = 0 with M1 ≠ 0 (the rigid model's multipliers
+    grow like M1 / sin θ there)."""
+    near = curve.nearest_flat_crossing(w)
+    if near is None:
+        return False
+    parameters = curve.problem.parameters
+    scale = max(parameters.bending_stiffness) * max(map(abs, parameters.geodesic_curvatures))
+    return near[0] < FLAT_CROSSING and abs(near[2]) > 1e-6 * scale
 
 
 def _unloaded(curve: LoadCurve) -> CurvePoint:
@@ -160,7 +184,8 @@ def follow(curve: LoadCurve, start: CurvePoint, *, target: float, parameter_step
     Each step aims at a change of λ of ``parameter_step`` (arclength Δλ/|dλ/dσ|, capped at 4 Δλ in the
     metric); failed corrections halve the step. Stops: "reached", "turned_back" (λ crossed
     ``stop_below`` after a limit point), "fold_closing" (the step that failed has κ above ``FOLD_CLOSING``
-    times max|κgi|: the fold closes, θ → 0 or −2π), "curvature_bound" (Appendix B's state only: κ at
+    times max|κgi|: the fold closes, θ → 0 or −2π), "moment_singularity" (a station within ``FLAT_CROSSING``
+    of sin θ = 0 with M1 ≠ 0: the rigid model's multipliers blow up), "curvature_bound" (Appendix B's state only: κ at
     |κg| + margin, the bound of its coordinates, not of the physics, detail cause "coordinate_bound"; the
     regular state, the default, has no such bound), "corrector_failed", "max_steps". Limit points (sign
     change of dλ/dσ) and branch
@@ -186,6 +211,10 @@ def follow(curve: LoadCurve, start: CurvePoint, *, target: float, parameter_step
                 if ratio > FOLD_CLOSING:
                     reason, detail = "fold_closing", {"station": kappa_station, "curvature": kappa,
                                                       "bound": FOLD_CLOSING, "cause": "fold_closing"}
+                elif _moment_singularity(curve, point.w):
+                    sine, station, moment = curve.nearest_flat_crossing(point.w)
+                    reason, detail = "moment_singularity", {"station": station, "sin_fold_angle": sine, "M1": moment,
+                                                            "cause": "moment_singularity"}
                 elif margin < 0 or margin_now < 1e-3 * curve.problem.parameters.minimum_curvature:
                     reason, detail = "curvature_bound", {"station": station, "margin": margin_now,
                                                          "cause": "coordinate_bound"}

@@ -66,6 +66,11 @@ def _diagnosis(leg: Leg, fraction_offset: float = 0.0) -> str:
     elif walk.stop_reason == "fold_closing":
         why = (f"the fold closes at s = {walk.detail['station']:.4g} (kappa = {walk.detail['curvature']:.4g}, beyond "
                f"{walk.detail['bound']:g} max|kappa_g|: theta -> 0 or -2 pi, the strips fold onto each other)")
+    elif walk.stop_reason == "moment_singularity":
+        why = (f"the walk stops at the flat crossing at s = {walk.detail['station']:.4g} (|sin theta| = "
+               f"{walk.detail['sin_fold_angle']:.3g}) with M1 = {walk.detail['M1']:.3g} != 0: the rigid model's "
+               "multipliers m12 + m22 = -M1 / sin(alpha_1) blow up there (its in-plane constraint's point "
+               "singularity); try --in-plane-stiffness")
     elif walk.stop_reason == "turned_back":
         why = f"the branch turns back at a limit point (load fraction {max(limits, default=reached):.4g})"
     elif walk.stop_reason == "corrector_failed":

@@ -163,3 +163,24 @@ def check_fold_open(s, k: RegularKinematics) -> None:
     if bad.size:
         raise GeometryError("the fold closes (sin(theta) = 0 with kappa unbounded): no crease curvature there",
                             station=float(np.asarray(s)[bad[0]]), field="fold_angle")
+
+
+def flat_crossings(regular, s, parameters: BistripParameters, per_interval: int = 8) -> list[dict]:
+    """Where sin θ = 0 along a regular dense output (the mirror pair's flat crossing θ = −π), located by
+    bisection between ``per_interval`` samples of each mesh interval of ``s``, with M1 there and whether the
+    multipliers m12, m22 (determinant −sin θ) blow up: |M1| above 1e-9 of the moment scale EI max|κgi|."""
+    from scipy.optimize import brentq
+
+    s = np.asarray(s, dtype=float)
+    fine = np.append((s[:-1, None] + np.diff(s)[:, None] * np.arange(per_interval)[None, :] / per_interval).ravel(),
+                     s[-1])
+    sine = np.sin(regular(fine)[FOLD_ANGLE])
+    scale = max(parameters.bending_stiffness) * max(map(abs, parameters.geodesic_curvatures))
+    out = []
+    for i in np.flatnonzero(np.sign(sine[:-1]) * np.sign(sine[1:]) < 0):
+        station = brentq(lambda v: float(np.sin(regular(np.array([v]))[FOLD_ANGLE, 0])), fine[i], fine[i + 1],
+                         xtol=1e-13 * max(1.0, s[-1]))
+        y = regular(np.array([station]))[:, 0]
+        out.append({"station": float(station), "fold_angle": float(y[FOLD_ANGLE]), "M1": float(y[MOMENT[0]]),
+                    "multipliers_blow_up": bool(abs(y[MOMENT[0]]) > 1e-9 * scale)})
+    return out
