@@ -2,7 +2,8 @@
 
 Modules, bottom to top: ``model`` (parameters, the generated right-hand side, results), ``guess``
 (initial shapes), ``ends`` (paper, pinned and clamped end conditions), ``problem`` (what is solved),
-``assemble`` (a solved state as a result), ``transcription`` (collocation, IPOPT and Newton), ``fatrop``
+``assemble`` (a solved state as a result), ``formulation`` (the regular state or Appendix B's),
+``transcription`` (collocation, IPOPT and Newton), ``solve`` (direct, continuation, accuracy), ``fatrop``
 (the same equations in stage form), ``strips`` (the strips as developable surfaces and their
 intersection test), ``crosscheck`` (scipy ``solve_bvp``), ``continuation`` / ``unloaded`` / ``reach``
 (the load factor from zero), ``stability`` (the energy's second variation), ``path`` and ``path_plots``
@@ -13,7 +14,8 @@ from symfold.bistrip.crosscheck import compare, solve_bistrip_scipy
 from symfold.bistrip.guess import InitialGuess, uniform_state_curvature
 from symfold.bistrip.model import STATE_NAMES, TORSION_ENDS, BistripParameters, BistripResult
 from symfold.bistrip.presets import MODES, PAPER_FEATURES, ModePreset, feature_check, mode_features
-from symfold.bistrip.transcription import METHODS, solve_bistrip
+from symfold.bistrip.solve import solve_bistrip
+from symfold.bistrip.transcription import METHODS
 
 
 def trace_bistrip_path(*args, **kwargs):

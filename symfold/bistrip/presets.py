@@ -119,7 +119,7 @@ NOT_REPRODUCED: dict = {}
 
 def solve_mode(number: int, **options) -> BistripResult:
     """Solve the preset of Fig. 6's mode ``number`` (1–6); ``options`` override ``solve_bistrip``'s arguments."""
-    from symfold.bistrip.transcription import solve_bistrip
+    from symfold.bistrip.solve import solve_bistrip
     from symfold.errors import SpecError
 
     if number not in MODES:
