@@ -127,39 +127,42 @@ def test_fig6_s_shapes_lie_off_the_branch_from_zero(number):
 @pytest.mark.slow
 def test_random_loads_are_solved_or_diagnosed():
     """The first 16 of the 40 seeded loads in |N1| <= 0.25, |N2|, |N3| <= 0.075 (default parameters, both torsion
-    conditions, 12 graded intervals): every load is refused with the load fraction reached and a named reason, or
-    refused as not mesh-converged (a 12-interval solution that does not persist on 24 intervals), or solved; a
-    returned solution persists on the finer mesh and satisfies the balance law M(L) - M(0) = -c x N there. The
-    whole set is benchmarks/bistrip_random_diagnosis.py (docs/bistrip.md, "Any load"); each refusal costs about
-    3 s of one core, so the test keeps to 16 (loads 5 and 13 are solved, load 9 is not mesh-converged)."""
-    from symfold.errors import SymfoldError
+    conditions, 12 graded intervals), by the direct solve in the regular state (the continuation's refusals are
+    tested above and in benchmarks/bistrip_random_diagnosis.py, docs/bistrip.md "Any load"; a refusal there
+    costs minutes): each load is solved (its field-error bound within the tolerance: it persists on 24
+    intervals, where the balance law M(L) - M(0) = -c x N holds, and a flat crossing with M1 != 0 is flagged
+    as the multipliers blowing up), or returned with the tolerance not met and the reason, or refused with the
+    solver's status. Measured: 8 solved (7 through a flat crossing), 5 not mesh-converged, 3 refused."""
+    from symfold.errors import SolverError
 
     rng = np.random.default_rng(11)
     loads = np.column_stack([rng.uniform(-0.25, 0.25, 40), rng.uniform(-0.075, 0.075, 40),
                              rng.uniform(-0.075, 0.075, 40)])
-    genuine, unresolved, diagnosed = 0, 0, 0
+    solved, unresolved, refused = 0, 0, 0
     for k, force in enumerate(loads[:16]):
         ends = "same" if k % 2 == 0 else "opposite"
         try:
-            result = bistrip.solve_bistrip(force, ends, nodes=12, grading=0.5, build_strips=False)
-        except Unreachable as failure:
-            assert "load fraction" in str(failure) or "on the leg" in str(failure), str(failure)
-            assert any(reason in str(failure) for reason in REASONS), str(failure)
-            diagnosed += 1
+            result = bistrip.solve_bistrip(force, ends, nodes=12, grading=0.5, build_strips=False,
+                                           continuation="never")
+        except SolverError as failure:
+            assert failure.status and "did not converge" in failure.message, str(failure)
+            refused += 1
             continue
-        except SymfoldError as failure:  # a 12-interval "solution" that does not persist on 24 intervals
-            assert failure.status == "not_mesh_converged", str(failure)
+        accuracy = result.report["accuracy"]
+        if not accuracy["met"]:
+            assert result.field_error > accuracy["tol"] and "exceeds the tolerance" in accuracy["reason"]
             unresolved += 1
             continue
-        # returned: it persists on 24 intervals (its field_error came from there) and the balance law holds
-        assert result.field_error is not None and result.field_error < 1e-3
         finer = bistrip.solve_bistrip(force, ends, nodes=24, grading=0.5, build_strips=False, initial_guess=result,
                                       method="newton", continuation="never", field_error=False)
+        assert np.max(np.abs(finer.curvature[::2] - result.curvature)) <= result.field_error
         gap = finer.end_moments[1] - finer.end_moments[0] + np.cross(finer.end_to_end, finer.force_fixed)
         assert np.max(np.abs(gap)) < 1e-7
-        genuine += 1
-    assert genuine + unresolved + diagnosed == 16
-    assert genuine >= 2 and unresolved >= 1, (genuine, unresolved, diagnosed)
+        crossings = result.report["flat_crossings"]
+        assert result.report["multipliers_blow_up"] == any(c["multipliers_blow_up"] for c in crossings)
+        solved += 1
+    assert solved + unresolved + refused == 16
+    assert solved >= 8, (solved, unresolved, refused)
 
 
 # ---- input and the command line --------------------------------------------------------------------
