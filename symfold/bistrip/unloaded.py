@@ -127,10 +127,46 @@ def family_branch_direction(curve: LoadCurve, point: CurvePoint, null=None):
 
 
 def unloaded_state(curve: LoadCurve) -> CurvePoint:
-    """The unloaded uniform state on the curve, with its tangent and branch test."""
+    """The unloaded uniform state on the curve, with its tangent and branch test.
+
+    Where G_w is singular there (smallest singular value below ``FAMILY_SINGULAR`` of max|G_w|: the paper's ends
+    at zero load, a family of unloaded equilibria) and the load is orthogonal to the family's sensitivity, the
+    bordered system's tangent is an arbitrary mix of the family's direction and a crossing branch (which one
+    depended on the unknowns' scaling: mode 1's walk reached the load in Appendix B's state and turned back in
+    the regular one); the tangent is then the family's own, φ (right null vector, dλ = 0), so the start is
+    treated as singular and the crossing branch chosen by the bifurcation equation (``leave_unloaded_state``).
+    """
     w, iterations = _unloaded(curve)
     tangent, test = curve.arclength.tangent(w, 0.0)
+    phi = _family_direction(curve, w)
+    if phi is not None:
+        tangent = np.append(phi / np.sqrt(curve.arclength.weights[0]), 0.0)
     return CurvePoint(w, 0.0, tangent, 0.0, iterations, test)
+
+
+#: σ_min(G_w) / max|G_w| below which the unloaded state is taken to lie on a family of unloaded equilibria
+FAMILY_SINGULAR = 1e-6
+
+
+def _family_direction(curve: LoadCurve, w):
+    """The right null vector φ of G_w at the unloaded state when G_w is singular there, else None (inverse
+    iteration on the sparse LU factors)."""
+    import scipy.sparse.linalg as sparse_linalg
+
+    _, jacobian, _ = curve.evaluate(w, 0.0)
+    try:
+        lu = sparse_linalg.splu(jacobian.tocsc())
+    except RuntimeError:
+        return None
+    x = np.random.default_rng(5).standard_normal(curve.n)
+    growth = 0.0
+    for _ in range(4):
+        x = lu.solve(x)
+        growth = float(np.linalg.norm(x))
+        x = x / growth
+    if not np.isfinite(growth) or 1.0 / growth > FAMILY_SINGULAR * float(abs(jacobian).max()):
+        return None
+    return x
 
 
 def is_singular_start(curve: LoadCurve, point: CurvePoint) -> bool:
