@@ -47,9 +47,10 @@ def test_fig6_modes_are_among_the_branches_at_their_loads(number, shapes):
             assert _distance_to_preset(a, b.result) > 1e-4
     text = "\n".join(branches_lines(found))
     assert f"{len(found.branches)} distinct equilibria" in text and "returns): branch 0, reached by the direct" in text
-    if number == 4:  # the default (direct solve) is another equilibrium than mode 4, found by deflation
+    if number == 4:  # the default (direct solve) is another equilibrium than mode 4, found by deflation (in the
+        # regular state the deflated solve from the initial guess itself reaches it, before the torsion shape)
         assert len(found.branches) >= 2 and distances[0] > 0.1 and found.branches[np.argmin(distances)].origin \
-            == "torsion -0.2"
+            in ("initial guess", "torsion -0.2")
 
 
 def test_cli_lists_the_branches_with_stability_for_pinned_ends(capsys):

@@ -78,16 +78,17 @@ def test_default_result_of_an_arbitrary_load_meets_the_default_tolerance(case):
 
 
 def test_a_fixed_mesh_that_misses_the_tolerance_says_so(capsys):
-    """8 fixed intervals for N0 = (0.1, 0.01, 0): bound 2.2e-6 > 1e-6, reported (Python, JSON, text), not hidden;
+    """6 fixed intervals for N0 = (0.1, 0.01, 0): bound 1.9e-6 > 1e-6 (8 intervals meet it in the regular state,
+    4.9e-7; Appendix B's state gave 2.2e-6 there), reported (Python, JSON, text), not hidden;
     the same load without --nodes (graded, chosen for the tolerance) meets it, from the CLI as from Python."""
     force = (0.1, 0.01, 0.0)
-    fixed = bistrip.solve_bistrip(force, nodes=8, build_strips=False)
+    fixed = bistrip.solve_bistrip(force, nodes=6, build_strips=False)
     report = fixed.report["accuracy"]
-    assert not report["met"] and fixed.field_error > DEFAULT_TOL and "fixed mesh of 8 intervals" in report["reason"]
-    assert main(["bistrip", "--force", "0.1,0.01,0", "--nodes", "8", "--json"]) == 0
+    assert not report["met"] and fixed.field_error > DEFAULT_TOL and "fixed mesh of 6 intervals" in report["reason"]
+    assert main(["bistrip", "--force", "0.1,0.01,0", "--nodes", "6", "--json"]) == 0
     payload = json.loads(capsys.readouterr().out)
     assert payload["report"]["accuracy"]["met"] is False and payload["report"]["accuracy"]["reason"]
-    assert main(["bistrip", "--force", "0.1,0.01,0", "--nodes", "8"]) == 0
+    assert main(["bistrip", "--force", "0.1,0.01,0", "--nodes", "6"]) == 0
     assert "NOT met" in capsys.readouterr().out
     assert main(["bistrip", "--force", "0.1,0.01,0", "--json"]) == 0  # the CLI's default is the library's
     payload = json.loads(capsys.readouterr().out)

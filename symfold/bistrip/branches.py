@@ -22,6 +22,7 @@ from symfold.bistrip.ends import STATE_SIZE
 from symfold.bistrip.guess import InitialGuess
 from symfold.bistrip.model import BistripResult
 from symfold.bistrip.problem import BistripProblem
+from symfold.bistrip.regular import regular_states_at
 from symfold.errors import SolverError, SymfoldError
 from symfold.mechanics.collocation import Mesh
 from symfold.numerics.deflation import Deflation, find_solutions
@@ -194,10 +195,11 @@ def _mesh_converged(result: BistripResult, options: dict):
 
 
 def _vector(result: BistripResult, mesh: Mesh) -> np.ndarray:
-    """The collocation vector w of a result on its own mesh (node values, then collocation values)."""
+    """The collocation vector w (the regular state) of a result on its own mesh (node values, then collocation
+    values)."""
     L = result.parameters.length
-    nodes = result.states_at(mesh.nodes * L)
-    colloc = result.states_at(mesh.collocation_stations.reshape(-1) * L)
+    nodes = regular_states_at(result, mesh.nodes * L)
+    colloc = regular_states_at(result, mesh.collocation_stations.reshape(-1) * L)
     if result.frame_interpolant is not None:
         nodes = np.vstack([nodes, result.frames_at(mesh.nodes * L)])
         colloc = np.vstack([colloc, result.frames_at(mesh.collocation_stations.reshape(-1) * L)])
