@@ -104,7 +104,9 @@ def test_fig6_presets_reached_from_zero(number):
     path = trace_bistrip_path(problem, steps=20, nodes=preset.nodes, grading=preset.grading, compare_direct=False)
     assert path.stop_reason == "reached", path.start
     direct = bistrip.presets.solve_mode(number, build_strips=False)
-    assert np.max(np.abs(path.points[-1].curvature - direct.curvature)) < 1e-9
+    # the same collocation equations solved twice, each to a residual of 1e-10: 1.3e-11 apart for mode 1, 1.2e-8
+    # for mode 5 (its long crease's system is the worst conditioned; its field_error is of the same size)
+    assert np.max(np.abs(path.points[-1].curvature - direct.curvature)) < (3e-8 if number == 5 else 1e-9)
     assert path.points[-1].stable is None  # the paper's ends: no potential
 
 
