@@ -336,7 +336,7 @@ def _flat_crossing_solution(nodes):
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
     from bench_bistrip_path import random_loads
 
-    force, ends = random_loads(3)[2]
+    force, ends = random_loads(40)[2]
     return bistrip.solve_bistrip(force, ends, nodes=nodes, grading=0.5, build_strips=False, field_error=False,
                                  continuation="never")
 

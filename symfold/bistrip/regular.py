@@ -169,8 +169,6 @@ def flat_crossings(regular, s, parameters: BistripParameters, per_interval: int 
     """Where sin θ = 0 along a regular dense output (the mirror pair's flat crossing θ = −π), located by
     bisection between ``per_interval`` samples of each mesh interval of ``s``, with M1 there and whether the
     multipliers m12, m22 (determinant −sin θ) blow up: |M1| above 1e-9 of the moment scale EI max|κgi|."""
-    from scipy.optimize import brentq
-
     s = np.asarray(s, dtype=float)
     fine = np.append((s[:-1, None] + np.diff(s)[:, None] * np.arange(per_interval)[None, :] / per_interval).ravel(),
                      s[-1])
@@ -178,8 +176,15 @@ def flat_crossings(regular, s, parameters: BistripParameters, per_interval: int 
     scale = max(parameters.bending_stiffness) * max(map(abs, parameters.geodesic_curvatures))
     out = []
     for i in np.flatnonzero(np.sign(sine[:-1]) * np.sign(sine[1:]) < 0):
-        station = brentq(lambda v: float(np.sin(regular(np.array([v]))[FOLD_ANGLE, 0])), fine[i], fine[i + 1],
-                         xtol=1e-13 * max(1.0, s[-1]))
+        low, high, at_low = fine[i], fine[i + 1], sine[i]
+        while high - low > 1e-13 * max(1.0, s[-1]):  # bisection on the sign of sin θ (a bracket at most 1/8 interval)
+            middle = 0.5 * (low + high)
+            value = np.sin(regular(np.array([middle]))[FOLD_ANGLE, 0])
+            if np.sign(value) == np.sign(at_low):
+                low, at_low = middle, value
+            else:
+                high = middle
+        station = 0.5 * (low + high)
         y = regular(np.array([station]))[:, 0]
         out.append({"station": float(station), "fold_angle": float(y[FOLD_ANGLE]), "M1": float(y[MOMENT[0]]),
                     "multipliers_blow_up": bool(abs(y[MOMENT[0]]) > 1e-9 * scale)})
