@@ -1,6 +1,9 @@
 """End conditions of the bistrip BVP: the paper's (eq:bvp), pinned ends and clamped ends of a compression test.
 
-Conditions against unknowns (docs/bistrip.md, "End conditions"):
+Conditions against unknowns (docs/bistrip.md, "End conditions"), written below for Appendix B's state x; in
+the regular state y = (θ, θ′, τ, M1, M2, N) (the solver's, ``symfold.bistrip.formulation``) κ, κ′ and M come
+from the derived kinematics of y, the paper's κa = κb, κ′a = −κ′b are θa = θb, θ′a = −θ′b, natural ends are
+θ′ = 0 and the clamped κ = κu is θ = θu (the unloaded fold angle):
 
 * ``paper`` (eq:bvp): the intrinsic state x (8 unknowns per point) with κa = κb, κ′a = −κ′b, τa = ±τb,
   M1 = M2 = 0 at s = 0 and N(0) = N0 in the crease frame: 8 conditions.
