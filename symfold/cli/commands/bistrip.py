@@ -11,11 +11,12 @@ ORDER = 40
 HELP = "large-deformation shape of the crease by the bistrip rod model (modes 1-6 of Fig. 6, or any load)"
 DESCRIPTION = """\
 Solve the bistrip boundary-value problem (eq:bvp) for the crease of a curved-crease origami modelled
-as two anisotropic Kirchhoff rods (the strips) sharing the crease: state (kappa, kappa', tau, m12, m22,
-N1, N2, N3) with the right-hand side derived symbolically from Appendix B. Direct collocation
-(Gauss-Legendre, degree 5 by default), solved by IPOPT as a constrained NLP with kappa >= max|kappa_g| +
-margin as bounds; --method newton solves the same square system by damped Newton, auto tries IPOPT, then
-Newton.
+as two anisotropic Kirchhoff rods (the strips) sharing the crease, in the regular state (theta, theta', tau,
+M1, M2, N1, N2, N3) (the signed fold angle, the global moment; derived symbolically from Appendix B), so a
+strip's normal curvature may change sign and the crease may pass the flat state; m12, m22 are reported
+(null where they blow up, at a flat crossing with M1 != 0). Direct collocation (Gauss-Legendre, degree 5 by
+default), solved by IPOPT; --method newton solves the same square system by damped Newton, auto tries
+IPOPT, then Newton.
 
 End conditions (--ends):
   paper    the paper's (eq:bvp): kappa_a = kappa_b, kappa'_a = -kappa'_b, tau_a = +-tau_b (--torsion-ends),
