@@ -45,7 +45,7 @@ _ENTRY_POINTS = {
     "BucklingResult": "symfold.mechanics.buckling:BucklingResult",
     "trace_path": "symfold.mechanics.path:trace_path",
     "LoadPath": "symfold.mechanics.path:LoadPath",
-    "solve_bistrip": "symfold.bistrip.transcription:solve_bistrip",
+    "solve_bistrip": "symfold.bistrip.solve:solve_bistrip",
     "trace_bistrip_path": "symfold.bistrip.path:trace_bistrip_path",
     "bistrip_mode": "symfold.bistrip.presets:solve_mode",
     "BistripParameters": "symfold.bistrip.model:BistripParameters",
