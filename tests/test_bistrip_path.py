@@ -97,8 +97,8 @@ def test_a_load_beyond_reach_is_diagnosed(capsys):
 @pytest.mark.slow
 @pytest.mark.parametrize("number", [1, 2, 5])
 def test_fig6_presets_reached_from_zero(number):
-    """Modes 1 (regular start), 2 and 5 (branch points on the family of unloaded equilibria) are reached by
-    continuation from zero load with the paper's N0: the path's end is the preset's solution."""
+    """Modes 1, 2 and 5 (branch points on the family of unloaded equilibria; mode 1's at the uniform state) are
+    reached by continuation from zero load with the paper's N0: the path's end is the preset's solution."""
     preset = bistrip.MODES[number]
     problem = BistripProblem.build(preset.force, preset.torsion_ends, preset.parameters)
     path = trace_bistrip_path(problem, steps=20, nodes=preset.nodes, grading=preset.grading, compare_direct=False)
