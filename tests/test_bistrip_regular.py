@@ -397,3 +397,6 @@ def test_a_solution_through_the_flat_crossing_satisfies_the_balance_laws():
     crease = (derivative(twist_difference, s) - kappa * (differences[0] - differences[1])
               - 2 * P.crease_stiffness * (y[0] - P.crease_rest_angle))
     assert away.sum() > s.size // 2 and np.max(np.abs(crease[away])) < 1e-6
+    # the check can fail: the crease spring with the paper's printed sign (+2K) leaves a residual of order K
+    wrong = crease + 4 * P.crease_stiffness * (y[0] - P.crease_rest_angle)
+    assert np.max(np.abs(wrong[away])) > 1e-2
