@@ -83,14 +83,15 @@ def test_load_control_of_a_tension_path_and_the_plot(tmp_path):
 def test_a_load_beyond_reach_is_diagnosed(capsys):
     """A load that neither the direct solve nor the continuation from zero reaches (N0 = (0, 0.4, 0), 12 graded
     intervals; the random set's load 0, refused here before the regular state, is now solved): the error names
-    the load fraction reached and why, and the command line exits 2 with it."""
+    the leg and why (here: no step onto the branch crossing the unloaded family), and the command line exits 2
+    with it."""
     with pytest.raises(Unreachable) as info:
         bistrip.solve_bistrip((0.0, 0.4, 0.0), "same", nodes=12, grading=0.5, build_strips=False)
     message = str(info.value)
-    assert "the direct solve failed" in message and "load fraction" in message
+    assert "the direct solve failed" in message and ("load fraction" in message or "on the leg" in message)
     assert any(reason in message for reason in REASONS)
     assert main(["bistrip", "--force", "0,0.4,0", "--nodes", "12", "--grading", "0.5", "--json"]) == 2
-    assert "load fraction" in json.loads(capsys.readouterr().out)["message"]
+    assert "on the leg" in json.loads(capsys.readouterr().out)["message"]
 
 
 # ---- Fig. 6 from zero load ---------------------------------------------------------------------------
