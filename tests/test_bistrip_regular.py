@@ -356,6 +356,10 @@ def test_a_solution_through_the_flat_crossing_satisfies_the_balance_laws():
     crossings = result.report["flat_crossings"]
     assert len(crossings) == 2 and all(c["multipliers_blow_up"] and abs(c["M1"]) > 1e-4 for c in crossings)
     assert result.report["multipliers_blow_up"] and result.report["normal_curvature_changes_sign"] == [True, True]
+    from symfold.bistrip.summary import regular_lines
+
+    text = regular_lines(result.report)
+    assert sum("blow up" in line for line in text) == 2 and "strips 1 and 2" in text[0]
     P, dense = result.parameters, result.regular_interpolant
     h = 1e-5 * P.length
 

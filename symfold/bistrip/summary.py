@@ -69,10 +69,26 @@ def result_lines(result, comparison: dict | None = None) -> list[str]:
         lines.append(f"  in-plane stiffness EI_g = {finite['in_plane_stiffness']:.6g}: max |kappa - rigid| = "
                      f"{difference['curvature']:.3g}, max |tau - rigid| = {difference['torsion']:.3g}, max |m_i2 - "
                      f"rigid multiplier| = {difference['in_plane_moments']:.3g}")
+    lines.extend(regular_lines(result.report))
     lines.append(f"  surfaces_intersect: {result.surfaces_intersect}")
     if comparison is not None:
         lines.append(f"  scipy solve_bvp: max |dκ| = {comparison['max_curvature_difference']:.3g}, "
                      f"max |dτ| = {comparison['max_torsion_difference']:.3g}")
+    return lines
+
+
+def regular_lines(report: dict) -> list[str]:
+    """The regular state's flags: strips whose normal curvature changes sign, flat crossings, blown-up multipliers."""
+    lines = []
+    flips = [str(i + 1) for i, flag in enumerate(report.get("normal_curvature_changes_sign") or []) if flag]
+    if flips:
+        strips = "strip " + flips[0] if len(flips) == 1 else "strips " + " and ".join(flips)
+        lines.append(f"  normal curvature changes sign on {strips} (it bends the other way there)")
+    for crossing in report.get("flat_crossings") or []:
+        blow = ("the rigid model's multipliers m12, m22 blow up there (M1 != 0)" if crossing["multipliers_blow_up"]
+                else "M1 = 0 there: the multipliers stay bounded")
+        lines.append(f"  flat crossing (sin theta = 0) at s = {crossing['station']:.6g}, M1 = {crossing['M1']:+.3g}: "
+                     f"{blow}")
     return lines
 
 
