@@ -23,7 +23,7 @@ from symfold.errors import SolverError, SpecError
 MESH = {"nodes": 12, "grading": 0.5}
 #: the reasons a load that cannot be reached is refused with (symfold.bistrip.reach)
 REASONS = ("curvature reaches", "limit point", "no zero", "corrector failed", "no arrival", "could not step",
-           "admits no part")
+           "admits no part", "the fold closes", "flat crossing")
 
 
 @pytest.fixture(scope="module")
@@ -81,29 +81,33 @@ def test_load_control_of_a_tension_path_and_the_plot(tmp_path):
 
 
 def test_a_load_beyond_reach_is_diagnosed(capsys):
-    """A load of the random set that neither the direct solve nor the continuation from zero reaches: the error
-    names the load fraction reached and why, and the command line exits 2 with it."""
+    """A load that neither the direct solve nor the continuation from zero reaches (N0 = (0, 0.4, 0), 12 graded
+    intervals; the random set's load 0, refused here before the regular state, is now solved): the error names
+    the leg and why (here: no step onto the branch crossing the unloaded family), and the command line exits 2
+    with it."""
     with pytest.raises(Unreachable) as info:
-        bistrip.solve_bistrip((-0.186, -0.07, -0.036), "same", nodes=16, grading=0.5, build_strips=False)
+        bistrip.solve_bistrip((0.0, 0.4, 0.0), "same", nodes=12, grading=0.5, build_strips=False)
     message = str(info.value)
-    assert "the direct solve failed" in message and "load fraction" in message
+    assert "the direct solve failed" in message and ("load fraction" in message or "on the leg" in message)
     assert any(reason in message for reason in REASONS)
-    assert main(["bistrip", "--force", "-0.186,-0.07,-0.036", "--nodes", "16", "--grading", "0.5", "--json"]) == 2
-    assert "load fraction" in json.loads(capsys.readouterr().out)["message"]
+    assert main(["bistrip", "--force", "0,0.4,0", "--nodes", "12", "--grading", "0.5", "--json"]) == 2
+    assert "on the leg" in json.loads(capsys.readouterr().out)["message"]
 
 
 # ---- Fig. 6 from zero load ---------------------------------------------------------------------------
 @pytest.mark.slow
 @pytest.mark.parametrize("number", [1, 2, 5])
 def test_fig6_presets_reached_from_zero(number):
-    """Modes 1 (regular start), 2 and 5 (branch points on the family of unloaded equilibria) are reached by
-    continuation from zero load with the paper's N0: the path's end is the preset's solution."""
+    """Modes 1, 2 and 5 (branch points on the family of unloaded equilibria; mode 1's at the uniform state) are
+    reached by continuation from zero load with the paper's N0: the path's end is the preset's solution."""
     preset = bistrip.MODES[number]
     problem = BistripProblem.build(preset.force, preset.torsion_ends, preset.parameters)
     path = trace_bistrip_path(problem, steps=20, nodes=preset.nodes, grading=preset.grading, compare_direct=False)
     assert path.stop_reason == "reached", path.start
     direct = bistrip.presets.solve_mode(number, build_strips=False)
-    assert np.max(np.abs(path.points[-1].curvature - direct.curvature)) < 1e-9
+    # the same collocation equations solved twice, each to a residual of 1e-10: 1.3e-11 apart for mode 1, 1.2e-8
+    # for mode 5 (its long crease's system is the worst conditioned; its field_error is of the same size)
+    assert np.max(np.abs(path.points[-1].curvature - direct.curvature)) < (3e-8 if number == 5 else 1e-9)
     assert path.points[-1].stable is None  # the paper's ends: no potential
 
 
@@ -126,39 +130,42 @@ def test_fig6_s_shapes_lie_off_the_branch_from_zero(number):
 @pytest.mark.slow
 def test_random_loads_are_solved_or_diagnosed():
     """The first 16 of the 40 seeded loads in |N1| <= 0.25, |N2|, |N3| <= 0.075 (default parameters, both torsion
-    conditions, 12 graded intervals): every load is refused with the load fraction reached and a named reason, or
-    refused as not mesh-converged (a 12-interval solution that does not persist on 24 intervals), or solved; a
-    returned solution persists on the finer mesh and satisfies the balance law M(L) - M(0) = -c x N there. The
-    whole set is benchmarks/bistrip_random_diagnosis.py (docs/bistrip.md, "Any load"); each refusal costs about
-    3 s of one core, so the test keeps to 16 (loads 5 and 13 are solved, load 9 is not mesh-converged)."""
-    from symfold.errors import SymfoldError
+    conditions, 12 graded intervals), by the direct solve in the regular state (the continuation's refusals are
+    tested above and in benchmarks/bistrip_random_diagnosis.py, docs/bistrip.md "Any load"; a refusal there
+    costs minutes): each load is solved (its field-error bound within the tolerance: it persists on 24
+    intervals, where the balance law M(L) - M(0) = -c x N holds, and a flat crossing with M1 != 0 is flagged
+    as the multipliers blowing up), or returned with the tolerance not met and the reason, or refused with the
+    solver's status. Measured: 8 solved (7 through a flat crossing), 5 not mesh-converged, 3 refused."""
+    from symfold.errors import SolverError
 
     rng = np.random.default_rng(11)
     loads = np.column_stack([rng.uniform(-0.25, 0.25, 40), rng.uniform(-0.075, 0.075, 40),
                              rng.uniform(-0.075, 0.075, 40)])
-    genuine, unresolved, diagnosed = 0, 0, 0
+    solved, unresolved, refused = 0, 0, 0
     for k, force in enumerate(loads[:16]):
         ends = "same" if k % 2 == 0 else "opposite"
         try:
-            result = bistrip.solve_bistrip(force, ends, nodes=12, grading=0.5, build_strips=False)
-        except Unreachable as failure:
-            assert "load fraction" in str(failure) or "on the leg" in str(failure), str(failure)
-            assert any(reason in str(failure) for reason in REASONS), str(failure)
-            diagnosed += 1
+            result = bistrip.solve_bistrip(force, ends, nodes=12, grading=0.5, build_strips=False,
+                                           continuation="never")
+        except SolverError as failure:
+            assert failure.status and "did not converge" in failure.message, str(failure)
+            refused += 1
             continue
-        except SymfoldError as failure:  # a 12-interval "solution" that does not persist on 24 intervals
-            assert failure.status == "not_mesh_converged", str(failure)
+        accuracy = result.report["accuracy"]
+        if not accuracy["met"]:
+            assert result.field_error > accuracy["tol"] and "exceeds the tolerance" in accuracy["reason"]
             unresolved += 1
             continue
-        # returned: it persists on 24 intervals (its field_error came from there) and the balance law holds
-        assert result.field_error is not None and result.field_error < 1e-3
         finer = bistrip.solve_bistrip(force, ends, nodes=24, grading=0.5, build_strips=False, initial_guess=result,
                                       method="newton", continuation="never", field_error=False)
+        assert np.max(np.abs(finer.curvature[::2] - result.curvature)) <= result.field_error
         gap = finer.end_moments[1] - finer.end_moments[0] + np.cross(finer.end_to_end, finer.force_fixed)
         assert np.max(np.abs(gap)) < 1e-7
-        genuine += 1
-    assert genuine + unresolved + diagnosed == 16
-    assert genuine >= 2 and unresolved >= 1, (genuine, unresolved, diagnosed)
+        crossings = result.report["flat_crossings"]
+        assert result.report["multipliers_blow_up"] == any(c["multipliers_blow_up"] for c in crossings)
+        solved += 1
+    assert solved + unresolved + refused == 16
+    assert solved >= 8, (solved, unresolved, refused)
 
 
 # ---- input and the command line --------------------------------------------------------------------
@@ -214,18 +221,19 @@ def test_mode6_path_that_stays_unloaded_is_refused():
 
 
 def test_the_flattening_bound_is_reported_as_the_coordinates_bound():
-    """Load 4 of the seeded random set stops where κ reaches |κg| + margin (12 graded intervals): the refusal
+    """Load 4 of the seeded random set, solved in Appendix B's state (the cross-check), stops where κ reaches
+    |κg| + margin (12 graded intervals): the refusal
     names it the bound of Appendix B's coordinates (cause coordinate_bound), the regular formulation as the
     route that continues, and --in-plane-stiffness for the rigid model's multipliers; the status is kept."""
     rng = np.random.default_rng(11)
     loads = np.column_stack([rng.uniform(-0.25, 0.25, 40), rng.uniform(-0.075, 0.075, 40),
                              rng.uniform(-0.075, 0.075, 40)])
     with pytest.raises(Unreachable) as stopped:
-        reach(BistripProblem.build(tuple(loads[4]), "same"), nodes=12, grading=0.5)
+        reach(BistripProblem.build(tuple(loads[4]), "same"), nodes=12, grading=0.5, state="appendix")
     assert stopped.value.status == "curvature_bound"
     assert stopped.value.legs[0].summary()["cause"] == "coordinate_bound"
     message = stopped.value.reason
-    assert "regular_collocation" in message and "--in-plane-stiffness" in message and "flatten" not in message
+    assert "regular state" in message and "--in-plane-stiffness" in message and "flatten" not in message
 
 
 def test_natural_fold_ends_are_kappa_prime_zero():

@@ -12,6 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import cache
 
+import casadi as ca
 import numpy as np
 
 from symfold.bistrip.model import (
@@ -24,6 +25,7 @@ from symfold.bistrip.model import (
     frame_angles,
     global_moment,
 )
+from symfold.errors import GeometryError
 from symfold.generated import bistrip as generated_bistrip
 from symfold.generated import bistrip_regular as generated_regular
 from symfold.results import Result
@@ -36,6 +38,7 @@ FOLD_ANGLE_DERIVATIVE = _INDEX["fold_angle_derivative"]
 REGULAR_TORSION = _INDEX["torsion"]
 MOMENT = [_INDEX["M1"], _INDEX["M2"]]
 REGULAR_FORCE = [_INDEX["N1"], _INDEX["N2"], _INDEX["N3"]]
+STATE_SIZE = len(REGULAR_STATE_NAMES)
 
 #: |m12|, |m22| above this many times the moment scale max(|M|, EI max|κg|) count as blown up
 MULTIPLIER_BLOWUP = 1e6
@@ -113,3 +116,76 @@ def appendix_state(states, parameters: BistripParameters) -> tuple[np.ndarray, R
     x[MULTIPLIERS] = k.multipliers.T
     x[FORCE] = y[REGULAR_FORCE]
     return x, k
+
+
+class AppendixInterpolant:
+    """Stations -> Appendix-B states x (8, m) of a regular dense output (multipliers NaN where they blow up);
+    ``derivative`` is x′ = (∂x/∂y) y′ by the chain rule through ``bistrip_regular_kinematics``."""
+
+    def __init__(self, regular, parameters: BistripParameters):
+        self.regular, self.parameters = regular, parameters
+        self.mesh = getattr(regular, "mesh", None)
+
+    def __call__(self, stations):
+        return appendix_state(self.regular(stations)[:STATE_SIZE], self.parameters)[0]
+
+    def derivative(self, stations):
+        stations = np.asarray(stations, dtype=float)
+        y, slope = self.regular(stations)[:STATE_SIZE], self.regular.derivative(stations)[:STATE_SIZE]
+        m, args = _inputs(y, self.parameters)
+        blocks = np.array(_appendix_jacobian().map(m)(*args)).reshape(STATE_SIZE, m, STATE_SIZE)
+        out = np.einsum("imj,jm->im", blocks, slope)
+        x = self(stations)
+        return np.where(np.isfinite(x), out, np.nan)
+
+
+@cache
+def _appendix_jacobian():
+    """∂x/∂y of the map from the regular state to Appendix B's (κ, κ′ and the multipliers from the kinematics)."""
+    y, params, geodesic = ca.SX.sym("y", STATE_SIZE), ca.SX.sym("parameters", 8), ca.SX.sym("geodesic", 6)
+    curvatures, _, _, _, multipliers = generated_regular.bistrip_regular_kinematics()(y, params, geodesic)
+    x = ca.vertcat(curvatures[0], curvatures[1], y[REGULAR_TORSION], multipliers, y[REGULAR_FORCE[0]:])
+    return ca.Function("bistrip_appendix_jacobian", [y, params, geodesic], [ca.jacobian(x, y)])
+
+
+def regular_states_at(result, stations) -> np.ndarray:
+    """The regular state y (8, m) of a BistripResult at ``stations``: its own regular dense output when it was
+    solved in the regular state, else mapped from its Appendix-B states (where α ∈ (0, π))."""
+    if getattr(result, "regular_interpolant", None) is not None:
+        return np.asarray(result.regular_interpolant(np.asarray(stations, dtype=float)), dtype=float)[:STATE_SIZE]
+    return regular_state(result.states_at(stations), result.parameters)
+
+
+def check_fold_open(s, k: RegularKinematics) -> None:
+    """GeometryError at the first station where the regular state has no finite crease curvature (the fold
+    closed: sin θ = 0 away from the mirror pair's flat crossing, κ → ∞)."""
+    bad = np.flatnonzero(~np.isfinite(k.curvature))
+    if bad.size:
+        raise GeometryError("the fold closes (sin(theta) = 0 with kappa unbounded): no crease curvature there",
+                            station=float(np.asarray(s)[bad[0]]), field="fold_angle")
+
+
+def flat_crossings(regular, s, parameters: BistripParameters, per_interval: int = 8) -> list[dict]:
+    """Where sin θ = 0 along a regular dense output (the mirror pair's flat crossing θ = −π), located by
+    bisection between ``per_interval`` samples of each mesh interval of ``s``, with M1 there and whether the
+    multipliers m12, m22 (determinant −sin θ) blow up: |M1| above 1e-9 of the moment scale EI max|κgi|."""
+    s = np.asarray(s, dtype=float)
+    fine = np.append((s[:-1, None] + np.diff(s)[:, None] * np.arange(per_interval)[None, :] / per_interval).ravel(),
+                     s[-1])
+    sine = np.sin(regular(fine)[FOLD_ANGLE])
+    scale = max(parameters.bending_stiffness) * max(map(abs, parameters.geodesic_curvatures))
+    out = []
+    for i in np.flatnonzero(np.sign(sine[:-1]) * np.sign(sine[1:]) < 0):
+        low, high, at_low = fine[i], fine[i + 1], sine[i]
+        while high - low > 1e-13 * max(1.0, s[-1]):  # bisection on the sign of sin θ (a bracket at most 1/8 interval)
+            middle = 0.5 * (low + high)
+            value = np.sin(regular(np.array([middle]))[FOLD_ANGLE, 0])
+            if np.sign(value) == np.sign(at_low):
+                low, at_low = middle, value
+            else:
+                high = middle
+        station = 0.5 * (low + high)
+        y = regular(np.array([station]))[:, 0]
+        out.append({"station": float(station), "fold_angle": float(y[FOLD_ANGLE]), "M1": float(y[MOMENT[0]]),
+                    "multipliers_blow_up": bool(abs(y[MOMENT[0]]) > 1e-9 * scale)})
+    return out

@@ -21,22 +21,19 @@ import casadi as ca
 import numpy as np
 
 from symfold import validate
+from symfold.bistrip import formulation
 from symfold.bistrip.assemble import CollocationPolynomial, assemble_result, check_admissible, collocation_frames
 from symfold.bistrip.ends import FRAME_SIZE, PAPER, STATE_SIZE, EndConditions
 from symfold.bistrip.ends import conditions as end_conditions
-from symfold.bistrip.guess import InitialGuess
 from symfold.bistrip.jacobian import CollocationJacobian, parameter_symbols
 from symfold.bistrip.model import (
-    CURVATURE,
     CURVATURE_DERIVATIVE,
     SUCCESS,
-    BistripParameters,
     BistripResult,
 )
 from symfold.bistrip.problem import BistripProblem
+from symfold.bistrip.regular import AppendixInterpolant, appendix_state
 from symfold.errors import SolverError, SpecError
-from symfold.generated import bistrip as generated_bistrip
-from symfold.generated import bistrip_ends as generated_ends
 from symfold.mechanics.collocation import SCHEMES, Mesh
 from symfold.numerics.deflation import fraction_to_boundary
 from symfold.results import SolverInfo
@@ -60,7 +57,8 @@ class _Equations:
 @lru_cache(maxsize=32)
 def _equations(intervals: int, degree: int, scheme: str, grading: float = 0.0,
                ends: EndConditions = PAPER) -> _Equations:
-    """Collocation of eq:bvp with the given end conditions (``symfold.bistrip.ends``); p = (L, stiffnesses,
+    """Collocation of eq:bvp with the given end conditions (``symfold.bistrip.ends``) in their state
+    (``ends.state``: the regular y or Appendix B's x, ``symfold.bistrip.formulation``); p = (L, stiffnesses,
     geodesic data, N0, torsion sign, end data) are NLP parameters. Pinned and clamped ends carry the
     fixed-frame kinematics (frame and position, 12 more states) along the crease."""
     nx = ends.state_size
@@ -72,11 +70,8 @@ def _equations(intervals: int, degree: int, scheme: str, grading: float = 0.0,
     p, part = parameter_symbols()
     length, params, geodesic, force0 = part["length"], part["parameters"], part["geodesic"], part["force0"]
     sign, data = part["torsion_sign"], part["end_data"]
-    f = generated_bistrip.bistrip_rhs().map(n_colloc)
-    F = length * f(Xc[:STATE_SIZE, :], ca.repmat(params, 1, n_colloc), ca.repmat(geodesic, 1, n_colloc))
-    if nx > STATE_SIZE:
-        kinematics = generated_ends.bistrip_frame_rhs().map(n_colloc)
-        F = ca.vertcat(F, length * kinematics(Xc[:STATE_SIZE, :], Xc[STATE_SIZE:, :]))
+    f = formulation.mapped_rhs(ends.state, nx, n_colloc)
+    F = length * f(Xc, ca.repmat(params, 1, n_colloc), ca.repmat(geodesic, 1, n_colloc))
     defects = mesh.defects(Xn, Xc, F)
     bc = end_conditions(ends, Xn[:, 0], Xn[:, -1], params, geodesic, force0, sign, data)
     g = ca.vertcat(defects, bc)
@@ -210,7 +205,14 @@ class _ResidualAndJacobian:
         return np.asarray(self.residual(w, p)).ravel(), self.jacobian(w, p)
 
 
-def _damped_newton(system: _NewtonSystem, w0, p, lower, tol=1e-10, max_iterations=60, min_iterations=0):
+def collocation_system(intervals: int, degree: int, scheme: str = "legendre", grading: float = 0.0,
+                       ends: EndConditions = PAPER) -> _NewtonSystem:
+    """The square collocation system g(w; p) = 0 of these end conditions (and their state) with its sparse
+    Jacobian, built once per mesh: what damped Newton, the load continuation and deflation solve."""
+    return _newton_system(intervals, degree, scheme, float(grading), ends)
+
+
+def damped_newton(system: _NewtonSystem, w0, p, lower, tol=1e-10, max_iterations=60, min_iterations=0):
     """Newton's method on g(w) = 0 with a backtracking line search on |g| that keeps w ≥ lower.
 
     Returns (w, iterations, status); status "Solve_Succeeded" when max|g| ≤ tol.
@@ -266,73 +268,6 @@ def _stations(mesh: Mesh, length: float):
     return mesh.nodes * length, mesh.collocation_stations.reshape(-1) * length
 
 
-def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: BistripParameters | None = None,
-                  nodes: int | None = None, degree: int = 5, scheme: str = "legendre",
-                  initial_guess: InitialGuess | np.ndarray | None = None, objective_weight: float = 0.0,
-                  build_strips: bool = True, max_iterations: int = 300, method: str = "ipopt",
-                  tol: float | None = None, hessian: str = "zero", grading: float | None = None, ends: str = "paper",
-                  load: float | None = None, shortening: float | None = None,
-                  continuation: str = "auto", solver_tol: float = 1e-10, field_error: bool = True) -> BistripResult:
-    """Solve the bistrip BVP (eq:bvp) by collocation.
-
-    ``ends``: "paper" (eq:bvp: N(0) = ``applied_force`` N0 in the crease frame, τa = ±τb by
-    ``torsion_ends``), "pinned" (ball joints: zero resultant moment at both ends, free fold angle, the
-    force along the chord) or "clamped" (both end frames held at the unloaded state's); pinned and
-    clamped ends take a compressive ``load`` P or an end ``shortening`` d (``symfold.bistrip.ends``).
-    ``tol``: the accuracy wanted for κ(s) and τ(s) in the max-norm, ``accuracy.DEFAULT_TOL`` (1e-6) unless
-    given. With ``nodes`` unset the mesh is doubled from ``accuracy.START_INTERVALS`` (8) intervals until the
-    field-error bound meets it (``symfold.bistrip.accuracy``); with ``tol`` given too the doubling starts
-    from ``nodes``; with ``nodes`` alone the mesh is fixed and ``report["accuracy"]`` says whether its bound
-    meets the tolerance. A tolerance not met (a fixed mesh, the mesh limit, the round-off floor) is
-    reported there with the reason (``met`` False), never silently. ``field_error=False`` skips the
-    estimate: one solve on ``nodes`` (default 40) intervals, no accuracy claimed.
-    ``method``: "ipopt" (default: the collocation equations as a constrained NLP, κ ≥ max|κgi| +
-    margin as bounds), "newton" (damped Newton on the same square system, κ kept above its bound),
-    "auto" (IPOPT, then Newton from the same guess if IPOPT does not converge), "fatrop" (CasADi's
-    structure-exploiting interior-point solver on the same equations in stage order,
-    ``symfold.bistrip.fatrop``). All stop at max|collocation residual| ≤ ``solver_tol`` (IPOPT, fatrop:
-    their tol). ``hessian``: "zero" (see _zero_hessian) or
-    "exact" (CasADi's exact Lagrangian Hessian; always used with ``objective_weight`` > 0).
-    ``grading`` ∈ [0, 1) clusters the mesh points towards both ends (``Mesh.grading``); unset,
-    ``accuracy.DEFAULT_GRADING`` (0.5) for a mesh chosen for the tolerance, 0 (uniform) for a given ``nodes``.
-    ``continuation``: "auto" (when the direct solve from the initial guess fails, continue in the load from
-    zero, ``symfold.bistrip.reach``), "never" or "always" (skip the direct solve).
-    """
-    from symfold.bistrip import accuracy
-
-    problem = BistripProblem.build(applied_force, torsion_ends, parameters, ends, load, shortening)
-    adaptive = field_error and (nodes is None or tol is not None)
-    if grading is None:
-        grading = accuracy.DEFAULT_GRADING if nodes is None else 0.0
-    tol = accuracy.DEFAULT_TOL if tol is None else validate.number(tol, "tol", positive=True)
-    solver_tol = min(solver_tol, max(1e-12, 1e-2 * tol))
-    adaptive_start = accuracy.START_INTERVALS if nodes is None else nodes
-    options = solve_options(accuracy.UNCHECKED_INTERVALS if nodes is None else nodes, degree, scheme, method,
-                            hessian, solver_tol, max_iterations, objective_weight, grading)
-    validate.choice(continuation, "continuation", CONTINUATION)
-
-    def direct(problem, options, guess, strips=False):
-        if continuation == "always":
-            from symfold.bistrip.reach import solve_by_continuation
-
-            return solve_by_continuation(problem, build_strips=strips, **options)
-        try:
-            return solve_problem(problem, initial_guess=guess, build_strips=strips, **options)
-        except SolverError as failure:
-            if continuation == "never":
-                raise
-            from symfold.bistrip.reach import solve_by_continuation
-
-            return solve_by_continuation(problem, build_strips=strips,
-                                         direct_attempts=getattr(failure, "attempts", ()), **options)
-
-    if adaptive:
-        validate.integer(adaptive_start, "nodes", low=4, high=accuracy.MAX_INTERVALS)
-        return accuracy.solve_to_tolerance(problem, tol, options, initial_guess, build_strips, adaptive_start, direct)
-    result = direct(problem, options, initial_guess, build_strips)
-    return accuracy.with_field_error(result, options, build_strips, tol) if field_error else result
-
-
 def solve_options(nodes=40, degree=5, scheme="legendre", method="ipopt", hessian="zero", solver_tol=1e-10,
                   max_iterations=300, objective_weight=0.0, grading=0.0) -> dict:
     """The checked mesh and solver options of :func:`solve_problem`."""
@@ -370,17 +305,19 @@ def solve_options(nodes=40, degree=5, scheme="legendre", method="ipopt", hessian
 
 def solve_problem(problem: BistripProblem, *, nodes, degree, scheme, method, hessian, solver_tol, max_iterations,
                   objective_weight, grading, initial_guess=None, build_strips=True, coarse_retry=True,
-                  min_newton_iterations=0) -> BistripResult:
+                  min_newton_iterations=0, state: str = formulation.REGULAR) -> BistripResult:
     """Solve a :class:`BistripProblem` on one collocation mesh from ``initial_guess`` (checked options).
 
     An acceptable (not optimal) IPOPT stop is kept only when the collocation residual meets the limit
     (max(100 solver_tol, 1e-7)); otherwise Newton polishes from it. When every attempt fails on a mesh of
     32 or more intervals, the problem is solved on a quarter of the intervals and Newton refines that
-    solution to this mesh (``coarse_retry``).
+    solution to this mesh (``coarse_retry``). ``state``: the unknowns, the regular y (default) or Appendix B's
+    x (``symfold.bistrip.formulation``; kept as a cross-check of the regular solver).
     """
+    formulation.check_state(state)
     try:
         return _solve_on_mesh(problem, nodes, degree, scheme, method, hessian, solver_tol, max_iterations,
-                              objective_weight, grading, initial_guess, build_strips, min_newton_iterations)
+                              objective_weight, grading, initial_guess, build_strips, min_newton_iterations, state)
     except SolverError as failure:
         if not coarse_retry or nodes < 32:
             raise
@@ -389,9 +326,9 @@ def solve_problem(problem: BistripProblem, *, nodes, degree, scheme, method, hes
                    "solver_tol": solver_tol, "max_iterations": max_iterations,
                    "objective_weight": objective_weight, "grading": grading}
         try:
-            coarse = solve_problem(problem, initial_guess=initial_guess, build_strips=False, **options)
+            coarse = solve_problem(problem, initial_guess=initial_guess, build_strips=False, state=state, **options)
             result = _solve_on_mesh(problem, nodes, degree, scheme, "newton", hessian, solver_tol, max_iterations,
-                                    objective_weight, grading, coarse, build_strips)
+                                    objective_weight, grading, coarse, build_strips, state=state)
         except SolverError:
             raise failure from None
         attempts = list(getattr(failure, "attempts", [])) + [
@@ -403,9 +340,9 @@ def solve_problem(problem: BistripProblem, *, nodes, degree, scheme, method, hes
 
 
 def _solve_on_mesh(problem, nodes, degree, scheme, method, hessian, tol, max_iterations, objective_weight, grading,
-                   initial_guess, build_strips, min_newton_iterations=0) -> BistripResult:
+                   initial_guess, build_strips, min_newton_iterations=0, state=formulation.REGULAR) -> BistripResult:
     mesh = Mesh(intervals=nodes, degree=degree, scheme=scheme, length=1.0, grading=grading)
-    w0, lower, p, ends = _nlp_inputs(mesh, problem, initial_guess)
+    w0, lower, p, ends = _nlp_inputs(mesh, problem, initial_guess, state)
     order = {"ipopt": ("ipopt",), "newton": ("newton",), "auto": ("ipopt", "newton"), "fatrop": ("fatrop",)}[method]
     attempts, setup, wall, w, used = [], 0.0, 0.0, None, ""
     for attempt in order:
@@ -429,7 +366,7 @@ def _solve_on_mesh(problem, nodes, degree, scheme, method, hessian, tol, max_ite
         elif attempt == "fatrop":
             w_try, iterations, status = solve_stage(staged, w0, p, lower, nodes, degree)
         else:
-            w_try, iterations, status = _damped_newton(system, w0, p, lower, tol=tol,
+            w_try, iterations, status = damped_newton(system, w0, p, lower, tol=tol,
                                                         max_iterations=min(max_iterations, 60),
                                                         min_iterations=min_newton_iterations)
         elapsed = time.perf_counter() - start
@@ -441,7 +378,7 @@ def _solve_on_mesh(problem, nodes, degree, scheme, method, hessian, tol, max_ite
             # on 320 intervals of mode 6); kept only if Newton then meets the result's own tolerance
             start = time.perf_counter()
             polish = _newton_system(nodes, degree, scheme, grading, ends)
-            w_try, iterations, status = _damped_newton(polish, w_try, p, lower, tol=tol, max_iterations=30,
+            w_try, iterations, status = damped_newton(polish, w_try, p, lower, tol=tol, max_iterations=30,
                                                        min_iterations=2)
             elapsed = time.perf_counter() - start
             wall += elapsed
@@ -472,19 +409,28 @@ def _solve_on_mesh(problem, nodes, degree, scheme, method, hessian, tol, max_ite
                       wall_time_s=wall, nodes=nodes,
                       extra={"method": f"collocation ({scheme}, degree {degree}) + {used}", "degree": degree,
                              "grading": grading, "constraint_violation": violation, "end_conditions": ends.kind,
+                             "state": ends.state,
                              "attempts": attempts, "solver_tol": tol, "setup_time_s": setup})
-    return result_from_vector(w, mesh, problem, info, build_strips)
+    return result_from_vector(w, mesh, problem, info, build_strips, state=ends.state)
 
 
 def result_from_vector(w, mesh: Mesh, problem: BistripProblem, info: SolverInfo, build_strips=True,
-                       field_tolerance: float = 0.0, light: bool = False) -> BistripResult:
-    """The result of a collocation vector w (node values, then collocation values) on ``mesh``."""
+                       field_tolerance: float = 0.0, light: bool = False,
+                       state: str = formulation.REGULAR) -> BistripResult:
+    """The result of a collocation vector w (node values, then collocation values, in ``state``) on ``mesh``."""
     nx = STATE_SIZE if problem.ends == "paper" else STATE_SIZE + FRAME_SIZE
     n_nodes, n_colloc = mesh.intervals + 1, mesh.intervals * mesh.degree
     Xn = w[: nx * n_nodes].reshape(n_nodes, nx).T
     Xc = w[nx * n_nodes:].reshape(n_colloc, nx).T
     L = problem.parameters.length
-    dense = CollocationPolynomial(mesh, Xn, Xc, L)
+    regular = None
+    if state == formulation.REGULAR:  # κ, τ, m12, m22 from y; the strips' sides from the regular state
+        regular = CollocationPolynomial(mesh, Xn, Xc, L)
+        Xn = np.vstack([appendix_state(Xn[:STATE_SIZE], problem.parameters)[0], Xn[STATE_SIZE:]])
+        Xc = np.vstack([appendix_state(Xc[:STATE_SIZE], problem.parameters)[0], Xc[STATE_SIZE:]])
+        dense = AppendixInterpolant(regular, problem.parameters)
+    else:
+        dense = CollocationPolynomial(mesh, Xn, Xc, L)
     frame_dense = None
     if nx > STATE_SIZE:
         frames = Xn[STATE_SIZE:]
@@ -492,29 +438,29 @@ def result_from_vector(w, mesh: Mesh, problem: BistripProblem, info: SolverInfo,
     else:  # the frames by the same collocation, for the end quantities in the fixed frame
         frames = collocation_frames(mesh, Xc, L)
     return assemble_result(mesh.nodes * L, Xn, problem, info, build_strips, dense=dense, frames=frames,
-                           frame_dense=frame_dense, field_tolerance=field_tolerance, light=light)
+                           frame_dense=frame_dense, field_tolerance=field_tolerance, light=light, regular=regular)
 
 
-def _nlp_inputs(mesh: Mesh, problem: BistripProblem, initial_guess):
-    """The initial point w0, the lower bounds (κ ≥ max|κgi| + margin), the parameter vector p and the end
-    conditions of the collocation NLP on ``mesh``."""
+def _nlp_inputs(mesh: Mesh, problem: BistripProblem, initial_guess, state: str = formulation.REGULAR):
+    """The initial point w0, the lower bounds (Appendix B: κ ≥ max|κgi| + margin; none for the regular
+    state), the parameter vector p and the end conditions of the collocation NLP on ``mesh``."""
     n_nodes, n_colloc = mesh.intervals + 1, mesh.intervals * mesh.degree
     s_nodes, s_colloc = _stations(mesh, problem.parameters.length)
-    if isinstance(initial_guess, np.ndarray):
+    if isinstance(initial_guess, np.ndarray):  # in the state of the transcription
         guess = np.asarray(initial_guess, dtype=float)
         if guess.ndim != 2 or guess.shape[1] != n_nodes + n_colloc:
             raise SpecError("initial_guess", f"must have shape (8 or 20, {n_nodes + n_colloc}), got {guess.shape}")
         xn, xc = guess[:, :n_nodes], guess[:, n_nodes:]
     else:
-        both = problem.guess_states(np.concatenate([s_nodes, s_colloc]), initial_guess)
+        both = problem.guess_states(np.concatenate([s_nodes, s_colloc]), initial_guess, state)
         xn, xc = both[:, :n_nodes], both[:, n_nodes:]
     nx = STATE_SIZE if problem.ends == "paper" else STATE_SIZE + FRAME_SIZE
     if xn.shape[0] != nx:
         raise SpecError("initial_guess", f"has {xn.shape[0]} state entries, {problem.ends} ends need {nx}")
-    ends = problem.end_conditions(xn[:STATE_SIZE], xn[STATE_SIZE:] if nx > STATE_SIZE else None)
+    ends = dataclasses.replace(problem.end_conditions(xn[:STATE_SIZE], xn[STATE_SIZE:] if nx > STATE_SIZE else None),
+                               state=state)
     w0 = np.concatenate([xn.ravel(order="F"), xc.ravel(order="F")])
-    lbw = np.full((nx, n_nodes + n_colloc), -np.inf)
-    lbw[CURVATURE] = problem.parameters.minimum_curvature
+    lbw = formulation.lower_bounds(state, problem.parameters, nx, n_nodes + n_colloc)
     lower = np.concatenate([lbw[:, :n_nodes].ravel(order="F"), lbw[:, n_nodes:].ravel(order="F")])
     return w0, lower, problem.parameter_vector(), ends
 
@@ -526,6 +472,6 @@ def _newton_residual(intervals: int, degree: int, scheme: str, grading: float = 
 
 
 # kept for callers that still import them from here
-__all__ = ["METHODS", "assemble_result", "check_admissible", "solve_bistrip", "solve_problem"]
+__all__ = ["METHODS", "assemble_result", "check_admissible", "solve_problem"]
 
 
