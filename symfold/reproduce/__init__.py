@@ -7,12 +7,14 @@ Each section module defines ``NAME`` and ``reproduce_section(outdir, show_progre
 The output is published as ``fold`` publishes (symfold.atomic): every section is written into a staging
 folder beside ``out``, the summary last, and the whole is exchanged with ``out`` in one rename, so that a
 kill at any moment leaves the old or the new result (never a mix); the staging folders of killed runs are
-removed by the next run. The sections run one after another, or with ``jobs`` > 1 on the sweep engine's local
-Dask cluster, whose worker processes die with their parent (a parent-death signal on Linux).
+removed by the next run. The sections run on the sweep engine's local Dask cluster (one worker per usable
+core by default), whose worker processes die with their parent (a parent-death signal on Linux), or with
+``jobs`` 1 one after another in this process.
 """
 from __future__ import annotations
 
 import importlib
+import importlib.util
 import json
 import shutil
 import time
@@ -20,7 +22,7 @@ from pathlib import Path
 
 from symfold import atomic
 from symfold.errors import SpecError
-from symfold.validate import usable_cores  # noqa: F401  (re-exported: the cores a --jobs may use)
+from symfold.validate import usable_cores  # the cores the default --jobs uses
 
 #: The sections, in the order they run and appear in the summary.
 SECTIONS = ("geometry", "buckling", "path", "bistrip", "fem")
@@ -60,9 +62,10 @@ def reproduce(out="reproduction", only=None, show_progress: bool = True, log=Non
     """Run the sections (all, or those named in ``only``) into ``out``; returns {name: section result}.
 
     The sections are tasks of the sweep engine (:func:`symfold.sweep.engine.run_tasks`): by default (``jobs``
-    None or 1) one after another in this process; ``jobs`` n > 1 at once on a local Dask cluster of n worker
-    processes (at most one per section), which die with this process. ``log``, if given, is called with a
-    line of text as each section starts and ends.
+    None) at once on a local Dask cluster of one worker process per usable core (at most one per section),
+    which die with this process (one after another here if Dask distributed is not installed); ``jobs`` 1: one
+    after another in this process, with progress bars. ``log``, if given, is called with a line of text as each
+    section starts and ends.
     """
     chosen = list(SECTIONS) if not only else list(dict.fromkeys(only))
     for name in chosen:
@@ -81,7 +84,9 @@ def _reproduce_into(out: Path, chosen: list[str], show_progress: bool, log, jobs
     """Run the sections into the staging folder ``out``, then write the summary (last)."""
     from symfold.sweep.engine import run_tasks
 
-    jobs = min(1 if jobs is None else max(1, int(jobs)), len(chosen))
+    if jobs is None:  # one worker per core where Dask distributed is installed (the sweep extra), else here
+        jobs = usable_cores() if importlib.util.find_spec("distributed") is not None else 1
+    jobs = min(max(1, int(jobs)), len(chosen))
     by_name = {}
     if jobs == 1:
         for name in chosen:

@@ -17,8 +17,9 @@ summary.md that compares each computed value with the paper. Sections, in order:
 
 Everything is written into a staging folder beside --out, the summary last, and swapped in with one
 atomic rename: after a failure or a kill --out holds the old output or the new one, never a mix (folders
-of sections not run this time are kept). With --jobs N the sections are tasks of the engine of `symfold
-sweep` on a local cluster whose worker processes die with the command; staging folders of
+of sections not run this time are kept). The sections are tasks of the engine of `symfold sweep`, by default
+on a local cluster of one worker process per usable core (--jobs N: N; --jobs 1: one after another in this
+process, with progress bars), whose worker processes die with the command; staging folders of
 killed runs are removed by the next run. A bad --out is refused before any section runs (exit 2).
 """
 
@@ -30,8 +31,8 @@ def add_arguments(parser):
                         help=f"run only this section (repeatable): {', '.join(SECTIONS)}")
     parser.add_argument("--jobs", type=int, default=None, metavar="N",
                         help="sections run at once on the sweep engine's local Dask cluster of N worker processes "
-                             "(at most one per section, quietly); default 1: one after another in this process, "
-                             "with progress bars")
+                             "(at most one per section, quietly; default: one per usable core); 1: one after another "
+                             "in this process, with progress bars")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
 
 
