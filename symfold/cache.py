@@ -21,7 +21,10 @@ temporary file and renamed into place, so a crash mid-write leaves no half entry
 from __future__ import annotations
 
 import contextlib
+import fnmatch
 import hashlib
+import importlib
+import importlib.util
 import json
 import os
 import platform
@@ -32,6 +35,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+from symfold import __version__, codegen
 
 #: C compiler flags: -O1 compiles the large expanded NLP codes several times faster than -O2/-O3 and
 #: evaluates them about as fast (benchmarks/bench_startup.py).
@@ -65,8 +70,6 @@ def compiler() -> str | None:
 
 
 def _generated_digest() -> str:
-    from symfold import codegen
-
     manifest = json.loads((codegen.generated_dir() / "MANIFEST.json").read_text())
     return hashlib.sha256(json.dumps({m: d["sha256"] for m, d in manifest["modules"].items()},
                                      sort_keys=True).encode()).hexdigest()
@@ -76,7 +79,6 @@ def _source_digest(builder: str | None) -> str | None:
     """sha256 of the module that builds the NLP (its transcription is part of what is compiled)."""
     if not builder:
         return None
-    import importlib.util
 
     spec = importlib.util.find_spec(builder.split(":")[0])
     if spec is None or not spec.origin:
@@ -88,8 +90,6 @@ def digest(name: str, key: dict, builder: str | None = None) -> str:
     """The cache key of an NLP: its name and key, the module that transcribes it, the generated code,
     symfold's and CasADi's versions, the platform."""
     import casadi
-
-    from symfold import __version__
 
     payload = {"name": name, "key": key, "generated": _generated_digest(), "casadi": casadi.__version__,
                "symfold": __version__, "source": _source_digest(builder), "platform": platform.machine(),
@@ -252,9 +252,6 @@ def _replace(source, target: Path) -> None:
 def build_recorded(progress=None, only: str | None = None) -> list[dict]:
     """Compile every recorded, not yet compiled NLP of the current code (``symfold cache build``); ``only``: just
     those whose name matches this shell pattern (``fnmatch``, e.g. ``"bistrip*"``)."""
-    import fnmatch
-    import importlib
-
     done = []
     todo = [e for e in entries() if e["current"] and not e["compiled"] and e.get("builder")
             and (only is None or fnmatch.fnmatchcase(e["name"], only))]

@@ -10,6 +10,7 @@ its parent on Linux, so an interrupted command leaves no process behind.
 """
 from __future__ import annotations
 
+import ctypes
 import os
 import pickle
 import select
@@ -34,8 +35,6 @@ def can_fork(parallel: bool = True) -> bool:
 def _die_with_parent() -> None:
     """Linux: SIGKILL this child when its parent dies (best effort; elsewhere nothing)."""
     try:
-        import ctypes
-
         ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
     except (OSError, AttributeError):
         pass

@@ -6,6 +6,7 @@ that the same kind of value is refused with the same words everywhere.
 from __future__ import annotations
 
 import math
+import os
 
 from symfold.errors import SpecError
 
@@ -126,8 +127,6 @@ def poisson(value, field: str = "poisson") -> float:
 
 def usable_cores() -> int:
     """The cores this process may run on (its CPU affinity where the platform reports it, else all)."""
-    import os
-
     try:
         return max(1, len(os.sched_getaffinity(0)))
     except (AttributeError, OSError):

@@ -20,6 +20,7 @@ import numpy as np
 
 from symfold.atomic import write_atomically
 from symfold.errors import SpecError
+from symfold.geometry.frenet import integrate_frenet
 
 #: colours of the left and right flank (strip 1 and strip 2), the crease and the generators
 LEFT, RIGHT, CREASE, GENERATOR = "#4c72b0", "#dd8452", "#111111", "#555555"
@@ -161,7 +162,6 @@ def _path_data(path) -> dict:
         return {"x": [p.shortening for p in points], "y": [p.load_coefficient for p in points],
                 "stable": [bool(p.stable) for p in points], "shapes": [p.crease["crease_xyz"] for p in points],
                 "x_title": "end shortening δy (1/κg)", "y_title": "load coefficient c = P/(π D ω κg²)"}
-    from symfold.geometry.frenet import integrate_frenet
 
     shapes = []
     for p in points:

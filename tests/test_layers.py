@@ -95,3 +95,192 @@ def test_results_become_json_with_non_finite_numbers_as_null():
                          "flags": [True, False]}
     assert type(converted["count"]) is int and type(converted["flag"]) is bool
     json.dumps(converted, allow_nan=False)
+
+
+# ---------------------------------------------------------------------- the rooms: cycles, private names, lazy imports
+
+#: the packages a function may import on first use instead of at the top: heavy or optional dependencies
+#: (and the generated builders, which load CasADi, and the derivations, which load SymPy). The one list of
+#: documented lazy imports (docs/architecture.md); any other import belongs at the top of its module.
+LAZY_IMPORTS = frozenset({"casadi", "scipy", "matplotlib", "mpl_toolkits", "plotly", "dask", "distributed", "sympy",
+                          "symfold.generated", "symfold.derivations"})
+
+#: modules still holding function-level imports outside LAZY_IMPORTS, hidden cycles or private imports, while
+#: they are rewritten (the bistrip solver's rooms; the crease path and the sweep): this list must only shrink,
+#: and an entry that no longer offends fails the test below.
+_BISTRIP = {"symfold.bistrip", "symfold.bistrip.accuracy", "symfold.bistrip.assemble", "symfold.bistrip.branches",
+            "symfold.bistrip.continuation", "symfold.bistrip.ends", "symfold.bistrip.fatrop", "symfold.bistrip.guess",
+            "symfold.bistrip.model", "symfold.bistrip.path", "symfold.bistrip.presets", "symfold.bistrip.problem",
+            "symfold.bistrip.reach", "symfold.bistrip.strips", "symfold.bistrip.transcription"}
+_PATH_AND_SWEEP = {"symfold.mechanics.buckling", "symfold.mechanics.crease_nlp", "symfold.mechanics.finite_width_study",
+                   "symfold.mechanics.path", "symfold.mechanics.path_accuracy", "symfold.reproduce",
+                   "symfold.reproduce.bistrip", "symfold.reproduce.buckling", "symfold.reproduce.fem",
+                   "symfold.reproduce.geometry", "symfold.reproduce.path", "symfold.sweep", "symfold.sweep.plots",
+                   "symfold.sweep.spec", "symfold.sweep.targets"}
+#: codegen's source is hashed into every generated header: its one late ``import ast`` goes with the next regeneration
+ALLOWED_FUNCTION_LEVEL = frozenset(_BISTRIP | _PATH_AND_SWEEP | {"symfold.codegen"})
+#: transcription's Newton system and residual, continuation's unloaded state; buckling's curve helper
+ALLOWED_PRIVATE = frozenset({"symfold.bistrip.branches", "symfold.bistrip.continuation", "symfold.bistrip.reach",
+                             "symfold.bistrip.unloaded", "symfold.mechanics.path"})
+#: the bistrip model with its ends and frame guess; the solve with continuation, accuracy, reach and the unloaded family
+ALLOWED_CYCLES = frozenset({
+    ("symfold.bistrip.ends", "symfold.bistrip.guess", "symfold.bistrip.model"),
+    ("symfold.bistrip.accuracy", "symfold.bistrip.continuation", "symfold.bistrip.reach",
+     "symfold.bistrip.transcription", "symfold.bistrip.unloaded"),
+})
+
+
+def _modules():
+    """{module name: its syntax tree} of every module of the package."""
+    trees = {}
+    for path in sorted((ROOT / "symfold").rglob("*.py")):
+        if "generated" in path.relative_to(ROOT / "symfold").parts[:1]:
+            continue
+        name = ".".join(path.relative_to(ROOT).with_suffix("").parts).removesuffix(".__init__")
+        trees[name] = (path, ast.parse(path.read_text()))
+    return trees
+
+
+def _top_level(body):
+    """The statements run when the module is imported (inside module-level if/try blocks too)."""
+    for node in body:
+        yield node
+        for block in ("body", "orelse", "finalbody"):
+            if isinstance(node, (ast.If, ast.Try)):
+                yield from _top_level(getattr(node, block, []))
+        for handler in getattr(node, "handlers", []):
+            yield from _top_level(handler.body)
+
+
+def _imports(module, path, tree):
+    """(node, target module, imported names, at top level) for every import statement of a module."""
+    top = {id(node) for node in _top_level(tree.body)}
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            for alias in node.names:
+                yield node, alias.name, [], id(node) in top
+        elif isinstance(node, ast.ImportFrom):
+            target = node.module or ""
+            if node.level:
+                base = module.split(".")[: len(module.split(".")) - node.level + (path.name == "__init__.py")]
+                target = ".".join(base + ([node.module] if node.module else []))
+            yield node, target, [alias.name for alias in node.names], id(node) in top
+
+
+def _graph(trees):
+    """{module: the package modules it imports}, at any level (a function-level import hides a cycle)."""
+    edges = {name: set() for name in trees}
+    for name, (path, tree) in trees.items():
+        for _, target, names, _ in _imports(name, path, tree):
+            for imported in names:
+                if f"{target}.{imported}" in trees:
+                    edges[name].add(f"{target}.{imported}")
+                elif target in trees:
+                    edges[name].add(target)
+            if not names and target in trees:
+                edges[name].add(target)
+        edges[name].discard(name)
+    return edges
+
+
+def _cycles(edges):
+    """The strongly connected components of more than one module (Tarjan), each sorted."""
+    index, low, stack, on_stack, found = {}, {}, [], set(), []
+
+    def visit(node):
+        index[node] = low[node] = len(index)
+        stack.append(node)
+        on_stack.add(node)
+        for other in sorted(edges[node]):
+            if other not in index:
+                visit(other)
+                low[node] = min(low[node], low[other])
+            elif other in on_stack:
+                low[node] = min(low[node], index[other])
+        if low[node] == index[node]:
+            component = []
+            while not component or component[-1] != node:
+                component.append(stack.pop())
+                on_stack.discard(component[-1])
+            if len(component) > 1:
+                found.append(tuple(sorted(component)))
+
+    for node in sorted(edges):
+        if node not in index:
+            visit(node)
+    return found
+
+
+def _function_level_offenders(trees):
+    offenders = {}
+    for name, (path, tree) in trees.items():
+        for node, target, _, top in _imports(name, path, tree):
+            lazy = any(target == root or target.startswith(root + ".") for root in LAZY_IMPORTS)
+            adapter = name.startswith("symfold.cli") and target.startswith("symfold")
+            if not top and not lazy and not adapter and target != "__future__":
+                offenders.setdefault(name, []).append(f"line {node.lineno}: {target}")
+    return offenders
+
+
+def _private_offenders(trees):
+    """Imports of another module's ``_private`` name, or ``module._private`` through an imported module."""
+    offenders = {}
+    for name, (path, tree) in trees.items():
+        modules = set()
+        for node, target, names, _ in _imports(name, path, tree):
+            if not target.startswith("symfold"):
+                continue
+            for alias in node.names:
+                if isinstance(node, ast.ImportFrom) and f"{target}.{alias.name}" in trees:
+                    modules.add(alias.asname or alias.name)
+                elif isinstance(node, ast.Import) and alias.asname:
+                    modules.add(alias.asname)
+            for imported in names:
+                if imported.startswith("_") and not imported.startswith("__") and target != name:
+                    offenders.setdefault(name, []).append(f"{target}.{imported}")
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name) and node.value.id in modules \
+                    and node.attr.startswith("_") and not node.attr.startswith("__"):
+                offenders.setdefault(name, []).append(f"{node.value.id}.{node.attr}")
+    return offenders
+
+
+def _check(offenders, allowed, what):
+    unexpected = {name: found for name, found in offenders.items() if name not in allowed}
+    assert not unexpected, f"{what}: {unexpected}"
+    stale = sorted(name for name in allowed if name not in offenders)
+    assert not stale, f"{what}: allowed but no longer offending (remove from the list): {stale}"
+
+
+def test_no_import_cycles_between_modules():
+    """No two modules import each other, directly or around a loop, at any level (a function-level import
+    hides a cycle, it does not remove it)."""
+    cycles = _cycles(_graph(_modules()))
+    unexpected = [cycle for cycle in cycles if cycle not in ALLOWED_CYCLES]
+    assert not unexpected, f"import cycles: {unexpected}"
+    stale = sorted(set(ALLOWED_CYCLES) - set(cycles))
+    assert not stale, f"allowed cycles that are gone (remove them from the list): {stale}"
+
+
+def test_no_module_imports_another_modules_private_names():
+    """A helper another module needs is public where it lives (``module._helper`` is the module's own)."""
+    _check(_private_offenders(_modules()), ALLOWED_PRIVATE, "private names imported from another module")
+
+
+def test_function_level_imports_are_the_documented_lazy_ones():
+    """Inside a function only LAZY_IMPORTS (and, in the command line's adapters, the library they run, so that
+    ``symfold --help`` stays cheap); every other import at the top of its module."""
+    _check(_function_level_offenders(_modules()), ALLOWED_FUNCTION_LEVEL, "function-level imports")
+
+
+def test_the_checks_find_what_they_look_for():
+    """The three checks on a small made-up package: a cycle, a private import, a function-level import."""
+    trees = {
+        "symfold.a": (Path("a.py"), ast.parse("from symfold.b import _helper\n")),
+        "symfold.b": (Path("b.py"), ast.parse("import numpy\n\ndef f():\n    from symfold import a\n"
+                                              "    import scipy\n    import json\n")),
+        "symfold.c": (Path("c.py"), ast.parse("from symfold import b\nb._helper()\n")),
+    }
+    assert _cycles(_graph(trees)) == [("symfold.a", "symfold.b")]
+    assert _private_offenders(trees) == {"symfold.a": ["symfold.b._helper"], "symfold.c": ["b._helper"]}
+    assert _function_level_offenders(trees) == {"symfold.b": ["line 4: symfold", "line 6: json"]}

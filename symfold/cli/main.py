@@ -18,9 +18,14 @@ import os
 import pkgutil
 import re
 import sys
+import tempfile
+import time
+import traceback
 import warnings
 from pathlib import Path
 
+import symfold.cli.commands as package
+from symfold import __version__
 from symfold.cli.options import check_outputs
 from symfold.errors import SpecError, SymfoldError
 
@@ -43,8 +48,6 @@ class _Parser(argparse.ArgumentParser):
 
 def command_modules():
     """The command modules, in the order of their ``ORDER`` attribute."""
-    import symfold.cli.commands as package
-
     modules = []
     for info in pkgutil.iter_modules(package.__path__):
         if info.name.startswith("_"):
@@ -61,7 +64,6 @@ def build_parser() -> argparse.ArgumentParser:
         description="Geometry and mechanics of non-Euclidean curved-crease origami "
         "(SymPy derivations -> CasADi functions -> collocation + IPOPT).",
     )
-    from symfold import __version__
 
     parser.add_argument("--version", action="version", version=f"symfold {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
@@ -129,10 +131,6 @@ def _report(error: SymfoldError, command: str, as_json: bool) -> None:
 
 def _save_traceback(command: str):
     """Write the current exception's traceback to a file in the temporary folder; its path (or a note)."""
-    import tempfile
-    import time
-    import traceback
-
     try:
         fd, name = tempfile.mkstemp(prefix=f"symfold-{command}-crash-{time.strftime('%Y%m%d-%H%M%S')}-",
                                     suffix=".txt")

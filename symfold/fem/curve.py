@@ -10,17 +10,11 @@ length defaults to the crease's, its ``[left.outer]`` offset distance is the str
 from __future__ import annotations
 
 import math
-import sys
-from dataclasses import dataclass, field
-from pathlib import Path
+from dataclasses import dataclass, field, replace
 
 from symfold.errors import SpecError
+from symfold.geometry import tables
 from symfold.results import Result
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 ARC_KEYS = {"type", "curvature", "length", "start", "heading_deg"}
 MAX_FILE_BYTES = 1 << 20
@@ -41,12 +35,6 @@ class CreaseArc(Result):
     width: float | None = None  # a fold spec's left.outer offset distance, the strip's width
     width_field: str | None = field(default=None, metadata={"serialise": False})  # where the width came from
 
-def _number(table, key, where):
-    value = table.get(key)
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise SpecError(f"{where}.{key}", f"must be a finite number, got {value!r}")
-    return float(value)
-
 
 def arc_from_table(table: dict, where: str = "curve", default_length: float | None = None) -> CreaseArc:
     """Validate one interface table and return its arc."""
@@ -56,24 +44,16 @@ def arc_from_table(table: dict, where: str = "curve", default_length: float | No
     if kind != "arc":
         raise SpecError(f"{where}.type", f"the shell model meshes circular creases only (type = \"arc\"), "
                                          f"got {kind!r}; general curves are not supported by `symfold fem`")
-    unknown = sorted(set(table) - ARC_KEYS)
-    if unknown:
-        raise SpecError(f"{where}.{unknown[0]}", f"unknown key (an arc has {', '.join(sorted(ARC_KEYS))})")
-    curvature = _number(table, "curvature", where)
+    tables.check_keys(table, ARC_KEYS, {"type", "curvature"}, where)
+    curvature = tables.number(table, "curvature", where)
     if curvature == 0.0:
         raise SpecError(f"{where}.curvature", "must be nonzero: a straight crease has no geodesic curvature")
     low, high = (1.0 / bound for bound in reversed(RADIUS_RANGE))
     if not low <= abs(curvature) <= high:
         raise SpecError(f"{where}.curvature", f"|curvature| = 1/R must lie between {low:g} and {high:g} (the radii "
                                               f"the shell model is run for), got {curvature:g}")
-    if "length" in table:
-        length = _number(table, "length", where)
-    elif default_length is not None:
-        length = float(default_length)
-    else:
-        raise SpecError(f"{where}.length", "is required (the arc's length along the crease)")
-    if length <= 0:
-        raise SpecError(f"{where}.length", f"must be positive, got {length!r}")
+    length = tables.number(table, "length", where, positive=True,
+                           default=None if default_length is None else float(default_length))
     angle = math.degrees(length * abs(curvature))
     if not 0.0 < angle < 360.0:
         raise SpecError(f"{where}.length", f"length × |curvature| must be an arc angle below 360°, got {angle:.6g}°")
@@ -83,17 +63,7 @@ def arc_from_table(table: dict, where: str = "curve", default_length: float | No
 
 def load_curve(path) -> CreaseArc:
     """Read a curve file (see the module docstring)."""
-    path = Path(path)
-    if not path.is_file():
-        raise SpecError("--curve", f"file not found: {path}")
-    try:
-        if path.stat().st_size > MAX_FILE_BYTES:
-            raise SpecError("--curve", f"{path.name} is larger than {MAX_FILE_BYTES} bytes")
-        data = tomllib.loads(path.read_text())
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as error:
-        raise SpecError("--curve", f"{path.name} is not valid TOML: {error}") from None
-    except OSError as error:
-        raise SpecError("--curve", f"cannot read {path}: {error.strerror or error}") from None
+    data = tables.read_toml(path, "--curve", MAX_FILE_BYTES)
     if "left" in data:
         left = data["left"].get("interface") if isinstance(data["left"], dict) else None
         crease = data.get("crease", {})
@@ -108,9 +78,7 @@ def load_curve(path) -> CreaseArc:
                                                              "mirror the left one (curvature −κg, same length)")
         outer = data["left"].get("outer")
         if isinstance(outer, dict) and outer.get("type") == "offset":
-            from dataclasses import replace
-
-            arc = replace(arc, width=_number(outer, "distance", "left.outer"), width_field="left.outer.distance")
+            arc = replace(arc, width=tables.number(outer, "distance", "left.outer"), width_field="left.outer.distance")
         return arc
     if "interface" in data:
         return arc_from_table(data["interface"], "interface")

@@ -4,6 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from symfold import plotting
+from symfold.fem.mesh import origami_mesh
 
 
 def _colour(kind: str) -> str:
@@ -35,8 +36,6 @@ ALPHA = 0.55  # the strips' opacity: where they coincide both show, blended
 
 def plot_modes(result, path, count: int = 4, scale: float = 0.15):
     """The lowest ``count`` modes: both strips displaced by ``scale`` R at the largest displacement."""
-    from symfold.fem.mesh import origami_mesh
-
     grid = origami_mesh(result.radius, result.arc_angle_deg, result.width, *result.mesh, result.elements)
     n = grid.strip_nodes
     tri_a = _triangles(grid.elements_a)

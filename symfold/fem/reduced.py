@@ -6,12 +6,13 @@ from __future__ import annotations
 
 import functools
 
+from symfold.errors import SymfoldError
+from symfold.mechanics import buckling, path
+
 REDUCED_MODES = ("overlaid", "symmetric")
 
 
 def _mechanics():
-    from symfold.mechanics import buckling, path  # the reduced models
-
     return buckling, path
 
 
@@ -24,8 +25,6 @@ def critical_load_coefficient(mode: str, arc_angle_deg: float) -> float:
 
 def critical_load_coefficients(arc_angle_deg: float) -> dict:
     """Both modes' reduced critical loads (an entry is missing if its solve fails)."""
-    from symfold.errors import SymfoldError
-
     out = {}
     for mode in REDUCED_MODES:
         try:

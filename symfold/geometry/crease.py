@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from symfold.errors import GeometryError
-from symfold.geometry.curves import _ArclengthSpline
+from symfold.geometry.curves import ArclengthSpline
 from symfold.geometry.frenet import integrate_frenet
 
 __all__ = ["Crease", "crease_from_points", "crease_from_curvature_torsion"]
@@ -197,7 +197,7 @@ def crease_from_points(points, stations: int = 200, smoothing: float = 0.0, degr
     if points.ndim != 2 or points.shape[1] != 3:
         raise GeometryError("crease points must be an (k, 3) array", field="points")
     stations = check_stations(stations)
-    spline = _ArclengthSpline(points, smoothing=smoothing, degree=degree)
+    spline = ArclengthSpline(points, smoothing=smoothing, degree=degree)
     length = spline.length
     # dense check for an inflection between stations, then the stations themselves
     dense = np.linspace(0.0, length, max(4 * stations, 2001))

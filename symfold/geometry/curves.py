@@ -273,8 +273,9 @@ class Segment(Arc):
         return np.where(ok, u, np.nan), np.where(ok, np.clip(s, 0.0, self.length), np.nan)
 
 
-class _ArclengthSpline:
-    """A parametric scipy spline P(t) in d dimensions with its arclength σ(t) and the inverse t(σ)."""
+class ArclengthSpline:
+    """A parametric scipy spline P(t) in d dimensions with its arclength σ(t) and the inverse t(σ) (the sampled
+    planar curves here, the sampled crease in symfold.geometry.crease)."""
 
     def __init__(self, points, smoothing: float = 0.0, degree: int = 5, field: str = "points"):
         points = np.asarray(points, dtype=float)
@@ -376,7 +377,7 @@ class Sampled(PlanarCurve):
         points = np.asarray(points, dtype=float)
         if points.ndim != 2 or points.shape[1] != 2:
             raise GeometryError("sampled planar points must be an (k, 2) array", field="points")
-        self._spline = _ArclengthSpline(points, smoothing=smoothing, degree=degree)
+        self._spline = ArclengthSpline(points, smoothing=smoothing, degree=degree)
         self.length = self._spline.length
         self.points = points
 

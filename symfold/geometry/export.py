@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import contextlib
 import gc
+import importlib
 import json
 import weakref
 from dataclasses import dataclass
@@ -29,7 +30,7 @@ from symfold.units import FOLD_UNITS
 __all__ = [
     "SheetMesh", "sheet_mesh", "merged_mesh", "write_obj", "write_folded_obj", "write_flat_obj",
     "fold_arrays", "fold_document", "write_fold", "edge_length_error", "face_edge_lengths", "crease_fold_angles",
-    "crease_fold_angle_range", "coincident_flanks", "overlaid_fold_sign", "FOLD_FLAVORS",
+    "crease_fold_angle_range", "coincident_flanks", "overlaid_fold_sign", "degenerate_mode", "FOLD_FLAVORS",
     "ORIGAMI_SIMULATOR_ASSIGNMENTS", "ORIGAMI_SIMULATOR_MAX_VERTICES", "check_fold_flavor",
     "origami_simulator_document", "write_flavored_fold",
 ]
@@ -42,8 +43,6 @@ _ELSEWHERE = {"write_flat_svg": "pattern", "write_flat_pdf": "pattern", "cutting
 
 def __getattr__(name):
     if name in _ELSEWHERE:
-        import importlib
-
         return getattr(importlib.import_module(f"symfold.geometry.{_ELSEWHERE[name]}"), name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
@@ -494,3 +493,24 @@ def write_flavored_fold(origami, path, flavor: str, length_unit: str = "mm") -> 
     """The FOLD file of one flavour (``FOLD_FLAVORS``), e.g. origami_simulator.fold."""
     check_fold_flavor(origami, flavor)
     return _write_document(_FLAVOR_DOCUMENTS[flavor](origami, length_unit), path)
+
+
+def degenerate_mode(origami, tolerance: float = 1e-8) -> dict:
+    """Classify a configuration: symmetric D_R − r = (I − 2b⊗b)(D_L − r), overlaid D_R = D_L, or neither."""
+    left = np.asarray(origami.left.vertices, dtype=float)
+    right = np.asarray(origami.right.vertices, dtype=float)
+    r = np.asarray(origami.crease.position, dtype=float)
+    b = np.asarray(origami.crease.binormal, dtype=float)
+    scale = max(float(np.ptp(np.concatenate([left.reshape(-1, 3), right.reshape(-1, 3)]), axis=0).max()), 1e-300)
+    if left.shape == right.shape:
+        dl, dr = left - r[:, None, :], right - r[:, None, :]
+    else:  # compare the unit generators
+        dl = np.asarray(origami.left.generator, dtype=float)[:, None, :]
+        dr = np.asarray(origami.right.generator, dtype=float)[:, None, :]
+        scale = 1.0
+    mirrored = dl - 2.0 * np.einsum("ijk,ik->ij", dl, b)[..., None] * b[:, None, :]
+    symmetric = float(np.max(np.linalg.norm(dr - mirrored, axis=-1))) / scale
+    overlaid = float(np.max(np.linalg.norm(dr - dl, axis=-1))) / scale
+    mode = "symmetric" if symmetric < tolerance else ("overlaid" if overlaid < tolerance else "neither")
+    return {"mode": mode, "symmetric_residual": symmetric, "overlaid_residual": overlaid}
+

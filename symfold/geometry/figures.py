@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from symfold import plotting
-from symfold.geometry.export import coincident_flanks, overlaid_fold_sign
+from symfold.geometry.export import coincident_flanks, degenerate_mode, overlaid_fold_sign
 
 __all__ = ["plot_configurations", "plot_degenerate", "draw_origami", "draw_reference_strips", "draw_side_view"]
 
@@ -119,8 +119,6 @@ def _signs(branch):
 
 
 def _mode_note(origami):
-    from symfold.geometry.pipeline import degenerate_mode
-
     mode = degenerate_mode(origami)["mode"]
     return "" if mode == "neither" else f" — {mode} mode"
 

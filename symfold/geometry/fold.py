@@ -16,6 +16,7 @@ import numpy as np
 
 from symfold.errors import GeometryError, SpecError
 from symfold.geometry.crease import Crease
+from symfold.geometry.curves import Offset
 from symfold.results import to_json
 
 __all__ = ["Crease", "Branch", "ALL_BRANCHES", "Flank", "FoldedOrigami", "fold_flank", "fold", "fold_all",
@@ -373,7 +374,6 @@ def admissible_domain(crease: Crease, data: SideData, outer, flat_generator, val
     else:
         if outer is None:
             raise SpecError(f"{side}_outer", "an outer boundary or a generator length is required")
-        from symfold.geometry.curves import Offset
 
         reach, _ = outer.intersect_rays(origins, flat_generator)
         reach = np.asarray(reach, dtype=float)

@@ -17,6 +17,7 @@ from xml.sax.saxutils import escape
 
 import numpy as np
 
+from symfold.geometry import export
 from symfold.units import LENGTH_UNITS_MM
 
 __all__ = ["Shape", "Label", "CuttingPattern", "cutting_pattern", "interface_points", "write_flat_svg",
@@ -122,8 +123,6 @@ def _outline(flat_grid):
 
 def _crease_runs(origami, side):
     """The crease polyline of one piece split into runs of one assignment (M, V or F)."""
-    from symfold.geometry import export
-
     arrays = export.fold_arrays(origami)
     ids, stations = arrays["crease_vertices"], arrays["crease_stations"]
     kind_of = {}
@@ -166,8 +165,6 @@ def cutting_pattern(origami, length_unit: str = "mm", title: str = "", tick_spac
 
     ``tick_spacing`` is in the spec's unit (default: a 1-2-5 step giving about 15 ticks).
     """
-    from symfold.geometry import export
-
     if length_unit not in LENGTH_UNITS_MM:
         raise ValueError(f"unknown length unit {length_unit!r}")
     scale = LENGTH_UNITS_MM[length_unit]

@@ -14,8 +14,14 @@ from pathlib import Path
 
 import numpy as np
 
+from symfold import forked, validate
 from symfold.atomic import publish_folder, staging_folder
 from symfold.errors import GeometryError, OutputError, SpecError
+from symfold.geometry import export, figures, pattern
+from symfold.geometry.export import degenerate_mode  # noqa: F401  (its home is export; named here too)
+from symfold.geometry.fold import fold_all
+from symfold.geometry.spec import load_spec
+from symfold.progress import progress
 from symfold.results import Result, internal, jsonable, to_json
 
 FILES = ("folded.obj", "flat.obj", "flat.svg", "folded.fold", "report.json")
@@ -60,8 +66,6 @@ class FoldResults(Result):
 
 
 def _branch_report(origami, spec) -> dict:
-    from symfold.geometry import export
-
     mesh = export.sheet_mesh(origami)
     arrays = export.fold_arrays(origami)
     assignments = arrays["assignment"].tolist()
@@ -98,12 +102,7 @@ def _branch_report(origami, spec) -> dict:
 
 def fold_spec(spec, show_progress: bool = False) -> FoldResults:
     """Build every branch of a ``FoldSpec`` (no files): the crease, each FoldedOrigami and its report."""
-    from symfold.geometry.fold import fold_all
-    from symfold.progress import progress
-
     if isinstance(spec, (str, os.PathLike)):
-        from symfold.geometry.spec import load_spec
-
         spec = load_spec(spec)
     start = time.perf_counter()
     crease = spec.crease()
@@ -147,8 +146,6 @@ def _spec_fields():
 
 def fold_file(path, **overrides) -> FoldResults:
     """``fold_spec(load_spec(path))`` with optional stations / points_per_generator / branches overrides."""
-    from symfold.geometry.spec import load_spec
-
     return fold_spec(load_spec(path).with_mesh(**overrides))
 
 
@@ -162,9 +159,6 @@ def write_results(results: FoldResults, out: Path, figure: bool = True, pdf: boo
     ``tick_spacing`` (spec unit) sets the registration ticks' spacing; each of ``fold_flavors``
     (``export.FOLD_FLAVORS``: "origami-simulator") adds its FOLD file beside folded.fold.
     """
-    from symfold import validate
-    from symfold.geometry import export, figures, pattern
-
     if paper is not None:
         paper = validate.choice(paper, "paper", tuple(pattern.PAPER_SIZES_MM))
     if tick_spacing is not None:
@@ -181,7 +175,6 @@ def write_results(results: FoldResults, out: Path, figure: bool = True, pdf: boo
                 export.check_fold_flavor(result.origami, flavor)
             except ValueError as error:
                 raise SpecError("fold_flavor", f"{flavor}: {error}") from None
-    from symfold import forked
 
     out = Path(out)
     staging = staging_folder(out)
@@ -232,24 +225,3 @@ def write_results(results: FoldResults, out: Path, figure: bool = True, pdf: boo
             drawing.cancel()
         if staging is not None and staging.exists():
             shutil.rmtree(staging, ignore_errors=True)
-
-
-def degenerate_mode(origami, tolerance: float = 1e-8) -> dict:
-    """Classify a configuration: symmetric D_R − r = (I − 2b⊗b)(D_L − r), overlaid D_R = D_L, or neither."""
-    left = np.asarray(origami.left.vertices, dtype=float)
-    right = np.asarray(origami.right.vertices, dtype=float)
-    r = np.asarray(origami.crease.position, dtype=float)
-    b = np.asarray(origami.crease.binormal, dtype=float)
-    scale = max(float(np.ptp(np.concatenate([left.reshape(-1, 3), right.reshape(-1, 3)]), axis=0).max()), 1e-300)
-    if left.shape == right.shape:
-        dl, dr = left - r[:, None, :], right - r[:, None, :]
-    else:  # compare the unit generators
-        dl = np.asarray(origami.left.generator, dtype=float)[:, None, :]
-        dr = np.asarray(origami.right.generator, dtype=float)[:, None, :]
-        scale = 1.0
-    mirrored = dl - 2.0 * np.einsum("ijk,ik->ij", dl, b)[..., None] * b[:, None, :]
-    symmetric = float(np.max(np.linalg.norm(dr - mirrored, axis=-1))) / scale
-    overlaid = float(np.max(np.linalg.norm(dr - dl, axis=-1))) / scale
-    mode = "symmetric" if symmetric < tolerance else ("overlaid" if overlaid < tolerance else "neither")
-    return {"mode": mode, "symmetric_residual": symmetric, "overlaid_residual": overlaid}
-

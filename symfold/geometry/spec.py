@@ -9,28 +9,25 @@ building the curves are ``GeometryError`` with the field and, where it applies, 
 from __future__ import annotations
 
 import math
-import sys
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # Python 3.10
-    import tomli as tomllib
-
 from symfold import validate
 from symfold.errors import SpecError
 from symfold.geometry import tables
-from symfold.geometry.crease import crease_from_curvature_torsion, crease_from_points
+from symfold.geometry.crease import MAX_STATIONS, crease_from_curvature_torsion, crease_from_points
 from symfold.geometry.curves import Arc, Offset, PlanarCurve, Sampled, Segment, Window
 from symfold.geometry.expressions import Expression
+from symfold.geometry.fold import ALL_BRANCHES
+from symfold.geometry.tables import MAX_SPEC_BYTES, read_toml
 from symfold.units import LENGTH_UNITS_MM
 
-__all__ = ["FoldSpec", "Expression", "load_spec", "parse_spec", "LENGTH_UNITS_MM"]
+__all__ = ["FoldSpec", "Expression", "load_spec", "parse_spec", "planar_curve", "function_of_s", "read_toml",
+           "MAX_SPEC_BYTES", "LENGTH_UNITS_MM"]
 
 DEFAULT_STATIONS = 200
 #: Mesh limits, so that a fold finishes in reasonable time and memory: points along each generator,
@@ -54,8 +51,9 @@ _CURVE_KEYS = {
 }
 
 
-def _planar_curve(table, where, side, base_dir, default_length, interface=None) -> PlanarCurve:
-    """One planar curve of a strip from its table (an interface, or an outer boundary if ``interface``)."""
+def planar_curve(table, where, side, base_dir, default_length, interface=None) -> PlanarCurve:
+    """One planar curve of a strip from its table (an interface, or an outer boundary if ``interface``): the one
+    reader of ``arc``, ``segment``, ``sampled`` and ``offset`` tables (fold specs and ``--curve`` files)."""
     if not isinstance(table, dict):
         raise SpecError(where, f"must be a table, got {type(table).__name__}")
     kinds = ("arc", "segment", "sampled", "offset") if interface is not None else ("arc", "segment", "sampled")
@@ -106,8 +104,9 @@ class _MatchedLength(Window):
 # The crease
 # --------------------------------------------------------------------------------------------------
 
-def _function_of_s(value, name, length, arclength):
-    """A callable (with exact derivative when an expression) from a number, an expression or samples."""
+def function_of_s(value, name, length, arclength):
+    """(f, f') on [0, length] from a number, an expression of s (exact derivative) or samples on ``arclength``
+    (a cubic spline; evenly spaced when None): the one reader of κ(s), τ(s) and κg(s) fields."""
     if isinstance(value, bool):
         raise SpecError(name, f"must be a number, an expression of s or a list of samples, got {value!r}")
     if isinstance(value, (int, float)):
@@ -147,14 +146,9 @@ def _crease_builder(table, base_dir):
     tables.check_keys(table, {"type", "length", "curvature", "torsion", "arclength"},
                 {"type", "length", "curvature", "torsion"}, where)
     length = tables.number(table, "length", where, positive=True)
-    arclength = None
-    if "arclength" in table:
-        arclength = tables.array(table["arclength"], "crease.arclength", min_rows=4)
-        if not np.all(np.diff(arclength) > 0) or abs(arclength[0]) > 1e-12 * length \
-                or abs(arclength[-1] - length) > 1e-9 * length:
-            raise SpecError("crease.arclength", "must increase from 0 to crease.length")
-    curvature, curvature_derivative = _function_of_s(table["curvature"], "crease.curvature", length, arclength)
-    torsion, _ = _function_of_s(table["torsion"], "crease.torsion", length, arclength)
+    arclength = tables.arclength(table, where, length)
+    curvature, curvature_derivative = function_of_s(table["curvature"], "crease.curvature", length, arclength)
+    torsion, _ = function_of_s(table["torsion"], "crease.torsion", length, arclength)
 
     def build(stations):
         s = np.linspace(0.0, length, stations)
@@ -194,8 +188,6 @@ class FoldSpec:
     def with_mesh(self, stations: int | None = None, points_per_generator: int | None = None,
                   branches=None) -> FoldSpec:
         """A copy with another resolution or set of branches (command-line overrides)."""
-        from dataclasses import replace
-
         changes = {}
         if stations is not None or points_per_generator is not None:
             changes["stations"], changes["points_per_generator"] = check_mesh(
@@ -218,8 +210,6 @@ class FoldSpec:
 
 def check_mesh(stations, points_per_generator) -> tuple[int, int]:
     """Stations and points per generator within the mesh limits (SpecError naming mesh.* otherwise)."""
-    from symfold.geometry.crease import MAX_STATIONS
-
     stations = validate.integer(stations, "mesh.stations", low=3, high=MAX_STATIONS)
     points = validate.integer(points_per_generator, "mesh.points_per_generator", low=2, high=MAX_POINTS_PER_GENERATOR)
     if stations * points > MAX_FLANK_VERTICES:
@@ -231,8 +221,6 @@ def check_mesh(stations, points_per_generator) -> tuple[int, int]:
 
 def parse_branches(value, name="branches"):
     """Branches from names (``Branch.name``), 4-lists [σL, δL, σR, δR], or ["all"]."""
-    from symfold.geometry.fold import ALL_BRANCHES
-
     if not isinstance(value, list) or not value:
         raise SpecError(name, "must be a non-empty list of branch names, [σL, δL, σR, δR] lists, or [\"all\"]")
     by_name = {b.name: b for b in ALL_BRANCHES}
@@ -269,8 +257,6 @@ _TOP_KEYS = {"title", "length_unit", "length_tolerance", "branches", "crease", "
 
 def parse_spec(data: dict, base_dir: Path | None = None, source: str | None = None) -> FoldSpec:
     """Validate a spec given as a mapping (as TOML parses it); ``base_dir`` resolves CSV paths."""
-    from symfold.geometry.fold import ALL_BRANCHES
-
     tables.check_keys(data, _TOP_KEYS, {"crease", "left", "right"}, "")
     title = tables.string(data, "title", "", default="curved-crease origami")
     if len(title) > MAX_TITLE:
@@ -292,7 +278,7 @@ def parse_spec(data: dict, base_dir: Path | None = None, source: str | None = No
     for side in ("left", "right"):
         strip = data[side]
         tables.check_keys(strip, {"interface", "outer"}, {"interface", "outer"}, side)
-        interface = _planar_curve(strip["interface"], f"{side}.interface", side, base_dir, crease_length)
+        interface = planar_curve(strip["interface"], f"{side}.interface", side, base_dir, crease_length)
         mismatch = abs(interface.length - crease_length)
         if mismatch > tolerance * crease_length:
             table = strip["interface"]
@@ -302,7 +288,7 @@ def parse_spec(data: dict, base_dir: Path | None = None, source: str | None = No
                             f"interface length {interface.length:.6g} differs from the crease length "
                             f"{crease_length:.6g} by {mismatch:.3g} (more than length_tolerance = {tolerance:g} "
                             f"relative): the interface must map isometrically onto the crease")
-        outer = _planar_curve(strip["outer"], f"{side}.outer", side, base_dir, crease_length, interface=interface)
+        outer = planar_curve(strip["outer"], f"{side}.outer", side, base_dir, crease_length, interface=interface)
         if interface.length != crease_length:
             interface = _MatchedLength(interface, crease_length)
         curves[side] = (interface, outer)
@@ -310,30 +296,6 @@ def parse_spec(data: dict, base_dir: Path | None = None, source: str | None = No
                     right_interface=curves["right"][0], right_outer=curves["right"][1], branches=branches,
                     stations=stations, points_per_generator=points_per_generator, length_tolerance=tolerance,
                     crease_length=crease_length, source=source, build_crease=build_crease)
-
-
-#: Largest spec file read (bytes); inline point lists included.
-MAX_SPEC_BYTES = 20_000_000
-
-
-def read_toml(path, field: str = "spec") -> dict:
-    """The table of a TOML file, or a SpecError saying why it cannot be read (missing, a folder, not UTF-8,
-    not TOML, too large)."""
-    path = Path(path)
-    if not path.exists():
-        raise SpecError(field, f"file not found: {path}")
-    if not path.is_file():
-        raise SpecError(field, f"{path} is not a regular file")
-    if path.stat().st_size > MAX_SPEC_BYTES:
-        raise SpecError(field, f"{path.name} has {path.stat().st_size} bytes; at most {MAX_SPEC_BYTES} are read")
-    try:
-        return tomllib.loads(path.read_bytes().decode("utf-8-sig"))
-    except UnicodeDecodeError as error:
-        raise SpecError(field, f"{path.name} is not UTF-8 text (byte {error.start})") from None
-    except tomllib.TOMLDecodeError as error:
-        raise SpecError(field, f"{path.name} is not valid TOML: {error}") from None
-    except (ValueError, RecursionError, MemoryError) as error:  # e.g. an integer of more than 4300 digits
-        raise SpecError(field, f"{path.name} cannot be read as TOML: {str(error)[:200]}") from None
 
 
 def load_spec(path) -> FoldSpec:

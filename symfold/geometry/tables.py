@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import csv
 import math
+import sys
 from collections.abc import Callable
 from pathlib import Path
 
@@ -11,7 +12,13 @@ import numpy as np
 from symfold import validate
 from symfold.errors import GeometryError, SpecError
 
-__all__ = ["check_keys", "number", "integer", "string", "array", "read_csv", "points", "with_field"]
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # Python 3.10
+    import tomli as tomllib
+
+__all__ = ["check_keys", "number", "integer", "string", "array", "arclength", "read_csv", "read_toml", "points",
+           "with_field"]
 
 
 def field_name(where: str, key: str) -> str:
@@ -65,6 +72,18 @@ def string(table, key, where, choices=None, default=None):
     if choices is not None and value not in choices:
         raise SpecError(name, f"must be one of {', '.join(repr(c) for c in choices)}, got {value!r}")
     return value
+
+
+def arclength(table, where, length):
+    """The optional ``arclength`` samples of a table (None if absent): increasing from 0 to ``length``."""
+    if "arclength" not in table:
+        return None
+    name = field_name(where, "arclength")
+    stations = array(table["arclength"], name, min_rows=4)
+    if not np.all(np.diff(stations) > 0) or abs(stations[0]) > 1e-12 * length \
+            or abs(stations[-1] - length) > 1e-9 * length:
+        raise SpecError(name, f"must increase from 0 to {field_name(where, 'length')}")
+    return stations
 
 
 def array(value, name, columns=None, min_rows=2):
@@ -199,3 +218,29 @@ def with_field(where: str, build: Callable):
         else:
             field_name = f"{where}.{sub}"
         raise GeometryError(text, station=error.station, field=field_name) from None
+
+
+#: Largest spec file read (bytes); inline point lists included.
+MAX_SPEC_BYTES = 20_000_000
+
+
+def read_toml(path, field: str = "spec", max_bytes: int = MAX_SPEC_BYTES) -> dict:
+    """The table of a TOML file, or a SpecError naming ``field`` saying why it cannot be read (missing, a folder,
+    not UTF-8, not TOML, more than ``max_bytes``): the one reader of fold specs and curve files."""
+    path = Path(path)
+    if not path.exists():
+        raise SpecError(field, f"file not found: {path}")
+    if not path.is_file():
+        raise SpecError(field, f"{path} is not a regular file")
+    if path.stat().st_size > max_bytes:
+        raise SpecError(field, f"{path.name} has {path.stat().st_size} bytes; at most {max_bytes} are read")
+    try:
+        return tomllib.loads(path.read_bytes().decode("utf-8-sig"))
+    except OSError as error:
+        raise SpecError(field, f"cannot read {path}: {error.strerror or error}") from None
+    except UnicodeDecodeError as error:
+        raise SpecError(field, f"{path.name} is not UTF-8 text (byte {error.start})") from None
+    except tomllib.TOMLDecodeError as error:
+        raise SpecError(field, f"{path.name} is not valid TOML: {error}") from None
+    except (ValueError, RecursionError, MemoryError) as error:  # e.g. an integer of more than 4300 digits
+        raise SpecError(field, f"{path.name} cannot be read as TOML: {str(error)[:200]}") from None

@@ -16,6 +16,7 @@ from symfold import validate
 from symfold.errors import SpecError
 from symfold.geometry import tables
 from symfold.inverse.family import BernsteinFamily
+from symfold.units import LENGTH_UNITS_MM
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -183,8 +184,6 @@ def _constraints(items, goal_mode, target) -> tuple:
 
 def parse_goal(data: dict, source: str | None = None) -> DesignGoal:
     """Check a goal given as a mapping (as TOML parses it)."""
-    from symfold.units import LENGTH_UNITS_MM
-
     tables.check_keys(data, _TOP, {"design", "goal"}, "")
     title = tables.string(data, "title", "", default="design")
     unit = tables.string(data, "length_unit", "", choices=tuple(LENGTH_UNITS_MM), default="mm")

@@ -21,8 +21,13 @@ import numpy as np
 
 from symfold import validate
 from symfold.errors import GeometryError, SolverError, SpecError
-from symfold.inverse.goal import DesignGoal
+from symfold.inverse import outer_ipopt
+from symfold.inverse.goal import DesignGoal, load_goal
 from symfold.inverse.sensitivity import ModeLoad
+from symfold.inverse.shape import ShapeGoal, design_shape, is_shape_goal
+from symfold.mechanics.buckling import critical_load
+from symfold.mechanics.path import trace_path
+from symfold.mechanics.reference_curve import parse_curve
 from symfold.results import Result
 
 if sys.version_info >= (3, 11):
@@ -89,16 +94,12 @@ class _Forward:
 def _forward(goal: DesignGoal, b, mode, at_shortening=None):
     """The load of ``mode`` on the curve of b, re-solved from its CURVE.toml: the critical load, or (the goal's
     ``shortening``) the path's load at that shortening (symfold path, its bar); (_Forward, the TOML text)."""
-    from symfold.mechanics.buckling import critical_load
-    from symfold.mechanics.reference_curve import parse_curve
-
     text = goal.family.curve_toml(b, goal.title, goal.length_unit)
     curve = parse_curve(tomllib.loads(text))
     if at_shortening is None:
         r = critical_load(mode, curve=curve, tol=goal.tol)
         return _Forward(r.load_coefficient, r.load_coefficient_error, r.load, int(r.solver.extra["mesh_intervals"]),
                         float(r.error_budget["shortening_relative_to_length"])), text
-    from symfold.mechanics.path import trace_path
 
     path = trace_path(mode, at_shortening, PATH_STEPS, curve=curve, tol=goal.tol, geometry=False)
     point = path.points[-1]
@@ -188,8 +189,6 @@ def _solve_round(goal, problem, start, history, outer="slsqp"):
         record(start)
 
     if outer == "ipopt":  # the history then lists the accepted end point of each round only
-        from symfold.inverse import outer_ipopt
-
         result = outer_ipopt.solve(problem.objective, constraints, start, goal.lower, goal.upper, goal.max_iterations)
         record(np.clip(result.x, goal.lower, goal.upper))
         return result, constraints, names
@@ -266,9 +265,6 @@ def design(goal, progress=None, gradient: str = "sensitivity", outer: str = "sls
     ``gradient`` "differences" replaces the sensitivity by central differences, ``outer`` "ipopt" SLSQP by
     IPOPT with an L-BFGS Hessian (both for the benchmarks' comparisons). A goal with a [shape] table (objective
     (c)) is solved by :func:`symfold.inverse.shape.design_shape` instead."""
-    from symfold.inverse.goal import DesignGoal, load_goal
-    from symfold.inverse.shape import ShapeGoal, design_shape, is_shape_goal
-
     if isinstance(goal, ShapeGoal) or (not isinstance(goal, DesignGoal) and is_shape_goal(goal)):
         return design_shape(goal, progress=progress)
     goal = goal if isinstance(goal, DesignGoal) else load_goal(goal)

@@ -1,9 +1,18 @@
 """Figures of a design: the outer iterations' convergence, and the designed curve's geodesic curvature."""
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 
 from symfold import plotting
+from symfold.geometry.spec import parse_spec
+from symfold.inverse.family import bernstein
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # Python 3.10
+    import tomli as tomllib
 
 
 def plot_history(result, path):
@@ -31,8 +40,6 @@ def plot_history(result, path):
 
 def plot_curvature(result, path):
     """κg(s) of the design, and its start, on [0, L]."""
-    from symfold.inverse.family import bernstein
-
     n = len(result.coefficients) - 1
     u = np.linspace(0.0, 1.0, 201)
     values, _ = bernstein(n, u)
@@ -53,15 +60,6 @@ def plot_curvature(result, path):
 def plot_shape(result, path):
     """The designed crease (as ``symfold fold`` builds it from the written spec) through the target points, and
     its κ(s), τ(s) with the interfaces' κg."""
-    import sys
-
-    from symfold.geometry.spec import parse_spec
-    from symfold.inverse.family import bernstein
-
-    if sys.version_info >= (3, 11):
-        import tomllib
-    else:  # Python 3.10
-        import tomli as tomllib
     crease = parse_spec(tomllib.loads(result.spec_toml)).crease()
     points = np.asarray(result.goal["points"])
     unit, u = result.length_unit, np.linspace(0.0, 1.0, 201)

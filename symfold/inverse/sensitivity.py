@@ -22,6 +22,7 @@ import casadi as ca
 import numpy as np
 
 from symfold.errors import SolverError
+from symfold.inverse.family import bernstein
 from symfold.mechanics.crease_nlp import POSITION, build_problem, flat_state, solve_shortening
 
 CHORD_STEP = 1e-6  # central-difference step of the flat chord in the dimensionless coefficients
@@ -175,8 +176,6 @@ class ModeLoad:
 
 
 def _basis(family, points):
-    from symfold.inverse.family import bernstein
-
     return bernstein(family.degree, points)
 
 

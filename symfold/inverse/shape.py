@@ -30,8 +30,11 @@ import numpy as np
 from symfold.errors import SolverError, SpecError
 from symfold.generated import mechanics as generated_mechanics
 from symfold.geometry import tables
+from symfold.geometry.spec import parse_branches, parse_spec
 from symfold.inverse.family import BernsteinFamily, bernstein
+from symfold.inverse.goal import read_goal
 from symfold.results import Result
+from symfold.units import LENGTH_UNITS_MM
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -97,9 +100,6 @@ def _side(table, where, kappa_max):
 
 def parse_shape_goal(data: dict, base_dir: Path | None = None, source: str | None = None) -> ShapeGoal:
     """Check a shape goal given as a mapping (as TOML parses it)."""
-    from symfold.geometry.spec import parse_branches
-    from symfold.units import LENGTH_UNITS_MM
-
     tables.check_keys(data, _TOP, {"design", "shape"}, "")
     title = tables.string(data, "title", "", default="shape design")
     unit = tables.string(data, "length_unit", "", choices=tuple(LENGTH_UNITS_MM), default="mm")
@@ -192,8 +192,6 @@ def is_shape_goal(path) -> bool:
 
 def load_shape_goal(path) -> ShapeGoal:
     """Read and check a shape GOAL.toml (its CSV file of points relative to it)."""
-    from symfold.inverse.goal import read_goal
-
     return parse_shape_goal(read_goal(path), base_dir=Path(path).parent, source=str(path))
 
 
@@ -354,8 +352,6 @@ def _active(goal, xs, names, gap: float = 1e-7) -> list:
 def design_shape(goal, progress=None) -> ShapeDesignResult:
     """Solve a shape goal (a ShapeGoal or a GOAL.toml path); SpecError naming shape.points when unmet."""
     import casadi as ca
-
-    from symfold.geometry.spec import parse_spec
 
     goal = goal if isinstance(goal, ShapeGoal) else load_shape_goal(goal)
     say = progress or (lambda text: None)

@@ -24,6 +24,7 @@ from symfold.errors import SolverError
 from symfold.generated import degenerate_crease as generated_kinematics
 from symfold.generated import mechanics as generated_mechanics
 from symfold.generated import small_deformation as generated_small_deformation
+from symfold.geometry.frenet import integrate_frenet
 from symfold.results import Result, SolverInfo
 
 
@@ -104,8 +105,6 @@ def trial_shape_load(shape, generator, arc_angle_deg=180.0, amplitudes=(0.02, 0.
     an independent upper bound of the load the optimisation finds.
     """
     from scipy.integrate import simpson
-
-    from symfold.geometry.frenet import integrate_frenet
 
     angle = float(arc_angle_deg)
     theta = math.radians(angle)

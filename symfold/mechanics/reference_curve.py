@@ -17,7 +17,6 @@ inflection (κg changes sign), κg = 0, non-finite values, no chord to compress.
 from __future__ import annotations
 
 import math
-import sys
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -26,12 +25,10 @@ import numpy as np
 
 from symfold import validate
 from symfold.errors import GeometryError, SpecError
-from symfold.geometry.curves import LENGTH_RANGE
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # Python 3.10
-    import tomli as tomllib
+from symfold.geometry import spec, tables
+from symfold.geometry.curves import LENGTH_RANGE, Arc
+from symfold.mechanics.intrinsic_curve import IntrinsicCurve, MirrorCurve
+from symfold.units import LENGTH_UNITS_MM
 
 #: κg may not fall below this fraction of its largest value (κg = 0: the flat crease has an inflection)
 ZERO_CURVATURE = 1e-6
@@ -65,7 +62,6 @@ class ReferenceCurve:
         """The left interface as a PlanarCurve (κg > 0), for folding the flanks (built on first use for arcs)."""
         if self.planar_curve is not None:
             return self.planar_curve
-        from symfold.geometry.curves import Arc
 
         return Arc(1.0, self.length)
 
@@ -180,7 +176,6 @@ def from_planar(curve, kind: str = "sampled", where: str = "curve", length_unit:
     planar = curve
     if sign < 0:
         curvature, derivative = _Mirrored(curvature), _Mirrored(derivative)
-        from symfold.mechanics.intrinsic_curve import MirrorCurve
 
         planar = MirrorCurve(curve)
     is_arc = bool(np.ptp(values) <= 1e-12 * np.max(np.abs(values)))
@@ -198,7 +193,6 @@ def from_curvature(curvature: Callable, derivative: Callable, length: float, whe
     values = np.asarray(curvature(stations), dtype=float)
     _check_curvature(values, stations, where)  # expressions name stations
     _turning(values, stations, where)  # refused before the flat curve is integrated (its cost grows with the turns)
-    from symfold.mechanics.intrinsic_curve import IntrinsicCurve
 
     return from_planar(IntrinsicCurve(curvature, derivative, length), kind="curvature", where=where,
                        length_unit=length_unit, title=title, source=source)
@@ -210,9 +204,6 @@ _TOP_KEYS = {"title", "length_unit", "curve"}
 
 def parse_curve(data: dict, base_dir: Path | None = None, source: str | None = None) -> ReferenceCurve:
     """Validate a curve file given as a mapping (as TOML parses it): one ``[curve]`` table (docs/buckling.md)."""
-    from symfold.geometry import spec, tables
-    from symfold.units import LENGTH_UNITS_MM
-
     tables.check_keys(data, _TOP_KEYS, {"curve"}, "")
     title = tables.string(data, "title", "", default="reference curve")
     unit = tables.string(data, "length_unit", "", choices=tuple(LENGTH_UNITS_MM), default="mm")
@@ -228,17 +219,12 @@ def parse_curve(data: dict, base_dir: Path | None = None, source: str | None = N
     if kind == "curvature":
         tables.check_keys(table, {"type", "curvature", "length", "arclength"}, {"type", "curvature", "length"}, where)
         length = tables.number(table, "length", where, positive=True)
-        arclength = None
-        if "arclength" in table:
-            arclength = tables.array(table["arclength"], "curve.arclength", min_rows=4)
-            if not np.all(np.diff(arclength) > 0) or abs(arclength[0]) > 1e-12 * length \
-                    or abs(arclength[-1] - length) > 1e-9 * length:
-                raise SpecError("curve.arclength", "must increase from 0 to curve.length")
-        curvature, derivative = spec._function_of_s(table["curvature"], "curve.curvature", length, arclength)
+        arclength = tables.arclength(table, where, length)
+        curvature, derivative = spec.function_of_s(table["curvature"], "curve.curvature", length, arclength)
         return from_curvature(curvature, derivative, length, where="curve.curvature", **common)
     if kind == "arc" and "length" not in table:
         raise SpecError("curve.length", "missing required field (the arc's length)")
-    curve = spec._planar_curve(table, where, "left", base_dir, None)
+    curve = spec.planar_curve(table, where, "left", base_dir, None)
     if kind == "arc":
         return from_planar(curve, kind="arc", where="curve.curvature", **common)
     name = "curve.points" if "points" in table else "curve.file"
@@ -249,19 +235,7 @@ def load_curve(path) -> ReferenceCurve:
     """Read and validate a CURVE.toml file (CSV paths inside are relative to its folder). Errors name the
     field: ``curve.length``, a top-level key such as ``title``, or ``curve`` for the file itself."""
     path = Path(path)
-    if not path.is_file():
-        raise SpecError("curve", f"file not found: {path}")
-    try:
-        size = path.stat().st_size
-        if size > MAX_FILE_BYTES:
-            raise SpecError("curve", f"{path.name} has {size} bytes; a curve file has at most {MAX_FILE_BYTES}")
-        data = tomllib.loads(path.read_text())
-    except OSError as error:
-        raise SpecError("curve", f"cannot read {path}: {error.strerror or error}") from None
-    except tomllib.TOMLDecodeError as error:
-        raise SpecError("curve", f"{path.name} is not valid TOML: {error}") from None
-    except UnicodeDecodeError as error:
-        raise SpecError("curve", f"{path.name} is not UTF-8 text: {error}") from None
+    data = tables.read_toml(path, "curve", MAX_FILE_BYTES)
     try:
         return parse_curve(data, base_dir=path.parent, source=str(path))
     except (SpecError, GeometryError) as error:

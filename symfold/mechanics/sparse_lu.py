@@ -17,6 +17,8 @@ steps (overlaid 11.5 against 5.9 ms, symmetric 5.4 against 14.8 ms).
 """
 from __future__ import annotations
 
+from hashlib import blake2b
+
 import numpy as np
 
 #: Orders already computed, by sparsity pattern (a solver factorises matrices of one pattern many times).
@@ -27,8 +29,6 @@ _MAX_ORDERS = 64
 def banded_order(matrix) -> np.ndarray:
     """A reverse Cuthill–McKee permutation of the symmetric pattern of ``matrix`` (square, sparse CSC),
     remembered by pattern."""
-    from hashlib import blake2b
-
     import scipy.sparse as sparse
     from scipy.sparse.csgraph import reverse_cuthill_mckee
 

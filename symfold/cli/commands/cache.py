@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import re
 
 NAME = "cache"
 ORDER = 90
@@ -92,8 +93,6 @@ def run(args) -> int:
 def _by_name(entries) -> dict:
     """{problem: its entries}, the entry names without their mesh numbers (crease_overlaid_10_3_0 is a
     crease_overlaid NLP), sorted."""
-    import re
-
     groups = {}
     for entry in sorted(entries, key=lambda e: e["name"]):
         groups.setdefault(re.sub(r"(_\d+)+$", "", entry["name"]), []).append(entry)
