@@ -48,6 +48,7 @@ equation holds on the family of unloaded equilibria nearest the uniform state); 
 listed under solver.legs. A load that cannot be reached exits 2 naming the load fraction reached and why
 (the crease curvature reaching |kappa_g| at station s, a limit point, the solver status).
 
+Examples:
   symfold bistrip --mode 3 --plot mode3.png --json
   symfold bistrip --force 0.1,0.01,0 --torsion-ends same --length 15 --geodesic-curvatures 0.3,-0.3
   symfold bistrip --ends pinned --load 0.5 --json
