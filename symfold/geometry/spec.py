@@ -44,7 +44,7 @@ DEFAULT_LENGTH_TOLERANCE = 1e-6
 # --------------------------------------------------------------------------------------------------
 
 _CURVE_KEYS = {
-    "arc": ({"type", "curvature", "length", "start", "heading_deg"}, {"type", "curvature"}),
+    "arc": ({"type", "geodesic_curvature", "curvature", "length", "start", "heading_deg"}, {"type"}),
     "segment": ({"type", "length", "start", "heading_deg"}, {"type"}),
     "sampled": ({"type", "points", "file", "smoothing"}, {"type"}),
     "offset": ({"type", "distance"}, {"type", "distance"}),
@@ -78,8 +78,9 @@ def planar_curve(table, where, side, base_dir, default_length, interface=None) -
     heading = math.radians(tables.number(table, "heading_deg", where, default=0.0))
     length = tables.number(table, "length", where, default=default_length, positive=True)
     if kind == "arc":
-        curvature = tables.number(table, "curvature", where)
-        return tables.with_field(where, lambda: Arc(curvature, length, start, heading))
+        key = tables.renamed(table, "geodesic_curvature", "curvature", where)  # curvature: the old name
+        geodesic_curvature = tables.number(table, key, where)
+        return tables.with_field(where, lambda: Arc(geodesic_curvature, length, start, heading))
     return tables.with_field(where, lambda: Segment(length, start, heading))
 
 

@@ -17,8 +17,8 @@ if sys.version_info >= (3, 11):
 else:  # Python 3.10
     import tomli as tomllib
 
-__all__ = ["check_keys", "number", "integer", "string", "array", "arclength", "read_csv", "read_toml", "points",
-           "with_field"]
+__all__ = ["check_keys", "renamed", "number", "integer", "string", "array", "arclength", "read_csv", "read_toml",
+           "points", "with_field"]
 
 
 def field_name(where: str, key: str) -> str:
@@ -37,6 +37,14 @@ def check_keys(table: dict, allowed: set[str], required: set[str], where: str):
     for key in sorted(required):
         if key not in table:
             raise SpecError(f"{where}.{key}" if where else key, "missing required field")
+
+
+def renamed(table, key, old, where) -> str:
+    """The key a table spells a field with: ``key``, or ``old``, its earlier name (still read; docs/spec.md), not
+    both (SpecError naming the old one)."""
+    if key in table and old in table:
+        raise SpecError(field_name(where, old), f"give {key} or its old name {old}, not both")
+    return old if old in table else key
 
 
 def number(table, key, where, default=None, positive=False, nonnegative=False):

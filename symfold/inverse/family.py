@@ -68,8 +68,8 @@ class BernsteinFamily:
             return self.profile(b, s)[1]
 
         return ReferenceCurve(kind="curvature", length=1.0, chord=float("nan"), turning_angle=self.turning(b),
-                              is_arc=self.size == 1, length_unit="L", where="design", curvature=curvature,
-                              curvature_derivative=derivative)
+                              is_arc=self.size == 1, length_unit="L", where="design",
+                              geodesic_curvature=curvature, geodesic_curvature_derivative=derivative)
 
     def expression(self, b) -> str:
         """κg(s) in the curve's length unit, as the expression a CURVE.toml ``type = "curvature"`` accepts."""

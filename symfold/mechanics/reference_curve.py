@@ -7,9 +7,9 @@ length, the chord |R(L) − R(0)| of the flat curve (the direction of the end lo
 turning Θ = ∫ κg ds — and the planar curve itself for folding the flanks.
 
 Sources: :func:`arc_curve` (the two-arc origami of arc angle θ in units κg = 1), :func:`from_planar`
-(any :class:`symfold.geometry.curves.PlanarCurve`), :func:`from_curvature` (κg(s) given as a
+(any :class:`symfold.geometry.curves.PlanarCurve`), :func:`from_geodesic_curvature` (κg(s) given as a
 function) and :func:`load_curve` / :func:`parse_curve` (a CURVE.toml file with one ``[curve]`` table
-in the fold spec's interface formats, ``arc`` or ``sampled``, or ``type = "curvature"``; docs/buckling.md).
+in the fold spec's interface formats, ``arc`` or ``sampled``, or ``type = "geodesic_curvature"``; docs/buckling.md).
 A curve turning clockwise (κg < 0 everywhere) is replaced by its mirror image, which has the same
 buckling load. Curves that admit no degenerate origami raise errors naming the field and station: an
 inflection (κg changes sign), κg = 0, non-finite values, no chord to compress.
@@ -35,7 +35,8 @@ ZERO_CURVATURE = 1e-6
 #: the chord must be at least this fraction of the length (the ends are compressed along it)
 MIN_CHORD = 1e-2
 PROBE_STATIONS = 4001
-CURVE_TYPES = ("arc", "sampled", "curvature")
+#: the [curve] types: an arc, sampled points, or κg(s) given (``type = "curvature"``, its old name, still read)
+CURVE_TYPES = ("arc", "sampled", "geodesic_curvature", "curvature")
 MAX_FILE_BYTES = 1 << 20
 
 
@@ -53,9 +54,19 @@ class ReferenceCurve:
     mirrored: bool = False  # the given curve turned clockwise; its mirror image is used
     title: str = ""
     source: str | None = None
-    curvature: Callable = field(default=None, repr=False, compare=False)  # κg(s) > 0
-    curvature_derivative: Callable = field(default=None, repr=False, compare=False)  # κg'(s)
+    geodesic_curvature: Callable = field(default=None, repr=False, compare=False)  # κg(s) > 0
+    geodesic_curvature_derivative: Callable = field(default=None, repr=False, compare=False)  # κg'(s)
     planar_curve: object = field(default=None, repr=False, compare=False)  # the PlanarCurve (κg > 0), or None
+
+    @property
+    def curvature(self) -> Callable:
+        """κg(s): the old name of :attr:`geodesic_curvature` (a planar curve's curvature is its κg)."""
+        return self.geodesic_curvature
+
+    @property
+    def curvature_derivative(self) -> Callable:
+        """κg'(s): the old name of :attr:`geodesic_curvature_derivative`."""
+        return self.geodesic_curvature_derivative
 
     @property
     def planar(self):
@@ -78,8 +89,8 @@ class ReferenceCurve:
     def dimensionless(self, sigma):
         """(L κg(Lσ), L² κg'(Lσ)) at σ ∈ [0, 1]: the NLP's mesh data (lengths in units of L)."""
         s = self.length * np.asarray(sigma, dtype=float)
-        kg = np.asarray(self.curvature(s), dtype=float) * self.length
-        kgp = np.asarray(self.curvature_derivative(s), dtype=float) * self.length**2
+        kg = np.asarray(self.geodesic_curvature(s), dtype=float) * self.length
+        kgp = np.asarray(self.geodesic_curvature_derivative(s), dtype=float) * self.length**2
         for name, values in (("geodesic curvature", kg), ("its derivative", kgp)):
             bad = ~np.isfinite(values)
             if np.any(bad):
@@ -104,8 +115,8 @@ def arc_curve(arc_angle_deg: float) -> ReferenceCurve:
     theta = math.radians(angle)
     return ReferenceCurve(kind="arc", length=theta, chord=2.0 * math.sin(theta / 2.0), turning_angle=theta,
                           is_arc=True, length_unit="1/κg", where="arc_angle",
-                          curvature=lambda s: np.ones(np.shape(np.atleast_1d(s))),
-                          curvature_derivative=lambda s: np.zeros(np.shape(np.atleast_1d(s))))
+                          geodesic_curvature=lambda s: np.ones(np.shape(np.atleast_1d(s))),
+                          geodesic_curvature_derivative=lambda s: np.zeros(np.shape(np.atleast_1d(s))))
 
 
 def _turning(values, stations, where) -> float:
@@ -181,20 +192,21 @@ def from_planar(curve, kind: str = "sampled", where: str = "curve", length_unit:
     is_arc = bool(np.ptp(values) <= 1e-12 * np.max(np.abs(values)))
     return ReferenceCurve(kind=kind, length=length, chord=chord, turning_angle=turning, is_arc=is_arc,
                           length_unit=length_unit, where=where, mirrored=sign < 0, title=title, source=source,
-                          curvature=curvature, curvature_derivative=derivative, planar_curve=planar)
+                          geodesic_curvature=curvature, geodesic_curvature_derivative=derivative, planar_curve=planar)
 
 
-def from_curvature(curvature: Callable, derivative: Callable, length: float, where: str = "curve.curvature",
-                   length_unit: str = "", title: str = "", source: str | None = None) -> ReferenceCurve:
+def from_geodesic_curvature(geodesic_curvature: Callable, derivative: Callable, length: float,
+                            where: str = "curve.geodesic_curvature", length_unit: str = "", title: str = "",
+                            source: str | None = None) -> ReferenceCurve:
     """A ReferenceCurve from κg(s) and κg'(s) on [0, length]: the flat curve is integrated from them."""
     low, high = LENGTH_RANGE
     length = validate.number(length, where.rsplit(".", 1)[0] + ".length", low=low, high=high)
     stations = np.linspace(0.0, length, PROBE_STATIONS)
-    values = np.asarray(curvature(stations), dtype=float)
+    values = np.asarray(geodesic_curvature(stations), dtype=float)
     _check_curvature(values, stations, where)  # expressions name stations
     _turning(values, stations, where)  # refused before the flat curve is integrated (its cost grows with the turns)
 
-    return from_planar(IntrinsicCurve(curvature, derivative, length), kind="curvature", where=where,
+    return from_planar(IntrinsicCurve(geodesic_curvature, derivative, length), kind="curvature", where=where,
                        length_unit=length_unit, title=title, source=source)
 
 
@@ -214,19 +226,23 @@ def parse_curve(data: dict, base_dir: Path | None = None, source: str | None = N
     kind = tables.string(table, "type", where, choices=CURVE_TYPES + ("segment",))
     if kind == "segment":
         raise SpecError("curve.type", "a segment has κg = 0: a straight strip has no curved crease to buckle "
-                                      "(use arc, sampled or curvature)")
+                                      "(use arc, sampled or geodesic_curvature)")
     common = {"length_unit": unit, "title": title, "source": source}
-    if kind == "curvature":
-        tables.check_keys(table, {"type", "curvature", "length", "arclength"}, {"type", "curvature", "length"}, where)
+    key = tables.renamed(table, "geodesic_curvature", "curvature", where)  # curvature: the old name
+    if kind in ("geodesic_curvature", "curvature"):
+        tables.check_keys(table, {"type", "geodesic_curvature", "curvature", "length", "arclength"}, {"type", "length"},
+                          where)
+        if key not in table:
+            raise SpecError(f"curve.{key}", "missing required field (κg(s): a number, an expression of s or samples)")
         length = tables.number(table, "length", where, positive=True)
         arclength = tables.arclength(table, where, length)
-        curvature, derivative = spec.function_of_s(table["curvature"], "curve.curvature", length, arclength)
-        return from_curvature(curvature, derivative, length, where="curve.curvature", **common)
+        kappa_g, derivative = spec.function_of_s(table[key], f"curve.{key}", length, arclength)
+        return from_geodesic_curvature(kappa_g, derivative, length, where=f"curve.{key}", **common)
     if kind == "arc" and "length" not in table:
         raise SpecError("curve.length", "missing required field (the arc's length)")
     curve = spec.planar_curve(table, where, "left", base_dir, None)
     if kind == "arc":
-        return from_planar(curve, kind="arc", where="curve.curvature", **common)
+        return from_planar(curve, kind="arc", where=f"curve.{key}", **common)
     name = "curve.points" if "points" in table else "curve.file"
     return tables.with_field(name, lambda: from_planar(curve, kind="sampled", where=name, **common))
 
