@@ -14,7 +14,8 @@ from symfold.cli.main import build_parser, main
 ROOT = Path(__file__).resolve().parents[1]
 #: the examples that take more than about 5 s each (measured in one run, two cores shared with other work: the
 #: 80-step bistrip path 39 s, the bistrip general-force solve 14 s, the PDF pattern with glue tabs 13 s, each
-#: design 9 s; the file 46 s of CPU in all); the others (the helical folds, two bistrip solves) take 1 to 7 s each
+#: design 9 s; the file 46 s of CPU in all); the others (the helical folds, two bistrip solves, three buckling
+#: loads, a view) take 1 to 7 s each
 SLOW = {"symfold bistrip --ends pinned --shortening 4 --path --steps 80 --plot path.png --json",
         "symfold bistrip --force 0.1,0.01,0 --torsion-ends same --length 15 --geodesic-curvatures 0.3,-0.3",
         "symfold fold examples/degenerate_arcs.toml --out folded/ --pdf --paper A4 --glue-tabs",
@@ -52,12 +53,13 @@ EXAMPLES = [(name, example) for name, text in _help_texts() for example in help_
 
 
 def test_the_examples_are_found():
-    """The reader finds every command's examples (fold, design and bistrip print some), and only them."""
+    """The reader finds every command's examples (fold, design, bistrip, buckle and view print some), and only
+    them."""
     by_command = {}
     for name, example in EXAMPLES:
         by_command.setdefault(name, []).append(example)
         assert example.split()[:2] == name.split()[:2], (name, example)
-    assert {"symfold fold", "symfold design", "symfold bistrip"} <= set(by_command)
+    assert {"symfold fold", "symfold design", "symfold bistrip", "symfold buckle", "symfold view"} <= set(by_command)
     assert len(by_command["symfold fold"]) == 4 and len(by_command["symfold bistrip"]) == 4
     assert help_examples("Examples: symfold a --x\n  symfold b\n\n  symfold c  not an example\nExample: symfold d") \
         == ["symfold a --x", "symfold b", "symfold d"]
@@ -68,6 +70,8 @@ def test_the_examples_are_found():
                                      for _, example in EXAMPLES])
 def test_help_example_runs(example, tmp_path, monkeypatch):
     """The example exits 0 as printed (its files written into a temporary folder)."""
+    if example.startswith("symfold view"):
+        pytest.importorskip("plotly")  # the [view] extra
     (tmp_path / "examples").symlink_to(ROOT / "examples", target_is_directory=True)
     monkeypatch.chdir(tmp_path)
     out, err = io.StringIO(), io.StringIO()

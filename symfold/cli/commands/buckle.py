@@ -12,8 +12,8 @@ DESCRIPTION = """\
 Critical load of the degenerate curved-crease origami: two mirror-image strips stitched along a curve
 and compressed between the pinned ends of the crease. By default the strips are the paper's two arcs
 (geodesic curvature kg, arc angle --arc-angle, the semicircle); --curve CURVE.toml takes any planar
-curve of one-signed curvature ([curve] type = "arc", "sampled" points inline or from CSV, or
-"curvature" = kg(s) and length; docs/buckling.md). The crease's Sadowsky energy is minimised at a
+curve of one-signed geodesic curvature ([curve] type = "arc", "sampled" points inline or from CSV,
+or "geodesic_curvature" = kg(s) and length; docs/buckling.md). The crease's Sadowsky energy is minimised at a
 prescribed small end shortening dy subject to the Frenet-Serret kinematics (direct collocation,
 IPOPT with exact Hessian); the load is lim dE/ddy.
 
@@ -39,6 +39,11 @@ length unit) instead of the narrow limit W -> 0: the bending energy of developab
 exactly across the width (the Wunderlich logarithm), the rulings' ends perpendicular to the crease.
 c is then P/(pi D W kg^2). A width whose rulings would meet inside the flank is refused naming the
 station. The JSON gains width and energy ("sadowsky" or "finite_width").
+
+Examples:
+  symfold buckle --json
+  symfold buckle --mode symmetric --arc-angle 120
+  symfold buckle --curve examples/curve_spiral.toml
 """
 
 

@@ -30,6 +30,8 @@ A fold's report.json carries no vertices, so a fold is viewed from its spec. The
 is read from its keys (a path has "points"; a bistrip solution "s", "curvature", "torsion" and
 "alpha"); a file that is neither is refused naming RESULT. --json prints the page written and its
 kind. Needs plotly (the [view] extra).
+
+Example: symfold view examples/helical_crease.toml --out fold.html
 """
 
 
