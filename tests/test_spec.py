@@ -49,7 +49,7 @@ def test_examples_parse():
     assert np.allclose(crease.curvature, 0.02) and np.allclose(crease.torsion, 0.008)
 
     degenerate = load_spec(EXAMPLES / "degenerate_arcs.toml")
-    assert degenerate.left_interface.kappa == -degenerate.right_interface.kappa
+    assert degenerate.left_interface.geodesic_curvature == -degenerate.right_interface.geodesic_curvature
     assert np.allclose(degenerate.crease().torsion, 0.0)
 
     sampled = load_spec(EXAMPLES / "sampled_crease.toml")

@@ -172,36 +172,41 @@ class Arc(PlanarCurve):
     """A circular arc of signed curvature κg (κg = 0: a straight segment) from ``start`` at ``heading``."""
 
     def __init__(self, curvature: float, length: float, start=(0.0, 0.0), heading: float = 0.0):
-        self.kappa = float(curvature)
+        self.geodesic_curvature = float(curvature)
         self.length = float(length)
         self.start = np.asarray(start, dtype=float).reshape(2)
         self.heading = float(heading)
-        if not (math.isfinite(self.kappa) and math.isfinite(self.length) and math.isfinite(self.heading)
+        if not (math.isfinite(self.geodesic_curvature) and math.isfinite(self.length) and math.isfinite(self.heading)
                 and np.all(np.isfinite(self.start))):
             raise GeometryError("arc parameters must be finite numbers", field="arc")
         if self.length <= 0:
             raise GeometryError(f"arc length must be positive, got {self.length}", field="length")
         _check_scale(self.length, "length", "the arc's length")
-        _check_scale(abs(self.kappa), "curvature", "|curvature|", low=0.0, high=1.0 / LENGTH_RANGE[0])
+        _check_scale(abs(self.geodesic_curvature), "curvature", "|curvature|", low=0.0, high=1.0 / LENGTH_RANGE[0])
         _check_scale(float(np.max(np.abs(self.start))), "start", "the start's coordinates", low=0.0)
 
+    @property
+    def kappa(self) -> float:
+        """κg: the old name of :attr:`geodesic_curvature`."""
+        return self.geodesic_curvature
+
     def __repr__(self):
-        return (f"Arc(curvature={self.kappa:g}, length={self.length:g}, start=({self.start[0]:g}, "
+        return (f"Arc(curvature={self.geodesic_curvature:g}, length={self.length:g}, start=({self.start[0]:g}, "
                 f"{self.start[1]:g}), heading={self.heading:g})")
 
     def point(self, s):
         s = _as_stations(s)
-        half = 0.5 * self.kappa * s
+        half = 0.5 * self.geodesic_curvature * s
         chord = s * np.sinc(half / np.pi)  # s·sin(κs/2)/(κs/2), exact also for κ = 0
         angle = self.heading + half
         return self.start + chord[:, None] * np.stack([np.cos(angle), np.sin(angle)], axis=-1)
 
     def tangent(self, s):
-        angle = self.heading + self.kappa * _as_stations(s)
+        angle = self.heading + self.geodesic_curvature * _as_stations(s)
         return np.stack([np.cos(angle), np.sin(angle)], axis=-1)
 
     def curvature(self, s):
-        return np.full(_as_stations(s).shape, self.kappa)
+        return np.full(_as_stations(s).shape, self.geodesic_curvature)
 
     def curvature_derivative(self, s):
         return np.zeros(_as_stations(s).shape)
@@ -212,10 +217,10 @@ class Arc(PlanarCurve):
     def intersect_rays(self, origins, directions):
         """Closed-form ray–circle (or ray–line) intersection, the first one with 0 ≤ s̃ ≤ length."""
         origins, directions = self._check_rays(origins, directions)
-        if abs(self.kappa) * self.length < 1e-3:
+        if abs(self.geodesic_curvature) * self.length < 1e-3:
             return self._generic_intersect(origins, directions)
-        radius = 1.0 / abs(self.kappa)
-        centre = self.start + self.normal(0.0)[0] / self.kappa
+        radius = 1.0 / abs(self.geodesic_curvature)
+        centre = self.start + self.normal(0.0)[0] / self.geodesic_curvature
         rel = origins - centre
         a = np.einsum("ij,ij->i", directions, directions)
         b = np.einsum("ij,ij->i", directions, rel)
@@ -234,7 +239,7 @@ class Arc(PlanarCurve):
             u = candidates[:, k]
             p = origins + u[:, None] * directions - centre
             swept = np.arctan2(_cross2(v0, p), np.einsum("j,ij->i", v0, p))
-            if self.kappa < 0:
+            if self.geodesic_curvature < 0:
                 swept = -swept
             swept = np.mod(swept, 2 * np.pi)
             # points just before the start map to ~2π: treat them as s slightly negative
@@ -540,10 +545,10 @@ class Offset(PlanarCurve):
         """Closed form for the offset of an arc (itself an arc); the general search otherwise."""
         if isinstance(self.base, Arc):
             base = self.base
-            stretch = 1.0 - self.distance * base.kappa
+            stretch = 1.0 - self.distance * base.geodesic_curvature
             start = self.point(0.0)[0]
-            arc = (Segment(self.length, start, base.heading) if base.kappa == 0
-                   else Arc(base.kappa / stretch, self.length, start, base.heading))
+            arc = (Segment(self.length, start, base.heading) if base.geodesic_curvature == 0
+                   else Arc(base.geodesic_curvature / stretch, self.length, start, base.heading))
             return arc.intersect_rays(origins, directions)
         origins, directions = self._check_rays(origins, directions)
         return self._generic_intersect(origins, directions)
