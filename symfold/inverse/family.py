@@ -72,7 +72,7 @@ class BernsteinFamily:
                               geodesic_curvature=curvature, geodesic_curvature_derivative=derivative)
 
     def expression(self, b) -> str:
-        """κg(s) in the curve's length unit, as the expression a CURVE.toml ``type = "curvature"`` accepts."""
+        """κg(s) in the curve's length unit, as the expression a CURVE.toml ``type = "geodesic_curvature"`` accepts."""
         a = np.asarray(b, dtype=float) / self.length
         n, L = self.degree, repr(float(self.length))
         terms = []
@@ -93,8 +93,9 @@ class BernsteinFamily:
                 f"{', '.join(f'{x:.12g}' for x in a)} per {length_unit}\n"
                 f"title = {_quoted(title)}\nlength_unit = {_quoted(length_unit)}\n\n[curve]\n")
         if self.size == 1:
-            return head + f'type = "arc"\ncurvature = {float(a[0])!r}\nlength = {float(self.length)!r}\n'
-        return head + f'type = "curvature"\ncurvature = "{self.expression(b)}"\nlength = {float(self.length)!r}\n'
+            return head + f'type = "arc"\ngeodesic_curvature = {float(a[0])!r}\nlength = {float(self.length)!r}\n'
+        return head + (f'type = "geodesic_curvature"\ngeodesic_curvature = "{self.expression(b)}"\n'
+                       f'length = {float(self.length)!r}\n')
 
 
 def _quoted(text: str) -> str:

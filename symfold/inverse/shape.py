@@ -419,9 +419,9 @@ def spec_toml(goal: ShapeGoal, xs) -> str:
             f"[crease]\ntype = \"curvature_torsion\"\nlength = {L!r}\n"
             f"curvature = \"{goal.curvature_family.expression(xs[:nk])}\"\n"
             f"torsion = \"{goal.torsion_family.expression(xs[nk:nk + nt])}\"\n\n"
-            f"[left.interface]\ntype = \"arc\"\ncurvature = {left!r}\nlength = {L!r}\n\n"
+            f"[left.interface]\ntype = \"arc\"\ngeodesic_curvature = {left!r}\nlength = {L!r}\n\n"
             f"[left.outer]\ntype = \"offset\"\ndistance = {float(goal.distances[0])!r}\n\n"
-            f"[right.interface]\ntype = \"arc\"\ncurvature = {right!r}\nlength = {L!r}\n\n"
+            f"[right.interface]\ntype = \"arc\"\ngeodesic_curvature = {right!r}\nlength = {L!r}\n\n"
             f"[right.outer]\ntype = \"offset\"\ndistance = {float(goal.distances[1])!r}\n")
 
 
