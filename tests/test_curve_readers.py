@@ -104,14 +104,17 @@ def test_the_curvature_type_takes_geodesic_curvature(tmp_path):
 @pytest.mark.parametrize("text, words", [(None, "file not found"), ("a = [", "is not valid TOML"),
                                          (b"\xff\xfe", "is not UTF-8 text")])
 def test_one_file_reader_for_specs_and_curve_files(text, words, tmp_path):
-    """A missing or unreadable file: the same words from the fold spec's, buckle's and fem's readers, each
-    naming its own field (spec, curve, --curve)."""
+    """A missing or unreadable file: the same words from the fold spec's, buckle's, fem's and design's readers,
+    each naming its own field (spec, curve, --curve, goal)."""
+    from symfold.inverse.goal import load_goal
+
     path = tmp_path / "file.toml"
     if isinstance(text, bytes):
         path.write_bytes(text)
     elif text is not None:
         path.write_text(text)
-    for read, field in ((load_spec, "spec"), (reference_curve.load_curve, "curve"), (fem_curve.load_curve, "--curve")):
+    for read, field in ((load_spec, "spec"), (reference_curve.load_curve, "curve"), (fem_curve.load_curve, "--curve"),
+                        (load_goal, "goal")):
         with pytest.raises(SpecError, match=words) as error:
             read(path)
         assert error.value.field == field

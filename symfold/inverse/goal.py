@@ -6,9 +6,7 @@ can meet (contradictory constraints, an empty family) are refused here (docs/des
 from __future__ import annotations
 
 import math
-import sys
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
@@ -17,11 +15,6 @@ from symfold.errors import SpecError
 from symfold.geometry import tables
 from symfold.inverse.family import BernsteinFamily
 from symfold.units import LENGTH_UNITS_MM
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # Python 3.10
-    import tomli as tomllib
 
 FAMILIES = ("arc", "bezier")
 MODES = ("overlaid", "symmetric", "circular")
@@ -222,14 +215,8 @@ def parse_goal(data: dict, source: str | None = None) -> DesignGoal:
 
 
 def read_goal(path) -> dict:
-    """GOAL.toml as a mapping; SpecError("goal") when missing or not TOML."""
-    path = Path(path)
-    if not path.is_file():
-        raise SpecError("goal", f"file not found: {path}")
-    try:
-        return tomllib.loads(path.read_text())
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as error:
-        raise SpecError("goal", f"{path.name} is not valid TOML: {error}") from None
+    """GOAL.toml as a mapping; SpecError("goal") when it cannot be read (``geometry.tables.read_toml``)."""
+    return tables.read_toml(path, "goal")
 
 
 def load_goal(path) -> DesignGoal:
