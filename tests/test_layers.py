@@ -1,9 +1,12 @@
 """The layers stay apart: numerics never import SymPy at run time; derivations never import numerics."""
 import ast
+import functools
 import pkgutil
 import subprocess
 import sys
 from pathlib import Path
+
+import pytest
 
 import symfold
 
@@ -105,20 +108,26 @@ def test_results_become_json_with_non_finite_numbers_as_null():
 LAZY_IMPORTS = frozenset({"casadi", "scipy", "matplotlib", "mpl_toolkits", "plotly", "dask", "distributed", "sympy",
                           "symfold.generated", "symfold.derivations"})
 
-#: modules still holding function-level imports outside LAZY_IMPORTS, hidden cycles or private imports, while
-#: they are rewritten (the bistrip solver's rooms; the crease path and the sweep): this list must only shrink,
-#: and an entry that no longer offends fails the test below.
-_BISTRIP = {"symfold.bistrip", "symfold.bistrip.accuracy", "symfold.bistrip.assemble", "symfold.bistrip.branches",
-            "symfold.bistrip.continuation", "symfold.bistrip.ends", "symfold.bistrip.fatrop", "symfold.bistrip.guess",
-            "symfold.bistrip.model", "symfold.bistrip.path", "symfold.bistrip.presets", "symfold.bistrip.problem",
-            "symfold.bistrip.reach", "symfold.bistrip.strips", "symfold.bistrip.transcription"}
-_PATH_AND_SWEEP = {"symfold.mechanics.buckling", "symfold.mechanics.crease_nlp", "symfold.mechanics.finite_width_study",
-                   "symfold.mechanics.path", "symfold.mechanics.path_accuracy", "symfold.reproduce",
-                   "symfold.reproduce.bistrip", "symfold.reproduce.buckling", "symfold.reproduce.fem",
-                   "symfold.reproduce.geometry", "symfold.reproduce.path", "symfold.sweep", "symfold.sweep.plots",
-                   "symfold.sweep.spec", "symfold.sweep.targets"}
+#: the modules still holding function-level imports outside LAZY_IMPORTS, hidden cycles or private imports while
+#: they are rewritten (the bistrip solver's rooms; the crease path, buckling, reproduce and the sweep), with how many
+#: such imports each may hold at most: the counts may only fall, and an entry that no longer offends fails the
+#: test below (remove it).
+_BISTRIP = {
+    "symfold.bistrip": 2, "symfold.bistrip.accuracy": 3, "symfold.bistrip.assemble": 2,
+    "symfold.bistrip.branches": 4, "symfold.bistrip.continuation": 2, "symfold.bistrip.ends": 4,
+    "symfold.bistrip.fatrop": 1, "symfold.bistrip.guess": 1, "symfold.bistrip.model": 1, "symfold.bistrip.path": 10,
+    "symfold.bistrip.presets": 3, "symfold.bistrip.problem": 1, "symfold.bistrip.reach": 1,
+    "symfold.bistrip.strips": 4, "symfold.bistrip.transcription": 5,
+}
+_PATH_AND_SWEEP = {
+    "symfold.mechanics.buckling": 3, "symfold.mechanics.crease_nlp": 2, "symfold.mechanics.finite_width_study": 1,
+    "symfold.mechanics.path": 13, "symfold.mechanics.path_accuracy": 2, "symfold.reproduce": 2,
+    "symfold.reproduce.bistrip": 8, "symfold.reproduce.buckling": 11, "symfold.reproduce.fem": 6,
+    "symfold.reproduce.geometry": 6, "symfold.reproduce.path": 1, "symfold.sweep": 2, "symfold.sweep.plots": 1,
+    "symfold.sweep.spec": 2, "symfold.sweep.targets": 5,
+}
 #: codegen's source is hashed into every generated header: its one late ``import ast`` goes with the next regeneration
-ALLOWED_FUNCTION_LEVEL = frozenset(_BISTRIP | _PATH_AND_SWEEP | {"symfold.codegen"})
+ALLOWED_FUNCTION_LEVEL = {**_BISTRIP, **_PATH_AND_SWEEP, "symfold.codegen": 1}
 #: transcription's Newton system and residual, continuation's unloaded state; buckling's curve helper
 ALLOWED_PRIVATE = frozenset({"symfold.bistrip.branches", "symfold.bistrip.continuation", "symfold.bistrip.reach",
                              "symfold.bistrip.unloaded", "symfold.mechanics.path"})
@@ -130,8 +139,9 @@ ALLOWED_CYCLES = frozenset({
 })
 
 
+@functools.lru_cache(maxsize=1)
 def _modules():
-    """{module name: its syntax tree} of every module of the package."""
+    """{module name: (its path, its syntax tree)} of every module of the package (parsed once)."""
     trees = {}
     for path in sorted((ROOT / "symfold").rglob("*.py")):
         if "generated" in path.relative_to(ROOT / "symfold").parts[:1]:
@@ -246,7 +256,9 @@ def _private_offenders(trees):
 
 
 def _check(offenders, allowed, what):
-    unexpected = {name: found for name, found in offenders.items() if name not in allowed}
+    """No offender beyond ``allowed`` (a set of modules, or {module: the most offences it may hold})."""
+    limit = allowed if isinstance(allowed, dict) else dict.fromkeys(allowed, float("inf"))
+    unexpected = {name: found for name, found in offenders.items() if len(found) > limit.get(name, 0)}
     assert not unexpected, f"{what}: {unexpected}"
     stale = sorted(name for name in allowed if name not in offenders)
     assert not stale, f"{what}: allowed but no longer offending (remove from the list): {stale}"
@@ -284,3 +296,7 @@ def test_the_checks_find_what_they_look_for():
     assert _cycles(_graph(trees)) == [("symfold.a", "symfold.b")]
     assert _private_offenders(trees) == {"symfold.a": ["symfold.b._helper"], "symfold.c": ["b._helper"]}
     assert _function_level_offenders(trees) == {"symfold.b": ["line 4: symfold", "line 6: json"]}
+    _check({"symfold.b": ["one"]}, {"symfold.b": 1}, "allowed")
+    for offenders in ({"symfold.b": ["one", "two"]}, {}, {"symfold.c": ["one"]}):  # more, stale, another module
+        with pytest.raises(AssertionError):
+            _check(offenders, {"symfold.b": 1}, "allowed")
