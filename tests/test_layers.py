@@ -300,3 +300,22 @@ def test_the_checks_find_what_they_look_for():
     for offenders in ({"symfold.b": ["one", "two"]}, {}, {"symfold.c": ["one"]}):  # more, stale, another module
         with pytest.raises(AssertionError):
             _check(offenders, {"symfold.b": 1}, "allowed")
+
+
+def test_the_command_line_parses_without_casadi_or_scipy():
+    """Why the command modules import their library inside run(): building the parser (``symfold --help``) loads
+    neither CasADi nor SciPy nor matplotlib."""
+    code = ("import sys; from symfold.cli.main import build_parser; build_parser(); "
+            "print(sorted(m for m in ('casadi', 'scipy', 'matplotlib', 'sympy') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
+
+
+#: command modules still longer than 200 lines (the bistrip command's options are to move to a helper module)
+LONG_COMMANDS = {"bistrip": 298}
+
+
+def test_command_modules_are_adapters_of_at_most_200_lines():
+    lengths = {path.stem: len(path.read_text().splitlines())
+               for path in (ROOT / "symfold" / "cli" / "commands").glob("*.py") if path.stem != "__init__"}
+    assert {name: n for name, n in lengths.items() if n > LONG_COMMANDS.get(name, 200)} == {}
