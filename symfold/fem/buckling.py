@@ -99,13 +99,10 @@ class FemBucklingResult(Result):
         """The lowest mode of ``kind`` found (None if none was)."""
         return next((m for m in self.modes if m.kind == kind), None)
 
+
 def _positive(name, value, upper=None):
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise SpecError(name, f"must be a number, got {value!r}") from None
-    if not (math.isfinite(value) and value > 0):
-        raise SpecError(name, f"must be positive, got {value!r}")
+    """A positive number (``validate.number``), below ``upper`` = (bound, its description) when given."""
+    value = validate_module.number(value, name, positive=True)
     if upper is not None and value >= upper[0]:
         raise SpecError(name, f"must be below {upper[1]}, got {value!r}")
     return value
