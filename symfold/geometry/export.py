@@ -513,4 +513,3 @@ def degenerate_mode(origami, tolerance: float = 1e-8) -> dict:
     overlaid = float(np.max(np.linalg.norm(dr - dl, axis=-1))) / scale
     mode = "symmetric" if symmetric < tolerance else ("overlaid" if overlaid < tolerance else "neither")
     return {"mode": mode, "symmetric_residual": symmetric, "overlaid_residual": overlaid}
-
