@@ -185,8 +185,8 @@ def parse_shape_goal(data: dict, base_dir: Path | None = None, source: str | Non
 def is_shape_goal(path) -> bool:
     """Whether GOAL.toml names a [shape] (objective (c)) rather than a load."""
     try:
-        return "shape" in tomllib.loads(Path(path).read_text())
-    except (OSError, tomllib.TOMLDecodeError, UnicodeDecodeError):
+        return "shape" in read_goal(path)
+    except SpecError:
         return False  # the load goal's reader names the problem (read_goal)
 
 
