@@ -107,6 +107,10 @@ def test_results_become_json_with_non_finite_numbers_as_null():
 #: documented lazy imports (docs/architecture.md); any other import belongs at the top of its module.
 LAZY_IMPORTS = frozenset({"casadi", "scipy", "matplotlib", "mpl_toolkits", "plotly", "dask", "distributed", "sympy",
                           "symfold.generated", "symfold.derivations"})
+#: (module, symfold module) pairs of the same kind: a layer whose modules load CasADi and SciPy, imported on first use
+#: so that the importing package stays light
+LAZY_LAYERS = {("symfold.fem.reduced", "symfold.mechanics"): "the reduced models; symfold.fem (curve files, decks, "
+                                                             "the plate check) is used without them"}
 
 #: the modules still holding function-level imports outside LAZY_IMPORTS, hidden cycles or private imports while
 #: they are rewritten (the bistrip solver's rooms; the crease path, buckling, reproduce and the sweep), with how many
@@ -225,7 +229,8 @@ def _function_level_offenders(trees):
     offenders = {}
     for name, (path, tree) in trees.items():
         for node, target, _, top in _imports(name, path, tree):
-            lazy = any(target == root or target.startswith(root + ".") for root in LAZY_IMPORTS)
+            lazy = any(target == root or target.startswith(root + ".") for root in LAZY_IMPORTS) \
+                or (name, target) in LAZY_LAYERS
             adapter = name.startswith("symfold.cli") and target.startswith("symfold")
             if not top and not lazy and not adapter and target != "__future__":
                 offenders.setdefault(name, []).append(f"line {node.lineno}: {target}")

@@ -7,12 +7,15 @@ from __future__ import annotations
 import functools
 
 from symfold.errors import SymfoldError
-from symfold.mechanics import buckling, path
 
 REDUCED_MODES = ("overlaid", "symmetric")
 
 
 def _mechanics():
+    """The reduced models, imported on first use: they load CasADi and SciPy, which ``import symfold.fem`` (a
+    curve file, a deck, ``symfold fem plate``) does not need (a documented lazy import, tests/test_layers.py)."""
+    from symfold.mechanics import buckling, path
+
     return buckling, path
 
 
