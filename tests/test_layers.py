@@ -316,8 +316,9 @@ def test_the_command_line_parses_without_casadi_or_scipy():
     assert out.stdout.strip() == "[]"
 
 
-#: command modules still longer than 200 lines (the bistrip command's options are to move to a helper module)
-LONG_COMMANDS = {"bistrip": 298}
+#: command modules allowed beyond 200 lines, with their length (none: the bistrip command's options and help are in
+#: symfold/cli/bistrip_arguments.py)
+LONG_COMMANDS = {}
 
 
 def test_command_modules_are_adapters_of_at_most_200_lines():
