@@ -6,11 +6,15 @@ from __future__ import annotations
 
 import functools
 
+from symfold.errors import SymfoldError
+
 REDUCED_MODES = ("overlaid", "symmetric")
 
 
 def _mechanics():
-    from symfold.mechanics import buckling, path  # the reduced models
+    """The reduced models, imported on first use: they load CasADi and SciPy, which ``import symfold.fem`` (a
+    curve file, a deck, ``symfold fem plate``) does not need (a documented lazy import, tests/test_layers.py)."""
+    from symfold.mechanics import buckling, path
 
     return buckling, path
 
@@ -24,8 +28,6 @@ def critical_load_coefficient(mode: str, arc_angle_deg: float) -> float:
 
 def critical_load_coefficients(arc_angle_deg: float) -> dict:
     """Both modes' reduced critical loads (an entry is missing if its solve fails)."""
-    from symfold.errors import SymfoldError
-
     out = {}
     for mode in REDUCED_MODES:
         try:

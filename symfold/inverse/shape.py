@@ -30,8 +30,11 @@ import numpy as np
 from symfold.errors import SolverError, SpecError
 from symfold.generated import mechanics as generated_mechanics
 from symfold.geometry import tables
+from symfold.geometry.spec import parse_branches, parse_spec
 from symfold.inverse.family import BernsteinFamily, bernstein
+from symfold.inverse.goal import read_goal
 from symfold.results import Result
+from symfold.units import LENGTH_UNITS_MM
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -97,9 +100,6 @@ def _side(table, where, kappa_max):
 
 def parse_shape_goal(data: dict, base_dir: Path | None = None, source: str | None = None) -> ShapeGoal:
     """Check a shape goal given as a mapping (as TOML parses it)."""
-    from symfold.geometry.spec import parse_branches
-    from symfold.units import LENGTH_UNITS_MM
-
     tables.check_keys(data, _TOP, {"design", "shape"}, "")
     title = tables.string(data, "title", "", default="shape design")
     unit = tables.string(data, "length_unit", "", choices=tuple(LENGTH_UNITS_MM), default="mm")
@@ -185,15 +185,13 @@ def parse_shape_goal(data: dict, base_dir: Path | None = None, source: str | Non
 def is_shape_goal(path) -> bool:
     """Whether GOAL.toml names a [shape] (objective (c)) rather than a load."""
     try:
-        return "shape" in tomllib.loads(Path(path).read_text())
-    except (OSError, tomllib.TOMLDecodeError, UnicodeDecodeError):
+        return "shape" in read_goal(path)
+    except SpecError:
         return False  # the load goal's reader names the problem (read_goal)
 
 
 def load_shape_goal(path) -> ShapeGoal:
     """Read and check a shape GOAL.toml (its CSV file of points relative to it)."""
-    from symfold.inverse.goal import read_goal
-
     return parse_shape_goal(read_goal(path), base_dir=Path(path).parent, source=str(path))
 
 
@@ -355,8 +353,6 @@ def design_shape(goal, progress=None) -> ShapeDesignResult:
     """Solve a shape goal (a ShapeGoal or a GOAL.toml path); SpecError naming shape.points when unmet."""
     import casadi as ca
 
-    from symfold.geometry.spec import parse_spec
-
     goal = goal if isinstance(goal, ShapeGoal) else load_shape_goal(goal)
     say = progress or (lambda text: None)
     started = time.perf_counter()
@@ -423,9 +419,9 @@ def spec_toml(goal: ShapeGoal, xs) -> str:
             f"[crease]\ntype = \"curvature_torsion\"\nlength = {L!r}\n"
             f"curvature = \"{goal.curvature_family.expression(xs[:nk])}\"\n"
             f"torsion = \"{goal.torsion_family.expression(xs[nk:nk + nt])}\"\n\n"
-            f"[left.interface]\ntype = \"arc\"\ncurvature = {left!r}\nlength = {L!r}\n\n"
+            f"[left.interface]\ntype = \"arc\"\ngeodesic_curvature = {left!r}\nlength = {L!r}\n\n"
             f"[left.outer]\ntype = \"offset\"\ndistance = {float(goal.distances[0])!r}\n\n"
-            f"[right.interface]\ntype = \"arc\"\ncurvature = {right!r}\nlength = {L!r}\n\n"
+            f"[right.interface]\ntype = \"arc\"\ngeodesic_curvature = {right!r}\nlength = {L!r}\n\n"
             f"[right.outer]\ntype = \"offset\"\ndistance = {float(goal.distances[1])!r}\n")
 
 

@@ -15,12 +15,15 @@ No shortening extrapolation enters: the load at a point is the multiplier at tha
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 
 from symfold.errors import SolverError
 from symfold.mechanics.active_set import ActivePoint, ActiveSetContinuation
+from symfold.mechanics.buckling import CROSSING_CHECK
+from symfold.mechanics.crease_nlp import build_problem, solve_shortening
 from symfold.mechanics.sparse_lu import factorise
 
 
@@ -30,8 +33,6 @@ def polish(continuation, points, mode: str):
     is the error left. Returns the polished points and those changes (None where the KKT matrix is
     singular, e.g. at a bifurcation: the point is then left as it was). ``mode`` chooses the faster
     factorisation order (symfold.mechanics.sparse_lu)."""
-    import dataclasses
-
     out, errors = [], []
     n, m = continuation.n, continuation.m
     for point in points:
@@ -74,7 +75,6 @@ def coarse_loads(mode, curve, intervals, degree, scheme, shortenings, scale, wid
     """Load coefficients on ``intervals`` at the given dimensionless shortenings (in order), each solve
     started from the secant through the two previous solutions (from the previous one after a restart;
     ~20 % fewer IPOPT iterations); None where a solve fails."""
-    from symfold.mechanics.crease_nlp import build_problem, solve_shortening
 
     nlp = build_problem(mode, curve, intervals, degree, scheme, width)
     out, solved = [], []  # solved: (shortening, w) of the last two solves since the last failure
@@ -99,10 +99,6 @@ def crossing_guard_errors(crease_nlp, points) -> list:
     """|c(a ≤ CROSSING_GUARD) − c(a ≤ CROSSING_CHECK)| at each point's shortening on the point's mesh: the load's
     dependence on the crossing rows' bound (the finite-width overlaid mode, whose load is an infimum the end
     rulings approach; docs/buckling.md, "Finite width"), each solve warm-started from the point."""
-    import dataclasses
-
-    from symfold.mechanics.buckling import CROSSING_CHECK
-    from symfold.mechanics.crease_nlp import solve_shortening
 
     start, count, _, _ = crease_nlp.transcription["inequalities"][0]
     upper = np.asarray(crease_nlp.ubg, dtype=float).copy()

@@ -7,9 +7,9 @@ length, the chord |R(L) − R(0)| of the flat curve (the direction of the end lo
 turning Θ = ∫ κg ds — and the planar curve itself for folding the flanks.
 
 Sources: :func:`arc_curve` (the two-arc origami of arc angle θ in units κg = 1), :func:`from_planar`
-(any :class:`symfold.geometry.curves.PlanarCurve`), :func:`from_curvature` (κg(s) given as a
+(any :class:`symfold.geometry.curves.PlanarCurve`), :func:`from_geodesic_curvature` (κg(s) given as a
 function) and :func:`load_curve` / :func:`parse_curve` (a CURVE.toml file with one ``[curve]`` table
-in the fold spec's interface formats, ``arc`` or ``sampled``, or ``type = "curvature"``; docs/buckling.md).
+in the fold spec's interface formats, ``arc`` or ``sampled``, or ``type = "geodesic_curvature"``; docs/buckling.md).
 A curve turning clockwise (κg < 0 everywhere) is replaced by its mirror image, which has the same
 buckling load. Curves that admit no degenerate origami raise errors naming the field and station: an
 inflection (κg changes sign), κg = 0, non-finite values, no chord to compress.
@@ -17,7 +17,6 @@ inflection (κg changes sign), κg = 0, non-finite values, no chord to compress.
 from __future__ import annotations
 
 import math
-import sys
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -26,19 +25,18 @@ import numpy as np
 
 from symfold import validate
 from symfold.errors import GeometryError, SpecError
-from symfold.geometry.curves import LENGTH_RANGE
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # Python 3.10
-    import tomli as tomllib
+from symfold.geometry import spec, tables
+from symfold.geometry.curves import LENGTH_RANGE, Arc
+from symfold.mechanics.intrinsic_curve import IntrinsicCurve, MirrorCurve
+from symfold.units import LENGTH_UNITS_MM
 
 #: κg may not fall below this fraction of its largest value (κg = 0: the flat crease has an inflection)
 ZERO_CURVATURE = 1e-6
 #: the chord must be at least this fraction of the length (the ends are compressed along it)
 MIN_CHORD = 1e-2
 PROBE_STATIONS = 4001
-CURVE_TYPES = ("arc", "sampled", "curvature")
+#: the [curve] types: an arc, sampled points, or κg(s) given (``type = "curvature"``, its old name, still read)
+CURVE_TYPES = ("arc", "sampled", "geodesic_curvature", "curvature")
 MAX_FILE_BYTES = 1 << 20
 
 
@@ -56,16 +54,25 @@ class ReferenceCurve:
     mirrored: bool = False  # the given curve turned clockwise; its mirror image is used
     title: str = ""
     source: str | None = None
-    curvature: Callable = field(default=None, repr=False, compare=False)  # κg(s) > 0
-    curvature_derivative: Callable = field(default=None, repr=False, compare=False)  # κg'(s)
+    geodesic_curvature: Callable = field(default=None, repr=False, compare=False)  # κg(s) > 0
+    geodesic_curvature_derivative: Callable = field(default=None, repr=False, compare=False)  # κg'(s)
     planar_curve: object = field(default=None, repr=False, compare=False)  # the PlanarCurve (κg > 0), or None
+
+    @property
+    def curvature(self) -> Callable:
+        """κg(s): the old name of :attr:`geodesic_curvature` (a planar curve's curvature is its κg)."""
+        return self.geodesic_curvature
+
+    @property
+    def curvature_derivative(self) -> Callable:
+        """κg'(s): the old name of :attr:`geodesic_curvature_derivative`."""
+        return self.geodesic_curvature_derivative
 
     @property
     def planar(self):
         """The left interface as a PlanarCurve (κg > 0), for folding the flanks (built on first use for arcs)."""
         if self.planar_curve is not None:
             return self.planar_curve
-        from symfold.geometry.curves import Arc
 
         return Arc(1.0, self.length)
 
@@ -82,8 +89,8 @@ class ReferenceCurve:
     def dimensionless(self, sigma):
         """(L κg(Lσ), L² κg'(Lσ)) at σ ∈ [0, 1]: the NLP's mesh data (lengths in units of L)."""
         s = self.length * np.asarray(sigma, dtype=float)
-        kg = np.asarray(self.curvature(s), dtype=float) * self.length
-        kgp = np.asarray(self.curvature_derivative(s), dtype=float) * self.length**2
+        kg = np.asarray(self.geodesic_curvature(s), dtype=float) * self.length
+        kgp = np.asarray(self.geodesic_curvature_derivative(s), dtype=float) * self.length**2
         for name, values in (("geodesic curvature", kg), ("its derivative", kgp)):
             bad = ~np.isfinite(values)
             if np.any(bad):
@@ -108,8 +115,8 @@ def arc_curve(arc_angle_deg: float) -> ReferenceCurve:
     theta = math.radians(angle)
     return ReferenceCurve(kind="arc", length=theta, chord=2.0 * math.sin(theta / 2.0), turning_angle=theta,
                           is_arc=True, length_unit="1/κg", where="arc_angle",
-                          curvature=lambda s: np.ones(np.shape(np.atleast_1d(s))),
-                          curvature_derivative=lambda s: np.zeros(np.shape(np.atleast_1d(s))))
+                          geodesic_curvature=lambda s: np.ones(np.shape(np.atleast_1d(s))),
+                          geodesic_curvature_derivative=lambda s: np.zeros(np.shape(np.atleast_1d(s))))
 
 
 def _turning(values, stations, where) -> float:
@@ -180,27 +187,26 @@ def from_planar(curve, kind: str = "sampled", where: str = "curve", length_unit:
     planar = curve
     if sign < 0:
         curvature, derivative = _Mirrored(curvature), _Mirrored(derivative)
-        from symfold.mechanics.intrinsic_curve import MirrorCurve
 
         planar = MirrorCurve(curve)
     is_arc = bool(np.ptp(values) <= 1e-12 * np.max(np.abs(values)))
     return ReferenceCurve(kind=kind, length=length, chord=chord, turning_angle=turning, is_arc=is_arc,
                           length_unit=length_unit, where=where, mirrored=sign < 0, title=title, source=source,
-                          curvature=curvature, curvature_derivative=derivative, planar_curve=planar)
+                          geodesic_curvature=curvature, geodesic_curvature_derivative=derivative, planar_curve=planar)
 
 
-def from_curvature(curvature: Callable, derivative: Callable, length: float, where: str = "curve.curvature",
-                   length_unit: str = "", title: str = "", source: str | None = None) -> ReferenceCurve:
+def from_geodesic_curvature(geodesic_curvature: Callable, derivative: Callable, length: float,
+                            where: str = "curve.geodesic_curvature", length_unit: str = "", title: str = "",
+                            source: str | None = None) -> ReferenceCurve:
     """A ReferenceCurve from κg(s) and κg'(s) on [0, length]: the flat curve is integrated from them."""
     low, high = LENGTH_RANGE
     length = validate.number(length, where.rsplit(".", 1)[0] + ".length", low=low, high=high)
     stations = np.linspace(0.0, length, PROBE_STATIONS)
-    values = np.asarray(curvature(stations), dtype=float)
+    values = np.asarray(geodesic_curvature(stations), dtype=float)
     _check_curvature(values, stations, where)  # expressions name stations
     _turning(values, stations, where)  # refused before the flat curve is integrated (its cost grows with the turns)
-    from symfold.mechanics.intrinsic_curve import IntrinsicCurve
 
-    return from_planar(IntrinsicCurve(curvature, derivative, length), kind="curvature", where=where,
+    return from_planar(IntrinsicCurve(geodesic_curvature, derivative, length), kind="curvature", where=where,
                        length_unit=length_unit, title=title, source=source)
 
 
@@ -210,9 +216,6 @@ _TOP_KEYS = {"title", "length_unit", "curve"}
 
 def parse_curve(data: dict, base_dir: Path | None = None, source: str | None = None) -> ReferenceCurve:
     """Validate a curve file given as a mapping (as TOML parses it): one ``[curve]`` table (docs/buckling.md)."""
-    from symfold.geometry import spec, tables
-    from symfold.units import LENGTH_UNITS_MM
-
     tables.check_keys(data, _TOP_KEYS, {"curve"}, "")
     title = tables.string(data, "title", "", default="reference curve")
     unit = tables.string(data, "length_unit", "", choices=tuple(LENGTH_UNITS_MM), default="mm")
@@ -223,24 +226,23 @@ def parse_curve(data: dict, base_dir: Path | None = None, source: str | None = N
     kind = tables.string(table, "type", where, choices=CURVE_TYPES + ("segment",))
     if kind == "segment":
         raise SpecError("curve.type", "a segment has κg = 0: a straight strip has no curved crease to buckle "
-                                      "(use arc, sampled or curvature)")
+                                      "(use arc, sampled or geodesic_curvature)")
     common = {"length_unit": unit, "title": title, "source": source}
-    if kind == "curvature":
-        tables.check_keys(table, {"type", "curvature", "length", "arclength"}, {"type", "curvature", "length"}, where)
+    key = tables.renamed(table, "geodesic_curvature", "curvature", where)  # curvature: the old name
+    if kind in ("geodesic_curvature", "curvature"):
+        tables.check_keys(table, {"type", "geodesic_curvature", "curvature", "length", "arclength"}, {"type", "length"},
+                          where)
+        if key not in table:
+            raise SpecError(f"curve.{key}", "missing required field (κg(s): a number, an expression of s or samples)")
         length = tables.number(table, "length", where, positive=True)
-        arclength = None
-        if "arclength" in table:
-            arclength = tables.array(table["arclength"], "curve.arclength", min_rows=4)
-            if not np.all(np.diff(arclength) > 0) or abs(arclength[0]) > 1e-12 * length \
-                    or abs(arclength[-1] - length) > 1e-9 * length:
-                raise SpecError("curve.arclength", "must increase from 0 to curve.length")
-        curvature, derivative = spec._function_of_s(table["curvature"], "curve.curvature", length, arclength)
-        return from_curvature(curvature, derivative, length, where="curve.curvature", **common)
+        arclength = tables.arclength(table, where, length)
+        kappa_g, derivative = spec.function_of_s(table[key], f"curve.{key}", length, arclength)
+        return from_geodesic_curvature(kappa_g, derivative, length, where=f"curve.{key}", **common)
     if kind == "arc" and "length" not in table:
         raise SpecError("curve.length", "missing required field (the arc's length)")
-    curve = spec._planar_curve(table, where, "left", base_dir, None)
+    curve = spec.planar_curve(table, where, "left", base_dir, None)
     if kind == "arc":
-        return from_planar(curve, kind="arc", where="curve.curvature", **common)
+        return from_planar(curve, kind="arc", where=f"curve.{key}", **common)
     name = "curve.points" if "points" in table else "curve.file"
     return tables.with_field(name, lambda: from_planar(curve, kind="sampled", where=name, **common))
 
@@ -249,19 +251,7 @@ def load_curve(path) -> ReferenceCurve:
     """Read and validate a CURVE.toml file (CSV paths inside are relative to its folder). Errors name the
     field: ``curve.length``, a top-level key such as ``title``, or ``curve`` for the file itself."""
     path = Path(path)
-    if not path.is_file():
-        raise SpecError("curve", f"file not found: {path}")
-    try:
-        size = path.stat().st_size
-        if size > MAX_FILE_BYTES:
-            raise SpecError("curve", f"{path.name} has {size} bytes; a curve file has at most {MAX_FILE_BYTES}")
-        data = tomllib.loads(path.read_text())
-    except OSError as error:
-        raise SpecError("curve", f"cannot read {path}: {error.strerror or error}") from None
-    except tomllib.TOMLDecodeError as error:
-        raise SpecError("curve", f"{path.name} is not valid TOML: {error}") from None
-    except UnicodeDecodeError as error:
-        raise SpecError("curve", f"{path.name} is not UTF-8 text: {error}") from None
+    data = tables.read_toml(path, "curve", MAX_FILE_BYTES)
     try:
         return parse_curve(data, base_dir=path.parent, source=str(path))
     except (SpecError, GeometryError) as error:

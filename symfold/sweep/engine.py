@@ -14,9 +14,11 @@ loses at most the points being solved.
 """
 from __future__ import annotations
 
+import ctypes
 import logging
 import math
 import os
+import signal
 import time
 import traceback
 
@@ -188,9 +190,6 @@ _PR_SET_PDEATHSIG = 1
 def die_with_parent(parent: int) -> None:
     """In a worker process: be killed when the process ``parent`` (its parent) dies (Linux prctl; elsewhere the
     cluster's own shutdown, when the parent exits normally, ends it)."""
-    import ctypes
-    import signal
-
     if os.getppid() != parent:  # started by another process (a remote nanny): the cluster's shutdown ends it
         return
     try:

@@ -9,13 +9,14 @@ errors, status}. A library error raises; the engine turns it into the point's ro
 """
 from __future__ import annotations
 
+import copy
 import math
 from pathlib import Path
 
 import numpy as np
 
 from symfold import validate
-from symfold.errors import SpecError
+from symfold.errors import SpecError, SymfoldError
 
 #: points of the half ellipse of an ``ellipse_aspect`` curve (a sampled curve: a quintic spline by arclength)
 ELLIPSE_POINTS = 321
@@ -142,7 +143,6 @@ class Bistrip:
         same of load or shortening is given); a start that fails is retried from the point's own guess."""
         from symfold.bistrip import solve_bistrip
         from symfold.bistrip.presets import configure
-        from symfold.errors import SymfoldError
 
         ends = options.get("ends", "paper")
         parameter_changes = {"length": options.get("length"), "crease_stiffness": options.get("crease_stiffness"),
@@ -241,8 +241,6 @@ class Design:
 
     @staticmethod
     def solve(options: dict, base_dir=None, state: dict | None = None) -> dict:
-        import copy
-
         from symfold.inverse.goal import parse_goal, read_goal
         from symfold.inverse.optimise import design
 
