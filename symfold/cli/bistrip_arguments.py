@@ -41,7 +41,8 @@ exist: the direct solve's (Newton/IPOPT from the unloaded uniform shape); failin
 at the load on the branch that leaves the unloaded state (for the paper's ends: where the bifurcation
 equation holds on the family of unloaded equilibria nearest the uniform state); the branch points met are
 listed under solver.legs. A load that cannot be reached exits 2 naming the load fraction reached and why
-(the crease curvature reaching |kappa_g| at station s, a limit point, the solver status).
+(a limit point of the load, the fold closing at station s, the rigid model's moment singularity at a flat
+crossing with M1 != 0 (try --in-plane-stiffness), a mesh that does not converge, the solver status).
 
 Examples:
   symfold bistrip --mode 3 --plot mode3.png --json
