@@ -9,7 +9,8 @@ Accuracy. ``critical_load`` returns the load with one error bound, ``load_coeffi
 
 * the discretisation error: the grid convergence index of the finest of the last three meshes (meshes
   double from a coarse start until the bound meets ``tol``): 1.25 |c_N − c_{N/2}|/(2^p − 1) when the
-  three meshes confirm an order p near the scheme's (capped at ORDER_CAP), else |c_N − c_{N/2}|;
+  three meshes confirm an order p near the scheme's (capped at ORDER_CAP) with differences of one sign (on a
+  sampled curve two successive triples, the smaller order used), else |c_N − c_{N/2}|;
 * the shortening extrapolation: the removed δy² term (the remaining error is O(δy³)); δy is reduced
   until it is below 5 % of ``tol``;
 * the solver: the multipliers' change in one Newton step on the KKT system at IPOPT's end point,
@@ -127,9 +128,10 @@ class ChainStart:
     """What :func:`critical_load` leaves for the next call of the same mode and mesh options on a nearby curve (the
     points of a sweep's chain, :mod:`symfold.sweep.engine`): the meshes it solved, its shortening δ̃ and the
     crease of its first solve on each mesh. Passed as ``chain_start``, the next call starts its refinement at
-    the last mesh / 4 (the three meshes its error estimate needs), from that shortening (or the default if
-    smaller), and each mesh's first solve from that mesh's crease (rescaled to the shortening, integrated on the
-    new curve). The result then depends on the calls before it in the chain, within its error bound."""
+    the last mesh / 4 (/ 8 on a sampled curve: the meshes its error estimate needs), from that shortening (or the
+    default if smaller), and each mesh's first solve from that mesh's crease (rescaled to the shortening,
+    integrated on the new curve). The result then depends on the calls before it in the chain, within its error
+    bound."""
 
     meshes: tuple = ()
     shortening: float | None = None  # δ̃ = δy/L of the last call
@@ -296,14 +298,15 @@ def _check_admissible(nlp: CreaseNLP, solve: ShorteningSolve):
                                      f"s = {check['s'][index]:.6g} {what} ({name} = {check[name][index]:.4g})")
 
 
-def _discretisation(loads, order, target=-1):
+def _discretisation(loads, order, target=-1, confirm=1):
     """Grid convergence index of ``loads[target]`` from the meshes of a doubling sequence (sorted by
     intervals): Fs |c_N − c_M|/((N/M)^p − 1) for the finest (target −1); for the coarsest (target 0) its
-    distance to the finest plus the finest's bound (no assumption on how the coarse mesh converges)."""
+    distance to the finest plus the finest's bound (no assumption on how the coarse mesh converges).
+    ``confirm``: how many successive mesh triples must each show the asymptotic range (2 for a sampled curve)."""
     if len(loads) < 2:
         return None, {"method": "not estimated (one mesh)"}
     if target == 0:
-        finest, info = _discretisation(loads, order, -1)
+        finest, info = _discretisation(loads, order, -1, confirm)
         distance = abs(loads[0].coefficient - loads[-1].coefficient)
         info.update({"mesh": loads[0].intervals, "distance_to_finest": distance,
                      "method": "|c_N − c_4N| + the grid convergence index of c_4N"})
@@ -312,24 +315,21 @@ def _discretisation(loads, order, target=-1):
     ratio = fine.intervals / coarse.intervals
     difference = abs(fine.coefficient - coarse.coefficient)
     info = {"difference": difference, "ratio": ratio, "scheme_order": order}
-    observed = None
-    three = loads[-3:]
-    if len(loads) >= 3 and three[0].intervals * ratio == three[1].intervals:
-        first, second = abs(three[1].coefficient - three[0].coefficient), abs(three[2].coefficient -
-                                                                              three[1].coefficient)
-        noise = max(x.solver_error for x in three)
-        if second > 0 and first > 10.0 * noise:
-            observed = math.log(first / second) / math.log(ratio)
-    info["observed_order"] = observed
     # the order is at most ORDER_CAP: the overlaid mode converges at only 7-9 for degrees 4-6, not 2d (its
     # generator field is weakly determined at the pinned ends). Roache's Fs = 1.25 needs the observed order to
-    # confirm the asymptotic range (within [p/2, 3p/2]); otherwise the difference itself is the estimate (as for
-    # order 1): convergence can be non-monotone before the asymptotic range (a 2:1 ellipse, overlaid:
-    # c_16 − c_32 = 3.8e-7 while c_32 is 5.3e-8 from the converged value)
+    # confirm the asymptotic range: successive differences of one sign (the leading error term dominates) and
+    # an order within [p/2, 3p/2]; otherwise the difference itself is the estimate (as for order 1).
+    # Convergence can be non-monotone before the asymptotic range (a 2:1 ellipse, overlaid: c_16 − c_32 =
+    # 3.8e-7 while c_32 is 5.3e-8 from the converged value; the 1.25 ellipse, symmetric: c_4 − c_2 < 0 < c_8 − c_4
+    # gave an order 6.6 and a bar 5e-7 under an error 3.4e-6)
     capped = min(order, ORDER_CAP)
-    verified = observed is not None and 0.5 * capped <= observed <= 1.5 * capped
+    orders = _observed_orders(loads, ratio, confirm)
+    info["observed_order"] = orders[-1] if orders else None
+    verified = len(orders) == confirm and all(0.5 * capped <= x <= 1.5 * capped for x in orders)
     if verified:
-        used, safety = min(capped, observed), SAFETY_VERIFIED
+        # a sampled curve's spline limits the solution's smoothness: its observed order falls with refinement
+        # (ellipse 1.625, overlaid: 7.5 from 4, 8, 16 and 3.9 from 8, 16, 32), so the smallest one confirmed is used
+        used, safety = min(capped, *orders), SAFETY_VERIFIED
     else:
         used, safety = 1.0, 1.0
     info["order_verified"] = verified
@@ -337,6 +337,25 @@ def _discretisation(loads, order, target=-1):
     info.update({"order_used": used, "safety_factor": safety, "mesh": fine.intervals,
                  "method": "grid convergence index Fs |c_N − c_M|/((N/M)^p − 1)"})
     return safety * difference / (growth - 1.0), info
+
+
+def _observed_orders(loads, ratio, count) -> list:
+    """The observed orders log(|d_k|/|d_k+1|)/log(ratio) of the last ``count`` triples of a doubling sequence,
+    d_k = c_k+1 − c_k; shorter (empty) where a triple is missing, its differences change sign or are at the
+    level of the solver's noise (no order can be read there)."""
+    orders = []
+    for end in range(len(loads), len(loads) - count, -1):
+        three = loads[end - 3:end] if end >= 3 else []
+        if len(three) < 3 or three[0].intervals * ratio != three[1].intervals \
+                or three[1].intervals * ratio != three[2].intervals:
+            break
+        first = three[1].coefficient - three[0].coefficient
+        second = three[2].coefficient - three[1].coefficient
+        noise = max(x.solver_error for x in three)
+        if second == 0 or first * second < 0 or abs(first) <= 10.0 * noise:
+            break
+        orders.insert(0, math.log(abs(first) / abs(second)) / math.log(ratio))
+    return orders
 
 
 def _tune_shortening(loads, relative, solve_at, absolute_tol, curve_chord, rounds=4):
@@ -409,6 +428,7 @@ def critical_load(mode="overlaid", arc_angle_deg=180.0, nodes=None, degree=3, sc
                                   "(use legendre)")
     scale = 1.0 / (math.pi * curve.turning_angle**2)  # c = scale · P̃, P̃ = dẼ/dδ̃ (dimensionless load)
     order = scheme_order(scheme, int(degree))
+    confirm = 2 if curve.kind == "sampled" else 1  # mesh triples that must confirm the order (_discretisation)
     start = time.perf_counter()
     fixed_shortening = shortening is not None
     if fixed_shortening:
@@ -421,8 +441,9 @@ def critical_load(mode="overlaid", arc_angle_deg=180.0, nodes=None, degree=3, sc
             * min(1.0, (tol / 1e-6) ** 0.25)
     first_nodes = int(nodes) if nodes is not None else start_intervals(int(degree))
     if chain_start is not None and chain_start.meshes and nodes is None and not fixed_shortening:
-        # the previous call's last mesh / 4 (in the doubling sequence) and its shortening
-        while 4 * first_nodes <= chain_start.meshes[-1] // 2 and first_nodes < 32:
+        # the previous call's last mesh / 4 (/ 8 on a sampled curve: the meshes its order check needs, in the
+        # doubling sequence) and its shortening
+        while 2 ** (confirm + 1) * first_nodes <= chain_start.meshes[-1] // 2 and first_nodes < 32:
             first_nodes *= 2
         relative = min(relative, chain_start.shortening)
 
@@ -460,7 +481,7 @@ def critical_load(mode="overlaid", arc_angle_deg=180.0, nodes=None, degree=3, sc
     else:
         while True:
             if len(loads) >= 2:
-                estimate, _ = _discretisation(loads, order)
+                estimate, _ = _discretisation(loads, order, confirm=confirm)
                 head = loads[-1]
                 total = estimate + head.shortening_bias + head.solver_error
                 if total <= absolute_tol(head.coefficient):
@@ -478,7 +499,8 @@ def critical_load(mode="overlaid", arc_angle_deg=180.0, nodes=None, degree=3, sc
             loads.append(load_at_mesh(mode, curve, 2 * loads[-1].intervals, degree, scheme, relative, scale, tol,
                                        loads[-1]))
     head = loads[target]
-    discretisation, disc_info = _discretisation(loads, order, target) if (nodes is None or estimate_error) else \
+    estimated = nodes is None or estimate_error
+    discretisation, disc_info = _discretisation(loads, order, target, confirm) if estimated else \
         (None, {"method": "not estimated (estimate_error=False)"})
     if floor is not None and discretisation is not None:
         discretisation = max(discretisation, abs(head.coefficient - loads[-2].coefficient))
