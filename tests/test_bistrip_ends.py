@@ -293,6 +293,13 @@ def _knee(parameters, steps=40, nodes=16):
     return path, 0.5 * (P[1:] + P[:-1])[np.argmin(slope)], float(np.interp(0.1 * chord, d, P))
 
 
+def _stable_where_admissible(path) -> bool:
+    """Every admissible point stable (Morse index 0); past the strips' first contact no stability is claimed
+    (symfold.bistrip.contact), though the Morse index is still 0."""
+    return all(p.stable if p.admissible else p.stable is None for p in path.points) and all(
+        p.morse_index == 0 for p in path.points)
+
+
 @pytest.mark.slow
 def test_degenerate_pair_under_pinned_compression():
     """κg1 = −κg2, identical strips, pinned, displacement control to 0.95 of the unloaded chord: the planar path has
@@ -303,11 +310,11 @@ def test_degenerate_pair_under_pinned_compression():
     from symfold.mechanics.buckling import critical_load
 
     path, knee, _ = _knee(bistrip.BistripParameters())
-    assert path.stop_reason == "reached" and not path.special_points and all(path.stable)
+    assert path.stop_reason == "reached" and not path.special_points and _stable_where_admissible(path)
     assert 0.85 < knee < 0.88
     unit = np.pi * 1.0 * 0.3 ** 2  # π EI κg² (EI of one strip ↔ D ω of one flank)
     flat = dataclasses.replace(bistrip.BistripParameters(), length=np.pi / 0.3, crease_stiffness=0.01)
     path, knee, early = _knee(flat)
-    assert not path.special_points and all(path.stable)
+    assert not path.special_points and _stable_where_admissible(path)
     sadowsky = critical_load("symmetric").load_coefficient
     assert early / unit < sadowsky < knee / unit, (early / unit, sadowsky, knee / unit)

@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from symfold.bistrip import accuracy as bounds
+from symfold.bistrip.contact import check_path as check_contact_on_path
 from symfold.bistrip.continuation import Event, LoadCurve, follow
 from symfold.bistrip.model import BistripParameters
 from symfold.bistrip.problem import BistripProblem, check_load_size
@@ -61,6 +62,9 @@ class BistripPathPoint(Result):
     tangent: np.ndarray = internal(default=None)
     field_error: float | None = None  # bound on max|Δκ|, |Δτ| at this point (None: its refinement failed)
     intervals: int | None = None  # the mesh of its fields: the path's, or finer where the point was refined
+    admissible: bool | None = None  # no strip crosses the other or itself (symfold.bistrip.contact); None: untested
+    gap: float | None = None  # the strips' smallest gap (negative: penetration depth; None: beyond reach)
+    contact: dict = field(default_factory=dict)  # symfold.bistrip.contact.StripContact of this point
 
 
 @dataclass(frozen=True)
@@ -86,6 +90,7 @@ class BistripPath(Result):
     stability_note: str = ""
     accuracy: dict = field(default_factory=dict)  # tol, met, worst_field_error, its load factor, meshes, reason
     fold_ends: str = "paper"  # the paper's ends: eq:bvp's κa = κb, κ′a = −κ′b, or "natural" (θ′ = 0)
+    first_contact: dict = field(default_factory=dict)  # where the strips first touch (symfold.bistrip.contact)
 
     @property
     def load(self) -> np.ndarray:
@@ -98,6 +103,10 @@ class BistripPath(Result):
     @property
     def stable(self) -> np.ndarray:
         return self.column("stable")
+
+    @property
+    def admissible(self) -> np.ndarray:
+        return self.column("admissible")
 
 
 def _point(curve: LoadCurve, point: CurvePoint, mesh_options: dict, with_stability: bool) -> BistripPathPoint:
@@ -141,7 +150,7 @@ def trace_bistrip_path(applied_force=None, torsion_ends: str = "same", parameter
                        steps: int = 50, max_load_factor: float = 1.0, nodes: int | None = None, degree: int = 5,
                        scheme: str = "legendre", grading: float | None = None, unload: bool = False,
                        switch_branch: bool = False, with_stability: bool = True, compare_direct: bool = True,
-                       progress=None, tol: float | None = None) -> BistripPath:
+                       progress=None, tol: float | None = None, check_contact: bool = True) -> BistripPath:
     """The path λ ↦ solution at λ times the load, for λ from 0 to ``max_load_factor`` in about ``steps`` steps.
 
     The problem is given as to :func:`symfold.solve_bistrip` (``applied_force``, ``torsion_ends``,
@@ -151,6 +160,8 @@ def trace_bistrip_path(applied_force=None, torsion_ends: str = "same", parameter
     ``tol`` given, a point whose bound misses ``tol`` is refined where it fails: re-solved (Newton at its load)
     on doubled meshes until its bound meets it, and its fields replaced by the refined solution's (its
     stability stays the traced mesh's). ``nodes`` alone: the points are checked, not refined.
+    ``check_contact``: every point tested for the strips' contact (``symfold.bistrip.contact``: ``admissible``,
+    ``gap``; an inadmissible point's ``stable`` is None) and the first contact located (``first_contact``).
     """
     if isinstance(applied_force, BistripProblem):
         problem = applied_force
@@ -175,6 +186,9 @@ def trace_bistrip_path(applied_force=None, torsion_ends: str = "same", parameter
                              f"the mesh limit of {bounds.MAX_INTERVALS} intervals") + ": " + summary["reason"]
     import dataclasses
 
+    if check_contact:
+        mesh_options = {"nodes": nodes, "degree": degree, "scheme": scheme, "grading": grading}
+        path = check_contact_on_path(path, problem, mesh_options)
     info = dataclasses.replace(path.solver, wall_time_s=time.perf_counter() - begin)
     return dataclasses.replace(path, solver=info, accuracy={**summary, "trace_time_s": traced})
 

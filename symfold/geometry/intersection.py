@@ -1,0 +1,168 @@
+"""Closest points and signed gaps between triangulated surfaces (numpy + scipy KD-trees).
+
+Used for contact between folded strips: :func:`point_triangle_closest` is the exact closest point of a
+point on a triangle (by the triangle's Voronoi regions), :func:`surface_gap` the smallest distance between
+two structured grids of vertices (n, m, 3) away from pairs a caller excludes, and, where the surfaces
+cross, the depth by which one passes through the other (a negative gap).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+def grid_triangle_vertices(vertices) -> tuple:
+    """The triangles of a structured (n, m, 3) grid as (k, 3, 3) coordinates, with each triangle's quad
+    (station i, row j) (``symfold.geometry.fold.grid_triangles``)."""
+    from symfold.geometry.fold import grid_triangles
+
+    vertices = np.asarray(vertices, dtype=float)
+    n, m, _ = vertices.shape
+    indices = grid_triangles(n, m)
+    return vertices.reshape(-1, 3)[indices], indices[:, 0] // m, indices[:, 0] % m
+
+
+def point_triangle_closest(points, triangles) -> tuple:
+    """The closest point of each triangle (k, 3, 3) to each point (k, 3), and whether it lies inside the
+    triangle (not on an edge or a vertex). Vectorised over k: the point's region (a vertex, an edge, the
+    face) is found from the barycentric signs, as in the textbook construction."""
+    p = np.asarray(points, dtype=float)
+    a, b, c = (np.asarray(triangles, dtype=float)[:, k] for k in range(3))
+    ab, ac, ap = b - a, c - a, p - a
+
+    def dot(u, v):
+        return np.einsum("ij,ij->i", u, v)
+
+    d1, d2 = dot(ab, ap), dot(ac, ap)
+    bp, cp = p - b, p - c
+    d3, d4 = dot(ab, bp), dot(ac, bp)
+    d5, d6 = dot(ab, cp), dot(ac, cp)
+    va = d3 * d6 - d5 * d4
+    vb = d5 * d2 - d1 * d6
+    vc = d1 * d4 - d3 * d2
+    closest = np.empty_like(p)
+    inside = np.zeros(len(p), dtype=bool)
+    done = np.zeros(len(p), dtype=bool)
+
+    def assign(mask, value):
+        mask = mask & ~done
+        closest[mask] = value[mask] if np.ndim(value) == 2 else value
+        done[mask] = True
+        return mask
+
+    assign((d1 <= 0) & (d2 <= 0), a)
+    assign((d3 >= 0) & (d4 <= d3), b)
+    assign((d6 >= 0) & (d5 <= d6), c)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        v_ab = d1 / (d1 - d3)
+        v_ac = d2 / (d2 - d6)
+        w_bc = (d4 - d3) / ((d4 - d3) + (d5 - d6))
+        denominator = 1.0 / (va + vb + vc)
+    assign((vc <= 0) & (d1 >= 0) & (d3 <= 0), a + v_ab[:, None] * ab)
+    assign((vb <= 0) & (d2 >= 0) & (d6 <= 0), a + v_ac[:, None] * ac)
+    assign((va <= 0) & (d4 - d3 >= 0) & (d5 - d6 >= 0), b + w_bc[:, None] * (c - b))
+    face = ~done
+    closest[face] = (a + (vb * denominator)[:, None] * ab + (vc * denominator)[:, None] * ac)[face]
+    inside[face] = True
+    return closest, inside
+
+
+@dataclass(frozen=True)
+class Gap:
+    """The closest approach of two surfaces: the distance (negative: minus the penetration depth) and where."""
+
+    distance: float  # the smallest distance between the surfaces; minus the penetration depth where they cross
+    station_a: float | None  # the arclength station of surface a at the closest pair (or the deepest point)
+    station_b: float | None  # the same on surface b
+    point: np.ndarray | None  # the vertex of that pair (fixed frame)
+    candidate_pairs: int  # vertex-triangle pairs measured exactly
+
+
+def _prepared(vertices, stations):
+    triangles, station, _ = grid_triangle_vertices(vertices)
+    centre = triangles.mean(axis=1)
+    radius = np.linalg.norm(triangles - centre[:, None], axis=2).max(axis=1)
+    normal = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
+    normal /= np.maximum(np.linalg.norm(normal, axis=1, keepdims=True), 1e-300)
+    stations = np.asarray(stations, dtype=float)
+    middle = 0.5 * (stations[station] + stations[station + 1])  # a quad spans stations i and i + 1
+    return triangles, centre, radius, normal, middle
+
+
+def _one_way(vertices, stations, other, window, reach, prune):
+    """Exact closest points of the vertices of one grid on the triangles of ``other`` within ``reach``,
+    pairs closer than ``window`` in arclength left out (``prune``: only the triangles that can hold a vertex's
+    closest point): (vertex station, triangle station, distance,
+    signed distance along the triangle's normal, closest point inside the triangle, vertex index)."""
+    from scipy.spatial import cKDTree
+
+    triangles, centre, radius, normal, middle = other
+    points = vertices.reshape(-1, 3)
+    own = np.repeat(np.asarray(stations, dtype=float), vertices.shape[1])
+    matrix = cKDTree(points).sparse_distance_matrix(cKDTree(centre), reach + float(radius.max()),
+                                                    output_type="ndarray")
+    vertex, triangle, apart = matrix["i"].astype(int), matrix["j"].astype(int), matrix["v"]
+    keep = np.abs(own[vertex] - middle[triangle]) >= window
+    vertex, triangle, apart = vertex[keep], triangle[keep], apart[keep]
+    if prune:  # a triangle whose centre is farther than the nearest centre plus two radii holds no closest point
+        nearest = np.full(points.shape[0], np.inf)
+        np.minimum.at(nearest, vertex, apart)
+        keep = apart <= nearest[vertex] + 2.0 * float(radius.max())
+        vertex, triangle = vertex[keep], triangle[keep]
+    closest, inside = point_triangle_closest(points[vertex], triangles[triangle])
+    offset = points[vertex] - closest
+    return (own[vertex], middle[triangle], np.linalg.norm(offset, axis=1),
+            np.einsum("ij,ij->i", offset, normal[triangle]), inside, vertex)
+
+
+def surface_gap(vertices_a, vertices_b, stations_a, stations_b, window: float, crossing: bool,
+                reach: float) -> Gap:
+    """The gap between two structured surfaces (n, m, 3) whose rows i sit at the arclength ``stations``,
+    between points at least ``window`` apart in arclength (nearer pairs are a surface's own neighbourhood,
+    or the crease two strips share). The same surface twice gives its self-gap.
+
+    Not crossing: the smallest vertex-triangle distance both ways within ``reach`` (exact per pair; the
+    edge-edge distance it does not measure differs from it by at most the sampling's sagitta); +inf when no
+    pair lies within ``reach``. Crossing (``crossing`` from an exact triangle test): each vertex within
+    ``reach`` whose closest point lies inside a triangle of the other surface is on one side of it (the sign
+    along that triangle's normal); the side with fewer such vertices is the part that has passed through,
+    and minus its largest distance is the gap (the penetration depth, 0 when no vertex has passed yet).
+    """
+    a = np.asarray(vertices_a, dtype=float)
+    b = np.asarray(vertices_b, dtype=float)
+    ways = (_one_way(a, stations_a, _prepared(b, stations_b), window, reach, not crossing),
+            _one_way(b, stations_b, _prepared(a, stations_a), window, reach, not crossing))
+    candidates = int(sum(way[0].size for way in ways))
+    best = None  # (distance, station on a, station on b, point)
+    for index, (own, other, distance, signed, inside, vertex) in enumerate(ways):
+        grid = a if index == 0 else b
+        if not crossing:
+            if distance.size:
+                k = int(np.argmin(distance))
+                pair = (own[k], other[k]) if index == 0 else (other[k], own[k])
+                if best is None or distance[k] < best[0]:
+                    best = (float(distance[k]), *pair, grid.reshape(-1, 3)[vertex[k]])
+            continue
+        near = inside & (distance <= reach)
+        if not np.any(near):
+            continue
+        # each vertex once, with its closest inside triangle
+        order = np.lexsort((distance[near], vertex[near]))
+        picked = [x[near][order] for x in (own, other, distance, signed, vertex)]
+        first = np.concatenate([[True], picked[4][1:] != picked[4][:-1]])
+        own_s, other_s, d, sd, v = (x[first] for x in picked)
+        positive = sd > 0
+        minority = positive if np.count_nonzero(positive) < np.count_nonzero(~positive) else ~positive
+        if np.any(minority):
+            k = int(np.argmax(np.where(minority, d, -1.0)))
+            pair = (own_s[k], other_s[k]) if index == 0 else (other_s[k], own_s[k])
+            if best is None or -d[k] < best[0]:
+                best = (-float(d[k]), *pair, grid.reshape(-1, 3)[v[k]])
+    if best is None:
+        return Gap(0.0 if crossing else float("inf"), None, None, None, candidates)
+    distance, station_a, station_b, point = best
+    return Gap(distance, float(station_a), float(station_b), point, candidates)
+
+
+__all__ = ["Gap", "grid_triangle_vertices", "point_triangle_closest", "surface_gap"]

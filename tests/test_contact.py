@@ -1,0 +1,126 @@
+"""Contact of the strips (issue 32): admissibility of every path point and the first contact.
+
+Synthetic surfaces with known answers check the closest points, the gap and the penetration depth; the
+pinned compression of the degenerate pair (coarse mesh) checks the path: its strips' ends meet, the first
+contact is bracketed by bisection to 1/256 of a step, and direct solves on either side of it (IPOPT, not
+the continuation) agree with the bracket.
+"""
+import json
+
+import numpy as np
+import pytest
+
+from symfold import bistrip
+from symfold.bistrip.contact import BISECTION_FRACTION, strip_contact
+from symfold.bistrip.ends import reference
+from symfold.bistrip.path import trace_bistrip_path
+from symfold.bistrip.problem import BistripProblem
+from symfold.bistrip.strips import flanks_intersect
+from symfold.geometry.intersection import point_triangle_closest, surface_gap
+
+
+def _sheet(n=21, m=6, height=0.0, tilt=0.0, shift=0.0, across=(0.0, 0.5)):
+    """A flat (n, m) grid: x in [0, 1] + shift (the stations), y in ``across``, z = height + tilt (x - 0.5 - shift)."""
+    x = np.linspace(0.0, 1.0, n) + shift
+    y = np.linspace(*across, m)
+    X, Y = np.meshgrid(x, y, indexing="ij")
+    return np.stack([X, Y, height + tilt * (X - 0.5 - shift)], axis=2), x
+
+
+def test_point_triangle_closest_in_every_region():
+    triangle = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+    points = np.array([[0.2, 0.2, 0.7],   # above the face
+                       [-1.0, -1.0, 0.3],  # beyond vertex a
+                       [2.0, -0.5, 0.0],   # beyond vertex b
+                       [0.5, -1.0, 0.0],   # beyond edge ab
+                       [1.0, 1.0, 0.0],    # beyond edge bc
+                       [-1.0, 0.5, 2.0]])  # beyond edge ca
+    expected = np.array([[0.2, 0.2, 0.0], [0, 0, 0], [1, 0, 0], [0.5, 0, 0], [0.5, 0.5, 0], [0, 0.5, 0]])
+    closest, inside = point_triangle_closest(points, np.repeat(triangle[None], len(points), axis=0))
+    assert np.allclose(closest, expected, atol=1e-14)
+    assert inside.tolist() == [True, False, False, False, False, False]
+    # against a dense sampling of the triangle
+    rng = np.random.default_rng(3)
+    u, v = rng.random((2, 20000))
+    flip = u + v > 1
+    u[flip], v[flip] = 1 - u[flip], 1 - v[flip]
+    samples = u[:, None] * triangle[1] + v[:, None] * triangle[2]
+    for p in rng.normal(size=(20, 3)):
+        exact, _ = point_triangle_closest(p[None], triangle[None])
+        assert np.linalg.norm(p - exact[0]) <= np.min(np.linalg.norm(samples - p, axis=1)) + 1e-12
+
+
+def test_gap_of_parallel_sheets_is_their_distance():
+    a, s = _sheet()
+    b, _ = _sheet(height=0.3)
+    gap = surface_gap(a, b, s, s, window=0.0, crossing=False, reach=1.0)
+    assert gap.distance == pytest.approx(0.3, abs=1e-14)
+    assert not flanks_intersect(a, b, crease_band=0)
+    # beyond the reach: no pair measured
+    assert surface_gap(a, b, s, s, window=0.0, crossing=False, reach=0.1).distance == np.inf
+    # the arclength window leaves out pairs of nearby stations: shifted sheets meet only beyond it
+    c, s_far = _sheet(height=0.3, shift=2.0)
+    for window, apart in ((0.5, 1.0), (1.5, 1.5)):  # a quad's station is its middle
+        gap = surface_gap(a, c, s, s_far, window=window, crossing=False, reach=5.0)
+        assert gap.distance == pytest.approx(np.hypot(apart, 0.3), abs=1e-12)
+
+
+def test_a_tilted_sheet_through_a_flat_one_has_its_penetration_depth():
+    """A sheet b tilted through the flat sheet a (z = 0), from z = -0.05 at x = 0 to 0.45 at x = 1: the part of a
+    on b's far side is the smaller one, and its deepest vertex (x = 0) lies 0.05/sqrt(1 + 0.5²) from b's plane.
+    b's own row at x = 0 (0.05 below a) projects onto a's boundary edge, not inside a triangle: not counted."""
+    a, s = _sheet()
+    b, _ = _sheet(n=20, height=0.2, tilt=0.5, across=(0.01, 0.49))
+    assert flanks_intersect(a, b, crease_band=0)
+    gap = surface_gap(a, b, s, s, window=0.0, crossing=True, reach=1.0)
+    assert gap.distance == pytest.approx(-0.05 / np.sqrt(1.25), abs=1e-12)
+    assert gap.station_a == pytest.approx(0.0, abs=1e-12)
+    # moved up by 0.1 the sheets no longer cross: the gap is b's lowest point over a, measured along b's normal
+    lifted = b + np.array([0.0, 0.0, 0.1])
+    assert not flanks_intersect(a, lifted, crease_band=0)
+    assert surface_gap(a, lifted, s, s, window=0.0, crossing=False, reach=1.0).distance == pytest.approx(
+        0.05, abs=1e-12)
+
+
+@pytest.fixture(scope="module")
+def degenerate_path():
+    parameters = bistrip.BistripParameters()
+    chord = reference(parameters).chord_length
+    problem = BistripProblem.build(None, parameters=parameters, ends="pinned", shortening=0.9 * chord)
+    return trace_bistrip_path(problem, steps=10, nodes=12, grading=0.5, compare_direct=False), parameters
+
+
+def test_the_degenerate_pairs_path_reports_its_first_contact(degenerate_path):
+    path, parameters = degenerate_path
+    first = path.first_contact
+    assert first["found"] and first["bisected"]
+    k = first["after_point"]
+    points = path.points
+    # admissible up to the contact, not after; no stability claimed for an inadmissible state
+    assert all(p.admissible for p in points[:k + 1]) and not any(p.admissible for p in points[k + 1:])
+    assert all(p.stable is None for p in points[k + 1:]) and all(p.stable for p in points[:k + 1])
+    assert all(p.gap > 0 for p in points[:k + 1]) and all(p.gap < 0 for p in points[k + 1:])
+    # the bracket lies between the two path points and is 1/256 of their step on the path
+    low, high = first["displacement_bracket"]
+    assert points[k].end_displacement <= low < high <= points[k + 1].end_displacement
+    assert high - low <= 2 * BISECTION_FRACTION * (points[k + 1].end_displacement - points[k].end_displacement)
+    assert first["last_admissible"]["gap"] >= 0 >= first["gap"]
+    assert abs(first["gap"]) < 1e-2 * parameters.strip_width
+    # the strips' ends meet: the start of a strip touches it near the far end
+    assert first["gap_pair"] in ("left_strip_crosses_itself", "right_strip_crosses_itself")
+    assert first["station"] < 0.1 * parameters.length and first["other_station"] > 0.9 * parameters.length
+    payload = json.loads(path.to_json())
+    assert payload["first_contact"]["found"] and "admissible" in payload["points"][0]
+
+
+def test_direct_solves_on_either_side_of_the_first_contact_agree(degenerate_path):
+    """Independent of the continuation: IPOPT solves at the bracket's ends widened by 1 % of the shortening."""
+    path, parameters = degenerate_path
+    low, high = path.first_contact["displacement_bracket"]
+    verdicts = []
+    for d in (0.99 * low, 1.01 * high):
+        result = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=d, nodes=12,
+                                       grading=0.5)
+        verdicts.append(strip_contact(result))
+    assert verdicts[0].admissible and verdicts[0].gap > 0
+    assert not verdicts[1].admissible and verdicts[1].gap < 0
