@@ -124,3 +124,27 @@ def test_direct_solves_on_either_side_of_the_first_contact_agree(degenerate_path
         verdicts.append(strip_contact(result))
     assert verdicts[0].admissible and verdicts[0].gap > 0
     assert not verdicts[1].admissible and verdicts[1].gap < 0
+
+
+def test_the_force_displacement_figure_marks_the_first_contact(degenerate_path, tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from symfold.bistrip.path_plots import draw_path, plot_path
+
+    path, _ = degenerate_path
+    fig, ax = plt.subplots()
+    draw_path(ax, path, "pinned")
+    labels = [line.get_label() for line in ax.lines]
+    grey = next(line for line in ax.lines if line.get_label().startswith("strips pass through"))
+    cross = next(line for line in ax.lines if line.get_label() == "first contact")
+    plt.close(fig)
+    assert "first contact" in labels and grey.get_linestyle() == "--"
+    # the grey stretch starts at the first contact and runs to the path's end
+    assert grey.get_xdata()[0] == pytest.approx(path.first_contact["end_displacement"])
+    assert grey.get_xdata()[-1] == pytest.approx(path.points[-1].end_displacement)
+    assert cross.get_xdata()[0] == pytest.approx(path.first_contact["end_displacement"])
+    plot_path(path, tmp_path / "path.png")
+    assert (tmp_path / "path.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

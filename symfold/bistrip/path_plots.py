@@ -1,4 +1,5 @@
-"""Force–displacement figures of bistrip paths (PNG via matplotlib): stable solid, unstable dashed, special points."""
+"""Force–displacement figures of bistrip paths (PNG via matplotlib): stable solid, unstable dashed, special points,
+the stretch past the strips' first contact grey dashed."""
 from __future__ import annotations
 
 import textwrap
@@ -30,14 +31,18 @@ def draw_path(ax, path, label: str = "", colour=None, marker: str = "o", family_
     displacement = np.array([p.end_displacement for p in path.points])
     load = np.array([p.load for p in path.points])
     stable = [p.stable for p in path.points]
+    admissible = [p.admissible is not False for p in path.points]
     line = None
     for k in range(len(path.points) - 1):
+        if not (admissible[k] and admissible[k + 1]):
+            continue  # drawn below, as not physical
         state = stable[k] if stable[k] == stable[k + 1] else None
         style = {True: "-", False: "--", None: ":"}[state]
         line, = ax.plot(displacement[k:k + 2], load[k:k + 2], style, color=colour if line is None else
-                        line.get_color(), lw=1.6, label=label if k == 0 else None, zorder=3)
+                        line.get_color(), lw=1.6, label=label if line is None else None, zorder=3)
     colour = line.get_color() if line is not None else colour
     ax.plot(displacement, load, marker, ls="none", ms=3.5, mfc="none", mec=colour, mew=0.9, zorder=4)
+    draw_contact(ax, path, displacement, load, admissible, colour, family_label)
     if path.start.get("kind") == "branch_point" and len(path.points):
         # the uniform state (displacement 0) to the branch point: the unloaded family, at zero load
         ax.plot([0.0, displacement[0]], [0.0, 0.0], color="0.55", lw=4.5, alpha=0.45, solid_capstyle="butt",
@@ -57,6 +62,30 @@ def draw_path(ax, path, label: str = "", colour=None, marker: str = "o", family_
     return line
 
 
+def draw_contact(ax, path, displacement, load, admissible, colour, legend: bool = True) -> None:
+    """The stretch of a path whose strips pass through each other (symfold.bistrip.contact) in grey dashes, from
+    its first contact (marked with a cross) on."""
+    first = path.first_contact
+    if not first.get("found"):
+        return
+    bad = [k for k, ok in enumerate(admissible) if not ok]
+    if first.get("displacement_bracket"):
+        at = (float(first["end_displacement"]), float(first["load"]))
+        start = first.get("after_point", bad[0])
+        xs = np.concatenate([[at[0]], displacement[start + 1:]])
+        ys = np.concatenate([[at[1]], load[start + 1:]])
+    else:
+        at = (float(displacement[bad[0]]), float(load[bad[0]]))
+        xs, ys = displacement[bad[0]:], load[bad[0]:]
+        start = bad[0]
+    if start > 0 and first.get("displacement_bracket"):  # the admissible piece up to the contact
+        ax.plot([displacement[start], at[0]], [load[start], at[1]], "-" if path.points[start].stable else ":",
+                color=colour, lw=1.6, zorder=3)
+    ax.plot(xs, ys, "--", color="0.55", lw=1.6, zorder=3,
+            label="strips pass through each other (not physical)" if legend else None)
+    ax.plot(*at, "X", color="k", ms=8, mfc="0.9", mew=1.0, zorder=6, label="first contact" if legend else None)
+
+
 def _draw_panel(ax, paths, labels, title: str) -> None:
     family = True
     for index, (path, label) in enumerate(zip(paths, labels)):
@@ -67,7 +96,8 @@ def _draw_panel(ax, paths, labels, title: str) -> None:
     ax.set_ylabel(y_label)
     ax.axhline(0, color="0.8", lw=0.6, zorder=1)
     ax.set_title(textwrap.fill(title, 58), fontsize=10)
-    if any(label for label in labels) or any(path.special_points for path in paths):
+    if any(label for label in labels) or any(path.special_points or path.first_contact.get("found")
+                                             for path in paths):
         plotting.legend_off_data(ax, fontsize=8)
 
 
@@ -86,7 +116,7 @@ def plot_paths(paths, labels, target: Path, title: str = "") -> None:
     def draw(out):
         fig, ax = plt.subplots(figsize=(6.4, 4.8))
         _draw_panel(ax, paths, labels, title or "bistrip force-displacement: stable solid, unstable dashed, "
-                    "stability undefined dotted")
+                    "stability undefined dotted, strips passing through each other grey dashed")
         fig.tight_layout()
         fig.savefig(out, dpi=130, format="png")
         plt.close(fig)

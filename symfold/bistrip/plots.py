@@ -50,7 +50,7 @@ def _draw_shape(ax, result, title):
     ax.view_init(elev=60, azim=-75)  # 30° off the plane's normal: the S reads as an S, the depth stays visible
     points = np.concatenate([line] + [v.reshape(-1, 3) for v in strips])
     plotting.equal_axes_3d(ax, plotting.cube_limits(points), ticks=3, zoom=1.0, labels=("p1", "p2", "n"))
-    flag = " — the strips intersect" if result.surfaces_intersect else ""
+    flag = " — NOT admissible: the strips intersect" if result.surfaces_intersect else ""
     force = ", ".join(f"{v:g}" for v in result.applied_force)
     g1, g2 = result.parameters.geodesic_curvatures
     ax.set_title(f"{title}{flag}\nN0 = ({force}), τ ends {result.torsion_ends}, κg = ({g1:.3g}, {g2:.3g})",

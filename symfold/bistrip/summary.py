@@ -69,7 +69,8 @@ def result_lines(result, comparison: dict | None = None) -> list[str]:
         lines.append(f"  in-plane stiffness EI_g = {finite['in_plane_stiffness']:.6g}: max |kappa - rigid| = "
                      f"{difference['curvature']:.3g}, max |tau - rigid| = {difference['torsion']:.3g}, max |m_i2 - "
                      f"rigid multiplier| = {difference['in_plane_moments']:.3g}")
-    lines.append(f"  surfaces_intersect: {result.surfaces_intersect}")
+    lines.append(f"  surfaces_intersect: {result.surfaces_intersect}" + (
+        " (NOT admissible: the strips pass through each other)" if result.surfaces_intersect else " (admissible)"))
     if comparison is not None:
         lines.append(f"  scipy solve_bvp: max |dκ| = {comparison['max_curvature_difference']:.3g}, "
                      f"max |dτ| = {comparison['max_torsion_difference']:.3g}")
@@ -84,10 +85,13 @@ def path_lines(path) -> list[str]:
              f"  start: {path.start.get('kind')} ({path.start.get('from', path.start.get('reason', ''))})"]
     for point in path.points[:: max(1, len(path.points) // 10)]:
         stable = "-" if point.stable is None else ("stable" if point.stable else f"unstable ({point.morse_index})")
+        admissible = "" if point.admissible is None else (
+            "" if point.admissible else "  NOT admissible (the strips pass through each other)")
         lines.append(f"    λ = {point.load_factor:8.4f}  load {point.load:+.6g}  displacement "
-                     f"{point.end_displacement:+.6g}  energy {point.energy:.6g}  {stable}")
+                     f"{point.end_displacement:+.6g}  energy {point.energy:.6g}  {stable}{admissible}")
     for special in path.special_points:
         lines.append(f"  {special['kind']} at λ = {special['load_factor']:.6g} (load {special['load']:+.6g})")
+    lines.extend(contact_lines(path))
     if path.loading_unloading_difference is not None:
         lines.append(f"  loading and unloading agree to {path.loading_unloading_difference:.2g} (max |Δw|)")
     if path.direct_comparison.get("max_curvature_difference") is not None:
@@ -105,6 +109,26 @@ def path_lines(path) -> list[str]:
     if path.stability_note:
         lines.append(f"  note: {path.stability_note}")
     return lines
+
+
+def contact_lines(path) -> list[str]:
+    """Where the strips of a path first touch (symfold.bistrip.contact), or that they never do."""
+    first = path.first_contact
+    if not first:
+        return []
+    if not first.get("found"):
+        return [f"  contact: none, every point admissible (smallest gap {min(_gaps(path), default=float('nan')):.3g})"]
+    bad = sum(1 for p in path.points if p.admissible is False)
+    where = (f"load {first['load']:+.6g}, displacement {first['end_displacement']:+.6g}, gap {first['gap']:.2g} "
+             f"({first['gap_pair']}: station s = {first['station']:.4g} against s = {first['other_station']:.4g})")
+    bracket = (f", displacement bracket [{first['displacement_bracket'][0]:.6g}, "
+               f"{first['displacement_bracket'][1]:.6g}] by bisection" if first.get("displacement_bracket") else "")
+    return [f"  first contact at {where}{bracket}; {bad} of {len(path.points)} points NOT admissible (the strips "
+            "pass through each other: not physical, no stability claimed)"]
+
+
+def _gaps(path):
+    return [p.gap for p in path.points if p.gap is not None]
 
 
 def branches_lines(found) -> list[str]:

@@ -41,10 +41,12 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
                                                 stations=results[number - 1].s, tol=1e-9)
         comparison[f"mode{number}"] = bistrip.compare(results[number - 1], reference)
     outdir = Path(outdir)
-    paths, path_rows, pinned_end = _paths(show_progress)
+    paths, path_rows, pinned_shown = _paths(show_progress)
     data["paths"] = path_rows
-    plot_results(results + [pinned_end], [f"mode {n}" for n in sorted(bistrip.MODES)]
-                 + ["pinned ends, d = 0.9 chord (degenerate pair)"], outdir / "bistrip" / "bistrip_modes.png")
+    shown_fraction = path_rows[0]["shown_shortening_over_chord"]
+    plot_results(results + [pinned_shown], [f"mode {n}" for n in sorted(bistrip.MODES)]
+                 + [f"pinned ends at first contact, d = {shown_fraction:.3g} chord (degenerate pair)"],
+                 outdir / "bistrip" / "bistrip_modes.png")
     from symfold.bistrip.path_plots import plot_path_panels
 
     plot_path_panels([([paths["pinned"]], ["pinned ends, kg = (0.3, -0.3), displacement control"]),
@@ -69,11 +71,15 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
             for k, v in comparison.items()) + ".",
         "",
         "Figure: `bistrip/bistrip_modes.png` (the six modes of Fig. 6: crease, strips, κ(s) and τ(s); and the "
-        "degenerate pair under pinned compression at d = 0.9 of its chord).",
+        f"degenerate pair under pinned compression at its strips' first contact, d = {shown_fraction:.3g} of its "
+        "chord). A mode whose surfaces intersect (the table) is not admissible: paper strips cannot pass through "
+        "each other; mode 5's do, as the paper's Fig. 6 shows.",
+        "",
+        _contact_line(path_rows[0]),
         "",
         "Force-displacement (`bistrip/bistrip_force_displacement.png`): " + "; ".join(
             f"{row['label']}: {row['stop']} in {row['points']} points, end load {row['end_load']:.4g}"
-            + (f", stable throughout: {row['stable']}" if row["stable"] is not None else "")
+            + (f", stable wherever admissible: {row['stable']}" if row["stable"] is not None else "")
             for row in path_rows) + ".",
         "",
         "Surfaces intersect: segment-triangle tests on strips sampled at 4× the mesh. Contacts on a strip's "
@@ -85,6 +91,18 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
             "scipy_comparison": comparison,
             "compute_seconds": round(time.perf_counter() - start, 2)}
 
+
+
+def _contact_line(row) -> str:
+    """The pinned path's first contact in words (symfold.bistrip.contact)."""
+    first = row["first_contact"]
+    inadmissible = row["points"] - row["admissible_points"]
+    if not first.get("found"):
+        return "Pinned compression of the degenerate pair: every point admissible (the strips never touch)."
+    return (f"Pinned compression of the degenerate pair: the strips first touch at shortening "
+            f"{first['end_displacement']:.4g}, load {first['load']:.4g} ({first['gap_pair']}: the crease station "
+            f"s = {first['station']:.3g} meets s = {first['other_station']:.3g}); beyond it {inadmissible} of the "
+            f"{row['points']} points are not admissible (drawn grey dashed, no stability claimed).")
 
 
 def _paths(show_progress: bool):
@@ -108,12 +126,21 @@ def _paths(show_progress: bool):
         problem, mesh, label = cases[key]
         path = trace_bistrip_path(problem, steps=40 if key == "pinned" else 20, compare_direct=False, **mesh)
         paths[key] = path
-        stable = None if problem.ends == "paper" else bool(all(p.stable for p in path.points))
+        stable = None if problem.ends == "paper" else bool(all(p.stable for p in path.points if p.admissible))
         rows.append({"label": label, "stop": path.stop_reason, "points": len(path.points),
                      "end_load": float(path.points[-1].load), "stable": stable,
-                     "special_points": list(path.special_points)})
+                     "admissible_points": int(sum(bool(p.admissible) for p in path.points)),
+                     "first_contact": path.first_contact, "special_points": list(path.special_points)})
     last = paths["pinned"].points[-1]
     end = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=0.9 * chord, nodes=24,
                                 grading=0.5)
     rows[0]["direct_solve_curvature_difference"] = float(np.max(np.abs(end.curvature - last.curvature)))
-    return paths, rows, end
+    # the showcase: the pinned state at the strips' first contact (admissible), not the end of the path (d = 0.9
+    # of the chord), whose strips pass through each other
+    first = paths["pinned"].first_contact
+    shown = end
+    if first.get("found") and first.get("last_admissible"):
+        shown = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", nodes=24, grading=0.5,
+                                      shortening=first["last_admissible"]["end_displacement"])
+    rows[0]["shown_shortening_over_chord"] = float(shown.shortening / chord)
+    return paths, rows, shown

@@ -59,8 +59,13 @@ load), end_to_end, energy, stable, morse_index and the crease fields; limit poin
 listed (--switch-branch follows the branch at the first bifurcation; --unload traces back to zero). For
 pinned and clamped ends stability is the Morse index of the second variation of the potential (rods'
 bending and twisting, crease spring, minus the load's work) on the constraint tangent space; the paper's
-end conditions derive from no potential, so stable is null for them. --plot writes force against
-displacement (stable solid, unstable dashed, special points marked).
+end conditions derive from no potential, so stable is null for them. Every point is tested for contact:
+admissible is false where a strip passes through the other or through itself (then stable is null: such a
+state is not physical), gap is the strips' smallest distance (negative: the penetration depth), and
+first_contact gives the load, displacement, gap and crease stations where the strips first touch, located
+by bisection on the path between the last admissible and the first inadmissible point. --plot writes force
+against displacement (stable solid, unstable dashed, special points marked, the stretch past the first
+contact grey dashed from a cross).
 
 --all-branches lists every distinct equilibrium found at the load by deflated Newton on the collocation
 system (from the initial guess, the states of the continuation from zero load and smooth shapes around the
