@@ -148,3 +148,30 @@ def test_the_force_displacement_figure_marks_the_first_contact(degenerate_path, 
     assert cross.get_xdata()[0] == pytest.approx(path.first_contact["end_displacement"])
     plot_path(path, tmp_path / "path.png")
     assert (tmp_path / "path.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.slow
+def test_contact_constraints_keep_the_strips_apart_past_first_contact(degenerate_path):
+    """--contact (symfold.bistrip.contact_nlp): three steps of 0.03 past the first contact. The imposed gaps are
+    non-negative and so are their multipliers (the contact forces), which do not all vanish; the strips of the
+    solution do not cross (the exact triangle test) and their gap is not negative; the load (the chord
+    constraint's multiplier) is dE/dd of the energies along the steps (energy law with the contact force)."""
+    from symfold.bistrip.contact_nlp import trace_contact_path
+
+    path, parameters = degenerate_path
+    d0 = path.first_contact["last_admissible"]["end_displacement"]
+    start = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=d0, nodes=12, grading=0.5)
+    problem = BistripProblem.build(None, parameters=parameters, ends="pinned", shortening=d0)
+    contact = trace_contact_path(problem, start, d0 + 0.03 * np.arange(4), nodes=12, grading=0.5)
+    assert contact.stop_reason == "reached" and len(contact.points) == 4
+    # the first point is the rod-BVP solution it starts from: the same load
+    assert contact.points[0].load == pytest.approx(start.load, rel=1e-6)
+    for point in contact.points:
+        assert point.smallest_constraint_gap >= -1e-8 and point.smallest_multiplier >= -1e-8
+        assert not point.crosses and point.gap >= -1e-8
+    assert max(p.contact_force for p in contact.points[1:]) > 1e-5
+    assert all(p.active_pairs > 0 for p in contact.points[1:])
+    # without the constraints the strips would cross at these shortenings (the path past its first contact)
+    assert contact.points[-1].shortening > path.first_contact["displacement_bracket"][1]
+    # energy law: (E_k+1 - E_k)/(d_k+1 - d_k) against the mean load, to the differences' O(step^2) (3e-4 measured)
+    assert contact.energy_check["max_relative_difference"] < 5e-3

@@ -101,12 +101,20 @@ def _draw_panel(ax, paths, labels, title: str) -> None:
         plotting.legend_off_data(ax, fontsize=8)
 
 
-def plot_path(path, target: Path, title: str | None = None) -> None:
-    """One path: force against displacement."""
-    plot_paths([path], [title or ""], target)
+def plot_path(path, target: Path, title: str | None = None, contact=None) -> None:
+    """One path: force against displacement (and its continuation with contact, ``contact``)."""
+    plot_paths([path], [title or ""], target, contact=contact)
 
 
-def plot_paths(paths, labels, target: Path, title: str = "") -> None:
+def draw_contact_path(ax, contact, colour="k") -> None:
+    """A path continued with the strips' non-penetration imposed (symfold.bistrip.contact_nlp): solid, squares."""
+    if not contact.points:
+        return
+    ax.plot(contact.shortening, contact.load, "-s", color=colour, lw=1.2, ms=3, mfc="none", zorder=5,
+            label="with contact (non-penetration imposed)")
+
+
+def plot_paths(paths, labels, target: Path, title: str = "", contact=None) -> None:
     """Several paths in one force-displacement figure."""
     import matplotlib
 
@@ -115,6 +123,8 @@ def plot_paths(paths, labels, target: Path, title: str = "") -> None:
 
     def draw(out):
         fig, ax = plt.subplots(figsize=(6.4, 4.8))
+        if contact is not None:
+            draw_contact_path(ax, contact)
         _draw_panel(ax, paths, labels, title or "bistrip force-displacement: stable solid, unstable dashed, "
                     "stability undefined dotted, strips passing through each other grey dashed")
         fig.tight_layout()

@@ -127,6 +127,19 @@ def contact_lines(path) -> list[str]:
             "pass through each other: not physical, no stability claimed)"]
 
 
+def contact_path_lines(contact) -> list[str]:
+    """The summary of a path continued with contact (symfold.bistrip.contact_nlp)."""
+    lines = [f"with contact (non-penetration imposed) from shortening {contact.start_shortening:.6g}: "
+             f"{len(contact.points)} points, {contact.stop_reason}"]
+    for point in contact.points:
+        lines.append(f"    d = {point.shortening:.5g}  load {point.load:+.6g}  contact force {point.contact_force:.3g} "
+                     f"({point.active_pairs} pairs)  smallest gap {point.gap:.2g}  crosses: {point.crosses}")
+    if contact.energy_check:
+        lines.append(f"  load against dE/dd (differences): {contact.energy_check['max_relative_difference']:.2g} "
+                     "(relative)")
+    return lines
+
+
 def _gaps(path):
     return [p.gap for p in path.points if p.gap is not None]
 

@@ -151,6 +151,10 @@ def add_arguments(parser):
     parser.add_argument("--unload", action="store_true", help="--path: also trace back to zero load and compare")
     parser.add_argument("--switch-branch", action="store_true",
                         help="--path: follow the branch that crosses at the first bifurcation")
+    parser.add_argument("--contact", action="store_true",
+                        help="--path, --ends pinned --shortening D: from the strips' first contact on, continue with "
+                             "their non-penetration imposed (IPOPT on the potential energy with gap >= 0 at the "
+                             "strip points near a strip; the gaps' multipliers are the contact forces; see above)")
     parser.add_argument("--in-plane-stiffness", type=float, default=None, metavar="EI_G",
                         help="also solve with a finite in-plane stiffness EI_g of the strips (default: infinite, the "
                              "paper's rigid geodesic curvature); reported under report.in_plane (paper ends)")
@@ -205,6 +209,10 @@ def run(args) -> int:
 
         raise SpecError("ends", "natural ends are traced with --path only (a single solve or --all-branches "
                                 "takes the paper's, pinned or clamped ends)")
+    if args.contact and not args.path:
+        from symfold.errors import SpecError
+
+        raise SpecError("contact", "--contact continues a path past its first contact: give --path too")
     force, ends, parameters, options = configure(args)
     end_kind = "paper" if args.ends in (None, "natural") else args.ends
     if args.in_plane_stiffness is not None:  # checked before the rigid solve it starts from
@@ -260,6 +268,11 @@ def _run_path(args, force, ends, parameters, options, end_kind) -> int:
 
     problem = BistripProblem.build(force, ends, parameters, end_kind, args.load, args.shortening,
                                    fold_ends="natural" if args.ends == "natural" else "paper")
+    if args.contact and (end_kind != "pinned" or args.shortening is None):
+        from symfold.errors import SpecError
+
+        raise SpecError("contact", "--contact is built for pinned ends under displacement control: give --ends "
+                                   "pinned --shortening D")
     mesh = {name: options[name] for name in ("nodes", "degree", "grading")}
     steps = 50 if args.steps is None else args.steps
     factor = 1.0 if args.max_load_factor is None else args.max_load_factor
@@ -267,21 +280,35 @@ def _run_path(args, force, ends, parameters, options, end_kind) -> int:
         path = trace_bistrip_path(problem, steps=steps, max_load_factor=factor,
                                   unload=args.unload, switch_branch=args.switch_branch, tol=args.tol,
                                   progress=lambda k: bar.update(1), **mesh)
+    contact = _contact_path(args, path, problem, options) if args.contact else None
     if args.plot:
         from symfold.bistrip.path_plots import plot_path
 
-        plot_path(path, args.plot)
+        plot_path(path, args.plot, contact=contact)
     if args.html is not None:
         from symfold import view
 
         view.write_page(args.html, view.path_page(path, "symfold bistrip --path"))
     if args.json:
-        print(path.to_json())
+        print(path.to_json() if contact is None else f'{{"path": {path.to_json()}, "contact": {contact.to_json()}}}')
         return 0
     print("\n".join(path_lines(path)))
+    if contact is not None:
+        from symfold.bistrip.summary import contact_path_lines
+
+        print("\n".join(contact_path_lines(contact)))
     if args.plot:
         print(f"  wrote {args.plot}")
     return 0
+
+
+def _contact_path(args, path, problem, options):
+    """--contact: the path continued past its first contact with non-penetration (symfold.bistrip.contact_nlp)."""
+    from symfold.bistrip.accuracy import DEFAULT_GRADING
+    from symfold.bistrip.contact_nlp import continue_with_contact
+
+    grading = DEFAULT_GRADING if options["grading"] is None else options["grading"]
+    return continue_with_contact(path, problem, nodes=path.solver.nodes, degree=options["degree"], grading=grading)
 
 
 def _run_branches(args, force, ends, parameters, options, end_kind) -> int:

@@ -1,0 +1,116 @@
+"""The degenerate pair's pinned compression with and without contact (docs/bistrip.md, "Contact").
+
+The path to 0.9 of the chord (40 steps) is traced on 12, 24 and 48 graded intervals; on each, the strips'
+first contact is located by bisection (symfold.bistrip.contact), and the three locations show how the contact
+converges with the mesh. From the first contact on 12 intervals the path is continued with the strips'
+non-penetration imposed (symfold.bistrip.contact_nlp) until it stops. Writes the table and the figure.
+
+    python benchmarks/bistrip_contact.py [--out FILE] [--figure PNG]
+"""
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+
+from symfold import bistrip
+from symfold.bistrip.contact_nlp import continue_with_contact
+from symfold.bistrip.ends import reference
+from symfold.bistrip.path import trace_bistrip_path
+from symfold.bistrip.problem import BistripProblem
+
+MESHES = (12, 24, 48)
+CONTACT_MESH = 12
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    here = Path(__file__).resolve().parent
+    parser.add_argument("--out", type=Path, default=here / "results" / "bistrip_contact.txt")
+    parser.add_argument("--figure", type=Path, default=here.parent / "docs" / "figures" / "bistrip_contact.png")
+    args = parser.parse_args(argv)
+    parameters = bistrip.BistripParameters()
+    chord = reference(parameters).chord_length
+    problem = BistripProblem.build(None, parameters=parameters, ends="pinned", shortening=0.9 * chord)
+    lines = [f"degenerate pair, pinned, shortening to 0.9 of the chord {chord:.6g} (40 steps); first contact:", "",
+             "| intervals | first contact d | d / chord | load P | gap pair | stations | displacement bracket | "
+             "time s |", "|---|---|---|---|---|---|---|---|"]
+    paths = {}
+    for nodes in MESHES:
+        begin = time.perf_counter()
+        path = trace_bistrip_path(problem, steps=40, nodes=nodes, grading=0.5, compare_direct=False)
+        paths[nodes] = path
+        first = path.first_contact
+        low, high = first["displacement_bracket"]
+        lines.append(f"| {nodes} | {first['end_displacement']:.6f} | {first['end_displacement'] / chord:.4f} | "
+                     f"{first['load']:.6f} | {first['gap_pair']} | {first['station']:.3g} / "
+                     f"{first['other_station']:.3g} | [{low:.6f}, {high:.6f}] | {time.perf_counter() - begin:.1f} |")
+    d = [paths[n].first_contact["end_displacement"] for n in MESHES]
+    lines += ["", f"differences of the first contact's d between meshes: 12-24 {abs(d[0] - d[1]):.2g}, "
+              f"24-48 {abs(d[1] - d[2]):.2g}"]
+    begin = time.perf_counter()
+    contact = continue_with_contact(paths[CONTACT_MESH], problem, nodes=CONTACT_MESH, grading=0.5)
+    lines += ["", f"with contact ({CONTACT_MESH} intervals, from d = {contact.start_shortening:.6f}): "
+              f"{len(contact.points)} points, {contact.stop_reason} ({time.perf_counter() - begin:.0f} s)", "",
+              "| d | d / chord | P with contact | P without (interpolated) | contact force | pairs | smallest gap | "
+              "crease stations in contact |", "|---|---|---|---|---|---|---|---|"]
+    free = paths[CONTACT_MESH]
+    for point in contact.points:
+        without = float(np.interp(point.shortening, free.end_displacement, free.load))
+        stations = sorted({round(a, 2) for a, _ in point.contact_stations} | {round(b, 2) for _, b in
+                                                                              point.contact_stations})
+        lines.append(f"| {point.shortening:.4f} | {point.shortening / chord:.4f} | {point.load:.6f} | {without:.6f} | "
+                     f"{point.contact_force:.3g} | {point.active_pairs} | {point.gap:.2g} | "
+                     f"{', '.join(f'{v:g}' for v in stations) or '-'} |")
+    if contact.energy_check:
+        lines += ["", f"energy law: max |dE/dd - P| / max P = {contact.energy_check['max_relative_difference']:.2g}"]
+    text = "\n".join(lines) + "\n"
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(text)
+    print(text)
+    _figure(free, contact, chord, args.figure)
+    print(f"wrote {args.out} and {args.figure}")
+    return 0
+
+
+def _figure(path, contact, chord, target: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from symfold.bistrip.path_plots import draw_contact_path, draw_path
+
+    fig, (left, right) = plt.subplots(1, 2, figsize=(12.0, 4.8))
+    draw_path(left, path, f"without contact ({path.solver.nodes} intervals)")
+    draw_contact_path(left, contact)
+    left.set_xlabel("end shortening d [length]")
+    left.set_ylabel("axial load P [EI/length²] (compression > 0)")
+    left.set_title("pinned compression of the degenerate pair", fontsize=10)
+    left.legend(fontsize=8, loc="lower right")
+    first = path.first_contact["end_displacement"]
+    window = [p for p in path.points if p.end_displacement >= first - 0.4]
+    if window:
+        inset = left.inset_axes([0.42, 0.3, 0.35, 0.3])
+        draw_path(inset, path, "", family_label=False)
+        draw_contact_path(inset, contact)
+        inset.set_xlim(first - 0.2, max(p.end_displacement for p in path.points) + 0.05)
+        loads = [p.load for p in window]
+        inset.set_ylim(min(loads) - 0.01, max(loads) + 0.01)
+        inset.tick_params(labelsize=7)
+    right.plot(contact.shortening, [p.contact_force for p in contact.points], "-s", color="k", ms=3, mfc="none")
+    right.axvline(first, color="0.55", ls="--", lw=1.0, label="first contact without the constraints")
+    right.set_xlabel("end shortening d [length]")
+    right.set_ylabel("contact force: sum of the gap multipliers [EI/length²]")
+    right.set_title("contact force past first contact (the strips' ends touch)", fontsize=10)
+    right.legend(fontsize=8)
+    fig.tight_layout()
+    target.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(target, dpi=130, format="png")
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,444 @@
+"""Contact as a constraint: pinned compression past the strips' first contact (IPOPT, non-penetration).
+
+Pinned ends under displacement control are the stationary points of the potential-energy NLP of
+``symfold.bistrip.stability`` (min ∫W ds under the collocation kinematics, the frame at s = 0 and the chord
+|r(L)| = ℓ0 − d). Here it gets inequality constraints, one per candidate pair of a strip point and a
+ruling of a strip (the same one or the other) at least ``window`` away along the crease:
+
+    gap = ± (p_a − r_b) · n_b ≥ 0,   p_a = r(s_a) + v_a g_i(s_a),   n_b = t(s_b) × g_j(s_b) / |t × g_j|,
+
+with g_i = l1 t + l2 n + l3 b the strip's generator from the derived flank geometry
+(``generated.geometry.flank_station_geometry``: κ, κ′, τ and κgi, the branch σ of the built strips) and
+n_b the normal of the developable strip j, constant along its ruling through r(s_b). The states r, the
+frame and κ are the NLP's own (mesh points and collocation points); κ′ and τ, controls at the collocation
+points, are carried to the mesh points by each interval's Lagrange interpolant. The pairs are those within
+``activation`` of each other at the current iterate (the closest ruling of each strip point); after each
+solve they are found again from the solution, until they no longer change. The multiplier of a gap is the
+contact force of its pair (≥ 0, in units of the load), so the load P = dE/dd, the multiplier of the chord
+constraint, includes the contact's work-free reaction.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from symfold.bistrip.ends import BINORMAL, NORMAL, POSITION, TANGENT
+from symfold.bistrip.stability import NY, energy_nlp, energy_point
+from symfold.bistrip.transcription import solve_bistrip
+from symfold.errors import SolverError, SpecError
+from symfold.generated import geometry as generated_geometry
+from symfold.geometry.intersection import surface_gap
+from symfold.results import Result
+
+#: strip points per ruling (as the built strips, symfold.bistrip.strips)
+POINTS_PER_RULING = 6
+#: pairs closer than this many strip widths are constrained
+ACTIVATION_WIDTHS = 0.5
+#: the shortening step past first contact, in strip widths (0.03 of the default width 1.25 reached 0.82 of the
+#: chord on 12 intervals; larger steps lose the contact pairs sooner)
+STEP_WIDTHS = 0.024
+#: outer iterations (solve, find the pairs again)
+MAX_PAIR_UPDATES = 6
+#: a step that fails is halved at most this many times in a row
+MAX_HALVINGS = 2
+IPOPT_OPTIONS = {"ipopt.print_level": 0, "print_time": False, "ipopt.tol": 1e-10, "ipopt.max_iter": 500,
+                 "ipopt.mu_strategy": "adaptive", "ipopt.sb": "yes"}
+
+
+@dataclass(frozen=True)
+class ContactPoint(Result):
+    """One equilibrium of pinned compression with the strips' non-penetration imposed."""
+
+    shortening: float
+    load: float  # P = dE/dd, the chord constraint's multiplier
+    energy: float
+    contact_force: float  # the sum of the gap multipliers (≥ 0)
+    largest_pair_force: float
+    active_pairs: int  # pairs with a positive multiplier
+    contact_stations: tuple  # crease stations of the touching strip points (s_a, s_b), each active pair
+    smallest_constraint_gap: float  # the imposed gaps' smallest value at the solution
+    smallest_multiplier: float
+    gap: float | None  # surface_gap of the NLP's strips after the solve (negative: they cross)
+    crosses: bool  # the exact triangle test on the NLP's strips
+    ipopt_status: str
+    iterations: int
+    pair_updates: int
+
+
+@dataclass(frozen=True)
+class ContactPath(Result):
+    """Pinned compression traced past first contact with non-penetration constraints."""
+
+    start_shortening: float
+    points: tuple
+    parameters: object
+    nodes: int
+    degree: int
+    window: float
+    activation: float
+    note: str = ""
+    stop_reason: str = "reached"
+    energy_check: dict = field(default_factory=dict)  # P against the finite difference of E along the path
+
+    @property
+    def shortening(self):
+        return self.column("shortening")
+
+    @property
+    def load(self):
+        return self.column("load")
+
+
+def _lagrange_to_ends(mesh) -> tuple[np.ndarray, np.ndarray]:
+    """Weights (degree,) carrying collocation values of one interval to its left and right ends."""
+    tau = np.asarray(mesh.tau[1:], dtype=float)
+
+    def weights(x):
+        return np.array([np.prod([(x - tau[m]) / (tau[j] - tau[m]) for m in range(tau.size) if m != j])
+                         for j in range(tau.size)])
+
+    return weights(0.0), weights(1.0)
+
+
+@lru_cache(maxsize=4)
+def _generator_function():
+    return generated_geometry.flank_station_geometry()
+
+
+def _strip_grid(Y, U, kappa_g, sigma, delta, width):
+    """The strip's vertices (3, stations·POINTS_PER_RULING) and each station's generator and unit normal."""
+    names = [name for name, _ in generated_geometry.SIGNATURES["flank_station_geometry"]["inputs"]]
+    outputs = [name for name, _ in generated_geometry.SIGNATURES["flank_station_geometry"]["outputs"]]
+    count = Y.shape[1]
+    values = {"curvature": Y[0, :], "curvature_derivative": U[0, :], "torsion": U[1, :],
+              "geodesic_curvature": ca.DM.ones(1, count) * kappa_g}
+    args = [values.get(name, ca.DM.zeros(1, count) + (sigma if name == "sigma" else delta if name == "delta" else 0))
+            for name in names]
+    result = dict(zip(outputs, _generator_function().map(count)(*args)))
+    frame = Y[1:, :]
+    t, n, b = frame[TANGENT, :], frame[NORMAL, :], frame[BINORMAL, :]
+    g = (ca.repmat(result["l1"], 3, 1) * t + ca.repmat(result["l2"], 3, 1) * n
+         + ca.repmat(result["l3"], 3, 1) * b)
+    r = frame[POSITION, :]
+    normal = ca.horzcat(*[ca.cross(t[:, k], g[:, k]) for k in range(count)])
+    normal = normal / ca.repmat(ca.sqrt(ca.sum1(normal ** 2)), 3, 1)
+    v = np.linspace(0.0, width, POINTS_PER_RULING)
+    vertices = ca.horzcat(*[r[:, k] + vj * g[:, k] for k in range(count) for vj in v])
+    return vertices, r, normal
+
+
+@dataclass
+class _Model:
+    nlp: object
+    w: ca.SX
+    d: ca.SX
+    energy: ca.SX
+    g: ca.SX
+    stations: np.ndarray
+    vertices: list  # per side: SX (3, stations·m)
+    rulings: list  # per side: (r, normal) SX (3, stations)
+    functions: ca.Function  # w -> vertices, rulings (numeric)
+    lower: np.ndarray
+    base_hessian: ca.Function = None  # (w, d, lam_f, lam_eq) -> triu ∇²(lam_f E + lam_eqᵀ g), built once
+    base_jacobian: ca.Function = None  # (w, d) -> ∂g/∂w of the equality constraints, built once
+
+
+def _model(problem, nodes, degree, scheme, grading, sides) -> _Model:
+    parameters = problem.parameters
+    nlp = energy_nlp(nodes, degree, scheme, float(grading), "pinned", "shortening", parameters)
+    base = nlp.system.problem
+    w, n_nodes, n_colloc = base.w, nlp.n_nodes, nlp.n_colloc
+    mesh = nlp.mesh
+    Yn = ca.reshape(w[: NY * n_nodes], NY, n_nodes)
+    Yc = ca.reshape(w[NY * n_nodes: NY * (n_nodes + n_colloc)], NY, n_colloc)
+    Uc = ca.reshape(w[NY * (n_nodes + n_colloc): NY * (n_nodes + n_colloc) + 2 * n_colloc], 2, n_colloc)
+    left, right = _lagrange_to_ends(mesh)
+    Un = []
+    for k in range(n_nodes):
+        interval, weights = (k, left) if k < n_nodes - 1 else (k - 1, right)
+        Un.append(ca.mtimes(Uc[:, interval * degree:(interval + 1) * degree], ca.DM(weights)))
+    Un = ca.horzcat(*Un)
+    # every station in arclength order: node k, then its interval's collocation points
+    columns, stations = [], []
+    s_nodes, s_colloc = mesh.nodes * parameters.length, mesh.collocation_stations.ravel() * parameters.length
+    for k in range(n_nodes):
+        columns.append((Yn[:, k], Un[:, k]))
+        stations.append(s_nodes[k])
+        if k < n_nodes - 1:
+            for j in range(degree):
+                columns.append((Yc[:, k * degree + j], Uc[:, k * degree + j]))
+                stations.append(s_colloc[k * degree + j])
+    Y = ca.horzcat(*[c[0] for c in columns])
+    U = ca.horzcat(*[c[1] for c in columns])
+    vertices, rulings = [], []
+    for index, (sigma, delta) in enumerate(sides):
+        v, r, normal = _strip_grid(Y, U, parameters.geodesic_curvatures[index], sigma, delta, parameters.strip_width)
+        vertices.append(v)
+        rulings.append((r, normal))
+    functions = ca.Function("contact_geometry", [w], [*vertices, *[x for pair in rulings for x in pair]])
+    lower = -np.inf * np.ones(w.shape[0])
+    kappa_min = parameters.minimum_curvature
+    lower[: NY * n_nodes: NY] = kappa_min  # κ at the mesh points
+    lower[NY * n_nodes: NY * (n_nodes + n_colloc): NY] = kappa_min  # and at the collocation points
+    lam_f, lam_eq = ca.SX.sym("lam_f"), ca.SX.sym("lam_eq", base.g.shape[0])
+    hessian = ca.triu(ca.hessian(lam_f * base.energy + ca.dot(lam_eq, base.g), w)[0])
+    base_hessian = ca.Function("contact_base_hessian", [w, base.parameter, lam_f, lam_eq], [hessian])
+    base_jacobian = ca.Function("contact_base_jacobian", [w, base.parameter], [ca.jacobian(base.g, w)])
+    return _Model(nlp, w, base.parameter, base.energy, base.g, np.asarray(stations), vertices, rulings, functions,
+                  lower, base_hessian, base_jacobian)
+
+
+def _solver(model: _Model, gaps):
+    """IPOPT on the energy and the equality constraints with ``gaps`` ≥ 0 appended; the equality part's
+    Jacobian and Hessian are the model's (derived once), the gaps' are derived here (a few rows)."""
+    k, m_eq = int(gaps.shape[0]), int(model.g.shape[0])
+    x, p = ca.MX.sym("x", model.w.shape[0]), ca.MX.sym("p")
+    lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", m_eq + k)
+    lam_gap = ca.SX.sym("lam_gap", k)
+    gap_hessian = ca.Function("contact_gap_hessian", [model.w, lam_gap],
+                              [ca.triu(ca.hessian(ca.dot(lam_gap, gaps), model.w)[0])])
+    gap_function = ca.Function("contact_gaps", [model.w], [gaps])
+    gap_jacobian = ca.Function("contact_gap_jacobian", [model.w], [ca.jacobian(gaps, model.w)])
+    hessian = model.base_hessian(x, p, lam_f, lam_g[:m_eq]) + gap_hessian(x, lam_g[m_eq:])
+    equality = ca.Function("contact_equality", [model.w, model.d], [model.g])
+    g = ca.vertcat(equality(x, p), gap_function(x))
+    energy = ca.Function("contact_energy", [model.w, model.d], [model.energy])
+    options = dict(IPOPT_OPTIONS)
+    options["hess_lag"] = ca.Function("nlp_hess_l", [x, p, lam_f, lam_g], [hessian],
+                                      ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])
+    options["jac_g"] = ca.Function("nlp_jac_g", [x, p], [g, ca.vertcat(model.base_jacobian(x, p), gap_jacobian(x))],
+                                   ["x", "p"], ["g", "jac_g_x"])
+    return ca.nlpsol("contact", "ipopt", {"x": x, "p": p, "f": energy(x, p), "g": g}, options)
+
+
+def _numeric(model: _Model, w):
+    out = model.functions(w)
+    m = POINTS_PER_RULING
+    grids = [np.asarray(out[k]).T.reshape(-1, m, 3) for k in range(2)]
+    rulings = [(np.asarray(out[2 + 2 * k]).T, np.asarray(out[3 + 2 * k]).T) for k in range(2)]
+    return grids, rulings
+
+
+def _triangles(model: _Model):
+    from symfold.geometry.fold import grid_triangles
+
+    return grid_triangles(model.stations.size, POINTS_PER_RULING)
+
+
+def _pairs(model: _Model, w, window, activation) -> set:
+    """Pairs (side a, vertex a, side b, triangle b) of a strip point and the nearest triangle of a strip (the
+    same or the other, at least ``window`` away along the crease) within ``activation`` at ``w``."""
+    from scipy.spatial import cKDTree
+
+    from symfold.geometry.intersection import point_triangle_closest
+
+    grids, _ = _numeric(model, w)
+    triangles = _triangles(model)
+    m = POINTS_PER_RULING
+    own = np.repeat(model.stations, m)
+    pairs = set()
+    for a in range(2):
+        points = grids[a].reshape(-1, 3)
+        for b in range(2):
+            corners = grids[b].reshape(-1, 3)[triangles]
+            centre = corners.mean(axis=1)
+            radius = float(np.max(np.linalg.norm(corners - centre[:, None], axis=2)))
+            middle = own[triangles].mean(axis=1)
+            near = cKDTree(points).sparse_distance_matrix(cKDTree(centre), activation + radius, output_type="ndarray")
+            vertex, triangle = near["i"].astype(int), near["j"].astype(int)
+            keep = np.abs(own[vertex] - middle[triangle]) >= window
+            vertex, triangle = vertex[keep], triangle[keep]
+            if vertex.size == 0:
+                continue
+            closest, inside = point_triangle_closest(points[vertex], corners[triangle])
+            distance = np.linalg.norm(points[vertex] - closest, axis=1)
+            order = np.lexsort((distance, vertex))
+            first = np.concatenate([[True], vertex[order][1:] != vertex[order][:-1]])
+            for k in order[first]:
+                # only a point over the inside of its nearest triangle: off an edge its plane is not the surface
+                if distance[k] <= activation and inside[k]:
+                    pairs.add((a, int(vertex[k]), b, int(triangle[k])))
+    return pairs
+
+
+def _gap_expressions(model: _Model, pairs, orientation):
+    """o (p_a − c0)·((c1 − c0) × (c2 − c0)) / |…| for each pair: the signed distance of the strip point to the
+    plane of its triangle (the one the admissibility test triangulates), oriented to be positive at the step's
+    admissible start (``orientation``)."""
+    triangles = _triangles(model)
+    rows = []
+    for key in pairs:
+        a, vertex, b, triangle = key
+        point = model.vertices[a][:, vertex]
+        c0, c1, c2 = (model.vertices[b][:, int(i)] for i in triangles[triangle])
+        normal = ca.cross(c1 - c0, c2 - c0)
+        rows.append(orientation[key] * ca.dot(point - c0, normal) / ca.sqrt(ca.dot(normal, normal)))
+    return ca.vertcat(*rows) if rows else ca.SX.zeros(0, 1)
+
+
+def _orientation(model: _Model, w_reference, pairs) -> dict:
+    """+1 or −1 per pair: the side of its triangle's plane the strip point is on in the admissible state
+    ``w_reference`` (the start of the step)."""
+    grids, _ = _numeric(model, w_reference)
+    triangles = _triangles(model)
+    out = {}
+    for a, vertex, b, triangle in pairs:
+        c0, c1, c2 = grids[b].reshape(-1, 3)[triangles[triangle]]
+        side = np.dot(grids[a].reshape(-1, 3)[vertex] - c0, np.cross(c1 - c0, c2 - c0))
+        out[(a, vertex, b, triangle)] = 1.0 if side >= 0 else -1.0
+    return out
+
+
+def model_width(grids) -> float:
+    return float(np.max(np.linalg.norm(grids[0][:, -1] - grids[0][:, 0], axis=1)))
+
+
+def _solve(model: _Model, w0, shortening, window, activation):
+    """One shortening from the admissible state ``w0``: IPOPT with the pairs found at ``w0``, then with the pairs
+    found at each solution added (oriented at ``w0``), until no new pair appears."""
+    w = np.asarray(w0, dtype=float)
+    pairs = _pairs(model, w, window, activation)
+    m_eq, updates = int(model.g.shape[0]), 0
+    while True:
+        orientation = _orientation(model, w0, sorted(pairs))
+        ordered = sorted(orientation)
+        gaps = _gap_expressions(model, ordered, orientation)
+        solver = _solver(model, gaps)
+        k = int(gaps.shape[0])
+        solution = solver(x0=w, p=shortening, lbx=model.lower, ubx=np.inf, lbg=np.zeros(m_eq + k),
+                          ubg=np.concatenate([np.zeros(m_eq), np.full(k, np.inf)]))
+        stats = solver.stats()
+        if not stats["success"]:
+            raise SolverError(f"IPOPT with the contact constraints failed at shortening {shortening:.6g} "
+                              f"({len(ordered)} pairs)", status=stats["return_status"])
+        w = np.asarray(solution["x"]).ravel()
+        updates += 1
+        found = _pairs(model, w, window, activation)
+        if found <= pairs or updates >= MAX_PAIR_UPDATES:
+            break
+        pairs = pairs | found
+    multipliers = np.asarray(solution["lam_g"]).ravel()
+    gap_values = np.asarray(solution["g"]).ravel()[m_eq:]
+    # CasADi's multiplier of an active lower bound g >= 0 is negative: the contact force is its negative
+    return w, ordered, multipliers[:m_eq], -multipliers[m_eq:], gap_values, stats, updates
+
+
+def trace_contact_path(problem, start, shortenings, *, nodes: int, degree: int = 5, scheme: str = "legendre",
+                       grading: float = 0.0, window: float | None = None, activation: float | None = None,
+                       progress=None) -> ContactPath:
+    """Pinned compression from the admissible solution ``start`` (a BistripResult of ``problem``'s kind, on the
+    same mesh) through the increasing ``shortenings``, with the strips' non-penetration imposed."""
+    if problem.ends != "pinned" or problem.control != "shortening":
+        raise SpecError("contact", "contact constraints are built for pinned ends under displacement control "
+                        "(--ends pinned --shortening D)")
+    parameters = problem.parameters
+    width = parameters.strip_width
+    window = 2.0 * width if window is None else float(window)
+    activation = ACTIVATION_WIDTHS * width if activation is None else float(activation)
+    sides = []
+    for entry in start.report.get("strips", []):
+        sides.append((int(entry["sigma"]), int(entry["delta"])))
+    if len(sides) != 2:
+        raise SpecError("start", "the starting state must carry its built strips (solve with build_strips=True)")
+    model = _model(problem, nodes, degree, scheme, grading, tuple(sides))
+    w = energy_point(start, model.nlp)
+    points, stop, halvings = [], "reached", 0
+    queue = [float(d) for d in shortenings]
+    current = None  # the last accepted shortening
+    while queue:
+        d = queue[0]
+        failure = _attempt(model, w, d, window, activation)
+        if isinstance(failure, str):
+            # a step that fails or lets the strips cross is halved (from the same admissible state), at most
+            # MAX_HALVINGS times in a row
+            if current is None or halvings >= MAX_HALVINGS:
+                stop = f"stopped at shortening {d:.6g}: {failure}"
+                break
+            queue.insert(0, 0.5 * (current + d))
+            halvings += 1
+            continue
+        w, point = failure
+        queue.pop(0)
+        points.append(point)
+        current, halvings = d, 0
+        if progress is not None:
+            progress(1)
+    energies = np.array([p.energy for p in points])
+    loads = np.array([p.load for p in points])
+    s = np.array([p.shortening for p in points])
+    check = {}
+    if len(points) > 2:
+        slope = np.diff(energies) / np.diff(s)
+        middle = 0.5 * (loads[1:] + loads[:-1])
+        check = {"max_relative_difference": float(np.max(np.abs(slope - middle)) / max(np.max(np.abs(loads)), 1e-300)),
+                 "note": "dE/dd by differences of the path's energies against the mean multiplier P of each step"}
+    return ContactPath(start_shortening=float(start.shortening), points=tuple(points), parameters=parameters,
+                       nodes=int(nodes), degree=int(degree), window=window, activation=activation,
+                       energy_check=check, stop_reason=stop)
+
+
+def _attempt(model, w, d, window, activation):
+    """(w, ContactPoint) of one step, or why it was not accepted (str)."""
+    try:
+        w, pairs, equality, forces, gap_values, stats, updates = _solve(model, w, d, window, activation)
+    except SolverError as failure:
+        return str(failure)
+    grids, _ = _numeric(model, w)
+    point = _point(model, w, d, pairs, equality, forces, gap_values, stats, updates, grids, window)
+    if point.crosses:
+        return (f"the strips cross there although the imposed gaps hold (smallest "
+                f"{point.smallest_constraint_gap:.2g}; gap {point.gap:.3g}): a contact that the pairs found at the "
+                "previous state do not cover")
+    return w, point
+
+
+def _point(model, w, d, pairs, equality, forces, gap_values, stats, updates, grids, window) -> ContactPoint:
+    from symfold.bistrip.strips import flanks_intersect
+
+    energy = float(ca.Function("energy", [model.w, model.d], [model.energy])(w, d))
+    load = float(equality[-2])  # the chord constraint chord - (l0 - d) = 0: P = dE/dd is its multiplier
+    active = forces > 1e-9
+    stations = model.stations
+    triangles = _triangles(model)
+    contact = tuple((float(stations[pairs[k][1] // POINTS_PER_RULING]),
+                     float(stations[triangles[pairs[k][3]][0] // POINTS_PER_RULING])) for k in np.flatnonzero(active))
+    crosses = flanks_intersect(grids[0], grids[1]) or any(flanks_intersect(g) for g in grids)
+    gaps = [surface_gap(grids[a], grids[b], stations, stations, window, crosses, 2.0 * model_width(grids)).distance
+            for a, b in ((0, 1), (0, 0), (1, 1))]
+    finite = [g for g in gaps if np.isfinite(g)]
+    return ContactPoint(shortening=d, load=load, energy=energy, contact_force=float(np.sum(forces[active])),
+                        largest_pair_force=float(np.max(forces, initial=0.0)), active_pairs=int(np.sum(active)),
+                        contact_stations=contact,
+                        smallest_constraint_gap=float(np.min(gap_values, initial=np.inf)),
+                        smallest_multiplier=float(np.min(forces, initial=0.0)),
+                        gap=min(finite) if finite else None, crosses=bool(crosses),
+                        ipopt_status=str(stats["return_status"]), iterations=int(stats["iter_count"]),
+                        pair_updates=int(updates))
+
+
+def continue_with_contact(path, problem, *, nodes: int, degree: int = 5, scheme: str = "legendre",
+                          grading: float = 0.0, step: float | None = None, progress=None) -> ContactPath:
+    """From a traced pinned path's last admissible state before its first contact (``path.first_contact``) to the
+    path's largest shortening, with the strips' non-penetration imposed, in steps of ``step`` (default
+    ``STEP_WIDTHS`` strip widths)."""
+    first = path.first_contact
+    if not first.get("found") or not first.get("last_admissible"):
+        raise SpecError("contact", "the path has no first contact to continue from (every point is admissible, or "
+                        "its first point is already inadmissible)")
+    parameters = problem.parameters
+    start_d = float(first["last_admissible"]["end_displacement"])
+    end_d = float(max(p.end_displacement for p in path.points))
+    step = STEP_WIDTHS * parameters.strip_width if step is None else float(step)
+    start = solve_bistrip(None, parameters=parameters, ends="pinned", shortening=start_d, nodes=nodes, degree=degree,
+                          scheme=scheme, grading=grading, field_error=False)
+    count = max(int(np.ceil((end_d - start_d) / step)), 1)
+    shortenings = np.linspace(start_d, start_d + count * step, count + 1)
+    shortenings[-1] = min(shortenings[-1], end_d) if count > 1 else end_d
+    return trace_contact_path(problem, start, shortenings, nodes=nodes, degree=degree, scheme=scheme,
+                              grading=grading, progress=progress)
+
+
+__all__ = ["ContactPath", "ContactPoint", "continue_with_contact", "trace_contact_path"]
