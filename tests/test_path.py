@@ -124,6 +124,11 @@ def test_branch_of_each_mode_matches_its_definition(mode):
         mirrored = left - 2.0 * np.einsum("nmk,nk->nm", left, b)[:, :, None] * b[:, None, :]
         assert np.max(np.abs(mirrored - right)) < 1e-9
     assert folded.branch.signs == MODE_BRANCHES[mode]
+    crossing = report["flanks_intersect"]
+    assert not crossing["left_strip_crosses_itself"] and not crossing["right_strip_crosses_itself"]
+    # the overlaid flanks coincide: their mutual crossing is not tested (stacked sheets in contact)
+    assert isinstance(crossing["strips_cross_each_other"], str) if mode == "overlaid" else (
+        crossing["strips_cross_each_other"] is False)
     # the NLP's generator field is the flank's cot β in the interior of the crease
     s = folded.left.s
     t_nlp = np.interp(s, crease["s"] - crease["s"][0], crease["generator_cot_beta"])
@@ -136,6 +141,8 @@ def test_symmetric_mode_is_admissible_along_the_path():
     assert path.first_inadmissible_step is None
     assert all(p.admissible for p in path.points)
     assert all(p.admissibility["min_curvature_excess"] > 0 for p in path.points)
+    # the mirror-image flanks pass neither through each other nor through themselves (exact triangle tests)
+    assert not any(v for p in path.points for v in p.admissibility["flanks_intersect"].values())
 
 
 def test_cli_json_and_plot(tmp_path, capsys):

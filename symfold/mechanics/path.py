@@ -207,11 +207,28 @@ def admissibility(crease: dict, mode: str, curve=180.0, panel_width: float = DEF
                                 "min_threshold_over_length": float(np.min(threshold / reach))}
     report["crossing"] = crossing
     report["end_zone"] = end_zone
+    report["flanks_intersect"] = _flanks_intersect(folded, mode)
     curvature_ok = report["min_curvature_excess"] >= -1e-9
-    ok = curvature_ok and all(v["stations"] == 0 for v in crossing.values())
+    ok = curvature_ok and all(v["stations"] == 0 for v in crossing.values()) and not any(
+        v for v in report["flanks_intersect"].values() if isinstance(v, bool))
     report["admissible_away_from_ends"] = bool(curvature_ok and all(v["interior_stations"] == 0
                                                                      for v in crossing.values()))
     return bool(ok), report, folded
+
+
+def _flanks_intersect(folded, mode: str) -> dict:
+    """Whether the folded flanks pass through each other or themselves (symfold.bistrip.strips, exact
+    segment-triangle tests). The overlaid mode's flanks lie on top of each other by its definition (D_R = D_L):
+    they touch over their whole width, so only each flank's self-crossing is tested there."""
+    from symfold.bistrip.strips import flanks_intersect
+
+    out = {"left_strip_crosses_itself": flanks_intersect(folded.left.vertices),
+           "right_strip_crosses_itself": flanks_intersect(folded.right.vertices)}
+    if mode == "overlaid":
+        out["strips_cross_each_other"] = "not tested: the overlaid flanks coincide (stacked sheets in contact)"
+    else:
+        out["strips_cross_each_other"] = flanks_intersect(folded.left.vertices, folded.right.vertices)
+    return out
 
 
 def _interfaces(curve, a, b):
