@@ -42,7 +42,8 @@ def draw_path(ax, path, label: str = "", colour=None, marker: str = "o", family_
                         line.get_color(), lw=1.6, label=label if line is None else None, zorder=3)
     colour = line.get_color() if line is not None else colour
     ax.plot(displacement, load, marker, ls="none", ms=3.5, mfc="none", mec=colour, mew=0.9, zorder=4)
-    draw_contact(ax, path, displacement, load, admissible, colour, family_label)
+    draw_contact(ax, path, displacement, load, admissible, colour, family_label or line is None,
+                 label if line is None else "")
     if path.start.get("kind") == "branch_point" and len(path.points):
         # the uniform state (displacement 0) to the branch point: the unloaded family, at zero load
         ax.plot([0.0, displacement[0]], [0.0, 0.0], color="0.55", lw=4.5, alpha=0.45, solid_capstyle="butt",
@@ -62,9 +63,9 @@ def draw_path(ax, path, label: str = "", colour=None, marker: str = "o", family_
     return line
 
 
-def draw_contact(ax, path, displacement, load, admissible, colour, legend: bool = True) -> None:
+def draw_contact(ax, path, displacement, load, admissible, colour, legend: bool = True, label: str = "") -> None:
     """The stretch of a path whose strips pass through each other (symfold.bistrip.contact) in grey dashes, from
-    its first contact (marked with a cross) on."""
+    its first contact (marked with a cross) on; ``label``: the path's own, when no stretch of it is admissible."""
     first = path.first_contact
     if not first.get("found"):
         return
@@ -81,8 +82,9 @@ def draw_contact(ax, path, displacement, load, admissible, colour, legend: bool 
     if start > 0 and first.get("displacement_bracket"):  # the admissible piece up to the contact
         ax.plot([displacement[start], at[0]], [load[start], at[1]], "-" if path.points[start].stable else ":",
                 color=colour, lw=1.6, zorder=3)
+    name = "strips pass through each other (not physical)"
     ax.plot(xs, ys, "--", color="0.55", lw=1.6, zorder=3,
-            label="strips pass through each other (not physical)" if legend else None)
+            label=(f"{label}: {name}" if label else name) if legend else None)
     ax.plot(*at, "X", color="k", ms=8, mfc="0.9", mew=1.0, zorder=6, label="first contact" if legend else None)
 
 
