@@ -131,8 +131,10 @@ def surface_gap(vertices_a, vertices_b, stations_a, stations_b, window: float, c
     """
     a = np.asarray(vertices_a, dtype=float)
     b = np.asarray(vertices_b, dtype=float)
-    ways = (_one_way(a, stations_a, _prepared(b, stations_b), window, reach, not crossing),
-            _one_way(b, stations_b, _prepared(a, stations_a), window, reach, not crossing))
+    forward = _one_way(a, stations_a, _prepared(b, stations_b), window, reach, not crossing)
+    same = vertices_a is vertices_b and stations_a is stations_b  # a self-gap: both ways are the same
+    ways = (forward, forward if same else _one_way(b, stations_b, _prepared(a, stations_a), window, reach,
+                                                     not crossing))
     candidates = int(sum(way[0].size for way in ways))
     best = None  # (distance, station on a, station on b, point)
     for index, (own, other, distance, signed, inside, vertex) in enumerate(ways):
