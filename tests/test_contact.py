@@ -175,3 +175,14 @@ def test_contact_constraints_keep_the_strips_apart_past_first_contact(degenerate
     assert contact.points[-1].shortening > path.first_contact["displacement_bracket"][1]
     # energy law: (E_k+1 - E_k)/(d_k+1 - d_k) against the mean load, to the differences' O(step^2) (3e-4 measured)
     assert contact.energy_check["max_relative_difference"] < 5e-3
+
+
+def test_contact_is_refused_where_it_is_not_built(capsys):
+    """--contact needs --path and pinned ends under displacement control: refused before any solve (exit 2)."""
+    from symfold.cli import main
+
+    assert main(["bistrip", "--ends", "pinned", "--shortening", "3", "--contact"]) == 2
+    assert "give --path" in capsys.readouterr().err
+    assert main(["bistrip", "--ends", "pinned", "--load", "0.5", "--path", "--contact", "--steps", "2"]) == 2
+    assert "--shortening" in capsys.readouterr().err
+    assert main(["bistrip", "--mode", "2", "--path", "--contact", "--steps", "2"]) == 2
