@@ -3,19 +3,20 @@
 Pinned ends under displacement control are the stationary points of the potential-energy NLP of
 ``symfold.bistrip.stability`` (min ∫W ds under the collocation kinematics, the frame at s = 0 and the chord
 |r(L)| = ℓ0 − d). Here it gets inequality constraints, one per candidate pair of a strip point and a
-ruling of a strip (the same one or the other) at least ``window`` away along the crease:
+triangle of a strip (the same one or the other; the triangles the admissibility test uses) at least
+``window`` away along the crease:
 
-    gap = ± (p_a − r_b) · n_b ≥ 0,   p_a = r(s_a) + v_a g_i(s_a),   n_b = t(s_b) × g_j(s_b) / |t × g_j|,
+    gap = o (p_a − c0) · n / |n| ≥ 0,   n = (c1 − c0) × (c2 − c0),   p = r(s) + v g_i(s),
 
 with g_i = l1 t + l2 n + l3 b the strip's generator from the derived flank geometry
 (``generated.geometry.flank_station_geometry``: κ, κ′, τ and κgi, the branch σ of the built strips) and
-n_b the normal of the developable strip j, constant along its ruling through r(s_b). The states r, the
-frame and κ are the NLP's own (mesh points and collocation points); κ′ and τ, controls at the collocation
-points, are carried to the mesh points by each interval's Lagrange interpolant. The pairs are those within
-``activation`` of each other at the current iterate (the closest ruling of each strip point); after each
-solve they are found again from the solution, until they no longer change. The multiplier of a gap is the
-contact force of its pair (≥ 0, in units of the load), so the load P = dE/dd, the multiplier of the chord
-constraint, includes the contact's work-free reaction.
+c0, c1, c2 the corners of a triangle of strip j (points p of its rulings). The states r, the frame and κ
+are the NLP's own (mesh points and collocation points); κ′ and τ, controls at the collocation points, are
+carried to the mesh points by each interval's Lagrange interpolant. The pairs: each strip point over the
+inside of its nearest triangle within ``activation``, o its side at the step's admissible start; after each
+solve the pairs are found again at the solution and added, until none is new (an active-set loop). The
+multiplier of a gap is the contact force of its pair (≥ 0, in units of the load), and the load P = dE/dd is
+the chord constraint's multiplier. Edge-edge pairs are not built (docs/bistrip.md, "Contact").
 """
 from __future__ import annotations
 
@@ -27,6 +28,7 @@ import numpy as np
 
 from symfold.bistrip.ends import BINORMAL, NORMAL, POSITION, TANGENT
 from symfold.bistrip.stability import NY, energy_nlp, energy_point
+from symfold.bistrip.strips import flanks_intersect
 from symfold.bistrip.transcription import solve_bistrip
 from symfold.errors import SolverError, SpecError
 from symfold.generated import geometry as generated_geometry
@@ -396,8 +398,6 @@ def _attempt(model, w, d, window, activation):
 
 
 def _point(model, w, d, pairs, equality, forces, gap_values, stats, updates, grids, window) -> ContactPoint:
-    from symfold.bistrip.strips import flanks_intersect
-
     energy = float(ca.Function("energy", [model.w, model.d], [model.energy])(w, d))
     load = float(equality[-2])  # the chord constraint chord - (l0 - d) = 0: P = dE/dd is its multiplier
     active = forces > 1e-9
