@@ -16,7 +16,7 @@ from symfold.bistrip.ends import reference
 from symfold.bistrip.path import trace_bistrip_path
 from symfold.bistrip.problem import BistripProblem
 from symfold.bistrip.strips import flanks_intersect
-from symfold.geometry.intersection import point_triangle_closest, surface_gap
+from symfold.geometry.intersection import point_triangle_closest, segment_closest, surface_gap
 
 
 def _sheet(n=21, m=6, height=0.0, tilt=0.0, shift=0.0, across=(0.0, 0.5)):
@@ -48,6 +48,36 @@ def test_point_triangle_closest_in_every_region():
     for p in rng.normal(size=(20, 3)):
         exact, _ = point_triangle_closest(p[None], triangle[None])
         assert np.linalg.norm(p - exact[0]) <= np.min(np.linalg.norm(samples - p, axis=1)) + 1e-12
+
+
+def test_segment_closest_and_the_edge_gap_that_no_vertex_sees():
+    """Two crossed edges 0.3 apart: their distance, inside both; moved past one's end, outside; parallel, refused.
+    Pushed through each other (the upper edge lowered by 0.5) the edge gap of the contact NLP changes sign,
+    while every vertex of the lower edge stays off the other's ends (no vertex-triangle pair would see it)."""
+    from symfold.bistrip.contact_nlp import _pair_gap
+
+    p0, p1 = np.array([[0.0, 0.0, 0.0]]), np.array([[1.0, 0.0, 0.0]])
+    q0, q1 = np.array([[0.5, -1.0, 0.3]]), np.array([[0.5, 1.0, 0.3]])
+    distance, inside = segment_closest(p0, p1, q0, q1)
+    assert distance[0] == pytest.approx(0.3, abs=1e-15) and inside[0]
+    assert not segment_closest(p0, p1, q0 + [1.0, 0, 0], q1 + [1.0, 0, 0])[1][0]
+    assert not segment_closest(p0, p1, p0 + [0, 0, 0.3], p1 + [0, 0, 0.3])[1][0]
+    # a random pair against a dense sampling of both segments
+    rng = np.random.default_rng(2)  # a pair whose closest points lie inside both
+    a, b, c, d = rng.normal(size=(4, 1, 3))
+    distance, inside = segment_closest(a, b, c, d)
+    s = np.linspace(0.0, 1.0, 2001)[:, None]
+    sampled = np.min(np.linalg.norm((a + s * (b - a))[:, None] - (c + s * (d - c))[None], axis=2))
+    assert inside[0] and distance[0] == pytest.approx(sampled, abs=1e-5)
+
+    def gap(upper):
+        points = [np.vstack([p0, p1]), upper]
+        vertices = [lambda i, g=g: g[i] for g in points]
+        return _pair_gap((1, 0, 0, 1, 0), vertices, None, np.array([[0, 1]]), np.dot, np.cross, np.sqrt)
+
+    upper = np.vstack([q0, q1])
+    assert gap(upper) * gap(upper - [0, 0, 0.5]) < 0
+    assert abs(gap(upper)) == pytest.approx(0.3, abs=1e-15)
 
 
 def test_gap_of_parallel_sheets_is_their_distance():

@@ -13,10 +13,13 @@ with g_i = l1 t + l2 n + l3 b the strip's generator from the derived flank geome
 c0, c1, c2 the corners of a triangle of strip j (points p of its rulings). The states r, the frame and κ
 are the NLP's own (mesh points and collocation points); κ′ and τ, controls at the collocation points, are
 carried to the mesh points by each interval's Lagrange interpolant. The pairs: each strip point over the
-inside of its nearest triangle within ``activation``, o its side at the step's admissible start; after each
-solve the pairs are found again at the solution and added, until none is new (an active-set loop). The
-multiplier of a gap is the contact force of its pair (≥ 0, in units of the load), and the load P = dE/dd is
-the chord constraint's multiplier. Edge-edge pairs are not built (docs/bistrip.md, "Contact").
+inside of a triangle within ``activation`` (every such triangle), and each two grid edges whose closest points
+lie inside both within ``EDGE_ACTIVATION_WIDTHS`` strip widths, with the gap their lines' distance along
+(p1 − p0) × (q1 − q0) (an edge through an edge, which no point-triangle pair sees: the cause of the crossing at
+d = 3.872 on 12 intervals). o is each pair's side at the step's admissible start; each gap is at least a
+clearance of ``CLEARANCE_WIDTHS`` strip widths. After each solve the pairs are found again at the solution
+and added, until none is new (an active-set loop). The multiplier of a gap is the contact force of its pair
+(≥ 0, in units of the load), and the load P = dE/dd is the chord constraint's multiplier.
 """
 from __future__ import annotations
 
@@ -39,9 +42,16 @@ from symfold.results import Result
 POINTS_PER_RULING = 6
 #: pairs closer than this many strip widths are constrained
 ACTIVATION_WIDTHS = 0.5
+#: edge pairs closer than this many strip widths are constrained (a wider band adds hundreds of edge pairs whose
+#: line distances, away from the contact, stalled IPOPT)
+EDGE_ACTIVATION_WIDTHS = 0.1
 #: the shortening step past first contact, in strip widths (0.03 of the default width 1.25 reached 0.82 of the
 #: chord on 12 intervals; larger steps lose the contact pairs sooner)
 STEP_WIDTHS = 0.024
+#: each imposed gap is at least this many strip widths: a touching strip point then stays on its side of the
+#: triangle by more than IPOPT's constraint violation (~1e-9 measured); with a zero bound a touching point sat
+#: 2e-9 on the far side of its triangle at d = 4.112 and the exact crossing test reported it
+CLEARANCE_WIDTHS = 1e-6
 #: outer iterations (solve, find the pairs again)
 MAX_PAIR_UPDATES = 6
 #: a step that fails is halved at most this many times in a row
@@ -81,6 +91,7 @@ class ContactPath(Result):
     degree: int
     window: float
     activation: float
+    clearance: float = 0.0  # the imposed gaps' lower bound
     note: str = ""
     stop_reason: str = "reached"
     energy_check: dict = field(default_factory=dict)  # P against the finite difference of E along the path
@@ -230,15 +241,25 @@ def _triangles(model: _Model):
     return grid_triangles(model.stations.size, POINTS_PER_RULING)
 
 
+def _edges(model: _Model) -> np.ndarray:
+    """The strip grid's edges (k, 2): the sides and diagonals of its triangles, each once."""
+    triangles = _triangles(model)
+    edges = np.sort(np.concatenate([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]]), axis=1)
+    return np.unique(edges, axis=0)
+
+
 def _pairs(model: _Model, w, window, activation) -> set:
-    """Pairs (side a, vertex a, side b, triangle b) of a strip point and the nearest triangle of a strip (the
-    same or the other, at least ``window`` away along the crease) within ``activation`` at ``w``."""
+    """The pairs to constrain at ``w``, of two kinds, both between points at least ``window`` apart along the
+    crease and within ``activation``: (0, side a, vertex, side b, triangle), a strip point over the inside of a
+    triangle (every such triangle, not only the nearest: a point nearest to an edge is then still held by the
+    triangles it lies over), and (1, side a, edge, side b, edge), two edges of the grids whose closest points lie
+    inside both (an edge passing through another, which no vertex-triangle pair sees)."""
     from scipy.spatial import cKDTree
 
-    from symfold.geometry.intersection import point_triangle_closest
+    from symfold.geometry.intersection import point_triangle_closest, segment_closest
 
     grids, _ = _numeric(model, w)
-    triangles = _triangles(model)
+    triangles, edges = _triangles(model), _edges(model)
     m = POINTS_PER_RULING
     own = np.repeat(model.stations, m)
     pairs = set()
@@ -253,52 +274,69 @@ def _pairs(model: _Model, w, window, activation) -> set:
             vertex, triangle = near["i"].astype(int), near["j"].astype(int)
             keep = np.abs(own[vertex] - middle[triangle]) >= window
             vertex, triangle = vertex[keep], triangle[keep]
-            if vertex.size == 0:
+            if vertex.size:
+                closest, inside = point_triangle_closest(points[vertex], corners[triangle])
+                held = inside & (np.linalg.norm(points[vertex] - closest, axis=1) <= activation)
+                pairs |= {(0, a, int(v), b, int(t)) for v, t in zip(vertex[held], triangle[held])}
+            if b < a:
                 continue
-            closest, inside = point_triangle_closest(points[vertex], corners[triangle])
-            distance = np.linalg.norm(points[vertex] - closest, axis=1)
-            order = np.lexsort((distance, vertex))
-            first = np.concatenate([[True], vertex[order][1:] != vertex[order][:-1]])
-            for k in order[first]:
-                # only a point over the inside of its nearest triangle: off an edge its plane is not the surface
-                if distance[k] <= activation and inside[k]:
-                    pairs.add((a, int(vertex[k]), b, int(triangle[k])))
+            ends_a, ends_b = grids[a].reshape(-1, 3)[edges], grids[b].reshape(-1, 3)[edges]
+            half = 0.5 * float(np.max(np.linalg.norm(ends_a[:, 1] - ends_a[:, 0], axis=1)))
+            near = cKDTree(ends_a.mean(axis=1)).sparse_distance_matrix(cKDTree(ends_b.mean(axis=1)),
+                                                                       activation + 2.0 * half, output_type="ndarray")
+            i, j = near["i"].astype(int), near["j"].astype(int)
+            keep = np.abs(own[edges[i]].mean(axis=1) - own[edges[j]].mean(axis=1)) >= window
+            if a == b:
+                keep &= i < j
+            i, j = i[keep], j[keep]
+            if i.size:
+                distance, interior = segment_closest(ends_a[i, 0], ends_a[i, 1], ends_b[j, 0], ends_b[j, 1])
+                held = interior & (distance <= EDGE_ACTIVATION_WIDTHS / ACTIVATION_WIDTHS * activation)
+                pairs |= {(1, a, int(e), b, int(f)) for e, f in zip(i[held], j[held])}
     return pairs
 
 
+def _pair_gap(key, vertices, triangles, edges, dot, cross, sqrt):
+    """The unoriented signed gap of a pair: a point's distance to its triangle's plane along the triangle's
+    normal, or two edges' distance along the common normal of their lines (the line distance, which equals the
+    edges' when their closest points are inside both). ``vertices``: per side, a function of a vertex index."""
+    kind, a, first, b, second = key
+    if kind == 0:
+        point = vertices[a](first)
+        c0, c1, c2 = (vertices[b](int(i)) for i in triangles[second])
+        normal = cross(c1 - c0, c2 - c0)
+        return dot(point - c0, normal) / sqrt(dot(normal, normal))
+    p0, p1 = (vertices[a](int(i)) for i in edges[first])
+    q0, q1 = (vertices[b](int(i)) for i in edges[second])
+    normal = cross(p1 - p0, q1 - q0)
+    return dot(p0 - q0, normal) / sqrt(dot(normal, normal))
+
+
 def _gap_expressions(model: _Model, pairs, orientation):
-    """o (p_a − c0)·((c1 − c0) × (c2 − c0)) / |…| for each pair: the signed distance of the strip point to the
-    plane of its triangle (the one the admissibility test triangulates), oriented to be positive at the step's
+    """The gap of each pair (``_pair_gap``) on the NLP's strips, oriented to be positive at the step's
     admissible start (``orientation``)."""
-    triangles = _triangles(model)
-    rows = []
-    for key in pairs:
-        a, vertex, b, triangle = key
-        point = model.vertices[a][:, vertex]
-        c0, c1, c2 = (model.vertices[b][:, int(i)] for i in triangles[triangle])
-        normal = ca.cross(c1 - c0, c2 - c0)
-        rows.append(orientation[key] * ca.dot(point - c0, normal) / ca.sqrt(ca.dot(normal, normal)))
+    vertices = [lambda i, v=v: v[:, i] for v in model.vertices]
+    triangles, edges = _triangles(model), _edges(model)
+    rows = [orientation[key] * _pair_gap(key, vertices, triangles, edges, ca.dot, ca.cross, ca.sqrt)
+            for key in pairs]
     return ca.vertcat(*rows) if rows else ca.SX.zeros(0, 1)
 
 
 def _orientation(model: _Model, w_reference, pairs) -> dict:
-    """+1 or −1 per pair: the side of its triangle's plane the strip point is on in the admissible state
-    ``w_reference`` (the start of the step)."""
+    """+1 or −1 per pair: the sign of its gap in the admissible state ``w_reference`` (the start of the step)."""
     grids, _ = _numeric(model, w_reference)
-    triangles = _triangles(model)
-    out = {}
-    for a, vertex, b, triangle in pairs:
-        c0, c1, c2 = grids[b].reshape(-1, 3)[triangles[triangle]]
-        side = np.dot(grids[a].reshape(-1, 3)[vertex] - c0, np.cross(c1 - c0, c2 - c0))
-        out[(a, vertex, b, triangle)] = 1.0 if side >= 0 else -1.0
-    return out
+    flat = [g.reshape(-1, 3) for g in grids]
+    vertices = [lambda i, g=g: g[i] for g in flat]
+    triangles, edges = _triangles(model), _edges(model)
+    return {key: 1.0 if _pair_gap(key, vertices, triangles, edges, np.dot, np.cross, np.sqrt) >= 0 else -1.0
+            for key in pairs}
 
 
 def model_width(grids) -> float:
     return float(np.max(np.linalg.norm(grids[0][:, -1] - grids[0][:, 0], axis=1)))
 
 
-def _solve(model: _Model, w0, shortening, window, activation):
+def _solve(model: _Model, w0, shortening, window, activation, clearance: float = 0.0):
     """One shortening from the admissible state ``w0``: IPOPT with the pairs found at ``w0``, then with the pairs
     found at each solution added (oriented at ``w0``), until no new pair appears."""
     w = np.asarray(w0, dtype=float)
@@ -310,7 +348,8 @@ def _solve(model: _Model, w0, shortening, window, activation):
         gaps = _gap_expressions(model, ordered, orientation)
         solver = _solver(model, gaps)
         k = int(gaps.shape[0])
-        solution = solver(x0=w, p=shortening, lbx=model.lower, ubx=np.inf, lbg=np.zeros(m_eq + k),
+        solution = solver(x0=w, p=shortening, lbx=model.lower, ubx=np.inf,
+                          lbg=np.concatenate([np.zeros(m_eq), np.full(k, clearance)]),
                           ubg=np.concatenate([np.zeros(m_eq), np.full(k, np.inf)]))
         stats = solver.stats()
         if not stats["success"]:
@@ -340,6 +379,7 @@ def trace_contact_path(problem, start, shortenings, *, nodes: int, degree: int =
     width = parameters.strip_width
     window = 2.0 * width if window is None else float(window)
     activation = ACTIVATION_WIDTHS * width if activation is None else float(activation)
+    clearance = CLEARANCE_WIDTHS * width
     sides = []
     for entry in start.report.get("strips", []):
         sides.append((int(entry["sigma"]), int(entry["delta"])))
@@ -352,7 +392,7 @@ def trace_contact_path(problem, start, shortenings, *, nodes: int, degree: int =
     current = None  # the last accepted shortening
     while queue:
         d = queue[0]
-        failure = _attempt(model, w, d, window, activation)
+        failure = _attempt(model, w, d, window, activation, clearance)
         if isinstance(failure, str):
             # a step that fails or lets the strips cross is halved (from the same admissible state), at most
             # MAX_HALVINGS times in a row
@@ -379,13 +419,13 @@ def trace_contact_path(problem, start, shortenings, *, nodes: int, degree: int =
                  "note": "dE/dd by differences of the path's energies against the mean multiplier P of each step"}
     return ContactPath(start_shortening=float(start.shortening), points=tuple(points), parameters=parameters,
                        nodes=int(nodes), degree=int(degree), window=window, activation=activation,
-                       energy_check=check, stop_reason=stop)
+                       clearance=clearance, energy_check=check, stop_reason=stop)
 
 
-def _attempt(model, w, d, window, activation):
+def _attempt(model, w, d, window, activation, clearance):
     """(w, ContactPoint) of one step, or why it was not accepted (str)."""
     try:
-        w, pairs, equality, forces, gap_values, stats, updates = _solve(model, w, d, window, activation)
+        w, pairs, equality, forces, gap_values, stats, updates = _solve(model, w, d, window, activation, clearance)
     except SolverError as failure:
         return str(failure)
     grids, _ = _numeric(model, w)
@@ -403,8 +443,10 @@ def _point(model, w, d, pairs, equality, forces, gap_values, stats, updates, gri
     active = forces > 1e-9
     stations = model.stations
     triangles = _triangles(model)
-    contact = tuple((float(stations[pairs[k][1] // POINTS_PER_RULING]),
-                     float(stations[triangles[pairs[k][3]][0] // POINTS_PER_RULING])) for k in np.flatnonzero(active))
+    edges = _edges(model)
+    contact = tuple((float(stations[(pairs[k][2] if pairs[k][0] == 0 else edges[pairs[k][2]][0]) // POINTS_PER_RULING]),
+                     float(stations[(triangles if pairs[k][0] == 0 else edges)[pairs[k][4]][0] // POINTS_PER_RULING]))
+                    for k in np.flatnonzero(active))
     crosses = flanks_intersect(grids[0], grids[1]) or any(flanks_intersect(g) for g in grids)
     gaps = [surface_gap(grids[a], grids[b], stations, stations, window, crosses, 2.0 * model_width(grids)).distance
             for a, b in ((0, 1), (0, 0), (1, 1))]

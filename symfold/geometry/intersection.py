@@ -68,6 +68,27 @@ def point_triangle_closest(points, triangles) -> tuple:
     return closest, inside
 
 
+def segment_closest(p0, p1, q0, q1, minimum_sine: float = 0.1) -> tuple:
+    """The distance between the lines of segments p0p1 and q0q1 (k, 3 each) at their closest points, and
+    whether those points lie strictly inside both segments (then it is the segments' distance too) with the
+    segments at least ``minimum_sine`` from parallel (nearer parallel the closest points are ill defined)."""
+    u = np.asarray(p1, dtype=float) - p0
+    v = np.asarray(q1, dtype=float) - q0
+    r = np.asarray(p0, dtype=float) - q0
+
+    def dot(x, y):
+        return np.einsum("ij,ij->i", x, y)
+
+    a, b, c, d, e = dot(u, u), dot(u, v), dot(v, v), dot(u, r), dot(v, r)
+    denominator = a * c - b * b  # |u × v|²
+    skew = denominator > minimum_sine ** 2 * a * c
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.where(skew, (b * e - c * d) / denominator, 0.5)
+        t = np.where(skew, (a * e - b * d) / denominator, 0.5)
+    distance = np.linalg.norm(r + s[:, None] * u - t[:, None] * v, axis=1)
+    return distance, skew & (s > 0) & (s < 1) & (t > 0) & (t < 1)
+
+
 @dataclass(frozen=True)
 class Gap:
     """The closest approach of two surfaces: the distance (negative: minus the penetration depth) and where."""
@@ -167,4 +188,4 @@ def surface_gap(vertices_a, vertices_b, stations_a, stations_b, window: float, c
     return Gap(distance, float(station_a), float(station_b), point, candidates)
 
 
-__all__ = ["Gap", "grid_triangle_vertices", "point_triangle_closest", "surface_gap"]
+__all__ = ["Gap", "grid_triangle_vertices", "point_triangle_closest", "segment_closest", "surface_gap"]
