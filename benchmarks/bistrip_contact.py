@@ -5,7 +5,10 @@ first contact is located by bisection (symfold.bistrip.contact), and the three l
 converges with the mesh. From the first contact on 12 intervals the path is continued with the strips'
 non-penetration imposed (symfold.bistrip.contact_nlp) until it stops. Writes the table and the figure.
 
-    python benchmarks/bistrip_contact.py [--out FILE] [--figure PNG]
+    python benchmarks/bistrip_contact.py [--out FILE] [--figure PNG] [--contact-only]
+
+--contact-only traces the 12-interval path alone and rewrites the part of FILE from "with contact" on, keeping
+its first-contact table (the 48-interval path takes about 12 minutes).
 """
 from __future__ import annotations
 
@@ -30,6 +33,8 @@ def main(argv=None) -> int:
     here = Path(__file__).resolve().parent
     parser.add_argument("--out", type=Path, default=here / "results" / "bistrip_contact.txt")
     parser.add_argument("--figure", type=Path, default=here.parent / "docs" / "figures" / "bistrip_contact.png")
+    parser.add_argument("--contact-only", action="store_true",
+                        help="trace only the contact mesh; keep the first-contact table already in --out")
     args = parser.parse_args(argv)
     parameters = bistrip.BistripParameters()
     chord = reference(parameters).chord_length
@@ -38,7 +43,12 @@ def main(argv=None) -> int:
              "| intervals | first contact d | d / chord | load P | gap pair | stations | displacement bracket | "
              "time s |", "|---|---|---|---|---|---|---|---|"]
     paths = {}
-    for nodes in MESHES:
+    if args.contact_only:
+        kept = args.out.read_text().split("\n\nwith contact")[0]
+        lines = kept.split("\n")
+        paths[CONTACT_MESH] = trace_bistrip_path(problem, steps=40, nodes=CONTACT_MESH, grading=0.5,
+                                                 compare_direct=False)
+    for nodes in () if args.contact_only else MESHES:
         begin = time.perf_counter()
         path = trace_bistrip_path(problem, steps=40, nodes=nodes, grading=0.5, compare_direct=False)
         paths[nodes] = path
@@ -47,9 +57,10 @@ def main(argv=None) -> int:
         lines.append(f"| {nodes} | {first['end_displacement']:.6f} | {first['end_displacement'] / chord:.4f} | "
                      f"{first['load']:.6f} | {first['gap_pair']} | {first['station']:.3g} / "
                      f"{first['other_station']:.3g} | [{low:.6f}, {high:.6f}] | {time.perf_counter() - begin:.1f} |")
-    d = [paths[n].first_contact["end_displacement"] for n in MESHES]
-    lines += ["", f"differences of the first contact's d between meshes: 12-24 {abs(d[0] - d[1]):.2g}, "
-              f"24-48 {abs(d[1] - d[2]):.2g}"]
+    if not args.contact_only:
+        d = [paths[n].first_contact["end_displacement"] for n in MESHES]
+        lines += ["", f"differences of the first contact's d between meshes: 12-24 {abs(d[0] - d[1]):.2g}, "
+                  f"24-48 {abs(d[1] - d[2]):.2g}"]
     begin = time.perf_counter()
     contact = continue_with_contact(paths[CONTACT_MESH], problem, nodes=CONTACT_MESH, grading=0.5)
     lines += ["", f"with contact ({CONTACT_MESH} intervals, from d = {contact.start_shortening:.6f}): "

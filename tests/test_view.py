@@ -146,6 +146,23 @@ def test_view_draws_a_saved_result_as_the_solve_did(pages, name, tmp_path, capsy
                 assert abs(min(new[axis]) - min(old[axis])) < 0.005 * extent
 
 
+def test_view_draws_the_path_of_a_contact_result(pages, tmp_path, capsys):
+    """symfold bistrip --path --contact --json writes {"path": ..., "contact": ...}: the path is drawn as saved
+    alone, and the title says the contact points are not; a "path" that is not a path is refused."""
+    html, result = pages["bistrip_path"]
+    saved = tmp_path / "contact.json"
+    saved.write_text(f'{{"path": {result.to_json()}, "contact": {{"points": []}}}}', encoding="utf-8")
+    out = tmp_path / "contact.html"
+    assert main(["view", str(saved), "--out", str(out), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["kind"] == "path"
+    page = out.read_text(encoding="utf-8")
+    assert [t.get("name") for t in _page_data(page)] == [t.get("name") for t in _page_data(html)]
+    assert "points are not drawn" in page
+    saved.write_text('{"path": 3, "contact": {}}', encoding="utf-8")
+    assert main(["view", str(saved), "--out", str(tmp_path / "bad.html")]) == 2
+    assert "RESULT" in capsys.readouterr().err and not (tmp_path / "bad.html").exists()
+
+
 def test_view_refuses_what_it_cannot_draw(tmp_path, capsys):
     (tmp_path / "x.json").write_text('{"mode": "overlaid"}', encoding="utf-8")
     assert main(["view", str(tmp_path / "x.json"), "--out", str(tmp_path / "x.html")]) == 2

@@ -28,7 +28,9 @@ docs/figures.md, "Interactive pages") of a result saved earlier, without solving
 
 A fold's report.json carries no vertices, so a fold is viewed from its spec. The kind of a JSON file
 is read from its keys (a path has "points"; a bistrip solution "s", "curvature", "torsion" and
-"alpha"); a file that is neither is refused naming RESULT. --json prints the page written and its
+"alpha"); `symfold bistrip --path --contact --json` ({"path": ..., "contact": ...}) is drawn as its path
+(the contact points carry no crease; the page's title says so); a file that is none of these is refused
+naming RESULT. --json prints the page written and its
 kind. Needs plotly (the [view] extra).
 """
 
@@ -105,6 +107,11 @@ def page_of(source: Path, title: str) -> tuple:
         raise SpecError("RESULT", f"cannot read {source}: {error}") from None
     except json.JSONDecodeError as error:
         raise SpecError("RESULT", f"{source} is not JSON ({error})") from None
+    if isinstance(data, dict) and set(data) == {"path", "contact"}:
+        # symfold bistrip --path --contact --json: the contact points carry loads and gaps, no crease to draw
+        if not isinstance(data["path"], dict):
+            raise SpecError("RESULT", "a --contact result whose \"path\" is not a saved path")
+        data, title = data["path"], f"{title} (the path without contact: its --contact points are not drawn)"
     kind = kind_of(data)
     if kind == "path":
         return kind, view.path_page(path_of(data), title)
