@@ -70,7 +70,8 @@ def result_lines(result, comparison: dict | None = None) -> list[str]:
                      f"{difference['curvature']:.3g}, max |tau - rigid| = {difference['torsion']:.3g}, max |m_i2 - "
                      f"rigid multiplier| = {difference['in_plane_moments']:.3g}")
     lines.extend(regular_lines(result.report))
-    lines.append(f"  surfaces_intersect: {result.surfaces_intersect}")
+    lines.append(f"  surfaces_intersect: {result.surfaces_intersect}" + (
+        " (NOT admissible: the strips pass through each other)" if result.surfaces_intersect else " (admissible)"))
     if comparison is not None:
         lines.append(f"  scipy solve_bvp: max |dκ| = {comparison['max_curvature_difference']:.3g}, "
                      f"max |dτ| = {comparison['max_torsion_difference']:.3g}")
@@ -100,10 +101,13 @@ def path_lines(path) -> list[str]:
              f"  start: {path.start.get('kind')} ({path.start.get('from', path.start.get('reason', ''))})"]
     for point in path.points[:: max(1, len(path.points) // 10)]:
         stable = "-" if point.stable is None else ("stable" if point.stable else f"unstable ({point.morse_index})")
+        admissible = "" if point.admissible is None else (
+            "" if point.admissible else "  NOT admissible (the strips pass through each other)")
         lines.append(f"    λ = {point.load_factor:8.4f}  load {point.load:+.6g}  displacement "
-                     f"{point.end_displacement:+.6g}  energy {point.energy:.6g}  {stable}")
+                     f"{point.end_displacement:+.6g}  energy {point.energy:.6g}  {stable}{admissible}")
     for special in path.special_points:
         lines.append(f"  {special['kind']} at λ = {special['load_factor']:.6g} (load {special['load']:+.6g})")
+    lines.extend(contact_lines(path))
     if path.loading_unloading_difference is not None:
         lines.append(f"  loading and unloading agree to {path.loading_unloading_difference:.2g} (max |Δw|)")
     if path.direct_comparison.get("max_curvature_difference") is not None:
@@ -121,6 +125,39 @@ def path_lines(path) -> list[str]:
     if path.stability_note:
         lines.append(f"  note: {path.stability_note}")
     return lines
+
+
+def contact_lines(path) -> list[str]:
+    """Where the strips of a path first touch (symfold.bistrip.contact), or that they never do."""
+    first = path.first_contact
+    if not first:
+        return []
+    if not first.get("found"):
+        return [f"  contact: none, every point admissible (smallest gap {min(_gaps(path), default=float('nan')):.3g})"]
+    bad = sum(1 for p in path.points if p.admissible is False)
+    where = (f"load {first['load']:+.6g}, displacement {first['end_displacement']:+.6g}, gap {first['gap']:.2g} "
+             f"({first['gap_pair']}: station s = {first['station']:.4g} against s = {first['other_station']:.4g})")
+    bracket = (f", displacement bracket [{first['displacement_bracket'][0]:.6g}, "
+               f"{first['displacement_bracket'][1]:.6g}] by bisection" if first.get("displacement_bracket") else "")
+    return [f"  first contact at {where}{bracket}; {bad} of {len(path.points)} points NOT admissible (the strips "
+            "pass through each other: not physical, no stability claimed)"]
+
+
+def contact_path_lines(contact) -> list[str]:
+    """The summary of a path continued with contact (symfold.bistrip.contact_nlp)."""
+    lines = [f"with contact (non-penetration imposed) from shortening {contact.start_shortening:.6g}: "
+             f"{len(contact.points)} points, {contact.stop_reason}"]
+    for point in contact.points:
+        lines.append(f"    d = {point.shortening:.5g}  load {point.load:+.6g}  contact force {point.contact_force:.3g} "
+                     f"({point.active_pairs} pairs)  smallest gap {point.gap:.2g}  crosses: {point.crosses}")
+    if contact.energy_check:
+        lines.append(f"  load against dE/dd (differences): {contact.energy_check['max_relative_difference']:.2g} "
+                     "(relative)")
+    return lines
+
+
+def _gaps(path):
+    return [p.gap for p in path.points if p.gap is not None]
 
 
 def branches_lines(found) -> list[str]:
