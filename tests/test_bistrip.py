@@ -8,6 +8,7 @@ from symfold import bistrip
 from symfold.bistrip import model, presets, strips, transcription
 from symfold.cli import main
 from symfold.errors import GeometryError, SolverError, SpecError
+from symfold.geometry import intersection
 
 SMALL = bistrip.MODES[2]
 
@@ -57,7 +58,7 @@ def test_self_intersection_of_a_strip_that_passes_through_itself():
 
 
 def test_sweep_and_prune_finds_exactly_the_overlapping_boxes():
-    """strips._overlapping_boxes against all pairs, for boxes of very different sizes and a flat axis,
+    """intersection.overlapping_boxes against all pairs, for boxes of very different sizes and a flat axis,
     in chunks smaller than the answer."""
     rng = np.random.default_rng(3)
     lo_a, lo_b = rng.uniform(0, 10, (300, 3)), rng.uniform(0, 10, (250, 3))
@@ -67,7 +68,7 @@ def test_sweep_and_prune_finds_exactly_the_overlapping_boxes():
     brute = {(int(i), int(j)) for i, j in np.argwhere(np.all((lo_a[:, None] <= hi_b[None]) &
                                                               (lo_b[None] <= hi_a[:, None]), axis=2))}
     for chunk in (1, 97, 1 << 21):
-        found = [(int(i), int(j)) for a, b in strips._overlapping_boxes(lo_a, hi_a, lo_b, hi_b, chunk=chunk)
+        found = [(int(i), int(j)) for a, b in intersection.overlapping_boxes(lo_a, hi_a, lo_b, hi_b, chunk=chunk)
                  for i, j in zip(a, b)]
         assert len(found) == len(set(found)) and set(found) == brute and len(brute) > 300
 

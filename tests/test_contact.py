@@ -15,8 +15,7 @@ from symfold.bistrip.contact import BISECTION_FRACTION, strip_contact
 from symfold.bistrip.ends import reference
 from symfold.bistrip.path import trace_bistrip_path
 from symfold.bistrip.problem import BistripProblem
-from symfold.bistrip.strips import flanks_intersect
-from symfold.geometry.intersection import point_triangle_closest, segment_closest, surface_gap
+from symfold.geometry.intersection import flanks_intersect, point_triangle_closest, segment_closest, surface_gap
 
 
 def _sheet(n=21, m=6, height=0.0, tilt=0.0, shift=0.0, across=(0.0, 0.5)):

@@ -30,12 +30,12 @@ import casadi as ca
 import numpy as np
 
 from symfold.bistrip.ends import BINORMAL, NORMAL, POSITION, TANGENT
+from symfold.bistrip.solve import solve_bistrip
 from symfold.bistrip.stability import NY, energy_nlp, energy_point
-from symfold.bistrip.strips import flanks_intersect
-from symfold.bistrip.transcription import solve_bistrip
 from symfold.errors import SolverError, SpecError
 from symfold.generated import geometry as generated_geometry
-from symfold.geometry.intersection import surface_gap
+from symfold.geometry.fold import grid_triangles
+from symfold.geometry.intersection import flanks_intersect, point_triangle_closest, segment_closest, surface_gap
 from symfold.results import Result
 
 #: strip points per ruling (as the built strips, symfold.bistrip.strips)
@@ -236,8 +236,7 @@ def _numeric(model: _Model, w):
 
 
 def _triangles(model: _Model):
-    from symfold.geometry.fold import grid_triangles
-
+    """The strip grid's triangles (vertex indices)."""
     return grid_triangles(model.stations.size, POINTS_PER_RULING)
 
 
@@ -255,8 +254,6 @@ def _pairs(model: _Model, w, window, activation) -> set:
     triangles it lies over), and (1, side a, edge, side b, edge), two edges of the grids whose closest points lie
     inside both (an edge passing through another, which no vertex-triangle pair sees)."""
     from scipy.spatial import cKDTree
-
-    from symfold.geometry.intersection import point_triangle_closest, segment_closest
 
     grids, _ = _numeric(model, w)
     triangles, edges = _triangles(model), _edges(model)

@@ -26,6 +26,7 @@ import numpy as np
 from symfold import validate
 from symfold.errors import GeometryError, SolverError, SpecError
 from symfold.generated import mechanics as generated_mechanics
+from symfold.geometry.intersection import flanks_intersect
 from symfold.mechanics import path_accuracy
 from symfold.mechanics.active_set import ActiveSetContinuation, path_points
 from symfold.mechanics.continuation import Continuation, ContinuationResult, ParametricNLP
@@ -224,11 +225,9 @@ def admissibility(crease: dict, mode: str, curve=180.0, panel_width: float = DEF
 
 
 def _flanks_intersect(folded, mode: str) -> dict:
-    """Whether the folded flanks pass through each other or themselves (symfold.bistrip.strips, exact
+    """Whether the folded flanks pass through each other or themselves (symfold.geometry.intersection, exact
     segment-triangle tests). The overlaid mode's flanks lie on top of each other by its definition (D_R = D_L):
     they touch over their whole width, so only each flank's self-crossing is tested there."""
-    from symfold.bistrip.strips import flanks_intersect
-
     out = {"left_strip_crosses_itself": flanks_intersect(folded.left.vertices),
            "right_strip_crosses_itself": flanks_intersect(folded.right.vertices)}
     if mode == "overlaid":
