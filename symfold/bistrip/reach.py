@@ -175,3 +175,48 @@ def solve_by_continuation(problem: BistripProblem, *, nodes: int, degree: int, s
                              "end_conditions": curve.ends.kind, "attempts": list(direct_attempts),
                              "legs": [leg.summary() for leg in legs], "solver_tol": solver_tol})
     return result_from_vector(point.w, curve.mesh, problem, info, build_strips, state=curve.ends.state)
+
+
+#: the second route's anchor: the paper's mode 2 load (Fig. 6), τ ≡ 0 there, so both torsion conditions hold
+ANCHOR_FORCE = (-0.08, 0.0, 0.0)
+#: the second route's mesh (the mode-2 solution and the walk to the load): 24 intervals graded 0.5
+ANCHOR_MESH = {"nodes": 24, "grading": 0.5}
+
+
+def reach_from_anchor(problem: BistripProblem, *, degree: int = 5, scheme: str = "legendre", solver_options=None,
+                      parameter_step: float = 0.05, max_steps: int = 400) -> BistripResult:
+    """The second route: the straight load line from the paper's mode 2 (N0 = (−0.08, 0, 0)) to ``problem``.
+
+    For the paper's ends only (mode 2 solves both torsion conditions). Mode 2 is solved directly on
+    ``ANCHOR_MESH`` and the load walked from it by pseudo-arclength; returns the solution at the load on that
+    mesh, or raises :class:`Unreachable` with where the walk stopped.
+    """
+    from symfold.bistrip.transcription import solve_problem
+
+    if problem.ends != "paper":
+        raise SolverError("the second route (from the paper's mode 2) is for the paper's end conditions",
+                          status="not_applicable")
+    anchor = dataclasses.replace(problem, applied_force=ANCHOR_FORCE)
+    mesh = dict(ANCHOR_MESH, degree=degree, scheme=scheme)
+    options = dict(solver_options or {}, **mesh)
+    begin = time.perf_counter()
+    anchor_result = solve_problem(anchor, build_strips=False, **options)
+    curve = LoadCurve(problem, start=anchor, guess=anchor_result, **mesh)
+    corrected = curve.arclength.correct(curve.guess, 0.0, np.append(np.zeros(curve.n), 1.0), fix_parameter=True)
+    if corrected is None:
+        raise Unreachable("the mode-2 solution is not a solution of the load line's equations", "corrector_failed", [])
+    tangent, test = curve.arclength.tangent(corrected[0], 0.0)
+    tangent = tangent if tangent[-1] > 0 else -tangent
+    walk = follow(curve, CurvePoint(corrected[0], 0.0, tangent, 0.0, 0, test), target=1.0,
+                  parameter_step=parameter_step, max_steps=max_steps, stop_below=0.0)
+    leg = Leg(curve, None, walk)
+    if walk.stop_reason != "reached":
+        raise Unreachable(_diagnosis(leg), walk.stop_reason, [leg])
+    info = SolverInfo(status="Solve_Succeeded", success=True,
+                      iterations=curve.arclength.counters["newton_iterations"],
+                      wall_time_s=time.perf_counter() - begin, nodes=mesh["nodes"],
+                      extra={"method": f"collocation ({scheme}, degree {degree}) + continuation from the paper's "
+                                       "mode 2 (pseudo-arclength, the straight load line)",
+                             "degree": degree, "grading": mesh["grading"], "route": "from_mode_2",
+                             "end_conditions": curve.ends.kind, "legs": [leg.summary()]})
+    return curve.result(walk.points[-1], info=info)

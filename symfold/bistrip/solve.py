@@ -6,10 +6,15 @@
    (``"always"``): the load factor walked from the unloaded state (``symfold.bistrip.reach``), ending, when
    it does not arrive, with the reason on every route tried (a limit point, the fold closing, the rigid
    model's moment singularity at a flat crossing, a corrector failure);
-3. **accuracy**: the mesh doubled until the field-error bound meets the tolerance, or the bound of a
+3. **the second route** (the paper's ends, ``continuation`` not "never"): when steps 1–2 and 4 give no
+   solution within the tolerance, the straight load line from the paper's mode 2 (``reach.reach_from_anchor``),
+   then step 4 from that solution; tried last, so a load solved by steps 1–2 keeps its answer;
+4. **accuracy**: the mesh doubled until the field-error bound meets the tolerance, or the bound of a
    fixed mesh reported (``symfold.bistrip.accuracy``); each finer mesh starts from the coarser solution.
 """
 from __future__ import annotations
+
+import dataclasses
 
 import numpy as np
 
@@ -18,7 +23,7 @@ from symfold.bistrip import accuracy
 from symfold.bistrip.guess import InitialGuess
 from symfold.bistrip.model import BistripParameters, BistripResult
 from symfold.bistrip.problem import BistripProblem
-from symfold.bistrip.reach import solve_by_continuation
+from symfold.bistrip.reach import Unreachable, reach_from_anchor, solve_by_continuation
 from symfold.bistrip.transcription import CONTINUATION, solve_options, solve_problem
 from symfold.errors import SolverError
 
@@ -77,9 +82,56 @@ def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: Bi
             return solve_by_continuation(problem, build_strips=strips,
                                          direct_attempts=getattr(failure, "attempts", ()), **options)
 
-    # step 3: the mesh for the tolerance (each mesh by steps 1 and 2), or the bound of the given mesh
+    # step 4: the mesh for the tolerance (each mesh by steps 1 and 2), or the bound of the given mesh
     if adaptive:
         validate.integer(adaptive_start, "nodes", low=4, high=accuracy.MAX_INTERVALS)
-        return accuracy.solve_to_tolerance(problem, tol, options, initial_guess, build_strips, adaptive_start, direct)
+        try:
+            result = accuracy.solve_to_tolerance(problem, tol, options, initial_guess, build_strips, adaptive_start,
+                                                 direct)
+        except SolverError as failure:
+            if problem.ends != "paper" or continuation == "never":
+                raise
+            return _second_route(problem, tol, options, build_strips, failure)
+        if result.report.get("accuracy", {}).get("met", True) or problem.ends != "paper" or continuation == "never":
+            return result
+        try:
+            return _second_route(problem, tol, options, build_strips, None)
+        except SolverError:
+            return result  # the first route's result, its unmet tolerance reported
     result = direct(problem, options, initial_guess, build_strips)
     return accuracy.with_field_error(result, options, build_strips, tol) if field_error else result
+
+
+def _second_route(problem, tol, options, build_strips, failure):
+    """Step 3: from the paper's mode 2 along the load line, then the mesh for the tolerance from that solution.
+
+    Returns a result meeting ``tol``; otherwise raises ``failure`` (the first route's error) with the second
+    route's outcome appended, or, without a first failure, the second route's own error.
+    """
+    def newton_only(problem, options, guess, strips=False):
+        return solve_problem(problem, initial_guess=guess, build_strips=strips, **options)
+
+    try:
+        anchored = reach_from_anchor(problem, degree=options["degree"], scheme=options["scheme"],
+                                     solver_options=options)
+        result = accuracy.solve_to_tolerance(problem, tol, options, anchored, build_strips, anchored.solver.nodes,
+                                             newton_only)
+        if not result.report.get("accuracy", {}).get("met", True):
+            raise SolverError(f"the second route's solution does not meet the tolerance: "
+                              f"{result.field_error_detail.get('note', '')}", status="not_mesh_converged")
+    except SolverError as second:
+        if failure is None:
+            raise
+        raise _with_second_route(failure, second) from None
+    route = {"route": "from_mode_2", "first_route": None if failure is None else
+             {"status": failure.status, "message": str(failure)[:300]}, "second_route": anchored.solver.extra}
+    return dataclasses.replace(result, solver=dataclasses.replace(
+        result.solver, extra={**result.solver.extra, **route}))
+
+
+def _with_second_route(failure, second):
+    message = f"{getattr(failure, 'message', failure)} | second route (from the paper's mode 2): " \
+              f"{getattr(second, 'message', second)}"
+    if isinstance(failure, Unreachable):
+        return Unreachable(message, failure.status, failure.legs)
+    return SolverError(message, status=failure.status, hint=failure.hint)
