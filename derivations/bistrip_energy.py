@@ -15,6 +15,10 @@ uses. Derivation steps (checked in tests/test_bistrip_energy.py):
 1. ``energy_density``: W in the bistrip state's symbols.
 2. ``hypermoment``: H = dW/dkappa', the conjugate of kappa at an end; a free fold angle at a pinned
    end makes it vanish (the strips' twisting moments vanish separately, not only their sum M3).
+2b. ``regular_energy_density``: the same W in the regular state y = (theta, theta', tau, ...) of
+   ``derivations.bistrip_regular`` (kappa sin(alpha_i) = kappa_ni, alpha_i' and alpha1 - alpha2 = theta from its
+   kinematics): finite and smooth through a flat crossing, either sign of kappa_ni; equal to step 1 wherever
+   alpha_i in (0, pi) (tests/test_bistrip_energy.py). The stability check's energy (symfold.bistrip.stability).
 3. ``curve_first_variation`` / ``euler_lagrange``: the first variation of int W ds over space
    curves r + eps V, V = u t + v n + w b, with the arclength kept by a multiplier field T (the
    tension), and its Euler-Lagrange equations E_u = E_v = E_w = 0 for a generic density
@@ -28,6 +32,7 @@ from functools import cache
 import sympy as sp
 
 from . import bistrip as b
+from . import bistrip_regular as r
 from ._base import SymbolicFunction
 
 
@@ -69,6 +74,24 @@ def hypermoment_from_twisting_moments():
         rate = sub[alpha_p]
         total += twisting * (b.torsion + rate) * sp.diff(rate, b.curvature_prime)
     return total
+
+
+# --- 2b. the energy density in the regular state ---------------------------------------------
+@cache
+def regular_energy_density():
+    """W(theta, theta', tau): step 1's W_alpha with the strains of the regular kinematics substituted.
+
+    kappa sin(alpha_i) -> kappa_ni (signed, from the fold angle and kappa_gi), alpha_i' -> its regular form
+    (rational in theta, theta', kappa_gi, kappa_gi'), alpha1 -> theta + alpha2 (the crease term); no arccos.
+    """
+    k = r.kinematics()
+    (n1, n2), (rate1, rate2) = k["normal_curvature"], k["alpha_derivative"]
+    density = energy_density_in_alpha()
+    density = density.subs({b.curvature * sp.sin(b.alpha1): n1, b.curvature * sp.sin(b.alpha2): n2})
+    density = density.subs({b.alpha1p: rate1, b.alpha2p: rate2}, simultaneous=True)
+    density = density.subs(b.alpha1, r.fold_angle + b.alpha2)
+    assert not density.has(b.alpha1, b.alpha2, b.curvature)  # only the regular state's symbols remain
+    return density
 
 
 # --- 3. the first variation of a curve functional ---------------------------------------------
@@ -168,5 +191,15 @@ def functions():
             doc="Stored energy per length W(kappa, kappa', tau) of the two rods and the crease spring "
                 "(eq:strainrela, eq:localmoment) and H = dW/dkappa'.",
             elements=dict(ELEMENTS), domain=b.DOMAIN,
+        ),
+        SymbolicFunction(
+            name="bistrip_regular_energy_density",
+            inputs=(("regular_state", r.STATE), ("parameters", b.PARAMETERS), ("geodesic", b.GEODESIC)),
+            outputs=(("energy_density", sp.Matrix([regular_energy_density()])),),
+            doc="Stored energy per length W(theta, theta', tau) in the regular state (eq:strainrela, "
+                "eq:localmoment, the crease spring): either sign of the normal curvatures.",
+            elements={"regular_state": r.STATE_NAMES, "parameters": b.PARAMETER_NAMES,
+                      "geodesic": b.GEODESIC_NAMES, "energy_density": ("energy_density",)},
+            domain=r.DOMAIN,
         ),
     ]

@@ -404,3 +404,42 @@ def test_a_solution_through_the_flat_crossing_satisfies_the_balance_laws():
     # the check can fail: the crease spring with the paper's printed sign (+2K) leaves a residual of order K
     wrong = crease + 4 * P.crease_stiffness * (y[0] - P.crease_rest_angle)
     assert np.max(np.abs(wrong[away])) > 1e-2
+
+
+@pytest.mark.parametrize("mirror", [False, True], ids=["non-mirror", "mirror"])
+def test_regular_energy_density_equals_appendix_b_where_alpha_in_zero_pi(mirror):
+    """W(θ, θ′, τ) (derivations/bistrip_energy.regular_energy_density, the stability check's energy) against
+    W(κ, κ′, τ) at the same seeded rational points, θ = α1 − α2, θ′ = α1′ − α2′ from Appendix B's constraint."""
+    from symfold.derivations import bistrip_energy as e
+
+    A = _appendix_functions()
+    old_energy = _lambdify([*b.STATE, *b.PARAMETERS, *b.GEODESIC], e.energy_density())
+    new_energy = _lambdify([*r.STATE, *r.PARAMETERS, *r.GEODESIC], e.regular_energy_density())
+    rng = random.Random(3511 + mirror)
+    with mpmath.workdps(DIGITS):
+        for _ in range(4):
+            state, parameters, geodesic = _point(rng, mirror)
+            alpha = [mpmath.acos(geodesic[i] / state[0]) for i in (0, 1)]
+            alpha_p = A["alpha_p"](state[0], state[1], *geodesic, *alpha)
+            regular_state = [alpha[0] - alpha[1], alpha_p[0] - alpha_p[1], state[2], 0, 0, *state[5:]]
+            old = old_energy(*state, *parameters, *geodesic)
+            new = new_energy(*regular_state, *parameters, *geodesic)
+            assert abs(new - old) <= AGREEMENT * (1 + abs(old)), (new, old)
+
+
+def test_regular_energy_density_is_smooth_through_the_flat_crossing():
+    """The generated W(θ, θ′, τ) of the mirror pair is finite at θ = −π and its second difference there is
+    O(h²)-small (no kink); κn1 changes sign across it, so the bending term is EI (κn1 − ω10)²/2 with its sign."""
+    from symfold.generated import bistrip_energy as generated_energy
+
+    density = generated_energy.bistrip_regular_energy_density()
+    params = np.array([1.3, 0.8, 1.1, 0.9, 0.4, -1.2, 0.15, -0.05])
+    geodesic = np.array([0.3, -0.3, 0.02, -0.02, 0.0, 0.0])
+    values = []
+    for h in (-1e-3, 0.0, 1e-3):
+        y = np.array([-np.pi + h, 0.07, 0.11, 0, 0, 0, 0, 0])
+        values.append(float(density(y, params, geodesic)))
+    assert np.all(np.isfinite(values))
+    assert abs(values[0] - 2 * values[1] + values[2]) < 1e-5 * (1 + abs(values[1]))
+    # the rest curvatures of opposite sign make the energy distinguish κn1 > 0 from κn1 < 0
+    assert values[0] != pytest.approx(values[2], rel=1e-6)

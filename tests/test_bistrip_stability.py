@@ -1,0 +1,31 @@
+"""Stability of pinned and clamped bistrip equilibria in the regular state (symfold.bistrip.stability)."""
+import pytest
+
+from symfold import bistrip
+from symfold.bistrip.stability import stability
+
+MESH = {"nodes": 12, "grading": 0.5}
+
+
+@pytest.mark.parametrize("ends, load, index", [("pinned", 0.3, 0), ("pinned", -1.0, 1), ("pinned", -4.0, 2),
+                                               ("clamped", 0.3, 0), ("clamped", -1.0, 0)])
+def test_the_regular_verdict_is_the_appendix_verdict_where_both_normal_curvatures_are_positive(ends, load, index):
+    """Where both κni > 0 the energy NLP in (θ, θ′, τ) and Appendix B's in (κ, κ′, τ) are the same potential in
+    two coordinates: the same Morse index (measured: 0 for compression, 1 and 2 for the pinned pair in tension),
+    both polishing the rod-BVP solution to a stationary point."""
+    result = bistrip.solve_bistrip(None, ends=ends, load=load, build_strips=False, **MESH)
+    assert result.report["normal_curvature_changes_sign"] == [False, False]
+    regular, appendix = stability(result, **MESH), stability(result, **MESH, state="appendix")
+    assert regular["state"] == "regular" and appendix["state"] == "appendix"
+    assert regular["morse_index"] == appendix["morse_index"] == index
+    assert regular["stable"] is (index == 0)
+    for verdict in (regular, appendix):
+        assert verdict["stationarity_residual"] < 1e-10 and verdict["polish_step"] < 1e-6
+
+
+def test_an_unknown_state_is_refused():
+    from symfold.errors import SpecError
+
+    result = bistrip.solve_bistrip(None, ends="pinned", load=0.3, build_strips=False, **MESH)
+    with pytest.raises(SpecError, match="state"):
+        stability(result, **MESH, state="kappa")
