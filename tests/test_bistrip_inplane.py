@@ -89,3 +89,22 @@ def test_the_finite_model_passes_the_flat_state_where_the_rigid_one_stops():
     assert 0.33 < crossing < 0.38 and 0.40 < load.max() < 0.43  # then a limit point of the load
     assert reason == "turned_back" and final is None
     assert max(r["max_in_plane_moment"] for r in rows) < 0.2  # no blow-up at the crossing
+
+
+def test_the_finite_model_starts_from_a_rigid_solution_through_a_flat_crossing():
+    """Load 2 of the random set (N0 = (0.051, -0.023, 0.066), same torsion ends) crosses the flat state with
+    M1 != 0, where the rigid multipliers blow up. The finite model starts from its fold angles with the sign of
+    κni (α2 on the sheet of α1 − θ) at a soft EI_g = 10 EI and solves there; EI_g = 300 EI is reached by raising
+    EI_g from it, and every in-plane moment is finite."""
+    from symfold import bistrip
+
+    rigid = bistrip.solve_bistrip((0.051, -0.023, 0.066), "same", nodes=24, grading=0.5, build_strips=False)
+    assert rigid.report["multipliers_blow_up"]
+    soft = solve_in_plane(rigid, 10.0)
+    assert np.all(np.isfinite(soft.in_plane_moments)) and np.max(np.abs(soft.in_plane_moments)) < 1.0
+    stiffer = solve_in_plane(rigid, 300.0)
+    assert "raised from 10" in stiffer.solver.extra["method"]
+    assert np.all(np.isfinite(stiffer.in_plane_moments))
+    # the fold angle α1 − α2 of the finite model stays on the rigid solution's sheet (within the crease's range)
+    fold = stiffer.alpha[:, 0] - stiffer.alpha[:, 1]
+    assert np.all((fold > -2 * np.pi) & (fold < 0))

@@ -20,8 +20,8 @@ import numpy as np
 
 from symfold import validate
 from symfold.bistrip.model import BistripResult
+from symfold.bistrip.regular import FOLD_ANGLE, kinematics, regular_states_at
 from symfold.errors import SolverError, SpecError
-from symfold.generated import bistrip as generated_bistrip
 from symfold.generated import bistrip_inplane as generated
 from symfold.mechanics.arclength import CurvePoint, PseudoArclength
 from symfold.mechanics.collocation import Mesh
@@ -36,6 +36,12 @@ P_SIZE = 1 + 8 + 4 + 3 + 1
 #: the in-plane stiffnesses (in units of max EI) at which the rigid solution may start the sequence, tried in
 #: turn: at 1e6 the first Newton solve of mode 3 stalls at a residual of 3e-6 (round-off of the EI_g terms)
 START_RATIOS = (1e5, 1e4, 1e3)
+#: the soft start (in units of max EI) when no START_RATIOS start converges (a rigid solution through a flat
+#: crossing with M1 != 0); EI_g is raised from it, RAISE_STEPS solves per decade
+LOW_START = 10.0
+RAISE_STEPS = 4
+#: the largest start shift |mi2 / EI_g| of a strip's geodesic curvature, in units of |κgi| (``rigid_state``)
+START_SHIFT = 0.1
 
 
 @dataclass(frozen=True)
@@ -87,14 +93,25 @@ def _parameters(rigid: BistripResult, stiffness: float, force=None) -> np.ndarra
 
 
 def rigid_state(rigid: BistripResult, stations, stiffness: float = np.inf) -> np.ndarray:
-    """The finite model's state (8, m) of a rigid solution: κ cos αi = κgi + mi2 / EI_g (so that the in-plane
-    moments are the rigid multipliers), ωi3 = τ + αi′ (the rigid αi′)."""
+    """The finite model's state (8, m) of a rigid solution: αi with the sign of κni (the regular state's
+    atan2(κni, κgi), so a strip bent the other way past a flat crossing starts bent the other way), κ cos αi =
+    κgi + mi2 / EI_g (so that the in-plane moments start at the rigid multipliers) with the shift mi2 / EI_g
+    capped at ``START_SHIFT`` |κgi| and dropped where the multipliers blow up (the rigid model's point
+    singularity at a flat crossing with M1 ≠ 0: there the start is the rigid κgi itself), ωi3 = τ + αi′."""
+    y = regular_states_at(rigid, stations)
+    k = kinematics(y, rigid.parameters)
     X = rigid.states_at(stations)
-    _, alpha_p = generated_bistrip.bistrip_alpha().map(X.shape[1])(
-        X, np.tile(rigid.parameters.geodesic[:, None], X.shape[1]))
-    geodesic = np.asarray(rigid.parameters.geodesic_curvatures)[:, None] + X[3:5] / stiffness
-    alpha = np.arccos(np.clip(geodesic / X[0], -1.0, 1.0))
-    return np.vstack([X[0], alpha, X[2] + np.array(alpha_p), X[5:8]])
+    kappa = k.curvature
+    rigid_geodesic = np.asarray(rigid.parameters.geodesic_curvatures)[:, None]
+    cap = START_SHIFT * np.abs(rigid_geodesic)
+    shift = np.clip(np.nan_to_num(k.multipliers.T, nan=0.0) / stiffness, -cap, cap)
+    side = np.where(k.normal_curvature.T < 0.0, -1.0, 1.0)
+    alpha = side * np.arccos(np.clip((rigid_geodesic + shift) / kappa, -1.0, 1.0))
+    order = np.argsort(stations)  # continuous along s: atan2 jumps by 2π where κgi < 0 and κni changes sign
+    alpha[:, order] = np.unwrap(alpha[:, order], axis=1)
+    # α2 on the sheet of α1 − θ (the crease spring sees α1 − α2 − θ0: the regular fold angle, not it ± 2π)
+    alpha[1] += 2.0 * np.pi * np.round((alpha[0] - y[FOLD_ANGLE] - alpha[1]) / (2.0 * np.pi))
+    return np.vstack([kappa, alpha, X[2] + k.alpha_derivative.T, X[5:8]])
 
 
 def solve_in_plane(rigid: BistripResult, in_plane_stiffness: float, *, nodes: int | None = None, degree: int = 5,
@@ -115,22 +132,39 @@ def solve_in_plane(rigid: BistripResult, in_plane_stiffness: float, *, nodes: in
     begin = time.perf_counter()
     mesh, residual, jacobian = _system(int(nodes), int(degree), scheme, float(grading))
     scale = max(rigid.parameters.bending_stiffness + rigid.parameters.torsional_stiffness)
-    failure = None
-    for start_ratio in START_RATIOS:  # the first solve from the rigid state can be too ill-conditioned
+    failure, solved = None, False
+    # where the rigid multipliers blow up (a flat crossing with M1 != 0) no large EI_g starts it: the soft start
+    ratios = () if (rigid.report or {}).get("multipliers_blow_up") else START_RATIOS
+    for start_ratio in ratios:  # the first solve from the rigid state can be too ill-conditioned
         start = max(start_ratio * scale, stiffness)
         try:
             w, p, iterations, count = _lower(rigid, stiffness, start, mesh, residual, jacobian, tol, steps_per_decade)
+            solved = True
             break
         except SolverError as error:
             failure = failure or error
             if start == stiffness:
-                raise failure from None
-    else:
-        raise failure
+                break
+    if not solved:
+        # a rigid solution through a flat crossing with M1 != 0: the finite model's in-plane moments there are
+        # far from the rigid multipliers (unbounded), so a large EI_g does not start it; a soft one does, and
+        # EI_g is then raised to the one asked for
+        start = min(LOW_START * scale, stiffness)
+        try:
+            w, p, iterations, count = _lower(rigid, start, start, mesh, residual, jacobian, tol, steps_per_decade)
+            if stiffness > start:
+                w, p, more, raised = _raise(rigid, w, start, stiffness, mesh, residual, jacobian, tol)
+                iterations, count = iterations + more, count + raised
+        except SolverError as error:
+            first = (f"{failure.message}; " if failure is not None
+                     else "the rigid multipliers blow up at a flat crossing; ")
+            raise SolverError(f"{first}from EI_g = {start:.3g} upward: {error.message}",
+                              status=error.status, iterations=error.iterations, hint=error.hint) from None
     info = SolverInfo(status="Solve_Succeeded", success=True, iterations=iterations,
                       wall_time_s=time.perf_counter() - begin, nodes=int(nodes),
-                      extra={"method": f"collocation ({scheme}, degree {degree}) + Newton, EI_g lowered from "
-                                       f"{start:.3g} in {count} solves", "grading": grading})
+                      extra={"method": f"collocation ({scheme}, degree {degree}) + Newton, EI_g "
+                                       f"{'lowered' if start >= stiffness else 'raised'} from {start:.3g} in {count} "
+                                       "solves", "grading": grading})
     return _result(w, mesh, rigid, stiffness, p, info)
 
 
@@ -143,8 +177,11 @@ def _lower(rigid, stiffness, start, mesh, residual, jacobian, tol, steps_per_dec
     """Newton solves from the rigid state at EI_g = ``start`` down to ``stiffness``; (w, p, iterations, solves)."""
     L = rigid.parameters.length
     s_nodes, s_colloc = mesh.nodes * L, mesh.collocation_stations.reshape(-1) * L
-    w = np.concatenate([rigid_state(rigid, s_nodes, start).ravel(order="F"),
-                        rigid_state(rigid, s_colloc, start).ravel(order="F")])
+    at_nodes, at_colloc = rigid_state(rigid, s_nodes, start), rigid_state(rigid, s_colloc, start)
+    for row in (1, 2):  # the collocation points' αi on the same sheet as the mesh points'
+        near = np.interp(s_colloc, s_nodes, at_nodes[row])
+        at_colloc[row] += 2.0 * np.pi * np.round((near - at_colloc[row]) / (2.0 * np.pi))
+    w = np.concatenate([at_nodes.ravel(order="F"), at_colloc.ravel(order="F")])
     count = max(1, int(np.ceil(np.log10(start / stiffness) * steps_per_decade)))
     sequence = np.geomspace(start, stiffness, count + 1) if start > stiffness else np.array([stiffness])
     iterations = 0
@@ -167,6 +204,27 @@ def _lower(rigid, stiffness, start, mesh, residual, jacobian, tol, steps_per_dec
                               hint="a larger --in-plane-stiffness, or more --nodes")
         w = solve.w
     return w, p, iterations, len(sequence)
+
+
+def _raise(rigid, w, start, stiffness, mesh, residual, jacobian, tol):
+    """Newton solves from the finite solution ``w`` at EI_g = ``start`` up to ``stiffness`` (RAISE_STEPS a decade)."""
+    count = max(1, int(np.ceil(np.log10(stiffness / start) * RAISE_STEPS)))
+    iterations = 0
+    for value in np.geomspace(start, stiffness, count + 1)[1:]:
+        p = _parameters(rigid, float(value))
+
+        def evaluate(v, p=p):
+            return np.asarray(residual(v, p)).ravel(), jacobian(v, p).tocsc()
+
+        solve = deflated_newton(evaluate, w, Deflation(), tol=tol, max_iterations=40, column_order="NATURAL",
+                                damping="merit")
+        iterations += solve.iterations
+        if not solve.success:
+            raise SolverError(f"the finite in-plane stiffness model did not converge at EI_g = {value:.4g} (raised "
+                              f"from {start:.3g} to {stiffness:.4g}): {solve.status}", status=solve.status,
+                              iterations=solve.iterations, hint="a smaller --in-plane-stiffness, or more --nodes")
+        w = solve.w
+    return w, p, iterations, count
 
 
 def _result(w, mesh, rigid, stiffness, p, info) -> InPlaneResult:

@@ -84,6 +84,7 @@ class RegularKinematics(Result):
     curvature_derivative: np.ndarray
     normal_curvature: np.ndarray  # (m, 2) κni = κ sin αi
     alpha: np.ndarray  # (m, 2) atan2(κni, κgi) in (−π, π]
+    alpha_derivative: np.ndarray  # (m, 2) αi′
     global_moment: np.ndarray  # (m, 3)
     multipliers: np.ndarray  # (m, 2) m12, m22; NaN where they blow up
     multipliers_blow_up: bool
@@ -93,14 +94,15 @@ class RegularKinematics(Result):
 def kinematics(states, parameters: BistripParameters) -> RegularKinematics:
     """κ, κ′, κni, αi, M and the multipliers m12, m22 of regular ``states`` (8, m); blown-up multipliers flagged."""
     m, args = _inputs(states, parameters)
-    curvatures, alpha, _, moment, multipliers = (np.array(v) for v in
+    curvatures, alpha, alpha_derivative, moment, multipliers = (np.array(v) for v in
                                                  _mapped(generated_regular, "bistrip_regular_kinematics", m)(*args))
     bending = max(parameters.bending_stiffness) * max(map(abs, parameters.geodesic_curvatures))
     scale = max(np.max(np.abs(moment)), bending)
     bad = ~np.all(np.isfinite(multipliers), axis=0) | (np.max(np.abs(multipliers), axis=0) > MULTIPLIER_BLOWUP * scale)
     multipliers = np.where(bad[None, :], np.nan, multipliers)
     return RegularKinematics(curvature=curvatures[0], curvature_derivative=curvatures[1],
-                             normal_curvature=curvatures[2:].T, alpha=alpha.T, global_moment=moment.T,
+                             normal_curvature=curvatures[2:].T, alpha=alpha.T,
+                             alpha_derivative=alpha_derivative.T, global_moment=moment.T,
                              multipliers=multipliers.T, multipliers_blow_up=bool(bad.any()),
                              blow_up_stations=tuple(int(i) for i in np.flatnonzero(bad)))
 
