@@ -58,7 +58,8 @@ def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: Bi
     ``grading`` ∈ [0, 1) clusters the mesh points towards both ends (``Mesh.grading``); unset,
     ``accuracy.DEFAULT_GRADING`` (0.5) for a mesh chosen for the tolerance, 0 (uniform) for a given ``nodes``.
     ``continuation``: "auto" (when the direct solve from the initial guess fails, continue in the load from
-    zero, ``symfold.bistrip.reach``), "never" or "always" (skip the direct solve).
+    zero, ``symfold.bistrip.reach``; for the paper's ends then, if still no solution within the tolerance, the
+    load line from mode 2, ``reach.reach_from_anchor``), "never" or "always" (skip the direct solve).
     """
     problem = BistripProblem.build(applied_force, torsion_ends, parameters, ends, load, shortening)
     adaptive = field_error and (nodes is None or tol is not None)
