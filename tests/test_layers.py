@@ -120,7 +120,7 @@ _BISTRIP = {
     "symfold.bistrip": 2, "symfold.bistrip.accuracy": 3, "symfold.bistrip.assemble": 2,
     "symfold.bistrip.branches": 4, "symfold.bistrip.continuation": 2, "symfold.bistrip.ends": 4,
     "symfold.bistrip.fatrop": 1, "symfold.bistrip.guess": 1, "symfold.bistrip.model": 1, "symfold.bistrip.path": 10,
-    "symfold.bistrip.presets": 3, "symfold.bistrip.problem": 1, "symfold.bistrip.reach": 1,
+    "symfold.bistrip.presets": 3, "symfold.bistrip.problem": 1,
     "symfold.bistrip.strips": 4, "symfold.bistrip.transcription": 5,
 }
 _PATH_AND_SWEEP = {

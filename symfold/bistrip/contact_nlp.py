@@ -29,6 +29,7 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
+from symfold.bistrip import formulation
 from symfold.bistrip.ends import BINORMAL, NORMAL, POSITION, TANGENT
 from symfold.bistrip.solve import solve_bistrip
 from symfold.bistrip.stability import NY, energy_nlp, energy_point
@@ -161,7 +162,9 @@ class _Model:
 
 def _model(problem, nodes, degree, scheme, grading, sides) -> _Model:
     parameters = problem.parameters
-    nlp = energy_nlp(nodes, degree, scheme, float(grading), "pinned", "shortening", parameters)
+    # the contact NLP is built on the energy NLP of Appendix B's state (κ first, κ ≥ max|κg| + margin)
+    nlp = energy_nlp(nodes, degree, scheme, float(grading), "pinned", "shortening", parameters,
+                     state=formulation.APPENDIX)
     base = nlp.system.problem
     w, n_nodes, n_colloc = base.w, nlp.n_nodes, nlp.n_colloc
     mesh = nlp.mesh

@@ -11,6 +11,7 @@ from symfold.bistrip.continuation import LoadCurve, Walk, follow
 from symfold.bistrip.formulation import REGULAR
 from symfold.bistrip.model import BistripResult
 from symfold.bistrip.problem import BistripProblem
+from symfold.bistrip.transcription import _newton_residual, result_from_vector, solve_problem
 from symfold.bistrip.unloaded import (
     Start,
     force_sensitivity,
@@ -152,9 +153,6 @@ def solve_by_continuation(problem: BistripProblem, *, nodes: int, degree: int, s
                           solver_tol: float = 1e-10, build_strips: bool = True, direct_attempts=(),
                           **_) -> BistripResult:
     """The load reached by continuation from zero (``reach``), as a result whose solver info lists the legs."""
-
-    from symfold.bistrip.transcription import _newton_residual, result_from_vector
-
     begin = time.perf_counter()
     try:
         point, curve, legs = reach(problem, nodes=nodes, degree=degree, scheme=scheme, grading=grading)
@@ -191,8 +189,6 @@ def reach_from_anchor(problem: BistripProblem, *, degree: int = 5, scheme: str =
     ``ANCHOR_MESH`` and the load walked from it by pseudo-arclength; returns the solution at the load on that
     mesh, or raises :class:`Unreachable` with where the walk stopped.
     """
-    from symfold.bistrip.transcription import solve_problem
-
     if problem.ends != "paper":
         raise SolverError("the second route (from the paper's mode 2) is for the paper's end conditions",
                           status="not_applicable")
