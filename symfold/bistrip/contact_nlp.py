@@ -37,6 +37,7 @@ from symfold.errors import SolverError, SpecError
 from symfold.generated import geometry as generated_geometry
 from symfold.geometry.fold import grid_triangles
 from symfold.geometry.intersection import flanks_intersect, point_triangle_closest, segment_closest, surface_gap
+from symfold.numerics.strategy import Collocation, SolverOptions
 from symfold.results import Result
 
 #: strip points per ruling (as the built strips, symfold.bistrip.strips)
@@ -474,8 +475,9 @@ def continue_with_contact(path, problem, *, nodes: int, degree: int = 5, scheme:
     start_d = float(first["last_admissible"]["end_displacement"])
     end_d = float(max(p.end_displacement for p in path.points))
     step = STEP_WIDTHS * parameters.strip_width if step is None else float(step)
-    start = solve_bistrip(None, parameters=parameters, ends="pinned", shortening=start_d, nodes=nodes, degree=degree,
-                          scheme=scheme, grading=grading, field_error=False)
+    start = solve_bistrip(None, parameters=parameters, ends="pinned", shortening=start_d,
+                          collocation=Collocation(intervals=nodes, degree=degree, scheme=scheme, grading=grading),
+                          solver=SolverOptions(estimate_error=False))
     count = max(int(np.ceil((end_d - start_d) / step)), 1)
     shortenings = np.linspace(start_d, start_d + count * step, count + 1)
     shortenings[-1] = min(shortenings[-1], end_d) if count > 1 else end_d

@@ -36,6 +36,8 @@ from symfold.bistrip.unloaded import leave_unloaded_state
 from symfold.errors import SolverError, SpecError
 from symfold.mechanics.arclength import CurvePoint
 from symfold.mechanics.collocation import Mesh
+from symfold.numerics import strategy
+from symfold.numerics.strategy import Collocation, SolverOptions
 from symfold.results import Result, SolverInfo, internal
 
 
@@ -147,19 +149,21 @@ PATH_START_INTERVALS = 24
 
 def trace_bistrip_path(applied_force=None, torsion_ends: str = "same", parameters: BistripParameters | None = None,
                        *, ends: str = "paper", load: float | None = None, shortening: float | None = None,
-                       steps: int = 50, max_load_factor: float = 1.0, nodes: int | None = None, degree: int = 5,
-                       scheme: str = "legendre", grading: float | None = None, unload: bool = False,
-                       switch_branch: bool = False, with_stability: bool = True, compare_direct: bool = True,
-                       progress=None, tol: float | None = None, check_contact: bool = True) -> BistripPath:
+                       steps: int = 50, max_load_factor: float = 1.0, collocation: Collocation | None = None,
+                       solver: SolverOptions | None = None, unload: bool = False, switch_branch: bool = False,
+                       with_stability: bool = True, compare_direct: bool = True, progress=None,
+                       check_contact: bool = True, **deprecated) -> BistripPath:
     """The path λ ↦ solution at λ times the load, for λ from 0 to ``max_load_factor`` in about ``steps`` steps.
 
     The problem is given as to :func:`symfold.solve_bistrip` (``applied_force``, ``torsion_ends``,
     ``parameters``, ``ends``, ``load``, ``shortening``), or as a ready ``BistripProblem`` in place of
-    ``applied_force``. ``tol`` (default ``accuracy.DEFAULT_TOL``): the field-error bound every point must meet.
-    The path is traced on ``nodes`` intervals (default ``PATH_START_INTERVALS``). With ``nodes`` unset, or
+    ``applied_force``. ``solver.tol`` (default ``accuracy.DEFAULT_TOL``): the field-error bound every point must
+    meet. The path is traced on ``collocation.intervals`` intervals (default ``PATH_START_INTERVALS``; degree 5,
+    graded ``accuracy.DEFAULT_GRADING`` unless given). With ``intervals`` unset, or
     ``tol`` given, a point whose bound misses ``tol`` is refined where it fails: re-solved (Newton at its load)
     on doubled meshes until its bound meets it, and its fields replaced by the refined solution's (its
-    stability stays the traced mesh's). ``nodes`` alone: the points are checked, not refined.
+    stability stays the traced mesh's). ``intervals`` alone: the points are checked, not refined. The old keywords
+    ``nodes``, ``degree``, ``scheme``, ``grading``, ``tol`` still work for one release (DeprecationWarning).
     ``check_contact``: every point tested for the strips' contact (``symfold.bistrip.contact``: ``admissible``,
     ``gap``; an inadmissible point's ``stable`` is None) and the first contact located (``first_contact``).
     """
@@ -169,12 +173,18 @@ def trace_bistrip_path(applied_force=None, torsion_ends: str = "same", parameter
         problem = BistripProblem.build(applied_force, torsion_ends, parameters, ends, load, shortening)
     from symfold import validate
 
+    collocation, solver = strategy.from_keywords("trace_bistrip_path", collocation, solver, deprecated,
+                                                 ("nodes", "degree", "scheme", "grading", "tol"))
+    solver.check_unused("trace_bistrip_path", "method", "solver_tol", "max_iterations", "hessian", "estimate_error")
+    nodes, degree, scheme, grading = collocation.intervals, collocation.degree or 5, collocation.scheme, \
+        collocation.grading
+    tol = solver.tol
     steps = validate.integer(steps, "steps", low=1, high=100000)
     max_load_factor = validate.number(max_load_factor, "max_load_factor", positive=True)
     adaptive = nodes is None or tol is not None
     grading = bounds.DEFAULT_GRADING if grading is None else grading
     tol = bounds.DEFAULT_TOL if tol is None else validate.number(tol, "tol", positive=True)
-    nodes = PATH_START_INTERVALS if nodes is None else validate.integer(nodes, "nodes", low=4,
+    nodes = PATH_START_INTERVALS if nodes is None else validate.integer(nodes, "intervals", low=4,
                                                                           high=bounds.MAX_INTERVALS // 2)
     begin = time.perf_counter()
     path = _trace_on_mesh(problem, steps, max_load_factor, nodes, degree, scheme, grading, unload, switch_branch,

@@ -13,6 +13,7 @@ import numpy as np
 from symfold import validate
 from symfold.bistrip.guess import InitialGuess, uniform_state_curvature
 from symfold.bistrip.model import BistripParameters, BistripResult
+from symfold.numerics.strategy import COLLOCATION_KEYWORDS, Collocation
 
 
 # --------------------------------------------------------------------------------------------
@@ -125,8 +126,9 @@ def solve_mode(number: int, **options) -> BistripResult:
     if number not in MODES:
         raise SpecError("mode", f"must be one of {sorted(MODES)}, got {number!r}")
     preset = MODES[number]
-    arguments = {"initial_guess": preset.guess, "nodes": preset.nodes, "degree": preset.degree,
-                 "grading": preset.grading, **options}
+    mesh = {COLLOCATION_KEYWORDS[name]: options.pop(name) for name in list(options) if name in COLLOCATION_KEYWORDS}
+    collocation = Collocation(intervals=preset.nodes, degree=preset.degree, grading=preset.grading).replace(**mesh)
+    arguments = {"initial_guess": preset.guess, "collocation": collocation, **options}
     return solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, **arguments)
 
 

@@ -26,41 +26,55 @@ from symfold.bistrip.problem import BistripProblem
 from symfold.bistrip.reach import Unreachable, reach_from_anchor, solve_by_continuation
 from symfold.bistrip.transcription import CONTINUATION, solve_options, solve_problem
 from symfold.errors import SolverError
+from symfold.numerics import strategy
+from symfold.numerics.strategy import Collocation, SolverOptions
 
 
-def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: BistripParameters | None = None,
-                  nodes: int | None = None, degree: int = 5, scheme: str = "legendre",
-                  initial_guess: InitialGuess | np.ndarray | None = None, objective_weight: float = 0.0,
-                  build_strips: bool = True, max_iterations: int = 300, method: str = "ipopt",
-                  tol: float | None = None, hessian: str = "zero", grading: float | None = None, ends: str = "paper",
-                  load: float | None = None, shortening: float | None = None,
-                  continuation: str = "auto", solver_tol: float = 1e-10, field_error: bool = True) -> BistripResult:
+def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: BistripParameters | None = None, *,
+                  ends: str = "paper", load: float | None = None, shortening: float | None = None,
+                  collocation: Collocation | None = None, solver: SolverOptions | None = None,
+                  initial_guess: InitialGuess | np.ndarray | None = None, continuation: str = "auto",
+                  build_strips: bool = True, objective_weight: float = 0.0, **deprecated) -> BistripResult:
     """Solve the bistrip BVP (eq:bvp) by collocation.
 
     ``ends``: "paper" (eq:bvp: N(0) = ``applied_force`` N0 in the crease frame, τa = ±τb by
     ``torsion_ends``), "pinned" (ball joints: zero resultant moment at both ends, free fold angle, the
     force along the chord) or "clamped" (both end frames held at the unloaded state's); pinned and
     clamped ends take a compressive ``load`` P or an end ``shortening`` d (``symfold.bistrip.ends``).
-    ``tol``: the accuracy wanted for κ(s) and τ(s) in the max-norm, ``accuracy.DEFAULT_TOL`` (1e-6) unless
-    given. With ``nodes`` unset the mesh is doubled from ``accuracy.START_INTERVALS`` (8) intervals until the
-    field-error bound meets it (``symfold.bistrip.accuracy``); with ``tol`` given too the doubling starts
-    from ``nodes``; with ``nodes`` alone the mesh is fixed and ``report["accuracy"]`` says whether its bound
+    ``collocation`` (:class:`~symfold.numerics.strategy.Collocation`; default degree 5, Gauss–Legendre) and
+    ``solver`` (:class:`~symfold.numerics.strategy.SolverOptions`): the old keywords ``nodes``, ``degree``,
+    ``scheme``, ``grading``, ``method``, ``tol``, ``solver_tol``, ``max_iterations``, ``hessian``, ``field_error``
+    still work for one release (DeprecationWarning naming the new spelling).
+    ``solver.tol``: the accuracy wanted for κ(s) and τ(s) in the max-norm, ``accuracy.DEFAULT_TOL`` (1e-6) unless
+    given. With ``collocation.intervals`` unset the mesh is doubled from ``accuracy.START_INTERVALS`` (8) intervals
+    until the field-error bound meets it (``symfold.bistrip.accuracy``); with ``tol`` given too the doubling starts
+    from ``intervals``; with ``intervals`` alone the mesh is fixed and ``report["accuracy"]`` says whether its bound
     meets the tolerance. A tolerance not met (a fixed mesh, the mesh limit, the round-off floor) is
-    reported there with the reason (``met`` False), never silently. ``field_error=False`` skips the
-    estimate: one solve on ``nodes`` (default 40) intervals, no accuracy claimed.
-    ``method``: "ipopt" (default: the collocation equations of the regular state as an NLP with a zero
+    reported there with the reason (``met`` False), never silently. ``solver.estimate_error=False`` skips the
+    estimate: one solve on ``intervals`` (default 40) intervals, no accuracy claimed.
+    ``solver.method``: "ipopt" (default: the collocation equations of the regular state as an NLP with a zero
     objective, no bounds), "newton" (damped Newton on the same square system),
     "auto" (IPOPT, then Newton from the same guess if IPOPT does not converge), "fatrop" (CasADi's
     structure-exploiting interior-point solver on the same equations in stage order,
-    ``symfold.bistrip.fatrop``). All stop at max|collocation residual| ≤ ``solver_tol`` (IPOPT, fatrop:
-    their tol). ``hessian``: "zero" (``transcription._zero_hessian``) or
-    "exact" (CasADi's exact Lagrangian Hessian; always used with ``objective_weight`` > 0).
-    ``grading`` ∈ [0, 1) clusters the mesh points towards both ends (``Mesh.grading``); unset,
-    ``accuracy.DEFAULT_GRADING`` (0.5) for a mesh chosen for the tolerance, 0 (uniform) for a given ``nodes``.
+    ``symfold.bistrip.fatrop``). All stop at max|collocation residual| ≤ ``solver.solver_tol`` (default 1e-10;
+    IPOPT, fatrop: their tol) within ``solver.max_iterations`` (default 300). ``solver.hessian``: "zero"
+    (default, ``transcription._zero_hessian``) or "exact" (CasADi's exact Lagrangian Hessian; always used with
+    ``objective_weight`` > 0).
+    ``collocation.grading`` ∈ [0, 1) clusters the mesh points towards both ends (``Mesh.grading``); unset,
+    ``accuracy.DEFAULT_GRADING`` (0.5) for a mesh chosen for the tolerance, 0 (uniform) for given ``intervals``.
     ``continuation``: "auto" (when the direct solve from the initial guess fails, continue in the load from
     zero, ``symfold.bistrip.reach``; for the paper's ends then, if still no solution within the tolerance, the
     load line from mode 2, ``reach.reach_from_anchor``), "never" or "always" (skip the direct solve).
     """
+    collocation, solver = strategy.from_keywords("solve_bistrip", collocation, solver, deprecated, LEGACY_KEYWORDS)
+    nodes, degree, scheme, grading = collocation.intervals, collocation.degree or 5, collocation.scheme, \
+        collocation.grading
+    method, tol, field_error = solver.method or "ipopt", solver.tol, solver.estimate_error
+    solver_tol = 1e-10 if solver.solver_tol is None else solver.solver_tol
+    max_iterations = 300 if solver.max_iterations is None else solver.max_iterations
+    hessian = solver.hessian or "zero"
+    if nodes is not None:
+        validate.integer(nodes, "intervals", low=4, high=accuracy.MAX_INTERVALS)
     problem = BistripProblem.build(applied_force, torsion_ends, parameters, ends, load, shortening)
     adaptive = field_error and (nodes is None or tol is not None)
     if grading is None:
@@ -85,7 +99,7 @@ def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: Bi
 
     # step 4: the mesh for the tolerance (each mesh by steps 1 and 2), or the bound of the given mesh
     if adaptive:
-        validate.integer(adaptive_start, "nodes", low=4, high=accuracy.MAX_INTERVALS)
+        validate.integer(adaptive_start, "intervals", low=4, high=accuracy.MAX_INTERVALS)
         try:
             result = accuracy.solve_to_tolerance(problem, tol, options, initial_guess, build_strips, adaptive_start,
                                                  direct)
@@ -101,6 +115,11 @@ def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: Bi
             return result  # the first route's result, its unmet tolerance reported
     result = direct(problem, options, initial_guess, build_strips)
     return accuracy.with_field_error(result, options, build_strips, tol) if field_error else result
+
+
+#: the loose keywords solve_bistrip took before the strategy objects (deprecated aliases, symfold.numerics.strategy)
+LEGACY_KEYWORDS = ("nodes", "degree", "scheme", "grading", "method", "tol", "solver_tol", "max_iterations", "hessian",
+                   "field_error")
 
 
 def _second_route(problem, tol, options, build_strips, failure):

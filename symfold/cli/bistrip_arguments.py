@@ -29,10 +29,10 @@ s = 0 and s = L in the fixed frame).
 
 Accuracy: every result meets --tol (default 1e-6 on kappa(s), tau(s), max-norm) unless it says otherwise.
 The mesh is doubled from 8 intervals graded 0.5 until the field_error bound (2 |u_N - u_2N|, from a Newton
-solve on twice the intervals) meets it; --nodes N alone fixes the mesh and reports whether its bound meets
+solve on twice the intervals) meets it; --intervals N alone fixes the mesh and reports whether its bound meets
 the tolerance; a preset keeps its documented mesh (all six meet 1e-6). A tolerance not met is printed and
 given in the JSON (report.accuracy.met false, with the reason). The summary prints each value to the
-digits its own refinement bound supports. Paths check every point and, without --nodes, retrace on
+digits its own refinement bound supports. Paths check every point and, without --intervals, retrace on
 doubled meshes until every point meets the tolerance (path.accuracy: the worst field_error).
 
 When the direct solve from the default guess fails, the load is reached by continuation from zero load
@@ -101,22 +101,24 @@ def add_arguments(parser):
     parser.add_argument("--crease-stiffness", type=float, default=None, help="K of the crease's rotational spring")
     parser.add_argument("--rest-angle", type=float, default=None, help="theta0: rest value of alpha1 - alpha2 (rad)")
     parser.add_argument("--strip-width", type=float, default=None, help="generator length of the narrow strips")
-    parser.add_argument("--nodes", type=int, default=None,
+    parser.add_argument("--intervals", "--nodes", dest="nodes", metavar="N", type=int, default=None,
                         help="collocation intervals, 4 to 640 with intervals x degree at most 3200 (640 x 5, "
                              "355 x 9: one solve about 45 s of one core, 1.3 GB; 320 x 5 took 17 s; --path pays "
                              "it at every step): fixes the mesh (its field_error is still checked against --tol), or "
                              "with --tol the mesh the doubling starts from (default: the preset's, else chosen for "
-                             "the tolerance, doubling from 8)")
+                             "the tolerance, doubling from 8) "
+                             "(--nodes: its old name, deprecated, removed in the next release)")
     parser.add_argument("--degree", type=int, default=None,
                         help="collocation degree (Gauss-Legendre), 1 to 9 (default: the preset's, else 5)")
     parser.add_argument("--tol", type=float, default=None,
                         help="accuracy of kappa(s), tau(s) (max-norm; default 1e-06): the mesh is doubled "
-                             "from 8 (or --nodes) intervals until the field_error bound meets it; a "
-                             "tolerance not met (a fixed --nodes or preset mesh, the mesh limit, the round-off floor "
-                             "of about 1e-13) is reported (accuracy.met false, with the reason)")
+                             "from 8 (or --intervals) intervals until the field_error bound meets it; a "
+                             "tolerance not met (a fixed --intervals or preset mesh, the mesh limit, the round-off "
+                             "floor of about 1e-13) is reported (accuracy.met false, with the reason)")
     parser.add_argument("--grading", type=float, default=None,
                         help="cluster the mesh points towards both ends, 0 (uniform) to <1 "
-                             "(default: the preset's, else 0.5 for a mesh chosen for the tolerance, 0 with --nodes)")
+                             "(default: the preset's, else 0.5 for a mesh chosen for the tolerance, 0 with "
+                             "--intervals)")
     parser.add_argument("--method", "--solver", dest="method", choices=("ipopt", "newton", "auto", "fatrop"),
                         default="ipopt",
                         help="ipopt: the collocation equations as a constrained NLP (default, most robust); newton: "
@@ -167,7 +169,8 @@ def add_arguments(parser):
 
 
 #: library fields whose option has another name (errors name the option)
-OPTION_FIELDS = {"crease_rest_angle": "--rest-angle", "bending_stiffness": "--stiffness",
-                 "torsional_stiffness": "--stiffness", "applied_force": "--force", "initial_guess": "--guess-curvature",
+OPTION_FIELDS = {"nodes": "--intervals", "intervals": "--intervals", "crease_rest_angle": "--rest-angle",
+                 "bending_stiffness": "--stiffness", "torsional_stiffness": "--stiffness", "applied_force": "--force",
+                 "initial_guess": "--guess-curvature",
                  **{f"initial_guess.{k}": f"--guess-{k.replace('_', '-')}"
                     for k in ("curvature", "torsion", "torsion_amplitude")}}

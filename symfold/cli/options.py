@@ -48,7 +48,7 @@ def check_outputs(args, parser) -> None:
 BISTRIP_PATH_OPTIONS = {"steps": "--steps", "max_load_factor": "--max-load-factor", "unload": "--unload",
                         "switch_branch": "--switch-branch"}
 BISTRIP_STEPS_RANGE = (1, 1000)
-#: --nodes and --degree of `symfold bistrip`, and the most collocation work (intervals x degree) one solve may
+#: --intervals and --degree of `symfold bistrip`, and the most collocation work (intervals x degree) one solve may
 #: take: measured on mode 3 (CPU time of one core, wall about 5x on the shared 2-core machine), degree 5 at 40,
 #: 80, 160, 320 intervals 1.7, 3.2, 6.8, 17 s (0.16-0.68 GB), degree 9 at 80 intervals 7.1 s: the time follows
 #: intervals x degree (order about 1.3 at the top), so 3200 (640 x 5, 355 x 9) is about 45 s (docs/bistrip.md)
@@ -78,12 +78,12 @@ def check_bistrip_options(args) -> None:
 
 
 def check_bistrip_mesh(nodes, degree) -> None:
-    """--nodes and --degree of `symfold bistrip` within their ranges and their product within BISTRIP_MAX_WORK
+    """--intervals and --degree of `symfold bistrip` within their ranges and their product within BISTRIP_MAX_WORK
     (one solve within about a minute of one core), before any work."""
     from symfold import validate
 
     if nodes is not None:
-        validate.integer(nodes, "--nodes", low=BISTRIP_NODES_RANGE[0], high=BISTRIP_NODES_RANGE[1],
+        validate.integer(nodes, "--intervals", low=BISTRIP_NODES_RANGE[0], high=BISTRIP_NODES_RANGE[1],
                          what="a number of collocation intervals")
     if degree is not None:
         validate.integer(degree, "--degree", low=BISTRIP_DEGREE_RANGE[0], high=BISTRIP_DEGREE_RANGE[1],
@@ -92,7 +92,7 @@ def check_bistrip_mesh(nodes, degree) -> None:
         intervals = BISTRIP_DEFAULT_MESH[0] if nodes is None else nodes
         points = BISTRIP_DEFAULT_MESH[1] if degree is None else degree
         if intervals * points > BISTRIP_MAX_WORK:
-            raise SpecError("--nodes" if nodes is not None else "--degree",
+            raise SpecError("--intervals" if nodes is not None else "--degree",
                             f"{intervals} intervals x degree {points} = {intervals * points} is above "
                             f"{BISTRIP_MAX_WORK} (640 x 5, 355 x 9: one solve about 45 s of one core); a coarser "
                             "mesh or a lower degree, or --tol to refine only as far as needed")

@@ -50,6 +50,8 @@ from symfold.mechanics.crease_nlp import (  # noqa: F401  (the public names of t
     solve_shortening,
 )
 from symfold.mechanics.reference_curve import ReferenceCurve, arc_curve
+from symfold.numerics import strategy
+from symfold.numerics.strategy import Collocation, SolverOptions
 from symfold.results import Result, SolverInfo
 
 DEFAULT_TOLERANCE = 1e-6  # on c (absolute for |c| ≤ 1, relative above)
@@ -398,26 +400,27 @@ def validate_width(width, curve) -> float:
     return float(width)
 
 
-def critical_load(mode="overlaid", arc_angle_deg=180.0, nodes=None, degree=3, scheme="legendre", shortening=None,
-                  estimate_error=True, tol=None, curve=None, width=0.0, chain_start=None) -> BucklingResult:
+def critical_load(mode="overlaid", arc_angle_deg=180.0, *, collocation: Collocation | None = None,
+                  solver: SolverOptions | None = None, shortening=None, curve=None, width=0.0, chain_start=None,
+                  **deprecated) -> BucklingResult:
     """Critical load of ``mode`` (eq:eP1, eq:eP2) with an error bound, on ``curve`` (a ReferenceCurve or a
     CURVE.toml path; default: two arcs of arc angle ``arc_angle_deg``, units κg = 1).
 
-    ``nodes`` None: meshes double from a coarse start until the bound on c is below ``tol`` (default
+    ``collocation`` (:class:`~symfold.numerics.strategy.Collocation`; default degree 3, Gauss–Legendre, uniform):
+    ``intervals`` None: meshes double from a coarse start until the bound on c is below ``solver.tol`` (default
     1e-6, absolute for |c| ≤ 1, relative above); an integer fixes the mesh (its error estimated from
-    the halved mesh when ``estimate_error``). ``shortening`` δy (curve length unit) fixes the
+    the halved mesh when ``solver.estimate_error``). The old keywords ``nodes``, ``degree``, ``scheme``, ``tol``,
+    ``estimate_error`` still work for one release (DeprecationWarning). ``shortening`` δy (curve length unit) fixes the
     shortening; by default it is chosen so that its extrapolation error is below tol/10. ``width`` W > 0 (curve
     length unit; for the default arcs a multiple of the radius 1/κg) solves the finite-width energy of flanks of
     that width instead of the narrow (Sadowsky) limit; c is then P/(π D W κ̄g²). ``chain_start`` (a
     :class:`ChainStart`, updated in place): start from the previous call of a chain (a sweep's reuse).
     """
+    collocation, solver = strategy.from_keywords("critical_load", collocation, solver, deprecated, LEGACY_KEYWORDS)
+    nodes, degree, scheme, tol, estimate_error = crease_strategy("critical_load", collocation, solver)
     validate.choice(mode, "mode", MODES)
     curve = _curve_of(curve, arc_angle_deg)
     width = validate_width(width, curve)
-    validate.integer(degree, "degree", low=1, high=9, what="an integer collocation degree")
-    validate.choice(scheme, "scheme", crease_nlp.SCHEMES)
-    if nodes is not None:
-        crease_nlp.validate_nodes(nodes, int(degree))
     finest = crease_nlp.max_nodes(int(degree))
     tol = DEFAULT_TOLERANCE if tol is None else validate.tolerance(tol)
     if mode == "circular" and not curve.is_arc:
@@ -517,6 +520,26 @@ def critical_load(mode="overlaid", arc_angle_deg=180.0, nodes=None, degree=3, sc
     return _result(mode, curve, head, loads, bound, tol, met, budget, scale, time.perf_counter() - start)
 
 
+#: the loose keywords critical_load took before the strategy objects (deprecated aliases, symfold.numerics.strategy)
+LEGACY_KEYWORDS = ("nodes", "degree", "scheme", "estimate_error", "tol")
+
+
+def crease_strategy(function: str, collocation: Collocation, solver: SolverOptions) -> tuple:
+    """(intervals, degree, scheme, tol, estimate_error) of the crease NLP's collocation and solver options, checked:
+    degree 3 unless given, a uniform mesh (no grading), IPOPT, its stopping tolerance and limits its own."""
+    solver.check_unused(function, "solver_tol", "max_iterations", "hessian")
+    if solver.method is not None:
+        validate.choice(solver.method, "method", ("ipopt",))
+    if collocation.grading:
+        raise SpecError("grading", f"{function} collocates on a uniform mesh (leave grading unset or 0), "
+                                   f"got {collocation.grading!r}")
+    degree = 3 if collocation.degree is None else collocation.degree
+    intervals = collocation.intervals
+    if intervals is not None:
+        crease_nlp.validate_nodes(intervals, degree, field="intervals")
+    return intervals, degree, collocation.scheme, solver.tol, solver.estimate_error
+
+
 def _result(mode, curve, head, loads, bound, tol, met, budget, scale, wall) -> BucklingResult:
     nlp, first = head.nlp, head.first
     decoded = nlp.decode(first.w)
@@ -545,24 +568,29 @@ def _result(mode, curve, head, loads, bound, tol, met, budget, scale, wall) -> B
         multiplier_coefficient=scale * first.multiplier, solver=info, width=nlp.width, energy=nlp.energy_model)
 
 
-def build_crease_nlp(mode, arc_angle_deg=180.0, nodes=12, degree=3, scheme="legendre", curve=None,
-                     width=0.0) -> CreaseNLP:
-    """The finite-shortening NLP of ``mode`` on ``curve`` (default: the arcs of ``arc_angle_deg``), for continuation;
-    ``width`` W > 0 the finite-width energy."""
-    crease_nlp.validate_mesh(nodes, degree, scheme)
+def build_crease_nlp(mode, arc_angle_deg=180.0, *, collocation: Collocation | None = None, curve=None, width=0.0,
+                     **deprecated) -> CreaseNLP:
+    """The finite-shortening NLP of ``mode`` on ``curve`` (default: the arcs of ``arc_angle_deg``), for continuation,
+    on ``collocation`` (default 12 intervals of degree 3); ``width`` W > 0 the finite-width energy."""
+    collocation, _ = strategy.from_keywords("build_crease_nlp", collocation, None, deprecated,
+                                            ("nodes", "degree", "scheme"))
+    nodes, degree, scheme, _, _ = crease_strategy("build_crease_nlp", collocation.with_defaults(intervals=12),
+                                                  SolverOptions())
     curve = _curve_of(curve, arc_angle_deg)
     return build_problem(mode, curve, nodes, degree, scheme, validate_width(width, curve))
 
 
-def critical_loads(modes, arc_angle_deg: float = 180.0, nodes: int | None = None, curve=None) -> dict:
+def critical_loads(modes, arc_angle_deg: float = 180.0, *, collocation: Collocation | None = None, curve=None,
+                   **deprecated) -> dict:
     """{mode: c} of :func:`critical_load` for several modes, leaving out any mode whose solve fails
     (for marks on a plot, where one failed mode must not sink the figure)."""
     from symfold.errors import SymfoldError
 
+    collocation, _ = strategy.from_keywords("critical_loads", collocation, None, deprecated, ("nodes",))
     out = {}
     for mode in modes:
         try:
-            out[mode] = float(critical_load(mode, arc_angle_deg, nodes=nodes, curve=curve).load_coefficient)
+            out[mode] = float(critical_load(mode, arc_angle_deg, collocation=collocation, curve=curve).load_coefficient)
         except SymfoldError:
             continue
     return out

@@ -30,6 +30,8 @@ from symfold.geometry.intersection import flanks_intersect
 from symfold.mechanics import path_accuracy
 from symfold.mechanics.active_set import ActiveSetContinuation, path_points
 from symfold.mechanics.continuation import Continuation, ContinuationResult, ParametricNLP
+from symfold.numerics import strategy
+from symfold.numerics.strategy import Collocation, SolverOptions
 from symfold.results import Result, SolverInfo
 
 PATH_MODES = ("overlaid", "symmetric")
@@ -352,16 +354,19 @@ def _interpolated_difference(loading, unloading) -> float | None:
     return float(max(diffs)) if diffs else None
 
 
-def build_continuation(mode: str, arc_angle_deg: float = 180.0, nodes: int | None = DEFAULT_NODES, curve=None,
-                       **nlp_options):
-    """The CreaseNLP of ``mode`` (on ``curve``, default the arcs of ``arc_angle_deg``) and its Continuation; an
-    ActiveSetContinuation where the NLP has inequality rows (the overlaid mode at a strip width)."""
+def build_continuation(mode: str, arc_angle_deg: float = 180.0, *, collocation: Collocation | None = None, curve=None,
+                       width=0.0, **deprecated):
+    """The CreaseNLP of ``mode`` (on ``curve``, default the arcs of ``arc_angle_deg``; ``collocation`` default
+    DEFAULT_NODES intervals of degree 3) and its Continuation; an ActiveSetContinuation where the NLP has inequality
+    rows (the overlaid mode at a strip ``width``)."""
     from symfold.mechanics import buckling
     from symfold.mechanics.crease_nlp import MUMPS_ORDER
 
+    collocation, _ = strategy.from_keywords("build_continuation", collocation, None, deprecated,
+                                            ("nodes", "degree", "scheme"))
     validate.choice(mode, "mode", PATH_MODES)
-    crease_nlp = buckling.build_crease_nlp(mode, arc_angle_deg, nodes=DEFAULT_NODES if nodes is None else nodes,
-                                           curve=curve, **nlp_options)
+    crease_nlp = buckling.build_crease_nlp(mode, arc_angle_deg, collocation=collocation.with_defaults(
+        intervals=DEFAULT_NODES), curve=curve, width=width)
     options = {"ipopt_options": {"ipopt.mumps_scaling": 0, **MUMPS_ORDER},
                "parameter_weight": crease_nlp.length**2, "state_weight": 0.1}
     if np.any(np.asarray(crease_nlp.lbg) != np.asarray(crease_nlp.ubg)):
@@ -441,25 +446,37 @@ def _trace(crease_nlp, continuation, targets, unload_targets, start_at, correcto
 
 
 def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100, *, arc_angle_deg: float = 180.0,
-               nodes: int | None = None, curve=None, tol: float | None = None, estimate_error: bool = True,
-               unload: bool = False, start_shortening: float | None = None, corrector: str = "ipopt",
-               warm_start: str = "primal-dual", geometry: bool = True, panel_width: float | None = None,
-               geometry_every: int = 1, show_progress: bool = False, prepared=None, **nlp_options) -> LoadPath:
+               collocation: Collocation | None = None, solver: SolverOptions | None = None, curve=None,
+               width=0.0, unload: bool = False, start_shortening: float | None = None, warm_start: str = "primal-dual",
+               geometry: bool = True, panel_width: float | None = None, geometry_every: int = 1,
+               show_progress: bool = False, prepared=None, **deprecated) -> LoadPath:
     """Trace c(δy) of ``mode`` from near buckling to ``max_shortening`` (curve length unit; default a quarter of
     the chord) in exactly ``steps`` steps (and back with ``unload``), each load with an error bound.
 
-    ``nodes`` None: the mesh doubles from 20 intervals until every point's bound is below ``tol`` (default
-    1e-6, absolute for |c| ≤ 1, relative above); an integer fixes it. ``curve``: a ReferenceCurve or a
+    ``collocation.intervals`` None: the mesh doubles from 20 intervals until every point's bound is below
+    ``solver.tol`` (default 1e-6, absolute for |c| ≤ 1, relative above); an integer fixes it (degree 3 unless
+    given). ``solver.method``: the corrector, "ipopt" (default) or "newton"; ``solver.estimate_error`` False: no
+    bounds. The old keywords ``nodes``, ``degree``, ``scheme``, ``tol``, ``estimate_error``, ``corrector`` still
+    work for one release (DeprecationWarning). ``curve``: a ReferenceCurve or a
     CURVE.toml path (default: the arcs of ``arc_angle_deg``, units κg = 1). ``panel_width`` (ω κ̄g of the fold
     check) defaults to the strip width W κ̄g of a finite-width energy (``width``), else 1/3.
     """
     from symfold.mechanics.buckling import DEFAULT_TOLERANCE, ORDER_CAP, _curve_of, scheme_order
     from symfold.progress import progress as progress_bar
 
+    collocation, solver = strategy.from_keywords("trace_path", collocation, solver, deprecated,
+                                                 ("nodes", "degree", "scheme", "tol", "estimate_error", "corrector"))
+    solver.check_unused("trace_path", "solver_tol", "max_iterations", "hessian")
+    if collocation.grading:
+        raise SpecError("grading", f"trace_path collocates on a uniform mesh (leave grading unset or 0), "
+                                   f"got {collocation.grading!r}")
+    nodes, tol, estimate_error = collocation.intervals, solver.tol, solver.estimate_error
+    corrector = "ipopt" if solver.method is None else solver.method
+    nlp_options = {"width": width}
     validate.choice(mode, "mode", PATH_MODES)
     curve = prepared[0].curve if prepared is not None else _curve_of(curve, arc_angle_deg)
     validate.integer(steps, "steps", low=2, high=MAX_STEPS)
-    validate.choice(corrector, "corrector", ("ipopt", "newton"))
+    validate.choice(corrector, "method", ("ipopt", "newton"))
     width = nlp_options.get("width") or 0.0  # checked with the NLP (symfold.mechanics.buckling)
     strip = width * curve.mean_geodesic_curvature if isinstance(width, (int, float)) and width > 0 else 0.0
     if panel_width is None:
@@ -476,7 +493,7 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
                                            "of its interface (width × max κg must be below 1): no strip to fold")
     tol = DEFAULT_TOLERANCE if tol is None else validate.tolerance(tol)
     if nodes is not None:
-        validate.integer(nodes, "nodes", low=4, high=MAX_FIXED_NODES, what="an integer number of mesh intervals")
+        validate.integer(nodes, "intervals", low=4, high=MAX_FIXED_NODES, what="an integer number of mesh intervals")
     if max_shortening is None:
         max_shortening = 0.25 * curve.chord
     max_shortening = validate.number(max_shortening, "max_shortening", positive=True, unit=f"({curve.length_unit})")
@@ -500,7 +517,7 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
     mesh_study = []
     while True:
         crease_nlp, continuation = prepared if (prepared is not None and not mesh_study) else build_continuation(
-            mode, nodes=intervals, curve=curve, **nlp_options)
+            mode, collocation=collocation.replace(intervals=intervals), curve=curve, width=nlp_options["width"])
         total = len(targets) + len(unload_targets)
         bar = progress_bar(total=total, desc=f"path {mode} ({intervals} intervals)", enabled=show_progress)
         try:

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from symfold.bistrip.plots import plot_results
+from symfold.numerics.strategy import Collocation
 
 NAME = "bistrip"
 
@@ -21,8 +22,8 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     for number in progress(sorted(bistrip.MODES), desc="bistrip modes", enabled=show_progress):
         preset = bistrip.MODES[number]
         result = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters,
-                                       initial_guess=preset.guess, nodes=preset.nodes, degree=preset.degree,
-                                       grading=preset.grading)
+                                       initial_guess=preset.guess, collocation=Collocation(
+                                           intervals=preset.nodes, degree=preset.degree, grading=preset.grading))
         features = bistrip.mode_features(result)
         met = bistrip.feature_check(number, features)
         results.append(result)
@@ -116,15 +117,15 @@ def _paths(show_progress: bool):
     parameters = bistrip.BistripParameters()
     chord = reference(parameters).chord_length
     pinned = BistripProblem.build(None, parameters=parameters, ends="pinned", shortening=0.9 * chord)
-    cases = {"pinned": (pinned, {"nodes": 24, "grading": 0.5}, "pinned, degenerate pair")}
+    cases = {"pinned": (pinned, Collocation(intervals=24, grading=0.5), "pinned, degenerate pair")}
     for number in (1, 2, 5):
         preset = bistrip.MODES[number]
         cases[number] = (BistripProblem.build(preset.force, preset.torsion_ends, preset.parameters),
-                         {"nodes": preset.nodes, "grading": preset.grading}, f"mode {number}")
+                         Collocation(intervals=preset.nodes, grading=preset.grading), f"mode {number}")
     paths, rows = {}, []
     for key in progress(list(cases), desc="bistrip paths", enabled=show_progress):
         problem, mesh, label = cases[key]
-        path = trace_bistrip_path(problem, steps=40 if key == "pinned" else 20, compare_direct=False, **mesh)
+        path = trace_bistrip_path(problem, steps=40 if key == "pinned" else 20, compare_direct=False, collocation=mesh)
         paths[key] = path
         stable = None if problem.ends == "paper" else bool(all(p.stable for p in path.points if p.admissible))
         rows.append({"label": label, "stop": path.stop_reason, "points": len(path.points),
@@ -132,15 +133,16 @@ def _paths(show_progress: bool):
                      "admissible_points": int(sum(bool(p.admissible) for p in path.points)),
                      "first_contact": path.first_contact, "special_points": list(path.special_points)})
     last = paths["pinned"].points[-1]
-    end = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=0.9 * chord, nodes=24,
-                                grading=0.5)
+    end = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=0.9 * chord,
+                                collocation=Collocation(intervals=24, grading=0.5))
     rows[0]["direct_solve_curvature_difference"] = float(np.max(np.abs(end.curvature - last.curvature)))
     # the showcase: the pinned state at the strips' first contact (admissible), not the end of the path (d = 0.9
     # of the chord), whose strips pass through each other
     first = paths["pinned"].first_contact
     shown = end
     if first.get("found") and first.get("last_admissible"):
-        shown = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", nodes=24, grading=0.5,
+        shown = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned",
+                                      collocation=Collocation(intervals=24, grading=0.5),
                                       shortening=first["last_admissible"]["end_displacement"])
     rows[0]["shown_shortening_over_chord"] = float(shown.shortening / chord)
     return paths, rows, shown

@@ -53,13 +53,20 @@ class SweepSpec(Result):
     warm_start: bool = True  # each point of a chain starts from the one before it
 
 
+#: option names a sweep file may use for another: ``intervals`` is the documented name of the mesh intervals, kept
+#: as ``nodes`` inside (the name every stored point's key was made with, so a store made before stays valid)
+OPTION_ALIASES = {"intervals": "nodes"}
+
+
 def _option_name(name, where: str, target) -> str:
     if not isinstance(name, str):
         raise SpecError(where, f"option names are strings, got {name!r}")
     option = name.replace("-", "_")
+    option = OPTION_ALIASES.get(option, option) if OPTION_ALIASES.get(option) in target.OPTIONS else option
     if option not in target.OPTIONS:
+        known = {next((a for a, o in OPTION_ALIASES.items() if o == k), k) for k in target.OPTIONS}
         raise SpecError(where, f"unknown option {name!r} of {target.NAME}; known: "
-                               f"{', '.join(sorted(o.replace('_', '-') for o in target.OPTIONS))}")
+                               f"{', '.join(sorted(o.replace('_', '-') for o in known))}")
     return option
 
 
@@ -76,7 +83,13 @@ def _value(value, where: str):
 def _options(table, where: str, target) -> dict:
     if not isinstance(table, dict):
         raise SpecError(where, f"must be a table, got {type(table).__name__}")
-    return {_option_name(k, f"{where}.{k}", target): _value(v, f"{where}.{k}") for k, v in table.items()}
+    options = {}
+    for k, v in table.items():
+        name = _option_name(k, f"{where}.{k}", target)
+        if name in options:
+            raise SpecError(f"{where}.{k}", f"the same option as {name!r} given twice (intervals and nodes are one)")
+        options[name] = _value(v, f"{where}.{k}")
+    return options
 
 
 def code_version() -> str:
@@ -151,6 +164,9 @@ def parse_sweep(data: dict, base_dir=None) -> SweepSpec:
         names, values = [], []
         for key, listed in grid.items():
             option = _option_name(key, f"grid.{key}", target)
+            if option in names:
+                raise SpecError(f"grid.{key}", f"the same option as {option!r} given twice (intervals and nodes "
+                                               "are one)")
             if not isinstance(listed, list) or not listed:
                 raise SpecError(f"grid.{key}", "must be a non-empty list of values")
             names.append(option)

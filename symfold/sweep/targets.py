@@ -17,6 +17,7 @@ import numpy as np
 
 from symfold import validate
 from symfold.errors import SpecError, SymfoldError
+from symfold.numerics.strategy import Collocation, SolverOptions
 
 #: points of the half ellipse of an ``ellipse_aspect`` curve (a sampled curve: a quintic spline by arclength)
 ELLIPSE_POINTS = 321
@@ -73,9 +74,8 @@ class Buckle:
         curve = reference_curve(options, base_dir)
         start = None if state is None else state.setdefault("chain_start", buckling.ChainStart())
         result = buckling.critical_load(options.get("mode", "overlaid"), options.get("arc_angle", 180.0),
-                                        nodes=options.get("nodes"), degree=options.get("degree", 3),
-                                        scheme=options.get("scheme", "legendre"), tol=options.get("tol"),
-                                        curve=curve, chain_start=start)
+                                        collocation=Collocation.of({"degree": 3, **options}),
+                                        solver=SolverOptions(tol=options.get("tol")), curve=curve, chain_start=start)
         outputs = {"load_coefficient": result.load_coefficient, "load": result.load,
                    "normalised_load": result.normalised_load, "iterations": result.solver.iterations}
         errors = {"load_coefficient_error": result.load_coefficient_error, "load_error": result.load_error}
@@ -102,8 +102,8 @@ class PathTarget:
 
         curve = reference_curve(options, base_dir)
         path = trace_path(options.get("mode", "overlaid"), options.get("max_shortening"), options.get("steps", 100),
-                          arc_angle_deg=options.get("arc_angle", 180.0), nodes=options.get("nodes"), curve=curve,
-                          tol=options.get("tol"), geometry=False)
+                          arc_angle_deg=options.get("arc_angle", 180.0), collocation=Collocation.of(options),
+                          curve=curve, solver=SolverOptions(tol=options.get("tol")), geometry=False)
         last = path.points[-1]
         outputs = {"critical_load_coefficient": path.critical_load_coefficient,
                    "final_load_coefficient": last.load_coefficient, "final_shortening": last.shortening,
@@ -157,14 +157,14 @@ class Bistrip:
             guess_changes, mesh_changes, ends)
         family = repr(sorted((k, v if k not in Bistrip.NUMBERS else v is None) for k, v in options.items()))
         previous = None if state is None else state.get("bistrip")
-        starts = ([dict(solve_options, initial_guess=previous[1])] if previous and previous[0] == family else []) \
-            + [solve_options]
-        for attempt, chosen in enumerate(starts):
+        starts = ([previous[1]] if previous and previous[0] == family else []) + [solve_options["initial_guess"]]
+        solver = SolverOptions(method=options.get("method", "ipopt"), tol=options.get("tol"))
+        for attempt, guess in enumerate(starts):
             try:
-                result = solve_bistrip(force, torsion, parameters, method=options.get("method", "ipopt"), ends=ends,
-                                       load=options.get("load"), shortening=options.get("shortening"),
-                                       continuation=options.get("continuation", "auto"), tol=options.get("tol"),
-                                       build_strips=False, **chosen)
+                result = solve_bistrip(force, torsion, parameters, ends=ends, load=options.get("load"),
+                                       shortening=options.get("shortening"), collocation=Collocation.of(solve_options),
+                                       solver=solver, initial_guess=guess,
+                                       continuation=options.get("continuation", "auto"), build_strips=False)
                 break
             except SymfoldError:
                 if attempt == len(starts) - 1:

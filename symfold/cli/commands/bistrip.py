@@ -63,10 +63,12 @@ def run(args) -> int:
         return _run_path(args, force, ends, parameters, options, end_kind)
     if args.all_branches:
         return _run_branches(args, force, ends, parameters, options, end_kind)
-    result = bistrip.solve_bistrip(force, ends, parameters, method=args.method,
-                                   hessian="exact" if args.exact_hessian else "zero", ends=end_kind, load=args.load,
-                                   shortening=args.shortening, continuation=args.continuation, tol=args.tol,
-                                   **options)
+    from symfold.numerics.strategy import Collocation, SolverOptions
+
+    solver = SolverOptions(method=args.method, tol=args.tol, hessian="exact" if args.exact_hessian else "zero")
+    result = bistrip.solve_bistrip(force, ends, parameters, ends=end_kind, load=args.load, shortening=args.shortening,
+                                   collocation=Collocation.of(options), solver=solver,
+                                   initial_guess=options["initial_guess"], continuation=args.continuation)
     if args.in_plane_stiffness is not None:
         from symfold.bistrip.inplane import with_in_plane
 
@@ -111,13 +113,15 @@ def _run_path(args, force, ends, parameters, options, end_kind) -> int:
 
         raise SpecError("contact", "--contact is built for pinned ends under displacement control: give --ends "
                                    "pinned --shortening D")
-    mesh = {name: options[name] for name in ("nodes", "degree", "grading")}
+    from symfold.numerics.strategy import Collocation, SolverOptions
+
     steps = 50 if args.steps is None else args.steps
     factor = 1.0 if args.max_load_factor is None else args.max_load_factor
     with progress(total=steps, desc="bistrip path", enabled=not args.json) as bar:
         path = trace_bistrip_path(problem, steps=steps, max_load_factor=factor,
-                                  unload=args.unload, switch_branch=args.switch_branch, tol=args.tol,
-                                  progress=lambda k: bar.update(1), **mesh)
+                                  unload=args.unload, switch_branch=args.switch_branch,
+                                  collocation=Collocation.of(options), solver=SolverOptions(tol=args.tol),
+                                  progress=lambda k: bar.update(1))
     contact = _contact_path(path, problem, options) if args.contact else None
     if args.plot:
         from symfold.bistrip.path_plots import plot_path

@@ -7,6 +7,8 @@ from symfold.cli.options import arc_angle_option, check_png, output_path
 
 NAME = "buckle"
 ORDER = 30
+#: library fields named by another option than their destination's last spelling (--nodes, the old name)
+OPTION_FIELDS = {"nodes": "--intervals", "intervals": "--intervals"}
 HELP = "critical Euler buckling load of the degenerate origami (two arcs, or any curve), to a tolerance"
 DESCRIPTION = """\
 Critical load of the degenerate curved-crease origami: two mirror-image strips stitched along a curve
@@ -24,7 +26,7 @@ circular (normal curvature constant, arcs only; closed form
 Accuracy: the mesh is refined (doubling from 2 intervals) until the error bound on c is below --tol
 (default 1e-6, i.e. 8 intervals for the semicircle; absolute for |c| <= 1, relative above; 1e-12 to
 0.1). The printed +- is that bound: discretisation (grid convergence index of the last three meshes),
-the dy -> 0 extrapolation and the solver's stopping error. --nodes N fixes the mesh instead (the bound
+the dy -> 0 extrapolation and the solver's stopping error. --intervals N fixes the mesh instead (the bound
 then uses N/2 and N/4, or 2N and 4N below 16). If round-off stops the refinement above --tol, the
 output says so and gives the floor reached.
 
@@ -57,10 +59,11 @@ def add_arguments(parser):
                         help="CURVE.toml: any reference curve instead of the two arcs (docs/buckling.md)")
     parser.add_argument("--tol", type=float, default=None,
                         help="tolerance on c for the adaptive mesh (default 1e-6)")
-    parser.add_argument("--nodes", type=int, default=None,
+    parser.add_argument("--intervals", "--nodes", dest="nodes", metavar="N", type=int, default=None,
                         help="fix the number of collocation mesh intervals, 4 to 512 up to degree 3 and to "
                              "4608/degree^2 above (56 at degree 9); at the limit 15-26 s of one core and "
-                             "0.3-0.5 GB (default: adaptive)")
+                             "0.3-0.5 GB (default: adaptive) "
+                             "(--nodes: its old name, deprecated, removed in the next release)")
     parser.add_argument("--degree", type=int, default=3, help="collocation degree, 1 to 9 (default 3)")
     parser.add_argument("--scheme", default="legendre", choices=("legendre", "radau"),
                         help="collocation points (default legendre; radau fails for the overlaid mode)")
@@ -76,8 +79,11 @@ def run(args) -> int:
 
     check_png(args.plot, "--plot")
     args.arc_angle = arc_angle_option(args)
-    result = buckling.critical_load(args.mode, args.arc_angle, nodes=args.nodes, degree=args.degree,
-                                    scheme=args.scheme, tol=args.tol, curve=args.curve, width=args.width)
+    from symfold.numerics.strategy import Collocation, SolverOptions
+
+    result = buckling.critical_load(args.mode, args.arc_angle, collocation=Collocation(
+        intervals=args.nodes, degree=args.degree, scheme=args.scheme), solver=SolverOptions(tol=args.tol),
+        curve=args.curve, width=args.width)
     if args.plot is not None:
         plot_shapes([result], args.plot)
     if args.json:
@@ -108,7 +114,7 @@ def run(args) -> int:
         reason = ("the load is an infimum the end rulings approach (the crossing guard part; docs/buckling.md, "
                   "\"Finite width\")" if guard > result.tolerance * max(1.0, abs(result.load_coefficient)) else
                   f"round-off sets a floor of about {floor:.1e}" if floor is not None else
-                  "the finest mesh allowed was reached" if args.nodes is None else "the mesh is fixed by --nodes")
+                  "the finest mesh allowed was reached" if args.nodes is None else "the mesh is fixed by --intervals")
         print(f"  NOTE: the bound is above the requested tolerance {result.tolerance:g}: {reason}")
     meshes = result.solver.extra["meshes"]
     print(f"  IPOPT {result.solver.status}, {result.solver.iterations} iterations, {result.solver.wall_time_s:.2f} s; "

@@ -9,6 +9,8 @@ from symfold.cli.options import arc_angle_option, check_html, check_png, output_
 
 NAME = "path"
 ORDER = 40
+#: library fields named by another option than their destination's last spelling (--nodes, the old name)
+OPTION_FIELDS = {"nodes": "--intervals", "intervals": "--intervals", "method": "--corrector"}
 HELP = "trace the load-shortening path P(dy) of a buckling mode by pseudo-arclength continuation"
 DESCRIPTION = """\
 Trace the load P against the end shortening dy of the degenerate origami (the paper's two arcs, or
@@ -28,7 +30,7 @@ Accuracy: every point's load has an error bound (the same problem on the mesh of
 at that shortening, and the corrector's remaining error); the mesh doubles from 20 intervals until
 every bound is below --tol (default 1e-6), at most to 96 intervals (20, 40, 80, 96; at 96 a 4-step
 path takes about 30 s of one core): a tolerance not met there is reported as not met
-(tolerance_met false in the JSON, "ABOVE the tolerance" in the text). --nodes N fixes the mesh.
+(tolerance_met false in the JSON, "ABOVE the tolerance" in the text). --intervals N fixes the mesh.
 
 Each point is classified stable or unstable by the inertia of the reduced Hessian (within the mode's
 own configuration space), limit points and bifurcations are detected along the path, and the folded
@@ -65,9 +67,10 @@ def add_arguments(parser):
                         help="CURVE.toml: any reference curve instead of the two arcs (docs/buckling.md)")
     parser.add_argument("--tol", type=float, default=None,
                         help="tolerance on the load coefficient at every point (default 1e-6)")
-    parser.add_argument("--nodes", type=int, default=None,
+    parser.add_argument("--intervals", "--nodes", dest="nodes", metavar="N", type=int, default=None,
                         help="fix the collocation mesh intervals, 4 to 96 (at 96 a 4-step path takes about 30 s "
-                             "of one core and 0.4 GB, more with more --steps; default: adaptive from 20)")
+                             "of one core and 0.4 GB, more with more --steps; default: adaptive from 20) "
+                             "(--nodes: its old name, deprecated, removed in the next release)")
     parser.add_argument("--corrector", default="ipopt", choices=("ipopt", "newton"),
                         help="ipopt (warm-started, default) or newton (pseudo-arclength Newton)")
     parser.add_argument("--width", type=float, default=0.0,
@@ -89,6 +92,7 @@ def run(args) -> int:
     from symfold.mechanics.buckling import critical_load, critical_loads
     from symfold.mechanics.path_summary import summary
     from symfold.mechanics.plots import plot_paths
+    from symfold.numerics.strategy import Collocation, SolverOptions
     from symfold.results import jsonable
 
     check_png(args.plot, "--plot")
@@ -104,8 +108,9 @@ def run(args) -> int:
     if args.width:
         options["width"] = args.width
     result = path_module.trace_path(args.mode, args.max_shortening, args.steps, arc_angle_deg=args.arc_angle,
-                                    curve=args.curve, tol=args.tol, nodes=args.nodes, unload=args.unload,
-                                    corrector=args.corrector, geometry=not args.no_geometry,
+                                    curve=args.curve, collocation=Collocation(intervals=args.nodes),
+                                    solver=SolverOptions(tol=args.tol, method=args.corrector), unload=args.unload,
+                                    geometry=not args.no_geometry,
                                     show_progress=not args.quiet, **options)
     if args.plot is not None:
         marks = critical_loads([args.mode], args.arc_angle, curve=args.curve) if not args.width else \
