@@ -111,9 +111,9 @@ def test_options_outside_the_documented_range_are_refused():
     for bad in (0, 10, 2.5):
         with pytest.raises(SpecError, match="degree"):
             bistrip.solve_bistrip(preset.force, degree=bad)
-    with pytest.raises(SpecError, match="nodes.*at most 640"):
+    with pytest.raises(SpecError, match="intervals.*to 640"):
         bistrip.solve_bistrip(preset.force, nodes=1000)
-    with pytest.raises(SpecError, match="nodes"):
+    with pytest.raises(SpecError, match="intervals"):
         bistrip.solve_bistrip(preset.force, nodes=3)
     with pytest.raises(SpecError, match="tol"):
         bistrip.solve_bistrip(preset.force, tol=-1.0)

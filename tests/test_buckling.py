@@ -162,8 +162,8 @@ def test_json_result():
     ({"arc_angle_deg": 0.0}, "arc_angle"), ({"arc_angle_deg": 360.0}, "arc_angle"),
     ({"arc_angle_deg": -10.0}, "arc_angle"), ({"arc_angle_deg": "wide"}, "arc_angle"),
     ({"arc_angle_deg": float("nan")}, "arc_angle"),
-    ({"nodes": 1}, "nodes"), ({"nodes": 2.5}, "nodes"), ({"nodes": True}, "nodes"), ({"nodes": -4}, "nodes"),
-    ({"nodes": 2001}, "nodes"), ({"degree": 0}, "degree"), ({"degree": 10}, "degree"),
+    ({"nodes": 1}, "intervals"), ({"nodes": 2.5}, "intervals"), ({"nodes": True}, "intervals"),
+    ({"nodes": -4}, "intervals"), ({"nodes": 2001}, "intervals"), ({"degree": 0}, "degree"), ({"degree": 10}, "degree"),
     ({"scheme": "euler"}, "scheme"), ({"scheme": "radau"}, "scheme"), ({"shortening": -1e-3}, "shortening"),
     ({"tol": 0.0}, "tol"), ({"tol": 1e-14}, "tol"), ({"tol": "tight"}, "tol"),
 ])
@@ -221,7 +221,7 @@ def test_cli(tmp_path, capsys):
     capsys.readouterr()
     assert main(["buckle", "--nodes", "0", "--json"]) == 2
     err = json.loads(capsys.readouterr().out)
-    assert err["field"] == "--nodes"
+    assert err["field"] == "--intervals"
     assert main(["buckle", "--tol", "-1", "--json"]) == 2
     assert json.loads(capsys.readouterr().out)["field"] == "--tol"
     assert main(["buckle", "--mode", "circular"]) == 0

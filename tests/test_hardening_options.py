@@ -305,7 +305,7 @@ def test_the_adaptive_path_mesh_stops_at_the_nodes_maximum():
     while path.refined_mesh(meshes[-1]) is not None:
         meshes.append(path.refined_mesh(meshes[-1]))
     assert meshes == [20, 40, 80, 96] and path.MAX_NODES == path.MAX_FIXED_NODES == 96
-    _refused(["path", "--nodes", "97"], "--nodes")
+    _refused(["path", "--nodes", "97"], "--intervals")
 
 
 @pytest.mark.parametrize("argv, field", [
@@ -324,14 +324,14 @@ def test_a_fem_mesh_at_the_limit_passes_the_checks(no_ccx):
 
 
 @pytest.mark.parametrize("argv, field, words", [
-    (["--nodes", "641"], "--nodes", "from 4 to 640"), (["--nodes", "3"], "--nodes", "from 4 to 640"),
+    (["--intervals", "641"], "--intervals", "from 4 to 640"), (["--nodes", "3"], "--intervals", "from 4 to 640"),
     (["--degree", "10"], "--degree", "from 1 to 9"), (["--degree", "0"], "--degree", "from 1 to 9"),
-    (["--nodes", "356", "--degree", "9"], "--nodes", "above 3200"),
-    (["--nodes", "641", "--path"], "--nodes", "from 4 to 640"),
-    (["--mode", "5", "--nodes", "400", "--degree", "9"], "--nodes", "above 3200"),
+    (["--nodes", "356", "--degree", "9"], "--intervals", "above 3200"),
+    (["--nodes", "641", "--path"], "--intervals", "from 4 to 640"),
+    (["--mode", "5", "--intervals", "400", "--degree", "9"], "--intervals", "above 3200"),
 ])
 def test_bistrip_meshes_are_bounded_by_their_cost(no_path, argv, field, words):
-    """--nodes 4-640, --degree 1-9, intervals x degree at most 3200 (one solve about 45 s of one core)."""
+    """--intervals 4-640, --degree 1-9, intervals x degree at most 3200 (one solve about 45 s of one core)."""
     assert words in _refused(["bistrip"] + argv, field)
 
 

@@ -55,8 +55,8 @@ def test_help_table_names_every_function():
 def test_bistrip_path_takes_the_solves_arguments():
     solve = inspect.signature(symfold.solve_bistrip).parameters
     trace = inspect.signature(symfold.trace_bistrip_path).parameters
-    for name in ("applied_force", "torsion_ends", "parameters", "ends", "load", "shortening", "nodes", "degree",
-                 "scheme", "grading"):
+    for name in ("applied_force", "torsion_ends", "parameters", "ends", "load", "shortening", "collocation",
+                 "solver"):
         assert name in trace, name
         assert trace[name].default == solve[name].default, name
     with pytest.raises(symfold.SpecError, match="shortening"):

@@ -154,3 +154,13 @@ def test_sweep_files_take_intervals_and_nodes():
         parse_sweep({"target": "buckle", "points": [{"intervals": 8, "nodes": 8}]})
     with pytest.raises(SpecError, match="intervals"):
         parse_sweep({"target": "buckle", "grid": {"nodez": [8]}})
+
+
+def test_the_shell_studies_reduced_models_take_the_objects():
+    from symfold.fem import reduced
+    from symfold.mechanics import buckling
+
+    mesh, solver = Collocation(intervals=8), SolverOptions(estimate_error=False)
+    direct = buckling.critical_load("symmetric", 150.0, collocation=mesh, solver=solver).load_coefficient
+    assert reduced.critical_load_coefficient("symmetric", 150.0, mesh, solver) == direct
+    assert reduced.critical_load_coefficients(150.0, mesh, solver)["symmetric"] == direct

@@ -28,6 +28,7 @@ from symfold.inverse.shape import ShapeGoal, design_shape, is_shape_goal
 from symfold.mechanics.buckling import critical_load
 from symfold.mechanics.path import trace_path
 from symfold.mechanics.reference_curve import parse_curve
+from symfold.numerics.strategy import SolverOptions
 from symfold.results import Result
 
 if sys.version_info >= (3, 11):
@@ -97,11 +98,12 @@ def _forward(goal: DesignGoal, b, mode, at_shortening=None):
     text = goal.family.curve_toml(b, goal.title, goal.length_unit)
     curve = parse_curve(tomllib.loads(text))
     if at_shortening is None:
-        r = critical_load(mode, curve=curve, tol=goal.tol)
+        r = critical_load(mode, curve=curve, solver=SolverOptions(tol=goal.tol))
         return _Forward(r.load_coefficient, r.load_coefficient_error, r.load, int(r.solver.extra["mesh_intervals"]),
                         float(r.error_budget["shortening_relative_to_length"])), text
 
-    path = trace_path(mode, at_shortening, PATH_STEPS, curve=curve, tol=goal.tol, geometry=False)
+    path = trace_path(mode, at_shortening, PATH_STEPS, curve=curve, solver=SolverOptions(tol=goal.tol),
+                      geometry=False)
     point = path.points[-1]
     if abs(point.shortening - at_shortening) > 1e-9 * curve.length:
         raise SolverError(f"the {mode} path did not reach the shortening {at_shortening:g}", status="path_short")

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from symfold import plotting
+from symfold.numerics.strategy import SolverOptions
 from symfold.results import Result
 
 #: the stored shell sweep (a run of ``symfold fem buckle --width-sweep``; ccx is not needed to compare with it)
@@ -46,10 +47,10 @@ def width_comparison(modes=MODES, tol=None, progress=None) -> WidthComparison:
     widths = tuple(float(w) for w in shell["widths"])
     loads, errors, narrow, differences = {}, {}, {}, {}
     for mode in modes:
-        narrow[mode] = float(buckling.critical_load(mode, tol=tol).load_coefficient)
+        narrow[mode] = float(buckling.critical_load(mode, solver=SolverOptions(tol=tol)).load_coefficient)
         results = []
         for width in widths:
-            results.append(buckling.critical_load(mode, width=width, tol=tol))
+            results.append(buckling.critical_load(mode, width=width, solver=SolverOptions(tol=tol)))
             if progress is not None:
                 progress(1)
         loads[mode] = [float(r.load_coefficient) for r in results]

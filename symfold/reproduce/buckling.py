@@ -7,6 +7,7 @@ from pathlib import Path
 from symfold.atomic import write_atomically
 from symfold.mechanics.finite_width_study import plot_width_comparison, width_comparison
 from symfold.mechanics.plots import plot_ellipse_family, plot_load_vs_arc_angle, plot_shapes
+from symfold.numerics.strategy import SolverOptions
 from symfold.reproduce import paper_values
 
 NAME = "buckling"
@@ -67,7 +68,7 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     folder.mkdir(parents=True, exist_ok=True)
     semicircle = {}
     for mode in progress(buckling.MODES, desc="buckling: semicircle", enabled=show_progress):
-        semicircle[mode] = buckling.critical_load(mode, 180.0, tol=1e-9)
+        semicircle[mode] = buckling.critical_load(mode, 180.0, solver=SolverOptions(tol=1e-9))
     reference = solve_reduced_symmetric(180.0, tol=1e-9)
     bound = _overlaid_upper_bound(semicircle["overlaid"])
     plot_shapes([semicircle["overlaid"], semicircle["symmetric"]], folder / "crease_shapes.png")

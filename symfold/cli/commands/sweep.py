@@ -31,8 +31,8 @@ SWEEP.toml:
   [[points]]                      # and/or explicit points, each merged over [options]
   arc_angle = 90.0
 
-Build once, solve many: points equal in their mesh options (buckle: mode, degree, scheme, nodes;
-path: mode, nodes, tol, steps; bistrip: mode, ends, nodes, degree, grading, method, tol) share a
+Build once, solve many: points equal in their mesh options (buckle: mode, degree, scheme, intervals;
+path: mode, intervals, tol, steps; bistrip: mode, ends, intervals, degree, grading, method, tol) share a
 chain, so the NLP built (or loaded from the compiled cache) for its first point serves the rest;
 curve, load and stiffness are the NLP's parameters. Each point starts from the one before it in its
 chain (buckle: its last meshes, shortening and crease; bistrip: its solution, when only numbers
