@@ -26,7 +26,8 @@ defaults are the CLI's:
 =====================  =====================================================================
 
 Results: ``FoldResults``, ``BucklingResult``, ``LoadPath``, ``BistripResult``, ``BistripParameters``,
-``SolverInfo``; errors: ``SymfoldError`` and its kinds ``SpecError``, ``GeometryError``, ``SolverError``.
+``SolverInfo``; the strategy objects every solve takes: ``Collocation`` (the mesh), ``SolverOptions`` (method,
+tolerances, limits); errors: ``SymfoldError`` and its kinds ``SpecError``, ``GeometryError``, ``SolverError``.
 """
 import importlib as _importlib
 
@@ -59,6 +60,8 @@ _ENTRY_POINTS = {
     "sweep": "symfold.sweep:",  # the package itself, callable: symfold.sweep(SWEEP.toml, out=DIR)
     "regenerate": "symfold.codegen:regenerate",
     "SolverInfo": "symfold.results:SolverInfo",
+    "Collocation": "symfold.numerics.strategy:Collocation",
+    "SolverOptions": "symfold.numerics.strategy:SolverOptions",
     "SymfoldError": "symfold.errors:SymfoldError",
     "SpecError": "symfold.errors:SpecError",
     "GeometryError": "symfold.errors:GeometryError",
