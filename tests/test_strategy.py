@@ -122,6 +122,9 @@ def test_solve_bistrip_ends_with_few_parameters_and_keeps_its_numbers():
     with pytest.raises(SpecError) as error:
         symfold.solve_bistrip(ends="pinned", load=0.2, collocation=Collocation(intervals=3))
     assert error.value.field == "intervals"
+    with pytest.raises(SpecError) as error:  # the path's corrector is its own: a method is refused, not ignored
+        symfold.trace_bistrip_path(ends="pinned", load=0.2, solver=SolverOptions(method="newton"))
+    assert error.value.field == "method"
 
 
 def test_command_line_intervals_with_nodes_as_its_alias(capsys):
