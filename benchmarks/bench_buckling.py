@@ -2,9 +2,9 @@
 
 Run: python benchmarks/bench_buckling.py [--json FILE]
 
-For each mode and tolerance 1e-4 ... 1e-10: ``critical_load(mode, tol=...)`` on the semicircle, cold (every
-CasADi transcription, solver and KKT function built afresh) and warm (built once, the second call),
-median of repeats; the meshes the adaptive refinement used, the reported bound on c and the true error
+For each mode and tolerance 1e-4 ... 1e-10: ``critical_load(mode, solver=SolverOptions(tol=...))`` on the
+semicircle, cold (every CasADi transcription, solver and KKT function built afresh) and warm (built once, the
+second call), median of repeats; the meshes the adaptive refinement used, the reported bound on c and the true error
 |c − c_ref| against the closed form (circular) or a converged reference computed here (degree 5,
 tol 1e-11). The baseline is the independent reduced BVP of the symmetric mode by scipy solve_bvp at
 tol 1e-6 (4 digits) as in the earlier benchmark; the old fixed default of 40 intervals (with its
@@ -21,6 +21,7 @@ import time
 from symfold.generated import small_deformation as generated_small_deformation
 from symfold.mechanics import buckling, crease_nlp, sparse_lu
 from symfold.mechanics.buckling_reference import solve_reduced_symmetric
+from symfold.numerics.strategy import Collocation, SolverOptions
 
 TOLERANCES = (1e-4, 1e-6, 1e-8, 1e-9, 1e-10)
 REPEATS = 3
@@ -47,7 +48,8 @@ def timed(fn, repeats=REPEATS, cold=False):
 def reference(mode):
     if mode == "circular":
         return float(generated_small_deformation.circular_load_coefficient()(math.pi))
-    return buckling.critical_load(mode, 180.0, degree=5, tol=1e-11).load_coefficient
+    return buckling.critical_load(mode, 180.0, collocation=Collocation(degree=5),
+                                  solver=SolverOptions(tol=1e-11)).load_coefficient
 
 
 def main():
@@ -59,13 +61,14 @@ def main():
     for mode in buckling.MODES:
         ref = reference(mode)
         for tol in TOLERANCES:
-            cold, result = timed(lambda: buckling.critical_load(mode, 180.0, tol=tol), cold=True)
-            warm, _ = timed(lambda: buckling.critical_load(mode, 180.0, tol=tol))
+            cold, result = timed(lambda: buckling.critical_load(mode, 180.0, solver=SolverOptions(tol=tol)), cold=True)
+            warm, _ = timed(lambda: buckling.critical_load(mode, 180.0, solver=SolverOptions(tol=tol)))
             rows.append({"mode": mode, "tol": tol, "meshes": result.solver.extra["meshes"],
                          "c": result.load_coefficient, "bound": result.load_coefficient_error,
                          "error": abs(result.load_coefficient - ref), "met": result.tolerance_met,
                          "cold_s": cold, "warm_s": warm})
-        old, result = timed(lambda: buckling.critical_load(mode, 180.0, nodes=40), cold=True)
+        old, result = timed(lambda: buckling.critical_load(mode, 180.0, collocation=Collocation(intervals=40)),
+                            cold=True)
         rows.append({"mode": mode, "tol": None, "meshes": result.solver.extra["meshes"], "c": result.load_coefficient,
                      "bound": result.load_coefficient_error, "error": abs(result.load_coefficient - ref),
                      "met": result.tolerance_met, "cold_s": old, "warm_s": None})

@@ -22,6 +22,7 @@ os.environ.setdefault("MKL_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 
 from symfold.mechanics.path import _crease_shape, admissibility, build_continuation, trace_path  # noqa: E402
+from symfold.numerics.strategy import Collocation, SolverOptions  # noqa: E402
 
 VARIANTS = (("ipopt, primal-dual warm start", "ipopt", "primal-dual"),
             ("ipopt, primal warm start", "ipopt", "primal"),
@@ -33,7 +34,7 @@ def run(nodes: int, steps: int, max_shortening: float):
     rows = []
     for mode in ("overlaid", "symmetric"):
         begin = time.perf_counter()
-        nlp, continuation = build_continuation(mode, nodes=nodes)
+        nlp, continuation = build_continuation(mode, collocation=Collocation(intervals=nodes))
         build = time.perf_counter() - begin
         # the NLP's shortening is δy/L; the continuation metric weighs it by L², so parameter_step is in δy
         step = max_shortening / steps
@@ -104,7 +105,8 @@ def main():
         bounded = trace_path(mode, args.max_shortening, args.steps, geometry=False)
         with_bounds = time.perf_counter() - begin
         begin = time.perf_counter()
-        trace_path(mode, args.max_shortening, args.steps, nodes=bounded.nodes, estimate_error=False, geometry=False)
+        trace_path(mode, args.max_shortening, args.steps, collocation=Collocation(intervals=bounded.nodes),
+                   solver=SolverOptions(estimate_error=False), geometry=False)
         without = time.perf_counter() - begin
         print(f"{mode:<10} tol 1e-6: {with_bounds:6.2f} s on {bounded.nodes} intervals (largest bound "
               f"{bounded.max_load_coefficient_error:.1e}); same mesh without bounds {without:6.2f} s "
