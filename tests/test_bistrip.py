@@ -122,40 +122,6 @@ def test_force_is_constant_in_space(mode_results):
     assert np.max(np.abs(spatial - spatial[0])) < 1e-4
 
 
-def test_mesh_convergence_order():
-    """Degree-3 Gauss-Legendre collocation: observed order about 5.1-5.5 at the mesh points on these
-    meshes (theory 2d = 6; the free-end boundary layers keep it pre-asymptotic, see docs/bistrip.md)."""
-    preset = SMALL
-    station = preset.parameters.length / 2
-    values = {}
-    for intervals in (5, 10, 20, 80):
-        r = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=intervals,
-                                  degree=3, initial_guess=preset.guess, build_strips=False, field_error=False)
-        values[intervals] = np.array([r.curvature[0], np.interp(station, r.s, r.curvature), r.m12[0]])
-    errors = [np.max(np.abs(values[n] - values[80])) for n in (5, 10, 20)]
-    orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
-    assert np.all(orders > 5.0), orders
-    assert errors[-1] < 1e-7
-
-
-def test_mesh_convergence_order_degree_5():
-    """Degree-5 Gauss-Legendre (the presets' scheme): observed order 9.5 and 11.2 on 4, 6, 8 intervals in the
-    regular state (theory 2d = 10 at the mesh points; Appendix B's state, whose polynomials are in κ rather
-    than θ, gave 7.7-8.1, pre-asymptotic); below ~3e-10 the error is at the floor set by
-    the conditioning of the system (residual 1e-13), which is why 12 intervals suffice for modes 1-3."""
-    preset = SMALL
-    values = {}
-    for intervals in (4, 6, 8, 64):
-        r = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=intervals, degree=5,
-                                  initial_guess=preset.guess, build_strips=False, solver_tol=1e-12,
-                                  field_error=False)
-        values[intervals] = np.array([r.curvature[0], r.m12[0], r.m22[0]])
-    errors = np.array([np.max(np.abs(values[n] - values[64])) for n in (4, 6, 8)])
-    orders = np.log(errors[:-1] / errors[1:]) / np.log(np.array([6 / 4, 8 / 6]))
-    assert np.all(orders > 7.0) and np.all(orders < 12.5), orders
-    assert errors[-1] < 1e-8
-
-
 def test_every_preset_is_solved_by_ipopt_from_its_guess(mode_results):
     """The default path is IPOPT on the constrained NLP, with no fallback, for all six modes of Fig. 6."""
     for number, result in mode_results.items():

@@ -5,7 +5,8 @@ conditions hold at the solution; pinned ends have zero resultant moments at both
 component of M(L) that is not imposed) and the force along the chord; clamped ends keep the prescribed
 frames; the balance laws of the two rods hold along the solution, checked from the state alone (an
 independent numpy implementation of eq:N&Mcomponent, eq:localmoment and eq:creasemomentprojection with
-the restoring crease spring); and the solutions converge with the mesh.
+the restoring crease spring); their observed orders under mesh refinement are in
+tests/test_convergence_orders.py.
 """
 import dataclasses
 import json
@@ -232,23 +233,6 @@ def test_moment_is_transported_by_the_force_in_the_fixed_frame(solutions):
         r = solutions[name]
         gap = r.end_moments[1] - r.end_moments[0] + np.cross(r.end_to_end, r.force_fixed)
         assert np.max(np.abs(gap)) < 1e-8, (name, gap)
-
-
-# ---- mesh convergence -----------------------------------------------------------------------------
-@pytest.mark.slow
-@pytest.mark.parametrize("ends", ["pinned", "clamped"])
-def test_mesh_convergence_pinned_and_clamped(ends):
-    """Degree 3 on 4, 8, 16, 32 intervals against 64: the shortening, κ(0) and |M(0)| under load 0.3 converge at
-    observed orders 4.4-4.6, 5.3-5.4, 5.8 (measured), approaching the theory's 6 at the mesh points."""
-    values = {}
-    for intervals in (4, 8, 16, 32, 64):
-        r = bistrip.solve_bistrip(None, parameters=GENERIC, ends=ends, load=0.3, nodes=intervals, degree=3,
-                                  build_strips=False, solver_tol=1e-12, field_error=False)
-        values[intervals] = np.array([r.shortening, r.curvature[0], np.linalg.norm(r.end_moments[0])])
-    errors = np.array([np.max(np.abs(values[n] - values[64])) for n in (4, 8, 16, 32)])
-    orders = np.log2(errors[:-1] / errors[1:])
-    assert np.all(orders > 4.0) and orders[-1] > 5.5, (errors, orders)
-    assert errors[-1] < 1e-8
 
 
 # ---- input and the command line ----------------------------------------------------------------------

@@ -229,33 +229,6 @@ def test_cli(tmp_path, capsys):
     assert "c = 1" in text and "±" in text and "bound = discretisation" in text
 
 
-def _study(mode, degree, meshes, shortening=3e-4):
-    curve = arc_curve(180.0)
-    values = [buckling._load_at_mesh(mode, curve, n, degree, "legendre", shortening, 1 / math.pi**3, 1e-9).coefficient
-              for n in meshes]
-    diffs = np.abs(np.diff(values))
-    return np.array(values), np.log2(diffs[:-1] / diffs[1:])
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("mode", buckling.MODES)
-def test_mesh_convergence_order_legendre3(mode):
-    # Gauss–Legendre of degree 3 has order 2d = 6; the same shortening on every mesh
-    values, orders = _study(mode, 3, [4, 8, 16, 32])
-    if mode == "overlaid":
-        # observed 7.0 then 6.6: not yet cleanly asymptotic where κn → 0 at the pinned ends and t is weakly
-        # determined; asserted within [5.5, 7.5]
-        assert np.all((orders > 5.5) & (orders < 7.5)), orders
-    else:
-        assert np.all(np.abs(orders - 6.0) < 0.3), orders
-
-
-@pytest.mark.slow
-def test_mesh_convergence_order_legendre2_symmetric():
-    values, orders = _study("symmetric", 2, [8, 16, 32, 64])
-    assert np.all(np.abs(orders - 4.0) < 0.3), orders
-
-
 @pytest.mark.slow
 def test_overlaid_differs_from_the_paper():
     r = buckling.critical_load("overlaid", 180.0, tol=1e-9)

@@ -41,17 +41,14 @@ def test_a_clockwise_curve_is_its_mirror_image():
     assert a.load_coefficient == pytest.approx(b.load_coefficient, abs=1e-12)
 
 
-def test_varying_curvature_converges_at_the_observed_order():
-    # half ellipse of aspect ratio 3/2 (exact κg(s)): degree 3 on 8, 16, 32, 64 intervals converges at order ~6
+def test_varying_curvature_adaptive_load_agrees_with_a_fine_mesh():
+    """Half ellipse of aspect ratio 3/2 (exact κg(s)): the adaptive load is within its bound of 64 intervals (the
+    order on 8 ... 64 intervals is in tests/test_convergence_orders.py)."""
     curve = from_planar(EllipseArc(1.5, 1.0), kind="ellipse")
-    scale = 1.0 / (math.pi * curve.turning_angle**2)
-    values = np.array([buckling._load_at_mesh("symmetric", curve, n, 3, "legendre", 3e-4, scale, 1e-9).coefficient
-                       for n in (8, 16, 32, 64)])
-    differences = np.abs(np.diff(values))
-    orders = np.log2(differences[:-1] / differences[1:])
-    assert np.all(orders > 5.3) and np.all(orders < 7.5), (values, orders)
+    fine = buckling.critical_load("symmetric", curve=curve, nodes=64, shortening=3e-4, estimate_error=False,
+                                  tol=1e-9).load_coefficient
     adaptive = buckling.critical_load("symmetric", curve=curve, tol=1e-8)
-    assert abs(adaptive.load_coefficient - values[-1]) <= adaptive.load_coefficient_error + 1e-8
+    assert abs(adaptive.load_coefficient - fine) <= adaptive.load_coefficient_error + 1e-8
     # the ellipse is no arc: its coefficient uses the mean geodesic curvature Θ/L and differs from the circle's
     assert abs(adaptive.load_coefficient - 0.9740016) > 0.05
 

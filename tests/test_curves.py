@@ -132,25 +132,15 @@ def test_sampled_circle_and_parabola_against_closed_forms():
     assert np.allclose(reverse.curvature(reverse.length - s), -k, atol=1e-5)
 
 
-def test_sampled_spline_curvature_converges_at_fourth_order():
-    """Quintic interpolating spline: curvature (a second derivative) error O(h⁴) as the samples double.
-
-    Measured away from the ends (10% of the length each side), where the not-a-knot end conditions
-    do not pollute the rate; the maximum over the whole curve also falls faster than h⁴ here.
-    """
+def test_sampled_spline_length_converges_beyond_the_curvature():
+    """The length of the quintic spline (quadrature + O(h⁶)) falls faster than h⁴ as the samples double; the
+    curvature's O(h⁴) is in tests/test_convergence_orders.py."""
     length = _parabola_arclength(1.5) - _parabola_arclength(-1.0)
-    s_check = np.linspace(0.1 * length, 0.9 * length, 161)
-    _, k, _ = _parabola_closed_form(s_check)
-    errors, length_errors = [], []
+    length_errors = []
     for count in (24, 48, 96, 192):
         x = np.linspace(-1.0, 1.5, count)
-        curve = Sampled(np.c_[x, x ** 2 / 2])
-        errors.append(np.max(np.abs(curve.curvature(s_check) - k)))
-        length_errors.append(abs(curve.length - length))
-    orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
-    assert orders[-1] == pytest.approx(4.0, abs=0.3), (errors, orders)
-    assert np.all(orders > 3.7)
-    assert length_errors[-1] < 1e-13 and np.all(np.diff(np.log(length_errors)) < -4)  # quadrature + O(h⁶)
+        length_errors.append(abs(Sampled(np.c_[x, x ** 2 / 2]).length - length))
+    assert length_errors[-1] < 1e-13 and np.all(np.diff(np.log(length_errors)) < -4)
 
 
 def test_sampled_smoothing_recovers_noisy_circle():
@@ -302,15 +292,6 @@ def test_crease_from_points_twisted_cubic_curvature_torsion_and_derivative():
 
     dkappa_ds = (kappa_of(tt + h) - kappa_of(tt - h)) / (2 * h) / speed
     assert np.allclose(crease.curvature_derivative, dkappa_ds, atol=1e-3)
-
-
-def test_crease_from_points_torsion_converges():
-    """Torsion (a third derivative of the quintic spline) converges at O(h³) or better."""
-    a, c = 2.0, 0.5
-    tau = c / (a * a + c * c)
-    errors = [np.max(np.abs(crease_from_points(_helix(a, c, n), stations=60).torsion - tau)) for n in (20, 40, 80)]
-    orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
-    assert np.all(orders > 2.7), (errors, orders)
 
 
 def test_crease_from_points_inflection_names_the_station():

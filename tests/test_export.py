@@ -13,7 +13,7 @@ import pytest
 from symfold.geometry import export, pattern
 from symfold.geometry.pipeline import fold_spec
 from symfold.geometry.spec import load_spec, parse_spec
-from symfold.reproduce.geometry import DEGENERATE_CASE, general_case_spec, isometry_study
+from symfold.reproduce.geometry import DEGENERATE_CASE
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 SVG = {"svg": "http://www.w3.org/2000/svg"}
@@ -116,15 +116,6 @@ def test_example_obj_has_no_unused_vertices(tmp_path):
         vertices, faces = _read_obj(tmp_path / "f.obj")
         assert np.array_equal(np.unique(faces), np.arange(len(vertices)))
         assert result.report["mesh"]["vertices"] == len(vertices)
-
-
-def test_isometry_error_converges_at_third_order():
-    """Chords of the developable flank vs their flat lengths: O(h³) as stations and generator points double."""
-    spec = general_case_spec()
-    rows = isometry_study(spec, spec.branches[1], levels=(25, 50, 100, 200))
-    orders = [row["observed_order"] for row in rows[1:]]
-    assert orders[-1] == pytest.approx(3.0, abs=0.2), rows
-    assert all(abs(order - 3.0) < 0.3 for order in orders), rows
 
 
 # --------------------------------------------------------------------------------------------------

@@ -120,18 +120,6 @@ def test_cli_width_json_and_refusal():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("mode", ["overlaid", "symmetric"])
-def test_mesh_convergence_at_the_papers_width(mode):
-    loads = [buckling.critical_load(mode, width=1 / 3, nodes=n, estimate_error=False).load_coefficient
-             for n in (4, 8, 16, 32)]
-    differences = np.abs(np.diff(loads))
-    assert differences[-1] < 1e-5 * loads[-1]
-    orders = [math.log2(differences[i] / differences[i + 1]) for i in range(2)]
-    # symmetric: the scheme's order 6; overlaid: the active crossing rows at the ends (not smooth) leave ~3.5
-    assert orders[-1] > (5.0 if mode == "symmetric" else 2.5), orders
-
-
-@pytest.mark.slow
 @pytest.mark.skipif(shutil.which("ccx") is None, reason="CalculiX (ccx) is not on PATH")
 def test_overlaid_load_at_a_sixth_is_the_shells():
     # a small shell run (S8R 2 × 32, ω κg = 1/6, ν = 0): the stored 4 × 64 sweep has 0.884372, the model 0.884958

@@ -1,6 +1,6 @@
 """Built flanks of a non-trivial two-strip origami: isometry, developability and the crease's geodesic
-curvature, with the observed orders of convergence under station refinement; the admissible domain;
-bad input."""
+curvature (their observed orders under station refinement in tests/test_convergence_orders.py, from
+:func:`flank_errors`); the admissible domain; bad input."""
 from __future__ import annotations
 
 import numpy as np
@@ -11,8 +11,6 @@ from symfold.geometry import crease as crease_module
 from symfold.geometry import curves, fold
 
 LENGTH = 2.0
-POINTS_PER_GENERATOR = 12
-LEVELS = (41, 81, 161, 321)  # h halves
 #: branches (+1,−1,+1,+1) and (−1,+1,−1,−1) contain all four distinct flanks
 COVERING = (fold.ALL_BRANCHES[0], fold.ALL_BRANCHES[3])
 
@@ -36,9 +34,9 @@ def torsion(s):
     return 0.4 - 0.3 * s + 0.1 * s**2
 
 
-@pytest.fixture(scope="module")
-def strips():
-    """Interfaces with non-constant κg on both sides (κgL ∈ [0.5, 1], κgR ∈ [−0.7, −0.4]), same length."""
+def build_strips():
+    """Interfaces with non-constant κg on both sides (κgL ∈ [0.5, 1], κgR ∈ [−0.7, −0.4]), same length, and
+    their outer boundaries: (left, left outer, right, right outer)."""
     left = curves.Sampled(planar_points(lambda s: 0.5 + 0.25 * s, LENGTH))
     points = planar_points(lambda s: -0.4 - 0.3 * np.sin(1.5 * s), LENGTH)
     right = curves.Sampled(points * (left.length / curves.Sampled(points).length))
@@ -48,6 +46,11 @@ def strips():
         return curves.Sampled(interface.point(s) + distance * interface.normal(s))
 
     return left, outer(left, 0.25), right, outer(right, -0.25)
+
+
+@pytest.fixture(scope="module")
+def strips():
+    return build_strips()
 
 
 def crease_at(stations, length):
@@ -92,54 +95,12 @@ def flank_errors(flank: fold.Flank, s):
     return isometry, developability, geodesic
 
 
-@pytest.fixture(scope="module")
-def convergence(strips):
-    left, left_outer, right, right_outer = strips
-    rows = []
-    for stations in LEVELS:
-        crease = crease_at(stations, left.length)
-        configurations = fold.fold_all(crease, left, left_outer, right, right_outer, COVERING,
-                                       points_per_generator=POINTS_PER_GENERATOR)
-        flanks = [f for c in configurations for f in (c.left, c.right)]
-        assert len({(f.side, f.sigma) for f in flanks}) == 4
-        rows.append(np.max([flank_errors(f, crease.s) for f in flanks], axis=0))
-    return np.array(rows)
-
-
-def observed_orders(errors):
-    return np.log2(errors[:-1] / errors[1:])
-
-
 def test_case_is_non_trivial(strips):
     left, _, right, _ = strips
     s = np.linspace(0.0, left.length, 50)
     assert np.ptp(left.curvature(s)) > 0.3 and np.ptp(right.curvature(s)) > 0.2
     assert np.all(left.curvature(s) > 0) and np.all(right.curvature(s) < 0)
     assert np.ptp(curvature(s)) > 0.25 and np.ptp(torsion(s)) > 0.2
-
-
-def test_isometry_edges_converge_at_third_order(convergence):
-    """Edge lengths agree to O(h³): the first fundamental forms and their first derivatives agree, the
-    second fundamental form enters |ΔD|² at O(h⁴) on edges of length O(h)."""
-    errors = convergence[:, 0]
-    assert errors[-1] < 1e-7
-    orders = observed_orders(errors)
-    assert np.all(np.abs(orders - 3.0) < 0.2), orders
-
-
-def test_normal_constant_along_generators_at_second_order(convergence):
-    errors = convergence[:, 1]
-    assert errors[-1] < 2e-5
-    orders = observed_orders(errors)
-    assert np.all(np.abs(orders - 2.0) < 0.3), orders
-    assert abs(orders[-1] - 2.0) < 0.1
-
-
-def test_crease_geodesic_curvature_on_the_surface_at_second_order(convergence):
-    errors = convergence[:, 2]
-    assert errors[-1] < 1e-4
-    orders = observed_orders(errors)
-    assert np.all(np.abs(orders - 2.0) < 0.1), orders
 
 
 def test_flank_data_are_consistent(strips):

@@ -107,13 +107,22 @@ def test_results_become_json_with_non_finite_numbers_as_null():
 #: documented lazy imports (docs/architecture.md); any other import belongs at the top of its module.
 LAZY_IMPORTS = frozenset({"casadi", "scipy", "matplotlib", "mpl_toolkits", "plotly", "dask", "distributed", "sympy",
                           "symfold.generated", "symfold.derivations"})
-#: (module, symfold module) pairs of the same kind: a layer whose modules load CasADi and SciPy, imported on first use
-#: so that the importing package stays light
-LAZY_LAYERS = {("symfold.fem.reduced", "symfold.mechanics"): "the reduced models; symfold.fem (curve files, decks, "
-                                                             "the plate check) is used without them"}
+#: (module, symfold package) pairs of the same kind: a layer (the package or any module in it) whose modules load
+#: CasADi and SciPy, or many modules, imported on first use so that the importing module stays light
+LAZY_LAYERS = {
+    ("symfold.fem.reduced", "symfold.mechanics"): "the reduced models; symfold.fem (curve files, decks, the plate "
+                                                  "check) is used without them",
+    ("symfold.reproduce", "symfold.sweep"): "the sweep engine runs the sections; the command line reads SECTIONS "
+                                            "from symfold.reproduce while building its parser (symfold --help), "
+                                            "0.07 s of imports without the engine, 0.69 s with it",
+    **{("symfold.sweep.targets", layer): "each adapter imports its own solver on first use, so that a sweep's "
+                                         "worker loads only its target's (0.94 s of imports with buckle's, 1.96 s "
+                                         "with every target's)"
+       for layer in ("symfold.mechanics", "symfold.bistrip", "symfold.fem", "symfold.inverse")},
+}
 
 #: the modules still holding function-level imports outside LAZY_IMPORTS, hidden cycles or private imports while
-#: they are rewritten (the bistrip solver's rooms; the crease path, buckling, reproduce and the sweep), with how many
+#: they are rewritten (the bistrip solver's rooms; the crease path and buckling), with how many
 #: such imports each may hold at most: the counts may only fall, and an entry that no longer offends fails the
 #: test below (remove it).
 _BISTRIP = {
@@ -125,10 +134,7 @@ _BISTRIP = {
 }
 _PATH_AND_SWEEP = {
     "symfold.mechanics.buckling": 3, "symfold.mechanics.crease_nlp": 2, "symfold.mechanics.finite_width_study": 1,
-    "symfold.mechanics.path": 13, "symfold.reproduce": 2,
-    "symfold.reproduce.bistrip": 8, "symfold.reproduce.buckling": 11, "symfold.reproduce.fem": 6,
-    "symfold.reproduce.geometry": 6, "symfold.reproduce.path": 1, "symfold.sweep": 2, "symfold.sweep.plots": 1,
-    "symfold.sweep.spec": 2, "symfold.sweep.targets": 8,
+    "symfold.mechanics.path": 13,
 }
 #: codegen's source is hashed into every generated header: its one late ``import ast`` goes with the next regeneration
 ALLOWED_FUNCTION_LEVEL = {**_BISTRIP, **_PATH_AND_SWEEP, "symfold.codegen": 1}
@@ -229,7 +235,8 @@ def _function_level_offenders(trees):
     for name, (path, tree) in trees.items():
         for node, target, _, top in _imports(name, path, tree):
             lazy = any(target == root or target.startswith(root + ".") for root in LAZY_IMPORTS) \
-                or (name, target) in LAZY_LAYERS
+                or any(name == module and (target == layer or target.startswith(layer + "."))
+                       for module, layer in LAZY_LAYERS)
             adapter = name.startswith("symfold.cli") and target.startswith("symfold")
             if not top and not lazy and not adapter and target != "__future__":
                 offenders.setdefault(name, []).append(f"line {node.lineno}: {target}")

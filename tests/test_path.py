@@ -1,9 +1,9 @@
 """Load–shortening paths of the degenerate origami (symfold.mechanics.path) and the `symfold path` command.
 
 Evidence asked for by the large-deformation issue: the δy → 0 limit of the path is the critical load
-of `symfold buckle` (to 3 digits, in fact to about 1e-7), the load converges under mesh refinement at
-the collocation order, the multiplier load equals the energy slope, and loading and unloading agree
-where the path is stable.
+of `symfold buckle` (to 3 digits, in fact to about 1e-7), the multiplier load equals the energy slope, and
+loading and unloading agree where the path is stable (the load's observed order under mesh refinement is in
+tests/test_convergence_orders.py).
 """
 import json
 
@@ -85,26 +85,6 @@ def _load_at(mode, nodes, degree, shortening):
     nlp, continuation = build_continuation(mode, nodes=nodes, degree=degree)
     relative = shortening / nlp.length  # the NLP's shortening is in units of the crease length
     return continuation.start(relative, nlp.initial_guess(relative)).load
-
-
-@pytest.mark.parametrize("shortening", [0.2, 0.6])
-def test_mesh_convergence_symmetric(shortening):
-    # Gauss–Legendre of degree 2: order 4 (measured 3.93–3.99 at δy = 0.2 and 0.6)
-    values = np.array([_load_at("symmetric", n, 2, shortening) for n in (4, 8, 16)])
-    differences = np.abs(np.diff(values))
-    order = np.log2(differences[0] / differences[1])
-    assert abs(order - 4.0) < 0.15, (values, order)
-
-
-@pytest.mark.slow
-def test_mesh_convergence_overlaid():
-    # degree 3 (order 6): measured 6.7 (δy = 0.2) and 7.4 (δy = 0.6) on 6→12→24 intervals, still
-    # pre-asymptotic (faster than 6); the loads agree to 1e-8 at 24 intervals
-    values = np.array([_load_at("overlaid", n, 3, 0.6) for n in (6, 12, 24)])
-    differences = np.abs(np.diff(values))
-    order = np.log2(differences[0] / differences[1])
-    assert 5.7 < order < 8.5, (values, order)
-    assert differences[-1] < 1e-6
 
 
 @pytest.mark.parametrize("mode", ["overlaid", "symmetric"])

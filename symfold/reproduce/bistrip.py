@@ -6,16 +6,19 @@ from pathlib import Path
 
 import numpy as np
 
+from symfold import bistrip
+from symfold.bistrip.ends import reference
+from symfold.bistrip.path import trace_bistrip_path
+from symfold.bistrip.path_plots import plot_path_panels
 from symfold.bistrip.plots import plot_results
+from symfold.bistrip.problem import BistripProblem
+from symfold.progress import progress
 
 NAME = "bistrip"
 
 
 def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     """Modes 1-6 of Fig. 6 with the documented presets; one PNG; features vs the paper's description."""
-    from symfold import bistrip
-    from symfold.progress import progress
-
     start = time.perf_counter()
     results, rows, data = [], [], {}
     for number in progress(sorted(bistrip.MODES), desc="bistrip modes", enabled=show_progress):
@@ -47,8 +50,6 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     plot_results(results + [pinned_shown], [f"mode {n}" for n in sorted(bistrip.MODES)]
                  + [f"pinned ends at first contact, d = {shown_fraction:.3g} chord (degenerate pair)"],
                  outdir / "bistrip" / "bistrip_modes.png")
-    from symfold.bistrip.path_plots import plot_path_panels
-
     plot_path_panels([([paths["pinned"]], ["pinned ends, kg = (0.3, -0.3), displacement control"]),
                       ([paths[n] for n in (1, 2, 5)], [f"mode {n} from zero load" for n in (1, 2, 5)])],
                      ["pinned compression of the degenerate pair: stable solid, unstable dashed",
@@ -107,12 +108,6 @@ def _contact_line(row) -> str:
 
 def _paths(show_progress: bool):
     """The pinned compression path of the degenerate pair and modes 1, 2, 5 traced from zero load."""
-    from symfold import bistrip
-    from symfold.bistrip.ends import reference
-    from symfold.bistrip.path import trace_bistrip_path
-    from symfold.bistrip.problem import BistripProblem
-    from symfold.progress import progress
-
     parameters = bistrip.BistripParameters()
     chord = reference(parameters).chord_length
     pinned = BistripProblem.build(None, parameters=parameters, ends="pinned", shortening=0.9 * chord)

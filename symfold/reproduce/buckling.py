@@ -2,11 +2,20 @@
 from __future__ import annotations
 
 import json
+import warnings
 from pathlib import Path
 
+import numpy as np
+from scipy.interpolate import CubicSpline
+
 from symfold.atomic import write_atomically
+from symfold.mechanics import buckling
+from symfold.mechanics.buckling_reference import solve_reduced_symmetric, trial_shape_load
 from symfold.mechanics.finite_width_study import plot_width_comparison, width_comparison
+from symfold.mechanics.intrinsic_curve import EllipseArc
 from symfold.mechanics.plots import plot_ellipse_family, plot_load_vs_arc_angle, plot_shapes
+from symfold.mechanics.reference_curve import from_planar
+from symfold.progress import progress
 from symfold.reproduce import paper_values
 
 NAME = "buckling"
@@ -17,13 +26,6 @@ ELLIPSE_RATIOS = (0.5, 0.75, 1.0, 1.5, 2.0)  # b/a of the half ellipses (a along
 
 def _overlaid_upper_bound(result) -> float:
     """E/δy of the solved overlaid crease re-integrated independently (an upper bound of the load)."""
-    import warnings
-
-    import numpy as np
-    from scipy.interpolate import CubicSpline
-
-    from symfold.mechanics.buckling_reference import trial_shape_load
-
     amp = float(np.abs(result.normal_curvature).max())
     shape = CubicSpline(result.s, result.normal_curvature / amp)
     generator = CubicSpline(result.s, result.generator_cot_beta)
@@ -34,11 +36,6 @@ def _overlaid_upper_bound(result) -> float:
 
 def _ellipse_family(show_progress: bool) -> dict:
     """{mode: [(c, bound)]} for half ellipses of the aspect ratios ELLIPSE_RATIOS (default tolerance)."""
-    from symfold.mechanics import buckling
-    from symfold.mechanics.intrinsic_curve import EllipseArc
-    from symfold.mechanics.reference_curve import from_planar
-    from symfold.progress import progress
-
     out = {"overlaid": [], "symmetric": []}
     for ratio in progress(ELLIPSE_RATIOS, desc="buckling: ellipses", enabled=show_progress):
         curve = from_planar(EllipseArc(1.0, ratio), kind="ellipse", title=f"half ellipse b/a = {ratio:g}")
@@ -50,18 +47,12 @@ def _ellipse_family(show_progress: bool) -> dict:
 
 def _width_comparison(show_progress: bool):
     """The finite-width model at the stored shell sweep's widths (docs/buckling.md, "Against the shell")."""
-    from symfold.progress import progress
-
     with progress(total=10, desc="buckling: finite widths", enabled=show_progress) as bar:
         return width_comparison(progress=bar.update)
 
 
 def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     """Critical loads of the three modes for the semicircle and c against arc angle (eq:eP1, eq:eP2)."""
-    from symfold.mechanics import buckling
-    from symfold.mechanics.buckling_reference import solve_reduced_symmetric
-    from symfold.progress import progress
-
     outdir = Path(outdir)
     folder = outdir / "buckling"
     folder.mkdir(parents=True, exist_ok=True)

@@ -11,7 +11,13 @@ import json
 from pathlib import Path
 
 from symfold.atomic import write_atomically
+from symfold.fem import plots
+from symfold.fem.buckling import buckle
+from symfold.fem.plate import plate_buckling
+from symfold.fem.report import agreement
 from symfold.fem.run import INSTALL_HINT, find_ccx
+from symfold.fem.study import width_sweep
+from symfold.results import jsonable
 
 NAME = "fem"
 TITLE = "Shell finite elements beside the reduced models (CalculiX; Sec. 3.2, Fig. 5)"
@@ -23,12 +29,6 @@ def reproduce_section(outdir, show_progress: bool) -> dict:
         return {"title": TITLE, "skipped": True, "files": [],
                 "markdown": f"CalculiX (`ccx`) is not installed, so the shell cross-validation was skipped: "
                             f"{INSTALL_HINT}."}
-    from symfold.fem import plots
-    from symfold.fem.buckling import buckle
-    from symfold.fem.plate import plate_buckling
-    from symfold.fem.report import agreement
-    from symfold.fem.study import width_sweep
-
     folder = Path(outdir) / "fem"
     folder.mkdir(parents=True, exist_ok=True)
     plate = plate_buckling(mesh=(16, 16))
@@ -37,8 +37,6 @@ def reproduce_section(outdir, show_progress: bool) -> dict:
     sweep = width_sweep(show_progress=show_progress, computed=(modes,))  # its first width is the specimen
     plots.plot_width_sweep(sweep, folder / "width_sweep.png")
     data = {"plate": plate.to_dict(), "modes": modes.to_dict(), "width_sweep": sweep.to_dict()}
-    from symfold.results import jsonable
-
     write_atomically(folder / "fem.json", lambda target: target.write_text(json.dumps(jsonable(data)) + "\n"))
 
     lines = [(f"Closed-form check: simply supported square plate (h/b = {plate.thickness:g}, ν = {plate.poisson:g}, "

@@ -4,7 +4,11 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+from symfold.geometry import export, figures
+from symfold.geometry.fold import fold
 from symfold.geometry.pipeline import degenerate_mode, fold_spec
+from symfold.geometry.spec import parse_spec
+from symfold.progress import progress
 from symfold.reproduce import paper_values
 
 NAME = "geometry"
@@ -12,15 +16,11 @@ NAME = "geometry"
 
 def general_case_spec():
     """A general two-strip example (Fig. 1 analogue): a helical crease on strips of unequal geodesic curvature."""
-    from symfold.geometry.spec import parse_spec
-
     return parse_spec(GENERAL_CASE, source="symfold reproduce: general case")
 
 
 def degenerate_case_spec():
     """The degenerate case (Fig. 3 analogue): symmetric reference arcs, planar circular crease."""
-    from symfold.geometry.spec import parse_spec
-
     return parse_spec(DEGENERATE_CASE, source="symfold reproduce: degenerate case")
 
 
@@ -52,9 +52,6 @@ DEGENERATE_CASE = {
 
 def isometry_study(spec, branch, levels=(25, 50, 100, 200)):
     """Isometry error of the triangulation as the mesh is refined (stations and generator points doubled)."""
-    from symfold.geometry import export
-    from symfold.geometry.fold import fold
-
     rows = []
     for n in levels:
         crease = spec.crease(n)
@@ -71,9 +68,6 @@ def isometry_study(spec, branch, levels=(25, 50, 100, 200)):
 
 def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     """Fig. 1b and Fig. 3 analogues, admissibility, isometry convergence and the degenerate-mode table."""
-    from symfold.geometry import figures
-    from symfold.progress import progress
-
     folder = Path(outdir) / "geometry"
     folder.mkdir(parents=True, exist_ok=True)
     steps = progress(total=4, desc="geometry", enabled=show_progress)

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from symfold.atomic import write_atomically
+from symfold.mechanics import path as path_module
 from symfold.mechanics.buckling import critical_loads
 from symfold.mechanics.plots import plot_paths
 from symfold.reproduce import paper_values
@@ -17,8 +18,6 @@ NAME = "path"
 
 def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     """The load–shortening paths of both modes, loading and unloading (Fig. 5a analog)."""
-    from symfold.mechanics import path as path_module
-
     outdir = Path(outdir)
     folder = outdir / "path"
     folder.mkdir(parents=True, exist_ok=True)

@@ -16,9 +16,11 @@ import types
 from dataclasses import dataclass
 from pathlib import Path
 
+from symfold import validate
 from symfold.atomic import check_output, write_atomically
 from symfold.results import Result, jsonable
 from symfold.sweep import engine, targets
+from symfold.sweep.plots import plot_sweep
 from symfold.sweep.spec import SweepSpec, code_version, load_sweep, parse_sweep
 from symfold.sweep.store import Store, write_table
 
@@ -55,8 +57,6 @@ def run_sweep(sweep, out, workers: int | None = None, scheduler: str | None = No
     spec = sweep if isinstance(sweep, SweepSpec) else parse_sweep(sweep) if isinstance(sweep, dict) \
         else load_sweep(sweep)
     if workers is not None:
-        from symfold import validate
-
         validate.integer(workers, "workers", low=0, high=1024, what="a number of workers")
     out = check_output(Path(out), "--out", folder=True)
     store = Store(out)
@@ -72,8 +72,6 @@ def run_sweep(sweep, out, workers: int | None = None, scheduler: str | None = No
                                                   "tolerance_met", "error", "time_s")})
     files = [p.name for p in write_table(out, rows)]
     if figures:
-        from symfold.sweep.plots import plot_sweep
-
         files += plot_sweep(rows, spec.swept, targets.TARGETS[spec.target].OUTPUTS, out)
     result = SweepResult(title=spec.title, target=spec.target, out=str(out), rows=tuple(rows), swept=spec.swept,
                          points=len(rows), computed=run["computed"], failed=sum(r["error"] is not None for r in rows),

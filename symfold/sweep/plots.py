@@ -5,6 +5,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from symfold.plotting import figure
+
 
 def _number(value):
     return isinstance(value, (int, float)) and not isinstance(value, bool)
@@ -16,8 +18,6 @@ def _text(value) -> str:
 
 def plot_sweep(rows: list[dict], swept: tuple, outputs: dict, folder) -> list[str]:
     """Write ``<output>_vs_<option>.png`` into ``folder``; the file names written."""
-    from symfold.plotting import figure
-
     written = []
     for option in swept:
         if not all(_number(r["inputs"].get(option)) for r in rows):

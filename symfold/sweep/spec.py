@@ -16,6 +16,8 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
+import symfold
+import symfold.generated
 from symfold.errors import SpecError
 from symfold.results import Result
 from symfold.sweep import targets
@@ -84,13 +86,9 @@ def code_version() -> str:
     a result is never reused by another version of the code)."""
     if _VERSION:
         return _VERSION[0]
-    import symfold
-
     root = Path(symfold.__file__).resolve().parent
     digest = hashlib.sha256(symfold.__version__.encode())
-    from symfold import generated
-
-    for folder in (root, Path(generated.__file__).resolve().parent):
+    for folder in (root, Path(symfold.generated.__file__).resolve().parent):
         for path in sorted(folder.rglob("*.py")):
             digest.update(str(path.relative_to(folder)).encode())
             digest.update(path.read_bytes())

@@ -17,6 +17,7 @@ import numpy as np
 
 from symfold import validate
 from symfold.errors import SpecError, SymfoldError
+from symfold.mechanics.reference_curve import load_curve, parse_curve
 
 #: points of the half ellipse of an ``ellipse_aspect`` curve (a sampled curve: a quintic spline by arclength)
 ELLIPSE_POINTS = 321
@@ -37,8 +38,6 @@ def half_ellipse(aspect, points: int = ELLIPSE_POINTS) -> dict:
 
 def reference_curve(options: dict, base_dir=None):
     """The ReferenceCurve of ``curve`` (a CURVE.toml path or table) or ``ellipse_aspect``; None: the arcs."""
-    from symfold.mechanics.reference_curve import load_curve, parse_curve
-
     curve = options.get("curve")
     if options.get("ellipse_aspect") is not None:
         if curve is not None or options.get("arc_angle") is not None:
@@ -200,7 +199,7 @@ class Fem:
 
     @staticmethod
     def solve(options: dict, base_dir=None, state: dict | None = None) -> dict:
-        from symfold import fem
+        import symfold.fem as fem
 
         curve = fem.load_curve(_file(options, "curve", base_dir)) if options.get("curve") is not None else None
         mesh = options.get("mesh")
