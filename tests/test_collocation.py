@@ -25,7 +25,8 @@ def solve_oscillator(mesh: Mesh) -> float:
 def test_observed_order(scheme, degree, order):
     errors = [solve_oscillator(Mesh(n, degree, scheme, length=3.0)) for n in (8, 16, 32)]
     observed = np.log2(errors[-2] / errors[-1])
-    assert abs(observed - order) < 0.3, (errors, observed)
+    # measured on 16 -> 32: 4.00, 6.00 (Legendre 2, 3), 2.97, 4.99 (Radau 2, 3)
+    assert abs(observed - order) < 0.1, (errors, observed)
 
 
 def test_quadrature_exact_for_polynomials():
@@ -52,7 +53,7 @@ def test_graded_mesh_keeps_the_order_and_clusters_points_at_the_ends():
     assert widths.sum() == pytest.approx(3.0) and widths[0] < widths[len(widths) // 2]
     assert widths[0] == pytest.approx(widths[-1])
     errors = [solve_oscillator(mesh) for mesh in graded]
-    assert abs(np.log2(errors[-2] / errors[-1]) - 6) < 0.3, errors
+    assert abs(np.log2(errors[-2] / errors[-1]) - 6) < 0.1, errors  # measured 5.99
     mesh = graded[0]
     s = mesh.collocation_stations.ravel()
     assert float(mesh.integral(ca.DM(s[None, :] ** 5))) == pytest.approx(3.0**6 / 6, rel=1e-12)

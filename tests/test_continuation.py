@@ -121,8 +121,8 @@ def test_mesh_convergence_of_the_load():
         point = Continuation(problem).start(0.5, guess(1.4))
         errors.append(point.load / np.pi**2 - elastica_load(0.5))
     orders = np.log2(np.abs(np.array(errors[:-1]) / np.array(errors[1:])))
-    # Gauss–Legendre of degree 2 is of order 4
-    assert np.all(np.abs(orders - 4.0) < 0.2), (errors, orders)
+    # Gauss–Legendre of degree 2 is of order 4: measured 4.00, 3.97
+    assert np.all(np.abs(orders - 4.0) < 0.1), (errors, orders)
 
 
 def test_unbuckled_state_is_unstable_above_the_euler_load(elastica):

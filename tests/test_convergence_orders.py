@@ -4,9 +4,12 @@ Each case refines a mesh (N = N0·2^k unless it says otherwise), measures errors
 finest mesh, or as successive differences, and asserts the observed order within 0.1 of the theory over the
 range that is asymptotic. Where no range is (a round-off floor, boundary layers, a non-smooth active set,
 superconvergence), the case's ``note`` gives the measured orders and why, and the case asserts what is honest:
-a lower bound, or the order over the part of the range that is asymptotic. The collocation layer itself (the
-oscillator in tests/test_collocation.py) and the arclength continuation (the elastica in
-tests/test_continuation.py) are checked where they live; these are the models built on them.
+a lower bound, or the order over the part of the range that is asymptotic. Slow cases are marked slow.
+
+Checked where they live: the collocation layer itself (the oscillator, tests/test_collocation.py) and the
+arclength continuation (the elastica, tests/test_continuation.py), on which these models are built; the shape
+design's forward model (RK4), whose result reports its own order (tests/test_design_shape.py, 4.00). The load
+design and fem's reduced models solve the buckling and crease-path problems below.
 """
 from __future__ import annotations
 

@@ -70,7 +70,7 @@ def test_a_helix_is_recovered_and_its_spec_folds_through_the_points(tmp_path, ca
     assert np.allclose(report["curvature_coefficients"], KAPPA, rtol=1e-6)
     assert np.allclose(report["torsion_coefficients"], TAU, rtol=1e-6)
     assert report["left_curvature"] == pytest.approx(0.01) and report["right_curvature"] == pytest.approx(-0.006)
-    assert 3.5 < report["observed_order"] < 4.5 and report["mesh_error"] < 1e-5
+    assert abs(report["observed_order"] - 4.0) < 0.1 and report["mesh_error"] < 1e-5  # RK4: measured 4.00
     assert report["residual_rms"] < report["tol"] and report["converged"]
     assert {p.split("/")[-1].split("\\")[-1] for p in report["files"]} == {"fold.toml", "design.json", "shape.png"}
     spec = load_spec(out / "fold.toml")  # symfold fold's reader
