@@ -175,15 +175,14 @@ def test_geometry_orders(name):
 
 
 # ---------------------------------------------------------------------------------------------------- buckling
-def _buckling_load(mode, degree, sizes, curve=None, width=0.0):
-    """c on fixed meshes at one shortening (3e-4), the discretisation error alone."""
-    return [buckling.critical_load(mode, curve=curve, nodes=n, degree=degree, shortening=3e-4, estimate_error=False,
-                                   tol=1e-9, width=width).load_coefficient for n in sizes]
-
-
-def _buckling(mode, degree, sizes, curve=None, width=0.0):
-    return lambda: successive_differences(sizes, _buckling_load(mode, degree, sizes, curve() if curve else None,
-                                                                width))
+def _buckling(mode, degree, sizes, curve=None, width=0.0, scheme="legendre"):
+    """Successive differences of c on fixed meshes at one shortening (3e-4): the discretisation error alone."""
+    def run():
+        return successive_differences(sizes, [
+            buckling.critical_load(mode, curve=curve() if curve else None, nodes=n, degree=degree, scheme=scheme,
+                                   shortening=3e-4, estimate_error=False, tol=1e-9, width=width).load_coefficient
+            for n in sizes])
+    return run
 
 
 def _ellipse():
@@ -203,6 +202,10 @@ BUCKLING = {
         "ends and t is weakly determined there, so the coarse meshes are not asymptotic)", asymptotic=-1, slow=True),
     "symmetric_legendre2": Case(_buckling("symmetric", 2, (8, 16, 32, 64)), 4.0,
                                 "semicircle, degree 2 (2d = 4) on 8 ... 64 intervals: measured 3.99, 4.00", slow=True),
+    **{f"{mode}_radau3": Case(_buckling(mode, 3, (4, 8, 16, 32, 64), scheme="radau"), 5.0,
+                              f"semicircle, Gauss-Radau degree 3 (2d − 1 = 5) on 4 ... 64 intervals: measured "
+                              f"{measured}", slow=True)
+       for mode, measured in (("symmetric", "4.91, 4.97, 4.99"), ("circular", "4.91, 4.97, 4.99"))},
     "symmetric_ellipse_legendre3": Case(
         _buckling("symmetric", 3, (8, 16, 32, 64), curve=_ellipse), 6.0,
         "half ellipse b/a = 2/3 (exact κg(s)), degree 3 on 8 ... 64 intervals: measured 7.10, 6.11, and 6.11 again "
