@@ -314,3 +314,18 @@ BISTRIP = {
 @pytest.mark.parametrize("name", cases(BISTRIP))
 def test_bistrip_orders(name):
     check(BISTRIP[name])
+
+
+def test_the_check_fails_on_a_wrong_order():
+    """The harness itself: errors of h² pass as order 2 and fail as 3; bounds, the asymptotic range and the
+    largest error are applied."""
+    sizes = (4, 8, 16, 32)
+    quadratic = lambda: (sizes, [1.0 / n**2 for n in sizes])  # noqa: E731
+    assert np.allclose(check(Case(quadratic, 2.0, "exact h²")), 2.0)
+    pre_asymptotic = lambda: (sizes, [1.0 / 4**3, 1.0 / 8**3, 1.0 / 8**3 / 4, 1.0 / 8**3 / 16])  # noqa: E731
+    check(Case(pre_asymptotic, 2.0, "3 then 2", asymptotic=1))
+    for wrong in (Case(quadratic, 3.0, "not h³"), Case(quadratic, 2.0, "above", low=2.5),
+                  Case(quadratic, 2.0, "below", low=1.0, high=1.5), Case(pre_asymptotic, 2.0, "3 first"),
+                  Case(quadratic, 2.0, "too large", largest_error=1e-4)):
+        with pytest.raises(AssertionError):
+            check(wrong)
