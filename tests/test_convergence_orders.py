@@ -30,6 +30,7 @@ from symfold.mechanics import buckling
 from symfold.mechanics.intrinsic_curve import EllipseArc
 from symfold.mechanics.path import build_continuation
 from symfold.mechanics.reference_curve import from_planar
+from symfold.numerics.strategy import Collocation, SolverOptions
 from symfold.reproduce.geometry import general_case_spec, isometry_study
 
 
@@ -179,8 +180,9 @@ def _buckling(mode, degree, sizes, curve=None, width=0.0, scheme="legendre"):
     """Successive differences of c on fixed meshes at one shortening (3e-4): the discretisation error alone."""
     def run():
         return successive_differences(sizes, [
-            buckling.critical_load(mode, curve=curve() if curve else None, nodes=n, degree=degree, scheme=scheme,
-                                   shortening=3e-4, estimate_error=False, tol=1e-9, width=width).load_coefficient
+            buckling.critical_load(mode, curve=curve() if curve else None, shortening=3e-4, width=width,
+                                   collocation=Collocation(intervals=n, degree=degree, scheme=scheme),
+                                   solver=SolverOptions(tol=1e-9, estimate_error=False)).load_coefficient
             for n in sizes])
     return run
 
@@ -233,7 +235,7 @@ def _path_load(mode, degree, sizes, shortening):
     def run():
         loads = []
         for n in sizes:
-            nlp, continuation = build_continuation(mode, nodes=n, degree=degree)
+            nlp, continuation = build_continuation(mode, collocation=Collocation(intervals=n, degree=degree))
             relative = shortening / nlp.length  # the NLP's shortening is in units of the crease length
             loads.append(continuation.start(relative, nlp.initial_guess(relative)).load)
         return successive_differences(sizes, loads)
@@ -267,8 +269,9 @@ def _bistrip_preset(degree, sizes, **options):
     def run():
         values = []
         for n in sizes:
-            r = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=n, degree=degree,
-                                      initial_guess=preset.guess, build_strips=False, field_error=False, **options)
+            r = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, initial_guess=preset.guess,
+                                      build_strips=False, collocation=Collocation(intervals=n, degree=degree),
+                                      solver=SolverOptions(estimate_error=False, **options))
             station = preset.parameters.length / 2
             values.append([r.curvature[0], np.interp(station, r.s, r.curvature), r.m12[0], r.m22[0]])
         return against_finest(sizes, values)
@@ -284,8 +287,9 @@ def _bistrip_ends(ends, sizes):
     def run():
         values = []
         for n in sizes:
-            r = bistrip.solve_bistrip(None, parameters=GENERIC, ends=ends, load=0.3, nodes=n, degree=3,
-                                      build_strips=False, solver_tol=1e-12, field_error=False)
+            r = bistrip.solve_bistrip(None, parameters=GENERIC, ends=ends, load=0.3, build_strips=False,
+                                      collocation=Collocation(intervals=n, degree=3),
+                                      solver=SolverOptions(solver_tol=1e-12, estimate_error=False))
             values.append([r.shortening, r.curvature[0], np.linalg.norm(r.end_moments[0])])
         return against_finest(sizes, values)
     return run
