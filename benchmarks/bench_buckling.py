@@ -19,8 +19,9 @@ import statistics
 import time
 
 from symfold.generated import small_deformation as generated_small_deformation
-from symfold.mechanics import buckling, crease_nlp, sparse_lu
+from symfold.mechanics import buckling, crease_nlp
 from symfold.mechanics.buckling_reference import solve_reduced_symmetric
+from symfold.numerics import sparse_lu
 
 TOLERANCES = (1e-4, 1e-6, 1e-8, 1e-9, 1e-10)
 REPEATS = 3

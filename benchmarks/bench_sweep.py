@@ -26,8 +26,9 @@ from pathlib import Path
 
 import numpy as np
 
-from symfold.mechanics import buckling, crease_nlp, sparse_lu
+from symfold.mechanics import buckling, crease_nlp
 from symfold.mechanics.reference_curve import parse_curve
+from symfold.numerics import sparse_lu
 from symfold.sweep import run_sweep
 from symfold.sweep.targets import half_ellipse
 

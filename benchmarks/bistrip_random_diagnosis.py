@@ -32,7 +32,7 @@ from symfold import bistrip  # noqa: E402
 from symfold.bistrip.continuation import LoadCurve, follow  # noqa: E402
 from symfold.bistrip.problem import BistripProblem  # noqa: E402
 from symfold.errors import SolverError, SymfoldError  # noqa: E402
-from symfold.mechanics.arclength import CurvePoint  # noqa: E402
+from symfold.numerics.arclength import CurvePoint  # noqa: E402
 
 ANCHOR = (-0.08, 0.0, 0.0)
 

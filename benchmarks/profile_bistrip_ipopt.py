@@ -35,7 +35,7 @@ from scipy.sparse.linalg import splu
 from symfold import bistrip
 from symfold.bistrip import transcription
 from symfold.bistrip.problem import BistripProblem
-from symfold.mechanics.collocation import Mesh
+from symfold.numerics.collocation import Mesh
 
 
 def kkt_share(eq, w0, lower, p):

@@ -1,4 +1,4 @@
-"""Active-set continuation (symfold.mechanics.active_set) on a problem whose active set changes at a known point.
+"""Active-set continuation (symfold.numerics.active_set) on a problem whose active set changes at a known point.
 
 min ½(x − 1)² + ½y² s.t. x + y = p, y ≤ ½: y = (p − 1)/2 and P = dE*/dp = (p − 1)/2 for p ≤ 2; y = ½ and
 P = p − 3/2 beyond (the row becomes active at p = 2, where both loads are ½, and is released there on the way back).
@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from symfold.errors import SolverError
-from symfold.mechanics.active_set import ActiveSetContinuation
+from symfold.numerics.active_set import ActiveSetContinuation
 
 
 def _problem():

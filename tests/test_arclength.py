@@ -1,9 +1,9 @@
-"""Pseudo-arclength continuation of square systems (symfold.mechanics.arclength) on problems with known curves."""
+"""Pseudo-arclength continuation of square systems (symfold.numerics.arclength) on problems with known curves."""
 import numpy as np
 import pytest
 import scipy.sparse as sparse
 
-from symfold.mechanics.arclength import CurvePoint, PseudoArclength, determinant_sign
+from symfold.numerics.arclength import CurvePoint, PseudoArclength, determinant_sign
 
 
 def _system(residual, jacobian, parameter_derivative):
@@ -69,7 +69,7 @@ def test_determinant_sign_matches_dense_determinants():
 def test_permutation_parity_is_the_sign_of_the_permutation_matrix():
     import itertools
 
-    from symfold.mechanics.arclength import _permutation_parity
+    from symfold.numerics.arclength import _permutation_parity
 
     for perm in itertools.permutations(range(5)):
         assert _permutation_parity(perm) == round(np.linalg.det(np.eye(5)[list(perm)]))

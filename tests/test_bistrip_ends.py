@@ -20,7 +20,7 @@ from symfold.bistrip import transcription
 from symfold.bistrip.problem import BistripProblem
 from symfold.cli import main
 from symfold.errors import SpecError
-from symfold.mechanics.collocation import Mesh
+from symfold.numerics.collocation import Mesh
 
 #: A generic (non-symmetric) bistrip: unequal geodesic curvatures and stiffnesses, a rest curvature.
 GENERIC = dataclasses.replace(bistrip.BistripParameters(), geodesic_curvatures=(0.3, -0.27), length=8.26,

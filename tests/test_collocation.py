@@ -3,7 +3,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from symfold.mechanics.collocation import Mesh, coefficients
+from symfold.numerics.collocation import Mesh, coefficients
 
 
 def solve_oscillator(mesh: Mesh) -> float:

@@ -14,9 +14,9 @@ from scipy.optimize import brentq
 from scipy.special import ellipe, ellipk
 
 from symfold.errors import SpecError
-from symfold.mechanics import stability
-from symfold.mechanics.collocation import Mesh
-from symfold.mechanics.continuation import Continuation, ParametricNLP, detect_special_points
+from symfold.numerics import stability
+from symfold.numerics.collocation import Mesh
+from symfold.numerics.continuation import Continuation, ParametricNLP, detect_special_points
 
 
 def elastica_problem(intervals, degree=3, scheme="legendre"):

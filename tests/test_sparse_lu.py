@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sparse
 
-from symfold.mechanics.arclength import determinant_sign
-from symfold.mechanics.sparse_lu import BandedLU, banded_order, factorise
+from symfold.mechanics.crease_nlp import factorise
+from symfold.numerics.arclength import determinant_sign
+from symfold.numerics.sparse_lu import BandedLU, banded_order
 
 
 def _scrambled_band(n, seed):

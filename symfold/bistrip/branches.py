@@ -24,7 +24,7 @@ from symfold.bistrip.model import BistripResult
 from symfold.bistrip.problem import BistripProblem
 from symfold.bistrip.regular import regular_states_at
 from symfold.errors import SolverError, SymfoldError
-from symfold.mechanics.collocation import Mesh
+from symfold.numerics.collocation import Mesh
 from symfold.numerics.deflation import Deflation, find_solutions
 from symfold.results import Result, SolverInfo, internal
 

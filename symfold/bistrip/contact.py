@@ -23,8 +23,8 @@ from symfold.bistrip.continuation import LoadCurve
 from symfold.bistrip.transcription import result_from_vector
 from symfold.errors import GeometryError
 from symfold.geometry.intersection import surface_gap
-from symfold.mechanics.arclength import CurvePoint
-from symfold.mechanics.collocation import Mesh
+from symfold.numerics.arclength import CurvePoint
+from symfold.numerics.collocation import Mesh
 from symfold.results import Result, SolverInfo
 
 #: the three yes/no tests of ``symfold.bistrip.strips.surfaces_intersect``, and the gap of each

@@ -2,7 +2,7 @@
 
 A :class:`LoadCurve` is G(w, λ) = 0 for the load moving from ``start`` to ``problem`` (by default
 ``problem.scaled(λ)``: λ N0, λ P or λ d) on one mesh, handed to
-``symfold.mechanics.arclength.PseudoArclength``. :func:`follow` walks the curve to a target λ, passing
+``symfold.numerics.arclength.PseudoArclength``. :func:`follow` walks the curve to a target λ, passing
 limit points of λ and recording limit points and branch points. How the curve leaves the unloaded
 state is ``symfold.bistrip.unloaded``; reaching a given load from zero, ``symfold.bistrip.reach``.
 """
@@ -19,8 +19,8 @@ from symfold.bistrip.model import CURVATURE, BistripResult
 from symfold.bistrip.problem import BistripProblem
 from symfold.bistrip.regular import kinematics as regular_kinematics
 from symfold.errors import SolverError
-from symfold.mechanics.arclength import CurvePoint, PseudoArclength
-from symfold.mechanics.collocation import Mesh
+from symfold.numerics.arclength import CurvePoint, PseudoArclength
+from symfold.numerics.collocation import Mesh
 from symfold.results import SolverInfo
 
 #: |dλ/dσ| below which the unloaded state's curve is taken to be a family of unloaded equilibria

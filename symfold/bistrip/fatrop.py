@@ -30,7 +30,7 @@ from symfold.bistrip.ends import (
 )
 from symfold.bistrip.ends import conditions as end_conditions
 from symfold.bistrip.model import CURVATURE, CURVATURE_DERIVATIVE, TORSION
-from symfold.mechanics.collocation import Mesh
+from symfold.numerics.collocation import Mesh
 
 #: the start values the paper's far-end conditions need: (κ, κ′, τ) of x or (θ, θ′, τ) of the regular y
 COPIED = (CURVATURE, CURVATURE_DERIVATIVE, TORSION)

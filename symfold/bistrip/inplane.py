@@ -23,8 +23,8 @@ from symfold.bistrip.model import BistripResult
 from symfold.bistrip.regular import FOLD_ANGLE, kinematics, regular_states_at
 from symfold.errors import SolverError, SpecError
 from symfold.generated import bistrip_inplane as generated
-from symfold.mechanics.arclength import CurvePoint, PseudoArclength
-from symfold.mechanics.collocation import Mesh
+from symfold.numerics.arclength import CurvePoint, PseudoArclength
+from symfold.numerics.collocation import Mesh
 from symfold.numerics.deflation import Deflation, deflated_newton
 from symfold.results import Result, SolverInfo, internal
 
@@ -249,7 +249,7 @@ def continue_load(start: InPlaneResult, rigid: BistripResult, force, *, paramete
                   min_step: float = 1e-7):
     """The finite model from ``start`` (solved at ``rigid``'s force) along a straight line λ to ``force``.
 
-    Pseudo-arclength continuation (``symfold.mechanics.arclength.PseudoArclength``: tangent predictor,
+    Pseudo-arclength continuation (``symfold.numerics.arclength.PseudoArclength``: tangent predictor,
     bordered Newton corrector), so limit points of λ are passed, not jumped. Returns (the solution at
     λ = 1 or None, one row {fraction, min and max κn,i over s, max |mi2|} per point, the stop reason:
     "reached", "turned_back" (λ fell below its start after a limit point), "corrector_failed" or

@@ -1,6 +1,6 @@
 """The bistrip collocation Jacobian assembled from its blocks, without a symbolic Jacobian of the whole mesh.
 
-The collocation equations of ``symfold.mechanics.collocation.Mesh.defects`` are linear in the states
+The collocation equations of ``symfold.numerics.collocation.Mesh.defects`` are linear in the states
 except through the right-hand side at each collocation point, and the end conditions touch only the
 states at s = 0 and s = L. So dg/dw is a constant pattern (the collocation coefficients C, D and the
 continuity identities), one nx × nx block −h ∂F/∂x per collocation point, and one block of the end

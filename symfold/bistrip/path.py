@@ -34,8 +34,8 @@ from symfold.bistrip.reach import Unreachable, reach
 from symfold.bistrip.stability import stability as point_stability
 from symfold.bistrip.unloaded import leave_unloaded_state
 from symfold.errors import SolverError, SpecError
-from symfold.mechanics.arclength import CurvePoint
-from symfold.mechanics.collocation import Mesh
+from symfold.numerics.arclength import CurvePoint
+from symfold.numerics.collocation import Mesh
 from symfold.results import Result, SolverInfo, internal
 
 

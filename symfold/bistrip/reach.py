@@ -21,7 +21,7 @@ from symfold.bistrip.unloaded import (
     unloaded_state,
 )
 from symfold.errors import SolverError
-from symfold.mechanics.arclength import CurvePoint
+from symfold.numerics.arclength import CurvePoint
 from symfold.results import SolverInfo
 
 

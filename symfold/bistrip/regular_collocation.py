@@ -16,7 +16,7 @@ from symfold.bistrip.ends import PAPER
 from symfold.bistrip.jacobian import P_SIZES
 from symfold.bistrip.regular import FOLD_ANGLE, kinematics, regular_states_at
 from symfold.bistrip.transcription import collocation_system, damped_newton
-from symfold.mechanics.collocation import Mesh
+from symfold.numerics.collocation import Mesh
 from symfold.results import Result
 
 STATE_SIZE = 8

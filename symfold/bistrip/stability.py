@@ -20,7 +20,7 @@ equations for the fold variable and the frame). The fold variable's derivative i
 as a state its mesh-point values would carry a mode that neither the energy (sampled at the collocation
 points) nor the dynamics see (alternating mesh-point values, zero at the collocation points: a zero
 eigenvalue of the reduced Hessian). The multipliers follow from ∇E + Jᵀμ = 0 by least squares, a few
-Newton steps on the KKT system polish the point, and ``symfold.mechanics.kkt.KKTSystem.morse_index``
+Newton steps on the KKT system polish the point, and ``symfold.numerics.kkt.KKTSystem.morse_index``
 counts the negative eigenvalues of the reduced Hessian: zero is stable. The paper's end conditions are not
 of this form (the applied force is fixed in the crease frame at s = 0 and κa = κb, κ′a = −κ′b are no
 natural or essential conditions of a potential), so for them stability is not defined and is reported as
@@ -42,9 +42,9 @@ from symfold.bistrip.regular import FOLD_ANGLE, FOLD_ANGLE_DERIVATIVE, REGULAR_T
 from symfold.generated import bistrip as generated_bistrip
 from symfold.generated import bistrip_ends as generated_ends
 from symfold.generated import bistrip_energy as generated_energy
-from symfold.mechanics.collocation import Mesh
-from symfold.mechanics.kkt import KKTSystem, ParametricNLP
-from symfold.mechanics.sparse_lu import BandedLU
+from symfold.numerics.collocation import Mesh
+from symfold.numerics.kkt import KKTSystem, ParametricNLP
+from symfold.numerics.sparse_lu import BandedLU
 
 NY = 1 + FRAME_SIZE  # θ (κ for Appendix B) and the frame with the position
 NU = 2  # θ′ (κ′) and τ (controls: a state θ′ would add a zero-energy mode of the mesh-point values, see below)

@@ -3,7 +3,7 @@
 The two-point boundary-value problem uses the paper's end conditions: κa = κb, κ′a = −κ′b,
 τa = ±τb, the global moments M1, M2 vanish at the start (this fixes m12, m22 there,
 eq:globalmoment) and the internal force at the start is the applied force N0 in the crease's
-Frenet frame. It is transcribed by direct collocation (``symfold.mechanics.collocation.Mesh``,
+Frenet frame. It is transcribed by direct collocation (``symfold.numerics.collocation.Mesh``,
 arclength scaled to [0, 1] so one set of equations serves every length) and solved by IPOPT as a
 constrained NLP (κ ≥ max|κgi| + margin as bounds, zero objective); damped Newton on the same square
 system is the second solver (``method="newton"``, or "auto" as a fallback). The crease is rebuilt by
@@ -34,7 +34,7 @@ from symfold.bistrip.model import (
 from symfold.bistrip.problem import BistripProblem
 from symfold.bistrip.regular import AppendixInterpolant, appendix_state
 from symfold.errors import SolverError, SpecError
-from symfold.mechanics.collocation import SCHEMES, Mesh
+from symfold.numerics.collocation import SCHEMES, Mesh
 from symfold.numerics.deflation import fraction_to_boundary
 from symfold.results import SolverInfo
 

@@ -21,7 +21,7 @@ import scipy.sparse as sparse
 
 from symfold.bistrip.continuation import FAMILY_SLOPE, LoadCurve, _unloaded
 from symfold.errors import SolverError
-from symfold.mechanics.arclength import CurvePoint
+from symfold.numerics.arclength import CurvePoint
 
 
 @dataclass

@@ -1,7 +1,8 @@
-"""Mechanics (Section 3): collocation, Euler buckling, independent references, continuation and paths.
+"""Mechanics (Section 3): the crease NLP, Euler buckling, independent references and load paths.
 
-Modules: ``collocation`` (meshes and collocation equations), ``buckling`` (the finite-shortening
-energy-minimisation NLP and the critical load), ``buckling_reference`` (independent methods),
-``continuation`` (pseudo-arclength continuation with stability), ``path`` (load–shortening paths)
-and ``plots``.
+Modules: ``reference_curve`` and ``intrinsic_curve`` (the curve), ``crease_nlp`` (the finite-shortening
+energy-minimisation NLP), ``buckling`` (the critical load), ``buckling_reference`` (independent methods),
+``path`` (load–shortening paths, on ``symfold.numerics.continuation``), ``path_accuracy``, ``path_summary``,
+``finite_width_study`` and ``plots``. The generic methods they use (collocation, continuation, KKT systems,
+stability, sparse LU) are in ``symfold.numerics``.
 """

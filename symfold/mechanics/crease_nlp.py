@@ -38,7 +38,8 @@ from symfold.errors import SolverError, SpecError
 from symfold.generated import degenerate_crease as generated_kinematics
 from symfold.generated import finite_width as generated_width
 from symfold.generated import mechanics as generated_mechanics
-from symfold.mechanics.collocation import SCHEMES, Mesh
+from symfold.numerics.collocation import SCHEMES, Mesh
+from symfold.numerics.sparse_lu import BandedLU
 
 MODES = ("overlaid", "symmetric", "circular")
 #: The crease's position and Frenet frame, entry by entry as generated/mechanics.py names them
@@ -617,7 +618,7 @@ def _active_set_step(nlp: CreaseNLP, assembly, kkt, rhs, free_count, w, p, inequ
 
 #: KKT systems up to this order are factorised by CasADi's CSparse LU when SciPy is not imported yet, which
 #: saves importing it (~0.2 s of a cold process); CSparse orders no columns, so larger systems (and all, once
-#: SciPy is loaded) go to SciPy's SuperLU (symfold.mechanics.sparse_lu.factorise). Measured per factorisation
+#: SciPy is loaded) go to SciPy's SuperLU (factorise, below). Measured per factorisation
 #: of the overlaid mode, CSparse vs SuperLU COLAMD (vs SuperLU banded): 442 unknowns 3.1 vs 3.7 ms, 882 (the
 #: default tolerance's finest mesh) 20 vs 6 ms, 1762 unknowns 103 vs 10.5 vs 3.3 ms, 3522 0.81 s vs 27 vs 9 ms.
 CSPARSE_LIMIT = 1000
@@ -657,18 +658,37 @@ def _kkt_assembly(solver, free: np.ndarray) -> _KKTAssembly:
     return _KKT_ASSEMBLY[key]
 
 
+#: The modes whose KKT matrices factorise faster in the banded order (symfold.numerics.sparse_lu.BandedLU).
+#: The crease NLP's KKT matrices are banded, and which order is faster depends on the mode, not on the fill
+#: (measured per factorisation, COLAMD against banded, 32 intervals of degree 3 on the semicircle, the 60°
+#: arcs and a 2:1 half ellipse alike): overlaid 26 against 9.5 ms, circular 5.9 against 4.4 ms, symmetric 11
+#: against 42 ms although the banded factors hold 14 % fewer entries (its τ ≡ 0 leaves columns whose partial
+#: pivoting scatters SuperLU's supernodes); the same on the paths' polishing steps (overlaid 11.5 against
+#: 5.9 ms, symmetric 5.4 against 14.8 ms).
+BANDED_MODES = ("overlaid", "circular")
+
+
+def factorise(matrix, mode: str):
+    """An LU factorisation of a crease-NLP KKT ``matrix`` of ``mode`` with ``solve(rhs)``, in the order faster
+    for that mode: :class:`~symfold.numerics.sparse_lu.BandedLU` for ``BANDED_MODES``, else SuperLU's COLAMD.
+    RuntimeError if singular."""
+    if mode in BANDED_MODES:
+        return BandedLU(matrix)
+    import scipy.sparse.linalg as sparse_linalg
+
+    return sparse_linalg.splu(matrix)
+
+
 def _solve_sparse(assembly: _KKTAssembly, values: np.ndarray, rhs: np.ndarray, mode: str,
                   superlu: bool = False) -> np.ndarray:
     """x with K x = rhs for the KKT matrix of ``assembly`` with nonzeros ``values``; RuntimeError if singular.
     SuperLU once SciPy is imported anyway or ``superlu`` (in the order faster for ``mode``,
-    symfold.mechanics.sparse_lu), else CSparse up to ``CSPARSE_LIMIT`` unknowns."""
+    :func:`factorise`), else CSparse up to ``CSPARSE_LIMIT`` unknowns."""
     size = assembly.sparsity.size1()
     if size <= CSPARSE_LIMIT and "scipy.sparse.linalg" not in sys.modules and not superlu:
 
         return np.asarray(ca.solve(ca.DM(assembly.sparsity, values), ca.DM(rhs), "csparse")).ravel()
     import scipy.sparse as sparse
-
-    from symfold.mechanics.sparse_lu import factorise
 
     matrix = sparse.csc_matrix((values, assembly.indices, assembly.indptr), shape=(size, size))
     return factorise(matrix, mode).solve(rhs)

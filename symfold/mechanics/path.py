@@ -2,7 +2,7 @@
 
 The finite-shortening energy-minimisation NLP of :mod:`symfold.mechanics.crease_nlp` (no small-deformation
 simplification; the paper's two arcs or any reference curve) is traced in the end shortening δy by
-:mod:`symfold.mechanics.continuation`: each step is warm-started (primal and dual), the load is the
+:mod:`symfold.numerics.continuation`: each step is warm-started (primal and dual), the load is the
 generalised force conjugate to δy, P = dE/dδy = λᵀ ∂g/∂δy (the multiplier of the shortening
 constraint), reported as the coefficient c = P/(π D ω κ̄g²) (κ̄g the mean geodesic curvature, κg for an
 arc) and as P/(D ω), and checked against the finite difference of the energy along the path. The
@@ -12,7 +12,7 @@ loading branch lands exactly on the requested steps δy_k = k·max/steps (plus a
 (:mod:`symfold.mechanics.path_accuracy`; the mesh is refined until the bound is below ``tol``), and the
 folded origami rebuilt through the geometry pipeline (:mod:`symfold.geometry.fold`) with its
 admissible-domain check (generators crossing inside a strip, κ < |κg|). An NLP with inequality rows (the
-finite-width overlaid mode's crossing rows) is traced by active sets (:mod:`symfold.mechanics.active_set`).
+finite-width overlaid mode's crossing rows) is traced by active sets (:mod:`symfold.numerics.active_set`).
 """
 from __future__ import annotations
 
@@ -28,8 +28,8 @@ from symfold.errors import GeometryError, SolverError, SpecError
 from symfold.generated import mechanics as generated_mechanics
 from symfold.geometry.intersection import flanks_intersect
 from symfold.mechanics import path_accuracy
-from symfold.mechanics.active_set import ActiveSetContinuation, path_points
-from symfold.mechanics.continuation import Continuation, ContinuationResult, ParametricNLP
+from symfold.numerics.active_set import ActiveSetContinuation, path_points
+from symfold.numerics.continuation import Continuation, ContinuationResult, ParametricNLP
 from symfold.results import Result, SolverInfo
 
 PATH_MODES = ("overlaid", "symmetric")
@@ -105,7 +105,7 @@ class LoadPath(Result):
     energy_model: str = "sadowsky"  # "sadowsky" or "finite_width" (``energy`` in to_dict/JSON)
     #: the inequality rows' active sets along the path, their switches, the least active multiplier and inactive
     #: slack (both ≥ 0: every point a KKT point of the full problem) and the crossing guard's largest part; empty
-    #: without inequality rows (symfold.mechanics.active_set)
+    #: without inequality rows (symfold.numerics.active_set)
     active_set: dict = field(default_factory=dict)
 
     def to_dict(self) -> dict:
@@ -365,7 +365,7 @@ def build_continuation(mode: str, arc_angle_deg: float = 180.0, nodes: int | Non
     options = {"ipopt_options": {"ipopt.mumps_scaling": 0, **MUMPS_ORDER},
                "parameter_weight": crease_nlp.length**2, "state_weight": 0.1}
     if np.any(np.asarray(crease_nlp.lbg) != np.asarray(crease_nlp.ubg)):
-        # the finite-width overlaid mode's crossing rows: continued by active sets (symfold.mechanics.active_set)
+        # the finite-width overlaid mode's crossing rows: continued by active sets (symfold.numerics.active_set)
         return crease_nlp, ActiveSetContinuation(
             crease_nlp.w, crease_nlp.shortening, crease_nlp.energy, crease_nlp.g, crease_nlp.lbg, crease_nlp.ubg,
             lbw=np.asarray(crease_nlp.lbw, dtype=float), ubw=np.asarray(crease_nlp.ubw, dtype=float),
@@ -556,7 +556,7 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
 def _path_result(mode, curve, crease_nlp, continuation, points, unloading, kinds, errors, unload_errors, tol, ok,
                  worst, mesh_study, geometry, panel_width, geometry_every, show_progress, corrector, warm_start,
                  steps, begin, active_set=None) -> LoadPath:
-    from symfold.mechanics.continuation import detect_special_points
+    from symfold.numerics.continuation import detect_special_points
 
     L = curve.length
     special = detect_special_points(points)

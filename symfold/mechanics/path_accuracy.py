@@ -21,10 +21,9 @@ import math
 import numpy as np
 
 from symfold.errors import SolverError
-from symfold.mechanics.active_set import ActivePoint, ActiveSetContinuation
 from symfold.mechanics.buckling import CROSSING_CHECK
-from symfold.mechanics.crease_nlp import build_problem, solve_shortening
-from symfold.mechanics.sparse_lu import factorise
+from symfold.mechanics.crease_nlp import build_problem, factorise, solve_shortening
+from symfold.numerics.active_set import ActivePoint, ActiveSetContinuation
 
 
 def polish(continuation, points, mode: str):
@@ -32,7 +31,7 @@ def polish(continuation, points, mode: str):
     continuation's correctors stop at ~1e-9): the first corrects the point, the load change of the second
     is the error left. Returns the polished points and those changes (None where the KKT matrix is
     singular, e.g. at a bifurcation: the point is then left as it was). ``mode`` chooses the faster
-    factorisation order (symfold.mechanics.sparse_lu)."""
+    factorisation order (symfold.mechanics.crease_nlp.factorise)."""
     out, errors = [], []
     n, m = continuation.n, continuation.m
     for point in points:

@@ -2,7 +2,7 @@
 
 ``min_w E(w)  s.t.  lbg ≤ g(w, p) ≤ ubg`` with some rows inequalities (lbg < ubg). On a stretch of the path
 where the same rows sit at a bound, the problem is the equality-constrained one with those rows held at their
-bounds, which :class:`symfold.mechanics.continuation.Continuation` follows (its KKT system, tangent, Morse
+bounds, which :class:`symfold.numerics.continuation.Continuation` follows (its KKT system, tangent, Morse
 index and error bounds unchanged). :class:`ActiveSetContinuation` identifies the active set at the start,
 verifies every new point against the full problem — an active row's multiplier must keep its sign
 (λ ≥ 0 at an upper bound, ≤ 0 at a lower one, CasADi's sign of L = E + λᵀ g) and an inactive row must stay
@@ -20,7 +20,7 @@ import casadi as ca
 import numpy as np
 
 from symfold.errors import SolverError
-from symfold.mechanics.continuation import Continuation, ParametricNLP
+from symfold.numerics.continuation import Continuation, ParametricNLP
 from symfold.results import Result
 
 #: a row within this distance of a bound is a candidate for the active set (the rows are O(1): a ≤ 0.99, Q ≥ 0.01)

@@ -1,4 +1,4 @@
-"""Pseudo-arclength continuation of a parametric NLP (``symfold.mechanics.kkt``), with stability.
+"""Pseudo-arclength continuation of a parametric NLP (``symfold.numerics.kkt``), with stability.
 
 The solution curve of ``F(w, λ, p) = 0`` is followed by a tangent predictor and either
 
@@ -10,7 +10,7 @@ The solution curve of ``F(w, λ, p) = 0`` is followed by a tangent predictor and
   ``⟨z − z_pred, t⟩ = 0``, which passes limit points of ``p`` and follows unstable branches.
 
 Every point carries its Morse index (``KKTSystem.morse_index``); special points along the path
-(limit points, bifurcations) are located by ``symfold.mechanics.stability``.
+(limit points, bifurcations) are located by ``symfold.numerics.stability``.
 """
 from __future__ import annotations
 
@@ -23,8 +23,8 @@ import scipy.sparse as sparse
 import scipy.sparse.linalg as sparse_linalg
 
 from symfold.errors import SolverError, SpecError
-from symfold.mechanics.kkt import KKTSystem, ParametricNLP
-from symfold.mechanics.stability import SpecialPoint, detect_special_points
+from symfold.numerics.kkt import KKTSystem, ParametricNLP
+from symfold.numerics.stability import SpecialPoint, detect_special_points
 from symfold.results import Result, SolverInfo, internal
 
 __all__ = ["CORRECTORS", "Continuation", "ContinuationResult", "ParametricNLP", "PathPoint", "SpecialPoint",

@@ -1,6 +1,6 @@
 """Pseudo-arclength continuation of a square system G(w, λ) = 0, with limit points and branch points.
 
-The companion of ``symfold.mechanics.continuation`` (which continues the KKT system of an NLP) for
+The companion of ``symfold.numerics.continuation`` (which continues the KKT system of an NLP) for
 boundary-value problems posed as a square system, such as the bistrip's collocation equations: the
 solution curve z(σ) = (w, λ) of G(w, λ) = 0 is followed by a tangent predictor and a Newton corrector
 on G bordered by the pseudo-arclength equation ⟨z − z_pred, t⟩ = 0 (Keller). Along the curve,

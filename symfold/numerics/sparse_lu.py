@@ -7,13 +7,6 @@ COLAMD ordering: the 4,012-row stability KKT matrix of 24 intervals in 15 ms aga
 with rows that couple everything (the buckling path's bordered KKT systems: the continuation's dense
 arclength row and the NLP's global variables) keep COLAMD, which fills them three times less (132k
 against 397k factor entries, measured). Determinant signs are unchanged: P A Pᵀ has A's determinant.
-
-The crease NLP's own KKT matrices (:func:`factorise`) are banded too, and which order is faster depends on
-the mode, not on the fill (measured per factorisation, COLAMD against banded, 32 intervals of degree 3 on
-the semicircle, the 60° arcs and a 2:1 half ellipse alike): overlaid 26 against 9.5 ms, circular 5.9
-against 4.4 ms, symmetric 11 against 42 ms although the banded factors hold 14 % fewer entries (its τ ≡ 0
-leaves columns whose partial pivoting scatters SuperLU's supernodes); the same on the paths' polishing
-steps (overlaid 11.5 against 5.9 ms, symmetric 5.4 against 14.8 ms).
 """
 from __future__ import annotations
 
@@ -79,16 +72,3 @@ class BandedLU:
     def perm_c(self):
         return self.factor.perm_c
 
-
-#: The modes whose KKT matrices factorise faster in the banded order (see the module's docstring).
-BANDED_MODES = ("overlaid", "circular")
-
-
-def factorise(matrix, mode: str):
-    """An LU factorisation of a crease-NLP KKT ``matrix`` of ``mode`` with ``solve(rhs)``, in the order faster
-    for that mode: :class:`BandedLU` for ``BANDED_MODES``, else SuperLU's COLAMD. RuntimeError if singular."""
-    if mode in BANDED_MODES:
-        return BandedLU(matrix)
-    import scipy.sparse.linalg as sparse_linalg
-
-    return sparse_linalg.splu(matrix)
