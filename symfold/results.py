@@ -55,10 +55,6 @@ def internal(**kwargs):
 class Result:
     """Mixin of every result dataclass: ``to_dict()`` and ``to_json()``."""
 
-    def column(self, name: str, points: str = "points") -> np.ndarray:
-        """One field of every point of a path-like result, as an array (e.g. ``path.column("load")``)."""
-        return np.array([getattr(point, name) for point in getattr(self, points)])
-
     def to_dict(self) -> dict:
         return {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.metadata.get("serialise", True)}
 

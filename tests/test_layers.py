@@ -113,7 +113,7 @@ LAZY_LAYERS = {("symfold.fem.reduced", "symfold.mechanics"): "the reduced models
                                                              "the plate check) is used without them"}
 
 #: the modules still holding function-level imports outside LAZY_IMPORTS, hidden cycles or private imports while
-#: they are rewritten (the bistrip solver's rooms; the crease path, buckling, reproduce and the sweep), with how many
+#: they are rewritten (the bistrip solver's rooms; reproduce and the sweep), with how many
 #: such imports each may hold at most: the counts may only fall, and an entry that no longer offends fails the
 #: test below (remove it).
 _BISTRIP = {
@@ -124,17 +124,16 @@ _BISTRIP = {
     "symfold.bistrip.strips": 4, "symfold.bistrip.transcription": 5,
 }
 _PATH_AND_SWEEP = {
-    "symfold.mechanics.buckling": 3, "symfold.mechanics.crease_nlp": 2, "symfold.mechanics.finite_width_study": 1,
-    "symfold.mechanics.path": 13, "symfold.reproduce": 2,
+    "symfold.reproduce": 2,
     "symfold.reproduce.bistrip": 8, "symfold.reproduce.buckling": 11, "symfold.reproduce.fem": 6,
     "symfold.reproduce.geometry": 6, "symfold.reproduce.path": 1, "symfold.sweep": 2, "symfold.sweep.plots": 1,
     "symfold.sweep.spec": 2, "symfold.sweep.targets": 8,
 }
 #: codegen's source is hashed into every generated header: its one late ``import ast`` goes with the next regeneration
 ALLOWED_FUNCTION_LEVEL = {**_BISTRIP, **_PATH_AND_SWEEP, "symfold.codegen": 1}
-#: transcription's Newton system and residual, continuation's unloaded state; buckling's curve helper
+#: transcription's Newton system and residual, continuation's unloaded state
 ALLOWED_PRIVATE = frozenset({"symfold.bistrip.branches", "symfold.bistrip.continuation", "symfold.bistrip.reach",
-                             "symfold.bistrip.unloaded", "symfold.mechanics.path"})
+                             "symfold.bistrip.unloaded"})
 #: the bistrip model with its ends and frame guess; the solve with continuation, accuracy, reach and the unloaded family
 ALLOWED_CYCLES = frozenset({
     ("symfold.bistrip.ends", "symfold.bistrip.guess", "symfold.bistrip.model"),

@@ -37,6 +37,7 @@ from symfold.errors import SolverError, SpecError
 from symfold.generated import geometry as generated_geometry
 from symfold.geometry.fold import grid_triangles
 from symfold.geometry.intersection import flanks_intersect, point_triangle_closest, segment_closest, surface_gap
+from symfold.numerics.path_result import PathResult
 from symfold.results import Result
 
 #: strip points per ruling (as the built strips, symfold.bistrip.strips)
@@ -82,8 +83,10 @@ class ContactPoint(Result):
 
 
 @dataclass(frozen=True)
-class ContactPath(Result):
+class ContactPath(PathResult):
     """Pinned compression traced past first contact with non-penetration constraints."""
+
+    COLUMNS = ("shortening", "load", "energy", "contact_force")
 
     start_shortening: float
     points: tuple
@@ -98,12 +101,8 @@ class ContactPath(Result):
     energy_check: dict = field(default_factory=dict)  # P against the finite difference of E along the path
 
     @property
-    def shortening(self):
-        return self.column("shortening")
-
-    @property
-    def load(self):
-        return self.column("load")
+    def shortening(self) -> np.ndarray:
+        return self.sample("shortening")["shortening"]
 
 
 def _lagrange_to_ends(mesh) -> tuple[np.ndarray, np.ndarray]:

@@ -36,6 +36,7 @@ from symfold.bistrip.unloaded import leave_unloaded_state
 from symfold.errors import SolverError, SpecError
 from symfold.numerics.arclength import CurvePoint
 from symfold.numerics.collocation import Mesh
+from symfold.numerics.path_result import PathResult
 from symfold.results import Result, SolverInfo, internal
 
 
@@ -68,8 +69,11 @@ class BistripPathPoint(Result):
 
 
 @dataclass(frozen=True)
-class BistripPath(Result):
+class BistripPath(PathResult):
     """A traced force–displacement path."""
+
+    COLUMNS = ("load_factor", "load", "end_displacement", "energy", "stable", "admissible")
+    BRANCHES = ("points", "unloading")
 
     ends: str
     control: str
@@ -93,20 +97,12 @@ class BistripPath(Result):
     first_contact: dict = field(default_factory=dict)  # where the strips first touch (symfold.bistrip.contact)
 
     @property
-    def load(self) -> np.ndarray:
-        return self.column("load")
-
-    @property
     def end_displacement(self) -> np.ndarray:
-        return self.column("end_displacement")
-
-    @property
-    def stable(self) -> np.ndarray:
-        return self.column("stable")
+        return self.sample("end_displacement")["end_displacement"]
 
     @property
     def admissible(self) -> np.ndarray:
-        return self.column("admissible")
+        return self.sample("admissible")["admissible"]
 
 
 def _point(curve: LoadCurve, point: CurvePoint, mesh_options: dict, with_stability: bool) -> BistripPathPoint:

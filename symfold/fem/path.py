@@ -29,8 +29,9 @@ from symfold.fem.mesh import origami_mesh
 from symfold.fem.model import path_deck
 from symfold.fem.results import history, node_print_tables
 from symfold.fem.run import DEFAULT_TIMEOUT_S, run_ccx
+from symfold.numerics.path_result import PathResult
 from symfold.progress import progress
-from symfold.results import Result, SolverInfo, internal
+from symfold.results import SolverInfo, internal
 
 PATH_MODES = ("overlaid", "symmetric")
 CONSTRAINTS = ("auto", "none", "mode")
@@ -43,8 +44,11 @@ COMPARISON_SHORTENINGS = (0.02, 0.05, 0.1, 0.25, 0.5, 1.0)
 
 
 @dataclass(frozen=True)
-class FemPathResult(Result):
+class FemPathResult(PathResult):
     """The shell's load–shortening path of one mode and the reduced model's path at the same shortenings."""
+
+    COLUMNS = ("shortening", "load_coefficient")  # arrays of the result itself, one entry per increment
+    BRANCHES = ()
 
     mode: str
     arc_angle_deg: float

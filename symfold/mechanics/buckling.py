@@ -23,6 +23,7 @@ geodesic curvature (for an arc, the paper's c of P = c π D ω κg²).
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass, field
@@ -30,7 +31,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from symfold import validate
-from symfold.errors import SolverError, SpecError
+from symfold.errors import SolverError, SpecError, SymfoldError
 from symfold.generated import buckling_extrapolation as generated_extrapolation
 from symfold.mechanics import crease_nlp
 from symfold.mechanics.crease_nlp import (  # noqa: F401  (the public names of the NLP, re-exported)
@@ -49,7 +50,7 @@ from symfold.mechanics.crease_nlp import (  # noqa: F401  (the public names of t
     build_problem,
     solve_shortening,
 )
-from symfold.mechanics.reference_curve import ReferenceCurve, arc_curve
+from symfold.mechanics.reference_curve import curve_or_arcs
 from symfold.results import Result, SolverInfo
 
 DEFAULT_TOLERANCE = 1e-6  # on c (absolute for |c| ≤ 1, relative above)
@@ -261,8 +262,6 @@ def _crossing_guard_part(head: _MeshLoad, scale: float) -> float:
     approached as the end rulings converge onto the far edge (a → 1), so the bound adds |c(a ≤ 0.99) − c(a ≤ 0.9)|
     on the finest mesh (the measured approach shrinks: 1.1e-3, 4.7e-4, 1.6e-4 from a ≤ 0.5, 0.7, 0.9 to 0.99 at
     W κg = 1/3); 0 when the rows are inactive or absent."""
-    import dataclasses
-
     nlp = head.nlp
     rows = nlp.transcription["inequalities"] if nlp.transcription else ()
     if not rows:
@@ -373,16 +372,6 @@ def _tune_shortening(loads, relative, solve_at, absolute_tol, curve_chord, round
     return relative
 
 
-def _curve_of(curve, arc_angle_deg):
-    if curve is None:
-        return arc_curve(arc_angle_deg)
-    if isinstance(curve, ReferenceCurve):
-        return curve
-    from symfold.mechanics.reference_curve import load_curve
-
-    return load_curve(curve)
-
-
 def validate_width(width, curve) -> float:
     """W ≥ 0 in the curve's length unit; refused (naming the station) where W κg ≥ 1: the flank would reach the
     centre of curvature, where its rulings meet (the flat-state crossing ratio a = W κg)."""
@@ -412,7 +401,7 @@ def critical_load(mode="overlaid", arc_angle_deg=180.0, nodes=None, degree=3, sc
     :class:`ChainStart`, updated in place): start from the previous call of a chain (a sweep's reuse).
     """
     validate.choice(mode, "mode", MODES)
-    curve = _curve_of(curve, arc_angle_deg)
+    curve = curve_or_arcs(curve, arc_angle_deg)
     width = validate_width(width, curve)
     validate.integer(degree, "degree", low=1, high=9, what="an integer collocation degree")
     validate.choice(scheme, "scheme", crease_nlp.SCHEMES)
@@ -550,15 +539,13 @@ def build_crease_nlp(mode, arc_angle_deg=180.0, nodes=12, degree=3, scheme="lege
     """The finite-shortening NLP of ``mode`` on ``curve`` (default: the arcs of ``arc_angle_deg``), for continuation;
     ``width`` W > 0 the finite-width energy."""
     crease_nlp.validate_mesh(nodes, degree, scheme)
-    curve = _curve_of(curve, arc_angle_deg)
+    curve = curve_or_arcs(curve, arc_angle_deg)
     return build_problem(mode, curve, nodes, degree, scheme, validate_width(width, curve))
 
 
 def critical_loads(modes, arc_angle_deg: float = 180.0, nodes: int | None = None, curve=None) -> dict:
     """{mode: c} of :func:`critical_load` for several modes, leaving out any mode whose solve fails
     (for marks on a plot, where one failed mode must not sink the figure)."""
-    from symfold.errors import SymfoldError
-
     out = {}
     for mode in modes:
         try:

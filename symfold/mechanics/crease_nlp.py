@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from symfold import validate
+from symfold import cache, validate
 from symfold.errors import SolverError, SpecError
 from symfold.generated import degenerate_crease as generated_kinematics
 from symfold.generated import finite_width as generated_width
@@ -506,8 +506,6 @@ def in_memory_solver(mode, nodes, degree, scheme, variant=0, energy="sadowsky"):
 def parametric_solver(mode, nodes, degree, scheme, variant=0, energy="sadowsky"):
     """One IPOPT solver per mode, mesh, energy model and option variant (RETRY_OPTIONS), parameters
     p = (δ̃, curve data); from the NLP cache's compiled library when there is one (symfold.cache)."""
-    from symfold import cache
-
     key = {"mode": mode, "nodes": int(nodes), "degree": int(degree), "scheme": scheme, "variant": int(variant)}
     if energy != "sadowsky":
         key["energy"] = energy

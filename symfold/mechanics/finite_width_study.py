@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from symfold import plotting
+from symfold.mechanics import buckling
 from symfold.results import Result
 
 #: the stored shell sweep (a run of ``symfold fem buckle --width-sweep``; ccx is not needed to compare with it)
@@ -40,8 +41,6 @@ class WidthComparison(Result):
 
 def width_comparison(modes=MODES, tol=None, progress=None) -> WidthComparison:
     """Solve the finite-width model at every width of the stored shell sweep (semicircle, ν = 0)."""
-    from symfold.mechanics import buckling
-
     shell = shell_sweep()
     widths = tuple(float(w) for w in shell["widths"])
     loads, errors, narrow, differences = {}, {}, {}, {}

@@ -26,10 +26,19 @@ import numpy as np
 from symfold import validate
 from symfold.errors import GeometryError, SolverError, SpecError
 from symfold.generated import mechanics as generated_mechanics
+from symfold.geometry import curves
+from symfold.geometry import fold as fold_module
+from symfold.geometry.crease import Crease
 from symfold.geometry.intersection import flanks_intersect
-from symfold.mechanics import path_accuracy
+from symfold.mechanics import buckling, path_accuracy
+from symfold.mechanics.buckling import DEFAULT_TOLERANCE, ORDER_CAP, scheme_order
+from symfold.mechanics.crease_nlp import MUMPS_ORDER, solve_shortening
+from symfold.mechanics.intrinsic_curve import MirrorCurve, Window
+from symfold.mechanics.reference_curve import ReferenceCurve, arc_curve, curve_or_arcs
 from symfold.numerics.active_set import ActiveSetContinuation, path_points
-from symfold.numerics.continuation import Continuation, ContinuationResult, ParametricNLP
+from symfold.numerics.continuation import Continuation, ContinuationResult, ParametricNLP, detect_special_points
+from symfold.numerics.path_result import PathResult
+from symfold.progress import progress as progress_bar
 from symfold.results import Result, SolverInfo
 
 PATH_MODES = ("overlaid", "symmetric")
@@ -76,8 +85,11 @@ class PathPointResult(Result):
 
 
 @dataclass(frozen=True)
-class LoadPath(Result):
+class LoadPath(PathResult):
     """The traced load–shortening path of one mode, loading and optionally unloading."""
+
+    COLUMNS = ("shortening", "load_coefficient", "load", "energy", "stable")
+    BRANCHES = ("points", "unloading")
 
     mode: str
     arc_angle_deg: float
@@ -115,19 +127,11 @@ class LoadPath(Result):
 
     @property
     def shortening(self) -> np.ndarray:
-        return self.column("shortening")
+        return self.sample("shortening")["shortening"]
 
     @property
     def load_coefficient(self) -> np.ndarray:
-        return self.column("load_coefficient")
-
-    @property
-    def energy(self) -> np.ndarray:
-        return self.column("energy")
-
-    @property
-    def stable(self) -> np.ndarray:
-        return self.column("stable")
+        return self.sample("load_coefficient")["load_coefficient"]
 
 
 def _scale(crease_nlp) -> float:
@@ -167,11 +171,6 @@ def admissibility(crease: dict, mode: str, curve=180.0, panel_width: float = DEF
     ω κ̄g. Returns (admissible, report, folded). Not admissible: κ < |κg| somewhere, or generators that
     would cross inside a strip (crossing threshold ũ shorter than the generator ū, eq:threshold).
     """
-    from symfold.geometry import curves
-    from symfold.geometry import fold as fold_module
-    from symfold.geometry.crease import Crease
-    from symfold.mechanics.reference_curve import ReferenceCurve, arc_curve
-
     curve = curve if isinstance(curve, ReferenceCurve) else arc_curve(curve)
     s = np.asarray(crease["s"], dtype=float)
     report = {}
@@ -239,13 +238,9 @@ def _flanks_intersect(folded, mode: str) -> dict:
 
 def _interfaces(curve, a, b):
     """Left interface (the reference curve) and right interface (its mirror image) on [a, b], from s = 0."""
-    from symfold.geometry import curves
-
     if curve.is_arc:  # where the arcs lie in the plane does not matter for the fold
         kg = curve.mean_geodesic_curvature
         return curves.Arc(kg, b - a), curves.Arc(-kg, b - a)
-    from symfold.mechanics.intrinsic_curve import MirrorCurve, Window
-
     left = Window(curve.planar, a, b)
     return left, MirrorCurve(left)
 
@@ -268,8 +263,6 @@ def _points(crease_nlp, result: ContinuationResult, kinds, errors, mode, curve, 
         return checks[k][0]
 
     if geometry and raw:
-        from symfold.progress import progress as progress_bar
-
         every = max(1, int(geometry_every))
         sampled = sorted(set(range(0, len(raw), every)) | {len(raw) - 1})
         previous = 0
@@ -356,9 +349,6 @@ def build_continuation(mode: str, arc_angle_deg: float = 180.0, nodes: int | Non
                        **nlp_options):
     """The CreaseNLP of ``mode`` (on ``curve``, default the arcs of ``arc_angle_deg``) and its Continuation; an
     ActiveSetContinuation where the NLP has inequality rows (the overlaid mode at a strip width)."""
-    from symfold.mechanics import buckling
-    from symfold.mechanics.crease_nlp import MUMPS_ORDER
-
     validate.choice(mode, "mode", PATH_MODES)
     crease_nlp = buckling.build_crease_nlp(mode, arc_angle_deg, nodes=DEFAULT_NODES if nodes is None else nodes,
                                            curve=curve, **nlp_options)
@@ -398,8 +388,6 @@ def _advance(continuation, point, target, common, progress=None):
 
 
 def _trace(crease_nlp, continuation, targets, unload_targets, start_at, corrector, warm_start, bar):
-    from symfold.mechanics.crease_nlp import solve_shortening
-
     common = dict(corrector=corrector, warm_start=warm_start, cold_guess=crease_nlp.initial_guess)
     # the first point by the buckling solver (its retries), then the continuation's own solver from there
     first = solve_shortening(crease_nlp, start_at, estimate_error=False).w
@@ -453,11 +441,8 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
     CURVE.toml path (default: the arcs of ``arc_angle_deg``, units κg = 1). ``panel_width`` (ω κ̄g of the fold
     check) defaults to the strip width W κ̄g of a finite-width energy (``width``), else 1/3.
     """
-    from symfold.mechanics.buckling import DEFAULT_TOLERANCE, ORDER_CAP, _curve_of, scheme_order
-    from symfold.progress import progress as progress_bar
-
     validate.choice(mode, "mode", PATH_MODES)
-    curve = prepared[0].curve if prepared is not None else _curve_of(curve, arc_angle_deg)
+    curve = prepared[0].curve if prepared is not None else curve_or_arcs(curve, arc_angle_deg)
     validate.integer(steps, "steps", low=2, high=MAX_STEPS)
     validate.choice(corrector, "corrector", ("ipopt", "newton"))
     width = nlp_options.get("width") or 0.0  # checked with the NLP (symfold.mechanics.buckling)
@@ -556,8 +541,6 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
 def _path_result(mode, curve, crease_nlp, continuation, points, unloading, kinds, errors, unload_errors, tol, ok,
                  worst, mesh_study, geometry, panel_width, geometry_every, show_progress, corrector, warm_start,
                  steps, begin, active_set=None) -> LoadPath:
-    from symfold.numerics.continuation import detect_special_points
-
     L = curve.length
     special = detect_special_points(points)
     load_pts = _points(crease_nlp, ContinuationResult(tuple(points), (), None), kinds, errors, mode, curve,

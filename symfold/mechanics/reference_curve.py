@@ -258,3 +258,14 @@ def load_curve(path) -> ReferenceCurve:
         if error.field and error.field.split(".")[0] in ("curve", ""):
             raise
         raise SpecError("curve", str(error)) from None  # a top-level key (title, length_unit, an unknown one)
+
+
+def curve_or_arcs(curve, arc_angle_deg: float) -> ReferenceCurve:
+    """The reference curve a solver is given: ``curve`` itself (a ReferenceCurve), read from a CURVE.toml path
+    (:func:`load_curve`), or, when ``curve`` is None, the paper's two arcs of ``arc_angle_deg`` (:func:`arc_curve`,
+    units κg = 1)."""
+    if curve is None:
+        return arc_curve(arc_angle_deg)
+    if isinstance(curve, ReferenceCurve):
+        return curve
+    return load_curve(curve)

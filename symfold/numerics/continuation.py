@@ -24,6 +24,7 @@ import scipy.sparse.linalg as sparse_linalg
 
 from symfold.errors import SolverError, SpecError
 from symfold.numerics.kkt import KKTSystem, ParametricNLP
+from symfold.numerics.path_result import PathResult
 from symfold.numerics.stability import SpecialPoint, detect_special_points
 from symfold.results import Result, SolverInfo, internal
 
@@ -62,8 +63,10 @@ class PathPoint(Result):
 
 
 @dataclass(frozen=True)
-class ContinuationResult(Result):
+class ContinuationResult(PathResult):
     """A traced path: its points, detected special points and how the solver did."""
+
+    COLUMNS = ("parameter", "load", "energy", "stable")
 
     points: tuple
     special_points: tuple
@@ -72,19 +75,7 @@ class ContinuationResult(Result):
 
     @property
     def parameter(self) -> np.ndarray:
-        return self.column("parameter")
-
-    @property
-    def load(self) -> np.ndarray:
-        return self.column("load")
-
-    @property
-    def energy(self) -> np.ndarray:
-        return self.column("energy")
-
-    @property
-    def stable(self) -> np.ndarray:
-        return self.column("stable")
+        return self.sample("parameter")["parameter"]
 
 
 DEFAULT_IPOPT = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
