@@ -122,7 +122,7 @@ LAZY_LAYERS = {
 }
 
 #: the modules still holding function-level imports outside LAZY_IMPORTS, hidden cycles or private imports while
-#: they are rewritten (the bistrip solver's rooms; the crease path and buckling), with how many
+#: they are rewritten (the bistrip solver's rooms), with how many
 #: such imports each may hold at most: the counts may only fall, and an entry that no longer offends fails the
 #: test below (remove it).
 _BISTRIP = {
@@ -132,15 +132,11 @@ _BISTRIP = {
     "symfold.bistrip.presets": 3, "symfold.bistrip.problem": 1,
     "symfold.bistrip.strips": 4, "symfold.bistrip.transcription": 5,
 }
-_PATH_AND_SWEEP = {
-    "symfold.mechanics.buckling": 3, "symfold.mechanics.crease_nlp": 2, "symfold.mechanics.finite_width_study": 1,
-    "symfold.mechanics.path": 13,
-}
 #: codegen's source is hashed into every generated header: its one late ``import ast`` goes with the next regeneration
-ALLOWED_FUNCTION_LEVEL = {**_BISTRIP, **_PATH_AND_SWEEP, "symfold.codegen": 1}
-#: transcription's Newton system and residual, continuation's unloaded state; buckling's curve helper
+ALLOWED_FUNCTION_LEVEL = {**_BISTRIP, "symfold.codegen": 1}
+#: transcription's Newton system and residual, continuation's unloaded state
 ALLOWED_PRIVATE = frozenset({"symfold.bistrip.branches", "symfold.bistrip.continuation", "symfold.bistrip.reach",
-                             "symfold.bistrip.unloaded", "symfold.mechanics.path"})
+                             "symfold.bistrip.unloaded"})
 #: the bistrip model with its ends and frame guess; the solve with continuation, accuracy, reach and the unloaded family
 ALLOWED_CYCLES = frozenset({
     ("symfold.bistrip.ends", "symfold.bistrip.guess", "symfold.bistrip.model"),

@@ -2,7 +2,7 @@
 
 The finite-shortening energy-minimisation NLP of :mod:`symfold.mechanics.crease_nlp` (no small-deformation
 simplification; the paper's two arcs or any reference curve) is traced in the end shortening δy by
-:mod:`symfold.mechanics.continuation`: each step is warm-started (primal and dual), the load is the
+:mod:`symfold.numerics.continuation`: each step is warm-started (primal and dual), the load is the
 generalised force conjugate to δy, P = dE/dδy = λᵀ ∂g/∂δy (the multiplier of the shortening
 constraint), reported as the coefficient c = P/(π D ω κ̄g²) (κ̄g the mean geodesic curvature, κg for an
 arc) and as P/(D ω), and checked against the finite difference of the energy along the path. The
@@ -12,7 +12,7 @@ loading branch lands exactly on the requested steps δy_k = k·max/steps (plus a
 (:mod:`symfold.mechanics.path_accuracy`; the mesh is refined until the bound is below ``tol``), and the
 folded origami rebuilt through the geometry pipeline (:mod:`symfold.geometry.fold`) with its
 admissible-domain check (generators crossing inside a strip, κ < |κg|). An NLP with inequality rows (the
-finite-width overlaid mode's crossing rows) is traced by active sets (:mod:`symfold.mechanics.active_set`).
+finite-width overlaid mode's crossing rows) is traced by active sets (:mod:`symfold.numerics.active_set`).
 """
 from __future__ import annotations
 
@@ -26,12 +26,21 @@ import numpy as np
 from symfold import validate
 from symfold.errors import GeometryError, SolverError, SpecError
 from symfold.generated import mechanics as generated_mechanics
+from symfold.geometry import curves
+from symfold.geometry import fold as fold_module
+from symfold.geometry.crease import Crease
 from symfold.geometry.intersection import flanks_intersect
-from symfold.mechanics import path_accuracy
-from symfold.mechanics.active_set import ActiveSetContinuation, path_points
-from symfold.mechanics.continuation import Continuation, ContinuationResult, ParametricNLP
+from symfold.mechanics import buckling, path_accuracy
+from symfold.mechanics.buckling import DEFAULT_TOLERANCE, ORDER_CAP, scheme_order
+from symfold.mechanics.crease_nlp import MUMPS_ORDER, solve_shortening
+from symfold.mechanics.intrinsic_curve import MirrorCurve, Window
+from symfold.mechanics.reference_curve import ReferenceCurve, arc_curve, curve_or_arcs
 from symfold.numerics import strategy
+from symfold.numerics.active_set import ActiveSetContinuation, path_points
+from symfold.numerics.continuation import Continuation, ContinuationResult, ParametricNLP, detect_special_points
+from symfold.numerics.path_result import PathResult
 from symfold.numerics.strategy import Collocation, SolverOptions
+from symfold.progress import progress as progress_bar
 from symfold.results import Result, SolverInfo
 
 PATH_MODES = ("overlaid", "symmetric")
@@ -78,8 +87,11 @@ class PathPointResult(Result):
 
 
 @dataclass(frozen=True)
-class LoadPath(Result):
+class LoadPath(PathResult):
     """The traced load–shortening path of one mode, loading and optionally unloading."""
+
+    COLUMNS = ("shortening", "load_coefficient", "load", "energy", "stable")
+    BRANCHES = ("points", "unloading")
 
     mode: str
     arc_angle_deg: float
@@ -107,7 +119,7 @@ class LoadPath(Result):
     energy_model: str = "sadowsky"  # "sadowsky" or "finite_width" (``energy`` in to_dict/JSON)
     #: the inequality rows' active sets along the path, their switches, the least active multiplier and inactive
     #: slack (both ≥ 0: every point a KKT point of the full problem) and the crossing guard's largest part; empty
-    #: without inequality rows (symfold.mechanics.active_set)
+    #: without inequality rows (symfold.numerics.active_set)
     active_set: dict = field(default_factory=dict)
 
     def to_dict(self) -> dict:
@@ -117,19 +129,11 @@ class LoadPath(Result):
 
     @property
     def shortening(self) -> np.ndarray:
-        return self.column("shortening")
+        return self.sample("shortening")["shortening"]
 
     @property
     def load_coefficient(self) -> np.ndarray:
-        return self.column("load_coefficient")
-
-    @property
-    def energy(self) -> np.ndarray:
-        return self.column("energy")
-
-    @property
-    def stable(self) -> np.ndarray:
-        return self.column("stable")
+        return self.sample("load_coefficient")["load_coefficient"]
 
 
 def _scale(crease_nlp) -> float:
@@ -169,11 +173,6 @@ def admissibility(crease: dict, mode: str, curve=180.0, panel_width: float = DEF
     ω κ̄g. Returns (admissible, report, folded). Not admissible: κ < |κg| somewhere, or generators that
     would cross inside a strip (crossing threshold ũ shorter than the generator ū, eq:threshold).
     """
-    from symfold.geometry import curves
-    from symfold.geometry import fold as fold_module
-    from symfold.geometry.crease import Crease
-    from symfold.mechanics.reference_curve import ReferenceCurve, arc_curve
-
     curve = curve if isinstance(curve, ReferenceCurve) else arc_curve(curve)
     s = np.asarray(crease["s"], dtype=float)
     report = {}
@@ -241,13 +240,9 @@ def _flanks_intersect(folded, mode: str) -> dict:
 
 def _interfaces(curve, a, b):
     """Left interface (the reference curve) and right interface (its mirror image) on [a, b], from s = 0."""
-    from symfold.geometry import curves
-
     if curve.is_arc:  # where the arcs lie in the plane does not matter for the fold
         kg = curve.mean_geodesic_curvature
         return curves.Arc(kg, b - a), curves.Arc(-kg, b - a)
-    from symfold.mechanics.intrinsic_curve import MirrorCurve, Window
-
     left = Window(curve.planar, a, b)
     return left, MirrorCurve(left)
 
@@ -270,8 +265,6 @@ def _points(crease_nlp, result: ContinuationResult, kinds, errors, mode, curve, 
         return checks[k][0]
 
     if geometry and raw:
-        from symfold.progress import progress as progress_bar
-
         every = max(1, int(geometry_every))
         sampled = sorted(set(range(0, len(raw), every)) | {len(raw) - 1})
         previous = 0
@@ -359,9 +352,6 @@ def build_continuation(mode: str, arc_angle_deg: float = 180.0, *, collocation: 
     """The CreaseNLP of ``mode`` (on ``curve``, default the arcs of ``arc_angle_deg``; ``collocation`` default
     DEFAULT_NODES intervals of degree 3) and its Continuation; an ActiveSetContinuation where the NLP has inequality
     rows (the overlaid mode at a strip ``width``)."""
-    from symfold.mechanics import buckling
-    from symfold.mechanics.crease_nlp import MUMPS_ORDER
-
     collocation, _ = strategy.from_keywords("build_continuation", collocation, None, deprecated,
                                             ("nodes", "degree", "scheme"))
     validate.choice(mode, "mode", PATH_MODES)
@@ -370,7 +360,7 @@ def build_continuation(mode: str, arc_angle_deg: float = 180.0, *, collocation: 
     options = {"ipopt_options": {"ipopt.mumps_scaling": 0, **MUMPS_ORDER},
                "parameter_weight": crease_nlp.length**2, "state_weight": 0.1}
     if np.any(np.asarray(crease_nlp.lbg) != np.asarray(crease_nlp.ubg)):
-        # the finite-width overlaid mode's crossing rows: continued by active sets (symfold.mechanics.active_set)
+        # the finite-width overlaid mode's crossing rows: continued by active sets (symfold.numerics.active_set)
         return crease_nlp, ActiveSetContinuation(
             crease_nlp.w, crease_nlp.shortening, crease_nlp.energy, crease_nlp.g, crease_nlp.lbg, crease_nlp.ubg,
             lbw=np.asarray(crease_nlp.lbw, dtype=float), ubw=np.asarray(crease_nlp.ubw, dtype=float),
@@ -403,8 +393,6 @@ def _advance(continuation, point, target, common, progress=None):
 
 
 def _trace(crease_nlp, continuation, targets, unload_targets, start_at, corrector, warm_start, bar):
-    from symfold.mechanics.crease_nlp import solve_shortening
-
     common = dict(corrector=corrector, warm_start=warm_start, cold_guess=crease_nlp.initial_guess)
     # the first point by the buckling solver (its retries), then the continuation's own solver from there
     first = solve_shortening(crease_nlp, start_at, estimate_error=False).w
@@ -461,9 +449,6 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
     CURVE.toml path (default: the arcs of ``arc_angle_deg``, units κg = 1). ``panel_width`` (ω κ̄g of the fold
     check) defaults to the strip width W κ̄g of a finite-width energy (``width``), else 1/3.
     """
-    from symfold.mechanics.buckling import DEFAULT_TOLERANCE, ORDER_CAP, _curve_of, scheme_order
-    from symfold.progress import progress as progress_bar
-
     collocation, solver = strategy.from_keywords("trace_path", collocation, solver, deprecated,
                                                  ("nodes", "degree", "scheme", "tol", "estimate_error", "corrector"))
     solver.check_unused("trace_path", "solver_tol", "max_iterations", "hessian")
@@ -474,7 +459,7 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
     corrector = "ipopt" if solver.method is None else solver.method
     nlp_options = {"width": width}
     validate.choice(mode, "mode", PATH_MODES)
-    curve = prepared[0].curve if prepared is not None else _curve_of(curve, arc_angle_deg)
+    curve = prepared[0].curve if prepared is not None else curve_or_arcs(curve, arc_angle_deg)
     validate.integer(steps, "steps", low=2, high=MAX_STEPS)
     validate.choice(corrector, "method", ("ipopt", "newton"))
     width = nlp_options.get("width") or 0.0  # checked with the NLP (symfold.mechanics.buckling)
@@ -573,8 +558,6 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
 def _path_result(mode, curve, crease_nlp, continuation, points, unloading, kinds, errors, unload_errors, tol, ok,
                  worst, mesh_study, geometry, panel_width, geometry_every, show_progress, corrector, warm_start,
                  steps, begin, active_set=None) -> LoadPath:
-    from symfold.mechanics.continuation import detect_special_points
-
     L = curve.length
     special = detect_special_points(points)
     load_pts = _points(crease_nlp, ContinuationResult(tuple(points), (), None), kinds, errors, mode, curve,
