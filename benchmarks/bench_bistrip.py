@@ -27,7 +27,8 @@ import time
 import numpy as np
 
 from symfold import bistrip
-from symfold.bistrip import transcription
+from symfold.bistrip import equations
+from symfold.bistrip.backends import ipopt
 from symfold.errors import SymfoldError
 
 
@@ -73,10 +74,10 @@ def main(argv=None):
     print("Setup (once per mesh; cached for the process):")
     for nodes, degree, grading in sorted({(p.nodes, p.degree, p.grading) for p in bistrip.MODES.values()}):
         start = time.perf_counter()
-        transcription._transcription(nodes, degree, "legendre", 0.0, 300, "zero", 1e-10, grading)
+        ipopt.ipopt_transcription(nodes, degree, "legendre", 0.0, 300, "zero", 1e-10, grading)
         t_ipopt = time.perf_counter() - start
         start = time.perf_counter()
-        transcription._newton_system(nodes, degree, "legendre", grading)
+        equations.collocation_system(nodes, degree, "legendre", grading)
         t_newton = time.perf_counter() - start
         print(f"  {nodes:>3} intervals, degree {degree}, grading {grading}: IPOPT nlpsol {t_ipopt:.2f} s, "
               f"Newton system + sparse Jacobian (additionally) {t_newton:.2f} s")
@@ -91,12 +92,13 @@ def main(argv=None):
         common = dict(torsion_ends=preset.torsion_ends, parameters=preset.parameters)
 
         def collocation(method, guess=preset.guess, nodes=preset.nodes, hessian="zero"):
-            return bistrip.solve_bistrip(preset.force, nodes=nodes, degree=preset.degree, grading=preset.grading,
+            return bistrip.solve_bistrip(preset.applied_force, nodes=nodes, degree=preset.degree,
+                                         grading=preset.grading,
                                          initial_guess=guess, build_strips=False, method=method, hessian=hessian,
                                          **common)
 
         def scipy_solve(guess=preset.guess, analytic=True, stations=None):
-            return bistrip.solve_bistrip_scipy(preset.force, nodes=max(40, preset.nodes), initial_guess=guess,
+            return bistrip.solve_bistrip_scipy(preset.applied_force, nodes=max(40, preset.nodes), initial_guess=guess,
                                                tol=1e-8, analytic_jacobian=analytic, stations=stations, **common)
 
         reference = collocation("auto", nodes=4 * preset.nodes)

@@ -76,7 +76,7 @@ def paths() -> list[dict]:
     rows = []
     mode = bistrip.MODES[2]
     cases = [("pinned, shortening 4 (stability)", BistripProblem.build(None, ends="pinned", shortening=4.0), MESH),
-             ("paper, mode 2 from zero", BistripProblem.build(mode.force, mode.torsion_ends, mode.parameters),
+             ("paper, mode 2 from zero", BistripProblem.build(mode.applied_force, mode.torsion_ends, mode.parameters),
               {"nodes": mode.nodes, "grading": mode.grading})]
     for label, problem, mesh in cases:
         trace_bistrip_path(problem, steps=5, compare_direct=False, **mesh)  # build once

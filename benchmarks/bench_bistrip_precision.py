@@ -64,13 +64,13 @@ def main(argv=None):
     for number in modes:
         preset = bistrip.MODES[number]
         common = dict(torsion_ends=preset.torsion_ends, parameters=preset.parameters, initial_guess=preset.guess)
-        reference = bistrip.solve_bistrip(preset.force, nodes=4 * preset.nodes, degree=preset.degree,
+        reference = bistrip.solve_bistrip(preset.applied_force, nodes=4 * preset.nodes, degree=preset.degree,
                                           grading=preset.grading, build_strips=False, method="auto", **common)
         rows = {"ipopt": [], "newton": [], "solve_bvp": []}
         for nodes in MESHES[number]:
             for method in ("ipopt", "newton"):
                 def solve(nodes=nodes, method=method):
-                    return bistrip.solve_bistrip(preset.force, nodes=nodes, degree=preset.degree, method=method,
+                    return bistrip.solve_bistrip(preset.applied_force, nodes=nodes, degree=preset.degree, method=method,
                                                  grading=preset.grading, build_strips=False, **common)
                 try:
                     solve()  # warm: builds and caches the mesh's functions
@@ -81,7 +81,7 @@ def main(argv=None):
                     rows[method].append({"intervals": nodes, "failed": str(failure)})
         for tol in TOLERANCES:
             def solve_scipy(tol=tol):
-                return bistrip.solve_bistrip_scipy(preset.force, nodes=max(40, preset.nodes), tol=tol, **common)
+                return bistrip.solve_bistrip_scipy(preset.applied_force, nodes=max(40, preset.nodes), tol=tol, **common)
             try:
                 solve_scipy()
                 t, _, result = timed(solve_scipy, args.repeats)

@@ -33,7 +33,9 @@ from bench_fold_export import timed as median_time  # warm-up, then the median; 
 from scipy.sparse.linalg import splu
 
 from symfold import bistrip
-from symfold.bistrip import transcription
+from symfold.bistrip import equations, transcription
+from symfold.bistrip.backends import ipopt as ipopt_backend
+from symfold.bistrip.backends import newton
 from symfold.bistrip.problem import BistripProblem
 from symfold.mechanics.collocation import Mesh
 
@@ -42,8 +44,8 @@ def kkt_share(eq, w0, lower, p):
     """The share of one solve's wall time that IPOPT's own timing statistics give to solving the
     augmented (KKT) system: MUMPS's analysis, factorisations and back-solves. The report is printed
     by IPOPT to the process's standard output, captured here and parsed."""
-    options = dict(transcription.IPOPT_OPTIONS, **{"ipopt.print_level": 3, "ipopt.print_timing_statistics": "yes",
-                                              "hess_lag": transcription._zero_hessian(eq)})
+    options = dict(ipopt_backend.IPOPT_OPTIONS, **{"ipopt.print_level": 3, "ipopt.print_timing_statistics": "yes",
+                                                   "hess_lag": ipopt_backend.zero_hessian(eq)})
     solver = ca.nlpsol("bistrip_timed", "ipopt", {"x": eq.w, "p": eq.p, "f": 0, "g": eq.g}, options)
 
     def captured():
@@ -78,14 +80,14 @@ def jacobian_lu(eq, w, p, repeats):
 def profile_mode(number, repeats):
     preset = bistrip.MODES[number]
     nodes, degree, grading = preset.nodes, preset.degree, preset.grading
-    eq = transcription._equations(nodes, degree, "legendre", grading)
-    problem = BistripProblem.build(preset.force, preset.torsion_ends, preset.parameters)
+    eq = equations.collocation_equations(nodes, degree, "legendre", grading)
+    problem = BistripProblem.build(preset.applied_force, preset.torsion_ends, preset.parameters)
     mesh = Mesh(intervals=nodes, degree=degree, scheme="legendre", length=1.0, grading=grading)
-    w0, lower, p, _ = transcription._nlp_inputs(mesh, problem, preset.guess)
+    w0, lower, p, _ = transcription.nlp_inputs(mesh, problem, preset.guess)
 
     def ipopt(max_iterations):
-        solver = transcription._transcription(nodes, degree, "legendre", 0.0, max_iterations, "zero", 1e-10,
-                                        grading).solver
+        solver = ipopt_backend.ipopt_transcription(nodes, degree, "legendre", 0.0, max_iterations, "zero", 1e-10,
+                                                   grading).solver
         run = lambda: solver(x0=w0, p=p, lbx=lower, ubx=np.inf, lbg=0.0, ubg=0.0)  # noqa: E731
         elapsed = median_time(run, repeats)
         solution = run()  # the same deterministic solve once more, for its point and statistics
@@ -96,9 +98,9 @@ def profile_mode(number, repeats):
     t_full, stats, w = ipopt(300)
     iterations = int(stats["iter_count"])
     evaluations = sum(v for k, v in stats.items() if k.startswith("t_wall_nlp_"))
-    system = transcription._newton_system(nodes, degree, "legendre", grading)
-    t_newton = median_time(lambda: transcription.damped_newton(system, w0, p, lower), repeats)
-    _, newton_iterations, newton_status = transcription.damped_newton(system, w0, p, lower)
+    system = equations.collocation_system(nodes, degree, "legendre", grading)
+    t_newton = median_time(lambda: newton.damped_newton(system, w0, p, lower), repeats)
+    _, newton_iterations, newton_status = newton.damped_newton(system, w0, p, lower)
     t_lu, nonzeros = jacobian_lu(eq, w, p, repeats)
     return {"mode": number, "intervals": nodes, "variables": int(w.size),
             "jacobian_nonzeros": nonzeros, "ipopt_status": stats["return_status"],

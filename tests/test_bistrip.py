@@ -17,7 +17,7 @@ SMALL = bistrip.MODES[2]
 def mode_results():
     out = {}
     for number, preset in bistrip.MODES.items():
-        out[number] = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters,
+        out[number] = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters,
                                             initial_guess=preset.guess, nodes=preset.nodes, degree=preset.degree,
                                             grading=preset.grading)
     return out
@@ -100,8 +100,8 @@ def test_end_conditions_hold(mode_results):
     for number, result in mode_results.items():
         preset = bistrip.MODES[number]
         X = np.vstack([result.curvature, result.curvature_derivative, result.torsion, result.m12, result.m22,
-                       result.force.T])
-        residual = model.boundary_residual(X[:, 0], X[:, -1], preset.force,
+                       result.internal_force.T])
+        residual = model.boundary_residual(X[:, 0], X[:, -1], preset.applied_force,
                                              bistrip.TORSION_ENDS[preset.torsion_ends], preset.parameters)
         assert np.max(np.abs(residual)) < 1e-8, number
         assert result.report["global_moment_start"][:2] == pytest.approx([0, 0], abs=1e-8)
@@ -118,7 +118,7 @@ def test_force_is_constant_in_space(mode_results):
     result = mode_results[3]
     curve = integrate_frenet(result.s, result.curvature, result.torsion)
     frame = np.stack([curve.normal, curve.binormal, curve.tangent], axis=1)
-    spatial = np.einsum("ij,ijk->ik", result.force, frame)
+    spatial = np.einsum("ij,ijk->ik", result.internal_force, frame)
     assert np.max(np.abs(spatial - spatial[0])) < 1e-4
 
 
@@ -129,7 +129,7 @@ def test_mesh_convergence_order():
     station = preset.parameters.length / 2
     values = {}
     for intervals in (5, 10, 20, 80):
-        r = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=intervals,
+        r = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters, nodes=intervals,
                                   degree=3, initial_guess=preset.guess, build_strips=False, field_error=False)
         values[intervals] = np.array([r.curvature[0], np.interp(station, r.s, r.curvature), r.m12[0]])
     errors = [np.max(np.abs(values[n] - values[80])) for n in (5, 10, 20)]
@@ -146,7 +146,8 @@ def test_mesh_convergence_order_degree_5():
     preset = SMALL
     values = {}
     for intervals in (4, 6, 8, 64):
-        r = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=intervals, degree=5,
+        r = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters, nodes=intervals,
+                                  degree=5,
                                   initial_guess=preset.guess, build_strips=False, solver_tol=1e-12,
                                   field_error=False)
         values[intervals] = np.array([r.curvature[0], r.m12[0], r.m22[0]])
@@ -172,7 +173,8 @@ def test_newton_and_ipopt_find_the_same_solution(mode_results, number):
     preset = bistrip.MODES[number]
     common = dict(nodes=preset.nodes, degree=preset.degree, grading=preset.grading, initial_guess=preset.guess,
                   build_strips=False, field_error=False)
-    newton = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, method="newton", **common)
+    newton = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters, method="newton",
+                                   **common)
     ipopt = mode_results[number]
     assert "Newton" in newton.solver.extra["method"]
     difference = bistrip.compare(newton, ipopt)
@@ -190,7 +192,7 @@ def test_zero_and_exact_hessian_reach_the_same_solution():
         preset = bistrip.MODES[number]
         common = dict(nodes=preset.nodes, degree=preset.degree, grading=preset.grading, initial_guess=preset.guess,
                   build_strips=False, field_error=False)
-        zero, exact = (bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, hessian=h,
+        zero, exact = (bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters, hessian=h,
                                              **common) for h in ("zero", "exact"))
         assert "zero Hessian" in zero.solver.extra["method"] and "exact Hessian" in exact.solver.extra["method"]
         assert abs(zero.solver.iterations - exact.solver.iterations) <= 2, number
@@ -206,7 +208,7 @@ def test_auto_falls_back_to_newton_after_an_ipopt_failure():
     preset = bistrip.MODES[4]
     k = bistrip.uniform_state_curvature(bistrip.MODES[3].parameters)
     guess = bistrip.InitialGuess(torsion=-0.5 * k)
-    result = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=preset.nodes,
+    result = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters, nodes=preset.nodes,
                                    grading=preset.grading, initial_guess=guess, build_strips=False, method="auto",
                                    max_iterations=20, field_error=False)
     attempts = result.solver.extra["attempts"]
@@ -217,21 +219,22 @@ def test_auto_falls_back_to_newton_after_an_ipopt_failure():
 
 def test_newton_failure_carries_status_and_bad_method_is_named():
     with pytest.raises(SolverError) as info:
-        bistrip.solve_bistrip(bistrip.MODES[4].force, "same", SMALL.parameters, max_iterations=1, method="newton",
+        bistrip.solve_bistrip(bistrip.MODES[4].applied_force, "same", SMALL.parameters, max_iterations=1,
+                              method="newton",
                               initial_guess=bistrip.InitialGuess(torsion=0.2), continuation="never")
     assert info.value.status == "Maximum_Iterations_Exceeded"
     with pytest.raises(SpecError, match="method"):
-        bistrip.solve_bistrip(SMALL.force, "same", SMALL.parameters, method="bisection")
+        bistrip.solve_bistrip(SMALL.applied_force, "same", SMALL.parameters, method="bisection")
     with pytest.raises(SpecError, match="hessian"):
-        bistrip.solve_bistrip(SMALL.force, "same", SMALL.parameters, hessian="bfgs")
+        bistrip.solve_bistrip(SMALL.applied_force, "same", SMALL.parameters, hessian="bfgs")
     with pytest.raises(SpecError, match="grading"):
-        bistrip.solve_bistrip(SMALL.force, "same", SMALL.parameters, grading=1.0)
+        bistrip.solve_bistrip(SMALL.applied_force, "same", SMALL.parameters, grading=1.0)
 
 
 def test_agrees_with_solve_bvp_modes_1_and_2(mode_results):
     for number in (1, 2):
         preset = bistrip.MODES[number]
-        reference = bistrip.solve_bistrip_scipy(preset.force, preset.torsion_ends, preset.parameters,
+        reference = bistrip.solve_bistrip_scipy(preset.applied_force, preset.torsion_ends, preset.parameters,
                                                 initial_guess=preset.guess, nodes=preset.nodes,
                                                 stations=mode_results[number].s,
                                                 tol=1e-9)
@@ -244,8 +247,10 @@ def test_unequal_stiffnesses_solve_and_agree_with_solve_bvp():
     import dataclasses
 
     parameters = dataclasses.replace(SMALL.parameters, bending_stiffness=(1.0, 1.5), torsional_stiffness=(1.0, 0.7))
-    result = bistrip.solve_bistrip(SMALL.force, SMALL.torsion_ends, parameters, build_strips=False, field_error=False)
-    reference = bistrip.solve_bistrip_scipy(SMALL.force, SMALL.torsion_ends, parameters, stations=result.s, tol=1e-9)
+    result = bistrip.solve_bistrip(SMALL.applied_force, SMALL.torsion_ends, parameters, build_strips=False,
+                                   field_error=False)
+    reference = bistrip.solve_bistrip_scipy(SMALL.applied_force, SMALL.torsion_ends, parameters, stations=result.s,
+                                            tol=1e-9)
     difference = bistrip.compare(result, reference)
     assert difference["max_curvature_difference"] < 1e-6
     assert difference["max_torsion_difference"] < 1e-6
@@ -279,7 +284,7 @@ def test_equal_geodesic_curvatures_are_singular():
 def test_initial_curvature_below_geodesic_curvature_names_the_station():
     guess = bistrip.InitialGuess(curvature=0.35, curvature_amplitude=0.1)
     with pytest.raises(GeometryError, match=r"initial_guess.curvature at s = .*above the largest"):
-        bistrip.solve_bistrip(SMALL.force, "same", SMALL.parameters, initial_guess=guess)
+        bistrip.solve_bistrip(SMALL.applied_force, "same", SMALL.parameters, initial_guess=guess)
 
 
 def test_admissibility_check_names_the_station():
@@ -292,7 +297,8 @@ def test_admissibility_check_names_the_station():
 
 def test_ipopt_failure_carries_status():
     with pytest.raises(SolverError) as info:
-        bistrip.solve_bistrip(bistrip.MODES[4].force, "same", SMALL.parameters, max_iterations=1, method="ipopt",
+        bistrip.solve_bistrip(bistrip.MODES[4].applied_force, "same", SMALL.parameters, max_iterations=1,
+                              method="ipopt",
                               initial_guess=bistrip.InitialGuess(torsion=0.2), continuation="never")
     assert info.value.status == "Maximum_Iterations_Exceeded"
 
@@ -324,7 +330,7 @@ def test_cli_errors_are_clear(capsys):
 def test_s_shapes_are_mesh_converged(number):
     """Modes 3 and 4 keep exactly one projected inflection, and the same crease, on a mesh twice as fine."""
     preset = bistrip.MODES[number]
-    results = [bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=n,
+    results = [bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters, nodes=n,
                                      degree=preset.degree, grading=preset.grading, initial_guess=preset.guess)
                for n in (preset.nodes, 2 * preset.nodes)]
     assert [bistrip.mode_features(r)["projected_inflections"] for r in results] == [1, 1]
@@ -345,7 +351,7 @@ def test_dense_output_is_the_collocation_polynomial(mode_results):
     coarse = mode_results[2]
     X = coarse.states_at(coarse.s)
     assert np.max(np.abs(X[0] - coarse.curvature)) < 1e-12 and np.max(np.abs(X[2] - coarse.torsion)) < 1e-12
-    fine = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=4 * preset.nodes,
+    fine = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters, nodes=4 * preset.nodes,
                                  degree=preset.degree, grading=preset.grading, initial_guess=coarse,
                                  build_strips=False, field_error=False)
     middle = 0.5 * (coarse.s[1:] + coarse.s[:-1])

@@ -64,7 +64,7 @@ def test_tolerance_chooses_the_mesh_and_is_met():
     """tol = 1e-7 on mode 2: doubling from 8 intervals stops as soon as the bound 2|u_N − u_2N| meets it, and the
     true error (against 4 times the chosen mesh) is below the tolerance too."""
     preset = bistrip.MODES[2]
-    result = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, grading=preset.grading,
+    result = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters, grading=preset.grading,
                                    tol=1e-7, build_strips=False)
     accuracy = result.report["accuracy"]
     assert accuracy["met"] and result.field_error <= 1e-7
@@ -75,7 +75,7 @@ def test_tolerance_chooses_the_mesh_and_is_met():
 @pytest.mark.slow
 def test_tolerance_below_the_round_off_floor_is_reported():
     preset = bistrip.MODES[2]
-    result = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, grading=preset.grading,
+    result = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters, grading=preset.grading,
                                    tol=1e-14, build_strips=False)
     accuracy = result.report["accuracy"]
     assert not accuracy["met"] and "round-off floor" in accuracy["reason"]
@@ -88,7 +88,8 @@ def test_tolerance_below_the_round_off_floor_is_reported():
 def test_every_degree_solves_with_a_bound_that_holds(degree):
     preset = bistrip.MODES[2]
     nodes = {1: 48, 2: 24}.get(degree, 12)
-    result = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=nodes, degree=degree,
+    result = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters, nodes=nodes,
+                                   degree=degree,
                                    grading=preset.grading, build_strips=False, initial_guess=preset.guess)
     reference = bistrip.presets.solve_mode(2, nodes=48, build_strips=False, field_error=False)
     truth = _true_error(result, reference)
@@ -110,14 +111,14 @@ def test_options_outside_the_documented_range_are_refused():
     preset = bistrip.MODES[2]
     for bad in (0, 10, 2.5):
         with pytest.raises(SpecError, match="degree"):
-            bistrip.solve_bistrip(preset.force, degree=bad)
+            bistrip.solve_bistrip(preset.applied_force, degree=bad)
     with pytest.raises(SpecError, match="nodes.*at most 640"):
-        bistrip.solve_bistrip(preset.force, nodes=1000)
+        bistrip.solve_bistrip(preset.applied_force, nodes=1000)
     with pytest.raises(SpecError, match="nodes"):
-        bistrip.solve_bistrip(preset.force, nodes=3)
+        bistrip.solve_bistrip(preset.applied_force, nodes=3)
     with pytest.raises(SpecError, match="tol"):
-        bistrip.solve_bistrip(preset.force, tol=-1.0)
-    result = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, nodes=4, grading=0.5,
+        bistrip.solve_bistrip(preset.applied_force, tol=-1.0)
+    result = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters, nodes=4, grading=0.5,
                                    build_strips=False)
     assert result.field_error is not None  # the smallest mesh solves, with an honest (large) bound
 

@@ -17,7 +17,7 @@ from symfold.cli import main
 def _branches(number, **options):
     """The branches at mode ``number``'s load, searched from the default (uniform) guess, not the preset's."""
     preset = MODES[number]
-    problem = BistripProblem.build(preset.force, preset.torsion_ends, preset.parameters)
+    problem = BistripProblem.build(preset.applied_force, preset.torsion_ends, preset.parameters)
     checked = solve_options(preset.nodes, preset.degree, grading=preset.grading)
     return bistrip_branches(problem, checked, InitialGuess(), **options)
 

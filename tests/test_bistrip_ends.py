@@ -16,7 +16,7 @@ import scipy.sparse as sparse
 
 from symfold import bistrip
 from symfold.bistrip import ends as end_module
-from symfold.bistrip import transcription
+from symfold.bistrip import equations, transcription
 from symfold.bistrip.problem import BistripProblem
 from symfold.cli import main
 from symfold.errors import SpecError
@@ -69,8 +69,8 @@ def _extreme_singular_values(J, iterations: int = 60):
 
 def _jacobian(result, nodes, grading):
     mesh = Mesh(intervals=nodes, degree=5, scheme="legendre", length=1.0, grading=grading)
-    w0, _, p, ends = transcription._nlp_inputs(mesh, result.problem, result)
-    system = transcription._newton_system(nodes, 5, "legendre", grading, ends)
+    w0, _, p, ends = transcription.nlp_inputs(mesh, result.problem, result)
+    system = equations.collocation_system(nodes, 5, "legendre", grading, ends)
     g, nonzeros = system.residual_and_jacobian(w0, p)
     J = sparse.csc_matrix((np.array(nonzeros).ravel(), system.jacobian_indices, system.jacobian_pointers),
                           shape=(w0.size, w0.size))

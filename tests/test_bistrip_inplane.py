@@ -33,11 +33,11 @@ def test_the_finite_solution_balances_and_keeps_the_end_conditions(mode1):
     finite = solve_in_plane(mode1, 100.0)
     M = finite.global_moment
     assert abs(M[0, 0]) < 1e-9 and abs(M[0, 1]) < 1e-9  # M1 = M2 = 0 at s = 0
-    assert np.allclose(finite.force[0], mode1.applied_force, atol=1e-10)
+    assert np.allclose(finite.internal_force[0], mode1.applied_force, atol=1e-10)
     assert abs(finite.curvature[0] - finite.curvature[-1]) < 1e-9
     assert abs(finite.torsion[0] - finite.torsion[-1]) < 1e-9  # torsion ends "same"
     # N is constant in the fixed frame: |N| is constant along the crease
-    assert np.ptp(np.linalg.norm(finite.force, axis=1)) < 1e-9
+    assert np.ptp(np.linalg.norm(finite.internal_force, axis=1)) < 1e-9
     # the geodesic curvature is a field now: it leaves κg, by about |m_i2| / EI_g
     deviation = np.max(np.abs(finite.geodesic_curvatures - np.array(mode1.parameters.geodesic_curvatures)))
     assert 1e-4 < deviation < 2 * np.max(np.abs(mode1.m12)) / 100.0 + 2 * np.max(np.abs(mode1.m22)) / 100.0

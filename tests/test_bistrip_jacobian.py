@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import scipy.sparse as sparse
 
-from symfold.bistrip import transcription
+from symfold.bistrip import equations
 from symfold.bistrip.ends import END_DATA_NAMES, EndConditions
 from symfold.bistrip.jacobian import P_SIZES, CollocationJacobian
 
@@ -36,7 +36,7 @@ P_START = sum(P_SIZES.values()) - P_SIZES["end_data"]
 @pytest.mark.parametrize("mesh", [(6, 5, 0.5), (5, 3, 0.0)], ids=["6x5-graded", "5x3"])
 def test_block_jacobian_equals_the_symbolic_one(ends, mesh):
     intervals, degree, grading = mesh
-    eq = transcription._equations(intervals, degree, "legendre", grading, ends)
+    eq = equations.collocation_equations(intervals, degree, "legendre", grading, ends)
     symbolic = ca.Function("jacobian", [eq.w, eq.p], [ca.jacobian(eq.g, eq.w)])
     w, p = _random_point(eq, np.random.default_rng(intervals * 10 + degree), ends.state)
     reference = np.array(ca.densify(symbolic(w, p)))
@@ -55,7 +55,7 @@ def test_block_jacobian_equals_the_symbolic_one(ends, mesh):
 
 def test_a_wrong_block_is_seen():
     """The comparison can fail: dropping the end conditions' block changes the matrix."""
-    eq = transcription._equations(4, 3, "legendre", 0.0, EndConditions())
+    eq = equations.collocation_equations(4, 3, "legendre", 0.0, EndConditions())
     w, p = _random_point(eq, np.random.default_rng(0))
     blocks = CollocationJacobian(eq.mesh, eq.nx, EndConditions())
     reference = np.array(ca.densify(ca.Function("j", [eq.w, eq.p], [ca.jacobian(eq.g, eq.w)])(w, p)))

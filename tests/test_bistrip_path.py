@@ -47,9 +47,10 @@ def test_pinned_path_fields_end_and_unloading(pinned_path):
     loads = path.load
     assert np.all(np.diff(loads) > 0) and all(p.stable for p in points)
     payload = json.loads(path.to_json())
-    for key in ("load_factor", "force", "load", "end_displacement", "end_to_end", "energy", "stable", "morse_index",
-                "curvature", "torsion"):
+    for key in ("load_factor", "applied_force", "load", "end_displacement", "end_to_end", "energy", "stable",
+                "morse_index", "curvature", "torsion"):
         assert key in payload["points"][0]
+    assert "force" not in payload["points"][0]  # one name per quantity: the applied force is applied_force
 
 
 def test_stability_of_the_unloaded_state_and_its_consistency_with_the_rod_bvp():
@@ -101,7 +102,7 @@ def test_fig6_presets_reached_from_zero(number):
     """Modes 1, 2 and 5 (branch points on the family of unloaded equilibria; mode 1's at the uniform state) are
     reached by continuation from zero load with the paper's N0: the path's end is the preset's solution."""
     preset = bistrip.MODES[number]
-    problem = BistripProblem.build(preset.force, preset.torsion_ends, preset.parameters)
+    problem = BistripProblem.build(preset.applied_force, preset.torsion_ends, preset.parameters)
     path = trace_bistrip_path(problem, steps=20, nodes=preset.nodes, grading=preset.grading, compare_direct=False)
     assert path.stop_reason == "reached", path.start
     direct = bistrip.presets.solve_mode(number, build_strips=False)
@@ -117,7 +118,7 @@ def test_fig6_s_shapes_lie_off_the_branch_from_zero(number):
     """Modes 3 and 4: the branch through the unloaded state turns back at a limit point at about 1.3 % of the
     paper's N0 (docs/bistrip.md); the S-shaped presets lie on other branches."""
     preset = bistrip.MODES[number]
-    problem = BistripProblem.build(preset.force, preset.torsion_ends, preset.parameters)
+    problem = BistripProblem.build(preset.applied_force, preset.torsion_ends, preset.parameters)
     path = trace_bistrip_path(problem, steps=20, nodes=preset.nodes, grading=preset.grading, compare_direct=False)
     assert path.stop_reason == "turned_back"
     limits = [s["load_factor"] for s in path.special_points if s["kind"] == "limit_point"]
@@ -212,7 +213,7 @@ def test_mode6_path_that_stays_unloaded_is_refused():
     (docs/bistrip.md, "Fig. 6 from zero load"), so the walk stays at load factor ~1e-14; the path is refused
     with a SolverError naming that, not returned as a flat line."""
     preset = bistrip.MODES[6]
-    problem = BistripProblem.build(preset.force, preset.torsion_ends, preset.parameters)
+    problem = BistripProblem.build(preset.applied_force, preset.torsion_ends, preset.parameters)
     with pytest.raises(SolverError) as raised:
         trace_bistrip_path(problem, steps=1, nodes=12, grading=preset.grading, with_stability=False,
                            compare_direct=False)

@@ -190,7 +190,7 @@ def fig6_solutions():
     out = {}
     for number in (1, 2, 6):
         preset = bistrip.MODES[number]
-        out[number] = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters,
+        out[number] = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters,
                                             initial_guess=preset.guess, nodes=preset.nodes, degree=preset.degree,
                                             grading=preset.grading)
     return out
@@ -251,7 +251,7 @@ def test_regular_collocation_reproduces_fig6(fig6_solutions, number):
     from symfold.bistrip.problem import BistripProblem
 
     preset, result = bistrip.MODES[number], fig6_solutions[number]
-    problem = BistripProblem.build(preset.force, preset.torsion_ends, preset.parameters)
+    problem = BistripProblem.build(preset.applied_force, preset.torsion_ends, preset.parameters)
     w = regular_collocation.vector_from_solution(result, preset.nodes, preset.degree, grading=preset.grading)
     start = w + 1e-4 * np.random.default_rng(number).normal(size=w.size)
     w_new, norm, iterations, converged = regular_collocation.newton(start, problem.parameter_vector(), preset.nodes,
@@ -277,7 +277,8 @@ def test_a_load_beyond_the_flattening_bound_is_reached_through_the_flat_crossing
     from symfold.bistrip.problem import BistripProblem
 
     preset = bistrip.MODES[2]
-    start = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, initial_guess=preset.guess,
+    start = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters,
+                                  initial_guess=preset.guess,
                                   nodes=preset.nodes, degree=preset.degree, grading=preset.grading)
     rng = np.random.default_rng(11)
     loads = np.column_stack([rng.uniform(-0.25, 0.25, 40), rng.uniform(-0.075, 0.075, 40),
@@ -286,7 +287,7 @@ def test_a_load_beyond_the_flattening_bound_is_reached_through_the_flat_crossing
     fields = {}
     for nodes in (24, 48):
         w0 = regular_collocation.vector_from_solution(start, nodes, 5, grading=0.5)
-        solution, _ = regular_collocation.continue_load(problem, w0, preset.force, nodes, 5, grading=0.5,
+        solution, _ = regular_collocation.continue_load(problem, w0, preset.applied_force, nodes, 5, grading=0.5,
                                                         min_step=2e-3)
         assert solution.converged and solution.residual < 1e-10
         x, kinematics = regular.appendix_state(solution.states, problem.parameters)
@@ -309,9 +310,10 @@ def test_the_regular_solver_reproduces_fig6_against_appendix_b(number):
     from symfold.bistrip.transcription import solve_options, solve_problem
 
     preset = bistrip.MODES[number]
-    problem = BistripProblem.build(preset.force, preset.torsion_ends, preset.parameters)
+    problem = BistripProblem.build(preset.applied_force, preset.torsion_ends, preset.parameters)
     options = solve_options(preset.nodes, preset.degree, grading=preset.grading)
-    regular = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, initial_guess=preset.guess,
+    regular = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters,
+                                    initial_guess=preset.guess,
                                     nodes=preset.nodes, degree=preset.degree, grading=preset.grading,
                                     build_strips=False)
     appendix = solve_problem(problem, initial_guess=preset.guess, build_strips=False, state="appendix", **options)

@@ -76,7 +76,7 @@ def test_bistrip_figures(drawn, tmp_path):
     plot_results([mode] * 4, [f"mode 1, copy {k}" for k in range(4)], tmp_path / "modes.png")  # 2 slots empty
     plot_results([mode], ["mode 1"], tmp_path / "one.png")
     preset = symfold.bistrip.MODES[5]
-    family = symfold.trace_bistrip_path(preset.force, preset.torsion_ends, preset.parameters, steps=6,
+    family = symfold.trace_bistrip_path(preset.applied_force, preset.torsion_ends, preset.parameters, steps=6,
                                         nodes=preset.nodes, grading=preset.grading, compare_direct=False)
     pinned = symfold.trace_bistrip_path(ends="pinned", shortening=2.0, steps=6, compare_direct=False)
     assert family.start["kind"] == "branch_point", "mode 5 leaves the unloaded family at a branch point"

@@ -100,7 +100,8 @@ def test_bistrip_figures(tmp_path):
     from symfold.bistrip.plots import plot_results
 
     preset = bistrip.MODES[1]
-    result = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, initial_guess=preset.guess,
+    result = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters,
+                                   initial_guess=preset.guess,
                                    nodes=preset.nodes, degree=preset.degree, grading=preset.grading)
     plot_results([result], ["mode 1"], tmp_path / "one.png")
     assert _png(tmp_path / "one.png", 880, 1100)[:2] == (1200, 900)  # the single-mode plot: 6 × 8 inches

@@ -215,7 +215,7 @@ def test_a_wrapped_solver_failure_names_its_status_once(monkeypatch):
 
     monkeypatch.setattr(reach_module, "leave_unloaded_state", fail)
     preset = bistrip.MODES[2]
-    problem = BistripProblem.build(preset.force, preset.torsion_ends, preset.parameters)
+    problem = BistripProblem.build(preset.applied_force, preset.torsion_ends, preset.parameters)
     with pytest.raises(reach_module.Unreachable) as caught:
         reach_module.reach(problem, nodes=12, grading=0.5)
     assert "could not step onto the branch" in str(caught.value)

@@ -113,16 +113,9 @@ LAZY_LAYERS = {("symfold.fem.reduced", "symfold.mechanics"): "the reduced models
                                                              "the plate check) is used without them"}
 
 #: the modules still holding function-level imports outside LAZY_IMPORTS, hidden cycles or private imports while
-#: they are rewritten (the bistrip solver's rooms; the crease path, buckling, reproduce and the sweep), with how many
+#: they are rewritten (the crease path, buckling, reproduce and the sweep; the bistrip holds none), with how many
 #: such imports each may hold at most: the counts may only fall, and an entry that no longer offends fails the
 #: test below (remove it).
-_BISTRIP = {
-    "symfold.bistrip": 2, "symfold.bistrip.accuracy": 3, "symfold.bistrip.assemble": 2,
-    "symfold.bistrip.branches": 4, "symfold.bistrip.continuation": 2, "symfold.bistrip.ends": 4,
-    "symfold.bistrip.fatrop": 1, "symfold.bistrip.guess": 1, "symfold.bistrip.model": 1, "symfold.bistrip.path": 10,
-    "symfold.bistrip.presets": 3, "symfold.bistrip.problem": 1,
-    "symfold.bistrip.strips": 4, "symfold.bistrip.transcription": 5,
-}
 _PATH_AND_SWEEP = {
     "symfold.mechanics.buckling": 3, "symfold.mechanics.crease_nlp": 2, "symfold.mechanics.finite_width_study": 1,
     "symfold.mechanics.path": 13, "symfold.reproduce": 2,
@@ -131,15 +124,11 @@ _PATH_AND_SWEEP = {
     "symfold.sweep.spec": 2, "symfold.sweep.targets": 8,
 }
 #: codegen's source is hashed into every generated header: its one late ``import ast`` goes with the next regeneration
-ALLOWED_FUNCTION_LEVEL = {**_BISTRIP, **_PATH_AND_SWEEP, "symfold.codegen": 1}
-#: transcription's Newton system and residual, continuation's unloaded state; buckling's curve helper
-ALLOWED_PRIVATE = frozenset({"symfold.bistrip.branches", "symfold.bistrip.continuation", "symfold.bistrip.reach",
-                             "symfold.bistrip.unloaded", "symfold.mechanics.path"})
-#: the bistrip model with its ends and frame guess; the solve with continuation, accuracy, reach and the unloaded family
-ALLOWED_CYCLES = frozenset({
-    ("symfold.bistrip.ends", "symfold.bistrip.guess", "symfold.bistrip.model"),
-    ("symfold.bistrip.accuracy", "symfold.bistrip.transcription"),
-})
+ALLOWED_FUNCTION_LEVEL = {**_PATH_AND_SWEEP, "symfold.codegen": 1}
+#: buckling's curve helper
+ALLOWED_PRIVATE = frozenset({"symfold.mechanics.path"})
+#: none: the bistrip's frame guess sits below its model (bistrip/frames.py), the mesh limit in the transcription
+ALLOWED_CYCLES = frozenset()
 
 
 @functools.lru_cache(maxsize=1)

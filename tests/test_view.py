@@ -146,6 +146,23 @@ def test_view_draws_a_saved_result_as_the_solve_did(pages, name, tmp_path, capsy
                 assert abs(min(new[axis]) - min(old[axis])) < 0.005 * extent
 
 
+def test_a_saved_bistrip_names_both_forces_and_view_reads_the_earlier_key(pages, tmp_path, capsys):
+    """The JSON's applied force is applied_force (N0), N(s) is internal_force; a result saved before the rename
+    (N(s) under "force") is still drawn, the same page."""
+    html, result = pages["bistrip"]
+    payload = json.loads(result.to_json())
+    assert "force" not in payload and len(payload["applied_force"]) == 3
+    assert np.array(payload["internal_force"]).shape == (len(payload["s"]), 3)
+    payload["force"] = payload.pop("internal_force")
+    saved = tmp_path / "earlier.json"
+    saved.write_text(json.dumps(payload), encoding="utf-8")
+    out = tmp_path / "earlier.html"
+    assert main(["view", str(saved), "--out", str(out), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["kind"] == "bistrip"
+    assert [t.get("name") for t in _page_data(out.read_text(encoding="utf-8"))] == \
+        [t.get("name") for t in _page_data(html)]
+
+
 def test_view_draws_the_path_of_a_contact_result(pages, tmp_path, capsys):
     """symfold bistrip --path --contact --json writes {"path": ..., "contact": ...}: the path is drawn as saved
     alone, and the title says the contact points are not; a "path" that is not a path is refused."""

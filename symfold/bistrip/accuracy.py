@@ -21,11 +21,11 @@ import dataclasses
 
 import numpy as np
 
+from symfold.bistrip.assemble import torsion_flags
 from symfold.bistrip.model import CURVATURE, TORSION, BistripResult
+from symfold.bistrip.transcription import MAX_INTERVALS, solve_problem
 from symfold.errors import SolverError, SymfoldError
 
-#: the largest mesh the solvers build (SX construction grows superlinearly: 320 intervals take 12-18 s)
-MAX_INTERVALS = 640
 #: the max-norm accuracy of κ(s), τ(s) every result meets unless told otherwise (``tol``, ``--tol``), as
 #: ``symfold buckle``'s 1e-6 on c; benchmarks/bench_bistrip_default_tol.py measures its cost
 DEFAULT_TOL = 1e-6
@@ -57,8 +57,6 @@ def field_difference(coarse: BistripResult, fine: BistripResult) -> float:
 
 def refine(result: BistripResult, options: dict) -> BistripResult:
     """The same problem on twice the intervals, from ``result`` (Newton, then IPOPT if Newton fails)."""
-    from symfold.bistrip.transcription import solve_problem
-
     finer = dict(options, nodes=2 * options["nodes"])
     last = None
     for method in ("newton", "ipopt"):
@@ -141,8 +139,6 @@ def with_field_error(result: BistripResult, options: dict, build_strips: bool, t
 
 
 def _with_bound(result, bound, detail, build_strips):
-    from symfold.bistrip.assemble import torsion_flags
-
     report = dict(result.report)
     report.update(torsion_flags(result.torsion, bound, result.curvature))
     return dataclasses.replace(result, field_error=float(bound), field_error_detail=detail, report=report)
@@ -211,8 +207,6 @@ def _finish(result, options, fine, history, tol, met, reason, build_strips, full
     if not met:
         detail["note"] = f"the tolerance {tol:g} is not reached: {reason}"
     if build_strips:  # rebuild with the strips on the chosen mesh
-        from symfold.bistrip.transcription import solve_problem
-
         rebuilt = solve_problem(result.problem, initial_guess=result, build_strips=True,
                                 **dict(options, method="newton"))
         result = dataclasses.replace(rebuilt, solver=result.solver)  # the solve's own record, not the rebuild's

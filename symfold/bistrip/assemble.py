@@ -40,6 +40,7 @@ from symfold.bistrip.regular import check_fold_open, flat_crossings
 from symfold.bistrip.regular import kinematics as regular_kinematics
 from symfold.bistrip.strips import build_and_test_strips, projected_inflections
 from symfold.errors import GeometryError
+from symfold.geometry.frenet import FrenetCurve, integrate_frenet
 
 
 class CollocationPolynomial:
@@ -146,8 +147,6 @@ def stored_energy(dense, s, parameters: BistripParameters, points: int = 8) -> f
 
 
 def _curve_from_frames(s, X, frames):
-    from symfold.geometry.frenet import FrenetCurve
-
     return FrenetCurve(s=np.asarray(s, dtype=float), position=frames[POSITION].T.copy(),
                        tangent=frames[TANGENT].T.copy(), normal=frames[NORMAL].T.copy(),
                        binormal=frames[BINORMAL_ROWS].T.copy(),
@@ -206,8 +205,6 @@ def assemble_result(s, X, problem, info, build_strips=True, dense=None, frames=N
     flank's side from the sign of κni, station by station) and M come from it, no κ > |κgi| is required, and
     the report flags the stations where the multipliers m12, m22 (NaN in X there) blow up.
     """
-    from symfold.geometry.frenet import integrate_frenet
-
     parameters = problem.parameters
     X = np.asarray(X, dtype=float)[:STATE_SIZE]
     if regular is None:
@@ -279,7 +276,7 @@ def assemble_result(s, X, problem, info, build_strips=True, dense=None, frames=N
     return BistripResult(
         s=np.asarray(s), curvature=X[CURVATURE].copy(), curvature_derivative=X[CURVATURE_DERIVATIVE].copy(),
         torsion=X[TORSION].copy(), m12=X[MULTIPLIERS[0]].copy(), m22=X[MULTIPLIERS[1]].copy(),
-        force=X[FORCE].T.copy(), global_moment=M, alpha=alpha.T,
+        internal_force=X[FORCE].T.copy(), global_moment=M, alpha=alpha.T,
         crease_xyz=curve.position, surfaces_intersect=bool(surfaces_intersect),
         applied_force=tuple(float(v) for v in problem.applied_force), torsion_ends=problem.torsion_ends,
         parameters=parameters, solver=info, report=report, strips=strips, interpolant=dense,

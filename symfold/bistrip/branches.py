@@ -18,11 +18,16 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sparse
 
+from symfold.bistrip import accuracy
 from symfold.bistrip.ends import STATE_SIZE
+from symfold.bistrip.equations import collocation_system
 from symfold.bistrip.guess import InitialGuess
 from symfold.bistrip.model import BistripResult
 from symfold.bistrip.problem import BistripProblem
+from symfold.bistrip.reach import Unreachable, reach
 from symfold.bistrip.regular import regular_states_at
+from symfold.bistrip.stability import stability
+from symfold.bistrip.transcription import nlp_inputs, result_from_vector, solve_problem
 from symfold.errors import SolverError, SymfoldError
 from symfold.mechanics.collocation import Mesh
 from symfold.numerics.deflation import Deflation, find_solutions
@@ -91,8 +96,6 @@ def _evaluator(system, p):
 
 def _continuation_starts(problem, options, limit=6):
     """States along the continuation from zero load (closest to the load first), and the point at the load."""
-    from symfold.bistrip.reach import Unreachable, reach
-
     try:
         point, _, legs = reach(problem, nodes=options["nodes"], degree=options["degree"], scheme=options["scheme"],
                                grading=options["grading"])
@@ -113,14 +116,11 @@ def bistrip_branches(problem: BistripProblem, options: dict, initial_guess=None,
     that converges does so in under 20 on the presets); ``continuation_starts``: whether the continuation's
     states are starts; ``shapes``: the smooth shapes tried, (label, changes of the initial guess) pairs.
     """
-    from symfold.bistrip.stability import stability
-    from symfold.bistrip.transcription import _newton_system, _nlp_inputs, result_from_vector, solve_problem
-
     begin = time.perf_counter()
     mesh = Mesh(intervals=options["nodes"], degree=options["degree"], scheme=options["scheme"], length=1.0,
                 grading=options["grading"])
-    w0, lower, p, ends = _nlp_inputs(mesh, problem, initial_guess)
-    system = _newton_system(options["nodes"], options["degree"], options["scheme"], options["grading"], ends)
+    w0, lower, p, ends = nlp_inputs(mesh, problem, initial_guess)
+    system = collocation_system(options["nodes"], options["degree"], options["scheme"], options["grading"], ends)
     evaluate = _evaluator(system, p)
     known, route = [], "none found"
     try:
@@ -140,7 +140,7 @@ def bistrip_branches(problem: BistripProblem, options: dict, initial_guess=None,
         for label, change in shapes:
             shape = dataclasses.replace(base, **{k: getattr(base, k) + v for k, v in change.items()})
             try:
-                starts.append((label, _nlp_inputs(mesh, problem, shape)[0]))
+                starts.append((label, nlp_inputs(mesh, problem, shape)[0]))
             except SymfoldError:  # a shape below the curvature bound is not a start
                 continue
     deflation = Deflation(power=power, shift=shift, weights=_metric(mesh, system.nx))
@@ -181,8 +181,6 @@ def bistrip_branches(problem: BistripProblem, options: dict, initial_guess=None,
 
 def _mesh_converged(result: BistripResult, options: dict):
     """(the result with its field-error bound, None) or (result, why it is a mesh artefact)."""
-    from symfold.bistrip import accuracy
-
     try:
         result = accuracy.with_field_error(result, options, False)
     except SolverError as failure:

@@ -14,10 +14,12 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sparse
 
+from symfold.bistrip.equations import collocation_system
 from symfold.bistrip.formulation import REGULAR, STATE_SIZE
 from symfold.bistrip.model import CURVATURE, BistripResult
 from symfold.bistrip.problem import BistripProblem
 from symfold.bistrip.regular import kinematics as regular_kinematics
+from symfold.bistrip.transcription import nlp_inputs, result_from_vector
 from symfold.errors import SolverError
 from symfold.mechanics.arclength import CurvePoint, PseudoArclength
 from symfold.mechanics.collocation import Mesh
@@ -56,17 +58,15 @@ class LoadCurve:
     def __init__(self, problem: BistripProblem, *, nodes: int, degree: int = 5, scheme: str = "legendre",
                  grading: float = 0.0, tol: float = 1e-10, guess=None, start: BistripProblem | None = None,
                  ends=None, state: str = REGULAR):
-        from symfold.bistrip.transcription import _newton_system, _nlp_inputs
-
         self.problem = problem
         self.start = start if start is not None else problem.scaled(0.0)
         self.mesh = Mesh(intervals=nodes, degree=degree, scheme=scheme, length=1.0, grading=grading)
         self.options = {"nodes": nodes, "degree": degree, "scheme": scheme, "grading": grading}
-        w0, lower, p0, chosen = _nlp_inputs(self.mesh, self.start, guess, ends.state if ends else state)
+        w0, lower, p0, chosen = nlp_inputs(self.mesh, self.start, guess, ends.state if ends else state)
         self.ends = ends if ends is not None else chosen
         self.guess = w0
         self.lower = lower
-        self.system = _newton_system(nodes, degree, scheme, grading, self.ends)
+        self.system = collocation_system(nodes, degree, scheme, grading, self.ends)
         self.p0 = p0
         self.p1 = problem.parameter_vector() - p0
         self.n = w0.size
@@ -98,8 +98,6 @@ class LoadCurve:
 
     def result(self, point: CurvePoint, build_strips: bool = False, info: SolverInfo | None = None,
                light: bool = False) -> BistripResult:
-        from symfold.bistrip.transcription import result_from_vector
-
         info = info or SolverInfo(status="continuation", success=True, iterations=point.iterations,
                                   wall_time_s=0.0, nodes=self.mesh.intervals)
         return result_from_vector(point.w, self.mesh, self.problem_at(point.parameter), info, build_strips,
@@ -154,8 +152,9 @@ def _moment_singularity(curve: LoadCurve, w) -> bool:
     return near[0] < FLAT_CROSSING and abs(near[2]) > 1e-6 * scale
 
 
-def _unloaded(curve: LoadCurve) -> CurvePoint:
-    """The unloaded uniform state, solved at λ = 0 by Newton from the uniform guess."""
+def unloaded_point(curve: LoadCurve) -> CurvePoint:
+    """The unloaded uniform state on ``curve``'s mesh, solved at λ = 0 by Newton from the uniform guess:
+    (w, corrector iterations)."""
     arclength = curve.arclength
     unit_parameter = np.zeros(curve.n + 1)
     unit_parameter[-1] = 1.0

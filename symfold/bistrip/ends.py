@@ -37,25 +37,20 @@ import casadi as ca
 import numpy as np
 
 from symfold.bistrip import formulation
-from symfold.bistrip.model import CURVATURE, CURVATURE_DERIVATIVE, FORCE, BistripParameters
+from symfold.bistrip.frames import BINORMAL, FRAME_SIZE, NORMAL, POSITION, TANGENT
+from symfold.bistrip.guess import uniform_state_curvature
+from symfold.bistrip.model import CURVATURE, CURVATURE_DERIVATIVE, FORCE, TORSION, BistripParameters
 from symfold.errors import SpecError
 from symfold.generated import bistrip as generated_bistrip
 from symfold.generated import bistrip_ends as generated_ends
 from symfold.generated import bistrip_energy as generated_energy
+from symfold.geometry.frenet import integrate_frenet
 
 ENDS = ("paper", "pinned", "clamped")
 #: the fold-angle conditions of the paper's ends: eq:bvp's κa = κb, κ′a = −κ′b, or natural ends θ′(0) = θ′(L) = 0
 FOLD_ENDS = ("paper", "natural")
 CONTROLS = ("load", "shortening")
 STATE_SIZE = 8
-FRAME_NAMES = generated_ends.ELEMENTS["frame"]
-FRAME_SIZE = len(FRAME_NAMES)
-_FRAME = {name: k for k, name in enumerate(FRAME_NAMES)}
-NORMAL = [_FRAME[f"normal_{a}"] for a in "xyz"]
-BINORMAL = [_FRAME[f"binormal_{a}"] for a in "xyz"]
-TANGENT = [_FRAME[f"tangent_{a}"] for a in "xyz"]
-POSITION = [_FRAME[f"position_{a}"] for a in "xyz"]
-
 #: The fixed frame is the crease frame at s = 0: x = t(0), y = n(0), z = b(0) (as the crease rebuild).
 FRAME_AT_START = np.zeros(FRAME_SIZE)
 FRAME_AT_START[NORMAL] = (0.0, 1.0, 0.0)
@@ -122,9 +117,6 @@ class Reference:
 
 @lru_cache(maxsize=64)
 def reference(parameters: BistripParameters) -> Reference:
-    from symfold.bistrip.guess import uniform_state_curvature
-    from symfold.geometry.frenet import integrate_frenet
-
     kappa = uniform_state_curvature(parameters)
     s = np.linspace(0.0, parameters.length, 3)
     def uniform(value):  # κ, τ constant: exact on one substep per interval (helix), no spline of samples
@@ -150,16 +142,14 @@ def reference(parameters: BistripParameters) -> Reference:
 # --------------------------------------------------------------------------------------------
 # the conditions (CasADi)
 # --------------------------------------------------------------------------------------------
-def paper_start_conditions(ends: EndConditions, xa, params, geodesic, force0):
+def paper_start_conditions(ends: EndConditions, xa, params, geodesic, applied_force):
     """The paper's conditions at s = 0 alone: M1 = M2 = 0 and N(0) = N0 (5)."""
     Ma = formulation.global_moment(ends.state, xa, params, geodesic)
-    return [Ma[0], Ma[1], xa[FORCE] - force0]
+    return [Ma[0], Ma[1], xa[FORCE] - applied_force]
 
 
 def paper_fold_conditions(ends: EndConditions, xa, xb, params, geodesic, sign):
     """The paper's conditions linking the ends: κa = κb, κ′a = −κ′b (or natural θ′a = θ′b = 0), τa = ±τb (3)."""
-    from symfold.bistrip.model import TORSION
-
     if ends.fold_ends == "natural":
         fold = [formulation.fold_derivative(ends.state, xa), formulation.fold_derivative(ends.state, xb)]
     elif ends.state == formulation.REGULAR:
@@ -175,11 +165,11 @@ def paper_fold_conditions(ends: EndConditions, xa, xb, params, geodesic, sign):
     return fold + [xa[TORSION] - sign * xb[TORSION]]
 
 
-def conditions(ends: EndConditions, xa, xb, params, geodesic, force0, sign, data):
+def conditions(ends: EndConditions, xa, xb, params, geodesic, applied_force, sign, data):
     """The end conditions as a column of residuals (8 for the paper's ends, 20 with the frame), in the
     state ``ends.state`` (``symfold.bistrip.formulation``)."""
     if ends.kind == "paper":
-        start = paper_start_conditions(ends, xa, params, geodesic, force0)
+        start = paper_start_conditions(ends, xa, params, geodesic, applied_force)
         fold = paper_fold_conditions(ends, xa, xb, params, geodesic, sign)
         return ca.vertcat(*fold[:2], fold[2], start[0], start[1], start[2])
     state = ends.state
@@ -227,32 +217,8 @@ def moment_axes_for(chord_frenet) -> tuple:
 
 
 # --------------------------------------------------------------------------------------------
-# numeric helpers: guesses of the frame, fixed-frame quantities of a solution
+# numeric helpers: fixed-frame quantities of a solution (the frame guess: ``symfold.bistrip.frames``)
 # --------------------------------------------------------------------------------------------
-def frame_guess(stations, curvature, torsion) -> np.ndarray:
-    """(12, m) frame and position along a guessed κ(s), τ(s) (exponential Frenet integrator)."""
-    from symfold.geometry.frenet import integrate_frenet
-
-    order = np.argsort(stations)
-    s = np.asarray(stations, dtype=float)[order]
-    unique, index = np.unique(s, return_inverse=True)
-    if unique.size < 2:
-        unique = np.array([0.0, 1.0])
-    curve = integrate_frenet(unique, np.interp(unique, s, np.asarray(curvature)[order]),
-                             np.interp(unique, s, np.asarray(torsion)[order]), method="exponential", substeps=8)
-    out = np.zeros((FRAME_SIZE, s.size))
-    out[NORMAL], out[BINORMAL] = curve.normal[index].T, curve.binormal[index].T
-    out[TANGENT], out[POSITION] = curve.tangent[index].T, curve.position[index].T
-    result = np.empty_like(out)
-    result[:, order] = out
-    return result
-
-
-def frenet_components(vector_fixed, frame) -> np.ndarray:
-    """Components (on D1, D2, D3) of fixed vectors (3, m) for frames (12, m)."""
-    return np.vstack([np.sum(frame[rows] * vector_fixed, axis=0) for rows in (NORMAL, BINORMAL, TANGENT)])
-
-
 def end_quantities(X, frames, parameters: BistripParameters):
     """Force and moment in the fixed frame and the chord on the crease frame at each column (3, m) each."""
     f = generated_ends.bistrip_end_quantities()

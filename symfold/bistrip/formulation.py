@@ -1,6 +1,6 @@
 """The state a bistrip collocation is written in: the regular state y (the solver's) or Appendix B's x (a cross-check).
 
-One transcription (``symfold.bistrip.transcription``) serves both; what differs is collected here:
+One set of collocation equations (``symfold.bistrip.equations``) serves both; what differs is collected here:
 
 * ``regular`` (default): y = (θ, θ′, τ, M1, M2, N1, N2, N3) of ``generated.bistrip_regular``, finite wherever
   the fold does not close (sin θ ≠ 0 away from the mirror pair's flat crossing θ = −π). No bound on the

@@ -16,7 +16,7 @@ from symfold.bistrip.model import (
     global_moment,
     rhs,
 )
-from symfold.errors import GeometryError
+from symfold.errors import GeometryError, SpecError
 
 
 # --------------------------------------------------------------------------------------------
@@ -87,8 +87,6 @@ def uniform_state_curvature(parameters: BistripParameters) -> float:
 
     a, b = residual(lo), residual(hi)
     if not (np.isfinite(a) and np.isfinite(b)) or a * b > 0:
-        from symfold.errors import SpecError
-
         raise SpecError("crease_stiffness", "the unloaded uniform state (the crease spring balancing the strips' "
                                             f"bending) has no curvature in [{lo:.6g}, {hi:.6g}]: above the largest "
                                             "|geodesic curvature| + margin it needs a stiffer crease spring or a "

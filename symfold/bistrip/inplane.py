@@ -53,7 +53,7 @@ class InPlaneResult(Result):
     torsion: np.ndarray
     alpha: np.ndarray  # (n, 2)
     twist: np.ndarray  # (n, 2): ωi3 = τ + αi′
-    force: np.ndarray  # (n, 3) N in the crease frame
+    internal_force: np.ndarray  # (n, 3) the internal force resultant N(s) in the crease frame
     global_moment: np.ndarray  # (n, 3)
     in_plane_moments: np.ndarray  # (n, 2): EI_g (κ cos αi − κ̄gi), the rigid model's m12, m22
     geodesic_curvatures: np.ndarray  # (n, 2): κ cos αi
@@ -72,13 +72,14 @@ def _system(intervals: int, degree: int, scheme: str, grading: float):
     p = ca.SX.sym("p", P_SIZE)
     Xn = ca.reshape(w[: NX * n_nodes], NX, n_nodes)
     Xc = ca.reshape(w[NX * n_nodes:], NX, n_colloc)
-    length, params, inplane, force0, sign = p[0], p[1:9], p[9:13], p[13:16], p[16]
+    length, params, inplane, applied_force, sign = p[0], p[1:9], p[9:13], p[13:16], p[16]
     rhs = generated.bistrip_inplane_rhs().map(n_colloc)
     F = length * rhs(Xc, ca.repmat(params, 1, n_colloc), ca.repmat(inplane, 1, n_colloc))
     moments = generated.bistrip_inplane_moments()
     Ma, ka, _, _ = moments(Xn[:, 0], params, inplane)
     _, kb, _, _ = moments(Xn[:, -1], params, inplane)
-    ends = ca.vertcat(Xn[0, 0] - Xn[0, -1], ka[0] + kb[0], ka[1] - sign * kb[1], Ma[0], Ma[1], Xn[5:8, 0] - force0)
+    ends = ca.vertcat(Xn[0, 0] - Xn[0, -1], ka[0] + kb[0], ka[1] - sign * kb[1], Ma[0], Ma[1],
+                      Xn[5:8, 0] - applied_force)
     g = ca.vertcat(mesh.defects(Xn, Xc, F), ends)
     jacobian = ca.jacobian(g, w)
     return mesh, ca.Function("inplane_residual", [w, p], [g]), ca.Function("inplane_jacobian", [w, p], [jacobian])
@@ -238,10 +239,10 @@ def _result(w, mesh, rigid, stiffness, p, info) -> InPlaneResult:
     difference = {"curvature": float(np.max(np.abs(X[0] - R[0]))),
                   "torsion": float(np.max(np.abs(kinematics[1] - R[2]))),
                   "in_plane_moments": float(np.max(np.abs(m2 - R[3:5])))}
-    return InPlaneResult(s=s, curvature=X[0], torsion=kinematics[1], alpha=X[1:3].T, twist=X[3:5].T, force=X[5:8].T,
-                         global_moment=M.T, in_plane_moments=m2.T, geodesic_curvatures=geodesic.T,
-                         in_plane_stiffness=float(stiffness), difference_to_rigid=difference, solver=info,
-                         vector=np.array(w))
+    return InPlaneResult(s=s, curvature=X[0], torsion=kinematics[1], alpha=X[1:3].T, twist=X[3:5].T,
+                         internal_force=X[5:8].T, global_moment=M.T, in_plane_moments=m2.T,
+                         geodesic_curvatures=geodesic.T, in_plane_stiffness=float(stiffness),
+                         difference_to_rigid=difference, solver=info, vector=np.array(w))
 
 
 def continue_load(start: InPlaneResult, rigid: BistripResult, force, *, parameter_step: float = 0.05,

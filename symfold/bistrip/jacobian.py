@@ -18,8 +18,9 @@ from symfold.bistrip import formulation
 from symfold.bistrip.ends import END_DATA_SIZE, STATE_SIZE, EndConditions
 from symfold.bistrip.ends import conditions as end_conditions
 
-#: the layout of the collocation NLP's parameter vector p (``symfold.bistrip.transcription._equations``)
-P_SIZES = {"length": 1, "parameters": 8, "geodesic": 6, "force0": 3, "torsion_sign": 1, "end_data": END_DATA_SIZE}
+#: the layout of the collocation NLP's parameter vector p (``symfold.bistrip.equations.collocation_equations``)
+P_SIZES = {"length": 1, "parameters": 8, "geodesic": 6, "applied_force": 3, "torsion_sign": 1,
+           "end_data": END_DATA_SIZE}
 
 
 def parameter_symbols():
@@ -67,7 +68,7 @@ class CollocationJacobian:
         """∂(end conditions)/∂(x(0), x(L)) as one dense block."""
         start, end = ca.SX.sym("start", nx), ca.SX.sym("end", nx)
         p, part = parameter_symbols()
-        bc = end_conditions(ends, start, end, part["parameters"], part["geodesic"], part["force0"],
+        bc = end_conditions(ends, start, end, part["parameters"], part["geodesic"], part["applied_force"],
                             part["torsion_sign"], part["end_data"])
         jacobian = ca.jacobian(bc, ca.vertcat(start, end))
         return ca.Function("bistrip_end_jacobian", [start, end, p], [jacobian]), int(bc.shape[0])

@@ -12,6 +12,7 @@ from functools import cache
 
 import numpy as np
 
+from symfold.bistrip.frames import frame_guess
 from symfold.errors import SpecError
 from symfold.generated import bistrip as generated_bistrip
 from symfold.results import Result, SolverInfo, internal
@@ -126,12 +127,12 @@ class BistripResult(Result):
     torsion: np.ndarray
     m12: np.ndarray
     m22: np.ndarray
-    force: np.ndarray  # (n, 3) N in the crease frame
+    internal_force: np.ndarray  # (n, 3) the internal force resultant N(s) in the crease frame
     global_moment: np.ndarray  # (n, 3) M in the crease frame
     alpha: np.ndarray  # (n, 2)
     crease_xyz: np.ndarray  # (n, 3)
     surfaces_intersect: bool
-    applied_force: tuple
+    applied_force: tuple  # N0, the applied force (paper's ends) in the crease frame at s = 0
     torsion_ends: str
     parameters: BistripParameters
     solver: SolverInfo
@@ -157,7 +158,8 @@ class BistripResult(Result):
         """The state x (8, n) at the stations ``s``, entries in STATE_NAMES order."""
         fields = {"curvature": self.curvature, "curvature_derivative": self.curvature_derivative,
                   "torsion": self.torsion, "m12": self.m12, "m22": self.m22,
-                  "N1": self.force[:, 0], "N2": self.force[:, 1], "N3": self.force[:, 2]}
+                  "N1": self.internal_force[:, 0], "N2": self.internal_force[:, 1],
+                  "N3": self.internal_force[:, 2]}
         return np.vstack([fields[name] for name in STATE_NAMES])
 
     def states_at(self, stations) -> np.ndarray:
@@ -177,8 +179,6 @@ class BistripResult(Result):
         stations = np.asarray(stations, dtype=float)
         if self.frame_interpolant is not None:
             return np.asarray(self.frame_interpolant(stations), dtype=float)
-        from symfold.bistrip.ends import frame_guess
-
         fine = np.union1d(np.linspace(self.s[0], self.s[-1], 8 * (self.s.size - 1) + 1), stations)
         X = self.states_at(fine)
         frames = frame_guess(fine, X[CURVATURE], X[TORSION])
@@ -224,8 +224,3 @@ def boundary_residual(xa, xb, applied_force, torsion_sign, parameters: BistripPa
     return np.concatenate([[xa[CURVATURE] - xb[CURVATURE], xa[CURVATURE_DERIVATIVE] + xb[CURVATURE_DERIVATIVE],
                             xa[TORSION] - torsion_sign * xb[TORSION], M[0], M[1]],
                            xa[FORCE] - np.asarray(applied_force, dtype=float)])
-
-
-# --------------------------------------------------------------------------------------------
-# the collocation NLP
-# --------------------------------------------------------------------------------------------

@@ -20,11 +20,13 @@ tolerance, the worst bound and where, and, when it is not met, why.
 """
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from symfold import validate
 from symfold.bistrip import accuracy as bounds
 from symfold.bistrip.contact import check_path as check_contact_on_path
 from symfold.bistrip.continuation import Event, LoadCurve, follow
@@ -32,8 +34,9 @@ from symfold.bistrip.model import BistripParameters
 from symfold.bistrip.problem import BistripProblem, check_load_size
 from symfold.bistrip.reach import Unreachable, reach
 from symfold.bistrip.stability import stability as point_stability
+from symfold.bistrip.transcription import result_from_vector, solve_options, solve_problem
 from symfold.bistrip.unloaded import leave_unloaded_state
-from symfold.errors import SolverError, SpecError
+from symfold.errors import SolverError, SpecError, SymfoldError
 from symfold.mechanics.arclength import CurvePoint
 from symfold.mechanics.collocation import Mesh
 from symfold.results import Result, SolverInfo, internal
@@ -44,7 +47,7 @@ class BistripPathPoint(Result):
     """One equilibrium on a bistrip path."""
 
     load_factor: float
-    force: tuple  # the paper's ends: λ N0 (crease frame at s = 0); pinned/clamped: (P,) the axial load
+    applied_force: tuple  # the paper's ends: λ N0 (crease frame at s = 0); pinned/clamped: (P,) the axial load
     load: float  # the load along its direction: λ|N0|, or P
     end_displacement: float  # work-conjugate of the load (the change of the end-to-end vector along the force)
     end_to_end: np.ndarray  # r(L) - r(0), fixed frame
@@ -119,7 +122,8 @@ def _point(curve: LoadCurve, point: CurvePoint, mesh_options: dict, with_stabili
         force, load = (float(problem.value),), float(result.load)
     verdict = point_stability(result, **mesh_options) if with_stability else {"stable": None, "morse_index": None}
     return BistripPathPoint(
-        load_factor=float(point.parameter), force=force, load=load, end_displacement=float(result.end_displacement),
+        load_factor=float(point.parameter), applied_force=force, load=load,
+            end_displacement=float(result.end_displacement),
         end_to_end=result.end_to_end, energy=float(result.energy), stable=verdict["stable"],
         morse_index=verdict["morse_index"], arclength=float(point.arclength), s=result.s, curvature=result.curvature,
         torsion=result.torsion, curvature_derivative=result.curvature_derivative, end_moments=result.end_moments,
@@ -167,8 +171,6 @@ def trace_bistrip_path(applied_force=None, torsion_ends: str = "same", parameter
         problem = applied_force
     else:
         problem = BistripProblem.build(applied_force, torsion_ends, parameters, ends, load, shortening)
-    from symfold import validate
-
     steps = validate.integer(steps, "steps", low=1, high=100000)
     max_load_factor = validate.number(max_load_factor, "max_load_factor", positive=True)
     adaptive = nodes is None or tol is not None
@@ -184,8 +186,6 @@ def trace_bistrip_path(applied_force=None, torsion_ends: str = "same", parameter
     if not summary["met"]:
         summary["reason"] = (f"the fixed mesh of {nodes} intervals (nodes given)" if not adaptive else
                              f"the mesh limit of {bounds.MAX_INTERVALS} intervals") + ": " + summary["reason"]
-    import dataclasses
-
     if check_contact:
         mesh_options = {"nodes": nodes, "degree": degree, "scheme": scheme, "grading": grading}
         path = check_contact_on_path(path, problem, mesh_options)
@@ -202,10 +202,6 @@ def _checked(path: BistripPath, problem, nodes, degree, scheme, grading, tol, re
     """The path with each point's field-error bound (refined where it misses ``tol`` when ``refine_points``), on
     the loading path, the unloading path and the switched branch alike, and the accuracy summary (worst bound,
     where, met)."""
-    import dataclasses
-
-    from symfold.bistrip.transcription import solve_options
-
     begin = time.perf_counter()
     options = solve_options(nodes, degree, scheme, "newton", grading=grading)
     mesh = Mesh(intervals=nodes, degree=degree, scheme=scheme, length=1.0, grading=grading)
@@ -233,11 +229,6 @@ def _checked_point(point, problem, mesh, info, options, nodes, tol, refine_point
     """One path point with its field-error bound, re-solved on doubled meshes until it meets ``tol`` when
     ``refine_points`` (its fields then replaced by the refined solution's); ``tally`` counts the refined points
     and those that do not persist on twice their intervals."""
-    import dataclasses
-
-    from symfold.bistrip.transcription import result_from_vector
-    from symfold.errors import SymfoldError
-
     current = result_from_vector(point.w, mesh, problem.scaled(point.load_factor), info,
                                  build_strips=False, light=True)
     here, bound = dict(options), None
@@ -351,8 +342,6 @@ def _refuse_if_unloaded(walk, start_info: dict, max_load_factor: float) -> None:
 
 
 def _rescale(point: BistripPathPoint, factor: float) -> BistripPathPoint:
-    import dataclasses
-
     return dataclasses.replace(point, load_factor=point.load_factor * factor)
 
 
@@ -387,9 +376,6 @@ def _switch(curve, events, parameter_step, steps, mesh_options, with_stability, 
 
 def _compare_direct(problem, points_raw, curve, factor, mesh_options) -> dict:
     """The path's end against the direct solve of the same load (λ = max_load_factor), when both exist."""
-    from symfold.bistrip.transcription import solve_options, solve_problem
-    from symfold.errors import SymfoldError
-
     last = points_raw[-1]
     if abs(last.parameter - 1.0) > 1e-9:
         return {"note": "the path did not reach max_load_factor"}

@@ -13,6 +13,8 @@ import numpy as np
 from symfold import validate
 from symfold.bistrip.guess import InitialGuess, uniform_state_curvature
 from symfold.bistrip.model import BistripParameters, BistripResult
+from symfold.bistrip.solve import solve_bistrip
+from symfold.errors import SpecError
 
 
 # --------------------------------------------------------------------------------------------
@@ -23,7 +25,7 @@ class ModePreset:
     """One mode of Fig. 6: the paper's N0 and end condition, and the (undocumented in the paper) rest."""
 
     number: int
-    force: tuple
+    applied_force: tuple  # N0 in the crease frame
     torsion_ends: str
     paper_feature: str
     parameters: BistripParameters
@@ -119,20 +121,17 @@ NOT_REPRODUCED: dict = {}
 
 def solve_mode(number: int, **options) -> BistripResult:
     """Solve the preset of Fig. 6's mode ``number`` (1–6); ``options`` override ``solve_bistrip``'s arguments."""
-    from symfold.bistrip.solve import solve_bistrip
-    from symfold.errors import SpecError
-
     if number not in MODES:
         raise SpecError("mode", f"must be one of {sorted(MODES)}, got {number!r}")
     preset = MODES[number]
     arguments = {"initial_guess": preset.guess, "nodes": preset.nodes, "degree": preset.degree,
                  "grading": preset.grading, **options}
-    return solve_bistrip(preset.force, preset.torsion_ends, preset.parameters, **arguments)
+    return solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters, **arguments)
 
 
-def configure(mode=None, force=None, torsion_ends=None, parameter_changes=None, guess_changes=None,
+def configure(mode=None, applied_force=None, torsion_ends=None, parameter_changes=None, guess_changes=None,
               mesh_changes=None, ends: str = "paper"):
-    """(force, torsion ends, parameters, solve options) from a preset (``mode``) and explicit overrides.
+    """(applied force, torsion ends, parameters, solve options) from a preset (``mode``) and explicit overrides.
 
     Without a preset: the default parameters and uniform guess, the mesh chosen for the tolerance
     (``nodes`` and ``grading`` None: doubled from ``accuracy.START_INTERVALS``, graded
@@ -140,24 +139,22 @@ def configure(mode=None, force=None, torsion_ends=None, parameter_changes=None, 
     accuracy is checked against the tolerance (all six meet the default). ``parameter_changes`` may give "stiffness"
     as (EI, GJ) or (EI1, EI2, GJ1, GJ2); entries that are None are not changes.
     """
-    from symfold.errors import SpecError
-
     if mode is not None:
         if mode not in MODES:
             raise SpecError("mode", f"must be one of {sorted(MODES)}, got {mode!r}")
         preset = MODES[mode]
-        force_value = preset.force if ends == "paper" else None
+        force_value = preset.applied_force if ends == "paper" else None
         torsion, parameters = preset.torsion_ends, preset.parameters
         options = {"initial_guess": preset.guess, "nodes": preset.nodes, "degree": preset.degree,
                    "grading": preset.grading}
     else:
-        if force is None and ends == "paper":
+        if applied_force is None and ends == "paper":
             raise SpecError("force", "give --mode N or --force N1,N2,N3 (or --ends pinned/clamped with --load or "
                                      "--shortening)")
         force_value, torsion, parameters = None, "same", BistripParameters()
         options = {"initial_guess": InitialGuess(), "nodes": None, "degree": 5, "grading": None}
-    if force is not None:
-        force_value = force
+    if applied_force is not None:
+        force_value = applied_force
     if torsion_ends is not None:
         torsion = torsion_ends
     changes = {k: v for k, v in (parameter_changes or {}).items() if v is not None}

@@ -16,15 +16,15 @@ import numpy as np
 
 from symfold import validate
 from symfold.bistrip.ends import (
+    END_DATA_SIZE,
     ENDS,
     FOLD_ENDS,
     STATE_SIZE,
     EndConditions,
-    frame_guess,
-    frenet_components,
     moment_axes_for,
     reference,
 )
+from symfold.bistrip.frames import frame_guess, frenet_components
 from symfold.bistrip.guess import InitialGuess
 from symfold.bistrip.model import CURVATURE, FORCE, TORSION, TORSION_ENDS, BistripParameters, BistripResult
 from symfold.bistrip.regular import regular_state, regular_states_at
@@ -165,8 +165,6 @@ class BistripProblem:
         return EndConditions("clamped", self.control)
 
     def parameter_vector(self) -> np.ndarray:
-        from symfold.bistrip.ends import END_DATA_SIZE
-
         sign = TORSION_ENDS[self.torsion_ends]
         data = (np.zeros(END_DATA_SIZE) if self.ends == "paper"
                 else reference(self.parameters).end_data(self.control, self.value, self.ends))

@@ -8,10 +8,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from symfold.bistrip.continuation import LoadCurve, Walk, follow
+from symfold.bistrip.equations import collocation_residual
 from symfold.bistrip.formulation import REGULAR
 from symfold.bistrip.model import BistripResult
 from symfold.bistrip.problem import BistripProblem
-from symfold.bistrip.transcription import _newton_residual, result_from_vector, solve_problem
+from symfold.bistrip.transcription import result_from_vector, solve_problem
 from symfold.bistrip.unloaded import (
     Start,
     force_sensitivity,
@@ -161,7 +162,7 @@ def solve_by_continuation(problem: BistripProblem, *, nodes: int, degree: int, s
         prefix = f"the direct solve failed ({attempts}) and " if attempts else ""
         raise Unreachable(f"{prefix}the continuation from zero load did not reach {problem.describe()}: "
                           f"{failure.reason}", failure.status, failure.legs) from None
-    residual = np.asarray(_newton_residual(nodes, degree, scheme, grading, curve.ends)(
+    residual = np.asarray(collocation_residual(nodes, degree, scheme, grading, curve.ends)(
         point.w, curve.parameters_at(1.0))).ravel()
     info = SolverInfo(status="Solve_Succeeded", success=True,
                       iterations=sum(leg.curve.arclength.counters["newton_iterations"] for leg in legs),

@@ -1,6 +1,6 @@
 """Newton and load steps on the regular bistrip system (y = (θ, θ′, τ, M1, M2, N)) with the paper's ends.
 
-The collocation system is the solver's own (``symfold.bistrip.transcription.collocation_system`` with the
+The collocation system is the solver's own (``symfold.bistrip.equations.collocation_system`` with the
 end conditions in the regular state, ``symfold.bistrip.formulation``): ends θa = θb, θ′a = −θ′b,
 τa = ±τb, M1(0) = M2(0) = 0 (plain state entries) and N(0) = N0. No bound on κ: a strip's normal
 curvature may change sign. A step in the load (``continue_load``) solves the system at λ N0 from the
@@ -12,10 +12,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from symfold.bistrip.backends.newton import damped_newton
 from symfold.bistrip.ends import PAPER
+from symfold.bistrip.equations import collocation_system
 from symfold.bistrip.jacobian import P_SIZES
 from symfold.bistrip.regular import FOLD_ANGLE, kinematics, regular_states_at
-from symfold.bistrip.transcription import collocation_system, damped_newton
 from symfold.mechanics.collocation import Mesh
 from symfold.results import Result
 
@@ -79,7 +80,7 @@ def continue_load(problem, w_start, force_start, intervals, degree, scheme="lege
     Returns (RegularSolution at the last λ reached, list of the λ reached)."""
     p0 = problem.parameter_vector()
     first = P_SIZES["length"] + P_SIZES["parameters"] + P_SIZES["geodesic"]
-    force_slice = slice(first, first + P_SIZES["force0"])
+    force_slice = slice(first, first + P_SIZES["applied_force"])
     start, end = np.asarray(force_start, dtype=float), p0[force_slice].copy()
     factor, w, reached = 0.0, np.asarray(w_start, dtype=float), [0.0]
     norm, iterations = 0.0, 0

@@ -37,6 +37,9 @@ def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: Bi
                   continuation: str = "auto", solver_tol: float = 1e-10, field_error: bool = True) -> BistripResult:
     """Solve the bistrip BVP (eq:bvp) by collocation.
 
+    The problem: ``applied_force`` N0 with ``torsion_ends``, ``parameters``, ``ends``, ``load``, ``shortening``
+    (checked by ``BistripProblem.build``), or a ready :class:`BistripProblem` as the first argument, the same
+    object ``trace_bistrip_path`` and ``bistrip_branches`` take.
     ``ends``: "paper" (eq:bvp: N(0) = ``applied_force`` N0 in the crease frame, τa = ±τb by
     ``torsion_ends``), "pinned" (ball joints: zero resultant moment at both ends, free fold angle, the
     force along the chord) or "clamped" (both end frames held at the unloaded state's); pinned and
@@ -52,8 +55,8 @@ def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: Bi
     objective, no bounds), "newton" (damped Newton on the same square system),
     "auto" (IPOPT, then Newton from the same guess if IPOPT does not converge), "fatrop" (CasADi's
     structure-exploiting interior-point solver on the same equations in stage order,
-    ``symfold.bistrip.fatrop``). All stop at max|collocation residual| ≤ ``solver_tol`` (IPOPT, fatrop:
-    their tol). ``hessian``: "zero" (``transcription._zero_hessian``) or
+    ``symfold.bistrip.backends.fatrop``). All stop at max|collocation residual| ≤ ``solver_tol`` (IPOPT, fatrop:
+    their tol). ``hessian``: "zero" (``backends.ipopt.zero_hessian``) or
     "exact" (CasADi's exact Lagrangian Hessian; always used with ``objective_weight`` > 0).
     ``grading`` ∈ [0, 1) clusters the mesh points towards both ends (``Mesh.grading``); unset,
     ``accuracy.DEFAULT_GRADING`` (0.5) for a mesh chosen for the tolerance, 0 (uniform) for a given ``nodes``.
@@ -61,7 +64,8 @@ def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: Bi
     zero, ``symfold.bistrip.reach``; for the paper's ends then, if still no solution within the tolerance, the
     load line from mode 2, ``reach.reach_from_anchor``), "never" or "always" (skip the direct solve).
     """
-    problem = BistripProblem.build(applied_force, torsion_ends, parameters, ends, load, shortening)
+    problem = applied_force if isinstance(applied_force, BistripProblem) else BistripProblem.build(
+        applied_force, torsion_ends, parameters, ends, load, shortening)
     adaptive = field_error and (nodes is None or tol is not None)
     if grading is None:
         grading = accuracy.DEFAULT_GRADING if nodes is None else 0.0

@@ -5,6 +5,9 @@ import numpy as np
 
 from symfold.bistrip.model import CURVATURE_DERIVATIVE
 from symfold.errors import GeometryError
+from symfold.geometry import fold as fold_module
+from symfold.geometry.crease import Crease
+from symfold.geometry.curves import Arc
 from symfold.geometry.intersection import flanks_intersect
 
 
@@ -42,10 +45,6 @@ def projected_inflections(points, minimum_turning: float = 0.1) -> int:
 # --------------------------------------------------------------------------------------------
 def build_and_test_strips(curve, X, alpha, parameters):
     """The two strips as narrow developable surfaces (symfold.geometry.fold.fold_flank); do they intersect?"""
-    from symfold.geometry import fold as fold_module
-    from symfold.geometry.crease import Crease
-    from symfold.geometry.curves import Arc
-
     crease = Crease.from_frenet(curve, X[CURVATURE_DERIVATIVE])
     frame = np.stack([curve.normal, curve.binormal, curve.tangent], axis=1)  # rows D1, D2, D3
     flanks = []

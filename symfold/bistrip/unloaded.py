@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sparse
 
-from symfold.bistrip.continuation import FAMILY_SLOPE, LoadCurve, _unloaded
+from symfold.bistrip.continuation import FAMILY_SLOPE, LoadCurve, unloaded_point
 from symfold.errors import SolverError
 from symfold.mechanics.arclength import CurvePoint
 
@@ -136,7 +136,7 @@ def unloaded_state(curve: LoadCurve) -> CurvePoint:
     the regular one); the tangent is then the family's own, φ (right null vector, dλ = 0), so the start is
     treated as singular and the crossing branch chosen by the bifurcation equation (``leave_unloaded_state``).
     """
-    w, iterations = _unloaded(curve)
+    w, iterations = unloaded_point(curve)
     tangent, test = curve.arclength.tangent(w, 0.0)
     phi = _family_direction(curve, w)
     if phi is not None:

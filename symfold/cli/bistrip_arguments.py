@@ -51,7 +51,7 @@ Examples:
   symfold bistrip --ends pinned --shortening 4 --path --steps 80 --plot path.png --json
 
 --path traces the force-displacement path lambda * load for lambda from 0 to --max-load-factor in about
---steps steps: JSON points with load_factor, force, load, end_displacement (the work-conjugate of the
+--steps steps: JSON points with load_factor, applied_force, load, end_displacement (the work-conjugate of the
 load), end_to_end, energy, stable, morse_index and the crease fields; limit points and bifurcations are
 listed (--switch-branch follows the branch at the first bifurcation; --unload traces back to zero). For
 pinned and clamped ends stability is the Morse index of the second variation of the potential (rods'

@@ -20,13 +20,13 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     results, rows, data = [], [], {}
     for number in progress(sorted(bistrip.MODES), desc="bistrip modes", enabled=show_progress):
         preset = bistrip.MODES[number]
-        result = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters,
+        result = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters,
                                        initial_guess=preset.guess, nodes=preset.nodes, degree=preset.degree,
                                        grading=preset.grading)
         features = bistrip.mode_features(result)
         met = bistrip.feature_check(number, features)
         results.append(result)
-        rows.append(f"| {number} | {preset.force} | {preset.torsion_ends} | {preset.paper_feature} | "
+        rows.append(f"| {number} | {preset.applied_force} | {preset.torsion_ends} | {preset.paper_feature} | "
                     f"{features['torsion_min']:.3g} .. {features['torsion_max']:.3g} | "
                     f"{features['projected_inflections']} | {'yes' if result.surfaces_intersect else 'no'} | "
                     f"{'reproduced' if met else 'NOT reproduced'} | "
@@ -36,7 +36,7 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     comparison = {}
     for number in (1, 2):
         preset = bistrip.MODES[number]
-        reference = bistrip.solve_bistrip_scipy(preset.force, preset.torsion_ends, preset.parameters,
+        reference = bistrip.solve_bistrip_scipy(preset.applied_force, preset.torsion_ends, preset.parameters,
                                                 initial_guess=preset.guess, nodes=max(preset.nodes, 40),
                                                 stations=results[number - 1].s, tol=1e-9)
         comparison[f"mode{number}"] = bistrip.compare(results[number - 1], reference)
@@ -119,7 +119,7 @@ def _paths(show_progress: bool):
     cases = {"pinned": (pinned, {"nodes": 24, "grading": 0.5}, "pinned, degenerate pair")}
     for number in (1, 2, 5):
         preset = bistrip.MODES[number]
-        cases[number] = (BistripProblem.build(preset.force, preset.torsion_ends, preset.parameters),
+        cases[number] = (BistripProblem.build(preset.applied_force, preset.torsion_ends, preset.parameters),
                          {"nodes": preset.nodes, "grading": preset.grading}, f"mode {number}")
     paths, rows = {}, []
     for key in progress(list(cases), desc="bistrip paths", enabled=show_progress):

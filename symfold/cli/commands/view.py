@@ -70,7 +70,9 @@ def bistrip_of(data: dict):
                "curvature_derivative": data.get("curvature_derivative")}
     if columns["curvature_derivative"] is None:
         raise SpecError("RESULT", "a bistrip result without curvature_derivative cannot rebuild its strips")
-    force = np.asarray(data.get("force") or np.zeros((s.size, 3)), dtype=float)
+    # N(s): "internal_force" (earlier results: "force")
+    saved = data.get("internal_force", data.get("force"))
+    force = np.asarray(saved or np.zeros((s.size, 3)), dtype=float)
     rows = {**columns, "m12": data.get("m12") or np.zeros(s.size), "m22": data.get("m22") or np.zeros(s.size),
             "N1": force[:, 0], "N2": force[:, 1], "N3": force[:, 2]}
     states = np.vstack([np.asarray(rows[name], dtype=float) for name in STATE_NAMES])

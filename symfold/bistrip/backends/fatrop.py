@@ -7,9 +7,8 @@ constraints of stage k are the gap-closing equations x_{k+1} = D·(x_k, u_k) fir
 collocation equations and its end conditions. Conditions that couple the two ends (the paper's κa = κb,
 κ′a = −κ′b, τa = ±τb) are not of this form; they become end conditions on three more states c = (κ(0),
 κ′(0), τ(0)), or (θ(0), θ′(0), τ(0)) in the regular state, carried unchanged along the crease (c′ = 0).
-The equations are those of ``symfold.bistrip.transcription`` (same generated right-hand side, same end
-conditions, same mesh), so
-a fatrop solution maps onto the collocation vector of the other solvers.
+The equations are those of ``symfold.bistrip.equations`` (same generated right-hand side, same end
+conditions, same mesh), so a fatrop solution maps onto the collocation vector of the other back ends.
 """
 from __future__ import annotations
 
@@ -19,6 +18,7 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
+from symfold import forked
 from symfold.bistrip import formulation
 from symfold.bistrip.ends import (
     END_DATA_SIZE,
@@ -59,8 +59,9 @@ def stage_nlp(intervals: int, degree: int, scheme: str, grading: float, ends: En
     nx, d = base + extra, degree
     length = ca.SX.sym("length")
     params, geodesic = ca.SX.sym("parameters", 8), ca.SX.sym("geodesic", 6)
-    force0, sign, data = ca.SX.sym("force0", 3), ca.SX.sym("torsion_sign"), ca.SX.sym("end_data", END_DATA_SIZE)
-    p = ca.vertcat(length, params, geodesic, force0, sign, data)
+    applied_force, sign = ca.SX.sym("applied_force", 3), ca.SX.sym("torsion_sign")
+    data = ca.SX.sym("end_data", END_DATA_SIZE)
+    p = ca.vertcat(length, params, geodesic, applied_force, sign, data)
     states = [ca.SX.sym(f"x{k}", nx) for k in range(intervals + 1)]
     colloc = [ca.SX.sym(f"u{k}", nx, d) for k in range(intervals)]
     variables, constraints = [], []
@@ -81,9 +82,9 @@ def stage_nlp(intervals: int, degree: int, scheme: str, grading: float, ends: En
         constraints.append(states[k + 1] - end)  # gap-closing, as fatrop wants it: x_{k+1} - F(x_k, u_k)
         constraints += equations
         if k == 0:
-            constraints += _start_conditions(ends, states[0], params, geodesic, force0, sign, data, extra)
+            constraints += _start_conditions(ends, states[0], params, geodesic, applied_force, sign, data, extra)
     variables.append(states[-1])
-    constraints += _end_conditions(ends, states[0], states[-1], params, geodesic, force0, sign, data, extra)
+    constraints += _end_conditions(ends, states[0], states[-1], params, geodesic, applied_force, sign, data, extra)
     v, g = ca.vertcat(*variables), ca.vertcat(*constraints)
     ng = int(g.shape[0])
     options = {"structure_detection": "auto", "equality": [True] * ng, "print_time": False,
@@ -93,29 +94,30 @@ def stage_nlp(intervals: int, degree: int, scheme: str, grading: float, ends: En
     return _StageNLP(solver, _permutation(intervals, d, base, extra), int(v.shape[0]), ng, nx)
 
 
-def _split(ends, xa, xb, params, geodesic, force0, sign, data, extra):
-    full = end_conditions(ends, xa[: ends.state_size], xb[: ends.state_size], params, geodesic, force0, sign, data)
+def _split(ends, xa, xb, params, geodesic, applied_force, sign, data, extra):
+    full = end_conditions(ends, xa[: ends.state_size], xb[: ends.state_size], params, geodesic, applied_force, sign,
+                          data)
     if ends.kind != "paper":
         n_start = FRAME_SIZE + 3 + 1  # gauge (12), M(0) (3), H(0)
         return list(ca.vertsplit(full))[:n_start], list(ca.vertsplit(full))[n_start:]
     return None, None
 
 
-def _start_conditions(ends, xa, params, geodesic, force0, sign, data, extra):
+def _start_conditions(ends, xa, params, geodesic, applied_force, sign, data, extra):
     if ends.kind == "paper":
         copies = [xa[STATE_SIZE + i] - xa[index] for i, index in enumerate(COPIED)]
-        return copies + paper_start_conditions(ends, xa[:STATE_SIZE], params, geodesic, force0)
-    start, _ = _split(ends, xa, xa, params, geodesic, force0, sign, data, extra)
+        return copies + paper_start_conditions(ends, xa[:STATE_SIZE], params, geodesic, applied_force)
+    start, _ = _split(ends, xa, xa, params, geodesic, applied_force, sign, data, extra)
     return start
 
 
-def _end_conditions(ends, xa, xb, params, geodesic, force0, sign, data, extra):
+def _end_conditions(ends, xa, xb, params, geodesic, applied_force, sign, data, extra):
     if ends.kind == "paper":
         # the start's entries COPIED carried to s = L: the conditions linking the ends, at the last stage alone
         start = ca.vertcat(*[xb[STATE_SIZE + i] for i in range(extra)], xb[len(COPIED):STATE_SIZE])
         return paper_fold_conditions(ends, start, xb[:STATE_SIZE], params, geodesic, sign)
     # the start block of ``conditions`` depends on xa only; evaluate the far-end block with xb (xa unused there)
-    _, final = _split(ends, xb, xb, params, geodesic, force0, sign, data, extra)
+    _, final = _split(ends, xb, xb, params, geodesic, applied_force, sign, data, extra)
     return final
 
 
@@ -184,8 +186,6 @@ def _with_deadline(function, seconds: float):
     """``function()`` in a forked child (symfold.forked), None if it outlives ``seconds``.
 
     Where symfold.forked does not fork (not Linux, other threads running) it runs here, unguarded."""
-    from symfold import forked
-
     job = forked.start(function, fork=forked.can_fork(parallel=False))
     try:
         return job.result(timeout=seconds)
