@@ -122,26 +122,12 @@ LAZY_LAYERS = {
 }
 
 #: the modules still holding function-level imports outside LAZY_IMPORTS, hidden cycles or private imports while
-#: they are rewritten (the bistrip solver's rooms), with how many
-#: such imports each may hold at most: the counts may only fall, and an entry that no longer offends fails the
-#: test below (remove it).
-_BISTRIP = {
-    "symfold.bistrip": 2, "symfold.bistrip.accuracy": 3, "symfold.bistrip.assemble": 2,
-    "symfold.bistrip.branches": 4, "symfold.bistrip.continuation": 2, "symfold.bistrip.ends": 4,
-    "symfold.bistrip.fatrop": 1, "symfold.bistrip.guess": 1, "symfold.bistrip.model": 1, "symfold.bistrip.path": 10,
-    "symfold.bistrip.presets": 3, "symfold.bistrip.problem": 1,
-    "symfold.bistrip.strips": 4, "symfold.bistrip.transcription": 5,
-}
 #: codegen's source is hashed into every generated header: its one late ``import ast`` goes with the next regeneration
-ALLOWED_FUNCTION_LEVEL = {**_BISTRIP, "symfold.codegen": 1}
-#: transcription's Newton system and residual, continuation's unloaded state
-ALLOWED_PRIVATE = frozenset({"symfold.bistrip.branches", "symfold.bistrip.continuation", "symfold.bistrip.reach",
-                             "symfold.bistrip.unloaded"})
-#: the bistrip model with its ends and frame guess; the solve with continuation, accuracy, reach and the unloaded family
-ALLOWED_CYCLES = frozenset({
-    ("symfold.bistrip.ends", "symfold.bistrip.guess", "symfold.bistrip.model"),
-    ("symfold.bistrip.accuracy", "symfold.bistrip.transcription"),
-})
+ALLOWED_FUNCTION_LEVEL = {"symfold.codegen": 1}
+#: none left: every helper another module needs is public
+ALLOWED_PRIVATE = frozenset()
+#: none: the bistrip's frame guess sits below its model (bistrip/frames.py), the mesh limit in the transcription
+ALLOWED_CYCLES = frozenset()
 
 
 @functools.lru_cache(maxsize=1)

@@ -37,6 +37,9 @@ def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: Bi
                   build_strips: bool = True, objective_weight: float = 0.0, **deprecated) -> BistripResult:
     """Solve the bistrip BVP (eq:bvp) by collocation.
 
+    The problem: ``applied_force`` N0 with ``torsion_ends``, ``parameters``, ``ends``, ``load``, ``shortening``
+    (checked by ``BistripProblem.build``), or a ready :class:`BistripProblem` as the first argument, the same
+    object ``trace_bistrip_path`` and ``bistrip_branches`` take.
     ``ends``: "paper" (eq:bvp: N(0) = ``applied_force`` N0 in the crease frame, τa = ±τb by
     ``torsion_ends``), "pinned" (ball joints: zero resultant moment at both ends, free fold angle, the
     force along the chord) or "clamped" (both end frames held at the unloaded state's); pinned and
@@ -56,9 +59,9 @@ def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: Bi
     objective, no bounds), "newton" (damped Newton on the same square system),
     "auto" (IPOPT, then Newton from the same guess if IPOPT does not converge), "fatrop" (CasADi's
     structure-exploiting interior-point solver on the same equations in stage order,
-    ``symfold.bistrip.fatrop``). All stop at max|collocation residual| ≤ ``solver.solver_tol`` (default 1e-10;
+    ``symfold.bistrip.backends.fatrop``). All stop at max|collocation residual| ≤ ``solver.solver_tol`` (default 1e-10;
     IPOPT, fatrop: their tol) within ``solver.max_iterations`` (default 300). ``solver.hessian``: "zero"
-    (default, ``transcription._zero_hessian``) or "exact" (CasADi's exact Lagrangian Hessian; always used with
+    (default, ``backends.ipopt.zero_hessian``) or "exact" (CasADi's exact Lagrangian Hessian; always used with
     ``objective_weight`` > 0).
     ``collocation.grading`` ∈ [0, 1) clusters the mesh points towards both ends (``Mesh.grading``); unset,
     ``accuracy.DEFAULT_GRADING`` (0.5) for a mesh chosen for the tolerance, 0 (uniform) for given ``intervals``.
@@ -75,7 +78,8 @@ def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: Bi
     hessian = solver.hessian or "zero"
     if nodes is not None:
         validate.integer(nodes, "intervals", low=4, high=accuracy.MAX_INTERVALS)
-    problem = BistripProblem.build(applied_force, torsion_ends, parameters, ends, load, shortening)
+    problem = applied_force if isinstance(applied_force, BistripProblem) else BistripProblem.build(
+        applied_force, torsion_ends, parameters, ends, load, shortening)
     adaptive = field_error and (nodes is None or tol is not None)
     if grading is None:
         grading = accuracy.DEFAULT_GRADING if nodes is None else 0.0
