@@ -270,7 +270,8 @@ def _bistrip_preset(degree, sizes, **options):
         values = []
         for n in sizes:
             r = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters,
-                                      initial_guess=preset.guess, build_strips=False, collocation=Collocation(intervals=n, degree=degree),
+                                      initial_guess=preset.guess, build_strips=False,
+                                      collocation=Collocation(intervals=n, degree=degree),
                                       solver=SolverOptions(estimate_error=False, **options))
             station = preset.parameters.length / 2
             values.append([r.curvature[0], np.interp(station, r.s, r.curvature), r.m12[0], r.m22[0]])
