@@ -30,6 +30,7 @@ from symfold import bistrip
 from symfold.bistrip import equations
 from symfold.bistrip.backends import ipopt
 from symfold.errors import SymfoldError
+from symfold.numerics.strategy import Collocation, SolverOptions
 
 
 def guesses(parameters):
@@ -92,14 +93,17 @@ def main(argv=None):
         common = dict(torsion_ends=preset.torsion_ends, parameters=preset.parameters)
 
         def collocation(method, guess=preset.guess, nodes=preset.nodes, hessian="zero"):
-            return bistrip.solve_bistrip(preset.applied_force, nodes=nodes, degree=preset.degree,
-                                         grading=preset.grading,
-                                         initial_guess=guess, build_strips=False, method=method, hessian=hessian,
+            return bistrip.solve_bistrip(preset.applied_force,
+                                         collocation=Collocation(intervals=nodes, degree=preset.degree,
+                                                                 grading=preset.grading),
+                                         solver=SolverOptions(method=method, hessian=hessian),
+                                         initial_guess=guess, build_strips=False,
                                          **common)
 
         def scipy_solve(guess=preset.guess, analytic=True, stations=None):
-            return bistrip.solve_bistrip_scipy(preset.applied_force, nodes=max(40, preset.nodes), initial_guess=guess,
-                                               tol=1e-8, analytic_jacobian=analytic, stations=stations, **common)
+            return bistrip.solve_bistrip_scipy(preset.applied_force, intervals=max(40, preset.nodes),
+                                               initial_guess=guess, tol=1e-8, analytic_jacobian=analytic,
+                                               stations=stations, **common)
 
         reference = collocation("auto", nodes=4 * preset.nodes)
         for warm in (lambda: collocation("ipopt"), lambda: collocation("ipopt", hessian="exact"),

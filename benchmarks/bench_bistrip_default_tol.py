@@ -24,6 +24,7 @@ import numpy as np
 from symfold import bistrip
 from symfold.bistrip.accuracy import DEFAULT_TOL, sample_stations
 from symfold.errors import SymfoldError
+from symfold.numerics.strategy import Collocation, SolverOptions
 
 TOLERANCES = (1e-4, 1e-6, 1e-8)
 OLD_MESH = {"paper": {"nodes": 40, "grading": 0.0}, "pinned": {"nodes": 24, "grading": 0.5},
@@ -73,9 +74,10 @@ def reference(result, factor: int = 4):
     while current.solver.nodes < factor * result.solver.nodes:
         current = bistrip.solve_bistrip(
             None if result.ends != "paper" else result.applied_force, result.torsion_ends, result.parameters,
-            nodes=2 * current.solver.nodes, grading=result.solver.extra["grading"],
-            degree=result.solver.extra["degree"],
-            initial_guess=current, method="newton", build_strips=False, continuation="never", field_error=False,
+            collocation=Collocation(intervals=2 * current.solver.nodes, grading=result.solver.extra["grading"],
+                                    degree=result.solver.extra["degree"]),
+            solver=SolverOptions(method="newton", estimate_error=False),
+            initial_guess=current, build_strips=False, continuation="never",
             ends=result.ends, **({} if result.ends == "paper" else
                                  {result.control: result.load if result.control == "load" else result.shortening}))
     return current
@@ -88,9 +90,9 @@ def true_error(result, fine) -> float:
 
 
 def configurations_for(case, tolerances=TOLERANCES):
-    yield "fixed (before)", dict(OLD_MESH[case["ends"]])
-    for tol in tolerances:
-        yield f"tol {tol:g}", {"tol": tol}  # the default mesh: doubled from 8 intervals, graded 0.5
+    yield "fixed (before)", {"collocation": Collocation.of(OLD_MESH[case["ends"]])}
+    for tol in tolerances:  # the default mesh: doubled from 8 intervals, graded 0.5
+        yield f"tol {tol:g}", {"solver": SolverOptions(tol=tol)}
 
 
 def run_case(case, options):

@@ -29,8 +29,10 @@ from symfold import bistrip
 from symfold.bistrip.path import trace_bistrip_path
 from symfold.bistrip.problem import BistripProblem
 from symfold.errors import SymfoldError
+from symfold.numerics.strategy import Collocation, SolverOptions
 
 MESH = {"nodes": 24, "grading": 0.5}
+COLLOCATION = Collocation(intervals=MESH["nodes"], grading=MESH["grading"])
 
 
 def random_loads(count: int):
@@ -44,12 +46,13 @@ def run(solver: str, force, ends):
     start = time.perf_counter()
     try:
         if solver == "solve_bvp":
-            bistrip.solve_bistrip_scipy(force, ends, nodes=40, tol=1e-8)
+            bistrip.solve_bistrip_scipy(force, ends, intervals=40, tol=1e-8)
         elif solver == "default":
-            bistrip.solve_bistrip(force, ends, build_strips=False, **MESH)
+            bistrip.solve_bistrip(force, ends, build_strips=False, collocation=COLLOCATION)
         else:
-            bistrip.solve_bistrip(force, ends, method=solver, build_strips=False, continuation="never",
-                                  max_iterations=60 if solver == "fatrop" else 300, **MESH)
+            bistrip.solve_bistrip(force, ends,
+                                  solver=SolverOptions(method=solver, max_iterations=60 if solver == "fatrop" else 300),
+                                  build_strips=False, continuation="never", collocation=COLLOCATION)
         return True, time.perf_counter() - start
     except SymfoldError:
         return False, time.perf_counter() - start
@@ -79,9 +82,9 @@ def paths() -> list[dict]:
              ("paper, mode 2 from zero", BistripProblem.build(mode.applied_force, mode.torsion_ends, mode.parameters),
               {"nodes": mode.nodes, "grading": mode.grading})]
     for label, problem, mesh in cases:
-        trace_bistrip_path(problem, steps=5, compare_direct=False, **mesh)  # build once
+        trace_bistrip_path(problem, steps=5, compare_direct=False, collocation=Collocation.of(mesh))  # build once
         start = time.perf_counter()
-        path = trace_bistrip_path(problem, steps=100, compare_direct=False, **mesh)
+        path = trace_bistrip_path(problem, steps=100, compare_direct=False, collocation=Collocation.of(mesh))
         elapsed = time.perf_counter() - start
         # baseline: 100 direct IPOPT solves stepped in the load, each from the previous solution
         start = time.perf_counter()

@@ -25,6 +25,7 @@ from bench_bistrip import timed  # this folder is on sys.path when the script is
 
 from symfold import bistrip
 from symfold.errors import SymfoldError
+from symfold.numerics.strategy import Collocation, SolverOptions
 
 MESHES = {1: (6, 8, 10, 12, 16), 2: (6, 8, 10, 12, 16), 3: (12, 16, 20, 24, 32), 4: (12, 16, 24, 32),
           5: (16, 20, 24, 32, 40), 6: (16, 20, 24, 32, 40)}
@@ -64,14 +65,18 @@ def main(argv=None):
     for number in modes:
         preset = bistrip.MODES[number]
         common = dict(torsion_ends=preset.torsion_ends, parameters=preset.parameters, initial_guess=preset.guess)
-        reference = bistrip.solve_bistrip(preset.applied_force, nodes=4 * preset.nodes, degree=preset.degree,
-                                          grading=preset.grading, build_strips=False, method="auto", **common)
+        reference = bistrip.solve_bistrip(preset.applied_force,
+                                          collocation=Collocation(intervals=4 * preset.nodes, degree=preset.degree,
+                                                                  grading=preset.grading),
+                                          solver=SolverOptions(method="auto"), build_strips=False, **common)
         rows = {"ipopt": [], "newton": [], "solve_bvp": []}
         for nodes in MESHES[number]:
             for method in ("ipopt", "newton"):
                 def solve(nodes=nodes, method=method):
-                    return bistrip.solve_bistrip(preset.applied_force, nodes=nodes, degree=preset.degree, method=method,
-                                                 grading=preset.grading, build_strips=False, **common)
+                    return bistrip.solve_bistrip(preset.applied_force,
+                                                 collocation=Collocation(intervals=nodes, degree=preset.degree,
+                                                                         grading=preset.grading),
+                                                 solver=SolverOptions(method=method), build_strips=False, **common)
                 try:
                     solve()  # warm: builds and caches the mesh's functions
                     t, _, result = timed(solve, args.repeats)
@@ -81,7 +86,8 @@ def main(argv=None):
                     rows[method].append({"intervals": nodes, "failed": str(failure)})
         for tol in TOLERANCES:
             def solve_scipy(tol=tol):
-                return bistrip.solve_bistrip_scipy(preset.applied_force, nodes=max(40, preset.nodes), tol=tol, **common)
+                return bistrip.solve_bistrip_scipy(preset.applied_force, intervals=max(40, preset.nodes), tol=tol,
+                                                   **common)
             try:
                 solve_scipy()
                 t, _, result = timed(solve_scipy, args.repeats)

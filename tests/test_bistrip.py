@@ -9,6 +9,7 @@ from symfold.bistrip import model, presets, strips, transcription
 from symfold.cli import main
 from symfold.errors import GeometryError, SolverError, SpecError
 from symfold.geometry import intersection
+from symfold.numerics.strategy import Collocation, SolverOptions
 
 SMALL = bistrip.MODES[2]
 
@@ -18,8 +19,9 @@ def mode_results():
     out = {}
     for number, preset in bistrip.MODES.items():
         out[number] = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters,
-                                            initial_guess=preset.guess, nodes=preset.nodes, degree=preset.degree,
-                                            grading=preset.grading)
+                                            initial_guess=preset.guess,
+                                            collocation=Collocation(intervals=preset.nodes, degree=preset.degree,
+                                                                    grading=preset.grading))
     return out
 
 
@@ -136,9 +138,10 @@ def test_newton_and_ipopt_find_the_same_solution(mode_results, number):
     """The two solvers of the same collocation equations agree (IPOPT is the default path); mode 4
     is the far-guess case that needs IPOPT without second-order corrections."""
     preset = bistrip.MODES[number]
-    common = dict(nodes=preset.nodes, degree=preset.degree, grading=preset.grading, initial_guess=preset.guess,
-                  build_strips=False, field_error=False)
-    newton = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters, method="newton",
+    common = dict(collocation=Collocation(intervals=preset.nodes, degree=preset.degree, grading=preset.grading),
+                  initial_guess=preset.guess, build_strips=False)
+    newton = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters,
+                                   solver=SolverOptions(method="newton", estimate_error=False),
                                    **common)
     ipopt = mode_results[number]
     assert "Newton" in newton.solver.extra["method"]
@@ -155,9 +158,10 @@ def test_zero_and_exact_hessian_reach_the_same_solution():
     and 6 from their guesses: 10 / 10 and 9 / 10)."""
     for number in (3, 6):
         preset = bistrip.MODES[number]
-        common = dict(nodes=preset.nodes, degree=preset.degree, grading=preset.grading, initial_guess=preset.guess,
-                  build_strips=False, field_error=False)
-        zero, exact = (bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters, hessian=h,
+        common = dict(collocation=Collocation(intervals=preset.nodes, degree=preset.degree, grading=preset.grading),
+                      initial_guess=preset.guess, build_strips=False)
+        zero, exact = (bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters,
+                                             solver=SolverOptions(hessian=h, estimate_error=False),
                                              **common) for h in ("zero", "exact"))
         assert "zero Hessian" in zero.solver.extra["method"] and "exact Hessian" in exact.solver.extra["method"]
         assert abs(zero.solver.iterations - exact.solver.iterations) <= 2, number
@@ -173,9 +177,10 @@ def test_auto_falls_back_to_newton_after_an_ipopt_failure():
     preset = bistrip.MODES[4]
     k = bistrip.uniform_state_curvature(bistrip.MODES[3].parameters)
     guess = bistrip.InitialGuess(torsion=-0.5 * k)
-    result = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters, nodes=preset.nodes,
-                                   grading=preset.grading, initial_guess=guess, build_strips=False, method="auto",
-                                   max_iterations=20, field_error=False)
+    result = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters,
+                                   collocation=Collocation(intervals=preset.nodes, grading=preset.grading),
+                                   solver=SolverOptions(method="auto", max_iterations=20, estimate_error=False),
+                                   initial_guess=guess, build_strips=False)
     attempts = result.solver.extra["attempts"]
     assert [a["method"] for a in attempts] == ["ipopt", "newton"]
     assert attempts[0]["status"] == "Maximum_Iterations_Exceeded"
@@ -184,23 +189,23 @@ def test_auto_falls_back_to_newton_after_an_ipopt_failure():
 
 def test_newton_failure_carries_status_and_bad_method_is_named():
     with pytest.raises(SolverError) as info:
-        bistrip.solve_bistrip(bistrip.MODES[4].applied_force, "same", SMALL.parameters, max_iterations=1,
-                              method="newton",
+        bistrip.solve_bistrip(bistrip.MODES[4].applied_force, "same", SMALL.parameters,
+                              solver=SolverOptions(max_iterations=1, method="newton"),
                               initial_guess=bistrip.InitialGuess(torsion=0.2), continuation="never")
     assert info.value.status == "Maximum_Iterations_Exceeded"
     with pytest.raises(SpecError, match="method"):
-        bistrip.solve_bistrip(SMALL.applied_force, "same", SMALL.parameters, method="bisection")
+        bistrip.solve_bistrip(SMALL.applied_force, "same", SMALL.parameters, solver=SolverOptions(method="bisection"))
     with pytest.raises(SpecError, match="hessian"):
-        bistrip.solve_bistrip(SMALL.applied_force, "same", SMALL.parameters, hessian="bfgs")
+        bistrip.solve_bistrip(SMALL.applied_force, "same", SMALL.parameters, solver=SolverOptions(hessian="bfgs"))
     with pytest.raises(SpecError, match="grading"):
-        bistrip.solve_bistrip(SMALL.applied_force, "same", SMALL.parameters, grading=1.0)
+        bistrip.solve_bistrip(SMALL.applied_force, "same", SMALL.parameters, collocation=Collocation(grading=1.0))
 
 
 def test_agrees_with_solve_bvp_modes_1_and_2(mode_results):
     for number in (1, 2):
         preset = bistrip.MODES[number]
         reference = bistrip.solve_bistrip_scipy(preset.applied_force, preset.torsion_ends, preset.parameters,
-                                                initial_guess=preset.guess, nodes=preset.nodes,
+                                                initial_guess=preset.guess, intervals=preset.nodes,
                                                 stations=mode_results[number].s,
                                                 tol=1e-9)
         difference = bistrip.compare(mode_results[number], reference)
@@ -213,7 +218,7 @@ def test_unequal_stiffnesses_solve_and_agree_with_solve_bvp():
 
     parameters = dataclasses.replace(SMALL.parameters, bending_stiffness=(1.0, 1.5), torsional_stiffness=(1.0, 0.7))
     result = bistrip.solve_bistrip(SMALL.applied_force, SMALL.torsion_ends, parameters, build_strips=False,
-                                   field_error=False)
+                                   solver=SolverOptions(estimate_error=False))
     reference = bistrip.solve_bistrip_scipy(SMALL.applied_force, SMALL.torsion_ends, parameters, stations=result.s,
                                             tol=1e-9)
     difference = bistrip.compare(result, reference)
@@ -262,8 +267,8 @@ def test_admissibility_check_names_the_station():
 
 def test_ipopt_failure_carries_status():
     with pytest.raises(SolverError) as info:
-        bistrip.solve_bistrip(bistrip.MODES[4].applied_force, "same", SMALL.parameters, max_iterations=1,
-                              method="ipopt",
+        bistrip.solve_bistrip(bistrip.MODES[4].applied_force, "same", SMALL.parameters,
+                              solver=SolverOptions(max_iterations=1, method="ipopt"),
                               initial_guess=bistrip.InitialGuess(torsion=0.2), continuation="never")
     assert info.value.status == "Maximum_Iterations_Exceeded"
 
@@ -295,8 +300,9 @@ def test_cli_errors_are_clear(capsys):
 def test_s_shapes_are_mesh_converged(number):
     """Modes 3 and 4 keep exactly one projected inflection, and the same crease, on a mesh twice as fine."""
     preset = bistrip.MODES[number]
-    results = [bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters, nodes=n,
-                                     degree=preset.degree, grading=preset.grading, initial_guess=preset.guess)
+    results = [bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters,
+                                     collocation=Collocation(intervals=n, degree=preset.degree, grading=preset.grading),
+                                     initial_guess=preset.guess)
                for n in (preset.nodes, 2 * preset.nodes)]
     assert [bistrip.mode_features(r)["projected_inflections"] for r in results] == [1, 1]
     coarse, fine = results
@@ -316,9 +322,11 @@ def test_dense_output_is_the_collocation_polynomial(mode_results):
     coarse = mode_results[2]
     X = coarse.states_at(coarse.s)
     assert np.max(np.abs(X[0] - coarse.curvature)) < 1e-12 and np.max(np.abs(X[2] - coarse.torsion)) < 1e-12
-    fine = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters, nodes=4 * preset.nodes,
-                                 degree=preset.degree, grading=preset.grading, initial_guess=coarse,
-                                 build_strips=False, field_error=False)
+    fine = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters,
+                                 collocation=Collocation(intervals=4 * preset.nodes, degree=preset.degree,
+                                                         grading=preset.grading),
+                                 solver=SolverOptions(estimate_error=False), initial_guess=coarse,
+                                 build_strips=False)
     middle = 0.5 * (coarse.s[1:] + coarse.s[:-1])
     interior = np.max(np.abs(coarse.states_at(middle)[0] - fine.states_at(middle)[0]))
     at_nodes = np.max(np.abs(coarse.curvature - fine.states_at(coarse.s)[0]))

@@ -12,6 +12,7 @@ from symfold import bistrip
 from symfold.bistrip.accuracy import sample_stations
 from symfold.cli import main
 from symfold.errors import SpecError
+from symfold.numerics.strategy import Collocation, SolverOptions
 
 
 def _reference(result, factor=4):
@@ -21,9 +22,10 @@ def _reference(result, factor=4):
     while current.solver.nodes < factor * nodes:
         current = bistrip.solve_bistrip(
             None if result.ends != "paper" else result.applied_force, result.torsion_ends, result.parameters,
-            nodes=2 * current.solver.nodes, grading=result.solver.extra["grading"],
-            degree=result.solver.extra["degree"], initial_guess=current, method="newton", build_strips=False,
-            continuation="never", field_error=False, ends=result.ends, **_load(result))
+            collocation=Collocation(intervals=2 * current.solver.nodes, grading=result.solver.extra["grading"],
+                                    degree=result.solver.extra["degree"]),
+            solver=SolverOptions(method="newton", estimate_error=False), initial_guess=current, build_strips=False,
+            continuation="never", ends=result.ends, **_load(result))
     return current
 
 
@@ -55,7 +57,8 @@ def test_field_error_bounds_the_true_error_presets(number):
 
 
 def test_field_error_of_pinned_ends_holds():
-    result = bistrip.solve_bistrip(None, ends="pinned", load=0.4, nodes=8, grading=0.5, build_strips=False)
+    result = bistrip.solve_bistrip(None, ends="pinned", load=0.4, collocation=Collocation(intervals=8, grading=0.5),
+                                   build_strips=False)
     truth = _true_error(result, _reference(result))
     assert truth <= result.field_error, (truth, result.field_error)
 
@@ -64,8 +67,9 @@ def test_tolerance_chooses_the_mesh_and_is_met():
     """tol = 1e-7 on mode 2: doubling from 8 intervals stops as soon as the bound 2|u_N − u_2N| meets it, and the
     true error (against 4 times the chosen mesh) is below the tolerance too."""
     preset = bistrip.MODES[2]
-    result = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters, grading=preset.grading,
-                                   tol=1e-7, build_strips=False)
+    result = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters,
+                                   collocation=Collocation(grading=preset.grading), solver=SolverOptions(tol=1e-7),
+                                   build_strips=False)
     accuracy = result.report["accuracy"]
     assert accuracy["met"] and result.field_error <= 1e-7
     assert result.solver.nodes == result.field_error_detail["history"][-1]["intervals"]
@@ -75,8 +79,9 @@ def test_tolerance_chooses_the_mesh_and_is_met():
 @pytest.mark.slow
 def test_tolerance_below_the_round_off_floor_is_reported():
     preset = bistrip.MODES[2]
-    result = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters, grading=preset.grading,
-                                   tol=1e-14, build_strips=False)
+    result = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters,
+                                   collocation=Collocation(grading=preset.grading), solver=SolverOptions(tol=1e-14),
+                                   build_strips=False)
     accuracy = result.report["accuracy"]
     assert not accuracy["met"] and "round-off floor" in accuracy["reason"]
     # measured 2.7e-13 (differences 1.8e-8, 3.2e-10, 5.0e-12, 1.4e-13, 2.3e-13, 1.1e-12 on 8 ... 256 intervals)
@@ -88,10 +93,11 @@ def test_tolerance_below_the_round_off_floor_is_reported():
 def test_every_degree_solves_with_a_bound_that_holds(degree):
     preset = bistrip.MODES[2]
     nodes = {1: 48, 2: 24}.get(degree, 12)
-    result = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters, nodes=nodes,
-                                   degree=degree,
-                                   grading=preset.grading, build_strips=False, initial_guess=preset.guess)
-    reference = bistrip.presets.solve_mode(2, nodes=48, build_strips=False, field_error=False)
+    result = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters,
+                                   collocation=Collocation(intervals=nodes, degree=degree, grading=preset.grading),
+                                   build_strips=False, initial_guess=preset.guess)
+    reference = bistrip.presets.solve_mode(2, collocation=Collocation(intervals=48),
+                                           solver=SolverOptions(estimate_error=False), build_strips=False)
     truth = _true_error(result, reference)
     assert truth <= result.field_error + 1e-9, (degree, truth, result.field_error)
 
@@ -100,7 +106,8 @@ def test_every_degree_solves_with_a_bound_that_holds(degree):
 def test_mode_6_on_a_mesh_eight_times_finer():
     """IPOPT stops at Feasible_Point_Found on 320 intervals; Newton polishes the point to the solver tolerance
     and the result is within its bound of the converged solution."""
-    result = bistrip.presets.solve_mode(6, nodes=320, build_strips=False, field_error=False)
+    result = bistrip.presets.solve_mode(6, collocation=Collocation(intervals=320),
+                                        solver=SolverOptions(estimate_error=False), build_strips=False)
     assert result.solver.status == "Solve_Succeeded"
     assert result.solver.extra["constraint_violation"] < 1e-10
     coarse = bistrip.presets.solve_mode(6, build_strips=False)
@@ -111,14 +118,15 @@ def test_options_outside_the_documented_range_are_refused():
     preset = bistrip.MODES[2]
     for bad in (0, 10, 2.5):
         with pytest.raises(SpecError, match="degree"):
-            bistrip.solve_bistrip(preset.applied_force, degree=bad)
+            bistrip.solve_bistrip(preset.applied_force, collocation=Collocation(degree=bad))
     with pytest.raises(SpecError, match="intervals.*to 640"):
-        bistrip.solve_bistrip(preset.applied_force, nodes=1000)
+        bistrip.solve_bistrip(preset.applied_force, collocation=Collocation(intervals=1000))
     with pytest.raises(SpecError, match="intervals"):
-        bistrip.solve_bistrip(preset.applied_force, nodes=3)
+        bistrip.solve_bistrip(preset.applied_force, collocation=Collocation(intervals=3))
     with pytest.raises(SpecError, match="tol"):
-        bistrip.solve_bistrip(preset.applied_force, tol=-1.0)
-    result = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters, nodes=4, grading=0.5,
+        bistrip.solve_bistrip(preset.applied_force, solver=SolverOptions(tol=-1.0))
+    result = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters,
+                                   collocation=Collocation(intervals=4, grading=0.5),
                                    build_strips=False)
     assert result.field_error is not None  # the smallest mesh solves, with an honest (large) bound
 

@@ -12,6 +12,7 @@ from symfold.bistrip.problem import BistripProblem
 from symfold.bistrip.summary import branches_lines
 from symfold.bistrip.transcription import solve_options
 from symfold.cli import main
+from symfold.numerics.strategy import SolverOptions
 
 
 def _branches(number, **options):
@@ -35,7 +36,7 @@ def _distance_to_preset(branch, preset_result):
 ])
 def test_fig6_modes_are_among_the_branches_at_their_loads(number, shapes):
     found = _branches(number, continuation_starts=False, shapes=shapes)
-    preset = solve_mode(number, field_error=False)
+    preset = solve_mode(number, solver=SolverOptions(estimate_error=False))
     distances = [_distance_to_preset(branch, preset) for branch in found.branches]
     assert min(distances) < 1e-6, distances
     # every listed branch solves the collocation equations, and the listed ones are distinct

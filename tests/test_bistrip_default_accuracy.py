@@ -16,6 +16,7 @@ from symfold.bistrip.accuracy import DEFAULT_TOL, START_INTERVALS, format_with_e
 from symfold.bistrip.path import trace_bistrip_path
 from symfold.bistrip.problem import BistripProblem
 from symfold.cli import main
+from symfold.numerics.strategy import Collocation, SolverOptions
 
 #: loads a user might try (pinned, clamped and the paper's ends; forces and shortenings off the presets)
 ARBITRARY = ({"ends": "pinned", "load": 0.73}, {"ends": "clamped", "load": -0.35},
@@ -32,8 +33,9 @@ def _fourfold(result):
     while current.solver.nodes < 4 * result.solver.nodes:
         current = bistrip.solve_bistrip(
             result.applied_force if result.ends == "paper" else None, result.torsion_ends, result.parameters,
-            nodes=2 * current.solver.nodes, grading=result.solver.extra["grading"], initial_guess=current,
-            method="newton", build_strips=False, continuation="never", field_error=False, ends=result.ends, **load)
+            collocation=Collocation(intervals=2 * current.solver.nodes, grading=result.solver.extra["grading"]),
+            solver=SolverOptions(method="newton", estimate_error=False), initial_guess=current, build_strips=False,
+            continuation="never", ends=result.ends, **load)
     return current
 
 
@@ -82,7 +84,7 @@ def test_a_fixed_mesh_that_misses_the_tolerance_says_so(capsys):
     4.9e-7; Appendix B's state gave 2.2e-6 there), reported (Python, JSON, text), not hidden;
     the same load without --nodes (graded, chosen for the tolerance) meets it, from the CLI as from Python."""
     force = (0.1, 0.01, 0.0)
-    fixed = bistrip.solve_bistrip(force, nodes=6, build_strips=False)
+    fixed = bistrip.solve_bistrip(force, collocation=Collocation(intervals=6), build_strips=False)
     report = fixed.report["accuracy"]
     assert not report["met"] and fixed.field_error > DEFAULT_TOL and "fixed mesh of 6 intervals" in report["reason"]
     assert main(["bistrip", "--force", "0.1,0.01,0", "--nodes", "6", "--json"]) == 0
@@ -99,7 +101,7 @@ def test_a_fixed_mesh_that_misses_the_tolerance_says_so(capsys):
 
 def test_the_mesh_limit_is_reported(monkeypatch):
     monkeypatch.setattr(accuracy, "MAX_INTERVALS", 64)
-    result = bistrip.solve_bistrip(None, ends="pinned", load=0.4, tol=1e-13, build_strips=False)
+    result = bistrip.solve_bistrip(None, ends="pinned", load=0.4, solver=SolverOptions(tol=1e-13), build_strips=False)
     report = result.report["accuracy"]
     assert not report["met"] and "mesh limit of 64" in report["reason"]
     assert result.field_error == report["field_error"] > 1e-13
@@ -137,7 +139,8 @@ def test_path_points_each_meet_the_tolerance_after_refinement():
     fail (re-solved on 16 or more intervals at their load) and every point then meets it; the path says the
     tolerance and its worst bound. With the mesh fixed (nodes alone) the same path reports the miss."""
     problem = BistripProblem.build(None, "same", None, "pinned", None, 2.0)
-    path = trace_bistrip_path(problem, steps=4, nodes=8, tol=DEFAULT_TOL, compare_direct=False,
+    path = trace_bistrip_path(problem, steps=4, collocation=Collocation(intervals=8),
+                              solver=SolverOptions(tol=DEFAULT_TOL), compare_direct=False,
                               with_stability=False, unload=True)
     report = path.accuracy
     assert path.unloading and all(p.field_error is not None and p.field_error <= DEFAULT_TOL for p in path.unloading)
@@ -150,6 +153,7 @@ def test_path_points_each_meet_the_tolerance_after_refinement():
     assert len(path.points[-1].s) == path.points[-1].intervals + 1  # the refined point's own fields
     payload = json.loads(path.to_json())
     assert payload["accuracy"]["tol"] == DEFAULT_TOL and payload["points"][-1]["field_error"] == bounds[-1]
-    fixed = trace_bistrip_path(problem, steps=4, nodes=8, compare_direct=False, with_stability=False)
+    fixed = trace_bistrip_path(problem, steps=4, collocation=Collocation(intervals=8), compare_direct=False,
+                               with_stability=False)
     assert not fixed.accuracy["met"] and "fixed mesh of 8 intervals" in fixed.accuracy["reason"]
     assert fixed.accuracy["worst_field_error"] > DEFAULT_TOL

@@ -22,24 +22,27 @@ from symfold.bistrip.problem import BistripProblem
 from symfold.cli import main
 from symfold.errors import SpecError
 from symfold.numerics.collocation import Mesh
+from symfold.numerics.strategy import Collocation, SolverOptions
 
 #: A generic (non-symmetric) bistrip: unequal geodesic curvatures and stiffnesses, a rest curvature.
 GENERIC = dataclasses.replace(bistrip.BistripParameters(), geodesic_curvatures=(0.3, -0.27), length=8.26,
                               bending_stiffness=(1.0, 1.3), torsional_stiffness=(0.9, 1.1), rest_curvatures=(0.02, 0.0))
 MESH = {"nodes": 12, "grading": 0.5}
+COLLOCATION = Collocation(intervals=MESH["nodes"], grading=MESH["grading"])
 
 
 @pytest.fixture(scope="module")
 def solutions():
     out = {
         "paper": bistrip.presets.solve_mode(3, build_strips=False),
-        "pinned": bistrip.solve_bistrip(None, parameters=GENERIC, ends="pinned", load=0.3, build_strips=False, **MESH),
+        "pinned": bistrip.solve_bistrip(None, parameters=GENERIC, ends="pinned", load=0.3, build_strips=False,
+                                        collocation=COLLOCATION),
         "pinned_shortening": bistrip.solve_bistrip(None, parameters=GENERIC, ends="pinned", shortening=0.6,
-                                                   build_strips=False, **MESH),
+                                                   build_strips=False, collocation=COLLOCATION),
         "clamped": bistrip.solve_bistrip(None, parameters=GENERIC, ends="clamped", load=0.3, build_strips=False,
-                                         **MESH),
+                                         collocation=COLLOCATION),
         "clamped_shortening": bistrip.solve_bistrip(None, parameters=GENERIC, ends="clamped", shortening=0.05,
-                                                    build_strips=False, **MESH),
+                                                    build_strips=False, collocation=COLLOCATION),
     }
     return out
 
@@ -96,8 +99,9 @@ def test_collocation_system_is_square_and_nonsingular_at_a_generic_solution(solu
 def test_the_paper_ends_are_singular_at_zero_load():
     """The counter-example the previous test must distinguish: the paper's conditions at the unloaded uniform
     state (a one-parameter family of unloaded equilibria passes through it)."""
-    result = bistrip.solve_bistrip((0.0, 0.0, 0.0), "same", nodes=8, grading=0.5, build_strips=False,
-                                   continuation="never", method="newton")
+    result = bistrip.solve_bistrip((0.0, 0.0, 0.0), "same", collocation=Collocation(intervals=8, grading=0.5),
+                                   solver=SolverOptions(method="newton"), build_strips=False,
+                                   continuation="never")
     _, J = _jacobian(result, 8, 0.5)
     smallest, largest = _extreme_singular_values(J)
     assert smallest / largest < 1e-12
@@ -271,7 +275,8 @@ def _knee(parameters, steps=40, nodes=16):
 
     chord = end_module.reference(parameters).chord_length
     problem = BistripProblem.build(None, parameters=parameters, ends="pinned", shortening=0.95 * chord)
-    path = trace_bistrip_path(problem, steps=steps, nodes=nodes, grading=0.5, compare_direct=False)
+    path = trace_bistrip_path(problem, steps=steps, collocation=Collocation(intervals=nodes, grading=0.5),
+                              compare_direct=False)
     P, d = path.load, path.end_displacement
     slope = np.diff(P) / np.diff(d)
     return path, 0.5 * (P[1:] + P[:-1])[np.argmin(slope)], float(np.interp(0.1 * chord, d, P))

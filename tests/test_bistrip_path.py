@@ -19,8 +19,10 @@ from symfold.bistrip.reach import Unreachable, reach
 from symfold.bistrip.stability import stability
 from symfold.cli import main
 from symfold.errors import SolverError, SpecError
+from symfold.numerics.strategy import Collocation, SolverOptions
 
 MESH = {"nodes": 12, "grading": 0.5}
+COLLOCATION = Collocation(intervals=MESH["nodes"], grading=MESH["grading"])
 #: the reasons a load that cannot be reached is refused with (symfold.bistrip.reach)
 REASONS = ("curvature reaches", "limit point", "no zero", "corrector failed", "no arrival", "could not step",
            "admits no part", "the fold closes", "flat crossing")
@@ -29,7 +31,7 @@ REASONS = ("curvature reaches", "limit point", "no zero", "corrector failed", "n
 @pytest.fixture(scope="module")
 def pinned_path():
     problem = BistripProblem.build(None, ends="pinned", shortening=2.0)
-    return trace_bistrip_path(problem, steps=20, unload=True, **MESH)
+    return trace_bistrip_path(problem, steps=20, unload=True, collocation=COLLOCATION)
 
 
 def test_pinned_path_fields_end_and_unloading(pinned_path):
@@ -57,10 +59,10 @@ def test_stability_of_the_unloaded_state_and_its_consistency_with_the_rod_bvp():
     """The uniform state minimises ∫W ds (stable); a rod-BVP solution is a stationary point of the energy NLP on
     the same mesh (a second discretisation: polishing moves it by the discretisation error only)."""
     for ends in ("pinned", "clamped"):
-        unloaded = bistrip.solve_bistrip(None, ends=ends, load=0.0, build_strips=False, **MESH)
+        unloaded = bistrip.solve_bistrip(None, ends=ends, load=0.0, build_strips=False, collocation=COLLOCATION)
         verdict = stability(unloaded, **MESH)
         assert verdict["stable"] and verdict["morse_index"] == 0
-        loaded = bistrip.solve_bistrip(None, ends=ends, load=0.3, build_strips=False, **MESH)
+        loaded = bistrip.solve_bistrip(None, ends=ends, load=0.3, build_strips=False, collocation=COLLOCATION)
         verdict = stability(loaded, **MESH)
         assert verdict["stationarity_residual"] < 1e-10
         assert verdict["polish_step"] < 1e-6
@@ -70,7 +72,7 @@ def test_stability_of_the_unloaded_state_and_its_consistency_with_the_rod_bvp():
 
 def test_load_control_of_a_tension_path_and_the_plot(tmp_path):
     problem = BistripProblem.build(None, ends="clamped", load=-0.5)
-    path = trace_bistrip_path(problem, steps=8, **MESH)
+    path = trace_bistrip_path(problem, steps=8, collocation=COLLOCATION)
     assert path.stop_reason == "reached"
     assert path.points[-1].load == pytest.approx(-0.5, abs=1e-9)
     assert path.points[-1].end_displacement < 0  # tension lengthens the chord
@@ -87,7 +89,8 @@ def test_a_load_beyond_reach_is_diagnosed(capsys):
     the leg and why (here: no step onto the branch crossing the unloaded family), and the command line exits 2
     with it."""
     with pytest.raises(Unreachable) as info:
-        bistrip.solve_bistrip((0.0, 0.4, 0.0), "same", nodes=12, grading=0.5, build_strips=False)
+        bistrip.solve_bistrip((0.0, 0.4, 0.0), "same", collocation=Collocation(intervals=12, grading=0.5),
+                              build_strips=False)
     message = str(info.value)
     assert "the direct solve failed" in message and ("load fraction" in message or "on the leg" in message)
     assert any(reason in message for reason in REASONS)
@@ -103,7 +106,9 @@ def test_fig6_presets_reached_from_zero(number):
     reached by continuation from zero load with the paper's N0: the path's end is the preset's solution."""
     preset = bistrip.MODES[number]
     problem = BistripProblem.build(preset.applied_force, preset.torsion_ends, preset.parameters)
-    path = trace_bistrip_path(problem, steps=20, nodes=preset.nodes, grading=preset.grading, compare_direct=False)
+    path = trace_bistrip_path(problem, steps=20,
+                              collocation=Collocation(intervals=preset.nodes, grading=preset.grading),
+                              compare_direct=False)
     assert path.stop_reason == "reached", path.start
     direct = bistrip.presets.solve_mode(number, build_strips=False)
     # the same collocation equations solved twice, each to a residual of 1e-10: 1.3e-11 apart for mode 1, 1.2e-8
@@ -119,7 +124,9 @@ def test_fig6_s_shapes_lie_off_the_branch_from_zero(number):
     paper's N0 (docs/bistrip.md); the S-shaped presets lie on other branches."""
     preset = bistrip.MODES[number]
     problem = BistripProblem.build(preset.applied_force, preset.torsion_ends, preset.parameters)
-    path = trace_bistrip_path(problem, steps=20, nodes=preset.nodes, grading=preset.grading, compare_direct=False)
+    path = trace_bistrip_path(problem, steps=20,
+                              collocation=Collocation(intervals=preset.nodes, grading=preset.grading),
+                              compare_direct=False)
     assert path.stop_reason == "turned_back"
     limits = [s["load_factor"] for s in path.special_points if s["kind"] == "limit_point"]
     assert limits and 0.005 < limits[0] < 0.03
@@ -146,7 +153,8 @@ def test_random_loads_are_solved_or_diagnosed():
     for k, force in enumerate(loads[:16]):
         ends = "same" if k % 2 == 0 else "opposite"
         try:
-            result = bistrip.solve_bistrip(force, ends, nodes=12, grading=0.5, build_strips=False,
+            result = bistrip.solve_bistrip(force, ends, collocation=Collocation(intervals=12, grading=0.5),
+                                           build_strips=False,
                                            continuation="never")
         except SolverError as failure:
             assert failure.status and "did not converge" in failure.message, str(failure)
@@ -157,8 +165,9 @@ def test_random_loads_are_solved_or_diagnosed():
             assert result.field_error > accuracy["tol"] and "exceeds the tolerance" in accuracy["reason"]
             unresolved += 1
             continue
-        finer = bistrip.solve_bistrip(force, ends, nodes=24, grading=0.5, build_strips=False, initial_guess=result,
-                                      method="newton", continuation="never", field_error=False)
+        finer = bistrip.solve_bistrip(force, ends, collocation=Collocation(intervals=24, grading=0.5),
+                                      solver=SolverOptions(method="newton", estimate_error=False), build_strips=False,
+                                      initial_guess=result, continuation="never")
         assert np.max(np.abs(finer.curvature[::2] - result.curvature)) <= result.field_error
         gap = finer.end_moments[1] - finer.end_moments[0] + np.cross(finer.end_to_end, finer.force_fixed)
         assert np.max(np.abs(gap)) < 1e-7
@@ -173,11 +182,11 @@ def test_random_loads_are_solved_or_diagnosed():
 def test_path_options_are_checked():
     problem = BistripProblem.build(None, ends="pinned", load=0.1)
     with pytest.raises(SpecError, match="steps"):
-        trace_bistrip_path(problem, steps=0, **MESH)
+        trace_bistrip_path(problem, steps=0, collocation=COLLOCATION)
     with pytest.raises(SpecError, match="max_load_factor"):
-        trace_bistrip_path(problem, steps=4, max_load_factor=-1.0, **MESH)
+        trace_bistrip_path(problem, steps=4, max_load_factor=-1.0, collocation=COLLOCATION)
     with pytest.raises(SpecError, match="method"):
-        bistrip.solve_bistrip(None, ends="pinned", load=0.1, method="simplex")
+        bistrip.solve_bistrip(None, ends="pinned", load=0.1, solver=SolverOptions(method="simplex"))
     with pytest.raises(SpecError, match="continuation"):
         bistrip.solve_bistrip(None, ends="pinned", load=0.1, continuation="sometimes")
 
@@ -194,7 +203,8 @@ def test_cli_path_json_and_plot(capsys, tmp_path):
 
 
 def test_fatrop_solves_a_preset_and_is_named():
-    result = bistrip.presets.solve_mode(2, method="fatrop", build_strips=False, continuation="never")
+    result = bistrip.presets.solve_mode(2, solver=SolverOptions(method="fatrop"), build_strips=False,
+                                        continuation="never")
     assert "fatrop" in result.solver.extra["method"]
     direct = bistrip.presets.solve_mode(2, build_strips=False)
     assert np.max(np.abs(result.curvature - direct.curvature)) < 1e-9
@@ -204,7 +214,7 @@ def test_equal_stiffness_parameters_are_not_changed_by_paths():
     """A path does not mutate the problem it was given (frozen dataclasses end to end)."""
     problem = BistripProblem.build(None, ends="pinned", load=0.1)
     before = dataclasses.asdict(problem)
-    trace_bistrip_path(problem, steps=2, **MESH)
+    trace_bistrip_path(problem, steps=2, collocation=COLLOCATION)
     assert dataclasses.asdict(problem) == before
 
 
@@ -215,7 +225,8 @@ def test_mode6_path_that_stays_unloaded_is_refused():
     preset = bistrip.MODES[6]
     problem = BistripProblem.build(preset.applied_force, preset.torsion_ends, preset.parameters)
     with pytest.raises(SolverError) as raised:
-        trace_bistrip_path(problem, steps=1, nodes=12, grading=preset.grading, with_stability=False,
+        trace_bistrip_path(problem, steps=1, collocation=Collocation(intervals=12, grading=preset.grading),
+                           with_stability=False,
                            compare_direct=False)
     assert raised.value.status == "stayed_on_unloaded_family"
     assert "did not leave zero load" in raised.value.message and "family of unloaded equilibria" in raised.value.message
@@ -270,7 +281,7 @@ def test_natural_ends_leave_zero_load_regularly():
     assert slopes["paper"][0] and slopes["paper"][1] < 1e-8
     assert not slopes["natural"][0] and slopes["natural"][1] > 0.5
     path = trace_bistrip_path(BistripProblem.build((-0.08, 0.0, 0.0), fold_ends="natural"), steps=5,
-                              with_stability=False, compare_direct=False, **MESH)
+                              with_stability=False, compare_direct=False, collocation=COLLOCATION)
     assert path.stop_reason == "reached" and path.start["kind"] == "regular" and path.fold_ends == "natural"
     assert np.max(np.abs(path.points[-1].curvature_derivative[[0, -1]])) < 1e-10
     assert path.points[-1].load_factor == pytest.approx(1.0)

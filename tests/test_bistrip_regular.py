@@ -19,6 +19,7 @@ import sympy as sp
 from symfold.derivations import bistrip as b
 from symfold.derivations import bistrip_regular as r
 from symfold.generated import bistrip_regular as generated
+from symfold.numerics.strategy import Collocation, SolverOptions
 
 DIGITS = 50
 AGREEMENT = mpmath.mpf(10) ** -35
@@ -191,8 +192,9 @@ def fig6_solutions():
     for number in (1, 2, 6):
         preset = bistrip.MODES[number]
         out[number] = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters,
-                                            initial_guess=preset.guess, nodes=preset.nodes, degree=preset.degree,
-                                            grading=preset.grading)
+                                            initial_guess=preset.guess,
+                                            collocation=Collocation(intervals=preset.nodes, degree=preset.degree,
+                                                                    grading=preset.grading))
     return out
 
 
@@ -279,7 +281,8 @@ def test_a_load_beyond_the_flattening_bound_is_reached_through_the_flat_crossing
     preset = bistrip.MODES[2]
     start = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters,
                                   initial_guess=preset.guess,
-                                  nodes=preset.nodes, degree=preset.degree, grading=preset.grading)
+                                  collocation=Collocation(intervals=preset.nodes, degree=preset.degree,
+                                                          grading=preset.grading))
     rng = np.random.default_rng(11)
     loads = np.column_stack([rng.uniform(-0.25, 0.25, 40), rng.uniform(-0.075, 0.075, 40),
                              rng.uniform(-0.075, 0.075, 40)])
@@ -314,7 +317,8 @@ def test_the_regular_solver_reproduces_fig6_against_appendix_b(number):
     options = solve_options(preset.nodes, preset.degree, grading=preset.grading)
     regular = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters,
                                     initial_guess=preset.guess,
-                                    nodes=preset.nodes, degree=preset.degree, grading=preset.grading,
+                                    collocation=Collocation(intervals=preset.nodes, degree=preset.degree,
+                                                            grading=preset.grading),
                                     build_strips=False)
     appendix = solve_problem(problem, initial_guess=preset.guess, build_strips=False, state="appendix", **options)
     assert regular.solver.extra["state"] == "regular" and appendix.solver.extra["state"] == "appendix"
@@ -339,7 +343,8 @@ def _flat_crossing_solution(nodes):
     from bench_bistrip_path import random_loads
 
     force, ends = random_loads(40)[2]
-    return bistrip.solve_bistrip(force, ends, nodes=nodes, grading=0.5, build_strips=False, field_error=False,
+    return bistrip.solve_bistrip(force, ends, collocation=Collocation(intervals=nodes, grading=0.5),
+                                 solver=SolverOptions(estimate_error=False), build_strips=False,
                                  continuation="never")
 
 

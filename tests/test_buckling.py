@@ -12,6 +12,7 @@ from symfold.generated import small_deformation as generated_small_deformation
 from symfold.mechanics import buckling, crease_nlp
 from symfold.mechanics.buckling_reference import solve_reduced_symmetric
 from symfold.mechanics.reference_curve import arc_curve
+from symfold.numerics.strategy import Collocation, SolverOptions
 
 
 def closed_form_circular(theta_deg):
@@ -28,7 +29,7 @@ def references():
         if mode == "circular":
             return closed_form_circular(angle), 0.0
         if (mode, angle) not in cache:
-            r = buckling.critical_load(mode, angle, degree=5, tol=1e-10)
+            r = buckling.critical_load(mode, angle, collocation=Collocation(degree=5), solver=SolverOptions(tol=1e-10))
             cache[mode, angle] = (r.load_coefficient, r.load_coefficient_error)
         return cache[mode, angle]
 
@@ -72,7 +73,7 @@ def test_reported_bound_holds_sweep(capsys, references, mode, nodes, degree, ang
 
 
 def test_tight_tolerance_circular():
-    r = buckling.critical_load("circular", 180.0, tol=1e-9)
+    r = buckling.critical_load("circular", 180.0, solver=SolverOptions(tol=1e-9))
     assert r.tolerance_met and r.load_coefficient_error <= 1e-9
     assert abs(r.load_coefficient - 1.0) <= r.load_coefficient_error
     # and the default tolerance picks a small mesh (c to 1e-6 needs 8 intervals of degree 3)
@@ -106,7 +107,7 @@ def test_flat_arcs_tend_to_euler_columns():
 
 @pytest.mark.parametrize("angle", [120.0, 180.0])
 def test_symmetric_mode_matches_reduced_bvp(angle):
-    r = buckling.critical_load("symmetric", angle, tol=1e-8)
+    r = buckling.critical_load("symmetric", angle, solver=SolverOptions(tol=1e-8))
     ref = solve_reduced_symmetric(angle, tol=1e-9)
     assert abs(r.load_coefficient - ref.load_coefficient) <= r.load_coefficient_error + 1e-8
     assert ref.energy_ratio_coefficient == pytest.approx(ref.load_coefficient, abs=1e-6)
@@ -124,7 +125,7 @@ def test_multiplier_equals_energy_derivative():
 
 
 def test_modes_order_and_shapes_at_semicircle():
-    res = {m: buckling.critical_load(m, 180.0, nodes=16) for m in buckling.MODES}
+    res = {m: buckling.critical_load(m, 180.0, collocation=Collocation(intervals=16)) for m in buckling.MODES}
     assert res["overlaid"].load_coefficient < res["symmetric"].load_coefficient < res["circular"].load_coefficient
     ov = res["overlaid"]
     assert np.abs(ov.torsion).max() > 0.5 * np.abs(ov.normal_curvature).max()  # a twisted crease
@@ -135,7 +136,7 @@ def test_modes_order_and_shapes_at_semicircle():
 
 
 def test_interface_for_continuation():
-    nlp = buckling.build_crease_nlp("overlaid", 180.0, nodes=8)
+    nlp = buckling.build_crease_nlp("overlaid", 180.0, collocation=Collocation(intervals=8))
     assert isinstance(nlp.w, ca.SX) and isinstance(nlp.shortening, ca.SX)
     assert nlp.g.shape[0] == nlp.lbg.size == nlp.ubg.size
     assert nlp.w.shape[0] == nlp.lbw.size == nlp.ubw.size
@@ -149,7 +150,7 @@ def test_interface_for_continuation():
 
 
 def test_json_result():
-    r = buckling.critical_load("symmetric", 150.0, nodes=8)
+    r = buckling.critical_load("symmetric", 150.0, collocation=Collocation(intervals=8))
     data = json.loads(r.to_json())
     for key in ("mode", "arc_angle_deg", "load_coefficient", "load_coefficient_error", "load", "error_budget",
                 "mesh_study", "curve", "s", "normal_curvature", "torsion", "generator_cot_beta", "solver"):
@@ -162,14 +163,18 @@ def test_json_result():
     ({"arc_angle_deg": 0.0}, "arc_angle"), ({"arc_angle_deg": 360.0}, "arc_angle"),
     ({"arc_angle_deg": -10.0}, "arc_angle"), ({"arc_angle_deg": "wide"}, "arc_angle"),
     ({"arc_angle_deg": float("nan")}, "arc_angle"),
-    ({"nodes": 1}, "intervals"), ({"nodes": 2.5}, "intervals"), ({"nodes": True}, "intervals"),
-    ({"nodes": -4}, "intervals"), ({"nodes": 2001}, "intervals"), ({"degree": 0}, "degree"), ({"degree": 10}, "degree"),
+    ({"intervals": 1}, "intervals"), ({"intervals": 2.5}, "intervals"), ({"intervals": True}, "intervals"),
+    ({"intervals": -4}, "intervals"), ({"intervals": 2001}, "intervals"), ({"degree": 0}, "degree"),
+    ({"degree": 10}, "degree"),
     ({"scheme": "euler"}, "scheme"), ({"scheme": "radau"}, "scheme"), ({"shortening": -1e-3}, "shortening"),
     ({"tol": 0.0}, "tol"), ({"tol": 1e-14}, "tol"), ({"tol": "tight"}, "tol"),
 ])
 def test_bad_input_names_the_field(kwargs, field):
-    with pytest.raises(SpecError) as info:
-        buckling.critical_load("overlaid", **kwargs)
+    kwargs = dict(kwargs)
+    mesh = {name: kwargs.pop(name) for name in list(kwargs) if name in ("intervals", "degree", "scheme")}
+    solver = {name: kwargs.pop(name) for name in list(kwargs) if name == "tol"}
+    with pytest.raises(SpecError) as info:  # a bad mesh or tolerance is refused by its object or by the solver
+        buckling.critical_load("overlaid", collocation=Collocation(**mesh), solver=SolverOptions(**solver), **kwargs)
     assert info.value.field == field
 
 
@@ -180,7 +185,7 @@ def test_bad_mode():
 
 
 def test_ipopt_failure_raises_solver_error():
-    nlp = buckling.build_crease_nlp("overlaid", 180.0, nodes=8)
+    nlp = buckling.build_crease_nlp("overlaid", 180.0, collocation=Collocation(intervals=8))
     solver = ca.nlpsol("s", "ipopt", {"x": nlp.w, "p": nlp.shortening, "f": nlp.energy, "g": nlp.g},
                        {"expand": True, **crease_nlp.IPOPT_OPTIONS, "ipopt.max_iter": 1})
 
@@ -231,7 +236,7 @@ def test_cli(tmp_path, capsys):
 
 @pytest.mark.slow
 def test_overlaid_differs_from_the_paper():
-    r = buckling.critical_load("overlaid", 180.0, tol=1e-9)
+    r = buckling.critical_load("overlaid", 180.0, solver=SolverOptions(tol=1e-9))
     assert r.tolerance_met
     assert abs(r.load_coefficient - 0.809) > 1e5 * r.load_coefficient_error  # 0.8059592, not 0.809 (ERRATA.md)
 
@@ -247,7 +252,8 @@ def test_trial_shape_upper_bound():
     from symfold.mechanics.buckling_reference import trial_shape_load
 
     for mode, generator in (("overlaid", True), ("symmetric", False)):
-        r = buckling.critical_load(mode, 180.0, nodes=32, estimate_error=False)
+        r = buckling.critical_load(mode, 180.0, collocation=Collocation(intervals=32),
+                                   solver=SolverOptions(estimate_error=False))
         amp = np.abs(r.normal_curvature).max()
         shape = CubicSpline(r.s, r.normal_curvature / amp)
         gen = CubicSpline(r.s, r.generator_cot_beta) if generator else None
@@ -267,7 +273,7 @@ def test_linearised_second_variation_overlaid():
     from symfold.mechanics.buckling_reference import linearised_overlaid
 
     lin = linearised_overlaid(180.0, grids=(101, 201), generator_terms=2)
-    nlp = buckling.critical_load("overlaid", 180.0, tol=1e-8)
+    nlp = buckling.critical_load("overlaid", 180.0, solver=SolverOptions(tol=1e-8))
     assert lin.load_coefficient == pytest.approx(nlp.load_coefficient, abs=2e-6)
     assert lin.load_coefficient < 0.809 - 2e-3
 
@@ -276,7 +282,7 @@ def test_linearised_second_variation_overlaid():
 def test_round_off_floor_is_reported(references):
     # 1e-12 on the overlaid semicircle is below what round-off allows: refinement stops, says so, and the
     # bound (the floor included) still covers the error
-    r = buckling.critical_load("overlaid", 180.0, tol=1e-12)
+    r = buckling.critical_load("overlaid", 180.0, solver=SolverOptions(tol=1e-12))
     assert r.tolerance_met is False and r.error_budget["round_off_floor"] is not None
     assert r.load_coefficient_error >= r.error_budget["round_off_floor"] > 1e-12
     reference, reference_bound = references("overlaid", 180.0)
@@ -306,7 +312,7 @@ def test_a_crease_transferred_to_a_finer_mesh_is_on_its_collocation_equations(mo
 def test_tolerance_1e_10_is_met_on_the_semicircle(mode):
     # the mesh sequence's warm starts must not push a load onto its round-off floor: at 1e-10 each mode's
     # bound is met on 32 intervals (benchmarks/bench_buckling.py); the circular mode's exact c is 1
-    result = buckling.critical_load(mode, 180.0, tol=1e-10)
+    result = buckling.critical_load(mode, 180.0, solver=SolverOptions(tol=1e-10))
     assert result.tolerance_met
     assert result.load_coefficient_error <= 1e-10
     assert result.error_budget["discretisation_estimate"]["mesh"] <= 32

@@ -12,6 +12,7 @@ from symfold.mechanics import buckling
 from symfold.mechanics.intrinsic_curve import EllipseArc
 from symfold.mechanics.path import MODE_BRANCHES, _crease_shape, admissibility, build_continuation
 from symfold.mechanics.reference_curve import from_planar, load_curve, parse_curve
+from symfold.numerics.strategy import Collocation, SolverOptions
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
@@ -45,9 +46,10 @@ def test_varying_curvature_adaptive_load_agrees_with_a_fine_mesh():
     """Half ellipse of aspect ratio 3/2 (exact κg(s)): the adaptive load is within its bound of 64 intervals (the
     order on 8 ... 64 intervals is in tests/test_convergence_orders.py)."""
     curve = from_planar(EllipseArc(1.5, 1.0), kind="ellipse")
-    fine = buckling.critical_load("symmetric", curve=curve, nodes=64, shortening=3e-4, estimate_error=False,
-                                  tol=1e-9).load_coefficient
-    adaptive = buckling.critical_load("symmetric", curve=curve, tol=1e-8)
+    fine = buckling.critical_load("symmetric", curve=curve, collocation=Collocation(intervals=64),
+                                  solver=SolverOptions(estimate_error=False, tol=1e-9),
+                                  shortening=3e-4).load_coefficient
+    adaptive = buckling.critical_load("symmetric", curve=curve, solver=SolverOptions(tol=1e-8))
     assert abs(adaptive.load_coefficient - fine) <= adaptive.load_coefficient_error + 1e-8
     # the ellipse is no arc: its coefficient uses the mean geodesic curvature Θ/L and differs from the circle's
     assert abs(adaptive.load_coefficient - 0.9740016) > 0.05
@@ -58,7 +60,7 @@ def test_the_fold_pipeline_sees_the_derived_kinematics(mode):
     # the crease of a varying-κg curve, folded by the geometry pipeline (its own α' with κg', eq:beta):
     # the mode's branch relation holds and the flank's cot β is the NLP's generator field
     curve = from_planar(EllipseArc(1.5, 1.0), kind="ellipse")
-    nlp, continuation = build_continuation(mode, nodes=16, curve=curve)
+    nlp, continuation = build_continuation(mode, collocation=Collocation(intervals=16), curve=curve)
     point = continuation.start(0.05, nlp.initial_guess(0.05))
     crease = _crease_shape(nlp, point.w)
     ok, report, folded = admissibility(crease, mode, curve, panel_width=0.1)

@@ -10,6 +10,7 @@ import pytest
 
 from symfold import cache
 from symfold.cli import main
+from symfold.numerics.strategy import Collocation
 
 OPTIONS = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.tol": 1e-12}
 
@@ -83,11 +84,11 @@ def test_a_compiled_buckling_nlp_gives_the_same_load(folder, monkeypatch):
     from symfold.mechanics import buckling, crease_nlp
 
     crease_nlp.parametric_solver.cache_clear()  # as in a new process: no solver built yet
-    cold = buckling.critical_load("circular", nodes=4)
+    cold = buckling.critical_load("circular", collocation=Collocation(intervals=4))
     assert any(e["name"].startswith("crease_circular_4") for e in cache.entries())
     assert main(["cache", "build", "--only", "crease_circular_4*", "--json"]) == 0  # only what this test needs
     crease_nlp.parametric_solver.cache_clear()  # a new process would start without the in-memory solver
-    warm = buckling.critical_load("circular", nodes=4)
+    warm = buckling.critical_load("circular", collocation=Collocation(intervals=4))
     assert all(e["compiled"] for e in cache.entries() if e["name"].startswith("crease_circular_4"))
     assert warm.load_coefficient == pytest.approx(cold.load_coefficient, rel=1e-12, abs=1e-13)
 

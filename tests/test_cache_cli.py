@@ -6,6 +6,7 @@ import pytest
 
 import symfold
 from symfold.cli import main
+from symfold.numerics.strategy import Collocation, SolverOptions
 
 
 @pytest.fixture
@@ -21,7 +22,8 @@ def test_info_summarises_and_all_lists(folder, capsys):
 
     crease_nlp.parametric_solver.cache_clear()  # as in a new process: solvers this worker built are recorded anew
     for nodes in (4, 5):
-        symfold.critical_load("overlaid", nodes=nodes, estimate_error=False)
+        symfold.critical_load("overlaid", collocation=Collocation(intervals=nodes),
+                              solver=SolverOptions(estimate_error=False))
     assert main(["cache", "info"]) == 0
     summary = capsys.readouterr().out.splitlines()
     assert any(line.strip().startswith("crease_overlaid: 2 recorded, 0 compiled") for line in summary), summary
@@ -34,7 +36,8 @@ def test_info_summarises_and_all_lists(folder, capsys):
 def test_build_only_compiles_the_matching_names(folder, capsys, monkeypatch):
     from symfold import cache
 
-    symfold.critical_load("overlaid", nodes=7, estimate_error=False)  # a mesh no other test here builds (the
+    symfold.critical_load("overlaid", collocation=Collocation(intervals=7),
+                          solver=SolverOptions(estimate_error=False))  # a mesh no other test here builds (the
     compiled = []                                                     # process keeps built NLPs in memory)
     monkeypatch.setattr(cache, "compiler", lambda: "cc")
     monkeypatch.setattr(cache, "compile_solver", lambda solver, name, key, builder=None: compiled.append(name))

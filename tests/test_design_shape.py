@@ -43,9 +43,9 @@ curvature_start = 0.015
 torsion_start = 0.0
 {extra}
 [design.left]
-curvature = 0.01
+geodesic_curvature = 0.01
 [design.right]
-curvature = -0.006
+geodesic_curvature = -0.006
 distance = 18.0
 [shape]
 tol = 1e-4
@@ -95,6 +95,33 @@ def test_too_few_points_are_named():
     data = tomllib.loads(goal_text(helix([50.0, 100.0]), coefficients=3))
     with pytest.raises(SpecError, match="shape.points.*too few points: 2 point.*at least 3"):
         parse_shape_goal(data)
+
+
+def test_an_interface_reads_geodesic_curvature_or_its_old_name_curvature():
+    """κg of [design.left]/[design.right] is geodesic_curvature (bounds geodesic_curvature_min/_max); the old keys
+    curvature, curvature_min, curvature_max, which shared their name with the crease's κ, are still read."""
+    new = goal_text(helix([50.0, 100.0, 150.0]), coefficients=3).replace(
+        "[design.left]\ngeodesic_curvature = 0.01",
+        "[design.left]\ngeodesic_curvature = 0.01\ngeodesic_curvature_min = 0.005\ngeodesic_curvature_max = 0.012")
+    old = new.replace("geodesic_curvature", "curvature")
+    assert "geodesic" not in old
+    goals = [parse_shape_goal(tomllib.loads(text)) for text in (new, old)]
+    assert goals[0].requested == goals[1].requested == (0.01, -0.006)
+    for a, b in ((goals[0].lower, goals[1].lower), (goals[0].upper, goals[1].upper), (goals[0].start, goals[1].start)):
+        assert np.array_equal(a, b)
+    assert goals[0].lower[-2:].tolist() == [0.005, -0.006] and goals[0].upper[-2:].tolist() == [0.012, -0.006]
+    both = tomllib.loads(new.replace("geodesic_curvature = -0.006", "geodesic_curvature = -0.006\ncurvature = -0.006"))
+    with pytest.raises(SpecError, match="not both") as error:
+        parse_shape_goal(both)
+    assert error.value.field == "design.right.curvature"
+    for text, field in ((new, "design.left.geodesic_curvature"), (old, "design.left.curvature")):
+        outside = tomllib.loads(text.replace("curvature = 0.01\n", "curvature = 0.02\n", 1))
+        with pytest.raises(SpecError, match=r"outside \[(geodesic_)?curvature_min") as error:
+            parse_shape_goal(outside)
+        assert error.value.field == field
+    with pytest.raises(SpecError, match="missing required field") as error:
+        parse_shape_goal(tomllib.loads(new.replace("geodesic_curvature = -0.006\n", "")))
+    assert error.value.field == "design.right.geodesic_curvature"
 
 
 def test_points_beyond_the_crease_length_exit_2(tmp_path, capsys):
@@ -154,7 +181,8 @@ def test_an_interface_too_curved_for_the_crease_moves_only_as_far_as_admissibili
     from symfold.inverse.shape import design_shape
 
     text = goal_text(helix(np.linspace(0.0, LENGTH, 4)[1:]), coefficients=1, extra="curvature_margin = 0.001")
-    text = text.replace("[design.left]\ncurvature = 0.01", "[design.left]\ncurvature = 0.025\ncurvature_min = 0.002")
+    text = text.replace("[design.left]\ngeodesic_curvature = 0.01",
+                        "[design.left]\ngeodesic_curvature = 0.025\ngeodesic_curvature_min = 0.002")
     data = tomllib.loads(text)
     result = design_shape(parse_shape_goal(data))
     assert result.curvature_coefficients[0] == pytest.approx(KAPPA, rel=1e-5)

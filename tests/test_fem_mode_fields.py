@@ -10,6 +10,7 @@ import pytest
 from symfold.errors import SpecError
 from symfold.fem.mesh import origami_mesh
 from symfold.fem.mode_fields import against_model, mode_fields
+from symfold.numerics.strategy import Collocation, SolverOptions
 
 WIDTH = 1 / 3
 
@@ -70,7 +71,9 @@ def test_the_symmetric_shell_unbends_its_flanks_at_the_free_ends():
     assert symmetric.in_plane_share < 1e-12  # a flat sheet's linear mode does not stretch
     from symfold.mechanics.buckling import critical_load
 
-    model = against_model(symmetric, critical_load("symmetric", width=WIDTH, nodes=16, estimate_error=False))
+    model = against_model(symmetric,
+                          critical_load("symmetric", width=WIDTH, collocation=Collocation(intervals=16),
+                                        solver=SolverOptions(estimate_error=False)))
     assert symmetric.width_factor[apex] == pytest.approx(model.model_width_factor[apex], rel=0.03)  # interior
     assert model.model_width_factor[0] > 4 * symmetric.width_factor[0]  # 1.154 against 0.17
     assert model.energy_ratio_end_part > 0.7  # 0.85: the model's extra energy sits at the ends

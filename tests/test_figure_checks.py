@@ -7,6 +7,7 @@ from matplotlib.figure import Figure
 
 import symfold
 from symfold import plotting
+from symfold.numerics.strategy import Collocation, SolverOptions
 
 
 @pytest.fixture
@@ -77,7 +78,8 @@ def test_bistrip_figures(drawn, tmp_path):
     plot_results([mode], ["mode 1"], tmp_path / "one.png")
     preset = symfold.bistrip.MODES[5]
     family = symfold.trace_bistrip_path(preset.applied_force, preset.torsion_ends, preset.parameters, steps=6,
-                                        nodes=preset.nodes, grading=preset.grading, compare_direct=False)
+                                        collocation=Collocation(intervals=preset.nodes, grading=preset.grading),
+                                        compare_direct=False)
     pinned = symfold.trace_bistrip_path(ends="pinned", shortening=2.0, steps=6, compare_direct=False)
     assert family.start["kind"] == "branch_point", "mode 5 leaves the unloaded family at a branch point"
     plot_path_panels([([pinned], ["pinned"]), ([family], ["mode 5"])], ["pinned", "mode 5 from zero load"],
@@ -98,10 +100,11 @@ def test_buckling_and_path_figures(drawn, tmp_path):
     angles = [120.0, 180.0, 240.0]
     loads = {mode: [] for mode in ("overlaid", "symmetric", "circular")}
     for angle in angles:
-        for mode, value in critical_loads(tuple(loads), angle, nodes=8).items():
+        for mode, value in critical_loads(tuple(loads), angle, collocation=Collocation(intervals=8)).items():
             loads[mode].append(value)
     plot_load_vs_arc_angle(angles, loads, tmp_path / "angle.png", paper={"overlaid": 0.809, "symmetric": 0.974})
-    path = symfold.trace_path("overlaid", 0.4, 8, nodes=10, estimate_error=False, geometry=False, unload=True)
+    path = symfold.trace_path("overlaid", 0.4, 8, collocation=Collocation(intervals=10),
+                              solver=SolverOptions(estimate_error=False), geometry=False, unload=True)
     plot_paths([path], tmp_path / "path.png", {"overlaid": path.critical_load_coefficient}, paper={"overlaid": 0.809})
     assert len(drawn) == 2
     for figure in drawn:

@@ -5,6 +5,7 @@ import pytest
 
 from symfold import plotting
 from symfold.geometry.pipeline import degenerate_mode, fold_spec
+from symfold.numerics.strategy import Collocation
 from symfold.reproduce.geometry import degenerate_case_spec, general_case_spec
 
 
@@ -81,7 +82,8 @@ def test_mechanics_figures(tmp_path):
     from symfold.mechanics.path import trace_path
     from symfold.mechanics.plots import plot_load_vs_arc_angle, plot_paths, plot_shapes
 
-    results = [buckling.critical_load(mode, 180.0, nodes=8) for mode in ("overlaid", "symmetric")]
+    results = [buckling.critical_load(mode, 180.0, collocation=Collocation(intervals=8)) for mode in ("overlaid",
+                                                                                                      "symmetric")]
     plot_shapes(results, tmp_path / "shapes.png")
     _png(tmp_path / "shapes.png", 1300, 500)
     angles = [60, 120, 180, 240]
@@ -90,7 +92,7 @@ def test_mechanics_figures(tmp_path):
     plot_load_vs_arc_angle(angles, table, tmp_path / "angle.png",
                            paper={"overlaid": 0.809, "symmetric": 0.974, "circular": 1.0})
     _png(tmp_path / "angle.png", 1000, 650)
-    path = trace_path("symmetric", 0.1, 4, geometry=False, nodes=6)
+    path = trace_path("symmetric", 0.1, 4, geometry=False, collocation=Collocation(intervals=6))
     plot_paths([path], tmp_path / "path.png", {"symmetric": results[1].load_coefficient}, paper={"symmetric": 0.974})
     _png(tmp_path / "path.png", 1000, 700)
 
@@ -102,7 +104,8 @@ def test_bistrip_figures(tmp_path):
     preset = bistrip.MODES[1]
     result = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters,
                                    initial_guess=preset.guess,
-                                   nodes=preset.nodes, degree=preset.degree, grading=preset.grading)
+                                   collocation=Collocation(intervals=preset.nodes, degree=preset.degree,
+                                                           grading=preset.grading))
     plot_results([result], ["mode 1"], tmp_path / "one.png")
     assert _png(tmp_path / "one.png", 880, 1100)[:2] == (1200, 900)  # the single-mode plot: 6 × 8 inches
     plot_results([result] * 4, [f"mode {k}" for k in range(4)], tmp_path / "four.png")

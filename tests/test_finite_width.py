@@ -16,6 +16,7 @@ from symfold.errors import SpecError
 from symfold.generated import finite_width as generated
 from symfold.generated import mechanics as generated_mechanics
 from symfold.mechanics import buckling
+from symfold.numerics.strategy import Collocation, SolverOptions
 
 t, tp, kg, W = F.generator_cot_beta, F.generator_cot_beta_derivative, F.geodesic_curvature, F.strip_width
 kn, v, beta, beta_prime = F.normal_curvature, F.ruling_distance, F.beta, F.beta_prime
@@ -86,13 +87,13 @@ def test_circular_mode_load_is_the_closed_form_times_the_logarithm():
 def test_small_width_slope_is_the_derived_first_order_coefficient(mode):
     # envelope theorem: dc/dW at 0 = c0 ∫ ε0 ½ (κg (1 + 2t²) − t') ds / ∫ ε0 ds on the narrow solution
     # (measured: overlaid 0.4381 derived, 0.4383 from c(1e-3); symmetric 0.5113, 0.5116)
-    narrow = buckling.critical_load(mode, tol=1e-9)
+    narrow = buckling.critical_load(mode, solver=SolverOptions(tol=1e-9))
     s, kn_, t_ = narrow.s, narrow.normal_curvature, narrow.generator_cot_beta
     rate = np.gradient(t_, s)
     weight = kn_**2 * (1 + t_**2) ** 2
     slope = narrow.load_coefficient * np.sum(weight * 0.5 * (1 + 2 * t_**2 - rate)) / np.sum(weight)
     width = 1e-3
-    wide = buckling.critical_load(mode, width=width, tol=1e-9)
+    wide = buckling.critical_load(mode, width=width, solver=SolverOptions(tol=1e-9))
     measured = (wide.load_coefficient - narrow.load_coefficient) / width
     assert measured == pytest.approx(slope, rel=3e-3)
 
@@ -133,7 +134,8 @@ def test_overlaid_load_at_a_sixth_is_the_shells():
 def test_path_at_a_width_starts_at_the_finite_width_load():
     from symfold.mechanics import path
 
-    traced = path.trace_path("symmetric", 0.05, 4, width=1 / 3, nodes=8, geometry=False, estimate_error=False)
+    traced = path.trace_path("symmetric", 0.05, 4, width=1 / 3, collocation=Collocation(intervals=8),
+                             solver=SolverOptions(estimate_error=False), geometry=False)
     assert traced.width == pytest.approx(1 / 3) and traced.to_dict()["energy"] == "finite_width"
     assert traced.critical_load_coefficient == pytest.approx(1.1967412, abs=2e-5)  # symfold buckle --width 1/3
     assert all(np.diff(traced.load_coefficient) > 0)
@@ -146,11 +148,12 @@ def test_overlaid_path_at_a_width_follows_the_inequality_problem():
     from symfold.mechanics import path
     from symfold.mechanics.crease_nlp import solve_shortening
 
-    traced = path.trace_path("overlaid", 0.2, 4, width=1 / 3, nodes=8, geometry=False, estimate_error=False)
+    traced = path.trace_path("overlaid", 0.2, 4, width=1 / 3, collocation=Collocation(intervals=8),
+                             solver=SolverOptions(estimate_error=False), geometry=False)
     assert traced.to_dict()["energy"] == "finite_width" and traced.active_set["inequality_rows"] > 0
     assert traced.active_set["least_active_multiplier"] >= 0 and traced.active_set["least_inactive_slack"] >= 0
     assert [len(s["rows"]) for s in traced.active_set["active_sets"]] == [2]  # the first and last station
-    nlp, _ = path.build_continuation("overlaid", nodes=8, width=1 / 3)
+    nlp, _ = path.build_continuation("overlaid", collocation=Collocation(intervals=8), width=1 / 3)
     scale = 1 / (math.pi * nlp.curve.turning_angle**2)
     for point in traced.points[-3:]:
         direct = solve_shortening(nlp, point.shortening / nlp.length, estimate_error=False)
@@ -180,7 +183,7 @@ def test_overlaid_path_at_a_third_rises_as_the_shells():
     # 0.02204 above its linear load 0.97325; the narrow model's path has 0.82363 there and rises by 0.01767
     from symfold.mechanics import path
 
-    traced = path.trace_path("overlaid", 0.1, 2, width=1 / 3, nodes=20, geometry=False)
+    traced = path.trace_path("overlaid", 0.1, 2, width=1 / 3, collocation=Collocation(intervals=20), geometry=False)
     last = traced.points[-1]
     assert last.load_coefficient_error < 2e-4  # the crossing guard's part (1.0e-4) and the mesh's
     assert abs(last.load_coefficient / 0.99528 - 1) < 1e-2

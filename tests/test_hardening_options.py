@@ -301,10 +301,10 @@ def test_the_adaptive_path_mesh_stops_at_the_nodes_maximum():
     it used to refine to 320 intervals; --nodes refuses a finer mesh than the refinement reaches."""
     from symfold.mechanics import path
 
-    meshes = [path.DEFAULT_NODES]
+    meshes = [path.DEFAULT_INTERVALS]
     while path.refined_mesh(meshes[-1]) is not None:
         meshes.append(path.refined_mesh(meshes[-1]))
-    assert meshes == [20, 40, 80, 96] and path.MAX_NODES == path.MAX_FIXED_NODES == 96
+    assert meshes == [20, 40, 80, 96] and path.MAX_INTERVALS == path.MAX_FIXED_INTERVALS == 96
     _refused(["path", "--nodes", "97"], "--intervals")
 
 

@@ -119,6 +119,16 @@ LAZY_LAYERS = {
                                          "worker loads only its target's (0.94 s of imports with buckle's, 1.96 s "
                                          "with every target's)"
        for layer in ("symfold.mechanics", "symfold.bistrip", "symfold.fem", "symfold.inverse")},
+    **{(f"symfold.cli.commands.{path.stem}", layer): "the command line builds its parser from every command "
+                                                     "module, for `symfold --help` too, so each imports the layers "
+                                                     "its command runs inside run(): the parser took 0.24-0.44 s "
+                                                     "of imports, 1.6-2.8 s with these layers at the top (numpy, "
+                                                     "CasADi, tqdm); what every start loads anyway (symfold.errors, "
+                                                     "atomic, validate, cli.options) is imported at the top"
+       for path in (ROOT / "symfold" / "cli" / "commands").glob("*.py")
+       for layer in ("symfold.bistrip", "symfold.mechanics", "symfold.numerics", "symfold.fem", "symfold.geometry",
+                     "symfold.inverse", "symfold.sweep", "symfold.view", "symfold.cache", "symfold.codegen",
+                     "symfold.progress", "symfold.results")},
 }
 
 #: the modules still holding function-level imports outside LAZY_IMPORTS, hidden cycles or private imports while
@@ -215,12 +225,13 @@ def _cycles(edges):
 def _function_level_offenders(trees):
     offenders = {}
     for name, (path, tree) in trees.items():
-        for node, target, _, top in _imports(name, path, tree):
-            lazy = any(target == root or target.startswith(root + ".") for root in LAZY_IMPORTS) \
-                or any(name == module and (target == layer or target.startswith(layer + "."))
-                       for module, layer in LAZY_LAYERS)
-            adapter = name.startswith("symfold.cli") and target.startswith("symfold")
-            if not top and not lazy and not adapter and target != "__future__":
+        for node, target, names, top in _imports(name, path, tree):
+            # `from symfold import view` imports the module symfold.view
+            targets = [f"{target}.{n}" if f"{target}.{n}" in trees else target for n in names] or [target]
+            lazy = all(any(t == root or t.startswith(root + ".") for root in LAZY_IMPORTS)
+                       or any(name == module and (t == layer or t.startswith(layer + "."))
+                              for module, layer in LAZY_LAYERS) for t in targets)
+            if not top and not lazy and target != "__future__":
                 offenders.setdefault(name, []).append(f"line {node.lineno}: {target}")
     return offenders
 
@@ -273,8 +284,8 @@ def test_no_module_imports_another_modules_private_names():
 
 
 def test_function_level_imports_are_the_documented_lazy_ones():
-    """Inside a function only LAZY_IMPORTS (and, in the command line's adapters, the library they run, so that
-    ``symfold --help`` stays cheap); every other import at the top of its module."""
+    """Inside a function only LAZY_IMPORTS and LAZY_LAYERS (in the command line's adapters, the library they run, so
+    that ``symfold --help`` stays cheap); every other import at the top of its module."""
     _check(_function_level_offenders(_modules()), ALLOWED_FUNCTION_LEVEL, "function-level imports")
 
 

@@ -21,6 +21,7 @@ from symfold.mechanics.path import (
     extrapolate_to_zero,
     trace_path,
 )
+from symfold.numerics.strategy import Collocation, SolverOptions
 
 
 @pytest.fixture(scope="module")
@@ -30,7 +31,8 @@ def short_paths():
 
 @pytest.fixture(scope="module")
 def buckle_loads():
-    return {mode: buckling.critical_load(mode, tol=1e-9).load_coefficient for mode in ("overlaid", "symmetric")}
+    return {mode: buckling.critical_load(mode, solver=SolverOptions(tol=1e-9)).load_coefficient
+            for mode in ("overlaid", "symmetric")}
 
 
 @pytest.mark.parametrize("mode", ["overlaid", "symmetric"])
@@ -82,7 +84,7 @@ def test_extrapolation_and_energy_check_helpers():
 
 
 def _load_at(mode, nodes, degree, shortening):
-    nlp, continuation = build_continuation(mode, nodes=nodes, degree=degree)
+    nlp, continuation = build_continuation(mode, collocation=Collocation(intervals=nodes, degree=degree))
     relative = shortening / nlp.length  # the NLP's shortening is in units of the crease length
     return continuation.start(relative, nlp.initial_guess(relative)).load
 
@@ -179,7 +181,7 @@ def test_every_load_has_a_bound_that_holds(short_paths):
 
 
 def test_tolerance_refines_the_mesh():
-    path = trace_path("symmetric", 0.6, 3, tol=1e-9, geometry=False)
+    path = trace_path("symmetric", 0.6, 3, solver=SolverOptions(tol=1e-9), geometry=False)
     meshes = [m["intervals"] for m in path.mesh_study]
     assert meshes[0] == 20 and len(meshes) >= 2 and path.nodes == meshes[-1]
     assert path.tolerance_met and path.max_load_coefficient_error <= 1e-9

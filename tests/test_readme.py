@@ -11,6 +11,7 @@ import pytest
 import symfold
 from symfold.cli import main
 from symfold.cli.main import build_parser
+from symfold.numerics.strategy import SolverOptions
 
 ROOT = Path(__file__).resolve().parent.parent
 BLOCKS = re.findall(r"```python\n(.*?)```", (ROOT / "README.md").read_text(encoding="utf-8"), flags=re.S)
@@ -86,7 +87,7 @@ def test_bistrip_cli_and_library_choose_the_same_mesh(capsys):
     default tolerance is met, with or without --tol)."""
     assert main(["bistrip", "--force", "0.05,0.01,0", "--torsion-ends", "same", "--tol", "1e-6", "--json"]) == 0
     cli = json.loads(capsys.readouterr().out)
-    library = symfold.solve_bistrip((0.05, 0.01, 0.0), "same", tol=1e-6)
+    library = symfold.solve_bistrip((0.05, 0.01, 0.0), "same", solver=SolverOptions(tol=1e-6))
     assert cli["solver"]["nodes"] == library.solver.nodes
     assert main(["bistrip", "--ends", "pinned", "--shortening", "2", "--json"]) == 0
     cli = json.loads(capsys.readouterr().out)

@@ -167,3 +167,26 @@ def test_the_shell_studies_reduced_models_take_the_objects():
     direct = buckling.critical_load("symmetric", 150.0, collocation=mesh, solver=solver).load_coefficient
     assert reduced.critical_load_coefficient("symmetric", 150.0, mesh, solver) == direct
     assert reduced.critical_load_coefficients(150.0, mesh, solver)["symmetric"] == direct
+
+
+def test_the_presets_and_the_scipy_crosscheck_take_the_new_spellings():
+    """solve_mode takes the objects (a set field overrides the preset's mesh, the others stay the preset's) and
+    warns its old keywords at its caller; solve_bistrip_scipy starts on ``intervals`` (``nodes`` its old name)."""
+    from symfold.bistrip.presets import MODES, solve_mode
+
+    preset = MODES[2]
+    new = solve_mode(2, collocation=Collocation(intervals=2 * preset.nodes), solver=SolverOptions(estimate_error=False),
+                     build_strips=False)
+    assert new.solver.nodes == 2 * preset.nodes and new.solver.extra["degree"] == preset.degree
+    assert new.solver.extra["grading"] == preset.grading
+    with pytest.warns(DeprecationWarning) as caught:
+        old = solve_mode(2, nodes=2 * preset.nodes, field_error=False, build_strips=False)
+    assert [str(w.message).split(" is ")[0] for w in caught] == ["solve_mode(nodes=...)", "solve_mode(field_error=...)"]
+    assert all(w.filename == __file__ for w in caught)  # attributed to the caller
+    assert (new.curvature == old.curvature).all()
+    scipy = symfold.bistrip.solve_bistrip_scipy(preset.applied_force, preset.torsion_ends, preset.parameters,
+                                                intervals=20, tol=1e-6)
+    with pytest.warns(DeprecationWarning, match=r"solve_bistrip_scipy\(nodes=\.\.\.\).*use intervals="):
+        old = symfold.bistrip.solve_bistrip_scipy(preset.applied_force, preset.torsion_ends, preset.parameters,
+                                                  nodes=20, tol=1e-6)
+    assert (scipy.curvature == old.curvature).all() and scipy.solver.success

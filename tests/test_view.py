@@ -13,6 +13,7 @@ import pytest
 import symfold
 from symfold import view
 from symfold.cli import main
+from symfold.numerics.strategy import Collocation, SolverOptions
 
 pytest.importorskip("plotly", reason="the interactive pages need plotly (the test extra installs it)")
 
@@ -27,7 +28,8 @@ def pages():
     spec = symfold.load_spec(EXAMPLES / "helical_crease.toml").with_mesh(40, None, None)
     folds = symfold.fold_spec(spec)
     bistrip = symfold.bistrip_mode(3)
-    path = symfold.trace_path("overlaid", 0.3, 6, nodes=10, estimate_error=False, geometry=False)
+    path = symfold.trace_path("overlaid", 0.3, 6, collocation=Collocation(intervals=10),
+                              solver=SolverOptions(estimate_error=False), geometry=False)
     bistrip_path = symfold.trace_bistrip_path(ends="pinned", shortening=2.0, steps=6, compare_direct=False)
     return {"fold": (view.fold_page(folds), folds), "bistrip": (view.bistrip_page(bistrip), bistrip),
             "path": (view.path_page(path), path), "bistrip_path": (view.path_page(bistrip_path), bistrip_path)}

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import time
+import warnings
 from functools import cache, lru_cache
 
 import casadi as ca
@@ -41,18 +42,25 @@ def _mapped_jacobian(count: int):
 
 
 def solve_bistrip_scipy(applied_force, torsion_ends: str = "same", parameters: BistripParameters | None = None,
-                        nodes: int = 40, initial_guess: InitialGuess | BistripResult | None = None,
+                        intervals: int = 40, initial_guess: InitialGuess | BistripResult | None = None,
                         tol: float = 1e-8,
                         max_nodes: int = 20000, analytic_jacobian: bool = True, stations=None,
-                        build_strips: bool = False) -> BistripResult:
-    """The same BVP (derived eq:bvp, the paper's end conditions) solved by scipy's solve_bvp (cross-check)."""
+                        build_strips: bool = False, nodes: int | None = None) -> BistripResult:
+    """The same BVP (derived eq:bvp, the paper's end conditions) solved by scipy's solve_bvp (cross-check), started
+    on ``intervals`` uniform intervals; ``max_nodes`` is solve_bvp's own cap on its mesh points. ``nodes``, the old
+    name of ``intervals``, still works for one release (DeprecationWarning)."""
     from scipy.integrate import solve_bvp
+
+    if nodes is not None:
+        warnings.warn("solve_bistrip_scipy(nodes=...) is deprecated and will be removed in the next release: use "
+                      "intervals=...", DeprecationWarning, stacklevel=2)
+        intervals = nodes
 
     problem = BistripProblem.build(applied_force, torsion_ends, parameters)
     parameters, applied_force = problem.parameters, np.asarray(problem.applied_force)
     sign = TORSION_ENDS[torsion_ends]
     L = parameters.length
-    mesh = np.linspace(0.0, L, int(nodes) + 1)
+    mesh = np.linspace(0.0, L, int(intervals) + 1)
     if isinstance(initial_guess, BistripResult):
         y0 = initial_guess.states_at(mesh)
     else:
@@ -79,7 +87,7 @@ def solve_bistrip_scipy(applied_force, torsion_ends: str = "same", parameters: B
         sol.status, str(sol.status))
     if not sol.success:
         raise SolverError(f"solve_bvp did not converge: {sol.message}", status=status, iterations=int(sol.niter))
-    s = np.linspace(0.0, L, int(nodes) + 1) if stations is None else np.asarray(stations, dtype=float)
+    s = np.linspace(0.0, L, int(intervals) + 1) if stations is None else np.asarray(stations, dtype=float)
     X = sol.sol(s)
     info = SolverInfo(status=status, success=True, iterations=int(sol.niter), wall_time_s=wall,
                       nodes=int(sol.x.size), extra={"method": "scipy solve_bvp", "tol": tol,

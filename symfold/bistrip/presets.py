@@ -13,9 +13,10 @@ import numpy as np
 from symfold import validate
 from symfold.bistrip.guess import InitialGuess, uniform_state_curvature
 from symfold.bistrip.model import BistripParameters, BistripResult
-from symfold.bistrip.solve import solve_bistrip
+from symfold.bistrip.solve import LEGACY_KEYWORDS, solve_bistrip
 from symfold.errors import SpecError
-from symfold.numerics.strategy import COLLOCATION_KEYWORDS, Collocation
+from symfold.numerics import strategy
+from symfold.numerics.strategy import Collocation, SolverOptions
 
 
 # --------------------------------------------------------------------------------------------
@@ -120,14 +121,22 @@ NOT_REPRODUCED: dict = {}
 
 
 
-def solve_mode(number: int, **options) -> BistripResult:
-    """Solve the preset of Fig. 6's mode ``number`` (1–6); ``options`` override ``solve_bistrip``'s arguments."""
+def solve_mode(number: int, *, collocation: Collocation | None = None, solver: SolverOptions | None = None,
+               **options) -> BistripResult:
+    """Solve the preset of Fig. 6's mode ``number`` (1–6) on its mesh; the fields ``collocation`` sets override
+    the preset's (intervals, degree, grading), ``solver`` and ``options`` are ``solve_bistrip``'s. The old loose
+    keywords (``nodes``, ``degree``, ``grading``, ``method``, ``tol``, ``field_error``, …) still work for one
+    release (DeprecationWarning naming the new spelling)."""
     if number not in MODES:
         raise SpecError("mode", f"must be one of {sorted(MODES)}, got {number!r}")
     preset = MODES[number]
-    mesh = {COLLOCATION_KEYWORDS[name]: options.pop(name) for name in list(options) if name in COLLOCATION_KEYWORDS}
+    legacy = {name: options.pop(name) for name in list(options) if name in LEGACY_KEYWORDS}
+    collocation, solver = strategy.from_keywords("solve_mode", collocation, solver, legacy, LEGACY_KEYWORDS)
+    unset = Collocation()
+    mesh = {name: getattr(collocation, name) for name in ("intervals", "degree", "scheme", "grading")
+            if getattr(collocation, name) != getattr(unset, name)}
     collocation = Collocation(intervals=preset.nodes, degree=preset.degree, grading=preset.grading).replace(**mesh)
-    arguments = {"initial_guess": preset.guess, "collocation": collocation, **options}
+    arguments = {"initial_guess": preset.guess, "collocation": collocation, "solver": solver, **options}
     return solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters, **arguments)
 
 

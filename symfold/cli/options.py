@@ -4,6 +4,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from symfold import validate
 from symfold.atomic import check_output
 from symfold.errors import SpecError
 
@@ -61,8 +62,6 @@ BISTRIP_DEFAULT_MESH = (40, 5)  # (nodes, degree) when the option and the preset
 def check_bistrip_options(args) -> None:
     """The options of `symfold bistrip` that the solvers check only late, checked before any work: the --path
     options given without --path, --steps and --max-load-factor out of their range."""
-    from symfold import validate
-
     check_bistrip_mesh(args.nodes, args.degree)
     if not args.path:
         given = [option for dest, option in BISTRIP_PATH_OPTIONS.items() if getattr(args, dest, None) not in
@@ -80,8 +79,6 @@ def check_bistrip_options(args) -> None:
 def check_bistrip_mesh(nodes, degree) -> None:
     """--intervals and --degree of `symfold bistrip` within their ranges and their product within BISTRIP_MAX_WORK
     (one solve within about a minute of one core), before any work."""
-    from symfold import validate
-
     if nodes is not None:
         validate.integer(nodes, "--intervals", low=BISTRIP_NODES_RANGE[0], high=BISTRIP_NODES_RANGE[1],
                          what="a number of collocation intervals")

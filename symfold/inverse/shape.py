@@ -47,7 +47,9 @@ MAX_RK4_STEPS = 2000  # steps × points: the SX expression takes 1-3 s per 100 R
 _TOP = {"title", "length_unit", "design", "shape", "solver"}
 _DESIGN = {"family", "length", "curvature_coefficients", "torsion_coefficients", "curvature_start", "torsion_start",
            "curvature_min", "curvature_max", "torsion_min", "torsion_max", "curvature_margin", "left", "right"}
-_SIDE = {"curvature", "curvature_min", "curvature_max", "distance"}
+#: an interface's keys: its κg and bounds (each still read under its old name, curvature...: docs/design.md)
+_SIDE_KAPPA_G = ("geodesic_curvature", "geodesic_curvature_min", "geodesic_curvature_max")
+_SIDE = {*_SIDE_KAPPA_G, *(key.removeprefix("geodesic_") for key in _SIDE_KAPPA_G), "distance"}
 _SHAPE = {"points", "file", "configuration", "tol", "steps"}
 
 
@@ -84,16 +86,17 @@ class ShapeGoal:
 def _side(table, where, kappa_max):
     if not isinstance(table, dict):
         raise SpecError(where, "must be a table")
-    tables.check_keys(table, _SIDE, {"curvature"}, where)
-    value = tables.number(table, "curvature", where)
-    low = tables.number(table, "curvature_min", where, default=value)
-    high = tables.number(table, "curvature_max", where, default=value)
+    key, key_min, key_max = (tables.renamed(table, name, name.removeprefix("geodesic_"), where)
+                             for name in _SIDE_KAPPA_G)
+    tables.check_keys(table, _SIDE, {key}, where)
+    value = tables.number(table, key, where)
+    low = tables.number(table, key_min, where, default=value)
+    high = tables.number(table, key_max, where, default=value)
     if not low <= value <= high:
-        raise SpecError(f"{where}.curvature", f"{value:g} lies outside [curvature_min, curvature_max] = "
-                                              f"[{low:g}, {high:g}]")
+        raise SpecError(f"{where}.{key}", f"{value:g} lies outside [{key_min}, {key_max}] = [{low:g}, {high:g}]")
     if abs(float(np.clip(0.0, low, high))) >= kappa_max:  # the least |κg| the bounds allow
-        raise SpecError(f"{where}.curvature_min", f"every admissible κg has |κg| ≥ design.curvature_max = "
-                                                  f"{kappa_max:g}: no crease is more curved than this interface")
+        raise SpecError(f"{where}.{key_min}", f"every admissible κg has |κg| ≥ design.curvature_max = "
+                                              f"{kappa_max:g}: no crease is more curved than this interface")
     return value, low, high, (tables.number(table, "distance", where, positive=True)
                                  if "distance" in table else None)
 

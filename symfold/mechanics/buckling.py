@@ -56,7 +56,7 @@ from symfold.numerics.strategy import Collocation, SolverOptions
 from symfold.results import Result, SolverInfo
 
 DEFAULT_TOLERANCE = 1e-6  # on c (absolute for |c| ≤ 1, relative above)
-MAX_NODES = crease_nlp.MAX_NODES
+MAX_NODES = crease_nlp.MAX_INTERVALS
 #: the first shortening, δy/L, for a semicircle-like curve and tol = 1e-6 (scaled by Θ² for flat curves)
 START_SHORTENING = 1e-3
 SAFETY_VERIFIED = 1.25

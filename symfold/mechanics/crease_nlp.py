@@ -56,23 +56,28 @@ START = np.array([1.0 if name in ("tangent_x", "normal_y", "binormal_z") else 0.
 CONTROLS = {"overlaid": ("normal_curvature_derivative", "generator_cot_beta"),
             "symmetric": ("normal_curvature_derivative", "generator_cot_beta"),
             "circular": ()}
-#: the finest crease meshes: at most MAX_NODES intervals and intervals x degree² at most MAX_WORK, so that a
+#: the finest crease meshes: at most MAX_INTERVALS intervals and intervals x degree² at most MAX_WORK, so that a
 #: fixed-mesh `symfold buckle` (that mesh and its halves) takes 15-26 s of one core and 0.3-0.5 GB at the
 #: limit (measured: 512 x degree 3 15 s and 0.49 GB, 56 x degree 9 26 s and 0.27 GB, 170 x degree 9 55 s;
 #: 2000 x 3 took 57 s and 1.5 GB; the cost grows about as intervals x degree²; docs/buckling.md)
-MAX_NODES = 512
+MAX_INTERVALS = 512
 MAX_WORK = 512 * 3**2
 
 
-def max_nodes(degree: int) -> int:
+def max_intervals(degree: int) -> int:
     """The most mesh intervals allowed at collocation degree ``degree`` (512 up to degree 3, 56 at degree 9)."""
-    return min(MAX_NODES, MAX_WORK // int(degree) ** 2)
+    return min(MAX_INTERVALS, MAX_WORK // int(degree) ** 2)
 
 
-def validate_nodes(nodes, degree, field: str = "nodes") -> int:
-    """``nodes`` mesh intervals, 4 to max_nodes(degree) (``degree`` already checked)."""
-    return validate.integer(nodes, field, low=4, high=max_nodes(degree),
+def validate_intervals(intervals, degree, field: str = "intervals") -> int:
+    """``intervals`` mesh intervals, 4 to max_intervals(degree) (``degree`` already checked)."""
+    return validate.integer(intervals, field, low=4, high=max_intervals(degree),
                             what=f"an integer number of mesh intervals at degree {degree}")
+
+
+# the names these had when a mesh's intervals were called nodes; mechanics.buckling still calls them (remove
+# once it calls the names above)
+MAX_NODES, max_nodes, validate_nodes = MAX_INTERVALS, max_intervals, validate_intervals
 
 
 #: The bending energy of the flanks: the narrow-strip (Sadowsky) limit, or flanks of finite width W
@@ -92,9 +97,9 @@ def state_size(energy: str) -> int:
     return len(WIDTH_STATE) if energy == "finite_width" else STATE_SIZE
 
 
-def validate_mesh(nodes, degree, scheme):
+def validate_mesh(intervals, degree, scheme):
     validate.integer(degree, "degree", low=1, high=9, what="an integer collocation degree")
-    validate_nodes(nodes, degree)
+    validate_intervals(intervals, degree)
     validate.choice(scheme, "scheme", SCHEMES)
 
 
@@ -445,7 +450,7 @@ def build_problem(mode, curve, nodes, degree=3, scheme="legendre", width=0.0) ->
     """The CreaseNLP of ``mode`` on ``curve`` (a ReferenceCurve) with ``nodes`` ≥ 2 intervals of ``degree``;
     ``width`` W > 0 (curve length unit) the finite-width energy of flanks of that width."""
     validate.choice(mode, "mode", MODES)
-    validate.integer(nodes, "nodes", low=2, high=MAX_NODES, what="an integer number of mesh intervals")
+    validate.integer(nodes, "nodes", low=2, high=MAX_INTERVALS, what="an integer number of mesh intervals")
     if mode == "circular" and not curve.is_arc:
         raise SpecError("mode", "the circular mode (κn constant) exists only on a circular arc")
     energy = energy_of(width)

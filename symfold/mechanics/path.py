@@ -52,19 +52,19 @@ MODE_BRANCHES = {mode: next(b for b in branches if b[0] == 1)
 #: The most continuation steps a path takes (each is an NLP solve and its error bound, about 50-80 ms).
 MAX_STEPS = 2000
 DEFAULT_PANEL_WIDTH = 1.0 / 3.0  # ω κ̄g of the paper's specimen (Sec. 3.2)
-DEFAULT_NODES = 20  # the first mesh (compared with 10 and 5 intervals): meets 1e-6 on the semicircle paths
-#: the finest mesh --nodes may fix, and the finest the adaptive refinement (20, 40, 80, 96) reaches: at 96
+DEFAULT_INTERVALS = 20  # the first mesh (compared with 10 and 5 intervals): meets 1e-6 on the semicircle paths
+#: the finest mesh --intervals may fix, and the finest the adaptive refinement (20, 40, 80, 96) reaches: at 96
 #: intervals a 4-step path (with its near-buckling points and error bounds) took 28 s of one core and 0.41 GB,
 #: at 384 more than 67 s and 1.5 GB without finishing (docs/path.md); a --tol not met there is reported as not
 #: met (tolerance_met false), never refined further
-MAX_FIXED_NODES = 96
-MAX_NODES = MAX_FIXED_NODES
+MAX_FIXED_INTERVALS = 96
+MAX_INTERVALS = MAX_FIXED_INTERVALS
 NEAR_BUCKLING_POINTS = 7  # points at δ0, 2δ0, ..., 7δ0 for the δy → 0 limit
 
 
 def refined_mesh(intervals: int) -> int | None:
-    """The adaptive refinement's next mesh: twice the intervals, at most MAX_NODES; None once there."""
-    return None if intervals >= MAX_NODES else min(2 * intervals, MAX_NODES)
+    """The adaptive refinement's next mesh: twice the intervals, at most MAX_INTERVALS; None once there."""
+    return None if intervals >= MAX_INTERVALS else min(2 * intervals, MAX_INTERVALS)
 
 
 @dataclass(frozen=True)
@@ -350,13 +350,13 @@ def _interpolated_difference(loading, unloading) -> float | None:
 def build_continuation(mode: str, arc_angle_deg: float = 180.0, *, collocation: Collocation | None = None, curve=None,
                        width=0.0, **deprecated):
     """The CreaseNLP of ``mode`` (on ``curve``, default the arcs of ``arc_angle_deg``; ``collocation`` default
-    DEFAULT_NODES intervals of degree 3) and its Continuation; an ActiveSetContinuation where the NLP has inequality
+    DEFAULT_INTERVALS intervals of degree 3) and its Continuation; an ActiveSetContinuation where the NLP has inequality
     rows (the overlaid mode at a strip ``width``)."""
     collocation, _ = strategy.from_keywords("build_continuation", collocation, None, deprecated,
                                             ("nodes", "degree", "scheme"))
     validate.choice(mode, "mode", PATH_MODES)
     crease_nlp = buckling.build_crease_nlp(mode, arc_angle_deg, collocation=collocation.with_defaults(
-        intervals=DEFAULT_NODES), curve=curve, width=width)
+        intervals=DEFAULT_INTERVALS), curve=curve, width=width)
     options = {"ipopt_options": {"ipopt.mumps_scaling": 0, **MUMPS_ORDER},
                "parameter_weight": crease_nlp.length**2, "state_weight": 0.1}
     if np.any(np.asarray(crease_nlp.lbg) != np.asarray(crease_nlp.ubg)):
@@ -478,7 +478,8 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
                                            "of its interface (width × max κg must be below 1): no strip to fold")
     tol = DEFAULT_TOLERANCE if tol is None else validate.tolerance(tol)
     if nodes is not None:
-        validate.integer(nodes, "intervals", low=4, high=MAX_FIXED_NODES, what="an integer number of mesh intervals")
+        validate.integer(nodes, "intervals", low=4, high=MAX_FIXED_INTERVALS,
+                         what="an integer number of mesh intervals")
     if max_shortening is None:
         max_shortening = 0.25 * curve.chord
     max_shortening = validate.number(max_shortening, "max_shortening", positive=True, unit=f"({curve.length_unit})")
@@ -498,7 +499,7 @@ def trace_path(mode: str, max_shortening: float | None = None, steps: int = 100,
                                  else "near_buckling" for d in targets]
     unload_targets = [d for d in reversed([start_at] + targets[:-1])] if unload else []
     fixed = prepared is not None or nodes is not None
-    intervals = prepared[0].unit.intervals if prepared is not None else (nodes or DEFAULT_NODES)
+    intervals = prepared[0].unit.intervals if prepared is not None else (nodes or DEFAULT_INTERVALS)
     mesh_study = []
     while True:
         crease_nlp, continuation = prepared if (prepared is not None and not mesh_study) else build_continuation(

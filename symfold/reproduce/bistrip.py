@@ -41,7 +41,7 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     for number in (1, 2):
         preset = bistrip.MODES[number]
         reference = bistrip.solve_bistrip_scipy(preset.applied_force, preset.torsion_ends, preset.parameters,
-                                                initial_guess=preset.guess, nodes=max(preset.nodes, 40),
+                                                initial_guess=preset.guess, intervals=max(preset.nodes, 40),
                                                 stations=results[number - 1].s, tol=1e-9)
         comparison[f"mode{number}"] = bistrip.compare(results[number - 1], reference)
     outdir = Path(outdir)

@@ -6,6 +6,7 @@ import json
 from symfold import validate
 from symfold.cli.bistrip_arguments import DESCRIPTION, OPTION_FIELDS, add_arguments
 from symfold.cli.options import check_bistrip_options, check_html, check_png
+from symfold.errors import SpecError
 
 __all__ = ["NAME", "ORDER", "HELP", "DESCRIPTION", "OPTION_FIELDS", "add_arguments", "configure", "run"]
 
@@ -43,30 +44,25 @@ def run(args) -> int:
 
         view.require("--html")
     if args.ends == "natural" and (not args.path or args.all_branches):
-        from symfold.errors import SpecError
-
         raise SpecError("ends", "natural ends are traced with --path only (a single solve or --all-branches "
                                 "takes the paper's, pinned or clamped ends)")
     if args.contact and not args.path:
-        from symfold.errors import SpecError
-
         raise SpecError("contact", "--contact continues a path past its first contact: give --path too")
-    force, ends, parameters, options = configure(args)
+    force, torsion_ends, parameters, options = configure(args)
     end_kind = "paper" if args.ends in (None, "natural") else args.ends
     if args.in_plane_stiffness is not None:  # checked before the rigid solve it starts from
-        from symfold.errors import SpecError
-
         validate.number(args.in_plane_stiffness, "in_plane_stiffness", positive=True)
         if end_kind != "paper" or args.path or args.all_branches:
             raise SpecError("in_plane_stiffness", "applies to a single solve with the paper's end conditions")
     if args.path:
-        return _run_path(args, force, ends, parameters, options, end_kind)
+        return _run_path(args, force, torsion_ends, parameters, options, end_kind)
     if args.all_branches:
-        return _run_branches(args, force, ends, parameters, options, end_kind)
+        return _run_branches(args, force, torsion_ends, parameters, options, end_kind)
     from symfold.numerics.strategy import Collocation, SolverOptions
 
     solver = SolverOptions(method=args.method, tol=args.tol, hessian="exact" if args.exact_hessian else "zero")
-    result = bistrip.solve_bistrip(force, ends, parameters, ends=end_kind, load=args.load, shortening=args.shortening,
+    result = bistrip.solve_bistrip(force, torsion_ends=torsion_ends, parameters=parameters, ends=end_kind,
+                                   load=args.load, shortening=args.shortening,
                                    collocation=Collocation.of(options), solver=solver,
                                    initial_guess=options["initial_guess"], continuation=args.continuation)
     if args.in_plane_stiffness is not None:
@@ -76,8 +72,8 @@ def run(args) -> int:
     comparison = None
     if args.check_scipy and end_kind == "paper":
         # started from the collocation solution: solve_bvp then checks it on its own adaptive mesh
-        reference = bistrip.solve_bistrip_scipy(force, ends, parameters, initial_guess=result,
-                                                nodes=result.solver.nodes, stations=result.s)
+        reference = bistrip.solve_bistrip_scipy(force, torsion_ends, parameters, initial_guess=result,
+                                                intervals=result.solver.nodes, stations=result.s)
         comparison = bistrip.compare(result, reference)
     if args.plot:
         from symfold.bistrip.plots import plot_results
@@ -100,17 +96,16 @@ def run(args) -> int:
     return 0
 
 
-def _run_path(args, force, ends, parameters, options, end_kind) -> int:
+def _run_path(args, force, torsion_ends, parameters, options, end_kind) -> int:
     from symfold.bistrip.path import trace_bistrip_path
     from symfold.bistrip.problem import BistripProblem
     from symfold.bistrip.summary import path_lines
     from symfold.progress import progress
 
-    problem = BistripProblem.build(force, ends, parameters, end_kind, args.load, args.shortening,
+    problem = BistripProblem.build(force, torsion_ends, parameters, ends=end_kind, load=args.load,
+                                   shortening=args.shortening,
                                    fold_ends="natural" if args.ends == "natural" else "paper")
     if args.contact and (end_kind != "pinned" or args.shortening is None):
-        from symfold.errors import SpecError
-
         raise SpecError("contact", "--contact is built for pinned ends under displacement control: give --ends "
                                    "pinned --shortening D")
     from symfold.numerics.strategy import Collocation, SolverOptions
@@ -153,13 +148,14 @@ def _contact_path(path, problem, options):
     return continue_with_contact(path, problem, nodes=path.solver.nodes, degree=options["degree"], grading=grading)
 
 
-def _run_branches(args, force, ends, parameters, options, end_kind) -> int:
+def _run_branches(args, force, torsion_ends, parameters, options, end_kind) -> int:
     from symfold.bistrip.branches import bistrip_branches
     from symfold.bistrip.problem import BistripProblem, default_mesh
     from symfold.bistrip.summary import branches_lines
     from symfold.bistrip.transcription import solve_options
 
-    problem = BistripProblem.build(force, ends, parameters, end_kind, args.load, args.shortening)
+    problem = BistripProblem.build(force, torsion_ends, parameters, ends=end_kind, load=args.load,
+                                   shortening=args.shortening)
     # deflation searches one fixed mesh: without --nodes the one the branches were studied on (docs/bistrip.md)
     nodes, grading = default_mesh(end_kind, options["nodes"], options["grading"])
     checked = solve_options(nodes, options["degree"], method=args.method, grading=grading)

@@ -4,6 +4,8 @@ from __future__ import annotations
 import json
 import re
 
+from symfold.errors import SpecError
+
 NAME = "cache"
 ORDER = 90
 HELP = "show, build or clear the cache of compiled NLPs that makes later runs start faster"
@@ -36,7 +38,6 @@ def add_arguments(parser):
 
 def run(args) -> int:
     from symfold import cache
-    from symfold.errors import SpecError
     from symfold.progress import progress
 
     if args.stale and args.action != "clear":

@@ -4,6 +4,8 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from symfold.atomic import check_output, write_atomically
+
 NAME = "design"
 ORDER = 32
 HELP = ("inverse design: the crease curve whose buckling load coefficient meets a target, or is largest/smallest; "
@@ -64,7 +66,6 @@ def _summary(result) -> dict:
 
 
 def run(args) -> int:
-    from symfold.atomic import check_output, write_atomically
     from symfold.inverse.optimise import design
     from symfold.inverse.plots import plot_curvature, plot_history
     from symfold.inverse.shape import is_shape_goal
@@ -123,7 +124,6 @@ _SHAPE_KEYS = ("goal", "objective", "residual_rms", "residual_max", "design_mesh
 
 def _run_shape(args, say) -> int:
     """Objective (c): the crease through the goal's points, written as a fold spec."""
-    from symfold.atomic import write_atomically
     from symfold.inverse.plots import plot_shape
     from symfold.inverse.shape import design_shape
     from symfold.results import to_json

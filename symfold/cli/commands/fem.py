@@ -6,6 +6,7 @@ import json
 from pathlib import Path
 
 from symfold.cli.options import arc_angle_option, output_path
+from symfold.errors import SpecError
 
 NAME = "fem"
 ORDER = 45
@@ -123,7 +124,6 @@ def _options(args):
 
 
 def run(args) -> int:
-    from symfold.errors import SpecError
     from symfold.fem.run import DEFAULT_TIMEOUT_S, check_run_options
 
     try:

@@ -5,7 +5,8 @@ import json
 from pathlib import Path
 
 from symfold.cli.options import output_path
-from symfold.reproduce import SECTIONS
+from symfold.errors import SpecError
+from symfold.reproduce import SECTIONS, reproduce
 
 NAME = "reproduce"
 ORDER = 1
@@ -37,12 +38,8 @@ def add_arguments(parser):
 
 
 def run(args) -> int:
-    from symfold.reproduce import reproduce
-
     verbose = not args.quiet and not args.json
     if args.jobs is not None and args.jobs < 1:
-        from symfold.errors import SpecError
-
         raise SpecError("--jobs", f"must be at least 1, got {args.jobs}")
     summary = reproduce(args.out, only=args.only, show_progress=not args.quiet, jobs=args.jobs,
                         log=(lambda line: print(line, flush=True)) if verbose else None)

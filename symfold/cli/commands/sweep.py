@@ -5,6 +5,7 @@ import json
 from pathlib import Path
 
 from symfold.cli.options import output_path
+from symfold.errors import SpecError
 
 NAME = "sweep"
 ORDER = 90
@@ -61,7 +62,6 @@ def add_arguments(parser):
 
 
 def run(args) -> int:
-    from symfold.errors import SpecError
     from symfold.progress import progress
     from symfold.sweep import load_sweep, run_sweep
 
