@@ -33,6 +33,7 @@ from symfold import validate
 from symfold.errors import SolverError, SpecError
 from symfold.generated import buckling_extrapolation as generated_extrapolation
 from symfold.mechanics import crease_nlp
+from symfold.mechanics.borrowed_correction import BorrowedCorrection, borrowed_correction
 from symfold.mechanics.crease_nlp import (  # noqa: F401  (the public names of the NLP, re-exported)
     FRAME,
     FRENET,
@@ -113,6 +114,9 @@ class _MeshLoad:
     solver_error: float  # in c
     solves: tuple = field(repr=False)  # ShorteningSolve at δ, δ/2, δ/4
     nlp: CreaseNLP = field(repr=False)
+    #: βh² + 2γh³ of this mesh's cubic in δ (two shortenings and slopes; else None), what a finer mesh solved at
+    #: h alone borrows (:func:`symfold.mechanics.borrowed_correction.borrowed_correction`)
+    correction: float | None = None
 
     @property
     def first(self) -> ShorteningSolve:
@@ -150,7 +154,7 @@ class ChainStart:
 
 
 def _load_at_mesh(mode, curve, nodes, degree, scheme, shortening, scale, tolerance, coarser=None,
-                  width=0.0, chain_start=None) -> _MeshLoad:
+                  width=0.0, chain_start=None, borrow=None) -> _MeshLoad:
     """The load on one mesh from the multipliers at δ̃, δ̃/2, δ̃/4, extrapolated twice; bias and solver parts.
     ``coarser``: the load on another mesh at the same shortenings, whose crease starts the first solve;
     ``chain_start`` (a ChainStart): the previous call's crease on this mesh starts it instead.
@@ -161,14 +165,14 @@ def _load_at_mesh(mode, curve, nodes, degree, scheme, shortening, scale, toleran
         try:
             return _load_at_shortenings(mode, curve, nodes, degree, scheme, shortening * factor, scale, tolerance,
                                         coarser if attempt == 0 else None, width,
-                                        chain_start if attempt == 0 else None)
+                                        chain_start if attempt == 0 else None, borrow if attempt == 0 else None)
         except SolverError:
             if attempt == 2:
                 raise
 
 
 def _load_at_shortenings(mode, curve, nodes, degree, scheme, shortening, scale, tolerance, coarser=None,
-                         width=0.0, chain_start=None) -> _MeshLoad:
+                         width=0.0, chain_start=None, borrow=None) -> _MeshLoad:
     nlp = build_problem(mode, curve, nodes, degree, scheme, width)
     solves = []
     # the first solve starts from the coarser mesh's crease once that has TRANSFER_FROM intervals (2-4 IPOPT
@@ -189,6 +193,9 @@ def _load_at_shortenings(mode, curve, nodes, degree, scheme, shortening, scale, 
         _check_mode_shape(nlp, solve)
         _check_admissible(nlp, solve)
         solves.append(solve)
+        if k == 0 and slopes and borrow is not None and borrow.shortening == shortening \
+                and solve.multiplier_derivative is not None:
+            return _single_shortening_load(nlp, solve, borrow, scale)
     if slopes and all(x.multiplier_derivative is not None for x in solves):
         return _hermite_load(nlp, solves, scale)
     if slopes:  # a KKT matrix that did not factorise: the third shortening after all
@@ -222,9 +229,18 @@ def _hermite_load(nlp: CreaseNLP, solves, scale: float) -> _MeshLoad:
                               for v in generated_extrapolation.hermite_load()(h, *values))
     errors = _stopping_errors(solves)
     solver_error = scale * (abs(weights[0]) * errors[0] + abs(weights[1]) * errors[1])
+    correction = float(generated_extrapolation.shortening_correction()(h, *values))
     return _MeshLoad(intervals=nlp.unit.intervals, coefficient=float(scale * load[0]),
                      shortening_bias=float(scale * abs(removed[0])), solver_error=float(solver_error),
-                     solves=tuple(solves), nlp=nlp)
+                     solves=tuple(solves), nlp=nlp, correction=correction)
+
+
+def _single_shortening_load(nlp: CreaseNLP, solve: ShorteningSolve, borrow: BorrowedCorrection,
+                            scale: float) -> _MeshLoad:
+    """The load from λ and λ' at h alone and a coarser mesh's correction (symfold.mechanics.borrowed_correction)."""
+    coefficient, bias = borrow.load(solve.shortening, solve.multiplier, solve.multiplier_derivative, scale)
+    return _MeshLoad(intervals=nlp.unit.intervals, coefficient=coefficient, shortening_bias=bias,
+                     solver_error=float(scale * _stopping_errors([solve])[0]), solves=(solve,), nlp=nlp)
 
 
 def _check_mode_shape(nlp: CreaseNLP, solve: ShorteningSolve):
@@ -447,8 +463,8 @@ def critical_load(mode="overlaid", arc_angle_deg=180.0, nodes=None, degree=3, sc
             first_nodes *= 2
         relative = min(relative, chain_start.shortening)
 
-    def load_at_mesh(*args):
-        return _load_at_mesh(*args, width=width, chain_start=chain_start)
+    def load_at_mesh(*args, borrow=None):
+        return _load_at_mesh(*args, width=width, chain_start=chain_start, borrow=borrow)
 
     def absolute_tol(c):
         return tol * max(1.0, abs(c))
@@ -496,8 +512,9 @@ def critical_load(mode="overlaid", arc_angle_deg=180.0, nodes=None, degree=3, sc
                         break
             if 2 * loads[-1].intervals > finest:
                 break
+            borrow = borrowed_correction(loads, scale, absolute_tol(loads[-1].coefficient))
             loads.append(load_at_mesh(mode, curve, 2 * loads[-1].intervals, degree, scheme, relative, scale, tol,
-                                       loads[-1]))
+                                       loads[-1], borrow=borrow))
     head = loads[target]
     estimated = nodes is None or estimate_error
     discretisation, disc_info = _discretisation(loads, order, target, confirm) if estimated else \
@@ -513,7 +530,8 @@ def critical_load(mode="overlaid", arc_angle_deg=180.0, nodes=None, degree=3, sc
     met = None if bound is None else bool(bound <= absolute_tol(head.coefficient))
     budget = {"discretisation": discretisation, "shortening": head.shortening_bias, "solver": head.solver_error,
               "discretisation_estimate": disc_info, "shortening_relative_to_length": relative,
-              "round_off_floor": floor, "crossing_guard": crossing}
+              "round_off_floor": floor, "crossing_guard": crossing,
+              "single_shortening_meshes": [x.intervals for x in loads if len(x.solves) == 1]}
     return _result(mode, curve, head, loads, bound, tol, met, budget, scale, time.perf_counter() - start)
 
 
