@@ -1,5 +1,6 @@
 """A sweep's reuse: each point of a chain starts from the one before it (buckling's ChainStart), within the bounds
 of the points solved alone, and the same table serially and on two Dask workers."""
+import numpy as np
 import pytest
 
 from symfold.mechanics import buckling
@@ -27,6 +28,14 @@ def test_chain_start_keeps_each_load_within_the_bounds():
     last = start.meshes[-1]
     following = buckling.critical_load("symmetric", 125.0, tol=1e-5, chain_start=start)
     assert following.mesh_study[0]["intervals"] == max(buckling.start_intervals(3), last // 4)
+    # the crease of a mesh the last two points both solved is extrapolated from them, not only rescaled
+    assert start.before and set(start.before) <= set(start.meshes) & set(start.creases)
+
+
+def test_the_extrapolated_crease_of_two_equal_points_is_the_rescaled_one():
+    nlp = buckling.build_crease_nlp("overlaid", 120.0, nodes=8)
+    w = buckling.solve_shortening(nlp, 1e-4).w
+    assert np.allclose(nlp.extrapolated(w, w, 0.9, 0.9), nlp.rescaled(w, 0.9), rtol=0.0, atol=1e-12)
 
 
 @pytest.mark.xdist_group("dask")

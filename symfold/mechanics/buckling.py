@@ -140,17 +140,27 @@ class ChainStart:
     meshes: tuple = ()
     shortening: float | None = None  # δ̃ = δy/L of the last call
     creases: dict = field(default_factory=dict)  # intervals -> (δ̃, w) of the first solve on that mesh
+    #: intervals -> (δ̃, w) of the call before the last, where both solved that mesh: with ``creases`` they
+    #: extrapolate the next crease (linear in the swept number; 3 IPOPT iterations become 2 on the half ellipses)
+    before: dict = field(default_factory=dict)
 
     def guess(self, nlp: CreaseNLP, shortening: float):
-        """The crease of the last call on ``nlp``'s mesh, rescaled to ``shortening`` (None if there is none)."""
+        """The crease of the last call on ``nlp``'s mesh, rescaled to ``shortening``, extrapolated from the call
+        before it where that solved the mesh too (None if there is none)."""
         previous = self.creases.get(nlp.unit.intervals)
         if previous is None or not nlp.controls or previous[1].size != nlp.lbw.size:
             return None
+        before = self.before.get(nlp.unit.intervals)
+        if before is not None and before[1].size == previous[1].size:
+            return nlp.extrapolated(previous[1], before[1], math.sqrt(shortening / previous[0]),
+                                    math.sqrt(shortening / before[0]))
         return nlp.rescaled(previous[1], math.sqrt(shortening / previous[0]))
 
     def record(self, loads, relative: float) -> None:
-        self.meshes, self.shortening = tuple(x.intervals for x in loads), float(relative)
-        self.creases.update({x.intervals: (x.first.shortening, x.first.w) for x in loads})
+        solved = {x.intervals: (x.first.shortening, x.first.w) for x in loads}
+        self.before = {n: self.creases[n] for n in solved if n in self.creases and n in self.meshes}
+        self.meshes, self.shortening = tuple(solved), float(relative)
+        self.creases.update(solved)
 
 
 def _load_at_mesh(mode, curve, nodes, degree, scheme, shortening, scale, tolerance, coarser=None,

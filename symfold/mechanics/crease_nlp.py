@@ -381,6 +381,17 @@ class CreaseNLP:
                                               x_colloc[NORMAL_CURVATURE:] * factor))
         return self._integrated(x_nodes[NORMAL_CURVATURE, 0] * factor, u[0] * factor, u[1] / self.generator_scale)
 
+    def extrapolated(self, last, before, factor: float, factor_before: float) -> np.ndarray:
+        """The crease 2·(``last`` rescaled by ``factor``) − (``before`` rescaled by ``factor_before``) in κn(0), κn'
+        and t, its frame integrated on this problem's curve: the guess of a sweep's next point from its two
+        previous ones on this mesh (linear in the swept number), exactly on the collocation equations."""
+        if not self.controls:
+            return self.rescaled(last, factor)
+        (x_last, _, u_last), (x_before, _, u_before) = self._split(last), self._split(before)
+        kn0 = 2.0 * factor * x_last[NORMAL_CURVATURE, 0] - factor_before * x_before[NORMAL_CURVATURE, 0]
+        return self._integrated(kn0, 2.0 * factor * u_last[0] - factor_before * u_before[0],
+                                (2.0 * u_last[1] - u_before[1]) / self.generator_scale)
+
     def transferred(self, source: CreaseNLP, w) -> np.ndarray:
         """The crease of ``w``, a solution of the same mode on ``source``'s mesh (the curve of this problem),
         on this mesh: κn(0), κn' and t interpolated from ``source``'s collocation polynomials and the rest
