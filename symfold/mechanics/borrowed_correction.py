@@ -3,9 +3,9 @@
 On the meshes of one point, λ(δ) = P + αδ + βδ² + γδ³ + O(δ⁴) changes with the mesh mostly in P and α: the
 part βh² + 2γh³ that P adds to λ(h) − hλ'(h) (``shortening_correction`` of
 derivations/buckling_extrapolation.py, from a mesh's λ and λ' at h and h/2) converges much faster than the
-load (measured on the half ellipses of aspect 0.55 to 2, both modes, at the chains' shortenings: its change falls
-10-100-fold per doubling from 8 intervals on, 3.6e-8 in c from 8 to 16 intervals on the symmetric 0.55 the
-largest, while the load's own change there is 1.9e-3). So a finer mesh is solved at h alone and borrows the
+load (measured on the half ellipses of aspects 0.55, 0.6, 1.5, 1.8 and 2, at the chains' shortenings: its change in
+c is 3.9e-11 to 3.6e-8 from 8 to 16 intervals and 19-265 times less from 16 to 32, while the load itself changes by
+up to 1.9e-3 from 8 to 16, on the symmetric 0.55). So a finer mesh is solved at h alone and borrows the
 correction of the finest two-shortening mesh below it (``single_shortening_load``), when the correction's last
 change is at most half the one before (the changes then sum to at most the last one on every finer mesh) and
 its part of the bound is small; the bound takes that change into account, BORROW_FACTOR times.
