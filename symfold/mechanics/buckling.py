@@ -134,8 +134,9 @@ class ChainStart:
     crease of its first solve on each mesh. Passed as ``chain_start``, the next call starts its refinement at
     the last mesh / 4 (/ 8 on a sampled curve: the meshes its error estimate needs), from that shortening (or the
     default if smaller), and each mesh's first solve from that mesh's crease (rescaled to the shortening,
-    integrated on the new curve). The result then depends on the calls before it in the chain, within its error
-    bound."""
+    extrapolated from the two calls before where both solved the mesh, integrated on the new curve); its finer
+    meshes may be solved at one shortening (symfold.mechanics.borrowed_correction). The result then depends on the
+    calls before it in the chain, within its error bound."""
 
     meshes: tuple = ()
     shortening: float | None = None  # δ̃ = δy/L of the last call
