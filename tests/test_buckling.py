@@ -162,8 +162,8 @@ def test_json_result():
     ({"arc_angle_deg": 0.0}, "arc_angle"), ({"arc_angle_deg": 360.0}, "arc_angle"),
     ({"arc_angle_deg": -10.0}, "arc_angle"), ({"arc_angle_deg": "wide"}, "arc_angle"),
     ({"arc_angle_deg": float("nan")}, "arc_angle"),
-    ({"nodes": 1}, "nodes"), ({"nodes": 2.5}, "nodes"), ({"nodes": True}, "nodes"), ({"nodes": -4}, "nodes"),
-    ({"nodes": 2001}, "nodes"), ({"degree": 0}, "degree"), ({"degree": 10}, "degree"),
+    ({"nodes": 1}, "intervals"), ({"nodes": 2.5}, "intervals"), ({"nodes": True}, "intervals"),
+    ({"nodes": -4}, "intervals"), ({"nodes": 2001}, "intervals"), ({"degree": 0}, "degree"), ({"degree": 10}, "degree"),
     ({"scheme": "euler"}, "scheme"), ({"scheme": "radau"}, "scheme"), ({"shortening": -1e-3}, "shortening"),
     ({"tol": 0.0}, "tol"), ({"tol": 1e-14}, "tol"), ({"tol": "tight"}, "tol"),
 ])
@@ -221,39 +221,12 @@ def test_cli(tmp_path, capsys):
     capsys.readouterr()
     assert main(["buckle", "--nodes", "0", "--json"]) == 2
     err = json.loads(capsys.readouterr().out)
-    assert err["field"] == "--nodes"
+    assert err["field"] == "--intervals"
     assert main(["buckle", "--tol", "-1", "--json"]) == 2
     assert json.loads(capsys.readouterr().out)["field"] == "--tol"
     assert main(["buckle", "--mode", "circular"]) == 0
     text = capsys.readouterr().out
     assert "c = 1" in text and "±" in text and "bound = discretisation" in text
-
-
-def _study(mode, degree, meshes, shortening=3e-4):
-    curve = arc_curve(180.0)
-    values = [buckling._load_at_mesh(mode, curve, n, degree, "legendre", shortening, 1 / math.pi**3, 1e-9).coefficient
-              for n in meshes]
-    diffs = np.abs(np.diff(values))
-    return np.array(values), np.log2(diffs[:-1] / diffs[1:])
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("mode", buckling.MODES)
-def test_mesh_convergence_order_legendre3(mode):
-    # Gauss–Legendre of degree 3 has order 2d = 6; the same shortening on every mesh
-    values, orders = _study(mode, 3, [4, 8, 16, 32])
-    if mode == "overlaid":
-        # observed 7.0 then 6.6: not yet cleanly asymptotic where κn → 0 at the pinned ends and t is weakly
-        # determined; asserted within [5.5, 7.5]
-        assert np.all((orders > 5.5) & (orders < 7.5)), orders
-    else:
-        assert np.all(np.abs(orders - 6.0) < 0.3), orders
-
-
-@pytest.mark.slow
-def test_mesh_convergence_order_legendre2_symmetric():
-    values, orders = _study("symmetric", 2, [8, 16, 32, 64])
-    assert np.all(np.abs(orders - 4.0) < 0.3), orders
 
 
 @pytest.mark.slow

@@ -107,39 +107,27 @@ def test_results_become_json_with_non_finite_numbers_as_null():
 #: documented lazy imports (docs/architecture.md); any other import belongs at the top of its module.
 LAZY_IMPORTS = frozenset({"casadi", "scipy", "matplotlib", "mpl_toolkits", "plotly", "dask", "distributed", "sympy",
                           "symfold.generated", "symfold.derivations"})
-#: (module, symfold module) pairs of the same kind: a layer whose modules load CasADi and SciPy, imported on first use
-#: so that the importing package stays light
-LAZY_LAYERS = {("symfold.fem.reduced", "symfold.mechanics"): "the reduced models; symfold.fem (curve files, decks, "
-                                                             "the plate check) is used without them"}
+#: (module, symfold package) pairs of the same kind: a layer (the package or any module in it) whose modules load
+#: CasADi and SciPy, or many modules, imported on first use so that the importing module stays light
+LAZY_LAYERS = {
+    ("symfold.fem.reduced", "symfold.mechanics"): "the reduced models; symfold.fem (curve files, decks, the plate "
+                                                  "check) is used without them",
+    ("symfold.reproduce", "symfold.sweep"): "the sweep engine runs the sections; the command line reads SECTIONS "
+                                            "from symfold.reproduce while building its parser (symfold --help), "
+                                            "0.07 s of imports without the engine, 0.69 s with it",
+    **{("symfold.sweep.targets", layer): "each adapter imports its own solver on first use, so that a sweep's "
+                                         "worker loads only its target's (0.94 s of imports with buckle's, 1.96 s "
+                                         "with every target's)"
+       for layer in ("symfold.mechanics", "symfold.bistrip", "symfold.fem", "symfold.inverse")},
+}
 
 #: the modules still holding function-level imports outside LAZY_IMPORTS, hidden cycles or private imports while
-#: they are rewritten (the bistrip solver's rooms; the crease path, buckling, reproduce and the sweep), with how many
-#: such imports each may hold at most: the counts may only fall, and an entry that no longer offends fails the
-#: test below (remove it).
-_BISTRIP = {
-    "symfold.bistrip": 2, "symfold.bistrip.accuracy": 3, "symfold.bistrip.assemble": 2,
-    "symfold.bistrip.branches": 4, "symfold.bistrip.continuation": 2, "symfold.bistrip.ends": 4,
-    "symfold.bistrip.fatrop": 1, "symfold.bistrip.guess": 1, "symfold.bistrip.model": 1, "symfold.bistrip.path": 10,
-    "symfold.bistrip.presets": 3, "symfold.bistrip.problem": 1,
-    "symfold.bistrip.strips": 4, "symfold.bistrip.transcription": 5,
-}
-_PATH_AND_SWEEP = {
-    "symfold.mechanics.buckling": 3, "symfold.mechanics.crease_nlp": 2, "symfold.mechanics.finite_width_study": 1,
-    "symfold.mechanics.path": 13, "symfold.reproduce": 2,
-    "symfold.reproduce.bistrip": 8, "symfold.reproduce.buckling": 11, "symfold.reproduce.fem": 6,
-    "symfold.reproduce.geometry": 6, "symfold.reproduce.path": 1, "symfold.sweep": 2, "symfold.sweep.plots": 1,
-    "symfold.sweep.spec": 2, "symfold.sweep.targets": 8,
-}
 #: codegen's source is hashed into every generated header: its one late ``import ast`` goes with the next regeneration
-ALLOWED_FUNCTION_LEVEL = {**_BISTRIP, **_PATH_AND_SWEEP, "symfold.codegen": 1}
-#: transcription's Newton system and residual, continuation's unloaded state; buckling's curve helper
-ALLOWED_PRIVATE = frozenset({"symfold.bistrip.branches", "symfold.bistrip.continuation", "symfold.bistrip.reach",
-                             "symfold.bistrip.unloaded", "symfold.mechanics.path"})
-#: the bistrip model with its ends and frame guess; the solve with continuation, accuracy, reach and the unloaded family
-ALLOWED_CYCLES = frozenset({
-    ("symfold.bistrip.ends", "symfold.bistrip.guess", "symfold.bistrip.model"),
-    ("symfold.bistrip.accuracy", "symfold.bistrip.transcription"),
-})
+ALLOWED_FUNCTION_LEVEL = {"symfold.codegen": 1}
+#: none left: every helper another module needs is public
+ALLOWED_PRIVATE = frozenset()
+#: none: the bistrip's frame guess sits below its model (bistrip/frames.py), the mesh limit in the transcription
+ALLOWED_CYCLES = frozenset()
 
 
 @functools.lru_cache(maxsize=1)
@@ -229,7 +217,8 @@ def _function_level_offenders(trees):
     for name, (path, tree) in trees.items():
         for node, target, _, top in _imports(name, path, tree):
             lazy = any(target == root or target.startswith(root + ".") for root in LAZY_IMPORTS) \
-                or (name, target) in LAZY_LAYERS
+                or any(name == module and (target == layer or target.startswith(layer + "."))
+                       for module, layer in LAZY_LAYERS)
             adapter = name.startswith("symfold.cli") and target.startswith("symfold")
             if not top and not lazy and not adapter and target != "__future__":
                 offenders.setdefault(name, []).append(f"line {node.lineno}: {target}")

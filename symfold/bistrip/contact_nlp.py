@@ -37,6 +37,8 @@ from symfold.errors import SolverError, SpecError
 from symfold.generated import geometry as generated_geometry
 from symfold.geometry.fold import grid_triangles
 from symfold.geometry.intersection import flanks_intersect, point_triangle_closest, segment_closest, surface_gap
+from symfold.numerics.path_result import PathResult
+from symfold.numerics.strategy import Collocation, SolverOptions
 from symfold.results import Result
 
 #: strip points per ruling (as the built strips, symfold.bistrip.strips)
@@ -82,8 +84,10 @@ class ContactPoint(Result):
 
 
 @dataclass(frozen=True)
-class ContactPath(Result):
+class ContactPath(PathResult):
     """Pinned compression traced past first contact with non-penetration constraints."""
+
+    COLUMNS = ("shortening", "load", "energy", "contact_force")
 
     start_shortening: float
     points: tuple
@@ -98,12 +102,8 @@ class ContactPath(Result):
     energy_check: dict = field(default_factory=dict)  # P against the finite difference of E along the path
 
     @property
-    def shortening(self):
-        return self.column("shortening")
-
-    @property
-    def load(self):
-        return self.column("load")
+    def shortening(self) -> np.ndarray:
+        return self.sample("shortening")["shortening"]
 
 
 def _lagrange_to_ends(mesh) -> tuple[np.ndarray, np.ndarray]:
@@ -474,8 +474,9 @@ def continue_with_contact(path, problem, *, nodes: int, degree: int = 5, scheme:
     start_d = float(first["last_admissible"]["end_displacement"])
     end_d = float(max(p.end_displacement for p in path.points))
     step = STEP_WIDTHS * parameters.strip_width if step is None else float(step)
-    start = solve_bistrip(None, parameters=parameters, ends="pinned", shortening=start_d, nodes=nodes, degree=degree,
-                          scheme=scheme, grading=grading, field_error=False)
+    start = solve_bistrip(None, parameters=parameters, ends="pinned", shortening=start_d,
+                          collocation=Collocation(intervals=nodes, degree=degree, scheme=scheme, grading=grading),
+                          solver=SolverOptions(estimate_error=False))
     count = max(int(np.ceil((end_d - start_d) / step)), 1)
     shortenings = np.linspace(start_d, start_d + count * step, count + 1)
     shortenings[-1] = min(shortenings[-1], end_d) if count > 1 else end_d

@@ -6,27 +6,31 @@ from pathlib import Path
 
 import numpy as np
 
+from symfold import bistrip
+from symfold.bistrip.ends import reference
+from symfold.bistrip.path import trace_bistrip_path
+from symfold.bistrip.path_plots import plot_path_panels
 from symfold.bistrip.plots import plot_results
+from symfold.bistrip.problem import BistripProblem
+from symfold.numerics.strategy import Collocation
+from symfold.progress import progress
 
 NAME = "bistrip"
 
 
 def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     """Modes 1-6 of Fig. 6 with the documented presets; one PNG; features vs the paper's description."""
-    from symfold import bistrip
-    from symfold.progress import progress
-
     start = time.perf_counter()
     results, rows, data = [], [], {}
     for number in progress(sorted(bistrip.MODES), desc="bistrip modes", enabled=show_progress):
         preset = bistrip.MODES[number]
-        result = bistrip.solve_bistrip(preset.force, preset.torsion_ends, preset.parameters,
-                                       initial_guess=preset.guess, nodes=preset.nodes, degree=preset.degree,
-                                       grading=preset.grading)
+        result = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters,
+                                       initial_guess=preset.guess, collocation=Collocation(
+                                           intervals=preset.nodes, degree=preset.degree, grading=preset.grading))
         features = bistrip.mode_features(result)
         met = bistrip.feature_check(number, features)
         results.append(result)
-        rows.append(f"| {number} | {preset.force} | {preset.torsion_ends} | {preset.paper_feature} | "
+        rows.append(f"| {number} | {preset.applied_force} | {preset.torsion_ends} | {preset.paper_feature} | "
                     f"{features['torsion_min']:.3g} .. {features['torsion_max']:.3g} | "
                     f"{features['projected_inflections']} | {'yes' if result.surfaces_intersect else 'no'} | "
                     f"{'reproduced' if met else 'NOT reproduced'} | "
@@ -36,7 +40,7 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     comparison = {}
     for number in (1, 2):
         preset = bistrip.MODES[number]
-        reference = bistrip.solve_bistrip_scipy(preset.force, preset.torsion_ends, preset.parameters,
+        reference = bistrip.solve_bistrip_scipy(preset.applied_force, preset.torsion_ends, preset.parameters,
                                                 initial_guess=preset.guess, nodes=max(preset.nodes, 40),
                                                 stations=results[number - 1].s, tol=1e-9)
         comparison[f"mode{number}"] = bistrip.compare(results[number - 1], reference)
@@ -47,8 +51,6 @@ def reproduce_section(outdir: Path, show_progress: bool) -> dict:
     plot_results(results + [pinned_shown], [f"mode {n}" for n in sorted(bistrip.MODES)]
                  + [f"pinned ends at first contact, d = {shown_fraction:.3g} chord (degenerate pair)"],
                  outdir / "bistrip" / "bistrip_modes.png")
-    from symfold.bistrip.path_plots import plot_path_panels
-
     plot_path_panels([([paths["pinned"]], ["pinned ends, kg = (0.3, -0.3), displacement control"]),
                       ([paths[n] for n in (1, 2, 5)], [f"mode {n} from zero load" for n in (1, 2, 5)])],
                      ["pinned compression of the degenerate pair: stable solid, unstable dashed",
@@ -107,24 +109,18 @@ def _contact_line(row) -> str:
 
 def _paths(show_progress: bool):
     """The pinned compression path of the degenerate pair and modes 1, 2, 5 traced from zero load."""
-    from symfold import bistrip
-    from symfold.bistrip.ends import reference
-    from symfold.bistrip.path import trace_bistrip_path
-    from symfold.bistrip.problem import BistripProblem
-    from symfold.progress import progress
-
     parameters = bistrip.BistripParameters()
     chord = reference(parameters).chord_length
     pinned = BistripProblem.build(None, parameters=parameters, ends="pinned", shortening=0.9 * chord)
-    cases = {"pinned": (pinned, {"nodes": 24, "grading": 0.5}, "pinned, degenerate pair")}
+    cases = {"pinned": (pinned, Collocation(intervals=24, grading=0.5), "pinned, degenerate pair")}
     for number in (1, 2, 5):
         preset = bistrip.MODES[number]
-        cases[number] = (BistripProblem.build(preset.force, preset.torsion_ends, preset.parameters),
-                         {"nodes": preset.nodes, "grading": preset.grading}, f"mode {number}")
+        cases[number] = (BistripProblem.build(preset.applied_force, preset.torsion_ends, preset.parameters),
+                         Collocation(intervals=preset.nodes, grading=preset.grading), f"mode {number}")
     paths, rows = {}, []
     for key in progress(list(cases), desc="bistrip paths", enabled=show_progress):
         problem, mesh, label = cases[key]
-        path = trace_bistrip_path(problem, steps=40 if key == "pinned" else 20, compare_direct=False, **mesh)
+        path = trace_bistrip_path(problem, steps=40 if key == "pinned" else 20, compare_direct=False, collocation=mesh)
         paths[key] = path
         stable = None if problem.ends == "paper" else bool(all(p.stable for p in path.points if p.admissible))
         rows.append({"label": label, "stop": path.stop_reason, "points": len(path.points),
@@ -132,15 +128,16 @@ def _paths(show_progress: bool):
                      "admissible_points": int(sum(bool(p.admissible) for p in path.points)),
                      "first_contact": path.first_contact, "special_points": list(path.special_points)})
     last = paths["pinned"].points[-1]
-    end = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=0.9 * chord, nodes=24,
-                                grading=0.5)
+    end = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=0.9 * chord,
+                                collocation=Collocation(intervals=24, grading=0.5))
     rows[0]["direct_solve_curvature_difference"] = float(np.max(np.abs(end.curvature - last.curvature)))
     # the showcase: the pinned state at the strips' first contact (admissible), not the end of the path (d = 0.9
     # of the chord), whose strips pass through each other
     first = paths["pinned"].first_contact
     shown = end
     if first.get("found") and first.get("last_admissible"):
-        shown = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", nodes=24, grading=0.5,
+        shown = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned",
+                                      collocation=Collocation(intervals=24, grading=0.5),
                                       shortening=first["last_admissible"]["end_displacement"])
     rows[0]["shown_shortening_over_chord"] = float(shown.shortening / chord)
     return paths, rows, shown
