@@ -29,6 +29,7 @@ import numpy as np
 from symfold.mechanics import buckling, crease_nlp
 from symfold.mechanics.reference_curve import parse_curve
 from symfold.numerics import sparse_lu
+from symfold.numerics.strategy import Collocation, SolverOptions
 from symfold.sweep import run_sweep
 from symfold.sweep.targets import half_ellipse
 
@@ -68,12 +69,14 @@ def buckling_rows(aspects, workers, folder: Path) -> dict:
     alone = []
     for mode, aspect in points:
         clear_caches()
-        alone.append(buckling.critical_load(mode, curve=parse_curve(half_ellipse(aspect)), tol=TOL))
+        alone.append(buckling.critical_load(mode, curve=parse_curve(half_ellipse(aspect)),
+                                            solver=SolverOptions(tol=TOL)))
     out["no_reuse_s"], out["no_reuse_cpu_s"] = time.perf_counter() - start, time.process_time() - cpu
     loads = [r.load_coefficient for r in alone]
     # the fine-mesh reference (64 intervals, its error estimated from 16 and 32) the bounds are checked against
-    reference = [buckling.critical_load(mode, curve=parse_curve(half_ellipse(aspect)), nodes=REFERENCE_NODES,
-                                        tol=1e-8) for mode, aspect in points]
+    reference = [buckling.critical_load(mode, curve=parse_curve(half_ellipse(aspect)),
+                                        collocation=Collocation(intervals=REFERENCE_NODES),
+                                        solver=SolverOptions(tol=1e-8)) for mode, aspect in points]
     out["reference_error_max"] = max(r.load_coefficient_error for r in reference)
     exact = np.array([r.load_coefficient for r in reference])
     reference_bars = np.array([r.load_coefficient_error for r in reference])

@@ -9,6 +9,7 @@ from symfold.generated import buckling_extrapolation as generated
 from symfold.mechanics import borrowed_correction as borrowing
 from symfold.mechanics import buckling
 from symfold.mechanics.reference_curve import parse_curve
+from symfold.numerics.strategy import Collocation, SolverOptions
 from symfold.sweep.targets import half_ellipse
 
 
@@ -55,8 +56,8 @@ def test_a_correction_is_borrowed_only_when_its_changes_halve_and_its_part_is_sm
 
 def _chain(mode, aspects):
     start = buckling.ChainStart()
-    return [buckling.critical_load(mode, curve=parse_curve(half_ellipse(a)), tol=1e-6, chain_start=start)
-            for a in aspects]
+    return [buckling.critical_load(mode, curve=parse_curve(half_ellipse(a)), solver=SolverOptions(tol=1e-6),
+                                   chain_start=start) for a in aspects]
 
 
 @pytest.mark.parametrize("mode, aspects", [("overlaid", (1.49, 1.5)), ("symmetric", (0.54, 0.55))])
@@ -70,6 +71,7 @@ def test_a_chain_borrows_and_its_bars_bound_the_error(mode, aspects, monkeypatch
     assert not both.error_budget["single_shortening_meshes"]
     assert abs(borrowed.load_coefficient - both.load_coefficient) <= borrowed.load_coefficient_error \
         + both.load_coefficient_error
-    reference = buckling.critical_load(mode, curve=parse_curve(half_ellipse(aspects[-1])), nodes=64, tol=1e-8)
+    reference = buckling.critical_load(mode, curve=parse_curve(half_ellipse(aspects[-1])),
+                                       collocation=Collocation(intervals=64), solver=SolverOptions(tol=1e-8))
     assert abs(borrowed.load_coefficient - reference.load_coefficient) <= borrowed.load_coefficient_error \
         + reference.load_coefficient_error

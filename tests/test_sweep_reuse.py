@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from symfold.mechanics import buckling
+from symfold.numerics.strategy import Collocation
 from symfold.sweep import run_sweep
 
 #: two chains of two overlaid points (the mode whose start the chain changes), a loose tolerance to stay cheap
@@ -33,7 +34,7 @@ def test_chain_start_keeps_each_load_within_the_bounds():
 
 
 def test_the_extrapolated_crease_of_two_equal_points_is_the_rescaled_one():
-    nlp = buckling.build_crease_nlp("overlaid", 120.0, nodes=8)
+    nlp = buckling.build_crease_nlp("overlaid", 120.0, collocation=Collocation(intervals=8))
     w = buckling.solve_shortening(nlp, 1e-4).w
     assert np.allclose(nlp.extrapolated(w, w, 0.9, 0.9), nlp.rescaled(w, 0.9), rtol=0.0, atol=1e-12)
 

@@ -34,7 +34,7 @@ from symfold import validate
 from symfold.errors import SolverError, SpecError, SymfoldError
 from symfold.generated import buckling_extrapolation as generated_extrapolation
 from symfold.mechanics import crease_nlp
-from symfold.mechanics.borrowed_correction import BorrowedCorrection, borrowed_correction
+from symfold.mechanics.borrowed_correction import borrowed_correction
 from symfold.mechanics.crease_nlp import (  # noqa: F401  (the public names of the NLP, re-exported)
     FRAME,
     FRENET,
@@ -117,8 +117,7 @@ class _MeshLoad:
     solver_error: float  # in c
     solves: tuple = field(repr=False)  # ShorteningSolve at δ, δ/2, δ/4
     nlp: CreaseNLP = field(repr=False)
-    #: βh² + 2γh³ of this mesh's cubic in δ (two shortenings and slopes; else None), what a finer mesh solved at
-    #: h alone borrows (:func:`symfold.mechanics.borrowed_correction.borrowed_correction`)
+    #: βh² + 2γh³ of this mesh's cubic in δ (two shortenings and slopes; else None): what a finer mesh borrows
     correction: float | None = None
 
     @property
@@ -208,8 +207,10 @@ def _load_at_shortenings(mode, curve, nodes, degree, scheme, shortening, scale, 
         _check_admissible(nlp, solve)
         solves.append(solve)
         if k == 0 and slopes and borrow is not None and borrow.shortening == shortening \
-                and solve.multiplier_derivative is not None:
-            return _single_shortening_load(nlp, solve, borrow, scale)
+                and solve.multiplier_derivative is not None:  # a finer mesh at δ alone (borrowed_correction)
+            coefficient, bias = borrow.load(shortening, solve.multiplier, solve.multiplier_derivative, scale)
+            return _MeshLoad(intervals=int(nodes), coefficient=coefficient, shortening_bias=bias,
+                             solver_error=float(scale * _stopping_errors([solve])[0]), solves=(solve,), nlp=nlp)
     if slopes and all(x.multiplier_derivative is not None for x in solves):
         return _hermite_load(nlp, solves, scale)
     if slopes:  # a KKT matrix that did not factorise: the third shortening after all
@@ -247,14 +248,6 @@ def _hermite_load(nlp: CreaseNLP, solves, scale: float) -> _MeshLoad:
     return _MeshLoad(intervals=nlp.unit.intervals, coefficient=float(scale * load[0]),
                      shortening_bias=float(scale * abs(removed[0])), solver_error=float(solver_error),
                      solves=tuple(solves), nlp=nlp, correction=correction)
-
-
-def _single_shortening_load(nlp: CreaseNLP, solve: ShorteningSolve, borrow: BorrowedCorrection,
-                            scale: float) -> _MeshLoad:
-    """The load from λ and λ' at h alone and a coarser mesh's correction (symfold.mechanics.borrowed_correction)."""
-    coefficient, bias = borrow.load(solve.shortening, solve.multiplier, solve.multiplier_derivative, scale)
-    return _MeshLoad(intervals=nlp.unit.intervals, coefficient=coefficient, shortening_bias=bias,
-                     solver_error=float(scale * _stopping_errors([solve])[0]), solves=(solve,), nlp=nlp)
 
 
 def _check_mode_shape(nlp: CreaseNLP, solve: ShorteningSolve):
