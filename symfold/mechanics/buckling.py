@@ -34,6 +34,7 @@ from symfold import validate
 from symfold.errors import SolverError, SpecError, SymfoldError
 from symfold.generated import buckling_extrapolation as generated_extrapolation
 from symfold.mechanics import crease_nlp
+from symfold.mechanics.borrowed_correction import borrowed_correction
 from symfold.mechanics.crease_nlp import (  # noqa: F401  (the public names of the NLP, re-exported)
     FRAME,
     FRENET,
@@ -116,6 +117,8 @@ class _MeshLoad:
     solver_error: float  # in c
     solves: tuple = field(repr=False)  # ShorteningSolve at δ, δ/2, δ/4
     nlp: CreaseNLP = field(repr=False)
+    #: βh² + 2γh³ of this mesh's cubic in δ (two shortenings and slopes; else None): what a finer mesh borrows
+    correction: float | None = None
 
     @property
     def first(self) -> ShorteningSolve:
@@ -133,27 +136,38 @@ class ChainStart:
     crease of its first solve on each mesh. Passed as ``chain_start``, the next call starts its refinement at
     the last mesh / 4 (/ 8 on a sampled curve: the meshes its error estimate needs), from that shortening (or the
     default if smaller), and each mesh's first solve from that mesh's crease (rescaled to the shortening,
-    integrated on the new curve). The result then depends on the calls before it in the chain, within its error
-    bound."""
+    extrapolated from the two calls before where both solved the mesh, integrated on the new curve); its finer
+    meshes may be solved at one shortening (symfold.mechanics.borrowed_correction). The result then depends on the
+    calls before it in the chain, within its error bound."""
 
     meshes: tuple = ()
     shortening: float | None = None  # δ̃ = δy/L of the last call
     creases: dict = field(default_factory=dict)  # intervals -> (δ̃, w) of the first solve on that mesh
+    #: intervals -> (δ̃, w) of the call before the last, where both solved that mesh: with ``creases`` they
+    #: extrapolate the next crease (linear in the swept number; 3 IPOPT iterations become 2 on the half ellipses)
+    before: dict = field(default_factory=dict)
 
     def guess(self, nlp: CreaseNLP, shortening: float):
-        """The crease of the last call on ``nlp``'s mesh, rescaled to ``shortening`` (None if there is none)."""
+        """The crease of the last call on ``nlp``'s mesh, rescaled to ``shortening``, extrapolated from the call
+        before it where that solved the mesh too (None if there is none)."""
         previous = self.creases.get(nlp.unit.intervals)
         if previous is None or not nlp.controls or previous[1].size != nlp.lbw.size:
             return None
+        before = self.before.get(nlp.unit.intervals)
+        if before is not None and before[1].size == previous[1].size:
+            return nlp.extrapolated(previous[1], before[1], math.sqrt(shortening / previous[0]),
+                                    math.sqrt(shortening / before[0]))
         return nlp.rescaled(previous[1], math.sqrt(shortening / previous[0]))
 
     def record(self, loads, relative: float) -> None:
-        self.meshes, self.shortening = tuple(x.intervals for x in loads), float(relative)
-        self.creases.update({x.intervals: (x.first.shortening, x.first.w) for x in loads})
+        solved = {x.intervals: (x.first.shortening, x.first.w) for x in loads}
+        self.before = {n: self.creases[n] for n in solved if n in self.creases and n in self.meshes}
+        self.meshes, self.shortening = tuple(solved), float(relative)
+        self.creases.update(solved)
 
 
 def _load_at_mesh(mode, curve, nodes, degree, scheme, shortening, scale, tolerance, coarser=None,
-                  width=0.0, chain_start=None) -> _MeshLoad:
+                  width=0.0, chain_start=None, borrow=None) -> _MeshLoad:
     """The load on one mesh from the multipliers at δ̃, δ̃/2, δ̃/4, extrapolated twice; bias and solver parts.
     ``coarser``: the load on another mesh at the same shortenings, whose crease starts the first solve;
     ``chain_start`` (a ChainStart): the previous call's crease on this mesh starts it instead.
@@ -164,14 +178,14 @@ def _load_at_mesh(mode, curve, nodes, degree, scheme, shortening, scale, toleran
         try:
             return _load_at_shortenings(mode, curve, nodes, degree, scheme, shortening * factor, scale, tolerance,
                                         coarser if attempt == 0 else None, width,
-                                        chain_start if attempt == 0 else None)
+                                        chain_start if attempt == 0 else None, borrow if attempt == 0 else None)
         except SolverError:
             if attempt == 2:
                 raise
 
 
 def _load_at_shortenings(mode, curve, nodes, degree, scheme, shortening, scale, tolerance, coarser=None,
-                         width=0.0, chain_start=None) -> _MeshLoad:
+                         width=0.0, chain_start=None, borrow=None) -> _MeshLoad:
     nlp = build_problem(mode, curve, nodes, degree, scheme, width)
     solves = []
     # the first solve starts from the coarser mesh's crease once that has TRANSFER_FROM intervals (2-4 IPOPT
@@ -192,6 +206,11 @@ def _load_at_shortenings(mode, curve, nodes, degree, scheme, shortening, scale, 
         _check_mode_shape(nlp, solve)
         _check_admissible(nlp, solve)
         solves.append(solve)
+        if k == 0 and slopes and borrow is not None and borrow.shortening == shortening \
+                and solve.multiplier_derivative is not None:  # a finer mesh at δ alone (borrowed_correction)
+            coefficient, bias = borrow.load(shortening, solve.multiplier, solve.multiplier_derivative, scale)
+            return _MeshLoad(intervals=int(nodes), coefficient=coefficient, shortening_bias=bias,
+                             solver_error=float(scale * _stopping_errors([solve])[0]), solves=(solve,), nlp=nlp)
     if slopes and all(x.multiplier_derivative is not None for x in solves):
         return _hermite_load(nlp, solves, scale)
     if slopes:  # a KKT matrix that did not factorise: the third shortening after all
@@ -225,9 +244,10 @@ def _hermite_load(nlp: CreaseNLP, solves, scale: float) -> _MeshLoad:
                               for v in generated_extrapolation.hermite_load()(h, *values))
     errors = _stopping_errors(solves)
     solver_error = scale * (abs(weights[0]) * errors[0] + abs(weights[1]) * errors[1])
+    correction = float(generated_extrapolation.shortening_correction()(h, *values))
     return _MeshLoad(intervals=nlp.unit.intervals, coefficient=float(scale * load[0]),
                      shortening_bias=float(scale * abs(removed[0])), solver_error=float(solver_error),
-                     solves=tuple(solves), nlp=nlp)
+                     solves=tuple(solves), nlp=nlp, correction=correction)
 
 
 def _check_mode_shape(nlp: CreaseNLP, solve: ShorteningSolve):
@@ -439,8 +459,8 @@ def critical_load(mode="overlaid", arc_angle_deg=180.0, *, collocation: Collocat
             first_nodes *= 2
         relative = min(relative, chain_start.shortening)
 
-    def load_at_mesh(*args):
-        return _load_at_mesh(*args, width=width, chain_start=chain_start)
+    def load_at_mesh(*args, borrow=None):
+        return _load_at_mesh(*args, width=width, chain_start=chain_start, borrow=borrow)
 
     def absolute_tol(c):
         return tol * max(1.0, abs(c))
@@ -488,8 +508,9 @@ def critical_load(mode="overlaid", arc_angle_deg=180.0, *, collocation: Collocat
                         break
             if 2 * loads[-1].intervals > finest:
                 break
+            borrow = borrowed_correction(loads, scale, absolute_tol(loads[-1].coefficient))
             loads.append(load_at_mesh(mode, curve, 2 * loads[-1].intervals, degree, scheme, relative, scale, tol,
-                                       loads[-1]))
+                                       loads[-1], borrow=borrow))
     head = loads[target]
     estimated = nodes is None or estimate_error
     discretisation, disc_info = _discretisation(loads, order, target, confirm) if estimated else \
@@ -505,7 +526,8 @@ def critical_load(mode="overlaid", arc_angle_deg=180.0, *, collocation: Collocat
     met = None if bound is None else bool(bound <= absolute_tol(head.coefficient))
     budget = {"discretisation": discretisation, "shortening": head.shortening_bias, "solver": head.solver_error,
               "discretisation_estimate": disc_info, "shortening_relative_to_length": relative,
-              "round_off_floor": floor, "crossing_guard": crossing}
+              "round_off_floor": floor, "crossing_guard": crossing,
+              "single_shortening_meshes": [x.intervals for x in loads if len(x.solves) == 1]}
     return _result(mode, curve, head, loads, bound, tol, met, budget, scale, time.perf_counter() - start)
 
 
