@@ -9,8 +9,12 @@
    pseudo-arclength, on 12 and 24 graded intervals: where the normal curvature κ sin αi first changes sign
    (the strips pass through the flat state), the largest load reached (a limit point when it turns back),
    the smallest κ sin αi and the largest in-plane moment along the way.
+3. Mesh studies (``symfold.bistrip.inplane.mesh_study``) of the difference to the rigid model against EI_g /
+   EI on two loads of the random set: load 5 (no flat crossing; 12, 24, 48 intervals) and load 2 (flat
+   crossings with M1 != 0, where the rigid multipliers blow up; Newton from the rigid state on 96 intervals,
+   then 48 and 192 from that solution; and the soft start's branch, 10 EI raised, on 24, 48, 96).
 
-    python benchmarks/bistrip_inplane_study.py
+    python benchmarks/bistrip_inplane_study.py [--mesh-study-only]
 """
 from __future__ import annotations
 
@@ -22,7 +26,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_bistrip_path import random_loads  # noqa: E402
 
-from symfold.bistrip.inplane import continue_load, convergence_to_rigid, solve_in_plane  # noqa: E402
+from symfold import bistrip  # noqa: E402
+from symfold.bistrip.inplane import continue_load, convergence_to_rigid, mesh_study, solve_in_plane  # noqa: E402
 from symfold.bistrip.presets import solve_mode  # noqa: E402
 from symfold.bistrip.problem import BistripProblem  # noqa: E402
 from symfold.bistrip.reach import Unreachable, reach  # noqa: E402
@@ -78,10 +83,54 @@ def flat_crossing(lines, stiffness=1e3):
                          f"{lam.max():.4g} | {normal.min():.3g} | {moment:.3g} | {reason} |")
 
 
+MESH_STUDIES = (  # (load, EI_g / EI, meshes, start mesh, what it is)
+    (5, (1e1, 1e2, 1e3, 1e4, 1e5), (12, 24, 48), 12, "no flat crossing"),
+    (2, (1e2, 1e3, 1e4, 1e5), (48, 96, 192), 96, "flat crossings with M1 != 0, Newton from the rigid state"),
+    (2, (1e1, 3.16e1, 1e2, 3.16e2), (24, 48, 96), 24, "the same load, the soft start's branch (from 10 EI raised)"),
+)
+
+
+def mesh_studies(lines):
+    lines.append("\n## 3. mesh studies: the difference to the rigid model (24 graded intervals) against EI_g / EI\n")
+    lines.append("Differences over 401 uniform stations on the finest mesh; 'inside': s/L in [0.1, 0.9]; mesh "
+                 "changes: max |κ_n − κ_2n|, with the observed order; rate: −d log Δ / d log EI_g.\n")
+    loads = random_loads(40)
+    for k, ratios, meshes, start, label in MESH_STUDIES:
+        force, ends = loads[k]
+        rigid = bistrip.solve_bistrip(force, ends, nodes=24, grading=0.5, build_strips=False)
+        rows = (mesh_study(rigid, ratios=ratios, meshes=meshes, start_nodes=start) if "soft" not in label else
+                _soft_branch(rigid, ratios, meshes))
+        lines.append(f"\n### load {k} ({ends} torsion ends): {label}\n")
+        lines.append("| EI_g/EI | meshes | Δκ (rate) | Δτ (rate) | Δκ inside (rate) | Δτ inside (rate) | "
+                     "max abs m_i2 | κ(0) | mesh changes (order) |")
+        lines.append("|---|---|---|---|---|---|---|---|---|")
+        for row in rows:
+            if row["failed"]:
+                lines.append(f"| {row['ratio']:.3g} | – | no solution ({row['failed']}) | | | | | | |")
+                continue
+            cells = [f"{_format(row[key])} ({_format(row.get('rate_' + key))})" for key in
+                     ("curvature", "torsion", "curvature_inside", "torsion_inside")]
+            changes = ", ".join(_format(c) for c in row["mesh_changes"])
+            orders = ", ".join(_format(o) for o in row["observed_orders"])
+            lines.append(f"| {row['ratio']:.3g} | {row['meshes']} | " + " | ".join(cells) +
+                         f" | {_format(row['max_in_plane_moment'])} | {_format(row['end_curvature'])} | "
+                         f"{changes} ({orders}) |")
+
+
+def _soft_branch(rigid, ratios, meshes):
+    """The soft start's branch: solve_in_plane's fallback when Newton from the rigid state fails (24 intervals)."""
+    return mesh_study(rigid, ratios=ratios, meshes=meshes, start_nodes=meshes[0], soft_start=True)
+
+
 def main():
     lines = ["# bistrip with finite in-plane stiffness (benchmarks/bistrip_inplane_study.py)\n"]
-    convergence(lines)
-    flat_crossing(lines)
+    if "--mesh-study-only" in sys.argv:
+        previous = OUT.read_text().split("\n## 3.")[0].rstrip("\n").split("\n") if OUT.exists() else lines
+        lines = previous
+    else:
+        convergence(lines)
+        flat_crossing(lines)
+    mesh_studies(lines)
     text = "\n".join(lines) + "\n"
     OUT.write_text(text)
     print(text)

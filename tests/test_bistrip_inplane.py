@@ -108,3 +108,46 @@ def test_the_finite_model_starts_from_a_rigid_solution_through_a_flat_crossing()
     # the fold angle α1 − α2 of the finite model stays on the rigid solution's sheet (within the crease's range)
     fold = stiffer.alpha[:, 0] - stiffer.alpha[:, 1]
     assert np.all((fold > -2 * np.pi) & (fold < 0))
+
+
+def test_the_mesh_study_of_a_load_without_a_crossing_falls_like_one_over_the_in_plane_stiffness():
+    """Load 5 of the random set (N0 = (0.214, 0.030, -0.028), opposite torsion ends; no flat crossing): on 12
+    and 24 intervals (the second solved from the first) the finite model's difference to the rigid solution
+    falls by a factor 10 per decade of EI_g (measured rate 0.98), and the mesh's own change (9e-4 at 1e3)
+    is a tenth of the difference (1.0e-2; 2.4e-5 from 24 to 48): the rate is the model's, not the mesh's."""
+    from symfold import bistrip
+    from symfold.bistrip.inplane import mesh_study
+
+    rigid = bistrip.solve_bistrip((0.21410551148018475, 0.02960416331044466, -0.02785205569442207), "opposite",
+                                  nodes=24, grading=0.5, build_strips=False)
+    assert not rigid.report.get("multipliers_blow_up")
+    rows = mesh_study(rigid, ratios=(1e2, 1e3), meshes=(12, 24))
+    assert [row["meshes"] for row in rows] == [[12, 24], [12, 24]]
+    for row in rows:
+        assert row["mesh_changes"][-1] < 0.1 * row["curvature"], row
+    assert rows[1]["curvature"] < 0.2 * rows[0]["curvature"]
+    assert abs(rows[1]["rate_curvature"] - 1.0) < 0.1, rows[1]
+    assert abs(rows[1]["rate_curvature_inside"] - 1.0) < 0.1, rows[1]
+
+
+@pytest.mark.slow
+def test_through_a_flat_crossing_the_branch_from_the_rigid_state_approaches_it_away_from_the_crossing():
+    """Load 2 (flat crossings at s/L = 0.055 and 0.945 with M1 != 0, where the rigid multipliers blow up): on
+    96 intervals Newton from the rigid state converges at EI_g = 100 and 1e4 EI; away from the crossings
+    (s/L in [0.1, 0.9]) the difference falls at first order (measured 0.97 for κ, 1.05 for τ), the in-plane
+    moments stay finite (max 0.27 and 0.77). The soft start's branch (10 EI, raised) moves away instead:
+    its κ at the ends grows with EI_g (0.43 at 10, 1.07 at 100 EI)."""
+    from symfold import bistrip
+    from symfold.bistrip.inplane import mesh_study
+
+    load_2 = (0.05074917881167873, -0.02313781893665407, 0.06615089919771523)  # the seeded draw, unrounded
+    rigid = bistrip.solve_bistrip(load_2, "same", nodes=24, grading=0.5, build_strips=False)
+    assert rigid.report["multipliers_blow_up"]
+    rows = mesh_study(rigid, ratios=(1e2, 1e4), meshes=(96,))
+    assert all(row["failed"] is None for row in rows), rows
+    assert "lowered from" in rows[0]["route"] and "lowered from" in rows[1]["route"]
+    for key in ("curvature_inside", "torsion_inside"):
+        assert 0.8 < rows[1][f"rate_{key}"] < 1.2, (key, rows)
+    assert rows[1]["max_in_plane_moment"] < 2.0
+    soft = mesh_study(rigid, ratios=(1e1, 1e2), meshes=(24,), soft_start=True)
+    assert soft[1]["end_curvature"] > 2.0 * soft[0]["end_curvature"] > 0.8, soft

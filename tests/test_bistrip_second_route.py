@@ -30,3 +30,30 @@ def test_the_second_route_is_for_the_papers_ends_only():
     with pytest.raises(SolverError) as failure:
         reach_from_anchor(BistripProblem.build(ends="pinned", load=0.1), solver_options=_options())
     assert failure.value.status == "not_applicable"
+
+
+def test_the_mesh_doubling_gives_up_when_the_observed_order_cannot_reach_the_tolerance():
+    """Load 9's second route: the differences between doubled meshes fall at order 2.2-3.3 (0.25, 0.053,
+    0.0067, 6.7e-4 on 24 ... 192 intervals), so 1e-6 would need about 2300 intervals: the doubling stops
+    after 96 instead of solving 384. A history falling at order 8 is not given up, nor one of two doublings."""
+    from symfold.bistrip.accuracy import MAX_INTERVALS, beyond_the_mesh_limit
+
+    load_9 = [{"intervals": n, "difference": d} for n, d in ((24, 0.2472), (48, 0.05278), (96, 0.006666))]
+    reason = beyond_the_mesh_limit(load_9, 1e-6)
+    assert reason is not None and f"beyond the mesh limit of {MAX_INTERVALS}" in reason and "order 3" in reason
+    assert beyond_the_mesh_limit(load_9[:2], 1e-6) is None
+    fast = [{"intervals": n, "difference": d} for n, d in ((8, 1e-2), (16, 4e-5), (32, 1.6e-7))]
+    assert beyond_the_mesh_limit(fast, 1e-9) is None
+    assert beyond_the_mesh_limit(fast, 1e-15) is not None  # below what order 8 reaches by the mesh limit
+
+
+def test_a_physical_reason_of_the_second_route_replaces_a_numerical_one_of_the_first():
+    """The load's reason is the first route's when physical (a limit point), else the second route's."""
+    from symfold.bistrip.solve import _with_second_route
+
+    numerical = SolverError("could not step onto the branch", status="branch_switch_failed")
+    limit = SolverError("turns back", status="turned_back")
+    mesh = SolverError("not mesh-converged", status="not_mesh_converged")
+    assert _with_second_route(numerical, mesh).status == "not_mesh_converged"
+    assert _with_second_route(limit, mesh).status == "turned_back"
+    assert _with_second_route(numerical, SolverError("x", status="corrector_failed")).status == "branch_switch_failed"

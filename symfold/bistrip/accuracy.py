@@ -149,7 +149,7 @@ def _with_bound(result, bound, detail, build_strips):
 
 
 def solve_to_tolerance(problem, tol: float, options: dict, initial_guess=None, build_strips: bool = True,
-                       start: int = START_INTERVALS, direct=None) -> BistripResult:
+                       start: int = START_INTERVALS, direct=None, give_up_early: bool = False) -> BistripResult:
     """Double the mesh from ``start`` intervals until the field-error bound is below ``tol``.
 
     ``direct(problem, options, guess)`` solves on one mesh (the direct solve with the continuation
@@ -157,22 +157,51 @@ def solve_to_tolerance(problem, tol: float, options: dict, initial_guess=None, b
     differences stop falling first (the round-off floor) or the mesh limit is reached, the best one with
     ``report["accuracy"]["met"]`` False and the reason. A start mesh that does not solve, or whose solution
     does not persist on twice the intervals (a coarse-mesh artefact), is retried once on ``START_RETRY``
-    times the intervals; the attempt is listed in ``field_error_detail["start_retry"]``.
+    times the intervals; the attempt is listed in ``field_error_detail["start_retry"]``. ``give_up_early``:
+    raise SolverError ``not_mesh_converged`` as soon as the observed order predicts that the tolerance is out
+    of reach within ``MAX_INTERVALS`` (:func:`beyond_the_mesh_limit`), instead of solving the finest meshes.
     """
     try:
-        return _double(problem, tol, dict(options, nodes=int(start)), initial_guess, build_strips, direct)
+        return _double(problem, tol, dict(options, nodes=int(start)), initial_guess, build_strips, direct,
+                       give_up_early)
     except SolverError as failure:
+        if getattr(failure, "beyond_the_mesh_limit", False):  # given up by the observed order: no retry
+            raise
         retry = START_RETRY * int(start)
         if retry > MAX_INTERVALS // 2:
             raise
         first = {"intervals": int(start), "status": getattr(failure, "status", type(failure).__name__),
                  "message": str(failure)[:300]}
-    result = _double(problem, tol, dict(options, nodes=retry), initial_guess, build_strips, direct)
+    result = _double(problem, tol, dict(options, nodes=retry), initial_guess, build_strips, direct, give_up_early)
     detail = {**result.field_error_detail, "start_retry": first}
     return dataclasses.replace(result, field_error_detail=detail)
 
 
-def _double(problem, tol, options, initial_guess, build_strips, direct) -> BistripResult:
+def beyond_the_mesh_limit(history: list, tol: float, factor: float = 10.0) -> str | None:
+    """Why the tolerance is out of reach within ``MAX_INTERVALS``, or None: from three or more doublings, the
+    larger of the last two observed orders p (|u_N − u_2N| falling like 2^−p a doubling) extrapolates the last
+    difference over the doublings left; out of reach when twice that is still ``factor`` × ``tol``."""
+    if len(history) < 3:
+        return None
+    d = [entry["difference"] for entry in history[-3:]]
+    if not all(value > 0 for value in d):
+        return None
+    order = max(np.log2(d[0] / d[1]), np.log2(d[1] / d[2]))
+    if order <= 0:
+        return None
+    left, intervals = 0, history[-1]["intervals"]
+    while 4 * intervals <= MAX_INTERVALS:
+        intervals, left = 2 * intervals, left + 1
+    predicted = d[2] / 2.0 ** (order * left)
+    if 2.0 * predicted <= factor * tol:
+        return None
+    needed = history[-1]["intervals"] * (2.0 * d[2] / tol) ** (1.0 / order)
+    return (f"the differences {', '.join(f'{v:.2g}' for v in d)} on {history[-3]['intervals']}, "
+            f"{history[-2]['intervals']}, {history[-1]['intervals']} intervals fall at order {order:.2g}: the "
+            f"tolerance {tol:g} needs about {needed:.0f} intervals, beyond the mesh limit of {MAX_INTERVALS}")
+
+
+def _double(problem, tol, options, initial_guess, build_strips, direct, give_up_early=False) -> BistripResult:
     current = direct(problem, options, initial_guess)
     history, solutions = [], []
     while True:
@@ -200,6 +229,12 @@ def _double(problem, tol, options, initial_guess, build_strips, direct) -> Bistr
             return _finish(*solutions[k], history[: k + 1], tol, False,
                            f"the round-off floor of about {2 * history[k]['difference']:.2g}", build_strips,
                            full_history=history)
+        hopeless = beyond_the_mesh_limit(history, tol) if give_up_early else None
+        if hopeless:
+            failure = SolverError(f"the solution is not mesh-converged within the mesh limit: {hopeless}",
+                                  status="not_mesh_converged")
+            failure.beyond_the_mesh_limit = True
+            raise failure
         options = dict(options, nodes=2 * options["nodes"])
         current = fine
 

@@ -116,12 +116,14 @@ def rigid_state(rigid: BistripResult, stations, stiffness: float = np.inf) -> np
 
 def solve_in_plane(rigid: BistripResult, in_plane_stiffness: float, *, nodes: int | None = None, degree: int = 5,
                    scheme: str = "legendre", grading: float | None = None, tol: float = 1e-10,
-                   steps_per_decade: int = 1) -> InPlaneResult:
+                   steps_per_decade: int = 1, soft_start: bool = False) -> InPlaneResult:
     """The finite in-plane stiffness solution near the rigid solution ``rigid`` (the paper's ends).
 
     ``in_plane_stiffness`` EI_g (both strips): from the first of START_RATIOS × max EI that converges down
-    to it, ``steps_per_decade`` Newton solves per decade, each from the last. Raises SolverError (with the
-    Newton status and the EI_g reached) when a solve fails.
+    to it, ``steps_per_decade`` Newton solves per decade, each from the last; where the rigid multipliers
+    blow up, from the rigid state at EI_g itself first. ``soft_start``: skip the rigid starts (the soft start
+    at ``LOW_START`` raised to EI_g). Raises SolverError (with the Newton status and the EI_g reached) when a
+    solve fails.
     """
     stiffness = validate.number(in_plane_stiffness, "in_plane_stiffness", positive=True)
     if rigid.ends != "paper":
@@ -133,8 +135,13 @@ def solve_in_plane(rigid: BistripResult, in_plane_stiffness: float, *, nodes: in
     mesh, residual, jacobian = _system(int(nodes), int(degree), scheme, float(grading))
     scale = max(rigid.parameters.bending_stiffness + rigid.parameters.torsional_stiffness)
     failure, solved = None, False
-    # where the rigid multipliers blow up (a flat crossing with M1 != 0) no large EI_g starts it: the soft start
-    ratios = () if (rigid.report or {}).get("multipliers_blow_up") else START_RATIOS
+    # where the rigid multipliers blow up (a flat crossing with M1 != 0) the finite model has a layer at the
+    # crossing: Newton from the rigid state at the EI_g asked (on a mesh that resolves the layer), then from the
+    # larger START_RATIOS, and last the soft start (which follows another branch, "Finite in-plane stiffness")
+    blow_up = bool((rigid.report or {}).get("multipliers_blow_up"))
+    ratios = ((stiffness / scale,) + tuple(r for r in START_RATIOS if r * scale > stiffness)) if blow_up \
+        else START_RATIOS
+    ratios = () if soft_start else ratios
     for start_ratio in ratios:  # the first solve from the rigid state can be too ill-conditioned
         start = max(start_ratio * scale, stiffness)
         try:
@@ -143,7 +150,7 @@ def solve_in_plane(rigid: BistripResult, in_plane_stiffness: float, *, nodes: in
             break
         except SolverError as error:
             failure = failure or error
-            if start == stiffness:
+            if start == stiffness and not blow_up:
                 break
     if not solved:
         # a rigid solution through a flat crossing with M1 != 0: the finite model's in-plane moments there are
@@ -164,7 +171,7 @@ def solve_in_plane(rigid: BistripResult, in_plane_stiffness: float, *, nodes: in
                       wall_time_s=time.perf_counter() - begin, nodes=int(nodes),
                       extra={"method": f"collocation ({scheme}, degree {degree}) + Newton, EI_g "
                                        f"{'lowered' if start >= stiffness else 'raised'} from {start:.3g} in {count} "
-                                       "solves", "grading": grading})
+                                       "solves", "grading": grading, "degree": int(degree), "scheme": scheme})
     return _result(w, mesh, rigid, stiffness, p, info)
 
 
@@ -337,10 +344,111 @@ def convergence_to_rigid(rigid: BistripResult, ratios=(1e1, 1e2, 1e3, 1e4, 1e5),
     return rows
 
 
+def finite_states_at(finite: InPlaneResult, stations) -> np.ndarray:
+    """The finite model's state (8, m) at ``stations`` (arclength): its collocation polynomial."""
+    extra = finite.solver.extra
+    mesh, _, _ = _system(int(finite.solver.nodes), int(extra.get("degree", 5)), extra.get("scheme", "legendre"),
+                         float(extra.get("grading", 0.0)))
+    n_nodes = mesh.intervals + 1
+    X_nodes = finite.vector[: NX * n_nodes].reshape(n_nodes, NX).T
+    X_colloc = finite.vector[NX * n_nodes:].reshape(-1, NX).T
+    return mesh.interpolate(X_nodes, X_colloc, np.asarray(stations, dtype=float) / finite.s[-1])
+
+
+def refine_in_plane(finite: InPlaneResult, rigid: BistripResult, nodes: int, *, tol: float = 1e-10) -> InPlaneResult:
+    """``finite`` solved again on ``nodes`` intervals (its degree and grading), Newton from its own collocation
+    polynomial: the same branch on a finer mesh, for a mesh study. Raises SolverError with Newton's status."""
+    extra = finite.solver.extra
+    degree, scheme = int(extra.get("degree", 5)), extra.get("scheme", "legendre")
+    grading = float(extra.get("grading", 0.0))
+    begin = time.perf_counter()
+    mesh, residual, jacobian = _system(int(nodes), degree, scheme, grading)
+    L = finite.s[-1]
+    at_nodes = finite_states_at(finite, mesh.nodes * L)
+    at_colloc = finite_states_at(finite, mesh.collocation_stations.reshape(-1) * L)
+    w = np.concatenate([at_nodes.ravel(order="F"), at_colloc.ravel(order="F")])
+    p = _parameters(rigid, finite.in_plane_stiffness)
+
+    def evaluate(v):
+        return np.asarray(residual(v, p)).ravel(), jacobian(v, p).tocsc()
+
+    for damping in ("none", "merit"):
+        solve = deflated_newton(evaluate, w, Deflation(), tol=tol, max_iterations=40, column_order="NATURAL",
+                                damping=damping)
+        if solve.success:
+            break
+    if not solve.success:
+        raise SolverError(f"the finite in-plane stiffness model did not converge on {nodes} intervals from its "
+                          f"solution on {finite.solver.nodes}: {solve.status}", status=solve.status,
+                          iterations=solve.iterations)
+    info = SolverInfo(status="Solve_Succeeded", success=True, iterations=solve.iterations,
+                      wall_time_s=time.perf_counter() - begin, nodes=int(nodes),
+                      extra={**extra, "method": f"refined from {finite.solver.nodes} intervals"})
+    return _result(solve.w, mesh, rigid, finite.in_plane_stiffness, p, info)
+
+
+def _fields_at(finite: InPlaneResult, rigid: BistripResult, stations):
+    """(κ, τ, in-plane moments (2, m)) of the finite solution at ``stations``."""
+    X = finite_states_at(finite, stations)
+    p = _parameters(rigid, finite.in_plane_stiffness)
+    count = X.shape[1]
+    _, kinematics, m2, _ = (np.array(v) for v in _mapped_moments(count)(X, np.tile(p[1:9, None], count),
+                                                                        np.tile(p[9:13, None], count)))
+    return X[0], kinematics[1], m2
+
+
+def mesh_study(rigid: BistripResult, ratios=(1e1, 1e2, 1e3), meshes=(24, 48, 96), *, start_nodes: int | None = None,
+               stations: int = 401, end_zone: float = 0.1, **options) -> list[dict]:
+    """For each EI_g / max EI in ``ratios``: the finite model on each of ``meshes`` (``solve_in_plane`` on
+    ``start_nodes`` intervals, default the first mesh, then solved again on each mesh from that solution: one
+    branch on every mesh), its difference to ``rigid`` over ``stations``
+    uniform stations (max |Δκ|, |Δτ|; also away from the ends, s/L in [end_zone, 1 − end_zone]), κ at s = 0,
+    the largest in-plane moment, and the mesh's own error: max |κ_n − κ_finest| with the observed order
+    log2 of the ratio of successive changes (meshes doubling)."""
+    scale = max(rigid.parameters.bending_stiffness + rigid.parameters.torsional_stiffness)
+    L = rigid.parameters.length
+    s = np.linspace(0.0, L, stations)
+    inner = (s >= end_zone * L) & (s <= (1.0 - end_zone) * L)
+    R = rigid.states_at(s)
+    rows = []
+    for ratio in ratios:
+        solutions, failure, route = [], None, None
+        try:
+            start = solve_in_plane(rigid, ratio * scale, nodes=start_nodes or meshes[0], **options)
+            route = start.solver.extra["method"]
+            solutions = [start if nodes == start.solver.nodes else refine_in_plane(start, rigid, nodes)
+                         for nodes in meshes]
+        except SolverError as error:
+            failure = error.status
+        fields = [_fields_at(f, rigid, s) for f in solutions]
+        changes = [float(np.max(np.abs(a[0] - b[0]))) for a, b in zip(fields, fields[1:])]
+        orders = [float(np.log2(a / b)) if b > RATE_FLOOR and a > RATE_FLOOR else None
+                  for a, b in zip(changes, changes[1:])]
+        row = {"ratio": float(ratio), "meshes": [f.solver.nodes for f in solutions], "failed": failure, "route": route,
+               "mesh_changes": changes, "observed_orders": orders}
+        if fields:
+            kappa, torsion, m2 = fields[-1]
+            row.update({"curvature": float(np.max(np.abs(kappa - R[0]))),
+                        "torsion": float(np.max(np.abs(torsion - R[2]))),
+                        "curvature_inside": float(np.max(np.abs(kappa - R[0])[inner])),
+                        "torsion_inside": float(np.max(np.abs(torsion - R[2])[inner])),
+                        "in_plane_moments": float(np.max(np.abs(m2 - R[3:5]))) if np.all(np.isfinite(R[3:5]))
+                        else None,
+                        "max_in_plane_moment": float(np.max(np.abs(m2))), "end_curvature": float(kappa[0])})
+        rows.append(row)
+    for before, after in zip(rows, rows[1:]):
+        for key in ("curvature", "torsion", "curvature_inside", "torsion_inside"):
+            a, b = before.get(key), after.get(key)
+            after[f"rate_{key}"] = (float(-np.log(b / a) / np.log(after["ratio"] / before["ratio"]))
+                                    if a and b and a > RATE_FLOOR and b > RATE_FLOOR else None)
+    return rows
+
+
 def with_in_plane(rigid: BistripResult, in_plane_stiffness: float, **options) -> BistripResult:
     """``rigid`` with its finite in-plane counterpart under ``report["in_plane"]``."""
     finite = solve_in_plane(rigid, in_plane_stiffness, **options)
     return dataclasses.replace(rigid, report={**rigid.report, "in_plane": finite.to_dict()})
 
 
-__all__ = ["InPlaneResult", "convergence_to_rigid", "rigid_state", "solve_in_plane", "with_in_plane"]
+__all__ = ["InPlaneResult", "convergence_to_rigid", "finite_states_at", "mesh_study", "refine_in_plane", "rigid_state",
+           "solve_in_plane", "with_in_plane"]

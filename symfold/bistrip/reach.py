@@ -24,6 +24,10 @@ from symfold.errors import SolverError
 from symfold.mechanics.arclength import CurvePoint
 from symfold.results import SolverInfo
 
+#: the stops that are physical limits of the load: a limit point, the fold
+#: closing, the rigid model's moment singularity at a flat crossing, a solution the mesh does not resolve
+PHYSICAL_REASONS = frozenset({"turned_back", "fold_closing", "moment_singularity", "not_mesh_converged"})
+
 
 @dataclass
 class Leg:

@@ -23,7 +23,7 @@ from symfold.bistrip import accuracy
 from symfold.bistrip.guess import InitialGuess
 from symfold.bistrip.model import BistripParameters, BistripResult
 from symfold.bistrip.problem import BistripProblem
-from symfold.bistrip.reach import Unreachable, reach_from_anchor, solve_by_continuation
+from symfold.bistrip.reach import PHYSICAL_REASONS, Unreachable, reach_from_anchor, solve_by_continuation
 from symfold.bistrip.transcription import CONTINUATION, solve_options, solve_problem
 from symfold.errors import SolverError
 
@@ -116,7 +116,7 @@ def _second_route(problem, tol, options, build_strips, failure):
         anchored = reach_from_anchor(problem, degree=options["degree"], scheme=options["scheme"],
                                      solver_options=options)
         result = accuracy.solve_to_tolerance(problem, tol, options, anchored, build_strips, anchored.solver.nodes,
-                                             newton_only)
+                                             newton_only, give_up_early=True)
         if not result.report.get("accuracy", {}).get("met", True):
             raise SolverError(f"the second route's solution does not meet the tolerance: "
                               f"{result.field_error_detail.get('note', '')}", status="not_mesh_converged")
@@ -133,6 +133,9 @@ def _second_route(problem, tol, options, build_strips, failure):
 def _with_second_route(failure, second):
     message = f"{getattr(failure, 'message', failure)} | second route (from the paper's mode 2): " \
               f"{getattr(second, 'message', second)}"
+    # the reason is the first route's when it is a physical one, else the second route's when that is
+    status = failure.status if failure.status in PHYSICAL_REASONS or second.status not in PHYSICAL_REASONS \
+        else second.status
     if isinstance(failure, Unreachable):
-        return Unreachable(message, failure.status, failure.legs)
-    return SolverError(message, status=failure.status, hint=failure.hint)
+        return Unreachable(message, status, failure.legs)
+    return SolverError(message, status=status, hint=failure.hint)
