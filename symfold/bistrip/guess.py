@@ -75,17 +75,19 @@ def _multipliers_for_zero_moment(x, parameters):
 
 @lru_cache(maxsize=64)
 def uniform_state_curvature(parameters: BistripParameters) -> float:
-    """κ of the unloaded uniform state (N = 0, τ = 0, κ constant) of the derived system, by bisection."""
+    """κ of the unloaded uniform state (N = 0, τ = 0, κ constant) of the derived system, by multisection: 16
+    rounds of 32 sub-intervals (the 2^80 narrowing of 80 bisections, one vectorised evaluation a round)."""
     lo = parameters.minimum_curvature
     hi = 50.0 * lo + 10.0
 
     def residual(k):
-        x = np.zeros((8, 1))
+        k = np.atleast_1d(np.asarray(k, dtype=float))
+        x = np.zeros((8, k.size))
         x[CURVATURE] = k
         x[MULTIPLIERS] = _multipliers_for_zero_moment(x, parameters)
-        return rhs(x, parameters)[CURVATURE_DERIVATIVE, 0]  # κ″ must vanish
+        return np.asarray(rhs(x, parameters))[CURVATURE_DERIVATIVE]  # κ″ must vanish
 
-    a, b = residual(lo), residual(hi)
+    a, b = residual([lo, hi])
     if not (np.isfinite(a) and np.isfinite(b)) or a * b > 0:
         from symfold.errors import SpecError
 
@@ -93,12 +95,11 @@ def uniform_state_curvature(parameters: BistripParameters) -> float:
                                             f"bending) has no curvature in [{lo:.6g}, {hi:.6g}]: above the largest "
                                             "|geodesic curvature| + margin it needs a stiffer crease spring or a "
                                             "rest angle further from zero")
-    for _ in range(80):
-        mid = 0.5 * (lo + hi)
-        r = residual(mid)
-        if r * a > 0:
-            lo, a = mid, r
-        else:
-            hi = mid
-    return 0.5 * (lo + hi)
+    for _ in range(16):
+        grid = np.linspace(lo, hi, 33)
+        inner = residual(grid[1:-1])
+        change = int(np.argmax(np.append(inner * a <= 0, True)))  # the first sub-interval whose sign changes
+        lo, hi = grid[change], grid[change + 1]
+        a = a if change == 0 else inner[change - 1]
+    return float(0.5 * (lo + hi))
 
