@@ -403,8 +403,8 @@ def mesh_study(rigid: BistripResult, ratios=(1e1, 1e2, 1e3), meshes=(24, 48, 96)
     ``start_nodes`` intervals, default the first mesh, then solved again on each mesh from that solution: one
     branch on every mesh), its difference to ``rigid`` over ``stations``
     uniform stations (max |Δκ|, |Δτ|; also away from the ends, s/L in [end_zone, 1 − end_zone]), κ at s = 0,
-    the largest in-plane moment, and the mesh's own error: max |κ_n − κ_finest| with the observed order
-    log2 of the ratio of successive changes (meshes doubling)."""
+    the largest in-plane moment, and the mesh's own error: the changes max |κ_n − κ_next| between successive
+    meshes, with the observed order log2 of the ratio of successive changes (meshes doubling)."""
     scale = max(rigid.parameters.bending_stiffness + rigid.parameters.torsional_stiffness)
     L = rigid.parameters.length
     s = np.linspace(0.0, L, stations)
