@@ -29,3 +29,24 @@ def test_an_unknown_state_is_refused():
     result = bistrip.solve_bistrip(None, ends="pinned", load=0.3, build_strips=False, **MESH)
     with pytest.raises(SpecError, match="state"):
         stability(result, **MESH, state="kappa")
+
+
+def test_pinned_and_clamped_ends_approach_the_flat_state_without_crossing_it():
+    """The mirror pair with a nearly flat rest state (K = 0.03, L = π/κg, unloaded θ = −2.556): a pinned
+    tension P = −5 brings θ to within 0.04 of −π everywhere, clamped −5 and +5 within 0.13 and 0.23, and none
+    crosses it (the flat state is the straightest crease the rigid strips allow; docs/bistrip.md, "Paths")."""
+    import numpy as np
+
+    from symfold.bistrip.model import BistripParameters
+    from symfold.bistrip.regular import regular_states_at
+
+    parameters = BistripParameters(length=10.47, crease_stiffness=0.03)
+    stations = np.linspace(0.0, parameters.length, 801)
+    for ends, load, closest in (("pinned", -5.0, 0.04), ("clamped", -5.0, 0.13), ("clamped", 5.0, 0.23)):
+        result = bistrip.solve_bistrip(None, ends=ends, load=load, parameters=parameters, nodes=24, grading=0.5,
+                                       build_strips=False, field_error=False)
+        fold = regular_states_at(result, stations)[0]
+        assert not result.report.get("flat_crossings"), (ends, load)
+        assert np.all(fold > -np.pi) and np.all(fold < -2.1), (ends, load, fold.min(), fold.max())
+        assert fold.min() < -np.pi + closest, (ends, load, fold.min())
+        assert stability(result, nodes=24, grading=0.5)["morse_index"] is not None
