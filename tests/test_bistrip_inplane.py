@@ -95,7 +95,9 @@ def test_the_finite_model_starts_from_a_rigid_solution_through_a_flat_crossing()
     """Load 2 of the random set (N0 = (0.051, -0.023, 0.066), same torsion ends) crosses the flat state with
     M1 != 0, where the rigid multipliers blow up. The finite model starts from its fold angles with the sign of
     κni (α2 on the sheet of α1 − θ) at a soft EI_g = 10 EI and solves there; EI_g = 300 EI is reached by raising
-    EI_g from it, and every in-plane moment is finite."""
+    EI_g from it (on 24 intervals Newton from the rigid state at 300 EI does not converge), and every
+    in-plane moment is finite. That raised branch has no rigid limit (docs/bistrip.md, "Finite in-plane
+    stiffness"; the next tests)."""
     from symfold import bistrip
 
     rigid = bistrip.solve_bistrip((0.051, -0.023, 0.066), "same", nodes=24, grading=0.5, build_strips=False)

@@ -121,9 +121,9 @@ def solve_in_plane(rigid: BistripResult, in_plane_stiffness: float, *, nodes: in
 
     ``in_plane_stiffness`` EI_g (both strips): from the first of START_RATIOS × max EI that converges down
     to it, ``steps_per_decade`` Newton solves per decade, each from the last; where the rigid multipliers
-    blow up, from the rigid state at EI_g itself first. ``soft_start``: skip the rigid starts (the soft start
-    at ``LOW_START`` raised to EI_g). Raises SolverError (with the Newton status and the EI_g reached) when a
-    solve fails.
+    blow up, from the rigid state at EI_g itself, then the soft start. ``soft_start``: skip the rigid starts
+    (the soft start at ``LOW_START`` raised to EI_g). Raises SolverError (with the Newton status and the EI_g
+    reached) when a solve fails.
     """
     stiffness = validate.number(in_plane_stiffness, "in_plane_stiffness", positive=True)
     if rigid.ends != "paper":
@@ -136,12 +136,11 @@ def solve_in_plane(rigid: BistripResult, in_plane_stiffness: float, *, nodes: in
     scale = max(rigid.parameters.bending_stiffness + rigid.parameters.torsional_stiffness)
     failure, solved = None, False
     # where the rigid multipliers blow up (a flat crossing with M1 != 0) the finite model has a layer at the
-    # crossing: Newton from the rigid state at the EI_g asked (on a mesh that resolves the layer), then from the
-    # larger START_RATIOS, and last the soft start (which follows another branch, "Finite in-plane stiffness")
+    # crossing: Newton from the rigid state at the EI_g asked (on a mesh that resolves the layer; lowering from
+    # the larger START_RATIOS never converged where this did not), and last the soft start (which follows
+    # another branch, docs/bistrip.md "Finite in-plane stiffness")
     blow_up = bool((rigid.report or {}).get("multipliers_blow_up"))
-    ratios = ((stiffness / scale,) + tuple(r for r in START_RATIOS if r * scale > stiffness)) if blow_up \
-        else START_RATIOS
-    ratios = () if soft_start else ratios
+    ratios = () if soft_start else (stiffness / scale,) if blow_up else START_RATIOS
     for start_ratio in ratios:  # the first solve from the rigid state can be too ill-conditioned
         start = max(start_ratio * scale, stiffness)
         try:
