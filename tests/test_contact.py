@@ -111,6 +111,34 @@ def test_a_tilted_sheet_through_a_flat_one_has_its_penetration_depth():
         0.05, abs=1e-12)
 
 
+def test_the_pruned_gap_is_the_smallest_distance_over_every_pair():
+    """surface_gap measures only the pairs that can hold the smallest distance (a search radius from the nearest
+    centres, a projection pre-test where the surfaces cross): against every vertex-triangle pair both ways, on
+    wavy sheets facing each other at several offsets and windows, it is the same number."""
+    from symfold.geometry.intersection import grid_triangle_vertices
+
+    rng = np.random.default_rng(7)
+    for trial in range(4):
+        a, s = _sheet(n=25)
+        b, _ = _sheet(n=25, height=0.05 + 0.2 * trial, shift=0.3 * trial)
+        a[..., 2] += 0.03 * np.sin(6.0 * a[..., 0] + rng.random())
+        b[..., 2] += 0.03 * np.cos(5.0 * b[..., 1] + rng.random())
+        s_b = s + 0.3 * trial
+        window = 0.1 * trial
+        best = np.inf
+        for (p, sp), (q, sq) in (((a, s), (b, s_b)), ((b, s_b), (a, s))):
+            triangles, station, _ = grid_triangle_vertices(q)
+            middle = 0.5 * (sq[station] + sq[station + 1])
+            points, own = p.reshape(-1, 3), np.repeat(sp, p.shape[1])
+            i, j = np.meshgrid(np.arange(len(points)), np.arange(len(triangles)), indexing="ij")
+            i, j = i.ravel(), j.ravel()
+            keep = np.abs(own[i] - middle[j]) >= window
+            closest, _ = point_triangle_closest(points[i[keep]], triangles[j[keep]])
+            best = min(best, float(np.min(np.linalg.norm(points[i[keep]] - closest, axis=1))))
+        gap = surface_gap(a, b, s, s_b, window=window, crossing=False, reach=1.0)
+        assert gap.distance == best
+
+
 @pytest.fixture(scope="module")
 def degenerate_path():
     parameters = bistrip.BistripParameters()

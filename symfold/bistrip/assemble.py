@@ -99,11 +99,23 @@ def collocation_frames(mesh, Xc, length: float) -> np.ndarray:
     return nodes
 
 
+#: the last stations a dense output was evaluated at, and its values there: integrate_frenet asks for κ and then
+#: τ at the same stations, and the regular state's dense output maps all eight entries at once
+_LAST_SAMPLES: list = [None, None, None]
+
+
+def _sampled(dense, stations) -> np.ndarray:
+    key = (stations.shape, stations.tobytes())
+    if _LAST_SAMPLES[0] is not dense or _LAST_SAMPLES[1] != key:
+        _LAST_SAMPLES[:] = [dense, key, np.asarray(dense(stations), dtype=float)]
+    return _LAST_SAMPLES[2]
+
+
 def _field(dense, row: int):
     """One state of the collocation polynomial as a function of s (scalars or arrays), for integrate_frenet:
     the crease is rebuilt from the solution's own interpolant (no spline of its samples)."""
     def value(stations):
-        out = np.asarray(dense(np.atleast_1d(np.asarray(stations, dtype=float))), dtype=float)[row]
+        out = _sampled(dense, np.atleast_1d(np.asarray(stations, dtype=float)))[row].copy()
         return out if np.ndim(stations) else float(out[0])
     return value
 

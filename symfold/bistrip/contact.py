@@ -134,21 +134,27 @@ def _bisect(low, high, path, problem, mesh, mesh_options) -> dict:
         middle = curve.arclength.step(inside, 0.5 * (outside_arclength - inside.arclength))
         if middle is None:
             return {"bisected": False, "note": "the corrector failed inside the bracket; the bracket is the two "
-                    "path points", "halvings": halvings, **_bracket(last_good, first_bad)}
+                    "path points", "halvings": halvings, **_bracket(_measured(last_good), _measured(first_bad))}
         result = _result(problem, mesh, middle.w, middle.parameter * scale)
-        contact = strip_contact(result)
         summary = {"load_factor": middle.parameter * scale, "load": float(result.load if problem.ends != "paper"
                                                                             else np.linalg.norm(
                                                                                 result.applied_force)),
                    "end_displacement": float(result.end_displacement)}
-        record = (_Probe(**summary), contact.to_dict())
-        if contact.admissible:
+        record = (_Probe(**summary), result)  # the gap is measured only for the bracket's final ends
+        if not any(result.report.get("intersection", {}).values()):  # admissible (strip_contact's verdict)
             inside, last_good = middle, record
         else:
             outside_arclength, first_bad = middle.arclength, record
         halvings += 1
+    last_good, first_bad = (_measured(record) for record in (last_good, first_bad))
     return {"bisected": True, "halvings": halvings, "arclength_bracket": float(outside_arclength - inside.arclength),
             **_bracket(last_good, first_bad)}
+
+
+def _measured(record):
+    """A bracket end as (point, contact dict): a path point's own, or a bisection probe's strips measured."""
+    point, contact = record
+    return record if isinstance(contact, dict) else (point, strip_contact(contact).to_dict())
 
 
 @dataclass(frozen=True)

@@ -69,11 +69,13 @@ def buckling_deck(mesh: OrigamiMesh, thickness: float, youngs: float, poisson: f
 
 
 def path_deck(mesh: OrigamiMesh, xyz, thickness: float, youngs: float, poisson: float, shortening: float,
-              initial_increment: float, max_increment: float, constraint=None, max_increments: int = 2000) -> Deck:
+              initial_increment: float, max_increment: float, constraint=None, max_increments: int = 2000,
+              field_output: bool = False) -> Deck:
     """Geometrically nonlinear (*STATIC, NLGEOM) end shortening of the (imperfect) origami ``xyz``.
 
     The sliding end is moved towards the fixed end by ``shortening``; increments are fractions of the
-    step (time 0 to 1), automatic between 1e-6 and ``max_increment``.
+    step (time 0 to 1), automatic between 1e-6 and ``max_increment``. ``field_output``: every node's
+    displacement at every increment in the .frd file too (for the strips' crossings).
     """
     base = _base(mesh, xyz, thickness, youngs, poisson, constraint)
     step = Step(procedure="STATIC", data=(float(initial_increment), 1.0, 1e-6, float(max_increment)), nlgeom=True,
@@ -81,7 +83,8 @@ def path_deck(mesh: OrigamiMesh, xyz, thickness: float, youngs: float, poisson: 
                 boundaries=(Boundary(str(mesh.sliding_end), 1, 1, -float(shortening)),),
                 outputs=(Output("NODE PRINT", (("NSET", "LOADEND"), ("TOTALS", "ONLY")), ("RF",)),
                          Output("NODE PRINT", (("NSET", "LOADEND"),), ("U",)),
-                         Output("NODE PRINT", (("NSET", "CREASEA"),), ("U",))))
+                         Output("NODE PRINT", (("NSET", "CREASEA"),), ("U",)))
+                + ((Output("NODE FILE", (("OUTPUT", "2D"),), ("U",)),) if field_output else ()))
     heading = (f"symfold degenerate origami path: R={mesh.radius:g} theta={mesh.arc_angle_deg:g}deg "
                f"width={mesh.width:g} {mesh.element_type} {mesh.across}x{mesh.along}")
     return Deck(heading=heading, steps=(step,), **base)

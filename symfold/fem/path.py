@@ -17,7 +17,7 @@ from __future__ import annotations
 import contextlib
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -25,9 +25,10 @@ from symfold.errors import SolverError, SpecError
 from symfold.fem import reduced
 from symfold.fem.buckling import DEFAULT_ELEMENTS, bending_stiffness, buckle, validate
 from symfold.fem.deck import write_deck
+from symfold.fem.interpenetration import first_interpenetration
 from symfold.fem.mesh import origami_mesh
 from symfold.fem.model import path_deck
-from symfold.fem.results import history, node_print_tables
+from symfold.fem.results import frd_blocks, history, node_print_tables
 from symfold.fem.run import DEFAULT_TIMEOUT_S, run_ccx
 from symfold.progress import progress
 from symfold.results import Result, SolverInfo, internal
@@ -66,6 +67,7 @@ class FemPathResult(Result):
     solver: SolverInfo
     runs: tuple = ()  # per imperfection: {"imperfection", "shortening", "load_coefficient"}
     crease: np.ndarray = internal(default=None, repr=False, compare=False)  # strip A's crease at the last increment
+    contact: dict = field(default_factory=dict)  # check_contact: the strips' crossings per increment, the first
 
 def _constraint(mode: str, constraint: str):
     if constraint not in CONSTRAINTS:
@@ -76,7 +78,7 @@ def _constraint(mode: str, constraint: str):
 
 
 def _run(grid, perturbed, thickness, youngs, poisson, width, radius, max_shortening, increments, constraint,
-         timeout_s, threads, label, show_progress):
+         timeout_s, threads, label, show_progress, field_output=False):
     """One displacement-controlled ccx run: (shortening δy κg, c, crease displacement, times, output)."""
     # ccx's convergence tests have absolute floors (a thin sheet with E = 1 has forces ~1e-9 and
     # "average force = 0"), so the deck's modulus makes π D ω κg² = 1; with the shortening
@@ -87,7 +89,7 @@ def _run(grid, perturbed, thickness, youngs, poisson, width, radius, max_shorten
     first = min(1.0 / increments, INITIAL_SHORTENING / max_shortening)
     deck = path_deck(grid, perturbed, thickness, deck_youngs, poisson, max_shortening * radius,
                      initial_increment=first, max_increment=1.0 / increments, constraint=constraint,
-                     max_increments=50 * increments)
+                     max_increments=50 * increments, field_output=field_output)
     with progress(total=100, desc=label, enabled=show_progress) as bar:
         def advance(line):
             if "actual step time" in line:
@@ -113,8 +115,11 @@ def trace_path(mode: str = "overlaid", arc_angle_deg: float = 180.0, *, radius: 
                max_shortening: float = DEFAULT_MAX_SHORTENING, increments: int = DEFAULT_INCREMENTS,
                imperfection: float = DEFAULT_IMPERFECTION, extrapolate: bool = False, constraint: str = "auto",
                compare: bool = True, reduced_steps: int = 50, timeout_s: float = DEFAULT_TIMEOUT_S,
-               threads: int | None = None, show_progress: bool = False, curve=None) -> FemPathResult:
-    """Shell load–shortening path of ``mode`` up to ``max_shortening`` (units 1/κg), and `symfold path`'s."""
+               threads: int | None = None, show_progress: bool = False, curve=None,
+               check_contact: bool = False) -> FemPathResult:
+    """Shell load–shortening path of ``mode`` up to ``max_shortening`` (units 1/κg), and `symfold path`'s.
+    ``check_contact``: the deformed strips tested for crossings at every increment (``contact``;
+    symfold.fem.interpenetration)."""
     if mode not in PATH_MODES:
         raise SpecError("mode", f"must be one of {', '.join(PATH_MODES)}, got {mode!r}")
     if curve is not None:
@@ -149,9 +154,12 @@ def trace_path(mode: str = "overlaid", arc_angle_deg: float = 180.0, *, radius: 
         s_run, c_run, crease, times, output = _run(grid, perturbed, thickness, youngs, poisson, width, radius,
                                                    max_shortening, increments, chosen, timeout_s, threads,
                                                    f"fem path ({mode}, ξ = {factor * imperfection:g} h)",
-                                                   show_progress)
-        if c_run[-1] > NO_BUCKLING_FACTOR * max(c_linear, 0.0):
-            raise SolverError(f"the shell did not buckle: c = {c_run[-1]:.3g} at the end against the linear "
+                                                   show_progress, field_output=check_contact and factor == 1.0)
+        # judged at the default shortening at most: far beyond it a buckled path rises past 1.5 c_linear too
+        c_judged = float(np.interp(min(max_shortening, DEFAULT_MAX_SHORTENING), s_run, c_run))
+        if c_judged > NO_BUCKLING_FACTOR * max(c_linear, 0.0):
+            raise SolverError(f"the shell did not buckle: c = {c_judged:.3g} at dy kg = "
+                              f"{min(max_shortening, DEFAULT_MAX_SHORTENING):.3g} against the linear "
                               f"buckling load {c_linear:.3g} (it stayed on the flat branch)", status="no_buckling",
                               hint="a larger --imperfection")
         runs.append({"imperfection": factor * imperfection, "shortening": s_run, "load_coefficient": c_run})
@@ -159,6 +167,7 @@ def trace_path(mode: str = "overlaid", arc_angle_deg: float = 180.0, *, radius: 
         increments_done += int(times.size)
         if factor == 1.0:
             shortening, load, final_crease, final_time = s_run, c_run, crease, float(times[-1])
+            contact = _contact(grid, perturbed, output, max_shortening) if check_contact else {}
     if extrapolate:
         load = 2.0 * load - np.interp(shortening, runs[1]["shortening"], runs[1]["load_coefficient"])
     compared, rows = {}, []
@@ -185,4 +194,13 @@ def trace_path(mode: str = "overlaid", arc_angle_deg: float = 180.0, *, radius: 
                          imperfection=float(imperfection), extrapolated=bool(extrapolate), constraint=chosen,
                          shortening=shortening, load_coefficient=load, linear_buckling_load_coefficient=c_linear,
                          reduced=compared, comparison=tuple(rows), solver=info, runs=tuple(runs),
-                         crease=grid.xyz[grid.crease_a - 1] + final_crease)
+                         crease=grid.xyz[grid.crease_a - 1] + final_crease, contact=contact)
+
+
+def _contact(grid, perturbed, output, max_shortening) -> dict:
+    """The strips' crossings at every increment of one run (its .frd displacements; the shortening is the step
+    time × ``max_shortening``, the boundary's linear ramp)."""
+    blocks = frd_blocks(output.frd, "DISP")
+    ids = np.arange(1, grid.xyz.shape[0] + 1)
+    displacements = [block.by_node(ids)[:, :3] for block in blocks]
+    return first_interpenetration(grid, perturbed, displacements, [b.value * max_shortening for b in blocks])

@@ -35,7 +35,21 @@ def path_text(r) -> str:
     for row in r.comparison:
         red = "" if row["reduced"] is None else f"{row['reduced']:.5f}"
         lines.append(f"  {row['shortening']:>6.3g} {row['fem']:>10.5f} {red:>17}")
+    if r.contact:
+        lines.append(contact_text(r.contact))
     return "\n".join(lines)
+
+
+def contact_text(contact: dict) -> str:
+    """--check-contact: where the deformed strips first cross (symfold.fem.interpenetration), or that they do not."""
+    rows = contact["increments"]
+    separation = max(row["separation"] for row in rows)
+    if not contact["found"]:
+        return (f"  strips: no crossing at any of the {len(rows)} increments (each strip itself"
+                + (", and the pair" if any(row["strips_cross_each_other"] is not None for row in rows) else
+                   f"; the strips lie on each other, separation at most {separation:.2g}") + ")")
+    low, high = contact["shortening_bracket"]
+    return f"  strips: first crossing between dy kg = {low:.4g} and {high:.4g} ({', '.join(contact['crossed'])})"
 
 
 def sweep_text(s) -> str:

@@ -108,33 +108,77 @@ def _prepared(vertices, stations):
     normal /= np.maximum(np.linalg.norm(normal, axis=1, keepdims=True), 1e-300)
     stations = np.asarray(stations, dtype=float)
     middle = 0.5 * (stations[station] + stations[station + 1])  # a quad spans stations i and i + 1
-    return triangles, centre, radius, normal, middle
+    return triangles, centre, radius, normal, middle, _dual_edges(triangles)
+
+
+def _dual_edges(triangles):
+    """Per triangle (a, b, c) the vectors q1, q2 in its plane with (p − a)·q1, (p − a)·q2 the barycentric
+    coordinates of b and c of p's projection (the dual basis of ab, ac); None rows where it is degenerate."""
+    e1, e2 = triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0]
+    g11, g12, g22 = (np.einsum("ij,ij->i", x, y) for x, y in ((e1, e1), (e1, e2), (e2, e2)))
+    determinant = g11 * g22 - g12 * g12
+    degenerate = determinant <= 1e-12 * g11 * g22
+    safe = np.where(degenerate, 1.0, determinant)[:, None]
+    return (g22[:, None] * e1 - g12[:, None] * e2) / safe, (g11[:, None] * e2 - g12[:, None] * e1) / safe, degenerate
+
+
+#: nearest triangle centres of each vertex from which the smallest-distance pass takes its search radius
+_NEAREST_CENTRES = 16
+#: slack of the projection pre-test of the crossing pass (barycentric coordinates, relative height)
+_PROJECTION_SLACK = 1e-9
+
+
+def _candidates(tree_points, tree_centres, distance, own, middle, window):
+    """Vertex-triangle index pairs with centres within ``distance``, pairs nearer than ``window`` in arclength
+    left out: (vertex, triangle, centre distance)."""
+    matrix = tree_points.sparse_distance_matrix(tree_centres, distance, output_type="ndarray")
+    vertex, triangle, apart = matrix["i"].astype(int), matrix["j"].astype(int), matrix["v"]
+    keep = np.abs(own[vertex] - middle[triangle]) >= window
+    return vertex[keep], triangle[keep], apart[keep]
 
 
 def _one_way(vertices, stations, other, window, reach, prune):
     """Exact closest points of the vertices of one grid on the triangles of ``other`` within ``reach``,
-    pairs closer than ``window`` in arclength left out (``prune``: only the triangles that can hold a vertex's
-    closest point): (vertex station, triangle station, distance,
-    signed distance along the triangle's normal, closest point inside the triangle, vertex index)."""
+    pairs closer than ``window`` in arclength left out: (vertex station, triangle station, distance,
+    signed distance along the triangle's normal, closest point inside the triangle, vertex index).
+
+    ``prune`` (the smallest distance is wanted): the pairs with centres within ρ + R are measured (R the largest
+    triangle's radius), ρ the smaller of ``reach`` and an upper bound of the smallest distance (the nearest
+    admissible centre among each vertex's ``_NEAREST_CENTRES`` nearest, plus R): a pair farther out is at least
+    its centre distance − R > ρ away, so none can be closer; and of a vertex's pairs only the triangles that can
+    hold its closest point are measured. Otherwise (the crossing pass, which wants each vertex's closest
+    triangle it lies over) only the pairs whose vertex projects into the triangle within ``reach`` of its plane
+    are measured (a cheap pre-test with slack; the exact test decides)."""
     from scipy.spatial import cKDTree
 
-    triangles, centre, radius, normal, middle = other
+    triangles, centre, radius, normal, middle, (dual1, dual2, degenerate) = other
     points = vertices.reshape(-1, 3)
-    own = np.repeat(np.asarray(stations, dtype=float), vertices.shape[1])
-    matrix = cKDTree(points).sparse_distance_matrix(cKDTree(centre), reach + float(radius.max()),
-                                                    output_type="ndarray")
-    vertex, triangle, apart = matrix["i"].astype(int), matrix["j"].astype(int), matrix["v"]
-    keep = np.abs(own[vertex] - middle[triangle]) >= window
-    vertex, triangle, apart = vertex[keep], triangle[keep], apart[keep]
+    own = np.repeat(np.asarray(stations, dtype=float)[: vertices.shape[0]], vertices.shape[1])
+    tree_points, tree_centres = cKDTree(points), cKDTree(centre)
+    largest = float(radius.max())
+    search = reach
+    if prune:
+        apart, index = tree_centres.query(points, k=min(_NEAREST_CENTRES, len(centre)))
+        admissible = np.abs(own[:, None] - middle[index]) >= window
+        search = min(reach, float(np.min(np.where(admissible, apart, np.inf))) + largest)
+    vertex, triangle, apart = _candidates(tree_points, tree_centres, search + largest, own, middle, window)
     if prune:  # a triangle whose centre is farther than the nearest centre plus two radii holds no closest point
         nearest = np.full(points.shape[0], np.inf)
         np.minimum.at(nearest, vertex, apart)
-        keep = apart <= nearest[vertex] + 2.0 * float(radius.max())
-        vertex, triangle = vertex[keep], triangle[keep]
+        keep = apart <= nearest[vertex] + 2.0 * largest
+    else:  # the vertex over the triangle's face (barycentric coordinates ≥ 0) within reach of its plane
+        offset = points[vertex] - triangles[triangle, 0]
+        u = np.einsum("ij,ij->i", offset, dual1[triangle])
+        v = np.einsum("ij,ij->i", offset, dual2[triangle])
+        height = np.abs(np.einsum("ij,ij->i", offset, normal[triangle]))
+        slack = _PROJECTION_SLACK
+        keep = degenerate[triangle] | ((u >= -slack) & (v >= -slack) & (u + v <= 1.0 + slack)
+                                       & (height <= reach * (1.0 + slack) + slack * largest))
+    vertex, triangle = vertex[keep], triangle[keep]
     closest, inside = point_triangle_closest(points[vertex], triangles[triangle])
     offset = points[vertex] - closest
-    return (own[vertex], middle[triangle], np.linalg.norm(offset, axis=1),
-            np.einsum("ij,ij->i", offset, normal[triangle]), inside, vertex)
+    distance = np.linalg.norm(offset, axis=1)
+    return (own[vertex], middle[triangle], distance, np.einsum("ij,ij->i", offset, normal[triangle]), inside, vertex)
 
 
 def surface_gap(vertices_a, vertices_b, stations_a, stations_b, window: float, crossing: bool,

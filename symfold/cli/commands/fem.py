@@ -56,8 +56,7 @@ def _geometry(p):
                    "(NL even; default 4 and 20 per radian of arc); NA x NL at most 6000 (a buckling run "
                    "about a minute of one core: 16,256 took 39 s and 1.2 GB; a path run pays it per increment)")
     p.add_argument("--no-compare", action="store_true", help="skip the reduced model")
-    p.add_argument("--timeout", type=float, default=None,
-                   help="seconds allowed per ccx run, 1 to 604800 (default 900)")
+    p.add_argument("--timeout", type=float, default=None, help="seconds allowed per ccx run, 1 to 604800 (default 900)")
     p.add_argument("--threads", type=int, default=None,
                    help="ccx threads, 1 to the usable cores (default 1: more gain under 10 %% alone and run much "
                         "slower beside another process)")
@@ -92,6 +91,7 @@ def add_arguments(parser):
     p.add_argument("--extrapolate", action="store_true", help="also run 2 x the imperfection and report "
                    "2 c(xi) - c(2 xi), the perfect sheet")
     p.add_argument("--constraint", default="auto", help="auto (symmetric runs mirror-constrained) | none | mode")
+    p.add_argument("--check-contact", action="store_true", help="each increment's strips tested for crossings")
     q = sub.add_parser("plate", help="check: simply supported plate, k pi^2 D / b^2", formatter_class=raw,
                        description="The same deck writer, ccx run and readers on a closed form: a simply "
                        "supported a x b\nplate compressed along a, N_cr = k pi^2 D / b^2 (Kirchhoff's hard "
@@ -161,9 +161,9 @@ def _run(args, as_json: bool) -> int:
     options = _options(args)
     if args.fem_command == "path":
         r = trace_path(args.mode, args.arc_angle, extrapolate=args.extrapolate, constraint=args.constraint,
-                       show_progress=not args.quiet, **_given(max_shortening=args.max_shortening,
-                                                              increments=args.increments,
-                                                              imperfection=args.imperfection), **options)
+                       show_progress=not args.quiet, check_contact=args.check_contact, **options,
+                       **_given(max_shortening=args.max_shortening, increments=args.increments,
+                                imperfection=args.imperfection))
         if args.plot is not None:
             plots.plot_paths([r], args.plot)
         print(r.to_json() if as_json else report.path_text(r))
