@@ -6,9 +6,12 @@ converges with the mesh. From the first contact on 12 intervals the path is cont
 non-penetration imposed (symfold.bistrip.contact_nlp) until it stops. Writes the table and the figure.
 
     python benchmarks/bistrip_contact.py [--out FILE] [--figure PNG] [--contact-only]
+    python benchmarks/bistrip_contact.py --mesh-study [--out FILE]
 
 --contact-only traces the 12-interval path alone and rewrites the part of FILE from "with contact" on, keeping
-its first-contact table (the 48-interval path takes about 12 minutes).
+its first-contact table (the 48-interval path takes about 12 minutes). --mesh-study: the load and the contact
+force on 12, 24 and 48 intervals at the same shortenings past first contact, each from a direct solve just before
+it (no free path traced), written to FILE (default results/bistrip_contact_mesh.txt).
 """
 from __future__ import annotations
 
@@ -26,6 +29,8 @@ from symfold.bistrip.problem import BistripProblem
 
 MESHES = (12, 24, 48)
 CONTACT_MESH = 12
+#: the mesh study's start (admissible on every mesh: first contact at 3.6847-3.6848) and its steps
+STUDY_START, STUDY_STEP, STUDY_STEPS = 3.6845, 0.03, 4
 
 
 def main(argv=None) -> int:
@@ -35,7 +40,11 @@ def main(argv=None) -> int:
     parser.add_argument("--figure", type=Path, default=here.parent / "docs" / "figures" / "bistrip_contact.png")
     parser.add_argument("--contact-only", action="store_true",
                         help="trace only the contact mesh; keep the first-contact table already in --out")
+    parser.add_argument("--mesh-study", action="store_true", help="the contact force on three meshes")
     args = parser.parse_args(argv)
+    if args.mesh_study:
+        return mesh_study(args.out if args.out != parser.get_default("out") else
+                          here / "results" / "bistrip_contact_mesh.txt")
     parameters = bistrip.BistripParameters()
     chord = reference(parameters).chord_length
     problem = BistripProblem.build(None, parameters=parameters, ends="pinned", shortening=0.9 * chord)
@@ -83,6 +92,46 @@ def main(argv=None) -> int:
     print(text)
     _figure(free, contact, chord, args.figure)
     print(f"wrote {args.out} and {args.figure}")
+    return 0
+
+
+def mesh_study(out: Path) -> int:
+    """P and the contact force at the same shortenings on 12, 24, 48 intervals (differences between meshes)."""
+    from symfold.bistrip.contact_nlp import trace_contact_path
+
+    parameters = bistrip.BistripParameters()
+    chord = reference(parameters).chord_length
+    problem = BistripProblem.build(None, parameters=parameters, ends="pinned", shortening=STUDY_START)
+    shortenings = STUDY_START + STUDY_STEP * np.arange(STUDY_STEPS + 1)
+    rows = {}
+    lines = [f"degenerate pair, pinned, contact from d = {STUDY_START} ({STUDY_START / chord:.4f} of the chord), "
+             f"steps of {STUDY_STEP}", "", "| intervals | d | d / chord | P | contact force | largest pair force | "
+             "pairs in contact | smallest gap | time s |", "|---|---|---|---|---|---|---|---|---|"]
+    for nodes in MESHES:
+        begin = time.perf_counter()
+        start = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=STUDY_START, nodes=nodes,
+                                      grading=0.5, field_error=False)
+        path = trace_contact_path(problem, start, shortenings, nodes=nodes, grading=0.5)
+        rows[nodes] = {round(p.shortening, 6): p for p in path.points}
+        for p in path.points:
+            lines.append(f"| {nodes} | {p.shortening:.4f} | {p.shortening / chord:.4f} | {p.load:.6f} | "
+                         f"{p.contact_force:.4g} | {p.largest_pair_force:.3g} | {p.active_pairs} | {p.gap:.2g} | "
+                         f"{time.perf_counter() - begin:.0f} |")
+        lines.append(f"| {nodes} | stop: {path.stop_reason} | | | | | | | |")
+    lines += ["", "differences between meshes (12-24, 24-48) and their ratio:"]
+    for d in shortenings[1:]:
+        key = round(float(d), 6)
+        if all(key in rows[n] for n in MESHES):
+            for name in ("load", "contact_force"):
+                values = [getattr(rows[n][key], name) for n in MESHES]
+                first, second = values[0] - values[1], values[1] - values[2]
+                ratio = first / second if second else float("inf")
+                lines.append(f"  d = {d:.4f} {name}: {values[0]:.6g}, {values[1]:.6g}, {values[2]:.6g}; differences "
+                             f"{first:.2g}, {second:.2g}, ratio {ratio:.3g}")
+    text = "\n".join(lines) + "\n"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(text)
+    print(text)
     return 0
 
 

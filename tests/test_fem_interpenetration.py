@@ -1,4 +1,8 @@
-"""The shell strips' crossings along a path (symfold.fem.interpenetration): synthetic shapes, no ccx."""
+"""The shell strips' crossings along a path (symfold.fem.interpenetration): synthetic shapes (no ccx), and one
+coarse shell path (slow, skipped without ccx)."""
+import json
+import shutil
+
 import numpy as np
 import pytest
 
@@ -48,3 +52,23 @@ def test_a_strip_folded_through_itself_and_a_strip_through_the_other_are_found_f
     assert found["found"] and found["increment"] == 1 and found["shortening_bracket"] == [0.0, 0.1]
     assert found["crossed"] == ["strips_cross_each_other"] and len(found["increments"]) == 4
     assert found["increments"][0]["crossed"] == []
+
+
+@pytest.mark.slow
+@pytest.mark.xdist_group("ccx")
+@pytest.mark.skipif(shutil.which("ccx") is None, reason="CalculiX (ccx) is not on PATH: apt-get install calculix-ccx")
+def test_the_shell_path_reports_its_strips_crossings_at_every_increment(capsys):
+    """symfold fem path --check-contact on a coarse mesh (2 x 16 S8R, the paper's width, to δy κg = 0.2): one row
+    per converged increment at the path's shortenings, no strip crossing itself, the overlaid strips on each
+    other (separation at the .frd file's five digits, not tested against each other); the text says so."""
+    from symfold.cli import main
+
+    assert main(["fem", "path", "--mesh", "2,16", "--max-shortening", "0.2", "--increments", "10", "--no-compare",
+                 "--quiet", "--check-contact", "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    contact = result["contact"]
+    rows = contact["increments"]
+    assert not contact["found"] and len(rows) == result["solver"]["iterations"] == len(result["shortening"]) - 1
+    assert np.allclose([row["shortening"] for row in rows], result["shortening"][1:], rtol=1e-4, atol=1e-6)
+    assert all(row["crossed"] == [] and row["strips_cross_each_other"] is None for row in rows)
+    assert max(row["separation"] for row in rows) < 1e-4 * result["width"]

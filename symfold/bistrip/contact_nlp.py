@@ -55,9 +55,11 @@ STEP_WIDTHS = 0.024
 CLEARANCE_WIDTHS = 1e-6
 #: outer iterations (solve, find the pairs again)
 MAX_PAIR_UPDATES = 6
-#: a step that fails is halved at most this many times in a row
-MAX_HALVINGS = 2
-IPOPT_OPTIONS = {"ipopt.print_level": 0, "print_time": False, "ipopt.tol": 1e-10, "ipopt.max_iter": 500,
+#: a step that fails is halved at most this many times in a row (past 0.78 of the chord on 12 intervals steps of a
+#: quarter and an eighth of the nominal one converge where the nominal one does not)
+MAX_HALVINGS = 5
+#: a solve that converges takes 12-40 iterations here; one that does not is stopped early and its step halved
+IPOPT_OPTIONS = {"ipopt.print_level": 0, "print_time": False, "ipopt.tol": 1e-10, "ipopt.max_iter": 150,
                  "ipopt.mu_strategy": "adaptive", "ipopt.sb": "yes"}
 
 
@@ -336,11 +338,14 @@ def model_width(grids) -> float:
     return float(np.max(np.linalg.norm(grids[0][:, -1] - grids[0][:, 0], axis=1)))
 
 
-def _solve(model: _Model, w0, shortening, window, activation, clearance: float = 0.0):
-    """One shortening from the admissible state ``w0``: IPOPT with the pairs found at ``w0``, then with the pairs
-    found at each solution added (oriented at ``w0``), until no new pair appears."""
+def _solve(model: _Model, w0, shortening, window, activation, clearance: float = 0.0, predicted=None):
+    """One shortening from the admissible state ``w0``: IPOPT with the pairs found at ``w0`` (and at the
+    ``predicted`` state, the secant's), then with the pairs found at each solution added (oriented at ``w0``),
+    until no new pair appears."""
     w = np.asarray(w0, dtype=float)
     pairs = _pairs(model, w, window, activation)
+    if predicted is not None:  # the pairs the step will need, found before it: fewer re-solves from a crossed state
+        pairs |= _pairs(model, predicted, window, activation)
     m_eq, updates = int(model.g.shape[0]), 0
     while True:
         orientation = _orientation(model, w0, sorted(pairs))
@@ -389,10 +394,11 @@ def trace_contact_path(problem, start, shortenings, *, nodes: int, degree: int =
     w = energy_point(start, model.nlp)
     points, stop, halvings = [], "reached", 0
     queue = [float(d) for d in shortenings]
-    current = None  # the last accepted shortening
+    current, previous = None, None  # the last accepted shortening, and the one before with its state
     while queue:
         d = queue[0]
-        failure = _attempt(model, w, d, window, activation, clearance)
+        predicted = None if previous is None else w + (w - previous[1]) * (d - current) / (current - previous[0])
+        failure = _attempt(model, w, d, window, activation, clearance, predicted)
         if isinstance(failure, str):
             # a step that fails or lets the strips cross is halved (from the same admissible state), at most
             # MAX_HALVINGS times in a row
@@ -402,6 +408,8 @@ def trace_contact_path(problem, start, shortenings, *, nodes: int, degree: int =
             queue.insert(0, 0.5 * (current + d))
             halvings += 1
             continue
+        if current is not None:
+            previous = (current, w)
         w, point = failure
         queue.pop(0)
         points.append(point)
@@ -422,10 +430,11 @@ def trace_contact_path(problem, start, shortenings, *, nodes: int, degree: int =
                        clearance=clearance, energy_check=check, stop_reason=stop)
 
 
-def _attempt(model, w, d, window, activation, clearance):
+def _attempt(model, w, d, window, activation, clearance, predicted=None):
     """(w, ContactPoint) of one step, or why it was not accepted (str)."""
     try:
-        w, pairs, equality, forces, gap_values, stats, updates = _solve(model, w, d, window, activation, clearance)
+        w, pairs, equality, forces, gap_values, stats, updates = _solve(model, w, d, window, activation, clearance,
+                                                                        predicted)
     except SolverError as failure:
         return str(failure)
     grids, _ = _numeric(model, w)
