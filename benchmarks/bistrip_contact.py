@@ -41,6 +41,8 @@ def main(argv=None) -> int:
     parser.add_argument("--contact-only", action="store_true",
                         help="trace only the contact mesh; keep the first-contact table already in --out")
     parser.add_argument("--mesh-study", action="store_true", help="the contact force on three meshes")
+    parser.add_argument("--contact-seconds", type=float, default=None,
+                        help="begin no contact step after this many seconds (the table says where it stopped)")
     args = parser.parse_args(argv)
     if args.mesh_study:
         return mesh_study(args.out if args.out != parser.get_default("out") else
@@ -66,12 +68,14 @@ def main(argv=None) -> int:
         lines.append(f"| {nodes} | {first['end_displacement']:.6f} | {first['end_displacement'] / chord:.4f} | "
                      f"{first['load']:.6f} | {first['gap_pair']} | {first['station']:.3g} / "
                      f"{first['other_station']:.3g} | [{low:.6f}, {high:.6f}] | {time.perf_counter() - begin:.1f} |")
+        print(lines[-1], flush=True)
     if not args.contact_only:
         d = [paths[n].first_contact["end_displacement"] for n in MESHES]
         lines += ["", f"differences of the first contact's d between meshes: 12-24 {abs(d[0] - d[1]):.2g}, "
                   f"24-48 {abs(d[1] - d[2]):.2g}"]
     begin = time.perf_counter()
-    contact = continue_with_contact(paths[CONTACT_MESH], problem, nodes=CONTACT_MESH, grading=0.5)
+    contact = continue_with_contact(paths[CONTACT_MESH], problem, nodes=CONTACT_MESH, grading=0.5,
+                                    time_limit_s=args.contact_seconds, on_point=_print_point)
     lines += ["", f"with contact ({CONTACT_MESH} intervals, from d = {contact.start_shortening:.6f}): "
               f"{len(contact.points)} points, {contact.stop_reason} ({time.perf_counter() - begin:.0f} s)", "",
               "| d | d / chord | P with contact | P without (interpolated) | contact force | pairs | smallest gap | "
@@ -95,6 +99,11 @@ def main(argv=None) -> int:
     return 0
 
 
+def _print_point(point) -> None:
+    print(f"  d = {point.shortening:.5f}: P = {point.load:.6f}, contact force {point.contact_force:.3g}, "
+          f"{point.active_pairs} pairs, {point.iterations} iterations", flush=True)
+
+
 def mesh_study(out: Path) -> int:
     """P and the contact force at the same shortenings on 12, 24, 48 intervals (differences between meshes)."""
     from symfold.bistrip.contact_nlp import trace_contact_path
@@ -111,7 +120,7 @@ def mesh_study(out: Path) -> int:
         begin = time.perf_counter()
         start = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=STUDY_START, nodes=nodes,
                                       grading=0.5, field_error=False)
-        path = trace_contact_path(problem, start, shortenings, nodes=nodes, grading=0.5)
+        path = trace_contact_path(problem, start, shortenings, nodes=nodes, grading=0.5, on_point=_print_point)
         rows[nodes] = {round(p.shortening, 6): p for p in path.points}
         for p in path.points:
             lines.append(f"| {nodes} | {p.shortening:.4f} | {p.shortening / chord:.4f} | {p.load:.6f} | "

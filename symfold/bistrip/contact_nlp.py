@@ -23,6 +23,7 @@ and added, until none is new (an active-set loop). The multiplier of a gap is th
 """
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 from functools import lru_cache
 
@@ -374,9 +375,11 @@ def _solve(model: _Model, w0, shortening, window, activation, clearance: float =
 
 def trace_contact_path(problem, start, shortenings, *, nodes: int, degree: int = 5, scheme: str = "legendre",
                        grading: float = 0.0, window: float | None = None, activation: float | None = None,
-                       progress=None) -> ContactPath:
+                       progress=None, time_limit_s: float | None = None, on_point=None) -> ContactPath:
     """Pinned compression from the admissible solution ``start`` (a BistripResult of ``problem``'s kind, on the
-    same mesh) through the increasing ``shortenings``, with the strips' non-penetration imposed."""
+    same mesh) through the increasing ``shortenings``, with the strips' non-penetration imposed. ``time_limit_s``:
+    no step is begun after that many seconds (the stop reason says so); ``on_point``: called with each accepted
+    ContactPoint."""
     if problem.ends != "pinned" or problem.control != "shortening":
         raise SpecError("contact", "contact constraints are built for pinned ends under displacement control "
                         "(--ends pinned --shortening D)")
@@ -395,7 +398,11 @@ def trace_contact_path(problem, start, shortenings, *, nodes: int, degree: int =
     points, stop, halvings = [], "reached", 0
     queue = [float(d) for d in shortenings]
     current, previous = None, None  # the last accepted shortening, and the one before with its state
+    began = time.perf_counter()
     while queue:
+        if time_limit_s is not None and time.perf_counter() - began > time_limit_s:
+            stop = f"stopped at shortening {current:.6g}: the time limit of {time_limit_s:g} s"
+            break
         d = queue[0]
         predicted = None if previous is None else w + (w - previous[1]) * (d - current) / (current - previous[0])
         failure = _attempt(model, w, d, window, activation, clearance, predicted)
@@ -416,6 +423,8 @@ def trace_contact_path(problem, start, shortenings, *, nodes: int, degree: int =
         current, halvings = d, 0
         if progress is not None:
             progress(1)
+        if on_point is not None:
+            on_point(point)
     energies = np.array([p.energy for p in points])
     loads = np.array([p.load for p in points])
     s = np.array([p.shortening for p in points])
@@ -471,7 +480,8 @@ def _point(model, w, d, pairs, equality, forces, gap_values, stats, updates, gri
 
 
 def continue_with_contact(path, problem, *, nodes: int, degree: int = 5, scheme: str = "legendre",
-                          grading: float = 0.0, step: float | None = None, progress=None) -> ContactPath:
+                          grading: float = 0.0, step: float | None = None, progress=None,
+                          time_limit_s: float | None = None, on_point=None) -> ContactPath:
     """From a traced pinned path's last admissible state before its first contact (``path.first_contact``) to the
     path's largest shortening, with the strips' non-penetration imposed, in steps of ``step`` (default
     ``STEP_WIDTHS`` strip widths)."""
@@ -489,7 +499,7 @@ def continue_with_contact(path, problem, *, nodes: int, degree: int = 5, scheme:
     shortenings = np.linspace(start_d, start_d + count * step, count + 1)
     shortenings[-1] = min(shortenings[-1], end_d) if count > 1 else end_d
     return trace_contact_path(problem, start, shortenings, nodes=nodes, degree=degree, scheme=scheme,
-                              grading=grading, progress=progress)
+                              grading=grading, progress=progress, time_limit_s=time_limit_s, on_point=on_point)
 
 
 __all__ = ["ContactPath", "ContactPoint", "continue_with_contact", "trace_contact_path"]
