@@ -57,7 +57,7 @@ from symfold.numerics.strategy import Collocation, SolverOptions
 from symfold.results import Result, SolverInfo
 
 DEFAULT_TOLERANCE = 1e-6  # on c (absolute for |c| ≤ 1, relative above)
-MAX_NODES = crease_nlp.MAX_INTERVALS
+MAX_INTERVALS = crease_nlp.MAX_INTERVALS
 #: the first shortening, δy/L, for a semicircle-like curve and tol = 1e-6 (scaled by Θ² for flat curves)
 START_SHORTENING = 1e-3
 SAFETY_VERIFIED = 1.25
@@ -430,7 +430,7 @@ def critical_load(mode="overlaid", arc_angle_deg=180.0, *, collocation: Collocat
     validate.choice(mode, "mode", MODES)
     curve = curve_or_arcs(curve, arc_angle_deg)
     width = validate_width(width, curve)
-    finest = crease_nlp.max_nodes(int(degree))
+    finest = crease_nlp.max_intervals(int(degree))
     tol = DEFAULT_TOLERANCE if tol is None else validate.tolerance(tol)
     if mode == "circular" and not curve.is_arc:
         raise SpecError("mode", "the circular mode (κn constant) exists only on a circular arc")
@@ -547,7 +547,7 @@ def crease_strategy(function: str, collocation: Collocation, solver: SolverOptio
     degree = 3 if collocation.degree is None else collocation.degree
     intervals = collocation.intervals
     if intervals is not None:
-        crease_nlp.validate_nodes(intervals, degree, field="intervals")
+        crease_nlp.validate_intervals(intervals, degree, field="intervals")
     return intervals, degree, collocation.scheme, solver.tol, solver.estimate_error
 
 

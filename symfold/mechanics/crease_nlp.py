@@ -75,11 +75,6 @@ def validate_intervals(intervals, degree, field: str = "intervals") -> int:
                             what=f"an integer number of mesh intervals at degree {degree}")
 
 
-# the names these had when a mesh's intervals were called nodes; mechanics.buckling still calls them (remove
-# once it calls the names above)
-MAX_NODES, max_nodes, validate_nodes = MAX_INTERVALS, max_intervals, validate_intervals
-
-
 #: The bending energy of the flanks: the narrow-strip (Sadowsky) limit, or flanks of finite width W
 #: integrated exactly across (derivations/finite_width.py). With a width the generator field t is a state too
 #: (its derivative t' enters the energy), with t' a third control and the control t tied to it.
