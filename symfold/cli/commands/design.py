@@ -38,8 +38,9 @@ Example: symfold design examples/design_target_arc.toml --out design/
 A goal with a [shape] table (objective (c), examples/design_shape.toml) designs instead the folded
 crease through given 3D points: [design] family = "frenet" with κ(s), τ(s) Bernstein polynomials
 (curvature_coefficients, torsion_coefficients, curvature_start, curvature_min > 0: no inflection) and
-the interfaces [design.left]/[design.right] as arcs of curvature kg (bounds curvature_min/max; every
-κ coefficient stays >= |kg| + curvature_margin, so all four configurations exist); [shape] points (or
+the interfaces [design.left]/[design.right] as arcs of geodesic curvature kg (key geodesic_curvature, bounds
+geodesic_curvature_min/max; every κ coefficient stays >= |kg| + curvature_margin, so all four configurations
+exist); [shape] points (or
 file), optional configuration (a branch name), tol (RMS distance), steps (RK4 steps between points).
 The start frame is fixed (r(0) = 0, (t, n, b) = (e1, e2, e3), as symfold fold builds a crease); IPOPT
 minimises the least-squares distance with exact derivatives (CasADi). Writes fold.toml (a spec for
