@@ -7,6 +7,7 @@ from symfold.bistrip.backends import fatrop, ipopt, newton
 from symfold.bistrip.equations import collocation_residual, collocation_system
 from symfold.bistrip.problem import BistripProblem
 from symfold.numerics.collocation import Mesh
+from symfold.numerics.strategy import Collocation, SolverOptions
 
 PRESET = bistrip.MODES[2]
 MESH = {"intervals": 12, "degree": 5, "scheme": "legendre", "grading": 0.5}
@@ -14,7 +15,8 @@ MESH = {"intervals": 12, "degree": 5, "scheme": "legendre", "grading": 0.5}
 
 def test_solve_bistrip_takes_the_problem_object_the_path_takes():
     problem = BistripProblem.build(PRESET.applied_force, PRESET.torsion_ends, PRESET.parameters)
-    options = {"nodes": 12, "grading": 0.5, "initial_guess": PRESET.guess, "build_strips": False, "field_error": False}
+    options = {"collocation": Collocation(intervals=12, grading=0.5), "solver": SolverOptions(estimate_error=False),
+               "initial_guess": PRESET.guess, "build_strips": False}
     from_problem = bistrip.solve_bistrip(problem, **options)
     from_arguments = bistrip.solve_bistrip(PRESET.applied_force, PRESET.torsion_ends, PRESET.parameters, **options)
     assert from_problem.problem == from_arguments.problem == problem

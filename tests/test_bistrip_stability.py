@@ -3,8 +3,10 @@ import pytest
 
 from symfold import bistrip
 from symfold.bistrip.stability import stability
+from symfold.numerics.strategy import Collocation, SolverOptions
 
-MESH = {"nodes": 12, "grading": 0.5}
+MESH = {"nodes": 12, "grading": 0.5}  # stability()'s mesh keywords
+COLLOCATION = Collocation(intervals=12, grading=0.5)  # the same mesh for solve_bistrip
 
 
 @pytest.mark.parametrize("ends, load, index", [("pinned", 0.3, 0), ("pinned", -1.0, 1), ("pinned", -4.0, 2),
@@ -13,7 +15,7 @@ def test_the_regular_verdict_is_the_appendix_verdict_where_both_normal_curvature
     """Where both κni > 0 the energy NLP in (θ, θ′, τ) and Appendix B's in (κ, κ′, τ) are the same potential in
     two coordinates: the same Morse index (measured: 0 for compression, 1 and 2 for the pinned pair in tension),
     both polishing the rod-BVP solution to a stationary point."""
-    result = bistrip.solve_bistrip(None, ends=ends, load=load, build_strips=False, **MESH)
+    result = bistrip.solve_bistrip(None, ends=ends, load=load, build_strips=False, collocation=COLLOCATION)
     assert result.report["normal_curvature_changes_sign"] == [False, False]
     regular, appendix = stability(result, **MESH), stability(result, **MESH, state="appendix")
     assert regular["state"] == "regular" and appendix["state"] == "appendix"
@@ -26,7 +28,7 @@ def test_the_regular_verdict_is_the_appendix_verdict_where_both_normal_curvature
 def test_an_unknown_state_is_refused():
     from symfold.errors import SpecError
 
-    result = bistrip.solve_bistrip(None, ends="pinned", load=0.3, build_strips=False, **MESH)
+    result = bistrip.solve_bistrip(None, ends="pinned", load=0.3, build_strips=False, collocation=COLLOCATION)
     with pytest.raises(SpecError, match="state"):
         stability(result, **MESH, state="kappa")
 
@@ -43,8 +45,9 @@ def test_pinned_and_clamped_ends_approach_the_flat_state_without_crossing_it():
     parameters = BistripParameters(length=10.47, crease_stiffness=0.03)
     stations = np.linspace(0.0, parameters.length, 801)
     for ends, load, closest in (("pinned", -5.0, 0.04), ("clamped", -5.0, 0.13), ("clamped", 5.0, 0.23)):
-        result = bistrip.solve_bistrip(None, ends=ends, load=load, parameters=parameters, nodes=24, grading=0.5,
-                                       build_strips=False, field_error=False)
+        result = bistrip.solve_bistrip(None, ends=ends, load=load, parameters=parameters,
+                                       collocation=Collocation(intervals=24, grading=0.5),
+                                       solver=SolverOptions(estimate_error=False), build_strips=False)
         fold = regular_states_at(result, stations)[0]
         assert not result.report.get("flat_crossings"), (ends, load)
         assert np.all(fold > -np.pi) and np.all(fold < -2.1), (ends, load, fold.min(), fold.max())

@@ -141,10 +141,10 @@ def test_a_curve_file_content_is_part_of_the_key(tmp_path):
 
 
 def test_path_target_agrees_with_critical_load(tmp_path):
-    data = {"target": "path", "options": {"mode": "symmetric", "steps": 4, "nodes": 20}, "points": [{}]}
+    data = {"target": "path", "options": {"mode": "symmetric", "steps": 4, "intervals": 20}, "points": [{}]}
     row = run_sweep(data, tmp_path, workers=0, figures=False).rows[0]
     assert row["error"] is None and row["outputs"]["bifurcations"] == 1
-    reference = symfold.critical_load("symmetric", tol=1e-8)
+    reference = symfold.critical_load("symmetric", solver=symfold.SolverOptions(tol=1e-8))
     bar = row["errors"]["critical_load_coefficient_error"] + reference.load_coefficient_error
     assert abs(row["outputs"]["critical_load_coefficient"] - reference.load_coefficient) <= bar
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from symfold.mechanics import buckling
-from symfold.numerics.strategy import Collocation
+from symfold.numerics.strategy import Collocation, SolverOptions
 from symfold.sweep import run_sweep
 
 #: two chains of two overlaid points (the mode whose start the chain changes), a loose tolerance to stay cheap
@@ -19,15 +19,16 @@ def _table(result):
 def test_chain_start_keeps_each_load_within_the_bounds():
     start = buckling.ChainStart()
     for angle in (100.0, 110.0, 120.0):
-        alone = buckling.critical_load("symmetric", angle, tol=1e-5)
-        chained = buckling.critical_load("symmetric", angle, tol=1e-5, chain_start=start)
+        alone = buckling.critical_load("symmetric", angle, solver=SolverOptions(tol=1e-5))
+        chained = buckling.critical_load("symmetric", angle, solver=SolverOptions(tol=1e-5), chain_start=start)
         assert chained.tolerance_met
         bar = alone.load_coefficient_error + chained.load_coefficient_error
         assert abs(chained.load_coefficient - alone.load_coefficient) <= bar, angle
     assert start.meshes and start.shortening > 0 and set(start.meshes) <= set(start.creases)
     # the chain's next point starts at the last mesh / 4 (the three meshes of its estimate), not at 2 intervals
     last = start.meshes[-1]
-    following = buckling.critical_load("symmetric", 125.0, tol=1e-5, chain_start=start)
+    following = buckling.critical_load("symmetric", 125.0, solver=SolverOptions(tol=1e-5),
+                                         chain_start=start)
     assert following.mesh_study[0]["intervals"] == max(buckling.start_intervals(3), last // 4)
     # the crease of a mesh the last two points both solved is extrapolated from them, not only rescaled
     assert start.before and set(start.before) <= set(start.meshes) & set(start.creases)
