@@ -1,5 +1,6 @@
 """Bistrip solver: end conditions, mesh convergence, agreement with solve_bvp, modes of Fig. 6, bad input."""
 import json
+import os
 
 import numpy as np
 import pytest
@@ -7,6 +8,8 @@ import pytest
 from symfold import bistrip
 from symfold.bistrip import model, presets, strips, transcription
 from symfold.cli import main
+from symfold.cli.commands import bistrip as bistrip_command
+from symfold.cli.commands import buckle as buckle_command
 from symfold.errors import GeometryError, SolverError, SpecError
 from symfold.geometry import intersection
 
@@ -281,6 +284,28 @@ def test_cli_mode_json(capsys):
     payload = json.loads(capsys.readouterr().out)
     assert payload["solver"]["status"] in model.SUCCESS
     assert payload["torsion_ends"] == SMALL.torsion_ends
+
+
+@pytest.mark.parametrize("preset", [None, "3"])
+def test_the_bistrip_command_loads_blas_on_one_thread(monkeypatch, preset):
+    """OPENBLAS_NUM_THREADS=1 while ``symfold bistrip`` runs (a value the user set is kept), the environment as it
+    was afterwards; other commands keep OpenBLAS's own default."""
+    seen = []
+
+    def record(args):
+        seen.append(os.environ.get("OPENBLAS_NUM_THREADS"))
+        return 0
+
+    if preset is None:
+        monkeypatch.delenv("OPENBLAS_NUM_THREADS", raising=False)
+    else:
+        monkeypatch.setenv("OPENBLAS_NUM_THREADS", preset)
+    monkeypatch.setattr(bistrip_command, "run", record)
+    monkeypatch.setattr(buckle_command, "run", record)
+    assert main(["bistrip", "--mode", "1", "--json"]) == 0
+    assert main(["buckle", "--json"]) == 0
+    assert seen == ["1" if preset is None else preset, preset]
+    assert os.environ.get("OPENBLAS_NUM_THREADS") == preset
 
 
 def test_cli_errors_are_clear(capsys):

@@ -12,6 +12,7 @@ succeeded or failed: no traceback, no message.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import json
 import os
@@ -31,6 +32,12 @@ from symfold.errors import SpecError, SymfoldError
 
 #: a value that argparse would take for an option because it starts with "-": -5, -0.2,3,1, -inf, -1e-3
 _NEGATIVE_VALUE = re.compile(r"^-(\d|\.\d|inf|nan)", re.IGNORECASE)
+
+#: the commands whose process loads OpenBLAS (NumPy's and SciPy's copies) with one thread, unless the user set
+#: OPENBLAS_NUM_THREADS: their dense linear algebra is small (3 x 3 frames, one collocation interval's block), so
+#: a pool of threads only spins; on 2 cores it cost ``symfold bistrip`` 0.13-0.2 s of CPU, a sixth of a load,
+#: with the same output to the last digit (docs/performance.md)
+SINGLE_THREADED_BLAS = frozenset({"bistrip"})
 
 
 class _Parser(argparse.ArgumentParser):
@@ -161,8 +168,28 @@ def main(argv=None) -> int:
 
 
 def _main(argv=None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    with _blas_threads(next((a for a in argv if not a.startswith("-")), "")):
+        return _parse_and_dispatch(argv)
+
+
+@contextlib.contextmanager
+def _blas_threads(command: str):
+    """OPENBLAS_NUM_THREADS=1 while one of ``SINGLE_THREADED_BLAS`` runs (read when NumPy and SciPy load their
+    OpenBLAS, which happens inside: building the parser imports NumPy), then the environment as it was."""
+    if command not in SINGLE_THREADED_BLAS or "OPENBLAS_NUM_THREADS" in os.environ:
+        yield
+        return
+    os.environ["OPENBLAS_NUM_THREADS"] = "1"
+    try:
+        yield
+    finally:
+        os.environ.pop("OPENBLAS_NUM_THREADS", None)
+
+
+def _parse_and_dispatch(argv: list[str]) -> int:
     parser = build_parser()
-    argv = _join_negative_values(list(sys.argv[1:] if argv is None else argv), parser)
+    argv = _join_negative_values(argv, parser)
     try:
         args = parser.parse_args(argv)
     except SpecError as error:
