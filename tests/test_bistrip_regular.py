@@ -445,3 +445,56 @@ def test_regular_energy_density_is_smooth_through_the_flat_crossing():
     assert abs(values[0] - 2 * values[1] + values[2]) < 1e-5 * (1 + abs(values[1]))
     # the rest curvatures of opposite sign make the energy distinguish κn1 > 0 from κn1 < 0
     assert values[0] != pytest.approx(values[2], rel=1e-6)
+
+
+@pytest.mark.parametrize("geodesic_curvatures", [(0.3, -0.27), (0.3, -0.3), (0.2, 0.1)])
+def test_the_crease_fields_alone_equal_the_whole_kinematics_to_the_last_digit(geodesic_curvatures):
+    """``regular.curvature`` (κ pruned from the generated kinematics) equals the kinematics' κ bit for bit at random
+    fold angles, the flat crossing and near the fold's closing included, mirror and non-mirror pairs; and a dense
+    output's ``curvature_and_torsion`` (θ and τ of the regular state alone) equals rows κ, τ of its whole state."""
+    from symfold.bistrip import regular
+    from symfold.bistrip.assemble import CollocationPolynomial
+    from symfold.bistrip.model import CURVATURE, TORSION, BistripParameters
+    from symfold.numerics.collocation import Mesh
+
+    parameters = BistripParameters(geodesic_curvatures=geodesic_curvatures)
+    rng = np.random.default_rng(7)
+    y = rng.normal(size=(8, 2000))
+    y[regular.FOLD_ANGLE] = rng.uniform(-2 * np.pi, 0.0, y.shape[1])
+    y[regular.FOLD_ANGLE, :6] = [-np.pi, -np.pi / 2, -1e-9, -2 * np.pi + 1e-9, -np.pi + 1e-12, 0.0]
+    whole = regular.kinematics(y, parameters).curvature
+    assert np.array_equal(regular.curvature(y[regular.FOLD_ANGLE], parameters), whole, equal_nan=True)
+    assert np.all(np.isfinite(whole[:5])) and not np.isfinite(whole[5])  # θ = 0: the fold closed, κ unbounded
+
+    mesh = Mesh(intervals=6, degree=5, grading=0.5)
+    Xn, Xc = y[:, :7].copy(), y[:, 7:37].copy()
+    Xn[regular.FOLD_ANGLE], Xc[regular.FOLD_ANGLE] = np.linspace(-2.0, -4.0, 7), rng.uniform(-4.0, -2.0, 30)
+    dense = regular.AppendixInterpolant(CollocationPolynomial(mesh, Xn, Xc, parameters.length), parameters)
+    stations = np.sort(rng.uniform(0.0, parameters.length, 500))
+    assert np.array_equal(dense.curvature_and_torsion(stations), dense(stations)[[CURVATURE, TORSION]])
+
+
+def test_the_flat_crossings_bisected_together_are_those_bisected_one_by_one():
+    """flat_crossings bisects every bracket at once: the stations, θ and M1 there are those of bisecting each
+    bracket alone, to the last digit (load 2 of the random set: two crossings)."""
+    from symfold.bistrip import regular
+
+    result = _flat_crossing_solution(24)
+    dense, s = result.regular_interpolant, result.s
+    fine = np.append((s[:-1, None] + np.diff(s)[:, None] * np.arange(8)[None, :] / 8).ravel(), s[-1])
+    sine = np.sin(dense(fine)[regular.FOLD_ANGLE])
+    alone = []
+    for i in np.flatnonzero(np.sign(sine[:-1]) * np.sign(sine[1:]) < 0):
+        low, high, at_low = fine[i], fine[i + 1], sine[i]
+        while high - low > 1e-13 * max(1.0, s[-1]):
+            middle = 0.5 * (low + high)
+            value = np.sin(dense(np.array([middle]))[regular.FOLD_ANGLE, 0])
+            if np.sign(value) == np.sign(at_low):
+                low, at_low = middle, value
+            else:
+                high = middle
+        y = dense(np.array([0.5 * (low + high)]))[:, 0]
+        alone.append((0.5 * (low + high), y[regular.FOLD_ANGLE], y[regular.MOMENT[0]]))
+    together = regular.flat_crossings(dense, s, result.parameters)
+    assert len(alone) == 2
+    assert [(c["station"], c["fold_angle"], c["M1"]) for c in together] == alone

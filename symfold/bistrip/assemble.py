@@ -53,6 +53,15 @@ class CollocationPolynomial:
     def __call__(self, stations):
         return self.mesh.interpolate(self.Xn, self.Xc, np.asarray(stations, dtype=float) / self.length)
 
+    def entries(self, stations, rows) -> np.ndarray:
+        """The state entries ``rows`` alone at ``stations`` (the same values as those rows of a call: the
+        interpolation is entry by entry)."""
+        return self.mesh.interpolate(self.Xn[rows], self.Xc[rows], np.asarray(stations, dtype=float) / self.length)
+
+    def curvature_and_torsion(self, stations) -> np.ndarray:
+        """κ, τ (2, m) at ``stations`` of an Appendix-B state's polynomial (what the crease rebuild integrates)."""
+        return self.entries(stations, [CURVATURE, TORSION])
+
     def derivative(self, stations):
         """d/ds of the collocation polynomial at ``stations`` (the Lagrange basis differentiated exactly)."""
         mesh, stations = self.mesh, np.asarray(stations, dtype=float) / self.length
@@ -100,23 +109,33 @@ def collocation_frames(mesh, Xc, length: float) -> np.ndarray:
     return nodes
 
 
-#: the last stations a dense output was evaluated at, and its values there: integrate_frenet asks for κ and then
-#: τ at the same stations, and the regular state's dense output maps all eight entries at once
+#: the last stations a dense output was evaluated at, and its κ, τ there: integrate_frenet asks for κ and then
+#: τ at the same stations, and one evaluation gives both
 _LAST_SAMPLES: list = [None, None, None]
+
+
+def _curvature_and_torsion(dense, stations) -> np.ndarray:
+    """κ, τ (2, m) of a dense output at ``stations``: the interpolant's own ``curvature_and_torsion`` (which
+    evaluates only what they need: for the regular state θ and τ, 2 of its 8 entries, and κ alone of the
+    kinematics) or those rows of the whole state (a callable such as solve_bvp's)."""
+    own = getattr(dense, "curvature_and_torsion", None)
+    return own(stations) if own is not None else np.asarray(dense(stations), dtype=float)[[CURVATURE, TORSION]]
 
 
 def _sampled(dense, stations) -> np.ndarray:
     key = (stations.shape, stations.tobytes())
     if _LAST_SAMPLES[0] is not dense or _LAST_SAMPLES[1] != key:
-        _LAST_SAMPLES[:] = [dense, key, np.asarray(dense(stations), dtype=float)]
+        _LAST_SAMPLES[:] = [dense, key, _curvature_and_torsion(dense, stations)]
     return _LAST_SAMPLES[2]
 
 
 def _field(dense, row: int):
-    """One state of the collocation polynomial as a function of s (scalars or arrays), for integrate_frenet:
-    the crease is rebuilt from the solution's own interpolant (no spline of its samples)."""
+    """κ (``row`` CURVATURE) or τ (TORSION) of the collocation polynomial as a function of s (scalars or arrays),
+    for integrate_frenet: the crease is rebuilt from the solution's own interpolant (no spline of its samples)."""
+    pick = {CURVATURE: 0, TORSION: 1}[row]
+
     def value(stations):
-        out = _sampled(dense, np.atleast_1d(np.asarray(stations, dtype=float)))[row].copy()
+        out = _sampled(dense, np.atleast_1d(np.asarray(stations, dtype=float)))[pick].copy()
         return out if np.ndim(stations) else float(out[0])
     return value
 

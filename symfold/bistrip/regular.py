@@ -107,6 +107,29 @@ def kinematics(states, parameters: BistripParameters) -> RegularKinematics:
                              blow_up_stations=tuple(int(i) for i in np.flatnonzero(bad)))
 
 
+@cache
+def _curvature_function():
+    """κ(θ; κg) alone: the first output of the generated kinematics with the others pruned. κ depends on θ and the
+    geodesic curvatures only (eq:framerela), and the pruned function performs the same operations on them, so its
+    values are the kinematics' to the last digit, at a sixth of the operations."""
+    fold_angle, geodesic = ca.SX.sym("fold_angle"), ca.SX.sym("geodesic", 6)
+    curvatures = generated_regular.bistrip_regular_kinematics()(ca.vertcat(fold_angle, ca.SX(STATE_SIZE - 1, 1)),
+                                                                ca.SX(8, 1), geodesic)[0]
+    return ca.Function("bistrip_regular_curvature", [fold_angle, geodesic], [curvatures[0]])
+
+
+def curvature(fold_angle, parameters: BistripParameters) -> np.ndarray:
+    """The crease curvature κ (m,) at fold angles θ (m,): the ``curvature`` of :func:`kinematics`, computed alone."""
+    fold_angle = np.atleast_1d(np.asarray(fold_angle, dtype=float))
+    mapped = _mapped_curvature(fold_angle.size)
+    return np.asarray(mapped(fold_angle[None, :], parameters.geodesic[:, None])).reshape(-1)
+
+
+@cache
+def _mapped_curvature(count: int):
+    return _curvature_function().map(count)
+
+
 def appendix_state(states, parameters: BistripParameters) -> tuple[np.ndarray, RegularKinematics]:
     """The Appendix-B state x (8, m) of regular ``states``, and the kinematics (multipliers NaN where they blow up)."""
     k = kinematics(states, parameters)
@@ -130,6 +153,12 @@ class AppendixInterpolant:
 
     def __call__(self, stations):
         return appendix_state(self.regular(stations)[:STATE_SIZE], self.parameters)[0]
+
+    def curvature_and_torsion(self, stations) -> np.ndarray:
+        """κ, τ (2, m) at ``stations``, the same values as rows CURVATURE, TORSION of a call: θ and τ of the
+        regular state alone, and κ from θ by the kinematics' own operations (``curvature``)."""
+        y = self.regular.entries(stations, [FOLD_ANGLE, REGULAR_TORSION])
+        return np.vstack([curvature(y[0], self.parameters), y[1]])
 
     def derivative(self, stations):
         stations = np.asarray(stations, dtype=float)
@@ -170,24 +199,36 @@ def check_fold_open(s, k: RegularKinematics) -> None:
 def flat_crossings(regular, s, parameters: BistripParameters, per_interval: int = 8) -> list[dict]:
     """Where sin θ = 0 along a regular dense output (the mirror pair's flat crossing θ = −π), located by
     bisection between ``per_interval`` samples of each mesh interval of ``s``, with M1 there and whether the
-    multipliers m12, m22 (determinant −sin θ) blow up: |M1| above 1e-9 of the moment scale EI max|κgi|."""
+    multipliers m12, m22 (determinant −sin θ) blow up: |M1| above 1e-9 of the moment scale EI max|κgi|.
+
+    The brackets are bisected together, one evaluation of θ at all their midpoints a step (the dense output is
+    evaluated station by station, so each bracket's midpoints are those of its own bisection)."""
     s = np.asarray(s, dtype=float)
     fine = np.append((s[:-1, None] + np.diff(s)[:, None] * np.arange(per_interval)[None, :] / per_interval).ravel(),
                      s[-1])
-    sine = np.sin(regular(fine)[FOLD_ANGLE])
+    sine = np.sin(_fold_angle(regular, fine))
     scale = max(parameters.bending_stiffness) * max(map(abs, parameters.geodesic_curvatures))
-    out = []
-    for i in np.flatnonzero(np.sign(sine[:-1]) * np.sign(sine[1:]) < 0):
-        low, high, at_low = fine[i], fine[i + 1], sine[i]
-        while high - low > 1e-13 * max(1.0, s[-1]):  # bisection on the sign of sin θ (a bracket at most 1/8 interval)
-            middle = 0.5 * (low + high)
-            value = np.sin(regular(np.array([middle]))[FOLD_ANGLE, 0])
-            if np.sign(value) == np.sign(at_low):
-                low, at_low = middle, value
-            else:
-                high = middle
-        station = 0.5 * (low + high)
-        y = regular(np.array([station]))[:, 0]
-        out.append({"station": float(station), "fold_angle": float(y[FOLD_ANGLE]), "M1": float(y[MOMENT[0]]),
-                    "multipliers_blow_up": bool(abs(y[MOMENT[0]]) > 1e-9 * scale)})
-    return out
+    brackets = np.flatnonzero(np.sign(sine[:-1]) * np.sign(sine[1:]) < 0)
+    if not brackets.size:
+        return []
+    low, high, at_low = fine[brackets], fine[brackets + 1], sine[brackets]
+    width = 1e-13 * max(1.0, s[-1])
+    active = high - low > width  # bisection on the sign of sin θ (a bracket at most 1/8 interval)
+    while active.any():
+        middle = 0.5 * (low[active] + high[active])
+        value = np.sin(_fold_angle(regular, middle))
+        same = np.sign(value) == np.sign(at_low[active])
+        index = np.flatnonzero(active)
+        low[index[same]], at_low[index[same]] = middle[same], value[same]
+        high[index[~same]] = middle[~same]
+        active = high - low > width
+    stations = 0.5 * (low + high)
+    y = regular(stations)
+    return [{"station": float(station), "fold_angle": float(y[FOLD_ANGLE, i]), "M1": float(y[MOMENT[0], i]),
+             "multipliers_blow_up": bool(abs(y[MOMENT[0], i]) > 1e-9 * scale)} for i, station in enumerate(stations)]
+
+
+def _fold_angle(regular, stations) -> np.ndarray:
+    """θ of a regular dense output at ``stations``: its entry alone where the output offers ``entries``."""
+    entries = getattr(regular, "entries", None)
+    return entries(stations, [FOLD_ANGLE])[0] if entries is not None else regular(stations)[FOLD_ANGLE]
