@@ -68,14 +68,14 @@ def residual_and_blocks(intervals: int, degree: int, scheme: str, grading: float
                         ends: EndConditions = PAPER) -> tuple:
     """The collocation residual g(w; p) as an SX Function and its block-assembled Jacobian (once per mesh)."""
     eq = collocation_equations(intervals, degree, scheme, grading, ends)
-    return (ca.Function("bistrip_collocation_residual", [eq.w, eq.p], [eq.g]),
-            CollocationJacobian(eq.mesh, eq.nx, ends))
+    return collocation_residual(intervals, degree, scheme, grading, ends), CollocationJacobian(eq.mesh, eq.nx, ends)
 
 
 @lru_cache(maxsize=16)
 def collocation_residual(intervals: int, degree: int, scheme: str, grading: float = 0.0,
                          ends: EndConditions = PAPER) -> ca.Function:
-    """(w, p) -> g: the collocation residual alone, as a CasADi Function (once per mesh)."""
+    """(w, p) -> g: the collocation residual alone, as a CasADi Function (once per mesh: the residual of
+    :func:`residual_and_blocks` and of every back end's check is this one)."""
     eq = collocation_equations(intervals, degree, scheme, grading, ends)
     return ca.Function("bistrip_collocation_residual", [eq.w, eq.p], [eq.g])
 

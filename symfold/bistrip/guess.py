@@ -66,11 +66,9 @@ def _multipliers_for_zero_moment(x, parameters):
         unit = base.copy()
         unit[j] = 1.0
         columns.append(global_moment(unit, parameters)[:2] - M0)
-    out = np.zeros((2, x.shape[1]))
-    for i in range(x.shape[1]):
-        A = np.column_stack([columns[0][:, i], columns[1][:, i]])
-        out[:, i] = np.linalg.solve(A, -M0[:, i])
-    return out
+    # one 2 x 2 system a station, all solved in one call (LAPACK's solve of each, as one by one)
+    A = np.stack([columns[0].T, columns[1].T], axis=2)  # (m, 2, 2): row i = M_i, column j = m_j2
+    return np.linalg.solve(A, -M0.T[:, :, None])[:, :, 0].T
 
 
 @lru_cache(maxsize=64)
