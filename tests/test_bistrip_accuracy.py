@@ -72,6 +72,36 @@ def test_tolerance_chooses_the_mesh_and_is_met():
     assert _true_error(result, _reference(result)) <= 1e-7
 
 
+@pytest.mark.parametrize("ends", ["paper", "pinned"])
+def test_a_light_refinement_bounds_the_same_quantities_and_the_result_is_rebuilt_whole(ends):
+    """The doubling's solutions are light (no crease rebuild, no strips: ``refine(light=True)``): their fields and
+    every bounded quantity (end-to-end vector, end displacement, energy, force, end moments, implied couples) equal
+    those of the whole refinement to the last digit, so the bounds are unchanged; the result returned with strips
+    is rebuilt whole (its crease, projected inflections and strips)."""
+    from symfold.bistrip import accuracy
+    from symfold.bistrip.transcription import solve_options
+    from symfold.numerics.strategy import Collocation, SolverOptions
+
+    preset = bistrip.MODES[2]
+    force, load = (preset.applied_force, None) if ends == "paper" else (None, 0.4)
+    coarse = bistrip.solve_bistrip(force, preset.torsion_ends, preset.parameters, ends=ends, load=load,
+                                   collocation=Collocation(intervals=8, grading=0.5),
+                                   solver=SolverOptions(estimate_error=False), build_strips=False)
+    options = solve_options(nodes=8, method="newton", grading=0.5, solver_tol=1e-10)
+    whole, light = accuracy.refine(coarse, options), accuracy.refine(coarse, options, light=True)
+    assert light.report["projected_inflections"] is None and whole.report["projected_inflections"] is not None
+    for name in ("curvature", "torsion", "m12", "m22", "internal_force", "global_moment", "alpha", "energy",
+                 *accuracy.BOUNDED_QUANTITIES):
+        assert np.array_equal(getattr(light, name), getattr(whole, name), equal_nan=True), name
+    if ends == "paper":
+        assert light.report["implied_end_couples"] == whole.report["implied_end_couples"]
+    stations = sample_stations(coarse)
+    assert np.array_equal(light.states_at(stations), whole.states_at(stations), equal_nan=True)
+    result = bistrip.solve_bistrip(force, preset.torsion_ends, preset.parameters, ends=ends, load=load)
+    assert result.strips and result.report["projected_inflections"] is not None
+    assert not np.allclose(result.crease_xyz, 0.0)
+
+
 @pytest.mark.slow
 def test_tolerance_below_the_round_off_floor_is_reported():
     preset = bistrip.MODES[2]

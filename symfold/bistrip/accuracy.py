@@ -55,15 +55,16 @@ def field_difference(coarse: BistripResult, fine: BistripResult) -> float:
     return float(max(np.max(np.abs(a[CURVATURE] - b[CURVATURE])), np.max(np.abs(a[TORSION] - b[TORSION]))))
 
 
-def refine(result: BistripResult, options: dict) -> BistripResult:
-    """The same problem on twice the intervals, from ``result`` (Newton, then IPOPT if Newton fails)."""
+def refine(result: BistripResult, options: dict, light: bool = False) -> BistripResult:
+    """The same problem on twice the intervals, from ``result`` (Newton, then IPOPT if Newton fails). ``light``: a
+    solution only compared and bounded, or rebuilt before it is returned (``solve_problem``'s ``light``)."""
     finer = dict(options, nodes=2 * options["nodes"])
     last = None
     for method in ("newton", "ipopt"):
         try:
             # at least one Newton step: a guess already below the residual tolerance would otherwise be
             # returned as it is, and the two meshes would agree by construction
-            return solve_problem(result.problem, initial_guess=result, build_strips=False,
+            return solve_problem(result.problem, initial_guess=result, build_strips=False, light=light,
                                  min_newton_iterations=2 if method == "newton" else 0, **dict(finer, method=method))
         except SymfoldError as failure:
             last = failure
@@ -119,7 +120,7 @@ def with_field_error(result: BistripResult, options: dict, build_strips: bool, t
                                    report={**result.report, "accuracy": accuracy_report(
                                        tol, False, None, reason, options["nodes"])})
     try:
-        fine = refine(result, options)
+        fine = refine(result, options, light=True)  # only compared and bounded: no crease rebuild
     except SymfoldError as failure:
         # a solution that does not persist on a mesh twice as fine is not a solution of the BVP (an end
         # layer the mesh does not resolve): refuse it rather than return an unverified shape
@@ -148,7 +149,7 @@ def solve_to_tolerance(problem, tol: float, options: dict, initial_guess=None, b
                        start: int = START_INTERVALS, direct=None, give_up_early: bool = False) -> BistripResult:
     """Double the mesh from ``start`` intervals until the field-error bound is below ``tol``.
 
-    ``direct(problem, options, guess)`` solves on one mesh (the direct solve with the continuation
+    ``direct(problem, options, guess, light=False)`` solves on one mesh (the direct solve with the continuation
     fallback). Returns the solution on the mesh whose bound first meets ``tol``, or, when the
     differences stop falling first (the round-off floor) or the mesh limit is reached, the best one with
     ``report["accuracy"]["met"]`` False and the reason. A start mesh that does not solve, or whose solution
@@ -198,7 +199,10 @@ def beyond_the_mesh_limit(history: list, tol: float, factor: float = 10.0) -> st
 
 
 def _double(problem, tol, options, initial_guess, build_strips, direct, give_up_early=False) -> BistripResult:
-    current = direct(problem, options, initial_guess)
+    # with the strips asked for, the solution returned is rebuilt on its mesh with them (_finish): the solutions of
+    # the doubling are then only compared, bounded and started from, and need no crease of their own (light)
+    light = build_strips
+    current = direct(problem, options, initial_guess, light=light and 2 * options["nodes"] <= MAX_INTERVALS)
     history, solutions = [], []
     while True:
         if 2 * options["nodes"] > MAX_INTERVALS:
@@ -208,7 +212,7 @@ def _double(problem, tol, options, initial_guess, build_strips, direct, give_up_
             return _finish(*solutions[k], history[: k + 1], tol, False,
                            f"the mesh limit of {MAX_INTERVALS} intervals", build_strips, full_history=history)
         try:
-            fine = refine(current, options)
+            fine = refine(current, options, light=light)
         except SymfoldError as failure:
             raise SolverError(f"the refinement from {options['nodes']} to {2 * options['nodes']} intervals does not "
                               f"solve: the solution is not mesh-converged ({getattr(failure, 'message', failure)})",

@@ -90,11 +90,11 @@ def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: Bi
                             hessian, solver_tol, max_iterations, objective_weight, grading)
     validate.choice(continuation, "continuation", CONTINUATION)
 
-    def direct(problem, options, guess, strips=False):  # steps 1 and 2 on one mesh
+    def direct(problem, options, guess, strips=False, light=False):  # steps 1 and 2 on one mesh
         if continuation == "always":
             return solve_by_continuation(problem, build_strips=strips, **options)
         try:
-            return solve_problem(problem, initial_guess=guess, build_strips=strips, **options)
+            return solve_problem(problem, initial_guess=guess, build_strips=strips, light=light, **options)
         except SolverError as failure:
             if continuation == "never":
                 raise
@@ -132,8 +132,8 @@ def _second_route(problem, tol, options, build_strips, failure):
     Returns a result meeting ``tol``; otherwise raises ``failure`` (the first route's error) with the second
     route's outcome appended, or, without a first failure, the second route's own error.
     """
-    def newton_only(problem, options, guess, strips=False):
-        return solve_problem(problem, initial_guess=guess, build_strips=strips, **options)
+    def newton_only(problem, options, guess, strips=False, light=False):
+        return solve_problem(problem, initial_guess=guess, build_strips=strips, light=light, **options)
 
     try:
         anchored = reach_from_anchor(problem, degree=options["degree"], scheme=options["scheme"],

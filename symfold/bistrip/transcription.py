@@ -79,19 +79,22 @@ def solve_options(nodes=40, degree=5, scheme="legendre", method="ipopt", hessian
 
 def solve_problem(problem: BistripProblem, *, nodes, degree, scheme, method, hessian, solver_tol, max_iterations,
                   objective_weight, grading, initial_guess=None, build_strips=True, coarse_retry=True,
-                  min_newton_iterations=0, state: str = formulation.REGULAR) -> BistripResult:
+                  min_newton_iterations=0, state: str = formulation.REGULAR, light: bool = False) -> BistripResult:
     """Solve a :class:`BistripProblem` on one collocation mesh from ``initial_guess`` (checked options).
 
     An acceptable (not optimal) IPOPT stop is kept only when the collocation residual meets the limit
     (max(100 solver_tol, 1e-7)); otherwise Newton polishes from it. When every attempt fails on a mesh of
     32 or more intervals, the problem is solved on a quarter of the intervals and Newton refines that
     solution to this mesh (``coarse_retry``). ``state``: the unknowns, the regular y (default) or Appendix B's
-    x (``symfold.bistrip.formulation``; kept as a cross-check of the regular solver).
+    x (``symfold.bistrip.formulation``; kept as a cross-check of the regular solver). ``light``: the result's crease
+    from the collocation's own kinematics, without the Frenet–Serret rebuild, the projected inflections and the
+    strips (``assemble_result``): for solutions that are only compared, bounded or started from.
     """
     formulation.check_state(state)
     try:
         return _solve_on_mesh(problem, nodes, degree, scheme, method, hessian, solver_tol, max_iterations,
-                              objective_weight, grading, initial_guess, build_strips, min_newton_iterations, state)
+                              objective_weight, grading, initial_guess, build_strips, min_newton_iterations, state,
+                              light)
     except SolverError as failure:
         if not coarse_retry or nodes < 32:
             raise
@@ -102,7 +105,7 @@ def solve_problem(problem: BistripProblem, *, nodes, degree, scheme, method, hes
         try:
             coarse = solve_problem(problem, initial_guess=initial_guess, build_strips=False, state=state, **options)
             result = _solve_on_mesh(problem, nodes, degree, scheme, "newton", hessian, solver_tol, max_iterations,
-                                    objective_weight, grading, coarse, build_strips, state=state)
+                                    objective_weight, grading, coarse, build_strips, state=state, light=light)
         except SolverError:
             raise failure from None
         attempts = list(getattr(failure, "attempts", [])) + [
@@ -114,7 +117,8 @@ def solve_problem(problem: BistripProblem, *, nodes, degree, scheme, method, hes
 
 
 def _solve_on_mesh(problem, nodes, degree, scheme, method, hessian, tol, max_iterations, objective_weight, grading,
-                   initial_guess, build_strips, min_newton_iterations=0, state=formulation.REGULAR) -> BistripResult:
+                   initial_guess, build_strips, min_newton_iterations=0, state=formulation.REGULAR,
+                   light: bool = False) -> BistripResult:
     mesh = Mesh(intervals=nodes, degree=degree, scheme=scheme, length=1.0, grading=grading)
     w0, lower, p, ends = nlp_inputs(mesh, problem, initial_guess, state)
     order = {"ipopt": ("ipopt",), "newton": ("newton",), "auto": ("ipopt", "newton"), "fatrop": ("fatrop",)}[method]
@@ -180,7 +184,7 @@ def _solve_on_mesh(problem, nodes, degree, scheme, method, hessian, tol, max_ite
                              "grading": grading, "constraint_violation": violation, "end_conditions": ends.kind,
                              "state": ends.state,
                              "attempts": attempts, "solver_tol": tol, "setup_time_s": setup})
-    return result_from_vector(w, mesh, problem, info, build_strips, state=ends.state)
+    return result_from_vector(w, mesh, problem, info, build_strips, light=light, state=ends.state)
 
 
 def result_from_vector(w, mesh: Mesh, problem: BistripProblem, info: SolverInfo, build_strips=True,
