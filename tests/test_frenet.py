@@ -27,3 +27,21 @@ def test_bad_samples():
     s = np.linspace(0, 1, 5)
     with pytest.raises(GeometryError, match="curvature at s = 0.5: curvature is not finite"):
         integrate_frenet(s, [1, 1, np.nan, 1, 1], np.zeros(5))
+
+
+@pytest.mark.parametrize("count", [1, 2, 3, 7, 64, 1000, 4097])
+def test_the_stacked_products_equal_einsum_to_the_last_digit(count):
+    """The exponential method's 3×3 products (the prefix scan on the entries as rows, the stacked products) sum
+    each entry as np.einsum does: the same values bit for bit, exact zeros included (τ = 0 rows)."""
+    from symfold.geometry import frenet
+
+    rng = np.random.default_rng(count)
+    a, b = rng.normal(size=(count, 3, 3)), rng.normal(size=(count, 3, 3))
+    a[::3, 0, 2] = a[::3, 2, 0] = 0.0
+    assert np.array_equal(frenet._stacked_product(a, b), np.einsum("kij,kjl->kil", a, b))
+    steps = np.eye(3) + 0.05 * a
+    expected, shift = steps.copy(), 1
+    while shift < count:  # the same scan with einsum's products
+        expected[shift:] = np.einsum("kij,kjl->kil", expected[shift:], expected[:-shift])
+        shift *= 2
+    assert np.array_equal(frenet._cumulative_products(steps), expected)

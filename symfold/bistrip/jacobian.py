@@ -11,6 +11,8 @@ the two to round-off).
 """
 from __future__ import annotations
 
+from functools import cache
+
 import casadi as ca
 import numpy as np
 
@@ -56,16 +58,19 @@ class CollocationJacobian:
         self.nonzeros = unique.size
 
     @staticmethod
+    @cache
     def _point_jacobian(nx: int, state: str) -> ca.Function:
-        """∂F/∂x at one collocation point, F = L·(right-hand side of the state ``state``[, frame kinematics])."""
+        """∂F/∂x at one collocation point, F = L·(right-hand side of the state ``state``[, frame kinematics]);
+        the same for every mesh, so built once."""
         x = ca.SX.sym("x", nx)
         p, part = parameter_symbols()
         F = part["length"] * formulation.rhs(state, x, part["parameters"], part["geodesic"], nx - STATE_SIZE)
         return ca.Function("bistrip_point_jacobian", [x, p], [ca.jacobian(F, x)])
 
     @staticmethod
+    @cache
     def _end_jacobian(nx: int, ends: EndConditions):
-        """∂(end conditions)/∂(x(0), x(L)) as one dense block."""
+        """∂(end conditions)/∂(x(0), x(L)) as one dense block (the same for every mesh, so built once)."""
         start, end = ca.SX.sym("start", nx), ca.SX.sym("end", nx)
         p, part = parameter_symbols()
         bc = end_conditions(ends, start, end, part["parameters"], part["geodesic"], part["applied_force"],

@@ -111,14 +111,29 @@ def integrate_frenet(s, curvature, torsion, position0=(0.0, 0.0, 0.0), frame0=No
     )
 
 
+def _stacked_product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a_k b_k for stacks (n, 3, 3): each entry a_i0 b_0l + a_i1 b_1l + a_i2 b_2l summed left to right, as
+    ``np.einsum("kij,kjl->kil", a, b)`` sums them (the same values), without einsum's generic loop."""
+    return ((a[:, :, 0, None] * b[:, None, 0, :] + a[:, :, 1, None] * b[:, None, 1, :])
+            + a[:, :, 2, None] * b[:, None, 2, :])
+
+
 def _cumulative_products(matrices: np.ndarray) -> np.ndarray:
-    """P_k = M_k M_(k−1) … M_0 for a stack of 3×3 matrices, by a parallel prefix scan (log2 n batched products)."""
-    out = matrices.copy()
-    shift = 1
-    while shift < len(out):
-        out[shift:] = np.einsum("kij,kjl->kil", out[shift:], out[:-shift])
+    """P_k = M_k M_(k−1) … M_0 for a stack of 3×3 matrices, by a parallel prefix scan (log2 n batched products).
+
+    The scan runs on the entries as rows (3, 3, n), so that each product is 27 multiplications of contiguous
+    arrays, every entry summed left to right as a stacked product (:func:`_stacked_product`) sums it."""
+    out = np.ascontiguousarray(matrices.transpose(1, 2, 0))
+    shift, n = 1, out.shape[2]
+    product = np.empty_like(out)
+    while shift < n:
+        a, b, into = out[:, :, shift:], out[:, :, :-shift], product[:, :, : n - shift]
+        for i in range(3):
+            for col in range(3):
+                np.add(a[i, 0] * b[0, col] + a[i, 1] * b[1, col], a[i, 2] * b[2, col], out=into[i, col])
+        out[:, :, shift:] = into
         shift *= 2
-    return out
+    return np.ascontiguousarray(out.transpose(2, 0, 1))
 
 
 def _exponential(s, kappa, tau, position0, frame0, substeps) -> FrenetCurve:
@@ -145,13 +160,15 @@ def _exponential(s, kappa, tau, position0, frame0, substeps) -> FrenetCurve:
     a1 = np.where(small, h * (1 - x * x / 6), np.sin(x) / safe)
     a2 = np.where(small, h * h * (0.5 - x * x / 24), (1 - np.cos(x)) / safe**2)
     b2 = np.where(small, h**3 * (1 / 6 - x * x / 120), (x - np.sin(x)) / safe**3)
-    A2 = np.einsum("kij,kjl->kil", A, A)
+    A2 = _stacked_product(A, A)
     eye = np.eye(3)[None]
     step = eye + a1[:, None, None] * A + a2[:, None, None] * A2
     integral = h[:, None, None] * eye + a2[:, None, None] * A + b2[:, None, None] * A2
     products = _cumulative_products(step)  # F_(j+1) = products[j] F_0
     before = np.concatenate([eye, products[:-1]])  # F_j = before[j] F_0
-    advance = np.einsum("kj,kjl->kl", integral[:, 0, :], before) @ frame0  # e1ᵀ G_j F_j
+    first = integral[:, 0, :]  # e1ᵀ G_j F_j, summed left to right as np.einsum("kj,kjl->kl") sums it
+    advance = ((first[:, 0, None] * before[:, 0] + first[:, 1, None] * before[:, 1]) + first[:, 2, None] * before[:, 2]
+               ) @ frame0
     positions = position0[None, :] + np.concatenate([np.zeros((1, 3)), np.cumsum(advance, axis=0)])
     frames = np.concatenate([eye, products]) @ frame0
     pick = np.arange(0, k.size + 1, substeps)
