@@ -197,12 +197,14 @@ class Mesh:
         stations = np.asarray(stations, dtype=float)
         k = np.clip(np.searchsorted(self.nodes, stations, side="right") - 1, 0, self.intervals - 1)
         local = (stations - self.nodes[k]) / self.widths[k]
+        offsets = [local - point for point in points]  # local − τ_r, once for every basis polynomial
         out = 0.0
         for j in range(len(points)):
-            basis = np.ones_like(local)
-            for r in range(len(points)):
-                if r != j:
-                    basis *= (local - points[r]) / (points[j] - points[r])
+            # ℓ_j = Π_(r≠j) (local − τ_r)/(τ_j − τ_r), multiplied in the order of r (the first factor alone: 1·x = x)
+            factors = [offsets[r] / (points[j] - points[r]) for r in range(len(points)) if r != j]
+            basis = factors[0] if factors else np.ones_like(local)
+            for factor in factors[1:]:
+                basis = basis * factor
             out = out + column(k, j) * basis
         return np.atleast_2d(out)
 
