@@ -22,13 +22,10 @@ HESSIANS = ("zero", "exact")
 #: * ``theta_max_fact = 1``: with a zero objective the filter accepts a step that raises the constraint
 #:   violation whenever the barrier term decreases; capping the violation at max(1, θ0) stops the
 #:   drift (modes 3 and 6 failed without it);
-#: * ``mumps_scaling = 0``: MUMPS's default scaling degraded the factorisation (as for buckling.py);
-#: * ``calc_lam_p = False``: the multipliers of the parameters (load, length, stiffnesses) are never read, and
-#:   computing them made ``nlpsol`` build the reverse derivative of the whole mesh's residual (building the
-#:   solver 0.10 -> 0.002 s at 12 intervals, 0.18 -> 0.003 s at 16; the iterates and the solution are the same).
+#: * ``mumps_scaling = 0``: MUMPS's default scaling degraded the factorisation (as for buckling.py).
 IPOPT_OPTIONS = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.tol": 1e-10,
                  "ipopt.acceptable_tol": 1e-7, "ipopt.mu_strategy": "monotone", "ipopt.mu_init": 0.1,
-                 "ipopt.max_soc": 0, "ipopt.theta_max_fact": 1.0, "ipopt.mumps_scaling": 0, "calc_lam_p": False}
+                 "ipopt.max_soc": 0, "ipopt.theta_max_fact": 1.0, "ipopt.mumps_scaling": 0}
 
 
 @dataclass(frozen=True)
