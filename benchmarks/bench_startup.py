@@ -2,7 +2,11 @@
 
     python benchmarks/bench_startup.py [--repeats 5] [--json FILE] [--only NAME ...] [--warm]
 
-Each row is the median wall time of ``--repeats`` fresh processes (imports, set-up, solve, output).
+Each row is the median wall time of ``--repeats`` fresh processes (imports, set-up, solve, output), and the
+median CPU time (user + system) of the same processes: on a loaded machine the wall time says little, the CPU
+time is what the process itself costs. The bistrip rows are a preset (mode 1) and two loads of the seeded random
+set (``bench_bistrip_path.random_loads``: 3, reached through the flat crossing, and 12, each solved as a user runs
+``symfold bistrip --force ...``: the default tolerance, mesh doubling from 8 intervals).
 Baselines: a plain CasADi multiple-shooting script for the overlaid buckling load at 200 intervals
 (benchmarks/baselines/multiple_shooting_buckle.py; its c is printed beside symfold's), and the same
 path without the fold check (``--no-geometry``). With ``--warm`` the NLP cache (``symfold cache``) is
@@ -17,6 +21,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -24,8 +29,17 @@ import tempfile
 import time
 from pathlib import Path
 
+from bench_bistrip_path import random_loads
+
 ROOT = Path(__file__).resolve().parents[1]
 SYMFOLD = [sys.executable, "-m", "symfold.cli"]
+#: the loads of the seeded random set timed as whole processes
+RANDOM_LOADS = (3, 12)
+
+
+def random_load(k: int) -> list[str]:
+    force, ends = random_loads(40)[k]
+    return ["bistrip", "--force=" + ",".join(repr(float(v)) for v in force), "--torsion-ends", ends, "--json"]
 
 
 def commands(out: Path) -> dict:
@@ -38,21 +52,30 @@ def commands(out: Path) -> dict:
                                                      "--quiet", "--no-geometry"],
         "fold helical_crease": SYMFOLD + ["fold", str(ROOT / "examples" / "helical_crease.toml"), "--out",
                                           str(out / "fold"), "--json"],
+        "bistrip --mode 1": SYMFOLD + ["bistrip", "--mode", "1", "--json"],
         "bistrip --mode 3": SYMFOLD + ["bistrip", "--mode", "3", "--json"],
+        **{f"bistrip random load {k}": SYMFOLD + random_load(k) for k in RANDOM_LOADS},
         "reproduce": SYMFOLD + ["reproduce", "--out", str(out / "reproduction"), "--quiet", "--json"],
     }
 
 
+def _children_cpu() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
 def run(argv, env, repeats):
-    times, output = [], None
+    """(median wall, fastest wall, the last output, every run's CPU time user + system) of ``repeats`` runs."""
+    times, cpu, output = [], [], None
     for _ in range(repeats):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), _children_cpu()
         done = subprocess.run(argv, capture_output=True, text=True, env=env, cwd=ROOT)
         times.append(time.perf_counter() - start)
+        cpu.append(_children_cpu() - start_cpu)
         if done.returncode != 0:
             raise SystemExit(f"{' '.join(argv)} failed ({done.returncode}): {done.stderr[-500:]}")
         output = done.stdout
-    return statistics.median(times), min(times), output
+    return statistics.median(times), min(times), output, cpu
 
 
 def _compiled(cache: Path) -> dict:
@@ -87,9 +110,12 @@ def main():
     chosen = {name: argv for name, argv in commands(out).items()
               if not args.only or any(name.startswith(word) for word in args.only)}
     for name, argv in chosen.items():
-        median, fastest, text = run(argv, env, args.repeats)
-        rows[name] = {"cold_median_s": median, "cold_fastest_s": fastest, "load_coefficient": load_coefficient(text)}
-        print(f"{name:42s} {median:7.3f} s (fastest {fastest:.3f} s)", flush=True)
+        median, fastest, text, cpu = run(argv, env, args.repeats)
+        rows[name] = {"cold_median_s": median, "cold_fastest_s": fastest, "cold_cpu_median_s": statistics.median(cpu),
+                      "cold_cpu_s": cpu, "load_coefficient": load_coefficient(text),
+                      "load_average_after": os.getloadavg()}
+        print(f"{name:42s} {median:7.3f} s (fastest {fastest:.3f} s); CPU median {statistics.median(cpu):.3f} s "
+              f"({', '.join(f'{v:.2f}' for v in cpu)})", flush=True)
     if args.warm:
         warm_env = dict(env, SYMFOLD_CACHE_COMPILE="1")
         for name, argv in chosen.items():
@@ -98,12 +124,13 @@ def main():
                 subprocess.run(argv, capture_output=True, env=warm_env, cwd=ROOT)
                 rows[name]["compile_run_s"] = time.perf_counter() - start
                 rows[name]["compiled_nlps"] = _compiled(cache)
-                median, fastest, _ = run(argv, env, args.repeats)
-                rows[name].update(warm_median_s=median, warm_fastest_s=fastest)
+                median, fastest, _, cpu = run(argv, env, args.repeats)
+                rows[name].update(warm_median_s=median, warm_fastest_s=fastest,
+                                  warm_cpu_median_s=statistics.median(cpu))
                 print(f"{name:42s} {median:7.3f} s warm (compiling run {rows[name]['compile_run_s']:.1f} s)")
     print()
-    print("| command | cold median (s) | warm median (s) | ratio |")
-    print("|---|---|---|---|")
+    print("| command | cold median (s) | cold CPU median (s) | warm median (s) | ratio |")
+    print("|---|---|---|---|---|")
     baselines = {"buckle": "naive multiple shooting (200 intervals)",
                  "path --steps 100": "path --steps 100 --no-geometry"}
     for name, row in rows.items():
@@ -111,7 +138,7 @@ def main():
         if name in baselines and baselines[name] in rows:
             ratio = f"{row['cold_median_s'] / rows[baselines[name]]['cold_median_s']:.2f}× {baselines[name]}"
         warm = f"{row['warm_median_s']:.3f}" if "warm_median_s" in row else ""
-        print(f"| {name} | {row['cold_median_s']:.3f} | {warm} | {ratio} |")
+        print(f"| {name} | {row['cold_median_s']:.3f} | {row['cold_cpu_median_s']:.3f} | {warm} | {ratio} |")
     for name in ("buckle", "naive multiple shooting (200 intervals)"):
         if name in rows and rows[name]["load_coefficient"] is not None:
             print(f"{name}: c = {rows[name]['load_coefficient']:.8f}")
