@@ -2,6 +2,7 @@
 same numbers, the same objects through every solver family and the command line's --intervals (--nodes its alias)."""
 import inspect
 import json
+import re
 import warnings
 
 import pytest
@@ -134,7 +135,8 @@ def test_command_line_intervals_with_nodes_as_its_alias(capsys):
             args = parser.parse_args([command, spelling, "8"])
             assert args.nodes == 8, (command, spelling)
     text = parser._subparsers._group_actions[0].choices["buckle"].format_help()
-    assert "--intervals N, --nodes N" in text and "deprecated" in text
+    # Python 3.13's argparse prints the metavar once ("--intervals, --nodes N"), earlier ones after each spelling
+    assert re.search(r"--intervals( N)?, --nodes N", text) and "deprecated" in text
     assert main(["buckle", "--intervals", "3", "--json"]) == 2
     assert json.loads(capsys.readouterr().out)["field"] == "--intervals"
     assert main(["bistrip", "--nodes", "3", "--json"]) == 2
