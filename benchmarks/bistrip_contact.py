@@ -22,15 +22,17 @@ from pathlib import Path
 import numpy as np
 
 from symfold import bistrip
-from symfold.bistrip.contact_nlp import continue_with_contact
+from symfold.bistrip.contact_nlp import continue_with_contact, trace_contact_path
+from symfold.bistrip.contact_surface import surface_attempt
 from symfold.bistrip.ends import reference
 from symfold.bistrip.path import trace_bistrip_path
 from symfold.bistrip.problem import BistripProblem
+from symfold.numerics.strategy import Collocation, SolverOptions
 
 MESHES = (12, 24, 48)
 CONTACT_MESH = 12
-#: the mesh study's start (admissible on every mesh: first contact at 3.6847-3.6848) and its steps
-STUDY_START, STUDY_STEP, STUDY_STEPS = 3.6845, 0.03, 4
+#: the mesh study's start (admissible on every mesh: first contact at 3.6847-3.6848) and its step
+STUDY_START, STUDY_STEP = 3.6845, 0.03
 
 
 def main(argv=None) -> int:
@@ -46,7 +48,7 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     if args.mesh_study:
         return mesh_study(args.out if args.out != parser.get_default("out") else
-                          here / "results" / "bistrip_contact_mesh.txt")
+                          here / "results" / "bistrip_contact_mesh.txt", args.contact_seconds)
     parameters = bistrip.BistripParameters()
     chord = reference(parameters).chord_length
     problem = BistripProblem.build(None, parameters=parameters, ends="pinned", shortening=0.9 * chord)
@@ -73,11 +75,12 @@ def main(argv=None) -> int:
         d = [paths[n].first_contact["end_displacement"] for n in MESHES]
         lines += ["", f"differences of the first contact's d between meshes: 12-24 {abs(d[0] - d[1]):.2g}, "
                   f"24-48 {abs(d[1] - d[2]):.2g}"]
-    begin = time.perf_counter()
+    begin = time.process_time()
     contact = continue_with_contact(paths[CONTACT_MESH], problem, nodes=CONTACT_MESH, grading=0.5,
-                                    time_limit_s=args.contact_seconds, on_point=_print_point)
+                                    time_limit_s=args.contact_seconds, on_point=_print_point,
+                                    attempt=surface_attempt)
     lines += ["", f"with contact ({CONTACT_MESH} intervals, from d = {contact.start_shortening:.6f}): "
-              f"{len(contact.points)} points, {contact.stop_reason} ({time.perf_counter() - begin:.0f} s)", "",
+              f"{len(contact.points)} points, {contact.stop_reason} ({time.process_time() - begin:.0f} CPU s)", "",
               "| d | d / chord | P with contact | P without (interpolated) | contact force | pairs | smallest gap | "
               "crease stations in contact |", "|---|---|---|---|---|---|---|---|"]
     free = paths[CONTACT_MESH]
@@ -104,39 +107,51 @@ def _print_point(point) -> None:
           f"{point.active_pairs} pairs, {point.iterations} iterations", flush=True)
 
 
-def mesh_study(out: Path) -> int:
-    """P and the contact force at the same shortenings on 12, 24, 48 intervals (differences between meshes)."""
-    from symfold.bistrip.contact_nlp import trace_contact_path
-
+def mesh_study(out: Path, seconds: float | None = None) -> int:
+    """P and the contact force at the same shortenings on 12, 24, 48 intervals (differences between meshes), with
+    the sliding gaps and the corner pair's separating plane (symfold.bistrip.contact_surface); CPU seconds."""
     parameters = bistrip.BistripParameters()
     chord = reference(parameters).chord_length
     problem = BistripProblem.build(None, parameters=parameters, ends="pinned", shortening=STUDY_START)
-    shortenings = STUDY_START + STUDY_STEP * np.arange(STUDY_STEPS + 1)
+    count = int(np.floor((0.9 * chord - STUDY_START) / STUDY_STEP))
+    shortenings = STUDY_START + STUDY_STEP * np.arange(count + 1)
     rows = {}
-    lines = [f"degenerate pair, pinned, contact from d = {STUDY_START} ({STUDY_START / chord:.4f} of the chord), "
-             f"steps of {STUDY_STEP}", "", "| intervals | d | d / chord | P | contact force | largest pair force | "
-             "pairs in contact | smallest gap | time s |", "|---|---|---|---|---|---|---|---|---|"]
+    lines = [f"degenerate pair, pinned, contact (sliding gaps, the corner pair's separating plane) from d = "
+             f"{STUDY_START} ({STUDY_START / chord:.4f} of the chord), steps of {STUDY_STEP} (halved where a step "
+             "fails) towards 0.9 of the chord", "",
+             "| intervals | d | d / chord | P | contact force | largest row force | rows in contact | smallest gap | "
+             "crosses | smallest multiplier | CPU s |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for nodes in MESHES:
-        begin = time.perf_counter()
-        start = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=STUDY_START, nodes=nodes,
-                                      grading=0.5, field_error=False)
-        path = trace_contact_path(problem, start, shortenings, nodes=nodes, grading=0.5, on_point=_print_point)
+        begin = time.process_time()
+        start = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=STUDY_START,
+                                      collocation=Collocation(intervals=nodes, grading=0.5),
+                                      solver=SolverOptions(estimate_error=False))
+        path = trace_contact_path(problem, start, shortenings, nodes=nodes, grading=0.5, on_point=_print_point,
+                                  attempt=surface_attempt, time_limit_s=seconds)
         rows[nodes] = {round(p.shortening, 6): p for p in path.points}
         for p in path.points:
             lines.append(f"| {nodes} | {p.shortening:.4f} | {p.shortening / chord:.4f} | {p.load:.6f} | "
                          f"{p.contact_force:.4g} | {p.largest_pair_force:.3g} | {p.active_pairs} | {p.gap:.2g} | "
-                         f"{time.perf_counter() - begin:.0f} |")
-        lines.append(f"| {nodes} | stop: {path.stop_reason} | | | | | | | |")
-    lines += ["", "differences between meshes (12-24, 24-48) and their ratio:"]
+                         f"{'yes' if p.crosses else 'no'} | {p.smallest_multiplier:.2g} | "
+                         f"{time.process_time() - begin:.0f} |")
+        energy = path.energy_check.get("max_relative_difference", float("nan"))
+        lines.append(f"| {nodes} | stop: {path.stop_reason}; energy law max abs(dE/dd - P) / max P = {energy:.2g} "
+                     "| | | | | | | | | |")
+        print(lines[-1], flush=True)
+    lines += ["", "at the shortenings every mesh reached: values on 12, 24, 48 intervals, differences (12-24, "
+              "24-48) and their ratio:"]
     for d in shortenings[1:]:
         key = round(float(d), 6)
-        if all(key in rows[n] for n in MESHES):
-            for name in ("load", "contact_force"):
-                values = [getattr(rows[n][key], name) for n in MESHES]
-                first, second = values[0] - values[1], values[1] - values[2]
-                ratio = first / second if second else float("inf")
-                lines.append(f"  d = {d:.4f} {name}: {values[0]:.6g}, {values[1]:.6g}, {values[2]:.6g}; differences "
-                             f"{first:.2g}, {second:.2g}, ratio {ratio:.3g}")
+        meshes = [n for n in MESHES if key in rows[n]]
+        if len(meshes) < 2:
+            continue
+        for name in ("load", "contact_force"):
+            values = [getattr(rows[n][key], name) for n in meshes]
+            differences = [a - b for a, b in zip(values[:-1], values[1:])]
+            ratio = (f", ratio {differences[0] / differences[1]:.3g}" if len(differences) == 2 and differences[1]
+                     else "")
+            lines.append(f"  d = {d:.4f} {name} on {meshes}: {', '.join(f'{v:.6g}' for v in values)}; differences "
+                         f"{', '.join(f'{x:.2g}' for x in differences)}{ratio}")
     text = "\n".join(lines) + "\n"
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(text)

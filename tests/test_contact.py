@@ -243,3 +243,36 @@ def test_contact_is_refused_where_it_is_not_built(capsys):
     assert main(["bistrip", "--ends", "pinned", "--load", "0.5", "--path", "--contact", "--steps", "2"]) == 2
     assert "--shortening" in capsys.readouterr().err
     assert main(["bistrip", "--mode", "2", "--path", "--contact", "--steps", "2"]) == 2
+
+
+def test_sliding_contact_gaps_carry_the_path_past_where_the_plane_pairs_stopped():
+    """--contact with the sliding gaps (symfold.bistrip.contact_surface): from just before the first contact
+    (d = 3.6845) in four steps of 0.06 to d = 3.9245, past 0.78 of the chord where the triangle-plane pairs
+    stopped. Every imposed gap and separating-plane row holds (≥ its clearance), every multiplier (contact force)
+    is non-negative and some are positive, the strips of each solution do not cross (the exact triangle test) and
+    their gap is not negative, while a free solve at the last shortening has crossing strips; the load (the chord
+    constraint's multiplier) is dE/dd of the energies along the steps (energy law with the contact force
+    included, 1.3e-5 measured in steps of 0.03)."""
+    from symfold.bistrip.contact_nlp import trace_contact_path
+    from symfold.bistrip.contact_surface import surface_attempt
+    from symfold.numerics.strategy import Collocation, SolverOptions
+
+    parameters = bistrip.BistripParameters()
+    collocation = Collocation(intervals=12, grading=0.5)
+    d0 = 3.6845
+    start = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=d0, collocation=collocation,
+                                  solver=SolverOptions(estimate_error=False))
+    problem = BistripProblem.build(None, parameters=parameters, ends="pinned", shortening=d0)
+    contact = trace_contact_path(problem, start, d0 + 0.06 * np.arange(5), nodes=12, grading=0.5,
+                                 attempt=surface_attempt)
+    assert contact.stop_reason == "reached" and len(contact.points) >= 5
+    assert contact.points[-1].shortening / reference(parameters).chord_length > 0.78
+    assert contact.points[0].load == pytest.approx(start.load, rel=1e-6)
+    for point in contact.points:
+        assert point.smallest_constraint_gap >= 0.0 and point.smallest_multiplier >= -1e-9
+        assert not point.crosses and point.gap >= 0.0
+    assert all(p.contact_force > 1e-5 for p in contact.points[1:])
+    assert contact.energy_check["max_relative_difference"] < 1e-3
+    free = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=contact.points[-1].shortening,
+                                 collocation=collocation)
+    assert not strip_contact(free).admissible

@@ -84,6 +84,7 @@ class ContactPoint(Result):
     ipopt_status: str
     iterations: int
     pair_updates: int
+    off_strip: int = 0  # contacts held by a surface's extension past its edge (sliding gaps only)
 
 
 @dataclass(frozen=True)
@@ -125,8 +126,9 @@ def _generator_function():
     return generated_geometry.flank_station_geometry()
 
 
-def _strip_grid(Y, U, kappa_g, sigma, delta, width):
-    """The strip's vertices (3, stations·POINTS_PER_RULING) and each station's generator and unit normal."""
+def ruled_generator(Y, U, kappa_g, sigma, delta):
+    """The crease point r, the tangent t and the strip's generator g = l1 t + l2 n + l3 b (each 3 × columns) of
+    states ``Y`` (κ, frame) and controls ``U`` (κ′, τ), from the derived flank geometry (eq:l1l2l3left)."""
     names = [name for name, _ in generated_geometry.SIGNATURES["flank_station_geometry"]["inputs"]]
     outputs = [name for name, _ in generated_geometry.SIGNATURES["flank_station_geometry"]["outputs"]]
     count = Y.shape[1]
@@ -139,7 +141,13 @@ def _strip_grid(Y, U, kappa_g, sigma, delta, width):
     t, n, b = frame[TANGENT, :], frame[NORMAL, :], frame[BINORMAL, :]
     g = (ca.repmat(result["l1"], 3, 1) * t + ca.repmat(result["l2"], 3, 1) * n
          + ca.repmat(result["l3"], 3, 1) * b)
-    r = frame[POSITION, :]
+    return frame[POSITION, :], t, g
+
+
+def _strip_grid(Y, U, kappa_g, sigma, delta, width):
+    """The strip's vertices (3, stations·POINTS_PER_RULING) and each station's crease point and unit normal."""
+    r, t, g = ruled_generator(Y, U, kappa_g, sigma, delta)
+    count = Y.shape[1]
     normal = ca.horzcat(*[ca.cross(t[:, k], g[:, k]) for k in range(count)])
     normal = normal / ca.repmat(ca.sqrt(ca.sum1(normal ** 2)), 3, 1)
     v = np.linspace(0.0, width, POINTS_PER_RULING)
@@ -148,7 +156,7 @@ def _strip_grid(Y, U, kappa_g, sigma, delta, width):
 
 
 @dataclass
-class _Model:
+class ContactModel:
     nlp: object
     w: ca.SX
     d: ca.SX
@@ -161,9 +169,12 @@ class _Model:
     lower: np.ndarray
     base_hessian: ca.Function = None  # (w, d, lam_f, lam_eq) -> triu ∇²(lam_f E + lam_eqᵀ g), built once
     base_jacobian: ca.Function = None  # (w, d) -> ∂g/∂w of the equality constraints, built once
+    sides: tuple = ()  # per strip: (σ, δ) of its built strip
+    cache: dict = field(default_factory=dict)  # functions a gap formulation builds once per model
+    parameters: object = None  # the BistripParameters
 
 
-def _model(problem, nodes, degree, scheme, grading, sides) -> _Model:
+def contact_model(problem, nodes, degree, scheme, grading, sides) -> ContactModel:
     parameters = problem.parameters
     # the contact NLP is built on the energy NLP of Appendix B's state (κ first, κ ≥ max|κg| + margin)
     nlp = energy_nlp(nodes, degree, scheme, float(grading), "pinned", "shortening", parameters,
@@ -206,11 +217,11 @@ def _model(problem, nodes, degree, scheme, grading, sides) -> _Model:
     hessian = ca.triu(ca.hessian(lam_f * base.energy + ca.dot(lam_eq, base.g), w)[0])
     base_hessian = ca.Function("contact_base_hessian", [w, base.parameter, lam_f, lam_eq], [hessian])
     base_jacobian = ca.Function("contact_base_jacobian", [w, base.parameter], [ca.jacobian(base.g, w)])
-    return _Model(nlp, w, base.parameter, base.energy, base.g, np.asarray(stations), vertices, rulings, functions,
-                  lower, base_hessian, base_jacobian)
+    return ContactModel(nlp, w, base.parameter, base.energy, base.g, np.asarray(stations), vertices, rulings, functions,
+                  lower, base_hessian, base_jacobian, tuple(sides), parameters=parameters)
 
 
-def _solver(model: _Model, gaps):
+def _solver(model: ContactModel, gaps):
     """IPOPT on the energy and the equality constraints with ``gaps`` ≥ 0 appended; the equality part's
     Jacobian and Hessian are the model's (derived once), the gaps' are derived here (a few rows)."""
     k, m_eq = int(gaps.shape[0]), int(model.g.shape[0])
@@ -233,7 +244,8 @@ def _solver(model: _Model, gaps):
     return ca.nlpsol("contact", "ipopt", {"x": x, "p": p, "f": energy(x, p), "g": g}, options)
 
 
-def _numeric(model: _Model, w):
+def contact_grids(model: ContactModel, w):
+    """The strips' vertex grids (stations, POINTS_PER_RULING, 3) and rulings (r, unit normal) of the state ``w``."""
     out = model.functions(w)
     m = POINTS_PER_RULING
     grids = [np.asarray(out[k]).T.reshape(-1, m, 3) for k in range(2)]
@@ -241,19 +253,19 @@ def _numeric(model: _Model, w):
     return grids, rulings
 
 
-def _triangles(model: _Model):
+def _triangles(model: ContactModel):
     """The strip grid's triangles (vertex indices)."""
     return grid_triangles(model.stations.size, POINTS_PER_RULING)
 
 
-def _edges(model: _Model) -> np.ndarray:
+def _edges(model: ContactModel) -> np.ndarray:
     """The strip grid's edges (k, 2): the sides and diagonals of its triangles, each once."""
     triangles = _triangles(model)
     edges = np.sort(np.concatenate([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]]), axis=1)
     return np.unique(edges, axis=0)
 
 
-def _pairs(model: _Model, w, window, activation) -> set:
+def _pairs(model: ContactModel, w, window, activation) -> set:
     """The pairs to constrain at ``w``, of two kinds, both between points at least ``window`` apart along the
     crease and within ``activation``: (0, side a, vertex, side b, triangle), a strip point over the inside of a
     triangle (every such triangle, not only the nearest: a point nearest to an edge is then still held by the
@@ -261,7 +273,7 @@ def _pairs(model: _Model, w, window, activation) -> set:
     inside both (an edge passing through another, which no vertex-triangle pair sees)."""
     from scipy.spatial import cKDTree
 
-    grids, _ = _numeric(model, w)
+    grids, _ = contact_grids(model, w)
     triangles, edges = _triangles(model), _edges(model)
     m = POINTS_PER_RULING
     own = np.repeat(model.stations, m)
@@ -315,7 +327,7 @@ def _pair_gap(key, vertices, triangles, edges, dot, cross, sqrt):
     return dot(p0 - q0, normal) / sqrt(dot(normal, normal))
 
 
-def _gap_expressions(model: _Model, pairs, orientation):
+def _gap_expressions(model: ContactModel, pairs, orientation):
     """The gap of each pair (``_pair_gap``) on the NLP's strips, oriented to be positive at the step's
     admissible start (``orientation``)."""
     vertices = [lambda i, v=v: v[:, i] for v in model.vertices]
@@ -325,9 +337,9 @@ def _gap_expressions(model: _Model, pairs, orientation):
     return ca.vertcat(*rows) if rows else ca.SX.zeros(0, 1)
 
 
-def _orientation(model: _Model, w_reference, pairs) -> dict:
+def _orientation(model: ContactModel, w_reference, pairs) -> dict:
     """+1 or −1 per pair: the sign of its gap in the admissible state ``w_reference`` (the start of the step)."""
-    grids, _ = _numeric(model, w_reference)
+    grids, _ = contact_grids(model, w_reference)
     flat = [g.reshape(-1, 3) for g in grids]
     vertices = [lambda i, g=g: g[i] for g in flat]
     triangles, edges = _triangles(model), _edges(model)
@@ -339,7 +351,7 @@ def model_width(grids) -> float:
     return float(np.max(np.linalg.norm(grids[0][:, -1] - grids[0][:, 0], axis=1)))
 
 
-def _solve(model: _Model, w0, shortening, window, activation, clearance: float = 0.0, predicted=None):
+def _solve(model: ContactModel, w0, shortening, window, activation, clearance: float = 0.0, predicted=None):
     """One shortening from the admissible state ``w0``: IPOPT with the pairs found at ``w0`` (and at the
     ``predicted`` state, the secant's), then with the pairs found at each solution added (oriented at ``w0``),
     until no new pair appears."""
@@ -375,11 +387,15 @@ def _solve(model: _Model, w0, shortening, window, activation, clearance: float =
 
 def trace_contact_path(problem, start, shortenings, *, nodes: int, degree: int = 5, scheme: str = "legendre",
                        grading: float = 0.0, window: float | None = None, activation: float | None = None,
-                       progress=None, time_limit_s: float | None = None, on_point=None) -> ContactPath:
+                       progress=None, time_limit_s: float | None = None, on_point=None,
+                       attempt=None) -> ContactPath:
     """Pinned compression from the admissible solution ``start`` (a BistripResult of ``problem``'s kind, on the
     same mesh) through the increasing ``shortenings``, with the strips' non-penetration imposed. ``time_limit_s``:
     no step is begun after that many seconds (the stop reason says so); ``on_point``: called with each accepted
-    ContactPoint."""
+    ContactPoint; ``attempt``: one step's solve, (model, w, d, window, activation, clearance, predicted) ->
+    (w, ContactPoint) or why it was not accepted (default: the triangle-plane pairs of this module;
+    ``symfold.bistrip.contact_surface.surface_attempt``: the sliding closest-point gaps)."""
+    attempt = _attempt if attempt is None else attempt
     if problem.ends != "pinned" or problem.control != "shortening":
         raise SpecError("contact", "contact constraints are built for pinned ends under displacement control "
                         "(--ends pinned --shortening D)")
@@ -393,7 +409,7 @@ def trace_contact_path(problem, start, shortenings, *, nodes: int, degree: int =
         sides.append((int(entry["sigma"]), int(entry["delta"])))
     if len(sides) != 2:
         raise SpecError("start", "the starting state must carry its built strips (solve with build_strips=True)")
-    model = _model(problem, nodes, degree, scheme, grading, tuple(sides))
+    model = contact_model(problem, nodes, degree, scheme, grading, tuple(sides))
     w = energy_point(start, model.nlp)
     points, stop, halvings = [], "reached", 0
     queue = [float(d) for d in shortenings]
@@ -405,7 +421,7 @@ def trace_contact_path(problem, start, shortenings, *, nodes: int, degree: int =
             break
         d = queue[0]
         predicted = None if previous is None else w + (w - previous[1]) * (d - current) / (current - previous[0])
-        failure = _attempt(model, w, d, window, activation, clearance, predicted)
+        failure = attempt(model, w, d, window, activation, clearance, predicted)
         if isinstance(failure, str):
             # a step that fails or lets the strips cross is halved (from the same admissible state), at most
             # MAX_HALVINGS times in a row
@@ -436,17 +452,19 @@ def trace_contact_path(problem, start, shortenings, *, nodes: int, degree: int =
                  "note": "dE/dd by differences of the path's energies against the mean multiplier P of each step"}
     return ContactPath(start_shortening=float(start.shortening), points=tuple(points), parameters=parameters,
                        nodes=int(nodes), degree=int(degree), window=window, activation=activation,
-                       clearance=clearance, energy_check=check, stop_reason=stop)
+                       clearance=clearance, energy_check=check, stop_reason=stop,
+                       note=(attempt.__doc__ or "").splitlines()[0])
 
 
 def _attempt(model, w, d, window, activation, clearance, predicted=None):
-    """(w, ContactPoint) of one step, or why it was not accepted (str)."""
+    """Triangle-plane gaps (point-triangle and edge-edge pairs found before each solve): (w, ContactPoint) of one
+    step, or why it was not accepted (str)."""
     try:
         w, pairs, equality, forces, gap_values, stats, updates = _solve(model, w, d, window, activation, clearance,
                                                                         predicted)
     except SolverError as failure:
         return str(failure)
-    grids, _ = _numeric(model, w)
+    grids, _ = contact_grids(model, w)
     point = _point(model, w, d, pairs, equality, forces, gap_values, stats, updates, grids, window)
     if point.crosses:
         return (f"the strips cross there although the imposed gaps hold (smallest "
@@ -481,7 +499,7 @@ def _point(model, w, d, pairs, equality, forces, gap_values, stats, updates, gri
 
 def continue_with_contact(path, problem, *, nodes: int, degree: int = 5, scheme: str = "legendre",
                           grading: float = 0.0, step: float | None = None, progress=None,
-                          time_limit_s: float | None = None, on_point=None) -> ContactPath:
+                          time_limit_s: float | None = None, on_point=None, attempt=None) -> ContactPath:
     """From a traced pinned path's last admissible state before its first contact (``path.first_contact``) to the
     path's largest shortening, with the strips' non-penetration imposed, in steps of ``step`` (default
     ``STEP_WIDTHS`` strip widths)."""
@@ -500,7 +518,9 @@ def continue_with_contact(path, problem, *, nodes: int, degree: int = 5, scheme:
     shortenings = np.linspace(start_d, start_d + count * step, count + 1)
     shortenings[-1] = min(shortenings[-1], end_d) if count > 1 else end_d
     return trace_contact_path(problem, start, shortenings, nodes=nodes, degree=degree, scheme=scheme,
-                              grading=grading, progress=progress, time_limit_s=time_limit_s, on_point=on_point)
+                              grading=grading, progress=progress, time_limit_s=time_limit_s, on_point=on_point,
+                              attempt=attempt)
 
 
-__all__ = ["ContactPath", "ContactPoint", "continue_with_contact", "trace_contact_path"]
+__all__ = ["ContactModel", "ContactPath", "ContactPoint", "contact_grids", "contact_model", "continue_with_contact",
+           "ruled_generator", "trace_contact_path"]

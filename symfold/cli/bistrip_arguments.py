@@ -152,8 +152,10 @@ def add_arguments(parser):
                         help="--path: follow the branch that crosses at the first bifurcation")
     parser.add_argument("--contact", action="store_true",
                         help="--path, --ends pinned --shortening D: from the strips' first contact on, continue with "
-                             "their non-penetration imposed (IPOPT on the potential energy with gap >= 0 at the "
-                             "strip points near a strip; the gaps' multipliers are the contact forces; see above)")
+                             "their non-penetration imposed (IPOPT on the potential energy with gap >= 0 for the "
+                             "strips' boundary points and edges near a strip, the closest point's surface "
+                             "coordinates as unknowns, and a separating plane between a strip's two end corners; the "
+                             "multipliers are the contact forces; see above)")
     parser.add_argument("--in-plane-stiffness", type=float, default=None, metavar="EI_G",
                         help="also solve with a finite in-plane stiffness EI_g of the strips (default: infinite, the "
                              "paper's rigid geodesic curvature); reported under report.in_plane (paper ends)")

@@ -145,12 +145,15 @@ def _run_path(args, force, ends, parameters, options, end_kind) -> int:
 
 
 def _contact_path(path, problem, options):
-    """--contact: the path continued past its first contact with non-penetration (symfold.bistrip.contact_nlp)."""
+    """--contact: the path continued past its first contact with non-penetration (symfold.bistrip.contact_nlp), the
+    sliding gaps and the corner pair's separating plane (symfold.bistrip.contact_surface)."""
     from symfold.bistrip.accuracy import DEFAULT_GRADING
     from symfold.bistrip.contact_nlp import continue_with_contact
+    from symfold.bistrip.contact_surface import surface_attempt
 
     grading = DEFAULT_GRADING if options["grading"] is None else options["grading"]
-    return continue_with_contact(path, problem, nodes=path.solver.nodes, degree=options["degree"], grading=grading)
+    return continue_with_contact(path, problem, nodes=path.solver.nodes, degree=options["degree"], grading=grading,
+                                 attempt=surface_attempt)
 
 
 def _run_branches(args, force, ends, parameters, options, end_kind) -> int:
