@@ -23,6 +23,19 @@ a strip's surface at least ``window`` away along the crease, whose foot lies on 
 widths), and the crossing outer edges within ``activation``, found at the step's start and at the secant's
 predicted state, then at each solution (added until none is new). Interior points of a strip are not
 candidates: the contact of the degenerate pair is a strip's two ends, boundary against surface.
+
+Where the two ends of one strip meet corner to corner (the degenerate pair: the ring closes, each strip's
+corner at s = 0 on its corner at s = L), every such gap has its foot on the strips' boundaries (measured: all
+active edge pairs at their parameters' bounds), and IPOPT stalled within 0.012 ℓ0 of first contact. There
+each strip's two corner patches (the vertices within CORNER_WIDTHS strip widths of either end) are kept on
+either side of a plane m·x = c whose unit normal and offset are NLP unknowns,
+
+    m·p − c ≥ c/2 for the vertices p of one patch,   c − m·q ≥ c/2 for those of the other,   |m|² = 1,
+
+started at the step's start from the plane farthest from both patches (or the previous step's plane). Two
+nearly flat patches that do not cross have such a plane (a sufficient condition, not a necessary one: curved
+patches may be held apart by up to their sag from the plane). Point and edge candidates that such a plane
+covers (one strip's two end ranges) are left out. The contact force is the sum of all rows' multipliers.
 """
 from __future__ import annotations
 
@@ -49,8 +62,12 @@ XI_MARGIN = 0.25
 #: a point candidate's foot must lie within this many strip widths of the strip (v in [−m w, (1 + m) w])
 V_MARGIN_WIDTHS = 0.0
 #: a corner patch: the vertices within this many strip widths of a strip's end along the crease and at least
-#: CORNER_ACROSS of the width from the crease (the end's outer corner, where the degenerate pair's ends meet)
-CORNER_WIDTHS = 0.3
+#: CORNER_ACROSS of the width from the crease (where the degenerate pair's ends meet). With 0.3 the 12-interval
+#: path stopped at d = 4.2278 (0.841 ℓ0) where a vertex 0.25 from the end, just inside the patches' reach, went
+#: through the other end (the contact spreading past the plane's hold); 0.6 reaches 0.9 ℓ0, with the accepted
+#: states' smallest vertex-triangle distance up to 0.0099 (0.8 % of the width) where the ends press on each other
+#: (the plane's sag over the longer patches, or the vertex sampling of an edge-on-edge contact: not separated)
+CORNER_WIDTHS = 0.6
 CORNER_ACROSS = 0.0
 #: Newton iterations of the numeric projection (converges in 3-6 from a triangle's closest point)
 PROJECTION_ITERATIONS = 40
