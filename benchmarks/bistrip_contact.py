@@ -138,6 +138,8 @@ def mesh_study(out: Path, seconds: float | None = None) -> int:
         lines.append(f"| {nodes} | stop: {path.stop_reason}; energy law max abs(dE/dd - P) / max P = {energy:.2g} "
                      "| | | | | | | | | |")
         print(lines[-1], flush=True)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text("\n".join(lines) + "\n")  # each mesh's rows as soon as it is done
     lines += ["", "at the shortenings every mesh reached: values on 12, 24, 48 intervals, differences (12-24, "
               "24-48) and their ratio:"]
     for d in shortenings[1:]:

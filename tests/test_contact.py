@@ -252,7 +252,7 @@ def test_sliding_contact_gaps_carry_the_path_past_where_the_plane_pairs_stopped(
     is non-negative and some are positive, the strips of each solution do not cross (the exact triangle test) and
     their gap is not negative, while a free solve at the last shortening has crossing strips; the load (the chord
     constraint's multiplier) is dE/dd of the energies along the steps (energy law with the contact force
-    included, 1.3e-5 measured in steps of 0.03)."""
+    included: 3.1e-5 measured here, the differences' O(step²); the smallest multiplier measured -4.4e-12)."""
     from symfold.bistrip.contact_nlp import trace_contact_path
     from symfold.bistrip.contact_surface import surface_attempt
     from symfold.numerics.strategy import Collocation, SolverOptions
@@ -272,7 +272,7 @@ def test_sliding_contact_gaps_carry_the_path_past_where_the_plane_pairs_stopped(
         assert point.smallest_constraint_gap >= 0.0 and point.smallest_multiplier >= -1e-9
         assert not point.crosses and point.gap >= 0.0
     assert all(p.contact_force > 1e-5 for p in contact.points[1:])
-    assert contact.energy_check["max_relative_difference"] < 1e-3
+    assert contact.energy_check["max_relative_difference"] < 2e-4
     free = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=contact.points[-1].shortening,
                                  collocation=collocation)
     assert not strip_contact(free).admissible

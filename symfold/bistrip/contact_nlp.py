@@ -413,6 +413,8 @@ def trace_contact_path(problem, start, shortenings, *, nodes: int, degree: int =
     w = energy_point(start, model.nlp)
     points, stop, halvings = [], "reached", 0
     queue = [float(d) for d in shortenings]
+    # halved steps resume from each accepted point: no step shorter than the first one over 2^MAX_HALVINGS
+    minimum_step = (queue[1] - queue[0]) / 2 ** MAX_HALVINGS if len(queue) > 1 else 0.0
     current, previous = None, None  # the last accepted shortening, and the one before with its state
     began = time.perf_counter()
     while queue:
@@ -425,7 +427,7 @@ def trace_contact_path(problem, start, shortenings, *, nodes: int, degree: int =
         if isinstance(failure, str):
             # a step that fails or lets the strips cross is halved (from the same admissible state), at most
             # MAX_HALVINGS times in a row
-            if current is None or halvings >= MAX_HALVINGS:
+            if current is None or halvings >= MAX_HALVINGS or 0.5 * (d - current) < minimum_step:
                 stop = f"stopped at shortening {d:.6g}: {failure}"
                 break
             queue.insert(0, 0.5 * (current + d))
