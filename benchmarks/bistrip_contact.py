@@ -120,7 +120,8 @@ def mesh_study(out: Path, seconds: float | None = None) -> int:
              f"{STUDY_START} ({STUDY_START / chord:.4f} of the chord), steps of {STUDY_STEP} (halved where a step "
              "fails) towards 0.9 of the chord", "",
              "| intervals | d | d / chord | P | contact force | largest row force | rows in contact | smallest gap | "
-             "crosses | smallest multiplier | CPU s |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "crosses | smallest multiplier | CPU s of the mesh's path |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for nodes in MESHES:
         begin = time.process_time()
         start = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=STUDY_START,

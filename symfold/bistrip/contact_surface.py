@@ -559,9 +559,13 @@ def surface_attempt(model, w, d, window, activation, clearance, predicted=None):
                          pair_updates=int(updates), off_strip=off_strip)
     if point.crosses:
         return (f"the strips cross there although the sliding gaps hold (smallest {point.smallest_constraint_gap:.2g};"
-                f" {pair}: gap {point.gap:.3g} at crease stations {closest.station_a:.3g} / "
-                f"{closest.station_b:.3g}): a contact no candidate covers")
+                f" {pair}: gap {_number(point.gap)} at crease stations {_number(closest.station_a)} / "
+                f"{_number(closest.station_b)}): a contact no candidate covers")
     return w, point
+
+
+def _number(value) -> str:
+    return "beyond reach" if value is None or not np.isfinite(value) else f"{value:.3g}"
 
 
 __all__ = ["find_candidates", "surface_attempt"]
