@@ -8,11 +8,14 @@ from symfold.bistrip.inplane import convergence_to_rigid, solve_in_plane
 from symfold.bistrip.presets import solve_mode
 from symfold.cli import main
 from symfold.errors import SpecError
+from symfold.numerics.strategy import Collocation, SolverOptions
+
+MESH_24 = Collocation(intervals=24, grading=0.5)
 
 
 @pytest.fixture(scope="module")
 def mode1():
-    return solve_mode(1, field_error=False)
+    return solve_mode(1, solver=SolverOptions(estimate_error=False))
 
 
 def test_the_finite_model_converges_to_the_rigid_one_at_first_order(mode1):
@@ -100,7 +103,7 @@ def test_the_finite_model_starts_from_a_rigid_solution_through_a_flat_crossing()
     stiffness"; the next tests)."""
     from symfold import bistrip
 
-    rigid = bistrip.solve_bistrip((0.051, -0.023, 0.066), "same", nodes=24, grading=0.5, build_strips=False)
+    rigid = bistrip.solve_bistrip((0.051, -0.023, 0.066), "same", collocation=MESH_24, build_strips=False)
     assert rigid.report["multipliers_blow_up"]
     soft = solve_in_plane(rigid, 10.0)
     assert np.all(np.isfinite(soft.in_plane_moments)) and np.max(np.abs(soft.in_plane_moments)) < 1.0
@@ -121,7 +124,7 @@ def test_the_mesh_study_of_a_load_without_a_crossing_falls_like_one_over_the_in_
     from symfold.bistrip.inplane import mesh_study
 
     rigid = bistrip.solve_bistrip((0.21410551148018475, 0.02960416331044466, -0.02785205569442207), "opposite",
-                                  nodes=24, grading=0.5, build_strips=False)
+                                  collocation=MESH_24, build_strips=False)
     assert not rigid.report.get("multipliers_blow_up")
     rows = mesh_study(rigid, ratios=(1e2, 1e3), meshes=(12, 24))
     assert [row["meshes"] for row in rows] == [[12, 24], [12, 24]]
@@ -143,7 +146,7 @@ def test_through_a_flat_crossing_the_branch_from_the_rigid_state_approaches_it_a
     from symfold.bistrip.inplane import mesh_study
 
     load_2 = (0.05074917881167873, -0.02313781893665407, 0.06615089919771523)  # the seeded draw, unrounded
-    rigid = bistrip.solve_bistrip(load_2, "same", nodes=24, grading=0.5, build_strips=False)
+    rigid = bistrip.solve_bistrip(load_2, "same", collocation=MESH_24, build_strips=False)
     assert rigid.report["multipliers_blow_up"]
     rows = mesh_study(rigid, ratios=(1e2, 1e4), meshes=(96,))
     assert all(row["failed"] is None for row in rows), rows
