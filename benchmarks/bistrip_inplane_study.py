@@ -31,6 +31,7 @@ from symfold.bistrip.inplane import continue_load, convergence_to_rigid, mesh_st
 from symfold.bistrip.presets import solve_mode  # noqa: E402
 from symfold.bistrip.problem import BistripProblem  # noqa: E402
 from symfold.bistrip.reach import Unreachable, reach  # noqa: E402
+from symfold.numerics.strategy import Collocation, SolverOptions  # noqa: E402
 
 OUT = Path(__file__).resolve().parent / "results" / "bistrip_inplane_study.txt"
 
@@ -44,7 +45,7 @@ def convergence(lines):
     lines.append("| mode | EI_g/EI | Δκ | Δτ | Δm_i2 |")
     lines.append("|---|---|---|---|---|")
     for mode in (1, 2, 3):
-        rigid = solve_mode(mode, field_error=False)
+        rigid = solve_mode(mode, solver=SolverOptions(estimate_error=False))
         for row in convergence_to_rigid(rigid, ratios=(1e1, 1e2, 1e3, 1e4, 1e5)):
             if row.get("failed"):
                 lines.append(f"| {mode} | {row['ratio']:.0e} | no solution reached ({row['failed']}) | | |")
@@ -97,7 +98,8 @@ def mesh_studies(lines):
     loads = random_loads(40)
     for k, ratios, meshes, start, label in MESH_STUDIES:
         force, ends = loads[k]
-        rigid = bistrip.solve_bistrip(force, ends, nodes=24, grading=0.5, build_strips=False)
+        rigid = bistrip.solve_bistrip(force, ends, collocation=Collocation(intervals=24, grading=0.5),
+                                      build_strips=False)
         rows = (mesh_study(rigid, ratios=ratios, meshes=meshes, start_nodes=start) if "soft" not in label else
                 _soft_branch(rigid, ratios, meshes))
         lines.append(f"\n### load {k} ({ends} torsion ends): {label}\n")

@@ -33,6 +33,7 @@ from symfold.bistrip.continuation import LoadCurve, follow  # noqa: E402
 from symfold.bistrip.problem import BistripProblem  # noqa: E402
 from symfold.errors import SolverError, SymfoldError  # noqa: E402
 from symfold.numerics.arclength import CurvePoint  # noqa: E402
+from symfold.numerics.strategy import Collocation, SolverOptions  # noqa: E402
 
 ANCHOR = (-0.08, 0.0, 0.0)
 
@@ -59,7 +60,8 @@ def main(argv=None):
     parser.add_argument("--count", type=int, default=40)
     parser.add_argument("--json", type=Path, default=None)
     args = parser.parse_args(argv)
-    anchors = {ends: bistrip.solve_bistrip(ANCHOR, ends, build_strips=False, field_error=False, **MESH)
+    anchors = {ends: bistrip.solve_bistrip(ANCHOR, ends, build_strips=False, collocation=Collocation.of(MESH),
+                                           solver=SolverOptions(estimate_error=False))
                for ends in ("same", "opposite")}
     rows = []
     for k, (force, ends) in enumerate(random_loads(40)[: args.count]):
