@@ -10,7 +10,8 @@ file each), ``transcription`` (one mesh: the options, the NLP inputs, the back e
 continuation, the second route, accuracy), ``stability`` (the energy's second variation), ``branches`` (every
 equilibrium at a load, by deflation), ``path`` and ``path_plots`` (force-displacement paths); at the side
 ``strips`` (the strips as developable surfaces and their intersection test), ``crosscheck`` (scipy
-``solve_bvp``), ``contact``, ``presets`` (the six modes of Fig. 6), ``plots`` and ``summary``.
+``solve_bvp``), ``contact``, ``contact_nlp`` and ``contact_surface`` (contact as a constraint), ``presets``
+(the six modes of Fig. 6), ``plots`` and ``summary``.
 """
 from symfold.bistrip.branches import bistrip_branches
 from symfold.bistrip.crosscheck import compare, solve_bistrip_scipy
