@@ -76,6 +76,9 @@ def ipopt_transcription(intervals: int, degree: int, scheme: str, objective_weig
         nlp = {"x": w, "p": p, "f": ca.MX(0), "g": residual(w, p)}
         options["jac_g"] = jacobian.function(residual)
         options["hess_lag"] = zero_hessian(eq)
+    # the multipliers of the parameters are never read: without them nlpsol need not build the Lagrangian's
+    # gradient (reverse differentiation through the whole residual, 0.24 s of set-up at 40 intervals)
+    options.update({"calc_lam_p": False, "no_nlp_grad": True})
     solver = ca.nlpsol("bistrip", "ipopt", nlp, options)
     return IpoptTranscription(eq.mesh, solver, eq.nx, eq.n_nodes, eq.n_colloc, int(eq.g.shape[0]))
 
