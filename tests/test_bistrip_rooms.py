@@ -45,3 +45,16 @@ def test_the_three_back_ends_solve_the_same_equations():
     scale = np.max(np.abs(reference))
     for name in ("ipopt", "fatrop"):
         assert np.max(np.abs(solutions[name][0] - reference)) < 1e-6 * scale, name
+
+
+def test_the_ipopt_solver_builds_no_lagrangian_gradient():
+    """The parameters' multipliers are never read, so nlpsol must not differentiate the Lagrangian through the
+    whole residual at set-up (it was most of building the solver: 0.24 s at 40 intervals); its constraint
+    Jacobian is still the per-point block one."""
+    problem = BistripProblem.build(PRESET.applied_force, PRESET.torsion_ends, PRESET.parameters)
+    mesh = Mesh(length=1.0, **MESH)
+    ends = transcription.nlp_inputs(mesh, problem, PRESET.guess)[3]
+    n, d, scheme, grading = MESH["intervals"], MESH["degree"], MESH["scheme"], MESH["grading"]
+    solver = ipopt.ipopt_transcription(n, d, scheme, 0.0, 300, "zero", 1e-10, grading, ends).solver
+    assert not solver.has_function("nlp_grad")
+    assert solver.has_function("nlp_jac_g")
