@@ -45,7 +45,8 @@ def kkt_share(eq, w0, lower, p):
     augmented (KKT) system: MUMPS's analysis, factorisations and back-solves. The report is printed
     by IPOPT to the process's standard output, captured here and parsed."""
     options = dict(ipopt_backend.IPOPT_OPTIONS, **{"ipopt.print_level": 3, "ipopt.print_timing_statistics": "yes",
-                                                   "hess_lag": ipopt_backend.zero_hessian(eq)})
+                                                   "hess_lag": ipopt_backend.zero_hessian(
+                                                       eq.w.shape[0], eq.p.shape[0], eq.g.shape[0])})
     solver = ca.nlpsol("bistrip_timed", "ipopt", {"x": eq.w, "p": eq.p, "f": 0, "g": eq.g}, options)
 
     def captured():

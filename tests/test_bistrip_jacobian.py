@@ -63,3 +63,22 @@ def test_a_wrong_block_is_seen():
     blocks._ends = lambda start, end, p: ca.DM(pattern, 0.0)  # the end conditions' block zeroed
     assembled = sparse.csc_matrix((blocks(w, p), blocks.indices, blocks.pointers), shape=reference.shape).toarray()
     assert np.max(np.abs(assembled - reference)) > 1e-3
+
+
+@pytest.mark.parametrize("ends", ENDS, ids=lambda e: f"{e.state}-{e.kind}-{e.control}")
+@pytest.mark.parametrize("mesh", [(6, 5, 0.5), (5, 3, 0.0)], ids=["6x5-graded", "5x3"])
+def test_the_mapped_residual_equals_the_symbolic_equations_to_the_last_bit(ends, mesh):
+    """``collocation_residual`` (one interval's Function mapped over the mesh, MX) gives the values of the
+    whole-mesh SX expression of ``collocation_equations`` bit for bit, in the same order."""
+    intervals, degree, grading = mesh
+    eq = equations.collocation_equations(intervals, degree, "legendre", grading, ends)
+    symbolic = ca.Function("residual", [eq.w, eq.p], [eq.g])
+    mapped = equations.collocation_residual(intervals, degree, "legendre", grading, ends)
+    assert mapped.is_a("MXFunction") and mapped.size1_out(0) == eq.g.shape[0] == eq.w.shape[0]
+    rng = np.random.default_rng(intervals * 10 + degree + 1)
+    for _ in range(3):
+        w, p = _random_point(eq, rng, ends.state)
+        assert np.array_equal(np.array(mapped(w, p)), np.array(symbolic(w, p)))
+    changed = w.copy()
+    changed[-1] += 1e-9  # the last collocation state moved: the comparison can fail
+    assert not np.array_equal(np.array(mapped(changed, p)), np.array(symbolic(w, p)))

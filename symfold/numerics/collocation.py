@@ -87,6 +87,12 @@ class Mesh:
     def _coefficients(self):
         return coefficients(self.degree, self.scheme)
 
+    @cached_property
+    def _defect_matrices(self):
+        # one product per interval with the (zero-free) coefficient matrices: the same sums in the same
+        # order as the stage-by-stage expressions, so the same values and Jacobian pattern, built 2-5x faster
+        return (ca.sparsify(ca.DM(self.C[:, 1:])), ca.sparsify(ca.DM(np.asarray(self.D, dtype=float).reshape(-1, 1))))
+
     @property
     def tau(self):
         return self._coefficients[0]
@@ -137,16 +143,20 @@ class Mesh:
         Returns a column of length nx·N·(d+1): per interval, the d stage equations, then continuity.
         """
         d = self.degree
-        # one product per interval with the (zero-free) coefficient matrices: the same sums in the same
-        # order as the stage-by-stage expressions, so the same values and Jacobian pattern, built 2-5x faster
-        slopes = ca.sparsify(ca.DM(self.C[:, 1:]))
-        end = ca.sparsify(ca.DM(np.asarray(self.D, dtype=float).reshape(-1, 1)))
-        out = []
-        for k in range(self.intervals):
-            points = ca.horzcat(x_nodes[:, k], x_colloc[:, k * d:(k + 1) * d])
-            out.append(ca.vec(ca.mtimes(points, slopes) - float(self.widths[k]) * f_colloc[:, k * d:(k + 1) * d]))
-            out.append(ca.mtimes(points, end) - x_nodes[:, k + 1])
-        return ca.vertcat(*out)
+        return ca.vertcat(*[self.interval_defects(x_nodes[:, k], x_colloc[:, k * d:(k + 1) * d], x_nodes[:, k + 1],
+                                                  float(self.widths[k]), f_colloc[:, k * d:(k + 1) * d])
+                            for k in range(self.intervals)])
+
+    def interval_defects(self, start, stages, following, width, f_stages):
+        """One interval's equations of :meth:`defects`: the d stage equations (column-major), then continuity.
+
+        ``start`` and ``following`` are the states at the interval's mesh points (nx,), ``stages`` and
+        ``f_stages`` the states and the right-hand side at its collocation points (nx, d), ``width`` its
+        length (a number or a symbol: the same operations either way, so a per-interval Function mapped over
+        the intervals gives the values of the whole-mesh expression)."""
+        slopes, end = self._defect_matrices
+        points = ca.horzcat(start, stages)
+        return ca.vertcat(ca.vec(ca.mtimes(points, slopes) - width * f_stages), ca.mtimes(points, end) - following)
 
     def integral(self, values_colloc):
         """Quadrature of a running quantity given at the collocation points (1, N·d) or (m, N·d)."""
