@@ -176,8 +176,8 @@ class BistripProblem:
         ``symfold.bistrip.regular``): a shape, a solution, or an array."""
         stations = np.asarray(stations, dtype=float)
         regular = state == "regular"
-        if isinstance(initial_guess, BistripResult):
-            X = initial_guess.states_at(stations)
+        if isinstance(initial_guess, BistripResult):  # the regular state needs no Appendix B states from it
+            X = None if regular else initial_guess.states_at(stations)
             frames = initial_guess.frames_at(stations) if self.ends != "paper" else None
             Y = regular_states_at(initial_guess, stations) if regular else None
         else:
