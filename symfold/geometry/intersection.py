@@ -256,16 +256,21 @@ def segment_hits_triangle(p0, p1, tri, eps=1e-12):
 def overlapping_boxes(lo_a, hi_a, lo_b, hi_b, chunk: int = 1 << 21):
     """Index pairs (a, b) of overlapping axis-aligned boxes, in chunks of at most ~``chunk`` pairs.
 
-    Sweep and prune: the b boxes sorted by their lower corner along the axis that separates them best;
+    Sweep and prune: the b boxes sorted by their lower corner along the axis with the fewest candidate pairs;
     box a can only meet those whose lower corner lies in [lo_a − widest b box, hi_a] there, and the
-    pairs of those windows are then tested on all three axes."""
+    pairs of those windows are then tested axis by axis (each test on the pairs left by the one before)."""
     extent = np.maximum(hi_b - lo_b, 0.0).max(axis=0)
-    spread = np.ptp(np.concatenate([lo_a, lo_b]), axis=0)
-    axis = int(np.argmax(spread / np.maximum(extent, 1e-300)))
-    order = np.argsort(lo_b[:, axis], kind="stable")
-    lower = lo_b[order, axis]
-    first = np.searchsorted(lower, lo_a[:, axis] - extent[axis], side="left")
-    count = np.searchsorted(lower, hi_a[:, axis], side="right") - first
+    best = None
+    for axis in range(lo_b.shape[1]):
+        order = np.argsort(lo_b[:, axis], kind="stable")
+        lower = lo_b[order, axis]
+        first = np.searchsorted(lower, lo_a[:, axis] - extent[axis], side="left")
+        count = np.searchsorted(lower, hi_a[:, axis], side="right") - first
+        if best is None or count.sum() < best[0]:
+            best = (count.sum(), axis, order, first, count)
+    _, axis, order, first, count = best
+    columns = [tuple(np.ascontiguousarray(corner[:, k]) for corner in (lo_a, hi_a, lo_b, hi_b))
+               for k in [axis] + [k for k in range(lo_b.shape[1]) if k != axis]]
     bounds = np.concatenate([[0], np.cumsum(count)])
     begin = 0
     while begin < len(count):
@@ -275,9 +280,11 @@ def overlapping_boxes(lo_a, hi_a, lo_b, hi_b, chunk: int = 1 << 21):
         a = np.repeat(np.arange(begin, end), n)
         offset = np.arange(a.size) - np.repeat(bounds[begin:end] - bounds[begin], n)
         b = order[np.repeat(first[begin:end], n) + offset]
-        hit = np.all((lo_a[a] <= hi_b[b]) & (lo_b[b] <= hi_a[a]), axis=1)
-        if np.any(hit):
-            yield a[hit], b[hit]
+        for low_a, high_a, low_b, high_b in columns:
+            hit = (low_a[a] <= high_b[b]) & (low_b[b] <= high_a[a])
+            a, b = a[hit], b[hit]
+        if a.size:
+            yield a, b
         begin = end
 
 
