@@ -4,9 +4,10 @@
 
 Each row is the median wall time of ``--repeats`` fresh processes (imports, set-up, solve, output), and the
 median CPU time (user + system) of the same processes: on a loaded machine the wall time says little, the CPU
-time is what the process itself costs. The bistrip rows are a preset (mode 1) and two loads of the seeded random
-set (``bench_bistrip_path.random_loads``: 3, reached through the flat crossing, and 12, each solved as a user runs
-``symfold bistrip --force ...``: the default tolerance, mesh doubling from 8 intervals).
+time is what the process itself costs. The bistrip rows are presets (modes 1, 3, 5 and 6: 12 to 40 intervals;
+5 and 6 are the slowest) and two loads of the seeded random set (``bench_bistrip_path.random_loads``: 3, reached
+through the flat crossing, and 12, each solved as a user runs ``symfold bistrip --force ...``: the default
+tolerance, mesh doubling from 8 intervals).
 Baselines: a plain CasADi multiple-shooting script for the overlaid buckling load at 200 intervals
 (benchmarks/baselines/multiple_shooting_buckle.py; its c is printed beside symfold's), and the same
 path without the fold check (``--no-geometry``). With ``--warm`` the NLP cache (``symfold cache``) is
@@ -53,7 +54,7 @@ def commands(out: Path) -> dict:
         "fold helical_crease": SYMFOLD + ["fold", str(ROOT / "examples" / "helical_crease.toml"), "--out",
                                           str(out / "fold"), "--json"],
         "bistrip --mode 1": SYMFOLD + ["bistrip", "--mode", "1", "--json"],
-        "bistrip --mode 3": SYMFOLD + ["bistrip", "--mode", "3", "--json"],
+        **{f"bistrip --mode {m}": SYMFOLD + ["bistrip", "--mode", str(m), "--json"] for m in (3, 5, 6)},
         **{f"bistrip random load {k}": SYMFOLD + random_load(k) for k in RANDOM_LOADS},
         "reproduce": SYMFOLD + ["reproduce", "--out", str(out / "reproduction"), "--quiet", "--json"],
     }
