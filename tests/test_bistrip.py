@@ -7,6 +7,7 @@ import pytest
 
 from symfold import bistrip
 from symfold.bistrip import model, presets, strips, transcription
+from symfold.bistrip.problem import BistripProblem
 from symfold.cli import main
 from symfold.cli.commands import bistrip as bistrip_command
 from symfold.cli.commands import buckle as buckle_command
@@ -128,12 +129,36 @@ def test_force_is_constant_in_space(mode_results):
 
 
 def test_every_preset_is_solved_by_ipopt_from_its_guess(mode_results):
-    """The default path is IPOPT on the constrained NLP, with no fallback, for all six modes of Fig. 6."""
+    """The default path is IPOPT on the constrained NLP from the preset's guess, with no fallback, for all six
+    modes of Fig. 6; on the 40-interval meshes of modes 5 and 6 IPOPT solves a quarter of the intervals and Newton
+    the preset's mesh from that solution (the coarse start)."""
     for number, result in mode_results.items():
+        preset = bistrip.MODES[number]
         assert "IPOPT" in result.solver.extra["method"], number
-        assert [a["method"] for a in result.solver.extra["attempts"]] == ["ipopt"], number
+        methods = [a["method"] for a in result.solver.extra["attempts"]]
+        expected = ["ipopt"] if preset.nodes < 32 else [f"ipopt on {preset.nodes // 4} intervals", "newton"]
+        assert methods == expected, number
         assert result.solver.status == "Solve_Succeeded", number
         assert result.solver.extra["constraint_violation"] <= 1e-9, number
+
+
+def test_the_coarse_start_solves_the_mesh_tighter_than_ipopt_and_within_the_bar():
+    """Mode 5 on its 40 intervals: the coarse start's solution (IPOPT on 10 intervals, Newton on 40) leaves a
+    collocation residual below 1e-12 where IPOPT from the guess on 40 stops at about 2e-11, and the two differ in
+    κ by less than the field-error bound of either (they differ by about 1.2e-8: the system's conditioning)."""
+    preset = bistrip.MODES[5]
+    common = dict(collocation=Collocation(intervals=preset.nodes, degree=preset.degree, grading=preset.grading),
+                  initial_guess=preset.guess, build_strips=False)
+    coarse = bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters, **common)
+    options = transcription.solve_options(preset.nodes, preset.degree, "legendre", "ipopt", "zero", 1e-10, 300,
+                                          0.0, preset.grading)
+    direct = transcription.solve_problem(coarse.problem, initial_guess=preset.guess, build_strips=False,
+                                         coarse_start=False, **options)
+    assert [a["method"] for a in direct.solver.extra["attempts"]] == ["ipopt"]
+    assert coarse.solver.extra["constraint_violation"] < 1e-12 < direct.solver.extra["constraint_violation"]
+    difference = bistrip.compare(coarse, direct)
+    assert difference["max_curvature_difference"] < coarse.field_error
+    assert difference["max_torsion_difference"] < coarse.field_error
 
 
 @pytest.mark.parametrize("number", [1, 4, 6])
@@ -158,14 +183,14 @@ def test_zero_and_exact_hessian_reach_the_same_solution():
     """The square zero-objective NLP's primal step from a given iterate does not depend on the Hessian
     block; the duals, and through them IPOPT's barrier updates, do. With the structurally empty Hessian
     and with CasADi's exact one IPOPT reaches the same solution in about as many iterations (modes 3
-    and 6 from their guesses: 10 / 10 and 9 / 10)."""
+    and 6 from their guesses on their meshes, without the coarse start: 10 / 10 and 9 / 10)."""
     for number in (3, 6):
         preset = bistrip.MODES[number]
-        common = dict(collocation=Collocation(intervals=preset.nodes, degree=preset.degree, grading=preset.grading),
-                      initial_guess=preset.guess, build_strips=False)
-        zero, exact = (bistrip.solve_bistrip(preset.applied_force, preset.torsion_ends, preset.parameters,
-                                             solver=SolverOptions(hessian=h, estimate_error=False),
-                                             **common) for h in ("zero", "exact"))
+        problem = BistripProblem.build(preset.applied_force, preset.torsion_ends, preset.parameters)
+        zero, exact = (transcription.solve_problem(
+            problem, initial_guess=preset.guess, build_strips=False, coarse_start=False,
+            **transcription.solve_options(preset.nodes, preset.degree, "legendre", "ipopt", h, 1e-10, 300, 0.0,
+                                          preset.grading)) for h in ("zero", "exact"))
         assert "zero Hessian" in zero.solver.extra["method"] and "exact Hessian" in exact.solver.extra["method"]
         assert abs(zero.solver.iterations - exact.solver.iterations) <= 2, number
         difference = bistrip.compare(zero, exact)

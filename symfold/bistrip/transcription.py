@@ -36,6 +36,10 @@ from symfold.results import SolverInfo
 MAX_INTERVALS = 640
 
 
+#: meshes from this many intervals are first solved on a quarter of them (``solve_problem``'s coarse start and retry)
+COARSE_INTERVALS = 32
+
+
 METHODS = ("ipopt", "newton", "auto", "fatrop")
 CONTINUATION = ("auto", "never", "always")
 
@@ -79,29 +83,42 @@ def solve_options(nodes=40, degree=5, scheme="legendre", method="ipopt", hessian
 
 def solve_problem(problem: BistripProblem, *, nodes, degree, scheme, method, hessian, solver_tol, max_iterations,
                   objective_weight, grading, initial_guess=None, build_strips=True, coarse_retry=True,
-                  min_newton_iterations=0, state: str = formulation.REGULAR, light: bool = False) -> BistripResult:
+                  min_newton_iterations=0, state: str = formulation.REGULAR, light: bool = False,
+                  coarse_start: bool = True) -> BistripResult:
     """Solve a :class:`BistripProblem` on one collocation mesh from ``initial_guess`` (checked options).
 
     An acceptable (not optimal) IPOPT stop is kept only when the collocation residual meets the limit
     (max(100 solver_tol, 1e-7)); otherwise Newton polishes from it. When every attempt fails on a mesh of
     32 or more intervals, the problem is solved on a quarter of the intervals and Newton refines that
-    solution to this mesh (``coarse_retry``). ``state``: the unknowns, the regular y (default) or Appendix B's
+    solution to this mesh (``coarse_retry``). From a shape (not a solution) on such a mesh, by IPOPT with the zero
+    Hessian and no objective, that is the first route tried (``coarse_start``): IPOPT's filter line search takes
+    as many damped steps on the quarter mesh as on the whole one (mode 5: 30 against 26) at a quarter of the cost,
+    and Newton from the interpolated coarse solution converges in two steps; when either fails, the direct solve
+    on this mesh follows. ``state``: the unknowns, the regular y (default) or Appendix B's
     x (``symfold.bistrip.formulation``; kept as a cross-check of the regular solver). ``light``: the result's crease
     from the collocation's own kinematics, without the Frenet–Serret rebuild, the projected inflections and the
     strips (``assemble_result``): for solutions that are only compared, bounded or started from.
     """
     formulation.check_state(state)
+    coarse_nodes = max(8, nodes // 4)
+    options = {"nodes": coarse_nodes, "degree": degree, "scheme": scheme, "method": method, "hessian": hessian,
+               "solver_tol": solver_tol, "max_iterations": max_iterations,
+               "objective_weight": objective_weight, "grading": grading}
+    started_coarse = (coarse_start and coarse_retry and nodes >= COARSE_INTERVALS and method in ("ipopt", "auto")
+                      and hessian == "zero" and not objective_weight and state == formulation.REGULAR
+                      and not isinstance(initial_guess, (np.ndarray, BistripResult)))
+    if started_coarse:
+        try:
+            return _coarse_then_newton(problem, options, nodes, initial_guess, build_strips, state, light)
+        except SolverError:
+            pass  # the direct solve on this mesh
     try:
         return _solve_on_mesh(problem, nodes, degree, scheme, method, hessian, solver_tol, max_iterations,
                               objective_weight, grading, initial_guess, build_strips, min_newton_iterations, state,
                               light)
     except SolverError as failure:
-        if not coarse_retry or nodes < 32:
+        if not coarse_retry or nodes < COARSE_INTERVALS or started_coarse:  # the retry would repeat the coarse start
             raise
-        coarse_nodes = max(8, nodes // 4)
-        options = {"nodes": coarse_nodes, "degree": degree, "scheme": scheme, "method": method, "hessian": hessian,
-                   "solver_tol": solver_tol, "max_iterations": max_iterations,
-                   "objective_weight": objective_weight, "grading": grading}
         try:
             coarse = solve_problem(problem, initial_guess=initial_guess, build_strips=False, state=state, **options)
             result = _solve_on_mesh(problem, nodes, degree, scheme, "newton", hessian, solver_tol, max_iterations,
@@ -114,6 +131,30 @@ def solve_problem(problem: BistripProblem, *, nodes, degree, scheme, method, hes
         method_text = result.solver.extra["method"] + f" from a {coarse_nodes}-interval solution"
         return dataclasses.replace(result, solver=dataclasses.replace(
             result.solver, extra={**result.solver.extra, "attempts": attempts, "method": method_text}))
+
+
+def _coarse_then_newton(problem, coarse_options, nodes, initial_guess, build_strips, state, light) -> BistripResult:
+    """IPOPT on the quarter mesh from the shape ``initial_guess``, then Newton on ``nodes`` intervals from it."""
+    coarse = _solve_on_mesh(problem, initial_guess=initial_guess, build_strips=False, state=state, light=True,
+                            **_mesh_arguments(coarse_options))
+    fine = _solve_on_mesh(problem, initial_guess=coarse, build_strips=build_strips, state=state, light=light,
+                          **_mesh_arguments(dict(coarse_options, nodes=nodes, method="newton")))
+    coarse_nodes = coarse_options["nodes"]
+    attempts = [{**attempt, "method": f"{attempt['method']} on {coarse_nodes} intervals"}
+                for attempt in coarse.solver.extra["attempts"]] + list(fine.solver.extra["attempts"])
+    method_text = coarse.solver.extra["method"] + f" on {coarse_nodes} intervals, then Newton"
+    return dataclasses.replace(fine, solver=dataclasses.replace(
+        fine.solver, wall_time_s=coarse.solver.wall_time_s + fine.solver.wall_time_s,
+        extra={**fine.solver.extra, "attempts": attempts, "method": method_text,
+               "setup_time_s": coarse.solver.extra["setup_time_s"] + fine.solver.extra["setup_time_s"]}))
+
+
+def _mesh_arguments(options: dict) -> dict:
+    """solve_options' dictionary as _solve_on_mesh's keywords."""
+    return {"nodes": options["nodes"], "degree": options["degree"], "scheme": options["scheme"],
+            "method": options["method"], "hessian": options["hessian"], "tol": options["solver_tol"],
+            "max_iterations": options["max_iterations"], "objective_weight": options["objective_weight"],
+            "grading": options["grading"]}
 
 
 def _solve_on_mesh(problem, nodes, degree, scheme, method, hessian, tol, max_iterations, objective_weight, grading,
