@@ -420,3 +420,32 @@ def test_edge_of_regression_exclusion_keeps_distant_crossings():
     strip, arclength = _spiral_strip(0.5)
     everywhere = np.ones(arclength.size, dtype=bool)
     assert strips.flanks_intersect(strip, regression_edge=(arclength, everywhere, 0.5))
+
+
+#: the seeded random set's load 0 (bench_bistrip_path.random_loads(40)[0])
+RANDOM_LOAD_0 = (-0.1857148986154002, -0.0700387968933857, -0.036278872221811746)
+
+
+def test_a_discrete_solution_whose_fold_angle_steps_over_the_fold_closing_is_refused():
+    """On 8 intervals IPOPT meets the collocation equations of random load 0 (143 iterations) with the fold angle
+    stepping over θ = −2π between stations, where κ is infinite: refused as the fold closing, not returned."""
+    with pytest.raises(SolverError) as caught:
+        bistrip.solve_bistrip(RANDOM_LOAD_0, "same", collocation=Collocation(intervals=8, grading=0.5),
+                              solver=SolverOptions(estimate_error=False), continuation="never", build_strips=False)
+    assert caught.value.status == "fold_closing"
+    assert "the fold closes" in str(caught.value)
+    assert [a["status"] for a in caught.value.attempts] == ["Solve_Succeeded", "fold_closing"]
+
+
+def test_random_load_0_is_reached_by_continuation_and_meets_the_tolerance():
+    """With the spurious 8-interval solution refused, continuation from zero load reaches load 0 (one leg) and the
+    mesh doubling converges (differences about 5e-6 and 1.5e-7 on 8 and 16 intervals), the fold angle inside
+    (−2π, 0) at every station."""
+    fixed = bistrip.solve_bistrip(RANDOM_LOAD_0, "same", collocation=Collocation(intervals=8, grading=0.5),
+                                  solver=SolverOptions(estimate_error=False), build_strips=False)
+    assert fixed.solver.extra["route"] == "continuation"
+    result = bistrip.solve_bistrip(RANDOM_LOAD_0, "same", build_strips=False)
+    assert result.report["accuracy"]["met"], result.report["accuracy"]
+    assert result.field_error <= 1e-6
+    theta = result.regular_interpolant(np.linspace(0.0, result.parameters.length, 2001))[0]
+    assert -2 * np.pi < theta.min() and theta.max() < 0.0

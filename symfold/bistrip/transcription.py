@@ -219,6 +219,8 @@ def _solve_on_mesh(problem, nodes, degree, scheme, method, hessian, tol, max_ite
         error.attempts = attempts + [{"method": "check", "status": f"residual {violation:.3g}", "iterations": 0,
                                       "wall_time_s": 0.0}]
         raise error
+    if ends.state == formulation.REGULAR:
+        check_fold_open(w, mesh, problem, attempts)
     info = SolverInfo(status=attempts[-1]["status"], success=True, iterations=attempts[-1]["iterations"],
                       wall_time_s=wall, nodes=nodes,
                       extra={"method": f"collocation ({scheme}, degree {degree}) + {used}", "degree": degree,
@@ -226,6 +228,38 @@ def _solve_on_mesh(problem, nodes, degree, scheme, method, hessian, tol, max_ite
                              "state": ends.state,
                              "attempts": attempts, "solver_tol": tol, "setup_time_s": setup})
     return result_from_vector(w, mesh, problem, info, build_strips, light=light, state=ends.state)
+
+
+def check_fold_open(w, mesh: Mesh, problem: BistripProblem, attempts=()) -> None:
+    """Raise SolverError ``fold_closing`` when the fold angle θ of a regular-state vector crosses a multiple of 2π
+    between two stations (mesh and collocation points, in order along s).
+
+    κn,i has cot(θ/2) in it (``derivations/bistrip_regular.normal_curvatures``): κ → ∞ at θ = 2πk, where the two
+    strips' tangent planes meet (the fold closed). A crease whose θ passes there is not a solution of the BVP; on a
+    coarse mesh the collocation equations can still hold at every station with θ stepping over the singularity
+    between them (seeded random load 0 on 8 intervals: θ from −1.8 down to −27.6, through −2π four times at each
+    end, with κ ≤ 0.38 at the stations)."""
+    nx = STATE_SIZE if problem.ends == "paper" else STATE_SIZE + FRAME_SIZE
+    n_nodes = mesh.intervals + 1
+    node_theta = w[: nx * n_nodes].reshape(n_nodes, nx)[:, formulation.FOLD_ANGLE]
+    stage_theta = w[nx * n_nodes:].reshape(mesh.intervals, mesh.degree, nx)[:, :, formulation.FOLD_ANGLE]
+    theta = np.concatenate([np.concatenate([node_theta[:-1, None], stage_theta], axis=1).ravel(), node_theta[-1:]])
+    stations = np.concatenate([np.concatenate([mesh.nodes[:-1, None], mesh.collocation_stations], axis=1).ravel(),
+                               mesh.nodes[-1:]])
+    turn = np.floor(theta / (2.0 * np.pi))
+    crossed = np.flatnonzero(turn[1:] != turn[:-1])
+    if crossed.size:
+        k = int(crossed[0])
+        length = problem.parameters.length
+        error = SolverError(f"the fold closes: the fold angle crosses {2 * np.pi * max(turn[k], turn[k + 1]):.6g} "
+                            f"(kappa -> infinity) between s = {stations[k] * length:.6g} and "
+                            f"{stations[k + 1] * length:.6g} ({crossed.size} crossings of a multiple of 2 pi, the fold "
+                            f"angle from {theta.min():.4g} to {theta.max():.4g}): the collocation equations hold "
+                            f"at the stations only", status="fold_closing",
+                            iterations=attempts[-1]["iterations"] if attempts else 0)
+        error.attempts = list(attempts) + [{"method": "check", "status": "fold_closing", "iterations": 0,
+                                            "wall_time_s": 0.0}]
+        raise error
 
 
 def result_from_vector(w, mesh: Mesh, problem: BistripProblem, info: SolverInfo, build_strips=True,
