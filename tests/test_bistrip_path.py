@@ -143,7 +143,7 @@ def test_random_loads_are_solved_or_diagnosed():
     costs minutes): each load is solved (its field-error bound within the tolerance: it persists on 24
     intervals, where the balance law M(L) - M(0) = -c x N holds, and a flat crossing with M1 != 0 is flagged
     as the multipliers blowing up), or returned with the tolerance not met and the reason, or refused with the
-    solver's status. Measured: 8 solved (7 through a flat crossing), 5 not mesh-converged, 3 refused."""
+    solver's status. Measured: 8 solved (7 through a flat crossing), 4 not mesh-converged, 4 refused."""
     from symfold.errors import SolverError
 
     rng = np.random.default_rng(11)
