@@ -440,12 +440,16 @@ def test_a_discrete_solution_whose_fold_angle_steps_over_the_fold_closing_is_ref
 def test_random_load_0_is_reached_by_continuation_and_meets_the_tolerance():
     """With the spurious 8-interval solution refused, continuation from zero load reaches load 0 (one leg) and the
     mesh doubling converges (differences about 5e-6 and 1.5e-7 on 8 and 16 intervals), the fold angle inside
-    (−2π, 0) at every station."""
+    (−2π, 0) at every station; the result's solver record names the route."""
     fixed = bistrip.solve_bistrip(RANDOM_LOAD_0, "same", collocation=Collocation(intervals=8, grading=0.5),
                                   solver=SolverOptions(estimate_error=False), build_strips=False)
     assert fixed.solver.extra["route"] == "continuation"
     result = bistrip.solve_bistrip(RANDOM_LOAD_0, "same", build_strips=False)
     assert result.report["accuracy"]["met"], result.report["accuracy"]
+    # the returned solution is the 16-interval one; its record says how the 8-interval start was reached
+    assert result.solver.nodes == 16
+    assert (result.solver.extra["route"], result.solver.extra["route_intervals"]) == ("continuation", 8)
+    assert result.solver.extra["legs"][0]["stop_reason"] == "reached"
     assert result.field_error <= 1e-6
     theta = result.regular_interpolant(np.linspace(0.0, result.parameters.length, 2001))[0]
     assert -2 * np.pi < theta.min() and theta.max() < 0.0

@@ -57,18 +57,33 @@ def field_difference(coarse: BistripResult, fine: BistripResult) -> float:
 
 def refine(result: BistripResult, options: dict, light: bool = False) -> BistripResult:
     """The same problem on twice the intervals, from ``result`` (Newton, then IPOPT if Newton fails). ``light``: a
-    solution only compared and bounded, or rebuilt before it is returned (``solve_problem``'s ``light``)."""
+    solution only compared and bounded, or rebuilt before it is returned (``solve_problem``'s ``light``). A route
+    that reached ``result`` (the continuation's ``route`` and ``legs``) stays in the refined solution's record, with
+    the intervals it was walked on (``route_intervals``)."""
     finer = dict(options, nodes=2 * options["nodes"])
     last = None
     for method in ("newton", "ipopt"):
         try:
             # at least one Newton step: a guess already below the residual tolerance would otherwise be
             # returned as it is, and the two meshes would agree by construction
-            return solve_problem(result.problem, initial_guess=result, build_strips=False, light=light,
-                                 min_newton_iterations=2 if method == "newton" else 0, **dict(finer, method=method))
+            refined = solve_problem(result.problem, initial_guess=result, build_strips=False, light=light,
+                                    min_newton_iterations=2 if method == "newton" else 0, **dict(finer, method=method))
+            return with_route_of(refined, result)
         except SymfoldError as failure:
             last = failure
     raise last
+
+
+def with_route_of(refined: BistripResult, start: BistripResult) -> BistripResult:
+    """``refined`` with the route that reached ``start`` in its solver record (unchanged when there is none)."""
+    extra = start.solver.extra
+    if "route" not in extra or "route" in refined.solver.extra:
+        return refined
+    route = {"route": extra["route"], "route_intervals": extra.get("route_intervals", start.solver.nodes)}
+    if "legs" in extra:
+        route["legs"] = extra["legs"]
+    return dataclasses.replace(refined, solver=dataclasses.replace(
+        refined.solver, extra={**refined.solver.extra, **route}))
 
 
 def quantity_bounds(coarse: BistripResult, fine: BistripResult, floor: float) -> dict:
