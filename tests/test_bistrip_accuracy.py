@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from symfold import bistrip
-from symfold.bistrip.accuracy import sample_stations
+from symfold.bistrip.accuracy import mesh_sequence_verdict, sample_stations
 from symfold.cli import main
 from symfold.errors import SpecError
 from symfold.numerics.strategy import Collocation, SolverOptions
@@ -104,6 +104,28 @@ def test_a_light_refinement_bounds_the_same_quantities_and_the_result_is_rebuilt
     result = bistrip.solve_bistrip(force, preset.torsion_ends, preset.parameters, ends=ends, load=load)
     assert result.strips and result.report["projected_inflections"] is not None
     assert not np.allclose(result.crease_xyz, 0.0)
+
+
+def _history(differences, start=8):
+    return [{"intervals": start * 2 ** k, "difference": d} for k, d in enumerate(differences)]
+
+
+def test_the_mesh_sequence_verdicts_on_synthetic_differences():
+    """Falling differences go on; stopping at the solver's level is the round-off floor (mode 2's measured sequence);
+    growing differences far above it (random load 0's before the fold-closing check) diverge, named; a stall far
+    above it is not called round-off either."""
+    assert mesh_sequence_verdict(_history([1.8e-8, 3.2e-10]), 1e-12) is None
+    assert mesh_sequence_verdict(_history([1.8e-8, 3.2e-10, 5.0e-12, 1.4e-13]), 1e-12) is None
+    # mode 2 at tol 1e-14 (solver_tol 1e-12): they grow again, but from the solver's level
+    assert mesh_sequence_verdict(_history([1.8e-8, 3.2e-10, 5.0e-12, 1.4e-13, 2.3e-13, 1.1e-12]), 1e-12) \
+        == "round_off_floor"
+    diverges = mesh_sequence_verdict(_history([11.0, 33.0, 1311.0]), 1e-10)
+    assert diverges.startswith("the mesh sequence diverges") and "grow" in diverges
+    assert "11, 33, 1.3e+03 on 8, 16, 32 intervals" in diverges
+    stalls = mesh_sequence_verdict(_history([1e-3, 9e-4, 8e-4]), 1e-10)
+    assert "stop falling" in stalls and "not its round-off floor" in stalls
+    # the same stall at the solver's level is its floor
+    assert mesh_sequence_verdict(_history([1e-3, 1e-9, 9e-10, 8e-10]), 1e-10) == "round_off_floor"
 
 
 @pytest.mark.slow

@@ -8,7 +8,9 @@ sequence beyond the first few meshes; degree 5 converges at order 6 between mesh
 e(N) ≤ e(2N) + |u_N − u_2N| ≤ e(N)/2 + |u_N − u_2N|, so e(N) ≤ 2 |u_N − u_2N|: the bound reported for
 the solution on N intervals. ``solve_to_tolerance`` doubles the mesh from a coarse start until the
 bound is below ``tol``; when the differences stop falling (the round-off floor of the system, about
-1e-13 for mode 2, reached at 64 intervals) before reaching ``tol`` it says so and reports the floor.
+1e-13 for mode 2, reached at 64 intervals) before reaching ``tol`` it says so and reports the floor;
+differences that grow, or stop falling far above the solver's tolerance, are not a floor: the solution is not
+mesh-converged (``mesh_sequence_verdict``).
 
 Every result is held to a tolerance: ``DEFAULT_TOL`` unless one is given (the choice is measured in
 benchmarks/bench_bistrip_default_tol.py). ``report["accuracy"]`` says whether it is met, and why not.
@@ -166,8 +168,10 @@ def solve_to_tolerance(problem, tol: float, options: dict, initial_guess=None, b
 
     ``direct(problem, options, guess, light=False)`` solves on one mesh (the direct solve with the continuation
     fallback). Returns the solution on the mesh whose bound first meets ``tol``, or, when the
-    differences stop falling first (the round-off floor) or the mesh limit is reached, the best one with
-    ``report["accuracy"]["met"]`` False and the reason. A start mesh that does not solve, or whose solution
+    differences stop falling first at the solver's level (the round-off floor, :func:`mesh_sequence_verdict`) or
+    the mesh limit is reached, the best one with ``report["accuracy"]["met"]`` False and the reason; differences
+    that grow, or stop falling far above the solver's tolerance, raise SolverError ``not_mesh_converged``. A start
+    mesh that does not solve, or whose solution
     does not persist on twice the intervals (a coarse-mesh artefact), is retried once on ``START_RETRY``
     times the intervals; the attempt is listed in ``field_error_detail["start_retry"]``. ``give_up_early``:
     raise SolverError ``not_mesh_converged`` as soon as the observed order predicts that the tolerance is out
@@ -213,6 +217,37 @@ def beyond_the_mesh_limit(history: list, tol: float, factor: float = 10.0) -> st
             f"tolerance {tol:g} needs about {needed:.0f} intervals, beyond the mesh limit of {MAX_INTERVALS}")
 
 
+#: differences that stop falling at no more than this many times the solver's residual tolerance are its
+#: round-off floor (measured: mode 2 asked for tol 1e-14, solver_tol 1e-12, stops at 1.4e-13, 0.14 of it; the factor
+#: leaves room for a worse-conditioned system); differences that stop falling far above it are not round-off (random
+#: load 0's 11, 33, 1311 on 8, 16, 32 intervals before the fold-closing check, at solver_tol 1e-10)
+ROUND_OFF_FACTOR = 100.0
+
+
+def mesh_sequence_verdict(history: list, solver_tol: float) -> str | None:
+    """Whether the mesh doubling goes on: None while the differences |u_N − u_2N| still fall (or fewer than three).
+
+    When the last three differences each fail to halve: "round_off_floor" if the smallest difference so far is at
+    the level of the solver's residual tolerance (at most ``ROUND_OFF_FACTOR`` × ``solver_tol``), the floor of
+    the discrete system; otherwise the sequence is not converging and the reason is returned as a sentence
+    naming the differences: they grow (each larger than the one before), or they stop falling far above the
+    solver's tolerance."""
+    if len(history) < 3:
+        return None
+    d = [entry["difference"] for entry in history[-3:]]
+    if not (d[2] > 0.5 * d[1] and d[1] > 0.5 * d[0]):
+        return None
+    smallest = min(entry["difference"] for entry in history)
+    if smallest <= ROUND_OFF_FACTOR * solver_tol:
+        return "round_off_floor"
+    named = (f"{', '.join(f'{v:.2g}' for v in d)} on {history[-3]['intervals']}, {history[-2]['intervals']}, "
+             f"{history[-1]['intervals']} intervals")
+    if d[2] > d[1] > d[0]:
+        return f"the mesh sequence diverges: the differences |u_N - u_2N| grow ({named})"
+    return (f"the differences |u_N - u_2N| stop falling ({named}) far above the solver's tolerance "
+            f"{solver_tol:g}: not its round-off floor")
+
+
 def _double(problem, tol, options, initial_guess, build_strips, direct, give_up_early=False) -> BistripResult:
     # with the strips asked for, the solution returned is rebuilt on its mesh with them (_finish): the solutions of
     # the doubling are then only compared, bounded and started from, and need no crease of their own (light)
@@ -237,13 +272,15 @@ def _double(problem, tol, options, initial_guess, build_strips, direct, give_up_
         solutions.append((current, dict(options), fine))
         if 2.0 * difference <= tol:
             return _finish(current, dict(options), fine, history, tol, True, "", build_strips)
-        if len(history) >= 3 and history[-1]["difference"] > 0.5 * history[-2]["difference"] \
-                and history[-2]["difference"] > 0.5 * history[-3]["difference"]:
-            # the differences stopped falling: return the mesh with the smallest one, its bound the floor
+        verdict = mesh_sequence_verdict(history, options["solver_tol"])
+        if verdict == "round_off_floor":
+            # the differences stopped falling at the solver's level: the mesh with the smallest one, its bound the floor
             k = min(range(len(history)), key=lambda i: history[i]["difference"])
             return _finish(*solutions[k], history[: k + 1], tol, False,
                            f"the round-off floor of about {2 * history[k]['difference']:.2g}", build_strips,
                            full_history=history)
+        if verdict is not None:
+            raise SolverError(f"the solution is not mesh-converged: {verdict}", status="not_mesh_converged")
         hopeless = beyond_the_mesh_limit(history, tol) if give_up_early else None
         if hopeless:
             failure = SolverError(f"the solution is not mesh-converged within the mesh limit: {hopeless}",
