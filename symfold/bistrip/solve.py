@@ -90,6 +90,8 @@ def solve_bistrip(applied_force=None, torsion_ends: str = "same", parameters: Bi
                             hessian, solver_tol, max_iterations, objective_weight, grading)
     validate.choice(continuation, "continuation", CONTINUATION)
 
+    # no iteration cap below max_iterations on the direct attempt: the seeded random set's kept direct solves take
+    # up to 163 IPOPT iterations (load 23; 150 load 26), above load 0's wasted 143 (docs/bistrip.md)
     def direct(problem, options, guess, strips=False, light=False):  # steps 1 and 2 on one mesh
         if continuation == "always":
             return solve_by_continuation(problem, build_strips=strips, **options)
