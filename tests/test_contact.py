@@ -252,7 +252,8 @@ def test_sliding_contact_gaps_carry_the_path_past_where_the_plane_pairs_stopped(
     is non-negative and some are positive, the strips of each solution do not cross (the exact triangle test) and
     their gap is not negative, while a free solve at the last shortening has crossing strips; the load (the chord
     constraint's multiplier) is dE/dd of the energies along the steps (energy law with the contact force
-    included: 3.1e-5 measured here, the differences' O(step²); the smallest multiplier measured -4.4e-12)."""
+    included: 3.1e-5 measured here, the differences' O(step²); the smallest multiplier measured -4.4e-12). Each row
+    in contact reports its crease stations, all within the corner patches at the two ends."""
     from symfold.bistrip.contact_nlp import trace_contact_path
     from symfold.bistrip.contact_surface import surface_attempt
     from symfold.numerics.strategy import Collocation, SolverOptions
@@ -268,9 +269,15 @@ def test_sliding_contact_gaps_carry_the_path_past_where_the_plane_pairs_stopped(
     assert contact.stop_reason == "reached" and len(contact.points) >= 5
     assert contact.points[-1].shortening / reference(parameters).chord_length > 0.78
     assert contact.points[0].load == pytest.approx(start.load, rel=1e-6)
+    length, reach = parameters.length, 0.6 * parameters.strip_width  # contact_surface.CORNER_WIDTHS
     for point in contact.points:
         assert point.smallest_constraint_gap >= 0.0 and point.smallest_multiplier >= -1e-9
         assert not point.crosses and point.gap >= 0.0
+        # each row in contact names its two stations (a plane row: its vertex and the other patch's nearest one),
+        # here a strip's end at s = 0 against its end at s = L
+        assert len(point.contact_stations) == point.active_pairs
+        assert all(min(a, b) <= reach + 1e-12 and max(a, b) >= length - reach - 1e-12 for a, b in
+                   point.contact_stations)
     assert all(p.contact_force > 1e-5 for p in contact.points[1:])
     assert contact.energy_check["max_relative_difference"] < 2e-4
     free = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=contact.points[-1].shortening,

@@ -504,7 +504,7 @@ def continue_with_contact(path, problem, *, nodes: int, degree: int = 5, scheme:
                           time_limit_s: float | None = None, on_point=None, attempt=None) -> ContactPath:
     """From a traced pinned path's last admissible state before its first contact (``path.first_contact``) to the
     path's largest shortening, with the strips' non-penetration imposed, in steps of ``step`` (default
-    ``STEP_WIDTHS`` strip widths)."""
+    ``STEP_WIDTHS`` strip widths; the last one stretched or shortened to end there)."""
     first = path.first_contact
     if not first.get("found") or not first.get("last_admissible"):
         raise SpecError("contact", "the path has no first contact to continue from (every point is admissible, or "
@@ -516,9 +516,11 @@ def continue_with_contact(path, problem, *, nodes: int, degree: int = 5, scheme:
     start = solve_bistrip(None, parameters=parameters, ends="pinned", shortening=start_d,
                           collocation=Collocation(intervals=nodes, degree=degree, scheme=scheme, grading=grading),
                           solver=SolverOptions(estimate_error=False))
-    count = max(int(np.ceil((end_d - start_d) / step)), 1)
+    # the last step ends at end_d, and is between a quarter and one and a quarter steps long (the 12-interval
+    # path of the degenerate pair otherwise ended on a step of 1e-4 after 29 full ones)
+    count = max(int(np.ceil((end_d - start_d) / step - 0.25)), 1)
     shortenings = np.linspace(start_d, start_d + count * step, count + 1)
-    shortenings[-1] = min(shortenings[-1], end_d) if count > 1 else end_d
+    shortenings[-1] = end_d
     return trace_contact_path(problem, start, shortenings, nodes=nodes, degree=degree, scheme=scheme,
                               grading=grading, progress=progress, time_limit_s=time_limit_s, on_point=on_point,
                               attempt=attempt)

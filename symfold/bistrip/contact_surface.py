@@ -506,7 +506,7 @@ def _solve(model: ContactModel, w0, shortening, window, activation, clearance, p
     gap_values = np.asarray(solution["g"]).ravel()[m_eq + eq:]
     # CasADi's multiplier of an active lower bound g >= c is negative: the contact force is its negative
     forces = -multipliers[m_eq + eq:]
-    return w, keys, z, multipliers[:m_eq], forces, gap_values, stats, updates
+    return w, keys, z, multipliers[:m_eq], forces, gap_values, stats, updates, tuple(plane[0] for plane in planes)
 
 
 def _at_start(model, w0, found: dict, window) -> dict:
@@ -526,20 +526,36 @@ def _at_start(model, w0, found: dict, window) -> dict:
     return out
 
 
+def _plane_stations(model, grids, sides, active) -> tuple:
+    """(s_p, s_q) of each active separating-plane row: the crease station of its patch vertex p and that of the
+    nearest vertex q of the strip's other corner patch (``sides``: the strips whose planes are imposed, in the
+    rows' order; each plane's rows are its first patch's vertices, then its second's, as in _solver)."""
+    first, second = _corner_patches(model)
+    per_plane = first.size + second.size
+    out = []
+    for index, side in enumerate(sides):
+        flat = grids[side].reshape(-1, 3)
+        for row in np.flatnonzero(active[index * per_plane:(index + 1) * per_plane]):
+            own, other = (first[row], second) if row < first.size else (second[row - first.size], first)
+            nearest = other[np.argmin(np.linalg.norm(flat[other] - flat[own], axis=1))]
+            out.append((float(model.stations[own // POINTS_PER_RULING]),
+                        float(model.stations[nearest // POINTS_PER_RULING])))
+    return tuple(out)
+
+
 def surface_attempt(model, w, d, window, activation, clearance, predicted=None):
     """Sliding closest-point gaps (boundary points and outer edges against the ruled surfaces, the foot's surface
     coordinates as NLP unknowns): (w, ContactPoint) of one step, or why it was not accepted (str)."""
     try:
-        w, keys, z, equality, forces, gap_values, stats, updates = _solve(model, w, d, window, activation,
-                                                                          clearance, predicted)
+        w, keys, z, equality, forces, gap_values, stats, updates, sides = _solve(model, w, d, window, activation,
+                                                                                 clearance, predicted)
     except SolverError as failure:
         return str(failure)
     grids, _ = contact_grids(model, w)
     active = forces > 1e-9
     k = len(z)
     stations = tuple(_stations(model, keys[index], z[index]) for index in np.flatnonzero(active[:k]))
-    if np.any(active[k:]):
-        stations += ((0.0, float(model.parameters.length)),)
+    stations += _plane_stations(model, grids, sides, active[k:])
     off_strip = sum(not _on_strip(model, keys[index], z[index], 0.0) for index in np.flatnonzero(active[:k]))
     crosses = flanks_intersect(grids[0], grids[1]) or any(flanks_intersect(g) for g in grids)
     measured = [surface_gap(grids[a], grids[b], model.stations, model.stations, window, crosses,

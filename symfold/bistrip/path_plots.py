@@ -26,8 +26,9 @@ def _labels(path) -> tuple:
 
 def draw_path(ax, path, label: str = "", colour=None, marker: str = "o", family_label: bool = True):
     """Load against its work-conjugate displacement: stable solid, unstable dashed, unknown (paper ends) dotted;
-    each computed point marked; a path that leaves the unloaded state at a branch point of the family of
-    unloaded equilibria gets that stretch drawn at zero load (grey band) and the branch point marked."""
+    each computed point marked (grey where the strips pass through each other); a path that leaves the unloaded
+    state at a branch point of the family of unloaded equilibria gets that stretch drawn at zero load (grey band)
+    and the branch point marked."""
     displacement = np.array([p.end_displacement for p in path.points])
     load = np.array([p.load for p in path.points])
     stable = [p.stable for p in path.points]
@@ -41,7 +42,9 @@ def draw_path(ax, path, label: str = "", colour=None, marker: str = "o", family_
         line, = ax.plot(displacement[k:k + 2], load[k:k + 2], style, color=colour if line is None else
                         line.get_color(), lw=1.6, label=label if line is None else None, zorder=3)
     colour = line.get_color() if line is not None else colour
-    ax.plot(displacement, load, marker, ls="none", ms=3.5, mfc="none", mec=colour, mew=0.9, zorder=4)
+    ok = np.array(admissible, dtype=bool)
+    ax.plot(displacement[ok], load[ok], marker, ls="none", ms=3.5, mfc="none", mec=colour, mew=0.9, zorder=4)
+    ax.plot(displacement[~ok], load[~ok], marker, ls="none", ms=3.5, mfc="none", mec="0.55", mew=0.9, zorder=4)
     draw_contact(ax, path, displacement, load, admissible, colour, family_label or line is None,
                  label if line is None else "")
     if path.start.get("kind") == "branch_point" and len(path.points):
