@@ -3,7 +3,9 @@
 The path to 0.9 of the chord (40 steps) is traced on 12, 24 and 48 graded intervals; on each, the strips'
 first contact is located by bisection (symfold.bistrip.contact), and the three locations show how the contact
 converges with the mesh. From the first contact on 12 intervals the path is continued with the strips'
-non-penetration imposed (symfold.bistrip.contact_nlp) until it stops. Writes the table and the figure.
+non-penetration imposed (symfold.bistrip.contact_nlp's continuation with the sliding gaps and the corners'
+separating plane of symfold.bistrip.contact_surface) until it stops. Writes the table and the figure (the load
+with and without contact, the contact force, the crease stations of the rows in contact).
 
     python benchmarks/bistrip_contact.py [--out FILE] [--figure PNG] [--contact-only]
     python benchmarks/bistrip_contact.py --mesh-study [--out FILE]
@@ -81,16 +83,15 @@ def main(argv=None) -> int:
                                     attempt=surface_attempt)
     lines += ["", f"with contact ({CONTACT_MESH} intervals, from d = {contact.start_shortening:.6f}): "
               f"{len(contact.points)} points, {contact.stop_reason} ({time.process_time() - begin:.0f} CPU s)", "",
-              "| d | d / chord | P with contact | P without (interpolated) | contact force | pairs | smallest gap | "
-              "crease stations in contact |", "|---|---|---|---|---|---|---|---|"]
+              "| d | d / chord | P with contact | P without (interpolated) | contact force | rows in contact | "
+              "smallest gap | crease stations in contact (near s = 0; near s = L) |",
+              "|---|---|---|---|---|---|---|---|"]
     free = paths[CONTACT_MESH]
     for point in contact.points:
         without = float(np.interp(point.shortening, free.end_displacement, free.load))
-        stations = sorted({round(a, 2) for a, _ in point.contact_stations} | {round(b, 2) for _, b in
-                                                                              point.contact_stations})
         lines.append(f"| {point.shortening:.4f} | {point.shortening / chord:.4f} | {point.load:.6f} | {without:.6f} | "
                      f"{point.contact_force:.3g} | {point.active_pairs} | {point.gap:.2g} | "
-                     f"{', '.join(f'{v:g}' for v in stations) or '-'} |")
+                     f"{_region(point, problem.parameters.length)} |")
     if contact.energy_check:
         lines += ["", f"energy law: max |dE/dd - P| / max P = {contact.energy_check['max_relative_difference']:.2g}"]
     text = "\n".join(lines) + "\n"
@@ -100,6 +101,13 @@ def main(argv=None) -> int:
     _figure(free, contact, chord, args.figure)
     print(f"wrote {args.out} and {args.figure}")
     return 0
+
+
+def _region(point, length: float) -> str:
+    """The crease stations of the rows in contact as two ranges: those in the first half of the crease, the rest."""
+    stations = np.array([s for pair in point.contact_stations for s in pair])
+    ranges = [stations[stations < 0.5 * length], stations[stations >= 0.5 * length]]
+    return "; ".join(f"{r.min():.2f}-{r.max():.2f}" if r.size else "-" for r in ranges) if stations.size else "-"
 
 
 def _print_point(point) -> None:
@@ -163,6 +171,8 @@ def mesh_study(out: Path, seconds: float | None = None) -> int:
 
 
 def _figure(path, contact, chord, target: Path) -> None:
+    """Three panels: the load with and without contact (an inset past first contact), the contact force, and the
+    contact region (the crease stations of the rows in contact) against the shortening."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -170,7 +180,7 @@ def _figure(path, contact, chord, target: Path) -> None:
 
     from symfold.bistrip.path_plots import draw_contact_path, draw_path
 
-    fig, (left, right) = plt.subplots(1, 2, figsize=(12.0, 4.8))
+    fig, (left, middle, right) = plt.subplots(1, 3, figsize=(16.0, 5.0))
     draw_path(left, path, f"without contact ({path.solver.nodes} intervals)")
     draw_contact_path(left, contact)
     left.set_xlabel("end shortening d [length]")
@@ -180,19 +190,37 @@ def _figure(path, contact, chord, target: Path) -> None:
     first = path.first_contact["end_displacement"]
     window = [p for p in path.points if p.end_displacement >= first - 0.4]
     if window:
-        inset = left.inset_axes([0.42, 0.3, 0.35, 0.3])
+        inset = left.inset_axes([0.40, 0.33, 0.36, 0.3])
         draw_path(inset, path, "", family_label=False)
         draw_contact_path(inset, contact)
         inset.set_xlim(first - 0.2, max(p.end_displacement for p in path.points) + 0.05)
         loads = [p.load for p in window]
         inset.set_ylim(min(loads) - 0.01, max(loads) + 0.01)
         inset.tick_params(labelsize=7)
-    right.plot(contact.shortening, [p.contact_force for p in contact.points], "-s", color="k", ms=3, mfc="none")
-    right.axvline(first, color="0.55", ls="--", lw=1.0, label="first contact without the constraints")
-    right.set_xlabel("end shortening d [length]")
-    right.set_ylabel("contact force: sum of the gap multipliers [EI/length²]")
-    right.set_title("contact force past first contact (the strips' ends touch)", fontsize=10)
-    right.legend(fontsize=8)
+        inset.set_title("past first contact", fontsize=8)
+    for ax in (middle, right):
+        ax.axvline(first, color="0.55", ls="--", lw=1.0, label="first contact without the constraints")
+        ax.set_xlabel("end shortening d [length]")
+    middle.plot(contact.shortening, [p.contact_force for p in contact.points], "-s", color="k", ms=3, mfc="none",
+                label="with contact")
+    middle.set_ylabel("contact force: sum of the gap multipliers [EI/length²]")
+    middle.set_title("contact force past first contact", fontsize=10)
+    middle.legend(fontsize=8, loc="upper left")
+    length = float(contact.parameters.length)
+    for point in contact.points:
+        stations = np.array(point.contact_stations, dtype=float).ravel()
+        near = stations[stations < 0.5 * length]
+        far = length - stations[stations >= 0.5 * length]
+        right.plot(np.full(near.size, point.shortening), near, "o", color="k", ms=4, mfc="none", mew=0.8)
+        right.plot(np.full(far.size, point.shortening), far, "+", color="tab:red", ms=5, mew=0.9)
+    right.plot([], [], "o", color="k", ms=4, mfc="none", label="near s = 0: s")
+    right.plot([], [], "+", color="tab:red", ms=5, label=f"near s = L: L - s (L = {length:g})")
+    reach = max((abs(s if s < 0.5 * length else length - s) for p in contact.points for pair in p.contact_stations
+                 for s in pair), default=1.0)
+    right.set_ylim(-0.03 * reach, 1.35 * reach)
+    right.set_ylabel("distance along the crease from the strip's end [length]")
+    right.set_title("contact region: crease stations of the rows in contact", fontsize=10)
+    right.legend(fontsize=8, loc="upper left")
     fig.tight_layout()
     target.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(target, dpi=130, format="png")
