@@ -84,14 +84,14 @@ def main(argv=None) -> int:
     lines += ["", f"with contact ({CONTACT_MESH} intervals, from d = {contact.start_shortening:.6f}): "
               f"{len(contact.points)} points, {contact.stop_reason} ({time.process_time() - begin:.0f} CPU s)", "",
               "| d | d / chord | P with contact | P without (interpolated) | contact force | rows in contact | "
-              "smallest gap | crease stations in contact (near s = 0; near s = L) |",
-              "|---|---|---|---|---|---|---|---|"]
+              "smallest gap | crease stations in contact (near s = 0; near s = L) | rulings meet inside the width "
+              "(s, v / w) |", "|---|---|---|---|---|---|---|---|---|"]
     free = paths[CONTACT_MESH]
     for point in contact.points:
         without = float(np.interp(point.shortening, free.end_displacement, free.load))
         lines.append(f"| {point.shortening:.4f} | {point.shortening / chord:.4f} | {point.load:.6f} | {without:.6f} | "
                      f"{point.contact_force:.3g} | {point.active_pairs} | {point.gap:.2g} | "
-                     f"{_region(point, problem.parameters.length)} |")
+                     f"{_region(point, problem.parameters.length)} | {_meet(point)} |")
     if contact.energy_check:
         lines += ["", f"energy law: max |dE/dd - P| / max P = {contact.energy_check['max_relative_difference']:.2g}"]
     text = "\n".join(lines) + "\n"
@@ -108,6 +108,11 @@ def _region(point, length: float) -> str:
     stations = np.array([s for pair in point.contact_stations for s in pair])
     ranges = [stations[stations < 0.5 * length], stations[stations >= 0.5 * length]]
     return "; ".join(f"{r.min():.2f}-{r.max():.2f}" if r.size else "-" for r in ranges) if stations.size else "-"
+
+
+def _meet(point) -> str:
+    """Where the strips' rulings meet nearest the crease inside the width (the generators crossing, ũ < w)."""
+    return f"{point.generator_crossing[0]:.3g}, {point.generator_crossing[1]:.2f}" if point.generator_crossing else "-"
 
 
 def _print_point(point) -> None:
@@ -128,8 +133,8 @@ def mesh_study(out: Path, seconds: float | None = None) -> int:
              f"{STUDY_START} ({STUDY_START / chord:.4f} of the chord), steps of {STUDY_STEP} (halved where a step "
              "fails) towards 0.9 of the chord", "",
              "| intervals | d | d / chord | P | contact force | largest row force | rows in contact | smallest gap | "
-             "crosses | smallest multiplier | CPU s of the mesh's path |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "crosses | smallest multiplier | rulings meet inside the width (s, v / w) | CPU s of the mesh's path |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for nodes in MESHES:
         begin = time.process_time()
         start = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=STUDY_START,
@@ -141,11 +146,11 @@ def mesh_study(out: Path, seconds: float | None = None) -> int:
         for p in path.points:
             lines.append(f"| {nodes} | {p.shortening:.4f} | {p.shortening / chord:.4f} | {p.load:.6f} | "
                          f"{p.contact_force:.4g} | {p.largest_pair_force:.3g} | {p.active_pairs} | {p.gap:.2g} | "
-                         f"{'yes' if p.crosses else 'no'} | {p.smallest_multiplier:.2g} | "
+                         f"{'yes' if p.crosses else 'no'} | {p.smallest_multiplier:.2g} | {_meet(p)} | "
                          f"{time.process_time() - begin:.0f} |")
         energy = path.energy_check.get("max_relative_difference", float("nan"))
         lines.append(f"| {nodes} | stop: {path.stop_reason}; energy law max abs(dE/dd - P) / max P = {energy:.2g} "
-                     "| | | | | | | | | |")
+                     "| | | | | | | | | | |")
         print(lines[-1], flush=True)
         out.parent.mkdir(parents=True, exist_ok=True)
         out.write_text("\n".join(lines) + "\n")  # each mesh's rows as soon as it is done

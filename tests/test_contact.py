@@ -6,12 +6,14 @@ contact is bracketed by bisection to 1/256 of a step, and direct solves on eithe
 the continuation) agree with the bracket.
 """
 import json
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
 from symfold import bistrip
 from symfold.bistrip.contact import BISECTION_FRACTION, strip_contact
+from symfold.bistrip.contact_surface import generator_crossings
 from symfold.bistrip.ends import reference
 from symfold.bistrip.path import trace_bistrip_path
 from symfold.bistrip.problem import BistripProblem
@@ -283,3 +285,22 @@ def test_sliding_contact_gaps_carry_the_path_past_where_the_plane_pairs_stopped(
     free = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=contact.points[-1].shortening,
                                  collocation=collocation)
     assert not strip_contact(free).admissible
+
+
+def test_rulings_that_meet_inside_the_width_are_found_where_they_meet():
+    """generator_crossings on a strip whose rulings run from the crease (the x axis) towards the points
+    (0.5, 0.6, 0.3 (x - 0.5)): neighbouring rulings meet about 0.6 from the crease at mid-length (0.6006 measured
+    with 40 steps: the sampled estimate's error is of the step's order), beyond 0.99 of the width 1 from
+    x = 0.125 outwards, and nowhere within the width at the ends; parallel rulings never meet."""
+    stations, v = np.linspace(0.0, 1.0, 41), np.linspace(0.0, 1.0, 6)
+    grid = np.empty((stations.size, v.size, 3))
+    for k, x in enumerate(stations):
+        direction = np.array([0.5 - x, 0.6, 0.3 * (x - 0.5)])
+        grid[k] = np.array([x, 0.0, 0.0]) + v[:, None] * direction / np.linalg.norm(direction)
+    model = SimpleNamespace(parameters=SimpleNamespace(strip_width=1.0), stations=stations)
+    found = generator_crossings(model, grid)
+    middle, nearest = min(found, key=lambda item: item[1])
+    assert middle == pytest.approx(0.4875) and nearest == pytest.approx(0.6, abs=0.01)
+    assert all(0.125 < s < 0.875 and 0.59 < meet < 1.0 for s, meet in found)
+    parallel = np.stack([np.stack([np.full(v.size, x), v, np.zeros(v.size)], axis=1) for x in stations])
+    assert generator_crossings(model, parallel) == []

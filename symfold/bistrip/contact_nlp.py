@@ -85,6 +85,9 @@ class ContactPoint(Result):
     iterations: int
     pair_updates: int
     off_strip: int = 0  # contacts held by a surface's extension past its edge (sliding gaps only)
+    #: (crease station, v / w) where neighbouring rulings of a strip meet nearest the crease, if inside its width
+    #: (ũ < w, eq:threshold, sampled on the NLP's stations; sliding gaps only), else ()
+    generator_crossing: tuple = ()
 
 
 @dataclass(frozen=True)

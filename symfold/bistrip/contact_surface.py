@@ -55,7 +55,14 @@ from symfold.bistrip.contact_nlp import (
 from symfold.bistrip.stability import NY
 from symfold.errors import SolverError
 from symfold.geometry.fold import grid_triangles
-from symfold.geometry.intersection import flanks_intersect, point_triangle_closest, surface_gap
+from symfold.geometry.intersection import (
+    flanks_intersect,
+    grid_triangle_vertices,
+    overlapping_boxes,
+    point_triangle_closest,
+    segment_hits_triangle,
+    surface_gap,
+)
 
 #: a closest point's local coordinate ξ may leave its interval by this much (the interpolant's extension)
 XI_MARGIN = 0.25
@@ -543,6 +550,68 @@ def _plane_stations(model, grids, sides, active) -> tuple:
     return tuple(out)
 
 
+def generator_crossings(model: ContactModel, grid) -> list:
+    """[(s, v)]: each step between neighbouring stations of a strip's grid (s its middle) whose two rulings meet
+    inside the width, v < w from the crease: the developable strip's edge of regression enters it there (ũ < w,
+    eq:threshold, sampled on the NLP's stations), and its rows beyond v run backward along the crease. With
+    x = r + v g on both rulings, the row at v advances along the crease step c by |c|² + v (Δg·c), which
+    vanishes at v = −|c|² / (Δg·c)."""
+    width = model.parameters.strip_width
+    crease = grid[1:, 0] - grid[:-1, 0]
+    change = (grid[1:, -1] - grid[:-1, -1] - crease) / width
+    along = np.einsum("ij,ij->i", change, crease)
+    squared = np.einsum("ij,ij->i", crease, crease)
+    meet = np.full(along.shape, np.inf)
+    meet[along < 0] = -squared[along < 0] / along[along < 0]
+    middle = 0.5 * (model.stations[1:] + model.stations[:-1])
+    return [(float(middle[k]), float(meet[k])) for k in np.flatnonzero(meet < width)]
+
+
+def self_crossing_stations(model: ContactModel, grid) -> tuple:
+    """(lowest, highest) crease station of the triangles of a strip's grid that cross the strip itself (pairs of
+    neighbouring stations excluded, as in flanks_intersect), or None."""
+    triangles, station, _ = grid_triangle_vertices(grid)
+    hits = []
+    for a, b in overlapping_boxes(triangles.min(axis=1), triangles.max(axis=1), triangles.min(axis=1),
+                                  triangles.max(axis=1)):
+        keep = np.abs(station[a] - station[b]) > 1
+        a, b = a[keep], b[keep]
+        for k in range(3):
+            hit = segment_hits_triangle(triangles[a, k], triangles[a, (k + 1) % 3], triangles[b])
+            hits += list(station[a[hit]]) + list(station[b[hit]])
+    return (float(model.stations[min(hits)]), float(model.stations[max(hits)])) if hits else None
+
+
+def _nearest_generator_crossing(model, grids) -> tuple:
+    """(s, v / w) of the two strips' rulings meeting nearest the crease inside the width, or ()."""
+    found = [item for grid in grids for item in generator_crossings(model, grid)]
+    if not found:
+        return ()
+    s, v = min(found, key=lambda item: item[1])
+    return float(s), float(v / model.parameters.strip_width)
+
+
+def _fold_reason(model, grids, each_other: bool, itself) -> str | None:
+    """Why a step's strips cross, where it is a strip folding over itself at its generators' crossing (a limit of
+    the developable model, not a contact): the strip, the station and how far across the rulings meet."""
+    if each_other:
+        return None
+    width = model.parameters.strip_width
+    for side, crosses in enumerate(itself):
+        span = self_crossing_stations(model, grids[side]) if crosses else None
+        if span is None:
+            continue
+        inside = [(s, v) for s, v in generator_crossings(model, grids[side]) if span[0] <= s <= span[1]]
+        if inside:
+            s, v = min(inside, key=lambda item: item[1])
+            strip = ("left", "right")[side]
+            return (f"the {strip} strip's generators cross inside its width at crease station s = {s:.3g} "
+                    f"(neighbouring rulings meet {v / width:.2f} of the width from the crease: ũ < w, eq:threshold) "
+                    f"and the strip folds over itself there (crossing triangles at s = {span[0]:.3g}-{span[1]:.3g}): "
+                    "the developable strip's edge of regression inside the width, a limit of the model, not a contact")
+    return None
+
+
 def surface_attempt(model, w, d, window, activation, clearance, predicted=None):
     """Sliding closest-point gaps (boundary points and outer edges against the ruled surfaces, the foot's surface
     coordinates as NLP unknowns): (w, ContactPoint) of one step, or why it was not accepted (str)."""
@@ -557,12 +626,15 @@ def surface_attempt(model, w, d, window, activation, clearance, predicted=None):
     stations = tuple(_stations(model, keys[index], z[index]) for index in np.flatnonzero(active[:k]))
     stations += _plane_stations(model, grids, sides, active[k:])
     off_strip = sum(not _on_strip(model, keys[index], z[index], 0.0) for index in np.flatnonzero(active[:k]))
-    crosses = flanks_intersect(grids[0], grids[1]) or any(flanks_intersect(g) for g in grids)
+    verdicts = [flanks_intersect(grids[0], grids[1])] + [flanks_intersect(g) for g in grids]
+    crosses = any(verdicts)
     measured = [surface_gap(grids[a], grids[b], model.stations, model.stations, window, crosses,
                             2.0 * model_width(grids)) for a, b in ((0, 1), (0, 0), (1, 1))]
     finite = [g.distance for g in measured if np.isfinite(g.distance)]
-    pair, closest = min(zip(("each other", "the first itself", "the second itself"), measured),
-                        key=lambda item: item[1].distance)
+    names = ("each other", "the first itself", "the second itself")
+    # the pair named is one the exact test finds crossing (the smallest distance may be another pair's)
+    pair, closest = min(((name, gap) for name, gap, verdict in zip(names, measured, verdicts)
+                         if verdict or not crosses), key=lambda item: item[1].distance)
     energy = float(ca.Function("energy", [model.w, model.d], [model.energy])(w, d))
     point = ContactPoint(shortening=d, load=float(equality[-2]), energy=energy,
                          contact_force=float(np.sum(forces[active])),
@@ -572,8 +644,12 @@ def surface_attempt(model, w, d, window, activation, clearance, predicted=None):
                          smallest_multiplier=float(np.min(forces, initial=0.0)),
                          gap=min(finite) if finite else None, crosses=bool(crosses),
                          ipopt_status=str(stats["return_status"]), iterations=int(stats["iter_count"]),
-                         pair_updates=int(updates), off_strip=off_strip)
+                         pair_updates=int(updates), off_strip=off_strip,
+                         generator_crossing=_nearest_generator_crossing(model, grids))
     if point.crosses:
+        fold = _fold_reason(model, grids, verdicts[0], verdicts[1:])
+        if fold is not None:
+            return fold
         return (f"the strips cross there although the sliding gaps hold (smallest {point.smallest_constraint_gap:.2g};"
                 f" {pair}: gap {_number(point.gap)} at crease stations {_number(closest.station_a)} / "
                 f"{_number(closest.station_b)}): a contact no candidate covers")
@@ -584,4 +660,4 @@ def _number(value) -> str:
     return "beyond reach" if value is None or not np.isfinite(value) else f"{value:.3g}"
 
 
-__all__ = ["find_candidates", "surface_attempt"]
+__all__ = ["find_candidates", "generator_crossings", "self_crossing_stations", "surface_attempt"]
