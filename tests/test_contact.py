@@ -255,7 +255,8 @@ def test_sliding_contact_gaps_carry_the_path_past_where_the_plane_pairs_stopped(
     their gap is not negative, while a free solve at the last shortening has crossing strips; the load (the chord
     constraint's multiplier) is dE/dd of the energies along the steps (energy law with the contact force
     included: 3.1e-5 measured here, the differences' O(step²); the smallest multiplier measured -4.4e-12). Each row
-    in contact reports its crease stations, all within the corner patches at the two ends."""
+    in contact reports its crease stations, all within the corner patches at the two ends, and no two
+    neighbouring rulings meet inside the width (the ruling rows hold)."""
     from symfold.bistrip.contact_nlp import trace_contact_path
     from symfold.bistrip.contact_surface import surface_attempt
     from symfold.numerics.strategy import Collocation, SolverOptions
@@ -278,6 +279,8 @@ def test_sliding_contact_gaps_carry_the_path_past_where_the_plane_pairs_stopped(
         # each row in contact names its two stations (a plane row: its vertex and the other patch's nearest one),
         # here a strip's end at s = 0 against its end at s = L
         assert len(point.contact_stations) == point.active_pairs
+        # the ruling rows: no neighbouring rulings meet inside the width (without them they did from d = 3.8045 on)
+        assert not point.generator_crossing or point.generator_crossing[1] > 1.0 - 1e-6
         assert all(min(a, b) <= reach + 1e-12 and max(a, b) >= length - reach - 1e-12 for a, b in
                    point.contact_stations)
     assert all(p.contact_force > 1e-5 for p in contact.points[1:])

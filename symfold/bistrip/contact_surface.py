@@ -36,6 +36,13 @@ started at the step's start from the plane farthest from both patches (or the pr
 nearly flat patches that do not cross have such a plane (a sufficient condition, not a necessary one: curved
 patches may be held apart by up to their sag from the plane). Point and edge candidates that such a plane
 covers (one strip's two end ranges) are left out. The contact force is the sum of all rows' multipliers.
+
+Past first contact the pushed ends turn their rulings until neighbouring rulings meet inside the width (ũ < w,
+eq:threshold): the full-width developable strip would have its edge of regression inside the material, and on
+fine meshes the strip then folds over itself. Each step between neighbouring stations whose outer edge advances
+by less than RULING_ACTIVATION of the crease step (at the step's start, the predicted state or a solution) gets
+the row (E_k+1 − E_k)·c / |c|² ≥ 0 (E the outer edge, c the crease step): its two rulings do not meet inside the
+width. Its multipliers are not counted in the contact force.
 """
 from __future__ import annotations
 
@@ -76,6 +83,9 @@ V_MARGIN_WIDTHS = 0.0
 #: (the plane's sag over the longer patches, or the vertex sampling of an edge-on-edge contact: not separated)
 CORNER_WIDTHS = 0.6
 CORNER_ACROSS = 0.0
+#: rows keeping a step's two rulings from meeting inside the width (ũ ≥ w), for the steps whose outer edge advances
+#: by less than this fraction of the crease step at the step's start or its predicted state (0: none)
+RULING_ACTIVATION = 0.5
 #: Newton iterations of the numeric projection (converges in 3-6 from a triangle's closest point)
 PROJECTION_ITERATIONS = 40
 
@@ -415,7 +425,34 @@ def _corner_planes(model: ContactModel, w_reference, activation, also=None) -> l
     return planes
 
 
-def _solver(model: ContactModel, keys, planes=()):
+def _ruling_rows(model: ContactModel, steps) -> list:
+    """Per (strip, step between neighbouring stations k, k + 1) of ``steps``, (E_k+1 − E_k)·c / |c|² ≥ 0 (E the
+    outer edge, c the crease step): the two rulings do not meet inside the width (ũ ≥ w, eq:threshold, sampled on
+    the NLP's stations)."""
+    m, rows = POINTS_PER_RULING, []
+    for side, k in steps:
+        vertices = model.vertices[side]
+        crease = vertices[:, (k + 1) * m] - vertices[:, k * m]
+        outer = vertices[:, (k + 1) * m + m - 1] - vertices[:, k * m + m - 1]
+        rows.append(ca.dot(outer, crease) / ca.dot(crease, crease))
+    return rows
+
+
+def _ruling_steps(model: ContactModel, states) -> tuple:
+    """The (strip, step) pairs whose outer edge advances by less than RULING_ACTIVATION of the crease step at any of
+    ``states`` (their rulings nearing each other within the width)."""
+    steps = set()
+    for state in states:
+        grids, _ = contact_grids(model, state)
+        for side, grid in enumerate(grids):
+            crease = grid[1:, 0] - grid[:-1, 0]
+            outer = grid[1:, -1] - grid[:-1, -1]
+            ratio = np.einsum("ij,ij->i", outer, crease) / np.einsum("ij,ij->i", crease, crease)
+            steps |= {(side, int(k)) for k in np.flatnonzero(ratio < RULING_ACTIVATION)}
+    return tuple(sorted(steps))
+
+
+def _solver(model: ContactModel, keys, planes=(), steps=()):
     """IPOPT on the energy and the equality constraints with each candidate's surface coordinates appended to
     the unknowns, its two closest-point equalities and its gap (oriented by ``keys``' signs) appended to g; then
     each corner pair's separating plane (unit normal m and offset c as unknowns, |m|² = 1, and m·p − c ≥ 0 for
@@ -434,6 +471,7 @@ def _solver(model: ContactModel, keys, planes=()):
         equalities.append(ca.dot(normal, normal) - 1.0)
         gaps += [ca.dot(normal, vertices[:, int(i)]) - offset for i in first]
         gaps += [offset - ca.dot(normal, vertices[:, int(i)]) for i in second]
+    gaps += _ruling_rows(model, steps)
     contact = ca.vertcat(*equalities, *gaps)
     unknowns = ca.vertcat(model.w, z)
     lam_contact = ca.SX.sym("lam_contact", contact.shape[0])
@@ -467,11 +505,12 @@ def _solve(model: ContactModel, w0, shortening, window, activation, clearance, p
                       if key not in start})
     candidates = _at_start(model, w0, start, window)
     planes = _corner_planes(model, w0, activation, predicted)
+    steps = _ruling_steps(model, [w0] + ([] if predicted is None else [predicted])) if RULING_ACTIVATION > 0 else ()
     m_eq, n_w, updates = int(model.g.shape[0]), int(model.w.shape[0]), 0
     width = model.parameters.strip_width
     while True:
         keys = sorted(candidates)
-        solver = _solver(model, [(key, candidates[key][1]) for key in keys], [plane[:3] for plane in planes])
+        solver = _solver(model, [(key, candidates[key][1]) for key in keys], [plane[:3] for plane in planes], steps)
         z0 = np.concatenate([candidates[key][0] for key in keys] + [plane[3] for plane in planes] + [np.zeros(0)])
         lower_z, upper_z = [], []
         for key in keys:
@@ -489,8 +528,8 @@ def _solve(model: ContactModel, w0, shortening, window, activation, clearance, p
                           lbx=np.concatenate([model.lower, lower_z]),
                           ubx=np.concatenate([np.full(n_w, np.inf), upper_z]),
                           lbg=np.concatenate([np.zeros(m_eq + eq), np.full(k, clearance),
-                                              np.full(rows - k, 0.5 * clearance)]),
-                          ubg=np.concatenate([np.zeros(m_eq + eq), np.full(rows, np.inf)]))
+                                              np.full(rows - k, 0.5 * clearance), np.zeros(len(steps))]),
+                          ubg=np.concatenate([np.zeros(m_eq + eq), np.full(rows + len(steps), np.inf)]))
         stats = solver.stats()
         if not stats["success"]:
             raise SolverError(f"IPOPT with the sliding contact gaps failed at shortening {shortening:.6g} "
@@ -502,17 +541,19 @@ def _solve(model: ContactModel, w0, shortening, window, activation, clearance, p
                if key[:4] not in {c[:4] for c in candidates}}
         new = _at_start(model, w0, new, window)
         more = [plane for plane in _corner_planes(model, w, activation) if plane[0] not in {p[0] for p in planes}]
-        if (not new and not more) or updates >= MAX_PAIR_UPDATES:
+        extra = set(_ruling_steps(model, [w])) - set(steps) if RULING_ACTIVATION > 0 else set()
+        if (not new and not more and not extra) or updates >= MAX_PAIR_UPDATES:
             break
+        steps = tuple(sorted(set(steps) | extra))
         candidates.update(new)
         planes += [plane for plane in _corner_planes(model, w0, activation, w) if plane[0] in {p[0] for p in more}]
     for index, plane in enumerate(planes):  # the next step's plane starts from this one
         model.cache[("last_plane", plane[0])] = x[n_w + 2 * k + 4 * index: n_w + 2 * k + 4 * index + 4]
     multipliers = np.asarray(solution["lam_g"]).ravel()
     z = x[n_w:n_w + 2 * k].reshape(-1, 2)
-    gap_values = np.asarray(solution["g"]).ravel()[m_eq + eq:]
+    gap_values = np.asarray(solution["g"]).ravel()[m_eq + eq:m_eq + eq + rows]
     # CasADi's multiplier of an active lower bound g >= c is negative: the contact force is its negative
-    forces = -multipliers[m_eq + eq:]
+    forces = -multipliers[m_eq + eq:m_eq + eq + rows]
     return w, keys, z, multipliers[:m_eq], forces, gap_values, stats, updates, tuple(plane[0] for plane in planes)
 
 
