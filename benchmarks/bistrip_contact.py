@@ -129,9 +129,9 @@ def mesh_study(out: Path, seconds: float | None = None) -> int:
     count = int(np.floor((0.9 * chord - STUDY_START) / STUDY_STEP))
     shortenings = STUDY_START + STUDY_STEP * np.arange(count + 1)
     rows = {}
-    lines = [f"degenerate pair, pinned, contact (sliding gaps, the corner pair's separating plane) from d = "
-             f"{STUDY_START} ({STUDY_START / chord:.4f} of the chord), steps of {STUDY_STEP} (halved where a step "
-             "fails) towards 0.9 of the chord", "",
+    lines = [f"degenerate pair, pinned, contact (sliding gaps, the corner pair's separating plane, the ruling rows) "
+             f"from d = {STUDY_START} ({STUDY_START / chord:.4f} of the chord), steps of {STUDY_STEP} (halved where a "
+             "step fails) towards 0.9 of the chord", "",
              "| intervals | d | d / chord | P | contact force | largest row force | rows in contact | smallest gap | "
              "crosses | smallest multiplier | rulings meet inside the width (s, v / w) | CPU s of the mesh's path |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
