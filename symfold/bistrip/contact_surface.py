@@ -36,6 +36,13 @@ started at the step's start from the plane farthest from both patches (or the pr
 nearly flat patches that do not cross have such a plane (a sufficient condition, not a necessary one: curved
 patches may be held apart by up to their sag from the plane). Point and edge candidates that such a plane
 covers (one strip's two end ranges) are left out. The contact force is the sum of all rows' multipliers.
+
+Past first contact the pushed ends turn their rulings until neighbouring rulings meet inside the width (ũ < w,
+eq:threshold): the full-width developable strip would have its edge of regression inside the material, and on
+fine meshes the strip then folds over itself. Each step between neighbouring stations whose outer edge advances
+by less than RULING_ACTIVATION of the crease step (at the step's start, the predicted state or a solution) gets
+the row (E_k+1 − E_k)·c / |c|² ≥ 0 (E the outer edge, c the crease step): its two rulings do not meet inside the
+width. Its multipliers are not counted in the contact force.
 """
 from __future__ import annotations
 
@@ -55,7 +62,14 @@ from symfold.bistrip.contact_nlp import (
 from symfold.bistrip.stability import NY
 from symfold.errors import SolverError
 from symfold.geometry.fold import grid_triangles
-from symfold.geometry.intersection import flanks_intersect, point_triangle_closest, surface_gap
+from symfold.geometry.intersection import (
+    flanks_intersect,
+    grid_triangle_vertices,
+    overlapping_boxes,
+    point_triangle_closest,
+    segment_hits_triangle,
+    surface_gap,
+)
 
 #: a closest point's local coordinate ξ may leave its interval by this much (the interpolant's extension)
 XI_MARGIN = 0.25
@@ -69,6 +83,9 @@ V_MARGIN_WIDTHS = 0.0
 #: (the plane's sag over the longer patches, or the vertex sampling of an edge-on-edge contact: not separated)
 CORNER_WIDTHS = 0.6
 CORNER_ACROSS = 0.0
+#: rows keeping a step's two rulings from meeting inside the width (ũ ≥ w), for the steps whose outer edge advances
+#: by less than this fraction of the crease step at the step's start or its predicted state (0: none)
+RULING_ACTIVATION = 0.5
 #: Newton iterations of the numeric projection (converges in 3-6 from a triangle's closest point)
 PROJECTION_ITERATIONS = 40
 
@@ -408,7 +425,34 @@ def _corner_planes(model: ContactModel, w_reference, activation, also=None) -> l
     return planes
 
 
-def _solver(model: ContactModel, keys, planes=()):
+def _ruling_rows(model: ContactModel, steps) -> list:
+    """Per (strip, step between neighbouring stations k, k + 1) of ``steps``, (E_k+1 − E_k)·c / |c|² ≥ 0 (E the
+    outer edge, c the crease step): the two rulings do not meet inside the width (ũ ≥ w, eq:threshold, sampled on
+    the NLP's stations)."""
+    m, rows = POINTS_PER_RULING, []
+    for side, k in steps:
+        vertices = model.vertices[side]
+        crease = vertices[:, (k + 1) * m] - vertices[:, k * m]
+        outer = vertices[:, (k + 1) * m + m - 1] - vertices[:, k * m + m - 1]
+        rows.append(ca.dot(outer, crease) / ca.dot(crease, crease))
+    return rows
+
+
+def _ruling_steps(model: ContactModel, states) -> tuple:
+    """The (strip, step) pairs whose outer edge advances by less than RULING_ACTIVATION of the crease step at any of
+    ``states`` (their rulings nearing each other within the width)."""
+    steps = set()
+    for state in states:
+        grids, _ = contact_grids(model, state)
+        for side, grid in enumerate(grids):
+            crease = grid[1:, 0] - grid[:-1, 0]
+            outer = grid[1:, -1] - grid[:-1, -1]
+            ratio = np.einsum("ij,ij->i", outer, crease) / np.einsum("ij,ij->i", crease, crease)
+            steps |= {(side, int(k)) for k in np.flatnonzero(ratio < RULING_ACTIVATION)}
+    return tuple(sorted(steps))
+
+
+def _solver(model: ContactModel, keys, planes=(), steps=()):
     """IPOPT on the energy and the equality constraints with each candidate's surface coordinates appended to
     the unknowns, its two closest-point equalities and its gap (oriented by ``keys``' signs) appended to g; then
     each corner pair's separating plane (unit normal m and offset c as unknowns, |m|² = 1, and m·p − c ≥ 0 for
@@ -427,6 +471,7 @@ def _solver(model: ContactModel, keys, planes=()):
         equalities.append(ca.dot(normal, normal) - 1.0)
         gaps += [ca.dot(normal, vertices[:, int(i)]) - offset for i in first]
         gaps += [offset - ca.dot(normal, vertices[:, int(i)]) for i in second]
+    gaps += _ruling_rows(model, steps)
     contact = ca.vertcat(*equalities, *gaps)
     unknowns = ca.vertcat(model.w, z)
     lam_contact = ca.SX.sym("lam_contact", contact.shape[0])
@@ -460,11 +505,12 @@ def _solve(model: ContactModel, w0, shortening, window, activation, clearance, p
                       if key not in start})
     candidates = _at_start(model, w0, start, window)
     planes = _corner_planes(model, w0, activation, predicted)
+    steps = _ruling_steps(model, [w0] + ([] if predicted is None else [predicted])) if RULING_ACTIVATION > 0 else ()
     m_eq, n_w, updates = int(model.g.shape[0]), int(model.w.shape[0]), 0
     width = model.parameters.strip_width
     while True:
         keys = sorted(candidates)
-        solver = _solver(model, [(key, candidates[key][1]) for key in keys], [plane[:3] for plane in planes])
+        solver = _solver(model, [(key, candidates[key][1]) for key in keys], [plane[:3] for plane in planes], steps)
         z0 = np.concatenate([candidates[key][0] for key in keys] + [plane[3] for plane in planes] + [np.zeros(0)])
         lower_z, upper_z = [], []
         for key in keys:
@@ -482,8 +528,8 @@ def _solve(model: ContactModel, w0, shortening, window, activation, clearance, p
                           lbx=np.concatenate([model.lower, lower_z]),
                           ubx=np.concatenate([np.full(n_w, np.inf), upper_z]),
                           lbg=np.concatenate([np.zeros(m_eq + eq), np.full(k, clearance),
-                                              np.full(rows - k, 0.5 * clearance)]),
-                          ubg=np.concatenate([np.zeros(m_eq + eq), np.full(rows, np.inf)]))
+                                              np.full(rows - k, 0.5 * clearance), np.zeros(len(steps))]),
+                          ubg=np.concatenate([np.zeros(m_eq + eq), np.full(rows + len(steps), np.inf)]))
         stats = solver.stats()
         if not stats["success"]:
             raise SolverError(f"IPOPT with the sliding contact gaps failed at shortening {shortening:.6g} "
@@ -495,18 +541,20 @@ def _solve(model: ContactModel, w0, shortening, window, activation, clearance, p
                if key[:4] not in {c[:4] for c in candidates}}
         new = _at_start(model, w0, new, window)
         more = [plane for plane in _corner_planes(model, w, activation) if plane[0] not in {p[0] for p in planes}]
-        if (not new and not more) or updates >= MAX_PAIR_UPDATES:
+        extra = set(_ruling_steps(model, [w])) - set(steps) if RULING_ACTIVATION > 0 else set()
+        if (not new and not more and not extra) or updates >= MAX_PAIR_UPDATES:
             break
+        steps = tuple(sorted(set(steps) | extra))
         candidates.update(new)
         planes += [plane for plane in _corner_planes(model, w0, activation, w) if plane[0] in {p[0] for p in more}]
     for index, plane in enumerate(planes):  # the next step's plane starts from this one
         model.cache[("last_plane", plane[0])] = x[n_w + 2 * k + 4 * index: n_w + 2 * k + 4 * index + 4]
     multipliers = np.asarray(solution["lam_g"]).ravel()
     z = x[n_w:n_w + 2 * k].reshape(-1, 2)
-    gap_values = np.asarray(solution["g"]).ravel()[m_eq + eq:]
+    gap_values = np.asarray(solution["g"]).ravel()[m_eq + eq:m_eq + eq + rows]
     # CasADi's multiplier of an active lower bound g >= c is negative: the contact force is its negative
-    forces = -multipliers[m_eq + eq:]
-    return w, keys, z, multipliers[:m_eq], forces, gap_values, stats, updates
+    forces = -multipliers[m_eq + eq:m_eq + eq + rows]
+    return w, keys, z, multipliers[:m_eq], forces, gap_values, stats, updates, tuple(plane[0] for plane in planes)
 
 
 def _at_start(model, w0, found: dict, window) -> dict:
@@ -526,27 +574,108 @@ def _at_start(model, w0, found: dict, window) -> dict:
     return out
 
 
+def _plane_stations(model, grids, sides, active) -> tuple:
+    """(s_p, s_q) of each active separating-plane row: the crease station of its patch vertex p and that of the
+    nearest vertex q of the strip's other corner patch (``sides``: the strips whose planes are imposed, in the
+    rows' order; each plane's rows are its first patch's vertices, then its second's, as in _solver)."""
+    first, second = _corner_patches(model)
+    per_plane = first.size + second.size
+    out = []
+    for index, side in enumerate(sides):
+        flat = grids[side].reshape(-1, 3)
+        for row in np.flatnonzero(active[index * per_plane:(index + 1) * per_plane]):
+            own, other = (first[row], second) if row < first.size else (second[row - first.size], first)
+            nearest = other[np.argmin(np.linalg.norm(flat[other] - flat[own], axis=1))]
+            out.append((float(model.stations[own // POINTS_PER_RULING]),
+                        float(model.stations[nearest // POINTS_PER_RULING])))
+    return tuple(out)
+
+
+def generator_crossings(model: ContactModel, grid) -> list:
+    """[(s, v)]: each step between neighbouring stations of a strip's grid (s its middle) whose two rulings meet
+    inside the width, v < w from the crease: the developable strip's edge of regression enters it there (ũ < w,
+    eq:threshold, sampled on the NLP's stations), and its rows beyond v run backward along the crease. With
+    x = r + v g on both rulings, the row at v advances along the crease step c by |c|² + v (Δg·c), which
+    vanishes at v = −|c|² / (Δg·c)."""
+    width = model.parameters.strip_width
+    crease = grid[1:, 0] - grid[:-1, 0]
+    change = (grid[1:, -1] - grid[:-1, -1] - crease) / width
+    along = np.einsum("ij,ij->i", change, crease)
+    squared = np.einsum("ij,ij->i", crease, crease)
+    meet = np.full(along.shape, np.inf)
+    meet[along < 0] = -squared[along < 0] / along[along < 0]
+    middle = 0.5 * (model.stations[1:] + model.stations[:-1])
+    return [(float(middle[k]), float(meet[k])) for k in np.flatnonzero(meet < width)]
+
+
+def self_crossing_stations(model: ContactModel, grid) -> tuple:
+    """(lowest, highest) crease station of the triangles of a strip's grid that cross the strip itself (pairs of
+    neighbouring stations excluded, as in flanks_intersect), or None."""
+    triangles, station, _ = grid_triangle_vertices(grid)
+    hits = []
+    for a, b in overlapping_boxes(triangles.min(axis=1), triangles.max(axis=1), triangles.min(axis=1),
+                                  triangles.max(axis=1)):
+        keep = np.abs(station[a] - station[b]) > 1
+        a, b = a[keep], b[keep]
+        for k in range(3):
+            hit = segment_hits_triangle(triangles[a, k], triangles[a, (k + 1) % 3], triangles[b])
+            hits += list(station[a[hit]]) + list(station[b[hit]])
+    return (float(model.stations[min(hits)]), float(model.stations[max(hits)])) if hits else None
+
+
+def _nearest_generator_crossing(model, grids) -> tuple:
+    """(s, v / w) of the two strips' rulings meeting nearest the crease inside the width, or ()."""
+    found = [item for grid in grids for item in generator_crossings(model, grid)]
+    if not found:
+        return ()
+    s, v = min(found, key=lambda item: item[1])
+    return float(s), float(v / model.parameters.strip_width)
+
+
+def _fold_reason(model, grids, each_other: bool, itself) -> str | None:
+    """Why a step's strips cross, where it is a strip folding over itself at its generators' crossing (a limit of
+    the developable model, not a contact): the strip, the station and how far across the rulings meet."""
+    if each_other:
+        return None
+    width = model.parameters.strip_width
+    for side, crosses in enumerate(itself):
+        span = self_crossing_stations(model, grids[side]) if crosses else None
+        if span is None:
+            continue
+        inside = [(s, v) for s, v in generator_crossings(model, grids[side]) if span[0] <= s <= span[1]]
+        if inside:
+            s, v = min(inside, key=lambda item: item[1])
+            strip = ("left", "right")[side]
+            return (f"the {strip} strip's generators cross inside its width at crease station s = {s:.3g} "
+                    f"(neighbouring rulings meet {v / width:.2f} of the width from the crease: ũ < w, eq:threshold) "
+                    f"and the strip folds over itself there (crossing triangles at s = {span[0]:.3g}-{span[1]:.3g}): "
+                    "the developable strip's edge of regression inside the width, a limit of the model, not a contact")
+    return None
+
+
 def surface_attempt(model, w, d, window, activation, clearance, predicted=None):
     """Sliding closest-point gaps (boundary points and outer edges against the ruled surfaces, the foot's surface
     coordinates as NLP unknowns): (w, ContactPoint) of one step, or why it was not accepted (str)."""
     try:
-        w, keys, z, equality, forces, gap_values, stats, updates = _solve(model, w, d, window, activation,
-                                                                          clearance, predicted)
+        w, keys, z, equality, forces, gap_values, stats, updates, sides = _solve(model, w, d, window, activation,
+                                                                                 clearance, predicted)
     except SolverError as failure:
         return str(failure)
     grids, _ = contact_grids(model, w)
     active = forces > 1e-9
     k = len(z)
     stations = tuple(_stations(model, keys[index], z[index]) for index in np.flatnonzero(active[:k]))
-    if np.any(active[k:]):
-        stations += ((0.0, float(model.parameters.length)),)
+    stations += _plane_stations(model, grids, sides, active[k:])
     off_strip = sum(not _on_strip(model, keys[index], z[index], 0.0) for index in np.flatnonzero(active[:k]))
-    crosses = flanks_intersect(grids[0], grids[1]) or any(flanks_intersect(g) for g in grids)
+    verdicts = [flanks_intersect(grids[0], grids[1])] + [flanks_intersect(g) for g in grids]
+    crosses = any(verdicts)
     measured = [surface_gap(grids[a], grids[b], model.stations, model.stations, window, crosses,
                             2.0 * model_width(grids)) for a, b in ((0, 1), (0, 0), (1, 1))]
     finite = [g.distance for g in measured if np.isfinite(g.distance)]
-    pair, closest = min(zip(("each other", "the first itself", "the second itself"), measured),
-                        key=lambda item: item[1].distance)
+    names = ("each other", "the first itself", "the second itself")
+    # the pair named is one the exact test finds crossing (the smallest distance may be another pair's)
+    pair, closest = min(((name, gap) for name, gap, verdict in zip(names, measured, verdicts)
+                         if verdict or not crosses), key=lambda item: item[1].distance)
     energy = float(ca.Function("energy", [model.w, model.d], [model.energy])(w, d))
     point = ContactPoint(shortening=d, load=float(equality[-2]), energy=energy,
                          contact_force=float(np.sum(forces[active])),
@@ -556,8 +685,12 @@ def surface_attempt(model, w, d, window, activation, clearance, predicted=None):
                          smallest_multiplier=float(np.min(forces, initial=0.0)),
                          gap=min(finite) if finite else None, crosses=bool(crosses),
                          ipopt_status=str(stats["return_status"]), iterations=int(stats["iter_count"]),
-                         pair_updates=int(updates), off_strip=off_strip)
+                         pair_updates=int(updates), off_strip=off_strip,
+                         generator_crossing=_nearest_generator_crossing(model, grids))
     if point.crosses:
+        fold = _fold_reason(model, grids, verdicts[0], verdicts[1:])
+        if fold is not None:
+            return fold
         return (f"the strips cross there although the sliding gaps hold (smallest {point.smallest_constraint_gap:.2g};"
                 f" {pair}: gap {_number(point.gap)} at crease stations {_number(closest.station_a)} / "
                 f"{_number(closest.station_b)}): a contact no candidate covers")
@@ -568,4 +701,4 @@ def _number(value) -> str:
     return "beyond reach" if value is None or not np.isfinite(value) else f"{value:.3g}"
 
 
-__all__ = ["find_candidates", "surface_attempt"]
+__all__ = ["find_candidates", "generator_crossings", "self_crossing_stations", "surface_attempt"]
