@@ -61,11 +61,12 @@ def main(argv=None) -> int:
     if args.contact_only:
         kept = args.out.read_text().split("\n\nwith contact")[0]
         lines = kept.split("\n")
-        paths[CONTACT_MESH] = trace_bistrip_path(problem, steps=40, nodes=CONTACT_MESH, grading=0.5,
-                                                 compare_direct=False)
+        mesh = Collocation(intervals=CONTACT_MESH, grading=0.5)
+        paths[CONTACT_MESH] = trace_bistrip_path(problem, steps=40, collocation=mesh, compare_direct=False)
     for nodes in () if args.contact_only else MESHES:
         begin = time.perf_counter()
-        path = trace_bistrip_path(problem, steps=40, nodes=nodes, grading=0.5, compare_direct=False)
+        path = trace_bistrip_path(problem, steps=40, collocation=Collocation(intervals=nodes, grading=0.5),
+                                  compare_direct=False)
         paths[nodes] = path
         first = path.first_contact
         low, high = first["displacement_bracket"]

@@ -18,6 +18,9 @@ from symfold.bistrip.ends import reference
 from symfold.bistrip.path import trace_bistrip_path
 from symfold.bistrip.problem import BistripProblem
 from symfold.geometry.intersection import flanks_intersect, point_triangle_closest, segment_closest, surface_gap
+from symfold.numerics.strategy import Collocation
+
+MESH_12 = Collocation(intervals=12, grading=0.5)
 
 
 def _sheet(n=21, m=6, height=0.0, tilt=0.0, shift=0.0, across=(0.0, 0.5)):
@@ -146,7 +149,7 @@ def degenerate_path():
     parameters = bistrip.BistripParameters()
     chord = reference(parameters).chord_length
     problem = BistripProblem.build(None, parameters=parameters, ends="pinned", shortening=0.9 * chord)
-    return trace_bistrip_path(problem, steps=10, nodes=12, grading=0.5, compare_direct=False), parameters
+    return trace_bistrip_path(problem, steps=10, collocation=MESH_12, compare_direct=False), parameters
 
 
 def test_the_degenerate_pairs_path_reports_its_first_contact(degenerate_path):
@@ -178,8 +181,8 @@ def test_direct_solves_on_either_side_of_the_first_contact_agree(degenerate_path
     low, high = path.first_contact["displacement_bracket"]
     verdicts = []
     for d in (0.99 * low, 1.01 * high):
-        result = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=d, nodes=12,
-                                       grading=0.5)
+        result = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=d,
+                                       collocation=MESH_12)
         verdicts.append(strip_contact(result))
     assert verdicts[0].admissible and verdicts[0].gap > 0
     assert not verdicts[1].admissible and verdicts[1].gap < 0
@@ -219,7 +222,7 @@ def test_contact_constraints_keep_the_strips_apart_past_first_contact(degenerate
 
     path, parameters = degenerate_path
     d0 = path.first_contact["last_admissible"]["end_displacement"]
-    start = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=d0, nodes=12, grading=0.5)
+    start = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=d0, collocation=MESH_12)
     problem = BistripProblem.build(None, parameters=parameters, ends="pinned", shortening=d0)
     contact = trace_contact_path(problem, start, d0 + 0.03 * np.arange(4), nodes=12, grading=0.5)
     assert contact.stop_reason == "reached" and len(contact.points) == 4
