@@ -318,3 +318,17 @@ def test_tolerance_1e_10_is_met_on_the_semicircle(mode):
     assert result.error_budget["discretisation_estimate"]["mesh"] <= 32
     if mode == "circular":
         assert abs(result.load_coefficient - 1.0) <= result.load_coefficient_error
+
+
+def test_a_solve_on_radau_points_leaves_the_legendre_load_unchanged():
+    # what is cached by a solver's name (its KKT assembly, its compiled library) must not mix schemes: a Radau
+    # assembly reused for the Legendre solver of the same mesh moved the load by 0.2 % and its bar from 2e-4 to 16
+    settings = {"collocation": Collocation(degree=3), "solver": SolverOptions(tol=1e-3)}
+    crease_nlp._KKT_ASSEMBLY.clear()
+    before = buckling.critical_load("circular", 60.0, **settings)
+    crease_nlp._KKT_ASSEMBLY.clear()
+    buckling.critical_load("circular", 60.0, collocation=Collocation(degree=3, scheme="radau"),
+                           solver=settings["solver"])
+    after = buckling.critical_load("circular", 60.0, **settings)
+    assert (after.load, after.load_error, after.solver.iterations) == \
+        (before.load, before.load_error, before.solver.iterations)

@@ -503,13 +503,18 @@ def _solver_options(variant: int) -> dict:
     return {"expand": True, **IPOPT_OPTIONS, **RETRY_OPTIONS[variant]}
 
 
-def _solver_name(mode, nodes, degree, variant, energy):
-    return f"crease_{mode}{'_width' if energy == 'finite_width' else ''}_{nodes}_{degree}_{variant}"
+def _solver_name(mode, nodes, degree, scheme, variant, energy):
+    """Unique per NLP: what is cached by a solver's name (the compiled library, ``_KKT_ASSEMBLY``) must not
+    mix two schemes or energies of one mesh (a Radau solver's KKT assembly used for a Legendre one moved its
+    loads by 0.2 % and its error bars by five orders)."""
+    width = "_width" if energy == "finite_width" else ""
+    points = "" if scheme == "legendre" else f"_{scheme}"
+    return f"crease_{mode}{width}{points}_{nodes}_{degree}_{variant}"
 
 
 def in_memory_solver(mode, nodes, degree, scheme, variant=0, energy="sadowsky"):
     """The IPOPT solver built in memory (what ``symfold cache build`` compiles)."""
-    return ca.nlpsol(_solver_name(mode, nodes, degree, variant, energy), "ipopt",
+    return ca.nlpsol(_solver_name(mode, nodes, degree, scheme, variant, energy), "ipopt",
                      _nlp(mode, nodes, degree, scheme, energy), _solver_options(variant))
 
 
@@ -520,7 +525,7 @@ def parametric_solver(mode, nodes, degree, scheme, variant=0, energy="sadowsky")
     key = {"mode": mode, "nodes": int(nodes), "degree": int(degree), "scheme": scheme, "variant": int(variant)}
     if energy != "sadowsky":
         key["energy"] = energy
-    return cache.nlpsol(_solver_name(mode, nodes, degree, variant, energy),
+    return cache.nlpsol(_solver_name(mode, nodes, degree, scheme, variant, energy),
                         lambda: _nlp(mode, nodes, degree, scheme, energy),
                         _solver_options(variant), key, builder="symfold.mechanics.crease_nlp:in_memory_solver")
 
