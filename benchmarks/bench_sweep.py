@@ -1,6 +1,7 @@
 """Sweep throughput: `symfold sweep` against a shell loop of `symfold buckle` and `critical_load` without reuse.
 
-Run: python benchmarks/bench_sweep.py [--aspects N] [--loads N] [--workers 0,1,2] [--big N] [--json FILE]
+Run: python benchmarks/bench_sweep.py [--aspects N] [--loads N] [--workers 0,1,2] [--big N]
+     [--big-workers 0,1,2] [--shell-points N] [--json FILE]
 
 Buckling: the half ellipse (semi-axes 50 mm and aspect x 50 mm, examples/sweep_buckle_ellipse.toml) at N
 aspects from 0.5 to 2 x the overlaid and symmetric modes, tol 1e-6, timed four ways in one run:
@@ -105,18 +106,38 @@ def buckling_rows(aspects, workers, folder: Path) -> dict:
     return out
 
 
-def big_sweep(aspects, folder: Path) -> dict:
-    """Only the serial sweep over many points (the issue's 200): its CPU time per point, the first builds
-    amortised; the shell loop and the no-reuse loop are costed per point by the small run."""
-    clear_caches()
+def big_sweep(aspects, folder: Path, workers=(0,), shell_points: int = 0) -> dict:
+    """The sweep over many points (the issue's 200) serially and on LocalClusters of the given worker counts
+    (the cluster's start-up and its workers' imports and NLP builds included), and, in the same run, a shell
+    loop of `symfold buckle` over ``shell_points`` of those points spread evenly (per point: the loop's
+    throughput, which a loop over all of them would have)."""
+    points = [(mode, float(a)) for mode in MODES for a in aspects]
     sweep = {"target": "buckle", "options": {"tol": TOL}, "grid": {"mode": list(MODES),
                                                                     "ellipse_aspect": [float(a) for a in aspects]}}
-    start, cpu = time.perf_counter(), time.process_time()
-    result = run_sweep(sweep, folder / "big", workers=0, figures=False)
-    wall, cpu = time.perf_counter() - start, time.process_time() - cpu
-    return {"points": len(result.rows), "failed": result.failed, "wall_s": wall, "cpu_s": cpu,
-            "cpu_per_point_s": cpu / len(result.rows),
-            "tolerance_met": sum(bool(r["tolerance_met"]) for r in result.rows)}
+    out = {"points": len(points), "runs": {}}
+    for count in workers:
+        clear_caches()
+        start, cpu = time.perf_counter(), time.process_time()
+        result = run_sweep(sweep, folder / f"big_{count}", workers=count, figures=False)
+        wall, cpu = time.perf_counter() - start, time.process_time() - cpu
+        out["runs"][count] = {"wall_s": wall, "failed": result.failed, "workers": result.workers,
+                              "tolerance_met": sum(bool(r["tolerance_met"]) for r in result.rows),
+                              "loads": [r["outputs"].get("load_coefficient") for r in result.rows]}
+        if count == 0:  # in this process: its CPU time is the sweep's
+            out["runs"][count].update({"cpu_s": cpu, "cpu_per_point_s": cpu / len(result.rows)})
+    first = out["runs"][workers[0]]["loads"]
+    out["same_table"] = all(run["loads"] == first for run in out["runs"].values())
+    if shell_points:
+        chosen = [points[k] for k in np.linspace(0, len(points) - 1, shell_points).round().astype(int)]
+        start, children = time.perf_counter(), _children_cpu()
+        for mode, aspect in chosen:
+            path = folder / f"big_ellipse_{aspect!r}.toml"
+            path.write_text(toml_of(half_ellipse(aspect)))
+            subprocess.run([sys.executable, "-m", "symfold.cli", "buckle", "--curve", str(path), "--mode", mode,
+                            "--tol", str(TOL), "--json"], check=True, capture_output=True)
+        out["shell"] = {"points": shell_points, "wall_per_point_s": (time.perf_counter() - start) / shell_points,
+                        "cpu_per_point_s": (_children_cpu() - children) / shell_points}
+    return out
 
 
 def profile_reused(points: int = 6) -> dict:
@@ -199,6 +220,31 @@ def print_buckling(b: dict, workers) -> None:
               f"x{b['no_reuse_cpu_s'] / b['sweep_0_cpu_s']:.1f} no reuse")
 
 
+def print_big(g: dict, small: dict | None) -> None:
+    shell = g.get("shell")
+    print(f"big sweep, {g['points']} points (same table on every run: {g['same_table']}):")
+    for count, run in g["runs"].items():
+        rate = g["points"] / run["wall_s"]
+        line = (f"  {'serial' if int(count) == 0 else f'{count} workers':10s} {run['wall_s']:7.1f} s wall  "
+                f"{rate:6.2f} points/s  ({run['failed']} failed, {run['tolerance_met']} met tol)")
+        if "cpu_s" in run:
+            line += f"  {run['cpu_s']:.1f} s CPU, {run['cpu_per_point_s']:.3f} CPU s a point"
+        if shell:
+            line += f"  throughput x{shell['wall_per_point_s'] * rate:.1f} the shell loop"
+        print(line)
+    if shell:
+        print(f"  shell loop over {shell['points']} of the points: {shell['wall_per_point_s']:.3f} s wall, "
+              f"{shell['cpu_per_point_s']:.3f} s CPU a point")
+        serial = g["runs"].get(0) or g["runs"].get("0")
+        if serial:
+            print(f"  CPU per point: shell / serial sweep x{shell['cpu_per_point_s'] / serial['cpu_per_point_s']:.1f}")
+    if small and (g["runs"].get(0) or g["runs"].get("0")):
+        serial = g["runs"].get(0) or g["runs"].get("0")
+        alone = small["no_reuse_cpu_s"] / small["points"]
+        print(f"  against the small run's no-reuse loop ({alone:.3f} CPU s a point): "
+              f"x{alone / serial['cpu_per_point_s']:.1f}")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--aspects", type=int, default=5)
@@ -210,6 +256,10 @@ def main():
     parser.add_argument("--profile", action="store_true", help="also profile reused (chained) buckling points")
     parser.add_argument("--big", type=int, default=0,
                         help="also the serial sweep alone over this many aspects (2 x points; 100: the issue's 200)")
+    parser.add_argument("--big-workers", default="0",
+                        help="comma-separated worker counts of the big sweep (0: serial), e.g. 0,1,2")
+    parser.add_argument("--shell-points", type=int, default=0,
+                        help="also a shell loop of `symfold buckle` over this many of the big sweep's points")
     parser.add_argument("--json", type=Path, default=None)
     args = parser.parse_args()
     workers = [int(w) for w in args.workers.split(",")]
@@ -218,7 +268,8 @@ def main():
                   if args.aspects else None,
                   "bistrip": bistrip_rows(args.loads, Path(tmp), args.max_load) if args.loads else None}
         if args.big:
-            report["big"] = big_sweep(np.linspace(0.5, 2.0, args.big), Path(tmp))
+            report["big"] = big_sweep(np.linspace(0.5, 2.0, args.big), Path(tmp),
+                                      [int(w) for w in args.big_workers.split(",")], args.shell_points)
         if args.profile:
             report["profile"] = profile_reused()
             f = report["profile"]
@@ -239,13 +290,7 @@ def main():
         print(f"  loads whose max curvature differs beyond both bounds (load, warm, alone): {s['beyond_both_bounds']}")
 
     if report.get("big"):
-        g, b = report["big"], report["buckling"]
-        print(f"serial sweep alone, {g['points']} points: {g['wall_s']:.1f} s wall, {g['cpu_s']:.1f} s CPU, "
-              f"{g['cpu_per_point_s']:.3f} CPU s a point ({g['failed']} failed, {g['tolerance_met']} met tol)")
-        if b:
-            shell, alone = b["shell_cpu_s"] / b["points"], b["no_reuse_cpu_s"] / b["points"]
-            print(f"  against the small run's CPU per point (shell {shell:.3f} s, no reuse {alone:.3f} s): "
-                  f"x{shell / g['cpu_per_point_s']:.1f} shell, x{alone / g['cpu_per_point_s']:.1f} no reuse")
+        print_big(report["big"], report["buckling"])
     if args.json:
         args.json.write_text(json.dumps(report, indent=2))
 

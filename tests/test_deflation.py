@@ -71,3 +71,17 @@ def test_bounds_are_kept_and_bad_operators_refused():
         Deflation(power=0.5)
     with pytest.raises(ValueError, match="shift"):
         Deflation(shift=-1.0)
+
+
+def test_a_point_next_to_a_deflated_solution_is_that_solution_without_overflow():
+    # d^-p beyond the largest float: M = ∞ with a zero gradient, as at the solution itself (was ∞ with a NaN
+    # gradient, and an overflow warning)
+    # (a solution at the origin: next to (1, 2), 2 + 1e-200 is 2), and a point so far away that d² overflows
+    deflation = Deflation(power=2.0).with_solution([0.0, 0.0])
+    with np.errstate(over="raise", divide="raise", invalid="raise"):  # (underflow far away is harmless)
+        value, gradient = deflation.factors(np.array([0.0, 1e-200]))
+        assert value == np.inf and np.array_equal(gradient, np.zeros(2))
+        value, gradient = deflation.factors(np.array([0.0, 1e-100]))  # M = 1e200 + 1: still finite
+        assert value == pytest.approx(1e200) and gradient == pytest.approx([0.0, -2e100])
+        value, gradient = deflation.factors(np.array([3e200, 4e200]))
+        assert value == 1.0 and np.all(np.isfinite(gradient))

@@ -20,6 +20,7 @@ so a deflated step costs one sparse factorisation, like an undeflated one. The n
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -28,6 +29,8 @@ import scipy.sparse.linalg as sparse_linalg
 
 #: the status of a converged solve
 CONVERGED = "Solve_Succeeded"
+#: ln of the largest float: a distance d with p ln d below −this has d^-p beyond it
+_LOG_MAX = math.log(np.finfo(float).max)
 
 
 @dataclass(frozen=True)
@@ -51,9 +54,16 @@ class Deflation:
 
     def distance(self, a, b) -> float:
         """‖a − b‖ in the operator's metric."""
-        difference = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
+        return self._norm(np.asarray(a, dtype=float) - np.asarray(b, dtype=float))
+
+    def _norm(self, difference) -> float:
+        """The weighted norm, scaled by the largest entry first (no overflow far from a solution, where a
+        diverging iterate may be)."""
         weights = 1.0 if self.weights is None else self.weights
-        return float(np.sqrt(np.sum(weights * difference ** 2)))
+        largest = float(np.max(np.abs(difference))) if np.size(difference) else 0.0
+        if largest == 0.0 or not math.isfinite(largest):
+            return largest
+        return largest * float(np.sqrt(np.sum(weights * (difference / largest) ** 2)))
 
     def factors(self, w):
         """(M(w), ∇ ln M(w)); M = ∞ (and a zero gradient) at a deflated solution."""
@@ -61,14 +71,18 @@ class Deflation:
         value, log_gradient = 1.0, np.zeros(np.size(w))
         for known in self.solutions:
             difference = np.asarray(w, dtype=float) - known
-            d = float(np.sqrt(np.sum(weights * difference ** 2)))
-            if d == 0.0:
+            d = self._norm(difference)
+            # at a deflated solution, or so near one that d^-p overflows (then ∇ ln M would be ∞/∞)
+            if d == 0.0 or self.power * math.log(d) < -_LOG_MAX:
                 return np.inf, np.zeros(np.size(w))
-            term = d ** -self.power
-            factor = term + self.shift
-            value *= factor
-            # ∂(d^-p)/∂w = −p d^(−p−2) ω (w − w*)
-            log_gradient += -self.power * term / d ** 2 * weights * difference / factor
+            if d == math.inf:  # an iterate gone to infinity: the factor is the shift, its gradient zero
+                value *= self.shift
+                continue
+            value *= d ** -self.power + self.shift  # (d^-p underflows to 0 far away)
+            # ∂(d^-p)/∂w = −p d^(−p−2) ω (w − w*), over the factor: −p ω (w − w*)/(d² (1 + shift d^p)), with
+            # (w − w*)/d of order one divided by d twice (d² underflows first)
+            share = 1.0 / (1.0 + self.shift * math.exp(min(self.power * math.log(d), 700.0))) if self.shift else 1.0
+            log_gradient += -self.power * weights * (difference / d) / d * share
         return value, log_gradient
 
     def jacobian(self, w, residual, jacobian) -> sparse_linalg.LinearOperator:
