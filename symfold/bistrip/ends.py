@@ -136,7 +136,10 @@ def reference(parameters: BistripParameters) -> Reference:
     if np.linalg.norm(across) < 1e-9:
         across = np.cross(axis, curve.normal[0])
     first = across / np.linalg.norm(across)
-    return Reference(float(kappa), frame, length, axis, (first, np.cross(axis, first)))
+    second = np.cross(axis, first)
+    for array in (frame, axis, first, second):  # shared by every caller (lru_cache): read-only
+        array.setflags(write=False)
+    return Reference(float(kappa), frame, length, axis, (first, second))
 
 
 # --------------------------------------------------------------------------------------------
