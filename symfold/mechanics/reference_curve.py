@@ -123,10 +123,15 @@ def _turning(values, stations, where) -> float:
     """The total turning |∫ κg ds| (Simpson on the stations); GeometryError at 360° or more."""
     from scipy.integrate import simpson
 
-    turning = abs(float(simpson(values, x=stations)))
+    return _turning_angle(float(simpson(values, x=stations)), float(stations[-1]), where)
+
+
+def _turning_angle(integral: float, length: float, where) -> float:
+    """|∫ κg ds|; GeometryError at 360° or more."""
+    turning = abs(integral)
     if turning >= 2.0 * math.pi:
         raise GeometryError(f"the curve turns by {math.degrees(turning):.5g}° ≥ 360°: the strips would overlap "
-                            "in the plane", station=float(stations[-1]), field=where)
+                            "in the plane", station=length, field=where)
     return turning
 
 
@@ -174,15 +179,14 @@ def from_planar(curve, kind: str = "sampled", where: str = "curve", length_unit:
     length = float(curve.length)
     if not (math.isfinite(length) and length > 0):
         raise SpecError(where, f"the curve's length must be positive, got {length!r}")
-    stations = np.linspace(0.0, length, PROBE_STATIONS)
-    values = np.asarray(curve.curvature(stations), dtype=float)
+    stations, values, turning = curve.curvature_scan(PROBE_STATIONS)
     sign = _check_curvature(values, stations, where)
     ends = np.asarray(curve.point(np.array([0.0, length])), dtype=float)
     chord = float(np.linalg.norm(ends[1] - ends[0]))
     if chord < MIN_CHORD * length:
         raise GeometryError(f"the ends are {chord:.4g} apart, less than {MIN_CHORD:g} of the length {length:.6g}: "
                             "no chord to compress (a closed or nearly closed curve)", station=length, field=where)
-    turning = _turning(values, stations, where)
+    turning = _turning_angle(turning, length, where)
     curvature, derivative = curve.curvature, curve.curvature_derivative
     planar = curve
     if sign < 0:
