@@ -261,13 +261,12 @@ def _check_mode_shape(nlp: CreaseNLP, solve: ShorteningSolve):
                           f"multiplier {solve.multiplier:.3g}, units of the curve length)", status="invalid_mode_shape",
                           hint="the Gauss-Legendre scheme (Radau quadrature misses the end value of the "
                                "normal curvature), more nodes, or a smaller shortening")
-    decoded = nlp.decode(solve.w)
-    kn = decoded["normal_curvature"]
+    kn, torsion = nlp.mode_fields(solve.w)  # dimensionless: the ratios below are those of the decoded fields
     amplitude = float(np.max(np.abs(kn)))
     if not np.all(np.isfinite(kn)) or amplitude <= 0:
         raise SolverError(f"the {nlp.mode} solve returned no buckled crease", status="invalid_mode_shape",
                           hint="a smaller shortening or more nodes")
-    if nlp.mode == "overlaid" and float(np.max(np.abs(decoded["torsion"]))) < 1e-3 * amplitude:
+    if nlp.mode == "overlaid" and float(np.max(np.abs(torsion))) < 1e-3 * amplitude:
         raise SolverError("the overlaid solve converged to a torsion-free (planar) crease", status="invalid_mode_shape",
                           hint="another initial guess or more nodes")
     if nlp.mode == "circular" and float(np.ptp(kn)) > 1e-8 * amplitude:

@@ -333,6 +333,15 @@ class CreaseNLP:
             tau = np.zeros_like(tau)
         return kappa, kappa_prime, tau
 
+    def mode_fields(self, w) -> tuple[np.ndarray, np.ndarray]:
+        """(κ̃n, τ̃) at the collocation points (dimensionless): what the mode-shape check of each solve reads,
+        without the rest of :meth:`decode` (τ̃ ≡ 0 but for the overlaid mode, whose τ̃ alone is evaluated)."""
+        _, x_colloc, u = self._split(w)
+        kn = x_colloc[NORMAL_CURVATURE]
+        if self.mode != "overlaid":
+            return kn, np.zeros_like(kn)
+        return kn, self.fields(kn, u[0], u[1] / self.generator_scale)[2]
+
     def decode(self, w) -> dict:
         """Crease fields at the collocation stations, in the curve's length unit, from ``w``."""
         x_nodes, x_colloc, u = self._split(w)
