@@ -88,9 +88,13 @@ def test_a_compiled_buckling_nlp_gives_the_same_load(folder, monkeypatch):
     assert any(e["name"].startswith("crease_circular_4") for e in cache.entries())
     assert main(["cache", "build", "--only", "crease_circular_4*", "--json"]) == 0  # only what this test needs
     crease_nlp.parametric_solver.cache_clear()  # a new process would start without the in-memory solver
-    warm = buckling.critical_load("circular", collocation=Collocation(intervals=4))
-    assert all(e["compiled"] for e in cache.entries() if e["name"].startswith("crease_circular_4"))
-    assert warm.load_coefficient == pytest.approx(cold.load_coefficient, rel=1e-12, abs=1e-13)
+    try:
+        warm = buckling.critical_load("circular", collocation=Collocation(intervals=4))
+        assert all(e["compiled"] for e in cache.entries() if e["name"].startswith("crease_circular_4"))
+        assert warm.load_coefficient == pytest.approx(cold.load_coefficient, rel=1e-12, abs=1e-13)
+    finally:  # the compiled solver agrees to 1e-12, not to the last bit: later tests get in-memory ones again
+        crease_nlp.parametric_solver.cache_clear()
+        crease_nlp._KKT_ASSEMBLY.clear()
 
 
 def test_stale_entries_are_summarised_and_cleared_alone(folder, monkeypatch, capsys):
