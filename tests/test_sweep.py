@@ -165,3 +165,14 @@ def test_a_chain_whose_worker_fails_gives_error_rows_and_is_retried(tmp_path, mo
     monkeypatch.undo()
     again = run_sweep(CHEAP, tmp_path, workers=0, figures=False)
     assert again.computed == 4 and again.failed == 0
+
+
+def test_chains_are_dealt_to_workers_in_equal_shares_one_mesh_on_few_workers():
+    from symfold.sweep import engine
+
+    assert engine._worker_slots(["overlaid"] * 2, 2) == [0, 1]  # one mesh: still both workers
+    slots = engine._worker_slots(["overlaid", "symmetric"] * 13, 2)  # two meshes, interleaved: one worker each
+    assert {slots[k] for k in range(0, 26, 2)} == {0} and {slots[k] for k in range(1, 26, 2)} == {1}
+    slots = engine._worker_slots(list("abacbcab"), 3)
+    assert sorted(slots.count(w) for w in range(3)) == [2, 3, 3]
+    assert engine._worker_slots(None, 2) is None and engine._worker_slots(["a"], 0) is None

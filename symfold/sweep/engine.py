@@ -123,8 +123,10 @@ def execute(spec, store: Store, workers: int | None = None, scheduler: str | Non
         return {"computed": 0, "workers": 0, "scheduler": None}
     store.points.mkdir(parents=True, exist_ok=True)
     tasks = [(spec.target, _payload(chain), spec.base_dir, str(store.folder), spec.warm_start) for chain in todo]
+    mesh = targets.TARGETS[spec.target].MESH
+    groups = [tuple(repr(chain[0].options.get(o)) for o in mesh) for chain in todo]
     lost, where = {}, {}
-    for index, records, error in run_tasks(run_chain, tasks, workers, scheduler, where):
+    for index, records, error in run_tasks(run_chain, tasks, workers, scheduler, where, affinity=groups):
         if error is not None:  # a worker that died (KilledWorker): its points are error rows
             for point in todo[index]:
                 if store.get(point.key) is None:
@@ -139,15 +141,25 @@ def execute(spec, store: Store, workers: int | None = None, scheduler: str | Non
             "scheduler": where.get("scheduler")}
 
 
+#: Dask's nanny starts its workers with MALLOC_TRIM_THRESHOLD_=65536 (memory handed back to the system early).
+#: Each IPOPT solve allocates and frees its KKT storage, so that made the buckling sweep's workers spend 5x the
+#: system time of a serial run (6.2 against 0.8 s over 200 points) and 24 % more per point; unset, the workers
+#: keep glibc's default (or the user's own setting, which they inherit) and solve as fast as a serial run
+#: (benchmarks/bench_sweep.py).
+LOCAL_WORKER_ENVIRON = {"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}
+
+
 def run_tasks(function, tasks: list[tuple], workers: int | None = 0, scheduler: str | None = None,
-              where: dict | None = None, field: str = "--workers"):
+              where: dict | None = None, field: str = "--workers", affinity: list | None = None):
     """Run ``function(*task)`` for each of ``tasks``; yields (index, result, error) as each finishes.
 
     ``workers`` 0 (and no ``scheduler``): one after another in this process, in order, an exception raised as
     it is (error always None); otherwise on Dask: a LocalCluster of ``workers`` single-threaded worker
     processes (None: one per usable core; at most one per task), killed with this process (a parent-death
     signal), or the cluster at ``scheduler``; a task that raises there yields its error. ``where`` (a dict)
-    receives the number of workers and the scheduler ("local" or the address). The engine of sweeps and of
+    receives the number of workers and the scheduler ("local" or the address). ``affinity`` (a key per task):
+    on Dask, each task prefers one worker (``_worker_slots``: equal shares, one key's tasks on as few workers as
+    possible, so that fewer workers build a mesh's NLPs); an idle worker may still take it. The engine of sweeps and of
     ``symfold reproduce``'s sections."""
     where = {} if where is None else where
     if scheduler is None and workers == 0:
@@ -156,6 +168,7 @@ def run_tasks(function, tasks: list[tuple], workers: int | None = 0, scheduler: 
             yield index, function(*task), None
         return
     try:
+        import dask
         from dask.distributed import Client, LocalCluster, as_completed
     except ImportError:
         raise SpecError("--scheduler" if scheduler else field,
@@ -163,8 +176,9 @@ def run_tasks(function, tasks: list[tuple], workers: int | None = 0, scheduler: 
     cluster = None
     if scheduler is None:
         count = min(workers or validate.usable_cores(), len(tasks))
-        cluster = LocalCluster(n_workers=count, threads_per_worker=1, processes=True, dashboard_address=None,
-                               silence_logs=logging.ERROR)
+        with dask.config.set(LOCAL_WORKER_ENVIRON):
+            cluster = LocalCluster(n_workers=count, threads_per_worker=1, processes=True, dashboard_address=None,
+                                   silence_logs=logging.ERROR)
         client = Client(cluster)
         client.run(die_with_parent, os.getpid())
     else:
@@ -172,7 +186,12 @@ def run_tasks(function, tasks: list[tuple], workers: int | None = 0, scheduler: 
     try:
         where.update(workers=len(client.scheduler_info().get("workers", {})),
                      scheduler="local" if cluster is not None else scheduler)
-        futures = {client.submit(function, *task, pure=False): index for index, task in enumerate(tasks)}
+        slots = _worker_slots(affinity, len(client.scheduler_info().get("workers", {})))
+        addresses = sorted(client.scheduler_info().get("workers", {}))
+        futures = {}
+        for index, task in enumerate(tasks):
+            restriction = {} if slots is None else {"workers": [addresses[slots[index]]], "allow_other_workers": True}
+            futures[client.submit(function, *task, pure=False, **restriction)] = index
         for future in as_completed(futures):
             try:
                 yield futures[future], future.result(), None
@@ -182,6 +201,22 @@ def run_tasks(function, tasks: list[tuple], workers: int | None = 0, scheduler: 
         client.close()
         if cluster is not None:
             cluster.close()
+
+
+def _worker_slots(affinity: list | None, workers: int) -> list | None:
+    """The preferred worker of each task: the tasks ordered by key (keys in order of first appearance, tasks in
+    order within a key) and cut into ``workers`` runs of equal length, so that every worker gets its share and
+    one key's tasks as few workers as possible; None without keys or workers."""
+    if affinity is None or workers < 1:
+        return None
+    first: dict = {}
+    for key in affinity:
+        first.setdefault(key, len(first))
+    order = sorted(range(len(affinity)), key=lambda index: first[affinity[index]])
+    slots = [0] * len(affinity)
+    for position, index in enumerate(order):
+        slots[index] = position * workers // len(affinity)
+    return slots
 
 
 _PR_SET_PDEATHSIG = 1
