@@ -13,7 +13,7 @@ import pytest
 
 from symfold import bistrip
 from symfold.bistrip.contact import BISECTION_FRACTION, strip_contact
-from symfold.bistrip.contact_surface import generator_crossings
+from symfold.bistrip.contact_surface import crossing_thresholds, generator_crossings
 from symfold.bistrip.ends import reference
 from symfold.bistrip.path import trace_bistrip_path
 from symfold.bistrip.problem import BistripProblem
@@ -284,6 +284,12 @@ def test_sliding_contact_gaps_carry_the_path_past_where_the_plane_pairs_stopped(
         assert len(point.contact_stations) == point.active_pairs
         # the ruling rows: no neighbouring rulings meet inside the width (without them they did from d = 3.8045 on)
         assert not point.generator_crossing or point.generator_crossing[1] > 1.0 - 1e-6
+        # the ruling rows' multipliers are reported (non-negative), and eq:threshold's ũ between the stations
+        assert all(value >= -1e-9 for _, _, value in point.ruling_multipliers)
+        assert all(0.0 <= s <= length for _, s, _ in point.ruling_multipliers)
+        strip, s, threshold, _ = point.crossing_threshold
+        assert strip in (0, 1) and 0.0 <= s <= length and threshold > 0.0
+        json.loads(point.to_json())["ruling_multipliers"]
         assert all(min(a, b) <= reach + 1e-12 and max(a, b) >= length - reach - 1e-12 for a, b in
                    point.contact_stations)
     assert all(p.contact_force > 1e-5 for p in contact.points[1:])
@@ -310,3 +316,47 @@ def test_rulings_that_meet_inside_the_width_are_found_where_they_meet():
     assert all(0.125 < s < 0.875 and 0.59 < meet < 1.0 for s, meet in found)
     parallel = np.stack([np.stack([np.full(v.size, x), v, np.zeros(v.size)], axis=1) for x in stations])
     assert generator_crossings(model, parallel) == []
+
+
+def test_the_crossing_threshold_between_stations_is_where_the_ruled_surface_degenerates():
+    """crossing_thresholds (eq:threshold's ũ = sin β / (κg + β') from the derived station geometry, κ″ and τ′ the
+    derivatives of the controls' interpolant) on the degenerate pair just before first contact (12 intervals): at
+    every sample (the NLP's stations and the midpoints between them) it is where the NLP's own ruled surface
+    X = r + v g has its area element |(r′ + v g′) × g| vanish, v = −|r′ × g| / ((g′ × g)·N), to 2e-3 (4.4e-4
+    measured: r′ of the interpolated position against the interpolated frame's t), +∞ exactly where that v is
+    negative (the generators meet on the other side); the smallest is reported with its strip and station."""
+    import casadi as ca
+
+    from symfold.bistrip import contact_surface
+    from symfold.bistrip.contact_nlp import contact_model, energy_point
+    from symfold.numerics.strategy import SolverOptions
+
+    parameters = bistrip.BistripParameters()
+    start = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=3.6845, collocation=MESH_12,
+                                  solver=SolverOptions(estimate_error=False))
+    problem = BistripProblem.build(None, parameters=parameters, ends="pinned", shortening=3.6845)
+    sides = tuple((int(e["sigma"]), int(e["delta"])) for e in start.report["strips"])
+    model = contact_model(problem, 12, 5, "legendre", 0.5, sides)
+    w = energy_point(start, model.nlp)
+    values = np.asarray(contact_surface._threshold_function(model)(w)) * parameters.strip_width
+    samples = contact_surface._threshold_samples(model)
+    assert len(samples) == 12 * 12 + 1 and sum(between for _, _, between in samples) == 12 * 6
+    xi = ca.SX.sym("xi")
+    _, lengths = contact_surface._intervals(model)
+    checked = 0
+    for side in range(2):
+        for index in range(0, len(samples), 7):
+            interval, x, _ = samples[index]
+            r, g = contact_surface._surface(model, side, interval, xi)
+            along, turn = ca.jacobian(r, xi) / lengths[interval], ca.jacobian(g, xi) / lengths[interval]
+            normal = ca.cross(along, g)
+            meet = -ca.norm_2(normal) / ca.dot(ca.cross(turn, g), normal / ca.norm_2(normal))
+            expected = float(ca.Function("meet", [model.w, xi], [meet])(w, x))
+            if expected < 0.0:
+                assert values[side, index] == np.inf
+            else:
+                assert values[side, index] == pytest.approx(expected, rel=2e-3)
+                checked += 1
+    assert checked > 10
+    strip, s, smallest, _ = crossing_thresholds(model, w)
+    assert smallest * parameters.strip_width == pytest.approx(np.min(values)) and smallest > 1.0

@@ -88,6 +88,14 @@ class ContactPoint(Result):
     #: (crease station, v / w) where neighbouring rulings of a strip meet nearest the crease, if inside its width
     #: (ũ < w, eq:threshold, sampled on the NLP's stations; sliding gaps only), else ()
     generator_crossing: tuple = ()
+    #: ((strip, s, multiplier), ...) of each imposed ruling row (E_k+1 − E_k)·c / |c|² ≥ 0 (s the middle of its step;
+    #: the multiplier ≥ 0 in units of energy, the strip's reaction against its rulings meeting; not in the contact
+    #: force; sliding gaps only)
+    ruling_multipliers: tuple = ()
+    #: (strip, s, ũ / w, between) of the smallest crossing threshold ũ of eq:threshold over the NLP's stations and
+    #: the midpoints between them (between: at a midpoint); below 1 the rulings meet inside the width there; ()
+    #: where they meet on neither strip's side (sliding gaps only)
+    crossing_threshold: tuple = ()
 
 
 @dataclass(frozen=True)

@@ -61,6 +61,7 @@ from symfold.bistrip.contact_nlp import (
 )
 from symfold.bistrip.stability import NY
 from symfold.errors import SolverError
+from symfold.generated import geometry as generated_geometry
 from symfold.geometry.fold import grid_triangles
 from symfold.geometry.intersection import (
     flanks_intersect,
@@ -103,19 +104,36 @@ def _product(factors):
     return value
 
 
-def _interval_state(model: ContactModel, interval: int, xi):
-    """(Y(ξ), U(ξ)): the collocation interpolant of the states and the Lagrange interpolant of the controls on
-    mesh interval ``interval`` at its local coordinate ξ."""
+def _lagrange_derivative(tau, xi: float) -> list:
+    """d/dξ of the Lagrange basis on the points ``tau`` at the number ``xi``."""
+    out = []
+    for j in range(len(tau)):
+        others = [m for m in range(len(tau)) if m != j]
+        out.append(sum(_product([(xi - tau[n]) / (tau[j] - tau[n]) for n in others if n != m]) / (tau[j] - tau[m])
+                       for m in others))
+    return out
+
+
+def _interval_columns(model: ContactModel, interval: int) -> tuple:
+    """(states, controls) of mesh interval ``interval``: the NY-columns at its start and its collocation points, and
+    the 2-columns (κ′, τ) at its collocation points, as slices of the unknowns."""
     nlp, w = model.nlp, model.w
     n_nodes, n_colloc = nlp.n_nodes, nlp.n_colloc
-    tau = np.asarray(nlp.mesh.tau, dtype=float)
-    degree = tau.size - 1
+    degree = len(nlp.mesh.tau) - 1
     columns = [w[interval * NY:(interval + 1) * NY]]
     base = NY * n_nodes
     columns += [w[base + (interval * degree + m) * NY: base + (interval * degree + m + 1) * NY] for m in range(degree)]
     controls = NY * (n_nodes + n_colloc)
     control_columns = [w[controls + 2 * (interval * degree + m): controls + 2 * (interval * degree + m + 1)]
                        for m in range(degree)]
+    return columns, control_columns
+
+
+def _interval_state(model: ContactModel, interval: int, xi):
+    """(Y(ξ), U(ξ)): the collocation interpolant of the states and the Lagrange interpolant of the controls on
+    mesh interval ``interval`` at its local coordinate ξ."""
+    tau = np.asarray(model.nlp.mesh.tau, dtype=float)
+    columns, control_columns = _interval_columns(model, interval)
     Y = sum((weight * column for weight, column in zip(_lagrange(tau, xi), columns)), ca.SX.zeros(NY, 1))
     U = sum((weight * column for weight, column in zip(_lagrange(tau[1:], xi), control_columns)), ca.SX.zeros(2, 1))
     return Y, U
@@ -554,7 +572,10 @@ def _solve(model: ContactModel, w0, shortening, window, activation, clearance, p
     gap_values = np.asarray(solution["g"]).ravel()[m_eq + eq:m_eq + eq + rows]
     # CasADi's multiplier of an active lower bound g >= c is negative: the contact force is its negative
     forces = -multipliers[m_eq + eq:m_eq + eq + rows]
-    return w, keys, z, multipliers[:m_eq], forces, gap_values, stats, updates, tuple(plane[0] for plane in planes)
+    rulings = tuple((side, k, float(-value)) for (side, k), value in
+                    zip(steps, multipliers[m_eq + eq + rows:m_eq + eq + rows + len(steps)]))
+    return (w, keys, z, multipliers[:m_eq], forces, gap_values, stats, updates, tuple(plane[0] for plane in planes),
+            rulings)
 
 
 def _at_start(model, w0, found: dict, window) -> dict:
@@ -608,6 +629,66 @@ def generator_crossings(model: ContactModel, grid) -> list:
     return [(float(middle[k]), float(meet[k])) for k in np.flatnonzero(meet < width)]
 
 
+def _threshold_samples(model: ContactModel) -> tuple:
+    """(interval, ξ, between) of the crossing threshold's samples: each NLP station of an interval (its start and
+    its collocation points; the last interval's end too) and the midpoint between each two neighbouring ones."""
+    tau = np.asarray(model.nlp.mesh.tau, dtype=float)
+    local = np.concatenate([tau, [1.0]]) if tau[-1] < 1.0 else tau
+    samples = []
+    intervals = model.nlp.n_nodes - 1
+    for interval in range(intervals):
+        for k in range(local.size - 1):
+            samples.append((interval, float(local[k]), False))
+            samples.append((interval, float(0.5 * (local[k] + local[k + 1])), True))
+    samples.append((intervals - 1, 1.0, False))
+    return tuple(samples)
+
+
+def _threshold_function(model: ContactModel) -> ca.Function:
+    """w -> ũ / w (2, samples): eq:threshold's crossing threshold of each strip (``flank_station_geometry``'s
+    ``crossing_threshold``, +∞ where neighbouring generators do not meet on the strip's side) at the samples, with
+    κ, κ′, τ from the interval's interpolants and κ″, τ′ the derivatives of the controls' Lagrange interpolant."""
+    cached = model.cache.get("crossing_threshold")
+    if cached is not None:
+        return cached
+    tau = np.asarray(model.nlp.mesh.tau, dtype=float)
+    _, lengths = _intervals(model)
+    geometry = generated_geometry.flank_station_geometry()
+    names = [name for name, _ in generated_geometry.SIGNATURES["flank_station_geometry"]["inputs"]]
+    rows = []
+    for side, (sigma, delta) in enumerate(model.sides):
+        values = []
+        for interval, xi, _ in _threshold_samples(model):
+            Y, U = _interval_state(model, interval, xi)
+            _, control_columns = _interval_columns(model, interval)
+            derivative = sum((weight * column for weight, column in
+                              zip(_lagrange_derivative(tau[1:], xi), control_columns)), ca.SX.zeros(2, 1))
+            derivative = derivative / lengths[interval]
+            inputs = {"curvature": Y[0], "curvature_derivative": U[0], "curvature_second_derivative": derivative[0],
+                      "torsion": U[1], "torsion_derivative": derivative[1],
+                      "geodesic_curvature": model.parameters.geodesic_curvatures[side], "sigma": sigma,
+                      "delta": delta}
+            threshold = geometry(*[inputs.get(name, 0.0) for name in names])[-1]
+            values.append(threshold / model.parameters.strip_width)
+        rows.append(ca.horzcat(*values))
+    cached = ca.Function("crossing_thresholds", [model.w], [ca.vertcat(*rows)])
+    model.cache["crossing_threshold"] = cached
+    return cached
+
+
+def crossing_thresholds(model: ContactModel, w) -> tuple:
+    """(strip, s, ũ / w, between) of the smallest crossing threshold (eq:threshold) of the state ``w`` over both
+    strips' samples (the NLP's stations and the midpoints between them; ``between``: at a midpoint), or () where
+    neighbouring generators meet on neither strip's side (ũ = +∞ everywhere). Below 1 the rulings meet inside the
+    width there."""
+    values = np.asarray(_threshold_function(model)(w), dtype=float)
+    if not np.any(np.isfinite(values)):
+        return ()
+    side, index = np.unravel_index(int(np.argmin(values)), values.shape)
+    interval, xi, between = _threshold_samples(model)[index]
+    return int(side), _station(model, interval, xi), float(values[side, index]), bool(between)
+
+
 def self_crossing_stations(model: ContactModel, grid) -> tuple:
     """(lowest, highest) crease station of the triangles of a strip's grid that cross the strip itself (pairs of
     neighbouring stations excluded, as in flanks_intersect), or None."""
@@ -657,8 +738,8 @@ def surface_attempt(model, w, d, window, activation, clearance, predicted=None):
     """Sliding closest-point gaps (boundary points and outer edges against the ruled surfaces, the foot's surface
     coordinates as NLP unknowns): (w, ContactPoint) of one step, or why it was not accepted (str)."""
     try:
-        w, keys, z, equality, forces, gap_values, stats, updates, sides = _solve(model, w, d, window, activation,
-                                                                                 clearance, predicted)
+        w, keys, z, equality, forces, gap_values, stats, updates, sides, rulings = _solve(
+            model, w, d, window, activation, clearance, predicted)
     except SolverError as failure:
         return str(failure)
     grids, _ = contact_grids(model, w)
@@ -686,7 +767,10 @@ def surface_attempt(model, w, d, window, activation, clearance, predicted=None):
                          gap=min(finite) if finite else None, crosses=bool(crosses),
                          ipopt_status=str(stats["return_status"]), iterations=int(stats["iter_count"]),
                          pair_updates=int(updates), off_strip=off_strip,
-                         generator_crossing=_nearest_generator_crossing(model, grids))
+                         generator_crossing=_nearest_generator_crossing(model, grids),
+                         ruling_multipliers=tuple((side, float(0.5 * (model.stations[k] + model.stations[k + 1])),
+                                                   value) for side, k, value in rulings),
+                         crossing_threshold=crossing_thresholds(model, w))
     if point.crosses:
         fold = _fold_reason(model, grids, verdicts[0], verdicts[1:])
         if fold is not None:
@@ -701,4 +785,4 @@ def _number(value) -> str:
     return "beyond reach" if value is None or not np.isfinite(value) else f"{value:.3g}"
 
 
-__all__ = ["find_candidates", "generator_crossings", "self_crossing_stations", "surface_attempt"]
+__all__ = ["crossing_thresholds", "find_candidates", "generator_crossings", "self_crossing_stations", "surface_attempt"]
