@@ -116,6 +116,21 @@ def _meet(point) -> str:
     return f"{point.generator_crossing[0]:.3g}, {point.generator_crossing[1]:.2f}" if point.generator_crossing else "-"
 
 
+def _threshold(point) -> str:
+    """The smallest crossing threshold ũ / w (eq:threshold) over the stations and the midpoints between them."""
+    if not point.crossing_threshold:
+        return "-"
+    _, station, value, between = point.crossing_threshold
+    return f"{value:.3g} ({station:.3g}{', between' if between else ''})"
+
+
+def _rulings(point) -> str:
+    """How many ruling rows were imposed and how many carry a multiplier, and the largest multiplier."""
+    values = [value for _, _, value in point.ruling_multipliers]
+    active = sum(value > 1e-9 for value in values)
+    return f"{len(values)} ({active}) | {max(values, default=0.0):.2g}"
+
+
 def _print_point(point) -> None:
     print(f"  d = {point.shortening:.5f}: P = {point.load:.6f}, contact force {point.contact_force:.3g}, "
           f"{point.active_pairs} pairs, {point.iterations} iterations", flush=True)
@@ -134,8 +149,9 @@ def mesh_study(out: Path, seconds: float | None = None) -> int:
              f"from d = {STUDY_START} ({STUDY_START / chord:.4f} of the chord), steps of {STUDY_STEP} (halved where a "
              "step fails) towards 0.9 of the chord", "",
              "| intervals | d | d / chord | P | contact force | largest row force | rows in contact | smallest gap | "
-             "crosses | smallest multiplier | rulings meet inside the width (s, v / w) | CPU s of the mesh's path |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "crosses | smallest multiplier | rulings meet inside the width (s, v / w) | smallest ũ / w (s) | "
+             "ruling rows (in contact) | largest ruling multiplier | CPU s of the mesh's path |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for nodes in MESHES:
         begin = time.process_time()
         start = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=STUDY_START,
@@ -148,10 +164,10 @@ def mesh_study(out: Path, seconds: float | None = None) -> int:
             lines.append(f"| {nodes} | {p.shortening:.4f} | {p.shortening / chord:.4f} | {p.load:.6f} | "
                          f"{p.contact_force:.4g} | {p.largest_pair_force:.3g} | {p.active_pairs} | {p.gap:.2g} | "
                          f"{'yes' if p.crosses else 'no'} | {p.smallest_multiplier:.2g} | {_meet(p)} | "
-                         f"{time.process_time() - begin:.0f} |")
+                         f"{_threshold(p)} | {_rulings(p)} | {time.process_time() - begin:.0f} |")
         energy = path.energy_check.get("max_relative_difference", float("nan"))
         lines.append(f"| {nodes} | stop: {path.stop_reason}; energy law max abs(dE/dd - P) / max P = {energy:.2g} "
-                     "| | | | | | | | | | |")
+                     "| | | | | | | | | | | | | |")
         print(lines[-1], flush=True)
         out.parent.mkdir(parents=True, exist_ok=True)
         out.write_text("\n".join(lines) + "\n")  # each mesh's rows as soon as it is done

@@ -259,7 +259,8 @@ def test_sliding_contact_gaps_carry_the_path_past_where_the_plane_pairs_stopped(
     constraint's multiplier) is dE/dd of the energies along the steps (energy law with the contact force
     included: 3.1e-5 measured here, the differences' O(step²); the smallest multiplier measured -4.4e-12). Each row
     in contact reports its crease stations, all within the corner patches at the two ends, and no two
-    neighbouring rulings meet inside the width (the ruling rows hold)."""
+    neighbouring rulings meet inside the width (the ruling rows hold; eq:threshold's ũ ≥ w at every station and
+    midpoint between two, the threshold rows; both rows' multipliers reported and non-negative)."""
     from symfold.bistrip.contact_nlp import trace_contact_path
     from symfold.bistrip.contact_surface import surface_attempt
     from symfold.numerics.strategy import Collocation, SolverOptions
@@ -288,7 +289,9 @@ def test_sliding_contact_gaps_carry_the_path_past_where_the_plane_pairs_stopped(
         assert all(value >= -1e-9 for _, _, value in point.ruling_multipliers)
         assert all(0.0 <= s <= length for _, s, _ in point.ruling_multipliers)
         strip, s, threshold, _ = point.crossing_threshold
-        assert strip in (0, 1) and 0.0 <= s <= length and threshold > 0.0
+        # the threshold rows (J = sin β − w (κg + β′) ≥ 0 where ũ < 1.2 w): ũ ≥ w at every station and midpoint
+        assert strip in (0, 1) and 0.0 <= s <= length and threshold > 1.0 - 1e-6
+        assert all(value >= -1e-9 for _, _, value in point.threshold_multipliers)
         json.loads(point.to_json())["ruling_multipliers"]
         assert all(min(a, b) <= reach + 1e-12 and max(a, b) >= length - reach - 1e-12 for a, b in
                    point.contact_stations)

@@ -92,6 +92,9 @@ class ContactPoint(Result):
     #: the multiplier ≥ 0 in units of energy, the strip's reaction against its rulings meeting; not in the contact
     #: force; sliding gaps only)
     ruling_multipliers: tuple = ()
+    #: ((strip, s, multiplier), ...) of each imposed threshold row J = sin β − w (κg + β′) ≥ 0 (eq:threshold's area
+    #: element at the outer edge; s its sample, a station or the midpoint between two; not in the contact force)
+    threshold_multipliers: tuple = ()
     #: (strip, s, ũ / w, between) of the smallest crossing threshold ũ of eq:threshold over the NLP's stations and
     #: the midpoints between them (between: at a midpoint); below 1 the rulings meet inside the width there; ()
     #: where they meet on neither strip's side (sliding gaps only)

@@ -87,6 +87,11 @@ CORNER_ACROSS = 0.0
 #: rows keeping a step's two rulings from meeting inside the width (ũ ≥ w), for the steps whose outer edge advances
 #: by less than this fraction of the crease step at the step's start or its predicted state (0: none)
 RULING_ACTIVATION = 0.5
+#: rows J = sin β − w (κg + β′) ≥ 0 (the rulings do not meet inside the width, eq:threshold, at the NLP's stations and
+#: the midpoints between them) where ũ < this many widths at the step's start, its predicted state or a solution
+#: (0: none). Without them the 24-interval path stopped at d = 4.1917, folding at s = 0.644 where the ruling row of
+#: that step sat at its bound (the outer edge not advancing) while ũ = 0.815 w there
+THRESHOLD_ACTIVATION = 1.2
 #: Newton iterations of the numeric projection (converges in 3-6 from a triangle's closest point)
 PROJECTION_ITERATIONS = 40
 
@@ -470,7 +475,7 @@ def _ruling_steps(model: ContactModel, states) -> tuple:
     return tuple(sorted(steps))
 
 
-def _solver(model: ContactModel, keys, planes=(), steps=()):
+def _solver(model: ContactModel, keys, planes=(), steps=(), samples=()):
     """IPOPT on the energy and the equality constraints with each candidate's surface coordinates appended to
     the unknowns, its two closest-point equalities and its gap (oriented by ``keys``' signs) appended to g; then
     each corner pair's separating plane (unit normal m and offset c as unknowns, |m|² = 1, and m·p − c ≥ 0 for
@@ -490,6 +495,7 @@ def _solver(model: ContactModel, keys, planes=(), steps=()):
         gaps += [ca.dot(normal, vertices[:, int(i)]) - offset for i in first]
         gaps += [offset - ca.dot(normal, vertices[:, int(i)]) for i in second]
     gaps += _ruling_rows(model, steps)
+    gaps += _threshold_rows(model, samples)
     contact = ca.vertcat(*equalities, *gaps)
     unknowns = ca.vertcat(model.w, z)
     lam_contact = ca.SX.sym("lam_contact", contact.shape[0])
@@ -524,11 +530,14 @@ def _solve(model: ContactModel, w0, shortening, window, activation, clearance, p
     candidates = _at_start(model, w0, start, window)
     planes = _corner_planes(model, w0, activation, predicted)
     steps = _ruling_steps(model, [w0] + ([] if predicted is None else [predicted])) if RULING_ACTIVATION > 0 else ()
+    near = _threshold_samples_near(model, [w0] + ([] if predicted is None else [predicted]))
+    samples = near if THRESHOLD_ACTIVATION > 0 else ()
     m_eq, n_w, updates = int(model.g.shape[0]), int(model.w.shape[0]), 0
     width = model.parameters.strip_width
     while True:
         keys = sorted(candidates)
-        solver = _solver(model, [(key, candidates[key][1]) for key in keys], [plane[:3] for plane in planes], steps)
+        solver = _solver(model, [(key, candidates[key][1]) for key in keys], [plane[:3] for plane in planes], steps,
+                         samples)
         z0 = np.concatenate([candidates[key][0] for key in keys] + [plane[3] for plane in planes] + [np.zeros(0)])
         lower_z, upper_z = [], []
         for key in keys:
@@ -546,8 +555,9 @@ def _solve(model: ContactModel, w0, shortening, window, activation, clearance, p
                           lbx=np.concatenate([model.lower, lower_z]),
                           ubx=np.concatenate([np.full(n_w, np.inf), upper_z]),
                           lbg=np.concatenate([np.zeros(m_eq + eq), np.full(k, clearance),
-                                              np.full(rows - k, 0.5 * clearance), np.zeros(len(steps))]),
-                          ubg=np.concatenate([np.zeros(m_eq + eq), np.full(rows + len(steps), np.inf)]))
+                                              np.full(rows - k, 0.5 * clearance),
+                                              np.zeros(len(steps) + len(samples))]),
+                          ubg=np.concatenate([np.zeros(m_eq + eq), np.full(rows + len(steps) + len(samples), np.inf)]))
         stats = solver.stats()
         if not stats["success"]:
             raise SolverError(f"IPOPT with the sliding contact gaps failed at shortening {shortening:.6g} "
@@ -560,9 +570,11 @@ def _solve(model: ContactModel, w0, shortening, window, activation, clearance, p
         new = _at_start(model, w0, new, window)
         more = [plane for plane in _corner_planes(model, w, activation) if plane[0] not in {p[0] for p in planes}]
         extra = set(_ruling_steps(model, [w])) - set(steps) if RULING_ACTIVATION > 0 else set()
-        if (not new and not more and not extra) or updates >= MAX_PAIR_UPDATES:
+        closer = set(_threshold_samples_near(model, [w])) - set(samples) if THRESHOLD_ACTIVATION > 0 else set()
+        if (not new and not more and not extra and not closer) or updates >= MAX_PAIR_UPDATES:
             break
         steps = tuple(sorted(set(steps) | extra))
+        samples = tuple(sorted(set(samples) | closer))
         candidates.update(new)
         planes += [plane for plane in _corner_planes(model, w0, activation, w) if plane[0] in {p[0] for p in more}]
     for index, plane in enumerate(planes):  # the next step's plane starts from this one
@@ -572,10 +584,13 @@ def _solve(model: ContactModel, w0, shortening, window, activation, clearance, p
     gap_values = np.asarray(solution["g"]).ravel()[m_eq + eq:m_eq + eq + rows]
     # CasADi's multiplier of an active lower bound g >= c is negative: the contact force is its negative
     forces = -multipliers[m_eq + eq:m_eq + eq + rows]
-    rulings = tuple((side, k, float(-value)) for (side, k), value in
-                    zip(steps, multipliers[m_eq + eq + rows:m_eq + eq + rows + len(steps)]))
+    first = m_eq + eq + rows
+    rulings = tuple((side, k, float(-value)) for (side, k), value in zip(steps, multipliers[first:first + len(steps)]))
+    first += len(steps)
+    thresholds = tuple((side, index, float(-value)) for (side, index), value in
+                       zip(samples, multipliers[first:first + len(samples)]))
     return (w, keys, z, multipliers[:m_eq], forces, gap_values, stats, updates, tuple(plane[0] for plane in planes),
-            rulings)
+            rulings, thresholds)
 
 
 def _at_start(model, w0, found: dict, window) -> dict:
@@ -644,20 +659,24 @@ def _threshold_samples(model: ContactModel) -> tuple:
     return tuple(samples)
 
 
-def _threshold_function(model: ContactModel) -> ca.Function:
-    """w -> ũ / w (2, samples): eq:threshold's crossing threshold of each strip (``flank_station_geometry``'s
-    ``crossing_threshold``, +∞ where neighbouring generators do not meet on the strip's side) at the samples, with
-    κ, κ′, τ from the interval's interpolants and κ″, τ′ the derivatives of the controls' Lagrange interpolant."""
-    cached = model.cache.get("crossing_threshold")
+def _threshold_expressions(model: ContactModel) -> tuple:
+    """(ũ / w, J) (each SX (2, samples)) of both strips at the threshold samples, from the derived station geometry
+    (``flank_station_geometry``, eq:threshold) with κ, κ′, τ from the interval's interpolants and κ″, τ′ the
+    derivatives of the controls' Lagrange interpolant: ũ / w the crossing threshold (+∞ where neighbouring
+    generators do not meet on the strip's side) and J = sin β − w (κg + β′) the area element at the outer edge
+    v = w (finite_width's J(s, v); J ≥ 0 ⇔ the rulings do not meet inside the width, ũ ≥ w or ũ = +∞)."""
+    cached = model.cache.get("threshold_expressions")
     if cached is not None:
         return cached
     tau = np.asarray(model.nlp.mesh.tau, dtype=float)
     _, lengths = _intervals(model)
+    width = model.parameters.strip_width
     geometry = generated_geometry.flank_station_geometry()
     names = [name for name, _ in generated_geometry.SIGNATURES["flank_station_geometry"]["inputs"]]
-    rows = []
+    outputs = [name for name, _ in generated_geometry.SIGNATURES["flank_station_geometry"]["outputs"]]
+    thresholds, areas = [], []
     for side, (sigma, delta) in enumerate(model.sides):
-        values = []
+        row_threshold, row_area = [], []
         for interval, xi, _ in _threshold_samples(model):
             Y, U = _interval_state(model, interval, xi)
             _, control_columns = _interval_columns(model, interval)
@@ -668,12 +687,40 @@ def _threshold_function(model: ContactModel) -> ca.Function:
                       "torsion": U[1], "torsion_derivative": derivative[1],
                       "geodesic_curvature": model.parameters.geodesic_curvatures[side], "sigma": sigma,
                       "delta": delta}
-            threshold = geometry(*[inputs.get(name, 0.0) for name in names])[-1]
-            values.append(threshold / model.parameters.strip_width)
-        rows.append(ca.horzcat(*values))
-    cached = ca.Function("crossing_thresholds", [model.w], [ca.vertcat(*rows)])
-    model.cache["crossing_threshold"] = cached
+            station = dict(zip(outputs, geometry(*[inputs.get(name, 0.0) for name in names])))
+            row_threshold.append(station["crossing_threshold"] / width)
+            row_area.append(ca.sin(station["beta"]) - width * station["threshold_denominator"])
+        thresholds.append(ca.horzcat(*row_threshold))
+        areas.append(ca.horzcat(*row_area))
+    cached = (ca.vertcat(*thresholds), ca.vertcat(*areas))
+    model.cache["threshold_expressions"] = cached
     return cached
+
+
+def _threshold_function(model: ContactModel) -> ca.Function:
+    """w -> ũ / w (2, samples) of eq:threshold at the threshold samples (``_threshold_expressions``)."""
+    cached = model.cache.get("crossing_threshold")
+    if cached is None:
+        cached = ca.Function("crossing_thresholds", [model.w], [_threshold_expressions(model)[0]])
+        model.cache["crossing_threshold"] = cached
+    return cached
+
+
+def _threshold_rows(model: ContactModel, samples) -> list:
+    """J = sin β − w (κg + β′) ≥ 0 (the area element at the outer edge, eq:threshold) at each (strip, sample index)
+    of ``samples``: the rulings do not meet inside the width there, between the stations too."""
+    area = _threshold_expressions(model)[1]
+    return [area[side, index] for side, index in samples]
+
+
+def _threshold_samples_near(model: ContactModel, states) -> tuple:
+    """The (strip, sample index) pairs whose crossing threshold is below THRESHOLD_ACTIVATION widths at any of
+    ``states``."""
+    near = set()
+    for state in states:
+        values = np.asarray(_threshold_function(model)(state), dtype=float)
+        near |= {(int(side), int(index)) for side, index in zip(*np.nonzero(values < THRESHOLD_ACTIVATION))}
+    return tuple(sorted(near))
 
 
 def crossing_thresholds(model: ContactModel, w) -> tuple:
@@ -713,24 +760,35 @@ def _nearest_generator_crossing(model, grids) -> tuple:
     return float(s), float(v / model.parameters.strip_width)
 
 
-def _fold_reason(model, grids, each_other: bool, itself) -> str | None:
-    """Why a step's strips cross, where it is a strip folding over itself at its generators' crossing (a limit of
-    the developable model, not a contact): the strip, the station and how far across the rulings meet."""
+def _fold_reason(model, w, grids, each_other: bool, itself, window: float) -> str | None:
+    """Why a step's strips cross, where a strip crosses only itself within ``window`` along the crease (the gap
+    measure's neighbourhood, where it measures no depth): a strip folding over itself. Where its rulings meet
+    inside the width there (the sampled estimate, or eq:threshold's ũ < w at a station or a midpoint between two),
+    a limit of the developable model, not a contact; otherwise a fold no row holds, named by its station."""
     if each_other:
         return None
     width = model.parameters.strip_width
+    values = np.asarray(_threshold_function(model)(w), dtype=float)
+    samples = _threshold_samples(model)
     for side, crosses in enumerate(itself):
         span = self_crossing_stations(model, grids[side]) if crosses else None
-        if span is None:
+        if span is None or span[1] - span[0] >= window:
             continue
-        inside = [(s, v) for s, v in generator_crossings(model, grids[side]) if span[0] <= s <= span[1]]
+        strip = ("left", "right")[side]
+        triangles = (f"crossing triangles at s = {span[0]:.3g}-{span[1]:.3g}, within {window:.3g} along the crease, "
+                     "where the gap measures no depth")
+        inside = [(s, v / width) for s, v in generator_crossings(model, grids[side]) if span[0] <= s <= span[1]]
+        inside += [(_station(model, interval, xi), float(values[side, index]))
+                   for index, (interval, xi, _) in enumerate(samples)
+                   if values[side, index] < 1.0 and span[0] <= _station(model, interval, xi) <= span[1]]
         if inside:
             s, v = min(inside, key=lambda item: item[1])
-            strip = ("left", "right")[side]
             return (f"the {strip} strip's generators cross inside its width at crease station s = {s:.3g} "
-                    f"(neighbouring rulings meet {v / width:.2f} of the width from the crease: ũ < w, eq:threshold) "
-                    f"and the strip folds over itself there (crossing triangles at s = {span[0]:.3g}-{span[1]:.3g}): "
+                    f"(neighbouring rulings meet {v:.2f} of the width from the crease: ũ < w, eq:threshold) "
+                    f"and the strip folds over itself there ({triangles}): "
                     "the developable strip's edge of regression inside the width, a limit of the model, not a contact")
+        return (f"the {strip} strip folds over itself ({triangles}) with its rulings apart within the width at "
+                "every station and midpoint there: a fold that no row holds, not a contact")
     return None
 
 
@@ -738,7 +796,7 @@ def surface_attempt(model, w, d, window, activation, clearance, predicted=None):
     """Sliding closest-point gaps (boundary points and outer edges against the ruled surfaces, the foot's surface
     coordinates as NLP unknowns): (w, ContactPoint) of one step, or why it was not accepted (str)."""
     try:
-        w, keys, z, equality, forces, gap_values, stats, updates, sides, rulings = _solve(
+        w, keys, z, equality, forces, gap_values, stats, updates, sides, rulings, thresholds = _solve(
             model, w, d, window, activation, clearance, predicted)
     except SolverError as failure:
         return str(failure)
@@ -770,9 +828,11 @@ def surface_attempt(model, w, d, window, activation, clearance, predicted=None):
                          generator_crossing=_nearest_generator_crossing(model, grids),
                          ruling_multipliers=tuple((side, float(0.5 * (model.stations[k] + model.stations[k + 1])),
                                                    value) for side, k, value in rulings),
+                         threshold_multipliers=tuple((side, _station(model, *_threshold_samples(model)[index][:2]),
+                                                      value) for side, index, value in thresholds),
                          crossing_threshold=crossing_thresholds(model, w))
     if point.crosses:
-        fold = _fold_reason(model, grids, verdicts[0], verdicts[1:])
+        fold = _fold_reason(model, w, grids, verdicts[0], verdicts[1:], window)
         if fold is not None:
             return fold
         return (f"the strips cross there although the sliding gaps hold (smallest {point.smallest_constraint_gap:.2g};"
