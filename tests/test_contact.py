@@ -257,7 +257,7 @@ def test_sliding_contact_gaps_carry_the_path_past_where_the_plane_pairs_stopped(
     is non-negative and some are positive, the strips of each solution do not cross (the exact triangle test) and
     their gap is not negative, while a free solve at the last shortening has crossing strips; the load (the chord
     constraint's multiplier) is dE/dd of the energies along the steps (energy law with the contact force
-    included: 3.1e-5 measured here, the differences' O(step²); the smallest multiplier measured -4.4e-12). Each row
+    included: 3.6e-5 measured here, the differences' O(step²); the smallest multiplier measured -4.4e-12; the threshold rows' multipliers up to 2.9e-6). Each row
     in contact reports its crease stations, all within the corner patches at the two ends, and no two
     neighbouring rulings meet inside the width (the ruling rows hold; eq:threshold's ũ ≥ w at every station and
     midpoint between two, the threshold rows; both rows' multipliers reported and non-negative)."""
@@ -296,6 +296,7 @@ def test_sliding_contact_gaps_carry_the_path_past_where_the_plane_pairs_stopped(
         assert all(min(a, b) <= reach + 1e-12 and max(a, b) >= length - reach - 1e-12 for a, b in
                    point.contact_stations)
     assert all(p.contact_force > 1e-5 for p in contact.points[1:])
+    assert any(value > 1e-9 for p in contact.points for _, _, value in p.threshold_multipliers)  # the rows act
     assert contact.energy_check["max_relative_difference"] < 2e-4
     free = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=contact.points[-1].shortening,
                                  collocation=collocation)

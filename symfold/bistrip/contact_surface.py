@@ -42,7 +42,14 @@ eq:threshold): the full-width developable strip would have its edge of regressio
 fine meshes the strip then folds over itself. Each step between neighbouring stations whose outer edge advances
 by less than RULING_ACTIVATION of the crease step (at the step's start, the predicted state or a solution) gets
 the row (E_k+1 − E_k)·c / |c|² ≥ 0 (E the outer edge, c the crease step): its two rulings do not meet inside the
-width. Its multipliers are not counted in the contact force.
+width. That row is a secant estimate only: where it sits at its bound the rulings may still meet inside the width
+(on 24 intervals at d = 4.19, ũ = 0.815 w at s = 0.644, and the strip folded there); it is now off
+(RULING_ACTIVATION = 0). Instead each station and each midpoint between two whose crossing threshold (eq:threshold,
+from the derived station geometry with κ″, τ′ the derivatives of the controls' interpolant) is below
+THRESHOLD_ACTIVATION widths gets the row J = sin β − w (κg + β′) ≥ 0, the area element at the outer edge (ũ ≥ w
+where the generators meet on the strip's side). The rows' multipliers are reported per point
+(``threshold_multipliers``; ``ruling_multipliers`` for the secant rows where they are on), not counted in the
+contact force, and each point reports its smallest ũ / w over the stations and midpoints (``crossing_threshold``).
 """
 from __future__ import annotations
 
@@ -84,9 +91,11 @@ V_MARGIN_WIDTHS = 0.0
 #: (the plane's sag over the longer patches, or the vertex sampling of an edge-on-edge contact: not separated)
 CORNER_WIDTHS = 0.6
 CORNER_ACROSS = 0.0
-#: rows keeping a step's two rulings from meeting inside the width (ũ ≥ w), for the steps whose outer edge advances
-#: by less than this fraction of the crease step at the step's start or its predicted state (0: none)
-RULING_ACTIVATION = 0.5
+#: rows keeping a step's outer edge advancing along the crease (the sampled estimate of ũ ≥ w), for the steps whose
+#: outer edge advances by less than this fraction of the crease step at the step's start or its predicted state
+#: (0: none). Off: the threshold rows below hold ũ ≥ w itself; with both (0.5) the 24-interval path stopped at
+#: d = 3.7914 (IPOPT's iteration limit), with the threshold rows alone it passes d = 4.19
+RULING_ACTIVATION = 0.0
 #: rows J = sin β − w (κg + β′) ≥ 0 (the rulings do not meet inside the width, eq:threshold, at the NLP's stations and
 #: the midpoints between them) where ũ < this many widths at the step's start, its predicted state or a solution
 #: (0: none). Without them the 24-interval path stopped at d = 4.1917, folding at s = 0.644 where the ruling row of
