@@ -257,10 +257,10 @@ def test_sliding_contact_gaps_carry_the_path_past_where_the_plane_pairs_stopped(
     is non-negative and some are positive, the strips of each solution do not cross (the exact triangle test) and
     their gap is not negative, while a free solve at the last shortening has crossing strips; the load (the chord
     constraint's multiplier) is dE/dd of the energies along the steps (energy law with the contact force
-    included: 3.6e-5 measured here, the differences' O(step²); the smallest multiplier measured -4.4e-12; the threshold rows' multipliers up to 2.9e-6). Each row
-    in contact reports its crease stations, all within the corner patches at the two ends, and no two
-    neighbouring rulings meet inside the width (the ruling rows hold; eq:threshold's ũ ≥ w at every station and
-    midpoint between two, the threshold rows; both rows' multipliers reported and non-negative)."""
+    included: 3.6e-5 measured here, the differences' O(step²); the smallest multiplier measured -4.4e-12). Each row
+    in contact reports its crease stations, all within the corner patches at the two ends, and eq:threshold's
+    ũ ≥ w at every station and midpoint between two (the threshold rows, which act: multipliers up to 2.9e-6,
+    reported and non-negative, like the secant ruling rows' where they are on)."""
     from symfold.bistrip.contact_nlp import trace_contact_path
     from symfold.bistrip.contact_surface import surface_attempt
     from symfold.numerics.strategy import Collocation, SolverOptions
