@@ -364,3 +364,29 @@ def test_the_crossing_threshold_between_stations_is_where_the_ruled_surface_dege
     assert checked > 10
     strip, s, smallest, _ = crossing_thresholds(model, w)
     assert smallest * parameters.strip_width == pytest.approx(np.min(values)) and smallest > 1.0
+
+
+def test_a_fold_within_the_gaps_window_is_named_by_what_meets_there():
+    """A strip folded over itself within the gap measure's window (its outer rows running backward across x = 0.5,
+    the quads tilted alternately so that the layers cross): with eq:threshold's ũ ≥ w at every sample the stop names
+    the triangulated grid's fold and the secant estimate's station (s = 0.488, 0.15 of the width); with ũ = 0.6 w at
+    a sample inside the crossing span it names the edge of regression there; strips crossing each other are not a
+    fold."""
+    from symfold.bistrip import contact_surface
+
+    stations, v = np.linspace(0.0, 1.0, 41), np.linspace(0.0, 1.0, 6)
+    grid = np.empty((stations.size, v.size, 3))
+    for k, x in enumerate(stations):
+        grid[k] = np.stack([x - 0.24 * v * np.tanh((x - 0.5) / 0.03), v, 0.02 * (-1) ** k * v], axis=1)
+    values = np.full((2, 4 * 40 + 1), 2.0)
+    model = SimpleNamespace(parameters=SimpleNamespace(strip_width=1.0, length=1.0), stations=stations,
+                            nlp=SimpleNamespace(mesh=SimpleNamespace(tau=[0.0, 0.5], nodes=stations), n_nodes=41),
+                            cache={"crossing_threshold": lambda w: values})
+    assert contact_surface.self_crossing_stations(model, grid) is not None
+    secant = contact_surface._fold_reason(model, None, [grid, grid], False, [True, False], 1.0)
+    assert "secant estimate" in secant and "0.15 of the width" in secant and "(s = 0.488)" in secant
+    values[0, 4 * 20] = 0.6  # the sample at the station x = 0.5
+    exact = contact_surface._fold_reason(model, None, [grid, grid], False, [True, False], 1.0)
+    assert "ũ < w, eq:threshold" in exact and "s = 0.5 " in exact and "0.60 of the width" in exact
+    assert contact_surface._fold_reason(model, None, [grid, grid], True, [True, False], 1.0) is None
+    assert contact_surface._fold_reason(model, None, [grid, grid], False, [True, False], 0.5) is None  # wider span

@@ -771,9 +771,10 @@ def _nearest_generator_crossing(model, grids) -> tuple:
 
 def _fold_reason(model, w, grids, each_other: bool, itself, window: float) -> str | None:
     """Why a step's strips cross, where a strip crosses only itself within ``window`` along the crease (the gap
-    measure's neighbourhood, where it measures no depth): a strip folding over itself. Where its rulings meet
-    inside the width there (the sampled estimate, or eq:threshold's ũ < w at a station or a midpoint between two),
-    a limit of the developable model, not a contact; otherwise a fold no row holds, named by its station."""
+    measure's neighbourhood, where it measures no depth): a strip folding over itself. Where eq:threshold's ũ < w at
+    a station or a midpoint between two there, a limit of the developable model; where only the secant estimate of
+    two neighbouring rulings meets inside the width, the triangulated strip's fold between two stations; otherwise a
+    fold no row holds; each named by its stations, none a contact."""
     if each_other:
         return None
     width = model.parameters.strip_width
@@ -786,16 +787,22 @@ def _fold_reason(model, w, grids, each_other: bool, itself, window: float) -> st
         strip = ("left", "right")[side]
         triangles = (f"crossing triangles at s = {span[0]:.3g}-{span[1]:.3g}, within {window:.3g} along the crease, "
                      "where the gap measures no depth")
-        inside = [(s, v / width) for s, v in generator_crossings(model, grids[side]) if span[0] <= s <= span[1]]
-        inside += [(_station(model, interval, xi), float(values[side, index]))
-                   for index, (interval, xi, _) in enumerate(samples)
-                   if values[side, index] < 1.0 and span[0] <= _station(model, interval, xi) <= span[1]]
-        if inside:
-            s, v = min(inside, key=lambda item: item[1])
+        exact = [(_station(model, interval, xi), float(values[side, index]))
+                 for index, (interval, xi, _) in enumerate(samples)
+                 if values[side, index] < 1.0 and span[0] <= _station(model, interval, xi) <= span[1]]
+        secant = [(s, v / width) for s, v in generator_crossings(model, grids[side]) if span[0] <= s <= span[1]]
+        if exact:
+            s, v = min(exact, key=lambda item: item[1])
             return (f"the {strip} strip's generators cross inside its width at crease station s = {s:.3g} "
                     f"(neighbouring rulings meet {v:.2f} of the width from the crease: ũ < w, eq:threshold) "
                     f"and the strip folds over itself there ({triangles}): "
                     "the developable strip's edge of regression inside the width, a limit of the model, not a contact")
+        if secant:
+            s, v = min(secant, key=lambda item: item[1])
+            return (f"the {strip} strip's triangulated grid folds over itself ({triangles}) where the secant estimate "
+                    f"of two neighbouring rulings has them meet {v:.2f} of the width from the crease (s = {s:.3g}) "
+                    "while eq:threshold's ũ ≥ w at the stations and midpoints there: the sampled strip's fold between "
+                    "two stations, not a contact")
         return (f"the {strip} strip folds over itself ({triangles}) with its rulings apart within the width at "
                 "every station and midpoint there: a fold that no row holds, not a contact")
     return None
