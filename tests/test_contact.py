@@ -13,7 +13,7 @@ import pytest
 
 from symfold import bistrip
 from symfold.bistrip.contact import BISECTION_FRACTION, strip_contact
-from symfold.bistrip.contact_surface import crossing_thresholds, generator_crossings
+from symfold.bistrip.contact_surface import crossing_thresholds, generator_crossings, seam_advances
 from symfold.bistrip.ends import reference
 from symfold.bistrip.path import trace_bistrip_path
 from symfold.bistrip.problem import BistripProblem
@@ -260,7 +260,8 @@ def test_sliding_contact_gaps_carry_the_path_past_where_the_plane_pairs_stopped(
     included: 3.6e-5 measured here, the differences' O(step²); the smallest multiplier measured -4.4e-12). Each row
     in contact reports its crease stations, all within the corner patches at the two ends, and eq:threshold's
     ũ ≥ w at every station and midpoint between two (the threshold rows, which act: multipliers up to 2.9e-6,
-    reported and non-negative, like the secant ruling rows' where they are on)."""
+    reported and non-negative, like the secant ruling rows' where they are on), and the outer edge advances along
+    the crease across every mesh node (the seam rows, multipliers reported and non-negative)."""
     from symfold.bistrip.contact_nlp import trace_contact_path
     from symfold.bistrip.contact_surface import surface_attempt
     from symfold.numerics.strategy import Collocation, SolverOptions
@@ -292,6 +293,10 @@ def test_sliding_contact_gaps_carry_the_path_past_where_the_plane_pairs_stopped(
         # the threshold rows (J = sin β − w (κg + β′) ≥ 0 where ũ < 1.2 w): ũ ≥ w at every station and midpoint
         assert strip in (0, 1) and 0.0 <= s <= length and threshold > 1.0 - 1e-6
         assert all(value >= -1e-9 for _, _, value in point.threshold_multipliers)
+        # the seam rows: no interval's first ruling turns back behind the previous interval's last one
+        strip, s, advance = point.seam_advance
+        assert strip in (0, 1) and 0.0 < s < length and advance >= -1e-9
+        assert point.seam_multipliers and all(value >= -1e-9 for _, _, value in point.seam_multipliers)
         json.loads(point.to_json())["ruling_multipliers"]
         assert all(min(a, b) <= reach + 1e-12 and max(a, b) >= length - reach - 1e-12 for a, b in
                    point.contact_stations)
@@ -322,6 +327,19 @@ def test_rulings_that_meet_inside_the_width_are_found_where_they_meet():
     assert generator_crossings(model, parallel) == []
 
 
+def _contact_model_before_first_contact(parameters):
+    """(the contact model, the state) of the degenerate pair's pinned solve at d = 3.6845 on 12 intervals."""
+    from symfold.bistrip.contact_nlp import contact_model, energy_point
+    from symfold.numerics.strategy import SolverOptions
+
+    start = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=3.6845, collocation=MESH_12,
+                                  solver=SolverOptions(estimate_error=False))
+    problem = BistripProblem.build(None, parameters=parameters, ends="pinned", shortening=3.6845)
+    sides = tuple((int(e["sigma"]), int(e["delta"])) for e in start.report["strips"])
+    model = contact_model(problem, 12, 5, "legendre", 0.5, sides)
+    return model, energy_point(start, model.nlp)
+
+
 def test_the_crossing_threshold_between_stations_is_where_the_ruled_surface_degenerates():
     """crossing_thresholds (eq:threshold's ũ = sin β / (κg + β') from the derived station geometry, κ″ and τ′ the
     derivatives of the controls' interpolant) on the degenerate pair just before first contact (12 intervals): at
@@ -332,16 +350,9 @@ def test_the_crossing_threshold_between_stations_is_where_the_ruled_surface_dege
     import casadi as ca
 
     from symfold.bistrip import contact_surface
-    from symfold.bistrip.contact_nlp import contact_model, energy_point
-    from symfold.numerics.strategy import SolverOptions
 
     parameters = bistrip.BistripParameters()
-    start = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=3.6845, collocation=MESH_12,
-                                  solver=SolverOptions(estimate_error=False))
-    problem = BistripProblem.build(None, parameters=parameters, ends="pinned", shortening=3.6845)
-    sides = tuple((int(e["sigma"]), int(e["delta"])) for e in start.report["strips"])
-    model = contact_model(problem, 12, 5, "legendre", 0.5, sides)
-    w = energy_point(start, model.nlp)
+    model, w = _contact_model_before_first_contact(parameters)
     values = np.asarray(contact_surface._threshold_function(model)(w)) * parameters.strip_width
     samples = contact_surface._threshold_samples(model)
     assert len(samples) == 12 * 12 + 1 and sum(between for _, _, between in samples) == 12 * 6
@@ -364,6 +375,35 @@ def test_the_crossing_threshold_between_stations_is_where_the_ruled_surface_dege
     assert checked > 10
     strip, s, smallest, _ = crossing_thresholds(model, w)
     assert smallest * parameters.strip_width == pytest.approx(np.min(values)) and smallest > 1.0
+
+
+def test_the_seam_advance_is_the_outer_edge_jump_across_a_mesh_node():
+    """seam_advances on the degenerate pair just before first contact (12 intervals): at each mesh node between two
+    intervals, w (g_k(0) − g_k−1(1))·t with g the two intervals' generators at the node (each interval's controls
+    are its own interpolant, so g jumps) and t the crease tangent, here from a one-sided difference of the next
+    interval's position (to 1e-6); the crease itself is continuous there (to 1e-9) while the rulings are not."""
+    import casadi as ca
+
+    from symfold.bistrip import contact_surface
+
+    parameters = bistrip.BistripParameters()
+    model, w = _contact_model_before_first_contact(parameters)
+    advances = seam_advances(model, w)
+    assert advances.shape == (2, 11)
+    _, lengths = contact_surface._intervals(model)
+    xi, step = ca.SX.sym("xi"), 1e-7
+    jumps = []
+    for side in range(2):
+        for node in range(1, 12):
+            before = ca.Function("before", [model.w], list(contact_surface._surface(model, side, node - 1, 1.0)))(w)
+            after = ca.Function("after", [model.w, xi], list(contact_surface._surface(model, side, node, xi)))
+            (r0, g0), (r1, _) = after(w, 0.0), after(w, step)
+            assert float(ca.norm_2(r0 - before[0])) < 1e-9
+            tangent = np.asarray(r1 - r0).ravel() / (step * lengths[node])
+            expected = parameters.strip_width * float(np.asarray(g0 - before[1]).ravel() @ tangent)
+            assert advances[side, node - 1] == pytest.approx(expected, abs=1e-6)
+            jumps.append(float(ca.norm_2(g0 - before[1])))
+    assert max(jumps) > 1e-7  # the rulings do jump at the nodes
 
 
 def test_a_fold_within_the_gaps_window_is_named_by_what_meets_there():

@@ -95,6 +95,12 @@ class ContactPoint(Result):
     #: ((strip, s, multiplier), ...) of each imposed threshold row J = sin β − w (κg + β′) ≥ 0 (eq:threshold's area
     #: element at the outer edge; s its sample, a station or the midpoint between two; not in the contact force)
     threshold_multipliers: tuple = ()
+    #: ((strip, s, multiplier), ...) of each imposed seam row w (g_k(0) − g_k−1(1))·t ≥ 0 at a mesh node s (the ruling
+    #: starting an interval does not turn back behind the one ending the last; not in the contact force)
+    seam_multipliers: tuple = ()
+    #: (strip, s, advance / w) of the smallest outer-edge advance w (g_k(0) − g_k−1(1))·t across a mesh node s
+    #: (negative: the two intervals' ruled surfaces overlap there; sliding gaps only)
+    seam_advance: tuple = ()
     #: (strip, s, ũ / w, between) of the smallest crossing threshold ũ of eq:threshold over the NLP's stations and
     #: the midpoints between them (between: at a midpoint); below 1 the rulings meet inside the width there; ()
     #: where they meet on neither strip's side (sliding gaps only)

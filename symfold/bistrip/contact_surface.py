@@ -101,6 +101,16 @@ RULING_ACTIVATION = 0.0
 #: (0: none). Without them the 24-interval path stopped at d = 4.1917, folding at s = 0.644 where the ruling row of
 #: that step sat at its bound (the outer edge not advancing) while ũ = 0.815 w there
 THRESHOLD_ACTIVATION = 1.2
+#: rows w (g_k(0) − g_k−1(1))·t ≥ 0 at each mesh node between two intervals (the ruling that starts the next interval
+#: does not turn back against the crease behind the one that ends the last: the two intervals' ruled surfaces do not
+#: overlap at the node) where that advance is below this many widths at the step's start, its predicted state or a
+#: solution (None: none). The controls κ′, τ are the Lagrange interpolants of each interval's own collocation controls,
+#: so they and the rulings jump at a node; without these rows the 24-interval path stopped at d = 4.4045, its strip
+#: folding at the node s = 0.644 where the rulings jumped 0.62° backward (an advance of −0.0133 = −0.011 w) while
+#: ũ ≥ 1.0025 w inside each interval. Away from the contact the advances are within ±4e-5 w (the discretisation's
+#: jumps), so rows start at nearly every node: rows begun only below −1e-4 w left that step's start 0.01 w behind at
+#: two nodes, and IPOPT stopped on its iteration limit where rows at every node below 0.01 w let it pass
+SEAM_ACTIVATION = 0.01
 #: Newton iterations of the numeric projection (converges in 3-6 from a triangle's closest point)
 PROJECTION_ITERATIONS = 40
 
@@ -484,7 +494,7 @@ def _ruling_steps(model: ContactModel, states) -> tuple:
     return tuple(sorted(steps))
 
 
-def _solver(model: ContactModel, keys, planes=(), steps=(), samples=()):
+def _solver(model: ContactModel, keys, planes=(), steps=(), samples=(), seams=()):
     """IPOPT on the energy and the equality constraints with each candidate's surface coordinates appended to
     the unknowns, its two closest-point equalities and its gap (oriented by ``keys``' signs) appended to g; then
     each corner pair's separating plane (unit normal m and offset c as unknowns, |m|² = 1, and m·p − c ≥ 0 for
@@ -505,6 +515,7 @@ def _solver(model: ContactModel, keys, planes=(), steps=(), samples=()):
         gaps += [offset - ca.dot(normal, vertices[:, int(i)]) for i in second]
     gaps += _ruling_rows(model, steps)
     gaps += _threshold_rows(model, samples)
+    gaps += _seam_rows(model, seams)
     contact = ca.vertcat(*equalities, *gaps)
     unknowns = ca.vertcat(model.w, z)
     lam_contact = ca.SX.sym("lam_contact", contact.shape[0])
@@ -541,12 +552,13 @@ def _solve(model: ContactModel, w0, shortening, window, activation, clearance, p
     steps = _ruling_steps(model, [w0] + ([] if predicted is None else [predicted])) if RULING_ACTIVATION > 0 else ()
     near = _threshold_samples_near(model, [w0] + ([] if predicted is None else [predicted]))
     samples = near if THRESHOLD_ACTIVATION > 0 else ()
+    seams = _seams_near(model, [w0] + ([] if predicted is None else [predicted])) if SEAM_ACTIVATION is not None else ()
     m_eq, n_w, updates = int(model.g.shape[0]), int(model.w.shape[0]), 0
     width = model.parameters.strip_width
     while True:
         keys = sorted(candidates)
         solver = _solver(model, [(key, candidates[key][1]) for key in keys], [plane[:3] for plane in planes], steps,
-                         samples)
+                         samples, seams)
         z0 = np.concatenate([candidates[key][0] for key in keys] + [plane[3] for plane in planes] + [np.zeros(0)])
         lower_z, upper_z = [], []
         for key in keys:
@@ -565,8 +577,9 @@ def _solve(model: ContactModel, w0, shortening, window, activation, clearance, p
                           ubx=np.concatenate([np.full(n_w, np.inf), upper_z]),
                           lbg=np.concatenate([np.zeros(m_eq + eq), np.full(k, clearance),
                                               np.full(rows - k, 0.5 * clearance),
-                                              np.zeros(len(steps) + len(samples))]),
-                          ubg=np.concatenate([np.zeros(m_eq + eq), np.full(rows + len(steps) + len(samples), np.inf)]))
+                                              np.zeros(len(steps) + len(samples) + len(seams))]),
+                          ubg=np.concatenate([np.zeros(m_eq + eq),
+                                              np.full(rows + len(steps) + len(samples) + len(seams), np.inf)]))
         stats = solver.stats()
         if not stats["success"]:
             raise SolverError(f"IPOPT with the sliding contact gaps failed at shortening {shortening:.6g} "
@@ -580,8 +593,10 @@ def _solve(model: ContactModel, w0, shortening, window, activation, clearance, p
         more = [plane for plane in _corner_planes(model, w, activation) if plane[0] not in {p[0] for p in planes}]
         extra = set(_ruling_steps(model, [w])) - set(steps) if RULING_ACTIVATION > 0 else set()
         closer = set(_threshold_samples_near(model, [w])) - set(samples) if THRESHOLD_ACTIVATION > 0 else set()
-        if (not new and not more and not extra and not closer) or updates >= MAX_PAIR_UPDATES:
+        behind = set(_seams_near(model, [w])) - set(seams) if SEAM_ACTIVATION is not None else set()
+        if (not new and not more and not extra and not closer and not behind) or updates >= MAX_PAIR_UPDATES:
             break
+        seams = tuple(sorted(set(seams) | behind))
         steps = tuple(sorted(set(steps) | extra))
         samples = tuple(sorted(set(samples) | closer))
         candidates.update(new)
@@ -598,8 +613,11 @@ def _solve(model: ContactModel, w0, shortening, window, activation, clearance, p
     first += len(steps)
     thresholds = tuple((side, index, float(-value)) for (side, index), value in
                        zip(samples, multipliers[first:first + len(samples)]))
+    first += len(samples)
+    seam_forces = tuple((side, index, float(-value)) for (side, index), value in
+                        zip(seams, multipliers[first:first + len(seams)]))
     return (w, keys, z, multipliers[:m_eq], forces, gap_values, stats, updates, tuple(plane[0] for plane in planes),
-            rulings, thresholds)
+            rulings, thresholds, seam_forces)
 
 
 def _at_start(model, w0, found: dict, window) -> dict:
@@ -732,6 +750,76 @@ def _threshold_samples_near(model: ContactModel, states) -> tuple:
     return tuple(sorted(near))
 
 
+def _seam_expressions(model: ContactModel):
+    """SX (2, interior nodes): w (g_k(0) − g_k−1(1))·t at each mesh node k between two intervals of both strips, the
+    outer edge's advance along the crease where the ruling jumps from the end of interval k − 1 to the start of
+    interval k (each interval's controls are its own interpolant, so κ′ and the generator g of eq:l1l2l3left jump
+    there; r and t do not). Negative: the next interval's first ruling turns back behind the last one's, and the two
+    intervals' ruled surfaces overlap at the node."""
+    cached = model.cache.get("seam_expressions")
+    if cached is not None:
+        return cached
+    width = model.parameters.strip_width
+    rows = []
+    for side, (sigma, delta) in enumerate(model.sides):
+        kappa_g = model.parameters.geodesic_curvatures[side]
+        row = []
+        for node in range(1, model.nlp.n_nodes - 1):
+            _, _, before = ruled_generator(*_interval_state(model, node - 1, 1.0), kappa_g, sigma, delta)
+            _, tangent, after = ruled_generator(*_interval_state(model, node, 0.0), kappa_g, sigma, delta)
+            row.append(width * ca.dot(after - before, tangent))
+        rows.append(ca.horzcat(*row))
+    cached = ca.vertcat(*rows)
+    model.cache["seam_expressions"] = cached
+    return cached
+
+
+def _seam_function(model: ContactModel) -> ca.Function:
+    """w -> the outer edge's advance across each interior mesh node (``_seam_expressions``), (2, nodes − 2)."""
+    cached = model.cache.get("seam_function")
+    if cached is None:
+        cached = ca.Function("ruling_seams", [model.w], [_seam_expressions(model)])
+        model.cache["seam_function"] = cached
+    return cached
+
+
+def seam_advances(model: ContactModel, w) -> np.ndarray:
+    """(2, interior nodes) of the state ``w``: w (g_k(0) − g_k−1(1))·t at each mesh node between two intervals, the
+    outer edge's advance along the crease across the node (negative: the intervals' ruled surfaces overlap there)."""
+    return np.asarray(_seam_function(model)(w), dtype=float)
+
+
+def _seams_near(model: ContactModel, states) -> tuple:
+    """The (strip, interior node index) pairs whose advance across the node is below SEAM_ACTIVATION widths at any of
+    ``states``."""
+    near = set()
+    for state in states:
+        values = seam_advances(model, state) / model.parameters.strip_width
+        near |= {(int(side), int(index)) for side, index in zip(*np.nonzero(values < SEAM_ACTIVATION))}
+    return tuple(sorted(near))
+
+
+def _seam_rows(model: ContactModel, seams) -> list:
+    """w (g_k(0) − g_k−1(1))·t ≥ 0 at each (strip, interior node index) of ``seams``: the intervals' ruled surfaces
+    do not overlap at the node."""
+    advance = _seam_expressions(model)
+    return [advance[side, index] for side, index in seams]
+
+
+def _smallest_seam(model: ContactModel, w) -> tuple:
+    """(strip, s, advance / w) of the smallest outer-edge advance across a mesh node of the state ``w``, or ()."""
+    values = seam_advances(model, w) / model.parameters.strip_width
+    if not values.size:
+        return ()
+    side, index = np.unravel_index(int(np.argmin(values)), values.shape)
+    return int(side), _node_station(model, int(index)), float(values[side, index])
+
+
+def _node_station(model: ContactModel, index: int) -> float:
+    """The crease station of interior mesh node ``index`` (node index + 1)."""
+    return float(model.nlp.mesh.nodes[index + 1] * model.parameters.length)
+
+
 def crossing_thresholds(model: ContactModel, w) -> tuple:
     """(strip, s, ũ / w, between) of the smallest crossing threshold (eq:threshold) of the state ``w`` over both
     strips' samples (the NLP's stations and the midpoints between them; ``between``: at a midpoint), or () where
@@ -812,7 +900,7 @@ def surface_attempt(model, w, d, window, activation, clearance, predicted=None):
     """Sliding closest-point gaps (boundary points and outer edges against the ruled surfaces, the foot's surface
     coordinates as NLP unknowns): (w, ContactPoint) of one step, or why it was not accepted (str)."""
     try:
-        w, keys, z, equality, forces, gap_values, stats, updates, sides, rulings, thresholds = _solve(
+        w, keys, z, equality, forces, gap_values, stats, updates, sides, rulings, thresholds, seams = _solve(
             model, w, d, window, activation, clearance, predicted)
     except SolverError as failure:
         return str(failure)
@@ -846,6 +934,9 @@ def surface_attempt(model, w, d, window, activation, clearance, predicted=None):
                                                    value) for side, k, value in rulings),
                          threshold_multipliers=tuple((side, _station(model, *_threshold_samples(model)[index][:2]),
                                                       value) for side, index, value in thresholds),
+                         seam_multipliers=tuple((side, _node_station(model, index), value)
+                                                for side, index, value in seams),
+                         seam_advance=_smallest_seam(model, w),
                          crossing_threshold=crossing_thresholds(model, w))
     if point.crosses:
         fold = _fold_reason(model, w, grids, verdicts[0], verdicts[1:], window)
@@ -861,4 +952,5 @@ def _number(value) -> str:
     return "beyond reach" if value is None or not np.isfinite(value) else f"{value:.3g}"
 
 
-__all__ = ["crossing_thresholds", "find_candidates", "generator_crossings", "self_crossing_stations", "surface_attempt"]
+__all__ = ["crossing_thresholds", "find_candidates", "generator_crossings", "seam_advances", "self_crossing_stations",
+           "surface_attempt"]
