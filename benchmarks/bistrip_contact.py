@@ -131,6 +131,15 @@ def _rulings(point) -> str:
     return f"{len(values)} ({active}) | {max(values, default=0.0):.2g}"
 
 
+def _seam(point) -> str:
+    """The smallest outer-edge advance across a mesh node (/ w, and where), and the seam rows imposed (carrying a
+    multiplier)."""
+    values = [value for _, _, value in point.seam_multipliers]
+    active = sum(value > 1e-9 for value in values)
+    advance = f"{point.seam_advance[2]:.2g} ({point.seam_advance[1]:.3g})" if point.seam_advance else "-"
+    return f"{advance} | {len(values)} ({active})"
+
+
 def _print_point(point) -> None:
     print(f"  d = {point.shortening:.5f}: P = {point.load:.6f}, contact force {point.contact_force:.3g}, "
           f"{point.active_pairs} pairs, {point.iterations} iterations", flush=True)
@@ -145,13 +154,14 @@ def mesh_study(out: Path, seconds: float | None = None) -> int:
     count = int(np.floor((0.9 * chord - STUDY_START) / STUDY_STEP))
     shortenings = STUDY_START + STUDY_STEP * np.arange(count + 1)
     rows = {}
-    lines = [f"degenerate pair, pinned, contact (sliding gaps, the corner pair's separating plane, the ruling rows) "
-             f"from d = {STUDY_START} ({STUDY_START / chord:.4f} of the chord), steps of {STUDY_STEP} (halved where a "
-             "step fails) towards 0.9 of the chord", "",
+    lines = [f"degenerate pair, pinned, contact (sliding gaps, the corner pair's separating plane, the threshold and "
+             f"seam rows) from d = {STUDY_START} ({STUDY_START / chord:.4f} of the chord), steps of {STUDY_STEP} "
+             "(halved where a step fails) towards 0.9 of the chord", "",
              "| intervals | d | d / chord | P | contact force | largest row force | rows in contact | smallest gap | "
              "crosses | smallest multiplier | rulings meet inside the width (s, v / w) | smallest ũ / w (s) | "
-             "ruling rows (in contact) | largest ruling multiplier | CPU s of the mesh's path |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "ruling rows (in contact) | largest ruling multiplier | smallest seam advance / w (s) | seam rows (in "
+             "contact) | CPU s of the mesh's path |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for nodes in MESHES:
         begin = time.process_time()
         start = bistrip.solve_bistrip(None, parameters=parameters, ends="pinned", shortening=STUDY_START,
@@ -164,10 +174,10 @@ def mesh_study(out: Path, seconds: float | None = None) -> int:
             lines.append(f"| {nodes} | {p.shortening:.4f} | {p.shortening / chord:.4f} | {p.load:.6f} | "
                          f"{p.contact_force:.4g} | {p.largest_pair_force:.3g} | {p.active_pairs} | {p.gap:.2g} | "
                          f"{'yes' if p.crosses else 'no'} | {p.smallest_multiplier:.2g} | {_meet(p)} | "
-                         f"{_threshold(p)} | {_rulings(p)} | {time.process_time() - begin:.0f} |")
+                         f"{_threshold(p)} | {_rulings(p)} | {_seam(p)} | {time.process_time() - begin:.0f} |")
         energy = path.energy_check.get("max_relative_difference", float("nan"))
         lines.append(f"| {nodes} | stop: {path.stop_reason}; energy law max abs(dE/dd - P) / max P = {energy:.2g} "
-                     "| | | | | | | | | | | | | |")
+                     "| | | | | | | | | | | | | | | |")
         print(lines[-1], flush=True)
         out.parent.mkdir(parents=True, exist_ok=True)
         out.write_text("\n".join(lines) + "\n")  # each mesh's rows as soon as it is done

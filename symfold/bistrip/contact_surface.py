@@ -50,6 +50,12 @@ THRESHOLD_ACTIVATION widths gets the row J = sin β − w (κg + β′) ≥ 0, t
 where the generators meet on the strip's side). The rows' multipliers are reported per point
 (``threshold_multipliers``; ``ruling_multipliers`` for the secant rows where they are on), not counted in the
 contact force, and each point reports its smallest ũ / w over the stations and midpoints (``crossing_threshold``).
+
+Each interval's controls κ′, τ are the interpolant of its own collocation values, so they and the generator g jump
+at a mesh node while r and t do not: where the ruling that starts an interval turns back behind the one that ends
+the last, the two intervals' ruled surfaces overlap and the strip folds at the node whatever ũ is inside the
+intervals (the 24-interval stop at d = 4.4045). Each node whose outer-edge advance w (g_k(0) − g_k−1(1))·t is below
+SEAM_ACTIVATION widths gets that advance as a row ≥ 0 (``seam_multipliers``; the smallest advance ``seam_advance``).
 """
 from __future__ import annotations
 
