@@ -41,6 +41,11 @@ def _cross2(a, b):
     return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
 
 
+def _signed_curvature(d1, d2):
+    """κg = (P' × P'')/|P'|³ of a plane curve in any parameter, from its first and second derivatives (rows)."""
+    return _cross2(d1, d2) / np.linalg.norm(d1, axis=1) ** 3
+
+
 def _left_normal(tangent):
     """N̂ × T: the tangent rotated by +90° (the side of the left strip)."""
     return np.stack([-tangent[..., 1], tangent[..., 0]], axis=-1)
@@ -447,7 +452,7 @@ class Sampled(PlanarCurve):
 
     def curvature(self, s):
         _, d1, d2, _ = self._derivs(s)
-        return _cross2(d1, d2) / np.linalg.norm(d1, axis=1) ** 3
+        return _signed_curvature(d1, d2)
 
     def curvature_scan(self, count: int) -> tuple[np.ndarray, np.ndarray, float]:
         """As PlanarCurve.curvature_scan, evenly spaced in the spline's chord-length parameter t (within a few
@@ -460,7 +465,7 @@ class Sampled(PlanarCurve):
         t = np.linspace(0.0, spline.t_end, int(count))
         d1, d2 = spline.derivative(t, 1), spline.derivative(t, 2)
         speed = np.linalg.norm(d1, axis=1)
-        values = _cross2(d1, d2) / speed ** 3
+        values = _signed_curvature(d1, d2)
         stations = cumulative_trapezoid(speed, t, initial=0.0)
         stations *= self.length / stations[-1]
         return stations, values, float(simpson(values * speed, x=t))

@@ -28,13 +28,17 @@ from symfold.sweep import targets
 from symfold.sweep.store import Store
 
 
+def mesh_group(target_name: str, point) -> tuple:
+    """The key of ``point``'s group: its values of the target's mesh options (``MESH``)."""
+    return tuple(repr(point.options.get(o)) for o in targets.TARGETS[target_name].MESH)
+
+
 def chains(spec, points, keep=None) -> list[list]:
     """The chains of ``points`` (SweepPoints): grouped by the target's mesh options, at most spec.chain long;
     ``keep`` (a set of keys): only those points of each chain (the chains themselves fixed by ``points``)."""
-    mesh = targets.TARGETS[spec.target].MESH
     groups: dict = {}
     for point in points:
-        groups.setdefault(tuple(repr(point.options.get(o)) for o in mesh), []).append(point)
+        groups.setdefault(mesh_group(spec.target, point), []).append(point)
     out = []
     for members in groups.values():
         out += [members[k:k + spec.chain] for k in range(0, len(members), spec.chain)]
@@ -123,8 +127,7 @@ def execute(spec, store: Store, workers: int | None = None, scheduler: str | Non
         return {"computed": 0, "workers": 0, "scheduler": None}
     store.points.mkdir(parents=True, exist_ok=True)
     tasks = [(spec.target, _payload(chain), spec.base_dir, str(store.folder), spec.warm_start) for chain in todo]
-    mesh = targets.TARGETS[spec.target].MESH
-    groups = [tuple(repr(chain[0].options.get(o)) for o in mesh) for chain in todo]
+    groups = [mesh_group(spec.target, chain[0]) for chain in todo]
     lost, where = {}, {}
     for index, records, error in run_tasks(run_chain, tasks, workers, scheduler, where, affinity=groups):
         if error is not None:  # a worker that died (KilledWorker): its points are error rows
@@ -184,10 +187,9 @@ def run_tasks(function, tasks: list[tuple], workers: int | None = 0, scheduler: 
     else:
         client = Client(scheduler)
     try:
-        where.update(workers=len(client.scheduler_info().get("workers", {})),
-                     scheduler="local" if cluster is not None else scheduler)
-        slots = _worker_slots(affinity, len(client.scheduler_info().get("workers", {})))
         addresses = sorted(client.scheduler_info().get("workers", {}))
+        where.update(workers=len(addresses), scheduler="local" if cluster is not None else scheduler)
+        slots = _worker_slots(affinity, len(addresses))
         futures = {}
         for index, task in enumerate(tasks):
             restriction = {} if slots is None else {"workers": [addresses[slots[index]]], "allow_other_workers": True}
