@@ -106,37 +106,52 @@ def buckling_rows(aspects, workers, folder: Path) -> dict:
     return out
 
 
-def big_sweep(aspects, folder: Path, workers=(0,), shell_points: int = 0) -> dict:
+def big_sweep(aspects, folder: Path, workers=(0,), shell_points: int = 0, repeats: int = 1) -> dict:
     """The sweep over many points (the issue's 200) serially and on LocalClusters of the given worker counts
     (the cluster's start-up and its workers' imports and NLP builds included), and, in the same run, a shell
     loop of `symfold buckle` over ``shell_points`` of those points spread evenly (per point: the loop's
-    throughput, which a loop over all of them would have)."""
+    throughput, which a loop over all of them would have). ``repeats`` > 1: the whole set that many times,
+    interleaved (sweeps, then the shell loop, then again), each figure the median of its repeats, so that a
+    slow spell of a shared machine moves a median less than one run."""
     points = [(mode, float(a)) for mode in MODES for a in aspects]
     sweep = {"target": "buckle", "options": {"tol": TOL}, "grid": {"mode": list(MODES),
                                                                     "ellipse_aspect": [float(a) for a in aspects]}}
-    out = {"points": len(points), "runs": {}}
+    out = {"points": len(points), "repeats": repeats, "runs": {}}
+    chosen = [points[k] for k in np.linspace(0, len(points) - 1, shell_points).round().astype(int)] \
+        if shell_points else []
+    walls, cpus, shell_walls, shell_cpus = {c: [] for c in workers}, {c: [] for c in workers}, [], []
+    for repeat in range(repeats):
+        for count in workers:
+            clear_caches()
+            start, cpu = time.perf_counter(), time.process_time()
+            result = run_sweep(sweep, folder / f"big_{count}_{repeat}", workers=count, figures=False)
+            walls[count].append(time.perf_counter() - start)
+            cpus[count].append(time.process_time() - cpu)
+            loads = [r["outputs"].get("load_coefficient") for r in result.rows]
+            run = out["runs"].setdefault(count, {"failed": result.failed, "workers": result.workers,
+                                                 "tolerance_met": sum(bool(r["tolerance_met"]) for r in result.rows),
+                                                 "loads": loads, "same_every_repeat": True})
+            run["same_every_repeat"] &= loads == run["loads"]
+        if chosen:
+            start, children = time.perf_counter(), _children_cpu()
+            for mode, aspect in chosen:
+                path = folder / f"big_ellipse_{aspect!r}.toml"
+                path.write_text(toml_of(half_ellipse(aspect)))
+                subprocess.run([sys.executable, "-m", "symfold.cli", "buckle", "--curve", str(path), "--mode", mode,
+                                "--tol", str(TOL), "--json"], check=True, capture_output=True)
+            shell_walls.append((time.perf_counter() - start) / shell_points)
+            shell_cpus.append((_children_cpu() - children) / shell_points)
     for count in workers:
-        clear_caches()
-        start, cpu = time.perf_counter(), time.process_time()
-        result = run_sweep(sweep, folder / f"big_{count}", workers=count, figures=False)
-        wall, cpu = time.perf_counter() - start, time.process_time() - cpu
-        out["runs"][count] = {"wall_s": wall, "failed": result.failed, "workers": result.workers,
-                              "tolerance_met": sum(bool(r["tolerance_met"]) for r in result.rows),
-                              "loads": [r["outputs"].get("load_coefficient") for r in result.rows]}
+        run = out["runs"][count]
+        run.update({"wall_s": float(np.median(walls[count])), "wall_s_each": walls[count]})
         if count == 0:  # in this process: its CPU time is the sweep's
-            out["runs"][count].update({"cpu_s": cpu, "cpu_per_point_s": cpu / len(result.rows)})
+            cpu = float(np.median(cpus[count]))
+            run.update({"cpu_s": cpu, "cpu_per_point_s": cpu / len(points)})
     first = out["runs"][workers[0]]["loads"]
-    out["same_table"] = all(run["loads"] == first for run in out["runs"].values())
-    if shell_points:
-        chosen = [points[k] for k in np.linspace(0, len(points) - 1, shell_points).round().astype(int)]
-        start, children = time.perf_counter(), _children_cpu()
-        for mode, aspect in chosen:
-            path = folder / f"big_ellipse_{aspect!r}.toml"
-            path.write_text(toml_of(half_ellipse(aspect)))
-            subprocess.run([sys.executable, "-m", "symfold.cli", "buckle", "--curve", str(path), "--mode", mode,
-                            "--tol", str(TOL), "--json"], check=True, capture_output=True)
-        out["shell"] = {"points": shell_points, "wall_per_point_s": (time.perf_counter() - start) / shell_points,
-                        "cpu_per_point_s": (_children_cpu() - children) / shell_points}
+    out["same_table"] = all(run["loads"] == first and run["same_every_repeat"] for run in out["runs"].values())
+    if chosen:
+        out["shell"] = {"points": shell_points, "wall_per_point_s": float(np.median(shell_walls)),
+                        "cpu_per_point_s": float(np.median(shell_cpus)), "wall_per_point_s_each": shell_walls}
     return out
 
 
@@ -162,7 +177,8 @@ def profile_reused(points: int = 6) -> dict:
         return sum(v[3 if cumulative else 2] for k, v in stats.items() if k[2] == name) / profile_total(stats)
 
     return {"points": points, "cpu_per_point_s": cpu / points,
-            "casadi_calls": share("<built-in method casadi._casadi.Function_call>"),
+            "casadi_calls": share("<built-in method casadi._casadi.Function_call>")
+            + share("call"),  # and buffers.call, whose own time is the buffer's evaluation (IPOPT, KKT assembly)
             "kkt_steps": share("_multiplier_step", cumulative=True),
             "splines": share("<built-in method scipy.interpolate._dierckx.evaluate_spline>")}
 
@@ -222,7 +238,9 @@ def print_buckling(b: dict, workers) -> None:
 
 def print_big(g: dict, small: dict | None) -> None:
     shell = g.get("shell")
-    print(f"big sweep, {g['points']} points (same table on every run: {g['same_table']}):")
+    repeats = g.get("repeats", 1)
+    print(f"big sweep, {g['points']} points (same table on every run: {g['same_table']})"
+          + (f", medians of {repeats} interleaved repeats:" if repeats > 1 else ":"))
     for count, run in g["runs"].items():
         rate = g["points"] / run["wall_s"]
         line = (f"  {'serial' if int(count) == 0 else f'{count} workers':10s} {run['wall_s']:7.1f} s wall  "
@@ -231,10 +249,18 @@ def print_big(g: dict, small: dict | None) -> None:
             line += f"  {run['cpu_s']:.1f} s CPU, {run['cpu_per_point_s']:.3f} CPU s a point"
         if shell:
             line += f"  throughput x{shell['wall_per_point_s'] * rate:.1f} the shell loop"
+        if repeats > 1:
+            line += "  (each: " + ", ".join(f"{w:.1f}" for w in run["wall_s_each"]) + " s"
+            if shell:  # each repeat's ratio: its sweep against its own shell loop
+                line += "; x" + ", x".join(f"{shell_wall * g['points'] / w:.1f}" for w, shell_wall in
+                                          zip(run["wall_s_each"], shell["wall_per_point_s_each"]))
+            line += ")"
         print(line)
     if shell:
         print(f"  shell loop over {shell['points']} of the points: {shell['wall_per_point_s']:.3f} s wall, "
-              f"{shell['cpu_per_point_s']:.3f} s CPU a point")
+              f"{shell['cpu_per_point_s']:.3f} s CPU a point"
+              + (" (each: " + ", ".join(f"{w:.3f}" for w in shell["wall_per_point_s_each"]) + " s)"
+                 if repeats > 1 else ""))
         serial = g["runs"].get(0) or g["runs"].get("0")
         if serial:
             print(f"  CPU per point: shell / serial sweep x{shell['cpu_per_point_s'] / serial['cpu_per_point_s']:.1f}")
@@ -258,6 +284,8 @@ def main():
                         help="also the serial sweep alone over this many aspects (2 x points; 100: the issue's 200)")
     parser.add_argument("--big-workers", default="0",
                         help="comma-separated worker counts of the big sweep (0: serial), e.g. 0,1,2")
+    parser.add_argument("--repeats", type=int, default=1,
+                        help="the big sweep's runs and shell loop this many times, interleaved; medians reported")
     parser.add_argument("--shell-points", type=int, default=0,
                         help="also a shell loop of `symfold buckle` over this many of the big sweep's points")
     parser.add_argument("--json", type=Path, default=None)
@@ -269,7 +297,7 @@ def main():
                   "bistrip": bistrip_rows(args.loads, Path(tmp), args.max_load) if args.loads else None}
         if args.big:
             report["big"] = big_sweep(np.linspace(0.5, 2.0, args.big), Path(tmp),
-                                      [int(w) for w in args.big_workers.split(",")], args.shell_points)
+                                      [int(w) for w in args.big_workers.split(",")], args.shell_points, args.repeats)
         if args.profile:
             report["profile"] = profile_reused()
             f = report["profile"]

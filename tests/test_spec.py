@@ -238,3 +238,19 @@ def test_sampled_example_data_regenerates(tmp_path, monkeypatch):
         fresh = np.loadtxt(tmp_path / name, delimiter=",", skiprows=1)
         shipped = np.loadtxt(EXAMPLES / name, delimiter=",", skiprows=1)
         assert np.allclose(fresh, shipped, rtol=0, atol=1e-9), name
+
+
+@pytest.mark.parametrize("value, field, words", [
+    ([[0.0, 1.0], [2.0, "3"]], "p[1]", "numbers only"), ([[0.0, 1.0], [True, 3.0]], "p[1]", "numbers only"),
+    ([[0.0, 1.0], [2.0, float("nan")]], "p[1]", "finite"), ([[0.0, 1.0], [2.0, 10**400]], "p[1]", "too large"),
+    ([[0.0, 1.0], (2.0, 3.0)], "p[1]", "list of 2 numbers"), ([[0.0, 1.0], [2.0]], "p[1]", "list of 2 numbers"),
+    ([[0.0, 1.0]], "p", "at least 2 entries")])
+def test_a_points_list_names_the_bad_row_on_the_fast_path_too(value, field, words):
+    from symfold.errors import SpecError
+    from symfold.geometry import tables
+
+    with pytest.raises(SpecError, match=words) as error:
+        tables.array(value, "p", columns=2)
+    assert error.value.field == field
+    good = tables.array([[0, 1.5], [2, 3]], "p", columns=2)  # ints and floats: the array at once
+    assert good.dtype == float and good.tolist() == [[0.0, 1.5], [2.0, 3.0]]

@@ -176,3 +176,15 @@ def test_chains_are_dealt_to_workers_in_equal_shares_one_mesh_on_few_workers():
     slots = engine._worker_slots(list("abacbcab"), 3)
     assert sorted(slots.count(w) for w in range(3)) == [2, 3, 3]
     assert engine._worker_slots(None, 2) is None and engine._worker_slots(["a"], 0) is None
+
+
+def test_a_worker_whose_share_is_done_takes_the_last_chain_of_the_longest_share():
+    from symfold.sweep import engine
+
+    queues = [[0, 1], [2, 3, 4, 5]]
+    assert engine._next_task(queues, 0) == 0  # its own share first, in order
+    assert engine._next_task(queues, 0) == 1
+    assert engine._next_task(queues, 0) == 5  # then the end of the longest share; its owner keeps the head
+    assert engine._next_task(queues, 1) == 2
+    assert queues == [[], [3, 4]]
+    assert [engine._next_task(queues, 0), engine._next_task(queues, 0), engine._next_task(queues, 1)] == [4, 3, None]

@@ -18,6 +18,7 @@ from symfold.errors import GeometryError
 __all__ = ["PlanarCurve", "Arc", "Segment", "Offset", "Sampled", "Window"]
 
 _GAUSS_NODES, _GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(12)
+_TABLE_RULE = np.polynomial.legendre.leggauss(5)  # the arclength table of Newton's start (ArclengthSpline)
 _GAUSS6_NODES, _GAUSS6_WEIGHTS = np.polynomial.legendre.leggauss(6)  # for the short intervals of offset tables
 
 
@@ -335,9 +336,14 @@ class ArclengthSpline:
         self.length = float(self._sigma_knots[-1])
         # t(σ) as a cubic Hermite interpolant (dt/dσ = 1/|P'|) on 8 sub-points per knot interval: the
         # starting guess of the Newton polish in parameter()
-        sub = np.linspace(0.0, 1.0, 9)[:-1]
-        t_dense = np.concatenate([(knots[:-1, None] + sub[None, :] * np.diff(knots)[:, None]).ravel(), knots[-1:]])
-        sigma_dense = self.arclength(t_dense)
+        # (the sub-points' arclengths summed from 5-point Gauss rules on the sub-intervals, a quarter of the speed
+        # evaluations of integrating each from its knot with the 12-point rule; 6.2 -> 2.6 ms for 321 points)
+        sub = np.linspace(0.0, 1.0, 9)
+        ends = knots[:-1, None] + sub[None, :] * np.diff(knots)[:, None]  # (intervals, 9): sub-interval ends
+        pieces = self._quad(ends[:, :-1].ravel(), ends[:, 1:].ravel(), rule=_TABLE_RULE).reshape(-1, 8)
+        sigma_dense = np.concatenate([(self._sigma_knots[:-1, None] + np.cumsum(pieces, axis=1)
+                                       - pieces).ravel(), self._sigma_knots[-1:]])
+        t_dense = np.concatenate([ends[:, :-1].ravel(), knots[-1:]])
         self._inverse = CubicHermiteSpline(sigma_dense, t_dense, 1.0 / self.speed(t_dense))
 
     def derivative(self, t, order=0):
@@ -350,15 +356,16 @@ class ArclengthSpline:
     def speed(self, t):
         return np.linalg.norm(self.derivative(t, 1), axis=1)
 
-    def _quad(self, a, b):
-        """∫_a^b |P'(t)| dt for arrays of interval ends (12-point Gauss–Legendre)."""
+    def _quad(self, a, b, rule=None):
+        """∫_a^b |P'(t)| dt for arrays of interval ends (12-point Gauss–Legendre, or ``rule`` (nodes, weights))."""
+        nodes, weights = (_GAUSS_NODES, _GAUSS_WEIGHTS) if rule is None else rule
         a = np.asarray(a, dtype=float)
         b = np.asarray(b, dtype=float)
         half = 0.5 * (b - a)
         mid = 0.5 * (b + a)
-        x = mid[:, None] + half[:, None] * _GAUSS_NODES[None, :]
+        x = mid[:, None] + half[:, None] * nodes[None, :]
         v = self.speed(x.ravel()).reshape(x.shape)
-        return half * (v @ _GAUSS_WEIGHTS)
+        return half * (v @ weights)
 
     def arclength(self, t):
         """σ(t): arclength from t = 0."""

@@ -98,6 +98,9 @@ def array(value, name, columns=None, min_rows=2):
     """A finite float array from a TOML list (of numbers, or of rows of ``columns`` numbers)."""
     if not isinstance(value, list):
         raise SpecError(name, f"must be a list, got {type(value).__name__}")
+    fast = _plain(value, columns)
+    if fast is not None and fast.shape[0] >= min_rows and len(value) <= MAX_CSV_POINTS:
+        return fast
     for i, row in enumerate(value):
         items = row if columns is not None else [row]
         if columns is not None and (not isinstance(row, list) or len(row) != columns):
@@ -112,6 +115,24 @@ def array(value, name, columns=None, min_rows=2):
     if array.shape[0] < min_rows:
         raise SpecError(name, f"needs at least {min_rows} entries, got {array.shape[0]}")
     return array
+
+
+def _plain(value: list, columns):
+    """The float array of a list of plain ints and floats (rows: lists of ``columns`` of them), all finite; None
+    for anything else (``array`` then checks item by item and names the one at fault)."""
+    number = (int, float)
+    if columns is None:
+        plain = all(type(item) in number for item in value)
+    else:
+        plain = all(type(row) is list and len(row) == columns and all(type(item) in number for item in row)
+                    for row in value)
+    if not plain:
+        return None
+    try:
+        out = np.asarray(value, dtype=float)
+    except OverflowError:
+        return None
+    return out if np.all(np.isfinite(out)) else None
 
 
 #: Largest CSV of points read (bytes): far more points than any crease needs.

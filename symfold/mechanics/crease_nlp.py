@@ -38,6 +38,7 @@ from symfold.errors import SolverError, SpecError
 from symfold.generated import degenerate_crease as generated_kinematics
 from symfold.generated import finite_width as generated_width
 from symfold.generated import mechanics as generated_mechanics
+from symfold.numerics import buffers
 from symfold.numerics.collocation import SCHEMES, Mesh
 from symfold.numerics.sparse_lu import BandedLU
 
@@ -201,12 +202,18 @@ def _frenet_matrix():
     return ca.Function("frenet_matrix", [kappa, tau], [ca.densify(ca.jacobian(rhs, state))])
 
 
+@functools.lru_cache(maxsize=64)
+def _mapped(make, points: int) -> ca.Function:
+    """The Function ``make()`` mapped over ``points`` columns (a map is built once per size, not per call)."""
+    return make().map(int(points))
+
+
 def flat_state(unit: Mesh, kappa, tau=None):
     """The collocation solution of the Frenet–Serret equations with curvature ``kappa`` and torsion ``tau``
     at the collocation points (numpy; the frame at σ = 0 is the reference one): (x_nodes, x_colloc) (12 rows)."""
     kappa = np.asarray(kappa, dtype=float).ravel()
     tau = np.zeros_like(kappa) if tau is None else np.asarray(tau, dtype=float).ravel()
-    matrices = np.asarray(_frenet_matrix().map(kappa.size)(kappa[None, :], tau[None, :]))
+    (matrices,) = buffers.call(_mapped(_frenet_matrix, kappa.size), kappa, tau)
     n = len(FRENET_STATE)
     matrices = matrices.reshape(n, kappa.size, n).transpose(1, 0, 2)  # CasADi stacks the mapped outputs sideways
     return unit.solve_linear(matrices, START)
@@ -325,10 +332,11 @@ class CreaseNLP:
 
     def fields(self, kn, q, t):
         """(κ̃, κ̃', τ̃) at the collocation points from κ̃n, κ̃n', t (dimensionless, generated kinematics)."""
-        kinematics = generated_kinematics.crease_curvature_torsion()
+        kinematics = _mapped(generated_kinematics.crease_curvature_torsion, np.size(kn))
         kgp = self.geodesic_curvature_derivative if self.mode != "circular" else np.zeros_like(kn)
-        kappa, kappa_prime, tau = (np.asarray(v).ravel() for v in kinematics(
-            ca.DM(self.geodesic_curvature).T, ca.DM(kgp).T, ca.DM(kn).T, ca.DM(q).T, ca.DM(t).T))
+        kappa, kappa_prime, tau = (v.ravel() for v in buffers.call(kinematics, self.geodesic_curvature, kgp, kn,
+                                                                    np.broadcast_to(q, np.shape(kn)),
+                                                                    np.broadcast_to(t, np.shape(kn))))
         if self.mode != "overlaid":
             tau = np.zeros_like(tau)
         return kappa, kappa_prime, tau
@@ -562,14 +570,11 @@ class ShorteningSolve:
 
 def _run(nlp: CreaseNLP, solver, shortening, w0, lam0=None, estimate_error: bool = True, derivative: bool = False):
     args = {"x0": w0, "p": np.concatenate([[shortening], nlp.parameters]), "lbx": nlp.lbw, "ubx": nlp.ubw,
-            "lbg": nlp.lbg, "ubg": nlp.ubg}
-    if lam0 is not None:
-        args["lam_g0"] = lam0
-    result = solver(**args)
-    stats = solver.stats()
-    w = np.asarray(result["x"]).ravel()
-    g = np.asarray(result["g"]).ravel()
-    lam = np.asarray(result["lam_g"]).ravel()
+            "lbg": nlp.lbg, "ubg": nlp.ubg, "lam_x0": 0.0, "lam_g0": 0.0 if lam0 is None else lam0}
+    result, stats = _solve(solver, args)
+    w = result["x"].ravel()
+    g = result["g"].ravel()
+    lam = result["lam_g"].ravel()
     residual = g - np.clip(g, nlp.lbg, nlp.ubg)  # inequality rows (finite widths) count only when violated
     violation = float(np.max(np.abs(residual))) if g.size else 0.0
     multiplier_error, slope = _multiplier_step(nlp, solver, args["p"], w, lam, residual, derivative) \
@@ -578,10 +583,23 @@ def _run(nlp: CreaseNLP, solver, shortening, w0, lam0=None, estimate_error: bool
     dual = float(history["inf_du"][-1]) if history.get("inf_du") else float("nan")
     # E(w) + λᵀ g(w): the energy of the exactly feasible neighbour to first order (CasADi's λ: ∇E = −Jᵀλ)
     correction = float(lam @ residual)
-    return {"w": w, "lam": lam, "energy": float(result["f"]) + correction,
+    return {"w": w, "lam": lam, "energy": float(result["f"].ravel()[0]) + correction,
             "status": str(stats.get("return_status", "unknown")), "success": bool(stats.get("success", False)),
             "iterations": int(stats.get("iter_count", -1)), "violation": violation, "energy_error": abs(correction),
             "dual_infeasibility": dual, "multiplier_error": multiplier_error, "multiplier_derivative": slope}
+
+
+def _solve(solver, args: dict) -> tuple[dict, dict]:
+    """({output name: numpy array}, stats) of one solve: a CasADi solver through its buffer
+    (symfold.numerics.buffers: no DM conversions, 1.3 ms of a 12 ms warm solve), any other callable with
+    ``stats()`` (a test's wrapper) by a call."""
+    if not isinstance(solver, ca.Function):
+        result = solver(**args)
+        return {name: np.asarray(value, dtype=float) for name, value in result.items()}, solver.stats()
+    inputs = [np.broadcast_to(np.asarray(args[solver.name_in(k)], dtype=float), (solver.nnz_in(k),))
+              for k in range(solver.n_in())]
+    outputs, stats = buffers.call_with_stats(solver, *inputs)
+    return dict(zip(solver.name_out(), outputs)), stats
 
 
 def _multiplier_step(nlp: CreaseNLP, solver, p, w, lam, residual, derivative: bool = False) -> tuple:
@@ -595,10 +613,10 @@ def _multiplier_step(nlp: CreaseNLP, solver, p, w, lam, residual, derivative: bo
     free = np.flatnonzero(~(np.isfinite(nlp.lbw) & (nlp.lbw == nlp.ubw)))
     try:
         assembly = _kkt_assembly(solver, free)
-        kkt, gradient = assembly.function(w, p, lam)
-    except RuntimeError:  # a solver without these functions (or of another parameter layout)
+        kkt, gradient = buffers.call(assembly.function, w, p, lam)  # the matrix's nonzeros (CSC) and a column
+    except (RuntimeError, ValueError):  # a solver without these functions (or of another parameter layout)
         return float("nan"), None
-    rhs = -np.concatenate([np.asarray(gradient).ravel(), residual])
+    rhs = -np.concatenate([gradient.ravel(), residual])
     inequality = nlp.lbg != nlp.ubg
     if np.any(inequality):  # finite widths: the Newton step on the active set (inactive inequality rows dropped)
         return _active_set_step(nlp, assembly, kkt, rhs, free.size, w, p, inequality), None
@@ -610,7 +628,7 @@ def _multiplier_step(nlp: CreaseNLP, solver, p, w, lam, residual, derivative: bo
     try:
         # the slope enters the load itself: always SuperLU, so that it does not depend on whether this process
         # has imported SciPy (CSparse and SuperLU differ in the last bits)
-        step = _solve_sparse(assembly, np.array(kkt.nonzeros()), rhs, nlp.mode, superlu=derivative)
+        step = _solve_sparse(assembly, kkt, rhs, nlp.mode, superlu=derivative)
     except RuntimeError:  # the factorisation failed (singular KKT matrix)
         return float("nan"), None
     step = step.reshape(rhs.shape)
@@ -630,7 +648,7 @@ def _active_set_step(nlp: CreaseNLP, assembly, kkt, rhs, free_count, w, p, inequ
     active = ~inequality | (np.abs(g - nlp.lbg) <= 1e-9) | (np.abs(g - nlp.ubg) <= 1e-9)
     keep = np.concatenate([np.arange(free_count), free_count + np.flatnonzero(active)])
     size = assembly.sparsity.size1()
-    matrix = sparse.csc_matrix((np.array(kkt.nonzeros()), assembly.indices, assembly.indptr), shape=(size, size))
+    matrix = sparse.csc_matrix((kkt, assembly.indices, assembly.indptr), shape=(size, size))
     with np.errstate(all="ignore"):
         step = sparse_linalg.spsolve(matrix[keep][:, keep].tocsc(), rhs[keep])
     if not np.all(np.isfinite(step)):
@@ -689,17 +707,22 @@ def _kkt_assembly(solver, free: np.ndarray) -> _KKTAssembly:
 #: pivoting scatters SuperLU's supernodes); the same on the paths' polishing steps (overlaid 11.5 against
 #: 5.9 ms, symmetric 5.4 against 14.8 ms).
 BANDED_MODES = ("overlaid", "circular")
+#: The other modes' KKT matrices: SuperLU in the minimum-degree order of Aᵀ + A with its symmetric mode (the
+#: matrix's pattern is symmetric; partial pivoting kept, the diagonal preferred on ties) factorises them faster
+#: than in COLAMD's order, the same residuals (measured per factorisation, symmetric mode on the 1.3 ellipse,
+#: 4, 8, 16, 32 intervals: 0.52, 1.2, 3.7, 10.2 ms against 0.78, 2.1, 5.4, 11.1 ms; benchmarks/bench_buffers.py)
+SYMMETRIC_ORDER = {"permc_spec": "MMD_AT_PLUS_A", "options": {"SymmetricMode": True}}
 
 
 def factorise(matrix, mode: str):
     """An LU factorisation of a crease-NLP KKT ``matrix`` of ``mode`` with ``solve(rhs)``, in the order faster
-    for that mode: :class:`~symfold.numerics.sparse_lu.BandedLU` for ``BANDED_MODES``, else SuperLU's COLAMD.
-    RuntimeError if singular."""
+    for that mode: :class:`~symfold.numerics.sparse_lu.BandedLU` for ``BANDED_MODES``, else SuperLU in
+    ``SYMMETRIC_ORDER``. RuntimeError if singular."""
     if mode in BANDED_MODES:
         return BandedLU(matrix)
     import scipy.sparse.linalg as sparse_linalg
 
-    return sparse_linalg.splu(matrix)
+    return sparse_linalg.splu(matrix, **SYMMETRIC_ORDER)
 
 
 def _solve_sparse(assembly: _KKTAssembly, values: np.ndarray, rhs: np.ndarray, mode: str,

@@ -11,7 +11,7 @@ of degree d has order 2d at the mesh points, Radau 2d − 1.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cache, cached_property
 
 import casadi as ca
 import numpy as np
@@ -34,7 +34,12 @@ def coefficients(degree: int, scheme: str = "legendre"):
         raise ValueError(f"scheme must be one of {SCHEMES}, got {scheme!r}")
     if not (isinstance(degree, (int, np.integer)) and 1 <= degree <= 9):
         raise ValueError(f"degree must be an integer from 1 to 9, got {degree!r}")
-    d = int(degree)
+    return _coefficients(int(degree), scheme)
+
+
+@cache
+def _coefficients(d: int, scheme: str):
+    """:func:`coefficients`, computed once per degree and scheme (a mesh is made per solve; read-only arrays)."""
     tau = np.append(0.0, np.sort(np.asarray(ca.collocation_points(d, scheme), dtype=float)))
     n = d + 1
     difference = tau[:, None] - tau[None, :]
@@ -61,6 +66,8 @@ def coefficients(degree: int, scheme: str = "legendre"):
     rows = np.any(hit, axis=1)
     basis[rows] = hit[rows].astype(float)  # a quadrature node on a collocation point: l_j there is δ_ij
     B = quadrature @ basis
+    for array in (tau, C, D, B):
+        array.setflags(write=False)
     return tau, C, D, B
 
 

@@ -144,12 +144,22 @@ def execute(spec, store: Store, workers: int | None = None, scheduler: str | Non
             "scheduler": where.get("scheduler")}
 
 
-#: Dask's nanny starts its workers with MALLOC_TRIM_THRESHOLD_=65536 (memory handed back to the system early).
-#: Each IPOPT solve allocates and frees its KKT storage, so that made the buckling sweep's workers spend 5x the
-#: system time of a serial run (6.2 against 0.8 s over 200 points) and 24 % more per point; unset, the workers
-#: keep glibc's default (or the user's own setting, which they inherit) and solve as fast as a serial run
-#: (benchmarks/bench_sweep.py).
-LOCAL_WORKER_ENVIRON = {"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}
+#: The LocalCluster's settings (docs/sweeps.md gives them for users of their own clusters):
+#:  - Dask's nanny starts its workers with MALLOC_TRIM_THRESHOLD_=65536 (memory handed back to the system early).
+#:    Each IPOPT solve allocates and frees its KKT storage, so that made the buckling sweep's workers spend 5x the
+#:    system time of a serial run (6.2 against 0.8 s over 200 points) and 24 % more per point; unset, the workers
+#:    keep glibc's default (or the user's own setting, which they inherit).
+#:  - Each worker's statistical profiler walks the running task's stack every 10 ms: 8-10 % of a buckling
+#:    sweep's CPU time (busy time on 2 workers, 200 points: 28.9 against 26.6 s). Off.
+#:  - Every process wakes every 20 ms to time its event loop and every 0.5 s to sample its CPU and memory use,
+#:    and each nanny checks its worker's memory every 0.1 s: 1 s, 5 s and 1 s instead (the client's CPU time
+#:    over the same sweep 1.2 against 0.7 s, the sweep's wall time 14.9 against 14.5 s).
+#: (benchmarks/bench_sweep.py.)
+LOCAL_CLUSTER_CONFIG = {"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
+                        "distributed.worker.profile.enabled": False,
+                        "distributed.admin.tick.interval": "1s",
+                        "distributed.admin.system-monitor.interval": "5s",
+                        "distributed.worker.memory.monitor-interval": "1s"}
 
 
 def run_tasks(function, tasks: list[tuple], workers: int | None = 0, scheduler: str | None = None,
@@ -161,8 +171,10 @@ def run_tasks(function, tasks: list[tuple], workers: int | None = 0, scheduler: 
     processes (None: one per usable core; at most one per task), killed with this process (a parent-death
     signal), or the cluster at ``scheduler``; a task that raises there yields its error. ``where`` (a dict)
     receives the number of workers and the scheduler ("local" or the address). ``affinity`` (a key per task):
-    on Dask, each task prefers one worker (``_worker_slots``: equal shares, one key's tasks on as few workers as
-    possible, so that fewer workers build a mesh's NLPs); an idle worker may still take it. The engine of sweeps and of
+    on Dask, each worker is given one task at a time from its share (``_worker_slots``: equal shares, one key's
+    tasks on as few workers as possible, so that fewer workers build a mesh's NLPs), and a worker whose share is
+    done takes the last task of the longest share left (``_next_task``): shares of unequal cost (the symmetric
+    mode's points take 20 % longer than the overlaid's) end together. The engine of sweeps and of
     ``symfold reproduce``'s sections."""
     where = {} if where is None else where
     if scheduler is None and workers == 0:
@@ -179,7 +191,7 @@ def run_tasks(function, tasks: list[tuple], workers: int | None = 0, scheduler: 
     cluster = None
     if scheduler is None:
         count = min(workers or validate.usable_cores(), len(tasks))
-        with dask.config.set(LOCAL_WORKER_ENVIRON):
+        with dask.config.set(LOCAL_CLUSTER_CONFIG):
             cluster = LocalCluster(n_workers=count, threads_per_worker=1, processes=True, dashboard_address=None,
                                    silence_logs=logging.ERROR)
         client = Client(cluster)
@@ -190,19 +202,44 @@ def run_tasks(function, tasks: list[tuple], workers: int | None = 0, scheduler: 
         addresses = sorted(client.scheduler_info().get("workers", {}))
         where.update(workers=len(addresses), scheduler="local" if cluster is not None else scheduler)
         slots = _worker_slots(affinity, len(addresses))
-        futures = {}
-        for index, task in enumerate(tasks):
-            restriction = {} if slots is None else {"workers": [addresses[slots[index]]], "allow_other_workers": True}
-            futures[client.submit(function, *task, pure=False, **restriction)] = index
-        for future in as_completed(futures):
+        futures = {}  # future: (task index, the worker it was given to; None: any)
+        queues = None if slots is None else [[k for k in range(len(tasks)) if slots[k] == w]
+                                             for w in range(len(addresses))]
+
+        def submit(index, worker=None):
+            restriction = {} if worker is None else {"workers": [addresses[worker]], "allow_other_workers": True}
+            future = client.submit(function, *tasks[index], pure=False, **restriction)
+            futures[future] = (index, worker)
+            return future
+
+        if queues is None:
+            running = as_completed([submit(index) for index in range(len(tasks))])
+        else:  # each worker takes its own tasks in order, then those left at the end of the longest queue
+            running = as_completed([submit(queue.pop(0), w) for w, queue in enumerate(queues) if queue])
+        for future in running:
+            index, worker = futures.pop(future)
+            if queues is not None:
+                following = _next_task(queues, worker)
+                if following is not None:
+                    running.add(submit(following, worker))
             try:
-                yield futures[future], future.result(), None
+                yield index, future.result(), None
             except Exception as error:  # noqa: BLE001 - the task's failure (or its worker's death) is the caller's
-                yield futures[future], None, error
+                yield index, None, error
     finally:
         client.close()
         if cluster is not None:
             cluster.close()
+
+
+def _next_task(queues: list[list], worker: int):
+    """The next task for ``worker`` (popped from ``queues``, one list of task indices per worker): the first of
+    its own queue, else the last of the longest one (its owner keeps the tasks it is about to run, and
+    a mesh's tasks stay on few workers); None when all are given out."""
+    if queues[worker]:
+        return queues[worker].pop(0)
+    longest = max(range(len(queues)), key=lambda w: len(queues[w]))
+    return queues[longest].pop() if queues[longest] else None
 
 
 def _worker_slots(affinity: list | None, workers: int) -> list | None:
