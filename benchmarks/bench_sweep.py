@@ -1,7 +1,7 @@
 """Sweep throughput: `symfold sweep` against a shell loop of `symfold buckle` and `critical_load` without reuse.
 
 Run: python benchmarks/bench_sweep.py [--aspects N] [--loads N] [--workers 0,1,2] [--big N]
-     [--big-workers 0,1,2] [--shell-points N] [--json FILE]
+     [--big-workers 0,1,2] [--shell-points N] [--repeats N] [--cli] [--json FILE]
 
 Buckling: the half ellipse (semi-axes 50 mm and aspect x 50 mm, examples/sweep_buckle_ellipse.toml) at N
 aspects from 0.5 to 2 x the overlaid and symmetric modes, tol 1e-6, timed four ways in one run:
@@ -106,13 +106,22 @@ def buckling_rows(aspects, workers, folder: Path) -> dict:
     return out
 
 
-def big_sweep(aspects, folder: Path, workers=(0,), shell_points: int = 0, repeats: int = 1) -> dict:
+def sweep_toml(aspects) -> str:
+    values = ", ".join(repr(float(a)) for a in aspects)
+    return (f'title = "bench: half ellipse aspect x mode"\ntarget = "buckle"\nchain = 8\n[options]\ntol = {TOL!r}\n'
+            f'[grid]\nmode = ["overlaid", "symmetric"]\nellipse_aspect = [{values}]\n')
+
+
+def big_sweep(aspects, folder: Path, workers=(0,), shell_points: int = 0, repeats: int = 1,
+              cli: bool = False) -> dict:
     """The sweep over many points (the issue's 200) serially and on LocalClusters of the given worker counts
     (the cluster's start-up and its workers' imports and NLP builds included), and, in the same run, a shell
     loop of `symfold buckle` over ``shell_points`` of those points spread evenly (per point: the loop's
     throughput, which a loop over all of them would have). ``repeats`` > 1: the whole set that many times,
     interleaved (sweeps, then the shell loop, then again), each figure the median of its repeats, so that a
-    slow spell of a shared machine moves a median less than one run."""
+    slow spell of a shared machine moves a median less than one run. ``cli``: also, in each repeat, the whole
+    command `symfold sweep SWEEP.toml --out DIR --no-figures --quiet --json` in a fresh process (its Python
+    start, imports and Dask's included: the shell loop's terms)."""
     points = [(mode, float(a)) for mode in MODES for a in aspects]
     sweep = {"target": "buckle", "options": {"tol": TOL}, "grid": {"mode": list(MODES),
                                                                     "ellipse_aspect": [float(a) for a in aspects]}}
@@ -120,6 +129,7 @@ def big_sweep(aspects, folder: Path, workers=(0,), shell_points: int = 0, repeat
     chosen = [points[k] for k in np.linspace(0, len(points) - 1, shell_points).round().astype(int)] \
         if shell_points else []
     walls, cpus, shell_walls, shell_cpus = {c: [] for c in workers}, {c: [] for c in workers}, [], []
+    cli_walls = []
     for repeat in range(repeats):
         for count in workers:
             clear_caches()
@@ -132,6 +142,14 @@ def big_sweep(aspects, folder: Path, workers=(0,), shell_points: int = 0, repeat
                                                  "tolerance_met": sum(bool(r["tolerance_met"]) for r in result.rows),
                                                  "loads": loads, "same_every_repeat": True})
             run["same_every_repeat"] &= loads == run["loads"]
+        if cli:
+            toml = folder / "big_sweep.toml"
+            toml.write_text(sweep_toml(aspects))
+            start = time.perf_counter()
+            subprocess.run([sys.executable, "-m", "symfold.cli", "sweep", str(toml), "--out",
+                            str(folder / f"big_cli_{repeat}"), "--no-figures", "--quiet", "--json"], check=True,
+                           capture_output=True)
+            cli_walls.append(time.perf_counter() - start)
         if chosen:
             start, children = time.perf_counter(), _children_cpu()
             for mode, aspect in chosen:
@@ -149,6 +167,8 @@ def big_sweep(aspects, folder: Path, workers=(0,), shell_points: int = 0, repeat
             run.update({"cpu_s": cpu, "cpu_per_point_s": cpu / len(points)})
     first = out["runs"][workers[0]]["loads"]
     out["same_table"] = all(run["loads"] == first and run["same_every_repeat"] for run in out["runs"].values())
+    if cli:
+        out["cli"] = {"wall_s": float(np.median(cli_walls)), "wall_s_each": cli_walls}
     if chosen:
         out["shell"] = {"points": shell_points, "wall_per_point_s": float(np.median(shell_walls)),
                         "cpu_per_point_s": float(np.median(shell_cpus)), "wall_per_point_s_each": shell_walls}
@@ -256,6 +276,20 @@ def print_big(g: dict, small: dict | None) -> None:
                                           zip(run["wall_s_each"], shell["wall_per_point_s_each"]))
             line += ")"
         print(line)
+    command = g.get("cli")
+    if command:
+        rate = g["points"] / command["wall_s"]
+        line = (f"  `symfold sweep` command (default workers, a fresh process) {command['wall_s']:7.1f} s wall  "
+                f"{rate:6.2f} points/s")
+        if shell:
+            line += f"  throughput x{shell['wall_per_point_s'] * rate:.1f} the shell loop"
+        if repeats > 1:
+            line += "  (each: " + ", ".join(f"{w:.1f}" for w in command["wall_s_each"]) + " s"
+            if shell:
+                line += "; x" + ", x".join(f"{shell_wall * g['points'] / w:.1f}" for w, shell_wall in
+                                          zip(command["wall_s_each"], shell["wall_per_point_s_each"]))
+            line += ")"
+        print(line)
     if shell:
         print(f"  shell loop over {shell['points']} of the points: {shell['wall_per_point_s']:.3f} s wall, "
               f"{shell['cpu_per_point_s']:.3f} s CPU a point"
@@ -284,6 +318,8 @@ def main():
                         help="also the serial sweep alone over this many aspects (2 x points; 100: the issue's 200)")
     parser.add_argument("--big-workers", default="0",
                         help="comma-separated worker counts of the big sweep (0: serial), e.g. 0,1,2")
+    parser.add_argument("--cli", action="store_true",
+                        help="also the big sweep as one `symfold sweep` command in a fresh process, each repeat")
     parser.add_argument("--repeats", type=int, default=1,
                         help="the big sweep's runs and shell loop this many times, interleaved; medians reported")
     parser.add_argument("--shell-points", type=int, default=0,
@@ -297,7 +333,8 @@ def main():
                   "bistrip": bistrip_rows(args.loads, Path(tmp), args.max_load) if args.loads else None}
         if args.big:
             report["big"] = big_sweep(np.linspace(0.5, 2.0, args.big), Path(tmp),
-                                      [int(w) for w in args.big_workers.split(",")], args.shell_points, args.repeats)
+                                      [int(w) for w in args.big_workers.split(",")], args.shell_points,
+                                      args.repeats, args.cli)
         if args.profile:
             report["profile"] = profile_reused()
             f = report["profile"]

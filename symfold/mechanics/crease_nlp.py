@@ -707,22 +707,25 @@ def _kkt_assembly(solver, free: np.ndarray) -> _KKTAssembly:
 #: pivoting scatters SuperLU's supernodes); the same on the paths' polishing steps (overlaid 11.5 against
 #: 5.9 ms, symmetric 5.4 against 14.8 ms).
 BANDED_MODES = ("overlaid", "circular")
-#: The other modes' KKT matrices: SuperLU in the minimum-degree order of Aᵀ + A with its symmetric mode (the
-#: matrix's pattern is symmetric; partial pivoting kept, the diagonal preferred on ties) factorises them faster
-#: than in COLAMD's order, the same residuals (measured per factorisation, symmetric mode on the 1.3 ellipse,
-#: 4, 8, 16, 32 intervals: 0.52, 1.2, 3.7, 10.2 ms against 0.78, 2.1, 5.4, 11.1 ms; benchmarks/bench_buffers.py)
+#: The other modes' KKT matrices up to SYMMETRIC_ORDER_LIMIT unknowns: SuperLU in the minimum-degree order of
+#: Aᵀ + A with its symmetric mode (the matrix's pattern is symmetric; partial pivoting kept, the diagonal
+#: preferred on ties) factorises them faster than in COLAMD's order, the same residuals (measured per
+#: factorisation, symmetric mode on the 1.3 ellipse, 4, 8, 16, 32 intervals: 0.52, 1.2, 3.7, 10.2 ms against
+#: 0.78, 2.1, 5.4, 11.1 ms; benchmarks/bench_buffers.py); larger ones in COLAMD's (64 intervals, 7,234
+#: unknowns: 33 ms against 49)
 SYMMETRIC_ORDER = {"permc_spec": "MMD_AT_PLUS_A", "options": {"SymmetricMode": True}}
+SYMMETRIC_ORDER_LIMIT = 5000
 
 
 def factorise(matrix, mode: str):
     """An LU factorisation of a crease-NLP KKT ``matrix`` of ``mode`` with ``solve(rhs)``, in the order faster
     for that mode: :class:`~symfold.numerics.sparse_lu.BandedLU` for ``BANDED_MODES``, else SuperLU in
-    ``SYMMETRIC_ORDER``. RuntimeError if singular."""
+    ``SYMMETRIC_ORDER`` (COLAMD's order above ``SYMMETRIC_ORDER_LIMIT`` unknowns). RuntimeError if singular."""
     if mode in BANDED_MODES:
         return BandedLU(matrix)
     import scipy.sparse.linalg as sparse_linalg
 
-    return sparse_linalg.splu(matrix, **SYMMETRIC_ORDER)
+    return sparse_linalg.splu(matrix, **(SYMMETRIC_ORDER if matrix.shape[0] <= SYMMETRIC_ORDER_LIMIT else {}))
 
 
 def _solve_sparse(assembly: _KKTAssembly, values: np.ndarray, rhs: np.ndarray, mode: str,
