@@ -336,8 +336,8 @@ class ArclengthSpline:
         self.length = float(self._sigma_knots[-1])
         # t(σ) as a cubic Hermite interpolant (dt/dσ = 1/|P'|) on 8 sub-points per knot interval: the
         # starting guess of the Newton polish in parameter()
-        # (the sub-points' arclengths summed from 5-point Gauss rules on the sub-intervals, a quarter of the speed
-        # evaluations of integrating each from its knot with the 12-point rule; 6.2 -> 2.6 ms for 321 points)
+        # (the sub-points' arclengths summed from 5-point Gauss rules on the sub-intervals: for 321 points 12,800
+        # speed evaluations instead of the 30,700 of integrating each from its knot with the 12-point rule)
         sub = np.linspace(0.0, 1.0, 9)
         ends = knots[:-1, None] + sub[None, :] * np.diff(knots)[:, None]  # (intervals, 9): sub-interval ends
         pieces = self._quad(ends[:, :-1].ravel(), ends[:, 1:].ravel(), rule=_TABLE_RULE).reshape(-1, 8)
